@@ -1,0 +1,25 @@
+"""Physical constants and thesis defaults (units in the names)."""
+
+G_MM_S2 = 9806.65
+"""Standard gravity, mm/s^2."""
+
+STEEL_CONDUCTIVITY_W_MM_C = 0.016
+"""Thermal conductivity k of the stainless steel plate, W/(mm*degC) (section 2.4.1)."""
+
+STEEL_DIFFUSIVITY_MM2_S = 4.07
+"""Thermal diffusivity D of the stainless steel plate, mm^2/s (section 2.4.1)."""
+
+ELASTIC_STIFFNESS_N_MM = 1.9e6
+"""Elastic stiffness kf of the whole bearing, 1900 kN/mm (section 2.5.1)."""
+
+DT_S = 0.0025
+"""Analysis time step, s (eq 2-22 note)."""
+
+NEWMARK_BETA = 0.25
+"""Newmark beta_c of eqs 2-22 / 3-11..3-16."""
+
+PRESSURE_MPA = 60.0
+"""Default contact pressure, MPa."""
+
+T0_C = 20.0
+"""Default initial (ambient) plate temperature, degC."""
