@@ -81,6 +81,9 @@ def _to_dataset(hist, dt_s, model: BearingModel, two_d: bool, kind: str, runtime
         for name, (col, units, long, scale) in VARIABLES.items()
     }
     ds = xr.Dataset(data, coords=coords)
+    vx, vy = hist[:, K.H_VX], hist[:, K.H_VY]
+    # same operations as the kernels, so feeding it back as v_override reproduces a run bit for bit
+    ds["speed"] = ("time", np.sqrt(vx * vx + vy * vy), {"units": "mm/s", "long_name": "bearing speed |v|"})
     d = np.hypot(hist[:, K.H_UX], hist[:, K.H_UY])
     force = np.hypot(hist[:, K.H_FX], hist[:, K.H_FY])
     attrs = {f"model_{k}": (v if not isinstance(v, bool) else int(v)) for k, v in model.describe().items()}

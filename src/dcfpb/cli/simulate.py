@@ -1,0 +1,163 @@
+"""`dcfpb simulate`: one response analysis of a rigid mass on a DCFP bearing.
+
+stdout is exactly one JSON object; logs go to stderr.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import UserError
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "simulate",
+        help="one SDOF response analysis (prints one JSON object)",
+        description="Rigid mass on one DCFP bearing under ground acceleration (eqs 2-22, 3-11..3-16). "
+        "stdout: one JSON object with d_max_mm, a_max_g, T_max_C, n_steps, runtime_s; logs on stderr.",
+    )
+    src = p.add_argument_group("ground motion (one of --accel-x or --record)")
+    src.add_argument("--accel-x", metavar="FILE", help="x (C1) acceleration, one value per line, in g")
+    src.add_argument("--accel-y", metavar="FILE", help="y (C2) acceleration, one value per line, in g (2D run)")
+    src.add_argument("--dt-input", type=float, metavar="S", help="time step of the --accel files, s")
+    src.add_argument("--record", type=int, metavar="RSN", help="embedded/ingested PEER record by RSN")
+    src.add_argument("--component", choices=("C1", "C2", "both"), default="C1",
+                     help="with --record: C1 (larger PGV), C2, or both (2D); default C1")
+    src.add_argument("--pgv", type=float, metavar="MM_S", help="with --record: scale so C1 reaches this PGV (mm/s)")
+    src.add_argument("--catalogue", metavar="NC", help="with --record: catalogue netCDF (default: embedded set)")
+    b = p.add_argument_group("bearing")
+    b.add_argument("--phi", type=float, default=400.0, metavar="MM", help="slider diameter, mm (400)")
+    r = b.add_mutually_exclusive_group()
+    r.add_argument("--Rs", type=float, metavar="MM", help="plate radius, mm (default 4500)")
+    r.add_argument("--Tb", type=float, metavar="S", help="isolation period, s (Rs by eq 4-2)")
+    f = b.add_mutually_exclusive_group()
+    f.add_argument("--mu0", type=float, metavar="X", help="reference friction coefficient (default 0.075)")
+    f.add_argument("--mu-n", type=float, metavar="X", help="nominal friction coefficient; mu0 by the T05 calibration")
+    b.add_argument("--model", choices=("simplified", "precise", "constant"), default="simplified",
+                   help="friction/heat model (simplified)")
+    b.add_argument("--law", choices=("thesis", "kumar2015"), default="thesis", help="friction law set (thesis)")
+    b.add_argument("--no-temperature", action="store_true", help="ignore temperature dependency (eq 2-24)")
+    b.add_argument("--no-velocity", action="store_true", help="ignore velocity dependency (eq 2-23)")
+    b.add_argument("--no-pressure", action="store_true", help="ignore pressure dependency")
+    b.add_argument("--no-coupling", action="store_true", help="2D: independent axes (Fig 3-10b)")
+    b.add_argument("--pressure", type=float, default=60.0, metavar="MPA", help="contact pressure, MPa (60)")
+    b.add_argument("--T0", type=float, default=20.0, metavar="C", help="initial plate temperature, degC (20)")
+    b.add_argument("--grid-spacing", type=float, metavar="MM", help="precise model monitor spacing, mm")
+    p.add_argument("--dt", type=float, default=0.0025, metavar="S", help="analysis time step, s (0.0025)")
+    p.add_argument("--out", metavar="FILE.nc", help="also write the time histories to netCDF")
+    p.set_defaults(func=run)
+
+
+def _positive(name: str, value) -> None:
+    if value is not None and not (math.isfinite(value) and value > 0):
+        raise UserError(f"{name} must be a positive number, got {value}")
+
+
+def _read_series(flag: str, path: str) -> np.ndarray:
+    if not os.path.isfile(path):
+        raise UserError(f"{flag} {path}: file not found")
+    try:
+        values = np.loadtxt(path, dtype=np.float64, ndmin=1)
+    except ValueError as exc:
+        raise UserError(f"{flag} {path}: expected one number per line ({exc})") from None
+    if values.ndim != 1 or values.size < 2:
+        raise UserError(f"{flag} {path}: expected at least 2 values, one per line")
+    bad = np.flatnonzero(~np.isfinite(values))
+    if bad.size:
+        raise UserError(f"{flag} {path}: value on line {bad[0] + 1} is not finite ({values[bad[0]]})")
+    return values
+
+
+def _ground_motion(args):
+    if args.record is not None:
+        if args.accel_x or args.accel_y:
+            raise UserError("--record cannot be combined with --accel-x/--accel-y")
+        from ..ground_motions import load_record, scale_to_pgv
+
+        try:
+            rec = load_record(args.record, args.catalogue)
+        except (ValueError, KeyError, FileNotFoundError) as exc:
+            raise UserError(f"--record {args.record}: {exc}") from None
+        c1, c2 = np.asarray(rec.acc_c1_g), np.asarray(rec.acc_c2_g)
+        if args.pgv is not None:
+            _positive("--pgv", args.pgv)
+            _, c1, c2 = scale_to_pgv(rec, args.pgv)
+        if args.component == "C1":
+            return c1, None, rec.dt_s
+        if args.component == "C2":
+            return c2, None, rec.dt_s
+        return c1, c2, rec.dt_s
+    if not args.accel_x:
+        raise UserError("give --accel-x FILE (with --dt-input) or --record RSN")
+    if args.dt_input is None:
+        raise UserError("--dt-input S is required with --accel-x")
+    _positive("--dt-input", args.dt_input)
+    ax = _read_series("--accel-x", args.accel_x)
+    ay = _read_series("--accel-y", args.accel_y) if args.accel_y else None
+    return ax, ay, args.dt_input
+
+
+def build_model(args):
+    from ..model import BearingModel, radius_from_period
+
+    _positive("--phi", args.phi)
+    _positive("--Rs", args.Rs)
+    _positive("--Tb", args.Tb)
+    _positive("--pressure", args.pressure)
+    _positive("--grid-spacing", args.grid_spacing)
+    for flag, value in (("--mu0", args.mu0), ("--mu-n", args.mu_n)):
+        if value is not None and not (math.isfinite(value) and value >= 0):
+            raise UserError(f"{flag} must be a non-negative number, got {value}")
+    if not math.isfinite(args.T0):
+        raise UserError(f"--T0 must be a finite temperature in degC, got {args.T0}")
+    rs = radius_from_period(args.Tb) if args.Tb else (args.Rs or 4500.0)
+    kw = dict(
+        phi_mm=args.phi, Rs_mm=rs, model=args.model, pressure_mpa=args.pressure, T0_c=args.T0, law=args.law,
+        pressure_dep=not args.no_pressure, velocity_dep=not args.no_velocity,
+        temperature_dep=not args.no_temperature, coupling=not args.no_coupling,
+        grid_spacing_mm=args.grid_spacing,
+    )
+    if args.mu_n is not None:
+        return BearingModel.with_mu_n(args.mu_n, **kw)
+    return BearingModel(mu0=0.075 if args.mu0 is None else args.mu0, **kw)
+
+
+def run(args) -> int:
+    _positive("--dt", args.dt)
+    ax, ay, dt_in = _ground_motion(args)
+    model = build_model(args)
+    from ..simulate import simulate_sdof, warm_up
+
+    t0 = time.perf_counter()
+    warm_up()
+    print(f"dcfpb simulate: kernels ready in {time.perf_counter() - t0:.2f} s", file=sys.stderr)
+    ds = simulate_sdof(ax, ay, dt_in, model, dt_s=args.dt)
+    out = {
+        "d_max_mm": ds.attrs["d_max_mm"],
+        "a_max_g": ds.attrs["a_max_g"],
+        "T_max_C": ds.attrs["T_max_C"],
+        "n_steps": int(ds.attrs["n_steps"]),
+        "runtime_s": ds.attrs["runtime_s"],
+        "dims": int(ds.attrs["dims"]),
+        "model": model.model,
+        "mu0": model.mu0,
+        "Rs_mm": model.Rs_mm,
+        "Tb_s": model.Tb_s,
+        "phi_mm": model.phi_mm,
+    }
+    if args.out:
+        path = Path(args.out)
+        tmp = path.with_name(path.name + ".part")
+        ds.to_netcdf(tmp)
+        os.replace(tmp, path)
+        out["out"] = str(path)
+    print(json.dumps(out))
+    return 0

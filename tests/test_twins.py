@@ -1,0 +1,59 @@
+"""Every kernel against its independently written pure-Python twin (dcfpb.reference)."""
+import numpy as np
+import pytest
+
+from dcfpb import heat, reference
+from dcfpb.model import BearingModel
+from dcfpb.simulate import resample, simulate_orbit, simulate_sdof
+
+CASES = [
+    dict(model="simplified", coupling=True),
+    dict(model="simplified", coupling=False),
+    dict(model="precise", coupling=True, grid_extent_mm=300.0, grid_spacing_mm=20.0),
+    dict(model="constant", mu0=0.043),
+    dict(model="simplified", law="kumar2015"),
+]
+
+
+@pytest.mark.parametrize("two_d", [False, True])
+@pytest.mark.parametrize("kw", CASES, ids=lambda kw: "-".join(f"{v}" for v in kw.values()))
+def test_sdof_kernel_matches_twin(kw, two_d, pulse):
+    ax, ay, dt = pulse
+    n = 500
+    ax_r = resample(ax, dt, 0.0025)[:n]
+    ay_r = resample(ay, dt, 0.0025)[:n]
+    m = BearingModel(phi_mm=200.0, heat_method="exact", **kw)
+    ds = simulate_sdof(ax_r, ay_r if two_d else None, 0.0025, m)
+    ref = reference.sdof_reference(reference.g_to_mm_s2(ax_r), reference.g_to_mm_s2(ay_r) if two_d else None, m, 0.0025)
+    for key in ("ux", "uy", "Fx", "Fy", "T"):
+        np.testing.assert_allclose(ds[key].values, ref[key], rtol=1e-9, atol=1e-9 * (1 + np.max(np.abs(ref[key]))))
+    np.testing.assert_allclose(ds.mu.values[1:], ref["mu"][1:], rtol=1e-12)
+
+
+@pytest.mark.parametrize("kw", CASES[:3], ids=["simplified", "uncoupled", "precise"])
+def test_orbit_kernel_matches_twin(kw):
+    dt = 0.0025
+    t = np.arange(400) * dt
+    ux = 150 * np.sin(2 * np.pi * t / 0.8)
+    uy = 80 * np.cos(2 * np.pi * t / 0.8) - 80
+    m = BearingModel(phi_mm=200.0, heat_method="exact", **kw)
+    ds = simulate_orbit(ux, uy, dt, m)
+    ref = reference.orbit_reference(list(ux), list(uy), m, dt)
+    for key in ("Fx", "Fy", "T"):
+        np.testing.assert_allclose(ds[key].values, ref[key], rtol=1e-9, atol=1e-6)
+
+
+def test_fast_heat_matches_exact_inside_the_drivers(pulse):
+    ax, ay, dt = pulse
+    for model in ("simplified", "precise"):
+        kw = dict(model=model, grid_extent_mm=600.0)
+        fast = simulate_sdof(ax, ay, dt, BearingModel(**kw))
+        exact = simulate_sdof(ax, ay, dt, BearingModel(heat_method="exact", **kw))
+        rise = exact["T"].values - 20.0
+        assert np.max(np.abs(fast["T"].values - exact["T"].values)) <= 1e-4 * np.max(rise)
+
+
+def test_heat_twin():
+    q = np.abs(np.sin(np.arange(300) * 0.05)) * 0.3
+    q[0] = 0
+    np.testing.assert_allclose(heat.temperature_rise_exact(q, 0.01, heat.heat_gain()), reference.temperature_rise(q, 0.01), rtol=1e-12)
