@@ -22,8 +22,9 @@ def test_pendulum_stiffness_section_2_5_1():
     assert BearingModel().pendulum_stiffness_n_mm == pytest.approx(838.0, rel=1e-3)
 
 
-def test_frictionless_free_vibration_period():
-    m = BearingModel(mu0=0.0, model="constant", Rs_mm=4500.0)
+@pytest.mark.parametrize("kinematics, radius_per_surface", [("double", 2.0), ("single", 1.0)])
+def test_frictionless_free_vibration_period(kinematics, radius_per_surface):
+    m = BearingModel(mu0=0.0, model="constant", Rs_mm=4500.0, kinematics=kinematics)
     dt = 0.0025
     ag = np.zeros(int(40 / dt))
     ag[:40] = 0.2  # 0.1 s push, then free vibration
@@ -33,7 +34,8 @@ def test_frictionless_free_vibration_period():
     # linear interpolation of the up-crossings
     tc = (crossings + (-u[crossings]) / (u[crossings + 1] - u[crossings])) * dt
     period = np.mean(np.diff(tc))
-    assert period == pytest.approx(2 * math.pi * math.sqrt(2 * 4500.0 / G_MM_S2), rel=5e-3)
+    assert period == pytest.approx(2 * math.pi * math.sqrt(radius_per_surface * 4500.0 / G_MM_S2), rel=5e-3)
+    assert period == pytest.approx(m.Tb_s, rel=5e-3)
 
 
 def test_constant_mu_steady_sliding_force():

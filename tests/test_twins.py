@@ -12,6 +12,7 @@ CASES = [
     dict(model="precise", coupling=True, grid_extent_mm=300.0, grid_spacing_mm=20.0),
     dict(model="constant", mu0=0.043),
     dict(model="simplified", law="kumar2015"),
+    dict(model="precise", kinematics="single", grid_extent_mm=400.0, grid_spacing_mm=20.0),
 ]
 
 

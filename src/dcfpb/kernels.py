@@ -49,7 +49,9 @@ P_T0 = 21          # initial plate temperature, degC
 P_MASS = 22        # mass, N s^2/mm
 P_BETA = 23        # Newmark beta_c
 P_DAMP = 24        # damping coefficient c, N s/mm
-N_PAR = 25
+P_SLIDER_FRAC = 25 # slider position on the heated plate per unit bearing displacement (0.5 DCFP, 1 single)
+P_SLIP_FRAC = 26   # sliding speed on that plate per unit bearing speed (0.5 DCFP, 1 single)
+N_PAR = 27
 
 # --- columns of the history array ---------------------------------------------------------------
 H_UX, H_UY, H_VX, H_VY, H_FX, H_FY, H_FFX, H_FFY, H_MU, H_T, H_SLIDING = range(11)
@@ -147,15 +149,15 @@ def covered_range(centre, first, spacing, count, half):
 
 @njit(cache=True)
 def heat_step(i, dx, dy, q, V, last, qh, s, decay, gain, par):
-    """Apply flux q (W/mm^2) under the slider at (dx/2, dy/2) and return the effective temperature.
+    """Apply flux q (W/mm^2) under the slider (at d/2 for a DCFP bearing) and return the effective temperature.
 
     Simplified model: the plate-centre point, heated only while covered
     (Kumar et al.).  Precise model: mean temperature of the covered grid
     points (eq 2-19 note 4); NaN when the slider is off the grid.
     """
     half = par[P_HALF]
-    sx = 0.5 * dx
-    sy = 0.5 * dy
+    sx = par[P_SLIDER_FRAC] * dx
+    sy = par[P_SLIDER_FRAC] * dy
     nx = int(par[P_NX])
     ny = int(par[P_NY])
     ix0, ix1 = covered_range(sx, par[P_X0], par[P_HX], nx, half)
@@ -200,7 +202,7 @@ def bearing_step(i, dx, dy, speed_mu, speed_heat, t_prev, mu_factor, st, law, V,
     st[1] = oy
     q = 0.0
     if sl > 0.5:
-        q = par[P_HEAT_PART] * mu * par[P_SIGMA] * speed_heat * 0.5e-3
+        q = par[P_HEAT_PART] * mu * par[P_SIGMA] * speed_heat * par[P_SLIP_FRAC] * 1e-3
     t_eff = heat_step(i, dx, dy, q, V, last, qh, s, decay, gain, par)
     kp = par[P_KP]
     return kp * dx + ffx, kp * dy + ffy, ffx, ffy, mu, sl, t_eff, q, ox - ox0, oy - oy0

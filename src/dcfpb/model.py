@@ -46,6 +46,10 @@ class BearingModel:
     grid_spacing_mm: precise-model monitor spacing (default 5 mm on the 1D
     line, section 2.4.2; 25 mm on the 2D grid, section 4.4); the points cover
     -grid_extent_mm..+grid_extent_mm in plate coordinates.
+    kinematics: "double" (DCFP: slider at d/2 on each plate, sliding at v/2,
+    pendulum stiffness N/(2 Rs)) or "single" (single concave surface of
+    radius Rs: slider at d, sliding at v, stiffness N/Rs; for comparisons with
+    single-FP elements such as OpenSees FPBearingPTV).
     """
 
     phi_mm: float = 400.0
@@ -65,6 +69,7 @@ class BearingModel:
     grid_extent_mm: float = 1500.0
     heat_method: str = "fast"
     damping_n_s_mm: float = 0.0
+    kinematics: str = "double"
 
     def __post_init__(self):
         checks = [
@@ -77,6 +82,7 @@ class BearingModel:
             ("grid_extent_mm", self.grid_extent_mm > 0, "a positive extent in mm"),
             ("model", self.model in MODELS, f"one of {MODELS}"),
             ("heat_method", self.heat_method in ("fast", "exact"), "'fast' or 'exact'"),
+            ("kinematics", self.kinematics in ("double", "single"), "'double' (DCFP) or 'single' (single concave)"),
         ]
         for name, ok, expected in checks:
             if not ok:
@@ -101,12 +107,16 @@ class BearingModel:
 
     @property
     def pendulum_stiffness_n_mm(self) -> float:
-        """Pendulum stiffness N/(2 Rs) (eq 2-2, spring (a) of Fig 2-34)."""
-        return self.vertical_load_n / (2.0 * self.Rs_mm)
+        """Pendulum stiffness N/(2 Rs) (eq 2-2, spring (a) of Fig 2-34); N/Rs for a single surface."""
+        return self.vertical_load_n / (self.surfaces * self.Rs_mm)
+
+    @property
+    def surfaces(self) -> int:
+        return 2 if self.kinematics == "double" else 1
 
     @property
     def Tb_s(self) -> float:
-        return period_from_radius(self.Rs_mm)
+        return period_from_radius(self.Rs_mm * self.surfaces / 2.0)
 
     def replace(self, **changes) -> "BearingModel":
         return dataclasses.replace(self, **changes)
@@ -164,6 +174,7 @@ class BearingModel:
         par[K.P_MASS] = self.mass
         par[K.P_BETA] = NEWMARK_BETA
         par[K.P_DAMP] = self.damping_n_s_mm
+        par[K.P_SLIDER_FRAC] = par[K.P_SLIP_FRAC] = 1.0 / self.surfaces
         return par
 
     def law_array(self) -> np.ndarray:

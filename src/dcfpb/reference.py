@@ -70,7 +70,7 @@ class _Plate:
         return self.model.T0_c + self.c * acc
 
     def step(self, i, dx, dy, q):
-        sx, sy = dx / 2.0, dy / 2.0
+        sx, sy = dx / self.model.surfaces, dy / self.model.surfaces
         tol = 1e-9
         covered = [p for p in range(len(self.px))
                    if abs(self.px[p] - sx) <= self.half + tol and abs(self.py[p] - sy) <= self.half + tol]
@@ -128,7 +128,7 @@ def sdof_reference(ag_x_mm_s2, ag_y_mm_s2, model: BearingModel, dt: float):
         speed = math.hypot(v[0], v[1])
         mu = friction_coefficient(model, model.pressure_mpa, speed, t_prev)
         ffx, ffy, slid = _bearing(model, st, u[0], u[1], mu)
-        q = model.heat_partition * mu * model.pressure_mpa * speed / 2e3 if slid else 0.0
+        q = model.heat_partition * mu * model.pressure_mpa * speed / model.surfaces / 1e3 if slid else 0.0
         t = plate.step(i, u[0], u[1], q)
         t_prev = model.T0_c if math.isnan(t) else t
         f = [kp * u[0] + ffx, kp * u[1] + ffy]
@@ -154,7 +154,7 @@ def orbit_reference(ux, uy, model: BearingModel, dt: float):
         speed = math.hypot(ux[i] - ux[i - 1], uy[i] - uy[i - 1]) / dt
         mu = friction_coefficient(model, model.pressure_mpa, speed, t_prev)
         ffx, ffy, slid = _bearing(model, st, ux[i], uy[i], mu)
-        q = model.heat_partition * mu * model.pressure_mpa * speed / 2e3 if slid else 0.0
+        q = model.heat_partition * mu * model.pressure_mpa * speed / model.surfaces / 1e3 if slid else 0.0
         t = plate.step(i, ux[i], uy[i], q)
         t_prev = model.T0_c if math.isnan(t) else t
         for key, val in zip(("Fx", "Fy", "mu", "T"), (kp * ux[i] + ffx, kp * uy[i] + ffy, mu, t_prev)):
