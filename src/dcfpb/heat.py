@@ -46,7 +46,7 @@ def flux_w_mm2(mu: float, p_mpa: float, v_mm_s: float) -> float:
     return mu * p_mpa * abs(v_mm_s) / 2.0 * 1e-3
 
 
-def soe_kernel(dt_s: float, t_max_s: float, tol: float = 1e-7, h: float = 0.55):
+def soe_kernel(dt_s: float, t_max_s: float, tol: float = 1e-6, h: float = 0.75):
     """Sum-of-exponentials 1/sqrt(tau) ~ sum_k w_k exp(-s_k tau) for dt <= tau <= t_max.
 
     Trapezoidal rule in x = ln(s) applied to 1/sqrt(tau) = pi^-1/2 int e^{x/2} exp(-e^x tau) dx,
