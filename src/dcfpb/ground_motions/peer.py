@@ -1,0 +1,141 @@
+"""User-supplied PEER NGA-West2 records: a folder of ``.AT2`` files plus a metadata CSV.
+
+Folder ``data/raw/peer/`` (config ``ingest.peer_dir``) holds the AT2 files and
+``metadata.csv`` (``ingest.peer_metadata``), one row per two-component record:
+
+=========== ======================================================================
+column      meaning
+=========== ======================================================================
+RSN         PEER record sequence number (positive integer, unique)
+file_c1     AT2 file name of one horizontal component (relative to the folder)
+file_c2     AT2 file name of the other horizontal component
+M           moment magnitude
+mechanism   fault mechanism: strike slip, normal, normal oblique, reverse,
+            reverse oblique or thrust (case, '-' and '_' ignored)
+Rjb_km      Joyner-Boore distance, km
+Vs30_m_s    Vs30, m/s
+Tp_s        velocity-pulse period, s; empty or '-' for a non-pulse record
+event       earthquake name, e.g. Kobe_ Japan
+station     station name
+year        (optional) year of the event
+Rrup_km     (optional) rupture distance, km
+=========== ======================================================================
+
+The ingest re-orders the components so that C1 has the larger PGV, whatever
+file_c1/file_c2 say.  If the two files differ in DT, the coarser one is
+linearly interpolated onto the finer step (noted in the record's ``note``).
+Every defect raises GroundMotionInputError naming the CSV line and column or
+the AT2 file and line.
+"""
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+
+from dcfpb.ground_motions.at2 import read_at2
+from dcfpb.ground_motions.errors import GroundMotionInputError
+from dcfpb.ground_motions.intensity import resample
+from dcfpb.ground_motions.pairs import RawPair
+
+REQUIRED_COLUMNS = ("RSN", "file_c1", "file_c2", "M", "mechanism", "Rjb_km", "Vs30_m_s", "Tp_s", "event", "station")
+OPTIONAL_COLUMNS = ("year", "Rrup_km")
+
+
+def normalise_mechanism(text: str) -> str:
+    """'Reverse-Oblique' / 'reverse_oblique' -> 'reverse oblique'."""
+    return " ".join(str(text).lower().replace("-", " ").replace("_", " ").split())
+
+
+def load_peer_pairs(peer_dir: str | Path, metadata_csv: str | Path, mechanisms: dict[str, str]) -> list[RawPair]:
+    """Read every record listed in ``metadata_csv`` (path relative to peer_dir unless absolute)."""
+    peer_dir = Path(peer_dir)
+    csv_path = Path(metadata_csv)
+    if not csv_path.is_absolute():
+        csv_path = peer_dir / csv_path
+    rows = read_metadata_csv(csv_path, {normalise_mechanism(k) for k in mechanisms})
+    return [_load_pair(peer_dir, csv_path, line, row) for line, row in rows]
+
+
+def read_metadata_csv(csv_path: Path, mechanisms: set[str]) -> list[tuple[int, dict]]:
+    """Validated rows ``(line_number, values)`` of the metadata CSV."""
+    if not csv_path.is_file():
+        raise GroundMotionInputError(f"{csv_path}: metadata CSV not found: expected a file with columns "
+                                     f"{','.join(REQUIRED_COLUMNS)} (see data/raw/peer/README.md)")
+    with open(csv_path, newline="", encoding="utf-8-sig") as fh:
+        reader = csv.DictReader(fh)
+        header = [h.strip() for h in (reader.fieldnames or [])]
+        missing = [c for c in REQUIRED_COLUMNS if c not in header]
+        if missing:
+            raise GroundMotionInputError(f"{csv_path}:1: missing column(s) {', '.join(missing)}: expected header "
+                                         f"{','.join(REQUIRED_COLUMNS)}[,{','.join(OPTIONAL_COLUMNS)}]")
+        rows, seen = [], {}
+        for row in reader:
+            line = reader.line_num
+            row = {(k or "").strip(): (v or "").strip() for k, v in row.items()}
+            values = _row_values(csv_path, line, row, mechanisms)
+            if values["RSN"] in seen:
+                raise GroundMotionInputError(f"{csv_path}:{line}: column 'RSN': duplicate RSN {values['RSN']} "
+                                             f"(first on line {seen[values['RSN']]}): expected unique RSNs")
+            seen[values["RSN"]] = line
+            rows.append((line, values))
+    if not rows:
+        raise GroundMotionInputError(f"{csv_path}: no records: expected at least one data row after the header")
+    return rows
+
+
+def _row_values(csv_path: Path, line: int, row: dict, mechanisms: set[str]) -> dict:
+    def num(col: str, what: str, blank_ok: bool = False) -> float:
+        text = row.get(col, "")
+        if blank_ok and text in ("", "-"):
+            return float("nan")
+        try:
+            val = float(text)
+        except ValueError:
+            raise GroundMotionInputError(f"{csv_path}:{line}: column '{col}': expected {what}, got {text!r}") from None
+        if not np.isfinite(val):
+            raise GroundMotionInputError(f"{csv_path}:{line}: column '{col}': expected a finite {what}, got {text!r}")
+        return val
+
+    rsn_text = row["RSN"]
+    if not rsn_text.isdigit() or int(rsn_text) <= 0:
+        raise GroundMotionInputError(f"{csv_path}:{line}: column 'RSN': expected a positive integer, got {rsn_text!r}")
+    mech = normalise_mechanism(row["mechanism"])
+    if mech not in mechanisms:
+        raise GroundMotionInputError(f"{csv_path}:{line}: column 'mechanism': unknown fault mechanism "
+                                     f"{row['mechanism']!r}: expected one of {sorted(mechanisms)}")
+    for col in ("file_c1", "file_c2", "event", "station"):
+        if not row[col]:
+            raise GroundMotionInputError(f"{csv_path}:{line}: column '{col}': expected a non-empty value")
+    year = num("year", "a year (integer)", blank_ok=True) if "year" in row else float("nan")
+    return {
+        "RSN": int(rsn_text), "file_c1": row["file_c1"], "file_c2": row["file_c2"],
+        "M": num("M", "a moment magnitude (number)"), "mechanism": row["mechanism"],
+        "Rjb_km": num("Rjb_km", "a Joyner-Boore distance in km (number >= 0)"),
+        "Vs30_m_s": num("Vs30_m_s", "Vs30 in m/s (number)"),
+        "Tp_s": num("Tp_s", "a pulse period in s (number, or empty / '-' for no pulse)", blank_ok=True),
+        "event": row["event"], "station": row["station"],
+        "year": -1 if year != year else int(year),
+        "Rrup_km": num("Rrup_km", "a rupture distance in km (number)", blank_ok=True) if "Rrup_km" in row else float("nan"),
+    }
+
+
+def _load_pair(peer_dir: Path, csv_path: Path, line: int, row: dict) -> RawPair:
+    comps = []
+    for col in ("file_c1", "file_c2"):
+        path = peer_dir / row[col]
+        if not path.is_file():
+            raise GroundMotionInputError(f"{csv_path}:{line}: column '{col}': AT2 file {row[col]!r} not found in {peer_dir}")
+        comps.append(read_at2(path))
+    a, b = comps
+    note = ""
+    dt = min(a.dt_s, b.dt_s)
+    if not np.isclose(a.dt_s, b.dt_s, rtol=1e-6):
+        note = f"components had DT {a.dt_s} s and {b.dt_s} s; interpolated linearly to {dt} s"
+    acc_a = resample(a.acc_g, a.dt_s, dt)
+    acc_b = resample(b.acc_g, b.dt_s, dt)
+    meta = {k: row[k] for k in ("event", "station", "M", "mechanism", "Rjb_km", "Rrup_km", "Vs30_m_s", "Tp_s", "year")}
+    meta.update(source="peer", source_set=csv_path.name, note=note,
+                pulse=0 if row["Tp_s"] != row["Tp_s"] else 1)
+    return RawPair(rsn=row["RSN"], acc_a_g=acc_a, acc_b_g=acc_b, dt_s=dt, name_a=row["file_c1"], name_b=row["file_c2"], meta=meta)
