@@ -1,0 +1,154 @@
+"""``dcfpb gm``: list, show, ingest and report ground-motion records (issue 3)."""
+from __future__ import annotations
+
+import json
+import math
+
+from dcfpb.cli import UserError
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("gm", help="ground-motion records: list, show, ingest, availability")
+    sub = p.add_subparsers(dest="gm_command", required=True)
+
+    q = sub.add_parser("list", help="list records with their class")
+    q.add_argument("--class", dest="cls", metavar="CLASS", help="only records of this class (NF65, NF70, NF75, SD, LD)")
+    q.add_argument("--json", action="store_true", help="JSON list of objects instead of a table")
+    q.add_argument("--catalogue", action="append", metavar="NC", help="catalogue netCDF (repeatable; default: embedded FEMA P695)")
+    q.add_argument("--config", metavar="YAML", help="pipeline config; its 'ingest:' part sets the class boundaries")
+    q.set_defaults(func=cmd_list)
+
+    q = sub.add_parser("show", help="metadata and peak values of one record")
+    q.add_argument("rsn", type=int, metavar="RSN")
+    q.add_argument("--catalogue", metavar="NC", help="catalogue netCDF (default: embedded FEMA P695)")
+    q.add_argument("--json", action="store_true")
+    q.set_defaults(func=cmd_show)
+
+    q = sub.add_parser("ingest", help="build a catalogue netCDF from one source")
+    q.add_argument("--source", choices=["fema_p695", "peer"], default="fema_p695")
+    q.add_argument("--peer-dir", metavar="DIR", help="folder of AT2 files + metadata CSV (default data/raw/peer)")
+    q.add_argument("--metadata", metavar="CSV", help="metadata CSV name or path (default metadata.csv in the folder)")
+    q.add_argument("--config", metavar="YAML", help="pipeline config; its 'ingest:' part is used")
+    q.add_argument("--out", required=True, metavar="NC")
+    q.set_defaults(func=cmd_ingest)
+
+    q = sub.add_parser("availability", help="availability report of the thesis records (markdown + CSV)")
+    q.add_argument("--catalogue", action="append", required=True, metavar="NC")
+    q.add_argument("--thesis-dir", metavar="DIR", help="folder of thesis_table_*.csv (default data/raw)")
+    q.add_argument("--config", metavar="YAML")
+    q.add_argument("--md", required=True, metavar="OUT_MD")
+    q.add_argument("--csv", required=True, metavar="OUT_CSV")
+    q.set_defaults(func=cmd_availability)
+
+
+def _config(path: str | None) -> dict:
+    if not path:
+        return {}
+    import yaml
+
+    try:
+        with open(path, encoding="utf-8") as fh:
+            data = yaml.safe_load(fh) or {}
+    except OSError as exc:
+        raise UserError(f"{path}: cannot read config ({exc.strerror})") from None
+    except yaml.YAMLError as exc:
+        raise UserError(f"{path}: invalid YAML: {str(exc).splitlines()[0]}") from None
+    if not isinstance(data, dict):
+        raise UserError(f"{path}: expected a YAML mapping at the top level")
+    return data
+
+
+def _guard(fn, *args, **kw):
+    from dcfpb.ground_motions.errors import GroundMotionInputError
+
+    try:
+        return fn(*args, **kw)
+    except GroundMotionInputError as exc:
+        raise UserError(str(exc)) from None
+
+
+def _rows(catalogues: list[str] | None, cfg: dict) -> list[dict]:
+    from dcfpb.ground_motions.catalogue import catalogue_rows
+    from dcfpb.ground_motions.classify import reclassify
+    from dcfpb.ground_motions.config import merge_config
+    from dcfpb.ground_motions.record import get_catalogue
+
+    rows = []
+    for nc in catalogues or [None]:
+        rows.extend(catalogue_rows(_guard(get_catalogue, nc)))
+    return reclassify(rows, merge_config(cfg)) if cfg else rows
+
+
+def _clean(v):
+    return None if isinstance(v, float) and math.isnan(v) else v
+
+
+def list_objects(rows: list[dict]) -> list[dict]:
+    """The JSON objects of ``dcfpb gm list --json``."""
+    keys = ("rsn", "class", "event", "station", "M", "Rjb_km", "pgv_c1_mm_s", "pgv_c2_mm_s", "mechanism",
+            "fault_class", "Vs30_m_s", "nehrp_class", "distance_class", "source_set", "class_reason")
+    return [{k: _clean(r[k]) for k in keys} for r in rows]
+
+
+def cmd_list(args) -> int:
+    from dcfpb.ground_motions.classify import main_classes
+    from dcfpb.ground_motions.config import merge_config
+
+    cfg = _config(args.config)
+    rows = _rows(args.catalogue, cfg)
+    if args.cls:
+        valid = main_classes(merge_config(cfg))
+        if args.cls not in valid:
+            raise UserError(f"--class {args.cls!r}: expected one of {', '.join(valid)}")
+        rows = [r for r in rows if r["class"] == args.cls]
+    if args.json:
+        print(json.dumps(list_objects(rows), indent=1))
+        return 0
+    print(f"{'RSN':>6} {'class':<6} {'M':>4} {'Rjb_km':>6} {'Vs30':>5} {'PGV1_mm_s':>9} {'PGV2_mm_s':>9}  event / station")
+    for r in rows:
+        print(f"{r['rsn']:>6} {r['class'] or '-':<6} {r['M']:>4.1f} {r['Rjb_km']:>6.1f} {r['Vs30_m_s']:>5.0f} "
+              f"{r['pgv_c1_mm_s']:>9.0f} {r['pgv_c2_mm_s']:>9.0f}  {r['event']} / {r['station']}")
+    print(f"{len(rows)} records")
+    return 0
+
+
+def cmd_show(args) -> int:
+    from dcfpb.ground_motions.record import load_record
+
+    try:
+        rec = _guard(load_record, args.rsn, args.catalogue)
+    except ValueError as exc:
+        raise UserError(str(exc)) from None
+    meta = {k: _clean(v) for k, v in rec.metadata.items()}
+    if args.json:
+        print(json.dumps(meta, indent=1))
+        return 0
+    for k, v in meta.items():
+        print(f"{k:24s} {v:.4g}" if isinstance(v, float) else f"{k:24s} {v}")
+    return 0
+
+
+def cmd_ingest(args) -> int:
+    from dcfpb.ground_motions.stage import run_ingest
+
+    cfg = _config(args.config)
+    ingest = dict(cfg.get("ingest", cfg))
+    if args.peer_dir:
+        ingest["peer_dir"] = args.peer_dir
+    if args.metadata:
+        ingest["peer_metadata"] = args.metadata
+    counts = _guard(run_ingest, ingest, args.out, args.source)
+    print(f"wrote {args.out}: " + ", ".join(f"{k} {v}" for k, v in counts.items()))
+    return 0
+
+
+def cmd_availability(args) -> int:
+    from dcfpb.ground_motions.stage import run_availability
+
+    cfg = _config(args.config)
+    ingest = dict(cfg.get("ingest", cfg))
+    if args.thesis_dir:
+        ingest["thesis_tables_dir"] = args.thesis_dir
+    _guard(run_availability, ingest, args.catalogue, args.md, args.csv)
+    print(f"wrote {args.md} and {args.csv}")
+    return 0
