@@ -209,10 +209,22 @@ def bearing_step(i, dx, dy, speed_mu, speed_heat, t_prev, mu_factor, st, law, V,
 
 
 @njit(cache=True)
-def _record_energy(hist, i, m, kp, kf, ffx, ffy):
-    """Kinetic, pendulum and elastic-spring energies at step i (N mm)."""
-    hist[i, H_EKIN] = 0.5 * m * (hist[i, H_VX] ** 2 + hist[i, H_VY] ** 2)
-    hist[i, H_EPEND] = 0.5 * kp * (hist[i, H_UX] ** 2 + hist[i, H_UY] ** 2)
+def _record_state(hist, i, ux, uy, vx, vy, fx, fy, ffx, ffy, mu, t_eff, sl, q, m, kp, kf):
+    """Store step i and its kinetic, pendulum and elastic-spring energies (N mm)."""
+    hist[i, H_UX] = ux
+    hist[i, H_UY] = uy
+    hist[i, H_VX] = vx
+    hist[i, H_VY] = vy
+    hist[i, H_FX] = fx
+    hist[i, H_FY] = fy
+    hist[i, H_FFX] = ffx
+    hist[i, H_FFY] = ffy
+    hist[i, H_MU] = mu
+    hist[i, H_T] = t_eff
+    hist[i, H_SLIDING] = sl
+    hist[i, H_Q] = q
+    hist[i, H_EKIN] = 0.5 * m * (vx * vx + vy * vy)
+    hist[i, H_EPEND] = 0.5 * kp * (ux * ux + uy * uy)
     hist[i, H_EEL] = 0.5 * (ffx * ffx + ffy * ffy) / kf
 
 
@@ -293,21 +305,9 @@ def sdof_kernel(agx, agy, two_d, par, law, s, w, v_override, t_override, mu_fact
         ux, uy, vx, vy, ax, ay = ux_new, uy_new, vx_new, vy_new, ax_new, ay_new
         fx, fy = fx_new, fy_new
         k_prev = kp if sl > 0.5 else kp + kf
-        hist[i, H_UX] = ux
-        hist[i, H_UY] = uy
-        hist[i, H_VX] = vx
-        hist[i, H_VY] = vy
+        _record_state(hist, i, ux, uy, vx, vy, fx, fy, ffx, ffy, mu, t_eff, sl, q, m, kp, kf)
         hist[i, H_AX] = ax
         hist[i, H_AY] = ay
-        hist[i, H_FX] = fx
-        hist[i, H_FY] = fy
-        hist[i, H_FFX] = ffx
-        hist[i, H_FFY] = ffy
-        hist[i, H_MU] = mu
-        hist[i, H_T] = t_eff
-        hist[i, H_SLIDING] = sl
-        hist[i, H_Q] = q
-        _record_energy(hist, i, m, kp, kf, ffx, ffy)
     return hist, off_grid
 
 
@@ -381,19 +381,7 @@ def orbit_kernel(ux, uy, n_load, par, law, s, w, mu_factor, snap_steps):
             + 0.5 * (fy + fy_new) * (uy[i] - uy[i - 1])
         hist[i, H_EDISS] = hist[i - 1, H_EDISS] + ffx * dox + ffy * doy
         fx, fy = fx_new, fy_new
-        hist[i, H_UX] = ux[i]
-        hist[i, H_UY] = uy[i]
-        hist[i, H_VX] = vx
-        hist[i, H_VY] = vy
-        hist[i, H_FX] = fx
-        hist[i, H_FY] = fy
-        hist[i, H_FFX] = ffx
-        hist[i, H_FFY] = ffy
-        hist[i, H_MU] = mu
-        hist[i, H_T] = t_eff
-        hist[i, H_SLIDING] = sl
-        hist[i, H_Q] = q
-        _record_energy(hist, i, 0.0, par[P_KP], kf, ffx, ffy)
+        _record_state(hist, i, ux[i], uy[i], vx, vy, fx, fy, ffx, ffy, mu, t_eff, sl, q, 0.0, par[P_KP], kf)
         while isnap < snap_steps.shape[0] and snap_steps[isnap] == i:
             field[isnap] = plate_temperature_field(V, last, i, s, par)
             isnap += 1
