@@ -152,6 +152,18 @@ def test_resample():
     assert resample(acc, 0.01, 0.02, allow_coarsen=True).size == 51
 
 
+def test_resample_record_keeps_components_on_one_grid():
+    from dcfpb.ground_motions import resample_record
+
+    rec = load_record(1633)  # 0.02 s, components of unequal native length
+    fine = resample_record(rec, 0.0025)
+    assert fine.acc_c1_g.size == fine.acc_c2_g.size == (rec.acc_c1_g.size - 1) * 8 + 1
+    np.testing.assert_allclose(fine.acc_c2_g[::8], rec.acc_c2_g)
+    # velocity at the native samples is unchanged; between them it can peak a little higher (1.7 % here)
+    pgv_fine = np.max(np.abs(velocity_mm_s(fine.acc_c1_g, 0.0025)))
+    assert rec.pgv_c1_mm_s <= pgv_fine <= 1.025 * rec.pgv_c1_mm_s
+
+
 # --- orbit shape factor C (eqs 3-1..3-3, Table 3-3) ---------------------------------------------
 
 def _ellipse(a, b, n=4001):

@@ -14,11 +14,11 @@ from dcfpb.ground_motions.config import DEFAULT_CONFIG, merge_config
 from dcfpb.ground_motions.errors import GroundMotionInputError
 from dcfpb.ground_motions.intensity import peak_values, resample
 from dcfpb.ground_motions.orbit import orbit_shape_factor
-from dcfpb.ground_motions.record import Record, get_catalogue, load_record, scale_to_pgv
+from dcfpb.ground_motions.record import Record, get_catalogue, load_record, resample_record, scale_to_pgv
 from dcfpb.ground_motions.scaling import scale_pair
 
 __all__ = [
     "AT2FormatError", "DEFAULT_CONFIG", "GroundMotionInputError", "Record", "classify", "get_catalogue",
-    "load_record", "merge_config", "orbit_shape_factor", "peak_values", "read_at2", "resample",
+    "load_record", "merge_config", "orbit_shape_factor", "peak_values", "read_at2", "resample", "resample_record",
     "scale_pair", "scale_to_pgv",
 ]

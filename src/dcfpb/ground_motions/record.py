@@ -11,6 +11,7 @@ import xarray as xr
 from dcfpb.ground_motions.catalogue import build_catalogue, catalogue_rows, open_catalogue
 from dcfpb.ground_motions.config import merge_config
 from dcfpb.ground_motions.fema import fema_version, load_fema_pairs
+from dcfpb.ground_motions.intensity import resample
 from dcfpb.ground_motions.scaling import scale_pair
 
 
@@ -75,3 +76,14 @@ def load_record(rsn: int, catalogue_nc: str | None = None) -> Record:
 def scale_to_pgv(record: Record, pgv_mm_s: float) -> tuple[float, np.ndarray, np.ndarray]:
     """``(factor, acc_c1_g, acc_c2_g)`` scaled by one factor so that PGV of C1 = pgv_mm_s."""
     return scale_pair(record.acc_c1_g, record.acc_c2_g, record.dt_s, pgv_mm_s)
+
+
+def resample_record(record: Record, dt_out_s: float) -> Record:
+    """Copy of ``record`` with both components linearly interpolated onto the same dt_out_s grid (s).
+
+    PGVs are kept from the native record (metadata unchanged); see :func:`intensity.resample`.
+    """
+    return Record(rsn=record.rsn, dt_s=float(dt_out_s),
+                  acc_c1_g=resample(record.acc_c1_g, record.dt_s, dt_out_s),
+                  acc_c2_g=resample(record.acc_c2_g, record.dt_s, dt_out_s),
+                  pgv_c1_mm_s=record.pgv_c1_mm_s, pgv_c2_mm_s=record.pgv_c2_mm_s, metadata=dict(record.metadata))
