@@ -62,8 +62,8 @@ DEFAULT_CONFIG: dict[str, Any] = {
 def merge_config(cfg: dict | None) -> dict:
     """Return DEFAULT_CONFIG deep-updated with ``cfg`` (whole config or its ``ingest`` part)."""
     cfg = dict(cfg or {})
-    if "ingest" in cfg and isinstance(cfg["ingest"], dict):
-        cfg = cfg["ingest"]
+    if "ingest" in cfg:  # a whole pipeline config: only its ingest part applies
+        cfg = dict(cfg["ingest"] or {})
     out = copy.deepcopy(DEFAULT_CONFIG)
     _deep_update(out, cfg)
     return out
