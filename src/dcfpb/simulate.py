@@ -53,15 +53,14 @@ def _check_series(name: str, a) -> np.ndarray:
 
 
 def resample(values, dt_in_s: float, dt_out_s: float) -> np.ndarray:
-    """Linear interpolation of a uniformly sampled series onto a new step (same start and end time)."""
-    values = np.asarray(values, dtype=np.float64)
-    if dt_in_s <= 0 or dt_out_s <= 0:
-        raise ValueError(f"time steps must be positive, got dt_in_s={dt_in_s}, dt_out_s={dt_out_s}")
-    if abs(dt_in_s - dt_out_s) < 1e-12:
-        return values.copy()
-    t_end = (values.size - 1) * dt_in_s
-    n_out = int(np.floor(t_end / dt_out_s + 1e-9)) + 1
-    return np.interp(np.arange(n_out) * dt_out_s, np.arange(values.size) * dt_in_s, values)
+    """Linear interpolation onto the analysis step (same start and end time).
+
+    One implementation for the whole package (``dcfpb.ground_motions.intensity.resample``);
+    coarsening is accepted here because the analysis step is the caller's choice.
+    """
+    from .ground_motions.intensity import resample as _resample
+
+    return _resample(values, dt_in_s, dt_out_s, allow_coarsen=True)
 
 
 def _optional(name: str, a, n: int) -> np.ndarray:
