@@ -1,0 +1,15 @@
+# Tiny configuration that runs the whole DAG in CI in a few minutes:
+#   snakemake --cores 2 --configfile config/test.yaml
+# It is merged on top of config/config.yaml (nested sections are updated key by key, lists are
+# replaced), so it only lists what it changes: a few short records, a 2x2 spectra grid.
+
+ingest:
+  fema_sets: [nearfield_pulse]
+
+spectra:
+  mu_n: [0.045, 0.09]
+  Tb_s: [3, 6]
+  classes: [NF65, NF75]
+
+report:
+  title: "Thesis figures and tables (test configuration)"

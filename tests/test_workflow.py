@@ -1,0 +1,347 @@
+"""The Snakemake spine: lint, the test-config DAG end to end, incremental reruns, provenance, index, report.
+
+Every test works on a temporary copy of the workflow (Snakefile, workflow/, config/, data/), so
+nothing is written into the repository's results/ or reports/.  The stage-agnostic checks read the
+stage of each rule from its log path (logs/<stage>/<rule>.log, the workflow convention) and the
+dependencies from `snakemake --rulegraph`, so they stay right when the placeholder stages are
+filled in.  A probe stage injected into one copy exercises the spectra -> design -> report chain
+while those stages are still placeholders.
+"""
+from __future__ import annotations
+
+import csv
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+COPY = ("Snakefile", "workflow", "config", "data")
+TEST_CONFIG = "config/test.yaml"
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+
+
+# --------------------------------------------------------------------------- helpers
+def copy_workflow(dst: Path) -> Path:
+    dst.mkdir(parents=True, exist_ok=True)
+    ignore = shutil.ignore_patterns("__pycache__", ".snakemake", "*.pyc")
+    for name in COPY:
+        src = REPO / name
+        if src.is_dir():
+            shutil.copytree(src, dst / name, ignore=ignore)
+        else:
+            shutil.copy2(src, dst / name)
+    return dst
+
+
+def smk(wd: Path, *args: str, configfiles=(TEST_CONFIG,), check: bool = True, timeout: int = 900):
+    cmd = [*SNAKEMAKE, "--cores", "2", *args]
+    if configfiles:
+        cmd += ["--configfile", *configfiles]
+    proc = subprocess.run(cmd, cwd=wd, capture_output=True, text=True, timeout=timeout)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"{' '.join(cmd)} failed ({proc.returncode}):\n{proc.stdout[-4000:]}\n{proc.stderr[-8000:]}")
+    return proc
+
+
+def planned_jobs(wd: Path, *configfiles: str) -> dict[str, str | None]:
+    """Rules a dry run would execute -> their stage (from logs/<stage>/...; None for `all`)."""
+    out = smk(wd, "--dry-run", configfiles=(TEST_CONFIG, *configfiles))
+    text = out.stdout + out.stderr
+    jobs: dict[str, str | None] = {}
+    current = None
+    for line in text.splitlines():
+        m = re.match(r"^(?:local)?rule (\w+):\s*$", line)
+        if m:
+            current = m.group(1)
+            jobs.setdefault(current, None)
+            continue
+        m = re.match(r"^\s+log: logs/([^/]+)/", line)
+        if m and current:
+            jobs[current] = m.group(1)
+    return jobs
+
+
+def rule_graph(wd: Path) -> dict[str, set[str]]:
+    """rule -> rules that consume its outputs (edges of `snakemake --rulegraph`)."""
+    dot = smk(wd, "--rulegraph").stdout
+    names = dict(re.findall(r"^\s*(\d+)\[label = \"(\w+)\"", dot, flags=re.M))
+    graph: dict[str, set[str]] = {n: set() for n in names.values()}
+    for a, b in re.findall(r"^\s*(\d+) -> (\d+)", dot, flags=re.M):
+        graph[names[a]].add(names[b])
+    return graph
+
+
+def downstream(graph: dict[str, set[str]], rules: set[str]) -> set[str]:
+    seen, todo = set(rules), list(rules)
+    while todo:
+        for nxt in graph.get(todo.pop(), ()):
+            if nxt not in seen:
+                seen.add(nxt)
+                todo.append(nxt)
+    return seen
+
+
+def rule_stages(wd: Path) -> dict[str, str]:
+    """rule -> stage for every rule that ran, from logs/<stage>/<rule>.log."""
+    return {p.stem: p.parent.name for p in (wd / "logs").glob("*/*.log")}
+
+
+def write_override(wd: Path, name: str, cfg: dict) -> str:
+    import yaml
+
+    path = wd / "config" / name
+    path.write_text(yaml.safe_dump(cfg))
+    return f"config/{name}"
+
+
+@pytest.fixture(scope="module")
+def done(tmp_path_factory) -> Path:
+    """A copy of the workflow after one complete run of the test configuration."""
+    wd = copy_workflow(tmp_path_factory.mktemp("wf") / "dcfpb")
+    smk(wd)
+    return wd
+
+
+# --------------------------------------------------------------------------- structure
+def test_lint_clean(tmp_path):
+    wd = copy_workflow(tmp_path / "dcfpb")
+    proc = smk(wd, "--lint", check=False)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode == 0 and "Congratulations, your workflow is in a good condition!" in out, out[-4000:]
+
+
+def test_full_run_outputs_and_conventions(done):
+    index = list(csv.DictReader(open(done / "reports/index.csv", encoding="utf-8")))
+    for row in index:
+        if row["state"] == "regenerated":
+            assert (done / row["file"]).is_file(), row
+    # every rule that ran logged to logs/<stage>/<rule>.log and benchmarked to benchmarks/<stage>/<rule>.tsv
+    stages = rule_stages(done)
+    assert {"build_catalogue", "write_availability", "write_report_index"} <= set(stages)
+    for rule, stage in stages.items():
+        assert stage in ("ingest", "validation", "decomposition", "spectra", "design", "diagnosis",
+                         "chapter2", "report", "peer"), (rule, stage)
+        assert (done / "benchmarks" / stage / f"{rule}.tsv").is_file(), rule
+        assert re.fullmatch(r"[a-z][a-z0-9]*(_[a-z0-9]+)+", rule), f"rule {rule}: snake_case verb_noun"
+
+
+def test_after_complete_run_nothing_is_planned(done):
+    proc = smk(done, "--dry-run")
+    assert "Nothing to be done" in proc.stdout + proc.stderr
+
+
+def test_index_lists_every_thesis_item_in_order(done):
+    items = list(csv.DictReader(open(REPO / "data/raw/thesis_items.csv", encoding="utf-8")))
+    index = list(csv.DictReader(open(done / "reports/index.csv", encoding="utf-8")))
+    assert [r["id"] for r in index] == [r["id"] for r in items]
+    md = (done / "reports/index.md").read_text(encoding="utf-8")
+    for it, row in zip(items, index):
+        label = f"| {'Figure' if it['kind'] == 'figure' else 'Table'} {it['number']} |"
+        assert label in md, label
+        if row["state"] == "not reproducible":
+            assert it["status"] == "not_reproducible" and row["detail"] == it["reason"]
+        elif row["state"] == "not yet implemented":
+            assert it["status"] == "planned" and row["detail"].startswith(f"issue {it['issue']}")
+        else:
+            assert row["state"] == "regenerated" and row["file"] and row["rule"]
+    # the ingest stage regenerates the record tables (availability analogue)
+    by_id = {r["id"]: r for r in index}
+    assert by_id["table_4-2"]["file"] == "reports/ground_motions/availability.md"
+    assert "not reproducible: needs records we lack (LD class" in md
+    assert "not yet implemented (issue 7" in md
+
+
+def test_every_output_carries_provenance_that_verifies(done):
+    from dcfpb.provenance import read_provenance, verify
+
+    outputs = sorted(done.glob("results/**/*.nc")) + sorted(
+        p for p in done.glob("reports/**/*") if p.suffix in (".csv", ".md", ".png") and p.name != "report.html")
+    assert outputs
+    cwd = os.getcwd()
+    os.chdir(done)
+    try:
+        for p in outputs:
+            rel = p.relative_to(done)
+            rec = read_provenance(rel)
+            assert rec["rule"] and rec["config_sha256"] and rec["git_commit"], rel
+            assert json.loads(rec["config"]) is not None
+            assert verify(rel) == [], rel
+            if p.suffix == ".nc":
+                assert f"rule {rec['rule']})" in rec["history"].splitlines()[-1]
+    finally:
+        os.chdir(cwd)
+
+
+# --------------------------------------------------------------------------- incremental reruns
+def _assert_only_dependents(done: Path, section: str, override: dict, name: str):
+    stages = rule_stages(done)
+    graph = rule_graph(done)
+    jobs = planned_jobs(done, write_override(done, name, override))
+    jobs.pop("all", None)
+    own = {r for r, s in stages.items() if s == section}
+    allowed = downstream(graph, own)
+    assert set(jobs) <= allowed, f"changing {section} plans {sorted(set(jobs) - allowed)}, not downstream of it"
+    return jobs, own
+
+
+def test_ingest_change_reruns_ingest_and_downstream_only(done):
+    jobs, own = _assert_only_dependents(done, "ingest", {"ingest": {"filters": {"M_min": 6.6}}}, "o_ingest.yaml")
+    assert {"build_catalogue", "write_availability"} <= set(jobs)
+    assert "write_report_index" in jobs  # downstream of the availability report
+
+
+def test_spectra_grid_change_never_reruns_ingest_or_validation(done):
+    jobs, own = _assert_only_dependents(done, "spectra", {"spectra": {"mu_n": [0.03, 0.12]}}, "o_spectra.yaml")
+    assert own <= set(jobs), "every spectra rule reads the grid"
+    assert not {r for r, s in jobs.items() if s in ("ingest", "validation")}, jobs
+    assert {s for s in jobs.values()} <= {"spectra", "design", "report"}, jobs
+
+
+def test_report_change_reruns_report_only(done):
+    jobs, own = _assert_only_dependents(done, "report", {"report": {"title": "changed"}}, "o_report.yaml")
+    assert set(jobs) == own == {r for r, s in rule_stages(done).items() if s == "report"}
+
+
+PROBE = '''
+# Probe stage injected by tests/test_workflow.py: one spectra rule, one design rule downstream of it.
+rule simulate_probe_spectra:
+    input:
+        CATALOGUE,
+    output:
+        "results/spectra/probe.json",
+    params:
+        cfg=config_subset("spectra", "model"),
+        code=code_version("dcfpb.provenance"),
+    log:
+        "logs/spectra/simulate_probe_spectra.log",
+    benchmark:
+        "benchmarks/spectra/simulate_probe_spectra.tsv"
+    run:
+        import json
+        Path(output[0]).write_text(json.dumps(params.cfg))
+        Path(log[0]).write_text("ok\\n")
+
+
+rule select_probe_design:
+    input:
+        "results/spectra/probe.json",
+    output:
+        register_extra_output("probe_design", "reports/probe/design.txt", "select_probe_design", caption="probe"),
+    params:
+        cfg=config_subset("design"),
+    log:
+        "logs/design/select_probe_design.log",
+    benchmark:
+        "benchmarks/design/select_probe_design.tsv"
+    run:
+        Path(output[0]).write_text(Path(input[0]).read_text())
+        Path(log[0]).write_text("ok\\n")
+'''
+
+
+@pytest.fixture(scope="module")
+def probed(tmp_path_factory) -> Path:
+    wd = copy_workflow(tmp_path_factory.mktemp("probe") / "dcfpb")
+    (wd / "workflow/rules/probe.smk").write_text(PROBE)
+    snakefile = (wd / "Snakefile").read_text()
+    snakefile = snakefile.replace('include: "workflow/rules/report.smk"',
+                                  'include: "workflow/rules/probe.smk"\ninclude: "workflow/rules/report.smk"')
+    (wd / "Snakefile").write_text(snakefile)
+    smk(wd)
+    return wd
+
+
+def test_probe_stage_spectra_change_plans_spectra_design_report_only(probed):
+    jobs = planned_jobs(probed, write_override(probed, "o_spectra.yaml", {"spectra": {"Tb_s": [4, 8]}}))
+    jobs.pop("all", None)
+    assert {"simulate_probe_spectra", "select_probe_design", "write_report_index"} <= set(jobs)
+    assert set(jobs.values()) <= {"spectra", "design", "report"}, jobs
+    assert "build_catalogue" not in jobs
+    # and an ingest change reaches the probe through the catalogue
+    jobs = planned_jobs(probed, write_override(probed, "o_ingest.yaml", {"ingest": {"filters": {"M_min": 6.6}}}))
+    assert {"build_catalogue", "simulate_probe_spectra", "select_probe_design"} <= set(jobs)
+    # a model change reaches the probe (it declares "model") but no ingest rule
+    jobs = planned_jobs(probed, write_override(probed, "o_model.yaml", {"model": {"mu0": 0.06}}))
+    jobs.pop("all", None)
+    assert "simulate_probe_spectra" in jobs and "build_catalogue" not in jobs
+    index = (probed / "reports/index.md").read_text()
+    assert "reports/probe/design.txt" in index
+
+
+# --------------------------------------------------------------------------- guards
+def _parse_error(tmp_path: Path, stage_code: str) -> str:
+    wd = copy_workflow(tmp_path / "dcfpb")
+    (wd / "workflow/rules/spectra.smk").write_text(textwrap.dedent(stage_code))
+    proc = smk(wd, "--dry-run", check=False)
+    assert proc.returncode != 0
+    return proc.stdout + proc.stderr
+
+
+def test_registry_rejects_unknown_and_duplicate_items(tmp_path):
+    assert "unknown thesis item 'fig_9-99'" in _parse_error(tmp_path / "a", 'register_output("fig_9-99", "x.png", "r")\n')
+    err = _parse_error(tmp_path / "b", 'register_output("fig_4-11", "a.png", "r")\nregister_output("fig_4-11", "b.png", "r")\n')
+    assert "fig_4-11 already registered" in err
+    err = _parse_error(tmp_path / "c", 'register_output("fig_4-11", "reports/figures/fig_4-11.png", "no_such_rule")\n')
+    assert "unknown rule 'no_such_rule'" in err
+
+
+def test_schema_rejects_bad_config(tmp_path):
+    wd = copy_workflow(tmp_path / "dcfpb")
+    for bad in ({"spectra": {"mu_n": "0.05"}}, {"model": {"model": "exact"}}, {"spectrum": {}}):
+        proc = smk(wd, "--dry-run", configfiles=(TEST_CONFIG, write_override(wd, "bad.yaml", bad)), check=False)
+        assert proc.returncode != 0 and "ValidationError" in proc.stdout + proc.stderr, bad
+
+
+def test_html_report(done):
+    proc = smk(done, "--report", "reports/report.html")
+    assert (done / "reports/report.html").stat().st_size > 10_000, proc.stdout[-2000:]
+
+
+# --------------------------------------------------------------------------- SLURM
+def _comparable_outputs(wd: Path) -> dict[str, object]:
+    """Output contents without what legitimately differs between runs (timestamps, workdir)."""
+    import xarray as xr
+
+    out: dict[str, object] = {}
+    for p in sorted(wd.glob("results/**/*")) + sorted(wd.glob("reports/**/*")):
+        if not p.is_file() or p.name.endswith(".provenance.json") or p.name == "report.html":
+            continue
+        rel = str(p.relative_to(wd))
+        if p.suffix == ".nc":
+            with xr.open_dataset(p) as ds:
+                ds = ds.load()
+            ds.attrs = {k: v for k, v in ds.attrs.items()
+                        if k not in ("history", "dcfpb_created", "dcfpb_workdir", "dcfpb_output")}
+            out[rel] = ds
+        else:
+            out[rel] = p.read_bytes()
+    return out
+
+
+@pytest.mark.slurm
+def test_slurm_run_equals_local_run(tmp_path):
+    """Needs a running SLURM cluster (scripts/slurm-local.sh start) and snakemake-executor-plugin-slurm."""
+    if shutil.which("sbatch") is None or subprocess.run(["sinfo"], capture_output=True).returncode != 0:
+        pytest.skip("no SLURM cluster (start one with scripts/slurm-local.sh start)")
+    local = copy_workflow(tmp_path / "local")
+    smk(local)
+    remote = copy_workflow(tmp_path / "slurm")
+    proc = subprocess.run([*SNAKEMAKE, "--profile", "workflow/profiles/slurm", "--configfile", TEST_CONFIG],
+                          cwd=remote, capture_output=True, text=True, timeout=1800)
+    assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-8000:]
+    a, b = _comparable_outputs(local), _comparable_outputs(remote)
+    assert sorted(a) == sorted(b)
+    for name in a:
+        if hasattr(a[name], "identical"):
+            assert a[name].identical(b[name]), name
+        else:
+            assert a[name] == b[name], name
+    # the jobs really went through SLURM
+    assert "sbatch" in (proc.stdout + proc.stderr) or list((remote / ".snakemake" / "slurm_logs").glob("**/*.log"))

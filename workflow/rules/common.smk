@@ -1,0 +1,198 @@
+# Shared set-up of the dcfpb workflow: config loading + validation, the thesis-output registry
+# and the helpers every stage file uses.  This file defines no rules.
+#
+# Conventions for a stage file workflow/rules/<stage>.smk (see also the comment block at the top
+# of each placeholder stage file):
+#   * names of rules: snake_case verb_noun, e.g. simulate_spectra, plot_fig_4_11, write_gap_table;
+#   * outputs: results/<stage>/*.nc (netCDF, written with dcfpb.provenance.stamp_dataset +
+#     write_netcdf), figures reports/figures/fig_X-Y.png, tables reports/tables/table_X-Y.csv
+#     (+ .md twin, via dcfpb.provenance.write_table);
+#   * every rule has
+#       log:       "logs/<stage>/<rule>.log"
+#       benchmark: "benchmarks/<stage>/<rule>.tsv"
+#       params:    cfg=config_subset("<stage>", "model", ...)   # every section the script reads
+#                  code=code_version("dcfpb.<module>", ...)     # every dcfpb module it calls
+#       conda:     ENV
+#     and its script (workflow/scripts/<stage>_<what>.py) wraps its body in
+#     `with dcfpb.pipeline.script_logging(snakemake) as log:` and logs progress;
+#   * a thesis figure/table is declared where it is produced, e.g.
+#       output: fig=thesis_figure("fig_4-11", rule="plot_spectra_1d")
+#     (or register_output(...) for a path you build yourself); rule `all` and
+#     reports/index.md pick it up from the registry, nothing else needs editing.
+
+import glob
+import json
+from pathlib import Path
+
+from snakemake.exceptions import WorkflowError
+from snakemake.utils import min_version, validate
+
+from dcfpb.pipeline import code_version as _dcfpb_code_version
+from dcfpb.pipeline import load_thesis_items, validate_package_section
+
+min_version("8.0")
+
+
+configfile: "config/config.yaml"
+
+
+validate(config, "../schemas/config.schema.yaml")
+# Stage packages may ship the full schema of their section (the pipeline schema above keeps it
+# loose): validate it too, so the package that reads the keys owns their definition.
+validate_package_section(config, "ingest", "dcfpb.ground_motions", "config_schema.yaml")
+
+# One small conda env for every rule (lint requirement; `--use-conda` is optional, the default
+# run uses the installed package).
+ENV = "../envs/dcfpb.yaml"
+
+STAGES = ("ingest", "validation", "decomposition", "spectra", "design", "diagnosis", "chapter2", "report")
+
+# --------------------------------------------------------------------------- registry
+THESIS_ITEMS_CSV = "data/raw/thesis_items.csv"
+THESIS_ITEMS = {row["id"]: row for row in load_thesis_items(THESIS_ITEMS_CSV)}
+THESIS_OUTPUTS = {}  # item id -> {"path", "rule", "caption", "note"}
+EXTRA_OUTPUTS = {}  # name -> {"path", "rule", "caption"}: outputs that are no thesis item
+_REGISTRY = {"frozen": False}
+
+
+def _check_open(what):
+    if _REGISTRY["frozen"]:
+        raise WorkflowError(
+            f"{what}: the output registry is closed (report.smk has been included); "
+            "include your stage file before report.smk in the Snakefile"
+        )
+
+
+def register_output(item_id, path, rule, caption=None, note=None):
+    """Declare that `rule` regenerates thesis item `item_id` (e.g. "fig_4-11") as `path`.
+
+    Returns `path`, so it can be used inline in `output:`.  The item must exist in
+    data/raw/thesis_items.csv; registering an item twice is an error.  `note` (optional) says
+    how our version differs (record set, model curves only, ...); it is shown in reports/index.md.
+    """
+    _check_open(f"register_output({item_id!r})")
+    if item_id not in THESIS_ITEMS:
+        raise WorkflowError(f"register_output: unknown thesis item {item_id!r} (see {THESIS_ITEMS_CSV})")
+    if item_id in THESIS_OUTPUTS:
+        raise WorkflowError(
+            f"register_output: {item_id} already registered by rule {THESIS_OUTPUTS[item_id]['rule']}"
+        )
+    THESIS_OUTPUTS[item_id] = {
+        "path": str(path),
+        "rule": str(rule),
+        "caption": caption or THESIS_ITEMS[item_id]["caption"],
+        "note": note or "",
+    }
+    return path
+
+
+def register_extra_output(name, path, rule, caption):
+    """Declare a final output that is not a thesis item (gap table, availability report, ...).
+
+    It is built by `rule all` and listed under "Other outputs" in reports/index.md.
+    """
+    _check_open(f"register_extra_output({name!r})")
+    if name in EXTRA_OUTPUTS:
+        raise WorkflowError(f"register_extra_output: {name} already registered")
+    EXTRA_OUTPUTS[name] = {"path": str(path), "rule": str(rule), "caption": str(caption)}
+    return path
+
+
+def figure_path(item_id):
+    """reports/figures/<item_id>.png"""
+    return f"reports/figures/{item_id}.png"
+
+
+def table_path(item_id):
+    """reports/tables/<item_id>.csv (dcfpb.provenance.write_table adds the .md twin)"""
+    return f"reports/tables/{item_id}.csv"
+
+
+def _chapter_category(item_id):
+    ch = THESIS_ITEMS[item_id]["chapter"]
+    return f"Appendix {ch}" if ch.isalpha() else f"Chapter {ch}"
+
+
+def _report_labels(item_id, note):
+    item = THESIS_ITEMS[item_id]
+    kind = "Figure" if item["kind"] == "figure" else "Table"
+    labels = {"item": f"{kind} {item['number']}", "thesis caption": item["caption"]}
+    if note:
+        labels["note"] = note
+    return labels
+
+
+def thesis_figure(item_id, rule, note=None, caption=None):
+    """Register thesis figure `item_id` and return its PNG path flagged for the HTML report."""
+    path = register_output(item_id, figure_path(item_id), rule, caption=caption, note=note)
+    return report(
+        path,
+        caption="../report/thesis_item.rst",
+        category=_chapter_category(item_id),
+        subcategory=THESIS_ITEMS[item_id]["section"],
+        labels=_report_labels(item_id, note),
+    )
+
+
+def thesis_table(item_id, rule, note=None, caption=None):
+    """Register thesis table `item_id` and return its CSV path flagged for the HTML report."""
+    path = register_output(item_id, table_path(item_id), rule, caption=caption, note=note)
+    return report(
+        path,
+        caption="../report/thesis_item.rst",
+        category=_chapter_category(item_id),
+        subcategory=THESIS_ITEMS[item_id]["section"],
+        labels=_report_labels(item_id, note),
+    )
+
+
+# --------------------------------------------------------------------------- params helpers
+def config_subset(*sections):
+    """{section: config[section]} for the given top-level sections: pass as `params: cfg=...`.
+
+    A rule reads only the sections it declares here, so editing another section never reruns it.
+    """
+    missing = [s for s in sections if s not in config]
+    if missing:
+        raise WorkflowError(f"config_subset: no config section(s) {missing}")
+    return {s: config[s] for s in sections}
+
+
+def code_version(*modules, extra=()):
+    """Short hash of the source of the given dcfpb modules and everything they import in dcfpb.
+
+    Pass as `params: code=code_version("dcfpb.simulate")`: editing the model library then
+    reruns exactly the rules whose modules import the edited file.  Modules that do not exist
+    yet hash as "missing", so a rule reruns when its module lands.
+    """
+    return _dcfpb_code_version(*modules, extra=extra)
+
+
+# --------------------------------------------------------------------------- ingest outputs
+# The ground-motion catalogues every stage reads (built by workflow/rules/ingest.smk).
+CATALOGUE = "results/ingest/catalogue.nc"  # the embedded FEMA P695 records, always built
+
+
+def catalogue_path(source):
+    """results/ingest/catalogue.nc for the embedded set, results/ingest/catalogue_<source>.nc otherwise."""
+    return CATALOGUE if source == "fema_p695" else f"results/ingest/catalogue_{source}.nc"
+
+
+def catalogue_paths():
+    """One catalogue per configured ingest source; the embedded set first and always included."""
+    paths = [catalogue_path(s) for s in config["ingest"].get("sources", ["fema_p695"])]
+    return [CATALOGUE] + [p for p in paths if p != CATALOGUE]
+
+
+def peer_input_files():
+    """The user-supplied PEER folder's files (AT2 + metadata), so adding a record reruns ingest."""
+    folder = config["ingest"].get("peer_dir", "data/raw/peer")
+    return sorted(f for f in glob.glob(f"{folder}/**/*", recursive=True) if Path(f).is_file())
+
+
+def thesis_record_tables():
+    """data/raw/thesis_table_<n>.csv of the record tables the availability report reads."""
+    from dcfpb.ground_motions.availability import THESIS_TABLES
+
+    folder = config["ingest"].get("thesis_tables_dir", "data/raw")
+    return [f"{folder}/thesis_table_{t}.csv" for t in THESIS_TABLES]

@@ -1,0 +1,94 @@
+# Stage "ingest": ground-motion ingestion and classification (issue 3; package
+# dcfpb.ground_motions, entry points in dcfpb.ground_motions.stage).
+#
+# Outputs every later stage reads (names defined in common.smk):
+#   CATALOGUE  = results/ingest/catalogue.nc        the embedded FEMA P695 records (always built)
+#   CATALOGUES = catalogue_paths() = [CATALOGUE, results/ingest/catalogue_peer.nc if "peer" in
+#                ingest.sources]
+# Stage rules take `input: catalogue=CATALOGUE` (or `catalogues=CATALOGUES`) and read records with
+# dcfpb.ground_motions.load_record(rsn, catalogue_nc).  Classes with no record (LD in FEMA P695)
+# stay empty: report them, never fake them.
+
+INGEST_CODE = code_version("dcfpb.ground_motions.stage")
+CATALOGUES = catalogue_paths()
+
+
+rule build_catalogue:
+    output:
+        CATALOGUE,
+    params:
+        cfg=config_subset("ingest"),
+        source="fema_p695",
+        code=INGEST_CODE,
+    log:
+        "logs/ingest/build_catalogue.log",
+    benchmark:
+        "benchmarks/ingest/build_catalogue.tsv"
+    conda:
+        ENV
+    resources:
+        runtime=10,
+        mem_mb=2000,
+    script:
+        "../scripts/ingest_catalogue.py"
+
+
+rule build_peer_catalogue:
+    input:
+        peer_input_files(),
+    output:
+        "results/ingest/catalogue_peer.nc",
+    params:
+        cfg=config_subset("ingest"),
+        source="peer",
+        code=INGEST_CODE,
+    log:
+        "logs/ingest/build_peer_catalogue.log",
+    benchmark:
+        "benchmarks/ingest/build_peer_catalogue.tsv"
+    conda:
+        ENV
+    resources:
+        runtime=20,
+        mem_mb=4000,
+    script:
+        "../scripts/ingest_catalogue.py"
+
+
+_AVAILABILITY_NOTE = (
+    "record availability in the embedded set: thesis records present/missing, their class, "
+    "PGV thesis vs catalogue"
+)
+for _table in ("2-4", "3-4", "4-2", "4-3", "4-4", "4-5", "4-6"):
+    register_output(f"table_{_table}", "reports/ground_motions/availability.md", "write_availability",
+                    note=_AVAILABILITY_NOTE)
+register_extra_output("availability_csv", "reports/ground_motions/availability.csv", "write_availability",
+                      caption="Ground-motion availability per thesis table and class (CSV)")
+
+
+rule write_availability:
+    input:
+        catalogues=CATALOGUES,
+        thesis_tables=thesis_record_tables(),
+    output:
+        md=report(
+            "reports/ground_motions/availability.md",
+            caption="../report/availability.rst",
+            category="Ground motions",
+            labels={"item": "availability", "thesis caption": "Tables 2-4, 3-1, 3-2, 3-4, 4-2..4-6"},
+        ),
+        csv="reports/ground_motions/availability.csv",
+    params:
+        cfg=config_subset("ingest"),
+        code=INGEST_CODE,
+    log:
+        "logs/ingest/write_availability.log",
+    benchmark:
+        "benchmarks/ingest/write_availability.tsv"
+    conda:
+        ENV
+    resources:
+        runtime=5,
+        mem_mb=2000,
+    script:
+        "../scripts/ingest_availability.py"

@@ -1,0 +1,89 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: >-
+  dcfpb pipeline configuration (config/config.yaml; config/test.yaml is merged on top).
+  One section per stage.  Stage developers: describe your keys under your section's
+  `properties` (types, ranges, defaults) and, once your section is complete, set its
+  `additionalProperties: false`.  Keys given a `default` here are filled in before the rules run.
+type: object
+required: [model, ingest, validation, decomposition, spectra, design, diagnosis, chapter2, report]
+additionalProperties: false
+
+$defs:
+  positive: {type: number, exclusiveMinimum: 0}
+  nonneg: {type: number, minimum: 0}
+  class_name: {type: string, enum: [NF65, NF70, NF75, SD, LD]}
+  stage:
+    type: object
+    additionalProperties: true
+
+properties:
+  model:
+    description: Shared bearing defaults (dcfpb.model.BearingModel); stages may override per run.
+    type: object
+    required: [phi_mm, Rs_mm, mu0, pressure_mpa, T0_c, dt_s, model]
+    additionalProperties: true
+    properties:
+      phi_mm: {$ref: "#/$defs/positive", description: slider diameter (mm)}
+      Rs_mm: {$ref: "#/$defs/positive", description: spherical radius of each plate (mm)}
+      mu0: {$ref: "#/$defs/nonneg", description: "reference friction coefficient (60 MPa, 400 mm/s, 20 degC)"}
+      pressure_mpa: {$ref: "#/$defs/positive", description: contact pressure (MPa)}
+      T0_c: {type: number, description: initial plate temperature (degC)}
+      dt_s: {$ref: "#/$defs/positive", description: analysis time step (s)}
+      model: {type: string, enum: [simplified, precise, constant]}
+
+  ingest:
+    description: Ground-motion ingestion (issue 3); deep-updates dcfpb.ground_motions.config.DEFAULT_CONFIG.
+    type: object
+    additionalProperties: true
+    properties:
+      sources:
+        type: array
+        items: {type: string, enum: [fema_p695, peer]}
+        minItems: 1
+      fema_sets:
+        type: array
+        items: {type: string, enum: [farfield, nearfield_pulse, nearfield_no_pulse]}
+      peer_dir: {type: string}
+      thesis_tables_dir: {type: string}
+      filters:
+        type: object
+        properties:
+          M_min: {type: number}
+          pgv_c1_min_mm_s: {$ref: "#/$defs/nonneg"}
+      orbit_inner_fraction: {type: number, minimum: 0, exclusiveMaximum: 1}
+
+  validation: {$ref: "#/$defs/stage", description: Validation against the experiment tables (issue 5).}
+  decomposition: {$ref: "#/$defs/stage", description: "1D -> 2D decomposition (issue 6)."}
+
+  spectra:
+    description: Response spectra over mu_n x Tb (issue 7).
+    type: object
+    additionalProperties: true
+    properties:
+      mu_n:
+        type: array
+        items: {$ref: "#/$defs/nonneg"}
+        minItems: 1
+        uniqueItems: true
+      Tb_s:
+        type: array
+        items: {$ref: "#/$defs/positive"}
+        minItems: 1
+        uniqueItems: true
+      phi_mm: {$ref: "#/$defs/positive"}
+      classes:
+        type: array
+        items: {$ref: "#/$defs/class_name"}
+        uniqueItems: true
+
+  design: {$ref: "#/$defs/stage", description: Preliminary design / Table 4-10 selection (issue 7).}
+  diagnosis: {$ref: "#/$defs/stage", description: Sim-to-real gap diagnosis (issue 8).}
+  chapter2: {$ref: "#/$defs/stage", description: Chapter 2.5 and appendices A-B (issue 10).}
+  peer: {$ref: "#/$defs/stage", description: "Optional: OpenSees FPBearingPTV comparison (issue 9)."}
+
+  report:
+    description: reports/index.md and the HTML report.
+    type: object
+    additionalProperties: true
+    properties:
+      title: {type: string, default: "Thesis figures and tables"}

@@ -1,0 +1,17 @@
+"""Rules build_catalogue / build_peer_catalogue: one ground-motion catalogue netCDF per source."""
+from dcfpb.ground_motions.catalogue import catalogue_rows, write_catalogue
+from dcfpb.ground_motions.stage import build_source, class_counts
+from dcfpb.pipeline import script_logging
+from dcfpb.provenance import stamp_dataset
+
+with script_logging(snakemake) as log:
+    cfg = snakemake.params.cfg
+    source = snakemake.params.source
+    log.info("building the %s catalogue", source)
+    ds = build_source(cfg["ingest"], source)
+    counts = class_counts(catalogue_rows(ds))
+    log.info("%d records; per class: %s", ds.sizes.get("record", 0), counts)
+    ds = stamp_dataset(ds, snakemake.rule, cfg, list(snakemake.input),
+                       action=f"built the {source} ground-motion catalogue", output=snakemake.output[0])
+    write_catalogue(ds, snakemake.output[0])
+    log.info("wrote %s", snakemake.output[0])
