@@ -46,7 +46,31 @@ design: {}
 diagnosis: {}
 
 # Chapter 2.5 and appendices A-B (issue 10).
-chapter2: {}
+chapter2:
+  record_table: data/raw/thesis_table_2-4.csv   # abbreviations -> RSN (labels "RSN<n>" work too)
+  dependency:                                   # section 2.5: Figs 2-36..2-39
+    records: [JKB, KNA, TC1, NCC, LPG, IVD, TSD, TIM]   # Table 2-4
+    pgv_mm_s: [250, 500, 750, 1000]             # C1 scaled to these PGVs
+    models: [precise, simplified]               # the thesis used the precise model (5 mm line)
+    hysteresis_records: [JKB, KNA]              # Figs 2-38/2-39: the first present one
+    hysteresis_model: precise
+  appendix_a:                                   # Table A-1, Fig A-1
+    records: [NCC, JKB, LPG, KNA, TC1, IVD, TSD, TIM]
+    pgv_mm_s: 750
+    models: [simplified, precise]               # the first one is drawn and sets the shaded windows
+    history_step_s: 0.01                        # stored history step
+    strong: {smooth_s: 1.0, rate_fraction: 0.25, merge_gap_s: 2.0}   # strong excitation rule
+  appendix_b:                                   # Table B-1, Figs B-1..B-4 layout
+    records: [TSD, NCC, KNA, RSN180]            # unscaled
+    phi_mm: [100, 400]
+    mu_n: 0.045                                 # mu0 calibrated per slider (T05, section 2.4.4)
+    Tb_s: 6.0
+    models: [precise, simplified]
+    table_model: precise                        # model of Table B-1 and its figure
+    grid_spacing_mm: 10.0                       # precise monitor grid, same in 1D and 2D
+    grid_extent_mm: 1000.0                      # plate coordinates covered by the grid
+    contact_shape: square                       # cumulated contact area: square (heat model) | circle
+    history_step_s: 0.01
 
 # reports/index.md and the HTML report.
 report:

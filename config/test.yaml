@@ -11,5 +11,10 @@ spectra:
   Tb_s: [3, 6]
   classes: [NF65, NF75]
 
+chapter2:   # NCC is not in the test catalogue (nearfield_pulse only): it exercises the "unavailable" path
+  dependency: {records: [NCC, RSN1063], pgv_mm_s: [250, 1000], hysteresis_records: [RSN1063]}
+  appendix_a: {records: [NCC, RSN1063]}
+  appendix_b: {records: [NCC, RSN1063], phi_mm: [100]}
+
 report:
   title: "Thesis figures and tables (test configuration)"

@@ -145,6 +145,42 @@ def availability_frame(records: Sequence[ThesisRecord]) -> pd.DataFrame:
                           "source": r.source, "detail": r.detail} for r in records])
 
 
+def attach_availability(ds: xr.Dataset, records: Sequence[ThesisRecord]) -> xr.Dataset:
+    """Store label / RSN / status / source / detail of every requested record (dim ``requested``)."""
+    return ds.assign(
+        requested_label=("requested", [r.label for r in records]),
+        requested_rsn=("requested", [r.rsn if r.rsn is not None else -1 for r in records], {"long_name": "-1: none"}),
+        requested_status=("requested", [r.status for r in records]),
+        requested_source=("requested", [r.source for r in records]),
+        requested_detail=("requested", [r.detail for r in records]),
+    )
+
+
+def records_from_dataset(ds: xr.Dataset) -> list[ThesisRecord]:
+    """The requested records stored by ``attach_availability`` (without their accelerations)."""
+    if "requested_label" not in ds:
+        return []
+    return [ThesisRecord(str(lab), None if int(rsn) < 0 else int(rsn), str(st), str(det), None, str(src))
+            for lab, rsn, st, src, det in zip(ds["requested_label"].values, ds["requested_rsn"].values,
+                                              ds["requested_status"].values, ds["requested_source"].values,
+                                              ds["requested_detail"].values)]
+
+
+def pick_hysteresis_record(records: Sequence[ThesisRecord], candidates: Sequence[str]) -> str | None:
+    """First of ``candidates`` that is present among ``records`` (Figs 2-38/2-39 use JKB, else a stand-in)."""
+    present = {r.label for r in records if r.present}
+    return next((c for c in candidates if c in present), None)
+
+
+def bearing_from_config(model_cfg: dict) -> BearingModel:
+    """The study bearing from the pipeline's ``model`` section (phi_mm, Rs_mm, mu0, pressure_mpa, T0_c)."""
+    keys = ("phi_mm", "Rs_mm", "mu0", "pressure_mpa", "T0_c")
+    missing = [k for k in keys if k not in model_cfg]
+    if missing:
+        raise ValueError(f"config model: missing {missing} (expected the Spec. M bearing: {', '.join(keys)})")
+    return BearingModel(**{k: float(model_cfg[k]) for k in keys})
+
+
 # --------------------------------------------------------------------------- runs
 def dependency_variants(base: BearingModel) -> dict[str, BearingModel]:
     """The three friction models of section 2.5.3: eq 2-7 (all), eq 2-23 (alpha=1), eq 2-24 (beta=1)."""

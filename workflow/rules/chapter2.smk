@@ -1,74 +1,199 @@
-# Stage "chapter2": chapter 2.5 and appendices A-B (issue 10).
+# Stage "chapter2": chapter 2.5 and appendices A-B (issue 10; packages dcfpb.dependency_study and
+# dcfpb.appendices).
 #
-# PLACEHOLDER: this stage registers no rule yet, so the DAG runs today; the items it will
-# regenerate show "not yet implemented (issue 10)" in reports/index.md.
+#   simulate_dependency_study -> write_dependency_outputs   Figs 2-36..2-39, dependency ratio table
+#   simulate_appendix_a       -> write_appendix_a_outputs   Table A-1, Fig A-1
+#   simulate_appendix_b       -> write_appendix_b_outputs   Table B-1, 1D/2D orbit-temperature-energy figure
+#   write_chapter2_records                                  which thesis records were found / missing
 #
-# Conventions (the helpers live in workflow/rules/common.smk):
-#   * config: read only config["chapter2"] (plus "model" or other sections you need) and pass
-#     every section you read as  params: cfg=config_subset("chapter2", "model").  Add your keys
-#     to config/config.yaml (thesis values), config/test.yaml (tiny values; CI runs the whole
-#     DAG with it) and describe them under properties.chapter2 in
-#     workflow/schemas/config.schema.yaml (types, ranges, defaults; set
-#     additionalProperties: false once complete).
-#   * code: params: code=code_version("dcfpb.<module>", ...) naming every dcfpb module the
-#     script calls (their dcfpb imports are followed automatically), so a library edit reruns
-#     exactly the rules that use it.  Jitted kernels live in the package, never in a script.
-#   * files: log: "logs/chapter2/<rule>.log", benchmark: "benchmarks/chapter2/<rule>.tsv",
-#     conda: ENV, netCDF under results/chapter2/, figures reports/figures/fig_X-Y.png,
-#     tables reports/tables/table_X-Y.csv (+ .md twin); rule names snake_case verb_noun.
-#   * thesis items: declare them where they are produced,
-#         output: fig=thesis_figure("fig_X-Y", rule="<this rule>", note="<how ours differs>")
-#     (thesis_table(...) for tables, register_output(...) for a path you build, and
-#     register_extra_output(...) for final outputs that are no thesis item); rule "all" and
-#     reports/index.md pick them up, nothing else needs editing.
-#   * scripts (workflow/scripts/chapter2_<what>.py) stay thin and write through provenance:
-#         from dcfpb.pipeline import script_logging
-#         from dcfpb.provenance import stamp_dataset, write_netcdf, write_table, save_figure
-#         with script_logging(snakemake) as log:          # log file + stderr, traceback on failure
-#             ds = <package function>(...)                # log.info() progress of long loops
-#             ds = stamp_dataset(ds, snakemake.rule, snakemake.params.cfg,
-#                                list(snakemake.input), action="<what was done>")
-#             write_netcdf(ds, snakemake.output[0])       # atomic
-#   * resources: give long rules threads/resources (runtime in min, mem_mb) so the SLURM
-#     profile (workflow/profiles/slurm) can schedule them; batch many runs per job.
-#
-# Example (delete the leading "# " to use):
-#
-# rule simulate_chapter2:
-#     input:
-#         catalogue="results/ingest/catalogue.nc",
-#     output:
-#         "results/chapter2/chapter2.nc",
-#     params:
-#         cfg=config_subset("chapter2", "model"),
-#         code=code_version("dcfpb.simulate"),
-#     log:
-#         "logs/chapter2/simulate_chapter2.log",
-#     benchmark:
-#         "benchmarks/chapter2/simulate_chapter2.tsv"
-#     threads: 2
-#     resources:
-#         runtime=30,
-#         mem_mb=2000,
-#     conda:
-#         ENV
-#     script:
-#         "../scripts/chapter2_simulate.py"
-#
-#
-# rule plot_fig_2_36:
-#     input:
-#         "results/chapter2/chapter2.nc",
-#     output:
-#         fig=thesis_figure("fig_2-36", rule="plot_fig_2_36"),
-#     params:
-#         cfg=config_subset("chapter2"),
-#         code=code_version("dcfpb.simulate"),
-#     log:
-#         "logs/chapter2/plot_fig_2_36.log",
-#     benchmark:
-#         "benchmarks/chapter2/plot_fig_2_36.tsv"
-#     conda:
-#         ENV
-#     script:
-#         "../scripts/chapter2_plot.py"
+# Records: thesis abbreviations of data/raw/thesis_table_2-4.csv (or "RSN<n>") looked up in the
+# ingest catalogues (CATALOGUES, embedded FEMA P695 first); missing ones are reported, never replaced.
+# The bearing (phi, Rs, mu0, pressure, T0, dt) comes from the shared `model` section.
+
+CHAPTER2_TABLE = config["chapter2"].get("record_table", "data/raw/thesis_table_2-4.csv")
+CHAPTER2_CODE = code_version("dcfpb.dependency_study", "dcfpb.appendices")
+_CH2_ACCURACY_NOTE = (
+    "Table 2-4 records present in the catalogues only (FEMA P695 lacks JKB, TC1, TSD, TIM); "
+    "precise model filled, simplified hollow"
+)
+_CH2_JKB_NOTE = (
+    "JKB (RSN 1106) is not in FEMA P695: the first present record of "
+    "chapter2.dependency.hysteresis_records is shown (KNA, also Kobe 1995)"
+)
+
+
+rule simulate_dependency_study:
+    input:
+        catalogues=CATALOGUES,
+        table=CHAPTER2_TABLE,
+    output:
+        "results/chapter2/dependency_study.nc",
+    params:
+        cfg=config_subset("chapter2", "model"),
+        code=CHAPTER2_CODE,
+    log:
+        "logs/chapter2/simulate_dependency_study.log",
+    benchmark:
+        "benchmarks/chapter2/simulate_dependency_study.tsv"
+    threads: 1
+    resources:
+        runtime=30,
+        mem_mb=2000,
+    conda:
+        ENV
+    script:
+        "../scripts/chapter2_simulate_dependency.py"
+
+
+rule write_dependency_outputs:
+    input:
+        "results/chapter2/dependency_study.nc",
+    output:
+        fig_force=thesis_figure("fig_2-36", rule="write_dependency_outputs", note=_CH2_ACCURACY_NOTE),
+        fig_disp=thesis_figure("fig_2-37", rule="write_dependency_outputs", note=_CH2_ACCURACY_NOTE),
+        fig_hyst_v=thesis_figure("fig_2-38", rule="write_dependency_outputs", note=_CH2_JKB_NOTE),
+        fig_hyst_t=thesis_figure("fig_2-39", rule="write_dependency_outputs", note=_CH2_JKB_NOTE),
+        table=register_extra_output("table_2-5_dependency_ratios", "reports/tables/table_2-5_dependency_ratios.csv",
+                                    "write_dependency_outputs",
+                                    caption="Section 2.5: mean ratio of max displacement / max restoring force "
+                                            "without a dependency to the full model, per PGV, thesis statements "
+                                            "beside (no such table in the thesis)"),
+    params:
+        cfg=config_subset("chapter2"),
+        code=CHAPTER2_CODE,
+    log:
+        "logs/chapter2/write_dependency_outputs.log",
+    benchmark:
+        "benchmarks/chapter2/write_dependency_outputs.tsv"
+    resources:
+        runtime=10,
+        mem_mb=2000,
+    conda:
+        ENV
+    script:
+        "../scripts/chapter2_dependency_outputs.py"
+
+
+rule simulate_appendix_a:
+    input:
+        catalogues=CATALOGUES,
+        table=CHAPTER2_TABLE,
+    output:
+        "results/chapter2/appendix_a.nc",
+    params:
+        cfg=config_subset("chapter2", "model"),
+        code=CHAPTER2_CODE,
+    log:
+        "logs/chapter2/simulate_appendix_a.log",
+    benchmark:
+        "benchmarks/chapter2/simulate_appendix_a.tsv"
+    threads: 1
+    resources:
+        runtime=20,
+        mem_mb=2000,
+    conda:
+        ENV
+    script:
+        "../scripts/chapter2_simulate_appendix_a.py"
+
+
+rule write_appendix_a_outputs:
+    input:
+        "results/chapter2/appendix_a.nc",
+    output:
+        table=thesis_table("table_A-1", rule="write_appendix_a_outputs",
+                           note="records present in the catalogues only (FEMA P695 lacks JKB, TC1, TSD, TIM); "
+                                "thesis temperatures withheld; strong duration by a coded rule on the input energy"),
+        fig=thesis_figure("fig_A-1", rule="write_appendix_a_outputs",
+                          note="records present in the catalogues only; shaded: strong excitation windows "
+                               "(dcfpb.appendices.strong_excitation_windows)"),
+    params:
+        cfg=config_subset("chapter2"),
+        code=CHAPTER2_CODE,
+    log:
+        "logs/chapter2/write_appendix_a_outputs.log",
+    benchmark:
+        "benchmarks/chapter2/write_appendix_a_outputs.tsv"
+    resources:
+        runtime=10,
+        mem_mb=2000,
+    conda:
+        ENV
+    script:
+        "../scripts/chapter2_appendix_a_outputs.py"
+
+
+rule simulate_appendix_b:
+    input:
+        catalogues=CATALOGUES,
+        table=CHAPTER2_TABLE,
+    output:
+        "results/chapter2/appendix_b.nc",
+    params:
+        cfg=config_subset("chapter2", "model"),
+        code=CHAPTER2_CODE,
+    log:
+        "logs/chapter2/simulate_appendix_b.log",
+    benchmark:
+        "benchmarks/chapter2/simulate_appendix_b.tsv"
+    threads: 1
+    resources:
+        runtime=30,
+        mem_mb=3000,
+    conda:
+        ENV
+    script:
+        "../scripts/chapter2_simulate_appendix_b.py"
+
+
+rule write_appendix_b_outputs:
+    input:
+        "results/chapter2/appendix_b.nc",
+    output:
+        table=thesis_table("table_B-1", rule="write_appendix_b_outputs",
+                           note="long form (record x slider); records present in the catalogues only (embedded set: "
+                                "NCC, KNA; TSD is a JMA record, RSN 180 needs data/raw/peer); thesis temperatures "
+                                "withheld"),
+        fig=register_extra_output("fig_appendix_B_records", "reports/figures/appendix_B_records.png",
+                                  "write_appendix_b_outputs",
+                                  caption="Appendix B layout (orbit, contact temperature, input energy; 1D vs 2D) "
+                                          "for the records we have (Figs B-1..B-4 need TSD and RSN 180)"),
+    params:
+        cfg=config_subset("chapter2"),
+        code=CHAPTER2_CODE,
+    log:
+        "logs/chapter2/write_appendix_b_outputs.log",
+    benchmark:
+        "benchmarks/chapter2/write_appendix_b_outputs.tsv"
+    resources:
+        runtime=10,
+        mem_mb=2000,
+    conda:
+        ENV
+    script:
+        "../scripts/chapter2_appendix_b_outputs.py"
+
+
+rule write_chapter2_records:
+    input:
+        dependency="results/chapter2/dependency_study.nc",
+        appendix_a="results/chapter2/appendix_a.nc",
+        appendix_b="results/chapter2/appendix_b.nc",
+    output:
+        register_extra_output("chapter2_records", "reports/tables/chapter2_records.csv", "write_chapter2_records",
+                              caption="Chapter 2.5 / Appendices A-B: thesis records found in the catalogues "
+                                      "or reported unavailable (and why)"),
+    params:
+        cfg=config_subset("chapter2"),
+        code=CHAPTER2_CODE,
+    log:
+        "logs/chapter2/write_chapter2_records.log",
+    benchmark:
+        "benchmarks/chapter2/write_chapter2_records.tsv"
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    conda:
+        ENV
+    script:
+        "../scripts/chapter2_records.py"

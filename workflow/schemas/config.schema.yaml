@@ -12,6 +12,16 @@ $defs:
   positive: {type: number, exclusiveMinimum: 0}
   nonneg: {type: number, minimum: 0}
   class_name: {type: string, enum: [NF65, NF70, NF75, SD, LD]}
+  record_labels:  # chapter2: thesis abbreviations (data/raw/thesis_table_2-4.csv) or RSN<n>
+    type: array
+    items: {type: string, pattern: "^([A-Z][A-Z0-9]{1,5}|RSN[0-9]+)$"}
+    minItems: 1
+    uniqueItems: true
+  heat_models:  # chapter2: friction/heat models compared
+    type: array
+    items: {type: string, enum: [simplified, precise]}
+    minItems: 1
+    uniqueItems: true
   stage:
     type: object
     additionalProperties: true
@@ -78,7 +88,56 @@ properties:
 
   design: {$ref: "#/$defs/stage", description: Preliminary design / Table 4-10 selection (issue 7).}
   diagnosis: {$ref: "#/$defs/stage", description: Sim-to-real gap diagnosis (issue 8).}
-  chapter2: {$ref: "#/$defs/stage", description: Chapter 2.5 and appendices A-B (issue 10).}
+  chapter2:
+    description: Chapter 2.5 and appendices A-B (issue 10; dcfpb.dependency_study, dcfpb.appendices).
+    type: object
+    additionalProperties: false
+    required: [dependency, appendix_a, appendix_b]
+    properties:
+      record_table: {type: string, default: data/raw/thesis_table_2-4.csv,
+                     description: "thesis record table (abv -> RSN); labels RSN<n> bypass it"}
+      dependency:
+        type: object
+        additionalProperties: false
+        required: [records, pgv_mm_s, models, hysteresis_records, hysteresis_model]
+        properties:
+          records: {$ref: "#/$defs/record_labels"}
+          pgv_mm_s: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1, uniqueItems: true}
+          models: {$ref: "#/$defs/heat_models"}
+          hysteresis_records: {$ref: "#/$defs/record_labels"}
+          hysteresis_model: {type: string, enum: [simplified, precise]}
+      appendix_a:
+        type: object
+        additionalProperties: false
+        required: [records, pgv_mm_s, models, history_step_s, strong]
+        properties:
+          records: {$ref: "#/$defs/record_labels"}
+          pgv_mm_s: {$ref: "#/$defs/positive"}
+          models: {$ref: "#/$defs/heat_models"}
+          history_step_s: {$ref: "#/$defs/positive"}
+          strong:
+            type: object
+            additionalProperties: false
+            required: [smooth_s, rate_fraction, merge_gap_s]
+            properties:
+              smooth_s: {$ref: "#/$defs/positive", description: centred window of the energy rate (s)}
+              rate_fraction: {type: number, exclusiveMinimum: 0, maximum: 1, description: strong if rate >= this x peak}
+              merge_gap_s: {$ref: "#/$defs/nonneg", description: windows closer than this merge (s)}
+      appendix_b:
+        type: object
+        additionalProperties: false
+        required: [records, phi_mm, mu_n, Tb_s, models, table_model, contact_shape, history_step_s]
+        properties:
+          records: {$ref: "#/$defs/record_labels"}
+          phi_mm: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1, uniqueItems: true}
+          mu_n: {$ref: "#/$defs/positive"}
+          Tb_s: {$ref: "#/$defs/positive"}
+          models: {$ref: "#/$defs/heat_models"}
+          table_model: {type: string, enum: [simplified, precise]}
+          grid_spacing_mm: {$ref: "#/$defs/positive", description: precise monitor spacing, 1D and 2D (mm)}
+          grid_extent_mm: {$ref: "#/$defs/positive", description: precise grid half-width, plate coordinates (mm)}
+          contact_shape: {type: string, enum: [square, circle]}
+          history_step_s: {$ref: "#/$defs/positive"}
   peer: {$ref: "#/$defs/stage", description: "Optional: OpenSees FPBearingPTV comparison (issue 9)."}
 
   report:

@@ -1,0 +1,24 @@
+"""Rule simulate_appendix_b: unscaled records, 1D (C1) vs 2D (C1 + C2), phi 100 / 400, mu_n 0.045, Tb 6 s."""
+from dcfpb.appendices import run_appendix_b
+from dcfpb.dependency_study import attach_availability, bearing_from_config, resolve_records
+from dcfpb.pipeline import script_logging
+from dcfpb.provenance import stamp_dataset, write_netcdf
+
+with script_logging(snakemake) as log:
+    cfg = snakemake.params.cfg
+    study = cfg["chapter2"]["appendix_b"]
+    records = resolve_records(study["records"], snakemake.input.table, list(snakemake.input.catalogues))
+    for r in records:
+        log.info("record %s: %s (%s)", r.label, r.status, r.detail)
+    ds = run_appendix_b(records, bearing_from_config(cfg["model"]), study["phi_mm"], float(study["mu_n"]),
+                        float(study["Tb_s"]), study["models"], float(cfg["model"]["dt_s"]),
+                        study.get("grid_spacing_mm"), study.get("grid_extent_mm"), study["contact_shape"],
+                        float(study["history_step_s"]), progress=log.info)
+    off = int(ds["steps_off_grid"].sum())
+    if off:
+        log.warning("%d steps with the slider off the precise monitor grid: widen grid_extent_mm", off)
+    ds = attach_availability(ds, records)
+    ds = stamp_dataset(ds, snakemake.rule, cfg, list(snakemake.input),
+                       action="appendix B: 1D vs 2D contact temperature", output=snakemake.output[0])
+    write_netcdf(ds, snakemake.output[0])
+    log.info("wrote %s", snakemake.output[0])
