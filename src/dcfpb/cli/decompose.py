@@ -1,0 +1,77 @@
+"""`dcfpb decompose`: the four analyses of Fig 3-25 for one record (section 3.5.3, issue 6).
+
+Prints d1D_mm, dVxy_mm, dTxy_mm, d2D_mm, etaV, etaT, eta0C, bT, bv, bmu (a table, or one
+JSON object on stdout with --json); logs go to stderr.
+"""
+from __future__ import annotations
+
+import json
+import math
+import sys
+
+from . import UserError
+
+MAIN_KEYS = ("d1D_mm", "dVxy_mm", "dTxy_mm", "d2D_mm", "etaV", "etaT", "eta0C", "bT", "bv", "bmu")
+EXTRA_KEYS = ("ratio_2D_1D", "bT_rise", "T1D_max_c", "T2D_max_c", "t_dmax1D_s", "t_dmax2D_s", "orbit_C")
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "decompose",
+        help="d_1D, d_Vxy, d_Txy, d_2D and eta/b factors of one record (eqs 3-17..3-22)",
+        description="Runs C1 alone, C1+C2, C1 with the 2D speed in mu and C1 with the 2D temperature in mu "
+        "(section 3.5.3) and prints d1D_mm, dVxy_mm, dTxy_mm, d2D_mm, etaV, etaT, eta0C, bT, bv, bmu. "
+        "C1 is scaled to --pgv, C2 by the same factor.",
+    )
+    p.add_argument("--record", type=int, required=True, metavar="RSN", help="record sequence number")
+    p.add_argument("--pgv", type=float, required=True, metavar="MM_S", help="target PGV of C1, mm/s")
+    p.add_argument("--catalogue", metavar="NC", help="catalogue netCDF (default: embedded FEMA P695 set)")
+    p.add_argument("--phi", type=float, default=400.0, metavar="MM", help="slider diameter, mm (400)")
+    p.add_argument("--Rs", type=float, default=4500.0, metavar="MM", help="plate radius, mm (4500)")
+    p.add_argument("--mu0", type=float, default=0.075, metavar="X", help="reference friction coefficient (0.075)")
+    p.add_argument("--model", choices=("simplified", "precise"), default="simplified",
+                   help="friction/heat model (simplified); 'constant' has no velocity/temperature dependency")
+    p.add_argument("--dt", type=float, default=0.0025, metavar="S", help="analysis time step, s (0.0025)")
+    p.add_argument("--peak-window", type=float, default=0.5, metavar="TB",
+                   help="section 3.6 peak window, fraction of Tb (0.5)")
+    p.add_argument("--json", action="store_true", help="one JSON object on stdout instead of a table")
+    p.set_defaults(func=run)
+
+
+def _check(name: str, value: float, allow_zero: bool = False) -> None:
+    ok = math.isfinite(value) and (value >= 0 if allow_zero else value > 0)
+    if not ok:
+        raise UserError(f"{name} must be a {'non-negative' if allow_zero else 'positive'} number, got {value}")
+
+
+def run(args) -> int:
+    for name, value in (("--pgv", args.pgv), ("--phi", args.phi), ("--Rs", args.Rs), ("--dt", args.dt),
+                        ("--peak-window", args.peak_window)):
+        _check(name, value)
+    _check("--mu0", args.mu0, allow_zero=True)
+    from ..decomposition.runs import decompose
+    from ..ground_motions import load_record, scale_to_pgv
+    from ..model import BearingModel
+
+    try:
+        rec = load_record(args.record, args.catalogue)
+    except (ValueError, KeyError, FileNotFoundError, OSError) as exc:
+        raise UserError(f"--record {args.record}: {exc}") from None
+    model = BearingModel(phi_mm=args.phi, Rs_mm=args.Rs, mu0=args.mu0, model=args.model)
+    factor, c1, c2 = scale_to_pgv(rec, args.pgv)
+    print(f"dcfpb decompose: RSN {rec.rsn} scaled x{factor:.4g} (C1 PGV {args.pgv:g} mm/s), four runs ...",
+          file=sys.stderr)
+    res = decompose(c1, c2, rec.dt_s, model, args.dt, args.peak_window)
+    out = {"record": rec.rsn, "pgv_mm_s": args.pgv, "scale_factor": factor,
+           **{k: res.values[k] for k in MAIN_KEYS}, **{k: res.values[k] for k in EXTRA_KEYS},
+           "model": model.model, "mu0": model.mu0, "Rs_mm": model.Rs_mm, "Tb_s": model.Tb_s, "phi_mm": model.phi_mm,
+           "dt_s": args.dt}
+    if args.json:
+        print(json.dumps(out))
+        return 0
+    print(f"RSN {rec.rsn} {rec.metadata.get('event', '')} / {rec.metadata.get('station', '')}, "
+          f"C1 PGV {args.pgv:g} mm/s (x{factor:.4g}), {model.model}, mu0 {model.mu0:g}, Rs {model.Rs_mm:g} mm, "
+          f"phi {model.phi_mm:g} mm")
+    for k in MAIN_KEYS + EXTRA_KEYS:
+        print(f"  {k:<12} {out[k]:10.4f}")
+    return 0

@@ -1,0 +1,35 @@
+"""`dcfpb decompose`: JSON on stdout, one-line errors with exit code 2."""
+import json
+import subprocess
+import sys
+
+import pytest
+
+KEYS = ("d1D_mm", "dVxy_mm", "dTxy_mm", "d2D_mm", "etaV", "etaT", "eta0C", "bT", "bv", "bmu")
+
+
+def run(*args):
+    p = subprocess.run([sys.executable, "-m", "dcfpb", "decompose", *args], capture_output=True, text=True)
+    return p.returncode, p.stdout, p.stderr
+
+
+def test_json_output_of_one_record():
+    rc, out, _ = run("--record", "723", "--pgv", "500", "--json")   # 22 s near-field pulse record
+    assert rc == 0
+    res = json.loads(out)
+    for k in KEYS:
+        assert k in res
+    assert res["etaV"] == pytest.approx(res["dVxy_mm"] / res["d1D_mm"])
+    assert res["etaT"] * res["eta0C"] == pytest.approx(res["d2D_mm"] / res["d1D_mm"])
+    assert res["pgv_mm_s"] == 500.0 and res["Rs_mm"] == 4500.0
+
+
+@pytest.mark.parametrize("args, text", [
+    (("--record", "1106", "--pgv", "500"), "unknown RSN 1106"),
+    (("--record", "723", "--pgv", "0"), "--pgv must be a positive number"),
+    (("--record", "723", "--pgv", "500", "--mu0", "-0.1"), "--mu0 must be a non-negative number"),
+])
+def test_bad_input_is_one_line_with_exit_code_2(args, text):
+    rc, out, err = run(*args)
+    assert rc == 2 and out == ""
+    assert text in err and len(err.strip().splitlines()) == 1
