@@ -243,17 +243,52 @@ rule select_probe_design:
     run:
         Path(output[0]).write_text(Path(input[0]).read_text())
         Path(log[0]).write_text("ok\\n")
+
+
+rule plot_probe_figure:
+    input:
+        "results/spectra/probe.json",
+    output:
+        fig=thesis_figure("fig_1-1", "plot_probe_figure", note="probe figure"),
+    params:
+        cfg=config_subset("spectra"),
+    log:
+        "logs/spectra/plot_probe_figure.log",
+    benchmark:
+        "benchmarks/spectra/plot_probe_figure.tsv"
+    run:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        from dcfpb.provenance import save_figure
+        fig, ax = plt.subplots()
+        ax.plot(params.cfg["spectra"]["Tb_s"], params.cfg["spectra"]["Tb_s"])
+        save_figure(fig, output.fig, "plot_probe_figure", params.cfg, list(input))
+        Path(log[0]).write_text("ok\\n")
 '''
 
 
-@pytest.fixture(scope="module")
-def probed(tmp_path_factory) -> Path:
-    wd = copy_workflow(tmp_path_factory.mktemp("probe") / "dcfpb")
-    (wd / "workflow/rules/probe.smk").write_text(PROBE)
+def inject_stage(wd: Path, name: str, code: str) -> None:
+    """Add workflow/rules/<name>.smk, included just before report.smk (which closes the registry)."""
+    (wd / f"workflow/rules/{name}.smk").write_text(textwrap.dedent(code))
     snakefile = (wd / "Snakefile").read_text()
-    snakefile = snakefile.replace('include: "workflow/rules/report.smk"',
-                                  'include: "workflow/rules/probe.smk"\ninclude: "workflow/rules/report.smk"')
-    (wd / "Snakefile").write_text(snakefile)
+    marker = 'include: "workflow/rules/report.smk"'
+    assert marker in snakefile
+    (wd / "Snakefile").write_text(snakefile.replace(marker, f'include: "workflow/rules/{name}.smk"\n{marker}'))
+
+
+@pytest.fixture(scope="module")
+def probed(done, tmp_path_factory) -> Path:
+    """The completed run plus a probe stage: only the probe and the index have to run."""
+    wd = tmp_path_factory.mktemp("probe") / "dcfpb"
+    shutil.copytree(done, wd, symlinks=True)
+    for f in (wd / "config").glob("o_*.yaml"):
+        f.unlink()
+    inject_stage(wd, "probe", PROBE)
+    jobs = planned_jobs(wd)
+    jobs.pop("all", None)
+    assert set(jobs) == {"simulate_probe_spectra", "select_probe_design", "plot_probe_figure",
+                         "write_report_index"}, jobs
     smk(wd)
     return wd
 
@@ -273,23 +308,27 @@ def test_probe_stage_spectra_change_plans_spectra_design_report_only(probed):
     assert "simulate_probe_spectra" in jobs and "build_catalogue" not in jobs
     index = (probed / "reports/index.md").read_text()
     assert "reports/probe/design.txt" in index
+    assert "| Figure 1-1 | Base isolated buildings installed with SSBs | [`reports/figures/fig_1-1.png`]" in index
 
 
 # --------------------------------------------------------------------------- guards
 def _parse_error(tmp_path: Path, stage_code: str) -> str:
     wd = copy_workflow(tmp_path / "dcfpb")
-    (wd / "workflow/rules/spectra.smk").write_text(textwrap.dedent(stage_code))
+    inject_stage(wd, "bad", stage_code)
     proc = smk(wd, "--dry-run", check=False)
     assert proc.returncode != 0
     return proc.stdout + proc.stderr
 
 
 def test_registry_rejects_unknown_and_duplicate_items(tmp_path):
+    # items no stage will ever register (photos), so the checks stay valid as stages land
     assert "unknown thesis item 'fig_9-99'" in _parse_error(tmp_path / "a", 'register_output("fig_9-99", "x.png", "r")\n')
-    err = _parse_error(tmp_path / "b", 'register_output("fig_4-11", "a.png", "r")\nregister_output("fig_4-11", "b.png", "r")\n')
-    assert "fig_4-11 already registered" in err
-    err = _parse_error(tmp_path / "c", 'register_output("fig_4-11", "reports/figures/fig_4-11.png", "no_such_rule")\n')
+    err = _parse_error(tmp_path / "b", 'register_output("fig_2-5", "a.png", "r")\nregister_output("fig_2-5", "b.png", "r")\n')
+    assert "fig_2-5 already registered" in err
+    err = _parse_error(tmp_path / "c", 'register_output("fig_2-5", "reports/figures/fig_2-5.png", "no_such_rule")\n')
     assert "unknown rule 'no_such_rule'" in err
+    err = _parse_error(tmp_path / "d", 'register_output("fig_2-5", "reports/figures/nope.png", "build_catalogue")\n')
+    assert "does not output" in err
 
 
 def test_schema_rejects_bad_config(tmp_path):
@@ -299,9 +338,12 @@ def test_schema_rejects_bad_config(tmp_path):
         assert proc.returncode != 0 and "ValidationError" in proc.stdout + proc.stderr, bad
 
 
-def test_html_report(done):
-    proc = smk(done, "--report", "reports/report.html")
-    assert (done / "reports/report.html").stat().st_size > 10_000, proc.stdout[-2000:]
+def test_html_report(probed):
+    proc = smk(probed, "--report", "reports/report.html")
+    html = (probed / "reports/report.html").read_text(encoding="utf-8", errors="replace")
+    assert len(html) > 10_000, proc.stdout[-2000:]
+    assert "fig_1-1.png" in html and "Base isolated buildings installed with SSBs" in html
+    assert "index.md" in html
 
 
 # --------------------------------------------------------------------------- SLURM
@@ -343,5 +385,6 @@ def test_slurm_run_equals_local_run(tmp_path):
             assert a[name].identical(b[name]), name
         else:
             assert a[name] == b[name], name
-    # the jobs really went through SLURM
-    assert "sbatch" in (proc.stdout + proc.stderr) or list((remote / ".snakemake" / "slurm_logs").glob("**/*.log"))
+    # the jobs really went through SLURM (the plugin reports each submission)
+    submitted = re.findall(r"has been submitted with SLURM jobid (\d+)", proc.stdout + proc.stderr)
+    assert len(submitted) >= 3, proc.stdout[-3000:] + proc.stderr[-3000:]

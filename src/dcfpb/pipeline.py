@@ -13,6 +13,7 @@ from __future__ import annotations
 import ast
 import contextlib
 import csv
+import functools
 import hashlib
 import logging
 import os
@@ -58,11 +59,16 @@ def _parent_packages(name: str) -> list[str]:
 
 def _imports_of(path: Path, modname: str) -> set[str]:
     """Absolute names of the dcfpb modules imported by ``path`` (candidates; may include attributes)."""
+    return set(_imports_cached(path.name, modname, path.read_bytes()))
+
+
+@functools.lru_cache(maxsize=4096)
+def _imports_cached(filename: str, modname: str, source: bytes) -> frozenset[str]:
     try:
-        tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
+        tree = ast.parse(source.decode("utf-8"), filename=filename)
     except (SyntaxError, UnicodeDecodeError):
-        return set()
-    is_pkg = path.name == "__init__.py"
+        return frozenset()
+    is_pkg = filename == "__init__.py"
     package = modname if is_pkg else modname.rpartition(".")[0]
     found: set[str] = set()
     for node in ast.walk(tree):
@@ -84,7 +90,7 @@ def _imports_of(path: Path, modname: str) -> set[str]:
             for alias in node.names:
                 if alias.name != "*":
                     found.add(f"{base}.{alias.name}")
-    return found
+    return frozenset(found)
 
 
 def module_closure(*modules: str) -> tuple[list[Path], list[str]]:

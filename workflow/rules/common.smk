@@ -116,10 +116,7 @@ def _chapter_category(item_id):
 def _report_labels(item_id, note):
     item = THESIS_ITEMS[item_id]
     kind = "Figure" if item["kind"] == "figure" else "Table"
-    labels = {"item": f"{kind} {item['number']}", "thesis caption": item["caption"]}
-    if note:
-        labels["note"] = note
-    return labels
+    return {"item": f"{kind} {item['number']}", "thesis caption": item["caption"], "note": note or ""}
 
 
 def thesis_figure(item_id, rule, note=None, caption=None):

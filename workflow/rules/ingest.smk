@@ -75,7 +75,7 @@ rule write_availability:
             "reports/ground_motions/availability.md",
             caption="../report/availability.rst",
             category="Ground motions",
-            labels={"item": "availability", "thesis caption": "Tables 2-4, 3-1, 3-2, 3-4, 4-2..4-6"},
+            labels={"item": "availability", "thesis caption": "Tables 2-4, 3-1, 3-2, 3-4, 4-2..4-6", "note": ""},
         ),
         csv="reports/ground_motions/availability.csv",
     params:

@@ -29,7 +29,7 @@ rule write_report_index:
             "reports/index.md",
             caption="../report/index.rst",
             category="Index",
-            labels={"item": "index", "thesis caption": "every thesis figure and table"},
+            labels={"item": "index", "thesis caption": "every thesis figure and table", "note": ""},
         ),
         csv="reports/index.csv",
     params:
