@@ -156,3 +156,6 @@ def test_appendix_a_peaks_match_histories():
     tab = table_a_1(ds, recs)
     assert list(tab.GM[:2]) == ["NCC-C1", "JKB-C1"] and (tab.thesis_T_max_C == WITHHELD).all()
     assert tab.set_index("GM").loc["JKB-C1", "status"] == "missing"
+    ncc = tab.set_index("GM").loc["NCC-C1"]
+    assert ncc.thesis_strong_duration_s == 5.0  # "about 5 s" for the near-fault records
+    assert ncc.strong_duration_gap_s_simplified == pytest.approx(float(s["strong_duration_s"]) - 5.0)

@@ -146,6 +146,12 @@ def test_resolve_records_statuses(tmp_path):
         resolve_records(["KNA"], catalogues=[tmp_path / "nope.nc"])
 
 
+def test_hysteresis_model_must_be_run(pulse_record):
+    with pytest.raises(ValueError, match="hysteresis_model 'precise'"):
+        run_dependency_study([pulse_record], [250.0], BearingModel(), models=("simplified",),
+                             hysteresis_record="PULSE", hysteresis_model="precise")
+
+
 def test_no_available_record_is_an_error():
     with pytest.raises(ValueError, match="none of the requested records"):
         run_dependency_study([ThesisRecord("TSD", None, "not_in_peer", "JMA")], [250.0], BearingModel())

@@ -35,6 +35,11 @@ THESIS_TABLE_A_1 = (
     ("TC1", 0.75, 2, 50), ("IVD", 0.75, 22, 90), ("TSD", 0.75, 172, 150), ("TIM", 0.75, 145, 170),
 )
 
+# Appendix A text: the strong excitation lasts about 5 s for the near-fault records (0-10 km: NCC,
+# JKB, LPG, KNA, TC1), about 20 s for IVD (10-30 km) and happens twice for TSD and TIM (> 30 km).
+THESIS_A_STRONG_DURATION_S = {"NCC": 5.0, "JKB": 5.0, "LPG": 5.0, "KNA": 5.0, "TC1": 5.0, "IVD": 20.0}
+THESIS_A_STRONG_WINDOWS = {"TSD": 2, "TIM": 2}
+
 # Table B-1 rows (class as printed) and the 2D-vs-1D relation the Appendix B text states.
 THESIS_TABLE_B_1 = (("TSD", "LD"), ("NCC", "SD"), ("KNA", "NF"), ("RSN180", "NF"))
 THESIS_B_RELATION = {("TSD", 100): "2D > 1D", ("TSD", 400): "2D > 1D", ("NCC", 100): "2D > 1D",
@@ -260,7 +265,11 @@ def run_appendix_a(records: Sequence[ThesisRecord], base: BearingModel, pgv_mm_s
 
 
 def table_a_1(ds: xr.Dataset | None, records: Sequence[ThesisRecord]) -> pd.DataFrame:
-    """Table A-1 with the thesis columns beside ours (thesis temperatures show as withheld)."""
+    """Table A-1 with the thesis columns beside ours (thesis temperatures show as withheld).
+
+    Also the strong excitation duration the Appendix A text gives (about 5 s near fault, about
+    20 s for IVD, two bursts for TSD/TIM) beside ours and the gap (ours - thesis, s).
+    """
     by_label = {r.label: r for r in records}
     models = list(ds["model"].values) if ds is not None else []
     rows = []
@@ -272,6 +281,8 @@ def table_a_1(ds: xr.Dataset | None, records: Sequence[ThesisRecord]) -> pd.Data
         row = {"GM": f"{gm}-C1", "thesis_pgv_m_s": pgv, "thesis_distance_km": dist, "thesis_duration_s": dur,
                "thesis_T_max_C": WITHHELD if gm in known else "", "status": rec.status if rec else "not requested",
                "rsn": rec.rsn if rec and rec.rsn is not None else ""}
+        row["thesis_strong_duration_s"] = THESIS_A_STRONG_DURATION_S.get(gm, np.nan)
+        row["thesis_strong_windows"] = THESIS_A_STRONG_WINDOWS.get(gm, 1 if gm in THESIS_A_STRONG_DURATION_S else "")
         here = ds is not None and gm in ds["record"].values
         row["catalogue_distance_km"] = float(ds["distance_km"].sel(record=gm)) if here else np.nan
         row["record_duration_s"] = float(ds["record_duration_s"].sel(record=gm)) if here else np.nan
@@ -279,6 +290,7 @@ def table_a_1(ds: xr.Dataset | None, records: Sequence[ThesisRecord]) -> pd.Data
             sel = ds.sel(record=gm, model=m) if here else None
             row[f"T_max_C_{m}"] = float(sel["T_max_C"]) if here else np.nan
             row[f"strong_duration_s_{m}"] = float(sel["strong_duration_s"]) if here else np.nan
+            row[f"strong_duration_gap_s_{m}"] = row[f"strong_duration_s_{m}"] - row["thesis_strong_duration_s"]
             row[f"strong_span_s_{m}"] = float(sel["strong_span_s"]) if here else np.nan
             row[f"n_strong_windows_{m}"] = int(sel["n_windows"]) if here else ""
             row[f"D5_95_s_{m}"] = float(sel["t95_s"] - sel["t05_s"]) if here else np.nan

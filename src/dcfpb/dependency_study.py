@@ -207,6 +207,8 @@ def run_dependency_study(records: Sequence[ThesisRecord], pgv_mm_s: Sequence[flo
     kept for Figs 2-38/2-39.  Returns a Dataset with dims (record, pgv, model, variant).
     """
     present = [r for r in records if r.present]
+    if hysteresis_record is not None and hysteresis_model not in models:
+        raise ValueError(f"hysteresis_model {hysteresis_model!r}: expected one of the models run {list(models)}")
     if not present:
         raise ValueError("dependency study: none of the requested records is available "
                          f"({', '.join(f'{r.label}: {r.status}' for r in records)})")
@@ -425,8 +427,12 @@ def plot_hysteresis(ds: xr.Dataset, variant: str):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    if "hyst_ux_mm" not in ds:
-        raise ValueError("dataset has no hysteresis histories (hysteresis_record not available)")
+    if "hyst_ux_mm" not in ds:  # no candidate record available: say so instead of drawing nothing
+        fig, ax = plt.subplots(figsize=(6, 2))
+        ax.axis("off")
+        ax.text(0.5, 0.5, "no hysteresis record available\n(none of chapter2.dependency.hysteresis_records "
+                "is in the catalogues)", ha="center", va="center")
+        return fig
     pgv = ds["pgv"].values
     ncol = min(4, pgv.size)
     nrow = int(np.ceil(pgv.size / ncol))
