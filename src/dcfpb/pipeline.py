@@ -309,3 +309,28 @@ def build_index(items: list[Mapping[str, str]], registry: Mapping[str, Mapping[s
         for name, reg in sorted(extras.items()):
             lines.append(f"| {link(str(reg['path']))} | {_md(reg.get('caption') or name)} (rule `{reg.get('rule', '')}`) |")
     return "\n".join(lines) + "\n", rows
+
+
+# --------------------------------------------------------------------------- benchmarks
+def summarize_benchmarks(folder: str | os.PathLike = "benchmarks"):
+    """Per-rule and per-stage run times from ``benchmarks/<stage>/<rule>.tsv`` (Snakemake ``benchmark:``).
+
+    Returns ``(per_rule, per_stage)`` DataFrames: seconds, max RSS (MB) per rule; number of jobs,
+    summed job seconds and the longest job per stage.  Example::
+
+        python -c "from dcfpb.pipeline import summarize_benchmarks as s; print(s()[1].to_markdown())"
+    """
+    import pandas as pd
+
+    rows = []
+    for f in sorted(Path(folder).glob("*/*.tsv")):
+        df = pd.read_csv(f, sep="\t")
+        if df.empty:
+            continue
+        rows.append({"stage": f.parent.name, "rule": f.stem, "s": float(df["s"].iloc[-1]),
+                     "max_rss_MB": float(df["max_rss"].iloc[-1]) if "max_rss" in df else float("nan")})
+    per_rule = pd.DataFrame(rows, columns=["stage", "rule", "s", "max_rss_MB"])
+    per_stage = (per_rule.groupby("stage", sort=False)
+                 .agg(jobs=("rule", "size"), job_s=("s", "sum"), longest_s=("s", "max"))
+                 .reset_index()) if rows else pd.DataFrame(columns=["stage", "jobs", "job_s", "longest_s"])
+    return per_rule, per_stage

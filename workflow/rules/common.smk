@@ -19,6 +19,8 @@
 #       output: fig=thesis_figure("fig_4-11", rule="plot_spectra_1d")
 #     (or register_output(...) for a path you build yourself); rule `all` and
 #     reports/index.md pick it up from the registry, nothing else needs editing.
+#     Pass the producing rule's name positionally or keep `rule=` on the line of the call:
+#     a line that starts with `rule` is parsed as a Snakemake rule definition.
 
 import glob
 import json
