@@ -26,8 +26,28 @@ ingest:
   filters: {M_min: 6.5, pgv_c1_min_mm_s: 200.0}          # section 3.7.1
   orbit_inner_fraction: 0.2                              # eqs 3-1..3-3: inner 20 % of D_max excluded
 
-# Validation runs against the experiment tables, chapters 2-3 (issue 5).
-validation: {}
+# Validation runs against the experiment tables, chapters 2-3 (issue 5; dcfpb.validation).
+validation:
+  specimens: [phi200, phi300, phi400]        # Table 2-1 specimens run through Tables 2-2 / 2-3
+  dependency_tests: all                      # Table 2-2 tests: "all" or a list such as [T02, T05]
+  asce_tests: all                            # Table 2-3 tests, run in table order per specimen
+  models: [precise, simplified, constant]
+  T0_policy: table        # "table": listed T0 (phi200 in 2-2, phi300 in 2-3), reused for the other specimens; or degC
+  spec_m: {mu0: 0.075, mu_n: 0.043, phi_mm: 400.0}   # sections 2.4.2 / 2.4.4 / 3.3; phi of Spec. M assumed
+  spec_l: {mu0: 0.013, mu_n: 0.013, phi_mm: 400.0}   # section 3.3.2 (mu0 = mu_n); phi assumed as Spec. M
+  grid_spacing_1d_mm: 5.0                    # precise model, section 2.4.2
+  grid_spacing_2d_mm: 25.0                   # precise model, section 4.4
+  dt_store_s: 0.01                           # stored history step (analysis at model.dt_s)
+  orbit_specimens: [M, L]                    # Tables 3-1 / 3-2
+  orbits: all                                # or a list such as [M1, M2, M5]
+  orbit_inner_fraction: 0.2                  # eqs 3-1..3-3
+  field_orbit: M2                            # Figs 3-7 / 3-8
+  field_snapshots_s: [4.0, 6.0]              # two instants of the first full cycle of M2 (ramp ends at 2.43 s)
+  response:                                  # section 3.5.2, Figs 3-23 / 3-24 (Table 3-4 records, Spec. M)
+    records: [IVD, LPG, NCC, JKB, KNA, TC1, TSD, TIM]
+    pgv_mm_s: [250, 500, 750, 1000]
+    history_record: NCC
+    history_pgv_mm_s: 750
 
 # 1D -> 2D decomposition, chapter 3.5-3.7 (issue 6).
 decomposition: {}

@@ -6,6 +6,12 @@
 ingest:
   fema_sets: [nearfield_pulse]
 
+validation:
+  dependency_tests: [T01, T02, T05, T09, T11]
+  asce_tests: [T01, T02, T03]
+  orbits: [M1, M2, M4, M6, L1, L4]
+  response: {records: [NCC, TSD], pgv_mm_s: [750]}
+
 spectra:
   mu_n: [0.045, 0.09]
   Tb_s: [3, 6]

@@ -1,74 +1,226 @@
-# Stage "validation": validation runs against the experiment tables, chapters 2-3 (issue 5).
+# Stage "validation": validation runs against the experiment tables, chapters 2-3 (issue 5;
+# package dcfpb.validation, entry points in dcfpb.validation.stage).
 #
-# PLACEHOLDER: this stage registers no rule yet, so the DAG runs today; the items it will
-# regenerate show "not yet implemented (issue 5)" in reports/index.md.
+#   simulate_lab_tests     Tables 2-2 / 2-3 sine tests x specimens x {precise, simplified, constant}
+#   simulate_orbits        Tables 3-1 / 3-2 orbits (circle, ellipse, response orbits of the scaled pairs)
+#   simulate_response_models  section 3.5.2 2D response analyses (Figs 3-23 / 3-24)
+#   write_validation_tables   Tables 2-2, 2-3, 3-1, 3-2, 3-3 re-derived beside the thesis values
+#   write_validation_gaps     reports/tables/validation_gaps.csv: thesis vs model, relative gaps
+#   plot_validation_ch2 / plot_validation_ch3   the figures (model curves only)
 #
-# Conventions (the helpers live in workflow/rules/common.smk):
-#   * config: read only config["validation"] (plus "model" or other sections you need) and pass
-#     every section you read as  params: cfg=config_subset("validation", "model").  Add your keys
-#     to config/config.yaml (thesis values), config/test.yaml (tiny values; CI runs the whole
-#     DAG with it) and describe them under properties.validation in
-#     workflow/schemas/config.schema.yaml (types, ranges, defaults; set
-#     additionalProperties: false once complete).
-#   * code: params: code=code_version("dcfpb.<module>", ...) naming every dcfpb module the
-#     script calls (their dcfpb imports are followed automatically), so a library edit reruns
-#     exactly the rules that use it.  Jitted kernels live in the package, never in a script.
-#   * files: log: "logs/validation/<rule>.log", benchmark: "benchmarks/validation/<rule>.tsv",
-#     conda: ENV, netCDF under results/validation/, figures reports/figures/fig_X-Y.png,
-#     tables reports/tables/table_X-Y.csv (+ .md twin); rule names snake_case verb_noun.
-#   * thesis items: declare them where they are produced,
-#         output: fig=thesis_figure("fig_X-Y", rule="<this rule>", note="<how ours differs>")
-#     (thesis_table(...) for tables, register_output(...) for a path you build, and
-#     register_extra_output(...) for final outputs that are no thesis item); rule "all" and
-#     reports/index.md pick them up, nothing else needs editing.
-#   * scripts (workflow/scripts/validation_<what>.py) stay thin and write through provenance:
-#         from dcfpb.pipeline import script_logging
-#         from dcfpb.provenance import stamp_dataset, write_netcdf, write_table, save_figure
-#         with script_logging(snakemake) as log:          # log file + stderr, traceback on failure
-#             ds = <package function>(...)                # log.info() progress of long loops
-#             ds = stamp_dataset(ds, snakemake.rule, snakemake.params.cfg,
-#                                list(snakemake.input), action="<what was done>")
-#             write_netcdf(ds, snakemake.output[0])       # atomic
-#   * resources: give long rules threads/resources (runtime in min, mem_mb) so the SLURM
-#     profile (workflow/profiles/slurm) can schedule them; batch many runs per job.
-#
-# Example (delete the leading "# " to use):
-#
-# rule simulate_validation:
-#     input:
-#         catalogue="results/ingest/catalogue.nc",
-#     output:
-#         "results/validation/validation.nc",
-#     params:
-#         cfg=config_subset("validation", "model"),
-#         code=code_version("dcfpb.simulate"),
-#     log:
-#         "logs/validation/simulate_validation.log",
-#     benchmark:
-#         "benchmarks/validation/simulate_validation.tsv"
-#     threads: 2
-#     resources:
-#         runtime=30,
-#         mem_mb=2000,
-#     conda:
-#         ENV
-#     script:
-#         "../scripts/validation_simulate.py"
-#
-#
-# rule plot_fig_2_31:
-#     input:
-#         "results/validation/validation.nc",
-#     output:
-#         fig=thesis_figure("fig_2-31", rule="plot_fig_2_31"),
-#     params:
-#         cfg=config_subset("validation"),
-#         code=code_version("dcfpb.simulate"),
-#     log:
-#         "logs/validation/plot_fig_2_31.log",
-#     benchmark:
-#         "benchmarks/validation/plot_fig_2_31.tsv"
-#     conda:
-#         ENV
-#     script:
-#         "../scripts/validation_plot.py"
+# Records: looked up in the ingest catalogues, then in the embedded FEMA P695 set (the thesis
+# records are fixed); TSD/TIM (JMA) and records in no source are reported as unavailable.
+
+VALIDATION_DATA = "data/raw"
+VALIDATION_TABLES = [
+    f"{VALIDATION_DATA}/thesis_table_{t}.csv" for t in ("2-1", "2-2", "2-3", "3-1", "3-2", "3-4")
+]
+VALIDATION_CODE = code_version("dcfpb.validation.stage")
+_MODEL_ONLY = "model curves only; the laboratory's measured curves are not available"
+_CH2_FIGS = ("2-12", "2-13", "2-14", "2-16", "2-17", "2-20", "2-21", "2-22", "2-23", "2-24", "2-25",
+             "2-26", "2-27", "2-29", "2-30", "2-31", "2-33")
+_CH3_FIGS = ("3-2", "3-3", "3-4", "3-7", "3-8", "3-9", "3-11", "3-12", "3-13", "3-14", "3-15", "3-16",
+             "3-17", "3-18", "3-19", "3-20", "3-23", "3-24")
+_FIG_NOTES = {
+    "2-12": "model temperature (a) only; the measured thermocouple history (b) is not available",
+    "2-16": _MODEL_ONLY,
+    "2-17": "model beta at points a-g (on eq 2-6 by construction); the experimental points are not available",
+    "2-22": f"{_MODEL_ONLY} (model mu at points a-g)",
+    "2-31": _MODEL_ONLY,
+    "2-33": _MODEL_ONLY,
+    "3-2": "generated orbits: circle/ellipse with linear start-up ramps; response orbits only for "
+    "IVD, NCC, KNA (TSD and TIM are JMA/K-NET records)",
+    "3-7": "model only, t = first snapshot of validation.field_snapshots_s",
+    "3-8": "model only, t = second snapshot of validation.field_snapshots_s",
+    "3-11": _MODEL_ONLY,
+    "3-12": _MODEL_ONLY,
+    "3-13": _MODEL_ONLY,
+    "3-14": _MODEL_ONLY,
+    "3-15": f"{_MODEL_ONLY}; TSD/TIM unavailable",
+    "3-16": f"{_MODEL_ONLY}; TSD/TIM unavailable",
+    "3-17": _MODEL_ONLY,
+    "3-18": _MODEL_ONLY,
+    "3-19": "models compared with each other; the experimental force and energy values are not available",
+    "3-23": "only the Table 3-4 records in the embedded set (IVD, LPG, NCC, KNA)",
+}
+_CH2_OUTPUTS = {
+    f"fig_{n.replace('-', '_')}": thesis_figure(f"fig_{n}", rule="plot_validation_ch2", note=_FIG_NOTES.get(n))
+    for n in _CH2_FIGS
+}
+_CH3_OUTPUTS = {
+    f"fig_{n.replace('-', '_')}": thesis_figure(f"fig_{n}", rule="plot_validation_ch3", note=_FIG_NOTES.get(n))
+    for n in _CH3_FIGS
+}
+
+
+rule simulate_lab_tests:
+    input:
+        tables=VALIDATION_TABLES[:3],
+    output:
+        "results/validation/lab_tests.nc",
+    params:
+        cfg=config_subset("validation", "model"),
+        data_dir=lambda w, input: str(Path(input.tables[0]).parent),
+        code=VALIDATION_CODE,
+    log:
+        "logs/validation/simulate_lab_tests.log",
+    benchmark:
+        "benchmarks/validation/simulate_lab_tests.tsv"
+    conda:
+        ENV
+    resources:
+        runtime=20,
+        mem_mb=3000,
+    script:
+        "../scripts/validation_lab_runs.py"
+
+
+rule simulate_orbits:
+    input:
+        tables=VALIDATION_TABLES[3:5],
+        catalogues=CATALOGUES,
+    output:
+        runs="results/validation/orbits.nc",
+        field="results/validation/plate_field.nc",
+    params:
+        cfg=config_subset("validation", "model"),
+        data_dir=lambda w, input: str(Path(input.tables[0]).parent),
+        code=VALIDATION_CODE,
+    log:
+        "logs/validation/simulate_orbits.log",
+    benchmark:
+        "benchmarks/validation/simulate_orbits.tsv"
+    conda:
+        ENV
+    resources:
+        runtime=20,
+        mem_mb=3000,
+    script:
+        "../scripts/validation_orbit_runs.py"
+
+
+rule simulate_response_models:
+    input:
+        table=VALIDATION_TABLES[5],
+        catalogues=CATALOGUES,
+    output:
+        "results/validation/response_models.nc",
+    params:
+        cfg=config_subset("validation", "model"),
+        data_dir=lambda w, input: str(Path(input.table).parent),
+        code=VALIDATION_CODE,
+    log:
+        "logs/validation/simulate_response_models.log",
+    benchmark:
+        "benchmarks/validation/simulate_response_models.tsv"
+    conda:
+        ENV
+    resources:
+        runtime=30,
+        mem_mb=3000,
+    script:
+        "../scripts/validation_response_runs.py"
+
+
+rule write_validation_tables:
+    input:
+        tables=VALIDATION_TABLES[:5],
+        orbits="results/validation/orbits.nc",
+    output:
+        table_2_2=thesis_table("table_2-2", rule="write_validation_tables"),
+        table_2_3=thesis_table("table_2-3", rule="write_validation_tables"),
+        table_3_1=thesis_table("table_3-1", rule="write_validation_tables"),
+        table_3_2=thesis_table("table_3-2", rule="write_validation_tables"),
+        table_3_3=thesis_table("table_3-3", rule="write_validation_tables"),
+    params:
+        cfg=config_subset("validation", "model"),
+        data_dir=lambda w, input: str(Path(input.tables[0]).parent),
+        code=VALIDATION_CODE,
+    log:
+        "logs/validation/write_validation_tables.log",
+    benchmark:
+        "benchmarks/validation/write_validation_tables.tsv"
+    conda:
+        ENV
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    script:
+        "../scripts/validation_tables.py"
+
+
+rule write_validation_gaps:
+    input:
+        values=f"{VALIDATION_DATA}/thesis_validation_values.csv",
+        tables=VALIDATION_TABLES[:3],
+        lab="results/validation/lab_tests.nc",
+        orbits="results/validation/orbits.nc",
+        response="results/validation/response_models.nc",
+    output:
+        csv=register_extra_output(
+            "validation_gaps",
+            "reports/tables/validation_gaps.csv",
+            "write_validation_gaps",
+            caption="Validation gaps, chapters 2-3: thesis values vs the precise / simplified / constant models "
+            "(relative gap, experiment or analysis)",
+        ),
+        md="reports/tables/validation_gaps.md",
+    params:
+        cfg=config_subset("validation", "model"),
+        data_dir=lambda w, input: str(Path(input.tables[0]).parent),
+        code=code_version("dcfpb.validation.gaps", "dcfpb.validation.stage"),
+    log:
+        "logs/validation/write_validation_gaps.log",
+    benchmark:
+        "benchmarks/validation/write_validation_gaps.tsv"
+    conda:
+        ENV
+    resources:
+        runtime=5,
+        mem_mb=2000,
+    script:
+        "../scripts/validation_gaps.py"
+
+
+rule plot_validation_ch2:
+    input:
+        lab="results/validation/lab_tests.nc",
+    output:
+        **_CH2_OUTPUTS,
+    params:
+        cfg=config_subset("validation"),
+        code=code_version("dcfpb.validation.figures"),
+    log:
+        "logs/validation/plot_validation_ch2.log",
+    benchmark:
+        "benchmarks/validation/plot_validation_ch2.tsv"
+    conda:
+        ENV
+    resources:
+        runtime=10,
+        mem_mb=2000,
+    script:
+        "../scripts/validation_plot_ch2.py"
+
+
+rule plot_validation_ch3:
+    input:
+        orbits="results/validation/orbits.nc",
+        field="results/validation/plate_field.nc",
+        response="results/validation/response_models.nc",
+    output:
+        **_CH3_OUTPUTS,
+    params:
+        cfg=config_subset("validation"),
+        code=code_version("dcfpb.validation.figures"),
+    log:
+        "logs/validation/plot_validation_ch3.log",
+    benchmark:
+        "benchmarks/validation/plot_validation_ch3.tsv"
+    conda:
+        ENV
+    resources:
+        runtime=10,
+        mem_mb=2000,
+    script:
+        "../scripts/validation_plot_ch3.py"

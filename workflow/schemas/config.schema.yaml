@@ -25,6 +25,15 @@ $defs:
   stage:
     type: object
     additionalProperties: true
+  validation_spec:
+    description: friction of a chapter-3 specimen (mu0 for precise/simplified, mu_n for constant) and its slider (mm)
+    type: object
+    additionalProperties: false
+    required: [mu0, mu_n, phi_mm]
+    properties:
+      mu0: {$ref: "#/$defs/positive"}
+      mu_n: {$ref: "#/$defs/positive"}
+      phi_mm: {$ref: "#/$defs/positive"}
 
 properties:
   model:
@@ -62,7 +71,81 @@ properties:
           pgv_c1_min_mm_s: {$ref: "#/$defs/nonneg"}
       orbit_inner_fraction: {type: number, minimum: 0, exclusiveMaximum: 1}
 
-  validation: {$ref: "#/$defs/stage", description: Validation against the experiment tables (issue 5).}
+  validation:
+    description: Validation against the experiment tables (issue 5, dcfpb.validation).
+    type: object
+    additionalProperties: false
+    properties:
+      specimens:
+        type: array
+        items: {type: string, enum: [phi200, phi300, phi400]}
+        minItems: 1
+        uniqueItems: true
+        default: [phi200, phi300, phi400]
+      dependency_tests:
+        description: Table 2-2 test names, or "all"
+        oneOf:
+          - {type: string, enum: [all]}
+          - {type: array, items: {type: string, pattern: "^T[0-9]{2}$"}, minItems: 1, uniqueItems: true}
+        default: all
+      asce_tests:
+        description: Table 2-3 test names, or "all"
+        oneOf:
+          - {type: string, enum: [all]}
+          - {type: array, items: {type: string, pattern: "^T[0-9]{2}[a-c]?$"}, minItems: 1, uniqueItems: true}
+        default: all
+      models:
+        type: array
+        items: {type: string, enum: [precise, simplified, constant]}
+        minItems: 1
+        uniqueItems: true
+        default: [precise, simplified, constant]
+      T0_policy:
+        description: '"table" (listed T0, reused for unlisted specimens) or an initial temperature in degC'
+        oneOf:
+          - {type: string, enum: [table]}
+          - {type: number}
+        default: table
+      spec_m: {$ref: "#/$defs/validation_spec"}
+      spec_l: {$ref: "#/$defs/validation_spec"}
+      grid_spacing_1d_mm: {$ref: "#/$defs/positive", default: 5.0, description: precise model 1D monitor spacing (mm)}
+      grid_spacing_2d_mm: {$ref: "#/$defs/positive", default: 25.0, description: precise model 2D monitor spacing (mm)}
+      dt_store_s: {$ref: "#/$defs/positive", default: 0.01, description: stored history step (s)}
+      orbit_specimens:
+        type: array
+        items: {type: string, enum: [M, L]}
+        uniqueItems: true
+        default: [M, L]
+      orbits:
+        description: Table 3-1/3-2 input numbers (M1..M7, L1..L7), or "all"
+        oneOf:
+          - {type: string, enum: [all]}
+          - {type: array, items: {type: string, pattern: "^[ML][1-7]$"}, minItems: 1, uniqueItems: true}
+        default: all
+      orbit_inner_fraction: {type: number, minimum: 0, exclusiveMaximum: 1, default: 0.2}
+      field_orbit: {type: string, pattern: "^[ML][1-7]$", default: M2}
+      field_snapshots_s:
+        type: array
+        items: {$ref: "#/$defs/positive"}
+        default: [4.0, 6.0]
+      response:
+        type: object
+        additionalProperties: false
+        required: [records, pgv_mm_s]
+        properties:
+          records:
+            type: array
+            items: {type: string, enum: [IVD, LPG, NCC, JKB, KNA, TC1, TSD, TIM]}
+            minItems: 1
+            uniqueItems: true
+          pgv_mm_s:
+            type: array
+            items: {$ref: "#/$defs/positive"}
+            minItems: 1
+            uniqueItems: true
+          history_record: {type: string, default: NCC}
+          history_pgv_mm_s: {$ref: "#/$defs/positive", default: 750}
+    required: [spec_m, spec_l, response]
   decomposition: {$ref: "#/$defs/stage", description: "1D -> 2D decomposition (issue 6)."}
 
   spectra:

@@ -115,24 +115,41 @@ def protocol_table(table: str, data_dir=None, dt_s: float = 0.0025) -> pd.DataFr
 
 
 # --------------------------------------------------------------------------- 2D orbits
-def _record_for(inp, catalogue_nc):
+def find_record(rsn: int, catalogues=()):
+    """(Record, where) from the first ingest catalogue holding ``rsn``, else the embedded FEMA P695 set.
+
+    The thesis records of Tables 3-1/3-4 are fixed, so a catalogue built with a
+    smaller ingest selection (e.g. the test configuration) falls back to the
+    embedded set; (None, reason) when no source has the record.
+    """
+    for nc in [*catalogues, None]:
+        try:
+            return load_record(int(rsn), None if nc is None else str(nc)), (str(nc) if nc else "embedded FEMA P695 set")
+        except ValueError as exc:
+            reason = str(exc)
+    return None, reason
+
+
+def _record_for(inp, catalogues):
     if inp.rsn is None:
-        return None, "not a PEER record (K-NET/JMA data): not in the embedded set"
-    try:
-        return load_record(inp.rsn, catalogue_nc), ""
-    except ValueError as exc:
-        return None, str(exc)
+        return None, "not a PEER record (K-NET/JMA data): not available"
+    rec, where = find_record(inp.rsn, catalogues)
+    return (rec, "") if rec is not None else (None, where)
 
 
-def orbit_inputs(cfg, data_dir=None, catalogue_nc=None, log=LOG):
+def orbit_inputs(cfg, data_dir=None, catalogues=(), log=LOG):
     """Every selected orbit of Tables 3-1/3-2: list of dicts with x, y (mm) or the reason it is unavailable."""
     v = _v(cfg)
     dt = dt_of(cfg)
     out = []
-    for spec in v.get("orbit_specimens", ["M", "L"]):
+    specs = v.get("orbit_specimens", ["M", "L"])
+    every = [i for spec in specs for i in load_orbit_inputs(spec, data_dir)]
+    for spec in specs:
         fr = friction_of(cfg, spec)
         phi = float(v[f"spec_{spec.lower()}"]["phi_mm"])
-        for inp in _select(load_orbit_inputs(spec, data_dir), v.get("orbits"), lambda i: i.num, "orbits"):
+        for inp in _select(every, v.get("orbits"), lambda i: i.num, "orbits"):
+            if inp.spec != spec:
+                continue
             row = {"num": inp.num, "spec": spec, "abv": inp.abv, "kind": inp.kind, "C_thesis": inp.orbit_C,
                    "pgv_c1_mm_s": inp.pgv_c1_mm_s, "pgv_c2_mm_s": inp.pgv_c2_mm_s, "duration_s": inp.duration_s,
                    "scale_factor": inp.scale_factor, "rsn": -1 if inp.rsn is None else inp.rsn,
@@ -142,7 +159,7 @@ def orbit_inputs(cfg, data_dir=None, catalogue_nc=None, log=LOG):
                 _, x, y = artificial_orbit(inp.a_mm, inp.b_mm, inp.pgv_c1_mm_s, inp.duration_s, dt)
                 row["startup"] = f"{n} full cycles at w = {w:.4f} rad/s, linear ramps of {ramp:.3f} s at both ends"
             else:
-                rec, why = _record_for(inp, catalogue_nc)
+                rec, why = _record_for(inp, catalogues)
                 if rec is None:
                     row.update(available=0, reason=why)
                     out.append(row)
@@ -162,12 +179,12 @@ def orbit_inputs(cfg, data_dir=None, catalogue_nc=None, log=LOG):
     return out
 
 
-def orbit_runs(cfg, data_dir=None, catalogue_nc=None, log=LOG) -> tuple[xr.Dataset, xr.Dataset]:
+def orbit_runs(cfg, data_dir=None, catalogues=(), log=LOG) -> tuple[xr.Dataset, xr.Dataset]:
     """(runs of every available orbit x model, plate temperature field snapshots of orbit M2 [Figs 3-7/3-8])."""
     v = _v(cfg)
     dt = dt_of(cfg)
     stride = stride_for(dt, float(v.get("dt_store_s", 0.01)))
-    inputs = orbit_inputs(cfg, data_dir, catalogue_nc, log)
+    inputs = orbit_inputs(cfg, data_dir, catalogues, log)
     runs, hists, fields = [], [], []
     snap_num = v.get("field_orbit", "M2")
     snaps = v.get("field_snapshots_s", [])
@@ -178,7 +195,7 @@ def orbit_runs(cfg, data_dir=None, catalogue_nc=None, log=LOG) -> tuple[xr.Datas
         fr = friction_of(cfg, spec)
         phi = float(v[f"spec_{spec.lower()}"]["phi_mm"])
         for kind in v.get("models", MODEL_KINDS):
-            model = lab_bearing(kind, phi, fr, float(cfg["model"]["pressure_mpa"]), float(v.get("orbit_T0_c", 20.0)),
+            model = lab_bearing(kind, phi, fr, float(cfg["model"]["pressure_mpa"]), float(cfg["model"]["T0_c"]),
                                 float(cfg["model"]["Rs_mm"]), v.get("grid_spacing_2d_mm"))
             want = snaps if (row["num"] == snap_num and kind in ("precise", "simplified") and snaps) else None
             ds, summ = run_orbit(row["x"], row["y"], dt, model, snapshot_times_s=want)
@@ -214,7 +231,7 @@ def orbit_runs(cfg, data_dir=None, catalogue_nc=None, log=LOG) -> tuple[xr.Datas
 
 
 # --------------------------------------------------------------------------- section 3.5.2
-def response_runs(cfg, data_dir=None, catalogue_nc=None, log=LOG) -> xr.Dataset:
+def response_runs(cfg, data_dir=None, catalogues=(), log=LOG) -> xr.Dataset:
     """2D response analyses of section 3.5.2 (Figs 3-23/3-24): Table 3-4 records x PGV-C1 x model, Spec. M."""
     v = _v(cfg)
     r = v["response"]
@@ -232,10 +249,9 @@ def response_runs(cfg, data_dir=None, catalogue_nc=None, log=LOG) -> xr.Dataset:
         rsn = table[abv]["rsn_guess"].strip()
         rec = None
         if rsn and table[abv]["peer_record"] == "yes":
-            try:
-                rec = load_record(int(rsn), catalogue_nc)
-            except ValueError as exc:
-                unavailable.append(f"{abv} (RSN {rsn}): {exc}")
+            rec, where = find_record(int(rsn), catalogues)
+            if rec is None:
+                unavailable.append(f"{abv} (RSN {rsn}): not in the ingest catalogues nor the embedded set")
         else:
             unavailable.append(f"{abv}: not a PEER record (K-NET/JMA data)")
         if rec is None:
@@ -259,3 +275,44 @@ def response_runs(cfg, data_dir=None, catalogue_nc=None, log=LOG) -> xr.Dataset:
     ds.attrs.update(title="Section 3.5.2 response analyses (Figs 3-23/3-24), Spec. M", unavailable="; ".join(unavailable),
                     phi_mm=phi, mu0=fr.mu0, mu_n=fr.mu_n, dt_analysis_s=dt)
     return ds
+
+
+# --------------------------------------------------------------------------- tables 3-1 / 3-2 / 3-3
+def orbit_table(orbits: xr.Dataset, spec: str) -> pd.DataFrame:
+    """Table 3-1 (spec M) / 3-2 (spec L): thesis inputs beside the generated orbits (C, PGVs, availability)."""
+    rows = []
+    for k in range(orbits.sizes["orbit"]):
+        if str(orbits["input_spec"].values[k]) != spec:
+            continue
+
+        def get(name, default=math.nan):
+            return orbits[f"input_{name}"].values[k] if f"input_{name}" in orbits else default
+
+        rows.append({
+            "num": str(get("num")), "abv": str(get("abv")), "kind": str(get("kind")),
+            "scale_factor": float(get("scale_factor")), "duration_s": float(get("duration_s")),
+            "pgv_c1_thesis_mm_s": float(get("pgv_c1_mm_s")), "pgv_c2_thesis_mm_s": float(get("pgv_c2_mm_s")),
+            "pgv_c1_scaled_record_mm_s": float(get("pgv_c1_record_scaled_mm_s")),
+            "pgv_c2_scaled_record_mm_s": float(get("pgv_c2_record_scaled_mm_s")),
+            "peak_vx_orbit_mm_s": float(get("pgv_c1_model_mm_s")), "peak_vy_orbit_mm_s": float(get("pgv_c2_model_mm_s")),
+            "d_max_orbit_mm": float(get("d_max_orbit_mm")),
+            "C_thesis": float(get("C_thesis")), "C_model": float(get("C_model")),
+            "available": int(get("available")), "orbit_generation": str(get("startup")), "reason": str(get("reason")),
+        })
+    return pd.DataFrame(rows)
+
+
+def shape_factor_table(r_mm: float = 400.0, a_mm: float = 400.0, b_mm: float = 133.0, n: int = 4000) -> pd.DataFrame:
+    """Table 3-3: C of a sampled circle, ellipse and line (eqs 3-1..3-3) beside the closed forms."""
+    th = np.linspace(0.0, 2.0 * np.pi, n + 1)
+    h = ((a_mm - b_mm) / (a_mm + b_mm)) ** 2
+    perimeter = math.pi * (a_mm + b_mm) * (1 + 3 * h / (10 + math.sqrt(4 - 3 * h)))  # Ramanujan
+    line = np.linspace(-r_mm, r_mm, n)
+    cases = [
+        ("circular", f"r = {r_mm:g} mm", r_mm * np.cos(th), r_mm * np.sin(th), 1.0, "C = r / r = 1"),
+        ("ellipse", f"a x b = {a_mm:g} x {b_mm:g} mm", a_mm * np.cos(th), b_mm * np.sin(th),
+         2 * math.pi * b_mm / perimeter, "C = 2 pi b / perimeter (thesis: 1 > C > 0)"),
+        ("linear", f"length {2 * r_mm:g} mm through the origin", line, 0.0 * line, 0.0, "A = 0, C = 0"),
+    ]
+    return pd.DataFrame([{"orbit": name, "geometry": geom, "C_closed_form": c, "C_computed": orbit_C(x, y),
+                          "thesis": note} for name, geom, x, y, c, note in cases])
