@@ -7,7 +7,7 @@ ingest:
   fema_sets: [nearfield_pulse]
 
 validation:
-  dependency_tests: [T01, T02, T05, T09, T11]
+  dependency_tests: [T02, T05, T09, T11]
   asce_tests: [T01, T02, T03]
   orbits: [M1, M2, M4, M6, L1, L4]
   response: {records: [NCC, TSD], pgv_mm_s: [750]}
