@@ -75,3 +75,11 @@ def test_response_orbit_with_constant_mu():
     assert vx > 0 and vy == 0
     with pytest.raises(ValueError):
         response_orbit(pulse, pulse, 0.01, 0.0, m)
+
+
+def test_table_3_3_closed_forms():
+    from dcfpb.validation.stage import shape_factor_table
+
+    df = shape_factor_table()
+    assert list(df["orbit"]) == ["circular", "ellipse", "linear"]
+    assert df["C_computed"].to_numpy() == pytest.approx(df["C_closed_form"].to_numpy(), abs=1e-4)
