@@ -14,7 +14,8 @@ import argparse
 import sys
 
 from dcfpb.peer import opensees_status
-from dcfpb.peer.report import load_average, run_study, study_meta, unavailable_report, write_reports
+from dcfpb.peer.report import (add_kinematics_contrast, load_average, load_study, run_study, study_meta,
+                               unavailable_report, write_reports)
 
 
 def main(argv=None) -> int:
@@ -27,7 +28,16 @@ def main(argv=None) -> int:
     p.add_argument("--no-explain", action="store_true", help="skip the switch-by-switch explanation")
     p.add_argument("--out-dir", default="reports/peer")
     p.add_argument("--allow-missing", action="store_true", help="without openseespy write a 'not run' report")
+    p.add_argument("--report-only", action="store_true",
+                   help="rewrite opensees.md from the tables already in --out-dir (no OpenSees run)")
     a = p.parse_args(argv)
+    if a.report_only:
+        main_df, expl, meta = load_study(a.out_dir)
+        if "d_dcfpb_double_mm" not in main_df:
+            main_df = add_kinematics_contrast(main_df)
+        for path in write_reports(main_df, expl, meta, a.out_dir, config=meta.get("config")):
+            print(f"wrote {path}", file=sys.stderr)
+        return 0
     if a.repeats < 1 or any(x <= 0 for x in a.lengths):
         p.error("--repeats must be >= 1 and --lengths positive")
     ok, reason = opensees_status()
@@ -41,6 +51,7 @@ def main(argv=None) -> int:
     main_df, expl = run_study(a.records, a.dims, a.lengths, a.repeats, not a.no_noheat, not a.no_explain)
     meta = study_meta(a.repeats, load0, "python bench/bench_opensees.py " + " ".join(argv or sys.argv[1:]))
     cfg = dict(records=a.records, dims=a.dims, lengths_s=a.lengths, repeats=a.repeats)
+    meta["config"] = cfg
     for path in write_reports(main_df, expl, meta, a.out_dir, config=cfg):
         print(f"wrote {path}", file=sys.stderr)
     print(f"speedup (OpenSees / dcfpb wall time): median x{main_df.speedup.median():.0f}, "

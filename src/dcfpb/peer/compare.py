@@ -237,3 +237,16 @@ def pendulum_bound(d_mm: float, model: BearingModel) -> float:
         return float("nan")
     extra = d_mm / math.sqrt(r * r - d_mm * d_mm) - d_mm / r
     return extra / (d_mm / r + model.mu0)
+
+
+def kinematics_contrast(ex: Excitation, model: BearingModel | None = None) -> dict:
+    """dcfpb with DCFP kinematics of the same stiffness (two plates of Rs/2): why the comparison uses 'single'.
+
+    A DCFP bearing with plates of radius Rs/2 has the pendulum stiffness N/Rs of the single
+    surface, but its slider sits at d/2 on each plate and slides at v/2, so each plate is
+    heated at half the flux along half the path.
+    """
+    model = model or comparison_model()
+    dcfp = model.replace(kinematics="double", Rs_mm=model.Rs_mm / 2.0)
+    ds = simulate_sdof(ex.ag_x_g, ex.ag_y_g, ex.dt_s, dcfp, ex.dt_s)
+    return dict(d_dcfpb_double_mm=ds.attrs["d_max_mm"], T_dcfpb_double_C=ds.attrs["T_max_C"])

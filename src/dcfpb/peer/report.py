@@ -24,7 +24,8 @@ MAIN_COLUMNS = ["record", "dims", "length_s", "d_dcfpb_mm", "d_opensees_mm", "d_
 
 EXTRA_COLUMNS = ["T_rise_rel_err", "u_nrmse", "t_opensees_noheat_s", "heat_share_opensees", "d_all_switches_mm",
                  "d_gap_all_switches", "T_gap_all_switches", "F_nrmse_all_switches", "dcfpb_dt_error",
-                 "pendulum_force_excess", "record_s", "padded_s", "cut_s", "n_steps", "opensees_retried_steps"]
+                 "pendulum_force_excess", "d_dcfpb_double_mm", "T_dcfpb_double_C", "record_s", "padded_s", "cut_s",
+                 "n_steps", "opensees_retried_steps"]
 
 THRESHOLD = 0.02
 """Differences above this (2 %) are explained in the report."""
@@ -52,6 +53,7 @@ def run_study(records=(1063, 1503), dims=(1, 2), lengths_s=(20.0, 80.0, 180.0), 
                     row["heat_share_opensees"] = 1.0 - row["t_opensees_noheat_s"] / row["t_opensees_s"]
                 row["pendulum_force_excess"] = compare.pendulum_bound(row["d_opensees_mm"], model)
                 row["dcfpb_dt_error"] = compare.timestep_check(ex, model)["d_change"]
+                row.update(compare.kinematics_contrast(ex, model))
                 if explain:
                     _log(f"[peer] RSN {rsn} {nd}D {length:g} s: switching FPBearingPTV features on in dcfpb")
                     rows = compare.explain_case(ex, os_, model)
@@ -238,6 +240,19 @@ def markdown_report(main: pd.DataFrame, expl: pd.DataFrame, meta: dict) -> str:
                                                               "F_nrmse_all_switches", "pendulum_force_excess",
                                                               "dcfpb_dt_error") if c in main]
     lines += [_table(main, res_cols), ""]
+    if "d_dcfpb_double_mm" in main:
+        lines += [
+            "### Kinematics",
+            "",
+            "FPBearingPTV is a single concave surface, so dcfpb runs with `kinematics='single'` (slider at d, "
+            "sliding at v). The same stiffness as a DCFP bearing (two plates of 2250 mm, dcfpb's default "
+            "kinematics) heats each plate at half the flux along half the path: the comparison would then "
+            "mix kinematics into every gap.",
+            "",
+            _table(main, ["record", "dims", "length_s", "d_dcfpb_mm", "d_dcfpb_double_mm", "d_opensees_mm",
+                          "T_dcfpb_C", "T_dcfpb_double_C", "T_opensees_C"]),
+            "",
+        ]
     lines += ["## Notes", ""]
     still = main[main.d_opensees_mm < 1.0]
     if len(still):
@@ -280,20 +295,49 @@ def load_average() -> str:
 
 def write_reports(main: pd.DataFrame, expl: pd.DataFrame, meta: dict, out_dir: str | os.PathLike,
                   rule: str = "bench_opensees", config: dict | None = None) -> list[Path]:
-    """reports/peer/opensees.csv, opensees_explain.csv and opensees.md (atomic, with provenance sidecars)."""
+    """reports/peer/opensees.csv, opensees_explain.csv, opensees_meta.json and opensees.md (atomic, with sidecars)."""
     from ..provenance import write_table, write_text
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     cfg = config or {}
-    paths = [out / "opensees.csv", out / "opensees_explain.csv", out / "opensees.md"]
+    import json
+
+    paths = [out / "opensees.csv", out / "opensees_explain.csv", out / "opensees_meta.json", out / "opensees.md"]
     write_table(main, paths[0], rule, cfg, None, markdown=False)
     if not expl.empty:
         write_table(expl, paths[1], rule, cfg, None, markdown=False)
     else:
         paths.pop(1)
+    write_text(json.dumps(meta, indent=1, sort_keys=True) + "\n", out / "opensees_meta.json", rule, cfg, None)
     write_text(markdown_report(main, expl, meta), paths[-1], rule, cfg, None)
     return paths
+
+
+def add_kinematics_contrast(main: pd.DataFrame, catalogue_nc=None) -> pd.DataFrame:
+    """Main table with the DCFP-kinematics columns filled in (dcfpb runs only, seconds)."""
+    model = compare.comparison_model()
+    rows = []
+    for r in main.itertuples(index=False):
+        ex = compare.excitation(int(r.record), int(r.dims), float(r.length_s), catalogue_nc=catalogue_nc)
+        rows.append(compare.kinematics_contrast(ex, model))
+    out = main.copy()
+    for key in ("d_dcfpb_double_mm", "T_dcfpb_double_C"):
+        out[key] = [row[key] for row in rows]
+    cols = MAIN_COLUMNS + [c for c in EXTRA_COLUMNS if c in out.columns]
+    return out[cols + [c for c in out.columns if c not in cols]]
+
+
+def load_study(out_dir: str | os.PathLike) -> tuple[pd.DataFrame, pd.DataFrame, dict]:
+    """(main, explanation, meta) as written by ``write_reports``, to regenerate the report text."""
+    import json
+
+    out = Path(out_dir)
+    main = pd.read_csv(out / "opensees.csv")
+    expl_path = out / "opensees_explain.csv"
+    expl = pd.read_csv(expl_path) if expl_path.is_file() else pd.DataFrame()
+    meta = json.loads((out / "opensees_meta.json").read_text())
+    return main, expl, meta
 
 
 def unavailable_report(reason: str, out_dir: str | os.PathLike, rule: str = "bench_opensees",
