@@ -1,0 +1,93 @@
+"""The mu_n x Tb grid of the chapter-4 spectra and its displacement limits (section 4.3).
+
+* mu_n: nominal friction coefficient (eq 4-1), 0.015..0.12 step 0.015 (Table 4-7 range);
+* Tb: isolation period 3..9 s, Rs from eq 4-2 (Table 4-8);
+* limits on the design displacement Dd (= the mean d_1D of a class here):
+  mu_n < Dd / (2 Rs) < 15 % (residual displacement [4-10] / vertical displacement [4-12]).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..model import radius_from_period
+
+THESIS_G_MM_S2 = 9800.0
+"""g the thesis used for Table 4-8 (Rs = 1117 mm at Tb = 3 s); the library uses 9806.65 mm/s^2."""
+
+MU_N_DEFAULT = tuple(round(0.015 * k, 3) for k in range(1, 9))
+TB_DEFAULT_S = (3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0)
+VERTICAL_LIMIT_RATIO = 0.15
+CLASSES_DEFAULT = ("NF65", "NF70", "NF75", "SD", "LD")
+MODELS = ("simplified", "precise")
+
+
+def radius_from_period_thesis(tb_s: float) -> float:
+    """Rs (mm) by eq 4-2 with the thesis's g = 9800 mm/s^2 (Table 4-8 as printed)."""
+    return THESIS_G_MM_S2 * (tb_s / (2.0 * math.pi)) ** 2 / 2.0
+
+
+def displacement_limits_mm(mu_n, rs_mm, vertical_ratio: float = VERTICAL_LIMIT_RATIO):
+    """(lower, upper) limits of the design displacement Dd in mm: mu_n 2 Rs and 0.15 2 Rs (section 4.3)."""
+    two_rs = 2.0 * np.asarray(rs_mm, dtype=float)
+    return np.asarray(mu_n, dtype=float) * two_rs, vertical_ratio * two_rs
+
+
+def within_limits(d_mm, mu_n, rs_mm, vertical_ratio: float = VERTICAL_LIMIT_RATIO):
+    """True where mu_n < d / (2 Rs) < vertical_ratio (strict, section 4.3); NaN d is never admissible."""
+    lo, hi = displacement_limits_mm(mu_n, rs_mm, vertical_ratio)
+    d = np.asarray(d_mm, dtype=float)
+    with np.errstate(invalid="ignore"):
+        return (d > lo) & (d < hi)
+
+
+@dataclass(frozen=True)
+class SpectraGrid:
+    """Bearings of the spectra: every (mu_n, Tb) pair at one slider size and pressure.
+
+    phi_mm: slider diameter (100 mm, section 4.3); pressure_mpa: 60 MPa;
+    grid_spacing_1d_mm / _2d_mm: precise-model monitor spacing (10 / 25 mm, section 4.4).
+    """
+
+    mu_n: tuple = MU_N_DEFAULT
+    Tb_s: tuple = TB_DEFAULT_S
+    phi_mm: float = 100.0
+    pressure_mpa: float = 60.0
+    T0_c: float = 20.0
+    dt_s: float = 0.0025
+    grid_spacing_1d_mm: float = 10.0
+    grid_spacing_2d_mm: float = 25.0
+    grid_extent_mm: float = 1500.0
+    vertical_ratio: float = VERTICAL_LIMIT_RATIO
+    models: tuple = ("simplified",)
+
+    def __post_init__(self):
+        for name in ("mu_n", "Tb_s"):
+            vals = tuple(float(v) for v in getattr(self, name))
+            if not vals:
+                raise ValueError(f"SpectraGrid.{name}: expected at least one value")
+            if any(not (math.isfinite(v) and v > 0) for v in vals):
+                raise ValueError(f"SpectraGrid.{name}={vals}: expected positive values")
+            if len(set(vals)) != len(vals):
+                raise ValueError(f"SpectraGrid.{name}={vals}: values must be unique")
+            object.__setattr__(self, name, tuple(sorted(vals)))
+        bad = [m for m in self.models if m not in MODELS]
+        if bad or not self.models:
+            raise ValueError(f"SpectraGrid.models={self.models}: expected a non-empty subset of {MODELS}")
+        for name in ("phi_mm", "pressure_mpa", "dt_s", "grid_spacing_1d_mm", "grid_spacing_2d_mm", "grid_extent_mm"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"SpectraGrid.{name}={getattr(self, name)!r}: expected a positive value")
+        if not 0 < self.vertical_ratio < 1:
+            raise ValueError(f"SpectraGrid.vertical_ratio={self.vertical_ratio!r}: expected a fraction in (0, 1)")
+
+    @property
+    def Rs_mm(self) -> np.ndarray:
+        """Plate radius per Tb, eq 4-2 (library g)."""
+        return np.array([radius_from_period(t) for t in self.Tb_s])
+
+    def limits_mm(self) -> tuple[np.ndarray, np.ndarray]:
+        """(lower, upper) displacement limits, shape (n_mu, n_Tb) and (n_Tb,)."""
+        lo, hi = displacement_limits_mm(np.asarray(self.mu_n)[:, None], self.Rs_mm[None, :], self.vertical_ratio)
+        return lo, hi[0]

@@ -1,0 +1,126 @@
+"""Response histories of single records (Figs 4-8, 4-9, 4-10) and the mu_n definition (Fig 4-2).
+
+Figs 4-9 / 4-10: 1D (C1) displacement histories of an NF65 pulse record under
+several mu_n at one Tb, or several Tb at one mu_n (section 4.5).  Fig 4-2:
+the T05 protocol history of mu with the points e, f of eq 4-1.
+"""
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import xarray as xr  # noqa: E402
+
+from ..calibration import T05_AMPLITUDE_MM, T05_CYCLES, T05_VELOCITY_MM_S  # noqa: E402
+from ..ground_motions.intensity import displacement_mm  # noqa: E402
+from ..protocols import period_for_velocity, sine_protocol, zero_points  # noqa: E402
+from ..simulate import simulate_orbit, simulate_sdof  # noqa: E402
+from .cube import bearing  # noqa: E402
+from .friction_table import calibration_base  # noqa: E402
+from .grid import SpectraGrid  # noqa: E402
+
+
+def first_present(wanted, available) -> int | None:
+    """First RSN of ``wanted`` that is in ``available`` (None if none is)."""
+    avail = {int(a) for a in available}
+    return next((int(w) for w in wanted if int(w) in avail), None)
+
+
+def displacement_histories(record, grid: SpectraGrid, mu0: xr.Dataset, cells, model: str = "simplified") -> xr.Dataset:
+    """d(t) (mm) under C1 for each (mu_n, Tb) cell, plus the ground displacement of C1 (eq 2-22 runs).
+
+    cells: sequence of (mu_n, Tb_s) taken from the grid; mu0: ``mu0_table`` output.
+    """
+    tb_list = list(grid.Tb_s)
+    runs = []
+    for mu_n, tb in cells:
+        m0 = float(mu0["mu0"].sel(model=model).sel(mu_n=mu_n, method="nearest"))
+        b = bearing(grid, model, m0, tb_list.index(float(tb)))
+        ds = simulate_sdof(record.acc_c1_g, None, record.dt_s, b, grid.dt_s)
+        runs.append(ds["ux"].values)
+    n = min(r.size for r in runs)
+    t = np.arange(n) * grid.dt_s
+    ug = displacement_mm(record.acc_c1_g, record.dt_s)
+    out = xr.Dataset(
+        {"d_mm": (("run", "time"), np.stack([r[:n] for r in runs]), {"units": "mm", "long_name": "bearing displacement (C1)"}),
+         "ground_disp_mm": ("time_ground", ug, {"units": "mm", "long_name": "ground displacement of C1 (trapezoidal, no baseline)"})},
+        coords={"time": ("time", t, {"units": "s"}),
+                "time_ground": ("time_ground", np.arange(ug.size) * record.dt_s, {"units": "s"}),
+                "mu_n": ("run", [float(c[0]) for c in cells]), "Tb_s": ("run", [float(c[1]) for c in cells])},
+        attrs={"rsn": int(record.rsn), "model": model, "component": "C1", "scaling": "none"},
+    )
+    return out
+
+
+def plot_ground_displacement(h: xr.Dataset):
+    """Fig 4-8: ground displacement history of the record's C1."""
+    fig, ax = plt.subplots(figsize=(8, 3.2))
+    ax.plot(h["time_ground"], h["ground_disp_mm"], "k-", lw=1)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("ground displacement (mm)")
+    ax.grid(alpha=0.3)
+    ax.set_title(f"Ground displacement history of RSN {h.attrs['rsn']} (C1, unscaled)", fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def plot_displacement_histories(h: xr.Dataset, vary: str):
+    """Figs 4-9 (vary='mu_n') / 4-10 (vary='Tb_s'): d(t) of each run, ground displacement in grey."""
+    fig, ax = plt.subplots(figsize=(8, 3.8))
+    ax.plot(h["time_ground"], h["ground_disp_mm"], color="0.6", lw=1, label="ground displacement")
+    fixed = "Tb_s" if vary == "mu_n" else "mu_n"
+    for i in range(h.sizes["run"]):
+        v = float(h[vary].values[i])
+        ax.plot(h["time"], h["d_mm"].isel(run=i), lw=1, label=f"{'mu_n' if vary == 'mu_n' else 'Tb'} = {v:g}"
+                + ("" if vary == "mu_n" else " s"))
+    fv = float(h[fixed].values[0])
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("displacement (mm)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    ax.set_title(f"Response displacement history of RSN {h.attrs['rsn']} (C1) under various "
+                 f"{'mu_n' if vary == 'mu_n' else 'Tb'} ({'Tb' if fixed == 'Tb_s' else 'mu_n'} = {fv:g}"
+                 f"{' s' if fixed == 'Tb_s' else ''}; {h.attrs['model']} model)", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def t05_history(grid: SpectraGrid, mu0: xr.Dataset, mu_n: float, model: str = "simplified") -> xr.Dataset:
+    """mu(t) and u(t) of the T05 protocol for the calibrated bearing of the table's mu_n nearest ``mu_n`` (eq 4-1, Fig 4-2)."""
+    row = mu0["mu0"].sel(model=model).sel(mu_n=mu_n, method="nearest")
+    mu_n, m0 = float(row["mu_n"]), float(row)  # the grid value nearest the request
+    b = calibration_base(grid, model).replace(mu0=m0, pressure_mpa=60.0)
+    period = period_for_velocity(T05_AMPLITUDE_MM, T05_VELOCITY_MM_S)
+    _, u = sine_protocol(T05_AMPLITUDE_MM, period, T05_CYCLES, grid.dt_s)
+    ds = simulate_orbit(u, None, grid.dt_s, b)
+    pts = zero_points(period, T05_CYCLES)
+    out = ds[["ux", "mu", "T"]]
+    out.attrs = {"mu_n": float(mu_n), "mu0": m0, "model": model, "t_e_s": pts["e"], "t_f_s": pts["f"]}
+    return out
+
+
+def plot_t05(h: xr.Dataset):
+    """Fig 4-2: mu history on T05 with points e, f (their mean is mu_n, eq 4-1) and mu0."""
+    fig, ax = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
+    ax[0].plot(h["time"], h["ux"], "k-", lw=1)
+    ax[0].set_ylabel("displacement (mm)")
+    ax[1].plot(h["time"], h["mu"], "b-", lw=1, label="mu (model)")
+    for p in ("e", "f"):
+        t = h.attrs[f"t_{p}_s"]
+        mu = float(h["mu"].sel(time=t, method="nearest"))
+        ax[1].plot(t, mu, "ro")
+        ax[1].annotate(p, (t, mu), textcoords="offset points", xytext=(4, 6))
+        ax[0].axvline(t, color="r", lw=0.6)
+    ax[1].axhline(h.attrs["mu_n"], color="r", ls="--", lw=1, label=f"mu_n = {h.attrs['mu_n']:g} (mean of e, f)")
+    ax[1].axhline(h.attrs["mu0"], color="g", ls=":", lw=1, label=f"mu0 = {h.attrs['mu0']:.4f} (ours)")
+    ax[1].set_xlabel("time (s)")
+    ax[1].set_ylabel("friction coefficient")
+    for a in ax:
+        a.grid(alpha=0.3)
+    ax[1].legend(fontsize=7)
+    fig.suptitle(f"Definition of mu_n and mu0: T05 protocol (60 MPa, 400 mm/s, +-200 mm), {h.attrs['model']} model",
+                 fontsize=10)
+    fig.tight_layout()
+    return fig

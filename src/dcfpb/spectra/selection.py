@@ -1,0 +1,61 @@
+"""Optimum (Tb, mu_n) selection: minimise both d_1D and a_1D within the limits (sections 4.6.1, 4.7.1 c).
+
+The thesis picks its optima by eye ("minimization of both superstructure
+acceleration and the displacement of the isolation layer").  The coded rule,
+applied identically to every class and Tb:
+
+1. candidates: grid cells whose class-mean d_1D satisfies mu_n < d_1D/(2 Rs) < 0.15
+   (section 4.3; optionally also d_1D <= d_max for the design procedure);
+2. utopia point: (d*, a*) = the smallest d_1D and the smallest a_1D among the candidates;
+3. score = sqrt(((d - d*)/d*)^2 + ((a - a*)/a*)^2), the distance to the utopia
+   point in relative (dimensionless) excess; the candidate with the smallest
+   score is the optimum (ties: the smaller mu_n, then the smaller Tb).
+
+Minimising a distance to the utopia point always returns a Pareto-optimal
+candidate (no other candidate has both a smaller d and a smaller a).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+RULE = ("utopia distance: among cells with mu_n < d_1D/(2Rs) < 0.15 pick min sqrt(((d-d*)/d*)^2 + ((a-a*)/a*)^2), "
+        "d*, a* = smallest admissible class-mean d_1D and a_1D")
+
+
+def utopia_scores(d, a, admissible) -> np.ndarray:
+    """Relative distance of every candidate to the utopia point (NaN where not admissible)."""
+    d = np.asarray(d, dtype=float)
+    a = np.asarray(a, dtype=float)
+    ok = np.asarray(admissible, dtype=bool) & np.isfinite(d) & np.isfinite(a) & (d > 0) & (a > 0)
+    score = np.full(d.shape, np.nan)
+    if not ok.any():
+        return score
+    d_star, a_star = d[ok].min(), a[ok].min()
+    score[ok] = np.hypot((d[ok] - d_star) / d_star, (a[ok] - a_star) / a_star)
+    return score
+
+
+def select_optimum(d, a, admissible):
+    """Flat index (into the raveled inputs, C order) of the optimum, or None if no cell is admissible.
+
+    Ties are broken by the lowest flat index; with inputs shaped (mu_n, Tb) or (mu_n,)
+    that is the smaller mu_n first.
+    """
+    score = utopia_scores(d, a, admissible).ravel()
+    if not np.isfinite(score).any():
+        return None
+    best = np.nanmin(score)
+    return int(np.flatnonzero(score <= best + 1e-12 * max(1.0, best))[0])
+
+
+def pareto_mask(d, a, admissible) -> np.ndarray:
+    """True for admissible cells not dominated by another admissible cell (smaller-or-equal d and a, one strictly)."""
+    d = np.asarray(d, dtype=float).ravel()
+    a = np.asarray(a, dtype=float).ravel()
+    ok = np.asarray(admissible, dtype=bool).ravel() & np.isfinite(d) & np.isfinite(a)
+    out = np.zeros(d.size, dtype=bool)
+    idx = np.flatnonzero(ok)
+    for i in idx:
+        dom = (d[idx] <= d[i]) & (a[idx] <= a[i]) & ((d[idx] < d[i]) | (a[idx] < a[i]))
+        out[i] = not dom.any()
+    return out.reshape(np.shape(admissible))

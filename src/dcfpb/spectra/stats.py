@@ -1,0 +1,73 @@
+"""Class-mean spectra from the cube (the curves of Figs 4-4/4-5, 4-11..4-25).
+
+The thesis plots the mean over the records of a class (section 4.4).  Ratios
+(d_2D/d_1D, a_2D/a_1D, eta_T = d_Txy/d_1D, a_Txy/a_1D) are the mean of the
+per-record ratios, which is how one record with a tiny d_1D can dominate a
+mean ratio (RSN 180 in section 4.4).
+"""
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from .grid import displacement_limits_mm
+
+VARIABLES = {
+    # name: (units, long_name)
+    "d_1d_mm": ("mm", "mean d_1D"),
+    "a_1d_g": ("g", "mean a_1D"),
+    "d_2d_mm": ("mm", "mean d_2D"),
+    "a_2d_g": ("g", "mean a_2D"),
+    "d_txy_mm": ("mm", "mean d_Txy"),
+    "a_txy_g": ("g", "mean a_Txy"),
+    "d2d_d1d": ("1", "mean of d_2D / d_1D"),
+    "a2d_a1d": ("1", "mean of a_2D / a_1D"),
+    "dtxy_d1d": ("1", "mean of d_Txy / d_1D (eta_T, eq 3-18)"),
+    "atxy_a1d": ("1", "mean of a_Txy / a_1D"),
+}
+
+
+def record_values(cube: xr.Dataset, model: str = "simplified") -> xr.Dataset:
+    """Per-record values and ratios of one model, dims (record, mu_n, Tb_s)."""
+    c = cube.sel(model=model)
+    d1, d2 = c["d_mm"].sel(dims=1, drop=True), c["d_mm"].sel(dims=2, drop=True)
+    a1, a2 = c["a_g"].sel(dims=1, drop=True), c["a_g"].sel(dims=2, drop=True)
+    out = xr.Dataset({
+        "d_1d_mm": d1, "a_1d_g": a1, "d_2d_mm": d2, "a_2d_g": a2,
+        "d_txy_mm": c["d_txy_mm"], "a_txy_g": c["a_txy_g"],
+        "d2d_d1d": d2 / d1, "a2d_a1d": a2 / a1, "dtxy_d1d": c["d_txy_mm"] / d1, "atxy_a1d": c["a_txy_g"] / a1,
+    })
+    return out.drop_vars([v for v in out.coords if v not in ("record", "mu_n", "Tb_s", "cls", "Rs_mm")])
+
+
+def class_spectra(cube: xr.Dataset, model: str = "simplified", classes=None) -> xr.Dataset:
+    """Class means, dims (class_name, mu_n, Tb_s), plus the section 4.3 limits and n_records.
+
+    A class with no records (or not run with ``model``) is all NaN.
+    """
+    per = record_values(cube, model)
+    classes = list(classes if classes is not None else cube["class_name"].values)
+    means = []
+    for cls in classes:
+        mine = per.where(per["cls"] == cls, drop=True)
+        if mine.sizes.get("record", 0) == 0:
+            empty = xr.full_like(per.isel(record=0, drop=True), np.nan)
+            means.append(empty.drop_vars("cls", errors="ignore"))
+        else:
+            means.append(mine.mean("record", skipna=False).drop_vars("cls", errors="ignore"))
+    out = xr.concat(means, dim=xr.DataArray(classes, dims="class_name", name="class_name"))
+    for name, (units, long) in VARIABLES.items():
+        out[name].attrs = {"units": units, "long_name": long}
+    n = [int((cube["cls"] == c).sum()) for c in classes]
+    out["n_records"] = ("class_name", np.array(n), {"long_name": "records averaged"})
+    ran = [bool(np.isfinite(out["d_1d_mm"].sel(class_name=c)).any()) for c in classes]
+    out["has_model_runs"] = ("class_name", np.array(ran), {"long_name": f"class was run with the {model} model"})
+    rs = cube["Rs_mm"]
+    lo, hi = displacement_limits_mm(cube["mu_n"].values[:, None], rs.values[None, :],
+                                    cube.attrs.get("vertical_ratio", 0.15))
+    out["limit_lower_mm"] = (("mu_n", "Tb_s"), np.asarray(lo), {"units": "mm", "long_name": "mu_n 2 Rs (residual)"})
+    out["limit_upper_mm"] = ("Tb_s", np.asarray(hi)[0], {"units": "mm", "long_name": "0.15 2 Rs (vertical)"})
+    out = out.assign_coords(Rs_mm=rs)
+    out.attrs.update(model=model, statistic="mean over the records of each class; ratios: mean of per-record ratios",
+                     vertical_ratio=cube.attrs.get("vertical_ratio", 0.15))
+    return out

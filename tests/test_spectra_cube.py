@@ -1,0 +1,136 @@
+"""Spectra cube, class means, Table 4-7/4-9/4-10 builders (issue 7) on synthetic records."""
+from __future__ import annotations
+
+import math
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from dcfpb.spectra import batch as B
+from dcfpb.spectra import cube as C
+from dcfpb.spectra.grid import SpectraGrid
+from dcfpb.spectra.records import META_KEYS, ClassRecords
+from dcfpb.spectra.stats import class_spectra, record_values
+from dcfpb.spectra.tables import THESIS_TABLE_4_10, optimum_rows, table_4_7, table_4_9, table_4_10
+
+from test_spectra import pulse_pair
+
+
+def _meta(duration, **kw):
+    m = {k: None for k in META_KEYS}
+    m.update(event="synthetic", station="s", source="test", duration_s=duration, M=6.7, Rjb_km=1.0, pulse=1)
+    m.update(kw)
+    return m
+
+
+@pytest.fixture(scope="module")
+def small_cube():
+    recs = {101: pulse_pair(seed=1), 102: pulse_pair(amp_g=0.5, seed=2), 201: pulse_pair(amp_g=0.25, seed=3)}
+    cr = ClassRecords(members={"NF65": [(101, "x", _meta(6.0)), (102, "x", _meta(6.0))],
+                               "SD": [(201, "x", _meta(6.0))]},
+                      empty={"LD": "no catalogue record has Rjb > 30 km"})
+    pairs = [(rsn, cls, SimpleNamespace(rsn=rsn, acc_c1_g=recs[rsn][0], acc_c2_g=recs[rsn][1], dt_s=recs[rsn][2]))
+             for cls in cr.members for rsn, _, _ in cr.members[cls]]
+    grid = SpectraGrid(mu_n=(0.03, 0.06), Tb_s=(3, 5), models=("simplified", "precise"), grid_extent_mm=600.0)
+    mp = pytest.MonkeyPatch()
+    mp.setattr(C, "load_pairs", lambda _cr: pairs)
+    try:
+        ds = C.compute_spectra(cr, grid, precise_classes=["NF65"], threads=1, batch_size=5)
+    finally:
+        mp.undo()
+    return ds, recs, grid
+
+
+def test_cube_layout_and_empty_class(small_cube):
+    ds, _, grid = small_cube
+    assert ds["d_mm"].dims == ("record", "mu_n", "Tb_s", "dims", "model")
+    assert ds["d_txy_mm"].dims == ("record", "mu_n", "Tb_s", "model")
+    assert list(ds["record"].values) == [101, 102, 201]
+    assert list(ds["cls"].values) == ["NF65", "NF65", "SD"]
+    assert dict(zip(ds["class_name"].values, ds["n_records"].values)) == {"NF65": 2, "SD": 1, "LD": 0}
+    assert "Rjb" in str(ds["class_note"].sel(class_name="LD").values)
+    # precise only for NF65, simplified everywhere
+    assert np.isnan(ds["d_mm"].sel(record=201, model="precise")).all()
+    assert np.isfinite(ds["d_mm"].sel(model="simplified")).all()
+    assert np.isfinite(ds["d_mm"].sel(record=[101, 102], model="precise")).all()
+    assert ds.attrs["n_runs"] == (3 + 2) * 4 * 3 and ds.attrs["runs_per_s"] > 0
+    assert ds["Rs_mm"].values == pytest.approx(grid.Rs_mm)
+
+
+def test_cube_cell_equals_a_direct_serial_run(small_cube):
+    ds, recs, grid = small_cube
+    mu0 = float(ds["mu0"].sel(mu_n=0.06, model="simplified"))
+    m = C.bearing(grid, "simplified", mu0, 1)
+    ref = B.batch_reference([recs[102]], [0], [m], grid.dt_s)[0]
+    cell = ds.sel(record=102, mu_n=0.06, Tb_s=5.0, model="simplified")
+    assert float(cell["d_mm"].sel(dims=1)) == ref[B.OUT_D1]
+    assert float(cell["a_g"].sel(dims=2)) == ref[B.OUT_A2]
+    assert float(cell["d_txy_mm"]) == ref[B.OUT_DT]
+
+
+def test_mu0_table_reproduces_mu_n(small_cube):
+    ds, _, _ = small_cube
+    # each model's mu0 gives back the nominal mu_n on T05 (eq 4-1) ...
+    assert ds["mu_n_check"].values == pytest.approx(np.repeat(ds["mu_n"].values[:, None], 2, axis=1), abs=1e-6)
+    # ... and heating lowers mu below mu0 on T05, more so for a larger mu0
+    ratio = ds["mu0"].values / ds["mu_n"].values[:, None]
+    assert (ratio > 1).all() and (ratio[1] > ratio[0]).all()
+    t = table_4_7(ds[["mu0", "mu_n_check"]])
+    assert list(t["mu0_thesis"]) == ["withheld", "withheld"]
+
+
+def test_class_means_are_means_of_records_and_ratios_of_records(small_cube):
+    ds, _, _ = small_cube
+    cs = class_spectra(ds, "simplified")
+    per = record_values(ds, "simplified")
+    nf = per.sel(record=[101, 102])
+    assert float(cs["d_1d_mm"].sel(class_name="NF65", mu_n=0.03, Tb_s=3)) == pytest.approx(
+        float(nf["d_1d_mm"].sel(mu_n=0.03, Tb_s=3).mean()))
+    r = nf["d_2d_mm"] / nf["d_1d_mm"]
+    assert float(cs["d2d_d1d"].sel(class_name="NF65", mu_n=0.06, Tb_s=5)) == pytest.approx(
+        float(r.sel(mu_n=0.06, Tb_s=5).mean()))
+    assert np.isnan(cs["d_1d_mm"].sel(class_name="LD")).all() and not bool(cs["has_model_runs"].sel(class_name="LD"))
+    assert float(cs["limit_upper_mm"].sel(Tb_s=3)) == pytest.approx(0.15 * 2 * float(ds["Rs_mm"].sel(Tb_s=3)))
+    # precise class means exist only where precise was run
+    cp = class_spectra(ds, "precise")
+    assert bool(cp["has_model_runs"].sel(class_name="NF65")) and not bool(cp["has_model_runs"].sel(class_name="SD"))
+
+
+def test_table_4_9_lists_thesis_records_first_and_missing_ones(small_cube):
+    ds, _, _ = small_cube
+    t = table_4_9(ds, [180, 102], tb_s=5.0, model="simplified", cls="NF65")
+    assert list(t["row"]) == ["mu0 (ours)", "d_1D (RSN 102)", "d_1D (RSN 101)", "d_1D (RSN 180)"]
+    assert t.loc[1, "role"] == "thesis record" and "missing" in t.loc[3, "role"]
+    assert math.isnan(t.loc[3, "0.03"])
+    assert t.loc[1, "0.06"] == float(ds["d_mm"].sel(record=102, mu_n=0.06, Tb_s=5.0, dims=1, model="simplified"))
+
+
+def _synthetic_class_spectra(small_cube, d, a):
+    ds, _, _ = small_cube
+    cs = class_spectra(ds, "simplified").copy(deep=True)
+    cs["d_1d_mm"].loc[{"class_name": "NF65"}] = d
+    cs["a_1d_g"].loc[{"class_name": "NF65"}] = a
+    return cs
+
+
+def test_table_4_10_applies_the_rule_per_tb_and_shows_the_thesis_row(small_cube):
+    ds, _, _ = small_cube
+    rs = ds["Rs_mm"].values  # 2Rs: ~2236 mm at 3 s, ~6210 mm at 5 s
+    # Tb 3: both mu_n admissible, mu_n 0.06 has smaller d and a -> 0.06
+    # Tb 5: mu_n 0.06 violates mu_n < d/2Rs (d 300 < 373 mm) -> 0.03
+    d = np.array([[300.0, 500.0], [200.0, 300.0]])
+    a = np.array([[0.20, 0.10], [0.15, 0.12]])
+    assert 0.03 * 2 * rs[1] < 500 < 0.15 * 2 * rs[1]
+    cs = _synthetic_class_spectra(small_cube, d, a)
+    rows = optimum_rows(cs, [3, 5], ["NF65"])
+    assert rows["mu_n"].tolist() == [0.06, 0.03]
+    assert rows["d_1d_mm"].tolist() == [200.0, 500.0]
+    t = table_4_10(cs, [3, 5, 9], ["NF65", "LD"])
+    nf3 = t[(t["class"] == "NF65") & (t["Tb_s"] == 3)].iloc[0]
+    assert nf3["mu_n_thesis"] == THESIS_TABLE_4_10["NF65"][3][0]
+    assert nf3["d_1d_gap_pct"] == pytest.approx(100 * (200 / 250 - 1))
+    assert t[(t["class"] == "NF65") & (t["Tb_s"] == 9)].iloc[0]["status"] == "Tb not on the spectra grid"
+    ld = t[t["class"] == "LD"]
+    assert ld["mu_n"].isna().all() and set(ld["status"]) == {"class empty"}
+    assert "utopia" in t.attrs["rule"]
