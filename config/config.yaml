@@ -58,9 +58,29 @@ spectra:
   Tb_s: [3, 4, 5, 6, 7, 8, 9]                                  # Table 4-8
   phi_mm: 100.0                                                # section 4.3
   classes: [NF65, NF70, NF75, SD, LD]
+  models: [simplified, precise]          # simplified for every class, precise for precise_classes (section 4.4)
+  precise_classes: [NF65]                # Figs 4-4/4-5 compare the two models under NF65
+  mu0_calibration: per_model             # each model's own T05 run gives its mu0 (or: simplified for all)
+  grid_spacing_1d_mm: 10.0               # precise monitor points -1500:10:1500 (1D), section 4.4
+  grid_spacing_2d_mm: 25.0               # and -1500:25:1500 in x and y (2D)
+  grid_extent_mm: 1500.0
+  vertical_limit_ratio: 0.15             # mu_n < Dd/(2Rs) < 0.15 (section 4.3)
+  records_per_class: null                # null: every record of the class
+  batch_size: 400                        # jobs per kernel call (progress is logged per batch)
+  plot_Tb_s: [3, 6, 9]                   # lines of the "on mu_n" panels
+  plot_mu_n: [0.015, 0.045, 0.075]       # lines of the "on Tb" panels
+  table_4_9: {class: NF65, Tb_s: 6, thesis_table: data/raw/thesis_table_4-2.csv}
+  histories:
+    model: simplified
+    fig_4_9: {rsn: [1063], Tb_s: 6, mu_n: [0.015, 0.045, 0.075, 0.105]}
+    fig_4_10: {rsn: [180, 182], mu_n: 0.015, Tb_s: [3, 6, 9]}   # RSN 180 is not in FEMA P695
+  fig_4_2_mu_n: 0.045
 
 # Preliminary design and the Table 4-10 optimum selection (issue 7).
-design: {}
+design:
+  table_Tb_s: [3, 6, 9]                  # rows of Table 4-10
+  model: simplified                      # spectra model the selection reads
+  example: {class: NF65, d_max_mm: 400, Ts_s: 0.5, aspect: 2}   # worked example of section 4.7.1
 
 # Sim-to-real gap diagnosis (issue 8).
 diagnosis: {}

@@ -16,6 +16,11 @@ spectra:
   mu_n: [0.045, 0.09]
   Tb_s: [3, 6]
   classes: [NF65, NF75]
+  records_per_class: 2
+  histories:
+    fig_4_9: {mu_n: [0.045, 0.09], Tb_s: 6}
+    fig_4_10: {mu_n: 0.045, Tb_s: [3, 6]}
+  fig_4_2_mu_n: 0.045
 
 chapter2:   # NCC is not in the test catalogue (nearfield_pulse only): it exercises the "unavailable" path
   dependency: {records: [NCC, RSN1063], pgv_mm_s: [250, 1000], hysteresis_records: [RSN1063]}

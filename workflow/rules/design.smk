@@ -1,74 +1,81 @@
-# Stage "design": preliminary design and the Table 4-10 optimum selection, chapter 4.7 (issue 7).
+# Stage "design": Table 4-10 optimum selection and the preliminary design of section 4.7 (issue 7;
+# dcfpb.spectra.selection, dcfpb.design, CLI `dcfpb design`).
 #
-# PLACEHOLDER: this stage registers no rule yet, so the DAG runs today; the items it will
-# regenerate show "not yet implemented (issue 7)" in reports/index.md.
+#   select_optimum_designs -> Table 4-10 (ours beside the thesis rows)
+#   plot_optimum_designs   -> Figs 4-27, 4-28, 4-29
+#   write_design_example   -> reports/design_example.md (the worked example of section 4.7.1)
 #
-# Conventions (the helpers live in workflow/rules/common.smk):
-#   * config: read only config["design"] (plus "model" or other sections you need) and pass
-#     every section you read as  params: cfg=config_subset("design", "model").  Add your keys
-#     to config/config.yaml (thesis values), config/test.yaml (tiny values; CI runs the whole
-#     DAG with it) and describe them under properties.design in
-#     workflow/schemas/config.schema.yaml (types, ranges, defaults; set
-#     additionalProperties: false once complete).
-#   * code: params: code=code_version("dcfpb.<module>", ...) naming every dcfpb module the
-#     script calls (their dcfpb imports are followed automatically), so a library edit reruns
-#     exactly the rules that use it.  Jitted kernels live in the package, never in a script.
-#   * files: log: "logs/design/<rule>.log", benchmark: "benchmarks/design/<rule>.tsv",
-#     conda: ENV, netCDF under results/design/, figures reports/figures/fig_X-Y.png,
-#     tables reports/tables/table_X-Y.csv (+ .md twin); rule names snake_case verb_noun.
-#   * thesis items: declare them where they are produced,
-#         output: fig=thesis_figure("fig_X-Y", rule="<this rule>", note="<how ours differs>")
-#     (thesis_table(...) for tables, register_output(...) for a path you build, and
-#     register_extra_output(...) for final outputs that are no thesis item); rule "all" and
-#     reports/index.md pick them up, nothing else needs editing.
-#   * scripts (workflow/scripts/design_<what>.py) stay thin and write through provenance:
-#         from dcfpb.pipeline import script_logging
-#         from dcfpb.provenance import stamp_dataset, write_netcdf, write_table, save_figure
-#         with script_logging(snakemake) as log:          # log file + stderr, traceback on failure
-#             ds = <package function>(...)                # log.info() progress of long loops
-#             ds = stamp_dataset(ds, snakemake.rule, snakemake.params.cfg,
-#                                list(snakemake.input), action="<what was done>")
-#             write_netcdf(ds, snakemake.output[0])       # atomic
-#   * resources: give long rules threads/resources (runtime in min, mem_mb) so the SLURM
-#     profile (workflow/profiles/slurm) can schedule them; batch many runs per job.
-#
-# Example (delete the leading "# " to use):
-#
-# rule simulate_design:
-#     input:
-#         catalogue="results/spectra/spectra.nc",
-#     output:
-#         "results/design/design.nc",
-#     params:
-#         cfg=config_subset("design", "model"),
-#         code=code_version("dcfpb.simulate"),
-#     log:
-#         "logs/design/simulate_design.log",
-#     benchmark:
-#         "benchmarks/design/simulate_design.tsv"
-#     threads: 2
-#     resources:
-#         runtime=30,
-#         mem_mb=2000,
-#     conda:
-#         ENV
-#     script:
-#         "../scripts/design_simulate.py"
-#
-#
-# rule plot_fig_4_27:
-#     input:
-#         "results/design/design.nc",
-#     output:
-#         fig=thesis_figure("fig_4-27", rule="plot_fig_4_27"),
-#     params:
-#         cfg=config_subset("design"),
-#         code=code_version("dcfpb.simulate"),
-#     log:
-#         "logs/design/plot_fig_4_27.log",
-#     benchmark:
-#         "benchmarks/design/plot_fig_4_27.tsv"
-#     conda:
-#         ENV
-#     script:
-#         "../scripts/design_plot.py"
+# Rule: among the mu_n with mu_n < d_1D/(2Rs) < 0.15 (class mean) pick the smallest relative
+# distance to the utopia point (min d_1D, min a_1D), the same way for every class and Tb.
+
+DESIGN_CODE = code_version("dcfpb.spectra", "dcfpb.design")
+_DESIGN_NOTE = ("ours by the coded utopia-distance rule on the FEMA P695 class members (simplified model); "
+                "the thesis picked by eye on its six PEER records per class")
+
+
+rule select_optimum_designs:
+    input:
+        SPECTRA_CUBE,
+    output:
+        table=thesis_table("table_4-10", rule="select_optimum_designs",
+                           note=f"{_DESIGN_NOTE}; thesis row beside ours; LD rows empty (no LD record)"),
+    params:
+        cfg=config_subset("design"),
+        code=DESIGN_CODE,
+    log:
+        "logs/design/select_optimum_designs.log",
+    benchmark:
+        "benchmarks/design/select_optimum_designs.tsv"
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    conda:
+        ENV
+    script:
+        "../scripts/design_table_4_10.py"
+
+
+rule plot_optimum_designs:
+    input:
+        table_path("table_4-10"),
+    output:
+        fig_4_27=thesis_figure("fig_4-27", rule="plot_optimum_designs", note=_DESIGN_NOTE),
+        fig_4_28=thesis_figure("fig_4-28", rule="plot_optimum_designs", note=_DESIGN_NOTE),
+        fig_4_29=thesis_figure("fig_4-29", rule="plot_optimum_designs", note=f"{_DESIGN_NOTE}; LD empty"),
+    params:
+        cfg=config_subset("design"),
+        code=DESIGN_CODE,
+    log:
+        "logs/design/plot_optimum_designs.log",
+    benchmark:
+        "benchmarks/design/plot_optimum_designs.tsv"
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    conda:
+        ENV
+    script:
+        "../scripts/design_plot_optima.py"
+
+
+rule write_design_example:
+    input:
+        SPECTRA_CUBE,
+    output:
+        register_extra_output("design_example", "reports/design_example.md", "write_design_example",
+                              caption="Section 4.7.1 worked example (NF65, d_1D <= 400 mm, Ts 0.5 s, H/B 2) "
+                                      "run through `dcfpb design`"),
+    params:
+        cfg=config_subset("design"),
+        code=DESIGN_CODE,
+    log:
+        "logs/design/write_design_example.log",
+    benchmark:
+        "benchmarks/design/write_design_example.tsv"
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    conda:
+        ENV
+    script:
+        "../scripts/design_example.py"

@@ -1,74 +1,238 @@
-# Stage "spectra": response spectra over mu_n x Tb per ground-motion class, chapter 4 (issue 7).
+# Stage "spectra": response spectra over mu_n x Tb per ground-motion class, chapter 4 (issue 7;
+# package dcfpb.spectra).
 #
-# PLACEHOLDER: this stage registers no rule yet, so the DAG runs today; the items it will
-# regenerate show "not yet implemented (issue 7)" in reports/index.md.
+#   calibrate_spectra_friction -> results/spectra/mu0.nc        mu_n -> mu0 (T05, eq 4-1), once per config
+#   write_spectra_bearing_tables                                Table 4-7 (ours), Table 4-8, Fig 4-2
+#   simulate_spectra           -> results/spectra/spectra.nc    the cube: record x mu_n x Tb x dims x model
+#   plot_model_comparison                                       Figs 4-4/4-5 (simplified vs precise, NF65)
+#   simulate_histories -> plot_histories                        Figs 4-8, 4-9, 4-10
+#   plot_spectra_<class>                                        Figs 4-11.., 4-16.., 4-21.. of each class
+#   write_table_4_9                                             Table 4-9 (ours; thesis values withheld)
 #
-# Conventions (the helpers live in workflow/rules/common.smk):
-#   * config: read only config["spectra"] (plus "model" or other sections you need) and pass
-#     every section you read as  params: cfg=config_subset("spectra", "model").  Add your keys
-#     to config/config.yaml (thesis values), config/test.yaml (tiny values; CI runs the whole
-#     DAG with it) and describe them under properties.spectra in
-#     workflow/schemas/config.schema.yaml (types, ranges, defaults; set
-#     additionalProperties: false once complete).
-#   * code: params: code=code_version("dcfpb.<module>", ...) naming every dcfpb module the
-#     script calls (their dcfpb imports are followed automatically), so a library edit reruns
-#     exactly the rules that use it.  Jitted kernels live in the package, never in a script.
-#   * files: log: "logs/spectra/<rule>.log", benchmark: "benchmarks/spectra/<rule>.tsv",
-#     conda: ENV, netCDF under results/spectra/, figures reports/figures/fig_X-Y.png,
-#     tables reports/tables/table_X-Y.csv (+ .md twin); rule names snake_case verb_noun.
-#   * thesis items: declare them where they are produced,
-#         output: fig=thesis_figure("fig_X-Y", rule="<this rule>", note="<how ours differs>")
-#     (thesis_table(...) for tables, register_output(...) for a path you build, and
-#     register_extra_output(...) for final outputs that are no thesis item); rule "all" and
-#     reports/index.md pick them up, nothing else needs editing.
-#   * scripts (workflow/scripts/spectra_<what>.py) stay thin and write through provenance:
-#         from dcfpb.pipeline import script_logging
-#         from dcfpb.provenance import stamp_dataset, write_netcdf, write_table, save_figure
-#         with script_logging(snakemake) as log:          # log file + stderr, traceback on failure
-#             ds = <package function>(...)                # log.info() progress of long loops
-#             ds = stamp_dataset(ds, snakemake.rule, snakemake.params.cfg,
-#                                list(snakemake.input), action="<what was done>")
-#             write_netcdf(ds, snakemake.output[0])       # atomic
-#   * resources: give long rules threads/resources (runtime in min, mem_mb) so the SLURM
-#     profile (workflow/profiles/slurm) can schedule them; batch many runs per job.
-#
-# Example (delete the leading "# " to use):
-#
-# rule simulate_spectra:
-#     input:
-#         catalogue="results/ingest/catalogue.nc",
-#     output:
-#         "results/spectra/spectra.nc",
-#     params:
-#         cfg=config_subset("spectra", "model"),
-#         code=code_version("dcfpb.simulate"),
-#     log:
-#         "logs/spectra/simulate_spectra.log",
-#     benchmark:
-#         "benchmarks/spectra/simulate_spectra.tsv"
-#     threads: 2
-#     resources:
-#         runtime=30,
-#         mem_mb=2000,
-#     conda:
-#         ENV
-#     script:
-#         "../scripts/spectra_simulate.py"
-#
-#
-# rule plot_fig_4_11:
-#     input:
-#         "results/spectra/spectra.nc",
-#     output:
-#         fig=thesis_figure("fig_4-11", rule="plot_fig_4_11"),
-#     params:
-#         cfg=config_subset("spectra"),
-#         code=code_version("dcfpb.simulate"),
-#     log:
-#         "logs/spectra/plot_fig_4_11.log",
-#     benchmark:
-#         "benchmarks/spectra/plot_fig_4_11.tsv"
-#     conda:
-#         ENV
-#     script:
-#         "../scripts/spectra_plot.py"
+# Records: the class members of the ingest catalogues (CATALOGUES), unscaled; an empty class (LD in
+# FEMA P695) stays empty and its thesis items stay "not reproducible".  Bearing: spectra.phi_mm
+# (100 mm) with pressure / T0 / dt of the shared `model` section.
+
+from dcfpb.spectra.config import spectra_options
+
+SPECTRA_OPT = spectra_options(config)
+SPECTRA_CODE = code_version("dcfpb.spectra")
+SPECTRA_CUBE = "results/spectra/spectra.nc"
+SPECTRA_MU0 = "results/spectra/mu0.nc"
+_SPECTRA_NOTE = ("class members of the embedded FEMA P695 set (not the thesis's six PEER records per class), "
+                 "unscaled")
+# class -> (1D spectra, 2D/1D spectra, eta_T spectra) figure ids
+SPECTRA_CLASS_FIGURES = {
+    "NF65": ("fig_4-11", "fig_4-16", "fig_4-21"),
+    "NF70": ("fig_4-12", "fig_4-17", "fig_4-22"),
+    "NF75": ("fig_4-13", "fig_4-18", "fig_4-23"),
+    "SD": ("fig_4-14", "fig_4-19", "fig_4-24"),
+    "LD": ("fig_4-15", "fig_4-20", "fig_4-25"),
+}
+
+
+rule calibrate_spectra_friction:
+    output:
+        SPECTRA_MU0,
+    params:
+        cfg=config_subset("spectra", "model"),
+        code=SPECTRA_CODE,
+    log:
+        "logs/spectra/calibrate_spectra_friction.log",
+    benchmark:
+        "benchmarks/spectra/calibrate_spectra_friction.tsv"
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    conda:
+        ENV
+    script:
+        "../scripts/spectra_calibrate.py"
+
+
+rule write_spectra_bearing_tables:
+    input:
+        mu0=SPECTRA_MU0,
+    output:
+        table_4_7=thesis_table("table_4-7", rule="write_spectra_bearing_tables",
+                               note="our mu0 only (thesis values withheld); mu_n checked by rerunning T05"),
+        table_4_8=thesis_table("table_4-8", rule="write_spectra_bearing_tables",
+                               note="ours with g = 9806.65 mm/s^2 and with the thesis's g = 9.8 m/s^2, beside Table 4-8"),
+        fig_4_2=thesis_figure("fig_4-2", rule="write_spectra_bearing_tables",
+                              note="model mu history of T05 for one calibrated bearing, points e and f marked"),
+    params:
+        cfg=config_subset("spectra", "model"),
+        code=SPECTRA_CODE,
+    log:
+        "logs/spectra/write_spectra_bearing_tables.log",
+    benchmark:
+        "benchmarks/spectra/write_spectra_bearing_tables.tsv"
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    conda:
+        ENV
+    script:
+        "../scripts/spectra_bearing_tables.py"
+
+
+rule simulate_spectra:
+    input:
+        catalogues=CATALOGUES,
+        mu0=SPECTRA_MU0,
+    output:
+        SPECTRA_CUBE,
+    params:
+        cfg=config_subset("spectra", "model", "ingest"),
+        code=SPECTRA_CODE,
+    log:
+        "logs/spectra/simulate_spectra.log",
+    benchmark:
+        "benchmarks/spectra/simulate_spectra.tsv"
+    threads: 2
+    resources:
+        runtime=30,
+        mem_mb=3000,
+    conda:
+        ENV
+    script:
+        "../scripts/spectra_simulate.py"
+
+
+_COMPARE = [c for c in SPECTRA_OPT["precise_classes"] if c in SPECTRA_OPT["classes"]]
+if "precise" in SPECTRA_OPT["models"] and _COMPARE:
+
+    rule plot_model_comparison:
+        input:
+            SPECTRA_CUBE,
+        output:
+            fig_4_4=thesis_figure("fig_4-4", rule="plot_model_comparison",
+                                  note=f"{_COMPARE[0]}: {_SPECTRA_NOTE}; each model with its own mu0 (per_model "
+                                       "calibration unless spectra.mu0_calibration says otherwise)"),
+            fig_4_5=thesis_figure("fig_4-5", rule="plot_model_comparison",
+                                  note=f"{_COMPARE[0]}: {_SPECTRA_NOTE}"),
+        params:
+            cfg=config_subset("spectra"),
+            cls=_COMPARE[0],
+            code=SPECTRA_CODE,
+        log:
+            "logs/spectra/plot_model_comparison.log",
+        benchmark:
+            "benchmarks/spectra/plot_model_comparison.tsv"
+        resources:
+            runtime=5,
+            mem_mb=1000,
+        conda:
+            ENV
+        script:
+            "../scripts/spectra_plot_comparison.py"
+
+
+rule simulate_histories:
+    input:
+        catalogues=CATALOGUES,
+        mu0=SPECTRA_MU0,
+    output:
+        fig_4_9="results/spectra/histories_fig_4-9.nc",
+        fig_4_10="results/spectra/histories_fig_4-10.nc",
+    params:
+        cfg=config_subset("spectra", "model"),
+        code=SPECTRA_CODE,
+    log:
+        "logs/spectra/simulate_histories.log",
+    benchmark:
+        "benchmarks/spectra/simulate_histories.tsv"
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    conda:
+        ENV
+    script:
+        "../scripts/spectra_histories.py"
+
+
+rule plot_histories:
+    input:
+        fig_4_9="results/spectra/histories_fig_4-9.nc",
+        fig_4_10="results/spectra/histories_fig_4-10.nc",
+    output:
+        fig_4_8=thesis_figure("fig_4-8", rule="plot_histories", note="C1, trapezoidal integration without baseline"),
+        fig_4_9=thesis_figure("fig_4-9", rule="plot_histories", note="C1 unscaled, simplified model"),
+        fig_4_10=thesis_figure("fig_4-10", rule="plot_histories",
+                               note="RSN 180 is not in FEMA P695: the first present of spectra.histories.fig_4_10.rsn "
+                                    "(RSN 182, El Centro Array #7, same event, Tp 4.38 s in Table 4-2)"),
+    params:
+        cfg=config_subset("spectra"),
+        code=SPECTRA_CODE,
+    log:
+        "logs/spectra/plot_histories.log",
+    benchmark:
+        "benchmarks/spectra/plot_histories.tsv"
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    conda:
+        ENV
+    script:
+        "../scripts/spectra_plot_histories.py"
+
+
+# One plotting rule per configured class.  A class whose thesis items are "not_reproducible" in
+# data/raw/thesis_items.csv (LD: no Rjb > 30 km record in FEMA P695) gets no rule, so the index keeps
+# saying why; supplying LD records (ingest.sources: peer) needs that status changed to "planned".
+for _cls in SPECTRA_OPT["classes"]:
+    _ids = SPECTRA_CLASS_FIGURES[_cls]
+    if any(THESIS_ITEMS[i]["status"] == "not_reproducible" for i in _ids):
+        continue
+
+    rule:
+        name:
+            f"plot_spectra_{_cls.lower()}"
+        input:
+            SPECTRA_CUBE,
+        output:
+            fig_1d=thesis_figure(_ids[0], rule=f"plot_spectra_{_cls.lower()}",
+                                 note=f"{_SPECTRA_NOTE}; circles: our optima (Table 4-10 rule)"),
+            fig_2d=thesis_figure(_ids[1], rule=f"plot_spectra_{_cls.lower()}",
+                                 note=f"{_SPECTRA_NOTE}; mean of per-record ratios"),
+            fig_txy=thesis_figure(_ids[2], rule=f"plot_spectra_{_cls.lower()}",
+                                  note=f"{_SPECTRA_NOTE}; d_Txy: C1 with the 2D run's temperature (eq 3-18)"),
+        params:
+            cfg=config_subset("spectra", "design"),
+            cls=_cls,
+            code=SPECTRA_CODE,
+        log:
+            f"logs/spectra/plot_spectra_{_cls.lower()}.log",
+        benchmark:
+            f"benchmarks/spectra/plot_spectra_{_cls.lower()}.tsv"
+        resources:
+            runtime=5,
+            mem_mb=1000,
+        conda:
+            ENV
+        script:
+            "../scripts/spectra_plot_class.py"
+
+
+rule write_table_4_9:
+    input:
+        cube=SPECTRA_CUBE,
+        thesis_table=SPECTRA_OPT["table_4_9"]["thesis_table"],
+    output:
+        table=thesis_table("table_4-9", rule="write_table_4_9",
+                           note="ours only (thesis values withheld); Table 4-2 records present (RSN 182, 1063) "
+                                "first, then the other FEMA P695 members of NF65; missing thesis records listed"),
+    params:
+        cfg=config_subset("spectra"),
+        code=SPECTRA_CODE,
+    log:
+        "logs/spectra/write_table_4_9.log",
+    benchmark:
+        "benchmarks/spectra/write_table_4_9.tsv"
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    conda:
+        ENV
+    script:
+        "../scripts/spectra_table_4_9.py"

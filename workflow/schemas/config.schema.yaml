@@ -149,13 +149,13 @@ properties:
   decomposition: {$ref: "#/$defs/stage", description: "1D -> 2D decomposition (issue 6)."}
 
   spectra:
-    description: Response spectra over mu_n x Tb (issue 7).
+    description: Response spectra over mu_n x Tb (issue 7; defaults in dcfpb.spectra.config.DEFAULTS).
     type: object
-    additionalProperties: true
+    additionalProperties: false
     properties:
       mu_n:
         type: array
-        items: {$ref: "#/$defs/nonneg"}
+        items: {$ref: "#/$defs/positive"}
         minItems: 1
         uniqueItems: true
       Tb_s:
@@ -163,13 +163,72 @@ properties:
         items: {$ref: "#/$defs/positive"}
         minItems: 1
         uniqueItems: true
-      phi_mm: {$ref: "#/$defs/positive"}
+      phi_mm: {$ref: "#/$defs/positive", description: slider diameter of the spectra bearings (mm)}
       classes:
         type: array
         items: {$ref: "#/$defs/class_name"}
         uniqueItems: true
+      models:
+        type: array
+        items: {type: string, enum: [simplified, precise]}
+        minItems: 1
+        uniqueItems: true
+      precise_classes:
+        type: array
+        items: {$ref: "#/$defs/class_name"}
+        uniqueItems: true
+      mu0_calibration: {type: string, enum: [per_model, simplified]}
+      grid_spacing_1d_mm: {$ref: "#/$defs/positive"}
+      grid_spacing_2d_mm: {$ref: "#/$defs/positive"}
+      grid_extent_mm: {$ref: "#/$defs/positive"}
+      vertical_limit_ratio: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
+      records_per_class: {type: [integer, "null"], minimum: 1, description: "null: every record of a class"}
+      batch_size: {type: integer, minimum: 1}
+      plot_Tb_s: {type: array, items: {$ref: "#/$defs/positive"}}
+      plot_mu_n: {type: array, items: {$ref: "#/$defs/positive"}}
+      table_4_9:
+        type: object
+        additionalProperties: false
+        properties:
+          class: {$ref: "#/$defs/class_name"}
+          Tb_s: {$ref: "#/$defs/positive"}
+          thesis_table: {type: string}
+      histories:
+        type: object
+        additionalProperties: false
+        properties:
+          model: {type: string, enum: [simplified, precise]}
+          fig_4_9:
+            type: object
+            additionalProperties: false
+            properties:
+              rsn: {type: array, items: {type: integer}, minItems: 1}
+              Tb_s: {$ref: "#/$defs/positive"}
+              mu_n: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1}
+          fig_4_10:
+            type: object
+            additionalProperties: false
+            properties:
+              rsn: {type: array, items: {type: integer}, minItems: 1}
+              mu_n: {$ref: "#/$defs/positive"}
+              Tb_s: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1}
+      fig_4_2_mu_n: {$ref: "#/$defs/positive"}
 
-  design: {$ref: "#/$defs/stage", description: Preliminary design / Table 4-10 selection (issue 7).}
+  design:
+    description: Preliminary design / Table 4-10 selection (issue 7; defaults in dcfpb.spectra.config).
+    type: object
+    additionalProperties: false
+    properties:
+      table_Tb_s: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1}
+      model: {type: string, enum: [simplified, precise]}
+      example:
+        type: object
+        additionalProperties: false
+        properties:
+          class: {$ref: "#/$defs/class_name"}
+          d_max_mm: {$ref: "#/$defs/positive"}
+          Ts_s: {$ref: "#/$defs/positive"}
+          aspect: {$ref: "#/$defs/positive"}
   diagnosis: {$ref: "#/$defs/stage", description: Sim-to-real gap diagnosis (issue 8).}
   chapter2:
     description: Chapter 2.5 and appendices A-B (issue 10; dcfpb.dependency_study, dcfpb.appendices).
