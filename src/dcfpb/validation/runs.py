@@ -194,3 +194,8 @@ def history_of(ds: xr.Dataset, names: tuple[str, ...], stride: int) -> dict[str,
 def stride_for(dt_s: float, dt_store_s: float) -> int:
     """Storage decimation: every k-th analysis step, k = round(dt_store / dt) >= 1."""
     return max(1, int(round(dt_store_s / dt_s))) if math.isfinite(dt_store_s) and dt_store_s > 0 else 1
+
+
+def netcdf_encoding(ds: xr.Dataset) -> dict:
+    """zlib compression for the numeric variables of a ragged run Dataset (histories compress ~3x)."""
+    return {v: {"zlib": True, "complevel": 4} for v in ds.data_vars if ds[v].dtype.kind in "fiu"}
