@@ -49,8 +49,21 @@ validation:
     history_record: NCC
     history_pgv_mm_s: 750
 
-# 1D -> 2D decomposition, chapter 3.5-3.7 (issue 6).
-decomposition: {}
+# 1D -> 2D decomposition, chapter 3.5-3.7 (issue 6; dcfpb.decomposition). Bearing from `model`.
+decomposition:
+  record_table: data/raw/thesis_table_3-4.csv       # abbreviations -> RSN (labels "RSN<n>" work too)
+  records: [IVD, LPG, NCC, JKB, KNA, TC1, TSD, TIM]  # Table 3-4; missing ones are reported
+  pgv_mm_s: [250, 500, 750, 1000]                   # C1 scaled to these PGVs, C2 by the same factor
+  history_case: {record: NCC, pgv_mm_s: 750}        # Fig 3-29
+  mu_n: 0.043                                       # eq 3-4 (Spec. M): eqs 3-24, 3-30 and Fig 3-33
+  peak_window_Tb: 0.5                               # section 3.6 peaks: within this x Tb of d_max
+  database:                                         # section 3.7: every record as recorded
+    records: all                                    # or a list of RSNs
+    pgv_bands_mm_s: [200, 500, 1000]                # Fig 3-39
+    bis:                                            # Table 3-5, one parameter at a time around `model`
+      mu0: [0.015, 0.075, 0.135]
+      Rs_mm: [2000, 4500, 8000]                     # Tr 4 / 6 / 8 s (eq 4-2)
+      phi_mm: [200, 400, 600]
 
 # Response spectra over mu_n x Tb per ground-motion class, chapter 4 (issue 7).
 spectra:

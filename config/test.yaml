@@ -27,5 +27,11 @@ chapter2:   # NCC is not in the test catalogue (nearfield_pulse only): it exerci
   appendix_a: {records: [NCC, RSN1063]}
   appendix_b: {records: [NCC, RSN1063], phi_mm: [100]}
 
+decomposition:   # NCC is not in the test catalogue: it exercises the "unavailable" path
+  records: [NCC, RSN723, RSN1063]
+  pgv_mm_s: [500, 1000]
+  history_case: {record: RSN723, pgv_mm_s: 750}
+  database: {records: [723, 1063, 828, 182], bis: {mu0: [0.135], Rs_mm: [8000], phi_mm: [200]}}
+
 report:
   title: "Thesis figures and tables (test configuration)"

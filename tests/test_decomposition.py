@@ -110,3 +110,17 @@ def test_database_parallel_equals_serial(pulse):
     assert serial["value"].dims == ("bis", "record", "quantity")
     np.testing.assert_array_equal(serial["value"].values, parallel["value"].values)
     assert list(serial["fault_class"].values) == ["SS", "R"]
+
+
+def test_variant_groups_of_the_stage():
+    from dcfpb.decomposition.stage import bearing_from_config, variant_groups, variants_from_config
+
+    cfg = {"model": {"phi_mm": 400, "Rs_mm": 4500, "mu0": 0.075, "pressure_mpa": 60, "T0_c": 20},
+           "decomposition": {"database": {"bis": {"mu0": [0.135, 0.015], "Rs_mm": [8000], "phi_mm": []}}}}
+    models = variants_from_config(cfg)
+    groups = variant_groups(models, bearing_from_config(cfg["model"]))
+    assert groups["mu0"] == ["IS-0.015-6-400", "IS-0.075-6-400", "IS-0.135-6-400"]   # sorted by mu0
+    assert groups["Rs_mm"] == ["IS-0.075-6-400", "IS-0.075-8-400"]
+    assert groups["phi_mm"] == ["IS-0.075-6-400"]
+    with pytest.raises(ValueError, match="missing"):
+        bearing_from_config({"phi_mm": 400})

@@ -1,74 +1,222 @@
-# Stage "decomposition": the 1D -> 2D decomposition d_Vxy, d_Txy, etaV, etaT, eta0*etaC, chapter 3.5-3.7 (issue 6).
+# Stage "decomposition": the 1D -> 2D decomposition of the peak displacement, chapter 3.5-3.7
+# (issue 6; package dcfpb.decomposition).
 #
-# PLACEHOLDER: this stage registers no rule yet, so the DAG runs today; the items it will
-# regenerate show "not yet implemented (issue 6)" in reports/index.md.
+#   simulate_decomposition_set      Table 3-4 records x PGV: d1D, dVxy, dTxy, d2D, etas, b's
+#   simulate_decomposition_history  the four runs of one case as histories (Fig 3-29)
+#   fit_decomposition_set           LSM factors, eqs 3-24/3-28/3-29 fits, Fig 3-33 predictions
+#   simulate_decomposition_database every catalogue record as recorded x Table 3-5 bearings
+#   write_decomposition_tables      box values (5/25/50/75/95 %) and the thesis comparison table
+#   plot_decomposition_set          Figs 3-26..3-33
+#   plot_decomposition_database     Figs 3-34, 3-35, 3-37..3-42
 #
-# Conventions (the helpers live in workflow/rules/common.smk):
-#   * config: read only config["decomposition"] (plus "model" or other sections you need) and pass
-#     every section you read as  params: cfg=config_subset("decomposition", "model").  Add your keys
-#     to config/config.yaml (thesis values), config/test.yaml (tiny values; CI runs the whole
-#     DAG with it) and describe them under properties.decomposition in
-#     workflow/schemas/config.schema.yaml (types, ranges, defaults; set
-#     additionalProperties: false once complete).
-#   * code: params: code=code_version("dcfpb.<module>", ...) naming every dcfpb module the
-#     script calls (their dcfpb imports are followed automatically), so a library edit reruns
-#     exactly the rules that use it.  Jitted kernels live in the package, never in a script.
-#   * files: log: "logs/decomposition/<rule>.log", benchmark: "benchmarks/decomposition/<rule>.tsv",
-#     conda: ENV, netCDF under results/decomposition/, figures reports/figures/fig_X-Y.png,
-#     tables reports/tables/table_X-Y.csv (+ .md twin); rule names snake_case verb_noun.
-#   * thesis items: declare them where they are produced,
-#         output: fig=thesis_figure("fig_X-Y", rule="<this rule>", note="<how ours differs>")
-#     (thesis_table(...) for tables, register_output(...) for a path you build, and
-#     register_extra_output(...) for final outputs that are no thesis item); rule "all" and
-#     reports/index.md pick them up, nothing else needs editing.
-#   * scripts (workflow/scripts/decomposition_<what>.py) stay thin and write through provenance:
-#         from dcfpb.pipeline import script_logging
-#         from dcfpb.provenance import stamp_dataset, write_netcdf, write_table, save_figure
-#         with script_logging(snakemake) as log:          # log file + stderr, traceback on failure
-#             ds = <package function>(...)                # log.info() progress of long loops
-#             ds = stamp_dataset(ds, snakemake.rule, snakemake.params.cfg,
-#                                list(snakemake.input), action="<what was done>")
-#             write_netcdf(ds, snakemake.output[0])       # atomic
-#   * resources: give long rules threads/resources (runtime in min, mem_mb) so the SLURM
-#     profile (workflow/profiles/slurm) can schedule them; batch many runs per job.
-#
-# Example (delete the leading "# " to use):
-#
-# rule simulate_decomposition:
-#     input:
-#         catalogue="results/ingest/catalogue.nc",
-#     output:
-#         "results/decomposition/decomposition.nc",
-#     params:
-#         cfg=config_subset("decomposition", "model"),
-#         code=code_version("dcfpb.simulate"),
-#     log:
-#         "logs/decomposition/simulate_decomposition.log",
-#     benchmark:
-#         "benchmarks/decomposition/simulate_decomposition.tsv"
-#     threads: 2
-#     resources:
-#         runtime=30,
-#         mem_mb=2000,
-#     conda:
-#         ENV
-#     script:
-#         "../scripts/decomposition_simulate.py"
-#
-#
-# rule plot_fig_3_26:
-#     input:
-#         "results/decomposition/decomposition.nc",
-#     output:
-#         fig=thesis_figure("fig_3-26", rule="plot_fig_3_26"),
-#     params:
-#         cfg=config_subset("decomposition"),
-#         code=code_version("dcfpb.simulate"),
-#     log:
-#         "logs/decomposition/plot_fig_3_26.log",
-#     benchmark:
-#         "benchmarks/decomposition/plot_fig_3_26.tsv"
-#     conda:
-#         ENV
-#     script:
-#         "../scripts/decomposition_plot.py"
+# Records: thesis abbreviations of data/raw/thesis_table_3-4.csv (or "RSN<n>") looked up in the
+# ingest catalogues (CATALOGUES, embedded FEMA P695 first); missing ones are reported, never replaced.
+# The bearing (phi, Rs, mu0, pressure, T0, dt, model) comes from the shared `model` section.
+
+DECOMP_TABLE = config["decomposition"].get("record_table", "data/raw/thesis_table_3-4.csv")
+DECOMP_CODE = code_version("dcfpb.decomposition")
+_DECOMP_SET_NOTE = (
+    "Table 3-4 records present in the catalogues only (FEMA P695 holds IVD, LPG, NCC, KNA; "
+    "JKB, TC1 are missing, TSD, TIM are K-NET/JMA records)"
+)
+_DECOMP_DB_NOTE = (
+    "embedded FEMA P695 pairs passing M >= 6.5, PGV-C1 >= 200 mm/s instead of the thesis's 386 PEER pairs; "
+    "LD class empty (no Rjb > 30 km record)"
+)
+
+
+rule simulate_decomposition_set:
+    input:
+        catalogues=CATALOGUES,
+        table=DECOMP_TABLE,
+    output:
+        "results/decomposition/set.nc",
+    params:
+        cfg=config_subset("decomposition", "model"),
+        code=DECOMP_CODE,
+    log:
+        "logs/decomposition/simulate_decomposition_set.log",
+    benchmark:
+        "benchmarks/decomposition/simulate_decomposition_set.tsv"
+    threads: 2
+    resources:
+        runtime=10,
+        mem_mb=2000,
+    conda:
+        ENV
+    script:
+        "../scripts/decomposition_simulate_set.py"
+
+
+rule simulate_decomposition_history:
+    input:
+        catalogues=CATALOGUES,
+        table=DECOMP_TABLE,
+    output:
+        "results/decomposition/history.nc",
+    params:
+        cfg=config_subset("decomposition", "model"),
+        code=DECOMP_CODE,
+    log:
+        "logs/decomposition/simulate_decomposition_history.log",
+    benchmark:
+        "benchmarks/decomposition/simulate_decomposition_history.tsv"
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    conda:
+        ENV
+    script:
+        "../scripts/decomposition_simulate_history.py"
+
+
+rule fit_decomposition_set:
+    input:
+        catalogues=CATALOGUES,
+        set="results/decomposition/set.nc",
+    output:
+        "results/decomposition/set_fits.nc",
+    params:
+        cfg=config_subset("decomposition", "model"),
+        code=DECOMP_CODE,
+    log:
+        "logs/decomposition/fit_decomposition_set.log",
+    benchmark:
+        "benchmarks/decomposition/fit_decomposition_set.tsv"
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    conda:
+        ENV
+    script:
+        "../scripts/decomposition_fit_set.py"
+
+
+rule simulate_decomposition_database:
+    input:
+        catalogues=CATALOGUES,
+    output:
+        "results/decomposition/database.nc",
+    params:
+        cfg=config_subset("decomposition", "model"),
+        code=DECOMP_CODE,
+    log:
+        "logs/decomposition/simulate_decomposition_database.log",
+    benchmark:
+        "benchmarks/decomposition/simulate_decomposition_database.tsv"
+    threads: 2
+    resources:
+        runtime=20,
+        mem_mb=3000,
+    conda:
+        ENV
+    script:
+        "../scripts/decomposition_simulate_database.py"
+
+
+rule write_decomposition_tables:
+    input:
+        set="results/decomposition/set.nc",
+        fits="results/decomposition/set_fits.nc",
+        database="results/decomposition/database.nc",
+    output:
+        distributions="results/decomposition/distributions.nc",
+        box=register_extra_output(
+            "decomposition_box_values",
+            "reports/tables/decomposition_box_values.csv",
+            "write_decomposition_tables",
+            caption="Section 3.7: 5/25/50/75/95 % values of eta_T and eta0*eta_C per bearing (Table 3-5), "
+            "grouping and group, with the record count",
+        ),
+        gap=register_extra_output(
+            "decomposition_thesis_gap",
+            "reports/tables/decomposition_thesis_gap.csv",
+            "write_decomposition_tables",
+            caption="Sections 3.5-3.7: LSM eta factors, bT/bv/bmu, eqs 3-24/3-28 fits and 75 % values "
+            "beside the thesis values, with relative gap and record-set difference",
+        ),
+        cases=register_extra_output(
+            "decomposition_set_cases",
+            "reports/tables/decomposition_set_cases.csv",
+            "write_decomposition_tables",
+            caption="Section 3.5: d1D, dVxy, dTxy, d2D, etas and b coefficients of every Table 3-4 case",
+        ),
+    params:
+        cfg=config_subset("decomposition", "model"),
+        code=DECOMP_CODE,
+    log:
+        "logs/decomposition/write_decomposition_tables.log",
+    benchmark:
+        "benchmarks/decomposition/write_decomposition_tables.tsv"
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    conda:
+        ENV
+    script:
+        "../scripts/decomposition_tables.py"
+
+
+rule plot_decomposition_set:
+    input:
+        set="results/decomposition/set.nc",
+        fits="results/decomposition/set_fits.nc",
+        history="results/decomposition/history.nc",
+    output:
+        fig_3_26=thesis_figure("fig_3-26", rule="plot_decomposition_set", note=_DECOMP_SET_NOTE),
+        fig_3_27=thesis_figure("fig_3-27", rule="plot_decomposition_set", note=_DECOMP_SET_NOTE),
+        fig_3_28=thesis_figure("fig_3-28", rule="plot_decomposition_set",
+                               note=f"{_DECOMP_SET_NOTE}; bT with T in degC (eq 3-20 as printed), "
+                               "crosses: with T - T0"),
+        fig_3_29=thesis_figure("fig_3-29", rule="plot_decomposition_set",
+                               note="peaks: max T - T0 within Tb/2 before, max mu within Tb/2 after each "
+                               "run's own peak displacement"),
+        fig_3_30=thesis_figure("fig_3-30", rule="plot_decomposition_set", note=_DECOMP_SET_NOTE),
+        fig_3_31=thesis_figure("fig_3-31", rule="plot_decomposition_set", note=_DECOMP_SET_NOTE),
+        fig_3_32=thesis_figure("fig_3-32", rule="plot_decomposition_set", note=_DECOMP_SET_NOTE),
+        fig_3_33=thesis_figure("fig_3-33", rule="plot_decomposition_set",
+                               note="the [3-3] energy-based d1D(PGV) line is not available: 1D analyses with "
+                               "constant mu_n (and mu_n x eq 3-30) stand in for it"),
+    params:
+        cfg=config_subset("decomposition"),
+        code=DECOMP_CODE,
+    log:
+        "logs/decomposition/plot_decomposition_set.log",
+    benchmark:
+        "benchmarks/decomposition/plot_decomposition_set.tsv"
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    conda:
+        ENV
+    script:
+        "../scripts/decomposition_plot_set.py"
+
+
+rule plot_decomposition_database:
+    input:
+        "results/decomposition/database.nc",
+    output:
+        fig_3_34=thesis_figure("fig_3-34", rule="plot_decomposition_database", note=_DECOMP_DB_NOTE),
+        fig_3_35=thesis_figure("fig_3-35", rule="plot_decomposition_database", note=_DECOMP_DB_NOTE),
+        fig_3_37=thesis_figure("fig_3-37", rule="plot_decomposition_database", note=_DECOMP_DB_NOTE),
+        fig_3_38=thesis_figure("fig_3-38", rule="plot_decomposition_database",
+                               note=f"{_DECOMP_DB_NOTE}; CDFs (top) and boxes (bottom)"),
+        fig_3_39=thesis_figure("fig_3-39", rule="plot_decomposition_database", note=_DECOMP_DB_NOTE),
+        fig_3_40=thesis_figure("fig_3-40", rule="plot_decomposition_database", note=_DECOMP_DB_NOTE),
+        fig_3_41=thesis_figure("fig_3-41", rule="plot_decomposition_database", note=_DECOMP_DB_NOTE),
+        fig_3_42=thesis_figure("fig_3-42", rule="plot_decomposition_database", note=_DECOMP_DB_NOTE),
+    params:
+        cfg=config_subset("decomposition", "model"),
+        code=DECOMP_CODE,
+    log:
+        "logs/decomposition/plot_decomposition_database.log",
+    benchmark:
+        "benchmarks/decomposition/plot_decomposition_database.tsv"
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    conda:
+        ENV
+    script:
+        "../scripts/decomposition_plot_database.py"

@@ -146,7 +146,49 @@ properties:
           history_record: {type: string, default: NCC}
           history_pgv_mm_s: {$ref: "#/$defs/positive", default: 750}
     required: [spec_m, spec_l, response]
-  decomposition: {$ref: "#/$defs/stage", description: "1D -> 2D decomposition (issue 6)."}
+  decomposition:
+    description: "1D -> 2D decomposition, sections 3.5-3.7 (issue 6; dcfpb.decomposition)."
+    type: object
+    additionalProperties: false
+    required: [records, pgv_mm_s, history_case, mu_n, database]
+    properties:
+      record_table: {type: string, default: data/raw/thesis_table_3-4.csv,
+                     description: "thesis record table (abv -> RSN); labels RSN<n> bypass it"}
+      records:
+        type: array
+        items: {type: string, pattern: "^([A-Z][A-Z0-9]{1,5}|RSN[0-9]+)$"}
+        minItems: 1
+        uniqueItems: true
+      pgv_mm_s: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1, uniqueItems: true,
+                 description: target PGV of C1 (mm/s)}
+      history_case:
+        type: object
+        additionalProperties: false
+        required: [record, pgv_mm_s]
+        properties:
+          record: {type: string, pattern: "^([A-Z][A-Z0-9]{1,5}|RSN[0-9]+)$"}
+          pgv_mm_s: {$ref: "#/$defs/positive"}
+      mu_n: {$ref: "#/$defs/positive", description: "nominal friction coefficient of eqs 3-24/3-30 (eq 3-4)"}
+      peak_window_Tb: {$ref: "#/$defs/positive", default: 0.5,
+                       description: "section 3.6 peak window as a fraction of Tb"}
+      database:
+        type: object
+        additionalProperties: false
+        properties:
+          records:
+            oneOf:
+              - {type: string, enum: [all]}
+              - {type: array, items: {type: integer, minimum: 1}, minItems: 1, uniqueItems: true}
+            default: all
+          pgv_bands_mm_s: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1, uniqueItems: true,
+                           default: [200, 500, 1000]}
+          bis:
+            type: object
+            additionalProperties: false
+            properties:
+              mu0: {type: array, items: {$ref: "#/$defs/nonneg"}, uniqueItems: true, default: []}
+              Rs_mm: {type: array, items: {$ref: "#/$defs/positive"}, uniqueItems: true, default: []}
+              phi_mm: {type: array, items: {$ref: "#/$defs/positive"}, uniqueItems: true, default: []}
 
   spectra:
     description: Response spectra over mu_n x Tb (issue 7; defaults in dcfpb.spectra.config.DEFAULTS).

@@ -251,7 +251,9 @@ def run_record_set(records: Sequence[SetRecord], pgv_mm_s: Sequence[float], mode
     ds.attrs.update(_model_attrs(model), dt_s=dt_s, peak_window_Tb=peak_window_tb,
                     unavailable_records="; ".join(f"{u['label']} ({u['rsn']}): {u['reason']}" if u['rsn'] != ""
                                                   else f"{u['label']}: {u['reason']}" for u in unavailable),
-                    n_unavailable=len(unavailable))
+                    n_unavailable=len(unavailable),
+                    unavailable_labels=",".join(str(u["label"]) for u in unavailable),
+                    unavailable_rsns=",".join(str(u["rsn"]) for u in unavailable))
     return ds
 
 

@@ -57,6 +57,15 @@ THESIS_P75 = {
 }
 
 
+def record_set_note(set_ds) -> str:
+    """'present: IVD, NCC; unavailable: JKB (RSN 1106), TSD' from a ``run_record_set`` dataset."""
+    present = ", ".join(str(v) for v in set_ds["label"].values)
+    labels = [x for x in str(set_ds.attrs.get("unavailable_labels", "")).split(",") if x]
+    rsns = str(set_ds.attrs.get("unavailable_rsns", "")).split(",")
+    missing = [f"{lab} (RSN {rsn})" if rsn else lab for lab, rsn in zip(labels, rsns + [""] * len(labels))]
+    return f"present: {present}; unavailable: {', '.join(missing) or 'none'}"
+
+
 def relative_gap(ours: float, thesis: float) -> float:
     """(ours - thesis) / thesis; NaN when either is missing."""
     if not (np.isfinite(ours) and np.isfinite(thesis)) or thesis == 0:
