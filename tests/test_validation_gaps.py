@@ -52,7 +52,10 @@ def test_ragged_roundtrip(small_lab, tmp_path):
 def test_gap_rows(small_lab):
     ref = small_lab.copy()
     ref["friction_spec"] = ("run", np.array(["M"] * ref.sizes["run"]))
-    df = gap_table(load_thesis_values(), small_lab, ref, None, None)
+    df = gap_table(load_thesis_values(), small_lab, ref, None, None,
+                   implied_mu0={"phi200": {"precise": 0.1, "simplified": 0.12, "constant": 0.043}})
+    need = df[df["quantity"].str.startswith("mu0 the model needs")].iloc[0]
+    assert need["thesis_value"] == "0.075" and need["gap_simplified"] == pytest.approx(0.6)
     mu_n = df[df["quantity"].str.startswith("mu_n: mean")].iloc[0]
     assert mu_n["model_constant"] == pytest.approx(0.043) and mu_n["gap_constant"] == pytest.approx(0.0, abs=1e-12)
     assert mu_n["gap_simplified"] == pytest.approx((mu_n["model_simplified"] - 0.043) / 0.043)

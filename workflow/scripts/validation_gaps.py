@@ -3,7 +3,7 @@ import xarray as xr
 
 from dcfpb.pipeline import script_logging
 from dcfpb.provenance import write_table
-from dcfpb.validation.gaps import gap_table, t0_reference_runs
+from dcfpb.validation.gaps import gap_table, implied_mu0, t0_reference_runs
 from dcfpb.validation.stage import protocol_table
 from dcfpb.validation.tables import load_thesis_values
 
@@ -11,10 +11,11 @@ with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg
     dd = snakemake.params.data_dir
     ref20 = t0_reference_runs(cfg, dd, T0_c=20.0)
+    mu0_needed = implied_mu0(float(cfg["validation"]["spec_m"]["mu_n"]))
     with xr.open_dataset(snakemake.input.lab) as lab, xr.open_dataset(snakemake.input.orbits) as orbits, \
             xr.open_dataset(snakemake.input.response) as response:
         df = gap_table(load_thesis_values(dd), lab.load(), ref20, orbits.load(), response.load(),
-                       protocol_table("2-3", dd))
+                       protocol_table("2-3", dd), mu0_needed)
     write_table(df, snakemake.output.csv, snakemake.rule, cfg, list(snakemake.input),
                 title="Validation gaps: thesis values vs the model (precise / simplified / constant), chapters 2-3")
     log.info("%d comparison rows", len(df))

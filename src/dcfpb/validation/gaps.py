@@ -140,9 +140,22 @@ def _ratio_means(ds: xr.Dataset, field: str, num: str, den: str, **match) -> tup
     return float(np.mean(ratios)), f"mean of {len(ratios)} inputs, range {min(ratios):.3f}-{max(ratios):.3f}"
 
 
+def implied_mu0(mu_n: float, specimens=(("phi200", 200.0), ("phi300", 300.0), ("phi400", 400.0)),
+                T0_c: float = 20.0) -> dict[str, dict[str, float]]:
+    """{specimen: {model: mu0}} reproducing mu_n at T05 points e, f (section 2.4.4); constant: mu_n."""
+    from .calibrate import calibrate
+
+    out = {}
+    for name, phi in specimens:
+        out[name] = {k: calibrate(phi, mu_n=mu_n, model=k, T0_c=T0_c)["mu0"] for k in ("precise", "simplified")}
+        out[name]["constant"] = mu_n
+    return out
+
+
 def gap_table(values: dict, lab: xr.Dataset, ref20: xr.Dataset, orbits: xr.Dataset | None,
-              response: xr.Dataset | None, protocol_23: pd.DataFrame | None = None) -> pd.DataFrame:
-    """Every comparison row (see the module docstring)."""
+              response: xr.Dataset | None, protocol_23: pd.DataFrame | None = None,
+              implied_mu0: dict | None = None) -> pd.DataFrame:
+    """Every comparison row (see the module docstring); ``implied_mu0`` from ``implied_mu0()``."""
     rows = []
     specs_run = sorted(set(str(s) for s in lab["specimen"].values))
 
@@ -174,6 +187,11 @@ def gap_table(values: dict, lab: xr.Dataset, ref20: xr.Dataset, orbits: xr.Datas
         rows.append(_row(values, "mu_n_spec_m", vals, specimen=spec, test="dependency T05 (T0 = 20 degC)",
                          quantity="mu_n: mean model mu at T05 points e, f started from mu0 = 0.075",
                          note="T0 = 20 degC (the reference temperature of mu0; lead's check)"))
+    for spec, mu0s in (implied_mu0 or {}).items():
+        rows.append(_row(values, "mu0_spec_m", mu0s, specimen=spec, test="dependency T05 (T0 = 20 degC)",
+                         quantity="mu0 the model needs for mu(e, f) = mu_n = 0.043 (dcfpb calibrate --mu-n 0.043)",
+                         note="not applied anywhere: shows how far the thesis pair mu0 = 0.075 / mu_n = 0.043 is "
+                              "from the model's own T05 relation; constant model: mu0 = mu_n by definition"))
     vals = _mu_ef(ref20, table="2-2", test="T05", specimen="phi400", friction_spec="L")
     rows.append(_row(values, "mu_n_spec_l", vals, specimen="Spec. L (phi400 assumed)", test="dependency T05 (T0 = 20 degC)",
                      quantity="mu_n of Spec. L: mean model mu at T05 points e, f started from mu0 = 0.013",
