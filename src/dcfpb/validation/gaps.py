@@ -18,7 +18,7 @@ import pandas as pd
 import xarray as xr
 
 from ..friction import alpha, beta
-from .runs import MODEL_KINDS, Friction, run_lab_test, select_run
+from .runs import MODEL_KINDS, run_lab_test, select_run
 from .tables import load_dependency_tests
 
 COLUMNS = ["quantity", "specimen", "test_or_input", "thesis_value", "unit", "model_precise", "model_simplified",
