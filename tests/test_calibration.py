@@ -29,3 +29,10 @@ def test_no_temperature_dependency_means_mu_n_near_mu0():
     vals = mu_at_points(m)
     # only alpha(400 mm/s) * gamma(60 MPa) remain, both ~1
     assert vals["e"] == pytest.approx(0.075, rel=2e-3)
+
+
+def test_long_protocols_have_named_points():
+    # ASCE T02 runs 20 cycles: 39 interior zero points, more than the alphabet
+    pts = zero_points(4.26, 20)
+    assert len(pts) == 39 and len(set(pts)) == 39
+    assert list(pts)[:2] == ["a", "b"] and pts["z1"] == pytest.approx(27 * 4.26 / 2)

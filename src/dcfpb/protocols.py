@@ -30,7 +30,12 @@ def period_for_velocity(amplitude_mm: float, v_max_mm_s: float) -> float:
     return 2.0 * math.pi * amplitude_mm / v_max_mm_s
 
 
+def point_name(k: int) -> str:
+    """Name of the k-th (0-based) zero-displacement point: a..z, then z1, z2, ... (long protocols)."""
+    return string.ascii_lowercase[k] if k < 26 else f"z{k - 25}"
+
+
 def zero_points(period_s: float, cycles: float) -> dict[str, float]:
     """Times (s) of the interior zero-displacement points a, b, c, ... of a sine protocol."""
     n = int(math.floor(2 * cycles + 1e-9)) - 1
-    return {string.ascii_lowercase[k]: (k + 1) * period_s / 2.0 for k in range(n)}
+    return {point_name(k): (k + 1) * period_s / 2.0 for k in range(n)}
