@@ -108,16 +108,6 @@ def rise_rel_err(t_a_c: float, t_b_c: float, t0_c: float = 20.0) -> float:
     return (t_a_c - t_b_c) / rb if rb > 0 else float("nan")
 
 
-def median_run(fn, repeats: int, timer) -> tuple[float, object, list[float]]:
-    """Call fn() repeats times; (median of timer(result), last result, all times)."""
-    times = []
-    res = None
-    for _ in range(max(1, repeats)):
-        res = fn()
-        times.append(float(timer(res)))
-    return statistics.median(times), res, times
-
-
 def run_dcfpb(ex: Excitation, model: BearingModel) -> xr.Dataset:
     """dcfpb simulate_sdof on the excitation (already on the analysis grid)."""
     return simulate_sdof(ex.ag_x_g, ex.ag_y_g, ex.dt_s, model, ex.dt_s)
@@ -146,23 +136,33 @@ def agreement(dc: xr.Dataset, os_: xr.Dataset, t0_c: float) -> dict:
 
 
 def compare_case(ex: Excitation, model: BearingModel | None = None, repeats: int = 3,
-                 time_noheat: bool = True) -> tuple[dict, xr.Dataset, xr.Dataset]:
+                 time_noheat: bool = True, dcfpb_runs_per_repeat: int = 5) -> tuple[dict, xr.Dataset, xr.Dataset]:
     """One row of the comparison table plus the two last runs (dcfpb, OpenSees).
 
-    Times are medians over ``repeats`` runs in this process: dcfpb = ``runtime_s`` (kernel
-    solve, compilation excluded: call ``dcfpb.simulate.warm_up`` first), OpenSees = wall time
-    of the analysis loop.  ``time_noheat`` also times FPBearingPTV with its heat sum skipped.
+    Times are medians in this process: dcfpb = ``runtime_s`` (kernel solve, compilation
+    excluded: call ``dcfpb.simulate.warm_up`` first) over repeats x dcfpb_runs_per_repeat
+    runs, OpenSees = wall time of the analysis loop over ``repeats`` runs.  The programs
+    take turns within each repeat so that both see the same machine load.
+    ``time_noheat`` also times FPBearingPTV with its heat sum skipped.
     """
     model = model or comparison_model()
-    t_dc, dc, _ = median_run(lambda: run_dcfpb(ex, model), repeats, lambda ds: ds.attrs["runtime_s"])
-    t_os, os_, _ = median_run(lambda: run_opensees(ex, model), repeats, lambda ds: ds.attrs["runtime_s"])
+    t_dc, t_os, t_nh = [], [], []
+    dc = os_ = None
+    for _ in range(max(1, repeats)):
+        for _ in range(max(1, dcfpb_runs_per_repeat)):
+            dc = run_dcfpb(ex, model)
+            t_dc.append(dc.attrs["runtime_s"])
+        os_ = run_opensees(ex, model)
+        t_os.append(os_.attrs["runtime_s"])
+        if time_noheat:
+            t_nh.append(run_opensees(ex, model, skip_heat=True).attrs["runtime_s"])
     row = dict(record=ex.rsn, dims=ex.dims, length_s=ex.length_s)
     row.update(agreement(dc, os_, model.T0_c))
-    row.update(t_dcfpb_s=t_dc, t_opensees_s=t_os, speedup=t_os / t_dc if t_dc > 0 else float("nan"))
+    t_dcfpb, t_opensees = statistics.median(t_dc), statistics.median(t_os)
+    row.update(t_dcfpb_s=t_dcfpb, t_opensees_s=t_opensees,
+               speedup=t_opensees / t_dcfpb if t_dcfpb > 0 else float("nan"))
     if time_noheat:
-        t_nh, _, _ = median_run(lambda: run_opensees(ex, model, skip_heat=True), repeats,
-                                lambda ds: ds.attrs["runtime_s"])
-        row["t_opensees_noheat_s"] = t_nh
+        row["t_opensees_noheat_s"] = statistics.median(t_nh)
     row.update(record_s=ex.record_s, padded_s=ex.padded_s, cut_s=ex.cut_s,
                opensees_retried_steps=os_.attrs["retried_steps"], n_steps=dc.attrs["n_steps"])
     return row, dc, os_

@@ -173,8 +173,9 @@ def markdown_report(main: pd.DataFrame, expl: pd.DataFrame, meta: dict) -> str:
         f"Machine: {meta['machine']}; {meta['cpus']} CPUs shared with other users (load average "
         f"{meta['load_start']} at start, {meta['load_end']} at end). dcfpb {meta['dcfpb']}, openseespy "
         f"{meta['openseespy']}, numba {meta['numba']}, Python {meta['python']}. Times are medians of "
-        f"{meta['repeats']} runs in one process: dcfpb = kernel solve after compilation (`runtime_s`), OpenSees = "
-        "wall time of the analysis loop (recorders included). The thesis has no OpenSees comparison, so there "
+        f"{meta['repeats']} OpenSees runs and {meta['repeats']} x 5 dcfpb runs in one process, the two programs "
+        "taking turns so that both see the same load: dcfpb = kernel solve after compilation (`runtime_s`), "
+        "OpenSees = wall time of the analysis loop (recorders included; they cost no measurable time here). The thesis has no OpenSees comparison, so there "
         "is no thesis column.",
         "",
         "## Results",
