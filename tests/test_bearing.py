@@ -148,3 +148,17 @@ def test_nan_input_rejected(pulse):
     bad[5] = np.nan
     with pytest.raises(ValueError, match="ag_x_g: value 5"):
         simulate_sdof(bad, None, dt, BearingModel())
+
+
+def test_response_does_not_depend_on_axis_orientation(pulse):
+    # heating uses the distance to the slider centre (eq 3-6), so rotating the record rotates the response
+    ax, ay, dt = pulse
+    m = BearingModel()
+    base = simulate_sdof(ax, ay, dt, m)
+    c, s = math.cos(0.6), math.sin(0.6)
+    rot = simulate_sdof(c * ax - s * ay, s * ax + c * ay, dt, m)
+    np.testing.assert_allclose(rot["T"].values, base["T"].values, atol=1e-6)
+    np.testing.assert_allclose(rot.ux.values, c * base.ux.values - s * base.uy.values, atol=1e-6)
+    diag = simulate_sdof(ax / math.sqrt(2), ax / math.sqrt(2), dt, m)
+    line = simulate_sdof(ax, None, dt, m)
+    assert diag.attrs["d_max_mm"] == pytest.approx(line.attrs["d_max_mm"], rel=1e-9)

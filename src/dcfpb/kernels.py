@@ -151,26 +151,37 @@ def covered_range(centre, first, spacing, count, half):
 def heat_step(i, dx, dy, q, V, last, qh, s, decay, gain, par):
     """Apply flux q (W/mm^2) under the slider (at d/2 for a DCFP bearing) and return the effective temperature.
 
-    Simplified model: the plate-centre point, heated only while covered
-    (Kumar et al.).  Precise model: mean temperature of the covered grid
-    points (eq 2-19 note 4); NaN when the slider is off the grid.
+    A monitor point is heated while its distance to the slider centre is at
+    most half the side of the equal-area square, sqrt(pi) phi / 4 (eq 2-19 /
+    3-6; the 0.886 r of Kumar et al.): a circle, so the model does not depend
+    on how the record's axes are oriented.  Simplified model: the plate-centre
+    point.  Precise model: mean temperature of the heated grid points (eq 2-19
+    note 4); NaN when the slider is off the grid.
     """
     half = par[P_HALF]
     sx = par[P_SLIDER_FRAC] * dx
     sy = par[P_SLIDER_FRAC] * dy
+    if par[P_PRECISE] < 0.5:
+        qc = q if sx * sx + sy * sy <= half * half * (1.0 + 1e-12) else 0.0
+        return point_temperature(0, i, qc, V, last, qh, s, decay, gain, par)
     nx = int(par[P_NX])
     ny = int(par[P_NY])
-    ix0, ix1 = covered_range(sx, par[P_X0], par[P_HX], nx, half)
-    iy0, iy1 = covered_range(sy, par[P_Y0], par[P_HY], ny, half)
-    if par[P_PRECISE] < 0.5:
-        qc = q if (ix0 <= ix1 and iy0 <= iy1) else 0.0
-        return point_temperature(0, i, qc, V, last, qh, s, decay, gain, par)
+    x0 = par[P_X0]
+    hx = par[P_HX]
+    y0 = par[P_Y0]
+    hy = par[P_HY]
+    ix0, ix1 = covered_range(sx, x0, hx, nx, half)
+    iy0, iy1 = covered_range(sy, y0, hy, ny, half)
+    r2 = half * half * (1.0 + 1e-12)
     tsum = 0.0
     cnt = 0
     for iy in range(iy0, iy1 + 1):
+        ey = y0 + iy * hy - sy
         for ix in range(ix0, ix1 + 1):
-            tsum += point_temperature(iy * nx + ix, i, q, V, last, qh, s, decay, gain, par)
-            cnt += 1
+            ex = x0 + ix * hx - sx
+            if ex * ex + ey * ey <= r2:
+                tsum += point_temperature(iy * nx + ix, i, q, V, last, qh, s, decay, gain, par)
+                cnt += 1
     if cnt == 0:
         return np.nan
     return tsum / cnt

@@ -71,13 +71,13 @@ class _Plate:
 
     def step(self, i, dx, dy, q):
         sx, sy = dx / self.model.surfaces, dy / self.model.surfaces
-        tol = 1e-9
-        covered = [p for p in range(len(self.px))
-                   if abs(self.px[p] - sx) <= self.half + tol and abs(self.py[p] - sy) <= self.half + tol]
+        # heated while within sqrt(pi) phi / 4 of the slider centre (eq 3-6, a distance)
+        r2 = self.half**2 * (1 + 1e-12)
         if self.model.model != "precise":
-            if covered:
+            if sx**2 + sy**2 <= r2:
                 self.flux[0][i] = q
             return self._temp(0, i)
+        covered = [p for p in range(len(self.px)) if (self.px[p] - sx) ** 2 + (self.py[p] - sy) ** 2 <= r2]
         if not covered:
             return math.nan
         for p in covered:
