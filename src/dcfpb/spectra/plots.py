@@ -78,8 +78,8 @@ def plot_spectra_1d(cs: xr.Dataset, cls: str, tb_lines, mu_lines, optima: pd.Dat
     top = np.nanmax(c["d_1d_mm"].values) if np.isfinite(c["d_1d_mm"].values).any() else 1.0
     for a in ax[0]:
         a.set_ylim(0, 1.3 * top)
-    _title(fig, f"Response spectra under unidirectional GMs in {cls}; dashed: mu_n 2Rs, dotted/black dashed: "
-                "0.15 2Rs; circles: our optima", int(c["n_records"]))
+    _title(fig, f"Response spectra under unidirectional GMs in {cls}\ndashed: mu_n 2Rs, dotted / black dashed: "
+                "0.15 2Rs (section 4.3); circles: our optima", int(c["n_records"]))
     fig.tight_layout()
     return fig
 
@@ -113,7 +113,7 @@ def plot_ratio_spectra(cs: xr.Dataset, cls: str, kind: str, tb_lines, mu_lines, 
         a.grid(alpha=0.3)
         a.legend(fontsize=7)
     what = "Response increase 2D / 1D" if kind == "2d" else "Contribution of the 2D temperature (eta_T)"
-    _title(fig, f"{what} in {cls}; mean of per-record ratios; circles: our optima", int(c["n_records"]))
+    _title(fig, f"{what} in {cls}\nmean of per-record ratios; circles: our optima", int(c["n_records"]))
     fig.tight_layout()
     return fig
 
