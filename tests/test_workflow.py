@@ -1,7 +1,9 @@
 """The Snakemake spine: lint, the test-config DAG end to end, incremental reruns, provenance, index, report.
 
-Every test works on a temporary copy of the workflow (Snakefile, workflow/, config/, data/), so
-nothing is written into the repository's results/ or reports/.  The stage-agnostic checks read the
+Every test works on a temporary copy of the workflow (Snakefile, workflow/, config/, data/) and of
+the package source (src/, put first on PYTHONPATH of every snakemake call), so nothing is written
+into the repository's results/ or reports/ and edits to the checkout during a test run (code
+reruns!) do not disturb it.  The stage-agnostic checks read the
 stage of each rule from its log path (logs/<stage>/<rule>.log, the workflow convention) and the
 dependencies from `snakemake --rulegraph`, so they stay right when the placeholder stages are
 filled in.  A probe stage injected into one copy exercises the spectra -> design -> report chain
@@ -22,7 +24,7 @@ from pathlib import Path
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
-COPY = ("Snakefile", "workflow", "config", "data")
+COPY = ("Snakefile", "workflow", "config", "data", "src")
 TEST_CONFIG = "config/test.yaml"
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 
@@ -30,7 +32,7 @@ SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 # --------------------------------------------------------------------------- helpers
 def copy_workflow(dst: Path) -> Path:
     dst.mkdir(parents=True, exist_ok=True)
-    ignore = shutil.ignore_patterns("__pycache__", ".snakemake", "*.pyc")
+    ignore = shutil.ignore_patterns(".snakemake", "*.pyc", "*.egg-info")  # keep numba's cache (__pycache__/*.nbi)
     for name in COPY:
         src = REPO / name
         if src.is_dir():
@@ -40,11 +42,18 @@ def copy_workflow(dst: Path) -> Path:
     return dst
 
 
+def snapshot_env(wd: Path) -> dict[str, str]:
+    """Environment that imports dcfpb from the copy's src/ (the checkout's frozen state)."""
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(wd / "src"), *filter(None, [env.get("PYTHONPATH")])])
+    return env
+
+
 def smk(wd: Path, *args: str, configfiles=(TEST_CONFIG,), check: bool = True, timeout: int = 900):
     cmd = [*SNAKEMAKE, "--cores", "2", *args]
     if configfiles:
         cmd += ["--configfile", *configfiles]
-    proc = subprocess.run(cmd, cwd=wd, capture_output=True, text=True, timeout=timeout)
+    proc = subprocess.run(cmd, cwd=wd, capture_output=True, text=True, timeout=timeout, env=snapshot_env(wd))
     if check and proc.returncode != 0:
         raise AssertionError(f"{' '.join(cmd)} failed ({proc.returncode}):\n{proc.stdout[-4000:]}\n{proc.stderr[-8000:]}")
     return proc
@@ -375,8 +384,10 @@ def test_slurm_run_equals_local_run(tmp_path):
     local = copy_workflow(tmp_path / "local")
     smk(local)
     remote = copy_workflow(tmp_path / "slurm")
+    shutil.rmtree(remote / "src")
+    shutil.copytree(local / "src", remote / "src", symlinks=True)  # the very same code as the local run
     proc = subprocess.run([*SNAKEMAKE, "--profile", "workflow/profiles/slurm", "--configfile", TEST_CONFIG],
-                          cwd=remote, capture_output=True, text=True, timeout=1800)
+                          cwd=remote, capture_output=True, text=True, timeout=1800, env=snapshot_env(remote))
     assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-8000:]
     a, b = _comparable_outputs(local), _comparable_outputs(remote)
     assert sorted(a) == sorted(b)
