@@ -1,0 +1,316 @@
+"""Measured-test format: reader with clear errors, writer (atomic), one ``MeasuredTest`` per test.
+
+A test is a netCDF file (or a CSV file + JSON sidecar, or one netCDF with a
+``test`` dimension holding several tests, NaN-padded).  Variables along
+``time`` (s): ``ux``, ``uy`` (mm, imposed displacement of the upper plate
+relative to the lower), ``Fx``, ``Fy`` (kN, measured horizontal force),
+``N`` (kN, vertical load), optional ``T_sensor`` (degC) and
+``sensor_depth_mm`` (scalar).  Attributes: ``slider_diameter_mm``,
+``Rs_mm``, ``T0_C``, ``specimen``, ``test_id``, optional ``order`` (position
+in the test sequence) and ``mu0``.  A 1D test has ``uy = Fy = 0``.
+Emulated files (``dcfpb lab``) carry ``emulated = 1`` and a ``source``
+saying so.
+
+Units given in a ``units`` attribute are honoured for the obvious
+alternatives (N for kN, m for mm) and rejected otherwise.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+REQUIRED_SERIES = {
+    "ux": "imposed displacement x in mm",
+    "uy": "imposed displacement y in mm (zeros for a 1D test)",
+    "Fx": "measured horizontal force x in kN",
+    "Fy": "measured horizontal force y in kN (zeros for a 1D test)",
+    "N": "vertical load in kN",
+}
+OPTIONAL_SERIES = {"T_sensor": "sensor temperature in degC"}
+REQUIRED_ATTRS = ("test_id",)
+ATTRS = ("slider_diameter_mm", "Rs_mm", "T0_C", "specimen", "test_id", "order", "mu0")
+_UNIT_SCALE = {
+    "mm": {"mm": 1.0, "m": 1000.0},
+    "kN": {"kN": 1.0, "kn": 1.0, "N": 1e-3},
+    "degC": {"degC": 1.0, "°C": 1.0, "C": 1.0, "celsius": 1.0, "degree_Celsius": 1.0},
+    "s": {"s": 1.0, "seconds": 1.0},
+}
+_EXPECTED_UNIT = {"time": "s", "ux": "mm", "uy": "mm", "Fx": "kN", "Fy": "kN", "N": "kN", "T_sensor": "degC"}
+MIN_SAMPLES = 10
+
+
+class MeasuredTestError(ValueError):
+    """A measured-test file does not follow the format (message names file, field and expectation)."""
+
+
+@dataclass
+class MeasuredTest:
+    """One displacement-controlled bearing test (measured or emulated); units in the names."""
+
+    test_id: str
+    time_s: np.ndarray
+    ux_mm: np.ndarray
+    uy_mm: np.ndarray
+    Fx_kN: np.ndarray
+    Fy_kN: np.ndarray
+    N_kN: np.ndarray
+    slider_diameter_mm: float | None = None
+    Rs_mm: float | None = None
+    T0_C: float | None = None
+    specimen: str = ""
+    T_sensor_C: np.ndarray | None = None
+    sensor_depth_mm: float | None = None
+    order: int | None = None
+    mu0: float | None = None
+    attrs: dict = field(default_factory=dict)
+    source_path: str = ""
+
+    @property
+    def n(self) -> int:
+        return int(self.time_s.size)
+
+    @property
+    def dt_s(self) -> float:
+        return float(np.median(np.diff(self.time_s)))
+
+    @property
+    def is_2d(self) -> bool:
+        return bool(np.any(self.uy_mm != 0.0) or np.any(self.Fy_kN != 0.0))
+
+    @property
+    def emulated(self) -> bool:
+        return bool(int(self.attrs.get("emulated", 0)))
+
+    def label(self) -> str:
+        return f"{self.specimen + ' ' if self.specimen else ''}{self.test_id}"
+
+
+# --------------------------------------------------------------------------- reading
+def _fail(path, what: str) -> MeasuredTestError:
+    return MeasuredTestError(f"{path}: {what}")
+
+
+def _convert(path, name: str, values: np.ndarray, units: str | None) -> np.ndarray:
+    expected = _EXPECTED_UNIT[name]
+    if units is None or units == "":
+        return values
+    table = _UNIT_SCALE[expected]
+    if units not in table:
+        raise _fail(path, f"variable {name!r} has units {units!r}; expected {expected!r}"
+                          f" (or one of {sorted(table)})")
+    return values * table[units]
+
+
+def _series(path, name: str, values, units, n: int | None) -> np.ndarray:
+    arr = np.asarray(values, dtype=np.float64).ravel()
+    if n is not None and arr.size != n:
+        raise _fail(path, f"variable {name!r} has {arr.size} values; expected {n} (one per time sample)")
+    bad = np.flatnonzero(~np.isfinite(arr))
+    if bad.size:
+        raise _fail(path, f"variable {name!r}: sample {bad[0]} is not finite ({arr[bad[0]]!r})")
+    return _convert(path, name, arr, units)
+
+
+def _check_time(path, t: np.ndarray) -> None:
+    if t.size < MIN_SAMPLES:
+        raise _fail(path, f"'time' has {t.size} samples; expected at least {MIN_SAMPLES}")
+    d = np.diff(t)
+    if np.any(d <= 0):
+        i = int(np.flatnonzero(d <= 0)[0])
+        raise _fail(path, f"'time' must increase strictly (s); sample {i + 1} ({t[i + 1]}) <= sample {i} ({t[i]})")
+    dt = float(np.median(d))
+    if np.max(np.abs(d - dt)) > 0.01 * dt:
+        i = int(np.argmax(np.abs(d - dt)))
+        raise _fail(path, f"'time' must be uniformly sampled; step {i} is {d[i]:.6g} s vs median {dt:.6g} s")
+
+
+def _attr(path, attrs: dict, name: str, kind, required: bool = False):
+    if name not in attrs or attrs[name] is None or (isinstance(attrs[name], float) and math.isnan(attrs[name])):
+        if required:
+            raise _fail(path, f"attribute {name!r} missing (expected {kind.__name__})")
+        return None
+    val = attrs[name]
+    if isinstance(val, np.ndarray):
+        val = val.item() if val.size == 1 else val
+    try:
+        out = kind(val)
+    except (TypeError, ValueError):
+        raise _fail(path, f"attribute {name!r}={val!r}: expected {kind.__name__}") from None
+    if kind is float and not math.isfinite(out):
+        raise _fail(path, f"attribute {name!r}={val!r}: expected a finite number")
+    return out
+
+
+def _build(path, arrays: dict, units: dict, attrs: dict) -> MeasuredTest:
+    if "time" not in arrays:
+        raise _fail(path, "variable 'time' missing (expected sample times in s)")
+    t = _series(path, "time", arrays["time"], units.get("time"), None)
+    _check_time(path, t)
+    n = t.size
+    data = {}
+    for name, what in REQUIRED_SERIES.items():
+        if name not in arrays:
+            raise _fail(path, f"variable {name!r} missing (expected {what}, one value per time sample)")
+        data[name] = _series(path, name, arrays[name], units.get(name), n)
+    tsens = None
+    if "T_sensor" in arrays and arrays["T_sensor"] is not None:
+        tsens = _series(path, "T_sensor", arrays["T_sensor"], units.get("T_sensor"), n)
+    if np.any(data["N"] <= 0):
+        raise _fail(path, "variable 'N' must be a positive vertical load in kN (compression positive)")
+    depth = _attr(path, attrs, "sensor_depth_mm", float)
+    if depth is not None and depth < 0:
+        raise _fail(path, f"sensor_depth_mm={depth}: expected a depth >= 0 mm")
+    test_id = _attr(path, attrs, "test_id", str, required=True)
+    phi = _attr(path, attrs, "slider_diameter_mm", float)
+    rs = _attr(path, attrs, "Rs_mm", float)
+    for nm, v in (("slider_diameter_mm", phi), ("Rs_mm", rs)):
+        if v is not None and v <= 0:
+            raise _fail(path, f"attribute {nm!r}={v}: expected a positive length in mm")
+    order = attrs.get("order")
+    if order is not None and not (isinstance(order, float) and math.isnan(order)):
+        try:
+            order = int(order)
+        except (TypeError, ValueError):
+            raise _fail(path, f"attribute 'order'={order!r}: expected an integer position in the sequence") from None
+    else:
+        order = None
+    extra = {k: (v.item() if isinstance(v, np.generic) else v) for k, v in attrs.items() if k not in ATTRS}
+    return MeasuredTest(
+        test_id=test_id, time_s=t - t[0], ux_mm=data["ux"], uy_mm=data["uy"], Fx_kN=data["Fx"],
+        Fy_kN=data["Fy"], N_kN=data["N"], slider_diameter_mm=phi, Rs_mm=rs,
+        T0_C=_attr(path, attrs, "T0_C", float), specimen=str(attrs.get("specimen", "") or ""),
+        T_sensor_C=tsens, sensor_depth_mm=depth, order=order, mu0=_attr(path, attrs, "mu0", float),
+        attrs=extra, source_path=str(path),
+    )
+
+
+def _read_netcdf(path: Path) -> list[MeasuredTest]:
+    import xarray as xr
+
+    try:
+        ds = xr.open_dataset(path, decode_times=False)
+    except Exception as exc:  # netCDF4/HDF5 raise many types
+        raise _fail(path, f"cannot be read as netCDF ({type(exc).__name__}: {exc})") from None
+    with ds:
+        ds = ds.load()
+    if "test" in ds.dims:
+        return [_from_dataset(path, ds.isel(test=i), f"{path}[test={i}]", multi=True) for i in range(ds.sizes["test"])]
+    return [_from_dataset(path, ds, str(path), multi=False)]
+
+
+def _from_dataset(path: Path, ds, where: str, multi: bool) -> MeasuredTest:
+    attrs = dict(ds.attrs)
+    for name in ATTRS + ("sensor_depth_mm",):
+        if name in ds.variables and ds[name].ndim == 0:
+            v = ds[name].values
+            attrs[name] = v.item() if hasattr(v, "item") else v
+    arrays, units = {}, {}
+    for name in ("time",) + tuple(REQUIRED_SERIES) + tuple(OPTIONAL_SERIES):
+        if name in ds.variables and ds[name].ndim == 1:
+            arrays[name] = ds[name].values
+            units[name] = ds[name].attrs.get("units")
+    if multi and "time" in arrays:
+        keep = np.isfinite(np.asarray(arrays["time"], dtype=float))
+        arrays = {k: np.asarray(v, dtype=float)[keep] for k, v in arrays.items()}
+    if "T_sensor" in arrays and np.all(~np.isfinite(arrays["T_sensor"])):
+        arrays.pop("T_sensor")
+    return _build(where, arrays, units, attrs)
+
+
+def _read_csv(path: Path) -> list[MeasuredTest]:
+    import pandas as pd
+
+    side = [path.with_suffix(".json"), path.with_name(path.name + ".json")]
+    meta_path = next((p for p in side if p.is_file()), None)
+    if meta_path is None:
+        raise _fail(path, f"CSV needs a JSON sidecar with the attributes ({side[0].name} or {side[1].name})")
+    try:
+        meta = json.loads(meta_path.read_text(encoding="utf-8"))
+    except json.JSONDecodeError as exc:
+        raise _fail(meta_path, f"not valid JSON ({exc})") from None
+    if not isinstance(meta, dict):
+        raise _fail(meta_path, "expected a JSON object of attributes")
+    try:
+        df = pd.read_csv(path)
+    except Exception as exc:
+        raise _fail(path, f"cannot be read as CSV ({type(exc).__name__}: {exc})") from None
+    units = dict(meta.get("units", {}))
+    arrays = {c: df[c].to_numpy() for c in df.columns if c in _EXPECTED_UNIT}
+    return [_build(path, arrays, units, meta)]
+
+
+def _files(paths) -> list[Path]:
+    out = []
+    for p in paths:
+        p = Path(p)
+        if p.is_dir():
+            found = sorted(q for q in p.iterdir() if q.suffix.lower() in (".nc", ".csv"))
+            if not found:
+                raise MeasuredTestError(f"{p}: directory holds no .nc or .csv test files")
+            out.extend(found)
+        elif p.is_file():
+            out.append(p)
+        else:
+            raise MeasuredTestError(f"{p}: no such file or directory")
+    return out
+
+
+def load_tests(paths) -> list[MeasuredTest]:
+    """Read measured tests from files/directories (netCDF, or CSV + JSON sidecar); sorted by order, id."""
+    tests: list[MeasuredTest] = []
+    for f in _files([paths] if isinstance(paths, (str, os.PathLike)) else paths):
+        if f.suffix.lower() == ".nc":
+            tests.extend(_read_netcdf(f))
+        elif f.suffix.lower() == ".csv":
+            tests.extend(_read_csv(f))
+        else:
+            raise MeasuredTestError(f"{f}: unknown file type {f.suffix!r}; expected .nc or .csv (+ .json)")
+    seen = {}
+    for t in tests:
+        if t.test_id in seen:
+            raise MeasuredTestError(f"{t.source_path}: test_id {t.test_id!r} also in {seen[t.test_id]}; ids must be unique")
+        seen[t.test_id] = t.source_path
+    if not tests:
+        raise MeasuredTestError("no tests given")
+    return sorted(tests, key=lambda t: (t.order if t.order is not None else 10**9, t.test_id))
+
+
+# --------------------------------------------------------------------------- writing
+def to_dataset(test: MeasuredTest):
+    """xarray.Dataset of one test in the measured-test format."""
+    import xarray as xr
+
+    series = {
+        "ux": (test.ux_mm, "mm", "imposed displacement of the upper plate relative to the lower, x"),
+        "uy": (test.uy_mm, "mm", "imposed displacement of the upper plate relative to the lower, y"),
+        "Fx": (test.Fx_kN, "kN", "measured horizontal force, x"),
+        "Fy": (test.Fy_kN, "kN", "measured horizontal force, y"),
+        "N": (test.N_kN, "kN", "vertical load"),
+    }
+    if test.T_sensor_C is not None:
+        series["T_sensor"] = (test.T_sensor_C, "degC", "sensor (thermocouple) temperature")
+    ds = xr.Dataset(
+        {k: ("time", np.asarray(v, dtype=np.float64), {"units": u, "long_name": ln}) for k, (v, u, ln) in series.items()},
+        coords={"time": ("time", np.asarray(test.time_s, dtype=np.float64), {"units": "s", "long_name": "time"})},
+    )
+    attrs = {k: v for k, v in test.attrs.items() if isinstance(v, (str, int, float, np.integer, np.floating))}
+    for name in ATTRS:
+        v = getattr(test, name)
+        if v is not None:
+            attrs[name] = v
+    if test.sensor_depth_mm is not None:
+        attrs["sensor_depth_mm"] = float(test.sensor_depth_mm)
+    ds.attrs.update(attrs)
+    return ds
+
+
+def write_test(test: MeasuredTest, path: str | os.PathLike) -> Path:
+    """Write one test as netCDF, atomically (temporary file + os.replace)."""
+    from dcfpb.provenance import write_netcdf
+
+    return write_netcdf(to_dataset(test), path)

@@ -1,0 +1,304 @@
+"""Numba kernels of the virtual test rig (emulated laboratory, issue 8).
+
+The rig deliberately avoids the design model's shortcuts (``dcfpb.kernels``):
+
+* heat conduction is solved by finite volumes in a finite-thickness steel plate
+  (x-y-z grid; ny = 1 gives the x-z strip of a 1D test) with lateral
+  conduction, an adiabatic back face and the frictional flux spread over the
+  cells the square contact patch covers (partial cover by area), instead of
+  the semi-infinite formula eq 2-18 at isolated monitor points;
+* friction uses the thesis law families (eq 2-7) with the rig's own contact
+  temperature, a breakaway (static) peak after every stick, wear with
+  accumulated travel and a yield surface blended between the circle
+  (coupled, Fig 3-10a) and the per-axis square (Fig 3-10b).
+
+Time stepping: per step, friction from the plate state at the start of the
+step, return map, flux, then lateral conduction (explicit) and through-
+thickness conduction (backward Euler, tridiagonal, factorised once).
+Units: mm, s, N, MPa, degC, W/mm^2 (heat capacity per volume k/D in J/(mm^3 degC)).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from ..friction import friction_coefficient
+
+# --- parameter vector ----------------------------------------------------------------------------
+R_MU0 = 0           # reference friction coefficient (60 MPa, 400 mm/s, 20 degC)
+R_N_REF = 1         # reference vertical load, N (pressure R_SIGMA_REF)
+R_SIGMA_REF = 2     # contact pressure at R_N_REF, MPa
+R_RS = 3            # plate radius Rs, mm
+R_KF = 4            # elastic stiffness kf, N/mm
+R_USE_P = 5         # pressure factor on (its strength is inside the law array)
+R_USE_V = 6         # velocity factor on
+R_USE_T = 7         # temperature factor on
+R_COUPLING = 8      # weight of the circular (coupled) yield surface, 0..1
+R_HEAT_RES = 9      # weight of the patch-mean surface temperature in the friction temperature, 0..1
+R_HEAT_PART = 10    # fraction of the frictional heat entering the plate
+R_HALF = 11         # half side of the equal-area square contact patch, mm
+R_BREAK = 12        # breakaway: static / kinetic friction - 1 right after a stick
+R_BREAK_MM = 13     # travel over which the breakaway excess decays (e-fold), mm
+R_WEAR = 14         # wear: relative change of mu per metre of accumulated travel (at small travel)
+R_WEAR_M = 15       # wear saturation travel, m
+R_S0 = 16           # accumulated travel before this test, mm
+R_DT = 17           # time step, s
+R_T0 = 18           # initial plate temperature, degC
+R_K = 19            # conductivity, W/(mm degC)
+R_D = 20            # diffusivity, mm^2/s
+R_SLIDER_FRAC = 21  # slider position on the plate per unit bearing displacement (1/2 for DCFP)
+R_SENSOR_Z = 22     # thermocouple depth below the sliding surface, mm (at the plate centre)
+R_SENSOR_TAU = 23   # thermocouple time constant, s
+R_X0 = 24           # first cell centre x, mm
+R_HX = 25           # cell size x, mm
+R_NX = 26
+R_Y0 = 27
+R_HY = 28
+R_NY = 29           # 1: strip (1D test, patch covers the full width)
+N_RPAR = 30
+
+# --- history columns -----------------------------------------------------------------------------
+C_FX, C_FY, C_MU, C_TF, C_TC, C_TS, C_Q, C_SLIDE, C_SLIP, C_WEAR, C_BREAK, C_TPATCH = range(12)
+N_RCOL = 12
+
+
+@njit(cache=True)
+def cover_fractions(centre, first, spacing, count, half, out):
+    """Fraction of each cell [c - h/2, c + h/2] covered by the interval centre +- half (into ``out``)."""
+    lo = centre - half
+    hi = centre + half
+    for i in range(count):
+        a = first + i * spacing - 0.5 * spacing
+        b = a + spacing
+        ov = min(b, hi) - max(a, lo)
+        out[i] = ov / spacing if ov > 0.0 else 0.0
+
+
+@njit(cache=True)
+def tridiag_factors(hz, k, d, dt):
+    """Backward-Euler through-thickness matrix (adiabatic back) factorised for the Thomas algorithm.
+
+    Returns (cap, lower, cprime, inv): cap_j = (k/D) hz_j / dt, lower_j the
+    sub-diagonal, cprime_j the modified super-diagonal and inv_j the inverse pivots.
+    """
+    nz = hz.shape[0]
+    cap = (k / d) * hz / dt
+    g = np.zeros(nz + 1)  # interface conductances; g[0] (surface) and g[nz] (back) are 0
+    for j in range(1, nz):
+        g[j] = k / (0.5 * (hz[j - 1] + hz[j]))
+    lower = np.zeros(nz)
+    cprime = np.zeros(nz)
+    inv = np.zeros(nz)
+    for j in range(nz):
+        diag = cap[j] + g[j] + g[j + 1]
+        lower[j] = -g[j]
+        upper = -g[j + 1]
+        piv = diag - (lower[j] * cprime[j - 1] if j > 0 else 0.0)
+        inv[j] = 1.0 / piv
+        cprime[j] = upper * inv[j]
+    return cap, lower, cprime, inv
+
+
+@njit(cache=True)
+def conduct_column(col, q, cap, lower, cprime, inv, work):
+    """One backward-Euler step of a column (in place) with surface flux q (W/mm^2) into the top cell."""
+    nz = col.shape[0]
+    for j in range(nz):
+        rhs = cap[j] * col[j] + (q if j == 0 else 0.0)
+        if j > 0:
+            rhs -= lower[j] * work[j - 1]
+        work[j] = rhs * inv[j]
+    col[nz - 1] = work[nz - 1]
+    for j in range(nz - 2, -1, -1):
+        col[j] = work[j] - cprime[j] * col[j + 1]
+
+
+@njit(cache=True)
+def plate_step(T, out, qcell, cap, lower, cprime, inv, rx, ry, work, col):
+    """Advance the plate temperature T[z, y, x] one step into ``out`` under cell fluxes qcell[y, x] (W/mm^2).
+
+    Lateral conduction explicit (insulated edges; rx = D dt / hx^2), then the
+    through-thickness backward-Euler solve of every column with the surface flux.
+    """
+    nz, ny, nx = T.shape
+    for iy in range(ny):
+        for ix in range(nx):
+            for j in range(nz):
+                c = T[j, iy, ix]
+                lap = 0.0
+                if nx > 1:
+                    left = T[j, iy, ix - 1] if ix > 0 else c
+                    right = T[j, iy, ix + 1] if ix < nx - 1 else c
+                    lap += rx * (left - 2.0 * c + right)
+                if ny > 1:
+                    down = T[j, iy - 1, ix] if iy > 0 else c
+                    up = T[j, iy + 1, ix] if iy < ny - 1 else c
+                    lap += ry * (down - 2.0 * c + up)
+                col[j] = c + lap
+            conduct_column(col, qcell[iy, ix], cap, lower, cprime, inv, work)
+            for j in range(nz):
+                out[j, iy, ix] = col[j]
+
+
+@njit(cache=True)
+def surface_temperature(T, qcell, iy, ix, hz0, k):
+    """Surface temperature of cell (iy, ix): top-cell mean + the half-cell flux gradient q hz0 / (2k)."""
+    return T[0, iy, ix] + qcell[iy, ix] * hz0 / (2.0 * k)
+
+
+@njit(cache=True)
+def depth_temperature(T, qcell, iy, ix, hz, k, z):
+    """Temperature at depth z (mm) of column (iy, ix), linear between cell centres."""
+    zc_prev = 0.0
+    t_prev = surface_temperature(T, qcell, iy, ix, hz[0], k)
+    top = 0.0
+    for j in range(hz.shape[0]):
+        zc = top + 0.5 * hz[j]
+        if z <= zc:
+            w = (z - zc_prev) / (zc - zc_prev)
+            return t_prev + w * (T[j, iy, ix] - t_prev)
+        zc_prev = zc
+        t_prev = T[j, iy, ix]
+        top += hz[j]
+    return T[hz.shape[0] - 1, iy, ix]
+
+
+@njit(cache=True)
+def rig_kernel(ux, uy, n_load, par, law, hz):
+    """Virtual rig under an imposed bearing displacement (ux, uy) in mm, one row of output per step.
+
+    n_load: vertical load per step (N).  Returns (hist[n, N_RCOL], T_final[z, y, x]);
+    hist columns: bearing force Fx, Fy (N) = N d/(2 Rs) + Ff (eq 2-2), mu, friction temperature,
+    plate-centre surface temperature, thermocouple reading (no noise), flux q (W/mm^2),
+    sliding flag, slip travel since the last stick (mm), wear and breakaway factors,
+    patch-mean surface temperature (degC).
+    """
+    n = ux.shape[0]
+    dt = par[R_DT]
+    k = par[R_K]
+    kf = par[R_KF]
+    nx = int(par[R_NX])
+    ny = int(par[R_NY])
+    nz = hz.shape[0]
+    x0, hx, y0, hy = par[R_X0], par[R_HX], par[R_Y0], par[R_HY]
+    half = par[R_HALF]
+    frac = par[R_SLIDER_FRAC]
+    wc = par[R_COUPLING]
+    wh = par[R_HEAT_RES]
+    T = np.full((nz, ny, nx), par[R_T0])
+    buf = np.empty_like(T)
+    work = np.empty(nz)
+    col = np.empty(nz)
+    qcell = np.zeros((ny, nx))
+    fx_cov = np.zeros(nx)
+    fy_cov = np.ones(ny)
+    cap, lower, cprime, inv = tridiag_factors(hz, k, par[R_D], dt)
+    rx = par[R_D] * dt / (hx * hx) if nx > 1 else 0.0
+    ry = par[R_D] * dt / (hy * hy) if ny > 1 else 0.0
+    icx = nx // 2
+    icy = ny // 2
+    hist = np.zeros((n, N_RCOL))
+    # coupled (circle) and uncoupled (per-axis) plastic displacements
+    ocx, ocy = ux[0], uy[0]
+    oux, ouy = ux[0], uy[0]
+    slip = 0.0
+    travel = par[R_S0]
+    t_tc = par[R_T0]
+    a_tc = 1.0 - math.exp(-dt / par[R_SENSOR_TAU]) if par[R_SENSOR_TAU] > 0.0 else 1.0
+    sigma_ref = par[R_SIGMA_REF]
+    n_ref = par[R_N_REF]
+    hist[0, C_FX] = n_load[0] / (2.0 * par[R_RS]) * ux[0]
+    hist[0, C_FY] = n_load[0] / (2.0 * par[R_RS]) * uy[0]
+    hist[0, C_MU] = np.nan
+    for c in (C_TF, C_TC, C_TS, C_TPATCH):
+        hist[0, c] = par[R_T0]
+    hist[0, C_WEAR] = 1.0
+    hist[0, C_BREAK] = 1.0 + par[R_BREAK]
+    for i in range(1, n):
+        dx = ux[i] - ux[i - 1]
+        dy = uy[i] - uy[i - 1]
+        step = math.sqrt(dx * dx + dy * dy)
+        speed = step / dt
+        travel += step
+        sx = frac * ux[i]
+        sy = frac * uy[i]
+        # friction temperature from the plate state at the start of the step
+        t_centre = surface_temperature(T, qcell, icy, icx, hz[0], k)
+        cover_fractions(sx, x0, hx, nx, half, fx_cov)
+        if ny > 1:
+            cover_fractions(sy, y0, hy, ny, half, fy_cov)
+        wsum = 0.0
+        tsum = 0.0
+        for iy in range(ny):
+            if fy_cov[iy] == 0.0:
+                continue
+            for ix in range(nx):
+                w = fx_cov[ix] * fy_cov[iy]
+                if w > 0.0:
+                    wsum += w
+                    tsum += w * surface_temperature(T, qcell, iy, ix, hz[0], k)
+        t_patch = tsum / wsum if wsum > 0.0 else t_centre
+        t_fric = (1.0 - wh) * t_centre + wh * t_patch
+        sigma = sigma_ref * n_load[i] / n_ref
+        wear = 1.0 + par[R_WEAR] * par[R_WEAR_M] * (1.0 - math.exp(-travel * 1e-3 / par[R_WEAR_M]))
+        brk = 1.0 + par[R_BREAK] * math.exp(-slip / par[R_BREAK_MM])
+        mu = friction_coefficient(par[R_MU0], law, sigma, speed, t_fric,
+                                  par[R_USE_P] > 0.5, par[R_USE_V] > 0.5, par[R_USE_T] > 0.5) * wear * brk
+        r_f = mu * n_load[i] / kf
+        # coupled: radial return on the circle
+        ex = ux[i] - ocx
+        ey = uy[i] - ocy
+        e = math.sqrt(ex * ex + ey * ey)
+        slid_c = e > r_f
+        ocx_old, ocy_old = ocx, ocy
+        if slid_c:
+            ocx = ux[i] - r_f * ex / e
+            ocy = uy[i] - r_f * ey / e
+        fcx = kf * (ux[i] - ocx)
+        fcy = kf * (uy[i] - ocy)
+        # uncoupled: one interval per axis
+        oux_old, ouy_old = oux, ouy
+        ex = ux[i] - oux
+        slid_u = False
+        if abs(ex) > r_f:
+            oux = ux[i] - (r_f if ex > 0 else -r_f)
+            slid_u = True
+        ey = uy[i] - ouy
+        if abs(ey) > r_f:
+            ouy = uy[i] - (r_f if ey > 0 else -r_f)
+            slid_u = True
+        fux = kf * (ux[i] - oux)
+        fuy = kf * (uy[i] - ouy)
+        ffx = wc * fcx + (1.0 - wc) * fux
+        ffy = wc * fcy + (1.0 - wc) * fuy
+        if wc >= 0.5:
+            sliding = slid_c
+            dslip = math.sqrt((ocx - ocx_old) ** 2 + (ocy - ocy_old) ** 2)
+        else:
+            sliding = slid_u
+            dslip = math.sqrt((oux - oux_old) ** 2 + (ouy - ouy_old) ** 2)
+        slip = slip + dslip if sliding else 0.0
+        q = par[R_HEAT_PART] * mu * sigma * speed * frac * 1e-3 if sliding else 0.0
+        for iy in range(ny):
+            for ix in range(nx):
+                qcell[iy, ix] = q * fx_cov[ix] * fy_cov[iy]
+        plate_step(T, buf, qcell, cap, lower, cprime, inv, rx, ry, work, col)
+        T, buf = buf, T
+        kp = n_load[i] / (2.0 * par[R_RS])
+        t_sens = depth_temperature(T, qcell, icy, icx, hz, k, par[R_SENSOR_Z])
+        t_tc += a_tc * (t_sens - t_tc)
+        hist[i, C_FX] = kp * ux[i] + ffx
+        hist[i, C_FY] = kp * uy[i] + ffy
+        hist[i, C_MU] = mu
+        hist[i, C_TF] = t_fric
+        hist[i, C_TC] = surface_temperature(T, qcell, icy, icx, hz[0], k)
+        hist[i, C_TS] = t_tc
+        hist[i, C_Q] = q
+        hist[i, C_SLIDE] = 1.0 if sliding else 0.0
+        hist[i, C_SLIP] = slip
+        hist[i, C_WEAR] = wear
+        hist[i, C_BREAK] = brk
+        hist[i, C_TPATCH] = t_patch
+    return hist, T

@@ -1,0 +1,239 @@
+"""Virtual test rig: a higher-fidelity emulation of a displacement-controlled DCFP bearing test.
+
+``RigConfig`` holds every rig effect with its own parameter (each switchable:
+the default value means "not planted", i.e. what the design model assumes);
+``run_rig`` imposes a displacement history and returns what the laboratory
+would record, as a ``MeasuredTest`` labelled EMULATED.
+
+Measurement side (not in the kernel): the platen inertia and machine friction
+left in the recorded force (F_a = F_b + F_I + F_m, eq 2-3: the laboratory
+should remove F_I + F_m; ``platen_mass_t`` / ``machine_friction_kN`` are what
+it failed to remove), the thermocouple (depth, time constant: in the kernel),
+and sensor noise on force, displacement, vertical load and temperature.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..constants import ELASTIC_STIFFNESS_N_MM, STEEL_CONDUCTIVITY_W_MM_C, STEEL_DIFFUSIVITY_MM2_S
+from ..diagnosis.laws import scaled_law
+from ..diagnosis.measured import MeasuredTest
+from ..heat import contact_side_mm
+from . import kernels as RK
+
+EMULATED_NOTE = "EMULATED data from the dcfpb virtual test rig (dcfpb lab), not a laboratory measurement"
+
+
+@dataclass(frozen=True)
+class RigConfig:
+    """Parameters of the virtual rig; units in the names.  Defaults = nothing planted.
+
+    Friction strengths (temperature, velocity, pressure: 0 = factor absent,
+    1 = thesis law eqs 2-4..2-6) scale each factor (see ``dcfpb.diagnosis.laws``).
+    coupling: weight of the circular yield surface (1) against per-axis (0).
+    heat_resolution: weight of the patch-mean surface temperature against the
+    plate-centre surface temperature in the friction temperature.
+    heat_partition: fraction of the frictional heat entering the plate.
+    T0_offset_c: true initial temperature minus the recorded T0_C.
+    breakaway: static/kinetic - 1 right after every stick, decaying over
+    breakaway_travel_mm of slip.  wear_per_m: relative change of mu per metre
+    of accumulated travel (saturating over wear_scale_m).  platen_mass_t,
+    machine_friction_kN: inertia and machine friction left in the recorded
+    force.  sensor_depth_mm / sensor_tau_s: thermocouple depth below the
+    sliding surface (plate centre) and time constant.
+    """
+
+    phi_mm: float = 400.0
+    Rs_mm: float = 4500.0
+    mu0: float = 0.075
+    law: str = "thesis"
+    temperature: float = 1.0
+    velocity: float = 1.0
+    pressure: float = 1.0
+    coupling: float = 1.0
+    heat_resolution: float = 0.0
+    heat_partition: float = 1.0
+    T0_offset_c: float = 0.0
+    breakaway: float = 0.0
+    breakaway_travel_mm: float = 8.0
+    wear_per_m: float = 0.0
+    wear_scale_m: float = 20.0
+    platen_mass_t: float = 0.0
+    machine_friction_kN: float = 0.0
+    machine_friction_v_mm_s: float = 10.0
+    sensor_depth_mm: float = 0.0
+    sensor_tau_s: float = 0.0
+    plate_thickness_mm: float = 50.0
+    k_w_mm_c: float = STEEL_CONDUCTIVITY_W_MM_C
+    D_mm2_s: float = STEEL_DIFFUSIVITY_MM2_S
+    kf_n_mm: float = ELASTIC_STIFFNESS_N_MM
+    hx_mm: float | None = None
+    hz0_mm: float = 0.02
+    hz_ratio: float = 1.25
+    dt_s: float | None = None
+    force_noise_kN: float = 0.3
+    temperature_noise_c: float = 0.2
+    displacement_noise_mm: float = 0.001
+    load_noise_frac: float = 5e-4
+
+    def __post_init__(self):
+        for name in ("phi_mm", "Rs_mm", "plate_thickness_mm", "k_w_mm_c", "D_mm2_s", "kf_n_mm",
+                     "hz0_mm", "breakaway_travel_mm", "wear_scale_m", "machine_friction_v_mm_s"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"RigConfig.{name}={getattr(self, name)!r}: expected a positive value")
+        for name in ("coupling", "heat_resolution"):
+            if not 0 <= getattr(self, name) <= 1:
+                raise ValueError(f"RigConfig.{name}={getattr(self, name)!r}: expected a weight in [0, 1]")
+        if not 0 <= self.heat_partition <= 1:
+            raise ValueError(f"RigConfig.heat_partition={self.heat_partition!r}: expected a fraction in [0, 1]")
+        if not 0 <= self.sensor_depth_mm <= self.plate_thickness_mm:
+            raise ValueError(f"RigConfig.sensor_depth_mm={self.sensor_depth_mm!r}: expected 0..plate_thickness_mm")
+        if self.hz_ratio < 1:
+            raise ValueError(f"RigConfig.hz_ratio={self.hz_ratio!r}: expected >= 1")
+        for name in ("mu0", "breakaway", "platen_mass_t", "machine_friction_kN", "sensor_tau_s",
+                     "force_noise_kN", "temperature_noise_c", "displacement_noise_mm", "load_noise_frac",
+                     "temperature", "velocity", "pressure"):
+            if getattr(self, name) < 0:
+                raise ValueError(f"RigConfig.{name}={getattr(self, name)!r}: expected a value >= 0")
+
+    def replace(self, **kw) -> "RigConfig":
+        return dataclasses.replace(self, **kw)
+
+    def planted(self) -> dict:
+        """The fields that differ from the defaults (what was planted)."""
+        ref = RigConfig()
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)
+                if getattr(self, f.name) != getattr(ref, f.name)}
+
+
+def z_cells(thickness_mm: float, hz0_mm: float, ratio: float) -> np.ndarray:
+    """Cell thicknesses (mm) through the plate: hz0 at the surface, growing geometrically, summing to the thickness."""
+    cells = []
+    h, total = hz0_mm, 0.0
+    while total + h < thickness_mm:
+        cells.append(h)
+        total += h
+        h *= ratio
+    rest = thickness_mm - total
+    if cells and rest < 0.5 * cells[-1]:
+        cells[-1] += rest
+    else:
+        cells.append(rest)
+    return np.asarray(cells)
+
+
+def plate_grid(extent_x_mm: float, extent_y_mm: float | None, hx_mm: float):
+    """(x0, hx, nx, y0, hy, ny): odd cell counts centred on the plate centre covering +-extent."""
+    nxh = int(math.ceil(extent_x_mm / hx_mm))
+    nx = 2 * nxh + 1
+    if extent_y_mm is None:
+        return -nxh * hx_mm, hx_mm, nx, 0.0, 1.0, 1
+    nyh = int(math.ceil(extent_y_mm / hx_mm))
+    return -nxh * hx_mm, hx_mm, nx, -nyh * hx_mm, hx_mm, 2 * nyh + 1
+
+
+def kernel_inputs(cfg: RigConfig, ux, uy, n_load_n, T0_true_c: float, s0_mm: float, two_d: bool):
+    """(par, law, hz) of ``kernels.rig_kernel`` for one test."""
+    dt = cfg.dt_s or (0.004 if two_d else 0.002)
+    hx = cfg.hx_mm or (15.0 if two_d else 5.0)
+    half = contact_side_mm(cfg.phi_mm) / 2.0
+    margin = 3 * hx
+    ex = 0.5 * float(np.max(np.abs(ux))) + half + margin
+    ey = 0.5 * float(np.max(np.abs(uy))) + half + margin if two_d else None
+    x0, hx, nx, y0, hy, ny = plate_grid(ex, ey, hx)
+    area = math.pi * cfg.phi_mm**2 / 4.0
+    n_ref = float(np.mean(n_load_n))
+    par = np.zeros(RK.N_RPAR)
+    par[RK.R_MU0] = cfg.mu0
+    par[RK.R_N_REF] = n_ref
+    par[RK.R_SIGMA_REF] = n_ref / area
+    par[RK.R_RS] = cfg.Rs_mm
+    par[RK.R_KF] = cfg.kf_n_mm
+    par[RK.R_USE_P] = float(cfg.pressure > 0)
+    par[RK.R_USE_V] = float(cfg.velocity > 0)
+    par[RK.R_USE_T] = float(cfg.temperature > 0)
+    par[RK.R_COUPLING] = cfg.coupling
+    par[RK.R_HEAT_RES] = cfg.heat_resolution
+    par[RK.R_HEAT_PART] = cfg.heat_partition
+    par[RK.R_HALF] = half
+    par[RK.R_BREAK] = cfg.breakaway
+    par[RK.R_BREAK_MM] = cfg.breakaway_travel_mm
+    par[RK.R_WEAR] = cfg.wear_per_m
+    par[RK.R_WEAR_M] = cfg.wear_scale_m
+    par[RK.R_S0] = s0_mm
+    par[RK.R_DT] = dt
+    par[RK.R_T0] = T0_true_c
+    par[RK.R_K] = cfg.k_w_mm_c
+    par[RK.R_D] = cfg.D_mm2_s
+    par[RK.R_SLIDER_FRAC] = 0.5
+    par[RK.R_SENSOR_Z] = cfg.sensor_depth_mm
+    par[RK.R_SENSOR_TAU] = cfg.sensor_tau_s
+    par[RK.R_X0], par[RK.R_HX], par[RK.R_NX] = x0, hx, nx
+    par[RK.R_Y0], par[RK.R_HY], par[RK.R_NY] = y0, hy, ny
+    law = scaled_law(cfg.law, cfg.pressure, cfg.velocity, cfg.temperature).as_array()
+    return par, law, z_cells(cfg.plate_thickness_mm, cfg.hz0_mm, cfg.hz_ratio)
+
+
+def run_rig(time_s, ux_mm, uy_mm=None, cfg: RigConfig | None = None, pressure_mpa: float = 60.0,
+            T0_recorded_c: float = 20.0, s0_mm: float = 0.0, test_id: str = "T", specimen: str = "",
+            order: int | None = None, seed: int | None = 0, record_dt_s: float | None = None,
+            record_sensor_depth: bool = False, extra_attrs: dict | None = None, return_truth: bool = False):
+    """Run the virtual rig on an imposed displacement (mm) at uniform ``time_s`` (the rig's step) and record it.
+
+    The recording is point-sampled every ``record_dt_s`` (default: every step).
+    s0_mm: accumulated travel of the specimen before this test (wear).  Returns a
+    ``MeasuredTest`` (forces kN, labelled EMULATED); with ``return_truth`` also a dict
+    of the noise-free rig histories on the recording grid.
+    """
+    cfg = cfg or RigConfig()
+    t = np.asarray(time_s, dtype=float)
+    ux = np.asarray(ux_mm, dtype=float)
+    two_d = uy_mm is not None and bool(np.any(np.asarray(uy_mm) != 0))
+    uy = np.asarray(uy_mm, dtype=float) if two_d else np.zeros_like(ux)
+    if uy.size != ux.size or t.size != ux.size:
+        raise ValueError(f"run_rig: time_s, ux_mm, uy_mm need equal lengths, got {t.size}, {ux.size}, {uy.size}")
+    dt = float(np.median(np.diff(t)))
+    k = 1 if record_dt_s is None else max(1, int(round(record_dt_s / dt)))
+    area = math.pi * cfg.phi_mm**2 / 4.0
+    n_load = np.full(ux.size, pressure_mpa * area)
+    T0_true = T0_recorded_c + cfg.T0_offset_c
+    par, law, hz = kernel_inputs(cfg.replace(dt_s=dt), ux, uy, n_load, T0_true, s0_mm, two_d)
+    hist, _ = RK.rig_kernel(ux, uy, n_load, par, law, hz)
+    idx = np.arange(0, ux.size, k)
+    h = hist[idx]
+    fb = np.stack([h[:, RK.C_FX], h[:, RK.C_FY]], axis=1) / 1e3  # kN
+    # residual platen inertia + machine friction in the recorded force (eq 2-3 not fully applied)
+    vx, vy = np.gradient(ux, dt), np.gradient(uy, dt)
+    ax, ay = np.gradient(vx, dt)[idx], np.gradient(vy, dt)[idx]
+    vx, vy = vx[idx], vy[idx]
+    soft = cfg.machine_friction_kN / np.sqrt(vx**2 + vy**2 + cfg.machine_friction_v_mm_s**2)
+    f_extra = np.stack([cfg.platen_mass_t * ax * 1e-3 + soft * vx, cfg.platen_mass_t * ay * 1e-3 + soft * vy], axis=1)
+    rng = np.random.default_rng(seed)
+    f_rec = fb + f_extra + rng.normal(0.0, 1.0, fb.shape) * cfg.force_noise_kN
+    n_rec = n_load[idx] / 1e3 * (1.0 + rng.normal(0.0, 1.0, idx.size) * cfg.load_noise_frac)
+    u_rec = np.stack([ux[idx], uy[idx]], axis=1) + rng.normal(0.0, 1.0, (idx.size, 2)) * cfg.displacement_noise_mm
+    t_rec = h[:, RK.C_TS] + rng.normal(0.0, 1.0, idx.size) * cfg.temperature_noise_c
+    if not two_d:
+        f_rec[:, 1] = 0.0
+        u_rec[:, 1] = 0.0
+    attrs = {"emulated": 1, "source": EMULATED_NOTE, "title": f"EMULATED test {test_id}",
+             "rig_dt_s": dt, "pressure_mpa_nominal": pressure_mpa}
+    attrs.update(extra_attrs or {})
+    test = MeasuredTest(
+        test_id=test_id, time_s=t[idx] - t[0], ux_mm=u_rec[:, 0], uy_mm=u_rec[:, 1], Fx_kN=f_rec[:, 0],
+        Fy_kN=f_rec[:, 1], N_kN=n_rec, slider_diameter_mm=cfg.phi_mm, Rs_mm=cfg.Rs_mm, T0_C=T0_recorded_c,
+        specimen=specimen, T_sensor_C=t_rec, sensor_depth_mm=cfg.sensor_depth_mm if record_sensor_depth else None,
+        order=order, mu0=cfg.mu0, attrs=attrs,
+    )
+    if not return_truth:
+        return test
+    travel = s0_mm + float(np.sum(np.hypot(np.diff(ux), np.diff(uy))))
+    truth = {"Fb_kN": fb, "F_extra_kN": f_extra, "mu": h[:, RK.C_MU], "T_friction_C": h[:, RK.C_TF],
+             "T_centre_C": h[:, RK.C_TC], "T_patch_C": h[:, RK.C_TPATCH], "T_sensor_C": h[:, RK.C_TS],
+             "q_w_mm2": h[:, RK.C_Q], "sliding": h[:, RK.C_SLIDE], "wear": h[:, RK.C_WEAR],
+             "breakaway": h[:, RK.C_BREAK], "travel_end_mm": travel}
+    return test, truth
