@@ -1,0 +1,133 @@
+"""Effect catalogue of the diagnosis: switchable model features with 0-2 fitted parameters each.
+
+``Settings`` is everything the diagnosis model can vary; each ``Effect``
+names the ``Settings`` fields it owns, their value when the effect is off
+(what the design model assumes) and the parameters fitted when it is a
+candidate.  Fixed effect names (issue 8): temperature, velocity, pressure,
+coupling, heat_resolution, heat_partition, static_friction, wear,
+rig_inertia_friction, sensor_lag, initial_temperature.
+
+How each is realised with the library hooks (``dcfpb.simulate.simulate_orbit``):
+
+* temperature / velocity / pressure: factor strength s of eqs 2-4..2-6
+  (``dcfpb.diagnosis.laws``; s = 0 switches the dependency off);
+* coupling: weight w of the run with the circular yield surface (Fig 3-10a)
+  against the per-axis run (Fig 3-10b), forces blended (2D tests only);
+* heat_resolution: weight w of the precise-model run (monitor line/grid,
+  section 2.4.2) against the simplified one (plate-centre point);
+* heat_partition: ``BearingModel.heat_partition``;
+* initial_temperature: offset added to the recorded T0 (``T0_c``);
+* static_friction: ``mu_factor`` = 1 + A exp(-s / L), s the imposed travel
+  since the start or the last reversal (params A, L in mm);
+* wear: ``mu_factor`` = 1 + r S, S the accumulated travel of the specimen in m
+  (earlier tests of the sequence by ``order`` + this one; param r per m);
+* rig_inertia_friction: measured force = bearing force + M a + F_m v/|v|
+  (platen inertia and machine friction not removed, eq 2-3; params M in t, F_m in kN);
+* sensor_lag: the thermocouple reads the temperature at depth z below the
+  sliding surface at the plate centre (finite-thickness conduction when the
+  test gives plate_thickness_mm; param z in mm), not the contact temperature.
+"""
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+EFFECT_NAMES = ("temperature", "velocity", "pressure", "coupling", "heat_resolution", "heat_partition",
+                "static_friction", "wear", "rig_inertia_friction", "sensor_lag", "initial_temperature")
+DEFAULT_ON = ("temperature", "velocity", "pressure", "coupling")
+
+
+@dataclass(frozen=True)
+class Settings:
+    """Every feature of the diagnosis model (units in the names); see the module docstring."""
+
+    temperature: float = 1.0
+    velocity: float = 1.0
+    pressure: float = 1.0
+    coupling: float = 1.0
+    heat_resolution: float = 0.0
+    heat_partition: float = 1.0
+    T0_offset_c: float = 0.0
+    breakaway: float = 0.0
+    breakaway_travel_mm: float = 10.0
+    wear_per_m: float = 0.0
+    platen_mass_t: float = 0.0
+    machine_friction_kN: float = 0.0
+    sensor_depth_mm: float = 0.0
+
+    def replace(self, **kw) -> "Settings":
+        return dataclasses.replace(self, **kw)
+
+    def model_key(self) -> tuple:
+        """The fields that need a new library run (measurement-side ones excluded), rounded for caching."""
+        return tuple(round(float(v), 12) for v in (
+            self.temperature, self.velocity, self.pressure, self.heat_partition, self.T0_offset_c,
+            self.breakaway, self.breakaway_travel_mm, self.wear_per_m))
+
+
+@dataclass(frozen=True)
+class Param:
+    """One fitted parameter: the Settings field it sets, bounds, log-spaced search, unit."""
+
+    name: str
+    field: str
+    lo: float
+    hi: float
+    unit: str = "1"
+    log: bool = False
+
+
+@dataclass(frozen=True)
+class Effect:
+    """A catalogue effect: its Settings fields when off, its fitted parameters and what it needs."""
+
+    name: str
+    off: dict
+    params: tuple[Param, ...]
+    description: str
+    needs_2d: bool = False
+    needs_sensor: bool = False
+    needs_dependencies: bool = False
+
+    def is_on(self, settings: Settings) -> bool:
+        return any(getattr(settings, f) != v for f, v in self.off.items())
+
+    def apply(self, settings: Settings, values) -> Settings:
+        values = list(values)
+        if len(values) != len(self.params):
+            raise ValueError(f"effect {self.name}: expected {len(self.params)} parameter(s), got {len(values)}")
+        return settings.replace(**{p.field: float(v) for p, v in zip(self.params, values)})
+
+    def switch_off(self, settings: Settings) -> Settings:
+        return settings.replace(**self.off)
+
+
+CATALOGUE: dict[str, Effect] = {e.name: e for e in (
+    Effect("temperature", {"temperature": 0.0}, (Param("strength", "temperature", 0.0, 2.0),),
+           "temperature dependency beta(T) of eq 2-6, strength s (beta**s)", needs_dependencies=True),
+    Effect("velocity", {"velocity": 0.0}, (Param("strength", "velocity", 0.0, 2.0),),
+           "velocity dependency alpha(v) of eq 2-5, strength s (1 - s (1 - alpha))", needs_dependencies=True),
+    Effect("pressure", {"pressure": 0.0}, (Param("strength", "pressure", 0.0, 2.0),),
+           "pressure dependency gamma(sigma) of eq 2-4, strength s (1 + s (gamma - 1))", needs_dependencies=True),
+    Effect("coupling", {"coupling": 0.0}, (Param("weight", "coupling", 0.0, 1.0),),
+           "bidirectional (circular) yield surface, Fig 3-10a; weight against per-axis friction", needs_2d=True),
+    Effect("heat_resolution", {"heat_resolution": 0.0}, (Param("weight_precise", "heat_resolution", 0.0, 1.0),),
+           "precise heat model (mean over covered monitor points) instead of the plate-centre point",
+           needs_dependencies=True),
+    Effect("heat_partition", {"heat_partition": 1.0}, (Param("fraction", "heat_partition", 0.05, 1.0),),
+           "fraction of the frictional heat entering the steel plate"),
+    Effect("static_friction", {"breakaway": 0.0},
+           (Param("peak", "breakaway", 0.0, 2.0), Param("decay_mm", "breakaway_travel_mm", 1.0, 100.0, "mm", log=True)),
+           "breakaway peak 1 + A exp(-s/L) at the start and after each reversal (s: travel since)"),
+    Effect("wear", {"wear_per_m": 0.0}, (Param("per_m", "wear_per_m", -0.1, 0.1, "1/m"),),
+           "mu drifting linearly with the specimen's accumulated travel across the sequence"),
+    Effect("rig_inertia_friction", {"platen_mass_t": 0.0, "machine_friction_kN": 0.0},
+           (Param("platen_mass_t", "platen_mass_t", -60.0, 60.0, "t"),
+            Param("machine_friction_kN", "machine_friction_kN", -30.0, 30.0, "kN")),
+           "platen inertia M a and machine friction F_m sign(v) left in the measured force (eq 2-3)"),
+    Effect("sensor_lag", {"sensor_depth_mm": 0.0}, (Param("depth_mm", "sensor_depth_mm", 0.2, 60.0, "mm", log=True),),
+           "thermocouple at depth z behind the sliding surface (finite-thickness conduction)", needs_sensor=True),
+    Effect("initial_temperature", {"T0_offset_c": 0.0}, (Param("offset_C", "T0_offset_c", -40.0, 60.0, "degC"),),
+           "initial plate temperature T0 offset from the recorded value"),
+)}
+assert tuple(CATALOGUE) == EFFECT_NAMES

@@ -1,0 +1,150 @@
+"""``diagnose``: where the gap lies, which candidate effect closes it, how far it shrinks on held-out tests.
+
+1. Where: the baseline's residual broken down by regime (``regimes``).
+2. Which: every candidate (catalogue effect off in the baseline and
+   applicable to the data) fitted per fold, ranked by held-out shrinkage
+   1 - gap_after / gap_before; a signature check (cosine between the
+   effect's predicted correction and the baseline residual in the flagged
+   regimes).  ``top_effect`` is the best candidate if it shrinks the held-out
+   gap by at least 20 %, else None.
+3. How far: held-out metrics before/after (mean and spread over folds) and,
+   when the best single effect leaves more than 10 % of the gap, the best
+   combination of two of the leading candidates (each closing >= 5 % alone);
+   the pair is reported as needed when it adds >= 10 points of shrinkage.
+"""
+from __future__ import annotations
+
+import logging
+import math
+
+import numpy as np
+
+from .baseline import Baseline
+from .effects import CATALOGUE
+from .metrics import aggregate
+from .fitting import Evaluator, evaluate_effect, evaluate_pair, folds
+from .predict import Predictor
+from .regimes import flagged_masks, regime_breakdown
+
+LOG = logging.getLogger(__name__)
+
+CLAIM_SHRINK = 0.20
+ONE_IS_ENOUGH = 0.90    # pairs are tried when the best single effect leaves more than 10 % of the gap
+PAIR_GAIN = 0.10        # ... and a pair is called for when it adds at least 10 points of held-out shrinkage
+PAIR_CANDIDATES = 3
+PAIR_MIN_SHRINK = 0.05  # a partner must close at least 5 % of the gap on its own
+
+
+def applicable(predictor: Predictor, baseline: Baseline) -> tuple[list[str], dict]:
+    """(candidate effects, {effect: reason}) for effects off in the baseline that the data cannot test."""
+    cands, skipped = [], {}
+    any_2d = any(c.two_d for c in predictor.cases)
+    any_sensor = any(c.T_meas is not None for c in predictor.cases)
+    for name in baseline.candidates():
+        e = CATALOGUE[name]
+        if e.needs_2d and not any_2d:
+            skipped[name] = "needs a 2D test (the yield-surface shape does not act in 1D)"
+        elif e.needs_sensor and not any_sensor:
+            skipped[name] = "needs a T_sensor record"
+        elif e.needs_dependencies and baseline.model == "constant":
+            skipped[name] = "not applicable with model: constant (mu has no dependencies)"
+        else:
+            cands.append(name)
+    return cands, skipped
+
+
+def signature(predictor, base_preds, settings, masks, weight) -> float:
+    """Cosine between the correction (prediction with the effect - baseline) and the baseline residual."""
+    num = den_c = den_r = 0.0
+    for i, (case, pb) in enumerate(zip(predictor.cases, base_preds)):
+        pa = predictor.predict(i, settings)
+        m = masks[i]
+        c = (pa.F_kN - pb.F_kN)[m] / case.F_scale
+        r = (case.F_meas - pb.F_kN)[m] / case.F_scale
+        num += float(np.sum(c * r))
+        den_c += float(np.sum(c * c))
+        den_r += float(np.sum(r * r))
+        if case.T_meas is not None and weight > 0:
+            ct = (pa.T_sensor_C - pb.T_sensor_C)[m] / case.T_scale * math.sqrt(weight)
+            rt = (case.T_meas - pb.T_sensor_C)[m] / case.T_scale * math.sqrt(weight)
+            num += float(np.sum(ct * rt))
+            den_c += float(np.sum(ct * ct))
+            den_r += float(np.sum(rt * rt))
+    if den_c <= 0 or den_r <= 0:
+        return math.nan
+    return num / math.sqrt(den_c * den_r)
+
+
+def _clean(d: dict) -> dict:
+    return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in d.items()}
+
+
+def diagnose(tests, baseline: Baseline, holdout: str = "loo", candidates=None, pairs: bool = True,
+             log=LOG) -> dict:
+    """Run the three-step diagnosis; returns the result dict (JSON keys of issue 8 plus details).
+
+    ``candidates``: restrict the candidate list (default: every applicable effect).
+    """
+    fold_list = folds(tests, holdout)
+    predictor = Predictor(tests, baseline)
+    weight = baseline.temperature_weight
+    ev = Evaluator(predictor, weight)
+    base = baseline.settings()
+    base_preds = [predictor.predict(i, base) for i in range(len(predictor))]
+    regimes = regime_breakdown(predictor, base_preds, weight)
+    masks = flagged_masks(predictor, base_preds, regimes)
+    cands, skipped = applicable(predictor, baseline)
+    if candidates is not None:
+        unknown = sorted(set(candidates) - set(CATALOGUE))
+        if unknown:
+            raise ValueError(f"unknown candidate effect(s) {unknown}; expected names from {list(CATALOGUE)}")
+        for n in cands:
+            if n not in candidates:
+                skipped[n] = "not requested"
+        cands = [n for n in cands if n in candidates]
+    results = []
+    for name in cands:
+        log.info("fitting %s", name)
+        r = evaluate_effect(ev, base, name, fold_list)
+        r["signature"] = signature(predictor, base_preds, r["settings"], masks, weight)
+        results.append(r)
+    results.sort(key=lambda r: -r["shrink_heldout"] if math.isfinite(r["shrink_heldout"]) else math.inf)
+    held = sorted({i for _, h in fold_list for i in h})
+    gap_before = _clean(results[0]["gap_before"] if results else aggregate([ev.metrics(i, base) for i in held]))
+    top = results[0] if results and results[0]["shrink_heldout"] >= CLAIM_SHRINK else None
+    combo = None
+    if pairs and results and results[0]["shrink_heldout"] < ONE_IS_ENOUGH:
+        lead = [r for r in results if r["shrink_heldout"] >= PAIR_MIN_SHRINK][:PAIR_CANDIDATES]
+        starts = {r["effect"]: r["values"] for r in results}
+        best = None
+        for a in range(len(lead)):
+            for b in range(a + 1, len(lead)):
+                names = (lead[a]["effect"], lead[b]["effect"])
+                log.info("fitting pair %s + %s", *names)
+                pr = evaluate_pair(ev, base, names, starts, fold_list)
+                if best is None or pr["shrink_heldout"] > best["shrink_heldout"]:
+                    best = pr
+        if best is not None:
+            gain = best["shrink_heldout"] - results[0]["shrink_heldout"]
+            combo = {"effects": best["effects"], "params": best["params"], "gap_after": _clean(best["gap_after"]),
+                     "shrink_heldout": best["shrink_heldout"], "shrink_fold_std": best["shrink_fold_std"],
+                     "gain_over_single": gain, "needed": bool(gain >= PAIR_GAIN)}
+    ranking = [{"effect": r["effect"], "params": r["params"], "gap_after": _clean(r["gap_after"])["gap"],
+                "shrink_heldout": r["shrink_heldout"], "shrink_fold_std": r["shrink_fold_std"],
+                "signature": None if not math.isfinite(r["signature"]) else r["signature"],
+                "metrics_after": _clean(r["gap_after"]), "folds": r["folds"]} for r in results]
+    return {
+        "gap_before": gap_before,
+        "regimes": regimes,
+        "ranking": ranking,
+        "top_effect": top["effect"] if top else None,
+        "combination": combo,
+        "not_applicable": skipped,
+        "holdout": holdout,
+        "n_tests": len(tests),
+        "tests": [c.test.test_id for c in predictor.cases],
+        "emulated": any(t.emulated for t in tests),
+        "baseline": baseline.describe(),
+        "claim_threshold": CLAIM_SHRINK,
+        "_internal": {"predictor": predictor, "base_preds": base_preds, "results": results, "evaluator": ev},
+    }

@@ -1,0 +1,68 @@
+"""Thermocouple response: temperature at depth z below a surface heated by a flux history (sensor_lag).
+
+Step response of a solid to a unit surface flux switched on at t = 0
+(Carslaw & Jaeger): at depth z in a semi-infinite solid
+
+    R(z, t) = (2 / k) sqrt(D t) ierfc(z / (2 sqrt(D t))),   ierfc(x) = exp(-x^2)/sqrt(pi) - x erfc(x);
+
+in a plate of thickness H with an insulated back face the images at
+2 m H +- z are added.  At z = 0 this is the surface response of eq 2-18
+(R = 2 sqrt(D t / pi) / k).  A piecewise-constant flux q_j on (t_{j-1}, t_j]
+gives T(t_i) = T0 + sum_j q_j [R(t_i - t_{j-1}) - R(t_i - t_j)] (a convolution).
+Units: mm, s, W/mm^2, degC.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.signal import fftconvolve
+from scipy.special import erfc
+
+from ..constants import STEEL_CONDUCTIVITY_W_MM_C, STEEL_DIFFUSIVITY_MM2_S
+
+
+def ierfc(x):
+    """First integral of the complementary error function."""
+    x = np.asarray(x, dtype=float)
+    return np.exp(-x * x) / math.sqrt(math.pi) - x * erfc(x)
+
+
+def step_response(z_mm: float, t_s, plate_mm: float | None = None, k: float = STEEL_CONDUCTIVITY_W_MM_C,
+                  d: float = STEEL_DIFFUSIVITY_MM2_S) -> np.ndarray:
+    """Temperature rise (degC) at depth z_mm for a unit flux (1 W/mm^2) on since t = 0 (image series if plate_mm)."""
+    t = np.asarray(t_s, dtype=float)
+    out = np.zeros_like(t)
+    pos = t > 0
+    root = np.sqrt(d * t[pos])
+    if plate_mm is None:
+        depths = [z_mm]
+    else:
+        if not 0 <= z_mm <= plate_mm:
+            raise ValueError(f"sensor depth {z_mm} mm outside the plate thickness {plate_mm} mm")
+        reach = 6.0 * math.sqrt(d * float(t.max())) if t.size else 0.0
+        m_max = int(math.ceil(reach / (2 * plate_mm))) + 1
+        depths = [z_mm, 2 * plate_mm - z_mm]
+        for m in range(1, m_max + 1):
+            depths += [2 * (m + 1) * plate_mm - z_mm, 2 * m * plate_mm + z_mm]
+    acc = np.zeros_like(root)
+    for zz in depths:
+        acc += ierfc(zz / (2.0 * root))
+    out[pos] = 2.0 / k * root * acc
+    return out
+
+
+def sensor_temperature_rise(q_w_mm2, dt_s: float, z_mm: float, plate_mm: float | None = None) -> np.ndarray:
+    """Rise (degC) at depth z_mm under the flux history q[i] on (t_{i-1}, t_i] (q[0] unused), same length as q."""
+    q = np.asarray(q_w_mm2, dtype=float)
+    n = q.size
+    r = step_response(z_mm, np.arange(n + 1) * dt_s, plate_mm)
+    h = np.diff(r)  # h[m] = R((m+1) dt) - R(m dt)
+    qq = q.copy()
+    qq[0] = 0.0
+    if not np.any(qq):
+        return np.zeros(n)
+    out = np.zeros(n)
+    # T[i] = sum_{j=1..i} q[j] h[i-j]
+    out[:] = fftconvolve(qq, h)[:n]
+    return out

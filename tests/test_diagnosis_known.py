@@ -1,0 +1,137 @@
+"""Diagnosis on synthetic data with a known answer (library-generated 'measurements', no noise)."""
+import math
+
+import numpy as np
+import pytest
+
+from dcfpb.diagnosis.baseline import baseline_from_dict
+from dcfpb.diagnosis.effects import CATALOGUE, Settings
+from dcfpb.diagnosis.laws import scaled_law
+from dcfpb.diagnosis.measured import MeasuredTest
+from dcfpb.diagnosis.metrics import cycle_bounds, loop_energy, gap_metrics
+from dcfpb.diagnosis.predict import Predictor, orbit_arrays, travel_since_reversal
+from dcfpb.diagnosis.run import diagnose
+from dcfpb.diagnosis.sensor import sensor_temperature_rise, step_response
+from dcfpb.friction import alpha, beta, gamma
+from dcfpb.heat import heat_gain, temperature_rise_exact
+from dcfpb.model import BearingModel
+from dcfpb.protocols import sine_protocol
+from dcfpb.simulate import simulate_orbit
+
+DT = 0.005
+PROTOS = [(200.0, 400.0, 60.0), (100.0, 200.0, 40.0), (150.0, 300.0, 80.0)]  # amplitude, v_max, pressure
+
+
+def synthetic_tests(phi=300.0, extra=lambda t, u: 0.0, sensor=True, **model_kw):
+    """Tests 'measured' by the library itself (the truth is the library with model_kw)."""
+    out = []
+    for k, (a, v, p) in enumerate(PROTOS):
+        t, u = sine_protocol(a, 2 * math.pi * a / v, 1.5, DT)
+        m = BearingModel(phi_mm=phi, pressure_mpa=p, T0_c=20.0, **model_kw)
+        ds = simulate_orbit(u, None, DT, m)
+        n_kn = np.full(t.size, m.vertical_load_n / 1e3)
+        cov = np.abs(u / 2) <= m.phi_mm * math.sqrt(math.pi) / 4
+        t_sens = 20.0 + temperature_rise_exact(ds["q"].values * cov, DT, heat_gain())
+        out.append(MeasuredTest(f"S{k}", t, u, np.zeros_like(u), ds["Fx"].values / 1e3 + extra(t, u),
+                                np.zeros_like(u), n_kn, phi, 4500.0, 20.0, "synthetic", t_sens if sensor else None,
+                                order=k))
+    return out
+
+
+def test_scaled_laws_reduce_to_the_thesis_factors():
+    law = scaled_law("thesis", 0.5, 0.5, 0.5).as_array()
+    from dcfpb.friction import factor_value
+
+    for s_mpa, v, T in ((40.0, 50.0, 80.0), (80.0, 400.0, 20.0)):
+        assert factor_value(law[0], s_mpa) == pytest.approx(1 + 0.5 * (gamma(s_mpa) - 1))
+        assert factor_value(law[1], v) == pytest.approx(1 - 0.5 * (1 - alpha(v)))
+        assert factor_value(law[2], T) == pytest.approx(beta(T) ** 0.5)
+    assert scaled_law("thesis", 1, 1, 1).name == "thesis"
+
+
+def test_sensor_response_at_the_surface_is_eq_2_18_and_a_slab_fills_up():
+    q = np.abs(np.sin(np.arange(300) * 0.05)) * 0.3
+    np.testing.assert_allclose(sensor_temperature_rise(q, 0.01, 0.0), temperature_rise_exact(q, 0.01, heat_gain()),
+                               atol=1e-10)
+    t = np.array([300.0])  # insulated back face, long times: q t D / (k H) - q H / (6 k)
+    assert step_response(5.0, t, 5.0)[0] == pytest.approx(300 * 4.07 / (0.016 * 5) - 5 / (6 * 0.016), rel=1e-6)
+
+
+def test_orbit_arrays_is_simulate_orbit_without_the_dataset():
+    t, u = sine_protocol(100.0, 1.5, 1.0, DT)
+    m = BearingModel(phi_mm=200.0, heat_partition=0.7)
+    h = orbit_arrays(u, None, DT, m, mu_factor=np.linspace(1, 1.2, u.size))
+    ds = simulate_orbit(u, None, DT, m, mu_factor=np.linspace(1, 1.2, u.size))
+    np.testing.assert_array_equal(h[:, 4], ds["Fx"].values)
+
+
+def test_travel_since_reversal_resets_at_sine_peaks_but_not_on_a_circle():
+    t = np.arange(2001) * 0.002
+    u = 100 * np.sin(2 * math.pi * t / 2.0)
+    s = travel_since_reversal(u, np.zeros_like(u), 0.002)
+    assert s[250] == pytest.approx(100.0, rel=1e-3) and s[500] == pytest.approx(100.0, rel=2e-2)
+    assert s[260] < 5.0
+    c = travel_since_reversal(100 * np.sin(math.pi * t), 100 * np.cos(math.pi * t), 0.002)
+    assert np.all(np.diff(c[5:]) > 0)
+
+
+def test_loop_energy_of_a_rigid_plastic_loop():
+    t = np.arange(4001) * 0.001
+    u = 50 * np.sin(2 * math.pi * t)
+    f = 10 * np.sign(np.cos(2 * math.pi * t))
+    (i0, i1), *_ = cycle_bounds(u)
+    F = np.stack([f, np.zeros_like(f)], axis=1)
+    assert loop_energy(F, u, np.zeros_like(u), i0, i1) == pytest.approx(4 * 10 * 50, rel=2e-3)
+
+
+def test_metrics_vanish_for_a_perfect_prediction():
+    tests = synthetic_tests()
+    p = Predictor(tests, baseline_from_dict({"mu0": 0.075}))
+    m = gap_metrics(p.cases[0], p.predict(0, Settings()))
+    assert m["gap"] < 1e-9 and m["mu_zero_error"] < 1e-9 and m["energy_per_cycle_error"] < 1e-9
+
+
+def test_planted_heat_partition_is_found_with_its_value():
+    tests = synthetic_tests(heat_partition=0.6)
+    res = diagnose(tests, baseline_from_dict({"mu0": 0.075}), pairs=False,
+                   candidates=["heat_partition", "initial_temperature", "static_friction"])
+    assert res["top_effect"] == "heat_partition"
+    top = res["ranking"][0]
+    assert top["params"]["fraction"] == pytest.approx(0.6, abs=3e-3)
+    assert top["shrink_heldout"] > 0.95
+    assert res["gap_before"]["gap"] > 0.05
+
+
+def test_residual_platen_inertia_and_machine_friction_are_recovered():
+    def extra(t, u):
+        v = np.gradient(u, DT)
+        a = np.gradient(v, DT)
+        return 8.0 * a * 1e-3 + 5.0 * v / np.sqrt(v**2 + 4.0)
+    tests = synthetic_tests(extra=extra)
+    res = diagnose(tests, baseline_from_dict({"mu0": 0.075}), pairs=False,
+                   candidates=["rig_inertia_friction", "wear"])
+    assert res["top_effect"] == "rig_inertia_friction"
+    p = res["ranking"][0]["params"]
+    assert p["platen_mass_t"] == pytest.approx(8.0, rel=0.05) and p["machine_friction_kN"] == pytest.approx(5.0, rel=0.05)
+
+
+def test_no_claim_when_the_baseline_is_the_truth():
+    res = diagnose(synthetic_tests(), baseline_from_dict({"mu0": 0.075}), pairs=False,
+                   candidates=["heat_partition", "wear", "sensor_lag"])
+    assert res["top_effect"] is None
+    assert res["gap_before"]["gap"] < 1e-9
+    assert set(CATALOGUE) >= {r["effect"] for r in res["ranking"]}
+
+
+def test_two_planted_effects_call_for_the_pair():
+    def extra(t, u):
+        v = np.gradient(u, DT)
+        return 20.0 * np.gradient(v, DT) * 1e-3 + 12.0 * v / np.sqrt(v**2 + 4.0)
+    tests = synthetic_tests(extra=extra, heat_partition=0.7, sensor=False)
+    res = diagnose(tests, baseline_from_dict({"mu0": 0.075}),
+                   candidates=["heat_partition", "rig_inertia_friction", "wear"])
+    assert res["ranking"][0]["shrink_heldout"] < 0.9
+    combo = res["combination"]
+    assert set(combo["effects"]) == {"heat_partition", "rig_inertia_friction"} and combo["needed"]
+    assert combo["shrink_heldout"] > 0.95
+    assert combo["params"]["heat_partition.fraction"] == pytest.approx(0.7, abs=0.03)
