@@ -1,0 +1,114 @@
+"""`dcfpb lab`: emulated laboratory -- run thesis protocols on the virtual test rig, write measured-test files.
+
+Every file is labelled EMULATED (attributes emulated=1, source, title); what was planted goes to
+truth.json in the output directory.  stdout: one JSON object (files, planted, unavailable); logs on stderr.
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import logging
+import re
+import sys
+
+from . import UserError
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "lab",
+        help="emulated laboratory: thesis protocols on the virtual test rig (EMULATED test files)",
+        description="Runs the protocols of Table 2-2, 2-3, 3-1 or 3-2 (or the short benchmark set) on the "
+        "virtual rig (finite-volume plate conduction, breakaway, wear, platen inertia + machine friction, "
+        "thermocouple under the plate, noise) and writes one netCDF per test in the measured-test format.",
+    )
+    p.add_argument("--table", required=True, choices=("2-2", "2-3", "3-1", "3-2", "bench"),
+                   help="protocol set (3-1: Spec. M orbits, 3-2: Spec. L orbits)")
+    p.add_argument("--specimen", default="phi400", metavar="NAME",
+                   help="phi200 | phi300 | phi400 for Tables 2-2/2-3/bench (default phi400)")
+    p.add_argument("--phi", type=float, metavar="MM", help="slider diameter (default from --specimen, 400 for 3-1/3-2)")
+    p.add_argument("--mu0", type=float, metavar="X", help="rig mu0 (default 0.075; 0.013 for Table 3-2)")
+    p.add_argument("--tests", metavar="T01,T05", help="only these tests of the table")
+    p.add_argument("--plant", action="append", default=[], metavar="EFFECT[=STRENGTH]",
+                   help="plant a catalogue effect: weak|medium|strong (default medium) or a rig value; repeatable")
+    p.add_argument("--rig", action="append", default=[], metavar="FIELD=VALUE",
+                   help="set any RigConfig field directly (e.g. force_noise_kN=0.5); repeatable")
+    p.add_argument("--seed", type=int, default=0, help="noise seed (0)")
+    p.add_argument("--record-dt", type=float, default=0.004, metavar="S", help="recording step, s (0.004)")
+    p.add_argument("--record-sensor-depth", action="store_true", help="write sensor_depth_mm into the files")
+    p.add_argument("--out", required=True, metavar="DIR", help="output directory")
+    p.set_defaults(func=run)
+
+
+def _plants(items) -> dict:
+    out = {}
+    for item in items:
+        name, _, val = item.partition("=")
+        val = val or "medium"
+        try:
+            val = float(val)
+        except ValueError:
+            pass
+        out[name.strip()] = val
+    return out
+
+
+def _rig_overrides(items, fields) -> dict:
+    out = {}
+    for item in items:
+        name, sep, val = item.partition("=")
+        if not sep or name not in fields:
+            raise UserError(f"--rig {item!r}: expected FIELD=VALUE with FIELD one of {sorted(fields)}")
+        try:
+            out[name] = float(val) if name != "law" else val
+        except ValueError:
+            raise UserError(f"--rig {item!r}: value must be a number") from None
+    return out
+
+
+def run(args) -> int:
+    from ..lab.generate import PLANTS, plant_config, run_protocols, write_lab
+    from ..lab.protocols import table_protocols
+    from ..lab.rig import RigConfig
+    from ..validation.tables import ValidationInputError
+
+    logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="dcfpb lab: %(message)s")
+    log = logging.getLogger("dcfpb.lab")
+    if args.table in ("3-1", "3-2"):
+        specimen = "SpecM" if args.table == "3-1" else "SpecL"
+        phi = args.phi or 400.0
+        mu0 = args.mu0 if args.mu0 is not None else (0.075 if args.table == "3-1" else 0.013)
+    else:
+        m = re.fullmatch(r"phi(\d+(?:\.\d+)?)", args.specimen)
+        if not m and args.phi is None:
+            raise UserError(f"--specimen {args.specimen!r}: expected phi200, phi300 or phi400 (or give --phi)")
+        specimen = args.specimen
+        phi = args.phi or float(m.group(1))
+        mu0 = args.mu0 if args.mu0 is not None else 0.075
+    plant = _plants(args.plant)
+    bad = sorted(set(plant) - set(PLANTS))
+    if bad:
+        raise UserError(f"--plant: unknown effect(s) {bad}; expected names from {list(PLANTS)}")
+    fields = {f.name for f in dataclasses.fields(RigConfig)}
+    try:
+        rig = plant_config(RigConfig(phi_mm=phi, mu0=mu0), plant).replace(**_rig_overrides(args.rig, fields))
+    except ValueError as exc:
+        raise UserError(str(exc)) from None
+    if args.record_dt <= 0:
+        raise UserError(f"--record-dt {args.record_dt}: expected a positive step in s")
+    wanted = [t.strip() for t in args.tests.split(",")] if args.tests else None
+    try:
+        protocols, missing = table_protocols(args.table, specimen, tests=wanted)
+    except ValidationInputError as exc:
+        raise UserError(str(exc)) from None
+    if not protocols:
+        raise UserError(f"no protocol selected from table {args.table} (--tests {args.tests!r})")
+    for m in missing:
+        log.info("unavailable: %s (%s): %s", m["test"], m["abv"], m["reason"])
+    tests = run_protocols(protocols, rig, specimen, seed=args.seed, record_dt_s=args.record_dt,
+                          record_sensor_depth=args.record_sensor_depth, log=log)
+    manifest = write_lab(tests, args.out, rig, plant, {"table": args.table, "specimen": specimen,
+                                                         "unavailable": missing, "seed": args.seed})
+    print(json.dumps({"emulated": True, "out": args.out, "files": manifest["files"], "planted": plant,
+                      "unavailable": missing}, indent=1))
+    return 0
