@@ -1,0 +1,48 @@
+"""Confusion-matrix benchmark of `dcfpb diagnose` on EMULATED data with planted effects (issue 8).
+
+    python bench/diagnosis/run_bench.py [--effects a,b] [--strengths weak,strong] [--null 12] [--out DIR]
+
+Prints the three rates against the goals (correct top effect >= 90 %, held-out
+shrinkage >= 50 % where correct, no claim on >= 95 % of null cases) and writes
+cases.csv, confusion.csv and summary.json to --out (default bench/diagnosis/out).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import sys
+import time
+from pathlib import Path
+
+from dcfpb.diagnosis.bench import format_summary, run_bench
+from dcfpb.diagnosis.effects import EFFECT_NAMES
+from dcfpb.lab.generate import STRENGTHS
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--effects", default=",".join(EFFECT_NAMES))
+    p.add_argument("--strengths", default=",".join(STRENGTHS))
+    p.add_argument("--null", type=int, default=12, help="number of null cases (nothing planted)")
+    p.add_argument("--seed", type=int, default=2026)
+    p.add_argument("--out", default="bench/diagnosis/out")
+    a = p.parse_args(argv)
+    logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="%(asctime)s %(message)s")
+    t0 = time.perf_counter()
+    rows, summary, conf = run_bench(a.effects.split(","), a.strengths.split(","), a.null, a.seed)
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows.to_csv(out / "cases.csv", index=False)
+    conf.to_csv(out / "confusion.csv")
+    summary["runtime_s"] = time.perf_counter() - t0
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    print("EMULATED benchmark (dcfpb virtual rig)")
+    print(conf.to_string())
+    print(format_summary(summary))
+    print(f"runtime {summary['runtime_s']:.0f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,139 @@
+"""Benchmark of the diagnosis on emulated data with planted effects (confusion matrix).
+
+For every catalogue effect at three strengths (``dcfpb.lab.generate.PLANTS``)
+the virtual rig runs the benchmark protocols with the effect planted, and
+``diagnose`` runs with a baseline lacking it; null cases plant nothing.
+Each case draws its specimen (slider 200/300/400 mm), mu0 (0.06-0.09) and
+noise seed from one random generator, so the benchmark is reproducible.
+
+The two-effect search is off by default here (single effects are planted;
+``pairs=True`` turns it on).  Goals (issue 8): correct top effect in >= 90 % of planted cases, held-out
+shrinkage >= 50 % where correct, no effect claimed in >= 95 % of null cases.
+"""
+from __future__ import annotations
+
+import logging
+import math
+import time
+
+import numpy as np
+import pandas as pd
+
+from ..lab.generate import PLANTS, STRENGTHS, baseline_lacking, plant_config, run_protocols
+from ..lab.protocols import bench_protocols
+from ..lab.rig import RigConfig
+from .baseline import baseline_from_dict
+from .effects import EFFECT_NAMES
+from .run import diagnose
+
+LOG = logging.getLogger(__name__)
+GOALS = {"correct_top_rate": 0.90, "shrink_where_correct": 0.50, "null_no_claim_rate": 0.95}
+SPECIMENS_MM = (200.0, 300.0, 400.0)
+
+
+def bench_cases(effects=EFFECT_NAMES, strengths=STRENGTHS, n_null: int = 12, seed: int = 2026) -> list[dict]:
+    """The case list: every effect x strength, then n_null null cases, each with its specimen/mu0/seed."""
+    rng = np.random.default_rng(seed)
+    cases = [{"effect": e, "strength": s} for e in effects for s in strengths]
+    cases += [{"effect": "none", "strength": "-"} for _ in range(n_null)]
+    for k, c in enumerate(cases):
+        c.update(case=k, phi_mm=float(rng.choice(SPECIMENS_MM)), mu0=round(float(rng.uniform(0.06, 0.09)), 4),
+                 seed=int(rng.integers(0, 2**31 - 1)))
+    return cases
+
+
+def run_case(case: dict, protocols=None, log=LOG, pairs: bool = False) -> dict:
+    """Plant, emulate, diagnose one case; returns its row (top effect, shrinks, fitted parameters)."""
+    plant = {} if case["effect"] == "none" else {case["effect"]: case["strength"]}
+    rig = plant_config(RigConfig(phi_mm=case["phi_mm"], mu0=case["mu0"]), plant)
+    t0 = time.perf_counter()
+    tests = run_protocols(protocols or bench_protocols(), rig, f"phi{case['phi_mm']:g}", seed=case["seed"])
+    t_rig = time.perf_counter() - t0
+    base = baseline_from_dict({"model": "simplified", "mu0": case["mu0"], "effects": baseline_lacking(plant)},
+                              f"bench case {case['case']}")
+    t0 = time.perf_counter()
+    res = diagnose(tests, base, pairs=pairs, log=logging.getLogger("dcfpb.diagnosis.bench.case"))
+    t_diag = time.perf_counter() - t0
+    rank = {r["effect"]: k for k, r in enumerate(res["ranking"])}
+    planted = case["effect"]
+    row = dict(case)
+    row.update(
+        top_effect=res["top_effect"] or "none",
+        top_shrink=res["ranking"][0]["shrink_heldout"] if res["ranking"] else math.nan,
+        runner_up=res["ranking"][1]["effect"] if len(res["ranking"]) > 1 else "",
+        runner_up_shrink=res["ranking"][1]["shrink_heldout"] if len(res["ranking"]) > 1 else math.nan,
+        planted_rank=rank.get(planted, -1) + 1 if planted != "none" else 0,
+        planted_shrink=res["ranking"][rank[planted]]["shrink_heldout"] if planted in rank else math.nan,
+        planted_params=str(res["ranking"][rank[planted]]["params"]) if planted in rank else "",
+        gap_before=res["gap_before"]["gap"],
+        combination="+".join(res["combination"]["effects"]) if res["combination"] and res["combination"]["needed"]
+        else "",
+        correct=(res["top_effect"] or "none") == planted,
+        runtime_rig_s=t_rig, runtime_diagnosis_s=t_diag,
+    )
+    log.info("case %d %s/%s phi%g: top %s (shrink %.2f), planted rank %s", case["case"], planted, case["strength"],
+             case["phi_mm"], row["top_effect"], row["top_shrink"], row["planted_rank"])
+    return row
+
+
+def summarize(rows: pd.DataFrame) -> dict:
+    """Rates against the goals, and the confusion matrix (planted x claimed, counts)."""
+    planted = rows[rows.effect != "none"]
+    null = rows[rows.effect == "none"]
+    correct = planted[planted.correct]
+    out = {
+        "n_planted": int(len(planted)), "n_null": int(len(null)),
+        "correct_top_rate": float(planted.correct.mean()) if len(planted) else math.nan,
+        "shrink_where_correct_mean": float(correct.top_shrink.mean()) if len(correct) else math.nan,
+        "shrink_where_correct_min": float(correct.top_shrink.min()) if len(correct) else math.nan,
+        "shrink_where_correct_share_ge_goal": float((correct.top_shrink >= GOALS["shrink_where_correct"]).mean())
+        if len(correct) else math.nan,
+        "null_no_claim_rate": float((null.top_effect == "none").mean()) if len(null) else math.nan,
+        "goals": GOALS,
+    }
+    out["goal_met"] = {
+        "correct_top_rate": bool(out["correct_top_rate"] >= GOALS["correct_top_rate"]),
+        "shrink_where_correct": bool(out["shrink_where_correct_mean"] >= GOALS["shrink_where_correct"]),
+        "null_no_claim_rate": bool(out["null_no_claim_rate"] >= GOALS["null_no_claim_rate"]),
+    }
+    return out
+
+
+def confusion_matrix(rows: pd.DataFrame) -> pd.DataFrame:
+    """Counts of claimed top effect (columns, 'none' = no claim) per planted effect (rows)."""
+    order = [e for e in list(EFFECT_NAMES) + ["none"] if e in set(rows.effect) | set(rows.top_effect)]
+    m = pd.crosstab(rows.effect, rows.top_effect).reindex(index=[e for e in order if e in set(rows.effect)],
+                                                          columns=order, fill_value=0)
+    m.index.name = "planted"
+    m.columns.name = "claimed"
+    return m
+
+
+def run_bench(effects=EFFECT_NAMES, strengths=STRENGTHS, n_null: int = 12, seed: int = 2026, log=LOG):
+    """Run every case; returns (rows DataFrame, summary dict, confusion matrix DataFrame)."""
+    unknown = sorted(set(effects) - set(PLANTS))
+    if unknown:
+        raise ValueError(f"unknown effect(s) {unknown}; expected names from {list(PLANTS)}")
+    protocols = bench_protocols()
+    rows = []
+    cases = bench_cases(effects, strengths, n_null, seed)
+    for k, case in enumerate(cases):
+        log.info("bench case %d/%d", k + 1, len(cases))
+        rows.append(run_case(case, protocols, log))
+    df = pd.DataFrame(rows)
+    return df, summarize(df), confusion_matrix(df)
+
+
+def format_summary(summary: dict) -> str:
+    """Plain-text lines of the three rates against the goals."""
+    g = summary["goals"]
+    ok = summary["goal_met"]
+    return "\n".join([
+        f"correct top effect: {summary['correct_top_rate']:.1%} of {summary['n_planted']} planted cases "
+        f"(goal >= {g['correct_top_rate']:.0%}: {'met' if ok['correct_top_rate'] else 'NOT met'})",
+        f"held-out shrinkage where correct: mean {summary['shrink_where_correct_mean']:.1%}, "
+        f"min {summary['shrink_where_correct_min']:.1%}, {summary['shrink_where_correct_share_ge_goal']:.0%} of them "
+        f">= 50 % (goal mean >= {g['shrink_where_correct']:.0%}: {'met' if ok['shrink_where_correct'] else 'NOT met'})",
+        f"null cases with no claim: {summary['null_no_claim_rate']:.1%} of {summary['n_null']} "
+        f"(goal >= {g['null_no_claim_rate']:.0%}: {'met' if ok['null_no_claim_rate'] else 'NOT met'})",
+    ])

@@ -1,0 +1,258 @@
+"""The real case: diagnose the gap between the validation stage's model and the thesis's experiment-derived values.
+
+The thesis publishes no test records, only scalar values derived from them
+(``data/raw/thesis_validation_values.csv``, source = experiment):
+
+* mu_n = 0.043: mean mu at points e, f (third cycle) of T05, phi200 / phi300 / phi400 (section 2.4.4);
+* 1.19 = mu(50 mm/s, point a of T02) / mu(400 mm/s, point d of T05), phi200 (eq 2-16);
+* mu0 = 0.075: straight trend line of mu at the T05 zero points a..g, phi300, at t -> 0 (Fig 2-30);
+* Spec. L: mu_n = mu0 = 0.013 (section 3.3.2; slider size not given, the validation config's phi).
+
+The model observable of each is computed the same way on the validation
+stage's model (``config['validation']``, ``config['model']``: mu0 of Spec. M / L,
+T0 policy, Rs, dt) with the Table 2-2 protocols.  Candidates are the
+catalogue effects that act on these values (not: coupling (1D),
+sensor_lag (no temperature record), pressure (all at 60 MPa),
+static_friction (zero points lie 200 mm from any reversal); the platen
+inertia vanishes at zero displacement, so rig_inertia_friction acts through
+the machine friction F_m only).  Each is fitted with one parameter on one
+calibration value (default mu_n of phi400) and checked on the others;
+the analysis value T(point d of T05) = 103 degC is shown for context only.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from ..model import BearingModel
+from ..protocols import zero_points
+from ..simulate import simulate_orbit
+from .effects import CATALOGUE, Settings
+from .laws import scaled_law
+
+CANDIDATES = ("heat_partition", "temperature", "heat_resolution", "initial_temperature", "velocity", "wear",
+              "rig_inertia_friction")
+FIT_FIELD = {"heat_partition": ("heat_partition", 0.02, 1.0), "temperature": ("temperature", 0.0, 2.0),
+             "heat_resolution": ("heat_resolution", 0.0, 1.0), "initial_temperature": ("T0_offset_c", -60.0, 60.0),
+             "velocity": ("velocity", 0.0, 3.0), "wear": ("wear_per_m", -0.1, 0.3),
+             "rig_inertia_friction": ("machine_friction_kN", -200.0, 200.0)}
+OBSERVATIONS = ("mu_n_phi200", "mu_n_phi300", "mu_n_phi400", "ratio_eq_2_16", "mu0_trend_phi300", "mu_n_spec_l")
+
+
+@dataclass(frozen=True)
+class CaseConfig:
+    """The validation stage's model parameters used for the real case (units in the names)."""
+
+    mu0_m: float
+    mu0_l: float
+    phi_l_mm: float
+    Rs_mm: float
+    dt_s: float
+    T0_policy: object
+    model: str
+
+
+def case_config(cfg: dict, model: str = "simplified") -> CaseConfig:
+    v = cfg["validation"]
+    return CaseConfig(mu0_m=float(v["spec_m"]["mu0"]), mu0_l=float(v["spec_l"]["mu0"]),
+                      phi_l_mm=float(v["spec_l"].get("phi_mm", 400.0)), Rs_mm=float(cfg["model"]["Rs_mm"]),
+                      dt_s=float(cfg["model"].get("dt_s", 0.0025)), T0_policy=v.get("T0_policy", "table"),
+                      model=model)
+
+
+def measured_values(data_dir=None) -> dict[str, float]:
+    """The experiment-derived thesis values, read from thesis_validation_values.csv."""
+    from ..validation.tables import load_thesis_values
+
+    v = load_thesis_values(data_dir)
+    mu_n = float(v["mu_n_spec_m"]["value"])
+    return {"mu_n_phi200": mu_n, "mu_n_phi300": mu_n, "mu_n_phi400": mu_n,
+            "ratio_eq_2_16": float(v["ratio_mu50a_mu400d"]["value"]),
+            "mu0_trend_phi300": float(v["mu0_spec_m"]["value"]), "mu_n_spec_l": float(v["mu_n_spec_l"]["value"]),
+            "T_T05_d_analysis": float(v["T_T05_d"]["value"])}
+
+
+class ThesisCase:
+    """Model observables of the thesis values for given Settings (runs cached)."""
+
+    def __init__(self, cc: CaseConfig, data_dir=None):
+        from ..validation.lab_protocols import lab_protocol, protocol_period_s
+        from ..validation.tables import initial_temperature, load_dependency_tests
+
+        self.cc = cc
+        tests = {t.test: t for t in load_dependency_tests(data_dir)}
+        self.runs = {}
+        self.memo: dict = {}
+        for name in ("T02", "T05"):
+            t = tests[name]
+            period = protocol_period_s(t)
+            _, u = lab_protocol(t, cc.dt_s)
+            if name == "T02":
+                u = u[: int(round(0.6 * period / cc.dt_s)) + 1]  # point a = T/2: the rest cannot change it
+            self.runs[name] = {"u": u, "period": period, "cycles": t.cycles, "test": t}
+        self.T0 = {(name, phi): initial_temperature(self.runs[name]["test"], phi, cc.T0_policy)[0]
+                   for name in ("T02", "T05") for phi in ("phi200", "phi300", "phi400")}
+        # Table 2-2's velocity series ran T01..T07 in order on one specimen: travel before each test (wear)
+        self.travel_before_mm = {}
+        acc = 0.0
+        for t in load_dependency_tests(data_dir):
+            if t.series != "velocity":
+                continue
+            self.travel_before_mm[t.test] = acc
+            acc += 4.0 * t.amplitude_mm * t.cycles
+
+    def _run(self, name: str, phi_mm: float, mu0: float, T0: float, s: Settings):
+        key = (name, phi_mm, mu0, T0, s)
+        if key in self.memo:
+            return self.memo[key]
+        r = self.runs[name]
+        out = None
+        for k, w in ((self.cc.model, 1.0 - s.heat_resolution), ("precise", s.heat_resolution)):
+            if w <= 0:
+                continue
+            m = BearingModel(phi_mm=phi_mm, Rs_mm=self.cc.Rs_mm, mu0=mu0, model=k, pressure_mpa=60.0,
+                             T0_c=T0 + s.T0_offset_c,
+                             law=scaled_law("thesis", s.pressure, max(s.velocity, 0.0), max(s.temperature, 0.0)),
+                             velocity_dep=s.velocity > 0, temperature_dep=s.temperature > 0,
+                             heat_partition=min(max(s.heat_partition, 0.0), 1.0), grid_extent_mm=250.0)
+            mf = None
+            if s.wear_per_m != 0.0:
+                travel = self.travel_before_mm[name] + np.concatenate([[0.0], np.cumsum(np.abs(np.diff(r["u"])))])
+                mf = np.maximum(1.0 + s.wear_per_m * travel * 1e-3, 0.05)
+            ds = simulate_orbit(r["u"], None, self.cc.dt_s, m, mu_factor=mf)
+            mu, T = ds["mu"].values, ds["T"].values
+            out = (w * mu, w * T) if out is None else (out[0] + w * mu, out[1] + w * T)
+        self.memo[key] = out
+        return out
+
+    def point(self, name, phi_mm, spec_name, mu0, s: Settings, point: str):
+        """(mu, T) at a named zero-displacement point; mu includes the machine friction F_m / N."""
+        r = self.runs[name]
+        T0 = self.T0[(name, spec_name)] if spec_name in ("phi200", "phi300", "phi400") else self.T0[(name, "phi400")]
+        mu, T = self._run(name, phi_mm, mu0, T0, s)
+        i = int(round(zero_points(r["period"], r["cycles"])[point] / self.cc.dt_s))
+        n_kn = 60.0 * math.pi * phi_mm**2 / 4.0 / 1e3
+        return float(mu[i]) + s.machine_friction_kN / n_kn, float(T[i])
+
+    def observables(self, s: Settings) -> dict[str, float]:
+        """Model values of the thesis observations (and T at T05 point d, phi200, for context)."""
+        from ..validation.gaps import trend_line_intercept
+
+        cc = self.cc
+        out = {}
+        for spec, phi in (("phi200", 200.0), ("phi300", 300.0), ("phi400", 400.0)):
+            e = self.point("T05", phi, spec, cc.mu0_m, s, "e")[0]
+            f = self.point("T05", phi, spec, cc.mu0_m, s, "f")[0]
+            out[f"mu_n_{spec}"] = 0.5 * (e + f)
+        a = self.point("T02", 200.0, "phi200", cc.mu0_m, s, "a")[0]
+        d, T_d = self.point("T05", 200.0, "phi200", cc.mu0_m, s, "d")
+        out["ratio_eq_2_16"] = a / d
+        r = self.runs["T05"]
+        names = list(zero_points(r["period"], r["cycles"]))
+        ts = [zero_points(r["period"], r["cycles"])[p] for p in names]
+        mus = [self.point("T05", 300.0, "phi300", cc.mu0_m, s, p)[0] for p in names]
+        out["mu0_trend_phi300"] = trend_line_intercept(ts, mus)
+        e = self.point("T05", cc.phi_l_mm, "specL", cc.mu0_l, s, "e")[0]
+        f = self.point("T05", cc.phi_l_mm, "specL", cc.mu0_l, s, "f")[0]
+        out["mu_n_spec_l"] = 0.5 * (e + f)
+        out["T_T05_d_phi200"] = T_d
+        return out
+
+
+def _fit(case: ThesisCase, base: Settings, effect: str, target: str, value: float):
+    """The effect's parameter that makes the model's ``target`` observable equal ``value`` (None if out of range)."""
+    field, lo, hi = FIT_FIELD[effect]
+
+    def g(x):
+        return case.observables(base.replace(**{field: x}))[target] - value
+
+    xs = np.linspace(lo, hi, 13)
+    gs = [g(x) for x in xs]
+    for a, b, ga, gb in zip(xs[:-1], xs[1:], gs[:-1], gs[1:]):
+        if ga == 0:
+            return float(a)
+        if ga * gb < 0:
+            return float(brentq(g, a, b, xtol=1e-6 * (hi - lo)))
+    k = int(np.argmin(np.abs(gs)))
+    return None if abs(gs[k]) > 1e-3 * abs(value) else float(xs[k])
+
+
+def run_thesis_case(cfg: dict, calibrate_on: str = "mu_n_phi400", models=("simplified", "precise"),
+                    data_dir=None, log=None) -> dict:
+    """Baseline gaps, per-candidate calibration on ``calibrate_on`` and the checks on the other values."""
+    meas = measured_values(data_dir)
+    checks = [o for o in OBSERVATIONS if o != calibrate_on]
+    out = {"measured": meas, "calibrate_on": calibrate_on, "checks": checks, "models": {}}
+    for model in models:
+        cc = case_config(cfg, model)
+        case = ThesisCase(cc, data_dir)
+        base = Settings(heat_resolution=1.0 if model == "precise" else 0.0)
+        b = case.observables(base)
+        rows = [{"effect": "(baseline)", "param": "", "value": math.nan, **b}]
+        for eff in CANDIDATES:
+            if model == "precise" and eff == "heat_resolution":
+                continue
+            x = _fit(case, base, eff, calibrate_on, meas[calibrate_on])
+            field = FIT_FIELD[eff][0]
+            row = {"effect": eff, "param": field, "value": math.nan if x is None else x}
+            if x is not None:
+                row.update(case.observables(base.replace(**{field: x})))
+            if log is not None:
+                log.info("thesis case %s: %s -> %s", model, eff, "no solution in range" if x is None else f"{x:.4g}")
+            rows.append(row)
+        for row in rows:
+            errs = [abs(row.get(c, math.nan) / meas[c] - 1.0) for c in checks]
+            row["check_error_mean"] = float(np.mean(errs)) if all(math.isfinite(e) for e in errs) else math.nan
+            row["check_error_max"] = float(np.max(errs)) if all(math.isfinite(e) for e in errs) else math.nan
+        base_err = rows[0]["check_error_mean"]
+        for row in rows:
+            row["shrink_checks"] = 1.0 - row["check_error_mean"] / base_err if math.isfinite(row["check_error_mean"]) \
+                else math.nan
+        out["models"][model] = {"mu0_m": cc.mu0_m, "mu0_l": cc.mu0_l, "T0_policy": str(cc.T0_policy), "rows": rows}
+    return out
+
+
+def thesis_case_markdown(res: dict) -> str:
+    """reports/diagnosis/thesis_case.md."""
+    meas = res["measured"]
+    obs_label = {"mu_n_phi200": "mu_n phi200 (T05 e,f)", "mu_n_phi300": "mu_n phi300", "mu_n_phi400": "mu_n phi400",
+                 "ratio_eq_2_16": "ratio eq 2-16 (T02 a / T05 d, phi200)", "mu0_trend_phi300": "mu0 trend t->0 (T05, phi300)",
+                 "mu_n_spec_l": "mu_n Spec. L (mu0 0.013)"}
+    lines = ["# Sim-to-real gap diagnosis: the thesis values (real case)", "",
+             "The thesis publishes no test records, only values derived from them; this is a diagnosis of the "
+             "validation stage's model against those values (no emulated data here). Measured values are from "
+             "`data/raw/thesis_validation_values.csv` (source: experiment); model values are computed on the "
+             "Table 2-2 protocols with the validation config (T0 policy, Rs, dt). Each candidate effect gets one "
+             f"parameter, calibrated on **{obs_label[res['calibrate_on']]}**, and is checked on the other values "
+             "(check error = mean |model/measured - 1| over the checks). Nothing here is tuned toward a thesis number "
+             "except the one calibration value per candidate, which is the point of the exercise.", ""]
+    for model, m in res["models"].items():
+        rows = m["rows"]
+        lines += [f"## Model: {model} (mu0 Spec. M {m['mu0_m']}, Spec. L {m['mu0_l']}, T0 policy {m['T0_policy']})", "",
+                  "### Where the gap lies (baseline)", "", "| value | measured | model | gap |", "|---|---|---|---|"]
+        b = rows[0]
+        for o in OBSERVATIONS:
+            lines.append(f"| {obs_label[o]} | {meas[o]:.4g} | {b[o]:.4g} | {b[o] / meas[o] - 1:+.1%} |")
+        lines.append(f"| T at T05 point d, phi200 (thesis analysis, context only) | {meas['T_T05_d_analysis']:.4g} degC "
+                     f"| {b['T_T05_d_phi200']:.4g} degC | {b['T_T05_d_phi200'] / meas['T_T05_d_analysis'] - 1:+.1%} |")
+        lines += ["", "### Which effect closes it (calibrated on one value, checked on the others)", "",
+                  "| effect | parameter | fitted | " + " | ".join(obs_label[o] for o in OBSERVATIONS) +
+                  " | check error mean | max | shrink of check error |",
+                  "|---|---|---|" + "---|" * len(OBSERVATIONS) + "---|---|---|"]
+        ranked = [rows[0]] + sorted(rows[1:], key=lambda r: r["check_error_mean"] if math.isfinite(r["check_error_mean"])
+                                    else math.inf)
+        for r in ranked:
+            if r["effect"] != "(baseline)" and not math.isfinite(r["value"]):
+                lines.append(f"| {r['effect']} | {r['param']} | no value in range reproduces the calibration value |"
+                             + " - |" * (len(OBSERVATIONS) + 3))
+                continue
+            vals = " | ".join(f"{r[o]:.4g}" for o in OBSERVATIONS)
+            fitted = "-" if not math.isfinite(r["value"]) else f"{r['value']:.4g}"
+            lines.append(f"| {r['effect']} | {r['param'] or '-'} | {fitted} | {vals} | {r['check_error_mean']:.1%} | "
+                         f"{r['check_error_max']:.1%} | {r['shrink_checks']:+.0%} |")
+        lines.append("")
+    lines += ["Measured values: " + ", ".join(f"{obs_label[o]} = {meas[o]:g}" for o in OBSERVATIONS) + ".", ""]
+    return "\n".join(lines)

@@ -1,0 +1,46 @@
+"""Benchmark on a small case: planted effects are found on emulated data, nothing is claimed on the null case."""
+import math
+
+import pandas as pd
+import pytest
+
+from dcfpb.diagnosis.bench import bench_cases, confusion_matrix, run_case, summarize
+from dcfpb.lab.protocols import _sine
+
+
+def small_protocols():
+    return [_sine("S1", 150.0, 300.0, 1.5, 60.0, 22.0, "small", 0.002),
+            _sine("S2", 100.0, 200.0, 1.5, 40.0, 21.0, "small", 0.002),
+            _sine("S3", 80.0, 250.0, 1.5, 80.0, 23.0, "small", 0.002)]
+
+
+@pytest.mark.parametrize("effect", ["static_friction", "heat_partition", "none"])
+def test_small_case(effect):
+    case = {"case": 0, "effect": effect, "strength": "strong" if effect != "none" else "-", "phi_mm": 300.0,
+            "mu0": 0.075, "seed": 11}
+    row = run_case(case, small_protocols())
+    assert row["top_effect"] == effect
+    if effect != "none":
+        assert row["top_shrink"] >= 0.5
+
+
+def test_summary_rates_and_confusion_matrix():
+    rows = pd.DataFrame([
+        {"effect": "wear", "top_effect": "wear", "top_shrink": 0.8, "correct": True},
+        {"effect": "wear", "top_effect": "heat_partition", "top_shrink": 0.3, "correct": False},
+        {"effect": "none", "top_effect": "none", "top_shrink": 0.01, "correct": True},
+        {"effect": "none", "top_effect": "wear", "top_shrink": 0.25, "correct": False},
+    ])
+    s = summarize(rows)
+    assert s["correct_top_rate"] == 0.5 and s["null_no_claim_rate"] == 0.5
+    assert s["shrink_where_correct_mean"] == pytest.approx(0.8)
+    assert not s["goal_met"]["correct_top_rate"]
+    m = confusion_matrix(rows)
+    assert m.loc["wear", "heat_partition"] == 1 and m.loc["none", "none"] == 1 and m.values.sum() == 4
+
+
+def test_case_list_is_reproducible_and_complete():
+    a, b = bench_cases(n_null=3, seed=5), bench_cases(n_null=3, seed=5)
+    assert a == b and len(a) == 11 * 3 + 3
+    assert all(c["phi_mm"] in (200.0, 300.0, 400.0) and 0.06 <= c["mu0"] <= 0.09 for c in a)
+    assert not math.isnan(a[0]["seed"])
