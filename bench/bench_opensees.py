@@ -14,7 +14,7 @@ import argparse
 import sys
 
 from dcfpb.peer import opensees_status
-from dcfpb.peer.report import (add_kinematics_contrast, load_average, load_study, run_study, study_meta,
+from dcfpb.peer.report import (add_kinematics_contrast, add_pendulum_nrmse, load_average, load_study, run_study, study_meta,
                                unavailable_report, write_reports)
 
 
@@ -35,6 +35,10 @@ def main(argv=None) -> int:
         main_df, expl, meta = load_study(a.out_dir)
         if "d_dcfpb_double_mm" not in main_df:
             main_df = add_kinematics_contrast(main_df)
+        if "pendulum_force_nrmse" not in main_df:
+            ok, reason = opensees_status()
+            if ok:
+                main_df = add_pendulum_nrmse(main_df)
         for path in write_reports(main_df, expl, meta, a.out_dir, config=meta.get("config")):
             print(f"wrote {path}", file=sys.stderr)
         return 0

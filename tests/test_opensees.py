@@ -63,8 +63,8 @@ def test_emulated_heat_with_dcfpb_choices_is_dcfpb_temperature(pulse):
     ax, ay, dt = pulse
     m = compare.comparison_model(heat_method="exact")
     ds = simulate_sdof(ax, ay, dt, m, DT)
-    t = emulate.opensees_temperature(ds, m, quadrature=False, region="square", while_sticking=False,
-                                     on_sphere=False, pi_value=math.pi)
+    t = emulate.opensees_temperature(ds, m, quadrature=False, while_sticking=False, on_sphere=False,
+                                     pi_value=math.pi)
     assert ds["T"].max() > m.T0_c + 20  # the pulse heats the plate
     np.testing.assert_allclose(t, ds["T"].values, rtol=0, atol=1e-8)
 
@@ -76,6 +76,9 @@ def test_circle_region_is_inside_square_region():
     uy = np.array([0.0, 0.0, 0.8 * half, 0.0])
     assert emulate.covered(ux, uy, r, "square").tolist() == [True, True, True, False]
     assert emulate.covered(ux, uy, r, "circle").tolist() == [True, True, False, False]
+    edge = np.array([half])
+    assert emulate.covered(edge, np.zeros(1), r).tolist() == [True]  # dcfpb: <=
+    assert emulate.covered(edge, np.zeros(1), r, strict=True).tolist() == [False]  # FPBearingPTV: <
     with pytest.raises(ValueError, match="region"):
         emulate.covered(ux, uy, r, "hexagon")
 
@@ -173,8 +176,7 @@ def test_agreement_on_a_short_record(ops, short_rinaldi, two_d):
     assert dc.attrs["d_max_mm"] > 300  # a real test: the bearing slides far and heats up
     agree = compare.agreement(dc, os_, m.T0_c)
     assert abs(agree["d_rel_err"]) < 0.01
-    # in 2D the heated region differs (square vs circle) and moves the force history most
-    assert agree["F_nrmse"] < (0.06 if two_d else 0.02)
+    assert agree["F_nrmse"] < 0.02
     # dcfpb's exact quadrature reads a few % above FPBearingPTV's rectangle rule ...
     assert 0.005 < agree["T_rise_rel_err"] < 0.06
     # ... and with FPBearingPTV's heat model switched on in dcfpb the gap closes
@@ -221,3 +223,18 @@ def test_temperature_flag_zero_still_heats_twenty_skips(ops, pulse):
     assert np.isnan(skipped.attrs["T_max_C"])
     assert np.ptp(skipped["T"].values[1:]) == 0.0
     np.testing.assert_allclose(skipped.ux.values, flag0.ux.values, rtol=0, atol=1e-9)
+
+
+def test_pendulum_terms_known_answers():
+    import xarray as xr
+
+    m = compare.comparison_model()
+    r, n_load = m.Rs_mm, m.vertical_load_n
+    u = 900.0
+    excess = u / math.sqrt(r * r - u * u) - u / r
+    assert compare.pendulum_bound(u, m) == pytest.approx(excess / (u / r + m.mu0))
+    assert compare.pendulum_bound(0.0, m) == 0.0
+    # constant state: rms = value, so NRMSE = dF / F
+    ds = xr.Dataset({k: ("time", np.full(10, v)) for k, v in
+                     dict(ux=u, uy=0.0, Fx=2.0e6, Fy=0.0).items()}, attrs={"dims": 1})
+    assert compare.pendulum_force_nrmse(ds, m) == pytest.approx(n_load * excess / 2.0e6)

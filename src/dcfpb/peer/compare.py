@@ -173,9 +173,8 @@ CUMULATIVE = (
     ("+pi_22_7", ("pi_22_7",)),
     ("+kT_0789", ("pi_22_7", "kT_0789")),
     ("+quadrature", ("pi_22_7", "kT_0789", "quadrature")),
-    ("+heat_region", ("pi_22_7", "kT_0789", "quadrature", "heat_region")),
-    ("+heat_sticking", ("pi_22_7", "kT_0789", "quadrature", "heat_region", "heat_sticking")),
-    ("+velocity_lag", ("pi_22_7", "kT_0789", "quadrature", "heat_region", "heat_sticking", "velocity_lag")),
+    ("+heat_sticking", ("pi_22_7", "kT_0789", "quadrature", "heat_sticking")),
+    ("+velocity_lag", ("pi_22_7", "kT_0789", "quadrature", "heat_sticking", "velocity_lag")),
     ("+sphere_speed", emulate.SWITCHES),
 )
 """Switch sets, each adding one FPBearingPTV feature to the previous (the last one = all)."""
@@ -250,3 +249,25 @@ def kinematics_contrast(ex: Excitation, model: BearingModel | None = None) -> di
     dcfp = model.replace(kinematics="double", Rs_mm=model.Rs_mm / 2.0)
     ds = simulate_sdof(ex.ag_x_g, ex.ag_y_g, ex.dt_s, dcfp, ex.dt_s)
     return dict(d_dcfpb_double_mm=ds.attrs["d_max_mm"], T_dcfpb_double_C=ds.attrs["T_max_C"])
+
+
+def pendulum_force_nrmse(os_: xr.Dataset, model: BearingModel | None = None) -> float:
+    """Force-history NRMSE that FPBearingPTV's pendulum term alone puts between the two programs.
+
+    On OpenSees's own displacement history: dF = N u (1/sqrt(R^2 - u^2) - 1/R) per axis
+    (FPBearingPTV's k2 = N/sqrt(R^2 - u^2) vs dcfpb's N/R), RMS over the run divided by the
+    peak OpenSees force, like ``nrmse``.
+    """
+    model = model or comparison_model()
+    r, n_load = model.Rs_mm, model.vertical_load_n
+
+    def extra(u):
+        return n_load * u * (1.0 / np.sqrt(r * r - u * u) - 1.0 / r)
+
+    ux, uy = os_.ux.values, os_.uy.values
+    return _rms_over_peak(np.hypot(extra(ux), extra(uy)), np.hypot(os_.Fx.values, os_.Fy.values))
+
+
+def _rms_over_peak(diff_mag, ref_mag) -> float:
+    peak = float(np.max(ref_mag))
+    return float(math.sqrt(np.mean(np.asarray(diff_mag) ** 2)) / peak) if peak > 0 else float("nan")

@@ -5,15 +5,16 @@ Each switch reproduces one thing the OpenSees element does differently (see
 ``heat_partition``, ``T_override_c``, ``v_override_mm_s``), so the share of each one in
 a dcfpb-vs-OpenSees gap is measured, not guessed:
 
-``pi_22_7``       p = N/(22/7 r^2) in kp and in the flux, heat gain sqrt(D 7/22)/k;
+``pi_22_7``       p = N/(22/7 r^2) in kp and in the flux, heat gain sqrt(D 7/22)/k, heated while
+                  |u| < r sqrt(22/28) (dcfpb: |u| <= r sqrt(pi/4); both test a circle on the
+                  resultant displacement);
 ``kT_0789``       kT = 0.789 (0.7^(T/50) + 0.4) instead of 0.79 (...);
 ``quadrature``    rectangle rule sum_j q_{n-j} dt / sqrt((j+1) dt) for eq 2-18;
-``heat_region``   heat while |u| < 0.886 r (circle on the resultant) instead of the square;
 ``heat_sticking`` flux mu p |v| whether sliding or not (dcfpb: only while sliding);
 ``sphere_speed``  speed sqrt((ux vx/Rx + uy vy/Ry)^2 + |v|^2) in flux and kv, Rx = sqrt(R^2-ux^2);
 ``velocity_lag``  kv from the previous step's speed (the Newmark predictor), not the current one.
 
-The four heat switches and ``velocity_lag`` change the temperature / speed that enters mu:
+The heat switches and ``velocity_lag`` change the temperature / speed that enters mu:
 the run is repeated with ``T_override_c`` / ``v_override_mm_s`` built from the previous
 run until the peak displacement settles (a causal fixed point, converges in a few runs).
 Not emulated (no hook): FPBearingPTV's pendulum stiffness N/sqrt(R^2-u^2) and its
@@ -38,8 +39,8 @@ PI_OPENSEES = 22.0 / 7.0
 KT_SCALE_OPENSEES = 0.789
 """Leading coefficient of kT in FPBearingPTV (Kumar et al. 2015 print 0.79)."""
 
-HEAT_SWITCHES = ("pi_22_7", "quadrature", "heat_region", "heat_sticking", "sphere_speed")
-SWITCHES = ("pi_22_7", "kT_0789", "quadrature", "heat_region", "heat_sticking", "sphere_speed", "velocity_lag")
+HEAT_SWITCHES = ("pi_22_7", "quadrature", "heat_sticking", "sphere_speed")
+SWITCHES = ("pi_22_7", "kT_0789", "quadrature", "heat_sticking", "sphere_speed", "velocity_lag")
 
 
 def rectangle_rise(q_w_mm2, dt_s: float, c_gain: float) -> np.ndarray:
@@ -75,28 +76,34 @@ def sphere_speed(ux, uy, vx, vy, r_mm: float) -> np.ndarray:
     return np.sqrt((vx * ux / rx + vy * uy / ry) ** 2 + vx**2 + vy**2)
 
 
-def covered(ux, uy, r_contact_mm: float, region: str, pi_value: float = math.pi) -> np.ndarray:
-    """Whether the plate centre is under the slider (slider at d on a single surface).
+def covered(ux, uy, r_contact_mm: float, region: str = "circle", pi_value: float = math.pi,
+            strict: bool = False) -> np.ndarray:
+    """Whether the plate centre is heated (slider at d on a single surface), eq 2-19 / 3-6.
 
-    ``square``: |ux|, |uy| <= sqrt(pi) r / 2 (dcfpb, eq 2-19); ``circle``: |u| < r sqrt(pi/4)
-    (FPBearingPTV, with its pi).
+    ``circle``: |u| <= r sqrt(pi)/2 = 0.886 r (dcfpb's kernels, same round-off margin), or
+    |u| < r sqrt(pi)/2 with ``strict`` (FPBearingPTV, with its pi); ``square``: |ux|, |uy|
+    <= r sqrt(pi)/2 (an axis-aligned equal-area square, dcfpb before commit a1f70ed).
     """
     half = math.sqrt(pi_value) * r_contact_mm / 2.0
     if region == "square":
         return (np.abs(ux) <= half) & (np.abs(uy) <= half)
     if region == "circle":
-        return np.hypot(ux, uy) < half
-    raise ValueError(f"region={region!r}: expected 'square' or 'circle'")
+        if strict:
+            return np.hypot(ux, uy) < half
+        return ux * ux + uy * uy <= half * half * (1.0 + 1e-12)
+    raise ValueError(f"region={region!r}: expected 'circle' or 'square'")
 
 
-def opensees_temperature(ds: xr.Dataset, model: BearingModel, quadrature: bool = True, region: str = "circle",
-                         while_sticking: bool = True, on_sphere: bool = True, pi_value: float = PI_OPENSEES) -> np.ndarray:
-    """Plate-centre temperature (degC) that enters mu of the next step, computed FPBearingPTV's way.
+def opensees_temperature(ds: xr.Dataset, model: BearingModel, quadrature: bool = True, while_sticking: bool = True,
+                         on_sphere: bool = True, pi_value: float = PI_OPENSEES, region: str = "circle",
+                         strict: bool | None = None) -> np.ndarray:
+    """Plate-centre temperature (degC) that enters mu of the next step, computed FPBearingPTV's way (eqs 2-18/2-19).
 
     Uses the run's own histories (``ux, uy, vx, vy, mu, sliding``).  Element i is the
     temperature after step i, aligned with ``T_override_c`` (whose element i-1 enters mu_i).
-    With quadrature=False, region='square', while_sticking=False, on_sphere=False and
-    pi_value=pi it is dcfpb's own simplified-model temperature (single kinematics).
+    ``strict`` (default: pi_value != pi) selects FPBearingPTV's |u| < 0.886 r.  With
+    quadrature=False, while_sticking=False, on_sphere=False and pi_value=pi it is dcfpb's
+    own simplified-model temperature (single kinematics).
     """
     ux, uy, vx, vy = (ds[k].values for k in ("ux", "uy", "vx", "vy"))
     r = model.phi_mm / 2.0
@@ -106,7 +113,9 @@ def opensees_temperature(ds: xr.Dataset, model: BearingModel, quadrature: bool =
     q = mu * pressure * speed * 1e-3 * model.heat_partition
     if not while_sticking:
         q = q * ds.sliding.values
-    q = q * covered(ux, uy, r, region, pi_value)
+    if strict is None:
+        strict = pi_value != math.pi
+    q = q * covered(ux, uy, r, region, pi_value, strict)
     c = heat_gain() * math.sqrt(math.pi / pi_value)
     if quadrature:
         rise = rectangle_rise(q, ds.dt_s, c)
@@ -181,7 +190,6 @@ def run_emulating(ag_x_g, ag_y_g, dt_s: float, model: BearingModel, switches=(),
         if heat_on:
             t_ov = opensees_temperature(
                 ds, m, quadrature="quadrature" in switches,
-                region="circle" if "heat_region" in switches else "square",
                 while_sticking="heat_sticking" in switches, on_sphere="sphere_speed" in switches,
                 pi_value=pi_value)
         if speed_on:

@@ -15,8 +15,8 @@ What the element does, read from FPBearingPTV.cpp (and checked here on its respo
   includes the vertical component on the sphere, sqrt((u.v/R)^2 + |v|^2);
 * kp = 0.7^((p - pRef)/50), kv = 1 - 0.5 exp(-a v), kT = 0.789 (0.7^(T/50) + 0.4) (0.789, not
   the 0.79 of Kumar et al.), p = N / (22/7 r^2): pi is 22/7 throughout;
-* heat flux at the plate centre q = mu p v while |u| < 0.886 r (circle on the resultant
-  displacement), whether sliding or not; temperature T = 20 + sqrt(D/pi)/k sum_j q_{n-j}
+* heat flux at the plate centre q = mu p v while |u| < 0.886 r (a circle on the resultant
+  displacement, like dcfpb's |u| <= sqrt(pi) phi/4), whether sliding or not; temperature T = 20 + sqrt(D/pi)/k sum_j q_{n-j}
   dt / sqrt(t_j): a rectangle rule that weights the newest step by dt/sqrt(dt) instead of
   2 sqrt(dt), so it reads low; ambient fixed at 20 degC; O(N^2) work per run;
 * IsTemperatureDependent = 0 still runs that O(N^2) sum (any flag within 10 of 1 does);

@@ -24,7 +24,7 @@ MAIN_COLUMNS = ["record", "dims", "length_s", "d_dcfpb_mm", "d_opensees_mm", "d_
 
 EXTRA_COLUMNS = ["T_rise_rel_err", "u_nrmse", "t_opensees_noheat_s", "heat_share_opensees", "d_all_switches_mm",
                  "d_gap_all_switches", "T_gap_all_switches", "F_nrmse_all_switches", "dcfpb_dt_error",
-                 "pendulum_force_excess", "d_dcfpb_double_mm", "T_dcfpb_double_C", "record_s", "padded_s", "cut_s",
+                 "pendulum_force_excess", "pendulum_force_nrmse", "d_dcfpb_double_mm", "T_dcfpb_double_C", "record_s", "padded_s", "cut_s",
                  "n_steps", "opensees_retried_steps"]
 
 THRESHOLD = 0.02
@@ -52,6 +52,7 @@ def run_study(records=(1063, 1503), dims=(1, 2), lengths_s=(20.0, 80.0, 180.0), 
                 if time_noheat:
                     row["heat_share_opensees"] = 1.0 - row["t_opensees_noheat_s"] / row["t_opensees_s"]
                 row["pendulum_force_excess"] = compare.pendulum_bound(row["d_opensees_mm"], model)
+                row["pendulum_force_nrmse"] = compare.pendulum_force_nrmse(os_, model)
                 row["dcfpb_dt_error"] = compare.timestep_check(ex, model)["d_change"]
                 row.update(compare.kinematics_contrast(ex, model))
                 if explain:
@@ -110,13 +111,13 @@ def explanations(main: pd.DataFrame, expl: pd.DataFrame) -> list[str]:
     return out
 
 
-PERCENT_COLUMNS = {"d_rel_err", "T_rise_rel_err", "F_nrmse", "u_nrmse", "heat_share_opensees", "d_gap_all_switches",
+PERCENT_COLUMNS = {"pendulum_force_nrmse", "d_rel_err", "T_rise_rel_err", "F_nrmse", "u_nrmse", "heat_share_opensees", "d_gap_all_switches",
                    "T_gap_all_switches", "F_nrmse_all_switches", "dcfpb_dt_error", "pendulum_force_excess",
                    "d_gap_to_opensees", "T_rise_gap_to_opensees", "d_change_vs_dcfpb", "d_spread"}
 
 
 UNSIGNED_COLUMNS = {"F_nrmse", "u_nrmse", "heat_share_opensees", "F_nrmse_all_switches", "pendulum_force_excess",
-                    "d_spread"}
+                    "pendulum_force_nrmse", "d_spread"}
 
 
 def _fmt_pct(x, signed: bool = True) -> str:
@@ -202,10 +203,9 @@ def markdown_report(main: pd.DataFrame, expl: pd.DataFrame, meta: dict) -> str:
     if not expl.empty:
         lines += [
             "Each FPBearingPTV modelling choice is switched on in dcfpb (through its hooks, see "
-            "`dcfpb.peer.emulate`): `pi_22_7` (p = N/(22/7 r^2), heat gain with 22/7), `kT_0789` (kT = 0.789(...) "
-            "instead of 0.79(...)), `quadrature` (their rectangle rule of eq 2-18, dt/sqrt(tau) at the old end "
-            "of each step: reads low), `heat_region` (heat while |u| < 0.886 r, a circle, instead of dcfpb's "
-            "equal-area square), `heat_sticking` (flux mu p |v| also while sticking), `sphere_speed` (speed "
+            "`dcfpb.peer.emulate`): `pi_22_7` (p = N/(22/7 r^2), heat gain with 22/7, heated "
+            "while |u| < r sqrt(22/28)), `kT_0789` (kT = 0.789(...) instead of 0.79(...)), `quadrature` (their "
+            "rectangle rule of eq 2-18, dt/sqrt(tau) at the old end of each step: reads low), `heat_sticking` (flux mu p |v| also while sticking), `sphere_speed` (speed "
             "including the vertical component on the sphere), `velocity_lag` (kv from the previous step's speed: "
             "their factors are set once per step at the Newmark predictor). Switches are added one after the "
             "other (cumulative); pp = percentage points of the gap to OpenSees.",
@@ -233,13 +233,14 @@ def markdown_report(main: pd.DataFrame, expl: pd.DataFrame, meta: dict) -> str:
         "Two differences have no dcfpb hook and are bounded instead: FPBearingPTV's pendulum stiffness "
         "N/sqrt(R^2 - u^2) per axis (dcfpb: N/R; `pendulum_force_excess` = its extra force at OpenSees's peak "
         "displacement as a fraction of the total, an upper bound of its effect; it makes OpenSees's peaks "
-        "smaller) and the step scheme (Newton-converged steps vs dcfpb's release of the unbalanced force into "
+        "smaller; `pendulum_force_nrmse` = the force-history NRMSE that term alone causes on OpenSees's own "
+        "displacement history) and the step scheme (Newton-converged steps vs dcfpb's release of the unbalanced force into "
         "the next step; `dcfpb_dt_error` = change of dcfpb's peak at dt/4).",
         "",
     ]
     res_cols = ["record", "dims", "length_s"] + [c for c in ("d_gap_all_switches", "T_gap_all_switches",
                                                               "F_nrmse_all_switches", "pendulum_force_excess",
-                                                              "dcfpb_dt_error") if c in main]
+                                                              "pendulum_force_nrmse", "dcfpb_dt_error") if c in main]
     lines += [_table(main, res_cols), ""]
     if "d_dcfpb_double_mm" in main:
         lines += [
@@ -261,13 +262,22 @@ def markdown_report(main: pd.DataFrame, expl: pd.DataFrame, meta: dict) -> str:
         lines += [f"- No sliding in {cases} (peak below 1 mm, elastic only): both programs agree on the motion, and "
                   "only OpenSees warms the plate, because it heats while sticking. Relative numbers of these rows "
                   "(temperature gaps, dcfpb_dt_error) describe a sub-millimetre elastic vibration."]
+    if not expl.empty and "converged" in expl:
+        loose = expl[expl.converged == 0]
+        if len(loose):
+            worst = loose.d_spread.max()
+            lines += [f"- {len(loose)} of {len(expl)} switch runs did not reach the history tolerance within their "
+                      f"{int(expl.runs.max())} fixed-point runs (mostly with `velocity_lag` / `sphere_speed`): a few "
+                      f"stick-slip steps keep flipping between runs. Their peaks are settled (spread at most "
+                      f"{worst:.1e} relative), but the force history of the last run carries the flip, which is why "
+                      "the force NRMSE of such a row can jump (see `converged` in opensees_explain.csv)."]
     lines += [
         "- FPBearingPTV's friction factors are fixed for the whole step from the previous step's state, its "
         "temperature is a rectangle rule (the newest step weighs sqrt(dt) instead of 2 sqrt(dt): a constant flux "
         "reads 1.46 / (2 sqrt(n)) low after n steps, 3.6 % after 1 s at dt = 0.0025 s), ambient is fixed at "
         "20 degC, pi = 22/7. These facts were read from FPBearingPTV.cpp and are asserted on its own responses "
         "in tests/test_opensees.py.",
-        f"- Generated {meta['created']} by `{meta['command']}`.",
+        f"- Generated {meta['created']} by `{meta['command'].strip()}`.",
         "",
     ]
     return "\n".join(lines)
@@ -325,6 +335,19 @@ def add_kinematics_contrast(main: pd.DataFrame, catalogue_nc=None) -> pd.DataFra
     out = main.copy()
     for key in ("d_dcfpb_double_mm", "T_dcfpb_double_C"):
         out[key] = [row[key] for row in rows]
+    cols = MAIN_COLUMNS + [c for c in EXTRA_COLUMNS if c in out.columns]
+    return out[cols + [c for c in out.columns if c not in cols]]
+
+
+def add_pendulum_nrmse(main: pd.DataFrame, catalogue_nc=None) -> pd.DataFrame:
+    """Main table with ``pendulum_force_nrmse`` filled in (one OpenSees run per case)."""
+    model = compare.comparison_model()
+    values = []
+    for r in main.itertuples(index=False):
+        ex = compare.excitation(int(r.record), int(r.dims), float(r.length_s), catalogue_nc=catalogue_nc)
+        values.append(compare.pendulum_force_nrmse(compare.run_opensees(ex, model), model))
+    out = main.copy()
+    out["pendulum_force_nrmse"] = values
     cols = MAIN_COLUMNS + [c for c in EXTRA_COLUMNS if c in out.columns]
     return out[cols + [c for c in out.columns if c not in cols]]
 
