@@ -357,8 +357,15 @@ def test_html_report(probed):
 
 # --------------------------------------------------------------------------- SLURM
 def _comparable_outputs(wd: Path) -> dict[str, object]:
-    """Output contents without what legitimately differs between runs (timestamps, workdir)."""
+    """Output contents without what legitimately differs between runs.
+
+    netCDF: provenance timestamp, workdir and history, the input hashes (the upstream netCDF
+    files embed their own timestamps; their data is compared file by file here anyway), and
+    wall-clock measurements (attributes/variables named like runtime_s, runs_per_s, total_time_s).
+    """
     import xarray as xr
+
+    timing = re.compile(r"(^|_)(runtime|wall|elapsed)(_|$)|_per_s$|^total_time_s$")
 
     out: dict[str, object] = {}
     for p in sorted(wd.glob("results/**/*")) + sorted(wd.glob("reports/**/*")):
@@ -368,8 +375,9 @@ def _comparable_outputs(wd: Path) -> dict[str, object]:
         if p.suffix == ".nc":
             with xr.open_dataset(p) as ds:
                 ds = ds.load()
-            ds.attrs = {k: v for k, v in ds.attrs.items()
-                        if k not in ("history", "dcfpb_created", "dcfpb_workdir", "dcfpb_output")}
+            ds = ds.drop_vars([v for v in ds.variables if timing.search(str(v))])
+            ds.attrs = {k: v for k, v in ds.attrs.items() if not timing.search(k)
+                        and k not in ("history", "dcfpb_created", "dcfpb_workdir", "dcfpb_output", "dcfpb_inputs")}
             out[rel] = ds
         else:
             out[rel] = p.read_bytes()
