@@ -1,10 +1,11 @@
 """Confusion-matrix benchmark of `dcfpb diagnose` on EMULATED data with planted effects (issue 8).
 
     python bench/diagnosis/run_bench.py [--effects a,b] [--strengths weak,strong] [--null 12] [--out DIR]
+                                        [--no-sensor] [--noise-scale X]
 
 Prints the three rates against the goals (correct top effect >= 90 %, held-out
 shrinkage >= 50 % where correct, no claim on >= 95 % of null cases) and writes
-cases.csv, confusion.csv and summary.json to --out (default bench/diagnosis/out).
+cases.csv, confusion.csv and summary.json to --out (default bench/out/diagnosis).
 """
 from __future__ import annotations
 
@@ -26,11 +27,14 @@ def main(argv=None) -> int:
     p.add_argument("--strengths", default=",".join(STRENGTHS))
     p.add_argument("--null", type=int, default=12, help="number of null cases (nothing planted)")
     p.add_argument("--seed", type=int, default=2026)
-    p.add_argument("--out", default="bench/diagnosis/out")
+    p.add_argument("--out", default="bench/out/diagnosis")
+    p.add_argument("--no-sensor", action="store_true", help="drop the thermocouple record (T_sensor)")
+    p.add_argument("--noise-scale", type=float, default=1.0, help="multiply every rig sensor noise")
     a = p.parse_args(argv)
     logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="%(asctime)s %(message)s")
     t0 = time.perf_counter()
-    rows, summary, conf = run_bench(a.effects.split(","), a.strengths.split(","), a.null, a.seed)
+    rows, summary, conf = run_bench(a.effects.split(","), a.strengths.split(","), a.null, a.seed,
+                                    sensor=not a.no_sensor, noise_scale=a.noise_scale)
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     rows.to_csv(out / "cases.csv", index=False)

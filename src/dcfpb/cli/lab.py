@@ -105,8 +105,11 @@ def run(args) -> int:
         raise UserError(f"no protocol selected from table {args.table} (--tests {args.tests!r})")
     for m in missing:
         log.info("unavailable: %s (%s): %s", m["test"], m["abv"], m["reason"])
-    tests = run_protocols(protocols, rig, specimen, seed=args.seed, record_dt_s=args.record_dt,
-                          record_sensor_depth=args.record_sensor_depth, log=log)
+    try:
+        tests = run_protocols(protocols, rig, specimen, seed=args.seed, record_dt_s=args.record_dt,
+                              record_sensor_depth=args.record_sensor_depth, log=log)
+    except ValueError as exc:
+        raise UserError(f"--record-dt: {exc}") from None
     manifest = write_lab(tests, args.out, rig, plant, {"table": args.table, "specimen": specimen,
                                                          "unavailable": missing, "seed": args.seed})
     print(json.dumps({"emulated": True, "out": args.out, "files": manifest["files"], "planted": plant,

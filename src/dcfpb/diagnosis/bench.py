@@ -42,12 +42,25 @@ def bench_cases(effects=EFFECT_NAMES, strengths=STRENGTHS, n_null: int = 12, see
     return cases
 
 
-def run_case(case: dict, protocols=None, log=LOG, pairs: bool = False) -> dict:
-    """Plant, emulate, diagnose one case; returns its row (top effect, shrinks, fitted parameters)."""
+def run_case(case: dict, protocols=None, log=LOG, pairs: bool = False, sensor: bool = True,
+             noise_scale: float = 1.0) -> dict:
+    """Plant, emulate, diagnose one case; returns its row (top effect, shrinks, fitted parameters).
+
+    sensor=False drops the thermocouple record (as in the thesis, whose T3 readings were unusable);
+    noise_scale multiplies every sensor noise of the rig.
+    """
     plant = {} if case["effect"] == "none" else {case["effect"]: case["strength"]}
-    rig = plant_config(RigConfig(phi_mm=case["phi_mm"], mu0=case["mu0"]), plant)
+    ref = RigConfig()
+    rig = plant_config(RigConfig(phi_mm=case["phi_mm"], mu0=case["mu0"],
+                                 force_noise_kN=ref.force_noise_kN * noise_scale,
+                                 temperature_noise_c=ref.temperature_noise_c * noise_scale,
+                                 displacement_noise_mm=ref.displacement_noise_mm * noise_scale,
+                                 load_noise_frac=ref.load_noise_frac * noise_scale), plant)
     t0 = time.perf_counter()
     tests = run_protocols(protocols or bench_protocols(), rig, f"phi{case['phi_mm']:g}", seed=case["seed"])
+    if not sensor:
+        for t in tests:
+            t.T_sensor_C = None
     t_rig = time.perf_counter() - t0
     base = baseline_from_dict({"model": "simplified", "mu0": case["mu0"], "effects": baseline_lacking(plant)},
                               f"bench case {case['case']}")
@@ -109,7 +122,8 @@ def confusion_matrix(rows: pd.DataFrame) -> pd.DataFrame:
     return m
 
 
-def run_bench(effects=EFFECT_NAMES, strengths=STRENGTHS, n_null: int = 12, seed: int = 2026, log=LOG):
+def run_bench(effects=EFFECT_NAMES, strengths=STRENGTHS, n_null: int = 12, seed: int = 2026, log=LOG,
+              sensor: bool = True, noise_scale: float = 1.0):
     """Run every case; returns (rows DataFrame, summary dict, confusion matrix DataFrame)."""
     unknown = sorted(set(effects) - set(PLANTS))
     if unknown:
@@ -119,7 +133,7 @@ def run_bench(effects=EFFECT_NAMES, strengths=STRENGTHS, n_null: int = 12, seed:
     cases = bench_cases(effects, strengths, n_null, seed)
     for k, case in enumerate(cases):
         log.info("bench case %d/%d", k + 1, len(cases))
-        rows.append(run_case(case, protocols, log))
+        rows.append(run_case(case, protocols, log, sensor=sensor, noise_scale=noise_scale))
     df = pd.DataFrame(rows)
     return df, summarize(df), confusion_matrix(df)
 

@@ -105,7 +105,8 @@ class Effect:
 CATALOGUE: dict[str, Effect] = {e.name: e for e in (
     Effect("temperature", {"temperature": 0.0}, (Param("strength", "temperature", 0.0, 2.0),),
            "temperature dependency beta(T) of eq 2-6, strength s (beta**s)", needs_dependencies=True),
-    Effect("velocity", {"velocity": 0.0}, (Param("strength", "velocity", 0.0, 2.0),),
+    # velocity strength <= 1.8 ~ 1/0.55 keeps alpha(0) = 1 - 0.55 s >= 0 (mu never negative at reversals)
+    Effect("velocity", {"velocity": 0.0}, (Param("strength", "velocity", 0.0, 1.8),),
            "velocity dependency alpha(v) of eq 2-5, strength s (1 - s (1 - alpha))", needs_dependencies=True),
     Effect("pressure", {"pressure": 0.0}, (Param("strength", "pressure", 0.0, 2.0),),
            "pressure dependency gamma(sigma) of eq 2-4, strength s (1 + s (gamma - 1))", needs_dependencies=True),

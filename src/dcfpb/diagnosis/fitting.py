@@ -93,7 +93,7 @@ def _settings(effects: list[Effect], base: Settings, values) -> Settings:
     return s
 
 
-def _params(effects, values) -> list:
+def _params(effects) -> list:
     return [p for e in effects for p in e.params]
 
 
@@ -151,7 +151,7 @@ class EffectFit:
 
 def exact_fit(ev: Evaluator, base: Settings, effects: list[Effect], idx, start, maxfev: int = 60) -> list[float]:
     """Bounded local minimisation (exact evaluations) of the mean gap^2 over ``idx``, from ``start``."""
-    params = _params(effects, start)
+    params = _params(effects)
     if not params:
         return []
     lo = np.array([_to_x(p, p.lo) for p in params])

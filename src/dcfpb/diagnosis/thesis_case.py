@@ -15,7 +15,8 @@ catalogue effects that act on these values (not: coupling (1D),
 sensor_lag (no temperature record), pressure (all at 60 MPa),
 static_friction (zero points lie 200 mm from any reversal); the platen
 inertia vanishes at zero displacement, so rig_inertia_friction acts through
-the machine friction F_m only).  Each is fitted with one parameter on one
+the machine friction F_m only; wear is referred to the start of T05, where
+mu0 was read, so earlier tests of the velocity series are less worn).  Each is fitted with one parameter on one
 calibration value (default mu_n of phi400) and checked on the others;
 the analysis value T(point d of T05) = 103 degC is shown for context only.
 """
@@ -30,14 +31,14 @@ from scipy.optimize import brentq
 from ..model import BearingModel
 from ..protocols import zero_points
 from ..simulate import simulate_orbit
-from .effects import CATALOGUE, Settings
+from .effects import Settings
 from .laws import scaled_law
 
 CANDIDATES = ("heat_partition", "temperature", "heat_resolution", "initial_temperature", "velocity", "wear",
               "rig_inertia_friction")
 FIT_FIELD = {"heat_partition": ("heat_partition", 0.02, 1.0), "temperature": ("temperature", 0.0, 2.0),
              "heat_resolution": ("heat_resolution", 0.0, 1.0), "initial_temperature": ("T0_offset_c", -60.0, 60.0),
-             "velocity": ("velocity", 0.0, 3.0), "wear": ("wear_per_m", -0.1, 0.3),
+             "velocity": ("velocity", 0.0, 1.8), "wear": ("wear_per_m", -0.1, 0.3),
              "rig_inertia_friction": ("machine_friction_kN", -200.0, 200.0)}
 OBSERVATIONS = ("mu_n_phi200", "mu_n_phi300", "mu_n_phi400", "ratio_eq_2_16", "mu0_trend_phi300", "mu_n_spec_l")
 
@@ -120,7 +121,9 @@ class ThesisCase:
                              heat_partition=min(max(s.heat_partition, 0.0), 1.0), grid_extent_mm=250.0)
             mf = None
             if s.wear_per_m != 0.0:
-                travel = self.travel_before_mm[name] + np.concatenate([[0.0], np.cumsum(np.abs(np.diff(r["u"])))])
+                # mu0 was read at t -> 0 of T05 (Fig 2-30): the wear factor is 1 there, < 1 on earlier tests
+                start = self.travel_before_mm[name] - self.travel_before_mm["T05"]
+                travel = start + np.concatenate([[0.0], np.cumsum(np.abs(np.diff(r["u"])))])
                 mf = np.maximum(1.0 + s.wear_per_m * travel * 1e-3, 0.05)
             ds = simulate_orbit(r["u"], None, self.cc.dt_s, m, mu_factor=mf)
             mu, T = ds["mu"].values, ds["T"].values
@@ -180,9 +183,36 @@ def _fit(case: ThesisCase, base: Settings, effect: str, target: str, value: floa
     return None if abs(gs[k]) > 1e-3 * abs(value) else float(xs[k])
 
 
+def _fit_pair(case: ThesisCase, base: Settings, effects, targets, meas):
+    """Two effects' parameters reproducing two calibration values (bounded least squares), or None."""
+    from scipy.optimize import least_squares
+
+    fields = [FIT_FIELD[e] for e in effects]
+    lo = np.array([f[1] for f in fields])
+    hi = np.array([f[2] for f in fields])
+
+    def settings(x):
+        return base.replace(**{f[0]: float(v) for f, v in zip(fields, x)})
+
+    def res(x):
+        obs = case.observables(settings(x))
+        return [obs[t] / meas[t] - 1.0 for t in targets]
+
+    off = np.array([getattr(base, f[0]) for f in fields])
+    x0 = np.clip(np.where((off > lo) & (off < hi), off, 0.5 * (lo + hi)), lo + 1e-9, hi - 1e-9)
+    sol = least_squares(res, x0, bounds=(lo, hi), x_scale=hi - lo, max_nfev=40, xtol=1e-6, ftol=1e-8)
+    if np.max(np.abs(sol.fun)) > 2e-3:
+        return None
+    return [float(v) for v in sol.x]
+
+
 def run_thesis_case(cfg: dict, calibrate_on: str = "mu_n_phi400", models=("simplified", "precise"),
-                    data_dir=None, log=None) -> dict:
-    """Baseline gaps, per-candidate calibration on ``calibrate_on`` and the checks on the other values."""
+                    data_dir=None, log=None, pair_targets=("mu_n_phi400", "ratio_eq_2_16")) -> dict:
+    """Baseline gaps, per-candidate calibration on ``calibrate_on`` and the checks on the other values.
+
+    With ``pair_targets`` (two observation names; None to skip) every pair of candidates is
+    also calibrated on those two values and checked on the remaining ones.
+    """
     meas = measured_values(data_dir)
     checks = [o for o in OBSERVATIONS if o != calibrate_on]
     out = {"measured": meas, "calibrate_on": calibrate_on, "checks": checks, "models": {}}
@@ -211,8 +241,57 @@ def run_thesis_case(cfg: dict, calibrate_on: str = "mu_n_phi400", models=("simpl
         for row in rows:
             row["shrink_checks"] = 1.0 - row["check_error_mean"] / base_err if math.isfinite(row["check_error_mean"]) \
                 else math.nan
-        out["models"][model] = {"mu0_m": cc.mu0_m, "mu0_l": cc.mu0_l, "T0_policy": str(cc.T0_policy), "rows": rows}
+        pairs = []
+        pair_checks = [o for o in OBSERVATIONS if o not in (pair_targets or ())]
+        names = [e for e in CANDIDATES if not (model == "precise" and e == "heat_resolution")] if pair_targets else []
+        for a in range(len(names)):
+            for b in range(a + 1, len(names)):
+                eff = (names[a], names[b])
+                x = _fit_pair(case, base, eff, pair_targets, meas)
+                row = {"effects": " + ".join(eff), "params": "", "values": None}
+                if x is not None:
+                    s = base.replace(**{FIT_FIELD[e][0]: v for e, v in zip(eff, x)})
+                    row.update(case.observables(s))
+                    row["params"] = ", ".join(f"{FIT_FIELD[e][0]} = {v:.4g}" for e, v in zip(eff, x))
+                    errs = [abs(row[c] / meas[c] - 1.0) for c in pair_checks]
+                    row["check_error_mean"], row["check_error_max"] = float(np.mean(errs)), float(np.max(errs))
+                if log is not None:
+                    log.info("thesis case %s: pair %s -> %s", model, row["effects"], row["params"] or "no solution")
+                pairs.append(row)
+        base_pair_err = float(np.mean([abs(rows[0][c] / meas[c] - 1.0) for c in pair_checks]))
+        out["models"][model] = {"mu0_m": cc.mu0_m, "mu0_l": cc.mu0_l, "T0_policy": str(cc.T0_policy), "rows": rows,
+                                "pairs": pairs, "pair_targets": list(pair_targets or ()), "pair_checks": pair_checks,
+                                "baseline_pair_check_error": base_pair_err}
     return out
+
+
+def _where_text(base_row, meas, obs_label) -> str:
+    gap = {o: base_row[o] / meas[o] - 1 for o in OBSERVATIONS}
+    order = sorted(OBSERVATIONS, key=lambda o: -abs(gap[o]))
+    text = "Largest gaps first: " + "; ".join(f"{obs_label[o]} {gap[o]:+.1%}" for o in order) + "."
+    hot_low = all(gap[o] < -0.05 for o in ("mu_n_phi200", "mu_n_phi300", "mu_n_phi400", "mu_n_spec_l"))
+    if hot_low:
+        text += " The model's mu is too low in the hot third cycle for every slider size and for Spec. L"
+        if gap["mu0_trend_phi300"] < -0.05:
+            text += ", it falls faster than the measured mu already in the first cycle (its straight trend through " \
+                    "points a-g meets t = 0 well below mu0)"
+        if gap["ratio_eq_2_16"] > 0.05:
+            text += ", and the cool/hot ratio of eq 2-16 is too large"
+        text += ": the model runs hotter, or reacts more to temperature, than the bearing."
+    return text
+
+
+def _verdict_text(best, others, checks, meas, obs_label) -> str:
+    close = [obs_label[c] for c in checks if abs(best[c] / meas[c] - 1) <= 0.05]
+    far = [f"{obs_label[c]} ({best[c] / meas[c] - 1:+.1%})" for c in checks if abs(best[c] / meas[c] - 1) > 0.05]
+    tied = [o["effect"] for o in others if math.isfinite(o["check_error_mean"])
+            and o["check_error_mean"] <= best["check_error_mean"] + 0.02]
+    text = (f"Best single effect on the checks: **{best['effect']}** ({best['param']} = {best['value']:.4g}), check error "
+            f"{best['check_error_mean']:.1%}: within 5 % on " + (", ".join(close) or "none") +
+            "; still off on " + (", ".join(far) or "none") + ".")
+    if tied:
+        text += " Within 2 points of it: " + ", ".join(tied) + " - these scalar values cannot tell them apart."
+    return text
 
 
 def thesis_case_markdown(res: dict) -> str:
@@ -238,12 +317,14 @@ def thesis_case_markdown(res: dict) -> str:
             lines.append(f"| {obs_label[o]} | {meas[o]:.4g} | {b[o]:.4g} | {b[o] / meas[o] - 1:+.1%} |")
         lines.append(f"| T at T05 point d, phi200 (thesis analysis, context only) | {meas['T_T05_d_analysis']:.4g} degC "
                      f"| {b['T_T05_d_phi200']:.4g} degC | {b['T_T05_d_phi200'] / meas['T_T05_d_analysis'] - 1:+.1%} |")
+        lines += ["", _where_text(b, meas, obs_label)]
         lines += ["", "### Which effect closes it (calibrated on one value, checked on the others)", "",
                   "| effect | parameter | fitted | " + " | ".join(obs_label[o] for o in OBSERVATIONS) +
                   " | check error mean | max | shrink of check error |",
                   "|---|---|---|" + "---|" * len(OBSERVATIONS) + "---|---|---|"]
         ranked = [rows[0]] + sorted(rows[1:], key=lambda r: r["check_error_mean"] if math.isfinite(r["check_error_mean"])
                                     else math.inf)
+        best = ranked[1] if len(ranked) > 1 and math.isfinite(ranked[1]["check_error_mean"]) else None
         for r in ranked:
             if r["effect"] != "(baseline)" and not math.isfinite(r["value"]):
                 lines.append(f"| {r['effect']} | {r['param']} | no value in range reproduces the calibration value |"
@@ -253,6 +334,24 @@ def thesis_case_markdown(res: dict) -> str:
             fitted = "-" if not math.isfinite(r["value"]) else f"{r['value']:.4g}"
             lines.append(f"| {r['effect']} | {r['param'] or '-'} | {fitted} | {vals} | {r['check_error_mean']:.1%} | "
                          f"{r['check_error_max']:.1%} | {r['shrink_checks']:+.0%} |")
+        if best is not None:
+            lines += ["", _verdict_text(best, ranked[2:], res["checks"], meas, obs_label)]
+        ok = sorted([p for p in m["pairs"] if p.get("check_error_mean") is not None and p["params"]],
+                    key=lambda p: p["check_error_mean"])
+        if not m["pair_targets"]:
+            lines.append("")
+            continue
+        lines += ["", "### Two effects (calibrated on " + " and ".join(obs_label[t] for t in m["pair_targets"]) +
+                  ", checked on " + ", ".join(obs_label[c] for c in m["pair_checks"]) + ")", "",
+                  f"Baseline check error on these checks: {m['baseline_pair_check_error']:.1%}. "
+                  f"{len(m['pairs']) - len(ok)} of {len(m['pairs'])} pairs cannot reproduce both calibration values "
+                  "within their parameter ranges.", "",
+                  "| effects | fitted | " + " | ".join(obs_label[o] for o in OBSERVATIONS) + " | check error mean | max |",
+                  "|---|---|" + "---|" * len(OBSERVATIONS) + "---|---|"]
+        for p in ok:
+            vals = " | ".join(f"{p[o]:.4g}" for o in OBSERVATIONS)
+            lines.append(f"| {p['effects']} | {p['params']} | {vals} | {p['check_error_mean']:.1%} | "
+                         f"{p['check_error_max']:.1%} |")
         lines.append("")
     lines += ["Measured values: " + ", ".join(f"{obs_label[o]} = {meas[o]:g}" for o in OBSERVATIONS) + ".", ""]
     return "\n".join(lines)

@@ -198,6 +198,8 @@ def run_rig(time_s, ux_mm, uy_mm=None, cfg: RigConfig | None = None, pressure_mp
         raise ValueError(f"run_rig: time_s, ux_mm, uy_mm need equal lengths, got {t.size}, {ux.size}, {uy.size}")
     dt = float(np.median(np.diff(t)))
     k = 1 if record_dt_s is None else max(1, int(round(record_dt_s / dt)))
+    if record_dt_s is not None and abs(k * dt - record_dt_s) > 1e-6 * record_dt_s:
+        raise ValueError(f"record_dt_s={record_dt_s} s must be a multiple of the rig step {dt:g} s")
     area = math.pi * cfg.phi_mm**2 / 4.0
     n_load = np.full(ux.size, pressure_mpa * area)
     T0_true = T0_recorded_c + cfg.T0_offset_c

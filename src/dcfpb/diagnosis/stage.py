@@ -1,0 +1,119 @@
+"""Pipeline entry points of the diagnosis stage (one function per Snakemake rule; scripts stay thin).
+
+``cfg`` is {"diagnosis": {...}, "validation": {...}, "model": {...}} as in
+config/config.yaml (keys in workflow/schemas/config.schema.yaml).
+"""
+from __future__ import annotations
+
+import json
+import logging
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+
+from ..lab.generate import plant_config, run_protocols, write_lab
+from ..lab.protocols import table_protocols
+from ..lab.rig import EMULATED_NOTE, RigConfig
+from .baseline import baseline_from_dict
+from .bench import format_summary, run_bench
+from .effects import EFFECT_NAMES
+from .measured import load_tests
+from .report import json_result, write_report
+from .run import diagnose
+from .thesis_case import run_thesis_case, thesis_case_markdown
+
+LOG = logging.getLogger(__name__)
+
+
+def _d(cfg):
+    return cfg["diagnosis"]
+
+
+def emulate_lab(cfg, out_dir, log=LOG) -> dict:
+    """Run the configured thesis protocols on the virtual rig with the planted effects; write the test files."""
+    lab = _d(cfg)["lab"]
+    spec = lab.get("specimen", "phi400")
+    phi = float(spec.replace("phi", "")) if spec.startswith("phi") else 400.0
+    mu0 = float(cfg["validation"]["spec_m"]["mu0"]) if lab.get("mu0") is None else float(lab["mu0"])
+    plant = dict(lab.get("plant") or {})
+    rig = plant_config(RigConfig(phi_mm=phi, mu0=mu0, Rs_mm=float(cfg["model"]["Rs_mm"])), plant)
+    protocols, missing = table_protocols(lab.get("table", "2-2"), spec, tests=lab.get("tests"))
+    tests = run_protocols(protocols, rig, spec, seed=int(lab.get("seed", 0)),
+                          record_dt_s=float(lab.get("record_dt_s", 0.004)), log=log)
+    return write_lab(tests, out_dir, rig, plant, {"table": lab.get("table", "2-2"), "specimen": spec,
+                                                   "unavailable": missing})
+
+
+def diagnose_lab(cfg, test_dir, report_md, json_path, rule: str, log=LOG) -> dict:
+    """Diagnose the emulated tests against the configured baseline; write the report and the JSON result."""
+    d = _d(cfg)
+    tests = load_tests([test_dir])
+    base = baseline_from_dict(dict(d["baseline"]), "config diagnosis.baseline")
+    res = diagnose(tests, base, holdout=d.get("holdout", "loo"), log=log)
+    files = sorted(str(p) for p in Path(test_dir).glob("*.nc"))
+    write_report(res, report_md, rule=rule, inputs=files)
+    out = json_result(res, report_md)
+    tmp = Path(json_path).with_suffix(".json.tmp")
+    Path(json_path).parent.mkdir(parents=True, exist_ok=True)
+    tmp.write_text(json.dumps(_finite(out), indent=1) + "\n", encoding="utf-8")
+    tmp.replace(json_path)
+    return out
+
+
+def _finite(o):
+    if isinstance(o, float):
+        return o if np.isfinite(o) else None
+    if isinstance(o, dict):
+        return {str(k): _finite(v) for k, v in o.items()}
+    if isinstance(o, (list, tuple)):
+        return [_finite(v) for v in o]
+    if hasattr(o, "item"):
+        return _finite(o.item())
+    return o
+
+
+def bench(cfg, log=LOG):
+    """(cases DataFrame, summary, confusion matrix, dataset) of the configured benchmark."""
+    b = _d(cfg)["bench"]
+    effects = list(EFFECT_NAMES) if b.get("effects", "all") == "all" else list(b["effects"])
+    rows, summary, conf = run_bench(effects, tuple(b.get("strengths", ("weak", "medium", "strong"))),
+                                    int(b.get("n_null", 12)), int(b.get("seed", 2026)), log=log)
+    table = rows.copy()
+    table["correct"] = table["correct"].astype(int)
+    ds = xr.Dataset.from_dataframe(table.set_index("case"))
+    ds.attrs.update(title="EMULATED benchmark of dcfpb diagnose (planted effects, virtual rig)", emulated=1,
+                    source=EMULATED_NOTE, summary=json.dumps(_finite(summary)))
+    return rows, summary, conf, ds
+
+
+def bench_markdown(rows: pd.DataFrame, summary: dict, conf: pd.DataFrame) -> str:
+    """reports/diagnosis/bench.md: rates against the goals, confusion matrix, cases."""
+    from ..provenance import markdown_table
+
+    lines = ["# Benchmark of `dcfpb diagnose` - EMULATED data", "",
+             "Every case: the virtual test rig (`dcfpb lab`, finite-volume plate conduction, breakaway, wear, "
+             "platen inertia + machine friction, thermocouple, noise) runs the benchmark protocols with one "
+             "catalogue effect planted (or nothing: null cases); `dcfpb diagnose` runs with a baseline lacking it "
+             "(leave-one-test-out). Specimen, mu0 and noise seed are drawn per case.", "",
+             "```", format_summary(summary), "```", "", "## Confusion matrix (planted x claimed top effect)", "",
+             markdown_table(conf.reset_index()), "", "## Cases", ""]
+    cols = ["case", "effect", "strength", "phi_mm", "mu0", "top_effect", "top_shrink", "planted_rank",
+            "planted_shrink", "planted_params", "runner_up", "runner_up_shrink", "gap_before", "combination"]
+    lines.append(markdown_table(rows[[c for c in cols if c in rows]]))
+    return "\n".join(lines) + "\n"
+
+
+def thesis_case(cfg, log=LOG):
+    """(result dict, Markdown, table DataFrame) of the real case."""
+    t = _d(cfg).get("thesis_case", {})
+    res = run_thesis_case(cfg, calibrate_on=t.get("calibrate_on", "mu_n_phi400"),
+                          models=tuple(t.get("models", ("simplified", "precise"))), log=log,
+                          pair_targets=tuple(t.get("pair_targets", ("mu_n_phi400", "ratio_eq_2_16")))
+                          if t.get("pairs", True) else None)
+    rows = []
+    for model, m in res["models"].items():
+        for r in m["rows"]:
+            rows.append({"model": model, **r})
+    return res, thesis_case_markdown(res), pd.DataFrame(rows)
