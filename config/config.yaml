@@ -95,8 +95,27 @@ design:
   model: simplified                      # spectra model the selection reads
   example: {class: NF65, d_max_mm: 400, Ts_s: 0.5, aspect: 2}   # worked example of section 4.7.1
 
-# Sim-to-real gap diagnosis (issue 8).
-diagnosis: {}
+# Sim-to-real gap diagnosis (issue 8; dcfpb.diagnosis, dcfpb.lab). Emulated data are labelled EMULATED.
+diagnosis:
+  lab:                                   # emulate_lab_tests: thesis protocols on the virtual rig
+    table: "2-2"                         # 2-2 | 2-3 | 3-1 | 3-2 | bench
+    specimen: phi400
+    tests: [T02, T03, T04, T05, T09, T11]
+    plant: {heat_partition: medium}      # catalogue effect: weak | medium | strong (dcfpb.lab.generate.PLANTS)
+    seed: 1
+    record_dt_s: 0.004
+  baseline: {model: simplified, mu0: 0.075}   # diagnose_lab_tests (effects: library defaults)
+  holdout: loo                           # loo | order
+  bench:                                 # benchmark_diagnosis: every effect x strength + null cases
+    effects: all
+    strengths: [weak, medium, strong]
+    n_null: 12
+    seed: 2026
+  thesis_case:                           # write_thesis_case: reports/diagnosis/thesis_case.md
+    calibrate_on: mu_n_phi400            # single effects: one parameter fitted on this value
+    pairs: true                          # pairs of effects: two parameters fitted on pair_targets
+    pair_targets: [mu_n_phi400, ratio_eq_2_16]
+    models: [simplified, precise]
 
 # Chapter 2.5 and appendices A-B (issue 10).
 chapter2:

@@ -1,75 +1,113 @@
-# Stage "diagnosis": sim-to-real gap diagnosis on emulated laboratory data and the thesis values (issue 8).
+# Stage "diagnosis": sim-to-real gap diagnosis (issue 8; packages dcfpb.diagnosis and dcfpb.lab,
+# entry points in dcfpb.diagnosis.stage).
 #
-# PLACEHOLDER: this stage registers no rule yet, so the DAG runs today; the items it will
-# regenerate show "not yet implemented (issue 8)" in reports/index.md.
+#   emulate_lab_tests     thesis protocols (diagnosis.lab: Table 2-2 subset) on the virtual test rig with
+#                         the planted effects -> EMULATED measured-test files (+ truth.json)
+#   diagnose_lab_tests    dcfpb diagnose on them against diagnosis.baseline -> report + JSON
+#   benchmark_diagnosis   confusion matrix: every catalogue effect x strength planted + null cases
+#   write_thesis_case     the real case: validation model vs the thesis's experiment-derived values
 #
-# Conventions (the helpers live in workflow/rules/common.smk):
-#   * config: read only config["diagnosis"] (plus "model" or other sections you need) and pass
-#     every section you read as  params: cfg=config_subset("diagnosis", "model").  Add your keys
-#     to config/config.yaml (thesis values), config/test.yaml (tiny values; CI runs the whole
-#     DAG with it) and describe them under properties.diagnosis in
-#     workflow/schemas/config.schema.yaml (types, ranges, defaults; set
-#     additionalProperties: false once complete).
-#   * code: params: code=code_version("dcfpb.<module>", ...) naming every dcfpb module the
-#     script calls (their dcfpb imports are followed automatically), so a library edit reruns
-#     exactly the rules that use it.  Jitted kernels live in the package, never in a script.
-#   * files: log: "logs/diagnosis/<rule>.log", benchmark: "benchmarks/diagnosis/<rule>.tsv",
-#     conda: ENV, netCDF under results/diagnosis/, figures reports/figures/fig_X-Y.png,
-#     tables reports/tables/table_X-Y.csv (+ .md twin); rule names snake_case verb_noun.
-#   * thesis items: declare them where they are produced,
-#         output: fig=thesis_figure("fig_X-Y", rule="<this rule>", note="<how ours differs>")
-#     (thesis_table(...) for tables, register_output(...) for a path you build, and
-#     register_extra_output(...) for final outputs that are no thesis item); rule "all" and
-#     reports/index.md pick them up, nothing else needs editing.
-#   * scripts (workflow/scripts/diagnosis_<what>.py) stay thin and write through provenance:
-#         from dcfpb.pipeline import script_logging
-#         from dcfpb.provenance import stamp_dataset, write_netcdf, write_table, save_figure
-#         with script_logging(snakemake) as log:          # log file + stderr, traceback on failure
-#             ds = <package function>(...)                # log.info() progress of long loops
-#             ds = stamp_dataset(ds, snakemake.rule, snakemake.params.cfg,
-#                                list(snakemake.input), action="<what was done>")
-#             write_netcdf(ds, snakemake.output[0])       # atomic
-#   * resources: give long rules threads/resources (runtime in min, mem_mb) so the SLURM
-#     profile (workflow/profiles/slurm) can schedule them; batch many runs per job.
-#
-# Example (delete the leading "# " to use):
-#
-# rule simulate_diagnosis:
-#     input:
-#         catalogue="results/validation/validation.nc",
-#     output:
-#         "results/diagnosis/diagnosis.nc",
-#     params:
-#         cfg=config_subset("diagnosis", "model"),
-#         code=code_version("dcfpb.simulate"),
-#     log:
-#         "logs/diagnosis/simulate_diagnosis.log",
-#     benchmark:
-#         "benchmarks/diagnosis/simulate_diagnosis.tsv"
-#     threads: 2
-#     resources:
-#         runtime=30,
-#         mem_mb=2000,
-#     conda:
-#         ENV
-#     script:
-#         "../scripts/diagnosis_simulate.py"
-#
-#
-# rule write_thesis_case:
-#     input:
-#         "results/diagnosis/diagnosis.nc",
-#     output:
-#         md=register_extra_output("diagnosis_thesis_case", "reports/diagnosis/thesis_case.md",
-#                                  "write_thesis_case", caption="Diagnosis of the thesis values"),
-#     params:
-#         cfg=config_subset("diagnosis"),
-#         code=code_version("dcfpb.simulate"),
-#     log:
-#         "logs/diagnosis/write_thesis_case.log",
-#     benchmark:
-#         "benchmarks/diagnosis/write_thesis_case.tsv"
-#     conda:
-#         ENV
-#     script:
-#         "../scripts/diagnosis_thesis_case.py"
+# Emulated data are labelled EMULATED in every file attribute and report title.
+
+DIAGNOSIS_TABLES = [f"data/raw/thesis_table_{t}.csv" for t in ("2-1", "2-2")]
+DIAGNOSIS_VALUES = "data/raw/thesis_validation_values.csv"
+
+
+rule emulate_lab_tests:
+    input:
+        tables=DIAGNOSIS_TABLES,
+    output:
+        tests=directory("results/diagnosis/lab"),
+    params:
+        cfg=config_subset("diagnosis", "validation", "model"),
+        code=code_version("dcfpb.diagnosis.stage", "dcfpb.lab.generate"),
+    log:
+        "logs/diagnosis/emulate_lab_tests.log",
+    benchmark:
+        "benchmarks/diagnosis/emulate_lab_tests.tsv"
+    conda:
+        ENV
+    resources:
+        runtime=10,
+        mem_mb=1000,
+    script:
+        "../scripts/diagnosis_lab.py"
+
+
+rule diagnose_lab_tests:
+    input:
+        tests="results/diagnosis/lab",
+    output:
+        report=register_extra_output(
+            "diagnosis_lab_report", "reports/diagnosis/lab_diagnosis.md", rule="diagnose_lab_tests",
+            caption="Gap diagnosis of EMULATED thesis-protocol tests with a planted effect (dcfpb diagnose)",
+        ),
+        json="results/diagnosis/lab_diagnosis.json",
+        figures=multiext("reports/diagnosis/lab_diagnosis", "_residual.png", "_ranking.png"),
+    params:
+        cfg=config_subset("diagnosis", "validation", "model"),
+        code=code_version("dcfpb.diagnosis.stage"),
+    log:
+        "logs/diagnosis/diagnose_lab_tests.log",
+    benchmark:
+        "benchmarks/diagnosis/diagnose_lab_tests.tsv"
+    conda:
+        ENV
+    resources:
+        runtime=15,
+        mem_mb=2000,
+    script:
+        "../scripts/diagnosis_diagnose.py"
+
+
+rule benchmark_diagnosis:
+    output:
+        nc="results/diagnosis/bench_cases.nc",
+        confusion=register_extra_output(
+            "diagnosis_bench_confusion", "reports/tables/diagnosis_bench_confusion.csv",
+            rule="benchmark_diagnosis", caption="EMULATED benchmark of dcfpb diagnose: confusion matrix",
+        ),
+        md=register_extra_output(
+            "diagnosis_bench", "reports/diagnosis/bench.md", rule="benchmark_diagnosis",
+            caption="EMULATED benchmark of dcfpb diagnose: rates against the goals",
+        ),
+    params:
+        cfg=config_subset("diagnosis", "model"),
+        code=code_version("dcfpb.diagnosis.stage"),
+    log:
+        "logs/diagnosis/benchmark_diagnosis.log",
+    benchmark:
+        "benchmarks/diagnosis/benchmark_diagnosis.tsv"
+    conda:
+        ENV
+    resources:
+        runtime=30,
+        mem_mb=2000,
+    script:
+        "../scripts/diagnosis_bench.py"
+
+
+rule write_thesis_case:
+    input:
+        tables=DIAGNOSIS_TABLES,
+        values=DIAGNOSIS_VALUES,
+    output:
+        md=register_extra_output(
+            "diagnosis_thesis_case", "reports/diagnosis/thesis_case.md", rule="write_thesis_case",
+            caption="Diagnosis of the validation model against the thesis values (mu_n, eq 2-16, mu0, Spec. L)",
+        ),
+        table="reports/tables/diagnosis_thesis_case.csv",
+    params:
+        cfg=config_subset("diagnosis", "validation", "model"),
+        code=code_version("dcfpb.diagnosis.stage"),
+    log:
+        "logs/diagnosis/write_thesis_case.log",
+    benchmark:
+        "benchmarks/diagnosis/write_thesis_case.tsv"
+    conda:
+        ENV
+    resources:
+        runtime=10,
+        mem_mb=1000,
+    script:
+        "../scripts/diagnosis_thesis_case.py"

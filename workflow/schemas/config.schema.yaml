@@ -271,7 +271,88 @@ properties:
           d_max_mm: {$ref: "#/$defs/positive"}
           Ts_s: {$ref: "#/$defs/positive"}
           aspect: {$ref: "#/$defs/positive"}
-  diagnosis: {$ref: "#/$defs/stage", description: Sim-to-real gap diagnosis (issue 8).}
+  diagnosis:
+    description: Sim-to-real gap diagnosis (issue 8, dcfpb.diagnosis / dcfpb.lab).
+    type: object
+    additionalProperties: false
+    properties:
+      lab:
+        type: object
+        additionalProperties: false
+        properties:
+          table: {type: string, enum: ["2-2", "2-3", "3-1", "3-2", bench], default: "2-2"}
+          specimen: {type: string, pattern: "^phi[0-9]+$", default: phi400}
+          tests:
+            oneOf:
+              - {type: "null"}
+              - {type: array, items: {type: string}, minItems: 2, uniqueItems: true}
+            description: test names of the table (at least 2 for the hold-out); null = all
+          mu0: {oneOf: [{type: "null"}, {$ref: "#/$defs/positive"}], default: null,
+                description: "rig mu0 (null: validation.spec_m.mu0)"}
+          plant:
+            type: object
+            description: "catalogue effect -> weak | medium | strong | rig value"
+            propertyNames: {enum: [temperature, velocity, pressure, coupling, heat_resolution, heat_partition,
+                                   static_friction, wear, rig_inertia_friction, sensor_lag, initial_temperature]}
+            additionalProperties: {oneOf: [{type: string, enum: [weak, medium, strong]}, {type: number}]}
+            default: {}
+          seed: {type: integer, minimum: 0, default: 0}
+          record_dt_s: {$ref: "#/$defs/positive", default: 0.004}
+      baseline:
+        type: object
+        description: baseline of diagnose_lab_tests (keys of dcfpb.diagnosis.baseline)
+        additionalProperties: false
+        properties:
+          model: {type: string, enum: [simplified, precise, constant]}
+          mu0: {$ref: "#/$defs/positive"}
+          mu_n: {$ref: "#/$defs/positive"}
+          phi: {$ref: "#/$defs/positive"}
+          Rs: {$ref: "#/$defs/positive"}
+          law: {type: string}
+          effects: {type: object, additionalProperties: {type: boolean}}
+          dt_max_s: {$ref: "#/$defs/positive"}
+          temperature_weight: {$ref: "#/$defs/nonneg"}
+      holdout: {type: string, enum: [loo, order], default: loo}
+      bench:
+        type: object
+        additionalProperties: false
+        properties:
+          effects:
+            oneOf:
+              - {type: string, enum: [all]}
+              - {type: array, items: {type: string}, minItems: 1, uniqueItems: true}
+            default: all
+          strengths:
+            type: array
+            items: {type: string, enum: [weak, medium, strong]}
+            minItems: 1
+            uniqueItems: true
+            default: [weak, medium, strong]
+          n_null: {type: integer, minimum: 0, default: 12}
+          seed: {type: integer, minimum: 0, default: 2026}
+      thesis_case:
+        type: object
+        additionalProperties: false
+        properties:
+          calibrate_on:
+            type: string
+            enum: [mu_n_phi200, mu_n_phi300, mu_n_phi400, ratio_eq_2_16, mu0_trend_phi300, mu_n_spec_l]
+            default: mu_n_phi400
+          pairs: {type: boolean, default: true, description: also calibrate every pair of effects on pair_targets}
+          pair_targets:
+            type: array
+            items: {type: string, enum: [mu_n_phi200, mu_n_phi300, mu_n_phi400, ratio_eq_2_16, mu0_trend_phi300,
+                                         mu_n_spec_l]}
+            minItems: 2
+            maxItems: 2
+            uniqueItems: true
+            default: [mu_n_phi400, ratio_eq_2_16]
+          models:
+            type: array
+            items: {type: string, enum: [simplified, precise]}
+            minItems: 1
+            uniqueItems: true
+            default: [simplified, precise]
   chapter2:
     description: Chapter 2.5 and appendices A-B (issue 10; dcfpb.dependency_study, dcfpb.appendices).
     type: object
