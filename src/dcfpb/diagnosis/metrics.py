@@ -7,9 +7,11 @@
   baseline's ``temperature_weight`` when the test has a sensor (0 otherwise):
   the number ranked and fitted (its square, summed over calibration tests);
 * ``peak_force_error``: (max|F| predicted - measured) / measured;
-* ``energy_per_cycle_error``: mean over cycles of |E_pred - E_meas| / |E_meas|,
-  E = loop integral of F . du, cycles between upward zero crossings of the
-  dominant displacement component (the whole test if it has none);
+* ``energy_per_cycle_error``: sum over cycles of |E_pred - E_meas| over the sum
+  of |E_meas|, E = loop integral of F . du, cycles between upward zero
+  crossings of the dominant displacement component (the whole test if it has
+  none; pooled so that the many tiny loops of an earthquake orbit do not
+  dominate);
 * ``mu_zero_error``: mean |mu_pred - mu_meas| / mean mu_meas at the zero
   crossings of the dominant component, mu = |F - N d / (2 Rs)| / N (eq 2-2).
 """
@@ -75,17 +77,17 @@ def gap_metrics(case, pred, temperature_weight: float = 1.0) -> dict:
     gap = math.sqrt((e_f**2 + (w * e_t**2 if w > 0 else 0.0)) / (1.0 + w))
     fm = np.hypot(case.F_meas[:, 0], case.F_meas[:, 1]).max()
     fp = np.hypot(pred.F_kN[:, 0], pred.F_kN[:, 1]).max()
-    errs = []
+    num = den = 0.0
     for i0, i1 in cycle_bounds(_dominant(case)):
         em = loop_energy(case.F_meas, t.ux_mm, t.uy_mm, i0, i1)
         ep = loop_energy(pred.F_kN, t.ux_mm, t.uy_mm, i0, i1)
-        if abs(em) > 0:
-            errs.append(abs(ep - em) / abs(em))
+        num += abs(ep - em)
+        den += abs(em)
     mm = mu_at_zero(case, case.F_meas)
     mp = mu_at_zero(case, pred.F_kN)
     mu_err = float(np.mean(np.abs(mp - mm)) / np.mean(mm)) if mm.size and np.mean(mm) > 0 else math.nan
     return {"gap": gap, "nrmse_force": e_f, "nrmse_temperature": e_t, "peak_force_error": float((fp - fm) / fm),
-            "energy_per_cycle_error": float(np.mean(errs)) if errs else math.nan, "mu_zero_error": mu_err}
+            "energy_per_cycle_error": num / den if den > 0 else math.nan, "mu_zero_error": mu_err}
 
 
 def residual_energy(case, pred, temperature_weight: float = 1.0) -> np.ndarray:

@@ -137,7 +137,8 @@ class TestCase:
         varies = (np.max(test.N_kN) - np.min(test.N_kN)) > 0.01 * np.mean(test.N_kN)
         self.N_n = np.interp(tm, test.time_s, test.N_kN * 1e3) if varies else None
         self.half_mm = contact_side_mm(self.phi_mm) / 2.0
-        self.centre_cover = (np.abs(0.5 * self.ux) <= self.half_mm) & (np.abs(0.5 * self.uy) <= self.half_mm)
+        # the library's simplified model heats its centre point within sqrt(pi) phi / 4 of the slider centre
+        self.centre_cover = (0.25 * (self.ux**2 + self.uy**2)) <= self.half_mm**2 * (1.0 + 1e-12)
         path = np.hypot(np.diff(self.ux, prepend=self.ux[0]), np.diff(self.uy, prepend=self.uy[0]))
         self.travel_total_mm = travel_before_mm + np.cumsum(path)
         self.travel_before_mm = travel_before_mm

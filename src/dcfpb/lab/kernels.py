@@ -5,8 +5,10 @@ The rig deliberately avoids the design model's shortcuts (``dcfpb.kernels``):
 * heat conduction is solved by finite volumes in a finite-thickness steel plate
   (x-y-z grid; ny = 1 gives the x-z strip of a 1D test) with lateral
   conduction, an adiabatic back face and the frictional flux spread over the
-  cells the square contact patch covers (partial cover by area), instead of
-  the semi-infinite formula eq 2-18 at isolated monitor points;
+  cells the contact covers (partial cover by area): in 2D the true circular
+  slider of diameter phi, in the 1D strip the equal-area square's side
+  sqrt(pi) phi / 2 (eq 2-19), instead of the semi-infinite formula eq 2-18 at
+  isolated monitor points;
 * friction uses the thesis law families (eq 2-7) with the rig's own contact
   temperature, a breakaway (static) peak after every stick, wear with
   accumulated travel and a yield surface blended between the circle
@@ -57,7 +59,9 @@ R_NX = 26
 R_Y0 = 27
 R_HY = 28
 R_NY = 29           # 1: strip (1D test, patch covers the full width)
-N_RPAR = 30
+R_RADIUS = 30       # slider radius phi / 2, mm (2D contact disc)
+N_RPAR = 31
+DISC_SUBSAMPLES = 5  # per cell side, for the area of a cell inside the contact disc
 
 # --- history columns -----------------------------------------------------------------------------
 C_FX, C_FY, C_MU, C_TF, C_TC, C_TS, C_Q, C_SLIDE, C_SLIP, C_WEAR, C_BREAK, C_TPATCH = range(12)
@@ -74,6 +78,28 @@ def cover_fractions(centre, first, spacing, count, half, out):
         b = a + spacing
         ov = min(b, hi) - max(a, lo)
         out[i] = ov / spacing if ov > 0.0 else 0.0
+
+
+@njit(cache=True)
+def disc_cover(cx, cy, radius, x0, hx, nx, y0, hy, ny, out):
+    """Fraction of each cell (into out[y, x]) inside the disc of ``radius`` centred at (cx, cy), by sub-sampling."""
+    out[:, :] = 0.0
+    m = DISC_SUBSAMPLES
+    r2 = radius * radius
+    ix0 = max(int(math.floor((cx - radius - x0) / hx)), 0)
+    ix1 = min(int(math.ceil((cx + radius - x0) / hx)), nx - 1)
+    iy0 = max(int(math.floor((cy - radius - y0) / hy)), 0)
+    iy1 = min(int(math.ceil((cy + radius - y0) / hy)), ny - 1)
+    for iy in range(iy0, iy1 + 1):
+        for ix in range(ix0, ix1 + 1):
+            inside = 0
+            for a in range(m):
+                px = x0 + ix * hx + ((a + 0.5) / m - 0.5) * hx - cx
+                for b in range(m):
+                    py = y0 + iy * hy + ((b + 0.5) / m - 0.5) * hy - cy
+                    if px * px + py * py <= r2:
+                        inside += 1
+            out[iy, ix] = inside / (m * m)
 
 
 @njit(cache=True)
@@ -193,7 +219,7 @@ def rig_kernel(ux, uy, n_load, par, law, hz):
     col = np.empty(nz)
     qcell = np.zeros((ny, nx))
     fx_cov = np.zeros(nx)
-    fy_cov = np.ones(ny)
+    cov = np.zeros((ny, nx))
     cap, lower, cprime, inv = tridiag_factors(hz, k, par[R_D], dt)
     rx = par[R_D] * dt / (hx * hx) if nx > 1 else 0.0
     ry = par[R_D] * dt / (hy * hy) if ny > 1 else 0.0
@@ -226,16 +252,17 @@ def rig_kernel(ux, uy, n_load, par, law, hz):
         sy = frac * uy[i]
         # friction temperature from the plate state at the start of the step
         t_centre = surface_temperature(T, qcell, icy, icx, hz[0], k)
-        cover_fractions(sx, x0, hx, nx, half, fx_cov)
         if ny > 1:
-            cover_fractions(sy, y0, hy, ny, half, fy_cov)
+            disc_cover(sx, sy, par[R_RADIUS], x0, hx, nx, y0, hy, ny, cov)
+        else:
+            cover_fractions(sx, x0, hx, nx, half, fx_cov)
+            for ix in range(nx):
+                cov[0, ix] = fx_cov[ix]
         wsum = 0.0
         tsum = 0.0
         for iy in range(ny):
-            if fy_cov[iy] == 0.0:
-                continue
             for ix in range(nx):
-                w = fx_cov[ix] * fy_cov[iy]
+                w = cov[iy, ix]
                 if w > 0.0:
                     wsum += w
                     tsum += w * surface_temperature(T, qcell, iy, ix, hz[0], k)
@@ -283,7 +310,7 @@ def rig_kernel(ux, uy, n_load, par, law, hz):
         q = par[R_HEAT_PART] * mu * sigma * speed * frac * 1e-3 if sliding else 0.0
         for iy in range(ny):
             for ix in range(nx):
-                qcell[iy, ix] = q * fx_cov[ix] * fy_cov[iy]
+                qcell[iy, ix] = q * cov[iy, ix]
         plate_step(T, buf, qcell, cap, lower, cprime, inv, rx, ry, work, col)
         T, buf = buf, T
         kp = n_load[i] / (2.0 * par[R_RS])

@@ -34,6 +34,16 @@ def _overlap(centre, half, first, spacing, count):
     return out
 
 
+def _disc(cx, cy, radius, x0, hx, nx, y0, hy, ny, m=RK.DISC_SUBSAMPLES):
+    out = [[0.0] * nx for _ in range(ny)]
+    for b in range(ny):
+        for a in range(nx):
+            pts = [(x0 + a * hx + ((i + 0.5) / m - 0.5) * hx, y0 + b * hy + ((j + 0.5) / m - 0.5) * hy)
+                   for i in range(m) for j in range(m)]
+            out[b][a] = sum((px - cx) ** 2 + (py - cy) ** 2 <= radius**2 for px, py in pts) / (m * m)
+    return out
+
+
 def _solve(mat, rhs):
     n = len(rhs)
     a = [row[:] + [rhs[i]] for i, row in enumerate(mat)]
@@ -89,11 +99,13 @@ def rig_reference(ux, uy, n_load, par, law, hz):
         step = math.hypot(ux[i] - ux[i - 1], uy[i] - uy[i - 1])
         speed = step / dt
         travel += step
-        fx = _overlap(frac * ux[i], half, x0, hx, nx)
-        fy = _overlap(frac * uy[i], half, y0, hy, ny) if ny > 1 else [1.0]
+        if ny > 1:
+            cov = _disc(frac * ux[i], frac * uy[i], par[RK.R_RADIUS], x0, hx, nx, y0, hy, ny)
+        else:
+            cov = [_overlap(frac * ux[i], half, x0, hx, nx)]
         t_c = surf(icy, icx)
-        ws = sum(fx[a] * fy[b] for b in range(ny) for a in range(nx))
-        t_p = sum(fx[a] * fy[b] * surf(b, a) for b in range(ny) for a in range(nx)) / ws if ws > 0 else t_c
+        ws = sum(cov[b][a] for b in range(ny) for a in range(nx))
+        t_p = sum(cov[b][a] * surf(b, a) for b in range(ny) for a in range(nx)) / ws if ws > 0 else t_c
         t_f = (1 - par[RK.R_HEAT_RES]) * t_c + par[RK.R_HEAT_RES] * t_p
         sigma = par[RK.R_SIGMA_REF] * n_load[i] / par[RK.R_N_REF]
         wear = 1 + par[RK.R_WEAR] * par[RK.R_WEAR_M] * (1 - math.exp(-travel * 1e-3 / par[RK.R_WEAR_M]))
@@ -124,7 +136,7 @@ def rig_reference(ux, uy, n_load, par, law, hz):
             sliding, ds = slid_u, math.hypot(ou[0] - old_u[0], ou[1] - old_u[1])
         slip = slip + ds if sliding else 0.0
         q = par[RK.R_HEAT_PART] * mu * sigma * speed * frac * 1e-3 if sliding else 0.0
-        qc = [[q * fx[a] * fy[b] for a in range(nx)] for b in range(ny)]
+        qc = [[q * cov[b][a] for a in range(nx)] for b in range(ny)]
         rx = D * dt / hx**2 if nx > 1 else 0.0
         ry = D * dt / hy**2 if ny > 1 else 0.0
         new = [[[0.0] * nx for _ in range(ny)] for _ in range(nz)]

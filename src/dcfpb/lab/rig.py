@@ -143,7 +143,9 @@ def kernel_inputs(cfg: RigConfig, ux, uy, n_load_n, T0_true_c: float, s0_mm: flo
     half = contact_side_mm(cfg.phi_mm) / 2.0
     margin = 3 * hx
     ex = 0.5 * float(np.max(np.abs(ux))) + half + margin
-    ey = 0.5 * float(np.max(np.abs(uy))) + half + margin if two_d else None
+    ey = 0.5 * float(np.max(np.abs(uy))) + 0.5 * cfg.phi_mm + margin if two_d else None
+    if two_d:
+        ex = 0.5 * float(np.max(np.abs(ux))) + 0.5 * cfg.phi_mm + margin
     x0, hx, nx, y0, hy, ny = plate_grid(ex, ey, hx)
     area = math.pi * cfg.phi_mm**2 / 4.0
     n_ref = float(np.mean(n_load_n))
@@ -174,6 +176,7 @@ def kernel_inputs(cfg: RigConfig, ux, uy, n_load_n, T0_true_c: float, s0_mm: flo
     par[RK.R_SENSOR_TAU] = cfg.sensor_tau_s
     par[RK.R_X0], par[RK.R_HX], par[RK.R_NX] = x0, hx, nx
     par[RK.R_Y0], par[RK.R_HY], par[RK.R_NY] = y0, hy, ny
+    par[RK.R_RADIUS] = 0.5 * cfg.phi_mm
     law = scaled_law(cfg.law, cfg.pressure, cfg.velocity, cfg.temperature).as_array()
     return par, law, z_cells(cfg.plate_thickness_mm, cfg.hz0_mm, cfg.hz_ratio)
 
