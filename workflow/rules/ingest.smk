@@ -92,3 +92,24 @@ rule write_availability:
         mem_mb=2000,
     script:
         "../scripts/ingest_availability.py"
+
+
+rule plot_database:
+    input:
+        catalogues=CATALOGUES,
+    output:
+        fig=thesis_figure("fig_4-1", "plot_database", note="embedded FEMA P695 set instead of the thesis's 386 PEER pairs"),
+    params:
+        cfg=config_subset("ingest"),
+        code=code_version("dcfpb.ground_motions.database_figure"),
+    log:
+        "logs/ingest/plot_database.log",
+    benchmark:
+        "benchmarks/ingest/plot_database.tsv"
+    conda:
+        ENV
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    script:
+        "../scripts/ingest_database_figure.py"

@@ -1,0 +1,10 @@
+"""Rule plot_database: Fig 4-1 from the ingest catalogues."""
+from dcfpb.ground_motions.database_figure import plot_database
+from dcfpb.pipeline import script_logging
+from dcfpb.provenance import save_figure
+
+with script_logging(snakemake) as log:
+    catalogues = list(snakemake.input.catalogues)
+    fig = plot_database(catalogues)
+    save_figure(fig, snakemake.output.fig, snakemake.rule, snakemake.params.cfg, catalogues)
+    log.info("wrote %s from %d catalogue(s)", snakemake.output.fig, len(catalogues))
