@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import json
 import logging
-import math
 import sys
 
 from . import UserError
@@ -35,24 +34,12 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
-def _finite(o):
-    if isinstance(o, float):
-        return o if math.isfinite(o) else None
-    if isinstance(o, dict):
-        return {str(k): _finite(v) for k, v in o.items()}
-    if isinstance(o, (list, tuple)):
-        return [_finite(v) for v in o]
-    if hasattr(o, "item"):
-        return _finite(o.item())
-    return o
-
-
 def run(args) -> int:
     from ..diagnosis.baseline import BaselineError, load_baseline
     from ..diagnosis.fitting import HoldoutError
     from ..diagnosis.measured import MeasuredTestError, load_tests
     from ..diagnosis.predict import DiagnosisInputError
-    from ..diagnosis.report import json_result, write_report
+    from ..diagnosis.report import finite_json, json_result, write_report
     from ..diagnosis.run import diagnose
 
     logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="dcfpb diagnose: %(message)s")
@@ -76,7 +63,7 @@ def run(args) -> int:
     paths = [t.source_path for t in tests]
     report = write_report(result, args.report, inputs=sorted(set(paths)), figures=not args.no_figures)
     log.info("report %s", report)
-    out = _finite(json_result(result, report))
+    out = finite_json(json_result(result, report))
     if args.json:
         print(json.dumps(out, indent=1))
         return 0

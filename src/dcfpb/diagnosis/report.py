@@ -202,3 +202,17 @@ def json_result(result, report_path) -> dict:
     out["report"] = str(report_path) if report_path else None
     keep = ("gap_before", "regimes", "ranking", "top_effect", "report")
     return {**{k: out[k] for k in keep}, **{k: v for k, v in out.items() if k not in keep}}
+
+
+def finite_json(o):
+    """``o`` with numpy scalars unwrapped and NaN/inf replaced by None, so ``json.dumps`` emits valid JSON."""
+    if isinstance(o, float):
+        return o if math.isfinite(o) else None
+    if isinstance(o, dict):
+        return {str(k): finite_json(v) for k, v in o.items()}
+    if isinstance(o, (list, tuple)):
+        return [finite_json(v) for v in o]
+    if hasattr(o, "item"):
+        return finite_json(o.item())
+    return o
+

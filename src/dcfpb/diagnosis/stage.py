@@ -20,7 +20,7 @@ from .baseline import baseline_from_dict
 from .bench import format_summary, run_bench
 from .effects import EFFECT_NAMES
 from .measured import load_tests
-from .report import json_result, write_report
+from .report import finite_json, json_result, write_report
 from .run import diagnose
 from .thesis_case import run_thesis_case, thesis_case_markdown
 
@@ -57,21 +57,9 @@ def diagnose_lab(cfg, test_dir, report_md, json_path, rule: str, log=LOG) -> dic
     out = json_result(res, report_md)
     tmp = Path(json_path).with_suffix(".json.tmp")
     Path(json_path).parent.mkdir(parents=True, exist_ok=True)
-    tmp.write_text(json.dumps(_finite(out), indent=1) + "\n", encoding="utf-8")
+    tmp.write_text(json.dumps(finite_json(out), indent=1) + "\n", encoding="utf-8")
     tmp.replace(json_path)
     return out
-
-
-def _finite(o):
-    if isinstance(o, float):
-        return o if np.isfinite(o) else None
-    if isinstance(o, dict):
-        return {str(k): _finite(v) for k, v in o.items()}
-    if isinstance(o, (list, tuple)):
-        return [_finite(v) for v in o]
-    if hasattr(o, "item"):
-        return _finite(o.item())
-    return o
 
 
 def bench(cfg, log=LOG):
@@ -84,7 +72,7 @@ def bench(cfg, log=LOG):
     table["correct"] = table["correct"].astype(int)
     ds = xr.Dataset.from_dataframe(table.set_index("case"))
     ds.attrs.update(title="EMULATED benchmark of dcfpb diagnose (planted effects, virtual rig)", emulated=1,
-                    source=EMULATED_NOTE, summary=json.dumps(_finite(summary)))
+                    source=EMULATED_NOTE, summary=json.dumps(finite_json(summary)))
     return rows, summary, conf, ds
 
 

@@ -9,20 +9,13 @@ from __future__ import annotations
 
 import math
 
+from ..reference import _factor as _law_factor
 from . import kernels as RK
 
 
 def _factor(row, x):
-    form, c = int(row[0]), list(row[1:])
-    if form == 0:
-        return 1.0
-    if form == 1:
-        return c[0] * x ** c[1] + c[2]
-    if form == 2:
-        return 1.0 - c[0] * math.exp(-c[1] * x)
-    if form == 3:
-        return c[0] * math.exp(-c[1] * x)
-    raise ValueError(f"form {form} not in the twin")
+    """One friction factor of the law array row (form + coefficients), the library twin's own."""
+    return _law_factor(int(row[0]), list(row[1:]), x)
 
 
 def _overlap(centre, half, first, spacing, count):
