@@ -9,7 +9,6 @@ mu = Ff / N there; the model value is mu of eq 2-7 at that step.
 """
 from __future__ import annotations
 
-import numpy as np
 from scipy.optimize import brentq
 
 from .constants import DT_S

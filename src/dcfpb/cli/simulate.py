@@ -4,7 +4,6 @@ stdout is exactly one JSON object; logs go to stderr.
 """
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import os

@@ -205,7 +205,6 @@ def gap_table(values: dict, lab: xr.Dataset, ref20: xr.Dataset, orbits: xr.Datas
             ma = _per_model(ds, "a", "point_mu", table="2-2", test="T02", specimen="phi200", **match)
             md = _per_model(ds, "d", "point_mu", table="2-2", test="T05", specimen="phi200", **match)
             va = _per_model(ds, "a", "point_speed_mm_s", table="2-2", test="T02", specimen="phi200", **match)
-            vd = _per_model(ds, "d", "point_speed_mm_s", table="2-2", test="T05", specimen="phi200", **match)
         except ValueError:
             continue
         t0_note = "T0 = 21.42 / 23.82 degC (Table 2-2)" if label.startswith("T0 Table") else "T0 = 20 degC"

@@ -220,7 +220,7 @@ def orbit_runs(cfg, data_dir=None, catalogues=(), log=LOG) -> tuple[xr.Dataset, 
     field = xr.Dataset()
     for kind, f in fields:
         tf = f["T_field"]
-        field[f"T_field_{kind}"] = ((f"snapshot", f"point_{kind}"), tf.values, {"units": "degC"})
+        field[f"T_field_{kind}"] = (("snapshot", f"point_{kind}"), tf.values, {"units": "degC"})
         field[f"point_x_{kind}"] = (f"point_{kind}", tf["point_x"].values, {"units": "mm"})
         field[f"point_y_{kind}"] = (f"point_{kind}", tf["point_y"].values, {"units": "mm"})
         field = field.assign_coords(snapshot_time=("snapshot", tf["snapshot_time"].values, {"units": "s"}))
