@@ -121,7 +121,10 @@ def _git_state(start: str) -> tuple[str, bool | None]:
     except (OSError, subprocess.SubprocessError):
         return "unknown", None
     try:
-        dirty = bool(git("status", "--porcelain"))
+        # source only: the outputs a run writes (reports/, results/, untracked files) must not mark
+        # the tree dirty, or every output after the first would claim a modified source
+        dirty = bool(git("status", "--porcelain", "--untracked-files=no", "--", ".",
+                         ":(exclude)reports", ":(exclude)results", ":(exclude)logs", ":(exclude)benchmarks"))
     except (OSError, subprocess.SubprocessError):
         dirty = None
     return commit, dirty
