@@ -7,6 +7,7 @@ result; peaks are attributes (``d_max_mm``, ``a_max_g``, ``T_max_C``).
 """
 from __future__ import annotations
 
+import functools
 import time
 
 import numpy as np
@@ -136,7 +137,7 @@ def simulate_sdof(
     to = _optional("T_override_c", T_override_c, n)
     mf = _optional("mu_factor", mu_factor, n)
     par = model.kernel_params(dt_s, two_d)
-    s, w = soe_kernel(dt_s, max(n * dt_s, 2 * dt_s))
+    s, w = _soe(dt_s, n)
     t0 = time.perf_counter()
     hist, off = K.sdof_kernel(agx, agy, two_d, par, model.law_array(), s, w, vo, to, mf)
     runtime = time.perf_counter() - t0
@@ -145,6 +146,31 @@ def simulate_sdof(
     if two_d:
         ds["ag_y"] = ("time", agy / G_MM_S2, {"units": "g", "long_name": "ground acceleration, y"})
     return ds
+
+
+@functools.lru_cache(maxsize=64)
+def _soe(dt_s: float, n: int):
+    """SOE tables for a run of n steps (cached: many short runs share them)."""
+    return soe_kernel(dt_s, max(n * dt_s, 2 * dt_s))
+
+
+def orbit_history(ux, uy, dt_s: float, model: BearingModel, N_n=None, mu_factor=None, snap_steps=None):
+    """Kernel call behind ``simulate_orbit`` without checks or the Dataset: (hist, off_grid, field).
+
+    ``hist`` columns are ``dcfpb.kernels.H_*``; ``uy=None`` means 1D.  For callers
+    that run many short orbits (fits) and have validated their inputs.
+    """
+    ux = np.ascontiguousarray(ux, dtype=np.float64)
+    two_d = uy is not None
+    uy = np.ascontiguousarray(uy, dtype=np.float64) if two_d else np.zeros_like(ux)
+    s, w = _soe(dt_s, ux.size)
+    return K.orbit_kernel(
+        ux, uy,
+        _EMPTY if N_n is None else np.ascontiguousarray(N_n, dtype=np.float64),
+        model.kernel_params(dt_s, two_d), model.law_array(), s, w,
+        _EMPTY if mu_factor is None else np.ascontiguousarray(mu_factor, dtype=np.float64),
+        np.zeros(0, dtype=np.int64) if snap_steps is None else snap_steps,
+    )
 
 
 def simulate_orbit(ux_mm, uy_mm=None, dt_s: float = DT_S, model: BearingModel | None = None,
@@ -160,8 +186,8 @@ def simulate_orbit(ux_mm, uy_mm=None, dt_s: float = DT_S, model: BearingModel | 
         raise ValueError(f"dt_s must be positive, got {dt_s}")
     ux = _check_series("ux_mm", ux_mm)
     two_d = uy_mm is not None
-    uy = _check_series("uy_mm", uy_mm) if two_d else np.zeros_like(ux)
-    if uy.size != ux.size:
+    uy = _check_series("uy_mm", uy_mm) if two_d else None
+    if two_d and uy.size != ux.size:
         raise ValueError(f"uy_mm: expected {ux.size} values like ux_mm, got {uy.size}")
     n = ux.size
     nl = _optional("N_n", N_n, n)
@@ -169,10 +195,8 @@ def simulate_orbit(ux_mm, uy_mm=None, dt_s: float = DT_S, model: BearingModel | 
     snaps = np.zeros(0, dtype=np.int64)
     if snapshot_times_s is not None:
         snaps = np.unique(np.clip(np.round(np.asarray(snapshot_times_s) / dt_s).astype(np.int64), 1, n - 1))
-    par = model.kernel_params(dt_s, two_d)
-    s, w = soe_kernel(dt_s, max(n * dt_s, 2 * dt_s))
     t0 = time.perf_counter()
-    hist, off, field = K.orbit_kernel(ux, uy, nl, par, model.law_array(), s, w, mf, snaps)
+    hist, off, field = orbit_history(ux, uy, dt_s, model, nl if nl.size else None, mf if mf.size else None, snaps)
     runtime = time.perf_counter() - t0
     ds = _to_dataset(hist, dt_s, model, two_d, "orbit", runtime, off)
     if snaps.size:

@@ -24,8 +24,9 @@ from scipy.interpolate import CubicSpline
 from scipy.signal import savgol_filter
 
 from .. import kernels as K
-from ..heat import contact_side_mm, soe_kernel
+from ..heat import contact_side_mm
 from ..model import BearingModel
+from ..simulate import orbit_history
 from .baseline import Baseline
 from .effects import Settings
 from .laws import scaled_law
@@ -37,29 +38,15 @@ SMOOTH_WINDOW_S = 0.08  # Savitzky-Golay window for platen velocity/acceleration
 CACHE_PER_TEST = 400
 
 
-_SOE: dict = {}
 _EMPTY = np.zeros(0)
 
 
 def orbit_arrays(ux, uy, dt_s: float, model: BearingModel, N_n=None, mu_factor=None) -> np.ndarray:
     """History array of ``dcfpb.simulate.simulate_orbit`` (kernel columns ``dcfpb.kernels.H_*``) without the Dataset.
 
-    Same inputs and kernel call as simulate_orbit (uy None: 1D); skipping the
-    xarray wrapper makes the many short runs of a fit several times faster.
+    Skipping the xarray wrapper makes the many short runs of a fit several times faster.
     """
-    two_d = uy is not None
-    n = ux.size
-    key = (dt_s, n)
-    if key not in _SOE:
-        _SOE[key] = soe_kernel(dt_s, max(n * dt_s, 2 * dt_s))
-    s, w = _SOE[key]
-    hist, _, _ = K.orbit_kernel(np.ascontiguousarray(ux, dtype=np.float64),
-                                np.ascontiguousarray(uy if two_d else np.zeros(n), dtype=np.float64),
-                                _EMPTY if N_n is None else np.asarray(N_n, dtype=np.float64),
-                                model.kernel_params(dt_s, two_d), model.law_array(), s, w,
-                                _EMPTY if mu_factor is None else np.asarray(mu_factor, dtype=np.float64),
-                                np.zeros(0, dtype=np.int64))
-    return hist
+    return orbit_history(ux, uy, dt_s, model, N_n=N_n, mu_factor=mu_factor)[0]
 
 
 class DiagnosisInputError(ValueError):
