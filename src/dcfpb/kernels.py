@@ -22,6 +22,7 @@ import numpy as np
 from numba import njit
 
 from .friction import friction_coefficient
+from .heat import soe_tables
 
 # --- indices into the parameter vector ---------------------------------------------------------
 P_MU0 = 0          # reference friction coefficient (or mu_n for the constant model)
@@ -271,7 +272,7 @@ def sdof_kernel(agx, agy, two_d, par, law, s, w, v_override, t_override, mu_fact
     kf = par[P_KF]
     bc = par[P_BETA]
     c = par[P_DAMP]
-    decay, gain = np.exp(-s * dt), w * (1.0 - np.exp(-s * dt)) / s
+    decay, gain = soe_tables(s, w, dt)
     V, last, qh = _alloc_heat(par, n, s.shape[0])
     hist = np.zeros((n, N_HIST))
     hist[0, H_T] = par[P_T0]
@@ -352,7 +353,7 @@ def orbit_kernel(ux, uy, n_load, par, law, s, w, mu_factor, snap_steps):
     dt = par[P_DT]
     kp0 = par[P_KP]
     kf = par[P_KF]
-    decay, gain = np.exp(-s * dt), w * (1.0 - np.exp(-s * dt)) / s
+    decay, gain = soe_tables(s, w, dt)
     V, last, qh = _alloc_heat(par, n, s.shape[0])
     hist = np.zeros((n, N_HIST))
     hist[0, H_UX] = ux[0]
