@@ -10,12 +10,28 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import math
 import pkgutil
 import sys
 
 
 class UserError(Exception):
     """Bad input from the user: printed as one line, exit code 2."""
+
+
+def require_positive(flag: str, value, allow_zero: bool = False) -> None:
+    """UserError unless ``value`` is None or a finite number > 0 (>= 0 with ``allow_zero``)."""
+    if value is None:
+        return
+    if not (math.isfinite(value) and (value >= 0 if allow_zero else value > 0)):
+        kind = "non-negative" if allow_zero else "positive"
+        raise UserError(f"{flag} must be a {kind} number, got {value}")
+
+
+def require_temperature(flag: str, value) -> None:
+    """UserError unless ``value`` is a finite temperature (degC)."""
+    if not math.isfinite(value):
+        raise UserError(f"{flag} must be a finite temperature in degC, got {value}")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -7,9 +7,8 @@ With --json stdout is exactly {"mu0": ..., "mu_n": ...}; errors exit 2.
 from __future__ import annotations
 
 import json
-import math
 
-from . import UserError
+from . import UserError, require_positive, require_temperature
 
 
 def register(sub) -> None:
@@ -34,10 +33,8 @@ def register(sub) -> None:
 
 def run(args) -> int:
     for flag, value in (("--mu-n", args.mu_n), ("--mu0", args.mu0), ("--phi", args.phi), ("--Rs", args.Rs)):
-        if value is not None and not (math.isfinite(value) and value > 0):
-            raise UserError(f"{flag} must be a positive number, got {value}")
-    if not math.isfinite(args.T0):
-        raise UserError(f"--T0 must be a finite temperature in degC, got {args.T0}")
+        require_positive(flag, value)
+    require_temperature("--T0", args.T0)
     from ..validation.calibrate import calibrate
 
     try:

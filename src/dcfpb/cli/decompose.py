@@ -6,10 +6,9 @@ JSON object on stdout with --json); logs go to stderr.
 from __future__ import annotations
 
 import json
-import math
 import sys
 
-from . import UserError
+from . import UserError, require_positive
 
 MAIN_KEYS = ("d1D_mm", "dVxy_mm", "dTxy_mm", "d2D_mm", "etaV", "etaT", "eta0C", "bT", "bv", "bmu")
 EXTRA_KEYS = ("ratio_2D_1D", "bT_rise", "T1D_max_c", "T2D_max_c", "t_dmax1D_s", "t_dmax2D_s", "orbit_C")
@@ -38,17 +37,11 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
-def _check(name: str, value: float, allow_zero: bool = False) -> None:
-    ok = math.isfinite(value) and (value >= 0 if allow_zero else value > 0)
-    if not ok:
-        raise UserError(f"{name} must be a {'non-negative' if allow_zero else 'positive'} number, got {value}")
-
-
 def run(args) -> int:
     for name, value in (("--pgv", args.pgv), ("--phi", args.phi), ("--Rs", args.Rs), ("--dt", args.dt),
                         ("--peak-window", args.peak_window)):
-        _check(name, value)
-    _check("--mu0", args.mu0, allow_zero=True)
+        require_positive(name, value)
+    require_positive("--mu0", args.mu0, allow_zero=True)
     from ..decomposition.runs import decompose
     from ..ground_motions import load_record, scale_to_pgv
     from ..model import BearingModel

@@ -5,7 +5,6 @@ stdout is exactly one JSON object; logs go to stderr.
 from __future__ import annotations
 
 import json
-import math
 import os
 import sys
 import time
@@ -13,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import UserError
+from . import UserError, require_positive, require_temperature
 
 
 def register(sub) -> None:
@@ -55,11 +54,6 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
-def _positive(name: str, value) -> None:
-    if value is not None and not (math.isfinite(value) and value > 0):
-        raise UserError(f"{name} must be a positive number, got {value}")
-
-
 def _read_series(flag: str, path: str) -> np.ndarray:
     if not os.path.isfile(path):
         raise UserError(f"{flag} {path}: file not found")
@@ -87,7 +81,7 @@ def _ground_motion(args):
             raise UserError(f"--record {args.record}: {exc}") from None
         c1, c2 = np.asarray(rec.acc_c1_g), np.asarray(rec.acc_c2_g)
         if args.pgv is not None:
-            _positive("--pgv", args.pgv)
+            require_positive("--pgv", args.pgv)
             _, c1, c2 = scale_to_pgv(rec, args.pgv)
         if args.component == "C1":
             return c1, None, rec.dt_s
@@ -98,7 +92,7 @@ def _ground_motion(args):
         raise UserError("give --accel-x FILE (with --dt-input) or --record RSN")
     if args.dt_input is None:
         raise UserError("--dt-input S is required with --accel-x")
-    _positive("--dt-input", args.dt_input)
+    require_positive("--dt-input", args.dt_input)
     ax = _read_series("--accel-x", args.accel_x)
     ay = _read_series("--accel-y", args.accel_y) if args.accel_y else None
     return ax, ay, args.dt_input
@@ -107,16 +101,14 @@ def _ground_motion(args):
 def build_model(args):
     from ..model import BearingModel, radius_from_period
 
-    _positive("--phi", args.phi)
-    _positive("--Rs", args.Rs)
-    _positive("--Tb", args.Tb)
-    _positive("--pressure", args.pressure)
-    _positive("--grid-spacing", args.grid_spacing)
-    for flag, value in (("--mu0", args.mu0), ("--mu-n", args.mu_n)):
-        if value is not None and not (math.isfinite(value) and value >= 0):
-            raise UserError(f"{flag} must be a non-negative number, got {value}")
-    if not math.isfinite(args.T0):
-        raise UserError(f"--T0 must be a finite temperature in degC, got {args.T0}")
+    require_positive("--phi", args.phi)
+    require_positive("--Rs", args.Rs)
+    require_positive("--Tb", args.Tb)
+    require_positive("--pressure", args.pressure)
+    require_positive("--grid-spacing", args.grid_spacing)
+    require_positive("--mu0", args.mu0, allow_zero=True)
+    require_positive("--mu-n", args.mu_n, allow_zero=True)
+    require_temperature("--T0", args.T0)
     rs = radius_from_period(args.Tb) if args.Tb else (args.Rs or 4500.0)
     kw = dict(
         phi_mm=args.phi, Rs_mm=rs, model=args.model, pressure_mpa=args.pressure, T0_c=args.T0, law=args.law,
@@ -130,7 +122,7 @@ def build_model(args):
 
 
 def run(args) -> int:
-    _positive("--dt", args.dt)
+    require_positive("--dt", args.dt)
     ax, ay, dt_in = _ground_motion(args)
     model = build_model(args)
     from ..simulate import simulate_sdof, warm_up
