@@ -334,3 +334,15 @@ def summarize_benchmarks(folder: str | os.PathLike = "benchmarks"):
                  .agg(jobs=("rule", "size"), job_s=("s", "sum"), longest_s=("s", "max"))
                  .reset_index()) if rows else pd.DataFrame(columns=["stage", "jobs", "job_s", "longest_s"])
     return per_rule, per_stage
+
+
+def load_datasets(inputs: Any, *keys: str) -> list:
+    """Open the named netCDF inputs of a rule fully into memory (files closed): one Dataset per key."""
+    import xarray as xr
+
+    out = []
+    for key in keys:
+        with xr.open_dataset(inputs[key]) as ds:
+            out.append(ds.load())
+    return out
+

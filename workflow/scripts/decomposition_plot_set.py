@@ -1,19 +1,13 @@
 """Rule plot_decomposition_set: Figs 3-26..3-33 from the Table 3-4 set."""
-import xarray as xr
-
 from dcfpb.decomposition import figures as F
 from dcfpb.decomposition.prediction import summary_of
-from dcfpb.pipeline import script_logging
+from dcfpb.pipeline import load_datasets, script_logging
 from dcfpb.provenance import save_figure
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg
     inputs = list(snakemake.input)
-    opened = {}
-    for key in ("set", "fits", "history"):
-        with xr.open_dataset(snakemake.input[key]) as ds:
-            opened[key] = ds.load()
-    st, fits, hist = opened["set"], opened["fits"], opened["history"]
+    st, fits, hist = load_datasets(snakemake.input, "set", "fits", "history")
     summary = summary_of(fits)
     figures = {
         "fig_3_26": F.fig_3_26(st, summary), "fig_3_27": F.fig_3_27(st, summary), "fig_3_28": F.fig_3_28(st),

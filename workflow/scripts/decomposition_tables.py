@@ -1,21 +1,15 @@
 """Rule write_decomposition_tables: box values, the per-case table and the thesis comparison."""
-import xarray as xr
-
 from dcfpb.decomposition.prediction import summary_of
 from dcfpb.decomposition.study import values_table
 from dcfpb.decomposition.summary import distribution_dataset, distribution_table
 from dcfpb.decomposition.thesis import comparison_table, record_set_note
-from dcfpb.pipeline import script_logging
+from dcfpb.pipeline import load_datasets, script_logging
 from dcfpb.provenance import stamp_dataset, write_netcdf, write_table
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg
     inputs = list(snakemake.input)
-    opened = {}
-    for key in ("set", "fits", "database"):
-        with xr.open_dataset(snakemake.input[key]) as ds:
-            opened[key] = ds.load()
-    st, fits, db = opened["set"], opened["fits"], opened["database"]
+    st, fits, db = load_datasets(snakemake.input, "set", "fits", "database")
     edges = cfg["decomposition"].get("database", {}).get("pgv_bands_mm_s", [200, 500, 1000])
     box = distribution_table(db, pgv_edges=edges)
     dist = stamp_dataset(distribution_dataset(box), snakemake.rule, cfg, inputs,
