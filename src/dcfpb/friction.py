@@ -20,7 +20,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from numba import njit
+from .numba_cache import njit
 
 FORMS = {
     "unity": 0,

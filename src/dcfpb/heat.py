@@ -26,7 +26,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from .numba_cache import njit
 
 from .constants import STEEL_CONDUCTIVITY_W_MM_C, STEEL_DIFFUSIVITY_MM2_S
 

@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from .numba_cache import njit
 
 from .friction import friction_coefficient
 from .heat import soe_tables

@@ -17,11 +17,12 @@ caller (``numba.set_num_threads``), never above the cores Snakemake gave.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from numba import prange
 
 from .. import kernels as K
 from ..constants import DT_S, G_MM_S2
 from ..heat import soe_kernel
+from ..numba_cache import njit
 from ..simulate import resample, simulate_sdof
 
 # columns of the batch result
