@@ -1,9 +1,10 @@
 """Helpers shared by the Snakemake workflow (``workflow/``) and its scripts.
 
-* ``code_version(*modules)``: a short hash of the source of the given ``dcfpb`` modules and of
+* ``code_version(*modules)``: a short hash of the code of the given ``dcfpb`` modules and of
   everything they import inside ``dcfpb`` (static ``import`` scan, no import executed).  Rules
   pass it as a ``params:`` entry so that editing the model library reruns exactly the rules whose
-  scripts depend on the edited module.
+  scripts depend on the edited module.  The code is hashed as its syntax tree without comments,
+  docstrings or layout (``source_digest``), so an edit that cannot change a number reruns nothing.
 * ``script_logging(snakemake)``: route ``logging`` (and warnings) of a rule's script to its
   ``log:`` file and stderr; use as a context manager so a traceback also lands in the log.
 * ``load_thesis_items`` / ``build_index``: the thesis figure/table list and ``reports/index.md``.
@@ -116,17 +117,49 @@ def module_closure(*modules: str) -> tuple[list[Path], list[str]]:
     return files, sorted(missing)
 
 
-def code_version(*modules: str, extra: Iterable[str | os.PathLike] = ()) -> str:
-    """Short sha256 (16 hex) of the source of ``modules`` + their dcfpb imports (+ ``extra`` files).
+def _strip_docstrings(tree: ast.AST) -> ast.AST:
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)):
+            body = node.body
+            if body and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant) \
+                    and isinstance(body[0].value.value, str):
+                node.body = body[1:] or [ast.Pass()]
+    return tree
 
-    A module that does not exist (yet) enters the hash as ``missing:<name>``, so the rule reruns
-    when it appears.  Example: ``code_version("dcfpb.simulate", "dcfpb.ground_motions.stage")``.
+
+def source_digest(path: str | os.PathLike) -> str:
+    """sha256 of a Python file's code: its syntax tree without comments, layout or docstrings.
+
+    Docstrings are kept where the file reads ``__doc__`` (there they are data).  A file that does
+    not parse is hashed as bytes, so it still counts as changed.
+    """
+    return _digest_cached(Path(path).read_bytes())
+
+
+@functools.lru_cache(maxsize=4096)
+def _digest_cached(source: bytes) -> str:
+    try:
+        tree = ast.parse(source.decode("utf-8"))
+    except (SyntaxError, UnicodeDecodeError, ValueError):
+        return "bytes:" + hashlib.sha256(source).hexdigest()
+    if b"__doc__" not in source:
+        tree = _strip_docstrings(tree)
+    return hashlib.sha256(ast.dump(tree, annotate_fields=False).encode()).hexdigest()
+
+
+def code_version(*modules: str, extra: Iterable[str | os.PathLike] = ()) -> str:
+    """Short sha256 (16 hex) of the code of ``modules`` + their dcfpb imports (+ ``extra`` files).
+
+    Module code is hashed by ``source_digest`` (comments and docstrings do not count); ``extra``
+    files by their bytes.  A module that does not exist (yet) enters the hash as
+    ``missing:<name>``, so the rule reruns when it appears.  Example:
+    ``code_version("dcfpb.simulate", "dcfpb.ground_motions.stage")``.
     """
     files, missing = module_closure(*modules)
     root = _package_dir()
     h = hashlib.sha256()
     for f in files:
-        h.update(f.relative_to(root).as_posix().encode() + b"\0" + f.read_bytes() + b"\0")
+        h.update(f.relative_to(root).as_posix().encode() + b"\0" + source_digest(f).encode() + b"\0")
     for name in missing:
         h.update(f"missing:{name}\0".encode())
     for f in sorted(Path(p) for p in extra):
