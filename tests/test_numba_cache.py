@@ -19,6 +19,7 @@ import pytest
 
 import dcfpb
 from dcfpb import numba_cache
+from dcfpb.pipeline import code_version
 
 PKG = Path(dcfpb.__file__).resolve().parent
 
@@ -114,7 +115,7 @@ def test_driver_edit_recompiles_the_spectra_batch_kernel(copy, baseline):
 
 
 def test_kernel_modules_list_every_module_that_compiles_kernels():
-    compiled, direct = set(), []
+    compiled, direct, fast = set(), [], []
     for f in PKG.rglob("*.py"):
         mod = ".".join(("dcfpb", *f.relative_to(PKG).with_suffix("").parts))
         tree = ast.parse(f.read_text(encoding="utf-8"))
@@ -125,25 +126,32 @@ def test_kernel_modules_list_every_module_that_compiles_kernels():
             if isinstance(node, ast.Call) and getattr(node.func, "id", None) == "njit":
                 if any(k.arg == "cache" for k in node.keywords):
                     compiled.add(mod)
+                # results must not depend on the order floating-point operations are reassociated in
+                fast.extend(mod for k in node.keywords if k.arg in ("fastmath", "error_model"))
     assert not direct, f"modules compiling with numba's own cache (stale across modules): {direct}"
+    assert not fast, f"fastmath / error_model options in {fast}"
     assert compiled == set(numba_cache.KERNEL_MODULES)
 
 
-def test_cache_key_follows_code_not_comments(tmp_path, monkeypatch):
+def test_cache_key_and_code_version_follow_code_not_comments(tmp_path, monkeypatch):
     pkg = tmp_path / "dcfpb"
     shutil.copytree(PKG, pkg, ignore=shutil.ignore_patterns("__pycache__"))
     monkeypatch.setattr("dcfpb.pipeline._package_dir", lambda: pkg)
     numba_cache._module_manifest.cache_clear()
     try:
         before = numba_cache.module_key("dcfpb.kernels")
+        lab_before = numba_cache.module_key("dcfpb.lab.kernels")
+        version = code_version("dcfpb.kernels")
         f = pkg / "constants.py"
         f.write_text(f.read_text(encoding="utf-8") + "\n# a comment only\n", encoding="utf-8")
         numba_cache._module_manifest.cache_clear()
         assert numba_cache.module_key("dcfpb.kernels") == before
+        assert code_version("dcfpb.kernels") == version  # a pipeline rule does not rerun either
         f.write_text(f.read_text(encoding="utf-8") + "EXTRA_CONSTANT = 1.0\n", encoding="utf-8")
         numba_cache._module_manifest.cache_clear()
         assert numba_cache.module_key("dcfpb.kernels") != before
-        assert numba_cache.module_key("dcfpb.lab.kernels") != before
+        assert numba_cache.module_key("dcfpb.lab.kernels") != lab_before
+        assert code_version("dcfpb.kernels") != version
     finally:
         numba_cache._module_manifest.cache_clear()
 

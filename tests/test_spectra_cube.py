@@ -24,8 +24,7 @@ def _meta(duration, **kw):
     return m
 
 
-@pytest.fixture(scope="module")
-def small_cube():
+def _small_case():
     recs = {101: pulse_pair(seed=1), 102: pulse_pair(amp_g=0.5, seed=2), 201: pulse_pair(amp_g=0.25, seed=3)}
     cr = ClassRecords(members={"NF65": [(101, "x", _meta(6.0)), (102, "x", _meta(6.0))],
                                "SD": [(201, "x", _meta(6.0))]},
@@ -33,13 +32,35 @@ def small_cube():
     pairs = [(rsn, cls, SimpleNamespace(rsn=rsn, acc_c1_g=recs[rsn][0], acc_c2_g=recs[rsn][1], dt_s=recs[rsn][2]))
              for cls in cr.members for rsn, _, _ in cr.members[cls]]
     grid = SpectraGrid(mu_n=(0.03, 0.06), Tb_s=(3, 5), models=("simplified", "precise"), grid_extent_mm=600.0)
+    return recs, cr, pairs, grid
+
+
+def _cube(cr, pairs, grid, threads):
     mp = pytest.MonkeyPatch()
     mp.setattr(C, "load_pairs", lambda _cr: pairs)
     try:
-        ds = C.compute_spectra(cr, grid, precise_classes=["NF65"], threads=1, batch_size=5)
+        return C.compute_spectra(cr, grid, precise_classes=["NF65"], threads=threads, batch_size=5)
     finally:
         mp.undo()
-    return ds, recs, grid
+
+
+@pytest.fixture(scope="module")
+def small_cube():
+    recs, cr, pairs, grid = _small_case()
+    return _cube(cr, pairs, grid, threads=1), recs, grid
+
+
+def test_cube_is_bit_identical_on_one_and_two_threads(small_cube):
+    ds1, _, _ = small_cube
+    _, cr, pairs, grid = _small_case()
+    ds2 = _cube(cr, pairs, grid, threads=2)
+    assert set(ds1.data_vars) == set(ds2.data_vars)
+    for name in ds1.data_vars:
+        a, b = ds1[name].values, ds2[name].values
+        if a.dtype.kind == "f":
+            assert np.array_equal(a, b, equal_nan=True) and a.tobytes() == b.tobytes(), name
+        else:
+            assert np.array_equal(a, b), name
 
 
 def test_cube_layout_and_empty_class(small_cube):
