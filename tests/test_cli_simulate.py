@@ -76,5 +76,92 @@ def test_help_documents_every_flag():
     p = subprocess.run([sys.executable, "-m", "dcfpb", "simulate", "--help"], capture_output=True, text=True)
     for flag in ("--accel-x", "--accel-y", "--dt-input", "--phi", "--Rs", "--Tb", "--mu0", "--mu-n", "--model",
                  "--no-temperature", "--no-velocity", "--no-pressure", "--no-coupling", "--pressure", "--T0",
-                 "--dt", "--out", "--record"):
+                 "--dt", "--out", "--record", "--allow-implausible"):
         assert flag in p.stdout
+
+
+def _refused(tmp_path, *args, message):
+    """Run with --out; assert exit 2, one line naming ``message``, no run, nothing written."""
+    out = tmp_path / "out" / "run.nc"
+    rc, stdout, stderr = run(*args, "--out", str(out))
+    assert rc == 2 and stdout == ""
+    lines = stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0], stderr
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("extra, message", [
+    (["--T0", "-300"], "--T0 must be a temperature above absolute zero (-273.15 degC), got -300"),
+    (["--mu0", "0"], "--mu0 must be a positive number, got 0"),
+    (["--mu-n", "0"], "--mu-n must be a positive number, got 0"),
+    (["--mu-n", "0.043", "--T0", "-270"], "--mu-n 0.043: no mu0 between 0.0215 and 0.086 reproduces mu_n=0.043"),
+    (["--dt", "100"], "--dt 100 s gives 1 analysis step(s) over the 7.99 s of --accel-x"),
+    (["--dt", "0.02"], "--dt 0.02 s is coarser than the 0.01 s step of --accel-x"),
+    (["--dt-input", "1000"], "expected at most 4000000 steps"),
+    (["--pgv", "500"], "--pgv applies to --record only, not to --accel-x files"),
+    (["--component", "C2"], "--component applies to --record only"),
+    (["--catalogue", "x.nc", "--pgv", "500"], "--pgv, --catalogue apply to --record only"),
+])
+def test_bad_options_refused_before_the_run(tmp_path, accel_files, extra, message):
+    fx, _ = accel_files
+    _refused(tmp_path, "--accel-x", str(fx), "--dt-input", "0.01", *extra, message=message)
+
+
+def test_record_options_refused_with_files_and_dt_input_with_record(tmp_path):
+    _refused(tmp_path, "--record", "723", "--dt-input", "0.01",
+             message="--dt-input applies to --accel-x files only; a --record carries its own time step")
+    _refused(tmp_path, "--record", "723", "--pgv", "1e9",
+             message="--pgv 1e+09 mm/s is above 5000 mm/s (recorded ground motions stay below about 3000 mm/s)")
+
+
+def test_components_of_different_length_refused(tmp_path, accel_files, pulse):
+    fx, _ = accel_files
+    short = tmp_path / "short.txt"
+    np.savetxt(short, pulse[1][:500])
+    _refused(tmp_path, "--accel-x", str(fx), "--accel-y", str(short), "--dt-input", "0.01",
+             message=f"--accel-y {short}: 500 values, but --accel-x {fx} has 800; expected the same number")
+
+
+def test_implausible_pga_refused_unless_allowed(tmp_path, pulse):
+    big = tmp_path / "mm_s2.txt"
+    np.savetxt(big, pulse[0] * 9806.65)   # mm/s^2 instead of g
+    _refused(tmp_path, "--accel-x", str(big), "--dt-input", "0.01",
+             message=f"--accel-x {big}: PGA 4")
+    rc, stdout, stderr = run("--accel-x", str(big), "--dt-input", "0.01", "--allow-implausible")
+    assert "above 5 g" not in stderr
+    assert rc == 0 and json.loads(stdout)["n_steps"] == 3197
+
+
+@pytest.mark.parametrize("text, message", [
+    ("0.1\n0.2\nabc\n0.3\n", "line 3: 'abc' is not a number; expected one acceleration in g per line"),
+    ("# acceleration, g\n0.1\n\n0.2\nx1\n", "line 5: 'x1' is not a number"),
+    ("0.1 0.2 0.3\n0.1 0.2 0.3\n", "line 1 has 3 values; expected one acceleration in g per line (a single column)"),
+    ("0.1\n", "found 1 value(s); expected at least 2, one per line"),
+])
+def test_malformed_acceleration_file_names_the_line(tmp_path, text, message):
+    bad = tmp_path / "acc.txt"
+    bad.write_text(text)
+    _refused(tmp_path, "--accel-x", str(bad), "--dt-input", "0.01", message=f"--accel-x {bad}: {message}")
+
+
+def test_out_path_checked_before_the_run(tmp_path, accel_files):
+    fx, _ = accel_files
+    folder = tmp_path / "folder"
+    folder.mkdir()
+    rc, stdout, stderr = run("--accel-x", str(fx), "--dt-input", "0.01", "--out", str(folder))
+    assert rc == 2 and stdout == "" and "kernels ready" not in stderr
+    assert f"--out {folder}: is a directory; expected the name of a file to write" in stderr
+    assert not (tmp_path / "folder.part").exists() and list(folder.iterdir()) == []
+    blocker = tmp_path / "blocker"
+    blocker.write_text("")
+    rc, _, stderr = run("--accel-x", str(fx), "--dt-input", "0.01", "--out", str(blocker / "run.nc"))
+    assert rc == 2 and f"{blocker} is a file, not a directory" in stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["ax.txt", "ay.txt", "blocker", "folder"]
+
+
+def test_out_into_a_missing_folder_creates_it(tmp_path, accel_files):
+    fx, _ = accel_files
+    out = tmp_path / "new" / "run.nc"
+    rc, stdout, _ = run("--accel-x", str(fx), "--dt-input", "0.01", "--out", str(out))
+    assert rc == 0 and json.loads(stdout)["out"] == str(out)
+    assert [p.name for p in out.parent.iterdir()] == ["run.nc"]

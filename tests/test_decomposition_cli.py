@@ -27,9 +27,21 @@ def test_json_output_of_one_record():
 @pytest.mark.parametrize("args, text", [
     (("--record", "1106", "--pgv", "500"), "unknown RSN 1106"),
     (("--record", "723", "--pgv", "0"), "--pgv must be a positive number"),
-    (("--record", "723", "--pgv", "500", "--mu0", "-0.1"), "--mu0 must be a non-negative number"),
+    (("--record", "723", "--pgv", "500", "--mu0", "-0.1"), "--mu0 must be a positive number"),
+    (("--record", "723", "--pgv", "500", "--mu0", "0"), "--mu0 must be a positive number, got 0"),
+    (("--record", "723", "--pgv", "1e9"),
+     "--pgv 1e+09 mm/s is above 5000 mm/s (recorded ground motions stay below about 3000 mm/s)"),
+    (("--record", "723", "--pgv", "500", "--dt", "50"),
+     "--dt 50 s gives 1 analysis step(s) over the 22.3 s of --record 723; expected at least 10"),
+    (("--record", "723", "--pgv", "500", "--dt", "0.05"), "--dt 0.05 s is coarser than the 0.01 s step of --record 723"),
 ])
 def test_bad_input_is_one_line_with_exit_code_2(args, text):
     rc, out, err = run(*args)
     assert rc == 2 and out == ""
     assert text in err and len(err.strip().splitlines()) == 1
+    assert "four runs" not in err   # refused before any analysis
+
+
+def test_help_names_the_plausibility_override():
+    p = subprocess.run([sys.executable, "-m", "dcfpb", "decompose", "--help"], capture_output=True, text=True)
+    assert "--allow-implausible" in p.stdout and "5000 mm/s" in p.stdout

@@ -52,6 +52,7 @@ def test_text_output_names_points(capsys):
     ["calibrate", "--mu-n", "0.043", "--phi", "0"],
     ["calibrate", "--mu-n", "nan", "--phi", "400"],
     ["calibrate", "--mu0", "0.07", "--phi", "400", "--T0", "inf"],
+    ["calibrate", "--mu0", "0", "--phi", "400"],
 ])
 def test_bad_values_exit_2(capsys, argv):
     assert main(argv) == 2
@@ -69,3 +70,22 @@ def test_bad_usage_exit_2(argv):
     with pytest.raises(SystemExit) as exc:
         main(argv)
     assert exc.value.code == 2
+
+
+def test_temperature_below_absolute_zero_refused_before_the_calibration(capsys, monkeypatch):
+    import dcfpb.validation.calibrate as vc
+
+    monkeypatch.setattr(vc, "mu_at_points", lambda *a, **k: pytest.fail("calibration run started"))
+    assert main(["calibrate", "--mu-n", "0.043", "--phi", "400", "--T0", "-300"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == ["dcfpb calibrate: error: --T0 must be a temperature above absolute zero (-273.15 degC), got -300.0"]
+    with pytest.raises(ValueError, match="above absolute zero"):
+        calibrate(400.0, mu_n=0.043, T0_c=-300.0)
+
+
+def test_mu_n_out_of_reach_is_said_in_engineering_words(capsys):
+    # at -270 degC the temperature law raises mu so far that even mu0 = mu_n / 2 overshoots mu_n
+    assert main(["calibrate", "--mu-n", "0.043", "--phi", "400", "--T0", "-270"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1
+    assert "no mu0 between 0.0215 and 0.086 reproduces mu_n=0.043 with this model on the T05 protocol" in err[0]

@@ -57,4 +57,8 @@ def mu0_from_mu_n(mu_n: float, model: BearingModel, dt_s: float = DT_S, tol: flo
             raise ValueError(f"no mu0 <= 10 reproduces mu_n={mu_n} with this model")
     if gap(lo) > 0:
         lo = mu_n * 0.5
+        above = gap(lo)
+        if above > 0:
+            raise ValueError(f"no mu0 between {lo:.4g} and {hi:.4g} reproduces mu_n={mu_n} with this model "
+                             f"on the T05 protocol (mu0={lo:.4g} already gives mu_n={above + mu_n:.4g})")
     return float(brentq(gap, lo, hi, xtol=tol))

@@ -23,3 +23,6 @@ PRESSURE_MPA = 60.0
 
 T0_C = 20.0
 """Default initial (ambient) plate temperature, degC."""
+
+ABSOLUTE_ZERO_C = -273.15
+"""Absolute zero, degC: every temperature must lie above it."""

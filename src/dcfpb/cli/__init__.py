@@ -11,8 +11,24 @@ from __future__ import annotations
 import argparse
 import importlib
 import math
+import os
 import pkgutil
 import sys
+from pathlib import Path
+
+from ..constants import ABSOLUTE_ZERO_C
+
+MIN_ANALYSIS_STEPS = 10
+"""Fewest analysis steps a response analysis may have."""
+
+MAX_ANALYSIS_STEPS = 4_000_000
+"""Most analysis steps one command runs (10 000 s at 0.0025 s; about 0.6 GB of histories)."""
+
+MAX_PGA_G = 5.0
+"""Largest plausible peak ground acceleration, g (recorded ground motions stay below about 4 g)."""
+
+MAX_PGV_MM_S = 5000.0
+"""Largest plausible peak ground velocity, mm/s (recorded ground motions stay below about 3000 mm/s)."""
 
 
 class UserError(Exception):
@@ -29,9 +45,72 @@ def require_positive(flag: str, value, allow_zero: bool = False) -> None:
 
 
 def require_temperature(flag: str, value) -> None:
-    """UserError unless ``value`` is a finite temperature (degC)."""
+    """UserError unless ``value`` is a finite temperature above absolute zero (degC)."""
     if not math.isfinite(value):
         raise UserError(f"{flag} must be a finite temperature in degC, got {value}")
+    if value <= ABSOLUTE_ZERO_C:
+        raise UserError(f"{flag} must be a temperature above absolute zero ({ABSOLUTE_ZERO_C} degC), got {value}")
+
+
+def require_output(flag: str, path, kind: str = "file") -> Path:
+    """``path`` as a Path; UserError unless a new ``kind`` ("file" or "dir") can be written there.
+
+    Missing parent folders are fine (the writers create them); refused are a directory where a
+    file is expected, a file where a directory is expected, a parent that is a file and a parent
+    folder without write permission.
+    """
+    p = Path(path)
+    if kind == "file" and p.is_dir():
+        raise UserError(f"{flag} {path}: is a directory; expected the name of a file to write")
+    if kind == "dir" and p.exists() and not p.is_dir():
+        raise UserError(f"{flag} {path}: exists and is not a directory; expected an output directory")
+    folder = p.parent
+    while not folder.exists() and folder != folder.parent:
+        folder = folder.parent
+    if not folder.is_dir():
+        raise UserError(f"{flag} {path}: {folder} is a file, not a directory")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise UserError(f"{flag} {path}: no permission to write in {folder}")
+    return p
+
+
+def require_analysis_steps(dt_flag: str, dt_s: float, n_values: int, dt_input_s: float, source: str) -> int:
+    """Number of analysis steps of a record of ``n_values`` samples at ``dt_input_s`` run at ``dt_s`` (s).
+
+    UserError if that is fewer than MIN_ANALYSIS_STEPS or more than MAX_ANALYSIS_STEPS, or if
+    ``dt_s`` is coarser than the record step (resampling without a low-pass filter aliases).
+    ``source`` names the record in the message.
+    """
+    duration = (n_values - 1) * dt_input_s
+    n_steps = int(math.floor(duration / dt_s + 1e-9)) + 1
+    if n_steps < MIN_ANALYSIS_STEPS:
+        raise UserError(f"{dt_flag} {dt_s:g} s gives {n_steps} analysis step(s) over the {duration:g} s of "
+                        f"{source}; expected at least {MIN_ANALYSIS_STEPS} (a step of at most "
+                        f"{duration / (MIN_ANALYSIS_STEPS - 1):.4g} s)")
+    if dt_s > dt_input_s * (1 + 1e-9):
+        raise UserError(f"{dt_flag} {dt_s:g} s is coarser than the {dt_input_s:g} s step of {source}; expected "
+                        "an analysis step no coarser than the record step (coarsening without a low-pass "
+                        "filter aliases the record)")
+    if n_steps > MAX_ANALYSIS_STEPS:
+        raise UserError(f"{source}: {n_values} values at {dt_input_s:g} s last {duration:g} s, {n_steps} analysis "
+                        f"steps at {dt_flag} {dt_s:g} s; expected at most {MAX_ANALYSIS_STEPS} steps "
+                        f"({MAX_ANALYSIS_STEPS * dt_s:g} s at this step): check the record step (s)")
+    return n_steps
+
+
+def require_plausible_pga(source: str, pga_g: float, allow: bool) -> None:
+    """UserError if the peak ground acceleration ``pga_g`` (g) exceeds MAX_PGA_G, unless ``allow``."""
+    if pga_g > MAX_PGA_G and not allow:
+        raise UserError(f"{source}: PGA {pga_g:.4g} g is above {MAX_PGA_G:g} g (recorded ground motions stay "
+                        "below about 4 g); expected accelerations in g (check the units), or pass "
+                        "--allow-implausible")
+
+
+def require_plausible_pgv(flag: str, pgv_mm_s, allow: bool) -> None:
+    """UserError if the target PGV ``pgv_mm_s`` (mm/s) exceeds MAX_PGV_MM_S, unless ``allow`` or None."""
+    if pgv_mm_s is not None and pgv_mm_s > MAX_PGV_MM_S and not allow:
+        raise UserError(f"{flag} {pgv_mm_s:g} mm/s is above {MAX_PGV_MM_S:g} mm/s (recorded ground motions "
+                        "stay below about 3000 mm/s); expected a PGV in mm/s, or pass --allow-implausible")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -8,7 +8,10 @@ from __future__ import annotations
 import json
 import sys
 
-from . import UserError, require_positive
+import numpy as np
+
+from . import (UserError, require_analysis_steps, require_plausible_pga, require_plausible_pgv,
+               require_positive)
 
 MAIN_KEYS = ("d1D_mm", "dVxy_mm", "dTxy_mm", "d2D_mm", "etaV", "etaT", "eta0C", "bT", "bv", "bmu")
 EXTRA_KEYS = ("ratio_2D_1D", "bT_rise", "T1D_max_c", "T2D_max_c", "t_dmax1D_s", "t_dmax2D_s", "orbit_C")
@@ -23,16 +26,21 @@ def register(sub) -> None:
         "C1 is scaled to --pgv, C2 by the same factor.",
     )
     p.add_argument("--record", type=int, required=True, metavar="RSN", help="record sequence number")
-    p.add_argument("--pgv", type=float, required=True, metavar="MM_S", help="target PGV of C1, mm/s")
+    p.add_argument("--pgv", type=float, required=True, metavar="MM_S", help="target PGV of C1, mm/s (at most 5000)")
     p.add_argument("--catalogue", metavar="NC", help="catalogue netCDF (default: embedded FEMA P695 set)")
     p.add_argument("--phi", type=float, default=400.0, metavar="MM", help="slider diameter, mm (400)")
     p.add_argument("--Rs", type=float, default=4500.0, metavar="MM", help="plate radius, mm (4500)")
     p.add_argument("--mu0", type=float, default=0.075, metavar="X", help="reference friction coefficient (0.075)")
     p.add_argument("--model", choices=("simplified", "precise"), default="simplified",
                    help="friction/heat model (simplified); 'constant' has no velocity/temperature dependency")
-    p.add_argument("--dt", type=float, default=0.0025, metavar="S", help="analysis time step, s (0.0025)")
+    p.add_argument("--dt", type=float, default=0.0025, metavar="S",
+                   help="analysis time step, s (0.0025); refused if coarser than the record step or if it "
+                   "gives fewer than 10 steps")
     p.add_argument("--peak-window", type=float, default=0.5, metavar="TB",
                    help="section 3.6 peak window, fraction of Tb (0.5)")
+    p.add_argument("--allow-implausible", action="store_true",
+                   help="run even if --pgv is above 5000 mm/s or the scaled record has a PGA above 5 g "
+                   "(refused by default as a likely unit error)")
     p.add_argument("--json", action="store_true", help="one JSON object on stdout instead of a table")
     p.set_defaults(func=run)
 
@@ -41,7 +49,8 @@ def run(args) -> int:
     for name, value in (("--pgv", args.pgv), ("--phi", args.phi), ("--Rs", args.Rs), ("--dt", args.dt),
                         ("--peak-window", args.peak_window)):
         require_positive(name, value)
-    require_positive("--mu0", args.mu0, allow_zero=True)
+    require_positive("--mu0", args.mu0)
+    require_plausible_pgv("--pgv", args.pgv, args.allow_implausible)
     from ..decomposition.runs import decompose
     from ..ground_motions import load_record, scale_to_pgv
     from ..model import BearingModel
@@ -52,6 +61,9 @@ def run(args) -> int:
         raise UserError(f"--record {args.record}: {exc}") from None
     model = BearingModel(phi_mm=args.phi, Rs_mm=args.Rs, mu0=args.mu0, model=args.model)
     factor, c1, c2 = scale_to_pgv(rec, args.pgv)
+    require_analysis_steps("--dt", args.dt, len(c1), rec.dt_s, f"--record {rec.rsn}")
+    require_plausible_pga(f"--record {rec.rsn} scaled to --pgv {args.pgv:g} mm/s",
+                          max(float(np.max(np.abs(c))) for c in (c1, c2)), args.allow_implausible)
     print(f"dcfpb decompose: RSN {rec.rsn} scaled x{factor:.4g} (C1 PGV {args.pgv:g} mm/s), four runs ...",
           file=sys.stderr)
     res = decompose(c1, c2, rec.dt_s, model, args.dt, args.peak_window)

@@ -8,11 +8,11 @@ import json
 import os
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-from . import UserError, require_positive, require_temperature
+from . import (UserError, require_analysis_steps, require_output, require_plausible_pga, require_plausible_pgv,
+               require_positive, require_temperature)
 
 
 def register(sub) -> None:
@@ -20,17 +20,23 @@ def register(sub) -> None:
         "simulate",
         help="one SDOF response analysis (prints one JSON object)",
         description="Rigid mass on one DCFP bearing under ground acceleration (eqs 2-22, 3-11..3-16). "
-        "stdout: one JSON object with d_max_mm, a_max_g, T_max_C, n_steps, runtime_s; logs on stderr.",
+        "stdout: one JSON object with d_max_mm, a_max_g, T_max_C, n_steps, runtime_s; logs on stderr. "
+        "Bad input is refused before the run with one line on stderr and exit code 2.",
     )
     src = p.add_argument_group("ground motion (one of --accel-x or --record)")
     src.add_argument("--accel-x", metavar="FILE", help="x (C1) acceleration, one value per line, in g")
-    src.add_argument("--accel-y", metavar="FILE", help="y (C2) acceleration, one value per line, in g (2D run)")
+    src.add_argument("--accel-y", metavar="FILE",
+                     help="y (C2) acceleration, one value per line, in g (2D run; as many values as --accel-x)")
     src.add_argument("--dt-input", type=float, metavar="S", help="time step of the --accel files, s")
     src.add_argument("--record", type=int, metavar="RSN", help="embedded/ingested PEER record by RSN")
-    src.add_argument("--component", choices=("C1", "C2", "both"), default="C1",
-                     help="with --record: C1 (larger PGV), C2, or both (2D); default C1")
-    src.add_argument("--pgv", type=float, metavar="MM_S", help="with --record: scale so C1 reaches this PGV (mm/s)")
-    src.add_argument("--catalogue", metavar="NC", help="with --record: catalogue netCDF (default: embedded set)")
+    src.add_argument("--component", choices=("C1", "C2", "both"),
+                     help="with --record only: C1 (larger PGV), C2, or both (2D); default C1")
+    src.add_argument("--pgv", type=float, metavar="MM_S",
+                     help="with --record only: scale so C1 reaches this PGV (mm/s, at most 5000)")
+    src.add_argument("--catalogue", metavar="NC", help="with --record only: catalogue netCDF (default: embedded set)")
+    src.add_argument("--allow-implausible", action="store_true",
+                     help="run even if the ground motion has a PGA above 5 g or --pgv is above 5000 mm/s "
+                     "(refused by default as a likely unit error)")
     b = p.add_argument_group("bearing")
     b.add_argument("--phi", type=float, default=400.0, metavar="MM", help="slider diameter, mm (400)")
     r = b.add_mutually_exclusive_group()
@@ -49,30 +55,53 @@ def register(sub) -> None:
     b.add_argument("--pressure", type=float, default=60.0, metavar="MPA", help="contact pressure, MPa (60)")
     b.add_argument("--T0", type=float, default=20.0, metavar="C", help="initial plate temperature, degC (20)")
     b.add_argument("--grid-spacing", type=float, metavar="MM", help="precise model monitor spacing, mm")
-    p.add_argument("--dt", type=float, default=0.0025, metavar="S", help="analysis time step, s (0.0025)")
-    p.add_argument("--out", metavar="FILE.nc", help="also write the time histories to netCDF")
+    p.add_argument("--dt", type=float, default=0.0025, metavar="S",
+                   help="analysis time step, s (0.0025); refused if coarser than the record step or if it "
+                   "gives fewer than 10 steps")
+    p.add_argument("--out", metavar="FILE.nc",
+                   help="also write the time histories to netCDF (missing parent folders are created)")
     p.set_defaults(func=run)
 
 
 def _read_series(flag: str, path: str) -> np.ndarray:
+    """Acceleration values (g) of a file with one number per line (blank lines and '#' comments skipped)."""
     if not os.path.isfile(path):
         raise UserError(f"{flag} {path}: file not found")
+    values = []
     try:
-        values = np.loadtxt(path, dtype=np.float64, ndmin=1)
-    except ValueError as exc:
-        raise UserError(f"{flag} {path}: expected one number per line ({exc})") from None
-    if values.ndim != 1 or values.size < 2:
-        raise UserError(f"{flag} {path}: expected at least 2 values, one per line")
-    bad = np.flatnonzero(~np.isfinite(values))
-    if bad.size:
-        raise UserError(f"{flag} {path}: value on line {bad[0] + 1} is not finite ({values[bad[0]]})")
-    return values
+        with open(path, encoding="utf-8") as fh:
+            for line_no, line in enumerate(fh, 1):
+                text = line.split("#", 1)[0].strip()
+                if not text:
+                    continue
+                fields = text.replace(",", " ").split()
+                if len(fields) != 1:
+                    raise UserError(f"{flag} {path}: line {line_no} has {len(fields)} values; expected one "
+                                    "acceleration in g per line (a single column)")
+                try:
+                    value = float(fields[0])
+                except ValueError:
+                    raise UserError(f"{flag} {path}: line {line_no}: {fields[0]!r} is not a number; expected one "
+                                    "acceleration in g per line") from None
+                if not np.isfinite(value):
+                    raise UserError(f"{flag} {path}: value on line {line_no} is not finite ({value})")
+                values.append(value)
+    except UnicodeDecodeError:
+        raise UserError(f"{flag} {path}: not a text file; expected one acceleration in g per line") from None
+    if len(values) < 2:
+        raise UserError(f"{flag} {path}: found {len(values)} value(s); expected at least 2, one per line")
+    return np.asarray(values, dtype=np.float64)
 
 
 def _ground_motion(args):
+    """(ax, ay or None, dt_input_s, source) of the run; every option checked before anything is computed."""
     if args.record is not None:
         if args.accel_x or args.accel_y:
             raise UserError("--record cannot be combined with --accel-x/--accel-y")
+        if args.dt_input is not None:
+            raise UserError("--dt-input applies to --accel-x files only; a --record carries its own time step")
+        require_positive("--pgv", args.pgv)
+        require_plausible_pgv("--pgv", args.pgv, args.allow_implausible)
         from ..ground_motions import load_record, scale_to_pgv
 
         try:
@@ -80,14 +109,20 @@ def _ground_motion(args):
         except (ValueError, KeyError, FileNotFoundError) as exc:
             raise UserError(f"--record {args.record}: {exc}") from None
         c1, c2 = np.asarray(rec.acc_c1_g), np.asarray(rec.acc_c2_g)
+        source = f"--record {rec.rsn}"
         if args.pgv is not None:
-            require_positive("--pgv", args.pgv)
             _, c1, c2 = scale_to_pgv(rec, args.pgv)
-        if args.component == "C1":
-            return c1, None, rec.dt_s
-        if args.component == "C2":
-            return c2, None, rec.dt_s
-        return c1, c2, rec.dt_s
+        component = args.component or "C1"
+        if component == "C1":
+            return c1, None, rec.dt_s, source
+        if component == "C2":
+            return c2, None, rec.dt_s, source
+        return c1, c2, rec.dt_s, source
+    given = [flag for flag, value in (("--pgv", args.pgv), ("--component", args.component),
+                                      ("--catalogue", args.catalogue)) if value is not None]
+    if given:
+        raise UserError(f"{', '.join(given)} appl{'ies' if len(given) == 1 else 'y'} to --record only, "
+                        "not to --accel-x files")
     if not args.accel_x:
         raise UserError("give --accel-x FILE (with --dt-input) or --record RSN")
     if args.dt_input is None:
@@ -95,7 +130,10 @@ def _ground_motion(args):
     require_positive("--dt-input", args.dt_input)
     ax = _read_series("--accel-x", args.accel_x)
     ay = _read_series("--accel-y", args.accel_y) if args.accel_y else None
-    return ax, ay, args.dt_input
+    if ay is not None and ay.size != ax.size:
+        raise UserError(f"--accel-y {args.accel_y}: {ay.size} values, but --accel-x {args.accel_x} has {ax.size}; "
+                        "expected the same number of values (both components sampled at --dt-input)")
+    return ax, ay, args.dt_input, f"--accel-x {args.accel_x}"
 
 
 def build_model(args):
@@ -106,8 +144,8 @@ def build_model(args):
     require_positive("--Tb", args.Tb)
     require_positive("--pressure", args.pressure)
     require_positive("--grid-spacing", args.grid_spacing)
-    require_positive("--mu0", args.mu0, allow_zero=True)
-    require_positive("--mu-n", args.mu_n, allow_zero=True)
+    require_positive("--mu0", args.mu0)
+    require_positive("--mu-n", args.mu_n)
     require_temperature("--T0", args.T0)
     rs = radius_from_period(args.Tb) if args.Tb else (args.Rs or 4500.0)
     kw = dict(
@@ -117,13 +155,21 @@ def build_model(args):
         grid_spacing_mm=args.grid_spacing,
     )
     if args.mu_n is not None:
-        return BearingModel.with_mu_n(args.mu_n, **kw)
+        try:
+            return BearingModel.with_mu_n(args.mu_n, **kw)
+        except ValueError as exc:
+            raise UserError(f"--mu-n {args.mu_n:g}: {exc}") from None
     return BearingModel(mu0=0.075 if args.mu0 is None else args.mu0, **kw)
 
 
 def run(args) -> int:
     require_positive("--dt", args.dt)
-    ax, ay, dt_in = _ground_motion(args)
+    out_path = require_output("--out", args.out) if args.out else None
+    ax, ay, dt_in, source = _ground_motion(args)
+    require_analysis_steps("--dt", args.dt, ax.size, dt_in, source)
+    pga = max(float(np.max(np.abs(a))) for a in (ax, ay) if a is not None)
+    scaled = f" scaled to --pgv {args.pgv:g} mm/s" if args.pgv is not None else ""
+    require_plausible_pga(source + scaled, pga, args.allow_implausible)
     model = build_model(args)
     from ..simulate import simulate_sdof, warm_up
 
@@ -144,11 +190,15 @@ def run(args) -> int:
         "Tb_s": model.Tb_s,
         "phi_mm": model.phi_mm,
     }
-    if args.out:
-        path = Path(args.out)
-        tmp = path.with_name(path.name + ".part")
-        ds.to_netcdf(tmp)
-        os.replace(tmp, path)
-        out["out"] = str(path)
+    if out_path is not None:
+        out_path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = out_path.with_name(out_path.name + ".part")
+        try:
+            ds.to_netcdf(tmp)
+            os.replace(tmp, out_path)
+        except BaseException:
+            tmp.unlink(missing_ok=True)
+            raise
+        out["out"] = str(out_path)
     print(json.dumps(out))
     return 0

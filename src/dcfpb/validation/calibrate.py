@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 
 from ..calibration import mu0_from_mu_n, mu_at_points, mu_n_from_mu0
-from ..constants import T0_C
+from ..constants import ABSOLUTE_ZERO_C, T0_C
 from ..model import BearingModel
 
 CALIBRATION_MODELS = ("simplified", "precise")
@@ -31,6 +31,8 @@ def calibrate(phi_mm: float, mu_n: float | None = None, mu0: float | None = None
             raise ValueError(f"{name} must be a positive number, got {v}")
     if not math.isfinite(T0_c):
         raise ValueError(f"T0 must be a finite temperature in degC, got {T0_c}")
+    if T0_c <= ABSOLUTE_ZERO_C:
+        raise ValueError(f"T0 must be a temperature above absolute zero ({ABSOLUTE_ZERO_C} degC), got {T0_c}")
     base = BearingModel(phi_mm=phi_mm, Rs_mm=Rs_mm, model=model, T0_c=T0_c, mu0=mu0 if mu0 is not None else mu_n)
     if mu0 is None:
         base = base.replace(mu0=mu0_from_mu_n(mu_n, base))
