@@ -121,6 +121,11 @@ BAD_INPUTS = {
     "bad_rsn": (dict(RSN="12a"), r"metadata.csv:2: column 'RSN': expected a positive integer"),
     "bad_mechanism": (dict(mechanism="sideways"), r"column 'mechanism': unknown fault mechanism 'sideways'"),
     "missing_file": (dict(file_c2="NOPE.AT2"), r"column 'file_c2': AT2 file 'NOPE.AT2' not found"),
+    "negative_Rjb": (dict(Rjb_km="-5"), r"metadata.csv:2: column 'Rjb_km': expected a Joyner-Boore distance in km "
+                                        r"\(number >= 0\), got '-5'"),
+    "zero_Vs30": (dict(Vs30_m_s="0"), r"metadata.csv:2: column 'Vs30_m_s': expected Vs30 in m/s \(number > 0\), got '0'"),
+    "same_file": (dict(file_c2="SYNTH990001_A.AT2"), r"metadata.csv:2: column 'file_c2': same AT2 file as file_c1 "
+                                                     r"\('SYNTH990001_A.AT2'\): expected the other horizontal component"),
 }
 
 
@@ -153,6 +158,25 @@ def test_duplicate_rsn_and_missing_csv(peer_dir, tmp_path, capsys):
     assert main(["gm", "ingest", "--source", "peer", "--peer-dir", str(peer_dir), "--out", str(tmp_path / "x.nc")]) == 2
     assert "metadata CSV not found" in capsys.readouterr().err
     assert not (tmp_path / "x.nc").exists()
+
+
+@pytest.mark.parametrize("argv", [
+    ["gm", "ingest", "--out", "{folder}"],
+    ["gm", "ingest", "--out", "{blocker}/peer.nc"],
+    ["gm", "availability", "--catalogue", "{tmp}/x.nc", "--md", "{folder}", "--csv", "{tmp}/a.csv"],
+    ["gm", "availability", "--catalogue", "{tmp}/x.nc", "--md", "{tmp}/a.md", "--csv", "{blocker}/a.csv"],
+])
+def test_output_paths_checked_before_anything_is_read(tmp_path, capsys, argv):
+    folder, blocker = tmp_path / "folder", tmp_path / "blocker"
+    folder.mkdir()
+    blocker.write_text("")
+    argv = [a.format(folder=folder, blocker=blocker, tmp=tmp_path) for a in argv]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1
+    assert (f"{folder}: is a directory; expected the name of a file to write" in err[0]
+            or f"{blocker} is a file, not a directory" in err[0]), err
+    assert list(folder.iterdir()) == [] and sorted(p.name for p in tmp_path.iterdir()) == ["blocker", "folder"]
 
 
 def test_component_dt_mismatch_is_resampled_to_the_finer_step(peer_dir):

@@ -4,7 +4,7 @@ from __future__ import annotations
 import json
 import math
 
-from dcfpb.cli import UserError
+from dcfpb.cli import UserError, require_output
 
 
 def register(subparsers) -> None:
@@ -29,7 +29,7 @@ def register(subparsers) -> None:
     q.add_argument("--peer-dir", metavar="DIR", help="folder of AT2 files + metadata CSV (default data/raw/peer)")
     q.add_argument("--metadata", metavar="CSV", help="metadata CSV name or path (default metadata.csv in the folder)")
     q.add_argument("--config", metavar="YAML", help="pipeline config; its 'ingest:' part is used")
-    q.add_argument("--out", required=True, metavar="NC")
+    q.add_argument("--out", required=True, metavar="NC", help="catalogue netCDF to write (missing folders are created)")
     q.set_defaults(func=cmd_ingest)
 
     q = sub.add_parser("availability", help="availability report of the thesis records (markdown + CSV)")
@@ -131,6 +131,7 @@ def cmd_show(args) -> int:
 def cmd_ingest(args) -> int:
     from dcfpb.ground_motions.stage import run_ingest
 
+    require_output("--out", args.out)
     cfg = _config(args.config)
     ingest = dict(cfg.get("ingest", cfg))
     if args.peer_dir:
@@ -145,6 +146,8 @@ def cmd_ingest(args) -> int:
 def cmd_availability(args) -> int:
     from dcfpb.ground_motions.stage import run_availability
 
+    require_output("--md", args.md)
+    require_output("--csv", args.csv)
     cfg = _config(args.config)
     ingest = dict(cfg.get("ingest", cfg))
     if args.thesis_dir:

@@ -8,17 +8,17 @@ column      meaning
 =========== ======================================================================
 RSN         PEER record sequence number (positive integer, unique)
 file_c1     AT2 file name of one horizontal component (relative to the folder)
-file_c2     AT2 file name of the other horizontal component
+file_c2     AT2 file name of the other horizontal component (not file_c1)
 M           moment magnitude
 mechanism   fault mechanism: strike slip, normal, normal oblique, reverse,
             reverse oblique or thrust (case, '-' and '_' ignored)
-Rjb_km      Joyner-Boore distance, km
-Vs30_m_s    Vs30, m/s
+Rjb_km      Joyner-Boore distance, km (>= 0)
+Vs30_m_s    Vs30, m/s (> 0)
 Tp_s        velocity-pulse period, s; empty or '-' for a non-pulse record
 event       earthquake name, e.g. Kobe_ Japan
 station     station name
 year        (optional) year of the event
-Rrup_km     (optional) rupture distance, km
+Rrup_km     (optional) rupture distance, km (>= 0)
 =========== ======================================================================
 
 The ingest re-orders the components so that C1 has the larger PGV, whatever
@@ -86,7 +86,7 @@ def read_metadata_csv(csv_path: Path, mechanisms: set[str]) -> list[tuple[int, d
 
 
 def _row_values(csv_path: Path, line: int, row: dict, mechanisms: set[str]) -> dict:
-    def num(col: str, what: str, blank_ok: bool = False) -> float:
+    def num(col: str, what: str, blank_ok: bool = False, minimum: float | None = None, strict: bool = False) -> float:
         text = row.get(col, "")
         if blank_ok and text in ("", "-"):
             return float("nan")
@@ -96,6 +96,8 @@ def _row_values(csv_path: Path, line: int, row: dict, mechanisms: set[str]) -> d
             raise GroundMotionInputError(f"{csv_path}:{line}: column '{col}': expected {what}, got {text!r}") from None
         if not np.isfinite(val):
             raise GroundMotionInputError(f"{csv_path}:{line}: column '{col}': expected a finite {what}, got {text!r}")
+        if minimum is not None and (val <= minimum if strict else val < minimum):
+            raise GroundMotionInputError(f"{csv_path}:{line}: column '{col}': expected {what}, got {text!r}")
         return val
 
     rsn_text = row["RSN"]
@@ -108,16 +110,20 @@ def _row_values(csv_path: Path, line: int, row: dict, mechanisms: set[str]) -> d
     for col in ("file_c1", "file_c2", "event", "station"):
         if not row[col]:
             raise GroundMotionInputError(f"{csv_path}:{line}: column '{col}': expected a non-empty value")
+    if row["file_c1"] == row["file_c2"]:
+        raise GroundMotionInputError(f"{csv_path}:{line}: column 'file_c2': same AT2 file as file_c1 "
+                                     f"({row['file_c1']!r}): expected the other horizontal component")
     year = num("year", "a year (integer)", blank_ok=True) if "year" in row else float("nan")
     return {
         "RSN": int(rsn_text), "file_c1": row["file_c1"], "file_c2": row["file_c2"],
         "M": num("M", "a moment magnitude (number)"), "mechanism": row["mechanism"],
-        "Rjb_km": num("Rjb_km", "a Joyner-Boore distance in km (number >= 0)"),
-        "Vs30_m_s": num("Vs30_m_s", "Vs30 in m/s (number)"),
+        "Rjb_km": num("Rjb_km", "a Joyner-Boore distance in km (number >= 0)", minimum=0.0),
+        "Vs30_m_s": num("Vs30_m_s", "Vs30 in m/s (number > 0)", minimum=0.0, strict=True),
         "Tp_s": num("Tp_s", "a pulse period in s (number, or empty / '-' for no pulse)", blank_ok=True),
         "event": row["event"], "station": row["station"],
         "year": -1 if year != year else int(year),
-        "Rrup_km": num("Rrup_km", "a rupture distance in km (number)", blank_ok=True) if "Rrup_km" in row else float("nan"),
+        "Rrup_km": (num("Rrup_km", "a rupture distance in km (number >= 0)", blank_ok=True, minimum=0.0)
+                    if "Rrup_km" in row else float("nan")),
     }
 
 
