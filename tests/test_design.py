@@ -143,3 +143,14 @@ def test_cli_rejects_missing_and_foreign_files(capsys, tmp_path):
     rc, out, err = _run(capsys, "--class", "NF65", "--d-max", "400", "--Ts", "0.5", "--aspect", "2",
                         "--spectra", str(junk))
     assert rc == 2 and "junk.nc: cannot read as netCDF" in err
+
+
+def test_cli_file_that_is_not_netcdf_is_one_line(capsys, tmp_path):
+    junk = tmp_path / "junk.nc"
+    junk.write_text("not netcdf")
+    rc, out, err = _run(capsys, "--class", "NF65", "--d-max", "400", "--Ts", "0.5", "--aspect", "2",
+                        "--spectra", str(junk))
+    assert rc == 2 and out == ""
+    assert err.strip().splitlines() == [f"dcfpb design: error: {junk}: cannot read as netCDF (NetCDF: Unknown file "
+                                        "format); expected a spectra cube as written by the pipeline "
+                                        "(results/spectra/spectra.nc)"]

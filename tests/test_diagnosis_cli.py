@@ -60,3 +60,67 @@ def test_diagnose_holdout_order_needs_order_and_baseline_errors(lab_dir, tmp_pat
     good.write_text("mu0: 0.075\n")
     assert main(["diagnose", str(lab_dir), "--baseline", str(good), "--holdout", "sideways"]) == 2
     assert "unknown hold-out rule" in capsys.readouterr().err
+
+
+def _one_error_line(capsys) -> str:
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1, err
+    return err[0]
+
+
+def test_lab_out_that_is_a_file_is_refused_before_the_run(tmp_path, capsys):
+    blocker = tmp_path / "blocker"
+    blocker.write_text("keep")
+    assert main(["lab", "--table", "2-2", "--specimen", "phi300", "--tests", "T05", "--out", str(blocker)]) == 2
+    assert _one_error_line(capsys) == (f"dcfpb lab: error: --out {blocker}: exists and is not a directory; "
+                                       "expected an output directory")
+    assert blocker.read_text() == "keep" and [p.name for p in tmp_path.iterdir()] == ["blocker"]
+
+
+def test_lab_runs_outside_the_repository(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(["lab", "--table", "2-2", "--specimen", "phi300", "--tests", "T05", "--out", "lab"]) == 0
+    assert sorted(p.name for p in (tmp_path / "lab").iterdir()) == ["phi300_2-2_T05.nc", "truth.json"]
+
+
+@pytest.mark.parametrize("report, message", [
+    ("blocker/r.md", "--report {tmp}/blocker/r.md: {tmp}/blocker is a file, not a directory"),
+    ("folder", "--report {tmp}/folder: is a directory; expected the name of a file to write"),
+])
+def test_diagnose_report_path_checked_before_the_run(lab_dir, tmp_path, capsys, report, message):
+    (tmp_path / "blocker").write_text("")
+    (tmp_path / "folder").mkdir()
+    base = tmp_path / "base.yaml"
+    base.write_text("mu0: 0.075\n")
+    capsys.readouterr()
+    assert main(["diagnose", str(lab_dir), "--baseline", str(base), "--report", str(tmp_path / report)]) == 2
+    assert _one_error_line(capsys) == "dcfpb diagnose: error: " + message.format(tmp=tmp_path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["base.yaml", "blocker", "folder"]
+    assert list((tmp_path / "folder").iterdir()) == []
+
+
+def test_diagnose_file_that_is_not_netcdf_is_one_line(tmp_path, capsys):
+    junk = tmp_path / "junk.nc"
+    junk.write_text("not netcdf")
+    (tmp_path / "base.yaml").write_text("mu0: 0.075\n")
+    assert main(["diagnose", str(junk), "--baseline", str(tmp_path / "base.yaml"),
+                 "--report", str(tmp_path / "r.md")]) == 2
+    assert _one_error_line(capsys) == (f"dcfpb diagnose: error: {junk}: cannot be read as netCDF (NetCDF: Unknown "
+                                       "file format); expected a test file in the measured-test format")
+    assert not (tmp_path / "r.md").exists()
+
+
+@pytest.mark.parametrize("cell, message", [
+    ("abc", "variable 'Fx': line 7: 'abc' is not a number; expected measured horizontal force x in kN"),
+    ("nan", "variable 'Fx': line 7 is not finite (nan)"),
+])
+def test_diagnose_csv_errors_name_the_line_counted_from_1(tmp_path, capsys, cell, message):
+    rows = ["time,ux,uy,Fx,Fy,N", ""] + [f"{0.01 * k:.2f},{k},0,{2 * k},0,1000" for k in range(20)]
+    rows[6] = f"0.04,4,0,{cell},0,1000"   # 5th data row, on line 7 of the file (line 2 is blank)
+    (tmp_path / "t.csv").write_text("\n".join(rows) + "\n")
+    (tmp_path / "t.json").write_text(json.dumps({"test_id": "A"}))
+    (tmp_path / "base.yaml").write_text("mu0: 0.075\n")
+    assert main(["diagnose", str(tmp_path / "t.csv"), "--baseline", str(tmp_path / "base.yaml"),
+                 "--report", str(tmp_path / "r.md")]) == 2
+    assert _one_error_line(capsys) == f"dcfpb diagnose: error: {tmp_path / 't.csv'}: {message}"
+    assert not (tmp_path / "r.md").exists()

@@ -51,9 +51,11 @@ def load_class_spectra(path: str, model: str):
         raise UserError(f"{path}: spectra cube not found (build it with 'snakemake results/spectra/spectra.nc' "
                         "or pass --spectra)")
     try:
-        cube = xr.open_dataset(p)
+        cube = xr.open_dataset(p, engine="netcdf4")
     except (OSError, ValueError) as exc:
-        raise UserError(f"{path}: cannot read as netCDF ({exc})") from None
+        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc).splitlines()[0]
+        raise UserError(f"{path}: cannot read as netCDF ({reason}); expected a spectra cube as written by "
+                        f"the pipeline ({DEFAULT_SPECTRA})") from None
     need = {"d_mm", "a_g", "d_txy_mm", "a_txy_g", "Rs_mm", "cls", "class_name"}
     missing = sorted(need - set(cube.variables))
     if missing:

@@ -9,7 +9,7 @@ import json
 import logging
 import sys
 
-from . import UserError
+from . import UserError, require_output
 
 
 def register(sub) -> None:
@@ -27,7 +27,8 @@ def register(sub) -> None:
                    help="'loo' (leave one test out, default) or 'order' (calibrate on earlier tests of the sequence)")
     p.add_argument("--candidates", metavar="A,B", help="only these catalogue effects (default: every applicable one)")
     p.add_argument("--report", default="diagnosis_report.md", metavar="FILE.md",
-                   help="Markdown report path; figures are written next to it (default diagnosis_report.md)")
+                   help="Markdown report path; figures are written next to it, missing folders are created "
+                   "(default diagnosis_report.md)")
     p.add_argument("--no-figures", action="store_true", help="skip the report figures")
     p.add_argument("--no-pairs", action="store_true", help="skip the two-effect combination")
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")
@@ -44,6 +45,7 @@ def run(args) -> int:
 
     logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="dcfpb diagnose: %(message)s")
     log = logging.getLogger("dcfpb.diagnose")
+    require_output("--report", args.report)
     try:
         tests = load_tests(args.tests)
         baseline = load_baseline(args.baseline)

@@ -11,7 +11,7 @@ import logging
 import re
 import sys
 
-from . import UserError
+from . import UserError, require_output
 
 
 def register(sub) -> None:
@@ -36,7 +36,7 @@ def register(sub) -> None:
     p.add_argument("--seed", type=int, default=0, help="noise seed (0)")
     p.add_argument("--record-dt", type=float, default=0.004, metavar="S", help="recording step, s (0.004)")
     p.add_argument("--record-sensor-depth", action="store_true", help="write sensor_depth_mm into the files")
-    p.add_argument("--out", required=True, metavar="DIR", help="output directory")
+    p.add_argument("--out", required=True, metavar="DIR", help="output directory (created if missing)")
     p.set_defaults(func=run)
 
 
@@ -74,6 +74,7 @@ def run(args) -> int:
 
     logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="dcfpb lab: %(message)s")
     log = logging.getLogger("dcfpb.lab")
+    require_output("--out", args.out, kind="dir")
     if args.table in ("3-1", "3-2"):
         specimen = "SpecM" if args.table == "3-1" else "SpecL"
         phi = args.phi or 400.0

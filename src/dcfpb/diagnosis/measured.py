@@ -106,27 +106,49 @@ def _convert(path, name: str, values: np.ndarray, units: str | None) -> np.ndarr
     return values * table[units]
 
 
-def _series(path, name: str, values, units, n: int | None) -> np.ndarray:
-    arr = np.asarray(values, dtype=np.float64).ravel()
+def _where(i: int, lines) -> str:
+    """Position of sample ``i`` (0-based index): ``lines[i]`` (e.g. 'line 7' of a CSV file), else 'sample i'."""
+    return lines[i] if lines is not None else f"sample {i}"
+
+
+def _series(path, name: str, values, units, n: int | None, lines=None) -> np.ndarray:
+    raw = np.asarray(values).ravel()
+    try:
+        arr = raw.astype(np.float64)
+    except (TypeError, ValueError):
+        i = next(k for k, v in enumerate(raw) if not _is_number(v))
+        raise _fail(path, f"variable {name!r}: {_where(i, lines)}: {raw[i]!r} is not a number; expected "
+                          f"{REQUIRED_SERIES.get(name, OPTIONAL_SERIES.get(name, 'a number'))}") from None
     if n is not None and arr.size != n:
         raise _fail(path, f"variable {name!r} has {arr.size} values; expected {n} (one per time sample)")
     bad = np.flatnonzero(~np.isfinite(arr))
     if bad.size:
-        raise _fail(path, f"variable {name!r}: sample {bad[0]} is not finite ({arr[bad[0]]!r})")
+        first = "" if lines is not None else "; sample 0 is the first"
+        raise _fail(path, f"variable {name!r}: {_where(bad[0], lines)} is not finite ({float(arr[bad[0]])!r}{first})")
     return _convert(path, name, arr, units)
 
 
-def _check_time(path, t: np.ndarray) -> None:
+def _is_number(value) -> bool:
+    try:
+        float(value)
+    except (TypeError, ValueError):
+        return False
+    return True
+
+
+def _check_time(path, t: np.ndarray, lines=None) -> None:
     if t.size < MIN_SAMPLES:
         raise _fail(path, f"'time' has {t.size} samples; expected at least {MIN_SAMPLES}")
     d = np.diff(t)
     if np.any(d <= 0):
         i = int(np.flatnonzero(d <= 0)[0])
-        raise _fail(path, f"'time' must increase strictly (s); sample {i + 1} ({t[i + 1]}) <= sample {i} ({t[i]})")
+        raise _fail(path, f"'time' must increase strictly (s); {_where(i + 1, lines)} ({t[i + 1]}) <= "
+                          f"{_where(i, lines)} ({t[i]})")
     dt = float(np.median(d))
     if np.max(np.abs(d - dt)) > 0.01 * dt:
         i = int(np.argmax(np.abs(d - dt)))
-        raise _fail(path, f"'time' must be uniformly sampled; step {i} is {d[i]:.6g} s vs median {dt:.6g} s")
+        step = f"step {i}" if lines is None else f"the step from {lines[i]} to {lines[i + 1]}"
+        raise _fail(path, f"'time' must be uniformly sampled; {step} is {d[i]:.6g} s vs median {dt:.6g} s")
 
 
 def _attr(path, attrs: dict, name: str, kind, required: bool = False):
@@ -146,20 +168,21 @@ def _attr(path, attrs: dict, name: str, kind, required: bool = False):
     return out
 
 
-def _build(path, arrays: dict, units: dict, attrs: dict) -> MeasuredTest:
+def _build(path, arrays: dict, units: dict, attrs: dict, lines=None) -> MeasuredTest:
+    """One test from its arrays; ``lines`` (CSV only) names where each sample is in the file ('line 7')."""
     if "time" not in arrays:
         raise _fail(path, "variable 'time' missing (expected sample times in s)")
-    t = _series(path, "time", arrays["time"], units.get("time"), None)
-    _check_time(path, t)
+    t = _series(path, "time", arrays["time"], units.get("time"), None, lines)
+    _check_time(path, t, lines)
     n = t.size
     data = {}
     for name, what in REQUIRED_SERIES.items():
         if name not in arrays:
             raise _fail(path, f"variable {name!r} missing (expected {what}, one value per time sample)")
-        data[name] = _series(path, name, arrays[name], units.get(name), n)
+        data[name] = _series(path, name, arrays[name], units.get(name), n, lines)
     tsens = None
     if "T_sensor" in arrays and arrays["T_sensor"] is not None:
-        tsens = _series(path, "T_sensor", arrays["T_sensor"], units.get("T_sensor"), n)
+        tsens = _series(path, "T_sensor", arrays["T_sensor"], units.get("T_sensor"), n, lines)
     if np.any(data["N"] <= 0):
         raise _fail(path, "variable 'N' must be a positive vertical load in kN (compression positive)")
     depth = _attr(path, attrs, "sensor_depth_mm", float)
@@ -193,9 +216,11 @@ def _read_netcdf(path: Path) -> list[MeasuredTest]:
     import xarray as xr
 
     try:
-        ds = xr.open_dataset(path, decode_times=False)
+        ds = xr.open_dataset(path, decode_times=False, engine="netcdf4")
     except Exception as exc:  # netCDF4/HDF5 raise many types
-        raise _fail(path, f"cannot be read as netCDF ({type(exc).__name__}: {exc})") from None
+        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc).splitlines()[0]
+        raise _fail(path, f"cannot be read as netCDF ({reason}); expected a test file in the measured-test "
+                          "format") from None
     with ds:
         ds = ds.load()
     if "test" in ds.dims:
@@ -241,7 +266,12 @@ def _read_csv(path: Path) -> list[MeasuredTest]:
         raise _fail(path, f"cannot be read as CSV ({type(exc).__name__}: {exc})") from None
     units = dict(meta.get("units", {}))
     arrays = {c: df[c].to_numpy() for c in df.columns if c in _EXPECTED_UNIT}
-    return [_build(path, arrays, units, meta)]
+    # 1-based file line of each data row (pandas skips blank lines; the header is the first non-blank one)
+    text = path.read_text(encoding="utf-8", errors="replace").splitlines()
+    lines = [f"line {k}" for k, line in enumerate(text, 1) if line.strip()][1:]
+    if len(lines) != len(df):
+        lines = [f"data row {k} (after the header)" for k in range(1, len(df) + 1)]
+    return [_build(path, arrays, units, meta, lines)]
 
 
 def _files(paths) -> list[Path]:

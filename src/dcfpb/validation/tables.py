@@ -19,7 +19,8 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-DATA_DIR = Path("data/raw")
+DATA_DIR = Path(__file__).resolve().parents[3] / "data" / "raw"
+"""The project's data/raw folder, found from this file so the loaders work from any working directory."""
 SPECIMENS_CSV = "thesis_table_2-1.csv"
 DEPENDENCY_CSV = "thesis_table_2-2.csv"
 ASCE_CSV = "thesis_table_2-3.csv"
