@@ -26,11 +26,14 @@ import glob
 import json
 from pathlib import Path
 
+from jsonschema import ValidationError
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import min_version, validate
 
+from dcfpb.config_errors import config_error_line
 from dcfpb.pipeline import code_version as _dcfpb_code_version
 from dcfpb.pipeline import load_thesis_items, validate_package_section
+from dcfpb.provenance import export_config_source
 
 min_version("8.0")
 
@@ -38,10 +41,29 @@ min_version("8.0")
 configfile: "config/config.yaml"
 
 
-validate(config, "../schemas/config.schema.yaml")
+# A config that fails the schema stops the workflow with one line naming the key (jsonschema's
+# own message would append the whole schema and config).
+try:
+    validate(config, "../schemas/config.schema.yaml")
+except WorkflowError as _exc:
+    _line = config_error_line(config, Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml")
+    if _line is None:
+        raise
+    raise WorkflowError(f"ValidationError: {_line} (workflow/schemas/config.schema.yaml)") from None
 # Stage packages may ship the full schema of their section (the pipeline schema above keeps it
 # loose): validate it too, so the package that reads the keys owns their definition.
-validate_package_section(config, "ingest", "dcfpb.ground_motions", "config_schema.yaml")
+try:
+    validate_package_section(config, "ingest", "dcfpb.ground_motions", "config_schema.yaml")
+except ValidationError as _exc:
+    raise WorkflowError(f"ValidationError: {' '.join(_exc.message.split())}") from None
+
+# Every provenance record names the config files (in Snakemake's merge order: the configfile
+# directive, then --configfile, then --config values) so `dcfpb provenance --verify` can load
+# the config again and compare the sections a rule used.
+_cli_configfiles = [str(f) for f in workflow.config_settings.configfiles]
+_directive_configfiles = ([] if workflow.config_settings.replace_workflow_config
+                          else [str(f) for f in workflow.configfiles if str(f) not in _cli_configfiles])
+export_config_source(_directive_configfiles + _cli_configfiles, dict(workflow.config_settings.config))
 
 # One small conda env for every rule (lint requirement; `--use-conda` is optional, the default
 # run uses the installed package).

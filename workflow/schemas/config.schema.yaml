@@ -11,6 +11,7 @@ additionalProperties: false
 $defs:
   positive: {type: number, exclusiveMinimum: 0}
   nonneg: {type: number, minimum: 0}
+  temperature_c: {type: number, exclusiveMinimum: -273.15, description: temperature above absolute zero (degC)}
   class_name: {type: string, enum: [NF65, NF70, NF75, SD, LD]}
   record_labels:  # chapter2: thesis abbreviations (data/raw/thesis_table_2-4.csv) or RSN<n>
     type: array
@@ -46,7 +47,7 @@ properties:
       Rs_mm: {$ref: "#/$defs/positive", description: spherical radius of each plate (mm)}
       mu0: {$ref: "#/$defs/nonneg", description: "reference friction coefficient (60 MPa, 400 mm/s, 20 degC)"}
       pressure_mpa: {$ref: "#/$defs/positive", description: contact pressure (MPa)}
-      T0_c: {type: number, description: initial plate temperature (degC)}
+      T0_c: {$ref: "#/$defs/temperature_c", description: initial plate temperature (degC)}
       dt_s: {$ref: "#/$defs/positive", description: analysis time step (s)}
       model: {type: string, enum: [simplified, precise, constant]}
 
@@ -104,7 +105,7 @@ properties:
         description: '"table" (listed T0, reused for unlisted specimens) or an initial temperature in degC'
         oneOf:
           - {type: string, enum: [table]}
-          - {type: number}
+          - {$ref: "#/$defs/temperature_c"}
         default: table
       spec_m: {$ref: "#/$defs/validation_spec"}
       spec_l: {$ref: "#/$defs/validation_spec"}

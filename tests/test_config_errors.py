@@ -1,0 +1,78 @@
+"""A pipeline config that fails workflow/schemas/config.schema.yaml is reported in one line naming the key."""
+from __future__ import annotations
+
+import copy
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from dcfpb.config_errors import config_error_line
+
+REPO = Path(__file__).resolve().parents[1]
+SCHEMA = REPO / "workflow" / "schemas" / "config.schema.yaml"
+TOP_LEVEL = "model, ingest, validation, decomposition, spectra, design, diagnosis, chapter2, peer, report"
+
+
+@pytest.fixture(scope="module")
+def config() -> dict:
+    return yaml.safe_load((REPO / "config" / "config.yaml").read_text(encoding="utf-8"))
+
+
+def _with(config: dict, section: str, key: str | None, value) -> dict:
+    cfg = copy.deepcopy(config)
+    if key is None:
+        cfg[section] = value
+    else:
+        cfg[section][key] = value
+    return cfg
+
+
+def _update(base: dict, extra: dict) -> dict:
+    """``base`` updated key by key with ``extra`` (nested mappings merged, lists replaced), as Snakemake does."""
+    out = copy.deepcopy(base)
+    for key, value in extra.items():
+        out[key] = _update(out[key], value) if isinstance(value, dict) and isinstance(out.get(key), dict) else value
+    return out
+
+
+def test_shipped_configs_pass(config):
+    assert config_error_line(config, SCHEMA) is None
+    test = yaml.safe_load((REPO / "config" / "test.yaml").read_text(encoding="utf-8"))
+    assert config_error_line(_update(config, test), SCHEMA) is None
+
+
+@pytest.mark.parametrize("section, key, value, line", [
+    ("spectrum", None, {}, f"unknown top-level config key 'spectrum'; allowed top-level keys: {TOP_LEVEL}"),
+    ("model", "T0_c", -300, "config key model.T0_c: -300 is less than or equal to the minimum of -273.15"),
+    ("model", "T0_c", -273.15, "config key model.T0_c: -273.15 is less than or equal to the minimum of -273.15"),
+    ("validation", "T0_policy", -300,
+     "config key validation.T0_policy: -300 is less than or equal to the minimum of -273.15"),
+    ("design", "foo", 1, "config key design: unknown key 'foo'; allowed keys: table_Tb_s, model, example"),
+    ("model", "model", "exact", "config key model.model: 'exact' is not one of ['simplified', 'precise', 'constant']"),
+])
+def test_bad_config_is_one_line_naming_the_key(config, section, key, value, line):
+    assert config_error_line(_with(config, section, key, value), SCHEMA) == line
+
+
+def test_initial_temperatures_above_absolute_zero_pass(config):
+    assert config_error_line(_with(config, "model", "T0_c", -273.0), SCHEMA) is None
+    assert config_error_line(_with(config, "validation", "T0_policy", -40.0), SCHEMA) is None
+
+
+def test_workflow_stops_with_the_one_line(tmp_path):
+    for name in ("Snakefile", "workflow", "config", "data"):
+        src = REPO / name
+        (shutil.copytree if src.is_dir() else shutil.copy2)(src, tmp_path / name)
+    (tmp_path / "config" / "bad.yaml").write_text("spectrum: {}\n")
+    proc = subprocess.run([sys.executable, "-m", "snakemake", "--cores", "1", "--dry-run", "--configfile",
+                           "config/test.yaml", "config/bad.yaml"], cwd=tmp_path, capture_output=True, text=True,
+                          timeout=300)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0
+    assert (f"ValidationError: unknown top-level config key 'spectrum'; allowed top-level keys: {TOP_LEVEL} "
+            "(workflow/schemas/config.schema.yaml)") in out.splitlines()
+    assert len(out.splitlines()) < 10 and "additionalProperties" not in out
