@@ -1,11 +1,13 @@
 # Two commands do all set-up on a fresh machine:
 #   make run   -> install, then regenerate every figure/table (snakemake --cores 2)
-#   make test  -> install, then run the default test suite (what .ci/run calls)
+#   make check -> install, regenerate reports/ from scratch and compare it with the committed one,
+#                 then run the default test suite (what .ci/run calls)
+# make test alone runs the test suite; make check-reports alone the report comparison.
 PY ?= python3
 VENV ?= .venv
 BIN := $(VENV)/bin
 
-.PHONY: run test install clean-results
+.PHONY: run test check check-reports install clean-results
 
 $(BIN)/dcfpb: pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -20,6 +22,14 @@ run: install
 
 test: install
 	PATH=$(abspath $(BIN)):$$PATH $(BIN)/python -m pytest -q
+
+# Published = computed: every job reruns with this checkout's code, then every committed CSV and
+# Markdown table under reports/ must equal the regenerated one (provenance footers aside).
+check-reports: install
+	START=$$(date +%s) && PATH=$(abspath $(BIN)):$$PATH $(BIN)/snakemake --cores 2 --forceall \
+	  && $(BIN)/python -m dcfpb.report_check --since $$START
+
+check: check-reports test
 
 clean-results:
 	rm -rf results reports/figures reports/tables

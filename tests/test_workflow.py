@@ -16,15 +16,17 @@ import json
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import textwrap
+import time
 from pathlib import Path
 
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
-COPY = ("Snakefile", "workflow", "config", "data", "src")
+COPY = ("Snakefile", "workflow", "profiles", "config", "data", "src")
 TEST_CONFIG = "config/test.yaml"
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 
@@ -318,6 +320,74 @@ def test_probe_stage_spectra_change_plans_spectra_design_report_only(probed):
     index = (probed / "reports/index.md").read_text()
     assert "reports/probe/design.txt" in index
     assert "| Figure 1-1 | Base isolated buildings installed with SSBs | [`reports/figures/fig_1-1.png`]" in index
+
+
+# --------------------------------------------------------------------------- library edits, kills
+TABLE_4_10 = "reports/tables/table_4-10.csv"
+
+
+def _tables(wd: Path) -> dict[str, list[str]]:
+    """Every CSV/Markdown table under reports/, provenance footers aside."""
+    from dcfpb.report_check import comparable
+
+    return {str(p.relative_to(wd)): comparable(p.read_text(encoding="utf-8"))
+            for p in sorted(wd.glob("reports/**/*")) if p.suffix in (".csv", ".md")}
+
+
+def _clone_run(done: Path, tmp_path_factory, name: str) -> Path:
+    wd = tmp_path_factory.mktemp(name) / "dcfpb"
+    shutil.copytree(done, wd, symlinks=True)
+    for f in (wd / "config").glob("o_*.yaml"):
+        f.unlink()
+    return wd
+
+
+def test_library_edit_reruns_with_the_new_code_and_moves_the_table(done, tmp_path_factory):
+    wd = _clone_run(done, tmp_path_factory, "edit")
+    before = (wd / TABLE_4_10).read_text(encoding="utf-8")
+    kernels = wd / "src/dcfpb/kernels.py"
+    text = kernels.read_text(encoding="utf-8")
+    # a comment changes no number: nothing to rerun
+    kernels.write_text(text + "\n# a remark on the driver\n", encoding="utf-8")
+    out = smk(wd, "--dry-run")
+    assert "Nothing to be done" in out.stdout + out.stderr
+    # the earthquake driver evaluates mu at zero speed: the spectra (not the T05 calibration) move
+    old = "        speed_mu = v_override[i] if use_vo else speed\n"
+    assert text.count(old) == 1
+    kernels.write_text(text.replace(old, "        speed_mu = v_override[i] if use_vo else 0.0\n"), encoding="utf-8")
+    jobs = planned_jobs(wd)
+    assert "simulate_spectra" in jobs and "build_catalogue" not in jobs, jobs
+    smk(wd, TABLE_4_10)
+    after = (wd / TABLE_4_10).read_text(encoding="utf-8")
+    assert after != before, "table unchanged after a driver edit: the job ran stale machine code"
+
+
+def test_a_killed_spectra_job_resumes_to_identical_tables(done, tmp_path_factory):
+    wd = _clone_run(done, tmp_path_factory, "kill")
+    expected = _tables(done)
+    cmd = [*SNAKEMAKE, "--cores", "2", "--configfile", TEST_CONFIG, "--forcerun", "simulate_spectra"]
+    proc = subprocess.Popen(cmd, cwd=wd, env=snapshot_env(wd), stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
+    log = wd / "logs/spectra/simulate_spectra.log"
+    deadline = time.time() + 300
+    while time.time() < deadline and proc.poll() is None:
+        if log.is_file() and "mu0 (" in log.read_text(encoding="utf-8", errors="replace"):
+            break  # mu0 calibrated: the grid is being computed
+        time.sleep(0.2)
+    assert proc.poll() is None, "the run ended before it could be killed"
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait(timeout=60)
+    cube = wd / "results/spectra/spectra.nc"
+    if cube.exists():  # a file at the output path is complete, never half-written
+        import xarray as xr
+
+        with xr.open_dataset(cube) as ds:
+            assert "d_mm" in ds
+    smk(wd, "--unlock")
+    smk(wd)  # the workflow profile reruns the incomplete job
+    assert _tables(wd) == expected
+    out = smk(wd, "--dry-run")
+    assert "Nothing to be done" in out.stdout + out.stderr
 
 
 # --------------------------------------------------------------------------- guards
