@@ -64,7 +64,7 @@ def require_output(flag: str, path, kind: str = "file") -> Path:
         raise UserError(f"{flag} {path}: is a directory; expected the name of a file to write")
     if kind == "dir" and p.exists() and not p.is_dir():
         raise UserError(f"{flag} {path}: exists and is not a directory; expected an output directory")
-    folder = p.parent
+    folder = p if kind == "dir" and p.is_dir() else p.parent
     while not folder.exists() and folder != folder.parent:
         folder = folder.parent
     if not folder.is_dir():

@@ -116,7 +116,7 @@ def _series(path, name: str, values, units, n: int | None, lines=None) -> np.nda
     try:
         arr = raw.astype(np.float64)
     except (TypeError, ValueError):
-        i = next(k for k, v in enumerate(raw) if not _is_number(v))
+        i = next((k for k, v in enumerate(raw) if not _is_number(v)), 0)
         raise _fail(path, f"variable {name!r}: {_where(i, lines)}: {raw[i]!r} is not a number; expected "
                           f"{REQUIRED_SERIES.get(name, OPTIONAL_SERIES.get(name, 'a number'))}") from None
     if n is not None and arr.size != n:
