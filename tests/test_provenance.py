@@ -210,6 +210,310 @@ def test_cli_entry_point(project):
     assert run("nope.md").returncode == 2
 
 
+# --------------------------------------------------------------------------- the output itself
+def _stamped_nc(path, inputs=INPUTS, data=(1.0, 2.5, 3.0), cfg=CFG):
+    ds = _dataset()
+    ds["d"].values[:] = data
+    prov.write_netcdf(prov.stamp_dataset(ds, "r", cfg, inputs, action="x", output=path), path)
+    return path
+
+
+def test_hand_edited_csv_fails(project):
+    df = pd.DataFrame({"class": ["NF65", "SD"], "Tb_s": [3.0, 6.0]})
+    rec = prov.write_table(df, "reports/tables/t.csv", "write_t", CFG, INPUTS, title="T")
+    assert rec["output_sha256"] == prov.sha256_file("reports/tables/t.csv")
+    assert rec["markdown_sha256"] == prov.sha256_file("reports/tables/t.md")  # whole file, footer included
+    assert json.loads(Path("reports/tables/t.csv.provenance.json").read_text())["output_sha256"] == rec["output_sha256"]
+    csv = Path("reports/tables/t.csv")
+    csv.write_text(csv.read_text().replace("6.0", "7.0"))
+    assert prov.verify("reports/tables/t.csv") == ["output edited: reports/tables/t.csv"]
+    assert prov.verify("reports/tables/t.md") == ["output edited: reports/tables/t.csv"]
+    md = Path("reports/tables/t.md")
+    md.write_text(md.read_text().replace("<!-- dcfpb", "<!-- edited dcfpb"))
+    assert prov.verify("reports/tables/t.md") == ["output edited: reports/tables/t.csv",
+                                                  "output edited: reports/tables/t.md"]
+
+
+def test_hand_edited_figure_and_text_fail(project):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, _ = plt.subplots()
+    prov.save_figure(fig, "f.png", "plot", CFG, INPUTS)
+    plt.close(fig)
+    prov.write_text("# report\n", "r.md", "w", {}, INPUTS)
+    assert prov.verify("f.png") == [] and prov.verify("r.md") == []
+    with open("f.png", "ab") as fh:
+        fh.write(b"\0")
+    Path("r.md").write_text("# report, improved\n")
+    assert prov.verify("f.png") == ["output edited: f.png"]
+    assert prov.verify("r.md") == ["output edited: r.md"]
+
+
+def test_hand_edited_netcdf_data_variable_fails(project):
+    import netCDF4
+
+    _stamped_nc("s.nc")
+    assert len(prov.read_provenance("s.nc")["output_sha256"]) == 64
+    with netCDF4.Dataset("s.nc", "a") as nc:
+        nc["d"][1] = 2.6
+    assert prov.verify("s.nc") == ["output edited: s.nc"]
+    _stamped_nc("u.nc")
+    with netCDF4.Dataset("u.nc", "a") as nc:
+        nc["d"].setncattr("units", "m")  # a variable attribute is content too
+    assert prov.verify("u.nc") == ["output edited: u.nc"]
+
+
+def test_netcdf_provenance_attributes_are_not_content(project):
+    import netCDF4
+
+    _stamped_nc("s.nc")
+    digest = prov.netcdf_content_sha256("s.nc")
+    with netCDF4.Dataset("s.nc", "a") as nc:  # e.g. an NCO tool appending to history
+        nc.setncattr("history", nc.getncattr("history") + "\n2030-01-01T00:00:00Z: ncatted")
+        nc.setncattr("dcfpb_created", "2030-01-01T00:00:00Z")
+    assert prov.netcdf_content_sha256("s.nc") == digest
+    assert prov.verify("s.nc") == []
+    # same content in another layout (compressed copy): same digest
+    with xr.open_dataset("s.nc") as ds:
+        ds.load().to_netcdf("z.nc", encoding={"d": {"zlib": True, "complevel": 9}})
+    with netCDF4.Dataset("z.nc", "a") as nc:
+        nc["d"].delncattr("_FillValue") if "_FillValue" in nc["d"].ncattrs() else None
+    with netCDF4.Dataset("s.nc", "a") as nc:
+        nc["d"].delncattr("_FillValue") if "_FillValue" in nc["d"].ncattrs() else None
+    assert prov.netcdf_content_sha256("z.nc") == prov.netcdf_content_sha256("s.nc")
+    # a global attribute that is not provenance is content
+    with netCDF4.Dataset("s.nc", "a") as nc:
+        nc.setncattr("title", "retitled")
+    assert prov.netcdf_content_sha256("s.nc") != digest
+
+
+def test_write_netcdf_with_a_stage_writer(project):
+    calls = []
+
+    def writer(ds, tmp):
+        calls.append(tmp)
+        ds.to_netcdf(tmp, engine="netcdf4")
+
+    ds = prov.stamp_dataset(_dataset(), "r", CFG, INPUTS, action="x")
+    prov.write_netcdf(ds, "out/c.nc", writer=writer)
+    assert len(calls) == 1 and Path(calls[0]).parent == Path("out").resolve() and not Path(calls[0]).exists()
+    rec = prov.read_provenance("out/c.nc")
+    assert rec["output"] == "out/c.nc" and rec["output_sha256"] == prov.netcdf_content_sha256("out/c.nc")
+    assert prov.verify("out/c.nc") == []
+
+
+def test_record_without_output_hash_says_so(project):
+    prov.write_text("x\n", "r.md", "w", {}, INPUTS)
+    side = prov.sidecar_path("r.md")
+    rec = json.loads(side.read_text())
+    del rec["output_sha256"]
+    side.write_text(json.dumps(rec))
+    assert prov.verify("r.md") == ["record predates output hashing: r.md"]
+
+
+def test_empty_sidecar_fails(project, capsys):
+    prov.write_text("x\n", "r.md", "w", {}, INPUTS)
+    prov.sidecar_path("r.md").write_text("{}")
+    problems = prov.verify("r.md")
+    assert len(problems) == 1 and problems[0].startswith("incomplete record: r.md (lacks rule")
+    assert _cli("--verify", "r.md") == 1
+    assert "incomplete record: r.md" in capsys.readouterr().out
+    prov.sidecar_path("r.md").write_text(json.dumps({"rule": "w", "inputs": {}}))
+    assert prov.verify("r.md") == ["incomplete record: r.md (lacks created, config, config_sha256)"]
+    prov.sidecar_path("r.md").write_text("[]")  # not a record at all: bad input
+    assert _cli("--verify", "r.md") == 2
+    assert capsys.readouterr().err.count("\n") == 1
+
+
+# --------------------------------------------------------------------------- the upstream chain
+def test_upstream_change_two_levels_up_names_the_chain(project, capsys):
+    _stamped_nc("results/a.nc", inputs=["data/a.csv"])
+    _stamped_nc("results/b.nc", inputs=["results/a.nc"])
+    prov.write_table(pd.DataFrame({"x": [1]}), "reports/c.csv", "write_c", CFG, ["results/b.nc", "data/b.txt"])
+    res = prov.verify_report("reports/c.csv")
+    assert res.problems == [] and res.records == 3
+    # the raw input of a.nc changed: c.csv's inputs are untouched, the chain is not
+    Path("data/a.csv").write_text("x,y\n1,3\n")
+    assert prov.verify("reports/c.csv") == ["upstream changed: data/a.csv <- results/a.nc <- results/b.nc"]
+    assert _cli("--verify", "reports/c.csv") == 1
+    assert "upstream changed: data/a.csv <- results/a.nc <- results/b.nc" in capsys.readouterr().out
+    # a.nc regenerated from the new raw file: b.nc is now stale
+    _stamped_nc("results/a.nc", inputs=["data/a.csv"], data=(1.0, 2.5, 3.5))
+    assert prov.verify("reports/c.csv") == ["upstream changed: results/a.nc <- results/b.nc"]
+    # a.nc edited by hand
+    import netCDF4
+
+    with netCDF4.Dataset("results/a.nc", "a") as nc:
+        nc["d"][0] = 0.0
+    assert prov.verify("reports/c.csv") == ["upstream changed: results/a.nc <- results/b.nc",
+                                            "upstream output edited: results/a.nc <- results/b.nc"]
+
+
+def test_upstream_through_a_directory_input_and_cycles(project):
+    Path("lab").mkdir()
+    _stamped_nc("lab/t1.nc", inputs=["data/a.csv"])
+    prov.write_text("report\n", "report.md", "w", {}, ["lab"])
+    assert prov.verify("report.md") == []
+    Path("data/a.csv").write_text("x,y\n1,3\n")
+    assert prov.verify("report.md") == ["upstream changed: data/a.csv <- lab/t1.nc"]
+    # two records naming each other: each file is verified once, the chain is not followed round
+    prov.write_text("p\n", "p.md", "w", {}, ["data/b.txt"])
+    prov.write_text("q\n", "q.md", "w", {}, ["p.md"])
+    prov.write_text("p, second version\n", "p.md", "w", {}, ["q.md"])
+    assert prov.verify("p.md") == ["upstream changed: p.md <- q.md"]
+
+
+# --------------------------------------------------------------------------- config
+CONFIG_YAML = """\
+model: {phi_mm: 100.0, model: simplified}
+spectra:
+  mu_n: [0.045, 0.09]
+  Tb_s: [3, 6]
+report: {title: Study}
+"""
+
+
+@pytest.fixture()
+def configured(project, monkeypatch):
+    """The project with config/config.yaml, as the pipeline announces it to the writers."""
+    import yaml
+
+    (project / "config").mkdir()
+    (project / "config" / "config.yaml").write_text(CONFIG_YAML)
+    monkeypatch.setenv(prov.CONFIG_SOURCE_ENV, "")
+    prov.export_config_source([project / "config" / "config.yaml"])
+    cfg = yaml.safe_load(CONFIG_YAML)
+    return {s: cfg[s] for s in ("spectra", "model")}
+
+
+def _edit_config(old, new, name="config/config.yaml"):
+    f = Path(name)
+    assert old in f.read_text()
+    f.write_text(f.read_text().replace(old, new))
+
+
+def test_config_subset_changed_in_the_config_file_fails(configured):
+    rec = prov.write_table(pd.DataFrame({"x": [1]}), "t.csv", "r", configured, INPUTS)
+    assert rec["config_files"] == ["config/config.yaml"] and rec["config_sections"] == ["model", "spectra"]
+    assert prov.verify("t.csv") == []
+    _edit_config("title: Study", "title: Other")  # a section the rule did not use
+    assert prov.verify("t.csv") == []
+    _edit_config("mu_n: [0.045, 0.09]", "mu_n: [0.045, 0.12]")
+    assert prov.verify("t.csv") == ["config changed: spectra.mu_n (config/config.yaml)"]
+    _edit_config("model: {phi_mm: 100.0, model: simplified}\n", "")
+    assert prov.verify("t.csv") == ["config changed: model (no such section in config/config.yaml)",
+                                    "config changed: spectra.mu_n (config/config.yaml)"]
+    Path("config/config.yaml").unlink()
+    assert prov.verify("t.csv") == ["config missing: config/config.yaml"]
+
+
+def test_config_change_upstream_and_explicit_config(configured, capsys):
+    _stamped_nc("a.nc", cfg=configured)
+    prov.write_text("x\n", "r.md", "w", {"report": {"title": "Study"}}, ["a.nc"])
+    assert prov.verify("r.md") == []
+    Path("config/other.yaml").write_text(CONFIG_YAML.replace("Tb_s: [3, 6]", "Tb_s: [3, 5]"))
+    assert prov.verify("r.md", config_files=["config/other.yaml"]) == [
+        "upstream config changed: spectra.Tb_s (config/other.yaml) <- a.nc"]
+    assert _cli("--verify", "--config", "config/other.yaml", "r.md") == 1
+    assert "upstream config changed: spectra.Tb_s" in capsys.readouterr().out
+    assert _cli("--verify", "--config", "config/nope.yaml", "r.md") == 2
+    assert "--config config/nope.yaml" in capsys.readouterr().err
+
+
+def test_config_files_merge_in_order_with_schema_defaults(project, monkeypatch):
+    (project / "config").mkdir()
+    (project / "config" / "config.yaml").write_text(CONFIG_YAML)
+    (project / "config" / "test.yaml").write_text("spectra: {mu_n: [0.05]}\n")
+    (project / "workflow" / "schemas").mkdir(parents=True)
+    (project / prov.CONFIG_SCHEMA).write_text(
+        '$schema: "https://json-schema.org/draft/2020-12/schema"\n'
+        "type: object\nproperties:\n  design:\n    type: object\n    default: {}\n"
+        "    properties: {tb_s: {type: number, default: 4.0}}\n")
+    monkeypatch.setenv(prov.CONFIG_SOURCE_ENV, "")
+    prov.export_config_source(["config/config.yaml", "config/test.yaml"])
+    subset = {"spectra": {"mu_n": [0.05], "Tb_s": [3, 6]}, "design": {"tb_s": 4.0}}
+    rec = prov.provenance_record("r", subset, [])
+    assert rec["config_sections"] == ["design", "spectra"]
+    prov.write_text("x\n", "x.md", "r", subset, [])
+    assert prov.verify("x.md") == []
+    _edit_config("mu_n: [0.05]", "mu_n: [0.06]", "config/test.yaml")
+    assert prov.verify("x.md") == ["config changed: spectra.mu_n (config/config.yaml, config/test.yaml)"]
+
+
+def test_subset_that_is_no_config_slice_is_not_compared(configured):
+    baseline = {"model": "simplified", "mu0": 0.075}  # e.g. a diagnosis baseline
+    prov.write_text("x\n", "r.md", "w", baseline, [])
+    assert prov.read_provenance("r.md")["config_sections"] == []
+    res = prov.verify_report("r.md")
+    assert res.problems == [] and any("config not compared" in n for n in res.notes)
+
+
+# --------------------------------------------------------------------------- kernel hash
+def test_kernel_hash_in_every_new_record(project, capsys):
+    from dcfpb.numba_cache import kernel_hash
+
+    rec = prov.provenance_record("r", {}, [])
+    assert rec["kernel_hash"] == kernel_hash() and len(rec["kernel_hash"]) == 16
+    int(rec["kernel_hash"], 16)
+    _stamped_nc("s.nc")
+    assert prov.read_provenance("s.nc")["kernel_hash"] == kernel_hash()
+    assert _cli("s.nc") == 0
+    assert f"kernel hash:   {kernel_hash()}" in capsys.readouterr().out
+    prov.write_text("x\n", "r.md", "w", {}, [])
+    side = prov.sidecar_path("r.md")
+    side.write_text(json.dumps({**json.loads(side.read_text()), "kernel_hash": "0" * 16}))
+    res = prov.verify_report("r.md")
+    assert res.problems == [] and any(n.startswith("kernel code differs from the current tree") for n in res.notes)
+    assert _cli("--verify", "r.md") == 0
+    assert "note: kernel code differs from the current tree" in capsys.readouterr().out
+
+
+# --------------------------------------------------------------------------- atomic writers, more
+def test_atomic_figure_and_text_writes_leave_nothing_on_failure(project):
+    class Figure:
+        def savefig(self, path, **kwargs):
+            Path(path).write_bytes(b"\x89PNG half")
+            raise OSError("no space left")
+
+    Path("out").mkdir()
+    with pytest.raises(OSError):
+        prov.save_figure(Figure(), "out/f.png", "plot", {}, [])
+    with pytest.raises(RuntimeError):
+        with prov.atomic_target("out/r.md", "w") as fh:
+            fh.write("# half a report")
+            raise RuntimeError("killed")
+    assert _leftovers("out") == []
+
+
+def test_atomic_netcdf_writer_failure_leaves_nothing(project):
+    def writer(ds, tmp):
+        Path(tmp).write_bytes(b"CDF\x01half")
+        raise MemoryError
+
+    Path("out").mkdir()
+    with pytest.raises(MemoryError):
+        prov.write_netcdf(prov.stamp_dataset(_dataset(), "r", {}, [], action="x"), "out/s.nc", writer=writer)
+    assert _leftovers("out") == []
+
+
+def test_atomic_directory(project):
+    with prov.atomic_directory("results/lab") as tmp:
+        (tmp / "a.nc").write_text("a")
+        assert not Path("results/lab").exists()
+    assert _leftovers("results/lab") == ["a.nc"] and _leftovers("results") == ["lab"]
+    with pytest.raises(RuntimeError):
+        with prov.atomic_directory("results/lab") as tmp:
+            (tmp / "b.nc").write_text("half")
+            raise RuntimeError("killed")
+    assert _leftovers("results/lab") == ["a.nc"] and _leftovers("results") == ["lab"]
+    with prov.atomic_directory("results/lab") as tmp:  # replaces the old folder as a whole
+        (tmp / "c.nc").write_text("c")
+    assert _leftovers("results/lab") == ["c.nc"] and _leftovers("results") == ["lab"]
+
+
 # --------------------------------------------------------------------------- code_version
 def _fake_package(root: Path, files: dict[str, str]) -> Path:
     pkg = root / "dcfpb"
