@@ -2,7 +2,7 @@
 from dcfpb.ground_motions.catalogue import catalogue_rows, write_catalogue
 from dcfpb.ground_motions.stage import build_source, class_counts
 from dcfpb.pipeline import script_logging
-from dcfpb.provenance import stamp_dataset
+from dcfpb.provenance import stamp_dataset, write_netcdf
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg
@@ -13,5 +13,6 @@ with script_logging(snakemake) as log:
     log.info("%d records; per class: %s", ds.sizes.get("record", 0), counts)
     ds = stamp_dataset(ds, snakemake.rule, cfg, list(snakemake.input),
                        action=f"built the {source} ground-motion catalogue", output=snakemake.output[0])
-    write_catalogue(ds, snakemake.output[0])
+    # the catalogue's own writer (its encodings) inside the provenance writer (output hash)
+    write_netcdf(ds, snakemake.output[0], writer=write_catalogue)
     log.info("wrote %s", snakemake.output[0])

@@ -15,6 +15,7 @@ import xarray as xr
 from ..lab.generate import plant_config, run_protocols, write_lab
 from ..lab.protocols import table_protocols
 from ..lab.rig import EMULATED_NOTE, RigConfig
+from ..provenance import write_text
 from .baseline import baseline_from_dict
 from .bench import format_summary, run_bench
 from .effects import EFFECT_NAMES
@@ -54,10 +55,7 @@ def diagnose_lab(cfg, test_dir, report_md, json_path, rule: str, log=LOG) -> dic
     files = sorted(str(p) for p in Path(test_dir).glob("*.nc"))
     write_report(res, report_md, rule=rule, inputs=files)
     out = json_result(res, report_md)
-    tmp = Path(json_path).with_suffix(".json.tmp")
-    Path(json_path).parent.mkdir(parents=True, exist_ok=True)
-    tmp.write_text(json.dumps(finite_json(out), indent=1) + "\n", encoding="utf-8")
-    tmp.replace(json_path)
+    write_text(json.dumps(finite_json(out), indent=1) + "\n", json_path, rule, cfg, files)
     return out
 
 

@@ -10,13 +10,13 @@ from __future__ import annotations
 
 import json
 import math
-import os
 from pathlib import Path
 
 import numpy as np
 
 from ..diagnosis.effects import DEFAULT_ON, EFFECT_NAMES
 from ..diagnosis.measured import MeasuredTest, write_test
+from ..provenance import atomic_target
 from .protocols import LabProtocol
 from .rig import EMULATED_NOTE, RigConfig, run_rig
 
@@ -98,7 +98,6 @@ def write_lab(tests: list[MeasuredTest], out_dir, cfg: RigConfig, plant: dict, e
                 "rig": {k: (v if not isinstance(v, float) or math.isfinite(v) else None)
                         for k, v in cfg.__dict__.items()}}
     manifest.update(extra or {})
-    tmp = out / ".truth.json.tmp"
-    tmp.write_text(json.dumps(manifest, indent=2, sort_keys=True) + "\n", encoding="utf-8")
-    os.replace(tmp, out / "truth.json")
+    with atomic_target(out / "truth.json", "w") as fh:
+        fh.write(json.dumps(manifest, indent=2, sort_keys=True) + "\n")
     return manifest
