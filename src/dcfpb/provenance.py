@@ -901,7 +901,13 @@ class _Verifier:
         for f, fname, digest, hasher in files:
             if not f.exists():
                 problems.append(_Problem("output missing", fname, own=True))
-            elif hasher(f) != digest:
+                continue
+            try:
+                edited = hasher(f) != digest
+            except (OSError, RuntimeError, ValueError) as exc:  # e.g. a truncated netCDF file
+                problems.append(_Problem("output unreadable", f"{fname} ({str(exc).splitlines()[0]})", own=True))
+                continue
+            if edited:
                 problems.append(_Problem("output edited", fname, own=True))
         return problems
 
