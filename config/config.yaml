@@ -19,7 +19,7 @@ model:
 # Ground-motion ingestion and classification (issue 3, dcfpb.ground_motions; defaults in
 # dcfpb.ground_motions.config.DEFAULT_CONFIG, which this section deep-updates).
 ingest:
-  sources: [fema_p695]                                   # + "peer" to read data/raw/peer/*.AT2
+  sources: [fema_p695]                                   # + "peer" to read the PEER downloads in data/raw/peer/
   fema_sets: [farfield, nearfield_pulse, nearfield_no_pulse]
   peer_dir: data/raw/peer
   thesis_tables_dir: data/raw

@@ -1,4 +1,4 @@
-"""``dcfpb gm``: list, show, ingest and report ground-motion records (issue 3)."""
+"""``dcfpb gm``: list, show, ingest and report ground-motion records; list the thesis records to download."""
 from __future__ import annotations
 
 import json
@@ -8,7 +8,7 @@ from dcfpb.cli import UserError, require_output
 
 
 def register(subparsers) -> None:
-    p = subparsers.add_parser("gm", help="ground-motion records: list, show, ingest, availability")
+    p = subparsers.add_parser("gm", help="ground-motion records: list, show, ingest, availability, wanted")
     sub = p.add_subparsers(dest="gm_command", required=True)
 
     q = sub.add_parser("list", help="list records with their class")
@@ -26,8 +26,13 @@ def register(subparsers) -> None:
 
     q = sub.add_parser("ingest", help="build a catalogue netCDF from one source")
     q.add_argument("--source", choices=["fema_p695", "peer"], default="fema_p695")
-    q.add_argument("--peer-dir", metavar="DIR", help="folder of AT2 files + metadata CSV (default data/raw/peer)")
-    q.add_argument("--metadata", metavar="CSV", help="metadata CSV name or path (default metadata.csv in the folder)")
+    q.add_argument("--peer-dir", metavar="DIR", help="folder of PEER downloads as delivered (_SearchResults.csv + "
+                   "AT2 files, or the .zip; several side by side) or of AT2 files + metadata CSV; or one PEER .zip "
+                   "(default data/raw/peer)")
+    q.add_argument("--metadata", metavar="CSV", help="metadata CSV name or path, used instead of the downloads' "
+                   "_SearchResults.csv when present (default metadata.csv in the folder)")
+    q.add_argument("--apply-scale-factor", action="store_true",
+                   help="multiply each PEER record by its download's Scale Factor (default: as recorded)")
     q.add_argument("--config", metavar="YAML", help="pipeline config; its 'ingest:' part is used")
     q.add_argument("--out", required=True, metavar="NC", help="catalogue netCDF to write (missing folders are created)")
     q.set_defaults(func=cmd_ingest)
@@ -39,6 +44,20 @@ def register(subparsers) -> None:
     q.add_argument("--md", required=True, metavar="OUT_MD")
     q.add_argument("--csv", required=True, metavar="OUT_CSV")
     q.set_defaults(func=cmd_availability)
+
+    from dcfpb.ground_motions.wanted import TABLE_CHOICES
+
+    q = sub.add_parser("wanted", help="thesis records missing from the catalogues, as the RSN list PEER's "
+                       "NGA-West2 search form takes")
+    q.add_argument("--table", choices=TABLE_CHOICES, default="all", help="only the records of this thesis table")
+    q.add_argument("--class", dest="cls", metavar="CLASS", help="only the records of this class's thesis table "
+                   "(NF65, NF70, NF75, SD, LD: Tables 4-2..4-6)")
+    q.add_argument("--catalogue", action="append", metavar="NC",
+                   help="a catalogue you already have besides the embedded FEMA P695 set, e.g. "
+                   "results/ingest/catalogue_peer.nc (repeatable)")
+    q.add_argument("--config", metavar="YAML", help="pipeline config; its 'ingest:' part is used")
+    q.add_argument("--json", action="store_true", help="JSON object instead of text")
+    q.set_defaults(func=cmd_wanted)
 
 
 def _config(path: str | None) -> dict:
@@ -138,8 +157,40 @@ def cmd_ingest(args) -> int:
         ingest["peer_dir"] = args.peer_dir
     if args.metadata:
         ingest["peer_metadata"] = args.metadata
+    if args.apply_scale_factor:
+        ingest["peer_apply_scale_factor"] = True
     counts = _guard(run_ingest, ingest, args.out, args.source)
     print(f"wrote {args.out}: " + ", ".join(f"{k} {v}" for k, v in counts.items()))
+    return 0
+
+
+def cmd_wanted(args) -> int:
+    from dcfpb.ground_motions.classify import main_classes
+    from dcfpb.ground_motions.config import merge_config
+    from dcfpb.ground_motions.wanted import fills_text, search_form_text, wanted_records
+
+    cfg = merge_config(_config(args.config).get("ingest", {}))
+    if args.cls and args.cls not in main_classes(cfg):
+        raise UserError(f"--class {args.cls!r}: expected one of {', '.join(main_classes(cfg))}")
+    wanted = _guard(wanted_records, _rows([None, *(args.catalogue or [])], cfg), cfg, args.table, args.cls)
+    form = search_form_text(wanted)
+    if args.json:
+        print(json.dumps({"rsn_list": form, "records": wanted}, indent=1))
+        return 0
+    scope = ("all thesis tables" if args.table == "all" else f"Table {args.table}") + \
+        (f", class {args.cls}" if args.cls else "")
+    if not wanted:
+        print(f"No thesis record of {scope} is missing from the catalogues.")
+        return 0
+    print(f"{len(wanted)} thesis records of {scope} are missing from the catalogues.")
+    print("Paste into the 'RSN' field of the PEER NGA-West2 search form, download (unscaled), and put the")
+    print("download (folder or .zip) into data/raw/peer/ with 'peer' in ingest.sources:")
+    print()
+    print(form)
+    print()
+    print(f"{'RSN':>6}  {'fills':32s}  earthquake / station")
+    for w in wanted:
+        print(f"{w['rsn']:>6}  {fills_text(w):32s}  {w['earthquake']} / {w['station']}")
     return 0
 
 

@@ -21,6 +21,7 @@ DEFAULT_CONFIG: dict[str, Any] = {
     "fema_sets": ["farfield", "nearfield_pulse", "nearfield_no_pulse"],
     "peer_dir": "data/raw/peer",
     "peer_metadata": "metadata.csv",
+    "peer_apply_scale_factor": False,
     "thesis_tables_dir": "data/raw",
     "filters": {"M_min": 6.5, "pgv_c1_min_mm_s": 200.0},
     "distance_classes": {

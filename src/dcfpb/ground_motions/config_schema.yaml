@@ -29,8 +29,9 @@ ingest:
       type: array
       items: {enum: [farfield, nearfield_pulse, nearfield_no_pulse]}
       uniqueItems: true
-    peer_dir: {type: string, description: "folder of user-supplied AT2 files"}
-    peer_metadata: {type: string, description: "metadata CSV, relative to peer_dir unless absolute"}
+    peer_dir: {type: string, description: "folder of PEER downloads (_SearchResults.csv + AT2, or the .zip), or of AT2 files + metadata CSV"}
+    peer_metadata: {type: string, description: "metadata CSV, relative to peer_dir unless absolute; used when present"}
+    peer_apply_scale_factor: {type: boolean, description: "multiply each PEER record by its download's Scale Factor (default: records as recorded)"}
     thesis_tables_dir: {type: string, description: "folder of thesis_table_*.csv"}
     filters:
       type: object

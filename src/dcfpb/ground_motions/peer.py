@@ -1,7 +1,10 @@
-"""User-supplied PEER NGA-West2 records: a folder of ``.AT2`` files plus a metadata CSV.
+"""User-supplied PEER NGA-West2 records: PEER downloads as delivered, or AT2 files plus a metadata CSV.
 
-Folder ``data/raw/peer/`` (config ``ingest.peer_dir``) holds the AT2 files and
-``metadata.csv`` (``ingest.peer_metadata``), one row per two-component record:
+Folder ``data/raw/peer/`` (config ``ingest.peer_dir``; a single PEER ``.zip`` works too) holds
+either PEER NGA-West2 downloads as the on-line tool delivers them (``_SearchResults.csv`` plus the
+AT2 files, unpacked or as the ``.zip``; several downloads may sit side by side, see
+``dcfpb.ground_motions.peer_download``), or the AT2 files and a hand-written
+``metadata.csv`` (``ingest.peer_metadata``; used when present), one row per two-component record:
 
 =========== ======================================================================
 column      meaning
@@ -21,8 +24,10 @@ year        (optional) year of the event
 Rrup_km     (optional) rupture distance, km (>= 0)
 =========== ======================================================================
 
-The ingest re-orders the components so that C1 has the larger PGV, whatever
-file_c1/file_c2 say.  If the two files differ in DT, the coarser one is
+Records are used as recorded.  A download's ``Scale Factor`` is reported in the record's
+metadata (``peer_scale_factor``) and applied only with ``apply_scale_factor`` (config
+``ingest.peer_apply_scale_factor``).  The ingest re-orders the components so that C1 has the larger
+PGV, whatever file_c1/file_c2 say.  If the two files differ in DT, the coarser one is
 linearly interpolated onto the finer step (noted in the record's ``note``).
 Every defect raises GroundMotionInputError naming the CSV line and column or
 the AT2 file and line.
@@ -34,10 +39,11 @@ from pathlib import Path
 
 import numpy as np
 
-from dcfpb.ground_motions.at2 import read_at2
+from dcfpb.ground_motions.at2 import parse_at2
 from dcfpb.ground_motions.errors import GroundMotionInputError
 from dcfpb.ground_motions.intensity import resample
 from dcfpb.ground_motions.pairs import RawPair
+from dcfpb.ground_motions.peer_download import LABELS, Download, download_rows, find_downloads
 
 REQUIRED_COLUMNS = ("RSN", "file_c1", "file_c2", "M", "mechanism", "Rjb_km", "Vs30_m_s", "Tp_s", "event", "station")
 OPTIONAL_COLUMNS = ("year", "Rrup_km")
@@ -48,14 +54,49 @@ def normalise_mechanism(text: str) -> str:
     return " ".join(str(text).lower().replace("-", " ").replace("_", " ").split())
 
 
-def load_peer_pairs(peer_dir: str | Path, metadata_csv: str | Path, mechanisms: dict[str, str]) -> list[RawPair]:
-    """Read every record listed in ``metadata_csv`` (path relative to peer_dir unless absolute)."""
+def load_peer_pairs(peer_dir: str | Path, metadata_csv: str | Path, mechanisms: dict[str, str],
+                    apply_scale_factor: bool = False) -> list[RawPair]:
+    """Every record at ``peer_dir``: from ``metadata_csv`` (relative to peer_dir unless absolute) if it
+    exists, else from the PEER downloads (``_SearchResults.csv`` + AT2, folders or zips) found there."""
     peer_dir = Path(peer_dir)
     csv_path = Path(metadata_csv)
     if not csv_path.is_absolute():
         csv_path = peer_dir / csv_path
-    rows = read_metadata_csv(csv_path, {normalise_mechanism(k) for k in mechanisms})
-    return [_load_pair(peer_dir, csv_path, line, row) for line, row in rows]
+    known = {normalise_mechanism(k) for k in mechanisms}
+    if csv_path.is_file() or not peer_dir.exists():
+        rows = read_metadata_csv(csv_path, known)
+        folder = Download(label=str(csv_path), text="", folder=peer_dir)
+        return [_load_pair(folder.read, folder.where, str(csv_path), line, row, csv_path.name) for line, row in rows]
+    downloads = find_downloads(peer_dir)
+    if not downloads:
+        raise GroundMotionInputError(f"{peer_dir}: no PEER download (_SearchResults.csv with its AT2 files, or "
+                                     f"the .zip) and metadata CSV not found ({csv_path.name}): expected one of "
+                                     f"them (see data/raw/peer/README.md)")
+    pairs = []
+    for d, line, row in download_rows(downloads):
+        values = _row_values(d.label, line, row, known, labels=LABELS)
+        values["scale_factor"] = _scale_factor(d.label, line, row.get("scale_factor", ""))
+        pair = _load_pair(d.read, d.where, d.label, line, values, d.name, labels=LABELS)
+        pair.meta["peer_scale_factor"] = values["scale_factor"]
+        if apply_scale_factor and values["scale_factor"] == values["scale_factor"]:
+            pair.acc_a_g = pair.acc_a_g * values["scale_factor"]
+            pair.acc_b_g = pair.acc_b_g * values["scale_factor"]
+            pair.meta["note"] = "; ".join(x for x in (pair.meta["note"], f"scaled by PEER's factor "
+                                                      f"{values['scale_factor']:g}") if x)
+        pairs.append(pair)
+    return pairs
+
+
+def _scale_factor(label: str, line: int, text: str) -> float:
+    if text in ("", "-"):
+        return float("nan")
+    try:
+        val = float(text)
+    except ValueError:
+        val = float("nan")
+    if not (val > 0 and np.isfinite(val)):
+        raise GroundMotionInputError(f"{label}:{line}: column 'Scale Factor': expected a positive number, got {text!r}")
+    return val
 
 
 def read_metadata_csv(csv_path: Path, mechanisms: set[str]) -> list[tuple[int, dict]]:
@@ -85,7 +126,14 @@ def read_metadata_csv(csv_path: Path, mechanisms: set[str]) -> list[tuple[int, d
     return rows
 
 
-def _row_values(csv_path: Path, line: int, row: dict, mechanisms: set[str]) -> dict:
+def _row_values(csv_path: Path | str, line: int, row: dict, mechanisms: set[str],
+                labels: dict[str, str] | None = None) -> dict:
+    """Validated values of one record row; ``labels`` names the columns as the user's file does."""
+    labels = labels or {}
+
+    def name(col: str) -> str:
+        return labels.get(col, col)
+
     def num(col: str, what: str, blank_ok: bool = False, minimum: float | None = None, strict: bool = False) -> float:
         text = row.get(col, "")
         if blank_ok and text in ("", "-"):
@@ -93,26 +141,28 @@ def _row_values(csv_path: Path, line: int, row: dict, mechanisms: set[str]) -> d
         try:
             val = float(text)
         except ValueError:
-            raise GroundMotionInputError(f"{csv_path}:{line}: column '{col}': expected {what}, got {text!r}") from None
+            raise GroundMotionInputError(f"{csv_path}:{line}: column '{name(col)}': expected {what}, got {text!r}") from None
         if not np.isfinite(val):
-            raise GroundMotionInputError(f"{csv_path}:{line}: column '{col}': expected a finite {what}, got {text!r}")
+            raise GroundMotionInputError(f"{csv_path}:{line}: column '{name(col)}': expected a finite {what}, "
+                                         f"got {text!r}")
         if minimum is not None and (val <= minimum if strict else val < minimum):
-            raise GroundMotionInputError(f"{csv_path}:{line}: column '{col}': expected {what}, got {text!r}")
+            raise GroundMotionInputError(f"{csv_path}:{line}: column '{name(col)}': expected {what}, got {text!r}")
         return val
 
     rsn_text = row["RSN"]
     if not rsn_text.isdigit() or int(rsn_text) <= 0:
-        raise GroundMotionInputError(f"{csv_path}:{line}: column 'RSN': expected a positive integer, got {rsn_text!r}")
+        raise GroundMotionInputError(f"{csv_path}:{line}: column '{name('RSN')}': expected a positive integer, "
+                                     f"got {rsn_text!r}")
     mech = normalise_mechanism(row["mechanism"])
     if mech not in mechanisms:
-        raise GroundMotionInputError(f"{csv_path}:{line}: column 'mechanism': unknown fault mechanism "
+        raise GroundMotionInputError(f"{csv_path}:{line}: column '{name('mechanism')}': unknown fault mechanism "
                                      f"{row['mechanism']!r}: expected one of {sorted(mechanisms)}")
     for col in ("file_c1", "file_c2", "event", "station"):
         if not row[col]:
-            raise GroundMotionInputError(f"{csv_path}:{line}: column '{col}': expected a non-empty value")
+            raise GroundMotionInputError(f"{csv_path}:{line}: column '{name(col)}': expected a non-empty value")
     if row["file_c1"] == row["file_c2"]:
-        raise GroundMotionInputError(f"{csv_path}:{line}: column 'file_c2': same AT2 file as file_c1 "
-                                     f"({row['file_c1']!r}): expected the other horizontal component")
+        raise GroundMotionInputError(f"{csv_path}:{line}: column '{name('file_c2')}': same AT2 file as "
+                                     f"{name('file_c1')} ({row['file_c1']!r}): expected the other horizontal component")
     year = num("year", "a year (integer)", blank_ok=True) if "year" in row else float("nan")
     return {
         "RSN": int(rsn_text), "file_c1": row["file_c1"], "file_c2": row["file_c2"],
@@ -127,13 +177,17 @@ def _row_values(csv_path: Path, line: int, row: dict, mechanisms: set[str]) -> d
     }
 
 
-def _load_pair(peer_dir: Path, csv_path: Path, line: int, row: dict) -> RawPair:
+def _load_pair(read, where: str, label: str, line: int, row: dict, source_set: str,
+               labels: dict[str, str] | None = None) -> RawPair:
+    """The two horizontal components of one row; ``read(name)`` returns an AT2 file's text."""
     comps = []
     for col in ("file_c1", "file_c2"):
-        path = peer_dir / row[col]
-        if not path.is_file():
-            raise GroundMotionInputError(f"{csv_path}:{line}: column '{col}': AT2 file {row[col]!r} not found in {peer_dir}")
-        comps.append(read_at2(path))
+        try:
+            text = read(row[col])
+        except FileNotFoundError:
+            raise GroundMotionInputError(f"{label}:{line}: column '{(labels or {}).get(col, col)}': AT2 file "
+                                         f"{row[col]!r} not found in {where}") from None
+        comps.append(parse_at2(text, f"{where}/{row[col]}"))
     a, b = comps
     note = ""
     dt = min(a.dt_s, b.dt_s)
@@ -142,6 +196,6 @@ def _load_pair(peer_dir: Path, csv_path: Path, line: int, row: dict) -> RawPair:
     acc_a = resample(a.acc_g, a.dt_s, dt)
     acc_b = resample(b.acc_g, b.dt_s, dt)
     meta = {k: row[k] for k in ("event", "station", "M", "mechanism", "Rjb_km", "Rrup_km", "Vs30_m_s", "Tp_s", "year")}
-    meta.update(source="peer", source_set=csv_path.name, note=note,
+    meta.update(source="peer", source_set=source_set, note=note,
                 pulse=0 if row["Tp_s"] != row["Tp_s"] else 1)
     return RawPair(rsn=row["RSN"], acc_a_g=acc_a, acc_b_g=acc_b, dt_s=dt, name_a=row["file_c1"], name_b=row["file_c2"], meta=meta)

@@ -1,0 +1,52 @@
+"""Which thesis records to download from PEER: the RSNs of the thesis tables missing from the catalogues.
+
+Built on the availability rows (``dcfpb.ground_motions.availability``): a thesis record whose RSN
+is known and is a PEER record, but that no catalogue holds, is wanted.  Each RSN is listed once,
+with every thesis table (and its class, Tables 4-2..4-6) it would fill, and the whole list is
+given as the comma-separated text the NGA-West2 search form's "RSN" field takes.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+from dcfpb.ground_motions.availability import THESIS_TABLES, availability_rows
+
+TABLE_CHOICES = ("all", *THESIS_TABLES)
+
+
+def thesis_tables_dir(configured: str | Path) -> Path:
+    """The thesis tables folder: as configured, else the project's data/raw beside the package."""
+    d = Path(configured)
+    if d.is_dir() or d.is_absolute():
+        return d
+    return Path(__file__).resolve().parents[3] / d
+
+
+def wanted_records(records: list[dict], cfg: dict, tables: str = "all", cls: str | None = None) -> list[dict]:
+    """Missing thesis records, one dict per RSN: rsn, earthquake, station, tables, classes (thesis order)."""
+    rows = availability_rows(records, thesis_tables_dir(cfg["thesis_tables_dir"]), cfg)
+    chosen = THESIS_TABLES if tables == "all" else (tables,)
+    by_rsn: dict[int, dict] = {}
+    for r in rows:
+        if r["kind"] != "thesis_record" or r["status"] != "missing" or r["table"] not in chosen:
+            continue
+        if cls is not None and r["class"] != cls:
+            continue
+        w = by_rsn.setdefault(int(r["rsn"]), {"rsn": int(r["rsn"]), "earthquake": r["earthquake"],
+                                              "station": r["station"], "tables": [], "classes": []})
+        if r["table"] not in w["tables"]:
+            w["tables"].append(r["table"])
+        if r["class"] and r["class"] not in w["classes"]:
+            w["classes"].append(r["class"])
+    return list(by_rsn.values())
+
+
+def search_form_text(wanted: list[dict]) -> str:
+    """The RSNs as the PEER NGA-West2 search form takes them: ``180,182,1044``."""
+    return ",".join(str(w["rsn"]) for w in wanted)
+
+
+def fills_text(w: dict) -> str:
+    """``Table 4-6, Table 3-4; class LD`` for one wanted record."""
+    text = ", ".join(f"Table {t}" for t in w["tables"])
+    return text + (f"; class {', '.join(w['classes'])}" if w["classes"] else "")
