@@ -19,7 +19,6 @@ inputs share one validation; messages name the download, its line and PEER's col
 from __future__ import annotations
 
 import csv
-import io
 import logging
 import zipfile
 from dataclasses import dataclass, field
