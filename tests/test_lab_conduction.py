@@ -69,3 +69,18 @@ def test_rig_kernel_matches_its_pure_python_twin_with_every_effect_on():
     hist, _ = RK.rig_kernel(ux, uy, n_load, par, law, hz)
     ref = np.array(rig_reference(list(ux), list(uy), list(n_load), par, law, list(hz)))
     np.testing.assert_allclose(hist[1:], ref[1:], rtol=1e-11, atol=1e-9)
+
+
+def test_rig_kernel_matches_its_twin_with_the_unmodelled_mechanisms_on():
+    t = np.arange(90) * 0.004
+    ux = 40 * np.sin(2 * math.pi * t / 0.3)
+    uy = 25 * np.sin(2 * math.pi * t / 0.25 + 0.5)
+    cfg = RigConfig(phi_mm=100, patch_mu=0.4, patch_x_mm=5.0, patch_width_mm=8.0, direction_asymmetry=0.2,
+                    outward_asymmetry=-0.15, low_speed_rise=0.8, low_speed_v_mm_s=200.0, run_in=0.3, run_in_mm=50.0,
+                    plate_thickness_mm=3, hz0_mm=0.3, hz_ratio=1.6, hx_mm=30, dt_s=0.004)
+    n_load = np.full(t.size, 60 * math.pi * 100**2 / 4)
+    par, law, hz = kernel_inputs(cfg, ux, uy, n_load, 25.0, 1000.0, True)
+    hist, _ = RK.rig_kernel(ux, uy, n_load, par, law, hz)
+    ref = np.array(rig_reference(list(ux), list(uy), list(n_load), par, law, list(hz)))
+    np.testing.assert_allclose(hist[1:], ref[1:], rtol=1e-11, atol=1e-9)
+    assert np.ptp(hist[1:, RK.C_EXTRA]) > 0.3

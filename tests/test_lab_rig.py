@@ -109,3 +109,27 @@ def test_coupling_weight_blends_circle_and_square_yield_surfaces():
     mu_n = 0.075 * 60 * math.pi * 100**2 / 1e3
     assert f[1.0].max() == pytest.approx(mu_n, rel=1e-3)
     assert f[0.0].max() > 1.3 * mu_n
+
+
+def test_unmodelled_mechanisms_act_where_they_are_defined():
+    from dcfpb.lab.unmodelled import UNMODELLED, unmodelled_config
+
+    t, u = _t05(1)
+    dt = 0.002
+    v = np.gradient(u, dt)
+    base = RigConfig(phi_mm=200, temperature=0.0, velocity=0.0, pressure=0.0, **QUIET)
+    f = {}
+    for name in UNMODELLED:
+        _, truth = run_rig(t, u, None, unmodelled_config(base, name, "strong"), record_dt_s=dt, return_truth=True)
+        f[name] = truth["unmodelled"]
+    moving = np.abs(v) > 50
+    moving[0] = False  # the first row is the initial state
+    x = u / 2  # slider position on the plate
+    near = moving & (np.abs(x - 20.0) < 3.0)
+    far = moving & (np.abs(x - 20.0) > 60.0)
+    assert f["plate_patch"][near].min() > 1.45 and f["plate_patch"][far].max() < 1.01
+    np.testing.assert_allclose(f["direction_asymmetry"][moving], 1 + 0.2 * np.sign(v[moving]), atol=1e-9)
+    out = moving & (np.abs(u) > 5)
+    np.testing.assert_allclose(f["outward_asymmetry"][out], 1 + 0.2 * np.sign(u * v)[out], atol=1e-9)
+    assert f["low_speed_rise"][moving].max() < 1 + 1.2 * math.exp(-50 / 15) + 1e-9
+    assert f["run_in"][1] == pytest.approx(1.5, rel=1e-3) and f["run_in"][-1] < 1 + 0.5 * math.exp(-700 / 1500)

@@ -12,7 +12,10 @@ The rig deliberately avoids the design model's shortcuts (``dcfpb.kernels``):
 * friction uses the thesis law families (eq 2-7) with the rig's own contact
   temperature, a breakaway (static) peak after every stick, wear with
   accumulated travel and a yield surface blended between the circle
-  (coupled, Fig 3-10a) and the per-axis square (Fig 3-10b).
+  (coupled, Fig 3-10a) and the per-axis square (Fig 3-10b);
+* mechanisms the diagnosis catalogue does not hold (``unmodelled_factor``:
+  a plate patch, direction and outward/return asymmetry, a low-speed rise,
+  a run-in of each test) can be planted to test the diagnosis on the unknown.
 
 Time stepping: per step, friction from the plate state at the start of the
 step, return map, flux, then lateral conduction (explicit) and through-
@@ -60,12 +63,46 @@ R_Y0 = 27
 R_HY = 28
 R_NY = 29           # 1: strip (1D test, patch covers the full width)
 R_RADIUS = 30       # slider radius phi / 2, mm (2D contact disc)
-N_RPAR = 31
+# mechanisms outside the diagnosis catalogue (dcfpb.lab.unmodelled); 0 = absent
+R_PATCH = 31        # plate patch: relative mu excess at the patch centre
+R_PATCH_X = 32      # patch centre: slider position x on the plate, mm
+R_PATCH_W = 33      # patch width (Gaussian standard deviation in x), mm
+R_DIR = 34          # direction asymmetry: mu x (1 + a vx/|v|)
+R_OUT = 35          # outward/return asymmetry: mu x (1 + b (u . v)/(|u| |v|))
+R_LOWV = 36         # low-speed rise: mu x (1 + c exp(-|v| / v_s))
+R_LOWV_MM_S = 37    # v_s of the low-speed rise, mm/s
+R_RUNIN = 38        # run-in of each test: mu x (1 + r exp(-s_test / L)), s_test the travel in this test
+R_RUNIN_MM = 39     # L of the run-in, mm
+N_RPAR = 40
 DISC_SUBSAMPLES = 5  # per cell side, for the area of a cell inside the contact disc
 
 # --- history columns -----------------------------------------------------------------------------
-C_FX, C_FY, C_MU, C_TF, C_TC, C_TS, C_Q, C_SLIDE, C_SLIP, C_WEAR, C_BREAK, C_TPATCH = range(12)
-N_RCOL = 12
+C_FX, C_FY, C_MU, C_TF, C_TC, C_TS, C_Q, C_SLIDE, C_SLIP, C_WEAR, C_BREAK, C_TPATCH, C_EXTRA = range(13)
+N_RCOL = 13
+
+
+@njit(cache=True)
+def unmodelled_factor(par, sx, ux, uy, dx, dy, step, speed, travel_test):
+    """Product of the rig's mechanisms outside the diagnosis catalogue (1 when none is planted).
+
+    sx: slider position x on the plate (mm); (ux, uy) bearing displacement (mm); (dx, dy) its step
+    (mm), ``step`` its length; ``speed`` mm/s; ``travel_test`` imposed travel since the test start (mm).
+    """
+    f = 1.0
+    if par[R_PATCH] != 0.0:
+        z = (sx - par[R_PATCH_X]) / par[R_PATCH_W]
+        f *= 1.0 + par[R_PATCH] * math.exp(-0.5 * z * z)
+    if par[R_DIR] != 0.0 and step > 0.0:
+        f *= 1.0 + par[R_DIR] * dx / step
+    if par[R_OUT] != 0.0 and step > 0.0:
+        r = math.sqrt(ux * ux + uy * uy)
+        if r > 0.0:
+            f *= 1.0 + par[R_OUT] * (ux * dx + uy * dy) / (r * step)
+    if par[R_LOWV] != 0.0:
+        f *= 1.0 + par[R_LOWV] * math.exp(-speed / par[R_LOWV_MM_S])
+    if par[R_RUNIN] != 0.0:
+        f *= 1.0 + par[R_RUNIN] * math.exp(-travel_test / par[R_RUNIN_MM])
+    return f
 
 
 @njit(cache=True)
@@ -199,7 +236,7 @@ def rig_kernel(ux, uy, n_load, par, law, hz):
     hist columns: bearing force Fx, Fy (N) = N d/(2 Rs) + Ff (eq 2-2), mu, friction temperature,
     plate-centre surface temperature, thermocouple reading (no noise), flux q (W/mm^2),
     sliding flag, slip travel since the last stick (mm), wear and breakaway factors,
-    patch-mean surface temperature (degC).
+    patch-mean surface temperature (degC), factor of the mechanisms outside the catalogue.
     """
     n = ux.shape[0]
     dt = par[R_DT]
@@ -242,6 +279,7 @@ def rig_kernel(ux, uy, n_load, par, law, hz):
         hist[0, c] = par[R_T0]
     hist[0, C_WEAR] = 1.0
     hist[0, C_BREAK] = 1.0 + par[R_BREAK]
+    hist[0, C_EXTRA] = 1.0
     for i in range(1, n):
         dx = ux[i] - ux[i - 1]
         dy = uy[i] - uy[i - 1]
@@ -271,8 +309,9 @@ def rig_kernel(ux, uy, n_load, par, law, hz):
         sigma = sigma_ref * n_load[i] / n_ref
         wear = 1.0 + par[R_WEAR] * par[R_WEAR_M] * (1.0 - math.exp(-travel * 1e-3 / par[R_WEAR_M]))
         brk = 1.0 + par[R_BREAK] * math.exp(-slip / par[R_BREAK_MM])
+        extra = unmodelled_factor(par, sx, ux[i], uy[i], dx, dy, step, speed, travel - par[R_S0])
         mu = friction_coefficient(par[R_MU0], law, sigma, speed, t_fric,
-                                  par[R_USE_P] > 0.5, par[R_USE_V] > 0.5, par[R_USE_T] > 0.5) * wear * brk
+                                  par[R_USE_P] > 0.5, par[R_USE_V] > 0.5, par[R_USE_T] > 0.5) * wear * brk * extra
         r_f = mu * n_load[i] / kf
         # coupled: radial return on the circle
         ex = ux[i] - ocx
@@ -328,4 +367,5 @@ def rig_kernel(ux, uy, n_load, par, law, hz):
         hist[i, C_WEAR] = wear
         hist[i, C_BREAK] = brk
         hist[i, C_TPATCH] = t_patch
+        hist[i, C_EXTRA] = extra
     return hist, T

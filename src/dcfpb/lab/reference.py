@@ -51,6 +51,23 @@ def _solve(mat, rhs):
     return x
 
 
+def _unmodelled(par, sx, u, d, step, speed, s_test):
+    """Factor of the mechanisms outside the catalogue, from their definitions in the rig docstrings."""
+    f = 1.0
+    if par[RK.R_PATCH]:
+        f *= 1 + par[RK.R_PATCH] * math.exp(-0.5 * ((sx - par[RK.R_PATCH_X]) / par[RK.R_PATCH_W]) ** 2)
+    if par[RK.R_DIR] and step > 0:
+        f *= 1 + par[RK.R_DIR] * d[0] / step
+    if par[RK.R_OUT] and step > 0 and math.hypot(*u) > 0:
+        cos = (u[0] * d[0] + u[1] * d[1]) / (math.hypot(*u) * step)
+        f *= 1 + par[RK.R_OUT] * cos
+    if par[RK.R_LOWV]:
+        f *= 1 + par[RK.R_LOWV] * math.exp(-speed / par[RK.R_LOWV_MM_S])
+    if par[RK.R_RUNIN]:
+        f *= 1 + par[RK.R_RUNIN] * math.exp(-s_test / par[RK.R_RUNIN_MM])
+    return f
+
+
 def rig_reference(ux, uy, n_load, par, law, hz):
     """Histories (list of rows, columns as ``kernels.C_*``) of the rig for the same inputs as the kernel."""
     n, dt, k, D = len(ux), par[RK.R_DT], par[RK.R_K], par[RK.R_D]
@@ -107,7 +124,9 @@ def rig_reference(ux, uy, n_load, par, law, hz):
         for use, row, x in ((RK.R_USE_P, law[0], sigma), (RK.R_USE_V, law[1], speed), (RK.R_USE_T, law[2], t_f)):
             if par[use] > 0.5:
                 mu *= _factor(row, x)
-        mu *= wear * brk
+        extra = _unmodelled(par, frac * ux[i], (ux[i], uy[i]), (ux[i] - ux[i - 1], uy[i] - uy[i - 1]), step, speed,
+                            travel - par[RK.R_S0])
+        mu *= wear * brk * extra
         r = mu * n_load[i] / kf
         d = (ux[i], uy[i])
         e = math.hypot(d[0] - oc[0], d[1] - oc[1])
@@ -155,5 +174,5 @@ def rig_reference(ux, uy, n_load, par, law, hz):
         row[RK.C_FX], row[RK.C_FY] = kp * ux[i] + ff[0], kp * uy[i] + ff[1]
         row[RK.C_MU], row[RK.C_TF], row[RK.C_TC], row[RK.C_TS] = mu, t_f, surf(icy, icx), t_tc
         row[RK.C_Q], row[RK.C_SLIDE], row[RK.C_SLIP] = q, float(sliding), slip
-        row[RK.C_WEAR], row[RK.C_BREAK], row[RK.C_TPATCH] = wear, brk, t_p
+        row[RK.C_WEAR], row[RK.C_BREAK], row[RK.C_TPATCH], row[RK.C_EXTRA] = wear, brk, t_p, extra
     return rows

@@ -45,6 +45,13 @@ class RigConfig:
     machine_friction_kN: inertia and machine friction left in the recorded
     force.  sensor_depth_mm / sensor_tau_s: thermocouple depth below the
     sliding surface (plate centre) and time constant.
+
+    Mechanisms outside the diagnosis catalogue (``dcfpb.lab.unmodelled``; 0 = absent),
+    each a factor on mu: patch_mu, a friction patch on the plate, 1 + p exp(-((x - patch_x_mm) /
+    patch_width_mm)^2 / 2) at slider position x; direction_asymmetry, 1 + a vx/|v|;
+    outward_asymmetry, 1 + b (u . v)/(|u| |v|) (moving out from the centre against back);
+    low_speed_rise, 1 + c exp(-|v| / low_speed_v_mm_s); run_in, 1 + r exp(-s / run_in_mm), s the
+    travel since the start of the test.
     """
 
     phi_mm: float = 400.0
@@ -67,6 +74,15 @@ class RigConfig:
     machine_friction_v_mm_s: float = 10.0
     sensor_depth_mm: float = 0.0
     sensor_tau_s: float = 0.0
+    patch_mu: float = 0.0
+    patch_x_mm: float = 20.0
+    patch_width_mm: float = 15.0
+    direction_asymmetry: float = 0.0
+    outward_asymmetry: float = 0.0
+    low_speed_rise: float = 0.0
+    low_speed_v_mm_s: float = 15.0
+    run_in: float = 0.0
+    run_in_mm: float = 1500.0
     plate_thickness_mm: float = 50.0
     k_w_mm_c: float = STEEL_CONDUCTIVITY_W_MM_C
     D_mm2_s: float = STEEL_DIFFUSIVITY_MM2_S
@@ -82,7 +98,8 @@ class RigConfig:
 
     def __post_init__(self):
         for name in ("phi_mm", "Rs_mm", "plate_thickness_mm", "k_w_mm_c", "D_mm2_s", "kf_n_mm",
-                     "hz0_mm", "breakaway_travel_mm", "wear_scale_m", "machine_friction_v_mm_s"):
+                     "hz0_mm", "breakaway_travel_mm", "wear_scale_m", "machine_friction_v_mm_s",
+                     "patch_width_mm", "low_speed_v_mm_s", "run_in_mm"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"RigConfig.{name}={getattr(self, name)!r}: expected a positive value")
         for name in ("coupling", "heat_resolution"):
@@ -92,6 +109,12 @@ class RigConfig:
             raise ValueError(f"RigConfig.heat_partition={self.heat_partition!r}: expected a fraction in [0, 1]")
         if not 0 <= self.sensor_depth_mm <= self.plate_thickness_mm:
             raise ValueError(f"RigConfig.sensor_depth_mm={self.sensor_depth_mm!r}: expected 0..plate_thickness_mm")
+        for name in ("patch_mu", "direction_asymmetry", "outward_asymmetry"):
+            if not -1 < getattr(self, name) < 1:
+                raise ValueError(f"RigConfig.{name}={getattr(self, name)!r}: expected a value in (-1, 1)")
+        for name in ("low_speed_rise", "run_in"):
+            if getattr(self, name) < 0:
+                raise ValueError(f"RigConfig.{name}={getattr(self, name)!r}: expected a value >= 0")
         if self.hz_ratio < 1:
             raise ValueError(f"RigConfig.hz_ratio={self.hz_ratio!r}: expected >= 1")
         for name in ("mu0", "breakaway", "platen_mass_t", "machine_friction_kN", "sensor_tau_s",
@@ -177,6 +200,10 @@ def kernel_inputs(cfg: RigConfig, ux, uy, n_load_n, T0_true_c: float, s0_mm: flo
     par[RK.R_X0], par[RK.R_HX], par[RK.R_NX] = x0, hx, nx
     par[RK.R_Y0], par[RK.R_HY], par[RK.R_NY] = y0, hy, ny
     par[RK.R_RADIUS] = 0.5 * cfg.phi_mm
+    par[RK.R_PATCH], par[RK.R_PATCH_X], par[RK.R_PATCH_W] = cfg.patch_mu, cfg.patch_x_mm, cfg.patch_width_mm
+    par[RK.R_DIR], par[RK.R_OUT] = cfg.direction_asymmetry, cfg.outward_asymmetry
+    par[RK.R_LOWV], par[RK.R_LOWV_MM_S] = cfg.low_speed_rise, cfg.low_speed_v_mm_s
+    par[RK.R_RUNIN], par[RK.R_RUNIN_MM] = cfg.run_in, cfg.run_in_mm
     law = scaled_law(cfg.law, cfg.pressure, cfg.velocity, cfg.temperature).as_array()
     return par, law, z_cells(cfg.plate_thickness_mm, cfg.hz0_mm, cfg.hz_ratio)
 
@@ -240,5 +267,5 @@ def run_rig(time_s, ux_mm, uy_mm=None, cfg: RigConfig | None = None, pressure_mp
     truth = {"Fb_kN": fb, "F_extra_kN": f_extra, "mu": h[:, RK.C_MU], "T_friction_C": h[:, RK.C_TF],
              "T_centre_C": h[:, RK.C_TC], "T_patch_C": h[:, RK.C_TPATCH], "T_sensor_C": h[:, RK.C_TS],
              "q_w_mm2": h[:, RK.C_Q], "sliding": h[:, RK.C_SLIDE], "wear": h[:, RK.C_WEAR],
-             "breakaway": h[:, RK.C_BREAK], "travel_end_mm": travel}
+             "breakaway": h[:, RK.C_BREAK], "unmodelled": h[:, RK.C_EXTRA], "travel_end_mm": travel}
     return test, truth

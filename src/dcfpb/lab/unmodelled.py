@@ -1,0 +1,48 @@
+"""Mechanisms of the virtual rig that the diagnosis catalogue does not hold (the benchmark of the unknown).
+
+Each is a factor on the rig's friction coefficient (``dcfpb.lab.kernels.unmodelled_factor``)
+that no catalogue effect of ``dcfpb.diagnosis.effects`` can switch on; they stand for the
+many causes of a laboratory gap that a catalogue will never list.  ``UNMODELLED`` maps each
+to the rig fields that plant it, its three strengths, and the residual axis of
+``dcfpb.diagnosis.axes`` that a bearing engineer would call its true axis.  These
+mechanisms were invented by the authors of the diagnosis; rates measured on them are
+rates on effects the authors designed themselves.
+"""
+from __future__ import annotations
+
+from .rig import RigConfig
+
+# name -> (rig field of the strength, {label: value}, fixed companion fields, true residual axis, description)
+UNMODELLED: dict[str, tuple[str, dict[str, float], dict, str, str]] = {
+    "plate_patch": ("patch_mu", {"weak": 0.12, "medium": 0.25, "strong": 0.5},
+                    {"patch_x_mm": 20.0, "patch_width_mm": 15.0}, "position",
+                    "friction patch on the plate (imperfection or contamination) 20 mm off the centre, 15 mm wide"),
+    "direction_asymmetry": ("direction_asymmetry", {"weak": 0.05, "medium": 0.10, "strong": 0.20}, {},
+                            "direction", "friction higher sliding in +x than in -x (surface lay, tilt)"),
+    "outward_asymmetry": ("outward_asymmetry", {"weak": 0.05, "medium": 0.10, "strong": 0.20}, {},
+                          "out_back", "friction higher moving out from the plate centre than moving back"),
+    "low_speed_rise": ("low_speed_rise", {"weak": 0.3, "medium": 0.6, "strong": 1.2}, {"low_speed_v_mm_s": 15.0},
+                       "speed", "friction rising at low sliding speed (Stribeck-like), e-fold 15 mm/s"),
+    "run_in": ("run_in", {"weak": 0.12, "medium": 0.25, "strong": 0.5}, {"run_in_mm": 1500.0}, "travel_test",
+               "run-in at the start of every test, decaying over 1.5 m of travel (surface film reset by the rest)"),
+}
+STRENGTHS = ("weak", "medium", "strong")
+
+
+def unmodelled_config(base: RigConfig, name: str, strength) -> RigConfig:
+    """Rig configuration with one mechanism outside the catalogue planted (label or value of its strength field)."""
+    if name not in UNMODELLED:
+        raise ValueError(f"unknown unmodelled mechanism {name!r}; expected one of {list(UNMODELLED)}")
+    field, levels, fixed, _, _ = UNMODELLED[name]
+    if isinstance(strength, str):
+        if strength not in levels:
+            raise ValueError(f"{name}={strength!r}: expected one of {list(levels)} or a number")
+        value = levels[strength]
+    else:
+        value = float(strength)
+    return base.replace(**{field: value, **fixed})
+
+
+def true_axis(name: str) -> str:
+    """The residual axis (``dcfpb.diagnosis.axes.AXES``) along which the mechanism acts."""
+    return UNMODELLED[name][3]
