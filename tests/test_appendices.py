@@ -23,6 +23,7 @@ from dcfpb.dependency_study import ThesisRecord
 from dcfpb.ground_motions import Record
 from dcfpb.ground_motions.intensity import velocity_mm_s
 from dcfpb.model import BearingModel, radius_from_period
+from dcfpb.simulate import simulate_sdof
 
 T = np.arange(0.0, 40.0, 0.01)
 
@@ -134,15 +135,48 @@ def test_appendix_b_second_component_adds_energy_and_area():
     tab = table_b_1(ds, recs, "simplified")
     ncc = tab.query("GM == 'NCC'").iloc[0]
     assert ncc.E_input_increase_pct > 0 and ncc.contact_area_ratio > 1
-    assert ncc.cooler_2d == (ncc.T_2D_C < ncc.T_1D_C)
+    assert ncc.mu0_source == "thesis"
+    assert ncc.cooler_2d == (ncc.T_2D_C_thesis_mu0 < ncc.T_1D_C_thesis_mu0)
     tsd = tab.query("GM == 'TSD'").iloc[0]
-    assert tsd.status == "not_in_peer" and np.isnan(tsd.get("T_1D_C", np.nan))
+    assert tsd.status == "not_in_peer" and np.isnan(tsd.get("T_1D_C_thesis_mu0", np.nan))
 
 
-def test_appendix_b_bearing_reproduces_mu_n():
-    m = appendix_b_bearing(100.0, 0.045, 6.0, "simplified", BearingModel())
+def test_appendix_b_bearing_mu0_from_either_source():
+    m = appendix_b_bearing(100.0, 0.045, 6.0, "simplified", BearingModel(), "calibrated")
     assert m.Rs_mm == pytest.approx(radius_from_period(6.0)) and m.phi_mm == 100.0
     assert mu_n_from_mu0(m) == pytest.approx(0.045, rel=1e-5)
+    assert appendix_b_bearing(100.0, 0.045, 6.0, "simplified", BearingModel()).mu0 == 0.072    # Table 4-9
+    assert appendix_b_bearing(400.0, 0.045, 6.0, "precise", BearingModel()).mu0 == pytest.approx(0.045 * 0.075 / 0.043)
+
+
+def test_table_b_1_shows_both_mu0_sources():
+    """Table B-1: the thesis-mu0 and calibrated-mu0 temperatures side by side; mu0 of each, phi400 flagged."""
+    recs = [_record(1.0)]
+    ds = run_appendix_b(recs, BearingModel(), phi_mm=[100.0, 400.0], models=("simplified",),
+                        compare_model="simplified")
+    assert list(ds["mu0_source"].values) == ["thesis", "calibrated"]
+    tab = table_b_1(ds, recs, "simplified").query("GM == 'NCC'").set_index("phi_mm")
+    assert tab.loc[100.0, "mu0_thesis_mu0"] == 0.072 and not tab.loc[100.0, "mu0_extrapolated_thesis_mu0"]
+    assert tab.loc[400.0, "mu0_extrapolated_thesis_mu0"]            # one published point: proportional rule
+    cal = tab.loc[100.0, "mu0_calibrated_mu0"]
+    assert cal == pytest.approx(appendix_b_bearing(100.0, 0.045, 6.0, "simplified", BearingModel(), "calibrated").mu0)
+    # the configured (thesis) runs are the ones of the long-form columns; the other source's T is its own run
+    s = ds.sel(record="NCC", phi=100.0, model="simplified")
+    assert tab.loc[100.0, "T_1D_C_thesis_mu0"] == float(s["T_max_C"].sel(dims="1D"))
+    m = appendix_b_bearing(100.0, 0.045, 6.0, "simplified", BearingModel(), "calibrated")
+    r = recs[0].record
+    assert tab.loc[100.0, "T_2D_C_calibrated_mu0"] == simulate_sdof(r.acc_c1_g, r.acc_c2_g, r.dt_s, m).attrs["T_max_C"]
+    # a higher mu0 for the same mu_n heats the plate more
+    assert tab.loc[100.0, "T_1D_C_calibrated_mu0"] > tab.loc[100.0, "T_1D_C_thesis_mu0"]
+    # without the comparison run the other source stays empty
+    alone = table_b_1(run_appendix_b(recs, BearingModel(), phi_mm=[100.0], models=("simplified",)), recs,
+                      "simplified").query("GM == 'NCC'").iloc[0]
+    assert np.isnan(alone.T_1D_C_calibrated_mu0) and alone.T_1D_C_thesis_mu0 > 0
+
+
+def test_appendix_b_refuses_a_slider_without_published_mu0():
+    with pytest.raises(ValueError, match="no published mu0 for a phi 150 mm slider"):
+        run_appendix_b([_record(1.0)], BearingModel(), phi_mm=[150.0], models=("simplified",))
 
 
 def test_appendix_a_peaks_match_histories():

@@ -4,10 +4,12 @@ Appendix A: C1 of the Table A-1 records scaled to PGV 750 mm/s, Spec. M (phi 400
 Rs 4500 mm, 60 MPa); max contact temperature, temperature and input-energy histories, and the
 "strong excitation duration" (``strong_excitation_windows``: where the input energy rises fast).
 
-Appendix B: mu_n 0.045 (mu0 calibrated per slider, section 2.4.4), Tb 6 s, 60 MPa, phi 100 and
-400 mm, unscaled records: max contact temperature under C1 alone (1D) and under C1 + C2 (2D),
-input energy, orbit, and the cumulated contact area (``cumulated_contact_area_mm2``) that can
-make 2D cooler than 1D.
+Appendix B: mu_n 0.045, Tb 6 s, 60 MPa, phi 100 and 400 mm, unscaled records: max contact
+temperature under C1 alone (1D) and under C1 + C2 (2D), input energy, orbit, and the cumulated
+contact area (``cumulated_contact_area_mm2``) that can make 2D cooler than 1D.  mu0 per slider
+from ``dcfpb.calibration.mu0_for_mu_n``: the thesis's published points (phi100: Table 4-9,
+mu_n 0.045 -> mu0 0.072; phi400: section 2.4.4's ratio 0.075/0.043, extrapolated) or our T05
+calibration; Table B-1 shows the temperatures with both.
 
 Energies in J, temperatures in degC, displacements in mm, time in s.
 """
@@ -20,6 +22,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from .calibration import MU0_SOURCES, mu0_for_mu_n
 from .dependency_study import ThesisRecord
 from .ground_motions import scale_to_pgv
 from .model import BearingModel, radius_from_period
@@ -356,35 +359,56 @@ def plot_fig_a_1(ds: xr.Dataset):
 
 # --------------------------------------------------------------------------- Appendix B
 def appendix_b_bearing(phi_mm: float, mu_n: float, Tb_s: float, model: str, base: BearingModel,
-                       **grid) -> BearingModel:
-    """Bearing of Appendix B: slider phi_mm, Rs from Tb (eq 4-2), mu0 calibrated to mu_n (section 2.4.4)."""
+                       mu0_source: str = "thesis", **grid) -> BearingModel:
+    """Bearing of Appendix B: slider phi_mm, Rs from Tb (eq 4-2), mu0 for mu_n from ``mu0_source``
+    (``dcfpb.calibration.mu0_for_mu_n``: thesis points of Table 4-9 / section 2.4.4, or T05 calibration)."""
     kw = {k: v for k, v in grid.items() if v is not None}
-    return BearingModel.with_mu_n(mu_n, phi_mm=phi_mm, Rs_mm=radius_from_period(Tb_s), model=model,
-                                  pressure_mpa=base.pressure_mpa, T0_c=base.T0_c, law=base.law, **kw)
+    return BearingModel.with_mu_n(mu_n, mu0_source=mu0_source, phi_mm=phi_mm, Rs_mm=radius_from_period(Tb_s),
+                                  model=model, pressure_mpa=base.pressure_mpa, T0_c=base.T0_c, law=base.law, **kw)
+
+
+def _thesis_mu0_or_reason(mu_n: float, phi_mm: float):
+    """(Mu0, "") from the thesis points, or (None, reason) where they give no mu0 for this slider."""
+    try:
+        return mu0_for_mu_n(mu_n, phi_mm, "thesis"), ""
+    except ValueError as exc:
+        return None, str(exc)
 
 
 def run_appendix_b(records: Sequence[ThesisRecord], base: BearingModel, phi_mm: Sequence[float] = (100.0, 400.0),
                    mu_n: float = 0.045, Tb_s: float = 6.0, models: Sequence[str] = ("precise", "simplified"),
                    dt_s: float = 0.0025, grid_spacing_mm: float | None = None, grid_extent_mm: float | None = None,
                    contact_shape: str = "square", history_step_s: float = 0.01,
-                   progress: Callable[[str], None] | None = None) -> xr.Dataset:
+                   progress: Callable[[str], None] | None = None, mu0_source: str = "thesis",
+                   compare_model: str | None = None) -> xr.Dataset:
     """Unscaled records, 1D (C1) and 2D (C1 + C2): T_max, input energy, orbit and cumulated contact area.
 
     Dims: record, phi, model, dims ("1D", "2D") (+ time for the histories).  ``grid_*`` set the
     precise model's monitor grid for both 1D and 2D (None: library defaults, 5 mm 1D / 25 mm 2D).
+    mu0 per slider from ``mu0_source``; with ``compare_model`` (one of ``models``, the model of
+    Table B-1) that model is also run with the other source, and ``T_max_C_by_source`` /
+    ``mu0_by_source`` (dim ``mu0_source``) hold both, for Table B-1's side by side.
     """
     present = [r for r in records if r.present]
     if not present:
         raise ValueError("appendix B: none of the requested records is available")
+    if mu0_source not in MU0_SOURCES:
+        raise ValueError(f"mu0 source {mu0_source!r}: expected one of {', '.join(MU0_SOURCES)}")
+    if compare_model is not None and compare_model not in models:
+        raise ValueError(f"compare_model {compare_model!r}: expected one of the run models {list(models)}")
     phis = [float(p) for p in phi_mm]
     shape = (len(present), len(phis), len(models), 2)
     keys = ("T_max_C", "E_input_J", "d_max_mm", "contact_area_mm2", "steps_off_grid")
     sc = {k: np.full(shape, np.nan) for k in keys}
     mu0 = np.full((len(phis), len(models)), np.nan)
+    thesis = [_thesis_mu0_or_reason(mu_n, phi) for phi in phis]
+    for phi, (r0, why) in zip(phis, thesis):
+        if r0 is None and mu0_source == "thesis":
+            raise ValueError(f"appendix B phi {phi:g} mm, mu_n {mu_n:g}, mu0 source 'thesis': {why}")
     hist = {k: {} for k in ("ux", "uy", "T", "E_input")}
     for p, phi in enumerate(phis):
         for k, name in enumerate(models):
-            m = appendix_b_bearing(phi, mu_n, Tb_s, name, base, grid_spacing_mm=grid_spacing_mm,
+            m = appendix_b_bearing(phi, mu_n, Tb_s, name, base, mu0_source, grid_spacing_mm=grid_spacing_mm,
                                    grid_extent_mm=grid_extent_mm)
             mu0[p, k] = m.mu0
             for i, rec in enumerate(present):
@@ -418,19 +442,65 @@ def run_appendix_b(records: Sequence[ThesisRecord], base: BearingModel, phi_mm: 
             "T": ("degC", "effective contact temperature"), "E_input": ("J", "earthquake input energy")}
     for key, (u, ln) in long.items():
         out[f"hist_{key}"] = ((*dims, "time"), _stack(hist[key], shape, n), {"units": u, "long_name": ln})
-    out["mu0"] = (("phi", "model"), mu0, {"units": "1", "long_name": f"mu0 calibrated to mu_n {mu_n}"})
+    out["mu0"] = (("phi", "model"), mu0, {"units": "1", "long_name": f"mu0 for mu_n {mu_n}, source {mu0_source!r}"})
+    out["mu0_thesis_extrapolated"] = ("phi", np.array([bool(r0 is not None and r0.extrapolated) for r0, _ in thesis]),
+                                      {"long_name": "thesis-source mu0 outside the published points "
+                                                    "(proportional / extended)"})
+    out["mu0_thesis_basis"] = ("phi", [r0.basis if r0 is not None else f"refused: {why}" for r0, why in thesis],
+                               {"long_name": "how the thesis points give mu0 for this slider"})
+    if compare_model is not None:
+        out = out.merge(_compare_sources(present, base, phis, mu_n, Tb_s, compare_model, mu0_source, thesis, sc,
+                                         list(models).index(compare_model), dt_s, grid_spacing_mm, grid_extent_mm,
+                                         progress))
     out.attrs.update(mu_n=mu_n, Tb_s=Tb_s, Rs_mm=radius_from_period(Tb_s), pressure_mpa=base.pressure_mpa,
-                     dt_s=dt_s, contact_shape=contact_shape,
+                     dt_s=dt_s, contact_shape=contact_shape, mu0_source=mu0_source,
+                     compare_model=compare_model or "",
                      grid_spacing_mm=-1.0 if grid_spacing_mm is None else grid_spacing_mm,
                      unavailable_records=", ".join(f"{r.label} ({r.status})" for r in records if not r.present))
     return out
 
 
+def _compare_sources(present, base, phis, mu_n, Tb_s, model, mu0_source, thesis, sc, k, dt_s, grid_spacing_mm,
+                     grid_extent_mm, progress) -> xr.Dataset:
+    """T_max (1D, 2D) of ``model`` with mu0 from both sources: the configured runs copied, the other source run here."""
+    T = np.full((len(present), len(phis), len(MU0_SOURCES), 2), np.nan)
+    mu0 = np.full((len(phis), len(MU0_SOURCES)), np.nan)
+    for p, phi in enumerate(phis):
+        for j, source in enumerate(MU0_SOURCES):
+            if source == mu0_source:
+                T[:, p, j, :] = sc["T_max_C"][:, p, k, :]
+            elif source == "thesis" and thesis[p][0] is None:
+                continue  # no published mu0 for this slider: left NaN, the basis says why
+            m = appendix_b_bearing(phi, mu_n, Tb_s, model, base, source, grid_spacing_mm=grid_spacing_mm,
+                                   grid_extent_mm=grid_extent_mm)
+            mu0[p, j] = m.mu0
+            if source == mu0_source:
+                continue
+            for i, rec in enumerate(present):
+                r = rec.record
+                for d, ag_y in enumerate((None, r.acc_c2_g)):
+                    T[i, p, j, d] = simulate_sdof(r.acc_c1_g, ag_y, r.dt_s, m, dt_s=dt_s).attrs["T_max_C"]
+                if progress:
+                    progress(f"appendix B {rec.label} phi {phi:.0f} {model}, mu0 source {source} (mu0 {m.mu0:.4g}): "
+                             f"T_max 1D/2D {T[i, p, j, 0]:.1f}/{T[i, p, j, 1]:.1f} degC")
+    return xr.Dataset(
+        {"T_max_C_by_source": (("record", "phi", "mu0_source", "dims"), T,
+                               {"units": "degC", "long_name": f"max contact temperature, {model} model, mu0 from "
+                                                              "each source"}),
+         "mu0_by_source": (("phi", "mu0_source"), mu0, {"units": "1", "long_name": f"mu0 for mu_n {mu_n} by source"})},
+        coords={"record": [r.label for r in present], "phi": phis, "mu0_source": list(MU0_SOURCES),
+                "dims": ["1D", "2D"]})
+
+
 def table_b_1(ds: xr.Dataset | None, records: Sequence[ThesisRecord], model: str) -> pd.DataFrame:
     """Table B-1 in long form: one row per record x slider, 1D vs 2D, thesis beside (withheld).
 
-    ``cooler_2d`` flags T_2D < T_1D; ``E_input_increase_pct`` and ``contact_area_ratio`` are
-    the two conditions Appendix B names (small energy increase, contact area rarely repeated).
+    Temperatures side by side: ``thesis_T_*`` (printed: withheld), ``T_*_C_thesis_mu0`` (mu0 from
+    the thesis's published points, ``mu0_extrapolated_thesis_mu0`` where it lies beyond them) and
+    ``T_*_C_calibrated_mu0`` (our T05 calibration), with each mu0.  The other columns (relation,
+    energies, areas, ...) are those of the configured ``mu0_source``.  ``cooler_2d`` flags
+    T_2D < T_1D; ``E_input_increase_pct`` and ``contact_area_ratio`` are the two conditions
+    Appendix B names (small energy increase, contact area rarely repeated).
     """
     by_label = {r.label: r for r in records}
     phis = list(ds["phi"].values) if ds is not None else [100.0, 400.0]
@@ -450,10 +520,11 @@ def table_b_1(ds: xr.Dataset | None, records: Sequence[ThesisRecord], model: str
             if here:
                 s = ds.sel(record=label, phi=phi, model=model)
                 t1, t2 = float(s["T_max_C"].sel(dims="1D")), float(s["T_max_C"].sel(dims="2D"))
+                row.update(_b_1_by_source(ds, label, phi, model, t1, t2))
                 e1, e2 = float(s["E_input_J"].sel(dims="1D")), float(s["E_input_J"].sel(dims="2D"))
                 a1, a2 = float(s["contact_area_mm2"].sel(dims="1D")), float(s["contact_area_mm2"].sel(dims="2D"))
                 ours = "2D > 1D" if t2 > t1 else "2D < 1D"
-                row.update(T_1D_C=t1, T_2D_C=t2, relation=ours, cooler_2d=bool(t2 < t1),
+                row.update(relation=ours, cooler_2d=bool(t2 < t1),
                            agrees_with_thesis=("" if row["thesis_relation"] == "not stated"
                                                else ("yes" if ours == row["thesis_relation"] else "no")),
                            E_input_1D_kJ=e1 * 1e-3, E_input_2D_kJ=e2 * 1e-3,
@@ -461,12 +532,31 @@ def table_b_1(ds: xr.Dataset | None, records: Sequence[ThesisRecord], model: str
                            d_max_1D_mm=float(s["d_max_mm"].sel(dims="1D")),
                            d_max_2D_mm=float(s["d_max_mm"].sel(dims="2D")),
                            contact_area_1D_m2=a1 * 1e-6, contact_area_2D_m2=a2 * 1e-6,
-                           contact_area_ratio=a2 / a1 if a1 > 0 else np.nan,
-                           mu0=float(ds["mu0"].sel(phi=phi, model=model)), note="")
+                           contact_area_ratio=a2 / a1 if a1 > 0 else np.nan, note="")
             else:
                 row["note"] = rec.detail if rec else ""
             rows.append(row)
     return pd.DataFrame(rows)
+
+
+def _b_1_by_source(ds: xr.Dataset, label: str, phi: float, model: str, t1: float, t2: float) -> dict:
+    """Table B-1 columns of both mu0 sources for one record and slider (NaN for a source not run)."""
+    configured = ds.attrs.get("mu0_source", "calibrated")
+    out = {"mu0_source": configured}
+    for source in MU0_SOURCES:
+        suffix = f"{source}_mu0"
+        if source == configured:
+            vals = (t1, t2, float(ds["mu0"].sel(phi=phi, model=model)))
+        elif "T_max_C_by_source" in ds and ds.attrs.get("compare_model") == model:
+            c = ds["T_max_C_by_source"].sel(record=label, phi=phi, mu0_source=source)
+            vals = (float(c.sel(dims="1D")), float(c.sel(dims="2D")),
+                    float(ds["mu0_by_source"].sel(phi=phi, mu0_source=source)))
+        else:
+            vals = (np.nan, np.nan, np.nan)
+        out.update({f"T_1D_C_{suffix}": vals[0], f"T_2D_C_{suffix}": vals[1], f"mu0_{suffix}": vals[2]})
+    ext = ds["mu0_thesis_extrapolated"].sel(phi=phi) if "mu0_thesis_extrapolated" in ds else False
+    out["mu0_extrapolated_thesis_mu0"] = bool(ext)
+    return out
 
 
 def plot_appendix_b(ds: xr.Dataset, model: str):
@@ -503,7 +593,8 @@ def plot_appendix_b(ds: xr.Dataset, model: str):
         for ax in (a_orbit, a_t, a_e):
             ax.legend(fontsize=7)
             ax.grid(alpha=0.3)
-    fig.suptitle(f"Appendix B ({model} model, mu_n {ds.attrs.get('mu_n')}, Tb {ds.attrs.get('Tb_s')} s, unscaled)",
-                 fontsize=10)
+    fig.suptitle(f"Appendix B ({model} model, mu_n {ds.attrs.get('mu_n')}, mu0 from the "
+                 f"{'thesis points' if ds.attrs.get('mu0_source') == 'thesis' else 'T05 calibration'}, "
+                 f"Tb {ds.attrs.get('Tb_s')} s, unscaled)", fontsize=10)
     fig.tight_layout()
     return fig

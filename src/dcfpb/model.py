@@ -122,14 +122,18 @@ class BearingModel:
         return dataclasses.replace(self, **changes)
 
     @classmethod
-    def with_mu_n(cls, mu_n: float, **kw) -> "BearingModel":
-        """Model whose mu0 reproduces the nominal mu_n on the T05 protocol (section 2.4.4, eq 4-1)."""
-        from .calibration import mu0_from_mu_n
+    def with_mu_n(cls, mu_n: float, mu0_source: str = "thesis", **kw) -> "BearingModel":
+        """Model labelled by the nominal mu_n (eq 4-1), mu0 by ``dcfpb.calibration.mu0_for_mu_n``.
+
+        mu0_source "thesis": the thesis's published mu_n -> mu0 points (Table 4-9, section 2.4.4);
+        "calibrated": the mu0 that reproduces mu_n on the T05 protocol with this model (section 2.4.4).
+        For ``model="constant"`` mu0 is mu_n.  Whether the thesis value was extrapolated is
+        reported by ``mu0_for_mu_n``.
+        """
+        from .calibration import mu0_for_mu_n
 
         base = cls(mu0=mu_n, **kw)
-        if base.model == "constant":
-            return base
-        return base.replace(mu0=mu0_from_mu_n(mu_n, base))
+        return base.replace(mu0=mu0_for_mu_n(mu_n, base.phi_mm, mu0_source, model=base).mu0)
 
     # --- packing for the kernels -----------------------------------------------------------------
     def monitor_grid(self, two_d: bool):
