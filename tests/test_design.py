@@ -77,6 +77,9 @@ def test_design_known_answer(cs):
     assert (o["Tb_s"], o["mu_n"]) == (5.0, 0.045)
     assert o["d_1d_mm"] == 330 and o["a_1d_g"] == pytest.approx(0.12)
     assert o["d2d_d1d"] == pytest.approx(1.2) and o["a2d_a1d"] == pytest.approx(1.1)
+    # the bearing to specify: the mu0 the spectra ran mu_n 0.045 with; a cube without mu0_source is calibrated
+    assert o["mu0"] == pytest.approx(1.5 * 0.045) and o["mu0_extrapolated"] is False
+    assert res["mu0_source"] == "calibrated"
 
 
 def test_design_lower_limit_and_no_solution(cs):

@@ -1,6 +1,7 @@
 """Spectra cube, class means, Table 4-7/4-9/4-10 builders (issue 7) on synthetic records."""
 from __future__ import annotations
 
+import dataclasses
 import math
 from types import SimpleNamespace
 
@@ -9,10 +10,12 @@ import pytest
 
 from dcfpb.spectra import batch as B
 from dcfpb.spectra import cube as C
+from dcfpb.spectra.friction_table import mu0_table, with_mu0_source
 from dcfpb.spectra.grid import SpectraGrid
 from dcfpb.spectra.records import META_KEYS, ClassRecords
 from dcfpb.spectra.stats import class_spectra, record_values
-from dcfpb.spectra.tables import THESIS_TABLE_4_10, optimum_rows, table_4_7, table_4_9, table_4_10
+from dcfpb.spectra.tables import (THESIS_TABLE_4_10, optimum_rows, table_4_7, table_4_9, table_4_10,
+                                  table_4_10_for_source)
 
 from test_spectra import pulse_pair
 
@@ -91,14 +94,40 @@ def test_cube_cell_equals_a_direct_serial_run(small_cube):
 
 
 def test_mu0_table_reproduces_mu_n(small_cube):
-    ds, _, _ = small_cube
-    # each model's mu0 gives back the nominal mu_n on T05 (eq 4-1) ...
-    assert ds["mu_n_check"].values == pytest.approx(np.repeat(ds["mu_n"].values[:, None], 2, axis=1), abs=1e-6)
+    ds, _, grid = small_cube
+    # the runs use the thesis points (Table 4-9: mu_n 0.03 -> 0.041, 0.06 -> 0.113), the same for both models
+    assert ds.attrs["mu0_source"] == "thesis"
+    assert ds["mu0"].values.tolist() == [[0.041, 0.041], [0.113, 0.113]]
+    assert not ds["mu0_extrapolated"].values.any()
+    # each model's calibrated mu0 gives back the nominal mu_n on T05 (eq 4-1) ...
+    table = mu0_table(grid, "per_model", "thesis")
+    assert table["mu_n_check_calibrated"].values == pytest.approx(
+        np.repeat(ds["mu_n"].values[:, None], 2, axis=1), abs=1e-6)
     # ... and heating lowers mu below mu0 on T05, more so for a larger mu0
-    ratio = ds["mu0"].values / ds["mu_n"].values[:, None]
+    ratio = table["mu0_calibrated"].values / ds["mu_n"].values[:, None]
     assert (ratio > 1).all() and (ratio[1] > ratio[0]).all()
-    t = table_4_7(ds[["mu0", "mu_n_check"]])
-    assert list(t["mu0_thesis"]) == ["withheld", "withheld"]
+    t = table_4_7(table)
+    assert t["mu0_thesis"].tolist() == [0.041, 0.113] and t["mu0_thesis_mu0"].tolist() == [0.041, 0.113]
+    assert t["mu0_calibrated_mu0_simplified"].tolist() == table["mu0_calibrated"].sel(model="simplified").values.tolist()
+    assert set(t["mu0_source"]) == {"thesis"} and set(t["thesis_mu0_basis"]) == {"published"}
+
+
+def test_cube_with_the_other_mu0_source_runs_the_calibrated_bearing(small_cube):
+    ds, recs, grid = small_cube
+    simple = dataclasses.replace(grid, models=("simplified",))
+    table = with_mu0_source(mu0_table(simple), "calibrated")
+    mu0 = float(table["mu0"].sel(mu_n=0.06, model="simplified"))
+    assert table.attrs["mu0_source"] == "calibrated" and mu0 > float(ds["mu0"].sel(mu_n=0.06, model="simplified"))
+    ref = B.batch_reference([recs[102]], [0], [C.bearing(simple, "simplified", mu0, 1)], grid.dt_s)[0]
+    _, cr, pairs, _ = _small_case()
+    mp = pytest.MonkeyPatch()
+    mp.setattr(C, "load_pairs", lambda _cr: pairs)
+    try:
+        cal = C.compute_spectra(cr, simple, precise_classes=[], threads=1, mu0=table)
+    finally:
+        mp.undo()
+    assert cal.attrs["mu0_source"] == "calibrated"
+    assert float(cal["d_mm"].sel(record=102, mu_n=0.06, Tb_s=5.0, dims=1, model="simplified")) == ref[B.OUT_D1]
 
 
 def test_class_means_are_means_of_records_and_ratios_of_records(small_cube):
@@ -118,13 +147,38 @@ def test_class_means_are_means_of_records_and_ratios_of_records(small_cube):
     assert bool(cp["has_model_runs"].sel(class_name="NF65")) and not bool(cp["has_model_runs"].sel(class_name="SD"))
 
 
-def test_table_4_9_lists_thesis_records_first_and_missing_ones(small_cube):
+@pytest.fixture(scope="module")
+def other_cube(small_cube):
+    """The cells of Tb 5 s again with the calibrated mu0 (the pipeline's simulate_spectra_other_mu0)."""
+    ds, _, grid = small_cube
+    sub = dataclasses.replace(grid, Tb_s=(5.0,), models=("simplified",))
+    _, cr, pairs, _ = _small_case()
+    mp = pytest.MonkeyPatch()
+    mp.setattr(C, "load_pairs", lambda _cr: pairs)
+    try:
+        return C.compute_spectra(cr, sub, precise_classes=[], threads=1,
+                                 mu0=with_mu0_source(mu0_table(sub), "calibrated"))
+    finally:
+        mp.undo()
+
+
+def test_table_4_9_lists_thesis_records_first_and_missing_ones(small_cube, other_cube):
     ds, _, _ = small_cube
-    t = table_4_9(ds, [180, 102], tb_s=5.0, model="simplified", cls="NF65")
-    assert list(t["row"]) == ["mu0 (ours)", "d_1D (RSN 102)", "d_1D (RSN 101)", "d_1D (RSN 180)"]
-    assert t.loc[1, "role"] == "thesis record" and "missing" in t.loc[3, "role"]
-    assert math.isnan(t.loc[3, "0.03"])
-    assert t.loc[1, "0.06"] == float(ds["d_mm"].sel(record=102, mu_n=0.06, Tb_s=5.0, dims=1, model="simplified"))
+    t = table_4_9(ds, [180, 102], tb_s=5.0, model="simplified", cls="NF65", other=other_cube)
+    assert list(t["row"][:3]) == ["mu0 (thesis, Table 4-9)", "mu0 (thesis)", "mu0 (calibrated); T05 calibration, "
+                                                                            "simplified model"]
+    assert t.loc[0, "0.03"] == 0.041 and t.loc[0, "0.06"] == 0.113   # printed mu0 row of Table 4-9
+    assert t.loc[2, "0.06"] == float(other_cube["mu0"].sel(mu_n=0.06, model="simplified")) > 0.113
+    d = t[t["row"].str.startswith("d_1D")]
+    assert list(d["row"]) == ["d_1D (RSN 102)"] * 2 + ["d_1D (RSN 101)"] * 2 + ["d_1D (RSN 180)"]
+    assert list(d["mu0_source"][:2]) == ["thesis", "calibrated"]
+    assert d.iloc[0]["role"] == "thesis record" and "missing" in d.iloc[4]["role"]
+    assert math.isnan(d.iloc[4]["0.03"])
+    assert d.iloc[0]["0.06"] == float(ds["d_mm"].sel(record=102, mu_n=0.06, Tb_s=5.0, dims=1, model="simplified"))
+    assert d.iloc[1]["0.06"] == float(other_cube["d_mm"].sel(record=102, mu_n=0.06, Tb_s=5.0, dims=1,
+                                                             model="simplified"))
+    # a larger mu0 for the same mu_n: the calibrated bearing slides less
+    assert d.iloc[1]["0.06"] < d.iloc[0]["0.06"]
 
 
 def _synthetic_class_spectra(small_cube, d, a):
@@ -147,11 +201,27 @@ def test_table_4_10_applies_the_rule_per_tb_and_shows_the_thesis_row(small_cube)
     rows = optimum_rows(cs, [3, 5], ["NF65"])
     assert rows["mu_n"].tolist() == [0.06, 0.03]
     assert rows["d_1d_mm"].tolist() == [200.0, 500.0]
-    t = table_4_10(cs, [3, 5, 9], ["NF65", "LD"])
+    # the same grid with the calibrated mu0: at Tb 3 mu_n 0.03 now has the smaller d and a -> 0.03
+    cal = _synthetic_class_spectra(small_cube, np.array([[150.0, 500.0], [200.0, 300.0]]),
+                                   np.array([[0.10, 0.10], [0.15, 0.12]]))
+    cal.attrs["mu0_source"] = "calibrated"
+    t = table_4_10(cs, [3, 5, 9], ["NF65", "LD"], other=cal)
     nf3 = t[(t["class"] == "NF65") & (t["Tb_s"] == 3)].iloc[0]
+    assert nf3["mu0_source"] == "thesis"
     assert nf3["mu_n_thesis"] == THESIS_TABLE_4_10["NF65"][3][0]
-    assert nf3["d_1d_gap_pct"] == pytest.approx(100 * (200 / 250 - 1))
-    assert t[(t["class"] == "NF65") & (t["Tb_s"] == 9)].iloc[0]["status"] == "Tb not on the spectra grid"
+    assert (nf3["mu_n_thesis_mu0"], nf3["mu_n_calibrated_mu0"]) == (0.06, 0.03)
+    assert nf3["mu0_thesis_mu0"] == 0.113 and not nf3["mu0_extrapolated_thesis_mu0"]   # Table 4-9 point
+    assert nf3["d_1d_gap_pct_thesis_mu0"] == pytest.approx(100 * (200 / 250 - 1))
+    assert nf3["d_1d_gap_pct_calibrated_mu0"] == pytest.approx(100 * (150 / 250 - 1))
+    assert t[(t["class"] == "NF65") & (t["Tb_s"] == 9)].iloc[0]["status_thesis_mu0"] == "Tb not on the spectra grid"
     ld = t[t["class"] == "LD"]
-    assert ld["mu_n"].isna().all() and set(ld["status"]) == {"class empty"}
+    assert ld["mu_n_thesis_mu0"].isna().all() and set(ld["status_calibrated_mu0"]) == {"class empty"}
     assert "utopia" in t.attrs["rule"]
+    # the figures read one source's rows back under the plain names
+    view = table_4_10_for_source(t)
+    assert view["mu_n"].tolist()[:2] == [0.06, 0.03] and "status" in view
+    assert table_4_10_for_source(t, "calibrated")["mu_n"].tolist()[:2] == [0.03, 0.03]
+    # without the other source its columns are empty, not invented
+    alone = table_4_10(cs, [3], ["NF65"])
+    assert alone["mu_n_calibrated_mu0"].isna().all()
+    assert set(alone["status_calibrated_mu0"]) == {"not run with this mu0 source"}

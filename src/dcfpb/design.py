@@ -12,6 +12,10 @@ b. upper limit of Tb from the class spectra: the largest grid Tb at which some
 c. optimum mu_n per admissible Tb, and one overall optimum (Tb, mu_n), by the
    utopia-distance rule of ``dcfpb.spectra.selection`` (same rule as Table 4-10).
 d. the 2D amplification d_2D/d_1D, a_2D/a_1D at the optimum (Figs 4-16..4-20).
+
+The bearing to specify is (Tb, mu_n) plus the mu0 the spectra were run with for that mu_n:
+each cell reports it, with the cube's ``mu0_source`` (thesis points or T05 calibration,
+``dcfpb.calibration.mu0_for_mu_n``) and whether the thesis value was extrapolated.
 """
 from __future__ import annotations
 
@@ -85,6 +89,7 @@ def preliminary_design(cs: xr.Dataset, cls: str, d_max_mm: float, ts_s: float, a
         per_tb.append(_cell(c, i, k))
     out = {
         "class": cls, "n_records": int(c["n_records"]), "model": cs.attrs.get("model", ""),
+        "mu0_source": cs.attrs.get("mu0_source", "calibrated"),
         "inputs": {"d_max_mm": d_max_mm, "Ts_s": ts_s, "aspect_H_B": aspect},
         "step_a": {"Tb_min_resonance_s": tb_res, "resonance_rule": f"Tb >= {TS_RATIO:g} Ts ([4-14])",
                    "Tb_min_uplift_s": tb_uplift, "uplift_basis": basis, "Tb_min_s": tb_lower},
@@ -111,9 +116,14 @@ def _cell(c: xr.Dataset, i: int, k: int) -> dict:
     """Expected class-mean response of grid cell (mu_n index i, Tb index k), incl. step d ratios."""
     s = c.isel(mu_n=i, Tb_s=k)
     d1, r = float(s["d_1d_mm"]), float(s["d2d_d1d"])
-    return {"Tb_s": float(s["Tb_s"]), "mu_n": float(s["mu_n"]), "Rs_mm": float(s["Rs_mm"]),
+    cell = {"Tb_s": float(s["Tb_s"]), "mu_n": float(s["mu_n"]), "Rs_mm": float(s["Rs_mm"]),
             "d_1d_mm": d1, "a_1d_g": float(s["a_1d_g"]), "d2d_d1d": r, "a2d_a1d": float(s["a2d_a1d"]),
             "d_2d_mm": float(s["d_2d_mm"]), "a_2d_g": float(s["a_2d_g"]), "dtxy_d1d": float(s["dtxy_d1d"])}
+    if "mu0" in s:  # the reference mu0 of eq 2-7 the spectra ran this mu_n with (its mu0 source)
+        cell["mu0"] = float(s["mu0"])
+    if "mu0_extrapolated" in s:
+        cell["mu0_extrapolated"] = bool(s["mu0_extrapolated"])
+    return cell
 
 
 def json_ready(o):
@@ -130,7 +140,8 @@ def json_ready(o):
 def design_summary(res: dict) -> str:
     """Short text summary of a ``preliminary_design`` result."""
     a, b = res["step_a"], res["step_b"]
-    lines = [f"class {res['class']} ({res['n_records']} records, {res['model']} model)",
+    lines = [f"class {res['class']} ({res['n_records']} records, {res['model']} model, "
+             f"mu0 source {res.get('mu0_source', 'calibrated')})",
              f"Tb >= {a['Tb_min_s']:g} s  (resonance {a['Tb_min_resonance_s']:g} s; uplift {a['Tb_min_uplift_s']:g} s: "
              f"{a['uplift_basis']})",
              (f"Tb <= {b['Tb_max_s']:g} s  ({b['rule']})" + ("; at the edge of the spectra grid, the true limit may be "
@@ -140,6 +151,9 @@ def design_summary(res: dict) -> str:
         lines.append(f"  Tb {c['Tb_s']:g} s: mu_n {c['mu_n']:g}, d_1D {c['d_1d_mm']:.0f} mm, a_1D {c['a_1d_g']:.3f} g, "
                      f"d2D/d1D {c['d2d_d1d']:.2f}, a2D/a1D {c['a2d_a1d']:.2f}")
     o = res["optimum"]
-    lines.append(f"optimum: Tb {o['Tb_s']:g} s, mu_n {o['mu_n']:g}, d_1D {o['d_1d_mm']:.0f} mm, a_1D {o['a_1d_g']:.3f} g, "
-                 f"d2D/d1D {o['d2d_d1d']:.2f}" if o else f"optimum: none ({res['reason']})")
+    mu0 = ""
+    if o and "mu0" in o:
+        mu0 = f" (mu0 {o['mu0']:.3g}{', extrapolated' if o.get('mu0_extrapolated') else ''})"
+    lines.append(f"optimum: Tb {o['Tb_s']:g} s, mu_n {o['mu_n']:g}{mu0}, d_1D {o['d_1d_mm']:.0f} mm, "
+                 f"a_1D {o['a_1d_g']:.3f} g, d2D/d1D {o['d2d_d1d']:.2f}" if o else f"optimum: none ({res['reason']})")
     return "\n".join(lines)

@@ -8,10 +8,12 @@
 * ``T_max_c(...)``: max contact temperature of the run;
 * ``d_txy_mm``, ``a_txy_g`` ``(record, mu_n, Tb_s, model)``: the eta_T run (C1 with
   the 2D temperature history, section 3.5.3);
-* ``mu0(mu_n, model)``, ``Rs_mm(Tb_s)``, record metadata (``cls`` = class, M, Rjb, Tp, ...)
+* ``mu0(mu_n, model)`` of the table's ``mu0_source`` (attribute; ``dcfpb.calibration.mu0_for_mu_n``)
+  with ``mu0_extrapolated(mu_n)``, ``Rs_mm(Tb_s)``, record metadata (``cls`` = class, M, Rjb, Tp, ...)
   as coordinates, and ``n_records(class_name)`` with ``class_note`` (why a class is empty).
 
-Cells a model was not run for (precise outside ``precise_classes``) are NaN.
+Cells a model was not run for (precise outside ``precise_classes``) are NaN, and so are the
+cells of a mu_n whose mu0 the source refused (NaN in the mu0 table).
 """
 from __future__ import annotations
 
@@ -54,8 +56,11 @@ def check_mu0_table(mu0: xr.Dataset, grid: SpectraGrid) -> xr.Dataset:
     return mu0.sel(model=list(grid.models)).sel(mu_n=list(grid.mu_n), method="nearest")
 
 
-def plan_jobs(cr: ClassRecords, grid: SpectraGrid, precise_classes) -> list[tuple]:
-    """(record index, class, model name, i_mu, i_tb) of every job, costliest first."""
+def plan_jobs(cr: ClassRecords, grid: SpectraGrid, precise_classes, mu0=None) -> list[tuple]:
+    """(record index, class, model name, i_mu, i_tb) of every job, costliest first.
+
+    mu0: {model: mu0 per mu_n}; a mu_n whose mu0 is NaN (refused by its source) gets no job.
+    """
     rec_index = {rsn: i for i, rsn in enumerate(cr.rsns())}
     jobs = []
     for cls, members in cr.members.items():
@@ -64,6 +69,8 @@ def plan_jobs(cr: ClassRecords, grid: SpectraGrid, precise_classes) -> list[tupl
                 continue
             for rsn, _, meta in members:
                 for i_mu in range(len(grid.mu_n)):
+                    if mu0 is not None and not np.isfinite(mu0[model][i_mu]):
+                        continue
                     for i_tb in range(len(grid.Tb_s)):
                         jobs.append((rec_index[rsn], cls, model, i_mu, i_tb, _COST[model] * float(meta["duration_s"])))
     jobs.sort(key=lambda j: -j[5])
@@ -72,20 +79,22 @@ def plan_jobs(cr: ClassRecords, grid: SpectraGrid, precise_classes) -> list[tupl
 
 def compute_spectra(cr: ClassRecords, grid: SpectraGrid, precise_classes=("NF65",), threads: int = 1,
                     calibration: str = "per_model", runs: int = B.RUN_ALL, batch_size: int = 400,
-                    mu0: xr.Dataset | None = None) -> xr.Dataset:
+                    mu0: xr.Dataset | None = None, mu0_source: str = "thesis") -> xr.Dataset:
     """Run the whole grid (simplified for every class, precise for ``precise_classes``) and build the cube.
 
-    mu0: a ``mu0_table`` computed before for this grid (else it is computed here).
+    mu0: a ``mu0_table`` computed before for this grid (its ``mu0_source`` is used); else one is
+    computed here for ``mu0_source`` ("thesis" points or "calibrated" T05, ``mu0_for_mu_n``).
     """
     t_start = time.perf_counter()
-    table = mu0_table(grid, calibration) if mu0 is None else check_mu0_table(mu0, grid)
+    table = mu0_table(grid, calibration, mu0_source) if mu0 is None else check_mu0_table(mu0, grid)
     calibration = table.attrs.get("mu0_calibration", calibration)
-    log.info("mu0 (%s): %s", calibration,
+    mu0_source = table.attrs.get("mu0_source", "calibrated")
+    log.info("mu0 (source %s, calibration %s): %s", mu0_source, calibration,
              {m: [round(float(v), 5) for v in table["mu0"].sel(model=m).values] for m in grid.models})
     pairs = load_pairs(cr)
     packed = B.pack_records([(rec.acc_c1_g, rec.acc_c2_g, rec.dt_s) for _, _, rec in pairs], grid.dt_s)
     mu0 = {m: table["mu0"].sel(model=m).values for m in grid.models}
-    jobs = plan_jobs(cr, grid, precise_classes)
+    jobs = plan_jobs(cr, grid, precise_classes, mu0)
     n_rec, n_mu, n_tb, n_mod = len(pairs), len(grid.mu_n), len(grid.Tb_s), len(grid.models)
     res = np.full((n_rec, n_mu, n_tb, n_mod, B.N_OUT), np.nan)
     threads = max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS))
@@ -113,7 +122,7 @@ def compute_spectra(cr: ClassRecords, grid: SpectraGrid, precise_classes=("NF65"
         runs_per_s=round(n_runs / runtime, 2) if runtime > 0 else float("nan"),
         steps_per_s=round(steps * bin(runs).count("1") / runtime, 1) if runtime > 0 else float("nan"),
         precise_classes=",".join(c for c in precise_classes if c in cr.members),
-        mu0_calibration=calibration, dt_s=grid.dt_s, phi_mm=grid.phi_mm, pressure_mpa=grid.pressure_mpa,
+        mu0_source=mu0_source, mu0_calibration=calibration, dt_s=grid.dt_s, phi_mm=grid.phi_mm, pressure_mpa=grid.pressure_mpa,
         T0_c=grid.T0_c, grid_spacing_1d_mm=grid.grid_spacing_1d_mm, grid_spacing_2d_mm=grid.grid_spacing_2d_mm,
         grid_extent_mm=grid.grid_extent_mm, vertical_ratio=grid.vertical_ratio, ground_motion_scaling="none",
     )
@@ -144,7 +153,13 @@ def assemble_cube(res, cr: ClassRecords, pairs, grid: SpectraGrid, table: xr.Dat
                                                 "temperature history (a_Txy)"}),
         "mu0": (("mu_n", "model"), table["mu0"].values, dict(table["mu0"].attrs)),
         "mu_n_check": (("mu_n", "model"), table["mu_n_check"].values, dict(table["mu_n_check"].attrs)),
+        "mu0_extrapolated": ("mu_n", (table["mu0_extrapolated"].values if "mu0_extrapolated" in table
+                                      else np.zeros(len(grid.mu_n), dtype=bool)),
+                             {"long_name": "mu0 lies outside the thesis's published points (extended / proportional)"}),
     }
+    for name in ("mu0_thesis", "mu0_thesis_basis", "mu0_thesis_extrapolated", "mu0_calibrated", "mu0_published"):
+        if name in table:  # both sources side by side (Tables 4-7, 4-9, 4-10)
+            data[name] = (table[name].dims, table[name].values, dict(table[name].attrs))
     classes = list(cr.members) + list(cr.empty)
     coords = {
         "record": ("record", np.array(rsns, dtype=np.int64), {"long_name": "PEER record sequence number (RSN)"}),

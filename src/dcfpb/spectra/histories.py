@@ -88,7 +88,11 @@ def plot_displacement_histories(h: xr.Dataset, vary: str):
 
 
 def t05_history(grid: SpectraGrid, mu0: xr.Dataset, mu_n: float, model: str = "simplified") -> xr.Dataset:
-    """mu(t) and u(t) of the T05 protocol for the calibrated bearing of the table's mu_n nearest ``mu_n`` (eq 4-1, Fig 4-2)."""
+    """mu(t) and u(t) of the T05 protocol for the bearing of the table's mu_n nearest ``mu_n`` (eq 4-1, Fig 4-2).
+
+    The bearing has the mu0 the spectra use (the table's ``mu0_source``); attribute ``mu_n_model``
+    is the mean model mu at points e and f, which equals the nominal mu_n only for calibrated mu0.
+    """
     row = mu0["mu0"].sel(model=model).sel(mu_n=mu_n, method="nearest")
     mu_n, m0 = float(row["mu_n"]), float(row)  # the grid value nearest the request
     b = calibration_base(grid, model).replace(mu0=m0, pressure_mpa=60.0)
@@ -97,7 +101,10 @@ def t05_history(grid: SpectraGrid, mu0: xr.Dataset, mu_n: float, model: str = "s
     ds = simulate_orbit(u, None, grid.dt_s, b)
     pts = zero_points(period, T05_CYCLES)
     out = ds[["ux", "mu", "T"]]
-    out.attrs = {"mu_n": float(mu_n), "mu0": m0, "model": model, "t_e_s": pts["e"], "t_f_s": pts["f"]}
+    mu = ds["mu"].values
+    mu_n_model = 0.5 * sum(float(mu[int(round(pts[p] / grid.dt_s))]) for p in ("e", "f"))
+    out.attrs = {"mu_n": float(mu_n), "mu0": m0, "model": model, "t_e_s": pts["e"], "t_f_s": pts["f"],
+                 "mu_n_model": mu_n_model, "mu0_source": mu0.attrs.get("mu0_source", "calibrated")}
     return out
 
 
@@ -113,8 +120,13 @@ def plot_t05(h: xr.Dataset):
         ax[1].plot(t, mu, "ro")
         ax[1].annotate(p, (t, mu), textcoords="offset points", xytext=(4, 6))
         ax[0].axvline(t, color="r", lw=0.6)
-    ax[1].axhline(h.attrs["mu_n"], color="r", ls="--", lw=1, label=f"mu_n = {h.attrs['mu_n']:g} (mean of e, f)")
-    ax[1].axhline(h.attrs["mu0"], color="g", ls=":", lw=1, label=f"mu0 = {h.attrs['mu0']:.4f} (ours)")
+    nominal, model_mean = h.attrs["mu_n"], h.attrs.get("mu_n_model", h.attrs["mu_n"])
+    source = h.attrs.get("mu0_source", "calibrated")
+    ax[1].axhline(model_mean, color="r", ls="--", lw=1, label=f"mean of e, f = {model_mean:.4g} (model)")
+    if abs(model_mean - nominal) > 1e-4:
+        ax[1].axhline(nominal, color="m", ls="-.", lw=1, label=f"nominal mu_n = {nominal:g}")
+    ax[1].axhline(h.attrs["mu0"], color="g", ls=":", lw=1,
+                  label=f"mu0 = {h.attrs['mu0']:.4f} ({'thesis points' if source == 'thesis' else 'T05 calibration'})")
     ax[1].set_xlabel("time (s)")
     ax[1].set_ylabel("friction coefficient")
     for a in ax:

@@ -68,6 +68,12 @@ def class_spectra(cube: xr.Dataset, model: str = "simplified", classes=None) -> 
     out["limit_lower_mm"] = (("mu_n", "Tb_s"), np.asarray(lo), {"units": "mm", "long_name": "mu_n 2 Rs (residual)"})
     out["limit_upper_mm"] = ("Tb_s", np.asarray(hi)[0], {"units": "mm", "long_name": "0.15 2 Rs (vertical)"})
     out = out.assign_coords(Rs_mm=rs)
+    if "mu0" in cube:
+        out["mu0"] = ("mu_n", cube["mu0"].sel(model=model).values, dict(cube["mu0"].attrs))
+    if "mu0_extrapolated" in cube:
+        out["mu0_extrapolated"] = ("mu_n", cube["mu0_extrapolated"].values.astype(bool),
+                                   dict(cube["mu0_extrapolated"].attrs))
     out.attrs.update(model=model, statistic="mean over the records of each class; ratios: mean of per-record ratios",
-                     vertical_ratio=cube.attrs.get("vertical_ratio", 0.15))
+                     vertical_ratio=cube.attrs.get("vertical_ratio", 0.15),
+                     mu0_source=cube.attrs.get("mu0_source", "calibrated"))
     return out

@@ -30,15 +30,41 @@ THESIS_TABLE_4_10 = {
 TABLE_4_10_COLUMNS = ("mu_n", "d_1d_mm", "a_1d_g", "d2d_d1d", "a2d_a1d", "dtxy_d1d", "atxy_a1d")
 
 
+MU0_SOURCE_SUFFIX = {"thesis": "thesis_mu0", "calibrated": "calibrated_mu0"}
+"""Column suffix of our values with mu0 from each source (``dcfpb.calibration.MU0_SOURCES``);
+``_thesis`` alone marks a value printed by the thesis."""
+
+
 def table_4_7(mu0: xr.Dataset) -> pd.DataFrame:
-    """Our mu0 for each mu_n (eq 4-1, phi100); the thesis mu0 values are withheld and not shown."""
+    """Table 4-7 analogue: mu0 per mu_n (phi100, eq 4-1), printed, from the thesis points and our T05 calibration.
+
+    ``mu0_thesis``: printed by the thesis (Table 4-9's mu0 row; Table 4-7 itself is not printed
+    as text; NaN where nothing is printed); ``mu0_thesis_mu0``: source "thesis" (printed point,
+    interpolated, or extrapolated: ``thesis_mu0_basis``, ``thesis_mu0_extrapolated``);
+    ``mu0_calibrated_mu0_<model>``: our T05 calibration (section 2.4.4) and its gap to the printed
+    value; ``mu_n_T05_<source>_<model>``: the mu_n our T05 run gives with that mu0.
+    """
     rows = []
+    src = mu0.attrs.get("mu0_source", "calibrated")
     for mu_n in mu0["mu_n"].values:
-        row = {"mu_n": float(mu_n)}
+        sel = mu0.sel(mu_n=mu_n)
+        printed = float(sel["mu0_published"]) if "mu0_published" in mu0 else math.nan
+        row = {"mu_n": float(mu_n), "mu0_thesis": printed,
+               "mu0_thesis_mu0": float(sel["mu0_thesis"]) if "mu0_thesis" in mu0 else math.nan,
+               "thesis_mu0_basis": str(sel["mu0_thesis_basis"].values) if "mu0_thesis_basis" in mu0 else "",
+               "thesis_mu0_extrapolated": bool(sel["mu0_thesis_extrapolated"]) if "mu0_thesis_extrapolated" in mu0
+               else False}
         for m in mu0["model"].values:
-            row[f"mu0_{m}"] = float(mu0["mu0"].sel(mu_n=mu_n, model=m))
-            row[f"mu_n_check_{m}"] = float(mu0["mu_n_check"].sel(mu_n=mu_n, model=m))
-        row["mu0_thesis"] = "withheld"
+            cal = float(sel["mu0_calibrated"].sel(model=m)) if "mu0_calibrated" in mu0 else (
+                float(sel["mu0"].sel(model=m)) if src == "calibrated" else math.nan)
+            row[f"mu0_calibrated_mu0_{m}"] = cal
+            row[f"calibrated_vs_thesis_pct_{m}"] = 100 * (cal / printed - 1) if np.isfinite(printed) else math.nan
+            for source in ("thesis", "calibrated"):
+                name = f"mu_n_check_{source}"
+                value = (sel[name].sel(model=m) if name in mu0 else
+                         sel["mu_n_check"].sel(model=m) if source == src else math.nan)
+                row[f"mu_n_T05_{source}_mu0_{m}"] = float(value)
+        row["mu0_source"] = src
         rows.append(row)
     return pd.DataFrame(rows)
 
@@ -58,25 +84,55 @@ def table_4_8(tb_s) -> pd.DataFrame:
 
 
 def table_4_9(cube: xr.Dataset, thesis_rsns, tb_s: float = 6.0, model: str = "simplified",
-              cls: str = "NF65") -> pd.DataFrame:
-    """d_1D (mm) vs mu_n at Tb = tb_s for the class's records (thesis records first), with our mu0.
+              cls: str = "NF65", other: xr.Dataset | None = None) -> pd.DataFrame:
+    """Table 4-9: d_1D (mm) vs mu_n at Tb = tb_s for the class's records (thesis records first).
 
-    Thesis records missing from the catalogues are listed with NaN; the thesis values are withheld.
+    Columns: one per mu_n.  Rows: the thesis's printed mu0 row (Table 4-9), the mu0 of each
+    source, then per record d_1D with mu0 from each source (``mu0_source`` column): ``cube``
+    holds the configured source, ``other`` (optional) the other one, run for the same cells.
+    The thesis d_1D values are withheld; thesis records missing from the catalogues are listed
+    with NaN.  A mu_n whose thesis mu0 is extrapolated is named in the mu0 row's label.
     """
     tb = float(cube["Tb_s"].sel(Tb_s=tb_s, method="nearest"))
     mus = cube["mu_n"].values
-    rows = [{"row": "mu0 (ours)", "RSN": "", "Tp_s": math.nan, "role": "",
-             **{f"{m:g}": float(cube["mu0"].sel(mu_n=m, model=model)) for m in mus}}]
+    cubes = {cube.attrs.get("mu0_source", "calibrated"): cube}
+    if other is not None:
+        cubes.setdefault(other.attrs.get("mu0_source", "calibrated"), other)
+    order = [s for s in ("thesis", "calibrated") if s in cubes]
+
+    def per_mu(values):
+        return {f"{m:g}": float(v) for m, v in zip(mus, values)}
+
+    blank = {"RSN": "", "Tp_s": math.nan, "role": ""}
+    rows = []
+    if "mu0_published" in cube:
+        rows.append({"row": "mu0 (thesis, Table 4-9)", "mu0_source": "printed", **blank,
+                     **per_mu(cube["mu0_published"].sel(mu_n=mus).values)})
+    for source in order:
+        c = cubes[source]
+        mu0 = c["mu0"].sel(model=model).reindex(mu_n=mus)
+        label = f"mu0 ({source})"
+        if source == "thesis" and "mu0_extrapolated" in c:
+            ext = [f"{m:g}" for m, e in zip(mus, c["mu0_extrapolated"].reindex(mu_n=mus, fill_value=False).values) if e]
+            label += f"; extrapolated beyond Table 4-9 at mu_n {', '.join(ext)}" if ext else ""
+        elif source == "calibrated":
+            label += f"; T05 calibration, {model} model"
+        rows.append({"row": label, "mu0_source": source, **blank, **per_mu(mu0.values)})
     members = cube["record"].values[cube["cls"].values == cls]
     ordered = [r for r in thesis_rsns if r in members] + [r for r in members if r not in thesis_rsns]
     for rsn in ordered:
-        d = cube["d_mm"].sel(record=rsn, Tb_s=tb, dims=1, model=model)
-        rows.append({"row": f"d_1D (RSN {rsn})", "RSN": int(rsn), "Tp_s": float(cube["Tp_s"].sel(record=rsn)),
-                     "role": "thesis record" if rsn in thesis_rsns else "substitute (FEMA P695 member of the class)",
-                     **{f"{m:g}": float(d.sel(mu_n=m)) for m in mus}})
+        role = "thesis record" if rsn in thesis_rsns else "substitute (FEMA P695 member of the class)"
+        for source in order:
+            c = cubes[source]
+            if rsn not in c["record"].values or tb not in c["Tb_s"].values:
+                d = np.full(len(mus), np.nan)
+            else:
+                d = c["d_mm"].sel(record=rsn, Tb_s=tb, dims=1, model=model).reindex(mu_n=mus).values
+            rows.append({"row": f"d_1D (RSN {rsn})", "mu0_source": source, "RSN": int(rsn),
+                         "Tp_s": float(cube["Tp_s"].sel(record=rsn)), "role": role, **per_mu(d)})
     for rsn in thesis_rsns:
         if rsn not in members:
-            rows.append({"row": f"d_1D (RSN {rsn})", "RSN": int(rsn), "Tp_s": math.nan,
+            rows.append({"row": f"d_1D (RSN {rsn})", "mu0_source": "", "RSN": int(rsn), "Tp_s": math.nan,
                          "role": "thesis record missing from the catalogues", **{f"{m:g}": math.nan for m in mus}})
     df = pd.DataFrame(rows)
     df.insert(1, "Tb_s", tb)
@@ -109,25 +165,73 @@ def optimum_rows(cs: xr.Dataset, tb_rows, classes=None, d_max_mm: float | None =
                              "status": "no mu_n within the displacement limits"})
                 continue
             sel = cc.isel(mu_n=k)
+            extra = {}
+            if "mu0" in cs:
+                extra["mu0"] = float(sel["mu0"])
+            if "mu0_extrapolated" in cs:
+                extra["mu0_extrapolated"] = bool(sel["mu0_extrapolated"])
             rows.append({**row, "mu_n": float(sel["mu_n"]), **{v: float(sel[v]) for v in TABLE_4_10_COLUMNS[1:]},
-                         "status": f"optimum of {int(ok.sum())} admissible mu_n"})
+                         **extra, "status": f"optimum of {int(ok.sum())} admissible mu_n"})
     return pd.DataFrame(rows)
 
 
-def table_4_10(cs: xr.Dataset, tb_rows=(3, 6, 9), classes=None) -> pd.DataFrame:
-    """Table 4-10: our optimum rows beside the thesis rows, with the differences (ours - thesis)."""
-    ours = optimum_rows(cs, tb_rows, classes)
+def table_4_10(cs: xr.Dataset, tb_rows=(3, 6, 9), classes=None, other: xr.Dataset | None = None) -> pd.DataFrame:
+    """Table 4-10: the thesis row beside our optimum rows with mu0 from each source, and the gaps to the thesis.
+
+    ``cs``: class spectra (``stats.class_spectra``) of the configured mu0 source (attribute
+    ``mu0_source``); ``other``: those of the other source for the same Tb rows (optional).
+    Columns per Table 4-10 quantity: ``<q>_thesis`` (printed), ``<q>_thesis_mu0`` (ours, mu0
+    from the thesis's published points), ``<q>_calibrated_mu0`` (ours, our T05 calibration);
+    then the mu0 of each selected cell, the relative gaps of d_1D / a_1D to the thesis per
+    source and each source's status.  So a gap that is the same in both sources comes from the
+    record set and the rule, the difference between them from the mu_n -> mu0 mapping.
+    ``mu0_source`` names the configured source (the one the figures show).
+    """
+    configured = cs.attrs.get("mu0_source", "calibrated")
+    spectra = {configured: cs}
+    if other is not None:
+        spectra.setdefault(other.attrs.get("mu0_source", "calibrated"), other)
+    classes = list(classes if classes is not None else cs["class_name"].values)
+    by_source = {src: {(o["class"], float(o["Tb_s"])): o for _, o in optimum_rows(c, tb_rows, classes).iterrows()}
+                 for src, c in spectra.items()}
     out = []
-    for _, r in ours.iterrows():
+    for key, r in by_source[configured].items():
         th = THESIS_TABLE_4_10.get(r["class"], {}).get(int(r["Tb_s"])) if float(r["Tb_s"]).is_integer() else None
-        row = {"class": r["class"], "Tb_s": r["Tb_s"], "n_records": r["n_records"]}
+        row = {"class": r["class"], "Tb_s": r["Tb_s"], "n_records": r["n_records"], "mu0_source": configured}
+        ours = {src: by_source[src].get(key) if src in by_source else None for src in MU0_SOURCE_SUFFIX}
         for i, col in enumerate(TABLE_4_10_COLUMNS):
-            row[col] = r[col]
             row[f"{col}_thesis"] = th[i] if th else math.nan
-        row["d_1d_gap_pct"] = 100 * (r["d_1d_mm"] / th[1] - 1) if th and np.isfinite(r["d_1d_mm"]) else math.nan
-        row["a_1d_gap_pct"] = 100 * (r["a_1d_g"] / th[2] - 1) if th and np.isfinite(r["a_1d_g"]) else math.nan
-        row["status"] = r["status"]
+            for src, suffix in MU0_SOURCE_SUFFIX.items():
+                row[f"{col}_{suffix}"] = ours[src][col] if ours[src] is not None else math.nan
+        for src, suffix in MU0_SOURCE_SUFFIX.items():
+            o = ours[src]
+            row[f"mu0_{suffix}"] = o.get("mu0", math.nan) if o is not None else math.nan
+        o = ours["thesis"]
+        row["mu0_extrapolated_thesis_mu0"] = bool(o.get("mu0_extrapolated", False)) if o is not None else False
+        for src, suffix in MU0_SOURCE_SUFFIX.items():
+            o = ours[src]
+            for q, k in (("d_1d", 1), ("a_1d", 2)):
+                v = o[TABLE_4_10_COLUMNS[k]] if o is not None else math.nan
+                row[f"{q}_gap_pct_{suffix}"] = 100 * (v / th[k] - 1) if th and np.isfinite(v) else math.nan
+        for src, suffix in MU0_SOURCE_SUFFIX.items():
+            row[f"status_{suffix}"] = (ours[src]["status"] if ours[src] is not None else
+                                       "not run with this mu0 source" if src not in by_source else "Tb not run")
         out.append(row)
     df = pd.DataFrame(out)
     df.attrs["rule"] = RULE
     return df
+
+
+def table_4_10_for_source(table: pd.DataFrame, mu0_source: str | None = None) -> pd.DataFrame:
+    """Our optimum rows of one mu0 source from a ``table_4_10`` (default: its configured source), as
+    unsuffixed columns (class, Tb_s, mu_n, d_1d_mm, ...) for the figures of section 4.7 (Figs 4-27..4-29)."""
+    src = mu0_source or str(table["mu0_source"].iloc[0])
+    if src not in MU0_SOURCE_SUFFIX:
+        raise ValueError(f"mu0 source {src!r}: expected one of {', '.join(MU0_SOURCE_SUFFIX)}")
+    suffix = MU0_SOURCE_SUFFIX[src]
+    cols = {f"{c}_{suffix}": c for c in TABLE_4_10_COLUMNS}
+    cols[f"status_{suffix}"] = "status"
+    missing = [c for c in cols if c not in table.columns]
+    if missing:
+        raise ValueError(f"Table 4-10 has no columns {', '.join(missing)} (not a table_4_10 output?)")
+    return table[["class", "Tb_s", "n_records", *cols]].rename(columns=cols)
