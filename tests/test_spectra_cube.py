@@ -165,8 +165,9 @@ def other_cube(small_cube):
 def test_table_4_9_lists_thesis_records_first_and_missing_ones(small_cube, other_cube):
     ds, _, _ = small_cube
     t = table_4_9(ds, [180, 102], tb_s=5.0, model="simplified", cls="NF65", other=other_cube)
-    assert list(t["row"][:3]) == ["mu0 (thesis, Table 4-9)", "mu0 (thesis)", "mu0 (calibrated); T05 calibration, "
-                                                                            "simplified model"]
+    assert list(t["row"][:3]) == ["mu0 (thesis, Table 4-9)", "mu0 (thesis points)",
+                                  "mu0 (T05 calibration, simplified model)"]
+    assert list(t["mu0_source"][:3]) == ["printed", "thesis", "calibrated"]
     assert t.loc[0, "0.03"] == 0.041 and t.loc[0, "0.06"] == 0.113   # printed mu0 row of Table 4-9
     assert t.loc[2, "0.06"] == float(other_cube["mu0"].sel(mu_n=0.06, model="simplified")) > 0.113
     d = t[t["row"].str.startswith("d_1D")]
@@ -213,7 +214,8 @@ def test_table_4_10_applies_the_rule_per_tb_and_shows_the_thesis_row(small_cube)
     assert nf3["mu0_thesis_mu0"] == 0.113 and not nf3["mu0_extrapolated_thesis_mu0"]   # Table 4-9 point
     assert nf3["d_1d_gap_pct_thesis_mu0"] == pytest.approx(100 * (200 / 250 - 1))
     assert nf3["d_1d_gap_pct_calibrated_mu0"] == pytest.approx(100 * (150 / 250 - 1))
-    assert t[(t["class"] == "NF65") & (t["Tb_s"] == 9)].iloc[0]["status_thesis_mu0"] == "Tb not on the spectra grid"
+    nf9 = t[(t["class"] == "NF65") & (t["Tb_s"] == 9)].iloc[0]
+    assert nf9["status_thesis_mu0"] == "Tb not on the spectra grid" and not nf9["mu0_extrapolated_thesis_mu0"]
     ld = t[t["class"] == "LD"]
     assert ld["mu_n_thesis_mu0"].isna().all() and set(ld["status_calibrated_mu0"]) == {"class empty"}
     assert "utopia" in t.attrs["rule"]

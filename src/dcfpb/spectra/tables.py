@@ -111,12 +111,10 @@ def table_4_9(cube: xr.Dataset, thesis_rsns, tb_s: float = 6.0, model: str = "si
     for source in order:
         c = cubes[source]
         mu0 = c["mu0"].sel(model=model).reindex(mu_n=mus)
-        label = f"mu0 ({source})"
+        label = "mu0 (thesis points)" if source == "thesis" else f"mu0 (T05 calibration, {model} model)"
         if source == "thesis" and "mu0_extrapolated" in c:
             ext = [f"{m:g}" for m, e in zip(mus, c["mu0_extrapolated"].reindex(mu_n=mus, fill_value=False).values) if e]
             label += f"; extrapolated beyond Table 4-9 at mu_n {', '.join(ext)}" if ext else ""
-        elif source == "calibrated":
-            label += f"; T05 calibration, {model} model"
         rows.append({"row": label, "mu0_source": source, **blank, **per_mu(mu0.values)})
     members = cube["record"].values[cube["cls"].values == cls]
     ordered = [r for r in thesis_rsns if r in members] + [r for r in members if r not in thesis_rsns]
@@ -143,6 +141,8 @@ def optimum_rows(cs: xr.Dataset, tb_rows, classes=None, d_max_mm: float | None =
     """Our optimum mu_n per class and Tb by the utopia rule (``selection``), with class-mean responses."""
     classes = list(classes if classes is not None else cs["class_name"].values)
     ratio = cs.attrs.get("vertical_ratio", VERTICAL_LIMIT_RATIO)
+    none = {**({"mu0": math.nan} if "mu0" in cs else {}),
+            **({"mu0_extrapolated": False} if "mu0_extrapolated" in cs else {})}  # rows without an optimum
     rows = []
     for cls in classes:
         c = cs.sel(class_name=cls)
@@ -152,7 +152,7 @@ def optimum_rows(cs: xr.Dataset, tb_rows, classes=None, d_max_mm: float | None =
             if not on_grid or not bool(c["has_model_runs"]):
                 why = ("class empty" if int(c["n_records"]) == 0 else "class not run with this model") \
                     if not bool(c["has_model_runs"]) else "Tb not on the spectra grid"
-                rows.append({**row, **{k: math.nan for k in TABLE_4_10_COLUMNS}, "status": why})
+                rows.append({**row, **{k: math.nan for k in TABLE_4_10_COLUMNS}, **none, "status": why})
                 continue
             cc = c.sel(Tb_s=float(tb))
             d, a = cc["d_1d_mm"].values, cc["a_1d_g"].values
@@ -161,7 +161,7 @@ def optimum_rows(cs: xr.Dataset, tb_rows, classes=None, d_max_mm: float | None =
                 ok &= d <= d_max_mm
             k = select_optimum(d, a, ok)
             if k is None:
-                rows.append({**row, **{k_: math.nan for k_ in TABLE_4_10_COLUMNS},
+                rows.append({**row, **{k_: math.nan for k_ in TABLE_4_10_COLUMNS}, **none,
                              "status": "no mu_n within the displacement limits"})
                 continue
             sel = cc.isel(mu_n=k)
