@@ -1,8 +1,9 @@
 # dcfpb study configuration: the thesis study (Li Jiaxi, chapters 2-4 and appendices A-B).
 #
 # One top-level section per pipeline stage (workflow/rules/<stage>.smk) plus `model`, the bearing
-# defaults every stage starts from.  A rule's `params:` carries the sections it reads, so changing a
-# key reruns exactly the rules that depend on it.  Schema: workflow/schemas/config.schema.yaml.
+# defaults every stage starts from, and `friction`, read only by the rules that turn mu_n into mu0.
+# A rule's `params:` carries the sections it reads, so changing a key reruns exactly the rules that
+# depend on it.  Schema: workflow/schemas/config.schema.yaml.
 # The CI/test configuration config/test.yaml is merged on top of this file
 # (`snakemake --configfile config/test.yaml`): it only lists what it changes.
 
@@ -15,6 +16,12 @@ model:
   T0_c: 20.0             # initial plate temperature
   dt_s: 0.0025           # analysis time step (eq 2-22 note)
   model: simplified      # simplified | precise | constant
+
+# mu_n -> mu0 of every bearing labelled by mu_n (chapter 4 spectra, Tables 4-7/4-9/4-10, design, Appendix B;
+# dcfpb.calibration.mu0_for_mu_n).  Only the rules that do this conversion read this section.
+friction:
+  mu0_source: thesis     # thesis: the thesis's published points (dcfpb/data/thesis_mu0.csv: Table 4-9, section 2.4.4)
+                         # calibrated: our T05 calibration (section 2.4.4); the tables show both either way
 
 # Ground-motion ingestion and classification (issue 3, dcfpb.ground_motions; defaults in
 # dcfpb.ground_motions.config.DEFAULT_CONFIG, which this section deep-updates).
@@ -135,7 +142,7 @@ chapter2:
   appendix_b:                                   # Table B-1, Figs B-1..B-4 layout
     records: [TSD, NCC, KNA, RSN180]            # unscaled
     phi_mm: [100, 400]
-    mu_n: 0.045                                 # mu0 calibrated per slider (T05, section 2.4.4)
+    mu_n: 0.045                                 # mu0 per slider from friction.mu0_source
     Tb_s: 6.0
     models: [precise, simplified]
     table_model: precise                        # model of Table B-1 and its figure

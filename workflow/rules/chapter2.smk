@@ -3,7 +3,8 @@
 #
 #   simulate_dependency_study -> write_dependency_outputs   Figs 2-36..2-39, dependency ratio table
 #   simulate_appendix_a       -> write_appendix_a_outputs   Table A-1, Fig A-1
-#   simulate_appendix_b       -> write_appendix_b_outputs   Table B-1, 1D/2D orbit-temperature-energy figure
+#   simulate_appendix_b       -> write_appendix_b_outputs   Table B-1 (T with mu0 of both friction.mu0_source
+#                                                           values), 1D/2D orbit-temperature-energy figure
 #   write_chapter2_records                                  which thesis records were found / missing
 #
 # Records: thesis abbreviations of data/raw/thesis_table_2-4.csv (or "RSN<n>") looked up in the
@@ -127,10 +128,11 @@ rule simulate_appendix_b:
     input:
         catalogues=CATALOGUES,
         table=CHAPTER2_TABLE,
+        mu0_points=THESIS_MU0_POINTS,
     output:
         "results/chapter2/appendix_b.nc",
     params:
-        cfg=config_subset("chapter2", "model"),
+        cfg=config_subset("chapter2", "model", "friction"),
         code=CHAPTER2_CODE,
     log:
         "logs/chapter2/simulate_appendix_b.log",
@@ -153,7 +155,7 @@ rule write_appendix_b_outputs:
         table=thesis_table("table_B-1", rule="write_appendix_b_outputs",
                            note="long form (record x slider); records present in the catalogues only (embedded set: "
                                 "NCC, KNA; TSD is a JMA record, RSN 180 needs data/raw/peer); thesis temperatures "
-                                "withheld"),
+                                "withheld; ours with the thesis's mu0 and with our T05-calibrated mu0"),
         fig=register_extra_output("fig_appendix_B_records", "reports/figures/appendix_B_records.png",
                                   "write_appendix_b_outputs",
                                   caption="Appendix B layout (orbit, contact temperature, input energy; 1D vs 2D) "

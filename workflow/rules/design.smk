@@ -1,7 +1,8 @@
 # Stage "design": Table 4-10 optimum selection and the preliminary design of section 4.7 (issue 7;
 # dcfpb.spectra.selection, dcfpb.design, CLI `dcfpb design`).
 #
-#   select_optimum_designs -> Table 4-10 (ours beside the thesis rows)
+#   select_optimum_designs -> Table 4-10 (the thesis rows beside ours with each mu0 source: the cube of the
+#                             configured friction.mu0_source and results/spectra/spectra_other_mu0.nc)
 #   plot_optimum_designs   -> Figs 4-27, 4-28, 4-29
 #   write_design_example   -> reports/design_example.md (the worked example of section 4.7.1)
 #
@@ -15,10 +16,12 @@ _DESIGN_NOTE = ("ours by the coded utopia-distance rule on the FEMA P695 class m
 
 rule select_optimum_designs:
     input:
-        SPECTRA_CUBE,
+        cube=SPECTRA_CUBE,
+        other=SPECTRA_OTHER_MU0,
     output:
         table=thesis_table("table_4-10", rule="select_optimum_designs",
-                           note=f"{_DESIGN_NOTE}; thesis row beside ours; LD rows empty (no LD record)"),
+                           note=f"{_DESIGN_NOTE}; thesis row beside ours with the thesis's mu0 and with our T05 "
+                                "calibration; LD rows empty (no LD record)"),
     params:
         cfg=config_subset("design"),
         code=DESIGN_CODE,

@@ -1,24 +1,34 @@
 # Stage "spectra": response spectra over mu_n x Tb per ground-motion class, chapter 4 (issue 7;
 # package dcfpb.spectra).
 #
-#   calibrate_spectra_friction -> results/spectra/mu0.nc        mu_n -> mu0 (T05, eq 4-1), once per config
-#   write_spectra_bearing_tables                                Table 4-7 (ours), Table 4-8, Fig 4-2
+#   calibrate_spectra_friction -> results/spectra/mu0.nc        mu_n -> mu0, once per config: the configured
+#                                                               friction.mu0_source, both sources beside
+#   write_spectra_bearing_tables                                Table 4-7 (printed / thesis points / T05), 4-8, Fig 4-2
 #   simulate_spectra           -> results/spectra/spectra.nc    the cube: record x mu_n x Tb x dims x model
+#   simulate_spectra_other_mu0 -> results/spectra/spectra_other_mu0.nc
+#                                                               Tb rows of Tables 4-9/4-10 with the other mu0 source
 #   plot_model_comparison                                       Figs 4-4/4-5 (simplified vs precise, NF65)
 #   simulate_histories -> plot_histories                        Figs 4-8, 4-9, 4-10
 #   plot_spectra_<class>                                        Figs 4-11.., 4-16.., 4-21.. of each class
-#   write_table_4_9                                             Table 4-9 (ours; thesis values withheld)
+#   write_table_4_9                                             Table 4-9 (thesis mu0 row; d_1D per mu0 source)
 #
 # Records: the class members of the ingest catalogues (CATALOGUES), unscaled; an empty class (LD in
 # FEMA P695) stays empty and its thesis items stay "not reproducible".  Bearing: spectra.phi_mm
-# (100 mm) with pressure / T0 / dt of the shared `model` section.
+# (100 mm) with pressure / T0 / dt of the shared `model` section; mu0 per mu_n from `friction.mu0_source`
+# (dcfpb.calibration.mu0_for_mu_n: the thesis's published points, or our T05 calibration).
 
-from dcfpb.spectra.config import spectra_options
+from dcfpb.calibration import THESIS_MU0_CSV
+from dcfpb.spectra.config import design_options, spectra_options
 
 SPECTRA_OPT = spectra_options(config)
 SPECTRA_CODE = code_version("dcfpb.spectra")
 SPECTRA_CUBE = "results/spectra/spectra.nc"
 SPECTRA_MU0 = "results/spectra/mu0.nc"
+SPECTRA_OTHER_MU0 = "results/spectra/spectra_other_mu0.nc"
+THESIS_MU0_POINTS = str(THESIS_MU0_CSV)  # published mu_n -> mu0 points (package data): editing them reruns
+# Tb rows and models of the tables that show both mu0 sources (Table 4-10: design; Table 4-9: spectra)
+_OTHER_TB = sorted({float(t) for t in design_options(config)["table_Tb_s"]} | {float(SPECTRA_OPT["table_4_9"]["Tb_s"])})
+_OTHER_MODELS = sorted({design_options(config)["model"], SPECTRA_OPT["histories"]["model"]})
 _SPECTRA_NOTE = ("class members of the embedded FEMA P695 set (not the thesis's six PEER records per class), "
                  "unscaled")
 # class -> (1D spectra, 2D/1D spectra, eta_T spectra) figure ids
@@ -32,10 +42,12 @@ SPECTRA_CLASS_FIGURES = {
 
 
 rule calibrate_spectra_friction:
+    input:
+        mu0_points=THESIS_MU0_POINTS,
     output:
         SPECTRA_MU0,
     params:
-        cfg=config_subset("spectra", "model"),
+        cfg=config_subset("spectra", "model", "friction"),
         code=SPECTRA_CODE,
     log:
         "logs/spectra/calibrate_spectra_friction.log",
@@ -55,7 +67,8 @@ rule write_spectra_bearing_tables:
         mu0=SPECTRA_MU0,
     output:
         table_4_7=thesis_table("table_4-7", rule="write_spectra_bearing_tables",
-                               note="our mu0 only (thesis values withheld); mu_n checked by rerunning T05"),
+                               note="thesis mu0 printed in Table 4-9's mu0 row (Table 4-7 is not printed as text) "
+                                    "beside the thesis-point and T05-calibrated mu0; mu_n checked by rerunning T05"),
         table_4_8=thesis_table("table_4-8", rule="write_spectra_bearing_tables",
                                note="ours with g = 9806.65 mm/s^2 and with the thesis's g = 9.8 m/s^2, beside Table 4-8"),
         fig_4_2=thesis_figure("fig_4-2", rule="write_spectra_bearing_tables",
@@ -97,6 +110,31 @@ rule simulate_spectra:
         ENV
     script:
         "../scripts/spectra_simulate.py"
+
+
+rule simulate_spectra_other_mu0:
+    input:
+        catalogues=CATALOGUES,
+        mu0=SPECTRA_MU0,
+    output:
+        SPECTRA_OTHER_MU0,
+    params:
+        cfg=config_subset("spectra", "model", "ingest"),
+        tb_s=_OTHER_TB,
+        models=_OTHER_MODELS,
+        code=SPECTRA_CODE,
+    log:
+        "logs/spectra/simulate_spectra_other_mu0.log",
+    benchmark:
+        "benchmarks/spectra/simulate_spectra_other_mu0.tsv"
+    threads: 2
+    resources:
+        runtime=15,
+        mem_mb=2000,
+    conda:
+        ENV
+    script:
+        "../scripts/spectra_simulate_other.py"
 
 
 _COMPARE = [c for c in SPECTRA_OPT["precise_classes"] if c in SPECTRA_OPT["classes"]]
@@ -217,11 +255,13 @@ for _cls in SPECTRA_OPT["classes"]:
 rule write_table_4_9:
     input:
         cube=SPECTRA_CUBE,
+        other=SPECTRA_OTHER_MU0,
         thesis_table=SPECTRA_OPT["table_4_9"]["thesis_table"],
     output:
         table=thesis_table("table_4-9", rule="write_table_4_9",
-                           note="ours only (thesis values withheld); Table 4-2 records present (RSN 182, 1063) "
-                                "first, then the other FEMA P695 members of NF65; missing thesis records listed"),
+                           note="thesis mu0 row beside the mu0 of both sources, d_1D with each (thesis d_1D withheld); "
+                                "Table 4-2 records present (RSN 182, 1063) first, then the other FEMA P695 members "
+                                "of NF65; missing thesis records listed"),
     params:
         cfg=config_subset("spectra"),
         code=SPECTRA_CODE,

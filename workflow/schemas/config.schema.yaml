@@ -51,6 +51,24 @@ properties:
       dt_s: {$ref: "#/$defs/positive", description: analysis time step (s)}
       model: {type: string, enum: [simplified, precise, constant]}
 
+  friction:
+    description: >-
+      mu_n -> mu0 of every bearing labelled by mu_n (dcfpb.calibration.mu0_for_mu_n); read only by the
+      rules that make this conversion (spectra mu0 table, Appendix B), so a change reruns exactly them
+      and what depends on them.
+    type: object
+    additionalProperties: false
+    default: {mu0_source: thesis}
+    properties:
+      mu0_source:
+        type: string
+        enum: [thesis, calibrated]
+        default: thesis
+        description: >-
+          thesis: the thesis's published points (dcfpb/data/thesis_mu0.csv: Table 4-9 mu0 row for phi100,
+          section 2.4.4 for phi200-600), piecewise linear between them, flagged beyond; calibrated: our
+          T05 calibration (section 2.4.4, eq 4-1)
+
   ingest:
     description: Ground-motion ingestion (issue 3); deep-updates dcfpb.ground_motions.config.DEFAULT_CONFIG.
     type: object

@@ -21,7 +21,10 @@ with script_logging(snakemake) as log:
     log.info("cases where 2D is cooler than 1D: %s", cooler[["GM", "phi_mm"]].values.tolist())
     write_table(table, snakemake.output.table, snakemake.rule, cfg, inputs,
                 title=f"Table B-1: max contact temperature, 1D (C1) vs 2D (C1 + C2), unscaled records, "
-                      f"{model} model, mu_n {ds.attrs['mu_n']}, Tb {ds.attrs['Tb_s']} s, 60 MPa")
+                      f"{model} model, mu_n {ds.attrs['mu_n']}, Tb {ds.attrs['Tb_s']} s, 60 MPa; thesis (withheld) "
+                      "beside ours with mu0 from the thesis's published points (_thesis_mu0) and from our T05 "
+                      f"calibration (_calibrated_mu0); the other columns use mu0_source "
+                      f"{ds.attrs.get('mu0_source', 'calibrated')}")
     fig = plot_appendix_b(ds, model)
     save_figure(fig, snakemake.output.fig, snakemake.rule, cfg, inputs)
     plt.close(fig)

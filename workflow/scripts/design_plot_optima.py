@@ -4,10 +4,11 @@ import pandas as pd
 from dcfpb.pipeline import script_logging
 from dcfpb.provenance import save_figure
 from dcfpb.spectra.plots import plot_magnitude_effect, plot_optima
+from dcfpb.spectra.tables import table_4_10_for_source
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg
-    table = pd.read_csv(snakemake.input[0])
+    table = table_4_10_for_source(pd.read_csv(snakemake.input[0]))  # ours with the configured mu0 source
     inputs = list(snakemake.input)
     save_figure(plot_optima(table, ["NF65", "NF70", "NF75"], "Optimum selection under different magnitude"),
                 snakemake.output.fig_4_27, snakemake.rule, cfg, inputs)

@@ -11,11 +11,15 @@ from dcfpb.spectra.tables import table_4_10
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg
     opt = design_options(cfg)
-    cube = xr.load_dataset(snakemake.input[0])
+    cube = xr.load_dataset(snakemake.input.cube)
+    other = xr.load_dataset(snakemake.input.other)
     cs = class_spectra(cube, opt["model"])
-    df = table_4_10(cs, opt["table_Tb_s"])
+    df = table_4_10(cs, opt["table_Tb_s"], other=class_spectra(other, opt["model"]))
     write_table(df, snakemake.output.table, snakemake.rule, cfg, list(snakemake.input),
-                title=f"Table 4-10: optimum Tb, mu_n and class-mean response, ours ({opt['model']} model, "
-                      f"FEMA P695 records of each class) vs thesis (_thesis columns). Rule: {RULE}")
+                title=f"Table 4-10: optimum Tb, mu_n and class-mean response: thesis (_thesis), ours with mu0 from the "
+                      f"thesis's published points (_thesis_mu0) and ours with our T05 calibration (_calibrated_mu0), "
+                      f"{opt['model']} model, FEMA P695 records of each class; figures use mu0_source "
+                      f"{cs.attrs['mu0_source']}. Rule: {RULE}")
     for _, r in df.iterrows():
-        log.info("%s Tb %g: mu_n %s (thesis %s), %s", r["class"], r["Tb_s"], r["mu_n"], r["mu_n_thesis"], r["status"])
+        log.info("%s Tb %g: mu_n %s with thesis mu0, %s calibrated (thesis %s)", r["class"], r["Tb_s"],
+                 r["mu_n_thesis_mu0"], r["mu_n_calibrated_mu0"], r["mu_n_thesis"])

@@ -1,4 +1,5 @@
-"""Rule calibrate_spectra_friction: mu0 for every mu_n of the grid (T05 protocol, eq 4-1, Table 4-7)."""
+"""Rule calibrate_spectra_friction: mu0 for every mu_n of the grid (Table 4-7): thesis points and T05 calibration."""
+from dcfpb.calibration import mu0_source_from_config
 from dcfpb.pipeline import script_logging
 from dcfpb.provenance import stamp_dataset, write_netcdf
 from dcfpb.spectra.config import grid_from_config, spectra_options
@@ -8,9 +9,14 @@ with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg
     grid = grid_from_config(cfg)
     calibration = spectra_options(cfg)["mu0_calibration"]
-    ds = mu0_table(grid, calibration)
+    source = mu0_source_from_config(cfg)
+    ds = mu0_table(grid, calibration, source)
+    log.info("mu0 source %s (used by the spectra runs)", source)
+    log.info("thesis points: mu0 = %s (%s)", [round(float(v), 5) for v in ds["mu0_thesis"].values],
+             ", ".join(map(str, ds["mu0_thesis_basis"].values)))
     for m in grid.models:
-        log.info("%s: mu0 = %s", m, [round(float(v), 5) for v in ds["mu0"].sel(model=m).values])
-    ds = stamp_dataset(ds, snakemake.rule, cfg, [], action=f"mu0 from mu_n on T05 ({calibration})",
+        log.info("%s: calibrated mu0 = %s", m, [round(float(v), 5) for v in ds["mu0_calibrated"].sel(model=m).values])
+    ds = stamp_dataset(ds, snakemake.rule, cfg, list(snakemake.input),
+                       action=f"mu0 from mu_n: source {source} (thesis points and T05 calibration '{calibration}')",
                        output=snakemake.output[0])
     write_netcdf(ds, snakemake.output[0])
