@@ -390,6 +390,25 @@ def test_a_killed_spectra_job_resumes_to_identical_tables(done, tmp_path_factory
     assert "Nothing to be done" in out.stdout + out.stderr
 
 
+def test_a_peer_download_in_data_raw_fills_the_ld_class(done, tmp_path_factory):
+    from test_peer_download import _at2_pair, _row, search_results
+
+    wd = _clone_run(done, tmp_path_factory, "peer")
+    folder = wd / "data/raw/peer/PEERNGARecords_Unscaled"
+    folder.mkdir(parents=True)
+    rows = [_row(i, rsn, 1.0, "-", "Synthetic_ Event", f"Station {i}", "strike slip", 45.0 + i,
+                 _at2_pair(folder, rsn)) for i, rsn in enumerate((990101, 990102), start=1)]
+    (folder / "_SearchResults.csv").write_text(search_results(rows))
+    over = write_override(wd, "o_peer.yaml", {"ingest": {"sources": ["fema_p695", "peer"]},
+                                              "spectra": {"classes": ["NF65", "NF75", "LD"]}})
+    smk(wd, TABLE_4_10, "reports/ground_motions/availability.md", configfiles=(TEST_CONFIG, over))
+    with open(wd / TABLE_4_10, encoding="utf-8") as fh:
+        ld = [r for r in csv.DictReader(fh) if r["class"] == "LD"]
+    assert ld and all(r["n_records"] == "2" and r["status"] != "class empty" for r in ld), ld
+    availability = (wd / "reports/ground_motions/availability.md").read_text(encoding="utf-8")
+    assert "### LD: 2 records" in availability and "PEERNGARecords_Unscaled" in availability
+
+
 # --------------------------------------------------------------------------- guards
 def _parse_error(tmp_path: Path, stage_code: str) -> str:
     wd = copy_workflow(tmp_path / "dcfpb")
@@ -429,9 +448,10 @@ def test_html_report(probed):
 def _comparable_outputs(wd: Path) -> dict[str, object]:
     """Output contents without what legitimately differs between runs.
 
-    netCDF: provenance timestamp, workdir and history, the input hashes (the upstream netCDF
-    files embed their own timestamps; their data is compared file by file here anyway), and
-    wall-clock measurements (attributes/variables named like runtime_s, runs_per_s, total_time_s).
+    netCDF: provenance timestamp, workdir and history, the input and output hashes (the netCDF
+    files embed wall-clock rates and their inputs' timestamps; their data is compared file by
+    file here anyway), and wall-clock measurements (attributes/variables named like runtime_s,
+    runs_per_s, total_time_s).
     """
     import xarray as xr
 
@@ -447,7 +467,8 @@ def _comparable_outputs(wd: Path) -> dict[str, object]:
                 ds = ds.load()
             ds = ds.drop_vars([v for v in ds.variables if timing.search(str(v))])
             ds.attrs = {k: v for k, v in ds.attrs.items() if not timing.search(k)
-                        and k not in ("history", "dcfpb_created", "dcfpb_workdir", "dcfpb_output", "dcfpb_inputs")}
+                        and k not in ("history", "dcfpb_created", "dcfpb_workdir", "dcfpb_output", "dcfpb_inputs",
+                                      "dcfpb_output_sha256")}
             out[rel] = ds
         else:
             out[rel] = p.read_bytes()

@@ -170,8 +170,10 @@ def to_markdown(rows: list[dict], records: list[dict], sources: list[str], cfg: 
         if mine and mine[0]["kind"] == "class_empty":
             lines += [f"### {cls}: EMPTY", "", mine[0]["detail"], ""]
             continue
-        lines += [f"### {cls}: {len(mine)} records", "", "| RSN | earthquake | station | role | detail |", "|---|---|---|---|---|"]
-        lines += [f"| {r['rsn']} | {r['earthquake']} | {r['station']} | {r['role']} | {r['detail']} |" for r in mine]
+        lines += [f"### {cls}: {len(mine)} records", "", "| RSN | earthquake | station | source | role | detail |",
+                  "|---|---|---|---|---|---|"]
+        lines += [f"| {r['rsn']} | {r['earthquake']} | {r['station']} | {r['catalogue_source']} | {r['role']} | "
+                  f"{r['detail']} |" for r in mine]
         lines.append("")
     if excluded:
         lines += ["## Records without a class", ""] + [f"- RSN {r['rsn']} ({r['event']}, {r['station']}): {r['class_reason']}"
