@@ -44,6 +44,26 @@ def test_tb_and_mu_n_options(accel_files):
     assert res["mu0"] > 0.043  # heating lowers mu below mu0 on the T05 protocol
 
 
+def test_mu_n_takes_mu0_from_the_thesis_points_by_default():
+    """Table 4-9 prints mu0 0.23 for mu_n 0.09 on the phi100 bearing; --mu0-source calibrated runs our T05 value."""
+    base = ("--record", "182", "--component", "C1", "--phi", "100", "--Tb", "6", "--mu-n", "0.09")
+    rc, stdout, _ = run(*base)
+    assert rc == 0
+    res = json.loads(stdout)
+    assert (res["mu0_source"], res["mu0"], res["mu0_extrapolated"], res["mu_n"]) == ("thesis", 0.23, False, 0.09)
+    rc, stdout, _ = run(*base, "--mu0-source", "calibrated")
+    cal = json.loads(stdout)
+    assert rc == 0 and cal["mu0_source"] == "calibrated" and cal["mu0"] > 0.3   # our model needs more mu0
+    assert cal["d_max_mm"] < res["d_max_mm"]
+    rc, stdout, _ = run(*base[:-1], "0.12")   # above Table 4-9's last point: extended and flagged
+    assert rc == 0 and json.loads(stdout)["mu0_extrapolated"] is True
+    rc, stdout, stderr = run("--record", "182", "--phi", "150", "--mu-n", "0.09")
+    assert rc == 2 and stdout == "" and "no published mu0 for a phi 150 mm slider" in stderr
+    assert len(stderr.strip().splitlines()) == 1
+    rc, stdout, stderr = run("--record", "182", "--mu0", "0.1", "--mu0-source", "thesis")
+    assert rc == 2 and "--mu0-source applies to --mu-n only" in stderr
+
+
 @pytest.mark.parametrize(
     "extra, message",
     [
@@ -74,7 +94,8 @@ def test_missing_and_nan_files(tmp_path):
 
 def test_help_documents_every_flag():
     p = subprocess.run([sys.executable, "-m", "dcfpb", "simulate", "--help"], capture_output=True, text=True)
-    for flag in ("--accel-x", "--accel-y", "--dt-input", "--phi", "--Rs", "--Tb", "--mu0", "--mu-n", "--model",
+    for flag in ("--accel-x", "--accel-y", "--dt-input", "--phi", "--Rs", "--Tb", "--mu0", "--mu-n", "--mu0-source",
+                 "--model",
                  "--no-temperature", "--no-velocity", "--no-pressure", "--no-coupling", "--pressure", "--T0",
                  "--dt", "--out", "--record", "--allow-implausible"):
         assert flag in p.stdout
@@ -94,7 +115,9 @@ def _refused(tmp_path, *args, message):
     (["--T0", "-300"], "--T0 must be a temperature above absolute zero (-273.15 degC), got -300"),
     (["--mu0", "0"], "--mu0 must be a positive number, got 0"),
     (["--mu-n", "0"], "--mu-n must be a positive number, got 0"),
-    (["--mu-n", "0.043", "--T0", "-270"], "--mu-n 0.043: no mu0 between 0.0215 and 0.086 reproduces mu_n=0.043"),
+    (["--mu-n", "0.043", "--mu0-source", "calibrated", "--T0", "-270"],
+     "--mu-n 0.043 (--mu0-source calibrated): no mu0 between 0.0215 and 0.086 reproduces mu_n=0.043"),
+    (["--mu-n", "0.043", "--phi", "250"], "--mu-n 0.043 (--mu0-source thesis): no published mu0 for a phi 250 mm"),
     (["--dt", "100"], "--dt 100 s gives 1 analysis step(s) over the 7.99 s of --accel-x"),
     (["--dt", "0.02"], "--dt 0.02 s is coarser than the 0.01 s step of --accel-x"),
     (["--dt-input", "1000"], "expected at most 4000000 steps"),

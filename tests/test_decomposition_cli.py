@@ -22,6 +22,16 @@ def test_json_output_of_one_record():
     assert res["etaV"] == pytest.approx(res["dVxy_mm"] / res["d1D_mm"])
     assert res["etaT"] * res["eta0C"] == pytest.approx(res["d2D_mm"] / res["d1D_mm"])
     assert res["pgv_mm_s"] == 500.0 and res["Rs_mm"] == 4500.0
+    assert res["mu0"] == 0.075 and res["mu0_source"] == "default"
+
+
+def test_mu_n_of_spec_m_gives_the_thesis_mu0():
+    """Section 2.4.4: mu_n 0.043 <-> mu0 0.075 for the phi400 slider; the same runs as --mu0 0.075."""
+    rc, out, _ = run("--record", "723", "--pgv", "500", "--mu-n", "0.043", "--json")
+    res = json.loads(out)
+    assert rc == 0 and (res["mu0"], res["mu0_source"], res["mu0_basis"]) == (0.075, "thesis", "published")
+    _, ref, _ = run("--record", "723", "--pgv", "500", "--mu0", "0.075", "--json")
+    assert res["d2D_mm"] == json.loads(ref)["d2D_mm"]
 
 
 @pytest.mark.parametrize("args, text", [
@@ -34,6 +44,8 @@ def test_json_output_of_one_record():
     (("--record", "723", "--pgv", "500", "--dt", "50"),
      "--dt 50 s gives 1 analysis step(s) over the 22.3 s of --record 723; expected at least 10"),
     (("--record", "723", "--pgv", "500", "--dt", "0.05"), "--dt 0.05 s is coarser than the 0.01 s step of --record 723"),
+    (("--record", "723", "--pgv", "500", "--mu0-source", "thesis"), "--mu0-source applies to --mu-n only"),
+    (("--record", "723", "--pgv", "500", "--mu-n", "0.04", "--phi", "250"), "no published mu0 for a phi 250 mm"),
 ])
 def test_bad_input_is_one_line_with_exit_code_2(args, text):
     rc, out, err = run(*args)

@@ -107,9 +107,10 @@ def test_cli_json_and_text(capsys, cube_nc):
     assert rc == 0
     res = json.loads(out)  # stdout is one JSON object
     assert res["optimum"]["Tb_s"] == 5.0 and res["Tb_range_s"] == [2.0, 5.0]
+    assert res["mu0_source"] == "calibrated" and res["optimum"]["mu0"] == pytest.approx(0.0675)
     rc, out, _ = _run(capsys, "--class", "NF65", "--d-max", "400", "--Ts", "0.5", "--aspect", "2",
                       "--spectra", str(cube_nc), "--text")
-    assert rc == 0 and "optimum: Tb 5 s, mu_n 0.045" in out
+    assert rc == 0 and "optimum: Tb 5 s, mu_n 0.045 (mu0 0.0675)" in out and "mu0 source calibrated" in out
     rc, out, _ = _run(capsys, "--class", "NF65", "--d-max", "150", "--Ts", "0.5", "--aspect", "2",
                       "--spectra", str(cube_nc))
     assert rc == 1 and json.loads(out)["optimum"] is None
@@ -122,6 +123,7 @@ def test_cli_json_and_text(capsys, cube_nc):
     (["--d-max", "nan"], "--d-max"),
     (["--Ts", "-1"], "ts_s"),
     (["--model", "precise"], "model 'precise' not in the cube"),
+    (["--mu0-source", "thesis"], "run with mu0_source calibrated, not thesis"),
 ])
 def test_cli_errors_are_one_line_exit_2(capsys, cube_nc, args, needle):
     base = {"--class": "NF65", "--d-max": "400", "--Ts": "0.5", "--aspect": "2"}

@@ -30,7 +30,12 @@ def register(sub) -> None:
     p.add_argument("--catalogue", metavar="NC", help="catalogue netCDF (default: embedded FEMA P695 set)")
     p.add_argument("--phi", type=float, default=400.0, metavar="MM", help="slider diameter, mm (400)")
     p.add_argument("--Rs", type=float, default=4500.0, metavar="MM", help="plate radius, mm (4500)")
-    p.add_argument("--mu0", type=float, default=0.075, metavar="X", help="reference friction coefficient (0.075)")
+    f = p.add_mutually_exclusive_group()
+    f.add_argument("--mu0", type=float, metavar="X", help="reference friction coefficient (default 0.075)")
+    f.add_argument("--mu-n", type=float, metavar="X", help="nominal friction coefficient (eq 4-1); mu0 from --mu0-source")
+    p.add_argument("--mu0-source", choices=("thesis", "calibrated"),
+                   help="with --mu-n only: mu0 from the thesis's published points (Table 4-9 for phi 100, "
+                   "section 2.4.4 for phi 200-600; default) or from our T05 calibration (section 2.4.4)")
     p.add_argument("--model", choices=("simplified", "precise"), default="simplified",
                    help="friction/heat model (simplified); 'constant' has no velocity/temperature dependency")
     p.add_argument("--dt", type=float, default=0.0025, metavar="S",
@@ -50,6 +55,9 @@ def run(args) -> int:
                         ("--peak-window", args.peak_window)):
         require_positive(name, value)
     require_positive("--mu0", args.mu0)
+    require_positive("--mu-n", args.mu_n)
+    if args.mu0_source is not None and args.mu_n is None:
+        raise UserError("--mu0-source applies to --mu-n only (with --mu0 the reference mu0 is given)")
     require_plausible_pgv("--pgv", args.pgv, args.allow_implausible)
     from ..decomposition.runs import decompose
     from ..ground_motions import load_record, scale_to_pgv
@@ -59,7 +67,20 @@ def run(args) -> int:
         rec = load_record(args.record, args.catalogue)
     except (ValueError, KeyError, FileNotFoundError, OSError) as exc:
         raise UserError(f"--record {args.record}: {exc}") from None
-    model = BearingModel(phi_mm=args.phi, Rs_mm=args.Rs, mu0=args.mu0, model=args.model)
+    model = BearingModel(phi_mm=args.phi, Rs_mm=args.Rs, mu0=0.075 if args.mu0 is None else args.mu0,
+                         model=args.model)
+    mu0_info = {"mu0_source": "given" if args.mu0 is not None else "default"}
+    if args.mu_n is not None:
+        from ..calibration import mu0_for_mu_n
+
+        source = args.mu0_source or "thesis"
+        try:
+            r = mu0_for_mu_n(args.mu_n, args.phi, source, model=model)
+        except ValueError as exc:
+            raise UserError(f"--mu-n {args.mu_n:g} (--mu0-source {source}): {exc}") from None
+        model = model.replace(mu0=r.mu0)
+        mu0_info = {"mu0_source": source, "mu_n": args.mu_n, "mu0_extrapolated": r.extrapolated,
+                    "mu0_basis": r.basis}
     factor, c1, c2 = scale_to_pgv(rec, args.pgv)
     require_analysis_steps("--dt", args.dt, len(c1), rec.dt_s, f"--record {rec.rsn}")
     require_plausible_pga(f"--record {rec.rsn} scaled to --pgv {args.pgv:g} mm/s",
@@ -69,7 +90,7 @@ def run(args) -> int:
     res = decompose(c1, c2, rec.dt_s, model, args.dt, args.peak_window)
     out = {"record": rec.rsn, "pgv_mm_s": args.pgv, "scale_factor": factor,
            **{k: res.values[k] for k in MAIN_KEYS}, **{k: res.values[k] for k in EXTRA_KEYS},
-           "model": model.model, "mu0": model.mu0, "Rs_mm": model.Rs_mm, "Tb_s": model.Tb_s, "phi_mm": model.phi_mm,
+           "model": model.model, "mu0": model.mu0, **mu0_info, "Rs_mm": model.Rs_mm, "Tb_s": model.Tb_s, "phi_mm": model.phi_mm,
            "dt_s": args.dt}
     if args.json:
         print(json.dumps(out))

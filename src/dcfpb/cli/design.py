@@ -31,6 +31,9 @@ def register(sub) -> None:
                    help="minimum Tb against uplift read from Fig 4-26 (required for H/B > 2)")
     p.add_argument("--spectra", default=DEFAULT_SPECTRA, metavar="NC", help=f"spectra cube (default {DEFAULT_SPECTRA})")
     p.add_argument("--model", default="simplified", choices=("simplified", "precise"), help="model of the spectra used")
+    p.add_argument("--mu0-source", choices=("thesis", "calibrated"),
+                   help="refuse a cube whose mu0 per mu_n came from another source (the output always names the "
+                   "cube's mu0_source and each cell's mu0)")
     p.add_argument("--text", action="store_true", help="short text summary instead of JSON")
     p.set_defaults(func=run)
 
@@ -72,6 +75,10 @@ def run(args) -> int:
     for name in ("d_max", "Ts", "aspect", "tb_min_uplift"):
         _finite(f"--{name.replace('_', '-')}", getattr(args, name))
     cs = load_class_spectra(args.spectra, args.model)
+    cube_source = cs.attrs.get("mu0_source", "calibrated")
+    if args.mu0_source is not None and args.mu0_source != cube_source:
+        raise UserError(f"{args.spectra}: the spectra were run with mu0_source {cube_source}, not {args.mu0_source} "
+                        f"(rebuild them with friction.mu0_source: {args.mu0_source} or pass another --spectra)")
     try:
         res = preliminary_design(cs, args.cls, args.d_max, args.Ts, args.aspect, args.tb_min_uplift)
     except ValueError as exc:

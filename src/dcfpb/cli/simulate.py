@@ -44,7 +44,11 @@ def register(sub) -> None:
     r.add_argument("--Tb", type=float, metavar="S", help="isolation period, s (Rs by eq 4-2)")
     f = b.add_mutually_exclusive_group()
     f.add_argument("--mu0", type=float, metavar="X", help="reference friction coefficient (default 0.075)")
-    f.add_argument("--mu-n", type=float, metavar="X", help="nominal friction coefficient; mu0 by the T05 calibration")
+    f.add_argument("--mu-n", type=float, metavar="X",
+                   help="nominal friction coefficient (eq 4-1); mu0 from --mu0-source")
+    b.add_argument("--mu0-source", choices=("thesis", "calibrated"),
+                   help="with --mu-n only: mu0 from the thesis's published points (Table 4-9 for phi 100, "
+                   "section 2.4.4 for phi 200-600; default) or from our T05 calibration (section 2.4.4)")
     b.add_argument("--model", choices=("simplified", "precise", "constant"), default="simplified",
                    help="friction/heat model (simplified)")
     b.add_argument("--law", choices=("thesis", "kumar2015"), default="thesis", help="friction law set (thesis)")
@@ -137,6 +141,8 @@ def _ground_motion(args):
 
 
 def build_model(args):
+    """(BearingModel, JSON fields saying where mu0 came from: --mu0, the default 0.075, or --mu-n via
+    ``dcfpb.calibration.mu0_for_mu_n`` with --mu0-source, and whether the thesis value was extrapolated)."""
     from ..model import BearingModel, radius_from_period
 
     require_positive("--phi", args.phi)
@@ -154,12 +160,21 @@ def build_model(args):
         temperature_dep=not args.no_temperature, coupling=not args.no_coupling,
         grid_spacing_mm=args.grid_spacing,
     )
-    if args.mu_n is not None:
-        try:
-            return BearingModel.with_mu_n(args.mu_n, **kw)
-        except ValueError as exc:
-            raise UserError(f"--mu-n {args.mu_n:g}: {exc}") from None
-    return BearingModel(mu0=0.075 if args.mu0 is None else args.mu0, **kw)
+    if args.mu_n is None:
+        if args.mu0_source is not None:
+            raise UserError("--mu0-source applies to --mu-n only (with --mu0 the reference mu0 is given)")
+        given = {"mu0_source": "given" if args.mu0 is not None else "default"}
+        return BearingModel(mu0=0.075 if args.mu0 is None else args.mu0, **kw), given
+    from ..calibration import mu0_for_mu_n
+
+    source = args.mu0_source or "thesis"
+    try:
+        base = BearingModel(mu0=args.mu_n, **kw)
+        res = mu0_for_mu_n(args.mu_n, args.phi, source, model=base)
+    except ValueError as exc:
+        raise UserError(f"--mu-n {args.mu_n:g} (--mu0-source {source}): {exc}") from None
+    return base.replace(mu0=res.mu0), {"mu0_source": source, "mu_n": args.mu_n,
+                                       "mu0_extrapolated": res.extrapolated, "mu0_basis": res.basis}
 
 
 def run(args) -> int:
@@ -170,7 +185,7 @@ def run(args) -> int:
     pga = max(float(np.max(np.abs(a))) for a in (ax, ay) if a is not None)
     scaled = f" scaled to --pgv {args.pgv:g} mm/s" if args.pgv is not None else ""
     require_plausible_pga(source + scaled, pga, args.allow_implausible)
-    model = build_model(args)
+    model, mu0_info = build_model(args)
     from ..simulate import simulate_sdof, warm_up
 
     t0 = time.perf_counter()
@@ -186,6 +201,7 @@ def run(args) -> int:
         "dims": int(ds.attrs["dims"]),
         "model": model.model,
         "mu0": model.mu0,
+        **mu0_info,
         "Rs_mm": model.Rs_mm,
         "Tb_s": model.Tb_s,
         "phi_mm": model.phi_mm,
