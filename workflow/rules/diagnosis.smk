@@ -4,7 +4,8 @@
 #   emulate_lab_tests     thesis protocols (diagnosis.lab: Table 2-2 subset) on the virtual test rig with
 #                         the planted effects -> EMULATED measured-test files (+ truth.json)
 #   diagnose_lab_tests    dcfpb diagnose on them against diagnosis.baseline -> report + JSON
-#   benchmark_diagnosis   confusion matrix: every catalogue effect x strength planted + null cases
+#   benchmark_diagnosis   confusion matrix: every catalogue effect x strength planted + null cases + rig
+#                         mechanisms outside the catalogue x strength (dcfpb.lab.unmodelled)
 #   write_thesis_case     the real case: validation model vs the thesis's experiment-derived values
 #
 # Emulated data are labelled EMULATED in every file attribute and report title.
@@ -43,7 +44,7 @@ rule diagnose_lab_tests:
             caption="Gap diagnosis of EMULATED thesis-protocol tests with a planted effect (dcfpb diagnose)",
         ),
         json="results/diagnosis/lab_diagnosis.json",
-        figures=multiext("reports/diagnosis/lab_diagnosis", "_residual.png", "_ranking.png"),
+        figures=multiext("reports/diagnosis/lab_diagnosis", "_residual.png", "_ranking.png", "_axes.png"),
     params:
         cfg=config_subset("diagnosis", "validation", "model"),
         code=code_version("dcfpb.diagnosis.stage"),

@@ -64,9 +64,23 @@ def mu_at_zero(case, F) -> np.ndarray:
     return mu[i] * (1.0 - w) + mu[i + 1] * w
 
 
+def _measured_side(case) -> dict:
+    """Per-test quantities of the measurement alone (cycles, their energies, mu at zero), computed once per test."""
+    cached = getattr(case, "_metrics_measured", None)
+    if cached is None:
+        t = case.test
+        bounds = cycle_bounds(_dominant(case))
+        cached = {"bounds": bounds, "F_max": float(np.hypot(case.F_meas[:, 0], case.F_meas[:, 1]).max()),
+                  "E_meas": [loop_energy(case.F_meas, t.ux_mm, t.uy_mm, i0, i1) for i0, i1 in bounds],
+                  "mu_zero": mu_at_zero(case, case.F_meas)}
+        case._metrics_measured = cached
+    return cached
+
+
 def gap_metrics(case, pred, temperature_weight: float = 1.0) -> dict:
     """All metrics of one test (see the module docstring)."""
     t = case.test
+    meas = _measured_side(case)
     r = case.F_meas - pred.F_kN
     e_f = float(np.sqrt(np.mean(np.sum(r**2, axis=1)))) / case.F_scale
     e_t = math.nan
@@ -75,15 +89,14 @@ def gap_metrics(case, pred, temperature_weight: float = 1.0) -> dict:
         e_t = float(np.sqrt(np.mean((case.T_meas - pred.T_sensor_C) ** 2))) / case.T_scale
         w = temperature_weight
     gap = math.sqrt((e_f**2 + (w * e_t**2 if w > 0 else 0.0)) / (1.0 + w))
-    fm = np.hypot(case.F_meas[:, 0], case.F_meas[:, 1]).max()
+    fm = meas["F_max"]
     fp = np.hypot(pred.F_kN[:, 0], pred.F_kN[:, 1]).max()
     num = den = 0.0
-    for i0, i1 in cycle_bounds(_dominant(case)):
-        em = loop_energy(case.F_meas, t.ux_mm, t.uy_mm, i0, i1)
+    for (i0, i1), em in zip(meas["bounds"], meas["E_meas"]):
         ep = loop_energy(pred.F_kN, t.ux_mm, t.uy_mm, i0, i1)
         num += abs(ep - em)
         den += abs(em)
-    mm = mu_at_zero(case, case.F_meas)
+    mm = meas["mu_zero"]
     mp = mu_at_zero(case, pred.F_kN)
     mu_err = float(np.mean(np.abs(mp - mm)) / np.mean(mm)) if mm.size and np.mean(mm) > 0 else math.nan
     return {"gap": gap, "nrmse_force": e_f, "nrmse_temperature": e_t, "peak_force_error": float((fp - fm) / fm),

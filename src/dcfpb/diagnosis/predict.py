@@ -141,6 +141,7 @@ class TestCase:
             self.T_scale = max(float(np.sqrt(np.mean((self.T_meas - ref) ** 2))), 5.0)
         self.plate_mm = test.attrs.get("plate_thickness_mm")
         self.cache: OrderedDict = OrderedDict()
+        self.sensor_cache: OrderedDict = OrderedDict()
         self.extent_mm = 0.5 * float(np.max(np.hypot(self.ux, self.uy))) + self.half_mm + 25.0
 
     # ------------------------------------------------------------------ library runs
@@ -256,6 +257,13 @@ class Predictor:
         if c.T_meas is not None:
             plate = float(c.plate_mm) if c.plate_mm else None
             depth = max(s.sensor_depth_mm, 0.0) if plate is None else min(max(s.sensor_depth_mm, 0.0), plate)
-            rise = sensor_temperature_rise(q, c.dt_m, depth, plate)
-            t_sens = c.T0_c + s.T0_offset_c + rise[c.idx]
+            # the sensor rise depends on the runs' flux and the depth only: cached (measurement-side fits reuse it)
+            key = (s.model_key(), s.coupling, s.heat_resolution, depth)
+            rise = c.sensor_cache.get(key)
+            if rise is None:
+                rise = sensor_temperature_rise(q, c.dt_m, depth, plate)[c.idx]
+                c.sensor_cache[key] = rise
+                if len(c.sensor_cache) > CACHE_PER_TEST:
+                    c.sensor_cache.popitem(last=False)
+            t_sens = c.T0_c + s.T0_offset_c + rise
         return Prediction(F_kN=np.asarray(F), T_sensor_C=t_sens, T_contact_C=np.asarray(T), mu=np.asarray(mu))

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .axes import ALPHA, AXES, PAIR_GAIN
 from .effects import CATALOGUE
 from .metrics import METRICS
 
@@ -74,6 +75,114 @@ def figure_residual(result, path, rule, cfg, inputs):
     plt.close(fig)
 
 
+def figure_axes(result, path, rule, cfg, inputs):
+    """Relative friction excess (measured / model mu - 1) per axis bin with its spread, significant axes first."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ..provenance import save_figure
+
+    rows = result["axes"][:6]
+    ncol = 3
+    nrow = max(1, int(math.ceil(len(rows) / ncol)))
+    fig, axes = plt.subplots(nrow, ncol, figsize=(11.5, 3.2 * nrow), squeeze=False)
+    for k, r in enumerate(rows):
+        ax = axes[k // ncol, k % ncol]
+        sh = r["shape"]
+        c = 100 * np.asarray(sh["mu_excess"], dtype=float)
+        lo = 100 * np.asarray(sh["spread_p10"], dtype=float)
+        hi = 100 * np.asarray(sh["spread_p90"], dtype=float)
+        cat = r["axis"] in ("direction", "out_back", "cycle")
+        x = np.arange(c.size) if cat else np.asarray(sh["x_mean"], dtype=float)
+        ax.fill_between(x, lo, hi, color="0.85", step="mid" if cat else None, label="10-90 % over test-cycles")
+        ax.plot(x, c, "o-", color="tab:red" if r["significant"] else "0.4", lw=1.2, label="all tests")
+        ax.axhline(0, color="k", lw=0.5)
+        if cat:
+            ax.set_xticks(x)
+            ax.set_xticklabels(sh["bins"])
+        ax.set_xlabel(f"{r['label']}" + (f" ({r['unit']})" if r["unit"] else ""), fontsize=8)
+        ax.set_ylabel("measured / model friction - 1 (%)", fontsize=8)
+        ax.set_title(f"share of gap {r['share_of_gap']:.2f}, p {r['p']:.3f}" +
+                     (" (significant)" if r["significant"] else ""), fontsize=8)
+        ax.legend(fontsize=6)
+    for k in range(len(rows), nrow * ncol):
+        axes[k // ncol, k % ncol].axis("off")
+    fig.suptitle(title(result) + ": friction residual along each axis (baseline)", fontsize=10)
+    fig.tight_layout()
+    save_figure(fig, path, rule, cfg, inputs)
+    plt.close(fig)
+
+
+def axes_section(result, figure_names: dict) -> list[str]:
+    """The per-axis part of section 1 and the data-driven correction."""
+    lines = ["", "### Along every axis", "",
+             "Friction residual = force residual projected on the model's friction force; share of gap = part of "
+             "the baseline gap^2 that a friction multiplier piecewise constant in the axis's bins, fitted on the "
+             "calibration tests, removes on the held-out tests; p = family-wise p-value of the increment over a "
+             f"constant multiplier against circular shifts of each test residual (significant: p < {ALPHA}).",
+             "", "| axis | share of gap | increment over constant | p | significant | where the excess is high | "
+             "p once the first axis is accounted for |", "|---|---|---|---|---|---|---|"]
+    for r in result["axes"]:
+        lines.append(f"| {r['label']} | {r['share_of_gap']:.3f} | {r['increment_over_constant']:+.3f} | "
+                     f"{r['p']:.3f} | {'**yes**' if r['significant'] else ''} | {r['where']} | "
+                     f"{_f(r['p_given_first'], '{:.3f}')} |")
+    sig = [r for r in result["axes"] if r["significant"]]
+    if sig:
+        lines += ["", "Leading axis: " + sig[0]["label"] + " - " + sig[0]["words"] + "."]
+        if result.get("independent_of"):
+            lines.append("Its dependence explains the apparent one on " +
+                         ", ".join(AXES[a][0] for a in result["independent_of"]) +
+                         " (no longer significant once it is accounted for).")
+    else:
+        lines += ["", "No axis shows a dependence beyond noise."]
+    if "axes" in figure_names:
+        lines += ["", f"![friction residual along each axis]({figure_names['axes']})"]
+    return lines
+
+
+def unexplained_lines(result) -> list[str]:
+    """Section 2 text when no catalogue effect explains the gap, or the adequacy check of the one that does."""
+    lines = []
+    adq = result.get("adequacy")
+    if adq:
+        lines += ["", f"Adequacy check of `{adq['effect']}`: held-out shrinkage {adq['shrink_effect']:.1%} alone, "
+                      f"{adq['shrink_effect_plus_correction']:.1%} with the data-driven correction along "
+                      f"{', '.join(adq['axes'])} on top (gain {adq['gain']:+.1%}; structure left: family-wise p "
+                      f"{adq['p_after']:.3f}); {adq['rule']}: "
+                      + ("**it survives**." if adq["survives"] else "it does not survive.")]
+    if not result.get("unexplained"):
+        return lines
+    pe = result.get("partial_explanation")
+    lines += ["", "**None of the catalogue effects explains the gap.** What remains, in the test engineer's terms:", ""]
+    for u in result["unexplained"]:
+        lines.append(f"- {u['words'][0].upper() + u['words'][1:]} (share of the gap {u['share_of_gap']:.2f}).")
+    if result.get("independent_of"):
+        lines.append("- Independent of " + ", ".join(AXES[a][0] for a in result["independent_of"]) +
+                     ": their apparent dependence disappears once the leading axis is accounted for.")
+    if pe:
+        lines += ["", f"`{pe['effect']}` ({_params(pe['params'])}, held-out shrinkage {pe['shrink_heldout']:.1%}) is a "
+                      f"{pe['note']}; it is not the cause."]
+    return lines
+
+
+def correction_lines(result) -> list[str]:
+    corr = result.get("correction")
+    if not corr:
+        return []
+    axes = ", ".join(AXES[a][0] if a in AXES else a for a in corr["axes"]) or "no axis (uniform)"
+    lines = ["", "### How far a model of the structure found would go (data-driven, not physics)", "",
+             f"{corr['label'][0].upper() + corr['label'][1:]}. Axes: {axes}. Held-out shrinkage of the gap "
+             f"{corr['shrink_heldout']:.1%} (share of the gap {corr['share_of_gap']:.2f}); it corrects the force "
+             "only, not the sensor temperature."]
+    if corr.get("on_top_of"):
+        o = corr["on_top_of"]
+        lines.append(f"On top of `{o['effect']}`: {o['shrink_heldout']:.1%} ({o['gain_over_effect']:+.1%} over the "
+                     f"effect alone; the structure is said to survive at >= {PAIR_GAIN:.0%}).")
+    return lines
+
+
 def figure_ranking(result, path, rule, cfg, inputs):
     """Held-out shrinkage per candidate with its spread over folds and the 20 % claim line."""
     import matplotlib
@@ -131,6 +240,8 @@ def markdown(result, figure_names: dict) -> str:
         lines.append(f"| {r['name']} | {r['share']:.3f} | {r['fraction']:.3f} | {'**yes**' if r['flagged'] else ''} |")
     if "residual" in figure_names:
         lines += ["", f"![residual against the hysteresis]({figure_names['residual']})"]
+    if result.get("axes"):
+        lines += axes_section(result, figure_names)
     lines += ["", "## 2. Which effect", "",
               "Candidates are the catalogue effects the baseline lacks, each fitted on the calibration tests of "
               "every fold and scored on the held-out test(s). Shrinkage = 1 - gap_after / gap_before on held-out "
@@ -144,10 +255,14 @@ def markdown(result, figure_names: dict) -> str:
                      f"{_pct(r['shrink_heldout'])} | {_pct(r['shrink_fold_std'])} | {_f(r['signature'], '{:.2f}')} |")
     for n, why in result["not_applicable"].items():
         lines.append(f"\n- `{n}` not a candidate: {why}.")
-    verdict = (f"**Top effect: `{result['top_effect']}`** - {CATALOGUE[result['top_effect']].description}."
-               if result["top_effect"] else
-               f"**No effect claimed**: no candidate shrinks the held-out gap by >= {result['claim_threshold']:.0%}.")
-    lines += ["", verdict]
+    if result["top_effect"]:
+        verdict = f"**Top effect: `{result['top_effect']}`** - {CATALOGUE[result['top_effect']].description}."
+    elif result.get("partial_explanation"):
+        verdict = ("**No effect claimed**: the best candidate shrinks the held-out gap by >= "
+                   f"{result['claim_threshold']:.0%} but leaves the structure found along the axes.")
+    else:
+        verdict = f"**No effect claimed**: no candidate shrinks the held-out gap by >= {result['claim_threshold']:.0%}."
+    lines += ["", verdict] + unexplained_lines(result)
     if "ranking" in figure_names:
         lines += ["", f"![held-out shrinkage]({figure_names['ranking']})"]
     lines += ["", "## 3. How far it shrinks (held-out tests)", "",
@@ -173,12 +288,13 @@ def markdown(result, figure_names: dict) -> str:
         for f in top["folds"]:
             lines.append(f"- {f['held_out']}: params {[round(v, 5) for v in f['params']]}, "
                          f"{_f(f['gap_before'])} -> {_f(f['gap_after'])} ({_pct(f['shrink'])})")
+    lines += correction_lines(result)
     lines.append("")
     return "\n".join(lines)
 
 
 def write_report(result, path, rule: str = "dcfpb diagnose", inputs=(), figures: bool = True) -> Path:
-    """Write the Markdown report and its figures (``<stem>_residual.png``, ``<stem>_ranking.png``) atomically."""
+    """Write the Markdown report and its figures (``<stem>_residual.png``, ``_ranking.png``, ``_axes.png``) atomically."""
     from ..provenance import write_text
 
     path = Path(path)
@@ -186,8 +302,8 @@ def write_report(result, path, rule: str = "dcfpb diagnose", inputs=(), figures:
     inputs = [p for p in inputs if Path(p).exists()]
     names = {}
     if figures:
-        for key, fn in (("residual", figure_residual), ("ranking", figure_ranking)):
-            if key == "ranking" and not result["ranking"]:
+        for key, fn in (("residual", figure_residual), ("ranking", figure_ranking), ("axes", figure_axes)):
+            if (key == "ranking" and not result["ranking"]) or (key == "axes" and not result.get("axes")):
                 continue
             fig_path = path.with_name(f"{path.stem}_{key}.png")
             fn(result, fig_path, rule, cfg, inputs)
@@ -200,7 +316,7 @@ def json_result(result, report_path) -> dict:
     """The JSON-serialisable result (fixed keys first; internal objects dropped)."""
     out = {k: v for k, v in result.items() if not k.startswith("_")}
     out["report"] = str(report_path) if report_path else None
-    keep = ("gap_before", "regimes", "ranking", "top_effect", "report")
+    keep = ("gap_before", "regimes", "ranking", "top_effect", "report", "unexplained")
     return {**{k: out[k] for k in keep}, **{k: v for k, v in out.items() if k not in keep}}
 
 

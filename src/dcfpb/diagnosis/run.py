@@ -1,6 +1,7 @@
 """``diagnose``: where the gap lies, which candidate effect closes it, how far it shrinks on held-out tests.
 
-1. Where: the baseline's residual broken down by regime (``regimes``).
+1. Where: the baseline's residual broken down by regime (``regimes``) and, with a
+   significance test, along every axis (``axes``).
 2. Which: every candidate (catalogue effect off in the baseline and
    applicable to the data) fitted per fold, ranked by held-out shrinkage
    1 - gap_after / gap_before; a signature check (cosine between the
@@ -19,6 +20,8 @@ import math
 
 import numpy as np
 
+from .adequacy import assess
+from .axes import AxisAnalysis
 from .baseline import Baseline
 from .effects import CATALOGUE
 from .metrics import aggregate
@@ -112,6 +115,11 @@ def diagnose(tests, baseline: Baseline, holdout: str = "loo", candidates=None, p
     held = sorted({i for _, h in fold_list for i in h})
     gap_before = _clean(results[0]["gap_before"] if results else aggregate([ev.metrics(i, base) for i in held]))
     top = results[0] if results and results[0]["shrink_heldout"] >= CLAIM_SHRINK else None
+    an = AxisAnalysis(predictor, base_preds, [ev.metrics(i, base)["gap"] for i in range(len(predictor))], fold_list,
+                      weight)
+    adq = assess(an, an.residual_blocks(base_preds), ev, base, top, CLAIM_SHRINK)
+    if not adq["top_ok"]:
+        top = None
     combo = None
     if pairs and results and results[0]["shrink_heldout"] < ONE_IS_ENOUGH:
         lead = [r for r in results if r["shrink_heldout"] >= PAIR_MIN_SHRINK][:PAIR_CANDIDATES]
@@ -138,6 +146,12 @@ def diagnose(tests, baseline: Baseline, holdout: str = "loo", candidates=None, p
         "regimes": regimes,
         "ranking": ranking,
         "top_effect": top["effect"] if top else None,
+        "unexplained": adq["unexplained"],
+        "partial_explanation": adq["partial_explanation"],
+        "axes": adq["where"]["axes"],
+        "correction": adq["where"]["correction"],
+        "adequacy": adq["adequacy"],
+        "independent_of": adq["where"]["independent_of"],
         "combination": combo,
         "not_applicable": skipped,
         "holdout": holdout,

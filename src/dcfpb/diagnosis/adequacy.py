@@ -1,0 +1,185 @@
+"""Which - or none of the catalogue: the per-axis "where", the adequacy check of the winner and the data-driven correction.
+
+1. Where (``dcfpb.diagnosis.axes``): every axis's share of the baseline gap
+   and its family-wise p-value; the axes of the data-driven correction are the
+   best significant one and, if it is significant once the first is accounted
+   for and adds >= ``PAIR_GAIN`` of held-out shrinkage, a second.
+2. Adequacy of the best catalogue effect: per fold, the generic correction
+   along those axes -- or along the leading significant axis of the effect's own
+   held-out residual, whichever closes more (an effect that does not fit can
+   move the gap to another axis) -- is fitted on the effect's calibration
+   residuals and applied to its held-out residual.  The structure *survives* when it is still
+   significant in the effect's held-out residual and the correction closes a
+   further >= ``PAIR_GAIN`` of the baseline gap on top of the effect -- the same
+   bar by which the diagnosis calls for a second effect.  Then the effect is
+   only a partial explanation and ``top_effect`` is None.
+3. How far for the unknown: the correction's own held-out shrinkage (from the
+   baseline, and on top of a partial effect): what a model of that shape is
+   worth, not what the missing physics is.  Without a catalogue winner the
+   structure is reported as unexplained when the correction shrinks the
+   held-out gap by >= the claim threshold (20 %), the bar a catalogue effect
+   must pass to be named.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .axes import ALPHA, AXES, PAIR_GAIN, AxisAnalysis, describe_shape
+from .effects import CATALOGUE
+
+CORRECTION_LABEL = ("data-driven mu multiplier, piecewise constant in quantile bins of the axes found, fitted on the "
+                    "calibration tests and scored on the held-out ones: what a model of that shape would close, "
+                    "not a claim of the missing physics")
+
+
+def where_axes(an: AxisAnalysis, R0) -> dict:
+    """Per-axis breakdown of the baseline residual R0 and the axes of the data-driven correction."""
+    tests, const_share, p_const = an.permutation_test(R0)
+    order = sorted(tests, key=lambda a: (tests[a][2] >= ALPHA, -tests[a][0]))  # significant first, by share
+    sig = [a for a in order if tests[a][2] < ALPHA]
+    chosen, cond = [], {}
+    if sig:
+        chosen = [sig[0]]
+        rest = [a for a in AXES if a != sig[0]]
+        ct, _, _ = an.permutation_test(an.corrected(R0, chosen), rest)
+        cond = {a: ct[a] for a in rest}
+        second = sorted([a for a in rest if ct[a][2] < ALPHA], key=lambda a: -ct[a][0])
+        if second:
+            s1 = an.shrink(an.share(R0, chosen)[1])
+            s2 = an.shrink(an.share(R0, chosen + second[:1])[1])
+            if s2 - s1 >= PAIR_GAIN:
+                chosen.append(second[0])
+    rows = []
+    for a in order:
+        sh = an.shape(R0, a)
+        where, words = describe_shape(sh)
+        rows.append({"axis": a, "label": AXES[a][0], "unit": AXES[a][1], "share_of_gap": tests[a][0],
+                     "increment_over_constant": tests[a][1], "p": tests[a][2], "significant": tests[a][2] < ALPHA,
+                     "p_given_first": cond[a][2] if a in cond else None, "where": where, "words": words, "shape": sh})
+    uniform = not sig and p_const < ALPHA
+    use = chosen if chosen or uniform else None
+    corr = None
+    if use is not None:
+        share, after = an.share(R0, use)
+        corr = {"axes": list(use), "label": CORRECTION_LABEL, "share_of_gap": share, "shrink_heldout": an.shrink(after),
+                "gap_after": float(np.mean(after[an.held]))}
+    return {"axes": rows, "chosen": chosen, "uniform": uniform, "constant_share": const_share, "p_constant": p_const,
+            "independent_of": [a for a in sig[1:] if a in cond and cond[a][2] >= ALPHA and a not in chosen],
+            "correction": corr}
+
+
+def fold_residuals(an, ev, base, top) -> tuple[list, list, list]:
+    """(per fold: residual blocks of every test under that fold's fit, held-out residual per test, gap after)."""
+    eff = CATALOGUE[top["effect"]]
+    pred = ev.predictor
+    n = len(pred)
+    per_fold, held_R = [], [None] * n
+    gaps_after = np.array([ev.metrics(i, top["settings"])["gap"] for i in range(n)])
+    for (cal, held), f in zip(an.fold_list, _fold_params(top, an.fold_list)):
+        s = eff.apply(base, f)
+        R = an.residual_blocks([pred.predict(i, s) for i in range(n)])
+        per_fold.append(R)
+        for h in held:
+            held_R[h] = R[h]
+            gaps_after[h] = ev.metrics(h, s)["gap"]
+    if any(r is None for r in held_R):
+        R_all = an.residual_blocks([pred.predict(i, top["settings"]) for i in range(n)])
+        held_R = [r if r is not None else R_all[i] for i, r in enumerate(held_R)]
+    return per_fold, held_R, list(gaps_after)
+
+
+def _fold_params(top, fold_list):
+    """Fitted parameter values per fold (folds of ``heldout`` list one row per held-out test, in fold order)."""
+    rows = iter(top["folds"])
+    out = []
+    for _, held in fold_list:
+        vals = None
+        for _ in held:
+            vals = next(rows)["params"]
+        out.append(vals)
+    return out
+
+
+def share_by_fold(an: AxisAnalysis, per_fold, axes, gaps_after):
+    """(share of the baseline gap^2, gap after per test): the correction fitted per fold on that fold's residuals."""
+    idx, k = an._index(list(axes), pair=len(axes) > 1)
+    e = np.zeros(len(an.cases))
+    for (cal, held), R in zip(an.fold_list, per_fold):
+        num, den = an._sums(R, idx, k)
+        cn, cd = num[cal].sum(axis=0), den[cal].sum(axis=0)
+        c = np.divide(cn, cd, out=np.zeros_like(cn), where=cd > 0)
+        for h in held:
+            e[h] = float(np.sum(2 * c * num[h] - c * c * den[h]))
+    g = np.asarray(gaps_after, dtype=float)
+    after = np.sqrt(np.maximum(g**2 - e, 0.0))
+    return float(np.sum(e[an.held]) / np.sum(an.gap0[an.held] ** 2)), after
+
+
+def assess(an: AxisAnalysis, R0, ev, base, top, claim: float) -> dict:
+    """Where per axis, adequacy of ``top`` (the best catalogue result or None) and the unexplained structure."""
+    where = where_axes(an, R0)
+    corr = where["correction"]
+    axes = where["chosen"]
+    out = {"where": where, "adequacy": None, "unexplained": [], "partial_explanation": None, "top_ok": top is not None}
+    if corr is None:
+        return out
+    rows = {r["axis"]: r for r in where["axes"]}
+
+    def entries(R, share_of):
+        ents = []
+        for a in axes or []:
+            sh = an.shape(R, a)
+            w, words = describe_shape(sh)
+            ents.append({"axis": a, "label": AXES[a][0], "where": w, "words": words, "shape": sh,
+                         "share_of_gap": share_of[a]})
+        if not axes:
+            c = float(np.sum([np.sum(np.sum(r * f, axis=1) * m * wt) for r, f, m, wt in zip(R, an.F, an.m, an.w)]) /
+                      np.sum([np.sum(d) * wt for d, wt in zip(an.den, an.w)]))
+            ents.append({"axis": "uniform", "label": "no axis: the same everywhere", "where": "everywhere",
+                         "words": f"the measured friction differs from the model's by about {c:+.1%} everywhere",
+                         "shape": None, "share_of_gap": share_of["uniform"]})
+        return ents
+
+    if top is None:
+        if corr["shrink_heldout"] >= claim:
+            share_of = {a: rows[a]["share_of_gap"] for a in axes}
+            share_of["uniform"] = where["constant_share"]
+            out["unexplained"] = entries(R0, share_of)
+        return out
+    per_fold, held_R, gaps_w = fold_residuals(an, ev, base, top)
+    shrink_w = an.shrink(np.asarray(gaps_w))
+    # the structure of step 1, and the leading structure of the effect's own held-out residual (an effect that
+    # does not fit can move the gap to another axis): the one the correction closes most of counts
+    tests_w, const_w, p_const_w = an.permutation_test(held_R)
+    lead = sorted([a for a in AXES if tests_w[a][2] < ALPHA], key=lambda a: -tests_w[a][0])
+    options = [list(axes)] + ([[lead[0]]] if lead and lead[0] not in axes else [])
+    best = None
+    for opt in options:
+        share_w, after_w = share_by_fold(an, per_fold, opt, gaps_w)
+        p_opt = min(tests_w[a][2] for a in opt) if opt else p_const_w
+        cand = (an.shrink(after_w) - shrink_w, opt, share_w, an.shrink(after_w), p_opt)
+        if best is None or cand[0] > best[0]:
+            best = cand
+    gain, axes, share_w, shrink_wg, p_after = best
+    survives = bool(p_after < ALPHA and gain >= PAIR_GAIN)
+    out["adequacy"] = {"effect": top["effect"], "axes": list(axes) or ["uniform"], "shrink_effect": shrink_w,
+                       "shrink_effect_plus_correction": shrink_wg, "gain": gain, "p_after": p_after,
+                       "share_left_along_axes": share_w, "shrink_correction_alone": corr["shrink_heldout"],
+                       "survives": survives,
+                       "rule": f"the structure survives when it is significant (family-wise p < {ALPHA}) in the "
+                               f"effect's held-out residual and the correction closes >= {PAIR_GAIN:.0%} more of the "
+                               "gap on top of the effect"}
+    corr["on_top_of"] = {"effect": top["effect"], "shrink_heldout": shrink_wg, "gain_over_effect": gain}
+    if survives:
+        share_of = {a: tests_w[a][0] for a in axes} if axes else {}
+        share_of["uniform"] = const_w
+        out["unexplained"] = entries(held_R, share_of)
+        out["partial_explanation"] = {"effect": top["effect"], "params": top["params"],
+                                      "shrink_heldout": top["shrink_heldout"],
+                                      "note": "partial explanation only: " + (
+                                          "the structure along " + ", ".join(AXES[a][0] for a in axes) if axes
+                                          else "a uniform friction offset") + " survives it"}
+        out["top_ok"] = False
+    return out

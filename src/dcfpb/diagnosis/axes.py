@@ -1,0 +1,340 @@
+"""Where the gap lies, axis by axis: the friction residual against every variable a bearing engineer would look at.
+
+The friction residual of a sample is the force residual (measured - model, kN)
+projected on the model's friction force F_f = F - N u / (2 Rs) (eq 2-2): a
+least-squares coefficient c = sum(r . F_f) / sum(|F_f|^2) over a set of
+samples is the relative excess of the measured friction coefficient over the
+model's (mu_meas / mu_model - 1).  Axes (``AXES``): slider position x on the
+plate, sliding direction (sign of v), moving out from the centre or back
+(sign of u . v), |v|, model contact temperature, travel since the test start,
+accumulated travel of the specimen, time since the test start, cycle number,
+model force level and travel since the last reversal.
+
+Statistic of an axis: the share of the baseline gap^2 (the fitted objective,
+``dcfpb.diagnosis.metrics``) that a mu multiplier, piecewise constant in the
+axis's bins and fitted on the calibration tests of every fold, removes from the
+held-out tests (``share_of_gap``).  Its dependence beyond noise is the
+increment over a constant multiplier, tested against a null that keeps each
+test's residual as it is (autocorrelation, noise, cycle structure) but breaks its
+alignment with the axis: every test's residual is shifted circularly by its own
+random lag (10-90 % of its length), ``N_PERM`` times.  p-values are family-wise
+over all axes (maximum of the increments over the axes under the null,
+Westfall-Young), significant at ``ALPHA`` = 0.05.  Axes are ranked by their share;
+a second axis enters the data-driven correction when it is significant once
+the first is accounted for and adds at least ``PAIR_GAIN`` of held-out shrinkage
+(the rule by which a second catalogue effect is called for).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+MAX_BLOCKS = 3000     # samples per test are averaged in blocks to at most this many (statistic and null)
+N_PERM = 199          # circular-shift permutations of the null
+ALPHA = 0.05          # family-wise significance over all axes
+PAIR_GAIN = 0.10      # a second axis must add this much held-out shrinkage (same as a second effect)
+N_BINS = 8            # quantile bins of a continuous axis (4 in a two-axis correction)
+N_BINS_PAIR = 4
+SEED = 8
+
+# name: (label, unit, kind); kind "cont" = quantile bins, "sign" = two classes, "cycle" = 1, 2, 3, >= 4
+AXES = {
+    "position": ("slider position x on the plate", "mm", "cont"),
+    "direction": ("sliding direction (sign of v)", "", "sign"),
+    "out_back": ("moving out from the centre (+) or back (-) (sign of u . v)", "", "sign"),
+    "speed": ("|v|", "mm/s", "cont"),
+    "temperature": ("model contact temperature", "degC", "cont"),
+    "travel_test": ("travel since the test start", "mm", "cont"),
+    "travel_specimen": ("accumulated travel of the specimen", "m", "cont"),
+    "time": ("time since the test start", "s", "cont"),
+    "cycle": ("cycle number", "", "cycle"),
+    "force": ("model force level |F|", "kN", "cont"),
+    "since_reversal": ("travel since the last reversal", "mm", "cont"),
+}
+
+
+def _dominant(case) -> int:
+    t = case.test
+    return 0 if np.ptp(t.ux_mm) >= np.ptp(t.uy_mm) else 1
+
+
+def axis_values(case, pred) -> dict[str, np.ndarray]:
+    """{axis: value per measurement sample} of one test (model quantities from ``pred``, the baseline)."""
+    t = case.test
+    comp = _dominant(case)
+    u = np.stack([t.ux_mm, t.uy_mm], axis=1)
+    v = case.v
+    since = case.since_reversal_mm[case.idx]
+    rev = np.flatnonzero(np.diff(since) < 0) + 1
+    cyc = np.zeros(t.n, dtype=int)
+    for r in rev:
+        cyc[r:] += 1
+    travel = case.travel_total_mm[case.idx]
+    return {
+        "position": 0.5 * u[:, comp],
+        "direction": np.where(v[:, comp] >= 0, 1.0, -1.0),
+        "out_back": np.where(np.sum(u * v, axis=1) >= 0, 1.0, -1.0),
+        "speed": np.hypot(v[:, 0], v[:, 1]),
+        "temperature": np.nan_to_num(pred.T_contact_C, nan=case.T0_c),
+        "travel_test": travel - case.travel_before_mm,
+        "travel_specimen": travel * 1e-3,
+        "time": t.time_s - t.time_s[0],
+        "cycle": np.minimum(1 + cyc // 2, 4).astype(float),
+        "force": np.hypot(pred.F_kN[:, 0], pred.F_kN[:, 1]),
+        "since_reversal": since,
+    }
+
+
+def friction_force(case, pred) -> np.ndarray:
+    """Model friction force F - N u / (2 Rs) (kN, n x 2): the regressor of the friction residual."""
+    t = case.test
+    kp = t.N_kN / (2.0 * case.Rs_mm)
+    return pred.F_kN - np.stack([kp * t.ux_mm, kp * t.uy_mm], axis=1)
+
+
+@dataclass
+class Binning:
+    """Bins of one axis over all tests: edges (continuous) or class values, labels, per-test bin index."""
+
+    axis: str
+    kind: str
+    edges: np.ndarray
+    labels: list
+    index: list  # per test, block -> bin
+
+    @property
+    def k(self) -> int:
+        return len(self.labels)
+
+
+def _fmt(x):
+    return f"{x:.3g}"
+
+
+def make_binning(axis: str, values: list[np.ndarray], n_bins: int) -> Binning:
+    kind = AXES[axis][2]
+    allv = np.concatenate(values)
+    if kind == "sign":
+        edges = np.array([0.0])
+        labels = ["-", "+"]
+        index = [(v >= 0).astype(int) for v in values]
+    elif kind == "cycle":
+        edges = np.array([1.5, 2.5, 3.5])
+        labels = ["1", "2", "3", ">=4"]
+        index = [np.searchsorted(edges, v) for v in values]
+    else:
+        q = np.unique(np.quantile(allv, np.linspace(0, 1, n_bins + 1)[1:-1]))
+        edges = q
+        lo = np.concatenate([[allv.min()], q])
+        hi = np.concatenate([q, [allv.max()]])
+        labels = [f"{_fmt(a)}-{_fmt(b)}" for a, b in zip(lo, hi)]
+        index = [np.searchsorted(edges, v, side="right") for v in values]
+    return Binning(axis, kind, edges, labels, index)
+
+
+class AxisAnalysis:
+    """The per-axis statistics of one diagnosis: axis values, bins and the friction regressor, prepared once."""
+
+    def __init__(self, predictor, base_preds, gaps_before, fold_list, weight: float):
+        self.cases = predictor.cases
+        self.fold_list = fold_list
+        self.held = sorted({i for _, h in fold_list for i in h})
+        self.gap0 = np.asarray(gaps_before, dtype=float)
+        self.m, self.F, self.w, vals, self.cycle_block = [], [], [], {a: [] for a in AXES}, []
+        for case, pred in zip(predictor.cases, base_preds):
+            n = case.test.n
+            m = max(1, int(math.ceil(n / MAX_BLOCKS)))
+            self.m.append(m)
+            self.F.append(self._blocks(friction_force(case, pred), m))
+            wt = weight if (case.T_meas is not None and pred.T_sensor_C is not None and weight > 0) else 0.0
+            self.w.append(1.0 / (case.F_scale**2 * n * (1.0 + wt)))
+            av = axis_values(case, pred)
+            mid = np.arange(self.F[-1].shape[0]) * m + (m - 1) // 2
+            mid = np.minimum(mid, n - 1)
+            for a in AXES:
+                vals[a].append(av[a][mid])
+            self.cycle_block.append(av["cycle"][mid].astype(int))
+        self.values = vals
+        self.den = [np.sum(f * f, axis=1) * m for f, m in zip(self.F, self.m)]
+        self.binnings = {a: make_binning(a, vals[a], N_BINS) for a in AXES}
+        self.rng_seed = SEED
+
+    @staticmethod
+    def _blocks(x, m):
+        n = x.shape[0] // m * m if x.shape[0] >= m else x.shape[0]
+        if m == 1:
+            return np.asarray(x, dtype=float)
+        head = x[:n].reshape(-1, m, x.shape[1]).mean(axis=1)
+        if n < x.shape[0]:
+            head = np.vstack([head, x[n:].mean(axis=0, keepdims=True)])
+        return head
+
+    def residual_blocks(self, preds) -> list[np.ndarray]:
+        """Block-averaged force residual (kN, nb x 2) of every test for predictions ``preds``."""
+        return [self._blocks(c.F_meas - p.F_kN, m) for c, p, m in zip(self.cases, preds, self.m)]
+
+    # ---------------------------------------------------------------- the statistic
+    def _sums(self, R, index, k):
+        """Per test: (numerator, denominator) per bin of the friction regression (weighted)."""
+        num = np.zeros((len(R), k))
+        den = np.zeros((len(R), k))
+        for i, (r, f, m, d, idx) in enumerate(zip(R, self.F, self.m, self.den, index)):
+            num[i] = np.bincount(idx, np.sum(r * f, axis=1) * m, minlength=k) * self.w[i]
+            den[i] = np.bincount(idx, d, minlength=k) * self.w[i]
+        return num, den
+
+    def _explained(self, num, den):
+        """Held-out explained gap^2 per test (array over tests; 0 for tests never held out)."""
+        out = np.zeros(num.shape[:-2] + (num.shape[-2],))
+        for cal, held in self.fold_list:
+            cn = num[..., cal, :].sum(axis=-2)
+            cd = den[..., cal, :].sum(axis=-2)
+            c = np.divide(cn, cd, out=np.zeros_like(cn), where=cd > 0)
+            for h in held:
+                out[..., h] = np.sum(2.0 * c * num[..., h, :] - c * c * den[..., h, :], axis=-1)
+        return out
+
+    def _index(self, axes, pair=False):
+        if not axes:
+            return [np.zeros(f.shape[0], dtype=int) for f in self.F], 1
+        if len(axes) == 1 and not pair:
+            b = self.binnings[axes[0]]
+            return b.index, b.k
+        bs = [make_binning(a, self.values[a], N_BINS_PAIR) if AXES[a][2] == "cont" else self.binnings[a]
+              for a in axes]
+        idx = [np.zeros(f.shape[0], dtype=int) for f in self.F]
+        k = 1
+        for b in bs:
+            idx = [i * b.k + j for i, j in zip(idx, b.index)]
+            k *= b.k
+        return idx, k
+
+    def share(self, R, axes, gaps_after=None) -> tuple[float, np.ndarray]:
+        """(share of the baseline gap^2 removed on held-out tests, held-out gap after per test) of the correction."""
+        idx, k = self._index(list(axes), pair=len(axes) > 1)
+        num, den = self._sums(R, idx, k)
+        e = self._explained(num, den)
+        g = self.gap0 if gaps_after is None else np.asarray(gaps_after, dtype=float)
+        after = np.sqrt(np.maximum(g**2 - e, 0.0))
+        h = self.held
+        return float(np.sum(e[h]) / np.sum(self.gap0[h] ** 2)), after
+
+    def shrink(self, after) -> float:
+        h = self.held
+        return float(1.0 - np.mean(after[h]) / np.mean(self.gap0[h]))
+
+    def permutation_test(self, R, axes=None):
+        """({axis: (share, increment over a constant, family-wise p)}, constant share, constant p) of residual R."""
+        axes = list(AXES) if axes is None else list(axes)
+        rng = np.random.default_rng(self.rng_seed)
+        nb = [r.shape[0] for r in R]
+        shifts = [rng.integers(max(1, n // 10), max(2, 9 * n // 10), size=N_PERM) for n in nb]
+        # products r . F for the observed residual and every shifted one: (P + 1, nb) per test
+        prods = []
+        for r, f, m, s in zip(R, self.F, self.m, shifts):
+            idx = (np.arange(r.shape[0])[None, :] + np.concatenate([[0], s])[:, None]) % r.shape[0]
+            prods.append(np.sum(r[idx] * f[None], axis=2) * m)
+        P = N_PERM + 1
+
+        def stat(index, k):
+            num = np.zeros((P, len(R), k))
+            den = np.zeros((P, len(R), k))
+            for i, (p, d, ix) in enumerate(zip(prods, self.den, index)):
+                flat = (ix[None, :] + k * np.arange(P)[:, None]).ravel()
+                num[:, i] = np.bincount(flat, p.ravel(), minlength=P * k).reshape(P, k) * self.w[i]
+                den[:, i] = np.bincount(ix, d, minlength=k)[None, :] * self.w[i]
+            e = self._explained(num, den)
+            return e[:, self.held].sum(axis=1) / np.sum(self.gap0[self.held] ** 2)
+
+        const = stat(*self._index([]))
+        out = {}
+        incs = []
+        for a in axes:
+            b = self.binnings[a]
+            s = stat(b.index, b.k)
+            incs.append(s - const)
+            out[a] = [float(s[0]), float(s[0] - const[0])]
+        if axes:
+            inc = np.array(incs)  # (axes, P)
+            null_max = inc[:, 1:].max(axis=0)
+            for a, row in zip(axes, inc):
+                out[a].append(float((1 + np.sum(null_max >= row[0])) / P))
+        p_const = float((1 + np.sum(const[1:] >= const[0])) / P)
+        return {a: tuple(v) for a, v in out.items()}, float(const[0]), p_const
+
+    def corrected(self, R, axes) -> list[np.ndarray]:
+        """Residual minus the multiplier correction along ``axes`` fitted on all tests (for conditional tests)."""
+        idx, k = self._index(list(axes), pair=len(axes) > 1)
+        num, den = self._sums(R, idx, k)
+        c = np.divide(num.sum(axis=0), den.sum(axis=0), out=np.zeros(k), where=den.sum(axis=0) > 0)
+        return [r - c[ix][:, None] * f for r, f, ix in zip(R, self.F, idx)]
+
+    # ---------------------------------------------------------------- shapes and words
+    def shape(self, R, axis) -> dict:
+        """Relative friction excess per bin (all tests) with its spread over test-cycle blocks."""
+        b = self.binnings[axis]
+        num, den = self._sums(R, b.index, b.k)
+        tot_d = den.sum(axis=0)
+        c = np.divide(num.sum(axis=0), tot_d, out=np.full(b.k, np.nan), where=tot_d > 0)
+        lo, hi, mean_x = [], [], []
+        for k in range(b.k):
+            xs = [v[ix == k] for v, ix in zip(self.values[axis], b.index)]
+            xs = np.concatenate(xs) if xs else np.zeros(0)
+            lo.append(float(xs.min()) if xs.size else math.nan)
+            hi.append(float(xs.max()) if xs.size else math.nan)
+            mean_x.append(float(xs.mean()) if xs.size else math.nan)
+        blocks = {k: [] for k in range(b.k)}
+        for i, (r, f, m, ix, cy) in enumerate(zip(R, self.F, self.m, b.index, self.cycle_block)):
+            p = np.sum(r * f, axis=1)
+            d = np.sum(f * f, axis=1)
+            for k in np.unique(ix):
+                for cc in np.unique(cy[ix == k]):
+                    sel = (ix == k) & (cy == cc)
+                    if sel.sum() >= 3 and d[sel].sum() > 0:
+                        blocks[int(k)].append(p[sel].sum() / d[sel].sum())
+        q10 = [float(np.percentile(blocks[k], 10)) if blocks[k] else math.nan for k in range(b.k)]
+        q90 = [float(np.percentile(blocks[k], 90)) if blocks[k] else math.nan for k in range(b.k)]
+        return {"axis": axis, "label": AXES[axis][0], "unit": AXES[axis][1], "bins": b.labels,
+                "lo": lo, "hi": hi, "x_mean": mean_x, "mu_excess": [float(x) for x in c],
+                "weight": [float(x) for x in tot_d / max(tot_d.sum(), 1e-300)], "spread_p10": q10, "spread_p90": q90,
+                "n_blocks": [len(blocks[k]) for k in range(b.k)]}
+
+
+def _pct(x):
+    return f"{x:+.1%}".replace("+-", "-")
+
+
+def describe_shape(shape: dict) -> tuple[str, str]:
+    """(where, words): the range of the axis where the friction excess is high, and a sentence about it."""
+    c = np.asarray(shape["mu_excess"], dtype=float)
+    w = np.asarray(shape["weight"], dtype=float)
+    ok = np.isfinite(c)
+    label, unit = shape["label"], shape["unit"]
+    if shape["axis"] in ("direction", "out_back"):
+        names = {"direction": ("sliding in -x", "sliding in +x"),
+                 "out_back": ("moving back toward the centre", "moving out from the centre")}[shape["axis"]]
+        hi = int(np.nanargmax(c))
+        where = names[hi]
+        words = (f"the measured friction differs from the model's by about {_pct(c[1])} when {names[1]} and "
+                 f"{_pct(c[0])} when {names[0]}")
+        return where, words
+    mid = 0.5 * (np.nanmax(c) + np.nanmin(c))
+    high = ok & (c >= mid)
+    runs, start = [], None
+    for k in range(c.size + 1):
+        if k < c.size and high[k]:
+            start = k if start is None else start
+        elif start is not None:
+            runs.append((start, k - 1))
+            start = None
+    u = f" {unit}" if unit else ""
+    parts = [f"{shape['lo'][a]:.3g}-{shape['hi'][b]:.3g}{u}" for a, b in runs]
+    where = f"{label} " + " or ".join(parts)
+    ch = float(np.sum(c[high] * w[high]) / max(np.sum(w[high]), 1e-300))
+    low = ok & ~high
+    cl = float(np.sum(c[low] * w[low]) / max(np.sum(w[low]), 1e-300)) if low.any() else math.nan
+    words = (f"the measured friction differs from the model's by about {_pct(ch)} whenever the {where}, "
+             f"and by {_pct(cl)} elsewhere")
+    return where, words

@@ -1,0 +1,91 @@
+"""Per-axis "where", adequacy check and data-driven correction on library-made tests with a known answer."""
+import math
+
+import numpy as np
+import pytest
+
+from dcfpb.diagnosis.axes import AXES, describe_shape
+from dcfpb.diagnosis.baseline import baseline_from_dict
+from dcfpb.diagnosis.measured import MeasuredTest
+from dcfpb.diagnosis.run import diagnose
+from dcfpb.model import BearingModel
+from dcfpb.protocols import sine_protocol
+from dcfpb.simulate import simulate_orbit
+
+DT = 0.005
+PROTOS = [(200.0, 400.0, 3.0), (100.0, 200.0, 2.0), (150.0, 300.0, 2.0), (60.0, 150.0, 2.0)]
+
+
+def library_tests(factor=None, noise_kN=0.3, seed=3):
+    """Library 'measurements' (phi 300, 60 MPa) whose friction force is multiplied by factor(u, v), plus noise."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for k, (a, v, cycles) in enumerate(PROTOS):
+        t, u = sine_protocol(a, 2 * math.pi * a / v, cycles, DT)
+        m = BearingModel(phi_mm=300.0, pressure_mpa=60.0, T0_c=20.0)
+        ds = simulate_orbit(u, None, DT, m)
+        n_kn = m.vertical_load_n / 1e3
+        fx = ds["Fx"].values / 1e3
+        if factor is not None:
+            ff = fx - n_kn * u / (2 * 4500.0)
+            fx = fx + (factor(u, np.gradient(u, DT)) - 1.0) * ff
+        fx = fx + rng.normal(0.0, noise_kN, fx.size)
+        out.append(MeasuredTest(f"S{k}", t, u, np.zeros_like(u), fx, np.zeros_like(u), np.full(t.size, n_kn), 300.0,
+                                4500.0, 20.0, "synthetic", None, order=k))
+    return out
+
+
+BASE = {"mu0": 0.075}
+CANDS = ["heat_partition", "initial_temperature", "wear"]
+
+
+def test_a_friction_patch_on_the_plate_is_found_on_its_axis_and_named_unexplained():
+    def patch(u, v):  # +30 % friction where the slider passes 10-40 mm right of the plate centre
+        return 1.0 + 0.3 * np.exp(-0.5 * ((u / 2 - 25.0) / 10.0) ** 2)
+    res = diagnose(library_tests(patch), baseline_from_dict(BASE), pairs=False, candidates=CANDS)
+    first = res["axes"][0]
+    assert first["axis"] == "position" and first["significant"]
+    assert res["top_effect"] is None
+    assert [u["axis"] for u in res["unexplained"]] == ["position"]
+    u = res["unexplained"][0]
+    assert 0 < u["share_of_gap"] <= 1
+    # the shape peaks in the bin holding x = 25 mm and says so in words
+    sh = u["shape"]
+    k = int(np.nanargmax(sh["mu_excess"]))
+    assert sh["lo"][k] <= 25.0 + 10 and sh["hi"][k] >= 25.0 - 10
+    assert "slider position" in u["words"]
+    assert res["correction"]["shrink_heldout"] >= 0.2
+
+
+def test_direction_asymmetry_is_explained_by_no_catalogue_effect_and_closed_by_the_correction():
+    res = diagnose(library_tests(lambda u, v: 1.0 + 0.1 * np.sign(v)), baseline_from_dict(BASE), pairs=False,
+                   candidates=CANDS)
+    assert res["axes"][0]["axis"] == "direction"
+    assert res["top_effect"] is None and res["unexplained"][0]["axis"] == "direction"
+    sh = res["unexplained"][0]["shape"]
+    assert sh["mu_excess"][1] == pytest.approx(0.1, abs=0.02) and sh["mu_excess"][0] == pytest.approx(-0.1, abs=0.02)
+    assert res["correction"]["shrink_heldout"] > 0.5
+
+
+def test_nothing_is_unexplained_when_the_baseline_is_the_truth_up_to_noise():
+    res = diagnose(library_tests(None), baseline_from_dict(BASE), pairs=False, candidates=CANDS)
+    assert res["top_effect"] is None and res["unexplained"] == []
+    assert not any(a["significant"] for a in res["axes"])
+    assert set(a["axis"] for a in res["axes"]) == set(AXES)
+
+
+def test_a_catalogue_effect_that_explains_the_gap_leaves_nothing_unexplained():
+    ts = library_tests(None, noise_kN=0.3)
+    truth = [MeasuredTest(t.test_id, t.time_s, t.ux_mm, t.uy_mm, t.Fx_kN, t.Fy_kN, t.N_kN, 300.0, 4500.0, 30.0,
+                          "synthetic", None, order=t.order) for t in ts]  # recorded T0 10 degC too high
+    res = diagnose(truth, baseline_from_dict(BASE), pairs=False, candidates=CANDS)
+    assert res["top_effect"] == "initial_temperature"
+    assert res["unexplained"] == [] and res["partial_explanation"] is None
+    assert res["adequacy"] is None or not res["adequacy"]["survives"]
+
+
+def test_shape_words_name_the_high_range():
+    shape = {"axis": "speed", "label": "|v|", "unit": "mm/s", "mu_excess": [0.3, 0.05, 0.0, 0.01],
+             "weight": [0.1, 0.3, 0.3, 0.3], "lo": [0, 20, 100, 200], "hi": [20, 100, 200, 400]}
+    where, words = describe_shape(shape)
+    assert where == "|v| 0-20 mm/s" and "+30.0%" in words
