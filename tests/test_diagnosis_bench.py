@@ -44,3 +44,11 @@ def test_case_list_is_reproducible_and_complete():
     assert a == b and len(a) == 11 * 3 + 3
     assert all(c["phi_mm"] in (200.0, 300.0, 400.0) and 0.06 <= c["mu0"] <= 0.09 for c in a)
     assert not math.isnan(a[0]["seed"])
+
+
+@pytest.mark.parametrize("mechanism, axis", [("direction_asymmetry", "direction"), ("plate_patch", "position")])
+def test_small_out_of_catalogue_case_is_not_misattributed_and_its_axis_leads(mechanism, axis):
+    case = {"case": 0, "effect": mechanism, "strength": "strong", "phi_mm": 300.0, "mu0": 0.075, "seed": 11}
+    row = run_case(case, small_protocols())
+    assert row["kind"] == "unmodelled" and row["top_effect"] == "none"
+    assert row["axis_first"] == axis and row["true_axis_first"]

@@ -1,10 +1,12 @@
 """Confusion-matrix benchmark of `dcfpb diagnose` on EMULATED data with planted effects (issue 8).
 
     python bench/diagnosis/run_bench.py [--effects a,b] [--strengths weak,strong] [--null 12] [--out DIR]
-                                        [--no-sensor] [--noise-scale X]
+                                        [--no-sensor] [--noise-scale X] [--unmodelled a,b | --unmodelled none]
 
-Prints the three rates against the goals (correct top effect >= 90 %, held-out
-shrinkage >= 50 % where correct, no claim on >= 95 % of null cases) and writes
+Prints the rates against the goals (correct top effect >= 90 %, held-out
+shrinkage >= 50 % where correct, no claim on >= 95 % of null cases; on the rig
+mechanisms outside the catalogue, which the authors designed themselves: no
+catalogue effect named in >= 90 %, true axis first in >= 80 %) and writes
 cases.csv, confusion.csv and summary.json to --out (default bench/out/diagnosis).
 """
 from __future__ import annotations
@@ -19,6 +21,7 @@ from pathlib import Path
 from dcfpb.diagnosis.bench import format_summary, run_bench
 from dcfpb.diagnosis.effects import EFFECT_NAMES
 from dcfpb.lab.generate import STRENGTHS
+from dcfpb.lab.unmodelled import UNMODELLED
 
 
 def main(argv=None) -> int:
@@ -30,11 +33,14 @@ def main(argv=None) -> int:
     p.add_argument("--out", default="bench/out/diagnosis")
     p.add_argument("--no-sensor", action="store_true", help="drop the thermocouple record (T_sensor)")
     p.add_argument("--noise-scale", type=float, default=1.0, help="multiply every rig sensor noise")
+    p.add_argument("--unmodelled", default=",".join(UNMODELLED),
+                   help="rig mechanisms outside the catalogue to plant ('none' for no such cases)")
     a = p.parse_args(argv)
     logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="%(asctime)s %(message)s")
     t0 = time.perf_counter()
     rows, summary, conf = run_bench(a.effects.split(","), a.strengths.split(","), a.null, a.seed,
-                                    sensor=not a.no_sensor, noise_scale=a.noise_scale)
+                                    sensor=not a.no_sensor, noise_scale=a.noise_scale,
+                                    unmodelled=() if a.unmodelled == "none" else tuple(a.unmodelled.split(",")))
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     rows.to_csv(out / "cases.csv", index=False)

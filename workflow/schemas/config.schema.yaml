@@ -349,6 +349,15 @@ properties:
             default: [weak, medium, strong]
           n_null: {type: integer, minimum: 0, default: 12}
           seed: {type: integer, minimum: 0, default: 2026}
+          unmodelled:
+            description: "rig mechanisms outside the catalogue (dcfpb.lab.unmodelled) x strengths; [] for none"
+            oneOf:
+              - {type: string, enum: [all]}
+              - type: array
+                items: {type: string, enum: [plate_patch, direction_asymmetry, outward_asymmetry, low_speed_rise,
+                                             run_in]}
+                uniqueItems: true
+            default: all
       thesis_case:
         type: object
         additionalProperties: false

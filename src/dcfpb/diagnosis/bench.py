@@ -9,6 +9,11 @@ noise seed from one random generator, so the benchmark is reproducible.
 The two-effect search is off by default here (single effects are planted;
 ``pairs=True`` turns it on).  Goals (issue 8): correct top effect in >= 90 % of planted cases, held-out
 shrinkage >= 50 % where correct, no effect claimed in >= 95 % of null cases.
+
+Out-of-catalogue cases plant one rig mechanism the catalogue does not hold
+(``dcfpb.lab.unmodelled``, designed by the authors of the diagnosis) with the
+baseline's defaults; goals: no catalogue effect named as the cause in >= 90 %
+of them, the mechanism's true axis ranked first in the per-axis "where" in >= 80 %.
 """
 from __future__ import annotations
 
@@ -22,20 +27,32 @@ import pandas as pd
 from ..lab.generate import PLANTS, STRENGTHS, baseline_lacking, plant_config, run_protocols
 from ..lab.protocols import bench_protocols
 from ..lab.rig import RigConfig
+from ..lab.unmodelled import UNMODELLED, true_axis, unmodelled_config
 from .baseline import baseline_from_dict
 from .effects import EFFECT_NAMES
 from .run import diagnose
 
 LOG = logging.getLogger(__name__)
-GOALS = {"correct_top_rate": 0.90, "shrink_where_correct": 0.50, "null_no_claim_rate": 0.95}
+GOALS = {"correct_top_rate": 0.90, "shrink_where_correct": 0.50, "null_no_claim_rate": 0.95,
+         "unmodelled_no_misattribution_rate": 0.90, "unmodelled_true_axis_first_rate": 0.80}
 SPECIMENS_MM = (200.0, 300.0, 400.0)
 
 
-def bench_cases(effects=EFFECT_NAMES, strengths=STRENGTHS, n_null: int = 12, seed: int = 2026) -> list[dict]:
-    """The case list: every effect x strength, then n_null null cases, each with its specimen/mu0/seed."""
+def kind_of(effect: str) -> str:
+    """'catalogue', 'unmodelled' (a rig mechanism outside the catalogue) or 'null'."""
+    return "null" if effect == "none" else ("unmodelled" if effect in UNMODELLED else "catalogue")
+
+
+def bench_cases(effects=EFFECT_NAMES, strengths=STRENGTHS, n_null: int = 12, seed: int = 2026,
+                unmodelled=()) -> list[dict]:
+    """The case list: every effect x strength, n_null null cases, then every unmodelled mechanism x strength.
+
+    Each case has its specimen/mu0/seed; the out-of-catalogue cases come last, so the others are drawn as before.
+    """
     rng = np.random.default_rng(seed)
     cases = [{"effect": e, "strength": s} for e in effects for s in strengths]
     cases += [{"effect": "none", "strength": "-"} for _ in range(n_null)]
+    cases += [{"effect": e, "strength": s} for e in unmodelled for s in strengths]
     for k, c in enumerate(cases):
         c.update(case=k, phi_mm=float(rng.choice(SPECIMENS_MM)), mu0=round(float(rng.uniform(0.06, 0.09)), 4),
                  seed=int(rng.integers(0, 2**31 - 1)))
@@ -49,13 +66,16 @@ def run_case(case: dict, protocols=None, log=LOG, pairs: bool = False, sensor: b
     sensor=False drops the thermocouple record (as in the thesis, whose T3 readings were unusable);
     noise_scale multiplies every sensor noise of the rig.
     """
-    plant = {} if case["effect"] == "none" else {case["effect"]: case["strength"]}
+    kind = kind_of(case["effect"])
+    plant = {case["effect"]: case["strength"]} if kind == "catalogue" else {}
     ref = RigConfig()
     rig = plant_config(RigConfig(phi_mm=case["phi_mm"], mu0=case["mu0"],
                                  force_noise_kN=ref.force_noise_kN * noise_scale,
                                  temperature_noise_c=ref.temperature_noise_c * noise_scale,
                                  displacement_noise_mm=ref.displacement_noise_mm * noise_scale,
                                  load_noise_frac=ref.load_noise_frac * noise_scale), plant)
+    if kind == "unmodelled":
+        rig = unmodelled_config(rig, case["effect"], case["strength"])
     t0 = time.perf_counter()
     tests = run_protocols(protocols or bench_protocols(), rig, f"phi{case['phi_mm']:g}", seed=case["seed"])
     if not sensor:
@@ -70,7 +90,20 @@ def run_case(case: dict, protocols=None, log=LOG, pairs: bool = False, sensor: b
     rank = {r["effect"]: k for k, r in enumerate(res["ranking"])}
     planted = case["effect"]
     row = dict(case)
+    axes = res["axes"]
+    sig = [a["axis"] for a in axes if a["significant"]]
+    truth = true_axis(planted) if kind == "unmodelled" else ""
+    unexpl = [u["axis"] for u in res["unexplained"]]
+    claimed = res["top_effect"] or ("unexplained" if unexpl else "none")
     row.update(
+        kind=kind, claimed=claimed, unexplained="+".join(unexpl),
+        partial=res["partial_explanation"]["effect"] if res["partial_explanation"] else "",
+        axis_first=axes[0]["axis"] if axes and axes[0]["significant"] else "none",
+        axis_first_share=axes[0]["share_of_gap"] if axes else math.nan,
+        significant_axes="+".join(sig), true_axis=truth,
+        true_axis_first=bool(truth) and bool(axes) and axes[0]["axis"] == truth and axes[0]["significant"],
+        correction_shrink=res["correction"]["shrink_heldout"] if res["correction"] else math.nan,
+        correction_axes="+".join(res["correction"]["axes"]) if res["correction"] else "",
         top_effect=res["top_effect"] or "none",
         top_shrink=res["ranking"][0]["shrink_heldout"] if res["ranking"] else math.nan,
         runner_up=res["ranking"][1]["effect"] if len(res["ranking"]) > 1 else "",
@@ -81,18 +114,21 @@ def run_case(case: dict, protocols=None, log=LOG, pairs: bool = False, sensor: b
         gap_before=res["gap_before"]["gap"],
         combination="+".join(res["combination"]["effects"]) if res["combination"] and res["combination"]["needed"]
         else "",
-        correct=(res["top_effect"] or "none") == planted,
+        correct=(res["top_effect"] or "none") == planted if kind != "unmodelled" else res["top_effect"] is None,
         runtime_rig_s=t_rig, runtime_diagnosis_s=t_diag,
     )
-    log.info("case %d %s/%s phi%g: top %s (shrink %.2f), planted rank %s", case["case"], planted, case["strength"],
-             case["phi_mm"], row["top_effect"], row["top_shrink"], row["planted_rank"])
+    log.info("case %d %s/%s phi%g: top %s (shrink %.2f), planted rank %s, first axis %s, unexplained %s", case["case"],
+             planted, case["strength"], case["phi_mm"], row["top_effect"], row["top_shrink"], row["planted_rank"],
+             row["axis_first"], row["unexplained"] or "-")
     return row
 
 
 def summarize(rows: pd.DataFrame) -> dict:
     """Rates against the goals, and the confusion matrix (planted x claimed, counts)."""
-    planted = rows[rows.effect != "none"]
-    null = rows[rows.effect == "none"]
+    kinds = rows.effect.map(kind_of)
+    planted = rows[kinds == "catalogue"]
+    null = rows[kinds == "null"]
+    out_cat = rows[kinds == "unmodelled"]
     correct = planted[planted.correct]
     out = {
         "n_planted": int(len(planted)), "n_null": int(len(null)),
@@ -102,6 +138,14 @@ def summarize(rows: pd.DataFrame) -> dict:
         "shrink_where_correct_share_ge_goal": float((correct.top_shrink >= GOALS["shrink_where_correct"]).mean())
         if len(correct) else math.nan,
         "null_no_claim_rate": float((null.top_effect == "none").mean()) if len(null) else math.nan,
+        "n_unmodelled": int(len(out_cat)),
+        "unmodelled_no_misattribution_rate": float((out_cat.top_effect == "none").mean()) if len(out_cat) else math.nan,
+        "unmodelled_true_axis_first_rate": float(out_cat.true_axis_first.astype(bool).mean()) if len(out_cat)
+        else math.nan,
+        "unmodelled_unexplained_reported_rate": float((out_cat.unexplained.astype(str) != "").mean())
+        if len(out_cat) and "unexplained" in out_cat else math.nan,
+        "null_unexplained_empty_rate": float((null.unexplained.astype(str) == "").mean())
+        if len(null) and "unexplained" in null else math.nan,
         "goals": GOALS,
     }
     out["goal_met"] = {
@@ -109,28 +153,38 @@ def summarize(rows: pd.DataFrame) -> dict:
         "shrink_where_correct": bool(out["shrink_where_correct_mean"] >= GOALS["shrink_where_correct"]),
         "null_no_claim_rate": bool(out["null_no_claim_rate"] >= GOALS["null_no_claim_rate"]),
     }
+    for k in ("unmodelled_no_misattribution_rate", "unmodelled_true_axis_first_rate"):
+        if len(out_cat):
+            out["goal_met"][k] = bool(out[k] >= GOALS[k])
     return out
 
 
 def confusion_matrix(rows: pd.DataFrame) -> pd.DataFrame:
-    """Counts of claimed top effect (columns, 'none' = no claim) per planted effect (rows)."""
-    order = [e for e in list(EFFECT_NAMES) + ["none"] if e in set(rows.effect) | set(rows.top_effect)]
-    m = pd.crosstab(rows.effect, rows.top_effect).reindex(index=[e for e in order if e in set(rows.effect)],
-                                                          columns=order, fill_value=0)
+    """Counts of the verdict (columns: top effect; 'unexplained' = no effect, structure reported; 'none' = neither)
+    per planted effect or mechanism (rows)."""
+    claimed = rows.claimed if "claimed" in rows else rows.top_effect
+    order = [e for e in list(EFFECT_NAMES) + ["none"] + list(UNMODELLED) + ["unexplained"]
+             if e in set(rows.effect) | set(claimed)]
+    cols = [e for e in list(EFFECT_NAMES) + ["unexplained", "none"] if e in set(claimed) | set(rows.effect)]
+    m = pd.crosstab(rows.effect, claimed).reindex(index=[e for e in order if e in set(rows.effect)],
+                                                  columns=cols, fill_value=0)
     m.index.name = "planted"
     m.columns.name = "claimed"
     return m
 
 
 def run_bench(effects=EFFECT_NAMES, strengths=STRENGTHS, n_null: int = 12, seed: int = 2026, log=LOG,
-              sensor: bool = True, noise_scale: float = 1.0):
+              sensor: bool = True, noise_scale: float = 1.0, unmodelled=tuple(UNMODELLED)):
     """Run every case; returns (rows DataFrame, summary dict, confusion matrix DataFrame)."""
     unknown = sorted(set(effects) - set(PLANTS))
     if unknown:
         raise ValueError(f"unknown effect(s) {unknown}; expected names from {list(PLANTS)}")
+    unknown = sorted(set(unmodelled) - set(UNMODELLED))
+    if unknown:
+        raise ValueError(f"unknown unmodelled mechanism(s) {unknown}; expected names from {list(UNMODELLED)}")
     protocols = bench_protocols()
     rows = []
-    cases = bench_cases(effects, strengths, n_null, seed)
+    cases = bench_cases(effects, strengths, n_null, seed, unmodelled)
     for k, case in enumerate(cases):
         log.info("bench case %d/%d", k + 1, len(cases))
         rows.append(run_case(case, protocols, log, sensor=sensor, noise_scale=noise_scale))
@@ -150,4 +204,14 @@ def format_summary(summary: dict) -> str:
         f">= 50 % (goal mean >= {g['shrink_where_correct']:.0%}: {'met' if ok['shrink_where_correct'] else 'NOT met'})",
         f"null cases with no claim: {summary['null_no_claim_rate']:.1%} of {summary['n_null']} "
         f"(goal >= {g['null_no_claim_rate']:.0%}: {'met' if ok['null_no_claim_rate'] else 'NOT met'})",
-    ])
+    ] + ([
+        f"out-of-catalogue cases (mechanisms designed by the authors) with no catalogue effect named as the cause: "
+        f"{summary['unmodelled_no_misattribution_rate']:.1%} of {summary['n_unmodelled']} "
+        f"(goal >= {g['unmodelled_no_misattribution_rate']:.0%}: "
+        f"{'met' if ok['unmodelled_no_misattribution_rate'] else 'NOT met'}); unexplained structure reported in "
+        f"{summary['unmodelled_unexplained_reported_rate']:.1%}",
+        f"out-of-catalogue cases with the true axis ranked first in the per-axis breakdown: "
+        f"{summary['unmodelled_true_axis_first_rate']:.1%} (goal >= {g['unmodelled_true_axis_first_rate']:.0%}: "
+        f"{'met' if ok['unmodelled_true_axis_first_rate'] else 'NOT met'})",
+        f"null cases with nothing reported as unexplained: {summary['null_unexplained_empty_rate']:.1%}",
+    ] if summary.get("n_unmodelled") else []))

@@ -15,6 +15,7 @@ import xarray as xr
 from ..lab.generate import plant_config, run_protocols, write_lab
 from ..lab.protocols import table_protocols
 from ..lab.rig import EMULATED_NOTE, RigConfig
+from ..lab.unmodelled import UNMODELLED
 from ..provenance import write_text
 from .baseline import baseline_from_dict
 from .bench import format_summary, run_bench
@@ -63,8 +64,10 @@ def bench(cfg, log=LOG):
     """(cases DataFrame, summary, confusion matrix, dataset) of the configured benchmark."""
     b = _d(cfg)["bench"]
     effects = list(EFFECT_NAMES) if b.get("effects", "all") == "all" else list(b["effects"])
+    unmodelled = list(UNMODELLED) if b.get("unmodelled", "all") == "all" else list(b["unmodelled"])
     rows, summary, conf = run_bench(effects, tuple(b.get("strengths", ("weak", "medium", "strong"))),
-                                    int(b.get("n_null", 12)), int(b.get("seed", 2026)), log=log)
+                                    int(b.get("n_null", 12)), int(b.get("seed", 2026)), log=log,
+                                    unmodelled=tuple(unmodelled))
     table = rows.copy()
     table["correct"] = table["correct"].astype(int)
     ds = xr.Dataset.from_dataframe(table.set_index("case"))
@@ -82,10 +85,19 @@ def bench_markdown(rows: pd.DataFrame, summary: dict, conf: pd.DataFrame) -> str
              "platen inertia + machine friction, thermocouple, noise) runs the benchmark protocols with one "
              "catalogue effect planted (or nothing: null cases); `dcfpb diagnose` runs with a baseline lacking it "
              "(leave-one-test-out). Specimen, mu0 and noise seed are drawn per case.", "",
-             "```", format_summary(summary), "```", "", "## Confusion matrix (planted x claimed top effect)", "",
+             "Out-of-catalogue cases plant one rig mechanism that no catalogue effect holds (`dcfpb.lab.unmodelled`: "
+             "a friction patch on the plate, direction asymmetry, outward/return asymmetry, a low-speed rise, a "
+             "run-in of every test), with the baseline's defaults. **These mechanisms were designed by the authors "
+             "of the diagnosis**, so their rates measure the behaviour on effects its authors invented, not on a "
+             "laboratory's unknowns. A verdict is correct there when no catalogue effect is named as the cause; "
+             "'unexplained' = no effect named and the structure reported.", "",
+             "```", format_summary(summary), "```", "",
+             "## Confusion matrix (planted x verdict: top effect, 'unexplained' or 'none')", "",
              markdown_table(conf.reset_index()), "", "## Cases", ""]
-    cols = ["case", "effect", "strength", "phi_mm", "mu0", "top_effect", "top_shrink", "planted_rank",
-            "planted_shrink", "planted_params", "runner_up", "runner_up_shrink", "gap_before", "combination"]
+    cols = ["case", "kind", "effect", "strength", "phi_mm", "mu0", "top_effect", "top_shrink", "planted_rank",
+            "planted_shrink", "planted_params", "runner_up", "runner_up_shrink", "gap_before", "combination",
+            "claimed", "unexplained", "partial", "axis_first", "true_axis", "significant_axes", "correction_axes",
+            "correction_shrink"]
     lines.append(markdown_table(rows[[c for c in cols if c in rows]]))
     return "\n".join(lines) + "\n"
 
