@@ -40,3 +40,16 @@ def test_heat_partition_calibration_reaches_its_target_and_machine_friction_scal
     n200, n400 = 60 * math.pi * 100**2 / 1e3, 60 * math.pi * 200**2 / 1e3
     assert fm["mu_n_phi200"] - base["mu_n_phi200"] == pytest.approx(20.0 / n200, rel=1e-9)
     assert fm["mu_n_phi400"] - base["mu_n_phi400"] == pytest.approx(20.0 / n400, rel=1e-9)
+
+
+def test_scalar_adequacy_flags_a_value_whose_gap_survives_the_best_effect():
+    from dcfpb.diagnosis.thesis_case import adequacy_scalar
+
+    meas = {"a": 1.0, "b": 1.0, "c": 1.0}
+    base = {"effect": "(baseline)", "a": 0.7, "b": 0.8, "c": 0.95}
+    best = {"effect": "temperature", "a": 1.01, "b": 0.85, "c": 0.97}
+    adq = adequacy_scalar(base, best, ["a", "b", "c"], meas)
+    keep = {r["value"]: r["survives"] for r in adq["checks"]}
+    # b keeps 75 % of its -20 % gap (>= 10 % of the value); c keeps 60 % but only -3 %; a is closed
+    assert keep == {"a": False, "b": True, "c": False} and adq["survives"]
+    assert not adequacy_scalar(base, {"effect": "x", "a": 1.0, "b": 1.0, "c": 1.0}, ["a", "b", "c"], meas)["survives"]

@@ -241,6 +241,9 @@ def run_thesis_case(cfg: dict, calibrate_on: str = "mu_n_phi400", models=("simpl
         for row in rows:
             row["shrink_checks"] = 1.0 - row["check_error_mean"] / base_err if math.isfinite(row["check_error_mean"]) \
                 else math.nan
+        fitted = [r for r in rows[1:] if math.isfinite(r["check_error_mean"])]
+        best = min(fitted, key=lambda r: r["check_error_mean"]) if fitted else None
+        adequacy = adequacy_scalar(rows[0], best, checks, meas) if best is not None else None
         pairs = []
         pair_checks = [o for o in OBSERVATIONS if o not in (pair_targets or ())]
         names = [e for e in CANDIDATES if not (model == "precise" and e == "heat_resolution")] if pair_targets else []
@@ -261,8 +264,53 @@ def run_thesis_case(cfg: dict, calibrate_on: str = "mu_n_phi400", models=("simpl
         base_pair_err = float(np.mean([abs(rows[0][c] / meas[c] - 1.0) for c in pair_checks]))
         out["models"][model] = {"mu0_m": cc.mu0_m, "mu0_l": cc.mu0_l, "T0_policy": str(cc.T0_policy), "rows": rows,
                                 "pairs": pairs, "pair_targets": list(pair_targets or ()), "pair_checks": pair_checks,
+                                "adequacy": adequacy,
                                 "baseline_pair_check_error": base_pair_err}
     return out
+
+
+SURVIVE_FRACTION = 0.5   # a check value still shows its gap when at least half of it survives the effect
+SURVIVE_MIN = 0.10       # ... and what survives is at least 10 % of the measured value (the bar of a second effect)
+
+
+def adequacy_scalar(base_row, best_row, checks, meas) -> dict:
+    """Adequacy check of the best effect on scalar values: which checks keep their gap (the histories' check reduced).
+
+    Without test records the per-axis breakdown cannot run; each thesis value stands at one place on the axes
+    (cycle, temperature, speed, slider size).  Its gap *survives* the effect when at least ``SURVIVE_FRACTION``
+    of the baseline gap is left and the remainder is at least ``SURVIVE_MIN`` of the measured value.
+    """
+    rows = []
+    for c in checks:
+        g0 = base_row[c] / meas[c] - 1.0
+        g1 = best_row[c] / meas[c] - 1.0
+        left = g1 / g0 if g0 != 0 else math.nan
+        rows.append({"value": c, "gap_before": g0, "gap_after": g1, "left": left,
+                     "survives": bool(math.isfinite(left) and left >= SURVIVE_FRACTION and abs(g1) >= SURVIVE_MIN)})
+    return {"effect": best_row["effect"], "checks": rows, "survives": any(r["survives"] for r in rows)}
+
+
+def _adequacy_text(adq, obs_label) -> list[str]:
+    lines = ["", "### Adequacy of the best effect (the check applied to measured histories, reduced to scalar values)",
+             "", "The per-axis breakdown and the data-driven correction need test records, which the thesis does not "
+             "publish. On its scalar values the adequacy check reads: a value still shows its gap when at least "
+             f"{SURVIVE_FRACTION:.0%} of it survives the effect and the remainder is at least {SURVIVE_MIN:.0%} of "
+             "the measured value.", "", "| check value | gap before | gap after | share left | survives |",
+             "|---|---|---|---|---|"]
+    for r in adq["checks"]:
+        lines.append(f"| {obs_label[r['value']]} | {r['gap_before']:+.1%} | {r['gap_after']:+.1%} | "
+                     f"{r['left']:.0%} | {'**yes**' if r['survives'] else ''} |")
+    surv = [r for r in adq["checks"] if r["survives"]]
+    if surv:
+        lines += ["", f"**`{adq['effect']}` is a partial explanation, not the cause**: the gap survives it on " +
+                  "; ".join(f"{obs_label[r['value']]} (the measured "
+                            f"{'ratio' if r['value'].startswith('ratio') else 'friction'} is about "
+                            f"{abs(1 / (1 + r['gap_after']) - 1):.0%} "
+                            f"{'above' if r['gap_after'] < 0 else 'below'} the model's)" for r in surv) +
+                  ". No catalogue effect explains the gap there (unexplained)."]
+    else:
+        lines += ["", f"`{adq['effect']}` passes: no check value keeps its gap."]
+    return lines
 
 
 def _where_text(base_row, meas, obs_label) -> str:
@@ -336,6 +384,8 @@ def thesis_case_markdown(res: dict) -> str:
                          f"{r['check_error_max']:.1%} | {r['shrink_checks']:+.0%} |")
         if best is not None:
             lines += ["", _verdict_text(best, ranked[2:], res["checks"], meas, obs_label)]
+            if m.get("adequacy"):
+                lines += _adequacy_text(m["adequacy"], obs_label)
         ok = sorted([p for p in m["pairs"] if p.get("check_error_mean") is not None and p["params"]],
                     key=lambda p: p["check_error_mean"])
         if not m["pair_targets"]:
