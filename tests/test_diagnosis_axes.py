@@ -88,4 +88,4 @@ def test_shape_words_name_the_high_range():
     shape = {"axis": "speed", "label": "|v|", "unit": "mm/s", "mu_excess": [0.3, 0.05, 0.0, 0.01],
              "weight": [0.1, 0.3, 0.3, 0.3], "lo": [0, 20, 100, 200], "hi": [20, 100, 200, 400]}
     where, words = describe_shape(shape)
-    assert where == "|v| 0-20 mm/s" and "+30.0%" in words
+    assert where == "|v| is between 0 and 20 mm/s" and "+30.0%" in words

@@ -330,8 +330,14 @@ def describe_shape(shape: dict) -> tuple[str, str]:
             runs.append((start, k - 1))
             start = None
     u = f" {unit}" if unit else ""
-    parts = [f"{shape['lo'][a]:.3g}-{shape['hi'][b]:.3g}{u}" for a, b in runs]
-    where = f"{label} " + " or ".join(parts)
+    span = max(float(np.nanmax(shape["hi"]) - np.nanmin(shape["lo"])), 1e-12)
+    dec = max(0, 1 - int(math.floor(math.log10(span))))
+
+    def num(x):
+        t = f"{x:.{dec}f}"
+        return "0" if float(t) == 0 else t
+    parts = [f"between {num(shape['lo'][a])} and {num(shape['hi'][b])}{u}" for a, b in runs]
+    where = f"{label} is " + " or ".join(parts)
     ch = float(np.sum(c[high] * w[high]) / max(np.sum(w[high]), 1e-300))
     low = ok & ~high
     cl = float(np.sum(c[low] * w[low]) / max(np.sum(w[low]), 1e-300)) if low.any() else math.nan

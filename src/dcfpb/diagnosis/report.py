@@ -233,15 +233,17 @@ def markdown(result, figure_names: dict) -> str:
               f"Baseline gap on the held-out tests: gap {_f(gb['gap'])} (NRMSE of force {_f(gb['nrmse_force'])}, "
               f"of sensor temperature {_f(gb['nrmse_temperature'])}; peak-force error {_pct(gb['peak_force_error'])}, "
               f"energy per cycle {_pct(gb['energy_per_cycle_error'])}, mu at zero displacement "
-              f"{_pct(gb['mu_zero_error'])}).", "",
-              "Share of the residual energy by regime (flagged: share >= 0.15 and >= 1.5 x its share of samples):", "",
+              f"{_pct(gb['mu_zero_error'])})."]
+    if result.get("axes"):
+        lines += axes_section(result, figure_names)
+    lines += ["", "### By regime", "",
+              "Share of the residual energy by regime (flagged: share >= 0.15 and >= 1.5 x its share of samples; "
+              "no significance test):", "",
               "| regime | share of residual | share of samples | flagged |", "|---|---|---|---|"]
     for r in result["regimes"]:
         lines.append(f"| {r['name']} | {r['share']:.3f} | {r['fraction']:.3f} | {'**yes**' if r['flagged'] else ''} |")
     if "residual" in figure_names:
         lines += ["", f"![residual against the hysteresis]({figure_names['residual']})"]
-    if result.get("axes"):
-        lines += axes_section(result, figure_names)
     lines += ["", "## 2. Which effect", "",
               "Candidates are the catalogue effects the baseline lacks, each fitted on the calibration tests of "
               "every fold and scored on the held-out test(s). Shrinkage = 1 - gap_after / gap_before on held-out "
