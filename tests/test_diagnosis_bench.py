@@ -52,3 +52,14 @@ def test_small_out_of_catalogue_case_is_not_misattributed_and_its_axis_leads(mec
     row = run_case(case, small_protocols())
     assert row["kind"] == "unmodelled" and row["top_effect"] == "none"
     assert row["axis_first"] == axis and row["true_axis_first"]
+
+
+@pytest.mark.slow
+def test_cases_on_two_processes_give_the_same_rows():
+    from dcfpb.diagnosis.bench import run_bench
+
+    kw = dict(effects=["static_friction"], strengths=["strong"], n_null=1, unmodelled=())
+    a, _, _ = run_bench(**kw, workers=1)
+    b, _, _ = run_bench(**kw, workers=2)
+    cols = ["effect", "top_effect", "top_shrink", "claimed", "axis_first"]
+    pd.testing.assert_frame_equal(a[cols], b[cols])

@@ -33,6 +33,7 @@ def main(argv=None) -> int:
     p.add_argument("--out", default="bench/out/diagnosis")
     p.add_argument("--no-sensor", action="store_true", help="drop the thermocouple record (T_sensor)")
     p.add_argument("--noise-scale", type=float, default=1.0, help="multiply every rig sensor noise")
+    p.add_argument("--workers", type=int, default=1, help="cases run on this many processes")
     p.add_argument("--unmodelled", default=",".join(UNMODELLED),
                    help="rig mechanisms outside the catalogue to plant ('none' for no such cases)")
     a = p.parse_args(argv)
@@ -40,7 +41,8 @@ def main(argv=None) -> int:
     t0 = time.perf_counter()
     rows, summary, conf = run_bench(a.effects.split(","), a.strengths.split(","), a.null, a.seed,
                                     sensor=not a.no_sensor, noise_scale=a.noise_scale,
-                                    unmodelled=() if a.unmodelled == "none" else tuple(a.unmodelled.split(",")))
+                                    unmodelled=() if a.unmodelled == "none" else tuple(a.unmodelled.split(",")),
+                                    workers=a.workers)
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     rows.to_csv(out / "cases.csv", index=False)

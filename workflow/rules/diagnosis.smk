@@ -79,6 +79,7 @@ rule benchmark_diagnosis:
         "logs/diagnosis/benchmark_diagnosis.log",
     benchmark:
         "benchmarks/diagnosis/benchmark_diagnosis.tsv"
+    threads: 2
     conda:
         ENV
     resources:

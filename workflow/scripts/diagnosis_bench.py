@@ -5,7 +5,7 @@ from dcfpb.provenance import stamp_dataset, write_netcdf, write_table, write_tex
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg
-    rows, summary, conf, ds = bench(cfg, log)
+    rows, summary, conf, ds = bench(cfg, log, workers=snakemake.threads)
     ds = stamp_dataset(ds, snakemake.rule, cfg, list(snakemake.input), action="EMULATED diagnosis benchmark")
     write_netcdf(ds, snakemake.output.nc)
     write_table(conf, snakemake.output.confusion, snakemake.rule, cfg, list(snakemake.input),

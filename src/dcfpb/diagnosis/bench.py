@@ -173,21 +173,41 @@ def confusion_matrix(rows: pd.DataFrame) -> pd.DataFrame:
     return m
 
 
+def _case_task(task):
+    case, sensor, noise_scale = task
+    return run_case(case, bench_protocols(), LOG, sensor=sensor, noise_scale=noise_scale)
+
+
 def run_bench(effects=EFFECT_NAMES, strengths=STRENGTHS, n_null: int = 12, seed: int = 2026, log=LOG,
-              sensor: bool = True, noise_scale: float = 1.0, unmodelled=tuple(UNMODELLED)):
-    """Run every case; returns (rows DataFrame, summary dict, confusion matrix DataFrame)."""
+              sensor: bool = True, noise_scale: float = 1.0, unmodelled=tuple(UNMODELLED), workers: int = 1):
+    """Run every case (on ``workers`` processes; each case has its own seed, so the rows do not depend on it).
+
+    Returns (rows DataFrame, summary dict, confusion matrix DataFrame).
+    """
     unknown = sorted(set(effects) - set(PLANTS))
     if unknown:
         raise ValueError(f"unknown effect(s) {unknown}; expected names from {list(PLANTS)}")
     unknown = sorted(set(unmodelled) - set(UNMODELLED))
     if unknown:
         raise ValueError(f"unknown unmodelled mechanism(s) {unknown}; expected names from {list(UNMODELLED)}")
-    protocols = bench_protocols()
-    rows = []
     cases = bench_cases(effects, strengths, n_null, seed, unmodelled)
-    for k, case in enumerate(cases):
-        log.info("bench case %d/%d", k + 1, len(cases))
-        rows.append(run_case(case, protocols, log, sensor=sensor, noise_scale=noise_scale))
+    if workers > 1 and len(cases) > 1:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+
+        # fork: a spawned child would re-run the calling script (Snakemake scripts have no __main__ guard)
+        ctx = multiprocessing.get_context("fork")
+        with ProcessPoolExecutor(max_workers=min(workers, len(cases)), mp_context=ctx) as pool:
+            rows = []
+            for k, row in enumerate(pool.map(_case_task, [(c, sensor, noise_scale) for c in cases])):
+                log.info("bench case %d/%d done", k + 1, len(cases))
+                rows.append(row)
+    else:
+        protocols = bench_protocols()
+        rows = []
+        for k, case in enumerate(cases):
+            log.info("bench case %d/%d", k + 1, len(cases))
+            rows.append(run_case(case, protocols, log, sensor=sensor, noise_scale=noise_scale))
     df = pd.DataFrame(rows)
     return df, summarize(df), confusion_matrix(df)
 

@@ -60,14 +60,14 @@ def diagnose_lab(cfg, test_dir, report_md, json_path, rule: str, log=LOG) -> dic
     return out
 
 
-def bench(cfg, log=LOG):
-    """(cases DataFrame, summary, confusion matrix, dataset) of the configured benchmark."""
+def bench(cfg, log=LOG, workers: int = 1):
+    """(cases DataFrame, summary, confusion matrix, dataset) of the configured benchmark (cases on ``workers``)."""
     b = _d(cfg)["bench"]
     effects = list(EFFECT_NAMES) if b.get("effects", "all") == "all" else list(b["effects"])
     unmodelled = list(UNMODELLED) if b.get("unmodelled", "all") == "all" else list(b["unmodelled"])
     rows, summary, conf = run_bench(effects, tuple(b.get("strengths", ("weak", "medium", "strong"))),
                                     int(b.get("n_null", 12)), int(b.get("seed", 2026)), log=log,
-                                    unmodelled=tuple(unmodelled))
+                                    unmodelled=tuple(unmodelled), workers=workers)
     table = rows.copy()
     table["correct"] = table["correct"].astype(int)
     ds = xr.Dataset.from_dataframe(table.set_index("case"))
