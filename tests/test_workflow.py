@@ -215,6 +215,19 @@ def test_spectra_grid_change_never_reruns_ingest_or_validation(done):
     assert {s for s in jobs.values()} <= {"spectra", "design", "report"}, jobs
 
 
+def test_mu0_source_change_reruns_exactly_the_mu_n_to_mu0_rules_and_their_dependents(done):
+    """friction.mu0_source is read only where a mu_n becomes a mu0 (spectra mu0 table, Appendix B)."""
+    jobs = planned_jobs(done, write_override(done, "o_mu0.yaml", {"friction": {"mu0_source": "calibrated"}}))
+    jobs.pop("all", None)
+    converting = {"calibrate_spectra_friction", "simulate_appendix_b"}
+    assert converting <= set(jobs)
+    assert set(jobs) == downstream(rule_graph(done), converting) - {"all"}, jobs
+    assert {"simulate_spectra", "simulate_spectra_other_mu0", "write_table_4_9", "select_optimum_designs",
+            "write_design_example", "write_appendix_b_outputs"} <= set(jobs)
+    assert not {r for r, s in jobs.items() if s in ("ingest", "validation", "decomposition", "diagnosis")}, jobs
+    assert not {"simulate_dependency_study", "simulate_appendix_a"} & set(jobs)
+
+
 def test_report_change_reruns_report_only(done):
     jobs, own = _assert_only_dependents(done, "report", {"report": {"title": "changed"}}, "o_report.yaml")
     assert set(jobs) == own == {r for r, s in rule_stages(done).items() if s == "report"}
@@ -431,7 +444,8 @@ def test_registry_rejects_unknown_and_duplicate_items(tmp_path):
 
 def test_schema_rejects_bad_config(tmp_path):
     wd = copy_workflow(tmp_path / "dcfpb")
-    for bad in ({"spectra": {"mu_n": "0.05"}}, {"model": {"model": "exact"}}, {"spectrum": {}}):
+    for bad in ({"spectra": {"mu_n": "0.05"}}, {"model": {"model": "exact"}}, {"spectrum": {}},
+                {"friction": {"mu0_source": "printed"}}):
         proc = smk(wd, "--dry-run", configfiles=(TEST_CONFIG, write_override(wd, "bad.yaml", bad)), check=False)
         assert proc.returncode != 0 and "ValidationError" in proc.stdout + proc.stderr, bad
 
