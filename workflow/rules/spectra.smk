@@ -145,8 +145,11 @@ if "precise" in SPECTRA_OPT["models"] and _COMPARE:
             SPECTRA_CUBE,
         output:
             fig_4_4=thesis_figure("fig_4-4", rule="plot_model_comparison",
-                                  note=f"{_COMPARE[0]}: {_SPECTRA_NOTE}; each model with its own mu0 (per_model "
-                                       "calibration unless spectra.mu0_calibration says otherwise)"),
+                                  note=f"{_COMPARE[0]}: {_SPECTRA_NOTE}; "
+                                       + ("both models with the thesis's mu0 per mu_n (friction.mu0_source thesis)"
+                                          if config["friction"]["mu0_source"] == "thesis" else
+                                          "each model with its own T05-calibrated mu0 (per_model calibration unless "
+                                          "spectra.mu0_calibration says otherwise)")),
             fig_4_5=thesis_figure("fig_4-5", rule="plot_model_comparison",
                                   note=f"{_COMPARE[0]}: {_SPECTRA_NOTE}"),
         params:
