@@ -14,7 +14,8 @@ from dcfpb.config_errors import config_error_line
 
 REPO = Path(__file__).resolve().parents[1]
 SCHEMA = REPO / "workflow" / "schemas" / "config.schema.yaml"
-TOP_LEVEL = "model, ingest, validation, decomposition, spectra, design, diagnosis, chapter2, peer, report"
+# the schema's own top-level sections, in its order: the message must list exactly these
+TOP_LEVEL = ", ".join(yaml.safe_load(SCHEMA.read_text(encoding="utf-8"))["properties"])
 
 
 @pytest.fixture(scope="module")
