@@ -114,7 +114,7 @@ def share_by_fold(an: AxisAnalysis, per_fold, axes, gaps_after):
             e[h] = float(np.sum(2 * c * num[h] - c * c * den[h]))
     g = np.asarray(gaps_after, dtype=float)
     after = np.sqrt(np.maximum(g**2 - e, 0.0))
-    return float(np.sum(e[an.held]) / np.sum(an.gap0[an.held] ** 2)), after
+    return float(np.sum(e[an.held]) / max(float(np.sum(an.gap0[an.held] ** 2)), 1e-300)), after
 
 
 def assess(an: AxisAnalysis, R0, ev, base, top, claim: float) -> dict:

@@ -219,11 +219,13 @@ class AxisAnalysis:
         g = self.gap0 if gaps_after is None else np.asarray(gaps_after, dtype=float)
         after = np.sqrt(np.maximum(g**2 - e, 0.0))
         h = self.held
-        return float(np.sum(e[h]) / np.sum(self.gap0[h] ** 2)), after
+        return float(np.sum(e[h]) / max(float(np.sum(self.gap0[h] ** 2)), 1e-300)), after
 
     def shrink(self, after) -> float:
+        """Held-out shrinkage 1 - mean gap after / mean gap before (as the ranking's)."""
         h = self.held
-        return float(1.0 - np.mean(after[h]) / np.mean(self.gap0[h]))
+        g = float(np.mean(self.gap0[h]))
+        return float(1.0 - np.mean(after[h]) / g) if g > 0 else math.nan
 
     def permutation_test(self, R, axes=None):
         """({axis: (share, increment over a constant, family-wise p)}, constant share, constant p) of residual R."""
@@ -246,7 +248,7 @@ class AxisAnalysis:
                 num[:, i] = np.bincount(flat, p.ravel(), minlength=P * k).reshape(P, k) * self.w[i]
                 den[:, i] = np.bincount(ix, d, minlength=k)[None, :] * self.w[i]
             e = self._explained(num, den)
-            return e[:, self.held].sum(axis=1) / np.sum(self.gap0[self.held] ** 2)
+            return e[:, self.held].sum(axis=1) / max(float(np.sum(self.gap0[self.held] ** 2)), 1e-300)
 
         const = stat(*self._index([]))
         out = {}
