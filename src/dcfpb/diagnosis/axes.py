@@ -19,7 +19,10 @@ test's residual as it is (autocorrelation, noise, cycle structure) but breaks it
 alignment with the axis: every test's residual is shifted circularly by its own
 random lag (10-90 % of its length), ``N_PERM`` times.  p-values are family-wise
 over all axes (maximum of the increments over the axes under the null,
-Westfall-Young), significant at ``ALPHA`` = 0.05.  Axes are ranked by their share;
+Westfall-Young), significant at ``ALPHA`` = 0.05.  A shifted residual keeps its slow trends,
+so the test is conservative for axes that trend through a test (temperature,
+travel, time): a dependence on them must be told apart across tests and cycles.
+Axes are ranked by their share (significant ones first);
 a second axis enters the data-driven correction when it is significant once
 the first is accounted for and adds at least ``PAIR_GAIN`` of held-out shrinkage
 (the rule by which a second catalogue effect is called for).

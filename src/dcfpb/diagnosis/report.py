@@ -136,7 +136,7 @@ def axes_section(result, figure_names: dict) -> list[str]:
                          ", ".join(AXES[a][0] for a in result["independent_of"]) +
                          " (no longer significant once it is accounted for).")
     else:
-        lines += ["", "No axis shows a dependence beyond noise."]
+        lines += ["", "No axis shows a significant dependence (family-wise p < 0.05) beyond a constant friction offset."]
     if "axes" in figure_names:
         lines += ["", f"![friction residual along each axis]({figure_names['axes']})"]
     return lines
