@@ -99,6 +99,8 @@ def test_planted_heat_partition_is_found_with_its_value():
     top = res["ranking"][0]
     assert top["params"]["fraction"] == pytest.approx(0.6, abs=3e-3)
     assert top["shrink_heldout"] > 0.95
+    # exact polish only for candidates that close at least 5 % of the held-out gap
+    assert top["params_polished"] and all(not r["params_polished"] for r in res["ranking"] if r["shrink_heldout"] < 0.05)
     assert res["gap_before"]["gap"] > 0.05
 
 

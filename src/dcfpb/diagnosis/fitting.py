@@ -209,14 +209,23 @@ def named(effects: list[Effect], values) -> dict:
     return out
 
 
-def evaluate_effect(ev: Evaluator, base: Settings, name: str, fold_list) -> dict:
-    """Fit one catalogue effect (all data + every fold) and measure its held-out gap."""
+def evaluate_effect(ev: Evaluator, base: Settings, name: str, fold_list, polish_min_shrink: float | None = None) -> dict:
+    """Fit one catalogue effect (all data + every fold) and measure its held-out gap.
+
+    The held-out gap uses the grid + spline fits of every fold.  The all-data parameters are
+    polished with exact runs only when the held-out shrinkage reaches ``polish_min_shrink`` (None:
+    always); below it they stay the spline optimum (``polished`` False), which saves the runs of
+    candidates that close nothing.
+    """
     eff = CATALOGUE[name]
     grid = EffectFit(ev, base, eff)
     every = list(range(len(ev.predictor)))
-    best = grid.polish(every, grid.fit(every))
     out = heldout(ev, base, fold_list, grid.fit, grid.settings)
-    out.update(effect=name, params=named([eff], best), values=best, settings=grid.settings(best))
+    start = grid.fit(every)
+    polish = polish_min_shrink is None or (math.isfinite(out["shrink_heldout"])
+                                           and out["shrink_heldout"] >= polish_min_shrink)
+    best = grid.polish(every, start) if polish else start
+    out.update(effect=name, params=named([eff], best), values=best, settings=grid.settings(best), polished=polish)
     return out
 
 

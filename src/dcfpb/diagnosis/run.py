@@ -108,7 +108,7 @@ def diagnose(tests, baseline: Baseline, holdout: str = "loo", candidates=None, p
     results = []
     for name in cands:
         log.info("fitting %s", name)
-        r = evaluate_effect(ev, base, name, fold_list)
+        r = evaluate_effect(ev, base, name, fold_list, polish_min_shrink=PAIR_MIN_SHRINK)
         r["signature"] = signature(predictor, base_preds, r["settings"], masks, weight)
         results.append(r)
     results.sort(key=lambda r: -r["shrink_heldout"] if math.isfinite(r["shrink_heldout"]) else math.inf)
@@ -140,6 +140,7 @@ def diagnose(tests, baseline: Baseline, holdout: str = "loo", candidates=None, p
     ranking = [{"effect": r["effect"], "params": r["params"], "gap_after": _clean(r["gap_after"])["gap"],
                 "shrink_heldout": r["shrink_heldout"], "shrink_fold_std": r["shrink_fold_std"],
                 "signature": None if not math.isfinite(r["signature"]) else r["signature"],
+                "params_polished": r["polished"],
                 "metrics_after": _clean(r["gap_after"]), "folds": r["folds"]} for r in results]
     return {
         "gap_before": gap_before,
