@@ -73,11 +73,22 @@ def run(args) -> int:
     print(("EMULATED data - " if out.get("emulated") else "") + f"gap before (held-out mean): {gb['gap']:.4g}")
     print("regimes flagged: " + (", ".join(f"{r['name']} ({r['share']:.0%})" for r in out["regimes"] if r["flagged"])
                                  or "none"))
+    sig = [a for a in out.get("axes", []) if a["significant"]]
+    print("axes (significant, by share of gap): " + (", ".join(f"{a['axis']} ({a['share_of_gap']:.2f})" for a in sig)
+                                                     or "none"))
     for k, r in enumerate(out["ranking"], 1):
         params = ", ".join(f"{n}={v:.4g}" for n, v in r["params"].items())
         print(f"{k:2d}. {r['effect']:22s} held-out shrink {r['shrink_heldout']:7.1%}  gap after {r['gap_after']:.4g}"
               f"  ({params})")
-    print(f"top effect: {out['top_effect'] or 'none (no candidate shrinks the held-out gap by >= 20 %)'}")
+    if out["top_effect"]:
+        print(f"top effect: {out['top_effect']}")
+    elif out.get("partial_explanation"):
+        print(f"top effect: none ({out['partial_explanation']['effect']} is a partial explanation only: the structure "
+              "along the axes survives it)")
+    else:
+        print("top effect: none (no candidate shrinks the held-out gap by >= 20 %)")
+    for u in out.get("unexplained", []):
+        print(f"unexplained ({u['axis']}, share of gap {u['share_of_gap']:.2f}): {u['words']}")
     if out.get("combination"):
         c = out["combination"]
         print(f"best pair: {' + '.join(c['effects'])}, held-out shrink {c['shrink_heldout']:.1%}")
