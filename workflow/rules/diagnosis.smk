@@ -106,6 +106,7 @@ rule write_thesis_case:
         "logs/diagnosis/write_thesis_case.log",
     benchmark:
         "benchmarks/diagnosis/write_thesis_case.tsv"
+    threads: 2
     conda:
         ENV
     resources:

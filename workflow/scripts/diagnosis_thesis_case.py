@@ -5,7 +5,7 @@ from dcfpb.provenance import write_table, write_text
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg
-    res, md, table = thesis_case(cfg, log)
+    res, md, table = thesis_case(cfg, log, workers=snakemake.threads)
     write_table(table, snakemake.output.table, snakemake.rule, cfg, list(snakemake.input),
                 title="Thesis values: baseline and calibrated candidate effects")
     write_text(md, snakemake.output.md, snakemake.rule, cfg, list(snakemake.input))

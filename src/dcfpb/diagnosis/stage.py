@@ -102,13 +102,13 @@ def bench_markdown(rows: pd.DataFrame, summary: dict, conf: pd.DataFrame) -> str
     return "\n".join(lines) + "\n"
 
 
-def thesis_case(cfg, log=LOG):
-    """(result dict, Markdown, table DataFrame) of the real case."""
+def thesis_case(cfg, log=LOG, workers: int = 1):
+    """(result dict, Markdown, table DataFrame) of the real case (its models on ``workers`` processes)."""
     t = _d(cfg).get("thesis_case", {})
     res = run_thesis_case(cfg, calibrate_on=t.get("calibrate_on", "mu_n_phi400"),
                           models=tuple(t.get("models", ("simplified", "precise"))), log=log,
                           pair_targets=tuple(t.get("pair_targets", ("mu_n_phi400", "ratio_eq_2_16")))
-                          if t.get("pairs", True) else None)
+                          if t.get("pairs", True) else None, workers=workers)
     rows = []
     for model, m in res["models"].items():
         for r in m["rows"]:

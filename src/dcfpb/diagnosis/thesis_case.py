@@ -206,67 +206,88 @@ def _fit_pair(case: ThesisCase, base: Settings, effects, targets, meas):
     return [float(v) for v in sol.x]
 
 
+def _model_case(model: str, cfg: dict, calibrate_on: str, data_dir, log, pair_targets, meas, checks) -> dict:
+    """The real case for one model kind (see ``run_thesis_case``)."""
+    cc = case_config(cfg, model)
+    case = ThesisCase(cc, data_dir)
+    base = Settings(heat_resolution=1.0 if model == "precise" else 0.0)
+    b = case.observables(base)
+    rows = [{"effect": "(baseline)", "param": "", "value": math.nan, **b}]
+    for eff in CANDIDATES:
+        if model == "precise" and eff == "heat_resolution":
+            continue
+        x = _fit(case, base, eff, calibrate_on, meas[calibrate_on])
+        field = FIT_FIELD[eff][0]
+        row = {"effect": eff, "param": field, "value": math.nan if x is None else x}
+        if x is not None:
+            row.update(case.observables(base.replace(**{field: x})))
+        if log is not None:
+            log.info("thesis case %s: %s -> %s", model, eff, "no solution in range" if x is None else f"{x:.4g}")
+        rows.append(row)
+    for row in rows:
+        errs = [abs(row.get(c, math.nan) / meas[c] - 1.0) for c in checks]
+        row["check_error_mean"] = float(np.mean(errs)) if all(math.isfinite(e) for e in errs) else math.nan
+        row["check_error_max"] = float(np.max(errs)) if all(math.isfinite(e) for e in errs) else math.nan
+    base_err = rows[0]["check_error_mean"]
+    for row in rows:
+        row["shrink_checks"] = 1.0 - row["check_error_mean"] / base_err if math.isfinite(row["check_error_mean"]) \
+            else math.nan
+    fitted = [r for r in rows[1:] if math.isfinite(r["check_error_mean"])]
+    best = min(fitted, key=lambda r: r["check_error_mean"]) if fitted else None
+    adequacy = adequacy_scalar(rows[0], best, checks, meas) if best is not None else None
+    pairs = []
+    pair_checks = [o for o in OBSERVATIONS if o not in (pair_targets or ())]
+    names = [e for e in CANDIDATES if not (model == "precise" and e == "heat_resolution")] if pair_targets else []
+    for a in range(len(names)):
+        for b in range(a + 1, len(names)):
+            eff = (names[a], names[b])
+            x = _fit_pair(case, base, eff, pair_targets, meas)
+            row = {"effects": " + ".join(eff), "params": "", "values": None}
+            if x is not None:
+                s = base.replace(**{FIT_FIELD[e][0]: v for e, v in zip(eff, x)})
+                row.update(case.observables(s))
+                row["params"] = ", ".join(f"{FIT_FIELD[e][0]} = {v:.4g}" for e, v in zip(eff, x))
+                errs = [abs(row[c] / meas[c] - 1.0) for c in pair_checks]
+                row["check_error_mean"], row["check_error_max"] = float(np.mean(errs)), float(np.max(errs))
+            if log is not None:
+                log.info("thesis case %s: pair %s -> %s", model, row["effects"], row["params"] or "no solution")
+            pairs.append(row)
+    base_pair_err = float(np.mean([abs(rows[0][c] / meas[c] - 1.0) for c in pair_checks]))
+    return {"mu0_m": cc.mu0_m, "mu0_l": cc.mu0_l, "T0_policy": str(cc.T0_policy), "rows": rows,
+            "pairs": pairs, "pair_targets": list(pair_targets or ()), "pair_checks": pair_checks,
+            "adequacy": adequacy, "baseline_pair_check_error": base_pair_err}
+
+
 def run_thesis_case(cfg: dict, calibrate_on: str = "mu_n_phi400", models=("simplified", "precise"),
-                    data_dir=None, log=None, pair_targets=("mu_n_phi400", "ratio_eq_2_16")) -> dict:
+                    data_dir=None, log=None, pair_targets=("mu_n_phi400", "ratio_eq_2_16"), workers: int = 1) -> dict:
     """Baseline gaps, per-candidate calibration on ``calibrate_on`` and the checks on the other values.
 
     With ``pair_targets`` (two observation names; None to skip) every pair of candidates is
-    also calibrated on those two values and checked on the remaining ones.
+    also calibrated on those two values and checked on the remaining ones.  The models run on
+    ``workers`` processes (independent; the result does not depend on it).
     """
     meas = measured_values(data_dir)
     checks = [o for o in OBSERVATIONS if o != calibrate_on]
     out = {"measured": meas, "calibrate_on": calibrate_on, "checks": checks, "models": {}}
-    for model in models:
-        cc = case_config(cfg, model)
-        case = ThesisCase(cc, data_dir)
-        base = Settings(heat_resolution=1.0 if model == "precise" else 0.0)
-        b = case.observables(base)
-        rows = [{"effect": "(baseline)", "param": "", "value": math.nan, **b}]
-        for eff in CANDIDATES:
-            if model == "precise" and eff == "heat_resolution":
-                continue
-            x = _fit(case, base, eff, calibrate_on, meas[calibrate_on])
-            field = FIT_FIELD[eff][0]
-            row = {"effect": eff, "param": field, "value": math.nan if x is None else x}
-            if x is not None:
-                row.update(case.observables(base.replace(**{field: x})))
-            if log is not None:
-                log.info("thesis case %s: %s -> %s", model, eff, "no solution in range" if x is None else f"{x:.4g}")
-            rows.append(row)
-        for row in rows:
-            errs = [abs(row.get(c, math.nan) / meas[c] - 1.0) for c in checks]
-            row["check_error_mean"] = float(np.mean(errs)) if all(math.isfinite(e) for e in errs) else math.nan
-            row["check_error_max"] = float(np.max(errs)) if all(math.isfinite(e) for e in errs) else math.nan
-        base_err = rows[0]["check_error_mean"]
-        for row in rows:
-            row["shrink_checks"] = 1.0 - row["check_error_mean"] / base_err if math.isfinite(row["check_error_mean"]) \
-                else math.nan
-        fitted = [r for r in rows[1:] if math.isfinite(r["check_error_mean"])]
-        best = min(fitted, key=lambda r: r["check_error_mean"]) if fitted else None
-        adequacy = adequacy_scalar(rows[0], best, checks, meas) if best is not None else None
-        pairs = []
-        pair_checks = [o for o in OBSERVATIONS if o not in (pair_targets or ())]
-        names = [e for e in CANDIDATES if not (model == "precise" and e == "heat_resolution")] if pair_targets else []
-        for a in range(len(names)):
-            for b in range(a + 1, len(names)):
-                eff = (names[a], names[b])
-                x = _fit_pair(case, base, eff, pair_targets, meas)
-                row = {"effects": " + ".join(eff), "params": "", "values": None}
-                if x is not None:
-                    s = base.replace(**{FIT_FIELD[e][0]: v for e, v in zip(eff, x)})
-                    row.update(case.observables(s))
-                    row["params"] = ", ".join(f"{FIT_FIELD[e][0]} = {v:.4g}" for e, v in zip(eff, x))
-                    errs = [abs(row[c] / meas[c] - 1.0) for c in pair_checks]
-                    row["check_error_mean"], row["check_error_max"] = float(np.mean(errs)), float(np.max(errs))
-                if log is not None:
-                    log.info("thesis case %s: pair %s -> %s", model, row["effects"], row["params"] or "no solution")
-                pairs.append(row)
-        base_pair_err = float(np.mean([abs(rows[0][c] / meas[c] - 1.0) for c in pair_checks]))
-        out["models"][model] = {"mu0_m": cc.mu0_m, "mu0_l": cc.mu0_l, "T0_policy": str(cc.T0_policy), "rows": rows,
-                                "pairs": pairs, "pair_targets": list(pair_targets or ()), "pair_checks": pair_checks,
-                                "adequacy": adequacy,
-                                "baseline_pair_check_error": base_pair_err}
+    args = [(m, cfg, calibrate_on, data_dir, log, pair_targets, meas, checks) for m in models]
+    if workers > 1 and len(models) > 1:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+
+        # fork: a spawned child would re-run the calling script (Snakemake scripts have no __main__ guard)
+        with ProcessPoolExecutor(max_workers=min(workers, len(models)),
+                                 mp_context=multiprocessing.get_context("fork")) as pool:
+            results = list(pool.map(_model_case_task, args))
+    else:
+        results = [_model_case(*a) for a in args]
+    for m, r in zip(models, results):
+        out["models"][m] = r
     return out
+
+
+def _model_case_task(args):
+    return _model_case(*args)
+
 
 
 SURVIVE_FRACTION = 0.5   # a check value still shows its gap when at least half of it survives the effect
