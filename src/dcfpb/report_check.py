@@ -47,12 +47,17 @@ def comparable(text: str) -> list[str]:
 
 
 def _first_difference(old: list[str], new: list[str]) -> str:
-    """``line N: committed '...' vs fresh '...'`` for the first differing line (1-based)."""
-    for tag, i1, _, j1, _ in difflib.SequenceMatcher(a=old, b=new, autojunk=False).get_opcodes():
-        if tag != "equal":
-            a = old[i1] if i1 < len(old) else "<end>"
-            b = new[j1] if j1 < len(new) else "<end>"
-            return f"line {i1 + 1}: committed {a[:120]!r} vs fresh {b[:120]!r}"
+    """Where the first difference is, 1-based committed line: changed, added or missing text."""
+    def first(lines: list[str]) -> str:  # a blank line says nothing: show the first with text
+        return next((x for x in lines if x.strip()), lines[0] if lines else "")[:120]
+
+    for tag, i1, i2, j1, j2 in difflib.SequenceMatcher(a=old, b=new, autojunk=False).get_opcodes():
+        if tag == "replace":
+            return f"line {i1 + 1}: committed {first(old[i1:i2])!r} vs fresh {first(new[j1:j2])!r}"
+        if tag == "insert":
+            return f"line {i1 + 1}: the fresh run adds {first(new[j1:j2])!r}"
+        if tag == "delete":
+            return f"line {i1 + 1}: the fresh run lacks {first(old[i1:i2])!r}"
     return "same lines"
 
 

@@ -205,6 +205,16 @@ def catalogue_paths():
     return [CATALOGUE] + [p for p in paths if p != CATALOGUE]
 
 
+def workflow_relative(path):
+    """``path`` relative to the workflow folder when it lies inside it (package data of src/dcfpb), so a
+    copied or moved project keeps its outputs up to date; other paths stay absolute."""
+    p = Path(path).resolve()
+    try:
+        return str(p.relative_to(Path(workflow.basedir).resolve()))
+    except ValueError:
+        return str(p)
+
+
 def peer_input_files():
     """The user-supplied PEER folder's files (AT2 + metadata), so adding a record reruns ingest."""
     folder = config["ingest"].get("peer_dir", "data/raw/peer")

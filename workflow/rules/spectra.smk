@@ -25,7 +25,7 @@ SPECTRA_CODE = code_version("dcfpb.spectra")
 SPECTRA_CUBE = "results/spectra/spectra.nc"
 SPECTRA_MU0 = "results/spectra/mu0.nc"
 SPECTRA_OTHER_MU0 = "results/spectra/spectra_other_mu0.nc"
-THESIS_MU0_POINTS = str(THESIS_MU0_CSV)  # published mu_n -> mu0 points (package data): editing them reruns
+THESIS_MU0_POINTS = workflow_relative(THESIS_MU0_CSV)  # published mu_n -> mu0 points (package data): editing them reruns
 # Tb rows and models of the tables that show both mu0 sources (Table 4-10: design; Table 4-9: spectra)
 _OTHER_TB = sorted({float(t) for t in design_options(config)["table_Tb_s"]} | {float(SPECTRA_OPT["table_4_9"]["Tb_s"])})
 _OTHER_MODELS = sorted({design_options(config)["model"], SPECTRA_OPT["histories"]["model"]})
