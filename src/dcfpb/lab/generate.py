@@ -18,7 +18,7 @@ from ..diagnosis.effects import DEFAULT_ON, EFFECT_NAMES
 from ..diagnosis.measured import MeasuredTest, write_test
 from ..provenance import atomic_target
 from .protocols import LabProtocol
-from .rig import EMULATED_NOTE, RigConfig, run_rig
+from .rig import EMULATED_NOTE, RigConfig, run_rig, strength_value
 
 # effect -> (rig field, {strength label: value}); for default-on effects the strength is how much of the
 # dependency the rig has while the baseline lacks it entirely.
@@ -48,12 +48,7 @@ def plant_config(base: RigConfig, plant: dict) -> RigConfig:
         if effect not in PLANTS:
             raise ValueError(f"unknown effect {effect!r} to plant; expected one of {list(PLANTS)}")
         field, levels = PLANTS[effect]
-        if isinstance(strength, str):
-            if strength not in levels:
-                raise ValueError(f"plant {effect}={strength!r}: expected one of {list(levels)} or a number")
-            value = levels[strength]
-        else:
-            value = float(strength)
+        value = strength_value(f"plant {effect}", strength, levels)
         changes[field] = value
         if effect == "rig_inertia_friction":
             changes["machine_friction_kN"] = MACHINE_FRICTION_KN_PER_T * value

@@ -208,6 +208,15 @@ def kernel_inputs(cfg: RigConfig, ux, uy, n_load_n, T0_true_c: float, s0_mm: flo
     return par, law, z_cells(cfg.plate_thickness_mm, cfg.hz0_mm, cfg.hz_ratio)
 
 
+def strength_value(what: str, strength, levels: dict) -> float:
+    """A planted mechanism's rig-field value: the value of a strength label in ``levels``, or a number."""
+    if isinstance(strength, str):
+        if strength not in levels:
+            raise ValueError(f"{what}={strength!r}: expected one of {list(levels)} or a number")
+        return levels[strength]
+    return float(strength)
+
+
 def run_rig(time_s, ux_mm, uy_mm=None, cfg: RigConfig | None = None, pressure_mpa: float = 60.0,
             T0_recorded_c: float = 20.0, s0_mm: float = 0.0, test_id: str = "T", specimen: str = "",
             order: int | None = None, seed: int | None = 0, record_dt_s: float | None = None,

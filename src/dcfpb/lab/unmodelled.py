@@ -10,7 +10,7 @@ rates on effects the authors designed themselves.
 """
 from __future__ import annotations
 
-from .rig import RigConfig
+from .rig import RigConfig, strength_value
 
 # name -> (rig field of the strength, {label: value}, fixed companion fields, true residual axis, description)
 UNMODELLED: dict[str, tuple[str, dict[str, float], dict, str, str]] = {
@@ -34,13 +34,7 @@ def unmodelled_config(base: RigConfig, name: str, strength) -> RigConfig:
     if name not in UNMODELLED:
         raise ValueError(f"unknown unmodelled mechanism {name!r}; expected one of {list(UNMODELLED)}")
     field, levels, fixed, _, _ = UNMODELLED[name]
-    if isinstance(strength, str):
-        if strength not in levels:
-            raise ValueError(f"{name}={strength!r}: expected one of {list(levels)} or a number")
-        value = levels[strength]
-    else:
-        value = float(strength)
-    return base.replace(**{field: value, **fixed})
+    return base.replace(**{field: strength_value(name, strength, levels), **fixed})
 
 
 def true_axis(name: str) -> str:
