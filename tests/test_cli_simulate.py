@@ -120,7 +120,7 @@ def _refused(tmp_path, *args, message):
     (["--mu-n", "0.043", "--phi", "250"], "--mu-n 0.043 (--mu0-source thesis): no published mu0 for a phi 250 mm"),
     (["--dt", "100"], "--dt 100 s gives 1 analysis step(s) over the 7.99 s of --accel-x"),
     (["--dt", "0.02"], "--dt 0.02 s is coarser than the 0.01 s step of --accel-x"),
-    (["--dt-input", "1000"], "expected at most 4000000 steps"),
+    (["--dt-input", "1000", "--allow-implausible"], "expected at most 4000000 steps"),
     (["--pgv", "500"], "--pgv applies to --record only, not to --accel-x files"),
     (["--component", "C2"], "--component applies to --record only"),
     (["--catalogue", "x.nc", "--pgv", "500"], "--pgv, --catalogue apply to --record only"),
@@ -153,6 +153,15 @@ def test_implausible_pga_refused_unless_allowed(tmp_path, pulse):
     rc, stdout, stderr = run("--accel-x", str(big), "--dt-input", "0.01", "--allow-implausible")
     assert "above 5 g" not in stderr
     assert rc == 0 and json.loads(stdout)["n_steps"] == 3197
+
+
+def test_implausible_record_step_refused_unless_allowed(tmp_path, accel_files):
+    fx, _ = accel_files
+    # 800 samples at 1000 s: a record of 9 days, almost surely a unit error (ms or samples per s)
+    _refused(tmp_path, "--accel-x", str(fx), "--dt-input", "1000",
+             message="--dt-input 1000 s is coarser than 0.05 s (accelerograms are sampled at 0.005-0.02 s)")
+    rc, _, stderr = run("--accel-x", str(fx), "--dt-input", "0.06", "--dt", "0.005", "--allow-implausible")
+    assert rc == 0 and "coarser than 0.05 s" not in stderr
 
 
 @pytest.mark.parametrize("text, message", [

@@ -30,6 +30,9 @@ MAX_PGA_G = 5.0
 MAX_PGV_MM_S = 5000.0
 """Largest plausible peak ground velocity, mm/s (recorded ground motions stay below about 3000 mm/s)."""
 
+MAX_RECORD_STEP_S = 0.05
+"""Coarsest plausible sampling step of an accelerogram, s (PEER and K-NET records: 0.005-0.02 s)."""
+
 
 class UserError(Exception):
     """Bad input from the user: printed as one line, exit code 2."""
@@ -104,6 +107,13 @@ def require_plausible_pga(source: str, pga_g: float, allow: bool) -> None:
         raise UserError(f"{source}: PGA {pga_g:.4g} g is above {MAX_PGA_G:g} g (recorded ground motions stay "
                         "below about 4 g); expected accelerations in g (check the units), or pass "
                         "--allow-implausible")
+
+
+def require_plausible_step(flag: str, dt_s: float, allow: bool) -> None:
+    """UserError if a record's sampling step ``dt_s`` (s) exceeds MAX_RECORD_STEP_S, unless ``allow``."""
+    if dt_s > MAX_RECORD_STEP_S and not allow:
+        raise UserError(f"{flag} {dt_s:g} s is coarser than {MAX_RECORD_STEP_S:g} s (accelerograms are sampled at "
+                        "0.005-0.02 s); expected the record's sampling step in s, or pass --allow-implausible")
 
 
 def require_plausible_pgv(flag: str, pgv_mm_s, allow: bool) -> None:

@@ -12,7 +12,7 @@ import time
 import numpy as np
 
 from . import (UserError, require_analysis_steps, require_output, require_plausible_pga, require_plausible_pgv,
-               require_positive, require_temperature)
+               require_plausible_step, require_positive, require_temperature)
 
 
 def register(sub) -> None:
@@ -35,8 +35,8 @@ def register(sub) -> None:
                      help="with --record only: scale so C1 reaches this PGV (mm/s, at most 5000)")
     src.add_argument("--catalogue", metavar="NC", help="with --record only: catalogue netCDF (default: embedded set)")
     src.add_argument("--allow-implausible", action="store_true",
-                     help="run even if the ground motion has a PGA above 5 g or --pgv is above 5000 mm/s "
-                     "(refused by default as a likely unit error)")
+                     help="run even if the ground motion has a PGA above 5 g, --pgv is above 5000 mm/s or "
+                     "--dt-input is coarser than 0.05 s (refused by default as a likely unit error)")
     b = p.add_argument_group("bearing")
     b.add_argument("--phi", type=float, default=400.0, metavar="MM", help="slider diameter, mm (400)")
     r = b.add_mutually_exclusive_group()
@@ -132,6 +132,7 @@ def _ground_motion(args):
     if args.dt_input is None:
         raise UserError("--dt-input S is required with --accel-x")
     require_positive("--dt-input", args.dt_input)
+    require_plausible_step("--dt-input", args.dt_input, args.allow_implausible)
     ax = _read_series("--accel-x", args.accel_x)
     ay = _read_series("--accel-y", args.accel_y) if args.accel_y else None
     if ay is not None and ay.size != ax.size:
