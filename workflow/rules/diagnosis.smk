@@ -7,6 +7,8 @@
 #   benchmark_diagnosis   confusion matrix: every catalogue effect x strength planted + null cases + rig
 #                         mechanisms outside the catalogue x strength (dcfpb.lab.unmodelled)
 #   write_thesis_case     the real case: validation model vs the thesis's experiment-derived values
+#   write_reproduction_gap our T05 calibration (section 2.4.4) vs the thesis's own analysis values: one-parameter
+#                         implementation variants fitted on Table 4-9 points, checked on the rest
 #
 # Emulated data are labelled EMULATED in every file attribute and report title.
 
@@ -114,3 +116,26 @@ rule write_thesis_case:
         mem_mb=1000,
     script:
         "../scripts/diagnosis_thesis_case.py"
+
+
+rule write_reproduction_gap:
+    output:
+        md=register_extra_output(
+            "diagnosis_reproduction_gap", "reports/diagnosis/reproduction_gap.md", rule="write_reproduction_gap",
+            caption="T05 calibration (section 2.4.4): candidate implementation choices against the thesis's analysis",
+        ),
+        table="reports/tables/diagnosis_reproduction_gap.csv",
+    params:
+        cfg=config_subset(),
+        code=code_version("dcfpb.diagnosis.stage", "dcfpb.diagnosis.reproduction_gap"),
+    log:
+        "logs/diagnosis/write_reproduction_gap.log",
+    benchmark:
+        "benchmarks/diagnosis/write_reproduction_gap.tsv"
+    conda:
+        ENV
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    script:
+        "../scripts/diagnosis_reproduction_gap.py"
