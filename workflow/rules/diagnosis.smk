@@ -1,5 +1,5 @@
 # Stage "diagnosis": sim-to-real gap diagnosis (issue 8; packages dcfpb.diagnosis and dcfpb.lab,
-# entry points in dcfpb.diagnosis.stage).
+# entry points in dcfpb.diagnosis.stage; write_reproduction_gap: dcfpb.diagnosis.reproduction_gap).
 #
 #   emulate_lab_tests     thesis protocols (diagnosis.lab: Table 2-2 subset) on the virtual test rig with
 #                         the planted effects -> EMULATED measured-test files (+ truth.json)
@@ -127,7 +127,7 @@ rule write_reproduction_gap:
         table="reports/tables/diagnosis_reproduction_gap.csv",
     params:
         cfg=config_subset(),
-        code=code_version("dcfpb.diagnosis.stage", "dcfpb.diagnosis.reproduction_gap"),
+        code=code_version("dcfpb.diagnosis.reproduction_gap"),
     log:
         "logs/diagnosis/write_reproduction_gap.log",
     benchmark:

@@ -345,3 +345,9 @@ def verdict(res: dict) -> str:
     else:
         text += f"The best candidate is {name}; none reproduces the thesis's calibration within its values."
     return text
+
+
+def reproduction_gap_stage(log=None):
+    """Entry point of rule write_reproduction_gap: (result, markdown, table) of the T05 calibration (section 2.4.4)."""
+    res = run_reproduction_gap(log)
+    return res, reproduction_gap_markdown(res), reproduction_gap_table(res)

@@ -114,11 +114,3 @@ def thesis_case(cfg, log=LOG, workers: int = 1):
         for r in m["rows"]:
             rows.append({"model": model, **r})
     return res, thesis_case_markdown(res), pd.DataFrame(rows)
-
-
-def reproduction_gap(log=LOG):
-    """T05 calibration (section 2.4.4) against the thesis's analysis values: (result, markdown, table)."""
-    from .reproduction_gap import reproduction_gap_markdown, reproduction_gap_table, run_reproduction_gap
-
-    res = run_reproduction_gap(log)
-    return res, reproduction_gap_markdown(res), reproduction_gap_table(res)
