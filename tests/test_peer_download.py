@@ -187,3 +187,10 @@ def test_wanted_lists_missing_thesis_records_until_they_are_downloaded(tmp_path,
     assert main(["gm", "wanted", "--table", "4-6", "--class", "NF65"]) == 0
     assert "No thesis record of Table 4-6, class NF65 is missing" in capsys.readouterr().out
     assert main(["gm", "wanted", "--class", "XX"]) == 2
+
+
+def test_a_bad_scale_factor_names_peer_column(downloads, tmp_path, capsys):
+    csv_path = downloads / "PEERNGARecords_Unscaled(1)" / "_SearchResults.csv"
+    csv_path.write_text(csv_path.read_text().replace("0.2,1.4457,", "0.2,-1,"))
+    assert main(["gm", "ingest", "--source", "peer", "--peer-dir", str(downloads), "--out", str(tmp_path / "x.nc")]) == 2
+    assert f"{csv_path}:10: column 'Scale Factor': expected a positive number, got '-1'" in capsys.readouterr().err

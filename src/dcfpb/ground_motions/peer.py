@@ -75,7 +75,6 @@ def load_peer_pairs(peer_dir: str | Path, metadata_csv: str | Path, mechanisms: 
     pairs = []
     for d, line, row in download_rows(downloads):
         values = _row_values(d.label, line, row, known, labels=LABELS)
-        values["scale_factor"] = _scale_factor(d.label, line, row.get("scale_factor", ""))
         pair = _load_pair(d.read, d.where, d.label, line, values, d.name, labels=LABELS)
         pair.meta["peer_scale_factor"] = values["scale_factor"]
         if apply_scale_factor and values["scale_factor"] == values["scale_factor"]:
@@ -85,18 +84,6 @@ def load_peer_pairs(peer_dir: str | Path, metadata_csv: str | Path, mechanisms: 
                                                       f"{values['scale_factor']:g}") if x)
         pairs.append(pair)
     return pairs
-
-
-def _scale_factor(label: str, line: int, text: str) -> float:
-    if text in ("", "-"):
-        return float("nan")
-    try:
-        val = float(text)
-    except ValueError:
-        val = float("nan")
-    if not (val > 0 and np.isfinite(val)):
-        raise GroundMotionInputError(f"{label}:{line}: column 'Scale Factor': expected a positive number, got {text!r}")
-    return val
 
 
 def read_metadata_csv(csv_path: Path, mechanisms: set[str]) -> list[tuple[int, dict]]:
@@ -174,6 +161,8 @@ def _row_values(csv_path: Path | str, line: int, row: dict, mechanisms: set[str]
         "year": -1 if year != year else int(year),
         "Rrup_km": (num("Rrup_km", "a rupture distance in km (number >= 0)", blank_ok=True, minimum=0.0)
                     if "Rrup_km" in row else float("nan")),
+        "scale_factor": (num("scale_factor", "a positive number", blank_ok=True, minimum=0.0, strict=True)
+                         if "scale_factor" in row else float("nan")),
     }
 
 
