@@ -23,6 +23,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from .constants import DT_S
+from .friction import THESIS
 from .model import BearingModel
 from .protocols import period_for_velocity, sine_protocol, zero_points
 from .simulate import simulate_orbit
@@ -183,6 +184,14 @@ def thesis_mu0(mu_n: float, phi_mm: float, path: str | Path | None = None) -> Mu
     return Mu0(float(mu0), not (lo <= mu_n <= hi), "thesis", basis)
 
 
+def _law_name(model: BearingModel) -> str:
+    return model.law if isinstance(model.law, str) else model.law.name
+
+
+def _is_thesis_law(model: BearingModel) -> bool:
+    return bool(np.array_equal(model.law_array(), THESIS.as_array()))
+
+
 def mu0_for_mu_n(mu_n: float, phi_mm: float, source: str = "thesis", model: BearingModel | None = None,
                  dt_s: float = DT_S) -> Mu0:
     """The one place a nominal mu_n (eq 4-1) becomes the reference mu0 of eq 2-7 (60 MPa, 400 mm/s, 20 degC).
@@ -201,6 +210,9 @@ def mu0_for_mu_n(mu_n: float, phi_mm: float, source: str = "thesis", model: Bear
     if model is not None and model.model == "constant":
         return Mu0(float(mu_n), False, source, "constant model")
     if source == "thesis":
+        if model is not None and not _is_thesis_law(model):
+            raise ValueError(f"the thesis's mu0 points belong to the thesis law, not to the {_law_name(model)} law; "
+                             "use mu0 source 'calibrated' (T05 with this law) or give mu0 itself")
         return thesis_mu0(mu_n, phi_mm)
     base = model if model is not None else BearingModel(phi_mm=float(phi_mm))
     return Mu0(mu0_from_mu_n(mu_n, base, dt_s), False, "calibrated", "T05 calibration")

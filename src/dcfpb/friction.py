@@ -58,6 +58,7 @@ class FrictionLaw:
     velocity: Factor
     temperature: Factor
     notes: str = field(default="", compare=False)
+    digest: str = field(default="", compare=False)  # SHA-256 of the law file it was read from, if any
 
     def as_array(self) -> np.ndarray:
         """Pack as the (3, 5) float64 array the kernels take."""
@@ -97,7 +98,8 @@ def get_law(name: str | FrictionLaw) -> FrictionLaw:
     try:
         return LAWS[name]
     except KeyError:
-        raise ValueError(f"unknown friction law {name!r}; expected one of {sorted(LAWS)}") from None
+        raise ValueError(f"unknown friction law {name!r}; expected one of {sorted(LAWS)} "
+                         "(a law file is read by dcfpb.law_file.resolve_law)") from None
 
 
 @njit(cache=True)

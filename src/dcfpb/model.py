@@ -189,6 +189,8 @@ class BearingModel:
         d = dataclasses.asdict(self)
         law = self.law
         d["law"] = law if isinstance(law, str) else law.name
+        if not isinstance(law, str) and law.digest:
+            d["law_sha256"] = law.digest
         d["grid_spacing_mm"] = -1.0 if self.grid_spacing_mm is None else self.grid_spacing_mm
         d.update(Tb_s=self.Tb_s, vertical_load_n=self.vertical_load_n, dt_default_s=DT_S)
         return d

@@ -31,6 +31,7 @@ from snakemake.exceptions import WorkflowError
 from snakemake.utils import min_version, validate
 
 from dcfpb.config_errors import config_error_line
+from dcfpb.law_file import LawFileError, is_law_file, read_law_file
 from dcfpb.pipeline import code_version as _dcfpb_code_version
 from dcfpb.pipeline import load_thesis_items, validate_package_section
 from dcfpb.provenance import export_config_source
@@ -56,6 +57,23 @@ try:
     validate_package_section(config, "ingest", "dcfpb.ground_motions", "config_schema.yaml")
 except ValidationError as _exc:
     raise WorkflowError(f"ValidationError: {' '.join(_exc.message.split())}") from None
+
+# model.law may name a law file (written by `dcfpb fit`): the rules that read it take it as an input,
+# so an edit of the file reruns exactly them.  The thesis's published mu0 points belong to its own
+# law, so another law needs the calibrated mu_n -> mu0 conversion.
+LAW_INPUT = []
+_law = config["model"]["law"]
+if is_law_file(_law):
+    try:
+        read_law_file(_law)
+    except LawFileError as _exc:
+        raise WorkflowError(f"ValidationError: config model.law: {_exc}") from None
+    LAW_INPUT = [_law]
+if _law != "thesis" and config["friction"]["mu0_source"] == "thesis":
+    raise WorkflowError(
+        f"ValidationError: config friction.mu0_source: thesis: the thesis's published mu0 points belong to the "
+        f"thesis law, and model.law is {_law!r}; set friction.mu0_source: calibrated"
+    )
 
 # Every provenance record names the config files (in Snakemake's merge order: the configfile
 # directive, then --configfile, then --config values) so `dcfpb provenance --verify` can load

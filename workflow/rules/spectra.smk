@@ -43,6 +43,7 @@ SPECTRA_CLASS_FIGURES = {
 
 rule calibrate_spectra_friction:
     input:
+        law=LAW_INPUT,
         mu0_points=THESIS_MU0_POINTS,
     output:
         SPECTRA_MU0,
@@ -64,6 +65,7 @@ rule calibrate_spectra_friction:
 
 rule write_spectra_bearing_tables:
     input:
+        law=LAW_INPUT,
         mu0=SPECTRA_MU0,
     output:
         table_4_7=thesis_table("table_4-7", rule="write_spectra_bearing_tables",
@@ -91,6 +93,7 @@ rule write_spectra_bearing_tables:
 
 rule simulate_spectra:
     input:
+        law=LAW_INPUT,
         catalogues=CATALOGUES,
         mu0=SPECTRA_MU0,
     output:
@@ -114,6 +117,7 @@ rule simulate_spectra:
 
 rule simulate_spectra_other_mu0:
     input:
+        law=LAW_INPUT,
         catalogues=CATALOGUES,
         mu0=SPECTRA_MU0,
     output:
@@ -171,6 +175,7 @@ if "precise" in SPECTRA_OPT["models"] and _COMPARE:
 
 rule simulate_histories:
     input:
+        law=LAW_INPUT,
         catalogues=CATALOGUES,
         mu0=SPECTRA_MU0,
     output:

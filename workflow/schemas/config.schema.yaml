@@ -50,6 +50,18 @@ properties:
       T0_c: {$ref: "#/$defs/temperature_c", description: initial plate temperature (degC)}
       dt_s: {$ref: "#/$defs/positive", description: analysis time step (s)}
       model: {type: string, enum: [simplified, precise, constant]}
+      law:
+        type: string
+        minLength: 1
+        default: thesis
+        description: >-
+          friction law of the spectra and design bearings: thesis (eqs 2-4..2-6), kumar2015, or a law file
+          written by `dcfpb fit` (path relative to the working directory; its mu0 is not used, the
+          spectra bearings take mu0 from mu_n; its heat_partition, if any, is). A law other than thesis
+          needs friction.mu0_source: calibrated. The chapter 2-3 validation, dependency study and
+          decomposition reproduce the thesis's specimens and keep the thesis law.
+      heat_partition: {type: number, exclusiveMinimum: 0, maximum: 1, default: 1.0,
+                       description: "fraction of the frictional heat entering the plates (spectra bearings)"}
 
   friction:
     description: >-

@@ -123,6 +123,23 @@ def require_plausible_pgv(flag: str, pgv_mm_s, allow: bool) -> None:
                         "stay below about 3000 mm/s); expected a PGV in mm/s, or pass --allow-implausible")
 
 
+LAW_HELP = ("friction law: thesis (eqs 2-4..2-6; default), kumar2015, or a law file written by dcfpb fit "
+            "(its heat_partition, if any, is used too)")
+
+
+def read_law_arg(flag: str, spec: str):
+    """(law, law file or None) of a ``--law`` value: a law name or a law file (UserError naming the file)."""
+    from ..law_file import LawFileError, is_law_file, read_law_file
+
+    if not is_law_file(spec):
+        return spec, None
+    try:
+        lf = read_law_file(spec)
+    except LawFileError as exc:
+        raise UserError(f"{flag} {exc}") from None
+    return lf.law, lf
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="dcfpb", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import json
 
-from . import UserError, require_positive, require_temperature
+from . import LAW_HELP, UserError, read_law_arg, require_positive, require_temperature
 
 
 def register(sub) -> None:
@@ -27,6 +27,7 @@ def register(sub) -> None:
     p.add_argument("--T0", type=float, default=20.0, metavar="C", help="initial plate temperature, degC (20)")
     p.add_argument("--Rs", type=float, default=4500.0, metavar="MM",
                    help="plate radius, mm (4500; does not change mu in a displacement-controlled run)")
+    p.add_argument("--law", default="thesis", metavar="NAME|FILE", help=LAW_HELP)
     p.add_argument("--json", action="store_true", help='print {"mu0": ..., "mu_n": ...} only')
     p.set_defaults(func=run)
 
@@ -35,10 +36,13 @@ def run(args) -> int:
     for flag, value in (("--mu-n", args.mu_n), ("--mu0", args.mu0), ("--phi", args.phi), ("--Rs", args.Rs)):
         require_positive(flag, value)
     require_temperature("--T0", args.T0)
+    law, law_file = read_law_arg("--law", args.law)
+    hp = 1.0 if law_file is None or law_file.heat_partition is None else law_file.heat_partition
     from ..validation.calibrate import calibrate
 
     try:
-        res = calibrate(args.phi, mu_n=args.mu_n, mu0=args.mu0, model=args.model, T0_c=args.T0, Rs_mm=args.Rs)
+        res = calibrate(args.phi, mu_n=args.mu_n, mu0=args.mu0, model=args.model, T0_c=args.T0, Rs_mm=args.Rs,
+                        law=law, heat_partition=hp)
     except ValueError as exc:
         raise UserError(str(exc)) from None
     if args.json:

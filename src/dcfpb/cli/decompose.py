@@ -10,7 +10,7 @@ import sys
 
 import numpy as np
 
-from . import (UserError, require_analysis_steps, require_plausible_pga, require_plausible_pgv,
+from . import (LAW_HELP, UserError, read_law_arg, require_analysis_steps, require_plausible_pga, require_plausible_pgv,
                require_positive)
 
 MAIN_KEYS = ("d1D_mm", "dVxy_mm", "dTxy_mm", "d2D_mm", "etaV", "etaT", "eta0C", "bT", "bv", "bmu")
@@ -46,6 +46,8 @@ def register(sub) -> None:
     p.add_argument("--allow-implausible", action="store_true",
                    help="run even if --pgv is above 5000 mm/s or the scaled record has a PGA above 5 g "
                    "(refused by default as a likely unit error)")
+    p.add_argument("--law", default="thesis", metavar="NAME|FILE", help=LAW_HELP + "; with a law file and neither "
+                   "--mu0 nor --mu-n its fitted mu0 is used")
     p.add_argument("--json", action="store_true", help="one JSON object on stdout instead of a table")
     p.set_defaults(func=run)
 
@@ -67,9 +69,14 @@ def run(args) -> int:
         rec = load_record(args.record, args.catalogue)
     except (ValueError, KeyError, FileNotFoundError, OSError) as exc:
         raise UserError(f"--record {args.record}: {exc}") from None
-    model = BearingModel(phi_mm=args.phi, Rs_mm=args.Rs, mu0=0.075 if args.mu0 is None else args.mu0,
-                         model=args.model)
-    mu0_info = {"mu0_source": "given" if args.mu0 is not None else "default"}
+    law, law_file = read_law_arg("--law", args.law)
+    extra = {} if law_file is None or law_file.heat_partition is None else {"heat_partition": law_file.heat_partition}
+    from_file = args.mu0 is None and law_file is not None and law_file.mu0 is not None
+    mu0 = args.mu0 if args.mu0 is not None else (law_file.mu0 if from_file else 0.075)
+    model = BearingModel(phi_mm=args.phi, Rs_mm=args.Rs, mu0=mu0, model=args.model, law=law, **extra)
+    mu0_info = {"mu0_source": "given" if args.mu0 is not None else ("law file" if from_file else "default")}
+    if law_file is not None:
+        mu0_info.update(law=law.name, law_file=law_file.path, law_sha256=law_file.sha256)
     if args.mu_n is not None:
         from ..calibration import mu0_for_mu_n
 

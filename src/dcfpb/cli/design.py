@@ -34,6 +34,9 @@ def register(sub) -> None:
     p.add_argument("--mu0-source", choices=("thesis", "calibrated"),
                    help="refuse a cube whose mu0 per mu_n came from another source (the output always names the "
                    "cube's mu0_source and each cell's mu0)")
+    p.add_argument("--law", metavar="NAME|FILE",
+                   help="refuse a cube run with another friction law (a law name, or a law file compared by its "
+                   "SHA-256 with the one recorded in the cube)")
     p.add_argument("--text", action="store_true", help="short text summary instead of JSON")
     p.set_defaults(func=run)
 
@@ -69,6 +72,21 @@ def load_class_spectra(path: str, model: str):
         return class_spectra(cube.load(), model)
 
 
+def check_cube_law(path: str, attrs: dict, spec: str) -> None:
+    """UserError unless the cube at ``path`` was run with the law ``spec`` (name or law file)."""
+    from . import read_law_arg
+
+    law, law_file = read_law_arg("--law", spec)
+    cube_law, cube_sha = attrs.get("law", "thesis"), attrs.get("law_sha256", "")
+    if law_file is not None:
+        if cube_sha != law_file.sha256:
+            raise UserError(f"{path}: the spectra were run with law {cube_law!r}"
+                            f"{' (sha256 ' + cube_sha[:12] + ')' if cube_sha else ''}, not with {law_file.path} "
+                            f"(sha256 {law_file.sha256[:12]}); rebuild them with model.law: {law_file.path}")
+    elif cube_sha or cube_law != law:
+        raise UserError(f"{path}: the spectra were run with law {cube_law!r}, not {law!r}")
+
+
 def run(args) -> int:
     from ..design import design_summary, json_ready, preliminary_design
 
@@ -79,11 +97,16 @@ def run(args) -> int:
     if args.mu0_source is not None and args.mu0_source != cube_source:
         raise UserError(f"{args.spectra}: the spectra were run with mu0_source {cube_source}, not {args.mu0_source} "
                         f"(rebuild them with friction.mu0_source: {args.mu0_source} or pass another --spectra)")
+    if args.law is not None:
+        check_cube_law(args.spectra, cs.attrs, args.law)
     try:
         res = preliminary_design(cs, args.cls, args.d_max, args.Ts, args.aspect, args.tb_min_uplift)
     except ValueError as exc:
         raise UserError(str(exc)) from None
     res["spectra"] = str(args.spectra)
+    res["law"] = cs.attrs.get("law", "thesis")
+    if cs.attrs.get("law_sha256"):
+        res["law_sha256"] = cs.attrs["law_sha256"]
     if args.text:
         print(design_summary(res))
     else:

@@ -11,7 +11,7 @@ import time
 
 import numpy as np
 
-from . import (UserError, require_analysis_steps, require_output, require_plausible_pga, require_plausible_pgv,
+from . import (LAW_HELP, UserError, read_law_arg, require_analysis_steps, require_output, require_plausible_pga, require_plausible_pgv,
                require_plausible_step, require_positive, require_temperature)
 
 
@@ -51,7 +51,8 @@ def register(sub) -> None:
                    "section 2.4.4 for phi 200-600; default) or from our T05 calibration (section 2.4.4)")
     b.add_argument("--model", choices=("simplified", "precise", "constant"), default="simplified",
                    help="friction/heat model (simplified)")
-    b.add_argument("--law", choices=("thesis", "kumar2015"), default="thesis", help="friction law set (thesis)")
+    b.add_argument("--law", default="thesis", metavar="NAME|FILE", help=LAW_HELP + "; with a law file and neither "
+                   "--mu0 nor --mu-n its fitted mu0 is used")
     b.add_argument("--no-temperature", action="store_true", help="ignore temperature dependency (eq 2-24)")
     b.add_argument("--no-velocity", action="store_true", help="ignore velocity dependency (eq 2-23)")
     b.add_argument("--no-pressure", action="store_true", help="ignore pressure dependency")
@@ -155,8 +156,10 @@ def build_model(args):
     require_positive("--mu-n", args.mu_n)
     require_temperature("--T0", args.T0)
     rs = radius_from_period(args.Tb) if args.Tb else (args.Rs or 4500.0)
+    law, law_file = read_law_arg("--law", args.law)
+    extra = {} if law_file is None or law_file.heat_partition is None else {"heat_partition": law_file.heat_partition}
     kw = dict(
-        phi_mm=args.phi, Rs_mm=rs, model=args.model, pressure_mpa=args.pressure, T0_c=args.T0, law=args.law,
+        phi_mm=args.phi, Rs_mm=rs, model=args.model, pressure_mpa=args.pressure, T0_c=args.T0, law=law, **extra,
         pressure_dep=not args.no_pressure, velocity_dep=not args.no_velocity,
         temperature_dep=not args.no_temperature, coupling=not args.no_coupling,
         grid_spacing_mm=args.grid_spacing,
@@ -164,6 +167,9 @@ def build_model(args):
     if args.mu_n is None:
         if args.mu0_source is not None:
             raise UserError("--mu0-source applies to --mu-n only (with --mu0 the reference mu0 is given)")
+        if args.mu0 is None and law_file is not None and law_file.mu0 is not None:
+            return BearingModel(mu0=law_file.mu0, **kw), {"mu0_source": "law file", "law_file": law_file.path,
+                                                          "law_sha256": law_file.sha256}
         given = {"mu0_source": "given" if args.mu0 is not None else "default"}
         return BearingModel(mu0=0.075 if args.mu0 is None else args.mu0, **kw), given
     from ..calibration import mu0_for_mu_n
@@ -187,6 +193,7 @@ def run(args) -> int:
     scaled = f" scaled to --pgv {args.pgv:g} mm/s" if args.pgv is not None else ""
     require_plausible_pga(source + scaled, pga, args.allow_implausible)
     model, mu0_info = build_model(args)
+    from ..law_file import law_name
     from ..simulate import simulate_sdof, warm_up
 
     t0 = time.perf_counter()
@@ -206,6 +213,7 @@ def run(args) -> int:
         "Rs_mm": model.Rs_mm,
         "Tb_s": model.Tb_s,
         "phi_mm": model.phi_mm,
+        "law": law_name(model.law),
     }
     if out_path is not None:
         out_path.parent.mkdir(parents=True, exist_ok=True)

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import copy
 
+from ..law_file import is_law_file, read_law_file
 from .grid import CLASSES_DEFAULT, MU_N_DEFAULT, TB_DEFAULT_S, SpectraGrid
 
 DEFAULTS = {
@@ -58,10 +59,21 @@ def design_options(cfg: dict) -> dict:
     return _merge(DESIGN_DEFAULTS, (cfg or {}).get("design", {}) or {})
 
 
+def bearing_law(model_cfg: dict):
+    """(law, heat partition) of the ``model`` section: ``model.law`` a law name or a law file
+    (``dcfpb.law_file``; its heat_partition, if any, replaces ``model.heat_partition``, default 1)."""
+    spec = (model_cfg or {}).get("law", "thesis")
+    lf = read_law_file(spec) if is_law_file(spec) else None
+    law = lf.law if lf else spec
+    hp = lf.heat_partition if lf and lf.heat_partition is not None else float((model_cfg or {}).get("heat_partition", 1.0))
+    return law, hp
+
+
 def grid_from_config(cfg: dict) -> SpectraGrid:
     """SpectraGrid of the ``spectra`` section with pressure/T0/dt of ``model`` (ValueError names the bad key)."""
     opt = spectra_options(cfg)
     model = cfg.get("model", {}) if isinstance(cfg, dict) else {}
+    law, heat_partition = bearing_law(model)
     try:
         return SpectraGrid(
             mu_n=tuple(opt["mu_n"]), Tb_s=tuple(opt["Tb_s"]), phi_mm=float(opt["phi_mm"]),
@@ -69,6 +81,7 @@ def grid_from_config(cfg: dict) -> SpectraGrid:
             dt_s=float(model.get("dt_s", 0.0025)), grid_spacing_1d_mm=float(opt["grid_spacing_1d_mm"]),
             grid_spacing_2d_mm=float(opt["grid_spacing_2d_mm"]), grid_extent_mm=float(opt["grid_extent_mm"]),
             vertical_ratio=float(opt["vertical_limit_ratio"]), models=tuple(opt["models"]),
+            law=law, heat_partition=heat_partition,
         )
     except (TypeError, ValueError) as exc:
         raise ValueError(f"config spectra: {exc}") from None

@@ -24,6 +24,7 @@ import numba
 import numpy as np
 import xarray as xr
 
+from ..law_file import law_record, resolve_law
 from ..model import BearingModel
 from . import batch as B
 from .friction_table import mu0_table
@@ -41,7 +42,7 @@ def bearing(grid: SpectraGrid, model: str, mu0: float, tb_index: int) -> Bearing
     spacing = grid.grid_spacing_1d_mm if model == "precise" else None
     return BearingModel(phi_mm=grid.phi_mm, Rs_mm=float(grid.Rs_mm[tb_index]), mu0=float(mu0), model=model,
                         pressure_mpa=grid.pressure_mpa, T0_c=grid.T0_c, grid_spacing_mm=spacing,
-                        grid_extent_mm=grid.grid_extent_mm)
+                        grid_extent_mm=grid.grid_extent_mm, law=grid.law, heat_partition=grid.heat_partition)
 
 
 def check_mu0_table(mu0: xr.Dataset, grid: SpectraGrid) -> xr.Dataset:
@@ -125,6 +126,7 @@ def compute_spectra(cr: ClassRecords, grid: SpectraGrid, precise_classes=("NF65"
         mu0_source=mu0_source, mu0_calibration=calibration, dt_s=grid.dt_s, phi_mm=grid.phi_mm, pressure_mpa=grid.pressure_mpa,
         T0_c=grid.T0_c, grid_spacing_1d_mm=grid.grid_spacing_1d_mm, grid_spacing_2d_mm=grid.grid_spacing_2d_mm,
         grid_extent_mm=grid.grid_extent_mm, vertical_ratio=grid.vertical_ratio, ground_motion_scaling="none",
+        heat_partition=grid.heat_partition, **law_record(resolve_law(grid.law)),
     )
     log.info("spectra: %d runs in %.1f s on %d thread(s): %.1f runs/s", n_runs, runtime, threads,
              ds.attrs["runs_per_s"])

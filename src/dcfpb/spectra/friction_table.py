@@ -24,7 +24,7 @@ def calibration_base(grid: SpectraGrid, model: str) -> BearingModel:
     """Bearing on which the T05 calibration of ``model`` runs (slider phi_mm; 1D monitor spacing if precise)."""
     spacing = grid.grid_spacing_1d_mm if model == "precise" else None
     return BearingModel(phi_mm=grid.phi_mm, model=model, T0_c=grid.T0_c, grid_spacing_mm=spacing,
-                        grid_extent_mm=grid.grid_extent_mm)
+                        grid_extent_mm=grid.grid_extent_mm, law=grid.law, heat_partition=grid.heat_partition)
 
 
 def mu0_table(grid: SpectraGrid, calibration: str = "per_model", mu0_source: str = "thesis") -> xr.Dataset:
@@ -49,7 +49,7 @@ def mu0_table(grid: SpectraGrid, calibration: str = "per_model", mu0_source: str
     basis, extrapolated = [], np.zeros(n_mu, dtype=bool)
     for i, mu_n in enumerate(grid.mu_n):
         try:
-            r = mu0_for_mu_n(mu_n, grid.phi_mm, "thesis")
+            r = mu0_for_mu_n(mu_n, grid.phi_mm, "thesis", calibration_base(grid, "simplified"))
         except ValueError as exc:
             if mu0_source == "thesis":
                 raise ValueError(f"spectra mu_n {mu_n:g} (phi {grid.phi_mm:g} mm), mu0 source 'thesis': {exc}") from None

@@ -62,6 +62,8 @@ class SpectraGrid:
     grid_extent_mm: float = 1500.0
     vertical_ratio: float = VERTICAL_LIMIT_RATIO
     models: tuple = ("simplified",)
+    law: object = "thesis"  # law name or FrictionLaw (a law file read by dcfpb.law_file)
+    heat_partition: float = 1.0
 
     def __post_init__(self):
         for name in ("mu_n", "Tb_s"):
@@ -79,6 +81,8 @@ class SpectraGrid:
         for name in ("phi_mm", "pressure_mpa", "dt_s", "grid_spacing_1d_mm", "grid_spacing_2d_mm", "grid_extent_mm"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"SpectraGrid.{name}={getattr(self, name)!r}: expected a positive value")
+        if not 0 < self.heat_partition <= 1:
+            raise ValueError(f"SpectraGrid.heat_partition={self.heat_partition!r}: expected a fraction in (0, 1]")
         if not 0 < self.vertical_ratio < 1:
             raise ValueError(f"SpectraGrid.vertical_ratio={self.vertical_ratio!r}: expected a fraction in (0, 1)")
 

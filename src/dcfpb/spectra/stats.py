@@ -75,5 +75,6 @@ def class_spectra(cube: xr.Dataset, model: str = "simplified", classes=None) -> 
                                    dict(cube["mu0_extrapolated"].attrs))
     out.attrs.update(model=model, statistic="mean over the records of each class; ratios: mean of per-record ratios",
                      vertical_ratio=cube.attrs.get("vertical_ratio", 0.15),
-                     mu0_source=cube.attrs.get("mu0_source", "calibrated"))
+                     mu0_source=cube.attrs.get("mu0_source", "calibrated"),
+                     **{k: cube.attrs[k] for k in ("law", "law_sha256", "heat_partition") if k in cube.attrs})
     return out

@@ -20,8 +20,11 @@ CALIBRATION_MODELS = ("simplified", "precise")
 
 
 def calibrate(phi_mm: float, mu_n: float | None = None, mu0: float | None = None, model: str = "simplified",
-              T0_c: float = T0_C, Rs_mm: float = 4500.0) -> dict[str, float]:
-    """{"mu0", "mu_n", "mu_e", "mu_f"} for a slider of diameter phi_mm, given exactly one of mu_n / mu0."""
+              T0_c: float = T0_C, Rs_mm: float = 4500.0, law="thesis", heat_partition: float = 1.0) -> dict[str, float]:
+    """{"mu0", "mu_n", "mu_e", "mu_f"} for a slider of diameter phi_mm, given exactly one of mu_n / mu0.
+
+    law: a law name or ``FrictionLaw`` (eq 2-7); heat_partition: fraction of the heat entering the plates.
+    """
     if (mu_n is None) == (mu0 is None):
         raise ValueError("give exactly one of mu_n and mu0")
     if model not in CALIBRATION_MODELS:
@@ -33,7 +36,8 @@ def calibrate(phi_mm: float, mu_n: float | None = None, mu0: float | None = None
         raise ValueError(f"T0 must be a finite temperature in degC, got {T0_c}")
     if T0_c <= ABSOLUTE_ZERO_C:
         raise ValueError(f"T0 must be a temperature above absolute zero ({ABSOLUTE_ZERO_C} degC), got {T0_c}")
-    base = BearingModel(phi_mm=phi_mm, Rs_mm=Rs_mm, model=model, T0_c=T0_c, mu0=mu0 if mu0 is not None else mu_n)
+    base = BearingModel(phi_mm=phi_mm, Rs_mm=Rs_mm, model=model, T0_c=T0_c, mu0=mu0 if mu0 is not None else mu_n,
+                        law=law, heat_partition=heat_partition)
     if mu0 is None:
         base = base.replace(mu0=mu0_from_mu_n(mu_n, base))
     pts = mu_at_points(base, ("e", "f"))
