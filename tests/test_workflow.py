@@ -422,6 +422,37 @@ def test_a_peer_download_in_data_raw_fills_the_ld_class(done, tmp_path_factory):
     assert "### LD: 2 records" in availability and "PEERNGARecords_Unscaled" in availability
 
 
+def test_a_fitted_law_file_is_carried_into_the_spectra_and_table_4_10(done, tmp_path_factory):
+    """Emulated tests of a bearing with half the thesis velocity dependency -> dcfpb fit -> model.law."""
+    import xarray as xr
+
+    from dcfpb.law_file import file_sha256
+
+    wd = _clone_run(done, tmp_path_factory, "law")
+    env = snapshot_env(wd)
+    dcfpb = [sys.executable, "-m", "dcfpb"]
+    subprocess.run([*dcfpb, "lab", "--table", "bench", "--specimen", "phi300", "--plant", "velocity=0.5",
+                    "--out", "lab"], cwd=wd, env=env, check=True, capture_output=True)
+    subprocess.run([*dcfpb, "fit", "lab", "--out", "config/my_bearing.yaml"], cwd=wd, env=env, check=True,
+                   capture_output=True)
+    law = {"model": {"law": "config/my_bearing.yaml"}}
+    # the thesis's mu0 points belong to the thesis law: refused before any job runs
+    bad = smk(wd, "--dry-run", configfiles=(TEST_CONFIG, write_override(wd, "o_law_bad.yaml", law)), check=False)
+    assert bad.returncode != 0 and "friction.mu0_source" in bad.stdout + bad.stderr
+    over = write_override(wd, "o_law.yaml", {**law, "friction": {"mu0_source": "calibrated"}})
+    before = (wd / TABLE_4_10).read_text(encoding="utf-8")
+    smk(wd, TABLE_4_10, configfiles=(TEST_CONFIG, over))
+    sha = file_sha256(wd / "config/my_bearing.yaml")
+    with xr.open_dataset(wd / "results/spectra/spectra.nc") as cube:
+        assert cube.attrs["law"] == "my_bearing" and cube.attrs["law_sha256"] == sha
+        assert "config/my_bearing.yaml" in cube.attrs["dcfpb_inputs"]
+    assert (wd / TABLE_4_10).read_text(encoding="utf-8") != before
+    # an edit of the law file reruns the spectra
+    path = wd / "config/my_bearing.yaml"
+    path.write_text(path.read_text(encoding="utf-8").replace("name: my_bearing", "name: my_bearing_v2"))
+    assert "simulate_spectra" in planned_jobs(wd, over)
+
+
 # --------------------------------------------------------------------------- guards
 def _parse_error(tmp_path: Path, stage_code: str) -> str:
     wd = copy_workflow(tmp_path / "dcfpb")

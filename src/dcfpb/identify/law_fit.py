@@ -242,14 +242,23 @@ class LawFit:
         return res.x * scale, res.jac / scale[None, :], float(res.cost)
 
 
-def _correlations(jac: np.ndarray, free: list[str]) -> dict:
-    jtj = jac.T @ jac
-    try:
-        cov = np.linalg.pinv(jtj)
-    except np.linalg.LinAlgError:
-        return {}
+def _local_covariance(jac: np.ndarray, cost: float) -> tuple[np.ndarray, dict]:
+    """(standard errors, correlations) of the least-squares covariance s^2 (J^T J)^-1 at the optimum.
+
+    The residuals are serially correlated, so these SEs are too small to quote; they serve to find
+    directions the tests do not determine (a near-singular J^T J gives a huge SE and |r| near 1).
+    """
+    m, p = jac.shape
+    s2 = 2.0 * cost / max(m - p, 1)
+    norm = np.maximum(np.linalg.norm(jac, axis=0), 1e-300)
+    # no singular value is cut: a direction the tests do not determine must show as a huge SE
+    _, sv, vt = np.linalg.svd(jac / norm, full_matrices=False)
+    cov = (vt.T / np.maximum(sv, 1e-150) ** 2) @ vt * s2 / np.outer(norm, norm)
     d = np.sqrt(np.clip(np.diag(cov), 1e-300, None))
-    corr = cov / np.outer(d, d)
+    return d, cov / np.outer(d, d)
+
+
+def _correlations(corr, free: list[str]) -> dict:
     out = {}
     for a in range(len(free)):
         for b in range(a + 1, len(free)):
@@ -271,7 +280,7 @@ def fit_law(tests: list[MeasuredTest], base: str | FrictionLaw = "thesis", free:
                             "cannot be told from the temperature factor; fit without it")
     n = len(lf.cases)
     everything = list(range(n))
-    x, jac, _ = lf.fit(free, everything)
+    x, jac, cost = lf.fit(free, everything)
     if log:
         log.info("fit on all %d tests: %s", n, dict(zip(free, np.round(x, 6))))
     law, mu0, hp = lf.unpack(free, x)
@@ -290,7 +299,8 @@ def fit_law(tests: list[MeasuredTest], base: str | FrictionLaw = "thesis", free:
             log.info("held out %s: NRMSE %.4f (base law %.4f)", lf.labels[k], held[lf.labels[k]], held_base[-1])
     loo = np.array(loo_x)
     se = np.sqrt((n - 1) / n * np.sum((loo - loo.mean(axis=0)) ** 2, axis=0))
-    corr = _correlations(jac, free)
+    se_local, corr_matrix = _local_covariance(jac, cost)
+    corr = _correlations(corr_matrix, free) if len(free) > 1 else {}
     lo, hi = lf.bounds(free)
     uncertainty = {}
     for j, p in enumerate(free):
@@ -300,8 +310,9 @@ def fit_law(tests: list[MeasuredTest], base: str | FrictionLaw = "thesis", free:
                          "the range this law form allows")
         if abs(x[j]) > 0 and se[j] > 0.5 * abs(x[j]):
             warns.append(f"{p} = {x[j]:.4g} +- {se[j]:.2g}: the tests barely determine it (SE > 50 %)")
-    rel = {p: (uncertainty[p]["se"] / abs(uncertainty[p]["value"]) if uncertainty[p]["value"] else math.inf)
-           for p in free}
+    # relative uncertainty of each parameter: the larger of the jackknife and the local SE (the jackknife
+    # cannot see a direction no test determines: every leave-one-out fit stays where it started)
+    rel = {p: (max(se[j], se_local[j]) / abs(x[j]) if x[j] else math.inf) for j, p in enumerate(free)}
     for pair, r in corr.items():
         if abs(r) >= CORRELATION_WARN:
             a, b = pair.split("~")
@@ -310,8 +321,7 @@ def fit_law(tests: list[MeasuredTest], base: str | FrictionLaw = "thesis", free:
                              "combination of them is determined; add tests that vary them apart, or fix one")
             else:
                 warns.append(f"{a} and {b} are strongly correlated (correlation {r:+.3f}): their errors trade off, "
-                             f"quote them together (each is still within +-{100 * max(rel[a], rel[b]):.1f} % "
-                             "between tests)")
+                             f"quote them together (each is still determined to +-{100 * max(rel[a], rel[b]):.1f} %)")
     final = replace(law, name=name)
     return FitResult(law=final, mu0=mu0, heat_partition=hp if "heat_partition" in free else None, free=list(free),
                      values={p: float(v) for p, v in zip(free, x)}, uncertainty=uncertainty,

@@ -1,0 +1,151 @@
+"""`dcfpb fit` and law files: a bearing's law from emulated tests whose truth is known.
+
+The rig (``dcfpb lab``) is a different program from the fitted model (finite-volume plate
+conduction, sensor, noise), so recovery checks the identification, not a round trip.  The
+stated uncertainty (jackknife SE over tests) measures the scatter between tests; a bias common
+to all tests (the simplified heating model against the rig's plate) is not in it, so recovery
+is asserted within max(3 SE, 1 % of the value) and that floor is reported in the README.
+"""
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from dcfpb.cli import main
+from dcfpb.diagnosis.laws import scaled_law
+from dcfpb.friction import THESIS, mu
+from dcfpb.identify.law_fit import fit_law
+from dcfpb.lab.generate import plant_config, run_protocols
+from dcfpb.lab.protocols import bench_protocols
+from dcfpb.lab.rig import RigConfig
+from dcfpb.law_file import LawFileError, law_mapping, read_law_file, resolve_law, write_law_file
+
+MU0 = 0.075
+
+
+def _tests(plant: dict, seed: int):
+    cfg = plant_config(RigConfig(phi_mm=300.0, mu0=MU0), plant)
+    return run_protocols(bench_protocols(), cfg, "phi300", seed=seed)
+
+
+@pytest.fixture(scope="module")
+def null_fit():
+    return fit_law(_tests({}, seed=11))
+
+
+@pytest.fixture(scope="module")
+def velocity_fit():
+    return fit_law(_tests({"velocity": 0.5}, seed=12))
+
+
+def _within(res, name, truth):
+    u = res.uncertainty[name]
+    tol = max(3.0 * u["se"], 0.01 * abs(truth))
+    assert abs(u["value"] - truth) <= tol, (name, u, truth)
+
+
+def test_null_bearing_is_recovered_as_the_thesis_law(null_fit):
+    c = {"pressure.c1": -0.19, "velocity.c0": 0.55, "velocity.c1": 0.019, "temperature.c1": 0.007}
+    assert set(null_fit.free) == {"mu0", *c}
+    _within(null_fit, "mu0", MU0)
+    for name, truth in c.items():
+        _within(null_fit, name, truth)
+    # nothing to gain over the thesis law when the bearing is the thesis law
+    assert null_fit.heldout_nrmse < 0.02 and null_fit.heldout_nrmse_base < 0.02
+
+
+def test_planted_velocity_dependency_is_recovered_and_generalises(velocity_fit):
+    truth = scaled_law("thesis", velocity=0.5).velocity.coeffs
+    _within(velocity_fit, "velocity.c0", truth[0])
+    _within(velocity_fit, "velocity.c1", truth[1])
+    _within(velocity_fit, "mu0", MU0)
+    # held-out tests: the fitted law closes most of the gap the thesis law leaves
+    assert velocity_fit.heldout_nrmse < 0.25 * velocity_fit.heldout_nrmse_base
+    for v in velocity_fit.heldout_per_test.values():
+        assert v < 0.02
+
+
+def test_fitted_mu_matches_the_rig_law_over_the_tested_range(velocity_fit):
+    rig = scaled_law("thesis", velocity=0.5)
+    s, v, t = np.meshgrid([40.0, 60.0, 80.0], [5.0, 50.0, 400.0], [20.0, 100.0, 150.0])
+    fitted = mu(velocity_fit.mu0, s, v, t, velocity_fit.law)
+    true = mu(MU0, s, v, t, rig)
+    assert np.max(np.abs(fitted / true - 1.0)) < 0.02
+
+
+def test_single_pressure_tests_keep_the_pressure_factor_and_say_so():
+    tests = [t for t in _tests({}, seed=3) if "MPa" not in t.test_id]
+    res = fit_law(tests)
+    assert not any(n.startswith("pressure") for n in res.free)
+    assert any("pressure factor kept" in w for w in res.warnings)
+
+
+def test_a_scale_coefficient_beside_mu0_is_reported_as_not_separable():
+    res = fit_law(_tests({}, seed=4)[:4], free=["mu0", "temperature.c0"])
+    assert any("mu0 and temperature.c0" in w and "cannot be separated" in w for w in res.warnings), res.warnings
+
+
+def test_heat_partition_needs_a_sensor_temperature():
+    tests = _tests({}, seed=5)[:3]
+    for t in tests:
+        t.T_sensor_C = None
+    with pytest.raises(ValueError, match="sensor temperature"):
+        fit_law(tests, free=["mu0", "heat_partition"])
+
+
+def test_law_file_round_trip_and_digest(tmp_path, velocity_fit):
+    path = write_law_file(tmp_path / "b.yaml", velocity_fit.law, mu0=velocity_fit.mu0, fit={"note": "x"})
+    lf = read_law_file(path)
+    assert lf.law.as_array().tolist() == velocity_fit.law.as_array().tolist()
+    assert lf.mu0 == pytest.approx(velocity_fit.mu0) and lf.heat_partition is None
+    assert len(lf.sha256) == 64 and lf.law.digest == lf.sha256
+    assert resolve_law(str(path)).as_array().tolist() == lf.law.as_array().tolist()
+    assert resolve_law("thesis") is THESIS
+
+
+@pytest.mark.parametrize("change, message", [
+    ({"velocity": {"form": "one_minus_exp", "coeffs": [1.5, 0.02]}}, "velocity factor is"),
+    ({"temperature": {"form": "wiggle", "coeffs": [1.0]}}, "temperature.form"),
+    ({"mu0": 1.5}, "mu0"),
+    ({"dcfpb_law_file": 7}, "dcfpb_law_file"),
+    ({"colour": "red"}, "unknown key"),
+])
+def test_impossible_law_files_are_refused(tmp_path, change, message):
+    import yaml
+
+    doc = {**law_mapping(THESIS, mu0=0.07), **change}
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(doc))
+    with pytest.raises(LawFileError, match=message):
+        read_law_file(path)
+
+
+def test_cli_fit_json_and_law_file_used_by_simulate(tmp_path, capsys):
+    from dcfpb.lab.generate import write_lab
+
+    cfg = plant_config(RigConfig(phi_mm=300.0, mu0=MU0), {"velocity": 0.5})
+    tests = run_protocols(bench_protocols(), cfg, "phi300", seed=2)
+    write_lab(tests, tmp_path / "lab", cfg, {"velocity": 0.5})
+    out = tmp_path / "law" / "mine.yaml"
+    assert main(["fit", str(tmp_path / "lab"), "--out", str(out), "--json"]) == 0
+    res = json.loads(capsys.readouterr().out)
+    assert {"mu0", "law", "heldout_nrmse", "uncertainty", "warnings"} <= set(res)
+    assert out.is_file() and math.isfinite(res["heldout_nrmse"])
+    capsys.readouterr()
+    args = ["simulate", "--record", "182", "--component", "C1", "--phi", "100", "--Tb", "6"]
+    assert main(args + ["--law", str(out)]) == 0
+    sim = json.loads(capsys.readouterr().out)
+    assert sim["mu0_source"] == "law file" and sim["mu0"] == pytest.approx(res["mu0"])
+    assert sim["law"] == "mine" and len(sim["law_sha256"]) == 64
+    # the thesis's mu0 points are not this bearing's
+    assert main(args + ["--law", str(out), "--mu-n", "0.05"]) == 2
+    assert "belong to the thesis law" in capsys.readouterr().err
+
+
+def test_cli_fit_bad_input_exits_2(tmp_path, capsys):
+    assert main(["fit", str(tmp_path / "none.nc"), "--out", str(tmp_path / "x.yaml")]) == 2
+    assert main(["fit", str(tmp_path), "--out", str(tmp_path / "x.yaml"), "--free", "velocity.c9"]) == 2
+    assert not (tmp_path / "x.yaml").exists()
