@@ -16,6 +16,7 @@ model:
   T0_c: 20.0             # initial plate temperature
   dt_s: 0.0025           # analysis time step (eq 2-22 note)
   model: simplified      # simplified | precise | constant
+  law: thesis            # spectra/design bearings: thesis | kumar2015 | a law file from `dcfpb fit`
 
 # mu_n -> mu0 of every bearing labelled by mu_n (chapter 4 spectra, Tables 4-7/4-9/4-10, design, Appendix B;
 # dcfpb.calibration.mu0_for_mu_n).  Only the rules that do this conversion read this section.

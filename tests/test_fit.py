@@ -149,3 +149,31 @@ def test_cli_fit_bad_input_exits_2(tmp_path, capsys):
     assert main(["fit", str(tmp_path / "none.nc"), "--out", str(tmp_path / "x.yaml")]) == 2
     assert main(["fit", str(tmp_path), "--out", str(tmp_path / "x.yaml"), "--free", "velocity.c9"]) == 2
     assert not (tmp_path / "x.yaml").exists()
+
+
+def test_a_fitted_law_in_the_diagnosis_baseline_leaves_nothing_to_explain(tmp_path, velocity_fit):
+    """Tests of a bearing diagnosed against its own fitted law: no catalogue effect is claimed."""
+    from dcfpb.diagnosis.baseline import load_baseline
+    from dcfpb.diagnosis.run import diagnose
+
+    write_law_file(tmp_path / "law.yaml", velocity_fit.law, mu0=velocity_fit.mu0)
+    (tmp_path / "baseline.yaml").write_text("model: simplified\nlaw: law.yaml\n")  # relative to the baseline file
+    baseline = load_baseline(tmp_path / "baseline.yaml")
+    assert baseline.mu0 == pytest.approx(velocity_fit.mu0) and baseline.describe()["law_sha256"]
+    tests = _tests({"velocity": 0.5}, seed=21)
+    result = diagnose(tests, baseline, pairs=False)
+    assert result["top_effect"] is None, result["top_effect"]
+
+
+def test_design_refuses_a_cube_of_another_law(tmp_path, velocity_fit):
+    from dcfpb.cli import UserError
+    from dcfpb.cli.design import check_cube_law
+
+    path = write_law_file(tmp_path / "law.yaml", velocity_fit.law, mu0=velocity_fit.mu0)
+    sha = read_law_file(path).sha256
+    check_cube_law("cube.nc", {"law": "fitted", "law_sha256": sha}, str(path))
+    check_cube_law("cube.nc", {"law": "thesis"}, "thesis")
+    with pytest.raises(UserError, match="rebuild them"):
+        check_cube_law("cube.nc", {"law": "thesis"}, str(path))
+    with pytest.raises(UserError, match="not 'thesis'"):
+        check_cube_law("cube.nc", {"law": "fitted", "law_sha256": sha}, "thesis")

@@ -7,13 +7,13 @@ Keys::
     mu_n: 0.043         # nominal mu_n, converted to mu0 by the T05 calibration (eq 4-1) per slider size
     phi: 400            # slider diameter, mm -- only if the test files lack slider_diameter_mm
     Rs: 4500            # plate radius, mm     -- only if the test files lack Rs_mm
-    law: thesis         # friction law set (dcfpb.friction.LAWS)
+    law: thesis         # friction law set (dcfpb.friction.LAWS) or a law file of dcfpb fit (relative to this file)
     effects: {heat_partition: false, ...}       # any catalogue name; others take the library defaults
     dt_max_s: 0.005     # analysis step: measured step, subdivided until <= dt_max_s
     temperature_weight: 1.0                     # weight of the sensor-temperature channel in the gap
 
-mu0 falls back to the tests' ``mu0`` attribute when neither mu0 nor mu_n is
-given.  ``model: precise`` switches ``heat_resolution`` on unless
+mu0 falls back to the law file's fitted mu0, then to the tests' ``mu0``
+attribute, when neither mu0 nor mu_n is given.  ``model: precise`` switches ``heat_resolution`` on unless
 ``effects`` says otherwise; ``model: constant`` is mu = mu0 (or mu_n) with no
 dependencies, so the dependency effects are then not applicable.
 """
@@ -24,7 +24,8 @@ import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..friction import LAWS
+from ..friction import LAWS, FrictionLaw
+from ..law_file import LawFileError, is_law_file, law_record, read_law_file
 from .effects import CATALOGUE, DEFAULT_ON, EFFECT_NAMES, Settings
 
 KEYS = ("model", "mu0", "mu_n", "phi", "Rs", "law", "effects", "dt_max_s", "temperature_weight")
@@ -43,7 +44,7 @@ class Baseline:
     mu_n: float | None = None
     phi_mm: float | None = None
     Rs_mm: float | None = None
-    law: str = "thesis"
+    law: str | FrictionLaw = "thesis"
     effects: dict = field(default_factory=dict)
     dt_max_s: float = 0.005
     temperature_weight: float = 1.0
@@ -61,8 +62,9 @@ class Baseline:
         return [n for n in EFFECT_NAMES if not self.effects[n]]
 
     def describe(self) -> dict:
+        law = law_record(self.law) if isinstance(self.law, FrictionLaw) else {"law": self.law}
         return {"model": self.model, "mu0": self.mu0, "mu_n": self.mu_n, "phi_mm": self.phi_mm, "Rs_mm": self.Rs_mm,
-                "law": self.law, "effects": dict(self.effects), "dt_max_s": self.dt_max_s,
+                **law, "effects": dict(self.effects), "dt_max_s": self.dt_max_s,
                 "temperature_weight": self.temperature_weight, "source": self.source}
 
 
@@ -91,8 +93,17 @@ def baseline_from_dict(cfg: dict, src: str = "<baseline>") -> Baseline:
     mu0 = _number(src, "mu0", cfg["mu0"]) if cfg.get("mu0") is not None else None
     mu_n = _number(src, "mu_n", cfg["mu_n"]) if cfg.get("mu_n") is not None else None
     law = cfg.get("law", "thesis")
-    if law not in LAWS:
-        raise BaselineError(f"{src}: law={law!r}: expected one of {sorted(LAWS)}")
+    if not isinstance(law, str) or not law:
+        raise BaselineError(f"{src}: law={law!r}: expected one of {sorted(LAWS)} or a law file path")
+    if is_law_file(law):
+        path = Path(law) if Path(law).is_absolute() or src.startswith("<") else Path(src).parent / law
+        try:
+            lf = read_law_file(path)
+        except LawFileError as exc:
+            raise BaselineError(f"{src}: law: {exc}") from None
+        law = lf.law
+        if mu0 is None and mu_n is None:
+            mu0 = lf.mu0  # the law's coefficients were fitted together with this mu0
     eff = cfg.get("effects") or {}
     if not isinstance(eff, dict):
         raise BaselineError(f"{src}: effects: expected a mapping {{effect: true|false}}")

@@ -221,7 +221,8 @@ class Predictor:
                 else:
                     # the baseline's mu_n is matched by the model itself (T05 calibration, baseline.py)
                     cache[key] = BearingModel.with_mu_n(b.mu_n, mu0_source="calibrated", phi_mm=phi,
-                                                        model=b.model, Rs_mm=test.Rs_mm or b.Rs_mm or 4500.0).mu0
+                                                        model=b.model, Rs_mm=test.Rs_mm or b.Rs_mm or 4500.0,
+                                                        law=b.law).mu0
             return cache[key]
         if test.mu0 is not None:
             return test.mu0
