@@ -481,6 +481,19 @@ def test_schema_rejects_bad_config(tmp_path):
         assert proc.returncode != 0 and "ValidationError" in proc.stdout + proc.stderr, bad
 
 
+def test_the_project_example_config_plans_the_study_with_its_law_file(tmp_path):
+    wd = copy_workflow(tmp_path / "dcfpb")
+    jobs = planned_jobs(wd, "config/examples/project.yaml")
+    assert {"simulate_spectra", "select_optimum_designs", "write_design_example"} <= set(jobs), jobs
+    # a law file that cannot describe a bearing is refused before any job runs
+    (wd / "config/bad_law.yaml").write_text("dcfpb_law_file: 1\npressure: {form: unity}\nvelocity: {form: unity}\n"
+                                            "temperature: {form: exp, coeffs: [1.0, -0.5]}\n")
+    over = write_override(wd, "o_bad_law.yaml", {"model": {"law": "config/bad_law.yaml"}})
+    proc = smk(wd, "--dry-run", configfiles=(TEST_CONFIG, "config/examples/project.yaml", over), check=False)
+    assert proc.returncode != 0 and "model.law" in proc.stdout + proc.stderr and "temperature factor" in (
+        proc.stdout + proc.stderr)
+
+
 def test_html_report(probed):
     proc = smk(probed, "--report", "reports/report.html")
     html = (probed / "reports/report.html").read_text(encoding="utf-8", errors="replace")

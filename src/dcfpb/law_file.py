@@ -13,9 +13,10 @@ the config, ``--law FILE`` on ``simulate``, ``calibrate``, ``decompose`` and
     heat_partition: 1.0             # optional: fraction of the frictional heat entering the plates
     fit: {...}                      # optional: how it was identified (ignored when read)
 
-Forms are those of ``dcfpb.friction.FORMS``.  A law whose factors are not
-finite and positive over 5-150 MPa, 0-2000 mm/s and -20-400 degC is refused:
-such a law cannot describe a sliding bearing.
+Forms are those of ``dcfpb.friction.FORMS``.  A law with a factor outside
+``FACTOR_RANGE`` anywhere over 5-150 MPa, 0-2000 mm/s and -20-400 degC is
+refused: friction would vanish or grow beyond any sliding material's (the
+thesis and Kumar laws stay within 0.06-1.7 there).
 """
 from __future__ import annotations
 
@@ -34,6 +35,7 @@ FACTORS = ("pressure", "velocity", "temperature")
 # the range over which a law must give a finite, positive factor (what a DCFP bearing meets)
 CHECK_RANGE = {"pressure": (5.0, 150.0, "MPa"), "velocity": (0.0, 2000.0, "mm/s"),
                "temperature": (-20.0, 400.0, "degC")}
+FACTOR_RANGE = (0.01, 10.0)
 KEYS = ("dcfpb_law_file", "name", "mu0", "heat_partition", "fit") + FACTORS
 
 
@@ -62,15 +64,15 @@ def file_sha256(path) -> str:
 
 
 def check_law(law: FrictionLaw, where: str = "law") -> None:
-    """Refuse a law whose factors are not finite and positive over ``CHECK_RANGE``."""
+    """Refuse a law with a factor outside ``FACTOR_RANGE`` (or not finite) anywhere over ``CHECK_RANGE``."""
     arr = law.as_array()
     for row, name in enumerate(FACTORS):
         lo, hi, unit = CHECK_RANGE[name]
         for x in np.linspace(lo, hi, 41):
             f = factor_value(arr[row], float(x))
-            if not (math.isfinite(f) and f > 0.0):
-                raise LawFileError(f"{where}: {name} factor is {f:g} at {x:g} {unit}; expected a finite, positive "
-                                   f"factor over {lo:g}-{hi:g} {unit}")
+            if not (math.isfinite(f) and FACTOR_RANGE[0] <= f <= FACTOR_RANGE[1]):
+                raise LawFileError(f"{where}: {name} factor is {f:g} at {x:g} {unit}; expected a factor within "
+                                   f"{FACTOR_RANGE[0]:g}-{FACTOR_RANGE[1]:g} over {lo:g}-{hi:g} {unit}")
 
 
 def _factor(src, key, spec) -> Factor:
