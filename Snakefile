@@ -17,6 +17,7 @@ include: "workflow/rules/spectra.smk"
 include: "workflow/rules/design.smk"
 include: "workflow/rules/diagnosis.smk"
 include: "workflow/rules/chapter2.smk"
+include: "workflow/rules/opensees.smk"
 include: "workflow/rules/report.smk"
 
 

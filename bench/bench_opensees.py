@@ -1,11 +1,11 @@
-"""dcfpb vs OpenSees FPBearingPTV on the same SDOF: agreement and speed (issue 9).
+"""dcfpb vs OpenSees FPBearingPTV on the same SDOF: agreement and speed.
 
     python bench/bench_opensees.py                      # RSN 1063 + 1503, 1D + 2D, 20/80/180 s, 3 runs each
     python bench/bench_opensees.py --lengths 20 --repeats 1 --no-explain   # quick look
 
-Writes reports/peer/opensees.csv (one row per record x dims x length), opensees_explain.csv
+Writes reports/opensees/opensees.csv (one row per record x dims x length), opensees_explain.csv
 (the gap as FPBearingPTV's features are switched on in dcfpb) and opensees.md; prints one
-line per case with the ratios.  Needs openseespy (pip install -e .[peer]); without it the
+line per case with the ratios.  Needs openseespy (pip install -e .[opensees]); without it the
 script says so and exits 2, or with --allow-missing writes a report saying why and exits 0.
 """
 from __future__ import annotations
@@ -13,8 +13,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from dcfpb.peer import opensees_status
-from dcfpb.peer.report import (add_kinematics_contrast, add_pendulum_nrmse, load_average, load_study, run_study, study_meta,
+from dcfpb.opensees import opensees_status
+from dcfpb.opensees.report import (add_kinematics_contrast, add_pendulum_nrmse, load_average, load_study, run_study, study_meta,
                                unavailable_report, write_reports)
 
 
@@ -26,7 +26,7 @@ def main(argv=None) -> int:
     p.add_argument("--repeats", type=int, default=3, help="timed runs per program and case (median)")
     p.add_argument("--no-noheat", action="store_true", help="do not time FPBearingPTV with its heat sum skipped")
     p.add_argument("--no-explain", action="store_true", help="skip the switch-by-switch explanation")
-    p.add_argument("--out-dir", default="reports/peer")
+    p.add_argument("--out-dir", default="reports/opensees")
     p.add_argument("--allow-missing", action="store_true", help="without openseespy write a 'not run' report")
     p.add_argument("--report-only", action="store_true",
                    help="rewrite opensees.md from the tables already in --out-dir (no OpenSees run)")

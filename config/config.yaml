@@ -152,6 +152,15 @@ chapter2:
     contact_shape: square                       # cumulated contact area: square (heat model) | circle
     history_step_s: 0.01
 
+# dcfpb beside OpenSees FPBearingPTV on the same SDOF (dcfpb.opensees; optional: needs openseespy,
+# `pip install -e .[opensees]`, else the stage is listed as skipped in reports/index.md).
+opensees:
+  records: [1063, 1503]                         # RSNs of the embedded FEMA P695 set
+  dims: [1, 2]                                  # 1D: C1 along x; 2D: C1/C2 along x/y
+  lengths_s: [20.0, 80.0, 180.0]                # each record cut or padded (free vibration) to these
+  repeats: 3                                    # timed runs per program and case (median)
+  time_noheat: true                             # also time FPBearingPTV with its heat sum skipped
+
 # reports/index.md and the HTML report.
 report:
   title: "Thesis figures and tables"

@@ -39,5 +39,11 @@ diagnosis:   # two short tests, two planted cases + one null + one out-of-catalo
           unmodelled: [direction_asymmetry]}
   thesis_case: {models: [simplified], pairs: false}
 
+opensees:   # one short case (the stage runs only where openseespy is installed)
+  records: [1063]
+  dims: [1]
+  lengths_s: [5.0]
+  repeats: 1
+
 report:
   title: "Thesis figures and tables (test configuration)"

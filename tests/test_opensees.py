@@ -1,6 +1,6 @@
-"""dcfpb vs OpenSees FPBearingPTV (issue 9).
+"""dcfpb vs OpenSees FPBearingPTV on the same SDOF.
 
-Tests marked ``opensees`` need openseespy (``pip install -e .[peer]``) and are skipped
+Tests marked ``opensees`` need openseespy (``pip install -e .[opensees]``) and are skipped
 without it; the others check the emulation of FPBearingPTV's modelling choices on the
 dcfpb side against analytic cases and run everywhere.
 """
@@ -13,7 +13,7 @@ import pytest
 
 from dcfpb import heat
 from dcfpb.friction import kumar2015, mu as mu_np
-from dcfpb.peer import compare, emulate
+from dcfpb.opensees import compare, emulate
 from dcfpb.simulate import resample, simulate_sdof
 
 DT = 0.0025
@@ -22,7 +22,7 @@ DT = 0.0025
 @pytest.fixture(scope="module")
 def ops():
     pytest.importorskip("openseespy")
-    from dcfpb.peer.loader import import_opensees
+    from dcfpb.opensees.loader import import_opensees
 
     try:
         return import_opensees()
@@ -139,7 +139,7 @@ def test_fit_length_cuts_and_pads():
 
 
 def test_element_args_translate_and_refuse():
-    from dcfpb.peer.opensees import element_args
+    from dcfpb.opensees.opensees import element_args
 
     m = compare.comparison_model()
     a = element_args(m)
@@ -165,7 +165,7 @@ def test_loader_imports_with_bundled_blas(ops):
 @pytest.mark.parametrize("two_d", [False, True], ids=["1D", "2D"])
 def test_agreement_on_a_short_record(ops, short_rinaldi, two_d):
     """8 s of RSN 1063: peak displacement, force history and (explained) temperature agree."""
-    from dcfpb.peer.opensees import run_fpbearingptv
+    from dcfpb.opensees.opensees import run_fpbearingptv
 
     ax, ay = short_rinaldi
     ay = ay if two_d else None
@@ -191,7 +191,7 @@ def test_agreement_on_a_short_record(ops, short_rinaldi, two_d):
 @pytest.mark.opensees
 def test_element_facts_read_from_its_source(ops, short_rinaldi):
     """pi = 22/7, kT = 0.789(...), kv from the previous step's speed on the sphere, rectangle-rule temperature."""
-    from dcfpb.peer.opensees import run_fpbearingptv
+    from dcfpb.opensees.opensees import run_fpbearingptv
 
     ax, _ = short_rinaldi
     m = compare.comparison_model()
@@ -212,7 +212,7 @@ def test_element_facts_read_from_its_source(ops, short_rinaldi):
 
 @pytest.mark.opensees
 def test_temperature_flag_zero_still_heats_twenty_skips(ops, pulse):
-    from dcfpb.peer.opensees import run_fpbearingptv
+    from dcfpb.opensees.opensees import run_fpbearingptv
 
     ax, _, dt = pulse
     m = compare.comparison_model(temperature_dep=False)

@@ -19,10 +19,10 @@ def _git(repo, *args):
 @pytest.fixture
 def repo(tmp_path):
     (tmp_path / "reports/tables").mkdir(parents=True)
-    (tmp_path / "reports/peer").mkdir()
+    (tmp_path / "reports/opensees").mkdir()
     (tmp_path / "reports/tables/t.csv").write_text("Tb_s,d_mm\n3,195.06\n")
     (tmp_path / "reports/tables/t.md").write_text("| Tb_s | d_mm |\n|---|---|\n| 3 | 195.06 |\n" + FOOTER.format(c="aaa"))
-    (tmp_path / "reports/peer/opensees.md").write_text("made elsewhere\n")
+    (tmp_path / "reports/opensees/opensees.md").write_text("made elsewhere\n")
     _git(tmp_path, "init", "-q")
     _git(tmp_path, "add", ".")
     _git(tmp_path, "-c", "user.name=t", "-c", "user.email=t@t", "commit", "-q", "-m", "reports")
@@ -34,7 +34,7 @@ def test_a_rerun_that_changes_only_provenance_passes(repo):
     (repo / "reports/tables/t.md").write_text("| Tb_s | d_mm |\n|---|---|\n| 3 | 195.06 |\n" + FOOTER.format(c="bbb"))
     (repo / "reports/tables/t.csv").write_text("Tb_s,d_mm\n3,195.06\n")
     problems, skipped, equal = check(repo, since=start)
-    assert problems == [] and equal == 2 and skipped == ["reports/peer/opensees.md"]
+    assert problems == [] and equal == 2 and skipped == ["reports/opensees/opensees.md"]
     assert main(["--repo", str(repo), "--since", str(start)]) == 0
 
 
@@ -60,3 +60,20 @@ def test_a_deleted_table_fails(repo):
     (repo / "reports/tables/t.csv").unlink()
     problems, _, _ = check(repo)
     assert [(p.path, p.kind) for p in problems] == [("reports/tables/t.csv", "missing")]
+
+
+def test_the_index_line_of_the_optional_stage_is_not_compared(repo):
+    """Whether this installation runs the opensees stage changes only its own index line."""
+    index = "| Output | Description |\n|---|---|\n| `reports/opensees/opensees.md` | x (skipped: openseespy not installed) |\n"
+    (repo / "reports/index.md").write_text(index)
+    _git(repo, "add", ".")
+    _git(repo, "-c", "user.name=t", "-c", "user.email=t@t", "commit", "-q", "-m", "index")
+    start = time.time() - 1
+    for name in ("t.csv", "t.md"):
+        p = repo / "reports/tables" / name
+        p.write_text(p.read_text())
+    (repo / "reports/index.md").write_text(index.replace(
+        "`reports/opensees/opensees.md` | x (skipped: openseespy not installed)",
+        "[`reports/opensees/opensees.md`](opensees/opensees.md) | x (rule `compare_opensees`)"))
+    problems, skipped, equal = check(repo, since=start)
+    assert problems == [] and equal == 3

@@ -138,9 +138,26 @@ def test_full_run_outputs_and_conventions(done):
     assert {"build_catalogue", "write_availability", "write_report_index"} <= set(stages)
     for rule, stage in stages.items():
         assert stage in ("ingest", "validation", "decomposition", "spectra", "design", "diagnosis",
-                         "chapter2", "report", "peer"), (rule, stage)
+                         "chapter2", "opensees", "report"), (rule, stage)
         assert (done / "benchmarks" / stage / f"{rule}.tsv").is_file(), rule
         assert re.fullmatch(r"[a-z][a-z0-9]*(_[a-z0-9]+)+", rule), f"rule {rule}: snake_case verb_noun"
+
+
+def test_the_opensees_stage_runs_only_where_openseespy_imports(tmp_path):
+    """Without openseespy the stage is out of the default DAG and the index says why."""
+    from dcfpb.opensees.stage import available
+
+    wd = copy_workflow(tmp_path / "dcfpb")
+    blocker = tmp_path / "blocked" / "openseespy"
+    blocker.mkdir(parents=True)
+    (blocker / "__init__.py").write_text("raise ImportError('openseespy blocked for this test')\n")
+    env = snapshot_env(wd)
+    env["PYTHONPATH"] = os.pathsep.join([str(blocker.parent), env["PYTHONPATH"]])
+    cmd = [*SNAKEMAKE, "--cores", "1", "--dry-run", "--configfile", TEST_CONFIG]
+    text = "".join(subprocess.run(cmd, cwd=wd, capture_output=True, text=True, timeout=300, env=env,
+                                  check=True).stdout.splitlines(True))
+    assert "compare_opensees" not in text
+    assert ("compare_opensees" in planned_jobs(wd)) == available()
 
 
 def test_after_complete_run_nothing_is_planned(done):

@@ -340,6 +340,10 @@ def build_index(items: list[Mapping[str, str]], registry: Mapping[str, Mapping[s
     if extras:
         lines += ["", "## Other outputs", "", "| Output | Description |", "|---|---|"]
         for name, reg in sorted(extras.items()):
+            if reg.get("skipped"):  # an optional stage this installation does not run
+                lines.append(f"| `{reg['path']}` | {_md(reg.get('caption') or name)} "
+                             f"(skipped: {_md(reg['skipped'])}) |")
+                continue
             lines.append(f"| {link(str(reg['path']))} | {_md(reg.get('caption') or name)} (rule `{reg.get('rule', '')}`) |")
     return "\n".join(lines) + "\n", rows
 

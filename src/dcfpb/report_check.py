@@ -7,8 +7,10 @@ A tracked table the run did not rewrite (older than ``--since``) counts as stale
 wrote that is not committed counts as unpublished: a number in ``reports/`` is either what the
 committed code computes or the check fails naming the file.
 
-``reports/peer/`` is made by ``bench/bench_opensees.py`` (needs OpenSees), not by the pipeline: it is
-listed as skipped.  Usage (``make check-reports``)::
+``reports/opensees/`` is made by the optional opensees stage (needs openseespy; skipped where it is
+not installed) and holds wall-clock timings, which no rerun reproduces: it is listed as skipped, and
+the lines that name it (the index row, which says whether this installation runs the stage) are
+left out of the comparison.  Usage (``make check-reports``)::
 
     START=$(date +%s); snakemake --cores 2 --forceall && python -m dcfpb.report_check --since $START
 """
@@ -23,7 +25,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 SUFFIXES = (".csv", ".md")
-NOT_PIPELINE = ("reports/peer/",)  # written by bench/bench_opensees.py
+NOT_PIPELINE = ("reports/opensees/",)  # optional stage (openseespy), timings differ from run to run
 _PROVENANCE_LINE = re.compile(r"^<!-- dcfpb .*-->\s*$")
 
 
@@ -42,8 +44,9 @@ def _git(repo: Path, *args: str) -> str:
 
 
 def comparable(text: str) -> list[str]:
-    """Lines of a table or report without its provenance footer lines."""
-    return [line.rstrip("\n") for line in text.splitlines() if not _PROVENANCE_LINE.match(line)]
+    """Lines of a table or report without its provenance footer lines and lines naming an optional stage."""
+    return [line.rstrip("\n") for line in text.splitlines()
+            if not _PROVENANCE_LINE.match(line) and not any(p in line for p in NOT_PIPELINE)]
 
 
 def _first_difference(old: list[str], new: list[str]) -> str:
@@ -109,7 +112,7 @@ def main(argv: list[str] | None = None) -> int:
     for p in problems:
         print(p)
     for s in skipped:
-        print(f"skipped: {s} (not made by the pipeline)")
+        print(f"skipped: {s} (optional stage, run-dependent timings)")
     print(f"report tables: {equal} equal to the committed ones, {len(problems)} not; {len(skipped)} skipped")
     if problems:
         print("Regenerate with `snakemake --cores 2` and commit reports/ with the code that made them.",

@@ -69,7 +69,7 @@ export_config_source(_directive_configfiles + _cli_configfiles, dict(workflow.co
 # run uses the installed package).
 ENV = "../envs/dcfpb.yaml"
 
-STAGES = ("ingest", "validation", "decomposition", "spectra", "design", "diagnosis", "chapter2", "report")
+STAGES = ("ingest", "validation", "decomposition", "spectra", "design", "diagnosis", "chapter2", "opensees", "report")
 
 # --------------------------------------------------------------------------- registry
 THESIS_ITEMS_CSV = "data/raw/thesis_items.csv"
@@ -119,6 +119,18 @@ def register_extra_output(name, path, rule, caption):
     if name in EXTRA_OUTPUTS:
         raise WorkflowError(f"register_extra_output: {name} already registered")
     EXTRA_OUTPUTS[name] = {"path": str(path), "rule": str(rule), "caption": str(caption)}
+    return path
+
+
+def register_skipped_output(name, path, caption, reason):
+    """Declare an optional stage's output that this installation does not build (e.g. openseespy absent).
+
+    The default target leaves it out; reports/index.md lists it under "Other outputs" as skipped, with the reason.
+    """
+    _check_open(f"register_skipped_output({name!r})")
+    if name in EXTRA_OUTPUTS:
+        raise WorkflowError(f"register_skipped_output: {name} already registered")
+    EXTRA_OUTPUTS[name] = {"path": str(path), "rule": "", "caption": str(caption), "skipped": str(reason)}
     return path
 
 

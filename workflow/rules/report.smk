@@ -5,6 +5,8 @@
 # files fill with register_output()/thesis_figure()/thesis_table()/register_extra_output().
 
 for _item, _reg in {**THESIS_OUTPUTS, **EXTRA_OUTPUTS}.items():
+    if _reg.get("skipped"):
+        continue
     try:
         _producer = workflow.get_rule(_reg["rule"])
     except Exception as _exc:
@@ -13,7 +15,7 @@ for _item, _reg in {**THESIS_OUTPUTS, **EXTRA_OUTPUTS}.items():
         raise WorkflowError(f"{_item}: rule {_reg['rule']} does not output {_reg['path']!r}")
 _REGISTRY["frozen"] = True
 
-REGISTERED_PATHS = sorted({r["path"] for r in {**THESIS_OUTPUTS, **EXTRA_OUTPUTS}.values()})
+REGISTERED_PATHS = sorted({r["path"] for r in {**THESIS_OUTPUTS, **EXTRA_OUTPUTS}.values() if not r.get("skipped")})
 FINAL_OUTPUTS = [*REGISTERED_PATHS, "reports/index.md", "reports/index.csv"]
 
 

@@ -431,7 +431,36 @@ properties:
           grid_extent_mm: {$ref: "#/$defs/positive", description: precise grid half-width, plate coordinates (mm)}
           contact_shape: {type: string, enum: [square, circle]}
           history_step_s: {$ref: "#/$defs/positive"}
-  peer: {$ref: "#/$defs/stage", description: "Optional: OpenSees FPBearingPTV comparison (issue 9)."}
+  opensees:
+    description: >-
+      Optional stage: dcfpb beside OpenSees FPBearingPTV on the same SDOF (dcfpb.opensees); runs only
+      where openseespy is installed.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      records:
+        type: array
+        items: {type: integer, minimum: 1}
+        minItems: 1
+        uniqueItems: true
+        default: [1063, 1503]
+        description: RSNs of the embedded FEMA P695 set
+      dims:
+        type: array
+        items: {type: integer, enum: [1, 2]}
+        minItems: 1
+        uniqueItems: true
+        default: [1, 2]
+        description: "1: C1 along x; 2: C1/C2 along x/y"
+      lengths_s:
+        type: array
+        items: {$ref: "#/$defs/positive"}
+        minItems: 1
+        default: [20.0, 80.0, 180.0]
+        description: durations (s) each record is cut or zero-padded to
+      repeats: {type: integer, minimum: 1, default: 3, description: timed runs per program and case (median)}
+      time_noheat: {type: boolean, default: true, description: also time FPBearingPTV with its heat sum skipped}
 
   report:
     description: reports/index.md and the HTML report.

@@ -1,7 +1,7 @@
 """Switch FPBearingPTV's modelling choices on, one at a time, on the dcfpb side.
 
 Each switch reproduces one thing the OpenSees element does differently (see
-``dcfpb.peer.opensees``) through dcfpb's existing hooks only (``law``, ``mu_factor``,
+``dcfpb.opensees.opensees``) through dcfpb's existing hooks only (``law``, ``mu_factor``,
 ``heat_partition``, ``T_override_c``, ``v_override_mm_s``), so the share of each one in
 a dcfpb-vs-OpenSees gap is measured, not guessed:
 

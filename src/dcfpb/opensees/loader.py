@@ -14,7 +14,7 @@ import os
 import sys
 from functools import lru_cache
 
-INSTALL_HINT = "pip install -e .[peer]  (or: pip install openseespy)"
+INSTALL_HINT = "pip install -e .[opensees]  (or: pip install openseespy)"
 
 
 def bundled_blas_path() -> str | None:

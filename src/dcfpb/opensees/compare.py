@@ -1,6 +1,6 @@
 """dcfpb against OpenSees FPBearingPTV on the same SDOF, record and time step.
 
-The comparison problem (issue 9): a rigid mass on one single-concave bearing, effective
+The comparison problem: a rigid mass on one single-concave bearing, effective
 radius 4500 mm, slider phi 400 mm, 60 MPa, mu_ref 0.075, Kumar et al. (2015) laws
 (p_ref 60 MPa, a = 100 s/m), centre-point heating, 20 degC, dt 0.0025 s, unscaled FEMA
 P695 records.  Records are resampled to dt and then cut, or padded with zeros, to the
@@ -32,7 +32,7 @@ COMPARISON_MODEL = dict(kinematics="single", Rs_mm=4500.0, phi_mm=400.0, pressur
 
 
 def comparison_model(**changes) -> BearingModel:
-    """The issue-9 bearing as a dcfpb BearingModel (Kumar law set matching FPBearingPTV's inputs)."""
+    """The comparison bearing as a dcfpb BearingModel (Kumar law set matching FPBearingPTV's inputs)."""
     kw = dict(COMPARISON_MODEL, law=kumar2015(p_ref_mpa=P_REF_MPA, rate_s_per_m=RATE_S_PER_M))
     kw.update(changes)
     return BearingModel(**kw)

@@ -1,8 +1,8 @@
-"""Run the dcfpb-vs-FPBearingPTV study and write reports/peer/opensees.{csv,md}.
+"""Run the dcfpb-vs-FPBearingPTV study and write reports/opensees/opensees.{csv,md}.
 
 ``run_study`` does every case (record x dims x length) in one process: the timed runs,
 the switch-by-switch explanation and the time-step check.  ``write_reports`` writes the
-main table (one row per case, the issue-9 columns first), the explanation table and a
+main table (one row per case, the agreement and speed columns first), the explanation table and a
 Markdown report whose text is generated from those numbers.
 """
 from __future__ import annotations
@@ -20,7 +20,7 @@ from . import compare
 
 MAIN_COLUMNS = ["record", "dims", "length_s", "d_dcfpb_mm", "d_opensees_mm", "d_rel_err", "T_dcfpb_C",
                 "T_opensees_C", "t_dcfpb_s", "t_opensees_s", "speedup", "F_nrmse"]
-"""Columns required by issue 9 (plus the force-history NRMSE), in order; extra columns follow."""
+"""Agreement and speed columns (plus the force-history NRMSE), in order; extra columns follow."""
 
 EXTRA_COLUMNS = ["T_rise_rel_err", "u_nrmse", "t_opensees_noheat_s", "heat_share_opensees", "d_all_switches_mm",
                  "d_gap_all_switches", "T_gap_all_switches", "F_nrmse_all_switches", "dcfpb_dt_error",
@@ -47,7 +47,7 @@ def run_study(records=(1063, 1503), dims=(1, 2), lengths_s=(20.0, 80.0, 180.0), 
         for nd in dims:
             for length in lengths_s:
                 ex = compare.excitation(rsn, nd, length, catalogue_nc=catalogue_nc)
-                _log(f"[peer] RSN {rsn} {nd}D {length:g} s: timing ({repeats} runs each)")
+                _log(f"[opensees] RSN {rsn} {nd}D {length:g} s: timing ({repeats} runs each)")
                 row, _, os_ = compare.compare_case(ex, model, repeats=repeats, time_noheat=time_noheat)
                 if time_noheat:
                     row["heat_share_opensees"] = 1.0 - row["t_opensees_noheat_s"] / row["t_opensees_s"]
@@ -56,7 +56,7 @@ def run_study(records=(1063, 1503), dims=(1, 2), lengths_s=(20.0, 80.0, 180.0), 
                 row["dcfpb_dt_error"] = compare.timestep_check(ex, model)["d_change"]
                 row.update(compare.kinematics_contrast(ex, model))
                 if explain:
-                    _log(f"[peer] RSN {rsn} {nd}D {length:g} s: switching FPBearingPTV features on in dcfpb")
+                    _log(f"[opensees] RSN {rsn} {nd}D {length:g} s: switching FPBearingPTV features on in dcfpb")
                     rows = compare.explain_case(ex, os_, model)
                     expl += rows
                     last = [r for r in rows if r["mode"] == "cumulative"][-1]
@@ -161,7 +161,7 @@ def _pivot_table(expl: pd.DataFrame, mode: str, value: str) -> str:
 def markdown_report(main: pd.DataFrame, expl: pd.DataFrame, meta: dict) -> str:
     """The Markdown report (all numbers from the two tables and meta)."""
     lines = [
-        "# dcfpb vs OpenSees FPBearingPTV: agreement and speed (issue 9)",
+        "# dcfpb vs OpenSees FPBearingPTV: agreement and speed",
         "",
         "Same SDOF in both programs: rigid mass on one single-concave bearing (effective radius 4500 mm, "
         "slider phi 400 mm, 60 MPa, mu_ref 0.075), Kumar et al. (2015) friction laws (p_ref 60 MPa, a = 100 s/m), "
@@ -203,7 +203,7 @@ def markdown_report(main: pd.DataFrame, expl: pd.DataFrame, meta: dict) -> str:
     if not expl.empty:
         lines += [
             "Each FPBearingPTV modelling choice is switched on in dcfpb (through its hooks, see "
-            "`dcfpb.peer.emulate`): `pi_22_7` (p = N/(22/7 r^2), heat gain with 22/7, heated "
+            "`dcfpb.opensees.emulate`): `pi_22_7` (p = N/(22/7 r^2), heat gain with 22/7, heated "
             "while |u| < r sqrt(22/28)), `kT_0789` (kT = 0.789(...) instead of 0.79(...)), `quadrature` (their "
             "rectangle rule of eq 2-18, dt/sqrt(tau) at the old end of each step: reads low), `heat_sticking` (flux mu p |v| also while sticking), `sphere_speed` (speed "
             "including the vertical component on the sphere), `velocity_lag` (kv from the previous step's speed: "
@@ -306,7 +306,7 @@ def load_average() -> str:
 
 def write_reports(main: pd.DataFrame, expl: pd.DataFrame, meta: dict, out_dir: str | os.PathLike,
                   rule: str = "bench_opensees", config: dict | None = None) -> list[Path]:
-    """reports/peer/opensees.csv, opensees_explain.csv, opensees_meta.json and opensees.md (atomic, with sidecars)."""
+    """reports/opensees/opensees.csv, opensees_explain.csv, opensees_meta.json and opensees.md (atomic, with sidecars)."""
     from ..provenance import write_table, write_text
 
     out = Path(out_dir)
@@ -366,12 +366,12 @@ def load_study(out_dir: str | os.PathLike) -> tuple[pd.DataFrame, pd.DataFrame, 
 
 def unavailable_report(reason: str, out_dir: str | os.PathLike, rule: str = "bench_opensees",
                        config: dict | None = None) -> Path:
-    """reports/peer/opensees.md saying why the comparison was not run (openseespy absent)."""
+    """reports/opensees/opensees.md saying why the comparison was not run (openseespy absent)."""
     from ..provenance import write_text
 
     path = Path(out_dir) / "opensees.md"
     path.parent.mkdir(parents=True, exist_ok=True)
-    write_text("# dcfpb vs OpenSees FPBearingPTV (issue 9)\n\nNot run: " + reason + "\n", path, rule, config or {}, None)
+    write_text("# dcfpb vs OpenSees FPBearingPTV\n\nNot run: " + reason + "\n", path, rule, config or {}, None)
     return path
 
 
