@@ -1,4 +1,4 @@
-"""Model-library benchmark (issue 2): prints ratios measured in one run on this machine.
+"""Model-library benchmark: prints ratios measured in one run on this machine.
 
     python bench/bench_library.py [--quick]
 

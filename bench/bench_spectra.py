@@ -1,4 +1,4 @@
-"""Spectra-grid benchmark (issue 7): runs/s of the batch kernel on this machine.
+"""Spectra-grid benchmark: runs/s of the batch kernel on this machine.
 
     python bench/bench_spectra.py                 # whole default grid, all classes, simplified, 2 threads
     python bench/bench_spectra.py --precise       # + the precise model for NF65 (Figs 4-4/4-5)

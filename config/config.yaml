@@ -23,7 +23,7 @@ friction:
   mu0_source: thesis     # thesis: the thesis's published points (dcfpb/data/thesis_mu0.csv: Table 4-9, section 2.4.4)
                          # calibrated: our T05 calibration (section 2.4.4); the tables show both either way
 
-# Ground-motion ingestion and classification (issue 3, dcfpb.ground_motions; defaults in
+# Ground-motion ingestion and classification (dcfpb.ground_motions; defaults in
 # dcfpb.ground_motions.config.DEFAULT_CONFIG, which this section deep-updates).
 ingest:
   sources: [fema_p695]                                   # + "peer" to read the PEER downloads in data/raw/peer/
@@ -33,7 +33,7 @@ ingest:
   filters: {M_min: 6.5, pgv_c1_min_mm_s: 200.0}          # section 3.7.1
   orbit_inner_fraction: 0.2                              # eqs 3-1..3-3: inner 20 % of D_max excluded
 
-# Validation runs against the experiment tables, chapters 2-3 (issue 5; dcfpb.validation).
+# Validation runs against the experiment tables, chapters 2-3 (dcfpb.validation).
 validation:
   specimens: [phi200, phi300, phi400]        # Table 2-1 specimens run through Tables 2-2 / 2-3
   dependency_tests: all                      # Table 2-2 tests: "all" or a list such as [T02, T05]
@@ -56,7 +56,7 @@ validation:
     history_record: NCC
     history_pgv_mm_s: 750
 
-# 1D -> 2D decomposition, chapter 3.5-3.7 (issue 6; dcfpb.decomposition). Bearing from `model`.
+# 1D -> 2D decomposition, chapter 3.5-3.7 (dcfpb.decomposition). Bearing from `model`.
 decomposition:
   record_table: data/raw/thesis_table_3-4.csv       # abbreviations -> RSN (labels "RSN<n>" work too)
   records: [IVD, LPG, NCC, JKB, KNA, TC1, TSD, TIM]  # Table 3-4; missing ones are reported
@@ -72,7 +72,7 @@ decomposition:
       Rs_mm: [2000, 4500, 8000]                     # Tr 4 / 6 / 8 s (eq 4-2)
       phi_mm: [200, 400, 600]
 
-# Response spectra over mu_n x Tb per ground-motion class, chapter 4 (issue 7).
+# Response spectra over mu_n x Tb per ground-motion class, chapter 4 (dcfpb.spectra).
 spectra:
   mu_n: [0.015, 0.03, 0.045, 0.06, 0.075, 0.09, 0.105, 0.12]   # Table 4-7
   Tb_s: [3, 4, 5, 6, 7, 8, 9]                                  # Table 4-8
@@ -96,13 +96,13 @@ spectra:
     fig_4_10: {rsn: [180, 182], mu_n: 0.015, Tb_s: [3, 6, 9]}   # RSN 180 is not in FEMA P695
   fig_4_2_mu_n: 0.045
 
-# Preliminary design and the Table 4-10 optimum selection (issue 7).
+# Preliminary design and the Table 4-10 optimum selection (dcfpb.design).
 design:
   table_Tb_s: [3, 6, 9]                  # rows of Table 4-10
   model: simplified                      # spectra model the selection reads
   example: {class: NF65, d_max_mm: 400, Ts_s: 0.5, aspect: 2}   # worked example of section 4.7.1
 
-# Sim-to-real gap diagnosis (issue 8; dcfpb.diagnosis, dcfpb.lab). Emulated data are labelled EMULATED.
+# Sim-to-real gap diagnosis (dcfpb.diagnosis, dcfpb.lab). Emulated data are labelled EMULATED.
 diagnosis:
   lab:                                   # emulate_lab_tests: thesis protocols on the virtual rig
     table: "2-2"                         # 2-2 | 2-3 | 3-1 | 3-2 | bench
@@ -125,7 +125,7 @@ diagnosis:
     pair_targets: [mu_n_phi400, ratio_eq_2_16]
     models: [simplified, precise]
 
-# Chapter 2.5 and appendices A-B (issue 10).
+# Chapter 2.5 and appendices A-B (dcfpb.dependency_study, dcfpb.appendices).
 chapter2:
   record_table: data/raw/thesis_table_2-4.csv   # abbreviations -> RSN (labels "RSN<n>" work too)
   dependency:                                   # section 2.5: Figs 2-36..2-39

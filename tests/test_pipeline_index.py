@@ -4,9 +4,9 @@ from dcfpb.pipeline import build_index
 
 ITEMS = [
     {"id": "fig_1-1", "kind": "figure", "number": "1-1", "chapter": "1", "section": "1.1", "caption": "photo",
-     "status": "not_reproducible", "issue": "", "reason": "photo, nothing to compute", "note": ""},
+     "status": "not_reproducible", "stage": "", "reason": "photo, nothing to compute", "note": ""},
     {"id": "fig_4-11", "kind": "figure", "number": "4-11", "chapter": "4", "section": "4.5", "caption": "spectra",
-     "status": "planned", "issue": "7", "reason": "", "note": ""},
+     "status": "planned", "stage": "spectra", "reason": "", "note": ""},
 ]
 
 

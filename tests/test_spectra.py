@@ -1,4 +1,4 @@
-"""Spectra stage (issue 7): grid and limits, batch kernel vs serial runs, cube, class means, selection rule."""
+"""Spectra stage: grid and limits, batch kernel vs serial runs, cube, class means, selection rule."""
 from __future__ import annotations
 
 import numpy as np

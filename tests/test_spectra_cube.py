@@ -1,4 +1,4 @@
-"""Spectra cube, class means, Table 4-7/4-9/4-10 builders (issue 7) on synthetic records."""
+"""Spectra cube, class means, Table 4-7/4-9/4-10 builders on synthetic records."""
 from __future__ import annotations
 
 import dataclasses

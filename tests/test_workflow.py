@@ -166,6 +166,8 @@ def test_after_complete_run_nothing_is_planned(done):
 
 
 def test_index_lists_every_thesis_item_in_order(done):
+    from dcfpb.pipeline import planned_reason
+
     items = list(csv.DictReader(open(REPO / "data/raw/thesis_items.csv", encoding="utf-8")))
     index = list(csv.DictReader(open(done / "reports/index.csv", encoding="utf-8")))
     assert [r["id"] for r in index] == [r["id"] for r in items]
@@ -176,14 +178,14 @@ def test_index_lists_every_thesis_item_in_order(done):
         if row["state"] == "not reproducible":
             assert it["status"] == "not_reproducible" and row["detail"] == it["reason"]
         elif row["state"] == "not yet implemented":
-            assert it["status"] == "planned" and row["detail"].startswith(f"issue {it['issue']}")
+            assert it["status"] == "planned" and row["detail"].startswith(planned_reason(it["stage"]))
         else:
             assert row["state"] == "regenerated" and row["file"] and row["rule"]
     # the ingest stage regenerates the record tables (availability analogue)
     by_id = {r["id"]: r for r in index}
     assert by_id["table_4-2"]["file"] == "reports/ground_motions/availability.md"
     assert "not reproducible: needs records we lack (LD class" in md
-    assert "not yet implemented (issue 7" in md
+    assert f"not yet implemented ({planned_reason('spectra')}" in md
 
 
 def test_every_output_carries_provenance_that_verifies(done):

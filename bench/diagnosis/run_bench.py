@@ -1,4 +1,4 @@
-"""Confusion-matrix benchmark of `dcfpb diagnose` on EMULATED data with planted effects (issue 8).
+"""Confusion-matrix benchmark of `dcfpb diagnose` on EMULATED data with planted effects.
 
     python bench/diagnosis/run_bench.py [--effects a,b] [--strengths weak,strong] [--null 12] [--out DIR]
                                         [--no-sensor] [--noise-scale X] [--unmodelled a,b | --unmodelled none]

@@ -25,10 +25,8 @@ from typing import Any
 
 PACKAGE = "dcfpb"
 STATUSES = ("planned", "not_reproducible")
-ISSUE_FOR_STAGE = {
-    "ingest": 3, "validation": 5, "decomposition": 6, "spectra": 7, "design": 7,
-    "diagnosis": 8, "peer": 9, "chapter2": 10,
-}
+STAGE_NAMES = ("ingest", "validation", "decomposition", "spectra", "design", "diagnosis", "chapter2", "opensees")
+"""Stages a planned thesis item can name (the ``stage`` column of data/raw/thesis_items.csv)."""
 
 
 # --------------------------------------------------------------------------- code version
@@ -244,7 +242,7 @@ def script_logging(snakemake: Any = None, log_path: str | os.PathLike | None = N
 
 
 # --------------------------------------------------------------------------- thesis items / index
-ITEM_FIELDS = ("id", "kind", "number", "chapter", "section", "caption", "status", "issue", "reason", "note")
+ITEM_FIELDS = ("id", "kind", "number", "chapter", "section", "caption", "status", "stage", "reason", "note")
 
 
 def load_thesis_items(path: str | os.PathLike) -> list[dict[str, str]]:
@@ -265,9 +263,15 @@ def load_thesis_items(path: str | os.PathLike) -> list[dict[str, str]]:
             raise ValueError(f"{path}: {r['id']}: status must be one of {STATUSES}, got {r['status']!r}")
         if r["status"] == "not_reproducible" and not r["reason"]:
             raise ValueError(f"{path}: {r['id']}: a not_reproducible item needs a reason")
-        if r["status"] == "planned" and not r["issue"]:
-            raise ValueError(f"{path}: {r['id']}: a planned item needs the issue that implements it")
+        if r["status"] == "planned" and r["stage"] not in STAGE_NAMES:
+            raise ValueError(f"{path}: {r['id']}: a planned item needs the stage that regenerates it "
+                             f"(one of {STAGE_NAMES}), got {r['stage']!r}")
     return rows
+
+
+def planned_reason(stage: str) -> str:
+    """Why a planned item has no file: the stage that regenerates it makes none with this configuration."""
+    return f"made by the {stage} stage; not with this configuration"
 
 
 def index_rows(items: list[Mapping[str, str]], registry: Mapping[str, Mapping[str, Any]]) -> list[dict[str, str]]:
@@ -284,7 +288,7 @@ def index_rows(items: list[Mapping[str, str]], registry: Mapping[str, Mapping[st
             detail = it["reason"]
         else:
             state, where, rule = "not yet implemented", "", ""
-            detail = f"issue {it['issue']}" + (f"; {it['note']}" if it.get("note") else "")
+            detail = planned_reason(it["stage"]) + (f"; {it['note']}" if it.get("note") else "")
         out.append({"id": it["id"], "kind": it["kind"], "number": it["number"], "chapter": it["chapter"],
                     "caption": it["caption"], "state": state, "file": where, "rule": rule, "detail": detail})
     return out

@@ -1,4 +1,4 @@
-# Stage "chapter2": chapter 2.5 and appendices A-B (issue 10; packages dcfpb.dependency_study and
+# Stage "chapter2": chapter 2.5 and appendices A-B (packages dcfpb.dependency_study and
 # dcfpb.appendices).
 #
 #   simulate_dependency_study -> write_dependency_outputs   Figs 2-36..2-39, dependency ratio table

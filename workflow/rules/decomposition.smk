@@ -1,5 +1,5 @@
 # Stage "decomposition": the 1D -> 2D decomposition of the peak displacement, chapter 3.5-3.7
-# (issue 6; package dcfpb.decomposition).
+# (package dcfpb.decomposition).
 #
 #   simulate_decomposition_set      Table 3-4 records x PGV: d1D, dVxy, dTxy, d2D, etas, b's
 #   simulate_decomposition_history  the four runs of one case as histories (Fig 3-29)

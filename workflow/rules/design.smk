@@ -1,5 +1,5 @@
-# Stage "design": Table 4-10 optimum selection and the preliminary design of section 4.7 (issue 7;
-# dcfpb.spectra.selection, dcfpb.design, CLI `dcfpb design`).
+# Stage "design": Table 4-10 optimum selection and the preliminary design of section 4.7
+# (dcfpb.spectra.selection, dcfpb.design, CLI `dcfpb design`).
 #
 #   select_optimum_designs -> Table 4-10 (the thesis rows beside ours with each mu0 source: the cube of the
 #                             configured friction.mu0_source and results/spectra/spectra_other_mu0.nc)

@@ -1,4 +1,4 @@
-# Stage "diagnosis": sim-to-real gap diagnosis (issue 8; packages dcfpb.diagnosis and dcfpb.lab,
+# Stage "diagnosis": sim-to-real gap diagnosis (packages dcfpb.diagnosis and dcfpb.lab,
 # entry points in dcfpb.diagnosis.stage; write_reproduction_gap: dcfpb.diagnosis.reproduction_gap).
 #
 #   emulate_lab_tests     thesis protocols (diagnosis.lab: Table 2-2 subset) on the virtual test rig with

@@ -1,4 +1,4 @@
-# Stage "ingest": ground-motion ingestion and classification (issue 3; package
+# Stage "ingest": ground-motion ingestion and classification (package
 # dcfpb.ground_motions, entry points in dcfpb.ground_motions.stage).
 #
 # Outputs every later stage reads (names defined in common.smk):

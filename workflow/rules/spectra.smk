@@ -1,5 +1,5 @@
-# Stage "spectra": response spectra over mu_n x Tb per ground-motion class, chapter 4 (issue 7;
-# package dcfpb.spectra).
+# Stage "spectra": response spectra over mu_n x Tb per ground-motion class, chapter 4
+# (package dcfpb.spectra).
 #
 #   calibrate_spectra_friction -> results/spectra/mu0.nc        mu_n -> mu0, once per config: the configured
 #                                                               friction.mu0_source, both sources beside

@@ -1,5 +1,5 @@
-# Stage "validation": validation runs against the experiment tables, chapters 2-3 (issue 5;
-# package dcfpb.validation, entry points in dcfpb.validation.stage).
+# Stage "validation": validation runs against the experiment tables, chapters 2-3
+# (package dcfpb.validation, entry points in dcfpb.validation.stage).
 #
 #   simulate_lab_tests     Tables 2-2 / 2-3 sine tests x specimens x {precise, simplified, constant}
 #   simulate_orbits        Tables 3-1 / 3-2 orbits (circle, ellipse, response orbits of the scaled pairs)

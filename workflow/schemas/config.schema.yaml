@@ -70,7 +70,7 @@ properties:
           T05 calibration (section 2.4.4, eq 4-1)
 
   ingest:
-    description: Ground-motion ingestion (issue 3); deep-updates dcfpb.ground_motions.config.DEFAULT_CONFIG.
+    description: Ground-motion ingestion; deep-updates dcfpb.ground_motions.config.DEFAULT_CONFIG.
     type: object
     additionalProperties: true
     properties:
@@ -91,7 +91,7 @@ properties:
       orbit_inner_fraction: {type: number, minimum: 0, exclusiveMaximum: 1}
 
   validation:
-    description: Validation against the experiment tables (issue 5, dcfpb.validation).
+    description: Validation against the experiment tables (dcfpb.validation).
     type: object
     additionalProperties: false
     properties:
@@ -166,7 +166,7 @@ properties:
           history_pgv_mm_s: {$ref: "#/$defs/positive", default: 750}
     required: [spec_m, spec_l, response]
   decomposition:
-    description: "1D -> 2D decomposition, sections 3.5-3.7 (issue 6; dcfpb.decomposition)."
+    description: "1D -> 2D decomposition, sections 3.5-3.7 (dcfpb.decomposition)."
     type: object
     additionalProperties: false
     required: [records, pgv_mm_s, history_case, mu_n, database]
@@ -210,7 +210,7 @@ properties:
               phi_mm: {type: array, items: {$ref: "#/$defs/positive"}, uniqueItems: true, default: []}
 
   spectra:
-    description: Response spectra over mu_n x Tb (issue 7; defaults in dcfpb.spectra.config.DEFAULTS).
+    description: Response spectra over mu_n x Tb (defaults in dcfpb.spectra.config.DEFAULTS).
     type: object
     additionalProperties: false
     properties:
@@ -276,7 +276,7 @@ properties:
       fig_4_2_mu_n: {$ref: "#/$defs/positive"}
 
   design:
-    description: Preliminary design / Table 4-10 selection (issue 7; defaults in dcfpb.spectra.config).
+    description: Preliminary design / Table 4-10 selection (defaults in dcfpb.spectra.config).
     type: object
     additionalProperties: false
     properties:
@@ -291,7 +291,7 @@ properties:
           Ts_s: {$ref: "#/$defs/positive"}
           aspect: {$ref: "#/$defs/positive"}
   diagnosis:
-    description: Sim-to-real gap diagnosis (issue 8, dcfpb.diagnosis / dcfpb.lab).
+    description: Sim-to-real gap diagnosis (dcfpb.diagnosis / dcfpb.lab).
     type: object
     additionalProperties: false
     properties:
@@ -382,7 +382,7 @@ properties:
             uniqueItems: true
             default: [simplified, precise]
   chapter2:
-    description: Chapter 2.5 and appendices A-B (issue 10; dcfpb.dependency_study, dcfpb.appendices).
+    description: Chapter 2.5 and appendices A-B (dcfpb.dependency_study, dcfpb.appendices).
     type: object
     additionalProperties: false
     required: [dependency, appendix_a, appendix_b]

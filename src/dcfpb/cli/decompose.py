@@ -1,4 +1,4 @@
-"""`dcfpb decompose`: the four analyses of Fig 3-25 for one record (section 3.5.3, issue 6).
+"""`dcfpb decompose`: the four analyses of Fig 3-25 for one record (section 3.5.3).
 
 Prints d1D_mm, dVxy_mm, dTxy_mm, d2D_mm, etaV, etaT, eta0C, bT, bv, bmu (a table, or one
 JSON object on stdout with --json); logs go to stderr.

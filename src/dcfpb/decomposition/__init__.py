@@ -1,4 +1,4 @@
-"""The 1D -> 2D decomposition of the peak bearing displacement (thesis sections 3.5-3.7, issue 6).
+"""The 1D -> 2D decomposition of the peak bearing displacement (thesis sections 3.5-3.7).
 
 Public API::
 

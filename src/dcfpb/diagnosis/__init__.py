@@ -1,4 +1,4 @@
-"""Sim-to-real gap diagnosis (issue 8): where the gap lies, which unmodelled effect causes it, how far it shrinks.
+"""Sim-to-real gap diagnosis: where the gap lies, which unmodelled effect causes it, how far it shrinks.
 
 Public API::
 

@@ -7,7 +7,7 @@ Each case draws its specimen (slider 200/300/400 mm), mu0 (0.06-0.09) and
 noise seed from one random generator, so the benchmark is reproducible.
 
 The two-effect search is off by default here (single effects are planted;
-``pairs=True`` turns it on).  Goals (issue 8): correct top effect in >= 90 % of planted cases, held-out
+``pairs=True`` turns it on).  Goals: correct top effect in >= 90 % of planted cases, held-out
 shrinkage >= 50 % where correct, no effect claimed in >= 95 % of null cases.
 
 Out-of-catalogue cases plant one rig mechanism the catalogue does not hold

@@ -3,7 +3,7 @@
 ``Settings`` is everything the diagnosis model can vary; each ``Effect``
 names the ``Settings`` fields it owns, their value when the effect is off
 (what the design model assumes) and the parameters fitted when it is a
-candidate.  Fixed effect names (issue 8): temperature, velocity, pressure,
+candidate.  Fixed effect names: temperature, velocity, pressure,
 coupling, heat_resolution, heat_partition, static_friction, wear,
 rig_inertia_friction, sensor_lag, initial_temperature.
 

@@ -84,7 +84,7 @@ def _clean(d: dict) -> dict:
 
 def diagnose(tests, baseline: Baseline, holdout: str = "loo", candidates=None, pairs: bool = True,
              log=LOG) -> dict:
-    """Run the three-step diagnosis; returns the result dict (JSON keys of issue 8 plus details).
+    """Run the three-step diagnosis; returns the result dict (the documented JSON keys plus details).
 
     ``candidates``: restrict the candidate list (default: every applicable effect).
     """

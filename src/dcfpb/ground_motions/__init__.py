@@ -1,4 +1,4 @@
-"""Ground-motion ingestion and classification (issue 3).
+"""Ground-motion ingestion and classification (thesis sections 3.7.2 and 4.2).
 
 Public API::
 

@@ -9,7 +9,7 @@ Interval rules (one rule per band group, set by ``closed``):
   records under NF70.
 
 ``null`` bounds are open-ended.  The filters are inclusive: M >= M_min and
-PGV-C1 >= pgv_c1_min_mm_s (issue 3; Table 4-6 keeps RSN 832 at PGV-C1 0.20 m/s).
+PGV-C1 >= pgv_c1_min_mm_s (Table 4-6 keeps RSN 832 at PGV-C1 0.20 m/s).
 """
 from __future__ import annotations
 

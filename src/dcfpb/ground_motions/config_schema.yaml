@@ -1,4 +1,4 @@
-# JSON-schema fragment for the `ingest:` key of config/config.yaml (issue 3).
+# JSON-schema fragment for the `ingest:` key of config/config.yaml.
 # Paste under properties: of the pipeline schema; the band tables share the YAML anchor &bands.
 # Defaults: dcfpb.ground_motions.config.DEFAULT_CONFIG.
 ingest:

@@ -1,4 +1,4 @@
-"""Emulated laboratory (issue 8): a virtual test rig that writes measured-test files labelled EMULATED.
+"""Emulated laboratory: a virtual test rig that writes measured-test files labelled EMULATED.
 
 Public API::
 

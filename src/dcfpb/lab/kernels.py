@@ -1,4 +1,4 @@
-"""Numba kernels of the virtual test rig (emulated laboratory, issue 8).
+"""Numba kernels of the virtual test rig (emulated laboratory).
 
 The rig deliberately avoids the design model's shortcuts (``dcfpb.kernels``):
 

@@ -1,4 +1,4 @@
-"""Response spectra of DCFP bearings over mu_n x Tb per ground-motion class (thesis chapter 4, issue 7).
+"""Response spectra of DCFP bearings over mu_n x Tb per ground-motion class (thesis chapter 4).
 
     from dcfpb.spectra import SpectraGrid, class_records, compute_spectra
     cr = class_records(["results/ingest/catalogue.nc"], ["NF65", "SD"])

@@ -83,7 +83,7 @@ def lab_runs(cfg, data_dir=None, log=LOG) -> xr.Dataset:
                     hists.append({"time": h["time"], "u": h["ux"], "F": h["Fx"], "mu": h["mu"], "T": h["T"],
                                   "speed": h["speed"]})
     out = ragged_dataset(runs, hists, dt * stride, LAB_UNITS, LAB_POINT_FIELDS)
-    out.attrs.update(title="Tables 2-2/2-3 laboratory tests re-run with the model (issue 5)",
+    out.attrs.update(title="Tables 2-2/2-3 laboratory tests re-run with the model",
                      dt_analysis_s=dt, Rs_mm=float(cfg["model"]["Rs_mm"]), mu0=fr.mu0, mu_n=fr.mu_n,
                      note="u, F, mu, T, speed stored every %d-th analysis step; point_* at full resolution" % stride)
     return out
@@ -215,7 +215,7 @@ def orbit_runs(cfg, data_dir=None, catalogues=(), log=LOG) -> tuple[xr.Dataset, 
         if table[col].dtype == object:
             vals = np.asarray([("" if (isinstance(x, float) and math.isnan(x)) else str(x)) for x in vals], dtype=str)
         ds[f"input_{col}"] = ("orbit", vals, {"units": LAB_UNITS.get(col, "")} if col in LAB_UNITS else {})
-    ds.attrs.update(title="Tables 3-1/3-2 orbits re-run with the three friction models (issue 5)",
+    ds.attrs.update(title="Tables 3-1/3-2 orbits re-run with the three friction models",
                     dt_analysis_s=dt, note="histories every %d-th analysis step" % stride)
     field = xr.Dataset()
     for kind, f in fields:
