@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from dcfpb.calibration import (THESIS_MU0_CSV, mu0_for_mu_n, mu0_from_mu_n, mu0_source_from_config, mu_at_points,
+from dcfpb.calibration import (THESIS_MU0_CSV, model_for_mu_n, mu0_for_mu_n, mu0_from_mu_n, mu0_source_from_config, mu_at_points,
                                mu_n_from_mu0, thesis_mu0, thesis_mu0_points)
 from dcfpb.model import BearingModel
 from dcfpb.protocols import period_for_velocity, sine_protocol, zero_points
@@ -61,7 +61,7 @@ def test_thesis_source_returns_the_published_mu0_exactly():
         r = mu0_for_mu_n(mu_n, 100.0, "thesis")
         assert (r.mu0, r.extrapolated, r.basis) == (mu0, False, "published")
     assert mu0_for_mu_n(0.043, 400.0, "thesis").mu0 == 0.075
-    assert BearingModel.with_mu_n(0.09, phi_mm=100.0).mu0 == 0.23        # the library default is "thesis"
+    assert model_for_mu_n(0.09, phi_mm=100.0).mu0 == 0.23        # the library default is "thesis"
 
 
 def test_between_published_points_mu0_is_piecewise_linear():
@@ -104,7 +104,7 @@ def test_calibrated_source_is_the_t05_calibration_and_constant_is_mu_n():
     r = mu0_for_mu_n(0.045, 100.0, "calibrated", m)
     assert (r.mu0, r.extrapolated, r.basis) == (mu0_from_mu_n(0.045, m), False, "T05 calibration")
     assert r.mu0 > 0.072   # our model needs more mu0 than the thesis for the same mu_n
-    assert BearingModel.with_mu_n(0.045, mu0_source="calibrated", phi_mm=100.0).mu0 == r.mu0
+    assert model_for_mu_n(0.045, mu0_source="calibrated", phi_mm=100.0).mu0 == r.mu0
     for source in ("thesis", "calibrated"):
         assert mu0_for_mu_n(0.05, 150.0, source, BearingModel(phi_mm=150.0, model="constant")).mu0 == 0.05
     with pytest.raises(ValueError, match="expected one of thesis, calibrated"):

@@ -6,7 +6,7 @@ import pytest
 
 from dcfpb.diagnosis.axes import AXES, describe_shape
 from dcfpb.diagnosis.baseline import baseline_from_dict
-from dcfpb.diagnosis.measured import MeasuredTest
+from dcfpb.testing_format.measured import MeasuredTest
 from dcfpb.diagnosis.run import diagnose
 from dcfpb.model import BearingModel
 from dcfpb.protocols import sine_protocol

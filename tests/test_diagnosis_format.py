@@ -6,7 +6,7 @@ import pytest
 import xarray as xr
 
 from dcfpb.diagnosis.baseline import BaselineError, baseline_from_dict, load_baseline
-from dcfpb.diagnosis.measured import MeasuredTest, MeasuredTestError, load_tests, to_dataset, write_test
+from dcfpb.testing_format.measured import MeasuredTest, MeasuredTestError, load_tests, to_dataset, write_test
 
 
 def _test(test_id="T1", n=50, order=None):

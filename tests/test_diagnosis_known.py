@@ -6,8 +6,8 @@ import pytest
 
 from dcfpb.diagnosis.baseline import baseline_from_dict
 from dcfpb.diagnosis.effects import CATALOGUE, Settings
-from dcfpb.diagnosis.laws import scaled_law
-from dcfpb.diagnosis.measured import MeasuredTest
+from dcfpb.testing_format.laws import scaled_law
+from dcfpb.testing_format.measured import MeasuredTest
 from dcfpb.diagnosis.metrics import cycle_bounds, loop_energy, gap_metrics
 from dcfpb.diagnosis.predict import Predictor, orbit_arrays, travel_since_reversal
 from dcfpb.diagnosis.run import diagnose

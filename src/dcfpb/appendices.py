@@ -22,7 +22,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from .calibration import MU0_SOURCES, mu0_for_mu_n
+from .calibration import MU0_SOURCES, model_for_mu_n, mu0_for_mu_n
 from .dependency_study import ThesisRecord
 from .ground_motions import scale_to_pgv
 from .model import BearingModel, radius_from_period
@@ -363,8 +363,8 @@ def appendix_b_bearing(phi_mm: float, mu_n: float, Tb_s: float, model: str, base
     """Bearing of Appendix B: slider phi_mm, Rs from Tb (eq 4-2), mu0 for mu_n from ``mu0_source``
     (``dcfpb.calibration.mu0_for_mu_n``: thesis points of Table 4-9 / section 2.4.4, or T05 calibration)."""
     kw = {k: v for k, v in grid.items() if v is not None}
-    return BearingModel.with_mu_n(mu_n, mu0_source=mu0_source, phi_mm=phi_mm, Rs_mm=radius_from_period(Tb_s),
-                                  model=model, pressure_mpa=base.pressure_mpa, T0_c=base.T0_c, law=base.law, **kw)
+    return model_for_mu_n(mu_n, mu0_source=mu0_source, phi_mm=phi_mm, Rs_mm=radius_from_period(Tb_s),
+                          model=model, pressure_mpa=base.pressure_mpa, T0_c=base.T0_c, law=base.law, **kw)
 
 
 def _thesis_mu0_or_reason(mu_n: float, phi_mm: float):

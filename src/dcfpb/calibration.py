@@ -206,6 +206,18 @@ def mu0_for_mu_n(mu_n: float, phi_mm: float, source: str = "thesis", model: Bear
     return Mu0(mu0_from_mu_n(mu_n, base, dt_s), False, "calibrated", "T05 calibration")
 
 
+def model_for_mu_n(mu_n: float, mu0_source: str = "thesis", **kw) -> BearingModel:
+    """Bearing labelled by the nominal mu_n (eq 4-1), its mu0 by ``mu0_for_mu_n``.
+
+    ``kw`` are BearingModel fields (phi_mm, model, Rs_mm, ...).  mu0_source "thesis": the thesis's
+    published mu_n -> mu0 points (Table 4-9, section 2.4.4); "calibrated": the mu0 that reproduces
+    mu_n on the T05 protocol with this model (section 2.4.4).  For ``model="constant"`` mu0 is mu_n.
+    Whether the thesis value was extrapolated is reported by ``mu0_for_mu_n``.
+    """
+    base = BearingModel(mu0=mu_n, **kw)
+    return base.replace(mu0=mu0_for_mu_n(mu_n, base.phi_mm, mu0_source, model=base).mu0)
+
+
 def mu0_source_from_config(cfg: dict | None) -> str:
     """``friction.mu0_source`` of a pipeline config (or of a ``config_subset``); "thesis" when absent."""
     sec = (cfg or {}).get("friction") or {}

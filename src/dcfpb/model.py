@@ -121,20 +121,6 @@ class BearingModel:
     def replace(self, **changes) -> "BearingModel":
         return dataclasses.replace(self, **changes)
 
-    @classmethod
-    def with_mu_n(cls, mu_n: float, mu0_source: str = "thesis", **kw) -> "BearingModel":
-        """Model labelled by the nominal mu_n (eq 4-1), mu0 by ``dcfpb.calibration.mu0_for_mu_n``.
-
-        mu0_source "thesis": the thesis's published mu_n -> mu0 points (Table 4-9, section 2.4.4);
-        "calibrated": the mu0 that reproduces mu_n on the T05 protocol with this model (section 2.4.4).
-        For ``model="constant"`` mu0 is mu_n.  Whether the thesis value was extrapolated is
-        reported by ``mu0_for_mu_n``.
-        """
-        from .calibration import mu0_for_mu_n
-
-        base = cls(mu0=mu_n, **kw)
-        return base.replace(mu0=mu0_for_mu_n(mu_n, base.phi_mm, mu0_source, model=base).mu0)
-
     # --- packing for the kernels -----------------------------------------------------------------
     def monitor_grid(self, two_d: bool):
         """(x0, hx, nx, y0, hy, ny) of the monitor points in plate coordinates (mm)."""

@@ -18,7 +18,7 @@ def register(sub) -> None:
         help="where the model-test gap lies, which unmodelled effect closes it, how far (held-out)",
         description="Residual between measured tests and a baseline model broken down by regime; every catalogue "
         "effect the baseline lacks fitted on calibration tests and ranked by its held-out gap shrinkage; "
-        "gap metrics before/after. Test files: netCDF, or CSV + JSON sidecar (see docs in dcfpb.diagnosis.measured).",
+        "gap metrics before/after. Test files: netCDF, or CSV + JSON sidecar (see docs in dcfpb.testing_format.measured).",
     )
     p.add_argument("tests", nargs="+", metavar="TESTS", help="test files (.nc, .csv + .json) or directories of them")
     p.add_argument("--baseline", required=True, metavar="CONFIG.yaml",
@@ -38,7 +38,7 @@ def register(sub) -> None:
 def run(args) -> int:
     from ..diagnosis.baseline import BaselineError, load_baseline
     from ..diagnosis.fitting import HoldoutError
-    from ..diagnosis.measured import MeasuredTestError, load_tests
+    from ..testing_format.measured import MeasuredTestError, load_tests
     from ..diagnosis.predict import DiagnosisInputError
     from ..diagnosis.report import finite_json, json_result, write_report
     from ..diagnosis.run import diagnose

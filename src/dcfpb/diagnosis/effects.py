@@ -10,7 +10,7 @@ rig_inertia_friction, sensor_lag, initial_temperature.
 How each is realised with the library hooks (``dcfpb.simulate.simulate_orbit``):
 
 * temperature / velocity / pressure: factor strength s of eqs 2-4..2-6
-  (``dcfpb.diagnosis.laws``; s = 0 switches the dependency off);
+  (``dcfpb.testing_format.laws``; s = 0 switches the dependency off);
 * coupling: weight w of the run with the circular yield surface (Fig 3-10a)
   against the per-axis run (Fig 3-10b), forces blended (2D tests only);
 * heat_resolution: weight w of the precise-model run (monitor line/grid,
@@ -32,9 +32,7 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
-EFFECT_NAMES = ("temperature", "velocity", "pressure", "coupling", "heat_resolution", "heat_partition",
-                "static_friction", "wear", "rig_inertia_friction", "sensor_lag", "initial_temperature")
-DEFAULT_ON = ("temperature", "velocity", "pressure", "coupling")
+from ..testing_format.effect_names import DEFAULT_ON, EFFECT_NAMES
 
 
 @dataclass(frozen=True)

@@ -24,13 +24,14 @@ from scipy.interpolate import CubicSpline
 from scipy.signal import savgol_filter
 
 from .. import kernels as K
+from ..calibration import model_for_mu_n
 from ..heat import contact_side_mm
 from ..model import BearingModel
 from ..simulate import orbit_history
+from ..testing_format.laws import scaled_law
+from ..testing_format.measured import MeasuredTest
 from .baseline import Baseline
 from .effects import Settings
-from .laws import scaled_law
-from .measured import MeasuredTest
 from .sensor import sensor_temperature_rise
 
 V_SIGN_MM_S = 2.0       # velocity below which machine friction v/|v| is smoothed (mm/s)
@@ -220,8 +221,8 @@ class Predictor:
                     cache[key] = b.mu_n
                 else:
                     # the baseline's mu_n is matched by the model itself (T05 calibration, baseline.py)
-                    cache[key] = BearingModel.with_mu_n(b.mu_n, mu0_source="calibrated", phi_mm=phi,
-                                                        model=b.model, Rs_mm=test.Rs_mm or b.Rs_mm or 4500.0).mu0
+                    cache[key] = model_for_mu_n(b.mu_n, mu0_source="calibrated", phi_mm=phi,
+                                                model=b.model, Rs_mm=test.Rs_mm or b.Rs_mm or 4500.0).mu0
             return cache[key]
         if test.mu0 is not None:
             return test.mu0

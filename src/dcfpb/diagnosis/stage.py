@@ -17,10 +17,10 @@ from ..lab.protocols import table_protocols
 from ..lab.rig import EMULATED_NOTE, RigConfig
 from ..lab.unmodelled import UNMODELLED
 from ..provenance import write_text
+from ..testing_format.measured import load_tests
 from .baseline import baseline_from_dict
 from .bench import format_summary, run_bench
 from .effects import EFFECT_NAMES
-from .measured import load_tests
 from .report import finite_json, json_result, write_report
 from .run import diagnose
 from .thesis_case import run_thesis_case, thesis_case_markdown

@@ -31,8 +31,8 @@ from scipy.optimize import brentq
 from ..model import BearingModel
 from ..protocols import zero_points
 from ..simulate import simulate_orbit
+from ..testing_format.laws import scaled_law
 from .effects import Settings
-from .laws import scaled_law
 
 CANDIDATES = ("heat_partition", "temperature", "heat_resolution", "initial_temperature", "velocity", "wear",
               "rig_inertia_friction")

@@ -14,9 +14,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..diagnosis.effects import DEFAULT_ON, EFFECT_NAMES
-from ..diagnosis.measured import MeasuredTest, write_test
 from ..provenance import atomic_target
+from ..testing_format.effect_names import DEFAULT_ON, EFFECT_NAMES
+from ..testing_format.measured import MeasuredTest, write_test
 from .protocols import LabProtocol
 from .rig import EMULATED_NOTE, RigConfig, run_rig, strength_value
 

@@ -20,9 +20,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..constants import ELASTIC_STIFFNESS_N_MM, STEEL_CONDUCTIVITY_W_MM_C, STEEL_DIFFUSIVITY_MM2_S
-from ..diagnosis.laws import scaled_law
-from ..diagnosis.measured import MeasuredTest
 from ..heat import contact_side_mm
+from ..testing_format.laws import scaled_law
+from ..testing_format.measured import MeasuredTest
 from . import kernels as RK
 
 EMULATED_NOTE = "EMULATED data from the dcfpb virtual test rig (dcfpb lab), not a laboratory measurement"
@@ -33,7 +33,7 @@ class RigConfig:
     """Parameters of the virtual rig; units in the names.  Defaults = nothing planted.
 
     Friction strengths (temperature, velocity, pressure: 0 = factor absent,
-    1 = thesis law eqs 2-4..2-6) scale each factor (see ``dcfpb.diagnosis.laws``).
+    1 = thesis law eqs 2-4..2-6) scale each factor (see ``dcfpb.testing_format.laws``).
     coupling: weight of the circular yield surface (1) against per-axis (0).
     heat_resolution: weight of the patch-mean surface temperature against the
     plate-centre surface temperature in the friction temperature.
