@@ -53,8 +53,9 @@ def _record(rsn: int, length_s: float):
 
 def bench_heat(quick: bool):
     from dcfpb import heat
+    from dcfpb.constants import DT_S
 
-    dt = 0.0025
+    dt = DT_S
     t_end = 60.0 if quick else 300.0
     n = int(t_end / dt) + 1
     t = np.arange(n) * dt

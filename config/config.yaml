@@ -125,7 +125,7 @@ diagnosis:
     pair_targets: [mu_n_phi400, ratio_eq_2_16]
     models: [simplified, precise]
 
-# Chapter 2.5 and appendices A-B (dcfpb.dependency_study, dcfpb.appendices).
+# Chapter 2.5 and appendices A-B (dcfpb.dependency).
 chapter2:
   record_table: data/raw/thesis_table_2-4.csv   # abbreviations -> RSN (labels "RSN<n>" work too)
   dependency:                                   # section 2.5: Figs 2-36..2-39

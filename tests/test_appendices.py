@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from dcfpb.appendices import (
+from dcfpb.dependency.appendices import (
     WITHHELD,
     appendix_b_bearing,
     contact_patch_side_mm,
@@ -19,7 +19,7 @@ from dcfpb.appendices import (
     table_b_1,
 )
 from dcfpb.calibration import mu_n_from_mu0
-from dcfpb.dependency_study import ThesisRecord
+from dcfpb.dependency.study import ThesisRecord
 from dcfpb.ground_motions import Record
 from dcfpb.ground_motions.intensity import velocity_mm_s
 from dcfpb.model import BearingModel, radius_from_period

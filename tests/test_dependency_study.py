@@ -4,7 +4,7 @@ import pytest
 import xarray as xr
 
 from dcfpb import friction
-from dcfpb.dependency_study import (
+from dcfpb.dependency.study import (
     THESIS_NO_T_DISPLACEMENT_RATIO,
     VARIANTS,
     ThesisRecord,

@@ -1,5 +1,5 @@
-# Stage "chapter2": chapter 2.5 and appendices A-B (packages dcfpb.dependency_study and
-# dcfpb.appendices).
+# Stage "chapter2": chapter 2.5 and appendices A-B (package dcfpb.dependency; each rule's work in
+# dcfpb.dependency.stage).
 #
 #   simulate_dependency_study -> write_dependency_outputs   Figs 2-36..2-39, dependency ratio table
 #   simulate_appendix_a       -> write_appendix_a_outputs   Table A-1, Fig A-1
@@ -12,7 +12,7 @@
 # The bearing (phi, Rs, mu0, pressure, T0, dt) comes from the shared `model` section.
 
 CHAPTER2_TABLE = config["chapter2"].get("record_table", "data/raw/thesis_table_2-4.csv")
-CHAPTER2_CODE = code_version("dcfpb.dependency_study", "dcfpb.appendices")
+CHAPTER2_CODE = code_version("dcfpb.dependency.stage")
 _CH2_ACCURACY_NOTE = (
     "Table 2-4 records present in the catalogues only (FEMA P695 lacks JKB, TC1, TSD, TIM); "
     "precise model filled, simplified hollow"
@@ -107,7 +107,7 @@ rule write_appendix_a_outputs:
                                 "thesis temperatures withheld; strong duration by a coded rule on the input energy"),
         fig=thesis_figure("fig_A-1", rule="write_appendix_a_outputs",
                           note="records present in the catalogues only; shaded: strong excitation windows "
-                               "(dcfpb.appendices.strong_excitation_windows)"),
+                               "(dcfpb.dependency.appendices.strong_excitation_windows)"),
     params:
         cfg=config_subset("chapter2"),
         code=CHAPTER2_CODE,

@@ -1,5 +1,5 @@
 # Stage "design": Table 4-10 optimum selection and the preliminary design of section 4.7
-# (dcfpb.spectra.selection, dcfpb.design, CLI `dcfpb design`).
+# (package dcfpb.design, each rule's work in dcfpb.design.stage; dcfpb.spectra.selection; CLI `dcfpb design`).
 #
 #   select_optimum_designs -> Table 4-10 (the thesis rows beside ours with each mu0 source: the cube of the
 #                             configured friction.mu0_source and results/spectra/spectra_other_mu0.nc)
@@ -9,7 +9,7 @@
 # Rule: among the mu_n with mu_n < d_1D/(2Rs) < 0.15 (class mean) pick the smallest relative
 # distance to the utopia point (min d_1D, min a_1D), the same way for every class and Tb.
 
-DESIGN_CODE = code_version("dcfpb.spectra", "dcfpb.design")
+DESIGN_CODE = code_version("dcfpb.spectra", "dcfpb.design.stage")
 _DESIGN_NOTE = ("ours by the coded utopia-distance rule on the FEMA P695 class members (simplified model); "
                 "the thesis picked by eye on its six PEER records per class")
 

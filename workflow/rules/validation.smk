@@ -11,16 +11,15 @@
 # Records: looked up in the ingest catalogues, then in the embedded FEMA P695 set (the thesis
 # records are fixed); TSD/TIM (JMA) and records in no source are reported as unavailable.
 
+from dcfpb.validation.figure_list import CH2_FIGURES, CH3_FIGURES
+from dcfpb.validation.figure_list import output_key as _fig_key
+
 VALIDATION_DATA = "data/raw"
 VALIDATION_TABLES = [
     f"{VALIDATION_DATA}/thesis_table_{t}.csv" for t in ("2-1", "2-2", "2-3", "3-1", "3-2", "3-4")
 ]
 VALIDATION_CODE = code_version("dcfpb.validation.stage")
 _MODEL_ONLY = "model curves only; the laboratory's measured curves are not available"
-_CH2_FIGS = ("2-12", "2-13", "2-14", "2-16", "2-17", "2-20", "2-21", "2-22", "2-23", "2-24", "2-25",
-             "2-26", "2-27", "2-29", "2-30", "2-31", "2-33")
-_CH3_FIGS = ("3-2", "3-3", "3-4", "3-7", "3-8", "3-9", "3-11", "3-12", "3-13", "3-14", "3-15", "3-16",
-             "3-17", "3-18", "3-19", "3-20", "3-23", "3-24")
 _FIG_NOTES = {
     "2-12": "model temperature (a) only; the measured thermocouple history (b) is not available",
     "2-16": _MODEL_ONLY,
@@ -44,12 +43,12 @@ _FIG_NOTES = {
     "3-23": "only the Table 3-4 records in the embedded set (IVD, LPG, NCC, KNA)",
 }
 _CH2_OUTPUTS = {
-    f"fig_{n.replace('-', '_')}": thesis_figure(f"fig_{n}", rule="plot_validation_ch2", note=_FIG_NOTES.get(n))
-    for n in _CH2_FIGS
+    _fig_key(n): thesis_figure(f"fig_{n}", rule="plot_validation_ch2", note=_FIG_NOTES.get(n))
+    for n in CH2_FIGURES
 }
 _CH3_OUTPUTS = {
-    f"fig_{n.replace('-', '_')}": thesis_figure(f"fig_{n}", rule="plot_validation_ch3", note=_FIG_NOTES.get(n))
-    for n in _CH3_FIGS
+    _fig_key(n): thesis_figure(f"fig_{n}", rule="plot_validation_ch3", note=_FIG_NOTES.get(n))
+    for n in CH3_FIGURES
 }
 
 

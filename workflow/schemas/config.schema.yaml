@@ -382,7 +382,7 @@ properties:
             uniqueItems: true
             default: [simplified, precise]
   chapter2:
-    description: Chapter 2.5 and appendices A-B (dcfpb.dependency_study, dcfpb.appendices).
+    description: Chapter 2.5 and appendices A-B (dcfpb.dependency).
     type: object
     additionalProperties: false
     required: [dependency, appendix_a, appendix_b]

@@ -2,8 +2,7 @@
 import matplotlib.pyplot as plt
 import xarray as xr
 
-from dcfpb.appendices import duration_temperature_correlation, plot_fig_a_1, table_a_1
-from dcfpb.dependency_study import records_from_dataset
+from dcfpb.dependency.stage import appendix_a_outputs
 from dcfpb.pipeline import script_logging
 from dcfpb.provenance import save_figure, write_table
 
@@ -12,14 +11,8 @@ with script_logging(snakemake) as log:
     inputs = list(snakemake.input)
     with xr.open_dataset(snakemake.input[0]) as ds:
         ds = ds.load()
-    table = table_a_1(ds, records_from_dataset(ds))
-    corr = {str(m): duration_temperature_correlation(table, str(m)) for m in ds["model"].values}
-    log.info("Pearson r(record duration, T_max): %s", corr)
-    write_table(table, snakemake.output.table, snakemake.rule, cfg, inputs,
-                title="Table A-1: max contact temperature under C1 scaled to PGV 0.75 m/s (Spec. M); "
-                      "Pearson r(record duration, T_max) over the computed rows: "
-                      + ", ".join(f"{m} {r:.2f}" for m, r in corr.items()))
-    fig = plot_fig_a_1(ds)
+    table, title, fig = appendix_a_outputs(ds, log)
+    write_table(table, snakemake.output.table, snakemake.rule, cfg, inputs, title=title)
     save_figure(fig, snakemake.output.fig, snakemake.rule, cfg, inputs)
     plt.close(fig)
     log.info("wrote %s", ", ".join(map(str, snakemake.output)))

@@ -1,19 +1,11 @@
 """Pipeline helpers of the decomposition stage: the bearing and the variants from the config."""
 from __future__ import annotations
 
+from ..bearing_config import MODEL_KEYS, bearing_from_config
 from ..model import BearingModel
 from .study import bis_variants
 
-MODEL_KEYS = ("phi_mm", "Rs_mm", "mu0", "pressure_mpa", "T0_c")
-
-
-def bearing_from_config(model_cfg: dict) -> BearingModel:
-    """The study bearing from the config's ``model`` section (phi_mm, Rs_mm, mu0, pressure_mpa, T0_c, model)."""
-    missing = [k for k in MODEL_KEYS if k not in model_cfg]
-    if missing:
-        raise ValueError(f"config model: missing {missing} (expected {', '.join(MODEL_KEYS)})")
-    kw = {k: float(model_cfg[k]) for k in MODEL_KEYS}
-    return BearingModel(model=str(model_cfg.get("model", "simplified")), **kw)
+__all__ = ["MODEL_KEYS", "bearing_from_config", "variant_groups", "variants_from_config"]
 
 
 def variants_from_config(cfg: dict) -> dict[str, BearingModel]:

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import copy
 
+from ..constants import DT_S
 from .grid import CLASSES_DEFAULT, MU_N_DEFAULT, TB_DEFAULT_S, SpectraGrid
 
 DEFAULTS = {
@@ -66,7 +67,7 @@ def grid_from_config(cfg: dict) -> SpectraGrid:
         return SpectraGrid(
             mu_n=tuple(opt["mu_n"]), Tb_s=tuple(opt["Tb_s"]), phi_mm=float(opt["phi_mm"]),
             pressure_mpa=float(model.get("pressure_mpa", 60.0)), T0_c=float(model.get("T0_c", 20.0)),
-            dt_s=float(model.get("dt_s", 0.0025)), grid_spacing_1d_mm=float(opt["grid_spacing_1d_mm"]),
+            dt_s=float(model.get("dt_s", DT_S)), grid_spacing_1d_mm=float(opt["grid_spacing_1d_mm"]),
             grid_spacing_2d_mm=float(opt["grid_spacing_2d_mm"]), grid_extent_mm=float(opt["grid_extent_mm"]),
             vertical_ratio=float(opt["vertical_limit_ratio"]), models=tuple(opt["models"]),
         )

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..constants import DT_S
 from ..model import radius_from_period
 
 THESIS_G_MM_S2 = 9800.0
@@ -56,7 +57,7 @@ class SpectraGrid:
     phi_mm: float = 100.0
     pressure_mpa: float = 60.0
     T0_c: float = 20.0
-    dt_s: float = 0.0025
+    dt_s: float = DT_S
     grid_spacing_1d_mm: float = 10.0
     grid_spacing_2d_mm: float = 25.0
     grid_extent_mm: float = 1500.0

@@ -560,3 +560,56 @@ def fig_3_24(resp, abv="NCC", pgv=750.0):
     ax[0, 0].legend(fontsize=7)
     _footnote(fig, "Model only.")
     return fig
+
+
+# --------------------------------------------------------------------------- the figure list
+def _checked(makers: dict, numbers: tuple, rule: str) -> dict:
+    if tuple(makers) != numbers:
+        raise RuntimeError(f"{rule}: plotting functions for {tuple(makers)} but dcfpb.validation.figure_list "
+                           f"lists {numbers}")
+    return makers
+
+
+def chapter2_figures(lab) -> dict:
+    """{figure number: () -> Figure} of ``figure_list.CH2_FIGURES``, from the laboratory runs."""
+    from .figure_list import CH2_FIGURES
+
+    return _checked({
+        "2-12": lambda: fig_2_12(lab), "2-13": fig_2_13, "2-14": fig_2_14,
+        "2-16": lambda: fig_2_16(lab), "2-17": lambda: fig_2_17(lab),
+        "2-20": lambda: fig_2_20(lab), "2-21": lambda: fig_2_21(lab),
+        "2-22": lambda: fig_velocity_dependency(lab, "phi200"),
+        "2-23": lambda: fig_pressure_dependency(lab, "phi200", True),
+        "2-24": lambda: fig_pressure_dependency(lab, "phi200", False),
+        "2-25": lambda: fig_velocity_dependency(lab, "phi400"),
+        "2-26": lambda: fig_pressure_dependency(lab, "phi400", True),
+        "2-27": lambda: fig_pressure_dependency(lab, "phi400", False),
+        "2-29": fig_2_29, "2-30": lambda: fig_2_30(lab),
+        "2-31": lambda: fig_2_31(lab), "2-33": lambda: fig_2_33(lab),
+    }, CH2_FIGURES, "plot_validation_ch2")
+
+
+def chapter3_figures(orb, fld, resp, response_cfg: dict) -> dict:
+    """{figure number: () -> Figure} of ``figure_list.CH3_FIGURES``, from the orbit / field / response runs;
+    ``response_cfg`` is the config's ``validation.response`` (Fig 3-24's record and PGV)."""
+    from .figure_list import CH3_FIGURES
+
+    r = response_cfg
+    return _checked({
+        "3-2": lambda: fig_3_2(orb), "3-3": lambda: fig_3_3(orb), "3-4": fig_3_4,
+        "3-7": lambda: fig_field(fld, 0, "Position 1"), "3-8": lambda: fig_field(fld, 1, "Position 2"),
+        "3-9": fig_3_9,
+        "3-11": lambda: fig_force_displacement(orb, ["M1", "M2"], "Fig 3-11: Spec. M under artificial graphics"),
+        "3-12": lambda: fig_force_displacement(orb, ["L1", "L2"], "Fig 3-12: Spec. L under artificial graphics"),
+        "3-13": lambda: fig_force_history(orb, "M1", "Fig 3-13: longitudinal force, Spec. M, circular orbit"),
+        "3-14": lambda: fig_force_history(orb, "L1", "Fig 3-14: longitudinal force, Spec. L, circular orbit"),
+        "3-15": lambda: fig_force_displacement(orb, ["M3", "M4", "M5", "M6", "M7"],
+                                               "Fig 3-15: Spec. M under earthquake response orbits"),
+        "3-16": lambda: fig_force_displacement(orb, ["L3", "L4", "L5", "L6", "L7"],
+                                               "Fig 3-16: Spec. L under earthquake response orbits"),
+        "3-17": lambda: fig_force_history(orb, "M5", "Fig 3-17: longitudinal force, Spec. M, KNA-M orbit"),
+        "3-18": lambda: fig_force_history(orb, "L5", "Fig 3-18: longitudinal force, Spec. L, KNA-L orbit"),
+        "3-19": lambda: fig_3_19(orb), "3-20": lambda: fig_3_20(orb),
+        "3-23": lambda: fig_3_23(resp),
+        "3-24": lambda: fig_3_24(resp, r.get("history_record", "NCC"), float(r.get("history_pgv_mm_s", 750))),
+    }, CH3_FIGURES, "plot_validation_ch3")

@@ -15,6 +15,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from ..constants import DT_S
 from ..ground_motions import load_record, scale_to_pgv
 from ..model import BearingModel
 from ..simulate import simulate_sdof
@@ -43,7 +44,7 @@ def _v(cfg):
 
 
 def dt_of(cfg) -> float:
-    return float(cfg["model"].get("dt_s", 0.0025))
+    return float(cfg["model"].get("dt_s", DT_S))
 
 
 def friction_of(cfg, spec: str) -> Friction:
@@ -89,7 +90,7 @@ def lab_runs(cfg, data_dir=None, log=LOG) -> xr.Dataset:
     return out
 
 
-def protocol_table(table: str, data_dir=None, dt_s: float = 0.0025) -> pd.DataFrame:
+def protocol_table(table: str, data_dir=None, dt_s: float = DT_S) -> pd.DataFrame:
     """Table 2-2 or 2-3 re-derived from the generated protocols, listed values beside them."""
     tests = load_dependency_tests(data_dir) if table == "2-2" else load_asce_tests(data_dir)
     rows, total = [], 0.0

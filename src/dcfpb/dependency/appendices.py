@@ -22,11 +22,12 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from .calibration import MU0_SOURCES, model_for_mu_n, mu0_for_mu_n
-from .dependency_study import ThesisRecord
-from .ground_motions import scale_to_pgv
-from .model import BearingModel, radius_from_period
-from .simulate import simulate_sdof
+from ..calibration import MU0_SOURCES, model_for_mu_n, mu0_for_mu_n
+from ..constants import DT_S
+from ..ground_motions import scale_to_pgv
+from ..model import BearingModel, radius_from_period
+from ..simulate import simulate_sdof
+from .study import ThesisRecord
 
 log = logging.getLogger(__name__)
 
@@ -193,7 +194,7 @@ def _stack(series: dict, shape: tuple, n: int) -> np.ndarray:
 
 # --------------------------------------------------------------------------- Appendix A
 def run_appendix_a(records: Sequence[ThesisRecord], base: BearingModel, pgv_mm_s: float = 750.0,
-                   models: Sequence[str] = ("simplified", "precise"), dt_s: float = 0.0025,
+                   models: Sequence[str] = ("simplified", "precise"), dt_s: float = DT_S,
                    history_step_s: float = 0.01, strong: dict | None = None,
                    progress: Callable[[str], None] | None = None) -> xr.Dataset:
     """Max contact temperature and T / input-energy histories under C1 scaled to ``pgv_mm_s`` (Table A-1).
@@ -377,7 +378,7 @@ def _thesis_mu0_or_reason(mu_n: float, phi_mm: float):
 
 def run_appendix_b(records: Sequence[ThesisRecord], base: BearingModel, phi_mm: Sequence[float] = (100.0, 400.0),
                    mu_n: float = 0.045, Tb_s: float = 6.0, models: Sequence[str] = ("precise", "simplified"),
-                   dt_s: float = 0.0025, grid_spacing_mm: float | None = None, grid_extent_mm: float | None = None,
+                   dt_s: float = DT_S, grid_spacing_mm: float | None = None, grid_extent_mm: float | None = None,
                    contact_shape: str = "square", history_step_s: float = 0.01,
                    progress: Callable[[str], None] | None = None, mu0_source: str = "thesis",
                    compare_model: str | None = None) -> xr.Dataset:

@@ -32,9 +32,10 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from .ground_motions import Record, load_record, scale_to_pgv
-from .model import BearingModel
-from .simulate import simulate_sdof
+from ..constants import DT_S
+from ..ground_motions import Record, load_record, scale_to_pgv
+from ..model import BearingModel
+from ..simulate import simulate_sdof
 
 log = logging.getLogger(__name__)
 
@@ -172,15 +173,6 @@ def pick_hysteresis_record(records: Sequence[ThesisRecord], candidates: Sequence
     return next((c for c in candidates if c in present), None)
 
 
-def bearing_from_config(model_cfg: dict) -> BearingModel:
-    """The study bearing from the pipeline's ``model`` section (phi_mm, Rs_mm, mu0, pressure_mpa, T0_c)."""
-    keys = ("phi_mm", "Rs_mm", "mu0", "pressure_mpa", "T0_c")
-    missing = [k for k in keys if k not in model_cfg]
-    if missing:
-        raise ValueError(f"config model: missing {missing} (expected the Spec. M bearing: {', '.join(keys)})")
-    return BearingModel(**{k: float(model_cfg[k]) for k in keys})
-
-
 # --------------------------------------------------------------------------- runs
 def dependency_variants(base: BearingModel) -> dict[str, BearingModel]:
     """The three friction models of section 2.5.3: eq 2-7 (all), eq 2-23 (alpha=1), eq 2-24 (beta=1)."""
@@ -196,7 +188,7 @@ def peak_response(ds: xr.Dataset) -> dict[str, float]:
 
 
 def run_dependency_study(records: Sequence[ThesisRecord], pgv_mm_s: Sequence[float], base: BearingModel,
-                         models: Sequence[str] = ("precise", "simplified"), dt_s: float = 0.0025,
+                         models: Sequence[str] = ("precise", "simplified"), dt_s: float = DT_S,
                          hysteresis_record: str | None = None, hysteresis_model: str = "precise",
                          progress: Callable[[str], None] | None = None) -> xr.Dataset:
     """Peaks of every record x PGV x model x variant (section 2.5.2), C1 scaled to each PGV.

@@ -24,8 +24,8 @@ import math
 import numpy as np
 import xarray as xr
 
-from .spectra.grid import VERTICAL_LIMIT_RATIO, within_limits
-from .spectra.selection import RULE, select_optimum
+from ..spectra.grid import VERTICAL_LIMIT_RATIO, within_limits
+from ..spectra.selection import RULE, select_optimum
 
 TS_RATIO = 2.5
 """Tb / Ts for which the superstructure may be taken as rigid ([4-14], section 4.7.1 a-2)."""

@@ -1,0 +1,24 @@
+"""Stage packages: the validation figure list is one list, moved modules keep their public names."""
+from dcfpb.validation.figure_list import CH2_FIGURES, CH3_FIGURES, output_key
+
+
+def test_validation_figures_follow_the_one_list():
+    from dcfpb.validation.figures import chapter2_figures, chapter3_figures
+
+    assert tuple(chapter2_figures(None)) == CH2_FIGURES
+    assert tuple(chapter3_figures(None, None, None, {})) == CH3_FIGURES
+    assert output_key("2-12") == "fig_2_12"
+
+
+def test_design_names_stay_importable_from_the_package():
+    from dcfpb.design import design_summary, json_ready, preliminary_design  # noqa: F401 (CLI dcfpb design)
+    from dcfpb.design.stage import design_example, optimum_design_figures, select_optimum_designs  # noqa: F401
+
+
+def test_one_bearing_from_config_honours_model():
+    from dcfpb.bearing_config import bearing_from_config
+    from dcfpb.decomposition.stage import bearing_from_config as decomposition_bearing
+
+    cfg = {"phi_mm": 400.0, "Rs_mm": 4500.0, "mu0": 0.075, "pressure_mpa": 60.0, "T0_c": 20.0, "model": "precise"}
+    assert decomposition_bearing is bearing_from_config
+    assert bearing_from_config(cfg).model == "precise"
