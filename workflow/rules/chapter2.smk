@@ -11,7 +11,7 @@
 # ingest catalogues (CATALOGUES, embedded FEMA P695 first); missing ones are reported, never replaced.
 # The bearing (phi, Rs, mu0, pressure, T0, dt) comes from the shared `model` section.
 
-CHAPTER2_TABLE = config["chapter2"].get("record_table", "data/raw/thesis_table_2-4.csv")
+CHAPTER2_TABLE = config["chapter2"]["record_table"]
 CHAPTER2_CODE = code_version("dcfpb.dependency.stage")
 _CH2_ACCURACY_NOTE = (
     "Table 2-4 records present in the catalogues only (FEMA P695 lacks JKB, TC1, TSD, TIM); "

@@ -213,7 +213,7 @@ def catalogue_path(source):
 
 def catalogue_paths():
     """One catalogue per configured ingest source; the embedded set first and always included."""
-    paths = [catalogue_path(s) for s in config["ingest"].get("sources", ["fema_p695"])]
+    paths = [catalogue_path(s) for s in config["ingest"]["sources"]]
     return [CATALOGUE] + [p for p in paths if p != CATALOGUE]
 
 
@@ -229,7 +229,7 @@ def workflow_relative(path):
 
 def peer_input_files():
     """The user-supplied PEER folder's files (AT2 + metadata), so adding a record reruns ingest."""
-    folder = config["ingest"].get("peer_dir", "data/raw/peer")
+    folder = config["ingest"]["peer_dir"]
     return sorted(f for f in glob.glob(f"{folder}/**/*", recursive=True) if Path(f).is_file())
 
 
@@ -237,5 +237,5 @@ def thesis_record_tables():
     """data/raw/thesis_table_<n>.csv of the record tables the availability report reads."""
     from dcfpb.ground_motions.availability import THESIS_TABLES
 
-    folder = config["ingest"].get("thesis_tables_dir", "data/raw")
+    folder = config["ingest"]["thesis_tables_dir"]
     return [f"{folder}/thesis_table_{t}.csv" for t in THESIS_TABLES]

@@ -13,7 +13,7 @@
 # ingest catalogues (CATALOGUES, embedded FEMA P695 first); missing ones are reported, never replaced.
 # The bearing (phi, Rs, mu0, pressure, T0, dt, model) comes from the shared `model` section.
 
-DECOMP_TABLE = config["decomposition"].get("record_table", "data/raw/thesis_table_3-4.csv")
+DECOMP_TABLE = config["decomposition"]["record_table"]
 DECOMP_CODE = code_version("dcfpb.decomposition")
 _DECOMP_SET_NOTE = (
     "Table 3-4 records present in the catalogues only (FEMA P695 holds IVD, LPG, NCC, KNA; "

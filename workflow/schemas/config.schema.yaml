@@ -78,11 +78,12 @@ properties:
         type: array
         items: {type: string, enum: [fema_p695, peer]}
         minItems: 1
+        default: [fema_p695]
       fema_sets:
         type: array
         items: {type: string, enum: [farfield, nearfield_pulse, nearfield_no_pulse]}
-      peer_dir: {type: string}
-      thesis_tables_dir: {type: string}
+      peer_dir: {type: string, default: data/raw/peer}
+      thesis_tables_dir: {type: string, default: data/raw}
       filters:
         type: object
         properties:

@@ -12,7 +12,7 @@ with script_logging(snakemake) as log:
     with xr.open_dataset(snakemake.input[0]) as ds:
         db = ds.load()
     base = str(db.attrs["base_bis"])
-    edges = cfg["decomposition"].get("database", {}).get("pgv_bands_mm_s", [200, 500, 1000])
+    edges = cfg["decomposition"]["database"]["pgv_bands_mm_s"]
     groups = variant_groups(variants_from_config(cfg), bearing_from_config(cfg["model"]))
     figures = {
         "fig_3_34": F.fig_3_34(db.sel(bis=base)),

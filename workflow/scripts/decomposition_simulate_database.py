@@ -7,7 +7,7 @@ from dcfpb.provenance import stamp_dataset, write_netcdf
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg
     dec = cfg["decomposition"]
-    sel = dec.get("database", {}).get("records", "all")
+    sel = dec["database"]["records"]
     records = database_records(list(snakemake.input.catalogues), None if sel == "all" else sel)
     models = variants_from_config(cfg)
     log.info("%d records x %d bearings (%s) on %d worker(s)", len(records), len(models), ", ".join(models),

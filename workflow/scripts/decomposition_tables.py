@@ -10,7 +10,7 @@ with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg
     inputs = list(snakemake.input)
     st, fits, db = load_datasets(snakemake.input, "set", "fits", "database")
-    edges = cfg["decomposition"].get("database", {}).get("pgv_bands_mm_s", [200, 500, 1000])
+    edges = cfg["decomposition"]["database"]["pgv_bands_mm_s"]
     box = distribution_table(db, pgv_edges=edges)
     dist = stamp_dataset(distribution_dataset(box), snakemake.rule, cfg, inputs,
                          action="section 3.7 box values (5/25/50/75/95 %) per bearing and group",

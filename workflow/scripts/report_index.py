@@ -13,7 +13,7 @@ with script_logging(snakemake) as log:
     log.info("%d thesis items, %d registered outputs, %d other outputs",
              len(items), len(registry["thesis"]), len(registry["extra"]))
     md, rows = build_index(items, registry["thesis"], registry["extra"],
-                           relative_to="reports", title=cfg["report"].get("title", "Thesis figures and tables"))
+                           relative_to="reports", title=cfg["report"]["title"])
     inputs = [snakemake.input.thesis_items, *snakemake.input.outputs]
     write_text(md, snakemake.output.md, snakemake.rule, cfg, inputs)
     write_table(pd.DataFrame(rows), snakemake.output.csv, snakemake.rule, cfg, inputs, markdown=False)
