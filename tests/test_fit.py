@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from dcfpb.cli import main
-from dcfpb.diagnosis.laws import scaled_law
+from dcfpb.testing_format.laws import scaled_law
 from dcfpb.friction import THESIS, mu
 from dcfpb.identify.law_fit import fit_law
 from dcfpb.lab.generate import plant_config, run_protocols

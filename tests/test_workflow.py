@@ -138,9 +138,26 @@ def test_full_run_outputs_and_conventions(done):
     assert {"build_catalogue", "write_availability", "write_report_index"} <= set(stages)
     for rule, stage in stages.items():
         assert stage in ("ingest", "validation", "decomposition", "spectra", "design", "diagnosis",
-                         "chapter2", "report", "peer"), (rule, stage)
+                         "chapter2", "opensees", "report"), (rule, stage)
         assert (done / "benchmarks" / stage / f"{rule}.tsv").is_file(), rule
         assert re.fullmatch(r"[a-z][a-z0-9]*(_[a-z0-9]+)+", rule), f"rule {rule}: snake_case verb_noun"
+
+
+def test_the_opensees_stage_runs_only_where_openseespy_imports(tmp_path):
+    """Without openseespy the stage is out of the default DAG and the index says why."""
+    from dcfpb.opensees.stage import available
+
+    wd = copy_workflow(tmp_path / "dcfpb")
+    blocker = tmp_path / "blocked" / "openseespy"
+    blocker.mkdir(parents=True)
+    (blocker / "__init__.py").write_text("raise ImportError('openseespy blocked for this test')\n")
+    env = snapshot_env(wd)
+    env["PYTHONPATH"] = os.pathsep.join([str(blocker.parent), env["PYTHONPATH"]])
+    cmd = [*SNAKEMAKE, "--cores", "1", "--dry-run", "--configfile", TEST_CONFIG]
+    text = "".join(subprocess.run(cmd, cwd=wd, capture_output=True, text=True, timeout=300, env=env,
+                                  check=True).stdout.splitlines(True))
+    assert "compare_opensees" not in text
+    assert ("compare_opensees" in planned_jobs(wd)) == available()
 
 
 def test_after_complete_run_nothing_is_planned(done):
@@ -149,6 +166,8 @@ def test_after_complete_run_nothing_is_planned(done):
 
 
 def test_index_lists_every_thesis_item_in_order(done):
+    from dcfpb.pipeline import planned_reason
+
     items = list(csv.DictReader(open(REPO / "data/raw/thesis_items.csv", encoding="utf-8")))
     index = list(csv.DictReader(open(done / "reports/index.csv", encoding="utf-8")))
     assert [r["id"] for r in index] == [r["id"] for r in items]
@@ -159,14 +178,14 @@ def test_index_lists_every_thesis_item_in_order(done):
         if row["state"] == "not reproducible":
             assert it["status"] == "not_reproducible" and row["detail"] == it["reason"]
         elif row["state"] == "not yet implemented":
-            assert it["status"] == "planned" and row["detail"].startswith(f"issue {it['issue']}")
+            assert it["status"] == "planned" and row["detail"].startswith(planned_reason(it["stage"]))
         else:
             assert row["state"] == "regenerated" and row["file"] and row["rule"]
     # the ingest stage regenerates the record tables (availability analogue)
     by_id = {r["id"]: r for r in index}
     assert by_id["table_4-2"]["file"] == "reports/ground_motions/availability.md"
     assert "not reproducible: needs records we lack (LD class" in md
-    assert "not yet implemented (issue 7" in md
+    assert f"not yet implemented ({planned_reason('spectra')}" in md
 
 
 def test_every_output_carries_provenance_that_verifies(done):

@@ -87,7 +87,7 @@ export_config_source(_directive_configfiles + _cli_configfiles, dict(workflow.co
 # run uses the installed package).
 ENV = "../envs/dcfpb.yaml"
 
-STAGES = ("ingest", "validation", "decomposition", "spectra", "design", "diagnosis", "chapter2", "report")
+STAGES = ("ingest", "validation", "decomposition", "spectra", "design", "diagnosis", "chapter2", "opensees", "report")
 
 # --------------------------------------------------------------------------- registry
 THESIS_ITEMS_CSV = "data/raw/thesis_items.csv"
@@ -137,6 +137,18 @@ def register_extra_output(name, path, rule, caption):
     if name in EXTRA_OUTPUTS:
         raise WorkflowError(f"register_extra_output: {name} already registered")
     EXTRA_OUTPUTS[name] = {"path": str(path), "rule": str(rule), "caption": str(caption)}
+    return path
+
+
+def register_skipped_output(name, path, caption, reason):
+    """Declare an optional stage's output that this installation does not build (e.g. openseespy absent).
+
+    The default target leaves it out; reports/index.md lists it under "Other outputs" as skipped, with the reason.
+    """
+    _check_open(f"register_skipped_output({name!r})")
+    if name in EXTRA_OUTPUTS:
+        raise WorkflowError(f"register_skipped_output: {name} already registered")
+    EXTRA_OUTPUTS[name] = {"path": str(path), "rule": "", "caption": str(caption), "skipped": str(reason)}
     return path
 
 
@@ -219,7 +231,7 @@ def catalogue_path(source):
 
 def catalogue_paths():
     """One catalogue per configured ingest source; the embedded set first and always included."""
-    paths = [catalogue_path(s) for s in config["ingest"].get("sources", ["fema_p695"])]
+    paths = [catalogue_path(s) for s in config["ingest"]["sources"]]
     return [CATALOGUE] + [p for p in paths if p != CATALOGUE]
 
 
@@ -235,7 +247,7 @@ def workflow_relative(path):
 
 def peer_input_files():
     """The user-supplied PEER folder's files (AT2 + metadata), so adding a record reruns ingest."""
-    folder = config["ingest"].get("peer_dir", "data/raw/peer")
+    folder = config["ingest"]["peer_dir"]
     return sorted(f for f in glob.glob(f"{folder}/**/*", recursive=True) if Path(f).is_file())
 
 
@@ -243,5 +255,5 @@ def thesis_record_tables():
     """data/raw/thesis_table_<n>.csv of the record tables the availability report reads."""
     from dcfpb.ground_motions.availability import THESIS_TABLES
 
-    folder = config["ingest"].get("thesis_tables_dir", "data/raw")
+    folder = config["ingest"]["thesis_tables_dir"]
     return [f"{folder}/thesis_table_{t}.csv" for t in THESIS_TABLES]

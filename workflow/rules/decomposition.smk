@@ -1,5 +1,5 @@
 # Stage "decomposition": the 1D -> 2D decomposition of the peak displacement, chapter 3.5-3.7
-# (issue 6; package dcfpb.decomposition).
+# (package dcfpb.decomposition).
 #
 #   simulate_decomposition_set      Table 3-4 records x PGV: d1D, dVxy, dTxy, d2D, etas, b's
 #   simulate_decomposition_history  the four runs of one case as histories (Fig 3-29)
@@ -13,7 +13,7 @@
 # ingest catalogues (CATALOGUES, embedded FEMA P695 first); missing ones are reported, never replaced.
 # The bearing (phi, Rs, mu0, pressure, T0, dt, model) comes from the shared `model` section.
 
-DECOMP_TABLE = config["decomposition"].get("record_table", "data/raw/thesis_table_3-4.csv")
+DECOMP_TABLE = config["decomposition"]["record_table"]
 DECOMP_CODE = code_version("dcfpb.decomposition")
 _DECOMP_SET_NOTE = (
     "Table 3-4 records present in the catalogues only (FEMA P695 holds IVD, LPG, NCC, KNA; "

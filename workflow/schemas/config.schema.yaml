@@ -82,7 +82,7 @@ properties:
           T05 calibration (section 2.4.4, eq 4-1)
 
   ingest:
-    description: Ground-motion ingestion (issue 3); deep-updates dcfpb.ground_motions.config.DEFAULT_CONFIG.
+    description: Ground-motion ingestion; deep-updates dcfpb.ground_motions.config.DEFAULT_CONFIG.
     type: object
     additionalProperties: true
     properties:
@@ -90,11 +90,12 @@ properties:
         type: array
         items: {type: string, enum: [fema_p695, peer]}
         minItems: 1
+        default: [fema_p695]
       fema_sets:
         type: array
         items: {type: string, enum: [farfield, nearfield_pulse, nearfield_no_pulse]}
-      peer_dir: {type: string}
-      thesis_tables_dir: {type: string}
+      peer_dir: {type: string, default: data/raw/peer}
+      thesis_tables_dir: {type: string, default: data/raw}
       filters:
         type: object
         properties:
@@ -103,7 +104,7 @@ properties:
       orbit_inner_fraction: {type: number, minimum: 0, exclusiveMaximum: 1}
 
   validation:
-    description: Validation against the experiment tables (issue 5, dcfpb.validation).
+    description: Validation against the experiment tables (dcfpb.validation).
     type: object
     additionalProperties: false
     properties:
@@ -178,7 +179,7 @@ properties:
           history_pgv_mm_s: {$ref: "#/$defs/positive", default: 750}
     required: [spec_m, spec_l, response]
   decomposition:
-    description: "1D -> 2D decomposition, sections 3.5-3.7 (issue 6; dcfpb.decomposition)."
+    description: "1D -> 2D decomposition, sections 3.5-3.7 (dcfpb.decomposition)."
     type: object
     additionalProperties: false
     required: [records, pgv_mm_s, history_case, mu_n, database]
@@ -222,7 +223,7 @@ properties:
               phi_mm: {type: array, items: {$ref: "#/$defs/positive"}, uniqueItems: true, default: []}
 
   spectra:
-    description: Response spectra over mu_n x Tb (issue 7; defaults in dcfpb.spectra.config.DEFAULTS).
+    description: Response spectra over mu_n x Tb (defaults in dcfpb.spectra.config.DEFAULTS).
     type: object
     additionalProperties: false
     properties:
@@ -288,7 +289,7 @@ properties:
       fig_4_2_mu_n: {$ref: "#/$defs/positive"}
 
   design:
-    description: Preliminary design / Table 4-10 selection (issue 7; defaults in dcfpb.spectra.config).
+    description: Preliminary design / Table 4-10 selection (defaults in dcfpb.spectra.config).
     type: object
     additionalProperties: false
     properties:
@@ -303,7 +304,7 @@ properties:
           Ts_s: {$ref: "#/$defs/positive"}
           aspect: {$ref: "#/$defs/positive"}
   diagnosis:
-    description: Sim-to-real gap diagnosis (issue 8, dcfpb.diagnosis / dcfpb.lab).
+    description: Sim-to-real gap diagnosis (dcfpb.diagnosis / dcfpb.lab).
     type: object
     additionalProperties: false
     properties:
@@ -394,7 +395,7 @@ properties:
             uniqueItems: true
             default: [simplified, precise]
   chapter2:
-    description: Chapter 2.5 and appendices A-B (issue 10; dcfpb.dependency_study, dcfpb.appendices).
+    description: Chapter 2.5 and appendices A-B (dcfpb.dependency).
     type: object
     additionalProperties: false
     required: [dependency, appendix_a, appendix_b]
@@ -443,7 +444,36 @@ properties:
           grid_extent_mm: {$ref: "#/$defs/positive", description: precise grid half-width, plate coordinates (mm)}
           contact_shape: {type: string, enum: [square, circle]}
           history_step_s: {$ref: "#/$defs/positive"}
-  peer: {$ref: "#/$defs/stage", description: "Optional: OpenSees FPBearingPTV comparison (issue 9)."}
+  opensees:
+    description: >-
+      Optional stage: dcfpb beside OpenSees FPBearingPTV on the same SDOF (dcfpb.opensees); runs only
+      where openseespy is installed.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      records:
+        type: array
+        items: {type: integer, minimum: 1}
+        minItems: 1
+        uniqueItems: true
+        default: [1063, 1503]
+        description: RSNs of the embedded FEMA P695 set
+      dims:
+        type: array
+        items: {type: integer, enum: [1, 2]}
+        minItems: 1
+        uniqueItems: true
+        default: [1, 2]
+        description: "1: C1 along x; 2: C1/C2 along x/y"
+      lengths_s:
+        type: array
+        items: {$ref: "#/$defs/positive"}
+        minItems: 1
+        default: [20.0, 80.0, 180.0]
+        description: durations (s) each record is cut or zero-padded to
+      repeats: {type: integer, minimum: 1, default: 3, description: timed runs per program and case (median)}
+      time_noheat: {type: boolean, default: true, description: also time FPBearingPTV with its heat sum skipped}
 
   report:
     description: reports/index.md and the HTML report.

@@ -42,7 +42,7 @@ def register(sub) -> None:
 def run(args) -> int:
     from pathlib import Path
 
-    from ..diagnosis.measured import MeasuredTestError, load_tests
+    from ..testing_format.measured import MeasuredTestError, load_tests
     from ..identify.law_fit import FitInputError, fit_law
     from ..law_file import LawFileError, file_sha256, write_law_file
     from ..pipeline import code_version

@@ -26,7 +26,7 @@ from scipy.optimize import least_squares
 
 from .. import kernels as K
 from ..diagnosis.baseline import Baseline
-from ..diagnosis.measured import MeasuredTest
+from ..testing_format.measured import MeasuredTest
 from ..diagnosis.predict import TestCase
 from ..diagnosis.sensor import sensor_temperature_rise
 from ..friction import Factor, FrictionLaw, get_law
