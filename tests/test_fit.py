@@ -177,3 +177,17 @@ def test_design_refuses_a_cube_of_another_law(tmp_path, velocity_fit):
         check_cube_law("cube.nc", {"law": "thesis"}, str(path))
     with pytest.raises(UserError, match="not 'thesis'"):
         check_cube_law("cube.nc", {"law": "fitted", "law_sha256": sha}, "thesis")
+
+
+def test_calibrate_and_decompose_take_the_law_file(tmp_path, capsys, velocity_fit):
+    path = str(write_law_file(tmp_path / "law.yaml", velocity_fit.law, mu0=velocity_fit.mu0))
+    assert main(["calibrate", "--phi", "300", "--mu-n", "0.05", "--json"]) == 0
+    thesis = json.loads(capsys.readouterr().out)
+    assert main(["calibrate", "--phi", "300", "--mu-n", "0.05", "--json", "--law", path]) == 0
+    fitted = json.loads(capsys.readouterr().out)
+    # another law needs another mu0 for the same mu_n on T05 (the heating history differs)
+    assert fitted["mu_n"] == thesis["mu_n"] and abs(fitted["mu0"] / thesis["mu0"] - 1) > 0.005
+    assert main(["decompose", "--record", "1063", "--pgv", "500", "--law", path, "--json"]) == 0
+    dec = json.loads(capsys.readouterr().out)
+    assert dec["mu0_source"] == "law file" and dec["law_sha256"] == read_law_file(path).sha256
+    assert main(["calibrate", "--phi", "300", "--mu-n", "0.05", "--law", str(tmp_path / "none.yaml")]) == 2
