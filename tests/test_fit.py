@@ -191,3 +191,14 @@ def test_calibrate_and_decompose_take_the_law_file(tmp_path, capsys, velocity_fi
     dec = json.loads(capsys.readouterr().out)
     assert dec["mu0_source"] == "law file" and dec["law_sha256"] == read_law_file(path).sha256
     assert main(["calibrate", "--phi", "300", "--mu-n", "0.05", "--law", str(tmp_path / "none.yaml")]) == 2
+
+
+def test_a_law_fitted_with_one_heat_model_is_refused_with_the_other(tmp_path, capsys, velocity_fit):
+    """The temperature factor acts on the model's contact temperature: a simplified-model law is not a
+    precise-model law (the fitted decay differs by tens of per cent between them)."""
+    path = str(write_law_file(tmp_path / "law.yaml", velocity_fit.law, mu0=velocity_fit.mu0, model="simplified"))
+    assert read_law_file(path).model == "simplified"
+    args = ["simulate", "--record", "182", "--component", "C1", "--phi", "100", "--Tb", "6", "--law", path]
+    assert main(args + ["--model", "precise"]) == 2
+    assert "fitted with the simplified heat model" in capsys.readouterr().err
+    assert main(args + ["--model", "simplified"]) == 0

@@ -20,6 +20,7 @@ temperature:
   - 1.13
   - 0.006992855881388364
 heat_partition: 0.8022108013590558
+model: simplified
 fit:
   base_law: thesis
   free:

@@ -11,9 +11,13 @@ the config, ``--law FILE`` on ``simulate``, ``calibrate``, ``decompose`` and
     velocity:    {form: one_minus_exp,    coeffs: [0.55, 0.019]}          # v in mm/s
     temperature: {form: exp,              coeffs: [1.13, 0.007]}          # T in degC
     heat_partition: 1.0             # optional: fraction of the frictional heat entering the plates
+    model: simplified               # optional: the heat model the coefficients were fitted with
     fit: {...}                      # optional: how it was identified (ignored when read)
 
-Forms are those of ``dcfpb.friction.FORMS``.  A law with a factor outside
+The temperature factor acts on the model's contact temperature, which the
+simplified and precise heat models compute differently (section 2.4), so a law
+fitted with one model is refused with the other (on emulated tests the fitted
+temperature decay differed by 40 % between them).  Forms are those of ``dcfpb.friction.FORMS``.  A law with a factor outside
 ``FACTOR_RANGE`` anywhere over 5-150 MPa, 0-2000 mm/s and -20-400 degC is
 refused: friction would vanish or grow beyond any sliding material's (the
 thesis and Kumar laws stay within 0.06-1.7 there).
@@ -36,7 +40,8 @@ FACTORS = ("pressure", "velocity", "temperature")
 CHECK_RANGE = {"pressure": (5.0, 150.0, "MPa"), "velocity": (0.0, 2000.0, "mm/s"),
                "temperature": (-20.0, 400.0, "degC")}
 FACTOR_RANGE = (0.01, 10.0)
-KEYS = ("dcfpb_law_file", "name", "mu0", "heat_partition", "fit") + FACTORS
+KEYS = ("dcfpb_law_file", "name", "mu0", "heat_partition", "model", "fit") + FACTORS
+HEAT_MODELS = ("simplified", "precise")
 
 
 class LawFileError(ValueError):
@@ -50,6 +55,7 @@ class LawFile:
     law: FrictionLaw
     mu0: float | None
     heat_partition: float | None
+    model: str | None
     path: str
     sha256: str
 
@@ -92,8 +98,8 @@ def _factor(src, key, spec) -> Factor:
     return Factor(form, tuple(out), str(spec.get("source", f"{key} factor of {src}")))
 
 
-def law_from_mapping(doc: dict, src: str = "<law>") -> tuple[FrictionLaw, float | None, float | None]:
-    """(law, mu0, heat_partition) of a law-file mapping, validated."""
+def law_from_mapping(doc: dict, src: str = "<law>") -> tuple[FrictionLaw, float | None, float | None, str | None]:
+    """(law, mu0, heat_partition, heat model) of a law-file mapping, validated."""
     if not isinstance(doc, dict):
         raise LawFileError(f"{src}: expected a mapping with keys {list(KEYS)}")
     unknown = sorted(set(doc) - set(KEYS))
@@ -112,10 +118,13 @@ def law_from_mapping(doc: dict, src: str = "<law>") -> tuple[FrictionLaw, float 
     hp = doc.get("heat_partition")
     if hp is not None and (isinstance(hp, bool) or not isinstance(hp, (int, float)) or not 0 < hp <= 1):
         raise LawFileError(f"{src}: heat_partition={hp!r}: expected a fraction in (0, 1]")
+    model = doc.get("model")
+    if model is not None and model not in HEAT_MODELS:
+        raise LawFileError(f"{src}: model={model!r}: expected one of {list(HEAT_MODELS)} (the heat model of the fit)")
     name = str(doc.get("name") or Path(src).stem)
     law = FrictionLaw(name=name, **{k: _factor(src, k, doc[k]) for k in FACTORS}, notes=f"law file {src}")
     check_law(law, src)
-    return law, (None if mu0 is None else float(mu0)), (None if hp is None else float(hp))
+    return law, (None if mu0 is None else float(mu0)), (None if hp is None else float(hp)), model
 
 
 def read_law_file(path) -> LawFile:
@@ -130,9 +139,18 @@ def read_law_file(path) -> LawFile:
         doc = yaml.safe_load(p.read_text(encoding="utf-8"))
     except (yaml.YAMLError, UnicodeDecodeError) as exc:
         raise LawFileError(f"{p}: not valid YAML ({' '.join(str(exc).split())})") from None
-    law, mu0, hp = law_from_mapping(doc, str(p))
+    law, mu0, hp, model = law_from_mapping(doc, str(p))
     digest = file_sha256(p)
-    return LawFile(law=replace(law, digest=digest), mu0=mu0, heat_partition=hp, path=str(p), sha256=digest)
+    return LawFile(law=replace(law, digest=digest), mu0=mu0, heat_partition=hp, model=model, path=str(p),
+                   sha256=digest)
+
+
+def check_model(lf: LawFile | None, model: str, where: str) -> None:
+    """Refuse to run a law fitted with one heat model under another (``where`` names the setting)."""
+    if lf is not None and lf.model is not None and model != "constant" and model != lf.model:
+        raise LawFileError(f"{lf.path}: fitted with the {lf.model} heat model, but {where} is {model!r}; its "
+                           "temperature factor belongs to that model's contact temperature (section 2.4): use "
+                           f"{lf.model}, or fit the law again with {model}")
 
 
 def resolve_law(spec) -> FrictionLaw:
@@ -158,7 +176,7 @@ def law_record(law: FrictionLaw) -> dict:
 
 
 def law_mapping(law: FrictionLaw, mu0: float | None = None, heat_partition: float | None = None,
-                fit: dict | None = None) -> dict:
+                fit: dict | None = None, model: str | None = None) -> dict:
     """The law-file mapping of a law (inverse of ``law_from_mapping``)."""
     doc = {"dcfpb_law_file": FORMAT_VERSION, "name": law.name}
     if mu0 is not None:
@@ -168,19 +186,21 @@ def law_mapping(law: FrictionLaw, mu0: float | None = None, heat_partition: floa
         doc[k] = {"form": f.form, "coeffs": [float(c) for c in f.coeffs]}
     if heat_partition is not None:
         doc["heat_partition"] = float(heat_partition)
+    if model is not None:
+        doc["model"] = model
     if fit:
         doc["fit"] = fit
     return doc
 
 
 def write_law_file(path, law: FrictionLaw, mu0: float | None = None, heat_partition: float | None = None,
-                   fit: dict | None = None, header: str = "") -> Path:
+                   fit: dict | None = None, header: str = "", model: str | None = None) -> Path:
     """Write a law file atomically (validated first: nothing half-written, nothing impossible)."""
     import yaml
 
     from .provenance import atomic_target
 
-    doc = law_mapping(law, mu0, heat_partition, fit)
+    doc = law_mapping(law, mu0, heat_partition, fit, model)
     law_from_mapping(doc, str(path))
     text = "".join(f"# {line}\n" for line in header.splitlines()) + yaml.safe_dump(doc, sort_keys=False)
     p = Path(os.fspath(path))

@@ -127,14 +127,19 @@ LAW_HELP = ("friction law: thesis (eqs 2-4..2-6; default), kumar2015, or a law f
             "(its heat_partition, if any, is used too)")
 
 
-def read_law_arg(flag: str, spec: str):
-    """(law, law file or None) of a ``--law`` value: a law name or a law file (UserError naming the file)."""
-    from ..law_file import LawFileError, is_law_file, read_law_file
+def read_law_arg(flag: str, spec: str, model: str | None = None):
+    """(law, law file or None) of a ``--law`` value: a law name or a law file (UserError naming the file).
+
+    With ``model`` (the ``--model`` heat model), a law file fitted with another heat model is refused.
+    """
+    from ..law_file import LawFileError, check_model, is_law_file, read_law_file
 
     if not is_law_file(spec):
         return spec, None
     try:
         lf = read_law_file(spec)
+        if model is not None:
+            check_model(lf, model, "--model")
     except LawFileError as exc:
         raise UserError(f"{flag} {exc}") from None
     return lf.law, lf

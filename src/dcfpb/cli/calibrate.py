@@ -36,7 +36,7 @@ def run(args) -> int:
     for flag, value in (("--mu-n", args.mu_n), ("--mu0", args.mu0), ("--phi", args.phi), ("--Rs", args.Rs)):
         require_positive(flag, value)
     require_temperature("--T0", args.T0)
-    law, law_file = read_law_arg("--law", args.law)
+    law, law_file = read_law_arg("--law", args.law, args.model)
     hp = 1.0 if law_file is None or law_file.heat_partition is None else law_file.heat_partition
     from ..validation.calibrate import calibrate
 

@@ -69,7 +69,7 @@ def run(args) -> int:
         rec = load_record(args.record, args.catalogue)
     except (ValueError, KeyError, FileNotFoundError, OSError) as exc:
         raise UserError(f"--record {args.record}: {exc}") from None
-    law, law_file = read_law_arg("--law", args.law)
+    law, law_file = read_law_arg("--law", args.law, args.model)
     extra = {} if law_file is None or law_file.heat_partition is None else {"heat_partition": law_file.heat_partition}
     from_file = args.mu0 is None and law_file is not None and law_file.mu0 is not None
     mu0 = args.mu0 if args.mu0 is not None else (law_file.mu0 if from_file else 0.075)

@@ -72,11 +72,11 @@ def load_class_spectra(path: str, model: str):
         return class_spectra(cube.load(), model)
 
 
-def check_cube_law(path: str, attrs: dict, spec: str) -> None:
+def check_cube_law(path: str, attrs: dict, spec: str, model: str | None = None) -> None:
     """UserError unless the cube at ``path`` was run with the law ``spec`` (name or law file)."""
     from . import read_law_arg
 
-    law, law_file = read_law_arg("--law", spec)
+    law, law_file = read_law_arg("--law", spec, model)
     cube_law, cube_sha = attrs.get("law", "thesis"), attrs.get("law_sha256", "")
     if law_file is not None:
         if cube_sha != law_file.sha256:
@@ -98,7 +98,7 @@ def run(args) -> int:
         raise UserError(f"{args.spectra}: the spectra were run with mu0_source {cube_source}, not {args.mu0_source} "
                         f"(rebuild them with friction.mu0_source: {args.mu0_source} or pass another --spectra)")
     if args.law is not None:
-        check_cube_law(args.spectra, cs.attrs, args.law)
+        check_cube_law(args.spectra, cs.attrs, args.law, args.model)
     try:
         res = preliminary_design(cs, args.cls, args.d_max, args.Ts, args.aspect, args.tb_min_uplift)
     except ValueError as exc:

@@ -78,7 +78,8 @@ def run(args) -> int:
               f"(base law with mu0 alone: {res.heldout_nrmse_base:.4f}).\n"
               "mu = mu0 gamma(sigma MPa) alpha(v mm/s) beta(T degC), eq 2-7; forms in dcfpb.friction.")
     try:
-        write_law_file(out, res.law, mu0=res.mu0, heat_partition=res.heat_partition, fit=fit_block, header=header)
+        write_law_file(out, res.law, mu0=res.mu0, heat_partition=res.heat_partition, fit=fit_block, header=header,
+                       model="simplified")
     except LawFileError as exc:
         raise UserError(f"--out {args.out}: the fitted law is not physical ({exc}); fix parameters with --free") from None
     summary = res.summary()

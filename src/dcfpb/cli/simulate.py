@@ -156,7 +156,7 @@ def build_model(args):
     require_positive("--mu-n", args.mu_n)
     require_temperature("--T0", args.T0)
     rs = radius_from_period(args.Tb) if args.Tb else (args.Rs or 4500.0)
-    law, law_file = read_law_arg("--law", args.law)
+    law, law_file = read_law_arg("--law", args.law, args.model)
     extra = {} if law_file is None or law_file.heat_partition is None else {"heat_partition": law_file.heat_partition}
     kw = dict(
         phi_mm=args.phi, Rs_mm=rs, model=args.model, pressure_mpa=args.pressure, T0_c=args.T0, law=law, **extra,

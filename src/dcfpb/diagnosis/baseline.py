@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..friction import LAWS, FrictionLaw
-from ..law_file import LawFileError, is_law_file, law_record, read_law_file
+from ..law_file import LawFileError, check_model, is_law_file, law_record, read_law_file
 from .effects import CATALOGUE, DEFAULT_ON, EFFECT_NAMES, Settings
 
 KEYS = ("model", "mu0", "mu_n", "phi", "Rs", "law", "effects", "dt_max_s", "temperature_weight")
@@ -99,6 +99,8 @@ def baseline_from_dict(cfg: dict, src: str = "<baseline>") -> Baseline:
         path = Path(law) if Path(law).is_absolute() or src.startswith("<") else Path(src).parent / law
         try:
             lf = read_law_file(path)
+            check_model(lf, model if model != "precise" and not (cfg.get("effects") or {}).get("heat_resolution")
+                        else "precise", "the baseline model")
         except LawFileError as exc:
             raise BaselineError(f"{src}: law: {exc}") from None
         law = lf.law
