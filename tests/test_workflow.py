@@ -454,10 +454,15 @@ def test_a_fitted_law_file_is_carried_into_the_spectra_and_table_4_10(done, tmp_
                     "--out", "lab"], cwd=wd, env=env, check=True, capture_output=True)
     subprocess.run([*dcfpb, "fit", "lab", "--out", "config/my_bearing.yaml"], cwd=wd, env=env, check=True,
                    capture_output=True)
-    law = {"model": {"law": "config/my_bearing.yaml"}}
+    # the law was fitted with the simplified heat model: the spectra run that model only
+    law = {"model": {"law": "config/my_bearing.yaml"}, "spectra": {"models": ["simplified"], "precise_classes": []}}
     # the thesis's mu0 points belong to the thesis law: refused before any job runs
     bad = smk(wd, "--dry-run", configfiles=(TEST_CONFIG, write_override(wd, "o_law_bad.yaml", law)), check=False)
     assert bad.returncode != 0 and "friction.mu0_source" in bad.stdout + bad.stderr
+    with_precise = {**law, "spectra": {"models": ["simplified", "precise"]}, "friction": {"mu0_source": "calibrated"}}
+    bad = smk(wd, "--dry-run", configfiles=(TEST_CONFIG, write_override(wd, "o_law_bad2.yaml", with_precise)),
+              check=False)
+    assert bad.returncode != 0 and "fitted with the simplified heat model" in bad.stdout + bad.stderr
     over = write_override(wd, "o_law.yaml", {**law, "friction": {"mu0_source": "calibrated"}})
     before = (wd / TABLE_4_10).read_text(encoding="utf-8")
     smk(wd, TABLE_4_10, configfiles=(TEST_CONFIG, over))
