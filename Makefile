@@ -1,18 +1,18 @@
 # Two commands do all set-up on a fresh machine:
 #   make run   -> install, then regenerate every figure/table (snakemake --cores 2)
-#   make check -> install, regenerate reports/ from scratch and compare it with the committed one,
-#                 then run the default test suite (what .ci/run calls)
+#   make check -> install, regenerate reports/ from scratch and compare it with the
+#                 committed one, then run the default test suite (what .ci/run calls)
 # make test alone runs the test suite; make check-reports alone the report comparison.
 PY ?= python3
 VENV ?= .venv
 BIN := $(VENV)/bin
 
-.PHONY: run test check check-reports install clean-results
+.PHONY: run test check check-reports lint install clean-results
 
 $(BIN)/dcfpb: pyproject.toml
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -e '.[test]'
+	$(BIN)/pip install --quiet -e '.[test,lint]'
 	touch $(BIN)/dcfpb
 
 install: $(BIN)/dcfpb
@@ -28,6 +28,10 @@ test: install
 check-reports: install
 	START=$$(date +%s) && PATH=$(abspath $(BIN)):$$PATH $(BIN)/snakemake --cores 2 --forceall \
 	  && $(BIN)/python -m dcfpb.report_check --since $$START
+
+# The lint gate: ruff (rules E, F, I, B, UP), ruff format and snakefmt, as in .pre-commit-config.yaml.
+lint: install
+	$(BIN)/ruff check . && $(BIN)/ruff format --check . && $(BIN)/snakefmt --check Snakefile workflow/rules
 
 check: check-reports test
 
