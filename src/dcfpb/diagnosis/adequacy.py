@@ -11,8 +11,14 @@
    residuals and applied to its held-out residual.  The structure *survives* when it is still
    significant in the effect's held-out residual and the correction closes a
    further >= ``PAIR_GAIN`` of the baseline gap on top of the effect -- the same
-   bar by which the diagnosis calls for a second effect.  Then the effect is
+   bar by which the diagnosis calls for a second effect.  The effect *falls
+   short* of the structure when the correction alone closes >= ``PAIR_GAIN``
+   more of the held-out gap than the effect: the cause of a structure explains
+   about as much of it as a generic model of its shape.  In either case the effect is
    only a partial explanation and ``top_effect`` is None.
+   The correction is a friction multiplier, so it scales the frictional heat
+   flux too: it is fitted and scored on the force and sensor-temperature
+   channels of the gap, like the catalogue effects it is compared with.
 3. How far for the unknown: the correction's own held-out shrinkage (from the
    baseline, and on top of a partial effect): what a model of that shape is
    worth, not what the missing physics is.  Without a catalogue winner the
@@ -29,9 +35,10 @@ import numpy as np
 from .axes import ALPHA, AXES, PAIR_GAIN, AxisAnalysis, describe_shape
 from .effects import CATALOGUE
 
-CORRECTION_LABEL = ("data-driven mu multiplier, piecewise constant in quantile bins of the axes found, fitted on the "
-                    "calibration tests and scored on the held-out ones: what a model of that shape would close, "
-                    "not a claim of the missing physics")
+CORRECTION_LABEL = ("data-driven mu multiplier, piecewise constant in quantile bins of the axes found (acting on the "
+                    "friction force and, through the frictional heat flux, on the predicted sensor temperature), "
+                    "fitted on the calibration tests and scored on the held-out ones: what a model of that shape "
+                    "would close, not a claim of the missing physics")
 
 
 def where_axes(an: AxisAnalysis, R0) -> dict:
@@ -47,8 +54,8 @@ def where_axes(an: AxisAnalysis, R0) -> dict:
         cond = {a: ct[a] for a in rest}
         second = sorted([a for a in rest if ct[a][2] < ALPHA], key=lambda a: -ct[a][0])
         if second:
-            s1 = an.shrink(an.share(R0, chosen)[1])
-            s2 = an.shrink(an.share(R0, chosen + second[:1])[1])
+            s1 = an.shrink(an.share(chosen)[1])
+            s2 = an.shrink(an.share(chosen + second[:1])[1])
             if s2 - s1 >= PAIR_GAIN:
                 chosen.append(second[0])
     rows = []
@@ -62,7 +69,7 @@ def where_axes(an: AxisAnalysis, R0) -> dict:
     use = chosen if chosen or uniform else None
     corr = None
     if use is not None:
-        share, after = an.share(R0, use)
+        share, after = an.share(use)
         corr = {"axes": list(use), "label": CORRECTION_LABEL, "share_of_gap": share, "shrink_heldout": an.shrink(after),
                 "gap_after": float(np.mean(after[an.held]))}
     return {"axes": rows, "chosen": chosen, "uniform": uniform, "constant_share": const_share, "p_constant": p_const,
@@ -71,7 +78,7 @@ def where_axes(an: AxisAnalysis, R0) -> dict:
 
 
 def fold_residuals(an, ev, base, top) -> tuple[list, list, list]:
-    """(per fold: residual blocks of every test under that fold's fit, held-out residual per test, gap after)."""
+    """(per fold: predictions of every test under that fold's fit, held-out residual per test, gap after)."""
     eff = CATALOGUE[top["effect"]]
     pred = ev.predictor
     n = len(pred)
@@ -79,8 +86,9 @@ def fold_residuals(an, ev, base, top) -> tuple[list, list, list]:
     gaps_after = np.array([ev.metrics(i, top["settings"])["gap"] for i in range(n)])
     for (cal, held), f in zip(an.fold_list, _fold_params(top, an.fold_list)):
         s = eff.apply(base, f)
-        R = an.residual_blocks([pred.predict(i, s) for i in range(n)])
-        per_fold.append(R)
+        preds = [pred.predict(i, s) for i in range(n)]
+        R = an.residual_blocks(preds)
+        per_fold.append(preds)
         for h in held:
             held_R[h] = R[h]
             gaps_after[h] = ev.metrics(h, s)["gap"]
@@ -103,18 +111,10 @@ def _fold_params(top, fold_list):
 
 
 def share_by_fold(an: AxisAnalysis, per_fold, axes, gaps_after):
-    """(share of the baseline gap^2, gap after per test): the correction fitted per fold on that fold's residuals."""
-    idx, k = an._index(list(axes), pair=len(axes) > 1)
-    e = np.zeros(len(an.cases))
-    for (cal, held), R in zip(an.fold_list, per_fold):
-        num, den = an._sums(R, idx, k)
-        cn, cd = num[cal].sum(axis=0), den[cal].sum(axis=0)
-        c = np.divide(cn, cd, out=np.zeros_like(cn), where=cd > 0)
-        for h in held:
-            e[h] = float(np.sum(2 * c * num[h] - c * c * den[h]))
-    g = np.asarray(gaps_after, dtype=float)
-    after = np.sqrt(np.maximum(g**2 - e, 0.0))
-    return float(np.sum(e[an.held]) / max(float(np.sum(an.gap0[an.held] ** 2)), 1e-300)), after
+    """(share of the baseline gap^2, gap after per test): the correction fitted per fold on that fold's residuals
+    (``per_fold``: the predictions of every test under each fold's fit)."""
+    e = an.explained_by_fold([an.normal_equations(preds, axes) for preds in per_fold])
+    return an.after_gaps(e, gaps_after)
 
 
 def assess(an: AxisAnalysis, R0, ev, base, top, claim: float) -> dict:
@@ -126,8 +126,10 @@ def assess(an: AxisAnalysis, R0, ev, base, top, claim: float) -> dict:
     if corr is None:
         return out
     rows = {r["axis"]: r for r in where["axes"]}
+    step1 = {a: rows[a]["share_of_gap"] for a in axes}
+    step1["uniform"] = where["constant_share"]
 
-    def entries(R, share_of):
+    def entries(R, axes, share_of):
         ents = []
         for a in axes or []:
             sh = an.shape(R, a)
@@ -144,9 +146,7 @@ def assess(an: AxisAnalysis, R0, ev, base, top, claim: float) -> dict:
 
     if top is None:
         if corr["shrink_heldout"] >= claim:
-            share_of = {a: rows[a]["share_of_gap"] for a in axes}
-            share_of["uniform"] = where["constant_share"]
-            out["unexplained"] = entries(R0, share_of)
+            out["unexplained"] = entries(R0, axes, step1)
         return out
     per_fold, held_R, gaps_w = fold_residuals(an, ev, base, top)
     shrink_w = an.shrink(np.asarray(gaps_w))
@@ -162,24 +162,36 @@ def assess(an: AxisAnalysis, R0, ev, base, top, claim: float) -> dict:
         cand = (an.shrink(after_w) - shrink_w, opt, share_w, an.shrink(after_w), p_opt)
         if best is None or cand[0] > best[0]:
             best = cand
-    gain, axes, share_w, shrink_wg, p_after = best
+    gain, left_axes, share_w, shrink_wg, p_after = best
     survives = bool(p_after < ALPHA and gain >= PAIR_GAIN)
-    out["adequacy"] = {"effect": top["effect"], "axes": list(axes) or ["uniform"], "shrink_effect": shrink_w,
+    # consistency of the effect's shrink with the strength of the structure: the cause of a structure closes at
+    # least about as much of it as a generic model of its shape (scored alike: held out, force and sensor channels)
+    shortfall = corr["shrink_heldout"] - shrink_w
+    falls_short = bool(shortfall >= PAIR_GAIN)
+    out["adequacy"] = {"effect": top["effect"], "axes": list(left_axes) or ["uniform"], "shrink_effect": shrink_w,
                        "shrink_effect_plus_correction": shrink_wg, "gain": gain, "p_after": p_after,
                        "share_left_along_axes": share_w, "shrink_correction_alone": corr["shrink_heldout"],
-                       "survives": survives,
+                       "survives": survives, "shortfall": shortfall, "falls_short": falls_short,
                        "rule": f"the structure survives when it is significant (family-wise p < {ALPHA}) in the "
                                f"effect's held-out residual and the correction closes >= {PAIR_GAIN:.0%} more of the "
-                               "gap on top of the effect"}
+                               "gap on top of the effect",
+                       "rule_shortfall": "the effect falls short of the structure when the data-driven correction "
+                                         f"alone (along {', '.join(axes) or 'no axis (uniform)'}) closes >= "
+                                         f"{PAIR_GAIN:.0%} more of the held-out gap than the effect"}
     corr["on_top_of"] = {"effect": top["effect"], "shrink_heldout": shrink_wg, "gain_over_effect": gain}
-    if survives:
-        share_of = {a: tests_w[a][0] for a in axes} if axes else {}
-        share_of["uniform"] = const_w
-        out["unexplained"] = entries(held_R, share_of)
+    if falls_short or survives:
+        if falls_short:
+            # the effect does not account for the structure of step 1: that structure is what stays unexplained
+            out["unexplained"] = entries(R0, axes, step1)
+            why = (f"the data-driven correction along {', '.join(AXES[a][0] for a in axes) or 'no axis (uniform)'} "
+                   f"closes {shortfall:.0%} more of the held-out gap than it does")
+        else:
+            share_of = {a: tests_w[a][0] for a in left_axes} if left_axes else {}
+            share_of["uniform"] = const_w
+            out["unexplained"] = entries(held_R, left_axes, share_of)
+            why = ("the structure along " + ", ".join(AXES[a][0] for a in left_axes) if left_axes
+                   else "a uniform friction offset") + " survives it"
         out["partial_explanation"] = {"effect": top["effect"], "params": top["params"],
-                                      "shrink_heldout": top["shrink_heldout"],
-                                      "note": "partial explanation only: " + (
-                                          "the structure along " + ", ".join(AXES[a][0] for a in axes) if axes
-                                          else "a uniform friction offset") + " survives it"}
+                                      "shrink_heldout": top["shrink_heldout"], "note": "partial explanation only: " + why}
         out["top_ok"] = False
     return out

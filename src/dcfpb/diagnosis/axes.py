@@ -22,6 +22,12 @@ over all axes (maximum of the increments over the axes under the null,
 Westfall-Young), significant at ``ALPHA`` = 0.05.  A shifted residual keeps its slow trends,
 so the test is conservative for axes that trend through a test (temperature,
 travel, time): a dependence on them must be told apart across tests and cycles.
+The statistic reads the force channel alone (the sensor temperature trends
+slowly through a test and carries no alignment a circular shift could break);
+the data-driven correction itself (``share``) is fitted and scored on the force
+and sensor-temperature channels of the gap, as every catalogue effect is: a
+friction multiplier scales the frictional heat flux, and the sensor
+temperature is linear in that flux.
 Axes are ranked by their share (significant ones first);
 a second axis enters the data-driven correction when it is significant once
 the first is accounted for and adds at least ``PAIR_GAIN`` of held-out shrinkage
@@ -33,6 +39,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+
+from .sensor import sensor_rise_rows
 
 MAX_BLOCKS = 3000     # samples per test are averaged in blocks to at most this many (statistic and null)
 N_PERM = 199          # circular-shift permutations of the null
@@ -163,6 +171,16 @@ class AxisAnalysis:
         self.den = [np.sum(f * f, axis=1) * m for f, m in zip(self.F, self.m)]
         self.binnings = {a: make_binning(a, vals[a], N_BINS) for a in AXES}
         self.rng_seed = SEED
+        self.base_preds = list(base_preds)
+        # weight of the sensor-temperature channel of each test in its gap^2 (0 without one), and the block of
+        # every analysis step (its flux heats the sensor from there on)
+        self.wT, self.step_block = [], []
+        for case, pred, m, f in zip(predictor.cases, base_preds, self.m, self.F):
+            has_t = case.T_meas is not None and pred.T_sensor_C is not None and weight > 0
+            self.wT.append(weight / (case.T_scale**2 * case.test.n * (1.0 + weight)) if has_t else 0.0)
+            j = np.arange(case.ux.size)
+            self.step_block.append(np.minimum(np.minimum((j + case.k - 1) // case.k, case.test.n - 1) // m,
+                                              f.shape[0] - 1))
 
     @staticmethod
     def _blocks(x, m):
@@ -214,11 +232,57 @@ class AxisAnalysis:
             k *= b.k
         return idx, k
 
-    def share(self, R, axes, gaps_after=None) -> tuple[float, np.ndarray]:
-        """(share of the baseline gap^2 removed on held-out tests, held-out gap after per test) of the correction."""
+    # ---------------------------------------------------------------- the correction on both channels
+    def normal_equations(self, preds, axes) -> tuple[np.ndarray, np.ndarray]:
+        """Per test (b (k), A (k, k)) of the correction's least squares on the gap^2 of ``preds``.
+
+        Force: the multiplier c_j of bin j adds c_j F_f there.  Sensor temperature: the friction heat flux scales
+        with mu, so the same multiplier adds c_j times the sensor's (linear) conduction response to the flux of
+        the bin's steps -- the correction is scored on the same channels, with the same weights, as a catalogue
+        effect, which changes both.
+        """
         idx, k = self._index(list(axes), pair=len(axes) > 1)
-        num, den = self._sums(R, idx, k)
-        e = self._explained(num, den)
+        num, den = self._sums(self.residual_blocks(preds), idx, k)
+        b = num.copy()
+        A = np.zeros((len(preds), k, k))
+        A[:, np.arange(k), np.arange(k)] = den
+        for i, (case, p) in enumerate(zip(self.cases, preds)):
+            if self.wT[i] <= 0 or p.q_centre_W_mm2 is None or p.T_sensor_C is None:
+                continue
+            bins = idx[i][self.step_block[i]]
+            rows = np.zeros((k, bins.size))
+            rows[bins, np.arange(bins.size)] = p.q_centre_W_mm2
+            plate = float(case.plate_mm) if case.plate_mm else None
+            G = self._blocks(sensor_rise_rows(rows, case.dt_m, p.sensor_depth_mm, plate)[:, case.idx].T, self.m[i])
+            rT = self._blocks((case.T_meas - p.T_sensor_C)[:, None], self.m[i])[:, 0]
+            b[i] += self.wT[i] * self.m[i] * (G.T @ rT)
+            A[i] += self.wT[i] * self.m[i] * (G.T @ G)
+        return b, A
+
+    def explained_by_fold(self, eqs_per_fold) -> np.ndarray:
+        """Held-out explained gap^2 per test: per fold, the correction solved on its calibration tests.
+
+        ``eqs_per_fold``: per fold, the normal equations (b, A) of every test under that fold's prediction.
+        """
+        out = np.zeros(len(self.cases))
+        for (cal, held), (b, A) in zip(self.fold_list, eqs_per_fold):
+            Ac, bc = A[cal].sum(axis=0), b[cal].sum(axis=0)
+            # bins no calibration sample falls in stay at 1 (a tiny ridge keeps the system regular)
+            ridge = 1e-9 * max(float(np.max(np.diag(Ac))), 1e-300)
+            c = np.linalg.solve(Ac + ridge * np.eye(Ac.shape[0]), bc)
+            for h in held:
+                out[h] = float(2.0 * c @ b[h] - c @ A[h] @ c)
+        return out
+
+    def share(self, axes, preds=None, gaps_after=None) -> tuple[float, np.ndarray]:
+        """(share of the baseline gap^2 removed on held-out tests, held-out gap after per test) of the correction
+        along ``axes`` fitted on the residual of ``preds`` (default the baseline's)."""
+        eqs = self.normal_equations(self.base_preds if preds is None else preds, axes)
+        e = self.explained_by_fold([eqs] * len(self.fold_list))
+        return self.after_gaps(e, gaps_after)
+
+    def after_gaps(self, e, gaps_after=None) -> tuple[float, np.ndarray]:
+        """(share of the baseline gap^2 removed on held-out tests, held-out gap after per test) of explained e."""
         g = self.gap0 if gaps_after is None else np.asarray(gaps_after, dtype=float)
         after = np.sqrt(np.maximum(g**2 - e, 0.0))
         h = self.held

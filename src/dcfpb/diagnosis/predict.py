@@ -55,12 +55,18 @@ class DiagnosisInputError(ValueError):
 
 @dataclass
 class Prediction:
-    """Predicted measurement of one test on its sample times: F (n, 2) kN, sensor T, contact T, mu."""
+    """Predicted measurement of one test on its sample times: F (n, 2) kN, sensor T, contact T, mu.
+
+    ``q_centre_W_mm2`` (analysis grid) and ``sensor_depth_mm`` are what the sensor temperature was computed
+    from: a friction multiplier scales that flux, so its effect on the sensor channel follows linearly.
+    """
 
     F_kN: np.ndarray
     T_sensor_C: np.ndarray | None
     T_contact_C: np.ndarray
     mu: np.ndarray
+    q_centre_W_mm2: np.ndarray | None = None
+    sensor_depth_mm: float = 0.0
 
 
 def _savgol(u, dt, deriv):
@@ -254,6 +260,7 @@ class Predictor:
             speed = np.sqrt(np.sum(c.v**2, axis=1) + V_SIGN_MM_S**2)
             F = F + s.platen_mass_t * c.a * 1e-3 + s.machine_friction_kN * c.v / speed[:, None]
         t_sens = None
+        depth = 0.0
         if c.T_meas is not None:
             plate = float(c.plate_mm) if c.plate_mm else None
             depth = max(s.sensor_depth_mm, 0.0) if plate is None else min(max(s.sensor_depth_mm, 0.0), plate)
@@ -266,4 +273,5 @@ class Predictor:
                 if len(c.sensor_cache) > CACHE_PER_TEST:
                     c.sensor_cache.popitem(last=False)
             t_sens = c.T0_c + s.T0_offset_c + rise
-        return Prediction(F_kN=np.asarray(F), T_sensor_C=t_sens, T_contact_C=np.asarray(T), mu=np.asarray(mu))
+        return Prediction(F_kN=np.asarray(F), T_sensor_C=t_sens, T_contact_C=np.asarray(T), mu=np.asarray(mu),
+                          q_centre_W_mm2=np.asarray(q) if t_sens is not None else None, sensor_depth_mm=depth)

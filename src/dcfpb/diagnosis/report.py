@@ -152,6 +152,10 @@ def unexplained_lines(result) -> list[str]:
                       f"{', '.join(adq['axes'])} on top (gain {adq['gain']:+.1%}; structure left: family-wise p "
                       f"{adq['p_after']:.3f}); {adq['rule']}: "
                       + ("**it survives**." if adq["survives"] else "it does not survive.")]
+        if "shortfall" in adq:
+            lines.append(f"The correction alone closes {adq['shrink_correction_alone']:.1%} "
+                         f"({adq['shortfall']:+.1%} against the effect); {adq['rule_shortfall']}: "
+                         + ("**the effect falls short**." if adq["falls_short"] else "it does not fall short."))
     if not result.get("unexplained"):
         return lines
     pe = result.get("partial_explanation")
@@ -174,8 +178,8 @@ def correction_lines(result) -> list[str]:
     axes = ", ".join(AXES[a][0] if a in AXES else a for a in corr["axes"]) or "no axis (uniform)"
     lines = ["", "### How far a model of the structure found would go (data-driven, not physics)", "",
              f"{corr['label'][0].upper() + corr['label'][1:]}. Axes: {axes}. Held-out shrinkage of the gap "
-             f"{corr['shrink_heldout']:.1%} (share of the gap {corr['share_of_gap']:.2f}); it corrects the force "
-             "only, not the sensor temperature."]
+             f"{corr['shrink_heldout']:.1%} (share of the gap {corr['share_of_gap']:.2f}), on the force and the "
+             "sensor-temperature channels."]
     if corr.get("on_top_of"):
         o = corr["on_top_of"]
         lines.append(f"On top of `{o['effect']}`: {o['shrink_heldout']:.1%} ({o['gain_over_effect']:+.1%} over the "
@@ -261,7 +265,8 @@ def markdown(result, figure_names: dict) -> str:
         verdict = f"**Top effect: `{result['top_effect']}`** - {CATALOGUE[result['top_effect']].description}."
     elif result.get("partial_explanation"):
         verdict = ("**No effect claimed**: the best candidate shrinks the held-out gap by >= "
-                   f"{result['claim_threshold']:.0%} but leaves the structure found along the axes.")
+                   f"{result['claim_threshold']:.0%} but does not account for the structure found along the axes "
+                   "(adequacy check below).")
     else:
         verdict = f"**No effect claimed**: no candidate shrinks the held-out gap by >= {result['claim_threshold']:.0%}."
     lines += ["", verdict] + unexplained_lines(result)

@@ -52,6 +52,15 @@ def step_response(z_mm: float, t_s, plate_mm: float | None = None, k: float = ST
     return out
 
 
+def sensor_rise_rows(q_rows_w_mm2, dt_s: float, z_mm: float, plate_mm: float | None = None) -> np.ndarray:
+    """``sensor_temperature_rise`` of every row of a (rows, n) flux array in one batched convolution."""
+    q = np.array(q_rows_w_mm2, dtype=float, ndmin=2)
+    n = q.shape[1]
+    h = np.diff(step_response(z_mm, np.arange(n + 1) * dt_s, plate_mm))
+    q[:, 0] = 0.0
+    return fftconvolve(q, h[None, :], axes=1)[:, :n]
+
+
 def sensor_temperature_rise(q_w_mm2, dt_s: float, z_mm: float, plate_mm: float | None = None) -> np.ndarray:
     """Rise (degC) at depth z_mm under the flux history q[i] on (t_{i-1}, t_i] (q[0] unused), same length as q."""
     q = np.asarray(q_w_mm2, dtype=float)
