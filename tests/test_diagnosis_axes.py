@@ -89,3 +89,51 @@ def test_shape_words_name_the_high_range():
              "weight": [0.1, 0.3, 0.3, 0.3], "lo": [0, 20, 100, 200], "hi": [20, 100, 200, 400]}
     where, words = describe_shape(shape)
     assert where == "|v| is between 0 and 20 mm/s" and "+30.0%" in words
+
+
+def sensed_tests(excess, noise_kN=0.3, noise_C=0.2, seed=4):
+    """Library 'measurements' with a thermocouple at the plate centre whose friction is 1 + excess(case) times the
+    baseline's: the force gets the extra friction force, the sensor the rise of the extra frictional heat."""
+    from dcfpb.diagnosis.axes import friction_force
+    from dcfpb.diagnosis.predict import Predictor
+    from dcfpb.diagnosis.sensor import sensor_temperature_rise
+
+    rng = np.random.default_rng(seed)
+    dry = [MeasuredTest(t.test_id, t.time_s, t.ux_mm, t.uy_mm, t.Fx_kN, t.Fy_kN, t.N_kN, 300.0, 4500.0, 20.0,
+                        "synthetic", np.full(t.n, 20.0), order=t.order) for t in library_tests(None, noise_kN=0.0)]
+    base = baseline_from_dict(BASE)
+    pr = Predictor(dry, base)
+    out = []
+    for i, (t, c) in enumerate(zip(dry, pr.cases)):
+        p = pr.predict(i, base.settings())
+        e = excess(c)
+        fx = p.F_kN[:, 0] + e * friction_force(c, p)[:, 0] + rng.normal(0.0, noise_kN, t.n)
+        rise = sensor_temperature_rise(p.q_centre_W_mm2 * (1.0 + e), c.dt_m, 0.0)
+        out.append(MeasuredTest(t.test_id, t.time_s, t.ux_mm, t.uy_mm, fx, t.Fy_kN, t.N_kN, 300.0, 4500.0, 20.0,
+                                "synthetic", 20.0 + rise + rng.normal(0.0, noise_C, t.n), order=t.order))
+    return out
+
+
+def test_the_correction_scales_the_frictional_heat_too_and_closes_a_uniform_excess_on_both_channels():
+    # 15 % more friction everywhere: more force and, through the heat flux, a higher thermocouple reading
+    res = diagnose(sensed_tests(lambda c: 0.15), baseline_from_dict(BASE), pairs=False, candidates=CANDS)
+    corr = res["correction"]
+    assert corr is not None
+    # a force-only multiplier could close at most the force half of the gap (about 30 % of it here)
+    assert corr["shrink_heldout"] > 0.7
+    assert res["top_effect"] is None and res["unexplained"]
+
+
+def test_a_run_in_at_the_start_of_every_test_is_not_named_as_breakaway_or_wear():
+    # friction 40 % higher at the start of every test, decaying over 0.3 m of travel (run-in of the surfaces)
+    def run_in(c):
+        return 0.4 * np.exp(-(c.travel_total_mm[c.idx] - c.travel_before_mm) / 300.0)
+    res = diagnose(sensed_tests(run_in), baseline_from_dict(BASE), pairs=False,
+                   candidates=["static_friction", "wear", "initial_temperature", "heat_partition"])
+    assert res["ranking"][0]["shrink_heldout"] >= 0.2  # a catalogue effect closes part of the gap ...
+    assert res["top_effect"] is None                   # ... but is not named as its cause
+    assert res["axes"][0]["axis"] == "travel_test" and res["axes"][0]["significant"]
+    adq = res["adequacy"]
+    assert adq is not None and (adq["falls_short"] or adq["survives"])
+    assert res["partial_explanation"]["effect"] == res["ranking"][0]["effect"]
+    assert res["unexplained"] and res["correction"]["shrink_heldout"] > res["ranking"][0]["shrink_heldout"]

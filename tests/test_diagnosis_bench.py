@@ -5,7 +5,7 @@ import pandas as pd
 import pytest
 
 from dcfpb.diagnosis.bench import bench_cases, confusion_matrix, run_case, summarize
-from dcfpb.lab.protocols import _sine
+from dcfpb.lab.protocols import _sine, bench_protocols
 
 
 def small_protocols():
@@ -52,6 +52,27 @@ def test_small_out_of_catalogue_case_is_not_misattributed_and_its_axis_leads(mec
     row = run_case(case, small_protocols())
     assert row["kind"] == "unmodelled" and row["top_effect"] == "none"
     assert row["axis_first"] == axis and row["true_axis_first"]
+
+
+def test_a_run_in_with_the_thermocouple_is_not_named_as_breakaway_or_wear():
+    # friction higher at the start of every test, decaying over 1.5 m: breakaway and wear each close part of the
+    # gap on both channels, the data-driven correction along the travel since the test start closes far more
+    case = {"case": 0, "effect": "run_in", "strength": "medium", "phi_mm": 300.0, "mu0": 0.075, "seed": 11}
+    row = run_case(case, bench_protocols())
+    assert row["top_effect"] == "none" and row["claimed"] == "unexplained"
+    assert row["partial"] in ("static_friction", "wear")
+    assert row["axis_first"] == "travel_test" and row["unexplained"] == "travel_test"
+    assert row["correction_shrink"] > row["top_shrink"] + 0.1
+
+
+def test_only_the_chosen_cases_run_with_the_draws_of_the_full_list():
+    from dcfpb.diagnosis.bench import run_bench
+
+    full = bench_cases(effects=["wear", "static_friction"], strengths=["strong"], n_null=2,
+                       unmodelled=("direction_asymmetry",))
+    rows, _, _ = run_bench(effects=["wear", "static_friction"], strengths=["strong"], n_null=2,
+                           unmodelled=("direction_asymmetry",), only=[4], protocols=small_protocols())
+    assert list(rows.case) == [4] and rows.seed.iloc[0] == full[4]["seed"] and rows.effect.iloc[0] == "direction_asymmetry"
 
 
 @pytest.mark.slow

@@ -2,6 +2,7 @@
 
     python bench/diagnosis/run_bench.py [--effects a,b] [--strengths weak,strong] [--null 12] [--out DIR]
                                         [--no-sensor] [--noise-scale X] [--unmodelled a,b | --unmodelled none]
+                                        [--cases 57,58]
 
 Prints the rates against the goals (correct top effect >= 90 %, held-out
 shrinkage >= 50 % where correct, no claim on >= 95 % of null cases; on the rig
@@ -36,13 +37,16 @@ def main(argv=None) -> int:
     p.add_argument("--workers", type=int, default=1, help="cases run on this many processes")
     p.add_argument("--unmodelled", default=",".join(UNMODELLED),
                    help="rig mechanisms outside the catalogue to plant ('none' for no such cases)")
+    p.add_argument("--cases", default=None,
+                   help="run only these case numbers (comma-separated), drawn as in the full list")
     a = p.parse_args(argv)
     logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="%(asctime)s %(message)s")
     t0 = time.perf_counter()
     rows, summary, conf = run_bench(a.effects.split(","), a.strengths.split(","), a.null, a.seed,
                                     sensor=not a.no_sensor, noise_scale=a.noise_scale,
                                     unmodelled=() if a.unmodelled == "none" else tuple(a.unmodelled.split(",")),
-                                    workers=a.workers)
+                                    workers=a.workers,
+                                    only=None if a.cases is None else [int(c) for c in a.cases.split(",")])
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     rows.to_csv(out / "cases.csv", index=False)

@@ -179,9 +179,12 @@ def _case_task(task):
 
 
 def run_bench(effects=EFFECT_NAMES, strengths=STRENGTHS, n_null: int = 12, seed: int = 2026, log=LOG,
-              sensor: bool = True, noise_scale: float = 1.0, unmodelled=tuple(UNMODELLED), workers: int = 1):
+              sensor: bool = True, noise_scale: float = 1.0, unmodelled=tuple(UNMODELLED), workers: int = 1,
+              only=None, protocols=None):
     """Run every case (on ``workers`` processes; each case has its own seed, so the rows do not depend on it).
 
+    ``only``: run just these case numbers, drawn as in the full list (to look at single cases again);
+    ``protocols``: instead of the benchmark protocols (one process).
     Returns (rows DataFrame, summary dict, confusion matrix DataFrame).
     """
     unknown = sorted(set(effects) - set(PLANTS))
@@ -191,7 +194,12 @@ def run_bench(effects=EFFECT_NAMES, strengths=STRENGTHS, n_null: int = 12, seed:
     if unknown:
         raise ValueError(f"unknown unmodelled mechanism(s) {unknown}; expected names from {list(UNMODELLED)}")
     cases = bench_cases(effects, strengths, n_null, seed, unmodelled)
-    if workers > 1 and len(cases) > 1:
+    if only is not None:
+        missing = sorted(set(only) - {c["case"] for c in cases})
+        if missing:
+            raise ValueError(f"no case(s) {missing}; the list has cases 0-{len(cases) - 1}")
+        cases = [c for c in cases if c["case"] in set(only)]
+    if workers > 1 and len(cases) > 1 and protocols is None:
         import multiprocessing
         from concurrent.futures import ProcessPoolExecutor
 
@@ -203,7 +211,7 @@ def run_bench(effects=EFFECT_NAMES, strengths=STRENGTHS, n_null: int = 12, seed:
                 log.info("bench case %d/%d done", k + 1, len(cases))
                 rows.append(row)
     else:
-        protocols = bench_protocols()
+        protocols = protocols or bench_protocols()
         rows = []
         for k, case in enumerate(cases):
             log.info("bench case %d/%d", k + 1, len(cases))
@@ -216,15 +224,17 @@ def format_summary(summary: dict) -> str:
     """Plain-text lines of the three rates against the goals."""
     g = summary["goals"]
     ok = summary["goal_met"]
-    return "\n".join([
+    # a run of chosen cases (``only``) may lack a kind: its lines are left out rather than read as goals missed
+    return "\n".join(([
         f"correct top effect: {summary['correct_top_rate']:.1%} of {summary['n_planted']} planted cases "
         f"(goal >= {g['correct_top_rate']:.0%}: {'met' if ok['correct_top_rate'] else 'NOT met'})",
         f"held-out shrinkage where correct: mean {summary['shrink_where_correct_mean']:.1%}, "
         f"min {summary['shrink_where_correct_min']:.1%}, {summary['shrink_where_correct_share_ge_goal']:.0%} of them "
         f">= 50 % (goal mean >= {g['shrink_where_correct']:.0%}: {'met' if ok['shrink_where_correct'] else 'NOT met'})",
+    ] if summary["n_planted"] else []) + ([
         f"null cases with no claim: {summary['null_no_claim_rate']:.1%} of {summary['n_null']} "
         f"(goal >= {g['null_no_claim_rate']:.0%}: {'met' if ok['null_no_claim_rate'] else 'NOT met'})",
-    ] + ([
+    ] if summary["n_null"] else []) + ([
         f"out-of-catalogue cases (mechanisms designed by the authors) with no catalogue effect named as the cause: "
         f"{summary['unmodelled_no_misattribution_rate']:.1%} of {summary['n_unmodelled']} "
         f"(goal >= {g['unmodelled_no_misattribution_rate']:.0%}: "
