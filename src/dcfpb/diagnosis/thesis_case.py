@@ -31,6 +31,7 @@ from scipy.optimize import brentq
 from ..model import BearingModel
 from ..protocols import zero_points
 from ..simulate import simulate_orbit
+from .axes import PAIR_GAIN
 from .effects import Settings
 from .laws import scaled_law
 
@@ -331,6 +332,11 @@ def _adequacy_text(adq, obs_label) -> list[str]:
                   ". No catalogue effect explains the gap there (unexplained)."]
     else:
         lines += ["", f"`{adq['effect']}` passes: no check value keeps its gap."]
+    lines += ["", "The record-based rules of the adequacy check -- the data-driven correction fitted and scored on "
+                  "the force and the sensor-temperature channel (a friction multiplier scales the frictional heat), "
+                  "and a catalogue effect named only as a partial explanation when that correction closes >= "
+                  f"{PAIR_GAIN:.0%} more of the held-out gap than the effect -- need test records, so they do not act "
+                  "on these scalar values and do not change this verdict: it rests on the scalar rule above alone."]
     return lines
 
 
