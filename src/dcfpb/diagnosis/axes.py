@@ -304,25 +304,32 @@ class AxisAnalysis:
         prods = []
         for r, f, m, s in zip(R, self.F, self.m, shifts):
             idx = (np.arange(r.shape[0])[None, :] + np.concatenate([[0], s])[:, None]) % r.shape[0]
-            prods.append(np.sum(r[idx] * f[None], axis=2) * m)
+            prods.append((r[:, 0][idx] * f[:, 0] + r[:, 1][idx] * f[:, 1]) * m)
         P = N_PERM + 1
+        # the bin sums of the constant and of every axis, for all shifts at once: per test one product of its
+        # (P, nb) products with the (nb, bins of all axes) weighted bin-membership matrix
+        parts = [(None, 1)] + [(a, self.binnings[a].k) for a in axes]
+        offs = np.concatenate([[0], np.cumsum([k for _, k in parts])])
+        num = np.zeros((P, len(R), int(offs[-1])))
+        den = np.zeros((len(R), int(offs[-1])))
+        for i, (p, d) in enumerate(zip(prods, self.den)):
+            H = np.zeros((p.shape[1], int(offs[-1])))
+            rows = np.arange(p.shape[1])
+            for (a, _), o in zip(parts, offs):
+                H[rows, o + (0 if a is None else self.binnings[a].index[i])] = self.w[i]
+            num[:, i] = p @ H
+            den[i] = d @ H
+        norm = max(float(np.sum(self.gap0[self.held] ** 2)), 1e-300)
 
-        def stat(index, k):
-            num = np.zeros((P, len(R), k))
-            den = np.zeros((P, len(R), k))
-            for i, (p, d, ix) in enumerate(zip(prods, self.den, index)):
-                flat = (ix[None, :] + k * np.arange(P)[:, None]).ravel()
-                num[:, i] = np.bincount(flat, p.ravel(), minlength=P * k).reshape(P, k) * self.w[i]
-                den[:, i] = np.bincount(ix, d, minlength=k)[None, :] * self.w[i]
-            e = self._explained(num, den)
-            return e[:, self.held].sum(axis=1) / max(float(np.sum(self.gap0[self.held] ** 2)), 1e-300)
+        def stat(j):
+            sl = slice(offs[j], offs[j + 1])
+            return self._explained(num[:, :, sl], den[:, sl])[:, self.held].sum(axis=1) / norm
 
-        const = stat(*self._index([]))
+        const = stat(0)
         out = {}
         incs = []
-        for a in axes:
-            b = self.binnings[a]
-            s = stat(b.index, b.k)
+        for j, a in enumerate(axes, 1):
+            s = stat(j)
             incs.append(s - const)
             out[a] = [float(s[0]), float(s[0] - const[0])]
         if axes:
