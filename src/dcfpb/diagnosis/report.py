@@ -153,8 +153,9 @@ def unexplained_lines(result) -> list[str]:
                       f"{adq['p_after']:.3f}); {adq['rule']}: "
                       + ("**it survives**." if adq["survives"] else "it does not survive.")]
         if "shortfall" in adq:
-            lines.append(f"The correction alone closes {adq['shrink_correction_alone']:.1%} "
-                         f"({adq['shortfall']:+.1%} against the effect); {adq['rule_shortfall']}: "
+            more = "more" if adq["shortfall"] >= 0 else "less"
+            lines.append(f"The correction alone closes {adq['shrink_correction_alone']:.1%} of the held-out gap, "
+                         f"{abs(adq['shortfall']) * 100:.1f} points {more} than the effect; {adq['rule_shortfall']}: "
                          + ("**the effect falls short**." if adq["falls_short"] else "it does not fall short."))
     if not result.get("unexplained"):
         return lines
