@@ -368,7 +368,7 @@ properties:
               - {type: string, enum: [all]}
               - type: array
                 items: {type: string, enum: [plate_patch, direction_asymmetry, outward_asymmetry, low_speed_rise,
-                                             run_in]}
+                                             run_in, hot_softening, cycle_hardening, waviness]}
                 uniqueItems: true
             default: all
       thesis_case:

@@ -15,7 +15,9 @@ The rig deliberately avoids the design model's shortcuts (``dcfpb.kernels``):
   (coupled, Fig 3-10a) and the per-axis square (Fig 3-10b);
 * mechanisms the diagnosis catalogue does not hold (``unmodelled_factor``:
   a plate patch, direction and outward/return asymmetry, a low-speed rise,
-  a run-in of each test) can be planted to test the diagnosis on the unknown.
+  a run-in of each test; softening above a friction temperature, hardening
+  with the reversals of a test, waviness of the plate) can be planted to test
+  the diagnosis on the unknown.
 
 Time stepping: per step, friction from the plate state at the start of the
 step, return map, flux, then lateral conduction (explicit) and through-
@@ -73,7 +75,14 @@ R_LOWV = 36         # low-speed rise: mu x (1 + c exp(-|v| / v_s))
 R_LOWV_MM_S = 37    # v_s of the low-speed rise, mm/s
 R_RUNIN = 38        # run-in of each test: mu x (1 + r exp(-s_test / L)), s_test the travel in this test
 R_RUNIN_MM = 39     # L of the run-in, mm
-N_RPAR = 40
+R_HOT = 40          # hot softening: mu x (1 - d / (1 + exp(-(T_f - T_h) / w))), T_f the friction temperature
+R_HOT_C = 41        # T_h of the hot softening, degC
+R_HOT_W = 42        # w of the hot softening, degC
+R_CYC = 43          # cycle hardening: mu x (1 + h (1 - exp(-n_rev / n_h))), n_rev the reversals in this test
+R_CYC_N = 44        # n_h of the cycle hardening, reversals
+R_WAVE = 45         # waviness: mu x (1 + w sin(2 pi x / lambda)), x the slider position on the plate
+R_WAVE_MM = 46      # lambda of the waviness, mm
+N_RPAR = 47
 DISC_SUBSAMPLES = 5  # per cell side, for the area of a cell inside the contact disc
 
 # --- history columns -----------------------------------------------------------------------------
@@ -82,11 +91,12 @@ N_RCOL = 13
 
 
 @njit(cache=True)
-def unmodelled_factor(par, sx, ux, uy, dx, dy, step, speed, travel_test):
+def unmodelled_factor(par, sx, ux, uy, dx, dy, step, speed, travel_test, t_fric, n_rev):
     """Product of the rig's mechanisms outside the diagnosis catalogue (1 when none is planted).
 
     sx: slider position x on the plate (mm); (ux, uy) bearing displacement (mm); (dx, dy) its step
-    (mm), ``step`` its length; ``speed`` mm/s; ``travel_test`` imposed travel since the test start (mm).
+    (mm), ``step`` its length; ``speed`` mm/s; ``travel_test`` imposed travel since the test start (mm);
+    ``t_fric`` the rig's friction temperature (degC); ``n_rev`` velocity reversals since the test start.
     """
     f = 1.0
     if par[R_PATCH] != 0.0:
@@ -102,6 +112,12 @@ def unmodelled_factor(par, sx, ux, uy, dx, dy, step, speed, travel_test):
         f *= 1.0 + par[R_LOWV] * math.exp(-speed / par[R_LOWV_MM_S])
     if par[R_RUNIN] != 0.0:
         f *= 1.0 + par[R_RUNIN] * math.exp(-travel_test / par[R_RUNIN_MM])
+    if par[R_HOT] != 0.0:
+        f *= 1.0 - par[R_HOT] / (1.0 + math.exp(-(t_fric - par[R_HOT_C]) / par[R_HOT_W]))
+    if par[R_CYC] != 0.0:
+        f *= 1.0 + par[R_CYC] * (1.0 - math.exp(-n_rev / par[R_CYC_N]))
+    if par[R_WAVE] != 0.0:
+        f *= 1.0 + par[R_WAVE] * math.sin(2.0 * math.pi * sx / par[R_WAVE_MM])
     return f
 
 
@@ -268,6 +284,8 @@ def rig_kernel(ux, uy, n_load, par, law, hz):
     oux, ouy = ux[0], uy[0]
     slip = 0.0
     travel = par[R_S0]
+    n_rev = 0           # velocity reversals (imposed step direction turning > 90 deg) since the test start
+    pdx, pdy = 0.0, 0.0
     t_tc = par[R_T0]
     a_tc = 1.0 - math.exp(-dt / par[R_SENSOR_TAU]) if par[R_SENSOR_TAU] > 0.0 else 1.0
     sigma_ref = par[R_SIGMA_REF]
@@ -286,6 +304,10 @@ def rig_kernel(ux, uy, n_load, par, law, hz):
         step = math.sqrt(dx * dx + dy * dy)
         speed = step / dt
         travel += step
+        if step > 0.0:
+            if dx * pdx + dy * pdy < 0.0:
+                n_rev += 1
+            pdx, pdy = dx, dy
         sx = frac * ux[i]
         sy = frac * uy[i]
         # friction temperature from the plate state at the start of the step
@@ -309,7 +331,7 @@ def rig_kernel(ux, uy, n_load, par, law, hz):
         sigma = sigma_ref * n_load[i] / n_ref
         wear = 1.0 + par[R_WEAR] * par[R_WEAR_M] * (1.0 - math.exp(-travel * 1e-3 / par[R_WEAR_M]))
         brk = 1.0 + par[R_BREAK] * math.exp(-slip / par[R_BREAK_MM])
-        extra = unmodelled_factor(par, sx, ux[i], uy[i], dx, dy, step, speed, travel - par[R_S0])
+        extra = unmodelled_factor(par, sx, ux[i], uy[i], dx, dy, step, speed, travel - par[R_S0], t_fric, n_rev)
         mu = friction_coefficient(par[R_MU0], law, sigma, speed, t_fric,
                                   par[R_USE_P] > 0.5, par[R_USE_V] > 0.5, par[R_USE_T] > 0.5) * wear * brk * extra
         r_f = mu * n_load[i] / kf

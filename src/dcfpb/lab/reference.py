@@ -51,7 +51,7 @@ def _solve(mat, rhs):
     return x
 
 
-def _unmodelled(par, sx, u, d, step, speed, s_test):
+def _unmodelled(par, sx, u, d, step, speed, s_test, t_f, n_rev):
     """Factor of the mechanisms outside the catalogue, from their definitions in the rig docstrings."""
     f = 1.0
     if par[RK.R_PATCH]:
@@ -65,6 +65,12 @@ def _unmodelled(par, sx, u, d, step, speed, s_test):
         f *= 1 + par[RK.R_LOWV] * math.exp(-speed / par[RK.R_LOWV_MM_S])
     if par[RK.R_RUNIN]:
         f *= 1 + par[RK.R_RUNIN] * math.exp(-s_test / par[RK.R_RUNIN_MM])
+    if par[RK.R_HOT]:
+        f *= 1 - par[RK.R_HOT] / (1 + math.exp(-(t_f - par[RK.R_HOT_C]) / par[RK.R_HOT_W]))
+    if par[RK.R_CYC]:
+        f *= 1 + par[RK.R_CYC] * (1 - math.exp(-n_rev / par[RK.R_CYC_N]))
+    if par[RK.R_WAVE]:
+        f *= 1 + par[RK.R_WAVE] * math.sin(2 * math.pi * sx / par[RK.R_WAVE_MM])
     return f
 
 
@@ -101,6 +107,7 @@ def rig_reference(ux, uy, n_load, par, law, hz):
     oc = [ux[0], uy[0]]
     ou = [ux[0], uy[0]]
     slip, travel, t_tc = 0.0, par[RK.R_S0], par[RK.R_T0]
+    n_rev, last = 0, None  # reversals since the test start, last non-zero imposed step
     a_tc = 1 - math.exp(-dt / par[RK.R_SENSOR_TAU]) if par[RK.R_SENSOR_TAU] > 0 else 1.0
     rows = [[0.0] * RK.N_RCOL for _ in range(n)]
     rows[0][RK.C_FX] = n_load[0] / (2 * par[RK.R_RS]) * ux[0]
@@ -109,6 +116,10 @@ def rig_reference(ux, uy, n_load, par, law, hz):
         step = math.hypot(ux[i] - ux[i - 1], uy[i] - uy[i - 1])
         speed = step / dt
         travel += step
+        if step > 0:
+            cur = (ux[i] - ux[i - 1], uy[i] - uy[i - 1])
+            n_rev += last is not None and cur[0] * last[0] + cur[1] * last[1] < 0
+            last = cur
         if ny > 1:
             cov = _disc(frac * ux[i], frac * uy[i], par[RK.R_RADIUS], x0, hx, nx, y0, hy, ny)
         else:
@@ -125,7 +136,7 @@ def rig_reference(ux, uy, n_load, par, law, hz):
             if par[use] > 0.5:
                 mu *= _factor(row, x)
         extra = _unmodelled(par, frac * ux[i], (ux[i], uy[i]), (ux[i] - ux[i - 1], uy[i] - uy[i - 1]), step, speed,
-                            travel - par[RK.R_S0])
+                            travel - par[RK.R_S0], t_f, n_rev)
         mu *= wear * brk * extra
         r = mu * n_load[i] / kf
         d = (ux[i], uy[i])

@@ -51,7 +51,10 @@ class RigConfig:
     patch_width_mm)^2 / 2) at slider position x; direction_asymmetry, 1 + a vx/|v|;
     outward_asymmetry, 1 + b (u . v)/(|u| |v|) (moving out from the centre against back);
     low_speed_rise, 1 + c exp(-|v| / low_speed_v_mm_s); run_in, 1 + r exp(-s / run_in_mm), s the
-    travel since the start of the test.
+    travel since the start of the test; hot_softening, 1 - d / (1 + exp(-(T_f - hot_softening_c) /
+    hot_softening_width_c)), T_f the rig's friction temperature (degC); cycle_hardening,
+    1 + h (1 - exp(-n / cycle_hardening_reversals)), n the velocity reversals since the start of the
+    test; waviness, 1 + w sin(2 pi x / waviness_mm) at slider position x on the plate.
     """
 
     phi_mm: float = 400.0
@@ -83,6 +86,13 @@ class RigConfig:
     low_speed_v_mm_s: float = 15.0
     run_in: float = 0.0
     run_in_mm: float = 1500.0
+    hot_softening: float = 0.0
+    hot_softening_c: float = 110.0
+    hot_softening_width_c: float = 8.0
+    cycle_hardening: float = 0.0
+    cycle_hardening_reversals: float = 6.0
+    waviness: float = 0.0
+    waviness_mm: float = 60.0
     plate_thickness_mm: float = 50.0
     k_w_mm_c: float = STEEL_CONDUCTIVITY_W_MM_C
     D_mm2_s: float = STEEL_DIFFUSIVITY_MM2_S
@@ -99,7 +109,8 @@ class RigConfig:
     def __post_init__(self):
         for name in ("phi_mm", "Rs_mm", "plate_thickness_mm", "k_w_mm_c", "D_mm2_s", "kf_n_mm",
                      "hz0_mm", "breakaway_travel_mm", "wear_scale_m", "machine_friction_v_mm_s",
-                     "patch_width_mm", "low_speed_v_mm_s", "run_in_mm"):
+                     "patch_width_mm", "low_speed_v_mm_s", "run_in_mm", "hot_softening_width_c",
+                     "cycle_hardening_reversals", "waviness_mm"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"RigConfig.{name}={getattr(self, name)!r}: expected a positive value")
         for name in ("coupling", "heat_resolution"):
@@ -109,12 +120,20 @@ class RigConfig:
             raise ValueError(f"RigConfig.heat_partition={self.heat_partition!r}: expected a fraction in [0, 1]")
         if not 0 <= self.sensor_depth_mm <= self.plate_thickness_mm:
             raise ValueError(f"RigConfig.sensor_depth_mm={self.sensor_depth_mm!r}: expected 0..plate_thickness_mm")
-        for name in ("patch_mu", "direction_asymmetry", "outward_asymmetry"):
+        for name in ("patch_mu", "direction_asymmetry", "outward_asymmetry", "waviness"):
             if not -1 < getattr(self, name) < 1:
                 raise ValueError(f"RigConfig.{name}={getattr(self, name)!r}: expected a value in (-1, 1)")
         for name in ("low_speed_rise", "run_in"):
             if getattr(self, name) < 0:
                 raise ValueError(f"RigConfig.{name}={getattr(self, name)!r}: expected a value >= 0")
+        # mu stays positive: neither the hot softening nor a (negative) cycle hardening removes all of it
+        if not 0 <= self.hot_softening < 1:
+            raise ValueError(f"RigConfig.hot_softening={self.hot_softening!r}: expected a value in [0, 1)")
+        if not self.cycle_hardening > -1:
+            raise ValueError(f"RigConfig.cycle_hardening={self.cycle_hardening!r}: expected a value > -1")
+        if not self.hot_softening_c > -273.15:
+            raise ValueError(f"RigConfig.hot_softening_c={self.hot_softening_c!r}: expected a temperature "
+                             "above absolute zero (degC)")
         if self.hz_ratio < 1:
             raise ValueError(f"RigConfig.hz_ratio={self.hz_ratio!r}: expected >= 1")
         for name in ("mu0", "breakaway", "platen_mass_t", "machine_friction_kN", "sensor_tau_s",
@@ -204,6 +223,9 @@ def kernel_inputs(cfg: RigConfig, ux, uy, n_load_n, T0_true_c: float, s0_mm: flo
     par[RK.R_DIR], par[RK.R_OUT] = cfg.direction_asymmetry, cfg.outward_asymmetry
     par[RK.R_LOWV], par[RK.R_LOWV_MM_S] = cfg.low_speed_rise, cfg.low_speed_v_mm_s
     par[RK.R_RUNIN], par[RK.R_RUNIN_MM] = cfg.run_in, cfg.run_in_mm
+    par[RK.R_HOT], par[RK.R_HOT_C], par[RK.R_HOT_W] = cfg.hot_softening, cfg.hot_softening_c, cfg.hot_softening_width_c
+    par[RK.R_CYC], par[RK.R_CYC_N] = cfg.cycle_hardening, cfg.cycle_hardening_reversals
+    par[RK.R_WAVE], par[RK.R_WAVE_MM] = cfg.waviness, cfg.waviness_mm
     law = scaled_law(cfg.law, cfg.pressure, cfg.velocity, cfg.temperature).as_array()
     return par, law, z_cells(cfg.plate_thickness_mm, cfg.hz0_mm, cfg.hz_ratio)
 

@@ -7,6 +7,11 @@ to the rig fields that plant it, its three strengths, and the residual axis of
 ``dcfpb.diagnosis.axes`` that a bearing engineer would call its true axis.  These
 mechanisms were invented by the authors of the diagnosis; rates measured on them are
 rates on effects the authors designed themselves.
+
+``HELD_OUT`` names the mechanisms added after the diagnosis's adequacy rules were fixed:
+specified (form, strengths, true axis) before the diagnosis had been run on them and never
+tuned afterwards, they are the held-out group of the benchmark.  The others are in-sample:
+the last adequacy rules were written after studying the misses on them.
 """
 from __future__ import annotations
 
@@ -25,7 +30,16 @@ UNMODELLED: dict[str, tuple[str, dict[str, float], dict, str, str]] = {
                        "speed", "friction rising at low sliding speed (Stribeck-like), e-fold 15 mm/s"),
     "run_in": ("run_in", {"weak": 0.12, "medium": 0.25, "strong": 0.5}, {"run_in_mm": 1500.0}, "travel_test",
                "run-in at the start of every test, decaying over 1.5 m of travel (surface film reset by the rest)"),
+    "hot_softening": ("hot_softening", {"weak": 0.08, "medium": 0.15, "strong": 0.30},
+                      {"hot_softening_c": 110.0, "hot_softening_width_c": 8.0}, "temperature",
+                      "friction dropping once the friction-surface temperature passes 110 degC (logistic, 8 degC)"),
+    "cycle_hardening": ("cycle_hardening", {"weak": 0.05, "medium": 0.10, "strong": 0.20},
+                        {"cycle_hardening_reversals": 6.0}, "cycle",
+                        "friction growing with the velocity reversals of each test, saturating over 6 reversals"),
+    "waviness": ("waviness", {"weak": 0.04, "medium": 0.08, "strong": 0.16}, {"waviness_mm": 60.0}, "position",
+                 "surface waviness along the plate, wavelength 60 mm in the slider position x"),
 }
+HELD_OUT = ("hot_softening", "cycle_hardening", "waviness")
 STRENGTHS = ("weak", "medium", "strong")
 
 
@@ -35,6 +49,13 @@ def unmodelled_config(base: RigConfig, name: str, strength) -> RigConfig:
         raise ValueError(f"unknown unmodelled mechanism {name!r}; expected one of {list(UNMODELLED)}")
     field, levels, fixed, _, _ = UNMODELLED[name]
     return base.replace(**{field: strength_value(name, strength, levels), **fixed})
+
+
+def group_of(name: str) -> str:
+    """'held-out' (specified before the diagnosis ran on it) or 'in-sample' for a mechanism of ``UNMODELLED``."""
+    if name not in UNMODELLED:
+        raise ValueError(f"unknown unmodelled mechanism {name!r}; expected one of {list(UNMODELLED)}")
+    return "held-out" if name in HELD_OUT else "in-sample"
 
 
 def true_axis(name: str) -> str:
