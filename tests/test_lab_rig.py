@@ -133,3 +133,91 @@ def test_unmodelled_mechanisms_act_where_they_are_defined():
     np.testing.assert_allclose(f["outward_asymmetry"][out], 1 + 0.2 * np.sign(u * v)[out], atol=1e-9)
     assert f["low_speed_rise"][moving].max() < 1 + 1.2 * math.exp(-50 / 15) + 1e-9
     assert f["run_in"][1] == pytest.approx(1.5, rel=1e-3) and f["run_in"][-1] < 1 + 0.5 * math.exp(-700 / 1500)
+
+
+def test_rig_kernel_matches_its_twin_with_the_held_out_mechanisms_on():
+    from dcfpb.lab.reference import rig_reference
+    from dcfpb.lab.rig import kernel_inputs
+
+    t = np.arange(90) * 0.004
+    ux = 40 * np.sin(2 * math.pi * t / 0.3)
+    uy = 25 * np.sin(2 * math.pi * t / 0.25 + 0.5)
+    # threshold near the start temperature so the softening varies within the short run
+    cfg = RigConfig(phi_mm=100, hot_softening=0.3, hot_softening_c=26.0, hot_softening_width_c=2.0,
+                    cycle_hardening=0.2, cycle_hardening_reversals=2.0, waviness=0.16, waviness_mm=20.0,
+                    plate_thickness_mm=3, hz0_mm=0.3, hz_ratio=1.6, hx_mm=30, dt_s=0.004)
+    n_load = np.full(t.size, 60 * math.pi * 100**2 / 4)
+    par, law, hz = kernel_inputs(cfg, ux, uy, n_load, 25.0, 1000.0, True)
+    hist, _ = RK.rig_kernel(ux, uy, n_load, par, law, hz)
+    ref = np.array(rig_reference(list(ux), list(uy), list(n_load), par, law, list(hz)))
+    np.testing.assert_allclose(hist[1:], ref[1:], rtol=1e-11, atol=1e-9)
+    assert np.ptp(hist[1:, RK.C_EXTRA]) > 0.2
+    for name, value in (("hot_softening", 0.3), ("cycle_hardening", 0.2), ("waviness", 0.16)):
+        par1, _, _ = kernel_inputs(RigConfig(phi_mm=100, plate_thickness_mm=3, hz0_mm=0.3, hz_ratio=1.6, hx_mm=30,
+                                             dt_s=0.004, **{name: value}), ux, uy, n_load, 25.0, 1000.0, True)
+        h1, _ = RK.rig_kernel(ux, uy, n_load, par1, law, hz)
+        r1 = np.array(rig_reference(list(ux), list(uy), list(n_load), par1, law, list(hz)))
+        np.testing.assert_allclose(h1[1:], r1[1:], rtol=1e-11, atol=1e-9)
+
+
+def test_hot_softening_is_one_when_cool_and_drops_when_hot():
+    from dcfpb.lab.unmodelled import unmodelled_config
+
+    t, u = _t05(1)  # the friction surface heats from 20 degC past 110 degC within the cycle
+    base = RigConfig(phi_mm=200, temperature=0.0, velocity=0.0, pressure=0.0, **QUIET)
+    _, truth = run_rig(t, u, None, unmodelled_config(base, "hot_softening", "strong"), T0_recorded_c=20.0,
+                       record_dt_s=0.002, return_truth=True)
+    tf, f = truth["T_friction_C"][1:], truth["unmodelled"][1:]
+    np.testing.assert_allclose(f, 1 - 0.3 / (1 + np.exp(-(tf - 110) / 8)), rtol=1e-12)
+    cool, hot = tf < 80.0, tf > 135.0
+    assert cool.sum() > 100 and hot.sum() > 10
+    assert f[cool].min() > 1 - 0.3 / (1 + math.exp(30 / 8)) > 0.99
+    assert f[tf < 40.0].min() > 1 - 1e-4
+    assert f[hot].max() < 1 - 0.3 / (1 + math.exp(-25 / 8)) < 0.72
+
+
+def test_cycle_hardening_is_one_before_the_first_reversal_and_grows_with_the_reversals():
+    from dcfpb.lab.unmodelled import unmodelled_config
+
+    t, u = _t05(2)
+    period = 2 * math.pi * 200 / 400
+    base = RigConfig(phi_mm=200, temperature=0.0, velocity=0.0, pressure=0.0, **QUIET)
+    _, truth = run_rig(t, u, None, unmodelled_config(base, "cycle_hardening", "strong"), record_dt_s=0.002,
+                       return_truth=True)
+    f = truth["unmodelled"]
+    before = t < 0.25 * period - 0.01
+    assert np.all(f[before] == 1.0)
+    # reversals at (2k + 1) T / 4: four in two cycles
+    for k in range(4):
+        after = (t > (2 * k + 1) * period / 4 + 0.01) & (t < (2 * k + 3) * period / 4 - 0.01)
+        np.testing.assert_allclose(f[after], 1 + 0.2 * (1 - math.exp(-(k + 1) / 6)), rtol=1e-12)
+    assert np.all(np.diff(f) >= 0)
+
+
+def test_waviness_follows_the_slider_position_and_averages_out_over_a_wavelength():
+    from dcfpb.lab.unmodelled import unmodelled_config
+
+    dt = 0.002
+    t = np.arange(1201) * dt
+    u = 100.0 * t  # constant 100 mm/s: the slider (x = u/2) crosses exactly one 60 mm wavelength
+    base = RigConfig(phi_mm=200, temperature=0.0, velocity=0.0, pressure=0.0, **QUIET)
+    _, truth = run_rig(t, u, None, unmodelled_config(base, "waviness", "strong"), record_dt_s=dt, return_truth=True)
+    f = truth["unmodelled"][1:]
+    np.testing.assert_allclose(f, 1 + 0.16 * np.sin(2 * math.pi * (u[1:] / 2) / 60.0), rtol=1e-12)
+    assert f.max() == pytest.approx(1.16, rel=1e-4) and f.min() == pytest.approx(0.84, rel=1e-4)
+    assert np.mean(f) == pytest.approx(1.0, abs=1e-3)
+
+
+def test_held_out_mechanisms_are_validated_and_grouped():
+    from dcfpb.lab.unmodelled import HELD_OUT, UNMODELLED, group_of, true_axis
+
+    from dcfpb.diagnosis.axes import AXES
+
+    assert set(HELD_OUT) <= set(UNMODELLED) and all(true_axis(m) in AXES for m in UNMODELLED)
+    assert [group_of(m) for m in UNMODELLED].count("held-out") == 3
+    assert group_of("plate_patch") == "in-sample"
+    for bad in (dict(hot_softening=1.0), dict(hot_softening=-0.1), dict(cycle_hardening=-1.0), dict(waviness=1.0),
+                dict(waviness_mm=0.0), dict(cycle_hardening_reversals=0.0), dict(hot_softening_width_c=0.0),
+                dict(hot_softening_c=-300.0)):
+        with pytest.raises(ValueError):
+            RigConfig(**bad)
