@@ -84,3 +84,26 @@ def test_cases_on_two_processes_give_the_same_rows():
     b, _, _ = run_bench(**kw, workers=2)
     cols = ["effect", "top_effect", "top_shrink", "claimed", "axis_first"]
     pd.testing.assert_frame_equal(a[cols], b[cols])
+
+
+def test_held_out_mechanisms_are_summarised_apart_from_the_in_sample_ones():
+    from dcfpb.diagnosis.bench import format_summary
+
+    def row(effect, top, first):
+        return {"effect": effect, "top_effect": top, "top_shrink": 0.3, "correct": top == "none",
+                "unexplained": "x" if top == "none" else "", "true_axis_first": first}
+
+    rows = pd.DataFrame([row("plate_patch", "none", True), row("run_in", "none", True),
+                         row("waviness", "none", True), row("hot_softening", "temperature", False),
+                         row("cycle_hardening", "coupling", False), row("cycle_hardening", "none", False)])
+    s = summarize(rows)
+    assert s["n_unmodelled"] == 2 and s["unmodelled_no_misattribution_rate"] == 1.0
+    assert s["n_held_out"] == 4 and s["held_out_no_misattribution_rate"] == 0.5
+    assert s["held_out_true_axis_first_rate"] == 0.25 and s["held_out_unexplained_reported_rate"] == 0.5
+    assert s["goal_met"]["unmodelled_no_misattribution_rate"]
+    assert not s["goal_met"]["held_out_no_misattribution_rate"]
+    text = format_summary(s)
+    assert "in-sample" in text and "held-out" in text and "50.0% of 4" in text
+    m = confusion_matrix(rows)
+    assert m.loc["cycle_hardening", "coupling"] == 1 and list(m.index)[-3:] == ["hot_softening", "cycle_hardening",
+                                                                              "waviness"]

@@ -14,6 +14,9 @@ Out-of-catalogue cases plant one rig mechanism the catalogue does not hold
 (``dcfpb.lab.unmodelled``, designed by the authors of the diagnosis) with the
 baseline's defaults; goals: no catalogue effect named as the cause in >= 90 %
 of them, the mechanism's true axis ranked first in the per-axis "where" in >= 80 %.
+Their rates are reported in two groups (``dcfpb.lab.unmodelled.group_of``): in-sample, the
+mechanisms the last adequacy rules were written on, and held-out, the mechanisms specified
+before the diagnosis had run on them and never tuned, scored against the same goals.
 """
 from __future__ import annotations
 
@@ -27,7 +30,7 @@ import pandas as pd
 from ..lab.generate import PLANTS, STRENGTHS, baseline_lacking, plant_config, run_protocols
 from ..lab.protocols import bench_protocols
 from ..lab.rig import RigConfig
-from ..lab.unmodelled import UNMODELLED, true_axis, unmodelled_config
+from ..lab.unmodelled import UNMODELLED, group_of, true_axis, unmodelled_config
 from .baseline import baseline_from_dict
 from .effects import EFFECT_NAMES
 from .run import diagnose
@@ -96,7 +99,7 @@ def run_case(case: dict, protocols=None, log=LOG, pairs: bool = False, sensor: b
     unexpl = [u["axis"] for u in res["unexplained"]]
     claimed = res["top_effect"] or ("unexplained" if unexpl else "none")
     row.update(
-        kind=kind, claimed=claimed, unexplained="+".join(unexpl),
+        kind=kind, group=group_of(planted) if kind == "unmodelled" else "", claimed=claimed, unexplained="+".join(unexpl),
         partial=res["partial_explanation"]["effect"] if res["partial_explanation"] else "",
         axis_first=axes[0]["axis"] if axes and axes[0]["significant"] else "none",
         axis_first_share=axes[0]["share_of_gap"] if axes else math.nan,
@@ -123,13 +126,29 @@ def run_case(case: dict, protocols=None, log=LOG, pairs: bool = False, sensor: b
     return row
 
 
+def _out_of_catalogue_rates(out_cat: pd.DataFrame) -> tuple[float, float, float]:
+    """(no catalogue effect named, true axis first, unexplained structure reported) rates of out-of-catalogue rows."""
+    if not len(out_cat):
+        return math.nan, math.nan, math.nan
+    return (float((out_cat.top_effect == "none").mean()), float(out_cat.true_axis_first.astype(bool).mean()),
+            float((out_cat.unexplained.astype(str) != "").mean()) if "unexplained" in out_cat else math.nan)
+
+
 def summarize(rows: pd.DataFrame) -> dict:
-    """Rates against the goals, and the confusion matrix (planted x claimed, counts)."""
+    """Rates against the goals, and the confusion matrix (planted x claimed, counts).
+
+    The ``unmodelled_*`` rates are those of the in-sample mechanisms, the ``held_out_*`` ones those of the
+    held-out mechanisms (``dcfpb.lab.unmodelled.HELD_OUT``), against the same goals.
+    """
     kinds = rows.effect.map(kind_of)
     planted = rows[kinds == "catalogue"]
     null = rows[kinds == "null"]
-    out_cat = rows[kinds == "unmodelled"]
+    groups = rows.effect.map(lambda e: group_of(e) if kind_of(e) == "unmodelled" else "")
+    out_cat = rows[groups == "in-sample"]
+    held = rows[groups == "held-out"]
     correct = planted[planted.correct]
+    miss, first, unexpl = _out_of_catalogue_rates(out_cat)
+    h_miss, h_first, h_unexpl = _out_of_catalogue_rates(held)
     out = {
         "n_planted": int(len(planted)), "n_null": int(len(null)),
         "correct_top_rate": float(planted.correct.mean()) if len(planted) else math.nan,
@@ -139,11 +158,13 @@ def summarize(rows: pd.DataFrame) -> dict:
         if len(correct) else math.nan,
         "null_no_claim_rate": float((null.top_effect == "none").mean()) if len(null) else math.nan,
         "n_unmodelled": int(len(out_cat)),
-        "unmodelled_no_misattribution_rate": float((out_cat.top_effect == "none").mean()) if len(out_cat) else math.nan,
-        "unmodelled_true_axis_first_rate": float(out_cat.true_axis_first.astype(bool).mean()) if len(out_cat)
-        else math.nan,
-        "unmodelled_unexplained_reported_rate": float((out_cat.unexplained.astype(str) != "").mean())
-        if len(out_cat) and "unexplained" in out_cat else math.nan,
+        "unmodelled_no_misattribution_rate": miss,
+        "unmodelled_true_axis_first_rate": first,
+        "unmodelled_unexplained_reported_rate": unexpl,
+        "n_held_out": int(len(held)),
+        "held_out_no_misattribution_rate": h_miss,
+        "held_out_true_axis_first_rate": h_first,
+        "held_out_unexplained_reported_rate": h_unexpl,
         "null_unexplained_empty_rate": float((null.unexplained.astype(str) == "").mean())
         if len(null) and "unexplained" in null else math.nan,
         "goals": GOALS,
@@ -156,6 +177,9 @@ def summarize(rows: pd.DataFrame) -> dict:
     for k in ("unmodelled_no_misattribution_rate", "unmodelled_true_axis_first_rate"):
         if len(out_cat):
             out["goal_met"][k] = bool(out[k] >= GOALS[k])
+        if len(held):
+            h = k.replace("unmodelled_", "held_out_")
+            out["goal_met"][h] = bool(out[h] >= GOALS[k])
     return out
 
 
@@ -235,7 +259,8 @@ def format_summary(summary: dict) -> str:
         f"null cases with no claim: {summary['null_no_claim_rate']:.1%} of {summary['n_null']} "
         f"(goal >= {g['null_no_claim_rate']:.0%}: {'met' if ok['null_no_claim_rate'] else 'NOT met'})",
     ] if summary["n_null"] else []) + ([
-        f"out-of-catalogue cases (mechanisms designed by the authors) with no catalogue effect named as the cause: "
+        f"out-of-catalogue cases, in-sample (mechanisms designed by the authors; the last adequacy rules were "
+        f"written on them) with no catalogue effect named as the cause: "
         f"{summary['unmodelled_no_misattribution_rate']:.1%} of {summary['n_unmodelled']} "
         f"(goal >= {g['unmodelled_no_misattribution_rate']:.0%}: "
         f"{'met' if ok['unmodelled_no_misattribution_rate'] else 'NOT met'}); unexplained structure reported in "
@@ -244,4 +269,13 @@ def format_summary(summary: dict) -> str:
         f"{summary['unmodelled_true_axis_first_rate']:.1%} (goal >= {g['unmodelled_true_axis_first_rate']:.0%}: "
         f"{'met' if ok['unmodelled_true_axis_first_rate'] else 'NOT met'})",
         f"null cases with nothing reported as unexplained: {summary['null_unexplained_empty_rate']:.1%}",
-    ] if summary.get("n_unmodelled") else []))
+    ] if summary.get("n_unmodelled") else []) + ([
+        f"out-of-catalogue cases, held-out (mechanisms specified before the diagnosis ran on them, never tuned) "
+        f"with no catalogue effect named as the cause: {summary['held_out_no_misattribution_rate']:.1%} of "
+        f"{summary['n_held_out']} (goal >= {g['unmodelled_no_misattribution_rate']:.0%}: "
+        f"{'met' if ok['held_out_no_misattribution_rate'] else 'NOT met'}); unexplained structure reported in "
+        f"{summary['held_out_unexplained_reported_rate']:.1%}",
+        f"out-of-catalogue cases, held-out, with the true axis ranked first in the per-axis breakdown: "
+        f"{summary['held_out_true_axis_first_rate']:.1%} (goal >= {g['unmodelled_true_axis_first_rate']:.0%}: "
+        f"{'met' if ok['held_out_true_axis_first_rate'] else 'NOT met'})",
+    ] if summary.get("n_held_out") else []))

@@ -76,6 +76,13 @@ def bench(cfg, log=LOG, workers: int = 1):
     return rows, summary, conf, ds
 
 
+def _mark_held_out(conf: pd.DataFrame) -> pd.DataFrame:
+    """The confusion matrix with the held-out mechanisms' rows labelled '(held-out)'."""
+    from ..lab.unmodelled import HELD_OUT
+
+    return conf.rename(index={e: f"{e} (held-out)" for e in HELD_OUT})
+
+
 def bench_markdown(rows: pd.DataFrame, summary: dict, conf: pd.DataFrame) -> str:
     """reports/diagnosis/bench.md: rates against the goals, confusion matrix, cases."""
     from ..provenance import markdown_table
@@ -91,10 +98,19 @@ def bench_markdown(rows: pd.DataFrame, summary: dict, conf: pd.DataFrame) -> str
              "of the diagnosis**, so their rates measure the behaviour on effects its authors invented, not on a "
              "laboratory's unknowns. A verdict is correct there when no catalogue effect is named as the cause; "
              "'unexplained' = no effect named and the structure reported.", "",
+             "The out-of-catalogue rates come in two groups. *In-sample*: the five mechanisms above; the last "
+             "adequacy rules of the diagnosis were written after studying its misses on these same cases, so "
+             "their rates are in-sample. *Held-out*: three mechanisms added after those rules were fixed "
+             "(`dcfpb.lab.unmodelled.HELD_OUT`: friction softening above 110 degC of friction-surface "
+             "temperature, true axis temperature; friction hardening with the velocity reversals of each test, "
+             "true axis cycle; a 60 mm waviness of the plate, true axis position). Their form, strengths and "
+             "true axes were specified before the diagnosis had run on them and were not tuned after; no rule, "
+             "threshold or weight of the diagnosis was changed for them. They are scored against the same goals.",
+             "",
              "```", format_summary(summary), "```", "",
              "## Confusion matrix (planted x verdict: top effect, 'unexplained' or 'none')", "",
-             markdown_table(conf.reset_index()), "", "## Cases", ""]
-    cols = ["case", "kind", "effect", "strength", "phi_mm", "mu0", "top_effect", "top_shrink", "planted_rank",
+             markdown_table(_mark_held_out(conf).reset_index()), "", "## Cases", ""]
+    cols = ["case", "kind", "group", "effect", "strength", "phi_mm", "mu0", "top_effect", "top_shrink", "planted_rank",
             "planted_shrink", "planted_params", "runner_up", "runner_up_shrink", "gap_before", "combination",
             "claimed", "unexplained", "partial", "axis_first", "true_axis", "significant_axes", "correction_axes",
             "correction_shrink"]
