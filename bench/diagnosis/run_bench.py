@@ -7,7 +7,8 @@
 Prints the rates against the goals (correct top effect >= 90 %, held-out
 shrinkage >= 50 % where correct, no claim on >= 95 % of null cases; on the rig
 mechanisms outside the catalogue, which the authors designed themselves: no
-catalogue effect named in >= 90 %, true axis first in >= 80 %) and writes
+catalogue effect named in >= 90 %, true axis first in >= 80 %, reported apart for
+the in-sample mechanisms and the held-out ones, dcfpb.lab.unmodelled.HELD_OUT) and writes
 cases.csv, confusion.csv and summary.json to --out (default bench/out/diagnosis).
 """
 from __future__ import annotations
