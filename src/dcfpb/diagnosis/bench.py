@@ -265,7 +265,7 @@ def format_summary(summary: dict) -> str:
         f"(goal >= {g['unmodelled_no_misattribution_rate']:.0%}: "
         f"{'met' if ok['unmodelled_no_misattribution_rate'] else 'NOT met'}); unexplained structure reported in "
         f"{summary['unmodelled_unexplained_reported_rate']:.1%}",
-        f"out-of-catalogue cases with the true axis ranked first in the per-axis breakdown: "
+        f"out-of-catalogue cases, in-sample, with the true axis ranked first in the per-axis breakdown: "
         f"{summary['unmodelled_true_axis_first_rate']:.1%} (goal >= {g['unmodelled_true_axis_first_rate']:.0%}: "
         f"{'met' if ok['unmodelled_true_axis_first_rate'] else 'NOT met'})",
         f"null cases with nothing reported as unexplained: {summary['null_unexplained_empty_rate']:.1%}",
