@@ -11,6 +11,7 @@
    from a warm cache, each in a fresh interpreter.
 Times are medians of repeated runs (numbers in brackets: all runs).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -85,9 +86,11 @@ def bench_sdof(quick: bool):
         ds = simulate_sdof(ax, ay, dt, m)
         runs.append(ds.attrs["runtime_s"])
     med = statistics.median(runs)
-    print(f"simplified 2D SDOF, 180 s (RSN 1503 padded), {ds.attrs['n_steps']} steps: "
-          f"median {med * 1e3:.1f} ms {[round(r * 1e3, 1) for r in runs]}  (target <= 50 ms)"
-          f"  d_max {ds.attrs['d_max_mm']:.0f} mm, T_max {ds.attrs['T_max_C']:.0f} degC")
+    print(
+        f"simplified 2D SDOF, 180 s (RSN 1503 padded), {ds.attrs['n_steps']} steps: "
+        f"median {med * 1e3:.1f} ms {[round(r * 1e3, 1) for r in runs]}  (target <= 50 ms)"
+        f"  d_max {ds.attrs['d_max_mm']:.0f} mm, T_max {ds.attrs['T_max_C']:.0f} degC"
+    )
     length = 30.0 if quick else 100.0
     ax, ay, dt = _record(1503, length)
     mp = BearingModel(model="precise")
@@ -97,19 +100,30 @@ def bench_sdof(quick: bool):
         runs.append(ds.attrs["runtime_s"])
     med_p = statistics.median(runs)
     npts = mp.monitor_points(True)[0].size
-    print(f"precise 2D SDOF, {length:.0f} s, {npts} monitor points: median {med_p:.3f} s "
-          f"{[round(r, 3) for r in runs]}  (target <= 2 s)  T_max {ds.attrs['T_max_C']:.0f} degC")
+    print(
+        f"precise 2D SDOF, {length:.0f} s, {npts} monitor points: median {med_p:.3f} s "
+        f"{[round(r, 3) for r in runs]}  (target <= 2 s)  T_max {ds.attrs['T_max_C']:.0f} degC"
+    )
     print(f"  ratio precise(100 s)/simplified(180 s) = {med_p / med:.0f} x")
 
 
 def bench_compile():
-    code = "import time; t=time.perf_counter(); from dcfpb.simulate import warm_up; warm_up(); print(time.perf_counter()-t)"
+    code = (
+        "import time; t=time.perf_counter(); from dcfpb.simulate import warm_up; warm_up(); "
+        "print(time.perf_counter()-t)"
+    )
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, NUMBA_CACHE_DIR=cache)
-        cold = float(subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True).stdout)
-        warm = float(subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True).stdout)
-    print(f"first call (all drivers, 1D+2D, simplified+precise): cold compile {cold:.1f} s, warm cache {warm:.2f} s"
-          f"  (ratio {cold / warm:.0f} x)")
+        cold = float(
+            subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True).stdout
+        )
+        warm = float(
+            subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True).stdout
+        )
+    print(
+        f"first call (all drivers, 1D+2D, simplified+precise): cold compile {cold:.1f} s, warm cache {warm:.2f} s"
+        f"  (ratio {cold / warm:.0f} x)"
+    )
 
 
 def main():

@@ -8,14 +8,23 @@ Writes reports/opensees/opensees.csv (one row per record x dims x length), opens
 line per case with the ratios.  Needs openseespy (pip install -e .[opensees]); without it the
 script says so and exits 2, or with --allow-missing writes a report saying why and exits 0.
 """
+
 from __future__ import annotations
 
 import argparse
 import sys
 
 from dcfpb.opensees import opensees_status
-from dcfpb.opensees.report import (add_kinematics_contrast, add_pendulum_nrmse, load_average, load_study, run_study, study_meta,
-                               unavailable_report, write_reports)
+from dcfpb.opensees.report import (
+    add_kinematics_contrast,
+    add_pendulum_nrmse,
+    load_average,
+    load_study,
+    run_study,
+    study_meta,
+    unavailable_report,
+    write_reports,
+)
 
 
 def main(argv=None) -> int:
@@ -28,8 +37,11 @@ def main(argv=None) -> int:
     p.add_argument("--no-explain", action="store_true", help="skip the switch-by-switch explanation")
     p.add_argument("--out-dir", default="reports/opensees")
     p.add_argument("--allow-missing", action="store_true", help="without openseespy write a 'not run' report")
-    p.add_argument("--report-only", action="store_true",
-                   help="rewrite opensees.md from the tables already in --out-dir (no OpenSees run)")
+    p.add_argument(
+        "--report-only",
+        action="store_true",
+        help="rewrite opensees.md from the tables already in --out-dir (no OpenSees run)",
+    )
     a = p.parse_args(argv)
     if a.report_only:
         main_df, expl, meta = load_study(a.out_dir)
@@ -58,8 +70,10 @@ def main(argv=None) -> int:
     meta["config"] = cfg
     for path in write_reports(main_df, expl, meta, a.out_dir, config=cfg):
         print(f"wrote {path}", file=sys.stderr)
-    print(f"speedup (OpenSees / dcfpb wall time): median x{main_df.speedup.median():.0f}, "
-          f"range x{main_df.speedup.min():.0f}..x{main_df.speedup.max():.0f}")
+    print(
+        f"speedup (OpenSees / dcfpb wall time): median x{main_df.speedup.median():.0f}, "
+        f"range x{main_df.speedup.min():.0f}..x{main_df.speedup.max():.0f}"
+    )
     return 0
 
 

@@ -9,6 +9,7 @@ One run = one SDOF analysis (1D, 2D or eta_T) of one record on one bearing;
 each grid cell of each record is 3 runs.  The kernel is compiled (or loaded
 from numba's cache) before timing.  Records: the embedded FEMA P695 set, unscaled.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -34,8 +35,10 @@ def main() -> None:
     cr = class_records([None], classes, records_per_class=2 if args.quick else None)
     grid_kw = dict(mu_n=(0.03, 0.06, 0.09), Tb_s=(3, 6, 9)) if args.quick else {}
     n_rec = sum(len(v) for v in cr.members.values())
-    print(f"records: {n_rec} ({', '.join(f'{k} {len(v)}' for k, v in cr.members.items())}; empty: "
-          f"{', '.join(cr.empty) or 'none'})")
+    print(
+        f"records: {n_rec} ({', '.join(f'{k} {len(v)}' for k, v in cr.members.items())}; empty: "
+        f"{', '.join(cr.empty) or 'none'})"
+    )
 
     # compile / load the kernel outside the timing
     tiny = SpectraGrid(mu_n=(0.03,), Tb_s=(3,), models=("simplified", "precise"), grid_extent_mm=100.0)
@@ -52,9 +55,12 @@ def main() -> None:
         t0 = time.perf_counter()
         ds = compute_spectra(recs, grid, precise_classes=precise, threads=args.threads)
         wall = time.perf_counter() - t0
-        print(f"{label}: {ds.attrs['n_runs']} runs ({len(grid.mu_n)} mu_n x {len(grid.Tb_s)} Tb x 1D/2D/eta_T) "
-              f"in {ds.attrs['runtime_s']:.1f} s on {ds.attrs['threads']} thread(s): {ds.attrs['runs_per_s']:.1f} runs/s, "
-              f"{ds.attrs['steps_per_s'] / 1e6:.2f} M steps/s; wall incl. mu0 calibration {wall:.1f} s")
+        print(
+            f"{label}: {ds.attrs['n_runs']} runs ({len(grid.mu_n)} mu_n x {len(grid.Tb_s)} Tb x 1D/2D/eta_T) "
+            f"in {ds.attrs['runtime_s']:.1f} s on {ds.attrs['threads']} thread(s): "
+            f"{ds.attrs['runs_per_s']:.1f} runs/s, "
+            f"{ds.attrs['steps_per_s'] / 1e6:.2f} M steps/s; wall incl. mu0 calibration {wall:.1f} s"
+        )
 
     if args.serial_check:
         grid = SpectraGrid(models=("simplified",))
@@ -73,8 +79,10 @@ def main() -> None:
         got = B.run_batch(packed, job_rec, models, grid.dt_s)
         t_par = time.perf_counter() - t0
         same = np.array_equal(got, ref, equal_nan=True)
-        print(f"serial twin (3 simulate_sdof per job): {60 / t_ser:.1f} runs/s; batch kernel: {60 / t_par:.1f} runs/s "
-              f"(x{t_ser / t_par:.1f}); identical results: {same}")
+        print(
+            f"serial twin (3 simulate_sdof per job): {60 / t_ser:.1f} runs/s; batch kernel: {60 / t_par:.1f} runs/s "
+            f"(x{t_ser / t_par:.1f}); identical results: {same}"
+        )
 
 
 if __name__ == "__main__":

@@ -1,9 +1,11 @@
 """Appendices A-B: strong-excitation rule, cumulated contact area, 1D vs 2D bookkeeping."""
+
 import math
 
 import numpy as np
 import pytest
 
+from dcfpb.calibration import mu_n_from_mu0
 from dcfpb.dependency.appendices import (
     WITHHELD,
     appendix_b_bearing,
@@ -18,7 +20,6 @@ from dcfpb.dependency.appendices import (
     table_a_1,
     table_b_1,
 )
-from dcfpb.calibration import mu_n_from_mu0
 from dcfpb.dependency.study import ThesisRecord
 from dcfpb.ground_motions import Record
 from dcfpb.ground_motions.intensity import velocity_mm_s
@@ -30,7 +31,7 @@ T = np.arange(0.0, 40.0, 0.01)
 
 def ramps(points):
     """Piecewise-linear energy history through (t, E) points."""
-    t, e = zip(*points)
+    t, e = zip(*points, strict=False)
     return np.interp(T, t, e)
 
 
@@ -88,8 +89,9 @@ def test_stationary_slider_covers_its_patch():
 def test_straight_sweep_and_repetition():
     x = 150.0 * np.sin(np.linspace(0, 6 * np.pi, 3000))  # three back-and-forth cycles over +-150 mm
     assert cumulated_contact_area_mm2(x, None, PHI) == pytest.approx(SIDE * (300 + SIDE), rel=0.02)
-    assert cumulated_contact_area_mm2(x, None, PHI, "circle") == pytest.approx(PHI * 300 + math.pi * PHI**2 / 4,
-                                                                                rel=0.02)
+    assert cumulated_contact_area_mm2(x, None, PHI, "circle") == pytest.approx(
+        PHI * 300 + math.pi * PHI**2 / 4, rel=0.02
+    )
     one_pass = cumulated_contact_area_mm2(np.linspace(-150, 150, 50), None, PHI)
     assert cumulated_contact_area_mm2(x, None, PHI) == pytest.approx(one_pass, rel=1e-3)
 
@@ -145,19 +147,18 @@ def test_appendix_b_bearing_mu0_from_either_source():
     m = appendix_b_bearing(100.0, 0.045, 6.0, "simplified", BearingModel(), "calibrated")
     assert m.Rs_mm == pytest.approx(radius_from_period(6.0)) and m.phi_mm == 100.0
     assert mu_n_from_mu0(m) == pytest.approx(0.045, rel=1e-5)
-    assert appendix_b_bearing(100.0, 0.045, 6.0, "simplified", BearingModel()).mu0 == 0.072    # Table 4-9
+    assert appendix_b_bearing(100.0, 0.045, 6.0, "simplified", BearingModel()).mu0 == 0.072  # Table 4-9
     assert appendix_b_bearing(400.0, 0.045, 6.0, "precise", BearingModel()).mu0 == pytest.approx(0.045 * 0.075 / 0.043)
 
 
 def test_table_b_1_shows_both_mu0_sources():
     """Table B-1: the thesis-mu0 and calibrated-mu0 temperatures side by side; mu0 of each, phi400 flagged."""
     recs = [_record(1.0)]
-    ds = run_appendix_b(recs, BearingModel(), phi_mm=[100.0, 400.0], models=("simplified",),
-                        compare_model="simplified")
+    ds = run_appendix_b(recs, BearingModel(), phi_mm=[100.0, 400.0], models=("simplified",), compare_model="simplified")
     assert list(ds["mu0_source"].values) == ["thesis", "calibrated"]
     tab = table_b_1(ds, recs, "simplified").query("GM == 'NCC'").set_index("phi_mm")
     assert tab.loc[100.0, "mu0_thesis_mu0"] == 0.072 and not tab.loc[100.0, "mu0_extrapolated_thesis_mu0"]
-    assert tab.loc[400.0, "mu0_extrapolated_thesis_mu0"]            # one published point: proportional rule
+    assert tab.loc[400.0, "mu0_extrapolated_thesis_mu0"]  # one published point: proportional rule
     cal = tab.loc[100.0, "mu0_calibrated_mu0"]
     assert cal == pytest.approx(appendix_b_bearing(100.0, 0.045, 6.0, "simplified", BearingModel(), "calibrated").mu0)
     # the configured (thesis) runs are the ones of the long-form columns; the other source's T is its own run
@@ -169,8 +170,11 @@ def test_table_b_1_shows_both_mu0_sources():
     # a higher mu0 for the same mu_n heats the plate more
     assert tab.loc[100.0, "T_1D_C_calibrated_mu0"] > tab.loc[100.0, "T_1D_C_thesis_mu0"]
     # without the comparison run the other source stays empty
-    alone = table_b_1(run_appendix_b(recs, BearingModel(), phi_mm=[100.0], models=("simplified",)), recs,
-                      "simplified").query("GM == 'NCC'").iloc[0]
+    alone = (
+        table_b_1(run_appendix_b(recs, BearingModel(), phi_mm=[100.0], models=("simplified",)), recs, "simplified")
+        .query("GM == 'NCC'")
+        .iloc[0]
+    )
     assert np.isnan(alone.T_1D_C_calibrated_mu0) and alone.T_1D_C_thesis_mu0 > 0
 
 

@@ -1,4 +1,5 @@
 """Bearing mechanics and the SDOF driver: pendulum, sliding force, coupling, energy, convergence."""
+
 import math
 
 import numpy as np
@@ -10,7 +11,7 @@ from dcfpb.simulate import simulate_orbit, simulate_sdof
 
 
 def test_period_radius_roundtrip_and_table_4_8():
-    for tb, rs_thesis in zip((3, 4, 5, 6, 7, 8, 9), (1117, 1986, 3103, 4468, 6082, 7943, 10054)):
+    for tb, rs_thesis in zip((3, 4, 5, 6, 7, 8, 9), (1117, 1986, 3103, 4468, 6082, 7943, 10054), strict=False):
         rs = radius_from_period(tb)
         assert period_from_radius(rs) == pytest.approx(tb)
         # Table 4-8 was computed with g = 9.8 m/s^2; we use 9.80665 -> 0.07 % apart
@@ -61,7 +62,7 @@ def test_circular_orbit_coupling():
     for coupling in (True, False):
         m = BearingModel(mu0=mu, model="constant", coupling=coupling)
         ds = simulate_orbit(ux, uy, dt, m)
-        ff = np.hypot(ds.Ffx.values, ds.Ffy.values)[int(1.0 / dt):] / m.vertical_load_n
+        ff = np.hypot(ds.Ffx.values, ds.Ffy.values)[int(1.0 / dt) :] / m.vertical_load_n
         if coupling:
             assert np.max(ff) <= mu * (1 + 1e-9)
             assert np.min(ff) == pytest.approx(mu, rel=1e-6)

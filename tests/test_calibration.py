@@ -1,9 +1,19 @@
 """mu_n <-> mu0: T05 calibration (section 2.4.4, eq 4-1) and the thesis's published points (Table 4-9)."""
+
 import numpy as np
 import pytest
 
-from dcfpb.calibration import (THESIS_MU0_CSV, model_for_mu_n, mu0_for_mu_n, mu0_from_mu_n, mu0_source_from_config, mu_at_points,
-                               mu_n_from_mu0, thesis_mu0, thesis_mu0_points)
+from dcfpb.calibration import (
+    THESIS_MU0_CSV,
+    model_for_mu_n,
+    mu0_for_mu_n,
+    mu0_from_mu_n,
+    mu0_source_from_config,
+    mu_at_points,
+    mu_n_from_mu0,
+    thesis_mu0,
+    thesis_mu0_points,
+)
 from dcfpb.model import BearingModel
 from dcfpb.protocols import period_for_velocity, sine_protocol, zero_points
 
@@ -46,10 +56,10 @@ TABLE_4_9_MU0_ROW = {0.015: 0.018, 0.03: 0.041, 0.045: 0.072, 0.06: 0.113, 0.075
 
 def test_published_points_load_and_mu0_rises_with_mu_n():
     pts = thesis_mu0_points()
-    assert THESIS_MU0_CSV.parent.name == "data" and THESIS_MU0_CSV.is_file()   # package data, not a repo path
+    assert THESIS_MU0_CSV.parent.name == "data" and THESIS_MU0_CSV.is_file()  # package data, not a repo path
     assert {(m, m0) for m, m0, _ in pts[100.0]} == set(TABLE_4_9_MU0_ROW.items())
     assert {src for _, _, src in pts[100.0]} == {"Table 4-9 (mu0 row)"}
-    for phi in (200.0, 300.0, 400.0):   # section 2.4.4: mu0 0.075 <-> mu_n 0.043 for every tested slider
+    for phi in (200.0, 300.0, 400.0):  # section 2.4.4: mu0 0.075 <-> mu_n 0.043 for every tested slider
         assert [p[:2] for p in pts[phi]] == [(0.043, 0.075)] and pts[phi][0][2] == "section 2.4.4"
     for phi, p in pts.items():
         mu_n, mu0 = np.array([q[0] for q in p]), np.array([q[1] for q in p])
@@ -61,7 +71,7 @@ def test_thesis_source_returns_the_published_mu0_exactly():
         r = mu0_for_mu_n(mu_n, 100.0, "thesis")
         assert (r.mu0, r.extrapolated, r.basis) == (mu0, False, "published")
     assert mu0_for_mu_n(0.043, 400.0, "thesis").mu0 == 0.075
-    assert model_for_mu_n(0.09, phi_mm=100.0).mu0 == 0.23        # the library default is "thesis"
+    assert model_for_mu_n(0.09, phi_mm=100.0).mu0 == 0.23  # the library default is "thesis"
 
 
 def test_between_published_points_mu0_is_piecewise_linear():
@@ -76,11 +86,13 @@ def test_between_published_points_mu0_is_piecewise_linear():
 
 
 def test_outside_the_published_points_mu0_is_extrapolated_and_flagged_or_refused():
-    r = thesis_mu0(0.12, 100.0)   # the spectra grid's top mu_n, above Table 4-9's 0.105
+    r = thesis_mu0(0.12, 100.0)  # the spectra grid's top mu_n, above Table 4-9's 0.105
     assert r.extrapolated and r.basis == "extrapolated"
     assert r.mu0 == pytest.approx(0.319 + (0.319 - 0.23) / 0.015 * 0.015)
     assert thesis_mu0(0.012, 100.0).extrapolated
-    with pytest.raises(ValueError, match=r"mu_n 0.005 is outside the published points of phi 100 mm.*<= mu_n, which eq 2-7 rules out"):
+    with pytest.raises(
+        ValueError, match=r"mu_n 0.005 is outside the published points of phi 100 mm.*<= mu_n, which eq 2-7 rules out"
+    ):
         thesis_mu0(0.005, 100.0)
     with pytest.raises(ValueError, match=r"no published mu0 for a phi 150 mm slider.*calibrated"):
         mu0_for_mu_n(0.045, 150.0, "thesis")
@@ -103,7 +115,7 @@ def test_calibrated_source_is_the_t05_calibration_and_constant_is_mu_n():
     m = BearingModel(phi_mm=100.0)
     r = mu0_for_mu_n(0.045, 100.0, "calibrated", m)
     assert (r.mu0, r.extrapolated, r.basis) == (mu0_from_mu_n(0.045, m), False, "T05 calibration")
-    assert r.mu0 > 0.072   # our model needs more mu0 than the thesis for the same mu_n
+    assert r.mu0 > 0.072  # our model needs more mu0 than the thesis for the same mu_n
     assert model_for_mu_n(0.045, mu0_source="calibrated", phi_mm=100.0).mu0 == r.mu0
     for source in ("thesis", "calibrated"):
         assert mu0_for_mu_n(0.05, 150.0, source, BearingModel(phi_mm=150.0, model="constant")).mu0 == 0.05

@@ -1,4 +1,5 @@
 """A pipeline config that fails workflow/schemas/config.schema.yaml is reported in one line naming the key."""
+
 from __future__ import annotations
 
 import copy
@@ -46,15 +47,27 @@ def test_shipped_configs_pass(config):
     assert config_error_line(_update(config, test), SCHEMA) is None
 
 
-@pytest.mark.parametrize("section, key, value, line", [
-    ("spectrum", None, {}, f"unknown top-level config key 'spectrum'; allowed top-level keys: {TOP_LEVEL}"),
-    ("model", "T0_c", -300, "config key model.T0_c: -300 is less than or equal to the minimum of -273.15"),
-    ("model", "T0_c", -273.15, "config key model.T0_c: -273.15 is less than or equal to the minimum of -273.15"),
-    ("validation", "T0_policy", -300,
-     "config key validation.T0_policy: -300 is less than or equal to the minimum of -273.15"),
-    ("design", "foo", 1, "config key design: unknown key 'foo'; allowed keys: table_Tb_s, model, example"),
-    ("model", "model", "exact", "config key model.model: 'exact' is not one of ['simplified', 'precise', 'constant']"),
-])
+@pytest.mark.parametrize(
+    "section, key, value, line",
+    [
+        ("spectrum", None, {}, f"unknown top-level config key 'spectrum'; allowed top-level keys: {TOP_LEVEL}"),
+        ("model", "T0_c", -300, "config key model.T0_c: -300 is less than or equal to the minimum of -273.15"),
+        ("model", "T0_c", -273.15, "config key model.T0_c: -273.15 is less than or equal to the minimum of -273.15"),
+        (
+            "validation",
+            "T0_policy",
+            -300,
+            "config key validation.T0_policy: -300 is less than or equal to the minimum of -273.15",
+        ),
+        ("design", "foo", 1, "config key design: unknown key 'foo'; allowed keys: table_Tb_s, model, example"),
+        (
+            "model",
+            "model",
+            "exact",
+            "config key model.model: 'exact' is not one of ['simplified', 'precise', 'constant']",
+        ),
+    ],
+)
 def test_bad_config_is_one_line_naming_the_key(config, section, key, value, line):
     assert config_error_line(_with(config, section, key, value), SCHEMA) == line
 
@@ -69,11 +82,27 @@ def test_workflow_stops_with_the_one_line(tmp_path):
         src = REPO / name
         (shutil.copytree if src.is_dir() else shutil.copy2)(src, tmp_path / name)
     (tmp_path / "config" / "bad.yaml").write_text("spectrum: {}\n")
-    proc = subprocess.run([sys.executable, "-m", "snakemake", "--cores", "1", "--dry-run", "--configfile",
-                           "config/test.yaml", "config/bad.yaml"], cwd=tmp_path, capture_output=True, text=True,
-                          timeout=300)
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "snakemake",
+            "--cores",
+            "1",
+            "--dry-run",
+            "--configfile",
+            "config/test.yaml",
+            "config/bad.yaml",
+        ],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     out = proc.stdout + proc.stderr
     assert proc.returncode != 0
-    assert (f"ValidationError: unknown top-level config key 'spectrum'; allowed top-level keys: {TOP_LEVEL} "
-            "(workflow/schemas/config.schema.yaml)") in out.splitlines()
+    assert (
+        f"ValidationError: unknown top-level config key 'spectrum'; allowed top-level keys: {TOP_LEVEL} "
+        "(workflow/schemas/config.schema.yaml)"
+    ) in out.splitlines()
     assert len(out.splitlines()) < 10 and "additionalProperties" not in out

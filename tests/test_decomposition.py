@@ -1,4 +1,5 @@
 """Decomposition runs (section 3.5.3): override semantics and limits that must hold exactly."""
+
 import numpy as np
 import pytest
 
@@ -12,9 +13,9 @@ from dcfpb.simulate import simulate_sdof
 
 def test_eta_factors_are_the_printed_ratios():
     f = eta_factors(100.0, 110.0, 120.0, 150.0)
-    assert f["etaV"] == pytest.approx(1.1)            # eq 3-17
-    assert f["etaT"] == pytest.approx(1.2)            # eq 3-18
-    assert f["eta0C"] == pytest.approx(1.25)          # eq 3-19
+    assert f["etaV"] == pytest.approx(1.1)  # eq 3-17
+    assert f["etaT"] == pytest.approx(1.2)  # eq 3-18
+    assert f["eta0C"] == pytest.approx(1.25)  # eq 3-19
     assert f["etaT"] * f["eta0C"] == pytest.approx(f["ratio_2D_1D"])
     assert np.isnan(eta_factors(0.0, 1.0, 1.0, 1.0)["etaT"])
 
@@ -47,9 +48,9 @@ def test_imposing_own_histories_reproduces_the_run(pulse):
 def test_switched_off_dependency_makes_its_factor_one(pulse):
     c1, c2, dt = pulse
     no_t = decompose(c1, c2, dt, BearingModel(temperature_dep=False))
-    assert no_t.values["etaT"] == 1.0        # the 2D temperature cannot enter mu
+    assert no_t.values["etaT"] == 1.0  # the 2D temperature cannot enter mu
     no_v = decompose(c1, c2, dt, BearingModel(velocity_dep=False))
-    assert no_v.values["etaV"] == 1.0        # the 2D speed cannot enter mu
+    assert no_v.values["etaV"] == 1.0  # the 2D speed cannot enter mu
     const = decompose(c1, c2, dt, BearingModel(model="constant", mu0=0.04))
     assert const.values["etaV"] == const.values["etaT"] == 1.0
     assert const.values["eta0C"] == pytest.approx(const.values["ratio_2D_1D"])
@@ -77,16 +78,29 @@ def test_bis_variants_of_table_3_5():
     v = bis_variants(BearingModel(), mu0=[0.015, 0.075, 0.135], Rs_mm=[2000, 4500, 8000], phi_mm=[200, 400, 600])
     assert list(v)[0] == "IS-0.075-6-400"
     assert len(v) == 7  # base + 2 per parameter (the base value repeats)
-    assert {"IS-0.015-6-400", "IS-0.135-6-400", "IS-0.075-4-400", "IS-0.075-8-400",
-            "IS-0.075-6-200", "IS-0.075-6-600"} <= set(v)
+    assert {
+        "IS-0.015-6-400",
+        "IS-0.135-6-400",
+        "IS-0.075-4-400",
+        "IS-0.075-8-400",
+        "IS-0.075-6-200",
+        "IS-0.075-6-600",
+    } <= set(v)
     assert bis_label(BearingModel(Rs_mm=8000)) == "IS-0.075-8-400"
 
 
 def _record(rsn, c1, c2, dt, **meta):
     v1 = np.max(np.abs(np.cumsum(c1) * dt * 9806.65))
     v2 = np.max(np.abs(np.cumsum(c2) * dt * 9806.65))
-    return Record(rsn=rsn, dt_s=dt, acc_c1_g=c1, acc_c2_g=c2, pgv_c1_mm_s=v1, pgv_c2_mm_s=v2,
-                  metadata={"event": "synthetic", "station": str(rsn), "M": 7.0, "Rjb_km": 5.0, **meta})
+    return Record(
+        rsn=rsn,
+        dt_s=dt,
+        acc_c1_g=c1,
+        acc_c2_g=c2,
+        pgv_c1_mm_s=v1,
+        pgv_c2_mm_s=v2,
+        metadata={"event": "synthetic", "station": str(rsn), "M": 7.0, "Rjb_km": 5.0, **meta},
+    )
 
 
 def test_record_set_scales_c1_to_each_pgv(pulse):
@@ -115,11 +129,13 @@ def test_database_parallel_equals_serial(pulse):
 def test_variant_groups_of_the_stage():
     from dcfpb.decomposition.stage import bearing_from_config, variant_groups, variants_from_config
 
-    cfg = {"model": {"phi_mm": 400, "Rs_mm": 4500, "mu0": 0.075, "pressure_mpa": 60, "T0_c": 20},
-           "decomposition": {"database": {"bis": {"mu0": [0.135, 0.015], "Rs_mm": [8000], "phi_mm": []}}}}
+    cfg = {
+        "model": {"phi_mm": 400, "Rs_mm": 4500, "mu0": 0.075, "pressure_mpa": 60, "T0_c": 20},
+        "decomposition": {"database": {"bis": {"mu0": [0.135, 0.015], "Rs_mm": [8000], "phi_mm": []}}},
+    }
     models = variants_from_config(cfg)
     groups = variant_groups(models, bearing_from_config(cfg["model"]))
-    assert groups["mu0"] == ["IS-0.015-6-400", "IS-0.075-6-400", "IS-0.135-6-400"]   # sorted by mu0
+    assert groups["mu0"] == ["IS-0.015-6-400", "IS-0.075-6-400", "IS-0.135-6-400"]  # sorted by mu0
     assert groups["Rs_mm"] == ["IS-0.075-6-400", "IS-0.075-8-400"]
     assert groups["phi_mm"] == ["IS-0.075-6-400"]
     with pytest.raises(ValueError, match="missing"):

@@ -1,4 +1,5 @@
 """`dcfpb decompose`: JSON on stdout, one-line errors with exit code 2."""
+
 import json
 import subprocess
 import sys
@@ -14,7 +15,7 @@ def run(*args):
 
 
 def test_json_output_of_one_record():
-    rc, out, _ = run("--record", "723", "--pgv", "500", "--json")   # 22 s near-field pulse record
+    rc, out, _ = run("--record", "723", "--pgv", "500", "--json")  # 22 s near-field pulse record
     assert rc == 0
     res = json.loads(out)
     for k in KEYS:
@@ -34,24 +35,34 @@ def test_mu_n_of_spec_m_gives_the_thesis_mu0():
     assert res["d2D_mm"] == json.loads(ref)["d2D_mm"]
 
 
-@pytest.mark.parametrize("args, text", [
-    (("--record", "1106", "--pgv", "500"), "unknown RSN 1106"),
-    (("--record", "723", "--pgv", "0"), "--pgv must be a positive number"),
-    (("--record", "723", "--pgv", "500", "--mu0", "-0.1"), "--mu0 must be a positive number"),
-    (("--record", "723", "--pgv", "500", "--mu0", "0"), "--mu0 must be a positive number, got 0"),
-    (("--record", "723", "--pgv", "1e9"),
-     "--pgv 1e+09 mm/s is above 5000 mm/s (recorded ground motions stay below about 3000 mm/s)"),
-    (("--record", "723", "--pgv", "500", "--dt", "50"),
-     "--dt 50 s gives 1 analysis step(s) over the 22.3 s of --record 723; expected at least 10"),
-    (("--record", "723", "--pgv", "500", "--dt", "0.05"), "--dt 0.05 s is coarser than the 0.01 s step of --record 723"),
-    (("--record", "723", "--pgv", "500", "--mu0-source", "thesis"), "--mu0-source applies to --mu-n only"),
-    (("--record", "723", "--pgv", "500", "--mu-n", "0.04", "--phi", "250"), "no published mu0 for a phi 250 mm"),
-])
+@pytest.mark.parametrize(
+    "args, text",
+    [
+        (("--record", "1106", "--pgv", "500"), "unknown RSN 1106"),
+        (("--record", "723", "--pgv", "0"), "--pgv must be a positive number"),
+        (("--record", "723", "--pgv", "500", "--mu0", "-0.1"), "--mu0 must be a positive number"),
+        (("--record", "723", "--pgv", "500", "--mu0", "0"), "--mu0 must be a positive number, got 0"),
+        (
+            ("--record", "723", "--pgv", "1e9"),
+            "--pgv 1e+09 mm/s is above 5000 mm/s (recorded ground motions stay below about 3000 mm/s)",
+        ),
+        (
+            ("--record", "723", "--pgv", "500", "--dt", "50"),
+            "--dt 50 s gives 1 analysis step(s) over the 22.3 s of --record 723; expected at least 10",
+        ),
+        (
+            ("--record", "723", "--pgv", "500", "--dt", "0.05"),
+            "--dt 0.05 s is coarser than the 0.01 s step of --record 723",
+        ),
+        (("--record", "723", "--pgv", "500", "--mu0-source", "thesis"), "--mu0-source applies to --mu-n only"),
+        (("--record", "723", "--pgv", "500", "--mu-n", "0.04", "--phi", "250"), "no published mu0 for a phi 250 mm"),
+    ],
+)
 def test_bad_input_is_one_line_with_exit_code_2(args, text):
     rc, out, err = run(*args)
     assert rc == 2 and out == ""
     assert text in err and len(err.strip().splitlines()) == 1
-    assert "four runs" not in err   # refused before any analysis
+    assert "four runs" not in err  # refused before any analysis
 
 
 def test_help_names_the_plausibility_override():

@@ -1,4 +1,5 @@
 """LSM formulas, section 3.6 regressions, peak picks and distribution statistics on known data."""
+
 import math
 
 import numpy as np
@@ -7,20 +8,29 @@ import xarray as xr
 
 from dcfpb.decomposition.coefficients import b_coefficient, b_coefficients
 from dcfpb.decomposition.peaks import max_after, max_before, peaks_around_dmax
-from dcfpb.decomposition.regression import (fit_temperature_increase, fit_temperature_rise, linear_fit, lsm_slope,
-                                            mu_ratio_from_temperature, pearson_r, predicted_mu_ratio, r_squared,
-                                            rise_per_pgv, temperature_decay_rate)
+from dcfpb.decomposition.regression import (
+    fit_temperature_increase,
+    fit_temperature_rise,
+    linear_fit,
+    lsm_slope,
+    mu_ratio_from_temperature,
+    pearson_r,
+    predicted_mu_ratio,
+    r_squared,
+    rise_per_pgv,
+    temperature_decay_rate,
+)
 from dcfpb.decomposition.statistics import band_labels, ecdf, group_labels, percentiles
 from dcfpb.decomposition.summary import distribution_table
 from dcfpb.decomposition.thesis import relative_gap
 from dcfpb.friction import beta
-from dcfpb.heat import temperature_rise_exact, heat_gain
+from dcfpb.heat import heat_gain, temperature_rise_exact
 
 
 def test_lsm_slope_through_origin():
     assert lsm_slope([1, 2, 3], [1.3, 2.6, 3.9]) == pytest.approx(1.3)
-    assert lsm_slope([1, 2, 3], [1, 2, 4]) == pytest.approx(17 / 14)     # sum xy / sum x^2
-    assert lsm_slope([1, np.nan, 3], [1, 5, 3]) == pytest.approx(1.0)    # NaN pairs dropped
+    assert lsm_slope([1, 2, 3], [1, 2, 4]) == pytest.approx(17 / 14)  # sum xy / sum x^2
+    assert lsm_slope([1, np.nan, 3], [1, 5, 3]) == pytest.approx(1.0)  # NaN pairs dropped
 
 
 def test_linear_fit_hand_computed():
@@ -97,7 +107,7 @@ def test_b_coefficients():
     rise = np.linspace(0, 100, 11)
     b = b_coefficients(20 + rise, 20 + 2 * rise, x, x, x, x, T0_c=20.0)
     assert b["bT_rise"] == pytest.approx(2.0)
-    assert 1.0 < b["bT"] < 2.0        # the shared T0 pulls the degC version towards 1
+    assert 1.0 < b["bT"] < 2.0  # the shared T0 pulls the degC version towards 1
     assert b["bv"] == b["bmu"] == 1.0
     with pytest.raises(ValueError):
         b_coefficient([1, 2], [1, 2, 3])
@@ -106,16 +116,16 @@ def test_b_coefficients():
 def test_peak_picks_around_the_peak_displacement():
     n = 100
     ux = np.zeros(n)
-    ux[60] = -300.0                          # peak |d| at step 60
+    ux[60] = -300.0  # peak |d| at step 60
     T = np.full(n, 20.0)
-    T[45] = 90.0                             # inside the window before the peak
-    T[10] = 150.0                            # outside it
+    T[45] = 90.0  # inside the window before the peak
+    T[10] = 150.0  # outside it
     mu = np.full(n, 0.03)
-    mu[70] = 0.05                            # after the peak
-    mu[50] = 0.09                            # before the peak: not picked
+    mu[70] = 0.05  # after the peak
+    mu[50] = 0.09  # before the peak: not picked
     p = peaks_around_dmax(ux, None, T, mu, 20.0, window_steps=20)
     assert p["step"] == 60 and p["dT_peak_c"] == 70.0 and p["mu_peak"] == 0.05
-    p2 = peaks_around_dmax(np.zeros(n), ux, T, mu, 20.0, window_steps=20)   # 2D: |d| from both axes
+    p2 = peaks_around_dmax(np.zeros(n), ux, T, mu, 20.0, window_steps=20)  # 2D: |d| from both axes
     assert p2["step"] == 60
     assert max_before([1, 5, 2], 0, 5) == 1 and max_after([1, 5, 2], 2, 5) == 2
 
@@ -131,7 +141,15 @@ def test_percentiles_and_ecdf_on_known_samples():
 
 def test_groups_and_pgv_bands():
     assert band_labels([200, 350, 500, 501, 1000, 1500, 150, np.nan], (200, 500, 1000)) == [
-        "200-500", "200-500", "200-500", "500-1000", "500-1000", ">1000", "", ""]
+        "200-500",
+        "200-500",
+        "200-500",
+        "500-1000",
+        "500-1000",
+        ">1000",
+        "",
+        "",
+    ]
     g = group_labels(["a", "b", "a", "", None], [1, 2, 3, 4, 5])
     assert list(g) == ["a", "b"] and list(g["a"]) == [1, 3]
 
@@ -139,21 +157,28 @@ def test_groups_and_pgv_bands():
 def test_distribution_table_box_values():
     n = 5
     vals = np.zeros((1, n, 2))
-    vals[0, :, 0] = [1.0, 1.1, 1.2, 1.3, 1.4]     # etaT
-    vals[0, :, 1] = [2.0, 2.0, 3.0, 3.0, 3.0]     # eta0C
+    vals[0, :, 0] = [1.0, 1.1, 1.2, 1.3, 1.4]  # etaT
+    vals[0, :, 1] = [2.0, 2.0, 3.0, 3.0, 3.0]  # eta0C
     ds = xr.Dataset(
         {"value": (("bis", "record", "quantity"), vals)},
-        coords={"bis": ["IS-x"], "record": np.arange(n), "quantity": ["etaT", "eta0C"],
-                "fault_class": ("record", ["SS", "SS", "R", "R", "R"]),
-                "magnitude_band": ("record", ["6.5-7.0"] * n), "distance_class": ("record", ["NF"] * 4 + ["SD"]),
-                "nehrp_class": ("record", ["C"] * n), "pgv_c1_unscaled_mm_s": ("record", [300, 600, 900, 1200, 150.0])})
+        coords={
+            "bis": ["IS-x"],
+            "record": np.arange(n),
+            "quantity": ["etaT", "eta0C"],
+            "fault_class": ("record", ["SS", "SS", "R", "R", "R"]),
+            "magnitude_band": ("record", ["6.5-7.0"] * n),
+            "distance_class": ("record", ["NF"] * 4 + ["SD"]),
+            "nehrp_class": ("record", ["C"] * n),
+            "pgv_c1_unscaled_mm_s": ("record", [300, 600, 900, 1200, 150.0]),
+        },
+    )
     t = distribution_table(ds)
     row = t[(t.grouping == "fault_class") & (t.group == "R") & (t.quantity == "etaT")].iloc[0]
     assert row.n == 3 and row.p50 == pytest.approx(1.3) and row.p75 == pytest.approx(1.35)
     ld = t[(t.grouping == "distance_class") & (t.group == "LD") & (t.quantity == "etaT")].iloc[0]
-    assert ld.n == 0 and np.isnan(ld.p75)            # empty class reported, not dropped
+    assert ld.n == 0 and np.isnan(ld.p75)  # empty class reported, not dropped
     pgv = t[(t.grouping == "pgv_band") & (t.quantity == "etaT")]
-    assert dict(zip(pgv.group, pgv.n)) == {"200-500": 1, "500-1000": 2, ">1000": 1}   # 150 mm/s in no band
+    assert dict(zip(pgv.group, pgv.n, strict=False)) == {"200-500": 1, "500-1000": 2, ">1000": 1}  # 150 mm/s in no band
     allrow = t[(t.grouping == "all") & (t.quantity == "eta0C")].iloc[0]
     assert allrow.p5 == pytest.approx(2.0) and allrow.p95 == pytest.approx(3.0)
 

@@ -1,4 +1,5 @@
 """Section 2.5 dependency study: variants (eqs 2-23/2-24), ratios, thesis comparison, record lookup."""
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -47,8 +48,9 @@ def test_variant_mu_follows_its_equation(pulse_record, variant, eq):
     m = dependency_variants(BearingModel(model="simplified"))[variant]
     ds = simulate_sdof(rec.acc_c1_g, None, rec.dt_s, m)
     speed, t_prev, mu = ds["speed"].values[1:], ds["T"].values[:-1], ds["mu"].values[1:]
-    expected = friction.mu(m.mu0, 60.0, speed, t_prev, velocity=(variant != "no_velocity"),
-                           temperature=(variant != "no_temperature"))
+    expected = friction.mu(
+        m.mu0, 60.0, speed, t_prev, velocity=(variant != "no_velocity"), temperature=(variant != "no_temperature")
+    )
     assert np.allclose(mu, expected, rtol=1e-12)
     if variant == "no_temperature":  # the heat is still computed, it just does not feed back
         assert ds.attrs["T_max_C"] > 30.0
@@ -67,9 +69,14 @@ def test_switch_already_off_gives_identical_runs(pulse_record):
 
 
 def test_study_physics_and_bookkeeping(pulse_record):
-    ds = run_dependency_study([pulse_record, ThesisRecord("TSD", None, "not_in_peer", "JMA")], [150.0, 300.0, 600.0],
-                              BearingModel(**SMALL), models=("simplified",), hysteresis_record="PULSE",
-                              hysteresis_model="simplified")
+    ds = run_dependency_study(
+        [pulse_record, ThesisRecord("TSD", None, "not_in_peer", "JMA")],
+        [150.0, 300.0, 600.0],
+        BearingModel(**SMALL),
+        models=("simplified",),
+        hysteresis_record="PULSE",
+        hysteresis_model="simplified",
+    )
     assert list(ds["variant"].values) == list(VARIANTS)
     assert "TSD (not_in_peer)" in ds.attrs["unavailable_records"]
     # C1 scaled so its PGV hits each target
@@ -97,16 +104,19 @@ def _synthetic(ratio_d_no_t=0.8, ratio_d_no_v=None):
     f = np.ones_like(d)
     f[..., 2] = 1.2
     dims = ("record", "pgv", "model", "variant")
-    ds = xr.Dataset({"d_max_mm": (dims, d), "F_max_N": (dims, f)},
-                    coords={"record": rec, "pgv": pgv, "model": ["precise"], "variant": list(VARIANTS)})
+    ds = xr.Dataset(
+        {"d_max_mm": (dims, d), "F_max_N": (dims, f)},
+        coords={"record": rec, "pgv": pgv, "model": ["precise"], "variant": list(VARIANTS)},
+    )
     ds.attrs.update(hysteresis_record="A", hysteresis_model="precise")
     return ds
 
 
 def test_ratio_table_statistics_and_thesis_columns():
     tab = ratio_table(_synthetic(0.8))
-    row = tab[(tab.variant == "no_temperature") & (tab.quantity == "d_max_mm") & (tab.pgv_m_s == "all")
-              & (tab.n_cases == 8)].iloc[0]
+    row = tab[
+        (tab.variant == "no_temperature") & (tab.quantity == "d_max_mm") & (tab.pgv_m_s == "all") & (tab.n_cases == 8)
+    ].iloc[0]
     assert row.mean_ratio == pytest.approx(0.8)
     assert row.mean_abs_error_pct == pytest.approx(20.0)
     assert float(row.thesis_value) == THESIS_NO_T_DISPLACEMENT_RATIO
@@ -148,8 +158,14 @@ def test_resolve_records_statuses(tmp_path):
 
 def test_hysteresis_model_must_be_run(pulse_record):
     with pytest.raises(ValueError, match="hysteresis_model 'precise'"):
-        run_dependency_study([pulse_record], [250.0], BearingModel(), models=("simplified",),
-                             hysteresis_record="PULSE", hysteresis_model="precise")
+        run_dependency_study(
+            [pulse_record],
+            [250.0],
+            BearingModel(),
+            models=("simplified",),
+            hysteresis_record="PULSE",
+            hysteresis_model="precise",
+        )
 
 
 def test_no_available_record_is_an_error():

@@ -1,4 +1,5 @@
 """Preliminary design (section 4.7.1) and the `dcfpb design` CLI on a hand-made spectra cube."""
+
 from __future__ import annotations
 
 import json
@@ -20,8 +21,7 @@ MU = (0.015, 0.03, 0.045, 0.06)
 TB = (3.0, 5.0, 7.0, 9.0)
 # class-mean d_1D (mm) and a_1D (g), rows mu_n, columns Tb (2Rs = 2236, 6210, 12172, 20121 mm)
 D1 = np.array([[700, 650, 600, 560], [500, 480, 450, 430], [300, 330, 350, 340], [200, 210, 220, 230]], float)
-A1 = np.array([[0.30, 0.12, 0.07, 0.05], [0.25, 0.11, 0.08, 0.06], [0.22, 0.12, 0.10, 0.09],
-               [0.26, 0.15, 0.13, 0.12]])
+A1 = np.array([[0.30, 0.12, 0.07, 0.05], [0.25, 0.11, 0.08, 0.06], [0.22, 0.12, 0.10, 0.09], [0.26, 0.15, 0.13, 0.12]])
 
 
 def hand_made_cube() -> xr.Dataset:
@@ -34,9 +34,13 @@ def hand_made_cube() -> xr.Dataset:
     meta = {k: None for k in META_KEYS}
     meta.update(event="e", station="s", source="hand", duration_s=10.0)
     cr = ClassRecords(members={"NF65": [(1, "x", meta)]}, empty={"LD": "no record"})
-    mu0 = xr.Dataset({"mu0": (("mu_n", "model"), np.array(MU)[:, None] * 1.5),
-                      "mu_n_check": (("mu_n", "model"), np.array(MU)[:, None])},
-                     coords={"mu_n": list(MU), "model": ["simplified"]})
+    mu0 = xr.Dataset(
+        {
+            "mu0": (("mu_n", "model"), np.array(MU)[:, None] * 1.5),
+            "mu_n_check": (("mu_n", "model"), np.array(MU)[:, None]),
+        },
+        coords={"mu_n": list(MU), "model": ["simplified"]},
+    )
     return assemble_cube(res, cr, [(1, "NF65", SimpleNamespace(rsn=1))], grid, mu0, B.RUN_ALL)
 
 
@@ -102,32 +106,38 @@ def _run(capsys, *argv):
 
 
 def test_cli_json_and_text(capsys, cube_nc):
-    rc, out, err = _run(capsys, "--class", "NF65", "--d-max", "400", "--Ts", "0.5", "--aspect", "2",
-                        "--spectra", str(cube_nc))
+    rc, out, err = _run(
+        capsys, "--class", "NF65", "--d-max", "400", "--Ts", "0.5", "--aspect", "2", "--spectra", str(cube_nc)
+    )
     assert rc == 0
     res = json.loads(out)  # stdout is one JSON object
     assert res["optimum"]["Tb_s"] == 5.0 and res["Tb_range_s"] == [2.0, 5.0]
     assert res["mu0_source"] == "calibrated" and res["optimum"]["mu0"] == pytest.approx(0.0675)
-    rc, out, _ = _run(capsys, "--class", "NF65", "--d-max", "400", "--Ts", "0.5", "--aspect", "2",
-                      "--spectra", str(cube_nc), "--text")
+    rc, out, _ = _run(
+        capsys, "--class", "NF65", "--d-max", "400", "--Ts", "0.5", "--aspect", "2", "--spectra", str(cube_nc), "--text"
+    )
     assert rc == 0 and "optimum: Tb 5 s, mu_n 0.045 (mu0 0.0675)" in out and "mu0 source calibrated" in out
-    rc, out, _ = _run(capsys, "--class", "NF65", "--d-max", "150", "--Ts", "0.5", "--aspect", "2",
-                      "--spectra", str(cube_nc))
+    rc, out, _ = _run(
+        capsys, "--class", "NF65", "--d-max", "150", "--Ts", "0.5", "--aspect", "2", "--spectra", str(cube_nc)
+    )
     assert rc == 1 and json.loads(out)["optimum"] is None
 
 
-@pytest.mark.parametrize("args, needle", [
-    (["--class", "LD"], "no records"),
-    (["--class", "XX"], "classes: NF65, LD"),
-    (["--aspect", "3"], "Fig 4-26"),
-    (["--d-max", "nan"], "--d-max"),
-    (["--Ts", "-1"], "ts_s"),
-    (["--model", "precise"], "model 'precise' not in the cube"),
-    (["--mu0-source", "thesis"], "run with mu0_source calibrated, not thesis"),
-])
+@pytest.mark.parametrize(
+    "args, needle",
+    [
+        (["--class", "LD"], "no records"),
+        (["--class", "XX"], "classes: NF65, LD"),
+        (["--aspect", "3"], "Fig 4-26"),
+        (["--d-max", "nan"], "--d-max"),
+        (["--Ts", "-1"], "ts_s"),
+        (["--model", "precise"], "model 'precise' not in the cube"),
+        (["--mu0-source", "thesis"], "run with mu0_source calibrated, not thesis"),
+    ],
+)
 def test_cli_errors_are_one_line_exit_2(capsys, cube_nc, args, needle):
     base = {"--class": "NF65", "--d-max": "400", "--Ts": "0.5", "--aspect": "2"}
-    base.update(dict(zip(args[::2], args[1::2])))
+    base.update(dict(zip(args[::2], args[1::2], strict=False)))
     argv = [x for kv in base.items() for x in kv] + ["--spectra", str(cube_nc)]
     rc, out, err = _run(capsys, *argv)
     assert rc == 2 and out == ""
@@ -135,27 +145,43 @@ def test_cli_errors_are_one_line_exit_2(capsys, cube_nc, args, needle):
 
 
 def test_cli_rejects_missing_and_foreign_files(capsys, tmp_path):
-    rc, out, err = _run(capsys, "--class", "NF65", "--d-max", "400", "--Ts", "0.5", "--aspect", "2",
-                        "--spectra", str(tmp_path / "none.nc"))
+    rc, out, err = _run(
+        capsys,
+        "--class",
+        "NF65",
+        "--d-max",
+        "400",
+        "--Ts",
+        "0.5",
+        "--aspect",
+        "2",
+        "--spectra",
+        str(tmp_path / "none.nc"),
+    )
     assert rc == 2 and "none.nc: spectra cube not found" in err
     other = tmp_path / "other.nc"
     xr.Dataset({"x": ("t", [1.0, 2.0])}).to_netcdf(other)
-    rc, out, err = _run(capsys, "--class", "NF65", "--d-max", "400", "--Ts", "0.5", "--aspect", "2",
-                        "--spectra", str(other))
+    rc, out, err = _run(
+        capsys, "--class", "NF65", "--d-max", "400", "--Ts", "0.5", "--aspect", "2", "--spectra", str(other)
+    )
     assert rc == 2 and "not a dcfpb spectra cube" in err
     junk = tmp_path / "junk.nc"
     junk.write_text("not netcdf")
-    rc, out, err = _run(capsys, "--class", "NF65", "--d-max", "400", "--Ts", "0.5", "--aspect", "2",
-                        "--spectra", str(junk))
+    rc, out, err = _run(
+        capsys, "--class", "NF65", "--d-max", "400", "--Ts", "0.5", "--aspect", "2", "--spectra", str(junk)
+    )
     assert rc == 2 and "junk.nc: cannot read as netCDF" in err
 
 
 def test_cli_file_that_is_not_netcdf_is_one_line(capsys, tmp_path):
     junk = tmp_path / "junk.nc"
     junk.write_text("not netcdf")
-    rc, out, err = _run(capsys, "--class", "NF65", "--d-max", "400", "--Ts", "0.5", "--aspect", "2",
-                        "--spectra", str(junk))
+    rc, out, err = _run(
+        capsys, "--class", "NF65", "--d-max", "400", "--Ts", "0.5", "--aspect", "2", "--spectra", str(junk)
+    )
     assert rc == 2 and out == ""
-    assert err.strip().splitlines() == [f"dcfpb design: error: {junk}: cannot read as netCDF (NetCDF: Unknown file "
-                                        "format); expected a spectra cube as written by the pipeline "
-                                        "(results/spectra/spectra.nc)"]
+    assert err.strip().splitlines() == [
+        f"dcfpb design: error: {junk}: cannot read as netCDF (NetCDF: Unknown file "
+        "format); expected a spectra cube as written by the pipeline "
+        "(results/spectra/spectra.nc)"
+    ]

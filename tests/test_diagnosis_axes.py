@@ -1,4 +1,5 @@
 """Per-axis "where", adequacy check and data-driven correction on library-made tests with a known answer."""
+
 import math
 
 import numpy as np
@@ -6,11 +7,11 @@ import pytest
 
 from dcfpb.diagnosis.axes import AXES, describe_shape
 from dcfpb.diagnosis.baseline import baseline_from_dict
-from dcfpb.testing_format.measured import MeasuredTest
 from dcfpb.diagnosis.run import diagnose
 from dcfpb.model import BearingModel
 from dcfpb.protocols import sine_protocol
 from dcfpb.simulate import simulate_orbit
+from dcfpb.testing_format.measured import MeasuredTest
 
 DT = 0.005
 PROTOS = [(200.0, 400.0, 3.0), (100.0, 200.0, 2.0), (150.0, 300.0, 2.0), (60.0, 150.0, 2.0)]
@@ -30,8 +31,23 @@ def library_tests(factor=None, noise_kN=0.3, seed=3):
             ff = fx - n_kn * u / (2 * 4500.0)
             fx = fx + (factor(u, np.gradient(u, DT)) - 1.0) * ff
         fx = fx + rng.normal(0.0, noise_kN, fx.size)
-        out.append(MeasuredTest(f"S{k}", t, u, np.zeros_like(u), fx, np.zeros_like(u), np.full(t.size, n_kn), 300.0,
-                                4500.0, 20.0, "synthetic", None, order=k))
+        out.append(
+            MeasuredTest(
+                f"S{k}",
+                t,
+                u,
+                np.zeros_like(u),
+                fx,
+                np.zeros_like(u),
+                np.full(t.size, n_kn),
+                300.0,
+                4500.0,
+                20.0,
+                "synthetic",
+                None,
+                order=k,
+            )
+        )
     return out
 
 
@@ -42,6 +58,7 @@ CANDS = ["heat_partition", "initial_temperature", "wear"]
 def test_a_friction_patch_on_the_plate_is_found_on_its_axis_and_named_unexplained():
     def patch(u, v):  # +30 % friction where the slider passes 10-40 mm right of the plate centre
         return 1.0 + 0.3 * np.exp(-0.5 * ((u / 2 - 25.0) / 10.0) ** 2)
+
     res = diagnose(library_tests(patch), baseline_from_dict(BASE), pairs=False, candidates=CANDS)
     first = res["axes"][0]
     assert first["axis"] == "position" and first["significant"]
@@ -58,8 +75,9 @@ def test_a_friction_patch_on_the_plate_is_found_on_its_axis_and_named_unexplaine
 
 
 def test_direction_asymmetry_is_explained_by_no_catalogue_effect_and_closed_by_the_correction():
-    res = diagnose(library_tests(lambda u, v: 1.0 + 0.1 * np.sign(v)), baseline_from_dict(BASE), pairs=False,
-                   candidates=CANDS)
+    res = diagnose(
+        library_tests(lambda u, v: 1.0 + 0.1 * np.sign(v)), baseline_from_dict(BASE), pairs=False, candidates=CANDS
+    )
     assert res["axes"][0]["axis"] == "direction"
     assert res["top_effect"] is None and res["unexplained"][0]["axis"] == "direction"
     sh = res["unexplained"][0]["shape"]
@@ -76,8 +94,24 @@ def test_nothing_is_unexplained_when_the_baseline_is_the_truth_up_to_noise():
 
 def test_a_catalogue_effect_that_explains_the_gap_leaves_nothing_unexplained():
     ts = library_tests(None, noise_kN=0.3)
-    truth = [MeasuredTest(t.test_id, t.time_s, t.ux_mm, t.uy_mm, t.Fx_kN, t.Fy_kN, t.N_kN, 300.0, 4500.0, 30.0,
-                          "synthetic", None, order=t.order) for t in ts]  # recorded T0 10 degC too high
+    truth = [
+        MeasuredTest(
+            t.test_id,
+            t.time_s,
+            t.ux_mm,
+            t.uy_mm,
+            t.Fx_kN,
+            t.Fy_kN,
+            t.N_kN,
+            300.0,
+            4500.0,
+            30.0,
+            "synthetic",
+            None,
+            order=t.order,
+        )
+        for t in ts
+    ]  # recorded T0 10 degC too high
     res = diagnose(truth, baseline_from_dict(BASE), pairs=False, candidates=CANDS)
     assert res["top_effect"] == "initial_temperature"
     assert res["unexplained"] == [] and res["partial_explanation"] is None
@@ -85,8 +119,15 @@ def test_a_catalogue_effect_that_explains_the_gap_leaves_nothing_unexplained():
 
 
 def test_shape_words_name_the_high_range():
-    shape = {"axis": "speed", "label": "|v|", "unit": "mm/s", "mu_excess": [0.3, 0.05, 0.0, 0.01],
-             "weight": [0.1, 0.3, 0.3, 0.3], "lo": [0, 20, 100, 200], "hi": [20, 100, 200, 400]}
+    shape = {
+        "axis": "speed",
+        "label": "|v|",
+        "unit": "mm/s",
+        "mu_excess": [0.3, 0.05, 0.0, 0.01],
+        "weight": [0.1, 0.3, 0.3, 0.3],
+        "lo": [0, 20, 100, 200],
+        "hi": [20, 100, 200, 400],
+    }
     where, words = describe_shape(shape)
     assert where == "|v| is between 0 and 20 mm/s" and "+30.0%" in words
 
@@ -99,18 +140,49 @@ def sensed_tests(excess, noise_kN=0.3, noise_C=0.2, seed=4):
     from dcfpb.diagnosis.sensor import sensor_temperature_rise
 
     rng = np.random.default_rng(seed)
-    dry = [MeasuredTest(t.test_id, t.time_s, t.ux_mm, t.uy_mm, t.Fx_kN, t.Fy_kN, t.N_kN, 300.0, 4500.0, 20.0,
-                        "synthetic", np.full(t.n, 20.0), order=t.order) for t in library_tests(None, noise_kN=0.0)]
+    dry = [
+        MeasuredTest(
+            t.test_id,
+            t.time_s,
+            t.ux_mm,
+            t.uy_mm,
+            t.Fx_kN,
+            t.Fy_kN,
+            t.N_kN,
+            300.0,
+            4500.0,
+            20.0,
+            "synthetic",
+            np.full(t.n, 20.0),
+            order=t.order,
+        )
+        for t in library_tests(None, noise_kN=0.0)
+    ]
     base = baseline_from_dict(BASE)
     pr = Predictor(dry, base)
     out = []
-    for i, (t, c) in enumerate(zip(dry, pr.cases)):
+    for i, (t, c) in enumerate(zip(dry, pr.cases, strict=False)):
         p = pr.predict(i, base.settings())
         e = excess(c)
         fx = p.F_kN[:, 0] + e * friction_force(c, p)[:, 0] + rng.normal(0.0, noise_kN, t.n)
         rise = sensor_temperature_rise(p.q_centre_W_mm2 * (1.0 + e), c.dt_m, 0.0)
-        out.append(MeasuredTest(t.test_id, t.time_s, t.ux_mm, t.uy_mm, fx, t.Fy_kN, t.N_kN, 300.0, 4500.0, 20.0,
-                                "synthetic", 20.0 + rise + rng.normal(0.0, noise_C, t.n), order=t.order))
+        out.append(
+            MeasuredTest(
+                t.test_id,
+                t.time_s,
+                t.ux_mm,
+                t.uy_mm,
+                fx,
+                t.Fy_kN,
+                t.N_kN,
+                300.0,
+                4500.0,
+                20.0,
+                "synthetic",
+                20.0 + rise + rng.normal(0.0, noise_C, t.n),
+                order=t.order,
+            )
+        )
     return out
 
 
@@ -128,10 +200,15 @@ def test_a_run_in_at_the_start_of_every_test_is_not_named_as_breakaway_or_wear()
     # friction 40 % higher at the start of every test, decaying over 0.3 m of travel (run-in of the surfaces)
     def run_in(c):
         return 0.4 * np.exp(-(c.travel_total_mm[c.idx] - c.travel_before_mm) / 300.0)
-    res = diagnose(sensed_tests(run_in), baseline_from_dict(BASE), pairs=False,
-                   candidates=["static_friction", "wear", "initial_temperature", "heat_partition"])
+
+    res = diagnose(
+        sensed_tests(run_in),
+        baseline_from_dict(BASE),
+        pairs=False,
+        candidates=["static_friction", "wear", "initial_temperature", "heat_partition"],
+    )
     assert res["ranking"][0]["shrink_heldout"] >= 0.2  # a catalogue effect closes part of the gap ...
-    assert res["top_effect"] is None                   # ... but is not named as its cause
+    assert res["top_effect"] is None  # ... but is not named as its cause
     assert res["axes"][0]["axis"] == "travel_test" and res["axes"][0]["significant"]
     adq = res["adequacy"]
     assert adq is not None and (adq["falls_short"] or adq["survives"])

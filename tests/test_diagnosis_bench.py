@@ -1,4 +1,5 @@
 """Benchmark on a small case: planted effects are found on emulated data, nothing is claimed on the null case."""
+
 import math
 
 import pandas as pd
@@ -9,15 +10,23 @@ from dcfpb.lab.protocols import _sine, bench_protocols
 
 
 def small_protocols():
-    return [_sine("S1", 150.0, 300.0, 1.5, 60.0, 22.0, "small", 0.002),
-            _sine("S2", 100.0, 200.0, 1.5, 40.0, 21.0, "small", 0.002),
-            _sine("S3", 80.0, 250.0, 1.5, 80.0, 23.0, "small", 0.002)]
+    return [
+        _sine("S1", 150.0, 300.0, 1.5, 60.0, 22.0, "small", 0.002),
+        _sine("S2", 100.0, 200.0, 1.5, 40.0, 21.0, "small", 0.002),
+        _sine("S3", 80.0, 250.0, 1.5, 80.0, 23.0, "small", 0.002),
+    ]
 
 
 @pytest.mark.parametrize("effect", ["static_friction", "heat_partition", "none"])
 def test_small_case(effect):
-    case = {"case": 0, "effect": effect, "strength": "strong" if effect != "none" else "-", "phi_mm": 300.0,
-            "mu0": 0.075, "seed": 11}
+    case = {
+        "case": 0,
+        "effect": effect,
+        "strength": "strong" if effect != "none" else "-",
+        "phi_mm": 300.0,
+        "mu0": 0.075,
+        "seed": 11,
+    }
     row = run_case(case, small_protocols())
     assert row["top_effect"] == effect
     if effect != "none":
@@ -25,12 +34,14 @@ def test_small_case(effect):
 
 
 def test_summary_rates_and_confusion_matrix():
-    rows = pd.DataFrame([
-        {"effect": "wear", "top_effect": "wear", "top_shrink": 0.8, "correct": True},
-        {"effect": "wear", "top_effect": "heat_partition", "top_shrink": 0.3, "correct": False},
-        {"effect": "none", "top_effect": "none", "top_shrink": 0.01, "correct": True},
-        {"effect": "none", "top_effect": "wear", "top_shrink": 0.25, "correct": False},
-    ])
+    rows = pd.DataFrame(
+        [
+            {"effect": "wear", "top_effect": "wear", "top_shrink": 0.8, "correct": True},
+            {"effect": "wear", "top_effect": "heat_partition", "top_shrink": 0.3, "correct": False},
+            {"effect": "none", "top_effect": "none", "top_shrink": 0.01, "correct": True},
+            {"effect": "none", "top_effect": "wear", "top_shrink": 0.25, "correct": False},
+        ]
+    )
     s = summarize(rows)
     assert s["correct_top_rate"] == 0.5 and s["null_no_claim_rate"] == 0.5
     assert s["shrink_where_correct_mean"] == pytest.approx(0.8)
@@ -68,11 +79,20 @@ def test_a_run_in_with_the_thermocouple_is_not_named_as_breakaway_or_wear():
 def test_only_the_chosen_cases_run_with_the_draws_of_the_full_list():
     from dcfpb.diagnosis.bench import run_bench
 
-    full = bench_cases(effects=["wear", "static_friction"], strengths=["strong"], n_null=2,
-                       unmodelled=("direction_asymmetry",))
-    rows, _, _ = run_bench(effects=["wear", "static_friction"], strengths=["strong"], n_null=2,
-                           unmodelled=("direction_asymmetry",), only=[4], protocols=small_protocols())
-    assert list(rows.case) == [4] and rows.seed.iloc[0] == full[4]["seed"] and rows.effect.iloc[0] == "direction_asymmetry"
+    full = bench_cases(
+        effects=["wear", "static_friction"], strengths=["strong"], n_null=2, unmodelled=("direction_asymmetry",)
+    )
+    rows, _, _ = run_bench(
+        effects=["wear", "static_friction"],
+        strengths=["strong"],
+        n_null=2,
+        unmodelled=("direction_asymmetry",),
+        only=[4],
+        protocols=small_protocols(),
+    )
+    assert (
+        list(rows.case) == [4] and rows.seed.iloc[0] == full[4]["seed"] and rows.effect.iloc[0] == "direction_asymmetry"
+    )
 
 
 @pytest.mark.slow
@@ -90,12 +110,25 @@ def test_held_out_mechanisms_are_summarised_apart_from_the_in_sample_ones():
     from dcfpb.diagnosis.bench import format_summary
 
     def row(effect, top, first):
-        return {"effect": effect, "top_effect": top, "top_shrink": 0.3, "correct": top == "none",
-                "unexplained": "x" if top == "none" else "", "true_axis_first": first}
+        return {
+            "effect": effect,
+            "top_effect": top,
+            "top_shrink": 0.3,
+            "correct": top == "none",
+            "unexplained": "x" if top == "none" else "",
+            "true_axis_first": first,
+        }
 
-    rows = pd.DataFrame([row("plate_patch", "none", True), row("run_in", "none", True),
-                         row("waviness", "none", True), row("hot_softening", "temperature", False),
-                         row("cycle_hardening", "coupling", False), row("cycle_hardening", "none", False)])
+    rows = pd.DataFrame(
+        [
+            row("plate_patch", "none", True),
+            row("run_in", "none", True),
+            row("waviness", "none", True),
+            row("hot_softening", "temperature", False),
+            row("cycle_hardening", "coupling", False),
+            row("cycle_hardening", "none", False),
+        ]
+    )
     s = summarize(rows)
     assert s["n_unmodelled"] == 2 and s["unmodelled_no_misattribution_rate"] == 1.0
     assert s["n_held_out"] == 4 and s["held_out_no_misattribution_rate"] == 0.5
@@ -105,5 +138,8 @@ def test_held_out_mechanisms_are_summarised_apart_from_the_in_sample_ones():
     text = format_summary(s)
     assert "in-sample" in text and "held-out" in text and "50.0% of 4" in text
     m = confusion_matrix(rows)
-    assert m.loc["cycle_hardening", "coupling"] == 1 and list(m.index)[-3:] == ["hot_softening", "cycle_hardening",
-                                                                              "waviness"]
+    assert m.loc["cycle_hardening", "coupling"] == 1 and list(m.index)[-3:] == [
+        "hot_softening",
+        "cycle_hardening",
+        "waviness",
+    ]

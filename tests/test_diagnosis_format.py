@@ -1,4 +1,5 @@
 """Measured-test format and baseline config: round trips and clear errors naming file and field."""
+
 import json
 
 import numpy as np
@@ -12,9 +13,23 @@ from dcfpb.testing_format.measured import MeasuredTest, MeasuredTestError, load_
 def _test(test_id="T1", n=50, order=None):
     t = np.arange(n) * 0.01
     u = 10 * np.sin(t)
-    return MeasuredTest(test_id=test_id, time_s=t, ux_mm=u, uy_mm=np.zeros(n), Fx_kN=2 * u, Fy_kN=np.zeros(n),
-                        N_kN=np.full(n, 1000.0), slider_diameter_mm=200.0, Rs_mm=4500.0, T0_C=21.0,
-                        specimen="phi200", T_sensor_C=20 + t, order=order, mu0=0.07, attrs={"emulated": 1})
+    return MeasuredTest(
+        test_id=test_id,
+        time_s=t,
+        ux_mm=u,
+        uy_mm=np.zeros(n),
+        Fx_kN=2 * u,
+        Fy_kN=np.zeros(n),
+        N_kN=np.full(n, 1000.0),
+        slider_diameter_mm=200.0,
+        Rs_mm=4500.0,
+        T0_C=21.0,
+        specimen="phi200",
+        T_sensor_C=20 + t,
+        order=order,
+        mu0=0.07,
+        attrs={"emulated": 1},
+    )
 
 
 def test_netcdf_round_trip(tmp_path):
@@ -38,8 +53,9 @@ def test_csv_with_json_sidecar_and_unit_conversion(tmp_path):
     t = _test()
     import pandas as pd
 
-    pd.DataFrame({"time": t.time_s, "ux": t.ux_mm / 1000, "uy": 0.0, "Fx": t.Fx_kN * 1000, "Fy": 0.0,
-                  "N": t.N_kN}).to_csv(tmp_path / "x.csv", index=False)
+    pd.DataFrame(
+        {"time": t.time_s, "ux": t.ux_mm / 1000, "uy": 0.0, "Fx": t.Fx_kN * 1000, "Fy": 0.0, "N": t.N_kN}
+    ).to_csv(tmp_path / "x.csv", index=False)
     (tmp_path / "x.json").write_text(json.dumps({"test_id": "X", "units": {"ux": "m", "Fx": "N"}}))
     (r,) = load_tests([tmp_path / "x.csv"])
     np.testing.assert_allclose(r.ux_mm, t.ux_mm)
@@ -63,13 +79,16 @@ def test_one_file_with_a_test_dimension_and_nan_padding(tmp_path):
     assert [t.n for t in tests] == [40, 30] and {t.test_id for t in tests} == {"A", "B"}
 
 
-@pytest.mark.parametrize("change, message", [
-    (lambda ds: ds.drop_vars("Fx"), "variable 'Fx' missing"),
-    (lambda ds: ds.assign(Fx=ds.Fx.assign_attrs(units="lbf")), "units 'lbf'; expected 'kN'"),
-    (lambda ds: ds.assign_coords(time=ds.time.values ** 1.5), "uniformly sampled"),
-    (lambda ds: ds.assign(N=ds.N * 0), "positive vertical load"),
-    (lambda ds: ds.assign(ux=ds.ux.where(ds.time < 0.2)), "sample 20 is not finite"),
-])
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        (lambda ds: ds.drop_vars("Fx"), "variable 'Fx' missing"),
+        (lambda ds: ds.assign(Fx=ds.Fx.assign_attrs(units="lbf")), "units 'lbf'; expected 'kN'"),
+        (lambda ds: ds.assign_coords(time=ds.time.values**1.5), "uniformly sampled"),
+        (lambda ds: ds.assign(N=ds.N * 0), "positive vertical load"),
+        (lambda ds: ds.assign(ux=ds.ux.where(ds.time < 0.2)), "sample 20 is not finite"),
+    ],
+)
 def test_bad_files_get_one_clear_message(tmp_path, change, message):
     ds = change(to_dataset(_test()))
     ds.to_netcdf(tmp_path / "bad.nc")
@@ -94,21 +113,31 @@ def test_missing_attribute_and_missing_sidecar(tmp_path):
 def test_baseline_defaults_and_candidates():
     b = baseline_from_dict({"mu0": 0.075})
     assert b.model == "simplified"
-    assert b.candidates() == ["heat_resolution", "heat_partition", "static_friction", "wear",
-                              "rig_inertia_friction", "sensor_lag", "initial_temperature"]
+    assert b.candidates() == [
+        "heat_resolution",
+        "heat_partition",
+        "static_friction",
+        "wear",
+        "rig_inertia_friction",
+        "sensor_lag",
+        "initial_temperature",
+    ]
     assert baseline_from_dict({"model": "precise"}).effects["heat_resolution"]
     s = baseline_from_dict({"effects": {"temperature": False, "coupling": False}}).settings()
     assert s.temperature == 0.0 and s.coupling == 0.0 and s.velocity == 1.0
 
 
-@pytest.mark.parametrize("cfg, message", [
-    ({"mu": 0.07}, "unknown key"),
-    ({"effects": {"friction": True}}, "unknown effect"),
-    ({"mu0": 0.07, "mu_n": 0.04}, "not both"),
-    ({"model": "exact"}, "expected simplified, precise or constant"),
-    ({"model": "constant", "effects": {"temperature": True}}, "impossible with model: constant"),
-    ({"mu0": -1}, "positive"),
-])
+@pytest.mark.parametrize(
+    "cfg, message",
+    [
+        ({"mu": 0.07}, "unknown key"),
+        ({"effects": {"friction": True}}, "unknown effect"),
+        ({"mu0": 0.07, "mu_n": 0.04}, "not both"),
+        ({"model": "exact"}, "expected simplified, precise or constant"),
+        ({"model": "constant", "effects": {"temperature": True}}, "impossible with model: constant"),
+        ({"mu0": -1}, "positive"),
+    ],
+)
 def test_bad_baselines(cfg, message):
     with pytest.raises(BaselineError, match=message):
         baseline_from_dict(cfg)

@@ -1,4 +1,5 @@
 """Diagnosis on synthetic data with a known answer (library-generated 'measurements', no noise)."""
+
 import math
 
 import numpy as np
@@ -6,9 +7,7 @@ import pytest
 
 from dcfpb.diagnosis.baseline import baseline_from_dict
 from dcfpb.diagnosis.effects import CATALOGUE, Settings
-from dcfpb.testing_format.laws import scaled_law
-from dcfpb.testing_format.measured import MeasuredTest
-from dcfpb.diagnosis.metrics import cycle_bounds, loop_energy, gap_metrics
+from dcfpb.diagnosis.metrics import cycle_bounds, gap_metrics, loop_energy
 from dcfpb.diagnosis.predict import Predictor, orbit_arrays, travel_since_reversal
 from dcfpb.diagnosis.run import diagnose
 from dcfpb.diagnosis.sensor import sensor_temperature_rise, step_response
@@ -17,6 +16,8 @@ from dcfpb.heat import heat_gain, temperature_rise_exact
 from dcfpb.model import BearingModel
 from dcfpb.protocols import sine_protocol
 from dcfpb.simulate import simulate_orbit
+from dcfpb.testing_format.laws import scaled_law
+from dcfpb.testing_format.measured import MeasuredTest
 
 DT = 0.005
 PROTOS = [(200.0, 400.0, 60.0), (100.0, 200.0, 40.0), (150.0, 300.0, 80.0)]  # amplitude, v_max, pressure
@@ -32,9 +33,23 @@ def synthetic_tests(phi=300.0, extra=lambda t, u: 0.0, sensor=True, **model_kw):
         n_kn = np.full(t.size, m.vertical_load_n / 1e3)
         cov = np.abs(u / 2) <= m.phi_mm * math.sqrt(math.pi) / 4
         t_sens = 20.0 + temperature_rise_exact(ds["q"].values * cov, DT, heat_gain())
-        out.append(MeasuredTest(f"S{k}", t, u, np.zeros_like(u), ds["Fx"].values / 1e3 + extra(t, u),
-                                np.zeros_like(u), n_kn, phi, 4500.0, 20.0, "synthetic", t_sens if sensor else None,
-                                order=k))
+        out.append(
+            MeasuredTest(
+                f"S{k}",
+                t,
+                u,
+                np.zeros_like(u),
+                ds["Fx"].values / 1e3 + extra(t, u),
+                np.zeros_like(u),
+                n_kn,
+                phi,
+                4500.0,
+                20.0,
+                "synthetic",
+                t_sens if sensor else None,
+                order=k,
+            )
+        )
     return out
 
 
@@ -51,8 +66,9 @@ def test_scaled_laws_reduce_to_the_thesis_factors():
 
 def test_sensor_response_at_the_surface_is_eq_2_18_and_a_slab_fills_up():
     q = np.abs(np.sin(np.arange(300) * 0.05)) * 0.3
-    np.testing.assert_allclose(sensor_temperature_rise(q, 0.01, 0.0), temperature_rise_exact(q, 0.01, heat_gain()),
-                               atol=1e-10)
+    np.testing.assert_allclose(
+        sensor_temperature_rise(q, 0.01, 0.0), temperature_rise_exact(q, 0.01, heat_gain()), atol=1e-10
+    )
     t = np.array([300.0])  # insulated back face, long times: q t D / (k H) - q H / (6 k)
     assert step_response(5.0, t, 5.0)[0] == pytest.approx(300 * 4.07 / (0.016 * 5) - 5 / (6 * 0.016), rel=1e-6)
 
@@ -93,14 +109,20 @@ def test_metrics_vanish_for_a_perfect_prediction():
 
 def test_planted_heat_partition_is_found_with_its_value():
     tests = synthetic_tests(heat_partition=0.6)
-    res = diagnose(tests, baseline_from_dict({"mu0": 0.075}), pairs=False,
-                   candidates=["heat_partition", "initial_temperature", "static_friction"])
+    res = diagnose(
+        tests,
+        baseline_from_dict({"mu0": 0.075}),
+        pairs=False,
+        candidates=["heat_partition", "initial_temperature", "static_friction"],
+    )
     assert res["top_effect"] == "heat_partition"
     top = res["ranking"][0]
     assert top["params"]["fraction"] == pytest.approx(0.6, abs=3e-3)
     assert top["shrink_heldout"] > 0.95
     # exact polish only for candidates that close at least 5 % of the held-out gap
-    assert top["params_polished"] and all(not r["params_polished"] for r in res["ranking"] if r["shrink_heldout"] < 0.05)
+    assert top["params_polished"] and all(
+        not r["params_polished"] for r in res["ranking"] if r["shrink_heldout"] < 0.05
+    )
     assert res["gap_before"]["gap"] > 0.05
 
 
@@ -109,17 +131,23 @@ def test_residual_platen_inertia_and_machine_friction_are_recovered():
         v = np.gradient(u, DT)
         a = np.gradient(v, DT)
         return 8.0 * a * 1e-3 + 5.0 * v / np.sqrt(v**2 + 4.0)
+
     tests = synthetic_tests(extra=extra)
-    res = diagnose(tests, baseline_from_dict({"mu0": 0.075}), pairs=False,
-                   candidates=["rig_inertia_friction", "wear"])
+    res = diagnose(tests, baseline_from_dict({"mu0": 0.075}), pairs=False, candidates=["rig_inertia_friction", "wear"])
     assert res["top_effect"] == "rig_inertia_friction"
     p = res["ranking"][0]["params"]
-    assert p["platen_mass_t"] == pytest.approx(8.0, rel=0.05) and p["machine_friction_kN"] == pytest.approx(5.0, rel=0.05)
+    assert p["platen_mass_t"] == pytest.approx(8.0, rel=0.05) and p["machine_friction_kN"] == pytest.approx(
+        5.0, rel=0.05
+    )
 
 
 def test_no_claim_when_the_baseline_is_the_truth():
-    res = diagnose(synthetic_tests(), baseline_from_dict({"mu0": 0.075}), pairs=False,
-                   candidates=["heat_partition", "wear", "sensor_lag"])
+    res = diagnose(
+        synthetic_tests(),
+        baseline_from_dict({"mu0": 0.075}),
+        pairs=False,
+        candidates=["heat_partition", "wear", "sensor_lag"],
+    )
     assert res["top_effect"] is None
     assert res["gap_before"]["gap"] < 1e-9
     assert set(CATALOGUE) >= {r["effect"] for r in res["ranking"]}
@@ -129,9 +157,11 @@ def test_two_planted_effects_call_for_the_pair():
     def extra(t, u):
         v = np.gradient(u, DT)
         return 20.0 * np.gradient(v, DT) * 1e-3 + 12.0 * v / np.sqrt(v**2 + 4.0)
+
     tests = synthetic_tests(extra=extra, heat_partition=0.7, sensor=False)
-    res = diagnose(tests, baseline_from_dict({"mu0": 0.075}),
-                   candidates=["heat_partition", "rig_inertia_friction", "wear"])
+    res = diagnose(
+        tests, baseline_from_dict({"mu0": 0.075}), candidates=["heat_partition", "rig_inertia_friction", "wear"]
+    )
     assert res["ranking"][0]["shrink_heldout"] < 0.9
     combo = res["combination"]
     assert set(combo["effects"]) == {"heat_partition", "rig_inertia_friction"} and combo["needed"]

@@ -1,4 +1,5 @@
 """Real case: the observables are computed like the validation stage's; calibration hits its target."""
+
 import math
 
 import pytest

@@ -1,4 +1,5 @@
 """docs/equations.md is what the docstrings cite (regenerate: python -m dcfpb.equations > docs/equations.md)."""
+
 from pathlib import Path
 
 from dcfpb.equations import cited_equations, markdown
@@ -13,5 +14,6 @@ def test_citation_forms_and_ranges():
 
 
 def test_committed_equation_map_matches_the_docstrings():
-    assert DOC.read_text(encoding="utf-8") == markdown(), \
+    assert DOC.read_text(encoding="utf-8") == markdown(), (
         "docs/equations.md is stale: python -m dcfpb.equations > docs/equations.md"
+    )

@@ -6,6 +6,7 @@ stated uncertainty (jackknife SE over tests) measures the scatter between tests;
 to all tests (the simplified heating model against the rig's plate) is not in it, so recovery
 is asserted within max(3 SE, 1 % of the value) and that floor is reported in the README.
 """
+
 from __future__ import annotations
 
 import json
@@ -15,13 +16,13 @@ import numpy as np
 import pytest
 
 from dcfpb.cli import main
-from dcfpb.testing_format.laws import scaled_law
 from dcfpb.friction import THESIS, mu
 from dcfpb.identify.law_fit import fit_law
 from dcfpb.lab.generate import plant_config, run_protocols
 from dcfpb.lab.protocols import bench_protocols
 from dcfpb.lab.rig import RigConfig
 from dcfpb.law_file import LawFileError, law_mapping, read_law_file, resolve_law, write_law_file
+from dcfpb.testing_format.laws import scaled_law
 
 MU0 = 0.075
 
@@ -106,13 +107,16 @@ def test_law_file_round_trip_and_digest(tmp_path, velocity_fit):
     assert resolve_law("thesis") is THESIS
 
 
-@pytest.mark.parametrize("change, message", [
-    ({"velocity": {"form": "one_minus_exp", "coeffs": [1.5, 0.02]}}, "velocity factor is"),
-    ({"temperature": {"form": "wiggle", "coeffs": [1.0]}}, "temperature.form"),
-    ({"mu0": 1.5}, "mu0"),
-    ({"dcfpb_law_file": 7}, "dcfpb_law_file"),
-    ({"colour": "red"}, "unknown key"),
-])
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        ({"velocity": {"form": "one_minus_exp", "coeffs": [1.5, 0.02]}}, "velocity factor is"),
+        ({"temperature": {"form": "wiggle", "coeffs": [1.0]}}, "temperature.form"),
+        ({"mu0": 1.5}, "mu0"),
+        ({"dcfpb_law_file": 7}, "dcfpb_law_file"),
+        ({"colour": "red"}, "unknown key"),
+    ],
+)
 def test_impossible_law_files_are_refused(tmp_path, change, message):
     import yaml
 

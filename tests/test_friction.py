@@ -1,4 +1,5 @@
 """Friction law (eqs 2-4..2-7): thesis check values and the Kumar law set."""
+
 import numpy as np
 import pytest
 
@@ -36,7 +37,7 @@ def test_kumar_law_set():
     assert fr.gamma(110.0, law) == pytest.approx(0.7 ** (0.02 * 50.0))
     assert fr.alpha(0.0, law) == pytest.approx(0.5)
     assert fr.alpha(10.0, law) == pytest.approx(1 - 0.5 * np.exp(-100.0 * 0.01))
-    assert fr.beta(20.0, law) == pytest.approx(0.79 * (0.7 ** 0.4 + 0.40))
+    assert fr.beta(20.0, law) == pytest.approx(0.79 * (0.7**0.4 + 0.40))
 
 
 def test_monotonic_trends():

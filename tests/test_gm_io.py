@@ -2,6 +2,7 @@
 
 The AT2 files under tests/data/ are synthetic (see tests/data/README.md).
 """
+
 from __future__ import annotations
 
 import csv
@@ -46,6 +47,7 @@ def fema_nc(tmp_path_factory):
 
 # --- AT2 parser -------------------------------------------------------------------------------
 
+
 def test_parse_synthetic_fixture():
     rec = read_at2(AT2_A)
     assert rec.npts == 400 and rec.dt_s == pytest.approx(0.01)
@@ -66,11 +68,20 @@ def _lines():
 MALFORMED = {
     "truncated_values": (lambda L: L[:-3], r":\d+: truncated file: header line 4 says NPTS=400 but only 385 values"),
     "truncated_header": (lambda L: L[:2], r":2: truncated file: expected 4 header lines"),
-    "bad_units": (lambda L: L[:2] + ["VELOCITY TIME SERIES IN UNITS OF CM/S\n"] + L[3:], r":3: bad header: expected 'ACCELERATION"),
-    "bad_npts_line": (lambda L: L[:3] + ["NPTS= abc, DT= 0.01 SEC\n"] + L[4:], r":4: bad header: expected 'NPTS= <integer>"),
+    "bad_units": (
+        lambda L: L[:2] + ["VELOCITY TIME SERIES IN UNITS OF CM/S\n"] + L[3:],
+        r":3: bad header: expected 'ACCELERATION",
+    ),
+    "bad_npts_line": (
+        lambda L: L[:3] + ["NPTS= abc, DT= 0.01 SEC\n"] + L[4:],
+        r":4: bad header: expected 'NPTS= <integer>",
+    ),
     "zero_dt": (lambda L: L[:3] + ["NPTS=   400, DT= 0.0000 SEC\n"] + L[4:], r":4: bad header: expected DT > 0"),
     "npts_mismatch": (lambda L: L + ["  1.0E-03\n"], r":4: NPTS mismatch: header says NPTS=400 but 401 values"),
-    "non_numeric": (lambda L: L[:10] + [L[10].replace("E", "X", 1)] + L[11:], r":11: non-numeric value .*expected a number"),
+    "non_numeric": (
+        lambda L: L[:10] + [L[10].replace("E", "X", 1)] + L[11:],
+        r":11: non-numeric value .*expected a number",
+    ),
 }
 
 
@@ -85,6 +96,7 @@ def test_malformed_at2_errors_name_file_line_and_expectation(tmp_path, case):
 
 
 # --- user-supplied PEER folder through the CLI ------------------------------------------------
+
 
 def test_peer_ingest_roundtrip(peer_dir, tmp_path, capsys):
     out = tmp_path / "out" / "peer.nc"
@@ -121,11 +133,20 @@ BAD_INPUTS = {
     "bad_rsn": (dict(RSN="12a"), r"metadata.csv:2: column 'RSN': expected a positive integer"),
     "bad_mechanism": (dict(mechanism="sideways"), r"column 'mechanism': unknown fault mechanism 'sideways'"),
     "missing_file": (dict(file_c2="NOPE.AT2"), r"column 'file_c2': AT2 file 'NOPE.AT2' not found"),
-    "negative_Rjb": (dict(Rjb_km="-5"), r"metadata.csv:2: column 'Rjb_km': expected a Joyner-Boore distance in km "
-                                        r"\(number >= 0\), got '-5'"),
-    "zero_Vs30": (dict(Vs30_m_s="0"), r"metadata.csv:2: column 'Vs30_m_s': expected Vs30 in m/s \(number > 0\), got '0'"),
-    "same_file": (dict(file_c2="SYNTH990001_A.AT2"), r"metadata.csv:2: column 'file_c2': same AT2 file as file_c1 "
-                                                     r"\('SYNTH990001_A.AT2'\): expected the other horizontal component"),
+    "negative_Rjb": (
+        dict(Rjb_km="-5"),
+        r"metadata.csv:2: column 'Rjb_km': expected a Joyner-Boore distance in km "
+        r"\(number >= 0\), got '-5'",
+    ),
+    "zero_Vs30": (
+        dict(Vs30_m_s="0"),
+        r"metadata.csv:2: column 'Vs30_m_s': expected Vs30 in m/s \(number > 0\), got '0'",
+    ),
+    "same_file": (
+        dict(file_c2="SYNTH990001_A.AT2"),
+        r"metadata.csv:2: column 'file_c2': same AT2 file as file_c1 "
+        r"\('SYNTH990001_A.AT2'\): expected the other horizontal component",
+    ),
 }
 
 
@@ -160,12 +181,15 @@ def test_duplicate_rsn_and_missing_csv(peer_dir, tmp_path, capsys):
     assert not (tmp_path / "x.nc").exists()
 
 
-@pytest.mark.parametrize("argv", [
-    ["gm", "ingest", "--out", "{folder}"],
-    ["gm", "ingest", "--out", "{blocker}/peer.nc"],
-    ["gm", "availability", "--catalogue", "{tmp}/x.nc", "--md", "{folder}", "--csv", "{tmp}/a.csv"],
-    ["gm", "availability", "--catalogue", "{tmp}/x.nc", "--md", "{tmp}/a.md", "--csv", "{blocker}/a.csv"],
-])
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["gm", "ingest", "--out", "{folder}"],
+        ["gm", "ingest", "--out", "{blocker}/peer.nc"],
+        ["gm", "availability", "--catalogue", "{tmp}/x.nc", "--md", "{folder}", "--csv", "{tmp}/a.csv"],
+        ["gm", "availability", "--catalogue", "{tmp}/x.nc", "--md", "{tmp}/a.md", "--csv", "{blocker}/a.csv"],
+    ],
+)
 def test_output_paths_checked_before_anything_is_read(tmp_path, capsys, argv):
     folder, blocker = tmp_path / "folder", tmp_path / "blocker"
     folder.mkdir()
@@ -174,8 +198,10 @@ def test_output_paths_checked_before_anything_is_read(tmp_path, capsys, argv):
     assert main(argv) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1
-    assert (f"{folder}: is a directory; expected the name of a file to write" in err[0]
-            or f"{blocker} is a file, not a directory" in err[0]), err
+    assert (
+        f"{folder}: is a directory; expected the name of a file to write" in err[0]
+        or f"{blocker} is a file, not a directory" in err[0]
+    ), err
     assert list(folder.iterdir()) == [] and sorted(p.name for p in tmp_path.iterdir()) == ["blocker", "folder"]
 
 
@@ -184,8 +210,9 @@ def test_component_dt_mismatch_is_resampled_to_the_finer_step(peer_dir):
 
     b = peer_dir / "SYNTH990001_B.AT2"
     lines = b.read_text().splitlines(keepends=True)
-    vals = np.array([float(v) for line in lines[4:] for v in line.split()])[::2]   # every 2nd sample at 0.02 s
+    vals = np.array([float(v) for line in lines[4:] for v in line.split()])[::2]  # every 2nd sample at 0.02 s
     from dcfpb.ground_motions.at2 import format_at2
+
     b.write_text(format_at2(vals, 0.02, lines[0].strip(), lines[1].strip()))
     (pair,) = load_peer_pairs(peer_dir, "metadata.csv", DEFAULT_CONFIG["mechanism_classes"])
     assert pair.dt_s == pytest.approx(0.01) and "interpolated" in pair.meta["note"]
@@ -193,6 +220,7 @@ def test_component_dt_mismatch_is_resampled_to_the_finer_step(peer_dir):
 
 
 # --- catalogue netCDF ---------------------------------------------------------------------------
+
 
 def test_catalogue_netcdf_layout(fema_nc):
     with xr.open_dataset(fema_nc) as ds:
@@ -232,6 +260,7 @@ def test_load_record_from_file_equals_embedded(fema_nc):
 
 # --- CLI list/show ------------------------------------------------------------------------------
 
+
 def test_gm_list_json(capsys):
     assert main(["gm", "list", "--json"]) == 0
     objs = json.loads(capsys.readouterr().out)
@@ -267,6 +296,7 @@ def test_gm_show(capsys):
 
 # --- availability report ------------------------------------------------------------------------
 
+
 def test_availability_report(fema_nc, tmp_path):
     md, out_csv = tmp_path / "rep" / "availability.md", tmp_path / "rep" / "availability.csv"
     rows = run_availability({"thesis_tables_dir": str(REPO / "data" / "raw")}, str(fema_nc), str(md), str(out_csv))
@@ -286,12 +316,24 @@ def test_availability_report(fema_nc, tmp_path):
 def test_availability_cli_bad_catalogue_leaves_nothing(tmp_path, capsys):
     bad = tmp_path / "bad.nc"
     bad.write_text("not netcdf")
-    rc = main(["gm", "availability", "--catalogue", str(bad), "--md", str(tmp_path / "a.md"), "--csv", str(tmp_path / "a.csv")])
+    rc = main(
+        [
+            "gm",
+            "availability",
+            "--catalogue",
+            str(bad),
+            "--md",
+            str(tmp_path / "a.md"),
+            "--csv",
+            str(tmp_path / "a.csv"),
+        ]
+    )
     assert rc == 2 and "not a readable netCDF catalogue" in capsys.readouterr().err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.nc"]
 
 
 # --- config -------------------------------------------------------------------------------------
+
 
 def test_default_config_matches_schema_fragment():
     import jsonschema

@@ -1,4 +1,5 @@
 """Ground-motion stage on the embedded FEMA P695 set: classes, peak values, orbit factor C, scaling."""
+
 from __future__ import annotations
 
 import math
@@ -55,16 +56,19 @@ def test_secondary_groupings(rows):
         assert r["nehrp_class"].replace("A/B", "B") == r["nehrp_source"], r["rsn"]
 
 
-@pytest.mark.parametrize("M,rjb,expected", [
-    (7.0, 5.0, "NF70"),     # boundary magnitude -> upper band (Table 4-3 lists M 7.0 as NF70)
-    (6.99, 5.0, "NF65"),
-    (7.5, 0.0, "NF75"),
-    (6.9, 10.0, "NF65"),    # Rjb <= 10 km is NF
-    (6.9, 30.0, "SD"),      # 10 < Rjb <= 30 km is SD
-    (6.9, 30.01, "LD"),
-    (8.0, 5.0, None),       # NF but outside every NF magnitude band
-    (6.49, 5.0, None),      # M filter
-])
+@pytest.mark.parametrize(
+    "M,rjb,expected",
+    [
+        (7.0, 5.0, "NF70"),  # boundary magnitude -> upper band (Table 4-3 lists M 7.0 as NF70)
+        (6.99, 5.0, "NF65"),
+        (7.5, 0.0, "NF75"),
+        (6.9, 10.0, "NF65"),  # Rjb <= 10 km is NF
+        (6.9, 30.0, "SD"),  # 10 < Rjb <= 30 km is SD
+        (6.9, 30.01, "LD"),
+        (8.0, 5.0, None),  # NF but outside every NF magnitude band
+        (6.49, 5.0, None),  # M filter
+    ],
+)
 def test_boundary_rule(M, rjb, expected):
     out = classify(M, rjb, 500.0, 400.0, "strike slip", CFG)
     assert out["class"] == expected, out["class_reason"]
@@ -72,8 +76,15 @@ def test_boundary_rule(M, rjb, expected):
 
 def test_pgv_filter_is_inclusive_and_boundaries_come_from_config():
     assert classify(7.0, 5.0, 200.0, 400.0, "Reverse Oblique", CFG)["class"] == "NF70"
-    cfg = merge_config({"filters": {"pgv_c1_min_mm_s": 300.0}, "distance_classes": {
-        "closed": "right", "bands": {"NF": [None, 15.0], "SD": [15.0, 30.0], "LD": [30.0, None]}}})
+    cfg = merge_config(
+        {
+            "filters": {"pgv_c1_min_mm_s": 300.0},
+            "distance_classes": {
+                "closed": "right",
+                "bands": {"NF": [None, 15.0], "SD": [15.0, 30.0], "LD": [30.0, None]},
+            },
+        }
+    )
     assert classify(7.0, 12.0, 250.0, 400.0, "thrust", cfg)["class"] is None
     assert classify(7.0, 12.0, 350.0, 400.0, "thrust", cfg)["class"] == "NF70"
     assert DEFAULT_CONFIG["distance_classes"]["bands"]["NF"] == [None, 10.0]  # merge did not mutate defaults
@@ -81,7 +92,7 @@ def test_pgv_filter_is_inclusive_and_boundaries_come_from_config():
 
 def test_pgv_matches_fema_metadata(rows):
     err = [abs(r["pgv_c1_mm_s"] - r["source_pgv_max_mm_s"]) / r["source_pgv_max_mm_s"] for r in rows]
-    assert max(err) < 0.04          # worst: RSN 1633, whose components differ in length
+    assert max(err) < 0.04  # worst: RSN 1633, whose components differ in length
     assert np.median(err) < 0.005
     for r in rows:
         pga = max(r["pga_c1_g"], r["pga_c2_g"])
@@ -166,6 +177,7 @@ def test_resample_record_keeps_components_on_one_grid():
 
 # --- orbit shape factor C (eqs 3-1..3-3, Table 3-3) ---------------------------------------------
 
+
 def _ellipse(a, b, n=4001):
     t = np.linspace(0, 2 * np.pi, n)
     return a * np.cos(t), b * np.sin(t)
@@ -185,8 +197,8 @@ def test_orbit_ellipse_between_and_monotonic():
     a, b = 400.0, 133.0
     perimeter = math.pi * (3 * (a + b) - math.sqrt((3 * a + b) * (a + 3 * b)))  # Ramanujan
     c = orbit_shape_factor(*_ellipse(a, b))
-    assert c == pytest.approx(2 * math.pi * b / perimeter, abs=1e-3)   # 0.469
-    assert c == pytest.approx(0.47, abs=0.005)                          # Table 3-1, input M2
+    assert c == pytest.approx(2 * math.pi * b / perimeter, abs=1e-3)  # 0.469
+    assert c == pytest.approx(0.47, abs=0.005)  # Table 3-1, input M2
 
 
 def test_orbit_inner_points_are_excluded():
@@ -210,7 +222,7 @@ def test_calipers_diameter_matches_brute_force():
     for trial in range(100):
         n = int(rng.integers(2, 60))
         x = rng.normal(size=n) * rng.uniform(0.1, 10)
-        y = 2 * x + 1 if trial % 3 == 0 else rng.normal(size=n)   # collinear sets too
+        y = 2 * x + 1 if trial % 3 == 0 else rng.normal(size=n)  # collinear sets too
         pts = np.column_stack([x, y])
         brute = np.sqrt(((pts[:, None] - pts[None]) ** 2).sum(-1)).max()
         assert max_pairwise_distance(x, y) == pytest.approx(brute, rel=1e-12)

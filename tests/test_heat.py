@@ -1,4 +1,5 @@
 """Frictional heating (eq 2-18): analytic solutions and fast-vs-exact agreement."""
+
 import math
 
 import numpy as np

@@ -1,4 +1,5 @@
 """No import cycle inside dcfpb: the graph of every ``import`` (module level and deferred, in functions)."""
+
 from __future__ import annotations
 
 import ast
@@ -48,7 +49,7 @@ def find_cycle(graph: dict[str, set[str]]) -> list[str] | None:
         stack.append(node)
         for nxt in sorted(graph.get(node, ())):
             if state.get(nxt) == 1:
-                return stack[stack.index(nxt):] + [nxt]
+                return stack[stack.index(nxt) :] + [nxt]
             if nxt not in state:
                 found = visit(nxt)
                 if found:

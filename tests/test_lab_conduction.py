@@ -1,4 +1,5 @@
 """Virtual-rig conduction (dcfpb.lab.kernels): analytic semi-infinite solution, energy balance, twin."""
+
 import math
 
 import numpy as np
@@ -52,8 +53,8 @@ def test_adiabatic_plate_stores_all_the_heat_and_lateral_conduction_conserves_it
     T = hist[-1]
     stored = np.sum((K / D) * hz[:, None, None] * T) * 5.0 * 5.0  # J
     assert stored == pytest.approx(0.8 * 25.0 * 400 * dt, rel=1e-10)
-    assert T[0, 1, 2] == pytest.approx(T[0, 1, 4], rel=1e-12)      # symmetric spread in x
-    assert T[0, 0, 3] == pytest.approx(T[0, 2, 3], rel=1e-12)      # and in y
+    assert T[0, 1, 2] == pytest.approx(T[0, 1, 4], rel=1e-12)  # symmetric spread in x
+    assert T[0, 0, 3] == pytest.approx(T[0, 2, 3], rel=1e-12)  # and in y
     assert T[0, 1, 3] > T[0, 1, 2] > T[0, 1, 1] > 0
 
 
@@ -61,9 +62,24 @@ def test_rig_kernel_matches_its_pure_python_twin_with_every_effect_on():
     t = np.arange(90) * 0.004
     ux = 40 * np.sin(2 * math.pi * t / 0.3)
     uy = 25 * np.sin(2 * math.pi * t / 0.25 + 0.5)
-    cfg = RigConfig(phi_mm=100, breakaway=0.4, wear_per_m=-0.05, coupling=0.6, heat_resolution=0.5,
-                    heat_partition=0.8, sensor_depth_mm=0.7, sensor_tau_s=0.05, plate_thickness_mm=3,
-                    hz0_mm=0.3, hz_ratio=1.6, hx_mm=30, dt_s=0.004, temperature=0.7, velocity=1.3, pressure=0.5)
+    cfg = RigConfig(
+        phi_mm=100,
+        breakaway=0.4,
+        wear_per_m=-0.05,
+        coupling=0.6,
+        heat_resolution=0.5,
+        heat_partition=0.8,
+        sensor_depth_mm=0.7,
+        sensor_tau_s=0.05,
+        plate_thickness_mm=3,
+        hz0_mm=0.3,
+        hz_ratio=1.6,
+        hx_mm=30,
+        dt_s=0.004,
+        temperature=0.7,
+        velocity=1.3,
+        pressure=0.5,
+    )
     n_load = np.full(t.size, 60 * math.pi * 100**2 / 4) * (1 + 0.05 * np.sin(t))
     par, law, hz = kernel_inputs(cfg, ux, uy, n_load, 25.0, 1000.0, True)
     hist, _ = RK.rig_kernel(ux, uy, n_load, par, law, hz)
@@ -75,9 +91,23 @@ def test_rig_kernel_matches_its_twin_with_the_unmodelled_mechanisms_on():
     t = np.arange(90) * 0.004
     ux = 40 * np.sin(2 * math.pi * t / 0.3)
     uy = 25 * np.sin(2 * math.pi * t / 0.25 + 0.5)
-    cfg = RigConfig(phi_mm=100, patch_mu=0.4, patch_x_mm=5.0, patch_width_mm=8.0, direction_asymmetry=0.2,
-                    outward_asymmetry=-0.15, low_speed_rise=0.8, low_speed_v_mm_s=200.0, run_in=0.3, run_in_mm=50.0,
-                    plate_thickness_mm=3, hz0_mm=0.3, hz_ratio=1.6, hx_mm=30, dt_s=0.004)
+    cfg = RigConfig(
+        phi_mm=100,
+        patch_mu=0.4,
+        patch_x_mm=5.0,
+        patch_width_mm=8.0,
+        direction_asymmetry=0.2,
+        outward_asymmetry=-0.15,
+        low_speed_rise=0.8,
+        low_speed_v_mm_s=200.0,
+        run_in=0.3,
+        run_in_mm=50.0,
+        plate_thickness_mm=3,
+        hz0_mm=0.3,
+        hz_ratio=1.6,
+        hx_mm=30,
+        dt_s=0.004,
+    )
     n_load = np.full(t.size, 60 * math.pi * 100**2 / 4)
     par, law, hz = kernel_inputs(cfg, ux, uy, n_load, 25.0, 1000.0, True)
     hist, _ = RK.rig_kernel(ux, uy, n_load, par, law, hz)

@@ -1,4 +1,5 @@
 """Virtual rig (dcfpb.lab.rig): null rig vs the design model, each planted effect's own physics, labels."""
+
 import math
 
 import numpy as np
@@ -20,8 +21,9 @@ def _t05(cycles=2, dt=0.002):
 def test_null_rig_reproduces_the_simplified_model_on_t05():
     # nothing planted: finite-volume plate (thick, short test) vs the semi-infinite point model
     t, u = _t05(2)
-    test, truth = run_rig(t, u, None, RigConfig(phi_mm=300, **QUIET), T0_recorded_c=20.0, record_dt_s=0.004,
-                          return_truth=True)
+    test, truth = run_rig(
+        t, u, None, RigConfig(phi_mm=300, **QUIET), T0_recorded_c=20.0, record_dt_s=0.004, return_truth=True
+    )
     ds = simulate_orbit(test.ux_mm, None, test.dt_s, BearingModel(phi_mm=300, T0_c=20.0))
     period = 2 * math.pi * 200 / 400
     idx = [int(round(k * period / 2 / test.dt_s)) for k in (1, 2, 3)]
@@ -53,8 +55,9 @@ def test_residual_platen_inertia_and_machine_friction_are_added_to_the_recorded_
 
 def test_breakaway_peak_after_a_stick_decays_with_slip_travel():
     t, u = _t05(1)
-    cfg = RigConfig(phi_mm=200, breakaway=0.5, breakaway_travel_mm=8.0, temperature=0.0, velocity=0.0,
-                    pressure=0.0, **QUIET)
+    cfg = RigConfig(
+        phi_mm=200, breakaway=0.5, breakaway_travel_mm=8.0, temperature=0.0, velocity=0.0, pressure=0.0, **QUIET
+    )
     _, truth = run_rig(t, u, None, cfg, record_dt_s=0.002, return_truth=True)
     brk = truth["breakaway"]
     assert brk.max() == pytest.approx(1.5, rel=1e-6)
@@ -85,10 +88,15 @@ def test_heat_partition_scales_the_temperature_rise_linearly_without_temperature
 
 def test_thermocouple_behind_the_surface_reads_later_and_lower_and_starts_at_the_true_t0():
     t, u = _t05(2)
-    surf = run_rig(t, u, None, RigConfig(phi_mm=300, T0_offset_c=7.0, **QUIET), T0_recorded_c=20.0,
-                   record_dt_s=0.004)
-    deep = run_rig(t, u, None, RigConfig(phi_mm=300, sensor_depth_mm=10.0, T0_offset_c=7.0, **QUIET),
-                   T0_recorded_c=20.0, record_dt_s=0.004)
+    surf = run_rig(t, u, None, RigConfig(phi_mm=300, T0_offset_c=7.0, **QUIET), T0_recorded_c=20.0, record_dt_s=0.004)
+    deep = run_rig(
+        t,
+        u,
+        None,
+        RigConfig(phi_mm=300, sensor_depth_mm=10.0, T0_offset_c=7.0, **QUIET),
+        T0_recorded_c=20.0,
+        record_dt_s=0.004,
+    )
     assert surf.T_sensor_C[0] == pytest.approx(27.0) and surf.T0_C == 20.0
     assert deep.T_sensor_C.max() < 0.5 * surf.T_sensor_C.max()
     assert np.argmax(np.diff(deep.T_sensor_C) > 0.01) > np.argmax(np.diff(surf.T_sensor_C) > 0.01)
@@ -143,9 +151,21 @@ def test_rig_kernel_matches_its_twin_with_the_held_out_mechanisms_on():
     ux = 40 * np.sin(2 * math.pi * t / 0.3)
     uy = 25 * np.sin(2 * math.pi * t / 0.25 + 0.5)
     # threshold near the start temperature so the softening varies within the short run
-    cfg = RigConfig(phi_mm=100, hot_softening=0.3, hot_softening_c=26.0, hot_softening_width_c=2.0,
-                    cycle_hardening=0.2, cycle_hardening_reversals=2.0, waviness=0.16, waviness_mm=20.0,
-                    plate_thickness_mm=3, hz0_mm=0.3, hz_ratio=1.6, hx_mm=30, dt_s=0.004)
+    cfg = RigConfig(
+        phi_mm=100,
+        hot_softening=0.3,
+        hot_softening_c=26.0,
+        hot_softening_width_c=2.0,
+        cycle_hardening=0.2,
+        cycle_hardening_reversals=2.0,
+        waviness=0.16,
+        waviness_mm=20.0,
+        plate_thickness_mm=3,
+        hz0_mm=0.3,
+        hz_ratio=1.6,
+        hx_mm=30,
+        dt_s=0.004,
+    )
     n_load = np.full(t.size, 60 * math.pi * 100**2 / 4)
     par, law, hz = kernel_inputs(cfg, ux, uy, n_load, 25.0, 1000.0, True)
     hist, _ = RK.rig_kernel(ux, uy, n_load, par, law, hz)
@@ -153,8 +173,17 @@ def test_rig_kernel_matches_its_twin_with_the_held_out_mechanisms_on():
     np.testing.assert_allclose(hist[1:], ref[1:], rtol=1e-11, atol=1e-9)
     assert np.ptp(hist[1:, RK.C_EXTRA]) > 0.2
     for name, value in (("hot_softening", 0.3), ("cycle_hardening", 0.2), ("waviness", 0.16)):
-        par1, _, _ = kernel_inputs(RigConfig(phi_mm=100, plate_thickness_mm=3, hz0_mm=0.3, hz_ratio=1.6, hx_mm=30,
-                                             dt_s=0.004, **{name: value}), ux, uy, n_load, 25.0, 1000.0, True)
+        par1, _, _ = kernel_inputs(
+            RigConfig(
+                phi_mm=100, plate_thickness_mm=3, hz0_mm=0.3, hz_ratio=1.6, hx_mm=30, dt_s=0.004, **{name: value}
+            ),
+            ux,
+            uy,
+            n_load,
+            25.0,
+            1000.0,
+            True,
+        )
         h1, _ = RK.rig_kernel(ux, uy, n_load, par1, law, hz)
         r1 = np.array(rig_reference(list(ux), list(uy), list(n_load), par1, law, list(hz)))
         np.testing.assert_allclose(h1[1:], r1[1:], rtol=1e-11, atol=1e-9)
@@ -165,8 +194,15 @@ def test_hot_softening_is_one_when_cool_and_drops_when_hot():
 
     t, u = _t05(1)  # the friction surface heats from 20 degC past 110 degC within the cycle
     base = RigConfig(phi_mm=200, temperature=0.0, velocity=0.0, pressure=0.0, **QUIET)
-    _, truth = run_rig(t, u, None, unmodelled_config(base, "hot_softening", "strong"), T0_recorded_c=20.0,
-                       record_dt_s=0.002, return_truth=True)
+    _, truth = run_rig(
+        t,
+        u,
+        None,
+        unmodelled_config(base, "hot_softening", "strong"),
+        T0_recorded_c=20.0,
+        record_dt_s=0.002,
+        return_truth=True,
+    )
     tf, f = truth["T_friction_C"][1:], truth["unmodelled"][1:]
     np.testing.assert_allclose(f, 1 - 0.3 / (1 + np.exp(-(tf - 110) / 8)), rtol=1e-12)
     cool, hot = tf < 80.0, tf > 135.0
@@ -182,8 +218,9 @@ def test_cycle_hardening_is_one_before_the_first_reversal_and_grows_with_the_rev
     t, u = _t05(2)
     period = 2 * math.pi * 200 / 400
     base = RigConfig(phi_mm=200, temperature=0.0, velocity=0.0, pressure=0.0, **QUIET)
-    _, truth = run_rig(t, u, None, unmodelled_config(base, "cycle_hardening", "strong"), record_dt_s=0.002,
-                       return_truth=True)
+    _, truth = run_rig(
+        t, u, None, unmodelled_config(base, "cycle_hardening", "strong"), record_dt_s=0.002, return_truth=True
+    )
     f = truth["unmodelled"]
     before = t < 0.25 * period - 0.01
     assert np.all(f[before] == 1.0)
@@ -209,15 +246,21 @@ def test_waviness_follows_the_slider_position_and_averages_out_over_a_wavelength
 
 
 def test_held_out_mechanisms_are_validated_and_grouped():
-    from dcfpb.lab.unmodelled import HELD_OUT, UNMODELLED, group_of, true_axis
-
     from dcfpb.diagnosis.axes import AXES
+    from dcfpb.lab.unmodelled import HELD_OUT, UNMODELLED, group_of, true_axis
 
     assert set(HELD_OUT) <= set(UNMODELLED) and all(true_axis(m) in AXES for m in UNMODELLED)
     assert [group_of(m) for m in UNMODELLED].count("held-out") == 3
     assert group_of("plate_patch") == "in-sample"
-    for bad in (dict(hot_softening=1.0), dict(hot_softening=-0.1), dict(cycle_hardening=-1.0), dict(waviness=1.0),
-                dict(waviness_mm=0.0), dict(cycle_hardening_reversals=0.0), dict(hot_softening_width_c=0.0),
-                dict(hot_softening_c=-300.0)):
+    for bad in (
+        dict(hot_softening=1.0),
+        dict(hot_softening=-0.1),
+        dict(cycle_hardening=-1.0),
+        dict(waviness=1.0),
+        dict(waviness_mm=0.0),
+        dict(cycle_hardening_reversals=0.0),
+        dict(hot_softening_width_c=0.0),
+        dict(hot_softening_c=-300.0),
+    ):
         with pytest.raises(ValueError):
             RigConfig(**bad)

@@ -4,6 +4,7 @@ Each check runs a copy of the package in a fresh interpreter (as a CLI call or a
 would), edits one module the kernels call, runs again in a new interpreter and asserts that the
 result moved — and that going back to the original code gives the original numbers from cache.
 """
+
 from __future__ import annotations
 
 import ast
@@ -57,8 +58,9 @@ PROBE = textwrap.dedent(
 def _run(root: Path, what: str) -> dict:
     env = {k: v for k, v in os.environ.items() if not k.startswith(("NUMBA_CACHE", "DCFPB_NUMBA"))}
     env["PYTHONPATH"] = str(root)
-    proc = subprocess.run([sys.executable, "-c", PROBE, what], cwd=root, env=env, capture_output=True,
-                          text=True, timeout=600)
+    proc = subprocess.run(
+        [sys.executable, "-c", PROBE, what], cwd=root, env=env, capture_output=True, text=True, timeout=600
+    )
     assert proc.returncode == 0, proc.stderr[-3000:]
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
@@ -97,21 +99,33 @@ def _changed_then_restored(copy, baseline, rel, old, new, what):
 
 
 def test_friction_law_edit_recompiles_the_design_and_lab_kernels(copy, baseline):
-    _, restored = _changed_then_restored(copy, baseline, "friction.py", "    return mu\n",
-                                         "    return 0.5 * mu\n", "sdof,lab")
+    _, restored = _changed_then_restored(
+        copy, baseline, "friction.py", "    return mu\n", "    return 0.5 * mu\n", "sdof,lab"
+    )
     assert restored["sdof_cache_hits"] > 0  # back on the old code, the old machine code is reused
 
 
 def test_heat_kernel_edit_recompiles_the_driver(copy, baseline):
-    edited, _ = _changed_then_restored(copy, baseline, "heat.py", "    gain = w * (1.0 - decay) / s\n",
-                                       "    gain = 2.0 * w * (1.0 - decay) / s\n", "sdof")
+    edited, _ = _changed_then_restored(
+        copy,
+        baseline,
+        "heat.py",
+        "    gain = w * (1.0 - decay) / s\n",
+        "    gain = 2.0 * w * (1.0 - decay) / s\n",
+        "sdof",
+    )
     assert edited["sdof"][1] > baseline["sdof"][1]  # twice the heat gain: hotter plate
 
 
 def test_driver_edit_recompiles_the_spectra_batch_kernel(copy, baseline):
-    _changed_then_restored(copy, baseline, "kernels.py",
-                           "        speed_mu = v_override[i] if use_vo else speed\n",
-                           "        speed_mu = v_override[i] if use_vo else 0.0\n", "batch")
+    _changed_then_restored(
+        copy,
+        baseline,
+        "kernels.py",
+        "        speed_mu = v_override[i] if use_vo else speed\n",
+        "        speed_mu = v_override[i] if use_vo else 0.0\n",
+        "batch",
+    )
 
 
 def test_kernel_modules_list_every_module_that_compiles_kernels():
@@ -120,8 +134,11 @@ def test_kernel_modules_list_every_module_that_compiles_kernels():
         mod = ".".join(("dcfpb", *f.relative_to(PKG).with_suffix("").parts))
         tree = ast.parse(f.read_text(encoding="utf-8"))
         for node in ast.walk(tree):
-            if isinstance(node, ast.ImportFrom) and node.module == "numba" and \
-                    any(a.name in ("njit", "jit", "vectorize", "guvectorize", "stencil") for a in node.names):
+            if (
+                isinstance(node, ast.ImportFrom)
+                and node.module == "numba"
+                and any(a.name in ("njit", "jit", "vectorize", "guvectorize", "stencil") for a in node.names)
+            ):
                 direct.append(mod)
             if isinstance(node, ast.Call) and getattr(node.func, "id", None) == "njit":
                 if any(k.arg == "cache" for k in node.keywords):

@@ -4,6 +4,7 @@ Tests marked ``opensees`` need openseespy (``pip install -e .[opensees]``) and a
 without it; the others check the emulation of FPBearingPTV's modelling choices on the
 dcfpb side against analytic cases and run everywhere.
 """
+
 from __future__ import annotations
 
 import math
@@ -12,7 +13,8 @@ import numpy as np
 import pytest
 
 from dcfpb import heat
-from dcfpb.friction import kumar2015, mu as mu_np
+from dcfpb.friction import kumar2015
+from dcfpb.friction import mu as mu_np
 from dcfpb.opensees import compare, emulate
 from dcfpb.simulate import resample, simulate_sdof
 
@@ -55,7 +57,9 @@ def test_exact_rise_matches_the_library_convolution():
     rng = np.random.default_rng(3)
     q = rng.uniform(0, 2, 300) * (rng.uniform(size=300) > 0.4)
     c = heat.heat_gain()
-    np.testing.assert_allclose(emulate.exact_rise(q, DT, c), heat.temperature_rise_exact(q, DT, c), rtol=1e-10, atol=1e-10)
+    np.testing.assert_allclose(
+        emulate.exact_rise(q, DT, c), heat.temperature_rise_exact(q, DT, c), rtol=1e-10, atol=1e-10
+    )
 
 
 def test_emulated_heat_with_dcfpb_choices_is_dcfpb_temperature(pulse):
@@ -63,8 +67,7 @@ def test_emulated_heat_with_dcfpb_choices_is_dcfpb_temperature(pulse):
     ax, ay, dt = pulse
     m = compare.comparison_model(heat_method="exact")
     ds = simulate_sdof(ax, ay, dt, m, DT)
-    t = emulate.opensees_temperature(ds, m, quadrature=False, while_sticking=False, on_sphere=False,
-                                     pi_value=math.pi)
+    t = emulate.opensees_temperature(ds, m, quadrature=False, while_sticking=False, on_sphere=False, pi_value=math.pi)
     assert ds["T"].max() > m.T0_c + 20  # the pulse heats the plate
     np.testing.assert_allclose(t, ds["T"].values, rtol=0, atol=1e-8)
 
@@ -89,8 +92,9 @@ def test_sphere_speed_limits():
     np.testing.assert_allclose(emulate.sphere_speed(zero, zero, v, zero, 4500.0), np.abs(v))
     # 1D at u: |v| sqrt(1 + u^2/(R^2-u^2)) = |v| R / sqrt(R^2-u^2)
     u = np.array([900.0, 900.0])
-    np.testing.assert_allclose(emulate.sphere_speed(u, zero, v, zero, 4500.0),
-                               np.abs(v) * 4500.0 / np.sqrt(4500.0**2 - 900.0**2), rtol=1e-12)
+    np.testing.assert_allclose(
+        emulate.sphere_speed(u, zero, v, zero, 4500.0), np.abs(v) * 4500.0 / np.sqrt(4500.0**2 - 900.0**2), rtol=1e-12
+    )
 
 
 def test_kT_scale_switch_changes_only_the_temperature_factor():
@@ -148,9 +152,13 @@ def test_element_args_translate_and_refuse():
     assert a.rate_s_mm == pytest.approx(0.1) and a.p_ref_mpa == 60.0 and a.r_contact_mm == 200.0
     assert element_args(m, skip_heat=True).temperature_flag == 20
     assert element_args(m.replace(temperature_dep=False)).temperature_flag == 0
-    for bad, field in ((dict(kinematics="double"), "kinematics"), (dict(law="thesis"), "law"),
-                       (dict(T0_c=25.0), "T0_c"), (dict(model="precise"), "model"),
-                       (dict(coupling=False), "coupling")):
+    for bad, field in (
+        (dict(kinematics="double"), "kinematics"),
+        (dict(law="thesis"), "law"),
+        (dict(T0_c=25.0), "T0_c"),
+        (dict(model="precise"), "model"),
+        (dict(coupling=False), "coupling"),
+    ):
         with pytest.raises(ValueError, match=field):
             element_args(m.replace(**bad))
 
@@ -184,8 +192,10 @@ def test_agreement_on_a_short_record(ops, short_rinaldi, two_d):
     t_gap = compare.rise_rel_err(emu.attrs["T_emulated_max_C"], os_.attrs["T_max_C"])
     assert abs(t_gap) < 0.01
     assert abs(emu.attrs["d_max_mm"] / os_.attrs["d_max_mm"] - 1) < 0.005
-    assert compare.nrmse(emu.Fx.values, os_.Fx.values, emu.Fy.values if two_d else None,
-                         os_.Fy.values if two_d else None) < 0.02
+    assert (
+        compare.nrmse(emu.Fx.values, os_.Fx.values, emu.Fy.values if two_d else None, os_.Fy.values if two_d else None)
+        < 0.02
+    )
 
 
 @pytest.mark.opensees
@@ -235,6 +245,7 @@ def test_pendulum_terms_known_answers():
     assert compare.pendulum_bound(u, m) == pytest.approx(excess / (u / r + m.mu0))
     assert compare.pendulum_bound(0.0, m) == 0.0
     # constant state: rms = value, so NRMSE = dF / F
-    ds = xr.Dataset({k: ("time", np.full(10, v)) for k, v in
-                     dict(ux=u, uy=0.0, Fx=2.0e6, Fy=0.0).items()}, attrs={"dims": 1})
+    ds = xr.Dataset(
+        {k: ("time", np.full(10, v)) for k, v in dict(ux=u, uy=0.0, Fx=2.0e6, Fy=0.0).items()}, attrs={"dims": 1}
+    )
     assert compare.pendulum_force_nrmse(ds, m) == pytest.approx(n_load * excess / 2.0e6)

@@ -4,6 +4,7 @@ The records are the synthetic AT2 fixtures of tests/data/ under PEER-style file 
 _SearchResults.csv files follow the layout of PEER's report (criteria block, metadata section,
 notes, spectra).
 """
+
 from __future__ import annotations
 
 import json
@@ -23,39 +24,48 @@ from dcfpb.ground_motions.peer import load_peer_pairs
 
 DATA = Path(__file__).parent / "data"
 MECH = DEFAULT_CONFIG["mechanism_classes"]
-HEADER = ("Result ID, Spectral Ordinate, Record Sequence Number, Mean Squared Error, Scale Factor, "
-          "Tp-Pulse Period (sec), 5-75% Duration (sec), 5-95% Duration (sec), Arias Intensity (m/sec), "
-          "Earthquake Name, Year, Station Name, Magnitude, Mechanism, Rjb (km), Rrup (km), Vs30 (m/sec), "
-          "Lowest Useable Frequency (Hz), Initial-search Scale Factor, Horizontal-1 Acc. Filename, "
-          "Horizontal-2 Acc. Filename, Vertical Acc. Filename,,,,")
+HEADER = (
+    "Result ID, Spectral Ordinate, Record Sequence Number, Mean Squared Error, Scale Factor, "
+    "Tp-Pulse Period (sec), 5-75% Duration (sec), 5-95% Duration (sec), Arias Intensity (m/sec), "
+    "Earthquake Name, Year, Station Name, Magnitude, Mechanism, Rjb (km), Rrup (km), Vs30 (m/sec), "
+    "Lowest Useable Frequency (Hz), Initial-search Scale Factor, Horizontal-1 Acc. Filename, "
+    "Horizontal-2 Acc. Filename, Vertical Acc. Filename,,,,"
+)
 
 
 def _row(i, rsn, scale, tp, event, station, mech, rjb, files):
     h1, h2, v = files
-    return (f'{i}, SRSS,{rsn},0.2,{scale}, {tp},21.7,27.1,2.3," ""{event}""",1992," ""{station}""",7.28, {mech},'
-            f'{rjb},{rjb},379.32,0.07,1.5, {h1}, {h2} , {v}  ,,,,')
+    return (
+        f'{i}, SRSS,{rsn},0.2,{scale}, {tp},21.7,27.1,2.3," ""{event}""",1992," ""{station}""",7.28, {mech},'
+        f"{rjb},{rjb},379.32,0.07,1.5, {h1}, {h2} , {v}  ,,,,"
+    )
 
 
 def search_results(rows: list[str]) -> str:
-    return "\n".join([
-        " PEER Ground Motion Database, Time Series Search Report -- NGA-West2 -- 2026-12-01,,,,",
-        ",,,,",
-        " -- Summary of PEER Ground Motion Database Search Criteria --,,,,",
-        "Magnitude Min:,6.5,,,,",
-        "Rjb Max (km):,60,,,,",
-        "Pulse:,Any,,,,",
-        ",,,,",
-        " -- Summary of Metadata of Selected Records --,,,,",
-        HEADER,
-        *rows,
-        ",,,,",
-        " These records were obtained from the NGA-West2 On-Line Ground-Motion Database Tool,,,,",
-        " These records are UNSCALED, AS RECORDED,,,,",
-        ",,,,",
-        " -- Scaled Spectra used in Search & Scaling --,,,,",
-        "Period (sec),Target pSa (g),Arithmetic Mean pSa (g),,",
-        "0.01,0.74,0.66,,",
-    ]) + "\n"
+    return (
+        "\n".join(
+            [
+                " PEER Ground Motion Database, Time Series Search Report -- NGA-West2 -- 2026-12-01,,,,",
+                ",,,,",
+                " -- Summary of PEER Ground Motion Database Search Criteria --,,,,",
+                "Magnitude Min:,6.5,,,,",
+                "Rjb Max (km):,60,,,,",
+                "Pulse:,Any,,,,",
+                ",,,,",
+                " -- Summary of Metadata of Selected Records --,,,,",
+                HEADER,
+                *rows,
+                ",,,,",
+                " These records were obtained from the NGA-West2 On-Line Ground-Motion Database Tool,,,,",
+                " These records are UNSCALED, AS RECORDED,,,,",
+                ",,,,",
+                " -- Scaled Spectra used in Search & Scaling --,,,,",
+                "Period (sec),Target pSa (g),Arithmetic Mean pSa (g),,",
+                "0.01,0.74,0.66,,",
+            ]
+        )
+        + "\n"
+    )
 
 
 def _at2_pair(folder: Path, rsn: int) -> tuple[str, str, str]:
@@ -71,15 +81,17 @@ def downloads(tmp_path):
     root = tmp_path / "peer"
     a = root / "PEERNGARecords_Unscaled(1)"
     a.mkdir(parents=True)
-    rows_a = [_row(1, 990001, 1.4457, "-", "Synthetic_ Event", "Station A", "strike slip", 5.0, _at2_pair(a, 990001)),
-              _row(2, 990002, 2.0, "2.5", "Synthetic_ Event", "Station B", "Reverse Oblique", 45.0,
-                   _at2_pair(a, 990002))]
+    rows_a = [
+        _row(1, 990001, 1.4457, "-", "Synthetic_ Event", "Station A", "strike slip", 5.0, _at2_pair(a, 990001)),
+        _row(2, 990002, 2.0, "2.5", "Synthetic_ Event", "Station B", "Reverse Oblique", 45.0, _at2_pair(a, 990002)),
+    ]
     (a / "_SearchResults.csv").write_text(search_results(rows_a))
     stage = tmp_path / "zipstage"
     stage.mkdir()
-    rows_b = [_row(1, 990002, 2.0, "2.5", "Synthetic_ Event", "Station B", "Reverse Oblique", 12.0,
-                   _at2_pair(stage, 990002)),
-              _row(2, 990003, 0.5, "-", "Other", "Station C", "normal", 20.0, _at2_pair(stage, 990003))]
+    rows_b = [
+        _row(1, 990002, 2.0, "2.5", "Synthetic_ Event", "Station B", "Reverse Oblique", 12.0, _at2_pair(stage, 990002)),
+        _row(2, 990003, 0.5, "-", "Other", "Station C", "normal", 20.0, _at2_pair(stage, 990003)),
+    ]
     (stage / "_SearchResults.csv").write_text(search_results(rows_b))
     with zipfile.ZipFile(root / "PEERNGARecords_Unscaled(2).zip", "w") as zf:
         for f in sorted(stage.iterdir()):
@@ -96,9 +108,9 @@ def test_a_folder_of_downloads_is_read_as_delivered(downloads, caplog):
     assert "990002" in caplog.text and "kept once" in caplog.text
     m1, m2 = by_rsn[990001].meta, by_rsn[990002].meta
     assert m1["event"] == "Synthetic_ Event" and m1["station"] == "Station A"  # PEER's doubled quotes removed
-    assert np.isnan(m1["Tp_s"]) and m1["pulse"] == 0                         # '-' = no pulse
+    assert np.isnan(m1["Tp_s"]) and m1["pulse"] == 0  # '-' = no pulse
     assert m2["Tp_s"] == 2.5 and m2["pulse"] == 1 and m2["mechanism"] == "Reverse Oblique"
-    assert m2["Rjb_km"] == 45.0                               # the first download in path order wins
+    assert m2["Rjb_km"] == 45.0  # the first download in path order wins
     assert m1["peer_scale_factor"] == pytest.approx(1.4457)
     assert by_rsn[990003].meta["source_set"] == "PEERNGARecords_Unscaled(2).zip"
     # used as recorded: the scale factor is reported, not applied
@@ -129,7 +141,8 @@ def test_a_metadata_csv_still_takes_precedence(downloads):
     (downloads / "metadata.csv").write_text(
         "RSN,file_c1,file_c2,M,mechanism,Rjb_km,Vs30_m_s,Tp_s,event,station\n"
         "990009,PEERNGARecords_Unscaled(1)/RSN990001_SYNTH_000.AT2,PEERNGARecords_Unscaled(1)/RSN990001_SYNTH_090.AT2,"
-        "7.0,strike slip,5,400,,hand,written\n")
+        "7.0,strike slip,5,400,,hand,written\n"
+    )
     assert [p.rsn for p in load_peer_pairs(downloads, "metadata.csv", MECH)] == [990009]
 
 
@@ -162,8 +175,11 @@ def _thesis_rsns(table: str) -> list[int]:
     import csv
 
     rows = csv.DictReader(open(Path(__file__).resolve().parents[1] / f"data/raw/thesis_table_{table}.csv"))
-    return [int(r.get("rsn") or r.get("rsn_guess")) for r in rows
-            if (r.get("rsn") or r.get("rsn_guess") or "").isdigit() and r.get("peer_record") != "no"]
+    return [
+        int(r.get("rsn") or r.get("rsn_guess"))
+        for r in rows
+        if (r.get("rsn") or r.get("rsn_guess") or "").isdigit() and r.get("peer_record") != "no"
+    ]
 
 
 def test_wanted_lists_missing_thesis_records_until_they_are_downloaded(tmp_path, capsys):
@@ -192,5 +208,7 @@ def test_wanted_lists_missing_thesis_records_until_they_are_downloaded(tmp_path,
 def test_a_bad_scale_factor_names_peer_column(downloads, tmp_path, capsys):
     csv_path = downloads / "PEERNGARecords_Unscaled(1)" / "_SearchResults.csv"
     csv_path.write_text(csv_path.read_text().replace("0.2,1.4457,", "0.2,-1,"))
-    assert main(["gm", "ingest", "--source", "peer", "--peer-dir", str(downloads), "--out", str(tmp_path / "x.nc")]) == 2
+    assert (
+        main(["gm", "ingest", "--source", "peer", "--peer-dir", str(downloads), "--out", str(tmp_path / "x.nc")]) == 2
+    )
     assert f"{csv_path}:10: column 'Scale Factor': expected a positive number, got '-1'" in capsys.readouterr().err

@@ -1,9 +1,9 @@
 """Provenance: stamp/read/verify roundtrips, change detection, atomic writers, CLI exit codes, code_version."""
+
 from __future__ import annotations
 
 import hashlib
 import json
-import os
 import shutil
 import subprocess
 import sys
@@ -30,8 +30,11 @@ def project(tmp_path, monkeypatch):
 
 
 def _dataset():
-    return xr.Dataset({"d": ("record", np.array([1.0, 2.5, 3.0]), {"units": "mm", "long_name": "displacement"})},
-                      coords={"record": [1063, 1503, 169]}, attrs={"title": "test", "history": "2020-01-01T00:00:00Z: made by hand"})
+    return xr.Dataset(
+        {"d": ("record", np.array([1.0, 2.5, 3.0]), {"units": "mm", "long_name": "displacement"})},
+        coords={"record": [1063, 1503, 169]},
+        attrs={"title": "test", "history": "2020-01-01T00:00:00Z: made by hand"},
+    )
 
 
 CFG = {"spectra": {"mu_n": [0.045, 0.09], "Tb_s": [3, 6]}, "model": {"phi_mm": 100.0, "model": "simplified"}}
@@ -63,7 +66,7 @@ def test_netcdf_stamp_verify_roundtrip(project):
     assert ds.attrs["dcfpb_rule"] == "simulate_spectra"
     history = ds.attrs["history"].splitlines()
     assert history[0].startswith("2020-01-01") and len(history) == 2
-    assert history[1].endswith("ran the spectra (dcfpb %s, rule simulate_spectra)" % ds.attrs["dcfpb_version"])
+    assert history[1].endswith("ran the spectra (dcfpb {}, rule simulate_spectra)".format(ds.attrs["dcfpb_version"]))
     prov.write_netcdf(ds, "out/s.nc")
     rec = prov.read_provenance("out/s.nc")
     assert rec["rule"] == "simulate_spectra" and json.loads(rec["config"]) == CFG
@@ -88,7 +91,9 @@ def test_verify_detects_changed_and_missing_input(project):
 
 
 def test_verify_after_moving_the_project(project, tmp_path_factory, monkeypatch):
-    prov.write_netcdf(prov.stamp_dataset(_dataset(), "r", CFG, INPUTS, action="x", output="results/s.nc"), "results/s.nc")
+    prov.write_netcdf(
+        prov.stamp_dataset(_dataset(), "r", CFG, INPUTS, action="x", output="results/s.nc"), "results/s.nc"
+    )
     moved = tmp_path_factory.mktemp("moved") / "proj"
     shutil.move(str(project), moved)
     monkeypatch.chdir("/")
@@ -203,7 +208,10 @@ def test_cli_exit_codes(project, capsys):
 def test_cli_entry_point(project):
     """The installed `dcfpb` command (subprocess): exit codes reach the shell."""
     prov.write_text("x\n", "r.md", "w", {}, ["data/a.csv"])
-    run = lambda *a: subprocess.run([sys.executable, "-m", "dcfpb", "provenance", *a], capture_output=True, text=True)
+
+    def run(*a):
+        return subprocess.run([sys.executable, "-m", "dcfpb", "provenance", *a], capture_output=True, text=True)
+
     assert run("--verify", "r.md").returncode == 0
     Path("data/a.csv").write_text("y\n")
     assert run("--verify", "r.md").returncode == 1
@@ -230,8 +238,10 @@ def test_hand_edited_csv_fails(project):
     assert prov.verify("reports/tables/t.md") == ["output edited: reports/tables/t.csv"]
     md = Path("reports/tables/t.md")
     md.write_text(md.read_text().replace("<!-- dcfpb", "<!-- edited dcfpb"))
-    assert prov.verify("reports/tables/t.md") == ["output edited: reports/tables/t.csv",
-                                                  "output edited: reports/tables/t.md"]
+    assert prov.verify("reports/tables/t.md") == [
+        "output edited: reports/tables/t.csv",
+        "output edited: reports/tables/t.md",
+    ]
 
 
 def test_hand_edited_figure_and_text_fail(project):
@@ -348,8 +358,10 @@ def test_upstream_change_two_levels_up_names_the_chain(project, capsys):
 
     with netCDF4.Dataset("results/a.nc", "a") as nc:
         nc["d"][0] = 0.0
-    assert prov.verify("reports/c.csv") == ["upstream changed: results/a.nc <- results/b.nc",
-                                            "upstream output edited: results/a.nc <- results/b.nc"]
+    assert prov.verify("reports/c.csv") == [
+        "upstream changed: results/a.nc <- results/b.nc",
+        "upstream output edited: results/a.nc <- results/b.nc",
+    ]
 
 
 def test_upstream_through_a_directory_input_and_cycles(project):
@@ -404,8 +416,10 @@ def test_config_subset_changed_in_the_config_file_fails(configured):
     _edit_config("mu_n: [0.045, 0.09]", "mu_n: [0.045, 0.12]")
     assert prov.verify("t.csv") == ["config changed: spectra.mu_n (config/config.yaml)"]
     _edit_config("model: {phi_mm: 100.0, model: simplified}\n", "")
-    assert prov.verify("t.csv") == ["config changed: model (no such section in config/config.yaml)",
-                                    "config changed: spectra.mu_n (config/config.yaml)"]
+    assert prov.verify("t.csv") == [
+        "config changed: model (no such section in config/config.yaml)",
+        "config changed: spectra.mu_n (config/config.yaml)",
+    ]
     Path("config/config.yaml").unlink()
     assert prov.verify("t.csv") == ["config missing: config/config.yaml"]
 
@@ -416,7 +430,8 @@ def test_config_change_upstream_and_explicit_config(configured, capsys):
     assert prov.verify("r.md") == []
     Path("config/other.yaml").write_text(CONFIG_YAML.replace("Tb_s: [3, 6]", "Tb_s: [3, 5]"))
     assert prov.verify("r.md", config_files=["config/other.yaml"]) == [
-        "upstream config changed: spectra.Tb_s (config/other.yaml) <- a.nc"]
+        "upstream config changed: spectra.Tb_s (config/other.yaml) <- a.nc"
+    ]
     assert _cli("--verify", "--config", "config/other.yaml", "r.md") == 1
     assert "upstream config changed: spectra.Tb_s" in capsys.readouterr().out
     assert _cli("--verify", "--config", "config/nope.yaml", "r.md") == 2
@@ -431,7 +446,8 @@ def test_config_files_merge_in_order_with_schema_defaults(project, monkeypatch):
     (project / prov.CONFIG_SCHEMA).write_text(
         '$schema: "https://json-schema.org/draft/2020-12/schema"\n'
         "type: object\nproperties:\n  design:\n    type: object\n    default: {}\n"
-        "    properties: {tb_s: {type: number, default: 4.0}}\n")
+        "    properties: {tb_s: {type: number, default: 4.0}}\n"
+    )
     monkeypatch.setenv(prov.CONFIG_SOURCE_ENV, "")
     prov.export_config_source(["config/config.yaml", "config/test.yaml"])
     subset = {"spectra": {"mu_n": [0.05], "Tb_s": [3, 6]}, "design": {"tb_s": 4.0}}
@@ -525,17 +541,20 @@ def _fake_package(root: Path, files: dict[str, str]) -> Path:
 
 
 def test_code_version_follows_imports(tmp_path, monkeypatch):
-    pkg = _fake_package(tmp_path, {
-        "__init__.py": "",
-        "simulate.py": "from dcfpb.kernels import step\nfrom . import constants\n",
-        "kernels.py": "from .friction import mu\nimport numpy\n",
-        "friction.py": "from dcfpb.constants import G\n",
-        "constants.py": "G = 9.81\n",
-        "spectra.py": "import dcfpb.simulate\n",
-        "gm/__init__.py": "from dcfpb.gm.stage import run\n",
-        "gm/stage.py": "from ..constants import G\n",
-        "unrelated.py": "x = 1\n",
-    })
+    pkg = _fake_package(
+        tmp_path,
+        {
+            "__init__.py": "",
+            "simulate.py": "from dcfpb.kernels import step\nfrom . import constants\n",
+            "kernels.py": "from .friction import mu\nimport numpy\n",
+            "friction.py": "from dcfpb.constants import G\n",
+            "constants.py": "G = 9.81\n",
+            "spectra.py": "import dcfpb.simulate\n",
+            "gm/__init__.py": "from dcfpb.gm.stage import run\n",
+            "gm/stage.py": "from ..constants import G\n",
+            "unrelated.py": "x = 1\n",
+        },
+    )
     import dcfpb.pipeline as pl
 
     monkeypatch.setattr(pl, "_package_dir", lambda: pkg)
@@ -545,7 +564,11 @@ def test_code_version_follows_imports(tmp_path, monkeypatch):
     assert missing == []
     gm_files, _ = module_closure("dcfpb.gm.stage")
     assert sorted(f.relative_to(pkg).as_posix() for f in gm_files) == [
-        "__init__.py", "constants.py", "gm/__init__.py", "gm/stage.py"]
+        "__init__.py",
+        "constants.py",
+        "gm/__init__.py",
+        "gm/stage.py",
+    ]
 
     v_spec, v_gm = code_version("dcfpb.spectra"), code_version("dcfpb.gm.stage")
     (pkg / "friction.py").write_text("from dcfpb.constants import G\nMU = 0.075\n")  # deep dependency

@@ -1,4 +1,5 @@
 """T05 calibration variants against the thesis's analysis values (section 2.4.4, dcfpb.diagnosis.reproduction_gap)."""
+
 import math
 
 from dcfpb.diagnosis import reproduction_gap as R
@@ -20,13 +21,27 @@ def test_split_and_candidates_listed():
     rows = R.score(R.Variant())
     cal = [k for k, (_, _, c) in rows.items() if c]
     assert cal == [f"mu0 phi100 mu_n {m:g}" for m in R.CALIBRATION_MU_N]
-    assert len(rows) - len(cal) == 6           # 4 Table 4-9 points, point d, phi400
+    assert len(rows) - len(cal) == 6  # 4 Table 4-9 points, point d, phi400
     eq = {"Table A-1 T_max NCC-C1 (degC)": 100.0, "Table 4-9 d_1D RSN 182 mu_n 0.015 (mm)": 900.0}
-    res = {"base_rows": rows, "base_eq": eq, "base_cal": 0.2,
-           "base_held": 0.5, "runtime_s": 0.0,
-           "results": [{"candidate": c, "param": c.options[0] if c.options else 1.0, "rows": rows,
-                        "moves": {k: 0.0 for k in eq}, "cal": 0.2, "held": 0.5,
-                        "options": {o: 0.2 for o in c.options}} for c in R.CANDIDATES]}
+    res = {
+        "base_rows": rows,
+        "base_eq": eq,
+        "base_cal": 0.2,
+        "base_held": 0.5,
+        "runtime_s": 0.0,
+        "results": [
+            {
+                "candidate": c,
+                "param": c.options[0] if c.options else 1.0,
+                "rows": rows,
+                "moves": {k: 0.0 for k in eq},
+                "cal": 0.2,
+                "held": 0.5,
+                "options": {o: 0.2 for o in c.options},
+            }
+            for c in R.CANDIDATES
+        ],
+    }
     md = R.reproduction_gap_markdown(res)
     for c in R.CANDIDATES:
         assert f"| {c.name} |" in md

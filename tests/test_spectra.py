@@ -1,4 +1,5 @@
 """Spectra stage: grid and limits, batch kernel vs serial runs, cube, class means, selection rule."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -18,8 +19,9 @@ def pulse_pair(n=600, dt=0.01, amp_g=0.35, period_s=1.2, seed=0):
     t = np.arange(n) * dt
     win = (t < period_s).astype(float)
     c1 = amp_g * np.sin(2 * np.pi * t / period_s) * win + 0.02 * rng.standard_normal(n)
-    c2 = 0.6 * amp_g * np.sin(2 * np.pi * t / (0.8 * period_s) + 0.7) * (t < 0.8 * period_s) \
-        + 0.02 * rng.standard_normal(n)
+    c2 = 0.6 * amp_g * np.sin(2 * np.pi * t / (0.8 * period_s) + 0.7) * (
+        t < 0.8 * period_s
+    ) + 0.02 * rng.standard_normal(n)
     return c1, c2, dt
 
 
@@ -46,8 +48,17 @@ def test_limits_are_strict_and_scale_with_2rs():
     assert lo[1, 0] == pytest.approx(0.06 * 2 * radius_from_period(3))
 
 
-@pytest.mark.parametrize("bad", [dict(mu_n=()), dict(mu_n=(0.03, -0.01)), dict(Tb_s=(3, 3)),
-                                 dict(models=("exact",)), dict(vertical_ratio=1.5), dict(phi_mm=0)])
+@pytest.mark.parametrize(
+    "bad",
+    [
+        dict(mu_n=()),
+        dict(mu_n=(0.03, -0.01)),
+        dict(Tb_s=(3, 3)),
+        dict(models=("exact",)),
+        dict(vertical_ratio=1.5),
+        dict(phi_mm=0),
+    ],
+)
 def test_grid_rejects_bad_values(bad):
     with pytest.raises(ValueError, match="SpectraGrid"):
         SpectraGrid(**bad)
@@ -63,9 +74,16 @@ def _models(n_jobs, precise_every=3):
     out = []
     for j in range(n_jobs):
         kind = "precise" if j % precise_every == 2 else "simplified"
-        out.append(BearingModel(phi_mm=100, Rs_mm=radius_from_period(3 + j % 4), mu0=0.03 + 0.04 * (j % 3),
-                                model=kind, grid_spacing_mm=25.0 if kind == "precise" else None,
-                                grid_extent_mm=600.0))
+        out.append(
+            BearingModel(
+                phi_mm=100,
+                Rs_mm=radius_from_period(3 + j % 4),
+                mu0=0.03 + 0.04 * (j % 3),
+                model=kind,
+                grid_spacing_mm=25.0 if kind == "precise" else None,
+                grid_extent_mm=600.0,
+            )
+        )
     return out
 
 

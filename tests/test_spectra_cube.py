@@ -1,4 +1,5 @@
 """Spectra cube, class means, Table 4-7/4-9/4-10 builders on synthetic records."""
+
 from __future__ import annotations
 
 import dataclasses
@@ -7,6 +8,7 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from test_spectra import pulse_pair
 
 from dcfpb.spectra import batch as B
 from dcfpb.spectra import cube as C
@@ -14,10 +16,14 @@ from dcfpb.spectra.friction_table import mu0_table, with_mu0_source
 from dcfpb.spectra.grid import SpectraGrid
 from dcfpb.spectra.records import META_KEYS, ClassRecords
 from dcfpb.spectra.stats import class_spectra, record_values
-from dcfpb.spectra.tables import (THESIS_TABLE_4_10, optimum_rows, table_4_7, table_4_9, table_4_10,
-                                  table_4_10_for_source)
-
-from test_spectra import pulse_pair
+from dcfpb.spectra.tables import (
+    THESIS_TABLE_4_10,
+    optimum_rows,
+    table_4_7,
+    table_4_9,
+    table_4_10,
+    table_4_10_for_source,
+)
 
 
 def _meta(duration, **kw):
@@ -29,11 +35,15 @@ def _meta(duration, **kw):
 
 def _small_case():
     recs = {101: pulse_pair(seed=1), 102: pulse_pair(amp_g=0.5, seed=2), 201: pulse_pair(amp_g=0.25, seed=3)}
-    cr = ClassRecords(members={"NF65": [(101, "x", _meta(6.0)), (102, "x", _meta(6.0))],
-                               "SD": [(201, "x", _meta(6.0))]},
-                      empty={"LD": "no catalogue record has Rjb > 30 km"})
-    pairs = [(rsn, cls, SimpleNamespace(rsn=rsn, acc_c1_g=recs[rsn][0], acc_c2_g=recs[rsn][1], dt_s=recs[rsn][2]))
-             for cls in cr.members for rsn, _, _ in cr.members[cls]]
+    cr = ClassRecords(
+        members={"NF65": [(101, "x", _meta(6.0)), (102, "x", _meta(6.0))], "SD": [(201, "x", _meta(6.0))]},
+        empty={"LD": "no catalogue record has Rjb > 30 km"},
+    )
+    pairs = [
+        (rsn, cls, SimpleNamespace(rsn=rsn, acc_c1_g=recs[rsn][0], acc_c2_g=recs[rsn][1], dt_s=recs[rsn][2]))
+        for cls in cr.members
+        for rsn, _, _ in cr.members[cls]
+    ]
     grid = SpectraGrid(mu_n=(0.03, 0.06), Tb_s=(3, 5), models=("simplified", "precise"), grid_extent_mm=600.0)
     return recs, cr, pairs, grid
 
@@ -72,7 +82,7 @@ def test_cube_layout_and_empty_class(small_cube):
     assert ds["d_txy_mm"].dims == ("record", "mu_n", "Tb_s", "model")
     assert list(ds["record"].values) == [101, 102, 201]
     assert list(ds["cls"].values) == ["NF65", "NF65", "SD"]
-    assert dict(zip(ds["class_name"].values, ds["n_records"].values)) == {"NF65": 2, "SD": 1, "LD": 0}
+    assert dict(zip(ds["class_name"].values, ds["n_records"].values, strict=False)) == {"NF65": 2, "SD": 1, "LD": 0}
     assert "Rjb" in str(ds["class_note"].sel(class_name="LD").values)
     # precise only for NF65, simplified everywhere
     assert np.isnan(ds["d_mm"].sel(record=201, model="precise")).all()
@@ -102,13 +112,16 @@ def test_mu0_table_reproduces_mu_n(small_cube):
     # each model's calibrated mu0 gives back the nominal mu_n on T05 (eq 4-1) ...
     table = mu0_table(grid, "per_model", "thesis")
     assert table["mu_n_check_calibrated"].values == pytest.approx(
-        np.repeat(ds["mu_n"].values[:, None], 2, axis=1), abs=1e-6)
+        np.repeat(ds["mu_n"].values[:, None], 2, axis=1), abs=1e-6
+    )
     # ... and heating lowers mu below mu0 on T05, more so for a larger mu0
     ratio = table["mu0_calibrated"].values / ds["mu_n"].values[:, None]
     assert (ratio > 1).all() and (ratio[1] > ratio[0]).all()
     t = table_4_7(table)
     assert t["mu0_thesis"].tolist() == [0.041, 0.113] and t["mu0_thesis_mu0"].tolist() == [0.041, 0.113]
-    assert t["mu0_calibrated_mu0_simplified"].tolist() == table["mu0_calibrated"].sel(model="simplified").values.tolist()
+    assert (
+        t["mu0_calibrated_mu0_simplified"].tolist() == table["mu0_calibrated"].sel(model="simplified").values.tolist()
+    )
     assert set(t["mu0_source"]) == {"thesis"} and set(t["thesis_mu0_basis"]) == {"published"}
 
 
@@ -136,10 +149,12 @@ def test_class_means_are_means_of_records_and_ratios_of_records(small_cube):
     per = record_values(ds, "simplified")
     nf = per.sel(record=[101, 102])
     assert float(cs["d_1d_mm"].sel(class_name="NF65", mu_n=0.03, Tb_s=3)) == pytest.approx(
-        float(nf["d_1d_mm"].sel(mu_n=0.03, Tb_s=3).mean()))
+        float(nf["d_1d_mm"].sel(mu_n=0.03, Tb_s=3).mean())
+    )
     r = nf["d_2d_mm"] / nf["d_1d_mm"]
     assert float(cs["d2d_d1d"].sel(class_name="NF65", mu_n=0.06, Tb_s=5)) == pytest.approx(
-        float(r.sel(mu_n=0.06, Tb_s=5).mean()))
+        float(r.sel(mu_n=0.06, Tb_s=5).mean())
+    )
     assert np.isnan(cs["d_1d_mm"].sel(class_name="LD")).all() and not bool(cs["has_model_runs"].sel(class_name="LD"))
     assert float(cs["limit_upper_mm"].sel(Tb_s=3)) == pytest.approx(0.15 * 2 * float(ds["Rs_mm"].sel(Tb_s=3)))
     # precise class means exist only where precise was run
@@ -156,8 +171,9 @@ def other_cube(small_cube):
     mp = pytest.MonkeyPatch()
     mp.setattr(C, "load_pairs", lambda _cr: pairs)
     try:
-        return C.compute_spectra(cr, sub, precise_classes=[], threads=1,
-                                 mu0=with_mu0_source(mu0_table(sub), "calibrated"))
+        return C.compute_spectra(
+            cr, sub, precise_classes=[], threads=1, mu0=with_mu0_source(mu0_table(sub), "calibrated")
+        )
     finally:
         mp.undo()
 
@@ -165,10 +181,13 @@ def other_cube(small_cube):
 def test_table_4_9_lists_thesis_records_first_and_missing_ones(small_cube, other_cube):
     ds, _, _ = small_cube
     t = table_4_9(ds, [180, 102], tb_s=5.0, model="simplified", cls="NF65", other=other_cube)
-    assert list(t["row"][:3]) == ["mu0 (thesis, Table 4-9)", "mu0 (thesis points)",
-                                  "mu0 (T05 calibration, simplified model)"]
+    assert list(t["row"][:3]) == [
+        "mu0 (thesis, Table 4-9)",
+        "mu0 (thesis points)",
+        "mu0 (T05 calibration, simplified model)",
+    ]
     assert list(t["mu0_source"][:3]) == ["printed", "thesis", "calibrated"]
-    assert t.loc[0, "0.03"] == 0.041 and t.loc[0, "0.06"] == 0.113   # printed mu0 row of Table 4-9
+    assert t.loc[0, "0.03"] == 0.041 and t.loc[0, "0.06"] == 0.113  # printed mu0 row of Table 4-9
     assert t.loc[2, "0.06"] == float(other_cube["mu0"].sel(mu_n=0.06, model="simplified")) > 0.113
     d = t[t["row"].str.startswith("d_1D")]
     assert list(d["row"]) == ["d_1D (RSN 102)"] * 2 + ["d_1D (RSN 101)"] * 2 + ["d_1D (RSN 180)"]
@@ -176,8 +195,9 @@ def test_table_4_9_lists_thesis_records_first_and_missing_ones(small_cube, other
     assert d.iloc[0]["role"] == "thesis record" and "missing" in d.iloc[4]["role"]
     assert math.isnan(d.iloc[4]["0.03"])
     assert d.iloc[0]["0.06"] == float(ds["d_mm"].sel(record=102, mu_n=0.06, Tb_s=5.0, dims=1, model="simplified"))
-    assert d.iloc[1]["0.06"] == float(other_cube["d_mm"].sel(record=102, mu_n=0.06, Tb_s=5.0, dims=1,
-                                                             model="simplified"))
+    assert d.iloc[1]["0.06"] == float(
+        other_cube["d_mm"].sel(record=102, mu_n=0.06, Tb_s=5.0, dims=1, model="simplified")
+    )
     # a larger mu0 for the same mu_n: the calibrated bearing slides less
     assert d.iloc[1]["0.06"] < d.iloc[0]["0.06"]
 
@@ -203,15 +223,16 @@ def test_table_4_10_applies_the_rule_per_tb_and_shows_the_thesis_row(small_cube)
     assert rows["mu_n"].tolist() == [0.06, 0.03]
     assert rows["d_1d_mm"].tolist() == [200.0, 500.0]
     # the same grid with the calibrated mu0: at Tb 3 mu_n 0.03 now has the smaller d and a -> 0.03
-    cal = _synthetic_class_spectra(small_cube, np.array([[150.0, 500.0], [200.0, 300.0]]),
-                                   np.array([[0.10, 0.10], [0.15, 0.12]]))
+    cal = _synthetic_class_spectra(
+        small_cube, np.array([[150.0, 500.0], [200.0, 300.0]]), np.array([[0.10, 0.10], [0.15, 0.12]])
+    )
     cal.attrs["mu0_source"] = "calibrated"
     t = table_4_10(cs, [3, 5, 9], ["NF65", "LD"], other=cal)
     nf3 = t[(t["class"] == "NF65") & (t["Tb_s"] == 3)].iloc[0]
     assert nf3["mu0_source"] == "thesis"
     assert nf3["mu_n_thesis"] == THESIS_TABLE_4_10["NF65"][3][0]
     assert (nf3["mu_n_thesis_mu0"], nf3["mu_n_calibrated_mu0"]) == (0.06, 0.03)
-    assert nf3["mu0_thesis_mu0"] == 0.113 and not nf3["mu0_extrapolated_thesis_mu0"]   # Table 4-9 point
+    assert nf3["mu0_thesis_mu0"] == 0.113 and not nf3["mu0_extrapolated_thesis_mu0"]  # Table 4-9 point
     assert nf3["d_1d_gap_pct_thesis_mu0"] == pytest.approx(100 * (200 / 250 - 1))
     assert nf3["d_1d_gap_pct_calibrated_mu0"] == pytest.approx(100 * (150 / 250 - 1))
     nf9 = t[(t["class"] == "NF65") & (t["Tb_s"] == 9)].iloc[0]

@@ -1,4 +1,5 @@
 """Stage packages: the validation figure list is one list, moved modules keep their public names."""
+
 from dcfpb.validation.figure_list import CH2_FIGURES, CH3_FIGURES, output_key
 
 

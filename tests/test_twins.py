@@ -1,4 +1,5 @@
 """Every kernel against its independently written pure-Python twin (dcfpb.reference)."""
+
 import numpy as np
 import pytest
 
@@ -57,4 +58,6 @@ def test_fast_heat_matches_exact_inside_the_drivers(pulse):
 def test_heat_twin():
     q = np.abs(np.sin(np.arange(300) * 0.05)) * 0.3
     q[0] = 0
-    np.testing.assert_allclose(heat.temperature_rise_exact(q, 0.01, heat.heat_gain()), reference.temperature_rise(q, 0.01), rtol=1e-12)
+    np.testing.assert_allclose(
+        heat.temperature_rise_exact(q, 0.01, heat.heat_gain()), reference.temperature_rise(q, 0.01), rtol=1e-12
+    )

@@ -1,4 +1,5 @@
 """`dcfpb calibrate`: mu_n <-> mu0 on the T05 protocol, phi 100-600, round trip and errors (exit 2)."""
+
 import json
 
 import pytest
@@ -28,7 +29,7 @@ def test_slider_size_through_centre_point_coverage():
     # simplified model: q = mu p v / 2 does not depend on phi, only whether the contact square
     # (side sqrt(pi) phi / 2) covers the plate centre while the slider travels +-100 mm on each plate
     mu0 = [calibrate(phi, mu_n=0.043)["mu0"] for phi in (100.0, 400.0, 600.0)]
-    assert 0.043 < mu0[0] < mu0[1]          # phi100 uncovers the centre for part of each cycle
+    assert 0.043 < mu0[0] < mu0[1]  # phi100 uncovers the centre for part of each cycle
     # phi400 and phi600 always cover it; what remains is the elastic slip mu N / kf (N grows with phi^2)
     assert mu0[2] == pytest.approx(mu0[1], rel=5e-3)
 
@@ -47,25 +48,31 @@ def test_text_output_names_points(capsys):
     assert "t = 5T/2" in out and "t = 3T" in out
 
 
-@pytest.mark.parametrize("argv", [
-    ["calibrate", "--mu0", "-0.1", "--phi", "400"],
-    ["calibrate", "--mu-n", "0.043", "--phi", "0"],
-    ["calibrate", "--mu-n", "nan", "--phi", "400"],
-    ["calibrate", "--mu0", "0.07", "--phi", "400", "--T0", "inf"],
-    ["calibrate", "--mu0", "0", "--phi", "400"],
-])
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["calibrate", "--mu0", "-0.1", "--phi", "400"],
+        ["calibrate", "--mu-n", "0.043", "--phi", "0"],
+        ["calibrate", "--mu-n", "nan", "--phi", "400"],
+        ["calibrate", "--mu0", "0.07", "--phi", "400", "--T0", "inf"],
+        ["calibrate", "--mu0", "0", "--phi", "400"],
+    ],
+)
 def test_bad_values_exit_2(capsys, argv):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert err.startswith("dcfpb calibrate: error:") and len(err.strip().splitlines()) == 1
 
 
-@pytest.mark.parametrize("argv", [
-    ["calibrate", "--phi", "400"],
-    ["calibrate", "--mu0", "0.07", "--mu-n", "0.04", "--phi", "400"],
-    ["calibrate", "--mu0", "0.07"],
-    ["calibrate", "--mu0", "0.07", "--phi", "400", "--model", "constant"],
-])
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["calibrate", "--phi", "400"],
+        ["calibrate", "--mu0", "0.07", "--mu-n", "0.04", "--phi", "400"],
+        ["calibrate", "--mu0", "0.07"],
+        ["calibrate", "--mu0", "0.07", "--phi", "400", "--model", "constant"],
+    ],
+)
 def test_bad_usage_exit_2(argv):
     with pytest.raises(SystemExit) as exc:
         main(argv)

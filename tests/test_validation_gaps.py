@@ -1,4 +1,5 @@
 """Gap-table builder: relative gaps, claims, trend-line mu0, and rows from small real runs."""
+
 import math
 
 import numpy as np
@@ -17,7 +18,9 @@ def test_trend_line_intercept_exact_on_a_line():
 
 
 def test_claim_verdict():
-    assert "agrees" in _claim_verdict(">1", {"simplified": 1.1}) and "DISAGREES" in _claim_verdict("<1", {"constant": 1.2})
+    assert "agrees" in _claim_verdict(">1", {"simplified": 1.1}) and "DISAGREES" in _claim_verdict(
+        "<1", {"constant": 1.2}
+    )
     assert _claim_verdict("0.043", {"constant": 0.043}) == ""
 
 
@@ -52,8 +55,14 @@ def test_ragged_roundtrip(small_lab, tmp_path):
 def test_gap_rows(small_lab):
     ref = small_lab.copy()
     ref["friction_spec"] = ("run", np.array(["M"] * ref.sizes["run"]))
-    df = gap_table(load_thesis_values(), small_lab, ref, None, None,
-                   implied_mu0={"phi200": {"precise": 0.1, "simplified": 0.12, "constant": 0.043}})
+    df = gap_table(
+        load_thesis_values(),
+        small_lab,
+        ref,
+        None,
+        None,
+        implied_mu0={"phi200": {"precise": 0.1, "simplified": 0.12, "constant": 0.043}},
+    )
     need = df[df["quantity"].str.startswith("mu0 the model needs")].iloc[0]
     assert need["thesis_value"] == "0.075" and need["gap_simplified"] == pytest.approx(0.6)
     mu_n = df[df["quantity"].str.startswith("mu_n: mean")].iloc[0]
@@ -66,4 +75,6 @@ def test_gap_rows(small_lab):
     assert ratio["model_constant"] == pytest.approx(1.0)
     elim = df[df["quantity"].str.startswith("alpha(50 mm/s; a) after")].iloc[0]
     # dividing out beta(T_model) leaves alpha(50)/alpha(400) of eq 2-5 (up to the finite-difference speed)
-    assert elim["model_simplified"] == pytest.approx((1 - 0.55 * math.exp(-0.95)) / (1 - 0.55 * math.exp(-7.6)), rel=2e-3)
+    assert elim["model_simplified"] == pytest.approx(
+        (1 - 0.55 * math.exp(-0.95)) / (1 - 0.55 * math.exp(-7.6)), rel=2e-3
+    )

@@ -1,4 +1,5 @@
 """Orbit generators of Tables 3-1/3-2: C factors (eqs 3-1..3-3), velocities, start-up ramps, response orbits."""
+
 import math
 
 import numpy as np
@@ -6,8 +7,7 @@ import pytest
 
 from dcfpb.ground_motions.orbit import orbit_shape_factor
 from dcfpb.model import BearingModel
-from dcfpb.validation.orbits import (artificial_orbit, orbit_C, orbit_peak_velocities, ramp_layout,
-                                     response_orbit)
+from dcfpb.validation.orbits import artificial_orbit, orbit_C, orbit_peak_velocities, ramp_layout, response_orbit
 from dcfpb.validation.tables import ValidationInputError, load_orbit_inputs
 
 DT = 0.0025
@@ -64,7 +64,7 @@ def test_response_orbit_with_constant_mu():
     assert np.abs(x).max() == 0.0 and np.abs(y).max() == 0.0
     # a unidirectional pulse gives a line orbit: C = 0 and y stays 0
     tt = np.arange(0, 6, 0.01)
-    pulse = 0.4 * np.sin(2 * np.pi * tt / 1.5) * np.exp(-((tt - 2) / 0.8) ** 2)
+    pulse = 0.4 * np.sin(2 * np.pi * tt / 1.5) * np.exp(-(((tt - 2) / 0.8) ** 2))
     _, x, y, ds = response_orbit(pulse, np.zeros_like(pulse), 0.01, 2.0, m)
     assert np.abs(x).max() > 10.0 and np.abs(y).max() == 0.0
     assert orbit_C(x, y) == 0.0

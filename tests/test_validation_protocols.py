@@ -1,15 +1,26 @@
-"""Protocol generators of the laboratory tests against Tables 2-2 / 2-3 (period, amplitude, velocity, cycles, travel)."""
+"""Laboratory test protocols against Tables 2-2 / 2-3 (period, amplitude, speed, cycles, travel)."""
+
 import math
 
 import numpy as np
 import pytest
 
-from dcfpb.validation.lab_protocols import (accumulated_displacement_mm, lab_protocol, protocol_period_s,
-                                            protocol_properties, protocol_zero_points)
+from dcfpb.validation.lab_protocols import (
+    accumulated_displacement_mm,
+    lab_protocol,
+    protocol_period_s,
+    protocol_properties,
+    protocol_zero_points,
+)
 from dcfpb.validation.runs import Friction, run_lab_sequence, zero_point_steps
 from dcfpb.validation.stage import protocol_table
-from dcfpb.validation.tables import (ValidationInputError, initial_temperature, load_asce_tests,
-                                     load_dependency_tests, load_specimens)
+from dcfpb.validation.tables import (
+    ValidationInputError,
+    initial_temperature,
+    load_asce_tests,
+    load_dependency_tests,
+    load_specimens,
+)
 
 DT = 0.0025
 DEP = load_dependency_tests()
@@ -61,7 +72,9 @@ def test_zero_points_are_at_zero_displacement_and_peak_speed():
     _, u = lab_protocol(t05, DT)
     pts = protocol_zero_points(t05)
     assert list(pts) == list("abcdefg")
-    assert pts["e"] == pytest.approx(2.5 * protocol_period_s(t05)) and pts["f"] == pytest.approx(3 * protocol_period_s(t05))
+    assert pts["e"] == pytest.approx(2.5 * protocol_period_s(t05)) and pts["f"] == pytest.approx(
+        3 * protocol_period_s(t05)
+    )
     steps = zero_point_steps(protocol_period_s(t05), t05.cycles, DT)
     assert np.abs(u[steps]).max() < 400.0 * DT  # within one step of travel at v_max
     v = np.gradient(u, DT)
@@ -85,8 +98,10 @@ def test_sequence_tracks_accumulated_displacement_and_constant_mu():
 
 def test_hotter_at_higher_velocity():
     tests = [t for t in DEP if t.test in ("T03", "T05", "T07")]
-    temps = [info["point_T_C"][3] for _, info in run_lab_sequence(tests, "phi400", 400.0, "simplified",
-                                                                   Friction(0.075, 0.043), dt_s=0.005)]
+    temps = [
+        info["point_T_C"][3]
+        for _, info in run_lab_sequence(tests, "phi400", 400.0, "simplified", Friction(0.075, 0.043), dt_s=0.005)
+    ]
     assert temps[0] < temps[1] < temps[2]
 
 

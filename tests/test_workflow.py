@@ -9,6 +9,7 @@ dependencies from `snakemake --rulegraph`, so they stay right when the placehold
 filled in.  A probe stage injected into one copy exercises the spectra -> design -> report chain
 while those stages are still placeholders.
 """
+
 from __future__ import annotations
 
 import csv
@@ -57,7 +58,9 @@ def smk(wd: Path, *args: str, configfiles=(TEST_CONFIG,), check: bool = True, ti
         cmd += ["--configfile", *configfiles]
     proc = subprocess.run(cmd, cwd=wd, capture_output=True, text=True, timeout=timeout, env=snapshot_env(wd))
     if check and proc.returncode != 0:
-        raise AssertionError(f"{' '.join(cmd)} failed ({proc.returncode}):\n{proc.stdout[-4000:]}\n{proc.stderr[-8000:]}")
+        raise AssertionError(
+            f"{' '.join(cmd)} failed ({proc.returncode}):\n{proc.stdout[-4000:]}\n{proc.stderr[-8000:]}"
+        )
     return proc
 
 
@@ -137,8 +140,17 @@ def test_full_run_outputs_and_conventions(done):
     stages = rule_stages(done)
     assert {"build_catalogue", "write_availability", "write_report_index"} <= set(stages)
     for rule, stage in stages.items():
-        assert stage in ("ingest", "validation", "decomposition", "spectra", "design", "diagnosis",
-                         "chapter2", "opensees", "report"), (rule, stage)
+        assert stage in (
+            "ingest",
+            "validation",
+            "decomposition",
+            "spectra",
+            "design",
+            "diagnosis",
+            "chapter2",
+            "opensees",
+            "report",
+        ), (rule, stage)
         assert (done / "benchmarks" / stage / f"{rule}.tsv").is_file(), rule
         assert re.fullmatch(r"[a-z][a-z0-9]*(_[a-z0-9]+)+", rule), f"rule {rule}: snake_case verb_noun"
 
@@ -154,8 +166,11 @@ def test_the_opensees_stage_runs_only_where_openseespy_imports(tmp_path):
     env = snapshot_env(wd)
     env["PYTHONPATH"] = os.pathsep.join([str(blocker.parent), env["PYTHONPATH"]])
     cmd = [*SNAKEMAKE, "--cores", "1", "--dry-run", "--configfile", TEST_CONFIG]
-    text = "".join(subprocess.run(cmd, cwd=wd, capture_output=True, text=True, timeout=300, env=env,
-                                  check=True).stdout.splitlines(True))
+    text = "".join(
+        subprocess.run(cmd, cwd=wd, capture_output=True, text=True, timeout=300, env=env, check=True).stdout.splitlines(
+            True
+        )
+    )
     assert "compare_opensees" not in text
     assert ("compare_opensees" in planned_jobs(wd)) == available()
 
@@ -172,7 +187,7 @@ def test_index_lists_every_thesis_item_in_order(done):
     index = list(csv.DictReader(open(done / "reports/index.csv", encoding="utf-8")))
     assert [r["id"] for r in index] == [r["id"] for r in items]
     md = (done / "reports/index.md").read_text(encoding="utf-8")
-    for it, row in zip(items, index):
+    for it, row in zip(items, index, strict=False):
         label = f"| {'Figure' if it['kind'] == 'figure' else 'Table'} {it['number']} |"
         assert label in md, label
         if row["state"] == "not reproducible":
@@ -192,7 +207,8 @@ def test_every_output_carries_provenance_that_verifies(done):
     from dcfpb.provenance import read_provenance, verify
 
     outputs = sorted(done.glob("results/**/*.nc")) + sorted(
-        p for p in done.glob("reports/**/*") if p.suffix in (".csv", ".md", ".png") and p.name != "report.html")
+        p for p in done.glob("reports/**/*") if p.suffix in (".csv", ".md", ".png") and p.name != "report.html"
+    )
     assert outputs
     cwd = os.getcwd()
     os.chdir(done)
@@ -241,8 +257,14 @@ def test_mu0_source_change_reruns_exactly_the_mu_n_to_mu0_rules_and_their_depend
     converting = {"calibrate_spectra_friction", "simulate_appendix_b"}
     assert converting <= set(jobs)
     assert set(jobs) == downstream(rule_graph(done), converting) - {"all"}, jobs
-    assert {"simulate_spectra", "simulate_spectra_other_mu0", "write_table_4_9", "select_optimum_designs",
-            "write_design_example", "write_appendix_b_outputs"} <= set(jobs)
+    assert {
+        "simulate_spectra",
+        "simulate_spectra_other_mu0",
+        "write_table_4_9",
+        "select_optimum_designs",
+        "write_design_example",
+        "write_appendix_b_outputs",
+    } <= set(jobs)
     assert not {r for r, s in jobs.items() if s in ("ingest", "validation", "decomposition", "diagnosis")}, jobs
     assert not {"simulate_dependency_study", "simulate_appendix_a"} & set(jobs)
 
@@ -252,7 +274,7 @@ def test_report_change_reruns_report_only(done):
     assert set(jobs) == own == {r for r, s in rule_stages(done).items() if s == "report"}
 
 
-PROBE = '''
+PROBE = """
 # Probe stage injected by tests/test_workflow.py: one spectra rule, one design rule downstream of it.
 rule simulate_probe_spectra:
     input:
@@ -308,7 +330,7 @@ rule plot_probe_figure:
         ax.plot(params.cfg["spectra"]["Tb_s"], params.cfg["spectra"]["Tb_s"])
         save_figure(fig, output.fig, "plot_probe_figure", params.cfg, list(input))
         Path(log[0]).write_text("ok\\n")
-'''
+"""
 
 
 def inject_stage(wd: Path, name: str, code: str) -> None:
@@ -330,8 +352,9 @@ def probed(done, tmp_path_factory) -> Path:
     inject_stage(wd, "probe", PROBE)
     jobs = planned_jobs(wd)
     jobs.pop("all", None)
-    assert set(jobs) == {"simulate_probe_spectra", "select_probe_design", "plot_probe_figure",
-                         "write_report_index"}, jobs
+    assert set(jobs) == {"simulate_probe_spectra", "select_probe_design", "plot_probe_figure", "write_report_index"}, (
+        jobs
+    )
     smk(wd)
     return wd
 
@@ -362,8 +385,11 @@ def _tables(wd: Path) -> dict[str, list[str]]:
     """Every CSV/Markdown table under reports/, provenance footers aside."""
     from dcfpb.report_check import comparable
 
-    return {str(p.relative_to(wd)): comparable(p.read_text(encoding="utf-8"))
-            for p in sorted(wd.glob("reports/**/*")) if p.suffix in (".csv", ".md")}
+    return {
+        str(p.relative_to(wd)): comparable(p.read_text(encoding="utf-8"))
+        for p in sorted(wd.glob("reports/**/*"))
+        if p.suffix in (".csv", ".md")
+    }
 
 
 def _clone_run(done: Path, tmp_path_factory, name: str) -> Path:
@@ -398,8 +424,9 @@ def test_a_killed_spectra_job_resumes_to_identical_tables(done, tmp_path_factory
     wd = _clone_run(done, tmp_path_factory, "kill")
     expected = _tables(done)
     cmd = [*SNAKEMAKE, "--cores", "2", "--configfile", TEST_CONFIG, "--forcerun", "simulate_spectra"]
-    proc = subprocess.Popen(cmd, cwd=wd, env=snapshot_env(wd), stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL, start_new_session=True)
+    proc = subprocess.Popen(
+        cmd, cwd=wd, env=snapshot_env(wd), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
+    )
     log = wd / "logs/spectra/simulate_spectra.log"
     deadline = time.time() + 300
     while time.time() < deadline and proc.poll() is None:
@@ -428,11 +455,16 @@ def test_a_peer_download_in_data_raw_fills_the_ld_class(done, tmp_path_factory):
     wd = _clone_run(done, tmp_path_factory, "peer")
     folder = wd / "data/raw/peer/PEERNGARecords_Unscaled"
     folder.mkdir(parents=True)
-    rows = [_row(i, rsn, 1.0, "-", "Synthetic_ Event", f"Station {i}", "strike slip", 45.0 + i,
-                 _at2_pair(folder, rsn)) for i, rsn in enumerate((990101, 990102), start=1)]
+    rows = [
+        _row(i, rsn, 1.0, "-", "Synthetic_ Event", f"Station {i}", "strike slip", 45.0 + i, _at2_pair(folder, rsn))
+        for i, rsn in enumerate((990101, 990102), start=1)
+    ]
     (folder / "_SearchResults.csv").write_text(search_results(rows))
-    over = write_override(wd, "o_peer.yaml", {"ingest": {"sources": ["fema_p695", "peer"]},
-                                              "spectra": {"classes": ["NF65", "NF75", "LD"]}})
+    over = write_override(
+        wd,
+        "o_peer.yaml",
+        {"ingest": {"sources": ["fema_p695", "peer"]}, "spectra": {"classes": ["NF65", "NF75", "LD"]}},
+    )
     smk(wd, TABLE_4_10, "reports/ground_motions/availability.md", configfiles=(TEST_CONFIG, over))
     with open(wd / TABLE_4_10, encoding="utf-8") as fh:
         ld = [r for r in csv.DictReader(fh) if r["class"] == "LD"]
@@ -450,18 +482,25 @@ def test_a_fitted_law_file_is_carried_into_the_spectra_and_table_4_10(done, tmp_
     wd = _clone_run(done, tmp_path_factory, "law")
     env = snapshot_env(wd)
     dcfpb = [sys.executable, "-m", "dcfpb"]
-    subprocess.run([*dcfpb, "lab", "--table", "bench", "--specimen", "phi300", "--plant", "velocity=0.5",
-                    "--out", "lab"], cwd=wd, env=env, check=True, capture_output=True)
-    subprocess.run([*dcfpb, "fit", "lab", "--out", "config/my_bearing.yaml"], cwd=wd, env=env, check=True,
-                   capture_output=True)
+    subprocess.run(
+        [*dcfpb, "lab", "--table", "bench", "--specimen", "phi300", "--plant", "velocity=0.5", "--out", "lab"],
+        cwd=wd,
+        env=env,
+        check=True,
+        capture_output=True,
+    )
+    subprocess.run(
+        [*dcfpb, "fit", "lab", "--out", "config/my_bearing.yaml"], cwd=wd, env=env, check=True, capture_output=True
+    )
     # the law was fitted with the simplified heat model: the spectra run that model only
     law = {"model": {"law": "config/my_bearing.yaml"}, "spectra": {"models": ["simplified"], "precise_classes": []}}
     # the thesis's mu0 points belong to the thesis law: refused before any job runs
     bad = smk(wd, "--dry-run", configfiles=(TEST_CONFIG, write_override(wd, "o_law_bad.yaml", law)), check=False)
     assert bad.returncode != 0 and "friction.mu0_source" in bad.stdout + bad.stderr
     with_precise = {**law, "spectra": {"models": ["simplified", "precise"]}, "friction": {"mu0_source": "calibrated"}}
-    bad = smk(wd, "--dry-run", configfiles=(TEST_CONFIG, write_override(wd, "o_law_bad2.yaml", with_precise)),
-              check=False)
+    bad = smk(
+        wd, "--dry-run", configfiles=(TEST_CONFIG, write_override(wd, "o_law_bad2.yaml", with_precise)), check=False
+    )
     assert bad.returncode != 0 and "fitted with the simplified heat model" in bad.stdout + bad.stderr
     over = write_override(wd, "o_law.yaml", {**law, "friction": {"mu0_source": "calibrated"}})
     before = (wd / TABLE_4_10).read_text(encoding="utf-8")
@@ -488,8 +527,12 @@ def _parse_error(tmp_path: Path, stage_code: str) -> str:
 
 def test_registry_rejects_unknown_and_duplicate_items(tmp_path):
     # items no stage will ever register (photos), so the checks stay valid as stages land
-    assert "unknown thesis item 'fig_9-99'" in _parse_error(tmp_path / "a", 'register_output("fig_9-99", "x.png", "r")\n')
-    err = _parse_error(tmp_path / "b", 'register_output("fig_2-5", "a.png", "r")\nregister_output("fig_2-5", "b.png", "r")\n')
+    assert "unknown thesis item 'fig_9-99'" in _parse_error(
+        tmp_path / "a", 'register_output("fig_9-99", "x.png", "r")\n'
+    )
+    err = _parse_error(
+        tmp_path / "b", 'register_output("fig_2-5", "a.png", "r")\nregister_output("fig_2-5", "b.png", "r")\n'
+    )
     assert "fig_2-5 already registered" in err
     err = _parse_error(tmp_path / "c", 'register_output("fig_2-5", "reports/figures/fig_2-5.png", "no_such_rule")\n')
     assert "unknown rule 'no_such_rule'" in err
@@ -499,8 +542,12 @@ def test_registry_rejects_unknown_and_duplicate_items(tmp_path):
 
 def test_schema_rejects_bad_config(tmp_path):
     wd = copy_workflow(tmp_path / "dcfpb")
-    for bad in ({"spectra": {"mu_n": "0.05"}}, {"model": {"model": "exact"}}, {"spectrum": {}},
-                {"friction": {"mu0_source": "printed"}}):
+    for bad in (
+        {"spectra": {"mu_n": "0.05"}},
+        {"model": {"model": "exact"}},
+        {"spectrum": {}},
+        {"friction": {"mu0_source": "printed"}},
+    ):
         proc = smk(wd, "--dry-run", configfiles=(TEST_CONFIG, write_override(wd, "bad.yaml", bad)), check=False)
         assert proc.returncode != 0 and "ValidationError" in proc.stdout + proc.stderr, bad
 
@@ -510,12 +557,17 @@ def test_the_project_example_config_plans_the_study_with_its_law_file(tmp_path):
     jobs = planned_jobs(wd, "config/examples/project.yaml")
     assert {"simulate_spectra", "select_optimum_designs", "write_design_example"} <= set(jobs), jobs
     # a law file that cannot describe a bearing is refused before any job runs
-    (wd / "config/bad_law.yaml").write_text("dcfpb_law_file: 1\npressure: {form: unity}\nvelocity: {form: unity}\n"
-                                            "temperature: {form: exp, coeffs: [1.0, -0.5]}\n")
+    (wd / "config/bad_law.yaml").write_text(
+        "dcfpb_law_file: 1\npressure: {form: unity}\nvelocity: {form: unity}\n"
+        "temperature: {form: exp, coeffs: [1.0, -0.5]}\n"
+    )
     over = write_override(wd, "o_bad_law.yaml", {"model": {"law": "config/bad_law.yaml"}})
     proc = smk(wd, "--dry-run", configfiles=(TEST_CONFIG, "config/examples/project.yaml", over), check=False)
-    assert proc.returncode != 0 and "model.law" in proc.stdout + proc.stderr and "temperature factor" in (
-        proc.stdout + proc.stderr)
+    assert (
+        proc.returncode != 0
+        and "model.law" in proc.stdout + proc.stderr
+        and "temperature factor" in (proc.stdout + proc.stderr)
+    )
 
 
 def test_html_report(probed):
@@ -548,9 +600,20 @@ def _comparable_outputs(wd: Path) -> dict[str, object]:
             with xr.open_dataset(p) as ds:
                 ds = ds.load()
             ds = ds.drop_vars([v for v in ds.variables if timing.search(str(v))])
-            ds.attrs = {k: v for k, v in ds.attrs.items() if not timing.search(k)
-                        and k not in ("history", "dcfpb_created", "dcfpb_workdir", "dcfpb_output", "dcfpb_inputs",
-                                      "dcfpb_output_sha256")}
+            ds.attrs = {
+                k: v
+                for k, v in ds.attrs.items()
+                if not timing.search(k)
+                and k
+                not in (
+                    "history",
+                    "dcfpb_created",
+                    "dcfpb_workdir",
+                    "dcfpb_output",
+                    "dcfpb_inputs",
+                    "dcfpb_output_sha256",
+                )
+            }
             out[rel] = ds
         else:
             out[rel] = p.read_bytes()
@@ -567,8 +630,14 @@ def test_slurm_run_equals_local_run(tmp_path):
     remote = copy_workflow(tmp_path / "slurm")
     shutil.rmtree(remote / "src")
     shutil.copytree(local / "src", remote / "src", symlinks=True)  # the very same code as the local run
-    proc = subprocess.run([*SNAKEMAKE, "--profile", "workflow/profiles/slurm", "--configfile", TEST_CONFIG],
-                          cwd=remote, capture_output=True, text=True, timeout=1800, env=snapshot_env(remote))
+    proc = subprocess.run(
+        [*SNAKEMAKE, "--profile", "workflow/profiles/slurm", "--configfile", TEST_CONFIG],
+        cwd=remote,
+        capture_output=True,
+        text=True,
+        timeout=1800,
+        env=snapshot_env(remote),
+    )
     assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-8000:]
     a, b = _comparable_outputs(local), _comparable_outputs(remote)
     assert sorted(a) == sorted(b)

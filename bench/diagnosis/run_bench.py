@@ -11,6 +11,7 @@ catalogue effect named in >= 90 %, true axis first in >= 80 %, reported apart fo
 the in-sample mechanisms and the held-out ones, dcfpb.lab.unmodelled.HELD_OUT) and writes
 cases.csv, confusion.csv and summary.json to --out (default bench/out/diagnosis).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -36,18 +37,28 @@ def main(argv=None) -> int:
     p.add_argument("--no-sensor", action="store_true", help="drop the thermocouple record (T_sensor)")
     p.add_argument("--noise-scale", type=float, default=1.0, help="multiply every rig sensor noise")
     p.add_argument("--workers", type=int, default=1, help="cases run on this many processes")
-    p.add_argument("--unmodelled", default=",".join(UNMODELLED),
-                   help="rig mechanisms outside the catalogue to plant ('none' for no such cases)")
-    p.add_argument("--cases", default=None,
-                   help="run only these case numbers (comma-separated), drawn as in the full list")
+    p.add_argument(
+        "--unmodelled",
+        default=",".join(UNMODELLED),
+        help="rig mechanisms outside the catalogue to plant ('none' for no such cases)",
+    )
+    p.add_argument(
+        "--cases", default=None, help="run only these case numbers (comma-separated), drawn as in the full list"
+    )
     a = p.parse_args(argv)
     logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="%(asctime)s %(message)s")
     t0 = time.perf_counter()
-    rows, summary, conf = run_bench(a.effects.split(","), a.strengths.split(","), a.null, a.seed,
-                                    sensor=not a.no_sensor, noise_scale=a.noise_scale,
-                                    unmodelled=() if a.unmodelled == "none" else tuple(a.unmodelled.split(",")),
-                                    workers=a.workers,
-                                    only=None if a.cases is None else [int(c) for c in a.cases.split(",")])
+    rows, summary, conf = run_bench(
+        a.effects.split(","),
+        a.strengths.split(","),
+        a.null,
+        a.seed,
+        sensor=not a.no_sensor,
+        noise_scale=a.noise_scale,
+        unmodelled=() if a.unmodelled == "none" else tuple(a.unmodelled.split(",")),
+        workers=a.workers,
+        only=None if a.cases is None else [int(c) for c in a.cases.split(",")],
+    )
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     rows.to_csv(out / "cases.csv", index=False)

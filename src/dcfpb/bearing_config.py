@@ -3,6 +3,7 @@
 Every stage that simulates "the" bearing of config/config.yaml (decomposition, chapter 2.5 and the
 appendices) builds it here, so they cannot disagree about which keys count.
 """
+
 from __future__ import annotations
 
 from .model import BearingModel

@@ -12,6 +12,7 @@ A bearing labelled by mu_n (chapter 4, Appendix B) gets its mu0 from
 (source "thesis", ``thesis_mu0``) and our T05 calibration (source
 "calibrated", ``mu0_from_mu_n``).
 """
+
 from __future__ import annotations
 
 import csv
@@ -71,8 +72,10 @@ def mu0_from_mu_n(mu_n: float, model: BearingModel, dt_s: float = DT_S, tol: flo
         lo = mu_n * 0.5
         above = gap(lo)
         if above > 0:
-            raise ValueError(f"no mu0 between {lo:.4g} and {hi:.4g} reproduces mu_n={mu_n} with this model "
-                             f"on the T05 protocol (mu0={lo:.4g} already gives mu_n={above + mu_n:.4g})")
+            raise ValueError(
+                f"no mu0 between {lo:.4g} and {hi:.4g} reproduces mu_n={mu_n} with this model "
+                f"on the T05 protocol (mu0={lo:.4g} already gives mu_n={above + mu_n:.4g})"
+            )
     return float(brentq(gap, lo, hi, xtol=tol))
 
 
@@ -123,7 +126,9 @@ def thesis_mu0_points(path: str | Path | None = None) -> dict[float, list[tuple[
         reader = csv.DictReader(fh)
         missing = [c for c in THESIS_MU0_COLUMNS if c not in (reader.fieldnames or [])]
         if missing:
-            raise ValueError(f"{path}: missing column(s) {', '.join(missing)}; expected {', '.join(THESIS_MU0_COLUMNS)}")
+            raise ValueError(
+                f"{path}: missing column(s) {', '.join(missing)}; expected {', '.join(THESIS_MU0_COLUMNS)}"
+            )
         for line, row in enumerate(reader, start=2):
             try:
                 phi, mu_n, mu0 = (float(row[k]) for k in ("phi_mm", "mu_n", "mu0"))
@@ -132,15 +137,17 @@ def thesis_mu0_points(path: str | Path | None = None) -> dict[float, list[tuple[
             if not all(math.isfinite(v) and v > 0 for v in (phi, mu_n, mu0)):
                 raise ValueError(f"{path}: line {line}: phi_mm, mu_n and mu0 must be positive")
             if mu0 <= mu_n:
-                raise ValueError(f"{path}: line {line}: mu0 {mu0:g} <= mu_n {mu_n:g}; eq 2-7 gives mu0 > mu_n "
-                                 "(heating lowers mu below mu0 at the T05 points e and f)")
+                raise ValueError(
+                    f"{path}: line {line}: mu0 {mu0:g} <= mu_n {mu_n:g}; eq 2-7 gives mu0 > mu_n "
+                    "(heating lowers mu below mu0 at the T05 points e and f)"
+                )
             pts = points.setdefault(phi, [])
             if any(abs(p[0] - mu_n) < _SAME for p in pts):
                 raise ValueError(f"{path}: line {line}: mu_n {mu_n:g} repeated for phi {phi:g} mm")
             pts.append((mu_n, mu0, str(row["source"] or "").strip()))
     for phi, pts in points.items():
         pts.sort()
-        if any(b[1] <= a[1] for a, b in zip(pts, pts[1:])):
+        if any(b[1] <= a[1] for a, b in zip(pts, pts[1:], strict=False)):
             raise ValueError(f"{path}: mu0 of phi {phi:g} mm does not increase with mu_n: {[p[:2] for p in pts]}")
     return points
 
@@ -162,9 +169,11 @@ def thesis_mu0(mu_n: float, phi_mm: float, path: str | Path | None = None) -> Mu
     points = thesis_mu0_points(path)
     pts = next((p for phi, p in points.items() if abs(phi - float(phi_mm)) < _SAME), None)
     if pts is None:
-        raise ValueError(f"no published mu0 for a phi {phi_mm:g} mm slider (the thesis gives mu_n -> mu0 for phi "
-                         f"{', '.join(f'{p:g}' for p in sorted(points))} mm); use mu0 source 'calibrated' "
-                         "(T05 calibration) or give mu0 itself")
+        raise ValueError(
+            f"no published mu0 for a phi {phi_mm:g} mm slider (the thesis gives mu_n -> mu0 for phi "
+            f"{', '.join(f'{p:g}' for p in sorted(points))} mm); use mu0 source 'calibrated' "
+            "(T05 calibration) or give mu0 itself"
+        )
     for p_mu_n, p_mu0, _ in pts:
         if abs(p_mu_n - mu_n) < _SAME:
             return Mu0(p_mu0, False, "thesis", "published")
@@ -178,9 +187,11 @@ def thesis_mu0(mu_n: float, phi_mm: float, path: str | Path | None = None) -> Mu
         (x0, y0, _), (x1, y1, _) = (pts[0], pts[1]) if mu_n < lo else (pts[-2], pts[-1])
         mu0, basis = y0 + (y1 - y0) * (mu_n - x0) / (x1 - x0), "extrapolated"
     if mu0 <= mu_n:
-        raise ValueError(f"mu_n {mu_n:g} is outside the published points of phi {phi_mm:g} mm (mu_n {lo:g}..{hi:g}) "
-                         f"and extending them gives mu0 {mu0:.4g} <= mu_n, which eq 2-7 rules out; use mu0 source "
-                         "'calibrated' or give mu0 itself")
+        raise ValueError(
+            f"mu_n {mu_n:g} is outside the published points of phi {phi_mm:g} mm (mu_n {lo:g}..{hi:g}) "
+            f"and extending them gives mu0 {mu0:.4g} <= mu_n, which eq 2-7 rules out; use mu0 source "
+            "'calibrated' or give mu0 itself"
+        )
     return Mu0(float(mu0), not (lo <= mu_n <= hi), "thesis", basis)
 
 
@@ -192,8 +203,9 @@ def _is_thesis_law(model: BearingModel) -> bool:
     return bool(np.array_equal(model.law_array(), THESIS.as_array()))
 
 
-def mu0_for_mu_n(mu_n: float, phi_mm: float, source: str = "thesis", model: BearingModel | None = None,
-                 dt_s: float = DT_S) -> Mu0:
+def mu0_for_mu_n(
+    mu_n: float, phi_mm: float, source: str = "thesis", model: BearingModel | None = None, dt_s: float = DT_S
+) -> Mu0:
     """The one place a nominal mu_n (eq 4-1) becomes the reference mu0 of eq 2-7 (60 MPa, 400 mm/s, 20 degC).
 
     source "thesis": ``thesis_mu0`` (published points of Table 4-9 / section 2.4.4, the rule for
@@ -211,8 +223,10 @@ def mu0_for_mu_n(mu_n: float, phi_mm: float, source: str = "thesis", model: Bear
         return Mu0(float(mu_n), False, source, "constant model")
     if source == "thesis":
         if model is not None and not _is_thesis_law(model):
-            raise ValueError(f"the thesis's mu0 points belong to the thesis law, not to the {_law_name(model)} law; "
-                             "use mu0 source 'calibrated' (T05 with this law) or give mu0 itself")
+            raise ValueError(
+                f"the thesis's mu0 points belong to the thesis law, not to the {_law_name(model)} law; "
+                "use mu0 source 'calibrated' (T05 with this law) or give mu0 itself"
+            )
         return thesis_mu0(mu_n, phi_mm)
     base = model if model is not None else BearingModel(phi_mm=float(phi_mm))
     return Mu0(mu0_from_mu_n(mu_n, base, dt_s), False, "calibrated", "T05 calibration")

@@ -5,11 +5,13 @@ workflow reports this line instead, e.g. ``unknown top-level config key 'spectru
 top-level keys: model, ingest, ...`` or ``config key model.T0_c: -300 is less than or equal
 to the minimum of -273.15``.
 """
+
 from __future__ import annotations
 
 import os
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 MAX_CHARS = 400
 """Longest reason printed; a longer one (a big instance in the message) is cut."""

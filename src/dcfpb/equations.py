@@ -8,6 +8,7 @@ The docstrings of dcfpb name the thesis equations they implement ("eq 2-7", "eqs
 tests/test_equations.py regenerates the map and compares it with the committed file, so a docstring
 that starts or stops citing an equation shows up as a change of the map.
 """
+
 from __future__ import annotations
 
 import ast
@@ -76,7 +77,8 @@ def markdown(mapping: dict[str, list[str]] | None = None) -> str:
     lines = [
         "# Thesis equations in the code",
         "",
-        "Every equation of the thesis (numbered chapter-number, appendices A/B) that a docstring of `dcfpb` cites, with the modules, classes and functions whose docstring cites it. "
+        "Every equation of the thesis (numbered chapter-number, appendices A/B) that a docstring of `dcfpb` cites, "
+        "with the modules, classes and functions whose docstring cites it. "
         "Generated from the docstrings by `python -m dcfpb.equations > docs/equations.md`; "
         "`tests/test_equations.py` fails when this file and the docstrings disagree.",
         "",

@@ -15,11 +15,13 @@ Forms (``f(x)``):
   4 ``base_power_shift``      c0 ** (c1 * (x - c2))
   5 ``scaled_base_power``     c0 * (c1 ** (c2 * x) + c3)
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
 import numpy as np
+
 from .numba_cache import njit
 
 FORMS = {
@@ -98,8 +100,10 @@ def get_law(name: str | FrictionLaw) -> FrictionLaw:
     try:
         return LAWS[name]
     except KeyError:
-        raise ValueError(f"unknown friction law {name!r}; expected one of {sorted(LAWS)} "
-                         "(a law file is read by dcfpb.law_file.resolve_law)") from None
+        raise ValueError(
+            f"unknown friction law {name!r}; expected one of {sorted(LAWS)} "
+            "(a law file is read by dcfpb.law_file.resolve_law)"
+        ) from None
 
 
 @njit(cache=True)

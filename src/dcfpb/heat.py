@@ -21,14 +21,15 @@ Two evaluators share one interface (flux history in, temperature rise out):
 
 Units: q in W/mm^2, t in s, temperatures in degC.
 """
+
 from __future__ import annotations
 
 import math
 
 import numpy as np
-from .numba_cache import njit
 
 from .constants import STEEL_CONDUCTIVITY_W_MM_C, STEEL_DIFFUSIVITY_MM2_S
+from .numba_cache import njit
 
 
 def heat_gain(k_w_mm_c: float = STEEL_CONDUCTIVITY_W_MM_C, d_mm2_s: float = STEEL_DIFFUSIVITY_MM2_S) -> float:

@@ -14,44 +14,45 @@ monitor points (eq 2-19 / 3-6).
 Sign and unit conventions: mm, s, N, MPa, degC, W/mm^2; energies in N*mm
 inside the kernels.
 """
+
 from __future__ import annotations
 
 import math
 
 import numpy as np
-from .numba_cache import njit
 
 from .friction import friction_coefficient
 from .heat import soe_tables
+from .numba_cache import njit
 
 # --- indices into the parameter vector ---------------------------------------------------------
-P_MU0 = 0          # reference friction coefficient (or mu_n for the constant model)
-P_SIGMA = 1        # contact pressure, MPa
-P_N = 2            # vertical load, N
-P_KP = 3           # pendulum stiffness N/(2 Rs), N/mm
-P_KF = 4           # elastic stiffness kf, N/mm
-P_USE_P = 5        # 1: pressure dependency on
-P_USE_V = 6        # 1: velocity dependency on
-P_USE_T = 7        # 1: temperature dependency on
-P_COUPLED = 8      # 1: circular yield surface (coupling), 0: per-axis
-P_HEAT_PART = 9    # fraction of frictional heat entering the plate
-P_HALF = 10        # half side of the equal-area square contact, mm
-P_X0 = 11          # monitor grid: first x, mm
-P_HX = 12          # monitor grid: x spacing, mm
-P_NX = 13          # monitor grid: number of x points
-P_Y0 = 14          # monitor grid: first y, mm
-P_HY = 15          # monitor grid: y spacing, mm
-P_NY = 16          # monitor grid: number of y points
-P_PRECISE = 17     # 0: simplified (centre point), 1: precise (mean over covered points)
-P_EXACT = 18       # 0: fast SOE heat, 1: exact O(N^2) heat
-P_CGAIN = 19       # sqrt(D)/(k sqrt(pi))
-P_DT = 20          # time step, s
-P_T0 = 21          # initial plate temperature, degC
-P_MASS = 22        # mass, N s^2/mm
-P_BETA = 23        # Newmark beta_c
-P_DAMP = 24        # damping coefficient c, N s/mm
-P_SLIDER_FRAC = 25 # slider position on the heated plate per unit bearing displacement (0.5 DCFP, 1 single)
-P_SLIP_FRAC = 26   # sliding speed on that plate per unit bearing speed (0.5 DCFP, 1 single)
+P_MU0 = 0  # reference friction coefficient (or mu_n for the constant model)
+P_SIGMA = 1  # contact pressure, MPa
+P_N = 2  # vertical load, N
+P_KP = 3  # pendulum stiffness N/(2 Rs), N/mm
+P_KF = 4  # elastic stiffness kf, N/mm
+P_USE_P = 5  # 1: pressure dependency on
+P_USE_V = 6  # 1: velocity dependency on
+P_USE_T = 7  # 1: temperature dependency on
+P_COUPLED = 8  # 1: circular yield surface (coupling), 0: per-axis
+P_HEAT_PART = 9  # fraction of frictional heat entering the plate
+P_HALF = 10  # half side of the equal-area square contact, mm
+P_X0 = 11  # monitor grid: first x, mm
+P_HX = 12  # monitor grid: x spacing, mm
+P_NX = 13  # monitor grid: number of x points
+P_Y0 = 14  # monitor grid: first y, mm
+P_HY = 15  # monitor grid: y spacing, mm
+P_NY = 16  # monitor grid: number of y points
+P_PRECISE = 17  # 0: simplified (centre point), 1: precise (mean over covered points)
+P_EXACT = 18  # 0: fast SOE heat, 1: exact O(N^2) heat
+P_CGAIN = 19  # sqrt(D)/(k sqrt(pi))
+P_DT = 20  # time step, s
+P_T0 = 21  # initial plate temperature, degC
+P_MASS = 22  # mass, N s^2/mm
+P_BETA = 23  # Newmark beta_c
+P_DAMP = 24  # damping coefficient c, N s/mm
+P_SLIDER_FRAC = 25  # slider position on the heated plate per unit bearing displacement (0.5 DCFP, 1 single)
+P_SLIP_FRAC = 26  # sliding speed on that plate per unit bearing speed (0.5 DCFP, 1 single)
 N_PAR = 27
 
 # --- columns of the history array ---------------------------------------------------------------
@@ -197,8 +198,12 @@ def bearing_step(i, dx, dy, speed_mu, speed_heat, t_prev, mu_factor, st, law, V,
     override).  ``st`` holds the plastic displacement (Ox, Oy).  Returns
     (Fx, Fy, Ffx, Ffy, mu, sliding, T, q, dOx, dOy).
     """
-    mu = friction_coefficient(par[P_MU0], law, par[P_SIGMA], speed_mu, t_prev,
-                              par[P_USE_P] > 0.5, par[P_USE_V] > 0.5, par[P_USE_T] > 0.5) * mu_factor
+    mu = (
+        friction_coefficient(
+            par[P_MU0], law, par[P_SIGMA], speed_mu, t_prev, par[P_USE_P] > 0.5, par[P_USE_V] > 0.5, par[P_USE_T] > 0.5
+        )
+        * mu_factor
+    )
     n_load = par[P_N]
     kf = par[P_KF]
     r_f = mu * n_load / kf
@@ -290,13 +295,16 @@ def sdof_kernel(agx, agy, two_d, par, law, s, w, v_override, t_override, mu_fact
         denom = 1.0 + 0.5 * c * dt / m + bc * k_prev * dt * dt / m
         gx = agx[i]
         gy = agy[i] if two_d else 0.0
-        ax_new = -(gx + fx / m + c / m * (vx + 0.5 * ax * dt)
-                   + k_prev / m * (vx * dt + (0.5 - bc) * ax * dt * dt)) / denom
+        ax_new = (
+            -(gx + fx / m + c / m * (vx + 0.5 * ax * dt) + k_prev / m * (vx * dt + (0.5 - bc) * ax * dt * dt)) / denom
+        )
         ux_new = ux + vx * dt + (0.5 - bc) * ax * dt * dt + bc * ax_new * dt * dt
         vx_new = vx + 0.5 * (ax + ax_new) * dt
         if two_d:
-            ay_new = -(gy + fy / m + c / m * (vy + 0.5 * ay * dt)
-                       + k_prev / m * (vy * dt + (0.5 - bc) * ay * dt * dt)) / denom
+            ay_new = (
+                -(gy + fy / m + c / m * (vy + 0.5 * ay * dt) + k_prev / m * (vy * dt + (0.5 - bc) * ay * dt * dt))
+                / denom
+            )
             uy_new = uy + vy * dt + (0.5 - bc) * ay * dt * dt + bc * ay_new * dt * dt
             vy_new = vy + 0.5 * (ay + ay_new) * dt
         else:
@@ -305,13 +313,16 @@ def sdof_kernel(agx, agy, two_d, par, law, s, w, v_override, t_override, mu_fact
         speed_mu = v_override[i] if use_vo else speed
         mf = mu_factor[i] if use_mf else 1.0
         fx_new, fy_new, ffx, ffy, mu, sl, t_eff, q, dox, doy = bearing_step(
-            i, ux_new, uy_new, speed_mu, speed, t_used, mf, st, law, V, last, qh, s, decay, gain, par)
+            i, ux_new, uy_new, speed_mu, speed, t_used, mf, st, law, V, last, qh, s, decay, gain, par
+        )
         if math.isnan(t_eff):
             off_grid += 1
             t_eff = par[P_T0]
         t_used = t_override[i] if use_to else t_eff
         # energies (N mm): input = -m ag . du (relative frame), dissipated = Ff . dO
-        ein = -m * (0.5 * (agx[i - 1] + gx) * (ux_new - ux) + (0.5 * (agy[i - 1] + gy) * (uy_new - uy) if two_d else 0.0))
+        ein = -m * (
+            0.5 * (agx[i - 1] + gx) * (ux_new - ux) + (0.5 * (agy[i - 1] + gy) * (uy_new - uy) if two_d else 0.0)
+        )
         hist[i, H_EIN] = hist[i - 1, H_EIN] + ein
         hist[i, H_EDISS] = hist[i - 1, H_EDISS] + ffx * dox + ffy * doy
         ux, uy, vx, vy, ax, ay = ux_new, uy_new, vx_new, vy_new, ax_new, ay_new
@@ -384,13 +395,15 @@ def orbit_kernel(ux, uy, n_load, par, law, s, w, mu_factor, snap_steps):
         speed = math.sqrt(vx * vx + vy * vy)
         mf = mu_factor[i] if use_mf else 1.0
         fx_new, fy_new, ffx, ffy, mu, sl, t_eff, q, dox, doy = bearing_step(
-            i, ux[i], uy[i], speed, speed, t_used, mf, st, law, V, last, qh, s, decay, gain, par)
+            i, ux[i], uy[i], speed, speed, t_used, mf, st, law, V, last, qh, s, decay, gain, par
+        )
         if math.isnan(t_eff):
             off_grid += 1
             t_eff = par[P_T0]
         t_used = t_eff
-        hist[i, H_EIN] = hist[i - 1, H_EIN] + 0.5 * (fx + fx_new) * (ux[i] - ux[i - 1]) \
-            + 0.5 * (fy + fy_new) * (uy[i] - uy[i - 1])
+        hist[i, H_EIN] = (
+            hist[i - 1, H_EIN] + 0.5 * (fx + fx_new) * (ux[i] - ux[i - 1]) + 0.5 * (fy + fy_new) * (uy[i] - uy[i - 1])
+        )
         hist[i, H_EDISS] = hist[i - 1, H_EDISS] + ffx * dox + ffy * doy
         fx, fy = fx_new, fy_new
         _record_state(hist, i, ux[i], uy[i], vx, vy, fx, fy, ffx, ffy, mu, t_eff, sl, q, 0.0, par[P_KP], kf)

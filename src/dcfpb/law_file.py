@@ -17,11 +17,14 @@ the config, ``--law FILE`` on ``simulate``, ``calibrate``, ``decompose`` and
 The temperature factor acts on the model's contact temperature, which the
 simplified and precise heat models compute differently (section 2.4), so a law
 fitted with one model is refused with the other (on emulated tests the fitted
-temperature decay differed by 40 % between them).  Forms are those of ``dcfpb.friction.FORMS``.  A law with a factor outside
+temperature decay differed by 40 % between them).
+
+Forms are those of ``dcfpb.friction.FORMS``.  A law with a factor outside
 ``FACTOR_RANGE`` anywhere over 5-150 MPa, 0-2000 mm/s and -20-400 degC is
 refused: friction would vanish or grow beyond any sliding material's (the
 thesis and Kumar laws stay within 0.06-1.7 there).
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -37,8 +40,11 @@ from .friction import FORMS, LAWS, Factor, FrictionLaw, factor_value
 FORMAT_VERSION = 1
 FACTORS = ("pressure", "velocity", "temperature")
 # the range over which a law must give a finite, positive factor (what a DCFP bearing meets)
-CHECK_RANGE = {"pressure": (5.0, 150.0, "MPa"), "velocity": (0.0, 2000.0, "mm/s"),
-               "temperature": (-20.0, 400.0, "degC")}
+CHECK_RANGE = {
+    "pressure": (5.0, 150.0, "MPa"),
+    "velocity": (0.0, 2000.0, "mm/s"),
+    "temperature": (-20.0, 400.0, "degC"),
+}
 FACTOR_RANGE = (0.01, 10.0)
 KEYS = ("dcfpb_law_file", "name", "mu0", "heat_partition", "model", "fit") + FACTORS
 HEAT_MODELS = ("simplified", "precise")
@@ -77,8 +83,10 @@ def check_law(law: FrictionLaw, where: str = "law") -> None:
         for x in np.linspace(lo, hi, 41):
             f = factor_value(arr[row], float(x))
             if not (math.isfinite(f) and FACTOR_RANGE[0] <= f <= FACTOR_RANGE[1]):
-                raise LawFileError(f"{where}: {name} factor is {f:g} at {x:g} {unit}; expected a factor within "
-                                   f"{FACTOR_RANGE[0]:g}-{FACTOR_RANGE[1]:g} over {lo:g}-{hi:g} {unit}")
+                raise LawFileError(
+                    f"{where}: {name} factor is {f:g} at {x:g} {unit}; expected a factor within "
+                    f"{FACTOR_RANGE[0]:g}-{FACTOR_RANGE[1]:g} over {lo:g}-{hi:g} {unit}"
+                )
 
 
 def _factor(src, key, spec) -> Factor:
@@ -107,11 +115,15 @@ def law_from_mapping(doc: dict, src: str = "<law>") -> tuple[FrictionLaw, float 
         raise LawFileError(f"{src}: unknown key(s) {unknown}; expected some of {list(KEYS)}")
     version = doc.get("dcfpb_law_file")
     if version != FORMAT_VERSION:
-        raise LawFileError(f"{src}: dcfpb_law_file={version!r}: expected {FORMAT_VERSION} (a file written by dcfpb fit)")
+        raise LawFileError(
+            f"{src}: dcfpb_law_file={version!r}: expected {FORMAT_VERSION} (a file written by dcfpb fit)"
+        )
     missing = [k for k in FACTORS if k not in doc]
     if missing:
-        raise LawFileError(f"{src}: missing factor(s) {missing}; a law names all of {list(FACTORS)} "
-                           "(form: unity for a factor the bearing does not have)")
+        raise LawFileError(
+            f"{src}: missing factor(s) {missing}; a law names all of {list(FACTORS)} "
+            "(form: unity for a factor the bearing does not have)"
+        )
     mu0 = doc.get("mu0")
     if mu0 is not None and (isinstance(mu0, bool) or not isinstance(mu0, (int, float)) or not 0 < mu0 < 1):
         raise LawFileError(f"{src}: mu0={mu0!r}: expected a friction coefficient in (0, 1)")
@@ -133,24 +145,26 @@ def read_law_file(path) -> LawFile:
 
     p = Path(os.fspath(path))
     if not p.is_file():
-        raise LawFileError(f"{p}: law file not found (expected a YAML file written by dcfpb fit, or one of "
-                           f"{sorted(LAWS)})")
+        raise LawFileError(
+            f"{p}: law file not found (expected a YAML file written by dcfpb fit, or one of {sorted(LAWS)})"
+        )
     try:
         doc = yaml.safe_load(p.read_text(encoding="utf-8"))
     except (yaml.YAMLError, UnicodeDecodeError) as exc:
         raise LawFileError(f"{p}: not valid YAML ({' '.join(str(exc).split())})") from None
     law, mu0, hp, model = law_from_mapping(doc, str(p))
     digest = file_sha256(p)
-    return LawFile(law=replace(law, digest=digest), mu0=mu0, heat_partition=hp, model=model, path=str(p),
-                   sha256=digest)
+    return LawFile(law=replace(law, digest=digest), mu0=mu0, heat_partition=hp, model=model, path=str(p), sha256=digest)
 
 
 def check_model(lf: LawFile | None, model: str, where: str) -> None:
     """Refuse to run a law fitted with one heat model under another (``where`` names the setting)."""
     if lf is not None and lf.model is not None and model != "constant" and model != lf.model:
-        raise LawFileError(f"{lf.path}: fitted with the {lf.model} heat model, but {where} is {model!r}; its "
-                           "temperature factor belongs to that model's contact temperature (section 2.4): use "
-                           f"{lf.model}, or fit the law again with {model}")
+        raise LawFileError(
+            f"{lf.path}: fitted with the {lf.model} heat model, but {where} is {model!r}; its "
+            "temperature factor belongs to that model's contact temperature (section 2.4): use "
+            f"{lf.model}, or fit the law again with {model}"
+        )
 
 
 def resolve_law(spec) -> FrictionLaw:
@@ -175,8 +189,13 @@ def law_record(law: FrictionLaw) -> dict:
     return out
 
 
-def law_mapping(law: FrictionLaw, mu0: float | None = None, heat_partition: float | None = None,
-                fit: dict | None = None, model: str | None = None) -> dict:
+def law_mapping(
+    law: FrictionLaw,
+    mu0: float | None = None,
+    heat_partition: float | None = None,
+    fit: dict | None = None,
+    model: str | None = None,
+) -> dict:
     """The law-file mapping of a law (inverse of ``law_from_mapping``)."""
     doc = {"dcfpb_law_file": FORMAT_VERSION, "name": law.name}
     if mu0 is not None:
@@ -193,8 +212,15 @@ def law_mapping(law: FrictionLaw, mu0: float | None = None, heat_partition: floa
     return doc
 
 
-def write_law_file(path, law: FrictionLaw, mu0: float | None = None, heat_partition: float | None = None,
-                   fit: dict | None = None, header: str = "", model: str | None = None) -> Path:
+def write_law_file(
+    path,
+    law: FrictionLaw,
+    mu0: float | None = None,
+    heat_partition: float | None = None,
+    fit: dict | None = None,
+    header: str = "",
+    model: str | None = None,
+) -> Path:
     """Write a law file atomically (validated first: nothing half-written, nothing impossible)."""
     import yaml
 

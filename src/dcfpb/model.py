@@ -3,6 +3,7 @@
 ``BearingModel`` is the one description every stage passes around; it packs
 itself into the parameter vector of ``dcfpb.kernels``.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -88,7 +89,9 @@ class BearingModel:
             if not ok:
                 raise ValueError(f"BearingModel.{name}={getattr(self, name)!r}: expected {expected}")
         if self.grid_spacing_mm is not None and self.grid_spacing_mm <= 0:
-            raise ValueError(f"BearingModel.grid_spacing_mm={self.grid_spacing_mm!r}: expected a positive spacing in mm")
+            raise ValueError(
+                f"BearingModel.grid_spacing_mm={self.grid_spacing_mm!r}: expected a positive spacing in mm"
+            )
         get_law(self.law)
 
     # --- derived quantities -------------------------------------------------------------------
@@ -118,7 +121,7 @@ class BearingModel:
     def Tb_s(self) -> float:
         return period_from_radius(self.Rs_mm * self.surfaces / 2.0)
 
-    def replace(self, **changes) -> "BearingModel":
+    def replace(self, **changes) -> BearingModel:
         return dataclasses.replace(self, **changes)
 
     # --- packing for the kernels -----------------------------------------------------------------

@@ -18,6 +18,7 @@ Per kernel module the ``KEEP`` most recently used versions are kept; older ones 
 when a new version is created.  ``kernel_hash()`` is the short hash of all kernel sources that
 provenance records carry, so an auditor can tell which machine code made a number.
 """
+
 from __future__ import annotations
 
 import functools
@@ -52,7 +53,7 @@ def module_key(module: str) -> str:
     return _module_manifest(module)[0]
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _module_manifest(module: str) -> tuple[str, dict[str, str]]:
     # Computed once per process: the machine code loaded is the one of the code at first use,
     # and provenance must name that one even if the files change during a run.
@@ -61,8 +62,11 @@ def _module_manifest(module: str) -> tuple[str, dict[str, str]]:
         raise ModuleNotFoundError(f"kernel module {module} not found under {pipeline._package_dir()}")
     root = pipeline._package_dir()
     # pipeline.py only computes closures; it puts nothing into machine code
-    sources = {f.relative_to(root).as_posix(): pipeline.source_digest(f) for f in files if f.name != "pipeline.py"
-               or f.parent != root}
+    sources = {
+        f.relative_to(root).as_posix(): pipeline.source_digest(f)
+        for f in files
+        if f.name != "pipeline.py" or f.parent != root
+    }
     h = hashlib.sha256(f"numba {numba.__version__} numpy {np.__version__}\0".encode())
     for rel, digest in sorted(sources.items()):
         h.update(f"{rel}\0{digest}\0".encode())
@@ -91,7 +95,7 @@ def _writable(path: Path) -> bool:
     return True
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def cache_root() -> Path:
     """Directory holding one sub-directory per kernel module and code version (see module doc)."""
     if os.environ.get("DCFPB_NUMBA_CACHE_DIR"):
@@ -108,7 +112,7 @@ def cache_root() -> Path:
     return candidates[-1]
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def module_cache_dir(module: str) -> Path:
     """Cache directory of ``module`` at its current code; created, recorded and pruned on first use."""
     key, sources = _module_manifest(module)
@@ -118,8 +122,13 @@ def module_cache_dir(module: str) -> Path:
     path.mkdir(parents=True, exist_ok=True)
     os.utime(path)  # most recently used: pruning goes by this time
     if fresh:
-        manifest = {"module": module, "key": key, "numba": numba.__version__, "numpy": np.__version__,
-                    "sources": sources}
+        manifest = {
+            "module": module,
+            "key": key,
+            "numba": numba.__version__,
+            "numpy": np.__version__,
+            "sources": sources,
+        }
         tmp = path / f".{MANIFEST}.{os.getpid()}"
         tmp.write_text(json.dumps(manifest, indent=1, sort_keys=True), encoding="utf-8")
         os.replace(tmp, path / MANIFEST)
@@ -131,7 +140,7 @@ def _prune(root: Path, module: str, keep: int) -> list[Path]:
     """Delete all but the ``keep`` most recently used cache versions of ``module``; return those removed."""
     versions = []
     for d in root.glob(f"{module}-*"):
-        rest = d.name[len(module) + 1:]
+        rest = d.name[len(module) + 1 :]
         if d.is_dir() and len(rest) == 16 and all(c in "0123456789abcdef" for c in rest):
             try:
                 versions.append((d.stat().st_mtime, d))
@@ -155,6 +164,7 @@ try:
 except ImportError:  # pragma: no cover - numba reorganised its cache internals
     FunctionCache = None
 else:
+
     class KernelCacheLocator(_SourceFileBackedLocatorMixin, _CacheLocator):
         """numba cache locator: the kernel module's directory for its current code version."""
 
@@ -187,17 +197,23 @@ else:
 
 def _attach_cache(dispatcher) -> None:
     if FunctionCache is None:  # pragma: no cover
-        warnings.warn("numba's cache internals changed: dcfpb kernels run uncached (correct, but "
-                      "compiled on every run)", RuntimeWarning, stacklevel=3)
+        warnings.warn(
+            "numba's cache internals changed: dcfpb kernels run uncached (correct, but compiled on every run)",
+            RuntimeWarning,
+            stacklevel=3,
+        )
         return
     if dispatcher.py_func.__module__ not in KERNEL_MODULES:
-        raise RuntimeError(f"{dispatcher.py_func.__module__}.{dispatcher.py_func.__name__}: a cached kernel's "
-                           "module must be listed in dcfpb.numba_cache.KERNEL_MODULES")
+        raise RuntimeError(
+            f"{dispatcher.py_func.__module__}.{dispatcher.py_func.__name__}: a cached kernel's "
+            "module must be listed in dcfpb.numba_cache.KERNEL_MODULES"
+        )
     dispatcher._cache = KernelFunctionCache(dispatcher.py_func)
 
 
 def njit(*args, cache: bool = False, **options):
     """``numba.njit`` whose ``cache=True`` uses the closure-keyed cache of this module."""
+
     def wrap(fn):
         dispatcher = numba.njit(**options)(fn)
         if cache:

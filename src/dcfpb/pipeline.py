@@ -9,6 +9,7 @@
   ``log:`` file and stderr; use as a context manager so a traceback also lands in the log.
 * ``load_thesis_items`` / ``build_index``: the thesis figure/table list and ``reports/index.md``.
 """
+
 from __future__ import annotations
 
 import ast
@@ -119,8 +120,12 @@ def _strip_docstrings(tree: ast.AST) -> ast.AST:
     for node in ast.walk(tree):
         if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)):
             body = node.body
-            if body and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant) \
-                    and isinstance(body[0].value.value, str):
+            if (
+                body
+                and isinstance(body[0], ast.Expr)
+                and isinstance(body[0].value, ast.Constant)
+                and isinstance(body[0].value.value, str)
+            ):
                 node.body = body[1:] or [ast.Pass()]
     return tree
 
@@ -264,8 +269,10 @@ def load_thesis_items(path: str | os.PathLike) -> list[dict[str, str]]:
         if r["status"] == "not_reproducible" and not r["reason"]:
             raise ValueError(f"{path}: {r['id']}: a not_reproducible item needs a reason")
         if r["status"] == "planned" and r["stage"] not in STAGE_NAMES:
-            raise ValueError(f"{path}: {r['id']}: a planned item needs the stage that regenerates it "
-                             f"(one of {STAGE_NAMES}), got {r['stage']!r}")
+            raise ValueError(
+                f"{path}: {r['id']}: a planned item needs the stage that regenerates it "
+                f"(one of {STAGE_NAMES}), got {r['stage']!r}"
+            )
     return rows
 
 
@@ -289,8 +296,19 @@ def index_rows(items: list[Mapping[str, str]], registry: Mapping[str, Mapping[st
         else:
             state, where, rule = "not yet implemented", "", ""
             detail = planned_reason(it["stage"]) + (f"; {it['note']}" if it.get("note") else "")
-        out.append({"id": it["id"], "kind": it["kind"], "number": it["number"], "chapter": it["chapter"],
-                    "caption": it["caption"], "state": state, "file": where, "rule": rule, "detail": detail})
+        out.append(
+            {
+                "id": it["id"],
+                "kind": it["kind"],
+                "number": it["number"],
+                "chapter": it["chapter"],
+                "caption": it["caption"],
+                "state": state,
+                "file": where,
+                "rule": rule,
+                "detail": detail,
+            }
+        )
     return out
 
 
@@ -302,9 +320,13 @@ def _chapter_title(ch: str) -> str:
     return f"Appendix {ch}" if ch.isalpha() else f"Chapter {ch}"
 
 
-def build_index(items: list[Mapping[str, str]], registry: Mapping[str, Mapping[str, Any]],
-                extras: Mapping[str, Mapping[str, Any]] | None = None, relative_to: str | os.PathLike = "reports",
-                title: str = "Thesis figures and tables") -> tuple[str, list[dict[str, str]]]:
+def build_index(
+    items: list[Mapping[str, str]],
+    registry: Mapping[str, Mapping[str, Any]],
+    extras: Mapping[str, Mapping[str, Any]] | None = None,
+    relative_to: str | os.PathLike = "reports",
+    title: str = "Thesis figures and tables",
+) -> tuple[str, list[dict[str, str]]]:
     """Markdown of ``reports/index.md`` and its rows (thesis order, one line per item)."""
     rows = index_rows(items, registry)
     n = {s: sum(r["state"] == s for r in rows) for s in ("regenerated", "not yet implemented", "not reproducible")}
@@ -345,10 +367,13 @@ def build_index(items: list[Mapping[str, str]], registry: Mapping[str, Mapping[s
         lines += ["", "## Other outputs", "", "| Output | Description |", "|---|---|"]
         for name, reg in sorted(extras.items()):
             if reg.get("skipped"):  # an optional stage this installation does not run
-                lines.append(f"| `{reg['path']}` | {_md(reg.get('caption') or name)} "
-                             f"(skipped: {_md(reg['skipped'])}) |")
+                lines.append(
+                    f"| `{reg['path']}` | {_md(reg.get('caption') or name)} (skipped: {_md(reg['skipped'])}) |"
+                )
                 continue
-            lines.append(f"| {link(str(reg['path']))} | {_md(reg.get('caption') or name)} (rule `{reg.get('rule', '')}`) |")
+            lines.append(
+                f"| {link(str(reg['path']))} | {_md(reg.get('caption') or name)} (rule `{reg.get('rule', '')}`) |"
+            )
     return "\n".join(lines) + "\n", rows
 
 
@@ -368,12 +393,24 @@ def summarize_benchmarks(folder: str | os.PathLike = "benchmarks"):
         df = pd.read_csv(f, sep="\t")
         if df.empty:
             continue
-        rows.append({"stage": f.parent.name, "rule": f.stem, "s": float(df["s"].iloc[-1]),
-                     "max_rss_MB": float(df["max_rss"].iloc[-1]) if "max_rss" in df else float("nan")})
+        rows.append(
+            {
+                "stage": f.parent.name,
+                "rule": f.stem,
+                "s": float(df["s"].iloc[-1]),
+                "max_rss_MB": float(df["max_rss"].iloc[-1]) if "max_rss" in df else float("nan"),
+            }
+        )
     per_rule = pd.DataFrame(rows, columns=["stage", "rule", "s", "max_rss_MB"])
-    per_stage = (per_rule.groupby("stage", sort=False)
-                 .agg(jobs=("rule", "size"), job_s=("s", "sum"), longest_s=("s", "max"))
-                 .reset_index()) if rows else pd.DataFrame(columns=["stage", "jobs", "job_s", "longest_s"])
+    per_stage = (
+        (
+            per_rule.groupby("stage", sort=False)
+            .agg(jobs=("rule", "size"), job_s=("s", "sum"), longest_s=("s", "max"))
+            .reset_index()
+        )
+        if rows
+        else pd.DataFrame(columns=["stage", "jobs", "job_s", "longest_s"])
+    )
     return per_rule, per_stage
 
 
@@ -386,4 +423,3 @@ def load_datasets(inputs: Any, *keys: str) -> list:
         with xr.open_dataset(inputs[key]) as ds:
             out.append(ds.load())
     return out
-

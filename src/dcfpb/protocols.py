@@ -5,6 +5,7 @@ v_max = 2 pi A / T, as in Fig 2-13 / Fig 2-16; zero-displacement points are
 named a, b, c, ... in order (a = T/2, b = T, ...), so the third-cycle points
 e and f of section 2.4.4 are t = 5T/2 and t = 3T.
 """
+
 from __future__ import annotations
 
 import math
@@ -18,8 +19,10 @@ from .constants import DT_S
 def sine_protocol(amplitude_mm: float, period_s: float, cycles: float, dt_s: float = DT_S):
     """Sinusoidal displacement u(t) = A sin(2 pi t / T) over ``cycles`` cycles: (t_s, u_mm)."""
     if amplitude_mm <= 0 or period_s <= 0 or cycles <= 0 or dt_s <= 0:
-        raise ValueError(f"sine protocol needs positive amplitude, period, cycles, dt; got "
-                         f"{amplitude_mm}, {period_s}, {cycles}, {dt_s}")
+        raise ValueError(
+            f"sine protocol needs positive amplitude, period, cycles, dt; got "
+            f"{amplitude_mm}, {period_s}, {cycles}, {dt_s}"
+        )
     n = int(round(cycles * period_s / dt_s)) + 1
     t = np.arange(n) * dt_s
     return t, amplitude_mm * np.sin(2.0 * math.pi * t / period_s)

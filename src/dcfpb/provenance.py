@@ -53,6 +53,7 @@ directory and ``os.replace`` it, so a killed job never leaves a half-written
 output (Snakemake would otherwise treat a truncated file as up to date);
 ``atomic_directory`` does the same for a directory output.
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -202,7 +203,7 @@ def netcdf_content_sha256(path: str | os.PathLike) -> str:
             row = getattr(var.dtype, "itemsize", 64) * int(np.prod(var.shape[1:], dtype=np.int64))
             step = max(1, (32 * _CHUNK) // max(row, 1))  # about 32 MiB at a time
             for first in range(0, var.shape[0], step):
-                _feed_values(h, var[first:first + step])
+                _feed_values(h, var[first : first + step])
         for name in sorted(g.groups):
             group(g.groups[name], f"{where}{name}/")
 
@@ -222,7 +223,7 @@ def _package_root() -> Path:
     return Path(dcfpb.__file__).resolve().parent
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _git_state(start: str) -> tuple[str, bool | None]:
     def git(*args: str) -> str:
         return subprocess.run(
@@ -236,14 +237,25 @@ def _git_state(start: str) -> tuple[str, bool | None]:
     try:
         # source only: the outputs a run writes (reports/, results/, untracked files) must not mark
         # the tree dirty, or every output after the first would claim a modified source
-        dirty = bool(git("status", "--porcelain", "--untracked-files=no", "--", ".",
-                         ":(exclude)reports", ":(exclude)results", ":(exclude)logs", ":(exclude)benchmarks"))
+        dirty = bool(
+            git(
+                "status",
+                "--porcelain",
+                "--untracked-files=no",
+                "--",
+                ".",
+                ":(exclude)reports",
+                ":(exclude)results",
+                ":(exclude)logs",
+                ":(exclude)benchmarks",
+            )
+        )
     except (OSError, subprocess.SubprocessError):
         dirty = None
     return commit, dirty
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _library_versions() -> dict[str, str | None]:
     from importlib import metadata
 
@@ -298,7 +310,9 @@ def _config_source() -> dict | None:
         files = [str(f) for f in source["files"]]
         overrides = dict(source.get("overrides") or {})
     except (ValueError, KeyError, TypeError) as exc:
-        raise ValueError(f"${CONFIG_SOURCE_ENV}: expected JSON {{'files': [...], 'overrides': {{...}}}} ({exc})") from None
+        raise ValueError(
+            f"${CONFIG_SOURCE_ENV}: expected JSON {{'files': [...], 'overrides': {{...}}}} ({exc})"
+        ) from None
     return {"files": files, "overrides": overrides}
 
 
@@ -314,8 +328,11 @@ def _deep_update(base: dict, new: Mapping[str, Any]) -> dict:
     return base
 
 
-def load_config(files: Sequence[str | os.PathLike], overrides: Mapping[str, Any] | None = None,
-                schema: str | os.PathLike | None = None) -> dict:
+def load_config(
+    files: Sequence[str | os.PathLike],
+    overrides: Mapping[str, Any] | None = None,
+    schema: str | os.PathLike | None = None,
+) -> dict:
     """The config the pipeline sees: ``files`` merged in order, then ``overrides``, then the defaults of ``schema``.
 
     Files are parsed and the schema applied with Snakemake's own functions (as
@@ -358,22 +375,27 @@ def _load_config_cached(files: tuple[str, ...], stamps: tuple, overrides: str, s
     return config_json(load_config(files, json.loads(overrides), schema))
 
 
-def _current_config(files: Sequence[str | os.PathLike], overrides: Mapping[str, Any] | None,
-                    schema: str | os.PathLike | None) -> dict:
+def _current_config(
+    files: Sequence[str | os.PathLike], overrides: Mapping[str, Any] | None, schema: str | os.PathLike | None
+) -> dict:
     """``load_config``, cached per process while none of the files changes."""
     names = tuple(os.fspath(f) for f in files)
-    stamps = tuple((os.stat(f).st_mtime_ns, os.stat(f).st_size) if os.path.isfile(f) else None
-                   for f in (*names, *([os.fspath(schema)] if schema else [])))
-    return json.loads(_load_config_cached(names, stamps, config_json(overrides or {}),
-                                          os.fspath(schema) if schema else None))
+    stamps = tuple(
+        (os.stat(f).st_mtime_ns, os.stat(f).st_size) if os.path.isfile(f) else None
+        for f in (*names, *([os.fspath(schema)] if schema else []))
+    )
+    return json.loads(
+        _load_config_cached(names, stamps, config_json(overrides or {}), os.fspath(schema) if schema else None)
+    )
 
 
 def _matching_sections(subset: Any, current: Mapping[str, Any]) -> list[str]:
     """Top-level keys of ``subset`` whose value equals that section of ``current`` (canonical JSON)."""
     if not isinstance(subset, Mapping):
         return []
-    return sorted(str(k) for k, v in subset.items()
-                  if str(k) in current and config_json(v) == config_json(current[str(k)]))
+    return sorted(
+        str(k) for k, v in subset.items() if str(k) in current and config_json(v) == config_json(current[str(k)])
+    )
 
 
 # --------------------------------------------------------------------------- record
@@ -412,15 +434,17 @@ def provenance_record(
         "created": _utc_now(),
         "workdir": os.getcwd(),
     }
-    source = _config_source() if config_files is None else {"files": [os.fspath(f) for f in config_files],
-                                                            "overrides": {}}
+    source = (
+        _config_source() if config_files is None else {"files": [os.fspath(f) for f in config_files], "overrides": {}}
+    )
     if source is not None:
         rec["config_files"] = source["files"]
         if source["overrides"]:
             rec["config_overrides"] = source["overrides"]
         schema = CONFIG_SCHEMA if os.path.isfile(CONFIG_SCHEMA) else None
-        rec["config_sections"] = _matching_sections(json.loads(cfg),
-                                                    _current_config(source["files"], source["overrides"], schema))
+        rec["config_sections"] = _matching_sections(
+            json.loads(cfg), _current_config(source["files"], source["overrides"], schema)
+        )
     if output is not None:
         rec["output"] = os.fspath(output)
     return rec
@@ -451,7 +475,7 @@ def _attrs_to_record(attrs: Mapping[str, Any]) -> dict:
     for key, val in attrs.items():
         if not key.startswith(PREFIX):
             continue
-        name = key if key == "dcfpb_version" else key[len(PREFIX):]
+        name = key if key == "dcfpb_version" else key[len(PREFIX) :]
         if name in _JSON_KEYS:
             val = json.loads(val)
         elif name == "git_dirty":
@@ -462,8 +486,14 @@ def _attrs_to_record(attrs: Mapping[str, Any]) -> dict:
     return rec
 
 
-def stamp_dataset(ds, rule: str, config_subset: Any, inputs: Sequence[str | os.PathLike] | None, action: str,
-                  output: str | os.PathLike | None = None):
+def stamp_dataset(
+    ds,
+    rule: str,
+    config_subset: Any,
+    inputs: Sequence[str | os.PathLike] | None,
+    action: str,
+    output: str | os.PathLike | None = None,
+):
     """Return a copy of ``ds`` with the ``dcfpb_*`` provenance attributes and one more ``history`` line.
 
     The history line is xclim style: ``"<UTC timestamp>: <action> (dcfpb <version>, rule <rule>)"``;
@@ -544,8 +574,10 @@ def atomic_directory(path: str | os.PathLike):
 
 def _hash_into(rec: dict, key: str):
     """A ``ready`` callback storing the sha256 of the finished temporary file in ``rec[key]``."""
+
     def ready(tmp: str) -> None:
         rec[key] = sha256_file(tmp)
+
     return ready
 
 
@@ -615,9 +647,15 @@ def markdown_table(df, float_format: str = "{:.6g}") -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_table(df, path: str | os.PathLike, rule: str, config_subset: Any,
-                inputs: Sequence[str | os.PathLike] | None, title: str | None = None,
-                markdown: bool = True) -> dict:
+def write_table(
+    df,
+    path: str | os.PathLike,
+    rule: str,
+    config_subset: Any,
+    inputs: Sequence[str | os.PathLike] | None,
+    title: str | None = None,
+    markdown: bool = True,
+) -> dict:
     """Write a table as ``path`` (CSV) + ``path.with_suffix('.md')`` (Markdown) + a provenance sidecar.
 
     The Markdown twin ends with an HTML comment naming commit, rule and config hash (no timestamp,
@@ -641,12 +679,15 @@ def write_table(df, path: str | os.PathLike, rule: str, config_subset: Any,
 
 def _md_footer(rec: Mapping[str, Any]) -> str:
     dirty = {True: "+dirty", False: "", None: ""}[rec.get("git_dirty")]
-    return (f"\n<!-- dcfpb {rec['dcfpb_version']} commit {rec['git_commit']}{dirty} rule {rec['rule']} "
-            f"config sha256 {rec['config_sha256'][:12]}; full provenance: dcfpb provenance FILE -->\n")
+    return (
+        f"\n<!-- dcfpb {rec['dcfpb_version']} commit {rec['git_commit']}{dirty} rule {rec['rule']} "
+        f"config sha256 {rec['config_sha256'][:12]}; full provenance: dcfpb provenance FILE -->\n"
+    )
 
 
-def write_text(text: str, path: str | os.PathLike, rule: str, config_subset: Any,
-               inputs: Sequence[str | os.PathLike] | None) -> dict:
+def write_text(
+    text: str, path: str | os.PathLike, rule: str, config_subset: Any, inputs: Sequence[str | os.PathLike] | None
+) -> dict:
     """Write a text/Markdown report atomically with a provenance sidecar; returns the record."""
     path = Path(path)
     rec = provenance_record(rule, config_subset, inputs, output=path)
@@ -656,8 +697,13 @@ def write_text(text: str, path: str | os.PathLike, rule: str, config_subset: Any
     return rec
 
 
-def stamp_file(path: str | os.PathLike, rule: str, config_subset: Any,
-               inputs: Sequence[str | os.PathLike] | None, output: str | os.PathLike | None = None) -> dict:
+def stamp_file(
+    path: str | os.PathLike,
+    rule: str,
+    config_subset: Any,
+    inputs: Sequence[str | os.PathLike] | None,
+    output: str | os.PathLike | None = None,
+) -> dict:
     """Write the provenance sidecar (with the file's sha256) of a file an atomic writer has produced.
 
     ``output``: the path to record if it differs from ``path`` (a file inside an
@@ -672,8 +718,15 @@ def stamp_file(path: str | os.PathLike, rule: str, config_subset: Any,
     return rec
 
 
-def save_figure(fig, path: str | os.PathLike, rule: str, config_subset: Any,
-                inputs: Sequence[str | os.PathLike] | None, dpi: int = 150, **savefig_kwargs) -> dict:
+def save_figure(
+    fig,
+    path: str | os.PathLike,
+    rule: str,
+    config_subset: Any,
+    inputs: Sequence[str | os.PathLike] | None,
+    dpi: int = 150,
+    **savefig_kwargs,
+) -> dict:
     """Save a matplotlib figure atomically (PNG by default) with a provenance sidecar; returns the record.
 
     The PNG carries commit/rule/config hash as text metadata too; no timestamp is embedded, so an
@@ -684,9 +737,11 @@ def save_figure(fig, path: str | os.PathLike, rule: str, config_subset: Any,
     fmt = savefig_kwargs.pop("format", path.suffix.lstrip(".") or "png")
     meta = savefig_kwargs.pop("metadata", {})
     if fmt == "png":
-        meta = {"Software": f"dcfpb {rec['dcfpb_version']}",
-                "Comment": f"commit {rec['git_commit']} rule {rec['rule']} config sha256 {rec['config_sha256']}",
-                **meta}
+        meta = {
+            "Software": f"dcfpb {rec['dcfpb_version']}",
+            "Comment": f"commit {rec['git_commit']} rule {rec['rule']} config sha256 {rec['config_sha256']}",
+            **meta,
+        }
     with atomic_target(path, ready=_hash_into(rec, "output_sha256")) as tmp:
         fig.savefig(tmp, format=fmt, dpi=dpi, metadata=meta, **savefig_kwargs)
     _write_sidecar(path, rec)
@@ -735,8 +790,9 @@ def _carries_provenance(path: Path) -> bool:
             return any(k.startswith(PREFIX) for k in _netcdf_global_attrs(path))
         except ValueError:
             return False
-    return sidecar_path(path).exists() or (path.suffix.lower() == ".md"
-                                           and sidecar_path(path.with_suffix(".csv")).exists())
+    return sidecar_path(path).exists() or (
+        path.suffix.lower() == ".md" and sidecar_path(path.with_suffix(".csv")).exists()
+    )
 
 
 def _netcdf_global_attrs(path: Path) -> dict:
@@ -765,7 +821,7 @@ def _resolve_input(name: str, output: Path, rec: Mapping[str, Any]) -> Path:
         # project root = this file's absolute path minus the recorded relative output path
         parts = Path(recorded_out).parts
         absolute = output.resolve()
-        if len(absolute.parts) >= len(parts) and absolute.parts[-len(parts):] == parts:
+        if len(absolute.parts) >= len(parts) and absolute.parts[-len(parts) :] == parts:
             candidates.append(Path(*absolute.parts[: len(absolute.parts) - len(parts)]) / p)
     if rec.get("workdir"):
         candidates.append(Path(rec["workdir"]) / p)
@@ -881,8 +937,11 @@ class _Verifier:
     def upstream(f: Path, name: str) -> list[tuple[Path, str]]:
         """The files of input ``f`` that carry provenance (a directory input: those inside it)."""
         if f.is_dir():
-            return [(q, f"{name.rstrip('/')}/{q.relative_to(f).as_posix()}") for q in sorted(f.rglob("*"))
-                    if q.is_file() and not q.name.endswith(SIDECAR_SUFFIX) and _carries_provenance(q)]
+            return [
+                (q, f"{name.rstrip('/')}/{q.relative_to(f).as_posix()}")
+                for q in sorted(f.rglob("*"))
+                if q.is_file() and not q.name.endswith(SIDECAR_SUFFIX) and _carries_provenance(q)
+            ]
         return [(f, name)] if _carries_provenance(f) else []
 
     def outputs(self, path: Path, name: str, rec: Mapping[str, Any]) -> list[_Problem]:
@@ -892,11 +951,19 @@ class _Verifier:
             files = [(path, name, rec["output_sha256"], netcdf_content_sha256)]
         else:
             twin = not sidecar_path(path).exists() and path.suffix.lower() == ".md"  # reads the .csv sidecar
-            owner, owner_name = (path.with_suffix(".csv"), str(Path(name).with_suffix(".csv"))) if twin else (path, name)
+            owner, owner_name = (
+                (path.with_suffix(".csv"), str(Path(name).with_suffix(".csv"))) if twin else (path, name)
+            )
             files = [(owner, owner_name, rec["output_sha256"], sha256_file)]
             if "markdown_sha256" in rec:
-                files.append((owner.with_suffix(".md"), str(Path(owner_name).with_suffix(".md")),
-                              rec["markdown_sha256"], sha256_file))
+                files.append(
+                    (
+                        owner.with_suffix(".md"),
+                        str(Path(owner_name).with_suffix(".md")),
+                        rec["markdown_sha256"],
+                        sha256_file,
+                    )
+                )
         problems = []
         for f, fname, digest, hasher in files:
             if not f.exists():
@@ -929,7 +996,7 @@ class _Verifier:
                 self.notes.append("config not compared with a config file: the subset is no set of config sections")
             return []
         files = [Path(n) if self.config_files is not None else _resolve_input(n, path, rec) for n in names]
-        absent = [_Problem("config missing", n) for n, f in zip(names, files) if not f.is_file()]
+        absent = [_Problem("config missing", n) for n, f in zip(names, files, strict=False) if not f.is_file()]
         if absent:
             return absent
         schema = _resolve_input(CONFIG_SCHEMA, path, rec)

@@ -4,6 +4,7 @@ Plain loops over Python floats, the exact O(N^2) heat convolution (eq 2-18)
 and the same step order as the kernels, so a twin and its kernel agree to
 round-off on short inputs.  Slow: use only on a few hundred steps.
 """
+
 from __future__ import annotations
 
 import math
@@ -38,7 +39,11 @@ def friction_coefficient(model: BearingModel, sigma, v, t):
     if model.model == "constant":
         return model.mu0
     mu = model.mu0
-    for use, row, x in ((model.pressure_dep, law[0], sigma), (model.velocity_dep, law[1], v), (model.temperature_dep, law[2], t)):
+    for use, row, x in (
+        (model.pressure_dep, law[0], sigma),
+        (model.velocity_dep, law[1], v),
+        (model.temperature_dep, law[2], t),
+    ):
         if use:
             mu *= _factor(int(row[0]), list(row[1:]), x)
     return mu
@@ -121,7 +126,9 @@ def sdof_reference(ag_x_mm_s2, ag_y_mm_s2, model: BearingModel, dt: float):
     for i in range(1, n):
         g = (ag_x_mm_s2[i], agy[i])
         for ax in range(2 if two_d else 1):
-            a_new = -(g[ax] + f[ax] / m + k_prev / m * (v[ax] * dt + (0.5 - b) * a[ax] * dt**2)) / (1 + b * k_prev * dt**2 / m)
+            a_new = -(g[ax] + f[ax] / m + k_prev / m * (v[ax] * dt + (0.5 - b) * a[ax] * dt**2)) / (
+                1 + b * k_prev * dt**2 / m
+            )
             u[ax] += v[ax] * dt + (0.5 - b) * a[ax] * dt**2 + b * a_new * dt**2
             v[ax] += 0.5 * (a[ax] + a_new) * dt
             a[ax] = a_new
@@ -133,7 +140,7 @@ def sdof_reference(ag_x_mm_s2, ag_y_mm_s2, model: BearingModel, dt: float):
         t_prev = model.T0_c if math.isnan(t) else t
         f = [kp * u[0] + ffx, kp * u[1] + ffy]
         k_prev = kp if slid else kp + kf
-        for key, val in zip(("ux", "uy", "Fx", "Fy", "mu", "T"), (u[0], u[1], f[0], f[1], mu, t_prev)):
+        for key, val in zip(("ux", "uy", "Fx", "Fy", "mu", "T"), (u[0], u[1], f[0], f[1], mu, t_prev), strict=False):
             out[key][i] = val
     return {k: np.array(v) for k, v in out.items()}
 
@@ -157,7 +164,7 @@ def orbit_reference(ux, uy, model: BearingModel, dt: float):
         q = model.heat_partition * mu * model.pressure_mpa * speed / model.surfaces / 1e3 if slid else 0.0
         t = plate.step(i, ux[i], uy[i], q)
         t_prev = model.T0_c if math.isnan(t) else t
-        for key, val in zip(("Fx", "Fy", "mu", "T"), (kp * ux[i] + ffx, kp * uy[i] + ffy, mu, t_prev)):
+        for key, val in zip(("Fx", "Fy", "mu", "T"), (kp * ux[i] + ffx, kp * uy[i] + ffy, mu, t_prev), strict=False):
             out[key][i] = val
     return {k: np.array(v) for k, v in out.items()}
 

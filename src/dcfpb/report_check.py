@@ -14,6 +14,7 @@ left out of the comparison.  Usage (``make check-reports``)::
 
     START=$(date +%s); snakemake --cores 2 --forceall && python -m dcfpb.report_check --since $START
 """
+
 from __future__ import annotations
 
 import argparse
@@ -45,12 +46,16 @@ def _git(repo: Path, *args: str) -> str:
 
 def comparable(text: str) -> list[str]:
     """Lines of a table or report without its provenance footer lines and lines naming an optional stage."""
-    return [line.rstrip("\n") for line in text.splitlines()
-            if not _PROVENANCE_LINE.match(line) and not any(p in line for p in NOT_PIPELINE)]
+    return [
+        line.rstrip("\n")
+        for line in text.splitlines()
+        if not _PROVENANCE_LINE.match(line) and not any(p in line for p in NOT_PIPELINE)
+    ]
 
 
 def _first_difference(old: list[str], new: list[str]) -> str:
     """Where the first difference is, 1-based committed line: changed, added or missing text."""
+
     def first(lines: list[str]) -> str:  # a blank line says nothing: show the first with text
         return next((x for x in lines if x.strip()), lines[0] if lines else "")[:120]
 
@@ -64,14 +69,17 @@ def _first_difference(old: list[str], new: list[str]) -> str:
     return "same lines"
 
 
-def check(repo: str | Path = ".", ref: str = "HEAD", since: float | None = None,
-          under: str = "reports") -> tuple[list[Finding], list[str], int]:
+def check(
+    repo: str | Path = ".", ref: str = "HEAD", since: float | None = None, under: str = "reports"
+) -> tuple[list[Finding], list[str], int]:
     """(problems, skipped paths, number of tables compared equal) for the tables under ``under``."""
     repo = Path(repo).resolve()
-    tracked = [p for p in _git(repo, "ls-tree", "-r", "--name-only", ref, "--", under).splitlines()
-               if p.endswith(SUFFIXES)]
-    present = sorted(str(p.relative_to(repo)) for p in (repo / under).rglob("*")
-                     if p.is_file() and p.suffix in SUFFIXES)
+    tracked = [
+        p for p in _git(repo, "ls-tree", "-r", "--name-only", ref, "--", under).splitlines() if p.endswith(SUFFIXES)
+    ]
+    present = sorted(
+        str(p.relative_to(repo)) for p in (repo / under).rglob("*") if p.is_file() and p.suffix in SUFFIXES
+    )
     problems: list[Finding] = []
     skipped = [p for p in tracked if p.startswith(NOT_PIPELINE)]
     equal = 0
@@ -101,8 +109,12 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m dcfpb.report_check", description=__doc__.splitlines()[0])
     ap.add_argument("--repo", default=".", help="checkout whose reports/ a run just rewrote (default: .)")
     ap.add_argument("--ref", default="HEAD", help="git revision holding the published tables (default: HEAD)")
-    ap.add_argument("--since", type=float, default=None,
-                    help="UNIX time the run started: a table older than this was not regenerated")
+    ap.add_argument(
+        "--since",
+        type=float,
+        default=None,
+        help="UNIX time the run started: a table older than this was not regenerated",
+    )
     args = ap.parse_args(argv)
     try:
         problems, skipped, equal = check(args.repo, args.ref, args.since)
@@ -115,8 +127,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"skipped: {s} (optional stage, run-dependent timings)")
     print(f"report tables: {equal} equal to the committed ones, {len(problems)} not; {len(skipped)} skipped")
     if problems:
-        print("Regenerate with `snakemake --cores 2` and commit reports/ with the code that made them.",
-              file=sys.stderr)
+        print(
+            "Regenerate with `snakemake --cores 2` and commit reports/ with the code that made them.", file=sys.stderr
+        )
     return 1 if problems else 0
 
 

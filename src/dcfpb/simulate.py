@@ -5,6 +5,7 @@
 (laboratory protocols).  Both attach units, long_name and the model to the
 result; peaks are attributes (``d_max_mm``, ``a_max_g``, ``T_max_C``).
 """
+
 from __future__ import annotations
 
 import functools
@@ -165,16 +166,27 @@ def orbit_history(ux, uy, dt_s: float, model: BearingModel, N_n=None, mu_factor=
     uy = np.ascontiguousarray(uy, dtype=np.float64) if two_d else np.zeros_like(ux)
     s, w = _soe(dt_s, ux.size)
     return K.orbit_kernel(
-        ux, uy,
+        ux,
+        uy,
         _EMPTY if N_n is None else np.ascontiguousarray(N_n, dtype=np.float64),
-        model.kernel_params(dt_s, two_d), model.law_array(), s, w,
+        model.kernel_params(dt_s, two_d),
+        model.law_array(),
+        s,
+        w,
         _EMPTY if mu_factor is None else np.ascontiguousarray(mu_factor, dtype=np.float64),
         np.zeros(0, dtype=np.int64) if snap_steps is None else snap_steps,
     )
 
 
-def simulate_orbit(ux_mm, uy_mm=None, dt_s: float = DT_S, model: BearingModel | None = None,
-                   N_n=None, mu_factor=None, snapshot_times_s=None) -> xr.Dataset:
+def simulate_orbit(
+    ux_mm,
+    uy_mm=None,
+    dt_s: float = DT_S,
+    model: BearingModel | None = None,
+    N_n=None,
+    mu_factor=None,
+    snapshot_times_s=None,
+) -> xr.Dataset:
     """Bearing force under an imposed displacement orbit d(t) = (ux, uy) in mm, step dt_s.
 
     ``N_n``: optional vertical-load history (N); ``mu_factor``: optional

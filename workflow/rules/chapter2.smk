@@ -29,19 +29,19 @@ rule simulate_dependency_study:
         table=CHAPTER2_TABLE,
     output:
         "results/chapter2/dependency_study.nc",
-    params:
-        cfg=config_subset("chapter2", "model"),
-        code=CHAPTER2_CODE,
     log:
         "logs/chapter2/simulate_dependency_study.log",
     benchmark:
         "benchmarks/chapter2/simulate_dependency_study.tsv"
+    conda:
+        ENV
     threads: 1
     resources:
         runtime=30,
         mem_mb=2000,
-    conda:
-        ENV
+    params:
+        cfg=config_subset("chapter2", "model"),
+        code=CHAPTER2_CODE,
     script:
         "../scripts/chapter2_simulate_dependency.py"
 
@@ -54,23 +54,26 @@ rule write_dependency_outputs:
         fig_disp=thesis_figure("fig_2-37", rule="write_dependency_outputs", note=_CH2_ACCURACY_NOTE),
         fig_hyst_v=thesis_figure("fig_2-38", rule="write_dependency_outputs", note=_CH2_JKB_NOTE),
         fig_hyst_t=thesis_figure("fig_2-39", rule="write_dependency_outputs", note=_CH2_JKB_NOTE),
-        table=register_extra_output("table_2-5_dependency_ratios", "reports/tables/table_2-5_dependency_ratios.csv",
-                                    "write_dependency_outputs",
-                                    caption="Section 2.5: mean ratio of max displacement / max restoring force "
-                                            "without a dependency to the full model, per PGV, thesis statements "
-                                            "beside (no such table in the thesis)"),
-    params:
-        cfg=config_subset("chapter2"),
-        code=CHAPTER2_CODE,
+        table=register_extra_output(
+            "table_2-5_dependency_ratios",
+            "reports/tables/table_2-5_dependency_ratios.csv",
+            "write_dependency_outputs",
+            caption="Section 2.5: mean ratio of max displacement / max restoring force "
+            "without a dependency to the full model, per PGV, thesis statements "
+            "beside (no such table in the thesis)",
+        ),
     log:
         "logs/chapter2/write_dependency_outputs.log",
     benchmark:
         "benchmarks/chapter2/write_dependency_outputs.tsv"
+    conda:
+        ENV
     resources:
         runtime=10,
         mem_mb=2000,
-    conda:
-        ENV
+    params:
+        cfg=config_subset("chapter2"),
+        code=CHAPTER2_CODE,
     script:
         "../scripts/chapter2_dependency_outputs.py"
 
@@ -81,19 +84,19 @@ rule simulate_appendix_a:
         table=CHAPTER2_TABLE,
     output:
         "results/chapter2/appendix_a.nc",
-    params:
-        cfg=config_subset("chapter2", "model"),
-        code=CHAPTER2_CODE,
     log:
         "logs/chapter2/simulate_appendix_a.log",
     benchmark:
         "benchmarks/chapter2/simulate_appendix_a.tsv"
+    conda:
+        ENV
     threads: 1
     resources:
         runtime=20,
         mem_mb=2000,
-    conda:
-        ENV
+    params:
+        cfg=config_subset("chapter2", "model"),
+        code=CHAPTER2_CODE,
     script:
         "../scripts/chapter2_simulate_appendix_a.py"
 
@@ -102,24 +105,30 @@ rule write_appendix_a_outputs:
     input:
         "results/chapter2/appendix_a.nc",
     output:
-        table=thesis_table("table_A-1", rule="write_appendix_a_outputs",
-                           note="records present in the catalogues only (FEMA P695 lacks JKB, TC1, TSD, TIM); "
-                                "thesis temperatures withheld; strong duration by a coded rule on the input energy"),
-        fig=thesis_figure("fig_A-1", rule="write_appendix_a_outputs",
-                          note="records present in the catalogues only; shaded: strong excitation windows "
-                               "(dcfpb.dependency.appendices.strong_excitation_windows)"),
-    params:
-        cfg=config_subset("chapter2"),
-        code=CHAPTER2_CODE,
+        table=thesis_table(
+            "table_A-1",
+            rule="write_appendix_a_outputs",
+            note="records present in the catalogues only (FEMA P695 lacks JKB, TC1, TSD, TIM); "
+            "thesis temperatures withheld; strong duration by a coded rule on the input energy",
+        ),
+        fig=thesis_figure(
+            "fig_A-1",
+            rule="write_appendix_a_outputs",
+            note="records present in the catalogues only; shaded: strong excitation windows "
+            "(dcfpb.dependency.appendices.strong_excitation_windows)",
+        ),
     log:
         "logs/chapter2/write_appendix_a_outputs.log",
     benchmark:
         "benchmarks/chapter2/write_appendix_a_outputs.tsv"
+    conda:
+        ENV
     resources:
         runtime=10,
         mem_mb=2000,
-    conda:
-        ENV
+    params:
+        cfg=config_subset("chapter2"),
+        code=CHAPTER2_CODE,
     script:
         "../scripts/chapter2_appendix_a_outputs.py"
 
@@ -131,19 +140,19 @@ rule simulate_appendix_b:
         mu0_points=THESIS_MU0_POINTS,
     output:
         "results/chapter2/appendix_b.nc",
-    params:
-        cfg=config_subset("chapter2", "model", "friction"),
-        code=CHAPTER2_CODE,
     log:
         "logs/chapter2/simulate_appendix_b.log",
     benchmark:
         "benchmarks/chapter2/simulate_appendix_b.tsv"
+    conda:
+        ENV
     threads: 1
     resources:
         runtime=30,
         mem_mb=3000,
-    conda:
-        ENV
+    params:
+        cfg=config_subset("chapter2", "model", "friction"),
+        code=CHAPTER2_CODE,
     script:
         "../scripts/chapter2_simulate_appendix_b.py"
 
@@ -152,26 +161,32 @@ rule write_appendix_b_outputs:
     input:
         "results/chapter2/appendix_b.nc",
     output:
-        table=thesis_table("table_B-1", rule="write_appendix_b_outputs",
-                           note="long form (record x slider); records present in the catalogues only (embedded set: "
-                                "NCC, KNA; TSD is a JMA record, RSN 180 needs data/raw/peer); thesis temperatures "
-                                "withheld; ours with the thesis's mu0 and with our T05-calibrated mu0"),
-        fig=register_extra_output("fig_appendix_B_records", "reports/figures/appendix_B_records.png",
-                                  "write_appendix_b_outputs",
-                                  caption="Appendix B layout (orbit, contact temperature, input energy; 1D vs 2D) "
-                                          "for the records we have (Figs B-1..B-4 need TSD and RSN 180)"),
-    params:
-        cfg=config_subset("chapter2"),
-        code=CHAPTER2_CODE,
+        table=thesis_table(
+            "table_B-1",
+            rule="write_appendix_b_outputs",
+            note="long form (record x slider); records present in the catalogues only (embedded set: "
+            "NCC, KNA; TSD is a JMA record, RSN 180 needs data/raw/peer); thesis temperatures "
+            "withheld; ours with the thesis's mu0 and with our T05-calibrated mu0",
+        ),
+        fig=register_extra_output(
+            "fig_appendix_B_records",
+            "reports/figures/appendix_B_records.png",
+            "write_appendix_b_outputs",
+            caption="Appendix B layout (orbit, contact temperature, input energy; 1D vs 2D) "
+            "for the records we have (Figs B-1..B-4 need TSD and RSN 180)",
+        ),
     log:
         "logs/chapter2/write_appendix_b_outputs.log",
     benchmark:
         "benchmarks/chapter2/write_appendix_b_outputs.tsv"
+    conda:
+        ENV
     resources:
         runtime=10,
         mem_mb=2000,
-    conda:
-        ENV
+    params:
+        cfg=config_subset("chapter2"),
+        code=CHAPTER2_CODE,
     script:
         "../scripts/chapter2_appendix_b_outputs.py"
 
@@ -182,20 +197,24 @@ rule write_chapter2_records:
         appendix_a="results/chapter2/appendix_a.nc",
         appendix_b="results/chapter2/appendix_b.nc",
     output:
-        register_extra_output("chapter2_records", "reports/tables/chapter2_records.csv", "write_chapter2_records",
-                              caption="Chapter 2.5 / Appendices A-B: thesis records found in the catalogues "
-                                      "or reported unavailable (and why)"),
-    params:
-        cfg=config_subset("chapter2"),
-        code=CHAPTER2_CODE,
+        register_extra_output(
+            "chapter2_records",
+            "reports/tables/chapter2_records.csv",
+            "write_chapter2_records",
+            caption="Chapter 2.5 / Appendices A-B: thesis records found in the catalogues "
+            "or reported unavailable (and why)",
+        ),
     log:
         "logs/chapter2/write_chapter2_records.log",
     benchmark:
         "benchmarks/chapter2/write_chapter2_records.tsv"
+    conda:
+        ENV
     resources:
         runtime=5,
         mem_mb=1000,
-    conda:
-        ENV
+    params:
+        cfg=config_subset("chapter2"),
+        code=CHAPTER2_CODE,
     script:
         "../scripts/chapter2_records.py"

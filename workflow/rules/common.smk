@@ -82,8 +82,11 @@ if _law != "thesis" and config["friction"]["mu0_source"] == "thesis":
 # directive, then --configfile, then --config values) so `dcfpb provenance --verify` can load
 # the config again and compare the sections a rule used.
 _cli_configfiles = [str(f) for f in workflow.config_settings.configfiles]
-_directive_configfiles = ([] if workflow.config_settings.replace_workflow_config
-                          else [str(f) for f in workflow.configfiles if str(f) not in _cli_configfiles])
+_directive_configfiles = (
+    []
+    if workflow.config_settings.replace_workflow_config
+    else [str(f) for f in workflow.configfiles if str(f) not in _cli_configfiles]
+)
 export_config_source(_directive_configfiles + _cli_configfiles, dict(workflow.config_settings.config))
 
 # One small conda env for every rule (lint requirement; `--use-conda` is optional, the default
@@ -119,9 +122,7 @@ def register_output(item_id, path, rule, caption=None, note=None):
     if item_id not in THESIS_ITEMS:
         raise WorkflowError(f"register_output: unknown thesis item {item_id!r} (see {THESIS_ITEMS_CSV})")
     if item_id in THESIS_OUTPUTS:
-        raise WorkflowError(
-            f"register_output: {item_id} already registered by rule {THESIS_OUTPUTS[item_id]['rule']}"
-        )
+        raise WorkflowError(f"register_output: {item_id} already registered by rule {THESIS_OUTPUTS[item_id]['rule']}")
     THESIS_OUTPUTS[item_id] = {
         "path": str(path),
         "rule": str(rule),

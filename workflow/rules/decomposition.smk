@@ -31,19 +31,19 @@ rule simulate_decomposition_set:
         table=DECOMP_TABLE,
     output:
         "results/decomposition/set.nc",
-    params:
-        cfg=config_subset("decomposition", "model"),
-        code=DECOMP_CODE,
     log:
         "logs/decomposition/simulate_decomposition_set.log",
     benchmark:
         "benchmarks/decomposition/simulate_decomposition_set.tsv"
+    conda:
+        ENV
     threads: 2
     resources:
         runtime=10,
         mem_mb=2000,
-    conda:
-        ENV
+    params:
+        cfg=config_subset("decomposition", "model"),
+        code=DECOMP_CODE,
     script:
         "../scripts/decomposition_simulate_set.py"
 
@@ -54,18 +54,18 @@ rule simulate_decomposition_history:
         table=DECOMP_TABLE,
     output:
         "results/decomposition/history.nc",
-    params:
-        cfg=config_subset("decomposition", "model"),
-        code=DECOMP_CODE,
     log:
         "logs/decomposition/simulate_decomposition_history.log",
     benchmark:
         "benchmarks/decomposition/simulate_decomposition_history.tsv"
+    conda:
+        ENV
     resources:
         runtime=5,
         mem_mb=1000,
-    conda:
-        ENV
+    params:
+        cfg=config_subset("decomposition", "model"),
+        code=DECOMP_CODE,
     script:
         "../scripts/decomposition_simulate_history.py"
 
@@ -76,18 +76,18 @@ rule fit_decomposition_set:
         set="results/decomposition/set.nc",
     output:
         "results/decomposition/set_fits.nc",
-    params:
-        cfg=config_subset("decomposition", "model"),
-        code=DECOMP_CODE,
     log:
         "logs/decomposition/fit_decomposition_set.log",
     benchmark:
         "benchmarks/decomposition/fit_decomposition_set.tsv"
+    conda:
+        ENV
     resources:
         runtime=5,
         mem_mb=1000,
-    conda:
-        ENV
+    params:
+        cfg=config_subset("decomposition", "model"),
+        code=DECOMP_CODE,
     script:
         "../scripts/decomposition_fit_set.py"
 
@@ -97,19 +97,19 @@ rule simulate_decomposition_database:
         catalogues=CATALOGUES,
     output:
         "results/decomposition/database.nc",
-    params:
-        cfg=config_subset("decomposition", "model"),
-        code=DECOMP_CODE,
     log:
         "logs/decomposition/simulate_decomposition_database.log",
     benchmark:
         "benchmarks/decomposition/simulate_decomposition_database.tsv"
+    conda:
+        ENV
     threads: 2
     resources:
         runtime=20,
         mem_mb=3000,
-    conda:
-        ENV
+    params:
+        cfg=config_subset("decomposition", "model"),
+        code=DECOMP_CODE,
     script:
         "../scripts/decomposition_simulate_database.py"
 
@@ -141,18 +141,18 @@ rule write_decomposition_tables:
             "write_decomposition_tables",
             caption="Section 3.5: d1D, dVxy, dTxy, d2D, etas and b coefficients of every Table 3-4 case",
         ),
-    params:
-        cfg=config_subset("decomposition", "model"),
-        code=DECOMP_CODE,
     log:
         "logs/decomposition/write_decomposition_tables.log",
     benchmark:
         "benchmarks/decomposition/write_decomposition_tables.tsv"
+    conda:
+        ENV
     resources:
         runtime=5,
         mem_mb=1000,
-    conda:
-        ENV
+    params:
+        cfg=config_subset("decomposition", "model"),
+        code=DECOMP_CODE,
     script:
         "../scripts/decomposition_tables.py"
 
@@ -165,30 +165,37 @@ rule plot_decomposition_set:
     output:
         fig_3_26=thesis_figure("fig_3-26", rule="plot_decomposition_set", note=_DECOMP_SET_NOTE),
         fig_3_27=thesis_figure("fig_3-27", rule="plot_decomposition_set", note=_DECOMP_SET_NOTE),
-        fig_3_28=thesis_figure("fig_3-28", rule="plot_decomposition_set",
-                               note=f"{_DECOMP_SET_NOTE}; bT with T in degC (eq 3-20 as printed), "
-                               "crosses: with T - T0"),
-        fig_3_29=thesis_figure("fig_3-29", rule="plot_decomposition_set",
-                               note="peaks: max T - T0 within Tb/2 before, max mu within Tb/2 after each "
-                               "run's own peak displacement"),
+        fig_3_28=thesis_figure(
+            "fig_3-28",
+            rule="plot_decomposition_set",
+            note=f"{_DECOMP_SET_NOTE}; bT with T in degC (eq 3-20 as printed), " "crosses: with T - T0",
+        ),
+        fig_3_29=thesis_figure(
+            "fig_3-29",
+            rule="plot_decomposition_set",
+            note="peaks: max T - T0 within Tb/2 before, max mu within Tb/2 after each " "run's own peak displacement",
+        ),
         fig_3_30=thesis_figure("fig_3-30", rule="plot_decomposition_set", note=_DECOMP_SET_NOTE),
         fig_3_31=thesis_figure("fig_3-31", rule="plot_decomposition_set", note=_DECOMP_SET_NOTE),
         fig_3_32=thesis_figure("fig_3-32", rule="plot_decomposition_set", note=_DECOMP_SET_NOTE),
-        fig_3_33=thesis_figure("fig_3-33", rule="plot_decomposition_set",
-                               note="the [3-3] energy-based d1D(PGV) line is not available: 1D analyses with "
-                               "constant mu_n (and mu_n x eq 3-30) stand in for it"),
-    params:
-        cfg=config_subset("decomposition"),
-        code=DECOMP_CODE,
+        fig_3_33=thesis_figure(
+            "fig_3-33",
+            rule="plot_decomposition_set",
+            note="the [3-3] energy-based d1D(PGV) line is not available: 1D analyses with "
+            "constant mu_n (and mu_n x eq 3-30) stand in for it",
+        ),
     log:
         "logs/decomposition/plot_decomposition_set.log",
     benchmark:
         "benchmarks/decomposition/plot_decomposition_set.tsv"
+    conda:
+        ENV
     resources:
         runtime=5,
         mem_mb=1000,
-    conda:
-        ENV
+    params:
+        cfg=config_subset("decomposition"),
+        code=DECOMP_CODE,
     script:
         "../scripts/decomposition_plot_set.py"
 
@@ -200,23 +207,24 @@ rule plot_decomposition_database:
         fig_3_34=thesis_figure("fig_3-34", rule="plot_decomposition_database", note=_DECOMP_DB_NOTE),
         fig_3_35=thesis_figure("fig_3-35", rule="plot_decomposition_database", note=_DECOMP_DB_NOTE),
         fig_3_37=thesis_figure("fig_3-37", rule="plot_decomposition_database", note=_DECOMP_DB_NOTE),
-        fig_3_38=thesis_figure("fig_3-38", rule="plot_decomposition_database",
-                               note=f"{_DECOMP_DB_NOTE}; CDFs (top) and boxes (bottom)"),
+        fig_3_38=thesis_figure(
+            "fig_3-38", rule="plot_decomposition_database", note=f"{_DECOMP_DB_NOTE}; CDFs (top) and boxes (bottom)"
+        ),
         fig_3_39=thesis_figure("fig_3-39", rule="plot_decomposition_database", note=_DECOMP_DB_NOTE),
         fig_3_40=thesis_figure("fig_3-40", rule="plot_decomposition_database", note=_DECOMP_DB_NOTE),
         fig_3_41=thesis_figure("fig_3-41", rule="plot_decomposition_database", note=_DECOMP_DB_NOTE),
         fig_3_42=thesis_figure("fig_3-42", rule="plot_decomposition_database", note=_DECOMP_DB_NOTE),
-    params:
-        cfg=config_subset("decomposition", "model"),
-        code=DECOMP_CODE,
     log:
         "logs/decomposition/plot_decomposition_database.log",
     benchmark:
         "benchmarks/decomposition/plot_decomposition_database.tsv"
+    conda:
+        ENV
     resources:
         runtime=5,
         mem_mb=1000,
-    conda:
-        ENV
+    params:
+        cfg=config_subset("decomposition", "model"),
+        code=DECOMP_CODE,
     script:
         "../scripts/decomposition_plot_database.py"

@@ -10,8 +10,10 @@
 # distance to the utopia point (min d_1D, min a_1D), the same way for every class and Tb.
 
 DESIGN_CODE = code_version("dcfpb.spectra", "dcfpb.design.stage")
-_DESIGN_NOTE = ("ours by the coded utopia-distance rule on the FEMA P695 class members (simplified model); "
-                "the thesis picked by eye on its six PEER records per class")
+_DESIGN_NOTE = (
+    "ours by the coded utopia-distance rule on the FEMA P695 class members (simplified model); "
+    "the thesis picked by eye on its six PEER records per class"
+)
 
 
 rule select_optimum_designs:
@@ -19,21 +21,24 @@ rule select_optimum_designs:
         cube=SPECTRA_CUBE,
         other=SPECTRA_OTHER_MU0,
     output:
-        table=thesis_table("table_4-10", rule="select_optimum_designs",
-                           note=f"{_DESIGN_NOTE}; thesis row beside ours with the thesis's mu0 and with our T05 "
-                                "calibration; LD rows empty (no LD record)"),
-    params:
-        cfg=config_subset("design"),
-        code=DESIGN_CODE,
+        table=thesis_table(
+            "table_4-10",
+            rule="select_optimum_designs",
+            note=f"{_DESIGN_NOTE}; thesis row beside ours with the thesis's mu0 and with our T05 "
+            "calibration; LD rows empty (no LD record)",
+        ),
     log:
         "logs/design/select_optimum_designs.log",
     benchmark:
         "benchmarks/design/select_optimum_designs.tsv"
+    conda:
+        ENV
     resources:
         runtime=5,
         mem_mb=1000,
-    conda:
-        ENV
+    params:
+        cfg=config_subset("design"),
+        code=DESIGN_CODE,
     script:
         "../scripts/design_table_4_10.py"
 
@@ -45,18 +50,18 @@ rule plot_optimum_designs:
         fig_4_27=thesis_figure("fig_4-27", rule="plot_optimum_designs", note=_DESIGN_NOTE),
         fig_4_28=thesis_figure("fig_4-28", rule="plot_optimum_designs", note=_DESIGN_NOTE),
         fig_4_29=thesis_figure("fig_4-29", rule="plot_optimum_designs", note=f"{_DESIGN_NOTE}; LD empty"),
-    params:
-        cfg=config_subset("design"),
-        code=DESIGN_CODE,
     log:
         "logs/design/plot_optimum_designs.log",
     benchmark:
         "benchmarks/design/plot_optimum_designs.tsv"
+    conda:
+        ENV
     resources:
         runtime=5,
         mem_mb=1000,
-    conda:
-        ENV
+    params:
+        cfg=config_subset("design"),
+        code=DESIGN_CODE,
     script:
         "../scripts/design_plot_optima.py"
 
@@ -65,20 +70,24 @@ rule write_design_example:
     input:
         SPECTRA_CUBE,
     output:
-        register_extra_output("design_example", "reports/design_example.md", "write_design_example",
-                              caption="Section 4.7.1 worked example (NF65, d_1D <= 400 mm, Ts 0.5 s, H/B 2) "
-                                      "run through `dcfpb design`"),
-    params:
-        cfg=config_subset("design"),
-        code=DESIGN_CODE,
+        register_extra_output(
+            "design_example",
+            "reports/design_example.md",
+            "write_design_example",
+            caption="Section 4.7.1 worked example (NF65, d_1D <= 400 mm, Ts 0.5 s, H/B 2) "
+            "run through `dcfpb design`",
+        ),
     log:
         "logs/design/write_design_example.log",
     benchmark:
         "benchmarks/design/write_design_example.tsv"
+    conda:
+        ENV
     resources:
         runtime=5,
         mem_mb=1000,
-    conda:
-        ENV
+    params:
+        cfg=config_subset("design"),
+        code=DESIGN_CODE,
     script:
         "../scripts/design_example.py"

@@ -21,9 +21,6 @@ rule emulate_lab_tests:
         tables=DIAGNOSIS_TABLES,
     output:
         tests=directory("results/diagnosis/lab"),
-    params:
-        cfg=config_subset("diagnosis", "validation", "model"),
-        code=code_version("dcfpb.diagnosis.stage", "dcfpb.lab.generate"),
     log:
         "logs/diagnosis/emulate_lab_tests.log",
     benchmark:
@@ -33,6 +30,9 @@ rule emulate_lab_tests:
     resources:
         runtime=10,
         mem_mb=1000,
+    params:
+        cfg=config_subset("diagnosis", "validation", "model"),
+        code=code_version("dcfpb.diagnosis.stage", "dcfpb.lab.generate"),
     script:
         "../scripts/diagnosis_lab.py"
 
@@ -42,14 +42,13 @@ rule diagnose_lab_tests:
         tests="results/diagnosis/lab",
     output:
         report=register_extra_output(
-            "diagnosis_lab_report", "reports/diagnosis/lab_diagnosis.md", rule="diagnose_lab_tests",
+            "diagnosis_lab_report",
+            "reports/diagnosis/lab_diagnosis.md",
+            rule="diagnose_lab_tests",
             caption="Gap diagnosis of EMULATED thesis-protocol tests with a planted effect (dcfpb diagnose)",
         ),
         json="results/diagnosis/lab_diagnosis.json",
         figures=multiext("reports/diagnosis/lab_diagnosis", "_residual.png", "_ranking.png", "_axes.png"),
-    params:
-        cfg=config_subset("diagnosis", "validation", "model"),
-        code=code_version("dcfpb.diagnosis.stage"),
     log:
         "logs/diagnosis/diagnose_lab_tests.log",
     benchmark:
@@ -59,6 +58,9 @@ rule diagnose_lab_tests:
     resources:
         runtime=15,
         mem_mb=2000,
+    params:
+        cfg=config_subset("diagnosis", "validation", "model"),
+        code=code_version("dcfpb.diagnosis.stage"),
     script:
         "../scripts/diagnosis_diagnose.py"
 
@@ -67,26 +69,30 @@ rule benchmark_diagnosis:
     output:
         nc="results/diagnosis/bench_cases.nc",
         confusion=register_extra_output(
-            "diagnosis_bench_confusion", "reports/tables/diagnosis_bench_confusion.csv",
-            rule="benchmark_diagnosis", caption="EMULATED benchmark of dcfpb diagnose: confusion matrix",
+            "diagnosis_bench_confusion",
+            "reports/tables/diagnosis_bench_confusion.csv",
+            rule="benchmark_diagnosis",
+            caption="EMULATED benchmark of dcfpb diagnose: confusion matrix",
         ),
         md=register_extra_output(
-            "diagnosis_bench", "reports/diagnosis/bench.md", rule="benchmark_diagnosis",
+            "diagnosis_bench",
+            "reports/diagnosis/bench.md",
+            rule="benchmark_diagnosis",
             caption="EMULATED benchmark of dcfpb diagnose: rates against the goals",
         ),
-    params:
-        cfg=config_subset("diagnosis", "model"),
-        code=code_version("dcfpb.diagnosis.stage"),
     log:
         "logs/diagnosis/benchmark_diagnosis.log",
     benchmark:
         "benchmarks/diagnosis/benchmark_diagnosis.tsv"
-    threads: 2
     conda:
         ENV
+    threads: 2
     resources:
         runtime=30,
         mem_mb=2000,
+    params:
+        cfg=config_subset("diagnosis", "model"),
+        code=code_version("dcfpb.diagnosis.stage"),
     script:
         "../scripts/diagnosis_bench.py"
 
@@ -97,23 +103,25 @@ rule write_thesis_case:
         values=DIAGNOSIS_VALUES,
     output:
         md=register_extra_output(
-            "diagnosis_thesis_case", "reports/diagnosis/thesis_case.md", rule="write_thesis_case",
+            "diagnosis_thesis_case",
+            "reports/diagnosis/thesis_case.md",
+            rule="write_thesis_case",
             caption="Diagnosis of the validation model against the thesis values (mu_n, eq 2-16, mu0, Spec. L)",
         ),
         table="reports/tables/diagnosis_thesis_case.csv",
-    params:
-        cfg=config_subset("diagnosis", "validation", "model"),
-        code=code_version("dcfpb.diagnosis.stage"),
     log:
         "logs/diagnosis/write_thesis_case.log",
     benchmark:
         "benchmarks/diagnosis/write_thesis_case.tsv"
-    threads: 2
     conda:
         ENV
+    threads: 2
     resources:
         runtime=10,
         mem_mb=1000,
+    params:
+        cfg=config_subset("diagnosis", "validation", "model"),
+        code=code_version("dcfpb.diagnosis.stage"),
     script:
         "../scripts/diagnosis_thesis_case.py"
 
@@ -121,13 +129,12 @@ rule write_thesis_case:
 rule write_reproduction_gap:
     output:
         md=register_extra_output(
-            "diagnosis_reproduction_gap", "reports/diagnosis/reproduction_gap.md", rule="write_reproduction_gap",
+            "diagnosis_reproduction_gap",
+            "reports/diagnosis/reproduction_gap.md",
+            rule="write_reproduction_gap",
             caption="T05 calibration (section 2.4.4): candidate implementation choices against the thesis's analysis",
         ),
         table="reports/tables/diagnosis_reproduction_gap.csv",
-    params:
-        cfg=config_subset(),
-        code=code_version("dcfpb.diagnosis.reproduction_gap"),
     log:
         "logs/diagnosis/write_reproduction_gap.log",
     benchmark:
@@ -137,5 +144,8 @@ rule write_reproduction_gap:
     resources:
         runtime=5,
         mem_mb=1000,
+    params:
+        cfg=config_subset(),
+        code=code_version("dcfpb.diagnosis.reproduction_gap"),
     script:
         "../scripts/diagnosis_reproduction_gap.py"

@@ -16,10 +16,6 @@ CATALOGUES = catalogue_paths()
 rule build_catalogue:
     output:
         CATALOGUE,
-    params:
-        cfg=config_subset("ingest"),
-        source="fema_p695",
-        code=INGEST_CODE,
     log:
         "logs/ingest/build_catalogue.log",
     benchmark:
@@ -29,6 +25,10 @@ rule build_catalogue:
     resources:
         runtime=10,
         mem_mb=2000,
+    params:
+        cfg=config_subset("ingest"),
+        source="fema_p695",
+        code=INGEST_CODE,
     script:
         "../scripts/ingest_catalogue.py"
 
@@ -38,10 +38,6 @@ rule build_peer_catalogue:
         peer_input_files(),
     output:
         "results/ingest/catalogue_peer.nc",
-    params:
-        cfg=config_subset("ingest"),
-        source="peer",
-        code=INGEST_CODE,
     log:
         "logs/ingest/build_peer_catalogue.log",
     benchmark:
@@ -51,19 +47,27 @@ rule build_peer_catalogue:
     resources:
         runtime=20,
         mem_mb=4000,
+    params:
+        cfg=config_subset("ingest"),
+        source="peer",
+        code=INGEST_CODE,
     script:
         "../scripts/ingest_catalogue.py"
 
 
 _AVAILABILITY_NOTE = (
-    "record availability in the embedded set: thesis records present/missing, their class, "
-    "PGV thesis vs catalogue"
+    "record availability in the embedded set: thesis records present/missing, their class, " "PGV thesis vs catalogue"
 )
 for _table in ("2-4", "3-4", "4-2", "4-3", "4-4", "4-5", "4-6"):
-    register_output(f"table_{_table}", "reports/ground_motions/availability.md", "write_availability",
-                    note=_AVAILABILITY_NOTE)
-register_extra_output("availability_csv", "reports/ground_motions/availability.csv", "write_availability",
-                      caption="Ground-motion availability per thesis table and class (CSV)")
+    register_output(
+        f"table_{_table}", "reports/ground_motions/availability.md", "write_availability", note=_AVAILABILITY_NOTE
+    )
+register_extra_output(
+    "availability_csv",
+    "reports/ground_motions/availability.csv",
+    "write_availability",
+    caption="Ground-motion availability per thesis table and class (CSV)",
+)
 
 
 rule write_availability:
@@ -78,9 +82,6 @@ rule write_availability:
             labels={"item": "availability", "thesis caption": "Tables 2-4, 3-1, 3-2, 3-4, 4-2..4-6", "note": ""},
         ),
         csv="reports/ground_motions/availability.csv",
-    params:
-        cfg=config_subset("ingest"),
-        code=INGEST_CODE,
     log:
         "logs/ingest/write_availability.log",
     benchmark:
@@ -90,6 +91,9 @@ rule write_availability:
     resources:
         runtime=5,
         mem_mb=2000,
+    params:
+        cfg=config_subset("ingest"),
+        code=INGEST_CODE,
     script:
         "../scripts/ingest_availability.py"
 
@@ -98,10 +102,9 @@ rule plot_database:
     input:
         catalogues=CATALOGUES,
     output:
-        fig=thesis_figure("fig_4-1", "plot_database", note="embedded FEMA P695 set instead of the thesis's 386 PEER pairs"),
-    params:
-        cfg=config_subset("ingest"),
-        code=code_version("dcfpb.ground_motions.database_figure"),
+        fig=thesis_figure(
+            "fig_4-1", "plot_database", note="embedded FEMA P695 set instead of the thesis's 386 PEER pairs"
+        ),
     log:
         "logs/ingest/plot_database.log",
     benchmark:
@@ -111,5 +114,8 @@ rule plot_database:
     resources:
         runtime=5,
         mem_mb=1000,
+    params:
+        cfg=config_subset("ingest"),
+        code=code_version("dcfpb.ground_motions.database_figure"),
     script:
         "../scripts/ingest_database_figure.py"

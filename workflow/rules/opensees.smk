@@ -20,27 +20,35 @@ rule compare_opensees:
         md=f"{OPENSEES_DIR}/opensees.md",
         explain=f"{OPENSEES_DIR}/opensees_explain.csv",
         meta=f"{OPENSEES_DIR}/opensees_meta.json",
-    params:
-        cfg=config_subset("opensees"),
-        code=code_version("dcfpb.opensees.stage", "dcfpb.opensees.report"),
     log:
         "logs/opensees/compare_opensees.log",
     benchmark:
         "benchmarks/opensees/compare_opensees.tsv"
+    conda:
+        ENV
     resources:
         runtime=30,
         mem_mb=2000,
-    conda:
-        ENV
+    params:
+        cfg=config_subset("opensees"),
+        code=code_version("dcfpb.opensees.stage", "dcfpb.opensees.report"),
     script:
         "../scripts/opensees_compare.py"
 
 
 if _opensees_available():
     register_extra_output("opensees", f"{OPENSEES_DIR}/opensees.md", "compare_opensees", _OPENSEES_CAPTION)
-    register_extra_output("opensees_table", f"{OPENSEES_DIR}/opensees.csv", "compare_opensees",
-                          "the comparison table, one row per record x dims x length")
+    register_extra_output(
+        "opensees_table",
+        f"{OPENSEES_DIR}/opensees.csv",
+        "compare_opensees",
+        "the comparison table, one row per record x dims x length",
+    )
 else:
     register_skipped_output("opensees", f"{OPENSEES_DIR}/opensees.md", _OPENSEES_CAPTION, _OPENSEES_SKIP)
-    register_skipped_output("opensees_table", f"{OPENSEES_DIR}/opensees.csv",
-                            "the comparison table, one row per record x dims x length", _OPENSEES_SKIP)
+    register_skipped_output(
+        "opensees_table",
+        f"{OPENSEES_DIR}/opensees.csv",
+        "the comparison table, one row per record x dims x length",
+        _OPENSEES_SKIP,
+    )

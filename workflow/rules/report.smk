@@ -34,12 +34,6 @@ rule write_report_index:
             labels={"item": "index", "thesis caption": "every thesis figure and table", "note": ""},
         ),
         csv="reports/index.csv",
-    params:
-        cfg=config_subset("report"),
-        registry=json.dumps(
-            {"thesis": THESIS_OUTPUTS, "extra": EXTRA_OUTPUTS}, sort_keys=True
-        ),
-        code=code_version("dcfpb.pipeline", "dcfpb.provenance"),
     log:
         "logs/report/write_report_index.log",
     benchmark:
@@ -49,5 +43,9 @@ rule write_report_index:
     resources:
         runtime=5,
         mem_mb=500,
+    params:
+        cfg=config_subset("report"),
+        registry=json.dumps({"thesis": THESIS_OUTPUTS, "extra": EXTRA_OUTPUTS}, sort_keys=True),
+        code=code_version("dcfpb.pipeline", "dcfpb.provenance"),
     script:
         "../scripts/report_index.py"

@@ -25,12 +25,13 @@ SPECTRA_CODE = code_version("dcfpb.spectra")
 SPECTRA_CUBE = "results/spectra/spectra.nc"
 SPECTRA_MU0 = "results/spectra/mu0.nc"
 SPECTRA_OTHER_MU0 = "results/spectra/spectra_other_mu0.nc"
-THESIS_MU0_POINTS = workflow_relative(THESIS_MU0_CSV)  # published mu_n -> mu0 points (package data): editing them reruns
+THESIS_MU0_POINTS = workflow_relative(
+    THESIS_MU0_CSV
+)  # published mu_n -> mu0 points (package data): editing them reruns
 # Tb rows and models of the tables that show both mu0 sources (Table 4-10: design; Table 4-9: spectra)
 _OTHER_TB = sorted({float(t) for t in design_options(config)["table_Tb_s"]} | {float(SPECTRA_OPT["table_4_9"]["Tb_s"])})
 _OTHER_MODELS = sorted({design_options(config)["model"], SPECTRA_OPT["histories"]["model"]})
-_SPECTRA_NOTE = ("class members of the embedded FEMA P695 set (not the thesis's six PEER records per class), "
-                 "unscaled")
+_SPECTRA_NOTE = "class members of the embedded FEMA P695 set (not the thesis's six PEER records per class), " "unscaled"
 # class -> (1D spectra, 2D/1D spectra, eta_T spectra) figure ids
 SPECTRA_CLASS_FIGURES = {
     "NF65": ("fig_4-11", "fig_4-16", "fig_4-21"),
@@ -47,18 +48,18 @@ rule calibrate_spectra_friction:
         mu0_points=THESIS_MU0_POINTS,
     output:
         SPECTRA_MU0,
-    params:
-        cfg=config_subset("spectra", "model", "friction"),
-        code=SPECTRA_CODE,
     log:
         "logs/spectra/calibrate_spectra_friction.log",
     benchmark:
         "benchmarks/spectra/calibrate_spectra_friction.tsv"
+    conda:
+        ENV
     resources:
         runtime=5,
         mem_mb=1000,
-    conda:
-        ENV
+    params:
+        cfg=config_subset("spectra", "model", "friction"),
+        code=SPECTRA_CODE,
     script:
         "../scripts/spectra_calibrate.py"
 
@@ -68,25 +69,34 @@ rule write_spectra_bearing_tables:
         law=LAW_INPUT,
         mu0=SPECTRA_MU0,
     output:
-        table_4_7=thesis_table("table_4-7", rule="write_spectra_bearing_tables",
-                               note="thesis mu0 printed in Table 4-9's mu0 row (Table 4-7 is not printed as text) "
-                                    "beside the thesis-point and T05-calibrated mu0; mu_n checked by rerunning T05"),
-        table_4_8=thesis_table("table_4-8", rule="write_spectra_bearing_tables",
-                               note="ours with g = 9806.65 mm/s^2 and with the thesis's g = 9.8 m/s^2, beside Table 4-8"),
-        fig_4_2=thesis_figure("fig_4-2", rule="write_spectra_bearing_tables",
-                              note="model mu history of T05 for one calibrated bearing, points e and f marked"),
-    params:
-        cfg=config_subset("spectra", "model"),
-        code=SPECTRA_CODE,
+        table_4_7=thesis_table(
+            "table_4-7",
+            rule="write_spectra_bearing_tables",
+            note="thesis mu0 printed in Table 4-9's mu0 row (Table 4-7 is not printed as text) "
+            "beside the thesis-point and T05-calibrated mu0; mu_n checked by rerunning T05",
+        ),
+        table_4_8=thesis_table(
+            "table_4-8",
+            rule="write_spectra_bearing_tables",
+            note="ours with g = 9806.65 mm/s^2 and with the thesis's g = 9.8 m/s^2, beside Table 4-8",
+        ),
+        fig_4_2=thesis_figure(
+            "fig_4-2",
+            rule="write_spectra_bearing_tables",
+            note="model mu history of T05 for one calibrated bearing, points e and f marked",
+        ),
     log:
         "logs/spectra/write_spectra_bearing_tables.log",
     benchmark:
         "benchmarks/spectra/write_spectra_bearing_tables.tsv"
+    conda:
+        ENV
     resources:
         runtime=5,
         mem_mb=1000,
-    conda:
-        ENV
+    params:
+        cfg=config_subset("spectra", "model"),
+        code=SPECTRA_CODE,
     script:
         "../scripts/spectra_bearing_tables.py"
 
@@ -98,19 +108,19 @@ rule simulate_spectra:
         mu0=SPECTRA_MU0,
     output:
         SPECTRA_CUBE,
-    params:
-        cfg=config_subset("spectra", "model", "ingest"),
-        code=SPECTRA_CODE,
     log:
         "logs/spectra/simulate_spectra.log",
     benchmark:
         "benchmarks/spectra/simulate_spectra.tsv"
+    conda:
+        ENV
     threads: 2
     resources:
         runtime=30,
         mem_mb=3000,
-    conda:
-        ENV
+    params:
+        cfg=config_subset("spectra", "model", "ingest"),
+        code=SPECTRA_CODE,
     script:
         "../scripts/spectra_simulate.py"
 
@@ -122,21 +132,21 @@ rule simulate_spectra_other_mu0:
         mu0=SPECTRA_MU0,
     output:
         SPECTRA_OTHER_MU0,
+    log:
+        "logs/spectra/simulate_spectra_other_mu0.log",
+    benchmark:
+        "benchmarks/spectra/simulate_spectra_other_mu0.tsv"
+    conda:
+        ENV
+    threads: 2
+    resources:
+        runtime=15,
+        mem_mb=2000,
     params:
         cfg=config_subset("spectra", "model", "ingest"),
         tb_s=_OTHER_TB,
         models=_OTHER_MODELS,
         code=SPECTRA_CODE,
-    log:
-        "logs/spectra/simulate_spectra_other_mu0.log",
-    benchmark:
-        "benchmarks/spectra/simulate_spectra_other_mu0.tsv"
-    threads: 2
-    resources:
-        runtime=15,
-        mem_mb=2000,
-    conda:
-        ENV
     script:
         "../scripts/spectra_simulate_other.py"
 
@@ -148,27 +158,31 @@ if "precise" in SPECTRA_OPT["models"] and _COMPARE:
         input:
             SPECTRA_CUBE,
         output:
-            fig_4_4=thesis_figure("fig_4-4", rule="plot_model_comparison",
-                                  note=f"{_COMPARE[0]}: {_SPECTRA_NOTE}; "
-                                       + ("both models with the thesis's mu0 per mu_n (friction.mu0_source thesis)"
-                                          if config["friction"]["mu0_source"] == "thesis" else
-                                          "each model with its own T05-calibrated mu0 (per_model calibration unless "
-                                          "spectra.mu0_calibration says otherwise)")),
-            fig_4_5=thesis_figure("fig_4-5", rule="plot_model_comparison",
-                                  note=f"{_COMPARE[0]}: {_SPECTRA_NOTE}"),
-        params:
-            cfg=config_subset("spectra"),
-            cls=_COMPARE[0],
-            code=SPECTRA_CODE,
+            fig_4_4=thesis_figure(
+                "fig_4-4",
+                rule="plot_model_comparison",
+                note=f"{_COMPARE[0]}: {_SPECTRA_NOTE}; "
+                + (
+                    "both models with the thesis's mu0 per mu_n (friction.mu0_source thesis)"
+                    if config["friction"]["mu0_source"] == "thesis"
+                    else "each model with its own T05-calibrated mu0 (per_model calibration unless "
+                    "spectra.mu0_calibration says otherwise)"
+                ),
+            ),
+            fig_4_5=thesis_figure("fig_4-5", rule="plot_model_comparison", note=f"{_COMPARE[0]}: {_SPECTRA_NOTE}"),
         log:
             "logs/spectra/plot_model_comparison.log",
         benchmark:
             "benchmarks/spectra/plot_model_comparison.tsv"
+        conda:
+            ENV
         resources:
             runtime=5,
             mem_mb=1000,
-        conda:
-            ENV
+        params:
+            cfg=config_subset("spectra"),
+            cls=_COMPARE[0],
+            code=SPECTRA_CODE,
         script:
             "../scripts/spectra_plot_comparison.py"
 
@@ -181,18 +195,18 @@ rule simulate_histories:
     output:
         fig_4_9="results/spectra/histories_fig_4-9.nc",
         fig_4_10="results/spectra/histories_fig_4-10.nc",
-    params:
-        cfg=config_subset("spectra", "model"),
-        code=SPECTRA_CODE,
     log:
         "logs/spectra/simulate_histories.log",
     benchmark:
         "benchmarks/spectra/simulate_histories.tsv"
+    conda:
+        ENV
     resources:
         runtime=5,
         mem_mb=1000,
-    conda:
-        ENV
+    params:
+        cfg=config_subset("spectra", "model"),
+        code=SPECTRA_CODE,
     script:
         "../scripts/spectra_histories.py"
 
@@ -204,21 +218,24 @@ rule plot_histories:
     output:
         fig_4_8=thesis_figure("fig_4-8", rule="plot_histories", note="C1, trapezoidal integration without baseline"),
         fig_4_9=thesis_figure("fig_4-9", rule="plot_histories", note="C1 unscaled, simplified model"),
-        fig_4_10=thesis_figure("fig_4-10", rule="plot_histories",
-                               note="RSN 180 is not in FEMA P695: the first present of spectra.histories.fig_4_10.rsn "
-                                    "(RSN 182, El Centro Array #7, same event, Tp 4.38 s in Table 4-2)"),
-    params:
-        cfg=config_subset("spectra"),
-        code=SPECTRA_CODE,
+        fig_4_10=thesis_figure(
+            "fig_4-10",
+            rule="plot_histories",
+            note="RSN 180 is not in FEMA P695: the first present of spectra.histories.fig_4_10.rsn "
+            "(RSN 182, El Centro Array #7, same event, Tp 4.38 s in Table 4-2)",
+        ),
     log:
         "logs/spectra/plot_histories.log",
     benchmark:
         "benchmarks/spectra/plot_histories.tsv"
+    conda:
+        ENV
     resources:
         runtime=5,
         mem_mb=1000,
-    conda:
-        ENV
+    params:
+        cfg=config_subset("spectra"),
+        code=SPECTRA_CODE,
     script:
         "../scripts/spectra_plot_histories.py"
 
@@ -237,25 +254,32 @@ for _cls in SPECTRA_OPT["classes"]:
         input:
             SPECTRA_CUBE,
         output:
-            fig_1d=thesis_figure(_ids[0], rule=f"plot_spectra_{_cls.lower()}",
-                                 note=f"{_SPECTRA_NOTE}; circles: our optima (Table 4-10 rule)"),
-            fig_2d=thesis_figure(_ids[1], rule=f"plot_spectra_{_cls.lower()}",
-                                 note=f"{_SPECTRA_NOTE}; mean of per-record ratios"),
-            fig_txy=thesis_figure(_ids[2], rule=f"plot_spectra_{_cls.lower()}",
-                                  note=f"{_SPECTRA_NOTE}; d_Txy: C1 with the 2D run's temperature (eq 3-18)"),
-        params:
-            cfg=config_subset("spectra", "design"),
-            cls=_cls,
-            code=SPECTRA_CODE,
+            fig_1d=thesis_figure(
+                _ids[0],
+                rule=f"plot_spectra_{_cls.lower()}",
+                note=f"{_SPECTRA_NOTE}; circles: our optima (Table 4-10 rule)",
+            ),
+            fig_2d=thesis_figure(
+                _ids[1], rule=f"plot_spectra_{_cls.lower()}", note=f"{_SPECTRA_NOTE}; mean of per-record ratios"
+            ),
+            fig_txy=thesis_figure(
+                _ids[2],
+                rule=f"plot_spectra_{_cls.lower()}",
+                note=f"{_SPECTRA_NOTE}; d_Txy: C1 with the 2D run's temperature (eq 3-18)",
+            ),
         log:
             f"logs/spectra/plot_spectra_{_cls.lower()}.log",
         benchmark:
             f"benchmarks/spectra/plot_spectra_{_cls.lower()}.tsv"
+        conda:
+            ENV
         resources:
             runtime=5,
             mem_mb=1000,
-        conda:
-            ENV
+        params:
+            cfg=config_subset("spectra", "design"),
+            cls=_cls,
+            code=SPECTRA_CODE,
         script:
             "../scripts/spectra_plot_class.py"
 
@@ -266,21 +290,24 @@ rule write_table_4_9:
         other=SPECTRA_OTHER_MU0,
         thesis_table=SPECTRA_OPT["table_4_9"]["thesis_table"],
     output:
-        table=thesis_table("table_4-9", rule="write_table_4_9",
-                           note="thesis mu0 row beside the mu0 of both sources, d_1D with each (thesis d_1D withheld); "
-                                "Table 4-2 records present (RSN 182, 1063) first, then the other FEMA P695 members "
-                                "of NF65; missing thesis records listed"),
-    params:
-        cfg=config_subset("spectra"),
-        code=SPECTRA_CODE,
+        table=thesis_table(
+            "table_4-9",
+            rule="write_table_4_9",
+            note="thesis mu0 row beside the mu0 of both sources, d_1D with each (thesis d_1D withheld); "
+            "Table 4-2 records present (RSN 182, 1063) first, then the other FEMA P695 members "
+            "of NF65; missing thesis records listed",
+        ),
     log:
         "logs/spectra/write_table_4_9.log",
     benchmark:
         "benchmarks/spectra/write_table_4_9.tsv"
+    conda:
+        ENV
     resources:
         runtime=5,
         mem_mb=1000,
-    conda:
-        ENV
+    params:
+        cfg=config_subset("spectra"),
+        code=SPECTRA_CODE,
     script:
         "../scripts/spectra_table_4_9.py"

@@ -15,9 +15,7 @@ from dcfpb.validation.figure_list import CH2_FIGURES, CH3_FIGURES
 from dcfpb.validation.figure_list import output_key as _fig_key
 
 VALIDATION_DATA = "data/raw"
-VALIDATION_TABLES = [
-    f"{VALIDATION_DATA}/thesis_table_{t}.csv" for t in ("2-1", "2-2", "2-3", "3-1", "3-2", "3-4")
-]
+VALIDATION_TABLES = [f"{VALIDATION_DATA}/thesis_table_{t}.csv" for t in ("2-1", "2-2", "2-3", "3-1", "3-2", "3-4")]
 VALIDATION_CODE = code_version("dcfpb.validation.stage")
 _MODEL_ONLY = "model curves only; the laboratory's measured curves are not available"
 _FIG_NOTES = {
@@ -43,12 +41,10 @@ _FIG_NOTES = {
     "3-23": "only the Table 3-4 records in the embedded set (IVD, LPG, NCC, KNA)",
 }
 _CH2_OUTPUTS = {
-    _fig_key(n): thesis_figure(f"fig_{n}", rule="plot_validation_ch2", note=_FIG_NOTES.get(n))
-    for n in CH2_FIGURES
+    _fig_key(n): thesis_figure(f"fig_{n}", rule="plot_validation_ch2", note=_FIG_NOTES.get(n)) for n in CH2_FIGURES
 }
 _CH3_OUTPUTS = {
-    _fig_key(n): thesis_figure(f"fig_{n}", rule="plot_validation_ch3", note=_FIG_NOTES.get(n))
-    for n in CH3_FIGURES
+    _fig_key(n): thesis_figure(f"fig_{n}", rule="plot_validation_ch3", note=_FIG_NOTES.get(n)) for n in CH3_FIGURES
 }
 
 
@@ -57,10 +53,6 @@ rule simulate_lab_tests:
         tables=VALIDATION_TABLES[:3],
     output:
         "results/validation/lab_tests.nc",
-    params:
-        cfg=config_subset("validation", "model"),
-        data_dir=lambda w, input: str(Path(input.tables[0]).parent),
-        code=VALIDATION_CODE,
     log:
         "logs/validation/simulate_lab_tests.log",
     benchmark:
@@ -70,6 +62,10 @@ rule simulate_lab_tests:
     resources:
         runtime=20,
         mem_mb=3000,
+    params:
+        cfg=config_subset("validation", "model"),
+        data_dir=lambda w, input: str(Path(input.tables[0]).parent),
+        code=VALIDATION_CODE,
     script:
         "../scripts/validation_lab_runs.py"
 
@@ -81,10 +77,6 @@ rule simulate_orbits:
     output:
         runs="results/validation/orbits.nc",
         field="results/validation/plate_field.nc",
-    params:
-        cfg=config_subset("validation", "model"),
-        data_dir=lambda w, input: str(Path(input.tables[0]).parent),
-        code=VALIDATION_CODE,
     log:
         "logs/validation/simulate_orbits.log",
     benchmark:
@@ -94,6 +86,10 @@ rule simulate_orbits:
     resources:
         runtime=20,
         mem_mb=3000,
+    params:
+        cfg=config_subset("validation", "model"),
+        data_dir=lambda w, input: str(Path(input.tables[0]).parent),
+        code=VALIDATION_CODE,
     script:
         "../scripts/validation_orbit_runs.py"
 
@@ -104,10 +100,6 @@ rule simulate_response_models:
         catalogues=CATALOGUES,
     output:
         "results/validation/response_models.nc",
-    params:
-        cfg=config_subset("validation", "model"),
-        data_dir=lambda w, input: str(Path(input.table).parent),
-        code=VALIDATION_CODE,
     log:
         "logs/validation/simulate_response_models.log",
     benchmark:
@@ -117,6 +109,10 @@ rule simulate_response_models:
     resources:
         runtime=30,
         mem_mb=3000,
+    params:
+        cfg=config_subset("validation", "model"),
+        data_dir=lambda w, input: str(Path(input.table).parent),
+        code=VALIDATION_CODE,
     script:
         "../scripts/validation_response_runs.py"
 
@@ -131,10 +127,6 @@ rule write_validation_tables:
         table_3_1=thesis_table("table_3-1", rule="write_validation_tables"),
         table_3_2=thesis_table("table_3-2", rule="write_validation_tables"),
         table_3_3=thesis_table("table_3-3", rule="write_validation_tables"),
-    params:
-        cfg=config_subset("validation", "model"),
-        data_dir=lambda w, input: str(Path(input.tables[0]).parent),
-        code=VALIDATION_CODE,
     log:
         "logs/validation/write_validation_tables.log",
     benchmark:
@@ -144,6 +136,10 @@ rule write_validation_tables:
     resources:
         runtime=5,
         mem_mb=1000,
+    params:
+        cfg=config_subset("validation", "model"),
+        data_dir=lambda w, input: str(Path(input.tables[0]).parent),
+        code=VALIDATION_CODE,
     script:
         "../scripts/validation_tables.py"
 
@@ -164,10 +160,6 @@ rule write_validation_gaps:
             "(relative gap, experiment or analysis)",
         ),
         md="reports/tables/validation_gaps.md",
-    params:
-        cfg=config_subset("validation", "model"),
-        data_dir=lambda w, input: str(Path(input.tables[0]).parent),
-        code=code_version("dcfpb.validation.gaps", "dcfpb.validation.stage"),
     log:
         "logs/validation/write_validation_gaps.log",
     benchmark:
@@ -177,6 +169,10 @@ rule write_validation_gaps:
     resources:
         runtime=5,
         mem_mb=2000,
+    params:
+        cfg=config_subset("validation", "model"),
+        data_dir=lambda w, input: str(Path(input.tables[0]).parent),
+        code=code_version("dcfpb.validation.gaps", "dcfpb.validation.stage"),
     script:
         "../scripts/validation_gaps.py"
 
@@ -186,9 +182,6 @@ rule plot_validation_ch2:
         lab="results/validation/lab_tests.nc",
     output:
         **_CH2_OUTPUTS,
-    params:
-        cfg=config_subset("validation"),
-        code=code_version("dcfpb.validation.figures"),
     log:
         "logs/validation/plot_validation_ch2.log",
     benchmark:
@@ -198,6 +191,9 @@ rule plot_validation_ch2:
     resources:
         runtime=10,
         mem_mb=2000,
+    params:
+        cfg=config_subset("validation"),
+        code=code_version("dcfpb.validation.figures"),
     script:
         "../scripts/validation_plot_ch2.py"
 
@@ -209,9 +205,6 @@ rule plot_validation_ch3:
         response="results/validation/response_models.nc",
     output:
         **_CH3_OUTPUTS,
-    params:
-        cfg=config_subset("validation"),
-        code=code_version("dcfpb.validation.figures"),
     log:
         "logs/validation/plot_validation_ch3.log",
     benchmark:
@@ -221,5 +214,8 @@ rule plot_validation_ch3:
     resources:
         runtime=10,
         mem_mb=2000,
+    params:
+        cfg=config_subset("validation"),
+        code=code_version("dcfpb.validation.figures"),
     script:
         "../scripts/validation_plot_ch3.py"

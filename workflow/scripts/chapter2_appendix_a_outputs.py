@@ -1,4 +1,5 @@
 """Rule write_appendix_a_outputs: Table A-1 (thesis beside ours) and Fig A-1."""
+
 import matplotlib.pyplot as plt
 import xarray as xr
 

@@ -1,4 +1,5 @@
 """Rule write_appendix_b_outputs: Table B-1 (long form, thesis beside ours) and the 1D/2D figure."""
+
 import matplotlib.pyplot as plt
 import xarray as xr
 

@@ -1,4 +1,5 @@
 """Rule write_dependency_outputs: Figs 2-36..2-39 and the dependency ratio table."""
+
 import matplotlib.pyplot as plt
 import xarray as xr
 

@@ -1,4 +1,5 @@
 """Rule write_chapter2_records: which thesis records each chapter 2.5 / appendix study found or missed."""
+
 import xarray as xr
 
 from dcfpb.dependency.stage import records_table
@@ -11,6 +12,12 @@ with script_logging(snakemake) as log:
         with xr.open_dataset(snakemake.input[study]) as ds:
             datasets[study] = ds.load()
     table = records_table(datasets)
-    write_table(table, snakemake.output[0], snakemake.rule, snakemake.params.cfg, list(snakemake.input),
-                title="Chapter 2.5 / Appendices A-B: thesis records found in the catalogues or unavailable")
+    write_table(
+        table,
+        snakemake.output[0],
+        snakemake.rule,
+        snakemake.params.cfg,
+        list(snakemake.input),
+        title="Chapter 2.5 / Appendices A-B: thesis records found in the catalogues or unavailable",
+    )
     log.info("%d rows, %d unavailable", len(table), int((table.status != "present").sum()))

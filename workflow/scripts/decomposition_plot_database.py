@@ -1,4 +1,5 @@
 """Rule plot_decomposition_database: Figs 3-34, 3-35, 3-37..3-42 from the database runs."""
+
 import xarray as xr
 
 from dcfpb.decomposition import figures as F

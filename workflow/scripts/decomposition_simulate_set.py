@@ -1,4 +1,5 @@
 """Rule simulate_decomposition_set: Table 3-4 records x PGV, the four runs of Fig 3-25 each."""
+
 from dcfpb.decomposition.stage import bearing_from_config
 from dcfpb.decomposition.study import resolve_set_records, run_record_set
 from dcfpb.pipeline import script_logging
@@ -11,10 +12,23 @@ with script_logging(snakemake) as log:
     log.info("records present: %s", ", ".join(f"{r.label} (RSN {r.record.rsn})" for r in present) or "none")
     for m in missing:
         log.info("record %s unavailable: %s", m["label"], m["reason"])
-    ds = run_record_set(present, dec["pgv_mm_s"], bearing_from_config(cfg["model"]), float(cfg["model"]["dt_s"]),
-                        float(dec.get("peak_window_Tb", 0.5)), workers=snakemake.threads, unavailable=missing,
-                        progress=lambda i, n: log.info("record %d/%d done", i, n))
-    ds = stamp_dataset(ds, snakemake.rule, cfg, list(snakemake.input),
-                       action="section 3.5 decomposition d1D/dVxy/dTxy/d2D (eqs 3-17..3-22)", output=snakemake.output[0])
+    ds = run_record_set(
+        present,
+        dec["pgv_mm_s"],
+        bearing_from_config(cfg["model"]),
+        float(cfg["model"]["dt_s"]),
+        float(dec.get("peak_window_Tb", 0.5)),
+        workers=snakemake.threads,
+        unavailable=missing,
+        progress=lambda i, n: log.info("record %d/%d done", i, n),
+    )
+    ds = stamp_dataset(
+        ds,
+        snakemake.rule,
+        cfg,
+        list(snakemake.input),
+        action="section 3.5 decomposition d1D/dVxy/dTxy/d2D (eqs 3-17..3-22)",
+        output=snakemake.output[0],
+    )
     write_netcdf(ds, snakemake.output[0])
     log.info("wrote %s", snakemake.output[0])

@@ -1,4 +1,5 @@
 """Rule write_design_example: the worked example of section 4.7.1 (NF65, d_1D <= 400 mm, Ts 0.5 s, H/B 2)."""
+
 import xarray as xr
 
 from dcfpb.design.stage import design_example

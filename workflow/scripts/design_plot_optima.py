@@ -1,4 +1,5 @@
 """Rule plot_optimum_designs: Figs 4-27 (NF magnitude classes), 4-28 (d2D/d1D vs magnitude), 4-29 (distance)."""
+
 import pandas as pd
 
 from dcfpb.design.stage import optimum_design_figures

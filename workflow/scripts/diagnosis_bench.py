@@ -1,4 +1,5 @@
 """Rule benchmark_diagnosis: confusion matrix of planted effects (EMULATED) -> netCDF, tables, summary."""
+
 from dcfpb.diagnosis.stage import bench, bench_markdown
 from dcfpb.pipeline import script_logging
 from dcfpb.provenance import stamp_dataset, write_netcdf, write_table, write_text
@@ -8,8 +9,18 @@ with script_logging(snakemake) as log:
     rows, summary, conf, ds = bench(cfg, log, workers=snakemake.threads)
     ds = stamp_dataset(ds, snakemake.rule, cfg, list(snakemake.input), action="EMULATED diagnosis benchmark")
     write_netcdf(ds, snakemake.output.nc)
-    write_table(conf, snakemake.output.confusion, snakemake.rule, cfg, list(snakemake.input),
-                title="EMULATED benchmark: planted x claimed top effect (counts)")
+    write_table(
+        conf,
+        snakemake.output.confusion,
+        snakemake.rule,
+        cfg,
+        list(snakemake.input),
+        title="EMULATED benchmark: planted x claimed top effect (counts)",
+    )
     write_text(bench_markdown(rows, summary, conf), snakemake.output.md, snakemake.rule, cfg, list(snakemake.input))
-    log.info("correct top %.2f, shrink where correct %.2f, null no-claim %.2f", summary["correct_top_rate"],
-             summary["shrink_where_correct_mean"], summary["null_no_claim_rate"])
+    log.info(
+        "correct top %.2f, shrink where correct %.2f, null no-claim %.2f",
+        summary["correct_top_rate"],
+        summary["shrink_where_correct_mean"],
+        summary["null_no_claim_rate"],
+    )

@@ -1,8 +1,10 @@
 """Rule diagnose_lab_tests: dcfpb diagnose on the EMULATED thesis-protocol tests."""
+
 from dcfpb.diagnosis.stage import diagnose_lab
 from dcfpb.pipeline import script_logging
 
 with script_logging(snakemake) as log:
-    out = diagnose_lab(snakemake.params.cfg, snakemake.input.tests, snakemake.output.report, snakemake.output.json,
-                       snakemake.rule, log)
+    out = diagnose_lab(
+        snakemake.params.cfg, snakemake.input.tests, snakemake.output.report, snakemake.output.json, snakemake.rule, log
+    )
     log.info("top effect %s (gap before %.4g)", out["top_effect"], out["gap_before"]["gap"])

@@ -1,4 +1,5 @@
 """Rule emulate_lab_tests: thesis protocols on the virtual rig -> EMULATED measured-test files."""
+
 from pathlib import Path
 
 import xarray as xr
@@ -17,6 +18,15 @@ with script_logging(snakemake) as log, atomic_directory(snakemake.output.tests) 
         with xr.open_dataset(tmp / name) as ds:
             ds = ds.load()
         # each emulated test file carries its own provenance, like every other netCDF of the pipeline
-        write_netcdf(stamp_dataset(ds, snakemake.rule, snakemake.params.cfg, inputs,
-                                   action=f"emulated test {name} on the virtual rig", output=final / name), tmp / name)
+        write_netcdf(
+            stamp_dataset(
+                ds,
+                snakemake.rule,
+                snakemake.params.cfg,
+                inputs,
+                action=f"emulated test {name} on the virtual rig",
+                output=final / name,
+            ),
+            tmp / name,
+        )
     stamp_file(tmp / "truth.json", snakemake.rule, snakemake.params.cfg, inputs, output=final / "truth.json")

@@ -1,4 +1,5 @@
 """Rule write_thesis_case: diagnosis of the validation model against the thesis's experiment-derived values."""
+
 from dcfpb.diagnosis.stage import thesis_case
 from dcfpb.pipeline import script_logging
 from dcfpb.provenance import write_table, write_text
@@ -6,6 +7,12 @@ from dcfpb.provenance import write_table, write_text
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg
     res, md, table = thesis_case(cfg, log, workers=snakemake.threads)
-    write_table(table, snakemake.output.table, snakemake.rule, cfg, list(snakemake.input),
-                title="Thesis values: baseline and calibrated candidate effects")
+    write_table(
+        table,
+        snakemake.output.table,
+        snakemake.rule,
+        cfg,
+        list(snakemake.input),
+        title="Thesis values: baseline and calibrated candidate effects",
+    )
     write_text(md, snakemake.output.md, snakemake.rule, cfg, list(snakemake.input))

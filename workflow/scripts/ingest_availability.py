@@ -1,4 +1,5 @@
 """Rule write_availability: which thesis records are in the catalogues, which records fill each class."""
+
 from dcfpb.ground_motions.stage import run_availability
 from dcfpb.pipeline import script_logging
 from dcfpb.provenance import stamp_file

@@ -1,4 +1,5 @@
 """Rule plot_database: Fig 4-1 from the ingest catalogues."""
+
 from dcfpb.ground_motions.database_figure import plot_database
 from dcfpb.pipeline import script_logging
 from dcfpb.provenance import save_figure

@@ -1,4 +1,5 @@
 """Rule compare_opensees: dcfpb vs OpenSees FPBearingPTV, reports/opensees/opensees.{csv,md}."""
+
 from pathlib import Path
 
 from dcfpb.opensees.stage import compare_opensees

@@ -1,4 +1,5 @@
 """Rule calibrate_spectra_friction: mu0 for every mu_n of the grid (Table 4-7): thesis points and T05 calibration."""
+
 from dcfpb.calibration import mu0_source_from_config
 from dcfpb.pipeline import script_logging
 from dcfpb.provenance import stamp_dataset, write_netcdf
@@ -12,11 +13,19 @@ with script_logging(snakemake) as log:
     source = mu0_source_from_config(cfg)
     ds = mu0_table(grid, calibration, source)
     log.info("mu0 source %s (used by the spectra runs)", source)
-    log.info("thesis points: mu0 = %s (%s)", [round(float(v), 5) for v in ds["mu0_thesis"].values],
-             ", ".join(map(str, ds["mu0_thesis_basis"].values)))
+    log.info(
+        "thesis points: mu0 = %s (%s)",
+        [round(float(v), 5) for v in ds["mu0_thesis"].values],
+        ", ".join(map(str, ds["mu0_thesis_basis"].values)),
+    )
     for m in grid.models:
         log.info("%s: calibrated mu0 = %s", m, [round(float(v), 5) for v in ds["mu0_calibrated"].sel(model=m).values])
-    ds = stamp_dataset(ds, snakemake.rule, cfg, list(snakemake.input),
-                       action=f"mu0 from mu_n: source {source} (thesis points and T05 calibration '{calibration}')",
-                       output=snakemake.output[0])
+    ds = stamp_dataset(
+        ds,
+        snakemake.rule,
+        cfg,
+        list(snakemake.input),
+        action=f"mu0 from mu_n: source {source} (thesis points and T05 calibration '{calibration}')",
+        output=snakemake.output[0],
+    )
     write_netcdf(ds, snakemake.output[0])

@@ -1,4 +1,5 @@
 """Rule simulate_histories: d(t) of NF65 pulse records for Figs 4-8/4-9 (mu_n varies) and 4-10 (Tb varies)."""
+
 import xarray as xr
 
 from dcfpb.pipeline import script_logging
@@ -10,6 +11,7 @@ with script_logging(snakemake) as log:
     mu0 = xr.load_dataset(snakemake.input.mu0)
     for key, rsn, ds in simulate_histories(cfg, mu0, snakemake.input.catalogues, log):
         out = snakemake.output[key]
-        ds = stamp_dataset(ds, snakemake.rule, cfg, list(snakemake.input), action=f"{key} histories, RSN {rsn}",
-                           output=out)
+        ds = stamp_dataset(
+            ds, snakemake.rule, cfg, list(snakemake.input), action=f"{key} histories, RSN {rsn}", output=out
+        )
         write_netcdf(ds, out)

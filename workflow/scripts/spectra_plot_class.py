@@ -1,4 +1,5 @@
 """Rule plot_spectra_<class>: Figs 4-11.. (1D spectra), 4-16.. (2D/1D), 4-21.. (eta_T) of one class."""
+
 import matplotlib.pyplot as plt
 import xarray as xr
 
@@ -30,9 +31,10 @@ with script_logging(snakemake) as log:
         optima = optimum_rows(cs, cs["Tb_s"].values, [cls])
         tb, mu = opt["plot_Tb_s"], opt["plot_mu_n"]
         save_figure(plot_spectra_1d(cs, cls, tb, mu, optima), snakemake.output.fig_1d, snakemake.rule, cfg, inputs)
-        save_figure(plot_ratio_spectra(cs, cls, "2d", tb, mu, optima), snakemake.output.fig_2d, snakemake.rule, cfg,
-                    inputs)
-        save_figure(plot_ratio_spectra(cs, cls, "txy", tb, mu, optima), snakemake.output.fig_txy, snakemake.rule,
-                    cfg, inputs)
-        log.info("%s: %d records; optima %s", cls, int(c["n_records"]),
-                 [(r.Tb_s, r.mu_n) for r in optima.itertuples()])
+        save_figure(
+            plot_ratio_spectra(cs, cls, "2d", tb, mu, optima), snakemake.output.fig_2d, snakemake.rule, cfg, inputs
+        )
+        save_figure(
+            plot_ratio_spectra(cs, cls, "txy", tb, mu, optima), snakemake.output.fig_txy, snakemake.rule, cfg, inputs
+        )
+        log.info("%s: %d records; optima %s", cls, int(c["n_records"]), [(r.Tb_s, r.mu_n) for r in optima.itertuples()])

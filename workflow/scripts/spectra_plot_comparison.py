@@ -1,4 +1,5 @@
 """Rule plot_model_comparison: Figs 4-4 / 4-5, simplified vs precise model spectra under one class."""
+
 import xarray as xr
 
 from dcfpb.pipeline import script_logging

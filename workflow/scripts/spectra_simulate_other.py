@@ -5,6 +5,7 @@ smaller cube repeats the Tb rows of Table 4-10 (``design.table_Tb_s``) and Table
 (``spectra.table_4_9.Tb_s``) with the other source's mu0, so both tables show the thesis,
 thesis-mu0 and calibrated-mu0 values side by side.
 """
+
 import dataclasses
 
 import xarray as xr
@@ -26,13 +27,30 @@ with script_logging(snakemake) as log:
     models = tuple(m for m in full.models if m in snakemake.params.models)
     grid = dataclasses.replace(full, Tb_s=tuple(tb) or full.Tb_s[:1], models=models or full.models[:1])
     mu0 = with_mu0_source(table.sel(model=list(grid.models)), other)
-    log.info("mu0 source %s for Tb %s, models %s: mu0 = %s", other, list(grid.Tb_s), list(grid.models),
-             {m: [round(float(v), 5) for v in mu0["mu0"].sel(model=m).values] for m in grid.models})
+    log.info(
+        "mu0 source %s for Tb %s, models %s: mu0 = %s",
+        other,
+        list(grid.Tb_s),
+        list(grid.models),
+        {m: [round(float(v), 5) for v in mu0["mu0"].sel(model=m).values] for m in grid.models},
+    )
     cr = class_records(list(snakemake.input.catalogues), opt["classes"], cfg.get("ingest"), opt["records_per_class"])
-    ds = compute_spectra(cr, grid, opt["precise_classes"], threads=snakemake.threads,
-                         calibration=opt["mu0_calibration"], batch_size=int(opt["batch_size"]), mu0=mu0)
-    ds = stamp_dataset(ds, snakemake.rule, cfg, list(snakemake.input),
-                       action=f"spectra cells of Tables 4-9/4-10 with mu0 source {other}: {ds.attrs['n_runs']} SDOF "
-                              f"runs in {ds.attrs['runtime_s']} s on {ds.attrs['threads']} thread(s)",
-                       output=snakemake.output[0])
+    ds = compute_spectra(
+        cr,
+        grid,
+        opt["precise_classes"],
+        threads=snakemake.threads,
+        calibration=opt["mu0_calibration"],
+        batch_size=int(opt["batch_size"]),
+        mu0=mu0,
+    )
+    ds = stamp_dataset(
+        ds,
+        snakemake.rule,
+        cfg,
+        list(snakemake.input),
+        action=f"spectra cells of Tables 4-9/4-10 with mu0 source {other}: {ds.attrs['n_runs']} SDOF "
+        f"runs in {ds.attrs['runtime_s']} s on {ds.attrs['threads']} thread(s)",
+        output=snakemake.output[0],
+    )
     write_netcdf(ds, snakemake.output[0])

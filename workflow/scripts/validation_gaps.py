@@ -1,4 +1,5 @@
 """Rule write_validation_gaps: thesis-vs-model table (reports/tables/validation_gaps.csv + .md)."""
+
 import xarray as xr
 
 from dcfpb.pipeline import script_logging
@@ -12,10 +13,26 @@ with script_logging(snakemake) as log:
     dd = snakemake.params.data_dir
     ref20 = t0_reference_runs(cfg, dd, T0_c=20.0)
     mu0_needed = implied_mu0(float(cfg["validation"]["spec_m"]["mu_n"]))
-    with xr.open_dataset(snakemake.input.lab) as lab, xr.open_dataset(snakemake.input.orbits) as orbits, \
-            xr.open_dataset(snakemake.input.response) as response:
-        df = gap_table(load_thesis_values(dd), lab.load(), ref20, orbits.load(), response.load(),
-                       protocol_table("2-3", dd), mu0_needed)
-    write_table(df, snakemake.output.csv, snakemake.rule, cfg, list(snakemake.input),
-                title="Validation gaps: thesis values vs the model (precise / simplified / constant), chapters 2-3")
+    with (
+        xr.open_dataset(snakemake.input.lab) as lab,
+        xr.open_dataset(snakemake.input.orbits) as orbits,
+        xr.open_dataset(snakemake.input.response) as response,
+    ):
+        df = gap_table(
+            load_thesis_values(dd),
+            lab.load(),
+            ref20,
+            orbits.load(),
+            response.load(),
+            protocol_table("2-3", dd),
+            mu0_needed,
+        )
+    write_table(
+        df,
+        snakemake.output.csv,
+        snakemake.rule,
+        cfg,
+        list(snakemake.input),
+        title="Validation gaps: thesis values vs the model (precise / simplified / constant), chapters 2-3",
+    )
     log.info("%d comparison rows", len(df))

@@ -1,4 +1,5 @@
 """Rule plot_validation_ch2: chapter-2 figures from the laboratory runs (model curves only)."""
+
 import matplotlib.pyplot as plt
 import xarray as xr
 

@@ -1,4 +1,5 @@
 """Rule plot_validation_ch3: chapter-3 figures from the orbit and response runs (model curves only)."""
+
 import matplotlib.pyplot as plt
 import xarray as xr
 
@@ -10,8 +11,11 @@ from dcfpb.validation.figures import chapter3_figures
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg
     inputs = list(snakemake.input)
-    with xr.open_dataset(snakemake.input.orbits) as orb, xr.open_dataset(snakemake.input.field) as fld, \
-            xr.open_dataset(snakemake.input.response) as resp:
+    with (
+        xr.open_dataset(snakemake.input.orbits) as orb,
+        xr.open_dataset(snakemake.input.field) as fld,
+        xr.open_dataset(snakemake.input.response) as resp,
+    ):
         orb, fld, resp = orb.load(), fld.load(), resp.load()
     for number, make in chapter3_figures(orb, fld, resp, cfg["validation"]["response"]).items():
         path = snakemake.output[output_key(number)]

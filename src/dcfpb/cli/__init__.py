@@ -6,6 +6,7 @@ an exit code).  Modules are discovered automatically so stages can add their
 commands without touching this file.  Errors in user input are reported as a
 single line on stderr with exit code 2.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -87,44 +88,58 @@ def require_analysis_steps(dt_flag: str, dt_s: float, n_values: int, dt_input_s:
     duration = (n_values - 1) * dt_input_s
     n_steps = int(math.floor(duration / dt_s + 1e-9)) + 1
     if n_steps < MIN_ANALYSIS_STEPS:
-        raise UserError(f"{dt_flag} {dt_s:g} s gives {n_steps} analysis step(s) over the {duration:g} s of "
-                        f"{source}; expected at least {MIN_ANALYSIS_STEPS} (a step of at most "
-                        f"{duration / (MIN_ANALYSIS_STEPS - 1):.4g} s)")
+        raise UserError(
+            f"{dt_flag} {dt_s:g} s gives {n_steps} analysis step(s) over the {duration:g} s of "
+            f"{source}; expected at least {MIN_ANALYSIS_STEPS} (a step of at most "
+            f"{duration / (MIN_ANALYSIS_STEPS - 1):.4g} s)"
+        )
     if dt_s > dt_input_s * (1 + 1e-9):
-        raise UserError(f"{dt_flag} {dt_s:g} s is coarser than the {dt_input_s:g} s step of {source}; expected "
-                        "an analysis step no coarser than the record step (coarsening without a low-pass "
-                        "filter aliases the record)")
+        raise UserError(
+            f"{dt_flag} {dt_s:g} s is coarser than the {dt_input_s:g} s step of {source}; expected "
+            "an analysis step no coarser than the record step (coarsening without a low-pass "
+            "filter aliases the record)"
+        )
     if n_steps > MAX_ANALYSIS_STEPS:
-        raise UserError(f"{source}: {n_values} values at {dt_input_s:g} s last {duration:g} s, {n_steps} analysis "
-                        f"steps at {dt_flag} {dt_s:g} s; expected at most {MAX_ANALYSIS_STEPS} steps "
-                        f"({MAX_ANALYSIS_STEPS * dt_s:g} s at this step): check the record step (s)")
+        raise UserError(
+            f"{source}: {n_values} values at {dt_input_s:g} s last {duration:g} s, {n_steps} analysis "
+            f"steps at {dt_flag} {dt_s:g} s; expected at most {MAX_ANALYSIS_STEPS} steps "
+            f"({MAX_ANALYSIS_STEPS * dt_s:g} s at this step): check the record step (s)"
+        )
     return n_steps
 
 
 def require_plausible_pga(source: str, pga_g: float, allow: bool) -> None:
     """UserError if the peak ground acceleration ``pga_g`` (g) exceeds MAX_PGA_G, unless ``allow``."""
     if pga_g > MAX_PGA_G and not allow:
-        raise UserError(f"{source}: PGA {pga_g:.4g} g is above {MAX_PGA_G:g} g (recorded ground motions stay "
-                        "below about 4 g); expected accelerations in g (check the units), or pass "
-                        "--allow-implausible")
+        raise UserError(
+            f"{source}: PGA {pga_g:.4g} g is above {MAX_PGA_G:g} g (recorded ground motions stay "
+            "below about 4 g); expected accelerations in g (check the units), or pass "
+            "--allow-implausible"
+        )
 
 
 def require_plausible_step(flag: str, dt_s: float, allow: bool) -> None:
     """UserError if a record's sampling step ``dt_s`` (s) exceeds MAX_RECORD_STEP_S, unless ``allow``."""
     if dt_s > MAX_RECORD_STEP_S and not allow:
-        raise UserError(f"{flag} {dt_s:g} s is coarser than {MAX_RECORD_STEP_S:g} s (accelerograms are sampled at "
-                        "0.005-0.02 s); expected the record's sampling step in s, or pass --allow-implausible")
+        raise UserError(
+            f"{flag} {dt_s:g} s is coarser than {MAX_RECORD_STEP_S:g} s (accelerograms are sampled at "
+            "0.005-0.02 s); expected the record's sampling step in s, or pass --allow-implausible"
+        )
 
 
 def require_plausible_pgv(flag: str, pgv_mm_s, allow: bool) -> None:
     """UserError if the target PGV ``pgv_mm_s`` (mm/s) exceeds MAX_PGV_MM_S, unless ``allow`` or None."""
     if pgv_mm_s is not None and pgv_mm_s > MAX_PGV_MM_S and not allow:
-        raise UserError(f"{flag} {pgv_mm_s:g} mm/s is above {MAX_PGV_MM_S:g} mm/s (recorded ground motions "
-                        "stay below about 3000 mm/s); expected a PGV in mm/s, or pass --allow-implausible")
+        raise UserError(
+            f"{flag} {pgv_mm_s:g} mm/s is above {MAX_PGV_MM_S:g} mm/s (recorded ground motions "
+            "stay below about 3000 mm/s); expected a PGV in mm/s, or pass --allow-implausible"
+        )
 
 
-LAW_HELP = ("friction law: thesis (eqs 2-4..2-6; default), kumar2015, or a law file written by dcfpb fit "
-            "(its heat_partition, if any, is used too)")
+LAW_HELP = (
+    "friction law: thesis (eqs 2-4..2-6; default), kumar2015, or a law file written by dcfpb fit "
+    "(its heat_partition, if any, is used too)"
+)
 
 
 def read_law_arg(flag: str, spec: str, model: str | None = None):

@@ -4,6 +4,7 @@ mu_n = mean model mu at the zero-displacement points e (t = 5T/2) and f
 (t = 3T) of the third cycle of T05 (60 MPa, +-200 mm, 400 mm/s, T = 3.14 s).
 With --json stdout is exactly {"mu0": ..., "mu_n": ...}; errors exit 2.
 """
+
 from __future__ import annotations
 
 import json
@@ -22,11 +23,20 @@ def register(sub) -> None:
     g.add_argument("--mu-n", type=float, metavar="X", help="nominal friction coefficient mu_n -> mu0")
     g.add_argument("--mu0", type=float, metavar="X", help="reference friction coefficient mu0 -> mu_n")
     p.add_argument("--phi", type=float, required=True, metavar="MM", help="slider diameter, mm (e.g. 100-600)")
-    p.add_argument("--model", choices=("simplified", "precise"), default="simplified",
-                   help="heat model of the calibration run (simplified)")
+    p.add_argument(
+        "--model",
+        choices=("simplified", "precise"),
+        default="simplified",
+        help="heat model of the calibration run (simplified)",
+    )
     p.add_argument("--T0", type=float, default=20.0, metavar="C", help="initial plate temperature, degC (20)")
-    p.add_argument("--Rs", type=float, default=4500.0, metavar="MM",
-                   help="plate radius, mm (4500; does not change mu in a displacement-controlled run)")
+    p.add_argument(
+        "--Rs",
+        type=float,
+        default=4500.0,
+        metavar="MM",
+        help="plate radius, mm (4500; does not change mu in a displacement-controlled run)",
+    )
     p.add_argument("--law", default="thesis", metavar="NAME|FILE", help=LAW_HELP)
     p.add_argument("--json", action="store_true", help='print {"mu0": ..., "mu_n": ...} only')
     p.set_defaults(func=run)
@@ -41,13 +51,23 @@ def run(args) -> int:
     from ..validation.calibrate import calibrate
 
     try:
-        res = calibrate(args.phi, mu_n=args.mu_n, mu0=args.mu0, model=args.model, T0_c=args.T0, Rs_mm=args.Rs,
-                        law=law, heat_partition=hp)
+        res = calibrate(
+            args.phi,
+            mu_n=args.mu_n,
+            mu0=args.mu0,
+            model=args.model,
+            T0_c=args.T0,
+            Rs_mm=args.Rs,
+            law=law,
+            heat_partition=hp,
+        )
     except ValueError as exc:
         raise UserError(str(exc)) from None
     if args.json:
         print(json.dumps({"mu0": res["mu0"], "mu_n": res["mu_n"]}))
     else:
-        print(f"phi {args.phi:g} mm, {args.model} model, T0 {args.T0:g} degC: mu0 = {res['mu0']:.6f}, "
-              f"mu_n = {res['mu_n']:.6f} (mu(e) = {res['mu_e']:.6f} at t = 5T/2, mu(f) = {res['mu_f']:.6f} at t = 3T)")
+        print(
+            f"phi {args.phi:g} mm, {args.model} model, T0 {args.T0:g} degC: mu0 = {res['mu0']:.6f}, "
+            f"mu_n = {res['mu_n']:.6f} (mu(e) = {res['mu_e']:.6f} at t = 5T/2, mu(f) = {res['mu_f']:.6f} at t = 3T)"
+        )
     return 0

@@ -3,6 +3,7 @@
 Prints d1D_mm, dVxy_mm, dTxy_mm, d2D_mm, etaV, etaT, eta0C, bT, bv, bmu (a table, or one
 JSON object on stdout with --json); logs go to stderr.
 """
+
 from __future__ import annotations
 
 import json
@@ -10,8 +11,15 @@ import sys
 
 import numpy as np
 
-from . import (LAW_HELP, UserError, read_law_arg, require_analysis_steps, require_plausible_pga, require_plausible_pgv,
-               require_positive)
+from . import (
+    LAW_HELP,
+    UserError,
+    read_law_arg,
+    require_analysis_steps,
+    require_plausible_pga,
+    require_plausible_pgv,
+    require_positive,
+)
 
 MAIN_KEYS = ("d1D_mm", "dVxy_mm", "dTxy_mm", "d2D_mm", "etaV", "etaT", "eta0C", "bT", "bv", "bmu")
 EXTRA_KEYS = ("ratio_2D_1D", "bT_rise", "T1D_max_c", "T2D_max_c", "t_dmax1D_s", "t_dmax2D_s", "orbit_C")
@@ -32,29 +40,56 @@ def register(sub) -> None:
     p.add_argument("--Rs", type=float, default=4500.0, metavar="MM", help="plate radius, mm (4500)")
     f = p.add_mutually_exclusive_group()
     f.add_argument("--mu0", type=float, metavar="X", help="reference friction coefficient (default 0.075)")
-    f.add_argument("--mu-n", type=float, metavar="X", help="nominal friction coefficient (eq 4-1); mu0 from --mu0-source")
-    p.add_argument("--mu0-source", choices=("thesis", "calibrated"),
-                   help="with --mu-n only: mu0 from the thesis's published points (Table 4-9 for phi 100, "
-                   "section 2.4.4 for phi 200-600; default) or from our T05 calibration (section 2.4.4)")
-    p.add_argument("--model", choices=("simplified", "precise"), default="simplified",
-                   help="friction/heat model (simplified); 'constant' has no velocity/temperature dependency")
-    p.add_argument("--dt", type=float, default=0.0025, metavar="S",
-                   help="analysis time step, s (0.0025); refused if coarser than the record step or if it "
-                   "gives fewer than 10 steps")
-    p.add_argument("--peak-window", type=float, default=0.5, metavar="TB",
-                   help="section 3.6 peak window, fraction of Tb (0.5)")
-    p.add_argument("--allow-implausible", action="store_true",
-                   help="run even if --pgv is above 5000 mm/s or the scaled record has a PGA above 5 g "
-                   "(refused by default as a likely unit error)")
-    p.add_argument("--law", default="thesis", metavar="NAME|FILE", help=LAW_HELP + "; with a law file and neither "
-                   "--mu0 nor --mu-n its fitted mu0 is used")
+    f.add_argument(
+        "--mu-n", type=float, metavar="X", help="nominal friction coefficient (eq 4-1); mu0 from --mu0-source"
+    )
+    p.add_argument(
+        "--mu0-source",
+        choices=("thesis", "calibrated"),
+        help="with --mu-n only: mu0 from the thesis's published points (Table 4-9 for phi 100, "
+        "section 2.4.4 for phi 200-600; default) or from our T05 calibration (section 2.4.4)",
+    )
+    p.add_argument(
+        "--model",
+        choices=("simplified", "precise"),
+        default="simplified",
+        help="friction/heat model (simplified); 'constant' has no velocity/temperature dependency",
+    )
+    p.add_argument(
+        "--dt",
+        type=float,
+        default=0.0025,
+        metavar="S",
+        help="analysis time step, s (0.0025); refused if coarser than the record step or if it "
+        "gives fewer than 10 steps",
+    )
+    p.add_argument(
+        "--peak-window", type=float, default=0.5, metavar="TB", help="section 3.6 peak window, fraction of Tb (0.5)"
+    )
+    p.add_argument(
+        "--allow-implausible",
+        action="store_true",
+        help="run even if --pgv is above 5000 mm/s or the scaled record has a PGA above 5 g "
+        "(refused by default as a likely unit error)",
+    )
+    p.add_argument(
+        "--law",
+        default="thesis",
+        metavar="NAME|FILE",
+        help=LAW_HELP + "; with a law file and neither --mu0 nor --mu-n its fitted mu0 is used",
+    )
     p.add_argument("--json", action="store_true", help="one JSON object on stdout instead of a table")
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
-    for name, value in (("--pgv", args.pgv), ("--phi", args.phi), ("--Rs", args.Rs), ("--dt", args.dt),
-                        ("--peak-window", args.peak_window)):
+    for name, value in (
+        ("--pgv", args.pgv),
+        ("--phi", args.phi),
+        ("--Rs", args.Rs),
+        ("--dt", args.dt),
+        ("--peak-window", args.peak_window),
+    ):
         require_positive(name, value)
     require_positive("--mu0", args.mu0)
     require_positive("--mu-n", args.mu_n)
@@ -86,25 +121,41 @@ def run(args) -> int:
         except ValueError as exc:
             raise UserError(f"--mu-n {args.mu_n:g} (--mu0-source {source}): {exc}") from None
         model = model.replace(mu0=r.mu0)
-        mu0_info = {"mu0_source": source, "mu_n": args.mu_n, "mu0_extrapolated": r.extrapolated,
-                    "mu0_basis": r.basis}
+        mu0_info = {"mu0_source": source, "mu_n": args.mu_n, "mu0_extrapolated": r.extrapolated, "mu0_basis": r.basis}
     factor, c1, c2 = scale_to_pgv(rec, args.pgv)
     require_analysis_steps("--dt", args.dt, len(c1), rec.dt_s, f"--record {rec.rsn}")
-    require_plausible_pga(f"--record {rec.rsn} scaled to --pgv {args.pgv:g} mm/s",
-                          max(float(np.max(np.abs(c))) for c in (c1, c2)), args.allow_implausible)
-    print(f"dcfpb decompose: RSN {rec.rsn} scaled x{factor:.4g} (C1 PGV {args.pgv:g} mm/s), four runs ...",
-          file=sys.stderr)
+    require_plausible_pga(
+        f"--record {rec.rsn} scaled to --pgv {args.pgv:g} mm/s",
+        max(float(np.max(np.abs(c))) for c in (c1, c2)),
+        args.allow_implausible,
+    )
+    print(
+        f"dcfpb decompose: RSN {rec.rsn} scaled x{factor:.4g} (C1 PGV {args.pgv:g} mm/s), four runs ...",
+        file=sys.stderr,
+    )
     res = decompose(c1, c2, rec.dt_s, model, args.dt, args.peak_window)
-    out = {"record": rec.rsn, "pgv_mm_s": args.pgv, "scale_factor": factor,
-           **{k: res.values[k] for k in MAIN_KEYS}, **{k: res.values[k] for k in EXTRA_KEYS},
-           "model": model.model, "mu0": model.mu0, **mu0_info, "Rs_mm": model.Rs_mm, "Tb_s": model.Tb_s, "phi_mm": model.phi_mm,
-           "dt_s": args.dt}
+    out = {
+        "record": rec.rsn,
+        "pgv_mm_s": args.pgv,
+        "scale_factor": factor,
+        **{k: res.values[k] for k in MAIN_KEYS},
+        **{k: res.values[k] for k in EXTRA_KEYS},
+        "model": model.model,
+        "mu0": model.mu0,
+        **mu0_info,
+        "Rs_mm": model.Rs_mm,
+        "Tb_s": model.Tb_s,
+        "phi_mm": model.phi_mm,
+        "dt_s": args.dt,
+    }
     if args.json:
         print(json.dumps(out))
         return 0
-    print(f"RSN {rec.rsn} {rec.metadata.get('event', '')} / {rec.metadata.get('station', '')}, "
-          f"C1 PGV {args.pgv:g} mm/s (x{factor:.4g}), {model.model}, mu0 {model.mu0:g}, Rs {model.Rs_mm:g} mm, "
-          f"phi {model.phi_mm:g} mm")
+    print(
+        f"RSN {rec.rsn} {rec.metadata.get('event', '')} / {rec.metadata.get('station', '')}, "
+        f"C1 PGV {args.pgv:g} mm/s (x{factor:.4g}), {model.model}, mu0 {model.mu0:g}, Rs {model.Rs_mm:g} mm, "
+        f"phi {model.phi_mm:g} mm"
+    )
     for k in MAIN_KEYS + EXTRA_KEYS:
         print(f"  {k:<12} {out[k]:10.4f}")
     return 0

@@ -3,6 +3,7 @@
 stdout: a short summary, or with --json exactly one JSON object (keys gap_before, regimes,
 ranking, top_effect, report, ...); logs on stderr.
 """
+
 from __future__ import annotations
 
 import json
@@ -18,17 +19,30 @@ def register(sub) -> None:
         help="where the model-test gap lies, which unmodelled effect closes it, how far (held-out)",
         description="Residual between measured tests and a baseline model broken down by regime; every catalogue "
         "effect the baseline lacks fitted on calibration tests and ranked by its held-out gap shrinkage; "
-        "gap metrics before/after. Test files: netCDF, or CSV + JSON sidecar (see docs in dcfpb.testing_format.measured).",
+        "gap metrics before/after. Test files: netCDF, or CSV + JSON sidecar "
+        "(see docs in dcfpb.testing_format.measured).",
     )
     p.add_argument("tests", nargs="+", metavar="TESTS", help="test files (.nc, .csv + .json) or directories of them")
-    p.add_argument("--baseline", required=True, metavar="CONFIG.yaml",
-                   help="baseline model: model, mu0 or mu_n, phi/Rs if not in the files, effects: {name: true|false}")
-    p.add_argument("--holdout", default="loo", metavar="RULE",
-                   help="'loo' (leave one test out, default) or 'order' (calibrate on earlier tests of the sequence)")
+    p.add_argument(
+        "--baseline",
+        required=True,
+        metavar="CONFIG.yaml",
+        help="baseline model: model, mu0 or mu_n, phi/Rs if not in the files, effects: {name: true|false}",
+    )
+    p.add_argument(
+        "--holdout",
+        default="loo",
+        metavar="RULE",
+        help="'loo' (leave one test out, default) or 'order' (calibrate on earlier tests of the sequence)",
+    )
     p.add_argument("--candidates", metavar="A,B", help="only these catalogue effects (default: every applicable one)")
-    p.add_argument("--report", default="diagnosis_report.md", metavar="FILE.md",
-                   help="Markdown report path; figures are written next to it, missing folders are created "
-                   "(default diagnosis_report.md)")
+    p.add_argument(
+        "--report",
+        default="diagnosis_report.md",
+        metavar="FILE.md",
+        help="Markdown report path; figures are written next to it, missing folders are created "
+        "(default diagnosis_report.md)",
+    )
     p.add_argument("--no-figures", action="store_true", help="skip the report figures")
     p.add_argument("--no-pairs", action="store_true", help="skip the two-effect combination")
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")
@@ -38,10 +52,10 @@ def register(sub) -> None:
 def run(args) -> int:
     from ..diagnosis.baseline import BaselineError, load_baseline
     from ..diagnosis.fitting import HoldoutError
-    from ..testing_format.measured import MeasuredTestError, load_tests
     from ..diagnosis.predict import DiagnosisInputError
     from ..diagnosis.report import finite_json, json_result, write_report
     from ..diagnosis.run import diagnose
+    from ..testing_format.measured import MeasuredTestError, load_tests
 
     logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="dcfpb diagnose: %(message)s")
     log = logging.getLogger("dcfpb.diagnose")
@@ -52,8 +66,9 @@ def run(args) -> int:
     except (MeasuredTestError, BaselineError) as exc:
         raise UserError(str(exc)) from None
     cands = [c.strip() for c in args.candidates.split(",")] if args.candidates else None
-    log.info("%d tests%s, baseline %s", len(tests), " (EMULATED)" if any(t.emulated for t in tests) else "",
-             args.baseline)
+    log.info(
+        "%d tests%s, baseline %s", len(tests), " (EMULATED)" if any(t.emulated for t in tests) else "", args.baseline
+    )
     try:
         result = diagnose(tests, baseline, holdout=args.holdout, candidates=cands, pairs=not args.no_pairs, log=log)
     except (HoldoutError, DiagnosisInputError) as exc:
@@ -71,20 +86,28 @@ def run(args) -> int:
         return 0
     gb = out["gap_before"]
     print(("EMULATED data - " if out.get("emulated") else "") + f"gap before (held-out mean): {gb['gap']:.4g}")
-    print("regimes flagged: " + (", ".join(f"{r['name']} ({r['share']:.0%})" for r in out["regimes"] if r["flagged"])
-                                 or "none"))
+    print(
+        "regimes flagged: "
+        + (", ".join(f"{r['name']} ({r['share']:.0%})" for r in out["regimes"] if r["flagged"]) or "none")
+    )
     sig = [a for a in out.get("axes", []) if a["significant"]]
-    print("axes (significant, by share of gap): " + (", ".join(f"{a['axis']} ({a['share_of_gap']:.2f})" for a in sig)
-                                                     or "none"))
+    print(
+        "axes (significant, by share of gap): "
+        + (", ".join(f"{a['axis']} ({a['share_of_gap']:.2f})" for a in sig) or "none")
+    )
     for k, r in enumerate(out["ranking"], 1):
         params = ", ".join(f"{n}={v:.4g}" for n, v in r["params"].items())
-        print(f"{k:2d}. {r['effect']:22s} held-out shrink {r['shrink_heldout']:7.1%}  gap after {r['gap_after']:.4g}"
-              f"  ({params})")
+        print(
+            f"{k:2d}. {r['effect']:22s} held-out shrink {r['shrink_heldout']:7.1%}  gap after {r['gap_after']:.4g}"
+            f"  ({params})"
+        )
     if out["top_effect"]:
         print(f"top effect: {out['top_effect']}")
     elif out.get("partial_explanation"):
-        print(f"top effect: none ({out['partial_explanation']['effect']} is a partial explanation only: the structure "
-              "along the axes survives it)")
+        print(
+            f"top effect: none ({out['partial_explanation']['effect']} is a partial explanation only: the structure "
+            "along the axes survives it)"
+        )
     else:
         print("top effect: none (no candidate shrinks the held-out gap by >= 20 %)")
     for u in out.get("unexplained", []):

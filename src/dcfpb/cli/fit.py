@@ -4,6 +4,7 @@ stdout: a short summary, or with --json exactly one JSON object {"mu0", "law", "
 "uncertainty", "warnings", ...}; logs on stderr.  The law file (--out) is accepted wherever a law
 is: model.law in the config, --law FILE on simulate, calibrate, decompose and design.
 """
+
 from __future__ import annotations
 
 import json
@@ -25,12 +26,19 @@ def register(sub) -> None:
     )
     p.add_argument("tests", nargs="+", metavar="TESTS", help="test files (.nc, .csv + .json) or directories of them")
     p.add_argument("--out", required=True, metavar="LAW.yaml", help="law file to write (missing folders are created)")
-    p.add_argument("--law", default="thesis", choices=("thesis", "kumar2015"),
-                   help="base law whose forms are fitted (thesis: eqs 2-4..2-6)")
-    p.add_argument("--free", metavar="NAME,...",
-                   help="parameters to fit, e.g. mu0,velocity.c0,velocity.c1,temperature.c1,heat_partition "
-                   "(default: mu0 and each factor's shape coefficients; the pressure factor only when the "
-                   "tests span >= 1.3x in pressure)")
+    p.add_argument(
+        "--law",
+        default="thesis",
+        choices=("thesis", "kumar2015"),
+        help="base law whose forms are fitted (thesis: eqs 2-4..2-6)",
+    )
+    p.add_argument(
+        "--free",
+        metavar="NAME,...",
+        help="parameters to fit, e.g. mu0,velocity.c0,velocity.c1,temperature.c1,heat_partition "
+        "(default: mu0 and each factor's shape coefficients; the pressure factor only when the "
+        "tests span >= 1.3x in pressure)",
+    )
     p.add_argument("--mu0-start", type=float, default=0.075, metavar="X", help="starting mu0 (0.075)")
     p.add_argument("--phi", type=float, metavar="MM", help="slider diameter, mm, if the files lack slider_diameter_mm")
     p.add_argument("--Rs", type=float, metavar="MM", help="plate radius, mm, if the files lack Rs_mm")
@@ -42,10 +50,10 @@ def register(sub) -> None:
 def run(args) -> int:
     from pathlib import Path
 
-    from ..testing_format.measured import MeasuredTestError, load_tests
     from ..identify.law_fit import FitInputError, fit_law
     from ..law_file import LawFileError, file_sha256, write_law_file
     from ..pipeline import code_version
+    from ..testing_format.measured import MeasuredTestError, load_tests
 
     logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="dcfpb fit: %(message)s")
     log = logging.getLogger("dcfpb.fit")
@@ -62,26 +70,44 @@ def run(args) -> int:
     log.info("%d tests%s, base law %s", len(tests), " (EMULATED)" if any(t.emulated for t in tests) else "", args.law)
     name = args.name or Path(args.out).stem
     try:
-        res = fit_law(tests, args.law, free=free, mu0_start=args.mu0_start, phi_mm=args.phi, Rs_mm=args.Rs,
-                      name=name, log=log)
+        res = fit_law(
+            tests, args.law, free=free, mu0_start=args.mu0_start, phi_mm=args.phi, Rs_mm=args.Rs, name=name, log=log
+        )
     except FitInputError as exc:
         raise UserError(str(exc)) from None
     sources = sorted({t.source_path for t in tests})
-    fit_block = {"base_law": args.law, "free": res.free, "heldout_nrmse": res.heldout_nrmse,
-                 "heldout_nrmse_base_law": res.heldout_nrmse_base, "fit_nrmse": res.fit_nrmse,
-                 "uncertainty": {k: {"value": v["value"], "se": v["se"]} for k, v in res.uncertainty.items()},
-                 "warnings": res.warnings, "emulated": any(t.emulated for t in tests),
-                 "tests": [{"file": p, "sha256": file_sha256(p)} for p in sources if p and Path(p).is_file()],
-                 "code_version": code_version("dcfpb.identify.law_fit")}
-    header = (f"dcfpb law file: {name}, fitted by `dcfpb fit` to {len(tests)} tests "
-              f"({'EMULATED' if fit_block['emulated'] else 'measured'}); held-out NRMSE {res.heldout_nrmse:.4f} "
-              f"(base law with mu0 alone: {res.heldout_nrmse_base:.4f}).\n"
-              "mu = mu0 gamma(sigma MPa) alpha(v mm/s) beta(T degC), eq 2-7; forms in dcfpb.friction.")
+    fit_block = {
+        "base_law": args.law,
+        "free": res.free,
+        "heldout_nrmse": res.heldout_nrmse,
+        "heldout_nrmse_base_law": res.heldout_nrmse_base,
+        "fit_nrmse": res.fit_nrmse,
+        "uncertainty": {k: {"value": v["value"], "se": v["se"]} for k, v in res.uncertainty.items()},
+        "warnings": res.warnings,
+        "emulated": any(t.emulated for t in tests),
+        "tests": [{"file": p, "sha256": file_sha256(p)} for p in sources if p and Path(p).is_file()],
+        "code_version": code_version("dcfpb.identify.law_fit"),
+    }
+    header = (
+        f"dcfpb law file: {name}, fitted by `dcfpb fit` to {len(tests)} tests "
+        f"({'EMULATED' if fit_block['emulated'] else 'measured'}); held-out NRMSE {res.heldout_nrmse:.4f} "
+        f"(base law with mu0 alone: {res.heldout_nrmse_base:.4f}).\n"
+        "mu = mu0 gamma(sigma MPa) alpha(v mm/s) beta(T degC), eq 2-7; forms in dcfpb.friction."
+    )
     try:
-        write_law_file(out, res.law, mu0=res.mu0, heat_partition=res.heat_partition, fit=fit_block, header=header,
-                       model="simplified")
+        write_law_file(
+            out,
+            res.law,
+            mu0=res.mu0,
+            heat_partition=res.heat_partition,
+            fit=fit_block,
+            header=header,
+            model="simplified",
+        )
     except LawFileError as exc:
-        raise UserError(f"--out {args.out}: the fitted law is not physical ({exc}); fix parameters with --free") from None
+        raise UserError(
+            f"--out {args.out}: the fitted law is not physical ({exc}); fix parameters with --free"
+        ) from None
     summary = res.summary()
     summary["out"] = str(out)
     if args.json:

@@ -3,6 +3,7 @@
 Every file is labelled EMULATED (attributes emulated=1, source, title); what was planted goes to
 truth.json in the output directory.  stdout: one JSON object (files, planted, unavailable); logs on stderr.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -22,17 +23,35 @@ def register(sub) -> None:
         "virtual rig (finite-volume plate conduction, breakaway, wear, platen inertia + machine friction, "
         "thermocouple under the plate, noise) and writes one netCDF per test in the measured-test format.",
     )
-    p.add_argument("--table", required=True, choices=("2-2", "2-3", "3-1", "3-2", "bench"),
-                   help="protocol set (3-1: Spec. M orbits, 3-2: Spec. L orbits)")
-    p.add_argument("--specimen", default="phi400", metavar="NAME",
-                   help="phi200 | phi300 | phi400 for Tables 2-2/2-3/bench (default phi400)")
+    p.add_argument(
+        "--table",
+        required=True,
+        choices=("2-2", "2-3", "3-1", "3-2", "bench"),
+        help="protocol set (3-1: Spec. M orbits, 3-2: Spec. L orbits)",
+    )
+    p.add_argument(
+        "--specimen",
+        default="phi400",
+        metavar="NAME",
+        help="phi200 | phi300 | phi400 for Tables 2-2/2-3/bench (default phi400)",
+    )
     p.add_argument("--phi", type=float, metavar="MM", help="slider diameter (default from --specimen, 400 for 3-1/3-2)")
     p.add_argument("--mu0", type=float, metavar="X", help="rig mu0 (default 0.075; 0.013 for Table 3-2)")
     p.add_argument("--tests", metavar="T01,T05", help="only these tests of the table")
-    p.add_argument("--plant", action="append", default=[], metavar="EFFECT[=STRENGTH]",
-                   help="plant a catalogue effect: weak|medium|strong (default medium) or a rig value; repeatable")
-    p.add_argument("--rig", action="append", default=[], metavar="FIELD=VALUE",
-                   help="set any RigConfig field directly (e.g. force_noise_kN=0.5); repeatable")
+    p.add_argument(
+        "--plant",
+        action="append",
+        default=[],
+        metavar="EFFECT[=STRENGTH]",
+        help="plant a catalogue effect: weak|medium|strong (default medium) or a rig value; repeatable",
+    )
+    p.add_argument(
+        "--rig",
+        action="append",
+        default=[],
+        metavar="FIELD=VALUE",
+        help="set any RigConfig field directly (e.g. force_noise_kN=0.5); repeatable",
+    )
     p.add_argument("--seed", type=int, default=0, help="noise seed (0)")
     p.add_argument("--record-dt", type=float, default=0.004, metavar="S", help="recording step, s (0.004)")
     p.add_argument("--record-sensor-depth", action="store_true", help="write sensor_depth_mm into the files")
@@ -107,12 +126,28 @@ def run(args) -> int:
     for m in missing:
         log.info("unavailable: %s (%s): %s", m["test"], m["abv"], m["reason"])
     try:
-        tests = run_protocols(protocols, rig, specimen, seed=args.seed, record_dt_s=args.record_dt,
-                              record_sensor_depth=args.record_sensor_depth, log=log)
+        tests = run_protocols(
+            protocols,
+            rig,
+            specimen,
+            seed=args.seed,
+            record_dt_s=args.record_dt,
+            record_sensor_depth=args.record_sensor_depth,
+            log=log,
+        )
     except ValueError as exc:
         raise UserError(f"--record-dt: {exc}") from None
-    manifest = write_lab(tests, args.out, rig, plant, {"table": args.table, "specimen": specimen,
-                                                         "unavailable": missing, "seed": args.seed})
-    print(json.dumps({"emulated": True, "out": args.out, "files": manifest["files"], "planted": plant,
-                      "unavailable": missing}, indent=1))
+    manifest = write_lab(
+        tests,
+        args.out,
+        rig,
+        plant,
+        {"table": args.table, "specimen": specimen, "unavailable": missing, "seed": args.seed},
+    )
+    print(
+        json.dumps(
+            {"emulated": True, "out": args.out, "files": manifest["files"], "planted": plant, "unavailable": missing},
+            indent=1,
+        )
+    )
     return 0

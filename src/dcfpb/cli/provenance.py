@@ -8,6 +8,7 @@ informational (e.g. kernel code that differs from the current tree) and do not f
 Exit codes: 0 ok; 1 ``--verify`` found a problem; 2 bad input (no such file, file without
 provenance, config file not found).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -25,11 +26,19 @@ def register(subparsers) -> None:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("file", metavar="FILE", help="a pipeline output: .nc, or any file with a .provenance.json sidecar")
-    p.add_argument("--verify", action="store_true",
-                   help="re-hash the output, its inputs and everything upstream, compare the config; exit 1 on a problem")
-    p.add_argument("--config", metavar="FILE", action="append", default=None,
-                   help="with --verify: compare with this config file instead of the recorded ones "
-                        "(repeat for several, in merge order)")
+    p.add_argument(
+        "--verify",
+        action="store_true",
+        help="re-hash the output, its inputs and everything upstream, compare the config; exit 1 on a problem",
+    )
+    p.add_argument(
+        "--config",
+        metavar="FILE",
+        action="append",
+        default=None,
+        help="with --verify: compare with this config file instead of the recorded ones "
+        "(repeat for several, in merge order)",
+    )
     p.add_argument("--json", action="store_true", help="print the record (or the verify result) as JSON")
     p.set_defaults(func=run)
 
@@ -58,8 +67,10 @@ def _human(rec: dict) -> str:
         f"config:        {rec.get('config')}",
     ]
     if rec.get("config_files"):
-        lines.append(f"config files:  {', '.join(rec['config_files'])} (sections: "
-                     f"{', '.join(rec.get('config_sections') or []) or 'none'})")
+        lines.append(
+            f"config files:  {', '.join(rec['config_files'])} (sections: "
+            f"{', '.join(rec.get('config_sections') or []) or 'none'})"
+        )
     lines += [
         "inputs:",
     ]
@@ -93,8 +104,7 @@ def run(args) -> int:
         raise UserError(f"FILE: {exc}") from None
     problems = result.problems
     if args.json:
-        print(json.dumps({"file": args.file, "ok": result.ok, "problems": problems, "notes": result.notes},
-                         indent=2))
+        print(json.dumps({"file": args.file, "ok": result.ok, "problems": problems, "notes": result.notes}, indent=2))
     else:
         for line in problems:
             print(line)

@@ -2,6 +2,7 @@
 
 stdout is exactly one JSON object; logs go to stderr.
 """
+
 from __future__ import annotations
 
 import json
@@ -11,8 +12,18 @@ import time
 
 import numpy as np
 
-from . import (LAW_HELP, UserError, read_law_arg, require_analysis_steps, require_output, require_plausible_pga, require_plausible_pgv,
-               require_plausible_step, require_positive, require_temperature)
+from . import (
+    LAW_HELP,
+    UserError,
+    read_law_arg,
+    require_analysis_steps,
+    require_output,
+    require_plausible_pga,
+    require_plausible_pgv,
+    require_plausible_step,
+    require_positive,
+    require_temperature,
+)
 
 
 def register(sub) -> None:
@@ -25,18 +36,31 @@ def register(sub) -> None:
     )
     src = p.add_argument_group("ground motion (one of --accel-x or --record)")
     src.add_argument("--accel-x", metavar="FILE", help="x (C1) acceleration, one value per line, in g")
-    src.add_argument("--accel-y", metavar="FILE",
-                     help="y (C2) acceleration, one value per line, in g (2D run; as many values as --accel-x)")
+    src.add_argument(
+        "--accel-y",
+        metavar="FILE",
+        help="y (C2) acceleration, one value per line, in g (2D run; as many values as --accel-x)",
+    )
     src.add_argument("--dt-input", type=float, metavar="S", help="time step of the --accel files, s")
     src.add_argument("--record", type=int, metavar="RSN", help="embedded/ingested PEER record by RSN")
-    src.add_argument("--component", choices=("C1", "C2", "both"),
-                     help="with --record only: C1 (larger PGV), C2, or both (2D); default C1")
-    src.add_argument("--pgv", type=float, metavar="MM_S",
-                     help="with --record only: scale so C1 reaches this PGV (mm/s, at most 5000)")
+    src.add_argument(
+        "--component",
+        choices=("C1", "C2", "both"),
+        help="with --record only: C1 (larger PGV), C2, or both (2D); default C1",
+    )
+    src.add_argument(
+        "--pgv",
+        type=float,
+        metavar="MM_S",
+        help="with --record only: scale so C1 reaches this PGV (mm/s, at most 5000)",
+    )
     src.add_argument("--catalogue", metavar="NC", help="with --record only: catalogue netCDF (default: embedded set)")
-    src.add_argument("--allow-implausible", action="store_true",
-                     help="run even if the ground motion has a PGA above 5 g, --pgv is above 5000 mm/s or "
-                     "--dt-input is coarser than 0.05 s (refused by default as a likely unit error)")
+    src.add_argument(
+        "--allow-implausible",
+        action="store_true",
+        help="run even if the ground motion has a PGA above 5 g, --pgv is above 5000 mm/s or "
+        "--dt-input is coarser than 0.05 s (refused by default as a likely unit error)",
+    )
     b = p.add_argument_group("bearing")
     b.add_argument("--phi", type=float, default=400.0, metavar="MM", help="slider diameter, mm (400)")
     r = b.add_mutually_exclusive_group()
@@ -44,15 +68,27 @@ def register(sub) -> None:
     r.add_argument("--Tb", type=float, metavar="S", help="isolation period, s (Rs by eq 4-2)")
     f = b.add_mutually_exclusive_group()
     f.add_argument("--mu0", type=float, metavar="X", help="reference friction coefficient (default 0.075)")
-    f.add_argument("--mu-n", type=float, metavar="X",
-                   help="nominal friction coefficient (eq 4-1); mu0 from --mu0-source")
-    b.add_argument("--mu0-source", choices=("thesis", "calibrated"),
-                   help="with --mu-n only: mu0 from the thesis's published points (Table 4-9 for phi 100, "
-                   "section 2.4.4 for phi 200-600; default) or from our T05 calibration (section 2.4.4)")
-    b.add_argument("--model", choices=("simplified", "precise", "constant"), default="simplified",
-                   help="friction/heat model (simplified)")
-    b.add_argument("--law", default="thesis", metavar="NAME|FILE", help=LAW_HELP + "; with a law file and neither "
-                   "--mu0 nor --mu-n its fitted mu0 is used")
+    f.add_argument(
+        "--mu-n", type=float, metavar="X", help="nominal friction coefficient (eq 4-1); mu0 from --mu0-source"
+    )
+    b.add_argument(
+        "--mu0-source",
+        choices=("thesis", "calibrated"),
+        help="with --mu-n only: mu0 from the thesis's published points (Table 4-9 for phi 100, "
+        "section 2.4.4 for phi 200-600; default) or from our T05 calibration (section 2.4.4)",
+    )
+    b.add_argument(
+        "--model",
+        choices=("simplified", "precise", "constant"),
+        default="simplified",
+        help="friction/heat model (simplified)",
+    )
+    b.add_argument(
+        "--law",
+        default="thesis",
+        metavar="NAME|FILE",
+        help=LAW_HELP + "; with a law file and neither --mu0 nor --mu-n its fitted mu0 is used",
+    )
     b.add_argument("--no-temperature", action="store_true", help="ignore temperature dependency (eq 2-24)")
     b.add_argument("--no-velocity", action="store_true", help="ignore velocity dependency (eq 2-23)")
     b.add_argument("--no-pressure", action="store_true", help="ignore pressure dependency")
@@ -60,11 +96,17 @@ def register(sub) -> None:
     b.add_argument("--pressure", type=float, default=60.0, metavar="MPA", help="contact pressure, MPa (60)")
     b.add_argument("--T0", type=float, default=20.0, metavar="C", help="initial plate temperature, degC (20)")
     b.add_argument("--grid-spacing", type=float, metavar="MM", help="precise model monitor spacing, mm")
-    p.add_argument("--dt", type=float, default=0.0025, metavar="S",
-                   help="analysis time step, s (0.0025); refused if coarser than the record step or if it "
-                   "gives fewer than 10 steps")
-    p.add_argument("--out", metavar="FILE.nc",
-                   help="also write the time histories to netCDF (missing parent folders are created)")
+    p.add_argument(
+        "--dt",
+        type=float,
+        default=0.0025,
+        metavar="S",
+        help="analysis time step, s (0.0025); refused if coarser than the record step or if it "
+        "gives fewer than 10 steps",
+    )
+    p.add_argument(
+        "--out", metavar="FILE.nc", help="also write the time histories to netCDF (missing parent folders are created)"
+    )
     p.set_defaults(func=run)
 
 
@@ -81,13 +123,17 @@ def _read_series(flag: str, path: str) -> np.ndarray:
                     continue
                 fields = text.replace(",", " ").split()
                 if len(fields) != 1:
-                    raise UserError(f"{flag} {path}: line {line_no} has {len(fields)} values; expected one "
-                                    "acceleration in g per line (a single column)")
+                    raise UserError(
+                        f"{flag} {path}: line {line_no} has {len(fields)} values; expected one "
+                        "acceleration in g per line (a single column)"
+                    )
                 try:
                     value = float(fields[0])
                 except ValueError:
-                    raise UserError(f"{flag} {path}: line {line_no}: {fields[0]!r} is not a number; expected one "
-                                    "acceleration in g per line") from None
+                    raise UserError(
+                        f"{flag} {path}: line {line_no}: {fields[0]!r} is not a number; expected one "
+                        "acceleration in g per line"
+                    ) from None
                 if not np.isfinite(value):
                     raise UserError(f"{flag} {path}: value on line {line_no} is not finite ({value})")
                 values.append(value)
@@ -123,11 +169,15 @@ def _ground_motion(args):
         if component == "C2":
             return c2, None, rec.dt_s, source
         return c1, c2, rec.dt_s, source
-    given = [flag for flag, value in (("--pgv", args.pgv), ("--component", args.component),
-                                      ("--catalogue", args.catalogue)) if value is not None]
+    given = [
+        flag
+        for flag, value in (("--pgv", args.pgv), ("--component", args.component), ("--catalogue", args.catalogue))
+        if value is not None
+    ]
     if given:
-        raise UserError(f"{', '.join(given)} appl{'ies' if len(given) == 1 else 'y'} to --record only, "
-                        "not to --accel-x files")
+        raise UserError(
+            f"{', '.join(given)} appl{'ies' if len(given) == 1 else 'y'} to --record only, not to --accel-x files"
+        )
     if not args.accel_x:
         raise UserError("give --accel-x FILE (with --dt-input) or --record RSN")
     if args.dt_input is None:
@@ -137,8 +187,10 @@ def _ground_motion(args):
     ax = _read_series("--accel-x", args.accel_x)
     ay = _read_series("--accel-y", args.accel_y) if args.accel_y else None
     if ay is not None and ay.size != ax.size:
-        raise UserError(f"--accel-y {args.accel_y}: {ay.size} values, but --accel-x {args.accel_x} has {ax.size}; "
-                        "expected the same number of values (both components sampled at --dt-input)")
+        raise UserError(
+            f"--accel-y {args.accel_y}: {ay.size} values, but --accel-x {args.accel_x} has {ax.size}; "
+            "expected the same number of values (both components sampled at --dt-input)"
+        )
     return ax, ay, args.dt_input, f"--accel-x {args.accel_x}"
 
 
@@ -159,17 +211,28 @@ def build_model(args):
     law, law_file = read_law_arg("--law", args.law, args.model)
     extra = {} if law_file is None or law_file.heat_partition is None else {"heat_partition": law_file.heat_partition}
     kw = dict(
-        phi_mm=args.phi, Rs_mm=rs, model=args.model, pressure_mpa=args.pressure, T0_c=args.T0, law=law, **extra,
-        pressure_dep=not args.no_pressure, velocity_dep=not args.no_velocity,
-        temperature_dep=not args.no_temperature, coupling=not args.no_coupling,
+        phi_mm=args.phi,
+        Rs_mm=rs,
+        model=args.model,
+        pressure_mpa=args.pressure,
+        T0_c=args.T0,
+        law=law,
+        **extra,
+        pressure_dep=not args.no_pressure,
+        velocity_dep=not args.no_velocity,
+        temperature_dep=not args.no_temperature,
+        coupling=not args.no_coupling,
         grid_spacing_mm=args.grid_spacing,
     )
     if args.mu_n is None:
         if args.mu0_source is not None:
             raise UserError("--mu0-source applies to --mu-n only (with --mu0 the reference mu0 is given)")
         if args.mu0 is None and law_file is not None and law_file.mu0 is not None:
-            return BearingModel(mu0=law_file.mu0, **kw), {"mu0_source": "law file", "law_file": law_file.path,
-                                                          "law_sha256": law_file.sha256}
+            return BearingModel(mu0=law_file.mu0, **kw), {
+                "mu0_source": "law file",
+                "law_file": law_file.path,
+                "law_sha256": law_file.sha256,
+            }
         given = {"mu0_source": "given" if args.mu0 is not None else "default"}
         return BearingModel(mu0=0.075 if args.mu0 is None else args.mu0, **kw), given
     from ..calibration import mu0_for_mu_n
@@ -180,8 +243,12 @@ def build_model(args):
         res = mu0_for_mu_n(args.mu_n, args.phi, source, model=base)
     except ValueError as exc:
         raise UserError(f"--mu-n {args.mu_n:g} (--mu0-source {source}): {exc}") from None
-    return base.replace(mu0=res.mu0), {"mu0_source": source, "mu_n": args.mu_n,
-                                       "mu0_extrapolated": res.extrapolated, "mu0_basis": res.basis}
+    return base.replace(mu0=res.mu0), {
+        "mu0_source": source,
+        "mu_n": args.mu_n,
+        "mu0_extrapolated": res.extrapolated,
+        "mu0_basis": res.basis,
+    }
 
 
 def run(args) -> int:

@@ -12,17 +12,54 @@ Modules: ``runs`` (the four analyses of Fig 3-25), ``coefficients`` (eqs 3-17..3
 ``prediction`` (Fig 3-33), ``thesis`` (comparison table), ``figures`` (Figs 3-26..3-42).
 Units: mm, s, mm/s, degC, g.
 """
+
 from .coefficients import b_coefficient, b_coefficients, eta_factors
-from .regression import (fit_temperature_increase, fit_temperature_rise, linear_fit, lsm_slope,
-                         mu_ratio_from_temperature, predicted_mu_ratio)
+from .regression import (
+    fit_temperature_increase,
+    fit_temperature_rise,
+    linear_fit,
+    lsm_slope,
+    mu_ratio_from_temperature,
+    predicted_mu_ratio,
+)
 from .runs import QUANTITIES, CaseResult, decompose, four_runs
 from .statistics import BOX_PERCENTILES, ecdf, percentiles
-from .study import (bis_label, bis_variants, case_histories, database_records, load_first, resolve_set_records, run_database,
-                    run_record_set, thesis_table_records)
+from .study import (
+    bis_label,
+    bis_variants,
+    case_histories,
+    database_records,
+    load_first,
+    resolve_set_records,
+    run_database,
+    run_record_set,
+    thesis_table_records,
+)
 
 __all__ = [
-    "BOX_PERCENTILES", "QUANTITIES", "CaseResult", "b_coefficient", "b_coefficients", "bis_label", "bis_variants",
-    "case_histories", "database_records", "decompose", "ecdf", "eta_factors", "fit_temperature_increase",
-    "fit_temperature_rise", "four_runs", "linear_fit", "lsm_slope", "mu_ratio_from_temperature", "percentiles",
-    "load_first", "predicted_mu_ratio", "resolve_set_records", "run_database", "run_record_set", "thesis_table_records",
+    "BOX_PERCENTILES",
+    "QUANTITIES",
+    "CaseResult",
+    "b_coefficient",
+    "b_coefficients",
+    "bis_label",
+    "bis_variants",
+    "case_histories",
+    "database_records",
+    "decompose",
+    "ecdf",
+    "eta_factors",
+    "fit_temperature_increase",
+    "fit_temperature_rise",
+    "four_runs",
+    "linear_fit",
+    "lsm_slope",
+    "mu_ratio_from_temperature",
+    "percentiles",
+    "load_first",
+    "predicted_mu_ratio",
+    "resolve_set_records",
+    "run_database",
+    "run_record_set",
+    "thesis_table_records",
 ]

@@ -4,6 +4,7 @@ eta factors (eqs 3-17..3-19) are ratios of peak displacements (mm); the b
 coefficients (eqs 3-20..3-22) are least-squares slopes through the origin of a
 2D history against the 1D history of the same quantity.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -15,6 +16,7 @@ def eta_factors(d1d_mm: float, dvxy_mm: float, dtxy_mm: float, d2d_mm: float) ->
     Also ``ratio_2D_1D`` = d_2D/d_1D = etaT * eta0*etaC.  Displacements in mm; NaN where a
     denominator is zero.
     """
+
     def ratio(a, b):
         return float(a) / float(b) if b > 0 else float("nan")
 

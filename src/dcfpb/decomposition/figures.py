@@ -4,6 +4,7 @@ Every function takes the result datasets of ``dcfpb.decomposition.study`` /
 ``summary`` and returns a ``matplotlib.figure.Figure``; saving (with provenance)
 is the caller's job.  Empty groups are drawn as 'no record' notes, never faked.
 """
+
 from __future__ import annotations
 
 from collections.abc import Sequence
@@ -107,21 +108,27 @@ def fig_3_29(h: xr.Dataset) -> Figure:
     ax[1].plot(t, h["T_2D"].values - T0, lw=0.8, label="2D")
     ax[2].plot(t, h["mu_1D"].values, lw=0.6, label="1D")
     ax[2].plot(t, h["mu_2D"].values, lw=0.6, label="2D")
-    r = {k[len("result_"):]: v for k, v in h.attrs.items() if k.startswith("result_")}
+    r = {k[len("result_") :]: v for k, v in h.attrs.items() if k.startswith("result_")}
     for run, col in (("1D", "C0"), ("2D", "C1")):
         td = r[f"t_dmax{run}_s"]
         for a in ax:
             a.axvline(td, color=col, lw=0.6, ls="--")
         ax[0].plot(td, r[f"d{run}_mm"], "v", color=col, label=f"d_{run} {r[f'd{run}_mm']:.0f} mm")
-        ax[1].axhline(r[f"dT{run}_peak_c"], color=col, lw=0.6, ls=":", label=f"dT_{run} {r[f'dT{run}_peak_c']:.0f} degC")
+        ax[1].axhline(
+            r[f"dT{run}_peak_c"], color=col, lw=0.6, ls=":", label=f"dT_{run} {r[f'dT{run}_peak_c']:.0f} degC"
+        )
         ax[2].axhline(r[f"mu{run}_peak"], color=col, lw=0.6, ls=":", label=f"mu_{run} {r[f'mu{run}_peak']:.3f}")
     ax[0].set(ylabel="|d| (mm)")
     ax[1].set(ylabel="T - T0 (degC)")
     ax[2].set(ylabel="mu", xlabel="time (s)")
-    for i, a in enumerate(ax):
+    for a in ax:
         a.legend(fontsize=7, ncol=4, loc="upper right")
-    ax[0].set_title(f"RSN {h.attrs['rsn']} {h.attrs.get('event', '')} {h.attrs.get('station', '')}, "
-                    f"C1 PGV {h.attrs['target_pgv_mm_s']:g} mm/s", fontsize=9, loc="left")
+    ax[0].set_title(
+        f"RSN {h.attrs['rsn']} {h.attrs.get('event', '')} {h.attrs.get('station', '')}, "
+        f"C1 PGV {h.attrs['target_pgv_mm_s']:g} mm/s",
+        fontsize=9,
+        loc="left",
+    )
     return fig
 
 
@@ -134,8 +141,13 @@ def fig_3_30(ds: xr.Dataset, summary: dict) -> Figure:
         ax.plot(pgv, q(ds, "dT1D_peak_c").values[i], "o", mfc="none", label=str(lab))
     x = np.linspace(0, pgv.max() * 1.05, 50)
     k = summary["eq324_K"] * summary["a_s_sqrt_dts"]
-    ax.plot(x, k * x, "k-", label=f"eq 3-24, a_s sqrt(dt_s) = {summary['a_s_sqrt_dts']:.2f} "
-                                  f"(R {summary['eq324_R']:.2f}, R2 {summary['eq324_R2']:.2f})")
+    ax.plot(
+        x,
+        k * x,
+        "k-",
+        label=f"eq 3-24, a_s sqrt(dt_s) = {summary['a_s_sqrt_dts']:.2f} "
+        f"(R {summary['eq324_R']:.2f}, R2 {summary['eq324_R2']:.2f})",
+    )
     ax.plot(x, summary["eq324_K"] * 0.78 * x, "r--", lw=0.8, label="thesis 0.78")
     ax.set(xlabel="PGV of C1 (mm/s)", ylabel="dT_1D (degC)")
     ax.legend(fontsize=7)
@@ -151,9 +163,13 @@ def fig_3_31(ds: xr.Dataset, summary: dict) -> Figure:
     for p in ds["pgv"].values:
         ax.plot(x.sel(pgv=p).values, y.sel(pgv=p).values, "o", mfc="none", label=f"PGV {p:g} mm/s")
     xx = np.linspace(0, float(np.nanmax(x.values)) * 1.05, 50)
-    ax.plot(xx, (summary["a2"] - 1) * xx + summary["c2_c"], "k-",
-            label=f"eq 3-28: a2 = {summary['a2']:.2f}, c2 = {summary['c2_c']:.1f} degC "
-                  f"(R {summary['eq328_R']:.2f}, R2 {summary['eq328_R2']:.2f})")
+    ax.plot(
+        xx,
+        (summary["a2"] - 1) * xx + summary["c2_c"],
+        "k-",
+        label=f"eq 3-28: a2 = {summary['a2']:.2f}, c2 = {summary['c2_c']:.1f} degC "
+        f"(R {summary['eq328_R']:.2f}, R2 {summary['eq328_R2']:.2f})",
+    )
     ax.plot(xx, 0.10 * xx + 13.0, "r--", lw=0.8, label="thesis a2 = 1.10, c2 = 13")
     ax.axhline(0, color="k", lw=0.5)
     ax.set(xlabel="dT_1D (degC)", ylabel="dT_2D - dT_1D (degC)")
@@ -223,8 +239,17 @@ def _box_panel(ax, groups: dict, order: Sequence[str], ylabel: str) -> None:
         if sample.size == 0:
             continue
         p5, p25, p50, p75, p95 = percentiles(sample, BOX_PERCENTILES)
-        stats.append({"label": f"{g}\n({sample.size})", "whislo": p5, "q1": p25, "med": p50, "q3": p75,
-                      "whishi": p95, "fliers": []})
+        stats.append(
+            {
+                "label": f"{g}\n({sample.size})",
+                "whislo": p5,
+                "q1": p25,
+                "med": p50,
+                "q3": p75,
+                "whishi": p95,
+                "fliers": [],
+            }
+        )
     if stats:
         ax.bxp(stats, showfliers=False)
     else:
@@ -233,8 +258,9 @@ def _box_panel(ax, groups: dict, order: Sequence[str], ylabel: str) -> None:
     ax.tick_params(axis="x", labelsize=7)
 
 
-def _groupings(ds_bis: xr.Dataset, qty: str, pgv_edges, names=("fault_class", "magnitude_band", "distance_class",
-                                                                "nehrp_class")):
+def _groupings(
+    ds_bis: xr.Dataset, qty: str, pgv_edges, names=("fault_class", "magnitude_band", "distance_class", "nehrp_class")
+):
     out = []
     vals = q(ds_bis, qty).values
     for g in names:
@@ -254,13 +280,15 @@ def fig_3_34(db: xr.Dataset) -> Figure:
         order = ordered_groups(g, labels, (200.0,))
         counts = [labels.count(o) for o in order]
         ax[i].bar(range(len(order)), counts, color="0.6")
-        ax[i].set_xticks(range(len(order)), [f"{o}\n({c})" for o, c in zip(order, counts)], fontsize=7)
+        ax[i].set_xticks(range(len(order)), [f"{o}\n({c})" for o, c in zip(order, counts, strict=False)], fontsize=7)
         _title(ax[i], i, GROUPINGS[g][1])
         ax[i].set(ylabel="records")
     return fig
 
 
-def fig_cdf_by_class(db: xr.Dataset, bis: str, qty: str, pgv_edges=(200.0, 500.0, 1000.0), boxes: bool = False) -> Figure:
+def fig_cdf_by_class(
+    db: xr.Dataset, bis: str, qty: str, pgv_edges=(200.0, 500.0, 1000.0), boxes: bool = False
+) -> Figure:
     """CDF (and optionally boxes) of a quantity by the four groupings of Fig 3-34 (Figs 3-35, 3-38)."""
     sub = db.sel(bis=bis)
     groups = _groupings(sub, qty, pgv_edges)
@@ -290,7 +318,7 @@ def fig_3_39(db: xr.Dataset, bis: str, pgv_edges=(200.0, 500.0, 1000.0)) -> Figu
     sub = db.sel(bis=bis)
     fig, ax = _fig(1, 2)
     for i, qty in enumerate(("eta0C", "etaT")):
-        (g, data, order), = _groupings(sub, qty, pgv_edges, names=("pgv_band",))
+        ((g, data, order),) = _groupings(sub, qty, pgv_edges, names=("pgv_band",))
         _cdf_panel(ax[i], data, order, QTY_LABEL[qty])
         _title(ax[i], i, f"{QTY_LABEL[qty]} by PGV of C1 (mm/s)")
     return fig

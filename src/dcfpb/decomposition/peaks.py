@@ -7,6 +7,7 @@ after the step of the run's own peak displacement; the window is a fraction of
 the isolation period Tb (default Tb/2: the swing that leads to the peak and the
 swing back).  Each run (1D or 2D) uses the time of its own peak.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -22,14 +23,14 @@ def peak_step(ux_mm, uy_mm=None) -> int:
 def max_before(x, step: int, window_steps: int) -> float:
     """Largest finite x over steps [step - window_steps, step]."""
     x = np.asarray(x, dtype=np.float64)
-    seg = x[max(0, step - window_steps): step + 1]
+    seg = x[max(0, step - window_steps) : step + 1]
     return float(np.nanmax(seg)) if np.isfinite(seg).any() else float("nan")
 
 
 def max_after(x, step: int, window_steps: int) -> float:
     """Largest finite x over steps [step, step + window_steps]."""
     x = np.asarray(x, dtype=np.float64)
-    seg = x[step: step + window_steps + 1]
+    seg = x[step : step + window_steps + 1]
     return float(np.nanmax(seg)) if np.isfinite(seg).any() else float("nan")
 
 

@@ -4,6 +4,7 @@ Temperatures in degC, PGV in mm/s, pressure in MPa, time in s.  The heat gain
 sqrt(D)/(k sqrt(pi)) is ``dcfpb.heat.heat_gain()`` (degC mm^2 / (W s^0.5)); mu P PGV
 in MPa mm/s is converted to W/mm^2 by 1e-3.
 """
+
 from __future__ import annotations
 
 import math

@@ -10,6 +10,7 @@ All four go through ``dcfpb.simulate.simulate_sdof`` and its override hooks
 generated from the run's own sliding speed.  The components are cut to a common
 length first so every history lives on the same analysis grid.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -91,25 +92,46 @@ def case_values(runs: dict[str, xr.Dataset], model: BearingModel, peak_window_tb
     d = {k: float(runs[k].attrs["d_max_mm"]) for k in runs}
     out.update(d1D_mm=d["1D"], dVxy_mm=d["Vxy"], dTxy_mm=d["Txy"], d2D_mm=d["2D"])
     out.update(eta_factors(d["1D"], d["Vxy"], d["Txy"], d["2D"]))
-    out.update(b_coefficients(ds1["T"].values, ds2["T"].values, ds1["speed"].values, ds2["speed"].values,
-                              ds1["mu"].values, ds2["mu"].values, model.T0_c))
+    out.update(
+        b_coefficients(
+            ds1["T"].values,
+            ds2["T"].values,
+            ds1["speed"].values,
+            ds2["speed"].values,
+            ds1["mu"].values,
+            ds2["mu"].values,
+            model.T0_c,
+        )
+    )
     window = max(1, int(round(peak_window_tb * model.Tb_s / dt)))
     p1 = peaks_around_dmax(ds1["ux"].values, None, ds1["T"].values, ds1["mu"].values, model.T0_c, window)
     p2 = peaks_around_dmax(ds2["ux"].values, ds2["uy"].values, ds2["T"].values, ds2["mu"].values, model.T0_c, window)
     out.update(
-        T1D_max_c=float(ds1.attrs["T_max_C"]), T2D_max_c=float(ds2.attrs["T_max_C"]),
-        dT1D_peak_c=p1["dT_peak_c"], dT2D_peak_c=p2["dT_peak_c"],
-        mu1D_peak=p1["mu_peak"], mu2D_peak=p2["mu_peak"],
-        t_dmax1D_s=p1["step"] * dt, t_dmax2D_s=p2["step"] * dt,
+        T1D_max_c=float(ds1.attrs["T_max_C"]),
+        T2D_max_c=float(ds2.attrs["T_max_C"]),
+        dT1D_peak_c=p1["dT_peak_c"],
+        dT2D_peak_c=p2["dT_peak_c"],
+        mu1D_peak=p1["mu_peak"],
+        mu2D_peak=p2["mu_peak"],
+        t_dmax1D_s=p1["step"] * dt,
+        t_dmax2D_s=p2["step"] * dt,
         orbit_C=orbit_shape_factor(ds2["ux"].values, ds2["uy"].values),
-        E_input_1D_J=float(ds1["E_input"].values[-1]), E_input_2D_J=float(ds2["E_input"].values[-1]),
+        E_input_1D_J=float(ds1["E_input"].values[-1]),
+        E_input_2D_J=float(ds2["E_input"].values[-1]),
         duration_s=(ds1.sizes["time"] - 1) * dt,
     )
     return out
 
 
-def decompose(acc_c1_g, acc_c2_g, dt_input_s: float, model: BearingModel | None = None, dt_s: float = DT_S,
-              peak_window_tb: float = 0.5, keep_runs: bool = False) -> CaseResult:
+def decompose(
+    acc_c1_g,
+    acc_c2_g,
+    dt_input_s: float,
+    model: BearingModel | None = None,
+    dt_s: float = DT_S,
+    peak_window_tb: float = 0.5,
+    keep_runs: bool = False,
+) -> CaseResult:
     """d_1D, d_Vxy, d_Txy, d_2D and the factors of eqs 3-17..3-22 for one pair (accelerations in g)."""
     model = model or BearingModel()
     runs = four_runs(acc_c1_g, acc_c2_g, dt_input_s, model, dt_s)

@@ -1,4 +1,5 @@
 """Pipeline helpers of the decomposition stage: the bearing and the variants from the config."""
+
 from __future__ import annotations
 
 from ..bearing_config import MODEL_KEYS, bearing_from_config
@@ -11,8 +12,9 @@ __all__ = ["MODEL_KEYS", "bearing_from_config", "variant_groups", "variants_from
 def variants_from_config(cfg: dict) -> dict[str, BearingModel]:
     """Base bearing (``model``) + the Table 3-5 variants of ``decomposition.database.bis``."""
     bis = cfg["decomposition"].get("database", {}).get("bis", {})
-    return bis_variants(bearing_from_config(cfg["model"]), bis.get("mu0", []), bis.get("Rs_mm", []),
-                        bis.get("phi_mm", []))
+    return bis_variants(
+        bearing_from_config(cfg["model"]), bis.get("mu0", []), bis.get("Rs_mm", []), bis.get("phi_mm", [])
+    )
 
 
 def variant_groups(models: dict[str, BearingModel], base: BearingModel) -> dict[str, list[str]]:
@@ -20,7 +22,8 @@ def variant_groups(models: dict[str, BearingModel], base: BearingModel) -> dict[
     out = {}
     for attr in ("mu0", "Rs_mm", "phi_mm"):
         others = [a for a in ("mu0", "Rs_mm", "phi_mm") if a != attr]
-        keep = [(getattr(m, attr), k) for k, m in models.items()
-                if all(getattr(m, o) == getattr(base, o) for o in others)]
+        keep = [
+            (getattr(m, attr), k) for k, m in models.items() if all(getattr(m, o) == getattr(base, o) for o in others)
+        ]
         out[attr] = [k for _, k in sorted(keep)]
     return out

@@ -4,6 +4,7 @@ Percentiles are numpy's default linear interpolation between order statistics
 (Hyndman-Fan type 7): for a sorted sample x_1..x_n the p-quantile is read at
 rank 1 + p (n - 1).  The empirical CDF steps by 1/n at each sample value.
 """
+
 from __future__ import annotations
 
 import numpy as np

@@ -8,6 +8,7 @@
 Work is split one task per record over a process pool of ``workers`` processes
 (fork start: the kernels are single-threaded, so ``workers`` = cores used).
 """
+
 from __future__ import annotations
 
 import logging
@@ -58,7 +59,11 @@ def quantity_coords() -> dict:
     return {
         "quantity": ("quantity", names, {"long_name": "result quantity"}),
         "quantity_units": ("quantity", [QUANTITIES[q][0] for q in names], {"long_name": "units of each quantity"}),
-        "quantity_long_name": ("quantity", [QUANTITIES[q][1] for q in names], {"long_name": "meaning of each quantity"}),
+        "quantity_long_name": (
+            "quantity",
+            [QUANTITIES[q][1] for q in names],
+            {"long_name": "meaning of each quantity"},
+        ),
     }
 
 
@@ -85,8 +90,9 @@ def load_first(rsn: int, catalogues=None) -> Record:
     raise ValueError(f"RSN {rsn} not in {_where(catalogues)}")
 
 
-def resolve_set_records(labels: Sequence[str], table_csv: str | Path, catalogues=None
-                        ) -> tuple[list[SetRecord], list[dict]]:
+def resolve_set_records(
+    labels: Sequence[str], table_csv: str | Path, catalogues=None
+) -> tuple[list[SetRecord], list[dict]]:
     """Records named by thesis abbreviation (``table_csv``, e.g. Table 3-4) or 'RSN<n>'.
 
     Returns (present records in the given order, unavailable rows with ``label``, ``rsn``,
@@ -107,8 +113,9 @@ def resolve_set_records(labels: Sequence[str], table_csv: str | Path, catalogues
                 continue
             rsn = int(rsn_text)
         else:
-            raise ValueError(f"record {text!r}: not an abbreviation of {table_csv} "
-                             f"({', '.join(sorted(rows))}) nor 'RSN<number>'")
+            raise ValueError(
+                f"record {text!r}: not an abbreviation of {table_csv} ({', '.join(sorted(rows))}) nor 'RSN<number>'"
+            )
         try:
             present.append(SetRecord(text, load_first(rsn, catalogues)))
         except ValueError as exc:
@@ -154,8 +161,9 @@ def bis_label(model: BearingModel) -> str:
     return f"IS-{model.mu0:g}-{round(model.Tb_s, 1):g}-{model.phi_mm:g}"
 
 
-def bis_variants(base: BearingModel, mu0: Sequence[float] = (), Rs_mm: Sequence[float] = (),
-                 phi_mm: Sequence[float] = ()) -> dict[str, BearingModel]:
+def bis_variants(
+    base: BearingModel, mu0: Sequence[float] = (), Rs_mm: Sequence[float] = (), phi_mm: Sequence[float] = ()
+) -> dict[str, BearingModel]:
     """The base bearing and its one-at-a-time variants of Table 3-5, keyed by ``bis_label``."""
     models = [base]
     models += [base.replace(mu0=float(v)) for v in mu0]
@@ -174,8 +182,9 @@ def _set_task(args):
     for pgv in pgvs:
         factor, c1, c2 = scale_to_pgv(rec, pgv)
         res = decompose(c1, c2, rec.dt_s, model, dt_s, window)
-        res.values.update(scale_factor=factor, pgv_c1_mm_s=factor * rec.pgv_c1_mm_s,
-                          pgv_c2_mm_s=factor * rec.pgv_c2_mm_s)
+        res.values.update(
+            scale_factor=factor, pgv_c1_mm_s=factor * rec.pgv_c1_mm_s, pgv_c2_mm_s=factor * rec.pgv_c2_mm_s
+        )
         rows.append([res.values[q] for q in QUANTITY_NAMES])
     return rows
 
@@ -217,10 +226,16 @@ def _record_coord_values(records: Sequence[Record]) -> dict:
         else:
             arr = np.array(["" if v is None else str(v) for v in vals], dtype=object)
         coords[key] = ("record", arr, {"units": units, "long_name": long})
-    coords["pgv_c1_unscaled_mm_s"] = ("record", np.array([r.pgv_c1_mm_s for r in records]),
-                                      {"units": "mm/s", "long_name": "PGV of C1 as recorded"})
-    coords["pgv_c2_unscaled_mm_s"] = ("record", np.array([r.pgv_c2_mm_s for r in records]),
-                                      {"units": "mm/s", "long_name": "PGV of C2 as recorded"})
+    coords["pgv_c1_unscaled_mm_s"] = (
+        "record",
+        np.array([r.pgv_c1_mm_s for r in records]),
+        {"units": "mm/s", "long_name": "PGV of C1 as recorded"},
+    )
+    coords["pgv_c2_unscaled_mm_s"] = (
+        "record",
+        np.array([r.pgv_c2_mm_s for r in records]),
+        {"units": "mm/s", "long_name": "PGV of C2 as recorded"},
+    )
     return coords
 
 
@@ -229,9 +244,16 @@ def _model_attrs(model: BearingModel, prefix: str = "model_") -> dict:
 
 
 # --------------------------------------------------------------------------- batches
-def run_record_set(records: Sequence[SetRecord], pgv_mm_s: Sequence[float], model: BearingModel,
-                   dt_s: float = DT_S, peak_window_tb: float = 0.5, workers: int = 1,
-                   unavailable: Sequence[dict] = (), progress=None) -> xr.Dataset:
+def run_record_set(
+    records: Sequence[SetRecord],
+    pgv_mm_s: Sequence[float],
+    model: BearingModel,
+    dt_s: float = DT_S,
+    peak_window_tb: float = 0.5,
+    workers: int = 1,
+    unavailable: Sequence[dict] = (),
+    progress=None,
+) -> xr.Dataset:
     """``value(record, pgv, quantity)`` for every record scaled to every C1 PGV (mm/s)."""
     if not records:
         raise ValueError("run_record_set: no record to run (none of the requested records is available)")
@@ -242,23 +264,46 @@ def run_record_set(records: Sequence[SetRecord], pgv_mm_s: Sequence[float], mode
     rows = _map(_set_task, tasks, workers, progress)
     value = np.array(rows)  # record x pgv x quantity
     recs = [r.record for r in records]
-    coords = {"record": ("record", np.array([r.rsn for r in recs]), {"long_name": "PEER record sequence number RSN"}),
-              "label": ("record", np.array([r.label for r in records], dtype=object), {"long_name": "thesis abbreviation"}),
-              "pgv": ("pgv", np.array(pgvs), {"units": "mm/s", "long_name": "target PGV of C1"}),
-              **quantity_coords(), **_record_coord_values(recs)}
-    ds = xr.Dataset({"value": (("record", "pgv", "quantity"), value,
-                               {"long_name": "decomposition result (units: quantity_units)"})}, coords=coords)
-    ds.attrs.update(_model_attrs(model), dt_s=dt_s, peak_window_Tb=peak_window_tb,
-                    unavailable_records="; ".join(f"{u['label']} ({u['rsn']}): {u['reason']}" if u['rsn'] != ""
-                                                  else f"{u['label']}: {u['reason']}" for u in unavailable),
-                    n_unavailable=len(unavailable),
-                    unavailable_labels=",".join(str(u["label"]) for u in unavailable),
-                    unavailable_rsns=",".join(str(u["rsn"]) for u in unavailable))
+    coords = {
+        "record": ("record", np.array([r.rsn for r in recs]), {"long_name": "PEER record sequence number RSN"}),
+        "label": ("record", np.array([r.label for r in records], dtype=object), {"long_name": "thesis abbreviation"}),
+        "pgv": ("pgv", np.array(pgvs), {"units": "mm/s", "long_name": "target PGV of C1"}),
+        **quantity_coords(),
+        **_record_coord_values(recs),
+    }
+    ds = xr.Dataset(
+        {
+            "value": (
+                ("record", "pgv", "quantity"),
+                value,
+                {"long_name": "decomposition result (units: quantity_units)"},
+            )
+        },
+        coords=coords,
+    )
+    ds.attrs.update(
+        _model_attrs(model),
+        dt_s=dt_s,
+        peak_window_Tb=peak_window_tb,
+        unavailable_records="; ".join(
+            f"{u['label']} ({u['rsn']}): {u['reason']}" if u["rsn"] != "" else f"{u['label']}: {u['reason']}"
+            for u in unavailable
+        ),
+        n_unavailable=len(unavailable),
+        unavailable_labels=",".join(str(u["label"]) for u in unavailable),
+        unavailable_rsns=",".join(str(u["rsn"]) for u in unavailable),
+    )
     return ds
 
 
-def run_database(records: Sequence[Record], models: dict[str, BearingModel], dt_s: float = DT_S,
-                 peak_window_tb: float = 0.5, workers: int = 1, progress=None) -> xr.Dataset:
+def run_database(
+    records: Sequence[Record],
+    models: dict[str, BearingModel],
+    dt_s: float = DT_S,
+    peak_window_tb: float = 0.5,
+    workers: int = 1,
+    progress=None,
+) -> xr.Dataset:
     """``value(bis, record, quantity)``: every record as recorded under every bearing variant."""
     if not records:
         raise ValueError("run_database: no record passes the selection")
@@ -271,29 +316,49 @@ def run_database(records: Sequence[Record], models: dict[str, BearingModel], dt_
     ms = [models[k] for k in labels]
     coords = {
         "bis": ("bis", np.array(labels, dtype=object), {"long_name": "bearing IS-mu0-Tr-phi (section 3.7.5)"}),
-        "bis_mu0": ("bis", np.array([m.mu0 for m in ms]), {"units": "1", "long_name": "reference friction coefficient mu0"}),
+        "bis_mu0": (
+            "bis",
+            np.array([m.mu0 for m in ms]),
+            {"units": "1", "long_name": "reference friction coefficient mu0"},
+        ),
         "bis_Rs_mm": ("bis", np.array([m.Rs_mm for m in ms]), {"units": "mm", "long_name": "plate radius Rs"}),
         "bis_Tr_s": ("bis", np.array([m.Tb_s for m in ms]), {"units": "s", "long_name": "isolation period (eq 4-2)"}),
         "bis_phi_mm": ("bis", np.array([m.phi_mm for m in ms]), {"units": "mm", "long_name": "slider diameter"}),
         "record": ("record", np.array([r.rsn for r in records]), {"long_name": "PEER record sequence number RSN"}),
-        **quantity_coords(), **_record_coord_values(records),
+        **quantity_coords(),
+        **_record_coord_values(records),
     }
-    ds = xr.Dataset({"value": (("bis", "record", "quantity"), value,
-                               {"long_name": "decomposition result (units: quantity_units)"})}, coords=coords)
+    ds = xr.Dataset(
+        {
+            "value": (
+                ("bis", "record", "quantity"),
+                value,
+                {"long_name": "decomposition result (units: quantity_units)"},
+            )
+        },
+        coords=coords,
+    )
     base = ms[0]
-    ds.attrs.update(_model_attrs(base, "base_model_"), dt_s=dt_s, peak_window_Tb=peak_window_tb,
-                    base_bis=labels[0], n_records=len(records),
-                    note="records as recorded (unscaled); section 3.7.1 filters M >= 6.5, PGV-C1 >= 200 mm/s")
+    ds.attrs.update(
+        _model_attrs(base, "base_model_"),
+        dt_s=dt_s,
+        peak_window_Tb=peak_window_tb,
+        base_bis=labels[0],
+        n_records=len(records),
+        note="records as recorded (unscaled); section 3.7.1 filters M >= 6.5, PGV-C1 >= 200 mm/s",
+    )
     return ds
 
 
-def case_histories(record: Record, pgv_mm_s: float, model: BearingModel, dt_s: float = DT_S,
-                   peak_window_tb: float = 0.5) -> xr.Dataset:
+def case_histories(
+    record: Record, pgv_mm_s: float, model: BearingModel, dt_s: float = DT_S, peak_window_tb: float = 0.5
+) -> xr.Dataset:
     """Histories of the four runs of one case (Figs 3-25, 3-29): variables ``<var>_<run>``."""
     factor, c1, c2 = scale_to_pgv(record, pgv_mm_s)
     res = decompose(c1, c2, record.dt_s, model, dt_s, peak_window_tb, keep_runs=True)
-    res.values.update(scale_factor=factor, pgv_c1_mm_s=factor * record.pgv_c1_mm_s,
-                      pgv_c2_mm_s=factor * record.pgv_c2_mm_s)
+    res.values.update(
+        scale_factor=factor, pgv_c1_mm_s=factor * record.pgv_c1_mm_s, pgv_c2_mm_s=factor * record.pgv_c2_mm_s
+    )
     data = {}
     for run, ds in res.runs.items():
         for var in ("ux", "uy", "speed", "T", "mu", "E_input"):
@@ -301,9 +366,15 @@ def case_histories(record: Record, pgv_mm_s: float, model: BearingModel, dt_s: f
             data[f"{var}_{run}"] = ("time", da.values, {**da.attrs, "run": run})
     out = xr.Dataset(data, coords={"time": res.runs["1D"]["time"]})
     out.attrs.update({f"result_{k}": v for k, v in res.values.items()})
-    out.attrs.update(_model_attrs(model), rsn=record.rsn, target_pgv_mm_s=float(pgv_mm_s), dt_s=dt_s,
-                     peak_window_Tb=peak_window_tb, event=str(record.metadata.get("event", "")),
-                     station=str(record.metadata.get("station", "")))
+    out.attrs.update(
+        _model_attrs(model),
+        rsn=record.rsn,
+        target_pgv_mm_s=float(pgv_mm_s),
+        dt_s=dt_s,
+        peak_window_Tb=peak_window_tb,
+        event=str(record.metadata.get("event", "")),
+        station=str(record.metadata.get("station", "")),
+    )
     return out
 
 

@@ -1,6 +1,7 @@
 """Summaries of the decomposition results: LSM factors of the set (3.5), section 3.6 fits,
 distribution statistics of the database (3.7) and the thesis comparison.
 """
+
 from __future__ import annotations
 
 from collections.abc import Sequence
@@ -8,8 +9,7 @@ from collections.abc import Sequence
 import numpy as np
 import xarray as xr
 
-from .regression import (fit_temperature_increase, fit_temperature_rise, lsm_slope, mu_ratio_from_temperature,
-                         r_squared)
+from .regression import fit_temperature_increase, fit_temperature_rise, lsm_slope, mu_ratio_from_temperature, r_squared
 from .statistics import BOX_PERCENTILES, band_labels, band_names, group_labels, percentiles
 
 GROUPINGS = {
@@ -55,11 +55,20 @@ def set_summary(ds: xr.Dataset, mu_n: float, pressure_mpa: float, law="thesis") 
         out[f"{name}_mean"] = float(np.nanmean(vals.values))
         for p in pgv:
             out[f"{name}_mean_pgv{p:g}"] = float(np.nanmean(vals.sel(pgv=p).values))
-    rise = fit_temperature_rise(np.broadcast_to(pgv, ratio.shape).ravel(), q(ds, "dT1D_peak_c").values.ravel(),
-                                mu_n, pressure_mpa)
+    rise = fit_temperature_rise(
+        np.broadcast_to(pgv, ratio.shape).ravel(), q(ds, "dT1D_peak_c").values.ravel(), mu_n, pressure_mpa
+    )
     inc = fit_temperature_increase(q(ds, "dT1D_peak_c").values.ravel(), q(ds, "dT2D_peak_c").values.ravel())
-    out.update(a_s_sqrt_dts=rise.a_s_sqrt_dts, eq324_K=rise.K_c_per_mm_s_sqrt_s, eq324_R=rise.r, eq324_R2=rise.r2,
-               a2=inc.a2, c2_c=inc.c2_c, eq328_R=inc.r, eq328_R2=inc.r2)
+    out.update(
+        a_s_sqrt_dts=rise.a_s_sqrt_dts,
+        eq324_K=rise.K_c_per_mm_s_sqrt_s,
+        eq324_R=rise.r,
+        eq324_R2=rise.r2,
+        a2=inc.a2,
+        c2_c=inc.c2_c,
+        eq328_R=inc.r,
+        eq328_R2=inc.r2,
+    )
     x = (q(ds, "dT2D_peak_c") - q(ds, "dT1D_peak_c")).values.ravel()
     y = (q(ds, "mu2D_peak") / q(ds, "mu1D_peak")).values.ravel()
     pred = mu_ratio_from_temperature(x, law)
@@ -85,9 +94,12 @@ def ordered_groups(grouping: str, labels: Sequence[str], pgv_edges: Sequence[flo
     return list(base) + seen
 
 
-def distribution_table(ds: xr.Dataset, quantities: Sequence[str] = ("etaT", "eta0C"),
-                       pgv_edges: Sequence[float] = (200.0, 500.0, 1000.0),
-                       q_percent: Sequence[float] = BOX_PERCENTILES):
+def distribution_table(
+    ds: xr.Dataset,
+    quantities: Sequence[str] = ("etaT", "eta0C"),
+    pgv_edges: Sequence[float] = (200.0, 500.0, 1000.0),
+    q_percent: Sequence[float] = BOX_PERCENTILES,
+):
     """Box values (percentiles) of each quantity per bearing, grouping and group, with the count n.
 
     Rows cover every group of GROUP_ORDER, empty ones included (n = 0, NaN values), plus 'all'.
@@ -104,14 +116,29 @@ def distribution_table(ds: xr.Dataset, quantities: Sequence[str] = ("etaT", "eta
                 groups = group_labels(labels, vals)
                 for g in ordered_groups(grouping, labels, pgv_edges):
                     sample = groups.get(g, np.zeros(0))
-                    rows.append({"bis": str(bis), "grouping": grouping, "group": g, "quantity": qty,
-                                 "n": int(sample.size),
-                                 **{f"p{p:g}": v for p, v in zip(q_percent, percentiles(sample, q_percent))}})
+                    rows.append(
+                        {
+                            "bis": str(bis),
+                            "grouping": grouping,
+                            "group": g,
+                            "quantity": qty,
+                            "n": int(sample.size),
+                            **{f"p{p:g}": v for p, v in zip(q_percent, percentiles(sample, q_percent), strict=False)},
+                        }
+                    )
         for qty in quantities:
             sample = q(sub, qty).values
             sample = sample[np.isfinite(sample)]
-            rows.append({"bis": str(bis), "grouping": "all", "group": "all", "quantity": qty, "n": int(sample.size),
-                         **{f"p{p:g}": v for p, v in zip(q_percent, percentiles(sample, q_percent))}})
+            rows.append(
+                {
+                    "bis": str(bis),
+                    "grouping": "all",
+                    "group": "all",
+                    "quantity": qty,
+                    "n": int(sample.size),
+                    **{f"p{p:g}": v for p, v in zip(q_percent, percentiles(sample, q_percent), strict=False)},
+                }
+            )
     return pd.DataFrame(rows)
 
 
@@ -130,10 +157,19 @@ def distribution_dataset(table) -> xr.Dataset:
         n[i, j, k] = r.n
     grouping = [k.split(":", 1)[0] for k in keys]
     return xr.Dataset(
-        {"box": (("bis", "group", "quantity", "percentile"), box,
-                 {"long_name": "percentile of the quantity within the group"}),
-         "n": (("bis", "group", "quantity"), n, {"long_name": "records in the group"})},
-        coords={"bis": np.array(bis, dtype=object), "group": np.array(keys, dtype=object),
-                "grouping": ("group", np.array(grouping, dtype=object)), "quantity": np.array(qty, dtype=object),
-                "percentile": ("percentile", [float(c[1:]) for c in pcols], {"units": "%"})},
+        {
+            "box": (
+                ("bis", "group", "quantity", "percentile"),
+                box,
+                {"long_name": "percentile of the quantity within the group"},
+            ),
+            "n": (("bis", "group", "quantity"), n, {"long_name": "records in the group"}),
+        },
+        coords={
+            "bis": np.array(bis, dtype=object),
+            "group": np.array(keys, dtype=object),
+            "grouping": ("group", np.array(grouping, dtype=object)),
+            "quantity": np.array(qty, dtype=object),
+            "percentile": ("percentile", [float(c[1:]) for c in pcols], {"units": "%"}),
+        },
     )

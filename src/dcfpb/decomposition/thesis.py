@@ -3,6 +3,7 @@
 The numbers are the ones printed in the thesis text (no figure digitised); they
 are never used by the computation, only shown beside our results.
 """
+
 from __future__ import annotations
 
 import math
@@ -62,7 +63,8 @@ def record_set_note(set_ds) -> str:
     present = ", ".join(str(v) for v in set_ds["label"].values)
     labels = [x for x in str(set_ds.attrs.get("unavailable_labels", "")).split(",") if x]
     rsns = str(set_ds.attrs.get("unavailable_rsns", "")).split(",")
-    missing = [f"{lab} (RSN {rsn})" if rsn else lab for lab, rsn in zip(labels, rsns + [""] * len(labels))]
+    padded = rsns + [""] * len(labels)
+    missing = [f"{lab} (RSN {rsn})" if rsn else lab for lab, rsn in zip(labels, padded, strict=False)]
     return f"present: {present}; unavailable: {', '.join(missing) or 'none'}"
 
 
@@ -84,8 +86,9 @@ def pooled_p75(database, bis: str, quantity: str, pgv_max_mm_s: float) -> tuple[
     return float(percentiles(sample, [75.0])[0]), int(sample.size)
 
 
-def comparison_table(set_summary: dict, set_note: str, box_table: pd.DataFrame | None, base_bis: str,
-                     database_note: str, database=None) -> pd.DataFrame:
+def comparison_table(
+    set_summary: dict, set_note: str, box_table: pd.DataFrame | None, base_bis: str, database_note: str, database=None
+) -> pd.DataFrame:
     """Rows: quantity, where in the thesis, thesis value, ours, relative gap, n, record set.
 
     ``box_table``: ``summary.distribution_table`` of the database; its base-bearing rows
@@ -95,21 +98,43 @@ def comparison_table(set_summary: dict, set_note: str, box_table: pd.DataFrame |
     rows = []
     for key, (thesis, where, what) in THESIS_VALUES.items():
         ours = float(set_summary.get(key, np.nan))
-        rows.append({"quantity": key, "meaning": what, "thesis_section": where, "thesis": thesis, "ours": ours,
-                     "relative_gap": relative_gap(ours, thesis), "n": set_summary.get("n_cases", np.nan),
-                     "record_set": set_note})
+        rows.append(
+            {
+                "quantity": key,
+                "meaning": what,
+                "thesis_section": where,
+                "thesis": thesis,
+                "ours": ours,
+                "relative_gap": relative_gap(ours, thesis),
+                "n": set_summary.get("n_cases", np.nan),
+                "record_set": set_note,
+            }
+        )
     for key, (thesis, where, (qty, grouping, group)) in THESIS_P75.items():
         ours, n = np.nan, 0
         if group.startswith("<="):
             if database is not None:
                 ours, n = pooled_p75(database, base_bis, qty, float(group[2:]))
         elif box_table is not None:
-            sel = box_table[(box_table.bis == base_bis) & (box_table.quantity == qty)
-                            & (box_table.grouping == grouping) & (box_table.group == group)]
+            sel = box_table[
+                (box_table.bis == base_bis)
+                & (box_table.quantity == qty)
+                & (box_table.grouping == grouping)
+                & (box_table.group == group)
+            ]
             if len(sel):
                 ours, n = float(sel["p75"].iloc[0]), int(sel["n"].iloc[0])
         note = database_note if n else f"{database_note}; group empty in our set"
-        rows.append({"quantity": key, "meaning": f"75 % value of {qty} for {grouping} = {group}",
-                     "thesis_section": where, "thesis": thesis, "ours": ours, "relative_gap": relative_gap(ours, thesis),
-                     "n": n, "record_set": note})
+        rows.append(
+            {
+                "quantity": key,
+                "meaning": f"75 % value of {qty} for {grouping} = {group}",
+                "thesis_section": where,
+                "thesis": thesis,
+                "ours": ours,
+                "relative_gap": relative_gap(ours, thesis),
+                "n": n,
+                "record_set": note,
+            }
+        )
     return pd.DataFrame(rows)

@@ -13,6 +13,7 @@ calibration; Table B-1 shows the temperatures with both.
 
 Energies in J, temperatures in degC, displacements in mm, time in s.
 """
+
 from __future__ import annotations
 
 import logging
@@ -35,8 +36,14 @@ WITHHELD = "withheld"
 
 # Table A-1 as printed: GM, PGV (m/s), distance to fault (km), duration (s); temperatures withheld.
 THESIS_TABLE_A_1 = (
-    ("NCC", 0.75, 11, 20), ("JKB", 0.75, 1, 20), ("LPG", 0.75, 9, 25), ("KNA", 0.75, 7, 25),
-    ("TC1", 0.75, 2, 50), ("IVD", 0.75, 22, 90), ("TSD", 0.75, 172, 150), ("TIM", 0.75, 145, 170),
+    ("NCC", 0.75, 11, 20),
+    ("JKB", 0.75, 1, 20),
+    ("LPG", 0.75, 9, 25),
+    ("KNA", 0.75, 7, 25),
+    ("TC1", 0.75, 2, 50),
+    ("IVD", 0.75, 22, 90),
+    ("TSD", 0.75, 172, 150),
+    ("TIM", 0.75, 145, 170),
 )
 
 # Appendix A text: the strong excitation lasts about 5 s for the near-fault records (0-10 km: NCC,
@@ -46,9 +53,15 @@ THESIS_A_STRONG_WINDOWS = {"TSD": 2, "TIM": 2}
 
 # Table B-1 rows (class as printed) and the 2D-vs-1D relation the Appendix B text states.
 THESIS_TABLE_B_1 = (("TSD", "LD"), ("NCC", "SD"), ("KNA", "NF"), ("RSN180", "NF"))
-THESIS_B_RELATION = {("TSD", 100): "2D > 1D", ("TSD", 400): "2D > 1D", ("NCC", 100): "2D > 1D",
-                     ("NCC", 400): "2D > 1D", ("KNA", 100): "2D > 1D", ("KNA", 400): "2D > 1D",
-                     ("RSN180", 100): "2D < 1D"}
+THESIS_B_RELATION = {
+    ("TSD", 100): "2D > 1D",
+    ("TSD", 400): "2D > 1D",
+    ("NCC", 100): "2D > 1D",
+    ("NCC", 400): "2D > 1D",
+    ("KNA", 100): "2D > 1D",
+    ("KNA", 400): "2D > 1D",
+    ("RSN180", 100): "2D < 1D",
+}
 """Appendix B: 2D always hotter for TSD, NCC, KNA; RSN180-phi100 is the 2D-cooler example (phi400 not stated)."""
 
 
@@ -80,8 +93,9 @@ def energy_fraction_window(t_s, e_input_j, lo: float = 0.05, hi: float = 0.95) -
     return float(t[np.argmax(frac >= lo)]), float(t[np.argmax(frac >= hi)])
 
 
-def strong_excitation_windows(t_s, e_input_j, smooth_s: float = 1.0, rate_fraction: float = 0.25,
-                              merge_gap_s: float = 2.0) -> list[tuple[float, float]]:
+def strong_excitation_windows(
+    t_s, e_input_j, smooth_s: float = 1.0, rate_fraction: float = 0.25, merge_gap_s: float = 2.0
+) -> list[tuple[float, float]]:
     """The "strong excitation duration" of Appendix A / Fig A-1: where the input energy rises fast.
 
     Rule: rate(t) = [E(t + w/2) - E(t - w/2)] / w of the delivered energy E (running max of
@@ -91,8 +105,10 @@ def strong_excitation_windows(t_s, e_input_j, smooth_s: float = 1.0, rate_fracti
     thesis's TSD/TIM "happens twice").
     """
     if smooth_s <= 0 or not 0 < rate_fraction <= 1 or merge_gap_s < 0:
-        raise ValueError(f"strong-duration rule: expected smooth_s > 0, 0 < rate_fraction <= 1, merge_gap_s >= 0; "
-                         f"got {smooth_s}, {rate_fraction}, {merge_gap_s}")
+        raise ValueError(
+            f"strong-duration rule: expected smooth_s > 0, 0 < rate_fraction <= 1, merge_gap_s >= 0; "
+            f"got {smooth_s}, {rate_fraction}, {merge_gap_s}"
+        )
     t = np.asarray(t_s, dtype=float)
     e = delivered_energy(e_input_j)
     if t.size < 2 or t.size != e.size:
@@ -104,7 +120,7 @@ def strong_excitation_windows(t_s, e_input_j, smooth_s: float = 1.0, rate_fracti
     strong = rate >= rate_fraction * rate.max()
     edges = np.flatnonzero(np.diff(np.concatenate(([0], strong.astype(np.int8), [0]))))
     windows: list[list[float]] = []
-    for a, b in zip(edges[::2], edges[1::2]):
+    for a, b in zip(edges[::2], edges[1::2], strict=False):
         start, end = float(t[a]), float(t[b - 1])
         if windows and start - windows[-1][1] < merge_gap_s:
             windows[-1][1] = end
@@ -130,8 +146,7 @@ def _densify(x: np.ndarray, y: np.ndarray, step: float) -> tuple[np.ndarray, np.
     return np.interp(q, s, x), np.interp(q, s, y)
 
 
-def cumulated_contact_area_mm2(x_mm, y_mm, phi_mm: float, shape: str = "square",
-                               cell_mm: float | None = None) -> float:
+def cumulated_contact_area_mm2(x_mm, y_mm, phi_mm: float, shape: str = "square", cell_mm: float | None = None) -> float:
     """Area (mm^2) of plate ever covered by the slider whose centre moved along (x, y), plate coordinates.
 
     shape "square": the axis-aligned equal-area square of side sqrt(pi) phi / 2 that the heat
@@ -193,10 +208,16 @@ def _stack(series: dict, shape: tuple, n: int) -> np.ndarray:
 
 
 # --------------------------------------------------------------------------- Appendix A
-def run_appendix_a(records: Sequence[ThesisRecord], base: BearingModel, pgv_mm_s: float = 750.0,
-                   models: Sequence[str] = ("simplified", "precise"), dt_s: float = DT_S,
-                   history_step_s: float = 0.01, strong: dict | None = None,
-                   progress: Callable[[str], None] | None = None) -> xr.Dataset:
+def run_appendix_a(
+    records: Sequence[ThesisRecord],
+    base: BearingModel,
+    pgv_mm_s: float = 750.0,
+    models: Sequence[str] = ("simplified", "precise"),
+    dt_s: float = DT_S,
+    history_step_s: float = 0.01,
+    strong: dict | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> xr.Dataset:
     """Max contact temperature and T / input-energy histories under C1 scaled to ``pgv_mm_s`` (Table A-1).
 
     ``strong``: keyword arguments of ``strong_excitation_windows``.  Histories are kept every
@@ -207,9 +228,20 @@ def run_appendix_a(records: Sequence[ThesisRecord], base: BearingModel, pgv_mm_s
         raise ValueError("appendix A: none of the requested records is available")
     strong = dict(strong or {})
     shape = (len(present), len(models))
-    scalars = {k: np.full(shape, np.nan) for k in ("T_max_C", "t_T_max_s", "E_input_J", "d_max_mm",
-                                                   "strong_duration_s", "strong_span_s", "n_windows", "t05_s",
-                                                   "t95_s")}
+    scalars = {
+        k: np.full(shape, np.nan)
+        for k in (
+            "T_max_C",
+            "t_T_max_s",
+            "E_input_J",
+            "d_max_mm",
+            "strong_duration_s",
+            "strong_span_s",
+            "n_windows",
+            "t05_s",
+            "t95_s",
+        )
+    }
     factor = np.full(len(present), np.nan)
     windows, t_hist, e_hist = {}, {}, {}
     for i, rec in enumerate(present):
@@ -239,32 +271,63 @@ def run_appendix_a(records: Sequence[ThesisRecord], base: BearingModel, pgv_mm_s
     for (i, k), win in windows.items():
         for w, (a, b) in enumerate(win):
             ws[i, k, w], we[i, k, w] = a, b
-    units = {"T_max_C": "degC", "t_T_max_s": "s", "E_input_J": "J", "d_max_mm": "mm", "strong_duration_s": "s",
-             "strong_span_s": "s", "n_windows": "1", "t05_s": "s", "t95_s": "s"}
+    units = {
+        "T_max_C": "degC",
+        "t_T_max_s": "s",
+        "E_input_J": "J",
+        "d_max_mm": "mm",
+        "strong_duration_s": "s",
+        "strong_span_s": "s",
+        "n_windows": "1",
+        "t05_s": "s",
+        "t95_s": "s",
+    }
     step = max(1, int(round(history_step_s / dt_s))) * dt_s
     out = xr.Dataset(
         {k: (("record", "model"), v, {"units": units[k]}) for k, v in scalars.items()},
-        coords={"record": [r.label for r in present], "rsn": ("record", [r.rsn for r in present]),
-                "model": list(models), "time": ("time", np.arange(n) * step, {"units": "s"})},
+        coords={
+            "record": [r.label for r in present],
+            "rsn": ("record", [r.rsn for r in present]),
+            "model": list(models),
+            "time": ("time", np.arange(n) * step, {"units": "s"}),
+        },
     )
-    out["T"] = (("record", "model", "time"), _stack(t_hist, shape, n), {"units": "degC",
-                                                                        "long_name": "effective contact temperature"})
-    out["E_input"] = (("record", "model", "time"), _stack(e_hist, shape, n), {"units": "J",
-                                                                              "long_name": "earthquake input energy"})
+    out["T"] = (
+        ("record", "model", "time"),
+        _stack(t_hist, shape, n),
+        {"units": "degC", "long_name": "effective contact temperature"},
+    )
+    out["E_input"] = (
+        ("record", "model", "time"),
+        _stack(e_hist, shape, n),
+        {"units": "J", "long_name": "earthquake input energy"},
+    )
     out["strong_start_s"] = (("record", "model", "window"), ws, {"units": "s"})
     out["strong_end_s"] = (("record", "model", "window"), we, {"units": "s"})
     out["scale_factor"] = ("record", factor, {"units": "1"})
-    out["record_duration_s"] = ("record", [(r.record.acc_c1_g.size - 1) * r.record.dt_s for r in present],
-                                {"units": "s", "long_name": "length of the record"})
-    out["distance_km"] = ("record", [float(r.record.metadata.get("Rjb_km", np.nan)) for r in present],
-                          {"units": "km", "long_name": "Joyner-Boore distance (catalogue)"})
-    out.attrs.update({f"bearing_{k}": (int(v) if isinstance(v, bool) else v)
-                      for k, v in base.describe().items() if k != "model"})
-    out.attrs.update(pgv_mm_s=float(pgv_mm_s), dt_s=dt_s,
-                     strong_rule=("rate of delivered input energy over a centred window smooth_s >= rate_fraction "
-                                  "x peak rate; gaps < merge_gap_s merged"),
-                     **{f"strong_{k}": v for k, v in strong.items()},
-                     unavailable_records=", ".join(f"{r.label} ({r.status})" for r in records if not r.present))
+    out["record_duration_s"] = (
+        "record",
+        [(r.record.acc_c1_g.size - 1) * r.record.dt_s for r in present],
+        {"units": "s", "long_name": "length of the record"},
+    )
+    out["distance_km"] = (
+        "record",
+        [float(r.record.metadata.get("Rjb_km", np.nan)) for r in present],
+        {"units": "km", "long_name": "Joyner-Boore distance (catalogue)"},
+    )
+    out.attrs.update(
+        {f"bearing_{k}": (int(v) if isinstance(v, bool) else v) for k, v in base.describe().items() if k != "model"}
+    )
+    out.attrs.update(
+        pgv_mm_s=float(pgv_mm_s),
+        dt_s=dt_s,
+        strong_rule=(
+            "rate of delivered input energy over a centred window smooth_s >= rate_fraction "
+            "x peak rate; gaps < merge_gap_s merged"
+        ),
+        **{f"strong_{k}": v for k, v in strong.items()},
+        unavailable_records=", ".join(f"{r.label} ({r.status})" for r in records if not r.present),
+    )
     return out
 
 
@@ -282,9 +345,15 @@ def table_a_1(ds: xr.Dataset | None, records: Sequence[ThesisRecord]) -> pd.Data
     thesis_rows += [(r.label, "", "", "") for r in records if r.label not in known]
     for gm, pgv, dist, dur in thesis_rows:
         rec = by_label.get(gm)
-        row = {"GM": f"{gm}-C1", "thesis_pgv_m_s": pgv, "thesis_distance_km": dist, "thesis_duration_s": dur,
-               "thesis_T_max_C": WITHHELD if gm in known else "", "status": rec.status if rec else "not requested",
-               "rsn": rec.rsn if rec and rec.rsn is not None else ""}
+        row = {
+            "GM": f"{gm}-C1",
+            "thesis_pgv_m_s": pgv,
+            "thesis_distance_km": dist,
+            "thesis_duration_s": dur,
+            "thesis_T_max_C": WITHHELD if gm in known else "",
+            "status": rec.status if rec else "not requested",
+            "rsn": rec.rsn if rec and rec.rsn is not None else "",
+        }
         row["thesis_strong_duration_s"] = THESIS_A_STRONG_DURATION_S.get(gm, np.nan)
         row["thesis_strong_windows"] = THESIS_A_STRONG_WINDOWS.get(gm, 1 if gm in THESIS_A_STRONG_DURATION_S else "")
         here = ds is not None and gm in ds["record"].values
@@ -335,10 +404,16 @@ def plot_fig_a_1(ds: xr.Dataset):
         e = first["E_input"].values
         end = np.flatnonzero(np.isfinite(e)).max() + 1
         ax2.plot(t[:end], e[:end] * 1e-3, color="tab:blue", lw=1.0, label=f"input energy ({models[0]})")
-        for m, ls in zip(models, ("-", "--", ":")):
-            ax.plot(t[:end], ds["T"].sel(record=rec, model=m).values[:end], color="tab:orange", ls=ls, lw=1.0,
-                    label=f"temperature ({m})")
-        for a, b in zip(first["strong_start_s"].values, first["strong_end_s"].values):
+        for m, ls in zip(models, ("-", "--", ":"), strict=False):
+            ax.plot(
+                t[:end],
+                ds["T"].sel(record=rec, model=m).values[:end],
+                color="tab:orange",
+                ls=ls,
+                lw=1.0,
+                label=f"temperature ({m})",
+            )
+        for a, b in zip(first["strong_start_s"].values, first["strong_end_s"].values, strict=False):
             if np.isfinite(a):
                 ax.axvspan(a, b, color="0.85", zorder=0)
         ax.set_zorder(ax2.get_zorder() + 1)
@@ -351,7 +426,7 @@ def plot_fig_a_1(ds: xr.Dataset):
             h1, l1 = ax.get_legend_handles_labels()
             h2, l2 = ax2.get_legend_handles_labels()
             ax.legend(h1 + h2, l1 + l2, fontsize=7, loc="center right")
-    for ax in list(axes.flat)[len(recs):]:
+    for ax in list(axes.flat)[len(recs) :]:
         ax.set_visible(False)
     fig.suptitle(f"C1 scaled to PGV {ds.attrs.get('pgv_mm_s', 750):.0f} mm/s, Spec. M", fontsize=10)
     fig.tight_layout()
@@ -359,13 +434,23 @@ def plot_fig_a_1(ds: xr.Dataset):
 
 
 # --------------------------------------------------------------------------- Appendix B
-def appendix_b_bearing(phi_mm: float, mu_n: float, Tb_s: float, model: str, base: BearingModel,
-                       mu0_source: str = "thesis", **grid) -> BearingModel:
+def appendix_b_bearing(
+    phi_mm: float, mu_n: float, Tb_s: float, model: str, base: BearingModel, mu0_source: str = "thesis", **grid
+) -> BearingModel:
     """Bearing of Appendix B: slider phi_mm, Rs from Tb (eq 4-2), mu0 for mu_n from ``mu0_source``
     (``dcfpb.calibration.mu0_for_mu_n``: thesis points of Table 4-9 / section 2.4.4, or T05 calibration)."""
     kw = {k: v for k, v in grid.items() if v is not None}
-    return model_for_mu_n(mu_n, mu0_source=mu0_source, phi_mm=phi_mm, Rs_mm=radius_from_period(Tb_s),
-                          model=model, pressure_mpa=base.pressure_mpa, T0_c=base.T0_c, law=base.law, **kw)
+    return model_for_mu_n(
+        mu_n,
+        mu0_source=mu0_source,
+        phi_mm=phi_mm,
+        Rs_mm=radius_from_period(Tb_s),
+        model=model,
+        pressure_mpa=base.pressure_mpa,
+        T0_c=base.T0_c,
+        law=base.law,
+        **kw,
+    )
 
 
 def _thesis_mu0_or_reason(mu_n: float, phi_mm: float):
@@ -376,12 +461,22 @@ def _thesis_mu0_or_reason(mu_n: float, phi_mm: float):
         return None, str(exc)
 
 
-def run_appendix_b(records: Sequence[ThesisRecord], base: BearingModel, phi_mm: Sequence[float] = (100.0, 400.0),
-                   mu_n: float = 0.045, Tb_s: float = 6.0, models: Sequence[str] = ("precise", "simplified"),
-                   dt_s: float = DT_S, grid_spacing_mm: float | None = None, grid_extent_mm: float | None = None,
-                   contact_shape: str = "square", history_step_s: float = 0.01,
-                   progress: Callable[[str], None] | None = None, mu0_source: str = "thesis",
-                   compare_model: str | None = None) -> xr.Dataset:
+def run_appendix_b(
+    records: Sequence[ThesisRecord],
+    base: BearingModel,
+    phi_mm: Sequence[float] = (100.0, 400.0),
+    mu_n: float = 0.045,
+    Tb_s: float = 6.0,
+    models: Sequence[str] = ("precise", "simplified"),
+    dt_s: float = DT_S,
+    grid_spacing_mm: float | None = None,
+    grid_extent_mm: float | None = None,
+    contact_shape: str = "square",
+    history_step_s: float = 0.01,
+    progress: Callable[[str], None] | None = None,
+    mu0_source: str = "thesis",
+    compare_model: str | None = None,
+) -> xr.Dataset:
     """Unscaled records, 1D (C1) and 2D (C1 + C2): T_max, input energy, orbit and cumulated contact area.
 
     Dims: record, phi, model, dims ("1D", "2D") (+ time for the histories).  ``grid_*`` set the
@@ -403,14 +498,15 @@ def run_appendix_b(records: Sequence[ThesisRecord], base: BearingModel, phi_mm: 
     sc = {k: np.full(shape, np.nan) for k in keys}
     mu0 = np.full((len(phis), len(models)), np.nan)
     thesis = [_thesis_mu0_or_reason(mu_n, phi) for phi in phis]
-    for phi, (r0, why) in zip(phis, thesis):
+    for phi, (r0, why) in zip(phis, thesis, strict=False):
         if r0 is None and mu0_source == "thesis":
             raise ValueError(f"appendix B phi {phi:g} mm, mu_n {mu_n:g}, mu0 source 'thesis': {why}")
     hist = {k: {} for k in ("ux", "uy", "T", "E_input")}
     for p, phi in enumerate(phis):
         for k, name in enumerate(models):
-            m = appendix_b_bearing(phi, mu_n, Tb_s, name, base, mu0_source, grid_spacing_mm=grid_spacing_mm,
-                                   grid_extent_mm=grid_extent_mm)
+            m = appendix_b_bearing(
+                phi, mu_n, Tb_s, name, base, mu0_source, grid_spacing_mm=grid_spacing_mm, grid_extent_mm=grid_extent_mm
+            )
             mu0[p, k] = m.mu0
             for i, rec in enumerate(present):
                 r = rec.record
@@ -427,42 +523,82 @@ def run_appendix_b(records: Sequence[ThesisRecord], base: BearingModel, phi_mm: 
                     for key, val in (("ux", ux), ("uy", uy), ("T", ds["T"].values), ("E_input", ds["E_input"].values)):
                         hist[key][idx] = _subsample(val, dt_s, history_step_s)
                 if progress:
-                    progress(f"appendix B {rec.label} phi {phi:.0f} {name}: T_max 1D/2D "
-                             f"{sc['T_max_C'][i, p, k, 0]:.1f}/{sc['T_max_C'][i, p, k, 1]:.1f} degC")
+                    progress(
+                        f"appendix B {rec.label} phi {phi:.0f} {name}: T_max 1D/2D "
+                        f"{sc['T_max_C'][i, p, k, 0]:.1f}/{sc['T_max_C'][i, p, k, 1]:.1f} degC"
+                    )
     n = max(v.size for v in hist["T"].values())
     step = max(1, int(round(history_step_s / dt_s))) * dt_s
     units = {"T_max_C": "degC", "E_input_J": "J", "d_max_mm": "mm", "contact_area_mm2": "mm2", "steps_off_grid": "1"}
     dims = ("record", "phi", "model", "dims")
-    out = xr.Dataset({k: (dims, v, {"units": units[k]}) for k, v in sc.items()},
-                     coords={"record": [r.label for r in present], "rsn": ("record", [r.rsn for r in present]),
-                             "phi": ("phi", phis, {"units": "mm", "long_name": "slider diameter"}),
-                             "model": list(models), "dims": ["1D", "2D"],
-                             "time": ("time", np.arange(n) * step, {"units": "s"})})
+    out = xr.Dataset(
+        {k: (dims, v, {"units": units[k]}) for k, v in sc.items()},
+        coords={
+            "record": [r.label for r in present],
+            "rsn": ("record", [r.rsn for r in present]),
+            "phi": ("phi", phis, {"units": "mm", "long_name": "slider diameter"}),
+            "model": list(models),
+            "dims": ["1D", "2D"],
+            "time": ("time", np.arange(n) * step, {"units": "s"}),
+        },
+    )
     out["contact_area_mm2"].attrs["long_name"] = f"cumulated contact area on one plate ({contact_shape} patch)"
-    long = {"ux": ("mm", "bearing displacement x (C1)"), "uy": ("mm", "bearing displacement y (C2)"),
-            "T": ("degC", "effective contact temperature"), "E_input": ("J", "earthquake input energy")}
+    long = {
+        "ux": ("mm", "bearing displacement x (C1)"),
+        "uy": ("mm", "bearing displacement y (C2)"),
+        "T": ("degC", "effective contact temperature"),
+        "E_input": ("J", "earthquake input energy"),
+    }
     for key, (u, ln) in long.items():
         out[f"hist_{key}"] = ((*dims, "time"), _stack(hist[key], shape, n), {"units": u, "long_name": ln})
     out["mu0"] = (("phi", "model"), mu0, {"units": "1", "long_name": f"mu0 for mu_n {mu_n}, source {mu0_source!r}"})
-    out["mu0_thesis_extrapolated"] = ("phi", np.array([bool(r0 is not None and r0.extrapolated) for r0, _ in thesis]),
-                                      {"long_name": "thesis-source mu0 outside the published points "
-                                                    "(proportional / extended)"})
-    out["mu0_thesis_basis"] = ("phi", [r0.basis if r0 is not None else f"refused: {why}" for r0, why in thesis],
-                               {"long_name": "how the thesis points give mu0 for this slider"})
+    out["mu0_thesis_extrapolated"] = (
+        "phi",
+        np.array([bool(r0 is not None and r0.extrapolated) for r0, _ in thesis]),
+        {"long_name": "thesis-source mu0 outside the published points (proportional / extended)"},
+    )
+    out["mu0_thesis_basis"] = (
+        "phi",
+        [r0.basis if r0 is not None else f"refused: {why}" for r0, why in thesis],
+        {"long_name": "how the thesis points give mu0 for this slider"},
+    )
     if compare_model is not None:
-        out = out.merge(_compare_sources(present, base, phis, mu_n, Tb_s, compare_model, mu0_source, thesis, sc,
-                                         list(models).index(compare_model), dt_s, grid_spacing_mm, grid_extent_mm,
-                                         progress))
-    out.attrs.update(mu_n=mu_n, Tb_s=Tb_s, Rs_mm=radius_from_period(Tb_s), pressure_mpa=base.pressure_mpa,
-                     dt_s=dt_s, contact_shape=contact_shape, mu0_source=mu0_source,
-                     compare_model=compare_model or "",
-                     grid_spacing_mm=-1.0 if grid_spacing_mm is None else grid_spacing_mm,
-                     unavailable_records=", ".join(f"{r.label} ({r.status})" for r in records if not r.present))
+        out = out.merge(
+            _compare_sources(
+                present,
+                base,
+                phis,
+                mu_n,
+                Tb_s,
+                compare_model,
+                mu0_source,
+                thesis,
+                sc,
+                list(models).index(compare_model),
+                dt_s,
+                grid_spacing_mm,
+                grid_extent_mm,
+                progress,
+            )
+        )
+    out.attrs.update(
+        mu_n=mu_n,
+        Tb_s=Tb_s,
+        Rs_mm=radius_from_period(Tb_s),
+        pressure_mpa=base.pressure_mpa,
+        dt_s=dt_s,
+        contact_shape=contact_shape,
+        mu0_source=mu0_source,
+        compare_model=compare_model or "",
+        grid_spacing_mm=-1.0 if grid_spacing_mm is None else grid_spacing_mm,
+        unavailable_records=", ".join(f"{r.label} ({r.status})" for r in records if not r.present),
+    )
     return out
 
 
-def _compare_sources(present, base, phis, mu_n, Tb_s, model, mu0_source, thesis, sc, k, dt_s, grid_spacing_mm,
-                     grid_extent_mm, progress) -> xr.Dataset:
+def _compare_sources(
+    present, base, phis, mu_n, Tb_s, model, mu0_source, thesis, sc, k, dt_s, grid_spacing_mm, grid_extent_mm, progress
+) -> xr.Dataset:
     """T_max (1D, 2D) of ``model`` with mu0 from both sources: the configured runs copied, the other source run here."""
     T = np.full((len(present), len(phis), len(MU0_SOURCES), 2), np.nan)
     mu0 = np.full((len(phis), len(MU0_SOURCES)), np.nan)
@@ -472,8 +608,9 @@ def _compare_sources(present, base, phis, mu_n, Tb_s, model, mu0_source, thesis,
                 T[:, p, j, :] = sc["T_max_C"][:, p, k, :]
             elif source == "thesis" and thesis[p][0] is None:
                 continue  # no published mu0 for this slider: left NaN, the basis says why
-            m = appendix_b_bearing(phi, mu_n, Tb_s, model, base, source, grid_spacing_mm=grid_spacing_mm,
-                                   grid_extent_mm=grid_extent_mm)
+            m = appendix_b_bearing(
+                phi, mu_n, Tb_s, model, base, source, grid_spacing_mm=grid_spacing_mm, grid_extent_mm=grid_extent_mm
+            )
             mu0[p, j] = m.mu0
             if source == mu0_source:
                 continue
@@ -482,15 +619,30 @@ def _compare_sources(present, base, phis, mu_n, Tb_s, model, mu0_source, thesis,
                 for d, ag_y in enumerate((None, r.acc_c2_g)):
                     T[i, p, j, d] = simulate_sdof(r.acc_c1_g, ag_y, r.dt_s, m, dt_s=dt_s).attrs["T_max_C"]
                 if progress:
-                    progress(f"appendix B {rec.label} phi {phi:.0f} {model}, mu0 source {source} (mu0 {m.mu0:.4g}): "
-                             f"T_max 1D/2D {T[i, p, j, 0]:.1f}/{T[i, p, j, 1]:.1f} degC")
+                    progress(
+                        f"appendix B {rec.label} phi {phi:.0f} {model}, mu0 source {source} (mu0 {m.mu0:.4g}): "
+                        f"T_max 1D/2D {T[i, p, j, 0]:.1f}/{T[i, p, j, 1]:.1f} degC"
+                    )
     return xr.Dataset(
-        {"T_max_C_by_source": (("record", "phi", "mu0_source", "dims"), T,
-                               {"units": "degC", "long_name": f"max contact temperature, {model} model, mu0 from "
-                                                              "each source"}),
-         "mu0_by_source": (("phi", "mu0_source"), mu0, {"units": "1", "long_name": f"mu0 for mu_n {mu_n} by source"})},
-        coords={"record": [r.label for r in present], "phi": phis, "mu0_source": list(MU0_SOURCES),
-                "dims": ["1D", "2D"]})
+        {
+            "T_max_C_by_source": (
+                ("record", "phi", "mu0_source", "dims"),
+                T,
+                {"units": "degC", "long_name": f"max contact temperature, {model} model, mu0 from each source"},
+            ),
+            "mu0_by_source": (
+                ("phi", "mu0_source"),
+                mu0,
+                {"units": "1", "long_name": f"mu0 for mu_n {mu_n} by source"},
+            ),
+        },
+        coords={
+            "record": [r.label for r in present],
+            "phi": phis,
+            "mu0_source": list(MU0_SOURCES),
+            "dims": ["1D", "2D"],
+        },
+    )
 
 
 def table_b_1(ds: xr.Dataset | None, records: Sequence[ThesisRecord], model: str) -> pd.DataFrame:
@@ -506,18 +658,22 @@ def table_b_1(ds: xr.Dataset | None, records: Sequence[ThesisRecord], model: str
     by_label = {r.label: r for r in records}
     phis = list(ds["phi"].values) if ds is not None else [100.0, 400.0]
     rows = []
-    labels = [lab for lab, _ in THESIS_TABLE_B_1] + [r.label for r in records
-                                                    if r.label not in dict(THESIS_TABLE_B_1)]
+    labels = [lab for lab, _ in THESIS_TABLE_B_1] + [r.label for r in records if r.label not in dict(THESIS_TABLE_B_1)]
     classes = dict(THESIS_TABLE_B_1)
     for label in labels:
         rec = by_label.get(label)
         here = ds is not None and label in ds["record"].values
         for phi in phis:
-            row = {"GM": label, "thesis_class": classes.get(label, ""), "phi_mm": float(phi), "model": model,
-                   "status": rec.status if rec else "not requested",
-                   "thesis_T_1D_C": WITHHELD if label in classes else "",
-                   "thesis_T_2D_C": WITHHELD if label in classes else "",
-                   "thesis_relation": THESIS_B_RELATION.get((label, int(phi)), "not stated")}
+            row = {
+                "GM": label,
+                "thesis_class": classes.get(label, ""),
+                "phi_mm": float(phi),
+                "model": model,
+                "status": rec.status if rec else "not requested",
+                "thesis_T_1D_C": WITHHELD if label in classes else "",
+                "thesis_T_2D_C": WITHHELD if label in classes else "",
+                "thesis_relation": THESIS_B_RELATION.get((label, int(phi)), "not stated"),
+            }
             if here:
                 s = ds.sel(record=label, phi=phi, model=model)
                 t1, t2 = float(s["T_max_C"].sel(dims="1D")), float(s["T_max_C"].sel(dims="2D"))
@@ -525,15 +681,24 @@ def table_b_1(ds: xr.Dataset | None, records: Sequence[ThesisRecord], model: str
                 e1, e2 = float(s["E_input_J"].sel(dims="1D")), float(s["E_input_J"].sel(dims="2D"))
                 a1, a2 = float(s["contact_area_mm2"].sel(dims="1D")), float(s["contact_area_mm2"].sel(dims="2D"))
                 ours = "2D > 1D" if t2 > t1 else "2D < 1D"
-                row.update(relation=ours, cooler_2d=bool(t2 < t1),
-                           agrees_with_thesis=("" if row["thesis_relation"] == "not stated"
-                                               else ("yes" if ours == row["thesis_relation"] else "no")),
-                           E_input_1D_kJ=e1 * 1e-3, E_input_2D_kJ=e2 * 1e-3,
-                           E_input_increase_pct=100 * (e2 / e1 - 1) if e1 > 0 else np.nan,
-                           d_max_1D_mm=float(s["d_max_mm"].sel(dims="1D")),
-                           d_max_2D_mm=float(s["d_max_mm"].sel(dims="2D")),
-                           contact_area_1D_m2=a1 * 1e-6, contact_area_2D_m2=a2 * 1e-6,
-                           contact_area_ratio=a2 / a1 if a1 > 0 else np.nan, note="")
+                row.update(
+                    relation=ours,
+                    cooler_2d=bool(t2 < t1),
+                    agrees_with_thesis=(
+                        ""
+                        if row["thesis_relation"] == "not stated"
+                        else ("yes" if ours == row["thesis_relation"] else "no")
+                    ),
+                    E_input_1D_kJ=e1 * 1e-3,
+                    E_input_2D_kJ=e2 * 1e-3,
+                    E_input_increase_pct=100 * (e2 / e1 - 1) if e1 > 0 else np.nan,
+                    d_max_1D_mm=float(s["d_max_mm"].sel(dims="1D")),
+                    d_max_2D_mm=float(s["d_max_mm"].sel(dims="2D")),
+                    contact_area_1D_m2=a1 * 1e-6,
+                    contact_area_2D_m2=a2 * 1e-6,
+                    contact_area_ratio=a2 / a1 if a1 > 0 else np.nan,
+                    note="",
+                )
             else:
                 row["note"] = rec.detail if rec else ""
             rows.append(row)
@@ -550,8 +715,11 @@ def _b_1_by_source(ds: xr.Dataset, label: str, phi: float, model: str, t1: float
             vals = (t1, t2, float(ds["mu0"].sel(phi=phi, model=model)))
         elif "T_max_C_by_source" in ds and ds.attrs.get("compare_model") == model:
             c = ds["T_max_C_by_source"].sel(record=label, phi=phi, mu0_source=source)
-            vals = (float(c.sel(dims="1D")), float(c.sel(dims="2D")),
-                    float(ds["mu0_by_source"].sel(phi=phi, mu0_source=source)))
+            vals = (
+                float(c.sel(dims="1D")),
+                float(c.sel(dims="2D")),
+                float(ds["mu0_by_source"].sel(phi=phi, mu0_source=source)),
+            )
         else:
             vals = (np.nan, np.nan, np.nan)
         out.update({f"T_1D_C_{suffix}": vals[0], f"T_2D_C_{suffix}": vals[1], f"mu0_{suffix}": vals[2]})
@@ -577,10 +745,16 @@ def plot_appendix_b(ds: xr.Dataset, model: str):
             h = s.sel(dims=d)
             ok = np.isfinite(h["hist_T"].values)
             a_orbit.plot(h["hist_ux"].values[ok], h["hist_uy"].values[ok], color=colour, lw=0.7, label=d)
-            a_t.plot(t[ok], h["hist_T"].values[ok], color=colour, lw=0.8,
-                     label=f"{d}: max {float(h['T_max_C']):.0f} degC")
-            a_e.plot(t[ok], h["hist_E_input"].values[ok] * 1e-3, color=colour, lw=0.8,
-                     label=f"{d}: contact area {float(h['contact_area_mm2']) * 1e-6:.3g} m2")
+            a_t.plot(
+                t[ok], h["hist_T"].values[ok], color=colour, lw=0.8, label=f"{d}: max {float(h['T_max_C']):.0f} degC"
+            )
+            a_e.plot(
+                t[ok],
+                h["hist_E_input"].values[ok] * 1e-3,
+                color=colour,
+                lw=0.8,
+                label=f"{d}: contact area {float(h['contact_area_mm2']) * 1e-6:.3g} m2",
+            )
         a_orbit.set_aspect("equal", adjustable="datalim")
         a_orbit.set_xlabel("x, C1 (mm)")
         a_orbit.set_ylabel("y, C2 (mm)")
@@ -594,8 +768,11 @@ def plot_appendix_b(ds: xr.Dataset, model: str):
         for ax in (a_orbit, a_t, a_e):
             ax.legend(fontsize=7)
             ax.grid(alpha=0.3)
-    fig.suptitle(f"Appendix B ({model} model, mu_n {ds.attrs.get('mu_n')}, mu0 from the "
-                 f"{'thesis points' if ds.attrs.get('mu0_source') == 'thesis' else 'T05 calibration'}, "
-                 f"Tb {ds.attrs.get('Tb_s')} s, unscaled)", fontsize=10)
+    fig.suptitle(
+        f"Appendix B ({model} model, mu_n {ds.attrs.get('mu_n')}, mu0 from the "
+        f"{'thesis points' if ds.attrs.get('mu0_source') == 'thesis' else 'T05 calibration'}, "
+        f"Tb {ds.attrs.get('Tb_s')} s, unscaled)",
+        fontsize=10,
+    )
     fig.tight_layout()
     return fig

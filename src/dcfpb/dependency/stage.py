@@ -4,6 +4,7 @@
 workflow/schemas/config.schema.yaml).  The scripts in workflow/scripts/chapter2_*.py only read the
 inputs, call one function here and write (with provenance) what it returns.
 """
+
 from __future__ import annotations
 
 import logging
@@ -14,10 +15,26 @@ import xarray as xr
 
 from ..bearing_config import bearing_from_config
 from ..calibration import mu0_source_from_config
-from .appendices import (duration_temperature_correlation, plot_appendix_b, plot_fig_a_1, run_appendix_a,
-                         run_appendix_b, table_a_1, table_b_1)
-from .study import (attach_availability, availability_frame, pick_hysteresis_record, plot_accuracy, plot_hysteresis,
-                    ratio_table, records_from_dataset, resolve_records, run_dependency_study)
+from .appendices import (
+    duration_temperature_correlation,
+    plot_appendix_b,
+    plot_fig_a_1,
+    run_appendix_a,
+    run_appendix_b,
+    table_a_1,
+    table_b_1,
+)
+from .study import (
+    attach_availability,
+    availability_frame,
+    pick_hysteresis_record,
+    plot_accuracy,
+    plot_hysteresis,
+    ratio_table,
+    records_from_dataset,
+    resolve_records,
+    run_dependency_study,
+)
 
 LOG = logging.getLogger(__name__)
 
@@ -30,14 +47,24 @@ def _records(labels, table: str, catalogues: Sequence[str], log: logging.Logger)
 
 
 # --------------------------------------------------------------------------- section 2.5
-def simulate_dependency_study(cfg: Mapping, table: str, catalogues: Sequence[str], log: logging.Logger = LOG) -> xr.Dataset:
+def simulate_dependency_study(
+    cfg: Mapping, table: str, catalogues: Sequence[str], log: logging.Logger = LOG
+) -> xr.Dataset:
     """Section 2.5 runs (all / no velocity / no temperature) on the Table 2-4 records."""
     study = cfg["chapter2"]["dependency"]
     records = _records(study["records"], table, catalogues, log)
     hyst = pick_hysteresis_record(records, study["hysteresis_records"])
     log.info("hysteresis record (Figs 2-38/2-39): %s", hyst)
-    ds = run_dependency_study(records, study["pgv_mm_s"], bearing_from_config(cfg["model"]), study["models"],
-                              float(cfg["model"]["dt_s"]), hyst, study["hysteresis_model"], progress=log.info)
+    ds = run_dependency_study(
+        records,
+        study["pgv_mm_s"],
+        bearing_from_config(cfg["model"]),
+        study["models"],
+        float(cfg["model"]["dt_s"]),
+        hyst,
+        study["hysteresis_model"],
+        progress=log.info,
+    )
     return attach_availability(ds, records)
 
 
@@ -50,9 +77,11 @@ def dependency_outputs(ds: xr.Dataset) -> tuple[dict, pd.DataFrame, str]:
         figs[key] = plot_accuracy(ds, quantity, model=main, compare_model=other)
     for key, variant in (("fig_hyst_v", "no_velocity"), ("fig_hyst_t", "no_temperature")):
         figs[key] = plot_hysteresis(ds, variant)
-    title = ("Section 2.5: without a dependency / full model (ratio < 1: underestimates); "
-             f"records {', '.join(map(str, ds['record'].values))}; unavailable: "
-             f"{ds.attrs.get('unavailable_records') or 'none'}")
+    title = (
+        "Section 2.5: without a dependency / full model (ratio < 1: underestimates); "
+        f"records {', '.join(map(str, ds['record'].values))}; unavailable: "
+        f"{ds.attrs.get('unavailable_records') or 'none'}"
+    )
     return figs, ratio_table(ds), title
 
 
@@ -61,9 +90,16 @@ def simulate_appendix_a(cfg: Mapping, table: str, catalogues: Sequence[str], log
     """Table A-1 records, C1 scaled to PGV 750 mm/s, temperature and input energy."""
     study = cfg["chapter2"]["appendix_a"]
     records = _records(study["records"], table, catalogues, log)
-    ds = run_appendix_a(records, bearing_from_config(cfg["model"]), float(study["pgv_mm_s"]), study["models"],
-                        float(cfg["model"]["dt_s"]), float(study["history_step_s"]), study["strong"],
-                        progress=log.info)
+    ds = run_appendix_a(
+        records,
+        bearing_from_config(cfg["model"]),
+        float(study["pgv_mm_s"]),
+        study["models"],
+        float(cfg["model"]["dt_s"]),
+        float(study["history_step_s"]),
+        study["strong"],
+        progress=log.info,
+    )
     return attach_availability(ds, records)
 
 
@@ -72,9 +108,11 @@ def appendix_a_outputs(ds: xr.Dataset, log: logging.Logger = LOG):
     table = table_a_1(ds, records_from_dataset(ds))
     corr = {str(m): duration_temperature_correlation(table, str(m)) for m in ds["model"].values}
     log.info("Pearson r(record duration, T_max): %s", corr)
-    title = ("Table A-1: max contact temperature under C1 scaled to PGV 0.75 m/s (Spec. M); "
-             "Pearson r(record duration, T_max) over the computed rows: "
-             + ", ".join(f"{m} {r:.2f}" for m, r in corr.items()))
+    title = (
+        "Table A-1: max contact temperature under C1 scaled to PGV 0.75 m/s (Spec. M); "
+        "Pearson r(record duration, T_max) over the computed rows: "
+        + ", ".join(f"{m} {r:.2f}" for m, r in corr.items())
+    )
     return table, title, plot_fig_a_1(ds)
 
 
@@ -84,13 +122,27 @@ def simulate_appendix_b(cfg: Mapping, table: str, catalogues: Sequence[str], log
     model also run with the other source."""
     study = cfg["chapter2"]["appendix_b"]
     records = _records(study["records"], table, catalogues, log)
-    ds = run_appendix_b(records, bearing_from_config(cfg["model"]), study["phi_mm"], float(study["mu_n"]),
-                        float(study["Tb_s"]), study["models"], float(cfg["model"]["dt_s"]),
-                        study.get("grid_spacing_mm"), study.get("grid_extent_mm"), study["contact_shape"],
-                        float(study["history_step_s"]), progress=log.info, mu0_source=mu0_source_from_config(cfg),
-                        compare_model=study["table_model"] if study["table_model"] in study["models"] else None)
-    log.info("mu0 (%s): %s", ds.attrs["mu0_source"],
-             {f"phi{p:g}": [round(float(v), 5) for v in ds["mu0"].sel(phi=p).values] for p in ds["phi"].values})
+    ds = run_appendix_b(
+        records,
+        bearing_from_config(cfg["model"]),
+        study["phi_mm"],
+        float(study["mu_n"]),
+        float(study["Tb_s"]),
+        study["models"],
+        float(cfg["model"]["dt_s"]),
+        study.get("grid_spacing_mm"),
+        study.get("grid_extent_mm"),
+        study["contact_shape"],
+        float(study["history_step_s"]),
+        progress=log.info,
+        mu0_source=mu0_source_from_config(cfg),
+        compare_model=study["table_model"] if study["table_model"] in study["models"] else None,
+    )
+    log.info(
+        "mu0 (%s): %s",
+        ds.attrs["mu0_source"],
+        {f"phi{p:g}": [round(float(v), 5) for v in ds["mu0"].sel(phi=p).values] for p in ds["phi"].values},
+    )
     off = int(ds["steps_off_grid"].sum())
     if off:
         log.warning("%d steps with the slider off the precise monitor grid: widen grid_extent_mm", off)
@@ -101,16 +153,19 @@ def appendix_b_outputs(cfg: Mapping, ds: xr.Dataset, log: logging.Logger = LOG):
     """(Table B-1 in long form, its title, the 1D/2D figure) for ``chapter2.appendix_b.table_model``."""
     model = cfg["chapter2"]["appendix_b"]["table_model"]
     if model not in ds["model"].values:
-        raise ValueError(f"chapter2.appendix_b.table_model {model!r}: expected one of "
-                         f"appendix_b.models {list(ds['model'].values)}")
+        raise ValueError(
+            f"chapter2.appendix_b.table_model {model!r}: expected one of appendix_b.models {list(ds['model'].values)}"
+        )
     table = table_b_1(ds, records_from_dataset(ds), model)
     cooler = table[table["cooler_2d"].eq(True)] if "cooler_2d" in table else table.iloc[:0]
     log.info("cases where 2D is cooler than 1D: %s", cooler[["GM", "phi_mm"]].values.tolist())
-    title = (f"Table B-1: max contact temperature, 1D (C1) vs 2D (C1 + C2), unscaled records, "
-             f"{model} model, mu_n {ds.attrs['mu_n']}, Tb {ds.attrs['Tb_s']} s, 60 MPa; thesis (withheld) "
-             "beside ours with mu0 from the thesis's published points (_thesis_mu0) and from our T05 "
-             f"calibration (_calibrated_mu0); the other columns use mu0_source "
-             f"{ds.attrs.get('mu0_source', 'calibrated')}")
+    title = (
+        f"Table B-1: max contact temperature, 1D (C1) vs 2D (C1 + C2), unscaled records, "
+        f"{model} model, mu_n {ds.attrs['mu_n']}, Tb {ds.attrs['Tb_s']} s, 60 MPa; thesis (withheld) "
+        "beside ours with mu0 from the thesis's published points (_thesis_mu0) and from our T05 "
+        f"calibration (_calibrated_mu0); the other columns use mu0_source "
+        f"{ds.attrs.get('mu0_source', 'calibrated')}"
+    )
     return table, title, plot_appendix_b(ds, model)
 
 

@@ -19,6 +19,7 @@ underestimates.
 Records come from ``dcfpb.ground_motions`` (extra catalogues first, then the embedded FEMA P695
 set); a thesis record none of them holds is reported as unavailable, never replaced silently.
 """
+
 from __future__ import annotations
 
 import csv
@@ -101,8 +102,9 @@ def _lookup(rsn: int, catalogues: Sequence[str | Path]) -> tuple[Record | None, 
     return None, ""
 
 
-def resolve_records(labels: Iterable[str], table_csv: str | Path = THESIS_TABLE_2_4,
-                    catalogues: Sequence[str | Path] = ()) -> list[ThesisRecord]:
+def resolve_records(
+    labels: Iterable[str], table_csv: str | Path = THESIS_TABLE_2_4, catalogues: Sequence[str | Path] = ()
+) -> list[ThesisRecord]:
     """Resolve thesis record labels ("KNA", ..., or "RSN180") in the catalogues, in the order given.
 
     Abbreviations are looked up in ``table_csv`` (Table 2-4: columns abv, peer_record,
@@ -128,8 +130,9 @@ def resolve_records(labels: Iterable[str], table_csv: str | Path = THESIS_TABLE_
                 out.append(ThesisRecord(label, None, "missing", "no PEER RSN identified in " + str(table_csv)))
                 continue
         else:
-            raise ValueError(f"record {label!r}: expected an abbreviation of {table_csv} "
-                             f"({', '.join(table)}) or 'RSN<number>'")
+            raise ValueError(
+                f"record {label!r}: expected an abbreviation of {table_csv} ({', '.join(table)}) or 'RSN<number>'"
+            )
         rec, source = _lookup(rsn, catalogues)
         if rec is None:
             out.append(ThesisRecord(label, rsn, "missing", f"RSN {rsn} is in none of: {where}"))
@@ -142,8 +145,18 @@ def resolve_records(labels: Iterable[str], table_csv: str | Path = THESIS_TABLE_
 
 def availability_frame(records: Sequence[ThesisRecord]) -> pd.DataFrame:
     """One row per thesis record: label, RSN, status, source, detail."""
-    return pd.DataFrame([{"record": r.label, "rsn": r.rsn if r.rsn is not None else "", "status": r.status,
-                          "source": r.source, "detail": r.detail} for r in records])
+    return pd.DataFrame(
+        [
+            {
+                "record": r.label,
+                "rsn": r.rsn if r.rsn is not None else "",
+                "status": r.status,
+                "source": r.source,
+                "detail": r.detail,
+            }
+            for r in records
+        ]
+    )
 
 
 def attach_availability(ds: xr.Dataset, records: Sequence[ThesisRecord]) -> xr.Dataset:
@@ -161,10 +174,17 @@ def records_from_dataset(ds: xr.Dataset) -> list[ThesisRecord]:
     """The requested records stored by ``attach_availability`` (without their accelerations)."""
     if "requested_label" not in ds:
         return []
-    return [ThesisRecord(str(lab), None if int(rsn) < 0 else int(rsn), str(st), str(det), None, str(src))
-            for lab, rsn, st, src, det in zip(ds["requested_label"].values, ds["requested_rsn"].values,
-                                              ds["requested_status"].values, ds["requested_source"].values,
-                                              ds["requested_detail"].values)]
+    return [
+        ThesisRecord(str(lab), None if int(rsn) < 0 else int(rsn), str(st), str(det), None, str(src))
+        for lab, rsn, st, src, det in zip(
+            ds["requested_label"].values,
+            ds["requested_rsn"].values,
+            ds["requested_status"].values,
+            ds["requested_source"].values,
+            ds["requested_detail"].values,
+            strict=False,
+        )
+    ]
 
 
 def pick_hysteresis_record(records: Sequence[ThesisRecord], candidates: Sequence[str]) -> str | None:
@@ -176,21 +196,33 @@ def pick_hysteresis_record(records: Sequence[ThesisRecord], candidates: Sequence
 # --------------------------------------------------------------------------- runs
 def dependency_variants(base: BearingModel) -> dict[str, BearingModel]:
     """The three friction models of section 2.5.3: eq 2-7 (all), eq 2-23 (alpha=1), eq 2-24 (beta=1)."""
-    return {"all": base,
-            "no_velocity": base.replace(velocity_dep=False),
-            "no_temperature": base.replace(temperature_dep=False)}
+    return {
+        "all": base,
+        "no_velocity": base.replace(velocity_dep=False),
+        "no_temperature": base.replace(temperature_dep=False),
+    }
 
 
 def peak_response(ds: xr.Dataset) -> dict[str, float]:
     """max |d| (mm), max |F| (N), max T (degC) and monitor-grid misses of one simulate_sdof run."""
-    return {"d_max_mm": float(ds.attrs["d_max_mm"]), "F_max_N": float(ds.attrs["F_max_N"]),
-            "T_max_C": float(ds.attrs["T_max_C"]), "steps_off_grid": int(ds.attrs["steps_off_monitor_grid"])}
+    return {
+        "d_max_mm": float(ds.attrs["d_max_mm"]),
+        "F_max_N": float(ds.attrs["F_max_N"]),
+        "T_max_C": float(ds.attrs["T_max_C"]),
+        "steps_off_grid": int(ds.attrs["steps_off_monitor_grid"]),
+    }
 
 
-def run_dependency_study(records: Sequence[ThesisRecord], pgv_mm_s: Sequence[float], base: BearingModel,
-                         models: Sequence[str] = ("precise", "simplified"), dt_s: float = DT_S,
-                         hysteresis_record: str | None = None, hysteresis_model: str = "precise",
-                         progress: Callable[[str], None] | None = None) -> xr.Dataset:
+def run_dependency_study(
+    records: Sequence[ThesisRecord],
+    pgv_mm_s: Sequence[float],
+    base: BearingModel,
+    models: Sequence[str] = ("precise", "simplified"),
+    dt_s: float = DT_S,
+    hysteresis_record: str | None = None,
+    hysteresis_model: str = "precise",
+    progress: Callable[[str], None] | None = None,
+) -> xr.Dataset:
     """Peaks of every record x PGV x model x variant (section 2.5.2), C1 scaled to each PGV.
 
     ``base`` fixes the bearing (phi 400, Rs 4500 mm, mu0 0.075, 60 MPa in the thesis); its
@@ -202,8 +234,10 @@ def run_dependency_study(records: Sequence[ThesisRecord], pgv_mm_s: Sequence[flo
     if hysteresis_record is not None and hysteresis_model not in models:
         raise ValueError(f"hysteresis_model {hysteresis_model!r}: expected one of the models run {list(models)}")
     if not present:
-        raise ValueError("dependency study: none of the requested records is available "
-                         f"({', '.join(f'{r.label}: {r.status}' for r in records)})")
+        raise ValueError(
+            "dependency study: none of the requested records is available "
+            f"({', '.join(f'{r.label}: {r.status}' for r in records)})"
+        )
     pgv = np.asarray(pgv_mm_s, dtype=float)
     if pgv.size == 0 or np.any(pgv <= 0):
         raise ValueError(f"pgv_mm_s: expected positive target PGVs in mm/s, got {list(pgv_mm_s)}")
@@ -230,8 +264,11 @@ def run_dependency_study(records: Sequence[ThesisRecord], pgv_mm_s: Sequence[flo
             "d_max_mm": (dims, peaks["d_max_mm"], {"units": "mm", "long_name": "max |bearing displacement|"}),
             "F_max_N": (dims, peaks["F_max_N"], {"units": "N", "long_name": "max |restoring force N d/(2Rs) + Ff|"}),
             "T_max_C": (dims, peaks["T_max_C"], {"units": "degC", "long_name": "max effective contact temperature"}),
-            "steps_off_grid": (dims, peaks["steps_off_grid"], {"units": "1",
-                                                              "long_name": "steps with the slider off the monitor grid"}),
+            "steps_off_grid": (
+                dims,
+                peaks["steps_off_grid"],
+                {"units": "1", "long_name": "steps with the slider off the monitor grid"},
+            ),
             "scale_factor": (("record", "pgv"), factor, {"units": "1", "long_name": "amplitude factor on C1"}),
         },
         coords={
@@ -248,15 +285,17 @@ def run_dependency_study(records: Sequence[ThesisRecord], pgv_mm_s: Sequence[flo
         fx = np.full_like(ux, np.nan)
         for (j, variant), (u, f_) in hyst.items():
             v = VARIANTS.index(variant)
-            ux[j, v, :u.size], fx[j, v, :f_.size] = u, f_
+            ux[j, v, : u.size], fx[j, v, : f_.size] = u, f_
         out["hyst_ux_mm"] = (("pgv", "variant", "hyst_time"), ux, {"units": "mm", "long_name": "bearing displacement"})
         out["hyst_Fx_N"] = (("pgv", "variant", "hyst_time"), fx, {"units": "N", "long_name": "restoring force"})
         out = out.assign_coords(hyst_time=("hyst_time", np.arange(n) * dt_s, {"units": "s"}))
         out.attrs.update(hysteresis_record=hysteresis_record, hysteresis_model=hysteresis_model)
-    out.attrs.update({f"bearing_{k}": (int(v) if isinstance(v, bool) else v)
-                      for k, v in base.describe().items() if k != "model"})
-    out.attrs.update(dt_s=dt_s, unavailable_records=", ".join(f"{r.label} ({r.status})" for r in records
-                                                              if not r.present))
+    out.attrs.update(
+        {f"bearing_{k}": (int(v) if isinstance(v, bool) else v) for k, v in base.describe().items() if k != "model"}
+    )
+    out.attrs.update(
+        dt_s=dt_s, unavailable_records=", ".join(f"{r.label} ({r.status})" for r in records if not r.present)
+    )
     return out
 
 
@@ -281,22 +320,43 @@ def _claim(model: str, variant: str, quantity: str, group: str, stats: dict, tab
         return "", "", "", ""
     if variant == "no_temperature" and quantity == "d_max_mm" and group == "all":
         val = THESIS_NO_T_DISPLACEMENT_RATIO
-        return ("sec 2.5.4: ignoring temperature underestimates the max displacement by about 20 % on average",
-                f"{val:.2f}", f"{stats['mean_ratio'] - val:+.3f}", "yes" if stats["mean_ratio"] < 1 else "no")
+        return (
+            "sec 2.5.4: ignoring temperature underestimates the max displacement by about 20 % on average",
+            f"{val:.2f}",
+            f"{stats['mean_ratio'] - val:+.3f}",
+            "yes" if stats["mean_ratio"] < 1 else "no",
+        )
     if variant == "no_temperature" and quantity == "F_max_N" and group != "all" and group[0].isdigit():
-        return ("sec 2.5.3: ignoring temperature overestimates the max restoring force at any PGV",
-                "> 1", "", "yes" if stats["mean_ratio"] > 1 else "no")
+        return (
+            "sec 2.5.3: ignoring temperature overestimates the max restoring force at any PGV",
+            "> 1",
+            "",
+            "yes" if stats["mean_ratio"] > 1 else "no",
+        )
     if variant == "no_velocity" and quantity == "d_max_mm" and group == "<0.5" and table is not None:
-        above = table[(table.model == model) & (table.variant == variant) & (table.quantity == quantity)
-                      & (table.pgv_m_s == ">=0.5")]
+        above = table[
+            (table.model == model)
+            & (table.variant == variant)
+            & (table.quantity == quantity)
+            & (table.pgv_m_s == ">=0.5")
+        ]
         holds = ""
         if len(above):
             holds = "yes" if stats["mean_abs_error_pct"] > float(above.mean_abs_error_pct.iloc[0]) else "no"
-        return ("sec 2.5.4: ignoring velocity matters mainly below PGV 0.5 m/s "
-                "(mean |ratio-1| below 0.5 m/s > at >= 0.5 m/s)", "", "", holds)
+        return (
+            "sec 2.5.4: ignoring velocity matters mainly below PGV 0.5 m/s "
+            "(mean |ratio-1| below 0.5 m/s > at >= 0.5 m/s)",
+            "",
+            "",
+            holds,
+        )
     if variant == "no_velocity" and quantity == "F_max_N" and group == "all":
-        return ("sec 2.5.3: ignoring velocity tends to overestimate the max restoring force, error small",
-                "> 1, small", "", "yes" if stats["mean_ratio"] >= 1 else "no")
+        return (
+            "sec 2.5.3: ignoring velocity tends to overestimate the max restoring force, error small",
+            "> 1, small",
+            "",
+            "yes" if stats["mean_ratio"] >= 1 else "no",
+        )
     return "", "", "", ""
 
 
@@ -318,14 +378,24 @@ def ratio_table(ds: xr.Dataset) -> pd.DataFrame:
                     vals = vals[np.isfinite(vals)]
                     if not vals.size:
                         continue
-                    rows.append({"model": str(model), "variant": variant, "quantity": q, "pgv_m_s": group,
-                                 "records": ",".join(map(str, ds["record"].values)), "n_cases": int(vals.size),
-                                 "mean_ratio": float(vals.mean()), "min_ratio": float(vals.min()),
-                                 "max_ratio": float(vals.max()),
-                                 "mean_abs_error_pct": float(100 * np.abs(vals - 1).mean())})
+                    rows.append(
+                        {
+                            "model": str(model),
+                            "variant": variant,
+                            "quantity": q,
+                            "pgv_m_s": group,
+                            "records": ",".join(map(str, ds["record"].values)),
+                            "n_cases": int(vals.size),
+                            "mean_ratio": float(vals.mean()),
+                            "min_ratio": float(vals.min()),
+                            "max_ratio": float(vals.max()),
+                            "mean_abs_error_pct": float(100 * np.abs(vals - 1).mean()),
+                        }
+                    )
     table = pd.DataFrame(rows)
     claims = [_claim(r["model"], r["variant"], r["quantity"], r["pgv_m_s"], r, table) for r in rows]
-    for col, vals in zip(("thesis_statement", "thesis_value", "gap", "claim_holds"), zip(*claims)):
+    columns = ("thesis_statement", "thesis_value", "gap", "claim_holds")
+    for col, vals in zip(columns, zip(*claims, strict=False), strict=False):
         table[col] = list(vals)
     jkb = jkb_comparison(ds)
     if jkb is not None:
@@ -343,13 +413,25 @@ def jkb_comparison(ds: xr.Dataset) -> dict | None:
     d_all, d_not = float(sel.sel(variant="all")), float(sel.sel(variant="no_temperature"))
     thesis = THESIS_JKB_D_NO_T_MM / THESIS_JKB_D_ALL_MM
     sub = "" if label == "JKB" else f" (JKB not available; {label} shown instead)"
-    return {"model": model, "variant": "no_temperature", "quantity": "d_max_mm", "pgv_m_s": "1",
-            "records": label + sub, "n_cases": 1, "mean_ratio": d_not / d_all, "min_ratio": d_not / d_all,
-            "max_ratio": d_not / d_all, "mean_abs_error_pct": 100 * abs(d_not / d_all - 1),
-            "thesis_statement": (f"sec 2.5.5 / Fig 2-39, JKB PGV 1.0 m/s: {THESIS_JKB_D_ALL_MM:.0f} mm (all) vs "
-                                 f"{THESIS_JKB_D_NO_T_MM:.0f} mm (no temperature); ours {d_all:.0f} vs {d_not:.0f} mm"),
-            "thesis_value": f"{thesis:.3f}", "gap": f"{d_not / d_all - thesis:+.3f}",
-            "claim_holds": "yes" if d_not < d_all else "no"}
+    return {
+        "model": model,
+        "variant": "no_temperature",
+        "quantity": "d_max_mm",
+        "pgv_m_s": "1",
+        "records": label + sub,
+        "n_cases": 1,
+        "mean_ratio": d_not / d_all,
+        "min_ratio": d_not / d_all,
+        "max_ratio": d_not / d_all,
+        "mean_abs_error_pct": 100 * abs(d_not / d_all - 1),
+        "thesis_statement": (
+            f"sec 2.5.5 / Fig 2-39, JKB PGV 1.0 m/s: {THESIS_JKB_D_ALL_MM:.0f} mm (all) vs "
+            f"{THESIS_JKB_D_NO_T_MM:.0f} mm (no temperature); ours {d_all:.0f} vs {d_not:.0f} mm"
+        ),
+        "thesis_value": f"{thesis:.3f}",
+        "gap": f"{d_not / d_all - thesis:+.3f}",
+        "claim_holds": "yes" if d_not < d_all else "no",
+    }
 
 
 # --------------------------------------------------------------------------- figures
@@ -377,16 +459,25 @@ def plot_accuracy(ds: xr.Dataset, quantity: str, model: str = "precise", compare
     for v, marker in (("no_velocity", "o"), ("no_temperature", "s")):
         r = ratios.sel(model=model, variant=v).values
         for j, p in enumerate(pgv):
-            ax.scatter(np.full(r.shape[0], p / 1000), r[:, j], marker=marker, color=PGV_COLOURS[j % 6],
-                       label=v.replace("_", " ") if j == 0 else None, edgecolor="k", linewidth=0.4)
+            ax.scatter(
+                np.full(r.shape[0], p / 1000),
+                r[:, j],
+                marker=marker,
+                color=PGV_COLOURS[j % 6],
+                label=v.replace("_", " ") if j == 0 else None,
+                edgecolor="k",
+                linewidth=0.4,
+            )
         ax.plot(pgv / 1000, np.nanmean(r, axis=0), "k-" if v == "no_velocity" else "k--", lw=1)
     ax.axhline(1.0, color="0.5", lw=0.8)
     ax.set_xlabel("PGV of C1 (m/s)")
     ax.set_ylabel(f"{QUANTITIES[quantity]}: without / with dependency")
     ax.set_title(f"(a) ratio to the full model ({model}; line = mean)")
     ax.legend(fontsize=8)
-    for ax, v, title in ((axes[1], "no_velocity", "(b) without velocity dependency (eq 2-23)"),
-                         (axes[2], "no_temperature", "(c) without temperature dependency (eq 2-24)")):
+    for ax, v, title in (
+        (axes[1], "no_velocity", "(b) without velocity dependency (eq 2-23)"),
+        (axes[2], "no_temperature", "(c) without temperature dependency (eq 2-24)"),
+    ):
         hi = 0.0
         for mdl, hollow in ((model, False), (compare_model, True)):
             if mdl is None or mdl not in ds["model"].values:
@@ -396,9 +487,16 @@ def plot_accuracy(ds: xr.Dataset, quantity: str, model: str = "precise", compare
             hi = max(hi, np.nanmax(full), np.nanmax(part))
             for j, p in enumerate(pgv):
                 c = PGV_COLOURS[j % 6]
-                ax.scatter(full[:, j], part[:, j], marker="o", s=28,
-                           facecolor="none" if hollow else c, edgecolor=c if hollow else "k", linewidth=0.8,
-                           label=f"PGV {p / 1000:g} m/s" + (f" ({mdl})" if hollow else ""))
+                ax.scatter(
+                    full[:, j],
+                    part[:, j],
+                    marker="o",
+                    s=28,
+                    facecolor="none" if hollow else c,
+                    edgecolor=c if hollow else "k",
+                    linewidth=0.8,
+                    label=f"PGV {p / 1000:g} m/s" + (f" ({mdl})" if hollow else ""),
+                )
         ax.plot([0, 1.05 * hi], [0, 1.05 * hi], color="0.4", lw=0.8)
         ax.set_xlim(0, 1.05 * hi)
         ax.set_ylim(0, 1.05 * hi)
@@ -406,8 +504,11 @@ def plot_accuracy(ds: xr.Dataset, quantity: str, model: str = "precise", compare
         ax.set_ylabel(f"{QUANTITIES[quantity]}, {v.replace('_', ' ')} ({unit})")
         ax.set_title(title, fontsize=10)
         ax.legend(fontsize=7)
-    fig.suptitle(f"Records: {', '.join(map(str, ds['record'].values))} (filled: {model}"
-                 + (f", hollow: {compare_model})" if compare_model in ds["model"].values else ")"), fontsize=10)
+    fig.suptitle(
+        f"Records: {', '.join(map(str, ds['record'].values))} (filled: {model}"
+        + (f", hollow: {compare_model})" if compare_model in ds["model"].values else ")"),
+        fontsize=10,
+    )
     fig.tight_layout()
     return fig
 
@@ -422,8 +523,13 @@ def plot_hysteresis(ds: xr.Dataset, variant: str):
     if "hyst_ux_mm" not in ds:  # no candidate record available: say so instead of drawing nothing
         fig, ax = plt.subplots(figsize=(6, 2))
         ax.axis("off")
-        ax.text(0.5, 0.5, "no hysteresis record available\n(none of chapter2.dependency.hysteresis_records "
-                "is in the catalogues)", ha="center", va="center")
+        ax.text(
+            0.5,
+            0.5,
+            "no hysteresis record available\n(none of chapter2.dependency.hysteresis_records is in the catalogues)",
+            ha="center",
+            va="center",
+        )
         return fig
     pgv = ds["pgv"].values
     ncol = min(4, pgv.size)
@@ -432,10 +538,18 @@ def plot_hysteresis(ds: xr.Dataset, variant: str):
     label = ds.attrs.get("hysteresis_record")
     for j, p in enumerate(pgv):
         ax = axes.flat[j]
-        for v, style in (("all", dict(color="tab:blue", lw=0.9, label="all dependencies (eq 2-7)")),
-                         (variant, dict(color="tab:red", lw=0.9, ls="--",
-                                        label=variant.replace("_", " ") + (" (eq 2-23)" if variant == "no_velocity"
-                                                                            else " (eq 2-24)")))):
+        for v, style in (
+            ("all", dict(color="tab:blue", lw=0.9, label="all dependencies (eq 2-7)")),
+            (
+                variant,
+                dict(
+                    color="tab:red",
+                    lw=0.9,
+                    ls="--",
+                    label=variant.replace("_", " ") + (" (eq 2-23)" if variant == "no_velocity" else " (eq 2-24)"),
+                ),
+            ),
+        ):
             u = ds["hyst_ux_mm"].sel(pgv=p, variant=v).values
             f = ds["hyst_Fx_N"].sel(pgv=p, variant=v).values * 1e-3
             ax.plot(u, f, **style)
@@ -445,9 +559,12 @@ def plot_hysteresis(ds: xr.Dataset, variant: str):
         ax.grid(alpha=0.3)
         if j == 0:
             ax.legend(fontsize=7)
-    for ax in list(axes.flat)[pgv.size:]:
+    for ax in list(axes.flat)[pgv.size :]:
         ax.set_visible(False)
-    fig.suptitle(f"{ds.attrs.get('hysteresis_model', 'precise')} model; "
-                 + ("JKB is not available, " + str(label) + " shown instead" if label != "JKB" else "JKB"), fontsize=10)
+    fig.suptitle(
+        f"{ds.attrs.get('hysteresis_model', 'precise')} model; "
+        + ("JKB is not available, " + str(label) + " shown instead" if label != "JKB" else "JKB"),
+        fontsize=10,
+    )
     fig.tight_layout()
     return fig

@@ -5,7 +5,7 @@
 
 The names of ``preliminary`` are importable from ``dcfpb.design`` (CLI ``dcfpb design``).
 """
-from .preliminary import (ASPECT_UPLIFT_TB_S, TS_RATIO, design_summary, json_ready, preliminary_design,
-                          uplift_tb_min_s)
+
+from .preliminary import ASPECT_UPLIFT_TB_S, TS_RATIO, design_summary, json_ready, preliminary_design, uplift_tb_min_s
 
 __all__ = ["ASPECT_UPLIFT_TB_S", "TS_RATIO", "design_summary", "json_ready", "preliminary_design", "uplift_tb_min_s"]

@@ -3,6 +3,7 @@
 ``cfg`` is the rule's ``config_subset("design")``; ``dcfpb.spectra.config.design_options`` fills its
 defaults.  The scripts in workflow/scripts/design_*.py only read the inputs and write the outputs.
 """
+
 from __future__ import annotations
 
 import json
@@ -24,10 +25,12 @@ def select_optimum_designs(cfg: Mapping, cube: xr.Dataset, other: xr.Dataset) ->
     opt = design_options(cfg)
     cs = class_spectra(cube, opt["model"])
     df = table_4_10(cs, opt["table_Tb_s"], other=class_spectra(other, opt["model"]))
-    title = (f"Table 4-10: optimum Tb, mu_n and class-mean response: thesis (_thesis), ours with mu0 from the "
-             f"thesis's published points (_thesis_mu0) and ours with our T05 calibration (_calibrated_mu0), "
-             f"{opt['model']} model, FEMA P695 records of each class; figures use mu0_source "
-             f"{cs.attrs['mu0_source']}. Rule: {RULE}")
+    title = (
+        f"Table 4-10: optimum Tb, mu_n and class-mean response: thesis (_thesis), ours with mu0 from the "
+        f"thesis's published points (_thesis_mu0) and ours with our T05 calibration (_calibrated_mu0), "
+        f"{opt['model']} model, FEMA P695 records of each class; figures use mu0_source "
+        f"{cs.attrs['mu0_source']}. Rule: {RULE}"
+    )
     return df, title
 
 
@@ -52,9 +55,11 @@ def design_example(cfg: Mapping, cube: xr.Dataset) -> tuple[str, str]:
     else:
         res = {"class": ex["class"], "optimum": None, "reason": "class not in the spectra or empty"}
         summary = f"class {ex['class']}: not in the spectra or empty"
-    text = ("# Preliminary design, worked example of section 4.7.1\n\n"
-            f"`dcfpb design --class {ex['class']} --d-max {ex['d_max_mm']:g} --Ts {ex['Ts_s']:g} "
-            f"--aspect {ex['aspect']:g}`\n\n"
-            "Thesis: Tb between 2 s and 6 s for NF65 with d_1D < 400 mm (Ts 0.5 s, H/B 2).\n\n"
-            "```\n" + summary + "\n```\n\n```json\n" + json.dumps(json_ready(res), indent=2) + "\n```\n")
+    text = (
+        "# Preliminary design, worked example of section 4.7.1\n\n"
+        f"`dcfpb design --class {ex['class']} --d-max {ex['d_max_mm']:g} --Ts {ex['Ts_s']:g} "
+        f"--aspect {ex['aspect']:g}`\n\n"
+        "Thesis: Tb between 2 s and 6 s for NF65 with d_1D < 400 mm (Ts 0.5 s, H/B 2).\n\n"
+        "```\n" + summary + "\n```\n\n```json\n" + json.dumps(json_ready(res), indent=2) + "\n```\n"
+    )
     return text, summary

@@ -7,6 +7,7 @@ Public API::
     base = load_baseline("baseline.yaml")             # model + effects on/off
     result = diagnose(tests, base, holdout="loo")     # dict with gap_before, regimes, ranking, top_effect
 """
+
 from ..testing_format.measured import MeasuredTest, MeasuredTestError, load_tests, write_test
 
 __all__ = ["MeasuredTest", "MeasuredTestError", "load_tests", "write_test"]

@@ -1,4 +1,4 @@
-"""Which - or none of the catalogue: the per-axis "where", the adequacy check of the winner and the data-driven correction.
+"""Which - or none of the catalogue: the per-axis "where", the adequacy check of the winner, the data-driven correction.
 
 1. Where (``dcfpb.diagnosis.axes``): every axis's share of the baseline gap
    and its family-wise p-value; the axes of the data-driven correction are the
@@ -26,19 +26,20 @@
    held-out gap by >= the claim threshold (20 %), the bar a catalogue effect
    must pass to be named.
 """
-from __future__ import annotations
 
-import math
+from __future__ import annotations
 
 import numpy as np
 
 from .axes import ALPHA, AXES, PAIR_GAIN, AxisAnalysis, describe_shape
 from .effects import CATALOGUE
 
-CORRECTION_LABEL = ("data-driven mu multiplier, piecewise constant in quantile bins of the axes found (acting on the "
-                    "friction force and, through the frictional heat flux, on the predicted sensor temperature), "
-                    "fitted on the calibration tests and scored on the held-out ones: what a model of that shape "
-                    "would close, not a claim of the missing physics")
+CORRECTION_LABEL = (
+    "data-driven mu multiplier, piecewise constant in quantile bins of the axes found (acting on the "
+    "friction force and, through the frictional heat flux, on the predicted sensor temperature), "
+    "fitted on the calibration tests and scored on the held-out ones: what a model of that shape "
+    "would close, not a claim of the missing physics"
+)
 
 
 def where_axes(an: AxisAnalysis, R0) -> dict:
@@ -62,19 +63,42 @@ def where_axes(an: AxisAnalysis, R0) -> dict:
     for a in order:
         sh = an.shape(R0, a)
         where, words = describe_shape(sh)
-        rows.append({"axis": a, "label": AXES[a][0], "unit": AXES[a][1], "share_of_gap": tests[a][0],
-                     "increment_over_constant": tests[a][1], "p": tests[a][2], "significant": tests[a][2] < ALPHA,
-                     "p_given_first": cond[a][2] if a in cond else None, "where": where, "words": words, "shape": sh})
+        rows.append(
+            {
+                "axis": a,
+                "label": AXES[a][0],
+                "unit": AXES[a][1],
+                "share_of_gap": tests[a][0],
+                "increment_over_constant": tests[a][1],
+                "p": tests[a][2],
+                "significant": tests[a][2] < ALPHA,
+                "p_given_first": cond[a][2] if a in cond else None,
+                "where": where,
+                "words": words,
+                "shape": sh,
+            }
+        )
     uniform = not sig and p_const < ALPHA
     use = chosen if chosen or uniform else None
     corr = None
     if use is not None:
         share, after = an.share(use)
-        corr = {"axes": list(use), "label": CORRECTION_LABEL, "share_of_gap": share, "shrink_heldout": an.shrink(after),
-                "gap_after": float(np.mean(after[an.held]))}
-    return {"axes": rows, "chosen": chosen, "uniform": uniform, "constant_share": const_share, "p_constant": p_const,
-            "independent_of": [a for a in sig[1:] if a in cond and cond[a][2] >= ALPHA and a not in chosen],
-            "correction": corr}
+        corr = {
+            "axes": list(use),
+            "label": CORRECTION_LABEL,
+            "share_of_gap": share,
+            "shrink_heldout": an.shrink(after),
+            "gap_after": float(np.mean(after[an.held])),
+        }
+    return {
+        "axes": rows,
+        "chosen": chosen,
+        "uniform": uniform,
+        "constant_share": const_share,
+        "p_constant": p_const,
+        "independent_of": [a for a in sig[1:] if a in cond and cond[a][2] >= ALPHA and a not in chosen],
+        "correction": corr,
+    }
 
 
 def fold_residuals(an, ev, base, top) -> tuple[list, list, list]:
@@ -84,7 +108,7 @@ def fold_residuals(an, ev, base, top) -> tuple[list, list, list]:
     n = len(pred)
     per_fold, held_R = [], [None] * n
     gaps_after = np.array([ev.metrics(i, top["settings"])["gap"] for i in range(n)])
-    for (cal, held), f in zip(an.fold_list, _fold_params(top, an.fold_list)):
+    for (_cal, held), f in zip(an.fold_list, _fold_params(top, an.fold_list), strict=False):
         s = eff.apply(base, f)
         preds = [pred.predict(i, s) for i in range(n)]
         R = an.residual_blocks(preds)
@@ -134,14 +158,26 @@ def assess(an: AxisAnalysis, R0, ev, base, top, claim: float) -> dict:
         for a in axes or []:
             sh = an.shape(R, a)
             w, words = describe_shape(sh)
-            ents.append({"axis": a, "label": AXES[a][0], "where": w, "words": words, "shape": sh,
-                         "share_of_gap": share_of[a]})
+            ents.append(
+                {"axis": a, "label": AXES[a][0], "where": w, "words": words, "shape": sh, "share_of_gap": share_of[a]}
+            )
         if not axes:
-            c = float(np.sum([np.sum(np.sum(r * f, axis=1) * m * wt) for r, f, m, wt in zip(R, an.F, an.m, an.w)]) /
-                      np.sum([np.sum(d) * wt for d, wt in zip(an.den, an.w)]))
-            ents.append({"axis": "uniform", "label": "no axis: the same everywhere", "where": "everywhere",
-                         "words": f"the measured friction differs from the model's by about {c:+.1%} everywhere",
-                         "shape": None, "share_of_gap": share_of["uniform"]})
+            c = float(
+                np.sum(
+                    [np.sum(np.sum(r * f, axis=1) * m * wt) for r, f, m, wt in zip(R, an.F, an.m, an.w, strict=False)]
+                )
+                / np.sum([np.sum(d) * wt for d, wt in zip(an.den, an.w, strict=False)])
+            )
+            ents.append(
+                {
+                    "axis": "uniform",
+                    "label": "no axis: the same everywhere",
+                    "where": "everywhere",
+                    "words": f"the measured friction differs from the model's by about {c:+.1%} everywhere",
+                    "shape": None,
+                    "share_of_gap": share_of["uniform"],
+                }
+            )
         return ents
 
     if top is None:
@@ -168,30 +204,48 @@ def assess(an: AxisAnalysis, R0, ev, base, top, claim: float) -> dict:
     # least about as much of it as a generic model of its shape (scored alike: held out, force and sensor channels)
     shortfall = corr["shrink_heldout"] - shrink_w
     falls_short = bool(shortfall >= PAIR_GAIN)
-    out["adequacy"] = {"effect": top["effect"], "axes": list(left_axes) or ["uniform"], "shrink_effect": shrink_w,
-                       "shrink_effect_plus_correction": shrink_wg, "gain": gain, "p_after": p_after,
-                       "share_left_along_axes": share_w, "shrink_correction_alone": corr["shrink_heldout"],
-                       "survives": survives, "shortfall": shortfall, "falls_short": falls_short,
-                       "rule": f"the structure survives when it is significant (family-wise p < {ALPHA}) in the "
-                               f"effect's held-out residual and the correction closes >= {PAIR_GAIN:.0%} more of the "
-                               "gap on top of the effect",
-                       "rule_shortfall": "the effect falls short of the structure when the data-driven correction "
-                                         f"alone (along {', '.join(axes) or 'no axis (uniform)'}) closes >= "
-                                         f"{PAIR_GAIN:.0%} more of the held-out gap than the effect"}
+    out["adequacy"] = {
+        "effect": top["effect"],
+        "axes": list(left_axes) or ["uniform"],
+        "shrink_effect": shrink_w,
+        "shrink_effect_plus_correction": shrink_wg,
+        "gain": gain,
+        "p_after": p_after,
+        "share_left_along_axes": share_w,
+        "shrink_correction_alone": corr["shrink_heldout"],
+        "survives": survives,
+        "shortfall": shortfall,
+        "falls_short": falls_short,
+        "rule": f"the structure survives when it is significant (family-wise p < {ALPHA}) in the "
+        f"effect's held-out residual and the correction closes >= {PAIR_GAIN:.0%} more of the "
+        "gap on top of the effect",
+        "rule_shortfall": "the effect falls short of the structure when the data-driven correction "
+        f"alone (along {', '.join(axes) or 'no axis (uniform)'}) closes >= "
+        f"{PAIR_GAIN:.0%} more of the held-out gap than the effect",
+    }
     corr["on_top_of"] = {"effect": top["effect"], "shrink_heldout": shrink_wg, "gain_over_effect": gain}
     if falls_short or survives:
         if falls_short:
             # the effect does not account for the structure of step 1: that structure is what stays unexplained
             out["unexplained"] = entries(R0, axes, step1)
-            why = (f"the data-driven correction along {', '.join(AXES[a][0] for a in axes) or 'no axis (uniform)'} "
-                   f"closes {shortfall:.0%} more of the held-out gap than it does")
+            why = (
+                f"the data-driven correction along {', '.join(AXES[a][0] for a in axes) or 'no axis (uniform)'} "
+                f"closes {shortfall:.0%} more of the held-out gap than it does"
+            )
         else:
             share_of = {a: tests_w[a][0] for a in left_axes} if left_axes else {}
             share_of["uniform"] = const_w
             out["unexplained"] = entries(held_R, left_axes, share_of)
-            why = ("the structure along " + ", ".join(AXES[a][0] for a in left_axes) if left_axes
-                   else "a uniform friction offset") + " survives it"
-        out["partial_explanation"] = {"effect": top["effect"], "params": top["params"],
-                                      "shrink_heldout": top["shrink_heldout"], "note": "partial explanation only: " + why}
+            why = (
+                "the structure along " + ", ".join(AXES[a][0] for a in left_axes)
+                if left_axes
+                else "a uniform friction offset"
+            ) + " survives it"
+        out["partial_explanation"] = {
+            "effect": top["effect"],
+            "params": top["params"],
+            "shrink_heldout": top["shrink_heldout"],
+            "note": "partial explanation only: " + why,
+        }
         out["top_ok"] = False
     return out

@@ -33,6 +33,7 @@ a second axis enters the data-driven correction when it is significant once
 the first is accounted for and adds at least ``PAIR_GAIN`` of held-out shrinkage
 (the rule by which a second catalogue effect is called for).
 """
+
 from __future__ import annotations
 
 import math
@@ -42,11 +43,11 @@ import numpy as np
 
 from .sensor import sensor_rise_rows
 
-MAX_BLOCKS = 3000     # samples per test are averaged in blocks to at most this many (statistic and null)
-N_PERM = 199          # circular-shift permutations of the null
-ALPHA = 0.05          # family-wise significance over all axes
-PAIR_GAIN = 0.10      # a second axis must add this much held-out shrinkage (same as a second effect)
-N_BINS = 8            # quantile bins of a continuous axis (4 in a two-axis correction)
+MAX_BLOCKS = 3000  # samples per test are averaged in blocks to at most this many (statistic and null)
+N_PERM = 199  # circular-shift permutations of the null
+ALPHA = 0.05  # family-wise significance over all axes
+PAIR_GAIN = 0.10  # a second axis must add this much held-out shrinkage (same as a second effect)
+N_BINS = 8  # quantile bins of a continuous axis (4 in a two-axis correction)
 N_BINS_PAIR = 4
 SEED = 8
 
@@ -140,7 +141,7 @@ def make_binning(axis: str, values: list[np.ndarray], n_bins: int) -> Binning:
         edges = q
         lo = np.concatenate([[allv.min()], q])
         hi = np.concatenate([q, [allv.max()]])
-        labels = [f"{_fmt(a)}-{_fmt(b)}" for a, b in zip(lo, hi)]
+        labels = [f"{_fmt(a)}-{_fmt(b)}" for a, b in zip(lo, hi, strict=False)]
         index = [np.searchsorted(edges, v, side="right") for v in values]
     return Binning(axis, kind, edges, labels, index)
 
@@ -154,7 +155,7 @@ class AxisAnalysis:
         self.held = sorted({i for _, h in fold_list for i in h})
         self.gap0 = np.asarray(gaps_before, dtype=float)
         self.m, self.F, self.w, vals, self.cycle_block = [], [], [], {a: [] for a in AXES}, []
-        for case, pred in zip(predictor.cases, base_preds):
+        for case, pred in zip(predictor.cases, base_preds, strict=False):
             n = case.test.n
             m = max(1, int(math.ceil(n / MAX_BLOCKS)))
             self.m.append(m)
@@ -168,19 +169,20 @@ class AxisAnalysis:
                 vals[a].append(av[a][mid])
             self.cycle_block.append(av["cycle"][mid].astype(int))
         self.values = vals
-        self.den = [np.sum(f * f, axis=1) * m for f, m in zip(self.F, self.m)]
+        self.den = [np.sum(f * f, axis=1) * m for f, m in zip(self.F, self.m, strict=False)]
         self.binnings = {a: make_binning(a, vals[a], N_BINS) for a in AXES}
         self.rng_seed = SEED
         self.base_preds = list(base_preds)
         # weight of the sensor-temperature channel of each test in its gap^2 (0 without one), and the block of
         # every analysis step (its flux heats the sensor from there on)
         self.wT, self.step_block = [], []
-        for case, pred, m, f in zip(predictor.cases, base_preds, self.m, self.F):
+        for case, pred, m, f in zip(predictor.cases, base_preds, self.m, self.F, strict=False):
             has_t = case.T_meas is not None and pred.T_sensor_C is not None and weight > 0
             self.wT.append(weight / (case.T_scale**2 * case.test.n * (1.0 + weight)) if has_t else 0.0)
             j = np.arange(case.ux.size)
-            self.step_block.append(np.minimum(np.minimum((j + case.k - 1) // case.k, case.test.n - 1) // m,
-                                              f.shape[0] - 1))
+            self.step_block.append(
+                np.minimum(np.minimum((j + case.k - 1) // case.k, case.test.n - 1) // m, f.shape[0] - 1)
+            )
 
     @staticmethod
     def _blocks(x, m):
@@ -194,14 +196,14 @@ class AxisAnalysis:
 
     def residual_blocks(self, preds) -> list[np.ndarray]:
         """Block-averaged force residual (kN, nb x 2) of every test for predictions ``preds``."""
-        return [self._blocks(c.F_meas - p.F_kN, m) for c, p, m in zip(self.cases, preds, self.m)]
+        return [self._blocks(c.F_meas - p.F_kN, m) for c, p, m in zip(self.cases, preds, self.m, strict=False)]
 
     # ---------------------------------------------------------------- the statistic
     def _sums(self, R, index, k):
         """Per test: (numerator, denominator) per bin of the friction regression (weighted)."""
         num = np.zeros((len(R), k))
         den = np.zeros((len(R), k))
-        for i, (r, f, m, d, idx) in enumerate(zip(R, self.F, self.m, self.den, index)):
+        for i, (r, f, m, d, idx) in enumerate(zip(R, self.F, self.m, self.den, index, strict=False)):
             num[i] = np.bincount(idx, np.sum(r * f, axis=1) * m, minlength=k) * self.w[i]
             den[i] = np.bincount(idx, d, minlength=k) * self.w[i]
         return num, den
@@ -223,12 +225,11 @@ class AxisAnalysis:
         if len(axes) == 1 and not pair:
             b = self.binnings[axes[0]]
             return b.index, b.k
-        bs = [make_binning(a, self.values[a], N_BINS_PAIR) if AXES[a][2] == "cont" else self.binnings[a]
-              for a in axes]
+        bs = [make_binning(a, self.values[a], N_BINS_PAIR) if AXES[a][2] == "cont" else self.binnings[a] for a in axes]
         idx = [np.zeros(f.shape[0], dtype=int) for f in self.F]
         k = 1
         for b in bs:
-            idx = [i * b.k + j for i, j in zip(idx, b.index)]
+            idx = [i * b.k + j for i, j in zip(idx, b.index, strict=False)]
             k *= b.k
         return idx, k
 
@@ -246,7 +247,7 @@ class AxisAnalysis:
         b = num.copy()
         A = np.zeros((len(preds), k, k))
         A[:, np.arange(k), np.arange(k)] = den
-        for i, (case, p) in enumerate(zip(self.cases, preds)):
+        for i, (case, p) in enumerate(zip(self.cases, preds, strict=False)):
             if self.wT[i] <= 0 or p.q_centre_W_mm2 is None or p.T_sensor_C is None:
                 continue
             bins = idx[i][self.step_block[i]]
@@ -265,7 +266,7 @@ class AxisAnalysis:
         ``eqs_per_fold``: per fold, the normal equations (b, A) of every test under that fold's prediction.
         """
         out = np.zeros(len(self.cases))
-        for (cal, held), (b, A) in zip(self.fold_list, eqs_per_fold):
+        for (cal, held), (b, A) in zip(self.fold_list, eqs_per_fold, strict=False):
             Ac, bc = A[cal].sum(axis=0), b[cal].sum(axis=0)
             # bins no calibration sample falls in stay at 1 (a tiny ridge keeps the system regular)
             ridge = 1e-9 * max(float(np.max(np.diag(Ac))), 1e-300)
@@ -302,7 +303,7 @@ class AxisAnalysis:
         shifts = [rng.integers(max(1, n // 10), max(2, 9 * n // 10), size=N_PERM) for n in nb]
         # products r . F for the observed residual and every shifted one: (P + 1, nb) per test
         prods = []
-        for r, f, m, s in zip(R, self.F, self.m, shifts):
+        for r, f, m, s in zip(R, self.F, self.m, shifts, strict=False):
             idx = (np.arange(r.shape[0])[None, :] + np.concatenate([[0], s])[:, None]) % r.shape[0]
             prods.append((r[:, 0][idx] * f[:, 0] + r[:, 1][idx] * f[:, 1]) * m)
         P = N_PERM + 1
@@ -312,10 +313,10 @@ class AxisAnalysis:
         offs = np.concatenate([[0], np.cumsum([k for _, k in parts])])
         num = np.zeros((P, len(R), int(offs[-1])))
         den = np.zeros((len(R), int(offs[-1])))
-        for i, (p, d) in enumerate(zip(prods, self.den)):
+        for i, (p, d) in enumerate(zip(prods, self.den, strict=False)):
             H = np.zeros((p.shape[1], int(offs[-1])))
             rows = np.arange(p.shape[1])
-            for (a, _), o in zip(parts, offs):
+            for (a, _), o in zip(parts, offs, strict=False):
                 H[rows, o + (0 if a is None else self.binnings[a].index[i])] = self.w[i]
             num[:, i] = p @ H
             den[i] = d @ H
@@ -335,7 +336,7 @@ class AxisAnalysis:
         if axes:
             inc = np.array(incs)  # (axes, P)
             null_max = inc[:, 1:].max(axis=0)
-            for a, row in zip(axes, inc):
+            for a, row in zip(axes, inc, strict=False):
                 out[a].append(float((1 + np.sum(null_max >= row[0])) / P))
         p_const = float((1 + np.sum(const[1:] >= const[0])) / P)
         return {a: tuple(v) for a, v in out.items()}, float(const[0]), p_const
@@ -345,7 +346,7 @@ class AxisAnalysis:
         idx, k = self._index(list(axes), pair=len(axes) > 1)
         num, den = self._sums(R, idx, k)
         c = np.divide(num.sum(axis=0), den.sum(axis=0), out=np.zeros(k), where=den.sum(axis=0) > 0)
-        return [r - c[ix][:, None] * f for r, f, ix in zip(R, self.F, idx)]
+        return [r - c[ix][:, None] * f for r, f, ix in zip(R, self.F, idx, strict=False)]
 
     # ---------------------------------------------------------------- shapes and words
     def shape(self, R, axis) -> dict:
@@ -356,13 +357,13 @@ class AxisAnalysis:
         c = np.divide(num.sum(axis=0), tot_d, out=np.full(b.k, np.nan), where=tot_d > 0)
         lo, hi, mean_x = [], [], []
         for k in range(b.k):
-            xs = [v[ix == k] for v, ix in zip(self.values[axis], b.index)]
+            xs = [v[ix == k] for v, ix in zip(self.values[axis], b.index, strict=False)]
             xs = np.concatenate(xs) if xs else np.zeros(0)
             lo.append(float(xs.min()) if xs.size else math.nan)
             hi.append(float(xs.max()) if xs.size else math.nan)
             mean_x.append(float(xs.mean()) if xs.size else math.nan)
         blocks = {k: [] for k in range(b.k)}
-        for i, (r, f, m, ix, cy) in enumerate(zip(R, self.F, self.m, b.index, self.cycle_block)):
+        for r, f, ix, cy in zip(R, self.F, b.index, self.cycle_block, strict=False):
             p = np.sum(r * f, axis=1)
             d = np.sum(f * f, axis=1)
             for k in np.unique(ix):
@@ -372,10 +373,20 @@ class AxisAnalysis:
                         blocks[int(k)].append(p[sel].sum() / d[sel].sum())
         q10 = [float(np.percentile(blocks[k], 10)) if blocks[k] else math.nan for k in range(b.k)]
         q90 = [float(np.percentile(blocks[k], 90)) if blocks[k] else math.nan for k in range(b.k)]
-        return {"axis": axis, "label": AXES[axis][0], "unit": AXES[axis][1], "bins": b.labels,
-                "lo": lo, "hi": hi, "x_mean": mean_x, "mu_excess": [float(x) for x in c],
-                "weight": [float(x) for x in tot_d / max(tot_d.sum(), 1e-300)], "spread_p10": q10, "spread_p90": q90,
-                "n_blocks": [len(blocks[k]) for k in range(b.k)]}
+        return {
+            "axis": axis,
+            "label": AXES[axis][0],
+            "unit": AXES[axis][1],
+            "bins": b.labels,
+            "lo": lo,
+            "hi": hi,
+            "x_mean": mean_x,
+            "mu_excess": [float(x) for x in c],
+            "weight": [float(x) for x in tot_d / max(tot_d.sum(), 1e-300)],
+            "spread_p10": q10,
+            "spread_p90": q90,
+            "n_blocks": [len(blocks[k]) for k in range(b.k)],
+        }
 
 
 def _pct(x):
@@ -389,12 +400,16 @@ def describe_shape(shape: dict) -> tuple[str, str]:
     ok = np.isfinite(c)
     label, unit = shape["label"], shape["unit"]
     if shape["axis"] in ("direction", "out_back"):
-        names = {"direction": ("sliding in -x", "sliding in +x"),
-                 "out_back": ("moving back toward the centre", "moving out from the centre")}[shape["axis"]]
+        names = {
+            "direction": ("sliding in -x", "sliding in +x"),
+            "out_back": ("moving back toward the centre", "moving out from the centre"),
+        }[shape["axis"]]
         hi = int(np.nanargmax(c))
         where = names[hi]
-        words = (f"the measured friction differs from the model's by about {_pct(c[1])} when {names[1]} and "
-                 f"{_pct(c[0])} when {names[0]}")
+        words = (
+            f"the measured friction differs from the model's by about {_pct(c[1])} when {names[1]} and "
+            f"{_pct(c[0])} when {names[0]}"
+        )
         return where, words
     mid = 0.5 * (np.nanmax(c) + np.nanmin(c))
     high = ok & (c >= mid)
@@ -412,11 +427,14 @@ def describe_shape(shape: dict) -> tuple[str, str]:
     def num(x):
         t = f"{x:.{dec}f}"
         return "0" if float(t) == 0 else t
+
     parts = [f"between {num(shape['lo'][a])} and {num(shape['hi'][b])}{u}" for a, b in runs]
     where = f"{label} is " + " or ".join(parts)
     ch = float(np.sum(c[high] * w[high]) / max(np.sum(w[high]), 1e-300))
     low = ok & ~high
     cl = float(np.sum(c[low] * w[low]) / max(np.sum(w[low]), 1e-300)) if low.any() else math.nan
-    words = (f"the measured friction differs from the model's by about {_pct(ch)} whenever the {where}, "
-             f"and by {_pct(cl)} elsewhere")
+    words = (
+        f"the measured friction differs from the model's by about {_pct(ch)} whenever the {where}, "
+        f"and by {_pct(cl)} elsewhere"
+    )
     return where, words

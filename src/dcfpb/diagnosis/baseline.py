@@ -17,6 +17,7 @@ attribute, when neither mu0 nor mu_n is given.  ``model: precise`` switches ``he
 ``effects`` says otherwise; ``model: constant`` is mu = mu0 (or mu_n) with no
 dependencies, so the dependency effects are then not applicable.
 """
+
 from __future__ import annotations
 
 import math
@@ -26,7 +27,8 @@ from pathlib import Path
 
 from ..friction import LAWS, FrictionLaw
 from ..law_file import LawFileError, check_model, is_law_file, law_record, read_law_file
-from .effects import CATALOGUE, DEFAULT_ON, EFFECT_NAMES, Settings
+from ..testing_format.effect_names import DEFAULT_ON, EFFECT_NAMES
+from .effects import CATALOGUE, Settings
 
 KEYS = ("model", "mu0", "mu_n", "phi", "Rs", "law", "effects", "dt_max_s", "temperature_weight")
 
@@ -63,9 +65,18 @@ class Baseline:
 
     def describe(self) -> dict:
         law = law_record(self.law) if isinstance(self.law, FrictionLaw) else {"law": self.law}
-        return {"model": self.model, "mu0": self.mu0, "mu_n": self.mu_n, "phi_mm": self.phi_mm, "Rs_mm": self.Rs_mm,
-                **law, "effects": dict(self.effects), "dt_max_s": self.dt_max_s,
-                "temperature_weight": self.temperature_weight, "source": self.source}
+        return {
+            "model": self.model,
+            "mu0": self.mu0,
+            "mu_n": self.mu_n,
+            "phi_mm": self.phi_mm,
+            "Rs_mm": self.Rs_mm,
+            **law,
+            "effects": dict(self.effects),
+            "dt_max_s": self.dt_max_s,
+            "temperature_weight": self.temperature_weight,
+            "source": self.source,
+        }
 
 
 def _number(src, key, val, positive=True):
@@ -99,8 +110,11 @@ def baseline_from_dict(cfg: dict, src: str = "<baseline>") -> Baseline:
         path = Path(law) if Path(law).is_absolute() or src.startswith("<") else Path(src).parent / law
         try:
             lf = read_law_file(path)
-            check_model(lf, model if model != "precise" and not (cfg.get("effects") or {}).get("heat_resolution")
-                        else "precise", "the baseline model")
+            check_model(
+                lf,
+                model if model != "precise" and not (cfg.get("effects") or {}).get("heat_resolution") else "precise",
+                "the baseline model",
+            )
         except LawFileError as exc:
             raise BaselineError(f"{src}: law: {exc}") from None
         law = lf.law
@@ -126,10 +140,13 @@ def baseline_from_dict(cfg: dict, src: str = "<baseline>") -> Baseline:
     if model != "constant":
         model = "precise" if resolved["heat_resolution"] else "simplified"
     return Baseline(
-        model=model, mu0=mu0, mu_n=mu_n,
+        model=model,
+        mu0=mu0,
+        mu_n=mu_n,
         phi_mm=_number(src, "phi", cfg["phi"]) if cfg.get("phi") is not None else None,
         Rs_mm=_number(src, "Rs", cfg["Rs"]) if cfg.get("Rs") is not None else None,
-        law=law, effects=resolved,
+        law=law,
+        effects=resolved,
         dt_max_s=_number(src, "dt_max_s", cfg.get("dt_max_s", 0.005)),
         temperature_weight=_number(src, "temperature_weight", cfg.get("temperature_weight", 1.0), positive=False),
         source=src,

@@ -18,6 +18,7 @@ Their rates are reported in two groups (``dcfpb.lab.unmodelled.group_of``): in-s
 mechanisms the last adequacy rules were written on, and held-out, the mechanisms specified
 before the diagnosis had run on them and never tuned, scored against the same goals.
 """
+
 from __future__ import annotations
 
 import logging
@@ -36,8 +37,13 @@ from .effects import EFFECT_NAMES
 from .run import diagnose
 
 LOG = logging.getLogger(__name__)
-GOALS = {"correct_top_rate": 0.90, "shrink_where_correct": 0.50, "null_no_claim_rate": 0.95,
-         "unmodelled_no_misattribution_rate": 0.90, "unmodelled_true_axis_first_rate": 0.80}
+GOALS = {
+    "correct_top_rate": 0.90,
+    "shrink_where_correct": 0.50,
+    "null_no_claim_rate": 0.95,
+    "unmodelled_no_misattribution_rate": 0.90,
+    "unmodelled_true_axis_first_rate": 0.80,
+}
 SPECIMENS_MM = (200.0, 300.0, 400.0)
 
 
@@ -46,8 +52,9 @@ def kind_of(effect: str) -> str:
     return "null" if effect == "none" else ("unmodelled" if effect in UNMODELLED else "catalogue")
 
 
-def bench_cases(effects=EFFECT_NAMES, strengths=STRENGTHS, n_null: int = 12, seed: int = 2026,
-                unmodelled=()) -> list[dict]:
+def bench_cases(
+    effects=EFFECT_NAMES, strengths=STRENGTHS, n_null: int = 12, seed: int = 2026, unmodelled=()
+) -> list[dict]:
     """The case list: every effect x strength, n_null null cases, then every unmodelled mechanism x strength.
 
     Each case has its specimen/mu0/seed; the out-of-catalogue cases come last, so the others are drawn as before.
@@ -57,13 +64,18 @@ def bench_cases(effects=EFFECT_NAMES, strengths=STRENGTHS, n_null: int = 12, see
     cases += [{"effect": "none", "strength": "-"} for _ in range(n_null)]
     cases += [{"effect": e, "strength": s} for e in unmodelled for s in strengths]
     for k, c in enumerate(cases):
-        c.update(case=k, phi_mm=float(rng.choice(SPECIMENS_MM)), mu0=round(float(rng.uniform(0.06, 0.09)), 4),
-                 seed=int(rng.integers(0, 2**31 - 1)))
+        c.update(
+            case=k,
+            phi_mm=float(rng.choice(SPECIMENS_MM)),
+            mu0=round(float(rng.uniform(0.06, 0.09)), 4),
+            seed=int(rng.integers(0, 2**31 - 1)),
+        )
     return cases
 
 
-def run_case(case: dict, protocols=None, log=LOG, pairs: bool = False, sensor: bool = True,
-             noise_scale: float = 1.0) -> dict:
+def run_case(
+    case: dict, protocols=None, log=LOG, pairs: bool = False, sensor: bool = True, noise_scale: float = 1.0
+) -> dict:
     """Plant, emulate, diagnose one case; returns its row (top effect, shrinks, fitted parameters).
 
     sensor=False drops the thermocouple record (as in the thesis, whose T3 readings were unusable);
@@ -72,11 +84,17 @@ def run_case(case: dict, protocols=None, log=LOG, pairs: bool = False, sensor: b
     kind = kind_of(case["effect"])
     plant = {case["effect"]: case["strength"]} if kind == "catalogue" else {}
     ref = RigConfig()
-    rig = plant_config(RigConfig(phi_mm=case["phi_mm"], mu0=case["mu0"],
-                                 force_noise_kN=ref.force_noise_kN * noise_scale,
-                                 temperature_noise_c=ref.temperature_noise_c * noise_scale,
-                                 displacement_noise_mm=ref.displacement_noise_mm * noise_scale,
-                                 load_noise_frac=ref.load_noise_frac * noise_scale), plant)
+    rig = plant_config(
+        RigConfig(
+            phi_mm=case["phi_mm"],
+            mu0=case["mu0"],
+            force_noise_kN=ref.force_noise_kN * noise_scale,
+            temperature_noise_c=ref.temperature_noise_c * noise_scale,
+            displacement_noise_mm=ref.displacement_noise_mm * noise_scale,
+            load_noise_frac=ref.load_noise_frac * noise_scale,
+        ),
+        plant,
+    )
     if kind == "unmodelled":
         rig = unmodelled_config(rig, case["effect"], case["strength"])
     t0 = time.perf_counter()
@@ -85,8 +103,9 @@ def run_case(case: dict, protocols=None, log=LOG, pairs: bool = False, sensor: b
         for t in tests:
             t.T_sensor_C = None
     t_rig = time.perf_counter() - t0
-    base = baseline_from_dict({"model": "simplified", "mu0": case["mu0"], "effects": baseline_lacking(plant)},
-                              f"bench case {case['case']}")
+    base = baseline_from_dict(
+        {"model": "simplified", "mu0": case["mu0"], "effects": baseline_lacking(plant)}, f"bench case {case['case']}"
+    )
     t0 = time.perf_counter()
     res = diagnose(tests, base, pairs=pairs, log=logging.getLogger("dcfpb.diagnosis.bench.case"))
     t_diag = time.perf_counter() - t0
@@ -99,11 +118,15 @@ def run_case(case: dict, protocols=None, log=LOG, pairs: bool = False, sensor: b
     unexpl = [u["axis"] for u in res["unexplained"]]
     claimed = res["top_effect"] or ("unexplained" if unexpl else "none")
     row.update(
-        kind=kind, group=group_of(planted) if kind == "unmodelled" else "", claimed=claimed, unexplained="+".join(unexpl),
+        kind=kind,
+        group=group_of(planted) if kind == "unmodelled" else "",
+        claimed=claimed,
+        unexplained="+".join(unexpl),
         partial=res["partial_explanation"]["effect"] if res["partial_explanation"] else "",
         axis_first=axes[0]["axis"] if axes and axes[0]["significant"] else "none",
         axis_first_share=axes[0]["share_of_gap"] if axes else math.nan,
-        significant_axes="+".join(sig), true_axis=truth,
+        significant_axes="+".join(sig),
+        true_axis=truth,
         true_axis_first=bool(truth) and bool(axes) and axes[0]["axis"] == truth and axes[0]["significant"],
         correction_shrink=res["correction"]["shrink_heldout"] if res["correction"] else math.nan,
         correction_axes="+".join(res["correction"]["axes"]) if res["correction"] else "",
@@ -115,14 +138,25 @@ def run_case(case: dict, protocols=None, log=LOG, pairs: bool = False, sensor: b
         planted_shrink=res["ranking"][rank[planted]]["shrink_heldout"] if planted in rank else math.nan,
         planted_params=str(res["ranking"][rank[planted]]["params"]) if planted in rank else "",
         gap_before=res["gap_before"]["gap"],
-        combination="+".join(res["combination"]["effects"]) if res["combination"] and res["combination"]["needed"]
+        combination="+".join(res["combination"]["effects"])
+        if res["combination"] and res["combination"]["needed"]
         else "",
         correct=(res["top_effect"] or "none") == planted if kind != "unmodelled" else res["top_effect"] is None,
-        runtime_rig_s=t_rig, runtime_diagnosis_s=t_diag,
+        runtime_rig_s=t_rig,
+        runtime_diagnosis_s=t_diag,
     )
-    log.info("case %d %s/%s phi%g: top %s (shrink %.2f), planted rank %s, first axis %s, unexplained %s", case["case"],
-             planted, case["strength"], case["phi_mm"], row["top_effect"], row["top_shrink"], row["planted_rank"],
-             row["axis_first"], row["unexplained"] or "-")
+    log.info(
+        "case %d %s/%s phi%g: top %s (shrink %.2f), planted rank %s, first axis %s, unexplained %s",
+        case["case"],
+        planted,
+        case["strength"],
+        case["phi_mm"],
+        row["top_effect"],
+        row["top_shrink"],
+        row["planted_rank"],
+        row["axis_first"],
+        row["unexplained"] or "-",
+    )
     return row
 
 
@@ -130,8 +164,11 @@ def _out_of_catalogue_rates(out_cat: pd.DataFrame) -> tuple[float, float, float]
     """(no catalogue effect named, true axis first, unexplained structure reported) rates of out-of-catalogue rows."""
     if not len(out_cat):
         return math.nan, math.nan, math.nan
-    return (float((out_cat.top_effect == "none").mean()), float(out_cat.true_axis_first.astype(bool).mean()),
-            float((out_cat.unexplained.astype(str) != "").mean()) if "unexplained" in out_cat else math.nan)
+    return (
+        float((out_cat.top_effect == "none").mean()),
+        float(out_cat.true_axis_first.astype(bool).mean()),
+        float((out_cat.unexplained.astype(str) != "").mean()) if "unexplained" in out_cat else math.nan,
+    )
 
 
 def summarize(rows: pd.DataFrame) -> dict:
@@ -150,12 +187,14 @@ def summarize(rows: pd.DataFrame) -> dict:
     miss, first, unexpl = _out_of_catalogue_rates(out_cat)
     h_miss, h_first, h_unexpl = _out_of_catalogue_rates(held)
     out = {
-        "n_planted": int(len(planted)), "n_null": int(len(null)),
+        "n_planted": int(len(planted)),
+        "n_null": int(len(null)),
         "correct_top_rate": float(planted.correct.mean()) if len(planted) else math.nan,
         "shrink_where_correct_mean": float(correct.top_shrink.mean()) if len(correct) else math.nan,
         "shrink_where_correct_min": float(correct.top_shrink.min()) if len(correct) else math.nan,
         "shrink_where_correct_share_ge_goal": float((correct.top_shrink >= GOALS["shrink_where_correct"]).mean())
-        if len(correct) else math.nan,
+        if len(correct)
+        else math.nan,
         "null_no_claim_rate": float((null.top_effect == "none").mean()) if len(null) else math.nan,
         "n_unmodelled": int(len(out_cat)),
         "unmodelled_no_misattribution_rate": miss,
@@ -166,7 +205,8 @@ def summarize(rows: pd.DataFrame) -> dict:
         "held_out_true_axis_first_rate": h_first,
         "held_out_unexplained_reported_rate": h_unexpl,
         "null_unexplained_empty_rate": float((null.unexplained.astype(str) == "").mean())
-        if len(null) and "unexplained" in null else math.nan,
+        if len(null) and "unexplained" in null
+        else math.nan,
         "goals": GOALS,
     }
     out["goal_met"] = {
@@ -187,11 +227,15 @@ def confusion_matrix(rows: pd.DataFrame) -> pd.DataFrame:
     """Counts of the verdict (columns: top effect; 'unexplained' = no effect, structure reported; 'none' = neither)
     per planted effect or mechanism (rows)."""
     claimed = rows.claimed if "claimed" in rows else rows.top_effect
-    order = [e for e in list(EFFECT_NAMES) + ["none"] + list(UNMODELLED) + ["unexplained"]
-             if e in set(rows.effect) | set(claimed)]
+    order = [
+        e
+        for e in list(EFFECT_NAMES) + ["none"] + list(UNMODELLED) + ["unexplained"]
+        if e in set(rows.effect) | set(claimed)
+    ]
     cols = [e for e in list(EFFECT_NAMES) + ["unexplained", "none"] if e in set(claimed) | set(rows.effect)]
-    m = pd.crosstab(rows.effect, claimed).reindex(index=[e for e in order if e in set(rows.effect)],
-                                                  columns=cols, fill_value=0)
+    m = pd.crosstab(rows.effect, claimed).reindex(
+        index=[e for e in order if e in set(rows.effect)], columns=cols, fill_value=0
+    )
     m.index.name = "planted"
     m.columns.name = "claimed"
     return m
@@ -202,9 +246,19 @@ def _case_task(task):
     return run_case(case, bench_protocols(), LOG, sensor=sensor, noise_scale=noise_scale)
 
 
-def run_bench(effects=EFFECT_NAMES, strengths=STRENGTHS, n_null: int = 12, seed: int = 2026, log=LOG,
-              sensor: bool = True, noise_scale: float = 1.0, unmodelled=tuple(UNMODELLED), workers: int = 1,
-              only=None, protocols=None):
+def run_bench(
+    effects=EFFECT_NAMES,
+    strengths=STRENGTHS,
+    n_null: int = 12,
+    seed: int = 2026,
+    log=LOG,
+    sensor: bool = True,
+    noise_scale: float = 1.0,
+    unmodelled=tuple(UNMODELLED),
+    workers: int = 1,
+    only=None,
+    protocols=None,
+):
     """Run every case (on ``workers`` processes; each case has its own seed, so the rows do not depend on it).
 
     ``only``: run just these case numbers, drawn as in the full list (to look at single cases again);
@@ -249,33 +303,58 @@ def format_summary(summary: dict) -> str:
     g = summary["goals"]
     ok = summary["goal_met"]
     # a run of chosen cases (``only``) may lack a kind: its lines are left out rather than read as goals missed
-    return "\n".join(([
-        f"correct top effect: {summary['correct_top_rate']:.1%} of {summary['n_planted']} planted cases "
-        f"(goal >= {g['correct_top_rate']:.0%}: {'met' if ok['correct_top_rate'] else 'NOT met'})",
-        f"held-out shrinkage where correct: mean {summary['shrink_where_correct_mean']:.1%}, "
-        f"min {summary['shrink_where_correct_min']:.1%}, {summary['shrink_where_correct_share_ge_goal']:.0%} of them "
-        f">= 50 % (goal mean >= {g['shrink_where_correct']:.0%}: {'met' if ok['shrink_where_correct'] else 'NOT met'})",
-    ] if summary["n_planted"] else []) + ([
-        f"null cases with no claim: {summary['null_no_claim_rate']:.1%} of {summary['n_null']} "
-        f"(goal >= {g['null_no_claim_rate']:.0%}: {'met' if ok['null_no_claim_rate'] else 'NOT met'})",
-    ] if summary["n_null"] else []) + ([
-        f"out-of-catalogue cases, in-sample (mechanisms designed by the authors; the last adequacy rules were "
-        f"written on them) with no catalogue effect named as the cause: "
-        f"{summary['unmodelled_no_misattribution_rate']:.1%} of {summary['n_unmodelled']} "
-        f"(goal >= {g['unmodelled_no_misattribution_rate']:.0%}: "
-        f"{'met' if ok['unmodelled_no_misattribution_rate'] else 'NOT met'}); unexplained structure reported in "
-        f"{summary['unmodelled_unexplained_reported_rate']:.1%}",
-        f"out-of-catalogue cases, in-sample, with the true axis ranked first in the per-axis breakdown: "
-        f"{summary['unmodelled_true_axis_first_rate']:.1%} (goal >= {g['unmodelled_true_axis_first_rate']:.0%}: "
-        f"{'met' if ok['unmodelled_true_axis_first_rate'] else 'NOT met'})",
-        f"null cases with nothing reported as unexplained: {summary['null_unexplained_empty_rate']:.1%}",
-    ] if summary.get("n_unmodelled") else []) + ([
-        f"out-of-catalogue cases, held-out (mechanisms specified before the diagnosis ran on them, never tuned) "
-        f"with no catalogue effect named as the cause: {summary['held_out_no_misattribution_rate']:.1%} of "
-        f"{summary['n_held_out']} (goal >= {g['unmodelled_no_misattribution_rate']:.0%}: "
-        f"{'met' if ok['held_out_no_misattribution_rate'] else 'NOT met'}); unexplained structure reported in "
-        f"{summary['held_out_unexplained_reported_rate']:.1%}",
-        f"out-of-catalogue cases, held-out, with the true axis ranked first in the per-axis breakdown: "
-        f"{summary['held_out_true_axis_first_rate']:.1%} (goal >= {g['unmodelled_true_axis_first_rate']:.0%}: "
-        f"{'met' if ok['held_out_true_axis_first_rate'] else 'NOT met'})",
-    ] if summary.get("n_held_out") else []))
+    return "\n".join(
+        (
+            [
+                f"correct top effect: {summary['correct_top_rate']:.1%} of {summary['n_planted']} planted cases "
+                f"(goal >= {g['correct_top_rate']:.0%}: {'met' if ok['correct_top_rate'] else 'NOT met'})",
+                f"held-out shrinkage where correct: mean {summary['shrink_where_correct_mean']:.1%}, "
+                f"min {summary['shrink_where_correct_min']:.1%}, "
+                f"{summary['shrink_where_correct_share_ge_goal']:.0%} of them "
+                f">= 50 % (goal mean >= {g['shrink_where_correct']:.0%}: "
+                f"{'met' if ok['shrink_where_correct'] else 'NOT met'})",
+            ]
+            if summary["n_planted"]
+            else []
+        )
+        + (
+            [
+                f"null cases with no claim: {summary['null_no_claim_rate']:.1%} of {summary['n_null']} "
+                f"(goal >= {g['null_no_claim_rate']:.0%}: {'met' if ok['null_no_claim_rate'] else 'NOT met'})",
+            ]
+            if summary["n_null"]
+            else []
+        )
+        + (
+            [
+                f"out-of-catalogue cases, in-sample (mechanisms designed by the authors; the last adequacy rules were "
+                f"written on them) with no catalogue effect named as the cause: "
+                f"{summary['unmodelled_no_misattribution_rate']:.1%} of {summary['n_unmodelled']} "
+                f"(goal >= {g['unmodelled_no_misattribution_rate']:.0%}: "
+                f"{'met' if ok['unmodelled_no_misattribution_rate'] else 'NOT met'}); "
+                f"unexplained structure reported in {summary['unmodelled_unexplained_reported_rate']:.1%}",
+                f"out-of-catalogue cases, in-sample, with the true axis ranked first in the per-axis breakdown: "
+                f"{summary['unmodelled_true_axis_first_rate']:.1%} "
+                f"(goal >= {g['unmodelled_true_axis_first_rate']:.0%}: "
+                f"{'met' if ok['unmodelled_true_axis_first_rate'] else 'NOT met'})",
+                f"null cases with nothing reported as unexplained: {summary['null_unexplained_empty_rate']:.1%}",
+            ]
+            if summary.get("n_unmodelled")
+            else []
+        )
+        + (
+            [
+                "out-of-catalogue cases, held-out (mechanisms specified before the diagnosis ran on them, "
+                "never tuned) "
+                f"with no catalogue effect named as the cause: {summary['held_out_no_misattribution_rate']:.1%} of "
+                f"{summary['n_held_out']} (goal >= {g['unmodelled_no_misattribution_rate']:.0%}: "
+                f"{'met' if ok['held_out_no_misattribution_rate'] else 'NOT met'}); unexplained structure reported in "
+                f"{summary['held_out_unexplained_reported_rate']:.1%}",
+                f"out-of-catalogue cases, held-out, with the true axis ranked first in the per-axis breakdown: "
+                f"{summary['held_out_true_axis_first_rate']:.1%} (goal >= {g['unmodelled_true_axis_first_rate']:.0%}: "
+                f"{'met' if ok['held_out_true_axis_first_rate'] else 'NOT met'})",
+            ]
+            if summary.get("n_held_out")
+            else []
+        )
+    )

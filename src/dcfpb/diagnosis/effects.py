@@ -27,12 +27,13 @@ How each is realised with the library hooks (``dcfpb.simulate.simulate_orbit``):
   sliding surface at the plate centre (finite-thickness conduction when the
   test gives plate_thickness_mm; param z in mm), not the contact temperature.
 """
+
 from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
 
-from ..testing_format.effect_names import DEFAULT_ON, EFFECT_NAMES
+from ..testing_format.effect_names import EFFECT_NAMES
 
 
 @dataclass(frozen=True)
@@ -53,14 +54,24 @@ class Settings:
     machine_friction_kN: float = 0.0
     sensor_depth_mm: float = 0.0
 
-    def replace(self, **kw) -> "Settings":
+    def replace(self, **kw) -> Settings:
         return dataclasses.replace(self, **kw)
 
     def model_key(self) -> tuple:
         """The fields that need a new library run (measurement-side ones excluded), rounded for caching."""
-        return tuple(round(float(v), 12) for v in (
-            self.temperature, self.velocity, self.pressure, self.heat_partition, self.T0_offset_c,
-            self.breakaway, self.breakaway_travel_mm, self.wear_per_m))
+        return tuple(
+            round(float(v), 12)
+            for v in (
+                self.temperature,
+                self.velocity,
+                self.pressure,
+                self.heat_partition,
+                self.T0_offset_c,
+                self.breakaway,
+                self.breakaway_travel_mm,
+                self.wear_per_m,
+            )
+        )
 
 
 @dataclass(frozen=True)
@@ -94,39 +105,94 @@ class Effect:
         values = list(values)
         if len(values) != len(self.params):
             raise ValueError(f"effect {self.name}: expected {len(self.params)} parameter(s), got {len(values)}")
-        return settings.replace(**{p.field: float(v) for p, v in zip(self.params, values)})
+        return settings.replace(**{p.field: float(v) for p, v in zip(self.params, values, strict=False)})
 
     def switch_off(self, settings: Settings) -> Settings:
         return settings.replace(**self.off)
 
 
-CATALOGUE: dict[str, Effect] = {e.name: e for e in (
-    Effect("temperature", {"temperature": 0.0}, (Param("strength", "temperature", 0.0, 2.0),),
-           "temperature dependency beta(T) of eq 2-6, strength s (beta**s)", needs_dependencies=True),
-    # velocity strength <= 1.8 ~ 1/0.55 keeps alpha(0) = 1 - 0.55 s >= 0 (mu never negative at reversals)
-    Effect("velocity", {"velocity": 0.0}, (Param("strength", "velocity", 0.0, 1.8),),
-           "velocity dependency alpha(v) of eq 2-5, strength s (1 - s (1 - alpha))", needs_dependencies=True),
-    Effect("pressure", {"pressure": 0.0}, (Param("strength", "pressure", 0.0, 2.0),),
-           "pressure dependency gamma(sigma) of eq 2-4, strength s (1 + s (gamma - 1))", needs_dependencies=True),
-    Effect("coupling", {"coupling": 0.0}, (Param("weight", "coupling", 0.0, 1.0),),
-           "bidirectional (circular) yield surface, Fig 3-10a; weight against per-axis friction", needs_2d=True),
-    Effect("heat_resolution", {"heat_resolution": 0.0}, (Param("weight_precise", "heat_resolution", 0.0, 1.0),),
-           "precise heat model (mean over covered monitor points) instead of the plate-centre point",
-           needs_dependencies=True),
-    Effect("heat_partition", {"heat_partition": 1.0}, (Param("fraction", "heat_partition", 0.05, 1.0),),
-           "fraction of the frictional heat entering the steel plate"),
-    Effect("static_friction", {"breakaway": 0.0},
-           (Param("peak", "breakaway", 0.0, 2.0), Param("decay_mm", "breakaway_travel_mm", 1.0, 100.0, "mm", log=True)),
-           "breakaway peak 1 + A exp(-s/L) at the start and after each reversal (s: travel since)"),
-    Effect("wear", {"wear_per_m": 0.0}, (Param("per_m", "wear_per_m", -0.1, 0.1, "1/m"),),
-           "mu drifting linearly with the specimen's accumulated travel across the sequence"),
-    Effect("rig_inertia_friction", {"platen_mass_t": 0.0, "machine_friction_kN": 0.0},
-           (Param("platen_mass_t", "platen_mass_t", -60.0, 60.0, "t"),
-            Param("machine_friction_kN", "machine_friction_kN", -30.0, 30.0, "kN")),
-           "platen inertia M a and machine friction F_m sign(v) left in the measured force (eq 2-3)"),
-    Effect("sensor_lag", {"sensor_depth_mm": 0.0}, (Param("depth_mm", "sensor_depth_mm", 0.2, 60.0, "mm", log=True),),
-           "thermocouple at depth z behind the sliding surface (finite-thickness conduction)", needs_sensor=True),
-    Effect("initial_temperature", {"T0_offset_c": 0.0}, (Param("offset_C", "T0_offset_c", -40.0, 60.0, "degC"),),
-           "initial plate temperature T0 offset from the recorded value"),
-)}
+CATALOGUE: dict[str, Effect] = {
+    e.name: e
+    for e in (
+        Effect(
+            "temperature",
+            {"temperature": 0.0},
+            (Param("strength", "temperature", 0.0, 2.0),),
+            "temperature dependency beta(T) of eq 2-6, strength s (beta**s)",
+            needs_dependencies=True,
+        ),
+        # velocity strength <= 1.8 ~ 1/0.55 keeps alpha(0) = 1 - 0.55 s >= 0 (mu never negative at reversals)
+        Effect(
+            "velocity",
+            {"velocity": 0.0},
+            (Param("strength", "velocity", 0.0, 1.8),),
+            "velocity dependency alpha(v) of eq 2-5, strength s (1 - s (1 - alpha))",
+            needs_dependencies=True,
+        ),
+        Effect(
+            "pressure",
+            {"pressure": 0.0},
+            (Param("strength", "pressure", 0.0, 2.0),),
+            "pressure dependency gamma(sigma) of eq 2-4, strength s (1 + s (gamma - 1))",
+            needs_dependencies=True,
+        ),
+        Effect(
+            "coupling",
+            {"coupling": 0.0},
+            (Param("weight", "coupling", 0.0, 1.0),),
+            "bidirectional (circular) yield surface, Fig 3-10a; weight against per-axis friction",
+            needs_2d=True,
+        ),
+        Effect(
+            "heat_resolution",
+            {"heat_resolution": 0.0},
+            (Param("weight_precise", "heat_resolution", 0.0, 1.0),),
+            "precise heat model (mean over covered monitor points) instead of the plate-centre point",
+            needs_dependencies=True,
+        ),
+        Effect(
+            "heat_partition",
+            {"heat_partition": 1.0},
+            (Param("fraction", "heat_partition", 0.05, 1.0),),
+            "fraction of the frictional heat entering the steel plate",
+        ),
+        Effect(
+            "static_friction",
+            {"breakaway": 0.0},
+            (
+                Param("peak", "breakaway", 0.0, 2.0),
+                Param("decay_mm", "breakaway_travel_mm", 1.0, 100.0, "mm", log=True),
+            ),
+            "breakaway peak 1 + A exp(-s/L) at the start and after each reversal (s: travel since)",
+        ),
+        Effect(
+            "wear",
+            {"wear_per_m": 0.0},
+            (Param("per_m", "wear_per_m", -0.1, 0.1, "1/m"),),
+            "mu drifting linearly with the specimen's accumulated travel across the sequence",
+        ),
+        Effect(
+            "rig_inertia_friction",
+            {"platen_mass_t": 0.0, "machine_friction_kN": 0.0},
+            (
+                Param("platen_mass_t", "platen_mass_t", -60.0, 60.0, "t"),
+                Param("machine_friction_kN", "machine_friction_kN", -30.0, 30.0, "kN"),
+            ),
+            "platen inertia M a and machine friction F_m sign(v) left in the measured force (eq 2-3)",
+        ),
+        Effect(
+            "sensor_lag",
+            {"sensor_depth_mm": 0.0},
+            (Param("depth_mm", "sensor_depth_mm", 0.2, 60.0, "mm", log=True),),
+            "thermocouple at depth z behind the sliding surface (finite-thickness conduction)",
+            needs_sensor=True,
+        ),
+        Effect(
+            "initial_temperature",
+            {"T0_offset_c": 0.0},
+            (Param("offset_C", "T0_offset_c", -40.0, 60.0, "degC"),),
+            "initial plate temperature T0 offset from the recorded value",
+        ),
+    )
+}
 assert tuple(CATALOGUE) == EFFECT_NAMES

@@ -11,6 +11,7 @@ The all-data parameters are polished with exact evaluations.
 Folds: ``loo`` (leave one test out) or ``order`` (rolling origin: calibrate
 on the tests before the held-out one in the sequence).
 """
+
 from __future__ import annotations
 
 import itertools
@@ -88,7 +89,7 @@ def _settings(effects: list[Effect], base: Settings, values) -> Settings:
     k = 0
     for e in effects:
         m = len(e.params)
-        s = e.apply(s, values[k:k + m])
+        s = e.apply(s, values[k : k + m])
         k += m
     return s
 
@@ -108,7 +109,7 @@ class EffectFit:
         if len(self.params) == 1:
             self.axes = [_axis(self.params[0], GRID_1, off[0])]
         elif len(self.params) == 2:
-            self.axes = [_axis(p, GRID_2, o) for p, o in zip(self.params, off)]
+            self.axes = [_axis(p, GRID_2, o) for p, o in zip(self.params, off, strict=False)]
         else:
             self.axes = []
         shape = tuple(a.size for a in self.axes)
@@ -132,17 +133,21 @@ class EffectFit:
             k = int(np.argmin(surf))
             spl = CubicSpline(ax, surf)
             lo, hi = ax[max(k - 1, 0)], ax[min(k + 1, ax.size - 1)]
-            res = minimize_scalar(lambda x: float(spl(x)), bounds=(lo, hi), method="bounded",
-                                  options={"xatol": 1e-4 * (ax[-1] - ax[0])})
+            res = minimize_scalar(
+                lambda x: float(spl(x)), bounds=(lo, hi), method="bounded", options={"xatol": 1e-4 * (ax[-1] - ax[0])}
+            )
             x = res.x if spl(res.x) <= surf[k] else ax[k]
             return [_from_x(self.params[0], float(x))]
         ax, ay = self.axes
         kx, ky = np.unravel_index(int(np.argmin(surf)), surf.shape)
         spl = RectBivariateSpline(ax, ay, surf, kx=3, ky=3)
-        bounds = [(ax[max(kx - 1, 0)], ax[min(kx + 1, ax.size - 1)]), (ay[max(ky - 1, 0)], ay[min(ky + 1, ay.size - 1)])]
+        bounds = [
+            (ax[max(kx - 1, 0)], ax[min(kx + 1, ax.size - 1)]),
+            (ay[max(ky - 1, 0)], ay[min(ky + 1, ay.size - 1)]),
+        ]
         res = minimize(lambda z: float(spl(z[0], z[1])[0, 0]), x0=[ax[kx], ay[ky]], method="L-BFGS-B", bounds=bounds)
         z = res.x if float(spl(res.x[0], res.x[1])[0, 0]) <= surf[kx, ky] else [ax[kx], ay[ky]]
-        return [_from_x(p, float(v)) for p, v in zip(self.params, z)]
+        return [_from_x(p, float(v)) for p, v in zip(self.params, z, strict=False)]
 
     def polish(self, idx, start: list[float]) -> list[float]:
         """Exact local refinement of ``start`` on tests ``idx``."""
@@ -156,24 +161,32 @@ def exact_fit(ev: Evaluator, base: Settings, effects: list[Effect], idx, start, 
         return []
     lo = np.array([_to_x(p, p.lo) for p in params])
     hi = np.array([_to_x(p, p.hi) for p in params])
-    x0 = np.clip([_to_x(p, v) for p, v in zip(params, start)], lo, hi)
+    x0 = np.clip([_to_x(p, v) for p, v in zip(params, start, strict=False)], lo, hi)
 
     def f(x):
         x = np.clip(x, lo, hi)
-        return ev.objective(idx, _settings(effects, base, [_from_x(p, v) for p, v in zip(params, x)]))
+        return ev.objective(idx, _settings(effects, base, [_from_x(p, v) for p, v in zip(params, x, strict=False)]))
 
     if len(params) == 1:
         step = 0.06 * (hi[0] - lo[0])
         a, b = max(lo[0], x0[0] - step), min(hi[0], x0[0] + step)
-        res = minimize_scalar(lambda x: f([x]), bounds=(a, b), method="bounded",
-                              options={"xatol": 2e-3 * (hi[0] - lo[0]), "maxiter": maxfev})
+        res = minimize_scalar(
+            lambda x: f([x]),
+            bounds=(a, b),
+            method="bounded",
+            options={"xatol": 2e-3 * (hi[0] - lo[0]), "maxiter": maxfev},
+        )
         best = [res.x] if res.fun <= f(x0) else list(x0)
     else:
         simplex = [x0] + [np.clip(x0 + np.eye(len(x0))[k] * 0.08 * (hi - lo), lo, hi) for k in range(len(x0))]
-        res = minimize(f, x0, method="Nelder-Mead",
-                       options={"maxfev": maxfev, "initial_simplex": np.array(simplex), "xatol": 1e-3, "fatol": 1e-9})
+        res = minimize(
+            f,
+            x0,
+            method="Nelder-Mead",
+            options={"maxfev": maxfev, "initial_simplex": np.array(simplex), "xatol": 1e-3, "fatol": 1e-9},
+        )
         best = list(np.clip(res.x, lo, hi)) if res.fun <= f(x0) else list(x0)
-    return [_from_x(p, float(v)) for p, v in zip(params, best)]
+    return [_from_x(p, float(v)) for p, v in zip(params, best, strict=False)]
 
 
 def heldout(ev: Evaluator, base: Settings, fold_list, fit_fold, settings_of) -> dict:
@@ -187,15 +200,26 @@ def heldout(ev: Evaluator, base: Settings, fold_list, fit_fold, settings_of) -> 
             ma = ev.metrics(i, s)
             rows_before.append(mb)
             rows_after.append(ma)
-            per_fold.append({"held_out": ev.predictor.cases[i].test.test_id, "params": [float(v) for v in values],
-                             "gap_before": mb["gap"], "gap_after": ma["gap"],
-                             "shrink": 1.0 - ma["gap"] / mb["gap"] if mb["gap"] > 0 else math.nan})
+            per_fold.append(
+                {
+                    "held_out": ev.predictor.cases[i].test.test_id,
+                    "params": [float(v) for v in values],
+                    "gap_before": mb["gap"],
+                    "gap_after": ma["gap"],
+                    "shrink": 1.0 - ma["gap"] / mb["gap"] if mb["gap"] > 0 else math.nan,
+                }
+            )
     before = aggregate(rows_before)
     after = aggregate(rows_after)
     shrink = 1.0 - after["gap"] / before["gap"] if before["gap"] > 0 else math.nan
     s_f = np.array([f["shrink"] for f in per_fold], dtype=float)
-    return {"gap_before": before, "gap_after": after, "shrink_heldout": float(shrink),
-            "shrink_fold_std": float(np.std(s_f, ddof=1)) if s_f.size > 1 else math.nan, "folds": per_fold}
+    return {
+        "gap_before": before,
+        "gap_after": after,
+        "shrink_heldout": float(shrink),
+        "shrink_fold_std": float(np.std(s_f, ddof=1)) if s_f.size > 1 else math.nan,
+        "folds": per_fold,
+    }
 
 
 def named(effects: list[Effect], values) -> dict:
@@ -209,7 +233,9 @@ def named(effects: list[Effect], values) -> dict:
     return out
 
 
-def evaluate_effect(ev: Evaluator, base: Settings, name: str, fold_list, polish_min_shrink: float | None = None) -> dict:
+def evaluate_effect(
+    ev: Evaluator, base: Settings, name: str, fold_list, polish_min_shrink: float | None = None
+) -> dict:
     """Fit one catalogue effect (all data + every fold) and measure its held-out gap.
 
     The held-out gap uses the grid + spline fits of every fold.  The all-data parameters are
@@ -222,8 +248,9 @@ def evaluate_effect(ev: Evaluator, base: Settings, name: str, fold_list, polish_
     every = list(range(len(ev.predictor)))
     out = heldout(ev, base, fold_list, grid.fit, grid.settings)
     start = grid.fit(every)
-    polish = polish_min_shrink is None or (math.isfinite(out["shrink_heldout"])
-                                           and out["shrink_heldout"] >= polish_min_shrink)
+    polish = polish_min_shrink is None or (
+        math.isfinite(out["shrink_heldout"]) and out["shrink_heldout"] >= polish_min_shrink
+    )
     best = grid.polish(every, start) if polish else start
     out.update(effect=name, params=named([eff], best), values=best, settings=grid.settings(best), polished=polish)
     return out
@@ -235,7 +262,12 @@ def evaluate_pair(ev: Evaluator, base: Settings, names: tuple[str, str], starts:
     start = list(starts[names[0]]) + list(starts[names[1]])
     every = list(range(len(ev.predictor)))
     best = exact_fit(ev, base, effects, every, start, maxfev=70)
-    out = heldout(ev, base, fold_list, lambda cal: exact_fit(ev, base, effects, cal, best, maxfev=24),
-                  lambda v: _settings(effects, base, v))
+    out = heldout(
+        ev,
+        base,
+        fold_list,
+        lambda cal: exact_fit(ev, base, effects, cal, best, maxfev=24),
+        lambda v: _settings(effects, base, v),
+    )
     out.update(effects=list(names), params=named(effects, best), values=best, settings=_settings(effects, base, best))
     return out

@@ -15,6 +15,7 @@
 * ``mu_zero_error``: mean |mu_pred - mu_meas| / mean mu_meas at the zero
   crossings of the dominant component, mu = |F - N d / (2 Rs)| / N (eq 2-2).
 """
+
 from __future__ import annotations
 
 import math
@@ -33,7 +34,7 @@ def cycle_bounds(u) -> list[tuple[int, int]]:
     """Sample ranges [i0, i1] between successive upward zero crossings of u (or the whole record)."""
     up = np.flatnonzero((u[:-1] < 0.0) & (u[1:] >= 0.0)) + 1
     starts = np.concatenate([[0], up]) if u[0] >= 0 and (up.size == 0 or up[0] > 0) else up
-    bounds = [(int(a), int(b)) for a, b in zip(starts[:-1], starts[1:]) if b - a > 2]
+    bounds = [(int(a), int(b)) for a, b in zip(starts[:-1], starts[1:], strict=False) if b - a > 2]
     return bounds or [(0, u.size - 1)]
 
 
@@ -70,9 +71,12 @@ def _measured_side(case) -> dict:
     if cached is None:
         t = case.test
         bounds = cycle_bounds(_dominant(case))
-        cached = {"bounds": bounds, "F_max": float(np.hypot(case.F_meas[:, 0], case.F_meas[:, 1]).max()),
-                  "E_meas": [loop_energy(case.F_meas, t.ux_mm, t.uy_mm, i0, i1) for i0, i1 in bounds],
-                  "mu_zero": mu_at_zero(case, case.F_meas)}
+        cached = {
+            "bounds": bounds,
+            "F_max": float(np.hypot(case.F_meas[:, 0], case.F_meas[:, 1]).max()),
+            "E_meas": [loop_energy(case.F_meas, t.ux_mm, t.uy_mm, i0, i1) for i0, i1 in bounds],
+            "mu_zero": mu_at_zero(case, case.F_meas),
+        }
         case._metrics_measured = cached
     return cached
 
@@ -92,15 +96,21 @@ def gap_metrics(case, pred, temperature_weight: float = 1.0) -> dict:
     fm = meas["F_max"]
     fp = np.hypot(pred.F_kN[:, 0], pred.F_kN[:, 1]).max()
     num = den = 0.0
-    for (i0, i1), em in zip(meas["bounds"], meas["E_meas"]):
+    for (i0, i1), em in zip(meas["bounds"], meas["E_meas"], strict=False):
         ep = loop_energy(pred.F_kN, t.ux_mm, t.uy_mm, i0, i1)
         num += abs(ep - em)
         den += abs(em)
     mm = meas["mu_zero"]
     mp = mu_at_zero(case, pred.F_kN)
     mu_err = float(np.mean(np.abs(mp - mm)) / np.mean(mm)) if mm.size and np.mean(mm) > 0 else math.nan
-    return {"gap": gap, "nrmse_force": e_f, "nrmse_temperature": e_t, "peak_force_error": float((fp - fm) / fm),
-            "energy_per_cycle_error": num / den if den > 0 else math.nan, "mu_zero_error": mu_err}
+    return {
+        "gap": gap,
+        "nrmse_force": e_f,
+        "nrmse_temperature": e_t,
+        "peak_force_error": float((fp - fm) / fm),
+        "energy_per_cycle_error": num / den if den > 0 else math.nan,
+        "mu_zero_error": mu_err,
+    }
 
 
 def residual_energy(case, pred, temperature_weight: float = 1.0) -> np.ndarray:

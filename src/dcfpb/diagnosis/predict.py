@@ -13,6 +13,7 @@ the conduction response (``dcfpb.diagnosis.sensor``, eq 2-18 at depth 0) to
 the flux the plate-centre point receives (eq 2-19): the contact temperature
 of the simplified model when ``sensor_depth_mm`` = 0.
 """
+
 from __future__ import annotations
 
 import math
@@ -34,7 +35,7 @@ from .baseline import Baseline
 from .effects import Settings
 from .sensor import sensor_temperature_rise
 
-V_SIGN_MM_S = 2.0       # velocity below which machine friction v/|v| is smoothed (mm/s)
+V_SIGN_MM_S = 2.0  # velocity below which machine friction v/|v| is smoothed (mm/s)
 SMOOTH_WINDOW_S = 0.08  # Savitzky-Golay window for platen velocity/acceleration (s)
 CACHE_PER_TEST = 400
 
@@ -108,7 +109,9 @@ class TestCase:
         phi = test.slider_diameter_mm or baseline.phi_mm
         rs = test.Rs_mm or baseline.Rs_mm
         if phi is None:
-            raise DiagnosisInputError(f"{test.source_path}: no slider_diameter_mm attribute and no 'phi' in the baseline")
+            raise DiagnosisInputError(
+                f"{test.source_path}: no slider_diameter_mm attribute and no 'phi' in the baseline"
+            )
         if rs is None:
             raise DiagnosisInputError(f"{test.source_path}: no Rs_mm attribute and no 'Rs' in the baseline")
         self.phi_mm, self.Rs_mm, self.mu0 = float(phi), float(rs), float(mu0)
@@ -155,11 +158,18 @@ class TestCase:
     def model(self, s: Settings, kind: str, coupled: bool, law: str) -> BearingModel:
         constant = kind == "constant"
         return BearingModel(
-            phi_mm=self.phi_mm, Rs_mm=self.Rs_mm, mu0=self.mu0, model=kind, pressure_mpa=self.pressure_mpa,
+            phi_mm=self.phi_mm,
+            Rs_mm=self.Rs_mm,
+            mu0=self.mu0,
+            model=kind,
+            pressure_mpa=self.pressure_mpa,
             T0_c=self.T0_c + s.T0_offset_c,
             law=law if constant else scaled_law(law, max(s.pressure, 0), max(s.velocity, 0), max(s.temperature, 0)),
-            pressure_dep=s.pressure > 0, velocity_dep=s.velocity > 0, temperature_dep=s.temperature > 0,
-            coupling=coupled, heat_partition=min(max(s.heat_partition, 0.0), 1.0),
+            pressure_dep=s.pressure > 0,
+            velocity_dep=s.velocity > 0,
+            temperature_dep=s.temperature > 0,
+            coupling=coupled,
+            heat_partition=min(max(s.heat_partition, 0.0), 1.0),
             grid_extent_mm=self.extent_mm,
         )
 
@@ -180,8 +190,9 @@ class TestCase:
             self.cache.move_to_end(key)
             return hit
         m = self.model(s, kind, coupled, law)
-        h = orbit_arrays(self.ux, self.uy if self.two_d else None, self.dt_m, m, N_n=self.N_n,
-                         mu_factor=self.mu_factor(s))
+        h = orbit_arrays(
+            self.ux, self.uy if self.two_d else None, self.dt_m, m, N_n=self.N_n, mu_factor=self.mu_factor(s)
+        )
         F = h[self.idx][:, [K.H_FX, K.H_FY]] / 1e3
         q_c = h[:, K.H_Q] * self.centre_cover
         out = (F, h[self.idx, K.H_T], h[self.idx, K.H_MU], q_c)
@@ -227,9 +238,14 @@ class Predictor:
                     cache[key] = b.mu_n
                 else:
                     # the baseline's mu_n is matched by the model itself (T05 calibration, baseline.py)
-                    cache[key] = model_for_mu_n(b.mu_n, mu0_source="calibrated", phi_mm=phi,
-                                                model=b.model, Rs_mm=test.Rs_mm or b.Rs_mm or 4500.0,
-                                                law=b.law).mu0
+                    cache[key] = model_for_mu_n(
+                        b.mu_n,
+                        mu0_source="calibrated",
+                        phi_mm=phi,
+                        model=b.model,
+                        Rs_mm=test.Rs_mm or b.Rs_mm or 4500.0,
+                        law=b.law,
+                    ).mu0
             return cache[key]
         if test.mu0 is not None:
             return test.mu0
@@ -241,8 +257,11 @@ class Predictor:
     def predict(self, i: int, s: Settings) -> Prediction:
         """Prediction of test i under settings s."""
         c = self.cases[i]
-        kinds = [("constant", 1.0)] if self.kind == "constant" else \
-            [(k, w) for k, w in (("simplified", 1.0 - s.heat_resolution), ("precise", s.heat_resolution)) if w > 0]
+        kinds = (
+            [("constant", 1.0)]
+            if self.kind == "constant"
+            else [(k, w) for k, w in (("simplified", 1.0 - s.heat_resolution), ("precise", s.heat_resolution)) if w > 0]
+        )
         couplings = [(True, s.coupling), (False, 1.0 - s.coupling)] if c.two_d else [(True, 1.0)]
         F = 0.0
         T = 0.0
@@ -275,5 +294,11 @@ class Predictor:
                 if len(c.sensor_cache) > CACHE_PER_TEST:
                     c.sensor_cache.popitem(last=False)
             t_sens = c.T0_c + s.T0_offset_c + rise
-        return Prediction(F_kN=np.asarray(F), T_sensor_C=t_sens, T_contact_C=np.asarray(T), mu=np.asarray(mu),
-                          q_centre_W_mm2=np.asarray(q) if t_sens is not None else None, sensor_depth_mm=depth)
+        return Prediction(
+            F_kN=np.asarray(F),
+            T_sensor_C=t_sens,
+            T_contact_C=np.asarray(T),
+            mu=np.asarray(mu),
+            q_centre_W_mm2=np.asarray(q) if t_sens is not None else None,
+            sensor_depth_mm=depth,
+        )

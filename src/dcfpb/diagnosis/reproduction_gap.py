@@ -7,35 +7,35 @@ the Table 4-9 points mu_n 0.015/0.045/0.075 and checked on the others.  The
 earthquake constraint: Table A-1 T_max (Spec. M, NCC-C1 at PGV 750 mm/s) and Table
 4-9 d_1D of RSN 182 at the thesis's mu0 must not move by more than a few percent.
 """
+
 from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
 from scipy.optimize import brentq, minimize_scalar
 
+from .. import kernels as K
 from ..constants import DT_S
 from ..friction import mu as friction_mu
 from ..ground_motions.record import load_record, scale_to_pgv
 from ..model import BearingModel, radius_from_period
 from ..protocols import period_for_velocity, sine_protocol, zero_points
-from .. import kernels as K
 from ..simulate import orbit_history, simulate_sdof
 
 T05_AMPLITUDE_MM = 200.0
 T05_VELOCITY_MM_S = 400.0
 T05_CYCLES = 4
-TABLE_4_9 = ((0.015, 0.018), (0.03, 0.041), (0.045, 0.072), (0.06, 0.113), (0.075, 0.164), (0.09, 0.23),
-             (0.105, 0.319))
+TABLE_4_9 = ((0.015, 0.018), (0.03, 0.041), (0.045, 0.072), (0.06, 0.113), (0.075, 0.164), (0.09, 0.23), (0.105, 0.319))
 """Table 4-9: (mu_n, mu0) of the phi100 slider, the thesis's analysis."""
 CALIBRATION_MU_N = (0.015, 0.045, 0.075)
-POINT_D_THESIS_C = 103.0      # Fig 2-17b / section 2.4.4: phi200 T05 point d, thesis analysis
-POINT_D_T0_C = 23.82          # Table 2-2: T0 of phi200 T05
-PHI400_MU_N, PHI400_MU0 = 0.043, 0.075   # section 2.4.4
-RSN_A1, RSN_49 = 960, 182     # NCC (Table A-1), RSN 182 (Table 4-9)
+POINT_D_THESIS_C = 103.0  # Fig 2-17b / section 2.4.4: phi200 T05 point d, thesis analysis
+POINT_D_T0_C = 23.82  # Table 2-2: T0 of phi200 T05
+PHI400_MU_N, PHI400_MU0 = 0.043, 0.075  # section 2.4.4
+RSN_A1, RSN_49 = 960, 182  # NCC (Table A-1), RSN 182 (Table 4-9)
 
 
 @dataclass(frozen=True)
@@ -58,8 +58,13 @@ class Variant:
     beta_step: str = "previous"
 
     def bearing(self, phi_mm: float, mu0: float, T0_c: float) -> BearingModel:
-        return BearingModel(phi_mm=phi_mm, mu0=mu0, model=self.model, heat_partition=self.heat_partition,
-                            T0_c=T0_c if self.T0_c is None else self.T0_c)
+        return BearingModel(
+            phi_mm=phi_mm,
+            mu0=mu0,
+            model=self.model,
+            heat_partition=self.heat_partition,
+            T0_c=T0_c if self.T0_c is None else self.T0_c,
+        )
 
 
 def t05_points(v: Variant, phi_mm: float, mu0: float, T0_c: float = 20.0) -> dict[str, float]:
@@ -91,6 +96,7 @@ def mu_n_of(v: Variant, phi_mm: float, mu0: float) -> float:
 
 def mu0_of(v: Variant, phi_mm: float, mu_n: float) -> float:
     """mu0 whose T05 points e, f average to mu_n with variant v (section 2.4.4); NaN if none <= 5."""
+
     def gap(m):
         return mu_n_of(v, phi_mm, m) - mu_n
 
@@ -109,8 +115,7 @@ def score(v: Variant) -> dict:
     rows = {}
     for mu_n, mu0 in TABLE_4_9:
         rows[f"mu0 phi100 mu_n {mu_n:g}"] = (mu0_of(v, 100.0, mu_n), mu0, mu_n in CALIBRATION_MU_N)
-    rows["T05 point d phi200 (degC)"] = (t05_points(v, 200.0, PHI400_MU0, POINT_D_T0_C)["T_d"],
-                                         POINT_D_THESIS_C, False)
+    rows["T05 point d phi200 (degC)"] = (t05_points(v, 200.0, PHI400_MU0, POINT_D_T0_C)["T_d"], POINT_D_THESIS_C, False)
     rows[f"mu0 phi400 mu_n {PHI400_MU_N:g}"] = (mu0_of(v, 400.0, PHI400_MU_N), PHI400_MU0, False)
     return rows
 
@@ -140,37 +145,78 @@ class Candidate:
 
 
 CANDIDATES = (
-    Candidate("heat partition", "heat_partition", "fraction of the frictional heat q = mu p v/2 entering the "
-              "monitored plate (eqs 2-18/2-19)", bounds=(0.05, 1.0)),
-    Candidate("heat partition, T05 run only", "heat_partition", "the same fraction applied to the T05 "
-              "calibration run only, the earthquake runs keeping all the heat", bounds=(0.05, 1.0), earthquake=False),
-    Candidate("T05 initial temperature", "T0_c", "T0 policy: the plate temperature the T05 run starts from "
-              "(degC; thesis: Table 2-2 per test)", bounds=(-60.0, 60.0), earthquake=False, unit="degC"),
-    Candidate("time step", "dt_s", "analysis step of the T05 run (s)", options=(0.0025, 0.005, 0.01, 0.02),
-              unit="s"),
-    Candidate("protocol displacement", "amplitude", "+-200 mm as the total relative displacement or on each "
-              "plate (Table 2-2)", options=("total", "per plate"), earthquake=False),
-    Candidate("heat model of the calibration", "model", "T05 run with the simplified (plate centre) or the "
-              "precise model (mean over the contact, 5 mm line, section 2.4.2); the earthquake runs keep theirs",
-              options=("simplified", "precise"), earthquake=False),
-    Candidate("temperature in beta at e, f", "beta_step", "temperature entering beta at the read-out points: "
-              "previous step (kernels) or the step's own", options=("previous", "current"), earthquake=False),
+    Candidate(
+        "heat partition",
+        "heat_partition",
+        "fraction of the frictional heat q = mu p v/2 entering the monitored plate (eqs 2-18/2-19)",
+        bounds=(0.05, 1.0),
+    ),
+    Candidate(
+        "heat partition, T05 run only",
+        "heat_partition",
+        "the same fraction applied to the T05 calibration run only, the earthquake runs keeping all the heat",
+        bounds=(0.05, 1.0),
+        earthquake=False,
+    ),
+    Candidate(
+        "T05 initial temperature",
+        "T0_c",
+        "T0 policy: the plate temperature the T05 run starts from (degC; thesis: Table 2-2 per test)",
+        bounds=(-60.0, 60.0),
+        earthquake=False,
+        unit="degC",
+    ),
+    Candidate("time step", "dt_s", "analysis step of the T05 run (s)", options=(0.0025, 0.005, 0.01, 0.02), unit="s"),
+    Candidate(
+        "protocol displacement",
+        "amplitude",
+        "+-200 mm as the total relative displacement or on each plate (Table 2-2)",
+        options=("total", "per plate"),
+        earthquake=False,
+    ),
+    Candidate(
+        "heat model of the calibration",
+        "model",
+        "T05 run with the simplified (plate centre) or the "
+        "precise model (mean over the contact, 5 mm line, section 2.4.2); the earthquake runs keep theirs",
+        options=("simplified", "precise"),
+        earthquake=False,
+    ),
+    Candidate(
+        "temperature in beta at e, f",
+        "beta_step",
+        "temperature entering beta at the read-out points: previous step (kernels) or the step's own",
+        options=("previous", "current"),
+        earthquake=False,
+    ),
 )
 NOT_TESTABLE = (
-    ("coverage rule of the simplified model", "the radius within which the centre point is heated "
-     "(sqrt(pi) phi/4) is packed into the kernels from the slider diameter; another rule needs a kernel change"),
-    ("heat flux v per interface instead of v/2", "the flux speed fraction is tied to the kinematics in the "
-     "kernels; v instead of v/2 doubles the flux, i.e. heat partition 2, outside [0, 1] and hotter still"),
-    ("centre-point vs contact-average temperature in beta for the precise model", "the kernels average the "
-     "covered points; the centre point alone needs a kernel change"),
+    (
+        "coverage rule of the simplified model",
+        "the radius within which the centre point is heated "
+        "(sqrt(pi) phi/4) is packed into the kernels from the slider diameter; another rule needs a kernel change",
+    ),
+    (
+        "heat flux v per interface instead of v/2",
+        "the flux speed fraction is tied to the kinematics in the "
+        "kernels; v instead of v/2 doubles the flux, i.e. heat partition 2, outside [0, 1] and hotter still",
+    ),
+    (
+        "centre-point vs contact-average temperature in beta for the precise model",
+        "the kernels average the covered points; the centre point alone needs a kernel change",
+    ),
 )
 
 
 def fit(c: Candidate) -> tuple[object, float, dict]:
     """Parameter minimising the calibration error of candidate c, that error, and each option's error."""
     if c.bounds is not None:
-        res = minimize_scalar(lambda x: calibration_error(Variant(**{c.param: float(x)})), bounds=c.bounds,
-                              method="bounded", options={"xatol": 1e-3 * (c.bounds[1] - c.bounds[0])})
+        res = minimize_scalar(
+            lambda x: calibration_error(Variant(**{c.param: float(x)})),
+            bounds=c.bounds,
+            method="bounded",
+            options={"xatol": 1e-3 * (c.bounds[1] - c.bounds[0])},
+        )
         return float(res.x), float(res.fun), {}
     errs = {o: calibration_error(Variant(**{c.param: o})) for o in c.options}
     best = min(errs, key=errs.get)
@@ -210,12 +256,27 @@ def run_reproduction_gap(log=None) -> dict:
         rows = score(v)
         eq = earthquake_values(v) if c.earthquake else dict(base_eq)
         moves = {k: eq[k] / base_eq[k] - 1.0 for k in base_eq}
-        results.append({"candidate": c, "param": p, "rows": rows, "moves": moves,
-                        "cal": mean_abs(rows, True), "held": mean_abs(rows, False), "options": options})
+        results.append(
+            {
+                "candidate": c,
+                "param": p,
+                "rows": rows,
+                "moves": moves,
+                "cal": mean_abs(rows, True),
+                "held": mean_abs(rows, False),
+                "options": options,
+            }
+        )
         if log:
             log.info("%s: %s -> calibration %.3f held-out %.3f", c.name, p, results[-1]["cal"], results[-1]["held"])
-    return {"base_rows": base_rows, "base_eq": base_eq, "base_cal": mean_abs(base_rows, True),
-            "base_held": mean_abs(base_rows, False), "results": results, "runtime_s": time.perf_counter() - t0}
+    return {
+        "base_rows": base_rows,
+        "base_eq": base_eq,
+        "base_cal": mean_abs(base_rows, True),
+        "base_held": mean_abs(base_rows, False),
+        "results": results,
+        "runtime_s": time.perf_counter() - t0,
+    }
 
 
 CONSTRAINT_TOLERANCE = 0.03
@@ -232,72 +293,120 @@ def reproduction_gap_table(res: dict) -> pd.DataFrame:
     """One row per thesis value and candidate: thesis, baseline, fitted variant, relative errors, split."""
     rows = []
     for name, (m, t, cal) in res["base_rows"].items():
-        rows.append({"candidate": "baseline", "parameter": "", "value": name, "split": "calibration" if cal else
-                     "held-out", "thesis": t, "model": m, "rel_error": m / t - 1.0})
+        rows.append(
+            {
+                "candidate": "baseline",
+                "parameter": "",
+                "value": name,
+                "split": "calibration" if cal else "held-out",
+                "thesis": t,
+                "model": m,
+                "rel_error": m / t - 1.0,
+            }
+        )
     for r in res["results"]:
         for name, (m, t, cal) in r["rows"].items():
-            rows.append({"candidate": r["candidate"].name, "parameter": _fmt(r["param"], r["candidate"].unit),
-                         "value": name, "split": "calibration" if cal else "held-out", "thesis": t, "model": m,
-                         "rel_error": m / t - 1.0})
+            rows.append(
+                {
+                    "candidate": r["candidate"].name,
+                    "parameter": _fmt(r["param"], r["candidate"].unit),
+                    "value": name,
+                    "split": "calibration" if cal else "held-out",
+                    "thesis": t,
+                    "model": m,
+                    "rel_error": m / t - 1.0,
+                }
+            )
         for name, mv in r["moves"].items():
-            rows.append({"candidate": r["candidate"].name, "parameter": _fmt(r["param"], r["candidate"].unit),
-                         "value": name, "split": "constraint", "thesis": math.nan,
-                         "model": res["base_eq"][name] * (1.0 + mv), "rel_error": mv})
+            rows.append(
+                {
+                    "candidate": r["candidate"].name,
+                    "parameter": _fmt(r["param"], r["candidate"].unit),
+                    "value": name,
+                    "split": "constraint",
+                    "thesis": math.nan,
+                    "model": res["base_eq"][name] * (1.0 + mv),
+                    "rel_error": mv,
+                }
+            )
     return pd.DataFrame(rows)
 
 
 def reproduction_gap_markdown(res: dict) -> str:
     """Report: every candidate's fitted parameter, errors before/after, constraint moves, verdict."""
     bc, bh = res["base_cal"], res["base_held"]
-    out = ["# T05 calibration (section 2.4.4): our model against the thesis's own analysis", "",
-           "The thesis's analysis values are the measurements: Table 4-9's mu0 row (phi100, T05 from 20 degC), "
-           "T05 point d = 103 degC (phi200, mu0 0.075, T0 23.82 degC of Table 2-2) and mu0 0.075 <-> mu_n 0.043 "
-           "(phi400; section 2.4.4 says this mu_n is 'based on experimental results', so this value mixes "
-           "experiment and analysis). Each candidate implementation choice has one parameter, fitted on the "
-           f"Table 4-9 points mu_n {', '.join(f'{m:g}' for m in CALIBRATION_MU_N)} (mean |relative error| of "
-           "mu0) and checked on the held-out values: the other Table 4-9 points, point d and phi400. "
-           "Constraint: Table A-1 T_max (NCC-C1, RSN 960, PGV 750 mm/s, Spec. M simplified) and Table 4-9 "
-           "d_1D of RSN 182 (C1, phi100, Tb 6 s, thesis mu0) may move by at most "
-           f"{CONSTRAINT_TOLERANCE:.0%} from our baseline (the thesis withholds Table A-1's temperatures, so that "
-           "check is against our run; a candidate marked T05 only leaves the earthquake runs unchanged). Simplified model, dt 0.0025 s unless the candidate changes them.", "",
-           f"Baseline (our model as run by the pipeline): calibration {bc:.1%}, held-out {bh:.1%} "
-           "(mean |relative error|).", "",
-           "| thesis value | thesis | baseline |", "|---|---|---|"]
+    out = [
+        "# T05 calibration (section 2.4.4): our model against the thesis's own analysis",
+        "",
+        "The thesis's analysis values are the measurements: Table 4-9's mu0 row (phi100, T05 from 20 degC), "
+        "T05 point d = 103 degC (phi200, mu0 0.075, T0 23.82 degC of Table 2-2) and mu0 0.075 <-> mu_n 0.043 "
+        "(phi400; section 2.4.4 says this mu_n is 'based on experimental results', so this value mixes "
+        "experiment and analysis). Each candidate implementation choice has one parameter, fitted on the "
+        f"Table 4-9 points mu_n {', '.join(f'{m:g}' for m in CALIBRATION_MU_N)} (mean |relative error| of "
+        "mu0) and checked on the held-out values: the other Table 4-9 points, point d and phi400. "
+        "Constraint: Table A-1 T_max (NCC-C1, RSN 960, PGV 750 mm/s, Spec. M simplified) and Table 4-9 "
+        "d_1D of RSN 182 (C1, phi100, Tb 6 s, thesis mu0) may move by at most "
+        f"{CONSTRAINT_TOLERANCE:.0%} from our baseline (the thesis withholds Table A-1's temperatures, so that "
+        "check is against our run; a candidate marked T05 only leaves the earthquake runs unchanged). "
+        "Simplified model, dt 0.0025 s unless the candidate changes them.",
+        "",
+        f"Baseline (our model as run by the pipeline): calibration {bc:.1%}, held-out {bh:.1%} "
+        "(mean |relative error|).",
+        "",
+        "| thesis value | thesis | baseline |",
+        "|---|---|---|",
+    ]
     for name, (m, t, cal) in res["base_rows"].items():
         out.append(f"| {name}{' (calibration)' if cal else ''} | {t:g} | {m:.4g} ({m / t - 1:+.1%}) |")
-    out += ["", "## Candidates", "",
-            "| candidate | fitted parameter | calibration before -> after | held-out before -> after | "
-            "share of held-out gap closed | largest earthquake move | constraint |", "|---|---|---|---|---|---|---|"]
+    out += [
+        "",
+        "## Candidates",
+        "",
+        "| candidate | fitted parameter | calibration before -> after | held-out before -> after | "
+        "share of held-out gap closed | largest earthquake move | constraint |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for r in res["results"]:
         c = r["candidate"]
         mv = max(r["moves"].values(), key=abs)
         ok = all(abs(x) <= CONSTRAINT_TOLERANCE for x in r["moves"].values())
         closed = 1.0 - r["held"] / bh
         where = "" if c.earthquake else " (T05 only)"
-        out.append(f"| {c.name} | {_fmt(r['param'], c.unit)} | {bc:.1%} -> {r['cal']:.1%} | {bh:.1%} -> "
-                   f"{r['held']:.1%} | {closed:.0%} | {mv:+.1%}{where} | {'kept' if ok else 'violated'} |")
+        out.append(
+            f"| {c.name} | {_fmt(r['param'], c.unit)} | {bc:.1%} -> {r['cal']:.1%} | {bh:.1%} -> "
+            f"{r['held']:.1%} | {closed:.0%} | {mv:+.1%}{where} | {'kept' if ok else 'violated'} |"
+        )
     out += ["", "What each candidate is:", ""]
     for c in CANDIDATES:
         search = f"bounds {c.bounds[0]:g}..{c.bounds[1]:g}" if c.bounds else "options " + ", ".join(map(str, c.options))
         out.append(f"- **{c.name}** (`{c.param}`, {search}): {c.words}.")
         r = next(r for r in res["results"] if r["candidate"] is c)
         if r["options"]:
-            out[-1] += " Calibration error per option: " + ", ".join(
-                f"{o} {e:.1%}" for o, e in r["options"].items()) + "."
+            out[-1] += (
+                " Calibration error per option: " + ", ".join(f"{o} {e:.1%}" for o, e in r["options"].items()) + "."
+            )
     out += ["", "Not testable without a kernel change:", ""]
     out += [f"- **{n}**: {w}." for n, w in NOT_TESTABLE]
-    out += ["", "## Each thesis value with each fitted candidate", "",
-            "| thesis value | thesis | " + " | ".join(r["candidate"].name for r in res["results"]) + " |",
-            "|---|---|" + "---|" * len(res["results"])]
+    out += [
+        "",
+        "## Each thesis value with each fitted candidate",
+        "",
+        "| thesis value | thesis | " + " | ".join(r["candidate"].name for r in res["results"]) + " |",
+        "|---|---|" + "---|" * len(res["results"]),
+    ]
     for name, (_, t, cal) in res["base_rows"].items():
         cells = []
         for r in res["results"]:
             m = r["rows"][name][0]
             cells.append(f"{m:.4g} ({m / t - 1:+.1%})")
         out.append(f"| {name}{' (cal.)' if cal else ''} | {t:g} | " + " | ".join(cells) + " |")
-    out += ["", "Earthquake constraint (relative move from the baseline):", "",
-            "| result | baseline | " + " | ".join(r["candidate"].name for r in res["results"]) + " |",
-            "|---|---|" + "---|" * len(res["results"])]
+    out += [
+        "",
+        "Earthquake constraint (relative move from the baseline):",
+        "",
+        "| result | baseline | " + " | ".join(r["candidate"].name for r in res["results"]) + " |",
+        "|---|---|" + "---|" * len(res["results"]),
+    ]
     for name, b in res["base_eq"].items():
         out.append(f"| {name} | {b:.4g} | " + " | ".join(f"{r['moves'][name]:+.1%}" for r in res["results"]) + " |")
     out += ["", "## Verdict", "", verdict(res), ""]
@@ -314,9 +423,15 @@ def verdict(res: dict) -> str:
     for r in ranked:
         c = r["candidate"]
         ok = r in kept
-        words.append(f"{c.name} ({_fmt(r['param'], c.unit)}) closes {1 - r['held'] / bh:.0%} of the held-out "
-                     f"gap ({bh:.1%} -> {r['held']:.1%})" + ("" if ok else ", but moves the earthquake results "
-                     f"by up to {max(abs(x) for x in r['moves'].values()):.0%}"))
+        words.append(
+            f"{c.name} ({_fmt(r['param'], c.unit)}) closes {1 - r['held'] / bh:.0%} of the held-out "
+            f"gap ({bh:.1%} -> {r['held']:.1%})"
+            + (
+                ""
+                if ok
+                else f", but moves the earthquake results by up to {max(abs(x) for x in r['moves'].values()):.0%}"
+            )
+        )
     text = "Ranked by held-out error: " + "; ".join(words) + ". "
     name = best["candidate"].name
     if best["candidate"].param == "heat_partition":
@@ -326,22 +441,24 @@ def verdict(res: dict) -> str:
         a1 = [v for k, v in glob["moves"].items() if k.startswith("Table A-1")]
         d1 = [v for k, v in glob["moves"].items() if k.startswith("Table 4-9")]
         moves = f"T_max {max(a1, key=abs):+.0%}, d_1D {min(d1):+.1%} to {max(d1):+.1%}"
-        text += (f"Of the candidates only less heat into the plate reproduces the thesis's calibration: with "
-                 f"{_fmt(best['param'])} of q every Table 4-9 mu0 (calibration and held-out) is within "
-                 f"{max(abs(v[0] / v[1] - 1) for k, v in per.items() if k.startswith('mu0 phi100')):.1%}, "
-                 f"point d is {per['T05 point d phi200 (degC)'][0]:.1f} degC (thesis 103), the largest remaining "
-                 f"gap is {worst[0]} ({worst[1][0]:.4g} vs {worst[1][1]:g}). Applied to the earthquake runs the "
-                 "same fraction moves Table A-1 T_max and the Table 4-9 d_1D (which agree with the thesis at its mu0) "
-                 f"beyond the tolerance ({moves}), so it is not the thesis's model everywhere; applied to the T05 run only it "
-                 "keeps them. The evidence says the thesis's T05 analysis put about "
-                 f"{1 - float(best['param']):.0%} less frictional heat into the monitored plate than its "
-                 "earthquake analyses (on these values indistinguishable from a "
-                 f"{1 / float(best['param']):.2f}x larger thermal effusivity k / sqrt(D) in the T05 run: the "
-                 "semi-infinite plate's rise scales with q sqrt(D) / k), not a different temperature "
-                 "read-out, time step, start temperature, protocol amplitude or heat-averaging model: those close "
-                 "at most the fraction listed. The phi400 value (experiment-based mu_n 0.043) stays far off with "
-                 "every candidate. The option exists already: BearingModel(heat_partition=...) in "
-                 "dcfpb.calibration.mu0_from_mu_n; the default stays 1.")
+        text += (
+            f"Of the candidates only less heat into the plate reproduces the thesis's calibration: with "
+            f"{_fmt(best['param'])} of q every Table 4-9 mu0 (calibration and held-out) is within "
+            f"{max(abs(v[0] / v[1] - 1) for k, v in per.items() if k.startswith('mu0 phi100')):.1%}, "
+            f"point d is {per['T05 point d phi200 (degC)'][0]:.1f} degC (thesis 103), the largest remaining "
+            f"gap is {worst[0]} ({worst[1][0]:.4g} vs {worst[1][1]:g}). Applied to the earthquake runs the "
+            "same fraction moves Table A-1 T_max and the Table 4-9 d_1D (which agree with the thesis at its mu0) "
+            f"beyond the tolerance ({moves}), so it is not the thesis's model everywhere; applied to the T05 run "
+            "only it keeps them. The evidence says the thesis's T05 analysis put about "
+            f"{1 - float(best['param']):.0%} less frictional heat into the monitored plate than its "
+            "earthquake analyses (on these values indistinguishable from a "
+            f"{1 / float(best['param']):.2f}x larger thermal effusivity k / sqrt(D) in the T05 run: the "
+            "semi-infinite plate's rise scales with q sqrt(D) / k), not a different temperature "
+            "read-out, time step, start temperature, protocol amplitude or heat-averaging model: those close "
+            "at most the fraction listed. The phi400 value (experiment-based mu_n 0.043) stays far off with "
+            "every candidate. The option exists already: BearingModel(heat_partition=...) in "
+            "dcfpb.calibration.mu0_from_mu_n; the default stays 1."
+        )
     else:
         text += f"The best candidate is {name}; none reproduces the thesis's calibration within its values."
     return text

@@ -13,6 +13,7 @@
    combination of two of the leading candidates (each closing >= 5 % alone);
    the pair is reported as needed when it adds >= 10 points of shrinkage.
 """
+
 from __future__ import annotations
 
 import logging
@@ -24,16 +25,16 @@ from .adequacy import assess
 from .axes import AxisAnalysis
 from .baseline import Baseline
 from .effects import CATALOGUE
-from .metrics import aggregate
 from .fitting import Evaluator, evaluate_effect, evaluate_pair, folds
+from .metrics import aggregate
 from .predict import Predictor
 from .regimes import flagged_masks, regime_breakdown
 
 LOG = logging.getLogger(__name__)
 
 CLAIM_SHRINK = 0.20
-ONE_IS_ENOUGH = 0.90    # pairs are tried when the best single effect leaves more than 10 % of the gap
-PAIR_GAIN = 0.10        # ... and a pair is called for when it adds at least 10 points of held-out shrinkage
+ONE_IS_ENOUGH = 0.90  # pairs are tried when the best single effect leaves more than 10 % of the gap
+PAIR_GAIN = 0.10  # ... and a pair is called for when it adds at least 10 points of held-out shrinkage
 PAIR_CANDIDATES = 3
 PAIR_MIN_SHRINK = 0.05  # a partner must close at least 5 % of the gap on its own
 
@@ -59,7 +60,7 @@ def applicable(predictor: Predictor, baseline: Baseline) -> tuple[list[str], dic
 def signature(predictor, base_preds, settings, masks, weight) -> float:
     """Cosine between the correction (prediction with the effect - baseline) and the baseline residual."""
     num = den_c = den_r = 0.0
-    for i, (case, pb) in enumerate(zip(predictor.cases, base_preds)):
+    for i, (case, pb) in enumerate(zip(predictor.cases, base_preds, strict=False)):
         pa = predictor.predict(i, settings)
         m = masks[i]
         c = (pa.F_kN - pb.F_kN)[m] / case.F_scale
@@ -82,8 +83,7 @@ def _clean(d: dict) -> dict:
     return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in d.items()}
 
 
-def diagnose(tests, baseline: Baseline, holdout: str = "loo", candidates=None, pairs: bool = True,
-             log=LOG) -> dict:
+def diagnose(tests, baseline: Baseline, holdout: str = "loo", candidates=None, pairs: bool = True, log=LOG) -> dict:
     """Run the three-step diagnosis; returns the result dict (the documented JSON keys plus details).
 
     ``candidates``: restrict the candidate list (default: every applicable effect).
@@ -115,8 +115,9 @@ def diagnose(tests, baseline: Baseline, holdout: str = "loo", candidates=None, p
     held = sorted({i for _, h in fold_list for i in h})
     gap_before = _clean(results[0]["gap_before"] if results else aggregate([ev.metrics(i, base) for i in held]))
     top = results[0] if results and results[0]["shrink_heldout"] >= CLAIM_SHRINK else None
-    an = AxisAnalysis(predictor, base_preds, [ev.metrics(i, base)["gap"] for i in range(len(predictor))], fold_list,
-                      weight)
+    an = AxisAnalysis(
+        predictor, base_preds, [ev.metrics(i, base)["gap"] for i in range(len(predictor))], fold_list, weight
+    )
     adq = assess(an, an.residual_blocks(base_preds), ev, base, top, CLAIM_SHRINK)
     if not adq["top_ok"]:
         top = None
@@ -134,14 +135,29 @@ def diagnose(tests, baseline: Baseline, holdout: str = "loo", candidates=None, p
                     best = pr
         if best is not None:
             gain = best["shrink_heldout"] - results[0]["shrink_heldout"]
-            combo = {"effects": best["effects"], "params": best["params"], "gap_after": _clean(best["gap_after"]),
-                     "shrink_heldout": best["shrink_heldout"], "shrink_fold_std": best["shrink_fold_std"],
-                     "gain_over_single": gain, "needed": bool(gain >= PAIR_GAIN)}
-    ranking = [{"effect": r["effect"], "params": r["params"], "gap_after": _clean(r["gap_after"])["gap"],
-                "shrink_heldout": r["shrink_heldout"], "shrink_fold_std": r["shrink_fold_std"],
-                "signature": None if not math.isfinite(r["signature"]) else r["signature"],
-                "params_polished": r["polished"],
-                "metrics_after": _clean(r["gap_after"]), "folds": r["folds"]} for r in results]
+            combo = {
+                "effects": best["effects"],
+                "params": best["params"],
+                "gap_after": _clean(best["gap_after"]),
+                "shrink_heldout": best["shrink_heldout"],
+                "shrink_fold_std": best["shrink_fold_std"],
+                "gain_over_single": gain,
+                "needed": bool(gain >= PAIR_GAIN),
+            }
+    ranking = [
+        {
+            "effect": r["effect"],
+            "params": r["params"],
+            "gap_after": _clean(r["gap_after"])["gap"],
+            "shrink_heldout": r["shrink_heldout"],
+            "shrink_fold_std": r["shrink_fold_std"],
+            "signature": None if not math.isfinite(r["signature"]) else r["signature"],
+            "params_polished": r["polished"],
+            "metrics_after": _clean(r["gap_after"]),
+            "folds": r["folds"],
+        }
+        for r in results
+    ]
     return {
         "gap_before": gap_before,
         "regimes": regimes,

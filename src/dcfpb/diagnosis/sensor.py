@@ -11,6 +11,7 @@ in a plate of thickness H with an insulated back face the images at
 gives T(t_i) = T0 + sum_j q_j [R(t_i - t_{j-1}) - R(t_i - t_j)] (a convolution).
 Units: mm, s, W/mm^2, degC.
 """
+
 from __future__ import annotations
 
 import math
@@ -28,8 +29,13 @@ def ierfc(x):
     return np.exp(-x * x) / math.sqrt(math.pi) - x * erfc(x)
 
 
-def step_response(z_mm: float, t_s, plate_mm: float | None = None, k: float = STEEL_CONDUCTIVITY_W_MM_C,
-                  d: float = STEEL_DIFFUSIVITY_MM2_S) -> np.ndarray:
+def step_response(
+    z_mm: float,
+    t_s,
+    plate_mm: float | None = None,
+    k: float = STEEL_CONDUCTIVITY_W_MM_C,
+    d: float = STEEL_DIFFUSIVITY_MM2_S,
+) -> np.ndarray:
     """Temperature rise (degC) at depth z_mm for a unit flux (1 W/mm^2) on since t = 0 (image series if plate_mm)."""
     t = np.asarray(t_s, dtype=float)
     out = np.zeros_like(t)

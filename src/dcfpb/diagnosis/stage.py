@@ -3,6 +3,7 @@
 ``cfg`` is {"diagnosis": {...}, "validation": {...}, "model": {...}} as in
 config/config.yaml (keys in workflow/schemas/config.schema.yaml).
 """
+
 from __future__ import annotations
 
 import json
@@ -41,10 +42,12 @@ def emulate_lab(cfg, out_dir, log=LOG) -> dict:
     plant = dict(lab.get("plant") or {})
     rig = plant_config(RigConfig(phi_mm=phi, mu0=mu0, Rs_mm=float(cfg["model"]["Rs_mm"])), plant)
     protocols, missing = table_protocols(lab.get("table", "2-2"), spec, tests=lab.get("tests"))
-    tests = run_protocols(protocols, rig, spec, seed=int(lab.get("seed", 0)),
-                          record_dt_s=float(lab.get("record_dt_s", 0.004)), log=log)
-    return write_lab(tests, out_dir, rig, plant, {"table": lab.get("table", "2-2"), "specimen": spec,
-                                                   "unavailable": missing})
+    tests = run_protocols(
+        protocols, rig, spec, seed=int(lab.get("seed", 0)), record_dt_s=float(lab.get("record_dt_s", 0.004)), log=log
+    )
+    return write_lab(
+        tests, out_dir, rig, plant, {"table": lab.get("table", "2-2"), "specimen": spec, "unavailable": missing}
+    )
 
 
 def diagnose_lab(cfg, test_dir, report_md, json_path, rule: str, log=LOG) -> dict:
@@ -65,14 +68,24 @@ def bench(cfg, log=LOG, workers: int = 1):
     b = _d(cfg)["bench"]
     effects = list(EFFECT_NAMES) if b.get("effects", "all") == "all" else list(b["effects"])
     unmodelled = list(UNMODELLED) if b.get("unmodelled", "all") == "all" else list(b["unmodelled"])
-    rows, summary, conf = run_bench(effects, tuple(b.get("strengths", ("weak", "medium", "strong"))),
-                                    int(b.get("n_null", 12)), int(b.get("seed", 2026)), log=log,
-                                    unmodelled=tuple(unmodelled), workers=workers)
+    rows, summary, conf = run_bench(
+        effects,
+        tuple(b.get("strengths", ("weak", "medium", "strong"))),
+        int(b.get("n_null", 12)),
+        int(b.get("seed", 2026)),
+        log=log,
+        unmodelled=tuple(unmodelled),
+        workers=workers,
+    )
     table = rows.copy()
     table["correct"] = table["correct"].astype(int)
     ds = xr.Dataset.from_dataframe(table.set_index("case"))
-    ds.attrs.update(title="EMULATED benchmark of dcfpb diagnose (planted effects, virtual rig)", emulated=1,
-                    source=EMULATED_NOTE, summary=json.dumps(finite_json(summary)))
+    ds.attrs.update(
+        title="EMULATED benchmark of dcfpb diagnose (planted effects, virtual rig)",
+        emulated=1,
+        source=EMULATED_NOTE,
+        summary=json.dumps(finite_json(summary)),
+    )
     return rows, summary, conf, ds
 
 
@@ -87,33 +100,67 @@ def bench_markdown(rows: pd.DataFrame, summary: dict, conf: pd.DataFrame) -> str
     """reports/diagnosis/bench.md: rates against the goals, confusion matrix, cases."""
     from ..provenance import markdown_table
 
-    lines = ["# Benchmark of `dcfpb diagnose` - EMULATED data", "",
-             "Every case: the virtual test rig (`dcfpb lab`, finite-volume plate conduction, breakaway, wear, "
-             "platen inertia + machine friction, thermocouple, noise) runs the benchmark protocols with one "
-             "catalogue effect planted (or nothing: null cases); `dcfpb diagnose` runs with a baseline lacking it "
-             "(leave-one-test-out). Specimen, mu0 and noise seed are drawn per case.", "",
-             "Out-of-catalogue cases plant one rig mechanism that no catalogue effect holds (`dcfpb.lab.unmodelled`: "
-             "a friction patch on the plate, direction asymmetry, outward/return asymmetry, a low-speed rise, a "
-             "run-in of every test), with the baseline's defaults. **These mechanisms were designed by the authors "
-             "of the diagnosis**, so their rates measure the behaviour on effects its authors invented, not on a "
-             "laboratory's unknowns. A verdict is correct there when no catalogue effect is named as the cause; "
-             "'unexplained' = no effect named and the structure reported.", "",
-             "The out-of-catalogue rates come in two groups. *In-sample*: the five mechanisms above; the last "
-             "adequacy rules of the diagnosis were written after studying its misses on these same cases, so "
-             "their rates are in-sample. *Held-out*: three mechanisms added after those rules were fixed "
-             "(`dcfpb.lab.unmodelled.HELD_OUT`: friction softening above 110 degC of friction-surface "
-             "temperature, true axis temperature; friction hardening with the velocity reversals of each test, "
-             "true axis cycle; a 60 mm waviness of the plate, true axis position). Their form, strengths and "
-             "true axes were specified before the diagnosis had run on them and were not tuned after; no rule, "
-             "threshold or weight of the diagnosis was changed for them. They are scored against the same goals.",
-             "",
-             "```", format_summary(summary), "```", "",
-             "## Confusion matrix (planted x verdict: top effect, 'unexplained' or 'none')", "",
-             markdown_table(_mark_held_out(conf).reset_index()), "", "## Cases", ""]
-    cols = ["case", "kind", "group", "effect", "strength", "phi_mm", "mu0", "top_effect", "top_shrink", "planted_rank",
-            "planted_shrink", "planted_params", "runner_up", "runner_up_shrink", "gap_before", "combination",
-            "claimed", "unexplained", "partial", "axis_first", "true_axis", "significant_axes", "correction_axes",
-            "correction_shrink"]
+    lines = [
+        "# Benchmark of `dcfpb diagnose` - EMULATED data",
+        "",
+        "Every case: the virtual test rig (`dcfpb lab`, finite-volume plate conduction, breakaway, wear, "
+        "platen inertia + machine friction, thermocouple, noise) runs the benchmark protocols with one "
+        "catalogue effect planted (or nothing: null cases); `dcfpb diagnose` runs with a baseline lacking it "
+        "(leave-one-test-out). Specimen, mu0 and noise seed are drawn per case.",
+        "",
+        "Out-of-catalogue cases plant one rig mechanism that no catalogue effect holds (`dcfpb.lab.unmodelled`: "
+        "a friction patch on the plate, direction asymmetry, outward/return asymmetry, a low-speed rise, a "
+        "run-in of every test), with the baseline's defaults. **These mechanisms were designed by the authors "
+        "of the diagnosis**, so their rates measure the behaviour on effects its authors invented, not on a "
+        "laboratory's unknowns. A verdict is correct there when no catalogue effect is named as the cause; "
+        "'unexplained' = no effect named and the structure reported.",
+        "",
+        "The out-of-catalogue rates come in two groups. *In-sample*: the five mechanisms above; the last "
+        "adequacy rules of the diagnosis were written after studying its misses on these same cases, so "
+        "their rates are in-sample. *Held-out*: three mechanisms added after those rules were fixed "
+        "(`dcfpb.lab.unmodelled.HELD_OUT`: friction softening above 110 degC of friction-surface "
+        "temperature, true axis temperature; friction hardening with the velocity reversals of each test, "
+        "true axis cycle; a 60 mm waviness of the plate, true axis position). Their form, strengths and "
+        "true axes were specified before the diagnosis had run on them and were not tuned after; no rule, "
+        "threshold or weight of the diagnosis was changed for them. They are scored against the same goals.",
+        "",
+        "```",
+        format_summary(summary),
+        "```",
+        "",
+        "## Confusion matrix (planted x verdict: top effect, 'unexplained' or 'none')",
+        "",
+        markdown_table(_mark_held_out(conf).reset_index()),
+        "",
+        "## Cases",
+        "",
+    ]
+    cols = [
+        "case",
+        "kind",
+        "group",
+        "effect",
+        "strength",
+        "phi_mm",
+        "mu0",
+        "top_effect",
+        "top_shrink",
+        "planted_rank",
+        "planted_shrink",
+        "planted_params",
+        "runner_up",
+        "runner_up_shrink",
+        "gap_before",
+        "combination",
+        "claimed",
+        "unexplained",
+        "partial",
+        "axis_first",
+        "true_axis",
+        "significant_axes",
+        "correction_axes",
+        "correction_shrink",
+    ]
     lines.append(markdown_table(rows[[c for c in cols if c in rows]]))
     return "\n".join(lines) + "\n"
 
@@ -121,10 +168,14 @@ def bench_markdown(rows: pd.DataFrame, summary: dict, conf: pd.DataFrame) -> str
 def thesis_case(cfg, log=LOG, workers: int = 1):
     """(result dict, Markdown, table DataFrame) of the real case (its models on ``workers`` processes)."""
     t = _d(cfg).get("thesis_case", {})
-    res = run_thesis_case(cfg, calibrate_on=t.get("calibrate_on", "mu_n_phi400"),
-                          models=tuple(t.get("models", ("simplified", "precise"))), log=log,
-                          pair_targets=tuple(t.get("pair_targets", ("mu_n_phi400", "ratio_eq_2_16")))
-                          if t.get("pairs", True) else None, workers=workers)
+    res = run_thesis_case(
+        cfg,
+        calibrate_on=t.get("calibrate_on", "mu_n_phi400"),
+        models=tuple(t.get("models", ("simplified", "precise"))),
+        log=log,
+        pair_targets=tuple(t.get("pair_targets", ("mu_n_phi400", "ratio_eq_2_16"))) if t.get("pairs", True) else None,
+        workers=workers,
+    )
     rows = []
     for model, m in res["models"].items():
         for r in m["rows"]:

@@ -20,6 +20,7 @@ mu0 was read, so earlier tests of the velocity series are less worn).  Each is f
 calibration value (default mu_n of phi400) and checked on the others;
 the analysis value T(point d of T05) = 103 degC is shown for context only.
 """
+
 from __future__ import annotations
 
 import math
@@ -35,12 +36,24 @@ from ..testing_format.laws import scaled_law
 from .axes import PAIR_GAIN
 from .effects import Settings
 
-CANDIDATES = ("heat_partition", "temperature", "heat_resolution", "initial_temperature", "velocity", "wear",
-              "rig_inertia_friction")
-FIT_FIELD = {"heat_partition": ("heat_partition", 0.02, 1.0), "temperature": ("temperature", 0.0, 2.0),
-             "heat_resolution": ("heat_resolution", 0.0, 1.0), "initial_temperature": ("T0_offset_c", -60.0, 60.0),
-             "velocity": ("velocity", 0.0, 1.8), "wear": ("wear_per_m", -0.1, 0.3),
-             "rig_inertia_friction": ("machine_friction_kN", -200.0, 200.0)}
+CANDIDATES = (
+    "heat_partition",
+    "temperature",
+    "heat_resolution",
+    "initial_temperature",
+    "velocity",
+    "wear",
+    "rig_inertia_friction",
+)
+FIT_FIELD = {
+    "heat_partition": ("heat_partition", 0.02, 1.0),
+    "temperature": ("temperature", 0.0, 2.0),
+    "heat_resolution": ("heat_resolution", 0.0, 1.0),
+    "initial_temperature": ("T0_offset_c", -60.0, 60.0),
+    "velocity": ("velocity", 0.0, 1.8),
+    "wear": ("wear_per_m", -0.1, 0.3),
+    "rig_inertia_friction": ("machine_friction_kN", -200.0, 200.0),
+}
 OBSERVATIONS = ("mu_n_phi200", "mu_n_phi300", "mu_n_phi400", "ratio_eq_2_16", "mu0_trend_phi300", "mu_n_spec_l")
 
 
@@ -59,10 +72,15 @@ class CaseConfig:
 
 def case_config(cfg: dict, model: str = "simplified") -> CaseConfig:
     v = cfg["validation"]
-    return CaseConfig(mu0_m=float(v["spec_m"]["mu0"]), mu0_l=float(v["spec_l"]["mu0"]),
-                      phi_l_mm=float(v["spec_l"].get("phi_mm", 400.0)), Rs_mm=float(cfg["model"]["Rs_mm"]),
-                      dt_s=float(cfg["model"].get("dt_s", 0.0025)), T0_policy=v.get("T0_policy", "table"),
-                      model=model)
+    return CaseConfig(
+        mu0_m=float(v["spec_m"]["mu0"]),
+        mu0_l=float(v["spec_l"]["mu0"]),
+        phi_l_mm=float(v["spec_l"].get("phi_mm", 400.0)),
+        Rs_mm=float(cfg["model"]["Rs_mm"]),
+        dt_s=float(cfg["model"].get("dt_s", 0.0025)),
+        T0_policy=v.get("T0_policy", "table"),
+        model=model,
+    )
 
 
 def measured_values(data_dir=None) -> dict[str, float]:
@@ -71,10 +89,15 @@ def measured_values(data_dir=None) -> dict[str, float]:
 
     v = load_thesis_values(data_dir)
     mu_n = float(v["mu_n_spec_m"]["value"])
-    return {"mu_n_phi200": mu_n, "mu_n_phi300": mu_n, "mu_n_phi400": mu_n,
-            "ratio_eq_2_16": float(v["ratio_mu50a_mu400d"]["value"]),
-            "mu0_trend_phi300": float(v["mu0_spec_m"]["value"]), "mu_n_spec_l": float(v["mu_n_spec_l"]["value"]),
-            "T_T05_d_analysis": float(v["T_T05_d"]["value"])}
+    return {
+        "mu_n_phi200": mu_n,
+        "mu_n_phi300": mu_n,
+        "mu_n_phi400": mu_n,
+        "ratio_eq_2_16": float(v["ratio_mu50a_mu400d"]["value"]),
+        "mu0_trend_phi300": float(v["mu0_spec_m"]["value"]),
+        "mu_n_spec_l": float(v["mu_n_spec_l"]["value"]),
+        "T_T05_d_analysis": float(v["T_T05_d"]["value"]),
+    }
 
 
 class ThesisCase:
@@ -95,8 +118,11 @@ class ThesisCase:
             if name == "T02":
                 u = u[: int(round(0.6 * period / cc.dt_s)) + 1]  # point a = T/2: the rest cannot change it
             self.runs[name] = {"u": u, "period": period, "cycles": t.cycles, "test": t}
-        self.T0 = {(name, phi): initial_temperature(self.runs[name]["test"], phi, cc.T0_policy)[0]
-                   for name in ("T02", "T05") for phi in ("phi200", "phi300", "phi400")}
+        self.T0 = {
+            (name, phi): initial_temperature(self.runs[name]["test"], phi, cc.T0_policy)[0]
+            for name in ("T02", "T05")
+            for phi in ("phi200", "phi300", "phi400")
+        }
         # Table 2-2's velocity series ran T01..T07 in order on one specimen: travel before each test (wear)
         self.travel_before_mm = {}
         acc = 0.0
@@ -115,11 +141,19 @@ class ThesisCase:
         for k, w in ((self.cc.model, 1.0 - s.heat_resolution), ("precise", s.heat_resolution)):
             if w <= 0:
                 continue
-            m = BearingModel(phi_mm=phi_mm, Rs_mm=self.cc.Rs_mm, mu0=mu0, model=k, pressure_mpa=60.0,
-                             T0_c=T0 + s.T0_offset_c,
-                             law=scaled_law("thesis", s.pressure, max(s.velocity, 0.0), max(s.temperature, 0.0)),
-                             velocity_dep=s.velocity > 0, temperature_dep=s.temperature > 0,
-                             heat_partition=min(max(s.heat_partition, 0.0), 1.0), grid_extent_mm=250.0)
+            m = BearingModel(
+                phi_mm=phi_mm,
+                Rs_mm=self.cc.Rs_mm,
+                mu0=mu0,
+                model=k,
+                pressure_mpa=60.0,
+                T0_c=T0 + s.T0_offset_c,
+                law=scaled_law("thesis", s.pressure, max(s.velocity, 0.0), max(s.temperature, 0.0)),
+                velocity_dep=s.velocity > 0,
+                temperature_dep=s.temperature > 0,
+                heat_partition=min(max(s.heat_partition, 0.0), 1.0),
+                grid_extent_mm=250.0,
+            )
             mf = None
             if s.wear_per_m != 0.0:
                 # mu0 was read at t -> 0 of T05 (Fig 2-30): the wear factor is 1 there, < 1 on earlier tests
@@ -175,7 +209,7 @@ def _fit(case: ThesisCase, base: Settings, effect: str, target: str, value: floa
 
     xs = np.linspace(lo, hi, 13)
     gs = [g(x) for x in xs]
-    for a, b, ga, gb in zip(xs[:-1], xs[1:], gs[:-1], gs[1:]):
+    for a, b, ga, gb in zip(xs[:-1], xs[1:], gs[:-1], gs[1:], strict=False):
         if ga == 0:
             return float(a)
         if ga * gb < 0:
@@ -193,7 +227,7 @@ def _fit_pair(case: ThesisCase, base: Settings, effects, targets, meas):
     hi = np.array([f[2] for f in fields])
 
     def settings(x):
-        return base.replace(**{f[0]: float(v) for f, v in zip(fields, x)})
+        return base.replace(**{f[0]: float(v) for f, v in zip(fields, x, strict=False)})
 
     def res(x):
         obs = case.observables(settings(x))
@@ -231,8 +265,9 @@ def _model_case(model: str, cfg: dict, calibrate_on: str, data_dir, log, pair_ta
         row["check_error_max"] = float(np.max(errs)) if all(math.isfinite(e) for e in errs) else math.nan
     base_err = rows[0]["check_error_mean"]
     for row in rows:
-        row["shrink_checks"] = 1.0 - row["check_error_mean"] / base_err if math.isfinite(row["check_error_mean"]) \
-            else math.nan
+        row["shrink_checks"] = (
+            1.0 - row["check_error_mean"] / base_err if math.isfinite(row["check_error_mean"]) else math.nan
+        )
     fitted = [r for r in rows[1:] if math.isfinite(r["check_error_mean"])]
     best = min(fitted, key=lambda r: r["check_error_mean"]) if fitted else None
     adequacy = adequacy_scalar(rows[0], best, checks, meas) if best is not None else None
@@ -245,22 +280,37 @@ def _model_case(model: str, cfg: dict, calibrate_on: str, data_dir, log, pair_ta
             x = _fit_pair(case, base, eff, pair_targets, meas)
             row = {"effects": " + ".join(eff), "params": "", "values": None}
             if x is not None:
-                s = base.replace(**{FIT_FIELD[e][0]: v for e, v in zip(eff, x)})
+                s = base.replace(**{FIT_FIELD[e][0]: v for e, v in zip(eff, x, strict=False)})
                 row.update(case.observables(s))
-                row["params"] = ", ".join(f"{FIT_FIELD[e][0]} = {v:.4g}" for e, v in zip(eff, x))
+                row["params"] = ", ".join(f"{FIT_FIELD[e][0]} = {v:.4g}" for e, v in zip(eff, x, strict=False))
                 errs = [abs(row[c] / meas[c] - 1.0) for c in pair_checks]
                 row["check_error_mean"], row["check_error_max"] = float(np.mean(errs)), float(np.max(errs))
             if log is not None:
                 log.info("thesis case %s: pair %s -> %s", model, row["effects"], row["params"] or "no solution")
             pairs.append(row)
     base_pair_err = float(np.mean([abs(rows[0][c] / meas[c] - 1.0) for c in pair_checks]))
-    return {"mu0_m": cc.mu0_m, "mu0_l": cc.mu0_l, "T0_policy": str(cc.T0_policy), "rows": rows,
-            "pairs": pairs, "pair_targets": list(pair_targets or ()), "pair_checks": pair_checks,
-            "adequacy": adequacy, "baseline_pair_check_error": base_pair_err}
+    return {
+        "mu0_m": cc.mu0_m,
+        "mu0_l": cc.mu0_l,
+        "T0_policy": str(cc.T0_policy),
+        "rows": rows,
+        "pairs": pairs,
+        "pair_targets": list(pair_targets or ()),
+        "pair_checks": pair_checks,
+        "adequacy": adequacy,
+        "baseline_pair_check_error": base_pair_err,
+    }
 
 
-def run_thesis_case(cfg: dict, calibrate_on: str = "mu_n_phi400", models=("simplified", "precise"),
-                    data_dir=None, log=None, pair_targets=("mu_n_phi400", "ratio_eq_2_16"), workers: int = 1) -> dict:
+def run_thesis_case(
+    cfg: dict,
+    calibrate_on: str = "mu_n_phi400",
+    models=("simplified", "precise"),
+    data_dir=None,
+    log=None,
+    pair_targets=("mu_n_phi400", "ratio_eq_2_16"),
+    workers: int = 1,
+) -> dict:
     """Baseline gaps, per-candidate calibration on ``calibrate_on`` and the checks on the other values.
 
     With ``pair_targets`` (two observation names; None to skip) every pair of candidates is
@@ -276,12 +326,13 @@ def run_thesis_case(cfg: dict, calibrate_on: str = "mu_n_phi400", models=("simpl
         from concurrent.futures import ProcessPoolExecutor
 
         # fork: a spawned child would re-run the calling script (Snakemake scripts have no __main__ guard)
-        with ProcessPoolExecutor(max_workers=min(workers, len(models)),
-                                 mp_context=multiprocessing.get_context("fork")) as pool:
+        with ProcessPoolExecutor(
+            max_workers=min(workers, len(models)), mp_context=multiprocessing.get_context("fork")
+        ) as pool:
             results = list(pool.map(_model_case_task, args))
     else:
         results = [_model_case(*a) for a in args]
-    for m, r in zip(models, results):
+    for m, r in zip(models, results, strict=False):
         out["models"][m] = r
     return out
 
@@ -290,9 +341,8 @@ def _model_case_task(args):
     return _model_case(*args)
 
 
-
-SURVIVE_FRACTION = 0.5   # a check value still shows its gap when at least half of it survives the effect
-SURVIVE_MIN = 0.10       # ... and what survives is at least 10 % of the measured value (the bar of a second effect)
+SURVIVE_FRACTION = 0.5  # a check value still shows its gap when at least half of it survives the effect
+SURVIVE_MIN = 0.10  # ... and what survives is at least 10 % of the measured value (the bar of a second effect)
 
 
 def adequacy_scalar(base_row, best_row, checks, meas) -> dict:
@@ -307,36 +357,60 @@ def adequacy_scalar(base_row, best_row, checks, meas) -> dict:
         g0 = base_row[c] / meas[c] - 1.0
         g1 = best_row[c] / meas[c] - 1.0
         left = g1 / g0 if g0 != 0 else math.nan
-        rows.append({"value": c, "gap_before": g0, "gap_after": g1, "left": left,
-                     "survives": bool(math.isfinite(left) and left >= SURVIVE_FRACTION and abs(g1) >= SURVIVE_MIN)})
+        rows.append(
+            {
+                "value": c,
+                "gap_before": g0,
+                "gap_after": g1,
+                "left": left,
+                "survives": bool(math.isfinite(left) and left >= SURVIVE_FRACTION and abs(g1) >= SURVIVE_MIN),
+            }
+        )
     return {"effect": best_row["effect"], "checks": rows, "survives": any(r["survives"] for r in rows)}
 
 
 def _adequacy_text(adq, obs_label) -> list[str]:
-    lines = ["", "### Adequacy of the best effect (the check applied to measured histories, reduced to scalar values)",
-             "", "The per-axis breakdown and the data-driven correction need test records, which the thesis does not "
-             "publish. On its scalar values the adequacy check reads: a value still shows its gap when at least "
-             f"{SURVIVE_FRACTION:.0%} of it survives the effect and the remainder is at least {SURVIVE_MIN:.0%} of "
-             "the measured value.", "", "| check value | gap before | gap after | share left | survives |",
-             "|---|---|---|---|---|"]
+    lines = [
+        "",
+        "### Adequacy of the best effect (the check applied to measured histories, reduced to scalar values)",
+        "",
+        "The per-axis breakdown and the data-driven correction need test records, which the thesis does not "
+        "publish. On its scalar values the adequacy check reads: a value still shows its gap when at least "
+        f"{SURVIVE_FRACTION:.0%} of it survives the effect and the remainder is at least {SURVIVE_MIN:.0%} of "
+        "the measured value.",
+        "",
+        "| check value | gap before | gap after | share left | survives |",
+        "|---|---|---|---|---|",
+    ]
     for r in adq["checks"]:
-        lines.append(f"| {obs_label[r['value']]} | {r['gap_before']:+.1%} | {r['gap_after']:+.1%} | "
-                     f"{r['left']:.0%} | {'**yes**' if r['survives'] else ''} |")
+        lines.append(
+            f"| {obs_label[r['value']]} | {r['gap_before']:+.1%} | {r['gap_after']:+.1%} | "
+            f"{r['left']:.0%} | {'**yes**' if r['survives'] else ''} |"
+        )
     surv = [r for r in adq["checks"] if r["survives"]]
     if surv:
-        lines += ["", f"**`{adq['effect']}` is a partial explanation, not the cause**: the gap survives it on " +
-                  "; ".join(f"{obs_label[r['value']]} (the measured "
-                            f"{'ratio' if r['value'].startswith('ratio') else 'friction'} is about "
-                            f"{abs(1 / (1 + r['gap_after']) - 1):.0%} "
-                            f"{'above' if r['gap_after'] < 0 else 'below'} the model's)" for r in surv) +
-                  ". No catalogue effect explains the gap there (unexplained)."]
+        lines += [
+            "",
+            f"**`{adq['effect']}` is a partial explanation, not the cause**: the gap survives it on "
+            + "; ".join(
+                f"{obs_label[r['value']]} (the measured "
+                f"{'ratio' if r['value'].startswith('ratio') else 'friction'} is about "
+                f"{abs(1 / (1 + r['gap_after']) - 1):.0%} "
+                f"{'above' if r['gap_after'] < 0 else 'below'} the model's)"
+                for r in surv
+            )
+            + ". No catalogue effect explains the gap there (unexplained).",
+        ]
     else:
         lines += ["", f"`{adq['effect']}` passes: no check value keeps its gap."]
-    lines += ["", "The record-based rules of the adequacy check -- the data-driven correction fitted and scored on "
-                  "the force and the sensor-temperature channel (a friction multiplier scales the frictional heat), "
-                  "and a catalogue effect named only as a partial explanation when that correction closes >= "
-                  f"{PAIR_GAIN:.0%} more of the held-out gap than the effect -- need test records, so they do not act "
-                  "on these scalar values and do not change this verdict: it rests on the scalar rule above alone."]
+    lines += [
+        "",
+        "The record-based rules of the adequacy check -- the data-driven correction fitted and scored on "
+        "the force and the sensor-temperature channel (a friction multiplier scales the frictional heat), "
+        "and a catalogue effect named only as a partial explanation when that correction closes >= "
+        f"{PAIR_GAIN:.0%} more of the held-out gap than the effect -- need test records, so they do not act "
+        "on these scalar values and do not change this verdict: it rests on the scalar rule above alone.",
+    ]
     return lines
 
 
@@ -348,8 +422,10 @@ def _where_text(base_row, meas, obs_label) -> str:
     if hot_low:
         text += " The model's mu is too low in the hot third cycle for every slider size and for Spec. L"
         if gap["mu0_trend_phi300"] < -0.05:
-            text += ", it falls faster than the measured mu already in the first cycle (its straight trend through " \
-                    "points a-g meets t = 0 well below mu0)"
+            text += (
+                ", it falls faster than the measured mu already in the first cycle (its straight trend through "
+                "points a-g meets t = 0 well below mu0)"
+            )
         if gap["ratio_eq_2_16"] > 0.05:
             text += ", and the cool/hot ratio of eq 2-16 is too large"
         text += ": the model runs hotter, or reacts more to temperature, than the bearing."
@@ -359,11 +435,19 @@ def _where_text(base_row, meas, obs_label) -> str:
 def _verdict_text(best, others, checks, meas, obs_label) -> str:
     close = [obs_label[c] for c in checks if abs(best[c] / meas[c] - 1) <= 0.05]
     far = [f"{obs_label[c]} ({best[c] / meas[c] - 1:+.1%})" for c in checks if abs(best[c] / meas[c] - 1) > 0.05]
-    tied = [o["effect"] for o in others if math.isfinite(o["check_error_mean"])
-            and o["check_error_mean"] <= best["check_error_mean"] + 0.02]
-    text = (f"Best single effect on the checks: **{best['effect']}** ({best['param']} = {best['value']:.4g}), check error "
-            f"{best['check_error_mean']:.1%}: within 5 % on " + (", ".join(close) or "none") +
-            "; still off on " + (", ".join(far) or "none") + ".")
+    tied = [
+        o["effect"]
+        for o in others
+        if math.isfinite(o["check_error_mean"]) and o["check_error_mean"] <= best["check_error_mean"] + 0.02
+    ]
+    text = (
+        f"Best single effect on the checks: **{best['effect']}** ({best['param']} = {best['value']:.4g}), check error "
+        f"{best['check_error_mean']:.1%}: within 5 % on "
+        + (", ".join(close) or "none")
+        + "; still off on "
+        + (", ".join(far) or "none")
+        + "."
+    )
     if tied:
         text += " Within 2 points of it: " + ", ".join(tied) + " - these scalar values cannot tell them apart."
     return text
@@ -372,63 +456,102 @@ def _verdict_text(best, others, checks, meas, obs_label) -> str:
 def thesis_case_markdown(res: dict) -> str:
     """reports/diagnosis/thesis_case.md."""
     meas = res["measured"]
-    obs_label = {"mu_n_phi200": "mu_n phi200 (T05 e,f)", "mu_n_phi300": "mu_n phi300", "mu_n_phi400": "mu_n phi400",
-                 "ratio_eq_2_16": "ratio eq 2-16 (T02 a / T05 d, phi200)", "mu0_trend_phi300": "mu0 trend t->0 (T05, phi300)",
-                 "mu_n_spec_l": "mu_n Spec. L (mu0 0.013)"}
-    lines = ["# Sim-to-real gap diagnosis: the thesis values (real case)", "",
-             "The thesis publishes no test records, only values derived from them; this is a diagnosis of the "
-             "validation stage's model against those values (no emulated data here). Measured values are from "
-             "`data/raw/thesis_validation_values.csv` (source: experiment); model values are computed on the "
-             "Table 2-2 protocols with the validation config (T0 policy, Rs, dt). Each candidate effect gets one "
-             f"parameter, calibrated on **{obs_label[res['calibrate_on']]}**, and is checked on the other values "
-             "(check error = mean |model/measured - 1| over the checks). Nothing here is tuned toward a thesis number "
-             "except the one calibration value per candidate, which is the point of the exercise.", ""]
+    obs_label = {
+        "mu_n_phi200": "mu_n phi200 (T05 e,f)",
+        "mu_n_phi300": "mu_n phi300",
+        "mu_n_phi400": "mu_n phi400",
+        "ratio_eq_2_16": "ratio eq 2-16 (T02 a / T05 d, phi200)",
+        "mu0_trend_phi300": "mu0 trend t->0 (T05, phi300)",
+        "mu_n_spec_l": "mu_n Spec. L (mu0 0.013)",
+    }
+    lines = [
+        "# Sim-to-real gap diagnosis: the thesis values (real case)",
+        "",
+        "The thesis publishes no test records, only values derived from them; this is a diagnosis of the "
+        "validation stage's model against those values (no emulated data here). Measured values are from "
+        "`data/raw/thesis_validation_values.csv` (source: experiment); model values are computed on the "
+        "Table 2-2 protocols with the validation config (T0 policy, Rs, dt). Each candidate effect gets one "
+        f"parameter, calibrated on **{obs_label[res['calibrate_on']]}**, and is checked on the other values "
+        "(check error = mean |model/measured - 1| over the checks). Nothing here is tuned toward a thesis number "
+        "except the one calibration value per candidate, which is the point of the exercise.",
+        "",
+    ]
     for model, m in res["models"].items():
         rows = m["rows"]
-        lines += [f"## Model: {model} (mu0 Spec. M {m['mu0_m']}, Spec. L {m['mu0_l']}, T0 policy {m['T0_policy']})", "",
-                  "### Where the gap lies (baseline)", "", "| value | measured | model | gap |", "|---|---|---|---|"]
+        lines += [
+            f"## Model: {model} (mu0 Spec. M {m['mu0_m']}, Spec. L {m['mu0_l']}, T0 policy {m['T0_policy']})",
+            "",
+            "### Where the gap lies (baseline)",
+            "",
+            "| value | measured | model | gap |",
+            "|---|---|---|---|",
+        ]
         b = rows[0]
         for o in OBSERVATIONS:
             lines.append(f"| {obs_label[o]} | {meas[o]:.4g} | {b[o]:.4g} | {b[o] / meas[o] - 1:+.1%} |")
-        lines.append(f"| T at T05 point d, phi200 (thesis analysis, context only) | {meas['T_T05_d_analysis']:.4g} degC "
-                     f"| {b['T_T05_d_phi200']:.4g} degC | {b['T_T05_d_phi200'] / meas['T_T05_d_analysis'] - 1:+.1%} |")
+        lines.append(
+            f"| T at T05 point d, phi200 (thesis analysis, context only) | {meas['T_T05_d_analysis']:.4g} degC "
+            f"| {b['T_T05_d_phi200']:.4g} degC | {b['T_T05_d_phi200'] / meas['T_T05_d_analysis'] - 1:+.1%} |"
+        )
         lines += ["", _where_text(b, meas, obs_label)]
-        lines += ["", "### Which effect closes it (calibrated on one value, checked on the others)", "",
-                  "| effect | parameter | fitted | " + " | ".join(obs_label[o] for o in OBSERVATIONS) +
-                  " | check error mean | max | shrink of check error |",
-                  "|---|---|---|" + "---|" * len(OBSERVATIONS) + "---|---|---|"]
-        ranked = [rows[0]] + sorted(rows[1:], key=lambda r: r["check_error_mean"] if math.isfinite(r["check_error_mean"])
-                                    else math.inf)
+        lines += [
+            "",
+            "### Which effect closes it (calibrated on one value, checked on the others)",
+            "",
+            "| effect | parameter | fitted | "
+            + " | ".join(obs_label[o] for o in OBSERVATIONS)
+            + " | check error mean | max | shrink of check error |",
+            "|---|---|---|" + "---|" * len(OBSERVATIONS) + "---|---|---|",
+        ]
+        ranked = [rows[0]] + sorted(
+            rows[1:], key=lambda r: r["check_error_mean"] if math.isfinite(r["check_error_mean"]) else math.inf
+        )
         best = ranked[1] if len(ranked) > 1 and math.isfinite(ranked[1]["check_error_mean"]) else None
         for r in ranked:
             if r["effect"] != "(baseline)" and not math.isfinite(r["value"]):
-                lines.append(f"| {r['effect']} | {r['param']} | no value in range reproduces the calibration value |"
-                             + " - |" * (len(OBSERVATIONS) + 3))
+                lines.append(
+                    f"| {r['effect']} | {r['param']} | no value in range reproduces the calibration value |"
+                    + " - |" * (len(OBSERVATIONS) + 3)
+                )
                 continue
             vals = " | ".join(f"{r[o]:.4g}" for o in OBSERVATIONS)
             fitted = "-" if not math.isfinite(r["value"]) else f"{r['value']:.4g}"
-            lines.append(f"| {r['effect']} | {r['param'] or '-'} | {fitted} | {vals} | {r['check_error_mean']:.1%} | "
-                         f"{r['check_error_max']:.1%} | {r['shrink_checks']:+.0%} |")
+            lines.append(
+                f"| {r['effect']} | {r['param'] or '-'} | {fitted} | {vals} | {r['check_error_mean']:.1%} | "
+                f"{r['check_error_max']:.1%} | {r['shrink_checks']:+.0%} |"
+            )
         if best is not None:
             lines += ["", _verdict_text(best, ranked[2:], res["checks"], meas, obs_label)]
             if m.get("adequacy"):
                 lines += _adequacy_text(m["adequacy"], obs_label)
-        ok = sorted([p for p in m["pairs"] if p.get("check_error_mean") is not None and p["params"]],
-                    key=lambda p: p["check_error_mean"])
+        ok = sorted(
+            [p for p in m["pairs"] if p.get("check_error_mean") is not None and p["params"]],
+            key=lambda p: p["check_error_mean"],
+        )
         if not m["pair_targets"]:
             lines.append("")
             continue
-        lines += ["", "### Two effects (calibrated on " + " and ".join(obs_label[t] for t in m["pair_targets"]) +
-                  ", checked on " + ", ".join(obs_label[c] for c in m["pair_checks"]) + ")", "",
-                  f"Baseline check error on these checks: {m['baseline_pair_check_error']:.1%}. "
-                  f"{len(m['pairs']) - len(ok)} of {len(m['pairs'])} pairs cannot reproduce both calibration values "
-                  "within their parameter ranges.", "",
-                  "| effects | fitted | " + " | ".join(obs_label[o] for o in OBSERVATIONS) + " | check error mean | max |",
-                  "|---|---|" + "---|" * len(OBSERVATIONS) + "---|---|"]
+        lines += [
+            "",
+            "### Two effects (calibrated on "
+            + " and ".join(obs_label[t] for t in m["pair_targets"])
+            + ", checked on "
+            + ", ".join(obs_label[c] for c in m["pair_checks"])
+            + ")",
+            "",
+            f"Baseline check error on these checks: {m['baseline_pair_check_error']:.1%}. "
+            f"{len(m['pairs']) - len(ok)} of {len(m['pairs'])} pairs cannot reproduce both calibration values "
+            "within their parameter ranges.",
+            "",
+            "| effects | fitted | " + " | ".join(obs_label[o] for o in OBSERVATIONS) + " | check error mean | max |",
+            "|---|---|" + "---|" * len(OBSERVATIONS) + "---|---|",
+        ]
         for p in ok:
             vals = " | ".join(f"{p[o]:.4g}" for o in OBSERVATIONS)
-            lines.append(f"| {p['effects']} | {p['params']} | {vals} | {p['check_error_mean']:.1%} | "
-                         f"{p['check_error_max']:.1%} |")
+            lines.append(
+                f"| {p['effects']} | {p['params']} | {vals} | {p['check_error_mean']:.1%} | "
+                f"{p['check_error_max']:.1%} |"
+            )
         lines.append("")
     lines += ["Measured values: " + ", ".join(f"{obs_label[o]} = {meas[o]:g}" for o in OBSERVATIONS) + ".", ""]
     return "\n".join(lines)

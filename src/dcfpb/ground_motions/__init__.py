@@ -8,6 +8,7 @@ Public API::
 
 Units: acceleration g, velocity mm/s, displacement mm, time s.
 """
+
 from dcfpb.ground_motions.at2 import AT2FormatError, read_at2
 from dcfpb.ground_motions.classify import classify
 from dcfpb.ground_motions.config import DEFAULT_CONFIG, merge_config
@@ -18,7 +19,19 @@ from dcfpb.ground_motions.record import Record, get_catalogue, load_record, resa
 from dcfpb.ground_motions.scaling import scale_pair
 
 __all__ = [
-    "AT2FormatError", "DEFAULT_CONFIG", "GroundMotionInputError", "Record", "classify", "get_catalogue",
-    "load_record", "merge_config", "orbit_shape_factor", "peak_values", "read_at2", "resample", "resample_record",
-    "scale_pair", "scale_to_pgv",
+    "AT2FormatError",
+    "DEFAULT_CONFIG",
+    "GroundMotionInputError",
+    "Record",
+    "classify",
+    "get_catalogue",
+    "load_record",
+    "merge_config",
+    "orbit_shape_factor",
+    "peak_values",
+    "read_at2",
+    "resample",
+    "resample_record",
+    "scale_pair",
+    "scale_to_pgv",
 ]

@@ -12,6 +12,7 @@ The older NGA-West1 line 4, ``4096    0.01000    NPTS, DT``, is also read.
 Every error is an :class:`AT2FormatError` whose message starts ``<file>:<line>:``
 and says what was expected.
 """
+
 from __future__ import annotations
 
 import re
@@ -61,27 +62,34 @@ def parse_at2(text: str, name: str = "<string>") -> At2Record:
     """Parse AT2 text (see module doc); ``name`` is used in error messages."""
     lines = text.splitlines()
     if len(lines) < N_HEADER:
-        raise AT2FormatError(f"{name}:{len(lines)}: truncated file: expected {N_HEADER} header lines "
-                             f"(title, event, units, NPTS/DT), found {len(lines)}")
+        raise AT2FormatError(
+            f"{name}:{len(lines)}: truncated file: expected {N_HEADER} header lines "
+            f"(title, event, units, NPTS/DT), found {len(lines)}"
+        )
     if not ("ACCEL" in lines[2].upper() and re.search(r"\bG\b", lines[2].upper())):
-        raise AT2FormatError(f"{name}:3: bad header: expected 'ACCELERATION TIME SERIES IN UNITS OF G', "
-                             f"got {lines[2].strip()!r}")
+        raise AT2FormatError(
+            f"{name}:3: bad header: expected 'ACCELERATION TIME SERIES IN UNITS OF G', got {lines[2].strip()!r}"
+        )
     npts, dt = _parse_npts_dt(lines[3], name)
     values = _parse_values(lines[N_HEADER:], name)
     if values.size < npts:
-        raise AT2FormatError(f"{name}:{len(lines)}: truncated file: header line 4 says NPTS={npts} "
-                             f"but only {values.size} values follow")
+        raise AT2FormatError(
+            f"{name}:{len(lines)}: truncated file: header line 4 says NPTS={npts} but only {values.size} values follow"
+        )
     if values.size > npts:
-        raise AT2FormatError(f"{name}:4: NPTS mismatch: header says NPTS={npts} but {values.size} values "
-                             f"follow (expected exactly NPTS values)")
+        raise AT2FormatError(
+            f"{name}:4: NPTS mismatch: header says NPTS={npts} but {values.size} values "
+            f"follow (expected exactly NPTS values)"
+        )
     return At2Record(path=name, acc_g=values, dt_s=dt, title=lines[0].strip(), event_line=lines[1].strip())
 
 
 def _parse_npts_dt(line: str, name: str) -> tuple[int, float]:
     m = _NGA2.search(line) or _NGA1.search(line)
     if not m:
-        raise AT2FormatError(f"{name}:4: bad header: expected 'NPTS= <integer>, DT= <seconds> SEC', "
-                             f"got {line.strip()!r}")
+        raise AT2FormatError(
+            f"{name}:4: bad header: expected 'NPTS= <integer>, DT= <seconds> SEC', got {line.strip()!r}"
+        )
     npts, dt = int(m.group(1)), float(m.group(2).replace("D", "E").replace("d", "e"))
     if npts <= 0:
         raise AT2FormatError(f"{name}:4: bad header: expected NPTS > 0, got {npts}")
@@ -97,8 +105,9 @@ def _parse_values(lines: list[str], name: str) -> np.ndarray:
             try:
                 val = float(token.replace("D", "E").replace("d", "e"))
             except ValueError:
-                raise AT2FormatError(f"{name}:{k}: non-numeric value {token!r}: expected a number "
-                                     "(acceleration in g)") from None
+                raise AT2FormatError(
+                    f"{name}:{k}: non-numeric value {token!r}: expected a number (acceleration in g)"
+                ) from None
             if not np.isfinite(val):
                 raise AT2FormatError(f"{name}:{k}: non-finite value {token!r}: expected a finite number")
             out.append(val)
@@ -108,8 +117,7 @@ def _parse_values(lines: list[str], name: str) -> np.ndarray:
 def format_at2(acc_g: np.ndarray, dt_s: float, title: str, event_line: str) -> str:
     """Write acc_g (g) as NGA-West2 AT2 text, 5 values per line (used for fixtures and exports)."""
     acc = np.asarray(acc_g, dtype=np.float64)
-    rows = [title, event_line, "ACCELERATION TIME SERIES IN UNITS OF G",
-            f"NPTS= {acc.size:6d}, DT= {dt_s:.4f} SEC"]
+    rows = [title, event_line, "ACCELERATION TIME SERIES IN UNITS OF G", f"NPTS= {acc.size:6d}, DT= {dt_s:.4f} SEC"]
     for i in range(0, acc.size, 5):
-        rows.append("".join(f"{v:15.7E}" for v in acc[i:i + 5]))
+        rows.append("".join(f"{v:15.7E}" for v in acc[i : i + 5]))
     return "\n".join(rows) + "\n"

@@ -11,6 +11,7 @@ not in any catalogue), ``not_in_peer``, ``unidentified`` (no RSN can be given), 
 (Table 3-1/3-2 circular and elliptic orbits).  A class without any catalogue record is
 reported as empty with the reason; nothing is dropped or invented.
 """
+
 from __future__ import annotations
 
 import csv
@@ -23,8 +24,20 @@ from dcfpb.ground_motions.config import band_text
 from dcfpb.ground_motions.errors import GroundMotionInputError
 
 THESIS_TABLES = ("2-4", "3-1", "3-2", "3-4", "4-2", "4-3", "4-4", "4-5", "4-6")
-CSV_COLUMNS = ("kind", "table", "class", "thesis_id", "rsn", "earthquake", "station", "status", "role",
-               "catalogue_source", "catalogue_class", "detail")
+CSV_COLUMNS = (
+    "kind",
+    "table",
+    "class",
+    "thesis_id",
+    "rsn",
+    "earthquake",
+    "station",
+    "status",
+    "role",
+    "catalogue_source",
+    "catalogue_class",
+    "detail",
+)
 
 
 def read_thesis_table(path: Path) -> list[dict]:
@@ -55,14 +68,22 @@ def thesis_record_rows(table: str, rows: list[dict], by_rsn: dict[int, dict], th
             detail = f"RSN identified by {row['rsn_guess_basis']}"
         if found:
             detail = "; ".join(x for x in (detail, _compare(row, found)) if x)
-        out.append({
-            "kind": "thesis_record", "table": table, "class": thesis_class or "",
-            "thesis_id": row.get("abv") or row.get("num") or row.get("rsn") or "",
-            "rsn": rsn if rsn is not None else "", "earthquake": row.get("earthquake", ""),
-            "station": row.get("station", ""), "status": status, "role": "",
-            "catalogue_source": found["source_set"] if found else "",
-            "catalogue_class": (found["class"] or "none") if found else "", "detail": detail,
-        })
+        out.append(
+            {
+                "kind": "thesis_record",
+                "table": table,
+                "class": thesis_class or "",
+                "thesis_id": row.get("abv") or row.get("num") or row.get("rsn") or "",
+                "rsn": rsn if rsn is not None else "",
+                "earthquake": row.get("earthquake", ""),
+                "station": row.get("station", ""),
+                "status": status,
+                "role": "",
+                "catalogue_source": found["source_set"] if found else "",
+                "catalogue_class": (found["class"] or "none") if found else "",
+                "detail": detail,
+            }
+        )
     return out
 
 
@@ -88,14 +109,39 @@ def class_rows(cls: str, records: list[dict], thesis_rsns: set[int], cfg: dict) 
     """Catalogue records of class ``cls`` (role thesis_record / substitute), or one class_empty row."""
     members = [r for r in records if r["class"] == cls]
     if not members:
-        return [{"kind": "class_empty", "table": "", "class": cls, "thesis_id": "", "rsn": "", "earthquake": "",
-                 "station": "", "status": "empty", "role": "", "catalogue_source": "", "catalogue_class": "",
-                 "detail": empty_reason(cls, records, cfg)}]
-    return [{"kind": "class_member", "table": "", "class": cls, "thesis_id": "", "rsn": r["rsn"],
-             "earthquake": r["event"], "station": r["station"], "status": "present",
-             "role": "thesis record" if r["rsn"] in thesis_rsns else "substitute",
-             "catalogue_source": r["source_set"], "catalogue_class": cls,
-             "detail": f"M {r['M']:.2f}, Rjb {r['Rjb_km']:g} km, PGV-C1 {r['pgv_c1_mm_s']:.0f} mm/s"} for r in members]
+        return [
+            {
+                "kind": "class_empty",
+                "table": "",
+                "class": cls,
+                "thesis_id": "",
+                "rsn": "",
+                "earthquake": "",
+                "station": "",
+                "status": "empty",
+                "role": "",
+                "catalogue_source": "",
+                "catalogue_class": "",
+                "detail": empty_reason(cls, records, cfg),
+            }
+        ]
+    return [
+        {
+            "kind": "class_member",
+            "table": "",
+            "class": cls,
+            "thesis_id": "",
+            "rsn": r["rsn"],
+            "earthquake": r["event"],
+            "station": r["station"],
+            "status": "present",
+            "role": "thesis record" if r["rsn"] in thesis_rsns else "substitute",
+            "catalogue_source": r["source_set"],
+            "catalogue_class": cls,
+            "detail": f"M {r['M']:.2f}, Rjb {r['Rjb_km']:g} km, PGV-C1 {r['pgv_c1_mm_s']:.0f} mm/s",
+        }
+        for r in members
+    ]
 
 
 def empty_reason(cls: str, records: list[dict], cfg: dict) -> str:
@@ -112,7 +158,8 @@ def empty_reason(cls: str, records: list[dict], cfg: dict) -> str:
         extent = f" (catalogue Rjb range {min(rjb):g}..{max(rjb):g} km)" if rjb else ""
         return f"no catalogue record has {rule}{extent}"
     return f"all {len(cand)} records with {rule} fail the filters: " + "; ".join(
-        f"RSN {r['rsn']} {r['class_reason']}" for r in cand)
+        f"RSN {r['rsn']} {r['class_reason']}" for r in cand
+    )
 
 
 def availability_rows(records: list[dict], tables_dir: str | Path, cfg: dict) -> list[dict]:
@@ -122,8 +169,9 @@ def availability_rows(records: list[dict], tables_dir: str | Path, cfg: dict) ->
     table_class = {Path(k).stem.replace("thesis_table_", ""): v for k, v in cfg["thesis_class_tables"].items()}
     out, thesis_rsns = [], {}
     for table in THESIS_TABLES:
-        rows = thesis_record_rows(table, read_thesis_table(tables_dir / f"thesis_table_{table}.csv"), by_rsn,
-                                  table_class.get(table))
+        rows = thesis_record_rows(
+            table, read_thesis_table(tables_dir / f"thesis_table_{table}.csv"), by_rsn, table_class.get(table)
+        )
         out.extend(rows)
         if table in table_class:
             thesis_rsns[table_class[table]] = {r["rsn"] for r in rows if r["rsn"] != ""}
@@ -143,9 +191,16 @@ def to_csv(rows: list[dict]) -> str:
 
 def to_markdown(rows: list[dict], records: list[dict], sources: list[str], cfg: dict) -> str:
     """Human-readable availability report."""
-    lines = ["# Ground-motion availability", "",
-             "Catalogues: " + ", ".join(sources) + f" ({len(records)} records).", "",
-             "## Records per class", "", "| class | records | thesis records present |", "|---|---|---|"]
+    lines = [
+        "# Ground-motion availability",
+        "",
+        "Catalogues: " + ", ".join(sources) + f" ({len(records)} records).",
+        "",
+        "## Records per class",
+        "",
+        "| class | records | thesis records present |",
+        "|---|---|---|",
+    ]
     members = [r for r in rows if r["kind"] in ("class_member", "class_empty")]
     for cls in main_classes(cfg):
         mine = [r for r in members if r["class"] == cls]
@@ -159,10 +214,17 @@ def to_markdown(rows: list[dict], records: list[dict], sources: list[str], cfg: 
         mine = [r for r in rows if r["kind"] == "thesis_record" and r["table"] == table]
         counts = {s: sum(r["status"] == s for r in mine) for s in dict.fromkeys(r["status"] for r in mine)}
         cls = f" (class {mine[0]['class']})" if mine and mine[0]["class"] else ""
-        lines += [f"### Table {table}{cls}: " + ", ".join(f"{k} {v}" for k, v in counts.items()), "",
-                  "| id | RSN | earthquake | station | status | catalogue class | detail |", "|---|---|---|---|---|---|---|"]
-        lines += [f"| {r['thesis_id']} | {r['rsn']} | {r['earthquake']} | {r['station']} | {r['status']} | "
-                  f"{r['catalogue_class']} | {r['detail']} |" for r in mine]
+        lines += [
+            f"### Table {table}{cls}: " + ", ".join(f"{k} {v}" for k, v in counts.items()),
+            "",
+            "| id | RSN | earthquake | station | status | catalogue class | detail |",
+            "|---|---|---|---|---|---|---|",
+        ]
+        lines += [
+            f"| {r['thesis_id']} | {r['rsn']} | {r['earthquake']} | {r['station']} | {r['status']} | "
+            f"{r['catalogue_class']} | {r['detail']} |"
+            for r in mine
+        ]
         lines.append("")
     lines += ["## Records filling each class", ""]
     for cls in main_classes(cfg):
@@ -170,12 +232,22 @@ def to_markdown(rows: list[dict], records: list[dict], sources: list[str], cfg: 
         if mine and mine[0]["kind"] == "class_empty":
             lines += [f"### {cls}: EMPTY", "", mine[0]["detail"], ""]
             continue
-        lines += [f"### {cls}: {len(mine)} records", "", "| RSN | earthquake | station | source | role | detail |",
-                  "|---|---|---|---|---|---|"]
-        lines += [f"| {r['rsn']} | {r['earthquake']} | {r['station']} | {r['catalogue_source']} | {r['role']} | "
-                  f"{r['detail']} |" for r in mine]
+        lines += [
+            f"### {cls}: {len(mine)} records",
+            "",
+            "| RSN | earthquake | station | source | role | detail |",
+            "|---|---|---|---|---|---|",
+        ]
+        lines += [
+            f"| {r['rsn']} | {r['earthquake']} | {r['station']} | {r['catalogue_source']} | {r['role']} | "
+            f"{r['detail']} |"
+            for r in mine
+        ]
         lines.append("")
     if excluded:
-        lines += ["## Records without a class", ""] + [f"- RSN {r['rsn']} ({r['event']}, {r['station']}): {r['class_reason']}"
-                                                    for r in excluded] + [""]
+        lines += (
+            ["## Records without a class", ""]
+            + [f"- RSN {r['rsn']} ({r['event']}, {r['station']}): {r['class_reason']}" for r in excluded]
+            + [""]
+        )
     return "\n".join(lines)

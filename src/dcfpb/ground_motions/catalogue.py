@@ -12,6 +12,7 @@ Layout (``xarray.Dataset``):
   orbit (eqs 3-1..3-3) and the classes of :mod:`dcfpb.ground_motions.classify`
   (strings, ``""`` where None).  Every variable has ``units`` and ``long_name``.
 """
+
 from __future__ import annotations
 
 import json
@@ -25,8 +26,13 @@ import xarray as xr
 from dcfpb import __version__
 from dcfpb.ground_motions.classify import classify
 from dcfpb.ground_motions.errors import GroundMotionInputError
-from dcfpb.ground_motions.intensity import (displacement_mm, order_components, peak_values, record_duration_s,
-                                            significant_duration_s)
+from dcfpb.ground_motions.intensity import (
+    displacement_mm,
+    order_components,
+    peak_values,
+    record_duration_s,
+    significant_duration_s,
+)
 from dcfpb.ground_motions.orbit import orbit_shape_factor
 from dcfpb.ground_motions.pairs import RawPair
 
@@ -73,8 +79,12 @@ COMPONENT_FIELDS = {
 }
 # key of each component field in catalogue_rows(), {c} = c1 | c2
 ROW_KEYS = {
-    "component_name": "component_name_{c}", "npts_native": "npts_native_{c}", "pga_g": "pga_{c}_g",
-    "pgv_mm_s": "pgv_{c}_mm_s", "pgd_mm": "pgd_{c}_mm", "significant_duration_s": "significant_duration_{c}_s",
+    "component_name": "component_name_{c}",
+    "npts_native": "npts_native_{c}",
+    "pga_g": "pga_{c}_g",
+    "pgv_mm_s": "pgv_{c}_mm_s",
+    "pgd_mm": "pgd_{c}_mm",
+    "significant_duration_s": "significant_duration_{c}_s",
 }
 
 
@@ -84,15 +94,21 @@ def record_row(pair: RawPair, cfg: dict) -> tuple[dict, np.ndarray]:
     names = (pair.name_b, pair.name_a) if swapped else (pair.name_a, pair.name_b)
     npts = max(c1.size, c2.size)
     acc = np.zeros((2, npts))
-    acc[0, :c1.size], acc[1, :c2.size] = c1, c2
+    acc[0, : c1.size], acc[1, : c2.size] = c1, c2
     row = pair.full_meta()
     peaks = [peak_values(a, pair.dt_s, cfg["pgd_baseline"]) for a in acc]
     disp = [displacement_mm(a, pair.dt_s, cfg["pgd_baseline"]) for a in acc]
     row.update(
-        rsn=pair.rsn, dt_s=pair.dt_s, npts=npts, duration_s=record_duration_s(npts, pair.dt_s),
+        rsn=pair.rsn,
+        dt_s=pair.dt_s,
+        npts=npts,
+        duration_s=record_duration_s(npts, pair.dt_s),
         orbit_C=orbit_shape_factor(disp[0], disp[1], cfg["orbit_inner_fraction"]),
-        component_name=list(names), npts_native=[c1.size, c2.size],
-        pga_g=[p["pga_g"] for p in peaks], pgv_mm_s=[p["pgv_mm_s"] for p in peaks], pgd_mm=[p["pgd_mm"] for p in peaks],
+        component_name=list(names),
+        npts_native=[c1.size, c2.size],
+        pga_g=[p["pga_g"] for p in peaks],
+        pgv_mm_s=[p["pgv_mm_s"] for p in peaks],
+        pgd_mm=[p["pgd_mm"] for p in peaks],
         significant_duration_s=[significant_duration_s(a, pair.dt_s) for a in acc],
     )
     row.update(classify(row["M"], row["Rjb_km"], row["pgv_mm_s"][0], row["Vs30_m_s"], row["mechanism"], cfg))
@@ -104,36 +120,65 @@ def build_catalogue(pairs: list[RawPair], cfg: dict, attrs: dict | None = None) 
     seen: dict[int, str] = {}
     for p in pairs:
         if p.rsn in seen:
-            raise GroundMotionInputError(f"RSN {p.rsn} appears twice ({seen[p.rsn]} and {p.meta.get('source_set')}): "
-                                         "expected each RSN once per catalogue")
+            raise GroundMotionInputError(
+                f"RSN {p.rsn} appears twice ({seen[p.rsn]} and {p.meta.get('source_set')}): "
+                "expected each RSN once per catalogue"
+            )
         seen[p.rsn] = str(p.meta.get("source_set"))
     built = [record_row(p, cfg) for p in pairs]
     n_time = max((acc.shape[1] for _, acc in built), default=0)
     acc = np.full((len(built), 2, n_time), np.nan)
     for i, (_, a) in enumerate(built):
-        acc[i, :, :a.shape[1]] = a
+        acc[i, :, : a.shape[1]] = a
     rows = [r for r, _ in built]
-    coords = {"record": ("record", np.array([r["rsn"] for r in rows], dtype=np.int64),
-                         {"long_name": "PEER record sequence number (RSN)", "units": "1"}),
-              "component": ("component", COMPONENTS, {"long_name": "C1: larger-PGV component, C2: the other", "units": "1"})}
+    coords = {
+        "record": (
+            "record",
+            np.array([r["rsn"] for r in rows], dtype=np.int64),
+            {"long_name": "PEER record sequence number (RSN)", "units": "1"},
+        ),
+        "component": ("component", COMPONENTS, {"long_name": "C1: larger-PGV component, C2: the other", "units": "1"}),
+    }
     for name, (units, long_name) in RECORD_FIELDS.items():
         coords[name] = ("record", _column([r[name] for r in rows]), {"units": units, "long_name": long_name})
     for name, (units, long_name) in COMPONENT_FIELDS.items():
-        coords[name] = (("record", "component"), _column([r[name] for r in rows], 2), {"units": units, "long_name": long_name})
+        coords[name] = (
+            ("record", "component"),
+            _column([r[name] for r in rows], 2),
+            {"units": units, "long_name": long_name},
+        )
     ds = xr.Dataset(
-        {"acc": (("record", "component", "time"), acc,
-                 {"units": "g", "long_name": "ground acceleration (unscaled); time_s = time index * dt_s"})},
+        {
+            "acc": (
+                ("record", "component", "time"),
+                acc,
+                {"units": "g", "long_name": "ground acceleration (unscaled); time_s = time index * dt_s"},
+            )
+        },
         coords=coords,
     )
-    ds.attrs.update({
-        "title": "dcfpb ground-motion catalogue",
-        "dcfpb_version": __version__,
-        "integration": "velocity, displacement: cumulative trapezoidal integration from rest",
-        "pgd_baseline": cfg["pgd_baseline"],
-        "orbit_inner_fraction": cfg["orbit_inner_fraction"],
-        "classification_config": json.dumps({k: cfg[k] for k in ("filters", "distance_classes", "nf_magnitude_bands",
-                                                                   "magnitude_bands", "nehrp_vs30_m_s", "mechanism_classes")}),
-    })
+    ds.attrs.update(
+        {
+            "title": "dcfpb ground-motion catalogue",
+            "dcfpb_version": __version__,
+            "integration": "velocity, displacement: cumulative trapezoidal integration from rest",
+            "pgd_baseline": cfg["pgd_baseline"],
+            "orbit_inner_fraction": cfg["orbit_inner_fraction"],
+            "classification_config": json.dumps(
+                {
+                    k: cfg[k]
+                    for k in (
+                        "filters",
+                        "distance_classes",
+                        "nf_magnitude_bands",
+                        "magnitude_bands",
+                        "nehrp_vs30_m_s",
+                        "mechanism_classes",
+                    )
+                }
+            ),
+        }
+    )
     ds.attrs.update(attrs or {})
     return ds
 
@@ -182,8 +227,10 @@ def open_catalogue(path: str | Path) -> xr.Dataset:
     """Load a catalogue written by :func:`write_catalogue` into memory (file closed afterwards)."""
     path = Path(path)
     if not path.is_file():
-        raise GroundMotionInputError(f"{path}: catalogue not found: expected a netCDF file written by "
-                                     "'dcfpb gm ingest' (or the ingest pipeline step)")
+        raise GroundMotionInputError(
+            f"{path}: catalogue not found: expected a netCDF file written by "
+            "'dcfpb gm ingest' (or the ingest pipeline step)"
+        )
     try:
         with xr.open_dataset(path, engine="netcdf4") as ds:
             ds = ds.load()
@@ -220,4 +267,3 @@ def _scalar(v):
     if isinstance(v, (np.integer, int)):
         return int(v)
     return str(v)
-

@@ -10,6 +10,7 @@ Secondary groupings for section 3.7 (Figure 3-34): ``fault_class`` (SS / N / R f
 Boundary rule: see :mod:`dcfpb.ground_motions.config` (distance and Vs30 bands are closed
 on the right, magnitude bands on the left, so M = 7.0 -> NF70).
 """
+
 from __future__ import annotations
 
 from dcfpb.ground_motions.config import band_of, band_text
@@ -56,10 +57,20 @@ def classify(M: float, Rjb_km: float, pgv_c1_mm_s: float, Vs30_m_s: float, mecha
     elif dist == "NF" and nf_band is None:
         out.update({"class": None, "class_reason": f"NF (Rjb {Rjb_km:g} km) but M {M:g} in no NF magnitude band"})
     elif dist == "NF":
-        out.update({"class": nf_band, "class_reason": f"Rjb {Rjb_km:g} km in {band_text('NF', cfg['distance_classes'])} -> NF; "
-                                                      f"M {M:g} in {band_text(nf_band, cfg['nf_magnitude_bands'])} -> {nf_band}"})
+        out.update(
+            {
+                "class": nf_band,
+                "class_reason": f"Rjb {Rjb_km:g} km in {band_text('NF', cfg['distance_classes'])} -> NF; "
+                f"M {M:g} in {band_text(nf_band, cfg['nf_magnitude_bands'])} -> {nf_band}",
+            }
+        )
     else:
-        out.update({"class": dist, "class_reason": f"Rjb {Rjb_km:g} km in {band_text(dist, cfg['distance_classes'])} -> {dist}"})
+        out.update(
+            {
+                "class": dist,
+                "class_reason": f"Rjb {Rjb_km:g} km in {band_text(dist, cfg['distance_classes'])} -> {dist}",
+            }
+        )
     return out
 
 

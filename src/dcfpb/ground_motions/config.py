@@ -11,6 +11,7 @@ Interval rules (one rule per band group, set by ``closed``):
 ``null`` bounds are open-ended.  The filters are inclusive: M >= M_min and
 PGV-C1 >= pgv_c1_min_mm_s (Table 4-6 keeps RSN 832 at PGV-C1 0.20 m/s).
 """
+
 from __future__ import annotations
 
 import copy

@@ -1,4 +1,5 @@
 """Fig 4-1: the earthquake database — magnitude vs Rjb by class, and the distribution of PGV (C1)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -21,12 +22,21 @@ def plot_database(catalogues: list[str], rjb_bounds_km=(10.0, 30.0), m_bounds=(6
     frames = []
     for path in catalogues:
         with xr.open_dataset(path) as ds:
-            frames.append(dict(rsn=ds.record.values, M=ds.M.values, rjb=ds.Rjb_km.values,
-                               cls=ds["class"].values.astype(str), pgv=ds.pgv_mm_s.values.max(axis=1)))
+            frames.append(
+                dict(
+                    rsn=ds.record.values,
+                    M=ds.M.values,
+                    rjb=ds.Rjb_km.values,
+                    cls=ds["class"].values.astype(str),
+                    pgv=ds.pgv_mm_s.values.max(axis=1),
+                )
+            )
     data = {k: np.concatenate([f[k] for f in frames]) for k in frames[0]}
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.4))
     unclassified = ~np.isin(data["cls"], list(CLASS_COLOURS))
-    ax1.scatter(data["rjb"][unclassified], data["M"][unclassified], c="0.6", s=18, label=f"no class ({unclassified.sum()})")
+    ax1.scatter(
+        data["rjb"][unclassified], data["M"][unclassified], c="0.6", s=18, label=f"no class ({unclassified.sum()})"
+    )
     for cls, colour in CLASS_COLOURS.items():
         sel = data["cls"] == cls
         ax1.scatter(data["rjb"][sel], data["M"][sel], c=colour, s=22, label=f"{cls} ({sel.sum()})")
@@ -45,7 +55,9 @@ def plot_database(catalogues: list[str], rjb_bounds_km=(10.0, 30.0), m_bounds=(6
     ax2.set_ylabel("number of record pairs")
     ax2.set_title(f"(b) PGV of the {data['pgv'].size} pairs")
     ax2.legend(fontsize=8)
-    fig.suptitle("Earthquake database: embedded FEMA P695 set (the thesis used 386 PEER pairs; no Rjb > 30 km record)",
-                 fontsize=10)
+    fig.suptitle(
+        "Earthquake database: embedded FEMA P695 set (the thesis used 386 PEER pairs; no Rjb > 30 km record)",
+        fontsize=10,
+    )
     fig.tight_layout()
     return fig

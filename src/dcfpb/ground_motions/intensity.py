@@ -9,6 +9,7 @@ their providers; PGA and PGV do not depend on it.  ``baseline="linear_velocity"`
 removes the least-squares straight line from the velocity before the second
 integration (only PGD changes): use it for records whose displacement drifts.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -91,8 +92,10 @@ def resample(acc: np.ndarray, dt_in: float, dt_out: float, allow_coarsen: bool =
     if dt_in <= 0 or dt_out <= 0:
         raise ValueError(f"time steps must be > 0 s, got dt_in={dt_in}, dt_out={dt_out}")
     if dt_out > dt_in * (1 + 1e-9) and not allow_coarsen:
-        raise ValueError(f"resample: dt_out={dt_out} s is coarser than dt_in={dt_in} s (no anti-alias filter); "
-                         "pass allow_coarsen=True to accept aliasing")
+        raise ValueError(
+            f"resample: dt_out={dt_out} s is coarser than dt_in={dt_in} s (no anti-alias filter); "
+            "pass allow_coarsen=True to accept aliasing"
+        )
     if acc.size == 0 or abs(dt_out - dt_in) <= 1e-12 * dt_in:
         return acc.copy()
     t_end = (acc.size - 1) * dt_in

@@ -13,6 +13,7 @@ the kept points.  Circle -> 1 (a sampled N-gon gives cos(pi/N)), straight
 line through the origin -> 0, ellipse a x b (b >= inner_fraction*a) ->
 2 pi b / perimeter (0.469 for 400 x 133 mm).
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -36,13 +37,13 @@ def orbit_shape_factor(x: np.ndarray, y: np.ndarray, inner_fraction: float = 0.2
     pair = kept[:-1] & kept[1:]
     if not pair.any():
         return 0.0
-    area = 0.5 * np.abs(x[:-1] * y[1:] - x[1:] * y[:-1])[pair].sum()            # eq 3-1
+    area = 0.5 * np.abs(x[:-1] * y[1:] - x[1:] * y[:-1])[pair].sum()  # eq 3-1
     path = np.hypot(np.diff(x), np.diff(y))[pair].sum()
     if path == 0.0:
         return 0.0
-    r_a = 2.0 * area / path                                                       # eq 3-2
+    r_a = 2.0 * area / path  # eq 3-2
     d_max = max_pairwise_distance(x[kept], y[kept])
-    return float(r_a / (d_max / 2.0)) if d_max > 0 else 0.0                       # eq 3-3
+    return float(r_a / (d_max / 2.0)) if d_max > 0 else 0.0  # eq 3-3
 
 
 def max_pairwise_distance(x: np.ndarray, y: np.ndarray) -> float:

@@ -16,6 +16,7 @@ downloads (kept once, from the first download in path order, with a warning).
 A row becomes the dict of ``metadata.csv`` columns (see ``dcfpb.ground_motions.peer``), so both
 inputs share one validation; messages name the download, its line and PEER's column.
 """
+
 from __future__ import annotations
 
 import csv
@@ -47,8 +48,17 @@ COLUMNS = {
     "Rrup (km)": "Rrup_km",
     "Scale Factor": "scale_factor",
 }
-REQUIRED = ("Record Sequence Number", "Horizontal-1 Acc. Filename", "Horizontal-2 Acc. Filename", "Magnitude",
-            "Mechanism", "Rjb (km)", "Vs30 (m/sec)", "Earthquake Name", "Station Name")
+REQUIRED = (
+    "Record Sequence Number",
+    "Horizontal-1 Acc. Filename",
+    "Horizontal-2 Acc. Filename",
+    "Magnitude",
+    "Mechanism",
+    "Rjb (km)",
+    "Vs30 (m/sec)",
+    "Earthquake Name",
+    "Station Name",
+)
 LABELS = {ours: theirs for theirs, ours in COLUMNS.items()}
 
 
@@ -56,10 +66,10 @@ LABELS = {ours: theirs for theirs, ours in COLUMNS.items()}
 class Download:
     """One ``_SearchResults.csv`` and the folder (or zip) whose files it lists."""
 
-    label: str                      # for messages: the csv path, or "archive.zip:path/_SearchResults.csv"
+    label: str  # for messages: the csv path, or "archive.zip:path/_SearchResults.csv"
     text: str
-    folder: Path | None = None      # files next to the csv on disk
-    archive: Path | None = None     # or inside this zip, under ``prefix``
+    folder: Path | None = None  # files next to the csv on disk
+    archive: Path | None = None  # or inside this zip, under ``prefix``
     prefix: str = ""
     _names: dict[str, str] = field(default_factory=dict, repr=False)
 
@@ -101,8 +111,9 @@ def find_downloads(path: str | Path) -> list[Download]:
     found: list[Download] = []
     for f in sorted(path.rglob("*")):
         if f.is_file() and f.name == SEARCH_RESULTS:
-            found.append(Download(label=str(f), text=f.read_text(encoding="utf-8-sig", errors="replace"),
-                                  folder=f.parent))
+            found.append(
+                Download(label=str(f), text=f.read_text(encoding="utf-8-sig", errors="replace"), folder=f.parent)
+            )
         elif f.is_file() and f.suffix.lower() == ".zip":
             found.extend(_zip_downloads(f))
     return found
@@ -112,8 +123,15 @@ def _zip_downloads(archive: Path) -> list[Download]:
     try:
         with zipfile.ZipFile(archive) as zf:
             names = sorted(n for n in zf.namelist() if PurePosixPath(n).name == SEARCH_RESULTS)
-            out = [Download(label=f"{archive}:{n}", text=zf.read(n).decode("utf-8-sig", errors="replace"),
-                            archive=archive, prefix=str(PurePosixPath(n).parent).strip(".")) for n in names]
+            out = [
+                Download(
+                    label=f"{archive}:{n}",
+                    text=zf.read(n).decode("utf-8-sig", errors="replace"),
+                    archive=archive,
+                    prefix=str(PurePosixPath(n).parent).strip("."),
+                )
+                for n in names
+            ]
     except zipfile.BadZipFile:
         raise GroundMotionInputError(f"{archive}: not a readable zip file: expected a PEER download") from None
     if not out:
@@ -131,22 +149,28 @@ def parse_search_results(download: Download) -> list[tuple[int, dict[str, str]]]
     lines = download.text.splitlines()
     start = next((i for i, line in enumerate(lines) if line.strip().strip(",").strip() == SECTION), None)
     if start is None:
-        raise GroundMotionInputError(f"{download.label}: no '{SECTION}' section: expected PEER's "
-                                     f"{SEARCH_RESULTS} report")
+        raise GroundMotionInputError(
+            f"{download.label}: no '{SECTION}' section: expected PEER's {SEARCH_RESULTS} report"
+        )
     if start + 1 >= len(lines):
         raise GroundMotionInputError(f"{download.label}:{start + 1}: the metadata section has no header line")
     header = [_clean(h) for h in next(csv.reader([lines[start + 1]]))]
     missing = [c for c in REQUIRED if c not in header]
     if missing:
-        raise GroundMotionInputError(f"{download.label}:{start + 2}: metadata table lacks column(s) "
-                                     f"{', '.join(repr(c) for c in missing)}: expected PEER's NGA-West2 layout")
+        raise GroundMotionInputError(
+            f"{download.label}:{start + 2}: metadata table lacks column(s) "
+            f"{', '.join(repr(c) for c in missing)}: expected PEER's NGA-West2 layout"
+        )
     index = {name: header.index(name) for name in COLUMNS if name in header}
     rows = []
-    for n, cells in enumerate(csv.reader(lines[start + 2:]), start=start + 3):
+    for n, cells in enumerate(csv.reader(lines[start + 2 :]), start=start + 3):
         if not any(c.strip() for c in cells):
             break  # the table ends at the first empty row; notes and spectra follow
-        row = {ours: _clean(cells[index[theirs]]) if index.get(theirs, len(cells)) < len(cells) else ""
-               for theirs, ours in COLUMNS.items() if theirs in index}
+        row = {
+            ours: _clean(cells[index[theirs]]) if index.get(theirs, len(cells)) < len(cells) else ""
+            for theirs, ours in COLUMNS.items()
+            if theirs in index
+        }
         rows.append((n, row))
     if not rows:
         raise GroundMotionInputError(f"{download.label}:{start + 3}: the metadata section lists no record")
@@ -161,8 +185,9 @@ def download_rows(downloads: list[Download]) -> list[tuple[Download, int, dict[s
         for line, row in parse_search_results(d):
             rsn = row.get("RSN", "")
             if rsn in seen:
-                log.warning("RSN %s is listed in %s and in %s:%d: kept once, from the first", rsn, seen[rsn],
-                            d.label, line)
+                log.warning(
+                    "RSN %s is listed in %s and in %s:%d: kept once, from the first", rsn, seen[rsn], d.label, line
+                )
                 continue
             seen[rsn] = f"{d.label}:{line}"
             out.append((d, line, row))

@@ -1,4 +1,5 @@
 """Amplitude scaling of a record pair to a target PGV of C1 (chapters 2-3: 250/500/750/1000 mm/s)."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -16,8 +17,9 @@ def pgv_scale_factor(acc_c1_g: np.ndarray, dt_s: float, target_pgv_mm_s: float) 
     return target_pgv_mm_s / pgv
 
 
-def scale_pair(acc_c1_g: np.ndarray, acc_c2_g: np.ndarray, dt_s: float,
-               target_pgv_mm_s: float) -> tuple[float, np.ndarray, np.ndarray]:
+def scale_pair(
+    acc_c1_g: np.ndarray, acc_c2_g: np.ndarray, dt_s: float, target_pgv_mm_s: float
+) -> tuple[float, np.ndarray, np.ndarray]:
     """``(factor, f*acc_c1_g, f*acc_c2_g)``: the same factor on both components, so C1 reaches the target."""
     f = pgv_scale_factor(acc_c1_g, dt_s, target_pgv_mm_s)
     return f, f * np.asarray(acc_c1_g, dtype=np.float64), f * np.asarray(acc_c2_g, dtype=np.float64)

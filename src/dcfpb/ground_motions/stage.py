@@ -5,6 +5,7 @@ dict itself; missing keys take :data:`dcfpb.ground_motions.config.DEFAULT_CONFIG
 Every output is written to a temp file and renamed, so a failed step leaves no file.
 All input errors raise :class:`GroundMotionInputError` before anything is written.
 """
+
 from __future__ import annotations
 
 import os
@@ -14,8 +15,13 @@ from pathlib import Path
 import xarray as xr
 
 from dcfpb.ground_motions.availability import availability_rows, to_csv, to_markdown
-from dcfpb.ground_motions.catalogue import (build_catalogue, catalogue_rows, chmod_default, open_catalogue,
-                                            write_catalogue)
+from dcfpb.ground_motions.catalogue import (
+    build_catalogue,
+    catalogue_rows,
+    chmod_default,
+    open_catalogue,
+    write_catalogue,
+)
 from dcfpb.ground_motions.config import merge_config
 from dcfpb.ground_motions.errors import GroundMotionInputError
 from dcfpb.ground_motions.fema import fema_version, load_fema_pairs
@@ -29,14 +35,22 @@ def build_source(cfg: dict, source: str = "fema_p695") -> xr.Dataset:
     cfg = merge_config(cfg)
     if source == "fema_p695":
         pairs = load_fema_pairs(cfg["fema_sets"])
-        attrs = {"source": source, "source_package": f"fema-p695 {fema_version()}",
-                 "source_sets": ",".join(cfg["fema_sets"]), "source_variable": "RecordedAcceleration (unscaled)"}
+        attrs = {
+            "source": source,
+            "source_package": f"fema-p695 {fema_version()}",
+            "source_sets": ",".join(cfg["fema_sets"]),
+            "source_variable": "RecordedAcceleration (unscaled)",
+        }
     elif source == "peer":
         scaled = bool(cfg["peer_apply_scale_factor"])
         pairs = load_peer_pairs(cfg["peer_dir"], cfg["peer_metadata"], cfg["mechanism_classes"], scaled)
-        attrs = {"source": source, "source_dir": str(cfg["peer_dir"]), "source_metadata": str(cfg["peer_metadata"]),
-                 "source_variable": "PEER NGA-West2 AT2 acceleration " + ("(scaled by PEER's Scale Factor)" if scaled
-                                                                          else "(unscaled)")}
+        attrs = {
+            "source": source,
+            "source_dir": str(cfg["peer_dir"]),
+            "source_metadata": str(cfg["peer_metadata"]),
+            "source_variable": "PEER NGA-West2 AT2 acceleration "
+            + ("(scaled by PEER's Scale Factor)" if scaled else "(unscaled)"),
+        }
     else:
         raise GroundMotionInputError(f"ground-motion source {source!r}: expected one of {list(SOURCES)}")
     return build_catalogue(pairs, cfg, attrs)

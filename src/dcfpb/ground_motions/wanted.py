@@ -5,6 +5,7 @@ is known and is a PEER record, but that no catalogue holds, is wanted.  Each RSN
 with every thesis table (and its class, Tables 4-2..4-6) it would fill, and the whole list is
 given as the comma-separated text the NGA-West2 search form's "RSN" field takes.
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -32,8 +33,10 @@ def wanted_records(records: list[dict], cfg: dict, tables: str = "all", cls: str
             continue
         if cls is not None and r["class"] != cls:
             continue
-        w = by_rsn.setdefault(int(r["rsn"]), {"rsn": int(r["rsn"]), "earthquake": r["earthquake"],
-                                              "station": r["station"], "tables": [], "classes": []})
+        w = by_rsn.setdefault(
+            int(r["rsn"]),
+            {"rsn": int(r["rsn"]), "earthquake": r["earthquake"], "station": r["station"], "tables": [], "classes": []},
+        )
         if r["table"] not in w["tables"]:
             w["tables"].append(r["table"])
         if r["class"] and r["class"] not in w["classes"]:

@@ -16,6 +16,7 @@ partition cannot be told from the temperature decay.
 * identifiability: correlations of the local least-squares covariance (J^T J)^-1;
   a pair above ``CORRELATION_WARN`` is reported as not separable by these tests.
 """
+
 from __future__ import annotations
 
 import math
@@ -26,21 +27,33 @@ from scipy.optimize import least_squares
 
 from .. import kernels as K
 from ..diagnosis.baseline import Baseline
-from ..testing_format.measured import MeasuredTest
 from ..diagnosis.predict import TestCase
 from ..diagnosis.sensor import sensor_temperature_rise
 from ..friction import Factor, FrictionLaw, get_law
 from ..model import BearingModel
 from ..simulate import orbit_history
+from ..testing_format.measured import MeasuredTest
 
 CORRELATION_WARN = 0.95
 SEPARABLE_REL_SE = 0.10  # a correlated pair is "not separable" once either is known to worse than 10 %
 # Coefficients fitted by default per factor form: the shape ones.  The others scale the factor and
 # trade one for one with mu0 (e.g. c0 of beta = c0 exp(-c1 T)), so freeing them is left to the user.
-SHAPE_COEFFS = {"unity": (), "power_plus_const": (1,), "one_minus_exp": (0, 1), "exp": (1,),
-                "base_power_shift": (1,), "scaled_base_power": (2,)}
-COEFF_COUNT = {"unity": 0, "power_plus_const": 3, "one_minus_exp": 2, "exp": 2, "base_power_shift": 3,
-               "scaled_base_power": 4}
+SHAPE_COEFFS = {
+    "unity": (),
+    "power_plus_const": (1,),
+    "one_minus_exp": (0, 1),
+    "exp": (1,),
+    "base_power_shift": (1,),
+    "scaled_base_power": (2,),
+}
+COEFF_COUNT = {
+    "unity": 0,
+    "power_plus_const": 3,
+    "one_minus_exp": 2,
+    "exp": 2,
+    "base_power_shift": 3,
+    "scaled_base_power": 4,
+}
 PRESSURE_SPAN_MIN = 1.3  # highest / lowest test pressure below which the pressure factor is not fitted
 # (lower, upper) bounds of each coefficient by form; mu0 and heat_partition below
 BOUNDS = {
@@ -79,13 +92,24 @@ class FitResult:
 
     def summary(self) -> dict:
         """The JSON of ``dcfpb fit --json``."""
-        return {"mu0": self.mu0, "law": {k: {"form": getattr(self.law, k).form,
-                                             "coeffs": list(getattr(self.law, k).coeffs)} for k in FACTOR_NAMES},
-                "heat_partition": self.heat_partition, "free": self.free, "values": self.values,
-                "heldout_nrmse": self.heldout_nrmse, "heldout_nrmse_per_test": self.heldout_per_test,
-                "heldout_nrmse_base_law": self.heldout_nrmse_base, "fit_nrmse": self.fit_nrmse,
-                "uncertainty": self.uncertainty, "correlations": self.correlations,
-                "warnings": self.warnings, "tests": self.tests}
+        return {
+            "mu0": self.mu0,
+            "law": {
+                k: {"form": getattr(self.law, k).form, "coeffs": list(getattr(self.law, k).coeffs)}
+                for k in FACTOR_NAMES
+            },
+            "heat_partition": self.heat_partition,
+            "free": self.free,
+            "values": self.values,
+            "heldout_nrmse": self.heldout_nrmse,
+            "heldout_nrmse_per_test": self.heldout_per_test,
+            "heldout_nrmse_base_law": self.heldout_nrmse_base,
+            "fit_nrmse": self.fit_nrmse,
+            "uncertainty": self.uncertainty,
+            "correlations": self.correlations,
+            "warnings": self.warnings,
+            "tests": self.tests,
+        }
 
 
 def _coeff(name: str) -> tuple[str, int]:
@@ -117,8 +141,10 @@ def parameter_names(base: FrictionLaw, pressures_mpa) -> tuple[list[str], list[s
     for fname in FACTOR_NAMES:
         form = getattr(base, fname).form
         if fname == "pressure" and span < PRESSURE_SPAN_MIN and SHAPE_COEFFS[form]:
-            warns.append(f"pressure factor kept as in the {base.name} law: the tests span only "
-                         f"{min(pressures_mpa):.0f}-{max(pressures_mpa):.0f} MPa (ratio < {PRESSURE_SPAN_MIN})")
+            warns.append(
+                f"pressure factor kept as in the {base.name} law: the tests span only "
+                f"{min(pressures_mpa):.0f}-{max(pressures_mpa):.0f} MPa (ratio < {PRESSURE_SPAN_MIN})"
+            )
             continue
         names += [f"{fname}.c{i}" for i in SHAPE_COEFFS[form]]
     return names, warns
@@ -126,12 +152,14 @@ def parameter_names(base: FrictionLaw, pressures_mpa) -> tuple[list[str], list[s
 
 def check_free(base: FrictionLaw, free: list[str]) -> None:
     """Refuse names that are no parameter of ``base`` (FitInputError naming the valid ones)."""
-    valid = ["mu0", "heat_partition"] + [f"{f}.c{i}" for f in FACTOR_NAMES
-                                         for i in range(COEFF_COUNT[getattr(base, f).form])]
+    valid = ["mu0", "heat_partition"] + [
+        f"{f}.c{i}" for f in FACTOR_NAMES for i in range(COEFF_COUNT[getattr(base, f).form])
+    ]
     bad = [n for n in free if n not in valid]
     if bad:
-        raise FitInputError(f"--free {','.join(bad)}: not a parameter of the {base.name} law; expected names from "
-                            f"{', '.join(valid)}")
+        raise FitInputError(
+            f"--free {','.join(bad)}: not a parameter of the {base.name} law; expected names from {', '.join(valid)}"
+        )
     if len(set(free)) != len(free):
         raise FitInputError(f"--free {','.join(free)}: a name is given twice")
 
@@ -139,9 +167,16 @@ def check_free(base: FrictionLaw, free: list[str]) -> None:
 class LawFit:
     """Prepared tests and the least-squares fit of named law parameters to them."""
 
-    def __init__(self, tests: list[MeasuredTest], base: str | FrictionLaw = "thesis", mu0_start: float = 0.075,
-                 phi_mm: float | None = None, Rs_mm: float | None = None, dt_max_s: float = 0.005,
-                 max_samples: int = 1500):
+    def __init__(
+        self,
+        tests: list[MeasuredTest],
+        base: str | FrictionLaw = "thesis",
+        mu0_start: float = 0.075,
+        phi_mm: float | None = None,
+        Rs_mm: float | None = None,
+        dt_max_s: float = 0.005,
+        max_samples: int = 1500,
+    ):
         if len(tests) < 2:
             raise FitInputError(f"{len(tests)} test(s) given; the held-out check needs at least 2")
         self.base = get_law(base)
@@ -155,8 +190,9 @@ class LawFit:
         self.labels = [c.test.label() for c in self.cases]
         self.mu0_start = float(mu0_start)
         # residual samples per test (evenly spaced): the runs use every step, the objective needs fewer
-        self.sample = [np.unique(np.linspace(0, c.test.n - 1, min(c.test.n, max_samples)).astype(int))
-                       for c in self.cases]
+        self.sample = [
+            np.unique(np.linspace(0, c.test.n - 1, min(c.test.n, max_samples)).astype(int)) for c in self.cases
+        ]
 
     @property
     def pressures_mpa(self) -> list[float]:
@@ -164,9 +200,17 @@ class LawFit:
 
     # ------------------------------------------------------------------ model of one test
     def _model(self, c: TestCase, law: FrictionLaw, mu0: float, hp: float) -> BearingModel:
-        return BearingModel(phi_mm=c.phi_mm, Rs_mm=c.Rs_mm, mu0=mu0, model="simplified",
-                            pressure_mpa=c.pressure_mpa, T0_c=c.T0_c, law=law, heat_partition=hp,
-                            grid_extent_mm=c.extent_mm)
+        return BearingModel(
+            phi_mm=c.phi_mm,
+            Rs_mm=c.Rs_mm,
+            mu0=mu0,
+            model="simplified",
+            pressure_mpa=c.pressure_mpa,
+            T0_c=c.T0_c,
+            law=law,
+            heat_partition=hp,
+            grid_extent_mm=c.extent_mm,
+        )
 
     def predict(self, i: int, law: FrictionLaw, mu0: float, hp: float = 1.0):
         """(F kN (n, 2), sensor temperature degC or None) of test i."""
@@ -212,7 +256,7 @@ class LawFit:
         return np.array(out, dtype=float)
 
     def unpack(self, free: list[str], x) -> tuple[FrictionLaw, float, float]:
-        vals = dict(zip(free, (float(v) for v in x)))
+        vals = dict(zip(free, (float(v) for v in x), strict=False))
         mu0 = vals.pop("mu0", self.mu0_start)
         hp = vals.pop("heat_partition", 1.0)
         return law_with(self.base, vals, "fitted"), mu0, hp
@@ -233,12 +277,20 @@ class LawFit:
     def fit(self, free: list[str], idx, x0=None):
         """Least-squares fit of ``free`` on tests ``idx``: (x, Jacobian at x, cost)."""
         lo, hi = self.bounds(free)
-        x0 = np.clip(self.start(free) if x0 is None else np.asarray(x0, float), lo + 1e-9 * (hi - lo),
-                     hi - 1e-9 * (hi - lo))
+        x0 = np.clip(
+            self.start(free) if x0 is None else np.asarray(x0, float), lo + 1e-9 * (hi - lo), hi - 1e-9 * (hi - lo)
+        )
         scale = np.maximum(np.abs(x0), 1e-3 * (hi - lo))
-        res = least_squares(lambda z: self.residuals(free, z * scale, idx), x0 / scale,
-                            bounds=(lo / scale, hi / scale), method="trf", diff_step=1e-4, xtol=1e-6,
-                            ftol=1e-7, max_nfev=40 * (len(free) + 1))
+        res = least_squares(
+            lambda z: self.residuals(free, z * scale, idx),
+            x0 / scale,
+            bounds=(lo / scale, hi / scale),
+            method="trf",
+            diff_step=1e-4,
+            xtol=1e-6,
+            ftol=1e-7,
+            max_nfev=40 * (len(free) + 1),
+        )
         return res.x * scale, res.jac / scale[None, :], float(res.cost)
 
 
@@ -266,9 +318,16 @@ def _correlations(corr, free: list[str]) -> dict:
     return out
 
 
-def fit_law(tests: list[MeasuredTest], base: str | FrictionLaw = "thesis", free: list[str] | None = None,
-            mu0_start: float = 0.075, phi_mm: float | None = None, Rs_mm: float | None = None,
-            name: str = "fitted", log=None) -> FitResult:
+def fit_law(
+    tests: list[MeasuredTest],
+    base: str | FrictionLaw = "thesis",
+    free: list[str] | None = None,
+    mu0_start: float = 0.075,
+    phi_mm: float | None = None,
+    Rs_mm: float | None = None,
+    name: str = "fitted",
+    log=None,
+) -> FitResult:
     """Fit ``free`` (default: ``parameter_names``) to all tests; leave-one-test-out error and jackknife SE."""
     lf = LawFit(tests, base, mu0_start=mu0_start, phi_mm=phi_mm, Rs_mm=Rs_mm)
     warns: list[str] = []
@@ -276,13 +335,15 @@ def fit_law(tests: list[MeasuredTest], base: str | FrictionLaw = "thesis", free:
         free, warns = parameter_names(lf.base, lf.pressures_mpa)
     check_free(lf.base, free)
     if "heat_partition" in free and all(c.T_meas is None for c in lf.cases):
-        raise FitInputError("heat_partition: no test has a sensor temperature (T_sensor), so the heat partition "
-                            "cannot be told from the temperature factor; fit without it")
+        raise FitInputError(
+            "heat_partition: no test has a sensor temperature (T_sensor), so the heat partition "
+            "cannot be told from the temperature factor; fit without it"
+        )
     n = len(lf.cases)
     everything = list(range(n))
     x, jac, cost = lf.fit(free, everything)
     if log:
-        log.info("fit on all %d tests: %s", n, dict(zip(free, np.round(x, 6))))
+        log.info("fit on all %d tests: %s", n, dict(zip(free, np.round(x, 6), strict=False)))
     law, mu0, hp = lf.unpack(free, x)
     fit_err = float(np.mean([lf.nrmse(i, lf.predict(i, law, mu0, hp)[0]) for i in everything]))
     loo_x, held, held_base = [], {}, []
@@ -306,8 +367,10 @@ def fit_law(tests: list[MeasuredTest], base: str | FrictionLaw = "thesis", free:
     for j, p in enumerate(free):
         uncertainty[p] = {"value": float(x[j]), "se": float(se[j]), "method": "jackknife over tests (leave one out)"}
         if min(x[j] - lo[j], hi[j] - x[j]) <= 1e-6 * (hi[j] - lo[j]):
-            warns.append(f"{p} = {x[j]:.6g} sits on its bound [{lo[j]:g}, {hi[j]:g}]: the tests push it outside "
-                         "the range this law form allows")
+            warns.append(
+                f"{p} = {x[j]:.6g} sits on its bound [{lo[j]:g}, {hi[j]:g}]: the tests push it outside "
+                "the range this law form allows"
+            )
         if abs(x[j]) > 0 and se[j] > 0.5 * abs(x[j]):
             warns.append(f"{p} = {x[j]:.4g} +- {se[j]:.2g}: the tests barely determine it (SE > 50 %)")
     # relative uncertainty of each parameter: the larger of the jackknife and the local SE (the jackknife
@@ -317,14 +380,28 @@ def fit_law(tests: list[MeasuredTest], base: str | FrictionLaw = "thesis", free:
         if abs(r) >= CORRELATION_WARN:
             a, b = pair.split("~")
             if max(rel[a], rel[b]) > SEPARABLE_REL_SE:
-                warns.append(f"{a} and {b} cannot be separated by these tests (correlation {r:+.3f}): only a "
-                             "combination of them is determined; add tests that vary them apart, or fix one")
+                warns.append(
+                    f"{a} and {b} cannot be separated by these tests (correlation {r:+.3f}): only a "
+                    "combination of them is determined; add tests that vary them apart, or fix one"
+                )
             else:
-                warns.append(f"{a} and {b} are strongly correlated (correlation {r:+.3f}): their errors trade off, "
-                             f"quote them together (each is still determined to +-{100 * max(rel[a], rel[b]):.1f} %)")
+                warns.append(
+                    f"{a} and {b} are strongly correlated (correlation {r:+.3f}): their errors trade off, "
+                    f"quote them together (each is still determined to +-{100 * max(rel[a], rel[b]):.1f} %)"
+                )
     final = replace(law, name=name)
-    return FitResult(law=final, mu0=mu0, heat_partition=hp if "heat_partition" in free else None, free=list(free),
-                     values={p: float(v) for p, v in zip(free, x)}, uncertainty=uncertainty,
-                     heldout_nrmse=float(np.mean(list(held.values()))), heldout_per_test=held,
-                     heldout_nrmse_base=float(np.mean(held_base)), fit_nrmse=fit_err, correlations=corr,
-                     warnings=warns, tests=lf.labels)
+    return FitResult(
+        law=final,
+        mu0=mu0,
+        heat_partition=hp if "heat_partition" in free else None,
+        free=list(free),
+        values={p: float(v) for p, v in zip(free, x, strict=False)},
+        uncertainty=uncertainty,
+        heldout_nrmse=float(np.mean(list(held.values()))),
+        heldout_per_test=held,
+        heldout_nrmse_base=float(np.mean(held_base)),
+        fit_nrmse=fit_err,
+        correlations=corr,
+        warnings=warns,
+        tests=lf.labels,
+    )

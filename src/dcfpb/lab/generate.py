@@ -6,6 +6,7 @@ setting that plants it; a number instead of a label sets the rig field
 directly.  The truth (rig configuration, what was planted) goes to a
 separate ``truth.json`` that the diagnosis never reads.
 """
+
 from __future__ import annotations
 
 import json
@@ -60,22 +61,46 @@ def baseline_lacking(plant: dict) -> dict:
     return {e: False for e in plant if e in DEFAULT_ON}
 
 
-def run_protocols(protocols: list[LabProtocol], cfg: RigConfig, specimen: str, seed: int = 0,
-                  record_dt_s: float = 0.004, record_sensor_depth: bool = False, log=None) -> list[MeasuredTest]:
+def run_protocols(
+    protocols: list[LabProtocol],
+    cfg: RigConfig,
+    specimen: str,
+    seed: int = 0,
+    record_dt_s: float = 0.004,
+    record_sensor_depth: bool = False,
+    log=None,
+) -> list[MeasuredTest]:
     """Run protocols in order on the rig; the accumulated travel (wear) runs on within each group."""
     travel: dict[str, float] = {}
     out = []
     for k, p in enumerate(protocols):
         s0 = travel.get(p.group, 0.0)
-        test, truth = run_rig(p.t_s, p.ux_mm, p.uy_mm, cfg, pressure_mpa=p.pressure_mpa, T0_recorded_c=p.T0_c,
-                              s0_mm=s0, test_id=p.test_id, specimen=specimen, order=k, seed=seed + 7919 * k,
-                              record_dt_s=record_dt_s, record_sensor_depth=record_sensor_depth,
-                              extra_attrs={"protocol_note": p.note, "sequence_group": p.group},
-                              return_truth=True)
+        test, truth = run_rig(
+            p.t_s,
+            p.ux_mm,
+            p.uy_mm,
+            cfg,
+            pressure_mpa=p.pressure_mpa,
+            T0_recorded_c=p.T0_c,
+            s0_mm=s0,
+            test_id=p.test_id,
+            specimen=specimen,
+            order=k,
+            seed=seed + 7919 * k,
+            record_dt_s=record_dt_s,
+            record_sensor_depth=record_sensor_depth,
+            extra_attrs={"protocol_note": p.note, "sequence_group": p.group},
+            return_truth=True,
+        )
         travel[p.group] = truth["travel_end_mm"]
         if log is not None:
-            log.info("rig %s: %d samples, F max %.1f kN, T_sensor max %.1f degC", p.test_id, test.n,
-                     float(np.abs(test.Fx_kN).max()), float(np.max(test.T_sensor_C)))
+            log.info(
+                "rig %s: %d samples, F max %.1f kN, T_sensor max %.1f degC",
+                p.test_id,
+                test.n,
+                float(np.abs(test.Fx_kN).max()),
+                float(np.max(test.T_sensor_C)),
+            )
         out.append(test)
     return out
 
@@ -89,9 +114,13 @@ def write_lab(tests: list[MeasuredTest], out_dir, cfg: RigConfig, plant: dict, e
         name = f"{t.specimen + '_' if t.specimen else ''}{t.test_id}.nc".replace("/", "-").replace(" ", "_")
         write_test(t, out / name)
         files.append(name)
-    manifest = {"emulated": True, "note": EMULATED_NOTE, "files": files, "planted": plant,
-                "rig": {k: (v if not isinstance(v, float) or math.isfinite(v) else None)
-                        for k, v in cfg.__dict__.items()}}
+    manifest = {
+        "emulated": True,
+        "note": EMULATED_NOTE,
+        "files": files,
+        "planted": plant,
+        "rig": {k: (v if not isinstance(v, float) or math.isfinite(v) else None) for k, v in cfg.__dict__.items()},
+    }
     manifest.update(extra or {})
     with atomic_target(out / "truth.json", "w") as fh:
         fh.write(json.dumps(manifest, indent=2, sort_keys=True) + "\n")

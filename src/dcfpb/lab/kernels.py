@@ -24,64 +24,65 @@ step, return map, flux, then lateral conduction (explicit) and through-
 thickness conduction (backward Euler, tridiagonal, factorised once).
 Units: mm, s, N, MPa, degC, W/mm^2 (heat capacity per volume k/D in J/(mm^3 degC)).
 """
+
 from __future__ import annotations
 
 import math
 
 import numpy as np
-from ..numba_cache import njit
 
 from ..friction import friction_coefficient
+from ..numba_cache import njit
 
 # --- parameter vector ----------------------------------------------------------------------------
-R_MU0 = 0           # reference friction coefficient (60 MPa, 400 mm/s, 20 degC)
-R_N_REF = 1         # reference vertical load, N (pressure R_SIGMA_REF)
-R_SIGMA_REF = 2     # contact pressure at R_N_REF, MPa
-R_RS = 3            # plate radius Rs, mm
-R_KF = 4            # elastic stiffness kf, N/mm
-R_USE_P = 5         # pressure factor on (its strength is inside the law array)
-R_USE_V = 6         # velocity factor on
-R_USE_T = 7         # temperature factor on
-R_COUPLING = 8      # weight of the circular (coupled) yield surface, 0..1
-R_HEAT_RES = 9      # weight of the patch-mean surface temperature in the friction temperature, 0..1
-R_HEAT_PART = 10    # fraction of the frictional heat entering the plate
-R_HALF = 11         # half side of the equal-area square contact patch, mm
-R_BREAK = 12        # breakaway: static / kinetic friction - 1 right after a stick
-R_BREAK_MM = 13     # travel over which the breakaway excess decays (e-fold), mm
-R_WEAR = 14         # wear: relative change of mu per metre of accumulated travel (at small travel)
-R_WEAR_M = 15       # wear saturation travel, m
-R_S0 = 16           # accumulated travel before this test, mm
-R_DT = 17           # time step, s
-R_T0 = 18           # initial plate temperature, degC
-R_K = 19            # conductivity, W/(mm degC)
-R_D = 20            # diffusivity, mm^2/s
+R_MU0 = 0  # reference friction coefficient (60 MPa, 400 mm/s, 20 degC)
+R_N_REF = 1  # reference vertical load, N (pressure R_SIGMA_REF)
+R_SIGMA_REF = 2  # contact pressure at R_N_REF, MPa
+R_RS = 3  # plate radius Rs, mm
+R_KF = 4  # elastic stiffness kf, N/mm
+R_USE_P = 5  # pressure factor on (its strength is inside the law array)
+R_USE_V = 6  # velocity factor on
+R_USE_T = 7  # temperature factor on
+R_COUPLING = 8  # weight of the circular (coupled) yield surface, 0..1
+R_HEAT_RES = 9  # weight of the patch-mean surface temperature in the friction temperature, 0..1
+R_HEAT_PART = 10  # fraction of the frictional heat entering the plate
+R_HALF = 11  # half side of the equal-area square contact patch, mm
+R_BREAK = 12  # breakaway: static / kinetic friction - 1 right after a stick
+R_BREAK_MM = 13  # travel over which the breakaway excess decays (e-fold), mm
+R_WEAR = 14  # wear: relative change of mu per metre of accumulated travel (at small travel)
+R_WEAR_M = 15  # wear saturation travel, m
+R_S0 = 16  # accumulated travel before this test, mm
+R_DT = 17  # time step, s
+R_T0 = 18  # initial plate temperature, degC
+R_K = 19  # conductivity, W/(mm degC)
+R_D = 20  # diffusivity, mm^2/s
 R_SLIDER_FRAC = 21  # slider position on the plate per unit bearing displacement (1/2 for DCFP)
-R_SENSOR_Z = 22     # thermocouple depth below the sliding surface, mm (at the plate centre)
-R_SENSOR_TAU = 23   # thermocouple time constant, s
-R_X0 = 24           # first cell centre x, mm
-R_HX = 25           # cell size x, mm
+R_SENSOR_Z = 22  # thermocouple depth below the sliding surface, mm (at the plate centre)
+R_SENSOR_TAU = 23  # thermocouple time constant, s
+R_X0 = 24  # first cell centre x, mm
+R_HX = 25  # cell size x, mm
 R_NX = 26
 R_Y0 = 27
 R_HY = 28
-R_NY = 29           # 1: strip (1D test, patch covers the full width)
-R_RADIUS = 30       # slider radius phi / 2, mm (2D contact disc)
+R_NY = 29  # 1: strip (1D test, patch covers the full width)
+R_RADIUS = 30  # slider radius phi / 2, mm (2D contact disc)
 # mechanisms outside the diagnosis catalogue (dcfpb.lab.unmodelled); 0 = absent
-R_PATCH = 31        # plate patch: relative mu excess at the patch centre
-R_PATCH_X = 32      # patch centre: slider position x on the plate, mm
-R_PATCH_W = 33      # patch width (Gaussian standard deviation in x), mm
-R_DIR = 34          # direction asymmetry: mu x (1 + a vx/|v|)
-R_OUT = 35          # outward/return asymmetry: mu x (1 + b (u . v)/(|u| |v|))
-R_LOWV = 36         # low-speed rise: mu x (1 + c exp(-|v| / v_s))
-R_LOWV_MM_S = 37    # v_s of the low-speed rise, mm/s
-R_RUNIN = 38        # run-in of each test: mu x (1 + r exp(-s_test / L)), s_test the travel in this test
-R_RUNIN_MM = 39     # L of the run-in, mm
-R_HOT = 40          # hot softening: mu x (1 - d / (1 + exp(-(T_f - T_h) / w))), T_f the friction temperature
-R_HOT_C = 41        # T_h of the hot softening, degC
-R_HOT_W = 42        # w of the hot softening, degC
-R_CYC = 43          # cycle hardening: mu x (1 + h (1 - exp(-n_rev / n_h))), n_rev the reversals in this test
-R_CYC_N = 44        # n_h of the cycle hardening, reversals
-R_WAVE = 45         # waviness: mu x (1 + w sin(2 pi x / lambda)), x the slider position on the plate
-R_WAVE_MM = 46      # lambda of the waviness, mm
+R_PATCH = 31  # plate patch: relative mu excess at the patch centre
+R_PATCH_X = 32  # patch centre: slider position x on the plate, mm
+R_PATCH_W = 33  # patch width (Gaussian standard deviation in x), mm
+R_DIR = 34  # direction asymmetry: mu x (1 + a vx/|v|)
+R_OUT = 35  # outward/return asymmetry: mu x (1 + b (u . v)/(|u| |v|))
+R_LOWV = 36  # low-speed rise: mu x (1 + c exp(-|v| / v_s))
+R_LOWV_MM_S = 37  # v_s of the low-speed rise, mm/s
+R_RUNIN = 38  # run-in of each test: mu x (1 + r exp(-s_test / L)), s_test the travel in this test
+R_RUNIN_MM = 39  # L of the run-in, mm
+R_HOT = 40  # hot softening: mu x (1 - d / (1 + exp(-(T_f - T_h) / w))), T_f the friction temperature
+R_HOT_C = 41  # T_h of the hot softening, degC
+R_HOT_W = 42  # w of the hot softening, degC
+R_CYC = 43  # cycle hardening: mu x (1 + h (1 - exp(-n_rev / n_h))), n_rev the reversals in this test
+R_CYC_N = 44  # n_h of the cycle hardening, reversals
+R_WAVE = 45  # waviness: mu x (1 + w sin(2 pi x / lambda)), x the slider position on the plate
+R_WAVE_MM = 46  # lambda of the waviness, mm
 N_RPAR = 47
 DISC_SUBSAMPLES = 5  # per cell side, for the area of a cell inside the contact disc
 
@@ -284,7 +285,7 @@ def rig_kernel(ux, uy, n_load, par, law, hz):
     oux, ouy = ux[0], uy[0]
     slip = 0.0
     travel = par[R_S0]
-    n_rev = 0           # velocity reversals (imposed step direction turning > 90 deg) since the test start
+    n_rev = 0  # velocity reversals (imposed step direction turning > 90 deg) since the test start
     pdx, pdy = 0.0, 0.0
     t_tc = par[R_T0]
     a_tc = 1.0 - math.exp(-dt / par[R_SENSOR_TAU]) if par[R_SENSOR_TAU] > 0.0 else 1.0
@@ -332,8 +333,14 @@ def rig_kernel(ux, uy, n_load, par, law, hz):
         wear = 1.0 + par[R_WEAR] * par[R_WEAR_M] * (1.0 - math.exp(-travel * 1e-3 / par[R_WEAR_M]))
         brk = 1.0 + par[R_BREAK] * math.exp(-slip / par[R_BREAK_MM])
         extra = unmodelled_factor(par, sx, ux[i], uy[i], dx, dy, step, speed, travel - par[R_S0], t_fric, n_rev)
-        mu = friction_coefficient(par[R_MU0], law, sigma, speed, t_fric,
-                                  par[R_USE_P] > 0.5, par[R_USE_V] > 0.5, par[R_USE_T] > 0.5) * wear * brk * extra
+        mu = (
+            friction_coefficient(
+                par[R_MU0], law, sigma, speed, t_fric, par[R_USE_P] > 0.5, par[R_USE_V] > 0.5, par[R_USE_T] > 0.5
+            )
+            * wear
+            * brk
+            * extra
+        )
         r_f = mu * n_load[i] / kf
         # coupled: radial return on the circle
         ex = ux[i] - ocx

@@ -13,6 +13,7 @@ unavailable, never invented).
 confusion-matrix benchmark: the thesis sine family at reduced length plus a
 low-velocity, two off-nominal-pressure tests and a 2D circle and ellipse.
 """
+
 from __future__ import annotations
 
 import math
@@ -45,12 +46,22 @@ TABLES = ("2-2", "2-3", "3-1", "3-2", "bench")
 def _sine(test_id, amp, v, cycles, p, T0, group, dt, note=""):
     period = 2.0 * math.pi * amp / v
     t, u = sine_protocol(amp, period, cycles, dt)
-    return LabProtocol(test_id, t, u, None, p, T0, group, note,
-                       {"amplitude_mm": amp, "velocity_mm_s": v, "period_s": period, "cycles": cycles})
+    return LabProtocol(
+        test_id,
+        t,
+        u,
+        None,
+        p,
+        T0,
+        group,
+        note,
+        {"amplitude_mm": amp, "velocity_mm_s": v, "period_s": period, "cycles": cycles},
+    )
 
 
-def table_protocols(table: str, specimen: str = "phi400", dt_1d_s: float = 0.002, dt_2d_s: float = 0.004,
-                    data_dir=None, tests=None) -> tuple[list[LabProtocol], list[dict]]:
+def table_protocols(
+    table: str, specimen: str = "phi400", dt_1d_s: float = 0.002, dt_2d_s: float = 0.004, data_dir=None, tests=None
+) -> tuple[list[LabProtocol], list[dict]]:
     """(protocols, unavailable) of a thesis table for one specimen (phi200/phi300/phi400, or M/L for 3-1/3-2)."""
     from ..validation.lab_protocols import lab_protocol
     from ..validation.tables import initial_temperature, load_asce_tests, load_dependency_tests
@@ -64,9 +75,25 @@ def table_protocols(table: str, specimen: str = "phi400", dt_1d_s: float = 0.002
             t, u = lab_protocol(r, dt_1d_s)
             T0, src = initial_temperature(r, specimen)
             group = f"{specimen} table {table}" + (f" {r.series}" if table == "2-2" else "")
-            out.append(LabProtocol(f"{table}_{r.test}", t, u, None, r.pressure_mpa, T0, group, src,
-                                   {"amplitude_mm": r.amplitude_mm, "velocity_mm_s": r.velocity_mm_s,
-                                    "cycles": r.cycles, "table": table, "test": r.test}))
+            out.append(
+                LabProtocol(
+                    f"{table}_{r.test}",
+                    t,
+                    u,
+                    None,
+                    r.pressure_mpa,
+                    T0,
+                    group,
+                    src,
+                    {
+                        "amplitude_mm": r.amplitude_mm,
+                        "velocity_mm_s": r.velocity_mm_s,
+                        "cycles": r.cycles,
+                        "table": table,
+                        "test": r.test,
+                    },
+                )
+            )
         return out, missing
     if table in ("3-1", "3-2"):
         return _orbit_protocols("M" if table == "3-1" else "L", dt_2d_s, data_dir, tests)
@@ -88,9 +115,19 @@ def _orbit_protocols(spec: str, dt_s: float, data_dir, tests):
         group = f"Spec. {spec} table {'3-1' if spec == 'M' else '3-2'}"
         if inp.kind == "artificial":
             t, x, y = artificial_orbit(inp.a_mm, inp.b_mm, inp.pgv_c1_mm_s, inp.duration_s, dt_s)
-            out.append(LabProtocol(inp.num, t, x, y - y[0], 60.0, 20.0, group,
-                                   f"{inp.geometry} orbit, start-up ramps of dcfpb.validation.orbits",
-                                   {"geometry": inp.geometry}))
+            out.append(
+                LabProtocol(
+                    inp.num,
+                    t,
+                    x,
+                    y - y[0],
+                    60.0,
+                    20.0,
+                    group,
+                    f"{inp.geometry} orbit, start-up ramps of dcfpb.validation.orbits",
+                    {"geometry": inp.geometry},
+                )
+            )
             continue
         if inp.rsn is None:
             missing.append({"test": inp.num, "abv": inp.abv, "reason": "not a PEER record (JMA/K-NET): unavailable"})
@@ -102,9 +139,19 @@ def _orbit_protocols(spec: str, dt_s: float, data_dir, tests):
             continue
         model = BearingModel(model="constant", mu0=mu_n, Rs_mm=4500.0)
         t, x, y, _ = response_orbit(rec.acc_c1_g, rec.acc_c2_g, rec.dt_s, inp.scale_factor, model, dt_s)
-        out.append(LabProtocol(inp.num, t, x, y, 60.0, 20.0, group,
-                               f"response orbit of RSN {inp.rsn} x {inp.scale_factor} (constant mu {mu_n})",
-                               {"rsn": inp.rsn, "abv": inp.abv}))
+        out.append(
+            LabProtocol(
+                inp.num,
+                t,
+                x,
+                y,
+                60.0,
+                20.0,
+                group,
+                f"response orbit of RSN {inp.rsn} x {inp.scale_factor} (constant mu {mu_n})",
+                {"rsn": inp.rsn, "abv": inp.abv},
+            )
+        )
     return out, missing
 
 
@@ -123,7 +170,7 @@ def bench_protocols(dt_1d_s: float = 0.002, dt_2d_s: float = 0.004) -> list[LabP
 
 
 def _orbit(test_id, a, b, v, cycles, T0, group, dt, note):
-    """Circle/ellipse x = e a sin(wt), y = e b cos(wt) (y shifted to start at 0); e ramps 0-1 over half a cycle and back."""
+    """Circle/ellipse x = e a sin(wt), y = e b cos(wt) - y(0) (mm); e ramps 0-1 in half a cycle and back."""
     w = v / a
     period = 2 * math.pi / w
     n = int(round(cycles * period / dt)) + 1

@@ -5,6 +5,7 @@ elimination of the full (small) matrix instead of the factorised Thomas
 sweep.  Same step order as the kernel, so both agree to round-off on a tiny
 grid and a few hundred steps.
 """
+
 from __future__ import annotations
 
 import math
@@ -31,8 +32,11 @@ def _disc(cx, cy, radius, x0, hx, nx, y0, hy, ny, m=RK.DISC_SUBSAMPLES):
     out = [[0.0] * nx for _ in range(ny)]
     for b in range(ny):
         for a in range(nx):
-            pts = [(x0 + a * hx + ((i + 0.5) / m - 0.5) * hx, y0 + b * hy + ((j + 0.5) / m - 0.5) * hy)
-                   for i in range(m) for j in range(m)]
+            pts = [
+                (x0 + a * hx + ((i + 0.5) / m - 0.5) * hx, y0 + b * hy + ((j + 0.5) / m - 0.5) * hy)
+                for i in range(m)
+                for j in range(m)
+            ]
             out[b][a] = sum((px - cx) ** 2 + (py - cy) ** 2 <= radius**2 for px, py in pts) / (m * m)
     return out
 
@@ -98,7 +102,7 @@ def rig_reference(ux, uy, n_load, par, law, hz):
     def at_depth(iy, ix, z):
         zc = [sum(hz[:j]) + hz[j] / 2 for j in range(nz)]
         pts = [(0.0, surf(iy, ix))] + [(zc[j], T[j][iy][ix]) for j in range(nz)]
-        for (za, ta), (zb, tb) in zip(pts, pts[1:]):
+        for (za, ta), (zb, tb) in zip(pts, pts[1:], strict=False):
             if z <= zb:
                 return ta + (z - za) / (zb - za) * (tb - ta)
         return T[nz - 1][iy][ix]
@@ -135,8 +139,17 @@ def rig_reference(ux, uy, n_load, par, law, hz):
         for use, row, x in ((RK.R_USE_P, law[0], sigma), (RK.R_USE_V, law[1], speed), (RK.R_USE_T, law[2], t_f)):
             if par[use] > 0.5:
                 mu *= _factor(row, x)
-        extra = _unmodelled(par, frac * ux[i], (ux[i], uy[i]), (ux[i] - ux[i - 1], uy[i] - uy[i - 1]), step, speed,
-                            travel - par[RK.R_S0], t_f, n_rev)
+        extra = _unmodelled(
+            par,
+            frac * ux[i],
+            (ux[i], uy[i]),
+            (ux[i] - ux[i - 1], uy[i] - uy[i - 1]),
+            step,
+            speed,
+            travel - par[RK.R_S0],
+            t_f,
+            n_rev,
+        )
         mu *= wear * brk * extra
         r = mu * n_load[i] / kf
         d = (ux[i], uy[i])

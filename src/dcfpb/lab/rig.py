@@ -11,6 +11,7 @@ should remove F_I + F_m; ``platen_mass_t`` / ``machine_friction_kN`` are what
 it failed to remove), the thermocouple (depth, time constant: in the kernel),
 and sensor noise on force, displacement, vertical load and temperature.
 """
+
 from __future__ import annotations
 
 import dataclasses
@@ -107,10 +108,24 @@ class RigConfig:
     load_noise_frac: float = 5e-4
 
     def __post_init__(self):
-        for name in ("phi_mm", "Rs_mm", "plate_thickness_mm", "k_w_mm_c", "D_mm2_s", "kf_n_mm",
-                     "hz0_mm", "breakaway_travel_mm", "wear_scale_m", "machine_friction_v_mm_s",
-                     "patch_width_mm", "low_speed_v_mm_s", "run_in_mm", "hot_softening_width_c",
-                     "cycle_hardening_reversals", "waviness_mm"):
+        for name in (
+            "phi_mm",
+            "Rs_mm",
+            "plate_thickness_mm",
+            "k_w_mm_c",
+            "D_mm2_s",
+            "kf_n_mm",
+            "hz0_mm",
+            "breakaway_travel_mm",
+            "wear_scale_m",
+            "machine_friction_v_mm_s",
+            "patch_width_mm",
+            "low_speed_v_mm_s",
+            "run_in_mm",
+            "hot_softening_width_c",
+            "cycle_hardening_reversals",
+            "waviness_mm",
+        ):
             if not getattr(self, name) > 0:
                 raise ValueError(f"RigConfig.{name}={getattr(self, name)!r}: expected a positive value")
         for name in ("coupling", "heat_resolution"):
@@ -132,24 +147,39 @@ class RigConfig:
         if not self.cycle_hardening > -1:
             raise ValueError(f"RigConfig.cycle_hardening={self.cycle_hardening!r}: expected a value > -1")
         if not self.hot_softening_c > -273.15:
-            raise ValueError(f"RigConfig.hot_softening_c={self.hot_softening_c!r}: expected a temperature "
-                             "above absolute zero (degC)")
+            raise ValueError(
+                f"RigConfig.hot_softening_c={self.hot_softening_c!r}: expected a temperature above absolute zero (degC)"
+            )
         if self.hz_ratio < 1:
             raise ValueError(f"RigConfig.hz_ratio={self.hz_ratio!r}: expected >= 1")
-        for name in ("mu0", "breakaway", "platen_mass_t", "machine_friction_kN", "sensor_tau_s",
-                     "force_noise_kN", "temperature_noise_c", "displacement_noise_mm", "load_noise_frac",
-                     "temperature", "velocity", "pressure"):
+        for name in (
+            "mu0",
+            "breakaway",
+            "platen_mass_t",
+            "machine_friction_kN",
+            "sensor_tau_s",
+            "force_noise_kN",
+            "temperature_noise_c",
+            "displacement_noise_mm",
+            "load_noise_frac",
+            "temperature",
+            "velocity",
+            "pressure",
+        ):
             if getattr(self, name) < 0:
                 raise ValueError(f"RigConfig.{name}={getattr(self, name)!r}: expected a value >= 0")
 
-    def replace(self, **kw) -> "RigConfig":
+    def replace(self, **kw) -> RigConfig:
         return dataclasses.replace(self, **kw)
 
     def planted(self) -> dict:
         """The fields that differ from the defaults (what was planted)."""
         ref = RigConfig()
-        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)
-                if getattr(self, f.name) != getattr(ref, f.name)}
+        return {
+            f.name: getattr(self, f.name)
+            for f in dataclasses.fields(self)
+            if getattr(self, f.name) != getattr(ref, f.name)
+        }
 
 
 def z_cells(thickness_mm: float, hz0_mm: float, ratio: float) -> np.ndarray:
@@ -239,10 +269,23 @@ def strength_value(what: str, strength, levels: dict) -> float:
     return float(strength)
 
 
-def run_rig(time_s, ux_mm, uy_mm=None, cfg: RigConfig | None = None, pressure_mpa: float = 60.0,
-            T0_recorded_c: float = 20.0, s0_mm: float = 0.0, test_id: str = "T", specimen: str = "",
-            order: int | None = None, seed: int | None = 0, record_dt_s: float | None = None,
-            record_sensor_depth: bool = False, extra_attrs: dict | None = None, return_truth: bool = False):
+def run_rig(
+    time_s,
+    ux_mm,
+    uy_mm=None,
+    cfg: RigConfig | None = None,
+    pressure_mpa: float = 60.0,
+    T0_recorded_c: float = 20.0,
+    s0_mm: float = 0.0,
+    test_id: str = "T",
+    specimen: str = "",
+    order: int | None = None,
+    seed: int | None = 0,
+    record_dt_s: float | None = None,
+    record_sensor_depth: bool = False,
+    extra_attrs: dict | None = None,
+    return_truth: bool = False,
+):
     """Run the virtual rig on an imposed displacement (mm) at uniform ``time_s`` (the rig's step) and record it.
 
     The recording is point-sampled every ``record_dt_s`` (default: every step).
@@ -283,20 +326,48 @@ def run_rig(time_s, ux_mm, uy_mm=None, cfg: RigConfig | None = None, pressure_mp
     if not two_d:
         f_rec[:, 1] = 0.0
         u_rec[:, 1] = 0.0
-    attrs = {"emulated": 1, "source": EMULATED_NOTE, "title": f"EMULATED test {test_id}",
-             "rig_dt_s": dt, "pressure_mpa_nominal": pressure_mpa}
+    attrs = {
+        "emulated": 1,
+        "source": EMULATED_NOTE,
+        "title": f"EMULATED test {test_id}",
+        "rig_dt_s": dt,
+        "pressure_mpa_nominal": pressure_mpa,
+    }
     attrs.update(extra_attrs or {})
     test = MeasuredTest(
-        test_id=test_id, time_s=t[idx] - t[0], ux_mm=u_rec[:, 0], uy_mm=u_rec[:, 1], Fx_kN=f_rec[:, 0],
-        Fy_kN=f_rec[:, 1], N_kN=n_rec, slider_diameter_mm=cfg.phi_mm, Rs_mm=cfg.Rs_mm, T0_C=T0_recorded_c,
-        specimen=specimen, T_sensor_C=t_rec, sensor_depth_mm=cfg.sensor_depth_mm if record_sensor_depth else None,
-        order=order, mu0=cfg.mu0, attrs=attrs,
+        test_id=test_id,
+        time_s=t[idx] - t[0],
+        ux_mm=u_rec[:, 0],
+        uy_mm=u_rec[:, 1],
+        Fx_kN=f_rec[:, 0],
+        Fy_kN=f_rec[:, 1],
+        N_kN=n_rec,
+        slider_diameter_mm=cfg.phi_mm,
+        Rs_mm=cfg.Rs_mm,
+        T0_C=T0_recorded_c,
+        specimen=specimen,
+        T_sensor_C=t_rec,
+        sensor_depth_mm=cfg.sensor_depth_mm if record_sensor_depth else None,
+        order=order,
+        mu0=cfg.mu0,
+        attrs=attrs,
     )
     if not return_truth:
         return test
     travel = s0_mm + float(np.sum(np.hypot(np.diff(ux), np.diff(uy))))
-    truth = {"Fb_kN": fb, "F_extra_kN": f_extra, "mu": h[:, RK.C_MU], "T_friction_C": h[:, RK.C_TF],
-             "T_centre_C": h[:, RK.C_TC], "T_patch_C": h[:, RK.C_TPATCH], "T_sensor_C": h[:, RK.C_TS],
-             "q_w_mm2": h[:, RK.C_Q], "sliding": h[:, RK.C_SLIDE], "wear": h[:, RK.C_WEAR],
-             "breakaway": h[:, RK.C_BREAK], "unmodelled": h[:, RK.C_EXTRA], "travel_end_mm": travel}
+    truth = {
+        "Fb_kN": fb,
+        "F_extra_kN": f_extra,
+        "mu": h[:, RK.C_MU],
+        "T_friction_C": h[:, RK.C_TF],
+        "T_centre_C": h[:, RK.C_TC],
+        "T_patch_C": h[:, RK.C_TPATCH],
+        "T_sensor_C": h[:, RK.C_TS],
+        "q_w_mm2": h[:, RK.C_Q],
+        "sliding": h[:, RK.C_SLIDE],
+        "wear": h[:, RK.C_WEAR],
+        "breakaway": h[:, RK.C_BREAK],
+        "unmodelled": h[:, RK.C_EXTRA],
+        "travel_end_mm": travel,
+    }
     return test, truth

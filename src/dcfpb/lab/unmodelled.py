@@ -13,31 +13,69 @@ specified (form, strengths, true axis) before the diagnosis had been run on them
 tuned afterwards, they are the held-out group of the benchmark.  The others are in-sample:
 the last adequacy rules were written after studying the misses on them.
 """
+
 from __future__ import annotations
 
 from .rig import RigConfig, strength_value
 
 # name -> (rig field of the strength, {label: value}, fixed companion fields, true residual axis, description)
 UNMODELLED: dict[str, tuple[str, dict[str, float], dict, str, str]] = {
-    "plate_patch": ("patch_mu", {"weak": 0.12, "medium": 0.25, "strong": 0.5},
-                    {"patch_x_mm": 20.0, "patch_width_mm": 15.0}, "position",
-                    "friction patch on the plate (imperfection or contamination) 20 mm off the centre, 15 mm wide"),
-    "direction_asymmetry": ("direction_asymmetry", {"weak": 0.05, "medium": 0.10, "strong": 0.20}, {},
-                            "direction", "friction higher sliding in +x than in -x (surface lay, tilt)"),
-    "outward_asymmetry": ("outward_asymmetry", {"weak": 0.05, "medium": 0.10, "strong": 0.20}, {},
-                          "out_back", "friction higher moving out from the plate centre than moving back"),
-    "low_speed_rise": ("low_speed_rise", {"weak": 0.3, "medium": 0.6, "strong": 1.2}, {"low_speed_v_mm_s": 15.0},
-                       "speed", "friction rising at low sliding speed (Stribeck-like), e-fold 15 mm/s"),
-    "run_in": ("run_in", {"weak": 0.12, "medium": 0.25, "strong": 0.5}, {"run_in_mm": 1500.0}, "travel_test",
-               "run-in at the start of every test, decaying over 1.5 m of travel (surface film reset by the rest)"),
-    "hot_softening": ("hot_softening", {"weak": 0.08, "medium": 0.15, "strong": 0.30},
-                      {"hot_softening_c": 110.0, "hot_softening_width_c": 8.0}, "temperature",
-                      "friction dropping once the friction-surface temperature passes 110 degC (logistic, 8 degC)"),
-    "cycle_hardening": ("cycle_hardening", {"weak": 0.05, "medium": 0.10, "strong": 0.20},
-                        {"cycle_hardening_reversals": 6.0}, "cycle",
-                        "friction growing with the velocity reversals of each test, saturating over 6 reversals"),
-    "waviness": ("waviness", {"weak": 0.04, "medium": 0.08, "strong": 0.16}, {"waviness_mm": 60.0}, "position",
-                 "surface waviness along the plate, wavelength 60 mm in the slider position x"),
+    "plate_patch": (
+        "patch_mu",
+        {"weak": 0.12, "medium": 0.25, "strong": 0.5},
+        {"patch_x_mm": 20.0, "patch_width_mm": 15.0},
+        "position",
+        "friction patch on the plate (imperfection or contamination) 20 mm off the centre, 15 mm wide",
+    ),
+    "direction_asymmetry": (
+        "direction_asymmetry",
+        {"weak": 0.05, "medium": 0.10, "strong": 0.20},
+        {},
+        "direction",
+        "friction higher sliding in +x than in -x (surface lay, tilt)",
+    ),
+    "outward_asymmetry": (
+        "outward_asymmetry",
+        {"weak": 0.05, "medium": 0.10, "strong": 0.20},
+        {},
+        "out_back",
+        "friction higher moving out from the plate centre than moving back",
+    ),
+    "low_speed_rise": (
+        "low_speed_rise",
+        {"weak": 0.3, "medium": 0.6, "strong": 1.2},
+        {"low_speed_v_mm_s": 15.0},
+        "speed",
+        "friction rising at low sliding speed (Stribeck-like), e-fold 15 mm/s",
+    ),
+    "run_in": (
+        "run_in",
+        {"weak": 0.12, "medium": 0.25, "strong": 0.5},
+        {"run_in_mm": 1500.0},
+        "travel_test",
+        "run-in at the start of every test, decaying over 1.5 m of travel (surface film reset by the rest)",
+    ),
+    "hot_softening": (
+        "hot_softening",
+        {"weak": 0.08, "medium": 0.15, "strong": 0.30},
+        {"hot_softening_c": 110.0, "hot_softening_width_c": 8.0},
+        "temperature",
+        "friction dropping once the friction-surface temperature passes 110 degC (logistic, 8 degC)",
+    ),
+    "cycle_hardening": (
+        "cycle_hardening",
+        {"weak": 0.05, "medium": 0.10, "strong": 0.20},
+        {"cycle_hardening_reversals": 6.0},
+        "cycle",
+        "friction growing with the velocity reversals of each test, saturating over 6 reversals",
+    ),
+    "waviness": (
+        "waviness",
+        {"weak": 0.04, "medium": 0.08, "strong": 0.16},
+        {"waviness_mm": 60.0},
+        "position",
+        "surface waviness along the plate, wavelength 60 mm in the slider position x",
+    ),
 }
 HELD_OUT = ("hot_softening", "cycle_hardening", "waviness")
 STRENGTHS = ("weak", "medium", "strong")

@@ -11,6 +11,7 @@ Modules, each with one job:
 openseespy is optional (``pip install -e .[opensees]``); everything but ``opensees`` and
 ``report.run_study`` works without it.
 """
+
 from .loader import opensees_status
 
 __all__ = ["opensees_status"]

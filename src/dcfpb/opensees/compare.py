@@ -6,6 +6,7 @@ radius 4500 mm, slider phi 400 mm, 60 MPa, mu_ref 0.075, Kumar et al. (2015) law
 P695 records.  Records are resampled to dt and then cut, or padded with zeros, to the
 requested length.
 """
+
 from __future__ import annotations
 
 import math
@@ -27,8 +28,9 @@ P_REF_MPA = 60.0
 RATE_S_PER_M = 100.0
 """Rate parameter a of the Kumar velocity factor, s/m (0.1 s/mm in FPBearingPTV's N-mm units)."""
 
-COMPARISON_MODEL = dict(kinematics="single", Rs_mm=4500.0, phi_mm=400.0, pressure_mpa=60.0, mu0=0.075,
-                        model="simplified", T0_c=20.0)
+COMPARISON_MODEL = dict(
+    kinematics="single", Rs_mm=4500.0, phi_mm=400.0, pressure_mpa=60.0, mu0=0.075, model="simplified", T0_c=20.0
+)
 
 
 def comparison_model(**changes) -> BearingModel:
@@ -83,9 +85,15 @@ def excitation(rsn: int, dims: int, length_s: float, dt_s: float = DT_S, catalog
     n = int(round(length_s / dt_s)) + 1
     record_s = (k - 1) * dt_s
     return Excitation(
-        rsn=int(rsn), dims=dims, length_s=float(length_s), dt_s=dt_s,
-        ag_x_g=fit_length(x, n), ag_y_g=fit_length(y, n) if dims == 2 else None,
-        record_s=record_s, padded_s=max(0.0, (n - k) * dt_s), cut_s=max(0.0, (k - n) * dt_s),
+        rsn=int(rsn),
+        dims=dims,
+        length_s=float(length_s),
+        dt_s=dt_s,
+        ag_x_g=fit_length(x, n),
+        ag_y_g=fit_length(y, n) if dims == 2 else None,
+        record_s=record_s,
+        padded_s=max(0.0, (n - k) * dt_s),
+        cut_s=max(0.0, (k - n) * dt_s),
     )
 
 
@@ -128,15 +136,24 @@ def agreement(dc: xr.Dataset, os_: xr.Dataset, t0_c: float) -> dict:
     fy = (dc.Fy.values, os_.Fy.values) if two_d else (None, None)
     uy = (dc.uy.values, os_.uy.values) if two_d else (None, None)
     return dict(
-        d_dcfpb_mm=d_dc, d_opensees_mm=d_os, d_rel_err=(d_dc - d_os) / d_os,
-        T_dcfpb_C=t_dc, T_opensees_C=t_os, T_rise_rel_err=rise_rel_err(t_dc, t_os, t0_c),
+        d_dcfpb_mm=d_dc,
+        d_opensees_mm=d_os,
+        d_rel_err=(d_dc - d_os) / d_os,
+        T_dcfpb_C=t_dc,
+        T_opensees_C=t_os,
+        T_rise_rel_err=rise_rel_err(t_dc, t_os, t0_c),
         F_nrmse=nrmse(dc.Fx.values, os_.Fx.values, fy[0], fy[1]),
         u_nrmse=nrmse(dc.ux.values, os_.ux.values, uy[0], uy[1]),
     )
 
 
-def compare_case(ex: Excitation, model: BearingModel | None = None, repeats: int = 3,
-                 time_noheat: bool = True, dcfpb_runs_per_repeat: int = 5) -> tuple[dict, xr.Dataset, xr.Dataset]:
+def compare_case(
+    ex: Excitation,
+    model: BearingModel | None = None,
+    repeats: int = 3,
+    time_noheat: bool = True,
+    dcfpb_runs_per_repeat: int = 5,
+) -> tuple[dict, xr.Dataset, xr.Dataset]:
     """One row of the comparison table plus the two last runs (dcfpb, OpenSees).
 
     Times are medians in this process: dcfpb = ``runtime_s`` (kernel solve, compilation
@@ -159,12 +176,18 @@ def compare_case(ex: Excitation, model: BearingModel | None = None, repeats: int
     row = dict(record=ex.rsn, dims=ex.dims, length_s=ex.length_s)
     row.update(agreement(dc, os_, model.T0_c))
     t_dcfpb, t_opensees = statistics.median(t_dc), statistics.median(t_os)
-    row.update(t_dcfpb_s=t_dcfpb, t_opensees_s=t_opensees,
-               speedup=t_opensees / t_dcfpb if t_dcfpb > 0 else float("nan"))
+    row.update(
+        t_dcfpb_s=t_dcfpb, t_opensees_s=t_opensees, speedup=t_opensees / t_dcfpb if t_dcfpb > 0 else float("nan")
+    )
     if time_noheat:
         row["t_opensees_noheat_s"] = statistics.median(t_nh)
-    row.update(record_s=ex.record_s, padded_s=ex.padded_s, cut_s=ex.cut_s,
-               opensees_retried_steps=os_.attrs["retried_steps"], n_steps=dc.attrs["n_steps"])
+    row.update(
+        record_s=ex.record_s,
+        padded_s=ex.padded_s,
+        cut_s=ex.cut_s,
+        opensees_retried_steps=os_.attrs["retried_steps"],
+        n_steps=dc.attrs["n_steps"],
+    )
     return row, dc, os_
 
 
@@ -199,15 +222,26 @@ def explain_case(ex: Excitation, os_: xr.Dataset, model: BearingModel | None = N
         t = ds.attrs["T_emulated_max_C"]
         if base_d is None:
             base_d = d
-        rows.append(dict(
-            record=ex.rsn, dims=ex.dims, length_s=ex.length_s, mode=mode, switches=name,
-            d_mm=d, d_change_vs_dcfpb=(d - base_d) / base_d,
-            d_gap_to_opensees=(d - os_.attrs["d_max_mm"]) / os_.attrs["d_max_mm"],
-            T_mu_max_C=t, T_rise_gap_to_opensees=rise_rel_err(t, os_.attrs["T_max_C"], model.T0_c),
-            F_nrmse=nrmse(ds.Fx.values, os_.Fx.values, ds.Fy.values if two_d else None,
-                          os_.Fy.values if two_d else None),
-            runs=ds.attrs["runs"], converged=ds.attrs["converged"], d_spread=ds.attrs["d_spread"],
-        ))
+        rows.append(
+            dict(
+                record=ex.rsn,
+                dims=ex.dims,
+                length_s=ex.length_s,
+                mode=mode,
+                switches=name,
+                d_mm=d,
+                d_change_vs_dcfpb=(d - base_d) / base_d,
+                d_gap_to_opensees=(d - os_.attrs["d_max_mm"]) / os_.attrs["d_max_mm"],
+                T_mu_max_C=t,
+                T_rise_gap_to_opensees=rise_rel_err(t, os_.attrs["T_max_C"], model.T0_c),
+                F_nrmse=nrmse(
+                    ds.Fx.values, os_.Fx.values, ds.Fy.values if two_d else None, os_.Fy.values if two_d else None
+                ),
+                runs=ds.attrs["runs"],
+                converged=ds.attrs["converged"],
+                d_spread=ds.attrs["d_spread"],
+            )
+        )
     return rows
 
 
@@ -220,9 +254,16 @@ def timestep_check(ex: Excitation, model: BearingModel | None = None, refine: in
     fy = resample(ex.ag_y_g, ex.dt_s, fine_dt)[:n_fine] if ex.ag_y_g is not None else None
     coarse = simulate_sdof(ex.ag_x_g, ex.ag_y_g, ex.dt_s, model, ex.dt_s)
     fine = simulate_sdof(fx, fy, fine_dt, model, fine_dt)
-    return dict(record=ex.rsn, dims=ex.dims, length_s=ex.length_s, dt_s=ex.dt_s, d_mm=coarse.attrs["d_max_mm"],
-                dt_fine_s=fine_dt, d_fine_mm=fine.attrs["d_max_mm"],
-                d_change=(fine.attrs["d_max_mm"] - coarse.attrs["d_max_mm"]) / coarse.attrs["d_max_mm"])
+    return dict(
+        record=ex.rsn,
+        dims=ex.dims,
+        length_s=ex.length_s,
+        dt_s=ex.dt_s,
+        d_mm=coarse.attrs["d_max_mm"],
+        dt_fine_s=fine_dt,
+        d_fine_mm=fine.attrs["d_max_mm"],
+        d_change=(fine.attrs["d_max_mm"] - coarse.attrs["d_max_mm"]) / coarse.attrs["d_max_mm"],
+    )
 
 
 def pendulum_bound(d_mm: float, model: BearingModel) -> float:

@@ -20,6 +20,7 @@ run until the peak displacement settles (a causal fixed point, converges in a fe
 Not emulated (no hook): FPBearingPTV's pendulum stiffness N/sqrt(R^2-u^2) and its
 Newton-converged steps (dcfpb releases the unbalanced force into the next step).
 """
+
 from __future__ import annotations
 
 import math
@@ -76,8 +77,9 @@ def sphere_speed(ux, uy, vx, vy, r_mm: float) -> np.ndarray:
     return np.sqrt((vx * ux / rx + vy * uy / ry) ** 2 + vx**2 + vy**2)
 
 
-def covered(ux, uy, r_contact_mm: float, region: str = "circle", pi_value: float = math.pi,
-            strict: bool = False) -> np.ndarray:
+def covered(
+    ux, uy, r_contact_mm: float, region: str = "circle", pi_value: float = math.pi, strict: bool = False
+) -> np.ndarray:
     """Whether the plate centre is heated (slider at d on a single surface), eq 2-19 / 3-6.
 
     ``circle``: |u| <= r sqrt(pi)/2 = 0.886 r (dcfpb's kernels, same round-off margin), or
@@ -94,9 +96,16 @@ def covered(ux, uy, r_contact_mm: float, region: str = "circle", pi_value: float
     raise ValueError(f"region={region!r}: expected 'circle' or 'square'")
 
 
-def opensees_temperature(ds: xr.Dataset, model: BearingModel, quadrature: bool = True, while_sticking: bool = True,
-                         on_sphere: bool = True, pi_value: float = PI_OPENSEES, region: str = "circle",
-                         strict: bool | None = None) -> np.ndarray:
+def opensees_temperature(
+    ds: xr.Dataset,
+    model: BearingModel,
+    quadrature: bool = True,
+    while_sticking: bool = True,
+    on_sphere: bool = True,
+    pi_value: float = PI_OPENSEES,
+    region: str = "circle",
+    strict: bool | None = None,
+) -> np.ndarray:
     """Plate-centre temperature (degC) that enters mu of the next step, computed FPBearingPTV's way (eqs 2-18/2-19).
 
     Uses the run's own histories (``ux, uy, vx, vy, mu, sliding``).  Element i is the
@@ -154,8 +163,17 @@ def _pressure_factor(model: BearingModel, p_mpa: float) -> float:
     return float(factor_value(get_law(model.law).pressure.row(), p_mpa))
 
 
-def run_emulating(ag_x_g, ag_y_g, dt_s: float, model: BearingModel, switches=(), max_runs: int = 30,
-                  rtol: float = 1e-6, t_tol_c: float = 1e-3, spread_runs: int = 5) -> xr.Dataset:
+def run_emulating(
+    ag_x_g,
+    ag_y_g,
+    dt_s: float,
+    model: BearingModel,
+    switches=(),
+    max_runs: int = 30,
+    rtol: float = 1e-6,
+    t_tol_c: float = 1e-3,
+    spread_runs: int = 5,
+) -> xr.Dataset:
     """dcfpb run (input already on the dt_s grid) with the given FPBearingPTV switches on.
 
     Overrides are rebuilt from the previous run until the temperature/speed histories change
@@ -183,15 +201,21 @@ def run_emulating(ag_x_g, ag_y_g, dt_s: float, model: BearingModel, switches=(),
     speed_on = "velocity_lag" in switches or ("sphere_speed" in switches and m.velocity_dep)
 
     def run(t_ov=None, v_ov=None):
-        return simulate_sdof(ag_x_g, ag_y_g, dt_s, m, dt_s, v_override_mm_s=v_ov, T_override_c=t_ov, mu_factor=mu_factor)
+        return simulate_sdof(
+            ag_x_g, ag_y_g, dt_s, m, dt_s, v_override_mm_s=v_ov, T_override_c=t_ov, mu_factor=mu_factor
+        )
 
     def overrides(ds):
         t_ov = v_ov = None
         if heat_on:
             t_ov = opensees_temperature(
-                ds, m, quadrature="quadrature" in switches,
-                while_sticking="heat_sticking" in switches, on_sphere="sphere_speed" in switches,
-                pi_value=pi_value)
+                ds,
+                m,
+                quadrature="quadrature" in switches,
+                while_sticking="heat_sticking" in switches,
+                on_sphere="sphere_speed" in switches,
+                pi_value=pi_value,
+            )
         if speed_on:
             if "velocity_lag" in switches:
                 v_ov = lagged_speed(ds, m, on_sphere="sphere_speed" in switches)
@@ -220,8 +244,13 @@ def run_emulating(ag_x_g, ag_y_g, dt_s: float, model: BearingModel, switches=(),
                 break
     tail = peaks[-spread_runs:] if not converged else peaks[-1:]
     spread = (max(tail) - min(tail)) / max(abs(peaks[-1]), 1e-12)
-    ds.attrs.update(T_emulated_max_C=float(np.nanmax(t_used)), runs=runs, converged=int(converged),
-                    d_spread=float(spread), switches=",".join(switches) or "none")
+    ds.attrs.update(
+        T_emulated_max_C=float(np.nanmax(t_used)),
+        runs=runs,
+        converged=int(converged),
+        d_spread=float(spread),
+        switches=",".join(switches) or "none",
+    )
     return ds
 
 

@@ -5,6 +5,7 @@ The wheel ``openseespylinux`` ships ``lib/libblas.so.3`` next to ``liblapack.so.
 openseespy on Linux".  Loading the BLAS with ``RTLD_GLOBAL`` before the import makes its
 symbols visible to the LAPACK that ``opensees.so`` pulls in.
 """
+
 from __future__ import annotations
 
 import ctypes

@@ -16,9 +16,9 @@ What the element does, read from FPBearingPTV.cpp (and checked here on its respo
 * kp = 0.7^((p - pRef)/50), kv = 1 - 0.5 exp(-a v), kT = 0.789 (0.7^(T/50) + 0.4) (0.789, not
   the 0.79 of Kumar et al.), p = N / (22/7 r^2): pi is 22/7 throughout;
 * heat flux at the plate centre q = mu p v while |u| < 0.886 r (a circle on the resultant
-  displacement, like dcfpb's |u| <= sqrt(pi) phi/4), whether sliding or not; temperature T = 20 + sqrt(D/pi)/k sum_j q_{n-j}
-  dt / sqrt(t_j): a rectangle rule that weights the newest step by dt/sqrt(dt) instead of
-  2 sqrt(dt), so it reads low; ambient fixed at 20 degC; O(N^2) work per run;
+  displacement, like dcfpb's |u| <= sqrt(pi) phi/4), whether sliding or not; temperature
+  T = 20 + sqrt(D/pi)/k sum_j q_{n-j} dt / sqrt(t_j): a rectangle rule that weights the newest
+  step by dt/sqrt(dt) instead of 2 sqrt(dt), so it reads low; ambient fixed at 20 degC; O(N^2) work per run;
 * IsTemperatureDependent = 0 still runs that O(N^2) sum (any flag within 10 of 1 does);
   a flag of 20 skips it (``skip_heat=True``);
 * pendulum stiffness N / sqrt(R^2 - u^2) per axis (dcfpb: N/R).
@@ -26,6 +26,7 @@ What the element does, read from FPBearingPTV.cpp (and checked here on its respo
 Units: N, mm, s, degC (FPBearingPTV unit flag 3); conductivity k in N/(s degC), which is
 the number of W/(m degC): dcfpb's 0.016 W/(mm degC) is 16.
 """
+
 from __future__ import annotations
 
 import math
@@ -81,12 +82,19 @@ def _law_coefficients(model: BearingModel) -> tuple[float, float, float]:
     law = get_law(model.law)
     rows = law.as_array()
     p, v, t = rows
-    ok = (int(p[0]) == 4 and np.allclose(p[1:3], (0.7, 0.02))
-          and int(v[0]) == 2 and math.isclose(v[1], 0.5)
-          and int(t[0]) == 5 and np.allclose(t[2:5], (0.7, 0.02, 0.40)))
+    ok = (
+        int(p[0]) == 4
+        and np.allclose(p[1:3], (0.7, 0.02))
+        and int(v[0]) == 2
+        and math.isclose(v[1], 0.5)
+        and int(t[0]) == 5
+        and np.allclose(t[2:5], (0.7, 0.02, 0.40))
+    )
     if not ok:
-        raise ValueError(f"BearingModel.law={law.name!r}: FPBearingPTV hard-codes the Kumar et al. (2015) forms; "
-                         "expected dcfpb.friction.kumar2015(p_ref_mpa=..., rate_s_per_m=...)")
+        raise ValueError(
+            f"BearingModel.law={law.name!r}: FPBearingPTV hard-codes the Kumar et al. (2015) forms; "
+            "expected dcfpb.friction.kumar2015(p_ref_mpa=..., rate_s_per_m=...)"
+        )
     return float(p[3]), float(v[2]), float(t[1])
 
 
@@ -142,13 +150,39 @@ def _build(ops, a: ElementArgs, two_d: bool, tol_mm: float, max_iter: int) -> No
     ops.uniaxialMaterial("Elastic", 1, VERTICAL_STIFFNESS_N_MM)
     for tag in (2, 3, 4):  # torsion and rocking: restrained at the nodes anyway
         ops.uniaxialMaterial("Elastic", tag, 1.0)
-    ops.element("FPBearingPTV", 1, 1, 2,
-                a.mu_ref, a.pressure_dep, a.p_ref_mpa, a.temperature_flag,
-                a.diffusivity_mm2_s, a.conductivity_n_s_c, a.velocity_dep, a.rate_s_mm,
-                a.r_effective_mm, a.r_contact_mm, a.k_initial_n_mm, 1, 2, 3, 4,
-                0.0, 0.0, 1.0,   # local x: vertical
-                1.0, 0.0, 0.0,   # local y: global X (local z = x cross y = global Y)
-                0.0, 0, 0.0, max_iter, 1e-12, UNIT_N_MM_S)
+    ops.element(
+        "FPBearingPTV",
+        1,
+        1,
+        2,
+        a.mu_ref,
+        a.pressure_dep,
+        a.p_ref_mpa,
+        a.temperature_flag,
+        a.diffusivity_mm2_s,
+        a.conductivity_n_s_c,
+        a.velocity_dep,
+        a.rate_s_mm,
+        a.r_effective_mm,
+        a.r_contact_mm,
+        a.k_initial_n_mm,
+        1,
+        2,
+        3,
+        4,
+        0.0,
+        0.0,
+        1.0,  # local x: vertical
+        1.0,
+        0.0,
+        0.0,  # local y: global X (local z = x cross y = global Y)
+        0.0,
+        0,
+        0.0,
+        max_iter,
+        1e-12,
+        UNIT_N_MM_S,
+    )
     # static vertical load, then freeze it and restart the clock (the element resets its history)
     ops.timeSeries("Linear", 1)
     ops.pattern("Plain", 1, 1)
@@ -228,12 +262,19 @@ def _read(path: str, n_rows: int, n_cols: int) -> np.ndarray:
     data = np.loadtxt(path, ndmin=2)
     if data.shape[0] != n_rows:
         raise RuntimeError(f"OpenSees recorder {path}: expected {n_rows} rows, got {data.shape[0]}")
-    return data[:, 1:1 + n_cols]
+    return data[:, 1 : 1 + n_cols]
 
 
-def run_fpbearingptv(ag_x_g, ag_y_g=None, dt_input_s: float = 0.01, model: BearingModel | None = None,
-                     dt_s: float = DT_S, skip_heat: bool = False, tol_mm: float = 1e-8,
-                     max_iter: int = 50) -> xr.Dataset:
+def run_fpbearingptv(
+    ag_x_g,
+    ag_y_g=None,
+    dt_input_s: float = 0.01,
+    model: BearingModel | None = None,
+    dt_s: float = DT_S,
+    skip_heat: bool = False,
+    tol_mm: float = 1e-8,
+    max_iter: int = 50,
+) -> xr.Dataset:
     """Rigid mass on one FPBearingPTV under ground acceleration (g), same interface as ``simulate_sdof``.
 
     The record is resampled (linear, ``dcfpb.simulate.resample``) to dt_s, so both
@@ -298,15 +339,24 @@ def _to_dataset(cols, n, dt_s, model, args: ElementArgs, two_d, runtime, retried
     }
     if two_d:
         v["ag_y"] = (agy / G_MM_S2, "g", "ground acceleration, y")
-    ds = xr.Dataset({k: ("time", a, {"units": u, "long_name": ln}) for k, (a, u, ln) in v.items()},
-                    coords={"time": ("time", np.arange(n) * dt_s, {"units": "s", "long_name": "time"})})
+    ds = xr.Dataset(
+        {k: ("time", a, {"units": u, "long_name": ln}) for k, (a, u, ln) in v.items()},
+        coords={"time": ("time", np.arange(n) * dt_s, {"units": "s", "long_name": "time"})},
+    )
     d = np.hypot(ds.ux.values, ds.uy.values)
     f = np.hypot(ds.Fx.values, ds.Fy.values)
     ds.attrs.update(
-        kind="opensees_fpbearingptv", dims=2 if two_d else 1, dt_s=dt_s, n_steps=n, runtime_s=runtime,
-        d_max_mm=float(d.max()), F_max_N=float(f.max()),
+        kind="opensees_fpbearingptv",
+        dims=2 if two_d else 1,
+        dt_s=dt_s,
+        n_steps=n,
+        runtime_s=runtime,
+        d_max_mm=float(d.max()),
+        F_max_N=float(f.max()),
         T_max_C=float(np.nanmax(temp)) if not skip_heat else float("nan"),
-        retried_steps=int(retried), skip_heat=int(skip_heat), opensees_version=_version(),
+        retried_steps=int(retried),
+        skip_heat=int(skip_heat),
+        opensees_version=_version(),
         **{f"ele_{k}": v for k, v in args.__dict__.items()},
     )
     return ds

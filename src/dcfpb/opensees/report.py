@@ -5,6 +5,7 @@ the switch-by-switch explanation and the time-step check.  ``write_reports`` wri
 main table (one row per case, the agreement and speed columns first), the explanation table and a
 Markdown report whose text is generated from those numbers.
 """
+
 from __future__ import annotations
 
 import datetime as _dt
@@ -18,14 +19,42 @@ import pandas as pd
 from .. import __version__
 from . import compare
 
-MAIN_COLUMNS = ["record", "dims", "length_s", "d_dcfpb_mm", "d_opensees_mm", "d_rel_err", "T_dcfpb_C",
-                "T_opensees_C", "t_dcfpb_s", "t_opensees_s", "speedup", "F_nrmse"]
+MAIN_COLUMNS = [
+    "record",
+    "dims",
+    "length_s",
+    "d_dcfpb_mm",
+    "d_opensees_mm",
+    "d_rel_err",
+    "T_dcfpb_C",
+    "T_opensees_C",
+    "t_dcfpb_s",
+    "t_opensees_s",
+    "speedup",
+    "F_nrmse",
+]
 """Agreement and speed columns (plus the force-history NRMSE), in order; extra columns follow."""
 
-EXTRA_COLUMNS = ["T_rise_rel_err", "u_nrmse", "t_opensees_noheat_s", "heat_share_opensees", "d_all_switches_mm",
-                 "d_gap_all_switches", "T_gap_all_switches", "F_nrmse_all_switches", "dcfpb_dt_error",
-                 "pendulum_force_excess", "pendulum_force_nrmse", "d_dcfpb_double_mm", "T_dcfpb_double_C", "record_s", "padded_s", "cut_s",
-                 "n_steps", "opensees_retried_steps"]
+EXTRA_COLUMNS = [
+    "T_rise_rel_err",
+    "u_nrmse",
+    "t_opensees_noheat_s",
+    "heat_share_opensees",
+    "d_all_switches_mm",
+    "d_gap_all_switches",
+    "T_gap_all_switches",
+    "F_nrmse_all_switches",
+    "dcfpb_dt_error",
+    "pendulum_force_excess",
+    "pendulum_force_nrmse",
+    "d_dcfpb_double_mm",
+    "T_dcfpb_double_C",
+    "record_s",
+    "padded_s",
+    "cut_s",
+    "n_steps",
+    "opensees_retried_steps",
+]
 
 THRESHOLD = 0.02
 """Differences above this (2 %) are explained in the report."""
@@ -35,8 +64,15 @@ def _log(msg: str) -> None:
     print(msg, file=sys.stderr, flush=True)
 
 
-def run_study(records=(1063, 1503), dims=(1, 2), lengths_s=(20.0, 80.0, 180.0), repeats: int = 3,
-              time_noheat: bool = True, explain: bool = True, catalogue_nc=None) -> tuple[pd.DataFrame, pd.DataFrame]:
+def run_study(
+    records=(1063, 1503),
+    dims=(1, 2),
+    lengths_s=(20.0, 80.0, 180.0),
+    repeats: int = 3,
+    time_noheat: bool = True,
+    explain: bool = True,
+    catalogue_nc=None,
+) -> tuple[pd.DataFrame, pd.DataFrame]:
     """All cases: (main table, explanation table).  Needs openseespy."""
     from ..simulate import warm_up
 
@@ -60,13 +96,19 @@ def run_study(records=(1063, 1503), dims=(1, 2), lengths_s=(20.0, 80.0, 180.0), 
                     rows = compare.explain_case(ex, os_, model)
                     expl += rows
                     last = [r for r in rows if r["mode"] == "cumulative"][-1]
-                    row.update(d_all_switches_mm=last["d_mm"], d_gap_all_switches=last["d_gap_to_opensees"],
-                               T_gap_all_switches=last["T_rise_gap_to_opensees"],
-                               F_nrmse_all_switches=last["F_nrmse"])
+                    row.update(
+                        d_all_switches_mm=last["d_mm"],
+                        d_gap_all_switches=last["d_gap_to_opensees"],
+                        T_gap_all_switches=last["T_rise_gap_to_opensees"],
+                        F_nrmse_all_switches=last["F_nrmse"],
+                    )
                 main.append(row)
-                print(f"RSN {rsn} {nd}D {length:g} s: d {row['d_rel_err']:+.2%}  T rise {row['T_rise_rel_err']:+.2%}  "
-                      f"F NRMSE {row['F_nrmse']:.2%}  dcfpb {row['t_dcfpb_s'] * 1e3:.1f} ms  "
-                      f"OpenSees {row['t_opensees_s']:.2f} s  speedup x{row['speedup']:.0f}", flush=True)
+                print(
+                    f"RSN {rsn} {nd}D {length:g} s: d {row['d_rel_err']:+.2%}  T rise {row['T_rise_rel_err']:+.2%}  "
+                    f"F NRMSE {row['F_nrmse']:.2%}  dcfpb {row['t_dcfpb_s'] * 1e3:.1f} ms  "
+                    f"OpenSees {row['t_opensees_s']:.2f} s  speedup x{row['speedup']:.0f}",
+                    flush=True,
+                )
     df = pd.DataFrame(main)
     cols = MAIN_COLUMNS + [c for c in EXTRA_COLUMNS if c in df.columns]
     return df[cols], pd.DataFrame(expl)
@@ -92,9 +134,11 @@ def _attribution(case: pd.DataFrame, metric: str) -> str:
 def explanations(main: pd.DataFrame, expl: pd.DataFrame) -> list[str]:
     """One Markdown bullet per case and metric whose gap exceeds THRESHOLD, with its attribution."""
     out = []
-    metrics = (("d_rel_err", "d_gap_to_opensees", "peak displacement"),
-               ("T_rise_rel_err", "T_rise_gap_to_opensees", "peak temperature rise"),
-               ("F_nrmse", "F_nrmse", "force-history NRMSE"))
+    metrics = (
+        ("d_rel_err", "d_gap_to_opensees", "peak displacement"),
+        ("T_rise_rel_err", "T_rise_gap_to_opensees", "peak temperature rise"),
+        ("F_nrmse", "F_nrmse", "force-history NRMSE"),
+    )
     for row in main.itertuples(index=False):
         case = expl[(expl.record == row.record) & (expl.dims == row.dims) & (expl.length_s == row.length_s)]
         for col, ecol, label in metrics:
@@ -104,20 +148,43 @@ def explanations(main: pd.DataFrame, expl: pd.DataFrame) -> list[str]:
             text = _attribution(case, ecol)
             note = ""
             if col == "T_rise_rel_err" and row.T_opensees_C - 20.0 < 2.0:
-                note = (f" OpenSees's rise is only {row.T_opensees_C - 20.0:.2f} degC: it heats while sticking "
-                        "(elastic velocity), dcfpb does not, so the relative number means little.")
-            out.append(f"- RSN {int(row.record)} {int(row.dims)}D {row.length_s:g} s, {label} {_pct(val) if col != 'F_nrmse' else f'{val:.2%}'}: "
-                       f"{text}.{note}")
+                note = (
+                    f" OpenSees's rise is only {row.T_opensees_C - 20.0:.2f} degC: it heats while sticking "
+                    "(elastic velocity), dcfpb does not, so the relative number means little."
+                )
+            shown = _pct(val) if col != "F_nrmse" else f"{val:.2%}"
+            out.append(f"- RSN {int(row.record)} {int(row.dims)}D {row.length_s:g} s, {label} {shown}: {text}.{note}")
     return out
 
 
-PERCENT_COLUMNS = {"pendulum_force_nrmse", "d_rel_err", "T_rise_rel_err", "F_nrmse", "u_nrmse", "heat_share_opensees", "d_gap_all_switches",
-                   "T_gap_all_switches", "F_nrmse_all_switches", "dcfpb_dt_error", "pendulum_force_excess",
-                   "d_gap_to_opensees", "T_rise_gap_to_opensees", "d_change_vs_dcfpb", "d_spread"}
+PERCENT_COLUMNS = {
+    "pendulum_force_nrmse",
+    "d_rel_err",
+    "T_rise_rel_err",
+    "F_nrmse",
+    "u_nrmse",
+    "heat_share_opensees",
+    "d_gap_all_switches",
+    "T_gap_all_switches",
+    "F_nrmse_all_switches",
+    "dcfpb_dt_error",
+    "pendulum_force_excess",
+    "d_gap_to_opensees",
+    "T_rise_gap_to_opensees",
+    "d_change_vs_dcfpb",
+    "d_spread",
+}
 
 
-UNSIGNED_COLUMNS = {"F_nrmse", "u_nrmse", "heat_share_opensees", "F_nrmse_all_switches", "pendulum_force_excess",
-                    "pendulum_force_nrmse", "d_spread"}
+UNSIGNED_COLUMNS = {
+    "F_nrmse",
+    "u_nrmse",
+    "heat_share_opensees",
+    "F_nrmse_all_switches",
+    "pendulum_force_excess",
+    "pendulum_force_nrmse",
+    "d_spread",
+}
 
 
 def _fmt_pct(x, signed: bool = True) -> str:
@@ -176,7 +243,8 @@ def markdown_report(main: pd.DataFrame, expl: pd.DataFrame, meta: dict) -> str:
         f"{meta['openseespy']}, numba {meta['numba']}, Python {meta['python']}. Times are medians of "
         f"{meta['repeats']} OpenSees runs and {meta['repeats']} x 5 dcfpb runs in one process, the two programs "
         "taking turns so that both see the same load: dcfpb = kernel solve after compilation (`runtime_s`), "
-        "OpenSees = wall time of the analysis loop (recorders included; they cost no measurable time here). The thesis has no OpenSees comparison, so there "
+        "OpenSees = wall time of the analysis loop (recorders included; they cost no measurable time here). "
+        "The thesis has no OpenSees comparison, so there "
         "is no thesis column.",
         "",
         "## Results",
@@ -184,8 +252,21 @@ def markdown_report(main: pd.DataFrame, expl: pd.DataFrame, meta: dict) -> str:
         "d_rel_err = (d_dcfpb - d_opensees) / d_opensees; T_rise_rel_err is the same on the peak temperature "
         "*rise* above 20 degC; F_nrmse = RMS of the (vector) force difference / peak OpenSees force.",
         "",
-        _table(main, ["record", "dims", "length_s", "d_dcfpb_mm", "d_opensees_mm", "d_rel_err", "T_dcfpb_C",
-                      "T_opensees_C", "T_rise_rel_err", "F_nrmse"]),
+        _table(
+            main,
+            [
+                "record",
+                "dims",
+                "length_s",
+                "d_dcfpb_mm",
+                "d_opensees_mm",
+                "d_rel_err",
+                "T_dcfpb_C",
+                "T_opensees_C",
+                "T_rise_rel_err",
+                "F_nrmse",
+            ],
+        ),
         "",
         "## Speed",
         "",
@@ -193,19 +274,26 @@ def markdown_report(main: pd.DataFrame, expl: pd.DataFrame, meta: dict) -> str:
     speed_cols = ["record", "dims", "length_s", "n_steps", "t_dcfpb_s", "t_opensees_s", "speedup"]
     if "t_opensees_noheat_s" in main:
         speed_cols += ["t_opensees_noheat_s", "heat_share_opensees"]
-        lines += ["`t_opensees_noheat_s`: FPBearingPTV with IsTemperatureDependent = 20, which skips its O(N^2) "
-                  "heat sum (0 does not: any flag within 10 of 1 runs it); heat_share_opensees = the part of "
-                  "OpenSees's time spent in that sum. dcfpb's sum-of-exponentials heat is O(N).", ""]
+        lines += [
+            "`t_opensees_noheat_s`: FPBearingPTV with IsTemperatureDependent = 20, which skips its O(N^2) "
+            "heat sum (0 does not: any flag within 10 of 1 runs it); heat_share_opensees = the part of "
+            "OpenSees's time spent in that sum. dcfpb's sum-of-exponentials heat is O(N).",
+            "",
+        ]
     lines += [_table(main, speed_cols), ""]
-    lines += [f"Speedup range x{main.speedup.min():.0f} .. x{main.speedup.max():.0f}; it grows with the record "
-              "length because FPBearingPTV's temperature costs O(N^2).", ""]
+    lines += [
+        f"Speedup range x{main.speedup.min():.0f} .. x{main.speedup.max():.0f}; it grows with the record "
+        "length because FPBearingPTV's temperature costs O(N^2).",
+        "",
+    ]
     lines += ["## Differences above 2 % and what explains them", ""]
     if not expl.empty:
         lines += [
             "Each FPBearingPTV modelling choice is switched on in dcfpb (through its hooks, see "
             "`dcfpb.opensees.emulate`): `pi_22_7` (p = N/(22/7 r^2), heat gain with 22/7, heated "
             "while |u| < r sqrt(22/28)), `kT_0789` (kT = 0.789(...) instead of 0.79(...)), `quadrature` (their "
-            "rectangle rule of eq 2-18, dt/sqrt(tau) at the old end of each step: reads low), `heat_sticking` (flux mu p |v| also while sticking), `sphere_speed` (speed "
+            "rectangle rule of eq 2-18, dt/sqrt(tau) at the old end of each step: reads low), "
+            "`heat_sticking` (flux mu p |v| also while sticking), `sphere_speed` (speed "
             "including the vertical component on the sphere), `velocity_lag` (kv from the previous step's speed: "
             "their factors are set once per step at the Newmark predictor). Switches are added one after the "
             "other (cumulative); pp = percentage points of the gap to OpenSees.",
@@ -214,19 +302,32 @@ def markdown_report(main: pd.DataFrame, expl: pd.DataFrame, meta: dict) -> str:
         bullets = explanations(main, expl)
         lines += bullets or ["No difference above 2 %."]
         lines += [""]
-        lines += ["### Gap of the peak displacement to OpenSees as switches are added", "",
-                  _pivot_table(expl, "cumulative", "d_gap_to_opensees"), "",
-                  "### Gap of the peak temperature rise (the temperature that enters mu)", "",
-                  _pivot_table(expl, "cumulative", "T_rise_gap_to_opensees"), "",
-                  "### Force-history NRMSE against OpenSees", "",
-                  _pivot_table(expl, "cumulative", "F_nrmse"), "",
-                  "### One switch at a time: change of dcfpb's peak displacement", "",
-                  _pivot_table(expl, "alone", "d_change_vs_dcfpb"), "",
-                  "All rows, with the number of fixed-point runs and the spread of the peak, are in "
-                  "`opensees_explain.csv`.", ""]
-        lines += ["`runs`: dcfpb runs of the fixed point that feeds the OpenSees-style temperature/speed back "
-                  "through `T_override_c` / `v_override_mm_s`; `d_spread`: relative spread of the peak over the last "
-                  "runs when stick-slip switching late in a record keeps a few steps flipping.", ""]
+        lines += [
+            "### Gap of the peak displacement to OpenSees as switches are added",
+            "",
+            _pivot_table(expl, "cumulative", "d_gap_to_opensees"),
+            "",
+            "### Gap of the peak temperature rise (the temperature that enters mu)",
+            "",
+            _pivot_table(expl, "cumulative", "T_rise_gap_to_opensees"),
+            "",
+            "### Force-history NRMSE against OpenSees",
+            "",
+            _pivot_table(expl, "cumulative", "F_nrmse"),
+            "",
+            "### One switch at a time: change of dcfpb's peak displacement",
+            "",
+            _pivot_table(expl, "alone", "d_change_vs_dcfpb"),
+            "",
+            "All rows, with the number of fixed-point runs and the spread of the peak, are in `opensees_explain.csv`.",
+            "",
+        ]
+        lines += [
+            "`runs`: dcfpb runs of the fixed point that feeds the OpenSees-style temperature/speed back "
+            "through `T_override_c` / `v_override_mm_s`; `d_spread`: relative spread of the peak over the last "
+            "runs when stick-slip switching late in a record keeps a few steps flipping.",
+            "",
+        ]
     lines += [
         "### What is left after every switch",
         "",
@@ -234,13 +335,23 @@ def markdown_report(main: pd.DataFrame, expl: pd.DataFrame, meta: dict) -> str:
         "N/sqrt(R^2 - u^2) per axis (dcfpb: N/R; `pendulum_force_excess` = its extra force at OpenSees's peak "
         "displacement as a fraction of the total, an upper bound of its effect; it makes OpenSees's peaks "
         "smaller; `pendulum_force_nrmse` = the force-history NRMSE that term alone causes on OpenSees's own "
-        "displacement history) and the step scheme (Newton-converged steps vs dcfpb's release of the unbalanced force into "
+        "displacement history) and the step scheme (Newton-converged steps vs dcfpb's release of the unbalanced "
+        "force into "
         "the next step; `dcfpb_dt_error` = change of dcfpb's peak at dt/4).",
         "",
     ]
-    res_cols = ["record", "dims", "length_s"] + [c for c in ("d_gap_all_switches", "T_gap_all_switches",
-                                                              "F_nrmse_all_switches", "pendulum_force_excess",
-                                                              "pendulum_force_nrmse", "dcfpb_dt_error") if c in main]
+    res_cols = ["record", "dims", "length_s"] + [
+        c
+        for c in (
+            "d_gap_all_switches",
+            "T_gap_all_switches",
+            "F_nrmse_all_switches",
+            "pendulum_force_excess",
+            "pendulum_force_nrmse",
+            "dcfpb_dt_error",
+        )
+        if c in main
+    ]
     lines += [_table(main, res_cols), ""]
     if "d_dcfpb_double_mm" in main:
         lines += [
@@ -251,26 +362,42 @@ def markdown_report(main: pd.DataFrame, expl: pd.DataFrame, meta: dict) -> str:
             "kinematics) heats each plate at half the flux along half the path: the comparison would then "
             "mix kinematics into every gap.",
             "",
-            _table(main, ["record", "dims", "length_s", "d_dcfpb_mm", "d_dcfpb_double_mm", "d_opensees_mm",
-                          "T_dcfpb_C", "T_dcfpb_double_C", "T_opensees_C"]),
+            _table(
+                main,
+                [
+                    "record",
+                    "dims",
+                    "length_s",
+                    "d_dcfpb_mm",
+                    "d_dcfpb_double_mm",
+                    "d_opensees_mm",
+                    "T_dcfpb_C",
+                    "T_dcfpb_double_C",
+                    "T_opensees_C",
+                ],
+            ),
             "",
         ]
     lines += ["## Notes", ""]
     still = main[main.d_opensees_mm < 1.0]
     if len(still):
         cases = ", ".join(f"RSN {int(r.record)} {int(r.dims)}D {r.length_s:g} s" for r in still.itertuples())
-        lines += [f"- No sliding in {cases} (peak below 1 mm, elastic only): both programs agree on the motion, and "
-                  "only OpenSees warms the plate, because it heats while sticking. Relative numbers of these rows "
-                  "(temperature gaps, dcfpb_dt_error) describe a sub-millimetre elastic vibration."]
+        lines += [
+            f"- No sliding in {cases} (peak below 1 mm, elastic only): both programs agree on the motion, and "
+            "only OpenSees warms the plate, because it heats while sticking. Relative numbers of these rows "
+            "(temperature gaps, dcfpb_dt_error) describe a sub-millimetre elastic vibration."
+        ]
     if not expl.empty and "converged" in expl:
         loose = expl[expl.converged == 0]
         if len(loose):
             worst = loose.d_spread.max()
-            lines += [f"- {len(loose)} of {len(expl)} switch runs did not reach the history tolerance within their "
-                      f"{int(expl.runs.max())} fixed-point runs (mostly with `velocity_lag` / `sphere_speed`): a few "
-                      f"stick-slip steps keep flipping between runs. Their peaks are settled (spread at most "
-                      f"{worst:.1e} relative), but the force history of the last run carries the flip, which is why "
-                      "the force NRMSE of such a row can jump (see `converged` in opensees_explain.csv)."]
+            lines += [
+                f"- {len(loose)} of {len(expl)} switch runs did not reach the history tolerance within their "
+                f"{int(expl.runs.max())} fixed-point runs (mostly with `velocity_lag` / `sphere_speed`): a few "
+                f"stick-slip steps keep flipping between runs. Their peaks are settled (spread at most "
+                f"{worst:.1e} relative), but the force history of the last run carries the flip, which is why "
+                "the force NRMSE of such a row can jump (see `converged` in opensees_explain.csv)."
+            ]
     lines += [
         "- FPBearingPTV's friction factors are fixed for the whole step from the previous step's state, its "
         "temperature is a rectangle rule (the newest step weighs sqrt(dt) instead of 2 sqrt(dt): a constant flux "
@@ -291,9 +418,16 @@ def study_meta(repeats: int, load_start: str, command: str) -> dict:
 
     return dict(
         machine=f"{platform.system()} {platform.machine()} ({platform.processor() or 'cpu'})",
-        cpus=os.cpu_count(), load_start=load_start, load_end=load_average(), dcfpb=__version__,
-        openseespy=_version(), numba=numba.__version__, python=platform.python_version(), repeats=repeats,
-        created=_dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"), command=command,
+        cpus=os.cpu_count(),
+        load_start=load_start,
+        load_end=load_average(),
+        dcfpb=__version__,
+        openseespy=_version(),
+        numba=numba.__version__,
+        python=platform.python_version(),
+        repeats=repeats,
+        created=_dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+        command=command,
     )
 
 
@@ -304,9 +438,15 @@ def load_average() -> str:
         return "n/a"
 
 
-def write_reports(main: pd.DataFrame, expl: pd.DataFrame, meta: dict, out_dir: str | os.PathLike,
-                  rule: str = "bench_opensees", config: dict | None = None) -> list[Path]:
-    """reports/opensees/opensees.csv, opensees_explain.csv, opensees_meta.json and opensees.md (atomic, with sidecars)."""
+def write_reports(
+    main: pd.DataFrame,
+    expl: pd.DataFrame,
+    meta: dict,
+    out_dir: str | os.PathLike,
+    rule: str = "bench_opensees",
+    config: dict | None = None,
+) -> list[Path]:
+    """reports/opensees/: opensees.csv, opensees_explain.csv, opensees_meta.json, opensees.md (atomic, sidecars)."""
     from ..provenance import write_table, write_text
 
     out = Path(out_dir)
@@ -364,8 +504,9 @@ def load_study(out_dir: str | os.PathLike) -> tuple[pd.DataFrame, pd.DataFrame, 
     return main, expl, meta
 
 
-def unavailable_report(reason: str, out_dir: str | os.PathLike, rule: str = "bench_opensees",
-                       config: dict | None = None) -> Path:
+def unavailable_report(
+    reason: str, out_dir: str | os.PathLike, rule: str = "bench_opensees", config: dict | None = None
+) -> Path:
     """reports/opensees/opensees.md saying why the comparison was not run (openseespy absent)."""
     from ..provenance import write_text
 
@@ -373,5 +514,3 @@ def unavailable_report(reason: str, out_dir: str | os.PathLike, rule: str = "ben
     path.parent.mkdir(parents=True, exist_ok=True)
     write_text("# dcfpb vs OpenSees FPBearingPTV\n\nNot run: " + reason + "\n", path, rule, config or {}, None)
     return path
-
-

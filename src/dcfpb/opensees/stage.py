@@ -6,6 +6,7 @@ the ``opensees:`` config section) and writes ``opensees.csv``, ``opensees_explai
 in the default DAG only when openseespy is importable (``available()``); otherwise the report
 index lists it as skipped with ``SKIP_REASON``.
 """
+
 from __future__ import annotations
 
 import os
@@ -21,8 +22,12 @@ def available() -> bool:
     return opensees_status()[0]
 
 
-def compare_opensees(cfg: dict, out_dir: str | os.PathLike, rule: str = "compare_opensees",
-                     command: str = "snakemake --cores 2 reports/opensees/opensees.csv") -> list[Path]:
+def compare_opensees(
+    cfg: dict,
+    out_dir: str | os.PathLike,
+    rule: str = "compare_opensees",
+    command: str = "snakemake --cores 2 reports/opensees/opensees.csv",
+) -> list[Path]:
     """Run the comparison configured by ``cfg["opensees"]``; the written paths (needs openseespy)."""
     from .report import load_average, run_study, study_meta, write_reports
 

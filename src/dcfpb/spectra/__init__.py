@@ -10,6 +10,7 @@ catalogues), ``batch`` (parallel batch kernel + serial twin), ``cube`` (the
 xarray cube), ``stats`` (class means and ratios), ``selection`` (the Table 4-10
 optimum rule), ``tables`` / ``plots`` / ``histories`` (report items).
 """
+
 from .batch import RUN_1D, RUN_2D, RUN_ALL, RUN_TXY, batch_reference, pack_records, run_batch
 from .cube import compute_spectra
 from .friction_table import mu0_table
@@ -17,7 +18,19 @@ from .grid import SpectraGrid, displacement_limits_mm, radius_from_period_thesis
 from .records import ClassRecords, class_records
 
 __all__ = [
-    "RUN_1D", "RUN_2D", "RUN_ALL", "RUN_TXY", "ClassRecords", "SpectraGrid", "batch_reference", "class_records",
-    "compute_spectra", "displacement_limits_mm", "mu0_table", "pack_records", "radius_from_period_thesis",
-    "run_batch", "within_limits",
+    "RUN_1D",
+    "RUN_2D",
+    "RUN_ALL",
+    "RUN_TXY",
+    "ClassRecords",
+    "SpectraGrid",
+    "batch_reference",
+    "class_records",
+    "compute_spectra",
+    "displacement_limits_mm",
+    "mu0_table",
+    "pack_records",
+    "radius_from_period_thesis",
+    "run_batch",
+    "within_limits",
 ]

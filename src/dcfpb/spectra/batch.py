@@ -14,6 +14,7 @@ bit for bit (``batch_reference`` is that serial twin, used by the tests).
 Jobs run in parallel over ``numba.prange``; the thread count is set by the
 caller (``numba.set_num_threads``), never above the cores Snakemake gave.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -28,8 +29,20 @@ from ..simulate import resample, simulate_sdof
 # columns of the batch result
 OUT_D1, OUT_A1, OUT_T1, OUT_D2, OUT_A2, OUT_T2, OUT_DT, OUT_AT, OUT_TT, OUT_OFF1, OUT_OFF2, OUT_OFFT = range(12)
 N_OUT = 12
-OUT_NAMES = ("d_1d_mm", "a_1d_g", "T_1d_max_c", "d_2d_mm", "a_2d_g", "T_2d_max_c",
-             "d_txy_mm", "a_txy_g", "T_txy_max_c", "off_grid_1d", "off_grid_2d", "off_grid_txy")
+OUT_NAMES = (
+    "d_1d_mm",
+    "a_1d_g",
+    "T_1d_max_c",
+    "d_2d_mm",
+    "a_2d_g",
+    "T_2d_max_c",
+    "d_txy_mm",
+    "a_txy_g",
+    "T_txy_max_c",
+    "off_grid_1d",
+    "off_grid_2d",
+    "off_grid_txy",
+)
 
 RUN_1D, RUN_2D, RUN_TXY = 1, 2, 4
 RUN_ALL = RUN_1D | RUN_2D | RUN_TXY
@@ -56,8 +69,9 @@ def _peaks(hist, mass_n_s2_mm, g_mm_s2):
 
 
 @njit(parallel=True, cache=True)
-def spectra_batch_kernel(ag_x, ag_y, rec_start, rec_len, s_all, w_all, k_len, job_rec, job_par_1d, job_par_2d,
-                         law, runs):
+def spectra_batch_kernel(
+    ag_x, ag_y, rec_start, rec_len, s_all, w_all, k_len, job_rec, job_par_1d, job_par_2d, law, runs
+):
     """Peak responses of many bearings under many records (section 4.6; eqs 2-22, 3-11..3-16, 3-18).
 
     ag_x, ag_y: every record's C1 / C2 ground acceleration (mm/s^2, analysis
@@ -65,7 +79,8 @@ def spectra_batch_kernel(ag_x, ag_y, rec_start, rec_len, s_all, w_all, k_len, jo
     s_all, w_all, k_len: per-record sum-of-exponentials heat tables (row r, first
     k_len[r] entries).  job_rec[j]: record of job j; job_par_1d[j] /
     job_par_2d[j]: its kernel parameter vectors for 1D (and eta_T) / 2D runs
-    (they differ only in the precise model's monitor grid); law: friction law array; runs: bit mask RUN_1D | RUN_2D | RUN_TXY
+    (they differ only in the precise model's monitor grid); law: friction law array;
+    runs: bit mask RUN_1D | RUN_2D | RUN_TXY
     (RUN_TXY needs RUN_2D).  Returns (n_jobs, N_OUT), NaN where a run was skipped.
     """
     n_jobs = job_rec.shape[0]
@@ -76,10 +91,10 @@ def spectra_batch_kernel(ag_x, ag_y, rec_start, rec_len, s_all, w_all, k_len, jo
         r = job_rec[j]
         a0 = rec_start[r]
         n = rec_len[r]
-        agx = np.ascontiguousarray(ag_x[a0:a0 + n])
-        agy = np.ascontiguousarray(ag_y[a0:a0 + n])
-        s = np.ascontiguousarray(s_all[r, :k_len[r]])
-        w = np.ascontiguousarray(w_all[r, :k_len[r]])
+        agx = np.ascontiguousarray(ag_x[a0 : a0 + n])
+        agy = np.ascontiguousarray(ag_y[a0 : a0 + n])
+        s = np.ascontiguousarray(s_all[r, : k_len[r]])
+        w = np.ascontiguousarray(w_all[r, : k_len[r]])
         par = np.ascontiguousarray(job_par_1d[j])
         par2 = np.ascontiguousarray(job_par_2d[j])
         mass = par[K.P_MASS]
@@ -132,11 +147,18 @@ def pack_records(records, dt_s: float = DT_S):
     w_all = np.zeros((len(xs), kmax))
     k_len = np.zeros(len(xs), dtype=np.int64)
     for r, (s, w) in enumerate(tables):
-        s_all[r, :s.size] = s
-        w_all[r, :w.size] = w
+        s_all[r, : s.size] = s
+        w_all[r, : w.size] = w
         k_len[r] = s.size
-    return {"ag_x": np.concatenate(xs), "ag_y": np.concatenate(ys), "rec_start": starts, "rec_len": lens,
-            "s_all": s_all, "w_all": w_all, "k_len": k_len}
+    return {
+        "ag_x": np.concatenate(xs),
+        "ag_y": np.concatenate(ys),
+        "rec_start": starts,
+        "rec_len": lens,
+        "s_all": s_all,
+        "w_all": w_all,
+        "k_len": k_len,
+    }
 
 
 def run_batch(packed: dict, job_rec, models, dt_s: float = DT_S, runs: int = RUN_ALL, models_2d=None) -> np.ndarray:
@@ -161,9 +183,20 @@ def run_batch(packed: dict, job_rec, models, dt_s: float = DT_S, runs: int = RUN
         raise ValueError("run_batch: the eta_T run (RUN_TXY) needs the 2D run (RUN_2D)")
     par1 = np.stack([m.kernel_params(dt_s, False) for m in models])
     par2 = np.stack([m.kernel_params(dt_s, True) for m in models_2d])
-    return spectra_batch_kernel(packed["ag_x"], packed["ag_y"], packed["rec_start"], packed["rec_len"],
-                                packed["s_all"], packed["w_all"], packed["k_len"], job_rec, par1, par2,
-                                models[0].law_array(), int(runs))
+    return spectra_batch_kernel(
+        packed["ag_x"],
+        packed["ag_y"],
+        packed["rec_start"],
+        packed["rec_len"],
+        packed["s_all"],
+        packed["w_all"],
+        packed["k_len"],
+        job_rec,
+        par1,
+        par2,
+        models[0].law_array(),
+        int(runs),
+    )
 
 
 def batch_reference(records, job_rec, models, dt_s: float = DT_S, runs: int = RUN_ALL, models_2d=None) -> np.ndarray:
@@ -173,7 +206,7 @@ def batch_reference(records, job_rec, models, dt_s: float = DT_S, runs: int = RU
     """
     models_2d = models if models_2d is None else models_2d
     out = np.full((len(job_rec), N_OUT), np.nan)
-    for j, (r, model, model_2d) in enumerate(zip(job_rec, models, models_2d)):
+    for j, (r, model, model_2d) in enumerate(zip(job_rec, models, models_2d, strict=False)):
         c1, c2, dt_in = records[int(r)]
         x = resample(np.asarray(c1, dtype=np.float64), dt_in, dt_s)
         y = resample(np.asarray(c2, dtype=np.float64), dt_in, dt_s)
@@ -181,14 +214,26 @@ def batch_reference(records, job_rec, models, dt_s: float = DT_S, runs: int = RU
         x, y = x[:n], y[:n]
         if runs & RUN_1D:
             ds = simulate_sdof(x, None, dt_s, model, dt_s)
-            out[j, [OUT_D1, OUT_A1, OUT_T1, OUT_OFF1]] = (ds.attrs["d_max_mm"], ds.attrs["a_max_g"],
-                                                          ds.attrs["T_max_C"], ds.attrs["steps_off_monitor_grid"])
+            out[j, [OUT_D1, OUT_A1, OUT_T1, OUT_OFF1]] = (
+                ds.attrs["d_max_mm"],
+                ds.attrs["a_max_g"],
+                ds.attrs["T_max_C"],
+                ds.attrs["steps_off_monitor_grid"],
+            )
         if runs & RUN_2D:
             ds2 = simulate_sdof(x, y, dt_s, model_2d, dt_s)
-            out[j, [OUT_D2, OUT_A2, OUT_T2, OUT_OFF2]] = (ds2.attrs["d_max_mm"], ds2.attrs["a_max_g"],
-                                                          ds2.attrs["T_max_C"], ds2.attrs["steps_off_monitor_grid"])
+            out[j, [OUT_D2, OUT_A2, OUT_T2, OUT_OFF2]] = (
+                ds2.attrs["d_max_mm"],
+                ds2.attrs["a_max_g"],
+                ds2.attrs["T_max_C"],
+                ds2.attrs["steps_off_monitor_grid"],
+            )
             if runs & RUN_TXY:
                 dst = simulate_sdof(x, None, dt_s, model, dt_s, T_override_c=ds2["T"].values)
-                out[j, [OUT_DT, OUT_AT, OUT_TT, OUT_OFFT]] = (dst.attrs["d_max_mm"], dst.attrs["a_max_g"],
-                                                              dst.attrs["T_max_C"], dst.attrs["steps_off_monitor_grid"])
+                out[j, [OUT_DT, OUT_AT, OUT_TT, OUT_OFFT]] = (
+                    dst.attrs["d_max_mm"],
+                    dst.attrs["a_max_g"],
+                    dst.attrs["T_max_C"],
+                    dst.attrs["steps_off_monitor_grid"],
+                )
     return out

@@ -3,6 +3,7 @@
 Bearing-wide values (pressure, T0, dt) come from the shared ``model:`` section;
 the slider is ``spectra.phi_mm`` (100 mm, section 4.3).
 """
+
 from __future__ import annotations
 
 import copy
@@ -66,7 +67,11 @@ def bearing_law(model_cfg: dict):
     spec = (model_cfg or {}).get("law", "thesis")
     lf = read_law_file(spec) if is_law_file(spec) else None
     law = lf.law if lf else spec
-    hp = lf.heat_partition if lf and lf.heat_partition is not None else float((model_cfg or {}).get("heat_partition", 1.0))
+    hp = (
+        lf.heat_partition
+        if lf and lf.heat_partition is not None
+        else float((model_cfg or {}).get("heat_partition", 1.0))
+    )
     return law, hp
 
 
@@ -77,12 +82,19 @@ def grid_from_config(cfg: dict) -> SpectraGrid:
     law, heat_partition = bearing_law(model)
     try:
         return SpectraGrid(
-            mu_n=tuple(opt["mu_n"]), Tb_s=tuple(opt["Tb_s"]), phi_mm=float(opt["phi_mm"]),
-            pressure_mpa=float(model.get("pressure_mpa", 60.0)), T0_c=float(model.get("T0_c", 20.0)),
-            dt_s=float(model.get("dt_s", DT_S)), grid_spacing_1d_mm=float(opt["grid_spacing_1d_mm"]),
-            grid_spacing_2d_mm=float(opt["grid_spacing_2d_mm"]), grid_extent_mm=float(opt["grid_extent_mm"]),
-            vertical_ratio=float(opt["vertical_limit_ratio"]), models=tuple(opt["models"]),
-            law=law, heat_partition=heat_partition,
+            mu_n=tuple(opt["mu_n"]),
+            Tb_s=tuple(opt["Tb_s"]),
+            phi_mm=float(opt["phi_mm"]),
+            pressure_mpa=float(model.get("pressure_mpa", 60.0)),
+            T0_c=float(model.get("T0_c", 20.0)),
+            dt_s=float(model.get("dt_s", DT_S)),
+            grid_spacing_1d_mm=float(opt["grid_spacing_1d_mm"]),
+            grid_spacing_2d_mm=float(opt["grid_spacing_2d_mm"]),
+            grid_extent_mm=float(opt["grid_extent_mm"]),
+            vertical_ratio=float(opt["vertical_limit_ratio"]),
+            models=tuple(opt["models"]),
+            law=law,
+            heat_partition=heat_partition,
         )
     except (TypeError, ValueError) as exc:
         raise ValueError(f"config spectra: {exc}") from None

@@ -15,6 +15,7 @@
 Cells a model was not run for (precise outside ``precise_classes``) are NaN, and so are the
 cells of a mu_n whose mu0 the source refused (NaN in the mu0 table).
 """
+
 from __future__ import annotations
 
 import logging
@@ -40,9 +41,18 @@ _COST = {"simplified": 1.0, "precise": 5.0}
 def bearing(grid: SpectraGrid, model: str, mu0: float, tb_index: int) -> BearingModel:
     """The DCFP bearing of one grid cell (phi, 60 MPa, Rs of eq 4-2)."""
     spacing = grid.grid_spacing_1d_mm if model == "precise" else None
-    return BearingModel(phi_mm=grid.phi_mm, Rs_mm=float(grid.Rs_mm[tb_index]), mu0=float(mu0), model=model,
-                        pressure_mpa=grid.pressure_mpa, T0_c=grid.T0_c, grid_spacing_mm=spacing,
-                        grid_extent_mm=grid.grid_extent_mm, law=grid.law, heat_partition=grid.heat_partition)
+    return BearingModel(
+        phi_mm=grid.phi_mm,
+        Rs_mm=float(grid.Rs_mm[tb_index]),
+        mu0=float(mu0),
+        model=model,
+        pressure_mpa=grid.pressure_mpa,
+        T0_c=grid.T0_c,
+        grid_spacing_mm=spacing,
+        grid_extent_mm=grid.grid_extent_mm,
+        law=grid.law,
+        heat_partition=grid.heat_partition,
+    )
 
 
 def check_mu0_table(mu0: xr.Dataset, grid: SpectraGrid) -> xr.Dataset:
@@ -78,9 +88,17 @@ def plan_jobs(cr: ClassRecords, grid: SpectraGrid, precise_classes, mu0=None) ->
     return [j[:5] for j in jobs]
 
 
-def compute_spectra(cr: ClassRecords, grid: SpectraGrid, precise_classes=("NF65",), threads: int = 1,
-                    calibration: str = "per_model", runs: int = B.RUN_ALL, batch_size: int = 400,
-                    mu0: xr.Dataset | None = None, mu0_source: str = "thesis") -> xr.Dataset:
+def compute_spectra(
+    cr: ClassRecords,
+    grid: SpectraGrid,
+    precise_classes=("NF65",),
+    threads: int = 1,
+    calibration: str = "per_model",
+    runs: int = B.RUN_ALL,
+    batch_size: int = 400,
+    mu0: xr.Dataset | None = None,
+    mu0_source: str = "thesis",
+) -> xr.Dataset:
     """Run the whole grid (simplified for every class, precise for ``precise_classes``) and build the cube.
 
     mu0: a ``mu0_table`` computed before for this grid (its ``mu0_source`` is used); else one is
@@ -90,8 +108,12 @@ def compute_spectra(cr: ClassRecords, grid: SpectraGrid, precise_classes=("NF65"
     table = mu0_table(grid, calibration, mu0_source) if mu0 is None else check_mu0_table(mu0, grid)
     calibration = table.attrs.get("mu0_calibration", calibration)
     mu0_source = table.attrs.get("mu0_source", "calibrated")
-    log.info("mu0 (source %s, calibration %s): %s", mu0_source, calibration,
-             {m: [round(float(v), 5) for v in table["mu0"].sel(model=m).values] for m in grid.models})
+    log.info(
+        "mu0 (source %s, calibration %s): %s",
+        mu0_source,
+        calibration,
+        {m: [round(float(v), 5) for v in table["mu0"].sel(model=m).values] for m in grid.models},
+    )
     pairs = load_pairs(cr)
     packed = B.pack_records([(rec.acc_c1_g, rec.acc_c2_g, rec.dt_s) for _, _, rec in pairs], grid.dt_s)
     mu0 = {m: table["mu0"].sel(model=m).values for m in grid.models}
@@ -104,32 +126,50 @@ def compute_spectra(cr: ClassRecords, grid: SpectraGrid, precise_classes=("NF65"
     t_runs = time.perf_counter()
     with numba.parallel_chunksize(1):  # jobs differ 6x in length: hand them out one by one
         for start in range(0, len(jobs), batch_size):
-            chunk = jobs[start:start + batch_size]
+            chunk = jobs[start : start + batch_size]
             models = [bearing(grid, m, mu0[m][i_mu], i_tb) for _, _, m, i_mu, i_tb in chunk]
-            models_2d = [b.replace(grid_spacing_mm=grid.grid_spacing_2d_mm) if b.model == "precise" else b
-                         for b in models]
+            models_2d = [
+                b.replace(grid_spacing_mm=grid.grid_spacing_2d_mm) if b.model == "precise" else b for b in models
+            ]
             out = B.run_batch(packed, [j[0] for j in chunk], models, grid.dt_s, runs, models_2d)
-            for (r, _, m, i_mu, i_tb), row in zip(chunk, out):
+            for (r, _, m, i_mu, i_tb), row in zip(chunk, out, strict=False):
                 res[r, i_mu, i_tb, grid.models.index(m)] = row
             steps += int(sum(packed["rec_len"][j[0]] for j in chunk))
-            log.info("spectra: %d/%d jobs done (%.1f s)", min(start + batch_size, len(jobs)), len(jobs),
-                     time.perf_counter() - t_runs)
+            log.info(
+                "spectra: %d/%d jobs done (%.1f s)",
+                min(start + batch_size, len(jobs)),
+                len(jobs),
+                time.perf_counter() - t_runs,
+            )
     runtime = time.perf_counter() - t_runs
     n_runs = len(jobs) * bin(runs).count("1")
     ds = assemble_cube(res, cr, pairs, grid, table, runs)
     ds.attrs.update(
-        n_jobs=len(jobs), n_runs=n_runs, runtime_s=round(runtime, 3),
-        total_time_s=round(time.perf_counter() - t_start, 3), threads=threads,
+        n_jobs=len(jobs),
+        n_runs=n_runs,
+        runtime_s=round(runtime, 3),
+        total_time_s=round(time.perf_counter() - t_start, 3),
+        threads=threads,
         runs_per_s=round(n_runs / runtime, 2) if runtime > 0 else float("nan"),
         steps_per_s=round(steps * bin(runs).count("1") / runtime, 1) if runtime > 0 else float("nan"),
         precise_classes=",".join(c for c in precise_classes if c in cr.members),
-        mu0_source=mu0_source, mu0_calibration=calibration, dt_s=grid.dt_s, phi_mm=grid.phi_mm, pressure_mpa=grid.pressure_mpa,
-        T0_c=grid.T0_c, grid_spacing_1d_mm=grid.grid_spacing_1d_mm, grid_spacing_2d_mm=grid.grid_spacing_2d_mm,
-        grid_extent_mm=grid.grid_extent_mm, vertical_ratio=grid.vertical_ratio, ground_motion_scaling="none",
-        heat_partition=grid.heat_partition, **law_record(resolve_law(grid.law)),
+        mu0_source=mu0_source,
+        mu0_calibration=calibration,
+        dt_s=grid.dt_s,
+        phi_mm=grid.phi_mm,
+        pressure_mpa=grid.pressure_mpa,
+        T0_c=grid.T0_c,
+        grid_spacing_1d_mm=grid.grid_spacing_1d_mm,
+        grid_spacing_2d_mm=grid.grid_spacing_2d_mm,
+        grid_extent_mm=grid.grid_extent_mm,
+        vertical_ratio=grid.vertical_ratio,
+        ground_motion_scaling="none",
+        heat_partition=grid.heat_partition,
+        **law_record(resolve_law(grid.law)),
     )
-    log.info("spectra: %d runs in %.1f s on %d thread(s): %.1f runs/s", n_runs, runtime, threads,
-             ds.attrs["runs_per_s"])
+    log.info(
+        "spectra: %d runs in %.1f s on %d thread(s): %.1f runs/s", n_runs, runtime, threads, ds.attrs["runs_per_s"]
+    )
     return ds
 
 
@@ -147,17 +187,31 @@ def assemble_cube(res, cr: ClassRecords, pairs, grid: SpectraGrid, table: xr.Dat
         "d_mm": (dims5, both(B.OUT_D1, B.OUT_D2), {"units": "mm", "long_name": "max resultant bearing displacement d"}),
         "a_g": (dims5, both(B.OUT_A1, B.OUT_A2), {"units": "g", "long_name": "max superstructure acceleration |F|/m"}),
         "T_max_c": (dims5, both(B.OUT_T1, B.OUT_T2), {"units": "degC", "long_name": "max contact temperature"}),
-        "off_grid_steps": (dims5, both(B.OUT_OFF1, B.OUT_OFF2),
-                           {"units": "1", "long_name": "steps with the slider off the precise monitor grid"}),
-        "d_txy_mm": (dims4, res[..., B.OUT_DT], {"units": "mm", "long_name": "max displacement under C1 with the "
-                                                 "2D temperature history (d_Txy, section 3.5.3)"}),
-        "a_txy_g": (dims4, res[..., B.OUT_AT], {"units": "g", "long_name": "max |F|/m under C1 with the 2D "
-                                                "temperature history (a_Txy)"}),
+        "off_grid_steps": (
+            dims5,
+            both(B.OUT_OFF1, B.OUT_OFF2),
+            {"units": "1", "long_name": "steps with the slider off the precise monitor grid"},
+        ),
+        "d_txy_mm": (
+            dims4,
+            res[..., B.OUT_DT],
+            {
+                "units": "mm",
+                "long_name": "max displacement under C1 with the 2D temperature history (d_Txy, section 3.5.3)",
+            },
+        ),
+        "a_txy_g": (
+            dims4,
+            res[..., B.OUT_AT],
+            {"units": "g", "long_name": "max |F|/m under C1 with the 2D temperature history (a_Txy)"},
+        ),
         "mu0": (("mu_n", "model"), table["mu0"].values, dict(table["mu0"].attrs)),
         "mu_n_check": (("mu_n", "model"), table["mu_n_check"].values, dict(table["mu_n_check"].attrs)),
-        "mu0_extrapolated": ("mu_n", (table["mu0_extrapolated"].values if "mu0_extrapolated" in table
-                                      else np.zeros(len(grid.mu_n), dtype=bool)),
-                             {"long_name": "mu0 lies outside the thesis's published points (extended / proportional)"}),
+        "mu0_extrapolated": (
+            "mu_n",
+            (table["mu0_extrapolated"].values if "mu0_extrapolated" in table else np.zeros(len(grid.mu_n), dtype=bool)),
+            {"long_name": "mu0 lies outside the thesis's published points (extended / proportional)"},
+        ),
     }
     for name in ("mu0_thesis", "mu0_thesis_basis", "mu0_thesis_extrapolated", "mu0_calibrated", "mu0_published"):
         if name in table:  # both sources side by side (Tables 4-7, 4-9, 4-10)
@@ -173,17 +227,34 @@ def assemble_cube(res, cr: ClassRecords, pairs, grid: SpectraGrid, table: xr.Dat
         "cls": ("record", [c for _, c, _ in pairs], {"long_name": "ground-motion class (ingest stage)"}),
         "class_name": ("class_name", classes, {"long_name": "ground-motion classes requested"}),
     }
-    units = {"M": "1", "Rjb_km": "km", "Tp_s": "s", "pulse": "1", "pgv_c1_mm_s": "mm/s", "pgv_c2_mm_s": "mm/s",
-             "pgd_c1_mm": "mm", "duration_s": "s"}
+    units = {
+        "M": "1",
+        "Rjb_km": "km",
+        "Tp_s": "s",
+        "pulse": "1",
+        "pgv_c1_mm_s": "mm/s",
+        "pgv_c2_mm_s": "mm/s",
+        "pgd_c1_mm": "mm",
+        "duration_s": "s",
+    }
     for key in ("event", "station", "source"):
         coords[key] = ("record", [str(meta[r][key]) for r in rsns])
     for key, u in units.items():
-        coords[key] = ("record", np.array([np.nan if meta[r][key] is None else float(meta[r][key]) for r in rsns]),
-                       {"units": u})
-    data["n_records"] = ("class_name", np.array([len(cr.members.get(c, [])) for c in classes]),
-                         {"long_name": "records in the class"})
-    data["class_note"] = ("class_name", [cr.empty.get(c, "") for c in classes],
-                          {"long_name": "why the class is empty ('' if it has records)"})
+        coords[key] = (
+            "record",
+            np.array([np.nan if meta[r][key] is None else float(meta[r][key]) for r in rsns]),
+            {"units": u},
+        )
+    data["n_records"] = (
+        "class_name",
+        np.array([len(cr.members.get(c, [])) for c in classes]),
+        {"long_name": "records in the class"},
+    )
+    data["class_note"] = (
+        "class_name",
+        [cr.empty.get(c, "") for c in classes],
+        {"long_name": "why the class is empty ('' if it has records)"},
+    )
     ds = xr.Dataset(data, coords=coords)
     ds.attrs["title"] = "dcfpb response spectra over mu_n x Tb (thesis chapter 4)"
     ds.attrs["runs"] = ",".join(n for b, n in ((B.RUN_1D, "1D"), (B.RUN_2D, "2D"), (B.RUN_TXY, "eta_T")) if runs & b)

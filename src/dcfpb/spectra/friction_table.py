@@ -8,6 +8,7 @@ and "calibrated" (our T05 run, 60 MPa, 400 mm/s, +-200 mm, per model; the T05
 protocol is displacement controlled, so Rs does not enter mu_n).  ``mu0`` is
 the configured source's value, the one the spectra runs use.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -23,8 +24,15 @@ CALIBRATIONS = ("per_model", "simplified")
 def calibration_base(grid: SpectraGrid, model: str) -> BearingModel:
     """Bearing on which the T05 calibration of ``model`` runs (slider phi_mm; 1D monitor spacing if precise)."""
     spacing = grid.grid_spacing_1d_mm if model == "precise" else None
-    return BearingModel(phi_mm=grid.phi_mm, model=model, T0_c=grid.T0_c, grid_spacing_mm=spacing,
-                        grid_extent_mm=grid.grid_extent_mm, law=grid.law, heat_partition=grid.heat_partition)
+    return BearingModel(
+        phi_mm=grid.phi_mm,
+        model=model,
+        T0_c=grid.T0_c,
+        grid_spacing_mm=spacing,
+        grid_extent_mm=grid.grid_extent_mm,
+        law=grid.law,
+        heat_partition=grid.heat_partition,
+    )
 
 
 def mu0_table(grid: SpectraGrid, calibration: str = "per_model", mu0_source: str = "thesis") -> xr.Dataset:
@@ -52,7 +60,9 @@ def mu0_table(grid: SpectraGrid, calibration: str = "per_model", mu0_source: str
             r = mu0_for_mu_n(mu_n, grid.phi_mm, "thesis", calibration_base(grid, "simplified"))
         except ValueError as exc:
             if mu0_source == "thesis":
-                raise ValueError(f"spectra mu_n {mu_n:g} (phi {grid.phi_mm:g} mm), mu0 source 'thesis': {exc}") from None
+                raise ValueError(
+                    f"spectra mu_n {mu_n:g} (phi {grid.phi_mm:g} mm), mu0 source 'thesis': {exc}"
+                ) from None
             basis.append(f"refused: {exc}")
             continue
         thesis[i], extrapolated[i] = r.mu0, r.extrapolated
@@ -64,8 +74,9 @@ def mu0_table(grid: SpectraGrid, calibration: str = "per_model", mu0_source: str
         source = model if calibration == "per_model" else "simplified"
         if source not in by_source:
             base = calibration_base(grid, source)
-            by_source[source] = [mu0_for_mu_n(mu_n, grid.phi_mm, "calibrated", base, grid.dt_s).mu0
-                                 for mu_n in grid.mu_n]
+            by_source[source] = [
+                mu0_for_mu_n(mu_n, grid.phi_mm, "calibrated", base, grid.dt_s).mu0 for mu_n in grid.mu_n
+            ]
         calibrated[:, k] = by_source[source]
     by_name = {"thesis": np.repeat(thesis[:, None], n_mod, axis=1), "calibrated": calibrated}
     mu0 = by_name[mu0_source].copy()
@@ -73,33 +84,78 @@ def mu0_table(grid: SpectraGrid, calibration: str = "per_model", mu0_source: str
     for name, vals in by_name.items():
         for k, model in enumerate(grid.models):
             own = calibration_base(grid, model)
-            checks[name][:, k] = [mu_n_from_mu0(own.replace(mu0=m), grid.dt_s) if np.isfinite(m) else np.nan
-                                  for m in vals[:, k]]
+            checks[name][:, k] = [
+                mu_n_from_mu0(own.replace(mu0=m), grid.dt_s) if np.isfinite(m) else np.nan for m in vals[:, k]
+            ]
     check = checks[mu0_source]
     ref = "reference friction coefficient mu0 (60 MPa, 400 mm/s, 20 degC)"
     return xr.Dataset(
-        {"mu0": (("mu_n", "model"), mu0, {"units": "1", "long_name": f"{ref}, source {mu0_source!r} (used by the runs)"}),
-         "mu0_thesis": ("mu_n", thesis, {"units": "1", "long_name": f"{ref} from the thesis's published points "
-                                         "(Table 4-9 mu0 row, section 2.4.4; dcfpb/data/thesis_mu0.csv)"}),
-         "mu0_thesis_basis": ("mu_n", basis, {"long_name": "published | interpolated | proportional | extrapolated | "
-                                              "refused: reason"}),
-         "mu0_extrapolated": ("mu_n", extrapolated if mu0_source == "thesis" else np.zeros(n_mu, dtype=bool),
-                              {"long_name": "mu0 used by the runs lies outside the published points "
-                                            "(extended end segment / proportional rule)"}),
-         "mu0_thesis_extrapolated": ("mu_n", extrapolated, {"long_name": "thesis-source mu0 outside the published "
-                                                            "points"}),
-         "mu0_calibrated": (("mu_n", "model"), calibrated, {"units": "1", "long_name": f"{ref} by our T05 "
-                                                            f"calibration (section 2.4.4, '{calibration}')"}),
-         "mu0_published": ("mu_n", published, {"units": "1", "long_name": "mu0 printed by the thesis for this mu_n "
-                                               "(Table 4-9 mu0 row; NaN: not printed)"}),
-         "mu_n_check": (("mu_n", "model"), check, {"units": "1", "long_name": "mu_n of eq 4-1 (T05) with the mu0 used "
-                                                   "by the runs and this model"}),
-         "mu_n_check_thesis": (("mu_n", "model"), checks["thesis"],
-                               {"units": "1", "long_name": "mu_n of eq 4-1 (T05) our model gives with the thesis mu0"}),
-         "mu_n_check_calibrated": (("mu_n", "model"), checks["calibrated"],
-                                   {"units": "1", "long_name": "mu_n of eq 4-1 (T05) with the calibrated mu0"})},
-        coords={"mu_n": ("mu_n", np.asarray(grid.mu_n), {"units": "1", "long_name": "nominal friction coefficient"}),
-                "model": ("model", list(grid.models))},
+        {
+            "mu0": (
+                ("mu_n", "model"),
+                mu0,
+                {"units": "1", "long_name": f"{ref}, source {mu0_source!r} (used by the runs)"},
+            ),
+            "mu0_thesis": (
+                "mu_n",
+                thesis,
+                {
+                    "units": "1",
+                    "long_name": f"{ref} from the thesis's published points "
+                    "(Table 4-9 mu0 row, section 2.4.4; dcfpb/data/thesis_mu0.csv)",
+                },
+            ),
+            "mu0_thesis_basis": (
+                "mu_n",
+                basis,
+                {"long_name": "published | interpolated | proportional | extrapolated | refused: reason"},
+            ),
+            "mu0_extrapolated": (
+                "mu_n",
+                extrapolated if mu0_source == "thesis" else np.zeros(n_mu, dtype=bool),
+                {
+                    "long_name": "mu0 used by the runs lies outside the published points "
+                    "(extended end segment / proportional rule)"
+                },
+            ),
+            "mu0_thesis_extrapolated": (
+                "mu_n",
+                extrapolated,
+                {"long_name": "thesis-source mu0 outside the published points"},
+            ),
+            "mu0_calibrated": (
+                ("mu_n", "model"),
+                calibrated,
+                {"units": "1", "long_name": f"{ref} by our T05 calibration (section 2.4.4, '{calibration}')"},
+            ),
+            "mu0_published": (
+                "mu_n",
+                published,
+                {
+                    "units": "1",
+                    "long_name": "mu0 printed by the thesis for this mu_n (Table 4-9 mu0 row; NaN: not printed)",
+                },
+            ),
+            "mu_n_check": (
+                ("mu_n", "model"),
+                check,
+                {"units": "1", "long_name": "mu_n of eq 4-1 (T05) with the mu0 used by the runs and this model"},
+            ),
+            "mu_n_check_thesis": (
+                ("mu_n", "model"),
+                checks["thesis"],
+                {"units": "1", "long_name": "mu_n of eq 4-1 (T05) our model gives with the thesis mu0"},
+            ),
+            "mu_n_check_calibrated": (
+                ("mu_n", "model"),
+                checks["calibrated"],
+                {"units": "1", "long_name": "mu_n of eq 4-1 (T05) with the calibrated mu0"},
+            ),
+        },
+        coords={
+            "mu_n": ("mu_n", np.asarray(grid.mu_n), {"units": "1", "long_name": "nominal friction coefficient"}),
+            "model": ("model", list(grid.models)),
+        },
         attrs={"mu0_source": mu0_source, "mu0_calibration": calibration, "phi_mm": grid.phi_mm},
     )
 
@@ -119,8 +175,16 @@ def with_mu0_source(table: xr.Dataset, mu0_source: str) -> xr.Dataset:
     else:
         vals = table["mu0_calibrated"].values.copy()
         out["mu0_extrapolated"] = xr.zeros_like(table["mu0_thesis_extrapolated"])
-    out["mu0"] = (("mu_n", "model"), vals, {**table["mu0"].attrs, "long_name": table["mu0"].attrs["long_name"]
-                                            .replace(f"source {table.attrs['mu0_source']!r}", f"source {mu0_source!r}")})
+    out["mu0"] = (
+        ("mu_n", "model"),
+        vals,
+        {
+            **table["mu0"].attrs,
+            "long_name": table["mu0"]
+            .attrs["long_name"]
+            .replace(f"source {table.attrs['mu0_source']!r}", f"source {mu0_source!r}"),
+        },
+    )
     out["mu_n_check"] = table[f"mu_n_check_{mu0_source}"].copy()
     out.attrs["mu0_source"] = mu0_source
     return out

@@ -5,6 +5,7 @@
 * limits on the design displacement Dd (= the mean d_1D of a class here):
   mu_n < Dd / (2 Rs) < 15 % (residual displacement [4-10] / vertical displacement [4-12]).
 """
+
 from __future__ import annotations
 
 import math

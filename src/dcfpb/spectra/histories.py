@@ -4,6 +4,7 @@ Figs 4-9 / 4-10: 1D (C1) displacement histories of an NF65 pulse record under
 several mu_n at one Tb, or several Tb at one mu_n (section 4.5).  Fig 4-2:
 the T05 protocol history of mu with the points e, f of eq 4-1.
 """
+
 from __future__ import annotations
 
 import matplotlib
@@ -44,11 +45,24 @@ def displacement_histories(record, grid: SpectraGrid, mu0: xr.Dataset, cells, mo
     t = np.arange(n) * grid.dt_s
     ug = displacement_mm(record.acc_c1_g, record.dt_s)
     out = xr.Dataset(
-        {"d_mm": (("run", "time"), np.stack([r[:n] for r in runs]), {"units": "mm", "long_name": "bearing displacement (C1)"}),
-         "ground_disp_mm": ("time_ground", ug, {"units": "mm", "long_name": "ground displacement of C1 (trapezoidal, no baseline)"})},
-        coords={"time": ("time", t, {"units": "s"}),
-                "time_ground": ("time_ground", np.arange(ug.size) * record.dt_s, {"units": "s"}),
-                "mu_n": ("run", [float(c[0]) for c in cells]), "Tb_s": ("run", [float(c[1]) for c in cells])},
+        {
+            "d_mm": (
+                ("run", "time"),
+                np.stack([r[:n] for r in runs]),
+                {"units": "mm", "long_name": "bearing displacement (C1)"},
+            ),
+            "ground_disp_mm": (
+                "time_ground",
+                ug,
+                {"units": "mm", "long_name": "ground displacement of C1 (trapezoidal, no baseline)"},
+            ),
+        },
+        coords={
+            "time": ("time", t, {"units": "s"}),
+            "time_ground": ("time_ground", np.arange(ug.size) * record.dt_s, {"units": "s"}),
+            "mu_n": ("run", [float(c[0]) for c in cells]),
+            "Tb_s": ("run", [float(c[1]) for c in cells]),
+        },
         attrs={"rsn": int(record.rsn), "model": model, "component": "C1", "scaling": "none"},
     )
     return out
@@ -73,16 +87,23 @@ def plot_displacement_histories(h: xr.Dataset, vary: str):
     fixed = "Tb_s" if vary == "mu_n" else "mu_n"
     for i in range(h.sizes["run"]):
         v = float(h[vary].values[i])
-        ax.plot(h["time"], h["d_mm"].isel(run=i), lw=1, label=f"{'mu_n' if vary == 'mu_n' else 'Tb'} = {v:g}"
-                + ("" if vary == "mu_n" else " s"))
+        ax.plot(
+            h["time"],
+            h["d_mm"].isel(run=i),
+            lw=1,
+            label=f"{'mu_n' if vary == 'mu_n' else 'Tb'} = {v:g}" + ("" if vary == "mu_n" else " s"),
+        )
     fv = float(h[fixed].values[0])
     ax.set_xlabel("time (s)")
     ax.set_ylabel("displacement (mm)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, ncol=2)
-    ax.set_title(f"Response displacement history of RSN {h.attrs['rsn']} (C1) under various "
-                 f"{'mu_n' if vary == 'mu_n' else 'Tb'} ({'Tb' if fixed == 'Tb_s' else 'mu_n'} = {fv:g}"
-                 f"{' s' if fixed == 'Tb_s' else ''}; {h.attrs['model']} model)", fontsize=9)
+    ax.set_title(
+        f"Response displacement history of RSN {h.attrs['rsn']} (C1) under various "
+        f"{'mu_n' if vary == 'mu_n' else 'Tb'} ({'Tb' if fixed == 'Tb_s' else 'mu_n'} = {fv:g}"
+        f"{' s' if fixed == 'Tb_s' else ''}; {h.attrs['model']} model)",
+        fontsize=9,
+    )
     fig.tight_layout()
     return fig
 
@@ -103,8 +124,15 @@ def t05_history(grid: SpectraGrid, mu0: xr.Dataset, mu_n: float, model: str = "s
     out = ds[["ux", "mu", "T"]]
     mu = ds["mu"].values
     mu_n_model = 0.5 * sum(float(mu[int(round(pts[p] / grid.dt_s))]) for p in ("e", "f"))
-    out.attrs = {"mu_n": float(mu_n), "mu0": m0, "model": model, "t_e_s": pts["e"], "t_f_s": pts["f"],
-                 "mu_n_model": mu_n_model, "mu0_source": mu0.attrs.get("mu0_source", "calibrated")}
+    out.attrs = {
+        "mu_n": float(mu_n),
+        "mu0": m0,
+        "model": model,
+        "t_e_s": pts["e"],
+        "t_f_s": pts["f"],
+        "mu_n_model": mu_n_model,
+        "mu0_source": mu0.attrs.get("mu0_source", "calibrated"),
+    }
     return out
 
 
@@ -125,14 +153,20 @@ def plot_t05(h: xr.Dataset):
     ax[1].axhline(model_mean, color="r", ls="--", lw=1, label=f"mean of e, f = {model_mean:.4g} (model)")
     if abs(model_mean - nominal) > 1e-4:
         ax[1].axhline(nominal, color="m", ls="-.", lw=1, label=f"nominal mu_n = {nominal:g}")
-    ax[1].axhline(h.attrs["mu0"], color="g", ls=":", lw=1,
-                  label=f"mu0 = {h.attrs['mu0']:.4f} ({'thesis points' if source == 'thesis' else 'T05 calibration'})")
+    ax[1].axhline(
+        h.attrs["mu0"],
+        color="g",
+        ls=":",
+        lw=1,
+        label=f"mu0 = {h.attrs['mu0']:.4f} ({'thesis points' if source == 'thesis' else 'T05 calibration'})",
+    )
     ax[1].set_xlabel("time (s)")
     ax[1].set_ylabel("friction coefficient")
     for a in ax:
         a.grid(alpha=0.3)
     ax[1].legend(fontsize=7)
-    fig.suptitle(f"Definition of mu_n and mu0: T05 protocol (60 MPa, 400 mm/s, +-200 mm), {h.attrs['model']} model",
-                 fontsize=10)
+    fig.suptitle(
+        f"Definition of mu_n and mu0: T05 protocol (60 MPa, 400 mm/s, +-200 mm), {h.attrs['model']} model", fontsize=10
+    )
     fig.tight_layout()
     return fig

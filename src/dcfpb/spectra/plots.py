@@ -4,6 +4,7 @@ Every function returns a matplotlib Figure; the caller saves it
 (``dcfpb.provenance.save_figure``).  Lines are class means; dashed lines are
 the displacement limits of section 4.3; circles are our optima (``selection``).
 """
+
 from __future__ import annotations
 
 import matplotlib
@@ -65,11 +66,13 @@ def plot_spectra_1d(cs: xr.Dataset, cls: str, tb_lines, mu_lines, optima: pd.Dat
         ax[1, 0].plot(p.mu_n, p.a_1d_g, "o", mfc="none", mec="k", ms=11, mew=1.5)
         ax[0, 1].plot(p.Tb_s, p.d_1d_mm, "o", mfc="none", mec="k", ms=11, mew=1.5)
         ax[1, 1].plot(p.Tb_s, p.a_1d_g, "o", mfc="none", mec="k", ms=11, mew=1.5)
-    labels = [("(a) maximum displacement on mu_n", "mu_n", "d_1D (mm)"),
-              ("(b) maximum displacement on Tb", "Tb (s)", "d_1D (mm)"),
-              ("(c) superstructure acceleration on mu_n", "mu_n", "a_1D (g)"),
-              ("(d) superstructure acceleration on Tb", "Tb (s)", "a_1D (g)")]
-    for a, (t, xl, yl) in zip(ax.ravel(), labels):
+    labels = [
+        ("(a) maximum displacement on mu_n", "mu_n", "d_1D (mm)"),
+        ("(b) maximum displacement on Tb", "Tb (s)", "d_1D (mm)"),
+        ("(c) superstructure acceleration on mu_n", "mu_n", "a_1D (g)"),
+        ("(d) superstructure acceleration on Tb", "Tb (s)", "a_1D (g)"),
+    ]
+    for a, (t, xl, yl) in zip(ax.ravel(), labels, strict=False):
         a.set_title(t, fontsize=9)
         a.set_xlabel(xl)
         a.set_ylabel(yl)
@@ -78,16 +81,22 @@ def plot_spectra_1d(cs: xr.Dataset, cls: str, tb_lines, mu_lines, optima: pd.Dat
     top = np.nanmax(c["d_1d_mm"].values) if np.isfinite(c["d_1d_mm"].values).any() else 1.0
     for a in ax[0]:
         a.set_ylim(0, 1.3 * top)
-    _title(fig, f"Response spectra under unidirectional GMs in {cls}\ndashed: mu_n 2Rs, dotted / black dashed: "
-                "0.15 2Rs (section 4.3); circles: our optima", int(c["n_records"]))
+    _title(
+        fig,
+        f"Response spectra under unidirectional GMs in {cls}\ndashed: mu_n 2Rs, dotted / black dashed: "
+        "0.15 2Rs (section 4.3); circles: our optima",
+        int(c["n_records"]),
+    )
     fig.tight_layout()
     return fig
 
 
 def plot_ratio_spectra(cs: xr.Dataset, cls: str, kind: str, tb_lines, mu_lines, optima: pd.DataFrame | None = None):
     """Figs 4-16..4-20 (kind '2d': d_2D/d_1D, a_2D/a_1D) and 4-21..4-25 (kind 'txy': d_Txy/d_1D, a_Txy/a_1D)."""
-    dvar, avar, dl, al = {"2d": ("d2d_d1d", "a2d_a1d", "d_2D / d_1D", "a_2D / a_1D"),
-                          "txy": ("dtxy_d1d", "atxy_a1d", "d_Txy / d_1D", "a_Txy / a_1D")}[kind]
+    dvar, avar, dl, al = {
+        "2d": ("d2d_d1d", "a2d_a1d", "d_2D / d_1D", "a_2D / a_1D"),
+        "txy": ("dtxy_d1d", "atxy_a1d", "d_Txy / d_1D", "a_Txy / a_1D"),
+    }[kind]
     c = cs.sel(class_name=cls)
     tb_lines = pick_values(cs["Tb_s"].values, tb_lines)
     mu_lines = pick_values(cs["mu_n"].values, mu_lines)
@@ -103,9 +112,13 @@ def plot_ratio_spectra(cs: xr.Dataset, cls: str, kind: str, tb_lines, mu_lines, 
     for p in _optimum_points(optima, cls):
         ax[0, 0].plot(p.mu_n, getattr(p, dvar), "o", mfc="none", mec="k", ms=11, mew=1.5)
         ax[1, 0].plot(p.mu_n, getattr(p, avar), "o", mfc="none", mec="k", ms=11, mew=1.5)
-    labels = [(f"(a) {dl} on mu_n", "mu_n", dl), (f"(b) {dl} on Tb", "Tb (s)", dl),
-              (f"(c) {al} on mu_n", "mu_n", al), (f"(d) {al} on Tb", "Tb (s)", al)]
-    for a, (t, xl, yl) in zip(ax.ravel(), labels):
+    labels = [
+        (f"(a) {dl} on mu_n", "mu_n", dl),
+        (f"(b) {dl} on Tb", "Tb (s)", dl),
+        (f"(c) {al} on mu_n", "mu_n", al),
+        (f"(d) {al} on Tb", "Tb (s)", al),
+    ]
+    for a, (t, xl, yl) in zip(ax.ravel(), labels, strict=False):
         a.axhline(1.0, color="k", lw=0.6)
         a.set_title(t, fontsize=9)
         a.set_xlabel(xl)
@@ -118,10 +131,13 @@ def plot_ratio_spectra(cs: xr.Dataset, cls: str, kind: str, tb_lines, mu_lines, 
     return fig
 
 
-def plot_model_comparison(cs_simplified: xr.Dataset, cs_precise: xr.Dataset, cls: str, quantity: str,
-                          tb_lines, mu_lines):
+def plot_model_comparison(
+    cs_simplified: xr.Dataset, cs_precise: xr.Dataset, cls: str, quantity: str, tb_lines, mu_lines
+):
     """Figs 4-4 (quantity 'a') / 4-5 ('d'): simplified (solid) vs precise (dashed) under one class."""
-    v1, v2, vr, unit = {"a": ("a_1d_g", "a_2d_g", "a2d_a1d", "g"), "d": ("d_1d_mm", "d_2d_mm", "d2d_d1d", "mm")}[quantity]
+    v1, v2, vr, unit = {"a": ("a_1d_g", "a_2d_g", "a2d_a1d", "g"), "d": ("d_1d_mm", "d_2d_mm", "d2d_d1d", "mm")}[
+        quantity
+    ]
     name = {"a": "Acc(sup)", "d": "displacement"}[quantity]
     s, p = cs_simplified.sel(class_name=cls), cs_precise.sel(class_name=cls)
     tb_lines = pick_values(cs_simplified["Tb_s"].values, tb_lines)
@@ -131,16 +147,32 @@ def plot_model_comparison(cs_simplified: xr.Dataset, cs_precise: xr.Dataset, cls
     for r, (var, yl) in enumerate(rows):
         for k, tb in enumerate(tb_lines):
             col = COLORS[k % len(COLORS)]
-            ax[r, 0].plot(cs_simplified["mu_n"], s[var].sel(Tb_s=tb), "-o", ms=3, color=col,
-                          label=f"simplified Tb = {tb:g} s")
-            ax[r, 0].plot(cs_precise["mu_n"], p[var].sel(Tb_s=tb), "--s", ms=3, color=col, mfc="none",
-                          label=f"precise Tb = {tb:g} s")
+            ax[r, 0].plot(
+                cs_simplified["mu_n"], s[var].sel(Tb_s=tb), "-o", ms=3, color=col, label=f"simplified Tb = {tb:g} s"
+            )
+            ax[r, 0].plot(
+                cs_precise["mu_n"],
+                p[var].sel(Tb_s=tb),
+                "--s",
+                ms=3,
+                color=col,
+                mfc="none",
+                label=f"precise Tb = {tb:g} s",
+            )
         for k, m in enumerate(mu_lines):
             col = COLORS[k % len(COLORS)]
-            ax[r, 1].plot(cs_simplified["Tb_s"], s[var].sel(mu_n=m), "-o", ms=3, color=col,
-                          label=f"simplified mu_n = {m:g}")
-            ax[r, 1].plot(cs_precise["Tb_s"], p[var].sel(mu_n=m), "--s", ms=3, color=col, mfc="none",
-                          label=f"precise mu_n = {m:g}")
+            ax[r, 1].plot(
+                cs_simplified["Tb_s"], s[var].sel(mu_n=m), "-o", ms=3, color=col, label=f"simplified mu_n = {m:g}"
+            )
+            ax[r, 1].plot(
+                cs_precise["Tb_s"],
+                p[var].sel(mu_n=m),
+                "--s",
+                ms=3,
+                color=col,
+                mfc="none",
+                label=f"precise mu_n = {m:g}",
+            )
         for c_, xl in ((0, "mu_n"), (1, "Tb (s)")):
             a = ax[r, c_]
             a.set_xlabel(xl)
@@ -158,8 +190,9 @@ def _thesis_optima(classes):
     for cls in classes:
         for tb, v in THESIS_TABLE_4_10.get(cls, {}).items():
             if v is not None:
-                rows.append({"class": cls, "Tb_s": float(tb), "mu_n": v[0], "d_1d_mm": v[1], "a_1d_g": v[2],
-                             "d2d_d1d": v[3]})
+                rows.append(
+                    {"class": cls, "Tb_s": float(tb), "mu_n": v[0], "d_1d_mm": v[1], "a_1d_g": v[2], "d2d_d1d": v[3]}
+                )
     return pd.DataFrame(rows, columns=["class", "Tb_s", "mu_n", "d_1d_mm", "a_1d_g", "d2d_d1d"])
 
 
@@ -178,8 +211,15 @@ def plot_optima(table: pd.DataFrame, classes, title: str):
         ax[1].plot(t["Tb_s"], t["d_1d_mm"], "--o", color=col, mfc="none", label=f"{cls} thesis d_1D")
         ax[2].plot(o["Tb_s"], o["a_1d_g"], "-o", color=col, label=f"{cls} ours")
         ax[2].plot(t["Tb_s"], t["a_1d_g"], "--o", color=col, mfc="none", label=f"{cls} thesis")
-    for a, (tt, yl) in zip(ax, [("(a) optimum mu_n", "mu_n"), ("(b) displacement at the optimum", "d (mm)"),
-                               ("(c) superstructure acceleration at the optimum", "a_1D (g)")]):
+    for a, (tt, yl) in zip(
+        ax,
+        [
+            ("(a) optimum mu_n", "mu_n"),
+            ("(b) displacement at the optimum", "d (mm)"),
+            ("(c) superstructure acceleration at the optimum", "a_1D (g)"),
+        ],
+        strict=False,
+    ):
         a.set_title(tt, fontsize=9)
         a.set_xlabel("Tb (s)")
         a.set_ylabel(yl)
@@ -194,14 +234,15 @@ def plot_magnitude_effect(table: pd.DataFrame, classes=("NF65", "NF70", "NF75"),
     """Fig 4-28: d_2D/d_1D at the optima vs the NF magnitude band, one line per Tb; ours solid, thesis dashed."""
     th = _thesis_optima(classes)
     fig, ax = plt.subplots(figsize=(6, 4.2))
-    mag = dict(zip(classes, magnitudes))
+    mag = dict(zip(classes, magnitudes, strict=False))
     for k, tb in enumerate(sorted(set(table["Tb_s"]))):
         col = COLORS[k % len(COLORS)]
         o = table[(table["Tb_s"] == tb) & table["class"].isin(classes)]
         t = th[th["Tb_s"] == tb]
         ax.plot([mag[c] for c in o["class"]], o["d2d_d1d"], "-o", color=col, label=f"Tb = {tb:g} s ours")
         ax.plot([mag[c] for c in t["class"]], t["d2d_d1d"], "--o", color=col, mfc="none", label=f"Tb = {tb:g} s thesis")
-    ax.set_xticks(list(magnitudes), [f"{c}\n(M {m - 0.25:g}-{m + 0.25:g})" for c, m in zip(classes, magnitudes)])
+    labels = [f"{c}\n(M {m - 0.25:g}-{m + 0.25:g})" for c, m in zip(classes, magnitudes, strict=False)]
+    ax.set_xticks(list(magnitudes), labels)
     ax.set_ylabel("d_2D / d_1D at the optimum")
     ax.axhline(1.0, color="k", lw=0.6)
     ax.grid(alpha=0.3)

@@ -4,6 +4,7 @@ Classes come from the catalogue (``dcfpb.ground_motions``): nothing is
 reclassified or invented here; a class without records is reported with the
 ingest stage's reason (LD is empty in FEMA P695).  Records are used unscaled.
 """
+
 from __future__ import annotations
 
 import logging
@@ -16,8 +17,19 @@ from ..ground_motions.record import get_catalogue, load_record
 
 log = logging.getLogger(__name__)
 
-META_KEYS = ("event", "station", "M", "Rjb_km", "Tp_s", "pulse", "pgv_c1_mm_s", "pgv_c2_mm_s", "pgd_c1_mm",
-             "duration_s", "source")
+META_KEYS = (
+    "event",
+    "station",
+    "M",
+    "Rjb_km",
+    "Tp_s",
+    "pulse",
+    "pgv_c1_mm_s",
+    "pgv_c2_mm_s",
+    "pgd_c1_mm",
+    "duration_s",
+    "source",
+)
 
 
 @dataclass
@@ -31,11 +43,13 @@ class ClassRecords:
         return [rsn for cls in self.members for rsn, _, _ in self.members[cls]]
 
 
-def class_records(catalogues, classes, ingest_cfg: dict | None = None,
-                  records_per_class: int | None = None) -> ClassRecords:
+def class_records(
+    catalogues, classes, ingest_cfg: dict | None = None, records_per_class: int | None = None
+) -> ClassRecords:
     """Members of each class in ``classes`` from the catalogue netCDFs (first catalogue wins on a repeated RSN).
 
-    A catalogue path of None means the embedded FEMA P695 set.  records_per_class: keep only the first N records (by RSN) of each class, for quick test runs.
+    A catalogue path of None means the embedded FEMA P695 set.  records_per_class: keep only the
+    first N records (by RSN) of each class, for quick test runs.
     """
     cfg = merge_config(ingest_cfg)
     rows, where, seen = [], {}, set()

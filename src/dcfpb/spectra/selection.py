@@ -14,12 +14,15 @@ applied identically to every class and Tb:
 Minimising a distance to the utopia point always returns a Pareto-optimal
 candidate (no other candidate has both a smaller d and a smaller a).
 """
+
 from __future__ import annotations
 
 import numpy as np
 
-RULE = ("utopia distance: among cells with mu_n < d_1D/(2Rs) < 0.15 pick min sqrt(((d-d*)/d*)^2 + ((a-a*)/a*)^2), "
-        "d*, a* = smallest admissible class-mean d_1D and a_1D")
+RULE = (
+    "utopia distance: among cells with mu_n < d_1D/(2Rs) < 0.15 pick min sqrt(((d-d*)/d*)^2 + ((a-a*)/a*)^2), "
+    "d*, a* = smallest admissible class-mean d_1D and a_1D"
+)
 
 
 def utopia_scores(d, a, admissible) -> np.ndarray:

@@ -2,6 +2,7 @@
 
 ``cfg`` is the rule's ``config_subset``; ``dcfpb.spectra.config`` fills the section's defaults.
 """
+
 from __future__ import annotations
 
 import logging
@@ -20,8 +21,9 @@ HISTORY_FIGURES = (("fig_4_9", "mu_n"), ("fig_4_10", "Tb_s"))
 """(key of spectra.histories, the parameter that varies between the curves)."""
 
 
-def simulate_histories(cfg: Mapping, mu0: xr.Dataset, catalogues: Sequence[str],
-                       log: logging.Logger = LOG) -> Iterator[tuple[str, int, xr.Dataset]]:
+def simulate_histories(
+    cfg: Mapping, mu0: xr.Dataset, catalogues: Sequence[str], log: logging.Logger = LOG
+) -> Iterator[tuple[str, int, xr.Dataset]]:
     """d(t) of NF65 pulse records for Figs 4-8/4-9 (mu_n varies) and 4-10 (Tb varies): (key, RSN, Dataset) each.
 
     The configured RSN of each figure is used when a catalogue holds it, else the first NF65 pulse
@@ -48,8 +50,9 @@ def simulate_histories(cfg: Mapping, mu0: xr.Dataset, catalogues: Sequence[str],
             cells = [(float(m), float(spec["Tb_s"])) for m in spec["mu_n"]]
         else:
             cells = [(float(spec["mu_n"]), float(t)) for t in spec["Tb_s"]]
-        cells = [c for c in cells if c[0] in grid.mu_n and c[1] in grid.Tb_s] or \
-            [(grid.mu_n[0], grid.Tb_s[len(grid.Tb_s) // 2])]
+        cells = [c for c in cells if c[0] in grid.mu_n and c[1] in grid.Tb_s] or [
+            (grid.mu_n[0], grid.Tb_s[len(grid.Tb_s) // 2])
+        ]
         ds = displacement_histories(load_record(rsn, where[rsn][0]), grid, mu0, cells, h["model"])
         ds.attrs["wanted_rsn"] = ",".join(str(w) for w in wanted)
         yield key, rsn, ds

@@ -5,6 +5,7 @@ The thesis plots the mean over the records of a class (section 4.4).  Ratios
 per-record ratios, which is how one record with a tiny d_1D can dominate a
 mean ratio (RSN 180 in section 4.4).
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -32,11 +33,20 @@ def record_values(cube: xr.Dataset, model: str = "simplified") -> xr.Dataset:
     c = cube.sel(model=model)
     d1, d2 = c["d_mm"].sel(dims=1, drop=True), c["d_mm"].sel(dims=2, drop=True)
     a1, a2 = c["a_g"].sel(dims=1, drop=True), c["a_g"].sel(dims=2, drop=True)
-    out = xr.Dataset({
-        "d_1d_mm": d1, "a_1d_g": a1, "d_2d_mm": d2, "a_2d_g": a2,
-        "d_txy_mm": c["d_txy_mm"], "a_txy_g": c["a_txy_g"],
-        "d2d_d1d": d2 / d1, "a2d_a1d": a2 / a1, "dtxy_d1d": c["d_txy_mm"] / d1, "atxy_a1d": c["a_txy_g"] / a1,
-    })
+    out = xr.Dataset(
+        {
+            "d_1d_mm": d1,
+            "a_1d_g": a1,
+            "d_2d_mm": d2,
+            "a_2d_g": a2,
+            "d_txy_mm": c["d_txy_mm"],
+            "a_txy_g": c["a_txy_g"],
+            "d2d_d1d": d2 / d1,
+            "a2d_a1d": a2 / a1,
+            "dtxy_d1d": c["d_txy_mm"] / d1,
+            "atxy_a1d": c["a_txy_g"] / a1,
+        }
+    )
     return out.drop_vars([v for v in out.coords if v not in ("record", "mu_n", "Tb_s", "cls", "Rs_mm")])
 
 
@@ -63,18 +73,25 @@ def class_spectra(cube: xr.Dataset, model: str = "simplified", classes=None) -> 
     ran = [bool(np.isfinite(out["d_1d_mm"].sel(class_name=c)).any()) for c in classes]
     out["has_model_runs"] = ("class_name", np.array(ran), {"long_name": f"class was run with the {model} model"})
     rs = cube["Rs_mm"]
-    lo, hi = displacement_limits_mm(cube["mu_n"].values[:, None], rs.values[None, :],
-                                    cube.attrs.get("vertical_ratio", 0.15))
+    lo, hi = displacement_limits_mm(
+        cube["mu_n"].values[:, None], rs.values[None, :], cube.attrs.get("vertical_ratio", 0.15)
+    )
     out["limit_lower_mm"] = (("mu_n", "Tb_s"), np.asarray(lo), {"units": "mm", "long_name": "mu_n 2 Rs (residual)"})
     out["limit_upper_mm"] = ("Tb_s", np.asarray(hi)[0], {"units": "mm", "long_name": "0.15 2 Rs (vertical)"})
     out = out.assign_coords(Rs_mm=rs)
     if "mu0" in cube:
         out["mu0"] = ("mu_n", cube["mu0"].sel(model=model).values, dict(cube["mu0"].attrs))
     if "mu0_extrapolated" in cube:
-        out["mu0_extrapolated"] = ("mu_n", cube["mu0_extrapolated"].values.astype(bool),
-                                   dict(cube["mu0_extrapolated"].attrs))
-    out.attrs.update(model=model, statistic="mean over the records of each class; ratios: mean of per-record ratios",
-                     vertical_ratio=cube.attrs.get("vertical_ratio", 0.15),
-                     mu0_source=cube.attrs.get("mu0_source", "calibrated"),
-                     **{k: cube.attrs[k] for k in ("law", "law_sha256", "heat_partition") if k in cube.attrs})
+        out["mu0_extrapolated"] = (
+            "mu_n",
+            cube["mu0_extrapolated"].values.astype(bool),
+            dict(cube["mu0_extrapolated"].attrs),
+        )
+    out.attrs.update(
+        model=model,
+        statistic="mean over the records of each class; ratios: mean of per-record ratios",
+        vertical_ratio=cube.attrs.get("vertical_ratio", 0.15),
+        mu0_source=cube.attrs.get("mu0_source", "calibrated"),
+        **{k: cube.attrs[k] for k in ("law", "law_sha256", "heat_partition") if k in cube.attrs},
+    )
     return out

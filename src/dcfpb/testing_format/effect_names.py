@@ -5,6 +5,17 @@
 the two axes, Fig 3-10a).
 """
 
-EFFECT_NAMES = ("temperature", "velocity", "pressure", "coupling", "heat_resolution", "heat_partition",
-                "static_friction", "wear", "rig_inertia_friction", "sensor_lag", "initial_temperature")
+EFFECT_NAMES = (
+    "temperature",
+    "velocity",
+    "pressure",
+    "coupling",
+    "heat_resolution",
+    "heat_partition",
+    "static_friction",
+    "wear",
+    "rig_inertia_friction",
+    "sensor_lag",
+    "initial_temperature",
+)
 DEFAULT_ON = ("temperature", "velocity", "pressure", "coupling")

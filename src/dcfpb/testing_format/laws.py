@@ -9,9 +9,10 @@ Strength s = 0 removes a factor, s = 1 keeps the law as given; in between
 
 Used by the diagnosis (fitted strengths) and by the virtual rig (planted strengths).
 """
+
 from __future__ import annotations
 
-from ..friction import FrictionLaw, Factor, get_law
+from ..friction import Factor, FrictionLaw, get_law
 
 
 def _scale(factor: Factor, s: float, what: str) -> Factor:
@@ -26,12 +27,15 @@ def _scale(factor: Factor, s: float, what: str) -> Factor:
         return Factor(factor.form, (s * c[0], c[1]), f"{factor.source}; strength {s:g}")
     if factor.form == "exp":
         return Factor(factor.form, (c[0] ** s, s * c[1]), f"{factor.source}; strength {s:g}")
-    raise ValueError(f"cannot scale the {what} factor of form {factor.form!r}; strengths need the thesis law forms "
-                     "(power_plus_const, one_minus_exp, exp)")
+    raise ValueError(
+        f"cannot scale the {what} factor of form {factor.form!r}; strengths need the thesis law forms "
+        "(power_plus_const, one_minus_exp, exp)"
+    )
 
 
-def scaled_law(law: str | FrictionLaw = "thesis", pressure: float = 1.0, velocity: float = 1.0,
-               temperature: float = 1.0) -> FrictionLaw:
+def scaled_law(
+    law: str | FrictionLaw = "thesis", pressure: float = 1.0, velocity: float = 1.0, temperature: float = 1.0
+) -> FrictionLaw:
     """The law with its pressure / velocity / temperature factors at the given strengths (eqs 2-4..2-6)."""
     base = get_law(law)
     if pressure == velocity == temperature == 1.0:

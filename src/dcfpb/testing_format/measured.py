@@ -14,6 +14,7 @@ saying so.
 Units given in a ``units`` attribute are honoured for the obvious
 alternatives (N for kN, m for mm) and rejected otherwise.
 """
+
 from __future__ import annotations
 
 import json
@@ -101,8 +102,7 @@ def _convert(path, name: str, values: np.ndarray, units: str | None) -> np.ndarr
         return values
     table = _UNIT_SCALE[expected]
     if units not in table:
-        raise _fail(path, f"variable {name!r} has units {units!r}; expected {expected!r}"
-                          f" (or one of {sorted(table)})")
+        raise _fail(path, f"variable {name!r} has units {units!r}; expected {expected!r} (or one of {sorted(table)})")
     return values * table[units]
 
 
@@ -117,8 +117,11 @@ def _series(path, name: str, values, units, n: int | None, lines=None) -> np.nda
         arr = raw.astype(np.float64)
     except (TypeError, ValueError):
         i = next((k for k, v in enumerate(raw) if not _is_number(v)), 0)
-        raise _fail(path, f"variable {name!r}: {_where(i, lines)}: {raw[i]!r} is not a number; expected "
-                          f"{REQUIRED_SERIES.get(name, OPTIONAL_SERIES.get(name, 'a number'))}") from None
+        raise _fail(
+            path,
+            f"variable {name!r}: {_where(i, lines)}: {raw[i]!r} is not a number; expected "
+            f"{REQUIRED_SERIES.get(name, OPTIONAL_SERIES.get(name, 'a number'))}",
+        ) from None
     if n is not None and arr.size != n:
         raise _fail(path, f"variable {name!r} has {arr.size} values; expected {n} (one per time sample)")
     bad = np.flatnonzero(~np.isfinite(arr))
@@ -142,8 +145,10 @@ def _check_time(path, t: np.ndarray, lines=None) -> None:
     d = np.diff(t)
     if np.any(d <= 0):
         i = int(np.flatnonzero(d <= 0)[0])
-        raise _fail(path, f"'time' must increase strictly (s); {_where(i + 1, lines)} ({t[i + 1]}) <= "
-                          f"{_where(i, lines)} ({t[i]})")
+        raise _fail(
+            path,
+            f"'time' must increase strictly (s); {_where(i + 1, lines)} ({t[i + 1]}) <= {_where(i, lines)} ({t[i]})",
+        )
     dt = float(np.median(d))
     if np.max(np.abs(d - dt)) > 0.01 * dt:
         i = int(np.argmax(np.abs(d - dt)))
@@ -204,11 +209,23 @@ def _build(path, arrays: dict, units: dict, attrs: dict, lines=None) -> Measured
         order = None
     extra = {k: (v.item() if isinstance(v, np.generic) else v) for k, v in attrs.items() if k not in ATTRS}
     return MeasuredTest(
-        test_id=test_id, time_s=t - t[0], ux_mm=data["ux"], uy_mm=data["uy"], Fx_kN=data["Fx"],
-        Fy_kN=data["Fy"], N_kN=data["N"], slider_diameter_mm=phi, Rs_mm=rs,
-        T0_C=_attr(path, attrs, "T0_C", float), specimen=str(attrs.get("specimen", "") or ""),
-        T_sensor_C=tsens, sensor_depth_mm=depth, order=order, mu0=_attr(path, attrs, "mu0", float),
-        attrs=extra, source_path=str(path),
+        test_id=test_id,
+        time_s=t - t[0],
+        ux_mm=data["ux"],
+        uy_mm=data["uy"],
+        Fx_kN=data["Fx"],
+        Fy_kN=data["Fy"],
+        N_kN=data["N"],
+        slider_diameter_mm=phi,
+        Rs_mm=rs,
+        T0_C=_attr(path, attrs, "T0_C", float),
+        specimen=str(attrs.get("specimen", "") or ""),
+        T_sensor_C=tsens,
+        sensor_depth_mm=depth,
+        order=order,
+        mu0=_attr(path, attrs, "mu0", float),
+        attrs=extra,
+        source_path=str(path),
     )
 
 
@@ -219,8 +236,9 @@ def _read_netcdf(path: Path) -> list[MeasuredTest]:
         ds = xr.open_dataset(path, decode_times=False, engine="netcdf4")
     except Exception as exc:  # netCDF4/HDF5 raise many types
         reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc).splitlines()[0]
-        raise _fail(path, f"cannot be read as netCDF ({reason}); expected a test file in the measured-test "
-                          "format") from None
+        raise _fail(
+            path, f"cannot be read as netCDF ({reason}); expected a test file in the measured-test format"
+        ) from None
     with ds:
         ds = ds.load()
     if "test" in ds.dims:
@@ -303,7 +321,9 @@ def load_tests(paths) -> list[MeasuredTest]:
     seen = {}
     for t in tests:
         if t.test_id in seen:
-            raise MeasuredTestError(f"{t.source_path}: test_id {t.test_id!r} also in {seen[t.test_id]}; ids must be unique")
+            raise MeasuredTestError(
+                f"{t.source_path}: test_id {t.test_id!r} also in {seen[t.test_id]}; ids must be unique"
+            )
         seen[t.test_id] = t.source_path
     if not tests:
         raise MeasuredTestError("no tests given")
@@ -325,7 +345,10 @@ def to_dataset(test: MeasuredTest):
     if test.T_sensor_C is not None:
         series["T_sensor"] = (test.T_sensor_C, "degC", "sensor (thermocouple) temperature")
     ds = xr.Dataset(
-        {k: ("time", np.asarray(v, dtype=np.float64), {"units": u, "long_name": ln}) for k, (v, u, ln) in series.items()},
+        {
+            k: ("time", np.asarray(v, dtype=np.float64), {"units": u, "long_name": ln})
+            for k, (v, u, ln) in series.items()
+        },
         coords={"time": ("time", np.asarray(test.time_s, dtype=np.float64), {"units": "s", "long_name": "time"})},
     )
     attrs = {k: v for k, v in test.attrs.items() if isinstance(v, (str, int, float, np.integer, np.floating))}

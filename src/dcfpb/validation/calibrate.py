@@ -8,6 +8,7 @@ e at t = 5T/2 = 7.854 s (moving in the negative direction) and f at t = 3T
 T/2, T, 3T/2, 2T (``dcfpb.protocols.zero_points``).  The work is done by
 ``dcfpb.calibration`` (``mu_n_from_mu0``, ``mu0_from_mu_n``).
 """
+
 from __future__ import annotations
 
 import math
@@ -19,8 +20,16 @@ from ..model import BearingModel
 CALIBRATION_MODELS = ("simplified", "precise")
 
 
-def calibrate(phi_mm: float, mu_n: float | None = None, mu0: float | None = None, model: str = "simplified",
-              T0_c: float = T0_C, Rs_mm: float = 4500.0, law="thesis", heat_partition: float = 1.0) -> dict[str, float]:
+def calibrate(
+    phi_mm: float,
+    mu_n: float | None = None,
+    mu0: float | None = None,
+    model: str = "simplified",
+    T0_c: float = T0_C,
+    Rs_mm: float = 4500.0,
+    law="thesis",
+    heat_partition: float = 1.0,
+) -> dict[str, float]:
     """{"mu0", "mu_n", "mu_e", "mu_f"} for a slider of diameter phi_mm, given exactly one of mu_n / mu0.
 
     law: a law name or ``FrictionLaw`` (eq 2-7); heat_partition: fraction of the heat entering the plates.
@@ -36,10 +45,16 @@ def calibrate(phi_mm: float, mu_n: float | None = None, mu0: float | None = None
         raise ValueError(f"T0 must be a finite temperature in degC, got {T0_c}")
     if T0_c <= ABSOLUTE_ZERO_C:
         raise ValueError(f"T0 must be a temperature above absolute zero ({ABSOLUTE_ZERO_C} degC), got {T0_c}")
-    base = BearingModel(phi_mm=phi_mm, Rs_mm=Rs_mm, model=model, T0_c=T0_c, mu0=mu0 if mu0 is not None else mu_n,
-                        law=law, heat_partition=heat_partition)
+    base = BearingModel(
+        phi_mm=phi_mm,
+        Rs_mm=Rs_mm,
+        model=model,
+        T0_c=T0_c,
+        mu0=mu0 if mu0 is not None else mu_n,
+        law=law,
+        heat_partition=heat_partition,
+    )
     if mu0 is None:
         base = base.replace(mu0=mu0_from_mu_n(mu_n, base))
     pts = mu_at_points(base, ("e", "f"))
-    return {"mu0": base.mu0, "mu_n": mu_n_from_mu0(base) if mu_n is None else mu_n,
-            "mu_e": pts["e"], "mu_f": pts["f"]}
+    return {"mu0": base.mu0, "mu_n": mu_n_from_mu0(base) if mu_n is None else mu_n, "mu_e": pts["e"], "mu_f": pts["f"]}

@@ -6,6 +6,7 @@ simplified / constant) and says so in its footnote.  Each ``fig_*`` function
 takes the stage's Datasets and returns a matplotlib Figure.  Units: mm, N
 (plots in kN), degC, s.
 """
+
 from __future__ import annotations
 
 import math
@@ -117,9 +118,11 @@ def fig_3_9():
     """Friction dependencies eqs 3-8..3-10."""
     fig, ax = _new(1, 3, w=11, h=3.4)
     s, v, T = np.linspace(5, 100, 200), np.linspace(0, 800, 200), np.linspace(0, 250, 200)
-    for a, x, y, lab in ((ax[0, 0], s, gamma(s), "pressure (MPa) / gamma, eq 3-8"),
-                         (ax[0, 1], v, alpha(v), "velocity (mm/s) / alpha, eq 3-9"),
-                         (ax[0, 2], T, beta(T), "temperature (degC) / beta, eq 3-10")):
+    for a, x, y, lab in (
+        (ax[0, 0], s, gamma(s), "pressure (MPa) / gamma, eq 3-8"),
+        (ax[0, 1], v, alpha(v), "velocity (mm/s) / alpha, eq 3-9"),
+        (ax[0, 2], T, beta(T), "temperature (degC) / beta, eq 3-10"),
+    ):
         a.plot(x, y)
         a.set_title(lab, fontsize=9)
     _footnote(fig, "Equations only; the small-scale material test data are not available.")
@@ -136,15 +139,21 @@ def fig_2_16(lab, specimen="phi200", test="T05"):
     names, pts = _points(lab, i0)
     ax[0, 0].plot(h0["time"], h0["u"], color="0.3")
     ax[0, 0].plot(pts["point_time_s"], np.zeros(len(names)), "o", color="tab:orange")
-    for n, t in zip(names, pts["point_time_s"]):
+    for n, t in zip(names, pts["point_time_s"], strict=False):
         ax[0, 0].annotate(n, (t, 0), textcoords="offset points", xytext=(2, 6), fontsize=8)
     ax[0, 0].set(xlabel="time (s)", ylabel="displacement (mm)", title=f"(a) {specimen}-{test} input")
     for kind in ("precise", "simplified"):
         i, h = _lab_hist(lab, table="2-2", test=test, specimen=specimen, model=kind)
         if i is None:
             continue
-        ax[0, 1].plot(h["u"], h["F"] / (60.0 * math.pi * float(lab["phi_mm"].values[i]) ** 2 / 4), STYLES[kind],
-                      color=COLORS[kind], lw=0.9, label=f"{kind}: F/N")
+        ax[0, 1].plot(
+            h["u"],
+            h["F"] / (60.0 * math.pi * float(lab["phi_mm"].values[i]) ** 2 / 4),
+            STYLES[kind],
+            color=COLORS[kind],
+            lw=0.9,
+            label=f"{kind}: F/N",
+        )
         _, p = _points(lab, i)
         ax[0, 1].plot([0, 0], p["point_mu"][:2] * np.array([-1, 1]), "o", color=COLORS[kind])
     ax[0, 1].set(xlabel="displacement (mm)", ylabel="F / N (-)", title="(b) mu-displacement, points a, b at d = 0")
@@ -166,8 +175,13 @@ def fig_2_17(lab, specimen="phi200", test="T05"):
         names, p = _points(lab, i)
         # model analogue of eq 2-9: mu(point) / mu(20 degC) with the same p and v
         mu20 = float(lab["mu0"].values[i]) * gamma(60.0) * alpha(p["point_speed_mm_s"]) * beta(20.0)
-        ax.plot(p["point_T_C"], p["point_mu"] / mu20 * beta(20.0), "o", color=COLORS[kind],
-                label=f"{kind}: points a-g (mu / mu(20 degC) x beta(20))")
+        ax.plot(
+            p["point_T_C"],
+            p["point_mu"] / mu20 * beta(20.0),
+            "o",
+            color=COLORS[kind],
+            label=f"{kind}: points a-g (mu / mu(20 degC) x beta(20))",
+        )
     ax.set(xlabel="contact temperature (degC)", ylabel="beta", title=f"Fig 2-17: {specimen}-{test}")
     ax.legend(fontsize=8)
     _footnote(fig, "Model points lie on eq 2-6 by construction; the experimental beta points are not available.")
@@ -177,7 +191,10 @@ def fig_2_17(lab, specimen="phi200", test="T05"):
 def fig_2_20(lab, specimen="phi200"):
     """Sine inputs at 50 and 400 mm/s with points a-g and the model temperature at them."""
     fig, ax = _new(1, 2, w=10.5, h=3.9)
-    for a, test, lab_ in ((ax[0, 0], "T02", "(a) max. velocity 50 mm/s"), (ax[0, 1], "T05", "(b) max. velocity 400 mm/s")):
+    for a, test, lab_ in (
+        (ax[0, 0], "T02", "(a) max. velocity 50 mm/s"),
+        (ax[0, 1], "T05", "(b) max. velocity 400 mm/s"),
+    ):
         i, h = _lab_hist(lab, table="2-2", test=test, specimen=specimen, model="simplified")
         if i is None:
             _missing(a, f"{specimen}-{test}")
@@ -193,7 +210,7 @@ def fig_2_20(lab, specimen="phi200"):
             a2.plot(hk["time"], hk["T"], STYLES[kind], color=COLORS[kind], lw=0.9, label=f"T {kind}")
             a2.plot(p["point_time_s"], p["point_T_C"], "o", color=COLORS[kind], ms=4)
             if kind == "simplified":
-                for n, t, T in zip(names, p["point_time_s"], p["point_T_C"]):
+                for n, t, T in zip(names, p["point_time_s"], p["point_T_C"], strict=False):
                     a2.annotate(f"{n}: {T:.0f}", (t, T), textcoords="offset points", xytext=(2, 4), fontsize=7)
         a2.set_ylabel("temperature (degC)")
         a2.legend(fontsize=7, loc="lower right")
@@ -205,8 +222,10 @@ def fig_2_21(lab, specimen="phi200"):
     """alpha(50 mm/s, a) from mu(50, a)/mu(400, d): raw (eq 2-16) and beta-eliminated (eq 2-17)."""
     fig, ax = _new(1, 2, w=10, h=3.8)
     v = np.linspace(0, 800, 200)
-    for a, title in ((ax[0, 0], "(a) raw ratio (eq 2-16; thesis exp. 1.19)"),
-                     (ax[0, 1], "(b) beta eliminated (eq 2-17; thesis 0.79)")):
+    for a, title in (
+        (ax[0, 0], "(a) raw ratio (eq 2-16; thesis exp. 1.19)"),
+        (ax[0, 1], "(b) beta eliminated (eq 2-17; thesis 0.79)"),
+    ):
         a.plot(v, alpha(v), color="k", label="eq 2-5")
         a.set(xlabel="velocity (mm/s)", ylabel="alpha", title=title)
     for kind in ("precise", "simplified"):
@@ -261,17 +280,35 @@ def _dependency_panels(lab, specimen, kind_of_test, tests, ref_test, xkey, curve
 
 def fig_velocity_dependency(lab, specimen):
     """Figs 2-22 (phi200) / 2-25 (phi400): alpha at points a-g of T01-T07 over mean mu of T05."""
-    return _dependency_panels(lab, specimen, "velocity dependency, T01-T07 (60 MPa)",
-                              [f"T0{k}" for k in range(1, 8)], "T05", "velocity_mm_s", alpha,
-                              "velocity (mm/s)", "alpha", "eq 2-5")
+    return _dependency_panels(
+        lab,
+        specimen,
+        "velocity dependency, T01-T07 (60 MPa)",
+        [f"T0{k}" for k in range(1, 8)],
+        "T05",
+        "velocity_mm_s",
+        alpha,
+        "velocity (mm/s)",
+        "alpha",
+        "eq 2-5",
+    )
 
 
 def fig_pressure_dependency(lab, specimen, v400: bool):
     """Figs 2-23/2-26 (400 mm/s: T09, T05, T11) and 2-24/2-27 (20 mm/s: T08, T01, T10)."""
     tests, ref = (["T09", "T05", "T11"], "T05") if v400 else (["T08", "T01", "T10"], "T01")
-    return _dependency_panels(lab, specimen, f"pressure dependency at {'400' if v400 else '20'} mm/s",
-                              tests, ref, "pressure_mpa", lambda s: gamma(s) / gamma(60.0),
-                              "pressure (MPa)", "gamma / gamma(60)", "eq 2-4 (normalised at 60 MPa)")
+    return _dependency_panels(
+        lab,
+        specimen,
+        f"pressure dependency at {'400' if v400 else '20'} mm/s",
+        tests,
+        ref,
+        "pressure_mpa",
+        lambda s: gamma(s) / gamma(60.0),
+        "pressure (MPa)",
+        "gamma / gamma(60)",
+        "eq 2-4 (normalised at 60 MPa)",
+    )
 
 
 def fig_2_29(phi_mm=400.0):
@@ -285,9 +322,11 @@ def fig_2_29(phi_mm=400.0):
         a.add_patch(plt.Rectangle((-side / 2 + 60, -0.4), side, 0.8, fill=False, color="tab:red"))
         a.set_ylim(-1, 1)
         a.set_yticks([])
-        a.set_title(f"({'a' if kind == 'precise' else 'b'}) {kind}: "
-                    + ("line of points every 5 mm (every 4th shown)" if kind == "precise" else "plate-centre point only"),
-                    fontsize=9)
+        a.set_title(
+            f"({'a' if kind == 'precise' else 'b'}) {kind}: "
+            + ("line of points every 5 mm (every 4th shown)" if kind == "precise" else "plate-centre point only"),
+            fontsize=9,
+        )
     ax[1, 0].set_xlabel("position along the sliding direction on the plate (mm); red: equal-area contact square")
     _footnote(fig, f"Drawn from BearingModel.monitor_points, phi = {phi_mm:g} mm.")
     return fig
@@ -303,8 +342,13 @@ def fig_3_4(phi_mm=400.0):
         a.plot(px, py, "k.", ms=1.5)
         a.add_patch(plt.Rectangle((-side / 2 + 80, -side / 2 + 40), side, side, fill=False, color="tab:red"))
         a.set_aspect("equal")
-        a.set(xlim=(-450, 450), ylim=(-450, 450), xlabel="x (mm)", ylabel="y (mm)",
-              title=f"({'a' if kind == 'precise' else 'b'}) {kind}")
+        a.set(
+            xlim=(-450, 450),
+            ylim=(-450, 450),
+            xlabel="x (mm)",
+            ylabel="y (mm)",
+            title=f"({'a' if kind == 'precise' else 'b'}) {kind}",
+        )
     _footnote(fig, "Library grid: 25 mm spacing (section 4.4); the thesis' Fig 3-4 describes 6 x 6 points.")
     return fig
 
@@ -376,20 +420,29 @@ def fig_3_2(orbits):
             a = ax[r, c]
             i = _run(orbits, num=num, model="constant") if int(orbits["input_available"].values[k]) else None
             if i is None:
-                _missing(a, f"{num} {orbits['input_abv'].values[k]}", "unavailable:\nJMA/K-NET record" if
-                         not int(orbits["input_available"].values[k]) else "not run")
+                _missing(
+                    a,
+                    f"{num} {orbits['input_abv'].values[k]}",
+                    "unavailable:\nJMA/K-NET record" if not int(orbits["input_available"].values[k]) else "not run",
+                )
                 continue
             h = run_history(orbits, i)
             a.plot(h["ux"] / 10, h["uy"] / 10, lw=0.6)
             a.set_aspect("equal")
             a.set(xlim=(-50, 50), ylim=(-50, 50))
-            a.set_title(f"{num} {orbits['input_abv'].values[k]}\nC = {float(orbits['input_C_model'].values[k]):.2f} "
-                        f"(thesis {float(orbits['input_C_thesis'].values[k]):.2f})", fontsize=8)
+            a.set_title(
+                f"{num} {orbits['input_abv'].values[k]}\nC = {float(orbits['input_C_model'].values[k]):.2f} "
+                f"(thesis {float(orbits['input_C_thesis'].values[k]):.2f})",
+                fontsize=8,
+            )
             a.tick_params(labelsize=6)
     fig.supxlabel("longitudinal C1 (cm)", fontsize=8)
     fig.supylabel("lateral C2 (cm)", fontsize=8)
-    _footnote(fig, "Our generated orbits (artificial: linear start-up ramps; response: constant-mu analysis of the "
-              "scaled FEMA P695 pair).")
+    _footnote(
+        fig,
+        "Our generated orbits (artificial: linear start-up ramps; response: constant-mu analysis of the "
+        "scaled FEMA P695 pair).",
+    )
     return fig
 
 
@@ -402,7 +455,7 @@ def fig_3_3(orbits):
     ax.bar(x - 0.2, orbits["input_C_thesis"].values, 0.4, label="thesis (Tables 3-1/3-2)", color="0.6")
     cm = np.where(orbits["input_available"].values == 1, orbits["input_C_model"].values.astype(float), np.nan)
     ax.bar(x + 0.2, cm, 0.4, label="this study (eqs 3-1..3-3)", color="tab:blue")
-    for xi, v in zip(x, cm):
+    for xi, v in zip(x, cm, strict=False):
         if not np.isfinite(v):
             ax.text(xi + 0.2, 0.02, "n/a", rotation=90, fontsize=7, ha="center")
     ax.set_xticks(x, nums)
@@ -423,8 +476,11 @@ def _field_panel(field, snap, ax):
     im = ax.pcolormesh(X[sub], Y[sub], T[sub], shading="nearest", cmap="inferno")
     tc = float(field["T_field_simplified"].values[snap, 0]) if "T_field_simplified" in field else math.nan
     ax.set_aspect("equal")
-    ax.set(xlabel="x on the plate (mm)", ylabel="y (mm)",
-           title=f"t = {t:.2f} s: precise grid max {T.max():.0f} degC; simplified centre {tc:.0f} degC", )
+    ax.set(
+        xlabel="x on the plate (mm)",
+        ylabel="y (mm)",
+        title=f"t = {t:.2f} s: precise grid max {T.max():.0f} degC; simplified centre {tc:.0f} degC",
+    )
     ax.title.set_fontsize(8)
     return im
 
@@ -445,7 +501,7 @@ def fig_field(field, snap: int, label: str):
 def fig_force_displacement(orbits, nums, title):
     """Force-displacement (longitudinal Fx vs ux) of the given orbits, three models (Figs 3-11/3-12/3-15/3-16)."""
     fig, ax = _new(1, len(nums), w=4.2 * len(nums), h=4)
-    for a, num in zip(ax[0], nums):
+    for a, num in zip(ax[0], nums, strict=False):
         for kind in MODEL_KINDS:
             i = _run(orbits, num=num, model=kind)
             if i is None:
@@ -466,7 +522,7 @@ def fig_force_history(orbits, num, title):
     """Longitudinal force history under one orbit: (a) precise, (b) simplified, constant dotted (Figs 3-13/14/17/18)."""
     fig, ax = _new(2, 1, w=9, h=5, sharex=True)
     ic = _run(orbits, num=num, model="constant")
-    for a, kind in zip(ax[:, 0], ("precise", "simplified")):
+    for a, kind in zip(ax[:, 0], ("precise", "simplified"), strict=False):
         i = _run(orbits, num=num, model=kind)
         if i is None:
             _missing(a, num)
@@ -514,7 +570,9 @@ def fig_3_19(orbits):
     ax[0, 0].set(xlabel="precise model: max force (kN)", ylabel="model: max force (kN)", title="(a) maximum force")
     _scatter_vs_precise(ax[0, 1], orbits, "E_diss_J", 1e-3, ("simplified", "constant"), "num")
     ax[0, 1].set(xlabel="precise model: energy (kJ)", ylabel="model: energy (kJ)", title="(b) dissipated energy")
-    _footnote(fig, "Models compared with the precise model; the experimental force and energy values are not available.")
+    _footnote(
+        fig, "Models compared with the precise model; the experimental force and energy values are not available."
+    )
     return fig
 
 
@@ -522,8 +580,9 @@ def fig_3_20(orbits):
     """Max contact temperature: simplified vs precise, every available orbit."""
     fig, ax = _new(w=5.5, h=4.6)
     _scatter_vs_precise(ax[0, 0], orbits, "T_max_C", 1.0, ("simplified",), "num")
-    ax[0, 0].set(xlabel="precise model: max temperature (degC)", ylabel="simplified: max temperature (degC)",
-                 title="Fig 3-20")
+    ax[0, 0].set(
+        xlabel="precise model: max temperature (degC)", ylabel="simplified: max temperature (degC)", title="Fig 3-20"
+    )
     _footnote(fig, "Model only (the contact temperature was not measured).")
     return fig
 
@@ -565,8 +624,9 @@ def fig_3_24(resp, abv="NCC", pgv=750.0):
 # --------------------------------------------------------------------------- the figure list
 def _checked(makers: dict, numbers: tuple, rule: str) -> dict:
     if tuple(makers) != numbers:
-        raise RuntimeError(f"{rule}: plotting functions for {tuple(makers)} but dcfpb.validation.figure_list "
-                           f"lists {numbers}")
+        raise RuntimeError(
+            f"{rule}: plotting functions for {tuple(makers)} but dcfpb.validation.figure_list lists {numbers}"
+        )
     return makers
 
 
@@ -574,19 +634,29 @@ def chapter2_figures(lab) -> dict:
     """{figure number: () -> Figure} of ``figure_list.CH2_FIGURES``, from the laboratory runs."""
     from .figure_list import CH2_FIGURES
 
-    return _checked({
-        "2-12": lambda: fig_2_12(lab), "2-13": fig_2_13, "2-14": fig_2_14,
-        "2-16": lambda: fig_2_16(lab), "2-17": lambda: fig_2_17(lab),
-        "2-20": lambda: fig_2_20(lab), "2-21": lambda: fig_2_21(lab),
-        "2-22": lambda: fig_velocity_dependency(lab, "phi200"),
-        "2-23": lambda: fig_pressure_dependency(lab, "phi200", True),
-        "2-24": lambda: fig_pressure_dependency(lab, "phi200", False),
-        "2-25": lambda: fig_velocity_dependency(lab, "phi400"),
-        "2-26": lambda: fig_pressure_dependency(lab, "phi400", True),
-        "2-27": lambda: fig_pressure_dependency(lab, "phi400", False),
-        "2-29": fig_2_29, "2-30": lambda: fig_2_30(lab),
-        "2-31": lambda: fig_2_31(lab), "2-33": lambda: fig_2_33(lab),
-    }, CH2_FIGURES, "plot_validation_ch2")
+    return _checked(
+        {
+            "2-12": lambda: fig_2_12(lab),
+            "2-13": fig_2_13,
+            "2-14": fig_2_14,
+            "2-16": lambda: fig_2_16(lab),
+            "2-17": lambda: fig_2_17(lab),
+            "2-20": lambda: fig_2_20(lab),
+            "2-21": lambda: fig_2_21(lab),
+            "2-22": lambda: fig_velocity_dependency(lab, "phi200"),
+            "2-23": lambda: fig_pressure_dependency(lab, "phi200", True),
+            "2-24": lambda: fig_pressure_dependency(lab, "phi200", False),
+            "2-25": lambda: fig_velocity_dependency(lab, "phi400"),
+            "2-26": lambda: fig_pressure_dependency(lab, "phi400", True),
+            "2-27": lambda: fig_pressure_dependency(lab, "phi400", False),
+            "2-29": fig_2_29,
+            "2-30": lambda: fig_2_30(lab),
+            "2-31": lambda: fig_2_31(lab),
+            "2-33": lambda: fig_2_33(lab),
+        },
+        CH2_FIGURES,
+        "plot_validation_ch2",
+    )
 
 
 def chapter3_figures(orb, fld, resp, response_cfg: dict) -> dict:
@@ -595,21 +665,31 @@ def chapter3_figures(orb, fld, resp, response_cfg: dict) -> dict:
     from .figure_list import CH3_FIGURES
 
     r = response_cfg
-    return _checked({
-        "3-2": lambda: fig_3_2(orb), "3-3": lambda: fig_3_3(orb), "3-4": fig_3_4,
-        "3-7": lambda: fig_field(fld, 0, "Position 1"), "3-8": lambda: fig_field(fld, 1, "Position 2"),
-        "3-9": fig_3_9,
-        "3-11": lambda: fig_force_displacement(orb, ["M1", "M2"], "Fig 3-11: Spec. M under artificial graphics"),
-        "3-12": lambda: fig_force_displacement(orb, ["L1", "L2"], "Fig 3-12: Spec. L under artificial graphics"),
-        "3-13": lambda: fig_force_history(orb, "M1", "Fig 3-13: longitudinal force, Spec. M, circular orbit"),
-        "3-14": lambda: fig_force_history(orb, "L1", "Fig 3-14: longitudinal force, Spec. L, circular orbit"),
-        "3-15": lambda: fig_force_displacement(orb, ["M3", "M4", "M5", "M6", "M7"],
-                                               "Fig 3-15: Spec. M under earthquake response orbits"),
-        "3-16": lambda: fig_force_displacement(orb, ["L3", "L4", "L5", "L6", "L7"],
-                                               "Fig 3-16: Spec. L under earthquake response orbits"),
-        "3-17": lambda: fig_force_history(orb, "M5", "Fig 3-17: longitudinal force, Spec. M, KNA-M orbit"),
-        "3-18": lambda: fig_force_history(orb, "L5", "Fig 3-18: longitudinal force, Spec. L, KNA-L orbit"),
-        "3-19": lambda: fig_3_19(orb), "3-20": lambda: fig_3_20(orb),
-        "3-23": lambda: fig_3_23(resp),
-        "3-24": lambda: fig_3_24(resp, r.get("history_record", "NCC"), float(r.get("history_pgv_mm_s", 750))),
-    }, CH3_FIGURES, "plot_validation_ch3")
+    return _checked(
+        {
+            "3-2": lambda: fig_3_2(orb),
+            "3-3": lambda: fig_3_3(orb),
+            "3-4": fig_3_4,
+            "3-7": lambda: fig_field(fld, 0, "Position 1"),
+            "3-8": lambda: fig_field(fld, 1, "Position 2"),
+            "3-9": fig_3_9,
+            "3-11": lambda: fig_force_displacement(orb, ["M1", "M2"], "Fig 3-11: Spec. M under artificial graphics"),
+            "3-12": lambda: fig_force_displacement(orb, ["L1", "L2"], "Fig 3-12: Spec. L under artificial graphics"),
+            "3-13": lambda: fig_force_history(orb, "M1", "Fig 3-13: longitudinal force, Spec. M, circular orbit"),
+            "3-14": lambda: fig_force_history(orb, "L1", "Fig 3-14: longitudinal force, Spec. L, circular orbit"),
+            "3-15": lambda: fig_force_displacement(
+                orb, ["M3", "M4", "M5", "M6", "M7"], "Fig 3-15: Spec. M under earthquake response orbits"
+            ),
+            "3-16": lambda: fig_force_displacement(
+                orb, ["L3", "L4", "L5", "L6", "L7"], "Fig 3-16: Spec. L under earthquake response orbits"
+            ),
+            "3-17": lambda: fig_force_history(orb, "M5", "Fig 3-17: longitudinal force, Spec. M, KNA-M orbit"),
+            "3-18": lambda: fig_force_history(orb, "L5", "Fig 3-18: longitudinal force, Spec. L, KNA-L orbit"),
+            "3-19": lambda: fig_3_19(orb),
+            "3-20": lambda: fig_3_20(orb),
+            "3-23": lambda: fig_3_23(resp),
+            "3-24": lambda: fig_3_24(resp, r.get("history_record", "NCC"), float(r.get("history_pgv_mm_s", 750))),
+        },
+        CH3_FIGURES,
+        "plot_validation_ch3",
+    )

@@ -15,6 +15,7 @@ more per test than the sine (moving out to and back from the start of the
 protocol, presumably); the sequence table reports this difference per test
 instead of inventing a start-up path.
 """
+
 from __future__ import annotations
 
 import math
@@ -68,5 +69,10 @@ def protocol_properties(t_s, u_mm) -> dict[str, float]:
             period = float(2.0 * tc[0])
     v = np.gradient(u, t)
     travel = accumulated_displacement_mm(u)
-    return {"amplitude_mm": amp, "period_s": period, "peak_velocity_mm_s": float(np.abs(v).max()),
-            "cycles": travel / (4.0 * amp), "travel_mm": travel}
+    return {
+        "amplitude_mm": amp,
+        "period_s": period,
+        "peak_velocity_mm_s": float(np.abs(v).max()),
+        "cycles": travel / (4.0 * amp),
+        "travel_mm": travel,
+    }

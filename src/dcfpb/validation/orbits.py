@@ -15,6 +15,7 @@ analysis with constant mu (0.043 Spec. M, 0.013 Spec. L) under the record
 pair scaled by the table's factor (section 3.2.2).  ``response_orbit`` does
 the same with ``dcfpb.simulate.simulate_sdof`` and the constant model.
 """
+
 from __future__ import annotations
 
 import math
@@ -30,7 +31,9 @@ from ..simulate import simulate_sdof
 def ramp_layout(a_mm: float, pgv_c1_mm_s: float, duration_s: float) -> tuple[float, int, float]:
     """(angular rate w in rad/s, full-amplitude cycles n, ramp duration r in s) of an artificial orbit."""
     if a_mm <= 0 or pgv_c1_mm_s <= 0 or duration_s <= 0:
-        raise ValueError(f"artificial orbit needs positive a, PGV and duration, got {a_mm}, {pgv_c1_mm_s}, {duration_s}")
+        raise ValueError(
+            f"artificial orbit needs positive a, PGV and duration, got {a_mm}, {pgv_c1_mm_s}, {duration_s}"
+        )
     w = pgv_c1_mm_s / a_mm
     period = 2.0 * math.pi / w
     n = int(math.floor(duration_s / period + 1e-9))
@@ -50,8 +53,7 @@ def artificial_orbit(a_mm: float, b_mm: float, pgv_c1_mm_s: float, duration_s: f
     return t, env * a_mm * np.sin(w * t), env * b_mm * np.cos(w * t)
 
 
-def response_orbit(acc_c1_g, acc_c2_g, dt_input_s: float, scale_factor: float, model: BearingModel,
-                   dt_s: float = DT_S):
+def response_orbit(acc_c1_g, acc_c2_g, dt_input_s: float, scale_factor: float, model: BearingModel, dt_s: float = DT_S):
     """Bearing displacement orbit (x, y in mm at dt_s) of a 2D response analysis under the scaled pair.
 
     ``model`` should be the constant model with mu0 = mu_n (section 3.2.2);
@@ -67,8 +69,10 @@ def response_orbit(acc_c1_g, acc_c2_g, dt_input_s: float, scale_factor: float, m
 
 def orbit_peak_velocities(x_mm, y_mm, dt_s: float) -> tuple[float, float]:
     """Peak |vx|, |vy| (mm/s) of a sampled orbit, central differences."""
-    return (float(np.abs(np.gradient(np.asarray(x_mm), dt_s)).max()),
-            float(np.abs(np.gradient(np.asarray(y_mm), dt_s)).max()))
+    return (
+        float(np.abs(np.gradient(np.asarray(x_mm), dt_s)).max()),
+        float(np.abs(np.gradient(np.asarray(y_mm), dt_s)).max()),
+    )
 
 
 def orbit_C(x_mm, y_mm, inner_fraction: float = 0.2) -> float:

@@ -15,6 +15,7 @@ Values at the zero-displacement points (where v = v_max and the pendulum
 force vanishes, so mu = Ff / N) are read at the analysis step nearest to
 t = k T / 2, k = 1 .. 2 cycles - 1 (points a, b, c, ...).
 """
+
 from __future__ import annotations
 
 import math
@@ -41,15 +42,32 @@ class Friction:
     mu_n: float
 
 
-def lab_bearing(kind: str, phi_mm: float, friction: Friction, pressure_mpa: float, T0_c: float,
-                Rs_mm: float = 4500.0, grid_spacing_mm: float | None = None, grid_extent_mm: float = 1500.0,
-                coupling: bool = True) -> BearingModel:
+def lab_bearing(
+    kind: str,
+    phi_mm: float,
+    friction: Friction,
+    pressure_mpa: float,
+    T0_c: float,
+    Rs_mm: float = 4500.0,
+    grid_spacing_mm: float | None = None,
+    grid_extent_mm: float = 1500.0,
+    coupling: bool = True,
+) -> BearingModel:
     """BearingModel of one specimen for friction model ``kind`` (constant: mu = mu_n)."""
     if kind not in MODEL_KINDS:
         raise ValueError(f"friction model {kind!r}: expected one of {MODEL_KINDS}")
     mu = friction.mu_n if kind == "constant" else friction.mu0
-    return BearingModel(phi_mm=phi_mm, Rs_mm=Rs_mm, mu0=mu, model=kind, pressure_mpa=pressure_mpa, T0_c=T0_c,
-                        grid_spacing_mm=grid_spacing_mm, grid_extent_mm=grid_extent_mm, coupling=coupling)
+    return BearingModel(
+        phi_mm=phi_mm,
+        Rs_mm=Rs_mm,
+        mu0=mu,
+        model=kind,
+        pressure_mpa=pressure_mpa,
+        T0_c=T0_c,
+        grid_spacing_mm=grid_spacing_mm,
+        grid_extent_mm=grid_extent_mm,
+        coupling=coupling,
+    )
 
 
 def point_names(n: int) -> list[str]:
@@ -66,13 +84,25 @@ def zero_point_steps(period_s: float, cycles: int, dt_s: float) -> np.ndarray:
 def summarize_run(ds: xr.Dataset) -> dict[str, float]:
     """Peak force (N), dissipated energy (J), peak temperature (degC) and peak |d| (mm) of a run."""
     force = np.hypot(ds["Fx"].values, ds["Fy"].values)
-    return {"F_max_N": float(np.nanmax(force)), "E_diss_J": float(ds["E_dissipated"].values[-1]),
-            "T_max_C": float(np.nanmax(ds["T"].values)), "d_max_mm": float(ds.attrs["d_max_mm"])}
+    return {
+        "F_max_N": float(np.nanmax(force)),
+        "E_diss_J": float(ds["E_dissipated"].values[-1]),
+        "T_max_C": float(np.nanmax(ds["T"].values)),
+        "d_max_mm": float(ds.attrs["d_max_mm"]),
+    }
 
 
-def run_lab_test(test: LabTest, specimen: str, phi_mm: float, kind: str, friction: Friction,
-                 T0_policy="table", dt_s: float = DT_S, Rs_mm: float = 4500.0,
-                 grid_spacing_mm: float | None = None) -> tuple[xr.Dataset, dict]:
+def run_lab_test(
+    test: LabTest,
+    specimen: str,
+    phi_mm: float,
+    kind: str,
+    friction: Friction,
+    T0_policy="table",
+    dt_s: float = DT_S,
+    Rs_mm: float = 4500.0,
+    grid_spacing_mm: float | None = None,
+) -> tuple[xr.Dataset, dict]:
     """One sine test on one specimen: (dataset of the run, summary with values at the zero points)."""
     T0, T0_source = initial_temperature(test, specimen, T0_policy)
     model = lab_bearing(kind, phi_mm, friction, test.pressure_mpa, T0, Rs_mm, grid_spacing_mm)
@@ -81,21 +111,44 @@ def run_lab_test(test: LabTest, specimen: str, phi_mm: float, kind: str, frictio
     period = protocol_period_s(test)
     steps = zero_point_steps(period, test.cycles, dt_s)
     info = {
-        "table": test.table, "series": test.series, "test": test.test, "specimen": specimen, "model": kind,
-        "phi_mm": phi_mm, "pressure_mpa": test.pressure_mpa, "amplitude_mm": test.amplitude_mm,
-        "velocity_mm_s": test.velocity_mm_s, "period_s": period, "period_listed_s": test.period_s,
-        "cycles": test.cycles, "T0_c": T0, "T0_source": T0_source, "mu0": model.mu0,
-        "travel_mm": accumulated_displacement_mm(u), "accumulated_listed_m": test.accumulated_m,
-        "point_time_s": steps * dt_s, "point_mu": ds["mu"].values[steps], "point_T_C": ds["T"].values[steps],
+        "table": test.table,
+        "series": test.series,
+        "test": test.test,
+        "specimen": specimen,
+        "model": kind,
+        "phi_mm": phi_mm,
+        "pressure_mpa": test.pressure_mpa,
+        "amplitude_mm": test.amplitude_mm,
+        "velocity_mm_s": test.velocity_mm_s,
+        "period_s": period,
+        "period_listed_s": test.period_s,
+        "cycles": test.cycles,
+        "T0_c": T0,
+        "T0_source": T0_source,
+        "mu0": model.mu0,
+        "travel_mm": accumulated_displacement_mm(u),
+        "accumulated_listed_m": test.accumulated_m,
+        "point_time_s": steps * dt_s,
+        "point_mu": ds["mu"].values[steps],
+        "point_T_C": ds["T"].values[steps],
         "point_speed_mm_s": ds["speed"].values[steps],
         **summarize_run(ds),
     }
     return ds, info
 
 
-def run_lab_sequence(tests: list[LabTest], specimen: str, phi_mm: float, kind: str, friction: Friction,
-                     T0_policy="table", dt_s: float = DT_S, Rs_mm: float = 4500.0,
-                     grid_spacing_mm: float | None = None, log=None):
+def run_lab_sequence(
+    tests: list[LabTest],
+    specimen: str,
+    phi_mm: float,
+    kind: str,
+    friction: Friction,
+    T0_policy="table",
+    dt_s: float = DT_S,
+    Rs_mm: float = 4500.0,
+    grid_spacing_mm: float | None = None,
+    log=None,
+):
     """Run ``tests`` in order on one specimen; yields (dataset, summary) with the running travel.
 
     ``accumulated_model_m`` is the travel of this and every earlier test of
@@ -109,8 +162,15 @@ def run_lab_sequence(tests: list[LabTest], specimen: str, phi_mm: float, kind: s
         total_mm += info["travel_mm"]
         info["accumulated_model_m"] = total_mm / 1000.0
         if log is not None:
-            log.info("%s %s %s %s: T_max %.1f degC, F_max %.1f kN", test.table, test.test, specimen, kind,
-                     info["T_max_C"], info["F_max_N"] / 1e3)
+            log.info(
+                "%s %s %s %s: T_max %.1f degC, F_max %.1f kN",
+                test.table,
+                test.test,
+                specimen,
+                kind,
+                info["T_max_C"],
+                info["F_max_N"] / 1e3,
+            )
         yield ds, info
 
 
@@ -121,8 +181,13 @@ def run_orbit(x_mm, y_mm, dt_s: float, model: BearingModel, snapshot_times_s=Non
 
 
 # --------------------------------------------------------------------------- storage
-def ragged_dataset(runs: list[dict], histories: list[dict[str, np.ndarray]], dt_s: float,
-                   units: dict[str, str], point_fields: tuple[str, ...] = ()) -> xr.Dataset:
+def ragged_dataset(
+    runs: list[dict],
+    histories: list[dict[str, np.ndarray]],
+    dt_s: float,
+    units: dict[str, str],
+    point_fields: tuple[str, ...] = (),
+) -> xr.Dataset:
     """Runs of different lengths in one Dataset.
 
     ``runs``: one dict of scalars per run (become variables on ``run``; list

@@ -4,6 +4,7 @@
 (keys documented in workflow/schemas/config.schema.yaml).  Each function is
 one Snakemake rule's work; the scripts only read inputs and write outputs.
 """
+
 from __future__ import annotations
 
 import csv
@@ -21,21 +22,62 @@ from ..model import BearingModel
 from ..simulate import simulate_sdof
 from .lab_protocols import lab_protocol, protocol_properties
 from .orbits import artificial_orbit, orbit_C, orbit_peak_velocities, ramp_layout, response_orbit
-from .runs import (Friction, MODEL_KINDS, history_of, lab_bearing, ragged_dataset, run_lab_sequence, run_orbit,
-                   stride_for, summarize_run)
+from .runs import (
+    MODEL_KINDS,
+    Friction,
+    history_of,
+    lab_bearing,
+    ragged_dataset,
+    run_lab_sequence,
+    run_orbit,
+    stride_for,
+    summarize_run,
+)
 from .tables import load_asce_tests, load_dependency_tests, load_orbit_inputs, load_specimens
 
 LOG = logging.getLogger(__name__)
 
-LAB_UNITS = {"phi_mm": "mm", "pressure_mpa": "MPa", "amplitude_mm": "mm", "velocity_mm_s": "mm/s", "period_s": "s",
-             "period_listed_s": "s", "T0_c": "degC", "travel_mm": "mm", "accumulated_listed_m": "m",
-             "accumulated_model_m": "m", "F_max_N": "N", "E_diss_J": "J", "T_max_C": "degC", "d_max_mm": "mm",
-             "point_time_s": "s", "point_mu": "1", "point_T_C": "degC", "point_speed_mm_s": "mm/s",
-             "time": "s", "u": "mm", "F": "N", "mu": "1", "T": "degC", "speed": "mm/s",
-             "ux": "mm", "uy": "mm", "Fx": "N", "Fy": "N", "E_dissipated": "J",
-             "scale_factor": "1", "pgv_c1_mm_s": "mm/s", "pgv_c2_mm_s": "mm/s", "duration_s": "s",
-             "C_thesis": "1", "C_model": "1", "pgv_c1_model_mm_s": "mm/s", "pgv_c2_model_mm_s": "mm/s",
-             "pgv_target_mm_s": "mm/s", "mu0": "1"}
+LAB_UNITS = {
+    "phi_mm": "mm",
+    "pressure_mpa": "MPa",
+    "amplitude_mm": "mm",
+    "velocity_mm_s": "mm/s",
+    "period_s": "s",
+    "period_listed_s": "s",
+    "T0_c": "degC",
+    "travel_mm": "mm",
+    "accumulated_listed_m": "m",
+    "accumulated_model_m": "m",
+    "F_max_N": "N",
+    "E_diss_J": "J",
+    "T_max_C": "degC",
+    "d_max_mm": "mm",
+    "point_time_s": "s",
+    "point_mu": "1",
+    "point_T_C": "degC",
+    "point_speed_mm_s": "mm/s",
+    "time": "s",
+    "u": "mm",
+    "F": "N",
+    "mu": "1",
+    "T": "degC",
+    "speed": "mm/s",
+    "ux": "mm",
+    "uy": "mm",
+    "Fx": "N",
+    "Fy": "N",
+    "E_dissipated": "J",
+    "scale_factor": "1",
+    "pgv_c1_mm_s": "mm/s",
+    "pgv_c2_mm_s": "mm/s",
+    "duration_s": "s",
+    "C_thesis": "1",
+    "C_model": "1",
+    "pgv_c1_model_mm_s": "mm/s",
+    "pgv_c2_model_mm_s": "mm/s",
+    "pgv_target_mm_s": "mm/s",
+    "mu0": "1",
+}
 LAB_POINT_FIELDS = ("point_time_s", "point_mu", "point_T_C", "point_speed_mm_s")
 
 
@@ -70,23 +112,41 @@ def lab_runs(cfg, data_dir=None, log=LOG) -> xr.Dataset:
     stride = stride_for(dt, float(v.get("dt_store_s", 0.01)))
     specimens = load_specimens(data_dir)
     chosen = _select(specimens.values(), v.get("specimens"), lambda s: s.name, "specimens")
-    groups = [_select(load_dependency_tests(data_dir), v.get("dependency_tests"), lambda t: t.test, "dependency_tests"),
-              _select(load_asce_tests(data_dir), v.get("asce_tests"), lambda t: t.test, "asce_tests")]
+    groups = [
+        _select(load_dependency_tests(data_dir), v.get("dependency_tests"), lambda t: t.test, "dependency_tests"),
+        _select(load_asce_tests(data_dir), v.get("asce_tests"), lambda t: t.test, "asce_tests"),
+    ]
     fr = friction_of(cfg, "M")
     runs, hists = [], []
     for tests in groups:
         for spec in chosen:
             for kind in v.get("models", MODEL_KINDS):
-                for ds, info in run_lab_sequence(tests, spec.name, spec.phi_mm, kind, fr, v.get("T0_policy", "table"),
-                                                 dt, float(cfg["model"]["Rs_mm"]), v.get("grid_spacing_1d_mm"), log):
+                for ds, info in run_lab_sequence(
+                    tests,
+                    spec.name,
+                    spec.phi_mm,
+                    kind,
+                    fr,
+                    v.get("T0_policy", "table"),
+                    dt,
+                    float(cfg["model"]["Rs_mm"]),
+                    v.get("grid_spacing_1d_mm"),
+                    log,
+                ):
                     runs.append(info)
                     h = history_of(ds, ("ux", "Fx", "mu", "T", "speed"), stride)
-                    hists.append({"time": h["time"], "u": h["ux"], "F": h["Fx"], "mu": h["mu"], "T": h["T"],
-                                  "speed": h["speed"]})
+                    hists.append(
+                        {"time": h["time"], "u": h["ux"], "F": h["Fx"], "mu": h["mu"], "T": h["T"], "speed": h["speed"]}
+                    )
     out = ragged_dataset(runs, hists, dt * stride, LAB_UNITS, LAB_POINT_FIELDS)
-    out.attrs.update(title="Tables 2-2/2-3 laboratory tests re-run with the model",
-                     dt_analysis_s=dt, Rs_mm=float(cfg["model"]["Rs_mm"]), mu0=fr.mu0, mu_n=fr.mu_n,
-                     note="u, F, mu, T, speed stored every %d-th analysis step; point_* at full resolution" % stride)
+    out.attrs.update(
+        title="Tables 2-2/2-3 laboratory tests re-run with the model",
+        dt_analysis_s=dt,
+        Rs_mm=float(cfg["model"]["Rs_mm"]),
+        mu0=fr.mu0,
+        mu_n=fr.mu_n,
+        note=f"u, F, mu, T, speed stored every {stride:d}-th analysis step; point_* at full resolution",
+    )
     return out
 
 
@@ -98,12 +158,19 @@ def protocol_table(table: str, data_dir=None, dt_s: float = DT_S) -> pd.DataFram
         tt, u = lab_protocol(t, dt_s)
         p = protocol_properties(tt, u)
         total += p["travel_mm"] / 1000.0
-        row = {"test": t.test, "pressure_mpa": t.pressure_mpa,
-               "amplitude_listed_mm": t.amplitude_mm, "amplitude_protocol_mm": p["amplitude_mm"],
-               "velocity_listed_mm_s": t.velocity_mm_s, "velocity_protocol_mm_s": p["peak_velocity_mm_s"],
-               "period_listed_s": t.period_s, "period_protocol_s": p["period_s"],
-               "cycles_listed": t.cycles, "cycles_protocol": p["cycles"],
-               f"T0_listed_{t.T0_specimen}_c": t.T0_listed_c}
+        row = {
+            "test": t.test,
+            "pressure_mpa": t.pressure_mpa,
+            "amplitude_listed_mm": t.amplitude_mm,
+            "amplitude_protocol_mm": p["amplitude_mm"],
+            "velocity_listed_mm_s": t.velocity_mm_s,
+            "velocity_protocol_mm_s": p["peak_velocity_mm_s"],
+            "period_listed_s": t.period_s,
+            "period_protocol_s": p["period_s"],
+            "cycles_listed": t.cycles,
+            "cycles_protocol": p["cycles"],
+            f"T0_listed_{t.T0_specimen}_c": t.T0_listed_c,
+        }
         if table == "2-3":
             row.update(accumulated_listed_m=t.accumulated_m, accumulated_protocol_m=total)
         rows.append(row)
@@ -151,10 +218,21 @@ def orbit_inputs(cfg, data_dir=None, catalogues=(), log=LOG):
         for inp in _select(every, v.get("orbits"), lambda i: i.num, "orbits"):
             if inp.spec != spec:
                 continue
-            row = {"num": inp.num, "spec": spec, "abv": inp.abv, "kind": inp.kind, "C_thesis": inp.orbit_C,
-                   "pgv_c1_mm_s": inp.pgv_c1_mm_s, "pgv_c2_mm_s": inp.pgv_c2_mm_s, "duration_s": inp.duration_s,
-                   "scale_factor": inp.scale_factor, "rsn": -1 if inp.rsn is None else inp.rsn,
-                   "available": 1, "reason": "", "startup": ""}
+            row = {
+                "num": inp.num,
+                "spec": spec,
+                "abv": inp.abv,
+                "kind": inp.kind,
+                "C_thesis": inp.orbit_C,
+                "pgv_c1_mm_s": inp.pgv_c1_mm_s,
+                "pgv_c2_mm_s": inp.pgv_c2_mm_s,
+                "duration_s": inp.duration_s,
+                "scale_factor": inp.scale_factor,
+                "rsn": -1 if inp.rsn is None else inp.rsn,
+                "available": 1,
+                "reason": "",
+                "startup": "",
+            }
             if inp.kind == "artificial":
                 w, n, ramp = ramp_layout(inp.a_mm, inp.pgv_c1_mm_s, inp.duration_s)
                 _, x, y = artificial_orbit(inp.a_mm, inp.b_mm, inp.pgv_c1_mm_s, inp.duration_s, dt)
@@ -168,13 +246,21 @@ def orbit_inputs(cfg, data_dir=None, catalogues=(), log=LOG):
                     continue
                 model = BearingModel(phi_mm=phi, Rs_mm=float(cfg["model"]["Rs_mm"]), mu0=fr.mu_n, model="constant")
                 _, x, y, _ = response_orbit(rec.acc_c1_g, rec.acc_c2_g, rec.dt_s, inp.scale_factor, model, dt)
-                row["startup"] = (f"response of the constant-mu ({fr.mu_n}) model to RSN {inp.rsn} x {inp.scale_factor} "
-                                  f"(record PGV-C1 {rec.pgv_c1_mm_s:.0f} mm/s -> {inp.scale_factor * rec.pgv_c1_mm_s:.0f})")
+                row["startup"] = (
+                    f"response of the constant-mu ({fr.mu_n}) model to RSN {inp.rsn} x {inp.scale_factor} "
+                    f"(record PGV-C1 {rec.pgv_c1_mm_s:.0f} mm/s -> {inp.scale_factor * rec.pgv_c1_mm_s:.0f})"
+                )
                 row["pgv_c1_record_scaled_mm_s"] = inp.scale_factor * rec.pgv_c1_mm_s
                 row["pgv_c2_record_scaled_mm_s"] = inp.scale_factor * rec.pgv_c2_mm_s
             vx, vy = orbit_peak_velocities(x, y, dt)
-            row.update(x=x, y=y, C_model=orbit_C(x, y, float(v.get("orbit_inner_fraction", 0.2))),
-                       pgv_c1_model_mm_s=vx, pgv_c2_model_mm_s=vy, d_max_orbit_mm=float(np.hypot(x, y).max()))
+            row.update(
+                x=x,
+                y=y,
+                C_model=orbit_C(x, y, float(v.get("orbit_inner_fraction", 0.2))),
+                pgv_c1_model_mm_s=vx,
+                pgv_c2_model_mm_s=vy,
+                d_max_orbit_mm=float(np.hypot(x, y).max()),
+            )
             log.info("orbit %s: C = %.3f (thesis %.2f)", inp.num, row["C_model"], inp.orbit_C)
             out.append(row)
     return out
@@ -196,8 +282,15 @@ def orbit_runs(cfg, data_dir=None, catalogues=(), log=LOG) -> tuple[xr.Dataset, 
         fr = friction_of(cfg, spec)
         phi = float(v[f"spec_{spec.lower()}"]["phi_mm"])
         for kind in v.get("models", MODEL_KINDS):
-            model = lab_bearing(kind, phi, fr, float(cfg["model"]["pressure_mpa"]), float(cfg["model"]["T0_c"]),
-                                float(cfg["model"]["Rs_mm"]), v.get("grid_spacing_2d_mm"))
+            model = lab_bearing(
+                kind,
+                phi,
+                fr,
+                float(cfg["model"]["pressure_mpa"]),
+                float(cfg["model"]["T0_c"]),
+                float(cfg["model"]["Rs_mm"]),
+                v.get("grid_spacing_2d_mm"),
+            )
             want = snaps if (row["num"] == snap_num and kind in ("precise", "simplified") and snaps) else None
             ds, summ = run_orbit(row["x"], row["y"], dt, model, snapshot_times_s=want)
             if want is not None and "T_field" in ds:
@@ -207,8 +300,14 @@ def orbit_runs(cfg, data_dir=None, catalogues=(), log=LOG) -> tuple[xr.Dataset, 
             runs.append(info)
             h = history_of(ds, ("ux", "uy", "Fx", "Fy", "mu", "T", "E_dissipated"), stride)
             hists.append(h)
-            log.info("orbit %s %s: F_max %.1f kN, E %.1f kJ, T_max %.1f degC", row["num"], kind,
-                     summ["F_max_N"] / 1e3, summ["E_diss_J"] / 1e3, summ["T_max_C"])
+            log.info(
+                "orbit %s %s: F_max %.1f kN, E %.1f kJ, T_max %.1f degC",
+                row["num"],
+                kind,
+                summ["F_max_N"] / 1e3,
+                summ["E_diss_J"] / 1e3,
+                summ["T_max_C"],
+            )
     ds = ragged_dataset(runs, hists, dt * stride, LAB_UNITS)
     table = pd.DataFrame([{k: val for k, val in r.items() if k not in ("x", "y")} for r in inputs])
     for col in table.columns:
@@ -216,8 +315,11 @@ def orbit_runs(cfg, data_dir=None, catalogues=(), log=LOG) -> tuple[xr.Dataset, 
         if table[col].dtype == object:
             vals = np.asarray([("" if (isinstance(x, float) and math.isnan(x)) else str(x)) for x in vals], dtype=str)
         ds[f"input_{col}"] = ("orbit", vals, {"units": LAB_UNITS.get(col, "")} if col in LAB_UNITS else {})
-    ds.attrs.update(title="Tables 3-1/3-2 orbits re-run with the three friction models",
-                    dt_analysis_s=dt, note="histories every %d-th analysis step" % stride)
+    ds.attrs.update(
+        title="Tables 3-1/3-2 orbits re-run with the three friction models",
+        dt_analysis_s=dt,
+        note=f"histories every {stride:d}-th analysis step",
+    )
     field = xr.Dataset()
     for kind, f in fields:
         tf = f["T_field"]
@@ -226,8 +328,11 @@ def orbit_runs(cfg, data_dir=None, catalogues=(), log=LOG) -> tuple[xr.Dataset, 
         field[f"point_y_{kind}"] = (f"point_{kind}", tf["point_y"].values, {"units": "mm"})
         field = field.assign_coords(snapshot_time=("snapshot", tf["snapshot_time"].values, {"units": "s"}))
     if fields:
-        field.attrs.update(orbit=snap_num, note="monitor-point temperatures in plate coordinates (precise: the 2D "
-                           "grid; simplified: the plate-centre point only)")
+        field.attrs.update(
+            orbit=snap_num,
+            note="monitor-point temperatures in plate coordinates (precise: the 2D "
+            "grid; simplified: the plate-centre point only)",
+        )
     return ds, field
 
 
@@ -260,21 +365,60 @@ def response_runs(cfg, data_dir=None, catalogues=(), log=LOG) -> xr.Dataset:
         for pgv in r["pgv_mm_s"]:
             factor, c1, c2 = scale_to_pgv(rec, float(pgv))
             for kind in v.get("models", MODEL_KINDS):
-                model = lab_bearing(kind, phi, fr, float(cfg["model"]["pressure_mpa"]), float(cfg["model"]["T0_c"]),
-                                    float(cfg["model"]["Rs_mm"]), v.get("grid_spacing_2d_mm"))
+                model = lab_bearing(
+                    kind,
+                    phi,
+                    fr,
+                    float(cfg["model"]["pressure_mpa"]),
+                    float(cfg["model"]["T0_c"]),
+                    float(cfg["model"]["Rs_mm"]),
+                    v.get("grid_spacing_2d_mm"),
+                )
                 ds = simulate_sdof(c1, c2, rec.dt_s, model, dt_s=dt)
                 summ = summarize_run(ds)
-                runs.append({"abv": abv, "rsn": int(rsn), "pgv_target_mm_s": float(pgv), "scale_factor": factor,
-                             "model": kind, "mu0": model.mu0, **summ})
-                keep_hist = abv == r.get("history_record") and math.isclose(float(pgv), float(r.get("history_pgv_mm_s", -1)))
-                h = history_of(ds, ("ux", "uy", "T", "mu"), stride) if keep_hist else \
-                    {"time": np.zeros(0), "ux": np.zeros(0), "uy": np.zeros(0), "T": np.zeros(0), "mu": np.zeros(0)}
+                runs.append(
+                    {
+                        "abv": abv,
+                        "rsn": int(rsn),
+                        "pgv_target_mm_s": float(pgv),
+                        "scale_factor": factor,
+                        "model": kind,
+                        "mu0": model.mu0,
+                        **summ,
+                    }
+                )
+                keep_hist = abv == r.get("history_record") and math.isclose(
+                    float(pgv), float(r.get("history_pgv_mm_s", -1))
+                )
+                h = (
+                    history_of(ds, ("ux", "uy", "T", "mu"), stride)
+                    if keep_hist
+                    else {
+                        "time": np.zeros(0),
+                        "ux": np.zeros(0),
+                        "uy": np.zeros(0),
+                        "T": np.zeros(0),
+                        "mu": np.zeros(0),
+                    }
+                )
                 hists.append(h)
-                log.info("response %s %g mm/s %s: d_max %.1f mm, T_max %.1f degC", abv, pgv, kind,
-                         summ["d_max_mm"], summ["T_max_C"])
+                log.info(
+                    "response %s %g mm/s %s: d_max %.1f mm, T_max %.1f degC",
+                    abv,
+                    pgv,
+                    kind,
+                    summ["d_max_mm"],
+                    summ["T_max_C"],
+                )
     ds = ragged_dataset(runs, hists, dt * stride, LAB_UNITS)
-    ds.attrs.update(title="Section 3.5.2 response analyses (Figs 3-23/3-24), Spec. M", unavailable="; ".join(unavailable),
-                    phi_mm=phi, mu0=fr.mu0, mu_n=fr.mu_n, dt_analysis_s=dt)
+    ds.attrs.update(
+        title="Section 3.5.2 response analyses (Figs 3-23/3-24), Spec. M",
+        unavailable="; ".join(unavailable),
+        phi_mm=phi,
+        mu0=fr.mu0,
+        mu_n=fr.mu_n,
+        dt_analysis_s=dt,
+    )
     return ds
 
 
@@ -286,20 +430,30 @@ def orbit_table(orbits: xr.Dataset, spec: str) -> pd.DataFrame:
         if str(orbits["input_spec"].values[k]) != spec:
             continue
 
-        def get(name, default=math.nan):
+        def get(name, default=math.nan, k=k):
             return orbits[f"input_{name}"].values[k] if f"input_{name}" in orbits else default
 
-        rows.append({
-            "num": str(get("num")), "abv": str(get("abv")), "kind": str(get("kind")),
-            "scale_factor": float(get("scale_factor")), "duration_s": float(get("duration_s")),
-            "pgv_c1_thesis_mm_s": float(get("pgv_c1_mm_s")), "pgv_c2_thesis_mm_s": float(get("pgv_c2_mm_s")),
-            "pgv_c1_scaled_record_mm_s": float(get("pgv_c1_record_scaled_mm_s")),
-            "pgv_c2_scaled_record_mm_s": float(get("pgv_c2_record_scaled_mm_s")),
-            "peak_vx_orbit_mm_s": float(get("pgv_c1_model_mm_s")), "peak_vy_orbit_mm_s": float(get("pgv_c2_model_mm_s")),
-            "d_max_orbit_mm": float(get("d_max_orbit_mm")),
-            "C_thesis": float(get("C_thesis")), "C_model": float(get("C_model")),
-            "available": int(get("available")), "orbit_generation": str(get("startup")), "reason": str(get("reason")),
-        })
+        rows.append(
+            {
+                "num": str(get("num")),
+                "abv": str(get("abv")),
+                "kind": str(get("kind")),
+                "scale_factor": float(get("scale_factor")),
+                "duration_s": float(get("duration_s")),
+                "pgv_c1_thesis_mm_s": float(get("pgv_c1_mm_s")),
+                "pgv_c2_thesis_mm_s": float(get("pgv_c2_mm_s")),
+                "pgv_c1_scaled_record_mm_s": float(get("pgv_c1_record_scaled_mm_s")),
+                "pgv_c2_scaled_record_mm_s": float(get("pgv_c2_record_scaled_mm_s")),
+                "peak_vx_orbit_mm_s": float(get("pgv_c1_model_mm_s")),
+                "peak_vy_orbit_mm_s": float(get("pgv_c2_model_mm_s")),
+                "d_max_orbit_mm": float(get("d_max_orbit_mm")),
+                "C_thesis": float(get("C_thesis")),
+                "C_model": float(get("C_model")),
+                "available": int(get("available")),
+                "orbit_generation": str(get("startup")),
+                "reason": str(get("reason")),
+            }
+        )
     return pd.DataFrame(rows)
 
 
@@ -311,9 +465,19 @@ def shape_factor_table(r_mm: float = 400.0, a_mm: float = 400.0, b_mm: float = 1
     line = np.linspace(-r_mm, r_mm, n)
     cases = [
         ("circular", f"r = {r_mm:g} mm", r_mm * np.cos(th), r_mm * np.sin(th), 1.0, "C = r / r = 1"),
-        ("ellipse", f"a x b = {a_mm:g} x {b_mm:g} mm", a_mm * np.cos(th), b_mm * np.sin(th),
-         2 * math.pi * b_mm / perimeter, "C = 2 pi b / perimeter (thesis: 1 > C > 0)"),
+        (
+            "ellipse",
+            f"a x b = {a_mm:g} x {b_mm:g} mm",
+            a_mm * np.cos(th),
+            b_mm * np.sin(th),
+            2 * math.pi * b_mm / perimeter,
+            "C = 2 pi b / perimeter (thesis: 1 > C > 0)",
+        ),
         ("linear", f"length {2 * r_mm:g} mm through the origin", line, 0.0 * line, 0.0, "A = 0, C = 0"),
     ]
-    return pd.DataFrame([{"orbit": name, "geometry": geom, "C_closed_form": c, "C_computed": orbit_C(x, y),
-                          "thesis": note} for name, geom, x, y, c, note in cases])
+    return pd.DataFrame(
+        [
+            {"orbit": name, "geometry": geom, "C_closed_form": c, "C_computed": orbit_C(x, y), "thesis": note}
+            for name, geom, x, y, c, note in cases
+        ]
+    )

@@ -12,6 +12,7 @@ value for the other two specimens (the only measurement of that test; the
 ``T0_source`` column of the run tables says which was used).  A number as
 policy imposes that T0 on every test instead.
 """
+
 from __future__ import annotations
 
 import csv
@@ -77,8 +78,8 @@ class OrbitInput:
 
     num: str
     spec: str
-    kind: str                 # "artificial" | "earthquake"
-    geometry: str             # Circular / Ellipse / "" for earthquakes
+    kind: str  # "artificial" | "earthquake"
+    geometry: str  # Circular / Ellipse / "" for earthquakes
     abv: str
     scale_factor: float
     pgv_c1_mm_s: float
@@ -128,7 +129,9 @@ def _number(path: Path, line: int, row: dict, field: str, positive: bool = True,
 def _integer(path: Path, line: int, row: dict, field: str) -> int:
     value = _number(path, line, row, field)
     if value != int(value):
-        raise ValidationInputError(f"{path}: line {line}, field {field!r}: {value!r}, expected a whole number of cycles")
+        raise ValidationInputError(
+            f"{path}: line {line}, field {field!r}: {value!r}, expected a whole number of cycles"
+        )
     return int(value)
 
 
@@ -139,7 +142,9 @@ def _specimen_list(path: Path, line: int, row: dict, known: set[str] | None) -> 
     if known is not None:
         bad = [s for s in names if s not in known]
         if bad:
-            raise ValidationInputError(f"{path}: line {line}, field 'specimens': unknown {bad}; expected from {sorted(known)}")
+            raise ValidationInputError(
+                f"{path}: line {line}, field 'specimens': unknown {bad}; expected from {sorted(known)}"
+            )
     return names
 
 
@@ -167,20 +172,22 @@ def _load_tests(path: Path, table: str, t0_field: str, t0_specimen: str, known) 
         if not name or name in seen:
             raise ValidationInputError(f"{path}: line {line}, field 'test': {name!r} empty or duplicated")
         seen.add(name)
-        tests.append(LabTest(
-            table=table,
-            series=row["series"].strip() if table == "2-2" else "asce",
-            test=name,
-            specimens=_specimen_list(path, line, row, known),
-            pressure_mpa=_number(path, line, row, "pressure_mpa"),
-            amplitude_mm=_number(path, line, row, "amplitude_mm"),
-            velocity_mm_s=_number(path, line, row, "velocity_mm_s"),
-            period_s=_number(path, line, row, "period_s"),
-            cycles=_integer(path, line, row, "cycles"),
-            T0_listed_c=_number(path, line, row, t0_field, positive=False),
-            T0_specimen=t0_specimen,
-            accumulated_m=_number(path, line, row, "accumulated_m") if table == "2-3" else math.nan,
-        ))
+        tests.append(
+            LabTest(
+                table=table,
+                series=row["series"].strip() if table == "2-2" else "asce",
+                test=name,
+                specimens=_specimen_list(path, line, row, known),
+                pressure_mpa=_number(path, line, row, "pressure_mpa"),
+                amplitude_mm=_number(path, line, row, "amplitude_mm"),
+                velocity_mm_s=_number(path, line, row, "velocity_mm_s"),
+                period_s=_number(path, line, row, "period_s"),
+                cycles=_integer(path, line, row, "cycles"),
+                T0_listed_c=_number(path, line, row, t0_field, positive=False),
+                T0_specimen=t0_specimen,
+                accumulated_m=_number(path, line, row, "accumulated_m") if table == "2-3" else math.nan,
+            )
+        )
     return tests
 
 
@@ -206,7 +213,9 @@ def initial_temperature(test: LabTest, specimen: str, policy="table") -> tuple[f
     try:
         value = float(policy)
     except (TypeError, ValueError):
-        raise ValidationInputError(f"validation.T0_policy: {policy!r}, expected 'table' or a temperature in degC") from None
+        raise ValidationInputError(
+            f"validation.T0_policy: {policy!r}, expected 'table' or a temperature in degC"
+        ) from None
     if not math.isfinite(value):
         raise ValidationInputError(f"validation.T0_policy: {policy!r}, expected a finite temperature in degC")
     return value, f"imposed {value:g} degC"
@@ -222,8 +231,9 @@ def _parse_ab(path: Path, line: int, text: str) -> tuple[float, float]:
     if len(vals) == 1:
         vals = vals * 2
     if len(vals) != 2 or min(vals) <= 0:
-        raise ValidationInputError(f"{path}: line {line}, field 'radius_or_ab_mm': {text!r}, "
-                                   "expected a radius (mm) or '[a, b]'")
+        raise ValidationInputError(
+            f"{path}: line {line}, field 'radius_or_ab_mm': {text!r}, expected a radius (mm) or '[a, b]'"
+        )
     return vals[0], vals[1]
 
 
@@ -232,8 +242,22 @@ def load_orbit_inputs(spec: str, data_dir=None) -> list[OrbitInput]:
     if spec not in ORBIT_CSV:
         raise ValidationInputError(f"orbit specimen {spec!r}: expected 'M' or 'L'")
     path = _path(data_dir, ORBIT_CSV[spec])
-    req = ("num", "kind", "geometry", "abv", "scale_factor", "pgv_c1_m_s", "pgv_c2_m_s", "duration_s",
-           "radius_or_ab_mm", "orbit_C", "peer_record", "rsn_guess", "earthquake", "station")
+    req = (
+        "num",
+        "kind",
+        "geometry",
+        "abv",
+        "scale_factor",
+        "pgv_c1_m_s",
+        "pgv_c2_m_s",
+        "duration_s",
+        "radius_or_ab_mm",
+        "orbit_C",
+        "peer_record",
+        "rsn_guess",
+        "earthquake",
+        "station",
+    )
     out = []
     for line, row in enumerate(_rows(path, req), start=2):
         kind = row["kind"].strip()
@@ -244,17 +268,25 @@ def load_orbit_inputs(spec: str, data_dir=None) -> list[OrbitInput]:
             a, b = _parse_ab(path, line, row["radius_or_ab_mm"])
         rsn_text = (row["rsn_guess"] or "").strip()
         rsn = int(rsn_text) if rsn_text and row["peer_record"].strip() == "yes" else None
-        out.append(OrbitInput(
-            num=row["num"].strip(), spec=spec, kind=kind, geometry=row["geometry"].strip(),
-            abv=row["abv"].strip() or row["num"].strip(),
-            scale_factor=_number(path, line, row, "scale_factor", allow_empty=kind == "artificial"),
-            pgv_c1_mm_s=1000.0 * _number(path, line, row, "pgv_c1_m_s"),
-            pgv_c2_mm_s=1000.0 * _number(path, line, row, "pgv_c2_m_s"),
-            duration_s=_number(path, line, row, "duration_s"),
-            a_mm=a, b_mm=b,
-            orbit_C=_number(path, line, row, "orbit_C"),
-            rsn=rsn, earthquake=row["earthquake"].strip(), station=row["station"].strip(),
-        ))
+        out.append(
+            OrbitInput(
+                num=row["num"].strip(),
+                spec=spec,
+                kind=kind,
+                geometry=row["geometry"].strip(),
+                abv=row["abv"].strip() or row["num"].strip(),
+                scale_factor=_number(path, line, row, "scale_factor", allow_empty=kind == "artificial"),
+                pgv_c1_mm_s=1000.0 * _number(path, line, row, "pgv_c1_m_s"),
+                pgv_c2_mm_s=1000.0 * _number(path, line, row, "pgv_c2_m_s"),
+                duration_s=_number(path, line, row, "duration_s"),
+                a_mm=a,
+                b_mm=b,
+                orbit_C=_number(path, line, row, "orbit_C"),
+                rsn=rsn,
+                earthquake=row["earthquake"].strip(),
+                station=row["station"].strip(),
+            )
+        )
     return out
 
 
@@ -265,8 +297,9 @@ def load_thesis_values(data_dir=None) -> dict[str, dict[str, str]]:
     out = {}
     for line, row in enumerate(_rows(path, req), start=2):
         if row["source"] not in ("experiment", "analysis"):
-            raise ValidationInputError(f"{path}: line {line}, field 'source': {row['source']!r}, "
-                                       "expected experiment|analysis")
+            raise ValidationInputError(
+                f"{path}: line {line}, field 'source': {row['source']!r}, expected experiment|analysis"
+            )
         if row["id"] in out:
             raise ValidationInputError(f"{path}: line {line}, field 'id': {row['id']!r} duplicated")
         out[row["id"]] = row
