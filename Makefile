@@ -1,7 +1,7 @@
 # Two commands do all set-up on a fresh machine:
 #   make run   -> install, then regenerate every figure/table (snakemake --cores 2)
-#   make check -> install, regenerate reports/ from scratch and compare it with the
-#                 committed one, then run the default test suite (what .ci/run calls)
+#   make check -> install, the lint gate (ruff, snakefmt), regenerate reports/ from scratch and
+#                 compare it with the committed one, then the default test suite (what .ci/run calls)
 # make test alone runs the test suite; make check-reports alone the report comparison.
 PY ?= python3
 VENV ?= .venv
@@ -33,7 +33,7 @@ check-reports: install
 lint: install
 	$(BIN)/ruff check . && $(BIN)/ruff format --check . && $(BIN)/snakefmt --check Snakefile workflow/rules
 
-check: check-reports test
+check: lint check-reports test
 
 clean-results:
 	rm -rf results reports/figures reports/tables
