@@ -11,6 +11,7 @@ import sys
 
 import numpy as np
 
+from ..constants import DT_S
 from . import (
     LAW_HELP,
     UserError,
@@ -58,9 +59,9 @@ def register(sub) -> None:
     p.add_argument(
         "--dt",
         type=float,
-        default=0.0025,
+        default=DT_S,
         metavar="S",
-        help="analysis time step, s (0.0025); refused if coarser than the record step or if it "
+        help=f"analysis time step, s ({DT_S:g}); refused if coarser than the record step or if it "
         "gives fewer than 10 steps",
     )
     p.add_argument(

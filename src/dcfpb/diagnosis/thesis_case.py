@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
+from ..constants import DT_S
 from ..model import BearingModel
 from ..protocols import zero_points
 from ..simulate import simulate_orbit
@@ -77,7 +78,7 @@ def case_config(cfg: dict, model: str = "simplified") -> CaseConfig:
         mu0_l=float(v["spec_l"]["mu0"]),
         phi_l_mm=float(v["spec_l"].get("phi_mm", 400.0)),
         Rs_mm=float(cfg["model"]["Rs_mm"]),
-        dt_s=float(cfg["model"].get("dt_s", 0.0025)),
+        dt_s=float(cfg["model"].get("dt_s", DT_S)),
         T0_policy=v.get("T0_policy", "table"),
         model=model,
     )
