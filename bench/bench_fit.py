@@ -12,17 +12,8 @@ in brackets).
 from __future__ import annotations
 
 import argparse
-import statistics
-import time
 
-
-def _median(fn, repeat):
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times), times, out
+from bench_library import _median  # bench/ is on sys.path when run as a script
 
 
 def main() -> None:

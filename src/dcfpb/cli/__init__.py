@@ -136,6 +136,20 @@ def require_plausible_pgv(flag: str, pgv_mm_s, allow: bool) -> None:
         )
 
 
+def add_analysis_step(parser) -> None:
+    """The ``--dt`` option of the response commands: the analysis step, s (default ``constants.DT_S``)."""
+    from ..constants import DT_S
+
+    parser.add_argument(
+        "--dt",
+        type=float,
+        default=DT_S,
+        metavar="S",
+        help=f"analysis time step, s ({DT_S:g}); refused if coarser than the record step or if it "
+        f"gives fewer than {MIN_ANALYSIS_STEPS} steps",
+    )
+
+
 LAW_HELP = (
     "friction law: thesis (eqs 2-4..2-6; default), kumar2015, or a law file written by dcfpb fit "
     "(its heat_partition, if any, is used too)"

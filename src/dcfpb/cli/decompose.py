@@ -11,10 +11,10 @@ import sys
 
 import numpy as np
 
-from ..constants import DT_S
 from . import (
     LAW_HELP,
     UserError,
+    add_analysis_step,
     read_law_arg,
     require_analysis_steps,
     require_plausible_pga,
@@ -56,14 +56,7 @@ def register(sub) -> None:
         default="simplified",
         help="friction/heat model (simplified); 'constant' has no velocity/temperature dependency",
     )
-    p.add_argument(
-        "--dt",
-        type=float,
-        default=DT_S,
-        metavar="S",
-        help=f"analysis time step, s ({DT_S:g}); refused if coarser than the record step or if it "
-        "gives fewer than 10 steps",
-    )
+    add_analysis_step(p)
     p.add_argument(
         "--peak-window", type=float, default=0.5, metavar="TB", help="section 3.6 peak window, fraction of Tb (0.5)"
     )

@@ -12,10 +12,10 @@ import time
 
 import numpy as np
 
-from ..constants import DT_S
 from . import (
     LAW_HELP,
     UserError,
+    add_analysis_step,
     read_law_arg,
     require_analysis_steps,
     require_output,
@@ -97,14 +97,7 @@ def register(sub) -> None:
     b.add_argument("--pressure", type=float, default=60.0, metavar="MPA", help="contact pressure, MPa (60)")
     b.add_argument("--T0", type=float, default=20.0, metavar="C", help="initial plate temperature, degC (20)")
     b.add_argument("--grid-spacing", type=float, metavar="MM", help="precise model monitor spacing, mm")
-    p.add_argument(
-        "--dt",
-        type=float,
-        default=DT_S,
-        metavar="S",
-        help=f"analysis time step, s ({DT_S:g}); refused if coarser than the record step or if it "
-        "gives fewer than 10 steps",
-    )
+    add_analysis_step(p)
     p.add_argument(
         "--out", metavar="FILE.nc", help="also write the time histories to netCDF (missing parent folders are created)"
     )
