@@ -206,3 +206,10 @@ def test_a_law_fitted_with_one_heat_model_is_refused_with_the_other(tmp_path, ca
     assert main(args + ["--model", "precise"]) == 2
     assert "fitted with the simplified heat model" in capsys.readouterr().err
     assert main(args + ["--model", "simplified"]) == 0
+
+
+def test_a_direction_no_test_determines_shows_in_the_stated_uncertainty():
+    """mu0 and the c0 of beta trade one for one: the jackknife cannot see it, the local SE must."""
+    res = fit_law(_tests({}, seed=4)[:4], free=["mu0", "temperature.c0"])
+    u = res.uncertainty["temperature.c0"]
+    assert u["se_local"] > 0.1 * abs(u["value"]) > u["se"]

@@ -82,7 +82,9 @@ def run(args) -> int:
         "heldout_nrmse": res.heldout_nrmse,
         "heldout_nrmse_base_law": res.heldout_nrmse_base,
         "fit_nrmse": res.fit_nrmse,
-        "uncertainty": {k: {"value": v["value"], "se": v["se"]} for k, v in res.uncertainty.items()},
+        "uncertainty": {
+            k: {"value": v["value"], "se": v["se"], "se_local": v["se_local"]} for k, v in res.uncertainty.items()
+        },
         "warnings": res.warnings,
         "emulated": any(t.emulated for t in tests),
         "tests": [{"file": p, "sha256": file_sha256(p)} for p in sources if p and Path(p).is_file()],
@@ -115,7 +117,8 @@ def run(args) -> int:
         return 0
     print(("EMULATED data - " if fit_block["emulated"] else "") + f"law {name} ({args.law} forms), {len(tests)} tests")
     for p, u in res.uncertainty.items():
-        print(f"  {p:16s} {u['value']:12.6g}  +- {u['se']:.2g} (jackknife SE)")
+        local = f"; local SE {u['se_local']:.2g}" if u["se_local"] > u["se"] else ""
+        print(f"  {p:16s} {u['value']:12.6g}  +- {u['se']:.2g} (jackknife SE{local})")
     print(f"held-out NRMSE {res.heldout_nrmse:.4f} (base law, mu0 alone fitted: {res.heldout_nrmse_base:.4f})")
     for w in res.warnings:
         print(f"warning: {w}")

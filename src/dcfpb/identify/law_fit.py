@@ -30,6 +30,7 @@ from ..diagnosis.baseline import Baseline
 from ..diagnosis.predict import TestCase
 from ..diagnosis.sensor import sensor_temperature_rise
 from ..friction import Factor, FrictionLaw, get_law
+from ..law_file import law_mapping
 from ..model import BearingModel
 from ..simulate import orbit_history
 from ..testing_format.measured import MeasuredTest
@@ -94,10 +95,7 @@ class FitResult:
         """The JSON of ``dcfpb fit --json``."""
         return {
             "mu0": self.mu0,
-            "law": {
-                k: {"form": getattr(self.law, k).form, "coeffs": list(getattr(self.law, k).coeffs)}
-                for k in FACTOR_NAMES
-            },
+            "law": {k: law_mapping(self.law)[k] for k in FACTOR_NAMES},
             "heat_partition": self.heat_partition,
             "free": self.free,
             "values": self.values,
@@ -365,7 +363,14 @@ def fit_law(
     lo, hi = lf.bounds(free)
     uncertainty = {}
     for j, p in enumerate(free):
-        uncertainty[p] = {"value": float(x[j]), "se": float(se[j]), "method": "jackknife over tests (leave one out)"}
+        uncertainty[p] = {
+            "value": float(x[j]),
+            "se": float(se[j]),
+            "method": "jackknife over tests (leave one out)",
+            # optimistic for well-determined parameters (serially correlated residuals), but the one that
+            # shows a direction no test determines (the jackknife fits never leave their start there)
+            "se_local": float(se_local[j]),
+        }
         if min(x[j] - lo[j], hi[j] - x[j]) <= 1e-6 * (hi[j] - lo[j]):
             warns.append(
                 f"{p} = {x[j]:.6g} sits on its bound [{lo[j]:g}, {hi[j]:g}]: the tests push it outside "
