@@ -223,86 +223,103 @@ properties:
               phi_mm: {type: array, items: {$ref: "#/$defs/positive"}, uniqueItems: true, default: []}
 
   spectra:
-    description: Response spectra over mu_n x Tb (defaults in dcfpb.spectra.config.DEFAULTS).
+    description: Response spectra over mu_n x Tb (chapter 4); the defaults are the thesis study.
     type: object
     additionalProperties: false
+    default: {}
     properties:
       mu_n:
         type: array
         items: {$ref: "#/$defs/positive"}
         minItems: 1
         uniqueItems: true
+        default: [0.015, 0.03, 0.045, 0.06, 0.075, 0.09, 0.105, 0.12]
+        description: nominal friction coefficients of the grid (Table 4-7)
       Tb_s:
         type: array
         items: {$ref: "#/$defs/positive"}
         minItems: 1
         uniqueItems: true
-      phi_mm: {$ref: "#/$defs/positive", description: slider diameter of the spectra bearings (mm)}
+        default: [3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]
+        description: isolation periods of the grid, s (Table 4-8)
+      phi_mm: {$ref: "#/$defs/positive", default: 100.0, description: slider diameter of the spectra bearings (mm)}
       classes:
         type: array
         items: {$ref: "#/$defs/class_name"}
         uniqueItems: true
+        default: [NF65, NF70, NF75, SD, LD]
       models:
         type: array
         items: {type: string, enum: [simplified, precise]}
         minItems: 1
         uniqueItems: true
+        default: [simplified, precise]
       precise_classes:
         type: array
         items: {$ref: "#/$defs/class_name"}
         uniqueItems: true
-      mu0_calibration: {type: string, enum: [per_model, simplified]}
-      grid_spacing_1d_mm: {$ref: "#/$defs/positive"}
-      grid_spacing_2d_mm: {$ref: "#/$defs/positive"}
-      grid_extent_mm: {$ref: "#/$defs/positive"}
-      vertical_limit_ratio: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1}
-      records_per_class: {type: [integer, "null"], minimum: 1, description: "null: every record of a class"}
-      batch_size: {type: integer, minimum: 1}
-      plot_Tb_s: {type: array, items: {$ref: "#/$defs/positive"}}
-      plot_mu_n: {type: array, items: {$ref: "#/$defs/positive"}}
+        default: [NF65]
+      mu0_calibration: {type: string, enum: [per_model, simplified], default: per_model}
+      grid_spacing_1d_mm: {$ref: "#/$defs/positive", default: 10.0}
+      grid_spacing_2d_mm: {$ref: "#/$defs/positive", default: 25.0}
+      grid_extent_mm: {$ref: "#/$defs/positive", default: 1500.0}
+      vertical_limit_ratio: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.15}
+      records_per_class: {type: [integer, "null"], minimum: 1, default: null,
+                          description: "null: every record of a class"}
+      batch_size: {type: integer, minimum: 1, default: 400}
+      plot_Tb_s: {type: array, items: {$ref: "#/$defs/positive"}, default: [3, 6, 9]}
+      plot_mu_n: {type: array, items: {$ref: "#/$defs/positive"}, default: [0.015, 0.045, 0.075]}
       table_4_9:
         type: object
         additionalProperties: false
+        default: {}
         properties:
-          class: {$ref: "#/$defs/class_name"}
-          Tb_s: {$ref: "#/$defs/positive"}
-          thesis_table: {type: string}
+          class: {$ref: "#/$defs/class_name", default: NF65}
+          Tb_s: {$ref: "#/$defs/positive", default: 6.0}
+          thesis_table: {type: string, default: data/raw/thesis_table_4-2.csv}
       histories:
         type: object
         additionalProperties: false
+        default: {}
         properties:
-          model: {type: string, enum: [simplified, precise]}
+          model: {type: string, enum: [simplified, precise], default: simplified}
           fig_4_9:
             type: object
             additionalProperties: false
+            default: {}
             properties:
-              rsn: {type: array, items: {type: integer}, minItems: 1}
-              Tb_s: {$ref: "#/$defs/positive"}
-              mu_n: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1}
+              rsn: {type: array, items: {type: integer}, minItems: 1, default: [1063]}
+              Tb_s: {$ref: "#/$defs/positive", default: 6.0}
+              mu_n: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1,
+                     default: [0.015, 0.045, 0.075, 0.105]}
           fig_4_10:
             type: object
             additionalProperties: false
+            default: {}
             properties:
-              rsn: {type: array, items: {type: integer}, minItems: 1}
-              mu_n: {$ref: "#/$defs/positive"}
-              Tb_s: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1}
-      fig_4_2_mu_n: {$ref: "#/$defs/positive"}
+              rsn: {type: array, items: {type: integer}, minItems: 1, default: [180, 182]}
+              mu_n: {$ref: "#/$defs/positive", default: 0.015}
+              Tb_s: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1, default: [3, 6, 9]}
+      fig_4_2_mu_n: {$ref: "#/$defs/positive", default: 0.045}
 
   design:
-    description: Preliminary design / Table 4-10 selection (defaults in dcfpb.spectra.config).
+    description: Preliminary design / Table 4-10 selection (section 4.7); the defaults are the thesis study.
     type: object
     additionalProperties: false
+    default: {}
     properties:
-      table_Tb_s: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1}
-      model: {type: string, enum: [simplified, precise]}
+      table_Tb_s: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1, default: [3, 6, 9]}
+      model: {type: string, enum: [simplified, precise], default: simplified}
       example:
         type: object
         additionalProperties: false
+        default: {}
         properties:
-          class: {$ref: "#/$defs/class_name"}
-          d_max_mm: {$ref: "#/$defs/positive"}
-          Ts_s: {$ref: "#/$defs/positive"}
-          aspect: {$ref: "#/$defs/positive"}
+          class: {$ref: "#/$defs/class_name", default: NF65}
+          d_max_mm: {$ref: "#/$defs/positive", default: 400.0}
+          Ts_s: {$ref: "#/$defs/positive", default: 0.5}
+          aspect: {$ref: "#/$defs/positive", default: 2.0}
+
   diagnosis:
     description: Sim-to-real gap diagnosis (dcfpb.diagnosis / dcfpb.lab).
     type: object
