@@ -51,6 +51,14 @@ def _module_file(name: str, root: Path) -> Path | None:
     return None
 
 
+def _module_name(path: Path, root: Path) -> str:
+    """``<root>/a/b.py`` -> ``dcfpb.a.b``; ``<root>/a/__init__.py`` -> ``dcfpb.a``."""
+    parts = list(path.relative_to(root).with_suffix("").parts)
+    if parts[-1] == "__init__":
+        parts.pop()
+    return ".".join([PACKAGE, *parts])
+
+
 def _parent_packages(name: str) -> list[str]:
     """``dcfpb.a.b`` -> ``["dcfpb", "dcfpb.a"]``: importing a module runs every parent ``__init__``."""
     parts = name.split(".")
@@ -94,11 +102,20 @@ def _imports_cached(filename: str, modname: str, source: bytes) -> frozenset[str
 
 
 def module_closure(*modules: str) -> tuple[list[Path], list[str]]:
-    """Source files of ``modules`` and their transitive imports inside dcfpb; plus names not found."""
+    """Source files of ``modules`` and their transitive imports inside dcfpb; plus names not found.
+
+    A requested package stands for every module in it (a stage's rules call into its stage.py,
+    tables, plots, ... whatever the package ``__init__`` imports); a package reached only as the
+    parent of an import contributes its ``__init__`` alone.
+    """
     root = _package_dir()
     seen: dict[str, Path] = {}
     missing: list[str] = []
     todo = [m if m.startswith(PACKAGE) else f"{PACKAGE}.{m}" for m in modules]
+    for name in list(todo):
+        init = _module_file(name, root)
+        if init is not None and init.name == "__init__.py":
+            todo += [_module_name(f, root) for f in sorted(init.parent.rglob("*.py")) if f != init]
     requested = set(todo)
     while todo:
         name = todo.pop()

@@ -217,10 +217,12 @@ def code_version(*modules, extra=()):
     """Short hash of the source of the given dcfpb modules and everything they import in dcfpb.
 
     Pass as `params: code=code_version("dcfpb.simulate")`: editing the model library then
-    reruns exactly the rules whose modules import the edited file.  Modules that do not exist
-    yet hash as "missing", so a rule reruns when its module lands.
+    reruns exactly the rules whose modules import the edited file.  A package stands for all its
+    modules; the writers (dcfpb.provenance, dcfpb.pipeline) are always included, since they format
+    every table.  Modules that do not exist yet hash as "missing", so a rule reruns when its module
+    lands.  tests/test_code_versions.py checks that every rule's code covers what its script imports.
     """
-    return _dcfpb_code_version(*modules, extra=extra)
+    return _dcfpb_code_version(*modules, "dcfpb.provenance", "dcfpb.pipeline", extra=extra)
 
 
 # --------------------------------------------------------------------------- ingest outputs
