@@ -167,13 +167,29 @@ def check_model(lf: LawFile | None, model: str, where: str) -> None:
         )
 
 
+def open_law(spec, models=(), where: str = "model"):
+    """(law, law file or None) of a law name, a ``FrictionLaw`` or a law file path.
+
+    A law file is read and checked against each heat model in ``models`` (``where`` names the
+    setting in the message); LawFileError on a bad file.
+    """
+    if isinstance(spec, FrictionLaw) or not is_law_file(spec):
+        return spec, None
+    lf = read_law_file(spec)
+    for model in models:
+        check_model(lf, model, where)
+    return lf.law, lf
+
+
+def heat_partition_override(lf: LawFile | None) -> dict:
+    """``{"heat_partition": x}`` when a law file fixes the heat partition, else ``{}`` (BearingModel kwargs)."""
+    return {} if lf is None or lf.heat_partition is None else {"heat_partition": lf.heat_partition}
+
+
 def resolve_law(spec) -> FrictionLaw:
     """A law by name (``dcfpb.friction.LAWS``), a ``FrictionLaw``, or a law file path."""
-    if isinstance(spec, FrictionLaw):
-        return spec
-    if not is_law_file(spec):
-        return LAWS[str(spec)]
-    return read_law_file(spec).law
+    law, _ = open_law(spec)
+    return law if isinstance(law, FrictionLaw) else LAWS[str(law)]
 
 
 def law_name(law) -> str:

@@ -31,7 +31,7 @@ from snakemake.exceptions import WorkflowError
 from snakemake.utils import min_version, validate
 
 from dcfpb.config_errors import config_error_line
-from dcfpb.law_file import LawFileError, check_model, is_law_file, read_law_file
+from dcfpb.law_file import LawFileError, is_law_file, open_law
 from dcfpb.spectra.config import spectra_options
 from dcfpb.pipeline import code_version as _dcfpb_code_version
 from dcfpb.pipeline import load_thesis_items, validate_package_section
@@ -66,9 +66,7 @@ LAW_INPUT = []
 _law = config["model"]["law"]
 if is_law_file(_law):
     try:
-        _law_file = read_law_file(_law)
-        for _m in spectra_options(config)["models"]:
-            check_model(_law_file, _m, "spectra.models")
+        open_law(_law, spectra_options(config)["models"], "spectra.models")
     except LawFileError as _exc:
         raise WorkflowError(f"ValidationError: config model.law: {_exc}") from None
     LAW_INPUT = [_law]

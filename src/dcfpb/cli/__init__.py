@@ -161,17 +161,12 @@ def read_law_arg(flag: str, spec: str, model: str | None = None):
 
     With ``model`` (the ``--model`` heat model), a law file fitted with another heat model is refused.
     """
-    from ..law_file import LawFileError, check_model, is_law_file, read_law_file
+    from ..law_file import LawFileError, open_law
 
-    if not is_law_file(spec):
-        return spec, None
     try:
-        lf = read_law_file(spec)
-        if model is not None:
-            check_model(lf, model, "--model")
+        return open_law(spec, () if model is None else (model,), "--model")
     except LawFileError as exc:
         raise UserError(f"{flag} {exc}") from None
-    return lf.law, lf
 
 
 def build_parser() -> argparse.ArgumentParser:

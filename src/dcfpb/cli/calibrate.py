@@ -47,7 +47,9 @@ def run(args) -> int:
         require_positive(flag, value)
     require_temperature("--T0", args.T0)
     law, law_file = read_law_arg("--law", args.law, args.model)
-    hp = 1.0 if law_file is None or law_file.heat_partition is None else law_file.heat_partition
+    from ..law_file import heat_partition_override
+
+    hp = heat_partition_override(law_file).get("heat_partition", 1.0)
     from ..validation.calibrate import calibrate
 
     try:

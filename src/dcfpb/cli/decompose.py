@@ -99,7 +99,9 @@ def run(args) -> int:
     except (ValueError, KeyError, FileNotFoundError, OSError) as exc:
         raise UserError(f"--record {args.record}: {exc}") from None
     law, law_file = read_law_arg("--law", args.law, args.model)
-    extra = {} if law_file is None or law_file.heat_partition is None else {"heat_partition": law_file.heat_partition}
+    from ..law_file import heat_partition_override
+
+    extra = heat_partition_override(law_file)
     from_file = args.mu0 is None and law_file is not None and law_file.mu0 is not None
     mu0 = args.mu0 if args.mu0 is not None else (law_file.mu0 if from_file else 0.075)
     model = BearingModel(phi_mm=args.phi, Rs_mm=args.Rs, mu0=mu0, model=args.model, law=law, **extra)

@@ -203,7 +203,9 @@ def build_model(args):
     require_temperature("--T0", args.T0)
     rs = radius_from_period(args.Tb) if args.Tb else (args.Rs or 4500.0)
     law, law_file = read_law_arg("--law", args.law, args.model)
-    extra = {} if law_file is None or law_file.heat_partition is None else {"heat_partition": law_file.heat_partition}
+    from ..law_file import heat_partition_override
+
+    extra = heat_partition_override(law_file)
     kw = dict(
         phi_mm=args.phi,
         Rs_mm=rs,

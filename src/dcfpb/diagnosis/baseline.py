@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..friction import LAWS, FrictionLaw
-from ..law_file import LawFileError, check_model, is_law_file, law_record, read_law_file
+from ..law_file import LawFileError, is_law_file, law_record, open_law
 from ..testing_format.effect_names import DEFAULT_ON, EFFECT_NAMES
 from .effects import CATALOGUE, Settings
 
@@ -108,16 +108,11 @@ def baseline_from_dict(cfg: dict, src: str = "<baseline>") -> Baseline:
         raise BaselineError(f"{src}: law={law!r}: expected one of {sorted(LAWS)} or a law file path")
     if is_law_file(law):
         path = Path(law) if Path(law).is_absolute() or src.startswith("<") else Path(src).parent / law
+        heat_model = "precise" if model == "precise" or (cfg.get("effects") or {}).get("heat_resolution") else model
         try:
-            lf = read_law_file(path)
-            check_model(
-                lf,
-                model if model != "precise" and not (cfg.get("effects") or {}).get("heat_resolution") else "precise",
-                "the baseline model",
-            )
+            law, lf = open_law(path, (heat_model,), "the baseline model")
         except LawFileError as exc:
             raise BaselineError(f"{src}: law: {exc}") from None
-        law = lf.law
         if mu0 is None and mu_n is None:
             mu0 = lf.mu0  # the law's coefficients were fitted together with this mu0
     eff = cfg.get("effects") or {}

@@ -6,7 +6,7 @@ the slider is ``spectra.phi_mm`` (100 mm, section 4.3).
 
 from __future__ import annotations
 
-from ..law_file import is_law_file, read_law_file
+from ..law_file import heat_partition_override, open_law
 from .grid import SpectraGrid
 
 
@@ -26,11 +26,8 @@ def design_options(cfg: dict) -> dict:
 def bearing_law(model_cfg: dict):
     """(law, heat partition) of the ``model`` section: ``model.law`` a law name or a law file
     (``dcfpb.law_file``; its heat_partition, if any, replaces ``model.heat_partition``, default 1)."""
-    spec = model_cfg["law"]
-    lf = read_law_file(spec) if is_law_file(spec) else None
-    law = lf.law if lf else spec
-    hp = lf.heat_partition if lf and lf.heat_partition is not None else float(model_cfg["heat_partition"])
-    return law, hp
+    law, lf = open_law(model_cfg["law"])
+    return law, float(heat_partition_override(lf).get("heat_partition", model_cfg["heat_partition"]))
 
 
 def grid_from_config(cfg: dict) -> SpectraGrid:
