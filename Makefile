@@ -2,17 +2,26 @@
 #   make run   -> install, then regenerate every figure/table (snakemake --cores 2)
 #   make check -> install, the lint gate (ruff, snakefmt), regenerate reports/ from scratch and
 #                 compare it with the committed one, then the default test suite (what .ci/run calls)
-# make test alone runs the test suite; make check-reports alone the report comparison.
+# make test alone runs the test suite; make check-reports alone the report comparison;
+# make check-portable the full run with another machine's code (generic x86-64, no SIMD beyond the
+# baseline), compared with the published tables within their tolerances.
+# Every install takes the exact versions of requirements-lock.txt (make lock refreshes it).
 PY ?= python3
 VENV ?= .venv
 BIN := $(VENV)/bin
+LOCK := requirements-lock.txt
+UV_VERSION ?= 0.13.15
+# Another machine, simulated on this one: Numba compiles for a generic x86-64 CPU and numpy's
+# dispatch uses no SIMD extension beyond its baseline (those this CPU has are switched off).
+PORTABLE_ENV = NUMBA_CPU_NAME=generic NUMBA_CACHE_DIR=$(abspath .numba-generic) \
+	NPY_DISABLE_CPU_FEATURES="$$($(BIN)/python -m dcfpb.machine --disable-features)"
 
-.PHONY: run test check check-reports lint install clean-results
+.PHONY: run test check check-reports check-portable lint lock install clean-results
 
-$(BIN)/dcfpb: pyproject.toml
+$(BIN)/dcfpb: pyproject.toml $(LOCK)
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -e '.[test,lint]'
+	$(BIN)/pip install --quiet -c $(LOCK) -e '.[test,lint]'
 	touch $(BIN)/dcfpb
 
 install: $(BIN)/dcfpb
@@ -28,6 +37,15 @@ test: install
 check-reports: install
 	START=$$(date +%s) && PATH=$(abspath $(BIN)):$$PATH $(BIN)/snakemake --cores 2 --forceall \
 	  && $(BIN)/python -m dcfpb.report_check --since $$START
+
+check-portable: install
+	START=$$(date +%s) && export $(PORTABLE_ENV) && PATH=$(abspath $(BIN)):$$PATH \
+	  $(BIN)/snakemake --cores 2 --forceall && $(BIN)/python -m dcfpb.report_check --since $$START --moved
+
+# The exact version of every dependency (all extras, Python >= 3.11), resolved anew from PyPI.
+lock: install
+	$(BIN)/pip install --quiet uv==$(UV_VERSION)
+	$(BIN)/uv pip compile pyproject.toml --all-extras --universal --python-version 3.11 -o $(LOCK)
 
 # The lint gate: ruff (rules E, F, I, B, UP), ruff format and snakefmt, as in .pre-commit-config.yaml.
 lint: install

@@ -108,7 +108,7 @@ def test_table_roundtrip(project):
     back = pd.read_csv("reports/tables/table_4-10.csv")
     pd.testing.assert_frame_equal(back, df)
     md = Path("reports/tables/table_4-10.md").read_text()
-    assert md.startswith("# Table 4-10") and "| NF65 | 3 | 0.09 |" in md and "| SD | 6 |  |" in md
+    assert md.startswith("# Table 4-10") and "| NF65 | 3.0 | 0.09 |" in md and "| SD | 6.0 |  |" in md
     assert "created" not in md  # no timestamp: identical reruns give identical files
     side = Path("reports/tables/table_4-10.csv.provenance.json")
     assert json.loads(side.read_text())["rule"] == "write_table_4_10"
@@ -168,13 +168,13 @@ def test_atomic_write_keeps_the_previous_version_on_failure(project, monkeypatch
 
 
 def test_atomic_table_write_leaves_nothing_on_failure(project, monkeypatch):
-    class Bad(pd.DataFrame):
-        def to_csv(self, *a, **k):
-            a[0].write("half,")
-            raise OSError("no space left")
+    def bad(self, *a, **k):
+        a[0].write("half,")
+        raise OSError("no space left")
 
+    monkeypatch.setattr(pd.DataFrame, "to_csv", bad)
     with pytest.raises(OSError):
-        prov.write_table(Bad({"a": [1]}), "t/table_1.csv", "r", {}, [])
+        prov.write_table(pd.DataFrame({"a": [1]}), "t/table_1.csv", "r", {}, [])
     assert not Path("t").exists() or _leftovers("t") == []
 
 

@@ -12,6 +12,7 @@ from collections.abc import Mapping
 import pandas as pd
 import xarray as xr
 
+from ..precision import published_json
 from ..spectra.config import design_options
 from ..spectra.plots import plot_magnitude_effect, plot_optima
 from ..spectra.selection import RULE
@@ -60,6 +61,10 @@ def design_example(cfg: Mapping, cube: xr.Dataset) -> tuple[str, str]:
         f"`dcfpb design --class {ex['class']} --d-max {ex['d_max_mm']:g} --Ts {ex['Ts_s']:g} "
         f"--aspect {ex['aspect']:g}`\n\n"
         "Thesis: Tb between 2 s and 6 s for NF65 with d_1D < 400 mm (Ts 0.5 s, H/B 2).\n\n"
-        "```\n" + summary + "\n```\n\n```json\n" + json.dumps(json_ready(res), indent=2) + "\n```\n"
+        "```\n"
+        + summary
+        + "\n```\n\n```json\n"
+        + json.dumps(published_json(json_ready(res), table="design_example"), indent=2)
+        + "\n```\n"
     )
     return text, summary

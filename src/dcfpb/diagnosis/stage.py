@@ -130,7 +130,7 @@ def bench_markdown(rows: pd.DataFrame, summary: dict, conf: pd.DataFrame) -> str
         "",
         "## Confusion matrix (planted x verdict: top effect, 'unexplained' or 'none')",
         "",
-        markdown_table(_mark_held_out(conf).reset_index()),
+        markdown_table(_mark_held_out(conf).reset_index(), table="bench"),
         "",
         "## Cases",
         "",
@@ -161,7 +161,7 @@ def bench_markdown(rows: pd.DataFrame, summary: dict, conf: pd.DataFrame) -> str
         "correction_axes",
         "correction_shrink",
     ]
-    lines.append(markdown_table(rows[[c for c in cols if c in rows]]))
+    lines.append(markdown_table(rows[[c for c in cols if c in rows]], table="bench"))
     return "\n".join(lines) + "\n"
 
 
