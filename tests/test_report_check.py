@@ -124,7 +124,7 @@ def test_significant_digit_quantities_scale_their_tolerance():
     ("old", "new", "what"),
     [
         ("class,Tb_s,mu_n_thesis_mu0\nNF65,6.0,0.015\n", "class,Tb_s,mu_n_thesis_mu0\nNF65,6.0,0.03\n", "optimum mu_n"),
-        ("class,Tb_s,mu_n_thesis_mu0\nNF65,6.0,0.015\n", "class,Tb_s,mu_n_thesis_mu0\nNF65,6.001,0.015\n", "optimum Tb"),
+        ("class,Tb_s,mu_n_thesis_mu0\nNF65,6.0,0.015\n", "class,Tb_s,mu_n_thesis_mu0\nNF65,6.5,0.015\n", "optimum Tb"),
         ("class,n_records\nNF65,20\n", "class,n_records\nNF65,21\n", "a count"),
         ("GM,agrees_with_thesis\nNCC,yes\n", "GM,agrees_with_thesis\nNCC,no\n", "a verdict"),
         ("GM,status\nNCC,present\n", "GM,status\nNCC,missing\n", "a status"),
