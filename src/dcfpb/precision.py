@@ -116,6 +116,7 @@ RULES: tuple[tuple[str | None, str, Precision], ...] = (
     (None, r"^(rsn|RSN|case|n|count|planted_rank)$|^n_|_count$|^n_strong_windows", COUNT),
     (None, r"_pct(_|$)", PERCENT),
     (None, r"^(relative_gap|rel_error)$|(^|_)gap(_(constant|precise|simplified))?$|^gap_", GAP),
+    (None, r"^extra_travel_", RATIO),  # derived from the listed values, not one of them
     (None, _THESIS_VALUE, THESIS),
     (None, r"^mu_n_T05", FRICTION),
     (None, r"^(Tb_s|phi_mm|mu_n|mu_n_(thesis_mu0|calibrated_mu0|grid|fine|selected)(_.*)?)$", GRID_CELL),
