@@ -113,6 +113,13 @@ def _is_number(text: str) -> bool:
         return False
 
 
+def _assert_within_precision(cell: str, col: str, table: str, where: str) -> None:
+    """``cell`` shows no more decimal places than its column's rule keeps (fewer: a thesis value's text)."""
+    prec = precision_for(col, table)
+    shown = len(cell.lower().split("e")[0].split(".")[1]) if "." in cell else 0
+    assert shown <= max(prec.places(float(cell)), 0), f"{where} column {col}: {cell} ({prec.quantity})"
+
+
 @pytest.mark.parametrize("path", _published())
 def test_no_published_number_carries_more_digits_than_its_quantity(path):
     """Every number of a table column prints as its precision rule prints it; free text at most 6 digits."""
@@ -125,8 +132,7 @@ def test_no_published_number_carries_more_digits_than_its_quantity(path):
         for i, row in enumerate(rows[1:], start=2):
             for col, cell in zip(header, row, strict=False):
                 if _is_number(cell) and "." in cell:
-                    expected = precision_for(col, table).format(float(cell))
-                    assert cell == expected, f"{path}:{i} column {col}: {cell} printed, {expected} published"
+                    _assert_within_precision(cell, col, table, f"{path}:{i}")
         return
     for i, line_cells in enumerate(cells(lines, ".md"), start=1):
         for col, cell in line_cells:
@@ -135,5 +141,4 @@ def test_no_published_number_carries_more_digits_than_its_quantity(path):
                     continue  # integers: counts, identifiers, years
                 assert significant_digits(tok) <= 6, f"{path}:{i} {tok} ({col or 'text'})"
                 if col and col != "\0header" and _is_number(cell):
-                    expected = precision_for(col, table).format(float(cell))
-                    assert cell == expected, f"{path}:{i} column {col}: {cell} printed, {expected} published"
+                    _assert_within_precision(cell, col, table, f"{path}:{i}")

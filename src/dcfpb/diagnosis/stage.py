@@ -6,6 +6,7 @@ config/config.yaml (keys in workflow/schemas/config.schema.yaml).
 
 from __future__ import annotations
 
+import ast
 import json
 import logging
 from pathlib import Path
@@ -161,7 +162,10 @@ def bench_markdown(rows: pd.DataFrame, summary: dict, conf: pd.DataFrame) -> str
         "correction_axes",
         "correction_shrink",
     ]
-    lines.append(markdown_table(rows[[c for c in cols if c in rows]], table="bench"))
+    view = rows[[c for c in cols if c in rows]].copy()
+    if "planted_params" in view:  # stored as text in the netCDF; published as numbers at their precision
+        view["planted_params"] = view["planted_params"].map(lambda s: ast.literal_eval(s) if s else "")
+    lines.append(markdown_table(view, table="bench"))
     return "\n".join(lines) + "\n"
 
 
