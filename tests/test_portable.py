@@ -42,6 +42,7 @@ def _committed(path: str) -> str:
 @pytest.fixture(scope="module")
 def generic_run(tmp_path_factory):
     wd = tmp_path_factory.mktemp("generic") / "dcfpb"
+    wd.mkdir()
     ignore = shutil.ignore_patterns(".snakemake", "__pycache__", "*.egg-info")  # no native kernels
     for name in COPY:
         src = REPO / name
@@ -49,7 +50,7 @@ def generic_run(tmp_path_factory):
     env = {k: v for k, v in os.environ.items() if not k.startswith(("NUMBA_", "NPY_", "DCFPB_NUMBA"))}
     env.update(portable_env(wd / ".numba-generic"))
     env["PYTHONPATH"] = str(wd / "src")
-    targets = [*TABLES, *(t.replace(".csv", ".md") for t in TABLES)]
+    targets = list(TABLES)  # each writes its Markdown twin beside it
     proc = subprocess.run(
         [sys.executable, "-m", "snakemake", "--cores", "2", *targets],
         cwd=wd,
