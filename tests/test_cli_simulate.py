@@ -137,7 +137,7 @@ def _refused(tmp_path, *args, message):
         (["--mu0", "0"], "--mu0 must be a positive number, got 0"),
         (["--mu-n", "0"], "--mu-n must be a positive number, got 0"),
         (
-            ["--mu-n", "0.043", "--mu0-source", "calibrated", "--T0", "-270"],
+            ["--mu-n", "0.043", "--mu0-source", "calibrated", "--T0", "-270", "--allow-implausible"],
             "--mu-n 0.043 (--mu0-source calibrated): no mu0 between 0.0215 and 0.086 reproduces mu_n=0.043",
         ),
         (["--mu-n", "0.043", "--phi", "250"], "--mu-n 0.043 (--mu0-source thesis): no published mu0 for a phi 250 mm"),

@@ -141,7 +141,7 @@ def law_from_mapping(doc: dict, src: str = "<law>") -> tuple[FrictionLaw, float 
 
 def read_law_file(path) -> LawFile:
     """Read and validate a law file; the law carries the file's SHA-256 as ``digest``."""
-    import yaml
+    from .safe_yaml import YAMLInputError, load
 
     p = Path(os.fspath(path))
     if not p.is_file():
@@ -149,9 +149,9 @@ def read_law_file(path) -> LawFile:
             f"{p}: law file not found (expected a YAML file written by dcfpb fit, or one of {sorted(LAWS)})"
         )
     try:
-        doc = yaml.safe_load(p.read_text(encoding="utf-8"))
-    except (yaml.YAMLError, UnicodeDecodeError) as exc:
-        raise LawFileError(f"{p}: not valid YAML ({' '.join(str(exc).split())})") from None
+        doc = load(p)
+    except YAMLInputError as exc:
+        raise LawFileError(str(exc)) from None
     law, mu0, hp, model = law_from_mapping(doc, str(p))
     digest = file_sha256(p)
     return LawFile(law=replace(law, digest=digest), mu0=mu0, heat_partition=hp, model=model, path=str(p), sha256=digest)
@@ -244,7 +244,13 @@ def write_law_file(
 
     doc = law_mapping(law, mu0, heat_partition, fit, model)
     law_from_mapping(doc, str(path))
-    text = "".join(f"# {line}\n" for line in header.splitlines()) + yaml.safe_dump(doc, sort_keys=False)
+
+    class _NoAliases(yaml.SafeDumper):  # law files are read without anchors/aliases (dcfpb.safe_yaml)
+        def ignore_aliases(self, data):
+            return True
+
+    body = yaml.dump(doc, Dumper=_NoAliases, sort_keys=False)
+    text = "".join(f"# {line}\n" for line in header.splitlines()) + body
     p = Path(os.fspath(path))
     with atomic_target(p, "w") as fh:
         fh.write(text)

@@ -59,10 +59,14 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import datetime as _dt
+import errno
 import functools
 import hashlib
 import json
 import os
+import signal
+import socket
+import stat
 import subprocess
 import tempfile
 from collections.abc import Iterable, Mapping, Sequence
@@ -510,6 +514,174 @@ def stamp_dataset(
 
 
 # --------------------------------------------------------------------------- atomic writing
+class OutputPathError(ValueError):
+    """An output that must not be written: an input of the same step, a device, a directory, ..."""
+
+
+class OutputSpaceError(OSError):
+    """The disk filled up while an output was written (nothing of it is left behind)."""
+
+
+def check_output_path(path: str | os.PathLike, label: str = "output", kind: str = "file") -> Path:
+    """``path`` as a Path; OutputPathError (naming ``label`` and the file) unless it may be written.
+
+    Refused: an empty name; for ``kind="file"`` an existing directory or any existing file that
+    is not a regular file (``/dev/null``, a FIFO, a socket: the temp-and-rename writers would
+    replace it by a regular file); for ``kind="dir"`` an existing path that is not a directory.
+    Checked with ``os.stat`` (a symlink counts as what it points to).
+    """
+    if os.fspath(path) == "":
+        raise OutputPathError(f"{label}: empty file name; expected the path of the {kind} to write")
+    p = Path(path)
+    try:
+        st = os.stat(p)
+    except (FileNotFoundError, NotADirectoryError):  # a parent that is a file: the caller's check says so
+        return p
+    except OSError as exc:
+        raise OutputPathError(f"{label} {path}: cannot check it ({exc.strerror or exc})") from None
+    if kind == "dir":
+        if not stat.S_ISDIR(st.st_mode):
+            raise OutputPathError(f"{label} {path}: exists and is not a directory; expected an output directory")
+        return p
+    if stat.S_ISDIR(st.st_mode):
+        raise OutputPathError(f"{label} {path}: is a directory; expected the name of a file to write")
+    if not stat.S_ISREG(st.st_mode):
+        raise OutputPathError(
+            f"{label} {path}: exists and is not a regular file (a device, pipe or socket); expected a file "
+            "the output may replace"
+        )
+    return p
+
+
+def same_file(a: str | os.PathLike, b: str | os.PathLike) -> bool:
+    """Whether two paths name one file (existing: ``os.path.samefile``; else: the resolved paths)."""
+    try:
+        return os.path.samefile(a, b)
+    except OSError:
+        return os.path.realpath(a) == os.path.realpath(b)
+
+
+def check_distinct(
+    outputs: Iterable[tuple[str, str | os.PathLike]], inputs: Iterable[tuple[str, str | os.PathLike]] = ()
+) -> None:
+    """OutputPathError unless every output is a different file and none is an input.
+
+    ``outputs`` / ``inputs``: (label, path) pairs, the label being what the user typed (an
+    option name).  An input directory stands for every file below it.
+    """
+    outs = [(label, p) for label, p in outputs if p is not None and os.fspath(p) != ""]
+    for i, (label, p) in enumerate(outs):
+        for other_label, q in outs[:i]:
+            if same_file(p, q):
+                raise OutputPathError(
+                    f"{label} {p}: is also {other_label} {q}; expected two different files (one would be lost)"
+                )
+    files: list[tuple[str, str | os.PathLike]] = []
+    for label, q in inputs:
+        if q is None or os.fspath(q) == "":
+            continue
+        if os.path.isdir(q):
+            files += [(label, f) for f in Path(q).rglob("*") if f.is_file()]
+        else:
+            files.append((label, q))
+    for label, p in outs:
+        if not os.path.lexists(p):
+            continue  # a new file cannot be an input
+        for in_label, q in files:
+            if os.path.exists(q) and same_file(p, q):
+                raise OutputPathError(
+                    f"{label} {p}: is the input {in_label} {q}; expected another file (writing it would "
+                    "destroy the input)"
+                )
+
+
+_LIVE: dict[str, bool] = {}  # temporary paths being written by this process -> is a directory
+_SAVED_HANDLERS: dict[int, Any] = {}
+
+
+def _on_signal(signum, frame) -> None:  # noqa: ARG001 - signal handler signature
+    """Remove every temporary output of this process and exit 128 + signum at once.
+
+    No unwinding: an exception raised inside the netCDF/HDF5 writer can leave its lock held, and
+    the cleanup code would then wait for it for ever.
+    """
+    import shutil
+
+    for tmp, is_dir in list(_LIVE.items()):
+        with contextlib.suppress(OSError):
+            shutil.rmtree(tmp, ignore_errors=True) if is_dir else os.unlink(tmp)
+    name = {signal.SIGINT: "SIGINT", signal.SIGTERM: "SIGTERM"}.get(signum, str(signum))
+    with contextlib.suppress(OSError):
+        os.write(2, f"dcfpb: interrupted ({name}); the unfinished output was removed\n".encode())
+    os._exit(128 + signum)
+
+
+@contextlib.contextmanager
+def _removed_on_signal(tmp: str | os.PathLike, is_dir: bool = False):
+    """While the block runs, SIGINT/SIGTERM remove ``tmp`` and exit 130/143 (main thread only)."""
+    import threading
+
+    key = os.fspath(tmp)
+    install = threading.current_thread() is threading.main_thread() and not _LIVE
+    if install:
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            with contextlib.suppress(ValueError, OSError):
+                _SAVED_HANDLERS[sig] = signal.signal(sig, _on_signal)
+    _LIVE[key] = is_dir
+    try:
+        yield
+    finally:
+        _LIVE.pop(key, None)
+        if install:
+            for sig, handler in list(_SAVED_HANDLERS.items()):
+                with contextlib.suppress(ValueError, OSError, TypeError):
+                    signal.signal(sig, handler)
+                _SAVED_HANDLERS.pop(sig, None)
+
+
+def _temp_prefix(path: Path) -> str:
+    """``.<name>.<host>-<pid>.``: unique per writer with ``mkstemp``; host and pid let a later writer
+    remove what a killed one (SIGKILL) left behind."""
+    host = socket.gethostname().replace(".", "_") or "host"
+    return f".{path.name}.{host}-{os.getpid()}."
+
+
+def _remove_stale_temps(path: Path) -> None:
+    """Remove temporary files of ``path`` left by writers on this host that no longer run."""
+    import shutil
+
+    host = socket.gethostname().replace(".", "_") or "host"
+    head = f".{path.name}.{host}-"
+    with contextlib.suppress(OSError):
+        for entry in os.scandir(path.parent):
+            name = entry.name
+            if not (name.startswith(head) and name.endswith((".tmp", ".old"))):
+                continue
+            pid = name[len(head) :].split(".", 1)[0]
+            if not pid.isdigit() or int(pid) == os.getpid():
+                continue
+            try:
+                os.kill(int(pid), 0)
+                continue  # still running
+            except ProcessLookupError:
+                pass
+            except OSError:
+                continue  # exists, owned by someone else
+            with contextlib.suppress(OSError):
+                shutil.rmtree(entry.path) if entry.is_dir(follow_symlinks=False) else os.unlink(entry.path)
+
+
+def _space_error(exc: BaseException, path: Path) -> OutputSpaceError | None:
+    """An OutputSpaceError if ``exc`` (or what caused it) is a full disk, else None."""
+    seen = exc
+    while seen is not None:
+        if isinstance(seen, OSError) and seen.errno in (errno.ENOSPC, errno.EDQUOT):
+            folder = path.parent if os.fspath(path.parent) else Path(".")
+            return OutputSpaceError(errno.ENOSPC, f"no space left on {folder} writing {path}")
+        seen = seen.__cause__ or seen.__context__
+    return None
+
+
 @contextlib.contextmanager
 def atomic_target(path: str | os.PathLike, mode: str | None = None, ready=None):
     """Yield a temporary path next to ``path``; on success ``os.replace`` it onto ``path``.
@@ -518,26 +690,38 @@ def atomic_target(path: str | os.PathLike, mode: str | None = None, ready=None):
     With ``mode`` an open file object is yielded instead of a path.  ``ready(tmp)``, if
     given, runs on the complete temporary file just before the replace (to hash it).
     The temporary name is unique, so two jobs writing the same output never share it.
+    ``path`` must be absent or a regular file (OutputPathError: a device such as ``/dev/null``
+    would be replaced by a regular file).  SIGINT/SIGTERM while writing remove the temporary
+    file and exit 130/143; a full disk raises OutputSpaceError ("no space left on DIR writing
+    FILE").
     """
-    path = Path(path)
+    path = check_output_path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    _remove_stale_temps(path)
+    try:
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=_temp_prefix(path), suffix=".tmp")
+    except OSError as exc:
+        raise (_space_error(exc, path) or exc) from None
     os.close(fd)
     try:
-        if mode is None:
-            yield tmp
-        else:
-            with open(tmp, mode, encoding=None if "b" in mode else "utf-8", newline=None) as fh:
-                yield fh
-                fh.flush()
-                os.fsync(fh.fileno())
-        if ready is not None:
-            ready(tmp)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
+        with _removed_on_signal(tmp):
+            if mode is None:
+                yield tmp
+            else:
+                with open(tmp, mode, encoding=None if "b" in mode else "utf-8", newline=None) as fh:
+                    yield fh
+                    fh.flush()
+                    os.fsync(fh.fileno())
+            if ready is not None:
+                ready(tmp)
+            os.chmod(tmp, 0o644)
+            os.replace(tmp, path)
+    except BaseException as exc:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
+        full = _space_error(exc, path)
+        if full is not None:
+            raise full from None
         raise
 
 
@@ -550,25 +734,34 @@ def atomic_directory(path: str | os.PathLike):
 
     For a directory output filled by several writers: a killed job leaves at most a hidden
     ``.<name>.*.tmp`` directory, never a half-filled ``path``.  An existing ``path`` is
-    replaced as a whole.  Records written inside should name the final path as ``output``.
+    replaced as a whole; it must be a directory (OutputPathError otherwise).  Records written
+    inside should name the final path as ``output``.  Signals and a full disk as ``atomic_target``.
     """
     import shutil
 
-    path = Path(path)
+    path = check_output_path(path, kind="dir")
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp"))
+    _remove_stale_temps(path)
     try:
-        yield tmp
-        os.chmod(tmp, 0o755)
-        try:
-            os.replace(tmp, path)  # path absent or an empty directory
-        except OSError:
-            trash = Path(tempfile.mkdtemp(dir=path.parent, prefix=f".{path.name}.", suffix=".old"))
-            os.replace(path, trash / path.name)
-            os.replace(tmp, path)
-            shutil.rmtree(trash, ignore_errors=True)
-    except BaseException:
+        tmp = Path(tempfile.mkdtemp(dir=path.parent, prefix=_temp_prefix(path), suffix=".tmp"))
+    except OSError as exc:
+        raise (_space_error(exc, path) or exc) from None
+    try:
+        with _removed_on_signal(tmp, is_dir=True):
+            yield tmp
+            os.chmod(tmp, 0o755)
+            try:
+                os.replace(tmp, path)  # path absent or an empty directory
+            except OSError:
+                trash = Path(tempfile.mkdtemp(dir=path.parent, prefix=_temp_prefix(path), suffix=".old"))
+                os.replace(path, trash / path.name)
+                os.replace(tmp, path)
+                shutil.rmtree(trash, ignore_errors=True)
+    except BaseException as exc:
         shutil.rmtree(tmp, ignore_errors=True)
+        full = _space_error(exc, path)
+        if full is not None:
+            raise full from None
         raise
 
 

@@ -17,6 +17,8 @@ import pkgutil
 import sys
 from pathlib import Path
 
+from ..bounds import BOUNDS, BoundError
+from ..bounds import check as _check_bound
 from ..constants import ABSOLUTE_ZERO_C
 
 MIN_ANALYSIS_STEPS = 10
@@ -25,13 +27,13 @@ MIN_ANALYSIS_STEPS = 10
 MAX_ANALYSIS_STEPS = 4_000_000
 """Most analysis steps one command runs (10 000 s at 0.0025 s; about 0.6 GB of histories)."""
 
-MAX_PGA_G = 5.0
+MAX_PGA_G = BOUNDS["pga_g"].plausible[1]
 """Largest plausible peak ground acceleration, g (recorded ground motions stay below about 4 g)."""
 
-MAX_PGV_MM_S = 5000.0
+MAX_PGV_MM_S = BOUNDS["pgv_mm_s"].plausible[1]
 """Largest plausible peak ground velocity, mm/s (recorded ground motions stay below about 3000 mm/s)."""
 
-MAX_RECORD_STEP_S = 0.05
+MAX_RECORD_STEP_S = BOUNDS["dt_s"].plausible[1]
 """Coarsest plausible sampling step of an accelerogram, s (PEER and K-NET records: 0.005-0.02 s)."""
 
 
@@ -56,18 +58,32 @@ def require_temperature(flag: str, value) -> None:
         raise UserError(f"{flag} must be a temperature above absolute zero ({ABSOLUTE_ZERO_C} degC), got {value}")
 
 
+def require_bound(flag: str, quantity: str, value, allow_implausible: bool = False) -> None:
+    """UserError unless ``value`` lies within the bounds of ``quantity`` (``dcfpb.bounds.BOUNDS``).
+
+    Outside the hard limits: refused; outside the plausible range: refused naming the likely unit
+    mistake unless ``allow_implausible`` (``--allow-implausible``).
+    """
+    try:
+        _check_bound(flag, quantity, value, allow_implausible)
+    except BoundError as exc:
+        raise UserError(str(exc)) from None
+
+
 def require_output(flag: str, path, kind: str = "file") -> Path:
     """``path`` as a Path; UserError unless a new ``kind`` ("file" or "dir") can be written there.
 
-    Missing parent folders are fine (the writers create them); refused are a directory where a
-    file is expected, a file where a directory is expected, a parent that is a file and a parent
-    folder without write permission.
+    Missing parent folders are fine (the writers create them); refused are an empty name, a
+    directory where a file is expected, an existing file that is no regular file (a device such
+    as /dev/null, a pipe), a file where a directory is expected, a parent that is a file and a
+    parent folder without write permission.
     """
-    p = Path(path)
-    if kind == "file" and p.is_dir():
-        raise UserError(f"{flag} {path}: is a directory; expected the name of a file to write")
-    if kind == "dir" and p.exists() and not p.is_dir():
-        raise UserError(f"{flag} {path}: exists and is not a directory; expected an output directory")
+    from ..provenance import OutputPathError, check_output_path
+
+    try:
+        p = check_output_path(path, flag, kind)
+    except OutputPathError as exc:
+        raise UserError(str(exc)) from None
     folder = p if kind == "dir" and p.is_dir() else p.parent
     while not folder.exists() and folder != folder.parent:
         folder = folder.parent
@@ -76,6 +92,34 @@ def require_output(flag: str, path, kind: str = "file") -> Path:
     if not os.access(folder, os.W_OK | os.X_OK):
         raise UserError(f"{flag} {path}: no permission to write in {folder}")
     return p
+
+
+def require_distinct(outputs, inputs=()) -> None:
+    """UserError unless the outputs are different files and none of them is an input.
+
+    ``outputs`` / ``inputs``: (option, path) pairs; an input directory stands for the files below it.
+    Run before any work, so that a mistyped option never destroys a file.
+    """
+    from ..provenance import OutputPathError, check_distinct
+
+    try:
+        check_distinct(outputs, inputs)
+    except OutputPathError as exc:
+        raise UserError(str(exc)) from None
+
+
+def require_unique(flag: str, values) -> None:
+    """UserError if one file is given twice to a repeatable option (its records would count twice)."""
+    from ..provenance import same_file
+
+    seen = []
+    for v in values or []:
+        if v is None:
+            continue
+        for w in seen:
+            if same_file(v, w):
+                raise UserError(f"{flag} {v}: given twice (also as {w}); expected each file once")
+        seen.append(v)
 
 
 def require_analysis_steps(dt_flag: str, dt_s: float, n_values: int, dt_input_s: float, source: str) -> int:
@@ -182,13 +226,18 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from ..provenance import OutputPathError, OutputSpaceError
+
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
         return int(args.func(args) or 0)
-    except UserError as exc:
+    except (UserError, OutputPathError) as exc:
         print(f"dcfpb {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except OutputSpaceError as exc:  # not the user's input, but no traceback either: one line
+        print(f"dcfpb {args.command}: error: {exc.strerror}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":  # pragma: no cover

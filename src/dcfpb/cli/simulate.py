@@ -18,6 +18,8 @@ from . import (
     add_analysis_step,
     read_law_arg,
     require_analysis_steps,
+    require_bound,
+    require_distinct,
     require_output,
     require_plausible_pga,
     require_plausible_pgv,
@@ -106,6 +108,8 @@ def register(sub) -> None:
 
 def _read_series(flag: str, path: str) -> np.ndarray:
     """Acceleration values (g) of a file with one number per line (blank lines and '#' comments skipped)."""
+    if os.path.isdir(path):
+        raise UserError(f"{flag} {path}: is a directory; expected a file with one acceleration in g per line")
     if not os.path.isfile(path):
         raise UserError(f"{flag} {path}: file not found")
     values = []
@@ -147,6 +151,7 @@ def _ground_motion(args):
             raise UserError("--dt-input applies to --accel-x files only; a --record carries its own time step")
         require_positive("--pgv", args.pgv)
         require_plausible_pgv("--pgv", args.pgv, args.allow_implausible)
+        require_bound("--pgv", "pgv_mm_s", args.pgv, args.allow_implausible)
         from ..ground_motions import load_record, scale_to_pgv
 
         try:
@@ -191,6 +196,7 @@ def _ground_motion(args):
 def build_model(args):
     """(BearingModel, JSON fields saying where mu0 came from: --mu0, the default 0.075, or --mu-n via
     ``dcfpb.calibration.mu0_for_mu_n`` with --mu0-source, and whether the thesis value was extrapolated)."""
+    from ..bounds import BoundError, check_geometry, check_monitor_points
     from ..model import BearingModel, radius_from_period
 
     require_positive("--phi", args.phi)
@@ -201,7 +207,27 @@ def build_model(args):
     require_positive("--mu0", args.mu0)
     require_positive("--mu-n", args.mu_n)
     require_temperature("--T0", args.T0)
+    allow = args.allow_implausible
+    for flag, quantity, value in (
+        ("--phi", "phi_mm", args.phi),
+        ("--Rs", "Rs_mm", args.Rs),
+        ("--Tb", "Tb_s", args.Tb),
+        ("--pressure", "pressure_mpa", args.pressure),
+        ("--T0", "T0_c", args.T0),
+        ("--grid-spacing", "grid_spacing_mm", args.grid_spacing),
+        ("--mu0", "mu", args.mu0),
+        ("--mu-n", "mu", args.mu_n),
+    ):
+        require_bound(flag, quantity, value, allow)
     rs = radius_from_period(args.Tb) if args.Tb else (args.Rs or 4500.0)
+    try:
+        check_geometry(args.phi, rs, ("--phi", "--Tb" if args.Tb else "--Rs"))
+        if args.model == "precise":
+            two_d = args.accel_y is not None or args.component == "both"
+            spacing = args.grid_spacing or (25.0 if two_d else 5.0)
+            check_monitor_points(spacing, BearingModel.grid_extent_mm, two_d)
+    except BoundError as exc:
+        raise UserError(str(exc)) from None
     law, law_file = read_law_arg("--law", args.law, args.model)
     from ..law_file import heat_partition_override
 
@@ -248,8 +274,14 @@ def build_model(args):
 
 
 def run(args) -> int:
+    from ..law_file import is_law_file
+
     require_positive("--dt", args.dt)
-    out_path = require_output("--out", args.out) if args.out else None
+    out_path = require_output("--out", args.out) if args.out is not None else None
+    inputs = [("--accel-x", args.accel_x), ("--accel-y", args.accel_y), ("--catalogue", args.catalogue)]
+    if is_law_file(args.law):
+        inputs.append(("--law", args.law))
+    require_distinct([("--out", args.out)], inputs)
     ax, ay, dt_in, source = _ground_motion(args)
     require_analysis_steps("--dt", args.dt, ax.size, dt_in, source)
     pga = max(float(np.max(np.abs(a))) for a in (ax, ay) if a is not None)
@@ -279,14 +311,10 @@ def run(args) -> int:
         "law": law_name(model.law),
     }
     if out_path is not None:
-        out_path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = out_path.with_name(out_path.name + ".part")
-        try:
+        from ..provenance import atomic_target
+
+        with atomic_target(out_path) as tmp:  # unique temp name; removed on error, SIGINT, SIGTERM
             ds.to_netcdf(tmp)
-            os.replace(tmp, out_path)
-        except BaseException:
-            tmp.unlink(missing_ok=True)
-            raise
         out["out"] = str(out_path)
     print(json.dumps(out))
     return 0

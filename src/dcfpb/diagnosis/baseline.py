@@ -152,13 +152,13 @@ def load_baseline(path_or_cfg) -> Baseline:
     """Baseline from a YAML file path or a mapping."""
     if isinstance(path_or_cfg, dict):
         return baseline_from_dict(path_or_cfg)
-    import yaml
+    from ..safe_yaml import YAMLInputError, load
 
     path = Path(os.fspath(path_or_cfg))
     if not path.is_file():
         raise BaselineError(f"{path}: baseline file not found")
     try:
-        cfg = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except yaml.YAMLError as exc:
-        raise BaselineError(f"{path}: not valid YAML ({exc})") from None
+        cfg = load(path)
+    except YAMLInputError as exc:
+        raise BaselineError(str(exc)) from None
     return baseline_from_dict(cfg or {}, str(path))
