@@ -39,12 +39,17 @@ def error_line(error) -> str:
     return f"config key {where}: {message}" if where else f"config: {message}"
 
 
-def config_error_line(config: Mapping[str, Any], schema_path: str | os.PathLike) -> str | None:
-    """One line naming the config key that fails the schema at ``schema_path`` and why; None if valid."""
+def config_error_line(config: Mapping[str, Any], schema_path: str | os.PathLike | Mapping) -> str | None:
+    """One line naming the config key that fails the schema at ``schema_path`` (or the schema
+    mapping itself) and why; None if valid."""
     import jsonschema
     import yaml
 
-    schema = yaml.safe_load(Path(schema_path).read_text(encoding="utf-8"))
+    schema = (
+        schema_path
+        if isinstance(schema_path, Mapping)
+        else yaml.safe_load(Path(schema_path).read_text(encoding="utf-8"))
+    )
     validator = jsonschema.validators.validator_for(schema)(schema)
     best = jsonschema.exceptions.best_match(validator.iter_errors(config))
     return None if best is None else error_line(best)

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import json
 import math
+import os
 
-from dcfpb.cli import UserError, require_output
+from dcfpb.cli import UserError, require_distinct, require_output, require_unique
 
 
 def register(subparsers) -> None:
@@ -84,20 +85,53 @@ def register(subparsers) -> None:
 
 
 def _config(path: str | None) -> dict:
-    if not path:
+    """The ``--config`` file (a whole pipeline config or its ``ingest:`` part), checked like the pipeline's.
+
+    Strict YAML (``dcfpb.safe_yaml``), the ingest schema of ``dcfpb.ground_motions`` (the one the
+    workflow validates too) and ordered bands; UserError naming the file and key otherwise.
+    """
+    if path is None:
         return {}
+    from dcfpb.config_errors import config_error_line
+    from dcfpb.ground_motions.config import band_problem
+    from dcfpb.safe_yaml import YAMLInputError, load
+
+    if path == "" or not os.path.isfile(path):
+        what = "is a directory" if path and os.path.isdir(path) else "not found"
+        raise UserError(f"--config {path}: {what}; expected a YAML config file")
+    try:
+        data = load(path)
+    except YAMLInputError as exc:
+        raise UserError(f"--config {exc}") from None
+    data = {} if data is None else data
+    if not isinstance(data, dict):
+        raise UserError(f"--config {path}: expected a YAML mapping at the top level")
+    ingest = data["ingest"] if "ingest" in data else data
+    if not isinstance(ingest, dict):
+        raise UserError(f"--config {path}: ingest: expected a mapping of ingest keys")
+    line = config_error_line({"ingest": ingest}, _ingest_schema())
+    if line:
+        raise UserError(f"--config {path}: {line}")
+    problem = band_problem(ingest)
+    if problem:
+        raise UserError(f"--config {path}: {problem}")
+    return data
+
+
+def _ingest_schema():
+    """The schema of a config holding only ``ingest:``: the stage package's (validated by the workflow too)."""
+    from importlib.resources import files
+
+    return {
+        "type": "object",
+        "properties": {"ingest": _package_ingest_schema(files("dcfpb.ground_motions") / "config_schema.yaml")},
+    }
+
+
+def _package_ingest_schema(path) -> dict:
     import yaml
 
-    try:
-        with open(path, encoding="utf-8") as fh:
-            data = yaml.safe_load(fh) or {}
-    except OSError as exc:
-        raise UserError(f"{path}: cannot read config ({exc.strerror})") from None
-    except yaml.YAMLError as exc:
-        raise UserError(f"{path}: invalid YAML: {str(exc).splitlines()[0]}") from None
-    if not isinstance(data, dict):
-        raise UserError(f"{path}: expected a YAML mapping at the top level")
-    return data
+    return yaml.safe_load(path.read_text(encoding="utf-8"))["ingest"]  # our own file: its anchors are fine
 
 
 def _guard(fn, *args, **kw):
@@ -151,6 +185,7 @@ def cmd_list(args) -> int:
     from dcfpb.ground_motions.classify import main_classes
     from dcfpb.ground_motions.config import merge_config
 
+    require_unique("--catalogue", args.catalogue)
     cfg = _config(args.config)
     rows = _rows(args.catalogue, cfg)
     if args.cls:
@@ -190,6 +225,7 @@ def cmd_show(args) -> int:
 
 
 def cmd_ingest(args) -> int:
+    from dcfpb.ground_motions.config import merge_config
     from dcfpb.ground_motions.stage import run_ingest
 
     require_output("--out", args.out)
@@ -201,6 +237,16 @@ def cmd_ingest(args) -> int:
         ingest["peer_metadata"] = args.metadata
     if args.apply_scale_factor:
         ingest["peer_apply_scale_factor"] = True
+    inputs = [("--config", args.config)]
+    if args.source == "peer":
+        merged = merge_config(ingest)
+        peer_dir, metadata = str(merged["peer_dir"]), str(merged["peer_metadata"])
+        inputs += [
+            ("--peer-dir", peer_dir),
+            ("--metadata", metadata),
+            ("--metadata", os.path.join(peer_dir, metadata)),
+        ]
+    require_distinct([("--out", args.out)], inputs)
     counts = _guard(run_ingest, ingest, args.out, args.source)
     print(f"wrote {args.out}: " + ", ".join(f"{k} {v}" for k, v in counts.items()))
     return 0
@@ -211,6 +257,7 @@ def cmd_wanted(args) -> int:
     from dcfpb.ground_motions.config import merge_config
     from dcfpb.ground_motions.wanted import fills_text, search_form_text, wanted_records
 
+    require_unique("--catalogue", args.catalogue)
     cfg = merge_config(_config(args.config).get("ingest", {}))
     if args.cls and args.cls not in main_classes(cfg):
         raise UserError(f"--class {args.cls!r}: expected one of {', '.join(main_classes(cfg))}")
@@ -238,14 +285,21 @@ def cmd_wanted(args) -> int:
 
 
 def cmd_availability(args) -> int:
+    from dcfpb.ground_motions.config import merge_config
     from dcfpb.ground_motions.stage import run_availability
 
     require_output("--md", args.md)
     require_output("--csv", args.csv)
+    require_unique("--catalogue", args.catalogue)
     cfg = _config(args.config)
     ingest = dict(cfg.get("ingest", cfg))
     if args.thesis_dir:
         ingest["thesis_tables_dir"] = args.thesis_dir
+    tables = str(merge_config(ingest)["thesis_tables_dir"])
+    require_distinct(
+        [("--md", args.md), ("--csv", args.csv)],
+        [*(("--catalogue", c) for c in args.catalogue), ("--thesis-dir", tables), ("--config", args.config)],
+    )
     _guard(run_availability, ingest, args.catalogue, args.md, args.csv)
     print(f"wrote {args.md} and {args.csv}")
     return 0

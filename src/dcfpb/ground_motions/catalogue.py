@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -198,22 +197,15 @@ def _column(values: list, width: int | None = None) -> np.ndarray:
 
 
 def write_catalogue(ds: xr.Dataset, path: str | Path) -> None:
-    """Write ds to netCDF atomically: a temp file in the same folder, renamed on success."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
-        encoding = {"acc": {"zlib": True, "complevel": 4}}
-        for name, var in ds.variables.items():
-            if var.dtype == object:
-                encoding[name] = {"dtype": str}
+    """Write ds to netCDF atomically (``dcfpb.provenance.atomic_target``: temp file in the same folder)."""
+    from dcfpb.provenance import atomic_target
+
+    encoding = {"acc": {"zlib": True, "complevel": 4}}
+    for name, var in ds.variables.items():
+        if var.dtype == object:
+            encoding[name] = {"dtype": str}
+    with atomic_target(path) as tmp:
         ds.to_netcdf(tmp, engine="netcdf4", encoding=encoding)
-        chmod_default(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def chmod_default(path: str | Path) -> None:

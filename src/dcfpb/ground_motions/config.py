@@ -61,6 +61,27 @@ DEFAULT_CONFIG: dict[str, Any] = {
 }
 
 
+BAND_GROUPS = ("distance_classes", "nf_magnitude_bands", "magnitude_bands", "nehrp_vs30_m_s")
+
+
+def band_problem(cfg: dict) -> str | None:
+    """The first band of an ingest config whose bounds are not ``lo < hi`` (None: every band is ordered).
+
+    A band [10, 0] contains no value: every record would silently stay without a class.
+    """
+    for group in BAND_GROUPS:
+        bands = ((cfg or {}).get(group) or {}).get("bands") or {}
+        if not isinstance(bands, dict):
+            continue
+        for name, pair in bands.items():
+            if not isinstance(pair, (list, tuple)) or len(pair) != 2:
+                continue
+            lo, hi = pair
+            if isinstance(lo, (int, float)) and isinstance(hi, (int, float)) and not lo < hi:
+                return f"ingest.{group}.bands.{name}: [{lo}, {hi}] is empty; expected [lo, hi] with lo < hi"
+    return None
+
+
 def merge_config(cfg: dict | None) -> dict:
     """Return DEFAULT_CONFIG deep-updated with ``cfg`` (whole config or its ``ingest`` part)."""
     cfg = dict(cfg or {})

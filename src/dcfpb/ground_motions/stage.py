@@ -9,7 +9,6 @@ All input errors raise :class:`GroundMotionInputError` before anything is writte
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 
 import xarray as xr
@@ -18,7 +17,6 @@ from dcfpb.ground_motions.availability import availability_rows, to_csv, to_mark
 from dcfpb.ground_motions.catalogue import (
     build_catalogue,
     catalogue_rows,
-    chmod_default,
     open_catalogue,
     write_catalogue,
 )
@@ -85,15 +83,8 @@ def class_counts(records: list[dict]) -> dict[str, int]:
 
 
 def write_text_atomic(path: str | Path, text: str) -> None:
-    """Write text to path through a temp file in the same folder and a rename."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
-            fh.write(text)
-        chmod_default(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    """Write text to path atomically (``dcfpb.provenance.atomic_target``: temp file + rename)."""
+    from dcfpb.provenance import atomic_target
+
+    with atomic_target(path) as tmp:
+        Path(tmp).write_text(text, encoding="utf-8", newline="")
