@@ -50,7 +50,12 @@ def test_shipped_configs_pass(config):
 @pytest.mark.parametrize(
     "section, key, value, line",
     [
-        ("spectrum", None, {}, f"unknown top-level config key 'spectrum'; allowed top-level keys: {TOP_LEVEL}"),
+        (
+            "spectrum",
+            None,
+            {},
+            f"unknown top-level config key 'spectrum' (did you mean 'spectra'?); allowed top-level keys: {TOP_LEVEL}",
+        ),
         ("model", "T0_c", -300, "config key model.T0_c: -300 is less than or equal to the minimum of -273.15"),
         ("model", "T0_c", -273.15, "config key model.T0_c: -273.15 is less than or equal to the minimum of -273.15"),
         (
@@ -102,7 +107,8 @@ def test_workflow_stops_with_the_one_line(tmp_path):
     out = proc.stdout + proc.stderr
     assert proc.returncode != 0
     assert (
-        f"ValidationError: unknown top-level config key 'spectrum'; allowed top-level keys: {TOP_LEVEL} "
+        f"ValidationError: unknown top-level config key 'spectrum' (did you mean 'spectra'?); allowed top-level "
+        f"keys: {TOP_LEVEL} "
         "(workflow/schemas/config.schema.yaml)"
     ) in out.splitlines()
     assert len(out.splitlines()) < 10 and "additionalProperties" not in out

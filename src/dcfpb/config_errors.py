@@ -21,6 +21,31 @@ def _keys(path) -> str:
     return ".".join(str(p) for p in path)
 
 
+def _nearest(key, allowed) -> str:
+    """`` (did you mean 'x'?)`` for the allowed key closest to a mistyped one, else ``""``."""
+    import difflib
+
+    close = difflib.get_close_matches(str(key), [str(a) for a in allowed], n=1, cutoff=0.6)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def non_finite_key(config: Any, where: str = "") -> str | None:
+    """The dotted key of the first NaN or infinite number in a config (None: every number is finite).
+
+    JSON schema's ``minimum``/``maximum`` let NaN through (every comparison with it is false).
+    """
+    import math
+
+    if isinstance(config, float) and not math.isfinite(config):
+        return where or "."
+    items = config.items() if isinstance(config, Mapping) else enumerate(config) if isinstance(config, list) else ()
+    for key, value in items:
+        found = non_finite_key(value, f"{where}.{key}" if where else str(key))
+        if found:
+            return found
+    return None
+
+
 def error_line(error) -> str:
     """One line for a ``jsonschema.ValidationError`` (unknown keys listed with the allowed ones)."""
     where = _keys(error.absolute_path)
@@ -28,7 +53,7 @@ def error_line(error) -> str:
         allowed = list(error.schema.get("properties", {}))
         unknown = [k for k in error.instance if k not in allowed]
         if unknown and error.schema.get("additionalProperties") is False:
-            names = ", ".join(repr(k) for k in unknown)
+            names = ", ".join(repr(k) + _nearest(k, allowed) for k in unknown)
             plural = "s" if len(unknown) > 1 else ""
             if not where:
                 return f"unknown top-level config key{plural} {names}; allowed top-level keys: {', '.join(allowed)}"

@@ -30,18 +30,35 @@ from jsonschema import ValidationError
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import min_version, validate
 
-from dcfpb.config_errors import config_error_line
+from dcfpb.config_errors import config_error_line, non_finite_key
+from dcfpb.ground_motions.config import band_problem
 from dcfpb.law_file import LawFileError, is_law_file, open_law
 from dcfpb.spectra.config import spectra_options
 from dcfpb.pipeline import code_version as _dcfpb_code_version
 from dcfpb.pipeline import load_thesis_items, validate_package_section
 from dcfpb.provenance import export_config_source
+from dcfpb.safe_yaml import YAMLInputError
+from dcfpb.safe_yaml import load as load_strict_yaml
 
 min_version("8.0")
 
 
 configfile: "config/config.yaml"
 
+
+# Snakemake's YAML reader keeps the last of two equal keys and expands anchors/aliases (nested
+# aliases blow a few lines up into gigabytes once the config is walked): read every config file
+# again with the strict reader first, then refuse NaN/inf (also from --config), which the
+# schema's minimum/maximum let through.
+for _f in dict.fromkeys([*map(str, workflow.configfiles), *map(str, workflow.config_settings.configfiles)]):
+    if Path(_f).is_file():
+        try:
+            load_strict_yaml(_f)
+        except YAMLInputError as _exc:
+            raise WorkflowError(f"ValidationError: config file {_exc}") from None
+_key = non_finite_key(config)
+if _key is not None:
+    raise WorkflowError(f"ValidationError: config key {_key}: not a finite number; expected one")
 
 # A config that fails the schema stops the workflow with one line naming the key (jsonschema's
 # own message would append the whole schema and config).
@@ -58,6 +75,9 @@ try:
     validate_package_section(config, "ingest", "dcfpb.ground_motions", "config_schema.yaml")
 except ValidationError as _exc:
     raise WorkflowError(f"ValidationError: {' '.join(_exc.message.split())}") from None
+_band = band_problem(config["ingest"])
+if _band is not None:
+    raise WorkflowError(f"ValidationError: config {_band}")
 
 # model.law may name a law file (written by `dcfpb fit`): the rules that read it take it as an input,
 # so an edit of the file reruns exactly them.  The thesis's published mu0 points belong to its own

@@ -12,6 +12,16 @@ $defs:
   positive: {type: number, exclusiveMinimum: 0}
   nonneg: {type: number, minimum: 0}
   temperature_c: {type: number, exclusiveMinimum: -273.15, description: temperature above absolute zero (degC)}
+  # the quantities of dcfpb.bounds: hard limits (mu) or the plausible range (a config has no
+  # --allow-implausible); tests/test_bad_inputs.py checks them against dcfpb.bounds.BOUNDS
+  mu: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: friction coefficient}
+  slider_mm: {type: number, minimum: 20, maximum: 2000, description: slider diameter (mm)}
+  radius_mm: {type: number, minimum: 300, maximum: 60000, description: plate radius (mm)}
+  period_s: {type: number, minimum: 1.5, maximum: 20, description: isolation period Tb (s)}
+  pressure_mpa: {type: number, minimum: 5, maximum: 150, description: contact pressure (MPa)}
+  pgv_mm_s: {type: number, minimum: 10, maximum: 5000, description: peak ground velocity (mm/s)}
+  step_s: {type: number, minimum: 0.00001, maximum: 0.05, description: time step (s)}
+  grid_spacing_mm: {type: number, minimum: 1, maximum: 500, description: precise-model monitor spacing (mm)}
   class_name: {type: string, enum: [NF65, NF70, NF75, SD, LD]}
   record_labels:  # chapter2: thesis abbreviations (data/raw/thesis_table_2-4.csv) or RSN<n>
     type: array
@@ -25,30 +35,30 @@ $defs:
     uniqueItems: true
   stage:
     type: object
-    additionalProperties: true
+    additionalProperties: false
   validation_spec:
     description: friction of a chapter-3 specimen (mu0 for precise/simplified, mu_n for constant) and its slider (mm)
     type: object
     additionalProperties: false
     required: [mu0, mu_n, phi_mm]
     properties:
-      mu0: {$ref: "#/$defs/positive"}
-      mu_n: {$ref: "#/$defs/positive"}
-      phi_mm: {$ref: "#/$defs/positive"}
+      mu0: {$ref: "#/$defs/mu"}
+      mu_n: {$ref: "#/$defs/mu"}
+      phi_mm: {$ref: "#/$defs/slider_mm"}
 
 properties:
   model:
     description: Shared bearing defaults (dcfpb.model.BearingModel); stages may override per run.
     type: object
     required: [phi_mm, Rs_mm, mu0, pressure_mpa, T0_c, dt_s, model]
-    additionalProperties: true
+    additionalProperties: false
     properties:
-      phi_mm: {$ref: "#/$defs/positive", description: slider diameter (mm)}
-      Rs_mm: {$ref: "#/$defs/positive", description: spherical radius of each plate (mm)}
-      mu0: {$ref: "#/$defs/nonneg", description: "reference friction coefficient (60 MPa, 400 mm/s, 20 degC)"}
-      pressure_mpa: {$ref: "#/$defs/positive", description: contact pressure (MPa)}
+      phi_mm: {$ref: "#/$defs/slider_mm", description: slider diameter (mm)}
+      Rs_mm: {$ref: "#/$defs/radius_mm", description: spherical radius of each plate (mm)}
+      mu0: {$ref: "#/$defs/mu", description: "reference friction coefficient (60 MPa, 400 mm/s, 20 degC)"}
+      pressure_mpa: {$ref: "#/$defs/pressure_mpa", description: contact pressure (MPa)}
       T0_c: {$ref: "#/$defs/temperature_c", description: initial plate temperature (degC)}
-      dt_s: {$ref: "#/$defs/positive", description: analysis time step (s)}
+      dt_s: {$ref: "#/$defs/step_s", description: analysis time step (s)}
       model: {type: string, enum: [simplified, precise, constant]}
       law:
         type: string
@@ -140,8 +150,8 @@ properties:
         default: table
       spec_m: {$ref: "#/$defs/validation_spec"}
       spec_l: {$ref: "#/$defs/validation_spec"}
-      grid_spacing_1d_mm: {$ref: "#/$defs/positive", default: 5.0, description: precise model 1D monitor spacing (mm)}
-      grid_spacing_2d_mm: {$ref: "#/$defs/positive", default: 25.0, description: precise model 2D monitor spacing (mm)}
+      grid_spacing_1d_mm: {$ref: "#/$defs/grid_spacing_mm", default: 5.0, description: precise model 1D monitor spacing (mm)}
+      grid_spacing_2d_mm: {$ref: "#/$defs/grid_spacing_mm", default: 25.0, description: precise model 2D monitor spacing (mm)}
       dt_store_s: {$ref: "#/$defs/positive", default: 0.01, description: stored history step (s)}
       orbit_specimens:
         type: array
@@ -172,11 +182,11 @@ properties:
             uniqueItems: true
           pgv_mm_s:
             type: array
-            items: {$ref: "#/$defs/positive"}
+            items: {$ref: "#/$defs/pgv_mm_s"}
             minItems: 1
             uniqueItems: true
           history_record: {type: string, default: NCC}
-          history_pgv_mm_s: {$ref: "#/$defs/positive", default: 750}
+          history_pgv_mm_s: {$ref: "#/$defs/pgv_mm_s", default: 750}
     required: [spec_m, spec_l, response]
   decomposition:
     description: "1D -> 2D decomposition, sections 3.5-3.7 (dcfpb.decomposition)."
@@ -191,7 +201,7 @@ properties:
         items: {type: string, pattern: "^([A-Z][A-Z0-9]{1,5}|RSN[0-9]+)$"}
         minItems: 1
         uniqueItems: true
-      pgv_mm_s: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1, uniqueItems: true,
+      pgv_mm_s: {type: array, items: {$ref: "#/$defs/pgv_mm_s"}, minItems: 1, uniqueItems: true,
                  description: target PGV of C1 (mm/s)}
       history_case:
         type: object
@@ -199,8 +209,8 @@ properties:
         required: [record, pgv_mm_s]
         properties:
           record: {type: string, pattern: "^([A-Z][A-Z0-9]{1,5}|RSN[0-9]+)$"}
-          pgv_mm_s: {$ref: "#/$defs/positive"}
-      mu_n: {$ref: "#/$defs/positive", description: "nominal friction coefficient of eqs 3-24/3-30 (eq 3-4)"}
+          pgv_mm_s: {$ref: "#/$defs/pgv_mm_s"}
+      mu_n: {$ref: "#/$defs/mu", description: "nominal friction coefficient of eqs 3-24/3-30 (eq 3-4)"}
       peak_window_Tb: {$ref: "#/$defs/positive", default: 0.5,
                        description: "section 3.6 peak window as a fraction of Tb"}
       database:
@@ -212,15 +222,15 @@ properties:
               - {type: string, enum: [all]}
               - {type: array, items: {type: integer, minimum: 1}, minItems: 1, uniqueItems: true}
             default: all
-          pgv_bands_mm_s: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1, uniqueItems: true,
+          pgv_bands_mm_s: {type: array, items: {$ref: "#/$defs/pgv_mm_s"}, minItems: 1, uniqueItems: true,
                            default: [200, 500, 1000]}
           bis:
             type: object
             additionalProperties: false
             properties:
-              mu0: {type: array, items: {$ref: "#/$defs/nonneg"}, uniqueItems: true, default: []}
-              Rs_mm: {type: array, items: {$ref: "#/$defs/positive"}, uniqueItems: true, default: []}
-              phi_mm: {type: array, items: {$ref: "#/$defs/positive"}, uniqueItems: true, default: []}
+              mu0: {type: array, items: {$ref: "#/$defs/mu"}, uniqueItems: true, default: []}
+              Rs_mm: {type: array, items: {$ref: "#/$defs/radius_mm"}, uniqueItems: true, default: []}
+              phi_mm: {type: array, items: {$ref: "#/$defs/slider_mm"}, uniqueItems: true, default: []}
 
   spectra:
     description: Response spectra over mu_n x Tb (chapter 4); the defaults are the thesis study.
@@ -230,19 +240,19 @@ properties:
     properties:
       mu_n:
         type: array
-        items: {$ref: "#/$defs/positive"}
+        items: {$ref: "#/$defs/mu"}
         minItems: 1
         uniqueItems: true
         default: [0.015, 0.03, 0.045, 0.06, 0.075, 0.09, 0.105, 0.12]
         description: nominal friction coefficients of the grid (Table 4-7)
       Tb_s:
         type: array
-        items: {$ref: "#/$defs/positive"}
+        items: {$ref: "#/$defs/period_s"}
         minItems: 1
         uniqueItems: true
         default: [3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]
         description: isolation periods of the grid, s (Table 4-8)
-      phi_mm: {$ref: "#/$defs/positive", default: 100.0, description: slider diameter of the spectra bearings (mm)}
+      phi_mm: {$ref: "#/$defs/slider_mm", default: 100.0, description: slider diameter of the spectra bearings (mm)}
       classes:
         type: array
         items: {$ref: "#/$defs/class_name"}
@@ -260,22 +270,22 @@ properties:
         uniqueItems: true
         default: [NF65]
       mu0_calibration: {type: string, enum: [per_model, simplified], default: per_model}
-      grid_spacing_1d_mm: {$ref: "#/$defs/positive", default: 10.0}
-      grid_spacing_2d_mm: {$ref: "#/$defs/positive", default: 25.0}
+      grid_spacing_1d_mm: {$ref: "#/$defs/grid_spacing_mm", default: 10.0}
+      grid_spacing_2d_mm: {$ref: "#/$defs/grid_spacing_mm", default: 25.0}
       grid_extent_mm: {$ref: "#/$defs/positive", default: 1500.0}
       vertical_limit_ratio: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.15}
       records_per_class: {type: [integer, "null"], minimum: 1, default: null,
                           description: "null: every record of a class"}
       batch_size: {type: integer, minimum: 1, default: 400}
-      plot_Tb_s: {type: array, items: {$ref: "#/$defs/positive"}, default: [3, 6, 9]}
-      plot_mu_n: {type: array, items: {$ref: "#/$defs/positive"}, default: [0.015, 0.045, 0.075]}
+      plot_Tb_s: {type: array, items: {$ref: "#/$defs/period_s"}, default: [3, 6, 9]}
+      plot_mu_n: {type: array, items: {$ref: "#/$defs/mu"}, default: [0.015, 0.045, 0.075]}
       table_4_9:
         type: object
         additionalProperties: false
         default: {}
         properties:
           class: {$ref: "#/$defs/class_name", default: NF65}
-          Tb_s: {$ref: "#/$defs/positive", default: 6.0}
+          Tb_s: {$ref: "#/$defs/period_s", default: 6.0}
           thesis_table: {type: string, default: data/raw/thesis_table_4-2.csv}
       histories:
         type: object
@@ -289,8 +299,8 @@ properties:
             default: {}
             properties:
               rsn: {type: array, items: {type: integer}, minItems: 1, default: [1063]}
-              Tb_s: {$ref: "#/$defs/positive", default: 6.0}
-              mu_n: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1,
+              Tb_s: {$ref: "#/$defs/period_s", default: 6.0}
+              mu_n: {type: array, items: {$ref: "#/$defs/mu"}, minItems: 1,
                      default: [0.015, 0.045, 0.075, 0.105]}
           fig_4_10:
             type: object
@@ -298,9 +308,9 @@ properties:
             default: {}
             properties:
               rsn: {type: array, items: {type: integer}, minItems: 1, default: [180, 182]}
-              mu_n: {$ref: "#/$defs/positive", default: 0.015}
-              Tb_s: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1, default: [3, 6, 9]}
-      fig_4_2_mu_n: {$ref: "#/$defs/positive", default: 0.045}
+              mu_n: {$ref: "#/$defs/mu", default: 0.015}
+              Tb_s: {type: array, items: {$ref: "#/$defs/period_s"}, minItems: 1, default: [3, 6, 9]}
+      fig_4_2_mu_n: {$ref: "#/$defs/mu", default: 0.045}
 
   design:
     description: Preliminary design / Table 4-10 selection (section 4.7); the defaults are the thesis study.
@@ -308,7 +318,7 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      table_Tb_s: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1, default: [3, 6, 9]}
+      table_Tb_s: {type: array, items: {$ref: "#/$defs/period_s"}, minItems: 1, default: [3, 6, 9]}
       model: {type: string, enum: [simplified, precise], default: simplified}
       example:
         type: object
@@ -336,7 +346,7 @@ properties:
               - {type: "null"}
               - {type: array, items: {type: string}, minItems: 2, uniqueItems: true}
             description: test names of the table (at least 2 for the hold-out); null = all
-          mu0: {oneOf: [{type: "null"}, {$ref: "#/$defs/positive"}], default: null,
+          mu0: {oneOf: [{type: "null"}, {$ref: "#/$defs/mu"}], default: null,
                 description: "rig mu0 (null: validation.spec_m.mu0)"}
           plant:
             type: object
@@ -346,15 +356,15 @@ properties:
             additionalProperties: {oneOf: [{type: string, enum: [weak, medium, strong]}, {type: number}]}
             default: {}
           seed: {type: integer, minimum: 0, default: 0}
-          record_dt_s: {$ref: "#/$defs/positive", default: 0.004}
+          record_dt_s: {$ref: "#/$defs/step_s", default: 0.004}
       baseline:
         type: object
         description: baseline of diagnose_lab_tests (keys of dcfpb.diagnosis.baseline)
         additionalProperties: false
         properties:
           model: {type: string, enum: [simplified, precise, constant]}
-          mu0: {$ref: "#/$defs/positive"}
-          mu_n: {$ref: "#/$defs/positive"}
+          mu0: {$ref: "#/$defs/mu"}
+          mu_n: {$ref: "#/$defs/mu"}
           phi: {$ref: "#/$defs/positive"}
           Rs: {$ref: "#/$defs/positive"}
           law: {type: string}
@@ -425,7 +435,7 @@ properties:
         required: [records, pgv_mm_s, models, hysteresis_records, hysteresis_model]
         properties:
           records: {$ref: "#/$defs/record_labels"}
-          pgv_mm_s: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1, uniqueItems: true}
+          pgv_mm_s: {type: array, items: {$ref: "#/$defs/pgv_mm_s"}, minItems: 1, uniqueItems: true}
           models: {$ref: "#/$defs/heat_models"}
           hysteresis_records: {$ref: "#/$defs/record_labels"}
           hysteresis_model: {type: string, enum: [simplified, precise]}
@@ -435,7 +445,7 @@ properties:
         required: [records, pgv_mm_s, models, history_step_s, strong]
         properties:
           records: {$ref: "#/$defs/record_labels"}
-          pgv_mm_s: {$ref: "#/$defs/positive"}
+          pgv_mm_s: {$ref: "#/$defs/pgv_mm_s"}
           models: {$ref: "#/$defs/heat_models"}
           history_step_s: {$ref: "#/$defs/positive"}
           strong:
@@ -452,12 +462,12 @@ properties:
         required: [records, phi_mm, mu_n, Tb_s, models, table_model, contact_shape, history_step_s]
         properties:
           records: {$ref: "#/$defs/record_labels"}
-          phi_mm: {type: array, items: {$ref: "#/$defs/positive"}, minItems: 1, uniqueItems: true}
-          mu_n: {$ref: "#/$defs/positive"}
-          Tb_s: {$ref: "#/$defs/positive"}
+          phi_mm: {type: array, items: {$ref: "#/$defs/slider_mm"}, minItems: 1, uniqueItems: true}
+          mu_n: {$ref: "#/$defs/mu"}
+          Tb_s: {$ref: "#/$defs/period_s"}
           models: {$ref: "#/$defs/heat_models"}
           table_model: {type: string, enum: [simplified, precise]}
-          grid_spacing_mm: {$ref: "#/$defs/positive", description: precise monitor spacing, 1D and 2D (mm)}
+          grid_spacing_mm: {$ref: "#/$defs/grid_spacing_mm", description: precise monitor spacing, 1D and 2D (mm)}
           grid_extent_mm: {$ref: "#/$defs/positive", description: precise grid half-width, plate coordinates (mm)}
           contact_shape: {type: string, enum: [square, circle]}
           history_step_s: {$ref: "#/$defs/positive"}
@@ -495,6 +505,6 @@ properties:
   report:
     description: reports/index.md and the HTML report.
     type: object
-    additionalProperties: true
+    additionalProperties: false
     properties:
       title: {type: string, default: "Thesis figures and tables"}

@@ -108,6 +108,16 @@ def require_distinct(outputs, inputs=()) -> None:
         raise UserError(str(exc)) from None
 
 
+def test_file_inputs(flag: str, specs) -> list[tuple[str, str]]:
+    """(flag, path) of every file a list of measured-test arguments reads (a CSV's JSON sidecar too)."""
+    out = []
+    for spec in specs or []:
+        out.append((flag, spec))
+        if str(spec).lower().endswith(".csv"):
+            out.append((flag, str(Path(spec).with_suffix(".json"))))
+    return out
+
+
 def require_unique(flag: str, values) -> None:
     """UserError if one file is given twice to a repeatable option (its records would count twice)."""
     from ..provenance import same_file

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import json
 
-from . import LAW_HELP, UserError, read_law_arg, require_positive, require_temperature
+from . import LAW_HELP, UserError, read_law_arg, require_bound, require_positive, require_temperature
 
 
 def register(sub) -> None:
@@ -46,6 +46,12 @@ def run(args) -> int:
     for flag, value in (("--mu-n", args.mu_n), ("--mu0", args.mu0), ("--phi", args.phi), ("--Rs", args.Rs)):
         require_positive(flag, value)
     require_temperature("--T0", args.T0)
+    for flag, quantity, value in (
+        ("--mu-n", "mu", args.mu_n),
+        ("--mu0", "mu", args.mu0),
+        ("--phi", "phi_mm", args.phi),
+    ):
+        require_bound(flag, quantity, value, allow_implausible=True)  # hard limits only: no --allow-implausible here
     law, law_file = read_law_arg("--law", args.law, args.model)
     from ..law_file import heat_partition_override
 

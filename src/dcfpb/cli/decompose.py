@@ -17,6 +17,7 @@ from . import (
     add_analysis_step,
     read_law_arg,
     require_analysis_steps,
+    require_bound,
     require_plausible_pga,
     require_plausible_pgv,
     require_positive,
@@ -63,8 +64,8 @@ def register(sub) -> None:
     p.add_argument(
         "--allow-implausible",
         action="store_true",
-        help="run even if --pgv is above 5000 mm/s or the scaled record has a PGA above 5 g "
-        "(refused by default as a likely unit error)",
+        help="run even if --pgv is outside 10-5000 mm/s, the scaled record has a PGA above 5 g or --phi, --Rs, "
+        "--mu0, --mu-n lie outside their plausible ranges (refused by default as a likely unit error)",
     )
     p.add_argument(
         "--law",
@@ -90,6 +91,20 @@ def run(args) -> int:
     if args.mu0_source is not None and args.mu_n is None:
         raise UserError("--mu0-source applies to --mu-n only (with --mu0 the reference mu0 is given)")
     require_plausible_pgv("--pgv", args.pgv, args.allow_implausible)
+    for flag, quantity, value in (
+        ("--pgv", "pgv_mm_s", args.pgv),
+        ("--phi", "phi_mm", args.phi),
+        ("--Rs", "Rs_mm", args.Rs),
+        ("--mu0", "mu", args.mu0),
+        ("--mu-n", "mu", args.mu_n),
+    ):
+        require_bound(flag, quantity, value, args.allow_implausible)
+    from ..bounds import BoundError, check_geometry
+
+    try:
+        check_geometry(args.phi, args.Rs)
+    except BoundError as exc:
+        raise UserError(str(exc)) from None
     from ..decomposition.runs import decompose
     from ..ground_motions import load_record, scale_to_pgv
     from ..model import BearingModel

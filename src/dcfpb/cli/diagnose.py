@@ -10,7 +10,7 @@ import json
 import logging
 import sys
 
-from . import UserError, require_output
+from . import UserError, require_distinct, require_output, test_file_inputs
 
 
 def register(sub) -> None:
@@ -59,7 +59,19 @@ def run(args) -> int:
 
     logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="dcfpb diagnose: %(message)s")
     log = logging.getLogger("dcfpb.diagnose")
-    require_output("--report", args.report)
+    from pathlib import Path
+
+    report = require_output("--report", args.report)
+    figures = (
+        []
+        if args.no_figures
+        else [("--report", report.with_name(f"{report.stem}_{k}.png")) for k in ("residual", "ranking", "axes")]
+    )
+    outputs = [("--report", args.report), *figures]
+    sidecars = [(flag, f"{p}.provenance.json") for flag, p in outputs]
+    require_distinct([*outputs, *sidecars], [*test_file_inputs("TESTS", args.tests), ("--baseline", args.baseline)])
+    if Path(args.baseline).is_dir():
+        raise UserError(f"--baseline {args.baseline}: is a directory; expected a YAML baseline file")
     try:
         tests = load_tests(args.tests)
         baseline = load_baseline(args.baseline)

@@ -12,7 +12,7 @@ import logging
 import math
 import sys
 
-from . import UserError, require_output, require_positive
+from . import UserError, require_bound, require_distinct, require_output, require_positive, test_file_inputs
 
 
 def register(sub) -> None:
@@ -58,8 +58,11 @@ def run(args) -> int:
     logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="dcfpb fit: %(message)s")
     log = logging.getLogger("dcfpb.fit")
     out = require_output("--out", args.out)
+    require_distinct([("--out", args.out)], test_file_inputs("TESTS", args.tests))
     for flag, value in (("--mu0-start", args.mu0_start), ("--phi", args.phi), ("--Rs", args.Rs)):
         require_positive(flag, value)
+    require_bound("--phi", "phi_mm", args.phi)
+    require_bound("--Rs", "Rs_mm", args.Rs)
     if not args.mu0_start < 1:
         raise UserError(f"--mu0-start must be a friction coefficient below 1, got {args.mu0_start}")
     free = [n.strip() for n in args.free.split(",") if n.strip()] if args.free else None

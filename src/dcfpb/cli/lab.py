@@ -9,10 +9,14 @@ from __future__ import annotations
 import dataclasses
 import json
 import logging
+import math
 import re
 import sys
 
-from . import UserError, require_output
+from . import UserError, require_bound, require_output
+
+SPECIMENS = ("phi200", "phi300", "phi400")
+"""The specimens of Tables 2-2/2-3 (and the benchmark set)."""
 
 
 def register(sub) -> None:
@@ -55,6 +59,12 @@ def register(sub) -> None:
     p.add_argument("--seed", type=int, default=0, help="noise seed (0)")
     p.add_argument("--record-dt", type=float, default=0.004, metavar="S", help="recording step, s (0.004)")
     p.add_argument("--record-sensor-depth", action="store_true", help="write sensor_depth_mm into the files")
+    p.add_argument(
+        "--allow-implausible",
+        action="store_true",
+        help="run even if --record-dt is coarser than 0.05 s, --mu0 outside 0.005-0.3 or --phi outside 20-2000 mm "
+        "(refused by default as a likely unit error)",
+    )
     p.add_argument("--out", required=True, metavar="DIR", help="output directory (created if missing)")
     p.set_defaults(func=run)
 
@@ -82,6 +92,8 @@ def _rig_overrides(items, fields) -> dict:
             out[name] = float(val) if name != "law" else val
         except ValueError:
             raise UserError(f"--rig {item!r}: value must be a number") from None
+        if name != "law" and not math.isfinite(out[name]):
+            raise UserError(f"--rig {item!r}: value must be a finite number")
     return out
 
 
@@ -94,14 +106,22 @@ def run(args) -> int:
     logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="dcfpb lab: %(message)s")
     log = logging.getLogger("dcfpb.lab")
     require_output("--out", args.out, kind="dir")
+    if args.seed < 0:
+        raise UserError(f"--seed {args.seed}: expected a non-negative integer")
+    require_bound("--record-dt", "dt_s", args.record_dt, args.allow_implausible)
+    require_bound("--mu0", "mu", args.mu0, args.allow_implausible)
+    require_bound("--phi", "phi_mm", args.phi, args.allow_implausible)
     if args.table in ("3-1", "3-2"):
         specimen = "SpecM" if args.table == "3-1" else "SpecL"
         phi = args.phi or 400.0
         mu0 = args.mu0 if args.mu0 is not None else (0.075 if args.table == "3-1" else 0.013)
     else:
         m = re.fullmatch(r"phi(\d+(?:\.\d+)?)", args.specimen)
-        if not m and args.phi is None:
-            raise UserError(f"--specimen {args.specimen!r}: expected phi200, phi300 or phi400 (or give --phi)")
+        if args.specimen not in SPECIMENS:
+            raise UserError(
+                f"--specimen {args.specimen!r}: expected phi200, phi300 or phi400 (the specimens of Tables "
+                "2-2/2-3; another slider diameter with --phi MM)"
+            )
         specimen = args.specimen
         phi = args.phi or float(m.group(1))
         mu0 = args.mu0 if args.mu0 is not None else 0.075
@@ -113,9 +133,8 @@ def run(args) -> int:
     try:
         rig = plant_config(RigConfig(phi_mm=phi, mu0=mu0), plant).replace(**_rig_overrides(args.rig, fields))
     except ValueError as exc:
-        raise UserError(str(exc)) from None
-    if args.record_dt <= 0:
-        raise UserError(f"--record-dt {args.record_dt}: expected a positive step in s")
+        msg = str(exc)
+        raise UserError(f"--{msg}" if msg.startswith("plant ") else msg) from None
     wanted = [t.strip() for t in args.tests.split(",")] if args.tests else None
     try:
         protocols, missing = table_protocols(args.table, specimen, tests=wanted)
@@ -136,7 +155,7 @@ def run(args) -> int:
             log=log,
         )
     except ValueError as exc:
-        raise UserError(f"--record-dt: {exc}") from None
+        raise UserError(f"--record-dt {args.record_dt:g}: {exc}") from None
     manifest = write_lab(
         tests,
         args.out,

@@ -36,10 +36,25 @@ PLANTS: dict[str, tuple[str, dict[str, float]]] = {
     "sensor_lag": ("sensor_depth_mm", {"weak": 3.0, "medium": 8.0, "strong": 20.0}),
     "initial_temperature": ("T0_offset_c", {"weak": 8.0, "medium": 16.0, "strong": 32.0}),
 }
+# the values a rig field can take when planted as a number (outside them the rig computes nonsense:
+# wear below -1/wear_scale_m, 20 m, makes mu negative and the forces NaN); (lo, hi) inclusive
+PLANT_LIMITS: dict[str, tuple[float, float, str]] = {
+    "temperature": (0.0, 1.0, "a weight of the temperature dependency"),
+    "velocity": (0.0, 1.0, "a weight of the velocity dependency"),
+    "pressure": (0.0, 1.0, "a weight of the pressure dependency"),
+    "coupling": (0.0, 1.0, "a weight of the 2D coupling"),
+    "heat_resolution": (0.0, 1.0, "a weight of the patch-mean temperature"),
+    "heat_partition": (0.01, 1.0, "a fraction of the heat entering the plates"),
+    "static_friction": (0.0, 5.0, "static/kinetic - 1"),
+    "wear": (-0.049, 0.05, "a relative change of mu per metre of travel"),
+    "rig_inertia_friction": (0.0, 500.0, "a residual platen mass in t"),
+    "sensor_lag": (0.0, 100.0, "a thermocouple depth in mm"),
+    "initial_temperature": (-100.0, 100.0, "a T0 offset in degC"),
+}
 STRENGTHS = ("weak", "medium", "strong")
 # machine friction planted together with the platen inertia, kN per tonne of residual mass
 MACHINE_FRICTION_KN_PER_T = 0.4
-assert tuple(PLANTS) == EFFECT_NAMES
+assert tuple(PLANTS) == EFFECT_NAMES == tuple(PLANT_LIMITS)
 
 
 def plant_config(base: RigConfig, plant: dict) -> RigConfig:
@@ -50,6 +65,11 @@ def plant_config(base: RigConfig, plant: dict) -> RigConfig:
             raise ValueError(f"unknown effect {effect!r} to plant; expected one of {list(PLANTS)}")
         field, levels = PLANTS[effect]
         value = strength_value(f"plant {effect}", strength, levels)
+        lo, hi, what = PLANT_LIMITS[effect]
+        if not (math.isfinite(value) and lo <= value <= hi):
+            raise ValueError(
+                f"plant {effect}={strength!r}: expected {', '.join(levels)} or {what} within {lo:g} to {hi:g}"
+            )
         changes[field] = value
         if effect == "rig_inertia_friction":
             changes["machine_friction_kN"] = MACHINE_FRICTION_KN_PER_T * value
