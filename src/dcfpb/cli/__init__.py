@@ -248,6 +248,9 @@ def main(argv: list[str] | None = None) -> int:
     except OutputSpaceError as exc:  # not the user's input, but no traceback either: one line
         print(f"dcfpb {args.command}: error: {exc.strerror}", file=sys.stderr)
         return 1
+    except KeyboardInterrupt:  # Ctrl-C outside a writer (inside one, provenance removes the temp file)
+        print(f"dcfpb {args.command}: interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -73,8 +73,8 @@ def run(args) -> int:
     if Path(args.baseline).is_dir():
         raise UserError(f"--baseline {args.baseline}: is a directory; expected a YAML baseline file")
     try:
+        baseline = load_baseline(args.baseline)  # a small file: checked before the tests are read
         tests = load_tests(args.tests)
-        baseline = load_baseline(args.baseline)
     except (MeasuredTestError, BaselineError) as exc:
         raise UserError(str(exc)) from None
     cands = [c.strip() for c in args.candidates.split(",")] if args.candidates else None

@@ -1,0 +1,412 @@
+"""Nothing a user types destroys data, hangs, or becomes a number.
+
+One row per hostile input: the command exits 2 with one line on stderr naming the option or
+file, no traceback, and the project folder is byte for byte what it was (no file changed, none
+left behind).  The commands run in-process (``dcfpb.cli.main``); only the signal tests start a
+process.  Config rows check the pipeline's schema and strict reader directly (what
+``snakemake -n`` runs before it builds the DAG); one row runs ``snakemake -n`` itself.
+"""
+
+from __future__ import annotations
+
+import copy
+import errno
+import hashlib
+import os
+import signal
+import socket
+import stat
+import subprocess
+import sys
+import textwrap
+import threading
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+from dcfpb import bounds, provenance
+from dcfpb.cli import main
+from dcfpb.config_errors import config_error_line, non_finite_key
+from dcfpb.safe_yaml import YAMLInputError
+from dcfpb.safe_yaml import load as strict_load
+
+REPO = Path(__file__).resolve().parents[1]
+SCHEMA = REPO / "workflow" / "schemas" / "config.schema.yaml"
+
+BOMB = "\n".join(
+    ["dcfpb_law_file: 1", 'a0: &a0 ["lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol"]']
+    + [f"a{i}: &a{i} [{', '.join([f'*a{i - 1}'] * 9)}]" for i in range(1, 9)]
+    + ["name: *a8"]
+)
+
+
+# --------------------------------------------------------------------------- the project folder
+@pytest.fixture
+def project(tmp_path, monkeypatch):
+    """A user's folder: an accelerogram, a PEER folder, a catalogue, a baseline, a test file, a FIFO."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "x.txt").write_text("".join(f"{0.1 * ((i % 7) - 3):.3f}\n" for i in range(400)))
+    (tmp_path / "P").mkdir()
+    (tmp_path / "P" / "metadata.csv").write_text("RSN,Earthquake Name\n1,x\n")
+    (tmp_path / "catalogue.nc").write_bytes(b"CDF\x01 a catalogue the user keeps")
+    (tmp_path / "baseline.yaml").write_text("model: simplified\nmu0: 0.075\n")
+    (tmp_path / "alias_baseline.yaml").write_text("model: &m simplified\nmu0: 0.075\nlaw: *m\n")
+    (tmp_path / "T05.nc").write_bytes(b"CDF\x01 a measured test")
+    (tmp_path / "bomb.yaml").write_text(BOMB + "\n")
+    (tmp_path / "adir").mkdir()
+    os.mkfifo(tmp_path / "fifo")
+    cfgs = {
+        "m_abc.yaml": "ingest:\n  filters: {M_min: abc}\n",
+        "m_nan.yaml": "ingest:\n  filters: {M_min: .nan}\n",
+        "band.yaml": "ingest:\n  nf_magnitude_bands: {closed: left, bands: {NF65: [10, 0]}}\n",
+        "dup.yaml": "ingest:\n  filters: {M_min: 6.5}\ningest:\n  filters: {M_min: 7.0}\n",
+        "typo.yaml": "ingest:\n  filtres: {M_min: 6.5}\n",
+    }
+    for name, text in cfgs.items():
+        (tmp_path / name).write_text(text)
+    return tmp_path
+
+
+def snapshot(root: Path) -> dict[str, str]:
+    """Relative path -> sha256 (or the file type for what is no regular file) of everything below ``root``."""
+    out = {}
+    for p in sorted(root.rglob("*")):
+        st = os.lstat(p)
+        rel = p.relative_to(root).as_posix()
+        if stat.S_ISREG(st.st_mode):
+            out[rel] = hashlib.sha256(p.read_bytes()).hexdigest()
+        else:
+            out[rel] = "dir" if stat.S_ISDIR(st.st_mode) else f"mode {stat.S_IFMT(st.st_mode):o}"
+    return out
+
+
+# (id, argv, text the one stderr line must contain)
+CASES = [
+    # an output that is an input of the same command
+    (
+        "simulate-out-is-accel",
+        ["simulate", "--accel-x", "x.txt", "--dt-input", "0.01", "--out", "x.txt"],
+        "--out x.txt: is the input --accel-x x.txt",
+    ),
+    (
+        "ingest-out-is-metadata",
+        ["gm", "ingest", "--source", "peer", "--peer-dir", "P", "--out", "P/metadata.csv"],
+        "--out P/metadata.csv: is the input --peer-dir",
+    ),
+    (
+        "diagnose-report-is-baseline",
+        ["diagnose", "T05.nc", "--baseline", "baseline.yaml", "--report", "baseline.yaml"],
+        "--report baseline.yaml: is the input --baseline baseline.yaml",
+    ),
+    ("fit-out-is-test", ["fit", "T05.nc", "--out", "T05.nc"], "--out T05.nc: is the input TESTS T05.nc"),
+    (
+        "availability-md-is-catalogue",
+        ["gm", "availability", "--catalogue", "catalogue.nc", "--md", "catalogue.nc", "--csv", "a.csv"],
+        "--md catalogue.nc: is the input --catalogue catalogue.nc",
+    ),
+    (
+        "availability-md-is-csv",
+        ["gm", "availability", "--catalogue", "catalogue.nc", "--md", "r", "--csv", "r"],
+        "--csv r: is also --md r",
+    ),
+    # an output that is no regular file (a FIFO here; /dev/null is the same check)
+    ("simulate-out-fifo", ["simulate", "--record", "1063", "--out", "fifo"], "--out fifo: exists and is not a regular"),
+    ("ingest-out-fifo", ["gm", "ingest", "--out", "fifo"], "--out fifo: exists and is not a regular file"),
+    ("fit-out-fifo", ["fit", "T05.nc", "--out", "fifo"], "--out fifo: exists and is not a regular file"),
+    (
+        "diagnose-report-fifo",
+        ["diagnose", "T05.nc", "--baseline", "baseline.yaml", "--report", "fifo"],
+        "--report fifo: exists and is not a regular file",
+    ),
+    (
+        "availability-md-fifo",
+        ["gm", "availability", "--catalogue", "catalogue.nc", "--md", "fifo", "--csv", "a.csv"],
+        "--md fifo: exists and is not a regular file",
+    ),
+    # output names that are no file names
+    ("out-empty", ["simulate", "--record", "1063", "--out", ""], "--out: empty file name"),
+    ("out-directory", ["simulate", "--record", "1063", "--out", "adir"], "--out adir: is a directory"),
+    ("accel-directory", ["simulate", "--accel-x", "adir", "--dt-input", "0.01"], "--accel-x adir: is a directory"),
+    # YAML that expands, repeats or is no number
+    ("law-alias-bomb", ["simulate", "--record", "1063", "--law", "bomb.yaml"], "bomb.yaml: line 2: anchor &a0"),
+    (
+        "baseline-alias",
+        ["diagnose", "T05.nc", "--baseline", "alias_baseline.yaml", "--report", "r.md"],
+        "alias_baseline.yaml: line 1: anchor &m",
+    ),
+    # gm --config, checked like the pipeline's config
+    ("gm-config-not-a-number", ["gm", "list", "--config", "m_abc.yaml"], "ingest.filters.M_min: 'abc' is not of type"),
+    ("gm-config-nan", ["gm", "list", "--config", "m_nan.yaml"], "m_nan.yaml: line 2: '.nan' is not a finite number"),
+    ("gm-config-empty-band", ["gm", "list", "--config", "band.yaml"], "ingest.nf_magnitude_bands.bands.NF65: [10, 0]"),
+    ("gm-config-duplicate", ["gm", "list", "--config", "dup.yaml"], "dup.yaml: line 3: key 'ingest' given twice"),
+    ("gm-config-typo", ["gm", "list", "--config", "typo.yaml"], "unknown key 'filtres' (did you mean 'filters'?)"),
+    ("gm-config-missing", ["gm", "list", "--config", "nope.yaml"], "--config nope.yaml: not found"),
+    (
+        "catalogue-twice",
+        ["gm", "list", "--catalogue", "catalogue.nc", "--catalogue", "./catalogue.nc"],
+        "--catalogue ./catalogue.nc: given twice",
+    ),
+    # the emulated laboratory
+    ("lab-wear-negative", ["lab", "--table", "2-2", "--plant", "wear=-5", "--out", "lab"], "--plant wear=-5"),
+    ("lab-record-dt", ["lab", "--table", "2-2", "--record-dt", "100", "--out", "lab"], "--record-dt 100 s: outside"),
+    ("lab-mu0-zero", ["lab", "--table", "2-2", "--mu0", "0", "--out", "lab"], "--mu0 0: impossible"),
+    ("lab-specimen", ["lab", "--table", "2-2", "--specimen", "phi999", "--out", "lab"], "--specimen 'phi999'"),
+    ("lab-seed", ["lab", "--table", "2-2", "--seed", "-1", "--out", "lab"], "--seed -1: expected a non-negative"),
+    # unit mistakes
+    ("pgv-in-m-s", ["simulate", "--record", "1063", "--pgv", "0.75"], "--pgv 0.75 mm/s: outside the plausible"),
+    ("pressure-in-kpa", ["simulate", "--record", "1063", "--pressure", "60000"], "--pressure 60000 MPa: outside"),
+    ("tb-tiny", ["simulate", "--record", "1063", "--Tb", "0.1"], "--Tb 0.1 s: outside the plausible"),
+    ("mu0-above-one", ["simulate", "--record", "1063", "--mu0", "1.5"], "--mu0 1.5: impossible"),
+    ("mu-n-percent", ["simulate", "--record", "1063", "--mu-n", "5"], "--mu-n 5: impossible"),
+    ("rs-in-m", ["decompose", "--record", "1063", "--pgv", "500", "--Rs", "0.001"], "--Rs 0.001 mm: outside"),
+    (
+        "slider-wider-than-radius",
+        ["simulate", "--record", "1063", "--phi", "900", "--Rs", "800"],
+        "--phi 900 mm is not smaller than --Rs 800 mm",
+    ),
+    (
+        "precise-grid-memory",
+        [
+            "simulate",
+            "--record",
+            "1063",
+            "--model",
+            "precise",
+            "--grid-spacing",
+            "0.5",
+            "--component",
+            "both",
+            "--allow-implausible",
+        ],
+        "--grid-spacing 0.5 mm gives 36012001 monitor points",
+    ),
+]
+
+
+@pytest.mark.parametrize("argv, expected", [c[1:] for c in CASES], ids=[c[0] for c in CASES])
+def test_bad_input_is_refused_before_anything_is_written(project, capsys, argv, expected):
+    before = snapshot(project)
+    rc = main(argv)
+    out, err = capsys.readouterr()
+    lines = err.strip().splitlines()
+    assert rc == 2, err
+    assert len(lines) == 1 and expected in lines[0], err
+    assert "Traceback" not in err and out == ""
+    assert snapshot(project) == before
+
+
+def test_allow_implausible_lets_a_plausibility_refusal_through(project, capsys):
+    """The override reaches the next check (here the record-step check), not a crash."""
+    assert main(["simulate", "--record", "1063", "--Tb", "0.1", "--dt", "1", "--allow-implausible"]) == 2
+    assert "--Tb" not in capsys.readouterr().err
+
+
+# --------------------------------------------------------------------------- the writers
+def test_atomic_target_refuses_a_device(tmp_path):
+    with pytest.raises(provenance.OutputPathError, match="not a regular file"):
+        with provenance.atomic_target("/dev/null") as tmp:
+            Path(tmp).write_text("x")
+    assert stat.S_ISCHR(os.stat("/dev/null").st_mode)
+    with pytest.raises(provenance.OutputPathError, match="not a directory"):
+        with provenance.atomic_directory("/dev/null"):
+            pass
+
+
+def test_a_full_disk_is_one_line_and_leaves_nothing(project, capsys, monkeypatch):
+    import xarray as xr
+
+    def full(self, path, *args, **kwargs):
+        Path(path).write_bytes(b"CDF\x01 half")
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", full)
+    before = snapshot(project)
+    rc = main(["gm", "ingest", "--out", "out/catalogue.nc"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 1 and err == ["dcfpb gm: error: no space left on out writing out/catalogue.nc"]
+    assert {k: v for k, v in snapshot(project).items() if k != "out"} == before
+    assert list((project / "out").iterdir()) == []
+
+
+def test_concurrent_writers_of_one_output_do_not_share_a_temp_file(tmp_path):
+    target = tmp_path / "table.csv"
+    inside = threading.Barrier(2)
+    temps, errors = [], []
+
+    def write(text):
+        try:
+            with provenance.atomic_target(target, "w") as fh:
+                temps.append(fh.name)
+                inside.wait(timeout=10)  # both writers are inside before either finishes
+                fh.write(text * 10000)
+        except Exception as exc:  # noqa: BLE001 - collected for the assertion
+            errors.append(exc)
+
+    threads = [threading.Thread(target=write, args=(t,)) for t in ("a", "b")]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert errors == [] and len(set(temps)) == 2
+    assert target.read_text() in ("a" * 10000, "b" * 10000)
+    assert [p.name for p in tmp_path.iterdir()] == ["table.csv"]
+
+
+def test_a_killed_writers_temp_file_is_removed_by_the_next_writer(tmp_path):
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    host = socket.gethostname().replace(".", "_")
+    stale = tmp_path / f".out.nc.{host}-{dead.pid}.abc123.tmp"
+    stale.write_bytes(b"half")
+    alive = tmp_path / f".out.nc.{host}-{os.getppid()}.def456.tmp"  # a writer still running keeps its file
+    alive.write_bytes(b"writing")
+    with provenance.atomic_target(tmp_path / "out.nc", "wb") as fh:
+        fh.write(b"done")
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted([alive.name, "out.nc"])
+
+
+WRITER = textwrap.dedent(
+    """
+    import sys, time
+    from dcfpb.provenance import atomic_target
+    with atomic_target(sys.argv[1], "w") as fh:
+        fh.write("half")
+        fh.flush()
+        print("writing", flush=True)
+        time.sleep(60)
+    """
+)
+
+
+@pytest.mark.parametrize("sig, code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+def test_a_signal_while_writing_removes_the_temp_file_and_exits_at_once(tmp_path, sig, code):
+    target = tmp_path / "run.nc"
+    target.write_text("previous run")
+    proc = subprocess.Popen(
+        [sys.executable, "-c", WRITER, str(target)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
+    try:
+        assert proc.stdout.readline().strip() == "writing"
+        start = time.monotonic()
+        proc.send_signal(sig)
+        rc = proc.wait(timeout=10)
+    finally:
+        proc.kill()
+    assert rc == code and time.monotonic() - start < 5
+    err = proc.stderr.read().strip().splitlines()
+    assert len(err) == 1 and "interrupted" in err[0] and "Traceback" not in err[0]
+    assert [p.name for p in tmp_path.iterdir()] == ["run.nc"] and target.read_text() == "previous run"
+
+
+# --------------------------------------------------------------------------- the pipeline config
+@pytest.fixture(scope="module")
+def pipeline_config():
+    cfg = yaml.safe_load((REPO / "config" / "config.yaml").read_text(encoding="utf-8"))
+    import jsonschema
+
+    schema = yaml.safe_load(SCHEMA.read_text(encoding="utf-8"))
+    jsonschema.validators.extend(jsonschema.Draft202012Validator)(schema).validate(cfg)
+    return cfg
+
+
+CONFIG_CASES = [
+    ("model", "mu0", 0, "model.mu0: 0 is less than or equal to the minimum of 0"),
+    ("model", "mu0", 5, "model.mu0: 5 is greater than or equal to the maximum of 1"),
+    ("model", "bogus", 1, "config key model: unknown key 'bogus'"),
+    ("model", "phi_mn", 1, "unknown key 'phi_mn' (did you mean 'phi_mm'?)"),
+    ("model", "pressure_mpa", 60000, "model.pressure_mpa: 60000 is greater than the maximum of 150"),
+    ("decomposition", "pgv_mm_s", [0.75], "decomposition.pgv_mm_s.0: 0.75 is less than the minimum of 10"),
+    ("spectra", "Tb_s", [0.1, 100], "config key spectra.Tb_s."),
+    ("spectra", "Tb_s", [0.1, 6], "config key spectra.Tb_s.0: 0.1 is less than the minimum of 1.5"),
+    ("report", "titel", "x", "config key report: unknown key 'titel' (did you mean 'title'?)"),
+]
+
+
+@pytest.mark.parametrize("section, key, value, line", CONFIG_CASES, ids=[f"{c[0]}.{c[1]}" for c in CONFIG_CASES])
+def test_a_config_with_nonsense_fails_the_schema_naming_the_key(pipeline_config, section, key, value, line):
+    cfg = copy.deepcopy(pipeline_config)
+    cfg[section][key] = value
+    assert line in (config_error_line(cfg, SCHEMA) or "")
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("model: {T0_c: .nan}\n", "line 1: '.nan' is not a finite number"),
+        ("model: {dt_s: .inf}\n", "line 1: '.inf' is not a finite number"),
+        (
+            "model: {mu0: 0.07}\nmodel: {mu0: 0.08}\n",
+            "line 2: key 'model' given twice in one mapping (first on line 1)",
+        ),
+        ("model: {mu0: 0.07, mu0: 0.08}\n", "line 1: key 'mu0' given twice"),
+        ("a: &x [1]\nb: *x\n", "line 1: anchor &x refused"),
+        (BOMB, "line 2: anchor &a0 refused"),
+    ],
+)
+def test_the_strict_reader_refuses_what_yaml_would_accept(tmp_path, text, message):
+    (tmp_path / "c.yaml").write_text(text)
+    start = time.monotonic()
+    with pytest.raises(YAMLInputError, match="c.yaml: " + message.replace("(", r"\(").replace(")", r"\)")):
+        strict_load(tmp_path / "c.yaml")
+    assert time.monotonic() - start < 1
+
+
+def test_non_finite_numbers_from_overrides_are_found():
+    assert non_finite_key({"model": {"T0_c": float("nan")}}) == "model.T0_c"
+    assert non_finite_key({"spectra": {"Tb_s": [3.0, float("inf")]}}) == "spectra.Tb_s.1"
+    assert non_finite_key({"model": {"T0_c": 20.0}}) is None
+
+
+def test_the_shipped_configs_pass_the_strict_reader():
+    for f in [*(REPO / "config").glob("*.yaml"), *(REPO / "config" / "examples").glob("*.yaml")]:
+        strict_load(f)
+
+
+def test_the_alias_bomb_law_stops_the_dry_run_at_once(tmp_path):
+    (tmp_path / "bomb.yaml").write_text(BOMB + "\n")
+    over = tmp_path / "o.yaml"
+    over.write_text(f"model: {{law: {tmp_path / 'bomb.yaml'}}}\nfriction: {{mu0_source: calibrated}}\n")
+    start = time.monotonic()
+    proc = subprocess.run(
+        [sys.executable, "-m", "snakemake", "-n", "--configfile", "config/test.yaml", str(over)],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert proc.returncode != 0 and time.monotonic() - start < 60
+    assert "config model.law: " in proc.stdout + proc.stderr and "anchor &a0 refused" in proc.stdout + proc.stderr
+
+
+# --------------------------------------------------------------------------- bounds against the schema
+SCHEMA_BOUNDS = {
+    "mu": "mu",
+    "slider_mm": "phi_mm",
+    "radius_mm": "Rs_mm",
+    "period_s": "Tb_s",
+    "pressure_mpa": "pressure_mpa",
+    "pgv_mm_s": "pgv_mm_s",
+    "step_s": "dt_s",
+    "grid_spacing_mm": "grid_spacing_mm",
+}
+
+
+@pytest.mark.parametrize("name, quantity", SCHEMA_BOUNDS.items())
+def test_schema_limits_are_the_bounds_table(name, quantity):
+    d = yaml.safe_load(SCHEMA.read_text(encoding="utf-8"))["$defs"][name]
+    b = bounds.BOUNDS[quantity]
+    lo = d.get("minimum", d.get("exclusiveMinimum"))
+    hi = d.get("maximum", d.get("exclusiveMaximum"))
+    assert (lo, hi) in (b.hard, b.plausible), (name, lo, hi, b)
+    if (lo, hi) == b.hard:  # hard limits are themselves impossible values
+        assert "exclusiveMinimum" in d and "exclusiveMaximum" in d
+
+
+def test_every_bound_names_a_mistake_and_contains_the_thesis_values():
+    thesis = {"phi_mm": 100, "Rs_mm": 4500, "Tb_s": 6, "mu": 0.045, "pressure_mpa": 60, "T0_c": 20,
+              "pgv_mm_s": 750, "pga_g": 1.0, "dt_s": 0.0025, "grid_spacing_mm": 25}  # fmt: skip
+    for q, b in bounds.BOUNDS.items():
+        assert b.hard[0] <= b.plausible[0] < b.plausible[1] <= b.hard[1] and b.high, q
+        bounds.check(q, q, thesis[q])
