@@ -38,6 +38,12 @@ def register(sub) -> None:
         help="plate radius, mm (4500; does not change mu in a displacement-controlled run)",
     )
     p.add_argument("--law", default="thesis", metavar="NAME|FILE", help=LAW_HELP)
+    p.add_argument(
+        "--allow-implausible",
+        action="store_true",
+        help="run even if --mu-n, --mu0 or --phi lie outside their plausible range (dcfpb.bounds; refused by "
+        "default as a likely unit error)",
+    )
     p.add_argument("--json", action="store_true", help='print {"mu0": ..., "mu_n": ...} only')
     p.set_defaults(func=run)
 
@@ -51,7 +57,7 @@ def run(args) -> int:
         ("--mu0", "mu", args.mu0),
         ("--phi", "phi_mm", args.phi),
     ):
-        require_bound(flag, quantity, value, allow_implausible=True)  # hard limits only: no --allow-implausible here
+        require_bound(flag, quantity, value, args.allow_implausible)
     law, law_file = read_law_arg("--law", args.law, args.model)
     from ..law_file import heat_partition_override
 

@@ -43,6 +43,12 @@ def register(sub) -> None:
     p.add_argument("--phi", type=float, metavar="MM", help="slider diameter, mm, if the files lack slider_diameter_mm")
     p.add_argument("--Rs", type=float, metavar="MM", help="plate radius, mm, if the files lack Rs_mm")
     p.add_argument("--name", metavar="NAME", help="name of the law (default: the --out file name)")
+    p.add_argument(
+        "--allow-implausible",
+        action="store_true",
+        help="run even if --phi or --Rs lie outside their plausible range (dcfpb.bounds; refused by "
+        "default as a likely unit error)",
+    )
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")
     p.set_defaults(func=run)
 
@@ -61,8 +67,8 @@ def run(args) -> int:
     require_distinct([("--out", args.out)], test_file_inputs("TESTS", args.tests))
     for flag, value in (("--mu0-start", args.mu0_start), ("--phi", args.phi), ("--Rs", args.Rs)):
         require_positive(flag, value)
-    require_bound("--phi", "phi_mm", args.phi)
-    require_bound("--Rs", "Rs_mm", args.Rs)
+    require_bound("--phi", "phi_mm", args.phi, args.allow_implausible)
+    require_bound("--Rs", "Rs_mm", args.Rs, args.allow_implausible)
     if not args.mu0_start < 1:
         raise UserError(f"--mu0-start must be a friction coefficient below 1, got {args.mu0_start}")
     free = [n.strip() for n in args.free.split(",") if n.strip()] if args.free else None
