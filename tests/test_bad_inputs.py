@@ -300,6 +300,28 @@ def test_a_signal_while_writing_removes_the_temp_file_and_exits_at_once(tmp_path
     assert [p.name for p in tmp_path.iterdir()] == ["run.nc"] and target.read_text() == "previous run"
 
 
+def test_ctrl_c_during_a_simulation_exits_at_once_and_leaves_nothing(tmp_path):
+    """The precise 2D run of RSN 1063 takes seconds after the kernels are ready: Ctrl-C lands inside it."""
+    argv = ["simulate", "--record", "1063", "--component", "both", "--model", "precise", "--grid-spacing", "10"]
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "dcfpb", *argv, "--out", "run.nc"],
+        cwd=tmp_path,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        assert "kernels ready" in proc.stderr.readline()
+        start = time.monotonic()
+        proc.send_signal(signal.SIGINT)
+        rc = proc.wait(timeout=20)
+    finally:
+        proc.kill()
+    assert rc == 130 and time.monotonic() - start < 5
+    assert proc.stderr.read().strip().splitlines() == ["dcfpb: interrupted (SIGINT)"]
+    assert list(tmp_path.iterdir()) == []
+
+
 # --------------------------------------------------------------------------- the pipeline config
 @pytest.fixture(scope="module")
 def pipeline_config():

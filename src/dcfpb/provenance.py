@@ -597,46 +597,67 @@ def check_distinct(
 
 _LIVE: dict[str, bool] = {}  # temporary paths being written by this process -> is a directory
 _SAVED_HANDLERS: dict[int, Any] = {}
+_DEPTH = [0]  # nesting of exit_on_signal blocks in the main thread
 
 
 def _on_signal(signum, frame) -> None:  # noqa: ARG001 - signal handler signature
     """Remove every temporary output of this process and exit 128 + signum at once.
 
-    No unwinding: an exception raised inside the netCDF/HDF5 writer can leave its lock held, and
-    the cleanup code would then wait for it for ever.
+    No unwinding: an exception raised inside the netCDF/HDF5 writer can leave its lock held (the
+    cleanup would wait for it for ever), and one raised inside a Numba kernel surfaces as a
+    SystemError traceback.
     """
     import shutil
 
+    removed = bool(_LIVE)
     for tmp, is_dir in list(_LIVE.items()):
         with contextlib.suppress(OSError):
             shutil.rmtree(tmp, ignore_errors=True) if is_dir else os.unlink(tmp)
     name = {signal.SIGINT: "SIGINT", signal.SIGTERM: "SIGTERM"}.get(signum, str(signum))
+    note = "; the unfinished output was removed" if removed else ""
     with contextlib.suppress(OSError):
-        os.write(2, f"dcfpb: interrupted ({name}); the unfinished output was removed\n".encode())
+        os.write(2, f"dcfpb: interrupted ({name}){note}\n".encode())
     os._exit(128 + signum)
 
 
 @contextlib.contextmanager
-def _removed_on_signal(tmp: str | os.PathLike, is_dir: bool = False):
-    """While the block runs, SIGINT/SIGTERM remove ``tmp`` and exit 130/143 (main thread only)."""
+def exit_on_signal():
+    """While the block runs, SIGINT/SIGTERM remove this process's unfinished outputs and exit 130/143.
+
+    Installed by the ``dcfpb`` command for its whole run and by every atomic writer while it writes
+    (main thread only: signals are delivered there); the previous handlers come back afterwards.
+    """
     import threading
 
-    key = os.fspath(tmp)
-    install = threading.current_thread() is threading.main_thread() and not _LIVE
-    if install:
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    if _DEPTH[0] == 0:
         for sig in (signal.SIGINT, signal.SIGTERM):
             with contextlib.suppress(ValueError, OSError):
                 _SAVED_HANDLERS[sig] = signal.signal(sig, _on_signal)
-    _LIVE[key] = is_dir
+    _DEPTH[0] += 1
     try:
         yield
     finally:
-        _LIVE.pop(key, None)
-        if install:
+        _DEPTH[0] -= 1
+        if _DEPTH[0] == 0:
             for sig, handler in list(_SAVED_HANDLERS.items()):
                 with contextlib.suppress(ValueError, OSError, TypeError):
                     signal.signal(sig, handler)
                 _SAVED_HANDLERS.pop(sig, None)
+
+
+@contextlib.contextmanager
+def _removed_on_signal(tmp: str | os.PathLike, is_dir: bool = False):
+    """While the block runs, SIGINT/SIGTERM remove ``tmp`` (and any other unfinished output) and exit."""
+    key = os.fspath(tmp)
+    with exit_on_signal():
+        _LIVE[key] = is_dir
+        try:
+            yield
+        finally:
+            _LIVE.pop(key, None)
 
 
 def _temp_prefix(path: Path) -> str:

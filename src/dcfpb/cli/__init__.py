@@ -236,21 +236,19 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from ..provenance import OutputPathError, OutputSpaceError
+    from ..provenance import OutputPathError, OutputSpaceError, exit_on_signal
 
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        return int(args.func(args) or 0)
+        with exit_on_signal():  # Ctrl-C/SIGTERM: unfinished outputs removed, exit 130/143 at once
+            return int(args.func(args) or 0)
     except (UserError, OutputPathError) as exc:
         print(f"dcfpb {args.command}: error: {exc}", file=sys.stderr)
         return 2
     except OutputSpaceError as exc:  # not the user's input, but no traceback either: one line
         print(f"dcfpb {args.command}: error: {exc.strerror}", file=sys.stderr)
         return 1
-    except KeyboardInterrupt:  # Ctrl-C outside a writer (inside one, provenance removes the temp file)
-        print(f"dcfpb {args.command}: interrupted", file=sys.stderr)
-        return 130
 
 
 if __name__ == "__main__":  # pragma: no cover
