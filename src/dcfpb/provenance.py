@@ -693,14 +693,22 @@ def _remove_stale_temps(path: Path) -> None:
 
 
 def _space_error(exc: BaseException, path: Path) -> OutputSpaceError | None:
-    """An OutputSpaceError if ``exc`` (or what caused it) is a full disk, else None."""
-    seen = exc
-    while seen is not None:
-        if isinstance(seen, OSError) and seen.errno in (errno.ENOSPC, errno.EDQUOT):
-            folder = path.parent if os.fspath(path.parent) else Path(".")
-            return OutputSpaceError(errno.ENOSPC, f"no space left on {folder} writing {path}")
+    """An OutputSpaceError if ``exc`` (or what caused it) is a full disk, else None.
+
+    The netCDF/HDF5 library reports a full disk as a bare ``RuntimeError: NetCDF: HDF error``:
+    a failed write with less than 1 MiB free in the folder counts as a full disk too.
+    """
+    import shutil
+
+    full = False
+    seen: BaseException | None = exc
+    while seen is not None and not full:
+        full = isinstance(seen, OSError) and seen.errno in (errno.ENOSPC, errno.EDQUOT)
         seen = seen.__cause__ or seen.__context__
-    return None
+    if not full and isinstance(exc, Exception):
+        with contextlib.suppress(OSError):
+            full = shutil.disk_usage(path.parent).free < _CHUNK
+    return OutputSpaceError(errno.ENOSPC, f"no space left on {path.parent} writing {path}") if full else None
 
 
 @contextlib.contextmanager
