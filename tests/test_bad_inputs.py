@@ -164,7 +164,7 @@ CASES = [
     (
         "slider-wider-than-radius",
         ["simulate", "--record", "1063", "--phi", "900", "--Rs", "800"],
-        "--phi 900 mm is not smaller than --Rs 800 mm",
+        "--phi 900 mm is not smaller than the plate radius 800 mm (--Rs)",
     ),
     (
         "precise-grid-memory",

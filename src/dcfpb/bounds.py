@@ -100,14 +100,14 @@ def check_geometry(phi_mm: float | None, Rs_mm: float | None, names: tuple[str, 
     """BoundError unless the slider fits the plate: diameter phi below the radius Rs (mm).
 
     A slider as wide as the radius of its plate would cover a quarter of the sphere; DCFP
-    bearings have phi / Rs below about 0.2.
+    bearings have phi / Rs below about 0.2.  ``names``: what the user set for phi and for Rs.
     """
     if phi_mm is None or Rs_mm is None:
         return
     if phi_mm >= Rs_mm:
         raise BoundError(
-            f"{names[0]} {_num(phi_mm)} mm is not smaller than {names[1]} {_num(Rs_mm)} mm; expected a slider "
-            "diameter well below the plate radius (phi/Rs < 0.2 in DCFP bearings; both in mm)",
+            f"{names[0]} {_num(phi_mm)} mm is not smaller than the plate radius {_num(Rs_mm)} mm ({names[1]}); "
+            "expected a slider diameter well below the plate radius (phi/Rs < 0.2 in DCFP bearings; both in mm)",
             False,
         )
 

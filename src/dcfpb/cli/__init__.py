@@ -108,7 +108,7 @@ def require_distinct(outputs, inputs=()) -> None:
         raise UserError(str(exc)) from None
 
 
-def test_file_inputs(flag: str, specs) -> list[tuple[str, str]]:
+def measured_test_inputs(flag: str, specs) -> list[tuple[str, str]]:
     """(flag, path) of every file a list of measured-test arguments reads (a CSV's JSON sidecar too)."""
     out = []
     for spec in specs or []:

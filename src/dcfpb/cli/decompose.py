@@ -102,7 +102,7 @@ def run(args) -> int:
     from ..bounds import BoundError, check_geometry
 
     try:
-        check_geometry(args.phi, args.Rs)
+        check_geometry(args.phi, args.Rs, ("--phi", "--Rs"))
     except BoundError as exc:
         raise UserError(str(exc)) from None
     from ..decomposition.runs import decompose

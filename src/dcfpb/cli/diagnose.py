@@ -10,7 +10,7 @@ import json
 import logging
 import sys
 
-from . import UserError, require_distinct, require_output, test_file_inputs
+from . import UserError, measured_test_inputs, require_distinct, require_output
 
 
 def register(sub) -> None:
@@ -69,7 +69,7 @@ def run(args) -> int:
     )
     outputs = [("--report", args.report), *figures]
     sidecars = [(flag, f"{p}.provenance.json") for flag, p in outputs]
-    require_distinct([*outputs, *sidecars], [*test_file_inputs("TESTS", args.tests), ("--baseline", args.baseline)])
+    require_distinct([*outputs, *sidecars], [*measured_test_inputs("TESTS", args.tests), ("--baseline", args.baseline)])
     if Path(args.baseline).is_dir():
         raise UserError(f"--baseline {args.baseline}: is a directory; expected a YAML baseline file")
     try:

@@ -12,7 +12,7 @@ import logging
 import math
 import sys
 
-from . import UserError, require_bound, require_distinct, require_output, require_positive, test_file_inputs
+from . import UserError, measured_test_inputs, require_bound, require_distinct, require_output, require_positive
 
 
 def register(sub) -> None:
@@ -64,7 +64,7 @@ def run(args) -> int:
     logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="dcfpb fit: %(message)s")
     log = logging.getLogger("dcfpb.fit")
     out = require_output("--out", args.out)
-    require_distinct([("--out", args.out)], test_file_inputs("TESTS", args.tests))
+    require_distinct([("--out", args.out)], measured_test_inputs("TESTS", args.tests))
     for flag, value in (("--mu0-start", args.mu0_start), ("--phi", args.phi), ("--Rs", args.Rs)):
         require_positive(flag, value)
     require_bound("--phi", "phi_mm", args.phi, args.allow_implausible)

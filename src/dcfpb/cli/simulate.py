@@ -221,7 +221,8 @@ def build_model(args):
         require_bound(flag, quantity, value, allow)
     rs = radius_from_period(args.Tb) if args.Tb else (args.Rs or 4500.0)
     try:
-        check_geometry(args.phi, rs, ("--phi", "--Tb" if args.Tb else "--Rs"))
+        radius_from = f"--Tb {args.Tb:g} s, eq 4-2" if args.Tb else ("--Rs" if args.Rs else "the default")
+        check_geometry(args.phi, rs, ("--phi", radius_from))
         if args.model == "precise":
             two_d = args.accel_y is not None or args.component == "both"
             spacing = args.grid_spacing or (25.0 if two_d else 5.0)
