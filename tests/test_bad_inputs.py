@@ -386,10 +386,21 @@ def test_the_shipped_configs_pass_the_strict_reader():
         strict_load(f)
 
 
-def test_the_alias_bomb_law_stops_the_dry_run_at_once(tmp_path):
-    (tmp_path / "bomb.yaml").write_text(BOMB + "\n")
+DRY_RUN_CASES = [
+    ("model: {law: LAW}\nfriction: {mu0_source: calibrated}\n", "config model.law: LAW: line 2: anchor &a0 refused"),
+    ("model: {mu0: 0.07}\nmodel: {mu0: 0.08}\n", "line 2: key 'model' given twice in one mapping"),
+    ("diagnosis: {lab: {plant: {wear: -5}}}\n", "config diagnosis.lab.plant wear=-5: expected weak, medium, strong"),
+    ("spectra: {phi_mm: 1500, Tb_s: [3, 6]}\n", "spectra.phi_mm 1500 mm is not smaller than the plate radius"),
+]
+
+
+@pytest.mark.parametrize("text, line", DRY_RUN_CASES, ids=["law-alias-bomb", "duplicate-key", "plant", "geometry"])
+def test_snakemake_dry_run_stops_with_one_line(tmp_path, text, line):
+    """What the schema cannot say is checked before the DAG is built (the alias bomb took 62 s and 3.3 GB)."""
+    law = tmp_path / "bomb.yaml"
+    law.write_text(BOMB + "\n")
     over = tmp_path / "o.yaml"
-    over.write_text(f"model: {{law: {tmp_path / 'bomb.yaml'}}}\nfriction: {{mu0_source: calibrated}}\n")
+    over.write_text(text.replace("LAW", str(law)))
     start = time.monotonic()
     proc = subprocess.run(
         [sys.executable, "-m", "snakemake", "-n", "--configfile", "config/test.yaml", str(over)],
@@ -398,8 +409,9 @@ def test_the_alias_bomb_law_stops_the_dry_run_at_once(tmp_path):
         text=True,
         timeout=120,
     )
-    assert proc.returncode != 0 and time.monotonic() - start < 60
-    assert "config model.law: " in proc.stdout + proc.stderr and "anchor &a0 refused" in proc.stdout + proc.stderr
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0 and time.monotonic() - start < 30
+    assert any(line.replace("LAW", str(law)) in row for row in out.splitlines()), out
 
 
 # --------------------------------------------------------------------------- bounds against the schema

@@ -30,9 +30,13 @@ from jsonschema import ValidationError
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import min_version, validate
 
+from dcfpb.bounds import BoundError, check_geometry
 from dcfpb.config_errors import config_error_line, non_finite_key
 from dcfpb.ground_motions.config import band_problem
+from dcfpb.lab.generate import plant_config
+from dcfpb.lab.rig import RigConfig
 from dcfpb.law_file import LawFileError, is_law_file, open_law
+from dcfpb.model import radius_from_period
 from dcfpb.spectra.config import spectra_options
 from dcfpb.pipeline import code_version as _dcfpb_code_version
 from dcfpb.pipeline import load_thesis_items, validate_package_section
@@ -78,6 +82,22 @@ except ValidationError as _exc:
 _band = band_problem(config["ingest"])
 if _band is not None:
     raise WorkflowError(f"ValidationError: config {_band}")
+# What a rule would otherwise find out only when it runs: a planted value the virtual rig cannot
+# take (NaN forces) and a slider not smaller than its plate radius.
+try:
+    plant_config(RigConfig(), (config["diagnosis"].get("lab") or {}).get("plant") or {})
+except ValueError as _exc:
+    raise WorkflowError(f"ValidationError: config diagnosis.lab.{_exc}") from None
+try:
+    check_geometry(config["model"]["phi_mm"], config["model"]["Rs_mm"], ("model.phi_mm", "model.Rs_mm"))
+    _spectra_tb = min(config["spectra"]["Tb_s"])
+    check_geometry(
+        config["spectra"]["phi_mm"],
+        radius_from_period(_spectra_tb),
+        ("spectra.phi_mm", f"spectra.Tb_s {_spectra_tb:g} s"),
+    )
+except BoundError as _exc:
+    raise WorkflowError(f"ValidationError: config {_exc}") from None
 
 # model.law may name a law file (written by `dcfpb fit`): the rules that read it take it as an input,
 # so an edit of the file reruns exactly them.  The thesis's published mu0 points belong to its own
