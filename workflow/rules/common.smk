@@ -82,7 +82,7 @@ except ValidationError as _exc:
 _band = band_problem(config["ingest"])
 if _band is not None:
     raise WorkflowError(f"ValidationError: config {_band}")
-# What a rule would otherwise find out only when it runs: a planted value the virtual rig cannot
+# Checked before the DAG is built, not first by a running job -- a planted value the virtual rig cannot
 # take (NaN forces) and a slider not smaller than its plate radius.
 try:
     plant_config(RigConfig(), (config["diagnosis"].get("lab") or {}).get("plant") or {})
