@@ -85,7 +85,7 @@ def register(subparsers) -> None:
 
 
 def _config(path: str | None) -> dict:
-    """The ``--config`` file (a whole pipeline config or its ``ingest:`` part), checked like the pipeline's.
+    """``{"ingest": ...}`` of the ``--config`` file (a pipeline config or its ingest part), checked like the pipeline's.
 
     Strict YAML (``dcfpb.safe_yaml``), the ingest schema of ``dcfpb.ground_motions`` (the one the
     workflow validates too) and ordered bands; UserError naming the file and key otherwise.
@@ -94,6 +94,7 @@ def _config(path: str | None) -> dict:
         return {}
     from dcfpb.config_errors import config_error_line
     from dcfpb.ground_motions.config import band_problem
+    from dcfpb.pipeline import STAGE_NAMES
     from dcfpb.safe_yaml import YAMLInputError, load
 
     if path == "" or not os.path.isfile(path):
@@ -106,7 +107,9 @@ def _config(path: str | None) -> dict:
     data = {} if data is None else data
     if not isinstance(data, dict):
         raise UserError(f"--config {path}: expected a YAML mapping at the top level")
-    ingest = data["ingest"] if "ingest" in data else data
+    # a pipeline config (any of its sections present) gives its ingest part; else the mapping is that part
+    whole = bool(set(data) & {*STAGE_NAMES, "model", "friction", "report"})
+    ingest = (data.get("ingest") or {}) if whole else data
     if not isinstance(ingest, dict):
         raise UserError(f"--config {path}: ingest: expected a mapping of ingest keys")
     line = config_error_line({"ingest": ingest}, _ingest_schema())
@@ -115,7 +118,7 @@ def _config(path: str | None) -> dict:
     problem = band_problem(ingest)
     if problem:
         raise UserError(f"--config {path}: {problem}")
-    return data
+    return {"ingest": ingest}
 
 
 def _ingest_schema():
