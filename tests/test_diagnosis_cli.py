@@ -80,6 +80,7 @@ def test_diagnose_json_has_the_fixed_keys(lab_dir, tmp_path, capsys):
 )
 def test_bad_input_is_one_line_exit_2(args, message, capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
+    (tmp_path / "b.yaml").write_text("model: simplified\nmu0: 0.075\n")  # the baseline is read first
     assert main(args) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and message in err[0]
