@@ -82,7 +82,7 @@ def loads(text: str, where: str = "<yaml>") -> Any:
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise YAMLInputError(f"{where}: {_where(mark)}: not valid YAML ({problem})") from None
+        raise YAMLInputError(f"{where}: not valid YAML ({_where(mark)}: {problem})") from None
 
 
 def load(path: str | os.PathLike) -> Any:
