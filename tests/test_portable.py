@@ -34,9 +34,7 @@ pytestmark = pytest.mark.portable
 
 
 def _committed(path: str) -> str:
-    return subprocess.run(
-        ["git", "show", f"HEAD:{path}"], cwd=REPO, capture_output=True, text=True, check=True
-    ).stdout
+    return subprocess.run(["git", "show", f"HEAD:{path}"], cwd=REPO, capture_output=True, text=True, check=True).stdout
 
 
 @pytest.fixture(scope="module")

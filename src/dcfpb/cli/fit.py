@@ -12,7 +12,7 @@ import logging
 import math
 import sys
 
-from . import UserError, require_output, require_positive
+from . import UserError, measured_test_inputs, require_bound, require_distinct, require_output, require_positive
 
 
 def register(sub) -> None:
@@ -43,6 +43,12 @@ def register(sub) -> None:
     p.add_argument("--phi", type=float, metavar="MM", help="slider diameter, mm, if the files lack slider_diameter_mm")
     p.add_argument("--Rs", type=float, metavar="MM", help="plate radius, mm, if the files lack Rs_mm")
     p.add_argument("--name", metavar="NAME", help="name of the law (default: the --out file name)")
+    p.add_argument(
+        "--allow-implausible",
+        action="store_true",
+        help="run even if --phi or --Rs lie outside their plausible range (dcfpb.bounds; refused by "
+        "default as a likely unit error)",
+    )
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")
     p.set_defaults(func=run)
 
@@ -58,8 +64,11 @@ def run(args) -> int:
     logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="dcfpb fit: %(message)s")
     log = logging.getLogger("dcfpb.fit")
     out = require_output("--out", args.out)
+    require_distinct([("--out", args.out)], measured_test_inputs("TESTS", args.tests))
     for flag, value in (("--mu0-start", args.mu0_start), ("--phi", args.phi), ("--Rs", args.Rs)):
         require_positive(flag, value)
+    require_bound("--phi", "phi_mm", args.phi, args.allow_implausible)
+    require_bound("--Rs", "Rs_mm", args.Rs, args.allow_implausible)
     if not args.mu0_start < 1:
         raise UserError(f"--mu0-start must be a friction coefficient below 1, got {args.mu0_start}")
     free = [n.strip() for n in args.free.split(",") if n.strip()] if args.free else None
