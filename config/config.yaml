@@ -27,7 +27,8 @@ friction:
 # Ground-motion ingestion and classification (dcfpb.ground_motions; defaults in
 # dcfpb.ground_motions.config.DEFAULT_CONFIG, which this section deep-updates).
 ingest:
-  sources: [fema_p695]                                   # + "peer" to read the PEER downloads in data/raw/peer/
+  sources: [fema_p695, nga_west2]                        # + "peer" to read the PEER downloads in data/raw/peer/
+  nga_west2_dir: data/raw/nga_west2                      # the thesis's NGA-West2 records (AT2 + SOURCES.csv)
   fema_sets: [farfield, nearfield_pulse, nearfield_no_pulse]
   peer_dir: data/raw/peer
   thesis_tables_dir: data/raw

@@ -255,6 +255,12 @@ def peer_input_files():
     return sorted(f for f in glob.glob(f"{folder}/**/*", recursive=True) if Path(f).is_file())
 
 
+def nga_west2_input_files():
+    """The shipped NGA-West2 folder's files (AT2 + SOURCES.csv), so editing one reruns its ingest."""
+    folder = config["ingest"].get("nga_west2_dir", "data/raw/nga_west2")
+    return sorted(f for f in glob.glob(f"{folder}/*") if Path(f).is_file())
+
+
 def thesis_record_tables():
     """data/raw/thesis_table_<n>.csv of the record tables the availability report reads."""
     from dcfpb.ground_motions.availability import THESIS_TABLES

@@ -3,8 +3,8 @@
 #
 # Outputs every later stage reads (names defined in common.smk):
 #   CATALOGUE  = results/ingest/catalogue.nc        the embedded FEMA P695 records (always built)
-#   CATALOGUES = catalogue_paths() = [CATALOGUE, results/ingest/catalogue_peer.nc if "peer" in
-#                ingest.sources]
+#   CATALOGUES = catalogue_paths() = [CATALOGUE, results/ingest/catalogue_<source>.nc of every other
+#                ingest.sources entry: nga_west2 (the shipped thesis records), peer (the user's downloads)]
 # Stage rules take `input: catalogue=CATALOGUE` (or `catalogues=CATALOGUES`) and read records with
 # dcfpb.ground_motions.load_record(rsn, catalogue_nc).  Classes with no record (LD in FEMA P695)
 # stay empty: report them, never fake them.
@@ -28,6 +28,29 @@ rule build_catalogue:
     params:
         cfg=config_subset("ingest"),
         source="fema_p695",
+        code=INGEST_CODE,
+    script:
+        "../scripts/ingest_catalogue.py"
+
+
+rule build_nga_west2_catalogue:
+    input:
+        nga_west2_input_files(),
+        thesis_record_tables(),
+    output:
+        "results/ingest/catalogue_nga_west2.nc",
+    log:
+        "logs/ingest/build_nga_west2_catalogue.log",
+    benchmark:
+        "benchmarks/ingest/build_nga_west2_catalogue.tsv"
+    conda:
+        ENV
+    resources:
+        runtime=10,
+        mem_mb=2000,
+    params:
+        cfg=config_subset("ingest"),
+        source="nga_west2",
         code=INGEST_CODE,
     script:
         "../scripts/ingest_catalogue.py"

@@ -28,7 +28,7 @@ def register(subparsers) -> None:
     q.set_defaults(func=cmd_show)
 
     q = sub.add_parser("ingest", help="build a catalogue netCDF from one source")
-    q.add_argument("--source", choices=["fema_p695", "peer"], default="fema_p695")
+    q.add_argument("--source", choices=["fema_p695", "nga_west2", "peer"], default="fema_p695")
     q.add_argument(
         "--peer-dir",
         metavar="DIR",
@@ -209,21 +209,34 @@ def cmd_ingest(args) -> int:
 def cmd_wanted(args) -> int:
     from dcfpb.ground_motions.classify import main_classes
     from dcfpb.ground_motions.config import merge_config
-    from dcfpb.ground_motions.wanted import fills_text, search_form_text, wanted_records
+    from dcfpb.ground_motions.wanted import (
+        fills_text,
+        not_in_peer_records,
+        search_form_text,
+        shipped_rows,
+        wanted_records,
+    )
 
     cfg = merge_config(_config(args.config).get("ingest", {}))
     if args.cls and args.cls not in main_classes(cfg):
         raise UserError(f"--class {args.cls!r}: expected one of {', '.join(main_classes(cfg))}")
-    wanted = _guard(wanted_records, _rows([None, *(args.catalogue or [])], cfg), cfg, args.table, args.cls)
+    rows = _rows([None, *(args.catalogue or [])], cfg)
+    if "nga_west2" in cfg["sources"]:  # the thesis records shipped with the project
+        rows += _guard(shipped_rows, cfg)
+    wanted = _guard(wanted_records, rows, cfg, args.table, args.cls)
+    others = _guard(not_in_peer_records, rows, cfg, args.table)
     form = search_form_text(wanted)
     if args.json:
-        print(json.dumps({"rsn_list": form, "records": wanted}, indent=1))
+        print(json.dumps({"rsn_list": form, "records": wanted, "not_in_peer": others}, indent=1))
         return 0
     scope = ("all thesis tables" if args.table == "all" else f"Table {args.table}") + (
         f", class {args.cls}" if args.cls else ""
     )
+    not_peer = "; ".join(f"{o['id']} ({o['earthquake']}, {o['station']}: {o['why']})" for o in others)
     if not wanted:
         print(f"No thesis record of {scope} is missing from the catalogues.")
+        if others:
+            print(f"Not PEER records (not available here): {not_peer}")
         return 0
     print(f"{len(wanted)} thesis records of {scope} are missing from the catalogues.")
     print("Paste into the 'RSN' field of the PEER NGA-West2 search form, download (unscaled), and put the")
@@ -234,6 +247,9 @@ def cmd_wanted(args) -> int:
     print(f"{'RSN':>6}  {'fills':32s}  earthquake / station")
     for w in wanted:
         print(f"{w['rsn']:>6}  {fills_text(w):32s}  {w['earthquake']} / {w['station']}")
+    if others:
+        print()
+        print(f"Not PEER records (not available from PEER): {not_peer}")
     return 0
 
 

@@ -18,7 +18,8 @@ import copy
 from typing import Any
 
 DEFAULT_CONFIG: dict[str, Any] = {
-    "sources": ["fema_p695"],
+    "sources": ["fema_p695", "nga_west2"],
+    "nga_west2_dir": "data/raw/nga_west2",
     "fema_sets": ["farfield", "nearfield_pulse", "nearfield_no_pulse"],
     "peer_dir": "data/raw/peer",
     "peer_metadata": "metadata.csv",

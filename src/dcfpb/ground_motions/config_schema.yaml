@@ -22,13 +22,14 @@ ingest:
             maxItems: 2
     sources:
       type: array
-      items: {enum: [fema_p695, peer]}
+      items: {enum: [fema_p695, nga_west2, peer]}
       minItems: 1
       uniqueItems: true
     fema_sets:
       type: array
       items: {enum: [farfield, nearfield_pulse, nearfield_no_pulse]}
       uniqueItems: true
+    nga_west2_dir: {type: string, description: "folder of the shipped NGA-West2 thesis records (AT2 files + SOURCES.csv)"}
     peer_dir: {type: string, description: "folder of PEER downloads (_SearchResults.csv + AT2, or the .zip), or of AT2 files + metadata CSV"}
     peer_metadata: {type: string, description: "metadata CSV, relative to peer_dir unless absolute; used when present"}
     peer_apply_scale_factor: {type: boolean, description: "multiply each PEER record by its download's Scale Factor (default: records as recorded)"}

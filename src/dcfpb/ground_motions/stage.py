@@ -25,13 +25,15 @@ from dcfpb.ground_motions.catalogue import (
 from dcfpb.ground_motions.config import merge_config
 from dcfpb.ground_motions.errors import GroundMotionInputError
 from dcfpb.ground_motions.fema import fema_version, load_fema_pairs
+from dcfpb.ground_motions.nga_west2 import load_nga_west2_pairs
 from dcfpb.ground_motions.peer import load_peer_pairs
 
-SOURCES = ("fema_p695", "peer")
+SOURCES = ("fema_p695", "nga_west2", "peer")
 
 
 def build_source(cfg: dict, source: str = "fema_p695") -> xr.Dataset:
-    """Catalogue dataset of one source: ``fema_p695`` (embedded) or ``peer`` (ingest.peer_dir)."""
+    """Catalogue dataset of one source: ``fema_p695`` (embedded), ``nga_west2`` (the shipped thesis records,
+    ingest.nga_west2_dir, metadata from the thesis tables) or ``peer`` (the user's downloads, ingest.peer_dir)."""
     cfg = merge_config(cfg)
     if source == "fema_p695":
         pairs = load_fema_pairs(cfg["fema_sets"])
@@ -40,6 +42,14 @@ def build_source(cfg: dict, source: str = "fema_p695") -> xr.Dataset:
             "source_package": f"fema-p695 {fema_version()}",
             "source_sets": ",".join(cfg["fema_sets"]),
             "source_variable": "RecordedAcceleration (unscaled)",
+        }
+    elif source == "nga_west2":
+        pairs = load_nga_west2_pairs(cfg["nga_west2_dir"], cfg["thesis_tables_dir"])
+        attrs = {
+            "source": source,
+            "source_dir": str(cfg["nga_west2_dir"]),
+            "source_metadata": "thesis tables " + str(cfg["thesis_tables_dir"]) + "/thesis_table_*.csv",
+            "source_variable": "PEER NGA-West2 AT2 acceleration (unscaled)",
         }
     elif source == "peer":
         scaled = bool(cfg["peer_apply_scale_factor"])

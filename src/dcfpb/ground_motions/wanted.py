@@ -44,6 +44,33 @@ def wanted_records(records: list[dict], cfg: dict, tables: str = "all", cls: str
     return list(by_rsn.values())
 
 
+def not_in_peer_records(records: list[dict], cfg: dict, tables: str = "all") -> list[dict]:
+    """Thesis records that are no PEER record (the JMA records TSD, TIM of Tables 2-4 / 3-4), once each:
+    id, earthquake, station, tables, why."""
+    rows = availability_rows(records, thesis_tables_dir(cfg["thesis_tables_dir"]), cfg)
+    chosen = THESIS_TABLES if tables == "all" else (tables,)
+    out: dict[tuple, dict] = {}
+    for r in rows:
+        if r["kind"] == "thesis_record" and r["status"] == "not_in_peer" and r["table"] in chosen:
+            o = out.setdefault(
+                (r["earthquake"], r["station"]),
+                {"id": r["thesis_id"], "earthquake": r["earthquake"], "station": r["station"], "tables": []},
+            )
+            if r["table"] not in o["tables"]:
+                o["tables"].append(r["table"])
+            o["why"] = "JMA / K-NET record, not in PEER NGA-West2; Tables " + ", ".join(o["tables"])
+    return list(out.values())
+
+
+def shipped_rows(cfg: dict) -> list[dict]:
+    """Catalogue rows of the NGA-West2 thesis records shipped in ``ingest.nga_west2_dir``."""
+    from dcfpb.ground_motions.catalogue import build_catalogue, catalogue_rows
+    from dcfpb.ground_motions.nga_west2 import load_nga_west2_pairs
+
+    pairs = load_nga_west2_pairs(cfg["nga_west2_dir"], thesis_tables_dir(cfg["thesis_tables_dir"]))
+    return catalogue_rows(build_catalogue(pairs, cfg, {"source": "nga_west2"}))
+
+
 def search_form_text(wanted: list[dict]) -> str:
     """The RSNs as the PEER NGA-West2 search form takes them: ``180,182,1044``."""
     return ",".join(str(w["rsn"]) for w in wanted)
