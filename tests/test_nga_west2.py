@@ -142,4 +142,3 @@ def test_wanted_lists_only_the_records_still_missing(capsys, tmp_path):
     (tmp_path / "fema.yaml").write_text(yaml.safe_dump(cfg))
     assert main(["gm", "wanted", "--json", "--config", str(tmp_path / "fema.yaml")]) == 0
     assert len(json.loads(capsys.readouterr().out)["rsn_list"].split(",")) == 22
-

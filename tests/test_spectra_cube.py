@@ -227,24 +227,27 @@ def test_table_4_10_applies_the_rule_per_tb_and_shows_the_thesis_row(small_cube)
         small_cube, np.array([[150.0, 500.0], [200.0, 300.0]]), np.array([[0.10, 0.10], [0.15, 0.12]])
     )
     cal.attrs["mu0_source"] = "calibrated"
-    t = table_4_10(cs, [3, 5, 9], ["NF65", "LD"], other=cal)
-    nf3 = t[(t["class"] == "NF65") & (t["Tb_s"] == 3)].iloc[0]
-    assert nf3["mu0_source"] == "thesis"
-    assert nf3["mu_n_thesis"] == THESIS_TABLE_4_10["NF65"][3][0]
-    assert (nf3["mu_n_thesis_mu0"], nf3["mu_n_calibrated_mu0"]) == (0.06, 0.03)
-    assert nf3["mu0_thesis_mu0"] == 0.113 and not nf3["mu0_extrapolated_thesis_mu0"]  # Table 4-9 point
-    assert nf3["d_1d_gap_pct_thesis_mu0"] == pytest.approx(100 * (200 / 250 - 1))
-    assert nf3["d_1d_gap_pct_calibrated_mu0"] == pytest.approx(100 * (150 / 250 - 1))
-    nf9 = t[(t["class"] == "NF65") & (t["Tb_s"] == 9)].iloc[0]
-    assert nf9["status_thesis_mu0"] == "Tb not on the spectra grid" and not nf9["mu0_extrapolated_thesis_mu0"]
+    spectra = {("classified", "thesis"): cs, ("classified", "calibrated"): cal}
+    t = table_4_10(spectra, [3, 5, 9], ["NF65", "LD"], configured=("classified", "thesis"))
+    assert len(t) == 2 * 3 * 2  # class x Tb x (record set, mu0 source), long form
+    nf3 = t[(t["class"] == "NF65") & (t["Tb_s"] == 3)].set_index("mu0_source")
+    assert nf3.loc["thesis", "configured"] and not nf3.loc["calibrated", "configured"]
+    assert set(nf3["mu_n_thesis"]) == {THESIS_TABLE_4_10["NF65"][3][0]}
+    assert (nf3.loc["thesis", "mu_n"], nf3.loc["calibrated", "mu_n"]) == (0.06, 0.03)
+    assert nf3.loc["thesis", "mu0"] == 0.113 and not nf3.loc["thesis", "mu0_extrapolated"]  # Table 4-9 point
+    assert nf3.loc["thesis", "d_1d_gap_pct"] == pytest.approx(100 * (200 / 250 - 1))
+    assert nf3.loc["calibrated", "d_1d_gap_pct"] == pytest.approx(100 * (150 / 250 - 1))
+    assert set(nf3["n_records"]) == {2}
+    # the thesis's Tb 3 s optimum is mu_n 0.09, not on this grid and no fine grid given: not interpolated
+    assert nf3["d_1d_mm_at_thesis_cell"].isna().all() and set(nf3["status_fine"]) == {"no fine grid"}
+    nf9 = t[(t["class"] == "NF65") & (t["Tb_s"] == 9)]
+    assert set(nf9["status"]) == {"Tb not on the spectra grid"} and not nf9["mu0_extrapolated"].any()
     ld = t[t["class"] == "LD"]
-    assert ld["mu_n_thesis_mu0"].isna().all() and set(ld["status_calibrated_mu0"]) == {"class empty"}
+    assert ld["mu_n"].isna().all() and set(ld["status"]) == {"class empty"}
     assert "utopia" in t.attrs["rule"]
-    # the figures read one source's rows back under the plain names
+    # the figures read the configured pair's rows back under the plain names
     view = table_4_10_for_source(t)
     assert view["mu_n"].tolist()[:2] == [0.06, 0.03] and "status" in view
     assert table_4_10_for_source(t, "calibrated")["mu_n"].tolist()[:2] == [0.03, 0.03]
-    # without the other source its columns are empty, not invented
-    alone = table_4_10(cs, [3], ["NF65"])
-    assert alone["mu_n_calibrated_mu0"].isna().all()
-    assert set(alone["status_calibrated_mu0"]) == {"not run with this mu0 source"}
+    with pytest.raises(ValueError, match="no rows of record set 'thesis_tables'"):
+        table_4_10_for_source(t, record_set="thesis_tables")

@@ -1,8 +1,9 @@
 # Stage "design": Table 4-10 optimum selection and the preliminary design of section 4.7
 # (package dcfpb.design, each rule's work in dcfpb.design.stage; dcfpb.spectra.selection; CLI `dcfpb design`).
 #
-#   select_optimum_designs -> Table 4-10 (the thesis rows beside ours with each mu0 source: the cube of the
-#                             configured friction.mu0_source and results/spectra/spectra_other_mu0.nc)
+#   select_optimum_designs -> Table 4-10 in long form: per class, Tb, record set and mu0 source (the cube of the
+#                             configured friction.mu0_source, results/spectra/spectra_other_mu0.nc and the fine
+#                             selection grid results/spectra/selection_grid.nc), the thesis's values beside
 #   plot_optimum_designs   -> Figs 4-27, 4-28, 4-29
 #   write_design_example   -> reports/design_example.md (the worked example of section 4.7.1)
 #
@@ -11,8 +12,9 @@
 
 DESIGN_CODE = code_version("dcfpb.spectra", "dcfpb.design.stage")
 _DESIGN_NOTE = (
-    "ours by the coded utopia-distance rule on the FEMA P695 class members (simplified model); "
-    "the thesis picked by eye on its six PEER records per class"
+    "ours by the coded utopia-distance rule (simplified model) on the records of each class: the present "
+    "records of its thesis table or every record our classifier puts in it; the thesis picked by eye on its "
+    "six PEER records per class"
 )
 
 
@@ -20,12 +22,14 @@ rule select_optimum_designs:
     input:
         cube=SPECTRA_CUBE,
         other=SPECTRA_OTHER_MU0,
+        fine=SPECTRA_SELECTION,
     output:
         table=thesis_table(
             "table_4-10",
             rule="select_optimum_designs",
-            note=f"{_DESIGN_NOTE}; thesis row beside ours with the thesis's mu0 and with our T05 "
-            "calibration; LD rows empty (no LD record)",
+            note=f"{_DESIGN_NOTE}; long form, one row per class, Tb, record set (thesis_tables / classified) "
+            "and mu0 source (thesis / calibrated): grid optimum, fine optimum (spectra.selection_mu_n, run), "
+            "class means at the thesis's cells, the thesis's values and the gaps",
         ),
     log:
         "logs/design/select_optimum_designs.log",
@@ -37,7 +41,7 @@ rule select_optimum_designs:
         runtime=5,
         mem_mb=1000,
     params:
-        cfg=config_subset("design"),
+        cfg=config_subset("design", "spectra"),
         code=DESIGN_CODE,
     script:
         "../scripts/design_table_4_10.py"

@@ -7,13 +7,18 @@
 #   simulate_spectra           -> results/spectra/spectra.nc    the cube: record x mu_n x Tb x dims x model
 #   simulate_spectra_other_mu0 -> results/spectra/spectra_other_mu0.nc
 #                                                               Tb rows of Tables 4-9/4-10 with the other mu0 source
+#   simulate_selection_grid    -> results/spectra/selection_grid.nc
+#                                                               fine mu_n grid (spectra.selection_mu_n + the thesis's
+#                                                               optimum mu_n) of the Table 4-10 cells, both mu0 sources;
+#                                                               cells the two cubes above hold are copied, not rerun
 #   plot_model_comparison                                       Figs 4-4/4-5 (simplified vs precise, NF65)
 #   simulate_histories -> plot_histories                        Figs 4-8, 4-9, 4-10
 #   plot_spectra_<class>                                        Figs 4-11.., 4-16.., 4-21.. of each class
 #   write_table_4_9                                             Table 4-9 (thesis mu0 row; d_1D per mu0 source)
 #
-# Records: the class members of the ingest catalogues (CATALOGUES), unscaled; an empty class (LD in
-# FEMA P695) stays empty and its thesis items stay "not reproducible".  Bearing: spectra.phi_mm
+# Records: two record sets per class (spectra.record_set picks the one the figures show; the cubes hold
+# both, each record simulated once): the present records of the class's thesis table (Tables 4-2..4-6)
+# or the class members of the ingest catalogues (CATALOGUES), unscaled; an empty class stays empty.  Bearing: spectra.phi_mm
 # (100 mm) with pressure / T0 / dt of the shared `model` section; mu0 per mu_n from `friction.mu0_source`
 # (dcfpb.calibration.mu0_for_mu_n: the thesis's published points, or our T05 calibration).
 
@@ -25,13 +30,18 @@ SPECTRA_CODE = code_version("dcfpb.spectra")
 SPECTRA_CUBE = "results/spectra/spectra.nc"
 SPECTRA_MU0 = "results/spectra/mu0.nc"
 SPECTRA_OTHER_MU0 = "results/spectra/spectra_other_mu0.nc"
+SPECTRA_SELECTION = "results/spectra/selection_grid.nc"
 THESIS_MU0_POINTS = workflow_relative(
     THESIS_MU0_CSV
 )  # published mu_n -> mu0 points (package data): editing them reruns
 # Tb rows and models of the tables that show both mu0 sources (Table 4-10: design; Table 4-9: spectra)
 _OTHER_TB = sorted({float(t) for t in design_options(config)["table_Tb_s"]} | {float(SPECTRA_OPT["table_4_9"]["Tb_s"])})
 _OTHER_MODELS = sorted({design_options(config)["model"], SPECTRA_OPT["histories"]["model"]})
-_SPECTRA_NOTE = "class members of the embedded FEMA P695 set (not the thesis's six PEER records per class), " "unscaled"
+_SPECTRA_NOTE = (
+    "present records of the class's thesis table (Tables 4-2..4-6), unscaled"
+    if SPECTRA_OPT["record_set"] == "thesis_tables"
+    else "every catalogue record our classifier puts in the class (not the thesis's six per class), unscaled"
+)
 # class -> (1D spectra, 2D/1D spectra, eta_T spectra) figure ids
 SPECTRA_CLASS_FIGURES = {
     "NF65": ("fig_4-11", "fig_4-16", "fig_4-21"),
@@ -151,6 +161,32 @@ rule simulate_spectra_other_mu0:
         "../scripts/spectra_simulate_other.py"
 
 
+rule simulate_selection_grid:
+    input:
+        law=LAW_INPUT,
+        catalogues=CATALOGUES,
+        mu0_points=THESIS_MU0_POINTS,
+        cube=SPECTRA_CUBE,
+        other=SPECTRA_OTHER_MU0,
+    output:
+        SPECTRA_SELECTION,
+    log:
+        "logs/spectra/simulate_selection_grid.log",
+    benchmark:
+        "benchmarks/spectra/simulate_selection_grid.tsv"
+    conda:
+        ENV
+    threads: 2
+    resources:
+        runtime=15,
+        mem_mb=2000,
+    params:
+        cfg=config_subset("spectra", "model", "ingest", "friction", "design"),
+        code=SPECTRA_CODE,
+    script:
+        "../scripts/spectra_selection_grid.py"
+
+
 _COMPARE = [c for c in SPECTRA_OPT["precise_classes"] if c in SPECTRA_OPT["classes"]]
 if "precise" in SPECTRA_OPT["models"] and _COMPARE:
 
@@ -221,8 +257,8 @@ rule plot_histories:
         fig_4_10=thesis_figure(
             "fig_4-10",
             rule="plot_histories",
-            note="RSN 180 is not in FEMA P695: the first present of spectra.histories.fig_4_10.rsn "
-            "(RSN 182, El Centro Array #7, same event, Tp 4.38 s in Table 4-2)",
+            note="the first present of spectra.histories.fig_4_10.rsn: RSN 180 (shipped NGA-West2 record) "
+            "or RSN 182 (El Centro Array #7, same event, Tp 4.38 s in Table 4-2)",
         ),
     log:
         "logs/spectra/plot_histories.log",
@@ -294,8 +330,8 @@ rule write_table_4_9:
             "table_4-9",
             rule="write_table_4_9",
             note="thesis mu0 row beside the mu0 of both sources, d_1D with each (thesis d_1D withheld); "
-            "Table 4-2 records present (RSN 182, 1063) first, then the other FEMA P695 members "
-            "of NF65; missing thesis records listed",
+            "the six Table 4-2 records first, then the other records our classifier puts in NF65, each "
+            "with the record sets that hold it (thesis_tables / classified); missing thesis records listed",
         ),
     log:
         "logs/spectra/write_table_4_9.log",

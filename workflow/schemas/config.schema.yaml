@@ -248,6 +248,24 @@ properties:
         default: [3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]
         description: isolation periods of the grid, s (Table 4-8)
       phi_mm: {$ref: "#/$defs/positive", default: 100.0, description: slider diameter of the spectra bearings (mm)}
+      record_set:
+        type: string
+        enum: [thesis_tables, classified]
+        default: thesis_tables
+        description: >-
+          records of a class in the figures (4-4..4-25): thesis_tables = the present records of the class's
+          thesis table (4-2 NF65, 4-3 NF70, 4-4 NF75, 4-5 SD, 4-6 LD); classified = every catalogue record our
+          classifier puts in the class. Tables 4-9/4-10 and the design example show both sets; the cube holds both.
+      selection_mu_n:
+        type: array
+        items: {$ref: "#/$defs/positive"}
+        uniqueItems: true
+        default: [0.015, 0.02, 0.025, 0.03, 0.035, 0.04, 0.045, 0.05, 0.055, 0.06, 0.065, 0.07, 0.075, 0.08,
+                  0.085, 0.09, 0.095, 0.1, 0.105, 0.11, 0.115, 0.12]
+        description: >-
+          fine mu_n grid of the Table 4-10 optimum selection, run (simulated) only for the Table 4-10 classes
+          and Tb rows (design.table_Tb_s), 1D runs, both mu0 sources; the thesis's own optimum cells are run
+          beside it. Empty: grid optimum only.
       classes:
         type: array
         items: {$ref: "#/$defs/class_name"}

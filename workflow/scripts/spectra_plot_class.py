@@ -16,7 +16,7 @@ with script_logging(snakemake) as log:
     cls = snakemake.params.cls
     cube = xr.load_dataset(snakemake.input[0])
     model = design_options(cfg)["model"]
-    cs = class_spectra(cube, model)
+    cs = class_spectra(cube, model, record_set=opt["record_set"])
     inputs = list(snakemake.input)
     c = cs.sel(class_name=cls)
     if int(c["n_records"]) == 0:
@@ -37,4 +37,10 @@ with script_logging(snakemake) as log:
         save_figure(
             plot_ratio_spectra(cs, cls, "txy", tb, mu, optima), snakemake.output.fig_txy, snakemake.rule, cfg, inputs
         )
-        log.info("%s: %d records; optima %s", cls, int(c["n_records"]), [(r.Tb_s, r.mu_n) for r in optima.itertuples()])
+        log.info(
+            "%s (%s): %d records; optima %s",
+            cls,
+            opt["record_set"],
+            int(c["n_records"]),
+            [(r.Tb_s, r.mu_n) for r in optima.itertuples()],
+        )

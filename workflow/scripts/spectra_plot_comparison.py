@@ -13,7 +13,8 @@ with script_logging(snakemake) as log:
     opt = spectra_options(cfg)
     cls = snakemake.params.cls
     cube = xr.load_dataset(snakemake.input[0])
-    cs_s, cs_p = class_spectra(cube, "simplified"), class_spectra(cube, "precise")
+    rs = opt["record_set"]
+    cs_s, cs_p = class_spectra(cube, "simplified", record_set=rs), class_spectra(cube, "precise", record_set=rs)
     for quantity, out in (("a", snakemake.output.fig_4_4), ("d", snakemake.output.fig_4_5)):
         fig = plot_model_comparison(cs_s, cs_p, cls, quantity, opt["plot_Tb_s"], opt["plot_mu_n"])
         save_figure(fig, out, snakemake.rule, cfg, list(snakemake.input))

@@ -41,6 +41,13 @@ def register(sub) -> None:
     p.add_argument("--spectra", default=DEFAULT_SPECTRA, metavar="NC", help=f"spectra cube (default {DEFAULT_SPECTRA})")
     p.add_argument("--model", default="simplified", choices=("simplified", "precise"), help="model of the spectra used")
     p.add_argument(
+        "--record-set",
+        default="classified",
+        choices=("classified", "thesis_tables"),
+        help="records of a class: every record our classifier puts in it (default), or the present records of "
+        "its thesis table (Tables 4-2..4-6)",
+    )
+    p.add_argument(
         "--mu0-source",
         choices=("thesis", "calibrated"),
         help="refuse a cube whose mu0 per mu_n came from another source (the output always names the "
@@ -61,7 +68,7 @@ def _finite(name: str, v) -> None:
         raise UserError(f"{name}: expected a finite number, got {v}")
 
 
-def load_class_spectra(path: str, model: str):
+def load_class_spectra(path: str, model: str, record_set: str = "classified"):
     """Class-mean spectra of ``model`` from the cube at ``path`` (UserError if missing or malformed)."""
     import xarray as xr
 
@@ -89,7 +96,10 @@ def load_class_spectra(path: str, model: str):
             f"{path}: model {model!r} not in the cube (models: {', '.join(map(str, cube['model'].values))})"
         )
     with cube:
-        return class_spectra(cube.load(), model)
+        try:
+            return class_spectra(cube.load(), model, record_set=record_set)
+        except ValueError as exc:
+            raise UserError(f"{path}: {exc}") from None
 
 
 def check_cube_law(path: str, attrs: dict, spec: str, model: str | None = None) -> None:
@@ -114,7 +124,7 @@ def run(args) -> int:
 
     for name in ("d_max", "Ts", "aspect", "tb_min_uplift"):
         _finite(f"--{name.replace('_', '-')}", getattr(args, name))
-    cs = load_class_spectra(args.spectra, args.model)
+    cs = load_class_spectra(args.spectra, args.model, args.record_set)
     cube_source = cs.attrs.get("mu0_source", "calibrated")
     if args.mu0_source is not None and args.mu0_source != cube_source:
         raise UserError(
@@ -128,6 +138,7 @@ def run(args) -> int:
     except ValueError as exc:
         raise UserError(str(exc)) from None
     res["spectra"] = str(args.spectra)
+    res["record_set"] = args.record_set
     res["law"] = cs.attrs.get("law", "thesis")
     if cs.attrs.get("law_sha256"):
         res["law_sha256"] = cs.attrs["law_sha256"]

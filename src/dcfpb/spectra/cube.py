@@ -9,8 +9,11 @@
 * ``d_txy_mm``, ``a_txy_g`` ``(record, mu_n, Tb_s, model)``: the eta_T run (C1 with
   the 2D temperature history, section 3.5.3);
 * ``mu0(mu_n, model)`` of the table's ``mu0_source`` (attribute; ``dcfpb.calibration.mu0_for_mu_n``)
-  with ``mu0_extrapolated(mu_n)``, ``Rs_mm(Tb_s)``, record metadata (``cls`` = class, M, Rjb, Tp, ...)
-  as coordinates, and ``n_records(class_name)`` with ``class_note`` (why a class is empty).
+  with ``mu0_extrapolated(mu_n)``, ``Rs_mm(Tb_s)``, record metadata (``cls`` = class by our
+  classifier, ``thesis_cls`` = class whose thesis table lists the record, M, Rjb, Tp, ...) as coordinates,
+  and per class ``n_records`` (classified), ``n_records_thesis_tables``, ``n_thesis_table`` (listed),
+  ``thesis_records_missing`` with ``class_note`` (why a class is empty).  The cube holds the records of
+  both record sets (``dcfpb.spectra.records``), each simulated once.
 
 Cells a model was not run for (precise outside ``precise_classes``) are NaN, and so are the
 cells of a mu_n whose mu0 the source refused (NaN in the mu0 table).
@@ -72,18 +75,16 @@ def plan_jobs(cr: ClassRecords, grid: SpectraGrid, precise_classes, mu0=None) ->
 
     mu0: {model: mu0 per mu_n}; a mu_n whose mu0 is NaN (refused by its source) gets no job.
     """
-    rec_index = {rsn: i for i, rsn in enumerate(cr.rsns())}
     jobs = []
-    for cls, members in cr.members.items():
+    for i, (_, _, meta, cls, thesis_cls) in enumerate(cr.records()):
         for model in grid.models:
-            if model == "precise" and cls not in precise_classes:
+            if model == "precise" and cls not in precise_classes and thesis_cls not in precise_classes:
                 continue
-            for rsn, _, meta in members:
-                for i_mu in range(len(grid.mu_n)):
-                    if mu0 is not None and not np.isfinite(mu0[model][i_mu]):
-                        continue
-                    for i_tb in range(len(grid.Tb_s)):
-                        jobs.append((rec_index[rsn], cls, model, i_mu, i_tb, _COST[model] * float(meta["duration_s"])))
+            for i_mu in range(len(grid.mu_n)):
+                if mu0 is not None and not np.isfinite(mu0[model][i_mu]):
+                    continue
+                for i_tb in range(len(grid.Tb_s)):
+                    jobs.append((i, cls or thesis_cls, model, i_mu, i_tb, _COST[model] * float(meta["duration_s"])))
     jobs.sort(key=lambda j: -j[5])
     return [j[:5] for j in jobs]
 
@@ -152,7 +153,7 @@ def compute_spectra(
         threads=threads,
         runs_per_s=round(n_runs / runtime, 2) if runtime > 0 else float("nan"),
         steps_per_s=round(steps * bin(runs).count("1") / runtime, 1) if runtime > 0 else float("nan"),
-        precise_classes=",".join(c for c in precise_classes if c in cr.members),
+        precise_classes=",".join(c for c in precise_classes if c in cr.members or c in cr.thesis_members),
         mu0_source=mu0_source,
         mu0_calibration=calibration,
         dt_s=grid.dt_s,
@@ -176,7 +177,8 @@ def compute_spectra(
 def assemble_cube(res, cr: ClassRecords, pairs, grid: SpectraGrid, table: xr.Dataset, runs: int) -> xr.Dataset:
     """The cube from batch results ``res`` (record, mu_n, Tb, model, N_OUT); ``pairs``: [(rsn, class, record)]."""
     rsns = [rsn for rsn, _, _ in pairs]
-    meta = {rsn: m for cls in cr.members for rsn, _, m in cr.members[cls]}
+    records = {r[0]: r for r in cr.records()}
+    meta = {rsn: r[2] for rsn, r in records.items()}
     dims5 = ("record", "mu_n", "Tb_s", "dims", "model")
     dims4 = ("record", "mu_n", "Tb_s", "model")
 
@@ -217,6 +219,7 @@ def assemble_cube(res, cr: ClassRecords, pairs, grid: SpectraGrid, table: xr.Dat
         if name in table:  # both sources side by side (Tables 4-7, 4-9, 4-10)
             data[name] = (table[name].dims, table[name].values, dict(table[name].attrs))
     classes = list(cr.members) + list(cr.empty)
+    classes += [c for c in cr.thesis_members if c not in classes]
     coords = {
         "record": ("record", np.array(rsns, dtype=np.int64), {"long_name": "PEER record sequence number (RSN)"}),
         "mu_n": ("mu_n", np.asarray(grid.mu_n), {"units": "1", "long_name": "nominal friction coefficient (eq 4-1)"}),
@@ -224,7 +227,16 @@ def assemble_cube(res, cr: ClassRecords, pairs, grid: SpectraGrid, table: xr.Dat
         "dims": ("dims", np.array([1, 2]), {"long_name": "1: C1 alone, 2: pair (C1, C2)"}),
         "model": ("model", list(grid.models), {"long_name": "friction/heat model"}),
         "Rs_mm": ("Tb_s", grid.Rs_mm, {"units": "mm", "long_name": "plate radius, eq 4-2"}),
-        "cls": ("record", [c for _, c, _ in pairs], {"long_name": "ground-motion class (ingest stage)"}),
+        "cls": (
+            "record",
+            [c for _, c, _ in pairs],
+            {"long_name": "ground-motion class by our classifier (ingest stage; '' = in none of the classes run)"},
+        ),
+        "thesis_cls": (
+            "record",
+            [records[r][4] if r in records else "" for r in rsns],
+            {"long_name": "class whose thesis table (Tables 4-2..4-6) lists the record ('' = none)"},
+        ),
         "class_name": ("class_name", classes, {"long_name": "ground-motion classes requested"}),
     }
     units = {
@@ -249,6 +261,21 @@ def assemble_cube(res, cr: ClassRecords, pairs, grid: SpectraGrid, table: xr.Dat
         "class_name",
         np.array([len(cr.members.get(c, [])) for c in classes]),
         {"long_name": "records in the class"},
+    )
+    data["n_records_thesis_tables"] = (
+        "class_name",
+        np.array([len(cr.thesis_members.get(c, [])) for c in classes]),
+        {"long_name": "records of the class's thesis table present in the catalogues (record set thesis_tables)"},
+    )
+    data["n_thesis_table"] = (
+        "class_name",
+        np.array([len(cr.thesis_rsns.get(c, [])) for c in classes]),
+        {"long_name": "records the class's thesis table lists (Tables 4-2..4-6)"},
+    )
+    data["thesis_records_missing"] = (
+        "class_name",
+        [" ".join(str(r) for r in cr.thesis_missing(c)) for c in classes],
+        {"long_name": "RSNs of the class's thesis table missing from the catalogues"},
     )
     data["class_note"] = (
         "class_name",

@@ -50,12 +50,34 @@ def record_values(cube: xr.Dataset, model: str = "simplified") -> xr.Dataset:
     return out.drop_vars([v for v in out.coords if v not in ("record", "mu_n", "Tb_s", "cls", "Rs_mm")])
 
 
-def class_spectra(cube: xr.Dataset, model: str = "simplified", classes=None) -> xr.Dataset:
+RECORD_SET_COORD = {"classified": "cls", "thesis_tables": "thesis_cls"}
+"""Cube coordinate that names each record's class in a record set (``dcfpb.spectra.records.RECORD_SETS``)."""
+
+
+def set_classes(cube: xr.Dataset, record_set: str = "classified") -> np.ndarray:
+    """Class of every cube record in ``record_set`` ('' = none); ValueError if the cube lacks that set."""
+    if record_set not in RECORD_SET_COORD:
+        raise ValueError(f"record set {record_set!r}: expected one of {', '.join(RECORD_SET_COORD)}")
+    coord = RECORD_SET_COORD[record_set]
+    if coord not in cube.coords and coord not in cube.variables:
+        raise ValueError(f"the spectra cube has no record set {record_set!r} (no '{coord}' coordinate)")
+    return np.asarray(cube[coord].values).astype(str)
+
+
+def class_spectra(
+    cube: xr.Dataset, model: str = "simplified", classes=None, record_set: str = "classified"
+) -> xr.Dataset:
     """Class means, dims (class_name, mu_n, Tb_s), plus the section 4.3 limits and n_records.
 
-    A class with no records (or not run with ``model``) is all NaN.
+    record_set: ``classified`` (the records our classifier puts in each class) or ``thesis_tables``
+    (the present records of each class's thesis table, Tables 4-2..4-6).  ``n_records`` counts the
+    records averaged, ``n_thesis_records`` how many of them the thesis table lists (of
+    ``n_thesis_table``), ``thesis_records_missing`` names the absent ones.  A class with no records
+    (or not run with ``model``) is all NaN.
     """
+    members = set_classes(cube, record_set)
     per = record_values(cube, model)
+    per = per.assign_coords(cls=("record", members))
     classes = list(classes if classes is not None else cube["class_name"].values)
     means = []
     for cls in classes:
@@ -68,8 +90,37 @@ def class_spectra(cube: xr.Dataset, model: str = "simplified", classes=None) -> 
     out = xr.concat(means, dim=xr.DataArray(classes, dims="class_name", name="class_name"))
     for name, (units, long) in VARIABLES.items():
         out[name].attrs = {"units": units, "long_name": long}
-    n = [int((cube["cls"] == c).sum()) for c in classes]
+    n = [int((members == c).sum()) for c in classes]
     out["n_records"] = ("class_name", np.array(n), {"long_name": "records averaged"})
+    th = set_classes(cube, "thesis_tables") if "thesis_cls" in cube.coords else np.array([""] * len(members))
+    rsns = cube["record"].values
+    listed = {c: [] for c in classes}
+    if "thesis_records_missing" in cube:  # RSNs of each thesis table absent from every catalogue
+        for c in classes:
+            if c in cube["class_name"].values:
+                listed[c] = [int(x) for x in str(cube["thesis_records_missing"].sel(class_name=c).values).split()]
+    n_th, n_listed, missing = [], [], []
+    for c in classes:
+        averaged = set(rsns[members == c])
+        table = set(rsns[th == c]) | set(listed[c])
+        n_th.append(len(averaged & table))
+        known = "n_thesis_table" in cube and c in cube["class_name"].values
+        n_listed.append(int(cube["n_thesis_table"].sel(class_name=c)) if known else len(table))
+        missing.append(" ".join(str(r) for r in sorted(table - averaged)))
+    out["n_thesis_records"] = (
+        "class_name",
+        np.array(n_th),
+        {"long_name": "records averaged that the class's thesis table (Tables 4-2..4-6) lists"},
+    )
+    out["n_thesis_table"] = ("class_name", np.array(n_listed), {"long_name": "records the class's thesis table lists"})
+    out["thesis_records_missing"] = (
+        "class_name",
+        np.array(missing, dtype=object),
+        {
+            "long_name": "RSNs of the class's thesis table not averaged (missing from the catalogues or, "
+            "record set classified, put in another class)"
+        },
+    )
     ran = [bool(np.isfinite(out["d_1d_mm"].sel(class_name=c)).any()) for c in classes]
     out["has_model_runs"] = ("class_name", np.array(ran), {"long_name": f"class was run with the {model} model"})
     rs = cube["Rs_mm"]
@@ -89,6 +140,7 @@ def class_spectra(cube: xr.Dataset, model: str = "simplified", classes=None) -> 
         )
     out.attrs.update(
         model=model,
+        record_set=record_set,
         statistic="mean over the records of each class; ratios: mean of per-record ratios",
         vertical_ratio=cube.attrs.get("vertical_ratio", 0.15),
         mu0_source=cube.attrs.get("mu0_source", "calibrated"),

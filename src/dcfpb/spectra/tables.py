@@ -137,7 +137,9 @@ def table_4_9(
     source, then per record d_1D with mu0 from each source (``mu0_source`` column): ``cube``
     holds the configured source, ``other`` (optional) the other one, run for the same cells.
     The thesis d_1D values are withheld; thesis records missing from the catalogues are listed
-    with NaN.  A mu_n whose thesis mu0 is extrapolated is named in the mu0 row's label.
+    with NaN.  ``record_sets`` names the record sets of the class that hold each record
+    (``thesis_tables``: listed by the class's thesis table; ``classified``: put in the class by our
+    classifier).  A mu_n whose thesis mu0 is extrapolated is named in the mu0 row's label.
     """
     tb = float(cube["Tb_s"].sel(Tb_s=tb_s, method="nearest"))
     mus = cube["mu_n"].values
@@ -149,7 +151,7 @@ def table_4_9(
     def per_mu(values):
         return {f"{m:g}": float(v) for m, v in zip(mus, values, strict=False)}
 
-    blank = {"RSN": "", "Tp_s": math.nan, "role": ""}
+    blank = {"RSN": "", "Tp_s": math.nan, "role": "", "record_sets": ""}
     rows = []
     if "mu0_published" in cube:
         rows.append(
@@ -169,10 +171,18 @@ def table_4_9(
             ext = [f"{m:g}" for m, e in zip(mus, flags, strict=False) if e]
             label += f"; extrapolated beyond Table 4-9 at mu_n {', '.join(ext)}" if ext else ""
         rows.append({"row": label, "mu0_source": source, **blank, **per_mu(mu0.values)})
-    members = cube["record"].values[cube["cls"].values == cls]
+    in_classified = cube["cls"].values.astype(str) == cls
+    in_thesis = (
+        cube["thesis_cls"].values.astype(str) == cls if "thesis_cls" in cube.coords else np.zeros_like(in_classified)
+    )
+    members = cube["record"].values[in_classified | in_thesis]
+    sets = {
+        int(r): ", ".join(n for n, f in (("thesis_tables", t), ("classified", c)) if f)
+        for r, t, c in zip(cube["record"].values, in_thesis, in_classified, strict=True)
+    }
     ordered = [r for r in thesis_rsns if r in members] + [r for r in members if r not in thesis_rsns]
     for rsn in ordered:
-        role = "thesis record" if rsn in thesis_rsns else "substitute (FEMA P695 member of the class)"
+        role = "thesis record" if rsn in thesis_rsns else "substitute (member of the class by our classifier)"
         for source in order:
             c = cubes[source]
             if rsn not in c["record"].values or tb not in c["Tb_s"].values:
@@ -186,6 +196,7 @@ def table_4_9(
                     "RSN": int(rsn),
                     "Tp_s": float(cube["Tp_s"].sel(record=rsn)),
                     "role": role,
+                    "record_sets": sets[int(rsn)],
                     **per_mu(d),
                 }
             )
@@ -198,6 +209,7 @@ def table_4_9(
                     "RSN": int(rsn),
                     "Tp_s": math.nan,
                     "role": "thesis record missing from the catalogues",
+                    "record_sets": "",
                     **{f"{m:g}": math.nan for m in mus},
                 }
             )
@@ -262,70 +274,231 @@ def optimum_rows(cs: xr.Dataset, tb_rows, classes=None, d_max_mm: float | None =
     return pd.DataFrame(rows)
 
 
-def table_4_10(cs: xr.Dataset, tb_rows=(3, 6, 9), classes=None, other: xr.Dataset | None = None) -> pd.DataFrame:
-    """Table 4-10: the thesis row beside our optimum rows with mu0 from each source, and the gaps to the thesis.
+def _cell_values(c: xr.Dataset, k: int) -> dict:
+    """Table 4-10 quantities (and mu0) of cell ``k`` of one class and Tb of a class_spectra slice."""
+    sel = c.isel(mu_n=k)
+    out = {"mu_n": float(sel["mu_n"]), **{v: float(sel[v]) for v in TABLE_4_10_COLUMNS[1:]}}
+    out["mu0"] = float(sel["mu0"]) if "mu0" in c else math.nan
+    out["mu0_extrapolated"] = bool(sel["mu0_extrapolated"]) if "mu0_extrapolated" in c else False
+    return out
 
-    ``cs``: class spectra (``stats.class_spectra``) of the configured mu0 source (attribute
-    ``mu0_source``); ``other``: those of the other source for the same Tb rows (optional).
-    Columns per Table 4-10 quantity: ``<q>_thesis`` (printed), ``<q>_thesis_mu0`` (ours, mu0
-    from the thesis's published points), ``<q>_calibrated_mu0`` (ours, our T05 calibration);
-    then the mu0 of each selected cell, the relative gaps of d_1D / a_1D to the thesis per
-    source and each source's status.  So a gap that is the same in both sources comes from the
-    record set and the rule, the difference between them from the mu_n -> mu0 mapping.
-    ``mu0_source`` names the configured source (the one the figures show).
+
+def _gap_pct(ours: float, thesis: float) -> float:
+    return 100 * (ours / thesis - 1) if np.isfinite(ours) and np.isfinite(thesis) and thesis else math.nan
+
+
+def table_4_10(
+    spectra,
+    tb_rows=(3, 6, 9),
+    classes=None,
+    fine=None,
+    selection_mu_n=(),
+    configured: tuple[str, str] | None = None,
+) -> pd.DataFrame:
+    """Table 4-10 in long form: one row per (class, Tb_s, record_set, mu0_source).
+
+    ``spectra``: {(record_set, mu0_source): class spectra (``stats.class_spectra``) of the Table 4-7 grid};
+    ``fine``: the same keys for the fine selection grid (``fine_selection``; optional).  Per row:
+
+    * ``n_records`` (records averaged), ``n_thesis_records`` (of them listed by the class's thesis
+      table), ``n_thesis_table`` (listed), ``thesis_records_missing`` (RSNs not averaged);
+    * the grid optimum by the utopia rule (``selection``): ``mu_n``, ``d_1d_mm``, ``a_1d_g``,
+      ``d2d_d1d``, ``a2d_a1d``, ``dtxy_d1d``, ``atxy_a1d``, ``mu0``, ``status``;
+    * the fine optimum among ``selection_mu_n`` (``*_fine``), run, not interpolated;
+    * the class means at the thesis's own optimum cell (its mu_n and Tb), from runs at that mu_n:
+      ``d_1d_mm_at_thesis_cell``, ``a_1d_g_at_thesis_cell`` (the fine grid; else the Table 4-7 grid
+      when the thesis mu_n is on it; else NaN);
+    * the thesis's printed values (``*_thesis``) and the relative gaps in % of d_1D and a_1D
+      (grid optimum, fine optimum, thesis cell).
+
+    ``configured``: (record_set, mu0_source) of the run's config (column ``configured``).
     """
-    configured = cs.attrs.get("mu0_source", "calibrated")
-    spectra = {configured: cs}
-    if other is not None:
-        spectra.setdefault(other.attrs.get("mu0_source", "calibrated"), other)
-    classes = list(classes if classes is not None else cs["class_name"].values)
-    by_source = {
-        src: {(o["class"], float(o["Tb_s"])): o for _, o in optimum_rows(c, tb_rows, classes).iterrows()}
-        for src, c in spectra.items()
-    }
+    keys = list(spectra)
+    first = spectra[keys[0]]
+    classes = list(classes if classes is not None else first["class_name"].values)
     out = []
-    for key, r in by_source[configured].items():
-        th = THESIS_TABLE_4_10.get(r["class"], {}).get(int(r["Tb_s"])) if float(r["Tb_s"]).is_integer() else None
-        row = {"class": r["class"], "Tb_s": r["Tb_s"], "n_records": r["n_records"], "mu0_source": configured}
-        ours = {src: by_source[src].get(key) if src in by_source else None for src in MU0_SOURCE_SUFFIX}
-        for i, col in enumerate(TABLE_4_10_COLUMNS):
-            row[f"{col}_thesis"] = th[i] if th else math.nan
-            for src, suffix in MU0_SOURCE_SUFFIX.items():
-                row[f"{col}_{suffix}"] = ours[src][col] if ours[src] is not None else math.nan
-        for src, suffix in MU0_SOURCE_SUFFIX.items():
-            o = ours[src]
-            row[f"mu0_{suffix}"] = o.get("mu0", math.nan) if o is not None else math.nan
-        o = ours["thesis"]
-        row["mu0_extrapolated_thesis_mu0"] = bool(o.get("mu0_extrapolated", False)) if o is not None else False
-        for src, suffix in MU0_SOURCE_SUFFIX.items():
-            o = ours[src]
-            for q, k in (("d_1d", 1), ("a_1d", 2)):
-                v = o[TABLE_4_10_COLUMNS[k]] if o is not None else math.nan
-                row[f"{q}_gap_pct_{suffix}"] = 100 * (v / th[k] - 1) if th and np.isfinite(v) else math.nan
-        for src, suffix in MU0_SOURCE_SUFFIX.items():
-            row[f"status_{suffix}"] = (
-                ours[src]["status"]
-                if ours[src] is not None
-                else "not run with this mu0 source"
-                if src not in by_source
-                else "Tb not run"
-            )
-        out.append(row)
+    for cls in classes:
+        for tb in tb_rows:
+            th = THESIS_TABLE_4_10.get(cls, {}).get(int(tb)) if float(tb).is_integer() else None
+            for record_set, source in keys:
+                cs = spectra[(record_set, source)]
+                opt = optimum_rows(cs, [tb], [cls]).iloc[0].to_dict()
+                c = cs.sel(class_name=cls) if cls in cs["class_name"].values else None
+                row = {
+                    "class": cls,
+                    "Tb_s": float(tb),
+                    "record_set": record_set,
+                    "mu0_source": source,
+                    "configured": configured == (record_set, source),
+                    "n_records": int(opt["n_records"]),
+                    "n_thesis_records": int(c["n_thesis_records"]) if c is not None and "n_thesis_records" in c else 0,
+                    "n_thesis_table": int(c["n_thesis_table"]) if c is not None and "n_thesis_table" in c else 0,
+                    "thesis_records_missing": str(c["thesis_records_missing"].values)
+                    if c is not None and "thesis_records_missing" in c
+                    else "",
+                    **{col: opt.get(col, math.nan) for col in TABLE_4_10_COLUMNS},
+                    "mu0": opt.get("mu0", math.nan),
+                    "mu0_extrapolated": bool(opt.get("mu0_extrapolated", False)),
+                    "status": opt["status"],
+                }
+                fcs = (fine or {}).get((record_set, source))
+                fine_vals, at_cell, fine_status = {}, {}, "no fine grid"
+                if fcs is not None and cls in fcs["class_name"].values and float(tb) in set(map(float, fcs["Tb_s"])):
+                    fc = fcs.sel(class_name=cls, Tb_s=float(tb))
+                    from .fine_selection import fine_optimum
+
+                    k = fine_optimum(fcs, cls, tb, selection_mu_n) if int(fc["n_records"]) else None
+                    if k is not None:
+                        fine_vals = _cell_values(fc, k)
+                        n_ok = int(np.isin(np.round(fc["mu_n"].values, 6), np.round(selection_mu_n, 6)).sum())
+                        fine_status = f"optimum of {n_ok} fine mu_n"
+                    else:
+                        fine_status = "class empty" if not int(fc["n_records"]) else "no fine mu_n within the limits"
+                    if th is not None and np.isclose(fc["mu_n"].values, th[0]).any():
+                        at_cell = _cell_values(fc, int(np.flatnonzero(np.isclose(fc["mu_n"].values, th[0]))[0]))
+                if not at_cell and th is not None and c is not None and float(tb) in set(map(float, cs["Tb_s"])):
+                    cc = c.sel(Tb_s=float(tb))
+                    hit = np.flatnonzero(np.isclose(cc["mu_n"].values, th[0]))
+                    if hit.size:
+                        at_cell = _cell_values(cc, int(hit[0]))
+                for col in TABLE_4_10_COLUMNS:
+                    row[f"{col}_fine"] = fine_vals.get(col, math.nan)
+                row["mu0_fine"] = fine_vals.get("mu0", math.nan)
+                row["status_fine"] = fine_status
+                row["d_1d_mm_at_thesis_cell"] = at_cell.get("d_1d_mm", math.nan)
+                row["a_1d_g_at_thesis_cell"] = at_cell.get("a_1d_g", math.nan)
+                row["mu0_at_thesis_cell"] = at_cell.get("mu0", math.nan)
+                for i, col in enumerate(TABLE_4_10_COLUMNS):
+                    row[f"{col}_thesis"] = th[i] if th else math.nan
+                for q, col in (("d_1d", "d_1d_mm"), ("a_1d", "a_1d_g")):
+                    t = row[f"{col}_thesis"]
+                    row[f"{q}_gap_pct"] = _gap_pct(row[col], t)
+                    row[f"{q}_fine_gap_pct"] = _gap_pct(row[f"{col}_fine"], t)
+                    row[f"{q}_at_thesis_cell_gap_pct"] = _gap_pct(row[f"{col}_at_thesis_cell"], t)
+                out.append(row)
     df = pd.DataFrame(out)
     df.attrs["rule"] = RULE
     return df
 
 
-def table_4_10_for_source(table: pd.DataFrame, mu0_source: str | None = None) -> pd.DataFrame:
-    """Our optimum rows of one mu0 source from a ``table_4_10`` (default: its configured source), as
-    unsuffixed columns (class, Tb_s, mu_n, d_1d_mm, ...) for the figures of section 4.7 (Figs 4-27..4-29)."""
-    src = mu0_source or str(table["mu0_source"].iloc[0])
-    if src not in MU0_SOURCE_SUFFIX:
-        raise ValueError(f"mu0 source {src!r}: expected one of {', '.join(MU0_SOURCE_SUFFIX)}")
-    suffix = MU0_SOURCE_SUFFIX[src]
-    cols = {f"{c}_{suffix}": c for c in TABLE_4_10_COLUMNS}
-    cols[f"status_{suffix}"] = "status"
-    missing = [c for c in cols if c not in table.columns]
+def table_4_10_for_source(
+    table: pd.DataFrame, mu0_source: str | None = None, record_set: str | None = None
+) -> pd.DataFrame:
+    """The grid-optimum rows of one (record_set, mu0_source) of a long-form ``table_4_10`` (default: the
+    configured pair) with the plain columns class, Tb_s, n_records, mu_n, d_1d_mm, ..., status, for the
+    figures of section 4.7 (Figs 4-27..4-29)."""
+    missing = [c for c in ("class", "Tb_s", "record_set", "mu0_source", *TABLE_4_10_COLUMNS) if c not in table]
     if missing:
         raise ValueError(f"Table 4-10 has no columns {', '.join(missing)} (not a table_4_10 output?)")
-    return table[["class", "Tb_s", "n_records", *cols]].rename(columns=cols)
+    conf = table[table["configured"].astype(str).isin(["True", "true", "1"])] if "configured" in table else table
+    src = mu0_source or (str(conf["mu0_source"].iloc[0]) if len(conf) else str(table["mu0_source"].iloc[0]))
+    rs = record_set or (str(conf["record_set"].iloc[0]) if len(conf) else str(table["record_set"].iloc[0]))
+    if src not in MU0_SOURCE_SUFFIX:
+        raise ValueError(f"mu0 source {src!r}: expected one of {', '.join(MU0_SOURCE_SUFFIX)}")
+    sel = table[(table["mu0_source"] == src) & (table["record_set"] == rs)]
+    if sel.empty:
+        raise ValueError(f"Table 4-10 has no rows of record set {rs!r} with mu0 source {src!r}")
+    return sel[["class", "Tb_s", "n_records", *TABLE_4_10_COLUMNS, "status"]].reset_index(drop=True)
+
+
+def thesis_cell_leave_one_out(fine: xr.Dataset, record_set: str, model: str, classes, tb_rows) -> pd.DataFrame:
+    """How much one record moves a class mean at the thesis's own Table 4-10 cell (its mu_n and Tb).
+
+    ``fine``: one mu0 source of the fine selection grid (``fine_selection.source_slice``), which runs the
+    thesis's cells.  Per (class, Tb): the class means of d_1D and a_1D over the records of ``record_set``,
+    and, leaving each record out in turn, the largest relative change of each mean (%) and the record
+    that causes it.  A spread this large next to a gap to the thesis says the gap is within what the
+    choice of records alone can do.
+    """
+    from .stats import set_classes
+
+    members = set_classes(fine, record_set)
+    rows = []
+    for cls in classes:
+        for tb in tb_rows:
+            th = THESIS_TABLE_4_10.get(cls, {}).get(int(tb)) if float(tb).is_integer() else None
+            rsns = fine["record"].values[members == cls]
+            if th is None or rsns.size < 2 or float(tb) not in set(map(float, fine["Tb_s"].values)):
+                continue
+            hit = np.flatnonzero(np.isclose(fine["mu_n"].values, th[0]))
+            if not hit.size:
+                continue
+            cell = fine.sel(record=rsns, Tb_s=float(tb), model=model).isel(mu_n=int(hit[0]))
+            row = {"class": cls, "Tb_s": float(tb), "record_set": record_set, "mu_n_thesis": th[0]}
+            row["n_records"] = int(rsns.size)
+            for q, var, k in (("d_1d", "d_mm", 1), ("a_1d", "a_g", 2)):
+                v = cell[var].sel(dims=1).values
+                mean = float(np.mean(v))
+                loo = np.array([(mean * v.size - x) / (v.size - 1) for x in v])
+                i = int(np.argmax(np.abs(loo / mean - 1)))
+                unit = "mm" if q == "d_1d" else "g"
+                row[f"{q}_{unit}_mean"] = mean
+                row[f"{q}_gap_pct"] = 100 * (mean / th[k] - 1)
+                row[f"{q}_loo_max_change_pct"] = 100 * (loo[i] / mean - 1)
+                row[f"{q}_loo_record"] = int(rsns[i])
+            rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def table_4_10_markdown(table: pd.DataFrame, title: str, rule: str = RULE, loo: pd.DataFrame | None = None) -> str:
+    """Readable Markdown of a long-form Table 4-10: the thesis's layout per record set (configured mu0
+    source's fine optima when run, else grid optima) and a short comparison at the thesis's cells."""
+    from ..provenance import markdown_table
+
+    conf = table[table["configured"]] if table["configured"].any() else table
+    src = str(conf["mu0_source"].iloc[0])
+    parts = [f"# {title}", "", f"Selection rule: {rule}.", ""]
+    use_fine = table["mu_n_fine"].notna().any()
+    sfx = "_fine" if use_fine else ""
+    for rs in dict.fromkeys(table["record_set"]):
+        sub = table[(table["record_set"] == rs) & (table["mu0_source"] == src)]
+        view = pd.DataFrame(
+            {
+                "class": sub["class"],
+                "Tb_s": sub["Tb_s"],
+                "n_records": sub["n_records"].astype(str) + "/" + sub["n_thesis_table"].astype(str),
+                **{col: sub[f"{col}{sfx}"] for col in TABLE_4_10_COLUMNS},
+            }
+        )
+        parts += [
+            f"## Record set {rs}, mu0 source {src}: {'fine' if use_fine else 'grid'} optima "
+            "(n_records: averaged / listed by the thesis table)",
+            "",
+            markdown_table(view.reset_index(drop=True)),
+        ]
+    comp = table[table["mu_n_thesis"].notna()]
+    view = pd.DataFrame(
+        {
+            "class": comp["class"],
+            "Tb_s": comp["Tb_s"],
+            "record_set": comp["record_set"],
+            "mu0_source": comp["mu0_source"],
+            "mu_n_thesis": comp["mu_n_thesis"],
+            "d_1d_mm_thesis": comp["d_1d_mm_thesis"],
+            "d_1d_at_thesis_cell_gap_pct": comp["d_1d_at_thesis_cell_gap_pct"],
+            "a_1d_g_thesis": comp["a_1d_g_thesis"],
+            "a_1d_at_thesis_cell_gap_pct": comp["a_1d_at_thesis_cell_gap_pct"],
+            f"mu_n{sfx}": comp[f"mu_n{sfx}"],
+        }
+    )
+    parts += [
+        "## At the thesis's own optimum cells (runs at the thesis's mu_n and Tb) and our optimum mu_n",
+        "",
+        markdown_table(view.reset_index(drop=True)),
+        "The full table (grid and fine optima, every ratio, mu0, statuses, all gaps) is the CSV twin.",
+        "",
+    ]
+    if loo is not None and not loo.empty:
+        parts += [
+            "## Why ours differs from Table 4-10",
+            "",
+            "At the thesis's own cell (its mu_n and Tb, mu0 source thesis): the class mean over the records "
+            "of the record set, its gap to the thesis, and the largest change of that mean when one record "
+            "is left out (the record named). Where the leave-one-out change is as large as the gap, the gap "
+            "is within what the choice of records alone does; where the gap at the thesis's cell is small but "
+            "our optimum mu_n differs, the difference is the selection (the thesis picked by eye on a grid "
+            "it does not print; we apply one coded rule to every row). Nothing here is tuned toward the thesis.",
+            "",
+            markdown_table(loo.reset_index(drop=True)),
+        ]
+    return "\n".join(parts)

@@ -1,0 +1,22 @@
+"""Rule simulate_selection_grid: the fine mu_n grid of the Table 4-10 cells, both mu0 sources, both record sets."""
+
+import xarray as xr
+
+from dcfpb.pipeline import script_logging
+from dcfpb.provenance import stamp_dataset, write_netcdf
+from dcfpb.spectra.stage import simulate_selection_grid
+
+with script_logging(snakemake) as log:
+    cfg = snakemake.params.cfg
+    cubes = [xr.load_dataset(snakemake.input.cube), xr.load_dataset(snakemake.input.other)]
+    ds = simulate_selection_grid(cfg, list(snakemake.input.catalogues), snakemake.threads, log, cubes)
+    ds = stamp_dataset(
+        ds,
+        snakemake.rule,
+        cfg,
+        list(snakemake.input),
+        action=f"fine mu_n selection grid of Table 4-10: {ds.attrs['n_runs']} SDOF runs in "
+        f"{ds.attrs['runtime_s']:.1f} s on {snakemake.threads} thread(s)",
+        output=snakemake.output[0],
+    )
+    write_netcdf(ds, snakemake.output[0])
