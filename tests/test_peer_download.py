@@ -182,11 +182,19 @@ def _thesis_rsns(table: str) -> list[int]:
     ]
 
 
+def _shipped_rsns() -> set[int]:
+    import csv
+
+    path = Path(__file__).resolve().parents[1] / "data/raw/nga_west2/SOURCES.csv"
+    return {int(r["rsn"]) for r in csv.DictReader(open(path))}
+
+
 def test_wanted_lists_missing_thesis_records_until_they_are_downloaded(tmp_path, capsys):
-    ld = _thesis_rsns("4-6")
+    ld = [r for r in _thesis_rsns("4-6") if r not in _shipped_rsns()]
+    assert len(ld) == 3  # FEMA P695 has no Rjb > 30 km record; 3 of the 6 ship in data/raw/nga_west2
     assert main(["gm", "wanted", "--class", "LD", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert [w["rsn"] for w in out["records"]] == ld  # the embedded set has no Rjb > 30 km record
+    assert [w["rsn"] for w in out["records"]] == ld
     assert out["rsn_list"] == ",".join(map(str, ld))
     assert all(w["tables"] == ["4-6"] and w["classes"] == ["LD"] for w in out["records"])
     # download the first one (synthetic AT2s standing in for it, Rjb 45 km): it is no longer wanted

@@ -53,10 +53,7 @@ def select_optimum_designs(
     if fine is not None and "thesis" in fine["mu0_source"].values:
         th = source_slice(fine, "thesis")
         classes = [str(c) for c in th["class_name"].values]
-        df.attrs["leave_one_out"] = pd.concat(
-            [thesis_cell_leave_one_out(th, rs, opt["model"], classes, opt["table_Tb_s"]) for rs in RECORD_SETS],
-            ignore_index=True,
-        )
+        df.attrs["leave_one_out"] = thesis_cell_leave_one_out(th, record_set, opt["model"], classes, opt["table_Tb_s"])
     title = (
         f"Table 4-10: optimum Tb, mu_n and class-mean response per record set (thesis_tables: the present "
         f"records of Tables 4-2..4-6; classified: every record our classifier puts in the class) and mu0 "

@@ -26,9 +26,9 @@ from ..law_file import law_record, resolve_law
 from . import batch as B
 from .cube import compute_spectra
 from .friction_table import with_mu0_source
-from .grid import VERTICAL_LIMIT_RATIO, SpectraGrid, within_limits
+from .grid import SpectraGrid
 from .records import RECORD_SETS, ClassRecords
-from .selection import select_optimum
+from .selection import fine_optimum
 from .stats import class_spectra
 from .tables import THESIS_TABLE_4_10
 
@@ -51,18 +51,6 @@ def selection_grid(full: SpectraGrid, selection_mu_n, classes, tb_rows, model: s
     """The fine grid: selection_mu_n and the thesis's optimum mu_n x the Table 4-10 Tb rows, one model."""
     mus = {round(float(m), 6) for m in selection_mu_n} | set(thesis_cells(classes, tb_rows).values())
     return dataclasses.replace(full, mu_n=tuple(sorted(mus)), Tb_s=tuple(float(t) for t in tb_rows), models=(model,))
-
-
-def fine_optimum(cs: xr.Dataset, cls: str, tb: float, selection_mu_n) -> int | None:
-    """Index into cs.mu_n of the utopia-rule optimum among the ``selection_mu_n`` values (None: no admissible)."""
-    c = cs.sel(class_name=cls, Tb_s=float(tb))
-    mus = c["mu_n"].values
-    pick = np.isin(np.round(mus, 6), np.round(np.asarray(selection_mu_n, dtype=float), 6))
-    if not pick.any():
-        return None
-    d, a = c["d_1d_mm"].values, c["a_1d_g"].values
-    ok = within_limits(d, mus, float(c["Rs_mm"]), cs.attrs.get("vertical_ratio", VERTICAL_LIMIT_RATIO)) & pick
-    return select_optimum(d, a, ok)
 
 
 def selection_cube(

@@ -17,7 +17,14 @@ candidate (no other candidate has both a smaller d and a smaller a).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+
+from .grid import VERTICAL_LIMIT_RATIO, within_limits
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 RULE = (
     "utopia distance: among cells with mu_n < d_1D/(2Rs) < 0.15 pick min sqrt(((d-d*)/d*)^2 + ((a-a*)/a*)^2), "
@@ -62,3 +69,15 @@ def pareto_mask(d, a, admissible) -> np.ndarray:
         dom = (d[idx] <= d[i]) & (a[idx] <= a[i]) & ((d[idx] < d[i]) | (a[idx] < a[i]))
         out[i] = not dom.any()
     return out.reshape(np.shape(admissible))
+
+
+def fine_optimum(cs: xr.Dataset, cls: str, tb: float, selection_mu_n) -> int | None:
+    """Index into cs.mu_n of the utopia-rule optimum among the ``selection_mu_n`` values (None: no admissible)."""
+    c = cs.sel(class_name=cls, Tb_s=float(tb))
+    mus = c["mu_n"].values
+    pick = np.isin(np.round(mus, 6), np.round(np.asarray(selection_mu_n, dtype=float), 6))
+    if not pick.any():
+        return None
+    d, a = c["d_1d_mm"].values, c["a_1d_g"].values
+    ok = within_limits(d, mus, float(c["Rs_mm"]), cs.attrs.get("vertical_ratio", VERTICAL_LIMIT_RATIO)) & pick
+    return select_optimum(d, a, ok)

@@ -10,7 +10,7 @@ import xarray as xr
 
 from ..model import radius_from_period
 from .grid import VERTICAL_LIMIT_RATIO, radius_from_period_thesis, within_limits
-from .selection import RULE, select_optimum
+from .selection import RULE, fine_optimum, select_optimum
 
 # Table 4-8 as printed (Tb in s -> Rs in mm, 15 % * 2 Rs in mm)
 THESIS_TABLE_4_8 = {
@@ -345,8 +345,6 @@ def table_4_10(
                 fine_vals, at_cell, fine_status = {}, {}, "no fine grid"
                 if fcs is not None and cls in fcs["class_name"].values and float(tb) in set(map(float, fcs["Tb_s"])):
                     fc = fcs.sel(class_name=cls, Tb_s=float(tb))
-                    from .fine_selection import fine_optimum
-
                     k = fine_optimum(fcs, cls, tb, selection_mu_n) if int(fc["n_records"]) else None
                     if k is not None:
                         fine_vals = _cell_values(fc, k)
@@ -466,23 +464,30 @@ def table_4_10_markdown(table: pd.DataFrame, title: str, rule: str = RULE, loo: 
             "",
             markdown_table(view.reset_index(drop=True)),
         ]
-    comp = table[table["mu_n_thesis"].notna()]
+    comp = table[table["mu_n_thesis"].notna() & (table["mu0_source"] == src)]
+    sets = list(dict.fromkeys(comp["record_set"]))
+    base = comp[comp["record_set"] == sets[0]].reset_index(drop=True) if sets else comp
     view = pd.DataFrame(
         {
-            "class": comp["class"],
-            "Tb_s": comp["Tb_s"],
-            "record_set": comp["record_set"],
-            "mu0_source": comp["mu0_source"],
-            "mu_n_thesis": comp["mu_n_thesis"],
-            "d_1d_mm_thesis": comp["d_1d_mm_thesis"],
-            "d_1d_at_thesis_cell_gap_pct": comp["d_1d_at_thesis_cell_gap_pct"],
-            "a_1d_g_thesis": comp["a_1d_g_thesis"],
-            "a_1d_at_thesis_cell_gap_pct": comp["a_1d_at_thesis_cell_gap_pct"],
-            f"mu_n{sfx}": comp[f"mu_n{sfx}"],
+            "class": base["class"],
+            "Tb_s": base["Tb_s"],
+            "mu_n_thesis": base["mu_n_thesis"],
+            "d_1d_mm_thesis": base["d_1d_mm_thesis"],
+            "a_1d_g_thesis": base["a_1d_g_thesis"],
         }
     )
+    short = {"thesis_tables": "tt", "classified": "cl"}
+    for rs in sets:
+        sub = comp[comp["record_set"] == rs].reset_index(drop=True)
+        k = short.get(rs, rs)
+        view[f"d_1d_gap_pct_{k}"] = sub["d_1d_at_thesis_cell_gap_pct"]
+        view[f"a_1d_gap_pct_{k}"] = sub["a_1d_at_thesis_cell_gap_pct"]
+    if sets:
+        view[f"mu_n{sfx}_{short.get(sets[0], sets[0])}"] = base[f"mu_n{sfx}"]
     parts += [
-        "## At the thesis's own optimum cells (runs at the thesis's mu_n and Tb) and our optimum mu_n",
+        f"## At the thesis's own optimum cells, mu0 source {src}: gaps of our class means (runs at the "
+        "thesis's mu_n and Tb) to the thesis's values, per record set (tt: thesis_tables, cl: classified), "
+        "and our optimum mu_n",
         "",
         markdown_table(view.reset_index(drop=True)),
         "The full table (grid and fine optima, every ratio, mu0, statuses, all gaps) is the CSV twin.",
