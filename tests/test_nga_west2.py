@@ -142,3 +142,21 @@ def test_wanted_lists_only_the_records_still_missing(capsys, tmp_path):
     (tmp_path / "fema.yaml").write_text(yaml.safe_dump(cfg))
     assert main(["gm", "wanted", "--json", "--config", str(tmp_path / "fema.yaml")]) == 0
     assert len(json.loads(capsys.readouterr().out)["rsn_list"].split(",")) == 22
+
+
+def test_availability_names_the_records_still_missing(tmp_path):
+    from dcfpb.ground_motions.catalogue import write_catalogue
+    from dcfpb.ground_motions.record import embedded_catalogue
+    from dcfpb.ground_motions.stage import build_source, run_availability
+
+    fema, nga = tmp_path / "fema.nc", tmp_path / "nga.nc"
+    write_catalogue(embedded_catalogue(), fema)
+    write_catalogue(build_source({}, "nga_west2"), nga)
+    md, out_csv = tmp_path / "a.md", tmp_path / "a.csv"
+    rows = run_availability({"thesis_tables_dir": str(TABLES)}, [str(fema), str(nga)], str(md), str(out_csv))
+    line = next(x for x in md.read_text().splitlines() if x.startswith("Thesis records still missing"))
+    for rsn in (5482, 5664, 832, 838, 573):
+        assert f"RSN {rsn} " in line
+    assert "TSD" in line and "TIM" in line and "1106" not in line and "1549" not in line
+    jkb = [r for r in rows if r["kind"] == "thesis_record" and r["thesis_id"] in ("JKB", "TC1")]
+    assert jkb and {r["status"] for r in jkb} == {"present"}

@@ -189,12 +189,33 @@ def to_csv(rows: list[dict]) -> str:
     return buf.getvalue()
 
 
+def _missing_summary(rows: list[dict]) -> str:
+    """``RSN 5482 (Table 4-5), ...; not PEER records: TSD, TIM`` over every thesis table."""
+    missing: dict[str, list[str]] = {}
+    not_peer: dict[tuple, str] = {}
+    for r in rows:
+        if r["kind"] != "thesis_record":
+            continue
+        if r["status"] == "missing":
+            missing.setdefault(str(r["rsn"]), [])
+            if r["table"] not in missing[str(r["rsn"])]:
+                missing[str(r["rsn"])].append(r["table"])
+        elif r["status"] == "not_in_peer":
+            not_peer.setdefault((r["earthquake"], r["station"]), r["thesis_id"])
+    text = ", ".join(f"RSN {k} (Table {', '.join(v)})" for k, v in missing.items())
+    if not_peer:
+        text += ("; " if text else "") + "not PEER records (JMA / K-NET): " + ", ".join(not_peer.values())
+    return text
+
+
 def to_markdown(rows: list[dict], records: list[dict], sources: list[str], cfg: dict) -> str:
     """Human-readable availability report."""
     lines = [
         "# Ground-motion availability",
         "",
         "Catalogues: " + ", ".join(sources) + f" ({len(records)} records).",
+        "",
+        "Thesis records still missing: " + (_missing_summary(rows) or "none") + ".",
         "",
         "## Records per class",
         "",
