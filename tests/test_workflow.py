@@ -467,8 +467,11 @@ def test_a_peer_download_in_data_raw_fills_the_ld_class(done, tmp_path_factory):
     )
     smk(wd, TABLE_4_10, "reports/ground_motions/availability.md", configfiles=(TEST_CONFIG, over))
     with open(wd / TABLE_4_10, encoding="utf-8") as fh:
-        ld = [r for r in csv.DictReader(fh) if r["class"] == "LD"]
-    assert ld and all(r["n_records"] == "2" and r[f"status_{r['mu0_source']}_mu0"] != "class empty" for r in ld), ld
+        rows = [r for r in csv.DictReader(fh) if r["class"] == "LD"]
+    ld = [r for r in rows if r["record_set"] == "classified"]
+    assert ld and all(r["n_records"] == "2" and r["status"] != "class empty" for r in ld), ld
+    # the synthetic records are in no thesis table: the thesis-table set of LD stays empty, not substituted
+    assert {r["n_records"] for r in rows if r["record_set"] == "thesis_tables"} == {"0"}
     availability = (wd / "reports/ground_motions/availability.md").read_text(encoding="utf-8")
     assert "### LD: 2 records" in availability and "PEERNGARecords_Unscaled" in availability
 
