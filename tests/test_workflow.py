@@ -199,7 +199,7 @@ def test_index_lists_every_thesis_item_in_order(done):
     # the ingest stage regenerates the record tables (availability analogue)
     by_id = {r["id"]: r for r in index}
     assert by_id["table_4-2"]["file"] == "reports/ground_motions/availability.md"
-    assert "not reproducible: needs records we lack (LD class" in md
+    assert "not reproducible: needs records we lack (TSD" in md  # a JMA record of Appendix B
     assert f"not yet implemented ({planned_reason('spectra')}" in md
 
 
