@@ -133,6 +133,7 @@ def test_cli_json_and_text(capsys, cube_nc):
         (["--Ts", "-1"], "ts_s"),
         (["--model", "precise"], "model 'precise' not in the cube"),
         (["--mu0-source", "thesis"], "run with mu0_source calibrated, not thesis"),
+        (["--record-set", "thesis_tables"], "NF65 has no records"),  # the cube's records are in no thesis table
     ],
 )
 def test_cli_errors_are_one_line_exit_2(capsys, cube_nc, args, needle):
