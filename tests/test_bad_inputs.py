@@ -12,7 +12,9 @@ from __future__ import annotations
 import copy
 import errno
 import hashlib
+import math
 import os
+import random
 import signal
 import socket
 import stat
@@ -23,6 +25,7 @@ import threading
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -444,3 +447,124 @@ def test_every_bound_names_a_mistake_and_contains_the_thesis_values():
     for q, b in bounds.BOUNDS.items():
         assert b.hard[0] <= b.plausible[0] < b.plausible[1] <= b.hard[1] and b.high, q
         bounds.check(q, q, thesis[q])
+
+
+# --------------------------------------------------------------------------- every bounded option
+# (command line without the option, option, quantity of dcfpb.bounds): each option is tried at its
+# hard limit, below and above its plausible range, as NaN and as infinity.
+BOUNDED_OPTIONS = [
+    *[
+        (["simulate", "--record", "1063"], flag, q)
+        for flag, q in (
+            ("--phi", "phi_mm"),
+            ("--Rs", "Rs_mm"),
+            ("--Tb", "Tb_s"),
+            ("--pressure", "pressure_mpa"),
+            ("--T0", "T0_c"),
+            ("--grid-spacing", "grid_spacing_mm"),
+            ("--mu0", "mu"),
+            ("--mu-n", "mu"),
+            ("--pgv", "pgv_mm_s"),
+        )
+    ],
+    *[
+        (
+            ["decompose", "--record", "1063", "--pgv", "500"] if flag != "--pgv" else ["decompose", "--record", "1063"],
+            flag,
+            q,
+        )
+        for flag, q in (
+            ("--pgv", "pgv_mm_s"),
+            ("--phi", "phi_mm"),
+            ("--Rs", "Rs_mm"),
+            ("--mu-n", "mu"),
+            ("--mu0", "mu"),
+        )
+    ],
+    (["calibrate", "--phi", "100"], "--mu-n", "mu"),
+    (["calibrate", "--phi", "100"], "--mu0", "mu"),
+    (["calibrate", "--mu-n", "0.03"], "--phi", "phi_mm"),
+    (["fit", "T05.nc", "--out", "law.yaml"], "--phi", "phi_mm"),
+    (["fit", "T05.nc", "--out", "law.yaml"], "--Rs", "Rs_mm"),
+    *[
+        (["lab", "--table", "2-2", "--out", "lab"], flag, q)
+        for flag, q in (("--record-dt", "dt_s"), ("--mu0", "mu"), ("--phi", "phi_mm"))
+    ],
+]
+
+
+def _bound_values(quantity: str) -> list[tuple[str, str, str]]:
+    """(case name, value, text the refusal must contain) for one quantity."""
+    from dcfpb.bounds import BOUNDS
+
+    b = BOUNDS[quantity]
+    lo, hi = b.hard
+    plo, phi = b.plausible
+    below = plo / 2 if plo > 0 else plo - 10
+    out = [
+        ("hard-limit", f"{lo:g}", ""),
+        ("implausibly-low", f"{below:g}", "--allow-implausible"),  # the refusal says how to override it
+        ("implausibly-high", f"{phi * 2:g}", "--allow-implausible"),
+        ("nan", "nan", ""),
+        ("inf", "inf", ""),
+    ]
+    if math.isfinite(hi):
+        out.append(("hard-upper-limit", f"{hi:g}", ""))
+    return out
+
+
+BOUND_CASES = [
+    (f"{base[0]}{flag}-{name}", [*base, flag, value], f"{flag} ", must)
+    for base, flag, q in BOUNDED_OPTIONS
+    for name, value, must in _bound_values(q)
+]
+
+
+@pytest.mark.parametrize("argv, flag, must", [c[1:] for c in BOUND_CASES], ids=[c[0] for c in BOUND_CASES])
+def test_every_bounded_option_refuses_impossible_implausible_and_non_finite_values(project, capsys, argv, flag, must):
+    before = snapshot(project)
+    rc = main(argv)
+    out, err = capsys.readouterr()
+    lines = err.strip().splitlines()
+    assert rc == 2, err
+    assert len(lines) == 1 and flag in lines[0] and must in lines[0], err
+    assert "Traceback" not in err and out == ""
+    assert snapshot(project) == before
+
+
+# --------------------------------------------------------------------------- fuzzed record files
+def _mutations(text: str, seed: int) -> str:
+    """A shipped AT2 file damaged as files get damaged: bytes replaced, lines cut, doubled or dropped."""
+    rng = random.Random(seed)
+    lines = text.splitlines(keepends=True)
+    for _ in range(rng.randint(1, 4)):
+        k = rng.randrange(len(lines))
+        op = rng.choice(("byte", "cut", "dup", "drop", "swap"))
+        if op == "byte" and lines[k]:
+            i = rng.randrange(len(lines[k]))
+            lines[k] = lines[k][:i] + rng.choice("x,.-e+ \t\x00NaNinf9") + lines[k][i + 1 :]
+        elif op == "cut":
+            lines[k] = lines[k][: rng.randrange(len(lines[k]) + 1)]
+        elif op == "dup":
+            lines.insert(k, lines[k])
+        elif op == "drop" and len(lines) > 1:
+            del lines[k]
+        elif op == "swap" and len(lines) > 1:
+            j = rng.randrange(len(lines))
+            lines[k], lines[j] = lines[j], lines[k]
+    return "".join(lines)
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_a_damaged_record_file_is_read_or_refused_with_its_name_never_a_traceback(seed):
+    """Whatever the damage, the AT2 reader returns finite values of the stated count or an AT2FormatError."""
+    from dcfpb.ground_motions.at2 import AT2FormatError, parse_at2
+
+    src = sorted((REPO / "data/raw/nga_west2").glob("*.AT2"))[seed % 7]
+    text = _mutations(src.read_text(encoding="latin-1"), seed)
+    try:
+        rec = parse_at2(text, name=src.name)
+    except AT2FormatError as exc:
+        assert str(exc).startswith(src.name) and "\n" not in str(exc)
+    else:
+        assert rec.acc_g.ndim == 1 and rec.acc_g.size > 0 and np.isfinite(rec.acc_g).all() and rec.dt_s > 0
