@@ -568,3 +568,77 @@ def test_a_damaged_record_file_is_read_or_refused_with_its_name_never_a_tracebac
         assert str(exc).startswith(src.name) and "\n" not in str(exc)
     else:
         assert rec.acc_g.ndim == 1 and rec.acc_g.size > 0 and np.isfinite(rec.acc_g).all() and rec.dt_s > 0
+
+
+# --------------------------------------------------------------------------- implausible measured tests
+def _sliding_test(n: int = 400) -> dict:
+    """A plausible 1D sine test: 100 mm, 0.25 Hz, mu 0.06 under 1000 kN, Rs 2000 mm (CSV columns)."""
+    t = np.arange(n) * 0.02
+    ux = 100.0 * np.sin(2 * np.pi * 0.25 * t)
+    v = np.gradient(ux, t)
+    Fx = 1000.0 * (0.06 * np.tanh(v / 5.0) + ux / 2000.0)
+    return {"time": t, "ux": ux, "uy": 0.0 * t, "Fx": Fx, "Fy": 0.0 * t, "N": 1000.0 + 0.0 * t}
+
+
+MEASURED_CASES = [
+    ("forces-in-N", {"Fx": 1000.0}, {}, "are the forces in N labelled kN?"),
+    ("load-in-N", {"N": 1000.0}, {}, "is 'N' in N labelled kN?"),
+    ("no-motion", {"ux": 0.0}, {}, "no imposed motion"),
+    ("displacement-in-m", {"ux": 0.001}, {}, "is the displacement in m?"),
+    ("T0-below-absolute-zero", {}, {"T0_C": -300}, "attribute 'T0_C'=-300"),
+    ("T0-in-kelvin", {}, {"T0_C": 293.15}, "a temperature in K"),
+    ("slider-true", {}, {"slider_diameter_mm": True}, "expected a number, not true/false"),
+    ("units-a-string", {}, {"units": "kN"}, "'units' is 'kN'; expected an object"),
+    ("units-a-number", {}, {"units": 5}, "'units' is 5; expected an object"),
+    ("units-a-list", {}, {"units": ["kN"]}, "'units' is ['kN']; expected an object"),
+    ("units-not-text", {}, {"units": {"Fx": 5}}, "expected an object of variable name to unit text"),
+]
+
+
+@pytest.mark.parametrize("command", ["diagnose", "fit"])
+@pytest.mark.parametrize("scale, meta, expected", [c[1:] for c in MEASURED_CASES], ids=[c[0] for c in MEASURED_CASES])
+def test_an_implausible_measured_test_is_refused_before_any_fit(project, capsys, command, scale, meta, expected):
+    import json
+
+    import pandas as pd
+
+    cols = _sliding_test()
+    for name, factor in scale.items():
+        cols[name] = cols[name] * factor
+    pd.DataFrame(cols).to_csv(project / "T01.csv", index=False)
+    (project / "T01.json").write_text(json.dumps({"test_id": "T01", "T0_C": 20.0, **meta}))
+    argv = {"diagnose": ["diagnose", "T01.csv", "--baseline", "baseline.yaml"], "fit": ["fit", "T01.csv"]}[command]
+    before = snapshot(project)
+    rc = main([*argv, "--out" if command == "fit" else "--report", "out.file"])
+    out, err = capsys.readouterr()
+    lines = err.strip().splitlines()
+    assert rc == 2, err
+    assert len(lines) == 1 and "T01." in lines[0] and expected in lines[0], err
+    assert "Traceback" not in err
+    assert snapshot(project) == before
+
+
+def test_a_latin1_sidecar_is_refused_naming_it(project, capsys):
+    import pandas as pd
+
+    pd.DataFrame(_sliding_test()).to_csv(project / "T01.csv", index=False)
+    (project / "T01.json").write_bytes('{"test_id": "T01", "specimen": "Sp\xe9c"}'.encode("latin-1"))
+    assert main(["fit", "T01.csv", "--out", "law.yaml"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "T01.json: not UTF-8 text" in err[0]
+
+
+def test_the_plausible_test_itself_is_read():
+    """The rows above differ from a test the reader accepts by their one defect only."""
+    import json
+    import tempfile
+
+    import pandas as pd
+
+    from dcfpb.testing_format.measured import load_tests
+
+    with tempfile.TemporaryDirectory() as d:
+        pd.DataFrame(_sliding_test()).to_csv(Path(d) / "T01.csv", index=False)
+        (Path(d) / "T01.json").write_text(json.dumps({"test_id": "T01", "T0_C": 20.0}))
+        (t,) = load_tests([Path(d) / "T01.csv"])
+        assert t.test_id == "T01" and np.max(np.abs(t.ux_mm)) == pytest.approx(100.0, rel=1e-3)

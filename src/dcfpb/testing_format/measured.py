@@ -164,6 +164,8 @@ def _attr(path, attrs: dict, name: str, kind, required: bool = False):
     val = attrs[name]
     if isinstance(val, np.ndarray):
         val = val.item() if val.size == 1 else val
+    if kind is float and isinstance(val, (bool, np.bool_)):
+        raise _fail(path, f"attribute {name!r}={val!r}: expected a number, not true/false")
     try:
         out = kind(val)
     except (TypeError, ValueError):
@@ -208,6 +210,7 @@ def _build(path, arrays: dict, units: dict, attrs: dict, lines=None) -> Measured
     else:
         order = None
     extra = {k: (v.item() if isinstance(v, np.generic) else v) for k, v in attrs.items() if k not in ATTRS}
+    _check_plausible(path, data, _attr(path, attrs, "T0_C", float))
     return MeasuredTest(
         test_id=test_id,
         time_s=t - t[0],
@@ -227,6 +230,48 @@ def _build(path, arrays: dict, units: dict, attrs: dict, lines=None) -> Measured
         attrs=extra,
         source_path=str(path),
     )
+
+
+# A displacement-controlled sliding test moves the slider by millimetres to hundreds of millimetres;
+# below this peak the record is more likely in metres than a test at all.
+MIN_PEAK_DISPLACEMENT_MM = 1.0
+# Horizontal force of a friction pendulum over its vertical load: mu + u/R, below about 0.5 in any
+# real test and below 2 for any mu < 1 and u < R; a factor 1000 (N labelled kN) is far outside.
+FORCE_RATIO_RANGE = (0.002, 2.0)
+
+
+def _check_plausible(path, data: dict, T0_C: float | None) -> None:
+    """Refuse a test whose numbers cannot be a sliding test in the stated units (mm, kN, degC)."""
+    from ..bounds import BoundError, check
+
+    if T0_C is not None:
+        try:
+            check(f"attribute 'T0_C'={T0_C:g}", "T0_c", T0_C)
+        except BoundError as exc:
+            raise _fail(path, str(exc).replace("; pass --allow-implausible to run it anyway", "")) from None
+    peak_u = float(max(np.max(np.abs(data["ux"])), np.max(np.abs(data["uy"]))))
+    if peak_u == 0.0:
+        raise _fail(path, "no imposed motion: 'ux' and 'uy' are zero throughout; expected the slider's displacement")
+    if peak_u < MIN_PEAK_DISPLACEMENT_MM:
+        raise _fail(
+            path,
+            f"peak displacement {peak_u:.3g} mm is below {MIN_PEAK_DISPLACEMENT_MM:g} mm: is the displacement "
+            "in m? expected 'ux', 'uy' in mm",
+        )
+    ratio = float(max(np.max(np.abs(data["Fx"])), np.max(np.abs(data["Fy"]))) / np.median(data["N"]))
+    lo, hi = FORCE_RATIO_RANGE
+    if ratio > hi:
+        raise _fail(
+            path,
+            f"peak horizontal force is {ratio:.3g} times the vertical load (a friction pendulum stays below "
+            f"{hi:g}): are the forces in N labelled kN? expected 'Fx', 'Fy' and 'N' all in kN",
+        )
+    if ratio < lo:
+        raise _fail(
+            path,
+            f"peak horizontal force is {ratio:.2g} of the vertical load (below {lo:g}): is 'N' in N labelled kN? "
+            "expected 'Fx', 'Fy' and 'N' all in kN",
+        )
 
 
 def _read_netcdf(path: Path) -> list[MeasuredTest]:
@@ -274,15 +319,24 @@ def _read_csv(path: Path) -> list[MeasuredTest]:
         raise _fail(path, f"CSV needs a JSON sidecar with the attributes ({side[0].name} or {side[1].name})")
     try:
         meta = json.loads(meta_path.read_text(encoding="utf-8"))
+    except UnicodeDecodeError as exc:
+        raise _fail(meta_path, f"not UTF-8 text (byte {exc.start}); expected a JSON object in UTF-8") from None
     except json.JSONDecodeError as exc:
         raise _fail(meta_path, f"not valid JSON ({exc})") from None
     if not isinstance(meta, dict):
         raise _fail(meta_path, "expected a JSON object of attributes")
+    raw_units = meta.get("units", {})
+    if not isinstance(raw_units, dict) or not all(isinstance(v, str) for v in raw_units.values()):
+        raise _fail(
+            meta_path,
+            f"'units' is {raw_units!r}; expected an object of variable name to unit text, e.g. "
+            '{"Fx": "kN", "ux": "mm"}',
+        )
     try:
         df = pd.read_csv(path)
     except Exception as exc:
         raise _fail(path, f"cannot be read as CSV ({type(exc).__name__}: {exc})") from None
-    units = dict(meta.get("units", {}))
+    units = dict(raw_units)
     arrays = {c: df[c].to_numpy() for c in df.columns if c in _EXPECTED_UNIT}
     # 1-based file line of each data row (pandas skips blank lines; the header is the first non-blank one)
     text = path.read_text(encoding="utf-8", errors="replace").splitlines()
