@@ -1,7 +1,7 @@
 """Another machine's code gives the published tables: Numba for a generic x86-64, numpy without SIMD.
 
-A copy of the workflow regenerates Tables A-1, B-1 and 3-3 and the chapter-2 dependency ratios
-from scratch with ``dcfpb.machine.portable_env`` (no FMA, no AVX in the kernels; numpy's loops
+A copy of the workflow regenerates Tables A-1, B-1 (both heat models, 1D and 2D) and 3-3 from
+scratch with ``dcfpb.machine.portable_env`` (no FMA, no AVX in the kernels; numpy's loops
 without the SIMD extensions this CPU adds to its baseline), and each table must agree with the
 committed one within the tolerances of ``dcfpb.precision``. ``make check-portable`` does the same
 for the whole study.
@@ -27,7 +27,6 @@ TABLES = (
     "reports/tables/table_A-1.csv",
     "reports/tables/table_B-1.csv",
     "reports/tables/table_3-3.csv",
-    "reports/tables/table_2-5_dependency_ratios.csv",
 )
 
 pytestmark = pytest.mark.portable
