@@ -4,7 +4,8 @@
 #                 compare it with the committed one, then the default test suite (what .ci/run calls)
 # make test alone runs the test suite; make check-reports alone the report comparison;
 # make check-portable the full run with another machine's code (generic x86-64, no SIMD beyond the
-# baseline), compared with the published tables within their tolerances.
+# baseline) from records moved by one unit in the last place, compared with the published tables
+# within their tolerances.
 # Every install takes the exact versions of requirements-lock.txt (make lock refreshes it).
 PY ?= python3
 VENV ?= .venv
@@ -38,9 +39,11 @@ check-reports: install
 	START=$$(date +%s) && PATH=$(abspath $(BIN)):$$PATH $(BIN)/snakemake --cores 2 --forceall \
 	  && $(BIN)/python -m dcfpb.report_check --since $$START
 
+CATALOGUES := results/ingest/catalogue.nc results/ingest/catalogue_nga_west2.nc
 check-portable: install
 	START=$$(date +%s) && export $(PORTABLE_ENV) && PATH=$(abspath $(BIN)):$$PATH \
-	  $(BIN)/snakemake --cores 2 --forceall && $(BIN)/python -m dcfpb.report_check --since $$START --moved
+	  && $(BIN)/snakemake --cores 2 --forceall && $(BIN)/python -m dcfpb.machine --perturb $(CATALOGUES) \
+	  && $(BIN)/snakemake --cores 2 && $(BIN)/python -m dcfpb.report_check --since $$START --moved
 
 # The exact version of every dependency (all extras, Python >= 3.11), resolved anew from PyPI.
 lock: install

@@ -1,10 +1,12 @@
-"""Another machine's code gives the published tables: Numba for a generic x86-64, numpy without SIMD.
+"""Another machine gives the published tables: generic x86-64 kernels, numpy without SIMD, records
+moved by one unit in the last place.
 
-A copy of the workflow regenerates Tables A-1, B-1 (both heat models, 1D and 2D) and 3-3 from
-scratch with ``dcfpb.machine.portable_env`` (no FMA, no AVX in the kernels; numpy's loops
-without the SIMD extensions this CPU adds to its baseline), and each table must agree with the
-committed one within the tolerances of ``dcfpb.precision``. ``make check-portable`` does the same
-for the whole study.
+A copy of the workflow ingests the records with ``dcfpb.machine.portable_env`` (no FMA, no AVX in
+the kernels; numpy's loops without the SIMD extensions this CPU adds to its baseline), moves every
+acceleration by one ulp (``perturb_records``: what another libm or SIMD path does to a result),
+and regenerates Tables A-1, B-1 (both heat models, 1D and 2D) and 3-3 from them; each table must
+agree with the committed one within the tolerances of ``dcfpb.precision``. ``make check-portable``
+does the same for the whole study.
 """
 
 from __future__ import annotations
@@ -18,11 +20,12 @@ from pathlib import Path
 
 import pytest
 
-from dcfpb.machine import disabled_simd, portable_env
+from dcfpb.machine import disabled_simd, perturb_records, portable_env
 from dcfpb.report_check import compare_text
 
 REPO = Path(__file__).resolve().parents[1]
 COPY = ("Snakefile", "workflow", "profiles", "config", "data", "src")
+CATALOGUES = ("results/ingest/catalogue.nc", "results/ingest/catalogue_nga_west2.nc")
 TABLES = (
     "reports/tables/table_A-1.csv",
     "reports/tables/table_B-1.csv",
@@ -47,16 +50,22 @@ def generic_run(tmp_path_factory):
     env = {k: v for k, v in os.environ.items() if not k.startswith(("NUMBA_", "NPY_", "DCFPB_NUMBA"))}
     env.update(portable_env(wd / ".numba-generic"))
     env["PYTHONPATH"] = str(wd / "src")
-    targets = list(TABLES)  # each writes its Markdown twin beside it
-    proc = subprocess.run(
-        [sys.executable, "-m", "snakemake", "--cores", "2", *targets],
-        cwd=wd,
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=1200,
-    )
-    assert proc.returncode == 0, proc.stderr[-6000:]
+
+    def smk(*targets: str) -> None:
+        proc = subprocess.run(
+            [sys.executable, "-m", "snakemake", "--cores", "2", *targets],
+            cwd=wd,
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=1200,
+        )
+        assert proc.returncode == 0, proc.stderr[-6000:]
+
+    smk(*CATALOGUES)
+    moved = [perturb_records(wd / c) for c in CATALOGUES]
+    assert all(1e-16 < m < 1e-15 for m in moved), moved
+    smk(*TABLES)  # each writes its Markdown twin beside it
     return wd
 
 
@@ -64,6 +73,22 @@ def test_the_settings_switch_off_this_machines_code():
     env = portable_env("/tmp/x")
     assert env["NUMBA_CPU_NAME"] == "generic"
     assert env["NPY_DISABLE_CPU_FEATURES"].split() == disabled_simd()
+
+
+def test_the_perturbation_moves_each_acceleration_by_one_ulp(tmp_path):
+    import netCDF4
+    import numpy as np
+
+    acc = np.array([[0.1, -0.25, 0.0, 3e-5]])
+    with netCDF4.Dataset(tmp_path / "c.nc", "w") as nc:
+        nc.createDimension("t", 4)
+        nc.createDimension("r", 1)
+        nc.createVariable("acc", "f8", ("r", "t"))[:] = acc
+    assert perturb_records(tmp_path / "c.nc") == pytest.approx(2.0**-52, rel=0.5)
+    with netCDF4.Dataset(tmp_path / "c.nc") as nc:
+        new = nc["acc"][:]
+    assert np.all(new[acc != 0] != acc[acc != 0]) and new[0, 2] == 0.0
+    assert np.all(np.abs(new - acc) <= 2 * np.spacing(np.abs(acc)))
 
 
 def test_the_run_recorded_the_generic_machine(generic_run):

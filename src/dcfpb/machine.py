@@ -13,8 +13,14 @@ to at run time. A published number must not depend on them (``dcfpb.precision``)
 and compares the tables with the published ones within their tolerances. The kernels compiled
 that way go to their own cache (``NUMBA_CACHE_DIR``), never mixed with the native ones.
 
+On a CPU without AVX-512 these switches change no result at all (no ``fastmath``: LLVM neither
+fuses nor reassociates, and numpy's float64 transcendental loops differ only on AVX-512), so the
+check also perturbs what the study computes from: ``perturb_records`` moves every acceleration of
+the ingested catalogues by one unit in the last place, the size of the difference another libm or
+SIMD path makes, and the study is rerun from them (``make check-portable``, ``tests/test_portable.py``).
+
 ``python -m dcfpb.machine --disable-features`` prints the list for ``NPY_DISABLE_CPU_FEATURES``;
-``--env`` prints the whole setting as ``NAME=value`` lines.
+``--env`` prints the whole setting as ``NAME=value`` lines; ``--perturb FILE...`` perturbs catalogues.
 """
 
 from __future__ import annotations
@@ -46,13 +52,36 @@ def portable_env(cache_dir: str | os.PathLike) -> dict[str, str]:
     }
 
 
+def perturb_records(path: str | os.PathLike, ulps: int = 1) -> float:
+    """Multiply the accelerations (``acc``, g) of an ingested catalogue by 1 + ulps * 2**-52, in place.
+
+    Returns the largest relative change made (about 2.2e-16 per ulp). The file keeps its attributes;
+    its modification time makes Snakemake rerun everything computed from it.
+    """
+    import netCDF4
+    import numpy as np
+
+    with netCDF4.Dataset(path, "a") as nc:
+        if "acc" not in nc.variables:
+            raise ValueError(f"{path}: no variable 'acc' (expected an ingested catalogue)")
+        acc = np.asarray(nc["acc"][:].filled(np.nan), dtype=np.float64)
+        new = acc * (1.0 + ulps * 2.0**-52)
+        nc["acc"][:] = new
+    ok = np.isfinite(acc) & (acc != 0)
+    return float(np.max(np.abs(new[ok] - acc[ok]) / np.abs(acc[ok]))) if ok.any() else 0.0
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m dcfpb.machine", description=__doc__.splitlines()[0])
     g = ap.add_mutually_exclusive_group(required=True)
     g.add_argument("--disable-features", action="store_true", help="the value for NPY_DISABLE_CPU_FEATURES")
     g.add_argument("--env", metavar="CACHE_DIR", help="the whole setting, NAME=value per line")
+    g.add_argument("--perturb", metavar="CATALOGUE", nargs="+", help="move every acceleration by one ulp")
     args = ap.parse_args(argv)
-    if args.disable_features:
+    if args.perturb:
+        for f in args.perturb:
+            print(f"{f}: accelerations moved by up to {perturb_records(f):.2e} (relative)")
+    elif args.disable_features:
         print(" ".join(disabled_simd()))
     else:
         for k, v in portable_env(args.env).items():
