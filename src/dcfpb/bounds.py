@@ -67,8 +67,18 @@ def _num(v: float) -> str:
     return f"{v:g}"
 
 
-def check(name: str, quantity: str, value: float | None, allow_implausible: bool = False) -> None:
-    """BoundError naming ``name`` unless ``value`` (None: not given) lies within ``quantity``'s bounds."""
+def check(
+    name: str,
+    quantity: str,
+    value: float | None,
+    allow_implausible: bool = False,
+    override: str | None = "--allow-implausible",
+) -> None:
+    """BoundError naming ``name`` unless ``value`` (None: not given) lies within ``quantity``'s bounds.
+
+    ``override``: the option that lets an implausible value through, named in the refusal (None: the
+    input has no such option, e.g. a measured test's attribute).
+    """
     if value is None:
         return
     b = BOUNDS[quantity]
@@ -91,7 +101,7 @@ def check(name: str, quantity: str, value: float | None, allow_implausible: bool
     raise BoundError(
         f"{name} {_num(value)}{unit}: outside the plausible range {_num(plo)} to {_num(phi)}{unit}"
         + (f" (is it {guess}?)" if guess else "")
-        + "; pass --allow-implausible to run it anyway",
+        + (f"; pass {override} to run it anyway" if override else ""),
         True,
     )
 

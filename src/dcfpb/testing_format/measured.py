@@ -246,9 +246,9 @@ def _check_plausible(path, data: dict, T0_C: float | None) -> None:
 
     if T0_C is not None:
         try:
-            check(f"attribute 'T0_C'={T0_C:g}", "T0_c", T0_C)
+            check(f"attribute 'T0_C'={T0_C:g}", "T0_c", T0_C, override=None)
         except BoundError as exc:
-            raise _fail(path, str(exc).replace("; pass --allow-implausible to run it anyway", "")) from None
+            raise _fail(path, str(exc)) from None
     peak_u = float(max(np.max(np.abs(data["ux"])), np.max(np.abs(data["uy"]))))
     if peak_u == 0.0:
         raise _fail(path, "no imposed motion: 'ux' and 'uy' are zero throughout; expected the slider's displacement")
