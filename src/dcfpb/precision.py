@@ -126,7 +126,7 @@ RULES: tuple[tuple[str | None, str, Precision], ...] = (
     (None, r"_s(_|$)", TIME),
     (None, r"_g(_|$)", ACCELERATION),
     (None, r"_(kJ|J|m2|km|m|m_s|mpa|MPa|kN|N)(_|$)", PHYSICAL),
-    (None, r"^mu|_mu0(_|$)|^mu0", FRICTION),
+    (None, r"^mu", FRICTION),
 )
 
 
