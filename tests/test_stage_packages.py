@@ -23,3 +23,34 @@ def test_one_bearing_from_config_honours_model():
     cfg = {"phi_mm": 400.0, "Rs_mm": 4500.0, "mu0": 0.075, "pressure_mpa": 60.0, "T0_c": 20.0, "model": "precise"}
     assert decomposition_bearing is bearing_from_config
     assert bearing_from_config(cfg).model == "precise"
+
+
+def test_every_stage_of_the_table_has_its_rules_package_and_config_section():
+    """dcfpb.stages is the one list: each stage has workflow/rules/<name>.smk, a config section of that
+    name in the schema, and (unless workflow-only) a package with a stage.py; no rules file is missing
+    from the table."""
+    from pathlib import Path
+
+    import yaml
+
+    from dcfpb.stages import STAGES
+
+    root = Path(__file__).resolve().parents[1]
+    schema = yaml.safe_load((root / "workflow/schemas/config.schema.yaml").read_text(encoding="utf-8"))
+    for s in STAGES:
+        assert (root / "workflow/rules" / f"{s.name}.smk").is_file(), s.name
+        assert s.name in schema["properties"], f"config section {s.name!r} missing from the schema"
+        if s.package is not None:
+            assert (root / "src/dcfpb" / s.package / "stage.py").is_file(), s.package
+    rules = {p.stem for p in (root / "workflow/rules").glob("*.smk")} - {"common"}
+    assert rules == {s.name for s in STAGES}
+
+
+def test_stage_lookup_names_the_known_stages():
+    import pytest
+
+    from dcfpb.stages import stage
+
+    assert stage("chapter2").package == "dependency"
+    with pytest.raises(KeyError, match="ingest, validation"):
+        stage("chapter_2")

@@ -26,6 +26,8 @@ from pathlib import Path
 
 import pytest
 
+from dcfpb.stages import STAGE_NAMES
+
 REPO = Path(__file__).resolve().parents[1]
 COPY = ("Snakefile", "workflow", "profiles", "config", "data", "src")
 TEST_CONFIG = "config/test.yaml"
@@ -140,17 +142,7 @@ def test_full_run_outputs_and_conventions(done):
     stages = rule_stages(done)
     assert {"build_catalogue", "write_availability", "write_report_index"} <= set(stages)
     for rule, stage in stages.items():
-        assert stage in (
-            "ingest",
-            "validation",
-            "decomposition",
-            "spectra",
-            "design",
-            "diagnosis",
-            "chapter2",
-            "opensees",
-            "report",
-        ), (rule, stage)
+        assert stage in STAGE_NAMES, (rule, stage)
         assert (done / "benchmarks" / stage / f"{rule}.tsv").is_file(), rule
         assert re.fullmatch(r"[a-z][a-z0-9]*(_[a-z0-9]+)+", rule), f"rule {rule}: snake_case verb_noun"
 

@@ -24,10 +24,10 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
+from .stages import STAGE_NAMES
+
 PACKAGE = "dcfpb"
 STATUSES = ("planned", "not_reproducible")
-STAGE_NAMES = ("ingest", "validation", "decomposition", "spectra", "design", "diagnosis", "chapter2", "opensees")
-"""Stages a planned thesis item can name (the ``stage`` column of data/raw/thesis_items.csv)."""
 
 
 # --------------------------------------------------------------------------- code version

@@ -131,7 +131,6 @@ export_config_source(_directive_configfiles + _cli_configfiles, dict(workflow.co
 # run uses the installed package).
 ENV = "../envs/dcfpb.yaml"
 
-STAGES = ("ingest", "validation", "decomposition", "spectra", "design", "diagnosis", "chapter2", "opensees", "report")
 
 # --------------------------------------------------------------------------- registry
 THESIS_ITEMS_CSV = "data/raw/thesis_items.csv"

@@ -94,8 +94,8 @@ def _config(path: str | None) -> dict:
         return {}
     from dcfpb.config_errors import config_error_line
     from dcfpb.ground_motions.config import band_problem
-    from dcfpb.pipeline import STAGE_NAMES
     from dcfpb.safe_yaml import YAMLInputError, load
+    from dcfpb.stages import STAGE_NAMES
 
     if path == "" or not os.path.isfile(path):
         what = "is a directory" if path and os.path.isdir(path) else "not found"

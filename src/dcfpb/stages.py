@@ -1,0 +1,43 @@
+"""The stages of the study: one table naming each stage, its package, config section and rules file.
+
+A stage's name is the one of its Snakemake rules file (`workflow/rules/<name>.smk`), its config
+section, its `results/<name>/`, `logs/<name>/` and `benchmarks/<name>/` folders and the `stage`
+column of `data/raw/thesis_items.csv`. Where the package's name differs (the ingest stage reads
+and classifies ground motions; chapter 2.5 and appendices A-B are the friction-dependency study),
+this table is the one place that says so; the workflow and the tests read it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Stage:
+    name: str  # rules file, config section, results/logs/benchmarks folder
+    package: str | None  # dcfpb.<package> holding the stage's rule work (stage.py); None: workflow only
+    chapter: str  # what of the thesis it rebuilds
+    optional: bool = False  # runs only where its extra is installed
+
+
+STAGES: tuple[Stage, ...] = (
+    Stage("ingest", "ground_motions", "records of Tables 2-4, 3-1/3-2, 3-4, 4-2..4-6"),
+    Stage("validation", "validation", "chapters 2-3: laboratory tests, Tables 2-2/2-3, 3-1/3-2"),
+    Stage("decomposition", "decomposition", "chapter 3.5-3.7: eta_V, eta_T, eta_0*eta_C"),
+    Stage("spectra", "spectra", "chapter 4: response spectra, Tables 4-7..4-10"),
+    Stage("design", "design", "chapter 4: optimum selection and design example"),
+    Stage("diagnosis", "diagnosis", "sim-to-real gap diagnosis (beyond the thesis)"),
+    Stage("chapter2", "dependency", "chapter 2.5 and appendices A-B: friction dependencies"),
+    Stage("opensees", "opensees", "OpenSees FPBearingPTV side by side (beyond the thesis)", optional=True),
+    Stage("report", None, "reports/index.md: every thesis item, its file or why not"),
+)
+
+STAGE_NAMES: tuple[str, ...] = tuple(s.name for s in STAGES)
+
+
+def stage(name: str) -> Stage:
+    """The stage called `name` (KeyError naming the known stages otherwise)."""
+    for s in STAGES:
+        if s.name == name:
+            return s
+    raise KeyError(f"no stage {name!r}; the stages are {', '.join(STAGE_NAMES)}")
