@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from dcfpb.pipeline import module_closure
+from dcfpb.code_hash import module_closure
 
 REPO = Path(__file__).resolve().parents[1]
 RULES = sorted((REPO / "workflow/rules").glob("*.smk"))

@@ -20,7 +20,7 @@ import pytest
 
 import dcfpb
 from dcfpb import numba_cache
-from dcfpb.pipeline import code_version
+from dcfpb.code_hash import code_version
 
 PKG = Path(dcfpb.__file__).resolve().parent
 
@@ -153,7 +153,7 @@ def test_kernel_modules_list_every_module_that_compiles_kernels():
 def test_cache_key_and_code_version_follow_code_not_comments(tmp_path, monkeypatch):
     pkg = tmp_path / "dcfpb"
     shutil.copytree(PKG, pkg, ignore=shutil.ignore_patterns("__pycache__"))
-    monkeypatch.setattr("dcfpb.pipeline._package_dir", lambda: pkg)
+    monkeypatch.setattr("dcfpb.code_hash._package_dir", lambda: pkg)
     numba_cache._module_manifest.cache_clear()
     try:
         before = numba_cache.module_key("dcfpb.kernels")

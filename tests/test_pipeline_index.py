@@ -1,7 +1,7 @@
 """reports/index.md rows: regenerated, not reproducible, planned, and an optional stage that is skipped."""
 
 from dcfpb.opensees.stage import SKIP_REASON
-from dcfpb.pipeline import build_index
+from dcfpb.thesis_index import build_index
 
 ITEMS = [
     {

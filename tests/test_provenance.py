@@ -16,7 +16,7 @@ import xarray as xr
 
 from dcfpb import provenance as prov
 from dcfpb.cli import main as cli_main
-from dcfpb.pipeline import code_version, module_closure
+from dcfpb.code_hash import code_version, module_closure
 
 
 @pytest.fixture()
@@ -555,7 +555,7 @@ def test_code_version_follows_imports(tmp_path, monkeypatch):
             "unrelated.py": "x = 1\n",
         },
     )
-    import dcfpb.pipeline as pl
+    import dcfpb.code_hash as pl
 
     monkeypatch.setattr(pl, "_package_dir", lambda: pkg)
     files, missing = module_closure("dcfpb.spectra")
@@ -582,7 +582,7 @@ def test_code_version_follows_imports(tmp_path, monkeypatch):
 
 def test_code_version_missing_module(tmp_path, monkeypatch):
     pkg = _fake_package(tmp_path, {"__init__.py": ""})
-    import dcfpb.pipeline as pl
+    import dcfpb.code_hash as pl
 
     monkeypatch.setattr(pl, "_package_dir", lambda: pkg)
     before = code_version("dcfpb.later")

@@ -173,7 +173,7 @@ def test_after_complete_run_nothing_is_planned(done):
 
 
 def test_index_lists_every_thesis_item_in_order(done):
-    from dcfpb.pipeline import planned_reason
+    from dcfpb.thesis_index import planned_reason
 
     items = list(csv.DictReader(open(REPO / "data/raw/thesis_items.csv", encoding="utf-8")))
     index = list(csv.DictReader(open(done / "reports/index.csv", encoding="utf-8")))

@@ -4,7 +4,7 @@
 ``kernels.py`` that calls ``friction.friction_coefficient`` holds a compiled copy of it, and
 numba would keep loading that copy after ``friction.py`` changed.  Here every kernel module's
 cache lives in a directory named after a hash of the code of the module *and* of everything it
-imports inside ``dcfpb`` (``dcfpb.pipeline.module_closure``; comments and docstrings do not
+imports inside ``dcfpb`` (``dcfpb.code_hash.module_closure``; comments and docstrings do not
 count): an edit anywhere in that closure lands in a new, empty directory and the kernels are
 compiled again; going back to the old code finds the old directory.  Different code versions
 never share a file, so checkouts on nodes that share a file system cannot mix machine code.
@@ -33,7 +33,7 @@ from pathlib import Path
 import numba
 import numpy as np
 
-from . import pipeline
+from . import code_hash
 
 KERNEL_MODULES = (
     "dcfpb.friction",
@@ -57,15 +57,15 @@ def module_key(module: str) -> str:
 def _module_manifest(module: str) -> tuple[str, dict[str, str]]:
     # Computed once per process: the machine code loaded is the one of the code at first use,
     # and provenance must name that one even if the files change during a run.
-    files, missing = pipeline.module_closure(module)
+    files, missing = code_hash.module_closure(module)
     if missing:
-        raise ModuleNotFoundError(f"kernel module {module} not found under {pipeline._package_dir()}")
-    root = pipeline._package_dir()
-    # pipeline.py only computes closures; it puts nothing into machine code
+        raise ModuleNotFoundError(f"kernel module {module} not found under {code_hash._package_dir()}")
+    root = code_hash._package_dir()
+    # code_hash.py only computes closures; it puts nothing into machine code
     sources = {
-        f.relative_to(root).as_posix(): pipeline.source_digest(f)
+        f.relative_to(root).as_posix(): code_hash.source_digest(f)
         for f in files
-        if f.name != "pipeline.py" or f.parent != root
+        if f.name != "code_hash.py" or f.parent != root
     }
     h = hashlib.sha256(f"numba {numba.__version__} numpy {np.__version__}\0".encode())
     for rel, digest in sorted(sources.items()):
@@ -103,7 +103,7 @@ def cache_root() -> Path:
     candidates = []
     if numba.config.CACHE_DIR:
         candidates.append(Path(numba.config.CACHE_DIR).expanduser().resolve() / "dcfpb")
-    candidates.append(pipeline._package_dir() / "__pycache__" / "numba")
+    candidates.append(code_hash._package_dir() / "__pycache__" / "numba")
     xdg = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
     candidates.append(Path(xdg) / "dcfpb" / "numba")
     for c in candidates:

@@ -38,8 +38,9 @@ from dcfpb.lab.rig import RigConfig
 from dcfpb.law_file import LawFileError, is_law_file, open_law
 from dcfpb.model import radius_from_period
 from dcfpb.spectra.config import spectra_options
-from dcfpb.pipeline import code_version as _dcfpb_code_version
-from dcfpb.pipeline import load_thesis_items, validate_package_section
+from dcfpb.code_hash import code_version as _dcfpb_code_version
+from dcfpb.pipeline import validate_package_section
+from dcfpb.thesis_index import load_thesis_items
 from dcfpb.provenance import export_config_source
 from dcfpb.safe_yaml import YAMLInputError
 from dcfpb.safe_yaml import load as load_strict_yaml

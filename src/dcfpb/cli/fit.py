@@ -56,9 +56,9 @@ def register(sub) -> None:
 def run(args) -> int:
     from pathlib import Path
 
+    from ..code_hash import code_version
     from ..identify.law_fit import FitInputError, fit_law
     from ..law_file import LawFileError, file_sha256, write_law_file
-    from ..pipeline import code_version
     from ..testing_format.measured import MeasuredTestError, load_tests
 
     logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="dcfpb fit: %(message)s")
