@@ -1,4 +1,4 @@
-"""reports/index.md rows: regenerated, not reproducible, planned, and an optional stage that is skipped."""
+"""reports/index.md rows: regenerated, not reproducible, reproducible but not made, and an optional stage that is skipped."""
 
 from dcfpb.opensees.stage import SKIP_REASON
 from dcfpb.thesis_index import build_index
@@ -23,7 +23,7 @@ ITEMS = [
         "chapter": "4",
         "section": "4.5",
         "caption": "spectra",
-        "status": "planned",
+        "status": "reproducible",
         "stage": "spectra",
         "reason": "",
         "note": "",

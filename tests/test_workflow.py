@@ -185,7 +185,7 @@ def test_index_lists_every_thesis_item_in_order(done):
         if row["state"] == "not reproducible":
             assert it["status"] == "not_reproducible" and row["detail"] == it["reason"]
         elif row["state"] == "not yet implemented":
-            assert it["status"] == "planned" and row["detail"].startswith(planned_reason(it["stage"]))
+            assert it["status"] == "reproducible" and row["detail"].startswith(planned_reason(it["stage"]))
         else:
             assert row["state"] == "regenerated" and row["file"] and row["rule"]
     # the ingest stage regenerates the record tables (availability analogue)

@@ -14,7 +14,7 @@ from typing import Any
 
 from .stages import STAGE_NAMES
 
-STATUSES = ("planned", "not_reproducible")
+STATUSES = ("reproducible", "not_reproducible")
 
 
 ITEM_FIELDS = ("id", "kind", "number", "chapter", "section", "caption", "status", "stage", "reason", "note")
@@ -38,16 +38,16 @@ def load_thesis_items(path: str | os.PathLike) -> list[dict[str, str]]:
             raise ValueError(f"{path}: {r['id']}: status must be one of {STATUSES}, got {r['status']!r}")
         if r["status"] == "not_reproducible" and not r["reason"]:
             raise ValueError(f"{path}: {r['id']}: a not_reproducible item needs a reason")
-        if r["status"] == "planned" and r["stage"] not in STAGE_NAMES:
+        if r["status"] == "reproducible" and r["stage"] not in STAGE_NAMES:
             raise ValueError(
-                f"{path}: {r['id']}: a planned item needs the stage that regenerates it "
+                f"{path}: {r['id']}: a reproducible item needs the stage that regenerates it "
                 f"(one of {STAGE_NAMES}), got {r['stage']!r}"
             )
     return rows
 
 
 def planned_reason(stage: str) -> str:
-    """Why a planned item has no file: the stage that regenerates it makes none with this configuration."""
+    """Why a reproducible item has no file: the stage that regenerates it makes none with this configuration."""
     return f"made by the {stage} stage; not with this configuration"
 
 

@@ -278,7 +278,7 @@ rule plot_histories:
 
 # One plotting rule per configured class.  A class whose thesis items are "not_reproducible" in
 # data/raw/thesis_items.csv gets no rule, so the index keeps saying why (LD has 3 of the 6 Table 4-6
-# records since data/raw/nga_west2 ships them, so its figures are "planned").
+# records since data/raw/nga_west2 ships them, so its figures are "reproducible").
 for _cls in SPECTRA_OPT["classes"]:
     _ids = SPECTRA_CLASS_FIGURES[_cls]
     if any(THESIS_ITEMS[i]["status"] == "not_reproducible" for i in _ids):
