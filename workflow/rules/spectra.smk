@@ -15,6 +15,8 @@
 #   simulate_histories -> plot_histories                        Figs 4-8, 4-9, 4-10
 #   plot_spectra_<class>                                        Figs 4-11.., 4-16.., 4-21.. of each class
 #   write_table_4_9                                             Table 4-9 (thesis mu0 row; d_1D per mu0 source)
+#   write_table_4_10_gap -> reports/diagnosis/table_4-10_gap.md what moves our Table 4-10 toward the thesis's, per
+#                                                               row (selection grid + C2 runs at the thesis's cells)
 #
 # Records: two record sets per class (spectra.record_set picks the one the figures show; the cubes hold
 # both, each record simulated once): the present records of the class's thesis table (Tables 4-2..4-6)
@@ -347,3 +349,32 @@ rule write_table_4_9:
         code=SPECTRA_CODE,
     script:
         "../scripts/spectra_table_4_9.py"
+
+
+rule write_table_4_10_gap:
+    input:
+        fine=SPECTRA_SELECTION,
+        catalogues=CATALOGUES,
+    output:
+        md=register_extra_output(
+            "table_4-10_gap",
+            "reports/diagnosis/table_4-10_gap.md",
+            rule="write_table_4_10_gap",
+            caption="Table 4-10 gap: record set, missing records, mu_n resolution, selection rule, component, "
+            "mean vs median, mu0 source, each measured per row, and the verdict",
+        ),
+        table="reports/tables/table_4-10_gap.csv",
+    log:
+        "logs/spectra/write_table_4_10_gap.log",
+    benchmark:
+        "benchmarks/spectra/write_table_4_10_gap.tsv"
+    conda:
+        ENV
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    params:
+        cfg=config_subset("spectra", "model", "ingest", "design"),
+        code=SPECTRA_CODE,
+    script:
+        "../scripts/spectra_table_4_10_gap.py"
