@@ -256,3 +256,17 @@ def test_a_file_that_is_not_a_selection_grid_is_refused_by_name():
 
     with pytest.raises(ValueError, match="results/x.nc: expected a fine selection grid"):
         check_selection_grid(xr.Dataset({"d_mm": ("record", [1.0])}), "results/x.nc")
+
+
+def test_resolution_and_the_closing_paragraph_follow_the_numbers():
+    # thesis picks 0.04 (on the coarse grid 0.04, 0.08); a fine-grid pick of 0.02 is the resolution's doing
+    d = np.array([200.0, 250.0, 240.0, 230.0])  # 0.02 dominates the fine grid; 0.04 is best of the coarse cells
+    a = np.array([0.10, 0.11, 0.14, 0.20])
+    row = make_row("NF65", 3, 0.04, d, a, thesis=(d[1] * 1.3, a[1]), classified=(d * 1.3, a))
+    res = G.diagnose([row])
+    r = res["rows"][("NF65", 3.0)]
+    assert r["mu"].status == "explained" and ("table_grid", 0.04) in r["mu"].by
+    text = "\n".join(verdict(res))
+    assert "on the Table 4-7 grid (the thesis's mu_n lies on that grid in 1/1)" in text
+    assert "Over all rows classified lowers the mean |gaps|" in text  # the classified records hit the thesis here
+    assert "1 of 1 rows have a d_1D or a_1D gap outside ±15 % (1 gaps): 1 are closed" in text

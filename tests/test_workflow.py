@@ -203,6 +203,19 @@ def test_index_lists_every_thesis_item_in_order(done):
     assert f"not yet implemented ({planned_reason('spectra')}" in md
 
 
+def test_the_table_4_10_gap_report_runs_on_the_test_config(done):
+    """One diagnosis row per filled Table 4-10 row the test config runs, every factor measured, listed."""
+    md = (done / "reports/diagnosis/table_4-10_gap.md").read_text(encoding="utf-8")
+    assert "## Verdict" in md and "Selection rule chosen on the NF65, NF70, NF75 rows" in md
+    rows = list(csv.DictReader(open(done / "reports/tables/table_4-10_gap.csv", encoding="utf-8")))
+    ref = sorted((r["class"], float(r["Tb_s"])) for r in rows if r["factor"] == "reference")
+    assert ref == [("NF65", 3.0), ("NF65", 6.0), ("NF75", 3.0), ("NF75", 6.0)]  # spectra.classes x design.table_Tb_s
+    factors = {r["factor"] for r in rows}
+    assert {"record_set", "records", "mu_n_resolution", "selection_rule", "component", "statistic"} <= factors
+    assert (done / "benchmarks/spectra/write_table_4_10_gap.tsv").is_file()
+    assert "reports/diagnosis/table_4-10_gap.md" in (done / "reports/index.md").read_text(encoding="utf-8")
+
+
 def test_every_output_carries_provenance_that_verifies(done):
     from dcfpb.provenance import read_provenance, verify
 

@@ -381,6 +381,7 @@ def diagnose_row(row: RowInputs, chosen: str | None) -> dict:
                 bnd["one_record"] = (gap_pct(loo[i_lo], target), gap_pct(loo[i_hi], target))
                 best = int(np.nanargmin(np.abs(loo - target)))
                 bnd["one_record_rsn"] = int(row.rsns[best])
+                bnd["one_record_best"] = gap_pct(loo[best], target)
             lo, hi = missing_record_range(arr, row.n_listed - n)
             if row.n_listed > n:
                 bnd["missing"] = (gap_pct(lo, target), gap_pct(hi, target))
@@ -445,11 +446,12 @@ def diagnose_row(row: RowInputs, chosen: str | None) -> dict:
         "d": attribute_gap(gap_pct(d_cell, row.d_thesis), alt_d, {b: bounds_d[b] for b in BOUNDS if b in bounds_d}),
         "a": attribute_gap(gap_pct(a_cell, row.a_thesis), alt_a, {b: bounds_a[b] for b in BOUNDS if b in bounds_a}),
         "mu": attribute_mu(row.mu_n_thesis, ref_mu, alt_mu),
-        "rsn_d": bounds_d.get("one_record_rsn"),
-        "rsn_a": bounds_a.get("one_record_rsn"),
+        "bounds_d": bounds_d,
+        "bounds_a": bounds_a,
         "n_records": n,
         "n_listed": row.n_listed,
         "mu_thesis": row.mu_n_thesis,
+        "mu_n_grid": grid_mu,
         "mu_on_table_grid": bool(np.isclose(row.mu_n[row.on_table_grid], row.mu_n_thesis, rtol=0, atol=1e-9).any()),
     }
 

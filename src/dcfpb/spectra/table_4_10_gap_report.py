@@ -5,6 +5,8 @@ The verdict is written from the computed attributions only, so it stays true whe
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pandas as pd
 
@@ -16,7 +18,7 @@ from .table_4_10_gap import ALTERNATIVES, BOUNDS, CHOICE_CLASSES, TABLE, TOLERAN
 LABELS = {
     **ALTERNATIVES,
     **BOUNDS,
-    "table_grid": "Table 4-7 grid",
+    "table_grid": "the Table 4-7 grid (utopia)",
     **{f"rule {r.name}": f"rule {r.name}" for r in RULES},
 }
 
@@ -93,6 +95,25 @@ def records_view(res: dict, table: pd.DataFrame) -> pd.DataFrame:
     return out
 
 
+def summary_view(table: pd.DataFrame) -> pd.DataFrame:
+    """Per measured choice: mean |gap| of d_1D and a_1D over the rows, and the rows within the tolerance."""
+    d, a = response_view(table, "d"), response_view(table, "a")
+    out = []
+    for col in [c for c in d.columns if c.endswith("_pct")]:
+        dv, av = d[col].to_numpy(dtype=float), a[col].to_numpy(dtype=float)
+        out.append(
+            {
+                "choice": col.removesuffix("_pct"),
+                "d_1d_mean_abs_gap_pct": float(np.nanmean(np.abs(dv))),
+                "a_1d_mean_abs_gap_pct": float(np.nanmean(np.abs(av))),
+                "n_rows": int(np.isfinite(dv).sum()),
+                "n_d_1d_within": int((np.abs(dv) <= TOLERANCE_PCT).sum()),
+                "n_a_1d_within": int((np.abs(av) <= TOLERANCE_PCT).sum()),
+            }
+        )
+    return pd.DataFrame(out)
+
+
 def mu_view(table: pd.DataFrame) -> pd.DataFrame:
     """Selected mu_n of every selection choice beside the thesis's."""
     cols = [
@@ -116,8 +137,8 @@ def mu_view(table: pd.DataFrame) -> pd.DataFrame:
     return view
 
 
-def _describe(att: Attribution, what: str, rsn: int | None) -> str:
-    """One clause on one gap, from its attribution."""
+def _describe(att: Attribution, what: str, bounds: dict, n_missing: int) -> str:
+    """One clause on one gap, from its attribution and the ranges of the record bounds."""
     head = f"{what} {_pct(att.value)}"
     if att.status == "agrees":
         return f"{head}: within ±{TOLERANCE_PCT:g} %"
@@ -125,10 +146,19 @@ def _describe(att: Attribution, what: str, rsn: int | None) -> str:
         return f"{head}: closed by " + ", ".join(f"{LABELS[k]} ({_pct(g)})" for k, g in att.by)
     if att.status == "bounded":
         parts = []
-        for k, g in att.by:
-            label = LABELS[k] + (f" (RSN {rsn})" if k == "one_record" and rsn is not None else "")
-            parts.append(f"{label}, reaching {_pct(g)}")
-        return f"{head}: no measured choice closes it; within what " + " or ".join(parts) + " can do"
+        for k, _ in att.by:
+            lo, hi = sorted(bounds[k])
+            if k == "one_record":
+                parts.append(
+                    f"leaving one record out spans {_pct(lo)} to {_pct(hi)} (nearest: without RSN "
+                    f"{bounds['one_record_rsn']}, {_pct(bounds['one_record_best'])})"
+                )
+            else:
+                parts.append(
+                    f"the {n_missing} missing records, each within the present records' range, could move it to "
+                    f"{_pct(lo)} .. {_pct(hi)}"
+                )
+        return f"{head}: no measured choice closes it, the records could: " + "; ".join(parts)
     if att.status == "unexplained":
         best = f"; closest: {LABELS[att.best[0]]} ({_pct(att.best[1])})" if att.best else ""
         return f"{head}: unexplained{best}"
@@ -155,8 +185,8 @@ def verdict(res: dict) -> list[str]:
             f"- **{_row_name(key)}** ({r['n_records']}/{r['n_listed']} records): "
             + "; ".join(
                 [
-                    _describe(r["d"], "d_1D", r["rsn_d"]),
-                    _describe(r["a"], "a_1D", r["rsn_a"]),
+                    _describe(r["d"], "d_1D", r["bounds_d"], r["n_listed"] - r["n_records"]),
+                    _describe(r["a"], "a_1D", r["bounds_a"], r["n_listed"] - r["n_records"]),
                     _describe_mu(r["mu"], r["mu_thesis"], r["mu_on_table_grid"]),
                 ]
             )
@@ -184,6 +214,12 @@ def verdict(res: dict) -> list[str]:
                 parts.append(f"{verb}{kind} in {', '.join(_row_name(k) for k in got)}")
         if parts:
             lines.append(f"- {LABELS[f]}: " + "; ".join(parts) + ".")
+    on_grid = [k for k, r in rows.items() if r["mu_on_table_grid"]]
+    grid_hits = [k for k, r in rows.items() if np.isclose(r["mu_n_grid"], r["mu_thesis"], rtol=0, atol=1e-9)]
+    lines.append(
+        f"- mu_n resolution: the utopia rule picks the thesis's mu_n in {len(grid_hits)}/{n} rows on the Table 4-7 "
+        f"grid (the thesis's mu_n lies on that grid in {len(on_grid)}/{n}) and in {len(agree_mu)}/{n} on the fine grid."
+    )
     sc, chosen = res["scores"], res["chosen"]
     if chosen is not None:
         c = sc[sc["rule"] == chosen].iloc[0]
@@ -198,7 +234,12 @@ def verdict(res: dict) -> list[str]:
             f"- Selection rule chosen on the {', '.join(CHOICE_CLASSES)} rows: {chosen} "
             f"({int(c['n_choice_matched'])}/{int(c['n_choice_rows'])} thesis mu_n matched, mean |ln mu| "
             f"{format_number(c['mu_n_log_distance_choice'], 'mu_n_log_distance', TABLE)}; utopia "
-            f"{int(u['n_choice_matched'])}/{int(u['n_choice_rows'])}); {held}."
+            f"{int(u['n_choice_matched'])}/{int(u['n_choice_rows'])}); {held}. Its picks differ from the "
+            f"thesis's by a factor of {format_number(math.exp(c['mu_n_log_distance_choice']), 'ratio', TABLE)} "
+            "on average (exp of the mean |ln mu|, choice rows): no coded rule reproduces most of the thesis's "
+            "picks, which the thesis read off its figures."
+            if (sc["n_choice_matched"] + sc["n_held_out_matched"]).max() < n / 2
+            else f"{int(u['n_choice_matched'])}/{int(u['n_choice_rows'])}); {held}."
         )
     un = {q: count(q, "unexplained") for q in ("d", "a", "mu")}
     if any(un.values()):
@@ -222,7 +263,56 @@ def verdict(res: dict) -> list[str]:
             + ". These gaps are the size of one record's share of the class mean (or of the missing records'): "
             "the data cannot say more without the thesis's own per-record values."
         )
+    lines += ["", *overall(res, un)]
     return lines
+
+
+def overall(res: dict, unexplained: dict) -> list[str]:
+    """The closing paragraph: how many gaps each kind of explanation covers, and whether any choice helps overall."""
+    rows = res["rows"]
+    outside = [k for k, r in rows.items() if r["d"].status != "agrees" or r["a"].status != "agrees"]
+    gaps = [(k, q) for k in outside for q in ("d", "a") if rows[k][q].status not in ("agrees", "not computed")]
+    by_status = {s: sum(rows[k][q].status == s for k, q in gaps) for s in ("explained", "bounded", "unexplained")}
+    summ = summary_view(res["table"]).set_index("choice")
+    text = (
+        f"In short: {len(outside)} of {len(rows)} rows have a d_1D or a_1D gap outside ±{TOLERANCE_PCT:g} % "
+        f"({len(gaps)} gaps): {by_status['explained']} are closed by one measured choice, {by_status['bounded']} "
+        f"are within what the records alone can do, {by_status['unexplained']} stay unexplained."
+    )
+    if "reference" in summ.index and len(summ) > 1:
+        ref = summ.loc["reference"]
+        better = [
+            c
+            for c in summ.index
+            if c != "reference"
+            and summ.loc[c, "d_1d_mean_abs_gap_pct"] <= ref["d_1d_mean_abs_gap_pct"]
+            and summ.loc[c, "a_1d_mean_abs_gap_pct"] <= ref["a_1d_mean_abs_gap_pct"]
+            and (
+                summ.loc[c, "d_1d_mean_abs_gap_pct"] < ref["d_1d_mean_abs_gap_pct"]
+                or summ.loc[c, "a_1d_mean_abs_gap_pct"] < ref["a_1d_mean_abs_gap_pct"]
+            )
+        ]
+        mean_d = format_number(ref["d_1d_mean_abs_gap_pct"], "gap_pct", TABLE)
+        mean_a = format_number(ref["a_1d_mean_abs_gap_pct"], "gap_pct", TABLE)
+        if better:
+            text += (
+                f" Over all rows {', '.join(better)} lowers the mean |gaps| below the reference's "
+                f"({mean_d} %, {mean_a} %)."
+            )
+        else:
+            text += (
+                " No measured choice lowers the mean |gaps| below the reference's "
+                f"(d_1D {mean_d} %, a_1D {mean_a} %): "
+                "each one closes some rows and opens others, so none is the thesis's setting everywhere; the "
+                "per-row closures above are what each choice can account for, not a correction."
+            )
+    n_mu = sum(r["mu"].status != "agrees" for r in rows.values())
+    text += (
+        f" The selected mu_n differs from the thesis's in {n_mu} of {len(rows)} rows, "
+        f"{len(unexplained['mu'])} of them with no tested resolution, rule, record set, statistic or mu0 source "
+        "that selects the thesis's value."
+    )
+    return [text]
 
 
 def table_4_10_gap_markdown(res: dict, c2_note: str) -> str:
@@ -286,6 +376,10 @@ def table_4_10_gap_markdown(res: dict, c2_note: str) -> str:
         "",
         "## Verdict",
         "",
+        "Mean |gap| (%) over the rows at the thesis's cell with each measured choice, and the rows within "
+        f"±{TOLERANCE_PCT:g} %:",
+        "",
+        markdown_table(summary_view(table), table=TABLE),
         *verdict(res),
         "",
     ]
