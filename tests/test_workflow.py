@@ -209,7 +209,7 @@ def test_the_table_4_10_gap_report_runs_on_the_test_config(done):
     assert "## Verdict" in md and "Selection rule chosen on the NF65, NF70, NF75 rows" in md
     rows = list(csv.DictReader(open(done / "reports/tables/table_4-10_gap.csv", encoding="utf-8")))
     ref = sorted((r["class"], float(r["Tb_s"])) for r in rows if r["factor"] == "reference")
-    assert ref == [("NF65", 3.0), ("NF65", 6.0), ("NF75", 3.0), ("NF75", 6.0)]  # spectra.classes x design.table_Tb_s
+    assert ref == [(c, t) for c in ("NF65", "NF75") for t in (3.0, 6.0, 9.0)]  # spectra.classes x design.table_Tb_s
     factors = {r["factor"] for r in rows}
     assert {"record_set", "records", "mu_n_resolution", "selection_rule", "component", "statistic"} <= factors
     assert (done / "benchmarks/spectra/write_table_4_10_gap.tsv").is_file()
