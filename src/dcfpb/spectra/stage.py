@@ -186,8 +186,13 @@ def write_table_4_10_gap(
     swapped = int((ref_rec["pgv_c2_mm_s"].values > ref_rec["pgv_c1_mm_s"].values).sum())
     note = (
         f"C2 runs: {n_runs} 1D runs under C2 alone at the thesis's cells (thesis mu0, record set "
-        f"{REFERENCE[0]}), the same bearings as the C1 runs of the selection grid. Our C2 has the larger PGV "
-        f"in {swapped} of the {n_rec} records"
-        + (", so the larger-PGV column equals the reference." if swapped == 0 else ".")
+        f"{REFERENCE[0]}), the same bearings as the C1 runs of the selection grid. The thesis's C1 is the "
+        f"component with the larger PGV (section 3.2); our C2 has the larger PGV in {swapped} of the {n_rec} "
+        "records"
+        + (
+            ", so the larger-PGV column equals the reference and C2 alone is the other direction, not the thesis's."
+            if swapped == 0
+            else "."
+        )
     )
     return res, table_4_10_gap_markdown(res, note)
