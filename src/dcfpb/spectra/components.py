@@ -1,7 +1,7 @@
 """1D runs under either horizontal component of a record, for a few (mu_n, Tb) cells.
 
 The spectra cube's 1D runs are under C1 (the component the catalogue lists first; the thesis's C1 is
-the larger-PGV one, section 3.2).  ``one_component_runs`` runs the same bearings with C2 as the
+the larger-PGV one, section 3.2.2).  ``one_component_runs`` runs the same bearings with C2 as the
 input (or C1, which reproduces the cube's runs bit for bit), through the batch kernel, so the
 component a class mean is taken over can be changed for the Table 4-10 cells without rerunning the
 grid.  ``component_statistics`` turns per-record C1/C2 peaks into the class means a designer could use.
@@ -58,7 +58,7 @@ def component_statistics(d_c1, a_c1, d_c2, a_c2, pgv_c1, pgv_c2) -> dict[str, tu
     ``C1``: C1 alone (the cube); ``C2``: C2 alone; ``worse``: per record the larger of the C1 and
     C2 peaks, each response on its own (the envelope a designer checks both directions with);
     ``larger_pgv``: per record the component with the larger PGV (the thesis's definition of C1,
-    section 3.2; equal to ``C1`` when the catalogue's C1 is always the larger-PGV one).
+    section 3.2.2; equal to ``C1`` when the catalogue's C1 is always the larger-PGV one).
     """
     d_c1, a_c1, d_c2, a_c2 = (np.asarray(x, dtype=float) for x in (d_c1, a_c1, d_c2, a_c2))
     c2_larger = np.asarray(pgv_c2, dtype=float) > np.asarray(pgv_c1, dtype=float)

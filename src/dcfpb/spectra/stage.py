@@ -187,7 +187,7 @@ def write_table_4_10_gap(
     note = (
         f"C2 runs: {n_runs} 1D runs under C2 alone at the thesis's cells (thesis mu0, record set "
         f"{REFERENCE[0]}), the same bearings as the C1 runs of the selection grid. The thesis's C1 is the "
-        f"component with the larger PGV (section 3.2); our C2 has the larger PGV in {swapped} of the {n_rec} "
+        f"component with the larger PGV (section 3.2.2); our C2 has the larger PGV in {swapped} of the {n_rec} "
         "records"
         + (
             ", so the larger-PGV column equals the reference and C2 alone is the other direction, not the thesis's."
