@@ -203,6 +203,10 @@ def verdict(res: dict) -> list[str]:
         f"Reference configuration: d_1D within ±{TOLERANCE_PCT:g} % in {len(agree_d)}/{n} rows, a_1D in "
         f"{len(agree_a)}/{n}, our mu_n equal to the thesis's in {len(agree_mu)}/{n}."
     )
+    lines.append(
+        f"Each choice, in the rows where the reference's gap is outside ±{TOLERANCE_PCT:g} % or its mu_n is not the "
+        "thesis's:"
+    )
     factors = list(ALTERNATIVES) + list(BOUNDS) + ["table_grid"] + [f"rule {r.name}" for r in RULES[1:]]
     for f in factors:
         parts = []
