@@ -352,7 +352,7 @@ CONFIG_CASES = [
 @pytest.mark.parametrize("section, key, value, line", CONFIG_CASES, ids=[f"{c[0]}.{c[1]}" for c in CONFIG_CASES])
 def test_a_config_with_nonsense_fails_the_schema_naming_the_key(pipeline_config, section, key, value, line):
     cfg = copy.deepcopy(pipeline_config)
-    cfg[section][key] = value
+    cfg.setdefault(section, {})[key] = value  # a section config.yaml leaves to the schema defaults
     assert line in (config_error_line(cfg, SCHEMA) or "")
 
 

@@ -29,7 +29,7 @@ def _with(config: dict, section: str, key: str | None, value) -> dict:
     if key is None:
         cfg[section] = value
     else:
-        cfg[section][key] = value
+        cfg.setdefault(section, {})[key] = value  # a section config.yaml leaves to the schema defaults
     return cfg
 
 

@@ -130,7 +130,7 @@ def test_variant_groups_of_the_stage():
     from dcfpb.decomposition.stage import bearing_from_config, variant_groups, variants_from_config
 
     cfg = {
-        "model": {"phi_mm": 400, "Rs_mm": 4500, "mu0": 0.075, "pressure_mpa": 60, "T0_c": 20},
+        "model": {"phi_mm": 400, "Rs_mm": 4500, "mu0": 0.075, "pressure_mpa": 60, "T0_c": 20, "model": "simplified"},
         "decomposition": {"database": {"bis": {"mu0": [0.135, 0.015], "Rs_mm": [8000], "phi_mm": []}}},
     }
     models = variants_from_config(cfg)

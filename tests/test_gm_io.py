@@ -19,7 +19,7 @@ import yaml
 from dcfpb.cli import main
 from dcfpb.ground_motions import AT2FormatError, load_record, read_at2
 from dcfpb.ground_motions.at2 import parse_at2
-from dcfpb.ground_motions.config import DEFAULT_CONFIG
+from dcfpb.ground_motions.config import DEFAULT_CONFIG, merge_config
 from dcfpb.ground_motions.record import embedded_catalogue
 from dcfpb.ground_motions.stage import run_availability, run_ingest
 
@@ -335,14 +335,20 @@ def test_availability_cli_bad_catalogue_leaves_nothing(tmp_path, capsys):
 # --- config -------------------------------------------------------------------------------------
 
 
-def test_default_config_matches_schema_fragment():
+def test_ingest_defaults_come_from_the_pipeline_schema():
     import jsonschema
 
-    frag = yaml.safe_load((REPO / "src" / "dcfpb" / "ground_motions" / "config_schema.yaml").read_text())
-    schema = {"type": "object", "properties": frag}
+    from dcfpb.config_schema import section_schema
+
+    schema = section_schema("ingest")
     jsonschema.validate({"ingest": DEFAULT_CONFIG}, schema)
     with pytest.raises(jsonschema.ValidationError):
         jsonschema.validate({"ingest": {**DEFAULT_CONFIG, "pgd_baseline": "cubic"}}, schema)
+    assert DEFAULT_CONFIG["filters"] == {"M_min": 6.5, "pgv_c1_min_mm_s": 200.0}  # section 3.7.1
+    # a given nested section keeps the defaults of the keys it leaves out
+    assert merge_config({"filters": {"M_min": 7.0}})["filters"] == {"M_min": 7.0, "pgv_c1_min_mm_s": 200.0}
+    with pytest.raises(ValueError, match="ingest.pgd_baseline"):
+        merge_config({"pgd_baseline": "cubic"})
 
 
 def test_embedded_catalogue_is_cached():

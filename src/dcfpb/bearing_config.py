@@ -13,8 +13,8 @@ MODEL_KEYS = ("phi_mm", "Rs_mm", "mu0", "pressure_mpa", "T0_c")
 
 def bearing_from_config(model_cfg: dict) -> BearingModel:
     """The study bearing from the config's ``model`` section (phi_mm, Rs_mm, mu0, pressure_mpa, T0_c, model)."""
-    missing = [k for k in MODEL_KEYS if k not in model_cfg]
+    missing = [k for k in (*MODEL_KEYS, "model") if k not in model_cfg]
     if missing:
-        raise ValueError(f"config model: missing {missing} (expected {', '.join(MODEL_KEYS)})")
+        raise ValueError(f"config model: missing {missing} (expected {', '.join(MODEL_KEYS)}, model)")
     kw = {k: float(model_cfg[k]) for k in MODEL_KEYS}
-    return BearingModel(model=str(model_cfg.get("model", "simplified")), **kw)
+    return BearingModel(model=str(model_cfg["model"]), **kw)

@@ -188,38 +188,6 @@ def code_version(*modules: str, extra: Iterable[str | os.PathLike] = ()) -> str:
     return h.hexdigest()[:16]
 
 
-def validate_package_section(config: Mapping[str, Any], section: str, package: str, schema_name: str) -> bool:
-    """Validate ``config[section]`` against the schema fragment ``<package dir>/<schema_name>``.
-
-    The fragment is YAML ``{section: <JSON schema>}`` (e.g. dcfpb/ground_motions/config_schema.yaml).
-    Returns False (nothing checked) if the package or the file is absent; raises
-    ``jsonschema.ValidationError`` naming the section on a bad value.
-    """
-    import importlib.util
-
-    import jsonschema
-    import yaml
-
-    try:
-        spec = importlib.util.find_spec(package)
-    except ModuleNotFoundError:
-        return False
-    if spec is None or not spec.origin:
-        return False
-    path = Path(spec.origin).parent / schema_name
-    if not path.is_file() or section not in config:
-        return False
-    fragment = yaml.safe_load(path.read_text(encoding="utf-8"))
-    schema = fragment.get(section, fragment)
-    try:
-        jsonschema.validate(config[section], schema, cls=jsonschema.Draft202012Validator)
-    except jsonschema.ValidationError as exc:
-        where = "/".join(str(p) for p in exc.absolute_path)
-        exc.message = f"config section {section!r} (schema {path}): {where or '.'}: {exc.message}"
-        raise
-    return True
-
-
 # --------------------------------------------------------------------------- script logging
 @contextlib.contextmanager
 def script_logging(snakemake: Any = None, log_path: str | os.PathLike | None = None, level: int = logging.INFO):

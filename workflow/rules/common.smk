@@ -39,7 +39,7 @@ from dcfpb.law_file import LawFileError, is_law_file, open_law
 from dcfpb.model import radius_from_period
 from dcfpb.spectra.config import spectra_options
 from dcfpb.pipeline import code_version as _dcfpb_code_version
-from dcfpb.pipeline import load_thesis_items, validate_package_section
+from dcfpb.pipeline import load_thesis_items
 from dcfpb.provenance import export_config_source
 from dcfpb.safe_yaml import YAMLInputError
 from dcfpb.safe_yaml import load as load_strict_yaml
@@ -73,19 +73,13 @@ except WorkflowError as _exc:
     if _line is None:
         raise
     raise WorkflowError(f"ValidationError: {_line} (workflow/schemas/config.schema.yaml)") from None
-# Stage packages may ship the full schema of their section (the pipeline schema above keeps it
-# loose): validate it too, so the package that reads the keys owns their definition.
-try:
-    validate_package_section(config, "ingest", "dcfpb.ground_motions", "config_schema.yaml")
-except ValidationError as _exc:
-    raise WorkflowError(f"ValidationError: {' '.join(_exc.message.split())}") from None
 _band = band_problem(config["ingest"])
 if _band is not None:
     raise WorkflowError(f"ValidationError: config {_band}")
 # Checked before the DAG is built, not first by a running job -- a planted value the virtual rig cannot
 # take (NaN forces) and a slider not smaller than its plate radius.
 try:
-    plant_config(RigConfig(), (config["diagnosis"].get("lab") or {}).get("plant") or {})
+    plant_config(RigConfig(), config["diagnosis"]["lab"]["plant"])
 except ValueError as _exc:
     raise WorkflowError(f"ValidationError: config diagnosis.lab.{_exc}") from None
 try:
@@ -297,7 +291,7 @@ def peer_input_files():
 
 def nga_west2_input_files():
     """The shipped NGA-West2 folder's files (AT2 + SOURCES.csv), so editing one reruns its ingest."""
-    folder = config["ingest"].get("nga_west2_dir", "data/raw/nga_west2")
+    folder = config["ingest"]["nga_west2_dir"]
     return sorted(f for f in glob.glob(f"{folder}/*") if Path(f).is_file())
 
 

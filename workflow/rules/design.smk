@@ -7,7 +7,7 @@
 #   plot_optimum_designs   -> Figs 4-27, 4-28, 4-29
 #   write_design_example   -> reports/design_example.md (the worked example of section 4.7.1)
 #
-# Rule: among the mu_n with mu_n < d_1D/(2Rs) < 0.15 (class mean) pick the smallest relative
+# Rule: among the mu_n with mu_n < d_1D/(2Rs) < spectra.vertical_limit_ratio (class mean) pick the smallest relative
 # distance to the utopia point (min d_1D, min a_1D), the same way for every class and Tb.
 
 DESIGN_CODE = code_version("dcfpb.spectra", "dcfpb.design.stage")

@@ -18,7 +18,7 @@ with script_logging(snakemake) as log:
         records,
         models,
         float(cfg["model"]["dt_s"]),
-        float(dec.get("peak_window_Tb", 0.5)),
+        float(dec["peak_window_Tb"]),
         workers=snakemake.threads,
         progress=lambda i, n: log.info("record %d/%d done", i, n),
     )

@@ -17,7 +17,7 @@ with script_logging(snakemake) as log:
         float(case["pgv_mm_s"]),
         bearing_from_config(cfg["model"]),
         float(cfg["model"]["dt_s"]),
-        float(dec.get("peak_window_Tb", 0.5)),
+        float(dec["peak_window_Tb"]),
     )
     ds.attrs["label"] = present[0].label
     ds = stamp_dataset(

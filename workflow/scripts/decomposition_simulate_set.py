@@ -17,7 +17,7 @@ with script_logging(snakemake) as log:
         dec["pgv_mm_s"],
         bearing_from_config(cfg["model"]),
         float(cfg["model"]["dt_s"]),
-        float(dec.get("peak_window_Tb", 0.5)),
+        float(dec["peak_window_Tb"]),
         workers=snakemake.threads,
         unavailable=missing,
         progress=lambda i, n: log.info("record %d/%d done", i, n),

@@ -21,7 +21,8 @@ def register(sub) -> None:
         "design",
         help="preliminary design from the spectra: admissible Tb range and optimum (Tb, mu_n)",
         description="Section 4.7.1: Tb >= max(2.5 Ts, uplift limit of Fig 4-26), Tb upper limit from the class "
-        "spectra (mu_n < d_1D/2Rs < 0.15, d_1D <= d-max), optimum mu_n by the utopia-distance rule, 2D ratios. "
+        "spectra (mu_n < d_1D/2Rs < the spectra's vertical_ratio, d_1D <= d-max), optimum mu_n by the "
+        "utopia-distance rule, 2D ratios. "
         "Prints one JSON object.",
     )
     p.add_argument(

@@ -122,19 +122,10 @@ def _config(path: str | None) -> dict:
 
 
 def _ingest_schema():
-    """The schema of a config holding only ``ingest:``: the stage package's (validated by the workflow too)."""
-    from importlib.resources import files
+    """The schema of a config holding only ``ingest:``: that section of the pipeline schema."""
+    from dcfpb.config_schema import section_schema
 
-    return {
-        "type": "object",
-        "properties": {"ingest": _package_ingest_schema(files("dcfpb.ground_motions") / "config_schema.yaml")},
-    }
-
-
-def _package_ingest_schema(path) -> dict:
-    import yaml
-
-    return yaml.safe_load(path.read_text(encoding="utf-8"))["ingest"]  # our own file: its anchors are fine
+    return section_schema("ingest")
 
 
 def _guard(fn, *args, **kw):

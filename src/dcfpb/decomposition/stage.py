@@ -11,10 +11,8 @@ __all__ = ["MODEL_KEYS", "bearing_from_config", "variant_groups", "variants_from
 
 def variants_from_config(cfg: dict) -> dict[str, BearingModel]:
     """Base bearing (``model``) + the Table 3-5 variants of ``decomposition.database.bis``."""
-    bis = cfg["decomposition"].get("database", {}).get("bis", {})
-    return bis_variants(
-        bearing_from_config(cfg["model"]), bis.get("mu0", []), bis.get("Rs_mm", []), bis.get("phi_mm", [])
-    )
+    bis = cfg["decomposition"]["database"]["bis"]
+    return bis_variants(bearing_from_config(cfg["model"]), bis["mu0"], bis["Rs_mm"], bis["phi_mm"])
 
 
 def variant_groups(models: dict[str, BearingModel], base: BearingModel) -> dict[str, list[str]]:

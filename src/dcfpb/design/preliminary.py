@@ -8,7 +8,7 @@ a. lower limit of Tb from the superstructure:
      grows with H/B, 2 s is also used (conservatively) for H/B < 2; for
      H/B > 2 the caller must read Fig 4-26 and pass ``tb_min_uplift_s``.
 b. upper limit of Tb from the class spectra: the largest grid Tb at which some
-   mu_n keeps the class-mean d_1D within mu_n < d_1D/(2Rs) < 0.15 and d_1D <= d_max.
+   mu_n keeps the class-mean d_1D within mu_n < d_1D/(2Rs) < spectra.vertical_limit_ratio and d_1D <= d_max.
 c. optimum mu_n per admissible Tb, and one overall optimum (Tb, mu_n), by the
    utopia-distance rule of ``dcfpb.spectra.selection`` (same rule as Table 4-10).
 d. the 2D amplification d_2D/d_1D, a_2D/a_1D at the optimum (Figs 4-16..4-20).
@@ -25,7 +25,7 @@ import math
 import numpy as np
 import xarray as xr
 
-from ..spectra.grid import VERTICAL_LIMIT_RATIO, within_limits
+from ..spectra.grid import within_limits
 from ..spectra.selection import RULE, select_optimum
 
 TS_RATIO = 2.5
@@ -78,7 +78,7 @@ def preliminary_design(
     tb_uplift, basis = uplift_tb_min_s(aspect, tb_min_uplift_s)
     tb_res = TS_RATIO * ts_s
     tb_lower = max(tb_uplift, tb_res)
-    ratio = cs.attrs.get("vertical_ratio", VERTICAL_LIMIT_RATIO)
+    ratio = float(cs.attrs["vertical_ratio"])
     mu = c["mu_n"].values
     tb = c["Tb_s"].values
     d, a = c["d_1d_mm"].values, c["a_1d_g"].values

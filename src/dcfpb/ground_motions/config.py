@@ -1,4 +1,4 @@
-"""Defaults of the ingest stage (config key ``ingest:``) and band look-up.
+"""The ingest stage's config (key ``ingest:``; defaults in the pipeline schema) and band look-up.
 
 Interval rules (one rule per band group, set by ``closed``):
 
@@ -14,52 +14,12 @@ PGV-C1 >= pgv_c1_min_mm_s (Table 4-6 keeps RSN 832 at PGV-C1 0.20 m/s).
 
 from __future__ import annotations
 
-import copy
 from typing import Any
 
-DEFAULT_CONFIG: dict[str, Any] = {
-    "sources": ["fema_p695", "nga_west2"],
-    "nga_west2_dir": "data/raw/nga_west2",
-    "fema_sets": ["farfield", "nearfield_pulse", "nearfield_no_pulse"],
-    "peer_dir": "data/raw/peer",
-    "peer_metadata": "metadata.csv",
-    "peer_apply_scale_factor": False,
-    "thesis_tables_dir": "data/raw",
-    "filters": {"M_min": 6.5, "pgv_c1_min_mm_s": 200.0},
-    "distance_classes": {
-        "closed": "right",
-        "bands": {"NF": [None, 10.0], "SD": [10.0, 30.0], "LD": [30.0, None]},
-    },
-    "nf_magnitude_bands": {
-        "closed": "left",
-        "bands": {"NF65": [6.5, 7.0], "NF70": [7.0, 7.5], "NF75": [7.5, 8.0]},
-    },
-    "magnitude_bands": {
-        "closed": "left",
-        "bands": {"6.5-7.0": [6.5, 7.0], "7.0-7.5": [7.0, 7.5], "7.5+": [7.5, None]},
-    },
-    "nehrp_vs30_m_s": {
-        "closed": "right",
-        "bands": {"A/B": [760.0, None], "C": [360.0, 760.0], "D": [180.0, 360.0], "E": [None, 180.0]},
-    },
-    "mechanism_classes": {
-        "strike slip": "SS",
-        "normal": "N",
-        "normal oblique": "N",
-        "reverse": "R",
-        "reverse oblique": "R",
-        "thrust": "R",
-    },
-    "orbit_inner_fraction": 0.2,
-    "pgd_baseline": "none",
-    "thesis_class_tables": {
-        "thesis_table_4-2.csv": "NF65",
-        "thesis_table_4-3.csv": "NF70",
-        "thesis_table_4-4.csv": "NF75",
-        "thesis_table_4-5.csv": "SD",
-        "thesis_table_4-6.csv": "LD",
-    },
-}
+from dcfpb.config_schema import fill_defaults
+
+DEFAULT_CONFIG: dict[str, Any] = fill_defaults("ingest", {})
+"""The ``ingest`` section as the pipeline schema (workflow/schemas/config.schema.yaml) fills it."""
 
 
 BAND_GROUPS = ("distance_classes", "nf_magnitude_bands", "magnitude_bands", "nehrp_vs30_m_s")
@@ -84,22 +44,16 @@ def band_problem(cfg: dict) -> str | None:
 
 
 def merge_config(cfg: dict | None) -> dict:
-    """Return DEFAULT_CONFIG deep-updated with ``cfg`` (whole config or its ``ingest`` part)."""
+    """``cfg`` (whole config or its ``ingest`` part) with the schema defaults filled in, as the workflow does.
+
+    A key given replaces its default whole (a band table, ``mechanism_classes``); nested sections such
+    as ``filters`` keep the defaults of their keys not given.  ValueError names a key that does not
+    match the schema.
+    """
     cfg = dict(cfg or {})
     if "ingest" in cfg:  # a whole pipeline config: only its ingest part applies
         cfg = dict(cfg["ingest"] or {})
-    out = copy.deepcopy(DEFAULT_CONFIG)
-    _deep_update(out, cfg)
-    return out
-
-
-def _deep_update(dst: dict, src: dict) -> None:
-    for key, val in src.items():
-        # band tables are replaced whole so a user can drop a band
-        if isinstance(val, dict) and isinstance(dst.get(key), dict) and key != "bands":
-            _deep_update(dst[key], val)
-        else:
-            dst[key] = copy.deepcopy(val)
+    return fill_defaults("ingest", cfg)
 
 
 def in_band(x: float, lo: float | None, hi: float | None, closed: str) -> bool:

@@ -3,7 +3,8 @@
 * mu_n: nominal friction coefficient (eq 4-1), 0.015..0.12 step 0.015 (Table 4-7 range);
 * Tb: isolation period 3..9 s, Rs from eq 4-2 (Table 4-8);
 * limits on the design displacement Dd (= the mean d_1D of a class here):
-  mu_n < Dd / (2 Rs) < 15 % (residual displacement [4-10] / vertical displacement [4-12]).
+  mu_n < Dd / (2 Rs) < spectra.vertical_limit_ratio (the thesis: 15 %; residual displacement [4-10] /
+  vertical displacement [4-12]).
 """
 
 from __future__ import annotations
@@ -13,16 +14,20 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..config_schema import fill_defaults
 from ..constants import DT_S
 from ..model import radius_from_period
 
 THESIS_G_MM_S2 = 9800.0
 """g the thesis used for Table 4-8 (Rs = 1117 mm at Tb = 3 s); the library uses 9806.65 mm/s^2."""
 
-MU_N_DEFAULT = tuple(round(0.015 * k, 3) for k in range(1, 9))
-TB_DEFAULT_S = (3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0)
-VERTICAL_LIMIT_RATIO = 0.15
-CLASSES_DEFAULT = ("NF65", "NF70", "NF75", "SD", "LD")
+# The library's defaults are the pipeline schema's (the thesis study), written there only.
+_SPECTRA = fill_defaults("spectra", {})
+MU_N_DEFAULT = tuple(float(m) for m in _SPECTRA["mu_n"])
+TB_DEFAULT_S = tuple(float(t) for t in _SPECTRA["Tb_s"])
+VERTICAL_LIMIT_RATIO = float(_SPECTRA["vertical_limit_ratio"])
+"""Upper limit of Dd/(2 Rs) (section 4.3), ``spectra.vertical_limit_ratio`` of the schema."""
+CLASSES_DEFAULT = tuple(_SPECTRA["classes"])
 MODELS = ("simplified", "precise")
 
 
@@ -32,7 +37,7 @@ def radius_from_period_thesis(tb_s: float) -> float:
 
 
 def displacement_limits_mm(mu_n, rs_mm, vertical_ratio: float = VERTICAL_LIMIT_RATIO):
-    """(lower, upper) limits of the design displacement Dd in mm: mu_n 2 Rs and 0.15 2 Rs (section 4.3)."""
+    """(lower, upper) limits of the design displacement Dd in mm: mu_n 2 Rs and vertical_ratio 2 Rs (section 4.3)."""
     two_rs = 2.0 * np.asarray(rs_mm, dtype=float)
     return np.asarray(mu_n, dtype=float) * two_rs, vertical_ratio * two_rs
 

@@ -60,7 +60,8 @@ def plot_spectra_1d(cs: xr.Dataset, cls: str, tb_lines, mu_lines, optima: pd.Dat
         ax[0, 1].plot(tb, c["d_1d_mm"].sel(mu_n=m), "-o", ms=3, color=col, label=f"mu_n = {m:g}")
         ax[0, 1].plot(tb, c["limit_lower_mm"].sel(mu_n=m), "--", color=col, lw=1)
         ax[1, 1].plot(tb, c["a_1d_g"].sel(mu_n=m), "-o", ms=3, color=col, label=f"mu_n = {m:g}")
-    ax[0, 1].plot(tb, c["limit_upper_mm"], "k--", lw=1, label="0.15 x 2Rs")
+    ratio = float(cs.attrs["vertical_ratio"])
+    ax[0, 1].plot(tb, c["limit_upper_mm"], "k--", lw=1, label=f"{ratio:g} x 2Rs")
     for p in _optimum_points(optima, cls):
         ax[0, 0].plot(p.mu_n, p.d_1d_mm, "o", mfc="none", mec="k", ms=11, mew=1.5)
         ax[1, 0].plot(p.mu_n, p.a_1d_g, "o", mfc="none", mec="k", ms=11, mew=1.5)
@@ -84,7 +85,7 @@ def plot_spectra_1d(cs: xr.Dataset, cls: str, tb_lines, mu_lines, optima: pd.Dat
     _title(
         fig,
         f"Response spectra under unidirectional GMs in {cls}\ndashed: mu_n 2Rs, dotted / black dashed: "
-        "0.15 2Rs (section 4.3); circles: our optima",
+        f"{ratio:g} 2Rs (section 4.3); circles: our optima",
         int(c["n_records"]),
     )
     fig.tight_layout()

@@ -124,11 +124,10 @@ def class_spectra(
     ran = [bool(np.isfinite(out["d_1d_mm"].sel(class_name=c)).any()) for c in classes]
     out["has_model_runs"] = ("class_name", np.array(ran), {"long_name": f"class was run with the {model} model"})
     rs = cube["Rs_mm"]
-    lo, hi = displacement_limits_mm(
-        cube["mu_n"].values[:, None], rs.values[None, :], cube.attrs.get("vertical_ratio", 0.15)
-    )
+    ratio = float(cube.attrs["vertical_ratio"])
+    lo, hi = displacement_limits_mm(cube["mu_n"].values[:, None], rs.values[None, :], ratio)
     out["limit_lower_mm"] = (("mu_n", "Tb_s"), np.asarray(lo), {"units": "mm", "long_name": "mu_n 2 Rs (residual)"})
-    out["limit_upper_mm"] = ("Tb_s", np.asarray(hi)[0], {"units": "mm", "long_name": "0.15 2 Rs (vertical)"})
+    out["limit_upper_mm"] = ("Tb_s", np.asarray(hi)[0], {"units": "mm", "long_name": f"{ratio:g} 2 Rs (vertical)"})
     out = out.assign_coords(Rs_mm=rs)
     if "mu0" in cube:
         out["mu0"] = ("mu_n", cube["mu0"].sel(model=model).values, dict(cube["mu0"].attrs))
@@ -142,7 +141,7 @@ def class_spectra(
         model=model,
         record_set=record_set,
         statistic="mean over the records of each class; ratios: mean of per-record ratios",
-        vertical_ratio=cube.attrs.get("vertical_ratio", 0.15),
+        vertical_ratio=ratio,
         mu0_source=cube.attrs.get("mu0_source", "calibrated"),
         **{k: cube.attrs[k] for k in ("law", "law_sha256", "heat_partition") if k in cube.attrs},
     )

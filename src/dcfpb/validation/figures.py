@@ -688,7 +688,7 @@ def chapter3_figures(orb, fld, resp, response_cfg: dict) -> dict:
             "3-19": lambda: fig_3_19(orb),
             "3-20": lambda: fig_3_20(orb),
             "3-23": lambda: fig_3_23(resp),
-            "3-24": lambda: fig_3_24(resp, r.get("history_record", "NCC"), float(r.get("history_pgv_mm_s", 750))),
+            "3-24": lambda: fig_3_24(resp, r["history_record"], float(r["history_pgv_mm_s"])),
         },
         CH3_FIGURES,
         "plot_validation_ch3",

@@ -23,7 +23,6 @@ from ..simulate import simulate_sdof
 from .lab_protocols import lab_protocol, protocol_properties
 from .orbits import artificial_orbit, orbit_C, orbit_peak_velocities, ramp_layout, response_orbit
 from .runs import (
-    MODEL_KINDS,
     Friction,
     history_of,
     lab_bearing,
@@ -86,7 +85,7 @@ def _v(cfg):
 
 
 def dt_of(cfg) -> float:
-    return float(cfg["model"].get("dt_s", DT_S))
+    return float(cfg["model"]["dt_s"])
 
 
 def friction_of(cfg, spec: str) -> Friction:
@@ -109,28 +108,28 @@ def lab_runs(cfg, data_dir=None, log=LOG) -> xr.Dataset:
     """Every selected Table 2-2 and Table 2-3 test x specimen x model (sequences in table order)."""
     v = _v(cfg)
     dt = dt_of(cfg)
-    stride = stride_for(dt, float(v.get("dt_store_s", 0.01)))
+    stride = stride_for(dt, float(v["dt_store_s"]))
     specimens = load_specimens(data_dir)
-    chosen = _select(specimens.values(), v.get("specimens"), lambda s: s.name, "specimens")
+    chosen = _select(specimens.values(), v["specimens"], lambda s: s.name, "specimens")
     groups = [
-        _select(load_dependency_tests(data_dir), v.get("dependency_tests"), lambda t: t.test, "dependency_tests"),
-        _select(load_asce_tests(data_dir), v.get("asce_tests"), lambda t: t.test, "asce_tests"),
+        _select(load_dependency_tests(data_dir), v["dependency_tests"], lambda t: t.test, "dependency_tests"),
+        _select(load_asce_tests(data_dir), v["asce_tests"], lambda t: t.test, "asce_tests"),
     ]
     fr = friction_of(cfg, "M")
     runs, hists = [], []
     for tests in groups:
         for spec in chosen:
-            for kind in v.get("models", MODEL_KINDS):
+            for kind in v["models"]:
                 for ds, info in run_lab_sequence(
                     tests,
                     spec.name,
                     spec.phi_mm,
                     kind,
                     fr,
-                    v.get("T0_policy", "table"),
+                    v["T0_policy"],
                     dt,
                     float(cfg["model"]["Rs_mm"]),
-                    v.get("grid_spacing_1d_mm"),
+                    v["grid_spacing_1d_mm"],
                     log,
                 ):
                     runs.append(info)
@@ -210,12 +209,12 @@ def orbit_inputs(cfg, data_dir=None, catalogues=(), log=LOG):
     v = _v(cfg)
     dt = dt_of(cfg)
     out = []
-    specs = v.get("orbit_specimens", ["M", "L"])
+    specs = v["orbit_specimens"]
     every = [i for spec in specs for i in load_orbit_inputs(spec, data_dir)]
     for spec in specs:
         fr = friction_of(cfg, spec)
         phi = float(v[f"spec_{spec.lower()}"]["phi_mm"])
-        for inp in _select(every, v.get("orbits"), lambda i: i.num, "orbits"):
+        for inp in _select(every, v["orbits"], lambda i: i.num, "orbits"):
             if inp.spec != spec:
                 continue
             row = {
@@ -256,7 +255,7 @@ def orbit_inputs(cfg, data_dir=None, catalogues=(), log=LOG):
             row.update(
                 x=x,
                 y=y,
-                C_model=orbit_C(x, y, float(v.get("orbit_inner_fraction", 0.2))),
+                C_model=orbit_C(x, y, float(v["orbit_inner_fraction"])),
                 pgv_c1_model_mm_s=vx,
                 pgv_c2_model_mm_s=vy,
                 d_max_orbit_mm=float(np.hypot(x, y).max()),
@@ -270,18 +269,18 @@ def orbit_runs(cfg, data_dir=None, catalogues=(), log=LOG) -> tuple[xr.Dataset, 
     """(runs of every available orbit x model, plate temperature field snapshots of orbit M2 [Figs 3-7/3-8])."""
     v = _v(cfg)
     dt = dt_of(cfg)
-    stride = stride_for(dt, float(v.get("dt_store_s", 0.01)))
+    stride = stride_for(dt, float(v["dt_store_s"]))
     inputs = orbit_inputs(cfg, data_dir, catalogues, log)
     runs, hists, fields = [], [], []
-    snap_num = v.get("field_orbit", "M2")
-    snaps = v.get("field_snapshots_s", [])
+    snap_num = v["field_orbit"]
+    snaps = v["field_snapshots_s"]
     for row in inputs:
         if not row["available"]:
             continue
         spec = row["spec"]
         fr = friction_of(cfg, spec)
         phi = float(v[f"spec_{spec.lower()}"]["phi_mm"])
-        for kind in v.get("models", MODEL_KINDS):
+        for kind in v["models"]:
             model = lab_bearing(
                 kind,
                 phi,
@@ -289,7 +288,7 @@ def orbit_runs(cfg, data_dir=None, catalogues=(), log=LOG) -> tuple[xr.Dataset, 
                 float(cfg["model"]["pressure_mpa"]),
                 float(cfg["model"]["T0_c"]),
                 float(cfg["model"]["Rs_mm"]),
-                v.get("grid_spacing_2d_mm"),
+                v["grid_spacing_2d_mm"],
             )
             want = snaps if (row["num"] == snap_num and kind in ("precise", "simplified") and snaps) else None
             ds, summ = run_orbit(row["x"], row["y"], dt, model, snapshot_times_s=want)
@@ -342,14 +341,14 @@ def response_runs(cfg, data_dir=None, catalogues=(), log=LOG) -> xr.Dataset:
     v = _v(cfg)
     r = v["response"]
     dt = dt_of(cfg)
-    stride = stride_for(dt, float(v.get("dt_store_s", 0.01)))
+    stride = stride_for(dt, float(v["dt_store_s"]))
     path = Path(data_dir or "data/raw") / "thesis_table_3-4.csv"
     with open(path, newline="", encoding="utf-8") as fh:
         table = {row["abv"]: row for row in csv.DictReader(fh)}
     fr = friction_of(cfg, "M")
     phi = float(v["spec_m"]["phi_mm"])
     runs, hists, unavailable = [], [], []
-    for abv in r.get("records", list(table)):
+    for abv in r["records"]:
         if abv not in table:
             raise ValueError(f"validation.response.records: {abv!r} not in {path} (expected one of {list(table)})")
         rsn = table[abv]["rsn_guess"].strip()
@@ -364,7 +363,7 @@ def response_runs(cfg, data_dir=None, catalogues=(), log=LOG) -> xr.Dataset:
             continue
         for pgv in r["pgv_mm_s"]:
             factor, c1, c2 = scale_to_pgv(rec, float(pgv))
-            for kind in v.get("models", MODEL_KINDS):
+            for kind in v["models"]:
                 model = lab_bearing(
                     kind,
                     phi,
@@ -372,7 +371,7 @@ def response_runs(cfg, data_dir=None, catalogues=(), log=LOG) -> xr.Dataset:
                     float(cfg["model"]["pressure_mpa"]),
                     float(cfg["model"]["T0_c"]),
                     float(cfg["model"]["Rs_mm"]),
-                    v.get("grid_spacing_2d_mm"),
+                    v["grid_spacing_2d_mm"],
                 )
                 ds = simulate_sdof(c1, c2, rec.dt_s, model, dt_s=dt)
                 summ = summarize_run(ds)
@@ -387,9 +386,7 @@ def response_runs(cfg, data_dir=None, catalogues=(), log=LOG) -> xr.Dataset:
                         **summ,
                     }
                 )
-                keep_hist = abv == r.get("history_record") and math.isclose(
-                    float(pgv), float(r.get("history_pgv_mm_s", -1))
-                )
+                keep_hist = abv == r["history_record"] and math.isclose(float(pgv), float(r["history_pgv_mm_s"]))
                 h = (
                     history_of(ds, ("ux", "uy", "T", "mu"), stride)
                     if keep_hist

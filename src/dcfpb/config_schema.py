@@ -1,0 +1,68 @@
+"""The pipeline config schema (workflow/schemas/config.schema.yaml): the one home of every config default.
+
+The workflow validates its config against this file with Snakemake's ``validate(config, schema)``,
+which fills in each missing key that has a ``default``.  Code outside the workflow (the ``dcfpb gm``
+commands, the library's own defaults for a section) fills defaults the same way through
+:func:`fill_defaults`, so a default is written once, in the schema.
+"""
+
+from __future__ import annotations
+
+import copy
+import functools
+from pathlib import Path
+
+# The package is installed editable from the repository (make install), so the schema beside it is the
+# workflow's own file, not a copy.
+SCHEMA_PATH = Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "config.schema.yaml"
+
+
+@functools.lru_cache(maxsize=1)
+def _schema_text() -> str:
+    if not SCHEMA_PATH.is_file():
+        raise FileNotFoundError(f"config schema {SCHEMA_PATH} not found; expected the repository's workflow/schemas/")
+    return SCHEMA_PATH.read_text(encoding="utf-8")
+
+
+def load_schema() -> dict:
+    """A fresh copy of the pipeline config schema (a dict; callers may change it)."""
+    import yaml
+
+    return yaml.safe_load(_schema_text())
+
+
+def _filling_validator(schema: dict):
+    """Draft 2020-12 validator that sets each absent property's ``default`` (Snakemake's ``set_default``)."""
+    from jsonschema import Draft202012Validator, validators
+
+    check_properties = Draft202012Validator.VALIDATORS["properties"]
+
+    def set_defaults(validator, properties, instance, subschema):
+        if isinstance(instance, dict):
+            for name, sub in properties.items():
+                if isinstance(sub, dict) and "default" in sub:
+                    instance.setdefault(name, copy.deepcopy(sub["default"]))
+        yield from check_properties(validator, properties, instance, subschema)
+
+    return validators.extend(Draft202012Validator, {"properties": set_defaults})(schema)
+
+
+def section_schema(section: str) -> dict:
+    """The schema of a config holding only section ``section`` (with the ``$defs`` its ``$ref``s name)."""
+    schema = load_schema()
+    if section not in schema["properties"]:
+        raise KeyError(f"config section {section!r} is not in {SCHEMA_PATH.name}")
+    return {"$defs": schema.get("$defs", {}), "type": "object", "properties": {section: schema["properties"][section]}}
+
+
+def fill_defaults(section: str, values: dict | None) -> dict:
+    """``values`` of config section ``section`` with the schema defaults filled in (a new dict).
+
+    ValueError names the first key that does not match the schema.
+    """
+    instance = {section: copy.deepcopy(dict(values or {}))}
+    error = next(iter(_filling_validator(section_schema(section)).iter_errors(instance)), None)
+    if error is not None:
+        where = ".".join(str(p) for p in error.absolute_path) or section
+        raise ValueError(f"config {where}: {' '.join(error.message.split())}")
+    return instance[section]
