@@ -32,9 +32,27 @@ def project(tmp_path, monkeypatch):
 def _dataset():
     return xr.Dataset(
         {"d": ("record", np.array([1.0, 2.5, 3.0]), {"units": "mm", "long_name": "displacement"})},
-        coords={"record": [1063, 1503, 169]},
+        coords={"record": ("record", [1063, 1503, 169], {"units": "1", "long_name": "RSN"})},
         attrs={"title": "test", "history": "2020-01-01T00:00:00Z: made by hand"},
     )
+
+
+def test_a_numeric_variable_without_units_or_long_name_is_refused_naming_it(project):
+    ds = _dataset()
+    ds["n"] = ("record", np.array([1, 2, 3]), {"long_name": "count"})
+    ds["flag"] = ("record", np.array([True, False, True]))
+    ds["label"] = ("record", np.array(["a", "b", "c"]))  # text needs neither
+    ds = ds.assign_coords(t=("record", [0.0, 1.0, 2.0], {"units": "s"}))
+    with pytest.raises(prov.VariableMetadataError) as err:
+        prov.stamp_dataset(ds, "r", CFG, INPUTS, action="x")
+    msg = str(err.value)
+    assert msg.startswith("rule r: ")
+    assert "n (units)" in msg and "flag (units, long_name)" in msg and "t (long_name)" in msg
+    assert "label" not in msg and "d (" not in msg and "record (" not in msg
+    ds["n"].attrs["units"] = "1"
+    ds["flag"].attrs.update(units="1", long_name="flag")
+    ds["t"].attrs["long_name"] = "time"
+    assert prov.missing_variable_metadata(prov.stamp_dataset(ds, "r", CFG, INPUTS, action="x")) == []
 
 
 CFG = {"spectra": {"mu_n": [0.045, 0.09], "Tb_s": [3, 6]}, "model": {"phi_mm": 100.0, "model": "simplified"}}

@@ -525,6 +525,36 @@ def _attrs_to_record(attrs: Mapping[str, Any]) -> dict:
     return rec
 
 
+class VariableMetadataError(ValueError):
+    """A dataset to stamp has a numeric variable without ``units`` or ``long_name``."""
+
+
+NUMERIC_KINDS = "biufc"
+"""numpy dtype kinds that carry a quantity: bool, signed/unsigned integer, float, complex."""
+
+
+def missing_variable_metadata(ds) -> list[str]:
+    """``"name (units, long_name)"`` for every numeric data variable or coordinate of ``ds`` lacking them."""
+    out = []
+    for name, var in [*ds.data_vars.items(), *ds.coords.items()]:
+        if var.dtype.kind not in NUMERIC_KINDS:
+            continue
+        missing = [a for a in ("units", "long_name") if a not in var.attrs]
+        if missing:
+            out.append(f"{name} ({', '.join(missing)})")
+    return out
+
+
+def check_variable_metadata(ds, where: str) -> None:
+    """VariableMetadataError naming every numeric variable of ``ds`` without ``units`` or ``long_name``."""
+    missing = missing_variable_metadata(ds)
+    if missing:
+        raise VariableMetadataError(
+            f"{where}: numeric variable(s) without units/long_name: {'; '.join(missing)}; expected both "
+            'attributes on every numeric data variable and coordinate (units "1" for dimensionless values and counts)'
+        )
+
+
 def stamp_dataset(
     ds,
     rule: str,
@@ -536,8 +566,10 @@ def stamp_dataset(
     """Return a copy of ``ds`` with the ``dcfpb_*`` provenance attributes and one more ``history`` line.
 
     The history line is xclim style: ``"<UTC timestamp>: <action> (dcfpb <version>, rule <rule>)"``;
-    earlier lines (e.g. from the dataset an input was read from) are kept.
+    earlier lines (e.g. from the dataset an input was read from) are kept.  A numeric data variable
+    or coordinate without ``units`` or ``long_name`` raises VariableMetadataError naming it.
     """
+    check_variable_metadata(ds, f"rule {rule}")
     rec = provenance_record(rule, config_subset, inputs, output=output)
     out = ds.copy(deep=False)
     out.attrs = {k: v for k, v in ds.attrs.items() if not k.startswith(PREFIX)}

@@ -52,7 +52,10 @@ def predictions(
     d_mu2 = np.array(
         [[constant_mu_d1d(r, p, mu_n * k, base, dt_s) for p, k in zip(pgvs, ratio, strict=False)] for r in records]
     )
-    coords = {"record": [r.rsn for r in records], "pgv": ("pgv", pgvs, {"units": "mm/s"})}
+    coords = {
+        "record": ("record", [r.rsn for r in records], {"units": "1", "long_name": "PEER record sequence number RSN"}),
+        "pgv": ("pgv", pgvs, {"units": "mm/s", "long_name": "target PGV of C1"}),
+    }
     return xr.Dataset(
         {
             "mu_ratio_eq330": ("pgv", ratio, {"units": "1", "long_name": "mu_2D/mu_1D of eq 3-30"}),

@@ -265,7 +265,11 @@ def run_record_set(
     value = np.array(rows)  # record x pgv x quantity
     recs = [r.record for r in records]
     coords = {
-        "record": ("record", np.array([r.rsn for r in recs]), {"long_name": "PEER record sequence number RSN"}),
+        "record": (
+            "record",
+            np.array([r.rsn for r in recs]),
+            {"units": "1", "long_name": "PEER record sequence number RSN"},
+        ),
         "label": ("record", np.array([r.label for r in records], dtype=object), {"long_name": "thesis abbreviation"}),
         "pgv": ("pgv", np.array(pgvs), {"units": "mm/s", "long_name": "target PGV of C1"}),
         **quantity_coords(),
@@ -276,7 +280,7 @@ def run_record_set(
             "value": (
                 ("record", "pgv", "quantity"),
                 value,
-                {"long_name": "decomposition result (units: quantity_units)"},
+                {"units": "various (quantity_units)", "long_name": "decomposition result (units: quantity_units)"},
             )
         },
         coords=coords,
@@ -324,7 +328,11 @@ def run_database(
         "bis_Rs_mm": ("bis", np.array([m.Rs_mm for m in ms]), {"units": "mm", "long_name": "plate radius Rs"}),
         "bis_Tr_s": ("bis", np.array([m.Tb_s for m in ms]), {"units": "s", "long_name": "isolation period (eq 4-2)"}),
         "bis_phi_mm": ("bis", np.array([m.phi_mm for m in ms]), {"units": "mm", "long_name": "slider diameter"}),
-        "record": ("record", np.array([r.rsn for r in records]), {"long_name": "PEER record sequence number RSN"}),
+        "record": (
+            "record",
+            np.array([r.rsn for r in records]),
+            {"units": "1", "long_name": "PEER record sequence number RSN"},
+        ),
         **quantity_coords(),
         **_record_coord_values(records),
     }
@@ -333,7 +341,7 @@ def run_database(
             "value": (
                 ("bis", "record", "quantity"),
                 value,
-                {"long_name": "decomposition result (units: quantity_units)"},
+                {"units": "various (quantity_units)", "long_name": "decomposition result (units: quantity_units)"},
             )
         },
         coords=coords,

@@ -161,15 +161,15 @@ def distribution_dataset(table) -> xr.Dataset:
             "box": (
                 ("bis", "group", "quantity", "percentile"),
                 box,
-                {"long_name": "percentile of the quantity within the group"},
+                {"units": "various (quantity_units)", "long_name": "percentile of the quantity within the group"},
             ),
-            "n": (("bis", "group", "quantity"), n, {"long_name": "records in the group"}),
+            "n": (("bis", "group", "quantity"), n, {"units": "1", "long_name": "records in the group"}),
         },
         coords={
             "bis": np.array(bis, dtype=object),
             "group": np.array(keys, dtype=object),
             "grouping": ("group", np.array(grouping, dtype=object)),
             "quantity": np.array(qty, dtype=object),
-            "percentile": ("percentile", [float(c[1:]) for c in pcols], {"units": "%"}),
+            "percentile": ("percentile", [float(c[1:]) for c in pcols], {"units": "%", "long_name": "percentile rank"}),
         },
     )

@@ -28,6 +28,7 @@ import numba
 import numpy as np
 import xarray as xr
 
+from ..ground_motions.catalogue import RECORD_FIELDS
 from ..law_file import law_record, resolve_law
 from ..model import BearingModel
 from . import batch as B
@@ -221,10 +222,14 @@ def assemble_cube(res, cr: ClassRecords, pairs, grid: SpectraGrid, table: xr.Dat
     classes = list(cr.members) + list(cr.empty)
     classes += [c for c in cr.thesis_members if c not in classes]
     coords = {
-        "record": ("record", np.array(rsns, dtype=np.int64), {"long_name": "PEER record sequence number (RSN)"}),
+        "record": (
+            "record",
+            np.array(rsns, dtype=np.int64),
+            {"units": "1", "long_name": "PEER record sequence number (RSN)"},
+        ),
         "mu_n": ("mu_n", np.asarray(grid.mu_n), {"units": "1", "long_name": "nominal friction coefficient (eq 4-1)"}),
         "Tb_s": ("Tb_s", np.asarray(grid.Tb_s), {"units": "s", "long_name": "isolation period (eq 4-2)"}),
-        "dims": ("dims", np.array([1, 2]), {"long_name": "1: C1 alone, 2: pair (C1, C2)"}),
+        "dims": ("dims", np.array([1, 2]), {"units": "1", "long_name": "1: C1 alone, 2: pair (C1, C2)"}),
         "model": ("model", list(grid.models), {"long_name": "friction/heat model"}),
         "Rs_mm": ("Tb_s", grid.Rs_mm, {"units": "mm", "long_name": "plate radius, eq 4-2"}),
         "cls": (
@@ -239,38 +244,37 @@ def assemble_cube(res, cr: ClassRecords, pairs, grid: SpectraGrid, table: xr.Dat
         ),
         "class_name": ("class_name", classes, {"long_name": "ground-motion classes requested"}),
     }
-    units = {
-        "M": "1",
-        "Rjb_km": "km",
-        "Tp_s": "s",
-        "pulse": "1",
-        "pgv_c1_mm_s": "mm/s",
-        "pgv_c2_mm_s": "mm/s",
-        "pgd_c1_mm": "mm",
-        "duration_s": "s",
+    record_fields = {  # name -> (units, long_name), as in the ingest catalogue
+        **{k: RECORD_FIELDS[k] for k in ("M", "Rjb_km", "Tp_s", "pulse", "duration_s")},
+        "pgv_c1_mm_s": ("mm/s", "PGV of component 1 as recorded"),
+        "pgv_c2_mm_s": ("mm/s", "PGV of component 2 as recorded"),
+        "pgd_c1_mm": ("mm", "PGD of component 1 as recorded"),
     }
     for key in ("event", "station", "source"):
         coords[key] = ("record", [str(meta[r][key]) for r in rsns])
-    for key, u in units.items():
+    for key, (u, long_name) in record_fields.items():
         coords[key] = (
             "record",
             np.array([np.nan if meta[r][key] is None else float(meta[r][key]) for r in rsns]),
-            {"units": u},
+            {"units": u, "long_name": long_name},
         )
     data["n_records"] = (
         "class_name",
         np.array([len(cr.members.get(c, [])) for c in classes]),
-        {"long_name": "records in the class"},
+        {"units": "1", "long_name": "records in the class"},
     )
     data["n_records_thesis_tables"] = (
         "class_name",
         np.array([len(cr.thesis_members.get(c, [])) for c in classes]),
-        {"long_name": "records of the class's thesis table present in the catalogues (record set thesis_tables)"},
+        {
+            "units": "1",
+            "long_name": "records of the class's thesis table present in the catalogues (record set thesis_tables)",
+        },
     )
     data["n_thesis_table"] = (
         "class_name",
         np.array([len(cr.thesis_rsns.get(c, [])) for c in classes]),
-        {"long_name": "records the class's thesis table lists (Tables 4-2..4-6)"},
+        {"units": "1", "long_name": "records the class's thesis table lists (Tables 4-2..4-6)"},
     )
     data["thesis_records_missing"] = (
         "class_name",

@@ -114,14 +114,15 @@ def mu0_table(grid: SpectraGrid, calibration: str = "per_model", mu0_source: str
                 "mu_n",
                 extrapolated if mu0_source == "thesis" else np.zeros(n_mu, dtype=bool),
                 {
+                    "units": "1",
                     "long_name": "mu0 used by the runs lies outside the published points "
-                    "(extended end segment / proportional rule)"
+                    "(extended end segment / proportional rule)",
                 },
             ),
             "mu0_thesis_extrapolated": (
                 "mu_n",
                 extrapolated,
-                {"long_name": "thesis-source mu0 outside the published points"},
+                {"units": "1", "long_name": "thesis-source mu0 outside the published points"},
             ),
             "mu0_calibrated": (
                 ("mu_n", "model"),

@@ -58,10 +58,14 @@ def displacement_histories(record, grid: SpectraGrid, mu0: xr.Dataset, cells, mo
             ),
         },
         coords={
-            "time": ("time", t, {"units": "s"}),
-            "time_ground": ("time_ground", np.arange(ug.size) * record.dt_s, {"units": "s"}),
-            "mu_n": ("run", [float(c[0]) for c in cells]),
-            "Tb_s": ("run", [float(c[1]) for c in cells]),
+            "time": ("time", t, {"units": "s", "long_name": "time of the bearing history"}),
+            "time_ground": (
+                "time_ground",
+                np.arange(ug.size) * record.dt_s,
+                {"units": "s", "long_name": "time of the ground record"},
+            ),
+            "mu_n": ("run", [float(c[0]) for c in cells], {"units": "1", "long_name": "nominal friction coefficient"}),
+            "Tb_s": ("run", [float(c[1]) for c in cells], {"units": "s", "long_name": "isolation period"}),
         },
         attrs={"rsn": int(record.rsn), "model": model, "component": "C1", "scaling": "none"},
     )

@@ -91,7 +91,7 @@ def class_spectra(
     for name, (units, long) in VARIABLES.items():
         out[name].attrs = {"units": units, "long_name": long}
     n = [int((members == c).sum()) for c in classes]
-    out["n_records"] = ("class_name", np.array(n), {"long_name": "records averaged"})
+    out["n_records"] = ("class_name", np.array(n), {"units": "1", "long_name": "records averaged"})
     th = set_classes(cube, "thesis_tables") if "thesis_cls" in cube.coords else np.array([""] * len(members))
     rsns = cube["record"].values
     listed = {c: [] for c in classes}
@@ -110,9 +110,13 @@ def class_spectra(
     out["n_thesis_records"] = (
         "class_name",
         np.array(n_th),
-        {"long_name": "records averaged that the class's thesis table (Tables 4-2..4-6) lists"},
+        {"units": "1", "long_name": "records averaged that the class's thesis table (Tables 4-2..4-6) lists"},
     )
-    out["n_thesis_table"] = ("class_name", np.array(n_listed), {"long_name": "records the class's thesis table lists"})
+    out["n_thesis_table"] = (
+        "class_name",
+        np.array(n_listed),
+        {"units": "1", "long_name": "records the class's thesis table lists"},
+    )
     out["thesis_records_missing"] = (
         "class_name",
         np.array(missing, dtype=object),
@@ -122,7 +126,11 @@ def class_spectra(
         },
     )
     ran = [bool(np.isfinite(out["d_1d_mm"].sel(class_name=c)).any()) for c in classes]
-    out["has_model_runs"] = ("class_name", np.array(ran), {"long_name": f"class was run with the {model} model"})
+    out["has_model_runs"] = (
+        "class_name",
+        np.array(ran),
+        {"units": "1", "long_name": f"class was run with the {model} model"},
+    )
     rs = cube["Rs_mm"]
     ratio = float(cube.attrs["vertical_ratio"])
     lo, hi = displacement_limits_mm(cube["mu_n"].values[:, None], rs.values[None, :], ratio)

@@ -124,7 +124,7 @@ def _mu_ef(ds, **match):
 def t0_reference_runs(cfg, data_dir=None, T0_c: float = 20.0, specimens=(("phi200", 200.0), ("phi400", 400.0))):
     """T02 / T05 dependency tests started at T0 = T0_c (the lead's check), as a small lab-runs Dataset."""
     from .runs import ragged_dataset
-    from .stage import LAB_POINT_FIELDS, LAB_UNITS, dt_of, friction_of
+    from .stage import LAB_LONG_NAMES, LAB_POINT_FIELDS, LAB_UNITS, dt_of, friction_of
 
     tests = {t.test: t for t in load_dependency_tests(data_dir)}
     runs, hists = [], []
@@ -142,7 +142,7 @@ def t0_reference_runs(cfg, data_dir=None, T0_c: float = 20.0, specimens=(("phi20
                     info["friction_spec"] = spec_key
                     runs.append(info)
                     hists.append({"time": np.zeros(0)})
-    return ragged_dataset(runs, hists, dt, LAB_UNITS, LAB_POINT_FIELDS)
+    return ragged_dataset(runs, hists, dt, LAB_UNITS, LAB_POINT_FIELDS, LAB_LONG_NAMES)
 
 
 def _ratio_means(ds: xr.Dataset, field: str, num: str, den: str, **match) -> tuple[float, str]:

@@ -187,6 +187,7 @@ def ragged_dataset(
     dt_s: float,
     units: dict[str, str],
     point_fields: tuple[str, ...] = (),
+    long_names: dict[str, str] | None = None,
 ) -> xr.Dataset:
     """Runs of different lengths in one Dataset.
 
@@ -194,10 +195,17 @@ def ragged_dataset(
     values named in ``point_fields`` become (run, point) arrays padded with
     NaN); ``histories``: one dict of equal-length arrays per run (stored on
     ``obs``, float32, with ``run_start``/``run_count``); ``units`` names the
-    unit of every history and run variable that has one.
+    unit of every history and run variable that has one, ``long_names`` its long_name.
     """
     if len(runs) != len(histories):
         raise ValueError("ragged_dataset: one history per run expected")
+    long_names = long_names or {}
+
+    def attrs(key: str, default_unit: str | None = None) -> dict:
+        unit = units.get(key, default_unit)
+        out = {} if unit is None else {"units": unit}
+        return {**out, "long_name": long_names[key]} if key in long_names else out
+
     data: dict[str, tuple] = {}
     scalar_keys = [k for k in runs[0] if k not in point_fields] if runs else []
     for key in scalar_keys:
@@ -207,21 +215,25 @@ def ragged_dataset(
             arr = np.asarray(vals, dtype=np.float64)
         else:
             arr = np.asarray([str(v) for v in vals], dtype=str)
-        data[key] = ("run", arr, {"units": units[key]} if key in units else {})
+        data[key] = ("run", arr, attrs(key))
     if point_fields:
         n_pt = max(len(r[point_fields[0]]) for r in runs)
         for key in point_fields:
             arr = np.full((len(runs), n_pt), np.nan)
             for i, r in enumerate(runs):
                 arr[i, : len(r[key])] = r[key]
-            data[key] = (("run", "point"), arr, {"units": units.get(key, "1")})
+            data[key] = (("run", "point"), arr, attrs(key, "1"))
     counts = np.array([len(next(iter(h.values()))) for h in histories], dtype=np.int64)
     starts = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
-    data["run_start"] = ("run", starts, {"long_name": "first obs index of the run"})
-    data["run_count"] = ("run", counts, {"long_name": "number of obs of the run", "sample_dimension": "obs"})
+    data["run_start"] = ("run", starts, {"units": "1", "long_name": "first obs index of the run"})
+    data["run_count"] = (
+        "run",
+        counts,
+        {"units": "1", "long_name": "number of obs of the run", "sample_dimension": "obs"},
+    )
     for key in histories[0] if histories else []:
         cat = np.concatenate([np.asarray(h[key], dtype=np.float32) for h in histories])
-        data[key] = ("obs", cat, {"units": units.get(key, "1")})
+        data[key] = ("obs", cat, attrs(key, "1"))
     ds = xr.Dataset(data)
     if point_fields:
         ds = ds.assign_coords(point_name=("point", point_names(ds.sizes["point"])))

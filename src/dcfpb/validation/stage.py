@@ -36,47 +36,55 @@ from .tables import load_asce_tests, load_dependency_tests, load_orbit_inputs, l
 
 LOG = logging.getLogger(__name__)
 
-LAB_UNITS = {
-    "phi_mm": "mm",
-    "pressure_mpa": "MPa",
-    "amplitude_mm": "mm",
-    "velocity_mm_s": "mm/s",
-    "period_s": "s",
-    "period_listed_s": "s",
-    "T0_c": "degC",
-    "travel_mm": "mm",
-    "accumulated_listed_m": "m",
-    "accumulated_model_m": "m",
-    "F_max_N": "N",
-    "E_diss_J": "J",
-    "T_max_C": "degC",
-    "d_max_mm": "mm",
-    "point_time_s": "s",
-    "point_mu": "1",
-    "point_T_C": "degC",
-    "point_speed_mm_s": "mm/s",
-    "time": "s",
-    "u": "mm",
-    "F": "N",
-    "mu": "1",
-    "T": "degC",
-    "speed": "mm/s",
-    "ux": "mm",
-    "uy": "mm",
-    "Fx": "N",
-    "Fy": "N",
-    "E_dissipated": "J",
-    "scale_factor": "1",
-    "pgv_c1_mm_s": "mm/s",
-    "pgv_c2_mm_s": "mm/s",
-    "duration_s": "s",
-    "C_thesis": "1",
-    "C_model": "1",
-    "pgv_c1_model_mm_s": "mm/s",
-    "pgv_c2_model_mm_s": "mm/s",
-    "pgv_target_mm_s": "mm/s",
-    "mu0": "1",
+LAB_VARIABLES = {  # name -> (units, long_name) of every numeric run, history and orbit-input variable
+    "phi_mm": ("mm", "slider diameter"),
+    "pressure_mpa": ("MPa", "contact pressure"),
+    "amplitude_mm": ("mm", "displacement amplitude of the test"),
+    "velocity_mm_s": ("mm/s", "peak velocity of the test"),
+    "period_s": ("s", "period of the protocol run"),
+    "period_listed_s": ("s", "period listed in the thesis table"),
+    "cycles": ("1", "number of cycles"),
+    "T0_c": ("degC", "initial plate temperature"),
+    "travel_mm": ("mm", "accumulated sliding displacement of the protocol"),
+    "accumulated_listed_m": ("m", "accumulated displacement listed in the thesis table"),
+    "accumulated_model_m": ("m", "accumulated displacement of the protocol run"),
+    "F_max_N": ("N", "peak friction force"),
+    "E_diss_J": ("J", "dissipated energy"),
+    "T_max_C": ("degC", "peak plate temperature"),
+    "d_max_mm": ("mm", "peak bearing displacement"),
+    "point_time_s": ("s", "time of the zero point t = k T/2"),
+    "point_mu": ("1", "friction coefficient at the zero point"),
+    "point_T_C": ("degC", "plate temperature at the zero point"),
+    "point_speed_mm_s": ("mm/s", "sliding speed at the zero point"),
+    "time": ("s", "time of the stored history sample"),
+    "u": ("mm", "bearing displacement"),
+    "F": ("N", "friction force"),
+    "mu": ("1", "friction coefficient"),
+    "T": ("degC", "plate temperature at the slider"),
+    "speed": ("mm/s", "sliding speed"),
+    "ux": ("mm", "bearing displacement, x"),
+    "uy": ("mm", "bearing displacement, y"),
+    "Fx": ("N", "friction force, x"),
+    "Fy": ("N", "friction force, y"),
+    "E_dissipated": ("J", "dissipated energy since the start"),
+    "scale_factor": ("1", "scale factor of the record"),
+    "rsn": ("1", "PEER record sequence number (-1: none)"),
+    "available": ("1", "1: the orbit input could be built, 0: not"),
+    "pgv_c1_mm_s": ("mm/s", "PGV of component 1 listed in the thesis table"),
+    "pgv_c2_mm_s": ("mm/s", "PGV of component 2 listed in the thesis table"),
+    "duration_s": ("s", "duration of the orbit input"),
+    "C_thesis": ("1", "orbit shape C of the thesis table (eqs 3-1..3-3)"),
+    "C_model": ("1", "orbit shape C of our input (eqs 3-1..3-3)"),
+    "pgv_c1_model_mm_s": ("mm/s", "peak velocity of our orbit input, x"),
+    "pgv_c2_model_mm_s": ("mm/s", "peak velocity of our orbit input, y"),
+    "pgv_c1_record_scaled_mm_s": ("mm/s", "PGV of component 1 of the record times the scale factor"),
+    "pgv_c2_record_scaled_mm_s": ("mm/s", "PGV of component 2 of the record times the scale factor"),
+    "d_max_orbit_mm": ("mm", "peak displacement of the orbit input"),
+    "pgv_target_mm_s": ("mm/s", "target PGV of component 1"),
+    "mu0": ("1", "reference friction coefficient mu0 of the run"),
 }
+LAB_UNITS = {k: u for k, (u, _) in LAB_VARIABLES.items()}
+LAB_LONG_NAMES = {k: n for k, (_, n) in LAB_VARIABLES.items()}
 LAB_POINT_FIELDS = ("point_time_s", "point_mu", "point_T_C", "point_speed_mm_s")
 
 
@@ -137,7 +145,7 @@ def lab_runs(cfg, data_dir=None, log=LOG) -> xr.Dataset:
                     hists.append(
                         {"time": h["time"], "u": h["ux"], "F": h["Fx"], "mu": h["mu"], "T": h["T"], "speed": h["speed"]}
                     )
-    out = ragged_dataset(runs, hists, dt * stride, LAB_UNITS, LAB_POINT_FIELDS)
+    out = ragged_dataset(runs, hists, dt * stride, LAB_UNITS, LAB_POINT_FIELDS, LAB_LONG_NAMES)
     out.attrs.update(
         title="Tables 2-2/2-3 laboratory tests re-run with the model",
         dt_analysis_s=dt,
@@ -307,13 +315,16 @@ def orbit_runs(cfg, data_dir=None, catalogues=(), log=LOG) -> tuple[xr.Dataset, 
                 summ["E_diss_J"] / 1e3,
                 summ["T_max_C"],
             )
-    ds = ragged_dataset(runs, hists, dt * stride, LAB_UNITS)
+    ds = ragged_dataset(runs, hists, dt * stride, LAB_UNITS, long_names=LAB_LONG_NAMES)
     table = pd.DataFrame([{k: val for k, val in r.items() if k not in ("x", "y")} for r in inputs])
     for col in table.columns:
         vals = table[col].to_numpy()
         if table[col].dtype == object:
             vals = np.asarray([("" if (isinstance(x, float) and math.isnan(x)) else str(x)) for x in vals], dtype=str)
-        ds[f"input_{col}"] = ("orbit", vals, {"units": LAB_UNITS.get(col, "")} if col in LAB_UNITS else {})
+        attrs = (
+            {"units": LAB_UNITS[col], "long_name": f"orbit input: {LAB_LONG_NAMES[col]}"} if col in LAB_UNITS else {}
+        )
+        ds[f"input_{col}"] = ("orbit", vals, attrs)
     ds.attrs.update(
         title="Tables 3-1/3-2 orbits re-run with the three friction models",
         dt_analysis_s=dt,
@@ -322,10 +333,24 @@ def orbit_runs(cfg, data_dir=None, catalogues=(), log=LOG) -> tuple[xr.Dataset, 
     field = xr.Dataset()
     for kind, f in fields:
         tf = f["T_field"]
-        field[f"T_field_{kind}"] = (("snapshot", f"point_{kind}"), tf.values, {"units": "degC"})
-        field[f"point_x_{kind}"] = (f"point_{kind}", tf["point_x"].values, {"units": "mm"})
-        field[f"point_y_{kind}"] = (f"point_{kind}", tf["point_y"].values, {"units": "mm"})
-        field = field.assign_coords(snapshot_time=("snapshot", tf["snapshot_time"].values, {"units": "s"}))
+        field[f"T_field_{kind}"] = (
+            ("snapshot", f"point_{kind}"),
+            tf.values,
+            {"units": "degC", "long_name": f"plate temperature field, {kind} model"},
+        )
+        field[f"point_x_{kind}"] = (
+            f"point_{kind}",
+            tf["point_x"].values,
+            {"units": "mm", "long_name": "monitor point x"},
+        )
+        field[f"point_y_{kind}"] = (
+            f"point_{kind}",
+            tf["point_y"].values,
+            {"units": "mm", "long_name": "monitor point y"},
+        )
+        field = field.assign_coords(
+            snapshot_time=("snapshot", tf["snapshot_time"].values, {"units": "s", "long_name": "time of the snapshot"})
+        )
     if fields:
         field.attrs.update(
             orbit=snap_num,
@@ -407,7 +432,7 @@ def response_runs(cfg, data_dir=None, catalogues=(), log=LOG) -> xr.Dataset:
                     summ["d_max_mm"],
                     summ["T_max_C"],
                 )
-    ds = ragged_dataset(runs, hists, dt * stride, LAB_UNITS)
+    ds = ragged_dataset(runs, hists, dt * stride, LAB_UNITS, long_names=LAB_LONG_NAMES)
     ds.attrs.update(
         title="Section 3.5.2 response analyses (Figs 3-23/3-24), Spec. M",
         unavailable="; ".join(unavailable),
