@@ -225,6 +225,26 @@ def test_every_output_carries_provenance_that_verifies(done):
         os.chdir(cwd)
 
 
+def netcdf_variables_without_metadata(wd: Path) -> dict[str, list[str]]:
+    """results/**/*.nc of a run -> its numeric variables (data and coordinates) lacking units or long_name."""
+    import xarray as xr
+
+    from dcfpb.provenance import missing_variable_metadata
+
+    out = {}
+    for p in sorted(wd.glob("results/**/*.nc")):
+        with xr.open_dataset(p, decode_cf=False) as ds:  # raw attributes, every coordinate as stored
+            missing = missing_variable_metadata(ds)
+        if missing:
+            out[str(p.relative_to(wd))] = missing
+    return out
+
+
+def test_every_numeric_netcdf_variable_has_units_and_long_name(done):
+    assert sorted(done.glob("results/**/*.nc"))
+    assert netcdf_variables_without_metadata(done) == {}
+
+
 # --------------------------------------------------------------------------- incremental reruns
 def _assert_only_dependents(done: Path, section: str, override: dict, name: str):
     stages = rule_stages(done)

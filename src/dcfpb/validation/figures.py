@@ -163,7 +163,7 @@ def fig_2_16(lab, specimen="phi200", test="T05"):
 
 
 def fig_2_17(lab, specimen="phi200", test="T05"):
-    """beta at points a-g (model temperature) with eq 2-6."""
+    """beta at points a-g (model temperature) with eq 2-6; the points are the model analogue of eq 2-9."""
     fig, ax = _new()
     ax = ax[0, 0]
     T = np.linspace(0, 250, 200)
@@ -247,7 +247,10 @@ def fig_2_21(lab, specimen="phi200"):
 
 
 def _dependency_panels(lab, specimen, kind_of_test, tests, ref_test, xkey, curve, xlabel, ylabel, figlabel):
-    """Raw and beta-eliminated dependency factors at points a-g (model analogue of Figs 2-22..2-27)."""
+    """Raw and beta-eliminated dependency factors at points a-g (model analogue of Figs 2-22..2-27).
+
+    Raw factor: model mu at a point over the mean mu of the reference test (eqs 2-10..2-12).
+    """
     fig, ax = _new(1, 2, w=10, h=3.8)
     xs = np.linspace(*((0, 800) if xkey == "velocity_mm_s" else (20, 100)), 200)
     for a, title in ((ax[0, 0], "(a) mu / mean mu of the reference test"), (ax[0, 1], "(b) beta eliminated")):
@@ -279,7 +282,7 @@ def _dependency_panels(lab, specimen, kind_of_test, tests, ref_test, xkey, curve
 
 
 def fig_velocity_dependency(lab, specimen):
-    """Figs 2-22 (phi200) / 2-25 (phi400): alpha at points a-g of T01-T07 over mean mu of T05."""
+    """Figs 2-22 (phi200) / 2-25 (phi400): alpha at points a-g of T01-T07 over mean mu of T05 (eqs 2-8, 2-10)."""
     return _dependency_panels(
         lab,
         specimen,

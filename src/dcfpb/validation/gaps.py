@@ -184,7 +184,12 @@ def gap_table(
     protocol_23: pd.DataFrame | None = None,
     implied_mu0: dict | None = None,
 ) -> pd.DataFrame:
-    """Every comparison row (see the module docstring); ``implied_mu0`` from ``implied_mu0()``."""
+    """Every comparison row (see the module docstring); ``implied_mu0`` from ``implied_mu0()``.
+
+    The phi200 rows T02 a / T05 d follow the thesis's argument of eqs 2-13..2-17: the ratio
+    mu(50 mm/s, a) / mu(400 mm/s, d), the temperatures behind beta(44 degC) and beta(103 degC), and
+    the beta-eliminated velocity factor.
+    """
     rows = []
     specs_run = sorted(set(str(s) for s in lab["specimen"].values))
 
