@@ -213,7 +213,7 @@ def assemble_cube(res, cr: ClassRecords, pairs, grid: SpectraGrid, table: xr.Dat
         "mu0_extrapolated": (
             "mu_n",
             (table["mu0_extrapolated"].values if "mu0_extrapolated" in table else np.zeros(len(grid.mu_n), dtype=bool)),
-            {"long_name": "mu0 lies outside the thesis's published points (extended / proportional)"},
+            {"units": "1", "long_name": "mu0 lies outside the thesis's published points (extended / proportional)"},
         ),
     }
     for name in ("mu0_thesis", "mu0_thesis_basis", "mu0_thesis_extrapolated", "mu0_calibrated", "mu0_published"):
