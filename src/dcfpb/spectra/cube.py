@@ -290,4 +290,5 @@ def assemble_cube(res, cr: ClassRecords, pairs, grid: SpectraGrid, table: xr.Dat
     ds.attrs["title"] = "dcfpb response spectra over mu_n x Tb (thesis chapter 4)"
     ds.attrs["runs"] = ",".join(n for b, n in ((B.RUN_1D, "1D"), (B.RUN_2D, "2D"), (B.RUN_TXY, "eta_T")) if runs & b)
     ds.attrs["empty_classes"] = ",".join(cr.empty)
+    ds.attrs["vertical_ratio"] = grid.vertical_ratio  # the Dd/(2Rs) limit of the class spectra and the design
     return ds
