@@ -1,7 +1,7 @@
 """Pipeline entry points of the ground-motion stage (one per workflow step).
 
 ``cfg`` is the whole pipeline config (its ``ingest:`` part is used) or the ``ingest``
-dict itself; missing keys take :data:`dcfpb.ground_motions.config.DEFAULT_CONFIG`.
+dict itself; missing keys take the ingest defaults of the pipeline schema (``merge_config``).
 Every output is written to a temp file and renamed, so a failed step leaves no file.
 All input errors raise :class:`GroundMotionInputError` before anything is written.
 """
