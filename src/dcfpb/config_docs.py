@@ -48,23 +48,23 @@ _SUFFIX_UNITS = (
 _UNIT_IN_TEXT = re.compile(r"\((mm/s|mm|s|MPa|degC|m/s|km|g|1|%)\)\s*$")
 
 
-def _resolve(node: dict, defs: dict) -> dict:
+def resolve_ref(node: dict, defs: dict) -> dict:
     """``node`` merged over the ``$defs`` entry its ``$ref`` names (the node's own keys win)."""
     ref = node.get("$ref")
     if not ref:
         return node
-    base = _resolve(defs[ref.rsplit("/", 1)[-1]], defs)
+    base = resolve_ref(defs[ref.rsplit("/", 1)[-1]], defs)
     return {**base, **{k: v for k, v in node.items() if k != "$ref"}}
 
 
 def _type(node: dict, defs: dict) -> str:
     if "oneOf" in node:
-        return " or ".join(dict.fromkeys(_type(_resolve(n, defs), defs) for n in node["oneOf"]))
+        return " or ".join(dict.fromkeys(_type(resolve_ref(n, defs), defs) for n in node["oneOf"]))
     t = node.get("type")
     if "enum" in node:
         return " / ".join(json.dumps(e) for e in node["enum"])
     if t == "array":
-        item = _resolve(node.get("items", {}), defs)
+        item = resolve_ref(node.get("items", {}), defs)
         return f"list of {_type(item, defs)}" if item else "list"
     if isinstance(t, list):
         return " or ".join(t)
@@ -97,7 +97,7 @@ def _rows(node: dict, defs: dict, prefix: str = "") -> list[str]:
     out = []
     required = set(node.get("required", []))
     for key, sub in node.get("properties", {}).items():
-        full = _resolve(sub, defs)
+        full = resolve_ref(sub, defs)
         name = f"{prefix}{key}"
         out.append(
             f"| `{name}` | {_cell(_type(full, defs))} | {_default(key, sub, required)} | {_unit(key, full)} "
@@ -114,7 +114,7 @@ def markdown(schema: dict | None = None) -> str:
     defs = schema.get("$defs", {})
     lines = [INTRO, "## Sections", ""]
     for section, sub in schema["properties"].items():
-        node = _resolve(sub, defs)
+        node = resolve_ref(sub, defs)
         lines += [f"### `{section}`", "", _cell(node.get("description", "")), ""]
         lines += ["| Key | Type | Default | Unit | Meaning |", "|---|---|---|---|---|", *_rows(node, defs), ""]
     return "\n".join(lines)
