@@ -604,8 +604,9 @@ def fig_3_23(resp):
     return fig
 
 
-def fig_3_24(resp, abv="NCC", pgv=750.0):
-    """Section 3.5.2: displacement |d| and contact temperature history of one record, three models."""
+def fig_3_24(resp, abv: str, pgv: float):
+    """Section 3.5.2: displacement |d| and contact temperature history (validation.response.history_record at
+    history_pgv_mm_s, mm/s), three models."""
     fig, ax = _new(2, 1, w=9, h=5.2, sharex=True)
     for kind in MODEL_KINDS:
         i = _run(resp, abv=abv, pgv_target_mm_s=pgv, model=kind)
