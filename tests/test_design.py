@@ -186,3 +186,25 @@ def test_cli_file_that_is_not_netcdf_is_one_line(capsys, tmp_path):
         "format); expected a spectra cube as written by the pipeline "
         "(results/spectra/spectra.nc)"
     ]
+
+
+def test_the_vertical_limit_and_its_labels_follow_the_grid_ratio():
+    """spectra.vertical_limit_ratio changes the upper limit, its long_name and the figure labels (no '0.15')."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib import pyplot as plt
+
+    from dcfpb.spectra.plots import plot_spectra_1d
+
+    cube = hand_made_cube()
+    cube.attrs["vertical_ratio"] = 0.2
+    c = class_spectra(cube, "simplified")
+    rs = c["Rs_mm"].values
+    np.testing.assert_allclose(c["limit_upper_mm"].values, 0.2 * 2 * rs)
+    assert c["limit_upper_mm"].attrs["long_name"] == "0.2 2 Rs (vertical)"
+    fig = plot_spectra_1d(c, "NF65", [3.0], [0.015])
+    texts = [t.get_text() for a in fig.axes for t in a.get_legend().get_texts()] + [fig._suptitle.get_text()]
+    plt.close(fig)
+    assert "0.2 x 2Rs" in texts
+    assert not any("0.15" in t for t in texts)
