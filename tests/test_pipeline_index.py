@@ -1,4 +1,4 @@
-"""reports/index.md rows: regenerated, not reproducible, reproducible but not made, and an optional stage that is skipped."""
+"""reports/index.md rows: regenerated, not reproducible, reproducible but not made, an optional stage skipped."""
 
 from dcfpb.opensees.stage import SKIP_REASON
 from dcfpb.thesis_index import build_index

@@ -2,7 +2,6 @@
 
 * ``script_logging(snakemake)``: route ``logging`` (and warnings) of a rule's script to its
   ``log:`` file and stderr; use as a context manager so a traceback also lands in the log.
-* ``validate_package_section``: check a config section against a package's schema fragment.
 * ``summarize_benchmarks``: per-rule and per-stage run times of a run's ``benchmarks/``.
 
 A rule's code version lives in ``dcfpb.code_hash``, the thesis index in ``dcfpb.thesis_index``.
@@ -14,41 +13,8 @@ import contextlib
 import logging
 import os
 import sys
-from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
-
-
-def validate_package_section(config: Mapping[str, Any], section: str, package: str, schema_name: str) -> bool:
-    """Validate ``config[section]`` against the schema fragment ``<package dir>/<schema_name>``.
-
-    The fragment is YAML ``{section: <JSON schema>}`` (e.g. dcfpb/ground_motions/config_schema.yaml).
-    Returns False (nothing checked) if the package or the file is absent; raises
-    ``jsonschema.ValidationError`` naming the section on a bad value.
-    """
-    import importlib.util
-
-    import jsonschema
-    import yaml
-
-    try:
-        spec = importlib.util.find_spec(package)
-    except ModuleNotFoundError:
-        return False
-    if spec is None or not spec.origin:
-        return False
-    path = Path(spec.origin).parent / schema_name
-    if not path.is_file() or section not in config:
-        return False
-    fragment = yaml.safe_load(path.read_text(encoding="utf-8"))
-    schema = fragment.get(section, fragment)
-    try:
-        jsonschema.validate(config[section], schema, cls=jsonschema.Draft202012Validator)
-    except jsonschema.ValidationError as exc:
-        where = "/".join(str(p) for p in exc.absolute_path)
-        exc.message = f"config section {section!r} (schema {path}): {where or '.'}: {exc.message}"
-        raise
-    return True
 
 
 # --------------------------------------------------------------------------- script logging

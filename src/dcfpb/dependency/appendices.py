@@ -271,25 +271,25 @@ def run_appendix_a(
     for (i, k), win in windows.items():
         for w, (a, b) in enumerate(win):
             ws[i, k, w], we[i, k, w] = a, b
-    units = {
-        "T_max_C": "degC",
-        "t_T_max_s": "s",
-        "E_input_J": "J",
-        "d_max_mm": "mm",
-        "strong_duration_s": "s",
-        "strong_span_s": "s",
-        "n_windows": "1",
-        "t05_s": "s",
-        "t95_s": "s",
+    units = {  # name -> (units, long_name)
+        "T_max_C": ("degC", "max effective contact temperature"),
+        "t_T_max_s": ("s", "time of the max temperature"),
+        "E_input_J": ("J", "earthquake input energy at the end of the record"),
+        "d_max_mm": ("mm", "max |bearing displacement|"),
+        "strong_duration_s": ("s", "total length of the strong excitation windows"),
+        "strong_span_s": ("s", "first window start to last window end"),
+        "n_windows": ("1", "number of strong excitation windows"),
+        "t05_s": ("s", "time of 5 % of the input energy"),
+        "t95_s": ("s", "time of 95 % of the input energy"),
     }
     step = max(1, int(round(history_step_s / dt_s))) * dt_s
     out = xr.Dataset(
-        {k: (("record", "model"), v, {"units": units[k]}) for k, v in scalars.items()},
+        {k: (("record", "model"), v, {"units": units[k][0], "long_name": units[k][1]}) for k, v in scalars.items()},
         coords={
             "record": [r.label for r in present],
-            "rsn": ("record", [r.rsn for r in present]),
+            "rsn": ("record", [r.rsn for r in present], {"units": "1", "long_name": "PEER record sequence number"}),
             "model": list(models),
-            "time": ("time", np.arange(n) * step, {"units": "s"}),
+            "time": ("time", np.arange(n) * step, {"units": "s", "long_name": "time of the stored history"}),
         },
     )
     out["T"] = (
@@ -302,9 +302,9 @@ def run_appendix_a(
         _stack(e_hist, shape, n),
         {"units": "J", "long_name": "earthquake input energy"},
     )
-    out["strong_start_s"] = (("record", "model", "window"), ws, {"units": "s"})
-    out["strong_end_s"] = (("record", "model", "window"), we, {"units": "s"})
-    out["scale_factor"] = ("record", factor, {"units": "1"})
+    out["strong_start_s"] = (("record", "model", "window"), ws, {"units": "s", "long_name": "start of the window"})
+    out["strong_end_s"] = (("record", "model", "window"), we, {"units": "s", "long_name": "end of the window"})
+    out["scale_factor"] = ("record", factor, {"units": "1", "long_name": "amplitude factor on C1"})
     out["record_duration_s"] = (
         "record",
         [(r.record.acc_c1_g.size - 1) * r.record.dt_s for r in present],
@@ -529,17 +529,23 @@ def run_appendix_b(
                     )
     n = max(v.size for v in hist["T"].values())
     step = max(1, int(round(history_step_s / dt_s))) * dt_s
-    units = {"T_max_C": "degC", "E_input_J": "J", "d_max_mm": "mm", "contact_area_mm2": "mm2", "steps_off_grid": "1"}
+    units = {  # name -> (units, long_name); contact_area_mm2's long_name is set below
+        "T_max_C": ("degC", "max effective contact temperature"),
+        "E_input_J": ("J", "earthquake input energy at the end of the record"),
+        "d_max_mm": ("mm", "max |bearing displacement|"),
+        "contact_area_mm2": ("mm2", "cumulated contact area on one plate"),
+        "steps_off_grid": ("1", "steps with the slider off the monitor grid"),
+    }
     dims = ("record", "phi", "model", "dims")
     out = xr.Dataset(
-        {k: (dims, v, {"units": units[k]}) for k, v in sc.items()},
+        {k: (dims, v, {"units": units[k][0], "long_name": units[k][1]}) for k, v in sc.items()},
         coords={
             "record": [r.label for r in present],
-            "rsn": ("record", [r.rsn for r in present]),
+            "rsn": ("record", [r.rsn for r in present], {"units": "1", "long_name": "PEER record sequence number"}),
             "phi": ("phi", phis, {"units": "mm", "long_name": "slider diameter"}),
             "model": list(models),
             "dims": ["1D", "2D"],
-            "time": ("time", np.arange(n) * step, {"units": "s"}),
+            "time": ("time", np.arange(n) * step, {"units": "s", "long_name": "time of the stored history"}),
         },
     )
     out["contact_area_mm2"].attrs["long_name"] = f"cumulated contact area on one plate ({contact_shape} patch)"
@@ -555,7 +561,7 @@ def run_appendix_b(
     out["mu0_thesis_extrapolated"] = (
         "phi",
         np.array([bool(r0 is not None and r0.extrapolated) for r0, _ in thesis]),
-        {"long_name": "thesis-source mu0 outside the published points (proportional / extended)"},
+        {"units": "1", "long_name": "thesis-source mu0 outside the published points (proportional / extended)"},
     )
     out["mu0_thesis_basis"] = (
         "phi",

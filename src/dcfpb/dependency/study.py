@@ -163,7 +163,11 @@ def attach_availability(ds: xr.Dataset, records: Sequence[ThesisRecord]) -> xr.D
     """Store label / RSN / status / source / detail of every requested record (dim ``requested``)."""
     return ds.assign(
         requested_label=("requested", [r.label for r in records]),
-        requested_rsn=("requested", [r.rsn if r.rsn is not None else -1 for r in records], {"long_name": "-1: none"}),
+        requested_rsn=(
+            "requested",
+            [r.rsn if r.rsn is not None else -1 for r in records],
+            {"units": "1", "long_name": "PEER record sequence number of the requested record (-1: none)"},
+        ),
         requested_status=("requested", [r.status for r in records]),
         requested_source=("requested", [r.source for r in records]),
         requested_detail=("requested", [r.detail for r in records]),
@@ -273,7 +277,7 @@ def run_dependency_study(
         },
         coords={
             "record": ("record", [r.label for r in present]),
-            "rsn": ("record", [r.rsn for r in present]),
+            "rsn": ("record", [r.rsn for r in present], {"units": "1", "long_name": "PEER record sequence number"}),
             "pgv": ("pgv", pgv, {"units": "mm/s", "long_name": "target PGV of C1"}),
             "model": ("model", list(models)),
             "variant": ("variant", list(VARIANTS), {"long_name": "friction model: eq 2-7 / 2-23 / 2-24"}),
@@ -288,7 +292,9 @@ def run_dependency_study(
             ux[j, v, : u.size], fx[j, v, : f_.size] = u, f_
         out["hyst_ux_mm"] = (("pgv", "variant", "hyst_time"), ux, {"units": "mm", "long_name": "bearing displacement"})
         out["hyst_Fx_N"] = (("pgv", "variant", "hyst_time"), fx, {"units": "N", "long_name": "restoring force"})
-        out = out.assign_coords(hyst_time=("hyst_time", np.arange(n) * dt_s, {"units": "s"}))
+        out = out.assign_coords(
+            hyst_time=("hyst_time", np.arange(n) * dt_s, {"units": "s", "long_name": "time of the hysteresis history"})
+        )
         out.attrs.update(hysteresis_record=hysteresis_record, hysteresis_model=hysteresis_model)
     out.attrs.update(
         {f"bearing_{k}": (int(v) if isinstance(v, bool) else v) for k, v in base.describe().items() if k != "model"}

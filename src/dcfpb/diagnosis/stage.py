@@ -81,6 +81,9 @@ def bench(cfg, log=LOG, workers: int = 1):
     table = rows.copy()
     table["correct"] = table["correct"].astype(int)
     ds = xr.Dataset.from_dataframe(table.set_index("case"))
+    for name, (units, long_name) in BENCH_VARIABLES.items():
+        if name in ds.variables:
+            ds[name].attrs.update(units=units, long_name=long_name)
     ds.attrs.update(
         title="EMULATED benchmark of dcfpb diagnose (planted effects, virtual rig)",
         emulated=1,
@@ -88,6 +91,25 @@ def bench(cfg, log=LOG, workers: int = 1):
         summary=json.dumps(finite_json(summary)),
     )
     return rows, summary, conf, ds
+
+
+BENCH_VARIABLES = {  # numeric columns of results/diagnosis/bench_cases.nc -> (units, long_name)
+    "case": ("1", "benchmark case number"),
+    "phi_mm": ("mm", "slider diameter of the emulated tests"),
+    "mu0": ("1", "reference friction coefficient of the virtual rig"),
+    "seed": ("1", "random seed of the case"),
+    "axis_first_share": ("1", "share of the gap on the first residual axis"),
+    "true_axis_first": ("1", "1: the planted effect's axis ranks first and is significant"),
+    "correction_shrink": ("1", "held-out gap shrink of the axis correction"),
+    "top_shrink": ("1", "held-out gap shrink of the top-ranked effect"),
+    "runner_up_shrink": ("1", "held-out gap shrink of the second-ranked effect"),
+    "planted_rank": ("1", "rank of the planted effect (0: none planted)"),
+    "planted_shrink": ("1", "held-out gap shrink of the planted effect"),
+    "gap_before": ("1", "normalised RMS gap (force, temperature) of the baseline before any correction"),
+    "correct": ("1", "1: the diagnosis names the planted effect (or none)"),
+    "runtime_rig_s": ("s", "wall time of the virtual rig"),
+    "runtime_diagnosis_s": ("s", "wall time of the diagnosis"),
+}
 
 
 def _mark_held_out(conf: pd.DataFrame) -> pd.DataFrame:
