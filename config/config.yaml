@@ -21,7 +21,7 @@ model:
 # mu_n -> mu0 of every bearing labelled by mu_n (chapter 4 spectra, Tables 4-7/4-9/4-10, design, Appendix B;
 # dcfpb.calibration.mu0_for_mu_n).  Only the rules that do this conversion read this section.
 friction:
-  mu0_source: thesis     # thesis: the thesis's published points (dcfpb/data/thesis_mu0.csv: Table 4-9, section 2.4.4)
+  mu0_source: thesis     # thesis: the thesis's published points (dcfpb/data/thesis/thesis_mu0.csv: Table 4-9, section 2.4.4)
                          # calibrated: our T05 calibration (section 2.4.4); the tables show both either way
 
 # Ground-motion ingestion and classification (dcfpb.ground_motions; defaults in
@@ -31,7 +31,7 @@ ingest:
   nga_west2_dir: data/raw/nga_west2                      # the thesis's NGA-West2 records (AT2 + SOURCES.csv)
   fema_sets: [farfield, nearfield_pulse, nearfield_no_pulse]
   peer_dir: data/raw/peer
-  thesis_tables_dir: data/raw
+  thesis_tables_dir: src/dcfpb/data/thesis               # the thesis record tables (package data, dcfpb.thesis)
   filters: {M_min: 6.5, pgv_c1_min_mm_s: 200.0}          # section 3.7.1
   orbit_inner_fraction: 0.2                              # eqs 3-1..3-3: inner 20 % of D_max excluded
 
@@ -60,7 +60,7 @@ validation:
 
 # 1D -> 2D decomposition, chapter 3.5-3.7 (dcfpb.decomposition). Bearing from `model`.
 decomposition:
-  record_table: data/raw/thesis_table_3-4.csv       # abbreviations -> RSN (labels "RSN<n>" work too)
+  record_table: src/dcfpb/data/thesis/thesis_table_3-4.csv       # abbreviations -> RSN (labels "RSN<n>" work too)
   records: [IVD, LPG, NCC, JKB, KNA, TC1, TSD, TIM]  # Table 3-4; missing ones are reported
   pgv_mm_s: [250, 500, 750, 1000]                   # C1 scaled to these PGVs, C2 by the same factor
   history_case: {record: NCC, pgv_mm_s: 750}        # Fig 3-29
@@ -91,7 +91,7 @@ spectra:
   batch_size: 400                        # jobs per kernel call (progress is logged per batch)
   plot_Tb_s: [3, 6, 9]                   # lines of the "on mu_n" panels
   plot_mu_n: [0.015, 0.045, 0.075]       # lines of the "on Tb" panels
-  table_4_9: {class: NF65, Tb_s: 6, thesis_table: data/raw/thesis_table_4-2.csv}
+  table_4_9: {class: NF65, Tb_s: 6, thesis_table: src/dcfpb/data/thesis/thesis_table_4-2.csv}
   histories:
     model: simplified
     fig_4_9: {rsn: [1063], Tb_s: 6, mu_n: [0.015, 0.045, 0.075, 0.105]}
@@ -129,7 +129,7 @@ diagnosis:
 
 # Chapter 2.5 and appendices A-B (dcfpb.dependency).
 chapter2:
-  record_table: data/raw/thesis_table_2-4.csv   # abbreviations -> RSN (labels "RSN<n>" work too)
+  record_table: src/dcfpb/data/thesis/thesis_table_2-4.csv   # abbreviations -> RSN (labels "RSN<n>" work too)
   dependency:                                   # section 2.5: Figs 2-36..2-39
     records: [JKB, KNA, TC1, NCC, LPG, IVD, TSD, TIM]   # Table 2-4
     pgv_mm_s: [250, 500, 750, 1000]             # C1 scaled to these PGVs

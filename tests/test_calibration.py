@@ -56,7 +56,7 @@ TABLE_4_9_MU0_ROW = {0.015: 0.018, 0.03: 0.041, 0.045: 0.072, 0.06: 0.113, 0.075
 
 def test_published_points_load_and_mu0_rises_with_mu_n():
     pts = thesis_mu0_points()
-    assert THESIS_MU0_CSV.parent.name == "data" and THESIS_MU0_CSV.is_file()  # package data, not a repo path
+    assert THESIS_MU0_CSV.parent.parts[-2:] == ("data", "thesis") and THESIS_MU0_CSV.is_file()  # package data
     assert {(m, m0) for m, m0, _ in pts[100.0]} == set(TABLE_4_9_MU0_ROW.items())
     assert {src for _, _, src in pts[100.0]} == {"Table 4-9 (mu0 row)"}
     for phi in (200.0, 300.0, 400.0):  # section 2.4.4: mu0 0.075 <-> mu_n 0.043 for every tested slider

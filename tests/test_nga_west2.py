@@ -24,7 +24,7 @@ from dcfpb.ground_motions.nga_west2 import load_nga_west2_pairs, read_sources
 
 REPO = Path(__file__).resolve().parents[1]
 NGA = REPO / "data" / "raw" / "nga_west2"
-TABLES = REPO / "data" / "raw"
+TABLES = REPO / "src" / "dcfpb" / "data" / "thesis"
 
 HEADER = "PEER NGA STRONG MOTION DATABASE RECORD{eol}Kobe Japan, 1/16/1995, Takatori, 0{eol}" + (
     "ACCELERATION TIME SERIES IN UNITS OF G{eol}"

@@ -174,7 +174,7 @@ def test_a_zip_without_search_results_is_refused(tmp_path, capsys):
 def _thesis_rsns(table: str) -> list[int]:
     import csv
 
-    rows = csv.DictReader(open(Path(__file__).resolve().parents[1] / f"data/raw/thesis_table_{table}.csv"))
+    rows = csv.DictReader(open(Path(__file__).resolve().parents[1] / f"src/dcfpb/data/thesis/thesis_table_{table}.csv"))
     return [
         int(r.get("rsn") or r.get("rsn_guess"))
         for r in rows

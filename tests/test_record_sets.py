@@ -24,7 +24,7 @@ from dcfpb.spectra.selection import select_optimum
 from dcfpb.spectra.stats import class_spectra
 from dcfpb.spectra.tables import THESIS_TABLE_4_10, table_4_10
 
-RAW = Path(__file__).resolve().parents[1] / "data" / "raw"
+RAW = Path(__file__).resolve().parents[1] / "src" / "dcfpb" / "data" / "thesis"
 CLASSES = ["NF65", "NF70", "NF75", "SD", "LD"]
 
 

@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import brentq
 
+from . import thesis
 from .constants import DT_S
 from .friction import THESIS
 from .model import BearingModel
@@ -88,7 +89,7 @@ row for phi100, section 2.4.4 for the phi200..phi600 sliders), used as inputs;
 ``calibrated``: our T05 calibration (``mu0_from_mu_n``, section 2.4.4, eq 4-1) with the model's
 own friction and heat law, which needs a higher mu0 than the thesis for the same mu_n."""
 
-THESIS_MU0_CSV = Path(__file__).resolve().parent / "data" / "thesis_mu0.csv"
+THESIS_MU0_CSV = thesis.path("thesis_mu0.csv")
 """The published mu_n -> mu0 points, shipped with the package (found from any working directory)."""
 THESIS_MU0_COLUMNS = ("phi_mm", "mu_n", "mu0", "specimen", "source", "note")
 _SAME = 1e-9
@@ -120,7 +121,7 @@ def thesis_mu0_points(path: str | Path | None = None) -> dict[float, list[tuple[
     """
     path = Path(path) if path is not None else THESIS_MU0_CSV
     if not path.is_file():
-        raise ValueError(f"{path}: published mu_n -> mu0 points not found (shipped as dcfpb/data/thesis_mu0.csv)")
+        raise ValueError(f"{path}: published mu_n -> mu0 points not found (shipped in dcfpb/data/thesis/)")
     points: dict[float, list[tuple[float, float, str]]] = {}
     with open(path, newline="", encoding="utf-8") as fh:
         reader = csv.DictReader(fh)

@@ -7,7 +7,7 @@
 #                                                           values), 1D/2D orbit-temperature-energy figure
 #   write_chapter2_records                                  which thesis records were found / missing
 #
-# Records: thesis abbreviations of data/raw/thesis_table_2-4.csv (or "RSN<n>") looked up in the
+# Records: thesis abbreviations of src/dcfpb/data/thesis/thesis_table_2-4.csv (or "RSN<n>") looked up in the
 # ingest catalogues (CATALOGUES, embedded FEMA P695 first); missing ones are reported, never replaced.
 # The bearing (phi, Rs, mu0, pressure, T0, dt) comes from the shared `model` section.
 

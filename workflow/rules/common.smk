@@ -302,7 +302,7 @@ def nga_west2_input_files():
 
 
 def thesis_record_tables():
-    """data/raw/thesis_table_<n>.csv of the record tables the availability report reads."""
+    """src/dcfpb/data/thesis/thesis_table_<n>.csv of the record tables the availability report reads."""
     from dcfpb.ground_motions.availability import THESIS_TABLES
 
     folder = config["ingest"]["thesis_tables_dir"]

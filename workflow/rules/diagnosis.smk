@@ -12,8 +12,8 @@
 #
 # Emulated data are labelled EMULATED in every file attribute and report title.
 
-DIAGNOSIS_TABLES = [f"data/raw/thesis_table_{t}.csv" for t in ("2-1", "2-2")]
-DIAGNOSIS_VALUES = "data/raw/thesis_validation_values.csv"
+DIAGNOSIS_TABLES = [f"src/dcfpb/data/thesis/thesis_table_{t}.csv" for t in ("2-1", "2-2")]
+DIAGNOSIS_VALUES = "src/dcfpb/data/thesis/thesis_validation_values.csv"
 
 
 rule emulate_lab_tests:

@@ -14,7 +14,7 @@
 from dcfpb.validation.figure_list import CH2_FIGURES, CH3_FIGURES
 from dcfpb.validation.figure_list import output_key as _fig_key
 
-VALIDATION_DATA = "data/raw"
+VALIDATION_DATA = "src/dcfpb/data/thesis"
 VALIDATION_TABLES = [f"{VALIDATION_DATA}/thesis_table_{t}.csv" for t in ("2-1", "2-2", "2-3", "3-1", "3-2", "3-4")]
 VALIDATION_CODE = code_version("dcfpb.validation.stage")
 _MODEL_ONLY = "model curves only; the laboratory's measured curves are not available"

@@ -23,7 +23,7 @@ $defs:
   step_s: {type: number, minimum: 0.00001, maximum: 0.05, description: time step (s)}
   grid_spacing_mm: {type: number, minimum: 1, maximum: 500, description: precise-model monitor spacing (mm)}
   class_name: {type: string, enum: [NF65, NF70, NF75, SD, LD]}
-  record_labels:  # chapter2: thesis abbreviations (data/raw/thesis_table_2-4.csv) or RSN<n>
+  record_labels:  # chapter2: thesis abbreviations (src/dcfpb/data/thesis/thesis_table_2-4.csv) or RSN<n>
     type: array
     items: {type: string, pattern: "^([A-Z][A-Z0-9]{1,5}|RSN[0-9]+)$"}
     minItems: 1
@@ -87,7 +87,7 @@ properties:
         enum: [thesis, calibrated]
         default: thesis
         description: >-
-          thesis: the thesis's published points (dcfpb/data/thesis_mu0.csv: Table 4-9 mu0 row for phi100,
+          thesis: the thesis's published points (dcfpb/data/thesis/thesis_mu0.csv: Table 4-9 mu0 row for phi100,
           section 2.4.4 for phi200-600), piecewise linear between them, flagged beyond; calibrated: our
           T05 calibration (section 2.4.4, eq 4-1)
 
@@ -110,7 +110,7 @@ properties:
         items: {type: string, enum: [farfield, nearfield_pulse, nearfield_no_pulse]}
       nga_west2_dir: {type: string, default: data/raw/nga_west2}
       peer_dir: {type: string, default: data/raw/peer}
-      thesis_tables_dir: {type: string, default: data/raw}
+      thesis_tables_dir: {type: string, default: src/dcfpb/data/thesis}
       filters:
         type: object
         properties:
@@ -199,7 +199,7 @@ properties:
     additionalProperties: false
     required: [records, pgv_mm_s, history_case, mu_n, database]
     properties:
-      record_table: {type: string, default: data/raw/thesis_table_3-4.csv,
+      record_table: {type: string, default: src/dcfpb/data/thesis/thesis_table_3-4.csv,
                      description: "thesis record table (abv -> RSN); labels RSN<n> bypass it"}
       records:
         type: array
@@ -309,7 +309,7 @@ properties:
         properties:
           class: {$ref: "#/$defs/class_name", default: NF65}
           Tb_s: {$ref: "#/$defs/period_s", default: 6.0}
-          thesis_table: {type: string, default: data/raw/thesis_table_4-2.csv}
+          thesis_table: {type: string, default: src/dcfpb/data/thesis/thesis_table_4-2.csv}
       histories:
         type: object
         additionalProperties: false
@@ -450,7 +450,7 @@ properties:
     additionalProperties: false
     required: [dependency, appendix_a, appendix_b]
     properties:
-      record_table: {type: string, default: data/raw/thesis_table_2-4.csv,
+      record_table: {type: string, default: src/dcfpb/data/thesis/thesis_table_2-4.csv,
                      description: "thesis record table (abv -> RSN); labels RSN<n> bypass it"}
       dependency:
         type: object

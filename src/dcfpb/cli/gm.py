@@ -54,7 +54,7 @@ def register(subparsers) -> None:
 
     q = sub.add_parser("availability", help="availability report of the thesis records (markdown + CSV)")
     q.add_argument("--catalogue", action="append", required=True, metavar="NC")
-    q.add_argument("--thesis-dir", metavar="DIR", help="folder of thesis_table_*.csv (default data/raw)")
+    q.add_argument("--thesis-dir", metavar="DIR", help="folder of thesis_table_*.csv (default src/dcfpb/data/thesis)")
     q.add_argument("--config", metavar="YAML")
     q.add_argument("--md", required=True, metavar="OUT_MD")
     q.add_argument("--csv", required=True, metavar="OUT_CSV")

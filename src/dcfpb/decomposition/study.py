@@ -23,9 +23,9 @@ import xarray as xr
 
 from ..constants import DT_S
 from ..ground_motions import Record, get_catalogue, load_record, scale_to_pgv
-from ..ground_motions.availability import read_thesis_table
 from ..ground_motions.catalogue import catalogue_rows
 from ..model import BearingModel
+from ..thesis import read_thesis_table
 from .runs import QUANTITIES, QUANTITY_NAMES, decompose
 
 log = logging.getLogger(__name__)
@@ -124,7 +124,7 @@ def resolve_set_records(
 
 
 def thesis_table_records(csv_path: str | Path, catalogues=None) -> tuple[list[SetRecord], list[dict]]:
-    """Every record of a thesis table CSV (e.g. ``data/raw/thesis_table_3-4.csv``) the catalogues hold."""
+    """Every record of a thesis table CSV (e.g. ``src/dcfpb/data/thesis/thesis_table_3-4.csv``) the catalogues hold."""
     labels = [r.get("abv") for r in read_thesis_table(Path(csv_path)) if r.get("abv")]
     return resolve_set_records(labels, csv_path, catalogues)
 

@@ -28,41 +28,21 @@ from ..constants import DT_S
 from ..ground_motions import scale_to_pgv
 from ..model import BearingModel, radius_from_period
 from ..simulate import simulate_sdof
+from ..thesis import tables as thesis_tables
 from .study import ThesisRecord
 
 log = logging.getLogger(__name__)
 
 WITHHELD = "withheld"
 
-# Table A-1 as printed: GM, PGV (m/s), distance to fault (km), duration (s); temperatures withheld.
-THESIS_TABLE_A_1 = (
-    ("NCC", 0.75, 11, 20),
-    ("JKB", 0.75, 1, 20),
-    ("LPG", 0.75, 9, 25),
-    ("KNA", 0.75, 7, 25),
-    ("TC1", 0.75, 2, 50),
-    ("IVD", 0.75, 22, 90),
-    ("TSD", 0.75, 172, 150),
-    ("TIM", 0.75, 145, 170),
-)
-
-# Appendix A text: the strong excitation lasts about 5 s for the near-fault records (0-10 km: NCC,
-# JKB, LPG, KNA, TC1), about 20 s for IVD (10-30 km) and happens twice for TSD and TIM (> 30 km).
-THESIS_A_STRONG_DURATION_S = {"NCC": 5.0, "JKB": 5.0, "LPG": 5.0, "KNA": 5.0, "TC1": 5.0, "IVD": 20.0}
-THESIS_A_STRONG_WINDOWS = {"TSD": 2, "TIM": 2}
-
-# Table B-1 rows (class as printed) and the 2D-vs-1D relation the Appendix B text states.
-THESIS_TABLE_B_1 = (("TSD", "LD"), ("NCC", "SD"), ("KNA", "NF"), ("RSN180", "NF"))
-THESIS_B_RELATION = {
-    ("TSD", 100): "2D > 1D",
-    ("TSD", 400): "2D > 1D",
-    ("NCC", 100): "2D > 1D",
-    ("NCC", 400): "2D > 1D",
-    ("KNA", 100): "2D > 1D",
-    ("KNA", 400): "2D > 1D",
-    ("RSN180", 100): "2D < 1D",
-}
-"""Appendix B: 2D always hotter for TSD, NCC, KNA; RSN180-phi100 is the 2D-cooler example (phi400 not stated)."""
+# The thesis's Appendix A/B values (dcfpb.thesis package data): Table A-1 as printed (GM, PGV m/s, distance
+# to fault km, duration s; temperatures withheld), the strong excitation the Appendix A text states (about
+# 5 s near fault, about 20 s for IVD, twice for TSD and TIM), Table B-1 (GM, class as printed) and the
+# 2D-vs-1D relation of the Appendix B text ((GM, phi mm) -> "2D > 1D" / "2D < 1D").
+THESIS_TABLE_A_1 = thesis_tables.table_a_1()
+THESIS_A_STRONG_DURATION_S, THESIS_A_STRONG_WINDOWS = thesis_tables.appendix_a_strong_excitation()
+THESIS_TABLE_B_1 = thesis_tables.table_b_1()
+THESIS_B_RELATION = thesis_tables.appendix_b_relation()
 
 
 # --------------------------------------------------------------------------- energy windows

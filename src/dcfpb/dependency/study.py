@@ -22,7 +22,6 @@ set); a thesis record none of them holds is reported as unavailable, never repla
 
 from __future__ import annotations
 
-import csv
 import logging
 import re
 from collections.abc import Callable, Iterable, Sequence
@@ -33,6 +32,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from .. import thesis
 from ..constants import DT_S
 from ..ground_motions import Record, load_record, scale_to_pgv
 from ..model import BearingModel
@@ -45,15 +45,16 @@ VARIANTS = ("all", "no_velocity", "no_temperature")
 
 QUANTITIES = {"d_max_mm": "max displacement", "F_max_N": "max restoring force"}
 
-THESIS_TABLE_2_4 = "data/raw/thesis_table_2-4.csv"
+THESIS_TABLE_2_4 = str(thesis.path("thesis_table_2-4.csv"))
+"""Table 2-4 (the chapter-2 records: abbreviation -> RSN), package data of ``dcfpb.thesis``."""
 
-# Comparable numbers the thesis states in sections 2.5.3-2.5.5 (precise model).
-THESIS_NO_T_DISPLACEMENT_RATIO = 0.80
+# Comparable numbers the thesis states in sections 2.5.3-2.5.5 (precise model), from dcfpb/data/thesis/section_2-5.csv.
+THESIS_NO_T_DISPLACEMENT_RATIO = thesis.value("section_2-5", "no_T_displacement_ratio")
 """Section 2.5.4: ignoring temperature underestimates max displacement 'by an average of 20 %'."""
-THESIS_JKB_PGV_MM_S = 1000.0
-THESIS_JKB_D_ALL_MM = 261.0
-THESIS_JKB_D_NO_T_MM = 185.0
-"""Section 2.5.5 / Fig 2-39: JKB at PGV 1.0 m/s, precise model 261 mm, without temperature 185 mm."""
+THESIS_JKB_PGV_MM_S = thesis.value("section_2-5", "jkb_pgv_mm_s")
+THESIS_JKB_D_ALL_MM = thesis.value("section_2-5", "jkb_d_all_mm")
+THESIS_JKB_D_NO_T_MM = thesis.value("section_2-5", "jkb_d_no_T_mm")
+"""Section 2.5.5 / Fig 2-39: JKB at PGV 1.0 m/s, precise model: max displacement (mm) with and without temperature."""
 
 
 # --------------------------------------------------------------------------- records
@@ -78,18 +79,6 @@ class ThesisRecord:
         return self.record is not None
 
 
-def read_thesis_table(path: str | Path) -> dict[str, dict]:
-    """Rows of a thesis record table CSV (``abv`` column) keyed by abbreviation."""
-    path = Path(path)
-    if not path.is_file():
-        raise FileNotFoundError(f"{path}: thesis record table not found (expected the CSV shipped in data/raw/)")
-    with open(path, newline="", encoding="utf-8") as fh:
-        rows = list(csv.DictReader(fh))
-    if not rows or "abv" not in rows[0]:
-        raise ValueError(f"{path}: expected a CSV with an 'abv' column (thesis abbreviation) and one row per record")
-    return {r["abv"].strip(): {k: (v or "").strip() for k, v in r.items()} for r in rows}
-
-
 def _lookup(rsn: int, catalogues: Sequence[str | Path]) -> tuple[Record | None, str]:
     """First catalogue holding ``rsn`` (the embedded FEMA P695 set when ``catalogues`` is empty)."""
     for cat in catalogues or [None]:
@@ -112,7 +101,7 @@ def resolve_records(
     ``catalogues``: catalogue netCDFs searched in order (the pipeline's ingest outputs); empty
     means the embedded FEMA P695 set with the default ingest config.
     """
-    table = read_thesis_table(table_csv)
+    table = thesis.read_thesis_table(table_csv, key="abv")
     where = ", ".join(map(str, catalogues)) or "the embedded FEMA P695 set"
     out = []
     for label in labels:

@@ -1,7 +1,7 @@
 """The real case: diagnose the gap between the validation stage's model and the thesis's experiment-derived values.
 
 The thesis publishes no test records, only scalar values derived from them
-(``data/raw/thesis_validation_values.csv``, source = experiment):
+(``src/dcfpb/data/thesis/thesis_validation_values.csv``, source = experiment):
 
 * mu_n = 0.043: mean mu at points e, f (third cycle) of T05, phi200 / phi300 / phi400 (section 2.4.4);
 * 1.19 = mu(50 mm/s, point a of T02) / mu(400 mm/s, point d of T05), phi200 (eq 2-16);
@@ -470,7 +470,7 @@ def thesis_case_markdown(res: dict) -> str:
         "",
         "The thesis publishes no test records, only values derived from them; this is a diagnosis of the "
         "validation stage's model against those values (no emulated data here). Measured values are from "
-        "`data/raw/thesis_validation_values.csv` (source: experiment); model values are computed on the "
+        "`src/dcfpb/data/thesis/thesis_validation_values.csv` (source: experiment); model values are computed on the "
         "Table 2-2 protocols with the validation config (T0 policy, Rs, dt). Each candidate effect gets one "
         f"parameter, calibrated on **{obs_label[res['calibrate_on']]}**, and is checked on the other values "
         "(check error = mean |model/measured - 1| over the checks). Nothing here is tuned toward a thesis number "

@@ -1,6 +1,6 @@
 """Availability report: which thesis records are in the catalogues, and what fills each class.
 
-Reads the thesis catalogues ``data/raw/thesis_table_*.csv`` (config ``thesis_tables_dir``).
+Reads the thesis catalogues ``src/dcfpb/data/thesis/thesis_table_*.csv`` (config ``thesis_tables_dir``).
 Their columns are those printed in the thesis plus: ``rsn_guess`` (PEER RSN identified
 from event + station where the thesis prints none; the basis is in ``rsn_guess_basis``),
 ``peer_record`` (no = K-NET/JMA record, not in PEER) and ``note``.  In Tables 4-2..4-6
@@ -22,6 +22,7 @@ from pathlib import Path
 from dcfpb.ground_motions.classify import main_classes
 from dcfpb.ground_motions.config import band_text
 from dcfpb.ground_motions.errors import GroundMotionInputError
+from dcfpb.thesis import read_thesis_table
 
 THESIS_TABLES = ("2-4", "3-1", "3-2", "3-4", "4-2", "4-3", "4-4", "4-5", "4-6")
 CSV_COLUMNS = (
@@ -38,14 +39,6 @@ CSV_COLUMNS = (
     "catalogue_class",
     "detail",
 )
-
-
-def read_thesis_table(path: Path) -> list[dict]:
-    """Rows of one thesis CSV as dicts of strings."""
-    if not path.is_file():
-        raise GroundMotionInputError(f"{path}: thesis table not found: expected the CSV shipped in data/raw/")
-    with open(path, newline="", encoding="utf-8") as fh:
-        return [{k: (v or "").strip() for k, v in row.items()} for row in csv.DictReader(fh)]
 
 
 def thesis_record_rows(table: str, rows: list[dict], by_rsn: dict[int, dict], thesis_class: str | None) -> list[dict]:
@@ -170,7 +163,10 @@ def availability_rows(records: list[dict], tables_dir: str | Path, cfg: dict) ->
     out, thesis_rsns = [], {}
     for table in THESIS_TABLES:
         rows = thesis_record_rows(
-            table, read_thesis_table(tables_dir / f"thesis_table_{table}.csv"), by_rsn, table_class.get(table)
+            table,
+            read_thesis_table(tables_dir / f"thesis_table_{table}.csv", error=GroundMotionInputError),
+            by_rsn,
+            table_class.get(table),
         )
         out.extend(rows)
         if table in table_class:

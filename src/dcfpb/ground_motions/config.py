@@ -24,7 +24,7 @@ DEFAULT_CONFIG: dict[str, Any] = {
     "peer_dir": "data/raw/peer",
     "peer_metadata": "metadata.csv",
     "peer_apply_scale_factor": False,
-    "thesis_tables_dir": "data/raw",
+    "thesis_tables_dir": "src/dcfpb/data/thesis",
     "filters": {"M_min": 6.5, "pgv_c1_min_mm_s": 200.0},
     "distance_classes": {
         "closed": "right",

@@ -4,7 +4,7 @@ The folder (config ``ingest.nga_west2_dir``) holds both horizontal AT2 component
 records the FEMA P695 set lacks (Tables 2-4, 3-4, 4-2..4-6) and ``SOURCES.csv``, one row per
 file: ``rsn, component_file, repo, path, commit, npts, dt, header_event_station_line`` (where
 each file came from and its NPTS / DT).  No PEER ``_SearchResults.csv`` comes with them, so the
-record metadata are those the thesis prints in ``data/raw/thesis_table_*.csv``
+record metadata are those the thesis prints in ``src/dcfpb/data/thesis/thesis_table_*.csv``
 (``ingest.thesis_tables_dir``): M, mechanism, Rjb, Vs30 and Tp from Tables 4-2..4-6 (empty
 ``tp_s`` = no pulse, as printed '-'), else event, station and Rjb of Tables 2-4 / 3-4.  A value
 the thesis does not print stays empty (NaN / ''): such a record gets no class (RSN 1549, TC1,
@@ -23,10 +23,10 @@ from pathlib import Path
 import numpy as np
 
 from dcfpb.ground_motions.at2 import parse_at2
-from dcfpb.ground_motions.availability import read_thesis_table
 from dcfpb.ground_motions.errors import GroundMotionInputError
 from dcfpb.ground_motions.intensity import resample
 from dcfpb.ground_motions.pairs import RawPair
+from dcfpb.thesis import read_thesis_table
 
 SOURCES_CSV = "SOURCES.csv"
 SOURCES_COLUMNS = ("rsn", "component_file", "repo", "path", "commit", "npts", "dt")
@@ -81,7 +81,7 @@ def thesis_metadata(tables_dir: str | Path) -> dict[int, dict]:
     tables_dir = Path(tables_dir)
     meta: dict[int, dict] = {}
     for table in CLASS_TABLES:
-        for row in read_thesis_table(tables_dir / f"thesis_table_{table}.csv"):
+        for row in read_thesis_table(tables_dir / f"thesis_table_{table}.csv", error=GroundMotionInputError):
             if not row.get("rsn", "").isdigit():
                 continue
             meta.setdefault(
@@ -101,7 +101,7 @@ def thesis_metadata(tables_dir: str | Path) -> dict[int, dict]:
                 },
             )
     for table in NAME_TABLES:
-        for row in read_thesis_table(tables_dir / f"thesis_table_{table}.csv"):
+        for row in read_thesis_table(tables_dir / f"thesis_table_{table}.csv", error=GroundMotionInputError):
             rsn = row.get("rsn") or row.get("rsn_guess") or ""
             if not rsn.isdigit() or int(rsn) in meta:
                 continue
@@ -136,7 +136,7 @@ def load_nga_west2_pairs(folder: str | Path, tables_dir: str | Path) -> list[Raw
         if rsn not in meta:
             raise GroundMotionInputError(
                 f"{folder / SOURCES_CSV}:{sources[rsn][0]['line']}: RSN {rsn} is in no thesis table "
-                f"(data/raw/thesis_table_*.csv): expected a thesis record, whose metadata the thesis prints"
+                f"(dcfpb/data/thesis/thesis_table_*.csv): expected a thesis record, whose metadata the thesis prints"
             )
         comps = [_read_component(folder, c) for c in sources[rsn]]
         a, b = comps

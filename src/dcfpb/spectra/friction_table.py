@@ -102,7 +102,7 @@ def mu0_table(grid: SpectraGrid, calibration: str = "per_model", mu0_source: str
                 {
                     "units": "1",
                     "long_name": f"{ref} from the thesis's published points "
-                    "(Table 4-9 mu0 row, section 2.4.4; dcfpb/data/thesis_mu0.csv)",
+                    "(Table 4-9 mu0 row, section 2.4.4; dcfpb/data/thesis/thesis_mu0.csv)",
                 },
             ),
             "mu0_thesis_basis": (

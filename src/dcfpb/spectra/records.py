@@ -19,10 +19,11 @@ import logging
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..ground_motions.availability import empty_reason, read_thesis_table
+from ..ground_motions.availability import empty_reason
 from ..ground_motions.catalogue import catalogue_rows, open_catalogue
 from ..ground_motions.config import merge_config
 from ..ground_motions.record import get_catalogue, load_record
+from ..thesis import read_thesis_table
 
 log = logging.getLogger(__name__)
 

@@ -9,45 +9,15 @@ import pandas as pd
 import xarray as xr
 
 from ..model import radius_from_period
+from ..thesis import tables as thesis_tables
 from .grid import VERTICAL_LIMIT_RATIO, radius_from_period_thesis, within_limits
 from .selection import RULE, fine_optimum, select_optimum
 
-# Table 4-8 as printed (Tb in s -> Rs in mm, 15 % * 2 Rs in mm)
-THESIS_TABLE_4_8 = {
-    3: (1117, 335),
-    4: (1986, 596),
-    5: (3103, 931),
-    6: (4468, 1340),
-    7: (6082, 1825),
-    8: (7943, 2383),
-    9: (10054, 3016),
-}
-
-# Table 4-10 as printed: class -> Tb -> (mu_n, d_1D mm, a_1D g, d2D/d1D, a2D/a1D, dTxy/d1D, aTxy/a1D); None = NaN row
-THESIS_TABLE_4_10 = {
-    "NF65": {
-        3: (0.09, 250, 0.25, 1.29, 1.08, 1.02, 1.00),
-        6: (0.05, 400, 0.10, 1.14, 1.01, 0.96, 1.00),
-        9: (0.015, 600, 0.05, 1.15, 1.00, 1.00, 1.00),
-    },
-    "NF70": {
-        3: (0.09, 200, 0.23, 1.48, 1.15, 1.16, 0.99),
-        6: (0.06, 500, 0.14, 1.24, 1.07, 0.93, 0.99),
-        9: (0.04, 800, 0.09, 1.09, 1.03, 0.91, 1.01),
-    },
-    "NF75": {
-        3: (0.075, 300, 0.23, 1.65, 1.25, 1.24, 1.00),
-        6: (0.045, 500, 0.10, 1.88, 1.38, 0.94, 1.02),
-        9: (0.03, 700, 0.08, 1.60, 1.22, 0.95, 1.03),
-    },
-    "SD": {
-        3: (0.06, 200, 0.17, 2.14, 1.30, 1.88, 1.17),
-        6: (0.04, 300, 0.08, 1.35, 1.06, 1.10, 1.01),
-        9: (0.02, 500, 0.05, 1.17, 1.07, 1.00, 1.00),
-    },
-    "LD": {3: (0.03, 100, 0.08, 1.52, 1.26, 1.07, 1.01), 6: None, 9: None},
-}
 TABLE_4_10_COLUMNS = ("mu_n", "d_1d_mm", "a_1d_g", "d2d_d1d", "a2d_a1d", "dtxy_d1d", "atxy_a1d")
+# Tables 4-8 and 4-10 as printed (dcfpb.thesis): Tb (s) -> (Rs mm, 15 % * 2 Rs mm); class -> Tb (s) -> the
+# TABLE_4_10_COLUMNS values, None for a row printed empty
+THESIS_TABLE_4_8 = thesis_tables.table_4_8()
+THESIS_TABLE_4_10 = thesis_tables.table_4_10(TABLE_4_10_COLUMNS)
 
 
 MU0_SOURCE_SUFFIX = {"thesis": "thesis_mu0", "calibrated": "calibrated_mu0"}

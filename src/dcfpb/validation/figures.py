@@ -97,7 +97,7 @@ def fig_2_13():
         a.set_title(f"{lab}: A = {t.amplitude_mm:g} mm, v = {t.velocity_mm_s:g} mm/s, {t.cycles} cycles", fontsize=9)
         a.set_xlabel("time (s)")
         a.set_ylabel("displacement (mm)")
-    _footnote(fig, "Generated from data/raw/thesis_table_2-2.csv / 2-3.csv (pure sine, no start-up path).")
+    _footnote(fig, "Generated from src/dcfpb/data/thesis/thesis_table_2-2.csv / 2-3.csv (pure sine, no start-up path).")
     return fig
 
 

@@ -7,7 +7,6 @@ one Snakemake rule's work; the scripts only read inputs and write outputs.
 
 from __future__ import annotations
 
-import csv
 import logging
 import math
 from pathlib import Path
@@ -20,6 +19,7 @@ from ..constants import DT_S
 from ..ground_motions import load_record, scale_to_pgv
 from ..model import BearingModel
 from ..simulate import simulate_sdof
+from ..thesis import read_thesis_table
 from .lab_protocols import lab_protocol, protocol_properties
 from .orbits import artificial_orbit, orbit_C, orbit_peak_velocities, ramp_layout, response_orbit
 from .runs import (
@@ -33,7 +33,14 @@ from .runs import (
     stride_for,
     summarize_run,
 )
-from .tables import load_asce_tests, load_dependency_tests, load_orbit_inputs, load_specimens
+from .tables import (
+    DATA_DIR,
+    ValidationInputError,
+    load_asce_tests,
+    load_dependency_tests,
+    load_orbit_inputs,
+    load_specimens,
+)
 
 LOG = logging.getLogger(__name__)
 
@@ -343,9 +350,8 @@ def response_runs(cfg, data_dir=None, catalogues=(), log=LOG) -> xr.Dataset:
     r = v["response"]
     dt = dt_of(cfg)
     stride = stride_for(dt, float(v.get("dt_store_s", 0.01)))
-    path = Path(data_dir or "data/raw") / "thesis_table_3-4.csv"
-    with open(path, newline="", encoding="utf-8") as fh:
-        table = {row["abv"]: row for row in csv.DictReader(fh)}
+    path = Path(data_dir or DATA_DIR) / "thesis_table_3-4.csv"
+    table = read_thesis_table(path, key="abv", error=ValidationInputError)
     fr = friction_of(cfg, "M")
     phi = float(v["spec_m"]["phi_mm"])
     runs, hists, unavailable = [], [], []

@@ -1,7 +1,7 @@
 """Loaders of the transcribed laboratory tables (Tables 2-1, 2-2, 2-3, 3-1, 3-2).
 
-The protocols of chapters 2-3 are generated from these CSV files in
-``data/raw`` (never typed into code).  Every loader checks the columns and
+The protocols of chapters 2-3 are generated from these CSV files, package data
+of ``dcfpb.thesis`` (never typed into code).  Every loader checks the columns and
 values it needs and raises ``ValidationInputError`` naming the file, the row
 and the field.  Units: mm, mm/s, s, MPa, degC, m (accumulated displacement).
 
@@ -15,13 +15,15 @@ policy imposes that T0 on every test instead.
 
 from __future__ import annotations
 
-import csv
 import math
 from dataclasses import dataclass
 from pathlib import Path
 
-DATA_DIR = Path(__file__).resolve().parents[3] / "data" / "raw"
-"""The project's data/raw folder, found from this file so the loaders work from any working directory."""
+from ..thesis import DATA_DIR as THESIS_DATA_DIR
+from ..thesis import read_thesis_table
+
+DATA_DIR = THESIS_DATA_DIR
+"""The thesis tables' package-data folder (``dcfpb.thesis.DATA_DIR``): found from any working directory."""
 SPECIMENS_CSV = "thesis_table_2-1.csv"
 DEPENDENCY_CSV = "thesis_table_2-2.csv"
 ASCE_CSV = "thesis_table_2-3.csv"
@@ -98,14 +100,7 @@ def _path(data_dir, name) -> Path:
 
 
 def _rows(path: Path, required: tuple[str, ...]) -> list[dict[str, str]]:
-    if not path.is_file():
-        raise ValidationInputError(f"{path}: file not found (expected the transcribed thesis table)")
-    with open(path, newline="", encoding="utf-8") as fh:
-        reader = csv.DictReader(fh)
-        missing = [c for c in required if c not in (reader.fieldnames or [])]
-        if missing:
-            raise ValidationInputError(f"{path}: missing column(s) {missing}; expected {list(required)}")
-        rows = list(reader)
+    rows = read_thesis_table(path, required, error=ValidationInputError)
     if not rows:
         raise ValidationInputError(f"{path}: no data rows")
     return rows
