@@ -16,6 +16,7 @@ import pytest
 import xarray as xr
 import yaml
 
+from dcfpb import thesis
 from dcfpb.cli import main
 from dcfpb.ground_motions import AT2FormatError, load_record, read_at2
 from dcfpb.ground_motions.at2 import parse_at2
@@ -299,7 +300,7 @@ def test_gm_show(capsys):
 
 def test_availability_report(fema_nc, tmp_path):
     md, out_csv = tmp_path / "rep" / "availability.md", tmp_path / "rep" / "availability.csv"
-    rows = run_availability({"thesis_tables_dir": str(REPO / "src" / "dcfpb" / "data" / "thesis")}, str(fema_nc), str(md), str(out_csv))
+    rows = run_availability({"thesis_tables_dir": str(thesis.DATA_DIR)}, str(fema_nc), str(md), str(out_csv))
     assert md.is_file() and out_csv.is_file()
     status = {(r["table"], str(r["thesis_id"])): r["status"] for r in rows if r["kind"] == "thesis_record"}
     assert status[("4-2", "182")] == "present" and status[("4-2", "180")] == "missing"

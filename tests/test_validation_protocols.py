@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from dcfpb import thesis
 from dcfpb.validation.lab_protocols import (
     accumulated_displacement_mm,
     lab_protocol,
@@ -117,8 +118,8 @@ def test_initial_temperature_policy():
 
 def test_bad_table_names_file_and_field(tmp_path):
     for name in ("thesis_table_2-1.csv", "thesis_table_2-2.csv"):
-        (tmp_path / name).write_text(open(f"src/dcfpb/data/thesis/{name}", encoding="utf-8").read(), encoding="utf-8")
-    bad = open("src/dcfpb/data/thesis/thesis_table_2-2.csv", encoding="utf-8").read().replace(",62.83,4,19.81", ",62.83,four,19.81")
+        (tmp_path / name).write_text(thesis.path(name).read_text(encoding="utf-8"), encoding="utf-8")
+    bad = thesis.path("thesis_table_2-2.csv").read_text(encoding="utf-8").replace(",62.83,4,19.81", ",62.83,four,19.81")
     (tmp_path / "thesis_table_2-2.csv").write_text(bad, encoding="utf-8")
     with pytest.raises(ValidationInputError, match=r"thesis_table_2-2.csv: line 2, field 'cycles'"):
         load_dependency_tests(tmp_path)
