@@ -1,11 +1,11 @@
 """Nominal friction coefficient mu_n <-> reference mu0 (section 2.4.4, eq 4-1).
 
 mu_n is the mean friction coefficient at the zero-displacement points e and f
-(third cycle: t = 5T/2 and t = 3T, see ``dcfpb.protocols``) of the T05
-dependency test: 60 MPa, peak velocity 400 mm/s, +-200 mm, 4 cycles
-(T = 2 pi 200 / 400 = 3.14 s).  At those points the velocity is the peak
-velocity and the restoring force of the curvature is zero, so
-mu = Ff / N there; the model value is mu of eq 2-7 at that step.
+(third cycle: t = 5T/2 and t = 3T) of the T05 dependency test of Table 2-2
+(``dcfpb.t05``: protocol, pressure and the model's mu at the points, the one
+implementation).  At those points the velocity is the peak velocity and the
+restoring force of the curvature is zero, so mu = Ff / N there; the model value
+is mu of eq 2-7 at that step.
 
 A bearing labelled by mu_n (chapter 4, Appendix B) gets its mu0 from
 ``mu0_for_mu_n``, the one switch between the thesis's published points
@@ -27,31 +27,14 @@ from . import thesis
 from .constants import DT_S
 from .friction import THESIS
 from .model import BearingModel
-from .protocols import period_for_velocity, sine_protocol, zero_points
-from .simulate import simulate_orbit
-
-T05_AMPLITUDE_MM = 200.0
-T05_VELOCITY_MM_S = 400.0
-T05_CYCLES = 4
-T05_PRESSURE_MPA = 60.0
-
-
-def mu_at_points(model: BearingModel, points=("e", "f"), dt_s: float = DT_S) -> dict[str, float]:
-    """Model friction coefficient at the named zero-displacement points of the T05 protocol."""
-    period = period_for_velocity(T05_AMPLITUDE_MM, T05_VELOCITY_MM_S)
-    _, u = sine_protocol(T05_AMPLITUDE_MM, period, T05_CYCLES, dt_s)
-    ds = simulate_orbit(u, None, dt_s, model.replace(pressure_mpa=T05_PRESSURE_MPA))
-    times = zero_points(period, T05_CYCLES)
-    mu = ds["mu"].values
-    return {p: float(mu[int(round(times[p] / dt_s))]) for p in points}
+from .t05 import mu_at_points, mu_n_of_points
 
 
 def mu_n_from_mu0(model: BearingModel, dt_s: float = DT_S) -> float:
     """mu_n = (mu(e) + mu(f)) / 2 on the T05 protocol for the model's mu0 (eq 4-1)."""
     if model.model == "constant":
         return model.mu0
-    vals = mu_at_points(model, ("e", "f"), dt_s)
-    return 0.5 * (vals["e"] + vals["f"])
+    return mu_n_of_points(mu_at_points(model, ("e", "f"), dt_s))
 
 
 def mu0_from_mu_n(mu_n: float, model: BearingModel, dt_s: float = DT_S, tol: float = 1e-7) -> float:

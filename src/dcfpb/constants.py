@@ -1,4 +1,10 @@
-"""Physical constants and thesis defaults (units in the names)."""
+"""Physical constants and thesis defaults (units in the names).
+
+The study bearing's published values (phi, Rs, mu0, reference pressure and temperature) live in
+``dcfpb.thesis.SPECIMEN``; the defaults here that are thesis values are bound to it.
+"""
+
+from .thesis import SPECIMEN
 
 G_MM_S2 = 9806.65
 """Standard gravity, mm/s^2."""
@@ -18,11 +24,11 @@ DT_S = 0.0025
 NEWMARK_BETA = 0.25
 """Newmark beta_c of eqs 2-22 / 3-11..3-16."""
 
-PRESSURE_MPA = 60.0
-"""Default contact pressure, MPa."""
+PRESSURE_MPA = SPECIMEN.pressure_mpa
+"""Default contact pressure, MPa (the reference pressure of eq 2-7)."""
 
-T0_C = 20.0
-"""Default initial (ambient) plate temperature, degC."""
+T0_C = SPECIMEN.T0_c
+"""Default initial (ambient) plate temperature, degC (the reference temperature of eq 2-7)."""
 
 ABSOLUTE_ZERO_C = -273.15
 """Absolute zero, degC: every temperature must lie above it."""

@@ -23,6 +23,7 @@ from .constants import (
 )
 from .friction import FrictionLaw, get_law
 from .heat import contact_side_mm, heat_gain
+from .thesis import SPECIMEN
 
 MODELS = ("simplified", "precise", "constant")
 
@@ -53,9 +54,9 @@ class BearingModel:
     single-FP elements such as OpenSees FPBearingPTV).
     """
 
-    phi_mm: float = 400.0
-    Rs_mm: float = 4500.0
-    mu0: float = 0.075
+    phi_mm: float = SPECIMEN.phi_mm
+    Rs_mm: float = SPECIMEN.Rs_mm
+    mu0: float = SPECIMEN.mu0
     model: str = "simplified"
     pressure_mpa: float = PRESSURE_MPA
     T0_c: float = T0_C

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 
+from ..thesis import SPECIMEN
 from . import LAW_HELP, UserError, read_law_arg, require_bound, require_positive, require_temperature
 
 
@@ -33,9 +34,9 @@ def register(sub) -> None:
     p.add_argument(
         "--Rs",
         type=float,
-        default=4500.0,
+        default=SPECIMEN.Rs_mm,
         metavar="MM",
-        help="plate radius, mm (4500; does not change mu in a displacement-controlled run)",
+        help=f"plate radius, mm ({SPECIMEN.Rs_mm:g}; does not change mu in a displacement-controlled run)",
     )
     p.add_argument("--law", default="thesis", metavar="NAME|FILE", help=LAW_HELP)
     p.add_argument(

@@ -11,6 +11,7 @@ import sys
 
 import numpy as np
 
+from ..thesis import SPECIMEN
 from . import (
     LAW_HELP,
     UserError,
@@ -38,10 +39,14 @@ def register(sub) -> None:
     p.add_argument("--record", type=int, required=True, metavar="RSN", help="record sequence number")
     p.add_argument("--pgv", type=float, required=True, metavar="MM_S", help="target PGV of C1, mm/s (at most 5000)")
     p.add_argument("--catalogue", metavar="NC", help="catalogue netCDF (default: embedded FEMA P695 set)")
-    p.add_argument("--phi", type=float, default=400.0, metavar="MM", help="slider diameter, mm (400)")
-    p.add_argument("--Rs", type=float, default=4500.0, metavar="MM", help="plate radius, mm (4500)")
+    p.add_argument(
+        "--phi", type=float, default=SPECIMEN.phi_mm, metavar="MM", help=f"slider diameter, mm ({SPECIMEN.phi_mm:g})"
+    )
+    p.add_argument(
+        "--Rs", type=float, default=SPECIMEN.Rs_mm, metavar="MM", help=f"plate radius, mm ({SPECIMEN.Rs_mm:g})"
+    )
     f = p.add_mutually_exclusive_group()
-    f.add_argument("--mu0", type=float, metavar="X", help="reference friction coefficient (default 0.075)")
+    f.add_argument("--mu0", type=float, metavar="X", help=f"reference friction coefficient (default {SPECIMEN.mu0:g})")
     f.add_argument(
         "--mu-n", type=float, metavar="X", help="nominal friction coefficient (eq 4-1); mu0 from --mu0-source"
     )
@@ -118,7 +123,7 @@ def run(args) -> int:
 
     extra = heat_partition_override(law_file)
     from_file = args.mu0 is None and law_file is not None and law_file.mu0 is not None
-    mu0 = args.mu0 if args.mu0 is not None else (law_file.mu0 if from_file else 0.075)
+    mu0 = args.mu0 if args.mu0 is not None else (law_file.mu0 if from_file else SPECIMEN.mu0)
     model = BearingModel(phi_mm=args.phi, Rs_mm=args.Rs, mu0=mu0, model=args.model, law=law, **extra)
     mu0_info = {"mu0_source": "given" if args.mu0 is not None else ("law file" if from_file else "default")}
     if law_file is not None:

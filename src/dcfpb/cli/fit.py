@@ -12,6 +12,7 @@ import logging
 import math
 import sys
 
+from ..thesis import SPECIMEN
 from . import UserError, measured_test_inputs, require_bound, require_distinct, require_output, require_positive
 
 
@@ -39,7 +40,9 @@ def register(sub) -> None:
         "(default: mu0 and each factor's shape coefficients; the pressure factor only when the "
         "tests span >= 1.3x in pressure)",
     )
-    p.add_argument("--mu0-start", type=float, default=0.075, metavar="X", help="starting mu0 (0.075)")
+    p.add_argument(
+        "--mu0-start", type=float, default=SPECIMEN.mu0, metavar="X", help=f"starting mu0 ({SPECIMEN.mu0:g})"
+    )
     p.add_argument("--phi", type=float, metavar="MM", help="slider diameter, mm, if the files lack slider_diameter_mm")
     p.add_argument("--Rs", type=float, metavar="MM", help="plate radius, mm, if the files lack Rs_mm")
     p.add_argument("--name", metavar="NAME", help="name of the law (default: the --out file name)")

@@ -13,6 +13,7 @@ import math
 import re
 import sys
 
+from ..thesis import SPECIMEN, value
 from . import UserError, require_bound, require_output
 
 SPECIMENS = ("phi200", "phi300", "phi400")
@@ -114,7 +115,11 @@ def run(args) -> int:
     if args.table in ("3-1", "3-2"):
         specimen = "SpecM" if args.table == "3-1" else "SpecL"
         phi = args.phi or 400.0
-        mu0 = args.mu0 if args.mu0 is not None else (0.075 if args.table == "3-1" else 0.013)
+        mu0 = (
+            args.mu0
+            if args.mu0 is not None
+            else (SPECIMEN.mu0 if args.table == "3-1" else value("validation", "mu0_spec_l"))
+        )
     else:
         m = re.fullmatch(r"phi(\d+(?:\.\d+)?)", args.specimen)
         if args.specimen not in SPECIMENS:
@@ -124,7 +129,7 @@ def run(args) -> int:
             )
         specimen = args.specimen
         phi = args.phi or float(m.group(1))
-        mu0 = args.mu0 if args.mu0 is not None else 0.075
+        mu0 = args.mu0 if args.mu0 is not None else SPECIMEN.mu0
     plant = _plants(args.plant)
     bad = sorted(set(plant) - set(PLANTS))
     if bad:

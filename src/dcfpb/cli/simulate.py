@@ -12,6 +12,7 @@ import time
 
 import numpy as np
 
+from ..thesis import SPECIMEN
 from . import (
     LAW_HELP,
     UserError,
@@ -65,12 +66,14 @@ def register(sub) -> None:
         "--dt-input is coarser than 0.05 s (refused by default as a likely unit error)",
     )
     b = p.add_argument_group("bearing")
-    b.add_argument("--phi", type=float, default=400.0, metavar="MM", help="slider diameter, mm (400)")
+    b.add_argument(
+        "--phi", type=float, default=SPECIMEN.phi_mm, metavar="MM", help=f"slider diameter, mm ({SPECIMEN.phi_mm:g})"
+    )
     r = b.add_mutually_exclusive_group()
-    r.add_argument("--Rs", type=float, metavar="MM", help="plate radius, mm (default 4500)")
+    r.add_argument("--Rs", type=float, metavar="MM", help=f"plate radius, mm (default {SPECIMEN.Rs_mm:g})")
     r.add_argument("--Tb", type=float, metavar="S", help="isolation period, s (Rs by eq 4-2)")
     f = b.add_mutually_exclusive_group()
-    f.add_argument("--mu0", type=float, metavar="X", help="reference friction coefficient (default 0.075)")
+    f.add_argument("--mu0", type=float, metavar="X", help=f"reference friction coefficient (default {SPECIMEN.mu0:g})")
     f.add_argument(
         "--mu-n", type=float, metavar="X", help="nominal friction coefficient (eq 4-1); mu0 from --mu0-source"
     )
@@ -219,7 +222,7 @@ def build_model(args):
         ("--mu-n", "mu", args.mu_n),
     ):
         require_bound(flag, quantity, value, allow)
-    rs = radius_from_period(args.Tb) if args.Tb else (args.Rs or 4500.0)
+    rs = radius_from_period(args.Tb) if args.Tb else (args.Rs or SPECIMEN.Rs_mm)
     try:
         radius_from = f"--Tb {args.Tb:g} s, eq 4-2" if args.Tb else ("--Rs" if args.Rs else "the default")
         check_geometry(args.phi, rs, ("--phi", radius_from))
@@ -257,7 +260,7 @@ def build_model(args):
                 "law_sha256": law_file.sha256,
             }
         given = {"mu0_source": "given" if args.mu0 is not None else "default"}
-        return BearingModel(mu0=0.075 if args.mu0 is None else args.mu0, **kw), given
+        return BearingModel(mu0=SPECIMEN.mu0 if args.mu0 is None else args.mu0, **kw), given
     from ..calibration import mu0_for_mu_n
 
     source = args.mu0_source or "thesis"

@@ -16,6 +16,7 @@ from matplotlib.figure import Figure
 from .regression import mu_ratio_from_temperature
 from .statistics import BOX_PERCENTILES, ecdf, group_labels, percentiles
 from .summary import GROUPINGS, group_labels_of, ordered_groups, q
+from .thesis import THESIS_VALUES
 
 PANEL = "abcdefgh"
 
@@ -47,13 +48,27 @@ def _lsm_panel(ax, x, y, pgv, slope: float, xlabel: str, ylabel: str, thesis: fl
 
 
 # --------------------------------------------------------------------------- section 3.5
+def _thesis(key: str) -> float:
+    """The thesis value ``key`` of sections 3.5-3.6 (``dcfpb.thesis``), drawn beside ours."""
+    return THESIS_VALUES[key][0]
+
+
 def fig_3_26(ds: xr.Dataset, summary: dict) -> Figure:
     """d_Vxy and d_Txy against d_1D with the LSM slopes eta_V, eta_T (eqs 3-17, 3-18)."""
     fig, ax = _fig(1, 2)
     pgv = ds["pgv"].values
     _lsm_panel(ax[0], q(ds, "d1D_mm"), q(ds, "dVxy_mm"), pgv, summary["etaV_lsm"], "d_1D (mm)", "d_Vxy (mm)", None)
     _title(ax[0], 0, "velocity: eta_V = d_Vxy / d_1D")
-    _lsm_panel(ax[1], q(ds, "d1D_mm"), q(ds, "dTxy_mm"), pgv, summary["etaT_lsm"], "d_1D (mm)", "d_Txy (mm)", 1.1)
+    _lsm_panel(
+        ax[1],
+        q(ds, "d1D_mm"),
+        q(ds, "dTxy_mm"),
+        pgv,
+        summary["etaT_lsm"],
+        "d_1D (mm)",
+        "d_Txy (mm)",
+        THESIS_VALUES["etaT_lsm"][0],
+    )
     _title(ax[1], 1, "temperature: eta_T = d_Txy / d_1D")
     return fig
 
@@ -62,9 +77,27 @@ def fig_3_27(ds: xr.Dataset, summary: dict) -> Figure:
     """d_2D against d_Txy (eta0*etaC, eq 3-19) and against d_1D."""
     fig, ax = _fig(1, 2)
     pgv = ds["pgv"].values
-    _lsm_panel(ax[0], q(ds, "dTxy_mm"), q(ds, "d2D_mm"), pgv, summary["eta0C_lsm"], "d_Txy (mm)", "d_2D (mm)", 1.18)
+    _lsm_panel(
+        ax[0],
+        q(ds, "dTxy_mm"),
+        q(ds, "d2D_mm"),
+        pgv,
+        summary["eta0C_lsm"],
+        "d_Txy (mm)",
+        "d_2D (mm)",
+        THESIS_VALUES["eta0C_lsm"][0],
+    )
     _title(ax[0], 0, "eta0*etaC = d_2D / d_Txy")
-    _lsm_panel(ax[1], q(ds, "d1D_mm"), q(ds, "d2D_mm"), pgv, summary["ratio_2D_1D_lsm"], "d_1D (mm)", "d_2D (mm)", 1.29)
+    _lsm_panel(
+        ax[1],
+        q(ds, "d1D_mm"),
+        q(ds, "d2D_mm"),
+        pgv,
+        summary["ratio_2D_1D_lsm"],
+        "d_1D (mm)",
+        "d_2D (mm)",
+        THESIS_VALUES["ratio_2D_1D_lsm"][0],
+    )
     _title(ax[1], 1, "d_2D / d_1D")
     return fig
 

@@ -31,6 +31,7 @@ from ..model import BearingModel
 from ..simulate import orbit_history
 from ..testing_format.laws import scaled_law
 from ..testing_format.measured import MeasuredTest
+from ..thesis import SPECIMEN
 from .baseline import Baseline
 from .effects import Settings
 from .sensor import sensor_temperature_rise
@@ -243,7 +244,7 @@ class Predictor:
                         mu0_source="calibrated",
                         phi_mm=phi,
                         model=b.model,
-                        Rs_mm=test.Rs_mm or b.Rs_mm or 4500.0,
+                        Rs_mm=test.Rs_mm or b.Rs_mm or SPECIMEN.Rs_mm,
                         law=b.law,
                     ).mu0
             return cache[key]

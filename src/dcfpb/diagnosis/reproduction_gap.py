@@ -19,23 +19,31 @@ import pandas as pd
 from scipy.optimize import brentq, minimize_scalar
 
 from .. import kernels as K
+from .. import thesis
+from ..calibration import thesis_mu0_points
 from ..constants import DT_S
 from ..friction import mu as friction_mu
 from ..ground_motions.record import load_record, scale_to_pgv
 from ..model import BearingModel, radius_from_period
-from ..protocols import period_for_velocity, sine_protocol, zero_points
-from ..simulate import orbit_history, simulate_sdof
+from ..simulate import simulate_sdof
+from ..t05 import t05_protocol, t05_run
+from ..thesis.tables import table_a_1
 
-T05_AMPLITUDE_MM = 200.0
-T05_VELOCITY_MM_S = 400.0
-T05_CYCLES = 4
-TABLE_4_9 = ((0.015, 0.018), (0.03, 0.041), (0.045, 0.072), (0.06, 0.113), (0.075, 0.164), (0.09, 0.23), (0.105, 0.319))
-"""Table 4-9: (mu_n, mu0) of the phi100 slider, the thesis's analysis."""
-CALIBRATION_MU_N = (0.015, 0.045, 0.075)
-POINT_D_THESIS_C = 103.0  # Fig 2-17b / section 2.4.4: phi200 T05 point d, thesis analysis
-POINT_D_T0_C = 23.82  # Table 2-2: T0 of phi200 T05
-PHI400_MU_N, PHI400_MU0 = 0.043, 0.075  # section 2.4.4
-RSN_A1, RSN_49 = 960, 182  # NCC (Table A-1), RSN 182 (Table 4-9)
+_POINTS = thesis_mu0_points()
+TABLE_4_9_PHI_MM, TABLE_4_9 = next(
+    (phi, tuple((mu_n, mu0) for mu_n, mu0, _ in pts))
+    for phi, pts in _POINTS.items()
+    if all(src.startswith("Table 4-9") for *_, src in pts)
+)
+"""Table 4-9's mu0 row: the slider (phi100) and its (mu_n, mu0) points, the thesis's analysis (dcfpb.thesis)."""
+CALIBRATION_MU_N = tuple(mu_n for mu_n, _ in TABLE_4_9[0:6:2])
+"""Fitted on every other Table 4-9 point from the first (three); the rest are held out."""
+POINT_D_THESIS_C = thesis.value("validation", "T_T05_d")  # phi200 T05 point d, the thesis analysis (degC)
+POINT_D_PHI_MM = thesis.number(thesis.rows("2-1", key="specimen")["phi200"]["phi_mm"], "Table 2-1 phi200")
+POINT_D_T0_C = t05_protocol().T0_phi200_c  # Table 2-2: T0 of phi200 T05
+((PHI400_MU_N, PHI400_MU0, _),) = _POINTS[thesis.SPECIMEN.phi_mm]  # section 2.4.4: the study slider's one point
+RSN_A1, RSN_49 = 960, 182  # record ids: NCC (Table A-1, RSN of Table 2-4), RSN 182 (Table 4-9)
+PGV_A1_MM_S = 1000.0 * dict((gm, pgv) for gm, pgv, *_ in table_a_1())["NCC"]
 
 
 @dataclass(frozen=True)
@@ -67,22 +75,19 @@ class Variant:
         )
 
 
-def t05_points(v: Variant, phi_mm: float, mu0: float, T0_c: float = 20.0) -> dict[str, float]:
-    """mu at T05 points e, f and the temperature at point d (degC) of variant v (section 2.4.4)."""
-    scale = 2.0 if v.amplitude == "per plate" else 1.0
-    amp = T05_AMPLITUDE_MM * scale
-    period = period_for_velocity(T05_AMPLITUDE_MM, T05_VELOCITY_MM_S)
-    _, u = sine_protocol(amp, period, T05_CYCLES, v.dt_s)
+def t05_points(v: Variant, phi_mm: float, mu0: float, T0_c: float = thesis.SPECIMEN.T0_c) -> dict[str, float]:
+    """mu at T05 points e, f and the temperature at point d (degC) of variant v (section 2.4.4, eq 4-1)."""
+    protocol = t05_protocol()
     model = v.bearing(phi_mm, mu0, T0_c)
-    hist, _, _ = orbit_history(u, None, v.dt_s, model)
-    pts = zero_points(period, T05_CYCLES)
-    idx = {p: int(round(pts[p] / v.dt_s)) for p in ("d", "e", "f")}
+    # "per plate": +-A on each plate, i.e. twice the relative displacement at the same period
+    u, hist = t05_run(model, v.dt_s, amplitude_scale=2.0 if v.amplitude == "per plate" else 1.0)
+    idx = {p: protocol.point_step(p, v.dt_s) for p in ("d", "e", "f")}
     mu, temp = hist[:, K.H_MU], hist[:, K.H_T]
     out = {"T_d": float(temp[idx["d"]])}
     for p in ("e", "f"):
         if v.beta_step == "current":
             speed = abs(float(u[idx[p]] - u[idx[p] - 1])) / v.dt_s
-            out[p] = float(friction_mu(mu0, model.pressure_mpa, speed, float(temp[idx[p]])))
+            out[p] = float(friction_mu(mu0, protocol.pressure_mpa, speed, float(temp[idx[p]])))
         else:
             out[p] = float(mu[idx[p]])
     return out
@@ -114,9 +119,18 @@ def score(v: Variant) -> dict:
     """Relative errors (model / thesis - 1) of every thesis analysis value, calibration and held-out."""
     rows = {}
     for mu_n, mu0 in TABLE_4_9:
-        rows[f"mu0 phi100 mu_n {mu_n:g}"] = (mu0_of(v, 100.0, mu_n), mu0, mu_n in CALIBRATION_MU_N)
-    rows["T05 point d phi200 (degC)"] = (t05_points(v, 200.0, PHI400_MU0, POINT_D_T0_C)["T_d"], POINT_D_THESIS_C, False)
-    rows[f"mu0 phi400 mu_n {PHI400_MU_N:g}"] = (mu0_of(v, 400.0, PHI400_MU_N), PHI400_MU0, False)
+        rows[f"mu0 phi{TABLE_4_9_PHI_MM:g} mu_n {mu_n:g}"] = (
+            mu0_of(v, TABLE_4_9_PHI_MM, mu_n),
+            mu0,
+            mu_n in CALIBRATION_MU_N,
+        )
+    point_d = t05_points(v, POINT_D_PHI_MM, PHI400_MU0, POINT_D_T0_C)["T_d"]
+    rows[f"T05 point d phi{POINT_D_PHI_MM:g} (degC)"] = (point_d, POINT_D_THESIS_C, False)
+    rows[f"mu0 phi{thesis.SPECIMEN.phi_mm:g} mu_n {PHI400_MU_N:g}"] = (
+        mu0_of(v, thesis.SPECIMEN.phi_mm, PHI400_MU_N),
+        PHI400_MU0,
+        False,
+    )
     return rows
 
 
@@ -127,7 +141,7 @@ def mean_abs(rows: dict, calibration: bool) -> float:
 
 def calibration_error(v: Variant) -> float:
     """Mean |relative error| of mu0 on the calibration points only (Table 4-9 mu_n 0.015/0.045/0.075)."""
-    errs = [abs(mu0_of(v, 100.0, m) / t - 1.0) for m, t in TABLE_4_9 if m in CALIBRATION_MU_N]
+    errs = [abs(mu0_of(v, TABLE_4_9_PHI_MM, m) / t - 1.0) for m, t in TABLE_4_9 if m in CALIBRATION_MU_N]
     return float(np.mean(errs)) if all(np.isfinite(errs)) else 10.0
 
 
@@ -230,14 +244,18 @@ def earthquake_values(v: Variant) -> dict[str, float]:
     """
     out = {}
     rec = load_record(RSN_A1)
-    _, c1, _ = scale_to_pgv(rec, 750.0)
-    model = BearingModel(phi_mm=400.0, mu0=0.075, model=v.model, heat_partition=v.heat_partition)
+    _, c1, _ = scale_to_pgv(rec, PGV_A1_MM_S)
+    model = BearingModel(
+        phi_mm=thesis.SPECIMEN.phi_mm, mu0=thesis.SPECIMEN.mu0, model=v.model, heat_partition=v.heat_partition
+    )
     ds = simulate_sdof(c1, None, rec.dt_s, model, dt_s=v.dt_s)
     out["Table A-1 T_max NCC-C1 (degC)"] = float(np.nanmax(ds["T"].values))
     rec = load_record(RSN_49)
     rs = radius_from_period(6.0)
     for mu_n, mu0 in TABLE_4_9:
-        m = BearingModel(phi_mm=100.0, Rs_mm=rs, mu0=mu0, model="simplified", heat_partition=v.heat_partition)
+        m = BearingModel(
+            phi_mm=TABLE_4_9_PHI_MM, Rs_mm=rs, mu0=mu0, model="simplified", heat_partition=v.heat_partition
+        )
         ds = simulate_sdof(rec.acc_c1_g, None, rec.dt_s, m, dt_s=v.dt_s)
         out[f"Table 4-9 d_1D RSN 182 mu_n {mu_n:g} (mm)"] = float(ds.attrs["d_max_mm"])
     return out
@@ -339,13 +357,15 @@ def reproduction_gap_markdown(res: dict) -> str:
         "# T05 calibration (section 2.4.4): our model against the thesis's own analysis",
         "",
         "The thesis's analysis values are the measurements: Table 4-9's mu0 row (phi100, T05 from 20 degC), "
-        "T05 point d = 103 degC (phi200, mu0 0.075, T0 23.82 degC of Table 2-2) and mu0 0.075 <-> mu_n 0.043 "
-        "(phi400; section 2.4.4 says this mu_n is 'based on experimental results', so this value mixes "
+        f"T05 point d = {POINT_D_THESIS_C:g} degC (phi{POINT_D_PHI_MM:g}, mu0 {PHI400_MU0:g}, T0 {POINT_D_T0_C:g} degC "
+        f"of Table 2-2) and mu0 {PHI400_MU0:g} <-> mu_n {PHI400_MU_N:g} "
+        f"(phi{thesis.SPECIMEN.phi_mm:g}; section 2.4.4 says this mu_n is 'based on experimental results', so this "
+        "value mixes "
         "experiment and analysis). Each candidate implementation choice has one parameter, fitted on the "
         f"Table 4-9 points mu_n {', '.join(f'{m:g}' for m in CALIBRATION_MU_N)} (mean |relative error| of "
         "mu0) and checked on the held-out values: the other Table 4-9 points, point d and phi400. "
-        "Constraint: Table A-1 T_max (NCC-C1, RSN 960, PGV 750 mm/s, Spec. M simplified) and Table 4-9 "
-        "d_1D of RSN 182 (C1, phi100, Tb 6 s, thesis mu0) may move by at most "
+        f"Constraint: Table A-1 T_max (NCC-C1, RSN {RSN_A1}, PGV {PGV_A1_MM_S:g} mm/s, Spec. M simplified) and "
+        f"Table 4-9 d_1D of RSN {RSN_49} (C1, phi{TABLE_4_9_PHI_MM:g}, Tb 6 s, thesis mu0) may move by at most "
         f"{CONSTRAINT_TOLERANCE:.0%} from our baseline (the thesis withholds Table A-1's temperatures, so that "
         "check is against our run; a candidate marked T05 only leaves the earthquake runs unchanged). "
         "Simplified model, dt 0.0025 s unless the candidate changes them.",

@@ -34,6 +34,7 @@ from ..model import BearingModel
 from ..protocols import zero_points
 from ..simulate import simulate_orbit
 from ..testing_format.laws import scaled_law
+from ..thesis import SPECIMEN
 from .axes import PAIR_GAIN
 from .effects import Settings
 
@@ -76,7 +77,7 @@ def case_config(cfg: dict, model: str = "simplified") -> CaseConfig:
     return CaseConfig(
         mu0_m=float(v["spec_m"]["mu0"]),
         mu0_l=float(v["spec_l"]["mu0"]),
-        phi_l_mm=float(v["spec_l"].get("phi_mm", 400.0)),
+        phi_l_mm=float(v["spec_l"].get("phi_mm", SPECIMEN.phi_mm)),
         Rs_mm=float(cfg["model"]["Rs_mm"]),
         dt_s=float(cfg["model"].get("dt_s", DT_S)),
         T0_policy=v.get("T0_policy", "table"),
@@ -106,9 +107,10 @@ class ThesisCase:
 
     def __init__(self, cc: CaseConfig, data_dir=None):
         from ..validation.lab_protocols import lab_protocol, protocol_period_s
-        from ..validation.tables import initial_temperature, load_dependency_tests
+        from ..validation.tables import initial_temperature, load_dependency_tests, load_specimens
 
         self.cc = cc
+        self.phi_mm = {name: sp.phi_mm for name, sp in load_specimens(data_dir).items()}  # Table 2-1
         tests = {t.test: t for t in load_dependency_tests(data_dir)}
         self.runs = {}
         self.memo: dict = {}
@@ -147,7 +149,7 @@ class ThesisCase:
                 Rs_mm=self.cc.Rs_mm,
                 mu0=mu0,
                 model=k,
-                pressure_mpa=60.0,
+                pressure_mpa=r["test"].pressure_mpa,
                 T0_c=T0 + s.T0_offset_c,
                 law=scaled_law("thesis", s.pressure, max(s.velocity, 0.0), max(s.temperature, 0.0)),
                 velocity_dep=s.velocity > 0,
@@ -173,7 +175,7 @@ class ThesisCase:
         T0 = self.T0[(name, spec_name)] if spec_name in ("phi200", "phi300", "phi400") else self.T0[(name, "phi400")]
         mu, T = self._run(name, phi_mm, mu0, T0, s)
         i = int(round(zero_points(r["period"], r["cycles"])[point] / self.cc.dt_s))
-        n_kn = 60.0 * math.pi * phi_mm**2 / 4.0 / 1e3
+        n_kn = r["test"].pressure_mpa * math.pi * phi_mm**2 / 4.0 / 1e3
         return float(mu[i]) + s.machine_friction_kN / n_kn, float(T[i])
 
     def observables(self, s: Settings) -> dict[str, float]:
@@ -182,17 +184,18 @@ class ThesisCase:
 
         cc = self.cc
         out = {}
-        for spec, phi in (("phi200", 200.0), ("phi300", 300.0), ("phi400", 400.0)):
+        for spec in ("phi200", "phi300", "phi400"):
+            phi = self.phi_mm[spec]
             e = self.point("T05", phi, spec, cc.mu0_m, s, "e")[0]
             f = self.point("T05", phi, spec, cc.mu0_m, s, "f")[0]
             out[f"mu_n_{spec}"] = 0.5 * (e + f)
-        a = self.point("T02", 200.0, "phi200", cc.mu0_m, s, "a")[0]
-        d, T_d = self.point("T05", 200.0, "phi200", cc.mu0_m, s, "d")
+        a = self.point("T02", self.phi_mm["phi200"], "phi200", cc.mu0_m, s, "a")[0]
+        d, T_d = self.point("T05", self.phi_mm["phi200"], "phi200", cc.mu0_m, s, "d")
         out["ratio_eq_2_16"] = a / d
         r = self.runs["T05"]
         names = list(zero_points(r["period"], r["cycles"]))
         ts = [zero_points(r["period"], r["cycles"])[p] for p in names]
-        mus = [self.point("T05", 300.0, "phi300", cc.mu0_m, s, p)[0] for p in names]
+        mus = [self.point("T05", self.phi_mm["phi300"], "phi300", cc.mu0_m, s, p)[0] for p in names]
         out["mu0_trend_phi300"] = trend_line_intercept(ts, mus)
         e = self.point("T05", cc.phi_l_mm, "specL", cc.mu0_l, s, "e")[0]
         f = self.point("T05", cc.phi_l_mm, "specL", cc.mu0_l, s, "f")[0]

@@ -34,6 +34,7 @@ from ..law_file import law_mapping
 from ..model import BearingModel
 from ..simulate import orbit_history
 from ..testing_format.measured import MeasuredTest
+from ..thesis import SPECIMEN
 
 CORRELATION_WARN = 0.95
 SEPARABLE_REL_SE = 0.10  # a correlated pair is "not separable" once either is known to worse than 10 %
@@ -169,7 +170,7 @@ class LawFit:
         self,
         tests: list[MeasuredTest],
         base: str | FrictionLaw = "thesis",
-        mu0_start: float = 0.075,
+        mu0_start: float = SPECIMEN.mu0,
         phi_mm: float | None = None,
         Rs_mm: float | None = None,
         dt_max_s: float = 0.005,
@@ -320,7 +321,7 @@ def fit_law(
     tests: list[MeasuredTest],
     base: str | FrictionLaw = "thesis",
     free: list[str] | None = None,
-    mu0_start: float = 0.075,
+    mu0_start: float = SPECIMEN.mu0,
     phi_mm: float | None = None,
     Rs_mm: float | None = None,
     name: str = "fitted",

@@ -23,6 +23,7 @@ import numpy as np
 
 from ..model import BearingModel
 from ..protocols import sine_protocol
+from ..thesis import SPECIMEN
 
 
 @dataclass
@@ -137,7 +138,7 @@ def _orbit_protocols(spec: str, dt_s: float, data_dir, tests):
         except ValueError as exc:
             missing.append({"test": inp.num, "abv": inp.abv, "reason": str(exc)})
             continue
-        model = BearingModel(model="constant", mu0=mu_n, Rs_mm=4500.0)
+        model = BearingModel(model="constant", mu0=mu_n, Rs_mm=SPECIMEN.Rs_mm)
         t, x, y, _ = response_orbit(rec.acc_c1_g, rec.acc_c2_g, rec.dt_s, inp.scale_factor, model, dt_s)
         out.append(
             LabProtocol(

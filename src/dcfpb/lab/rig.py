@@ -24,6 +24,7 @@ from ..constants import ELASTIC_STIFFNESS_N_MM, STEEL_CONDUCTIVITY_W_MM_C, STEEL
 from ..heat import contact_side_mm
 from ..testing_format.laws import scaled_law
 from ..testing_format.measured import MeasuredTest
+from ..thesis import SPECIMEN
 from . import kernels as RK
 
 EMULATED_NOTE = "EMULATED data from the dcfpb virtual test rig (dcfpb lab), not a laboratory measurement"
@@ -58,9 +59,9 @@ class RigConfig:
     test; waviness, 1 + w sin(2 pi x / waviness_mm) at slider position x on the plate.
     """
 
-    phi_mm: float = 400.0
-    Rs_mm: float = 4500.0
-    mu0: float = 0.075
+    phi_mm: float = SPECIMEN.phi_mm
+    Rs_mm: float = SPECIMEN.Rs_mm
+    mu0: float = SPECIMEN.mu0
     law: str = "thesis"
     temperature: float = 1.0
     velocity: float = 1.0

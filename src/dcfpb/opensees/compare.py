@@ -20,6 +20,7 @@ from ..constants import DT_S
 from ..friction import kumar2015
 from ..model import BearingModel
 from ..simulate import resample, simulate_sdof
+from ..thesis import SPECIMEN
 from . import emulate
 
 P_REF_MPA = 60.0
@@ -29,7 +30,13 @@ RATE_S_PER_M = 100.0
 """Rate parameter a of the Kumar velocity factor, s/m (0.1 s/mm in FPBearingPTV's N-mm units)."""
 
 COMPARISON_MODEL = dict(
-    kinematics="single", Rs_mm=4500.0, phi_mm=400.0, pressure_mpa=60.0, mu0=0.075, model="simplified", T0_c=20.0
+    kinematics="single",
+    Rs_mm=SPECIMEN.Rs_mm,
+    phi_mm=SPECIMEN.phi_mm,
+    pressure_mpa=SPECIMEN.pressure_mpa,
+    mu0=SPECIMEN.mu0,
+    model="simplified",
+    T0_c=SPECIMEN.T0_c,
 )
 
 

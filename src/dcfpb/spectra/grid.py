@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..constants import DT_S
+from ..constants import DT_S, PRESSURE_MPA, T0_C
 from ..model import radius_from_period
 
 THESIS_G_MM_S2 = 9800.0
@@ -56,8 +56,8 @@ class SpectraGrid:
     mu_n: tuple = MU_N_DEFAULT
     Tb_s: tuple = TB_DEFAULT_S
     phi_mm: float = 100.0
-    pressure_mpa: float = 60.0
-    T0_c: float = 20.0
+    pressure_mpa: float = PRESSURE_MPA
+    T0_c: float = T0_C
     dt_s: float = DT_S
     grid_spacing_1d_mm: float = 10.0
     grid_spacing_2d_mm: float = 25.0

@@ -14,10 +14,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from ..calibration import T05_AMPLITUDE_MM, T05_CYCLES, T05_VELOCITY_MM_S  # noqa: E402
 from ..ground_motions.intensity import displacement_mm  # noqa: E402
-from ..protocols import period_for_velocity, sine_protocol, zero_points  # noqa: E402
 from ..simulate import simulate_orbit, simulate_sdof  # noqa: E402
+from ..t05 import mu_n_of_points, t05_bearing, t05_protocol  # noqa: E402
 from .cube import bearing  # noqa: E402
 from .friction_table import calibration_base  # noqa: E402
 from .grid import SpectraGrid  # noqa: E402
@@ -116,14 +115,13 @@ def t05_history(grid: SpectraGrid, mu0: xr.Dataset, mu_n: float, model: str = "s
     """
     row = mu0["mu0"].sel(model=model).sel(mu_n=mu_n, method="nearest")
     mu_n, m0 = float(row["mu_n"]), float(row)  # the grid value nearest the request
-    b = calibration_base(grid, model).replace(mu0=m0, pressure_mpa=60.0)
-    period = period_for_velocity(T05_AMPLITUDE_MM, T05_VELOCITY_MM_S)
-    _, u = sine_protocol(T05_AMPLITUDE_MM, period, T05_CYCLES, grid.dt_s)
-    ds = simulate_orbit(u, None, grid.dt_s, b)
-    pts = zero_points(period, T05_CYCLES)
+    protocol = t05_protocol()
+    b = t05_bearing(calibration_base(grid, model).replace(mu0=m0))
+    ds = simulate_orbit(protocol.displacement_mm(grid.dt_s), None, grid.dt_s, b)
+    pts = protocol.point_times_s()
     out = ds[["ux", "mu", "T"]]
     mu = ds["mu"].values
-    mu_n_model = 0.5 * sum(float(mu[int(round(pts[p] / grid.dt_s))]) for p in ("e", "f"))
+    mu_n_model = mu_n_of_points({p: float(mu[protocol.point_step(p, grid.dt_s)]) for p in ("e", "f")})
     out.attrs = {
         "mu_n": float(mu_n),
         "mu0": m0,

@@ -16,6 +16,7 @@ import math
 from ..calibration import mu0_from_mu_n, mu_at_points, mu_n_from_mu0
 from ..constants import ABSOLUTE_ZERO_C, T0_C
 from ..model import BearingModel
+from ..thesis import SPECIMEN
 
 CALIBRATION_MODELS = ("simplified", "precise")
 
@@ -26,7 +27,7 @@ def calibrate(
     mu0: float | None = None,
     model: str = "simplified",
     T0_c: float = T0_C,
-    Rs_mm: float = 4500.0,
+    Rs_mm: float = SPECIMEN.Rs_mm,
     law="thesis",
     heat_partition: float = 1.0,
 ) -> dict[str, float]:

@@ -23,11 +23,16 @@ from ..model import BearingModel  # noqa: E402
 from .gaps import trend_line_intercept  # noqa: E402
 from .lab_protocols import lab_protocol  # noqa: E402
 from .runs import MODEL_KINDS, run_history, select_run  # noqa: E402
-from .tables import load_asce_tests, load_dependency_tests  # noqa: E402
+from .tables import load_asce_tests, load_dependency_tests, load_thesis_values  # noqa: E402
 
 NOT_MEASURED = "Model curves; the laboratory's measured curves are not available."
 COLORS = {"precise": "tab:red", "simplified": "tab:green", "constant": "tab:blue"}
 STYLES = {"precise": "-", "simplified": "--", "constant": ":"}
+
+
+def _thesis(key: str) -> float:
+    """A number of ``thesis_validation_values.csv`` (``dcfpb.thesis``), drawn beside the model."""
+    return float(load_thesis_values()[key]["value"])
 
 
 def _footnote(fig, text=NOT_MEASURED):
@@ -223,8 +228,8 @@ def fig_2_21(lab, specimen="phi200"):
     fig, ax = _new(1, 2, w=10, h=3.8)
     v = np.linspace(0, 800, 200)
     for a, title in (
-        (ax[0, 0], "(a) raw ratio (eq 2-16; thesis exp. 1.19)"),
-        (ax[0, 1], "(b) beta eliminated (eq 2-17; thesis 0.79)"),
+        (ax[0, 0], f"(a) raw ratio (eq 2-16; thesis exp. {_thesis('ratio_mu50a_mu400d'):g})"),
+        (ax[0, 1], f"(b) beta eliminated (eq 2-17; thesis {_thesis('alpha_50_eliminated'):g})"),
     ):
         a.plot(v, alpha(v), color="k", label="eq 2-5")
         a.set(xlabel="velocity (mm/s)", ylabel="alpha", title=title)
@@ -239,7 +244,8 @@ def fig_2_21(lab, specimen="phi200"):
         elim = (pa["point_mu"][0] / beta(pa["point_T_C"][0])) / (pd_["point_mu"][3] / beta(pd_["point_T_C"][3]))
         ax[0, 0].plot([50], [raw], "D", color=COLORS[kind], label=f"{kind}: {raw:.2f}")
         ax[0, 1].plot([50], [elim], "o", color=COLORS[kind], label=f"{kind}: {elim:.2f}")
-    ax[0, 0].plot([50], [1.19], "kx", label="thesis (experiment) 1.19")
+    ratio = _thesis("ratio_mu50a_mu400d")
+    ax[0, 0].plot([50], [ratio], "kx", label=f"thesis (experiment) {ratio:g}")
     for a in ax[0]:
         a.legend(fontsize=7)
     _footnote(fig, NOT_MEASURED + f" {specimen}: T02 point a over T05 point d.")
@@ -367,8 +373,9 @@ def fig_2_30(lab, specimen="phi300", test="T05"):
         tt = np.linspace(0, p["point_time_s"].max(), 20)
         ax.plot(p["point_time_s"], p["point_mu"], "o", color=COLORS[kind], label=f"{kind}: points a-g")
         ax.plot(tt, b + slope * tt, STYLES[kind], color=COLORS[kind], label=f"{kind} trend line: mu(0) = {b:.3f}")
-    ax.axhline(0.075, color="k", lw=0.8, label="thesis mu0 = 0.075 (experiment)")
-    ax.set(xlabel="time (s)", ylabel="mu", title=f"Fig 2-30: {specimen}-{test}, model started from mu0 = 0.075")
+    mu0 = _thesis("mu0_spec_m")
+    ax.axhline(mu0, color="k", lw=0.8, label=f"thesis mu0 = {mu0:g} (experiment)")
+    ax.set(xlabel="time (s)", ylabel="mu", title=f"Fig 2-30: {specimen}-{test}, model started from mu0 = {mu0:g}")
     ax.legend(fontsize=7)
     _footnote(fig)
     return fig

@@ -28,6 +28,7 @@ import xarray as xr
 from ..constants import DT_S
 from ..model import BearingModel
 from ..simulate import simulate_orbit
+from ..thesis import SPECIMEN
 from .lab_protocols import accumulated_displacement_mm, lab_protocol, protocol_period_s
 from .tables import LabTest, initial_temperature
 
@@ -48,7 +49,7 @@ def lab_bearing(
     friction: Friction,
     pressure_mpa: float,
     T0_c: float,
-    Rs_mm: float = 4500.0,
+    Rs_mm: float = SPECIMEN.Rs_mm,
     grid_spacing_mm: float | None = None,
     grid_extent_mm: float = 1500.0,
     coupling: bool = True,
@@ -100,7 +101,7 @@ def run_lab_test(
     friction: Friction,
     T0_policy="table",
     dt_s: float = DT_S,
-    Rs_mm: float = 4500.0,
+    Rs_mm: float = SPECIMEN.Rs_mm,
     grid_spacing_mm: float | None = None,
 ) -> tuple[xr.Dataset, dict]:
     """One sine test on one specimen: (dataset of the run, summary with values at the zero points)."""
@@ -145,7 +146,7 @@ def run_lab_sequence(
     friction: Friction,
     T0_policy="table",
     dt_s: float = DT_S,
-    Rs_mm: float = 4500.0,
+    Rs_mm: float = SPECIMEN.Rs_mm,
     grid_spacing_mm: float | None = None,
     log=None,
 ):
