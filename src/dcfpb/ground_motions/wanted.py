@@ -10,17 +10,22 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from dcfpb import thesis
 from dcfpb.ground_motions.availability import THESIS_TABLES, availability_rows
 
 TABLE_CHOICES = ("all", *THESIS_TABLES)
 
 
 def thesis_tables_dir(configured: str | Path) -> Path:
-    """The thesis tables folder: as configured, else the project's data/raw beside the package."""
+    """The thesis tables folder: as configured (from the working directory or the project folder); the
+    default ``src/dcfpb/data/thesis`` is the package data of ``dcfpb.thesis`` wherever the package is."""
     d = Path(configured)
     if d.is_dir() or d.is_absolute():
         return d
-    return Path(__file__).resolve().parents[3] / d
+    in_project = Path(__file__).resolve().parents[3] / d
+    if not in_project.is_dir() and d.parts[-3:] == thesis.DATA_DIR.parts[-3:]:
+        return thesis.DATA_DIR
+    return in_project
 
 
 def wanted_records(records: list[dict], cfg: dict, tables: str = "all", cls: str | None = None) -> list[dict]:
