@@ -1,16 +1,24 @@
 """The printed tables in the shapes the stages compare with (dicts keyed as the thesis prints them).
 
 Each function reads one package-data file through ``dcfpb.thesis.rows`` and returns plain Python
-numbers; an empty cell (a value the thesis does not print) is ``None`` for a whole row and NaN
-for a single number.
+numbers as printed: a whole number printed without a decimal point (Table 4-8's 1117 mm) is an
+int, so the published tables show it as the thesis does; an empty cell (a value the thesis does
+not print) is ``None`` for a whole row and NaN for a single number.
 """
 
 from __future__ import annotations
 
 import math
+import re
 
 from .files import ThesisDataError
 from .values import number, rows
+
+
+def as_printed(text: str, where: str) -> int | float:
+    """A thesis cell as printed: int for a whole number without a decimal point, else float (NaN if empty)."""
+    text = (text or "").strip()
+    return int(text) if re.fullmatch(r"-?\d+", text) else number(text, where)
 
 
 def _tb(row: dict, where: str) -> int:
@@ -24,8 +32,8 @@ def table_4_8() -> dict[int, tuple[float, float]]:
     """Table 4-8: Tb (s) -> (Rs mm, 15 % * 2 Rs mm), eq 4-2 with g = 9.8 m/s^2 as printed."""
     return {
         _tb(r, "table_4-8.csv"): (
-            number(r["Rs_mm"], "table_4-8.csv Rs_mm"),
-            number(r["limit_15pct_2Rs_mm"], "table_4-8.csv limit_15pct_2Rs_mm"),
+            as_printed(r["Rs_mm"], "table_4-8.csv Rs_mm"),
+            as_printed(r["limit_15pct_2Rs_mm"], "table_4-8.csv limit_15pct_2Rs_mm"),
         )
         for r in rows("4-8")
     }
@@ -38,7 +46,7 @@ def table_4_10(columns) -> dict[str, dict[int, tuple[float, ...] | None]]:
     """
     out: dict[str, dict[int, tuple[float, ...] | None]] = {}
     for r in rows("4-10"):
-        vals = tuple(number(r[c], f"table_4-10.csv {r['class']} {c}") for c in columns)
+        vals = tuple(as_printed(r[c], f"table_4-10.csv {r['class']} {c}") for c in columns)
         out.setdefault(r["class"], {})[_tb(r, "table_4-10.csv")] = None if all(math.isnan(v) for v in vals) else vals
     return out
 
@@ -46,7 +54,7 @@ def table_4_10(columns) -> dict[str, dict[int, tuple[float, ...] | None]]:
 def table_a_1() -> tuple[tuple[str, float, float, float], ...]:
     """Table A-1 rows: (GM, PGV m/s, distance to fault km, duration s); the temperatures are not printed."""
     return tuple(
-        (r["GM"], *(number(r[c], f"table_A-1.csv {r['GM']} {c}") for c in ("pgv_m_s", "distance_km", "duration_s")))
+        (r["GM"], *(as_printed(r[c], f"table_A-1.csv {r['GM']} {c}") for c in ("pgv_m_s", "distance_km", "duration_s")))
         for r in rows("A-1")
     )
 
