@@ -196,3 +196,18 @@ def test_mu_at_points_is_mu0_for_constant_friction_and_ignores_the_bearing_press
     assert const == pytest.approx({"e": 0.05, "f": 0.05}, rel=1e-12)
     # mu_n is defined at the T05 pressure of Table 2-2, whatever pressure the bearing carries
     assert mu_at_points(BearingModel(pressure_mpa=30.0)) == mu_at_points(BearingModel())
+
+
+def test_rules_that_read_thesis_values_rerun_when_a_value_changes(tmp_path, monkeypatch):
+    """The code version of a rule covers the thesis's package data when its code reads dcfpb.thesis."""
+    from dcfpb import pipeline
+
+    files, _ = pipeline.module_closure("dcfpb.thesis")
+    assert thesis.path("specimen.csv") in pipeline.data_files(files)
+    assert pipeline.data_files(pipeline.module_closure("dcfpb.friction")[0]) == []  # reads no thesis value
+    value_file = tmp_path / "table_4-10.csv"
+    monkeypatch.setattr(pipeline, "data_files", lambda files: [value_file])
+    value_file.write_text("class,Tb_s,mu_n\nNF65,3,0.09\n", encoding="utf-8")
+    before = pipeline.code_version("dcfpb.thesis")
+    value_file.write_text("class,Tb_s,mu_n\nNF65,3,0.08\n", encoding="utf-8")
+    assert pipeline.code_version("dcfpb.thesis") != before

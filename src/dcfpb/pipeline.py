@@ -167,19 +167,30 @@ def _digest_cached(source: bytes) -> str:
     return hashlib.sha256(ast.dump(tree, annotate_fields=False).encode()).hexdigest()
 
 
+def data_files(files: Iterable[Path]) -> list[Path]:
+    """Package data read by the code in ``files``: the thesis's published values (``dcfpb/data/thesis/*.csv``)
+    when ``dcfpb.thesis`` is among them, so that editing a thesis value reruns the rules that read it."""
+    root = _package_dir()
+    if any(Path(f).parent == root / "thesis" for f in files):
+        return sorted((root / "data" / "thesis").glob("*.csv"))
+    return []
+
+
 def code_version(*modules: str, extra: Iterable[str | os.PathLike] = ()) -> str:
     """Short sha256 (16 hex) of the code of ``modules`` + their dcfpb imports (+ ``extra`` files).
 
-    Module code is hashed by ``source_digest`` (comments and docstrings do not count); ``extra``
-    files by their bytes.  A module that does not exist (yet) enters the hash as
-    ``missing:<name>``, so the rule reruns when it appears.  Example:
-    ``code_version("dcfpb.simulate", "dcfpb.ground_motions.stage")``.
+    Module code is hashed by ``source_digest`` (comments and docstrings do not count); the package
+    data that code reads (``data_files``) and ``extra`` files by their bytes.  A module that does
+    not exist (yet) enters the hash as ``missing:<name>``, so the rule reruns when it appears.
+    Example: ``code_version("dcfpb.simulate", "dcfpb.ground_motions.stage")``.
     """
     files, missing = module_closure(*modules)
     root = _package_dir()
     h = hashlib.sha256()
     for f in files:
         h.update(f.relative_to(root).as_posix().encode() + b"\0" + source_digest(f).encode() + b"\0")
+    for f in data_files(files):
+        h.update(b"data:" + f.name.encode() + b"\0" + f.read_bytes() + b"\0")
     for name in missing:
         h.update(f"missing:{name}\0".encode())
     for f in sorted(Path(p) for p in extra):
