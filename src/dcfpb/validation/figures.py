@@ -17,6 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from ..constants import PRESSURE_MPA, T0_C  # noqa: E402
 from ..friction import alpha, beta, gamma  # noqa: E402
 from ..heat import contact_side_mm  # noqa: E402
 from ..model import BearingModel  # noqa: E402
@@ -179,10 +180,10 @@ def fig_2_17(lab, specimen="phi200", test="T05"):
             continue
         names, p = _points(lab, i)
         # model analogue of eq 2-9: mu(point) / mu(20 degC) with the same p and v
-        mu20 = float(lab["mu0"].values[i]) * gamma(60.0) * alpha(p["point_speed_mm_s"]) * beta(20.0)
+        mu20 = float(lab["mu0"].values[i]) * gamma(PRESSURE_MPA) * alpha(p["point_speed_mm_s"]) * beta(T0_C)
         ax.plot(
             p["point_T_C"],
-            p["point_mu"] / mu20 * beta(20.0),
+            p["point_mu"] / mu20 * beta(T0_C),
             "o",
             color=COLORS[kind],
             label=f"{kind}: points a-g (mu / mu(20 degC) x beta(20))",
@@ -310,7 +311,7 @@ def fig_pressure_dependency(lab, specimen, v400: bool):
         tests,
         ref,
         "pressure_mpa",
-        lambda s: gamma(s) / gamma(60.0),
+        lambda s: gamma(s) / gamma(PRESSURE_MPA),
         "pressure (MPa)",
         "gamma / gamma(60)",
         "eq 2-4 (normalised at 60 MPa)",
