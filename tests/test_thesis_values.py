@@ -18,8 +18,9 @@ from dcfpb.thesis.tables import table_4_8, table_4_10
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "dcfpb"
 
-SPECIMEN_LITERALS = (4500.0, 0.075)
-"""Rs (mm) and mu0 of the study bearing: their home is dcfpb.thesis.SPECIMEN (specimen.csv)."""
+SPECIMEN_LITERALS = (4500.0, 0.075, 0.043, 0.013)
+"""Rs (mm), mu0 and mu_n of Spec. M (dcfpb.thesis.SPECIMEN, specimen.csv) and mu_n = mu0 of Spec. L
+(thesis_validation_values.csv): published with fewer than 3 significant digits, scanned by name."""
 
 ALLOWED_DIRS = ("thesis",)
 """Where a thesis number may be written in code: the thesis package (it holds none today; the
@@ -64,7 +65,7 @@ def typed_in_values(root: Path, numbers: dict[float, str]) -> list[str]:
 
     Only NUMBER tokens count: a value quoted in a docstring, comment or message is documentation.
     """
-    wanted = {**{v: "dcfpb.thesis.SPECIMEN" for v in SPECIMEN_LITERALS}, **numbers}
+    wanted = {**{v: "dcfpb.thesis.SPECIMEN / validation values" for v in SPECIMEN_LITERALS}, **numbers}
     hits = []
     for path in sorted(root.rglob("*.py")):
         rel = path.relative_to(root).as_posix()

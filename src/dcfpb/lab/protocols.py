@@ -23,7 +23,7 @@ import numpy as np
 
 from ..model import BearingModel
 from ..protocols import sine_protocol
-from ..thesis import SPECIMEN
+from ..thesis import SPECIMEN, value
 
 
 @dataclass
@@ -108,7 +108,8 @@ def _orbit_protocols(spec: str, dt_s: float, data_dir, tests):
     from ..validation.orbits import artificial_orbit, response_orbit
     from ..validation.tables import load_orbit_inputs
 
-    mu_n = 0.043 if spec == "M" else 0.013  # section 3.2.2: orbits from a constant-mu response analysis
+    # section 3.2.2: orbits from a constant-mu response analysis with the specimen's mu_n
+    mu_n = SPECIMEN.mu_n if spec == "M" else value("validation", "mu_n_spec_l")
     out, missing = [], []
     for inp in load_orbit_inputs(spec, data_dir):
         if tests and inp.num not in tests:
