@@ -23,7 +23,7 @@ $defs:
   step_s: {type: number, minimum: 0.00001, maximum: 0.05, description: time step (s)}
   grid_spacing_mm: {type: number, minimum: 1, maximum: 500, description: precise-model monitor spacing (mm)}
   class_name: {type: string, enum: [NF65, NF70, NF75, SD, LD]}
-  record_labels:  # chapter2: thesis abbreviations (data/raw/thesis_table_2-4.csv) or RSN<n>
+  record_labels:  # chapter2: thesis abbreviations (src/dcfpb/data/thesis/thesis_table_2-4.csv) or RSN<n>
     type: array
     items: {type: string, pattern: "^([A-Z][A-Z0-9]{1,5}|RSN[0-9]+)$"}
     minItems: 1
@@ -103,7 +103,7 @@ properties:
         enum: [thesis, calibrated]
         default: thesis
         description: >-
-          thesis: the thesis's published points (dcfpb/data/thesis_mu0.csv: Table 4-9 mu0 row for phi100,
+          thesis: the thesis's published points (dcfpb/data/thesis/thesis_mu0.csv: Table 4-9 mu0 row for phi100,
           section 2.4.4 for phi200-600), piecewise linear between them, flagged beyond; calibrated: our
           T05 calibration (section 2.4.4, eq 4-1)
 
@@ -140,7 +140,7 @@ properties:
                       description: "metadata CSV, relative to peer_dir unless absolute; used when present"}
       peer_apply_scale_factor: {type: boolean, default: false,
                                 description: "multiply each PEER record by its download's Scale Factor (false: records as recorded)"}
-      thesis_tables_dir: {type: string, default: data/raw, description: "folder of thesis_table_*.csv"}
+      thesis_tables_dir: {type: string, default: src/dcfpb/data/thesis, description: "folder of thesis_table_*.csv (package data of dcfpb.thesis)"}
       filters:
         type: object
         additionalProperties: false
@@ -267,7 +267,7 @@ properties:
     additionalProperties: false
     required: [records, pgv_mm_s, history_case, mu_n, database]
     properties:
-      record_table: {type: string, default: data/raw/thesis_table_3-4.csv,
+      record_table: {type: string, default: src/dcfpb/data/thesis/thesis_table_3-4.csv,
                      description: "thesis record table (abv -> RSN); labels RSN<n> bypass it"}
       records:
         type: array
@@ -385,7 +385,7 @@ properties:
         properties:
           class: {$ref: "#/$defs/class_name", default: NF65, description: class of Table 4-9}
           Tb_s: {$ref: "#/$defs/period_s", default: 6, description: "isolation period of Table 4-9 (s)"}
-          thesis_table: {type: string, default: data/raw/thesis_table_4-2.csv, description: thesis record table of that class}
+          thesis_table: {type: string, default: src/dcfpb/data/thesis/thesis_table_4-2.csv, description: thesis record table of that class}
       histories:
         type: object
         additionalProperties: false
@@ -536,7 +536,7 @@ properties:
     additionalProperties: false
     required: [dependency, appendix_a, appendix_b]
     properties:
-      record_table: {type: string, default: data/raw/thesis_table_2-4.csv,
+      record_table: {type: string, default: src/dcfpb/data/thesis/thesis_table_2-4.csv,
                      description: "thesis record table (abv -> RSN); labels RSN<n> bypass it"}
       dependency:
         type: object

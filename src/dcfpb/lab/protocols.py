@@ -23,6 +23,7 @@ import numpy as np
 
 from ..model import BearingModel
 from ..protocols import sine_protocol
+from ..thesis import SPECIMEN, value
 
 
 @dataclass
@@ -107,7 +108,8 @@ def _orbit_protocols(spec: str, dt_s: float, data_dir, tests):
     from ..validation.orbits import artificial_orbit, response_orbit
     from ..validation.tables import load_orbit_inputs
 
-    mu_n = 0.043 if spec == "M" else 0.013  # section 3.2.2: orbits from a constant-mu response analysis
+    # section 3.2.2: orbits from a constant-mu response analysis with the specimen's mu_n
+    mu_n = SPECIMEN.mu_n if spec == "M" else value("validation", "mu_n_spec_l")
     out, missing = [], []
     for inp in load_orbit_inputs(spec, data_dir):
         if tests and inp.num not in tests:
@@ -137,7 +139,7 @@ def _orbit_protocols(spec: str, dt_s: float, data_dir, tests):
         except ValueError as exc:
             missing.append({"test": inp.num, "abv": inp.abv, "reason": str(exc)})
             continue
-        model = BearingModel(model="constant", mu0=mu_n, Rs_mm=4500.0)
+        model = BearingModel(model="constant", mu0=mu_n, Rs_mm=SPECIMEN.Rs_mm)
         t, x, y, _ = response_orbit(rec.acc_c1_g, rec.acc_c2_g, rec.dt_s, inp.scale_factor, model, dt_s)
         out.append(
             LabProtocol(

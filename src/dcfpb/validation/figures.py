@@ -17,17 +17,23 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from ..constants import PRESSURE_MPA, T0_C  # noqa: E402
 from ..friction import alpha, beta, gamma  # noqa: E402
 from ..heat import contact_side_mm  # noqa: E402
 from ..model import BearingModel  # noqa: E402
 from .gaps import trend_line_intercept  # noqa: E402
 from .lab_protocols import lab_protocol  # noqa: E402
 from .runs import MODEL_KINDS, run_history, select_run  # noqa: E402
-from .tables import load_asce_tests, load_dependency_tests  # noqa: E402
+from .tables import load_asce_tests, load_dependency_tests, load_thesis_values  # noqa: E402
 
 NOT_MEASURED = "Model curves; the laboratory's measured curves are not available."
 COLORS = {"precise": "tab:red", "simplified": "tab:green", "constant": "tab:blue"}
 STYLES = {"precise": "-", "simplified": "--", "constant": ":"}
+
+
+def _thesis(key: str) -> float:
+    """A number of ``thesis_validation_values.csv`` (``dcfpb.thesis``), drawn beside the model."""
+    return float(load_thesis_values()[key]["value"])
 
 
 def _footnote(fig, text=NOT_MEASURED):
@@ -97,7 +103,7 @@ def fig_2_13():
         a.set_title(f"{lab}: A = {t.amplitude_mm:g} mm, v = {t.velocity_mm_s:g} mm/s, {t.cycles} cycles", fontsize=9)
         a.set_xlabel("time (s)")
         a.set_ylabel("displacement (mm)")
-    _footnote(fig, "Generated from data/raw/thesis_table_2-2.csv / 2-3.csv (pure sine, no start-up path).")
+    _footnote(fig, "Generated from src/dcfpb/data/thesis/thesis_table_2-2.csv / 2-3.csv (pure sine, no start-up path).")
     return fig
 
 
@@ -174,10 +180,10 @@ def fig_2_17(lab, specimen="phi200", test="T05"):
             continue
         names, p = _points(lab, i)
         # model analogue of eq 2-9: mu(point) / mu(20 degC) with the same p and v
-        mu20 = float(lab["mu0"].values[i]) * gamma(60.0) * alpha(p["point_speed_mm_s"]) * beta(20.0)
+        mu20 = float(lab["mu0"].values[i]) * gamma(PRESSURE_MPA) * alpha(p["point_speed_mm_s"]) * beta(T0_C)
         ax.plot(
             p["point_T_C"],
-            p["point_mu"] / mu20 * beta(20.0),
+            p["point_mu"] / mu20 * beta(T0_C),
             "o",
             color=COLORS[kind],
             label=f"{kind}: points a-g (mu / mu(20 degC) x beta(20))",
@@ -223,8 +229,8 @@ def fig_2_21(lab, specimen="phi200"):
     fig, ax = _new(1, 2, w=10, h=3.8)
     v = np.linspace(0, 800, 200)
     for a, title in (
-        (ax[0, 0], "(a) raw ratio (eq 2-16; thesis exp. 1.19)"),
-        (ax[0, 1], "(b) beta eliminated (eq 2-17; thesis 0.79)"),
+        (ax[0, 0], f"(a) raw ratio (eq 2-16; thesis exp. {_thesis('ratio_mu50a_mu400d'):g})"),
+        (ax[0, 1], f"(b) beta eliminated (eq 2-17; thesis {_thesis('alpha_50_eliminated'):g})"),
     ):
         a.plot(v, alpha(v), color="k", label="eq 2-5")
         a.set(xlabel="velocity (mm/s)", ylabel="alpha", title=title)
@@ -239,7 +245,8 @@ def fig_2_21(lab, specimen="phi200"):
         elim = (pa["point_mu"][0] / beta(pa["point_T_C"][0])) / (pd_["point_mu"][3] / beta(pd_["point_T_C"][3]))
         ax[0, 0].plot([50], [raw], "D", color=COLORS[kind], label=f"{kind}: {raw:.2f}")
         ax[0, 1].plot([50], [elim], "o", color=COLORS[kind], label=f"{kind}: {elim:.2f}")
-    ax[0, 0].plot([50], [1.19], "kx", label="thesis (experiment) 1.19")
+    ratio = _thesis("ratio_mu50a_mu400d")
+    ax[0, 0].plot([50], [ratio], "kx", label=f"thesis (experiment) {ratio:g}")
     for a in ax[0]:
         a.legend(fontsize=7)
     _footnote(fig, NOT_MEASURED + f" {specimen}: T02 point a over T05 point d.")
@@ -307,7 +314,7 @@ def fig_pressure_dependency(lab, specimen, v400: bool):
         tests,
         ref,
         "pressure_mpa",
-        lambda s: gamma(s) / gamma(60.0),
+        lambda s: gamma(s) / gamma(PRESSURE_MPA),
         "pressure (MPa)",
         "gamma / gamma(60)",
         "eq 2-4 (normalised at 60 MPa)",
@@ -370,8 +377,9 @@ def fig_2_30(lab, specimen="phi300", test="T05"):
         tt = np.linspace(0, p["point_time_s"].max(), 20)
         ax.plot(p["point_time_s"], p["point_mu"], "o", color=COLORS[kind], label=f"{kind}: points a-g")
         ax.plot(tt, b + slope * tt, STYLES[kind], color=COLORS[kind], label=f"{kind} trend line: mu(0) = {b:.3f}")
-    ax.axhline(0.075, color="k", lw=0.8, label="thesis mu0 = 0.075 (experiment)")
-    ax.set(xlabel="time (s)", ylabel="mu", title=f"Fig 2-30: {specimen}-{test}, model started from mu0 = 0.075")
+    mu0 = _thesis("mu0_spec_m")
+    ax.axhline(mu0, color="k", lw=0.8, label=f"thesis mu0 = {mu0:g} (experiment)")
+    ax.set(xlabel="time (s)", ylabel="mu", title=f"Fig 2-30: {specimen}-{test}, model started from mu0 = {mu0:g}")
     ax.legend(fontsize=7)
     _footnote(fig)
     return fig
