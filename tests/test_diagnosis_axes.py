@@ -193,7 +193,9 @@ def test_the_correction_scales_the_frictional_heat_too_and_closes_a_uniform_exce
     assert corr is not None
     # a force-only multiplier could close at most the force half of the gap (about 30 % of it here)
     assert corr["shrink_heldout"] > 0.7
-    assert res["top_effect"] is None and res["unexplained"]
+    # a uniform excess is no catalogue effect: at most a partial explanation, the offset reported as unexplained
+    assert res["verdict"] in ("none", "partial") and res["unexplained"]
+    assert (res["top_effect"] is None) == (res["verdict"] == "none")
 
 
 def test_a_run_in_at_the_start_of_every_test_is_not_named_as_breakaway_or_wear():
@@ -208,9 +210,11 @@ def test_a_run_in_at_the_start_of_every_test_is_not_named_as_breakaway_or_wear()
         candidates=["static_friction", "wear", "initial_temperature", "heat_partition"],
     )
     assert res["ranking"][0]["shrink_heldout"] >= 0.2  # a catalogue effect closes part of the gap ...
-    assert res["top_effect"] is None  # ... but is not named as its cause
+    assert res["verdict"] == "partial"  # ... but is not named as its cause
+    assert res["top_effect"] == res["ranking"][0]["effect"] and res["partial"]
     assert res["axes"][0]["axis"] == "travel_test" and res["axes"][0]["significant"]
     adq = res["adequacy"]
     assert adq is not None and (adq["falls_short"] or adq["survives"])
     assert res["partial_explanation"]["effect"] == res["ranking"][0]["effect"]
     assert res["unexplained"] and res["correction"]["shrink_heldout"] > res["ranking"][0]["shrink_heldout"]
+    assert res["verdict_sentence"].startswith(f"`{res['top_effect']}`")

@@ -53,7 +53,10 @@ P_BETA = 23  # Newmark beta_c
 P_DAMP = 24  # damping coefficient c, N s/mm
 P_SLIDER_FRAC = 25  # slider position on the heated plate per unit bearing displacement (0.5 DCFP, 1 single)
 P_SLIP_FRAC = 26  # sliding speed on that plate per unit bearing speed (0.5 DCFP, 1 single)
-N_PAR = 27
+P_HEAT_PART_SLOPE = (
+    27  # relative change of the heat partition per 100 degC of contact temperature above T0 (0: constant)
+)
+N_PAR = 28
 
 # --- columns of the history array ---------------------------------------------------------------
 H_UX, H_UY, H_VX, H_VY, H_FX, H_FY, H_FFX, H_FFY, H_MU, H_T, H_SLIDING = range(11)
@@ -190,6 +193,19 @@ def heat_step(i, dx, dy, q, V, last, qh, s, decay, gain, par):
 
 
 @njit(cache=True)
+def heat_partition(par, t_c):
+    """Fraction of the frictional heat entering the plate at contact temperature ``t_c`` (degC).
+
+    Constant ``P_HEAT_PART`` (eq 2-19's flux share) unless ``P_HEAT_PART_SLOPE`` is set: then
+    f (1 + k (T - T0) / 100 degC), clipped to [0, 1].
+    """
+    f = par[P_HEAT_PART]
+    if par[P_HEAT_PART_SLOPE] != 0.0:
+        f = min(max(f * (1.0 + par[P_HEAT_PART_SLOPE] * (t_c - par[P_T0]) / 100.0), 0.0), 1.0)
+    return f
+
+
+@njit(cache=True)
 def bearing_step(i, dx, dy, speed_mu, speed_heat, t_prev, mu_factor, st, law, V, last, qh, s, decay, gain, par):
     """State determination of the bearing at step i for imposed displacement (dx, dy).
 
@@ -219,7 +235,7 @@ def bearing_step(i, dx, dy, speed_mu, speed_heat, t_prev, mu_factor, st, law, V,
     st[1] = oy
     q = 0.0
     if sl > 0.5:
-        q = par[P_HEAT_PART] * mu * par[P_SIGMA] * speed_heat * par[P_SLIP_FRAC] * 1e-3
+        q = heat_partition(par, t_prev) * mu * par[P_SIGMA] * speed_heat * par[P_SLIP_FRAC] * 1e-3
     t_eff = heat_step(i, dx, dy, q, V, last, qh, s, decay, gain, par)
     kp = par[P_KP]
     return kp * dx + ffx, kp * dy + ffy, ffx, ffy, mu, sl, t_eff, q, ox - ox0, oy - oy0

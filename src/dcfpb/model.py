@@ -66,6 +66,7 @@ class BearingModel:
     coupling: bool = True
     kf_n_mm: float = ELASTIC_STIFFNESS_N_MM
     heat_partition: float = 1.0
+    heat_partition_per_100c: float = 0.0
     grid_spacing_mm: float | None = None
     grid_extent_mm: float = 1500.0
     heat_method: str = "fast"
@@ -156,6 +157,7 @@ class BearingModel:
         par[K.P_USE_T] = float(self.temperature_dep and not constant)
         par[K.P_COUPLED] = float(self.coupling)
         par[K.P_HEAT_PART] = self.heat_partition
+        par[K.P_HEAT_PART_SLOPE] = self.heat_partition_per_100c
         par[K.P_HALF] = contact_side_mm(self.phi_mm) / 2.0
         par[K.P_X0], par[K.P_HX], par[K.P_NX] = x0, hx, nx
         par[K.P_Y0], par[K.P_HY], par[K.P_NY] = y0, hy, ny

@@ -135,7 +135,7 @@ def sdof_reference(ag_x_mm_s2, ag_y_mm_s2, model: BearingModel, dt: float):
         speed = math.hypot(v[0], v[1])
         mu = friction_coefficient(model, model.pressure_mpa, speed, t_prev)
         ffx, ffy, slid = _bearing(model, st, u[0], u[1], mu)
-        q = model.heat_partition * mu * model.pressure_mpa * speed / model.surfaces / 1e3 if slid else 0.0
+        q = _partition(model, t_prev) * mu * model.pressure_mpa * speed / model.surfaces / 1e3 if slid else 0.0
         t = plate.step(i, u[0], u[1], q)
         t_prev = model.T0_c if math.isnan(t) else t
         f = [kp * u[0] + ffx, kp * u[1] + ffy]
@@ -143,6 +143,14 @@ def sdof_reference(ag_x_mm_s2, ag_y_mm_s2, model: BearingModel, dt: float):
         for key, val in zip(("ux", "uy", "Fx", "Fy", "mu", "T"), (u[0], u[1], f[0], f[1], mu, t_prev), strict=False):
             out[key][i] = val
     return {k: np.array(v) for k, v in out.items()}
+
+
+def _partition(model: BearingModel, t_c: float) -> float:
+    """Twin of ``kernels.heat_partition``: the heat share entering the plate at contact temperature t_c (degC)."""
+    k = model.heat_partition_per_100c
+    if k == 0.0:
+        return model.heat_partition
+    return min(max(model.heat_partition * (1.0 + k * (t_c - model.T0_c) / 100.0), 0.0), 1.0)
 
 
 def orbit_reference(ux, uy, model: BearingModel, dt: float):
@@ -161,7 +169,7 @@ def orbit_reference(ux, uy, model: BearingModel, dt: float):
         speed = math.hypot(ux[i] - ux[i - 1], uy[i] - uy[i - 1]) / dt
         mu = friction_coefficient(model, model.pressure_mpa, speed, t_prev)
         ffx, ffy, slid = _bearing(model, st, ux[i], uy[i], mu)
-        q = model.heat_partition * mu * model.pressure_mpa * speed / model.surfaces / 1e3 if slid else 0.0
+        q = _partition(model, t_prev) * mu * model.pressure_mpa * speed / model.surfaces / 1e3 if slid else 0.0
         t = plate.step(i, ux[i], uy[i], q)
         t_prev = model.T0_c if math.isnan(t) else t
         for key, val in zip(("Fx", "Fy", "mu", "T"), (kp * ux[i] + ffx, kp * uy[i] + ffy, mu, t_prev), strict=False):

@@ -1,7 +1,9 @@
 """`dcfpb diagnose`: sim-to-real gap diagnosis of measured (or emulated) tests against a baseline model.
 
 stdout: a short summary, or with --json exactly one JSON object (keys gap_before, regimes,
-ranking, top_effect, report, ...); logs on stderr.
+ranking, top_effect, report, unexplained, verdict, ...); logs on stderr.  ``verdict`` is
+``cause``, ``partial`` (top_effect named, the structure it leaves in unexplained) or
+``none`` (top_effect null).
 """
 
 from __future__ import annotations
@@ -113,15 +115,11 @@ def run(args) -> int:
             f"{k:2d}. {r['effect']:22s} held-out shrink {r['shrink_heldout']:7.1%}  gap after {r['gap_after']:.4g}"
             f"  ({params})"
         )
+    print(f"verdict: {out['verdict']} - {out['verdict_sentence']}")
     if out["top_effect"]:
-        print(f"top effect: {out['top_effect']}")
-    elif out.get("partial_explanation"):
-        print(
-            f"top effect: none ({out['partial_explanation']['effect']} is a partial explanation only: the structure "
-            "along the axes survives it)"
-        )
+        print(f"top effect: {out['top_effect']} ({out['verdict']}; shape {out['shape']})")
     else:
-        print("top effect: none (no candidate shrinks the held-out gap by >= 20 %)")
+        print("top effect: none")
     for u in out.get("unexplained", []):
         print(f"unexplained ({u['axis']}, share of gap {u['share_of_gap']:.2f}): {u['words']}")
     if out.get("combination"):

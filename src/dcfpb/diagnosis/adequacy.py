@@ -15,7 +15,8 @@
    short* of the structure when the correction alone closes >= ``PAIR_GAIN``
    more of the held-out gap than the effect: the cause of a structure explains
    about as much of it as a generic model of its shape.  In either case the effect is
-   only a partial explanation and ``top_effect`` is None.
+   only a partial explanation (verdict ``partial``, ``dcfpb.diagnosis.verdict``): it stays
+   named, and the structure it leaves is reported as unexplained.
    The correction is a friction multiplier, so it scales the frictional heat
    flux too: it is fitted and scored on the force and sensor-temperature
    channels of the gap, like the catalogue effects it is compared with.
@@ -32,7 +33,7 @@ from __future__ import annotations
 import numpy as np
 
 from .axes import ALPHA, AXES, PAIR_GAIN, AxisAnalysis, describe_shape
-from .effects import CATALOGUE
+from .effects import shaped
 
 CORRECTION_LABEL = (
     "data-driven mu multiplier, piecewise constant in quantile bins of the axes found (acting on the "
@@ -103,7 +104,7 @@ def where_axes(an: AxisAnalysis, R0) -> dict:
 
 def fold_residuals(an, ev, base, top) -> tuple[list, list, list]:
     """(per fold: predictions of every test under that fold's fit, held-out residual per test, gap after)."""
-    eff = CATALOGUE[top["effect"]]
+    eff = shaped(top["effect"], top.get("shape"))
     pred = ev.predictor
     n = len(pred)
     per_fold, held_R = [], [None] * n
@@ -245,7 +246,9 @@ def assess(an: AxisAnalysis, R0, ev, base, top, claim: float) -> dict:
             "effect": top["effect"],
             "params": top["params"],
             "shrink_heldout": top["shrink_heldout"],
+            "shape": top.get("shape"),
             "note": "partial explanation only: " + why,
+            "why": why,
         }
         out["top_ok"] = False
     return out

@@ -15,12 +15,14 @@ How each is realised with the library hooks (``dcfpb.simulate.simulate_orbit``):
   against the per-axis run (Fig 3-10b), forces blended (2D tests only);
 * heat_resolution: weight w of the precise-model run (monitor line/grid,
   section 2.4.2) against the simplified one (plate-centre point);
-* heat_partition: ``BearingModel.heat_partition``;
+* heat_partition: ``BearingModel.heat_partition`` (shape ``temperature``: also
+  ``heat_partition_per_100c``, the share changing with the contact temperature);
 * initial_temperature: offset added to the recorded T0 (``T0_c``);
 * static_friction: ``mu_factor`` = 1 + A exp(-s / L), s the imposed travel
-  since the start or the last reversal (params A, L in mm);
+  since the start or the last reversal (params A, L in mm; shape ``long``: L from 100 mm to 2 m);
 * wear: ``mu_factor`` = 1 + r S, S the accumulated travel of the specimen in m
-  (earlier tests of the sequence by ``order`` + this one; param r per m);
+  (earlier tests of the sequence by ``order`` + this one; param r per m); shape
+  ``stepwise``: S the travel before the test only (mu constant within a test);
 * rig_inertia_friction: measured force = bearing force + M a + F_m v/|v|
   (platen inertia and machine friction not removed, eq 2-3; params M in t, F_m in kN);
 * sensor_lag: the thermocouple reads the temperature at depth z below the
@@ -46,10 +48,12 @@ class Settings:
     coupling: float = 1.0
     heat_resolution: float = 0.0
     heat_partition: float = 1.0
+    heat_partition_per_100c: float = 0.0
     T0_offset_c: float = 0.0
     breakaway: float = 0.0
     breakaway_travel_mm: float = 10.0
     wear_per_m: float = 0.0
+    wear_stepwise: bool = False
     platen_mass_t: float = 0.0
     machine_friction_kN: float = 0.0
     sensor_depth_mm: float = 0.0
@@ -70,6 +74,8 @@ class Settings:
                 self.breakaway,
                 self.breakaway_travel_mm,
                 self.wear_per_m,
+                self.heat_partition_per_100c,
+                float(self.wear_stepwise),
             )
         )
 
@@ -87,6 +93,16 @@ class Param:
 
 
 @dataclass(frozen=True)
+class Shape:
+    """An alternative form of an effect: Settings fields it fixes and, when they differ, its own parameters."""
+
+    name: str
+    description: str
+    fixed: dict
+    params: tuple[Param, ...] | None = None
+
+
+@dataclass(frozen=True)
 class Effect:
     """A catalogue effect: its Settings fields when off, its fitted parameters and what it needs."""
 
@@ -97,6 +113,9 @@ class Effect:
     needs_2d: bool = False
     needs_sensor: bool = False
     needs_dependencies: bool = False
+    shape: str = "default"
+    shapes: tuple[Shape, ...] = ()
+    fixed: dict = dataclasses.field(default_factory=dict)
 
     def is_on(self, settings: Settings) -> bool:
         return any(getattr(settings, f) != v for f, v in self.off.items())
@@ -105,7 +124,8 @@ class Effect:
         values = list(values)
         if len(values) != len(self.params):
             raise ValueError(f"effect {self.name}: expected {len(self.params)} parameter(s), got {len(values)}")
-        return settings.replace(**{p.field: float(v) for p, v in zip(self.params, values, strict=False)})
+        fields = {p.field: float(v) for p, v in zip(self.params, values, strict=False)}
+        return settings.replace(**self.fixed, **fields)
 
     def switch_off(self, settings: Settings) -> Settings:
         return settings.replace(**self.off)
@@ -155,6 +175,19 @@ CATALOGUE: dict[str, Effect] = {
             {"heat_partition": 1.0},
             (Param("fraction", "heat_partition", 0.05, 1.0),),
             "fraction of the frictional heat entering the steel plate",
+            shape="constant",
+            shapes=(
+                Shape(
+                    "temperature",
+                    "fraction of the frictional heat entering the steel plate, changing linearly with the contact "
+                    "temperature (f (1 + k (T - T0) / 100 degC))",
+                    {},
+                    (
+                        Param("fraction", "heat_partition", 0.05, 1.0),
+                        Param("per_100C", "heat_partition_per_100c", -0.8, 0.8, "1/(100 degC)"),
+                    ),
+                ),
+            ),
         ),
         Effect(
             "static_friction",
@@ -164,12 +197,32 @@ CATALOGUE: dict[str, Effect] = {
                 Param("decay_mm", "breakaway_travel_mm", 1.0, 100.0, "mm", log=True),
             ),
             "breakaway peak 1 + A exp(-s/L) at the start and after each reversal (s: travel since)",
+            shape="short",
+            shapes=(
+                Shape(
+                    "long",
+                    "breakaway excess 1 + A exp(-s/L) decaying over 0.1-2 m after the start and each reversal",
+                    {},
+                    (
+                        Param("peak", "breakaway", 0.0, 2.0),
+                        Param("decay_mm", "breakaway_travel_mm", 100.0, 2000.0, "mm", log=True),
+                    ),
+                ),
+            ),
         ),
         Effect(
             "wear",
             {"wear_per_m": 0.0},
             (Param("per_m", "wear_per_m", -0.1, 0.1, "1/m"),),
             "mu drifting linearly with the specimen's accumulated travel across the sequence",
+            shape="continuous",
+            shapes=(
+                Shape(
+                    "stepwise",
+                    "mu stepping between tests with the specimen's travel before each test (constant within a test)",
+                    {"wear_stepwise": True},
+                ),
+            ),
         ),
         Effect(
             "rig_inertia_friction",
@@ -196,3 +249,23 @@ CATALOGUE: dict[str, Effect] = {
     )
 }
 assert tuple(CATALOGUE) == EFFECT_NAMES
+assert all(s.name != e.shape for e in CATALOGUE.values() for s in e.shapes)
+
+
+def shaped(name: str, shape: str | None = None) -> Effect:
+    """Catalogue effect ``name`` in one of its shapes (None or its default shape: the catalogue entry itself)."""
+    e = CATALOGUE[name]
+    if shape is None or shape == e.shape:
+        return e
+    for alt in e.shapes:
+        if alt.name == shape:
+            return dataclasses.replace(
+                e, shape=alt.name, params=alt.params or e.params, fixed=alt.fixed, description=alt.description
+            )
+    raise ValueError(f"effect {name}: unknown shape {shape!r}; expected one of {shape_names(name)}")
+
+
+def shape_names(name: str) -> list[str]:
+    """Every shape of catalogue effect ``name``, its default first."""
+    e = CATALOGUE[name]
+    return [e.shape] + [s.name for s in e.shapes]

@@ -21,11 +21,13 @@ import numpy as np
 from scipy.interpolate import CubicSpline, RectBivariateSpline
 from scipy.optimize import minimize, minimize_scalar
 
-from .effects import CATALOGUE, Effect, Settings
+from .effects import Effect, Settings, shaped
 from .metrics import aggregate, gap_metrics
 
 GRID_1 = 9
 GRID_2 = 7
+N_BOOT = 2000  # resamples of the held-out tests for the interval of the held-out shrinkage
+INTERVAL = (0.05, 0.95)
 
 
 class HoldoutError(ValueError):
@@ -218,8 +220,28 @@ def heldout(ev: Evaluator, base: Settings, fold_list, fit_fold, settings_of) -> 
         "gap_after": after,
         "shrink_heldout": float(shrink),
         "shrink_fold_std": float(np.std(s_f, ddof=1)) if s_f.size > 1 else math.nan,
+        "shrink_interval": shrink_interval([f["gap_before"] for f in per_fold], [f["gap_after"] for f in per_fold]),
         "folds": per_fold,
     }
+
+
+def shrink_interval(gap_before, gap_after, n_boot: int = N_BOOT, seed: int = 0) -> list[float]:
+    """(5 %, 95 %) bootstrap interval of the held-out shrinkage 1 - mean(after) / mean(before) over held-out tests.
+
+    The held-out tests are resampled with replacement; with few tests the interval is wide, which is the point:
+    a shrink the tests cannot tell apart from zero has an interval reaching 0.
+    """
+    b = np.asarray(gap_before, dtype=float)
+    a = np.asarray(gap_after, dtype=float)
+    ok = np.isfinite(a) & np.isfinite(b)
+    a, b = a[ok], b[ok]
+    if b.size < 2 or np.sum(b) <= 0:
+        return [math.nan, math.nan]
+    idx = np.random.default_rng(seed).integers(0, b.size, size=(n_boot, b.size))
+    den = b[idx].sum(axis=1)
+    shr = 1.0 - a[idx].sum(axis=1) / np.where(den > 0, den, np.nan)
+    lo, hi = np.nanquantile(shr, INTERVAL)
+    return [float(lo), float(hi)]
 
 
 def named(effects: list[Effect], values) -> dict:
@@ -234,16 +256,16 @@ def named(effects: list[Effect], values) -> dict:
 
 
 def evaluate_effect(
-    ev: Evaluator, base: Settings, name: str, fold_list, polish_min_shrink: float | None = None
+    ev: Evaluator, base: Settings, name: str, fold_list, polish_min_shrink: float | None = None, shape=None
 ) -> dict:
-    """Fit one catalogue effect (all data + every fold) and measure its held-out gap.
+    """Fit one catalogue effect in one of its shapes (default: its catalogue form) and measure its held-out gap.
 
     The held-out gap uses the grid + spline fits of every fold.  The all-data parameters are
     polished with exact runs only when the held-out shrinkage reaches ``polish_min_shrink`` (None:
     always); below it they stay the spline optimum (``polished`` False), which saves the runs of
     candidates that close nothing.
     """
-    eff = CATALOGUE[name]
+    eff = shaped(name, shape)
     grid = EffectFit(ev, base, eff)
     every = list(range(len(ev.predictor)))
     out = heldout(ev, base, fold_list, grid.fit, grid.settings)
@@ -252,13 +274,23 @@ def evaluate_effect(
         math.isfinite(out["shrink_heldout"]) and out["shrink_heldout"] >= polish_min_shrink
     )
     best = grid.polish(every, start) if polish else start
-    out.update(effect=name, params=named([eff], best), values=best, settings=grid.settings(best), polished=polish)
+    out.update(
+        effect=name,
+        shape=eff.shape,
+        params=named([eff], best),
+        values=best,
+        settings=grid.settings(best),
+        polished=polish,
+    )
     return out
 
 
-def evaluate_pair(ev: Evaluator, base: Settings, names: tuple[str, str], starts: dict, fold_list) -> dict:
-    """Joint fit of two effects (start: their single-effect optima) and its held-out gap."""
-    effects = [CATALOGUE[n] for n in names]
+def evaluate_pair(
+    ev: Evaluator, base: Settings, names: tuple[str, str], starts: dict, fold_list, shapes: dict | None = None
+) -> dict:
+    """Joint fit of two effects in their chosen ``shapes`` (start: their single-effect optima) and its held-out gap."""
+    shapes = shapes or {}
+    effects = [shaped(n, shapes.get(n)) for n in names]
     start = list(starts[names[0]]) + list(starts[names[1]])
     every = list(range(len(ev.predictor)))
     best = exact_fit(ev, base, effects, every, start, maxfev=70)

@@ -170,6 +170,7 @@ class TestCase:
             temperature_dep=s.temperature > 0,
             coupling=coupled,
             heat_partition=min(max(s.heat_partition, 0.0), 1.0),
+            heat_partition_per_100c=s.heat_partition_per_100c,
             grid_extent_mm=self.extent_mm,
         )
 
@@ -178,7 +179,9 @@ class TestCase:
         if s.breakaway != 0.0:
             f = 1.0 + s.breakaway * np.exp(-self.since_reversal_mm / max(s.breakaway_travel_mm, 1e-6))
         if s.wear_per_m != 0.0:
-            w = np.maximum(1.0 + s.wear_per_m * self.travel_total_mm * 1e-3, 0.05)
+            # stepwise: the surface changes between tests, so only the travel before this one counts
+            travel_mm = np.full(self.ux.size, self.travel_before_mm) if s.wear_stepwise else self.travel_total_mm
+            w = np.maximum(1.0 + s.wear_per_m * travel_mm * 1e-3, 0.05)
             f = w if f is None else f * w
         return f
 

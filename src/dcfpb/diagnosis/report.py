@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from .axes import ALPHA, AXES, PAIR_GAIN
-from .effects import CATALOGUE
+from .effects import shaped
 from .metrics import METRICS
 
 EMULATED_BANNER = (
@@ -187,7 +187,12 @@ def unexplained_lines(result) -> list[str]:
     if not result.get("unexplained"):
         return lines
     pe = result.get("partial_explanation")
-    lines += ["", "**None of the catalogue effects explains the gap.** What remains, in the test engineer's terms:", ""]
+    head = (
+        f"**What `{pe['effect']}` leaves unexplained**"
+        if pe
+        else "**None of the catalogue effects explains the gap.** What remains"
+    )
+    lines += ["", head + ", in the test engineer's terms:", ""]
     for u in result["unexplained"]:
         lines.append(f"- {u['words'][0].upper() + u['words'][1:]} (share of the gap {u['share_of_gap']:.2f}).")
     if result.get("independent_of"):
@@ -199,8 +204,8 @@ def unexplained_lines(result) -> list[str]:
     if pe:
         lines += [
             "",
-            f"`{pe['effect']}` ({_params(pe['params'])}, held-out shrinkage {pe['shrink_heldout']:.1%}) is a "
-            f"{pe['note']}; it is not the cause.",
+            f"`{pe['effect']}` ({_params(pe['params'])}, held-out shrinkage {pe['shrink_heldout']:.1%}) is named "
+            f"as a partial explanation: {pe['why']}.",
         ]
     return lines
 
@@ -260,6 +265,8 @@ def markdown(result, figure_names: dict) -> str:
     internal = result["_internal"]
     pred = internal["predictor"]
     lines = [f"# {title(result)}", ""]
+    if result.get("verdict"):
+        lines += [f"**Verdict: {result['verdict']}.** {result['verdict_sentence']}", ""]
     if result.get("emulated"):
         lines += [EMULATED_BANNER, ""]
     b = result["baseline"]
@@ -315,27 +322,34 @@ def markdown(result, figure_names: dict) -> str:
         "data (spread = standard deviation over folds); signature = cosine between the effect's correction and "
         "the baseline residual in the flagged regimes.",
         "",
-        "| rank | effect | fitted parameters (all tests) | gap after | held-out shrinkage | spread | signature |",
-        "|---|---|---|---|---|---|---|",
+        "Shape: the form of the effect chosen by held-out shrinkage on the same folds (shapes tried, with their "
+        "held-out shrinkage, in brackets); interval = 5-95 % bootstrap interval of the held-out shrinkage over "
+        "the held-out tests.",
+        "",
+        "| rank | effect | shape | fitted parameters (all tests) | gap after | held-out shrinkage | spread | "
+        "interval | signature |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for k, r in enumerate(result["ranking"], 1):
-        mark = " **(top)**" if r["effect"] == result["top_effect"] else ""
+        mark = f" **({result['verdict']})**" if r["effect"] == result["top_effect"] else ""
+        tried = r.get("shapes_tried") or {}
+        shape = r.get("shape") or "-"
+        if len(tried) > 1:
+            shape += " (" + ", ".join(f"{n} {_pct(v)}" for n, v in tried.items()) + ")"
+        lo, hi = r.get("shrink_interval") or (None, None)
         lines.append(
-            f"| {k} | {r['effect']}{mark} | {_params(r['params'])} | {_f(r['gap_after'])} | "
-            f"{_pct(r['shrink_heldout'])} | {_pct(r['shrink_fold_std'])} | {_f(r['signature'], '{:.2f}')} |"
+            f"| {k} | {r['effect']}{mark} | {shape} | {_params(r['params'])} | {_f(r['gap_after'])} | "
+            f"{_pct(r['shrink_heldout'])} | {_pct(r['shrink_fold_std'])} | {_pct(lo)} to {_pct(hi)} | "
+            f"{_f(r['signature'], '{:.2f}')} |"
         )
     for n, why in result["not_applicable"].items():
         lines.append(f"\n- `{n}` not a candidate: {why}.")
     if result["top_effect"]:
-        verdict = f"**Top effect: `{result['top_effect']}`** - {CATALOGUE[result['top_effect']].description}."
-    elif result.get("partial_explanation"):
-        verdict = (
-            "**No effect claimed**: the best candidate shrinks the held-out gap by >= "
-            f"{result['claim_threshold']:.0%} but does not account for the structure found along the axes "
-            "(adequacy check below)."
-        )
+        eff = shaped(result["top_effect"], result.get("shape"))
+        kind = "the cause" if result["verdict"] == "cause" else "a partial explanation"
+        verdict = f"**Top effect: `{result['top_effect']}`** ({kind}; shape {eff.shape}) - {eff.description}."
     else:
-        verdict = f"**No effect claimed**: no candidate shrinks the held-out gap by >= {result['claim_threshold']:.0%}."
+        verdict = f"**No effect claimed**: {result['verdict_reason']}."
     lines += ["", verdict] + unexplained_lines(result)
     if "ranking" in figure_names:
         lines += ["", f"![held-out shrinkage]({figure_names['ranking']})"]
@@ -400,7 +414,7 @@ def json_result(result, report_path) -> dict:
     """The JSON-serialisable result (fixed keys first; internal objects dropped)."""
     out = {k: v for k, v in result.items() if not k.startswith("_")}
     out["report"] = str(report_path) if report_path else None
-    keep = ("gap_before", "regimes", "ranking", "top_effect", "report", "unexplained")
+    keep = ("gap_before", "regimes", "ranking", "top_effect", "report", "unexplained", "verdict")
     return {**{k: out[k] for k in keep}, **{k: v for k, v in out.items() if k not in keep}}
 
 

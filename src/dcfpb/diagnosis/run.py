@@ -6,8 +6,13 @@
    applicable to the data) fitted per fold, ranked by held-out shrinkage
    1 - gap_after / gap_before; a signature check (cosine between the
    effect's predicted correction and the baseline residual in the flagged
-   regimes).  ``top_effect`` is the best candidate if it shrinks the held-out
-   gap by at least 20 %, else None.
+   regimes).  Effects with more than one plausible form (``effects.Shape``) are
+   refitted in their other shapes when the best candidate leaves more than 10 %
+   of the gap, for the ``SHAPE_CANDIDATES`` leading ones only (cost); a shape
+   replaces the default when it closes >= ``SHAPE_MARGIN`` more of the held-out
+   gap on the same folds.  The verdict (``dcfpb.diagnosis.verdict``) follows:
+   ``cause``, ``partial`` (named, with the structure that survives it) or
+   ``none`` (``top_effect`` None); the adequacy check runs after the shape choice.
 3. How far: held-out metrics before/after (mean and spread over folds) and,
    when the best single effect leaves more than 10 % of the gap, the best
    combination of two of the leading candidates (each closing >= 5 % alone);
@@ -24,11 +29,12 @@ import numpy as np
 from .adequacy import assess
 from .axes import AxisAnalysis
 from .baseline import Baseline
-from .effects import CATALOGUE
+from .effects import CATALOGUE, shape_names
 from .fitting import Evaluator, evaluate_effect, evaluate_pair, folds
 from .metrics import aggregate
 from .predict import Predictor
 from .regimes import flagged_masks, regime_breakdown
+from .verdict import MIN_TESTS_AXES, claim_check, decide, sentence
 
 LOG = logging.getLogger(__name__)
 
@@ -37,6 +43,8 @@ ONE_IS_ENOUGH = 0.90  # pairs are tried when the best single effect leaves more 
 PAIR_GAIN = 0.10  # ... and a pair is called for when it adds at least 10 points of held-out shrinkage
 PAIR_CANDIDATES = 3
 PAIR_MIN_SHRINK = 0.05  # a partner must close at least 5 % of the gap on its own
+SHAPE_CANDIDATES = 2  # alternative shapes are fitted for the leading candidates only
+SHAPE_MARGIN = 0.02  # ... and replace the default when they close at least 2 points more of the held-out gap
 
 
 def applicable(predictor: Predictor, baseline: Baseline) -> tuple[list[str], dict]:
@@ -79,6 +87,35 @@ def signature(predictor, base_preds, settings, masks, weight) -> float:
     return num / math.sqrt(den_c * den_r)
 
 
+def choose_shapes(ev, base, results, fold_list, predictor, base_preds, masks, weight, log=LOG) -> None:
+    """Refit the leading candidates in their alternative shapes; keep the shape of the best held-out shrinkage.
+
+    In place: each entry of ``results`` gets ``shapes_tried`` {shape: held-out shrinkage}; an entry is
+    replaced by its refit when the alternative closes >= ``SHAPE_MARGIN`` more of the held-out gap.
+    """
+    for r in results:
+        r["shapes_tried"] = {r["shape"]: r["shrink_heldout"]}
+        r["shape_chosen"] = False
+    if not results or not results[0]["shrink_heldout"] < ONE_IS_ENOUGH:
+        return
+    lead = [r for r in results if len(shape_names(r["effect"])) > 1 and r["shrink_heldout"] >= PAIR_MIN_SHRINK]
+    for k, r in enumerate(results):
+        if r not in lead[:SHAPE_CANDIDATES]:
+            continue
+        best = r
+        for shape in shape_names(r["effect"])[1:]:
+            log.info("fitting %s, shape %s", r["effect"], shape)
+            alt = evaluate_effect(ev, base, r["effect"], fold_list, polish_min_shrink=PAIR_MIN_SHRINK, shape=shape)
+            r["shapes_tried"][shape] = alt["shrink_heldout"]
+            if alt["shrink_heldout"] >= best["shrink_heldout"] + SHAPE_MARGIN:
+                best = alt
+        if best is not r:
+            best["signature"] = signature(predictor, base_preds, best["settings"], masks, weight)
+            best["shapes_tried"] = r["shapes_tried"]
+            best["shape_chosen"] = True
+            results[k] = best
+
+
 def _clean(d: dict) -> dict:
     return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in d.items()}
 
@@ -111,15 +148,23 @@ def diagnose(tests, baseline: Baseline, holdout: str = "loo", candidates=None, p
         r = evaluate_effect(ev, base, name, fold_list, polish_min_shrink=PAIR_MIN_SHRINK)
         r["signature"] = signature(predictor, base_preds, r["settings"], masks, weight)
         results.append(r)
-    results.sort(key=lambda r: -r["shrink_heldout"] if math.isfinite(r["shrink_heldout"]) else math.inf)
+
+    def by_shrink(r):
+        return -r["shrink_heldout"] if math.isfinite(r["shrink_heldout"]) else math.inf
+
+    results.sort(key=by_shrink)
+    choose_shapes(ev, base, results, fold_list, predictor, base_preds, masks, weight, log)
+    results.sort(key=by_shrink)
     held = sorted({i for _, h in fold_list for i in h})
     gap_before = _clean(results[0]["gap_before"] if results else aggregate([ev.metrics(i, base) for i in held]))
-    top = results[0] if results and results[0]["shrink_heldout"] >= CLAIM_SHRINK else None
+    best = results[0] if results else None
+    top = best if claim_check(best, CLAIM_SHRINK)[0] else None
     an = AxisAnalysis(
         predictor, base_preds, [ev.metrics(i, base)["gap"] for i in range(len(predictor))], fold_list, weight
     )
     adq = assess(an, an.residual_blocks(base_preds), ev, base, top, CLAIM_SHRINK)
-    if not adq["top_ok"]:
+    verdict, reason = decide(best, adq, CLAIM_SHRINK)
+    if verdict == "none":
         top = None
     combo = None
     if pairs and results and results[0]["shrink_heldout"] < ONE_IS_ENOUGH:
@@ -130,7 +175,8 @@ def diagnose(tests, baseline: Baseline, holdout: str = "loo", candidates=None, p
             for b in range(a + 1, len(lead)):
                 names = (lead[a]["effect"], lead[b]["effect"])
                 log.info("fitting pair %s + %s", *names)
-                pr = evaluate_pair(ev, base, names, starts, fold_list)
+                shapes = {r["effect"]: r["shape"] for r in results}
+                pr = evaluate_pair(ev, base, names, starts, fold_list, shapes)
                 if best is None or pr["shrink_heldout"] > best["shrink_heldout"]:
                     best = pr
         if best is not None:
@@ -147,10 +193,14 @@ def diagnose(tests, baseline: Baseline, holdout: str = "loo", candidates=None, p
     ranking = [
         {
             "effect": r["effect"],
+            "shape": r["shape"],
+            "shape_chosen": r["shape_chosen"],
+            "shapes_tried": r["shapes_tried"],
             "params": r["params"],
             "gap_after": _clean(r["gap_after"])["gap"],
             "shrink_heldout": r["shrink_heldout"],
             "shrink_fold_std": r["shrink_fold_std"],
+            "shrink_interval": r["shrink_interval"],
             "signature": None if not math.isfinite(r["signature"]) else r["signature"],
             "params_polished": r["polished"],
             "metrics_after": _clean(r["gap_after"]),
@@ -158,13 +208,18 @@ def diagnose(tests, baseline: Baseline, holdout: str = "loo", candidates=None, p
         }
         for r in results
     ]
-    return {
+    out = {
         "gap_before": gap_before,
         "regimes": regimes,
         "ranking": ranking,
         "top_effect": top["effect"] if top else None,
         "unexplained": adq["unexplained"],
-        "partial_explanation": adq["partial_explanation"],
+        "verdict": verdict,
+        "verdict_reason": reason,
+        "shape": top["shape"] if top else None,
+        "partial": verdict == "partial",
+        "few_tests": len(tests) < MIN_TESTS_AXES,
+        "partial_explanation": adq["partial_explanation"] if verdict == "partial" else None,
         "axes": adq["where"]["axes"],
         "correction": adq["where"]["correction"],
         "adequacy": adq["adequacy"],
@@ -179,3 +234,5 @@ def diagnose(tests, baseline: Baseline, holdout: str = "loo", candidates=None, p
         "claim_threshold": CLAIM_SHRINK,
         "_internal": {"predictor": predictor, "base_preds": base_preds, "results": results, "evaluator": ev},
     }
+    out["verdict_sentence"] = sentence(out)
+    return out

@@ -1,0 +1,97 @@
+"""The verdict of a diagnosis -- ``cause``, ``partial`` or ``none`` -- and the plain sentence that states it.
+
+* ``cause``: the best catalogue effect (in its chosen shape) closes at least the
+  claim threshold of the held-out gap, the interval of that shrinkage over the
+  held-out tests stays above zero, and no structure survives it (adequacy check,
+  ``dcfpb.diagnosis.adequacy``);
+* ``partial``: the same effect, but structure survives it, or a data-driven
+  correction alone closes >= 10 points more of the gap: it is named as
+  ``top_effect`` and what it leaves is reported as ``unexplained``;
+* ``none``: no catalogue effect reaches the threshold, or the held-out tests
+  cannot tell its shrinkage apart from zero (the interval reaches 0):
+  ``top_effect`` is null and the unexplained structure is reported.
+
+With fewer than ``MIN_TESTS_AXES`` tests the per-axis tests have no power (a
+structure cannot be told apart across so few tests, and the leave-one-out folds
+calibrate on at most three): the sentence says so, and the verdict rests on the
+held-out shrinkage and its interval.
+"""
+
+from __future__ import annotations
+
+import math
+
+VERDICTS = ("cause", "partial", "none")
+MIN_TESTS_AXES = 5
+
+
+def claim_check(best: dict | None, claim: float) -> tuple[bool, str]:
+    """(may the best candidate be named, why not): the shrink must reach ``claim`` and its interval stay above 0."""
+    if best is None:
+        return False, "no catalogue effect is a candidate for these tests"
+    s = best["shrink_heldout"]
+    if not (math.isfinite(s) and s >= claim):
+        return (
+            False,
+            f"no catalogue effect shrinks the held-out gap by >= {claim:.0%} (best: {best['effect']}, {s:.0%})",
+        )
+    lo, hi = best.get("shrink_interval") or (math.nan, math.nan)
+    if math.isfinite(lo) and lo <= 0.0:
+        return False, (
+            f"the held-out shrinkage of {best['effect']} ({s:.0%}) is not told apart from zero: its interval over "
+            f"the held-out tests (5-95 %) is {lo:.0%} to {hi:.0%}"
+        )
+    return True, ""
+
+
+def decide(best: dict | None, adq: dict, claim: float) -> tuple[str, str]:
+    """(verdict, reason) from the best candidate and the adequacy result of ``adequacy.assess``."""
+    ok, why = claim_check(best, claim)
+    if not ok:
+        return "none", why
+    pe = adq.get("partial_explanation")
+    if pe:
+        return "partial", pe["why"]
+    return "cause", "nothing significant survives it"
+
+
+def _words(u: dict) -> str:
+    return u["words"]
+
+
+def sentence(result: dict) -> str:
+    """The report's first sentence: which verdict, in plain words (``result``: the dict of ``diagnose``)."""
+    v = result["verdict"]
+    n = result["n_tests"]
+    few = (
+        f" {n} tests: the axis tests have no power; the verdict rests on the held-out shrinkage and its interval."
+        if result.get("few_tests")
+        else ""
+    )
+    left = "; ".join(_words(u) for u in result.get("unexplained", []))
+    if v == "none":
+        text = "No catalogue effect explains the gap: " + result["verdict_reason"]
+        text += f"; unexplained: {left}." if left else "."
+        return text + few
+    top = next(r for r in result["ranking"] if r["effect"] == result["top_effect"])
+    name = f"`{top['effect']}`" + (f" ({top['shape']})" if top.get("shape_chosen") else "")
+    s = top["shrink_heldout"]
+    if v == "cause":
+        return f"{name} explains the gap ({s:.0%} of it held out); nothing significant survives it." + few
+    adq = result.get("adequacy") or {}
+    how = "most of" if s >= 0.5 else "part of"
+
+    def corr(axes):
+        axes = [a for a in axes if a != "uniform"]
+        return f"a correction along {', '.join(axes)}" if axes else "a uniform correction"
+
+    if adq.get("falls_short"):
+        alone = (result.get("correction") or {}).get("axes", [])
+        extra = f"; {corr(alone)} alone closes {adq['shrink_correction_alone']:.0%}"
+    elif adq.get("survives"):
+        extra = f"; {adq['shrink_effect_plus_correction']:.0%} with {corr(adq['axes'])} on top"
+    else:
+        extra = ""
+    text = f"{name} explains {how} the gap ({s:.0%} held out{extra})"
+    text += f"; what remains: {left}." if left else f"; {result['verdict_reason']}."
+    return text + few
