@@ -121,6 +121,7 @@ diagnosis:
     n_null: 12
     seed: 2026
     unmodelled: all                      # + rig mechanisms outside the catalogue x strength (dcfpb.lab.unmodelled)
+    variants: all                        # + catalogue mechanisms in another form x strength (dcfpb.lab.variants)
   thesis_case:                           # write_thesis_case: reports/diagnosis/thesis_case.md
     calibrate_on: mu_n_phi400            # single effects: one parameter fitted on this value
     pairs: true                          # pairs of effects: two parameters fitted on pair_targets

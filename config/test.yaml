@@ -34,10 +34,10 @@ decomposition:   # NCC is not in the test catalogue: it exercises the "unavailab
   history_case: {record: RSN723, pgv_mm_s: 750}
   database: {records: [723, 1063, 828, 182], bis: {mu0: [0.135], Rs_mm: [8000], phi_mm: [200]}}
 
-diagnosis:   # two short tests, two planted cases + one null + one out-of-catalogue case, one model for the thesis case
+diagnosis:   # two short tests, two planted cases + one null + one out-of-catalogue case + one shape variant, one model for the thesis case
   lab: {tests: [T05, T09]}
   bench: {effects: [static_friction, rig_inertia_friction], strengths: [strong], n_null: 1,
-          unmodelled: [direction_asymmetry]}
+          unmodelled: [direction_asymmetry], variants: [wear_stepwise]}
   thesis_case: {models: [simplified], pairs: false}
 
 opensees:   # one short case (the stage runs only where openseespy is installed)

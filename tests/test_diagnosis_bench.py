@@ -28,7 +28,7 @@ def test_small_case(effect):
         "seed": 11,
     }
     row = run_case(case, small_protocols())
-    assert row["top_effect"] == effect
+    assert row["top_effect"] == effect and (row["verdict"] == "none") == (effect == "none")
     if effect != "none":
         assert row["top_shrink"] >= 0.5
 
@@ -61,17 +61,19 @@ def test_case_list_is_reproducible_and_complete():
 def test_small_out_of_catalogue_case_is_not_misattributed_and_its_axis_leads(mechanism, axis):
     case = {"case": 0, "effect": mechanism, "strength": "strong", "phi_mm": 300.0, "mu0": 0.075, "seed": 11}
     row = run_case(case, small_protocols())
-    assert row["kind"] == "unmodelled" and row["top_effect"] == "none"
+    # no catalogue effect named as the cause (one may be a partial explanation, the structure reported)
+    assert row["kind"] == "unmodelled" and row["verdict"] != "cause" and row["correct"]
+    assert row["unexplained"] == axis
     assert row["axis_first"] == axis and row["true_axis_first"]
 
 
-def test_a_run_in_with_the_thermocouple_is_not_named_as_breakaway_or_wear():
+def test_a_run_in_with_the_thermocouple_is_not_named_as_the_cause():
     # friction higher at the start of every test, decaying over 1.5 m: breakaway and wear each close part of the
     # gap on both channels, the data-driven correction along the travel since the test start closes far more
     case = {"case": 0, "effect": "run_in", "strength": "medium", "phi_mm": 300.0, "mu0": 0.075, "seed": 11}
     row = run_case(case, bench_protocols())
-    assert row["top_effect"] == "none" and row["claimed"] == "unexplained"
-    assert row["partial"] in ("static_friction", "wear")
+    assert row["verdict"] == "partial" and row["correct"]
+    assert row["top_effect"] == row["partial"] and row["partial"] in ("static_friction", "wear")
     assert row["axis_first"] == "travel_test" and row["unexplained"] == "travel_test"
     assert row["correction_shrink"] > row["top_shrink"] + 0.1
 
@@ -115,6 +117,7 @@ def test_held_out_mechanisms_are_summarised_apart_from_the_in_sample_ones():
             "top_effect": top,
             "top_shrink": 0.3,
             "correct": top == "none",
+            "verdict": "none" if top == "none" else "cause",
             "unexplained": "x" if top == "none" else "",
             "true_axis_first": first,
         }
@@ -143,3 +146,40 @@ def test_held_out_mechanisms_are_summarised_apart_from_the_in_sample_ones():
         "cycle_hardening",
         "waviness",
     ]
+
+
+def test_shape_variants_are_right_when_their_effect_is_named_as_cause_or_partial():
+    from dcfpb.diagnosis.bench import bench_cases, kind_of, planted_effect, verdict_counts
+
+    assert kind_of("wear_stepwise") == "variant" and planted_effect("wear_stepwise") == "wear"
+    cases = bench_cases(n_null=2, seed=5, unmodelled=("run_in",), variants=("wear_stepwise",))
+    # the variants come last: the cases before them are drawn as without them
+    assert cases[: 11 * 3 + 2 + 3] == bench_cases(n_null=2, seed=5, unmodelled=("run_in",))
+    assert [c["effect"] for c in cases[-3:]] == ["wear_stepwise"] * 3
+
+    def row(effect, top, verdict, correct):
+        return {
+            "effect": effect,
+            "top_effect": top,
+            "verdict": verdict,
+            "top_shrink": 0.6,
+            "correct": correct,
+            "true_axis_first": True,
+        }
+
+    rows = pd.DataFrame(
+        [
+            row("wear", "wear", "cause", True),
+            row("wear_stepwise", "wear", "partial", True),
+            row("breakaway_two_stage", "static_friction", "cause", True),
+            row("heat_partition_hot", "none", "none", False),
+            row("none", "none", "none", True),
+            row("run_in", "wear", "partial", True),
+        ]
+    )
+    s = summarize(rows)
+    assert s["n_planted"] == 4 and s["correct_top_rate"] == 0.75 and not s["goal_met"]["correct_top_rate"]
+    assert s["variant_right_rate"] == pytest.approx(2 / 3) and s["variant_cause_rate"] == pytest.approx(1 / 3)
+    assert s["unmodelled_no_misattribution_rate"] == 1.0 and s["unmodelled_partial_rate"] == 1.0
+    v = verdict_counts(rows)
+    assert v.loc["shape variant"].tolist() == [1, 1, 1] and v.loc["out of the catalogue, in-sample", "partial"] == 1

@@ -115,8 +115,12 @@ def test_planted_heat_partition_is_found_with_its_value():
         pairs=False,
         candidates=["heat_partition", "initial_temperature", "static_friction"],
     )
-    assert res["top_effect"] == "heat_partition"
+    assert res["top_effect"] == "heat_partition" and res["verdict"] == "cause" and not res["partial"]
+    # three tests: the axis tests have no power, and the verdict says so
+    assert res["few_tests"] and "3 tests: the axis tests have no power" in res["verdict_sentence"]
+    assert res["verdict_sentence"].startswith("`heat_partition` explains the gap")
     top = res["ranking"][0]
+    assert top["shrink_interval"][0] > 0.9  # every held-out test is closed: the interval is far from 0
     assert top["params"]["fraction"] == pytest.approx(0.6, abs=3e-3)
     assert top["shrink_heldout"] > 0.95
     # exact polish only for candidates that close at least 5 % of the held-out gap
@@ -148,7 +152,8 @@ def test_no_claim_when_the_baseline_is_the_truth():
         pairs=False,
         candidates=["heat_partition", "wear", "sensor_lag"],
     )
-    assert res["top_effect"] is None
+    assert res["top_effect"] is None and res["verdict"] == "none"
+    assert res["verdict_sentence"].startswith("No catalogue effect explains the gap")
     assert res["gap_before"]["gap"] < 1e-9
     assert set(CATALOGUE) >= {r["effect"] for r in res["ranking"]}
 
@@ -167,3 +172,83 @@ def test_two_planted_effects_call_for_the_pair():
     assert set(combo["effects"]) == {"heat_partition", "rig_inertia_friction"} and combo["needed"]
     assert combo["shrink_heldout"] > 0.95
     assert combo["params"]["heat_partition.fraction"] == pytest.approx(0.7, abs=0.03)
+
+
+WEAR_PROTOS = [
+    (200.0, 400.0, 60.0),
+    (100.0, 200.0, 40.0),
+    (150.0, 300.0, 80.0),
+    (120.0, 240.0, 60.0),
+    (180.0, 360.0, 50.0),
+]
+
+
+def wear_tests(per_m, stepwise):
+    """Five library tests of one specimen whose mu drifts by per_m with its travel: with the travel through each
+    test (continuous) or with the travel before it only (stepwise: constant within a test)."""
+    out, before_mm = [], 0.0
+    for k, (a, v, p) in enumerate(WEAR_PROTOS):
+        t, u = sine_protocol(a, 2 * math.pi * a / v, 1.5, DT)
+        travel = before_mm + np.concatenate([[0.0], np.cumsum(np.abs(np.diff(u)))])
+        factor = 1.0 + per_m * 1e-3 * (np.full(u.size, before_mm) if stepwise else travel)
+        m = BearingModel(phi_mm=300.0, pressure_mpa=p, T0_c=20.0)
+        ds = simulate_orbit(u, None, DT, m, mu_factor=factor)
+        n_kn = np.full(t.size, m.vertical_load_n / 1e3)
+        out.append(
+            MeasuredTest(
+                f"W{k}", t, u, np.zeros_like(u), ds["Fx"].values / 1e3, np.zeros_like(u), n_kn, 300.0, 4500.0, 20.0,
+                "synthetic", None, order=k,
+            )
+        )  # fmt: skip
+        before_mm = travel[-1]
+    return out
+
+
+WEAR_CANDS = ["wear", "initial_temperature", "heat_partition"]
+
+
+def test_stepwise_wear_is_named_wear_in_its_stepwise_shape():
+    res = diagnose(wear_tests(-0.04, True), baseline_from_dict({"mu0": 0.075}), pairs=False, candidates=WEAR_CANDS)
+    top = res["ranking"][0]
+    assert res["top_effect"] == "wear" and res["verdict"] in ("cause", "partial")
+    assert not res["few_tests"]
+    # the shape is chosen by held-out shrinkage on the same folds: the planted one closes more
+    assert set(top["shapes_tried"]) == {"continuous", "stepwise"}
+    assert top["shapes_tried"]["stepwise"] > top["shapes_tried"]["continuous"]
+    assert res["shape"] == "stepwise" and top["shape_chosen"]
+    assert top["params"]["per_m"] == pytest.approx(-0.04, rel=0.05)
+
+
+def test_continuous_wear_is_the_cause_in_the_catalogue_shape():
+    res = diagnose(wear_tests(-0.04, False), baseline_from_dict({"mu0": 0.075}), pairs=False, candidates=WEAR_CANDS)
+    assert res["verdict"] == "cause" and res["top_effect"] == "wear" and res["shape"] == "continuous"
+    assert res["unexplained"] == [] and res["partial_explanation"] is None
+
+
+def test_bootstrap_interval_of_the_held_out_shrinkage():
+    from dcfpb.diagnosis.fitting import shrink_interval
+
+    # every held-out test shrinks by half: the interval is that one value
+    lo, hi = shrink_interval([1.0, 2.0, 3.0, 4.0], [0.5, 1.0, 1.5, 2.0])
+    assert lo == pytest.approx(0.5) and hi == pytest.approx(0.5)
+    # one large gap closed, three small ones made worse: 1 - 3.6 / 13 = 72 % overall, but resamples without
+    # the large test shrink by -100 %, so the interval reaches below 0
+    before, after = [10.0, 1.0, 1.0, 1.0], [0.6, 1.0, 1.0, 1.0]
+    after[1:] = [2.0, 2.0, 2.0]
+    lo, hi = shrink_interval(before, after)
+    assert lo < 0 < hi
+
+
+def test_no_effect_is_named_on_a_shrink_the_held_out_tests_cannot_tell_from_zero():
+    from dcfpb.diagnosis.verdict import claim_check, decide
+
+    best = {"effect": "wear", "shrink_heldout": 0.5, "shrink_interval": [-0.2, 0.8]}
+    verdict, why = decide(best, {"partial_explanation": None}, 0.2)
+    assert verdict == "none" and "not told apart from zero" in why and "-20% to 80%" in why
+    assert claim_check({**best, "shrink_interval": [0.1, 0.8]}, 0.2) == (True, "")
+    assert decide({**best, "shrink_heldout": 0.1}, {"partial_explanation": None}, 0.2)[0] == "none"
+    partial = {"partial_explanation": {"why": "a uniform friction offset survives it"}}
+    assert decide({**best, "shrink_interval": [0.1, 0.8]}, partial, 0.2) == (
+        "partial",
+        "a uniform friction offset survives it",
+    )

@@ -264,3 +264,32 @@ def test_held_out_mechanisms_are_validated_and_grouped():
     ):
         with pytest.raises(ValueError):
             RigConfig(**bad)
+
+
+def test_rig_kernel_matches_its_twin_with_the_shape_variants_on():
+    from dcfpb.lab.reference import rig_reference
+    from dcfpb.lab.rig import kernel_inputs
+    from dcfpb.lab.variants import SHAPE_VARIANTS, variant_config
+
+    t = np.arange(90) * 0.004
+    ux = 40 * np.sin(2 * math.pi * t / 0.3)
+    uy = 25 * np.sin(2 * math.pi * t / 0.25 + 0.5)
+    n_load = np.full(t.size, 60 * math.pi * 100**2 / 4)
+    small = dict(phi_mm=100, plate_thickness_mm=3, hz0_mm=0.3, hz_ratio=1.6, hx_mm=30, dt_s=0.004)
+    for name in SHAPE_VARIANTS:
+        cfg = variant_config(RigConfig(**small), name, "strong")
+        par, law, hz = kernel_inputs(cfg, ux, uy, n_load, 25.0, 3000.0, True)
+        hist, _ = RK.rig_kernel(ux, uy, n_load, par, law, hz)
+        ref = np.array(rig_reference(list(ux), list(uy), list(n_load), par, law, list(hz)))
+        np.testing.assert_allclose(hist[1:], ref[1:], rtol=1e-11, atol=1e-9)
+
+
+def test_stepwise_wear_is_constant_within_a_test_at_the_travel_before_it():
+    from dcfpb.lab.variants import variant_config
+
+    t, u = _t05(1)
+    cfg = variant_config(RigConfig(phi_mm=200, **QUIET), "wear_stepwise", "medium")
+    _, truth = run_rig(t, u, None, cfg, s0_mm=5000.0, return_truth=True)
+    # the rig's saturating law at 5 m: 1 + r L (1 - exp(-5 / L)), L = 20 m
+    expected = 1 - 0.02 * 20 * (1 - math.exp(-5 / 20))
+    np.testing.assert_allclose(truth["wear"][1:], expected, rtol=1e-12)

@@ -61,3 +61,20 @@ def test_heat_twin():
     np.testing.assert_allclose(
         heat.temperature_rise_exact(q, 0.01, heat.heat_gain()), reference.temperature_rise(q, 0.01), rtol=1e-12
     )
+
+
+def test_orbit_kernel_matches_twin_with_a_temperature_dependent_heat_partition():
+    dt = 0.0025
+    t = np.arange(400) * dt
+    ux = 150 * np.sin(2 * np.pi * t / 0.8)
+    kw = dict(phi_mm=200.0, heat_method="exact", heat_partition=0.7)
+    m = BearingModel(heat_partition_per_100c=-0.6, **kw)
+    ds = simulate_orbit(ux, None, dt, m)
+    ref = reference.orbit_reference(list(ux), None, m, dt)
+    for key in ("Fx", "T"):
+        np.testing.assert_allclose(ds[key].values, ref[key], rtol=1e-9, atol=1e-6)
+    # a share falling as the plate heats puts less heat in than the constant share at T0
+    const = simulate_orbit(ux, None, dt, BearingModel(**kw))
+    assert ds["T"].values[-1] < const["T"].values[-1] - 1.0
+    zero = simulate_orbit(ux, None, dt, BearingModel(heat_partition_per_100c=0.0, **kw))
+    np.testing.assert_array_equal(zero["T"].values, const["T"].values)

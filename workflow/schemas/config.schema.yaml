@@ -421,6 +421,14 @@ properties:
                                              run_in, hot_softening, cycle_hardening, waviness]}
                 uniqueItems: true
             default: all
+          variants:
+            description: "catalogue mechanisms in another form on the rig (dcfpb.lab.variants) x strengths; [] for none"
+            oneOf:
+              - {type: string, enum: [all]}
+              - type: array
+                items: {type: string, enum: [wear_stepwise, breakaway_two_stage, heat_partition_hot]}
+                uniqueItems: true
+            default: all
       thesis_case:
         type: object
         additionalProperties: false

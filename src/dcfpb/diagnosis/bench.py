@@ -7,13 +7,17 @@ Each case draws its specimen (slider 200/300/400 mm), mu0 (0.06-0.09) and
 noise seed from one random generator, so the benchmark is reproducible.
 
 The two-effect search is off by default here (single effects are planted;
-``pairs=True`` turns it on).  Goals: correct top effect in >= 90 % of planted cases, held-out
-shrinkage >= 50 % where correct, no effect claimed in >= 95 % of null cases.
+``pairs=True`` turns it on).  Every case gets one of the three verdicts (``cause``,
+``partial``, ``none``; ``dcfpb.diagnosis.verdict``).  Goals: the right effect named (as the
+cause or a partial explanation) in >= 95 % of the in-catalogue cases -- the planted catalogue
+forms and the shape variants (``dcfpb.lab.variants``: the same mechanisms in another form) --,
+held-out shrinkage >= 50 % where right, no effect named in >= 95 % of null cases.
 
 Out-of-catalogue cases plant one rig mechanism the catalogue does not hold
 (``dcfpb.lab.unmodelled``, designed by the authors of the diagnosis) with the
 baseline's defaults; goals: no catalogue effect named as the cause in >= 90 %
-of them, the mechanism's true axis ranked first in the per-axis "where" in >= 80 %.
+of them (a partial explanation is allowed), the mechanism's true axis ranked first
+in the per-axis "where" in >= 80 %.
 Their rates are reported in two groups (``dcfpb.lab.unmodelled.group_of``): in-sample, the
 mechanisms the last adequacy rules were written on, and held-out, the mechanisms specified
 before the diagnosis had run on them and never tuned, scored against the same goals.
@@ -32,13 +36,14 @@ from ..lab.generate import PLANTS, STRENGTHS, baseline_lacking, plant_config, ru
 from ..lab.protocols import bench_protocols
 from ..lab.rig import RigConfig
 from ..lab.unmodelled import UNMODELLED, group_of, true_axis, unmodelled_config
+from ..lab.variants import SHAPE_VARIANTS, effect_of, variant_config
 from .baseline import baseline_from_dict
 from .effects import EFFECT_NAMES
 from .run import diagnose
 
 LOG = logging.getLogger(__name__)
 GOALS = {
-    "correct_top_rate": 0.90,
+    "correct_top_rate": 0.95,
     "shrink_where_correct": 0.50,
     "null_no_claim_rate": 0.95,
     "unmodelled_no_misattribution_rate": 0.90,
@@ -48,21 +53,33 @@ SPECIMENS_MM = (200.0, 300.0, 400.0)
 
 
 def kind_of(effect: str) -> str:
-    """'catalogue', 'unmodelled' (a rig mechanism outside the catalogue) or 'null'."""
-    return "null" if effect == "none" else ("unmodelled" if effect in UNMODELLED else "catalogue")
+    """'catalogue', 'variant' (a catalogue mechanism in another form), 'unmodelled' (outside the catalogue), 'null'."""
+    if effect == "none":
+        return "null"
+    if effect in UNMODELLED:
+        return "unmodelled"
+    return "variant" if effect in SHAPE_VARIANTS else "catalogue"
+
+
+def planted_effect(effect: str) -> str:
+    """The catalogue effect a right verdict names ('none' for null and out-of-catalogue cases)."""
+    kind = kind_of(effect)
+    return effect if kind == "catalogue" else (effect_of(effect) if kind == "variant" else "none")
 
 
 def bench_cases(
-    effects=EFFECT_NAMES, strengths=STRENGTHS, n_null: int = 12, seed: int = 2026, unmodelled=()
+    effects=EFFECT_NAMES, strengths=STRENGTHS, n_null: int = 12, seed: int = 2026, unmodelled=(), variants=()
 ) -> list[dict]:
-    """The case list: every effect x strength, n_null null cases, then every unmodelled mechanism x strength.
+    """The case list: every effect x strength, n_null null cases, every unmodelled mechanism x strength, then
+    every shape variant x strength.
 
-    Each case has its specimen/mu0/seed; the out-of-catalogue cases come last, so the others are drawn as before.
+    Each case has its specimen/mu0/seed; later groups come last, so the earlier ones are drawn as before.
     """
     rng = np.random.default_rng(seed)
     cases = [{"effect": e, "strength": s} for e in effects for s in strengths]
     cases += [{"effect": "none", "strength": "-"} for _ in range(n_null)]
     cases += [{"effect": e, "strength": s} for e in unmodelled for s in strengths]
+    cases += [{"effect": e, "strength": s} for e in variants for s in strengths]
     for k, c in enumerate(cases):
         c.update(
             case=k,
@@ -97,6 +114,8 @@ def run_case(
     )
     if kind == "unmodelled":
         rig = unmodelled_config(rig, case["effect"], case["strength"])
+    elif kind == "variant":
+        rig = variant_config(rig, case["effect"], case["strength"])
     t0 = time.perf_counter()
     tests = run_protocols(protocols or bench_protocols(), rig, f"phi{case['phi_mm']:g}", seed=case["seed"])
     if not sensor:
@@ -110,19 +129,22 @@ def run_case(
     res = diagnose(tests, base, pairs=pairs, log=logging.getLogger("dcfpb.diagnosis.bench.case"))
     t_diag = time.perf_counter() - t0
     rank = {r["effect"]: k for k, r in enumerate(res["ranking"])}
-    planted = case["effect"]
+    planted = planted_effect(case["effect"])
     row = dict(case)
     axes = res["axes"]
     sig = [a["axis"] for a in axes if a["significant"]]
-    truth = true_axis(planted) if kind == "unmodelled" else ""
+    truth = true_axis(case["effect"]) if kind == "unmodelled" else ""
     unexpl = [u["axis"] for u in res["unexplained"]]
     claimed = res["top_effect"] or ("unexplained" if unexpl else "none")
+    named = res["top_effect"] or "none"
     row.update(
         kind=kind,
-        group=group_of(planted) if kind == "unmodelled" else "",
+        group=group_of(case["effect"]) if kind == "unmodelled" else ("shape variant" if kind == "variant" else ""),
+        verdict=res["verdict"],
+        shape=res["shape"] or "",
         claimed=claimed,
         unexplained="+".join(unexpl),
-        partial=res["partial_explanation"]["effect"] if res["partial_explanation"] else "",
+        partial=res["top_effect"] if res["verdict"] == "partial" else "",
         axis_first=axes[0]["axis"] if axes and axes[0]["significant"] else "none",
         axis_first_share=axes[0]["share_of_gap"] if axes else math.nan,
         significant_axes="+".join(sig),
@@ -134,6 +156,7 @@ def run_case(
         top_shrink=res["ranking"][0]["shrink_heldout"] if res["ranking"] else math.nan,
         runner_up=res["ranking"][1]["effect"] if len(res["ranking"]) > 1 else "",
         runner_up_shrink=res["ranking"][1]["shrink_heldout"] if len(res["ranking"]) > 1 else math.nan,
+        planted_effect=planted,
         planted_rank=rank.get(planted, -1) + 1 if planted != "none" else 0,
         planted_shrink=res["ranking"][rank[planted]]["shrink_heldout"] if planted in rank else math.nan,
         planted_params=str(res["ranking"][rank[planted]]["params"]) if planted in rank else "",
@@ -141,16 +164,19 @@ def run_case(
         combination="+".join(res["combination"]["effects"])
         if res["combination"] and res["combination"]["needed"]
         else "",
-        correct=(res["top_effect"] or "none") == planted if kind != "unmodelled" else res["top_effect"] is None,
+        # in-catalogue: the planted effect named (cause or partial); null: nothing named; out of the catalogue:
+        # no catalogue effect named as the cause
+        correct=named == planted if kind != "unmodelled" else res["verdict"] != "cause",
         runtime_rig_s=t_rig,
         runtime_diagnosis_s=t_diag,
     )
     log.info(
-        "case %d %s/%s phi%g: top %s (shrink %.2f), planted rank %s, first axis %s, unexplained %s",
+        "case %d %s/%s phi%g: %s %s (shrink %.2f), planted rank %s, first axis %s, unexplained %s",
         case["case"],
-        planted,
+        case["effect"],
         case["strength"],
         case["phi_mm"],
+        row["verdict"],
         row["top_effect"],
         row["top_shrink"],
         row["planted_rank"],
@@ -165,7 +191,7 @@ def _out_of_catalogue_rates(out_cat: pd.DataFrame) -> tuple[float, float, float]
     if not len(out_cat):
         return math.nan, math.nan, math.nan
     return (
-        float((out_cat.top_effect == "none").mean()),
+        float((out_cat.verdict != "cause").mean()),
         float(out_cat.true_axis_first.astype(bool).mean()),
         float((out_cat.unexplained.astype(str) != "").mean()) if "unexplained" in out_cat else math.nan,
     )
@@ -178,7 +204,8 @@ def summarize(rows: pd.DataFrame) -> dict:
     held-out mechanisms (``dcfpb.lab.unmodelled.HELD_OUT``), against the same goals.
     """
     kinds = rows.effect.map(kind_of)
-    planted = rows[kinds == "catalogue"]
+    planted = rows[kinds.isin(["catalogue", "variant"])]
+    cat, var = rows[kinds == "catalogue"], rows[kinds == "variant"]
     null = rows[kinds == "null"]
     groups = rows.effect.map(lambda e: group_of(e) if kind_of(e) == "unmodelled" else "")
     out_cat = rows[groups == "in-sample"]
@@ -190,12 +217,19 @@ def summarize(rows: pd.DataFrame) -> dict:
         "n_planted": int(len(planted)),
         "n_null": int(len(null)),
         "correct_top_rate": float(planted.correct.mean()) if len(planted) else math.nan,
+        "n_catalogue_form": int(len(cat)),
+        "catalogue_form_right_rate": float(cat.correct.mean()) if len(cat) else math.nan,
+        "n_variant": int(len(var)),
+        "variant_right_rate": float(var.correct.mean()) if len(var) else math.nan,
+        "variant_cause_rate": float((var.verdict == "cause").mean()) if len(var) and "verdict" in var else math.nan,
         "shrink_where_correct_mean": float(correct.top_shrink.mean()) if len(correct) else math.nan,
         "shrink_where_correct_min": float(correct.top_shrink.min()) if len(correct) else math.nan,
         "shrink_where_correct_share_ge_goal": float((correct.top_shrink >= GOALS["shrink_where_correct"]).mean())
         if len(correct)
         else math.nan,
         "null_no_claim_rate": float((null.top_effect == "none").mean()) if len(null) else math.nan,
+        "unmodelled_partial_rate": float((out_cat.verdict == "partial").mean()) if len(out_cat) else math.nan,
+        "held_out_partial_rate": float((held.verdict == "partial").mean()) if len(held) else math.nan,
         "n_unmodelled": int(len(out_cat)),
         "unmodelled_no_misattribution_rate": miss,
         "unmodelled_true_axis_first_rate": first,
@@ -223,13 +257,41 @@ def summarize(rows: pd.DataFrame) -> dict:
     return out
 
 
+def group_label(effect: str) -> str:
+    """The benchmark group of a case's planted effect or mechanism, in the words of bench.md."""
+    kind = kind_of(effect)
+    if kind == "unmodelled":
+        return f"out of the catalogue, {group_of(effect)}"
+    return {"catalogue": "catalogue form", "variant": "shape variant", "null": "null"}[kind]
+
+
+def verdict_counts(rows: pd.DataFrame) -> pd.DataFrame:
+    """Cases per group (rows) and verdict (cause, partial, none)."""
+    groups = rows.effect.map(group_label)
+    order = [
+        g
+        for g in (
+            "catalogue form",
+            "shape variant",
+            "null",
+            "out of the catalogue, in-sample",
+            "out of the catalogue, held-out",
+        )
+        if g in set(groups)
+    ]
+    m = pd.crosstab(groups, rows.verdict).reindex(index=order, columns=["cause", "partial", "none"], fill_value=0)
+    m.index.name = "group"
+    m.columns.name = None
+    return m
+
+
 def confusion_matrix(rows: pd.DataFrame) -> pd.DataFrame:
-    """Counts of the verdict (columns: top effect; 'unexplained' = no effect, structure reported; 'none' = neither)
-    per planted effect or mechanism (rows)."""
+    """Counts of the named effect (columns: top effect, as the cause or a partial explanation; 'unexplained' = no
+    effect named, structure reported; 'none' = neither) per planted effect or mechanism (rows)."""
     claimed = rows.claimed if "claimed" in rows else rows.top_effect
     order = [
         e
-        for e in list(EFFECT_NAMES) + ["none"] + list(UNMODELLED) + ["unexplained"]
+        for e in list(EFFECT_NAMES) + list(SHAPE_VARIANTS) + ["none"] + list(UNMODELLED) + ["unexplained"]
         if e in set(rows.effect) | set(claimed)
     ]
     cols = [e for e in list(EFFECT_NAMES) + ["unexplained", "none"] if e in set(claimed) | set(rows.effect)]
@@ -256,6 +318,7 @@ def run_bench(
     noise_scale: float = 1.0,
     unmodelled=tuple(UNMODELLED),
     workers: int = 1,
+    variants=tuple(SHAPE_VARIANTS),
     only=None,
     protocols=None,
 ):
@@ -271,7 +334,10 @@ def run_bench(
     unknown = sorted(set(unmodelled) - set(UNMODELLED))
     if unknown:
         raise ValueError(f"unknown unmodelled mechanism(s) {unknown}; expected names from {list(UNMODELLED)}")
-    cases = bench_cases(effects, strengths, n_null, seed, unmodelled)
+    unknown = sorted(set(variants) - set(SHAPE_VARIANTS))
+    if unknown:
+        raise ValueError(f"unknown shape variant(s) {unknown}; expected names from {list(SHAPE_VARIANTS)}")
+    cases = bench_cases(effects, strengths, n_null, seed, unmodelled, variants)
     if only is not None:
         missing = sorted(set(only) - {c["case"] for c in cases})
         if missing:
@@ -306,9 +372,17 @@ def format_summary(summary: dict) -> str:
     return "\n".join(
         (
             [
-                f"correct top effect: {summary['correct_top_rate']:.1%} of {summary['n_planted']} planted cases "
-                f"(goal >= {g['correct_top_rate']:.0%}: {'met' if ok['correct_top_rate'] else 'NOT met'})",
-                f"held-out shrinkage where correct: mean {summary['shrink_where_correct_mean']:.1%}, "
+                f"right effect named (cause or partial): {summary['correct_top_rate']:.1%} of "
+                f"{summary['n_planted']} in-catalogue cases (goal >= {g['correct_top_rate']:.0%}: "
+                f"{'met' if ok['correct_top_rate'] else 'NOT met'}); catalogue form "
+                f"{summary['catalogue_form_right_rate']:.1%} of {summary['n_catalogue_form']}"
+                + (
+                    f", shape variants {summary['variant_right_rate']:.1%} of {summary['n_variant']} "
+                    f"(named as the cause in {summary['variant_cause_rate']:.1%})"
+                    if summary.get("n_variant")
+                    else ""
+                ),
+                f"held-out shrinkage where right: mean {summary['shrink_where_correct_mean']:.1%}, "
                 f"min {summary['shrink_where_correct_min']:.1%}, "
                 f"{summary['shrink_where_correct_share_ge_goal']:.0%} of them "
                 f">= 50 % (goal mean >= {g['shrink_where_correct']:.0%}: "
@@ -319,7 +393,7 @@ def format_summary(summary: dict) -> str:
         )
         + (
             [
-                f"null cases with no claim: {summary['null_no_claim_rate']:.1%} of {summary['n_null']} "
+                f"null cases with no effect named: {summary['null_no_claim_rate']:.1%} of {summary['n_null']} "
                 f"(goal >= {g['null_no_claim_rate']:.0%}: {'met' if ok['null_no_claim_rate'] else 'NOT met'})",
             ]
             if summary["n_null"]
@@ -332,6 +406,7 @@ def format_summary(summary: dict) -> str:
                 f"{summary['unmodelled_no_misattribution_rate']:.1%} of {summary['n_unmodelled']} "
                 f"(goal >= {g['unmodelled_no_misattribution_rate']:.0%}: "
                 f"{'met' if ok['unmodelled_no_misattribution_rate'] else 'NOT met'}); "
+                f"a catalogue effect named as a partial explanation in {summary['unmodelled_partial_rate']:.1%}; "
                 f"unexplained structure reported in {summary['unmodelled_unexplained_reported_rate']:.1%}",
                 f"out-of-catalogue cases, in-sample, with the true axis ranked first in the per-axis breakdown: "
                 f"{summary['unmodelled_true_axis_first_rate']:.1%} "
@@ -348,7 +423,8 @@ def format_summary(summary: dict) -> str:
                 "never tuned) "
                 f"with no catalogue effect named as the cause: {summary['held_out_no_misattribution_rate']:.1%} of "
                 f"{summary['n_held_out']} (goal >= {g['unmodelled_no_misattribution_rate']:.0%}: "
-                f"{'met' if ok['held_out_no_misattribution_rate'] else 'NOT met'}); unexplained structure reported in "
+                f"{'met' if ok['held_out_no_misattribution_rate'] else 'NOT met'}); a catalogue effect named as a "
+                f"partial explanation in {summary['held_out_partial_rate']:.1%}; unexplained structure reported in "
                 f"{summary['held_out_unexplained_reported_rate']:.1%}",
                 f"out-of-catalogue cases, held-out, with the true axis ranked first in the per-axis breakdown: "
                 f"{summary['held_out_true_axis_first_rate']:.1%} (goal >= {g['unmodelled_true_axis_first_rate']:.0%}: "

@@ -18,10 +18,11 @@ from ..lab.generate import plant_config, run_protocols, write_lab
 from ..lab.protocols import table_protocols
 from ..lab.rig import EMULATED_NOTE, RigConfig
 from ..lab.unmodelled import UNMODELLED
+from ..lab.variants import SHAPE_VARIANTS
 from ..provenance import write_text
 from ..testing_format.measured import load_tests
 from .baseline import baseline_from_dict
-from .bench import format_summary, run_bench
+from .bench import format_summary, run_bench, verdict_counts
 from .effects import EFFECT_NAMES
 from .report import finite_json, json_result, write_report
 from .run import diagnose
@@ -69,6 +70,7 @@ def bench(cfg, log=LOG, workers: int = 1):
     b = _d(cfg)["bench"]
     effects = list(EFFECT_NAMES) if b.get("effects", "all") == "all" else list(b["effects"])
     unmodelled = list(UNMODELLED) if b.get("unmodelled", "all") == "all" else list(b["unmodelled"])
+    variants = list(SHAPE_VARIANTS) if b.get("variants", "all") == "all" else list(b["variants"])
     rows, summary, conf = run_bench(
         effects,
         tuple(b.get("strengths", ("weak", "medium", "strong"))),
@@ -77,6 +79,7 @@ def bench(cfg, log=LOG, workers: int = 1):
         log=log,
         unmodelled=tuple(unmodelled),
         workers=workers,
+        variants=tuple(variants),
     )
     table = rows.copy()
     table["correct"] = table["correct"].astype(int)
@@ -125,11 +128,31 @@ def bench_markdown(rows: pd.DataFrame, summary: dict, conf: pd.DataFrame) -> str
         "true axes were specified before the diagnosis had run on them and were not tuned after; no rule, "
         "threshold or weight of the diagnosis was changed for them. They are scored against the same goals.",
         "",
+        "Shape variants plant a catalogue mechanism in a form other than the catalogue's "
+        "(`dcfpb.lab.variants`, written into the rig apart from the catalogue's code): wear stepping between "
+        "tests with the travel before each (friction constant within a test); a breakaway decaying in two "
+        "stages (8 mm and, half as large, 150 mm of slip); a heat share of the plate falling with the friction "
+        "temperature, f / (1 + c (T_f - T0) / 100 degC). Their forms and strengths were fixed before the "
+        "diagnosis had run on them and were not tuned afterwards; they were written together with the "
+        "catalogue's alternative shapes (wear stepwise -- the same mechanism, a linear instead of a saturating "
+        "law --, a long static-friction decay, a heat partition linear in the contact temperature), so the "
+        "wear variant in particular is not independent of them. A verdict is right there when it names the "
+        "planted effect, as the cause or as a partial explanation.",
+        "",
+        "Verdicts (`dcfpb.diagnosis.verdict`): *cause* = an effect explains the gap and nothing significant "
+        "survives it; *partial* = the best effect closes at least the claim threshold (20 %) of the held-out "
+        "gap but structure survives it (it is named, the structure reported); *none* = no effect reaches the "
+        "threshold, or the interval of its held-out shrinkage over the held-out tests reaches 0.",
+        "",
         "```",
         format_summary(summary),
         "```",
         "",
-        "## Confusion matrix (planted x verdict: top effect, 'unexplained' or 'none')",
+        "## Verdicts per group",
+        "",
+        markdown_table(verdict_counts(rows).reset_index(), table="bench"),
+        "",
+        "## Confusion matrix (planted x named effect: top effect as cause or partial, 'unexplained' or 'none')",
         "",
         markdown_table(_mark_held_out(conf).reset_index(), table="bench"),
         "",
@@ -144,7 +167,9 @@ def bench_markdown(rows: pd.DataFrame, summary: dict, conf: pd.DataFrame) -> str
         "strength",
         "phi_mm",
         "mu0",
+        "verdict",
         "top_effect",
+        "shape",
         "top_shrink",
         "planted_rank",
         "planted_shrink",

@@ -17,7 +17,10 @@ The rig deliberately avoids the design model's shortcuts (``dcfpb.kernels``):
   a plate patch, direction and outward/return asymmetry, a low-speed rise,
   a run-in of each test; softening above a friction temperature, hardening
   with the reversals of a test, waviness of the plate) can be planted to test
-  the diagnosis on the unknown.
+  the diagnosis on the unknown;
+* other forms of catalogue mechanisms (``dcfpb.lab.variants``): wear stepping
+  between tests, a two-stage breakaway, a heat partition falling with the
+  friction temperature.
 
 Time stepping: per step, friction from the plate state at the start of the
 step, return map, flux, then lateral conduction (explicit) and through-
@@ -83,7 +86,12 @@ R_CYC = 43  # cycle hardening: mu x (1 + h (1 - exp(-n_rev / n_h))), n_rev the r
 R_CYC_N = 44  # n_h of the cycle hardening, reversals
 R_WAVE = 45  # waviness: mu x (1 + w sin(2 pi x / lambda)), x the slider position on the plate
 R_WAVE_MM = 46  # lambda of the waviness, mm
-N_RPAR = 47
+# other forms of catalogue mechanisms (dcfpb.lab.variants); 0 = the catalogue-like form
+R_WEAR_STEP = 47  # 1: wear steps between tests (travel before the test), constant within a test
+R_BREAK_TAIL = 48  # second, slower stage of the breakaway excess (static / kinetic - 1 at the stick)
+R_BREAK_TAIL_MM = 49  # e-fold travel of that second stage, mm
+R_HEAT_PART_T = 50  # heat partition falling with the friction temperature: f / (1 + c (T_f - T0) / 100 degC)
+N_RPAR = 51
 DISC_SUBSAMPLES = 5  # per cell side, for the area of a cell inside the contact disc
 
 # --- history columns -----------------------------------------------------------------------------
@@ -330,8 +338,11 @@ def rig_kernel(ux, uy, n_load, par, law, hz):
         t_patch = tsum / wsum if wsum > 0.0 else t_centre
         t_fric = (1.0 - wh) * t_centre + wh * t_patch
         sigma = sigma_ref * n_load[i] / n_ref
-        wear = 1.0 + par[R_WEAR] * par[R_WEAR_M] * (1.0 - math.exp(-travel * 1e-3 / par[R_WEAR_M]))
+        s_wear = par[R_S0] if par[R_WEAR_STEP] > 0.5 else travel
+        wear = 1.0 + par[R_WEAR] * par[R_WEAR_M] * (1.0 - math.exp(-s_wear * 1e-3 / par[R_WEAR_M]))
         brk = 1.0 + par[R_BREAK] * math.exp(-slip / par[R_BREAK_MM])
+        if par[R_BREAK_TAIL] != 0.0:
+            brk += par[R_BREAK_TAIL] * math.exp(-slip / par[R_BREAK_TAIL_MM])
         extra = unmodelled_factor(par, sx, ux[i], uy[i], dx, dy, step, speed, travel - par[R_S0], t_fric, n_rev)
         mu = (
             friction_coefficient(
@@ -375,7 +386,10 @@ def rig_kernel(ux, uy, n_load, par, law, hz):
             sliding = slid_u
             dslip = math.sqrt((oux - oux_old) ** 2 + (ouy - ouy_old) ** 2)
         slip = slip + dslip if sliding else 0.0
-        q = par[R_HEAT_PART] * mu * sigma * speed * frac * 1e-3 if sliding else 0.0
+        part = par[R_HEAT_PART]
+        if par[R_HEAT_PART_T] != 0.0:
+            part = part / max(1.0 + par[R_HEAT_PART_T] * (t_fric - par[R_T0]) / 100.0, 0.05)
+        q = part * mu * sigma * speed * frac * 1e-3 if sliding else 0.0
         for iy in range(ny):
             for ix in range(nx):
                 qcell[iy, ix] = q * cov[iy, ix]

@@ -133,8 +133,10 @@ def rig_reference(ux, uy, n_load, par, law, hz):
         t_p = sum(cov[b][a] * surf(b, a) for b in range(ny) for a in range(nx)) / ws if ws > 0 else t_c
         t_f = (1 - par[RK.R_HEAT_RES]) * t_c + par[RK.R_HEAT_RES] * t_p
         sigma = par[RK.R_SIGMA_REF] * n_load[i] / par[RK.R_N_REF]
-        wear = 1 + par[RK.R_WEAR] * par[RK.R_WEAR_M] * (1 - math.exp(-travel * 1e-3 / par[RK.R_WEAR_M]))
+        s_wear = par[RK.R_S0] if par[RK.R_WEAR_STEP] > 0.5 else travel
+        wear = 1 + par[RK.R_WEAR] * par[RK.R_WEAR_M] * (1 - math.exp(-s_wear * 1e-3 / par[RK.R_WEAR_M]))
         brk = 1 + par[RK.R_BREAK] * math.exp(-slip / par[RK.R_BREAK_MM])
+        brk += par[RK.R_BREAK_TAIL] * math.exp(-slip / par[RK.R_BREAK_TAIL_MM]) if par[RK.R_BREAK_TAIL] else 0.0
         mu = par[RK.R_MU0]
         for use, row, x in ((RK.R_USE_P, law[0], sigma), (RK.R_USE_V, law[1], speed), (RK.R_USE_T, law[2], t_f)):
             if par[use] > 0.5:
@@ -171,7 +173,10 @@ def rig_reference(ux, uy, n_load, par, law, hz):
         else:
             sliding, ds = slid_u, math.hypot(ou[0] - old_u[0], ou[1] - old_u[1])
         slip = slip + ds if sliding else 0.0
-        q = par[RK.R_HEAT_PART] * mu * sigma * speed * frac * 1e-3 if sliding else 0.0
+        part = par[RK.R_HEAT_PART]
+        if par[RK.R_HEAT_PART_T]:
+            part /= max(1 + par[RK.R_HEAT_PART_T] * (t_f - par[RK.R_T0]) / 100, 0.05)
+        q = part * mu * sigma * speed * frac * 1e-3 if sliding else 0.0
         qc = [[q * cov[b][a] for a in range(nx)] for b in range(ny)]
         rx = D * dt / hx**2 if nx > 1 else 0.0
         ry = D * dt / hy**2 if ny > 1 else 0.0

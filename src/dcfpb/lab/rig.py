@@ -56,6 +56,11 @@ class RigConfig:
     hot_softening_width_c)), T_f the rig's friction temperature (degC); cycle_hardening,
     1 + h (1 - exp(-n / cycle_hardening_reversals)), n the velocity reversals since the start of the
     test; waviness, 1 + w sin(2 pi x / waviness_mm) at slider position x on the plate.
+
+    Other forms of catalogue mechanisms (``dcfpb.lab.variants``; defaults = the catalogue-like form):
+    wear_stepwise, wear from the travel before the test only (mu constant within a test);
+    breakaway_tail, a second breakaway stage + t exp(-slip / breakaway_tail_mm); heat_partition_temp,
+    heat partition heat_partition / (1 + c (T_f - T0) / 100 degC), falling as the friction surface heats.
     """
 
     phi_mm: float = 400.0
@@ -94,6 +99,10 @@ class RigConfig:
     cycle_hardening_reversals: float = 6.0
     waviness: float = 0.0
     waviness_mm: float = 60.0
+    wear_stepwise: bool = False
+    breakaway_tail: float = 0.0
+    breakaway_tail_mm: float = 150.0
+    heat_partition_temp: float = 0.0
     plate_thickness_mm: float = 50.0
     k_w_mm_c: float = STEEL_CONDUCTIVITY_W_MM_C
     D_mm2_s: float = STEEL_DIFFUSIVITY_MM2_S
@@ -125,6 +134,7 @@ class RigConfig:
             "hot_softening_width_c",
             "cycle_hardening_reversals",
             "waviness_mm",
+            "breakaway_tail_mm",
         ):
             if not getattr(self, name) > 0:
                 raise ValueError(f"RigConfig.{name}={getattr(self, name)!r}: expected a positive value")
@@ -155,6 +165,8 @@ class RigConfig:
         for name in (
             "mu0",
             "breakaway",
+            "breakaway_tail",
+            "heat_partition_temp",
             "platen_mass_t",
             "machine_friction_kN",
             "sensor_tau_s",
@@ -256,6 +268,9 @@ def kernel_inputs(cfg: RigConfig, ux, uy, n_load_n, T0_true_c: float, s0_mm: flo
     par[RK.R_HOT], par[RK.R_HOT_C], par[RK.R_HOT_W] = cfg.hot_softening, cfg.hot_softening_c, cfg.hot_softening_width_c
     par[RK.R_CYC], par[RK.R_CYC_N] = cfg.cycle_hardening, cfg.cycle_hardening_reversals
     par[RK.R_WAVE], par[RK.R_WAVE_MM] = cfg.waviness, cfg.waviness_mm
+    par[RK.R_WEAR_STEP] = float(cfg.wear_stepwise)
+    par[RK.R_BREAK_TAIL], par[RK.R_BREAK_TAIL_MM] = cfg.breakaway_tail, cfg.breakaway_tail_mm
+    par[RK.R_HEAT_PART_T] = cfg.heat_partition_temp
     law = scaled_law(cfg.law, cfg.pressure, cfg.velocity, cfg.temperature).as_array()
     return par, law, z_cells(cfg.plate_thickness_mm, cfg.hz0_mm, cfg.hz_ratio)
 
