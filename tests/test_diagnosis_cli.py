@@ -57,14 +57,15 @@ def test_diagnose_json_has_the_fixed_keys(lab_dir, tmp_path, capsys):
     )
     out = json.loads(capsys.readouterr().out)
     assert rc == 0
-    assert list(out)[:6] == ["gap_before", "regimes", "ranking", "top_effect", "report", "unexplained"]
-    assert out["top_effect"] == "static_friction" and out["emulated"]
+    assert list(out)[:7] == ["gap_before", "regimes", "ranking", "top_effect", "report", "unexplained", "verdict"]
+    assert out["top_effect"] == "static_friction" and out["emulated"] and out["verdict"] == "cause"
     assert out["unexplained"] == []  # a catalogue effect explains the planted gap
     assert out["axes"] and all({"axis", "share_of_gap", "p", "significant", "shape"} <= set(a) for a in out["axes"])
     assert {"effect", "params", "gap_after", "shrink_heldout"} <= set(out["ranking"][0])
     assert all({"name", "share"} <= set(r) for r in out["regimes"])
     text = (tmp_path / "r.md").read_text()
-    assert text.startswith("# Sim-to-real gap diagnosis - EMULATED data")
+    assert text.startswith("# Sim-to-real gap diagnosis - EMULATED data\n\n**Verdict: cause.** `static_friction`")
+    assert {"shape", "shapes_tried", "shrink_interval"} <= set(out["ranking"][0])
     assert (tmp_path / "r_residual.png").is_file() and (tmp_path / "r_ranking.png").is_file()
     assert (tmp_path / "r_axes.png").is_file() and "### Along every axis" in text
 

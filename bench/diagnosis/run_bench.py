@@ -2,13 +2,15 @@
 
     python bench/diagnosis/run_bench.py [--effects a,b] [--strengths weak,strong] [--null 12] [--out DIR]
                                         [--no-sensor] [--noise-scale X] [--unmodelled a,b | --unmodelled none]
-                                        [--cases 57,58]
+                                        [--variants a,b | --variants none] [--cases 57,58]
 
-Prints the rates against the goals (correct top effect >= 90 %, held-out
-shrinkage >= 50 % where correct, no claim on >= 95 % of null cases; on the rig
-mechanisms outside the catalogue, which the authors designed themselves: no
-catalogue effect named in >= 90 %, true axis first in >= 80 %, reported apart for
-the in-sample mechanisms and the held-out ones, dcfpb.lab.unmodelled.HELD_OUT) and writes
+Prints the verdicts per group and the rates against the goals (the right effect named,
+as the cause or a partial explanation, in >= 95 % of the in-catalogue cases incl. the
+shape variants of dcfpb.lab.variants; held-out shrinkage >= 50 % where right; no effect
+named on >= 95 % of null cases; on the rig mechanisms outside the catalogue, which the
+authors designed themselves: no catalogue effect named as the cause in >= 90 %, true axis
+first in >= 80 %, reported apart for the in-sample mechanisms and the held-out ones,
+dcfpb.lab.unmodelled.HELD_OUT) and writes
 cases.csv, confusion.csv and summary.json to --out (default bench/out/diagnosis).
 """
 
@@ -21,10 +23,11 @@ import sys
 import time
 from pathlib import Path
 
-from dcfpb.diagnosis.bench import format_summary, run_bench
+from dcfpb.diagnosis.bench import format_summary, run_bench, verdict_counts
 from dcfpb.diagnosis.effects import EFFECT_NAMES
 from dcfpb.lab.generate import STRENGTHS
 from dcfpb.lab.unmodelled import UNMODELLED
+from dcfpb.lab.variants import SHAPE_VARIANTS
 
 
 def main(argv=None) -> int:
@@ -43,6 +46,11 @@ def main(argv=None) -> int:
         help="rig mechanisms outside the catalogue to plant ('none' for no such cases)",
     )
     p.add_argument(
+        "--variants",
+        default=",".join(SHAPE_VARIANTS),
+        help="catalogue mechanisms in another form to plant ('none' for no such cases)",
+    )
+    p.add_argument(
         "--cases", default=None, help="run only these case numbers (comma-separated), drawn as in the full list"
     )
     a = p.parse_args(argv)
@@ -58,6 +66,7 @@ def main(argv=None) -> int:
         unmodelled=() if a.unmodelled == "none" else tuple(a.unmodelled.split(",")),
         workers=a.workers,
         only=None if a.cases is None else [int(c) for c in a.cases.split(",")],
+        variants=() if a.variants == "none" else tuple(a.variants.split(",")),
     )
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -67,6 +76,7 @@ def main(argv=None) -> int:
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     print("EMULATED benchmark (dcfpb virtual rig)")
     print(conf.to_string())
+    print(verdict_counts(rows).to_string())
     print(format_summary(summary))
     print(f"runtime {summary['runtime_s']:.0f} s")
     return 0

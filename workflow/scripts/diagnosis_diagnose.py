@@ -7,4 +7,4 @@ with script_logging(snakemake) as log:
     out = diagnose_lab(
         snakemake.params.cfg, snakemake.input.tests, snakemake.output.report, snakemake.output.json, snakemake.rule, log
     )
-    log.info("top effect %s (gap before %.4g)", out["top_effect"], out["gap_before"]["gap"])
+    log.info("verdict %s, top effect %s (gap before %.4g)", out["verdict"], out["top_effect"], out["gap_before"]["gap"])

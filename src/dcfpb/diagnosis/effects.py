@@ -62,7 +62,11 @@ class Settings:
         return dataclasses.replace(self, **kw)
 
     def model_key(self) -> tuple:
-        """The fields that need a new library run (measurement-side ones excluded), rounded for caching."""
+        """The fields that need a new library run (measurement-side ones excluded), rounded for caching.
+
+        A field that does not act (the decay length of a zero breakaway, the wear law of zero wear) is left
+        out, so settings that run the same model share one run.
+        """
         return tuple(
             round(float(v), 12)
             for v in (
@@ -72,10 +76,10 @@ class Settings:
                 self.heat_partition,
                 self.T0_offset_c,
                 self.breakaway,
-                self.breakaway_travel_mm,
+                self.breakaway_travel_mm if self.breakaway != 0.0 else 0.0,
                 self.wear_per_m,
                 self.heat_partition_per_100c,
-                float(self.wear_stepwise),
+                float(self.wear_stepwise) if self.wear_per_m != 0.0 else 0.0,
             )
         )
 

@@ -100,6 +100,27 @@ def _params(effects) -> list:
     return [p for e in effects for p in e.params]
 
 
+FINE = 33  # points per axis and round of the search for the minimum of an interpolated objective
+FINE_ROUNDS = 3
+
+
+def _grid_min(f, xb, yb) -> tuple[list[float], float]:
+    """(argmin, min) of f over the box xb x yb: ``f(xs, ys)`` evaluates an outer grid (vectorised, as a
+    spline does); each round narrows the box to +-1 point around the best one (~1e-4 of the box after three)."""
+    (x0, x1), (y0, y1) = xb, yb
+    best = None
+    for _ in range(FINE_ROUNDS):
+        xs, ys = np.linspace(x0, x1, FINE), np.linspace(y0, y1, FINE)
+        v = np.asarray(f(xs, ys), dtype=float).reshape(FINE, -1)
+        i, j = np.unravel_index(int(np.argmin(v)), v.shape)
+        ys = ys if v.shape[1] == FINE else ys[:1]
+        best = ([float(xs[i]), float(ys[j])], float(v[i, j]))
+        dx, dy = (x1 - x0) / (FINE - 1), (y1 - y0) / (FINE - 1)
+        x0, x1 = max(xb[0], xs[i] - dx), min(xb[1], xs[i] + dx)
+        y0, y1 = max(yb[0], ys[j] - dy), min(yb[1], ys[j] + dy)
+    return best
+
+
 class EffectFit:
     """Grid + spline fit of one effect, reusable across folds."""
 
@@ -135,10 +156,8 @@ class EffectFit:
             k = int(np.argmin(surf))
             spl = CubicSpline(ax, surf)
             lo, hi = ax[max(k - 1, 0)], ax[min(k + 1, ax.size - 1)]
-            res = minimize_scalar(
-                lambda x: float(spl(x)), bounds=(lo, hi), method="bounded", options={"xatol": 1e-4 * (ax[-1] - ax[0])}
-            )
-            x = res.x if spl(res.x) <= surf[k] else ax[k]
+            x, f = _grid_min(lambda xs, _ys: spl(xs)[:, None], (lo, hi), (0.0, 0.0))
+            x = x[0] if f <= surf[k] else ax[k]
             return [_from_x(self.params[0], float(x))]
         ax, ay = self.axes
         kx, ky = np.unravel_index(int(np.argmin(surf)), surf.shape)
@@ -147,8 +166,8 @@ class EffectFit:
             (ax[max(kx - 1, 0)], ax[min(kx + 1, ax.size - 1)]),
             (ay[max(ky - 1, 0)], ay[min(ky + 1, ay.size - 1)]),
         ]
-        res = minimize(lambda z: float(spl(z[0], z[1])[0, 0]), x0=[ax[kx], ay[ky]], method="L-BFGS-B", bounds=bounds)
-        z = res.x if float(spl(res.x[0], res.x[1])[0, 0]) <= surf[kx, ky] else [ax[kx], ay[ky]]
+        z, f = _grid_min(lambda xs, ys: spl(xs, ys), *bounds)
+        z = z if f <= surf[kx, ky] else [ax[kx], ay[ky]]
         return [_from_x(p, float(v)) for p, v in zip(self.params, z, strict=False)]
 
     def polish(self, idx, start: list[float]) -> list[float]:
@@ -285,6 +304,14 @@ def evaluate_effect(
     return out
 
 
+def polish_result(ev: Evaluator, base: Settings, r: dict) -> dict:
+    """``r`` (of ``evaluate_effect``, not yet polished) with its all-data parameters refined by exact runs."""
+    eff = shaped(r["effect"], r["shape"])
+    best = exact_fit(ev, base, [eff], list(range(len(ev.predictor))), r["values"], maxfev=24)
+    r.update(params=named([eff], best), values=best, settings=eff.apply(base, best), polished=True)
+    return r
+
+
 def evaluate_pair(
     ev: Evaluator, base: Settings, names: tuple[str, str], starts: dict, fold_list, shapes: dict | None = None
 ) -> dict:
@@ -301,5 +328,11 @@ def evaluate_pair(
         lambda cal: exact_fit(ev, base, effects, cal, best, maxfev=24),
         lambda v: _settings(effects, base, v),
     )
-    out.update(effects=list(names), params=named(effects, best), values=best, settings=_settings(effects, base, best))
+    out.update(
+        effects=list(names),
+        shapes={e.name: e.shape for e in effects},
+        params=named(effects, best),
+        values=best,
+        settings=_settings(effects, base, best),
+    )
     return out

@@ -66,24 +66,37 @@ def mu_at_zero(case, F) -> np.ndarray:
 
 
 def _measured_side(case) -> dict:
-    """Per-test quantities of the measurement alone (cycles, their energies, mu at zero), computed once per test."""
+    """Per-test quantities of the measurement alone (cycles, their energies, mu at zero, and the path steps and
+    zero crossings every prediction is scored on), computed once per test."""
     cached = getattr(case, "_metrics_measured", None)
     if cached is None:
         t = case.test
         bounds = cycle_bounds(_dominant(case))
+        i, w = zero_crossings(_dominant(case))
+        both = np.concatenate([i, i + 1])
         cached = {
             "bounds": bounds,
             "F_max": float(np.hypot(case.F_meas[:, 0], case.F_meas[:, 1]).max()),
             "E_meas": [loop_energy(case.F_meas, t.ux_mm, t.uy_mm, i0, i1) for i0, i1 in bounds],
             "mu_zero": mu_at_zero(case, case.F_meas),
+            "steps": [(np.diff(t.ux_mm[i0 : i1 + 1]), np.diff(t.uy_mm[i0 : i1 + 1])) for i0, i1 in bounds],
+            "zero": (i, w, both, (t.N_kN / (2.0 * case.Rs_mm))[both], t.ux_mm[both], t.uy_mm[both], t.N_kN[both]),
         }
         case._metrics_measured = cached
     return cached
 
 
+def _mu_at_zero_pred(meas, F) -> np.ndarray:
+    """``mu_at_zero`` of a prediction F, evaluated at the crossing samples only (the same numbers)."""
+    i, w, both, kp, ux, uy, n = meas["zero"]
+    if i.size == 0:
+        return np.zeros(0)
+    mu = np.hypot(F[both, 0] - kp * ux, F[both, 1] - kp * uy) / n
+    return mu[: i.size] * (1.0 - w) + mu[i.size :] * w
+
+
 def gap_metrics(case, pred, temperature_weight: float = 1.0) -> dict:
     """All metrics of one test (see the module docstring)."""
-    t = case.test
     meas = _measured_side(case)
     r = case.F_meas - pred.F_kN
     e_f = float(np.sqrt(np.mean(np.sum(r**2, axis=1)))) / case.F_scale
@@ -96,12 +109,14 @@ def gap_metrics(case, pred, temperature_weight: float = 1.0) -> dict:
     fm = meas["F_max"]
     fp = np.hypot(pred.F_kN[:, 0], pred.F_kN[:, 1]).max()
     num = den = 0.0
-    for (i0, i1), em in zip(meas["bounds"], meas["E_meas"], strict=False):
-        ep = loop_energy(pred.F_kN, t.ux_mm, t.uy_mm, i0, i1)
+    F = pred.F_kN
+    for (i0, i1), em, (dux, duy) in zip(meas["bounds"], meas["E_meas"], meas["steps"], strict=False):
+        fx, fy = F[i0 : i1 + 1, 0], F[i0 : i1 + 1, 1]
+        ep = float(np.sum(0.5 * (fx[1:] + fx[:-1]) * dux + 0.5 * (fy[1:] + fy[:-1]) * duy))  # loop_energy
         num += abs(ep - em)
         den += abs(em)
     mm = meas["mu_zero"]
-    mp = mu_at_zero(case, pred.F_kN)
+    mp = _mu_at_zero_pred(meas, F)
     mu_err = float(np.mean(np.abs(mp - mm)) / np.mean(mm)) if mm.size and np.mean(mm) > 0 else math.nan
     return {
         "gap": gap,

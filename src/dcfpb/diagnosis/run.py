@@ -6,7 +6,7 @@
    applicable to the data) fitted per fold, ranked by held-out shrinkage
    1 - gap_after / gap_before; a signature check (cosine between the
    effect's predicted correction and the baseline residual in the flagged
-   regimes).  Effects with more than one plausible form (``effects.Shape``) are
+   regimes; for candidates closing >= 5 %).  Effects with more than one plausible form (``effects.Shape``) are
    refitted in their other shapes when the best candidate leaves more than 10 %
    of the gap, for the ``SHAPE_CANDIDATES`` leading ones only (cost); a shape
    replaces the default when it closes >= ``SHAPE_MARGIN`` more of the held-out
@@ -30,7 +30,7 @@ from .adequacy import assess
 from .axes import AxisAnalysis
 from .baseline import Baseline
 from .effects import CATALOGUE, shape_names
-from .fitting import Evaluator, evaluate_effect, evaluate_pair, folds
+from .fitting import Evaluator, evaluate_effect, evaluate_pair, folds, polish_result
 from .metrics import aggregate
 from .predict import Predictor
 from .regimes import flagged_masks, regime_breakdown
@@ -43,6 +43,7 @@ ONE_IS_ENOUGH = 0.90  # pairs are tried when the best single effect leaves more 
 PAIR_GAIN = 0.10  # ... and a pair is called for when it adds at least 10 points of held-out shrinkage
 PAIR_CANDIDATES = 3
 PAIR_MIN_SHRINK = 0.05  # a partner must close at least 5 % of the gap on its own
+POLISH_CANDIDATES = 3  # the all-data parameters of the leading candidates (closing >= 5 %) get exact runs
 SHAPE_CANDIDATES = 2  # alternative shapes are fitted for the leading candidates only
 SHAPE_MARGIN = 0.02  # ... and replace the default when they close at least 2 points more of the held-out gap
 
@@ -87,7 +88,7 @@ def signature(predictor, base_preds, settings, masks, weight) -> float:
     return num / math.sqrt(den_c * den_r)
 
 
-def choose_shapes(ev, base, results, fold_list, predictor, base_preds, masks, weight, log=LOG) -> None:
+def choose_shapes(ev, base, results, fold_list, log=LOG) -> None:
     """Refit the leading candidates in their alternative shapes; keep the shape of the best held-out shrinkage.
 
     In place: each entry of ``results`` gets ``shapes_tried`` {shape: held-out shrinkage}; an entry is
@@ -105,12 +106,12 @@ def choose_shapes(ev, base, results, fold_list, predictor, base_preds, masks, we
         best = r
         for shape in shape_names(r["effect"])[1:]:
             log.info("fitting %s, shape %s", r["effect"], shape)
-            alt = evaluate_effect(ev, base, r["effect"], fold_list, polish_min_shrink=PAIR_MIN_SHRINK, shape=shape)
+            alt = evaluate_effect(ev, base, r["effect"], fold_list, polish_min_shrink=math.inf, shape=shape)
             r["shapes_tried"][shape] = alt["shrink_heldout"]
             if alt["shrink_heldout"] >= best["shrink_heldout"] + SHAPE_MARGIN:
                 best = alt
         if best is not r:
-            best["signature"] = signature(predictor, base_preds, best["settings"], masks, weight)
+            best["default_values"] = r["values"]
             best["shapes_tried"] = r["shapes_tried"]
             best["shape_chosen"] = True
             results[k] = best
@@ -145,16 +146,24 @@ def diagnose(tests, baseline: Baseline, holdout: str = "loo", candidates=None, p
     results = []
     for name in cands:
         log.info("fitting %s", name)
-        r = evaluate_effect(ev, base, name, fold_list, polish_min_shrink=PAIR_MIN_SHRINK)
-        r["signature"] = signature(predictor, base_preds, r["settings"], masks, weight)
-        results.append(r)
+        # the held-out shrink does not depend on the all-data polish: it is left to the leading candidates
+        results.append(evaluate_effect(ev, base, name, fold_list, polish_min_shrink=math.inf))
 
     def by_shrink(r):
         return -r["shrink_heldout"] if math.isfinite(r["shrink_heldout"]) else math.inf
 
     results.sort(key=by_shrink)
-    choose_shapes(ev, base, results, fold_list, predictor, base_preds, masks, weight, log)
+    choose_shapes(ev, base, results, fold_list, log)
     results.sort(key=by_shrink)
+    for k, r in enumerate(results):
+        if k < POLISH_CANDIDATES and r["shrink_heldout"] >= PAIR_MIN_SHRINK and not r["polished"]:
+            polish_result(ev, base, r)
+        # the signature of a candidate that closes < 5 % says nothing, and would cost a run per test
+        r["signature"] = (
+            signature(predictor, base_preds, r["settings"], masks, weight)
+            if r["shrink_heldout"] >= PAIR_MIN_SHRINK
+            else math.nan
+        )
     held = sorted({i for _, h in fold_list for i in h})
     gap_before = _clean(results[0]["gap_before"] if results else aggregate([ev.metrics(i, base) for i in held]))
     best = results[0] if results else None
@@ -175,14 +184,21 @@ def diagnose(tests, baseline: Baseline, holdout: str = "loo", candidates=None, p
             for b in range(a + 1, len(lead)):
                 names = (lead[a]["effect"], lead[b]["effect"])
                 log.info("fitting pair %s + %s", *names)
-                shapes = {r["effect"]: r["shape"] for r in results}
+                shapes = {r["effect"]: r["shape"] for r in results if r["effect"] in names}
                 pr = evaluate_pair(ev, base, names, starts, fold_list, shapes)
+                if any(r["shape_chosen"] for r in results if r["effect"] in names):
+                    # a shape chosen alone may have absorbed part of the partner: the catalogue forms compete
+                    plain_starts = {r["effect"]: r.get("default_values", r["values"]) for r in results}
+                    plain = evaluate_pair(ev, base, names, plain_starts, fold_list)
+                    if plain["shrink_heldout"] > pr["shrink_heldout"]:
+                        pr = plain
                 if best is None or pr["shrink_heldout"] > best["shrink_heldout"]:
                     best = pr
         if best is not None:
             gain = best["shrink_heldout"] - results[0]["shrink_heldout"]
             combo = {
                 "effects": best["effects"],
+                "shapes": best["shapes"],
                 "params": best["params"],
                 "gap_after": _clean(best["gap_after"]),
                 "shrink_heldout": best["shrink_heldout"],

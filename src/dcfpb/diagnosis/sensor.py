@@ -15,6 +15,7 @@ Units: mm, s, W/mm^2, degC.
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 from scipy.signal import fftconvolve
@@ -67,12 +68,22 @@ def sensor_rise_rows(q_rows_w_mm2, dt_s: float, z_mm: float, plate_mm: float | N
     return fftconvolve(q, h[None, :], axes=1)[:, :n]
 
 
+@lru_cache(maxsize=64)
+def _impulse(n: int, dt_s: float, z_mm: float, plate_mm: float | None) -> np.ndarray:
+    """h[m] = R((m+1) dt) - R(m dt) (degC per W/mm^2), m < n: the kernel of the sensor convolution (read-only).
+
+    A fit evaluates many flux histories of the same test at the same depth: the kernel is kept.
+    """
+    h = np.diff(step_response(z_mm, np.arange(n + 1) * dt_s, plate_mm))
+    h.setflags(write=False)
+    return h
+
+
 def sensor_temperature_rise(q_w_mm2, dt_s: float, z_mm: float, plate_mm: float | None = None) -> np.ndarray:
     """Rise (degC) at depth z_mm under the flux history q[i] on (t_{i-1}, t_i] (q[0] unused), same length as q."""
     q = np.asarray(q_w_mm2, dtype=float)
     n = q.size
-    r = step_response(z_mm, np.arange(n + 1) * dt_s, plate_mm)
-    h = np.diff(r)  # h[m] = R((m+1) dt) - R(m dt)
+    h = _impulse(n, float(dt_s), float(z_mm), None if plate_mm is None else float(plate_mm))
     qq = q.copy()
     qq[0] = 0.0
     if not np.any(qq):

@@ -116,8 +116,9 @@ def bench_markdown(rows: pd.DataFrame, summary: dict, conf: pd.DataFrame) -> str
         "a friction patch on the plate, direction asymmetry, outward/return asymmetry, a low-speed rise, a "
         "run-in of every test), with the baseline's defaults. **These mechanisms were designed by the authors "
         "of the diagnosis**, so their rates measure the behaviour on effects its authors invented, not on a "
-        "laboratory's unknowns. A verdict is correct there when no catalogue effect is named as the cause; "
-        "'unexplained' = no effect named and the structure reported.",
+        "laboratory's unknowns. A verdict is correct there when no catalogue effect is named as the cause (a "
+        "partial explanation, with the structure it leaves reported, is allowed); 'unexplained' = no effect "
+        "named and the structure reported.",
         "",
         "The out-of-catalogue rates come in two groups. *In-sample*: the five mechanisms above; the last "
         "adequacy rules of the diagnosis were written after studying its misses on these same cases, so "
