@@ -237,6 +237,10 @@ def test_bootstrap_interval_of_the_held_out_shrinkage():
     after[1:] = [2.0, 2.0, 2.0]
     lo, hi = shrink_interval(before, after)
     assert lo < 0 < hi
+    # tests the candidate does not act on (gap unchanged) carry no evidence: two tests closed by half and four
+    # untouched ones give the interval of the two alone, not one that reaches 0
+    lo, hi = shrink_interval([1.0, 2.0, 1.0, 1.0, 1.0, 1.0], [0.5, 1.0, 1.0, 1.0, 1.0, 1.0])
+    assert lo == pytest.approx(0.5) and hi == pytest.approx(0.5)
 
 
 def test_no_effect_is_named_on_a_shrink_the_held_out_tests_cannot_tell_from_zero():

@@ -28,6 +28,7 @@ GRID_1 = 9
 GRID_2 = 7
 N_BOOT = 2000  # resamples of the held-out tests for the interval of the held-out shrinkage
 INTERVAL = (0.05, 0.95)
+UNCHANGED = 1e-9  # relative change of a held-out gap below which the candidate did not act on that test
 
 
 class HoldoutError(ValueError):
@@ -248,11 +249,13 @@ def shrink_interval(gap_before, gap_after, n_boot: int = N_BOOT, seed: int = 0) 
     """(5 %, 95 %) bootstrap interval of the held-out shrinkage 1 - mean(after) / mean(before) over held-out tests.
 
     The held-out tests are resampled with replacement; with few tests the interval is wide, which is the point:
-    a shrink the tests cannot tell apart from zero has an interval reaching 0.
+    a shrink the tests cannot tell apart from zero has an interval reaching 0.  Tests whose gap the candidate
+    leaves unchanged (it does not act on them, e.g. the 2D coupling on a 1D test) carry no evidence for or
+    against it and are left out: a resample of those alone would put exactly 0 in the interval.
     """
     b = np.asarray(gap_before, dtype=float)
     a = np.asarray(gap_after, dtype=float)
-    ok = np.isfinite(a) & np.isfinite(b)
+    ok = np.isfinite(a) & np.isfinite(b) & (np.abs(a - b) > UNCHANGED * np.abs(b))
     a, b = a[ok], b[ok]
     if b.size < 2 or np.sum(b) <= 0:
         return [math.nan, math.nan]

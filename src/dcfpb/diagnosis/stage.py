@@ -143,7 +143,8 @@ def bench_markdown(rows: pd.DataFrame, summary: dict, conf: pd.DataFrame) -> str
         "Verdicts (`dcfpb.diagnosis.verdict`): *cause* = an effect explains the gap and nothing significant "
         "survives it; *partial* = the best effect closes at least the claim threshold (20 %) of the held-out "
         "gap but structure survives it (it is named, the structure reported); *none* = no effect reaches the "
-        "threshold, or the interval of its held-out shrinkage over the held-out tests reaches 0.",
+        "threshold, or the 5-95 % bootstrap interval of its held-out shrinkage over the held-out tests it acts on "
+        "reaches 0.",
         "",
         "```",
         format_summary(summary),

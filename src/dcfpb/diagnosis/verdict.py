@@ -8,7 +8,8 @@
   correction alone closes >= 10 points more of the gap: it is named as
   ``top_effect`` and what it leaves is reported as ``unexplained``;
 * ``none``: no catalogue effect reaches the threshold, or the held-out tests
-  cannot tell its shrinkage apart from zero (the interval reaches 0):
+  cannot tell its shrinkage apart from zero (the bootstrap interval over the
+  held-out tests it acts on reaches 0, ``fitting.shrink_interval``):
   ``top_effect`` is null and the unexplained structure is reported.
 
 With fewer than ``MIN_TESTS_AXES`` tests the per-axis tests have no power (a
