@@ -116,8 +116,11 @@ def test_planted_heat_partition_is_found_with_its_value():
         candidates=["heat_partition", "initial_temperature", "static_friction"],
     )
     assert res["top_effect"] == "heat_partition" and res["verdict"] == "cause" and not res["partial"]
-    # three tests: the axis tests have no power, and the verdict says so
-    assert res["few_tests"] and "3 tests: the axis tests have no power" in res["verdict_sentence"]
+    # three tests: the axis tests have little or no power, and the verdict says what it rests on
+    assert res["few_tests"] and "3 tests: " in res["verdict_sentence"]
+    assert "the verdict rests on the held-out shrinkage and its interval" in res["verdict_sentence"]
+    no_axis = not any(a["significant"] for a in res["axes"])
+    assert ("the axis tests have no power" in res["verdict_sentence"]) == no_axis
     assert res["verdict_sentence"].startswith("`heat_partition` explains the gap")
     top = res["ranking"][0]
     assert top["shrink_interval"][0] > 0.9  # every held-out test is closed: the interval is far from 0

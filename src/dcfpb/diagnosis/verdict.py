@@ -12,10 +12,10 @@
   held-out tests it acts on reaches 0, ``fitting.shrink_interval``):
   ``top_effect`` is null and the unexplained structure is reported.
 
-With fewer than ``MIN_TESTS_AXES`` tests the per-axis tests have no power (a
-structure cannot be told apart across so few tests, and the leave-one-out folds
-calibrate on at most three): the sentence says so, and the verdict rests on the
-held-out shrinkage and its interval.
+With fewer than ``MIN_TESTS_AXES`` tests the per-axis tests have little or no
+power (a structure cannot be told apart across so few tests, and the leave-one-out
+folds calibrate on at most three): the sentence says so, and the verdict rests on
+the held-out shrinkage and its interval.
 """
 
 from __future__ import annotations
@@ -64,11 +64,15 @@ def sentence(result: dict) -> str:
     """The report's first sentence: which verdict, in plain words (``result``: the dict of ``diagnose``)."""
     v = result["verdict"]
     n = result["n_tests"]
-    few = (
-        f" {n} tests: the axis tests have no power; the verdict rests on the held-out shrinkage and its interval."
-        if result.get("few_tests")
-        else ""
-    )
+    few = ""
+    if result.get("few_tests"):
+        # within-test structure can still be significant with few tests; across-test structure cannot
+        power = (
+            "too few for the axis tests to see a structure across tests"
+            if any(a["significant"] for a in result.get("axes", []))
+            else "the axis tests have no power"
+        )
+        few = f" {n} tests: {power}; the verdict rests on the held-out shrinkage and its interval."
     left = "; ".join(_words(u) for u in result.get("unexplained", []))
     if v == "none":
         text = "No catalogue effect explains the gap: " + result["verdict_reason"]
