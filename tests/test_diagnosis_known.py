@@ -259,3 +259,14 @@ def test_no_effect_is_named_on_a_shrink_the_held_out_tests_cannot_tell_from_zero
         "partial",
         "a uniform friction offset survives it",
     )
+
+
+def test_a_heat_partition_falling_with_temperature_is_found_in_that_shape():
+    tests = synthetic_tests(heat_partition=0.7, heat_partition_per_100c=-0.6)
+    cands = ["heat_partition", "initial_temperature", "sensor_lag"]
+    res = diagnose(tests, baseline_from_dict({"mu0": 0.075}), pairs=False, candidates=cands)
+    top = res["ranking"][0]
+    assert res["verdict"] == "cause" and res["top_effect"] == "heat_partition" and res["shape"] == "temperature"
+    assert top["shapes_tried"]["temperature"] > top["shapes_tried"]["constant"] + 0.05
+    assert top["params"]["fraction"] == pytest.approx(0.7, abs=0.01)
+    assert top["params"]["per_100C"] == pytest.approx(-0.6, abs=0.02)
