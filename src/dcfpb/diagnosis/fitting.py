@@ -21,11 +21,14 @@ import numpy as np
 from scipy.interpolate import CubicSpline, RectBivariateSpline
 from scipy.optimize import minimize, minimize_scalar
 
-from .effects import CATALOGUE, Effect, Settings
+from .effects import Effect, Settings, shaped
 from .metrics import aggregate, gap_metrics
 
 GRID_1 = 9
 GRID_2 = 7
+N_BOOT = 2000  # resamples of the held-out tests for the interval of the held-out shrinkage
+INTERVAL = (0.05, 0.95)
+UNCHANGED = 1e-9  # relative change of a held-out gap below which the candidate did not act on that test
 
 
 class HoldoutError(ValueError):
@@ -98,6 +101,27 @@ def _params(effects) -> list:
     return [p for e in effects for p in e.params]
 
 
+FINE = 33  # points per axis and round of the search for the minimum of an interpolated objective
+FINE_ROUNDS = 3
+
+
+def _grid_min(f, xb, yb) -> tuple[list[float], float]:
+    """(argmin, min) of f over the box xb x yb: ``f(xs, ys)`` evaluates an outer grid (vectorised, as a
+    spline does); each round narrows the box to +-1 point around the best one (~1e-4 of the box after three)."""
+    (x0, x1), (y0, y1) = xb, yb
+    best = None
+    for _ in range(FINE_ROUNDS):
+        xs, ys = np.linspace(x0, x1, FINE), np.linspace(y0, y1, FINE)
+        v = np.asarray(f(xs, ys), dtype=float).reshape(FINE, -1)
+        i, j = np.unravel_index(int(np.argmin(v)), v.shape)
+        ys = ys if v.shape[1] == FINE else ys[:1]
+        best = ([float(xs[i]), float(ys[j])], float(v[i, j]))
+        dx, dy = (x1 - x0) / (FINE - 1), (y1 - y0) / (FINE - 1)
+        x0, x1 = max(xb[0], xs[i] - dx), min(xb[1], xs[i] + dx)
+        y0, y1 = max(yb[0], ys[j] - dy), min(yb[1], ys[j] + dy)
+    return best
+
+
 class EffectFit:
     """Grid + spline fit of one effect, reusable across folds."""
 
@@ -133,10 +157,8 @@ class EffectFit:
             k = int(np.argmin(surf))
             spl = CubicSpline(ax, surf)
             lo, hi = ax[max(k - 1, 0)], ax[min(k + 1, ax.size - 1)]
-            res = minimize_scalar(
-                lambda x: float(spl(x)), bounds=(lo, hi), method="bounded", options={"xatol": 1e-4 * (ax[-1] - ax[0])}
-            )
-            x = res.x if spl(res.x) <= surf[k] else ax[k]
+            x, f = _grid_min(lambda xs, _ys: spl(xs)[:, None], (lo, hi), (0.0, 0.0))
+            x = x[0] if f <= surf[k] else ax[k]
             return [_from_x(self.params[0], float(x))]
         ax, ay = self.axes
         kx, ky = np.unravel_index(int(np.argmin(surf)), surf.shape)
@@ -145,8 +167,8 @@ class EffectFit:
             (ax[max(kx - 1, 0)], ax[min(kx + 1, ax.size - 1)]),
             (ay[max(ky - 1, 0)], ay[min(ky + 1, ay.size - 1)]),
         ]
-        res = minimize(lambda z: float(spl(z[0], z[1])[0, 0]), x0=[ax[kx], ay[ky]], method="L-BFGS-B", bounds=bounds)
-        z = res.x if float(spl(res.x[0], res.x[1])[0, 0]) <= surf[kx, ky] else [ax[kx], ay[ky]]
+        z, f = _grid_min(lambda xs, ys: spl(xs, ys), *bounds)
+        z = z if f <= surf[kx, ky] else [ax[kx], ay[ky]]
         return [_from_x(p, float(v)) for p, v in zip(self.params, z, strict=False)]
 
     def polish(self, idx, start: list[float]) -> list[float]:
@@ -218,8 +240,30 @@ def heldout(ev: Evaluator, base: Settings, fold_list, fit_fold, settings_of) -> 
         "gap_after": after,
         "shrink_heldout": float(shrink),
         "shrink_fold_std": float(np.std(s_f, ddof=1)) if s_f.size > 1 else math.nan,
+        "shrink_interval": shrink_interval([f["gap_before"] for f in per_fold], [f["gap_after"] for f in per_fold]),
         "folds": per_fold,
     }
+
+
+def shrink_interval(gap_before, gap_after, n_boot: int = N_BOOT, seed: int = 0) -> list[float]:
+    """(5 %, 95 %) bootstrap interval of the held-out shrinkage 1 - mean(after) / mean(before) over held-out tests.
+
+    The held-out tests are resampled with replacement; with few tests the interval is wide, which is the point:
+    a shrink the tests cannot tell apart from zero has an interval reaching 0.  Tests whose gap the candidate
+    leaves unchanged (it does not act on them, e.g. the 2D coupling on a 1D test) carry no evidence for or
+    against it and are left out: a resample of those alone would put exactly 0 in the interval.
+    """
+    b = np.asarray(gap_before, dtype=float)
+    a = np.asarray(gap_after, dtype=float)
+    ok = np.isfinite(a) & np.isfinite(b) & (np.abs(a - b) > UNCHANGED * np.abs(b))
+    a, b = a[ok], b[ok]
+    if b.size < 2 or np.sum(b) <= 0:
+        return [math.nan, math.nan]
+    idx = np.random.default_rng(seed).integers(0, b.size, size=(n_boot, b.size))
+    den = b[idx].sum(axis=1)
+    shr = 1.0 - a[idx].sum(axis=1) / np.where(den > 0, den, np.nan)
+    lo, hi = np.nanquantile(shr, INTERVAL)
+    return [float(lo), float(hi)]
 
 
 def named(effects: list[Effect], values) -> dict:
@@ -234,16 +278,16 @@ def named(effects: list[Effect], values) -> dict:
 
 
 def evaluate_effect(
-    ev: Evaluator, base: Settings, name: str, fold_list, polish_min_shrink: float | None = None
+    ev: Evaluator, base: Settings, name: str, fold_list, polish_min_shrink: float | None = None, shape=None
 ) -> dict:
-    """Fit one catalogue effect (all data + every fold) and measure its held-out gap.
+    """Fit one catalogue effect in one of its shapes (default: its catalogue form) and measure its held-out gap.
 
     The held-out gap uses the grid + spline fits of every fold.  The all-data parameters are
     polished with exact runs only when the held-out shrinkage reaches ``polish_min_shrink`` (None:
     always); below it they stay the spline optimum (``polished`` False), which saves the runs of
     candidates that close nothing.
     """
-    eff = CATALOGUE[name]
+    eff = shaped(name, shape)
     grid = EffectFit(ev, base, eff)
     every = list(range(len(ev.predictor)))
     out = heldout(ev, base, fold_list, grid.fit, grid.settings)
@@ -252,13 +296,31 @@ def evaluate_effect(
         math.isfinite(out["shrink_heldout"]) and out["shrink_heldout"] >= polish_min_shrink
     )
     best = grid.polish(every, start) if polish else start
-    out.update(effect=name, params=named([eff], best), values=best, settings=grid.settings(best), polished=polish)
+    out.update(
+        effect=name,
+        shape=eff.shape,
+        params=named([eff], best),
+        values=best,
+        settings=grid.settings(best),
+        polished=polish,
+    )
     return out
 
 
-def evaluate_pair(ev: Evaluator, base: Settings, names: tuple[str, str], starts: dict, fold_list) -> dict:
-    """Joint fit of two effects (start: their single-effect optima) and its held-out gap."""
-    effects = [CATALOGUE[n] for n in names]
+def polish_result(ev: Evaluator, base: Settings, r: dict) -> dict:
+    """``r`` (of ``evaluate_effect``, not yet polished) with its all-data parameters refined by exact runs."""
+    eff = shaped(r["effect"], r["shape"])
+    best = exact_fit(ev, base, [eff], list(range(len(ev.predictor))), r["values"], maxfev=24)
+    r.update(params=named([eff], best), values=best, settings=eff.apply(base, best), polished=True)
+    return r
+
+
+def evaluate_pair(
+    ev: Evaluator, base: Settings, names: tuple[str, str], starts: dict, fold_list, shapes: dict | None = None
+) -> dict:
+    """Joint fit of two effects in their chosen ``shapes`` (start: their single-effect optima) and its held-out gap."""
+    shapes = shapes or {}
+    effects = [shaped(n, shapes.get(n)) for n in names]
     start = list(starts[names[0]]) + list(starts[names[1]])
     every = list(range(len(ev.predictor)))
     best = exact_fit(ev, base, effects, every, start, maxfev=70)
@@ -269,5 +331,11 @@ def evaluate_pair(ev: Evaluator, base: Settings, names: tuple[str, str], starts:
         lambda cal: exact_fit(ev, base, effects, cal, best, maxfev=24),
         lambda v: _settings(effects, base, v),
     )
-    out.update(effects=list(names), params=named(effects, best), values=best, settings=_settings(effects, base, best))
+    out.update(
+        effects=list(names),
+        shapes={e.name: e.shape for e in effects},
+        params=named(effects, best),
+        values=best,
+        settings=_settings(effects, base, best),
+    )
     return out
