@@ -22,7 +22,7 @@ from dcfpb.dependency.appendices import (
 )
 from dcfpb.dependency.study import ThesisRecord
 from dcfpb.ground_motions import Record
-from dcfpb.ground_motions.intensity import velocity_mm_s
+from dcfpb.intensity import velocity_mm_s
 from dcfpb.model import BearingModel, radius_from_period
 from dcfpb.simulate import simulate_sdof
 

@@ -16,7 +16,7 @@ from dcfpb.dependency.study import (
     run_dependency_study,
 )
 from dcfpb.ground_motions import Record
-from dcfpb.ground_motions.intensity import velocity_mm_s
+from dcfpb.intensity import velocity_mm_s
 from dcfpb.model import BearingModel
 from dcfpb.simulate import simulate_sdof
 

@@ -9,7 +9,7 @@ from dcfpb.calibration import mu_at_points
 from dcfpb.diagnosis.effects import Settings
 from dcfpb.diagnosis.thesis_case import ThesisCase, _fit, case_config, measured_values
 from dcfpb.model import BearingModel
-from dcfpb.validation.tables import load_thesis_values
+from dcfpb.thesis.lab_tests import load_thesis_values
 
 
 @pytest.fixture(scope="module")

@@ -11,8 +11,8 @@ from dcfpb.constants import G_MM_S2
 from dcfpb.ground_motions import classify, load_record, orbit_shape_factor, resample, scale_to_pgv
 from dcfpb.ground_motions.catalogue import catalogue_rows
 from dcfpb.ground_motions.config import DEFAULT_CONFIG, merge_config
-from dcfpb.ground_motions.intensity import displacement_mm, peak_values, velocity_mm_s
 from dcfpb.ground_motions.record import embedded_catalogue
+from dcfpb.intensity import displacement_mm, peak_values, velocity_mm_s
 
 CFG = merge_config(None)
 
@@ -216,7 +216,7 @@ def test_ground_orbit_factor_stored(rows):
 
 
 def test_calipers_diameter_matches_brute_force():
-    from dcfpb.ground_motions.orbit import max_pairwise_distance
+    from dcfpb.orbit_shape import max_pairwise_distance
 
     rng = np.random.default_rng(1)
     for trial in range(100):

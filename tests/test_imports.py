@@ -90,3 +90,48 @@ def test_no_two_way_dependency_between_subpackages():
         top.setdefault(a, set()).update(b for b in (".".join(e.split(".")[:2]) for e in edges) if b != a)
     cycle = find_cycle(top)
     assert cycle is None, "two-way package dependency: " + " -> ".join(cycle)
+
+
+def _package_of(module: str) -> str:
+    """dcfpb.spectra.cube -> "spectra"; a top-level module (dcfpb.simulate) -> ""."""
+    if module == "dcfpb.__main__":
+        return "cli"  # python -m dcfpb runs the command
+    parts = module.split(".")
+    is_package = (ROOT.joinpath(*parts[1:]) / "__init__.py").is_file()
+    if len(parts) > 2 or (len(parts) == 2 and is_package):
+        return parts[1]
+    return ""
+
+
+def forbidden_imports(graph: dict[str, set[str]]) -> list[str]:
+    """Every import between dcfpb packages that dcfpb.stages does not allow, as "a -> b"."""
+    from dcfpb.stages import allowed_import
+
+    out = []
+    for mod, edges in sorted(graph.items()):
+        for dep in sorted(edges):
+            a, b = _package_of(mod), _package_of(dep)
+            if a != b and not allowed_import(a, b):
+                out.append(f"{mod} -> {dep}")
+    return out
+
+
+def test_stages_use_the_library_and_no_other_stage():
+    """Stages import the model library (top-level modules, dcfpb.thesis, the measured-test format,
+    the rig, the records), and another stage only where dcfpb.stages declares it."""
+    assert forbidden_imports(import_graph()) == []
+
+
+def test_a_stage_importing_another_stage_is_caught():
+    graph = {
+        "dcfpb.validation.stage": {"dcfpb.simulate", "dcfpb.thesis.lab_tests", "dcfpb.ground_motions.record"},
+        "dcfpb.design.stage": {"dcfpb.spectra.selection"},  # declared: design uses spectra
+        "dcfpb.lab.protocols": {"dcfpb.validation.runs"},  # the rig must not need a stage
+        "dcfpb.spectra.cube": {"dcfpb.decomposition.runs"},
+        "dcfpb.simulate": {"dcfpb.spectra.cube"},  # the library must not need a stage
+    }
+    assert forbidden_imports(graph) == [
+        "dcfpb.lab.protocols -> dcfpb.validation.runs",
+        "dcfpb.simulate -> dcfpb.spectra.cube",
+        "dcfpb.spectra.cube -> dcfpb.decomposition.runs",
+    ]

@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from dcfpb.validation.gaps import _claim_verdict, gap_table, trend_line_intercept
+from dcfpb.calibration import trend_line_intercept
+from dcfpb.thesis.lab_tests import load_dependency_tests, load_thesis_values
+from dcfpb.validation.gaps import _claim_verdict, gap_table
 from dcfpb.validation.runs import Friction, ragged_dataset, run_history, run_lab_test
 from dcfpb.validation.stage import LAB_POINT_FIELDS, LAB_UNITS
-from dcfpb.validation.tables import load_dependency_tests, load_thesis_values
 
 
 def test_trend_line_intercept_exact_on_a_line():

@@ -5,10 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from dcfpb.ground_motions.orbit import orbit_shape_factor
 from dcfpb.model import BearingModel
-from dcfpb.validation.orbits import artificial_orbit, orbit_C, orbit_peak_velocities, ramp_layout, response_orbit
-from dcfpb.validation.tables import ValidationInputError, load_orbit_inputs
+from dcfpb.orbit_shape import orbit_shape_factor
+from dcfpb.orbits import artificial_orbit, orbit_C, orbit_peak_velocities, ramp_layout, response_orbit
+from dcfpb.thesis.lab_tests import ValidationInputError, load_orbit_inputs
 
 DT = 0.0025
 

@@ -6,22 +6,22 @@ import numpy as np
 import pytest
 
 from dcfpb import thesis
-from dcfpb.validation.lab_protocols import (
+from dcfpb.protocols import (
     accumulated_displacement_mm,
     lab_protocol,
     protocol_period_s,
     protocol_properties,
     protocol_zero_points,
 )
-from dcfpb.validation.runs import Friction, run_lab_sequence, zero_point_steps
-from dcfpb.validation.stage import protocol_table
-from dcfpb.validation.tables import (
+from dcfpb.thesis.lab_tests import (
     ValidationInputError,
     initial_temperature,
     load_asce_tests,
     load_dependency_tests,
     load_specimens,
 )
+from dcfpb.validation.runs import Friction, run_lab_sequence, zero_point_steps
+from dcfpb.validation.stage import protocol_table
 
 DT = 0.0025
 DEP = load_dependency_tests()

@@ -235,3 +235,12 @@ def mu0_source_from_config(cfg: dict | None) -> str:
     if source not in MU0_SOURCES:
         raise ValueError(f"config friction.mu0_source {source!r}: expected one of {', '.join(MU0_SOURCES)}")
     return source
+
+
+def trend_line_intercept(t_s, mu) -> float:
+    """Least-squares straight line through (t, mu), value at t = 0: the mu0 method of Fig 2-30."""
+    t = np.asarray(t_s, dtype=float)
+    m = np.asarray(mu, dtype=float)
+    ok = np.isfinite(t) & np.isfinite(m)
+    slope, intercept = np.polyfit(t[ok], m[ok], 1)
+    return float(intercept)

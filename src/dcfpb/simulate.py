@@ -57,10 +57,10 @@ def _check_series(name: str, a) -> np.ndarray:
 def resample(values, dt_in_s: float, dt_out_s: float) -> np.ndarray:
     """Linear interpolation onto the analysis step (same start and end time).
 
-    One implementation for the whole package (``dcfpb.ground_motions.intensity.resample``);
+    One implementation for the whole package (``dcfpb.intensity.resample``);
     coarsening is accepted here because the analysis step is the caller's choice.
     """
-    from .ground_motions.intensity import resample as _resample
+    from .intensity import resample as _resample
 
     return _resample(values, dt_in_s, dt_out_s, allow_coarsen=True)
 

@@ -18,6 +18,7 @@ class Stage:
     package: str | None  # dcfpb.<package> holding the stage's rule work (stage.py); None: workflow only
     chapter: str  # what of the thesis it rebuilds
     optional: bool = False  # runs only where its extra is installed
+    uses: tuple[str, ...] = ()  # other stages whose package it may import (see ALLOWED_IMPORTS)
 
 
 STAGES: tuple[Stage, ...] = (
@@ -25,7 +26,7 @@ STAGES: tuple[Stage, ...] = (
     Stage("validation", "validation", "chapters 2-3: laboratory tests, Tables 2-2/2-3, 3-1/3-2"),
     Stage("decomposition", "decomposition", "chapter 3.5-3.7: eta_V, eta_T, eta_0*eta_C"),
     Stage("spectra", "spectra", "chapter 4: response spectra, Tables 4-7..4-10"),
-    Stage("design", "design", "chapter 4: optimum selection and design example"),
+    Stage("design", "design", "chapter 4: optimum selection and design example", uses=("spectra",)),
     Stage("diagnosis", "diagnosis", "sim-to-real gap diagnosis (beyond the thesis)"),
     Stage("chapter2", "dependency", "chapter 2.5 and appendices A-B: friction dependencies"),
     Stage("opensees", "opensees", "OpenSees FPBearingPTV side by side (beyond the thesis)", optional=True),
@@ -33,6 +34,35 @@ STAGES: tuple[Stage, ...] = (
 )
 
 STAGE_NAMES: tuple[str, ...] = tuple(s.name for s in STAGES)
+
+# Which dcfpb package may import which (tests/test_imports.py checks every import against it).
+# The model library is every top-level module plus these packages; stages build on it, never on
+# each other's internals, except where a stage's `uses` says so.
+LIBRARY_PACKAGES: dict[str, str] = {
+    "thesis": "every value the thesis publishes, and its laboratory tables",
+    "testing_format": "the measured-test format: files, laws, effect names",
+    "lab": "the virtual test rig (EMULATED measured tests)",
+    "identify": "a bearing's friction law fitted from its tests (dcfpb fit)",
+    "ground_motions": "the records: AT2/PEER/FEMA readers, catalogues, classes (also the ingest stage's package)",
+}
+LIBRARY_USES: dict[str, tuple[str, str]] = {
+    # package -> (stage package it still imports, why)
+    "identify": ("diagnosis", "fits with the diagnosis's measured-test predictor (baseline, predict, sensor)"),
+}
+FRONT_ENDS = ("cli",)  # the dcfpb command: may import everything
+
+
+def allowed_import(importer: str, imported: str) -> bool:
+    """May package ``importer`` (a dcfpb package name, or "" for a top-level module) import ``imported``?"""
+    library = set(LIBRARY_PACKAGES) | {""}
+    if importer == imported or imported in library or importer in FRONT_ENDS:
+        return True
+    if importer in library:
+        return LIBRARY_USES.get(importer, ("",))[0] == imported
+    by_package = {s.package: s for s in STAGES if s.package}
+    if importer in by_package and imported in by_package:
+        return by_package[imported].name in by_package[importer].uses
+    return False
 
 
 def stage(name: str) -> Stage:

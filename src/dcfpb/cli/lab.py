@@ -102,7 +102,7 @@ def run(args) -> int:
     from ..lab.generate import PLANTS, plant_config, run_protocols, write_lab
     from ..lab.protocols import table_protocols
     from ..lab.rig import RigConfig
-    from ..validation.tables import ValidationInputError
+    from ..thesis.lab_tests import ValidationInputError
 
     logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="dcfpb lab: %(message)s")
     log = logging.getLogger("dcfpb.lab")

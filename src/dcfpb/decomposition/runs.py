@@ -19,8 +19,8 @@ import numpy as np
 import xarray as xr
 
 from ..constants import DT_S
-from ..ground_motions.orbit import orbit_shape_factor
 from ..model import BearingModel
+from ..orbit_shape import orbit_shape_factor
 from ..simulate import simulate_sdof
 from .coefficients import b_coefficients, eta_factors
 from .peaks import peaks_around_dmax

@@ -13,10 +13,10 @@ from dcfpb.ground_motions.at2 import AT2FormatError, read_at2
 from dcfpb.ground_motions.classify import classify
 from dcfpb.ground_motions.config import DEFAULT_CONFIG, merge_config
 from dcfpb.ground_motions.errors import GroundMotionInputError
-from dcfpb.ground_motions.intensity import peak_values, resample
-from dcfpb.ground_motions.orbit import orbit_shape_factor
 from dcfpb.ground_motions.record import Record, get_catalogue, load_record, resample_record, scale_to_pgv
 from dcfpb.ground_motions.scaling import scale_pair
+from dcfpb.intensity import peak_values, resample
+from dcfpb.orbit_shape import orbit_shape_factor
 
 __all__ = [
     "AT2FormatError",

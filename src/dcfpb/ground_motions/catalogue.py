@@ -25,15 +25,15 @@ import xarray as xr
 from dcfpb import __version__
 from dcfpb.ground_motions.classify import classify
 from dcfpb.ground_motions.errors import GroundMotionInputError
-from dcfpb.ground_motions.intensity import (
+from dcfpb.ground_motions.pairs import RawPair
+from dcfpb.intensity import (
     displacement_mm,
     order_components,
     peak_values,
     record_duration_s,
     significant_duration_s,
 )
-from dcfpb.ground_motions.orbit import orbit_shape_factor
-from dcfpb.ground_motions.pairs import RawPair
+from dcfpb.orbit_shape import orbit_shape_factor
 
 COMPONENTS = ["C1", "C2"]
 

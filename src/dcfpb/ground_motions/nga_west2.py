@@ -24,8 +24,8 @@ import numpy as np
 
 from dcfpb.ground_motions.at2 import parse_at2
 from dcfpb.ground_motions.errors import GroundMotionInputError
-from dcfpb.ground_motions.intensity import resample
 from dcfpb.ground_motions.pairs import RawPair
+from dcfpb.intensity import resample
 from dcfpb.thesis import read_thesis_table
 
 SOURCES_CSV = "SOURCES.csv"

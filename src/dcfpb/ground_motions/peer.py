@@ -42,9 +42,9 @@ import numpy as np
 
 from dcfpb.ground_motions.at2 import parse_at2
 from dcfpb.ground_motions.errors import GroundMotionInputError
-from dcfpb.ground_motions.intensity import resample
 from dcfpb.ground_motions.pairs import RawPair
 from dcfpb.ground_motions.peer_download import LABELS, Download, download_rows, find_downloads
+from dcfpb.intensity import resample
 
 REQUIRED_COLUMNS = ("RSN", "file_c1", "file_c2", "M", "mechanism", "Rjb_km", "Vs30_m_s", "Tp_s", "event", "station")
 OPTIONAL_COLUMNS = ("year", "Rrup_km")

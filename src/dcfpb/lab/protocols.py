@@ -64,8 +64,8 @@ def table_protocols(
     table: str, specimen: str = "phi400", dt_1d_s: float = 0.002, dt_2d_s: float = 0.004, data_dir=None, tests=None
 ) -> tuple[list[LabProtocol], list[dict]]:
     """(protocols, unavailable) of a thesis table for one specimen (phi200/phi300/phi400, or M/L for 3-1/3-2)."""
-    from ..validation.lab_protocols import lab_protocol
-    from ..validation.tables import initial_temperature, load_asce_tests, load_dependency_tests
+    from ..protocols import lab_protocol
+    from ..thesis.lab_tests import initial_temperature, load_asce_tests, load_dependency_tests
 
     out, missing = [], []
     if table in ("2-2", "2-3"):
@@ -105,8 +105,8 @@ def table_protocols(
 
 def _orbit_protocols(spec: str, dt_s: float, data_dir, tests):
     from ..ground_motions import load_record
-    from ..validation.orbits import artificial_orbit, response_orbit
-    from ..validation.tables import load_orbit_inputs
+    from ..orbits import artificial_orbit, response_orbit
+    from ..thesis.lab_tests import load_orbit_inputs
 
     # section 3.2.2: orbits from a constant-mu response analysis with the specimen's mu_n
     mu_n = SPECIMEN.mu_n if spec == "M" else value("validation", "mu_n_spec_l")
@@ -126,7 +126,7 @@ def _orbit_protocols(spec: str, dt_s: float, data_dir, tests):
                     60.0,
                     20.0,
                     group,
-                    f"{inp.geometry} orbit, start-up ramps of dcfpb.validation.orbits",
+                    f"{inp.geometry} orbit, start-up ramps of dcfpb.orbits",
                     {"geometry": inp.geometry},
                 )
             )

@@ -14,7 +14,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from ..ground_motions.intensity import displacement_mm  # noqa: E402
+from ..intensity import displacement_mm  # noqa: E402
 from ..simulate import simulate_orbit, simulate_sdof  # noqa: E402
 from ..t05 import mu_n_of_points, t05_bearing, t05_protocol  # noqa: E402
 from .cube import bearing  # noqa: E402

@@ -17,14 +17,14 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from ..calibration import trend_line_intercept  # noqa: E402
 from ..constants import PRESSURE_MPA, T0_C  # noqa: E402
 from ..friction import alpha, beta, gamma  # noqa: E402
 from ..heat import contact_side_mm  # noqa: E402
 from ..model import BearingModel  # noqa: E402
-from .gaps import trend_line_intercept  # noqa: E402
-from .lab_protocols import lab_protocol  # noqa: E402
+from ..protocols import lab_protocol  # noqa: E402
+from ..thesis.lab_tests import load_asce_tests, load_dependency_tests, load_thesis_values  # noqa: E402
 from .runs import MODEL_KINDS, run_history, select_run  # noqa: E402
-from .tables import load_asce_tests, load_dependency_tests, load_thesis_values  # noqa: E402
 
 NOT_MEASURED = "Model curves; the laboratory's measured curves are not available."
 COLORS = {"precise": "tab:red", "simplified": "tab:green", "constant": "tab:blue"}

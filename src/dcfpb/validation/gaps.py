@@ -18,9 +18,10 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from ..calibration import trend_line_intercept
 from ..friction import alpha, beta
+from ..thesis.lab_tests import load_dependency_tests
 from .runs import MODEL_KINDS, run_lab_test, select_run
-from .tables import load_dependency_tests
 
 COLUMNS = [
     "quantity",
@@ -38,15 +39,6 @@ COLUMNS = [
     "reference",
     "note",
 ]
-
-
-def trend_line_intercept(t_s, mu) -> float:
-    """Least-squares straight line through (t, mu), value at t = 0: the mu0 method of Fig 2-30."""
-    t = np.asarray(t_s, dtype=float)
-    m = np.asarray(mu, dtype=float)
-    ok = np.isfinite(t) & np.isfinite(m)
-    slope, intercept = np.polyfit(t[ok], m[ok], 1)
-    return float(intercept)
 
 
 def _num(text) -> float:

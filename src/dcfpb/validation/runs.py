@@ -27,10 +27,10 @@ import xarray as xr
 
 from ..constants import DT_S
 from ..model import BearingModel
+from ..protocols import accumulated_displacement_mm, lab_protocol, protocol_period_s
 from ..simulate import simulate_orbit
 from ..thesis import SPECIMEN
-from .lab_protocols import accumulated_displacement_mm, lab_protocol, protocol_period_s
-from .tables import LabTest, initial_temperature
+from ..thesis.lab_tests import LabTest, initial_temperature
 
 MODEL_KINDS = ("precise", "simplified", "constant")
 

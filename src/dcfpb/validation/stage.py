@@ -18,10 +18,18 @@ import xarray as xr
 from ..constants import DT_S
 from ..ground_motions import load_record, scale_to_pgv
 from ..model import BearingModel
+from ..orbits import artificial_orbit, orbit_C, orbit_peak_velocities, ramp_layout, response_orbit
+from ..protocols import lab_protocol, protocol_properties
 from ..simulate import simulate_sdof
 from ..thesis import read_thesis_table
-from .lab_protocols import lab_protocol, protocol_properties
-from .orbits import artificial_orbit, orbit_C, orbit_peak_velocities, ramp_layout, response_orbit
+from ..thesis.lab_tests import (
+    DATA_DIR,
+    ValidationInputError,
+    load_asce_tests,
+    load_dependency_tests,
+    load_orbit_inputs,
+    load_specimens,
+)
 from .runs import (
     Friction,
     history_of,
@@ -31,14 +39,6 @@ from .runs import (
     run_orbit,
     stride_for,
     summarize_run,
-)
-from .tables import (
-    DATA_DIR,
-    ValidationInputError,
-    load_asce_tests,
-    load_dependency_tests,
-    load_orbit_inputs,
-    load_specimens,
 )
 
 LOG = logging.getLogger(__name__)

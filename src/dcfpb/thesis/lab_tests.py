@@ -19,8 +19,8 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..thesis import DATA_DIR as THESIS_DATA_DIR
-from ..thesis import read_thesis_table
+from .files import DATA_DIR as THESIS_DATA_DIR
+from .files import read_thesis_table
 
 DATA_DIR = THESIS_DATA_DIR
 """The thesis tables' package-data folder (``dcfpb.thesis.DATA_DIR``): found from any working directory."""

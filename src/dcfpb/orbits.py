@@ -22,10 +22,10 @@ import math
 
 import numpy as np
 
-from ..constants import DT_S
-from ..ground_motions.orbit import orbit_shape_factor
-from ..model import BearingModel
-from ..simulate import simulate_sdof
+from .constants import DT_S
+from .model import BearingModel
+from .orbit_shape import orbit_shape_factor
+from .simulate import simulate_sdof
 
 
 def ramp_layout(a_mm: float, pgv_c1_mm_s: float, duration_s: float) -> tuple[float, int, float]:
