@@ -40,6 +40,7 @@ STAGE_NAMES: tuple[str, ...] = tuple(s.name for s in STAGES)
 # each other's internals, except where a stage's `uses` says so.
 LIBRARY_PACKAGES: dict[str, str] = {
     "thesis": "every value the thesis publishes, and its laboratory tables",
+    "provenance": "the provenance record, atomic writers and verification of every output",
     "testing_format": "the measured-test format: files, laws, effect names",
     "lab": "the virtual test rig (EMULATED measured tests)",
     "identify": "a bearing's friction law fitted from its tests (dcfpb fit)",
