@@ -6,18 +6,20 @@ import numpy as np
 import pytest
 
 from dcfpb.calibration import mu_n_from_mu0
-from dcfpb.dependency.appendices import (
+from dcfpb.dependency.appendix_a import (
     WITHHELD,
+    delivered_energy,
+    energy_fraction_window,
+    run_appendix_a,
+    strong_excitation_windows,
+    table_a_1,
+)
+from dcfpb.dependency.appendix_b import (
     appendix_b_bearing,
     contact_patch_side_mm,
     cumulated_contact_area_mm2,
-    delivered_energy,
-    energy_fraction_window,
     plate_coordinates,
-    run_appendix_a,
     run_appendix_b,
-    strong_excitation_windows,
-    table_a_1,
     table_b_1,
 )
 from dcfpb.dependency.study import ThesisRecord

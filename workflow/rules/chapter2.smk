@@ -115,7 +115,7 @@ rule write_appendix_a_outputs:
             "fig_A-1",
             rule="write_appendix_a_outputs",
             note="records present in the catalogues only; shaded: strong excitation windows "
-            "(dcfpb.dependency.appendices.strong_excitation_windows)",
+            "(dcfpb.dependency.appendix_a.strong_excitation_windows)",
         ),
     log:
         "logs/chapter2/write_appendix_a_outputs.log",

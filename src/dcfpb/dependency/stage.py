@@ -15,15 +15,8 @@ import xarray as xr
 
 from ..bearing_config import bearing_from_config
 from ..calibration import mu0_source_from_config
-from .appendices import (
-    duration_temperature_correlation,
-    plot_appendix_b,
-    plot_fig_a_1,
-    run_appendix_a,
-    run_appendix_b,
-    table_a_1,
-    table_b_1,
-)
+from .appendix_a import duration_temperature_correlation, plot_fig_a_1, run_appendix_a, table_a_1
+from .appendix_b import plot_appendix_b, run_appendix_b, table_b_1
 from .study import (
     attach_availability,
     availability_frame,
