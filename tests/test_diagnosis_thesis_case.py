@@ -7,7 +7,7 @@ import yaml
 
 from dcfpb.calibration import mu_at_points
 from dcfpb.diagnosis.effects import Settings
-from dcfpb.diagnosis.thesis_case import ThesisCase, _fit, case_config, measured_values
+from dcfpb.diagnosis.studies.thesis_case import ThesisCase, _fit, case_config, measured_values
 from dcfpb.model import BearingModel
 from dcfpb.thesis.lab_tests import load_thesis_values
 
@@ -44,7 +44,7 @@ def test_heat_partition_calibration_reaches_its_target_and_machine_friction_scal
 
 
 def test_scalar_adequacy_flags_a_value_whose_gap_survives_the_best_effect():
-    from dcfpb.diagnosis.thesis_case import adequacy_scalar
+    from dcfpb.diagnosis.studies.thesis_case import adequacy_scalar
 
     meas = {"a": 1.0, "b": 1.0, "c": 1.0}
     base = {"effect": "(baseline)", "a": 0.7, "b": 0.8, "c": 0.95}

@@ -1,8 +1,8 @@
-"""T05 calibration variants against the thesis's analysis values (section 2.4.4, dcfpb.diagnosis.reproduction_gap)."""
+"""T05 calibration variants against the thesis's analysis values (section 2.4.4, diagnosis.studies.reproduction_gap)."""
 
 import math
 
-from dcfpb.diagnosis import reproduction_gap as R
+from dcfpb.diagnosis.studies import reproduction_gap as R
 
 
 def test_smaller_heat_partition_lowers_point_d_and_raises_mu_n():

@@ -1,5 +1,5 @@
 # Stage "diagnosis": sim-to-real gap diagnosis (packages dcfpb.diagnosis and dcfpb.lab,
-# entry points in dcfpb.diagnosis.stage; write_reproduction_gap: dcfpb.diagnosis.reproduction_gap).
+# entry points in dcfpb.diagnosis.stage; write_reproduction_gap: dcfpb.diagnosis.studies.reproduction_gap).
 #
 #   emulate_lab_tests     thesis protocols (diagnosis.lab: Table 2-2 subset) on the virtual test rig with
 #                         the planted effects -> EMULATED measured-test files (+ truth.json)
@@ -146,6 +146,6 @@ rule write_reproduction_gap:
         mem_mb=1000,
     params:
         cfg=config_subset(),
-        code=code_version("dcfpb.diagnosis.reproduction_gap"),
+        code=code_version("dcfpb.diagnosis.studies.reproduction_gap"),
     script:
         "../scripts/diagnosis_reproduction_gap.py"

@@ -26,7 +26,7 @@ from .bench import format_summary, run_bench, verdict_counts
 from .effects import EFFECT_NAMES
 from .report import finite_json, json_result, write_report
 from .run import diagnose
-from .thesis_case import run_thesis_case, thesis_case_markdown
+from .studies.thesis_case import run_thesis_case, thesis_case_markdown
 
 LOG = logging.getLogger(__name__)
 

@@ -18,16 +18,16 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import brentq, minimize_scalar
 
-from .. import kernels as K
-from .. import thesis
-from ..calibration import thesis_mu0_points
-from ..constants import DT_S
-from ..friction import mu as friction_mu
-from ..ground_motions.record import load_record, scale_to_pgv
-from ..model import BearingModel, radius_from_period
-from ..simulate import simulate_sdof
-from ..t05 import t05_protocol, t05_run
-from ..thesis.tables import table_a_1
+from ... import kernels as K
+from ... import thesis
+from ...calibration import thesis_mu0_points
+from ...constants import DT_S
+from ...friction import mu as friction_mu
+from ...ground_motions.record import load_record, scale_to_pgv
+from ...model import BearingModel, radius_from_period
+from ...simulate import simulate_sdof
+from ...t05 import t05_protocol, t05_run
+from ...thesis.tables import table_a_1
 
 _POINTS = thesis_mu0_points()
 TABLE_4_9_PHI_MM, TABLE_4_9 = next(

@@ -29,14 +29,14 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from ..constants import DT_S
-from ..model import BearingModel
-from ..protocols import zero_points
-from ..simulate import simulate_orbit
-from ..testing_format.laws import scaled_law
-from ..thesis import SPECIMEN
-from .axes import PAIR_GAIN
-from .effects import Settings
+from ...constants import DT_S
+from ...model import BearingModel
+from ...protocols import zero_points
+from ...simulate import simulate_orbit
+from ...testing_format.laws import scaled_law
+from ...thesis import SPECIMEN
+from ..axes import PAIR_GAIN
+from ..effects import Settings
 
 CANDIDATES = (
     "heat_partition",
@@ -87,7 +87,7 @@ def case_config(cfg: dict, model: str = "simplified") -> CaseConfig:
 
 def measured_values(data_dir=None) -> dict[str, float]:
     """The experiment-derived thesis values, read from thesis_validation_values.csv."""
-    from ..thesis.lab_tests import load_thesis_values
+    from ...thesis.lab_tests import load_thesis_values
 
     v = load_thesis_values(data_dir)
     mu_n = float(v["mu_n_spec_m"]["value"])
@@ -106,8 +106,8 @@ class ThesisCase:
     """Model observables of the thesis values for given Settings (runs cached)."""
 
     def __init__(self, cc: CaseConfig, data_dir=None):
-        from ..protocols import lab_protocol, protocol_period_s
-        from ..thesis.lab_tests import initial_temperature, load_dependency_tests, load_specimens
+        from ...protocols import lab_protocol, protocol_period_s
+        from ...thesis.lab_tests import initial_temperature, load_dependency_tests, load_specimens
 
         self.cc = cc
         self.phi_mm = {name: sp.phi_mm for name, sp in load_specimens(data_dir).items()}  # Table 2-1
@@ -180,7 +180,7 @@ class ThesisCase:
 
     def observables(self, s: Settings) -> dict[str, float]:
         """Model values of the thesis observations (and T at T05 point d, phi200, for context)."""
-        from ..calibration import trend_line_intercept
+        from ...calibration import trend_line_intercept
 
         cc = self.cc
         out = {}
