@@ -3,18 +3,18 @@
 import math
 
 import pytest
-import yaml
 
 from dcfpb.calibration import mu_at_points
 from dcfpb.diagnosis.effects import Settings
 from dcfpb.diagnosis.studies.thesis_case import ThesisCase, _fit, case_config, measured_values
 from dcfpb.model import BearingModel
+from dcfpb.provenance import CONFIG_SCHEMA, load_config
 from dcfpb.thesis.lab_tests import load_thesis_values
 
 
 @pytest.fixture(scope="module")
 def case():
-    cfg = yaml.safe_load(open("config/config.yaml"))
+    cfg = load_config(["config/config.yaml"], schema=CONFIG_SCHEMA)  # the config the pipeline sees
     return ThesisCase(case_config(cfg, "simplified"))
 
 

@@ -14,6 +14,7 @@ from pathlib import Path
 import pandas as pd
 import xarray as xr
 
+from ..config_schema import fill_defaults
 from ..lab.generate import plant_config, run_protocols, write_lab
 from ..lab.protocols import table_protocols
 from ..lab.rig import EMULATED_NOTE, RigConfig
@@ -32,24 +33,21 @@ LOG = logging.getLogger(__name__)
 
 
 def _d(cfg):
-    return cfg["diagnosis"]
+    """The diagnosis section with the schema defaults filled (a rule's config subset is already filled)."""
+    return fill_defaults("diagnosis", cfg["diagnosis"])
 
 
 def emulate_lab(cfg, out_dir, log=LOG) -> dict:
     """Run the configured thesis protocols on the virtual rig with the planted effects; write the test files."""
     lab = _d(cfg)["lab"]
-    spec = lab.get("specimen", "phi400")
+    spec = lab["specimen"]
     phi = float(spec.replace("phi", "")) if spec.startswith("phi") else 400.0
     mu0 = float(cfg["validation"]["spec_m"]["mu0"]) if lab.get("mu0") is None else float(lab["mu0"])
-    plant = dict(lab.get("plant") or {})
+    plant = dict(lab["plant"])
     rig = plant_config(RigConfig(phi_mm=phi, mu0=mu0, Rs_mm=float(cfg["model"]["Rs_mm"])), plant)
-    protocols, missing = table_protocols(lab.get("table", "2-2"), spec, tests=lab.get("tests"))
-    tests = run_protocols(
-        protocols, rig, spec, seed=int(lab.get("seed", 0)), record_dt_s=float(lab.get("record_dt_s", 0.004)), log=log
-    )
-    return write_lab(
-        tests, out_dir, rig, plant, {"table": lab.get("table", "2-2"), "specimen": spec, "unavailable": missing}
-    )
+    protocols, missing = table_protocols(lab["table"], spec, tests=lab.get("tests"))
+    tests = run_protocols(protocols, rig, spec, seed=int(lab["seed"]), record_dt_s=float(lab["record_dt_s"]), log=log)
+    return write_lab(tests, out_dir, rig, plant, {"table": lab["table"], "specimen": spec, "unavailable": missing})
 
 
 def diagnose_lab(cfg, test_dir, report_md, json_path, rule: str, log=LOG) -> dict:
@@ -57,7 +55,7 @@ def diagnose_lab(cfg, test_dir, report_md, json_path, rule: str, log=LOG) -> dic
     d = _d(cfg)
     tests = load_tests([test_dir])
     base = baseline_from_dict(dict(d["baseline"]), "config diagnosis.baseline")
-    res = diagnose(tests, base, holdout=d.get("holdout", "loo"), log=log)
+    res = diagnose(tests, base, holdout=d["holdout"], log=log)
     files = sorted(str(p) for p in Path(test_dir).glob("*.nc"))
     write_report(res, report_md, rule=rule, inputs=files)
     out = json_result(res, report_md)
@@ -68,14 +66,14 @@ def diagnose_lab(cfg, test_dir, report_md, json_path, rule: str, log=LOG) -> dic
 def bench(cfg, log=LOG, workers: int = 1):
     """(cases DataFrame, summary, confusion matrix, dataset) of the configured benchmark (cases on ``workers``)."""
     b = _d(cfg)["bench"]
-    effects = list(EFFECT_NAMES) if b.get("effects", "all") == "all" else list(b["effects"])
-    unmodelled = list(UNMODELLED) if b.get("unmodelled", "all") == "all" else list(b["unmodelled"])
-    variants = list(SHAPE_VARIANTS) if b.get("variants", "all") == "all" else list(b["variants"])
+    effects = list(EFFECT_NAMES) if b["effects"] == "all" else list(b["effects"])
+    unmodelled = list(UNMODELLED) if b["unmodelled"] == "all" else list(b["unmodelled"])
+    variants = list(SHAPE_VARIANTS) if b["variants"] == "all" else list(b["variants"])
     rows, summary, conf = run_bench(
         effects,
-        tuple(b.get("strengths", ("weak", "medium", "strong"))),
-        int(b.get("n_null", 12)),
-        int(b.get("seed", 2026)),
+        tuple(b["strengths"]),
+        int(b["n_null"]),
+        int(b["seed"]),
         log=log,
         unmodelled=tuple(unmodelled),
         workers=workers,
@@ -220,13 +218,13 @@ def bench_markdown(rows: pd.DataFrame, summary: dict, conf: pd.DataFrame) -> str
 
 def thesis_case(cfg, log=LOG, workers: int = 1):
     """(result dict, Markdown, table DataFrame) of the real case (its models on ``workers`` processes)."""
-    t = _d(cfg).get("thesis_case", {})
+    t = _d(cfg)["thesis_case"]
     res = run_thesis_case(
         cfg,
-        calibrate_on=t.get("calibrate_on", "mu_n_phi400"),
-        models=tuple(t.get("models", ("simplified", "precise"))),
+        calibrate_on=t["calibrate_on"],
+        models=tuple(t["models"]),
         log=log,
-        pair_targets=tuple(t.get("pair_targets", ("mu_n_phi400", "ratio_eq_2_16"))) if t.get("pairs", True) else None,
+        pair_targets=tuple(t["pair_targets"]) if t["pairs"] else None,
         workers=workers,
     )
     rows = []

@@ -29,12 +29,10 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from ...constants import DT_S
 from ...model import BearingModel
 from ...protocols import zero_points
 from ...simulate import simulate_orbit
 from ...testing_format.laws import scaled_law
-from ...thesis import SPECIMEN
 from ..axes import PAIR_GAIN
 from ..effects import Settings
 
@@ -77,10 +75,10 @@ def case_config(cfg: dict, model: str = "simplified") -> CaseConfig:
     return CaseConfig(
         mu0_m=float(v["spec_m"]["mu0"]),
         mu0_l=float(v["spec_l"]["mu0"]),
-        phi_l_mm=float(v["spec_l"].get("phi_mm", SPECIMEN.phi_mm)),
+        phi_l_mm=float(v["spec_l"]["phi_mm"]),
         Rs_mm=float(cfg["model"]["Rs_mm"]),
-        dt_s=float(cfg["model"].get("dt_s", DT_S)),
-        T0_policy=v.get("T0_policy", "table"),
+        dt_s=float(cfg["model"]["dt_s"]),
+        T0_policy=v["T0_policy"],
         model=model,
     )
 
