@@ -5,7 +5,11 @@
 1. fast (SOE) vs exact heat evaluator on a 300 s intermittent flux history
    (dt = 0.0025 s): wall time of each and their max relative difference;
 2. simplified 2D SDOF on a 180 s record (RSN 1503 Chi-Chi TCU065 pair,
-   zero-padded to 180 s): solve time after compilation, median of 7;
+   zero-padded to 180 s): solve time after compilation, median of 7, through
+   ``simulate_sdof``; then the kernel alone against the frozen copy of the
+   kernel before its step loop was tuned (``bench/frozen_kernels.py``), both in
+   this run, as wall and CPU time (the CPU time is what a shared machine does
+   not inflate), their ratio and whether the histories are bitwise equal;
 3. precise 2D SDOF (grid -1500:25:1500, 14641 points) on a 100 s record, median of 3;
 4. first-call cost: compiling from scratch (empty numba cache) and loading
    from a warm cache, each in a fresh interpreter.
@@ -91,6 +95,7 @@ def bench_sdof(quick: bool):
         f"median {med * 1e3:.1f} ms {[round(r * 1e3, 1) for r in runs]}  (target <= 50 ms)"
         f"  d_max {ds.attrs['d_max_mm']:.0f} mm, T_max {ds.attrs['T_max_C']:.0f} degC"
     )
+    bench_kernel_vs_frozen(ax, ay, dt, m)
     length = 30.0 if quick else 100.0
     ax, ay, dt = _record(1503, length)
     mp = BearingModel(model="precise")
@@ -105,6 +110,47 @@ def bench_sdof(quick: bool):
         f"{[round(r, 3) for r in runs]}  (target <= 2 s)  T_max {ds.attrs['T_max_C']:.0f} degC"
     )
     print(f"  ratio precise(100 s)/simplified(180 s) = {med_p / med:.0f} x")
+
+
+def _kernel_times(kernel, args, repeat):
+    wall, cpu = [], []
+    for _ in range(repeat):
+        t0, c0 = time.perf_counter(), time.process_time()
+        out = kernel(*args)
+        wall.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
+    return statistics.median(wall), statistics.median(cpu), out
+
+
+def bench_kernel_vs_frozen(ax_g, ay_g, dt_input_s, model):
+    """The same 2D simplified run through the frozen (pre-tuning) and the current sdof kernel."""
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import frozen_kernels
+
+    from dcfpb import kernels
+    from dcfpb.constants import DT_S, G_MM_S2
+    from dcfpb.simulate import _soe, resample
+
+    agx = np.ascontiguousarray(resample(ax_g, dt_input_s, DT_S) * G_MM_S2)
+    agy = np.ascontiguousarray(resample(ay_g, dt_input_s, DT_S) * G_MM_S2)
+    par = model.kernel_params(DT_S, True)
+    s, w = _soe(DT_S, agx.size)
+    empty = np.zeros(0)
+    args = (agx, agy, True, par, model.law_array(), s, w, empty, empty, empty)
+    frozen_kernels.sdof_kernel(*args)  # compile (no on-disk cache for the frozen copy)
+    kernels.sdof_kernel(*args)
+    res = {}
+    for name, kernel in (("frozen", frozen_kernels.sdof_kernel), ("current", kernels.sdof_kernel)):
+        res[name] = _kernel_times(kernel, args, 15)
+        wall, cpu, _ = res[name]
+        print(f"  {name:7s} sdof_kernel: median wall {wall * 1e3:6.2f} ms, CPU {cpu * 1e3:6.2f} ms (15 runs)")
+    (hf, of), (hc, oc) = res["frozen"][2], res["current"][2]
+    same = np.array_equal(hf, hc, equal_nan=True) and of == oc
+    print(
+        f"  ratio frozen/current: wall {res['frozen'][0] / res['current'][0]:.2f} x, "
+        f"CPU {res['frozen'][1] / res['current'][1]:.2f} x; histories bitwise equal: {same}"
+        f"  ({res['current'][1] / agx.size * 1e9:.0f} ns a step, target <= 10 ms)"
+    )
 
 
 def bench_compile():

@@ -66,3 +66,18 @@ def test_soe_kernel_rejects_bad_steps():
 def test_contact_square_has_the_slider_area():
     side = heat.contact_side_mm(400.0)
     assert side**2 == pytest.approx(math.pi * 200.0**2)
+
+
+def test_soe_step_returns_the_decayed_history_and_zeroes_states_below_the_floor():
+    from dcfpb import kernels
+
+    decay = np.array([0.5, 1e-60, 0.5, 0.25])
+    gain = np.array([0.1, 0.2, 0.3, 0.4])
+    V = np.array([[0.0, 0.0, 0.0, 0.0], [1.0, 1e-200, 1e-300, 2.0]])
+    hist = kernels.soe_advance(V, 1, 0.0, decay, gain)
+    assert hist == 1.0  # 0.5 + 1e-260 + 5e-301 + 0.5: the tiny states do not show in the sum
+    assert V[1].tolist() == [0.5, 0.0, 0.0, 0.5]  # 1e-260 and 5e-301 are below SOE_FLOOR: zero, never subnormal
+    assert V[0].tolist() == [0.0] * 4  # other points untouched
+    hist = kernels.soe_advance(V, 1, 2.0, decay, gain)  # one step of flux q = 2 adds q * gain
+    assert hist == 0.25 + 0.125
+    assert V[1].tolist() == [0.25 + 0.2, 0.4, 0.6, 0.125 + 0.8]

@@ -106,7 +106,7 @@ def get_law(name: str | FrictionLaw) -> FrictionLaw:
         ) from None
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def factor_value(row, x):
     """Evaluate one dependency factor (form + coefficients in ``row``) at x."""
     form = int(row[0])
@@ -126,7 +126,7 @@ def factor_value(row, x):
     return np.nan
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def friction_coefficient(mu0, law, sigma_mpa, v_mm_s, t_c, use_p, use_v, use_t):
     """mu = mu0 * gamma(sigma) * alpha(v) * beta(T) with each factor switchable (eq 2-7)."""
     mu = mu0

@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from .friction import friction_coefficient
+from .friction import ROW_PRESSURE, ROW_TEMPERATURE, ROW_VELOCITY, factor_value
 from .heat import soe_tables
 from .numba_cache import njit
 
@@ -60,8 +60,11 @@ H_UX, H_UY, H_VX, H_VY, H_FX, H_FY, H_FFX, H_FFY, H_MU, H_T, H_SLIDING = range(1
 H_EIN, H_EDISS, H_EKIN, H_EPEND, H_EEL, H_AX, H_AY, H_Q = range(11, 19)
 N_HIST = 19
 
+# SOE states below this are set to zero (``soe_advance``): far above the subnormal range (< 2.2e-308)
+SOE_FLOOR = 1e-250
 
-@njit(cache=True)
+
+@njit(cache=True, inline="always")
 def return_map_coupled(dx, dy, ox, oy, r_f, kf):
     """Radial return on the circular yield surface of radius r_f (Fig 3-10a / 3-21).
 
@@ -80,7 +83,7 @@ def return_map_coupled(dx, dy, ox, oy, r_f, kf):
     return kf * r_f * nx, kf * r_f * ny, ox, oy, 1.0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def return_map_axis(d, o, r_f, kf):
     """One-axis elastic-perfectly-plastic return (uncoupled model, Fig 3-10b): (Ff, O, sliding)."""
     e = d - o
@@ -91,7 +94,7 @@ def return_map_axis(d, o, r_f, kf):
     return kf * r_f * sgn, o, 1.0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _bring_point_to(p, i, V, last, s, decay, dt):
     """Decay point p's SOE state lazily from its last update to 'as of step i-1'."""
     gap = (i - 1) - last[p]
@@ -105,7 +108,26 @@ def _bring_point_to(p, i, V, last, s, decay, dt):
             V[p, k] *= math.exp(-s[k] * tg)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
+def soe_advance(V, p, q, decay, gain):
+    """One step of the SOE history of point p under flux q (W/mm^2) (eq 2-18, fast evaluator).
+
+    Returns sum_k decay_k V_pk before the step (the history part of the temperature rise, in
+    units of the state) and stores V_pk <- decay_k V_pk + q gain_k, summing in the order of k
+    as before (same numbers).  A state that decayed below SOE_FLOOR is set to zero so that it
+    never becomes a subnormal number, whose arithmetic is many times slower; its share of a
+    temperature is below 1e-250 of it, so no result moves.
+    """
+    h = 0.0
+    for k in range(decay.shape[0]):
+        d = decay[k] * V[p, k]
+        h += d
+        v = d + q * gain[k]
+        V[p, k] = v if v > SOE_FLOOR else 0.0
+    return h
+
+
+@njit(cache=True, inline="always")
 def point_temperature(p, i, q, V, last, qh, s, decay, gain, par):
     """Temperature of monitor point p at step i when it receives flux q over step i (eq 2-18).
 
@@ -123,17 +145,14 @@ def point_temperature(p, i, q, V, last, qh, s, decay, gain, par):
             if qj != 0.0:
                 acc += qj * 2.0 * (math.sqrt((i - j + 1) * dt) - math.sqrt((i - j) * dt))
         return par[P_T0] + c * acc
-    _bring_point_to(p, i, V, last, s, decay, dt)
-    hist = 0.0
-    K = s.shape[0]
-    for k in range(K):
-        hist += decay[k] * V[p, k]
-        V[p, k] = decay[k] * V[p, k] + q * gain[k]
+    if last[p] != i - 1:
+        _bring_point_to(p, i, V, last, s, decay, dt)
+    hist = soe_advance(V, p, q, decay, gain)
     last[p] = i
     return par[P_T0] + c * (2.0 * q * math.sqrt(dt) + hist)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def covered_range(centre, first, spacing, count, half):
     """Index range [lo, hi] of grid points within +-half of centre (empty when lo > hi)."""
     if count == 1:
@@ -149,7 +168,7 @@ def covered_range(centre, first, spacing, count, half):
     return lo, hi
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def heat_step(i, dx, dy, q, V, last, qh, s, decay, gain, par):
     """Apply flux q (W/mm^2) under the slider (at d/2 for a DCFP bearing) and return the effective temperature.
 
@@ -189,21 +208,35 @@ def heat_step(i, dx, dy, q, V, last, qh, s, decay, gain, par):
     return tsum / cnt
 
 
-@njit(cache=True)
-def bearing_step(i, dx, dy, speed_mu, speed_heat, t_prev, mu_factor, st, law, V, last, qh, s, decay, gain, par):
+@njit(cache=True, inline="always")
+def pressure_part(par, law):
+    """mu0 gamma(sigma) (eqs 2-7 and 2-4): the part of mu that only the contact pressure sets.
+
+    Evaluated once per run (per step only when the vertical load varies); ``bearing_step``
+    multiplies it by alpha(v) beta(T) in the order of eq 2-7, so mu is the same number.
+    """
+    mu = par[P_MU0]
+    if par[P_USE_P] > 0.5:
+        mu *= factor_value(law[ROW_PRESSURE], par[P_SIGMA])
+    return mu
+
+
+@njit(cache=True, inline="always")
+def bearing_step(i, dx, dy, speed_mu, speed_heat, t_prev, mu_factor, mu_p, st, law, V, last, qh, s, decay, gain, par):
     """State determination of the bearing at step i for imposed displacement (dx, dy).
 
-    ``speed_mu`` enters the velocity factor (override hook), ``speed_heat`` the
-    heat flux; ``t_prev`` is the temperature entering beta (previous step or
-    override).  ``st`` holds the plastic displacement (Ox, Oy).  Returns
+    mu = mu_p alpha(v) beta(T) (eq 2-7) with mu_p = ``pressure_part``; ``speed_mu``
+    enters the velocity factor (override hook), ``speed_heat`` the heat flux;
+    ``t_prev`` is the temperature entering beta (previous step or override).
+    ``st`` holds the plastic displacement (Ox, Oy).  Returns
     (Fx, Fy, Ffx, Ffy, mu, sliding, T, q, dOx, dOy).
     """
-    mu = (
-        friction_coefficient(
-            par[P_MU0], law, par[P_SIGMA], speed_mu, t_prev, par[P_USE_P] > 0.5, par[P_USE_V] > 0.5, par[P_USE_T] > 0.5
-        )
-        * mu_factor
-    )
+    mu = mu_p
+    if par[P_USE_V] > 0.5:
+        mu *= factor_value(law[ROW_VELOCITY], speed_mu)
+    if par[P_USE_T] > 0.5:
+        mu *= factor_value(law[ROW_TEMPERATURE], t_prev)
+    mu *= mu_factor
     n_load = par[P_N]
     kf = par[P_KF]
     r_f = mu * n_load / kf
@@ -225,7 +258,7 @@ def bearing_step(i, dx, dy, speed_mu, speed_heat, t_prev, mu_factor, st, law, V,
     return kp * dx + ffx, kp * dy + ffy, ffx, ffy, mu, sl, t_eff, q, ox - ox0, oy - oy0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _record_state(hist, i, ux, uy, vx, vy, fx, fy, ffx, ffy, mu, t_eff, sl, q, m, kp, kf):
     """Store step i and its kinetic, pendulum and elastic-spring energies (N mm)."""
     hist[i, H_UX] = ux
@@ -291,6 +324,7 @@ def sdof_kernel(agx, agy, two_d, par, law, s, w, v_override, t_override, mu_fact
     k_prev = kp + kf
     t_used = par[P_T0]
     off_grid = 0
+    mu_p = pressure_part(par, law)
     for i in range(1, n):
         denom = 1.0 + 0.5 * c * dt / m + bc * k_prev * dt * dt / m
         gx = agx[i]
@@ -313,7 +347,7 @@ def sdof_kernel(agx, agy, two_d, par, law, s, w, v_override, t_override, mu_fact
         speed_mu = v_override[i] if use_vo else speed
         mf = mu_factor[i] if use_mf else 1.0
         fx_new, fy_new, ffx, ffy, mu, sl, t_eff, q, dox, doy = bearing_step(
-            i, ux_new, uy_new, speed_mu, speed, t_used, mf, st, law, V, last, qh, s, decay, gain, par
+            i, ux_new, uy_new, speed_mu, speed, t_used, mf, mu_p, st, law, V, last, qh, s, decay, gain, par
         )
         if math.isnan(t_eff):
             off_grid += 1
@@ -384,18 +418,20 @@ def orbit_kernel(ux, uy, n_load, par, law, s, w, mu_factor, snap_steps):
     fy = kp0 * uy[0]
     field = np.zeros((snap_steps.shape[0], V.shape[0]))
     isnap = 0
+    mu_p = pressure_part(par, law)
     for i in range(1, n):
         if use_n:
             # pressure and pendulum stiffness scale with the vertical load
             par[P_N] = n_load[i]
             par[P_SIGMA] = sigma_ref * n_load[i] / n_ref
             par[P_KP] = kp0 * n_load[i] / n_ref
+            mu_p = pressure_part(par, law)
         vx = (ux[i] - ux[i - 1]) / dt
         vy = (uy[i] - uy[i - 1]) / dt
         speed = math.sqrt(vx * vx + vy * vy)
         mf = mu_factor[i] if use_mf else 1.0
         fx_new, fy_new, ffx, ffy, mu, sl, t_eff, q, dox, doy = bearing_step(
-            i, ux[i], uy[i], speed, speed, t_used, mf, st, law, V, last, qh, s, decay, gain, par
+            i, ux[i], uy[i], speed, speed, t_used, mf, mu_p, st, law, V, last, qh, s, decay, gain, par
         )
         if math.isnan(t_eff):
             off_grid += 1
