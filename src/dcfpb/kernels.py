@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from .friction import ROW_PRESSURE, ROW_TEMPERATURE, ROW_VELOCITY, factor_value
+from .friction import ROW_PRESSURE, factor_value, friction_coefficient
 from .heat import soe_tables
 from .numba_cache import njit
 
@@ -231,12 +231,11 @@ def bearing_step(i, dx, dy, speed_mu, speed_heat, t_prev, mu_factor, mu_p, st, l
     ``st`` holds the plastic displacement (Ox, Oy).  Returns
     (Fx, Fy, Ffx, Ffy, mu, sliding, T, q, dOx, dOy).
     """
-    mu = mu_p
-    if par[P_USE_V] > 0.5:
-        mu *= factor_value(law[ROW_VELOCITY], speed_mu)
-    if par[P_USE_T] > 0.5:
-        mu *= factor_value(law[ROW_TEMPERATURE], t_prev)
-    mu *= mu_factor
+    # the pressure factor is already in mu_p: eq 2-7 from there on, in the same order of products
+    mu = (
+        friction_coefficient(mu_p, law, par[P_SIGMA], speed_mu, t_prev, False, par[P_USE_V] > 0.5, par[P_USE_T] > 0.5)
+        * mu_factor
+    )
     n_load = par[P_N]
     kf = par[P_KF]
     r_f = mu * n_load / kf
