@@ -1,8 +1,11 @@
 # Two commands do all set-up on a fresh machine:
 #   make run   -> install, then regenerate every figure/table (snakemake --cores 2)
 #   make check -> install, the lint gate (ruff, snakefmt), regenerate reports/ from scratch and
-#                 compare it with the committed one, then the default test suite (what .ci/run calls)
-# make test alone runs the test suite; make check-reports alone the report comparison;
+#                 compare it with the committed one, then every test, both tiers (what .ci/run calls)
+# make test runs the unit tier (what a developer runs after each change, a few minutes);
+# make test-integration the other tier (DAGs, fresh interpreters, tests > ~5 s: tests/conftest.py);
+# make profile the cost of every job of an existing run (bench/profile_run.py);
+# make check-reports alone the report comparison;
 # make check-portable the full run with another machine's code (generic x86-64, no SIMD beyond the
 # baseline) from records moved by one unit in the last place, compared with the published tables
 # within their tolerances.
@@ -17,7 +20,7 @@ UV_VERSION ?= 0.13.15
 PORTABLE_ENV = NUMBA_CPU_NAME=generic NUMBA_CACHE_DIR=$(abspath .numba-generic) \
 	NPY_DISABLE_CPU_FEATURES="$$($(BIN)/python -m dcfpb.machine --disable-features)"
 
-.PHONY: run test check check-reports check-portable lint lock install clean-results
+.PHONY: run test test-integration test-all profile check check-reports check-portable lint lock install clean-results
 
 $(BIN)/dcfpb: pyproject.toml $(LOCK)
 	$(PY) -m venv $(VENV)
@@ -30,8 +33,22 @@ install: $(BIN)/dcfpb
 run: install
 	PATH=$(abspath $(BIN)):$$PATH $(BIN)/snakemake --cores 2
 
+# pytest's addopts leave the integration tier out; the -m given here replaces them
 test: install
 	PATH=$(abspath $(BIN)):$$PATH $(BIN)/python -m pytest -q
+
+test-integration: install
+	PATH=$(abspath $(BIN)):$$PATH $(BIN)/python -m pytest -q -m 'integration and not slow and not slurm'
+
+# Both tiers in one session; DCFPB_DEFAULT_RUN=1 says results/ and reports/ hold the full default run
+# (make check runs it just before), so the tests that only read it use it instead of building it again.
+test-all: install
+	PATH=$(abspath $(BIN)):$$PATH DCFPB_DEFAULT_RUN=$(DEFAULT_RUN) $(BIN)/python -m pytest -q -m 'not slow and not slurm'
+
+# Per rule: wall and CPU seconds, start-up, first kernel calls, kernel time (reads benchmarks/ and
+# the job profiles of the last `bench/profile_run.py --run` or profiled run).
+profile: install
+	PATH=$(abspath $(BIN)):$$PATH $(BIN)/python bench/profile_run.py --out bench/profile_run.md
 
 # Published = computed: every job reruns with this checkout's code, then every committed CSV and
 # Markdown table under reports/ must equal the regenerated one (provenance footers aside).
@@ -54,7 +71,9 @@ lock: install
 lint: install
 	$(BIN)/ruff check . && $(BIN)/ruff format --check . && $(BIN)/snakefmt --check Snakefile workflow/rules
 
-check: lint check-reports test
+DEFAULT_RUN ?= 0
+check: DEFAULT_RUN = 1
+check: lint check-reports test-all
 
 clean-results:
 	rm -rf results reports/figures reports/tables

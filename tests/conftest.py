@@ -1,11 +1,91 @@
-"""Shared fixtures: a strong real record (FEMA P695 near-field, RSN 1063 Rinaldi) and a short synthetic pulse."""
+"""Shared fixtures (a strong real record, RSN 1063 Rinaldi; a short synthetic pulse; the default run) and
+the two test tiers.
+
+Tiers: ``make test`` (what a developer runs after each change) runs the unit tier; ``make check``
+(CI) runs both.  A test is in the integration tier (marker ``integration``) when it builds a
+Snakemake DAG or spawns snakemake, runs the package in a fresh interpreter (the CLI as a user
+calls it, a killed job, numba's on-disk cache, another machine's code), or took more than about
+5 s in ``pytest --durations`` (``bench/profile_run.md`` keeps the profile).  ``INTEGRATION`` lists
+them by file, here in one place: ``None`` for a whole file, else the test functions (every
+parametrised case).  A listed name that no longer exists is an error, so the list cannot rot.
+"""
 
 from __future__ import annotations
 
 import functools
+import os
+from pathlib import Path
 
 import numpy as np
 import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+
+INTEGRATION: dict[str, tuple[str, ...] | None] = {
+    # builds the config/test.yaml DAG, spawns snakemake (lint, dry runs, kill and resume, SLURM)
+    "test_workflow.py": None,
+    # another machine's code: a copy of the workflow rebuilds three tables with generic kernels
+    "test_portable.py": (
+        "test_the_run_recorded_the_generic_machine",
+        "test_tables_from_generic_code_agree_with_the_published_ones",
+    ),
+    # a copy of the package compiled from scratch, edited and run again in fresh interpreters
+    "test_numba_cache.py": (
+        "test_friction_law_edit_recompiles_the_design_and_lab_kernels",
+        "test_heat_kernel_edit_recompiles_the_driver",
+        "test_driver_edit_recompiles_the_spectra_batch_kernel",
+    ),
+    # the default run of make check: read, not rebuilt
+    "test_default_run.py": None,
+    # `python -m dcfpb simulate|decompose` in a fresh interpreter, one per case
+    "test_cli_simulate.py": None,
+    "test_decomposition_cli.py": None,
+    "test_bad_inputs.py": (
+        "test_snakemake_dry_run_stops_with_one_line",
+        "test_ctrl_c_during_a_simulation_exits_at_once_and_leaves_nothing",
+    ),
+    "test_config_errors.py": ("test_workflow_stops_with_the_one_line",),
+    "test_provenance.py": ("test_cli_entry_point",),
+    # more than ~5 s each in process
+    "test_appendices.py": (
+        "test_appendix_b_without_second_component_is_the_1d_run",
+        "test_appendix_b_bearing_mu0_from_either_source",
+    ),
+    "test_record_sets.py": ("test_record_set_and_mu0_source_are_independent",),
+    "test_diagnosis_bench.py": ("test_a_run_in_with_the_thermocouple_is_not_named_as_breakaway_or_wear",),
+    "test_diagnosis_cli.py": ("test_diagnose_json_has_the_fixed_keys",),
+}
+
+
+def pytest_collection_modifyitems(config, items):
+    seen: dict[str, set[str]] = {}
+    for item in items:
+        file = item.path.name
+        names = INTEGRATION.get(file, ())
+        func = getattr(item, "originalname", None) or item.name.split("[", 1)[0]
+        seen.setdefault(file, set()).add(func)
+        if names is None or func in names:
+            item.add_marker(pytest.mark.integration)
+    for file, names in INTEGRATION.items():
+        if names and file in seen and (missing := set(names) - seen[file]):
+            # only when the whole file was collected (a -k or ::name selection collects part of it)
+            if not config.option.keyword and all("::" not in a for a in config.args):
+                raise pytest.UsageError(
+                    f"tests/conftest.py INTEGRATION lists {sorted(missing)} in {file}: no such test"
+                )
+
+
+@pytest.fixture(scope="session")
+def default_run() -> Path:
+    """The checkout after the full default run (``make check`` sets DCFPB_DEFAULT_RUN=1 after its forced run).
+
+    Tests that only read the default run's outputs use it instead of building the DAG again.
+    """
+    if os.environ.get("DCFPB_DEFAULT_RUN") != "1":
+        pytest.skip("needs the full default run first: make check (or snakemake --cores 2, then DCFPB_DEFAULT_RUN=1)")
+    if not (REPO / "reports" / "index.csv").is_file():
+        pytest.fail("DCFPB_DEFAULT_RUN=1 but reports/index.csv is missing: the default run did not complete")
+    return REPO
 
 
 @functools.cache
