@@ -33,7 +33,7 @@ from pathlib import Path
 import numba
 import numpy as np
 
-from . import pipeline
+from . import job_profile, pipeline
 
 KERNEL_MODULES = (
     "dcfpb.friction",
@@ -218,6 +218,8 @@ def njit(*args, cache: bool = False, **options):
         dispatcher = numba.njit(**options)(fn)
         if cache:
             _attach_cache(dispatcher)
+        if job_profile.enabled():
+            dispatcher = job_profile.timed(dispatcher)
         return dispatcher
 
     if args and callable(args[0]) and len(args) == 1 and not options:

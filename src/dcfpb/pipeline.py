@@ -20,9 +20,12 @@ import hashlib
 import logging
 import os
 import sys
+import time
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
+
+from . import job_profile
 
 PACKAGE = "dcfpb"
 STATUSES = ("planned", "not_reproducible")
@@ -250,8 +253,13 @@ def script_logging(snakemake: Any = None, log_path: str | os.PathLike | None = N
     root.setLevel(level)
     logging.captureWarnings(True)
     log = logging.getLogger(f"dcfpb.rule.{rule}")
+    profile = job_profile.enabled() and snakemake is not None
+    if profile:
+        startup_s, t0 = job_profile.process_age_s(), time.perf_counter()
     try:
         yield log
+        if profile:
+            job_profile.write(rule, startup_s, time.perf_counter() - t0)
     except BaseException:
         log.exception("rule %s failed", rule)
         raise
