@@ -46,13 +46,25 @@ INTEGRATION: dict[str, tuple[str, ...] | None] = {
     ),
     "test_config_errors.py": ("test_workflow_stops_with_the_one_line",),
     "test_provenance.py": ("test_cli_entry_point",),
-    # more than ~5 s each in process
+    # more than ~5 s each in process (the kernel twins stay in the unit tier: they are what a kernel
+    # change must pass first)
     "test_appendices.py": (
         "test_appendix_b_without_second_component_is_the_1d_run",
         "test_appendix_b_bearing_mu0_from_either_source",
     ),
     "test_record_sets.py": ("test_record_set_and_mu0_source_are_independent",),
-    "test_diagnosis_bench.py": ("test_a_run_in_with_the_thermocouple_is_not_named_as_breakaway_or_wear",),
+    "test_diagnosis_bench.py": (
+        "test_small_case",
+        "test_a_run_in_with_the_thermocouple_is_not_named_as_breakaway_or_wear",
+    ),
+    "test_fit.py": (
+        "test_cli_fit_json_and_law_file_used_by_simulate",
+        "test_heat_partition_needs_a_sensor_temperature",
+        "test_single_pressure_tests_keep_the_pressure_factor_and_say_so",
+        "test_a_scale_coefficient_beside_mu0_is_reported_as_not_separable",
+        "test_a_direction_no_test_determines_shows_in_the_stated_uncertainty",
+    ),
+    "test_peer_download.py": ("test_wanted_lists_missing_thesis_records_until_they_are_downloaded",),
     "test_diagnosis_cli.py": ("test_diagnose_json_has_the_fixed_keys",),
 }
 
