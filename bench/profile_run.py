@@ -118,7 +118,7 @@ def _s(x) -> str:
     return "" if x is None else f"{x:.1f}"
 
 
-def markdown(rows: list[dict], probes: list[tuple[str, float]], source: str) -> str:
+def markdown(rows: list[dict], probes: list[tuple[str, float]], source: str, note: str = "") -> str:
     load = os.getloadavg()
     lines = [
         "# Cost of a pipeline run",
@@ -126,6 +126,7 @@ def markdown(rows: list[dict], probes: list[tuple[str, float]], source: str) -> 
         f"Measured {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} by `python bench/profile_run.py {source}` "
         f"on {os.cpu_count()} cores; load average at the end {load[0]:.1f} / {load[1]:.1f} / {load[2]:.1f} "
         "(1/5/15 min; the machine is shared, so compare shares and ratios more than seconds).",
+        *([note] if note else []),
         "",
         "## Jobs",
         "",
@@ -179,6 +180,7 @@ def main(argv=None):
     ap.add_argument("--run", type=Path, default=REPO, help="folder of an existing run (default: the checkout)")
     ap.add_argument("--cores", type=int, default=2)
     ap.add_argument("--out", type=Path, help="also write the Markdown here")
+    ap.add_argument("--note", default="", help="a sentence on the run (cache state, what else ran) for the Markdown")
     args = ap.parse_args(argv)
     run = run_dag(args.execute, args.cores) if args.execute else args.run
     rows = read_jobs(run)
@@ -186,7 +188,7 @@ def main(argv=None):
         print(f"{run}/benchmarks/<stage>/<rule>.tsv: no benchmark found; expected a finished run", file=sys.stderr)
         return 2
     source = f"--execute {args.execute}" if args.execute else f"--run {args.run}"
-    text = markdown(rows, startup_probes(), source)
+    text = markdown(rows, startup_probes(), source, args.note)
     print(text)
     if args.out:
         args.out.write_text(text, encoding="utf-8")
