@@ -13,8 +13,11 @@ import contextlib
 import logging
 import os
 import sys
+import time
 from pathlib import Path
 from typing import Any
+
+from . import job_profile
 
 
 # --------------------------------------------------------------------------- script logging
@@ -47,8 +50,13 @@ def script_logging(snakemake: Any = None, log_path: str | os.PathLike | None = N
     root.setLevel(level)
     logging.captureWarnings(True)
     log = logging.getLogger(f"dcfpb.rule.{rule}")
+    profile = job_profile.enabled() and snakemake is not None
+    if profile:
+        startup_s, t0 = job_profile.process_age_s(), time.perf_counter()
     try:
         yield log
+        if profile:
+            job_profile.write(rule, startup_s, time.perf_counter() - t0)
     except BaseException:
         log.exception("rule %s failed", rule)
         raise
