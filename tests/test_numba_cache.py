@@ -74,9 +74,11 @@ def _edit(path: Path, old: str, new: str) -> str:
 
 @pytest.fixture(scope="module")
 def copy(tmp_path_factory):
+    # the repository's layout: the package under src/, the config schema it reads under workflow/schemas/
     root = tmp_path_factory.mktemp("pkg")
-    shutil.copytree(PKG, root / "dcfpb", ignore=shutil.ignore_patterns("__pycache__"))
-    return root
+    shutil.copytree(PKG, root / "src" / "dcfpb", ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copytree(PKG.parents[1] / "workflow" / "schemas", root / "workflow" / "schemas")
+    return root / "src"
 
 
 @pytest.fixture(scope="module")
