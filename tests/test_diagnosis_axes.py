@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 
 from dcfpb.diagnosis.axes import AXES, describe_shape
-from dcfpb.diagnosis.baseline import baseline_from_dict
 from dcfpb.diagnosis.run import diagnose
 from dcfpb.model import BearingModel
 from dcfpb.protocols import sine_protocol
 from dcfpb.simulate import simulate_orbit
+from dcfpb.testing_format.baseline import baseline_from_dict
 from dcfpb.testing_format.measured import MeasuredTest
 
 DT = 0.005
@@ -136,8 +136,8 @@ def sensed_tests(excess, noise_kN=0.3, noise_C=0.2, seed=4):
     """Library 'measurements' with a thermocouple at the plate centre whose friction is 1 + excess(case) times the
     baseline's: the force gets the extra friction force, the sensor the rise of the extra frictional heat."""
     from dcfpb.diagnosis.axes import friction_force
-    from dcfpb.diagnosis.predict import Predictor
-    from dcfpb.diagnosis.sensor import sensor_temperature_rise
+    from dcfpb.testing_format.predict import Predictor
+    from dcfpb.testing_format.sensor import sensor_temperature_rise
 
     rng = np.random.default_rng(seed)
     dry = [

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from dcfpb.diagnosis.baseline import BaselineError, baseline_from_dict, load_baseline
+from dcfpb.testing_format.baseline import BaselineError, baseline_from_dict, load_baseline
 from dcfpb.testing_format.measured import MeasuredTest, MeasuredTestError, load_tests, to_dataset, write_test
 
 

@@ -5,19 +5,19 @@ import math
 import numpy as np
 import pytest
 
-from dcfpb.diagnosis.baseline import baseline_from_dict
-from dcfpb.diagnosis.effects import CATALOGUE, Settings
 from dcfpb.diagnosis.metrics import cycle_bounds, gap_metrics, loop_energy
-from dcfpb.diagnosis.predict import Predictor, orbit_arrays, travel_since_reversal
 from dcfpb.diagnosis.run import diagnose
-from dcfpb.diagnosis.sensor import sensor_temperature_rise, step_response
 from dcfpb.friction import alpha, beta, gamma
 from dcfpb.heat import heat_gain, temperature_rise_exact
 from dcfpb.model import BearingModel
 from dcfpb.protocols import sine_protocol
 from dcfpb.simulate import simulate_orbit
+from dcfpb.testing_format.baseline import baseline_from_dict
+from dcfpb.testing_format.effects import CATALOGUE, Settings
 from dcfpb.testing_format.laws import scaled_law
 from dcfpb.testing_format.measured import MeasuredTest
+from dcfpb.testing_format.predict import Predictor, orbit_arrays, travel_since_reversal
+from dcfpb.testing_format.sensor import sensor_temperature_rise, step_response
 
 DT = 0.005
 PROTOS = [(200.0, 400.0, 60.0), (100.0, 200.0, 40.0), (150.0, 300.0, 80.0)]  # amplitude, v_max, pressure

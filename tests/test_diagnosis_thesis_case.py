@@ -5,10 +5,10 @@ import math
 import pytest
 
 from dcfpb.calibration import mu_at_points
-from dcfpb.diagnosis.effects import Settings
 from dcfpb.diagnosis.studies.thesis_case import ThesisCase, _fit, case_config, measured_values
 from dcfpb.model import BearingModel
 from dcfpb.provenance import CONFIG_SCHEMA, load_config
+from dcfpb.testing_format.effects import Settings
 from dcfpb.thesis.lab_tests import load_thesis_values
 
 

@@ -157,8 +157,8 @@ def test_cli_fit_bad_input_exits_2(tmp_path, capsys):
 
 def test_a_fitted_law_in_the_diagnosis_baseline_leaves_nothing_to_explain(tmp_path, velocity_fit):
     """Tests of a bearing diagnosed against its own fitted law: no catalogue effect is claimed."""
-    from dcfpb.diagnosis.baseline import load_baseline
     from dcfpb.diagnosis.run import diagnose
+    from dcfpb.testing_format.baseline import load_baseline
 
     write_law_file(tmp_path / "law.yaml", velocity_fit.law, mu0=velocity_fit.mu0)
     (tmp_path / "baseline.yaml").write_text("model: simplified\nlaw: law.yaml\n")  # relative to the baseline file

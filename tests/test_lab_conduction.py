@@ -5,10 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from dcfpb.diagnosis.sensor import step_response
 from dcfpb.lab import kernels as RK
 from dcfpb.lab.reference import rig_reference
 from dcfpb.lab.rig import RigConfig, kernel_inputs, z_cells
+from dcfpb.testing_format.sensor import step_response
 
 K, D = 0.016, 4.07
 

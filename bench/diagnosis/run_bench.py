@@ -24,10 +24,10 @@ import time
 from pathlib import Path
 
 from dcfpb.diagnosis.bench import format_summary, run_bench, verdict_counts
-from dcfpb.diagnosis.effects import EFFECT_NAMES
 from dcfpb.lab.generate import STRENGTHS
 from dcfpb.lab.unmodelled import UNMODELLED
 from dcfpb.lab.variants import SHAPE_VARIANTS
+from dcfpb.testing_format.effects import EFFECT_NAMES
 
 
 def main(argv=None) -> int:

@@ -41,15 +41,12 @@ STAGE_NAMES: tuple[str, ...] = tuple(s.name for s in STAGES)
 LIBRARY_PACKAGES: dict[str, str] = {
     "thesis": "every value the thesis publishes, and its laboratory tables",
     "provenance": "the provenance record, atomic writers and verification of every output",
-    "testing_format": "the measured-test format: files, laws, effect names",
+    "testing_format": "measured tests: the file format, friction laws, the effect catalogue, baseline and prediction",
     "lab": "the virtual test rig (EMULATED measured tests)",
     "identify": "a bearing's friction law fitted from its tests (dcfpb fit)",
     "ground_motions": "the records: AT2/PEER/FEMA readers, catalogues, classes (also the ingest stage's package)",
 }
-LIBRARY_USES: dict[str, tuple[str, str]] = {
-    # package -> (stage package it still imports, why)
-    "identify": ("diagnosis", "fits with the diagnosis's measured-test predictor (baseline, predict, sensor)"),
-}
+LIBRARY_USES: dict[str, tuple[str, str]] = {}  # library package -> (stage package it still imports, why)
 FRONT_ENDS = ("cli",)  # the dcfpb command: may import everything
 
 

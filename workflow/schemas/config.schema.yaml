@@ -464,7 +464,7 @@ properties:
           record_dt_s: {$ref: "#/$defs/step_s", default: 0.004}
       baseline:
         type: object
-        description: baseline of diagnose_lab_tests (keys of dcfpb.diagnosis.baseline)
+        description: baseline of diagnose_lab_tests (keys of dcfpb.testing_format.baseline)
         additionalProperties: false
         properties:
           model: {type: string, enum: [simplified, precise, constant]}

@@ -52,12 +52,12 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    from ..diagnosis.baseline import BaselineError, load_baseline
     from ..diagnosis.fitting import HoldoutError
-    from ..diagnosis.predict import DiagnosisInputError
     from ..diagnosis.report import finite_json, json_result, write_report
     from ..diagnosis.run import diagnose
+    from ..testing_format.baseline import BaselineError, load_baseline
     from ..testing_format.measured import MeasuredTestError, load_tests
+    from ..testing_format.predict import DiagnosisInputError
 
     logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="dcfpb diagnose: %(message)s")
     log = logging.getLogger("dcfpb.diagnose")

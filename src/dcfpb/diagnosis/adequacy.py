@@ -32,8 +32,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..testing_format.effects import shaped
 from .axes import ALPHA, AXES, PAIR_GAIN, AxisAnalysis, describe_shape
-from .effects import shaped
 
 CORRECTION_LABEL = (
     "data-driven mu multiplier, piecewise constant in quantile bins of the axes found (acting on the "

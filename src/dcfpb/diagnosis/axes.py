@@ -41,7 +41,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .sensor import sensor_rise_rows
+from ..testing_format.sensor import sensor_rise_rows
 
 MAX_BLOCKS = 3000  # samples per test are averaged in blocks to at most this many (statistic and null)
 N_PERM = 199  # circular-shift permutations of the null

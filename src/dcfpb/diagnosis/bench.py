@@ -37,8 +37,8 @@ from ..lab.protocols import bench_protocols
 from ..lab.rig import RigConfig
 from ..lab.unmodelled import UNMODELLED, group_of, true_axis, unmodelled_config
 from ..lab.variants import SHAPE_VARIANTS, effect_of, variant_config
-from .baseline import baseline_from_dict
-from .effects import EFFECT_NAMES
+from ..testing_format.baseline import baseline_from_dict
+from ..testing_format.effects import EFFECT_NAMES
 from .run import diagnose
 
 LOG = logging.getLogger(__name__)

@@ -21,7 +21,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline, RectBivariateSpline
 from scipy.optimize import minimize, minimize_scalar
 
-from .effects import Effect, Settings, shaped
+from ..testing_format.effects import Effect, Settings, shaped
 from .metrics import aggregate, gap_metrics
 
 GRID_1 = 9

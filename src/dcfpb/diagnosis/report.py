@@ -7,8 +7,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..testing_format.effects import shaped
 from .axes import ALPHA, AXES, PAIR_GAIN
-from .effects import shaped
 from .metrics import METRICS
 
 EMULATED_BANNER = (

@@ -26,13 +26,13 @@ import math
 
 import numpy as np
 
+from ..testing_format.baseline import Baseline
+from ..testing_format.effects import CATALOGUE, shape_names
+from ..testing_format.predict import Predictor
 from .adequacy import assess
 from .axes import AxisAnalysis
-from .baseline import Baseline
-from .effects import CATALOGUE, shape_names
 from .fitting import Evaluator, evaluate_effect, evaluate_pair, folds, polish_result
 from .metrics import aggregate
-from .predict import Predictor
 from .regimes import flagged_masks, regime_breakdown
 from .verdict import MIN_TESTS_AXES, claim_check, decide, sentence
 

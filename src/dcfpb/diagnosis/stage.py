@@ -21,10 +21,10 @@ from ..lab.rig import EMULATED_NOTE, RigConfig
 from ..lab.unmodelled import UNMODELLED
 from ..lab.variants import SHAPE_VARIANTS
 from ..provenance import write_text
+from ..testing_format.baseline import baseline_from_dict
+from ..testing_format.effects import EFFECT_NAMES
 from ..testing_format.measured import load_tests
-from .baseline import baseline_from_dict
 from .bench import format_summary, run_bench, verdict_counts
-from .effects import EFFECT_NAMES
 from .report import finite_json, json_result, write_report
 from .run import diagnose
 from .studies.thesis_case import run_thesis_case, thesis_case_markdown

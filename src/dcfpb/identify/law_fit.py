@@ -26,14 +26,14 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from .. import kernels as K
-from ..diagnosis.baseline import Baseline
-from ..diagnosis.predict import TestCase
-from ..diagnosis.sensor import sensor_temperature_rise
 from ..friction import Factor, FrictionLaw, get_law
 from ..law_file import law_mapping
 from ..model import BearingModel
 from ..simulate import orbit_history
+from ..testing_format.baseline import Baseline
 from ..testing_format.measured import MeasuredTest
+from ..testing_format.predict import TestCase
+from ..testing_format.sensor import sensor_temperature_rise
 from ..thesis import SPECIMEN
 
 CORRELATION_WARN = 0.95

@@ -1,7 +1,7 @@
 """Mechanisms of the virtual rig that the diagnosis catalogue does not hold (the benchmark of the unknown).
 
 Each is a factor on the rig's friction coefficient (``dcfpb.lab.kernels.unmodelled_factor``)
-that no catalogue effect of ``dcfpb.diagnosis.effects`` can switch on; they stand for the
+that no catalogue effect of ``dcfpb.testing_format.effects`` can switch on; they stand for the
 many causes of a laboratory gap that a catalogue will never list.  ``UNMODELLED`` maps each
 to the rig fields that plant it, its three strengths, and the residual axis of
 ``dcfpb.diagnosis.axes`` that a bearing engineer would call its true axis.  These

@@ -1,6 +1,6 @@
 """Names of the unmodelled effects the virtual rig can plant and the diagnosis can find.
 
-``EFFECT_NAMES`` in the order of the diagnosis's effect catalogue (``dcfpb.diagnosis.effects``);
+``EFFECT_NAMES`` in the order of the diagnosis's effect catalogue (``dcfpb.testing_format.effects``);
 ``DEFAULT_ON``: the dependencies the design model already has (eqs 2-4..2-6 and the coupling of
 the two axes, Fig 3-10a).
 """

@@ -32,9 +32,9 @@ from scipy.optimize import brentq
 from ...model import BearingModel
 from ...protocols import zero_points
 from ...simulate import simulate_orbit
+from ...testing_format.effects import Settings
 from ...testing_format.laws import scaled_law
 from ..axes import PAIR_GAIN
-from ..effects import Settings
 
 CANDIDATES = (
     "heat_partition",

@@ -9,7 +9,7 @@ Prediction of the measured force: the library bearing force (eq 2-2)
 blended over the coupled/per-axis and precise/simplified runs by the
 ``coupling`` / ``heat_resolution`` weights, plus M a + F_m v/|v| when
 ``rig_inertia_friction`` is on.  Prediction of the sensor temperature: T0 +
-the conduction response (``dcfpb.diagnosis.sensor``, eq 2-18 at depth 0) to
+the conduction response (``dcfpb.testing_format.sensor``, eq 2-18 at depth 0) to
 the flux the plate-centre point receives (eq 2-19): the contact temperature
 of the simplified model when ``sensor_depth_mm`` = 0.
 """
