@@ -154,3 +154,11 @@ def class_spectra(
         **{k: cube.attrs[k] for k in ("law", "law_sha256", "heat_partition") if k in cube.attrs},
     )
     return out
+
+
+def leave_one_out_means(values) -> np.ndarray:
+    """Mean of the other records, for each record left out in turn (NaN with fewer than 2 records)."""
+    v = np.asarray(values, dtype=float)
+    if v.size < 2:
+        return np.full(v.size, np.nan)
+    return (v.sum() - v) / (v.size - 1)

@@ -34,8 +34,8 @@ import xarray as xr
 from .components import component_statistics
 from .grid import VERTICAL_LIMIT_RATIO, within_limits
 from .selection_rules import RULES, rule
-from .stats import class_spectra, set_classes
-from .tables import THESIS_TABLE_4_10
+from .stats import class_spectra, leave_one_out_means, set_classes
+from .tables import THESIS_TABLE_4_10, gap_pct
 
 TABLE = "table_4-10_gap"
 TOLERANCE_PCT = 15.0
@@ -58,27 +58,12 @@ ALTERNATIVES = {
 BOUNDS = {"one_record": "one record left out", "missing": "missing records"}
 
 
-def gap_pct(ours: float, thesis: float) -> float:
-    """Relative gap of ours to the thesis's value (%)."""
-    if not (np.isfinite(ours) and np.isfinite(thesis)) or thesis == 0:
-        return math.nan
-    return 100.0 * (ours / thesis - 1.0)
-
-
 def closest_in_range(lo: float, hi: float, target: float) -> float:
     """The value in [lo, hi] closest to ``target``."""
     if not (np.isfinite(lo) and np.isfinite(hi)):
         return math.nan
     lo, hi = min(lo, hi), max(lo, hi)
     return float(min(max(target, lo), hi))
-
-
-def leave_one_out_means(values) -> np.ndarray:
-    """Mean of the other records, for each record left out in turn (NaN with fewer than 2 records)."""
-    v = np.asarray(values, dtype=float)
-    if v.size < 2:
-        return np.full(v.size, np.nan)
-    return (v.sum() - v) / (v.size - 1)
 
 
 def missing_record_range(values, n_missing: int) -> tuple[float, float]:

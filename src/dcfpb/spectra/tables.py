@@ -253,8 +253,11 @@ def _cell_values(c: xr.Dataset, k: int) -> dict:
     return out
 
 
-def _gap_pct(ours: float, thesis: float) -> float:
-    return 100 * (ours / thesis - 1) if np.isfinite(ours) and np.isfinite(thesis) and thesis else math.nan
+def gap_pct(ours: float, thesis: float) -> float:
+    """Relative gap of ours to the thesis's value (%)."""
+    if not (np.isfinite(ours) and np.isfinite(thesis)) or thesis == 0:
+        return math.nan
+    return 100.0 * (ours / thesis - 1.0)
 
 
 def table_4_10(
@@ -340,9 +343,9 @@ def table_4_10(
                     row[f"{col}_thesis"] = th[i] if th else math.nan
                 for q, col in (("d_1d", "d_1d_mm"), ("a_1d", "a_1d_g")):
                     t = row[f"{col}_thesis"]
-                    row[f"{q}_gap_pct"] = _gap_pct(row[col], t)
-                    row[f"{q}_fine_gap_pct"] = _gap_pct(row[f"{col}_fine"], t)
-                    row[f"{q}_at_thesis_cell_gap_pct"] = _gap_pct(row[f"{col}_at_thesis_cell"], t)
+                    row[f"{q}_gap_pct"] = gap_pct(row[col], t)
+                    row[f"{q}_fine_gap_pct"] = gap_pct(row[f"{col}_fine"], t)
+                    row[f"{q}_at_thesis_cell_gap_pct"] = gap_pct(row[f"{col}_at_thesis_cell"], t)
                 out.append(row)
     df = pd.DataFrame(out)
     df.attrs["rule"] = RULE
@@ -378,7 +381,7 @@ def thesis_cell_leave_one_out(fine: xr.Dataset, record_set: str, model: str, cla
     that causes it.  A spread this large next to a gap to the thesis says the gap is within what the
     choice of records alone can do.
     """
-    from .stats import set_classes
+    from .stats import leave_one_out_means, set_classes
 
     members = set_classes(fine, record_set)
     rows = []
@@ -397,11 +400,11 @@ def thesis_cell_leave_one_out(fine: xr.Dataset, record_set: str, model: str, cla
             for q, var, k in (("d_1d", "d_mm", 1), ("a_1d", "a_g", 2)):
                 v = cell[var].sel(dims=1).values
                 mean = float(np.mean(v))
-                loo = np.array([(mean * v.size - x) / (v.size - 1) for x in v])
+                loo = leave_one_out_means(v)
                 i = int(np.argmax(np.abs(loo / mean - 1)))
                 unit = "mm" if q == "d_1d" else "g"
                 row[f"{q}_{unit}_mean"] = mean
-                row[f"{q}_gap_pct"] = 100 * (mean / th[k] - 1)
+                row[f"{q}_gap_pct"] = gap_pct(mean, th[k])
                 row[f"{q}_loo_max_change_pct"] = 100 * (loo[i] / mean - 1)
                 row[f"{q}_loo_record"] = int(rsns[i])
             rows.append(row)
