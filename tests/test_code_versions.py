@@ -72,3 +72,53 @@ def test_rule_code_covers_its_script(rule, script, code, constants):
             continue  # an attribute (a function, a constant), not a module
         outside = [f for f in files if f not in covered]
         assert not outside, f"rule {rule}: {script.name} imports {mod}, whose {outside[0].name} is outside code={code}"
+
+
+# --------------------------------------------------------------------------- the on-disk parse memo
+
+
+def _fresh_memo(monkeypatch, tmp_path):
+    from dcfpb import code_hash
+
+    memo = code_hash._Memo()
+    memo.path = tmp_path / "memo.json"
+    monkeypatch.setattr(code_hash, "_memo", lambda: memo)
+    code_hash._digest_cached.cache_clear()
+    code_hash._imports_cached.cache_clear()
+    return code_hash, memo
+
+
+def test_the_memo_gives_what_parsing_gives_and_follows_an_edit(monkeypatch, tmp_path):
+    code_hash, memo = _fresh_memo(monkeypatch, tmp_path)
+    src = tmp_path / "mod.py"
+    src.write_text("from dcfpb import friction\n\ndef f(x):\n    return 2.0 * x\n")
+    first = code_hash.source_digest(src)
+    memo.save()
+    assert memo.path.is_file()
+    # a new process: an empty in-memory memo reads the file, and returns the same digest without parsing
+    code_hash._digest_cached.cache_clear()
+    reread = code_hash._Memo()
+    reread.path = memo.path
+    monkeypatch.setattr(code_hash, "_memo", lambda: reread)
+    monkeypatch.setattr(code_hash, "_digest_cached", lambda source: pytest.fail("parsed despite the memo"))
+    assert code_hash.source_digest(src) == first
+    # an edit that changes the code is a new key: parsed again, another digest
+    monkeypatch.undo()
+    code_hash, _ = _fresh_memo(monkeypatch, tmp_path)
+    src.write_text("from dcfpb import friction\n\ndef f(x):\n    return 3.0 * x\n")
+    assert code_hash.source_digest(src) != first
+    assert code_hash._imports_of(src, "dcfpb.mod") == {"dcfpb", "dcfpb.friction"}
+
+
+def test_a_corrupt_or_unwritable_memo_only_means_parsing_again(monkeypatch, tmp_path):
+    code_hash, memo = _fresh_memo(monkeypatch, tmp_path)
+    memo.path.write_text("{not json")
+    src = tmp_path / "mod.py"
+    src.write_text("x = 1  # a comment does not count\n")
+    digest = code_hash.source_digest(src)
+    src.write_text("x = 1\n")
+    assert code_hash.source_digest(src) == digest
+    memo.path = tmp_path / "missing-dir" / "file" / "memo.json"
+    (tmp_path / "missing-dir").write_text("a file where a directory is expected")
+    memo.save()  # no exception, nothing written
+    assert not memo.path.exists()

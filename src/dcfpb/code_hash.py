@@ -11,13 +11,17 @@ same closure.  The code is hashed as its syntax tree without comments, docstring
 from __future__ import annotations
 
 import ast
+import atexit
 import functools
 import hashlib
+import json
 import os
+import sys
 from collections.abc import Iterable
 from pathlib import Path
 
 PACKAGE = "dcfpb"
+MEMO_ENTRIES = 4096  # kept in the on-disk memo; a package has a few hundred files
 
 
 def _package_dir() -> Path:
@@ -54,9 +58,76 @@ def _parent_packages(name: str) -> list[str]:
     return [".".join(parts[:i]) for i in range(1, len(parts))]
 
 
+class _Memo:
+    """Results of parsing a source file, keyed by the sha256 of its bytes, kept on disk between processes.
+
+    Parsing is the cost of a code version (about 1 s for a stage's closure; every Snakemake job and
+    every DAG build computes some), and its result is a function of the file's bytes and the
+    Python version only (``ast`` output differs between versions: the file name carries the cache
+    tag).  A missing, unreadable or unwritable memo only means parsing again.
+    """
+
+    def __init__(self) -> None:
+        self.path = _package_dir() / "__pycache__" / f"dcfpb-code-hash.{sys.implementation.cache_tag}.json"
+        self.entries: dict[str, object] | None = None
+        self.dirty = False
+
+    def _load(self) -> dict[str, object]:
+        if self.entries is None:
+            try:
+                loaded = json.loads(self.path.read_text(encoding="utf-8"))
+                self.entries = loaded if isinstance(loaded, dict) else {}
+            except (OSError, ValueError):
+                self.entries = {}
+            atexit.register(self.save)
+        return self.entries
+
+    def get(self, key: str):
+        return self._load().get(key)
+
+    def put(self, key: str, value) -> None:
+        self._load()[key] = value
+        self.dirty = True
+
+    def save(self) -> None:
+        if not self.dirty or self.entries is None:
+            return
+        keep = dict(list(self.entries.items())[-MEMO_ENTRIES:])
+        tmp = self.path.with_name(f".{self.path.name}.{os.getpid()}")
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            tmp.write_text(json.dumps(keep), encoding="utf-8")
+            os.replace(tmp, self.path)  # atomic: a reader sees the old memo or the new one
+        except OSError:
+            try:
+                tmp.unlink(missing_ok=True)
+            except OSError:
+                pass
+        self.dirty = False
+
+
+@functools.cache
+def _memo() -> _Memo:
+    return _Memo()
+
+
+def _memoised(kind: str, source: bytes, compute, *key_parts: str):
+    key = "\0".join((kind, hashlib.sha256(source).hexdigest(), *key_parts))
+    hit = _memo().get(key)
+    if hit is not None:
+        return hit
+    value = compute()
+    _memo().put(key, value)
+    return value
+
+
 def _imports_of(path: Path, modname: str) -> set[str]:
     """Absolute names of the dcfpb modules imported by ``path`` (candidates; may include attributes)."""
-    return set(_imports_cached(path.name, modname, path.read_bytes()))
+    source = path.read_bytes()
+    found = _memoised(
+        "imports", source, lambda: sorted(_imports_cached(path.name, modname, source)), path.name, modname
+    )
+    return set(found)
 
 
 @functools.lru_cache(maxsize=4096)
@@ -142,7 +213,8 @@ def source_digest(path: str | os.PathLike) -> str:
     Docstrings are kept where the file reads ``__doc__`` (there they are data).  A file that does
     not parse is hashed as bytes, so it still counts as changed.
     """
-    return _digest_cached(Path(path).read_bytes())
+    source = Path(path).read_bytes()
+    return _memoised("digest", source, lambda: _digest_cached(source))
 
 
 @functools.lru_cache(maxsize=4096)

@@ -24,11 +24,18 @@ def _schema_text() -> str:
     return SCHEMA_PATH.read_text(encoding="utf-8")
 
 
-def load_schema() -> dict:
-    """A fresh copy of the pipeline config schema (a dict; callers may change it)."""
+@functools.lru_cache(maxsize=1)
+def _parsed_schema() -> dict:
     import yaml
 
-    return yaml.safe_load(_schema_text())
+    # libyaml's loader where PyYAML has it: the pure-Python one takes ~0.2 s, paid by every job
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+    return yaml.load(_schema_text(), Loader=loader)  # noqa: S506 - a safe loader
+
+
+def load_schema() -> dict:
+    """A fresh copy of the pipeline config schema (a dict; callers may change it)."""
+    return copy.deepcopy(_parsed_schema())
 
 
 def _filling_validator(schema: dict):
