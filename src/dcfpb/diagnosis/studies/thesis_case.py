@@ -29,9 +29,10 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
+from ... import kernels as K
 from ...model import BearingModel
 from ...protocols import zero_points
-from ...simulate import simulate_orbit
+from ...simulate import orbit_history
 from ...testing_format.effects import Settings
 from ...testing_format.laws import scaled_law
 from ..axes import PAIR_GAIN
@@ -101,7 +102,12 @@ def measured_values(data_dir=None) -> dict[str, float]:
 
 
 class ThesisCase:
-    """Model observables of the thesis values for given Settings (runs cached)."""
+    """Model observables of the thesis values for given Settings (runs cached).
+
+    A run is cached by the fields that change the simulation only (machine friction F_m
+    acts on the measured force, not on the run), once per heat model, and keeps only mu, T
+    at the protocol's zero points: the observables read nothing else.
+    """
 
     def __init__(self, cc: CaseConfig, data_dir=None):
         from ...protocols import lab_protocol, protocol_period_s
@@ -112,13 +118,19 @@ class ThesisCase:
         tests = {t.test: t for t in load_dependency_tests(data_dir)}
         self.runs = {}
         self.memo: dict = {}
+        self.n_runs = 0
         for name in ("T02", "T05"):
             t = tests[name]
             period = protocol_period_s(t)
             _, u = lab_protocol(t, cc.dt_s)
             if name == "T02":
                 u = u[: int(round(0.6 * period / cc.dt_s)) + 1]  # point a = T/2: the rest cannot change it
-            self.runs[name] = {"u": u, "period": period, "cycles": t.cycles, "test": t}
+            points = {
+                p: int(round(ts / cc.dt_s))
+                for p, ts in zero_points(period, t.cycles).items()
+                if int(round(ts / cc.dt_s)) < u.size
+            }
+            self.runs[name] = {"u": u, "period": period, "cycles": t.cycles, "test": t, "points": points}
         self.T0 = {
             (name, phi): initial_temperature(self.runs[name]["test"], phi, cc.T0_policy)[0]
             for name in ("T02", "T05")
@@ -133,38 +145,47 @@ class ThesisCase:
             self.travel_before_mm[t.test] = acc
             acc += 4.0 * t.amplitude_mm * t.cycles
 
-    def _run(self, name: str, phi_mm: float, mu0: float, T0: float, s: Settings):
-        key = (name, phi_mm, mu0, T0, s)
+    def _kind_run(self, kind: str, name: str, phi_mm: float, mu0: float, T0: float, s: Settings):
+        """(mu, T in degC) at the zero points of one heat model's run (cached on what the run depends on)."""
+        key = (kind, name, phi_mm, mu0, T0, s.T0_offset_c, s.pressure, s.velocity, s.temperature)
+        key += (s.heat_partition, s.wear_per_m)
         if key in self.memo:
             return self.memo[key]
         r = self.runs[name]
+        m = BearingModel(
+            phi_mm=phi_mm,
+            Rs_mm=self.cc.Rs_mm,
+            mu0=mu0,
+            model=kind,
+            pressure_mpa=r["test"].pressure_mpa,
+            T0_c=T0 + s.T0_offset_c,
+            law=scaled_law("thesis", s.pressure, max(s.velocity, 0.0), max(s.temperature, 0.0)),
+            velocity_dep=s.velocity > 0,
+            temperature_dep=s.temperature > 0,
+            heat_partition=min(max(s.heat_partition, 0.0), 1.0),
+            grid_extent_mm=250.0,
+        )
+        mf = None
+        if s.wear_per_m != 0.0:
+            # mu0 was read at t -> 0 of T05 (Fig 2-30): the wear factor is 1 there, < 1 on earlier tests
+            start = self.travel_before_mm[name] - self.travel_before_mm["T05"]
+            travel = start + np.concatenate([[0.0], np.cumsum(np.abs(np.diff(r["u"])))])
+            mf = np.maximum(1.0 + s.wear_per_m * travel * 1e-3, 0.05)
+        hist, _, _ = orbit_history(r["u"], None, self.cc.dt_s, m, None, mf)
+        idx = np.array(list(r["points"].values()), dtype=np.int64)
+        out = (hist[idx, K.H_MU], hist[idx, K.H_T])
+        self.n_runs += 1
+        self.memo[key] = out
+        return out
+
+    def _run(self, name: str, phi_mm: float, mu0: float, T0: float, s: Settings):
+        """(mu, T) at the zero points: the heat models mixed by ``s.heat_resolution``."""
         out = None
         for k, w in ((self.cc.model, 1.0 - s.heat_resolution), ("precise", s.heat_resolution)):
             if w <= 0:
                 continue
-            m = BearingModel(
-                phi_mm=phi_mm,
-                Rs_mm=self.cc.Rs_mm,
-                mu0=mu0,
-                model=k,
-                pressure_mpa=r["test"].pressure_mpa,
-                T0_c=T0 + s.T0_offset_c,
-                law=scaled_law("thesis", s.pressure, max(s.velocity, 0.0), max(s.temperature, 0.0)),
-                velocity_dep=s.velocity > 0,
-                temperature_dep=s.temperature > 0,
-                heat_partition=min(max(s.heat_partition, 0.0), 1.0),
-                grid_extent_mm=250.0,
-            )
-            mf = None
-            if s.wear_per_m != 0.0:
-                # mu0 was read at t -> 0 of T05 (Fig 2-30): the wear factor is 1 there, < 1 on earlier tests
-                start = self.travel_before_mm[name] - self.travel_before_mm["T05"]
-                travel = start + np.concatenate([[0.0], np.cumsum(np.abs(np.diff(r["u"])))])
-                mf = np.maximum(1.0 + s.wear_per_m * travel * 1e-3, 0.05)
-            ds = simulate_orbit(r["u"], None, self.cc.dt_s, m, mu_factor=mf)
-            mu, T = ds["mu"].values, ds["T"].values
+            mu, T = self._kind_run(k, name, phi_mm, mu0, T0, s)
             out = (w * mu, w * T) if out is None else (out[0] + w * mu, out[1] + w * T)
-        self.memo[key] = out
         return out
 
     def point(self, name, phi_mm, spec_name, mu0, s: Settings, point: str):
@@ -172,33 +193,43 @@ class ThesisCase:
         r = self.runs[name]
         T0 = self.T0[(name, spec_name)] if spec_name in ("phi200", "phi300", "phi400") else self.T0[(name, "phi400")]
         mu, T = self._run(name, phi_mm, mu0, T0, s)
-        i = int(round(zero_points(r["period"], r["cycles"])[point] / self.cc.dt_s))
+        i = list(r["points"]).index(point)
         n_kn = r["test"].pressure_mpa * math.pi * phi_mm**2 / 4.0 / 1e3
         return float(mu[i]) + s.machine_friction_kN / n_kn, float(T[i])
 
-    def observables(self, s: Settings) -> dict[str, float]:
-        """Model values of the thesis observations (and T at T05 point d, phi200, for context)."""
+    def observables(self, s: Settings, names=None) -> dict[str, float]:
+        """Model values of the thesis observations (and T at T05 point d, phi200, for context).
+
+        ``names``: only these observations (a fit needs its targets only); default all.
+        """
         from ...calibration import trend_line_intercept
 
         cc = self.cc
+        want = set(OBSERVATIONS + ("T_T05_d_phi200",) if names is None else names)
         out = {}
         for spec in ("phi200", "phi300", "phi400"):
+            if f"mu_n_{spec}" not in want:
+                continue
             phi = self.phi_mm[spec]
             e = self.point("T05", phi, spec, cc.mu0_m, s, "e")[0]
             f = self.point("T05", phi, spec, cc.mu0_m, s, "f")[0]
             out[f"mu_n_{spec}"] = 0.5 * (e + f)
-        a = self.point("T02", self.phi_mm["phi200"], "phi200", cc.mu0_m, s, "a")[0]
-        d, T_d = self.point("T05", self.phi_mm["phi200"], "phi200", cc.mu0_m, s, "d")
-        out["ratio_eq_2_16"] = a / d
-        r = self.runs["T05"]
-        names = list(zero_points(r["period"], r["cycles"]))
-        ts = [zero_points(r["period"], r["cycles"])[p] for p in names]
-        mus = [self.point("T05", self.phi_mm["phi300"], "phi300", cc.mu0_m, s, p)[0] for p in names]
-        out["mu0_trend_phi300"] = trend_line_intercept(ts, mus)
-        e = self.point("T05", cc.phi_l_mm, "specL", cc.mu0_l, s, "e")[0]
-        f = self.point("T05", cc.phi_l_mm, "specL", cc.mu0_l, s, "f")[0]
-        out["mu_n_spec_l"] = 0.5 * (e + f)
-        out["T_T05_d_phi200"] = T_d
+        if want & {"ratio_eq_2_16", "T_T05_d_phi200"}:
+            a = self.point("T02", self.phi_mm["phi200"], "phi200", cc.mu0_m, s, "a")[0]
+            d, T_d = self.point("T05", self.phi_mm["phi200"], "phi200", cc.mu0_m, s, "d")
+            out["ratio_eq_2_16"] = a / d
+        if "mu0_trend_phi300" in want:
+            r = self.runs["T05"]
+            names_ = list(zero_points(r["period"], r["cycles"]))
+            ts = [zero_points(r["period"], r["cycles"])[p] for p in names_]
+            mus = [self.point("T05", self.phi_mm["phi300"], "phi300", cc.mu0_m, s, p)[0] for p in names_]
+            out["mu0_trend_phi300"] = trend_line_intercept(ts, mus)
+        if "mu_n_spec_l" in want:
+            e = self.point("T05", cc.phi_l_mm, "specL", cc.mu0_l, s, "e")[0]
+            f = self.point("T05", cc.phi_l_mm, "specL", cc.mu0_l, s, "f")[0]
+            out["mu_n_spec_l"] = 0.5 * (e + f)
+        if "T_T05_d_phi200" in want:
+            out["T_T05_d_phi200"] = T_d
         return out
 
 
@@ -207,7 +238,7 @@ def _fit(case: ThesisCase, base: Settings, effect: str, target: str, value: floa
     field, lo, hi = FIT_FIELD[effect]
 
     def g(x):
-        return case.observables(base.replace(**{field: x}))[target] - value
+        return case.observables(base.replace(**{field: x}), (target,))[target] - value
 
     xs = np.linspace(lo, hi, 13)
     gs = [g(x) for x in xs]
@@ -232,7 +263,7 @@ def _fit_pair(case: ThesisCase, base: Settings, effects, targets, meas):
         return base.replace(**{f[0]: float(v) for f, v in zip(fields, x, strict=False)})
 
     def res(x):
-        obs = case.observables(settings(x))
+        obs = case.observables(settings(x), targets)
         return [obs[t] / meas[t] - 1.0 for t in targets]
 
     off = np.array([getattr(base, f[0]) for f in fields])
