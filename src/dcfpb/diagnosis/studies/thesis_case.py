@@ -30,9 +30,9 @@ import numpy as np
 from scipy.optimize import brentq
 
 from ... import kernels as K
+from ...heat import soe_kernel
 from ...model import BearingModel
 from ...protocols import zero_points
-from ...simulate import orbit_history
 from ...testing_format.effects import Settings
 from ...testing_format.laws import scaled_law
 from ..axes import PAIR_GAIN
@@ -55,6 +55,8 @@ FIT_FIELD = {
     "wear": ("wear_per_m", -0.1, 0.3),
     "rig_inertia_friction": ("machine_friction_kN", -200.0, 200.0),
 }
+_EMPTY = np.zeros(0)
+_NO_SNAP = np.zeros(0, dtype=np.int64)
 OBSERVATIONS = ("mu_n_phi200", "mu_n_phi300", "mu_n_phi400", "ratio_eq_2_16", "mu0_trend_phi300", "mu_n_spec_l")
 
 
@@ -106,7 +108,9 @@ class ThesisCase:
 
     A run is cached by the fields that change the simulation only (machine friction F_m
     acts on the measured force, not on the run), once per heat model, and keeps only mu, T
-    at the protocol's zero points: the observables read nothing else.
+    at the protocol's zero points: the observables read nothing else.  A run stops at the
+    last zero point an observable reads; it keeps the heat kernel (SOE table) of the whole
+    protocol, so every step it computes is the same as in the whole run (the kernel is causal).
     """
 
     def __init__(self, cc: CaseConfig, data_dir=None):
@@ -130,7 +134,8 @@ class ThesisCase:
                 for p, ts in zero_points(period, t.cycles).items()
                 if int(round(ts / cc.dt_s)) < u.size
             }
-            self.runs[name] = {"u": u, "period": period, "cycles": t.cycles, "test": t, "points": points}
+            soe = soe_kernel(cc.dt_s, max(u.size * cc.dt_s, 2 * cc.dt_s))  # as simulate_orbit on all of u
+            self.runs[name] = {"u": u, "period": period, "cycles": t.cycles, "test": t, "points": points, "soe": soe}
         self.T0 = {
             (name, phi): initial_temperature(self.runs[name]["test"], phi, cc.T0_policy)[0]
             for name in ("T02", "T05")
@@ -145,12 +150,14 @@ class ThesisCase:
             self.travel_before_mm[t.test] = acc
             acc += 4.0 * t.amplitude_mm * t.cycles
 
-    def _kind_run(self, kind: str, name: str, phi_mm: float, mu0: float, T0: float, s: Settings):
-        """(mu, T in degC) at the zero points of one heat model's run (cached on what the run depends on)."""
+    def _kind_run(self, kind: str, name: str, phi_mm: float, mu0: float, T0: float, s: Settings, upto: int):
+        """(mu, T in degC) at the first ``upto`` zero points of one heat model's run (cached on what the run
+        depends on)."""
         key = (kind, name, phi_mm, mu0, T0, s.T0_offset_c, s.pressure, s.velocity, s.temperature)
         key += (s.heat_partition, s.wear_per_m)
-        if key in self.memo:
-            return self.memo[key]
+        hit = self.memo.get(key)
+        if hit is not None and hit[0].size >= upto:
+            return hit[0][:upto], hit[1][:upto]
         r = self.runs[name]
         m = BearingModel(
             phi_mm=phi_mm,
@@ -165,35 +172,44 @@ class ThesisCase:
             heat_partition=min(max(s.heat_partition, 0.0), 1.0),
             grid_extent_mm=250.0,
         )
-        mf = None
+        idx = np.array(list(r["points"].values())[:upto], dtype=np.int64)
+        n = int(idx[-1]) + 1
+        mf = _EMPTY
         if s.wear_per_m != 0.0:
             # mu0 was read at t -> 0 of T05 (Fig 2-30): the wear factor is 1 there, < 1 on earlier tests
             start = self.travel_before_mm[name] - self.travel_before_mm["T05"]
             travel = start + np.concatenate([[0.0], np.cumsum(np.abs(np.diff(r["u"])))])
-            mf = np.maximum(1.0 + s.wear_per_m * travel * 1e-3, 0.05)
-        hist, _, _ = orbit_history(r["u"], None, self.cc.dt_s, m, None, mf)
-        idx = np.array(list(r["points"].values()), dtype=np.int64)
+            mf = np.ascontiguousarray(np.maximum(1.0 + s.wear_per_m * travel * 1e-3, 0.05)[:n])
+        ux = np.ascontiguousarray(r["u"][:n], dtype=np.float64)
+        s_k, w_k = r["soe"]
+        hist, _, _ = K.orbit_kernel(
+            ux, np.zeros_like(ux), _EMPTY, m.kernel_params(self.cc.dt_s, False), m.law_array(), s_k, w_k, mf, _NO_SNAP
+        )
         out = (hist[idx, K.H_MU], hist[idx, K.H_T])
         self.n_runs += 1
         self.memo[key] = out
         return out
 
-    def _run(self, name: str, phi_mm: float, mu0: float, T0: float, s: Settings):
-        """(mu, T) at the zero points: the heat models mixed by ``s.heat_resolution``."""
+    def _run(self, name: str, phi_mm: float, mu0: float, T0: float, s: Settings, upto: int):
+        """(mu, T) at the first ``upto`` zero points: the heat models mixed by ``s.heat_resolution``."""
         out = None
         for k, w in ((self.cc.model, 1.0 - s.heat_resolution), ("precise", s.heat_resolution)):
             if w <= 0:
                 continue
-            mu, T = self._kind_run(k, name, phi_mm, mu0, T0, s)
+            mu, T = self._kind_run(k, name, phi_mm, mu0, T0, s, upto)
             out = (w * mu, w * T) if out is None else (out[0] + w * mu, out[1] + w * T)
         return out
 
-    def point(self, name, phi_mm, spec_name, mu0, s: Settings, point: str):
-        """(mu, T) at a named zero-displacement point; mu includes the machine friction F_m / N."""
+    def point(self, name, phi_mm, spec_name, mu0, s: Settings, point: str, last: str | None = None):
+        """(mu, T) at a named zero-displacement point; mu includes the machine friction F_m / N.
+
+        ``last``: the latest point the caller reads from this run (default ``point``), so one run serves them.
+        """
         r = self.runs[name]
         T0 = self.T0[(name, spec_name)] if spec_name in ("phi200", "phi300", "phi400") else self.T0[(name, "phi400")]
-        mu, T = self._run(name, phi_mm, mu0, T0, s)
-        i = list(r["points"]).index(point)
+        order = list(r["points"])
+        i = order.index(point)
+        mu, T = self._run(name, phi_mm, mu0, T0, s, max(i, order.index(last or point)) + 1)
         n_kn = r["test"].pressure_mpa * math.pi * phi_mm**2 / 4.0 / 1e3
         return float(mu[i]) + s.machine_friction_kN / n_kn, float(T[i])
 
@@ -211,7 +227,7 @@ class ThesisCase:
             if f"mu_n_{spec}" not in want:
                 continue
             phi = self.phi_mm[spec]
-            e = self.point("T05", phi, spec, cc.mu0_m, s, "e")[0]
+            e = self.point("T05", phi, spec, cc.mu0_m, s, "e", "f")[0]
             f = self.point("T05", phi, spec, cc.mu0_m, s, "f")[0]
             out[f"mu_n_{spec}"] = 0.5 * (e + f)
         if want & {"ratio_eq_2_16", "T_T05_d_phi200"}:
@@ -222,10 +238,10 @@ class ThesisCase:
             r = self.runs["T05"]
             names_ = list(zero_points(r["period"], r["cycles"]))
             ts = [zero_points(r["period"], r["cycles"])[p] for p in names_]
-            mus = [self.point("T05", self.phi_mm["phi300"], "phi300", cc.mu0_m, s, p)[0] for p in names_]
+            mus = [self.point("T05", self.phi_mm["phi300"], "phi300", cc.mu0_m, s, p, names_[-1])[0] for p in names_]
             out["mu0_trend_phi300"] = trend_line_intercept(ts, mus)
         if "mu_n_spec_l" in want:
-            e = self.point("T05", cc.phi_l_mm, "specL", cc.mu0_l, s, "e")[0]
+            e = self.point("T05", cc.phi_l_mm, "specL", cc.mu0_l, s, "e", "f")[0]
             f = self.point("T05", cc.phi_l_mm, "specL", cc.mu0_l, s, "f")[0]
             out["mu_n_spec_l"] = 0.5 * (e + f)
         if "T_T05_d_phi200" in want:
