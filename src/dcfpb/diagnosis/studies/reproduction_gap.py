@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from functools import cache
 
 import numpy as np
 import pandas as pd
@@ -26,8 +27,9 @@ from ...friction import mu as friction_mu
 from ...ground_motions.record import load_record, scale_to_pgv
 from ...model import BearingModel, radius_from_period
 from ...simulate import simulate_sdof
-from ...t05 import t05_protocol, t05_run
+from ...t05 import t05_bearing, t05_protocol
 from ...thesis.tables import table_a_1
+from .orbit_prefix import orbit_prefix
 
 _POINTS = thesis_mu0_points()
 TABLE_4_9_PHI_MM, TABLE_4_9 = next(
@@ -77,11 +79,18 @@ class Variant:
 
 def t05_points(v: Variant, phi_mm: float, mu0: float, T0_c: float = thesis.SPECIMEN.T0_c) -> dict[str, float]:
     """mu at T05 points e, f and the temperature at point d (degC) of variant v (section 2.4.4, eq 4-1)."""
+    return dict(_t05_points(v, phi_mm, mu0, T0_c))
+
+
+@cache
+def _t05_points(v: Variant, phi_mm: float, mu0: float, T0_c: float) -> dict[str, float]:
+    # a root search and the score ask for the same run more than once (brentq re-evaluates its bracket)
     protocol = t05_protocol()
-    model = v.bearing(phi_mm, mu0, T0_c)
+    model = t05_bearing(v.bearing(phi_mm, mu0, T0_c))
     # "per plate": +-A on each plate, i.e. twice the relative displacement at the same period
-    u, hist = t05_run(model, v.dt_s, amplitude_scale=2.0 if v.amplitude == "per plate" else 1.0)
+    u = protocol.displacement_mm(v.dt_s, amplitude_scale=2.0 if v.amplitude == "per plate" else 1.0)
     idx = {p: protocol.point_step(p, v.dt_s) for p in ("d", "e", "f")}
+    hist = orbit_prefix(u, max(idx.values()) + 1, v.dt_s, model)  # the run after f cannot change d, e, f
     mu, temp = hist[:, K.H_MU], hist[:, K.H_T]
     out = {"T_d": float(temp[idx["d"]])}
     for p in ("e", "f"):
@@ -99,6 +108,7 @@ def mu_n_of(v: Variant, phi_mm: float, mu0: float) -> float:
     return 0.5 * (p["e"] + p["f"])
 
 
+@cache
 def mu0_of(v: Variant, phi_mm: float, mu_n: float) -> float:
     """mu0 whose T05 points e, f average to mu_n with variant v (section 2.4.4); NaN if none <= 5."""
 
@@ -242,21 +252,25 @@ def earthquake_values(v: Variant) -> dict[str, float]:
 
     RSN 182: C1 unscaled, phi100, Tb 6 s, at the thesis mu0 of Table 4-9 (mm).
     """
+    return dict(_earthquake_values(v.model, v.heat_partition, v.dt_s))
+
+
+@cache
+def _earthquake_values(model_kind: str, heat_partition: float, dt_s: float) -> dict[str, float]:
+    # the runs see only these three fields of a Variant: variants that share them share the runs
     out = {}
     rec = load_record(RSN_A1)
     _, c1, _ = scale_to_pgv(rec, PGV_A1_MM_S)
     model = BearingModel(
-        phi_mm=thesis.SPECIMEN.phi_mm, mu0=thesis.SPECIMEN.mu0, model=v.model, heat_partition=v.heat_partition
+        phi_mm=thesis.SPECIMEN.phi_mm, mu0=thesis.SPECIMEN.mu0, model=model_kind, heat_partition=heat_partition
     )
-    ds = simulate_sdof(c1, None, rec.dt_s, model, dt_s=v.dt_s)
+    ds = simulate_sdof(c1, None, rec.dt_s, model, dt_s=dt_s)
     out["Table A-1 T_max NCC-C1 (degC)"] = float(np.nanmax(ds["T"].values))
     rec = load_record(RSN_49)
     rs = radius_from_period(6.0)
     for mu_n, mu0 in TABLE_4_9:
-        m = BearingModel(
-            phi_mm=TABLE_4_9_PHI_MM, Rs_mm=rs, mu0=mu0, model="simplified", heat_partition=v.heat_partition
-        )
-        ds = simulate_sdof(rec.acc_c1_g, None, rec.dt_s, m, dt_s=v.dt_s)
+        m = BearingModel(phi_mm=TABLE_4_9_PHI_MM, Rs_mm=rs, mu0=mu0, model="simplified", heat_partition=heat_partition)
+        ds = simulate_sdof(rec.acc_c1_g, None, rec.dt_s, m, dt_s=dt_s)
         out[f"Table 4-9 d_1D RSN 182 mu_n {mu_n:g} (mm)"] = float(ds.attrs["d_max_mm"])
     return out
 

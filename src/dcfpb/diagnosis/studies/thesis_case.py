@@ -30,12 +30,12 @@ import numpy as np
 from scipy.optimize import brentq
 
 from ... import kernels as K
-from ...heat import soe_kernel
 from ...model import BearingModel
 from ...protocols import zero_points
 from ...testing_format.effects import Settings
 from ...testing_format.laws import scaled_law
 from ..axes import PAIR_GAIN
+from .orbit_prefix import orbit_prefix
 
 CANDIDATES = (
     "heat_partition",
@@ -55,8 +55,6 @@ FIT_FIELD = {
     "wear": ("wear_per_m", -0.1, 0.3),
     "rig_inertia_friction": ("machine_friction_kN", -200.0, 200.0),
 }
-_EMPTY = np.zeros(0)
-_NO_SNAP = np.zeros(0, dtype=np.int64)
 OBSERVATIONS = ("mu_n_phi200", "mu_n_phi300", "mu_n_phi400", "ratio_eq_2_16", "mu0_trend_phi300", "mu_n_spec_l")
 
 
@@ -134,8 +132,7 @@ class ThesisCase:
                 for p, ts in zero_points(period, t.cycles).items()
                 if int(round(ts / cc.dt_s)) < u.size
             }
-            soe = soe_kernel(cc.dt_s, max(u.size * cc.dt_s, 2 * cc.dt_s))  # as simulate_orbit on all of u
-            self.runs[name] = {"u": u, "period": period, "cycles": t.cycles, "test": t, "points": points, "soe": soe}
+            self.runs[name] = {"u": u, "period": period, "cycles": t.cycles, "test": t, "points": points}
         self.T0 = {
             (name, phi): initial_temperature(self.runs[name]["test"], phi, cc.T0_policy)[0]
             for name in ("T02", "T05")
@@ -151,8 +148,7 @@ class ThesisCase:
             acc += 4.0 * t.amplitude_mm * t.cycles
 
     def _kind_run(self, kind: str, name: str, phi_mm: float, mu0: float, T0: float, s: Settings, upto: int):
-        """(mu, T in degC) at the first ``upto`` zero points of one heat model's run (cached on what the run
-        depends on)."""
+        """(mu, T in degC) at the first ``upto`` zero points of one heat model's run, cached on what it depends on."""
         key = (kind, name, phi_mm, mu0, T0, s.T0_offset_c, s.pressure, s.velocity, s.temperature)
         key += (s.heat_partition, s.wear_per_m)
         hit = self.memo.get(key)
@@ -173,18 +169,13 @@ class ThesisCase:
             grid_extent_mm=250.0,
         )
         idx = np.array(list(r["points"].values())[:upto], dtype=np.int64)
-        n = int(idx[-1]) + 1
-        mf = _EMPTY
+        mf = None
         if s.wear_per_m != 0.0:
             # mu0 was read at t -> 0 of T05 (Fig 2-30): the wear factor is 1 there, < 1 on earlier tests
             start = self.travel_before_mm[name] - self.travel_before_mm["T05"]
             travel = start + np.concatenate([[0.0], np.cumsum(np.abs(np.diff(r["u"])))])
-            mf = np.ascontiguousarray(np.maximum(1.0 + s.wear_per_m * travel * 1e-3, 0.05)[:n])
-        ux = np.ascontiguousarray(r["u"][:n], dtype=np.float64)
-        s_k, w_k = r["soe"]
-        hist, _, _ = K.orbit_kernel(
-            ux, np.zeros_like(ux), _EMPTY, m.kernel_params(self.cc.dt_s, False), m.law_array(), s_k, w_k, mf, _NO_SNAP
-        )
+            mf = np.maximum(1.0 + s.wear_per_m * travel * 1e-3, 0.05)
+        hist = orbit_prefix(r["u"], int(idx[-1]) + 1, self.cc.dt_s, m, mf)
         out = (hist[idx, K.H_MU], hist[idx, K.H_T])
         self.n_runs += 1
         self.memo[key] = out
