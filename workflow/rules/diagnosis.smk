@@ -115,7 +115,7 @@ rule write_thesis_case:
         "benchmarks/diagnosis/write_thesis_case.tsv"
     conda:
         ENV
-    threads: 2
+    threads: 1
     resources:
         runtime=10,
         mem_mb=1000,

@@ -6,7 +6,7 @@ from dcfpb.provenance import write_table, write_text
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg
-    res, md, table = thesis_case(cfg, log, workers=snakemake.threads)
+    res, md, table = thesis_case(cfg, log)
     write_table(
         table,
         snakemake.output.table,

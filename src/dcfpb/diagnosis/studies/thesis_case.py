@@ -258,8 +258,13 @@ def _fit(case: ThesisCase, base: Settings, effect: str, target: str, value: floa
     return None if abs(gs[k]) > 1e-3 * abs(value) else float(xs[k])
 
 
-def _fit_pair(case: ThesisCase, base: Settings, effects, targets, meas):
-    """Two effects' parameters reproducing two calibration values (bounded least squares), or None."""
+def _fit_pair(case: ThesisCase, base: Settings, effects, targets, meas, start=None):
+    """Two effects' parameters reproducing two calibration values (bounded least squares).
+
+    ``start``: the search's first point (e.g. the same pair's end point on a neighbouring model), else the
+    base values (the range's middle for a base value on a bound).  Returns (the parameters or None when
+    the search ends more than 2e-3 off a value, the search's end point).
+    """
     from scipy.optimize import least_squares
 
     fields = [FIT_FIELD[e] for e in effects]
@@ -274,15 +279,19 @@ def _fit_pair(case: ThesisCase, base: Settings, effects, targets, meas):
         return [obs[t] / meas[t] - 1.0 for t in targets]
 
     off = np.array([getattr(base, f[0]) for f in fields])
-    x0 = np.clip(np.where((off > lo) & (off < hi), off, 0.5 * (lo + hi)), lo + 1e-9, hi - 1e-9)
+    x0 = np.where((off > lo) & (off < hi), off, 0.5 * (lo + hi)) if start is None else np.asarray(start, dtype=float)
+    x0 = np.clip(x0, lo + 1e-9, hi - 1e-9)
     sol = least_squares(res, x0, bounds=(lo, hi), x_scale=hi - lo, max_nfev=40, xtol=1e-6, ftol=1e-8)
     if np.max(np.abs(sol.fun)) > 2e-3:
-        return None
-    return [float(v) for v in sol.x]
+        return None, sol.x
+    return [float(v) for v in sol.x], sol.x
 
 
-def _model_case(model: str, cfg: dict, calibrate_on: str, data_dir, log, pair_targets, meas, checks) -> dict:
-    """The real case for one model kind (see ``run_thesis_case``)."""
+def _model_case(model: str, cfg: dict, calibrate_on: str, data_dir, log, pair_targets, meas, checks, starts=None):
+    """The real case for one model kind (see ``run_thesis_case``) and the two-effect searches' end points.
+
+    ``starts``: {pair of effects: first point of its search} (from another model), or None.
+    """
     cc = case_config(cfg, model)
     case = ThesisCase(cc, data_dir)
     base = Settings(heat_resolution=1.0 if model == "precise" else 0.0)
@@ -312,12 +321,13 @@ def _model_case(model: str, cfg: dict, calibrate_on: str, data_dir, log, pair_ta
     best = min(fitted, key=lambda r: r["check_error_mean"]) if fitted else None
     adequacy = adequacy_scalar(rows[0], best, checks, meas) if best is not None else None
     pairs = []
+    ends = {}
     pair_checks = [o for o in OBSERVATIONS if o not in (pair_targets or ())]
     names = [e for e in CANDIDATES if not (model == "precise" and e == "heat_resolution")] if pair_targets else []
     for a in range(len(names)):
         for b in range(a + 1, len(names)):
             eff = (names[a], names[b])
-            x = _fit_pair(case, base, eff, pair_targets, meas)
+            x, ends[eff] = _fit_pair(case, base, eff, pair_targets, meas, (starts or {}).get(eff))
             row = {"effects": " + ".join(eff), "params": "", "values": None}
             if x is not None:
                 s = base.replace(**{FIT_FIELD[e][0]: v for e, v in zip(eff, x, strict=False)})
@@ -329,7 +339,7 @@ def _model_case(model: str, cfg: dict, calibrate_on: str, data_dir, log, pair_ta
                 log.info("thesis case %s: pair %s -> %s", model, row["effects"], row["params"] or "no solution")
             pairs.append(row)
     base_pair_err = float(np.mean([abs(rows[0][c] / meas[c] - 1.0) for c in pair_checks]))
-    return {
+    return ends, {
         "mu0_m": cc.mu0_m,
         "mu0_l": cc.mu0_l,
         "T0_policy": str(cc.T0_policy),
@@ -354,31 +364,18 @@ def run_thesis_case(
     """Baseline gaps, per-candidate calibration on ``calibrate_on`` and the checks on the other values.
 
     With ``pair_targets`` (two observation names; None to skip) every pair of candidates is
-    also calibrated on those two values and checked on the remaining ones.  The models run on
-    ``workers`` processes (independent; the result does not depend on it).
+    also calibrated on those two values and checked on the remaining ones.  The models run in
+    the order given, each pair's search starting from its end point on the previous model (the
+    models differ little, so the search is short; the solution is the same within its tolerance).
+    ``workers`` has no effect (one process: the models depend on each other's end points).
     """
     meas = measured_values(data_dir)
     checks = [o for o in OBSERVATIONS if o != calibrate_on]
     out = {"measured": meas, "calibrate_on": calibrate_on, "checks": checks, "models": {}}
-    args = [(m, cfg, calibrate_on, data_dir, log, pair_targets, meas, checks) for m in models]
-    if workers > 1 and len(models) > 1:
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
-
-        # fork: a spawned child would re-run the calling script (Snakemake scripts have no __main__ guard)
-        with ProcessPoolExecutor(
-            max_workers=min(workers, len(models)), mp_context=multiprocessing.get_context("fork")
-        ) as pool:
-            results = list(pool.map(_model_case_task, args))
-    else:
-        results = [_model_case(*a) for a in args]
-    for m, r in zip(models, results, strict=False):
-        out["models"][m] = r
+    starts = None
+    for m in models:
+        starts, out["models"][m] = _model_case(m, cfg, calibrate_on, data_dir, log, pair_targets, meas, checks, starts)
     return out
-
-
-def _model_case_task(args):
-    return _model_case(*args)
 
 
 SURVIVE_FRACTION = 0.5  # a check value still shows its gap when at least half of it survives the effect
