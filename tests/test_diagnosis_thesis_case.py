@@ -54,3 +54,43 @@ def test_scalar_adequacy_flags_a_value_whose_gap_survives_the_best_effect():
     # b keeps 75 % of its -20 % gap (>= 10 % of the value); c keeps 60 % but only -3 %; a is closed
     assert keep == {"a": False, "b": True, "c": False} and adq["survives"]
     assert not adequacy_scalar(base, {"effect": "x", "a": 1.0, "b": 1.0, "c": 1.0}, ["a", "b", "c"], meas)["survives"]
+
+
+def test_machine_friction_acts_on_the_measured_force_only_so_it_reuses_the_run(case):
+    case.observables(Settings())
+    n = case.n_runs
+    case.observables(Settings(machine_friction_kN=35.0))
+    assert case.n_runs == n
+
+
+def test_a_fit_reads_its_target_only_and_gets_the_full_set_s_value():
+    cfg = load_config(["config/config.yaml"], schema=CONFIG_SCHEMA)
+    fresh = ThesisCase(case_config(cfg, "simplified"))
+    s = Settings(temperature=0.8)
+    only = fresh.observables(s, ("mu_n_phi400",))
+    assert list(only) == ["mu_n_phi400"] and fresh.n_runs == 1  # one T05 run, phi400
+    assert only["mu_n_phi400"] == fresh.observables(s)["mu_n_phi400"]
+
+
+def test_heat_resolution_mixes_the_two_heat_models_without_new_runs(case):
+    simple = case.observables(Settings(heat_resolution=0.0))["mu_n_phi400"]
+    precise = case.observables(Settings(heat_resolution=1.0))["mu_n_phi400"]
+    n = case.n_runs
+    mixed = case.observables(Settings(heat_resolution=0.3))["mu_n_phi400"]
+    assert case.n_runs == n
+    assert mixed == pytest.approx(0.7 * simple + 0.3 * precise, rel=1e-12)
+    assert precise != pytest.approx(simple, rel=1e-3)  # the mix is not trivially one model
+
+
+def test_pair_search_from_another_start_lands_on_the_same_solution(case):
+    from dcfpb.diagnosis.studies.thesis_case import _fit_pair
+
+    meas = measured_values()
+    pair, targets = ("temperature", "initial_temperature"), ("mu_n_phi400", "ratio_eq_2_16")
+    cold, _ = _fit_pair(case, Settings(), pair, targets, meas)
+    warm, _ = _fit_pair(case, Settings(), pair, targets, meas, start=(0.3, -40.0))
+    assert cold is not None and warm is not None
+    assert warm == pytest.approx(cold, rel=1e-5, abs=1e-5)
+    obs = case.observables(Settings(temperature=warm[0], T0_offset_c=warm[1]))
+    assert obs["mu_n_phi400"] == pytest.approx(meas["mu_n_phi400"], rel=1e-5)
+    assert obs["ratio_eq_2_16"] == pytest.approx(meas["ratio_eq_2_16"], rel=1e-5)

@@ -54,3 +54,17 @@ def test_calibration_error_uses_only_calibration_points(monkeypatch):
     monkeypatch.setattr(R, "mu0_of", lambda v, phi, mu_n: seen.append(mu_n) or 1.0)
     R.calibration_error(R.Variant())
     assert tuple(seen) == R.CALIBRATION_MU_N
+
+
+def test_t05_points_are_those_of_the_whole_t05_run():
+    from dcfpb import kernels as K
+    from dcfpb.t05 import t05_protocol, t05_run
+
+    v = R.Variant(heat_partition=0.6)
+    got = R.t05_points(v, 200.0, 0.075, 23.82)
+    _, hist = t05_run(v.bearing(200.0, 0.075, 23.82), v.dt_s)
+    p = t05_protocol()
+    assert got["T_d"] == hist[p.point_step("d"), K.H_T]
+    assert (got["e"], got["f"]) == (hist[p.point_step("e"), K.H_MU], hist[p.point_step("f"), K.H_MU])
+    got["e"] = -1.0  # the caller's copy: the cached run stays as computed
+    assert R.t05_points(v, 200.0, 0.075, 23.82)["e"] == hist[p.point_step("e"), K.H_MU]
