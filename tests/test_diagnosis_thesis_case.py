@@ -94,3 +94,15 @@ def test_pair_search_from_another_start_lands_on_the_same_solution(case):
     obs = case.observables(Settings(temperature=warm[0], T0_offset_c=warm[1]))
     assert obs["mu_n_phi400"] == pytest.approx(meas["mu_n_phi400"], rel=1e-5)
     assert obs["ratio_eq_2_16"] == pytest.approx(meas["ratio_eq_2_16"], rel=1e-5)
+
+
+def test_rule_entry_point_gives_the_stage_s_table():
+    from dcfpb.diagnosis.stage import thesis_case
+    from dcfpb.diagnosis.studies.thesis_case import thesis_case_stage
+
+    cfg = load_config(["config/config.yaml"], schema=CONFIG_SCHEMA)
+    cfg["diagnosis"]["thesis_case"] = {"models": ["simplified"], "pairs": False}
+    _, md_a, table_a = thesis_case(cfg, None)
+    _, md_b, table_b = thesis_case_stage(cfg, None)
+    assert md_a == md_b
+    assert table_a.equals(table_b)

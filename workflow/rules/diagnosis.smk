@@ -1,5 +1,5 @@
 # Stage "diagnosis": sim-to-real gap diagnosis (packages dcfpb.diagnosis and dcfpb.lab,
-# entry points in dcfpb.diagnosis.stage; write_reproduction_gap: dcfpb.diagnosis.studies.reproduction_gap).
+# entry points in dcfpb.diagnosis.stage; write_thesis_case, write_reproduction_gap: dcfpb.diagnosis.studies).
 #
 #   emulate_lab_tests     thesis protocols (diagnosis.lab: Table 2-2 subset) on the virtual test rig with
 #                         the planted effects -> EMULATED measured-test files (+ truth.json)
@@ -121,7 +121,7 @@ rule write_thesis_case:
         mem_mb=1000,
     params:
         cfg=config_subset("diagnosis", "validation", "model"),
-        code=code_version("dcfpb.diagnosis.stage"),
+        code=code_version("dcfpb.diagnosis.studies.thesis_case"),
     script:
         "../scripts/diagnosis_thesis_case.py"
 

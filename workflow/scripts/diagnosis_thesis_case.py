@@ -1,12 +1,12 @@
 """Rule write_thesis_case: diagnosis of the validation model against the thesis's experiment-derived values."""
 
-from dcfpb.diagnosis.stage import thesis_case
+from dcfpb.diagnosis.studies.thesis_case import thesis_case_stage
 from dcfpb.pipeline import script_logging
 from dcfpb.provenance import write_table, write_text
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg
-    res, md, table = thesis_case(cfg, log)
+    res, md, table = thesis_case_stage(cfg, log)
     write_table(
         table,
         snakemake.output.table,

@@ -592,3 +592,24 @@ def thesis_case_markdown(res: dict) -> str:
         lines.append("")
     lines += ["Measured values: " + ", ".join(f"{obs_label[o]} = {meas[o]:g}" for o in OBSERVATIONS) + ".", ""]
     return "\n".join(lines)
+
+
+def thesis_case_stage(cfg: dict, log=None):
+    """Entry point of rule write_thesis_case: (result, Markdown, table) of the real case.
+
+    The same as ``dcfpb.diagnosis.stage.thesis_case`` without importing the rest of the stage.
+    """
+    import pandas as pd
+
+    from ...config_schema import fill_defaults
+
+    t = fill_defaults("diagnosis", cfg["diagnosis"])["thesis_case"]
+    res = run_thesis_case(
+        cfg,
+        calibrate_on=t["calibrate_on"],
+        models=tuple(t["models"]),
+        log=log,
+        pair_targets=tuple(t["pair_targets"]) if t["pairs"] else None,
+    )
+    rows = [{"model": model, **r} for model, m in res["models"].items() for r in m["rows"]]
+    return res, thesis_case_markdown(res), pd.DataFrame(rows)
