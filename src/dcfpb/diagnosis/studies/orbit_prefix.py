@@ -36,8 +36,9 @@ def orbit_prefix(u_mm, n_steps: int, dt_s: float, model: BearingModel, mu_factor
     if not 1 <= n_steps <= u.size:
         raise ValueError(f"n_steps: expected 1..{u.size} (the protocol's steps), got {n_steps}")
     s, w = whole_run_soe(float(dt_s), int(u.size))
-    ux = np.ascontiguousarray(u[:n_steps])
-    mf = _EMPTY if mu_factor is None else np.ascontiguousarray(np.asarray(mu_factor, dtype=np.float64)[:n_steps])
+    # writeable copies: a read-only input would make numba compile another specialisation of the kernel
+    ux = np.array(u[:n_steps], dtype=np.float64)
+    mf = _EMPTY if mu_factor is None else np.array(np.asarray(mu_factor, dtype=np.float64)[:n_steps])
     hist, _, _ = K.orbit_kernel(
         ux, np.zeros_like(ux), _EMPTY, model.kernel_params(dt_s, False), model.law_array(), s, w, mf, _NO_SNAP
     )

@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
-from functools import cache
+from functools import cache, lru_cache
 
 import numpy as np
 import pandas as pd
@@ -88,7 +88,7 @@ def _t05_points(v: Variant, phi_mm: float, mu0: float, T0_c: float) -> dict[str,
     protocol = t05_protocol()
     model = t05_bearing(v.bearing(phi_mm, mu0, T0_c))
     # "per plate": +-A on each plate, i.e. twice the relative displacement at the same period
-    u = protocol.displacement_mm(v.dt_s, amplitude_scale=2.0 if v.amplitude == "per plate" else 1.0)
+    u = _t05_displacement_mm(v.dt_s, 2.0 if v.amplitude == "per plate" else 1.0)
     idx = {p: protocol.point_step(p, v.dt_s) for p in ("d", "e", "f")}
     hist = orbit_prefix(u, max(idx.values()) + 1, v.dt_s, model)  # the run after f cannot change d, e, f
     mu, temp = hist[:, K.H_MU], hist[:, K.H_T]
@@ -100,6 +100,14 @@ def _t05_points(v: Variant, phi_mm: float, mu0: float, T0_c: float) -> dict[str,
         else:
             out[p] = float(mu[idx[p]])
     return out
+
+
+@lru_cache(maxsize=8)
+def _t05_displacement_mm(dt_s: float, amplitude_scale: float) -> np.ndarray:
+    """T05 u(t) (mm) at step dt_s (s), one read-only array per step and amplitude (Table 2-2)."""
+    u = t05_protocol().displacement_mm(dt_s, amplitude_scale)
+    u.flags.writeable = False
+    return u
 
 
 def mu_n_of(v: Variant, phi_mm: float, mu0: float) -> float:
