@@ -29,12 +29,13 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
+from ... import kernels as K
 from ...model import BearingModel
 from ...protocols import zero_points
-from ...simulate import simulate_orbit
 from ...testing_format.effects import Settings
 from ...testing_format.laws import scaled_law
 from ..axes import PAIR_GAIN
+from .orbit_prefix import orbit_prefix
 
 CANDIDATES = (
     "heat_partition",
@@ -101,7 +102,14 @@ def measured_values(data_dir=None) -> dict[str, float]:
 
 
 class ThesisCase:
-    """Model observables of the thesis values for given Settings (runs cached)."""
+    """Model observables of the thesis values for given Settings (runs cached).
+
+    A run is cached by the fields that change the simulation only (machine friction F_m
+    acts on the measured force, not on the run), once per heat model, and keeps only mu, T
+    at the protocol's zero points: the observables read nothing else.  A run stops at the
+    last zero point an observable reads; it keeps the heat kernel (SOE table) of the whole
+    protocol, so every step it computes is the same as in the whole run (the kernel is causal).
+    """
 
     def __init__(self, cc: CaseConfig, data_dir=None):
         from ...protocols import lab_protocol, protocol_period_s
@@ -112,13 +120,19 @@ class ThesisCase:
         tests = {t.test: t for t in load_dependency_tests(data_dir)}
         self.runs = {}
         self.memo: dict = {}
+        self.n_runs = 0
         for name in ("T02", "T05"):
             t = tests[name]
             period = protocol_period_s(t)
             _, u = lab_protocol(t, cc.dt_s)
             if name == "T02":
                 u = u[: int(round(0.6 * period / cc.dt_s)) + 1]  # point a = T/2: the rest cannot change it
-            self.runs[name] = {"u": u, "period": period, "cycles": t.cycles, "test": t}
+            points = {
+                p: int(round(ts / cc.dt_s))
+                for p, ts in zero_points(period, t.cycles).items()
+                if int(round(ts / cc.dt_s)) < u.size
+            }
+            self.runs[name] = {"u": u, "period": period, "cycles": t.cycles, "test": t, "points": points}
         self.T0 = {
             (name, phi): initial_temperature(self.runs[name]["test"], phi, cc.T0_policy)[0]
             for name in ("T02", "T05")
@@ -133,72 +147,96 @@ class ThesisCase:
             self.travel_before_mm[t.test] = acc
             acc += 4.0 * t.amplitude_mm * t.cycles
 
-    def _run(self, name: str, phi_mm: float, mu0: float, T0: float, s: Settings):
-        key = (name, phi_mm, mu0, T0, s)
-        if key in self.memo:
-            return self.memo[key]
+    def _kind_run(self, kind: str, name: str, phi_mm: float, mu0: float, T0: float, s: Settings, upto: int):
+        """(mu, T in degC) at the first ``upto`` zero points of one heat model's run, cached on what it depends on."""
+        key = (kind, name, phi_mm, mu0, T0, s.T0_offset_c, s.pressure, s.velocity, s.temperature)
+        key += (s.heat_partition, s.wear_per_m)
+        hit = self.memo.get(key)
+        if hit is not None and hit[0].size >= upto:
+            return hit[0][:upto], hit[1][:upto]
         r = self.runs[name]
+        m = BearingModel(
+            phi_mm=phi_mm,
+            Rs_mm=self.cc.Rs_mm,
+            mu0=mu0,
+            model=kind,
+            pressure_mpa=r["test"].pressure_mpa,
+            T0_c=T0 + s.T0_offset_c,
+            law=scaled_law("thesis", s.pressure, max(s.velocity, 0.0), max(s.temperature, 0.0)),
+            velocity_dep=s.velocity > 0,
+            temperature_dep=s.temperature > 0,
+            heat_partition=min(max(s.heat_partition, 0.0), 1.0),
+            grid_extent_mm=250.0,
+        )
+        idx = np.array(list(r["points"].values())[:upto], dtype=np.int64)
+        mf = None
+        if s.wear_per_m != 0.0:
+            # mu0 was read at t -> 0 of T05 (Fig 2-30): the wear factor is 1 there, < 1 on earlier tests
+            start = self.travel_before_mm[name] - self.travel_before_mm["T05"]
+            travel = start + np.concatenate([[0.0], np.cumsum(np.abs(np.diff(r["u"])))])
+            mf = np.maximum(1.0 + s.wear_per_m * travel * 1e-3, 0.05)
+        hist = orbit_prefix(r["u"], int(idx[-1]) + 1, self.cc.dt_s, m, mf)
+        out = (hist[idx, K.H_MU], hist[idx, K.H_T])
+        self.n_runs += 1
+        self.memo[key] = out
+        return out
+
+    def _run(self, name: str, phi_mm: float, mu0: float, T0: float, s: Settings, upto: int):
+        """(mu, T) at the first ``upto`` zero points: the heat models mixed by ``s.heat_resolution``."""
         out = None
         for k, w in ((self.cc.model, 1.0 - s.heat_resolution), ("precise", s.heat_resolution)):
             if w <= 0:
                 continue
-            m = BearingModel(
-                phi_mm=phi_mm,
-                Rs_mm=self.cc.Rs_mm,
-                mu0=mu0,
-                model=k,
-                pressure_mpa=r["test"].pressure_mpa,
-                T0_c=T0 + s.T0_offset_c,
-                law=scaled_law("thesis", s.pressure, max(s.velocity, 0.0), max(s.temperature, 0.0)),
-                velocity_dep=s.velocity > 0,
-                temperature_dep=s.temperature > 0,
-                heat_partition=min(max(s.heat_partition, 0.0), 1.0),
-                grid_extent_mm=250.0,
-            )
-            mf = None
-            if s.wear_per_m != 0.0:
-                # mu0 was read at t -> 0 of T05 (Fig 2-30): the wear factor is 1 there, < 1 on earlier tests
-                start = self.travel_before_mm[name] - self.travel_before_mm["T05"]
-                travel = start + np.concatenate([[0.0], np.cumsum(np.abs(np.diff(r["u"])))])
-                mf = np.maximum(1.0 + s.wear_per_m * travel * 1e-3, 0.05)
-            ds = simulate_orbit(r["u"], None, self.cc.dt_s, m, mu_factor=mf)
-            mu, T = ds["mu"].values, ds["T"].values
+            mu, T = self._kind_run(k, name, phi_mm, mu0, T0, s, upto)
             out = (w * mu, w * T) if out is None else (out[0] + w * mu, out[1] + w * T)
-        self.memo[key] = out
         return out
 
-    def point(self, name, phi_mm, spec_name, mu0, s: Settings, point: str):
-        """(mu, T) at a named zero-displacement point; mu includes the machine friction F_m / N."""
+    def point(self, name, phi_mm, spec_name, mu0, s: Settings, point: str, last: str | None = None):
+        """(mu, T) at a named zero-displacement point; mu includes the machine friction F_m / N.
+
+        ``last``: the latest point the caller reads from this run (default ``point``), so one run serves them.
+        """
         r = self.runs[name]
         T0 = self.T0[(name, spec_name)] if spec_name in ("phi200", "phi300", "phi400") else self.T0[(name, "phi400")]
-        mu, T = self._run(name, phi_mm, mu0, T0, s)
-        i = int(round(zero_points(r["period"], r["cycles"])[point] / self.cc.dt_s))
+        order = list(r["points"])
+        i = order.index(point)
+        mu, T = self._run(name, phi_mm, mu0, T0, s, max(i, order.index(last or point)) + 1)
         n_kn = r["test"].pressure_mpa * math.pi * phi_mm**2 / 4.0 / 1e3
         return float(mu[i]) + s.machine_friction_kN / n_kn, float(T[i])
 
-    def observables(self, s: Settings) -> dict[str, float]:
-        """Model values of the thesis observations (and T at T05 point d, phi200, for context)."""
+    def observables(self, s: Settings, names=None) -> dict[str, float]:
+        """Model values of the thesis observations (and T at T05 point d, phi200, for context).
+
+        ``names``: only these observations (a fit needs its targets only); default all.
+        """
         from ...calibration import trend_line_intercept
 
         cc = self.cc
+        want = set(OBSERVATIONS + ("T_T05_d_phi200",) if names is None else names)
         out = {}
         for spec in ("phi200", "phi300", "phi400"):
+            if f"mu_n_{spec}" not in want:
+                continue
             phi = self.phi_mm[spec]
-            e = self.point("T05", phi, spec, cc.mu0_m, s, "e")[0]
+            e = self.point("T05", phi, spec, cc.mu0_m, s, "e", "f")[0]
             f = self.point("T05", phi, spec, cc.mu0_m, s, "f")[0]
             out[f"mu_n_{spec}"] = 0.5 * (e + f)
-        a = self.point("T02", self.phi_mm["phi200"], "phi200", cc.mu0_m, s, "a")[0]
-        d, T_d = self.point("T05", self.phi_mm["phi200"], "phi200", cc.mu0_m, s, "d")
-        out["ratio_eq_2_16"] = a / d
-        r = self.runs["T05"]
-        names = list(zero_points(r["period"], r["cycles"]))
-        ts = [zero_points(r["period"], r["cycles"])[p] for p in names]
-        mus = [self.point("T05", self.phi_mm["phi300"], "phi300", cc.mu0_m, s, p)[0] for p in names]
-        out["mu0_trend_phi300"] = trend_line_intercept(ts, mus)
-        e = self.point("T05", cc.phi_l_mm, "specL", cc.mu0_l, s, "e")[0]
-        f = self.point("T05", cc.phi_l_mm, "specL", cc.mu0_l, s, "f")[0]
-        out["mu_n_spec_l"] = 0.5 * (e + f)
-        out["T_T05_d_phi200"] = T_d
+        if want & {"ratio_eq_2_16", "T_T05_d_phi200"}:
+            a = self.point("T02", self.phi_mm["phi200"], "phi200", cc.mu0_m, s, "a")[0]
+            d, T_d = self.point("T05", self.phi_mm["phi200"], "phi200", cc.mu0_m, s, "d")
+            out["ratio_eq_2_16"] = a / d
+        if "mu0_trend_phi300" in want:
+            r = self.runs["T05"]
+            names_ = list(zero_points(r["period"], r["cycles"]))
+            ts = [zero_points(r["period"], r["cycles"])[p] for p in names_]
+            mus = [self.point("T05", self.phi_mm["phi300"], "phi300", cc.mu0_m, s, p, names_[-1])[0] for p in names_]
+            out["mu0_trend_phi300"] = trend_line_intercept(ts, mus)
+        if "mu_n_spec_l" in want:
+            e = self.point("T05", cc.phi_l_mm, "specL", cc.mu0_l, s, "e", "f")[0]
+            f = self.point("T05", cc.phi_l_mm, "specL", cc.mu0_l, s, "f")[0]
+            out["mu_n_spec_l"] = 0.5 * (e + f)
+        if "T_T05_d_phi200" in want:
+            out["T_T05_d_phi200"] = T_d
         return out
 
 
@@ -207,7 +245,7 @@ def _fit(case: ThesisCase, base: Settings, effect: str, target: str, value: floa
     field, lo, hi = FIT_FIELD[effect]
 
     def g(x):
-        return case.observables(base.replace(**{field: x}))[target] - value
+        return case.observables(base.replace(**{field: x}), (target,))[target] - value
 
     xs = np.linspace(lo, hi, 13)
     gs = [g(x) for x in xs]
@@ -220,8 +258,13 @@ def _fit(case: ThesisCase, base: Settings, effect: str, target: str, value: floa
     return None if abs(gs[k]) > 1e-3 * abs(value) else float(xs[k])
 
 
-def _fit_pair(case: ThesisCase, base: Settings, effects, targets, meas):
-    """Two effects' parameters reproducing two calibration values (bounded least squares), or None."""
+def _fit_pair(case: ThesisCase, base: Settings, effects, targets, meas, start=None):
+    """Two effects' parameters reproducing two calibration values (bounded least squares).
+
+    ``start``: the search's first point (e.g. the same pair's end point on a neighbouring model), else the
+    base values (the range's middle for a base value on a bound).  Returns (the parameters or None when
+    the search ends more than 2e-3 off a value, the search's end point).
+    """
     from scipy.optimize import least_squares
 
     fields = [FIT_FIELD[e] for e in effects]
@@ -232,19 +275,23 @@ def _fit_pair(case: ThesisCase, base: Settings, effects, targets, meas):
         return base.replace(**{f[0]: float(v) for f, v in zip(fields, x, strict=False)})
 
     def res(x):
-        obs = case.observables(settings(x))
+        obs = case.observables(settings(x), targets)
         return [obs[t] / meas[t] - 1.0 for t in targets]
 
     off = np.array([getattr(base, f[0]) for f in fields])
-    x0 = np.clip(np.where((off > lo) & (off < hi), off, 0.5 * (lo + hi)), lo + 1e-9, hi - 1e-9)
+    x0 = np.where((off > lo) & (off < hi), off, 0.5 * (lo + hi)) if start is None else np.asarray(start, dtype=float)
+    x0 = np.clip(x0, lo + 1e-9, hi - 1e-9)
     sol = least_squares(res, x0, bounds=(lo, hi), x_scale=hi - lo, max_nfev=40, xtol=1e-6, ftol=1e-8)
     if np.max(np.abs(sol.fun)) > 2e-3:
-        return None
-    return [float(v) for v in sol.x]
+        return None, sol.x
+    return [float(v) for v in sol.x], sol.x
 
 
-def _model_case(model: str, cfg: dict, calibrate_on: str, data_dir, log, pair_targets, meas, checks) -> dict:
-    """The real case for one model kind (see ``run_thesis_case``)."""
+def _model_case(model: str, cfg: dict, calibrate_on: str, data_dir, log, pair_targets, meas, checks, starts=None):
+    """The real case for one model kind (see ``run_thesis_case``) and the two-effect searches' end points.
+
+    ``starts``: {pair of effects: first point of its search} (from another model), or None.
+    """
     cc = case_config(cfg, model)
     case = ThesisCase(cc, data_dir)
     base = Settings(heat_resolution=1.0 if model == "precise" else 0.0)
@@ -274,12 +321,13 @@ def _model_case(model: str, cfg: dict, calibrate_on: str, data_dir, log, pair_ta
     best = min(fitted, key=lambda r: r["check_error_mean"]) if fitted else None
     adequacy = adequacy_scalar(rows[0], best, checks, meas) if best is not None else None
     pairs = []
+    ends = {}
     pair_checks = [o for o in OBSERVATIONS if o not in (pair_targets or ())]
     names = [e for e in CANDIDATES if not (model == "precise" and e == "heat_resolution")] if pair_targets else []
     for a in range(len(names)):
         for b in range(a + 1, len(names)):
             eff = (names[a], names[b])
-            x = _fit_pair(case, base, eff, pair_targets, meas)
+            x, ends[eff] = _fit_pair(case, base, eff, pair_targets, meas, (starts or {}).get(eff))
             row = {"effects": " + ".join(eff), "params": "", "values": None}
             if x is not None:
                 s = base.replace(**{FIT_FIELD[e][0]: v for e, v in zip(eff, x, strict=False)})
@@ -291,7 +339,7 @@ def _model_case(model: str, cfg: dict, calibrate_on: str, data_dir, log, pair_ta
                 log.info("thesis case %s: pair %s -> %s", model, row["effects"], row["params"] or "no solution")
             pairs.append(row)
     base_pair_err = float(np.mean([abs(rows[0][c] / meas[c] - 1.0) for c in pair_checks]))
-    return {
+    return ends, {
         "mu0_m": cc.mu0_m,
         "mu0_l": cc.mu0_l,
         "T0_policy": str(cc.T0_policy),
@@ -316,31 +364,18 @@ def run_thesis_case(
     """Baseline gaps, per-candidate calibration on ``calibrate_on`` and the checks on the other values.
 
     With ``pair_targets`` (two observation names; None to skip) every pair of candidates is
-    also calibrated on those two values and checked on the remaining ones.  The models run on
-    ``workers`` processes (independent; the result does not depend on it).
+    also calibrated on those two values and checked on the remaining ones.  The models run in
+    the order given, each pair's search starting from its end point on the previous model (the
+    models differ little, so the search is short; the solution is the same within its tolerance).
+    ``workers`` has no effect (one process: the models depend on each other's end points).
     """
     meas = measured_values(data_dir)
     checks = [o for o in OBSERVATIONS if o != calibrate_on]
     out = {"measured": meas, "calibrate_on": calibrate_on, "checks": checks, "models": {}}
-    args = [(m, cfg, calibrate_on, data_dir, log, pair_targets, meas, checks) for m in models]
-    if workers > 1 and len(models) > 1:
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
-
-        # fork: a spawned child would re-run the calling script (Snakemake scripts have no __main__ guard)
-        with ProcessPoolExecutor(
-            max_workers=min(workers, len(models)), mp_context=multiprocessing.get_context("fork")
-        ) as pool:
-            results = list(pool.map(_model_case_task, args))
-    else:
-        results = [_model_case(*a) for a in args]
-    for m, r in zip(models, results, strict=False):
-        out["models"][m] = r
+    starts = None
+    for m in models:
+        starts, out["models"][m] = _model_case(m, cfg, calibrate_on, data_dir, log, pair_targets, meas, checks, starts)
     return out
-
-
-def _model_case_task(args):
-    return _model_case(*args)
 
 
 SURVIVE_FRACTION = 0.5  # a check value still shows its gap when at least half of it survives the effect
@@ -557,3 +592,24 @@ def thesis_case_markdown(res: dict) -> str:
         lines.append("")
     lines += ["Measured values: " + ", ".join(f"{obs_label[o]} = {meas[o]:g}" for o in OBSERVATIONS) + ".", ""]
     return "\n".join(lines)
+
+
+def thesis_case_stage(cfg: dict, log=None):
+    """Entry point of rule write_thesis_case: (result, Markdown, table) of the real case.
+
+    The same as ``dcfpb.diagnosis.stage.thesis_case`` without importing the rest of the stage.
+    """
+    import pandas as pd
+
+    from ...config_schema import fill_defaults
+
+    t = fill_defaults("diagnosis", cfg["diagnosis"])["thesis_case"]
+    res = run_thesis_case(
+        cfg,
+        calibrate_on=t["calibrate_on"],
+        models=tuple(t["models"]),
+        log=log,
+        pair_targets=tuple(t["pair_targets"]) if t["pairs"] else None,
+    )
+    rows = [{"model": model, **r} for model, m in res["models"].items() for r in m["rows"]]
+    return res, thesis_case_markdown(res), pd.DataFrame(rows)
