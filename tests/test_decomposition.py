@@ -140,3 +140,14 @@ def test_variant_groups_of_the_stage():
     assert groups["phi_mm"] == ["IS-0.075-6-400"]
     with pytest.raises(ValueError, match="missing"):
         bearing_from_config({"phi_mm": 400})
+
+
+@pytest.mark.parametrize("model", [BearingModel(), BearingModel(model="precise", grid_spacing_mm=25.0)])
+def test_kernel_views_give_the_numbers_of_the_datasets(pulse, model):
+    # decompose reads the kernel histories directly; the simulate_sdof Datasets are the reference
+    c1, c2, dt = pulse
+    lean = decompose(c1, 0.7 * c2, dt, model).values
+    full = decompose(c1, 0.7 * c2, dt, model, keep_runs=True).values
+    assert lean.keys() == full.keys()
+    for k in lean:
+        assert lean[k] == full[k] or (np.isnan(lean[k]) and np.isnan(full[k])), k
