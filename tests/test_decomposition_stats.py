@@ -186,3 +186,13 @@ def test_distribution_table_box_values():
 def test_relative_gap():
     assert relative_gap(1.2, 1.0) == pytest.approx(0.2)
     assert math.isnan(relative_gap(1.2, float("nan")))
+
+
+def test_b_coefficient_of_long_histories_is_the_least_squares_slope():
+    # long enough for a threaded BLAS to split the sum; the slope must not depend on it
+    rng = np.random.default_rng(3)
+    x = rng.normal(size=40_000)
+    y = 0.8 * x + 0.01 * rng.normal(size=x.size)
+    expected = float(np.linalg.lstsq(x[:, None], y, rcond=None)[0][0])
+    assert b_coefficient(x, y) == pytest.approx(expected, rel=1e-12)
+    assert b_coefficient(x, y) == b_coefficient(x.copy(), y.copy())

@@ -39,8 +39,11 @@ def b_coefficient(x_1d, x_2d) -> float:
     if a.shape != b.shape:
         raise ValueError(f"b coefficient: histories must have the same length, got {a.shape} and {b.shape}")
     ok = np.isfinite(a) & np.isfinite(b)
-    den = float(np.dot(a[ok], a[ok]))
-    return float(np.dot(a[ok], b[ok]) / den) if den > 0 else float("nan")
+    a, b = a[ok], b[ok]
+    # numpy's pairwise sum, not BLAS dot: a threaded BLAS splits long sums by its thread count (the
+    # last digits then depend on the machine) and its threads spin against the pool's workers
+    den = float(np.sum(a * a))
+    return float(np.sum(a * b) / den) if den > 0 else float("nan")
 
 
 def b_coefficients(T1d_c, T2d_c, speed1d_mm_s, speed2d_mm_s, mu1d, mu2d, T0_c: float) -> dict[str, float]:
