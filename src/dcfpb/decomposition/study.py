@@ -26,7 +26,7 @@ from ..ground_motions import Record, get_catalogue, load_record, scale_to_pgv
 from ..ground_motions.catalogue import catalogue_rows
 from ..model import BearingModel
 from ..thesis import read_thesis_table
-from .runs import QUANTITIES, QUANTITY_NAMES, decompose
+from .runs import QUANTITIES, QUANTITY_NAMES, decompose, run_views
 
 log = logging.getLogger(__name__)
 
@@ -199,6 +199,12 @@ def _database_task(args):
     return rows
 
 
+def _load_kernel() -> None:
+    ag = np.zeros(8)
+    ag[2] = 0.3
+    run_views(ag, ag, DT_S, BearingModel(), DT_S)
+
+
 def _map(fn: Callable, tasks: list, workers: int, progress: Callable[[int, int], None] | None):
     out = []
     if workers <= 1 or len(tasks) <= 1:
@@ -207,6 +213,7 @@ def _map(fn: Callable, tasks: list, workers: int, progress: Callable[[int, int],
             if progress:
                 progress(i + 1, len(tasks))
         return out
+    _load_kernel()  # once here, so the forked workers inherit it instead of each reading numba's cache
     # fork: a spawned child would re-run the calling script (Snakemake scripts have no __main__ guard)
     ctx = multiprocessing.get_context("fork")
     with ProcessPoolExecutor(max_workers=min(workers, len(tasks)), mp_context=ctx) as pool:
