@@ -206,3 +206,22 @@ def test_fine_grid_copies_the_cells_the_cubes_hold(synthetic, cubes):
     assert selection_cube(cr, GRID, table, selection, [3.0], reuse={"thesis": cubes["calibrated"]}).attrs[
         "n_runs"
     ] > int(lent.attrs["n_runs"])
+
+
+def test_fine_grid_2d_runs_are_the_runs_of_their_bearings(synthetic):
+    # the 2D / eta_T runs at the fine optima sit beside the 1D runs of the fine pass: all of one bearing
+    cr = ClassRecords(members={"NF65": [(101, "x", _meta(6.0)), (102, "x", _meta(6.0))]})
+    selection = (0.015, 0.03, 0.045, 0.06, 0.09)
+    grid = selection_grid(GRID, selection, ["NF65"], [3.0], "simplified")
+    fine = selection_cube(cr, GRID, mu0_table(grid, "per_model", "thesis"), selection, [3.0])
+    th = source_slice(fine, "thesis").sel(Tb_s=3.0, model="simplified")
+    full_mu = [float(m) for m in th["mu_n"].values if np.isfinite(th["d_mm"].sel(dims=2, mu_n=m)).all()]
+    assert full_mu, fine.attrs["full_runs_mu_n"]
+    for mu in full_mu:
+        bearing = C.bearing(grid, "simplified", float(th["mu0"].sel(mu_n=mu)), 0)
+        for r in (101, 102):
+            ref = B.batch_reference([RECS[r]], [0], [bearing], grid.dt_s)[0]
+            cell = th.sel(record=r, mu_n=mu)
+            got = [float(cell["d_mm"].sel(dims=1)), float(cell["d_mm"].sel(dims=2)), float(cell["a_g"].sel(dims=2))]
+            assert got == [ref[B.OUT_D1], ref[B.OUT_D2], ref[B.OUT_A2]]
+            assert float(cell["d_txy_mm"]) == ref[B.OUT_DT] and float(cell["a_txy_g"]) == ref[B.OUT_AT]

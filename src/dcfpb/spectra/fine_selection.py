@@ -7,7 +7,7 @@ only (``design.table_Tb_s``), with the records of both record sets and both mu0 
 
 1. 1D runs over the whole fine grid (what the selection rule of ``selection`` reads: d_1D, a_1D);
 2. the 2D and eta_T runs (ratios of Table 4-10) only for a class's records at the mu_n one of its fine
-   optima picked (either record set, any Tb row).
+   optima picked (either record set, any Tb row); their 1D runs are those of step 1.
 
 The result is one dataset with a ``mu0_source`` dimension, each slice shaped like a spectra cube, so
 ``stats.class_spectra`` reads it.  The selection itself (``fine_optimum``) uses only the
@@ -117,11 +117,21 @@ def selection_cube(
                 thesis_members={cls: cr.thesis_members.get(cls, [])} if cr.thesis_members.get(cls) else {},
             )
             sub = dataclasses.replace(grid, mu_n=tuple(sorted(mus)))
+            # the 1D runs of these cells are in ds already (step 1): only the 2D and eta_T runs are new
             ds2 = compute_spectra(
-                sub_cr, sub, (), threads, calibration, B.RUN_ALL, batch_size, mu0=table.sel(mu_n=list(sub.mu_n))
+                sub_cr,
+                sub,
+                (),
+                threads,
+                calibration,
+                B.RUN_2D | B.RUN_TXY,
+                batch_size,
+                mu0=table.sel(mu_n=list(sub.mu_n)),
             )
             where = {"record": ds2["record"].values, "mu_n": list(sub.mu_n)}
-            for name in ("d_mm", "a_g", "T_max_c", "off_grid_steps", "d_txy_mm", "a_txy_g"):
+            for name in ("d_mm", "a_g", "T_max_c", "off_grid_steps"):
+                ds[name].loc[{**where, "dims": 2}] = ds2[name].sel(dims=2).values
+            for name in ("d_txy_mm", "a_txy_g"):
                 ds[name].loc[where] = ds2[name].values
             ds.attrs["n_runs"] = int(ds.attrs["n_runs"]) + int(ds2.attrs["n_runs"])
             ds.attrs["runtime_s"] = float(ds.attrs["runtime_s"]) + float(ds2.attrs["runtime_s"])
