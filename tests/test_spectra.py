@@ -107,6 +107,12 @@ def test_batch_kernel_skips_runs_not_requested():
     assert np.isfinite(out[0, B.OUT_D1]) and np.isnan(out[0, B.OUT_D2]) and np.isnan(out[0, B.OUT_DT])
     with pytest.raises(ValueError, match="needs the 2D run"):
         B.run_batch(packed, [0], _models(1), DT, B.RUN_1D | B.RUN_TXY)
+    # 2D and eta_T without the 1D run: the same two runs as in a full job
+    both = B.run_batch(packed, [0], _models(1), DT, B.RUN_2D | B.RUN_TXY)
+    full = B.batch_reference(records, [0], _models(1), DT, B.RUN_ALL)
+    assert np.isnan(both[0, [B.OUT_D1, B.OUT_A1, B.OUT_T1, B.OUT_OFF1]]).all()
+    keep = [B.OUT_D2, B.OUT_A2, B.OUT_T2, B.OUT_OFF2, B.OUT_DT, B.OUT_AT, B.OUT_TT, B.OUT_OFFT]
+    assert np.array_equal(both[0, keep], full[0, keep])
     with pytest.raises(ValueError, match="out of range"):
         B.run_batch(packed, [1], _models(1), DT)
 
