@@ -7,19 +7,25 @@ the T05 protocol history of mu with the points e, f of eq 4-1.
 
 from __future__ import annotations
 
-import matplotlib
+import numpy as np
+import xarray as xr
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import xarray as xr  # noqa: E402
+from ..intensity import displacement_mm
+from ..simulate import simulate_orbit, simulate_sdof
+from ..t05 import mu_n_of_points, t05_bearing, t05_protocol
+from .cube import bearing
+from .friction_table import calibration_base
+from .grid import SpectraGrid
 
-from ..intensity import displacement_mm  # noqa: E402
-from ..simulate import simulate_orbit, simulate_sdof  # noqa: E402
-from ..t05 import mu_n_of_points, t05_bearing, t05_protocol  # noqa: E402
-from .cube import bearing  # noqa: E402
-from .friction_table import calibration_base  # noqa: E402
-from .grid import SpectraGrid  # noqa: E402
+
+def _subplots(*args, **kwargs):
+    """``matplotlib.pyplot.subplots`` on the Agg backend, imported here: the runs never load matplotlib."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt.subplots(*args, **kwargs)
 
 
 def first_present(wanted, available) -> int | None:
@@ -73,7 +79,7 @@ def displacement_histories(record, grid: SpectraGrid, mu0: xr.Dataset, cells, mo
 
 def plot_ground_displacement(h: xr.Dataset):
     """Fig 4-8: ground displacement history of the record's C1."""
-    fig, ax = plt.subplots(figsize=(8, 3.2))
+    fig, ax = _subplots(figsize=(8, 3.2))
     ax.plot(h["time_ground"], h["ground_disp_mm"], "k-", lw=1)
     ax.set_xlabel("time (s)")
     ax.set_ylabel("ground displacement (mm)")
@@ -85,7 +91,7 @@ def plot_ground_displacement(h: xr.Dataset):
 
 def plot_displacement_histories(h: xr.Dataset, vary: str):
     """Figs 4-9 (vary='mu_n') / 4-10 (vary='Tb_s'): d(t) of each run, ground displacement in grey."""
-    fig, ax = plt.subplots(figsize=(8, 3.8))
+    fig, ax = _subplots(figsize=(8, 3.8))
     ax.plot(h["time_ground"], h["ground_disp_mm"], color="0.6", lw=1, label="ground displacement")
     fixed = "Tb_s" if vary == "mu_n" else "mu_n"
     for i in range(h.sizes["run"]):
@@ -140,7 +146,7 @@ def t05_history(grid: SpectraGrid, mu0: xr.Dataset, mu_n: float, model: str = "s
 
 def plot_t05(h: xr.Dataset):
     """Fig 4-2: mu history on T05 with points e, f (their mean is mu_n, eq 4-1) and mu0."""
-    fig, ax = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
+    fig, ax = _subplots(2, 1, figsize=(8, 5.5), sharex=True)
     ax[0].plot(h["time"], h["ux"], "k-", lw=1)
     ax[0].set_ylabel("displacement (mm)")
     ax[1].plot(h["time"], h["mu"], "b-", lw=1, label="mu (model)")

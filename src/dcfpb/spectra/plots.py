@@ -7,17 +7,23 @@ the displacement limits of section 4.3; circles are our optima (``selection``).
 
 from __future__ import annotations
 
-import matplotlib
+import numpy as np
+import pandas as pd
+import xarray as xr
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-import xarray as xr  # noqa: E402
-
-from .tables import THESIS_TABLE_4_10  # noqa: E402
+from .tables import THESIS_TABLE_4_10
 
 COLORS = ("tab:blue", "tab:red", "tab:green", "tab:orange", "tab:purple", "tab:brown", "tab:pink", "tab:gray")
+
+
+def _subplots(*args, **kwargs):
+    """``matplotlib.pyplot.subplots`` on the Agg backend, imported here: the runs never load matplotlib."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt.subplots(*args, **kwargs)
 
 
 def pick_values(available, wanted, n_default: int = 3) -> list[float]:
@@ -46,7 +52,7 @@ def plot_spectra_1d(cs: xr.Dataset, cls: str, tb_lines, mu_lines, optima: pd.Dat
     c = cs.sel(class_name=cls)
     tb_lines = pick_values(cs["Tb_s"].values, tb_lines)
     mu_lines = pick_values(cs["mu_n"].values, mu_lines)
-    fig, ax = plt.subplots(2, 2, figsize=(10, 7.5))
+    fig, ax = _subplots(2, 2, figsize=(10, 7.5))
     mu = cs["mu_n"].values
     for k, tb in enumerate(tb_lines):
         col = COLORS[k % len(COLORS)]
@@ -101,7 +107,7 @@ def plot_ratio_spectra(cs: xr.Dataset, cls: str, kind: str, tb_lines, mu_lines, 
     c = cs.sel(class_name=cls)
     tb_lines = pick_values(cs["Tb_s"].values, tb_lines)
     mu_lines = pick_values(cs["mu_n"].values, mu_lines)
-    fig, ax = plt.subplots(2, 2, figsize=(10, 7.5))
+    fig, ax = _subplots(2, 2, figsize=(10, 7.5))
     for k, tb in enumerate(tb_lines):
         col = COLORS[k % len(COLORS)]
         ax[0, 0].plot(cs["mu_n"], c[dvar].sel(Tb_s=tb), "-o", ms=3, color=col, label=f"Tb = {tb:g} s")
@@ -143,7 +149,7 @@ def plot_model_comparison(
     s, p = cs_simplified.sel(class_name=cls), cs_precise.sel(class_name=cls)
     tb_lines = pick_values(cs_simplified["Tb_s"].values, tb_lines)
     mu_lines = pick_values(cs_simplified["mu_n"].values, mu_lines)
-    fig, ax = plt.subplots(3, 2, figsize=(10, 10))
+    fig, ax = _subplots(3, 2, figsize=(10, 10))
     rows = [(v1, f"1D {name} ({unit})"), (v2, f"2D {name} ({unit})"), (vr, f"{name} increase ratio 2D/1D")]
     for r, (var, yl) in enumerate(rows):
         for k, tb in enumerate(tb_lines):
@@ -200,7 +206,7 @@ def _thesis_optima(classes):
 def plot_optima(table: pd.DataFrame, classes, title: str):
     """Figs 4-27 / 4-29: optimum mu_n vs Tb and (d, a) at the optima per class; ours filled, thesis hollow."""
     th = _thesis_optima(classes)
-    fig, ax = plt.subplots(1, 3, figsize=(13, 4.2))
+    fig, ax = _subplots(1, 3, figsize=(13, 4.2))
     for k, cls in enumerate(classes):
         col = COLORS[k % len(COLORS)]
         o = table[table["class"] == cls]
@@ -234,7 +240,7 @@ def plot_optima(table: pd.DataFrame, classes, title: str):
 def plot_magnitude_effect(table: pd.DataFrame, classes=("NF65", "NF70", "NF75"), magnitudes=(6.75, 7.25, 7.75)):
     """Fig 4-28: d_2D/d_1D at the optima vs the NF magnitude band, one line per Tb; ours solid, thesis dashed."""
     th = _thesis_optima(classes)
-    fig, ax = plt.subplots(figsize=(6, 4.2))
+    fig, ax = _subplots(figsize=(6, 4.2))
     mag = dict(zip(classes, magnitudes, strict=False))
     for k, tb in enumerate(sorted(set(table["Tb_s"]))):
         col = COLORS[k % len(COLORS)]
