@@ -101,7 +101,7 @@ def spectra_batch_kernel(
         mass = par[K.P_MASS]
         t_xy = empty
         # One call site of sdof_kernel for the three runs: LLVM then inlines the driver once, not
-        # three times, which cuts the cold compile of this kernel from ~20 s to ~4 s (same run time).
+        # three times: its cold compile takes ~5 CPU-s instead of ~26 (same run time, same numbers).
         # The 2D run goes first because the eta_T run reads its temperature history.
         for kind in range(3):
             if kind == 0:
