@@ -21,7 +21,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.optimize import brentq
 
 from . import thesis
 from .constants import DT_S
@@ -60,6 +59,8 @@ def mu0_from_mu_n(mu_n: float, model: BearingModel, dt_s: float = DT_S, tol: flo
                 f"no mu0 between {lo:.4g} and {hi:.4g} reproduces mu_n={mu_n} with this model "
                 f"on the T05 protocol (mu0={lo:.4g} already gives mu_n={above + mu_n:.4g})"
             )
+    from scipy.optimize import brentq  # here: scipy.optimize is ~0.7 s of every job that imports this module
+
     return float(brentq(gap, lo, hi, xtol=tol))
 
 

@@ -24,6 +24,7 @@
 
 import glob
 import json
+import os
 from pathlib import Path
 
 from jsonschema import ValidationError
@@ -45,6 +46,12 @@ from dcfpb.safe_yaml import YAMLInputError
 from dcfpb.safe_yaml import load as load_strict_yaml
 
 min_version("8.0")
+
+# One BLAS thread per job (jobs inherit this process's environment).  Snakemake already runs one
+# job per core; BLAS threads on top spin against the other job, and a threaded dot product sums
+# in an order that depends on the thread count, so the last digits would depend on the machine.
+for _blas_threads in ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_blas_threads, "1")
 
 
 configfile: "config/config.yaml"
