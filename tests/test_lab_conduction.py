@@ -114,3 +114,22 @@ def test_rig_kernel_matches_its_twin_with_the_unmodelled_mechanisms_on():
     ref = np.array(rig_reference(list(ux), list(uy), list(n_load), par, law, list(hz)))
     np.testing.assert_allclose(hist[1:], ref[1:], rtol=1e-11, atol=1e-9)
     assert np.ptp(hist[1:, RK.C_EXTRA]) > 0.3
+
+
+@pytest.mark.parametrize("ny, nx", [(1, 9), (5, 7), (4, 1)])
+def test_row_wise_plate_step_gives_the_column_wise_temperatures_to_the_last_bit(ny, nx):
+    # the rig steps the plate row by row (columns side by side); each column must see the same arithmetic
+    hz = z_cells(12.0, 0.05, 1.3)
+    dt = 0.004
+    cap, lower, cp, inv = RK.tridiag_factors(hz, K, D, dt)
+    rng = np.random.default_rng(3)
+    T = 20.0 + rng.random((hz.size, ny, nx)) * 30.0
+    qcell = rng.random((ny, nx)) * 0.5
+    qcell[0, 0] = 0.0
+    rx = D * dt / 5.0**2 if nx > 1 else 0.0
+    ry = D * dt / 7.0**2 if ny > 1 else 0.0
+    a, b = np.empty_like(T), np.empty_like(T)
+    RK.plate_step(T, a, qcell, cap, lower, cp, inv, rx, ry, np.empty(hz.size), np.empty(hz.size))
+    RK.plate_step_rows(T, b, qcell, cap, lower, cp, inv, rx, ry, np.empty((hz.size, nx)), np.empty((hz.size, nx)))
+    assert np.array_equal(a, b)
+    assert not np.array_equal(a, T)  # the step did something

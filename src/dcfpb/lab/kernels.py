@@ -231,6 +231,47 @@ def plate_step(T, out, qcell, cap, lower, cprime, inv, rx, ry, work, col):
 
 
 @njit(cache=True)
+def plate_step_rows(T, out, qcell, cap, lower, cprime, inv, rx, ry, work, col):
+    """``plate_step`` with the columns of each row y solved side by side; work, col: (nz, nx) buffers.
+
+    Every column goes through the same operations in the same order as in ``plate_step``, so the
+    temperatures are the same to the last bit; solving a row's independent columns together lets the
+    compiler vectorise across x instead of waiting on one column's Thomas recurrence at a time.
+    """
+    nz, ny, nx = T.shape
+    for iy in range(ny):
+        # insulated edges: a missing neighbour reads as the cell itself
+        jd = iy - 1 if iy > 0 else iy
+        ju = iy + 1 if iy < ny - 1 else iy
+        for j in range(nz):
+            row = T[j, iy]
+            for ix in range(nx):
+                c = row[ix]
+                lap = 0.0
+                if nx > 1:
+                    left = row[ix - 1] if ix > 0 else c
+                    right = row[ix + 1] if ix < nx - 1 else c
+                    lap += rx * (left - 2.0 * c + right)
+                if ny > 1:
+                    lap += ry * (T[j, jd, ix] - 2.0 * c + T[j, ju, ix])
+                col[j, ix] = c + lap
+        # forward sweep of conduct_column, every column of the row at once
+        for ix in range(nx):
+            work[0, ix] = (cap[0] * col[0, ix] + qcell[iy, ix]) * inv[0]
+        for j in range(1, nz):
+            for ix in range(nx):
+                rhs = cap[j] * col[j, ix] + 0.0
+                rhs -= lower[j] * work[j - 1, ix]
+                work[j, ix] = rhs * inv[j]
+        # back substitution
+        for ix in range(nx):
+            out[nz - 1, iy, ix] = work[nz - 1, ix]
+        for j in range(nz - 2, -1, -1):
+            for ix in range(nx):
+                out[j, iy, ix] = work[j, ix] - cprime[j] * out[j + 1, iy, ix]
+
+
+@njit(cache=True)
 def surface_temperature(T, qcell, iy, ix, hz0, k):
     """Surface temperature of cell (iy, ix): top-cell mean + the half-cell flux gradient q hz0 / (2k)."""
     return T[0, iy, ix] + qcell[iy, ix] * hz0 / (2.0 * k)
@@ -277,8 +318,8 @@ def rig_kernel(ux, uy, n_load, par, law, hz):
     wh = par[R_HEAT_RES]
     T = np.full((nz, ny, nx), par[R_T0])
     buf = np.empty_like(T)
-    work = np.empty(nz)
-    col = np.empty(nz)
+    work = np.empty((nz, nx))
+    col = np.empty((nz, nx))
     qcell = np.zeros((ny, nx))
     fx_cov = np.zeros(nx)
     cov = np.zeros((ny, nx))
@@ -393,7 +434,7 @@ def rig_kernel(ux, uy, n_load, par, law, hz):
         for iy in range(ny):
             for ix in range(nx):
                 qcell[iy, ix] = q * cov[iy, ix]
-        plate_step(T, buf, qcell, cap, lower, cprime, inv, rx, ry, work, col)
+        plate_step_rows(T, buf, qcell, cap, lower, cprime, inv, rx, ry, work, col)
         T, buf = buf, T
         kp = n_load[i] / (2.0 * par[R_RS])
         t_sens = depth_temperature(T, qcell, icy, icx, hz, k, par[R_SENSOR_Z])
