@@ -73,6 +73,23 @@ def test_sensor_response_at_the_surface_is_eq_2_18_and_a_slab_fills_up():
     assert step_response(5.0, t, 5.0)[0] == pytest.approx(300 * 4.07 / (0.016 * 5) - 5 / (6 * 0.016), rel=1e-6)
 
 
+@pytest.mark.parametrize("n, z_mm, plate_mm", [(300, 0.0, None), (1571, 0.7, 50.0), (2357, 4.0, 20.0)])
+def test_sensor_rise_with_the_kept_kernel_spectrum_is_the_direct_convolution(n, z_mm, plate_mm):
+    # T[i] = sum_{j=1..i} q[j] h[i-j], q[0] unused: the sum written out, and scipy's FFT convolution to the bit
+    from scipy.signal import fftconvolve
+
+    dt = 0.004
+    q = np.abs(np.sin(np.arange(n) * 0.013)) * 0.4
+    h = np.diff(step_response(z_mm, np.arange(n + 1) * dt, plate_mm))
+    rise = sensor_temperature_rise(q, dt, z_mm, plate_mm)
+    direct = np.array([np.dot(q[1 : i + 1], h[i - 1 :: -1][:i]) for i in range(n)])
+    np.testing.assert_allclose(rise, direct, rtol=1e-9, atol=1e-12)
+    qq = q.copy()
+    qq[0] = 0.0
+    assert np.array_equal(rise, fftconvolve(qq, h)[:n])
+    assert np.array_equal(sensor_temperature_rise(q, dt, z_mm, plate_mm), rise)  # again, from the kept spectrum
+
+
 def test_orbit_arrays_is_simulate_orbit_without_the_dataset():
     t, u = sine_protocol(100.0, 1.5, 1.0, DT)
     m = BearingModel(phi_mm=200.0, heat_partition=0.7)

@@ -18,6 +18,7 @@ import math
 from functools import lru_cache
 
 import numpy as np
+from scipy import fft as sp_fft
 from scipy.signal import fftconvolve
 from scipy.special import erfc
 
@@ -79,16 +80,29 @@ def _impulse(n: int, dt_s: float, z_mm: float, plate_mm: float | None) -> np.nda
     return h
 
 
+@lru_cache(maxsize=64)
+def _impulse_spectrum(n: int, dt_s: float, z_mm: float, plate_mm: float | None) -> tuple[int, np.ndarray]:
+    """(FFT length, spectrum of ``_impulse``) for a full linear convolution of n samples (read-only).
+
+    The length and transform are those ``scipy.signal.fftconvolve`` takes, so a convolution with the kept
+    spectrum gives its numbers to the last bit while transforming only the flux.
+    """
+    nfft = sp_fft.next_fast_len(2 * n - 1, True)
+    spec = sp_fft.rfftn(_impulse(n, dt_s, z_mm, plate_mm), [nfft], axes=[0])
+    spec.setflags(write=False)
+    return nfft, spec
+
+
 def sensor_temperature_rise(q_w_mm2, dt_s: float, z_mm: float, plate_mm: float | None = None) -> np.ndarray:
     """Rise (degC) at depth z_mm under the flux history q[i] on (t_{i-1}, t_i] (q[0] unused), same length as q."""
     q = np.asarray(q_w_mm2, dtype=float)
     n = q.size
-    h = _impulse(n, float(dt_s), float(z_mm), None if plate_mm is None else float(plate_mm))
     qq = q.copy()
     qq[0] = 0.0
     if not np.any(qq):
         return np.zeros(n)
+    nfft, spec = _impulse_spectrum(n, float(dt_s), float(z_mm), None if plate_mm is None else float(plate_mm))
     out = np.zeros(n)
     # T[i] = sum_{j=1..i} q[j] h[i-j]
-    out[:] = fftconvolve(qq, h)[:n]
+    out[:] = sp_fft.irfftn(sp_fft.rfftn(qq, [nfft], axes=[0]) * spec, [nfft], axes=[0])[:n]
     return out
