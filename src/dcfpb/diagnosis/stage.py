@@ -12,22 +12,12 @@ import logging
 from pathlib import Path
 
 import pandas as pd
-import xarray as xr
 
 from ..config_schema import fill_defaults
-from ..lab.generate import plant_config, run_protocols, write_lab
-from ..lab.protocols import table_protocols
-from ..lab.rig import EMULATED_NOTE, RigConfig
-from ..lab.unmodelled import UNMODELLED
-from ..lab.variants import SHAPE_VARIANTS
-from ..provenance import write_text
-from ..testing_format.baseline import baseline_from_dict
-from ..testing_format.effects import EFFECT_NAMES
-from ..testing_format.measured import load_tests
-from .bench import format_summary, run_bench, verdict_counts
-from .report import finite_json, json_result, write_report
-from .run import diagnose
-from .studies.thesis_case import run_thesis_case, thesis_case_markdown
+from .report import finite_json
+
+# each rule's job imports only what its entry point needs (scipy's signal/interpolate/optimize and xarray
+# are a second or more of a job's start-up): the heavy modules are imported inside the functions
 
 LOG = logging.getLogger(__name__)
 
@@ -39,6 +29,10 @@ def _d(cfg):
 
 def emulate_lab(cfg, out_dir, log=LOG) -> dict:
     """Run the configured thesis protocols on the virtual rig with the planted effects; write the test files."""
+    from ..lab.generate import plant_config, run_protocols, write_lab
+    from ..lab.protocols import table_protocols
+    from ..lab.rig import RigConfig
+
     lab = _d(cfg)["lab"]
     spec = lab["specimen"]
     phi = float(spec.replace("phi", "")) if spec.startswith("phi") else 400.0
@@ -52,6 +46,12 @@ def emulate_lab(cfg, out_dir, log=LOG) -> dict:
 
 def diagnose_lab(cfg, test_dir, report_md, json_path, rule: str, log=LOG) -> dict:
     """Diagnose the emulated tests against the configured baseline; write the report and the JSON result."""
+    from ..provenance import write_text
+    from ..testing_format.baseline import baseline_from_dict
+    from ..testing_format.measured import load_tests
+    from .report import json_result, write_report
+    from .run import diagnose
+
     d = _d(cfg)
     tests = load_tests([test_dir])
     base = baseline_from_dict(dict(d["baseline"]), "config diagnosis.baseline")
@@ -65,6 +65,14 @@ def diagnose_lab(cfg, test_dir, report_md, json_path, rule: str, log=LOG) -> dic
 
 def bench(cfg, log=LOG, workers: int = 1):
     """(cases DataFrame, summary, confusion matrix, dataset) of the configured benchmark (cases on ``workers``)."""
+    import xarray as xr
+
+    from ..lab.rig import EMULATED_NOTE
+    from ..lab.unmodelled import UNMODELLED
+    from ..lab.variants import SHAPE_VARIANTS
+    from ..testing_format.effects import EFFECT_NAMES
+    from .bench import run_bench
+
     b = _d(cfg)["bench"]
     effects = list(EFFECT_NAMES) if b["effects"] == "all" else list(b["effects"])
     unmodelled = list(UNMODELLED) if b["unmodelled"] == "all" else list(b["unmodelled"])
@@ -123,6 +131,7 @@ def _mark_held_out(conf: pd.DataFrame) -> pd.DataFrame:
 def bench_markdown(rows: pd.DataFrame, summary: dict, conf: pd.DataFrame) -> str:
     """reports/diagnosis/bench.md: rates against the goals, confusion matrix, cases."""
     from ..provenance import markdown_table
+    from .bench import format_summary, verdict_counts
 
     lines = [
         "# Benchmark of `dcfpb diagnose` - EMULATED data",
@@ -218,6 +227,8 @@ def bench_markdown(rows: pd.DataFrame, summary: dict, conf: pd.DataFrame) -> str
 
 def thesis_case(cfg, log=LOG, workers: int = 1):
     """(result dict, Markdown, table DataFrame) of the real case (its models on ``workers`` processes)."""
+    from .studies.thesis_case import run_thesis_case, thesis_case_markdown
+
     t = _d(cfg)["thesis_case"]
     res = run_thesis_case(
         cfg,

@@ -19,7 +19,6 @@ from functools import lru_cache
 
 import numpy as np
 from scipy import fft as sp_fft
-from scipy.signal import fftconvolve
 from scipy.special import erfc
 
 from ..constants import STEEL_CONDUCTIVITY_W_MM_C, STEEL_DIFFUSIVITY_MM2_S
@@ -64,9 +63,9 @@ def sensor_rise_rows(q_rows_w_mm2, dt_s: float, z_mm: float, plate_mm: float | N
     """``sensor_temperature_rise`` of every row of a (rows, n) flux array in one batched convolution."""
     q = np.array(q_rows_w_mm2, dtype=float, ndmin=2)
     n = q.shape[1]
-    h = np.diff(step_response(z_mm, np.arange(n + 1) * dt_s, plate_mm))
     q[:, 0] = 0.0
-    return fftconvolve(q, h[None, :], axes=1)[:, :n]
+    nfft, spec = _impulse_spectrum(n, float(dt_s), float(z_mm), None if plate_mm is None else float(plate_mm))
+    return sp_fft.irfftn(sp_fft.rfftn(q, [nfft], axes=[1]) * spec[None, :], [nfft], axes=[1])[:, :n]
 
 
 @lru_cache(maxsize=64)
@@ -84,8 +83,9 @@ def _impulse(n: int, dt_s: float, z_mm: float, plate_mm: float | None) -> np.nda
 def _impulse_spectrum(n: int, dt_s: float, z_mm: float, plate_mm: float | None) -> tuple[int, np.ndarray]:
     """(FFT length, spectrum of ``_impulse``) for a full linear convolution of n samples (read-only).
 
-    The length and transform are those ``scipy.signal.fftconvolve`` takes, so a convolution with the kept
-    spectrum gives its numbers to the last bit while transforming only the flux.
+    The length and transforms are those of ``scipy.signal.fftconvolve``, so a convolution with the kept
+    spectrum gives its numbers to the last bit while transforming only the flux (and scipy.signal, a
+    second of import, is not needed).
     """
     nfft = sp_fft.next_fast_len(2 * n - 1, True)
     spec = sp_fft.rfftn(_impulse(n, dt_s, z_mm, plate_mm), [nfft], axes=[0])
