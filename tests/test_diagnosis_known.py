@@ -124,6 +124,33 @@ def test_metrics_vanish_for_a_perfect_prediction():
     assert m["gap"] < 1e-9 and m["mu_zero_error"] < 1e-9 and m["energy_per_cycle_error"] < 1e-9
 
 
+def test_energy_error_of_the_metrics_is_the_loop_energy_of_each_cycle():
+    # a prediction that dissipates 30 % more per cycle: |E_pred - E_meas| summed over cycles / sum |E_meas|
+    tests = synthetic_tests(sensor=False)
+    p = Predictor(tests, baseline_from_dict({"mu0": 0.075}))
+    c = p.cases[1]
+    pred = p.predict(1, Settings())
+    kp = (c.test.N_kN / (2.0 * c.Rs_mm))[:, None] * np.stack([c.test.ux_mm, c.test.uy_mm], axis=1)
+    pred.F_kN = kp + 1.3 * (c.F_meas - kp)
+    bounds = cycle_bounds(c.test.ux_mm)
+    assert len(bounds) >= 1
+    e = [
+        (loop_energy(pred.F_kN, c.test.ux_mm, c.test.uy_mm, *b), loop_energy(c.F_meas, c.test.ux_mm, c.test.uy_mm, *b))
+        for b in bounds
+    ]
+    expected = sum(abs(a - b) for a, b in e) / sum(abs(b) for _, b in e)
+    assert expected == pytest.approx(0.3, rel=1e-4)  # the elastic N d / (2 Rs) part closes over a cycle
+    assert gap_metrics(c, pred)["energy_per_cycle_error"] == pytest.approx(expected, rel=1e-12)
+
+
+def test_model_key_follows_the_settings_it_was_asked_of():
+    s = Settings(breakaway=0.2)
+    k = s.model_key()
+    assert s.model_key() == k and s == Settings(breakaway=0.2) and hash(s) == hash(Settings(breakaway=0.2))
+    assert s.replace(breakaway=0.3).model_key() != k
+    assert s.replace(platen_mass_t=5.0).model_key() == k  # measurement side: the same library run
+
+
 def test_planted_heat_partition_is_found_with_its_value():
     tests = synthetic_tests(heat_partition=0.6)
     res = diagnose(

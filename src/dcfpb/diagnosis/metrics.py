@@ -79,7 +79,7 @@ def _measured_side(case) -> dict:
             "F_max": float(np.hypot(case.F_meas[:, 0], case.F_meas[:, 1]).max()),
             "E_meas": [loop_energy(case.F_meas, t.ux_mm, t.uy_mm, i0, i1) for i0, i1 in bounds],
             "mu_zero": mu_at_zero(case, case.F_meas),
-            "steps": [(np.diff(t.ux_mm[i0 : i1 + 1]), np.diff(t.uy_mm[i0 : i1 + 1])) for i0, i1 in bounds],
+            "steps": (np.diff(t.ux_mm), np.diff(t.uy_mm)),
             "zero": (i, w, both, (t.N_kN / (2.0 * case.Rs_mm))[both], t.ux_mm[both], t.uy_mm[both], t.N_kN[both]),
         }
         case._metrics_measured = cached
@@ -110,9 +110,12 @@ def gap_metrics(case, pred, temperature_weight: float = 1.0) -> dict:
     fp = np.hypot(pred.F_kN[:, 0], pred.F_kN[:, 1]).max()
     num = den = 0.0
     F = pred.F_kN
-    for (i0, i1), em, (dux, duy) in zip(meas["bounds"], meas["E_meas"], meas["steps"], strict=False):
-        fx, fy = F[i0 : i1 + 1, 0], F[i0 : i1 + 1, 1]
-        ep = float(np.sum(0.5 * (fx[1:] + fx[:-1]) * dux + 0.5 * (fy[1:] + fy[:-1]) * duy))  # loop_energy
+    dux, duy = meas["steps"]
+    # loop_energy of every cycle: the work of each step once, summed over each cycle's steps
+    fx, fy = F[:, 0], F[:, 1]
+    work = 0.5 * (fx[1:] + fx[:-1]) * dux + 0.5 * (fy[1:] + fy[:-1]) * duy
+    for (i0, i1), em in zip(meas["bounds"], meas["E_meas"], strict=False):
+        ep = float(np.sum(work[i0:i1]))
         num += abs(ep - em)
         den += abs(em)
     mm = meas["mu_zero"]

@@ -65,9 +65,13 @@ class Settings:
         """The fields that need a new library run (measurement-side ones excluded), rounded for caching.
 
         A field that does not act (the decay length of a zero breakaway, the wear law of zero wear) is left
-        out, so settings that run the same model share one run.
+        out, so settings that run the same model share one run.  Kept on the (frozen) instance: a fit asks
+        for it on every prediction.
         """
-        return tuple(
+        key = self.__dict__.get("_model_key")
+        if key is not None:
+            return key
+        key = tuple(
             round(float(v), 12)
             for v in (
                 self.temperature,
@@ -82,6 +86,8 @@ class Settings:
                 float(self.wear_stepwise) if self.wear_per_m != 0.0 else 0.0,
             )
         )
+        self.__dict__["_model_key"] = key  # not a field: equality, hashing and replace() do not see it
+        return key
 
 
 @dataclass(frozen=True)

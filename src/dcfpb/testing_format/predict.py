@@ -82,9 +82,12 @@ def _savgol(u, dt, deriv):
     return savgol_filter(u, w, 3, deriv=deriv, delta=dt)
 
 
-def travel_since_reversal(ux, uy, dt) -> np.ndarray:
-    """Imposed travel (mm) since the start or the last reversal (velocity direction turning > 90 deg)."""
-    vx, vy = _savgol(ux, dt, 1), _savgol(uy, dt, 1)
+def travel_since_reversal(ux, uy, dt, v=None) -> np.ndarray:
+    """Imposed travel (mm) since the start or the last reversal (velocity direction turning > 90 deg).
+
+    ``v``: the smoothed velocity (n, 2) of (ux, uy) when the caller has it already.
+    """
+    vx, vy = (_savgol(ux, dt, 1), _savgol(uy, dt, 1)) if v is None else (v[:, 0], v[:, 1])
     step = np.hypot(np.diff(ux, prepend=ux[0]), np.diff(uy, prepend=uy[0]))
     out = np.zeros(ux.size)
     s = 0.0
@@ -140,9 +143,10 @@ class TestCase:
         path = np.hypot(np.diff(self.ux, prepend=self.ux[0]), np.diff(self.uy, prepend=self.uy[0]))
         self.travel_total_mm = travel_before_mm + np.cumsum(path)
         self.travel_before_mm = travel_before_mm
-        self.since_reversal_mm = travel_since_reversal(self.ux, self.uy, self.dt_m)
         # platen velocity / acceleration on the measurement grid (smoothed: measured displacement is noisy)
         self.v = np.stack([_savgol(test.ux_mm, dt, 1), _savgol(test.uy_mm, dt, 1)], axis=1)
+        # without resampling the analysis path is the measured one (a 1D test's uy is zero in both): same velocity
+        self.since_reversal_mm = travel_since_reversal(self.ux, self.uy, self.dt_m, self.v if self.k == 1 else None)
         self.a = np.stack([_savgol(test.ux_mm, dt, 2), _savgol(test.uy_mm, dt, 2)], axis=1)
         self.F_meas = np.stack([test.Fx_kN, test.Fy_kN], axis=1)
         self.F_scale = float(np.sqrt(np.mean(np.sum(self.F_meas**2, axis=1))))
