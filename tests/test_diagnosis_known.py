@@ -108,6 +108,35 @@ def test_travel_since_reversal_resets_at_sine_peaks_but_not_on_a_circle():
     assert np.all(np.diff(c[5:]) > 0)
 
 
+def _travel_since_reversal_twin(ux, uy, dt):
+    """Step-by-step twin of ``travel_since_reversal``: reset to 0 where a moving sample turns > 90 deg."""
+    from dcfpb.testing_format.predict import _savgol
+
+    vx, vy = _savgol(ux, dt, 1), _savgol(uy, dt, 1)
+    out, s, last = [], 0.0, None
+    vmin = 1e-3 * max(max(math.hypot(a, b) for a, b in zip(vx, vy, strict=True)), 1e-9)
+    for i in range(len(ux)):
+        if math.hypot(vx[i], vy[i]) > vmin:
+            if last is not None and vx[i] * last[0] + vy[i] * last[1] < 0.0:
+                s = 0.0
+            last = (vx[i], vy[i])
+        s += math.hypot(ux[i] - ux[i - 1], uy[i] - uy[i - 1]) if i else 0.0
+        out.append(s)
+    return np.array(out)
+
+
+@pytest.mark.parametrize("two_d", [False, True])
+def test_travel_since_reversal_is_its_step_by_step_twin_on_a_noisy_path(two_d):
+    rng = np.random.default_rng(4)
+    t = np.arange(3000) * 0.004
+    ux = 80 * np.sin(2 * math.pi * t / 3.0) + rng.normal(0, 0.01, t.size)
+    uy = 40 * np.cos(2 * math.pi * t / 2.0) + rng.normal(0, 0.01, t.size) if two_d else np.zeros_like(t)
+    ux[1000:1200] = ux[1000]  # a hold: no velocity, no reversal
+    s = travel_since_reversal(ux, uy, 0.004)
+    np.testing.assert_allclose(s, _travel_since_reversal_twin(ux, uy, 0.004), rtol=1e-12, atol=1e-9)
+    assert np.sum(np.diff(s) < 0) >= 3  # it did reset
+
+
 def test_loop_energy_of_a_rigid_plastic_loop():
     t = np.arange(4001) * 0.001
     u = 50 * np.sin(2 * math.pi * t)

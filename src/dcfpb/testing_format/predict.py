@@ -89,19 +89,18 @@ def travel_since_reversal(ux, uy, dt, v=None) -> np.ndarray:
     """
     vx, vy = (_savgol(ux, dt, 1), _savgol(uy, dt, 1)) if v is None else (v[:, 0], v[:, 1])
     step = np.hypot(np.diff(ux, prepend=ux[0]), np.diff(uy, prepend=uy[0]))
-    out = np.zeros(ux.size)
-    s = 0.0
-    lvx = lvy = 0.0
-    moving = False
     vmin = 1e-3 * max(float(np.max(np.hypot(vx, vy))), 1e-9)
-    for i in range(ux.size):
-        sp = math.hypot(vx[i], vy[i])
-        if sp > vmin:
-            if moving and vx[i] * lvx + vy[i] * lvy < 0.0:
-                s = 0.0
-            lvx, lvy, moving = vx[i], vy[i], True
-        s += step[i]
-        out[i] = s
+    sp = np.hypot(vx, vy)
+    # a sample moves when its speed exceeds vmin; near vmin the speed is taken as math.hypot gives it
+    for i in np.flatnonzero(np.abs(sp - vmin) <= 1e-9 * vmin):
+        sp[i] = math.hypot(vx[i], vy[i])
+    mv = np.flatnonzero(sp > vmin)
+    # a reversal: a moving sample whose velocity turns > 90 deg from the previous moving sample's
+    turn = vx[mv[1:]] * vx[mv[:-1]] + vy[mv[1:]] * vy[mv[:-1]] < 0.0
+    starts = [0, *mv[1:][turn].tolist(), ux.size]
+    out = np.zeros(ux.size)
+    for a, b in zip(starts[:-1], starts[1:], strict=False):
+        out[a:b] = np.cumsum(step[a:b])  # travel summed step by step from the reset
     return out
 
 
