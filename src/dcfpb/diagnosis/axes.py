@@ -364,13 +364,16 @@ class AxisAnalysis:
             mean_x.append(float(xs.mean()) if xs.size else math.nan)
         blocks = {k: [] for k in range(b.k)}
         for r, f, ix, cy in zip(R, self.F, b.index, self.cycle_block, strict=False):
-            p = np.sum(r * f, axis=1)
-            d = np.sum(f * f, axis=1)
-            for k in np.unique(ix):
-                for cc in np.unique(cy[ix == k]):
-                    sel = (ix == k) & (cy == cc)
-                    if sel.sum() >= 3 and d[sel].sum() > 0:
-                        blocks[int(k)].append(p[sel].sum() / d[sel].sum())
+            # samples grouped by (bin, cycle) with a stable sort: each group is a slice holding its samples in
+            # their original order, so its sums are those of the boolean selection of the group
+            order = np.lexsort((cy, ix))
+            p = np.sum(r * f, axis=1)[order]
+            d = np.sum(f * f, axis=1)[order]
+            ks, cs = ix[order], cy[order]
+            cut = np.flatnonzero((np.diff(ks) != 0) | (np.diff(cs) != 0)) + 1
+            for a, e in zip([0, *cut.tolist()], [*cut.tolist(), ks.size], strict=True):
+                if e - a >= 3 and d[a:e].sum() > 0:
+                    blocks[int(ks[a])].append(p[a:e].sum() / d[a:e].sum())
         q10 = [float(np.percentile(blocks[k], 10)) if blocks[k] else math.nan for k in range(b.k)]
         q90 = [float(np.percentile(blocks[k], 90)) if blocks[k] else math.nan for k in range(b.k)]
         return {
