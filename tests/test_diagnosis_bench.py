@@ -104,8 +104,10 @@ def test_cases_on_two_processes_give_the_same_rows():
     kw = dict(effects=["static_friction"], strengths=["strong"], n_null=1, unmodelled=())
     a, _, _ = run_bench(**kw, workers=1)
     b, _, _ = run_bench(**kw, workers=2)
-    cols = ["effect", "top_effect", "top_shrink", "claimed", "axis_first"]
-    pd.testing.assert_frame_equal(a[cols], b[cols])
+    # every number to the bit (BLAS on one thread in both), the wall times aside
+    cols = [c for c in a.columns if not c.startswith("runtime_")]
+    assert {"top_shrink", "axis_first_share", "gap_before", "planted_params"} <= set(cols)
+    pd.testing.assert_frame_equal(a[cols], b[cols], check_exact=True)
 
 
 def test_held_out_mechanisms_are_summarised_apart_from_the_in_sample_ones():

@@ -303,6 +303,25 @@ def confusion_matrix(rows: pd.DataFrame) -> pd.DataFrame:
     return m
 
 
+def _one_blas_thread():
+    """Limit BLAS to one thread in this process (returns the limiter; ``with`` it to restore on exit).
+
+    A case runs on one core: with a BLAS pool per worker, two workers on two cores oversubscribe and spin
+    (the permutation test's products cost ~3x the CPU), and the last bits of a product would follow the
+    job's thread count; on one thread the rows are the same whatever the number of workers or cores.
+    """
+    from threadpoolctl import threadpool_limits
+
+    return threadpool_limits(limits=1, user_api="blas")
+
+
+_LIMIT = []
+
+
+def _worker_start():
+    _LIMIT.append(_one_blas_thread())  # kept for the worker's life
+
+
 def _case_task(task):
     case, sensor, noise_scale = task
     return run_case(case, bench_protocols(), LOG, sensor=sensor, noise_scale=noise_scale)
@@ -322,7 +341,8 @@ def run_bench(
     only=None,
     protocols=None,
 ):
-    """Run every case (on ``workers`` processes; each case has its own seed, so the rows do not depend on it).
+    """Run every case (on ``workers`` processes; each case has its own seed and BLAS runs on one thread, so the
+    rows do not depend on the number of workers).
 
     ``only``: run just these case numbers, drawn as in the full list (to look at single cases again);
     ``protocols``: instead of the benchmark protocols (one process).
@@ -349,7 +369,9 @@ def run_bench(
 
         # fork: a spawned child would re-run the calling script (Snakemake scripts have no __main__ guard)
         ctx = multiprocessing.get_context("fork")
-        with ProcessPoolExecutor(max_workers=min(workers, len(cases)), mp_context=ctx) as pool:
+        with ProcessPoolExecutor(
+            max_workers=min(workers, len(cases)), mp_context=ctx, initializer=_worker_start
+        ) as pool:
             rows = []
             for k, row in enumerate(pool.map(_case_task, [(c, sensor, noise_scale) for c in cases])):
                 log.info("bench case %d/%d done", k + 1, len(cases))
@@ -357,9 +379,10 @@ def run_bench(
     else:
         protocols = protocols or bench_protocols()
         rows = []
-        for k, case in enumerate(cases):
-            log.info("bench case %d/%d", k + 1, len(cases))
-            rows.append(run_case(case, protocols, log, sensor=sensor, noise_scale=noise_scale))
+        with _one_blas_thread():
+            for k, case in enumerate(cases):
+                log.info("bench case %d/%d", k + 1, len(cases))
+                rows.append(run_case(case, protocols, log, sensor=sensor, noise_scale=noise_scale))
     df = pd.DataFrame(rows)
     return df, summarize(df), confusion_matrix(df)
 
