@@ -304,8 +304,11 @@ class AxisAnalysis:
         # products r . F for the observed residual and every shifted one: (P + 1, nb) per test
         prods = []
         for r, f, m, s in zip(R, self.F, self.m, shifts, strict=False):
-            idx = (np.arange(r.shape[0])[None, :] + np.concatenate([[0], s])[:, None]) % r.shape[0]
-            prods.append((r[:, 0][idx] * f[:, 0] + r[:, 1][idx] * f[:, 1]) * m)
+            # row k: the residual shifted circularly by s_k, as windows of the residual written twice
+            start = np.concatenate([[0], s])
+            rx = np.lib.stride_tricks.sliding_window_view(np.concatenate([r[:, 0], r[:, 0]]), r.shape[0])[start]
+            ry = np.lib.stride_tricks.sliding_window_view(np.concatenate([r[:, 1], r[:, 1]]), r.shape[0])[start]
+            prods.append((rx * f[:, 0] + ry * f[:, 1]) * m)
         P = N_PERM + 1
         # the bin sums of the constant and of every axis, for all shifts at once: per test one product of its
         # (P, nb) products with the (nb, bins of all axes) weighted bin-membership matrix
