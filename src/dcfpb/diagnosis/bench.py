@@ -367,14 +367,19 @@ def run_bench(
         import multiprocessing
         from concurrent.futures import ProcessPoolExecutor
 
+        # the first case runs here: the kernels it compiles or loads are inherited by the forked workers, which
+        # would otherwise each compile them on a cold cache
+        with _one_blas_thread():
+            rows = [_case_task((cases[0], sensor, noise_scale))]
+        log.info("bench case 1/%d done", len(cases))
         # fork: a spawned child would re-run the calling script (Snakemake scripts have no __main__ guard)
         ctx = multiprocessing.get_context("fork")
+        rest = [(c, sensor, noise_scale) for c in cases[1:]]
         with ProcessPoolExecutor(
-            max_workers=min(workers, len(cases)), mp_context=ctx, initializer=_worker_start
+            max_workers=min(workers, len(rest)), mp_context=ctx, initializer=_worker_start
         ) as pool:
-            rows = []
-            for k, row in enumerate(pool.map(_case_task, [(c, sensor, noise_scale) for c in cases])):
-                log.info("bench case %d/%d done", k + 1, len(cases))
+            for k, row in enumerate(pool.map(_case_task, rest), 2):
+                log.info("bench case %d/%d done", k, len(cases))
                 rows.append(row)
     else:
         protocols = protocols or bench_protocols()
