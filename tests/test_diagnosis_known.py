@@ -73,6 +73,23 @@ def test_sensor_response_at_the_surface_is_eq_2_18_and_a_slab_fills_up():
     assert step_response(5.0, t, 5.0)[0] == pytest.approx(300 * 4.07 / (0.016 * 5) - 5 / (6 * 0.016), rel=1e-6)
 
 
+@pytest.mark.parametrize("n, z_mm, plate_mm", [(300, 0.0, None), (1571, 0.7, 50.0), (2357, 4.0, 20.0)])
+def test_sensor_rise_with_the_kept_kernel_spectrum_is_the_direct_convolution(n, z_mm, plate_mm):
+    # T[i] = sum_{j=1..i} q[j] h[i-j], q[0] unused: the sum written out, and scipy's FFT convolution to the bit
+    from scipy.signal import fftconvolve
+
+    dt = 0.004
+    q = np.abs(np.sin(np.arange(n) * 0.013)) * 0.4
+    h = np.diff(step_response(z_mm, np.arange(n + 1) * dt, plate_mm))
+    rise = sensor_temperature_rise(q, dt, z_mm, plate_mm)
+    direct = np.array([np.dot(q[1 : i + 1], h[i - 1 :: -1][:i]) for i in range(n)])
+    np.testing.assert_allclose(rise, direct, rtol=1e-9, atol=1e-12)
+    qq = q.copy()
+    qq[0] = 0.0
+    assert np.array_equal(rise, fftconvolve(qq, h)[:n])
+    assert np.array_equal(sensor_temperature_rise(q, dt, z_mm, plate_mm), rise)  # again, from the kept spectrum
+
+
 def test_orbit_arrays_is_simulate_orbit_without_the_dataset():
     t, u = sine_protocol(100.0, 1.5, 1.0, DT)
     m = BearingModel(phi_mm=200.0, heat_partition=0.7)
@@ -91,6 +108,35 @@ def test_travel_since_reversal_resets_at_sine_peaks_but_not_on_a_circle():
     assert np.all(np.diff(c[5:]) > 0)
 
 
+def _travel_since_reversal_twin(ux, uy, dt):
+    """Step-by-step twin of ``travel_since_reversal``: reset to 0 where a moving sample turns > 90 deg."""
+    from dcfpb.testing_format.predict import _savgol
+
+    vx, vy = _savgol(ux, dt, 1), _savgol(uy, dt, 1)
+    out, s, last = [], 0.0, None
+    vmin = 1e-3 * max(max(math.hypot(a, b) for a, b in zip(vx, vy, strict=True)), 1e-9)
+    for i in range(len(ux)):
+        if math.hypot(vx[i], vy[i]) > vmin:
+            if last is not None and vx[i] * last[0] + vy[i] * last[1] < 0.0:
+                s = 0.0
+            last = (vx[i], vy[i])
+        s += math.hypot(ux[i] - ux[i - 1], uy[i] - uy[i - 1]) if i else 0.0
+        out.append(s)
+    return np.array(out)
+
+
+@pytest.mark.parametrize("two_d", [False, True])
+def test_travel_since_reversal_is_its_step_by_step_twin_on_a_noisy_path(two_d):
+    rng = np.random.default_rng(4)
+    t = np.arange(3000) * 0.004
+    ux = 80 * np.sin(2 * math.pi * t / 3.0) + rng.normal(0, 0.01, t.size)
+    uy = 40 * np.cos(2 * math.pi * t / 2.0) + rng.normal(0, 0.01, t.size) if two_d else np.zeros_like(t)
+    ux[1000:1200] = ux[1000]  # a hold: no velocity, no reversal
+    s = travel_since_reversal(ux, uy, 0.004)
+    np.testing.assert_allclose(s, _travel_since_reversal_twin(ux, uy, 0.004), rtol=1e-12, atol=1e-9)
+    assert np.sum(np.diff(s) < 0) >= 3  # it did reset
+
+
 def test_loop_energy_of_a_rigid_plastic_loop():
     t = np.arange(4001) * 0.001
     u = 50 * np.sin(2 * math.pi * t)
@@ -105,6 +151,33 @@ def test_metrics_vanish_for_a_perfect_prediction():
     p = Predictor(tests, baseline_from_dict({"mu0": 0.075}))
     m = gap_metrics(p.cases[0], p.predict(0, Settings()))
     assert m["gap"] < 1e-9 and m["mu_zero_error"] < 1e-9 and m["energy_per_cycle_error"] < 1e-9
+
+
+def test_energy_error_of_the_metrics_is_the_loop_energy_of_each_cycle():
+    # a prediction that dissipates 30 % more per cycle: |E_pred - E_meas| summed over cycles / sum |E_meas|
+    tests = synthetic_tests(sensor=False)
+    p = Predictor(tests, baseline_from_dict({"mu0": 0.075}))
+    c = p.cases[1]
+    pred = p.predict(1, Settings())
+    kp = (c.test.N_kN / (2.0 * c.Rs_mm))[:, None] * np.stack([c.test.ux_mm, c.test.uy_mm], axis=1)
+    pred.F_kN = kp + 1.3 * (c.F_meas - kp)
+    bounds = cycle_bounds(c.test.ux_mm)
+    assert len(bounds) >= 1
+    e = [
+        (loop_energy(pred.F_kN, c.test.ux_mm, c.test.uy_mm, *b), loop_energy(c.F_meas, c.test.ux_mm, c.test.uy_mm, *b))
+        for b in bounds
+    ]
+    expected = sum(abs(a - b) for a, b in e) / sum(abs(b) for _, b in e)
+    assert expected == pytest.approx(0.3, rel=1e-4)  # the elastic N d / (2 Rs) part closes over a cycle
+    assert gap_metrics(c, pred)["energy_per_cycle_error"] == pytest.approx(expected, rel=1e-12)
+
+
+def test_model_key_follows_the_settings_it_was_asked_of():
+    s = Settings(breakaway=0.2)
+    k = s.model_key()
+    assert s.model_key() == k and s == Settings(breakaway=0.2) and hash(s) == hash(Settings(breakaway=0.2))
+    assert s.replace(breakaway=0.3).model_key() != k
+    assert s.replace(platen_mass_t=5.0).model_key() == k  # measurement side: the same library run
 
 
 def test_planted_heat_partition_is_found_with_its_value():

@@ -304,8 +304,11 @@ class AxisAnalysis:
         # products r . F for the observed residual and every shifted one: (P + 1, nb) per test
         prods = []
         for r, f, m, s in zip(R, self.F, self.m, shifts, strict=False):
-            idx = (np.arange(r.shape[0])[None, :] + np.concatenate([[0], s])[:, None]) % r.shape[0]
-            prods.append((r[:, 0][idx] * f[:, 0] + r[:, 1][idx] * f[:, 1]) * m)
+            # row k: the residual shifted circularly by s_k, as windows of the residual written twice
+            start = np.concatenate([[0], s])
+            rx = np.lib.stride_tricks.sliding_window_view(np.concatenate([r[:, 0], r[:, 0]]), r.shape[0])[start]
+            ry = np.lib.stride_tricks.sliding_window_view(np.concatenate([r[:, 1], r[:, 1]]), r.shape[0])[start]
+            prods.append((rx * f[:, 0] + ry * f[:, 1]) * m)
         P = N_PERM + 1
         # the bin sums of the constant and of every axis, for all shifts at once: per test one product of its
         # (P, nb) products with the (nb, bins of all axes) weighted bin-membership matrix
@@ -364,13 +367,16 @@ class AxisAnalysis:
             mean_x.append(float(xs.mean()) if xs.size else math.nan)
         blocks = {k: [] for k in range(b.k)}
         for r, f, ix, cy in zip(R, self.F, b.index, self.cycle_block, strict=False):
-            p = np.sum(r * f, axis=1)
-            d = np.sum(f * f, axis=1)
-            for k in np.unique(ix):
-                for cc in np.unique(cy[ix == k]):
-                    sel = (ix == k) & (cy == cc)
-                    if sel.sum() >= 3 and d[sel].sum() > 0:
-                        blocks[int(k)].append(p[sel].sum() / d[sel].sum())
+            # samples grouped by (bin, cycle) with a stable sort: each group is a slice holding its samples in
+            # their original order, so its sums are those of the boolean selection of the group
+            order = np.lexsort((cy, ix))
+            p = np.sum(r * f, axis=1)[order]
+            d = np.sum(f * f, axis=1)[order]
+            ks, cs = ix[order], cy[order]
+            cut = np.flatnonzero((np.diff(ks) != 0) | (np.diff(cs) != 0)) + 1
+            for a, e in zip([0, *cut.tolist()], [*cut.tolist(), ks.size], strict=True):
+                if e - a >= 3 and d[a:e].sum() > 0:
+                    blocks[int(ks[a])].append(p[a:e].sum() / d[a:e].sum())
         q10 = [float(np.percentile(blocks[k], 10)) if blocks[k] else math.nan for k in range(b.k)]
         q90 = [float(np.percentile(blocks[k], 90)) if blocks[k] else math.nan for k in range(b.k)]
         return {

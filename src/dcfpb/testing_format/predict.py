@@ -82,23 +82,25 @@ def _savgol(u, dt, deriv):
     return savgol_filter(u, w, 3, deriv=deriv, delta=dt)
 
 
-def travel_since_reversal(ux, uy, dt) -> np.ndarray:
-    """Imposed travel (mm) since the start or the last reversal (velocity direction turning > 90 deg)."""
-    vx, vy = _savgol(ux, dt, 1), _savgol(uy, dt, 1)
+def travel_since_reversal(ux, uy, dt, v=None) -> np.ndarray:
+    """Imposed travel (mm) since the start or the last reversal (velocity direction turning > 90 deg).
+
+    ``v``: the smoothed velocity (n, 2) of (ux, uy) when the caller has it already.
+    """
+    vx, vy = (_savgol(ux, dt, 1), _savgol(uy, dt, 1)) if v is None else (v[:, 0], v[:, 1])
     step = np.hypot(np.diff(ux, prepend=ux[0]), np.diff(uy, prepend=uy[0]))
-    out = np.zeros(ux.size)
-    s = 0.0
-    lvx = lvy = 0.0
-    moving = False
     vmin = 1e-3 * max(float(np.max(np.hypot(vx, vy))), 1e-9)
-    for i in range(ux.size):
-        sp = math.hypot(vx[i], vy[i])
-        if sp > vmin:
-            if moving and vx[i] * lvx + vy[i] * lvy < 0.0:
-                s = 0.0
-            lvx, lvy, moving = vx[i], vy[i], True
-        s += step[i]
-        out[i] = s
+    sp = np.hypot(vx, vy)
+    # a sample moves when its speed exceeds vmin; near vmin the speed is taken as math.hypot gives it
+    for i in np.flatnonzero(np.abs(sp - vmin) <= 1e-9 * vmin):
+        sp[i] = math.hypot(vx[i], vy[i])
+    mv = np.flatnonzero(sp > vmin)
+    # a reversal: a moving sample whose velocity turns > 90 deg from the previous moving sample's
+    turn = vx[mv[1:]] * vx[mv[:-1]] + vy[mv[1:]] * vy[mv[:-1]] < 0.0
+    starts = [0, *mv[1:][turn].tolist(), ux.size]
+    out = np.zeros(ux.size)
+    for a, b in zip(starts[:-1], starts[1:], strict=False):
+        out[a:b] = np.cumsum(step[a:b])  # travel summed step by step from the reset
     return out
 
 
@@ -140,9 +142,10 @@ class TestCase:
         path = np.hypot(np.diff(self.ux, prepend=self.ux[0]), np.diff(self.uy, prepend=self.uy[0]))
         self.travel_total_mm = travel_before_mm + np.cumsum(path)
         self.travel_before_mm = travel_before_mm
-        self.since_reversal_mm = travel_since_reversal(self.ux, self.uy, self.dt_m)
         # platen velocity / acceleration on the measurement grid (smoothed: measured displacement is noisy)
         self.v = np.stack([_savgol(test.ux_mm, dt, 1), _savgol(test.uy_mm, dt, 1)], axis=1)
+        # without resampling the analysis path is the measured one (a 1D test's uy is zero in both): same velocity
+        self.since_reversal_mm = travel_since_reversal(self.ux, self.uy, self.dt_m, self.v if self.k == 1 else None)
         self.a = np.stack([_savgol(test.ux_mm, dt, 2), _savgol(test.uy_mm, dt, 2)], axis=1)
         self.F_meas = np.stack([test.Fx_kN, test.Fy_kN], axis=1)
         self.F_scale = float(np.sqrt(np.mean(np.sum(self.F_meas**2, axis=1))))
