@@ -78,6 +78,13 @@ def copy(tmp_path_factory):
     root = tmp_path_factory.mktemp("pkg")
     shutil.copytree(PKG, root / "src" / "dcfpb", ignore=shutil.ignore_patterns("__pycache__"))
     shutil.copytree(PKG.parents[1] / "workflow" / "schemas", root / "workflow" / "schemas")
+    # The checkout's machine code for this very code (same sources, same modification times, which
+    # numba's index checks): the baseline loads it, and only an edited module's kernels compile.
+    cache = root / "src" / "dcfpb" / "__pycache__" / "numba"
+    for module, key in numba_cache.kernel_keys().items():
+        src = numba_cache.cache_root() / f"{module}-{key}"
+        if src.is_dir():
+            shutil.copytree(src, cache / src.name)
     return root / "src"
 
 

@@ -48,7 +48,9 @@ def generic_run(tmp_path_factory):
         src = REPO / name
         (shutil.copytree(src, wd / name, ignore=ignore) if src.is_dir() else shutil.copy2(src, wd / name))
     env = {k: v for k, v in os.environ.items() if not k.startswith(("NUMBA_", "NPY_", "DCFPB_NUMBA"))}
-    env.update(portable_env(wd / ".numba-generic"))
+    # the generic kernels' cache of `make check-portable`: keyed by the code and, in numba's index,
+    # by the target CPU, so this copy (the checkout's code, generic CPU) loads only generic machine code
+    env.update(portable_env(REPO / ".numba-generic"))
     env["PYTHONPATH"] = str(wd / "src")
 
     def smk(*targets: str) -> None:

@@ -8,11 +8,19 @@ stage of each rule from its log path (logs/<stage>/<rule>.log, the workflow conv
 dependencies from `snakemake --rulegraph`, so they stay right when the placeholder stages are
 filled in.  A probe stage injected into one copy exercises the spectra -> design -> report chain
 while those stages are still placeholders.
+
+Where ``make check`` has just made the full default run (DCFPB_DEFAULT_RUN=1), the tests that only
+read a complete run or ask what it would plan use that run (``complete``) instead of building the
+test-config DAG; the tests that execute jobs (library edit, kill and resume, PEER download, fitted
+law) run only the rules behind Table 4-10 and the availability report (``TARGETS``) of the test
+configuration.  Every snakemake call shares the checkout's numba cache (``snapshot_env``), whose
+directories are keyed by the code they were compiled from, so a copy recompiles only what it edits.
 """
 
 from __future__ import annotations
 
 import csv
+import functools
 import json
 import os
 import re
@@ -20,18 +28,28 @@ import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import textwrap
 import time
 from pathlib import Path
 
 import pytest
 
+from dcfpb.numba_cache import cache_root
 from dcfpb.stages import STAGE_NAMES
 
 REPO = Path(__file__).resolve().parents[1]
 COPY = ("Snakefile", "workflow", "profiles", "config", "data", "src")
 TEST_CONFIG = "config/test.yaml"
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+DEFAULT_RUN = os.environ.get("DCFPB_DEFAULT_RUN") == "1"
+TABLE_4_10 = "reports/tables/table_4-10.csv"
+AVAILABILITY = "reports/ground_motions/availability.md"
+# what the jobs-executing tests need: the spectra chain behind Table 4-10 (catalogues, mu0, spectra,
+# selection grid, optimum designs) and the record availability report
+TARGETS = (TABLE_4_10, AVAILABILITY)
+# config files each working directory runs with beyond config/config.yaml (the test config unless listed)
+RUN_CONFIGS: dict[Path, tuple[str, ...]] = {REPO: ()}
 
 
 # --------------------------------------------------------------------------- helpers
@@ -48,13 +66,25 @@ def copy_workflow(dst: Path) -> Path:
 
 
 def snapshot_env(wd: Path) -> dict[str, str]:
-    """Environment that imports dcfpb from the copy's src/ (the checkout's frozen state)."""
+    """Environment that imports dcfpb from the copy's src/ (the checkout's frozen state).
+
+    The numba cache is the checkout's: its directories are named after a hash of the code a kernel
+    is compiled from, so a copy with the checkout's code loads the machine code compiled there and an
+    edited copy compiles into a directory of its own.
+    """
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join([str(wd / "src"), *filter(None, [env.get("PYTHONPATH")])])
+    env["DCFPB_NUMBA_CACHE_DIR"] = str(cache_root())
     return env
 
 
-def smk(wd: Path, *args: str, configfiles=(TEST_CONFIG,), check: bool = True, timeout: int = 900):
+def run_configs(wd: Path) -> tuple[str, ...]:
+    return RUN_CONFIGS.get(wd, (TEST_CONFIG,))
+
+
+def smk(wd: Path, *args: str, configfiles=None, check: bool = True, timeout: int = 900):
+    if configfiles is None:
+        configfiles = run_configs(wd)
     cmd = [*SNAKEMAKE, "--cores", "2", *args]
     if configfiles:
         cmd += ["--configfile", *configfiles]
@@ -66,9 +96,9 @@ def smk(wd: Path, *args: str, configfiles=(TEST_CONFIG,), check: bool = True, ti
     return proc
 
 
-def planned_jobs(wd: Path, *configfiles: str) -> dict[str, str | None]:
-    """Rules a dry run would execute -> their stage (from logs/<stage>/...; None for `all`)."""
-    out = smk(wd, "--dry-run", configfiles=(TEST_CONFIG, *configfiles))
+def planned_jobs(wd: Path, *configfiles: str, targets: tuple[str, ...] = ()) -> dict[str, str | None]:
+    """Rules a dry run of ``targets`` (else of `all`) would execute -> their stage (logs/<stage>/...; None: `all`)."""
+    out = smk(wd, "--dry-run", *targets, configfiles=(*run_configs(wd), *configfiles))
     text = out.stdout + out.stderr
     jobs: dict[str, str | None] = {}
     current = None
@@ -84,8 +114,9 @@ def planned_jobs(wd: Path, *configfiles: str) -> dict[str, str | None]:
     return jobs
 
 
+@functools.cache
 def rule_graph(wd: Path) -> dict[str, set[str]]:
-    """rule -> rules that consume its outputs (edges of `snakemake --rulegraph`)."""
+    """rule -> rules that consume its outputs (edges of `snakemake --rulegraph`); once per working directory."""
     dot = smk(wd, "--rulegraph").stdout
     names = dict(re.findall(r"^\s*(\d+)\[label = \"(\w+)\"", dot, flags=re.M))
     graph: dict[str, set[str]] = {n: set() for n in names.values()}
@@ -110,8 +141,13 @@ def rule_stages(wd: Path) -> dict[str, str]:
 
 
 def write_override(wd: Path, name: str, cfg: dict) -> str:
+    """Write a config override; in the checkout itself (the default run) it goes to a temporary folder."""
     import yaml
 
+    if wd == REPO:
+        path = Path(tempfile.mkdtemp(prefix="dcfpb-override-")) / name
+        path.write_text(yaml.safe_dump(cfg))
+        return str(path)
     path = wd / "config" / name
     path.write_text(yaml.safe_dump(cfg))
     return f"config/{name}"
@@ -125,6 +161,24 @@ def done(tmp_path_factory) -> Path:
     return wd
 
 
+@pytest.fixture(scope="module")
+def complete(request) -> Path:
+    """A complete run to read and plan on: the checkout's default run after make check, else ``done``."""
+    if DEFAULT_RUN:
+        return request.getfixturevalue("default_run")
+    return request.getfixturevalue("done")
+
+
+@pytest.fixture(scope="module")
+def spectra_run(request, tmp_path_factory) -> Path:
+    """A test-config run that made at least ``TARGETS``: ``done`` where it is built anyway, else only those rules."""
+    if not DEFAULT_RUN:
+        return request.getfixturevalue("done")
+    wd = copy_workflow(tmp_path_factory.mktemp("spectra_run") / "dcfpb")
+    smk(wd, *TARGETS)
+    return wd
+
+
 # --------------------------------------------------------------------------- structure
 def test_lint_clean(tmp_path):
     wd = copy_workflow(tmp_path / "dcfpb")
@@ -133,17 +187,17 @@ def test_lint_clean(tmp_path):
     assert proc.returncode == 0 and "Congratulations, your workflow is in a good condition!" in out, out[-4000:]
 
 
-def test_full_run_outputs_and_conventions(done):
-    index = list(csv.DictReader(open(done / "reports/index.csv", encoding="utf-8")))
+def test_full_run_outputs_and_conventions(complete):
+    index = list(csv.DictReader(open(complete / "reports/index.csv", encoding="utf-8")))
     for row in index:
         if row["state"] == "regenerated":
-            assert (done / row["file"]).is_file(), row
+            assert (complete / row["file"]).is_file(), row
     # every rule that ran logged to logs/<stage>/<rule>.log and benchmarked to benchmarks/<stage>/<rule>.tsv
-    stages = rule_stages(done)
+    stages = rule_stages(complete)
     assert {"build_catalogue", "write_availability", "write_report_index"} <= set(stages)
     for rule, stage in stages.items():
         assert stage in STAGE_NAMES, (rule, stage)
-        assert (done / "benchmarks" / stage / f"{rule}.tsv").is_file(), rule
+        assert (complete / "benchmarks" / stage / f"{rule}.tsv").is_file(), rule
         assert re.fullmatch(r"[a-z][a-z0-9]*(_[a-z0-9]+)+", rule), f"rule {rule}: snake_case verb_noun"
 
 
@@ -167,18 +221,18 @@ def test_the_opensees_stage_runs_only_where_openseespy_imports(tmp_path):
     assert ("compare_opensees" in planned_jobs(wd)) == available()
 
 
-def test_after_complete_run_nothing_is_planned(done):
-    proc = smk(done, "--dry-run")
+def test_after_complete_run_nothing_is_planned(complete):
+    proc = smk(complete, "--dry-run")
     assert "Nothing to be done" in proc.stdout + proc.stderr
 
 
-def test_index_lists_every_thesis_item_in_order(done):
+def test_index_lists_every_thesis_item_in_order(complete):
     from dcfpb.thesis_index import planned_reason
 
     items = list(csv.DictReader(open(REPO / "data/raw/thesis_items.csv", encoding="utf-8")))
-    index = list(csv.DictReader(open(done / "reports/index.csv", encoding="utf-8")))
+    index = list(csv.DictReader(open(complete / "reports/index.csv", encoding="utf-8")))
     assert [r["id"] for r in index] == [r["id"] for r in items]
-    md = (done / "reports/index.md").read_text(encoding="utf-8")
+    md = (complete / "reports/index.md").read_text(encoding="utf-8")
     for it, row in zip(items, index, strict=False):
         label = f"| {'Figure' if it['kind'] == 'figure' else 'Table'} {it['number']} |"
         assert label in md, label
@@ -192,34 +246,49 @@ def test_index_lists_every_thesis_item_in_order(done):
     by_id = {r["id"]: r for r in index}
     assert by_id["table_4-2"]["file"] == "reports/ground_motions/availability.md"
     assert "not reproducible: needs records we lack (TSD" in md  # a JMA record of Appendix B
-    assert f"not yet implemented ({planned_reason('spectra')}" in md
+    if run_configs(complete) == (TEST_CONFIG,):  # the test config leaves some spectra items out
+        assert f"not yet implemented ({planned_reason('spectra')}" in md
 
 
-def test_the_table_4_10_gap_report_runs_on_the_test_config(done):
-    """One diagnosis row per filled Table 4-10 row the test config runs, every factor measured, listed."""
-    md = (done / "reports/diagnosis/table_4-10_gap.md").read_text(encoding="utf-8")
+def test_the_table_4_10_gap_report_runs_on_the_test_config(complete):
+    """One diagnosis row per filled Table 4-10 row the run made, every factor measured, listed."""
+    from dcfpb.provenance import read_provenance
+
+    md = (complete / "reports/diagnosis/table_4-10_gap.md").read_text(encoding="utf-8")
     assert "## Verdict" in md and "Selection rule chosen on the NF65, NF70, NF75 rows" in md
-    rows = list(csv.DictReader(open(done / "reports/tables/table_4-10_gap.csv", encoding="utf-8")))
+    gap_csv = complete / "reports/tables/table_4-10_gap.csv"
+    rows = list(csv.DictReader(open(gap_csv, encoding="utf-8")))
     ref = sorted((r["class"], float(r["Tb_s"])) for r in rows if r["factor"] == "reference")
-    assert ref == [(c, t) for c in ("NF65", "NF75") for t in (3.0, 6.0, 9.0)]  # spectra.classes x design.table_Tb_s
+    with open(complete / TABLE_4_10, encoding="utf-8") as fh:
+        filled = sorted(
+            (r["class"], float(r["Tb_s"]))
+            for r in csv.DictReader(fh)
+            if r["record_set"] == "thesis_tables" and r["mu0_source"] == "thesis" and r["mu_n_thesis"]
+        )
+    assert ref and ref == filled
+    cfg = json.loads(read_provenance(gap_csv)["config"])
+    grid = {(c, float(t)) for c in cfg["spectra"]["classes"] for t in cfg["design"]["table_Tb_s"]}
+    assert set(ref) <= grid  # spectra.classes x design.table_Tb_s
+    if run_configs(complete) == (TEST_CONFIG,):
+        assert ref == [(c, t) for c in ("NF65", "NF75") for t in (3.0, 6.0, 9.0)]
     factors = {r["factor"] for r in rows}
     assert {"record_set", "records", "mu_n_resolution", "selection_rule", "component", "statistic"} <= factors
-    assert (done / "benchmarks/spectra/write_table_4_10_gap.tsv").is_file()
-    assert "reports/diagnosis/table_4-10_gap.md" in (done / "reports/index.md").read_text(encoding="utf-8")
+    assert (complete / "benchmarks/spectra/write_table_4_10_gap.tsv").is_file()
+    assert "reports/diagnosis/table_4-10_gap.md" in (complete / "reports/index.md").read_text(encoding="utf-8")
 
 
-def test_every_output_carries_provenance_that_verifies(done):
+def test_every_output_carries_provenance_that_verifies(complete):
     from dcfpb.provenance import read_provenance, verify
 
-    outputs = sorted(done.glob("results/**/*.nc")) + sorted(
-        p for p in done.glob("reports/**/*") if p.suffix in (".csv", ".md", ".png") and p.name != "report.html"
+    outputs = sorted(complete.glob("results/**/*.nc")) + sorted(
+        p for p in complete.glob("reports/**/*") if p.suffix in (".csv", ".md", ".png") and p.name != "report.html"
     )
     assert outputs
     cwd = os.getcwd()
-    os.chdir(done)
+    os.chdir(complete)
     try:
         for p in outputs:
-            rel = p.relative_to(done)
+            rel = p.relative_to(complete)
             rec = read_provenance(rel)
             assert rec["rule"] and rec["config_sha256"] and rec["git_commit"], rel
             assert json.loads(rec["config"]) is not None
@@ -245,16 +314,16 @@ def netcdf_variables_without_metadata(wd: Path) -> dict[str, list[str]]:
     return out
 
 
-def test_every_numeric_netcdf_variable_has_units_and_long_name(done):
-    assert sorted(done.glob("results/**/*.nc"))
-    assert netcdf_variables_without_metadata(done) == {}
+def test_every_numeric_netcdf_variable_has_units_and_long_name(complete):
+    assert sorted(complete.glob("results/**/*.nc"))
+    assert netcdf_variables_without_metadata(complete) == {}
 
 
 # --------------------------------------------------------------------------- incremental reruns
-def _assert_only_dependents(done: Path, section: str, override: dict, name: str):
-    stages = rule_stages(done)
-    graph = rule_graph(done)
-    jobs = planned_jobs(done, write_override(done, name, override))
+def _assert_only_dependents(complete: Path, section: str, override: dict, name: str):
+    stages = rule_stages(complete)
+    graph = rule_graph(complete)
+    jobs = planned_jobs(complete, write_override(complete, name, override))
     jobs.pop("all", None)
     own = {r for r, s in stages.items() if s == section}
     allowed = downstream(graph, own)
@@ -262,26 +331,26 @@ def _assert_only_dependents(done: Path, section: str, override: dict, name: str)
     return jobs, own
 
 
-def test_ingest_change_reruns_ingest_and_downstream_only(done):
-    jobs, own = _assert_only_dependents(done, "ingest", {"ingest": {"filters": {"M_min": 6.6}}}, "o_ingest.yaml")
+def test_ingest_change_reruns_ingest_and_downstream_only(complete):
+    jobs, own = _assert_only_dependents(complete, "ingest", {"ingest": {"filters": {"M_min": 6.6}}}, "o_ingest.yaml")
     assert {"build_catalogue", "write_availability"} <= set(jobs)
     assert "write_report_index" in jobs  # downstream of the availability report
 
 
-def test_spectra_grid_change_never_reruns_ingest_or_validation(done):
-    jobs, own = _assert_only_dependents(done, "spectra", {"spectra": {"mu_n": [0.03, 0.12]}}, "o_spectra.yaml")
+def test_spectra_grid_change_never_reruns_ingest_or_validation(complete):
+    jobs, own = _assert_only_dependents(complete, "spectra", {"spectra": {"mu_n": [0.03, 0.12]}}, "o_spectra.yaml")
     assert own <= set(jobs), "every spectra rule reads the grid"
     assert not {r for r, s in jobs.items() if s in ("ingest", "validation")}, jobs
     assert {s for s in jobs.values()} <= {"spectra", "design", "report"}, jobs
 
 
-def test_mu0_source_change_reruns_exactly_the_mu_n_to_mu0_rules_and_their_dependents(done):
+def test_mu0_source_change_reruns_exactly_the_mu_n_to_mu0_rules_and_their_dependents(complete):
     """friction.mu0_source is read only where a mu_n becomes a mu0 (spectra mu0 table, Appendix B)."""
-    jobs = planned_jobs(done, write_override(done, "o_mu0.yaml", {"friction": {"mu0_source": "calibrated"}}))
+    jobs = planned_jobs(complete, write_override(complete, "o_mu0.yaml", {"friction": {"mu0_source": "calibrated"}}))
     jobs.pop("all", None)
     converting = {"calibrate_spectra_friction", "simulate_appendix_b"}
     assert converting <= set(jobs)
-    assert set(jobs) == downstream(rule_graph(done), converting) - {"all"}, jobs
+    assert set(jobs) == downstream(rule_graph(complete), converting) - {"all"}, jobs
     assert {
         "simulate_spectra",
         "simulate_spectra_other_mu0",
@@ -294,9 +363,9 @@ def test_mu0_source_change_reruns_exactly_the_mu_n_to_mu0_rules_and_their_depend
     assert not {"simulate_dependency_study", "simulate_appendix_a"} & set(jobs)
 
 
-def test_report_change_reruns_report_only(done):
-    jobs, own = _assert_only_dependents(done, "report", {"report": {"title": "changed"}}, "o_report.yaml")
-    assert set(jobs) == own == {r for r, s in rule_stages(done).items() if s == "report"}
+def test_report_change_reruns_report_only(complete):
+    jobs, own = _assert_only_dependents(complete, "report", {"report": {"title": "changed"}}, "o_report.yaml")
+    assert set(jobs) == own == {r for r, s in rule_stages(complete).items() if s == "report"}
 
 
 PROBE = """
@@ -367,13 +436,22 @@ def inject_stage(wd: Path, name: str, code: str) -> None:
     (wd / "Snakefile").write_text(snakefile.replace(marker, f'include: "workflow/rules/{name}.smk"\n{marker}'))
 
 
-@pytest.fixture(scope="module")
-def probed(done, tmp_path_factory) -> Path:
-    """The completed run plus a probe stage: only the probe and the index have to run."""
-    wd = tmp_path_factory.mktemp("probe") / "dcfpb"
-    shutil.copytree(done, wd, symlinks=True)
-    for f in (wd / "config").glob("o_*.yaml"):
+def copy_run(src: Path, dst: Path) -> Path:
+    """A copy of a complete run: the workflow, its outputs, logs and benchmarks and Snakemake's record of them."""
+    copy_workflow(dst)
+    for f in (dst / "config").glob("o_*.yaml"):
         f.unlink()
+    for name in ("results", "reports", "logs", "benchmarks", ".snakemake/metadata", ".snakemake/incomplete"):
+        if (src / name).is_dir():
+            shutil.copytree(src / name, dst / name, symlinks=True)
+    RUN_CONFIGS[dst] = run_configs(src)
+    return dst
+
+
+@pytest.fixture(scope="module")
+def probed(complete, tmp_path_factory) -> Path:
+    """The completed run plus a probe stage: only the probe and the index have to run."""
+    wd = copy_run(complete, tmp_path_factory.mktemp("probe") / "dcfpb")
     inject_stage(wd, "probe", PROBE)
     jobs = planned_jobs(wd)
     jobs.pop("all", None)
@@ -403,7 +481,6 @@ def test_probe_stage_spectra_change_plans_spectra_design_report_only(probed):
 
 
 # --------------------------------------------------------------------------- library edits, kills
-TABLE_4_10 = "reports/tables/table_4-10.csv"
 
 
 def _tables(wd: Path) -> dict[str, list[str]]:
@@ -417,38 +494,34 @@ def _tables(wd: Path) -> dict[str, list[str]]:
     }
 
 
-def _clone_run(done: Path, tmp_path_factory, name: str) -> Path:
-    wd = tmp_path_factory.mktemp(name) / "dcfpb"
-    shutil.copytree(done, wd, symlinks=True)
-    for f in (wd / "config").glob("o_*.yaml"):
-        f.unlink()
-    return wd
+def _clone_run(run: Path, tmp_path_factory, name: str) -> Path:
+    return copy_run(run, tmp_path_factory.mktemp(name) / "dcfpb")
 
 
-def test_library_edit_reruns_with_the_new_code_and_moves_the_table(done, tmp_path_factory):
-    wd = _clone_run(done, tmp_path_factory, "edit")
+def test_library_edit_reruns_with_the_new_code_and_moves_the_table(spectra_run, tmp_path_factory):
+    wd = _clone_run(spectra_run, tmp_path_factory, "edit")
     before = (wd / TABLE_4_10).read_text(encoding="utf-8")
     kernels = wd / "src/dcfpb/kernels.py"
     text = kernels.read_text(encoding="utf-8")
     # a comment changes no number: nothing to rerun
     kernels.write_text(text + "\n# a remark on the driver\n", encoding="utf-8")
-    out = smk(wd, "--dry-run")
+    out = smk(wd, "--dry-run", *TARGETS)
     assert "Nothing to be done" in out.stdout + out.stderr
     # the earthquake driver evaluates mu at zero speed: the spectra (not the T05 calibration) move
     old = "        speed_mu = v_override[i] if use_vo else speed\n"
     assert text.count(old) == 1
     kernels.write_text(text.replace(old, "        speed_mu = v_override[i] if use_vo else 0.0\n"), encoding="utf-8")
-    jobs = planned_jobs(wd)
+    jobs = planned_jobs(wd, targets=TARGETS)
     assert "simulate_spectra" in jobs and "build_catalogue" not in jobs, jobs
     smk(wd, TABLE_4_10)
     after = (wd / TABLE_4_10).read_text(encoding="utf-8")
     assert after != before, "table unchanged after a driver edit: the job ran stale machine code"
 
 
-def test_a_killed_spectra_job_resumes_to_identical_tables(done, tmp_path_factory):
-    wd = _clone_run(done, tmp_path_factory, "kill")
-    expected = _tables(done)
-    cmd = [*SNAKEMAKE, "--cores", "2", "--configfile", TEST_CONFIG, "--forcerun", "simulate_spectra"]
+def test_a_killed_spectra_job_resumes_to_identical_tables(spectra_run, tmp_path_factory):
+    wd = _clone_run(spectra_run, tmp_path_factory, "kill")
+    expected = _tables(spectra_run)
+    cmd = [*SNAKEMAKE, "--cores", "2", "--configfile", TEST_CONFIG, "--forcerun", "simulate_spectra", *TARGETS]
     proc = subprocess.Popen(
         cmd, cwd=wd, env=snapshot_env(wd), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
     )
@@ -468,16 +541,16 @@ def test_a_killed_spectra_job_resumes_to_identical_tables(done, tmp_path_factory
         with xr.open_dataset(cube) as ds:
             assert "d_mm" in ds
     smk(wd, "--unlock")
-    smk(wd)  # the workflow profile reruns the incomplete job
+    smk(wd, *TARGETS)  # the workflow profile reruns the incomplete job
     assert _tables(wd) == expected
-    out = smk(wd, "--dry-run")
+    out = smk(wd, "--dry-run", *TARGETS)
     assert "Nothing to be done" in out.stdout + out.stderr
 
 
-def test_a_peer_download_in_data_raw_fills_the_ld_class(done, tmp_path_factory):
+def test_a_peer_download_in_data_raw_fills_the_ld_class(spectra_run, tmp_path_factory):
     from test_peer_download import _at2_pair, _row, search_results
 
-    wd = _clone_run(done, tmp_path_factory, "peer")
+    wd = _clone_run(spectra_run, tmp_path_factory, "peer")
     folder = wd / "data/raw/peer/PEERNGARecords_Unscaled"
     folder.mkdir(parents=True)
     rows = [
@@ -490,24 +563,24 @@ def test_a_peer_download_in_data_raw_fills_the_ld_class(done, tmp_path_factory):
         "o_peer.yaml",
         {"ingest": {"sources": ["fema_p695", "peer"]}, "spectra": {"classes": ["NF65", "NF75", "LD"]}},
     )
-    smk(wd, TABLE_4_10, "reports/ground_motions/availability.md", configfiles=(TEST_CONFIG, over))
+    smk(wd, *TARGETS, configfiles=(TEST_CONFIG, over))
     with open(wd / TABLE_4_10, encoding="utf-8") as fh:
         rows = [r for r in csv.DictReader(fh) if r["class"] == "LD"]
     ld = [r for r in rows if r["record_set"] == "classified"]
     assert ld and all(r["n_records"] == "2" and r["status"] != "class empty" for r in ld), ld
     # the synthetic records are in no thesis table: the thesis-table set of LD stays empty, not substituted
     assert {r["n_records"] for r in rows if r["record_set"] == "thesis_tables"} == {"0"}
-    availability = (wd / "reports/ground_motions/availability.md").read_text(encoding="utf-8")
+    availability = (wd / AVAILABILITY).read_text(encoding="utf-8")
     assert "### LD: 2 records" in availability and "PEERNGARecords_Unscaled" in availability
 
 
-def test_a_fitted_law_file_is_carried_into_the_spectra_and_table_4_10(done, tmp_path_factory):
+def test_a_fitted_law_file_is_carried_into_the_spectra_and_table_4_10(spectra_run, tmp_path_factory):
     """Emulated tests of a bearing with half the thesis velocity dependency -> dcfpb fit -> model.law."""
     import xarray as xr
 
     from dcfpb.law_file import file_sha256
 
-    wd = _clone_run(done, tmp_path_factory, "law")
+    wd = _clone_run(spectra_run, tmp_path_factory, "law")
     env = snapshot_env(wd)
     dcfpb = [sys.executable, "-m", "dcfpb"]
     subprocess.run(
@@ -541,7 +614,7 @@ def test_a_fitted_law_file_is_carried_into_the_spectra_and_table_4_10(done, tmp_
     # an edit of the law file reruns the spectra
     path = wd / "config/my_bearing.yaml"
     path.write_text(path.read_text(encoding="utf-8").replace("name: my_bearing", "name: my_bearing_v2"))
-    assert "simulate_spectra" in planned_jobs(wd, over)
+    assert "simulate_spectra" in planned_jobs(wd, over, targets=TARGETS)
 
 
 # --------------------------------------------------------------------------- guards
