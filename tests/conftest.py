@@ -37,9 +37,23 @@ INTEGRATION: dict[str, tuple[str, ...] | None] = {
     ),
     # the default run of make check: read, not rebuilt
     "test_default_run.py": None,
-    # `python -m dcfpb simulate|decompose` in a fresh interpreter, one per case
-    "test_cli_simulate.py": None,
-    "test_decomposition_cli.py": None,
+    # `python -m dcfpb simulate|decompose` in a fresh interpreter (the refusals before any run go
+    # through dcfpb.cli.main in process and stay in the unit tier)
+    "test_cli_simulate.py": (
+        "test_json_on_stdout_and_netcdf",
+        "test_tb_and_mu_n_options",
+        "test_mu_n_takes_mu0_from_the_thesis_points_by_default",
+        "test_help_documents_every_flag",
+        "test_implausible_pga_refused_unless_allowed",
+        "test_implausible_record_step_refused_unless_allowed",
+        "test_out_path_checked_before_the_run",
+        "test_out_into_a_missing_folder_creates_it",
+    ),
+    "test_decomposition_cli.py": (
+        "test_json_output_of_one_record",
+        "test_mu_n_of_spec_m_gives_the_thesis_mu0",
+        "test_help_names_the_plausibility_override",
+    ),
     "test_bad_inputs.py": (
         "test_snakemake_dry_run_stops_with_one_line",
         "test_ctrl_c_during_a_simulation_exits_at_once_and_leaves_nothing",

@@ -10,8 +10,23 @@ import xarray as xr
 
 
 def run(*args):
+    """``python -m dcfpb simulate ARGS`` in a fresh interpreter, as a user calls it."""
     p = subprocess.run([sys.executable, "-m", "dcfpb", "simulate", *args], capture_output=True, text=True)
     return p.returncode, p.stdout, p.stderr
+
+
+def run_here(capsys, *args):
+    """The same command through ``dcfpb.cli.main`` in this interpreter: for refusals, which happen
+    before any run (the entry point itself is checked by the fresh-interpreter tests)."""
+    from dcfpb.cli import main
+
+    capsys.readouterr()
+    try:
+        rc = main(["simulate", *args])
+    except SystemExit as exc:  # argparse's own refusals
+        rc = exc.code
+    out, err = capsys.readouterr()
+    return rc, out, err
 
 
 @pytest.fixture()
@@ -75,21 +90,21 @@ def test_mu_n_takes_mu0_from_the_thesis_points_by_default():
         (["--dt-input", "-0.01"], "--dt-input"),
     ],
 )
-def test_bad_numbers_exit_2(accel_files, extra, message):
+def test_bad_numbers_exit_2(capsys, accel_files, extra, message):
     fx, _ = accel_files
     args = ["--accel-x", str(fx), "--dt-input", "0.01"]
     # later flags override earlier ones in argparse
-    rc, stdout, stderr = run(*args, *extra)
+    rc, stdout, stderr = run_here(capsys, *args, *extra)
     assert rc == 2 and stdout == ""
     assert message in stderr and len(stderr.strip().splitlines()) == 1
 
 
-def test_missing_and_nan_files(tmp_path):
-    rc, _, err = run("--accel-x", str(tmp_path / "none.txt"), "--dt-input", "0.01")
+def test_missing_and_nan_files(capsys, tmp_path):
+    rc, _, err = run_here(capsys, "--accel-x", str(tmp_path / "none.txt"), "--dt-input", "0.01")
     assert rc == 2 and "not found" in err
     bad = tmp_path / "nan.txt"
     bad.write_text("0.1\nnan\n0.2\n")
-    rc, _, err = run("--accel-x", str(bad), "--dt-input", "0.01")
+    rc, _, err = run_here(capsys, "--accel-x", str(bad), "--dt-input", "0.01")
     assert rc == 2 and "line 2" in err
 
 
@@ -120,10 +135,10 @@ def test_help_documents_every_flag():
         assert flag in p.stdout
 
 
-def _refused(tmp_path, *args, message):
+def _refused(capsys, tmp_path, *args, message):
     """Run with --out; assert exit 2, one line naming ``message``, no run, nothing written."""
     out = tmp_path / "out" / "run.nc"
-    rc, stdout, stderr = run(*args, "--out", str(out))
+    rc, stdout, stderr = run_here(capsys, *args, "--out", str(out))
     assert rc == 2 and stdout == ""
     lines = stderr.strip().splitlines()
     assert len(lines) == 1 and message in lines[0], stderr
@@ -149,13 +164,14 @@ def _refused(tmp_path, *args, message):
         (["--catalogue", "x.nc", "--pgv", "500"], "--pgv, --catalogue apply to --record only"),
     ],
 )
-def test_bad_options_refused_before_the_run(tmp_path, accel_files, extra, message):
+def test_bad_options_refused_before_the_run(capsys, tmp_path, accel_files, extra, message):
     fx, _ = accel_files
-    _refused(tmp_path, "--accel-x", str(fx), "--dt-input", "0.01", *extra, message=message)
+    _refused(capsys, tmp_path, "--accel-x", str(fx), "--dt-input", "0.01", *extra, message=message)
 
 
-def test_record_options_refused_with_files_and_dt_input_with_record(tmp_path):
+def test_record_options_refused_with_files_and_dt_input_with_record(capsys, tmp_path):
     _refused(
+        capsys,
         tmp_path,
         "--record",
         "723",
@@ -164,6 +180,7 @@ def test_record_options_refused_with_files_and_dt_input_with_record(tmp_path):
         message="--dt-input applies to --accel-x files only; a --record carries its own time step",
     )
     _refused(
+        capsys,
         tmp_path,
         "--record",
         "723",
@@ -173,11 +190,12 @@ def test_record_options_refused_with_files_and_dt_input_with_record(tmp_path):
     )
 
 
-def test_components_of_different_length_refused(tmp_path, accel_files, pulse):
+def test_components_of_different_length_refused(capsys, tmp_path, accel_files, pulse):
     fx, _ = accel_files
     short = tmp_path / "short.txt"
     np.savetxt(short, pulse[1][:500])
     _refused(
+        capsys,
         tmp_path,
         "--accel-x",
         str(fx),
@@ -189,19 +207,20 @@ def test_components_of_different_length_refused(tmp_path, accel_files, pulse):
     )
 
 
-def test_implausible_pga_refused_unless_allowed(tmp_path, pulse):
+def test_implausible_pga_refused_unless_allowed(capsys, tmp_path, pulse):
     big = tmp_path / "mm_s2.txt"
     np.savetxt(big, pulse[0] * 9806.65)  # mm/s^2 instead of g
-    _refused(tmp_path, "--accel-x", str(big), "--dt-input", "0.01", message=f"--accel-x {big}: PGA 4")
+    _refused(capsys, tmp_path, "--accel-x", str(big), "--dt-input", "0.01", message=f"--accel-x {big}: PGA 4")
     rc, stdout, stderr = run("--accel-x", str(big), "--dt-input", "0.01", "--allow-implausible")
     assert "above 5 g" not in stderr
     assert rc == 0 and json.loads(stdout)["n_steps"] == 3197
 
 
-def test_implausible_record_step_refused_unless_allowed(tmp_path, accel_files):
+def test_implausible_record_step_refused_unless_allowed(capsys, tmp_path, accel_files):
     fx, _ = accel_files
     # 800 samples at 1000 s: a record of 9 days, almost surely a unit error (ms or samples per s)
     _refused(
+        capsys,
         tmp_path,
         "--accel-x",
         str(fx),
@@ -225,10 +244,10 @@ def test_implausible_record_step_refused_unless_allowed(tmp_path, accel_files):
         ("0.1\n", "found 1 value(s); expected at least 2, one per line"),
     ],
 )
-def test_malformed_acceleration_file_names_the_line(tmp_path, text, message):
+def test_malformed_acceleration_file_names_the_line(capsys, tmp_path, text, message):
     bad = tmp_path / "acc.txt"
     bad.write_text(text)
-    _refused(tmp_path, "--accel-x", str(bad), "--dt-input", "0.01", message=f"--accel-x {bad}: {message}")
+    _refused(capsys, tmp_path, "--accel-x", str(bad), "--dt-input", "0.01", message=f"--accel-x {bad}: {message}")
 
 
 def test_out_path_checked_before_the_run(tmp_path, accel_files):

@@ -10,8 +10,23 @@ KEYS = ("d1D_mm", "dVxy_mm", "dTxy_mm", "d2D_mm", "etaV", "etaT", "eta0C", "bT",
 
 
 def run(*args):
+    """``python -m dcfpb decompose ARGS`` in a fresh interpreter, as a user calls it."""
     p = subprocess.run([sys.executable, "-m", "dcfpb", "decompose", *args], capture_output=True, text=True)
     return p.returncode, p.stdout, p.stderr
+
+
+def run_here(capsys, *args):
+    """The same command through ``dcfpb.cli.main`` in this interpreter: for refusals, which happen
+    before any run (the entry point itself is checked by the fresh-interpreter tests)."""
+    from dcfpb.cli import main
+
+    capsys.readouterr()
+    try:
+        rc = main(["decompose", *args])
+    except SystemExit as exc:  # argparse's own refusals
+        rc = exc.code
+    out, err = capsys.readouterr()
+    return rc, out, err
 
 
 def test_json_output_of_one_record():
@@ -58,8 +73,8 @@ def test_mu_n_of_spec_m_gives_the_thesis_mu0():
         (("--record", "723", "--pgv", "500", "--mu-n", "0.04", "--phi", "250"), "no published mu0 for a phi 250 mm"),
     ],
 )
-def test_bad_input_is_one_line_with_exit_code_2(args, text):
-    rc, out, err = run(*args)
+def test_bad_input_is_one_line_with_exit_code_2(capsys, args, text):
+    rc, out, err = run_here(capsys, *args)
     assert rc == 2 and out == ""
     assert text in err and len(err.strip().splitlines()) == 1
     assert "four runs" not in err  # refused before any analysis
