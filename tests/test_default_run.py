@@ -8,6 +8,7 @@ unless DCFPB_DEFAULT_RUN=1 (``conftest.default_run``).
 from __future__ import annotations
 
 import csv
+import json
 import os
 import subprocess
 import sys
@@ -42,8 +43,11 @@ def test_every_output_of_the_default_run_carries_provenance_that_verifies(defaul
         for p in outputs:
             rel = p.relative_to(default_run)
             rec = read_provenance(rel)
-            assert rec["rule"] and rec["config_sha256"], rel
+            assert rec["rule"] and rec["config_sha256"] and rec["git_commit"], rel
+            assert json.loads(rec["config"]) is not None
             assert verify(rel) == [], rel
+            if p.suffix == ".nc":
+                assert f"rule {rec['rule']})" in rec["history"].splitlines()[-1]
     finally:
         os.chdir(cwd)
 

@@ -222,6 +222,8 @@ def test_the_opensees_stage_runs_only_where_openseespy_imports(tmp_path):
 
 
 def test_after_complete_run_nothing_is_planned(complete):
+    if complete == REPO:
+        pytest.skip("tests/test_default_run.py checks it on the default run")
     proc = smk(complete, "--dry-run")
     assert "Nothing to be done" in proc.stdout + proc.stderr
 
@@ -280,6 +282,8 @@ def test_the_table_4_10_gap_report_runs_on_the_test_config(complete):
 def test_every_output_carries_provenance_that_verifies(complete):
     from dcfpb.provenance import read_provenance, verify
 
+    if complete == REPO:  # the same checks, once per run
+        pytest.skip("tests/test_default_run.py checks it on the default run")
     outputs = sorted(complete.glob("results/**/*.nc")) + sorted(
         p for p in complete.glob("reports/**/*") if p.suffix in (".csv", ".md", ".png") and p.name != "report.html"
     )
