@@ -29,7 +29,7 @@ def test_every_regenerated_item_of_the_index_exists_with_its_log_and_benchmark(d
         assert (default_run / "benchmarks" / stage / f"{row['rule']}.tsv").is_file(), row["rule"]
 
 
-def test_every_output_of_the_default_run_carries_provenance_that_verifies(default_run):
+def test_every_output_of_the_default_run_carries_provenance_that_verifies(default_run, hash_each_netcdf_once):
     outputs = sorted(default_run.glob("results/**/*.nc")) + sorted(
         p
         for p in default_run.glob("reports/**/*")

@@ -279,7 +279,7 @@ def test_the_table_4_10_gap_report_runs_on_the_test_config(complete):
     assert "reports/diagnosis/table_4-10_gap.md" in (complete / "reports/index.md").read_text(encoding="utf-8")
 
 
-def test_every_output_carries_provenance_that_verifies(complete):
+def test_every_output_carries_provenance_that_verifies(complete, hash_each_netcdf_once):
     from dcfpb.provenance import read_provenance, verify
 
     if complete == REPO:  # the same checks, once per run
