@@ -37,7 +37,7 @@ rule simulate_decomposition_set:
         "benchmarks/decomposition/simulate_decomposition_set.tsv"
     conda:
         ENV
-    threads: 2
+    threads: 1
     resources:
         runtime=10,
         mem_mb=2000,
@@ -103,7 +103,7 @@ rule simulate_decomposition_database:
         "benchmarks/decomposition/simulate_decomposition_database.tsv"
     conda:
         ENV
-    threads: 2
+    threads: 1
     resources:
         runtime=20,
         mem_mb=3000,

@@ -86,7 +86,7 @@ rule benchmark_diagnosis:
         "benchmarks/diagnosis/benchmark_diagnosis.tsv"
     conda:
         ENV
-    threads: 2
+    threads: 1
     resources:
         runtime=30,
         mem_mb=2000,

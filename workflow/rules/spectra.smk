@@ -126,7 +126,7 @@ rule simulate_spectra:
         "benchmarks/spectra/simulate_spectra.tsv"
     conda:
         ENV
-    threads: 2
+    threads: 1
     resources:
         runtime=30,
         mem_mb=3000,
@@ -150,7 +150,7 @@ rule simulate_spectra_other_mu0:
         "benchmarks/spectra/simulate_spectra_other_mu0.tsv"
     conda:
         ENV
-    threads: 2
+    threads: 1
     resources:
         runtime=15,
         mem_mb=2000,
@@ -178,7 +178,7 @@ rule simulate_selection_grid:
         "benchmarks/spectra/simulate_selection_grid.tsv"
     conda:
         ENV
-    threads: 2
+    threads: 1
     resources:
         runtime=15,
         mem_mb=2000,
