@@ -36,17 +36,20 @@ install: $(BIN)/dcfpb
 run: install
 	PATH=$(abspath $(BIN)):$$PATH $(BIN)/snakemake --cores 2
 
-# pytest's addopts leave the integration tier out; the -m given here replaces them
+# pytest's addopts leave the integration tier out; the -m given here replaces them.
+# One pytest worker per core (pytest-xdist); a file's tests stay on one worker, so a module's
+# fixtures (the workflow copies of test_workflow.py) are built once.
+XDIST ?= -n auto --dist loadfile
 test: install
-	PATH=$(abspath $(BIN)):$$PATH $(BIN)/python -m pytest -q
+	PATH=$(abspath $(BIN)):$$PATH $(BIN)/python -m pytest -q $(XDIST)
 
 test-integration: install
-	PATH=$(abspath $(BIN)):$$PATH $(BIN)/python -m pytest -q -m 'integration and not slow and not slurm'
+	PATH=$(abspath $(BIN)):$$PATH $(BIN)/python -m pytest -q $(XDIST) -m 'integration and not slow and not slurm'
 
 # Both tiers in one session; DCFPB_DEFAULT_RUN=1 says results/ and reports/ hold the full default run
 # (make check runs it just before), so the tests that only read it use it instead of building it again.
 test-all: install
-	PATH=$(abspath $(BIN)):$$PATH DCFPB_DEFAULT_RUN=$(DEFAULT_RUN) $(BIN)/python -m pytest -q -m 'not slow and not slurm'
+	PATH=$(abspath $(BIN)):$$PATH DCFPB_DEFAULT_RUN=$(DEFAULT_RUN) $(BIN)/python -m pytest -q $(XDIST) -m 'not slow and not slurm'
 
 # Per rule: wall and CPU seconds, start-up, first kernel calls, kernel time (reads benchmarks/ and
 # the job profiles of the last `bench/profile_run.py --run` or profiled run).
