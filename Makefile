@@ -22,13 +22,17 @@ PORTABLE_ENV = NUMBA_CPU_NAME=generic NUMBA_CACHE_DIR=$(abspath .numba-generic) 
 
 .PHONY: run test test-integration test-all profile check check-reports check-portable lint lock install clean-results
 
-# uv installs the same locked versions as pip in a quarter of the time (34 s against 144 s, measured
-# on one fresh venv each); pip does it where uv cannot be had or cannot reach the index.
+# uv installs the same locked versions as pip in a fraction of the time; pip does it where uv cannot
+# be had or cannot reach the index.  Both compile the installed modules to bytecode (uv only when
+# asked): where PYTHONDONTWRITEBYTECODE is set no import writes it, and every job would compile
+# numpy, xarray, scipy and matplotlib from source again (5 s each, measured).  Our own package is
+# compiled too; an edited module is compiled in memory as Python always does.
 $(BIN)/dcfpb: pyproject.toml $(LOCK)
 	$(PY) -m venv $(VENV)
 	{ $(BIN)/pip install --quiet uv==$(UV_VERSION) \
-	  && $(BIN)/uv pip install --quiet --python $(BIN)/python -c $(LOCK) -e '.[test,lint]'; } \
+	  && $(BIN)/uv pip install --quiet --compile-bytecode --python $(BIN)/python -c $(LOCK) -e '.[test,lint]'; } \
 	|| { $(BIN)/pip install --quiet --upgrade pip && $(BIN)/pip install --quiet -c $(LOCK) -e '.[test,lint]'; }
+	$(BIN)/python -m compileall -q src
 	touch $(BIN)/dcfpb
 
 install: $(BIN)/dcfpb
