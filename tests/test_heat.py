@@ -81,3 +81,68 @@ def test_soe_step_returns_the_decayed_history_and_zeroes_states_below_the_floor(
     hist = kernels.soe_advance(V, 1, 2.0, decay, gain)  # one step of flux q = 2 adds q * gain
     assert hist == 0.25 + 0.125
     assert V[1].tolist() == [0.25 + 0.2, 0.4, 0.6, 0.125 + 0.8]
+
+
+def test_four_points_at_once_are_four_single_points_bit_for_bit():
+    from dcfpb import kernels
+
+    rng = np.random.default_rng(3)
+    K = 37
+    decay, gain = rng.uniform(0.2, 1.0, K), rng.uniform(0.0, 0.3, K)
+    V = rng.uniform(0.0, 2.0, (9, K))
+    V[5, ::4] = 1e-255  # below SOE_FLOOR after one decay
+    one, four = V.copy(), V.copy()
+    points = (7, 2, 5, 0)
+    expected = [kernels.soe_advance(one, p, 0.37, decay, gain) for p in points]
+    got = kernels.soe_advance4(four, *points, 0.37, decay, gain)
+    assert list(got) == expected
+    assert np.array_equal(one, four)
+
+
+def _heat_step_one_at_a_time(i, dx, dy, q, V, last, qh, s, decay, gain, par):
+    """The precise model's mean temperature with every covered point taken alone (eq 2-19 note 4)."""
+    from dcfpb import kernels as k
+
+    half = par[k.P_HALF]
+    sx, sy = par[k.P_SLIDER_FRAC] * dx, par[k.P_SLIDER_FRAC] * dy
+    nx, ny = int(par[k.P_NX]), int(par[k.P_NY])
+    ix0, ix1 = k.covered_range(sx, par[k.P_X0], par[k.P_HX], nx, half)
+    iy0, iy1 = k.covered_range(sy, par[k.P_Y0], par[k.P_HY], ny, half)
+    r2 = half * half * (1.0 + 1e-12)
+    tsum, cnt = 0.0, 0
+    for iy in range(iy0, iy1 + 1):
+        ey = par[k.P_Y0] + iy * par[k.P_HY] - sy
+        for ix in range(ix0, ix1 + 1):
+            ex = par[k.P_X0] + ix * par[k.P_HX] - sx
+            if ex * ex + ey * ey <= r2:
+                tsum += k.point_temperature(iy * nx + ix, i, q, V, last, qh, s, decay, gain, par)
+                cnt += 1
+    return tsum / cnt if cnt else math.nan
+
+
+@pytest.mark.parametrize("two_d", [True, False])
+def test_precise_heat_step_equals_the_points_taken_one_at_a_time(two_d):
+    """Same temperatures and plate state bit for bit along a wandering slider path (points leave and re-enter)."""
+    from dcfpb import kernels
+    from dcfpb.model import BearingModel
+    from dcfpb.simulate import _soe
+
+    m = BearingModel(model="precise", phi_mm=100.0, grid_spacing_mm=10.0, grid_extent_mm=300.0)
+    par = m.kernel_params(0.0025, two_d)
+    n = 400
+    s, w = _soe(0.0025, n)
+    decay, gain = heat.soe_tables(s, w, 0.0025)
+    states = [kernels._alloc_heat(par, n, s.size) for _ in range(2)]
+    t = np.arange(n) * 0.0025
+    path_x = 180.0 * np.sin(2 * np.pi * t / 0.37)
+    path_y = 120.0 * np.sin(2 * np.pi * t / 0.23) if two_d else 0.0 * t
+    flux = np.where(np.sin(2 * np.pi * t / 0.11) > -0.3, 0.5, 0.0)
+    seen = 0
+    for i in range(1, n):
+        a = kernels.heat_step(i, path_x[i], path_y[i], flux[i], *states[0], s, decay, gain, par)
+        b = _heat_step_one_at_a_time(i, path_x[i], path_y[i], flux[i], *states[1], s, decay, gain, par)
+        assert a == b or (math.isnan(a) and math.isnan(b)), i
+        seen += not math.isnan(a)
+    assert seen > n // 2
+    for x, y in zip(states[0], states[1], strict=True):
+        assert np.array_equal(x, y)

@@ -131,6 +131,32 @@ def soe_advance(V, p, q, decay, gain):
 
 
 @njit(cache=True, inline="always")
+def soe_advance4(V, pa, pb, pc, pd, q, decay, gain):
+    """``soe_advance`` of four distinct points at once (eq 2-18): the same sums, the same order of k."""
+    ha = hb = hc = hd = 0.0
+    for k in range(decay.shape[0]):
+        dk = decay[k]
+        gk = q * gain[k]
+        da = dk * V[pa, k]
+        db = dk * V[pb, k]
+        dc = dk * V[pc, k]
+        dd = dk * V[pd, k]
+        ha += da
+        hb += db
+        hc += dc
+        hd += dd
+        va = da + gk
+        vb = db + gk
+        vc = dc + gk
+        vd = dd + gk
+        V[pa, k] = va if va > SOE_FLOOR else 0.0
+        V[pb, k] = vb if vb > SOE_FLOOR else 0.0
+        V[pc, k] = vc if vc > SOE_FLOOR else 0.0
+        V[pd, k] = vd if vd > SOE_FLOOR else 0.0
+    return ha, hb, hc, hd
+
+
+@njit(cache=True, inline="always")
 def point_temperature(p, i, q, V, last, qh, s, decay, gain, par):
     """Temperature of monitor point p at step i when it receives flux q over step i (eq 2-18).
 
@@ -197,15 +223,50 @@ def heat_step(i, dx, dy, q, V, last, qh, s, decay, gain, par):
     ix0, ix1 = covered_range(sx, x0, hx, nx, half)
     iy0, iy1 = covered_range(sy, y0, hy, ny, half)
     r2 = half * half * (1.0 + 1e-12)
+    # The covered points are advanced four at a time (``soe_advance4``): each point's history sum
+    # is one chain of dependent additions, and four chains side by side keep the adder busy.
+    # The points, the order of every sum and the order of the mean are those of one at a time.
+    t0 = par[P_T0]
+    c = par[P_CGAIN]
+    dt = par[P_DT]
+    now = 2.0 * q * math.sqrt(dt)
     tsum = 0.0
     cnt = 0
+    npend = 0
+    pa = pb = pc = 0
     for iy in range(iy0, iy1 + 1):
         ey = y0 + iy * hy - sy
         for ix in range(ix0, ix1 + 1):
             ex = x0 + ix * hx - sx
             if ex * ex + ey * ey <= r2:
-                tsum += point_temperature(iy * nx + ix, i, q, V, last, qh, s, decay, gain, par)
+                p = iy * nx + ix
                 cnt += 1
+                if par[P_EXACT] > 0.5:
+                    tsum += point_temperature(p, i, q, V, last, qh, s, decay, gain, par)
+                    continue
+                if last[p] != i - 1:
+                    _bring_point_to(p, i, V, last, s, decay, dt)
+                last[p] = i
+                if npend == 0:
+                    pa = p
+                elif npend == 1:
+                    pb = p
+                elif npend == 2:
+                    pc = p
+                else:
+                    ha, hb, hc, hd = soe_advance4(V, pa, pb, pc, p, q, decay, gain)
+                    tsum += t0 + c * (now + ha)
+                    tsum += t0 + c * (now + hb)
+                    tsum += t0 + c * (now + hc)
+                    tsum += t0 + c * (now + hd)
+                    npend = -1
+                npend += 1
+    if npend > 0:
+        tsum += t0 + c * (now + soe_advance(V, pa, q, decay, gain))
+    if npend > 1:
+        tsum += t0 + c * (now + soe_advance(V, pb, q, decay, gain))
+    if npend > 2:
+        tsum += t0 + c * (now + soe_advance(V, pc, q, decay, gain))
     if cnt == 0:
         return np.nan
     return tsum / cnt
