@@ -10,7 +10,9 @@
    kernel before its step loop was tuned (``bench/frozen_kernels.py``), both in
    this run, as wall and CPU time (the CPU time is what a shared machine does
    not inflate), their ratio and whether the histories are bitwise equal;
-3. precise 2D SDOF (grid -1500:25:1500, 14641 points) on a 100 s record, median of 3;
+3. precise 2D SDOF (grid -1500:25:1500, 14641 points) on a 100 s record, median of 3; then
+   the kernel alone against the frozen copy as in 2 (the current kernel advances the monitor
+   points under the slider four at a time);
 4. first-call cost: compiling from scratch (empty numba cache) and loading
    from a warm cache, each in a fresh interpreter.
 Times are medians of repeated runs (numbers in brackets: all runs).
@@ -110,6 +112,7 @@ def bench_sdof(quick: bool):
         f"{[round(r, 3) for r in runs]}  (target <= 2 s)  T_max {ds.attrs['T_max_C']:.0f} degC"
     )
     print(f"  ratio precise(100 s)/simplified(180 s) = {med_p / med:.0f} x")
+    bench_kernel_vs_frozen(ax, ay, dt, mp, repeat=3 if quick else 5, target="")
 
 
 def _kernel_times(kernel, args, repeat):
@@ -122,8 +125,8 @@ def _kernel_times(kernel, args, repeat):
     return statistics.median(wall), statistics.median(cpu), out
 
 
-def bench_kernel_vs_frozen(ax_g, ay_g, dt_input_s, model):
-    """The same 2D simplified run through the frozen (pre-tuning) and the current sdof kernel."""
+def bench_kernel_vs_frozen(ax_g, ay_g, dt_input_s, model, repeat=15, target=", target <= 10 ms"):
+    """The same 2D run of ``model`` through the frozen (pre-tuning) and the current sdof kernel."""
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     import frozen_kernels
 
@@ -141,15 +144,18 @@ def bench_kernel_vs_frozen(ax_g, ay_g, dt_input_s, model):
     kernels.sdof_kernel(*args)
     res = {}
     for name, kernel in (("frozen", frozen_kernels.sdof_kernel), ("current", kernels.sdof_kernel)):
-        res[name] = _kernel_times(kernel, args, 15)
+        res[name] = _kernel_times(kernel, args, repeat)
         wall, cpu, _ = res[name]
-        print(f"  {name:7s} sdof_kernel: median wall {wall * 1e3:6.2f} ms, CPU {cpu * 1e3:6.2f} ms (15 runs)")
+        print(
+            f"  {name:7s} sdof_kernel ({model.model}): median wall {wall * 1e3:6.2f} ms, "
+            f"CPU {cpu * 1e3:6.2f} ms ({repeat} runs)"
+        )
     (hf, of), (hc, oc) = res["frozen"][2], res["current"][2]
     same = np.array_equal(hf, hc, equal_nan=True) and of == oc
     print(
         f"  ratio frozen/current: wall {res['frozen'][0] / res['current'][0]:.2f} x, "
         f"CPU {res['frozen'][1] / res['current'][1]:.2f} x; histories bitwise equal: {same}"
-        f"  ({res['current'][1] / agx.size * 1e9:.0f} ns a step, target <= 10 ms)"
+        f"  ({res['current'][1] / agx.size * 1e9:.0f} ns a step{target})"
     )
 
 
