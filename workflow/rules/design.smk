@@ -35,6 +35,7 @@ rule select_optimum_designs:
         "logs/design/select_optimum_designs.log",
     benchmark:
         "benchmarks/design/select_optimum_designs.tsv"
+    priority: 20
     conda:
         ENV
     resources:
@@ -58,6 +59,7 @@ rule plot_optimum_designs:
         "logs/design/plot_optimum_designs.log",
     benchmark:
         "benchmarks/design/plot_optimum_designs.tsv"
+    priority: 20
     conda:
         ENV
     resources:

@@ -84,6 +84,7 @@ rule benchmark_diagnosis:
         "logs/diagnosis/benchmark_diagnosis.log",
     benchmark:
         "benchmarks/diagnosis/benchmark_diagnosis.tsv"
+    priority: 10
     conda:
         ENV
     threads: 1

@@ -20,6 +20,7 @@ rule build_catalogue:
         "logs/ingest/build_catalogue.log",
     benchmark:
         "benchmarks/ingest/build_catalogue.tsv"
+    priority: 20
     conda:
         ENV
     resources:
@@ -43,6 +44,7 @@ rule build_nga_west2_catalogue:
         "logs/ingest/build_nga_west2_catalogue.log",
     benchmark:
         "benchmarks/ingest/build_nga_west2_catalogue.tsv"
+    priority: 20
     conda:
         ENV
     resources:

@@ -23,6 +23,10 @@
 # or the class members of the ingest catalogues (CATALOGUES), unscaled; an empty class stays empty.  Bearing: spectra.phi_mm
 # (100 mm) with pressure / T0 / dt of the shared `model` section; mu0 per mu_n from `friction.mu0_source`
 # (dcfpb.calibration.mu0_for_mu_n: the thesis's published points, or our T05 calibration).
+#
+# priority: the chain catalogues -> mu0 -> cubes -> selection grid -> Table 4-10 -> designs is the run's
+# critical path (~90 s of ~400 job-s): its jobs start first, the long diagnosis benchmark next, the
+# short jobs fill the other core.
 
 from dcfpb.calibration import THESIS_MU0_CSV
 from dcfpb.spectra.config import design_options, spectra_options
@@ -64,6 +68,7 @@ rule calibrate_spectra_friction:
         "logs/spectra/calibrate_spectra_friction.log",
     benchmark:
         "benchmarks/spectra/calibrate_spectra_friction.tsv"
+    priority: 20
     conda:
         ENV
     resources:
@@ -124,6 +129,7 @@ rule simulate_spectra:
         "logs/spectra/simulate_spectra.log",
     benchmark:
         "benchmarks/spectra/simulate_spectra.tsv"
+    priority: 20
     conda:
         ENV
     threads: 1
@@ -148,6 +154,7 @@ rule simulate_spectra_other_mu0:
         "logs/spectra/simulate_spectra_other_mu0.log",
     benchmark:
         "benchmarks/spectra/simulate_spectra_other_mu0.tsv"
+    priority: 20
     conda:
         ENV
     threads: 1
@@ -176,6 +183,7 @@ rule simulate_selection_grid:
         "logs/spectra/simulate_selection_grid.log",
     benchmark:
         "benchmarks/spectra/simulate_selection_grid.tsv"
+    priority: 20
     conda:
         ENV
     threads: 1
@@ -368,6 +376,7 @@ rule write_table_4_10_gap:
         "logs/spectra/write_table_4_10_gap.log",
     benchmark:
         "benchmarks/spectra/write_table_4_10_gap.tsv"
+    priority: 20
     conda:
         ENV
     resources:
