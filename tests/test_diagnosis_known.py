@@ -172,6 +172,23 @@ def test_energy_error_of_the_metrics_is_the_loop_energy_of_each_cycle():
     assert gap_metrics(c, pred)["energy_per_cycle_error"] == pytest.approx(expected, rel=1e-12)
 
 
+def test_the_searches_gap_is_the_reported_gap_and_a_weighted_rms_of_both_channels():
+    # Evaluator.gap (what the fits search on) against metrics()["gap"] (what is reported) and eq of the module doc
+    from dcfpb.diagnosis.fitting import Evaluator
+
+    tests = synthetic_tests()
+    p = Predictor(tests, baseline_from_dict({"mu0": 0.075}))
+    ev = Evaluator(p, weight=0.5)
+    for s in (Settings(), Settings(heat_partition=0.6), Settings(platen_mass_t=2.0, machine_friction_kN=3.0)):
+        for i in range(len(p)):
+            g = ev.gap(i, s)  # computed alone first, then from the full metrics
+            m = Evaluator(p, weight=0.5).metrics(i, s)
+            assert g == m["gap"]
+            expected = math.sqrt((m["nrmse_force"] ** 2 + 0.5 * m["nrmse_temperature"] ** 2) / 1.5)
+            assert g == pytest.approx(expected, rel=1e-12)
+            assert ev.gap(i, s) == g  # memoised
+
+
 def test_model_key_follows_the_settings_it_was_asked_of():
     s = Settings(breakaway=0.2)
     k = s.model_key()

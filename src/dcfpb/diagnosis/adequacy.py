@@ -108,7 +108,7 @@ def fold_residuals(an, ev, base, top) -> tuple[list, list, list]:
     pred = ev.predictor
     n = len(pred)
     per_fold, held_R = [], [None] * n
-    gaps_after = np.array([ev.metrics(i, top["settings"])["gap"] for i in range(n)])
+    gaps_after = np.array([ev.gap(i, top["settings"]) for i in range(n)])
     for (_cal, held), f in zip(an.fold_list, _fold_params(top, an.fold_list), strict=False):
         s = eff.apply(base, f)
         preds = [pred.predict(i, s) for i in range(n)]
@@ -116,7 +116,7 @@ def fold_residuals(an, ev, base, top) -> tuple[list, list, list]:
         per_fold.append(preds)
         for h in held:
             held_R[h] = R[h]
-            gaps_after[h] = ev.metrics(h, s)["gap"]
+            gaps_after[h] = ev.gap(h, s)
     if any(r is None for r in held_R):
         R_all = an.residual_blocks([pred.predict(i, top["settings"]) for i in range(n)])
         held_R = [r if r is not None else R_all[i] for i, r in enumerate(held_R)]

@@ -22,7 +22,7 @@ from scipy.interpolate import CubicSpline, RectBivariateSpline
 from scipy.optimize import minimize, minimize_scalar
 
 from ..testing_format.effects import Effect, Settings, shaped
-from .metrics import aggregate, gap_metrics
+from .metrics import aggregate, gap_metrics, gap_parts
 
 GRID_1 = 9
 GRID_2 = 7
@@ -70,12 +70,17 @@ def _axis(p, n, off=None):
 
 
 class Evaluator:
-    """Exact per-test metrics of Settings, memoised."""
+    """Exact per-test metrics of Settings, memoised.
+
+    Searches read only the gap (``gap``); the other metrics of a test (``metrics``) are computed
+    for the settings that are reported.  Both give the same gap, to the last bit.
+    """
 
     def __init__(self, predictor, weight: float):
         self.predictor = predictor
         self.weight = weight
         self.memo: dict = {}
+        self.gap_memo: dict = {}
 
     def metrics(self, i: int, s: Settings) -> dict:
         key = (i, s)
@@ -83,8 +88,20 @@ class Evaluator:
             self.memo[key] = gap_metrics(self.predictor.cases[i], self.predictor.predict(i, s), self.weight)
         return self.memo[key]
 
+    def gap(self, i: int, s: Settings) -> float:
+        """The gap of test i under s (``metrics(i, s)["gap"]``)."""
+        key = (i, s)
+        full = self.memo.get(key)
+        if full is not None:
+            return full["gap"]
+        g = self.gap_memo.get(key)
+        if g is None:
+            g = gap_parts(self.predictor.cases[i], self.predictor.predict(i, s), self.weight)[0]
+            self.gap_memo[key] = g
+        return g
+
     def objective(self, idx, s: Settings) -> float:
-        return float(np.mean([self.metrics(i, s)["gap"] ** 2 for i in idx]))
+        return float(np.mean([self.gap(i, s) ** 2 for i in idx]))
 
 
 def _settings(effects: list[Effect], base: Settings, values) -> Settings:
@@ -142,7 +159,7 @@ class EffectFit:
             vals = [_from_x(p, self.axes[k][pt[k]]) for k, p in enumerate(self.params)]
             s = effect.apply(base, vals)
             for i in range(n):
-                self.values[(i,) + pt] = ev.metrics(i, s)["gap"] ** 2
+                self.values[(i,) + pt] = ev.gap(i, s) ** 2
 
     def settings(self, values) -> Settings:
         return self.effect.apply(self.base, values)

@@ -95,9 +95,8 @@ def _mu_at_zero_pred(meas, F) -> np.ndarray:
     return mu[: i.size] * (1.0 - w) + mu[i.size :] * w
 
 
-def gap_metrics(case, pred, temperature_weight: float = 1.0) -> dict:
-    """All metrics of one test (see the module docstring)."""
-    meas = _measured_side(case)
+def gap_parts(case, pred, temperature_weight: float = 1.0) -> tuple[float, float, float]:
+    """(gap, nrmse_force, nrmse_temperature) of one test: the fitted number alone, without the other metrics."""
     r = case.F_meas - pred.F_kN
     e_f = float(np.sqrt(np.mean(np.sum(r**2, axis=1)))) / case.F_scale
     e_t = math.nan
@@ -106,6 +105,13 @@ def gap_metrics(case, pred, temperature_weight: float = 1.0) -> dict:
         e_t = float(np.sqrt(np.mean((case.T_meas - pred.T_sensor_C) ** 2))) / case.T_scale
         w = temperature_weight
     gap = math.sqrt((e_f**2 + (w * e_t**2 if w > 0 else 0.0)) / (1.0 + w))
+    return gap, e_f, e_t
+
+
+def gap_metrics(case, pred, temperature_weight: float = 1.0) -> dict:
+    """All metrics of one test (see the module docstring)."""
+    meas = _measured_side(case)
+    gap, e_f, e_t = gap_parts(case, pred, temperature_weight)
     fm = meas["F_max"]
     fp = np.hypot(pred.F_kN[:, 0], pred.F_kN[:, 1]).max()
     num = den = 0.0

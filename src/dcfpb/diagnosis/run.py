@@ -168,9 +168,7 @@ def diagnose(tests, baseline: Baseline, holdout: str = "loo", candidates=None, p
     gap_before = _clean(results[0]["gap_before"] if results else aggregate([ev.metrics(i, base) for i in held]))
     best = results[0] if results else None
     top = best if claim_check(best, CLAIM_SHRINK)[0] else None
-    an = AxisAnalysis(
-        predictor, base_preds, [ev.metrics(i, base)["gap"] for i in range(len(predictor))], fold_list, weight
-    )
+    an = AxisAnalysis(predictor, base_preds, [ev.gap(i, base) for i in range(len(predictor))], fold_list, weight)
     adq = assess(an, an.residual_blocks(base_preds), ev, base, top, CLAIM_SHRINK)
     verdict, reason = decide(best, adq, CLAIM_SHRINK)
     if verdict == "none":
