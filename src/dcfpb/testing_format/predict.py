@@ -200,9 +200,11 @@ class TestCase:
         h = orbit_arrays(
             self.ux, self.uy if self.two_d else None, self.dt_m, m, N_n=self.N_n, mu_factor=self.mu_factor(s)
         )
-        F = h[self.idx][:, [K.H_FX, K.H_FY]] / 1e3
+        # the sample times are every k-th analysis step (self.idx): a strided view, then only the columns kept
+        rows = h[:: self.k]
+        F = rows[:, K.H_FX : K.H_FY + 1] / 1e3
         q_c = h[:, K.H_Q] * self.centre_cover
-        out = (F, h[self.idx, K.H_T], h[self.idx, K.H_MU], q_c)
+        out = (F, rows[:, K.H_T].copy(), rows[:, K.H_MU].copy(), q_c)
         self.cache[key] = out
         if len(self.cache) > CACHE_PER_TEST:
             self.cache.popitem(last=False)

@@ -102,7 +102,6 @@ def sensor_temperature_rise(q_w_mm2, dt_s: float, z_mm: float, plate_mm: float |
     if not np.any(qq):
         return np.zeros(n)
     nfft, spec = _impulse_spectrum(n, float(dt_s), float(z_mm), None if plate_mm is None else float(plate_mm))
-    out = np.zeros(n)
-    # T[i] = sum_{j=1..i} q[j] h[i-j]
-    out[:] = sp_fft.irfftn(sp_fft.rfftn(qq, [nfft], axes=[0]) * spec, [nfft], axes=[0])[:n]
-    return out
+    # T[i] = sum_{j=1..i} q[j] h[i-j]; the one-axis transforms are rfftn/irfftn along axis 0 to the last bit
+    # (the same pocketfft calls) with less argument handling, which a fit's many short calls notice
+    return sp_fft.irfft(sp_fft.rfft(qq, nfft) * spec, nfft)[:n]
