@@ -226,3 +226,14 @@ def test_calipers_diameter_matches_brute_force():
         pts = np.column_stack([x, y])
         brute = np.sqrt(((pts[:, None] - pts[None]) ** 2).sum(-1)).max()
         assert max_pairwise_distance(x, y) == pytest.approx(brute, rel=1e-12)
+
+
+def test_distinct_orbit_points_are_numpys_unique_rows():
+    from dcfpb.orbit_shape import _unique_points
+
+    rng = np.random.default_rng(2)
+    for n in (1, 2, 7, 500, 4000):
+        # a recorded orbit revisits points: coordinates on a 0.5 mm grid repeat often
+        x = np.round(rng.normal(size=n) * 20) / 2
+        y = np.round(rng.normal(size=n) * 20) / 2
+        assert np.array_equal(_unique_points(x, y), np.unique(np.column_stack([x, y]), axis=0))
