@@ -187,6 +187,10 @@ def test_the_searches_gap_is_the_reported_gap_and_a_weighted_rms_of_both_channel
             expected = math.sqrt((m["nrmse_force"] ** 2 + 0.5 * m["nrmse_temperature"] ** 2) / 1.5)
             assert g == pytest.approx(expected, rel=1e-12)
             assert ev.gap(i, s) == g  # memoised
+            # the force channel: RMS over the samples of the force-vector residual's length, per F_scale
+            c = p.cases[i]
+            r = c.F_meas - p.predict(i, s).F_kN
+            assert m["nrmse_force"] == float(np.sqrt(np.mean(np.sum(r**2, axis=1)))) / c.F_scale
 
 
 def test_model_key_follows_the_settings_it_was_asked_of():

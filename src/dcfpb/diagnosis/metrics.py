@@ -98,7 +98,10 @@ def _mu_at_zero_pred(meas, F) -> np.ndarray:
 def gap_parts(case, pred, temperature_weight: float = 1.0) -> tuple[float, float, float]:
     """(gap, nrmse_force, nrmse_temperature) of one test: the fitted number alone, without the other metrics."""
     r = case.F_meas - pred.F_kN
-    e_f = float(np.sqrt(np.mean(np.sum(r**2, axis=1)))) / case.F_scale
+    r *= r
+    # |r|^2 per sample as the sum of its two columns: the numbers of np.sum(r**2, axis=1), which a
+    # length-2 axis makes several times slower, and the searches call this tens of thousands of times
+    e_f = float(np.sqrt(np.mean(r[:, 0] + r[:, 1]))) / case.F_scale
     e_t = math.nan
     w = 0.0
     if case.T_meas is not None and pred.T_sensor_C is not None:

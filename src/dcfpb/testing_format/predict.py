@@ -147,6 +147,8 @@ class TestCase:
         # without resampling the analysis path is the measured one (a 1D test's uy is zero in both): same velocity
         self.since_reversal_mm = travel_since_reversal(self.ux, self.uy, self.dt_m, self.v if self.k == 1 else None)
         self.a = np.stack([_savgol(test.ux_mm, dt, 2), _savgol(test.uy_mm, dt, 2)], axis=1)
+        # platen speed (mm/s, kept off zero) of the machine-friction term: the same for every prediction
+        self.platen_speed = np.sqrt(np.sum(self.v**2, axis=1) + V_SIGN_MM_S**2)
         self.F_meas = np.stack([test.Fx_kN, test.Fy_kN], axis=1)
         self.F_scale = float(np.sqrt(np.mean(np.sum(self.F_meas**2, axis=1))))
         self.T_meas = test.T_sensor_C
@@ -287,8 +289,7 @@ class Predictor:
                 mu = mu + w * m
                 q = q + w * qc
         if s.platen_mass_t != 0.0 or s.machine_friction_kN != 0.0:
-            speed = np.sqrt(np.sum(c.v**2, axis=1) + V_SIGN_MM_S**2)
-            F = F + s.platen_mass_t * c.a * 1e-3 + s.machine_friction_kN * c.v / speed[:, None]
+            F = F + s.platen_mass_t * c.a * 1e-3 + s.machine_friction_kN * c.v / c.platen_speed[:, None]
         t_sens = None
         depth = 0.0
         if c.T_meas is not None:
