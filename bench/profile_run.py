@@ -63,16 +63,22 @@ def run_dag(which: str, cores: int) -> Path:
 
 
 def read_jobs(run: Path) -> list[dict]:
-    """One row per rule: benchmark wall/CPU seconds and, if profiled, the job profile."""
+    """One row per job: benchmark wall/CPU seconds and, if profiled, the job profile.
+
+    A rule over items (a wildcard) benchmarks each job to ``benchmarks/<stage>/<rule>/<item>.tsv``: its rows
+    are named ``<rule>/<item>``.
+    """
     rows = []
-    for tsv in sorted(run.glob("benchmarks/*/*.tsv")):
+    tsvs = [(t, t.parent.name, t.stem) for t in run.glob("benchmarks/*/*.tsv")]
+    tsvs += [(t, t.parent.parent.name, f"{t.parent.name}/{t.stem}") for t in run.glob("benchmarks/*/*/*.tsv")]
+    for tsv, stage, job in sorted(tsvs):
         with open(tsv, encoding="utf-8") as f:
             bench = list(csv.DictReader(f, delimiter="\t"))
         if not bench:
             continue
         row = {
-            "stage": tsv.parent.name,
-            "rule": tsv.stem,
+            "stage": stage,
+            "rule": job,
             "wall_s": float(bench[-1]["s"]),
             "cpu_s": float(bench[-1].get("cpu_time") or "nan"),
         }

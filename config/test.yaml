@@ -36,7 +36,7 @@ decomposition:   # NCC is not in the test catalogue: it exercises the "unavailab
 
 diagnosis:   # two short tests, two planted cases + one null + one out-of-catalogue case + one shape variant, one model for the thesis case
   lab: {tests: [T05, T09]}
-  bench: {effects: [static_friction, rig_inertia_friction], strengths: [strong], n_null: 1,
+  bench: {effects: [static_friction, rig_inertia_friction], strengths: [strong], n_null: 1, chunks: 2,
           unmodelled: [direction_asymmetry], variants: [wear_stepwise]}
   thesis_case: {models: [simplified], pairs: false}
 

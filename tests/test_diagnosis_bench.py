@@ -121,6 +121,40 @@ def test_only_the_chosen_cases_run_with_the_draws_of_the_full_list():
     )
 
 
+def test_the_benchmark_gathered_from_its_jobs_files_is_the_benchmark_run_at_once(tmp_path):
+    """Rows split over job files (netCDF) and gathered give the same rows, rates and confusion matrix."""
+    import xarray as xr
+
+    from dcfpb.diagnosis.bench import run_bench
+    from dcfpb.diagnosis.stage import _rows_dataset, bench_gather
+
+    rows, summary, conf = run_bench(
+        effects=["static_friction"],
+        strengths=["strong"],
+        n_null=2,
+        unmodelled=(),
+        variants=(),
+        protocols=small_protocols(),
+    )
+    parts = []
+    for k in (1, 0):  # jobs finish in any order
+        path = tmp_path / f"cases_{k}.nc"
+        _rows_dataset(rows[rows.case % 2 == k]).to_netcdf(path)
+        parts.append(xr.load_dataset(path))
+    got, got_summary, got_conf, ds = bench_gather(parts + [xr.Dataset(coords={"case": ("case", [])})])
+    cols = list(rows.columns)
+    pd.testing.assert_frame_equal(got[cols], rows[cols], check_dtype=False)
+    assert got_summary == summary and got_conf.equals(conf)
+    assert list(ds["case"].values) == [0, 1, 2] and ds.attrs["emulated"] == 1
+
+
+def test_a_benchmark_job_outside_the_configured_chunks_is_refused():
+    from dcfpb.diagnosis.stage import bench_chunk
+
+    with pytest.raises(ValueError, match="chunks is 2, so expected 0..1"):
+        bench_chunk({"diagnosis": {"bench": {"chunks": 2}}}, 2)
+
+
 @pytest.mark.slow
 def test_cases_on_two_processes_give_the_same_rows():
     from dcfpb.diagnosis.bench import run_bench

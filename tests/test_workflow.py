@@ -136,8 +136,10 @@ def downstream(graph: dict[str, set[str]], rules: set[str]) -> set[str]:
 
 
 def rule_stages(wd: Path) -> dict[str, str]:
-    """rule -> stage for every rule that ran, from logs/<stage>/<rule>.log."""
-    return {p.stem: p.parent.name for p in (wd / "logs").glob("*/*.log")}
+    """rule -> stage for every rule that ran, from logs/<stage>/<rule>.log (logs/<stage>/<rule>/<item>.log for a
+    rule over items)."""
+    stages = {p.stem: p.parent.name for p in (wd / "logs").glob("*/*.log")}
+    return stages | {p.parent.name: p.parent.parent.name for p in (wd / "logs").glob("*/*/*.log")}
 
 
 def write_override(wd: Path, name: str, cfg: dict) -> str:
@@ -197,7 +199,8 @@ def test_full_run_outputs_and_conventions(complete):
     assert {"build_catalogue", "write_availability", "write_report_index"} <= set(stages)
     for rule, stage in stages.items():
         assert stage in STAGE_NAMES, (rule, stage)
-        assert (complete / "benchmarks" / stage / f"{rule}.tsv").is_file(), rule
+        bench = complete / "benchmarks" / stage
+        assert (bench / f"{rule}.tsv").is_file() or any((bench / rule).glob("*.tsv")), rule
         assert re.fullmatch(r"[a-z][a-z0-9]*(_[a-z0-9]+)+", rule), f"rule {rule}: snake_case verb_noun"
 
 

@@ -250,13 +250,19 @@ def config_subset(*sections, drop=()):
     """{section: config[section]} for the given top-level sections: pass as `params: cfg=...`.
 
     A rule reads only the sections it declares here, so editing another section never reruns it;
+    "section.key" takes just that key of the section (several keys of one section merge);
     ``drop``: "section.key" entries the rule does not read (e.g. PRESENTATION), left out of its
     params so that editing them does not rerun it either.
     """
-    missing = [s for s in sections if s not in config]
-    if missing:
-        raise WorkflowError(f"config_subset: no config section(s) {missing}")
-    out = {s: config[s] for s in sections}
+    out = {}
+    for entry in sections:
+        sec, _, key = entry.partition(".")
+        if sec not in config or (key and key not in config[sec]):
+            raise WorkflowError(f"config_subset: no config section or key {entry!r}")
+        if key:
+            out.setdefault(sec, {})[key] = config[sec][key]
+        else:
+            out[sec] = config[sec]
     for entry in drop:
         sec, _, key = entry.partition(".")
         if sec in out and key in out[sec]:

@@ -4,8 +4,9 @@
 #   emulate_lab_tests     thesis protocols (diagnosis.lab: Table 2-2 subset) on the virtual test rig with
 #                         the planted effects -> EMULATED measured-test files (+ truth.json)
 #   diagnose_lab_tests    dcfpb diagnose on them against diagnosis.baseline -> report + JSON
-#   benchmark_diagnosis   confusion matrix: every catalogue effect x strength planted + null cases + rig
-#                         mechanisms outside the catalogue x strength (dcfpb.lab.unmodelled)
+#   benchmark_diagnosis_cases  one job per `{chunk}` (diagnosis.bench.chunks): case k runs in job k mod chunks
+#   benchmark_diagnosis   gathers them: confusion matrix over every catalogue effect x strength planted + null
+#                         cases + rig mechanisms outside the catalogue x strength (dcfpb.lab.unmodelled)
 #   write_thesis_case     the real case: validation model vs the thesis's experiment-derived values
 #   write_reproduction_gap our T05 calibration (section 2.4.4) vs the thesis's own analysis values: one-parameter
 #                         implementation variants fitted on Table 4-9 points, checked on the rest
@@ -31,7 +32,7 @@ rule emulate_lab_tests:
         runtime=10,
         mem_mb=1000,
     params:
-        cfg=config_subset("diagnosis", "validation", "model"),
+        cfg=config_subset("diagnosis.lab", "validation.spec_m", "model.Rs_mm"),
         code=code_version("dcfpb.diagnosis.stage", "dcfpb.lab.generate"),
     script:
         "../scripts/diagnosis_lab.py"
@@ -59,13 +60,41 @@ rule diagnose_lab_tests:
         runtime=15,
         mem_mb=2000,
     params:
-        cfg=config_subset("diagnosis", "validation", "model"),
+        cfg=config_subset("diagnosis.baseline", "diagnosis.holdout"),
         code=code_version("dcfpb.diagnosis.stage"),
     script:
         "../scripts/diagnosis_diagnose.py"
 
 
+BENCH_CHUNKS = range(config["diagnosis"]["bench"]["chunks"])
+
+
+rule benchmark_diagnosis_cases:
+    output:
+        "results/diagnosis/bench/cases_{chunk}.nc",
+    log:
+        "logs/diagnosis/benchmark_diagnosis_cases/{chunk}.log",
+    benchmark:
+        "benchmarks/diagnosis/benchmark_diagnosis_cases/{chunk}.tsv"
+    wildcard_constraints:
+        chunk=r"\d+",
+    priority: 10
+    conda:
+        ENV
+    threads: 1
+    resources:
+        runtime=10,
+        mem_mb=1500,
+    params:
+        cfg=config_subset("diagnosis.bench"),
+        code=code_version("dcfpb.diagnosis.stage"),
+    script:
+        "../scripts/diagnosis_bench_cases.py"
+
+
 rule benchmark_diagnosis:
+    input:
+        cases=expand("results/diagnosis/bench/cases_{chunk}.nc", chunk=BENCH_CHUNKS),
     output:
         nc="results/diagnosis/bench_cases.nc",
         confusion=register_extra_output(
@@ -84,15 +113,13 @@ rule benchmark_diagnosis:
         "logs/diagnosis/benchmark_diagnosis.log",
     benchmark:
         "benchmarks/diagnosis/benchmark_diagnosis.tsv"
-    priority: 10
     conda:
         ENV
-    threads: 1
     resources:
-        runtime=30,
-        mem_mb=2000,
+        runtime=5,
+        mem_mb=1000,
     params:
-        cfg=config_subset("diagnosis", "model"),
+        cfg=config_subset("diagnosis.bench"),
         code=code_version("dcfpb.diagnosis.stage"),
     script:
         "../scripts/diagnosis_bench.py"
@@ -121,7 +148,7 @@ rule write_thesis_case:
         runtime=10,
         mem_mb=1000,
     params:
-        cfg=config_subset("diagnosis", "validation", "model"),
+        cfg=config_subset("diagnosis.thesis_case", "validation", "model"),
         code=code_version("dcfpb.diagnosis.studies.thesis_case"),
     script:
         "../scripts/diagnosis_thesis_case.py"

@@ -1,23 +1,26 @@
-"""Rule benchmark_diagnosis: confusion matrix of planted effects (EMULATED) -> netCDF, tables, summary."""
+"""Rule benchmark_diagnosis: the benchmark's cases gathered -> confusion matrix, rates, netCDF (EMULATED)."""
 
-from dcfpb.diagnosis.stage import bench, bench_markdown
+import xarray as xr
+
+from dcfpb.diagnosis.stage import bench_gather, bench_markdown
 from dcfpb.pipeline import script_logging
 from dcfpb.provenance import stamp_dataset, write_netcdf, write_table, write_text
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg
-    rows, summary, conf, ds = bench(cfg, log, workers=snakemake.threads)
-    ds = stamp_dataset(ds, snakemake.rule, cfg, list(snakemake.input), action="EMULATED diagnosis benchmark")
+    rows, summary, conf, ds = bench_gather([xr.load_dataset(p) for p in snakemake.input.cases])
+    inputs = list(snakemake.input)
+    ds = stamp_dataset(ds, snakemake.rule, cfg, inputs, action="EMULATED diagnosis benchmark")
     write_netcdf(ds, snakemake.output.nc)
     write_table(
         conf,
         snakemake.output.confusion,
         snakemake.rule,
         cfg,
-        list(snakemake.input),
+        inputs,
         title="EMULATED benchmark: planted x claimed top effect (counts)",
     )
-    write_text(bench_markdown(rows, summary, conf), snakemake.output.md, snakemake.rule, cfg, list(snakemake.input))
+    write_text(bench_markdown(rows, summary, conf), snakemake.output.md, snakemake.rule, cfg, inputs)
     log.info(
         "correct top %.2f, shrink where correct %.2f, null no-claim %.2f",
         summary["correct_top_rate"],

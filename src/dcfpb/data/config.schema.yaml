@@ -579,6 +579,12 @@ properties:
             default: [weak, medium, strong]
           n_null: {type: integer, minimum: 0, default: 12}
           seed: {type: integer, minimum: 0, default: 2026}
+          chunks:
+            description: "benchmark jobs: case k runs in job k mod chunks (it keeps its job when cases are added)"
+            type: integer
+            minimum: 1
+            maximum: 256
+            default: 8
           unmodelled:
             description: "rig mechanisms outside the catalogue (dcfpb.lab.unmodelled) x strengths; [] for none"
             oneOf:

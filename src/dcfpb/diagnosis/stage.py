@@ -11,6 +11,7 @@ import json
 import logging
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from ..config_schema import fill_defaults
@@ -63,30 +64,51 @@ def diagnose_lab(cfg, test_dir, report_md, json_path, rule: str, log=LOG) -> dic
     return out
 
 
-def bench(cfg, log=LOG, workers: int = 1):
-    """(cases DataFrame, summary, confusion matrix, dataset) of the configured benchmark (cases on ``workers``)."""
-    import xarray as xr
-
-    from ..lab.rig import EMULATED_NOTE
+def _bench_cases(cfg) -> tuple[list[dict], dict]:
+    """(every case of the configured benchmark, run_bench keywords); ``diagnosis.bench`` with 'all' resolved."""
     from ..lab.unmodelled import UNMODELLED
     from ..lab.variants import SHAPE_VARIANTS
     from ..testing_format.effects import EFFECT_NAMES
-    from .bench import run_bench
+    from .bench import bench_cases
 
     b = _d(cfg)["bench"]
-    effects = list(EFFECT_NAMES) if b["effects"] == "all" else list(b["effects"])
-    unmodelled = list(UNMODELLED) if b["unmodelled"] == "all" else list(b["unmodelled"])
-    variants = list(SHAPE_VARIANTS) if b["variants"] == "all" else list(b["variants"])
-    rows, summary, conf = run_bench(
-        effects,
-        tuple(b["strengths"]),
-        int(b["n_null"]),
-        int(b["seed"]),
-        log=log,
-        unmodelled=tuple(unmodelled),
-        workers=workers,
-        variants=tuple(variants),
+    spec = dict(
+        effects=list(EFFECT_NAMES) if b["effects"] == "all" else list(b["effects"]),
+        strengths=tuple(b["strengths"]),
+        n_null=int(b["n_null"]),
+        seed=int(b["seed"]),
+        unmodelled=tuple(UNMODELLED) if b["unmodelled"] == "all" else tuple(b["unmodelled"]),
+        variants=tuple(SHAPE_VARIANTS) if b["variants"] == "all" else tuple(b["variants"]),
     )
+    return bench_cases(**spec), spec
+
+
+def bench_chunk(cfg, chunk: int, log=LOG):
+    """Rows of the benchmark cases k with k mod ``diagnosis.bench.chunks`` == chunk, as a dataset (EMULATED).
+
+    Case k keeps its draw and its job when later groups add cases (``bench_cases``), so a job's rows are
+    those of the whole benchmark run at once.
+    """
+    import xarray as xr
+
+    from .bench import run_bench
+
+    n = int(_d(cfg)["bench"]["chunks"])
+    if not 0 <= chunk < n:
+        raise ValueError(f"benchmark job {chunk}: diagnosis.bench.chunks is {n}, so expected 0..{n - 1}")
+    cases, spec = _bench_cases(cfg)
+    only = [c["case"] for c in cases if c["case"] % n == chunk]
+    log.info("benchmark job %d of %d: cases %s", chunk, n, only or "none")
+    if not only:
+        return xr.Dataset(coords={"case": ("case", np.array([], dtype=np.int64))})
+    rows, _, _ = run_bench(**spec, log=log, only=only)
+    return _rows_dataset(rows)
+
+
+def _rows_dataset(rows: pd.DataFrame):
+    """The benchmark rows as a dataset over ``case`` with units and long names."""
+    import xarray as xr
+
     table = rows.copy()
     for col in ("correct", "misattributed"):
         table[col] = table[col].astype(int)
@@ -94,13 +116,31 @@ def bench(cfg, log=LOG, workers: int = 1):
     for name, (units, long_name) in BENCH_VARIABLES.items():
         if name in ds.variables:
             ds[name].attrs.update(units=units, long_name=long_name)
-    ds.attrs.update(
+    return ds
+
+
+def bench_gather(parts) -> tuple:
+    """(cases DataFrame, summary, confusion matrix, dataset) of the benchmark from its jobs' datasets."""
+    import xarray as xr
+
+    from ..lab.rig import EMULATED_NOTE
+    from .bench import confusion_matrix, summarize
+
+    parts = [p for p in parts if p.sizes.get("case", 0)]
+    if not parts:
+        raise ValueError("the benchmark has no case: diagnosis.bench selects nothing")
+    ds = xr.concat(parts, dim="case").sortby("case")
+    rows = ds.to_dataframe().reset_index()
+    for col in ("correct", "misattributed", "true_axis_first"):
+        rows[col] = rows[col].astype(bool)
+    summary = summarize(rows)
+    ds.attrs = dict(
         title="EMULATED benchmark of dcfpb diagnose (planted effects, virtual rig)",
         emulated=1,
         source=EMULATED_NOTE,
         summary=json.dumps(finite_json(summary)),
     )
-    return rows, summary, conf, ds
+    return rows, summary, confusion_matrix(rows), ds
 
 
 BENCH_VARIABLES = {  # numeric columns of results/diagnosis/bench_cases.nc -> (units, long_name)
