@@ -57,7 +57,7 @@ RULE_LIST = list(_rules())
 
 
 def test_the_rule_files_are_read():
-    assert len(RULE_LIST) > 30 and any(n == "simulate_spectra" for n, *_ in RULE_LIST)
+    assert len(RULE_LIST) > 30 and any(n == "simulate_spectra_period" for n, *_ in RULE_LIST)
 
 
 @pytest.mark.parametrize("rule, script, code, constants", RULE_LIST, ids=[r[0] for r in RULE_LIST])

@@ -251,3 +251,22 @@ def test_table_4_10_applies_the_rule_per_tb_and_shows_the_thesis_row(small_cube)
     assert table_4_10_for_source(t, "calibrated")["mu_n"].tolist()[:2] == [0.03, 0.03]
     with pytest.raises(ValueError, match="no rows of record set 'thesis_tables'"):
         table_4_10_for_source(t, record_set="thesis_tables")
+
+
+def test_the_cube_gathered_from_its_periods_is_the_cube_run_at_once(small_cube):
+    """Each period run alone, then gathered (in any order): the same cells, the same coordinates, runs summed."""
+    from dcfpb.spectra.periods import gather_periods
+
+    ds, _, grid = small_cube
+    _, cr, pairs, _ = _small_case()
+    parts = [_cube(cr, pairs, dataclasses.replace(grid, Tb_s=(tb,)), 1) for tb in reversed(grid.Tb_s)]
+    got = gather_periods(parts)
+    assert list(got["Tb_s"].values) == list(ds["Tb_s"].values)
+    for name in ("d_mm", "a_g", "T_max_c", "d_txy_mm", "a_txy_g", "mu0", "Rs_mm", "n_records"):
+        np.testing.assert_array_equal(got[name].values, ds[name].values, err_msg=name)  # NaN cells alike
+    assert got.attrs["n_runs"] == ds.attrs["n_runs"] and got.attrs["n_jobs"] == ds.attrs["n_jobs"]
+    with pytest.raises(ValueError, match="given twice"):
+        gather_periods(parts + parts[:1])
+    other = _cube(cr, pairs, dataclasses.replace(grid, Tb_s=(4.0,), mu_n=(0.03,)), 1)
+    with pytest.raises(ValueError, match="do not fit together"):
+        gather_periods(parts + [other])

@@ -362,6 +362,35 @@ def test_a_plot_key_reruns_only_the_rules_that_draw(complete):
         assert any(r.startswith("plot_spectra_") for r in jobs), (key, jobs)
 
 
+def planned_wildcards(wd: Path, *configfiles: str) -> list[tuple[str, str]]:
+    """(rule, wildcards) of every job a dry run of `all` would execute ('' for a rule without wildcards)."""
+    out = smk(wd, "--dry-run", configfiles=(*run_configs(wd), *configfiles))
+    jobs, current = [], None
+    for line in (out.stdout + out.stderr).splitlines():
+        m = re.match(r"^(?:local)?rule (\w+):\s*$", line)
+        if m:
+            current = m.group(1)
+            jobs.append((current, ""))
+            continue
+        m = re.match(r"^\s+wildcards: (.+)$", line)
+        if m and current:
+            jobs[-1] = (current, m.group(1).strip())
+    return jobs
+
+
+def test_a_new_isolation_period_runs_its_own_cells_only(complete):
+    """One more value in spectra.Tb_s: one period job and the rules that read every period, nothing else."""
+    periods = [float(p.stem[len("Tb_") : -1]) for p in (complete / "results/spectra/periods").glob("Tb_*s.nc")]
+    assert periods and 4.5 not in periods
+    over = write_override(complete, "o_tb.yaml", {"spectra": {"Tb_s": sorted(periods + [4.5])}})
+    jobs = planned_wildcards(complete, over)
+    computing = [(r, w) for r, w in jobs if r.startswith(("simulate_", "calibrate_", "benchmark_"))]
+    assert computing == [("simulate_spectra_period", "tb=4.5")], computing
+    assert ("gather_spectra", "") in jobs
+    # the other-mu0 cells and the fine selection grid read only the table periods, which did not change
+    assert not {r for r, _ in jobs} & {"gather_spectra_other_mu0", "simulate_selection_grid"}, jobs
+
+
 def test_mu0_source_change_reruns_exactly_the_mu_n_to_mu0_rules_and_their_dependents(complete):
     """friction.mu0_source is read only where a mu_n becomes a mu0 (spectra mu0 table, Appendix B)."""
     jobs = planned_jobs(complete, write_override(complete, "o_mu0.yaml", {"friction": {"mu0_source": "calibrated"}}))
@@ -370,8 +399,8 @@ def test_mu0_source_change_reruns_exactly_the_mu_n_to_mu0_rules_and_their_depend
     assert converting <= set(jobs)
     assert set(jobs) == downstream(rule_graph(complete), converting) - {"all"}, jobs
     assert {
-        "simulate_spectra",
-        "simulate_spectra_other_mu0",
+        "simulate_spectra_period",
+        "simulate_spectra_period_other_mu0",
         "write_table_4_9",
         "select_optimum_designs",
         "write_design_example",
@@ -530,7 +559,7 @@ def test_library_edit_reruns_with_the_new_code_and_moves_the_table(spectra_run, 
     assert text.count(old) == 1
     kernels.write_text(text.replace(old, "        speed_mu = v_override[i] if use_vo else 0.0\n"), encoding="utf-8")
     jobs = planned_jobs(wd, targets=TARGETS)
-    assert "simulate_spectra" in jobs and "build_catalogue" not in jobs, jobs
+    assert "simulate_spectra_period" in jobs and "build_catalogue" not in jobs, jobs
     smk(wd, TABLE_4_10)
     after = (wd / TABLE_4_10).read_text(encoding="utf-8")
     assert after != before, "table unchanged after a driver edit: the job ran stale machine code"
@@ -539,25 +568,25 @@ def test_library_edit_reruns_with_the_new_code_and_moves_the_table(spectra_run, 
 def test_a_killed_spectra_job_resumes_to_identical_tables(spectra_run, tmp_path_factory):
     wd = _clone_run(spectra_run, tmp_path_factory, "kill")
     expected = _tables(spectra_run)
-    cmd = [*SNAKEMAKE, "--cores", "2", "--configfile", TEST_CONFIG, "--forcerun", "simulate_spectra", *TARGETS]
+    cmd = [*SNAKEMAKE, "--cores", "2", "--configfile", TEST_CONFIG, "--forcerun", "simulate_spectra_period", *TARGETS]
     proc = subprocess.Popen(
         cmd, cwd=wd, env=snapshot_env(wd), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
     )
-    log = wd / "logs/spectra/simulate_spectra.log"
+    logs = wd / "logs/spectra/simulate_spectra_period"
     deadline = time.time() + 300
     while time.time() < deadline and proc.poll() is None:
-        if log.is_file() and "mu0 (" in log.read_text(encoding="utf-8", errors="replace"):
-            break  # mu0 calibrated: the grid is being computed
+        if any("mu0 (" in p.read_text(encoding="utf-8", errors="replace") for p in logs.glob("*.log")):
+            break  # mu0 read: a period's cells are being computed
         time.sleep(0.2)
     assert proc.poll() is None, "the run ended before it could be killed"
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait(timeout=60)
-    cube = wd / "results/spectra/spectra.nc"
-    if cube.exists():  # a file at the output path is complete, never half-written
-        import xarray as xr
+    import xarray as xr
 
-        with xr.open_dataset(cube) as ds:
-            assert "d_mm" in ds
+    for cube in [wd / "results/spectra/spectra.nc", *(wd / "results/spectra/periods").glob("*.nc")]:
+        if cube.exists():  # a file at the output path is complete, never half-written
+            with xr.open_dataset(cube) as ds:
+                assert "d_mm" in ds
     smk(wd, "--unlock")
     smk(wd, *TARGETS)  # the workflow profile reruns the incomplete job
     assert _tables(wd) == expected
@@ -632,7 +661,7 @@ def test_a_fitted_law_file_is_carried_into_the_spectra_and_table_4_10(spectra_ru
     # an edit of the law file reruns the spectra
     path = wd / "config/my_bearing.yaml"
     path.write_text(path.read_text(encoding="utf-8").replace("name: my_bearing", "name: my_bearing_v2"))
-    assert "simulate_spectra" in planned_jobs(wd, over, targets=TARGETS)
+    assert "simulate_spectra_period" in planned_jobs(wd, over, targets=TARGETS)
 
 
 # --------------------------------------------------------------------------- guards
@@ -674,7 +703,7 @@ def test_schema_rejects_bad_config(tmp_path):
 def test_the_project_example_config_plans_the_study_with_its_law_file(tmp_path):
     wd = copy_workflow(tmp_path / "dcfpb")
     jobs = planned_jobs(wd, "config/examples/project.yaml")
-    assert {"simulate_spectra", "select_optimum_designs", "write_design_example"} <= set(jobs), jobs
+    assert {"simulate_spectra_period", "select_optimum_designs", "write_design_example"} <= set(jobs), jobs
     # a law file that cannot describe a bearing is refused before any job runs
     (wd / "config/bad_law.yaml").write_text(
         "dcfpb_law_file: 1\npressure: {form: unity}\nvelocity: {form: unity}\n"

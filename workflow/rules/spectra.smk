@@ -4,8 +4,11 @@
 #   calibrate_spectra_friction -> results/spectra/mu0.nc        mu_n -> mu0, once per config: the configured
 #                                                               friction.mu0_source, both sources beside
 #   write_spectra_bearing_tables                                Table 4-7 (printed / thesis points / T05), 4-8, Fig 4-2
-#   simulate_spectra           -> results/spectra/spectra.nc    the cube: record x mu_n x Tb x dims x model
-#   simulate_spectra_other_mu0 -> results/spectra/spectra_other_mu0.nc
+#   simulate_spectra_period    -> results/spectra/periods/Tb_{tb}s.nc
+#                                                               one isolation period of the cube: record x mu_n x dims x model
+#   gather_spectra             -> results/spectra/spectra.nc    the cube: record x mu_n x Tb x dims x model
+#   simulate_spectra_period_other_mu0 -> results/spectra/periods_other_mu0/Tb_{tb}s.nc
+#   gather_spectra_other_mu0   -> results/spectra/spectra_other_mu0.nc
 #                                                               Tb rows of Tables 4-9/4-10 with the other mu0 source
 #   simulate_selection_grid    -> results/spectra/selection_grid.nc
 #                                                               fine mu_n grid (spectra.selection_mu_n + the thesis's
@@ -24,15 +27,18 @@
 # (100 mm) with pressure / T0 / dt of the shared `model` section; mu0 per mu_n from `friction.mu0_source`
 # (dcfpb.calibration.mu0_for_mu_n: the thesis's published points, or our T05 calibration).
 #
-# priority: the chain catalogues -> mu0 -> cubes -> selection grid -> Table 4-10 -> designs is the run's
-# critical path (~90 s of ~400 job-s): its jobs start first, the long diagnosis benchmark next, the
-# short jobs fill the other core.
+# priority: the chain catalogues -> mu0 -> period cubes -> selection grid -> Table 4-10 -> designs is the run's
+# critical path: its jobs start first, the diagnosis benchmark's jobs next, the short jobs fill the other core.
 
 from dcfpb.calibration import THESIS_MU0_CSV
 from dcfpb.spectra.config import design_options, spectra_options
 
 SPECTRA_OPT = spectra_options(config)
 SPECTRA_CODE = code_version("dcfpb.spectra")
+# the cells' code: the kernels and the cube, not the tables and figures that read it
+MU0_CODE = code_version("dcfpb.spectra.friction_table", "dcfpb.calibration", "dcfpb.spectra.config")
+PERIOD_CODE = code_version("dcfpb.spectra.periods", "dcfpb.spectra.friction_table")
+GATHER_CODE = code_version("dcfpb.spectra.periods")
 SPECTRA_CUBE = "results/spectra/spectra.nc"
 SPECTRA_MU0 = "results/spectra/mu0.nc"
 SPECTRA_OTHER_MU0 = "results/spectra/spectra_other_mu0.nc"
@@ -48,6 +54,9 @@ _SPECTRA_NOTE = (
     if SPECTRA_OPT["record_set"] == "thesis_tables"
     else "every catalogue record our classifier puts in the class (not the thesis's six per class), unscaled"
 )
+# keys of the spectra section that no cell and no mu0 reads (the periods are one job each)
+SPECTRA_NOT_CELLS = ("spectra.Tb_s", "spectra.table_4_9", "spectra.histories", "spectra.record_set")
+TABLE_PERIODS = [f"{float(t):g}" for t in design_options(config)["table_Tb_s"]]
 # class -> (1D spectra, 2D/1D spectra, eta_T spectra) figure ids
 SPECTRA_CLASS_FIGURES = {
     "NF65": ("fig_4-11", "fig_4-16", "fig_4-21"),
@@ -75,8 +84,8 @@ rule calibrate_spectra_friction:
         runtime=5,
         mem_mb=1000,
     params:
-        cfg=config_subset("spectra", "model", "friction", drop=PRESENTATION),
-        code=SPECTRA_CODE,
+        cfg=config_subset("spectra", "model", "friction", drop=PRESENTATION + SPECTRA_NOT_CELLS),
+        code=MU0_CODE,
     script:
         "../scripts/spectra_calibrate.py"
 
@@ -118,56 +127,134 @@ rule write_spectra_bearing_tables:
         "../scripts/spectra_bearing_tables.py"
 
 
-rule simulate_spectra:
+# The cube is run one isolation period per job: adding a period to spectra.Tb_s runs only that period, and the
+# jobs spread over cores or cluster nodes.  A period job reads the keys below, never the list of periods.
+SPECTRA_CELL_KEYS = [
+    f"spectra.{k}"
+    for k in (
+        "mu_n",
+        "phi_mm",
+        "classes",
+        "models",
+        "precise_classes",
+        "mu0_calibration",
+        "grid_spacing_1d_mm",
+        "grid_spacing_2d_mm",
+        "grid_extent_mm",
+        "vertical_limit_ratio",
+        "records_per_class",
+        "batch_size",
+    )
+]
+SPECTRA_PERIODS = [f"{float(t):g}" for t in SPECTRA_OPT["Tb_s"]]
+# Tables 4-9/4-10 with the other mu0 source: their periods that the grid has (else its shortest one)
+OTHER_PERIODS = [f"{t:g}" for t in _OTHER_TB if f"{t:g}" in SPECTRA_PERIODS] or [
+    f"{min(float(t) for t in SPECTRA_OPT['Tb_s']):g}"
+]
+PERIOD = "results/spectra/periods/Tb_{tb}s.nc"
+PERIOD_OTHER_MU0 = "results/spectra/periods_other_mu0/Tb_{tb}s.nc"
+
+
+rule simulate_spectra_period:
     input:
         law=LAW_INPUT,
         catalogues=CATALOGUES,
         mu0=SPECTRA_MU0,
+    output:
+        PERIOD,
+    log:
+        "logs/spectra/simulate_spectra_period/Tb_{tb}s.log",
+    benchmark:
+        "benchmarks/spectra/simulate_spectra_period/Tb_{tb}s.tsv"
+    wildcard_constraints:
+        tb=r"\d+(\.\d+)?",
+    priority: 20
+    conda:
+        ENV
+    threads: 1
+    resources:
+        runtime=10,
+        mem_mb=1500,
+    params:
+        cfg=config_subset(*SPECTRA_CELL_KEYS, "model", "ingest"),
+        mu0_source="configured",
+        models=None,
+        code=PERIOD_CODE,
+    script:
+        "../scripts/spectra_simulate_period.py"
+
+
+rule simulate_spectra_period_other_mu0:
+    input:
+        law=LAW_INPUT,
+        catalogues=CATALOGUES,
+        mu0=SPECTRA_MU0,
+    output:
+        PERIOD_OTHER_MU0,
+    log:
+        "logs/spectra/simulate_spectra_period_other_mu0/Tb_{tb}s.log",
+    benchmark:
+        "benchmarks/spectra/simulate_spectra_period_other_mu0/Tb_{tb}s.tsv"
+    wildcard_constraints:
+        tb=r"\d+(\.\d+)?",
+    priority: 20
+    conda:
+        ENV
+    threads: 1
+    resources:
+        runtime=10,
+        mem_mb=1500,
+    params:
+        cfg=config_subset(*SPECTRA_CELL_KEYS, "model", "ingest"),
+        mu0_source="other",
+        models=_OTHER_MODELS,
+        code=PERIOD_CODE,
+    script:
+        "../scripts/spectra_simulate_period.py"
+
+
+rule gather_spectra:
+    input:
+        periods=expand(PERIOD, tb=SPECTRA_PERIODS),
     output:
         SPECTRA_CUBE,
     log:
-        "logs/spectra/simulate_spectra.log",
+        "logs/spectra/gather_spectra.log",
     benchmark:
-        "benchmarks/spectra/simulate_spectra.tsv"
+        "benchmarks/spectra/gather_spectra.tsv"
     priority: 20
     conda:
         ENV
-    threads: 1
     resources:
-        runtime=30,
-        mem_mb=3000,
+        runtime=5,
+        mem_mb=2000,
     params:
-        cfg=config_subset("spectra", "model", "ingest", drop=PRESENTATION),
-        code=SPECTRA_CODE,
+        cfg=config_subset(),
+        code=GATHER_CODE,
     script:
-        "../scripts/spectra_simulate.py"
+        "../scripts/spectra_gather.py"
 
 
-rule simulate_spectra_other_mu0:
+rule gather_spectra_other_mu0:
     input:
-        law=LAW_INPUT,
-        catalogues=CATALOGUES,
-        mu0=SPECTRA_MU0,
+        periods=expand(PERIOD_OTHER_MU0, tb=OTHER_PERIODS),
     output:
         SPECTRA_OTHER_MU0,
     log:
-        "logs/spectra/simulate_spectra_other_mu0.log",
+        "logs/spectra/gather_spectra_other_mu0.log",
     benchmark:
-        "benchmarks/spectra/simulate_spectra_other_mu0.tsv"
+        "benchmarks/spectra/gather_spectra_other_mu0.tsv"
     priority: 20
     conda:
         ENV
-    threads: 1
     resources:
-        runtime=15,
-        mem_mb=2000,
+        runtime=5,
+        mem_mb=1000,
     params:
-        cfg=config_subset("spectra", "model", "ingest", drop=PRESENTATION),
-        tb_s=_OTHER_TB,
-        models=_OTHER_MODELS,
-        code=SPECTRA_CODE,
+        cfg=config_subset(),
+        code=GATHER_CODE,
     script:
-        "../scripts/spectra_simulate_other.py"
+        "../scripts/spectra_gather.py"
 
 
 rule simulate_selection_grid:
@@ -175,8 +262,9 @@ rule simulate_selection_grid:
         law=LAW_INPUT,
         catalogues=CATALOGUES,
         mu0_points=THESIS_MU0_POINTS,
-        cube=SPECTRA_CUBE,
-        other=SPECTRA_OTHER_MU0,
+        # the cells it can copy: the Table 4-10 periods of both cubes (another period added runs no selection)
+        cube=expand(PERIOD, tb=[t for t in TABLE_PERIODS if t in SPECTRA_PERIODS]),
+        other=expand(PERIOD_OTHER_MU0, tb=[t for t in TABLE_PERIODS if t in OTHER_PERIODS]),
     output:
         SPECTRA_SELECTION,
     log:
@@ -191,7 +279,7 @@ rule simulate_selection_grid:
         runtime=15,
         mem_mb=2000,
     params:
-        cfg=config_subset("spectra", "model", "ingest", "friction", "design", drop=PRESENTATION),
+        cfg=config_subset("spectra", "model", "ingest", "friction", "design", drop=PRESENTATION + SPECTRA_NOT_CELLS),
         code=SPECTRA_CODE,
     script:
         "../scripts/spectra_selection_grid.py"
@@ -251,7 +339,7 @@ rule simulate_histories:
         runtime=5,
         mem_mb=1000,
     params:
-        cfg=config_subset("spectra", "model", drop=PRESENTATION),
+        cfg=config_subset("spectra", "model", drop=PRESENTATION + ("spectra.Tb_s",)),
         code=SPECTRA_CODE,
     script:
         "../scripts/spectra_histories.py"

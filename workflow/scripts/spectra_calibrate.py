@@ -8,7 +8,8 @@ from dcfpb.spectra.friction_table import mu0_table
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg
-    grid = grid_from_config(cfg)
+    # no period enters mu0 (T05 runs on the slider alone, section 2.4.4): the rule does not read spectra.Tb_s
+    grid = grid_from_config(cfg, Tb_s=(1.0,))
     calibration = spectra_options(cfg)["mu0_calibration"]
     source = mu0_source_from_config(cfg)
     ds = mu0_table(grid, calibration, source)

@@ -4,11 +4,17 @@ import xarray as xr
 
 from dcfpb.pipeline import script_logging
 from dcfpb.provenance import stamp_dataset, write_netcdf
+from dcfpb.spectra.periods import gather_periods
 from dcfpb.spectra.stage import simulate_selection_grid
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg
-    cubes = [xr.load_dataset(snakemake.input.cube), xr.load_dataset(snakemake.input.other)]
+    # the Table 4-10 periods of both cubes: the cells the fine grid copies instead of running them again
+    cubes = [
+        gather_periods([xr.load_dataset(p) for p in files])
+        for files in (snakemake.input.cube, snakemake.input.other)
+        if files
+    ]
     ds = simulate_selection_grid(cfg, list(snakemake.input.catalogues), snakemake.threads, log, cubes)
     ds = stamp_dataset(
         ds,

@@ -30,15 +30,19 @@ def bearing_law(model_cfg: dict):
     return law, float(heat_partition_override(lf).get("heat_partition", model_cfg["heat_partition"]))
 
 
-def grid_from_config(cfg: dict) -> SpectraGrid:
-    """SpectraGrid of the ``spectra`` section with pressure/T0/dt of ``model`` (ValueError names the bad key)."""
+def grid_from_config(cfg: dict, Tb_s=None) -> SpectraGrid:
+    """SpectraGrid of the ``spectra`` section with pressure/T0/dt of ``model`` (ValueError names the bad key).
+
+    Tb_s: the isolation periods (s) instead of ``spectra.Tb_s``, for a rule that runs some periods of the grid
+    and does not read the list.
+    """
     opt = spectra_options(cfg)
     model = cfg["model"]
     law, heat_partition = bearing_law(model)
     try:
         return SpectraGrid(
             mu_n=tuple(opt["mu_n"]),
-            Tb_s=tuple(opt["Tb_s"]),
+            Tb_s=tuple(opt["Tb_s"] if Tb_s is None else Tb_s),
             phi_mm=float(opt["phi_mm"]),
             pressure_mpa=float(model["pressure_mpa"]),
             T0_c=float(model["T0_c"]),

@@ -42,12 +42,14 @@ def simulate_histories(
     record present (thesis Figs 4-9/4-10 use NF65 pulse records).
     """
     opt = spectra_options(cfg)
-    grid = grid_from_config(cfg)
+    h = opt["histories"]
+    # the periods the figures ask for, whether or not the spectra grid has them (spectra.Tb_s is not read)
+    periods = {float(h["fig_4_9"]["Tb_s"])} | {float(t) for t in h["fig_4_10"]["Tb_s"]}
+    grid = grid_from_config(cfg, Tb_s=sorted(periods))
     where = {}
     for path in catalogues:
         for row in catalogue_rows(open_catalogue(path)):
             where.setdefault(row["rsn"], (path, row))
-    h = opt["histories"]
     for key, vary in HISTORY_FIGURES:
         spec = h[key]
         wanted = spec["rsn"]
@@ -62,9 +64,8 @@ def simulate_histories(
             cells = [(float(m), float(spec["Tb_s"])) for m in spec["mu_n"]]
         else:
             cells = [(float(spec["mu_n"]), float(t)) for t in spec["Tb_s"]]
-        cells = [c for c in cells if c[0] in grid.mu_n and c[1] in grid.Tb_s] or [
-            (grid.mu_n[0], grid.Tb_s[len(grid.Tb_s) // 2])
-        ]
+        # a mu_n needs its mu0 from the grid's mu0 table
+        cells = [c for c in cells if c[0] in grid.mu_n] or [(grid.mu_n[0], cells[0][1])]
         ds = displacement_histories(load_record(rsn, where[rsn][0]), grid, mu0, cells, h["model"])
         ds.attrs["wanted_rsn"] = ",".join(str(w) for w in wanted)
         yield key, rsn, ds
@@ -85,7 +86,7 @@ def simulate_selection_grid(
     lend the cells they already hold (same bearing, same records).  See ``dcfpb.spectra.fine_selection``.
     """
     opt, des = spectra_options(cfg), design_options(cfg)
-    full = grid_from_config(cfg)
+    full = grid_from_config(cfg, Tb_s=des["table_Tb_s"])
     classes = [c for c in opt["classes"] if c in THESIS_TABLE_4_10]
     cr = class_records(list(catalogues), classes, cfg.get("ingest"), opt["records_per_class"])
     for cls in classes:

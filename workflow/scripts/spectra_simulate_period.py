@@ -1,0 +1,34 @@
+"""Rules simulate_spectra_period / simulate_spectra_period_other_mu0: the spectra cube of one isolation period.
+
+The first runs every mu_n x dims x model of the configured ``friction.mu0_source``; the second the models that
+Tables 4-9 and 4-10 show, with the other source's mu0, so both tables set the two sources side by side.
+"""
+
+import xarray as xr
+
+from dcfpb.pipeline import script_logging
+from dcfpb.provenance import stamp_dataset, write_netcdf
+from dcfpb.spectra.friction_table import with_mu0_source
+from dcfpb.spectra.periods import simulate_period
+
+with script_logging(snakemake) as log:
+    cfg = snakemake.params.cfg
+    tb_s = float(snakemake.wildcards.tb)
+    mu0 = xr.load_dataset(snakemake.input.mu0)
+    source = mu0.attrs["mu0_source"]
+    if snakemake.params.mu0_source == "other":
+        source = "calibrated" if source == "thesis" else "thesis"
+        mu0 = with_mu0_source(mu0, source)
+    ds = simulate_period(
+        cfg, list(snakemake.input.catalogues), mu0, tb_s, snakemake.threads, log, snakemake.params.models
+    )
+    ds = stamp_dataset(
+        ds,
+        snakemake.rule,
+        cfg,
+        list(snakemake.input),
+        action=f"spectra cells of Tb {tb_s:g} s, mu0 source {source}: {ds.attrs['n_runs']} SDOF runs (eqs 2-22, "
+        f"3-11..3-16, 3-18) in {ds.attrs['runtime_s']} s on {ds.attrs['threads']} thread(s)",
+        output=snakemake.output[0],
+    )
+    write_netcdf(ds, snakemake.output[0])
