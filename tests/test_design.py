@@ -41,7 +41,8 @@ def hand_made_cube() -> xr.Dataset:
         },
         coords={"mu_n": list(MU), "model": ["simplified"]},
     )
-    return assemble_cube(res, cr, [(1, "NF65", SimpleNamespace(rsn=1))], grid, mu0, B.RUN_ALL)
+    cube = assemble_cube(res, cr, [(1, "NF65", SimpleNamespace(rsn=1))], grid, mu0, B.RUN_ALL)
+    return cube.assign_attrs(mu0_source="calibrated", law="thesis")  # as compute_spectra records them
 
 
 @pytest.fixture(scope="module")
@@ -143,6 +144,20 @@ def test_cli_errors_are_one_line_exit_2(capsys, cube_nc, args, needle):
     rc, out, err = _run(capsys, *argv)
     assert rc == 2 and out == ""
     assert needle in err and len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("attr", ["mu0_source", "law"])
+def test_a_cube_without_an_attribute_its_runs_record_is_refused_by_name(capsys, tmp_path, attr):
+    """No guess: a cube that does not say its mu0 source or law names the file and the attribute, exit 2."""
+    path = tmp_path / "spectra.nc"
+    cube = hand_made_cube()
+    del cube.attrs[attr]
+    cube.to_netcdf(path)
+    rc, out, err = _run(
+        capsys, "--class", "NF65", "--d-max", "400", "--Ts", "0.5", "--aspect", "2", "--spectra", str(path)
+    )
+    assert rc == 2 and out == "" and len(err.strip().splitlines()) == 1
+    assert str(path) in err and f"no attribute {attr!r}" in err
 
 
 def test_cli_rejects_missing_and_foreign_files(capsys, tmp_path):

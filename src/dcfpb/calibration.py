@@ -230,9 +230,10 @@ def model_for_mu_n(mu_n: float, mu0_source: str = "thesis", **kw) -> BearingMode
 
 
 def mu0_source_from_config(cfg: dict | None) -> str:
-    """``friction.mu0_source`` of a pipeline config (or of a ``config_subset``); "thesis" when absent."""
-    sec = (cfg or {}).get("friction") or {}
-    source = sec.get("mu0_source", "thesis")
+    """``friction.mu0_source`` of a pipeline config (or of a ``config_subset``), the schema's default when absent."""
+    from .config_schema import fill_defaults
+
+    source = fill_defaults("friction", dict((cfg or {}).get("friction") or {}))["mu0_source"]
     if source not in MU0_SOURCES:
         raise ValueError(f"config friction.mu0_source {source!r}: expected one of {', '.join(MU0_SOURCES)}")
     return source

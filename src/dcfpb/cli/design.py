@@ -11,6 +11,7 @@ import math
 import sys
 from pathlib import Path
 
+from ..provenance.attributes import mu0_source_of, required_attr
 from . import UserError
 
 DEFAULT_SPECTRA = "results/spectra/spectra.nc"
@@ -108,7 +109,9 @@ def check_cube_law(path: str, attrs: dict, spec: str, model: str | None = None) 
     from . import read_law_arg
 
     law, law_file = read_law_arg("--law", spec, model)
-    cube_law, cube_sha = attrs.get("law", "thesis"), attrs.get("law_sha256", "")
+    if "law" not in attrs:
+        raise UserError(f"{path}: no attribute 'law' (expected the friction law the cube was run with)")
+    cube_law, cube_sha = attrs["law"], attrs.get("law_sha256", "")  # a law file's digest; none for a named law
     if law_file is not None:
         if cube_sha != law_file.sha256:
             raise UserError(
@@ -126,7 +129,7 @@ def run(args) -> int:
     for name in ("d_max", "Ts", "aspect", "tb_min_uplift"):
         _finite(f"--{name.replace('_', '-')}", getattr(args, name))
     cs = load_class_spectra(args.spectra, args.model, args.record_set)
-    cube_source = cs.attrs.get("mu0_source", "calibrated")
+    cube_source = mu0_source_of(cs)
     if args.mu0_source is not None and args.mu0_source != cube_source:
         raise UserError(
             f"{args.spectra}: the spectra were run with mu0_source {cube_source}, not {args.mu0_source} "
@@ -140,7 +143,7 @@ def run(args) -> int:
         raise UserError(str(exc)) from None
     res["spectra"] = str(args.spectra)
     res["record_set"] = args.record_set
-    res["law"] = cs.attrs.get("law", "thesis")
+    res["law"] = required_attr(cs, "law", "the friction law the cube was run with")
     if cs.attrs.get("law_sha256"):
         res["law_sha256"] = cs.attrs["law_sha256"]
     if args.text:

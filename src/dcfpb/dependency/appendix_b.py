@@ -22,6 +22,7 @@ import xarray as xr
 from ..calibration import MU0_SOURCES, model_for_mu_n, mu0_for_mu_n
 from ..constants import DT_S
 from ..model import BearingModel, radius_from_period
+from ..provenance.attributes import mu0_source_of, required_attr
 from ..simulate import simulate_sdof
 from ..thesis import tables as thesis_tables
 from .appendix_a import WITHHELD, _stack, _subsample, delivered_energy
@@ -380,7 +381,7 @@ def table_b_1(ds: xr.Dataset | None, records: Sequence[ThesisRecord], model: str
 
 def _b_1_by_source(ds: xr.Dataset, label: str, phi: float, model: str, t1: float, t2: float) -> dict:
     """Table B-1 columns of both mu0 sources for one record and slider (NaN for a source not run)."""
-    configured = ds.attrs.get("mu0_source", "calibrated")
+    configured = mu0_source_of(ds)
     out = {"mu0_source": configured}
     for source in MU0_SOURCES:
         suffix = f"{source}_mu0"
@@ -444,9 +445,9 @@ def plot_appendix_b(ds: xr.Dataset, model: str, cases=None):
             ax.legend(fontsize=7)
             ax.grid(alpha=0.3)
     fig.suptitle(
-        f"Appendix B ({model} model, mu_n {ds.attrs.get('mu_n')}, mu0 from the "
-        f"{'thesis points' if ds.attrs.get('mu0_source') == 'thesis' else 'T05 calibration'}, "
-        f"Tb {ds.attrs.get('Tb_s')} s, unscaled)",
+        f"Appendix B ({model} model, mu_n {required_attr(ds, 'mu_n', 'the nominal friction coefficient')}, mu0 "
+        f"from the {'thesis points' if mu0_source_of(ds) == 'thesis' else 'T05 calibration'}, "
+        f"Tb {required_attr(ds, 'Tb_s', 'the isolation period (s)')} s, unscaled)",
         fontsize=10,
     )
     fig.tight_layout()

@@ -15,6 +15,7 @@ import xarray as xr
 
 from ..bearing_config import bearing_from_config
 from ..calibration import mu0_source_from_config
+from ..provenance.attributes import mu0_source_of, required_attr
 from .appendix_a import duration_temperature_correlation, plot_fig_a_1, run_appendix_a, table_a_1
 from .appendix_b import plot_appendix_b, run_appendix_b, table_b_1
 from .study import (
@@ -63,7 +64,7 @@ def simulate_dependency_study(
 
 def dependency_outputs(ds: xr.Dataset) -> tuple[dict, pd.DataFrame, str]:
     """({output key: figure} of Figs 2-36..2-39, the ratio table, its title)."""
-    main = ds.attrs.get("hysteresis_model", "precise")
+    main = required_attr(ds, "hysteresis_model", "the model of the hysteresis figures")
     other = next((m for m in ds["model"].values if m != main), None)
     figs = {}
     for key, quantity in (("fig_force", "F_max_N"), ("fig_disp", "d_max_mm")):
@@ -157,7 +158,7 @@ def appendix_b_outputs(cfg: Mapping, ds: xr.Dataset, log: logging.Logger = LOG):
         f"{model} model, mu_n {ds.attrs['mu_n']}, Tb {ds.attrs['Tb_s']} s, 60 MPa; thesis (withheld) "
         "beside ours with mu0 from the thesis's published points (_thesis_mu0) and from our T05 "
         f"calibration (_calibrated_mu0); the other columns use mu0_source "
-        f"{ds.attrs.get('mu0_source', 'calibrated')}"
+        f"{mu0_source_of(ds)}"
     )
     return table, title, plot_appendix_b(ds, model)
 

@@ -36,6 +36,7 @@ from .. import thesis
 from ..constants import DT_S
 from ..ground_motions import Record, load_record, scale_to_pgv
 from ..model import BearingModel
+from ..provenance.attributes import required_attr
 from ..simulate import simulate_sdof
 
 log = logging.getLogger(__name__)
@@ -401,7 +402,7 @@ def ratio_table(ds: xr.Dataset) -> pd.DataFrame:
 def jkb_comparison(ds: xr.Dataset) -> dict | None:
     """Row comparing our hysteresis record at PGV 1.0 m/s with the thesis's JKB (261 vs 185 mm), or None."""
     label = ds.attrs.get("hysteresis_record")
-    model = ds.attrs.get("hysteresis_model", "precise")
+    model = required_attr(ds, "hysteresis_model", "the model of the hysteresis figures")
     if not label or THESIS_JKB_PGV_MM_S not in ds["pgv"].values or model not in ds["model"].values:
         return None
     sel = ds["d_max_mm"].sel(record=label, pgv=THESIS_JKB_PGV_MM_S, model=model)
@@ -557,7 +558,7 @@ def plot_hysteresis(ds: xr.Dataset, variant: str):
     for ax in list(axes.flat)[pgv.size :]:
         ax.set_visible(False)
     fig.suptitle(
-        f"{ds.attrs.get('hysteresis_model', 'precise')} model; "
+        f"{required_attr(ds, 'hysteresis_model', 'the model of the hysteresis figures')} model; "
         + ("JKB is not available, " + str(label) + " shown instead" if label != "JKB" else "JKB"),
         fontsize=10,
     )

@@ -25,6 +25,7 @@ import math
 import numpy as np
 import xarray as xr
 
+from ..provenance.attributes import mu0_source_of
 from ..spectra.grid import within_limits
 from ..spectra.selection import RULE, select_optimum
 
@@ -97,7 +98,7 @@ def preliminary_design(
         "class": cls,
         "n_records": int(c["n_records"]),
         "model": cs.attrs.get("model", ""),
-        "mu0_source": cs.attrs.get("mu0_source", "calibrated"),
+        "mu0_source": mu0_source_of(cs),
         "inputs": {"d_max_mm": d_max_mm, "Ts_s": ts_s, "aspect_H_B": aspect},
         "step_a": {
             "Tb_min_resonance_s": tb_res,
@@ -171,8 +172,7 @@ def design_summary(res: dict) -> str:
     """Short text summary of a ``preliminary_design`` result."""
     a, b = res["step_a"], res["step_b"]
     lines = [
-        f"class {res['class']} ({res['n_records']} records, {res['model']} model, "
-        f"mu0 source {res.get('mu0_source', 'calibrated')})",
+        f"class {res['class']} ({res['n_records']} records, {res['model']} model, mu0 source {res['mu0_source']})",
         f"Tb >= {a['Tb_min_s']:g} s  (resonance {a['Tb_min_resonance_s']:g} s; uplift {a['Tb_min_uplift_s']:g} s: "
         f"{a['uplift_basis']})",
         (

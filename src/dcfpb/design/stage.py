@@ -13,6 +13,7 @@ import pandas as pd
 import xarray as xr
 
 from ..precision import published_json
+from ..provenance.attributes import mu0_source_of
 from ..spectra.config import design_options, spectra_options
 from ..spectra.fine_selection import source_slice
 from ..spectra.plots import plot_magnitude_effect, plot_optima
@@ -28,8 +29,8 @@ def table_4_10_spectra(cube: xr.Dataset, other: xr.Dataset, model: str, fine: xr
     ``cube`` is run with the configured mu0 source, ``other`` with the other one (Table 4-10 Tb rows);
     every record set is read from each (the cubes hold the records of both sets).
     """
-    cubes = {cube.attrs.get("mu0_source", "calibrated"): cube}
-    cubes.setdefault(other.attrs.get("mu0_source", "calibrated"), other)
+    cubes = {mu0_source_of(cube): cube}
+    cubes.setdefault(mu0_source_of(other), other)
     spectra, fine_cs = {}, {} if fine is not None else None
     for rs in RECORD_SETS:
         for src in ("thesis", "calibrated"):
@@ -49,7 +50,7 @@ def select_optimum_designs(
     record_set = spectra_options(cfg)["record_set"]
     spectra, fine_cs = table_4_10_spectra(cube, other, opt["model"], fine)
     selection = spectra_options(cfg)["selection_mu_n"]
-    configured = (record_set, cube.attrs.get("mu0_source", "calibrated"))
+    configured = (record_set, mu0_source_of(cube))
     df = table_4_10(spectra, opt["table_Tb_s"], fine=fine_cs, selection_mu_n=selection, configured=configured)
     if fine is not None and "thesis" in fine["mu0_source"].values:
         th = source_slice(fine, "thesis")

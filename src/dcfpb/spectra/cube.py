@@ -31,6 +31,7 @@ import xarray as xr
 from ..ground_motions.catalogue import RECORD_FIELDS
 from ..law_file import law_record, resolve_law
 from ..model import BearingModel
+from ..provenance.attributes import mu0_source_of, required_attr
 from . import batch as B
 from .friction_table import mu0_table
 from .grid import SpectraGrid
@@ -66,7 +67,7 @@ def check_mu0_table(mu0: xr.Dataset, grid: SpectraGrid) -> xr.Dataset:
     models = [m for m in grid.models if m not in [str(x) for x in mu0["model"].values]]
     if missing or models:
         raise ValueError(f"mu0 table does not cover the grid: missing mu_n {missing}, models {models}")
-    if float(mu0.attrs.get("phi_mm", grid.phi_mm)) != grid.phi_mm:
+    if float(required_attr(mu0, "phi_mm", "the slider diameter of the mu0 table (mm)")) != grid.phi_mm:
         raise ValueError(f"mu0 table is for phi {mu0.attrs['phi_mm']} mm, the grid for {grid.phi_mm} mm")
     return mu0.sel(model=list(grid.models)).sel(mu_n=list(grid.mu_n), method="nearest")
 
@@ -108,8 +109,8 @@ def compute_spectra(
     """
     t_start = time.perf_counter()
     table = mu0_table(grid, calibration, mu0_source) if mu0 is None else check_mu0_table(mu0, grid)
-    calibration = table.attrs.get("mu0_calibration", calibration)
-    mu0_source = table.attrs.get("mu0_source", "calibrated")
+    calibration = required_attr(table, "mu0_calibration", "'per_model' or 'simplified'")
+    mu0_source = mu0_source_of(table)
     log.info(
         "mu0 (source %s, calibration %s): %s",
         mu0_source,

@@ -11,6 +11,7 @@ import numpy as np
 import xarray as xr
 
 from ..intensity import displacement_mm
+from ..provenance.attributes import mu0_source_of
 from ..simulate import simulate_orbit, simulate_sdof
 from ..t05 import mu_n_of_points, t05_bearing, t05_protocol
 from .cube import bearing
@@ -139,7 +140,7 @@ def t05_history(grid: SpectraGrid, mu0: xr.Dataset, mu_n: float, model: str = "s
         "t_e_s": pts["e"],
         "t_f_s": pts["f"],
         "mu_n_model": mu_n_model,
-        "mu0_source": mu0.attrs.get("mu0_source", "calibrated"),
+        "mu0_source": mu0_source_of(mu0),
     }
     return out
 
@@ -157,7 +158,7 @@ def plot_t05(h: xr.Dataset):
         ax[1].annotate(p, (t, mu), textcoords="offset points", xytext=(4, 6))
         ax[0].axvline(t, color="r", lw=0.6)
     nominal, model_mean = h.attrs["mu_n"], h.attrs.get("mu_n_model", h.attrs["mu_n"])
-    source = h.attrs.get("mu0_source", "calibrated")
+    source = mu0_source_of(h)
     ax[1].axhline(model_mean, color="r", ls="--", lw=1, label=f"mean of e, f = {model_mean:.4g} (model)")
     if abs(model_mean - nominal) > 1e-4:
         ax[1].axhline(nominal, color="m", ls="-.", lw=1, label=f"nominal mu_n = {nominal:g}")

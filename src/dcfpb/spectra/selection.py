@@ -21,7 +21,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .grid import vertical_limit_ratio, within_limits
+from ..provenance.attributes import required_attr
+from .grid import within_limits
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -79,5 +80,10 @@ def fine_optimum(cs: xr.Dataset, cls: str, tb: float, selection_mu_n) -> int | N
     if not pick.any():
         return None
     d, a = c["d_1d_mm"].values, c["a_1d_g"].values
-    ok = within_limits(d, mus, float(c["Rs_mm"]), cs.attrs.get("vertical_ratio", vertical_limit_ratio())) & pick
+    ok = (
+        within_limits(
+            d, mus, float(c["Rs_mm"]), required_attr(cs, "vertical_ratio", "the upper Dd/(2 Rs) limit of section 4.3")
+        )
+        & pick
+    )
     return select_optimum(d, a, ok)

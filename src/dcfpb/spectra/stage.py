@@ -16,6 +16,7 @@ import xarray as xr
 from ..calibration import mu0_source_from_config
 from ..ground_motions import load_record
 from ..ground_motions.catalogue import catalogue_rows, open_catalogue
+from ..provenance.attributes import mu0_source_of, required_attr
 from .components import one_component_runs
 from .config import design_options, grid_from_config, spectra_options
 from .fine_selection import selection_cube, selection_grid, thesis_cells
@@ -111,7 +112,7 @@ def simulate_selection_grid(
         threads,
         int(opt["batch_size"]),
         log,
-        reuse={c.attrs.get("mu0_source", "calibrated"): c for c in cubes},
+        reuse={mu0_source_of(c): c for c in cubes},
     )
 
 
@@ -146,7 +147,7 @@ def write_table_4_10_gap(
     cells = thesis_cells(classes, des["table_Tb_s"])
     ref = fine.sel(mu0_source=REFERENCE[1], drop=True)
     grid = grid_from_config(cfg)
-    if not np.isclose(float(fine.attrs.get("dt_s", grid.dt_s)), grid.dt_s):
+    if not np.isclose(float(required_attr(fine, "dt_s", "the time step of its runs (s)")), grid.dt_s):
         raise ValueError(f"selection grid dt {fine.attrs['dt_s']} s differs from model.dt_s {grid.dt_s} s: rerun it")
     cr = class_records(list(catalogues), classes, cfg.get("ingest"), opt["records_per_class"])
     where = {rsn: path for members in cr.thesis_members.values() for rsn, path, _ in members}

@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from ..provenance.attributes import mu0_source_of
 from .grid import displacement_limits_mm
 
 VARIABLES = {
@@ -150,9 +151,11 @@ def class_spectra(
         record_set=record_set,
         statistic="mean over the records of each class; ratios: mean of per-record ratios",
         vertical_ratio=ratio,
-        mu0_source=cube.attrs.get("mu0_source", "calibrated"),
+        mu0_source=mu0_source_of(cube),
         **{k: cube.attrs[k] for k in ("law", "law_sha256", "heat_partition") if k in cube.attrs},
     )
+    if "source" in cube.encoding:  # a reader's error then names the cube's file
+        out.encoding["source"] = cube.encoding["source"]
     return out
 
 

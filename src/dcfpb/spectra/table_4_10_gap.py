@@ -31,8 +31,9 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from ..provenance.attributes import required_attr
 from .components import component_statistics
-from .grid import vertical_limit_ratio, within_limits
+from .grid import within_limits
 from .selection_rules import RULES, rule
 from .stats import class_spectra, leave_one_out_means, set_classes
 from .tables import THESIS_TABLE_4_10, gap_pct
@@ -172,7 +173,7 @@ def row_inputs(
         pgv_c2=np.asarray(pgv2, dtype=float),
         c2_d=None if runs is None else np.asarray(runs[0], dtype=float),
         c2_a=None if runs is None else np.asarray(runs[1], dtype=float),
-        vertical_ratio=float(fine.attrs.get("vertical_ratio", vertical_limit_ratio())),
+        vertical_ratio=float(required_attr(fine, "vertical_ratio", "the upper Dd/(2 Rs) limit of section 4.3")),
     )
 
 

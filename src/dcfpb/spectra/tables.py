@@ -9,6 +9,7 @@ import pandas as pd
 import xarray as xr
 
 from ..model import radius_from_period
+from ..provenance.attributes import mu0_source_of, required_attr
 from ..thesis import tables as thesis_tables
 from .grid import radius_from_period_thesis, vertical_limit_ratio, within_limits
 from .selection import RULE, fine_optimum, select_optimum
@@ -35,7 +36,7 @@ def table_4_7(mu0: xr.Dataset) -> pd.DataFrame:
     value; ``mu_n_T05_<source>_<model>``: the mu_n our T05 run gives with that mu0.
     """
     rows = []
-    src = mu0.attrs.get("mu0_source", "calibrated")
+    src = mu0_source_of(mu0)
     for mu_n in mu0["mu_n"].values:
         sel = mu0.sel(mu_n=mu_n)
         printed = float(sel["mu0_published"]) if "mu0_published" in mu0 else math.nan
@@ -113,9 +114,9 @@ def table_4_9(
     """
     tb = float(cube["Tb_s"].sel(Tb_s=tb_s, method="nearest"))
     mus = cube["mu_n"].values
-    cubes = {cube.attrs.get("mu0_source", "calibrated"): cube}
+    cubes = {mu0_source_of(cube): cube}
     if other is not None:
-        cubes.setdefault(other.attrs.get("mu0_source", "calibrated"), other)
+        cubes.setdefault(mu0_source_of(other), other)
     order = [s for s in ("thesis", "calibrated") if s in cubes]
 
     def per_mu(values):
@@ -191,7 +192,7 @@ def table_4_9(
 def optimum_rows(cs: xr.Dataset, tb_rows, classes=None, d_max_mm: float | None = None) -> pd.DataFrame:
     """Our optimum mu_n per class and Tb by the utopia rule (``selection``), with class-mean responses."""
     classes = list(classes if classes is not None else cs["class_name"].values)
-    ratio = cs.attrs.get("vertical_ratio", vertical_limit_ratio())
+    ratio = required_attr(cs, "vertical_ratio", "the upper Dd/(2 Rs) limit of section 4.3")
     none = {
         **({"mu0": math.nan} if "mu0" in cs else {}),
         **({"mu0_extrapolated": False} if "mu0_extrapolated" in cs else {}),
