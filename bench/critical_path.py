@@ -21,11 +21,12 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 
 
-def dry_run_jobs(run: Path, configfiles=()) -> list[dict]:
-    """Every job of a forced dry run in ``run``: rule, inputs, outputs, benchmark file (may be '')."""
+def dry_run_jobs(run: Path, configfiles=(), targets=()) -> list[dict]:
+    """Every job of a forced dry run of ``targets`` (default: all) in ``run``: rule, inputs, outputs, benchmark."""
     cmd = [sys.executable, "-m", "snakemake", "--forceall", "--dry-run", "--nolock", "--cores", "2"]
-    for c in configfiles:
-        cmd += ["--configfile", str(c)]
+    if configfiles:
+        cmd += ["--configfile", *map(str, configfiles)]
+    cmd += list(targets)
     proc = subprocess.run(cmd, cwd=run, capture_output=True, text=True)
     if proc.returncode != 0:
         sys.exit(f"{' '.join(cmd)} failed in {run}:\n{proc.stderr[-3000:]}")

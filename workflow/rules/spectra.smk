@@ -274,7 +274,7 @@ rule simulate_selection_grid:
     priority: 20
     conda:
         ENV
-    threads: 1
+    threads: 2  # its batch kernel runs in parallel; the job is on the run's critical path
     resources:
         runtime=15,
         mem_mb=2000,

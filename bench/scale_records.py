@@ -1,0 +1,225 @@
+"""How the study's cost grows with its number of records: job-seconds, memory, DAG build, critical path.
+
+    python bench/scale_records.py [--n 67 130 250] [--cores 2] [--dag records|all] [--out bench/scale_records.md]
+
+A study of N records is the shipped one (the embedded FEMA P695 pairs and the NGA-West2 thesis records)
+plus N - N0 *labelled, scaled copies* of the NGA-West2 records, read through the user's PEER source
+(``ingest.peer_dir``): copy k is record ``rows[k % 17]`` times a factor in [0.75, 1.25], RSN 900000 + k,
+station "<station> (scaled copy k of RSN r x f)", so no copy can pass for a new record. Each N runs in a
+fresh copy of the workflow (the checkout's numba cache, so kernels load rather than compile):
+
+- DAG build: wall seconds of ``snakemake --dry-run`` (median of 2);
+- the run: ``--dag records`` (default) runs the jobs whose work grows with the records (catalogues,
+  spectra cubes, fine selection grid, decomposition database); ``--dag all`` the whole study;
+- job-seconds (sum of the ``benchmarks/`` wall seconds), the largest job's peak RSS (``max_rss``), the
+  critical path and the ideal speedup (``bench/critical_path.py``), and the slope of job-seconds per record
+  (least squares over the N run).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO / "bench"))
+from critical_path import critical_path, dry_run_jobs, wall_s  # noqa: E402
+
+COPY = ("Snakefile", "workflow", "profiles", "config", "data", "src")
+RECORD_TARGETS = (
+    "results/spectra/spectra.nc",
+    "results/spectra/spectra_other_mu0.nc",
+    "results/spectra/selection_grid.nc",
+    "results/decomposition/database.nc",
+)
+COPY_RSN0 = 900_000
+
+
+def _at2(header: list[str], acc_g: np.ndarray) -> str:
+    values = [f"{v:15.7E}" for v in acc_g]
+    body = ["".join(values[i : i + 5]) for i in range(0, len(values), 5)]
+    return "\n".join([*header, *body]) + "\n"
+
+
+def write_scaled_copies(folder: Path, n_copies: int) -> list[dict]:
+    """``n_copies`` scaled copies of the shipped NGA-West2 records as AT2 files + metadata.csv in ``folder``."""
+    from dcfpb.ground_motions.at2 import parse_at2
+    from dcfpb.ground_motions.catalogue import catalogue_rows, open_catalogue
+
+    catalogue = REPO / "results/ingest/catalogue_nga_west2.nc"
+    if not catalogue.is_file():
+        sys.exit(f"{catalogue}: not found; run `snakemake --cores 2` once first (the copies take its metadata)")
+    rows = sorted(catalogue_rows(open_catalogue(catalogue)), key=lambda r: r["rsn"])
+    folder.mkdir(parents=True, exist_ok=True)
+    meta = []
+    for k in range(n_copies):
+        src = rows[k % len(rows)]
+        factor = round(0.75 + 0.5 * ((k * 0.6180339887) % 1.0), 3)
+        rsn = COPY_RSN0 + k
+        names = []
+        for comp in ("c1", "c2"):
+            text = (REPO / "data/raw/nga_west2" / src[f"component_name_{comp}"]).read_text(encoding="latin-1")
+            rec = parse_at2(text, src[f"component_name_{comp}"])
+            lines = text.splitlines()
+            header = [lines[0], f"{lines[1]} [scaled copy {k} x{factor}]", lines[2], lines[3]]
+            name = f"RSN{rsn}_COPY_{comp.upper()}.AT2"
+            (folder / name).write_text(_at2(header, factor * np.asarray(rec.acc_g)), encoding="utf-8")
+            names.append(name)
+        meta.append(
+            {
+                "RSN": rsn,
+                "file_c1": names[0],
+                "file_c2": names[1],
+                "M": src["M"],
+                "mechanism": src["mechanism"],
+                "Rjb_km": src["Rjb_km"],
+                "Vs30_m_s": src["Vs30_m_s"] if np.isfinite(src["Vs30_m_s"]) else 400.0,
+                "Tp_s": src["Tp_s"] if src["pulse"] == 1 and np.isfinite(src["Tp_s"]) else "-",
+                "event": src["event"],
+                "station": f"{src['station']} (scaled copy {k} of RSN {src['rsn']} x{factor})",
+            }
+        )
+    with open(folder / "metadata.csv", "w", newline="", encoding="utf-8") as f:
+        w = csv.DictWriter(f, fieldnames=list(meta[0]) if meta else ["RSN"])
+        w.writeheader()
+        w.writerows(meta)
+    return meta
+
+
+def _copy_workflow(dest: Path) -> Path:
+    for name in COPY:
+        src = REPO / name
+        if src.is_dir():
+            shutil.copytree(src, dest / name, ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
+        else:
+            shutil.copy2(src, dest / name)
+    return dest
+
+
+def _env(wd: Path) -> dict:
+    from dcfpb.numba_cache import cache_root
+
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(wd / "src"), *filter(None, [env.get("PYTHONPATH")])])
+    env["DCFPB_NUMBA_CACHE_DIR"] = str(cache_root())
+    return env
+
+
+def run_study(n: int, n0: int, cores: int, dag: str, keep: bool) -> dict:
+    wd = _copy_workflow(Path(tempfile.mkdtemp(prefix=f"dcfpb-scale{n}-")))
+    extra = []
+    if n > n0:
+        write_scaled_copies(wd / "data/raw/peer_scaled", n - n0)
+        (wd / "config/scale.yaml").write_text(
+            "ingest:\n  sources: [fema_p695, nga_west2, peer]\n  peer_dir: data/raw/peer_scaled\n", encoding="utf-8"
+        )
+        extra = ["--configfile", "config/config.yaml", "config/scale.yaml"]
+    smk = [sys.executable, "-m", "snakemake", "--cores", str(cores), *extra]
+    targets = list(RECORD_TARGETS) if dag == "records" else []
+    env = _env(wd)
+    dag_s = []
+    for _ in range(2):
+        t0 = time.perf_counter()
+        subprocess.run([*smk, "--dry-run", *targets], cwd=wd, env=env, capture_output=True, check=True)
+        dag_s.append(time.perf_counter() - t0)
+    t0 = time.perf_counter()
+    proc = subprocess.run([*smk, *targets], cwd=wd, env=env, capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    if proc.returncode != 0:
+        sys.exit(f"N={n}: the run failed in {wd}:\n{proc.stderr[-4000:]}")
+    cfgs = ["config/config.yaml", "config/scale.yaml"] if n > n0 else []
+    jobs = dry_run_jobs(wd, cfgs, targets)
+    secs = [wall_s(wd, j["benchmark"]) or 0.0 for j in jobs]
+    length, chain = critical_path(jobs, secs)
+    rss = []
+    for j in jobs:
+        path = wd / j["benchmark"] if j["benchmark"] else None
+        if path and path.is_file():
+            row = list(csv.DictReader(open(path, encoding="utf-8"), delimiter="\t"))[-1]
+            rss.append((float(row["max_rss"]) if row["max_rss"] not in ("", "-") else 0.0, j["rule"]))
+    if not keep:
+        shutil.rmtree(wd, ignore_errors=True)
+    return {
+        "n": n,
+        "jobs": len(jobs),
+        "job_s": sum(secs),
+        "wall_s": wall,
+        "dag_s": statistics.median(dag_s),
+        "critical_s": length,
+        "critical": " > ".join(jobs[k]["rule"] for k in chain),
+        "rss_mb": max(rss)[0] if rss else float("nan"),
+        "rss_rule": max(rss)[1] if rss else "",
+    }
+
+
+def base_records() -> int:
+    """Records of the shipped study (embedded FEMA P695 + NGA-West2 thesis records), from the built catalogues."""
+    from dcfpb.ground_motions.catalogue import catalogue_rows, open_catalogue
+
+    return sum(
+        len(catalogue_rows(open_catalogue(REPO / p)))
+        for p in ("results/ingest/catalogue.nc", "results/ingest/catalogue_nga_west2.nc")
+    )
+
+
+def markdown(rows: list[dict], cores: int, dag: str, n0: int) -> str:
+    ns = np.array([r["n"] for r in rows], float)
+    js = np.array([r["job_s"] for r in rows], float)
+    slope = float(np.polyfit(ns, js, 1)[0]) if len(rows) > 1 else float("nan")
+    what = "the jobs whose work grows with the records" if dag == "records" else "the whole study"
+    lines = [
+        "# Cost of the study against its number of records",
+        "",
+        f"Measured {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} by `python bench/scale_records.py` on "
+        f"{cores} cores, DAG `{dag}` ({what}). "
+        f"N0 = {n0} shipped records; the others are labelled scaled copies of the NGA-West2 records (source record "
+        "and factor in each copy's station name), never new records.",
+        "",
+        "| N records | jobs | job-seconds | wall s | DAG build s | critical path s | ideal speedup "
+        "| largest peak RSS (MB) | critical path |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['n']} | {r['jobs']} | {r['job_s']:.0f} | {r['wall_s']:.0f} | {r['dag_s']:.1f} | "
+            f"{r['critical_s']:.0f} | {r['job_s'] / r['critical_s']:.1f} | {r['rss_mb']:.0f} ({r['rss_rule']}) | "
+            f"{r['critical']} |"
+        )
+    lines += ["", f"Slope: {slope:.2f} job-seconds per record (least squares over the N above)."]
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, nargs="+", help="study sizes (default: N0, 2 N0, 4 N0)")
+    ap.add_argument("--cores", type=int, default=2)
+    ap.add_argument("--dag", choices=("records", "all"), default="records")
+    ap.add_argument("--keep", action="store_true", help="keep each run's folder")
+    ap.add_argument("--out", type=Path, default=REPO / "bench/scale_records.md")
+    args = ap.parse_args(argv)
+    n0 = base_records()
+    sizes = args.n or [n0, 2 * n0, 4 * n0]
+    if min(sizes) < n0:
+        sys.exit(f"--n: at least the {n0} shipped records")
+    rows = []
+    for n in sizes:
+        rows.append(run_study(n, n0, args.cores, args.dag, args.keep))
+        print(f"N={n}: {rows[-1]['job_s']:.0f} job-s, {rows[-1]['wall_s']:.0f} s wall", file=sys.stderr)
+    text = markdown(rows, args.cores, args.dag, n0)
+    args.out.write_text(text, encoding="utf-8")
+    print(text, end="")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
