@@ -120,6 +120,19 @@ def test_verify_after_moving_the_project(project, tmp_path_factory, monkeypatch)
     assert prov.verify(moved / "results" / "s.nc") == ["changed: data/b.txt"]
 
 
+def test_a_copied_project_is_verified_on_its_own_files_never_the_original(project, tmp_path_factory, monkeypatch):
+    """An input deleted in the copy is missing there, though the original project still has it."""
+    prov.write_netcdf(
+        prov.stamp_dataset(_dataset(), "r", CFG, INPUTS, action="x", output="results/s.nc"), "results/s.nc"
+    )
+    copy = tmp_path_factory.mktemp("copied") / "proj"
+    shutil.copytree(project, copy)
+    (copy / "data" / "b.txt").unlink()
+    monkeypatch.chdir(project)  # the original, with every input, is the current directory and the workdir
+    assert prov.verify(copy / "results" / "s.nc") == ["missing: data/b.txt"]
+    assert prov.verify(project / "results" / "s.nc") == []
+
+
 def test_table_roundtrip(project):
     df = pd.DataFrame({"class": ["NF65", "SD"], "Tb_s": [3.0, 6.0], "mu_n": [0.09, float("nan")]})
     prov.write_table(df, "reports/tables/table_4-10.csv", "write_table_4_10", CFG, INPUTS, title="Table 4-10")

@@ -87,25 +87,23 @@ def _netcdf_global_attrs(path: Path) -> dict:
 
 
 def _resolve_input(name: str, output: Path, rec: Mapping[str, Any]) -> Path:
-    """Find a recorded (possibly relative) input path again, even if the project moved."""
+    """A recorded (possibly relative) input path in the project being verified, even if the project moved.
+
+    The project is the one the verified file lies in (its absolute path minus the recorded relative output
+    path), else the current directory -- never the recorded ``workdir``: a copied project whose input is
+    missing must fail, not verify against the original's file.
+    """
     p = Path(name)
     if p.is_absolute():
         return p
-    candidates: list[Path] = []
     recorded_out = rec.get("output")
     if recorded_out and not Path(recorded_out).is_absolute():
         # project root = this file's absolute path minus the recorded relative output path
         parts = Path(recorded_out).parts
         absolute = output.resolve()
         if len(absolute.parts) >= len(parts) and absolute.parts[-len(parts) :] == parts:
-            candidates.append(Path(*absolute.parts[: len(absolute.parts) - len(parts)]) / p)
-    if rec.get("workdir"):
-        candidates.append(Path(rec["workdir"]) / p)
-    candidates.append(Path.cwd() / p)
-    for c in candidates:
-        if c.exists():
-            return c
-    return candidates[0]
+            return Path(*absolute.parts[: len(absolute.parts) - len(parts)]) / p
+    return Path.cwd() / p
 
 
 @dataclasses.dataclass(frozen=True)
