@@ -113,6 +113,17 @@ def test_a_law_file_with_an_implausible_mu0_is_refused(tmp_path):
         read_law_file(bad)
 
 
+def test_no_law_file_is_written_with_a_value_that_is_not_finite(tmp_path):
+    """A fit whose statistics overflowed (forces x 1e300) writes no law file with `.nan` in it."""
+    from dcfpb.friction import LAWS
+    from dcfpb.law_file import LawFileError, write_law_file
+
+    path = tmp_path / "law.yaml"
+    with pytest.raises(LawFileError, match=r"law\.yaml: fit\.nrmse\.T05 is not a finite number"):
+        write_law_file(path, LAWS["thesis"], mu0=0.075, fit={"nrmse": {"T05": float("nan")}})
+    assert not path.exists()
+
+
 @pytest.mark.parametrize("item", ["mu0=0.9", "Rs_mm=4.5", "phi_mm=0.4"])
 def test_rig_fields_that_are_bounded_quantities_are_refused_like_options(tmp_path, capsys, item):
     rc = main(["lab", "--table", "2-2", "--tests", "T05,T09", "--out", str(tmp_path / "lab"), "--rig", item])

@@ -235,6 +235,18 @@ def law_mapping(
     return doc
 
 
+def _non_finite(value, where: str = "") -> str:
+    """The dotted key of the first float that is NaN or infinite in a law mapping ('' if none)."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return where or "a value"
+    items = value.items() if isinstance(value, dict) else enumerate(value) if isinstance(value, list | tuple) else ()
+    for k, v in items:
+        bad = _non_finite(v, f"{where}.{k}" if where else str(k))
+        if bad:
+            return bad
+    return ""
+
+
 def write_law_file(
     path,
     law: FrictionLaw,
@@ -251,6 +263,9 @@ def write_law_file(
 
     doc = law_mapping(law, mu0, heat_partition, fit, model)
     law_from_mapping(doc, str(path))
+    bad = _non_finite(doc)
+    if bad:
+        raise LawFileError(f"{path}: {bad} is not a finite number: no law file is written with it")
 
     class _NoAliases(yaml.SafeDumper):  # law files are read without anchors/aliases (dcfpb.safe_yaml)
         def ignore_aliases(self, data):
