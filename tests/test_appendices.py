@@ -122,6 +122,7 @@ def _record(c2_scale):
     return ThesisRecord("NCC", 960, "present", "synthetic stand-in", rec, "test")
 
 
+@pytest.mark.integration
 def test_appendix_b_without_second_component_is_the_1d_run():
     """C2 = 0: the 2D run must reproduce the 1D run (same T, energy, area; not 'cooler')."""
     ds = run_appendix_b([_record(0.0)], BearingModel(), phi_mm=[100.0], models=("simplified",))
@@ -145,6 +146,7 @@ def test_appendix_b_second_component_adds_energy_and_area():
     assert tsd.status == "not_in_peer" and np.isnan(tsd.get("T_1D_C_thesis_mu0", np.nan))
 
 
+@pytest.mark.integration
 def test_appendix_b_bearing_mu0_from_either_source():
     m = appendix_b_bearing(100.0, 0.045, 6.0, "simplified", BearingModel(), "calibrated")
     assert m.Rs_mm == pytest.approx(radius_from_period(6.0)) and m.phi_mm == 100.0

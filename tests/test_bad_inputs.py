@@ -303,6 +303,7 @@ def test_a_signal_while_writing_removes_the_temp_file_and_exits_at_once(tmp_path
     assert [p.name for p in tmp_path.iterdir()] == ["run.nc"] and target.read_text() == "previous run"
 
 
+@pytest.mark.integration
 def test_ctrl_c_during_a_simulation_exits_at_once_and_leaves_nothing(tmp_path):
     """The precise 2D run of RSN 1063 takes seconds after the kernels are ready: Ctrl-C lands inside it."""
     argv = ["simulate", "--record", "1063", "--component", "both", "--model", "precise", "--grid-spacing", "10"]
@@ -410,6 +411,7 @@ def _dry_run(override) -> tuple[str, int, float]:
     return proc.stdout + proc.stderr, proc.returncode, time.monotonic() - start
 
 
+@pytest.mark.integration
 @pytest.mark.parametrize("text, line", DRY_RUN_CASES, ids=["law-alias-bomb", "duplicate-key", "plant", "geometry"])
 def test_snakemake_dry_run_stops_with_one_line(tmp_path, text, line):
     """What the schema cannot say is checked before the DAG is built (the alias bomb took 62 s and 3.3 GB)."""
@@ -422,6 +424,7 @@ def test_snakemake_dry_run_stops_with_one_line(tmp_path, text, line):
     assert any(line.replace("LAW", str(law)) in row for row in out.splitlines()), out
 
 
+@pytest.mark.integration
 def test_a_peer_folder_that_links_to_itself_does_not_hang_the_dag(tmp_path):
     """The PEER folder is walked without following links to folders: two links to itself made the walk
     exponential (the DAG was never built), and the walk ran even when peer was not a source."""

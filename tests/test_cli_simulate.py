@@ -38,6 +38,7 @@ def accel_files(tmp_path, pulse):
     return fx, fy
 
 
+@pytest.mark.integration
 def test_json_on_stdout_and_netcdf(tmp_path, accel_files):
     fx, fy = accel_files
     out = tmp_path / "run.nc"
@@ -51,6 +52,7 @@ def test_json_on_stdout_and_netcdf(tmp_path, accel_files):
     assert ds.ux.attrs["units"] == "mm" and ds["T"].attrs["units"] == "degC"
 
 
+@pytest.mark.integration
 def test_tb_and_mu_n_options(accel_files):
     fx, _ = accel_files
     rc, stdout, _ = run("--accel-x", str(fx), "--dt-input", "0.01", "--Tb", "6", "--mu-n", "0.043", "--phi", "100")
@@ -60,6 +62,7 @@ def test_tb_and_mu_n_options(accel_files):
     assert res["mu0"] > 0.043  # heating lowers mu below mu0 on the T05 protocol
 
 
+@pytest.mark.integration
 def test_mu_n_takes_mu0_from_the_thesis_points_by_default():
     """Table 4-9 prints mu0 0.23 for mu_n 0.09 on the phi100 bearing; --mu0-source calibrated runs our T05 value."""
     base = ("--record", "182", "--component", "C1", "--phi", "100", "--Tb", "6", "--mu-n", "0.09")
@@ -108,6 +111,7 @@ def test_missing_and_nan_files(capsys, tmp_path):
     assert rc == 2 and "line 2" in err
 
 
+@pytest.mark.integration
 def test_help_documents_every_flag():
     p = subprocess.run([sys.executable, "-m", "dcfpb", "simulate", "--help"], capture_output=True, text=True)
     for flag in (
@@ -207,6 +211,7 @@ def test_components_of_different_length_refused(capsys, tmp_path, accel_files, p
     )
 
 
+@pytest.mark.integration
 def test_implausible_pga_refused_unless_allowed(capsys, tmp_path, pulse):
     big = tmp_path / "mm_s2.txt"
     np.savetxt(big, pulse[0] * 9806.65)  # mm/s^2 instead of g
@@ -216,6 +221,7 @@ def test_implausible_pga_refused_unless_allowed(capsys, tmp_path, pulse):
     assert rc == 0 and json.loads(stdout)["n_steps"] == 3197
 
 
+@pytest.mark.integration
 def test_implausible_record_step_refused_unless_allowed(capsys, tmp_path, accel_files):
     fx, _ = accel_files
     # 800 samples at 1000 s: a record of 9 days, almost surely a unit error (ms or samples per s)
@@ -250,6 +256,7 @@ def test_malformed_acceleration_file_names_the_line(capsys, tmp_path, text, mess
     _refused(capsys, tmp_path, "--accel-x", str(bad), "--dt-input", "0.01", message=f"--accel-x {bad}: {message}")
 
 
+@pytest.mark.integration
 def test_out_path_checked_before_the_run(tmp_path, accel_files):
     fx, _ = accel_files
     folder = tmp_path / "folder"
@@ -265,6 +272,7 @@ def test_out_path_checked_before_the_run(tmp_path, accel_files):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["ax.txt", "ay.txt", "blocker", "folder"]
 
 
+@pytest.mark.integration
 def test_out_into_a_missing_folder_creates_it(tmp_path, accel_files):
     fx, _ = accel_files
     out = tmp_path / "new" / "run.nc"

@@ -231,6 +231,7 @@ def test_lower_friction_gives_the_larger_displacement_and_the_explicit_law_lies_
     assert governing(cases)["D_M_mm"] == "lower"
 
 
+@pytest.mark.integration
 def test_lambda_test_from_the_model_is_what_emulated_measured_tests_give():
     from dcfpb.code_check.lab_check import compare
     from dcfpb.code_check.prototype import nominal_and_lambdas, run_sequence, test_sequence

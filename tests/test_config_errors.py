@@ -84,6 +84,7 @@ def test_plausible_initial_temperatures_pass(config):
     assert config_error_line(_with(config, "validation", "T0_policy", -40.0), SCHEMA) is None
 
 
+@pytest.mark.integration
 def test_workflow_stops_with_the_one_line(tmp_path):
     for name in ("Snakefile", "workflow", "config", "data"):
         src = REPO / name

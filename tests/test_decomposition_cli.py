@@ -29,6 +29,7 @@ def run_here(capsys, *args):
     return rc, out, err
 
 
+@pytest.mark.integration
 def test_json_output_of_one_record():
     rc, out, _ = run("--record", "723", "--pgv", "500", "--json")  # 22 s near-field pulse record
     assert rc == 0
@@ -41,6 +42,7 @@ def test_json_output_of_one_record():
     assert res["mu0"] == 0.075 and res["mu0_source"] == "default"
 
 
+@pytest.mark.integration
 def test_mu_n_of_spec_m_gives_the_thesis_mu0():
     """Section 2.4.4: mu_n 0.043 <-> mu0 0.075 for the phi400 slider; the same runs as --mu0 0.075."""
     rc, out, _ = run("--record", "723", "--pgv", "500", "--mu-n", "0.043", "--json")
@@ -80,6 +82,7 @@ def test_bad_input_is_one_line_with_exit_code_2(capsys, args, text):
     assert "four runs" not in err  # refused before any analysis
 
 
+@pytest.mark.integration
 def test_help_names_the_plausibility_override():
     p = subprocess.run([sys.executable, "-m", "dcfpb", "decompose", "--help"], capture_output=True, text=True)
     assert "--allow-implausible" in p.stdout and "5000 mm/s" in p.stdout

@@ -13,7 +13,11 @@ import os
 import subprocess
 import sys
 
+import pytest
+
 from dcfpb.provenance import read_provenance, verify
+
+pytestmark = pytest.mark.integration
 
 
 def test_every_regenerated_item_of_the_index_exists_with_its_log_and_benchmark(default_run):

@@ -17,6 +17,7 @@ def small_protocols():
     ]
 
 
+@pytest.mark.integration
 @pytest.mark.parametrize("effect", ["static_friction", "heat_partition", "none"])
 def test_small_case(effect):
     case = {
@@ -67,6 +68,7 @@ def test_small_out_of_catalogue_case_is_not_misattributed_and_its_axis_leads(mec
     assert row["axis_first"] == axis and row["true_axis_first"]
 
 
+@pytest.mark.integration
 def test_a_run_in_is_not_named_although_breakaway_closes_half_the_gap_alone():
     # friction higher at the start of every test, decaying over 1.5 m: breakaway and wear each close part of the
     # gap on both channels, but add nothing to the data-driven correction along the travel since the test start
@@ -79,6 +81,7 @@ def test_a_run_in_is_not_named_although_breakaway_closes_half_the_gap_alone():
     assert row["correction_shrink"] > row["top_shrink"] + 0.1
 
 
+@pytest.mark.integration
 def test_a_one_way_friction_rise_is_not_named_and_the_report_shows_both_numbers(tmp_path):
     # friction 40 % higher sliding in +x only: a mean rise that breakaway and wear absorb in part (>= 20 % of the
     # held-out gap alone), and an asymmetry only the sliding direction explains

@@ -37,6 +37,7 @@ def test_lab_writes_emulated_files_and_truth(lab_dir, capsys):
     assert sorted(truth["files"]) == ["phi300_2-2_T05.nc", "phi300_2-2_T09.nc"]
 
 
+@pytest.mark.integration
 def test_diagnose_json_has_the_fixed_keys(lab_dir, tmp_path, capsys):
     base = tmp_path / "base.yaml"
     base.write_text("model: simplified\nmu0: 0.075\n")

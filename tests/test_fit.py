@@ -77,6 +77,7 @@ def test_fitted_mu_matches_the_rig_law_over_the_tested_range(velocity_fit):
     assert np.max(np.abs(fitted / true - 1.0)) < 0.02
 
 
+@pytest.mark.integration
 def test_single_pressure_tests_keep_the_pressure_factor_and_say_so():
     tests = [t for t in _tests({}, seed=3) if "MPa" not in t.test_id]
     res = fit_law(tests)
@@ -84,11 +85,13 @@ def test_single_pressure_tests_keep_the_pressure_factor_and_say_so():
     assert any("pressure factor kept" in w for w in res.warnings)
 
 
+@pytest.mark.integration
 def test_a_scale_coefficient_beside_mu0_is_reported_as_not_separable():
     res = fit_law(_tests({}, seed=4)[:4], free=["mu0", "temperature.c0"])
     assert any("mu0 and temperature.c0" in w and "cannot be separated" in w for w in res.warnings), res.warnings
 
 
+@pytest.mark.integration
 def test_heat_partition_needs_a_sensor_temperature():
     tests = _tests({}, seed=5)[:3]
     for t in tests:
@@ -127,6 +130,7 @@ def test_impossible_law_files_are_refused(tmp_path, change, message):
         read_law_file(path)
 
 
+@pytest.mark.integration
 def test_cli_fit_json_and_law_file_used_by_simulate(tmp_path, capsys):
     from dcfpb.lab.generate import write_lab
 
@@ -208,6 +212,7 @@ def test_a_law_fitted_with_one_heat_model_is_refused_with_the_other(tmp_path, ca
     assert main(args + ["--model", "simplified"]) == 0
 
 
+@pytest.mark.integration
 def test_a_direction_no_test_determines_shows_in_the_stated_uncertainty():
     """mu0 and the c0 of beta trade one for one: the jackknife cannot see it, the local SE must."""
     res = fit_law(_tests({}, seed=4)[:4], free=["mu0", "temperature.c0"])

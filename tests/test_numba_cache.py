@@ -106,6 +106,7 @@ def _changed_then_restored(copy, baseline, rel, old, new, what):
     return edited, restored
 
 
+@pytest.mark.integration
 def test_friction_law_edit_recompiles_the_design_and_lab_kernels(copy, baseline):
     _, restored = _changed_then_restored(
         copy, baseline, "friction.py", "    return mu\n", "    return 0.5 * mu\n", "sdof,lab"
@@ -113,6 +114,7 @@ def test_friction_law_edit_recompiles_the_design_and_lab_kernels(copy, baseline)
     assert restored["sdof_cache_hits"] > 0  # back on the old code, the old machine code is reused
 
 
+@pytest.mark.integration
 def test_heat_kernel_edit_recompiles_the_driver(copy, baseline):
     edited, _ = _changed_then_restored(
         copy,
@@ -125,6 +127,7 @@ def test_heat_kernel_edit_recompiles_the_driver(copy, baseline):
     assert edited["sdof"][1] > baseline["sdof"][1]  # twice the heat gain: hotter plate
 
 
+@pytest.mark.integration
 def test_driver_edit_recompiles_the_spectra_batch_kernel(copy, baseline):
     _changed_then_restored(
         copy,

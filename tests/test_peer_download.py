@@ -189,6 +189,7 @@ def _shipped_rsns() -> set[int]:
     return {int(r["rsn"]) for r in csv.DictReader(open(path))}
 
 
+@pytest.mark.integration
 def test_wanted_lists_missing_thesis_records_until_they_are_downloaded(tmp_path, capsys):
     ld = [r for r in _thesis_rsns("4-6") if r not in _shipped_rsns()]
     assert len(ld) == 3  # FEMA P695 has no Rjb > 30 km record; 3 of the 6 ship in data/raw/nga_west2

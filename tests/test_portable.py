@@ -93,12 +93,14 @@ def test_the_perturbation_moves_each_acceleration_by_one_ulp(tmp_path):
     assert np.all(np.abs(new - acc) <= 2 * np.spacing(np.abs(acc)))
 
 
+@pytest.mark.integration
 def test_the_run_recorded_the_generic_machine(generic_run):
     rec = json.loads((generic_run / (TABLES[0] + ".provenance.json")).read_text())
     assert rec["machine"]["numba_cpu_name"] == "generic"
     assert (rec["machine"]["npy_disable_cpu_features"] or "") == " ".join(disabled_simd())
 
 
+@pytest.mark.integration
 @pytest.mark.parametrize("path", [*TABLES, *(t.replace(".csv", ".md") for t in TABLES)])
 def test_tables_from_generic_code_agree_with_the_published_ones(generic_run, path):
     fresh = (generic_run / path).read_text(encoding="utf-8")

@@ -236,6 +236,7 @@ def test_cli_exit_codes(project, capsys):
     assert _cli("broken.nc") == 2
 
 
+@pytest.mark.integration
 def test_cli_entry_point(project):
     """The installed `dcfpb` command (subprocess): exit codes reach the shell."""
     prov.write_text("x\n", "r.md", "w", {}, ["data/a.csv"])

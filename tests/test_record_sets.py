@@ -116,6 +116,7 @@ def cubes():
         mp.undo()
 
 
+@pytest.mark.integration
 def test_record_set_and_mu0_source_are_independent(cubes):
     th = cubes["thesis"]
     assert list(th["record"].values) == [101, 102, 201, 103]  # 102 is in both sets, simulated once

@@ -38,6 +38,8 @@ import pytest
 from dcfpb.numba_cache import cache_root
 from dcfpb.stages import STAGE_NAMES
 
+pytestmark = pytest.mark.integration
+
 REPO = Path(__file__).resolve().parents[1]
 COPY = ("Snakefile", "workflow", "profiles", "config", "data", "src")
 TEST_CONFIG = "config/test.yaml"
