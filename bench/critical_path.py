@@ -23,10 +23,9 @@ REPO = Path(__file__).resolve().parents[1]
 
 def dry_run_jobs(run: Path, configfiles=(), targets=()) -> list[dict]:
     """Every job of a forced dry run of ``targets`` (default: all) in ``run``: rule, inputs, outputs, benchmark."""
-    cmd = [sys.executable, "-m", "snakemake", "--forceall", "--dry-run", "--nolock", "--cores", "2"]
-    if configfiles:
+    cmd = [sys.executable, "-m", "snakemake", *targets, "--forceall", "--dry-run", "--nolock", "--cores", "2"]
+    if configfiles:  # last: --configfile takes every value after it
         cmd += ["--configfile", *map(str, configfiles)]
-    cmd += list(targets)
     proc = subprocess.run(cmd, cwd=run, capture_output=True, text=True)
     if proc.returncode != 0:
         sys.exit(f"{' '.join(cmd)} failed in {run}:\n{proc.stderr[-3000:]}")

@@ -124,16 +124,17 @@ def run_study(n: int, n0: int, cores: int, dag: str, keep: bool) -> dict:
             "ingest:\n  sources: [fema_p695, nga_west2, peer]\n  peer_dir: data/raw/peer_scaled\n", encoding="utf-8"
         )
         extra = ["--configfile", "config/config.yaml", "config/scale.yaml"]
-    smk = [sys.executable, "-m", "snakemake", "--cores", str(cores), *extra]
     targets = list(RECORD_TARGETS) if dag == "records" else []
+    # targets first: --configfile takes every value after it
+    smk = [sys.executable, "-m", "snakemake", *targets, "--cores", str(cores)]
     env = _env(wd)
     dag_s = []
     for _ in range(2):
         t0 = time.perf_counter()
-        subprocess.run([*smk, "--dry-run", *targets], cwd=wd, env=env, capture_output=True, check=True)
+        subprocess.run([*smk, "--dry-run", *extra], cwd=wd, env=env, capture_output=True, check=True)
         dag_s.append(time.perf_counter() - t0)
     t0 = time.perf_counter()
-    proc = subprocess.run([*smk, *targets], cwd=wd, env=env, capture_output=True, text=True)
+    proc = subprocess.run([*smk, *extra], cwd=wd, env=env, capture_output=True, text=True)
     wall = time.perf_counter() - t0
     if proc.returncode != 0:
         sys.exit(f"N={n}: the run failed in {wd}:\n{proc.stderr[-4000:]}")

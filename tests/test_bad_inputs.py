@@ -666,3 +666,38 @@ def test_the_plausible_test_itself_is_read():
         (Path(d) / "T01.json").write_text(json.dumps({"test_id": "T01", "T0_C": 20.0}))
         (t,) = load_tests([Path(d) / "T01.csv"])
         assert t.test_id == "T01" and np.max(np.abs(t.ux_mm)) == pytest.approx(100.0, rel=1e-3)
+
+
+# --------------------------------------------------------------------------- memory budget before allocation
+def test_a_record_pair_that_would_not_fit_in_memory_is_refused_before_it_is_resampled(tmp_path, capsys):
+    """DT 0.01 s beside 1e-9 s: interpolating the pair onto the finer step would take ~30 GiB."""
+    import shutil
+
+    data = Path(__file__).parent / "data"
+    peer = tmp_path / "peer"
+    peer.mkdir()
+    shutil.copy(data / "SYNTH990001_A.AT2", peer)
+    text = (data / "SYNTH990001_B.AT2").read_text().replace("DT= 0.0100 SEC", "DT= 1.0E-09 SEC")
+    (peer / "SYNTH990001_B.AT2").write_text(text)
+    shutil.copy(data / "synthetic_metadata.csv", peer / "metadata.csv")
+    rc = main(["gm", "ingest", "--source", "peer", "--peer-dir", str(peer), "--out", str(tmp_path / "c.nc")])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(err) == 1, err
+    assert "metadata.csv:2" in err[0] and "RSN 990001" in err[0] and "time steps" in err[0] and "GiB" in err[0]
+    assert not (tmp_path / "c.nc").exists()
+
+
+def test_a_baseline_step_that_would_not_fit_in_memory_is_refused_before_the_prediction(project, capsys):
+    """A 600 s test subdivided to dt_max_s 1e-5 s (plausible) needs 6e7 steps a series: refused by name."""
+    import json
+
+    import pandas as pd
+
+    for name in ("T01", "T02"):
+        pd.DataFrame(_sliding_test(30_000)).to_csv(project / f"{name}.csv", index=False)
+        (project / f"{name}.json").write_text(json.dumps({"test_id": name, "T0_C": 20.0, "slider_diameter_mm": 400.0}))
+    (project / "fine.yaml").write_text("model: simplified\nmu0: 0.075\nRs: 2000\ndt_max_s: 1.0e-5\n")
+    rc = main(["diagnose", "T01.csv", "T02.csv", "--baseline", "fine.yaml", "--report", "r.md"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(err) == 1 and "time steps" in err[0] and "T01" in err[0], err
+    assert not (project / "r.md").exists()

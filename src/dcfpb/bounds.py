@@ -55,6 +55,21 @@ BOUNDS: dict[str, Bound] = {
 """Quantity -> Bound; ``mu0`` (reference coefficient at 60 MPa, 400 mm/s, 20 degC) and ``mu_n`` (nominal
 coefficient of a heated response, eq 3-4) have ranges of their own."""
 
+MAX_STEPS = 50_000_000
+"""Most time steps of one series (a float64 array of 400 MB; a run holds a few): checked before allocating."""
+
+
+def check_steps(n_steps: float, what: str) -> None:
+    """BoundError (always refused) if a series of ``n_steps`` steps would exceed MAX_STEPS; ``what`` says which
+    input sets the count, e.g. "RSN1044 C2: 40 s at DT 1e-09 s"."""
+    if not n_steps <= MAX_STEPS:  # NaN too
+        raise BoundError(
+            f"{what}: {_num(float(n_steps))} time steps, more than the {MAX_STEPS:_} one series may hold "
+            f"(~{8 * float(n_steps) / 2**30:.3g} GiB): check the time step",
+            implausible=False,
+        )
+
+
 MAX_MONITOR_POINTS = 1_000_000
 """Most monitor points of the precise heat model in one run (about 0.5 GB of plate state)."""
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from dcfpb.bounds import check_steps
 from dcfpb.constants import G_MM_S2
 
 BASELINES = ("none", "linear_velocity")
@@ -99,5 +100,7 @@ def resample(acc: np.ndarray, dt_in: float, dt_out: float, allow_coarsen: bool =
     if acc.size == 0 or abs(dt_out - dt_in) <= 1e-12 * dt_in:
         return acc.copy()
     t_end = (acc.size - 1) * dt_in
+    steps = t_end / dt_out + 1.0
+    check_steps(steps, f"resample {t_end:g} s from DT {dt_in:g} s to DT {dt_out:g} s")
     n_out = int(np.floor(t_end / dt_out + 1e-9)) + 1
     return np.interp(np.arange(n_out) * dt_out, np.arange(acc.size) * dt_in, acc)

@@ -269,6 +269,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     from ..provenance import OutputPathError, OutputSpaceError, exit_on_signal
+    from ..bounds import BoundError
     from ..provenance.attributes import MissingAttributeError
 
     parser = build_parser()
@@ -276,7 +277,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         with exit_on_signal():  # Ctrl-C/SIGTERM: unfinished outputs removed, exit 130/143 at once
             return int(args.func(args) or 0)
-    except (UserError, OutputPathError, MissingAttributeError) as exc:
+    except (UserError, OutputPathError, MissingAttributeError, BoundError) as exc:
         print(f"dcfpb {args.command}: error: {exc}", file=sys.stderr)
         return 2
     except OutputSpaceError as exc:  # not the user's input, but no traceback either: one line

@@ -40,6 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
+from dcfpb.bounds import BoundError
 from dcfpb.ground_motions.at2 import parse_at2
 from dcfpb.ground_motions.errors import GroundMotionInputError
 from dcfpb.ground_motions.pairs import RawPair
@@ -214,8 +215,13 @@ def _load_pair(
     dt = min(a.dt_s, b.dt_s)
     if not np.isclose(a.dt_s, b.dt_s, rtol=1e-6):
         note = f"components had DT {a.dt_s} s and {b.dt_s} s; interpolated linearly to {dt} s"
-    acc_a = resample(a.acc_g, a.dt_s, dt)
-    acc_b = resample(b.acc_g, b.dt_s, dt)
+    try:
+        acc_a = resample(a.acc_g, a.dt_s, dt)
+        acc_b = resample(b.acc_g, b.dt_s, dt)
+    except BoundError as exc:  # e.g. DT 0.02 s beside 1e-9 s: the pair would not fit in memory
+        raise GroundMotionInputError(
+            f"{label}:{line}: RSN {row['RSN']} ({row['file_c1']}, {row['file_c2']}): {exc}"
+        ) from None
     meta = {k: row[k] for k in ("event", "station", "M", "mechanism", "Rjb_km", "Rrup_km", "Vs30_m_s", "Tp_s", "year")}
     meta.update(source="peer", source_set=source_set, note=note, pulse=0 if row["Tp_s"] != row["Tp_s"] else 1)
     return RawPair(

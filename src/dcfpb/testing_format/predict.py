@@ -25,6 +25,7 @@ from scipy.interpolate import CubicSpline
 from scipy.signal import savgol_filter
 
 from .. import kernels as K
+from ..bounds import check_steps
 from ..calibration import model_for_mu_n
 from ..heat import contact_side_mm
 from ..model import BearingModel
@@ -124,6 +125,10 @@ class TestCase:
         self.T0_c = test.T0_C if test.T0_C is not None else 20.0
         self.two_d = test.is_2d
         dt = test.dt_s
+        check_steps(
+            (test.n - 1) * dt / baseline.dt_max_s + 1,
+            f"{test.source_path}: DT {dt:g} s at dt_max_s {baseline.dt_max_s:g} s",
+        )
         self.k = max(1, int(math.ceil(dt / baseline.dt_max_s - 1e-9)))
         self.dt_m = dt / self.k
         n = test.n
