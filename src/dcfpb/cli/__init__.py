@@ -268,8 +268,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from ..provenance import OutputPathError, OutputSpaceError, exit_on_signal
     from ..bounds import BoundError
+    from ..provenance import OutputPathError, OutputSpaceError, exit_on_signal
     from ..provenance.attributes import MissingAttributeError
 
     parser = build_parser()
