@@ -109,12 +109,13 @@ def test_only_the_chosen_cases_run_with_the_draws_of_the_full_list():
     from dcfpb.diagnosis.bench import run_bench
 
     full = bench_cases(
-        effects=["wear", "static_friction"], strengths=["strong"], n_null=2, unmodelled=("direction_asymmetry",)
+        effects=["wear", "static_friction"], strengths=["strong"], n_null=2, seed=7, unmodelled=("direction_asymmetry",)
     )
     rows, _, _ = run_bench(
         effects=["wear", "static_friction"],
         strengths=["strong"],
         n_null=2,
+        seed=7,
         unmodelled=("direction_asymmetry",),
         only=[4],
         protocols=small_protocols(),
@@ -135,6 +136,7 @@ def test_the_benchmark_gathered_from_its_jobs_files_is_the_benchmark_run_at_once
         effects=["static_friction"],
         strengths=["strong"],
         n_null=2,
+        seed=7,
         unmodelled=(),
         variants=(),
         protocols=small_protocols(),
@@ -162,7 +164,7 @@ def test_a_benchmark_job_outside_the_configured_chunks_is_refused():
 def test_cases_on_two_processes_give_the_same_rows():
     from dcfpb.diagnosis.bench import run_bench
 
-    kw = dict(effects=["static_friction"], strengths=["strong"], n_null=1, unmodelled=())
+    kw = dict(effects=["static_friction"], strengths=["strong"], n_null=1, seed=7, unmodelled=())
     a, _, _ = run_bench(**kw, workers=1)
     b, _, _ = run_bench(**kw, workers=2)
     # every number to the bit (BLAS on one thread in both), the wall times aside

@@ -71,10 +71,11 @@ def planted_effect(effect: str) -> str:
 
 
 def bench_cases(
-    effects=EFFECT_NAMES, strengths=STRENGTHS, n_null: int = 12, seed: int = 2026, unmodelled=(), variants=()
+    effects=EFFECT_NAMES, strengths=STRENGTHS, *, n_null: int, seed: int, unmodelled=(), variants=()
 ) -> list[dict]:
     """The case list: every effect x strength, n_null null cases, every unmodelled mechanism x strength, then
-    every shape variant x strength, then the imitating mechanisms (``IMITATING``) x strength.
+    every shape variant x strength, then the imitating mechanisms (``IMITATING``) x strength (n_null, seed:
+    ``diagnosis.bench`` of the config schema, which owns their defaults).
 
     Each case has its specimen/mu0/seed; later groups come last, so the earlier ones are drawn as before.
     """
@@ -362,8 +363,9 @@ def _case_task(task):
 def run_bench(
     effects=EFFECT_NAMES,
     strengths=STRENGTHS,
-    n_null: int = 12,
-    seed: int = 2026,
+    *,
+    n_null: int,
+    seed: int,
     log=LOG,
     sensor: bool = True,
     noise_scale: float = 1.0,
@@ -389,7 +391,7 @@ def run_bench(
     unknown = sorted(set(variants) - set(SHAPE_VARIANTS))
     if unknown:
         raise ValueError(f"unknown shape variant(s) {unknown}; expected names from {list(SHAPE_VARIANTS)}")
-    cases = bench_cases(effects, strengths, n_null, seed, unmodelled, variants)
+    cases = bench_cases(effects, strengths, n_null=n_null, seed=seed, unmodelled=unmodelled, variants=variants)
     if only is not None:
         missing = sorted(set(only) - {c["case"] for c in cases})
         if missing:
