@@ -212,3 +212,26 @@ def test_rules_that_read_thesis_values_rerun_when_a_value_changes(tmp_path, monk
     before = code_hash.code_version("dcfpb.thesis")
     value_file.write_text("class,Tb_s,mu_n\nNF65,3,0.08\n", encoding="utf-8")
     assert code_hash.code_version("dcfpb.thesis") != before
+
+
+def test_the_thesis_numbers_in_the_default_config_are_the_thesis_data():
+    """config/config.yaml types Spec. M and Spec. L values in for readability: each must equal the thesis data."""
+    import yaml
+
+    cfg = yaml.safe_load((SRC.parents[1] / "config" / "config.yaml").read_text(encoding="utf-8"))
+    s = thesis.SPECIMEN
+    model = cfg["model"]
+    assert (model["phi_mm"], model["Rs_mm"], model["mu0"], model["pressure_mpa"], model["T0_c"]) == (
+        s.phi_mm,
+        s.Rs_mm,
+        s.mu0,
+        s.pressure_mpa,
+        s.T0_c,
+    )
+    v = cfg["validation"]
+    for spec in ("m", "l"):
+        got = v[f"spec_{spec}"]
+        assert got["mu0"] == thesis.value("validation", f"mu0_spec_{spec}"), spec
+        assert got["mu_n"] == thesis.value("validation", f"mu_n_spec_{spec}"), spec
+        assert got["phi_mm"] == s.phi_mm, spec  # Spec. L's slider is taken as Spec. M's (assumed, see config)
+    assert cfg["decomposition"]["mu_n"] == s.mu_n
