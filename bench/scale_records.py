@@ -4,7 +4,8 @@
 
 A study of N records is the shipped one (the embedded FEMA P695 pairs and the NGA-West2 thesis records)
 plus N - N0 *labelled, scaled copies* of the NGA-West2 records, read through the user's PEER source
-(``ingest.peer_dir``): copy k is record ``rows[k % 17]`` times a factor in [0.75, 1.25], RSN 900000 + k,
+(``ingest.peer_dir``): copy k is record ``rows[k % len(rows)]`` (the NGA-West2 records with a fault mechanism)
+times a factor in [0.75, 1.25], RSN 900000 + k,
 station "<station> (scaled copy k of RSN r x f)", so no copy can pass for a new record. Each N runs in a
 fresh copy of the workflow (the checkout's numba cache, so kernels load rather than compile):
 
@@ -59,7 +60,11 @@ def write_scaled_copies(folder: Path, n_copies: int) -> list[dict]:
     catalogue = REPO / "results/ingest/catalogue_nga_west2.nc"
     if not catalogue.is_file():
         sys.exit(f"{catalogue}: not found; run `snakemake --cores 2` once first (the copies take its metadata)")
-    rows = sorted(catalogue_rows(open_catalogue(catalogue)), key=lambda r: r["rsn"])
+    # copies only of records whose metadata the PEER reader needs is complete (the thesis tables give no
+    # fault mechanism for some)
+    rows = sorted(
+        (r for r in catalogue_rows(open_catalogue(catalogue)) if str(r["mechanism"]).strip()), key=lambda r: r["rsn"]
+    )
     folder.mkdir(parents=True, exist_ok=True)
     meta = []
     for k in range(n_copies):
