@@ -701,3 +701,51 @@ def test_a_baseline_step_that_would_not_fit_in_memory_is_refused_before_the_pred
     err = capsys.readouterr().err.strip().splitlines()
     assert rc == 2 and len(err) == 1 and "time steps" in err[0] and "T01" in err[0], err
     assert not (project / "r.md").exists()
+
+
+# --------------------------------------------------------------------------- encodings of a user's metadata.csv
+def _peer_folder(tmp_path: Path, metadata: bytes) -> Path:
+    import shutil
+
+    data = Path(__file__).parent / "data"
+    peer = tmp_path / "peer"
+    peer.mkdir()
+    for f in ("SYNTH990001_A.AT2", "SYNTH990001_B.AT2"):
+        shutil.copy(data / f, peer)
+    (peer / "metadata.csv").write_bytes(metadata)
+    return peer
+
+
+METADATA = (Path(__file__).parent / "data" / "synthetic_metadata.csv").read_text(encoding="utf-8")
+
+
+@pytest.mark.parametrize(
+    "name, data",
+    [
+        ("utf-8", METADATA.replace("SYNTHETIC station", "Station Montréal").encode("utf-8")),
+        ("utf-8 with BOM", b"\xef\xbb\xbf" + METADATA.encode("utf-8")),
+        ("utf-16", METADATA.replace("SYNTHETIC station", "Station Montréal").encode("utf-16")),
+    ],
+)
+def test_a_metadata_csv_in_utf8_or_utf16_is_read(tmp_path, capsys, name, data):
+    peer = _peer_folder(tmp_path, data)
+    assert main(["gm", "ingest", "--source", "peer", "--peer-dir", str(peer), "--out", str(tmp_path / "c.nc")]) == 0
+
+
+@pytest.mark.parametrize(
+    "name, data, expected",
+    [
+        (
+            "latin-1",
+            METADATA.replace("SYNTHETIC station", "Station Montréal").encode("latin-1"),
+            "metadata.csv: not UTF-8 text (byte 0xe9",
+        ),
+        ("an extra cell", METADATA.replace("SYNTHETIC station\n", "SYNTHETIC station,x\n").encode(), "11 cells"),
+    ],
+)
+def test_a_metadata_csv_in_another_encoding_or_shape_is_one_line_exit_2(tmp_path, capsys, name, data, expected):
+    peer = _peer_folder(tmp_path, data)
+    rc = main(["gm", "ingest", "--source", "peer", "--peer-dir", str(peer), "--out", str(tmp_path / "c.nc")])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert rc == 2 and len(err) == 1 and expected in err[0] and "Traceback" not in err[0], err
+    assert not (tmp_path / "c.nc").exists()

@@ -35,7 +35,9 @@ the AT2 file and line.
 
 from __future__ import annotations
 
+import codecs
 import csv
+import io
 from pathlib import Path
 
 import numpy as np
@@ -92,6 +94,29 @@ def load_peer_pairs(
     return pairs
 
 
+MAX_METADATA_BYTES = 16 * 2**20
+"""Largest metadata CSV read (a row per record: 16 MB is ~100 000 records)."""
+
+
+def decode_text(data: bytes, label: str) -> str:
+    """Text of a user's CSV file: UTF-8 (a byte-order mark allowed) or UTF-16 with its byte-order mark.
+
+    Another encoding (Latin-1, a Windows or Japanese code page) is refused by name, never guessed: a wrong
+    guess would turn a station name into another one in silence.
+    """
+    if data.startswith((codecs.BOM_UTF16_LE, codecs.BOM_UTF16_BE)):
+        encoding, name = "utf-16", "UTF-16"
+    else:
+        encoding, name = "utf-8-sig", "UTF-8"
+    try:
+        return data.decode(encoding)
+    except UnicodeDecodeError as exc:
+        raise GroundMotionInputError(
+            f"{label}: not {name} text (byte 0x{data[exc.start]:02x} at offset {exc.start}): "
+            "save it as UTF-8 (Latin-1 and other code pages are not guessed)"
+        ) from None
+
+
 def read_metadata_csv(csv_path: Path, mechanisms: set[str]) -> list[tuple[int, dict]]:
     """Validated rows ``(line_number, values)`` of the metadata CSV."""
     if not csv_path.is_file():
@@ -99,7 +124,12 @@ def read_metadata_csv(csv_path: Path, mechanisms: set[str]) -> list[tuple[int, d
             f"{csv_path}: metadata CSV not found: expected a file with columns "
             f"{','.join(REQUIRED_COLUMNS)} (see data/raw/peer/README.md)"
         )
-    with open(csv_path, newline="", encoding="utf-8-sig") as fh:
+    if csv_path.stat().st_size > MAX_METADATA_BYTES:
+        raise GroundMotionInputError(
+            f"{csv_path}: {csv_path.stat().st_size / 2**20:.0f} MB, above {MAX_METADATA_BYTES // 2**20} MB: "
+            "not a metadata CSV of records"
+        )
+    with io.StringIO(decode_text(csv_path.read_bytes(), str(csv_path)), newline="") as fh:
         reader = csv.DictReader(fh)
         header = [h.strip() for h in (reader.fieldnames or [])]
         missing = [c for c in REQUIRED_COLUMNS if c not in header]
@@ -111,6 +141,11 @@ def read_metadata_csv(csv_path: Path, mechanisms: set[str]) -> list[tuple[int, d
         rows, seen = [], {}
         for row in reader:
             line = reader.line_num
+            if None in row:  # DictReader puts cells beyond the header under None
+                raise GroundMotionInputError(
+                    f"{csv_path}:{line}: {len(header) + len(row[None])} cells, the header has {len(header)}: "
+                    "expected one cell per column (quote a name that holds a comma)"
+                )
             row = {(k or "").strip(): (v or "").strip() for k, v in row.items()}
             values = _row_values(csv_path, line, row, mechanisms)
             if values["RSN"] in seen:
