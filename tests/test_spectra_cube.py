@@ -270,3 +270,20 @@ def test_the_cube_gathered_from_its_periods_is_the_cube_run_at_once(small_cube):
     other = _cube(cr, pairs, dataclasses.replace(grid, Tb_s=(4.0,), mu_n=(0.03,)), 1)
     with pytest.raises(ValueError, match="do not fit together"):
         gather_periods(parts + [other])
+
+
+def test_a_mu0_source_slice_of_a_fine_grid_says_which_source_it_is(small_cube):
+    """The fine selection grid holds both sources along a dimension; a slice read as a cube carries its own."""
+    import xarray as xr
+
+    from dcfpb.provenance.attributes import MissingAttributeError
+    from dcfpb.spectra.fine_selection import source_slice
+
+    ds, _, _ = small_cube
+    slices = [ds.expand_dims(mu0_source=[s]) for s in ("thesis", "calibrated")]
+    fine = xr.concat(slices, dim="mu0_source", data_vars="minimal", coords="minimal", compat="override")
+    fine.attrs = {k: v for k, v in ds.attrs.items() if k != "mu0_source"}  # as selection_cube writes it
+    for source in ("thesis", "calibrated"):
+        assert class_spectra(source_slice(fine, source), "simplified").attrs["mu0_source"] == source
+    with pytest.raises(MissingAttributeError, match="no attribute 'mu0_source'"):
+        class_spectra(fine.sel(mu0_source="thesis", drop=True), "simplified")  # never guessed

@@ -19,7 +19,7 @@ from ..ground_motions.catalogue import catalogue_rows, open_catalogue
 from ..provenance.attributes import mu0_source_of, required_attr
 from .components import one_component_runs
 from .config import design_options, grid_from_config, spectra_options
-from .fine_selection import selection_cube, selection_grid, thesis_cells
+from .fine_selection import selection_cube, selection_grid, source_slice, thesis_cells
 from .friction_table import mu0_table
 from .histories import displacement_histories, first_present
 from .records import class_records
@@ -145,7 +145,7 @@ def write_table_4_10_gap(
     model = des["model"]
     classes = [c for c in opt["classes"] if c in THESIS_TABLE_4_10 and c in [str(x) for x in fine["class_name"].values]]
     cells = thesis_cells(classes, des["table_Tb_s"])
-    ref = fine.sel(mu0_source=REFERENCE[1], drop=True)
+    ref = source_slice(fine, REFERENCE[1])
     grid = grid_from_config(cfg)
     if not np.isclose(float(required_attr(fine, "dt_s", "the time step of its runs (s)")), grid.dt_s):
         raise ValueError(f"selection grid dt {fine.attrs['dt_s']} s differs from model.dt_s {grid.dt_s} s: rerun it")

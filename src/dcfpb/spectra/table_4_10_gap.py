@@ -33,6 +33,7 @@ import xarray as xr
 
 from ..provenance.attributes import required_attr
 from .components import component_statistics
+from .fine_selection import source_slice
 from .grid import within_limits
 from .selection_rules import RULES, rule
 from .stats import class_spectra, leave_one_out_means, set_classes
@@ -140,7 +141,7 @@ def row_inputs(
     ):
         if source not in fine["mu0_source"].values:
             continue
-        s = fine.sel(mu0_source=source, drop=True)
+        s = source_slice(fine, source)
         members = set_classes(s, record_set) == cls
         if not members.any():
             continue
@@ -153,7 +154,7 @@ def row_inputs(
             pgv2 = c["pgv_c2_mm_s"].values if "pgv_c2_mm_s" in c.coords else np.full(rsns.size, np.nan)
     if "ref" not in d_rec:
         return None
-    cs = class_spectra(fine.sel(mu0_source=REFERENCE[1], drop=True), model, [cls], REFERENCE[0])
+    cs = class_spectra(source_slice(fine, REFERENCE[1]), model, [cls], REFERENCE[0])
     runs = (c2 or {}).get((cls, float(tb)))
     return RowInputs(
         cls=cls,
