@@ -580,11 +580,13 @@ properties:
           n_null: {type: integer, minimum: 0, default: 12}
           seed: {type: integer, minimum: 0, default: 2026}
           chunks:
-            description: "benchmark jobs: case k runs in job k mod chunks (it keeps its job when cases are added)"
+            description: "benchmark jobs: case k runs in job k mod chunks (it keeps its job when cases are added);
+              each job pays ~8 s of start-up and kernel loading: 4 keep the longest job under the spectra
+              chain on 2 cores; raise it on a cluster"
             type: integer
             minimum: 1
             maximum: 256
-            default: 8
+            default: 4
           unmodelled:
             description: "rig mechanisms outside the catalogue (dcfpb.lab.unmodelled) x strengths; [] for none"
             oneOf:
