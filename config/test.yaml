@@ -40,6 +40,9 @@ diagnosis:   # two short tests, two planted cases + one null + one out-of-catalo
           unmodelled: [direction_asymmetry], variants: [wear_stepwise]}
   thesis_case: {models: [simplified], pairs: false}
 
+design:   # the 2x2 grid's two NF65 records move 650-850 mm at mu_n 0.045: 1000 mm lets the example have an optimum
+  example: {d_max_mm: 1000}
+
 code_check:   # fewer pairs from the small test catalogue, no emulated lab
   suite: {pairs: 7, periods: 6, max_per_event: 4}
   lab_check: false

@@ -658,7 +658,11 @@ def test_a_fitted_law_file_is_carried_into_the_spectra_and_table_4_10(spectra_ru
     sha = file_sha256(wd / "config/my_bearing.yaml")
     with xr.open_dataset(wd / "results/spectra/spectra.nc") as cube:
         assert cube.attrs["law"] == "my_bearing" and cube.attrs["law_sha256"] == sha
-        assert "config/my_bearing.yaml" in cube.attrs["dcfpb_inputs"]
+        periods = sorted((wd / "results/spectra/periods").glob("Tb_*s.nc"))
+        assert periods and all(f"results/spectra/periods/{p.name}" in cube.attrs["dcfpb_inputs"] for p in periods)
+    for p in periods:  # the law file is read by the cells' jobs, and recorded there (verify follows the chain)
+        with xr.open_dataset(p) as cells:
+            assert "config/my_bearing.yaml" in cells.attrs["dcfpb_inputs"] and cells.attrs["law_sha256"] == sha
     assert (wd / TABLE_4_10).read_text(encoding="utf-8") != before
     # an edit of the law file reruns the spectra
     path = wd / "config/my_bearing.yaml"
