@@ -368,7 +368,7 @@ rule plot_histories:
         runtime=5,
         mem_mb=1000,
     params:
-        cfg=config_subset("spectra"),
+        cfg=config_subset("spectra.histories"),  # the figures draw the histories files; no other key
         code=SPECTRA_CODE,
     script:
         "../scripts/spectra_plot_histories.py"
