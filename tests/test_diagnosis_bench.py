@@ -153,6 +153,28 @@ def test_the_benchmark_gathered_from_its_jobs_files_is_the_benchmark_run_at_once
     assert list(ds["case"].values) == [0, 1, 2] and ds.attrs["emulated"] == 1
 
 
+def test_a_benchmark_job_without_cases_writes_an_empty_stamped_dataset(tmp_path):
+    """More jobs than cases: a job with none writes a dataset the gather skips (it must still carry metadata)."""
+    from dcfpb.diagnosis.stage import bench_chunk
+    from dcfpb.provenance import stamp_dataset
+
+    cfg = {
+        "diagnosis": {
+            "bench": {
+                "effects": ["wear"],
+                "strengths": ["strong"],
+                "n_null": 0,
+                "unmodelled": [],
+                "variants": [],
+                "chunks": 3,
+            }
+        }
+    }
+    ds = bench_chunk(cfg, 2)  # the one case (0) runs in job 0
+    assert ds.sizes["case"] == 0
+    stamp_dataset(ds, "benchmark_diagnosis_cases", cfg, [], action="no case")
+
+
 def test_a_benchmark_job_outside_the_configured_chunks_is_refused():
     from dcfpb.diagnosis.stage import bench_chunk
 

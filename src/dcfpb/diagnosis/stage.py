@@ -100,7 +100,10 @@ def bench_chunk(cfg, chunk: int, log=LOG):
     only = [c["case"] for c in cases if c["case"] % n == chunk]
     log.info("benchmark job %d of %d: cases %s", chunk, n, only or "none")
     if not only:
-        return xr.Dataset(coords={"case": ("case", np.array([], dtype=np.int64))})
+        units, long_name = BENCH_VARIABLES["case"]
+        return xr.Dataset(
+            coords={"case": ("case", np.array([], dtype=np.int64), {"units": units, "long_name": long_name})}
+        )
     rows, _, _ = run_bench(**spec, log=log, only=only)
     return _rows_dataset(rows)
 
