@@ -59,8 +59,8 @@ def main(argv=None) -> int:
     rows, summary, conf = run_bench(
         a.effects.split(","),
         a.strengths.split(","),
-        a.null,
-        a.seed,
+        n_null=a.null,
+        seed=a.seed,
         sensor=not a.no_sensor,
         noise_scale=a.noise_scale,
         unmodelled=() if a.unmodelled == "none" else tuple(a.unmodelled.split(",")),
