@@ -226,6 +226,19 @@ def test_the_opensees_stage_runs_only_where_openseespy_imports(tmp_path):
     assert ("compare_opensees" in planned_jobs(wd)) == available()
 
 
+def test_the_test_configuration_runs_the_whole_dag(done):
+    """config/test.yaml is the whole study made small: every rule of the default DAG runs on it to the end.
+
+    Built even when the other tests read the default run (make check), so a rule that fails only on a
+    small configuration (the design example without an optimum stopped the code check) is seen in CI.
+    """
+    index = list(csv.DictReader(open(done / "reports/index.csv", encoding="utf-8")))
+    assert any(r["state"] == "regenerated" for r in index)
+    assert (done / "reports/design/code_check.md").is_file()
+    proc = smk(done, "--dry-run")
+    assert "Nothing to be done" in proc.stdout + proc.stderr
+
+
 def test_after_complete_run_nothing_is_planned(complete):
     if complete == REPO:
         pytest.skip("tests/test_default_run.py checks it on the default run")
