@@ -26,6 +26,7 @@ from . import thesis
 from .constants import DT_S
 from .friction import THESIS
 from .model import BearingModel
+from .provenance.attributes import MissingAttributeError, required_attr, source_of
 from .t05 import mu_at_points, mu_n_of_points
 
 
@@ -237,6 +238,15 @@ def mu0_source_from_config(cfg: dict | None) -> str:
     if source not in MU0_SOURCES:
         raise ValueError(f"config friction.mu0_source {source!r}: expected one of {', '.join(MU0_SOURCES)}")
     return source
+
+
+def mu0_source_of(ds) -> str:
+    """The mu0 source a cube, mu0 table or history was run with: 'thesis' or 'calibrated' (its required
+    attribute ``mu0_source``; ``mu0_source_from_config`` reads the same from a config)."""
+    value = str(required_attr(ds, "mu0_source", "'thesis' or 'calibrated': where the runs' mu0 came from"))
+    if value not in MU0_SOURCES:
+        raise MissingAttributeError(f"{source_of(ds)}: mu0_source {value!r}: expected one of {', '.join(MU0_SOURCES)}")
+    return value
 
 
 def trend_line_intercept(t_s, mu) -> float:

@@ -6,6 +6,7 @@ Tables 4-9 and 4-10 show, with the other source's mu0, so both tables set the tw
 
 import xarray as xr
 
+from dcfpb.calibration import mu0_source_of
 from dcfpb.pipeline import script_logging
 from dcfpb.provenance import stamp_dataset, write_netcdf
 from dcfpb.spectra.friction_table import with_mu0_source
@@ -15,7 +16,7 @@ with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg
     tb_s = float(snakemake.wildcards.tb)
     mu0 = xr.load_dataset(snakemake.input.mu0)
-    source = mu0.attrs["mu0_source"]
+    source = mu0_source_of(mu0)
     if snakemake.params.mu0_source == "other":
         source = "calibrated" if source == "thesis" else "thesis"
         mu0 = with_mu0_source(mu0, source)

@@ -11,7 +11,8 @@ import math
 import sys
 from pathlib import Path
 
-from ..provenance.attributes import mu0_source_of, required_attr
+from ..calibration import mu0_source_of
+from ..provenance.attributes import required_attr
 from . import UserError
 
 DEFAULT_SPECTRA = "results/spectra/spectra.nc"

@@ -19,10 +19,10 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from ..calibration import MU0_SOURCES, model_for_mu_n, mu0_for_mu_n
+from ..calibration import MU0_SOURCES, model_for_mu_n, mu0_for_mu_n, mu0_source_of
 from ..constants import DT_S
 from ..model import BearingModel, radius_from_period
-from ..provenance.attributes import mu0_source_of, required_attr
+from ..provenance.attributes import required_attr
 from ..simulate import simulate_sdof
 from ..thesis import tables as thesis_tables
 from .appendix_a import WITHHELD, _stack, _subsample, delivered_energy

@@ -25,7 +25,7 @@ import math
 import numpy as np
 import xarray as xr
 
-from ..provenance.attributes import mu0_source_of
+from ..calibration import mu0_source_of
 from ..spectra.grid import within_limits
 from ..spectra.selection import RULE, select_optimum
 

@@ -6,8 +6,6 @@ file and what it expected, instead of guessing a value.
 
 from __future__ import annotations
 
-MU0_SOURCES = ("thesis", "calibrated")
-
 
 class MissingAttributeError(ValueError):
     """A dataset lacks an attribute its reader needs, or holds one outside the expected values."""
@@ -27,11 +25,3 @@ def required_attr(ds, key: str, expected: str):
             f"{source_of(ds)}: no attribute {key!r} (expected {expected}); the rule that writes it records it: "
             "rerun that rule, or add the attribute"
         ) from None
-
-
-def mu0_source_of(ds) -> str:
-    """The mu0 source a cube, mu0 table or history was run with: 'thesis' or 'calibrated' (required)."""
-    value = str(required_attr(ds, "mu0_source", "'thesis' or 'calibrated': where the runs' mu0 came from"))
-    if value not in MU0_SOURCES:
-        raise MissingAttributeError(f"{source_of(ds)}: mu0_source {value!r}: expected one of {', '.join(MU0_SOURCES)}")
-    return value

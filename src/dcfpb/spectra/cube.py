@@ -28,10 +28,11 @@ import numba
 import numpy as np
 import xarray as xr
 
+from ..calibration import mu0_source_of
 from ..ground_motions.catalogue import RECORD_FIELDS
 from ..law_file import law_record, resolve_law
 from ..model import BearingModel
-from ..provenance.attributes import mu0_source_of, required_attr
+from ..provenance.attributes import required_attr
 from . import batch as B
 from .friction_table import mu0_table
 from .grid import SpectraGrid

@@ -22,6 +22,7 @@ import logging
 import numpy as np
 import xarray as xr
 
+from ..calibration import MU0_SOURCES
 from ..law_file import law_record, resolve_law
 from . import batch as B
 from .cube import compute_spectra
@@ -33,7 +34,6 @@ from .stats import class_spectra
 from .tables import THESIS_TABLE_4_10
 
 LOG = logging.getLogger(__name__)
-MU0_SOURCES = ("thesis", "calibrated")
 
 
 def thesis_cells(classes, tb_rows) -> dict[tuple[str, float], float]:

@@ -10,8 +10,8 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
+from ..calibration import mu0_source_of
 from ..intensity import displacement_mm
-from ..provenance.attributes import mu0_source_of
 from ..simulate import simulate_orbit, simulate_sdof
 from ..t05 import mu_n_of_points, t05_bearing, t05_protocol
 from .cube import bearing

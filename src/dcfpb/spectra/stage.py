@@ -13,10 +13,10 @@ import numba
 import numpy as np
 import xarray as xr
 
-from ..calibration import mu0_source_from_config
+from ..calibration import mu0_source_from_config, mu0_source_of
 from ..ground_motions import load_record
 from ..ground_motions.catalogue import catalogue_rows, open_catalogue
-from ..provenance.attributes import mu0_source_of, required_attr
+from ..provenance.attributes import required_attr
 from .components import one_component_runs
 from .config import design_options, grid_from_config, spectra_options
 from .fine_selection import selection_cube, selection_grid, source_slice, thesis_cells

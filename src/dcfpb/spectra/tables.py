@@ -8,8 +8,9 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from ..calibration import mu0_source_of
 from ..model import radius_from_period
-from ..provenance.attributes import mu0_source_of, required_attr
+from ..provenance.attributes import required_attr
 from ..thesis import tables as thesis_tables
 from .grid import radius_from_period_thesis, vertical_limit_ratio, within_limits
 from .selection import RULE, fine_optimum, select_optimum
