@@ -56,7 +56,14 @@ _SPECTRA_NOTE = (
 )
 # keys of the spectra section that no cell and no mu0 reads (the periods are one job each)
 SPECTRA_NOT_CELLS = ("spectra.Tb_s", "spectra.table_4_9", "spectra.histories", "spectra.record_set")
-TABLE_PERIODS = [f"{float(t):g}" for t in design_options(config)["table_Tb_s"]]
+
+
+def period_label(tb_s):
+    """The `{tb}` wildcard of a period job: the isolation period in s as the config writes it (6, 4.5)."""
+    return f"{float(tb_s):g}"
+
+
+TABLE_PERIODS = [period_label(t) for t in design_options(config)["table_Tb_s"]]
 # class -> (1D spectra, 2D/1D spectra, eta_T spectra) figure ids
 SPECTRA_CLASS_FIGURES = {
     "NF65": ("fig_4-11", "fig_4-16", "fig_4-21"),
@@ -146,10 +153,10 @@ SPECTRA_CELL_KEYS = [
         "batch_size",
     )
 ]
-SPECTRA_PERIODS = [f"{float(t):g}" for t in SPECTRA_OPT["Tb_s"]]
+SPECTRA_PERIODS = [period_label(t) for t in SPECTRA_OPT["Tb_s"]]
 # Tables 4-9/4-10 with the other mu0 source: their periods that the grid has (else its shortest one)
-OTHER_PERIODS = [f"{t:g}" for t in _OTHER_TB if f"{t:g}" in SPECTRA_PERIODS] or [
-    f"{min(float(t) for t in SPECTRA_OPT['Tb_s']):g}"
+OTHER_PERIODS = [p for p in map(period_label, _OTHER_TB) if p in SPECTRA_PERIODS] or [
+    period_label(min(map(float, SPECTRA_OPT["Tb_s"])))
 ]
 PERIOD = "results/spectra/periods/Tb_{tb}s.nc"
 PERIOD_OTHER_MU0 = "results/spectra/periods_other_mu0/Tb_{tb}s.nc"
