@@ -270,6 +270,11 @@ def config_subset(*sections, drop=()):
     return out
 
 
+def period_label(tb_s):
+    """The `{tb}` wildcard of a spectra period job: the isolation period in s as the config writes it (6, 4.5)."""
+    return f"{float(tb_s):g}"
+
+
 def code_version(*modules, extra=()):
     """Short hash of the source of the given dcfpb modules and everything they import in dcfpb.
 

@@ -58,11 +58,6 @@ _SPECTRA_NOTE = (
 SPECTRA_NOT_CELLS = ("spectra.Tb_s", "spectra.table_4_9", "spectra.histories", "spectra.record_set")
 
 
-def period_label(tb_s):
-    """The `{tb}` wildcard of a period job: the isolation period in s as the config writes it (6, 4.5)."""
-    return f"{float(tb_s):g}"
-
-
 TABLE_PERIODS = [period_label(t) for t in design_options(config)["table_Tb_s"]]
 # class -> (1D spectra, 2D/1D spectra, eta_T spectra) figure ids
 SPECTRA_CLASS_FIGURES = {
