@@ -124,10 +124,10 @@ def read_metadata_csv(csv_path: Path, mechanisms: set[str]) -> list[tuple[int, d
             f"{csv_path}: metadata CSV not found: expected a file with columns "
             f"{','.join(REQUIRED_COLUMNS)} (see data/raw/peer/README.md)"
         )
-    if csv_path.stat().st_size > MAX_METADATA_BYTES:
+    size = csv_path.stat().st_size
+    if size > MAX_METADATA_BYTES:
         raise GroundMotionInputError(
-            f"{csv_path}: {csv_path.stat().st_size / 2**20:.0f} MB, above {MAX_METADATA_BYTES // 2**20} MB: "
-            "not a metadata CSV of records"
+            f"{csv_path}: {size / 2**20:.0f} MB, above {MAX_METADATA_BYTES // 2**20} MB: not a metadata CSV of records"
         )
     with io.StringIO(decode_text(csv_path.read_bytes(), str(csv_path)), newline="") as fh:
         reader = csv.DictReader(fh)
