@@ -671,15 +671,9 @@ def test_the_plausible_test_itself_is_read():
 # --------------------------------------------------------------------------- memory budget before allocation
 def test_a_record_pair_that_would_not_fit_in_memory_is_refused_before_it_is_resampled(tmp_path, capsys):
     """DT 0.01 s beside 1e-9 s: interpolating the pair onto the finer step would take ~30 GiB."""
-    import shutil
-
-    data = Path(__file__).parent / "data"
-    peer = tmp_path / "peer"
-    peer.mkdir()
-    shutil.copy(data / "SYNTH990001_A.AT2", peer)
-    text = (data / "SYNTH990001_B.AT2").read_text().replace("DT= 0.0100 SEC", "DT= 1.0E-09 SEC")
-    (peer / "SYNTH990001_B.AT2").write_text(text)
-    shutil.copy(data / "synthetic_metadata.csv", peer / "metadata.csv")
+    peer = _peer_folder(tmp_path, METADATA.encode("utf-8"))
+    b = peer / "SYNTH990001_B.AT2"
+    b.write_text(b.read_text().replace("DT= 0.0100 SEC", "DT= 1.0E-09 SEC"))
     rc = main(["gm", "ingest", "--source", "peer", "--peer-dir", str(peer), "--out", str(tmp_path / "c.nc")])
     err = capsys.readouterr().err.strip().splitlines()
     assert rc == 2 and len(err) == 1, err
