@@ -47,7 +47,7 @@ diagnosis:
     tests: [T02, T03, T04, T05, T09, T11]
     plant: {heat_partition: medium}      # catalogue effect: weak | medium | strong (dcfpb.lab.generate.PLANTS)
     seed: 1
-  baseline: {model: simplified, mu0: 0.075}   # diagnose_lab_tests (effects: library defaults)
+  baseline: {mu0: 0.075}                       # diagnose_lab_tests (model, effects: defaults)
 
 # Chapter 2.5 and appendices A-B (dcfpb.dependency).
 chapter2:

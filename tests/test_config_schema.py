@@ -45,3 +45,15 @@ def test_the_library_fills_a_section_as_the_workflow_does():
     )
     for section in ("ingest", "spectra", "design", "opensees", "report"):
         assert fill_defaults(section, {}) == whole[section], section
+
+
+def test_a_baseline_takes_its_absent_keys_from_the_schema(monkeypatch):
+    from dcfpb.config_schema import defaults_of
+    from dcfpb.testing_format import baseline
+
+    defaults = defaults_of("diagnosis.baseline")
+    assert {"model", "law", "dt_max_s", "temperature_weight"} <= set(defaults)
+    assert baseline.baseline_from_dict({}) == baseline.baseline_from_dict(defaults)
+    # the reader has no default of its own: another schema default is what an empty baseline gets
+    monkeypatch.setattr(baseline, "defaults_of", lambda path: {**defaults, "dt_max_s": 0.002})
+    assert baseline.baseline_from_dict({}).dt_max_s == 0.002

@@ -80,3 +80,14 @@ def fill_defaults(section: str, values: dict | None) -> dict:
         where = ".".join(str(p) for p in error.absolute_path) or section
         raise ValueError(f"config {where}: {' '.join(error.message.split())}")
     return instance[section]
+
+
+def defaults_of(path: str) -> dict:
+    """The ``default`` of each property of the object at dotted ``path`` (e.g. ``"diagnosis.baseline"``)."""
+    node = load_schema()
+    for key in path.split("."):
+        try:
+            node = node["properties"][key]
+        except KeyError:
+            raise KeyError(f"config {path!r} is not an object of {SCHEMA_NAME}") from None
+    return {k: copy.deepcopy(v["default"]) for k, v in node.get("properties", {}).items() if "default" in v}

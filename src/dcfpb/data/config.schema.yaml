@@ -550,15 +550,15 @@ properties:
         description: baseline of diagnose_lab_tests (keys of dcfpb.testing_format.baseline)
         additionalProperties: false
         properties:
-          model: {type: string, enum: [simplified, precise, constant]}
+          model: {type: string, enum: [simplified, precise, constant], default: simplified}
           mu0: {$ref: "#/$defs/mu"}
           mu_n: {$ref: "#/$defs/mu"}
           phi: {$ref: "#/$defs/positive"}
           Rs: {$ref: "#/$defs/positive"}
-          law: {type: string}
+          law: {type: string, default: thesis}
           effects: {type: object, additionalProperties: {type: boolean}}
-          dt_max_s: {$ref: "#/$defs/positive"}
-          temperature_weight: {$ref: "#/$defs/nonneg"}
+          dt_max_s: {$ref: "#/$defs/positive", default: 0.005}
+          temperature_weight: {$ref: "#/$defs/nonneg", default: 1.0}
       holdout: {type: string, enum: [loo, order], default: loo}
       bench:
         type: object

@@ -30,7 +30,7 @@ from ..friction import Factor, FrictionLaw, get_law
 from ..law_file import law_mapping
 from ..model import BearingModel
 from ..simulate import orbit_history
-from ..testing_format.baseline import Baseline
+from ..testing_format.baseline import baseline_from_dict
 from ..testing_format.measured import MeasuredTest
 from ..testing_format.predict import TestCase
 from ..testing_format.sensor import sensor_temperature_rise
@@ -173,13 +173,17 @@ class LawFit:
         mu0_start: float = SPECIMEN.mu0,
         phi_mm: float | None = None,
         Rs_mm: float | None = None,
-        dt_max_s: float = 0.005,
+        dt_max_s: float | None = None,
         max_samples: int = 1500,
     ):
         if len(tests) < 2:
             raise FitInputError(f"{len(tests)} test(s) given; the held-out check needs at least 2")
         self.base = get_law(base)
-        bl = Baseline(phi_mm=phi_mm, Rs_mm=Rs_mm, mu0=mu0_start, dt_max_s=dt_max_s)
+        given = {"mu0": mu0_start, "phi": phi_mm, "Rs": Rs_mm, "dt_max_s": dt_max_s}
+        try:
+            bl = baseline_from_dict({k: v for k, v in given.items() if v is not None}, "dcfpb fit")
+        except ValueError as exc:
+            raise FitInputError(str(exc)) from None
         self.cases = []
         for t in tests:
             try:

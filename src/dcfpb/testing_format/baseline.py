@@ -2,7 +2,7 @@
 
 Keys::
 
-    model: simplified | precise | constant      # friction/heat model (default simplified)
+    model: simplified | precise | constant      # friction/heat model
     mu0: 0.075          # reference friction coefficient (60 MPa, 400 mm/s, 20 degC); or
     mu_n: 0.043         # nominal mu_n, converted to mu0 by the T05 calibration (eq 4-1) per slider size
     phi: 400            # slider diameter, mm -- only if the test files lack slider_diameter_mm
@@ -12,6 +12,7 @@ Keys::
     dt_max_s: 0.005     # analysis step: measured step, subdivided until <= dt_max_s
     temperature_weight: 1.0                     # weight of the sensor-temperature channel in the gap
 
+Absent keys take the defaults of ``diagnosis.baseline`` in the config schema (the values shown above).
 mu0 falls back to the law file's fitted mu0, then to the tests' ``mu0``
 attribute, when neither mu0 nor mu_n is given.  ``model: precise`` switches ``heat_resolution`` on unless
 ``effects`` says otherwise; ``model: constant`` is mu = mu0 (or mu_n) with no
@@ -26,6 +27,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..bounds import BoundError, check
+from ..config_schema import defaults_of
 from ..friction import LAWS, FrictionLaw
 from ..law_file import LawFileError, is_law_file, law_record, open_law
 from ..testing_format.effect_names import DEFAULT_ON, EFFECT_NAMES
@@ -38,19 +40,20 @@ class BaselineError(ValueError):
     """Bad baseline configuration (message names the file and key)."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Baseline:
-    """Resolved baseline: model kind, friction, geometry fallbacks and the on/off state of every effect."""
+    """Resolved baseline: model kind, friction, geometry fallbacks and the on/off state of every effect
+    (built by :func:`baseline_from_dict`, which takes the absent keys' defaults from the schema)."""
 
-    model: str = "simplified"
+    model: str
     mu0: float | None = None
     mu_n: float | None = None
     phi_mm: float | None = None
     Rs_mm: float | None = None
-    law: str | FrictionLaw = "thesis"
+    law: str | FrictionLaw
     effects: dict = field(default_factory=dict)
-    dt_max_s: float = 0.005
-    temperature_weight: float = 1.0
+    dt_max_s: float
+    temperature_weight: float
     source: str = "<dict>"
 
     def settings(self) -> Settings:
@@ -109,14 +112,15 @@ def baseline_from_dict(cfg: dict, src: str = "<baseline>") -> Baseline:
     unknown = sorted(set(cfg) - set(KEYS))
     if unknown:
         raise BaselineError(f"{src}: unknown key(s) {unknown}; expected some of {list(KEYS)}")
-    model = cfg.get("model", "simplified")
+    cfg = {**defaults_of("diagnosis.baseline"), **cfg}
+    model = cfg["model"]
     if model not in ("simplified", "precise", "constant"):
         raise BaselineError(f"{src}: model={model!r}: expected simplified, precise or constant")
     if cfg.get("mu0") is not None and cfg.get("mu_n") is not None:
         raise BaselineError(f"{src}: give mu0 or mu_n, not both")
     mu0 = _number(src, "mu0", cfg["mu0"]) if cfg.get("mu0") is not None else None
     mu_n = _number(src, "mu_n", cfg["mu_n"]) if cfg.get("mu_n") is not None else None
-    law = cfg.get("law", "thesis")
+    law = cfg["law"]
     if not isinstance(law, str) or not law:
         raise BaselineError(f"{src}: law={law!r}: expected one of {sorted(LAWS)} or a law file path")
     if is_law_file(law):
@@ -155,8 +159,8 @@ def baseline_from_dict(cfg: dict, src: str = "<baseline>") -> Baseline:
         Rs_mm=_number(src, "Rs", cfg["Rs"]) if cfg.get("Rs") is not None else None,
         law=law,
         effects=resolved,
-        dt_max_s=_number(src, "dt_max_s", cfg.get("dt_max_s", 0.005)),
-        temperature_weight=_number(src, "temperature_weight", cfg.get("temperature_weight", 1.0), positive=False),
+        dt_max_s=_number(src, "dt_max_s", cfg["dt_max_s"]),
+        temperature_weight=_number(src, "temperature_weight", cfg["temperature_weight"], positive=False),
         source=src,
     )
 
