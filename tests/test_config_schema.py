@@ -57,3 +57,10 @@ def test_a_baseline_takes_its_absent_keys_from_the_schema(monkeypatch):
     # the reader has no default of its own: another schema default is what an empty baseline gets
     monkeypatch.setattr(baseline, "defaults_of", lambda path: {**defaults, "dt_max_s": 0.002})
     assert baseline.baseline_from_dict({}).dt_max_s == 0.002
+
+
+def test_the_library_model_and_the_pipeline_assume_the_same_heat_partition():
+    from dcfpb.config_schema import defaults_of
+    from dcfpb.model import BearingModel
+
+    assert defaults_of("model")["heat_partition"] == BearingModel().heat_partition

@@ -60,9 +60,11 @@ def run(args) -> int:
     ):
         require_bound(flag, quantity, value, args.allow_implausible)
     law, law_file = read_law_arg("--law", args.law, args.model)
+    from ..config_schema import defaults_of
     from ..law_file import heat_partition_override
 
-    hp = heat_partition_override(law_file).get("heat_partition", 1.0)
+    # the pipeline's model.heat_partition unless the law file fixes its own
+    hp = {**defaults_of("model"), **heat_partition_override(law_file)}["heat_partition"]
     from ..validation.calibrate import calibrate
 
     try:

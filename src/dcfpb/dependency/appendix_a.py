@@ -19,6 +19,7 @@ import xarray as xr
 from ..constants import DT_S
 from ..ground_motions import scale_to_pgv
 from ..model import BearingModel
+from ..provenance.attributes import required_attr
 from ..simulate import simulate_sdof
 from ..thesis import tables as thesis_tables
 from .study import ThesisRecord
@@ -332,6 +333,7 @@ def plot_fig_a_1(ds: xr.Dataset):
             ax.legend(h1 + h2, l1 + l2, fontsize=7, loc="center right")
     for ax in list(axes.flat)[len(recs) :]:
         ax.set_visible(False)
-    fig.suptitle(f"C1 scaled to PGV {ds.attrs.get('pgv_mm_s', 750):.0f} mm/s, Spec. M", fontsize=10)
+    pgv = float(required_attr(ds, "pgv_mm_s", "the PGV C1 was scaled to, mm/s"))
+    fig.suptitle(f"C1 scaled to PGV {pgv:.0f} mm/s, Spec. M", fontsize=10)
     fig.tight_layout()
     return fig

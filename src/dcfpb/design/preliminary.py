@@ -26,6 +26,7 @@ import numpy as np
 import xarray as xr
 
 from ..calibration import mu0_source_of
+from ..provenance.attributes import required_attr
 from ..spectra.grid import within_limits
 from ..spectra.selection import RULE, select_optimum
 
@@ -97,7 +98,7 @@ def preliminary_design(
     out = {
         "class": cls,
         "n_records": int(c["n_records"]),
-        "model": cs.attrs.get("model", ""),
+        "model": required_attr(cs, "model", "the friction model of the spectra"),
         "mu0_source": mu0_source_of(cs),
         "inputs": {"d_max_mm": d_max_mm, "Ts_s": ts_s, "aspect_H_B": aspect},
         "step_a": {

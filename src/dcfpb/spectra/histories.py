@@ -12,6 +12,7 @@ import xarray as xr
 
 from ..calibration import mu0_source_of
 from ..intensity import displacement_mm
+from ..provenance.attributes import required_attr
 from ..simulate import simulate_orbit, simulate_sdof
 from ..t05 import mu_n_of_points, t05_bearing, t05_protocol
 from .cube import bearing
@@ -157,7 +158,7 @@ def plot_t05(h: xr.Dataset):
         ax[1].plot(t, mu, "ro")
         ax[1].annotate(p, (t, mu), textcoords="offset points", xytext=(4, 6))
         ax[0].axvline(t, color="r", lw=0.6)
-    nominal, model_mean = h.attrs["mu_n"], h.attrs.get("mu_n_model", h.attrs["mu_n"])
+    nominal, model_mean = h.attrs["mu_n"], required_attr(h, "mu_n_model", "the model's mean of e and f")
     source = mu0_source_of(h)
     ax[1].axhline(model_mean, color="r", ls="--", lw=1, label=f"mean of e, f = {model_mean:.4g} (model)")
     if abs(model_mean - nominal) > 1e-4:
