@@ -125,7 +125,7 @@ def _record(c2_scale):
 @pytest.mark.integration
 def test_appendix_b_without_second_component_is_the_1d_run():
     """C2 = 0: the 2D run must reproduce the 1D run (same T, energy, area; not 'cooler')."""
-    ds = run_appendix_b([_record(0.0)], BearingModel(), phi_mm=[100.0], models=("simplified",))
+    ds = run_appendix_b([_record(0.0)], BearingModel(), phi_mm=[100.0], mu_n=0.045, Tb_s=6.0, models=("simplified",))
     s = ds.sel(record="NCC", phi=100.0, model="simplified")
     for q in ("T_max_C", "E_input_J", "contact_area_mm2", "d_max_mm"):
         assert float(s[q].sel(dims="2D")) == pytest.approx(float(s[q].sel(dims="1D")), rel=1e-12)
@@ -136,7 +136,7 @@ def test_appendix_b_without_second_component_is_the_1d_run():
 
 def test_appendix_b_second_component_adds_energy_and_area():
     recs = [_record(1.0), ThesisRecord("TSD", None, "not_in_peer", "JMA record")]
-    ds = run_appendix_b(recs, BearingModel(), phi_mm=[100.0], models=("simplified",))
+    ds = run_appendix_b(recs, BearingModel(), phi_mm=[100.0], mu_n=0.045, Tb_s=6.0, models=("simplified",))
     tab = table_b_1(ds, recs, "simplified")
     ncc = tab.query("GM == 'NCC'").iloc[0]
     assert ncc.E_input_increase_pct > 0 and ncc.contact_area_ratio > 1
@@ -158,7 +158,15 @@ def test_appendix_b_bearing_mu0_from_either_source():
 def test_table_b_1_shows_both_mu0_sources():
     """Table B-1: the thesis-mu0 and calibrated-mu0 temperatures side by side; mu0 of each, phi400 flagged."""
     recs = [_record(1.0)]
-    ds = run_appendix_b(recs, BearingModel(), phi_mm=[100.0, 400.0], models=("simplified",), compare_model="simplified")
+    ds = run_appendix_b(
+        recs,
+        BearingModel(),
+        phi_mm=[100.0, 400.0],
+        mu_n=0.045,
+        Tb_s=6.0,
+        models=("simplified",),
+        compare_model="simplified",
+    )
     assert list(ds["mu0_source"].values) == ["thesis", "calibrated"]
     tab = table_b_1(ds, recs, "simplified").query("GM == 'NCC'").set_index("phi_mm")
     assert tab.loc[100.0, "mu0_thesis_mu0"] == 0.072 and not tab.loc[100.0, "mu0_extrapolated_thesis_mu0"]
@@ -175,7 +183,11 @@ def test_table_b_1_shows_both_mu0_sources():
     assert tab.loc[100.0, "T_1D_C_calibrated_mu0"] > tab.loc[100.0, "T_1D_C_thesis_mu0"]
     # without the comparison run the other source stays empty
     alone = (
-        table_b_1(run_appendix_b(recs, BearingModel(), phi_mm=[100.0], models=("simplified",)), recs, "simplified")
+        table_b_1(
+            run_appendix_b(recs, BearingModel(), phi_mm=[100.0], mu_n=0.045, Tb_s=6.0, models=("simplified",)),
+            recs,
+            "simplified",
+        )
         .query("GM == 'NCC'")
         .iloc[0]
     )
@@ -184,7 +196,7 @@ def test_table_b_1_shows_both_mu0_sources():
 
 def test_appendix_b_refuses_a_slider_without_published_mu0():
     with pytest.raises(ValueError, match="no published mu0 for a phi 150 mm slider"):
-        run_appendix_b([_record(1.0)], BearingModel(), phi_mm=[150.0], models=("simplified",))
+        run_appendix_b([_record(1.0)], BearingModel(), phi_mm=[150.0], mu_n=0.045, Tb_s=6.0, models=("simplified",))
 
 
 def test_appendix_a_peaks_match_histories():

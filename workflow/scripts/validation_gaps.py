@@ -11,7 +11,7 @@ from dcfpb.validation.stage import protocol_table
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg
     dd = snakemake.params.data_dir
-    ref20 = t0_reference_runs(cfg, dd, T0_c=20.0)
+    ref20 = t0_reference_runs(cfg, dd)  # at the thesis's reference 20 degC
     mu0_needed = implied_mu0(float(cfg["validation"]["spec_m"]["mu_n"]))
     with (
         xr.open_dataset(snakemake.input.lab) as lab,

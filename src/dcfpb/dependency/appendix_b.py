@@ -132,9 +132,9 @@ def _thesis_mu0_or_reason(mu_n: float, phi_mm: float):
 def run_appendix_b(
     records: Sequence[ThesisRecord],
     base: BearingModel,
-    phi_mm: Sequence[float] = (100.0, 400.0),
-    mu_n: float = 0.045,
-    Tb_s: float = 6.0,
+    phi_mm: Sequence[float],
+    mu_n: float,
+    Tb_s: float,
     models: Sequence[str] = ("precise", "simplified"),
     dt_s: float = DT_S,
     grid_spacing_mm: float | None = None,

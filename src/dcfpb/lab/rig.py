@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..constants import ELASTIC_STIFFNESS_N_MM, STEEL_CONDUCTIVITY_W_MM_C, STEEL_DIFFUSIVITY_MM2_S
+from ..constants import ELASTIC_STIFFNESS_N_MM, PRESSURE_MPA, STEEL_CONDUCTIVITY_W_MM_C, STEEL_DIFFUSIVITY_MM2_S, T0_C
 from ..heat import contact_side_mm
 from ..testing_format.laws import scaled_law
 from ..testing_format.measured import MeasuredTest
@@ -323,8 +323,8 @@ def run_rig(
     ux_mm,
     uy_mm=None,
     cfg: RigConfig | None = None,
-    pressure_mpa: float = 60.0,
-    T0_recorded_c: float = 20.0,
+    pressure_mpa: float = PRESSURE_MPA,
+    T0_recorded_c: float = T0_C,
     s0_mm: float = 0.0,
     test_id: str = "T",
     specimen: str = "",

@@ -58,6 +58,18 @@ def within_limits(d_mm, mu_n, rs_mm, vertical_ratio: float | None = None):
         return (d > lo) & (d < hi)
 
 
+SCHEMA_KEYS = {
+    "mu_n": "mu_n",
+    "Tb_s": "Tb_s",
+    "phi_mm": "phi_mm",
+    "grid_spacing_1d_mm": "grid_spacing_1d_mm",
+    "grid_spacing_2d_mm": "grid_spacing_2d_mm",
+    "grid_extent_mm": "grid_extent_mm",
+    "vertical_ratio": "vertical_limit_ratio",
+}
+"""SpectraGrid field -> the spectra config key whose schema default it takes when None."""
+
+
 @dataclass(frozen=True)
 class SpectraGrid:
     """Bearings of the spectra: every (mu_n, Tb) pair at one slider size and pressure.
@@ -66,22 +78,23 @@ class SpectraGrid:
     grid_spacing_1d_mm / _2d_mm: precise-model monitor spacing (10 / 25 mm, section 4.4).
     """
 
-    mu_n: tuple | None = None  # None: the schema's spectra.mu_n
-    Tb_s: tuple | None = None  # None: the schema's spectra.Tb_s
-    phi_mm: float = 100.0
+    # None: the schema's spectra.<key> (SCHEMA_KEYS)
+    mu_n: tuple | None = None
+    Tb_s: tuple | None = None
+    phi_mm: float | None = None
     pressure_mpa: float = PRESSURE_MPA
     T0_c: float = T0_C
     dt_s: float = DT_S
-    grid_spacing_1d_mm: float = 10.0
-    grid_spacing_2d_mm: float = 25.0
-    grid_extent_mm: float = 1500.0
-    vertical_ratio: float | None = None  # None: the schema's spectra.vertical_limit_ratio
+    grid_spacing_1d_mm: float | None = None
+    grid_spacing_2d_mm: float | None = None
+    grid_extent_mm: float | None = None
+    vertical_ratio: float | None = None
     models: tuple = ("simplified",)
     law: object = "thesis"  # law name or FrictionLaw (a law file read by dcfpb.law_file)
     heat_partition: float = 1.0
 
     def __post_init__(self):
-        for name, key in (("mu_n", "mu_n"), ("Tb_s", "Tb_s"), ("vertical_ratio", "vertical_limit_ratio")):
+        for name, key in SCHEMA_KEYS.items():
             if getattr(self, name) is None:
                 v = spectra_defaults()[key]
                 object.__setattr__(self, name, tuple(v) if isinstance(v, list) else float(v))

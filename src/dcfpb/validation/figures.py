@@ -23,6 +23,7 @@ from ..friction import alpha, beta, gamma  # noqa: E402
 from ..heat import contact_side_mm  # noqa: E402
 from ..model import BearingModel  # noqa: E402
 from ..protocols import lab_protocol  # noqa: E402
+from ..thesis import SPECIMEN  # noqa: E402
 from ..thesis.lab_tests import load_asce_tests, load_dependency_tests, load_thesis_values  # noqa: E402
 from .runs import MODEL_KINDS, run_history, select_run  # noqa: E402
 
@@ -321,7 +322,7 @@ def fig_pressure_dependency(lab, specimen, v400: bool):
     )
 
 
-def fig_2_29(phi_mm=400.0):
+def fig_2_29(phi_mm=SPECIMEN.phi_mm):
     """Monitor points of the precise (5 mm line) and simplified (centre point) 1D models."""
     fig, ax = _new(2, 1, w=8, h=4.2, sharex=True)
     side = contact_side_mm(phi_mm)
@@ -342,7 +343,7 @@ def fig_2_29(phi_mm=400.0):
     return fig
 
 
-def fig_3_4(phi_mm=400.0):
+def fig_3_4(phi_mm=SPECIMEN.phi_mm):
     """2D monitor points: precise grid (25 mm) and simplified centre point."""
     fig, ax = _new(1, 2, w=9, h=4.4)
     side = contact_side_mm(phi_mm)

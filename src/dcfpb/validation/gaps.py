@@ -19,8 +19,9 @@ import pandas as pd
 import xarray as xr
 
 from ..calibration import trend_line_intercept
+from ..constants import T0_C
 from ..friction import alpha, beta
-from ..thesis.lab_tests import load_dependency_tests
+from ..thesis.lab_tests import load_dependency_tests, load_specimens
 from .runs import MODEL_KINDS, run_lab_test, select_run
 
 COLUMNS = [
@@ -113,8 +114,9 @@ def _mu_ef(ds, **match):
     return out
 
 
-def t0_reference_runs(cfg, data_dir=None, T0_c: float = 20.0, specimens=(("phi200", 200.0), ("phi400", 400.0))):
-    """T02 / T05 dependency tests started at T0 = T0_c (the lead's check), as a small lab-runs Dataset."""
+def t0_reference_runs(cfg, data_dir=None, T0_c: float = T0_C, specimens=("phi200", "phi400")):
+    """T02 / T05 dependency tests of ``specimens`` (Table 2-1 names) started at T0 = T0_c (the lead's check),
+    as a small lab-runs Dataset."""
     from .runs import ragged_dataset
     from .stage import LAB_LONG_NAMES, LAB_POINT_FIELDS, LAB_UNITS, dt_of, friction_of
 
@@ -122,8 +124,10 @@ def t0_reference_runs(cfg, data_dir=None, T0_c: float = 20.0, specimens=(("phi20
     runs, hists = [], []
     dt = dt_of(cfg)
     grid = cfg["validation"].get("grid_spacing_1d_mm")
+    sizes = load_specimens(data_dir)  # Table 2-1
     for spec_key, fr in (("M", friction_of(cfg, "M")), ("L", friction_of(cfg, "L"))):
-        for name, phi in specimens:
+        for name in specimens:
+            phi = sizes[name].phi_mm
             for test in ("T02", "T05"):
                 if spec_key == "L" and (test != "T05" or name != "phi400"):
                     continue
@@ -155,13 +159,14 @@ def _ratio_means(ds: xr.Dataset, field: str, num: str, den: str, **match) -> tup
 
 
 def implied_mu0(
-    mu_n: float, specimens=(("phi200", 200.0), ("phi300", 300.0), ("phi400", 400.0)), T0_c: float = 20.0
+    mu_n: float, specimens=("phi200", "phi300", "phi400"), T0_c: float = T0_C
 ) -> dict[str, dict[str, float]]:
     """{specimen: {model: mu0}} reproducing mu_n at T05 points e, f (section 2.4.4); constant: mu_n."""
     from .calibrate import calibrate
 
-    out = {}
-    for name, phi in specimens:
+    sizes, out = load_specimens(), {}  # Table 2-1
+    for name in specimens:
+        phi = sizes[name].phi_mm
         out[name] = {k: calibrate(phi, mu_n=mu_n, model=k, T0_c=T0_c)["mu0"] for k in ("precise", "simplified")}
         out[name]["constant"] = mu_n
     return out
