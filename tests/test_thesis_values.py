@@ -83,6 +83,65 @@ def typed_in_values(root: Path, numbers: dict[float, str]) -> list[str]:
     return hits
 
 
+QUANTITY_NAMES = ("mu0", "mu_n", "Rs_mm", "phi_mm", "Tb_s", "T0_c", "pressure_mpa", "pgv_mm_s")
+"""Names of thesis quantities: a literal bound to one of them is read as that quantity, however short."""
+
+_BOUND_TO = re.compile(r"\b(" + "|".join(QUANTITY_NAMES) + r")\s*(?::[^=,()]*)?=\s*\(?$")
+
+
+def all_published_numbers(data_dir: Path = thesis.DATA_DIR) -> set[float]:
+    """Every number of the thesis data (any number of digits; record tables left out as above)."""
+    out = set()
+    for f in sorted(data_dir.glob("*.csv")):
+        if f.name.startswith("thesis_table_"):
+            continue
+        for row in csv.DictReader(open(f, encoding="utf-8")):
+            for col, text in row.items():
+                text = (text or "").strip()
+                if col not in TEXT_COLUMNS and re.fullmatch(r"-?\d+(\.\d+)?", text):
+                    out.add(float(text))
+    return out
+
+
+def values_bound_to_quantities(root: Path, numbers: set[float]) -> list[str]:
+    """'file:line: name = literal' where a literal equal to a thesis number is bound to a thesis quantity's
+    name (an assignment, a default or a keyword argument): 2-digit values too (mu_n 0.045, Tb 6)."""
+    hits = []
+    for path in sorted(root.rglob("*.py")):
+        rel = path.relative_to(root).as_posix()
+        if rel.split("/")[0] in ALLOWED_DIRS:
+            continue
+        text = path.read_text(encoding="utf-8")
+        lines = text.splitlines()
+        for tok in tokenize.generate_tokens(io.StringIO(text).readline):
+            if tok.type != tokenize.NUMBER:
+                continue
+            try:
+                x = float(tok.string.replace("_", ""))
+            except ValueError:
+                continue
+            m = _BOUND_TO.search(lines[tok.start[0] - 1][: tok.start[1]])
+            if m and x in numbers:
+                hits.append(f"{rel}:{tok.start[0]}: {m.group(1)} = {tok.string}")
+    return hits
+
+
+def test_no_thesis_quantity_takes_a_typed_in_thesis_value():
+    hits = values_bound_to_quantities(SRC, all_published_numbers())
+    assert not hits, "thesis values bound to thesis quantities in code (read them from the data):\n" + "\n".join(hits)
+
+
+def test_the_quantity_scan_finds_short_values_by_their_name(tmp_path):
+    (tmp_path / "stage.py").write_text(
+        "def run(mu_n: float = 0.045, Tb_s=6.0, n=6.0):\n"
+        "    return bearing(phi_mm=100.0, dt=0.01)\n"
+        "SCALE = 0.045  # not a thesis quantity by name\n",
+        encoding="utf-8",
+    )
+    hits = values_bound_to_quantities(tmp_path, all_published_numbers())
+    assert [h.split(": ", 1)[1] for h in hits] == ["mu_n = 0.045", "Tb_s = 6.0", "phi_mm = 100.0"]
+
+
 def test_no_thesis_value_is_typed_into_the_library():
     hits = typed_in_values(SRC, published_numbers())
     assert not hits, "thesis values typed into code (read them through dcfpb.thesis):\n" + "\n".join(hits)
@@ -235,3 +294,54 @@ def test_the_thesis_numbers_in_the_default_config_are_the_thesis_data():
         assert got["mu_n"] == thesis.value("validation", f"mu_n_spec_{spec}"), spec
         assert got["phi_mm"] == s.phi_mm, spec  # Spec. L's slider is taken as Spec. M's (assumed, see config)
     assert cfg["decomposition"]["mu_n"] == s.mu_n
+    bis = cfg["decomposition"]["database"]["bis"]  # Table 3-5 varies one parameter around Spec. M
+    assert (bis["mu0"][1], bis["Rs_mm"][1], bis["phi_mm"][1]) == (s.mu0, s.Rs_mm, s.phi_mm)
+    assert cfg["diagnosis"]["baseline"]["mu0"] == s.mu0
+
+
+CONFIG_THESIS_KEYS = {
+    "model.Rs_mm",
+    "model.mu0",
+    "validation.spec_m.mu0",
+    "validation.spec_m.mu_n",
+    "validation.spec_l.mu0",
+    "validation.spec_l.mu_n",
+    "decomposition.mu_n",
+    "decomposition.database.bis.mu0.1",
+    "decomposition.database.bis.Rs_mm.1",
+    "diagnosis.baseline.mu0",
+}
+"""Keys of config/*.yaml where a thesis value is typed for readability; the test above ties each to the data."""
+
+
+def config_thesis_values(path: Path, numbers: dict[float, str]) -> dict[str, str]:
+    """Dotted key (list items by index) -> where the thesis prints it, for every number of ``path`` that is a
+    published value (3+ significant digits, or a Spec. M/L value)."""
+    import yaml
+
+    wanted = {**{v: "dcfpb.thesis.SPECIMEN / validation values" for v in SPECIMEN_LITERALS}, **numbers}
+    out: dict[str, str] = {}
+
+    def walk(node, key):
+        items = node.items() if isinstance(node, dict) else enumerate(node) if isinstance(node, list) else None
+        if items is not None:
+            for k, v in items:
+                walk(v, f"{key}.{k}" if key else str(k))
+        elif isinstance(node, int | float) and not isinstance(node, bool) and float(node) in wanted:
+            out[key] = wanted[float(node)]
+
+    walk(yaml.safe_load(path.read_text(encoding="utf-8")), "")
+    return out
+
+
+def test_a_thesis_value_in_a_config_is_one_the_data_ties():
+    numbers = published_numbers()
+    for path in sorted((SRC.parents[1] / "config").glob("*.yaml")):
+        found = config_thesis_values(path, numbers)
+        untied = {k: v for k, v in found.items() if path.name != "config.yaml" or k not in CONFIG_THESIS_KEYS}
+        assert not untied, f"{path.name}: thesis values typed in (tie them to dcfpb.thesis in a test): {untied}"
+
+
+def test_the_config_scan_finds_a_planted_thesis_value(tmp_path):
+    (tmp_path / "c.yaml").write_text("spectra:\n  Tb_s: [2, 4]\n  extra: {Rs: [1000, 4500.0]}\n  dt_s: 0.01\n")
+    assert list(config_thesis_values(tmp_path / "c.yaml", published_numbers())) == ["spectra.extra.Rs.1"]
