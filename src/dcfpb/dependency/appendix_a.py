@@ -113,83 +113,60 @@ def _stack(series: dict, shape: tuple, n: int) -> np.ndarray:
 
 
 # --------------------------------------------------------------------------- Appendix A
-def run_appendix_a(
-    records: Sequence[ThesisRecord],
-    base: BearingModel,
-    pgv_mm_s: float = 750.0,
-    models: Sequence[str] = ("simplified", "precise"),
-    dt_s: float = DT_S,
-    history_step_s: float = 0.01,
-    strong: dict | None = None,
-    progress: Callable[[str], None] | None = None,
-) -> xr.Dataset:
-    """Max contact temperature and T / input-energy histories under C1 scaled to ``pgv_mm_s`` (Table A-1).
+_A_SCALARS = {  # name -> (units, long_name) of the results per record x model
+    "T_max_C": ("degC", "max effective contact temperature"),
+    "t_T_max_s": ("s", "time of the max temperature"),
+    "E_input_J": ("J", "earthquake input energy at the end of the record"),
+    "d_max_mm": ("mm", "max |bearing displacement|"),
+    "strong_duration_s": ("s", "total length of the strong excitation windows"),
+    "strong_span_s": ("s", "first window start to last window end"),
+    "n_windows": ("1", "number of strong excitation windows"),
+    "t05_s": ("s", "time of 5 % of the input energy"),
+    "t95_s": ("s", "time of 95 % of the input energy"),
+}
 
-    ``strong``: keyword arguments of ``strong_excitation_windows``.  Histories are kept every
-    ``history_step_s`` (NaN after a record ends).  Dims: record, model (+ time, window).
-    """
-    present = [r for r in records if r.present]
-    if not present:
-        raise ValueError("appendix A: none of the requested records is available")
-    strong = dict(strong or {})
-    shape = (len(present), len(models))
-    scalars = {
-        k: np.full(shape, np.nan)
-        for k in (
-            "T_max_C",
-            "t_T_max_s",
-            "E_input_J",
-            "d_max_mm",
-            "strong_duration_s",
-            "strong_span_s",
-            "n_windows",
-            "t05_s",
-            "t95_s",
-        )
-    }
-    factor = np.full(len(present), np.nan)
-    windows, t_hist, e_hist = {}, {}, {}
-    for i, rec in enumerate(present):
-        f, c1, _ = scale_to_pgv(rec.record, float(pgv_mm_s))
-        factor[i] = f
-        for k, name in enumerate(models):
-            ds = simulate_sdof(c1, None, rec.record.dt_s, base.replace(model=name), dt_s=dt_s)
-            t, temp, e = ds["time"].values, ds["T"].values, ds["E_input"].values
-            win = strong_excitation_windows(t, e, **strong)
-            t05, t95 = energy_fraction_window(t, e)
-            scalars["T_max_C"][i, k] = np.nanmax(temp)
-            scalars["t_T_max_s"][i, k] = t[np.nanargmax(temp)]
-            scalars["E_input_J"][i, k] = delivered_energy(e)[-1]
-            scalars["d_max_mm"][i, k] = ds.attrs["d_max_mm"]
-            scalars["strong_duration_s"][i, k] = sum(b - a for a, b in win)
-            scalars["strong_span_s"][i, k] = (win[-1][1] - win[0][0]) if win else 0.0
-            scalars["n_windows"][i, k] = len(win)
-            scalars["t05_s"][i, k], scalars["t95_s"][i, k] = t05, t95
-            windows[(i, k)] = win
-            t_hist[(i, k)] = _subsample(temp, dt_s, history_step_s)
-            e_hist[(i, k)] = _subsample(e, dt_s, history_step_s)
-        if progress:
-            progress(f"appendix A {rec.label}: T_max {scalars['T_max_C'][i].round(1).tolist()} degC")
-    n = max(v.size for v in t_hist.values())
+
+def _run_models(c1, rec, base, models, dt_s, history_step_s, strong, i, scalars, windows, t_hist, e_hist) -> None:
+    """Record ``i``'s scaled C1 under every model: T_max, input energy, strong and 5-95 % windows, histories."""
+    for k, name in enumerate(models):
+        ds = simulate_sdof(c1, None, rec.record.dt_s, base.replace(model=name), dt_s=dt_s)
+        t, temp, e = ds["time"].values, ds["T"].values, ds["E_input"].values
+        win = strong_excitation_windows(t, e, **strong)
+        t05, t95 = energy_fraction_window(t, e)
+        scalars["T_max_C"][i, k] = np.nanmax(temp)
+        scalars["t_T_max_s"][i, k] = t[np.nanargmax(temp)]
+        scalars["E_input_J"][i, k] = delivered_energy(e)[-1]
+        scalars["d_max_mm"][i, k] = ds.attrs["d_max_mm"]
+        scalars["strong_duration_s"][i, k] = sum(b - a for a, b in win)
+        scalars["strong_span_s"][i, k] = (win[-1][1] - win[0][0]) if win else 0.0
+        scalars["n_windows"][i, k] = len(win)
+        scalars["t05_s"][i, k], scalars["t95_s"][i, k] = t05, t95
+        windows[(i, k)] = win
+        t_hist[(i, k)] = _subsample(temp, dt_s, history_step_s)
+        e_hist[(i, k)] = _subsample(e, dt_s, history_step_s)
+
+
+def _window_arrays(windows: dict, shape: tuple) -> tuple[np.ndarray, np.ndarray]:
+    """(starts, ends) of the strong excitation windows, (record, model, window), NaN-padded."""
     nw = max(1, max(len(w) for w in windows.values()))
     ws, we = np.full((*shape, nw), np.nan), np.full((*shape, nw), np.nan)
     for (i, k), win in windows.items():
         for w, (a, b) in enumerate(win):
             ws[i, k, w], we[i, k, w] = a, b
-    units = {  # name -> (units, long_name)
-        "T_max_C": ("degC", "max effective contact temperature"),
-        "t_T_max_s": ("s", "time of the max temperature"),
-        "E_input_J": ("J", "earthquake input energy at the end of the record"),
-        "d_max_mm": ("mm", "max |bearing displacement|"),
-        "strong_duration_s": ("s", "total length of the strong excitation windows"),
-        "strong_span_s": ("s", "first window start to last window end"),
-        "n_windows": ("1", "number of strong excitation windows"),
-        "t05_s": ("s", "time of 5 % of the input energy"),
-        "t95_s": ("s", "time of 95 % of the input energy"),
-    }
+    return ws, we
+
+
+def _appendix_a_dataset(present, models, scalars, t_hist, e_hist, windows, factor, dt_s, history_step_s):
+    """The Table A-1 results (record, model), the T / E_input histories (+ time) and the windows (+ window)."""
+    shape = (len(present), len(models))
+    n = max(v.size for v in t_hist.values())
+    ws, we = _window_arrays(windows, shape)
     step = max(1, int(round(history_step_s / dt_s))) * dt_s
     out = xr.Dataset(
-        {k: (("record", "model"), v, {"units": units[k][0], "long_name": units[k][1]}) for k, v in scalars.items()},
+        {
+            k: (("record", "model"), v, {"units": _A_SCALARS[k][0], "long_name": _A_SCALARS[k][1]})
+            for k, v in scalars.items()
+        },
         coords={
             "record": [r.label for r in present],
             "rsn": ("record", [r.rsn for r in present], {"units": "1", "long_name": "PEER record sequence number"}),
@@ -220,6 +197,39 @@ def run_appendix_a(
         [float(r.record.metadata.get("Rjb_km", np.nan)) for r in present],
         {"units": "km", "long_name": "Joyner-Boore distance (catalogue)"},
     )
+    return out
+
+
+def run_appendix_a(
+    records: Sequence[ThesisRecord],
+    base: BearingModel,
+    pgv_mm_s: float = 750.0,
+    models: Sequence[str] = ("simplified", "precise"),
+    dt_s: float = DT_S,
+    history_step_s: float = 0.01,
+    strong: dict | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> xr.Dataset:
+    """Max contact temperature and T / input-energy histories under C1 scaled to ``pgv_mm_s`` (Table A-1).
+
+    ``strong``: keyword arguments of ``strong_excitation_windows``.  Histories are kept every
+    ``history_step_s`` (NaN after a record ends).  Dims: record, model (+ time, window).
+    """
+    present = [r for r in records if r.present]
+    if not present:
+        raise ValueError("appendix A: none of the requested records is available")
+    strong = dict(strong or {})
+    shape = (len(present), len(models))
+    scalars = {k: np.full(shape, np.nan) for k in _A_SCALARS}
+    factor = np.full(len(present), np.nan)
+    windows, t_hist, e_hist = {}, {}, {}
+    for i, rec in enumerate(present):
+        f, c1, _ = scale_to_pgv(rec.record, float(pgv_mm_s))
+        factor[i] = f
+        _run_models(c1, rec, base, models, dt_s, history_step_s, strong, i, scalars, windows, t_hist, e_hist)
+        if progress:
+            progress(f"appendix A {rec.label}: T_max {scalars['T_max_C'][i].round(1).tolist()} degC")
+    out = _appendix_a_dataset(present, models, scalars, t_hist, e_hist, windows, factor, dt_s, history_step_s)
     out.attrs.update(
         {f"bearing_{k}": (int(v) if isinstance(v, bool) else v) for k, v in base.describe().items() if k != "model"}
     )

@@ -129,6 +129,118 @@ def _thesis_mu0_or_reason(mu_n: float, phi_mm: float):
         return None, str(exc)
 
 
+_B_SCALARS = {  # name -> (units, long_name) of the peaks per record x slider x model x dims
+    "T_max_C": ("degC", "max effective contact temperature"),
+    "E_input_J": ("J", "earthquake input energy at the end of the record"),
+    "d_max_mm": ("mm", "max |bearing displacement|"),
+    "contact_area_mm2": ("mm2", "cumulated contact area on one plate"),
+    "steps_off_grid": ("1", "steps with the slider off the monitor grid"),
+}
+_B_HISTORIES = {  # name -> (units, long_name) of the stored histories (hist_<name>)
+    "ux": ("mm", "bearing displacement x (C1)"),
+    "uy": ("mm", "bearing displacement y (C2)"),
+    "T": ("degC", "effective contact temperature"),
+    "E_input": ("J", "earthquake input energy"),
+}
+
+
+def _present_records(records, models, mu0_source: str, compare_model) -> list:
+    """The records found in the catalogues; ValueError for none, an unknown mu0 source or a compare model not run."""
+    present = [r for r in records if r.present]
+    if not present:
+        raise ValueError("appendix B: none of the requested records is available")
+    if mu0_source not in MU0_SOURCES:
+        raise ValueError(f"mu0 source {mu0_source!r}: expected one of {', '.join(MU0_SOURCES)}")
+    if compare_model is not None and compare_model not in models:
+        raise ValueError(f"compare_model {compare_model!r}: expected one of the run models {list(models)}")
+    return present
+
+
+def _thesis_mu0s(phis, mu_n: float, mu0_source: str) -> list:
+    """(Mu0 or None, reason) per slider from the thesis points; ValueError where the configured source needs it."""
+    thesis = [_thesis_mu0_or_reason(mu_n, phi) for phi in phis]
+    for phi, (r0, why) in zip(phis, thesis, strict=False):
+        if r0 is None and mu0_source == "thesis":
+            raise ValueError(f"appendix B phi {phi:g} mm, mu_n {mu_n:g}, mu0 source 'thesis': {why}")
+    return thesis
+
+
+def _run_record(r, m: BearingModel, phi: float, idx3, dt_s, contact_shape, history_step_s, sc, hist) -> None:
+    """One record on one bearing, 1D and 2D: peaks, input energy, contact area and histories, at ``idx3``."""
+    for d, ag_y in enumerate((None, r.acc_c2_g)):
+        ds = simulate_sdof(r.acc_c1_g, ag_y, r.dt_s, m, dt_s=dt_s)
+        ux, uy = ds["ux"].values, ds["uy"].values
+        idx = (*idx3, d)
+        sc["T_max_C"][idx] = ds.attrs["T_max_C"]
+        sc["E_input_J"][idx] = delivered_energy(ds["E_input"].values)[-1]
+        sc["d_max_mm"][idx] = ds.attrs["d_max_mm"]
+        sc["steps_off_grid"][idx] = ds.attrs["steps_off_monitor_grid"]
+        px, py = plate_coordinates(ux, uy, m)
+        sc["contact_area_mm2"][idx] = cumulated_contact_area_mm2(px, py, phi, contact_shape)
+        for key, val in (("ux", ux), ("uy", uy), ("T", ds["T"].values), ("E_input", ds["E_input"].values)):
+            hist[key][idx] = _subsample(val, dt_s, history_step_s)
+
+
+def _run_cases(
+    present, base, phis, models, mu_n, Tb_s, mu0_source, dt_s, grid, contact_shape, history_step_s, progress
+):
+    """Every record x slider x model, 1D and 2D: (scalars, mu0 (phi, model), histories); ``grid``: monitor grid."""
+    shape = (len(present), len(phis), len(models), 2)
+    sc = {k: np.full(shape, np.nan) for k in _B_SCALARS}
+    mu0 = np.full((len(phis), len(models)), np.nan)
+    hist = {k: {} for k in _B_HISTORIES}
+    for p, phi in enumerate(phis):
+        for k, name in enumerate(models):
+            m = appendix_b_bearing(phi, mu_n, Tb_s, name, base, mu0_source, **grid)
+            mu0[p, k] = m.mu0
+            for i, rec in enumerate(present):
+                _run_record(rec.record, m, phi, (i, p, k), dt_s, contact_shape, history_step_s, sc, hist)
+                if progress:
+                    progress(
+                        f"appendix B {rec.label} phi {phi:.0f} {name}: T_max 1D/2D "
+                        f"{sc['T_max_C'][i, p, k, 0]:.1f}/{sc['T_max_C'][i, p, k, 1]:.1f} degC"
+                    )
+    return sc, mu0, hist
+
+
+def _appendix_b_dataset(present, phis, models, sc, hist, dt_s, history_step_s, contact_shape) -> xr.Dataset:
+    """The scalars (record, phi, model, dims) and the histories (+ time) with units and long names."""
+    shape = (len(present), len(phis), len(models), 2)
+    n = max(v.size for v in hist["T"].values())
+    step = max(1, int(round(history_step_s / dt_s))) * dt_s
+    dims = ("record", "phi", "model", "dims")
+    out = xr.Dataset(
+        {k: (dims, v, {"units": _B_SCALARS[k][0], "long_name": _B_SCALARS[k][1]}) for k, v in sc.items()},
+        coords={
+            "record": [r.label for r in present],
+            "rsn": ("record", [r.rsn for r in present], {"units": "1", "long_name": "PEER record sequence number"}),
+            "phi": ("phi", phis, {"units": "mm", "long_name": "slider diameter"}),
+            "model": list(models),
+            "dims": ["1D", "2D"],
+            "time": ("time", np.arange(n) * step, {"units": "s", "long_name": "time of the stored history"}),
+        },
+    )
+    out["contact_area_mm2"].attrs["long_name"] = f"cumulated contact area on one plate ({contact_shape} patch)"
+    for key, (u, ln) in _B_HISTORIES.items():
+        out[f"hist_{key}"] = ((*dims, "time"), _stack(hist[key], shape, n), {"units": u, "long_name": ln})
+    return out
+
+
+def _add_mu0(out: xr.Dataset, mu0, thesis, mu_n: float, mu0_source: str) -> None:
+    """In place: the mu0 the runs used, and whether / how the thesis points give one per slider."""
+    out["mu0"] = (("phi", "model"), mu0, {"units": "1", "long_name": f"mu0 for mu_n {mu_n}, source {mu0_source!r}"})
+    out["mu0_thesis_extrapolated"] = (
+        "phi",
+        np.array([bool(r0 is not None and r0.extrapolated) for r0, _ in thesis]),
+        {"units": "1", "long_name": "thesis-source mu0 outside the published points (proportional / extended)"},
+    )
+    out["mu0_thesis_basis"] = (
+        "phi",
+        [r0.basis if r0 is not None else f"refused: {why}" for r0, why in thesis],
+        {"long_name": "how the thesis points give mu0 for this slider"},
+    )
+
+
 def run_appendix_b(
     records: Sequence[ThesisRecord],
     base: BearingModel,
@@ -153,89 +265,15 @@ def run_appendix_b(
     Table B-1) that model is also run with the other source, and ``T_max_C_by_source`` /
     ``mu0_by_source`` (dim ``mu0_source``) hold both, for Table B-1's side by side.
     """
-    present = [r for r in records if r.present]
-    if not present:
-        raise ValueError("appendix B: none of the requested records is available")
-    if mu0_source not in MU0_SOURCES:
-        raise ValueError(f"mu0 source {mu0_source!r}: expected one of {', '.join(MU0_SOURCES)}")
-    if compare_model is not None and compare_model not in models:
-        raise ValueError(f"compare_model {compare_model!r}: expected one of the run models {list(models)}")
+    present = _present_records(records, models, mu0_source, compare_model)
     phis = [float(p) for p in phi_mm]
-    shape = (len(present), len(phis), len(models), 2)
-    keys = ("T_max_C", "E_input_J", "d_max_mm", "contact_area_mm2", "steps_off_grid")
-    sc = {k: np.full(shape, np.nan) for k in keys}
-    mu0 = np.full((len(phis), len(models)), np.nan)
-    thesis = [_thesis_mu0_or_reason(mu_n, phi) for phi in phis]
-    for phi, (r0, why) in zip(phis, thesis, strict=False):
-        if r0 is None and mu0_source == "thesis":
-            raise ValueError(f"appendix B phi {phi:g} mm, mu_n {mu_n:g}, mu0 source 'thesis': {why}")
-    hist = {k: {} for k in ("ux", "uy", "T", "E_input")}
-    for p, phi in enumerate(phis):
-        for k, name in enumerate(models):
-            m = appendix_b_bearing(
-                phi, mu_n, Tb_s, name, base, mu0_source, grid_spacing_mm=grid_spacing_mm, grid_extent_mm=grid_extent_mm
-            )
-            mu0[p, k] = m.mu0
-            for i, rec in enumerate(present):
-                r = rec.record
-                for d, ag_y in enumerate((None, r.acc_c2_g)):
-                    ds = simulate_sdof(r.acc_c1_g, ag_y, r.dt_s, m, dt_s=dt_s)
-                    ux, uy = ds["ux"].values, ds["uy"].values
-                    idx = (i, p, k, d)
-                    sc["T_max_C"][idx] = ds.attrs["T_max_C"]
-                    sc["E_input_J"][idx] = delivered_energy(ds["E_input"].values)[-1]
-                    sc["d_max_mm"][idx] = ds.attrs["d_max_mm"]
-                    sc["steps_off_grid"][idx] = ds.attrs["steps_off_monitor_grid"]
-                    px, py = plate_coordinates(ux, uy, m)
-                    sc["contact_area_mm2"][idx] = cumulated_contact_area_mm2(px, py, phi, contact_shape)
-                    for key, val in (("ux", ux), ("uy", uy), ("T", ds["T"].values), ("E_input", ds["E_input"].values)):
-                        hist[key][idx] = _subsample(val, dt_s, history_step_s)
-                if progress:
-                    progress(
-                        f"appendix B {rec.label} phi {phi:.0f} {name}: T_max 1D/2D "
-                        f"{sc['T_max_C'][i, p, k, 0]:.1f}/{sc['T_max_C'][i, p, k, 1]:.1f} degC"
-                    )
-    n = max(v.size for v in hist["T"].values())
-    step = max(1, int(round(history_step_s / dt_s))) * dt_s
-    units = {  # name -> (units, long_name); contact_area_mm2's long_name is set below
-        "T_max_C": ("degC", "max effective contact temperature"),
-        "E_input_J": ("J", "earthquake input energy at the end of the record"),
-        "d_max_mm": ("mm", "max |bearing displacement|"),
-        "contact_area_mm2": ("mm2", "cumulated contact area on one plate"),
-        "steps_off_grid": ("1", "steps with the slider off the monitor grid"),
-    }
-    dims = ("record", "phi", "model", "dims")
-    out = xr.Dataset(
-        {k: (dims, v, {"units": units[k][0], "long_name": units[k][1]}) for k, v in sc.items()},
-        coords={
-            "record": [r.label for r in present],
-            "rsn": ("record", [r.rsn for r in present], {"units": "1", "long_name": "PEER record sequence number"}),
-            "phi": ("phi", phis, {"units": "mm", "long_name": "slider diameter"}),
-            "model": list(models),
-            "dims": ["1D", "2D"],
-            "time": ("time", np.arange(n) * step, {"units": "s", "long_name": "time of the stored history"}),
-        },
+    thesis = _thesis_mu0s(phis, mu_n, mu0_source)
+    grid = dict(grid_spacing_mm=grid_spacing_mm, grid_extent_mm=grid_extent_mm)
+    sc, mu0, hist = _run_cases(
+        present, base, phis, models, mu_n, Tb_s, mu0_source, dt_s, grid, contact_shape, history_step_s, progress
     )
-    out["contact_area_mm2"].attrs["long_name"] = f"cumulated contact area on one plate ({contact_shape} patch)"
-    long = {
-        "ux": ("mm", "bearing displacement x (C1)"),
-        "uy": ("mm", "bearing displacement y (C2)"),
-        "T": ("degC", "effective contact temperature"),
-        "E_input": ("J", "earthquake input energy"),
-    }
-    for key, (u, ln) in long.items():
-        out[f"hist_{key}"] = ((*dims, "time"), _stack(hist[key], shape, n), {"units": u, "long_name": ln})
-    out["mu0"] = (("phi", "model"), mu0, {"units": "1", "long_name": f"mu0 for mu_n {mu_n}, source {mu0_source!r}"})
-    out["mu0_thesis_extrapolated"] = (
-        "phi",
-        np.array([bool(r0 is not None and r0.extrapolated) for r0, _ in thesis]),
-        {"units": "1", "long_name": "thesis-source mu0 outside the published points (proportional / extended)"},
-    )
-    out["mu0_thesis_basis"] = (
-        "phi",
-        [r0.basis if r0 is not None else f"refused: {why}" for r0, why in thesis],
-        {"long_name": "how the thesis points give mu0 for this slider"},
-    )
+    out = _appendix_b_dataset(present, phis, models, sc, hist, dt_s, history_step_s, contact_shape)
+    _add_mu0(out, mu0, thesis, mu_n, mu0_source)
     if compare_model is not None:
         out = out.merge(
             _compare_sources(

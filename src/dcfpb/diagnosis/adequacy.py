@@ -110,6 +110,71 @@ def share_by_fold(an: AxisAnalysis, per_fold, axes, gaps_after):
     return an.after_gaps(e, gaps_after)
 
 
+def _uniform_offset(an: AxisAnalysis, R) -> float:
+    """The relative friction offset that residual R shows the same everywhere (the correction without an axis)."""
+    return float(
+        np.sum([np.sum(np.sum(r * f, axis=1) * m * wt) for r, f, m, wt in zip(R, an.F, an.m, an.w, strict=False)])
+        / np.sum([np.sum(d) * wt for d, wt in zip(an.den, an.w, strict=False)])
+    )
+
+
+def _unexplained_entries(an: AxisAnalysis, R, axes, share_of) -> list[dict]:
+    """The structure of residual R left unexplained: one entry per axis (its shape in words), or the uniform offset."""
+    ents = []
+    for a in axes or []:
+        sh = an.shape(R, a)
+        w, words = describe_shape(sh)
+        ents.append(
+            {"axis": a, "label": AXES[a][0], "where": w, "words": words, "shape": sh, "share_of_gap": share_of[a]}
+        )
+    if not axes:
+        c = _uniform_offset(an, R)
+        ents.append(
+            {
+                "axis": "uniform",
+                "label": "no axis: the same everywhere",
+                "where": "everywhere",
+                "words": f"the measured friction differs from the model's by about {c:+.1%} everywhere",
+                "shape": None,
+                "share_of_gap": share_of["uniform"],
+            }
+        )
+    return ents
+
+
+def _best_correction_on_top(an: AxisAnalysis, per_fold, axes, gaps_w, tests_w, p_const_w, shrink_w) -> tuple:
+    """(gain, axes, share left, shrinkage, p) of the correction on top of the effect that closes most of the gap."""
+    # the structure of step 1, and the leading structure of the effect's own held-out residual (an effect that
+    # does not fit can move the gap to another axis): the one the correction closes most of counts
+    lead = sorted([a for a in AXES if tests_w[a][2] < ALPHA], key=lambda a: -tests_w[a][0])
+    options = [list(axes)] + ([[lead[0]]] if lead and lead[0] not in axes else [])
+    best = None
+    for opt in options:
+        share_w, after_w = share_by_fold(an, per_fold, opt, gaps_w)
+        p_opt = min(tests_w[a][2] for a in opt) if opt else p_const_w
+        cand = (an.shrink(after_w) - shrink_w, opt, share_w, an.shrink(after_w), p_opt)
+        if best is None or cand[0] > best[0]:
+            best = cand
+    return best
+
+
+def _what_is_left(an: AxisAnalysis, R0, axes, step1, held_R, left_axes, tests_w, const_w, falls_short, shortfall):
+    """(unexplained entries, why) of a partial explanation: the step-1 structure, or what survives the effect."""
+    if falls_short:
+        # the effect does not account for the structure of step 1: that structure is what stays unexplained
+        why = (
+            f"the data-driven correction along {', '.join(AXES[a][0] for a in axes) or 'no axis (uniform)'} "
+            f"closes {shortfall:.0%} more of the held-out gap than it does"
+        )
+        return _unexplained_entries(an, R0, axes, step1), why
+    share_of = {a: tests_w[a][0] for a in left_axes} if left_axes else {}
+    share_of["uniform"] = const_w
+    why = (
+        "the structure along " + ", ".join(AXES[a][0] for a in left_axes) if left_axes else "a uniform friction offset"
+    ) + " survives it"
+    return _unexplained_entries(an, held_R, left_axes, share_of), why
+
+
 def assess(an: AxisAnalysis, where: dict, R0, ev, base, top, claim: float, fold=None) -> dict:
     """Adequacy of ``top`` (the catalogue result to be named, or None) and the unexplained structure.
 
@@ -124,52 +189,14 @@ def assess(an: AxisAnalysis, where: dict, R0, ev, base, top, claim: float, fold=
     rows = {r["axis"]: r for r in where["axes"]}
     step1 = {a: rows[a]["share_of_gap"] for a in axes}
     step1["uniform"] = where["constant_share"]
-
-    def entries(R, axes, share_of):
-        ents = []
-        for a in axes or []:
-            sh = an.shape(R, a)
-            w, words = describe_shape(sh)
-            ents.append(
-                {"axis": a, "label": AXES[a][0], "where": w, "words": words, "shape": sh, "share_of_gap": share_of[a]}
-            )
-        if not axes:
-            c = float(
-                np.sum(
-                    [np.sum(np.sum(r * f, axis=1) * m * wt) for r, f, m, wt in zip(R, an.F, an.m, an.w, strict=False)]
-                )
-                / np.sum([np.sum(d) * wt for d, wt in zip(an.den, an.w, strict=False)])
-            )
-            ents.append(
-                {
-                    "axis": "uniform",
-                    "label": "no axis: the same everywhere",
-                    "where": "everywhere",
-                    "words": f"the measured friction differs from the model's by about {c:+.1%} everywhere",
-                    "shape": None,
-                    "share_of_gap": share_of["uniform"],
-                }
-            )
-        return ents
-
     if top is None:
         if corr["shrink_heldout"] >= claim:
-            out["unexplained"] = entries(R0, axes, step1)
+            out["unexplained"] = _unexplained_entries(an, R0, axes, step1)
         return out
     per_fold, held_R, gaps_w = (fold if fold is not None else fold_residuals(an, ev, base, top))[:3]
     shrink_w = an.shrink(np.asarray(gaps_w))
-    # the structure of step 1, and the leading structure of the effect's own held-out residual (an effect that
-    # does not fit can move the gap to another axis): the one the correction closes most of counts
     tests_w, const_w, p_const_w = an.permutation_test(held_R)
-    lead = sorted([a for a in AXES if tests_w[a][2] < ALPHA], key=lambda a: -tests_w[a][0])
-    options = [list(axes)] + ([[lead[0]]] if lead and lead[0] not in axes else [])
-    best = None
-    for opt in options:
-        share_w, after_w = share_by_fold(an, per_fold, opt, gaps_w)
-        p_opt = min(tests_w[a][2] for a in opt) if opt else p_const_w
-        cand = (an.shrink(after_w) - shrink_w, opt, share_w, an.shrink(after_w), p_opt)
-        if best is None or cand[0] > best[0]:
-            best = cand
+    best = _best_correction_on_top(an, per_fold, axes, gaps_w, tests_w, p_const_w, shrink_w)
     gain, left_axes, share_w, shrink_wg, p_after = best
     survives = bool(p_after < ALPHA and gain >= PAIR_GAIN)
     # consistency of the effect's shrink with the strength of the structure: the cause of a structure closes at
@@ -197,22 +224,9 @@ def assess(an: AxisAnalysis, where: dict, R0, ev, base, top, claim: float, fold=
     }
     corr["on_top_of"] = {"effect": top["effect"], "shrink_heldout": shrink_wg, "gain_over_effect": gain}
     if falls_short or survives:
-        if falls_short:
-            # the effect does not account for the structure of step 1: that structure is what stays unexplained
-            out["unexplained"] = entries(R0, axes, step1)
-            why = (
-                f"the data-driven correction along {', '.join(AXES[a][0] for a in axes) or 'no axis (uniform)'} "
-                f"closes {shortfall:.0%} more of the held-out gap than it does"
-            )
-        else:
-            share_of = {a: tests_w[a][0] for a in left_axes} if left_axes else {}
-            share_of["uniform"] = const_w
-            out["unexplained"] = entries(held_R, left_axes, share_of)
-            why = (
-                "the structure along " + ", ".join(AXES[a][0] for a in left_axes)
-                if left_axes
-                else "a uniform friction offset"
-            ) + " survives it"
+        out["unexplained"], why = _what_is_left(
+            an, R0, axes, step1, held_R, left_axes, tests_w, const_w, falls_short, shortfall
+        )
         out["partial_explanation"] = {
             "effect": top["effect"],
             "params": top["params"],

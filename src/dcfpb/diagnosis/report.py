@@ -288,10 +288,9 @@ def figure_ranking(result, path, rule, cfg, inputs):
     plt.close(fig)
 
 
-def markdown(result, figure_names: dict) -> str:
-    """The report text (figures referenced by relative file name)."""
-    internal = result["_internal"]
-    pred = internal["predictor"]
+def _data_lines(result) -> list[str]:
+    """Title, verdict, the EMULATED banner, and the tests with the baseline they are diagnosed against."""
+    pred = result["_internal"]["predictor"]
     lines = [f"# {title(result)}", ""]
     if result.get("verdict"):
         lines += [f"**Verdict: {result['verdict']}.** {result['verdict_sentence']}", ""]
@@ -315,8 +314,13 @@ def markdown(result, figure_names: dict) -> str:
             f"{'yes' if t.T_sensor_C is not None else 'no'} | {t.order if t.order is not None else '-'} | "
             f"{'EMULATED' if t.emulated else 'no'} |"
         )
+    return lines
+
+
+def _where_lines(result, figure_names: dict) -> list[str]:
+    """Step 1: the baseline gap on the held-out tests, its axes and its share by regime."""
     gb = result["gap_before"]
-    lines += [
+    lines = [
         "",
         "## 1. Where the gap lies",
         "",
@@ -341,7 +345,12 @@ def markdown(result, figure_names: dict) -> str:
         lines.append(f"| {r['name']} | {r['share']:.3f} | {r['fraction']:.3f} | {'**yes**' if r['flagged'] else ''} |")
     if "residual" in figure_names:
         lines += ["", f"![residual against the hysteresis]({figure_names['residual']})"]
-    lines += [
+    return lines
+
+
+def _which_lines(result, figure_names: dict) -> list[str]:
+    """Step 2: the candidates ranked by held-out shrinkage, those not applicable, and the effect named."""
+    lines = [
         "",
         "## 2. Which effect",
         "",
@@ -381,23 +390,30 @@ def markdown(result, figure_names: dict) -> str:
     lines += ["", verdict] + conditional_lines(result) + unexplained_lines(result)
     if "ranking" in figure_names:
         lines += ["", f"![held-out shrinkage]({figure_names['ranking']})"]
-    lines += [
+    return lines
+
+
+def _metric_cell(d: dict, m: str) -> str:
+    """'mean +- spread over folds' of metric m, '-' without a result."""
+    return f"{_f(d.get(m))} +- {_f(d.get(m + '_std'))}" if d else "-"
+
+
+def _how_far_lines(result) -> list[str]:
+    """Step 3: the held-out metrics before / after the top effect and the best pair, and the top effect per fold."""
+    lines = [
         "",
         "## 3. How far it shrinks (held-out tests)",
         "",
         "| metric | before | after (top effect) | after (best pair) |",
         "|---|---|---|---|",
     ]
+    gb = result["gap_before"]
     top = next((r for r in result["ranking"] if r["effect"] == result["top_effect"]), None)
     combo = result.get("combination")
     for m in METRICS:
         a = top["metrics_after"] if top else {}
         c = combo["gap_after"] if combo else {}
-
-        def cell(d, m=m):
-            return f"{_f(d.get(m))} +- {_f(d.get(m + '_std'))}" if d else "-"
-
-        lines.append(f"| {m} | {cell(gb)} | {cell(a)} | {cell(c)} |")
+        lines.append(f"| {m} | {_metric_cell(gb, m)} | {_metric_cell(a, m)} | {_metric_cell(c, m)} |")
     if combo:
         verdict = "one effect is not enough: the pair adds" if combo["needed"] else "not needed: the pair adds only"
         lines += [
@@ -414,7 +430,13 @@ def markdown(result, figure_names: dict) -> str:
                 f"- {f['held_out']}: params {[round(v, 5) for v in f['params']]}, "
                 f"{_f(f['gap_before'])} -> {_f(f['gap_after'])} ({_pct(f['shrink'])})"
             )
-    lines += correction_lines(result)
+    return lines
+
+
+def markdown(result, figure_names: dict) -> str:
+    """The report text (figures referenced by relative file name)."""
+    lines = _data_lines(result) + _where_lines(result, figure_names) + _which_lines(result, figure_names)
+    lines += _how_far_lines(result) + correction_lines(result)
     lines.append("")
     return "\n".join(lines)
 

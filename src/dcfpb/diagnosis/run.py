@@ -123,19 +123,8 @@ def _clean(d: dict) -> dict:
     return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in d.items()}
 
 
-def diagnose(tests, baseline: Baseline, holdout: str = "loo", candidates=None, pairs: bool = True, log=LOG) -> dict:
-    """Run the three-step diagnosis; returns the result dict (the documented JSON keys plus details).
-
-    ``candidates``: restrict the candidate list (default: every applicable effect).
-    """
-    fold_list = folds(tests, holdout)
-    predictor = Predictor(tests, baseline)
-    weight = baseline.temperature_weight
-    ev = Evaluator(predictor, weight)
-    base = baseline.settings()
-    base_preds = [predictor.predict(i, base) for i in range(len(predictor))]
-    regimes = regime_breakdown(predictor, base_preds, weight)
-    masks = flagged_masks(predictor, base_preds, regimes)
+def _candidate_effects(predictor: Predictor, baseline: Baseline, candidates) -> tuple[list[str], dict]:
+    """(candidate effects, {effect: reason}): the applicable catalogue effects, only ``candidates`` when given."""
     cands, skipped = applicable(predictor, baseline)
     if candidates is not None:
         unknown = sorted(set(candidates) - set(CATALOGUE))
@@ -145,18 +134,29 @@ def diagnose(tests, baseline: Baseline, holdout: str = "loo", candidates=None, p
             if n not in candidates:
                 skipped[n] = "not requested"
         cands = [n for n in cands if n in candidates]
+    return cands, skipped
+
+
+def _by_shrink(r):
+    """Sort key: best held-out shrinkage first, NaN last."""
+    return -r["shrink_heldout"] if math.isfinite(r["shrink_heldout"]) else math.inf
+
+
+def _ranked_candidates(ev, base, cands, fold_list, log) -> list[dict]:
+    """Step 2: every candidate fitted per fold, ranked by held-out shrinkage, the leading ones in every shape."""
     results = []
     for name in cands:
         log.info("fitting %s", name)
         # the held-out shrink does not depend on the all-data polish: it is left to the leading candidates
         results.append(evaluate_effect(ev, base, name, fold_list, polish_min_shrink=math.inf))
-
-    def by_shrink(r):
-        return -r["shrink_heldout"] if math.isfinite(r["shrink_heldout"]) else math.inf
-
-    results.sort(key=by_shrink)
+    results.sort(key=_by_shrink)
     choose_shapes(ev, base, results, fold_list, log)
-    results.sort(key=by_shrink)
+    results.sort(key=_by_shrink)
+    return results
+
+
+def _polish_and_sign(ev, base, results, predictor, base_preds, masks, weight) -> None:
+    """In place: exact all-data parameters of the leading candidates, and each candidate's signature."""
     for k, r in enumerate(results):
         if k < POLISH_CANDIDATES and r["shrink_heldout"] >= PAIR_MIN_SHRINK and not r["polished"]:
             polish_result(ev, base, r)
@@ -166,9 +166,10 @@ def diagnose(tests, baseline: Baseline, holdout: str = "loo", candidates=None, p
             if r["shrink_heldout"] >= PAIR_MIN_SHRINK
             else math.nan
         )
-    held = sorted({i for _, h in fold_list for i in h})
-    gap_before = _clean(results[0]["gap_before"] if results else aggregate([ev.metrics(i, base) for i in held]))
-    best = results[0] if results else None
+
+
+def _where_along_axes(ev, base, predictor, base_preds, fold_list, weight):
+    """Step 1 along the axes: (analysis, baseline residual, ``where_axes``, held-out gaps of the correction alone)."""
     an = AxisAnalysis(predictor, base_preds, [ev.gap(i, base) for i in range(len(predictor))], fold_list, weight)
     R0 = an.residual_blocks(base_preds)
     where = where_axes(an, R0)
@@ -179,6 +180,11 @@ def diagnose(tests, baseline: Baseline, holdout: str = "loo", candidates=None, p
         axis_alone = alone_through_model(an, ev, base, where["chosen"])
         corr["shrink_heldout"] = an.shrink(axis_alone)
         corr["gap_after"] = float(np.mean(axis_alone[an.held]))
+    return an, R0, where, axis_alone
+
+
+def _named_effect(an, ev, base, results, best, where, R0, axis_alone):
+    """(top effect or None, conditional tests, adequacy, verdict, reason): the effect named and the verdict."""
     # an effect is named only when it adds to what the data-driven axes already show (dcfpb.diagnosis.conditional)
     leading = [r for r in results if claim_check(r, CLAIM_SHRINK)[0]][:CONDITIONAL_CANDIDATES]
     conditional = [
@@ -190,38 +196,46 @@ def diagnose(tests, baseline: Baseline, holdout: str = "loo", candidates=None, p
     verdict, reason = decide(best, top, [public(c) for c in conditional], adq, CLAIM_SHRINK)
     if verdict == "none":
         top = None
-    combo = None
-    if pairs and results and results[0]["shrink_heldout"] < ONE_IS_ENOUGH:
-        lead = [r for r in results if r["shrink_heldout"] >= PAIR_MIN_SHRINK][:PAIR_CANDIDATES]
-        starts = {r["effect"]: r["values"] for r in results}
-        best = None
-        for a in range(len(lead)):
-            for b in range(a + 1, len(lead)):
-                names = (lead[a]["effect"], lead[b]["effect"])
-                log.info("fitting pair %s + %s", *names)
-                shapes = {r["effect"]: r["shape"] for r in results if r["effect"] in names}
-                pr = evaluate_pair(ev, base, names, starts, fold_list, shapes)
-                if any(r["shape_chosen"] for r in results if r["effect"] in names):
-                    # a shape chosen alone may have absorbed part of the partner: the catalogue forms compete
-                    plain_starts = {r["effect"]: r.get("default_values", r["values"]) for r in results}
-                    plain = evaluate_pair(ev, base, names, plain_starts, fold_list)
-                    if plain["shrink_heldout"] > pr["shrink_heldout"]:
-                        pr = plain
-                if best is None or pr["shrink_heldout"] > best["shrink_heldout"]:
-                    best = pr
-        if best is not None:
-            gain = best["shrink_heldout"] - results[0]["shrink_heldout"]
-            combo = {
-                "effects": best["effects"],
-                "shapes": best["shapes"],
-                "params": best["params"],
-                "gap_after": _clean(best["gap_after"]),
-                "shrink_heldout": best["shrink_heldout"],
-                "shrink_fold_std": best["shrink_fold_std"],
-                "gain_over_single": gain,
-                "needed": bool(gain >= PAIR_GAIN),
-            }
-    ranking = [
+    return top, conditional, adq, verdict, reason
+
+
+def _best_pair(ev, base, results, fold_list, log) -> dict | None:
+    """Step 3: the best pair of the leading candidates (each closing >= 5 % alone) and its gain over one effect."""
+    lead = [r for r in results if r["shrink_heldout"] >= PAIR_MIN_SHRINK][:PAIR_CANDIDATES]
+    starts = {r["effect"]: r["values"] for r in results}
+    best = None
+    for a in range(len(lead)):
+        for b in range(a + 1, len(lead)):
+            names = (lead[a]["effect"], lead[b]["effect"])
+            log.info("fitting pair %s + %s", *names)
+            shapes = {r["effect"]: r["shape"] for r in results if r["effect"] in names}
+            pr = evaluate_pair(ev, base, names, starts, fold_list, shapes)
+            if any(r["shape_chosen"] for r in results if r["effect"] in names):
+                # a shape chosen alone may have absorbed part of the partner: the catalogue forms compete
+                plain_starts = {r["effect"]: r.get("default_values", r["values"]) for r in results}
+                plain = evaluate_pair(ev, base, names, plain_starts, fold_list)
+                if plain["shrink_heldout"] > pr["shrink_heldout"]:
+                    pr = plain
+            if best is None or pr["shrink_heldout"] > best["shrink_heldout"]:
+                best = pr
+    if best is None:
+        return None
+    gain = best["shrink_heldout"] - results[0]["shrink_heldout"]
+    return {
+        "effects": best["effects"],
+        "shapes": best["shapes"],
+        "params": best["params"],
+        "gap_after": _clean(best["gap_after"]),
+        "shrink_heldout": best["shrink_heldout"],
+        "shrink_fold_std": best["shrink_fold_std"],
+        "gain_over_single": gain,
+        "needed": bool(gain >= PAIR_GAIN),
+    }
+
+
+def _ranking_rows(results) -> list[dict]:
+    """The ranking of the result: one entry per candidate, best held-out shrinkage first."""
+    return [
         {
             "effect": r["effect"],
             "shape": r["shape"],
@@ -239,10 +253,36 @@ def diagnose(tests, baseline: Baseline, holdout: str = "loo", candidates=None, p
         }
         for r in results
     ]
+
+
+def diagnose(tests, baseline: Baseline, holdout: str = "loo", candidates=None, pairs: bool = True, log=LOG) -> dict:
+    """Run the three-step diagnosis; returns the result dict (the documented JSON keys plus details).
+
+    ``candidates``: restrict the candidate list (default: every applicable effect).
+    """
+    fold_list = folds(tests, holdout)
+    predictor = Predictor(tests, baseline)
+    weight = baseline.temperature_weight
+    ev = Evaluator(predictor, weight)
+    base = baseline.settings()
+    base_preds = [predictor.predict(i, base) for i in range(len(predictor))]
+    regimes = regime_breakdown(predictor, base_preds, weight)
+    masks = flagged_masks(predictor, base_preds, regimes)
+    cands, skipped = _candidate_effects(predictor, baseline, candidates)
+    results = _ranked_candidates(ev, base, cands, fold_list, log)
+    _polish_and_sign(ev, base, results, predictor, base_preds, masks, weight)
+    held = sorted({i for _, h in fold_list for i in h})
+    gap_before = _clean(results[0]["gap_before"] if results else aggregate([ev.metrics(i, base) for i in held]))
+    best = results[0] if results else None
+    an, R0, where, axis_alone = _where_along_axes(ev, base, predictor, base_preds, fold_list, weight)
+    top, conditional, adq, verdict, reason = _named_effect(an, ev, base, results, best, where, R0, axis_alone)
+    combo = None
+    if pairs and results and results[0]["shrink_heldout"] < ONE_IS_ENOUGH:
+        combo = _best_pair(ev, base, results, fold_list, log)
     out = {
         "gap_before": gap_before,
         "regimes": regimes,
-        "ranking": ranking,
+        "ranking": _ranking_rows(results),
         "top_effect": top["effect"] if top else None,
         "unexplained": adq["unexplained"],
         "conditional": [public(c) for c in conditional],

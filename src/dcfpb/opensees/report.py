@@ -225,9 +225,9 @@ def _pivot_table(expl: pd.DataFrame, mode: str, value: str) -> str:
     return markdown_table(wide)
 
 
-def markdown_report(main: pd.DataFrame, expl: pd.DataFrame, meta: dict) -> str:
-    """The Markdown report (all numbers from the two tables and meta)."""
-    lines = [
+def _setup_lines(meta: dict) -> list[str]:
+    """Title, the common SDOF of both programs and how the timings were taken."""
+    return [
         "# dcfpb vs OpenSees FPBearingPTV: agreement and speed",
         "",
         "Same SDOF in both programs: rigid mass on one single-concave bearing (effective radius 4500 mm, "
@@ -247,6 +247,12 @@ def markdown_report(main: pd.DataFrame, expl: pd.DataFrame, meta: dict) -> str:
         "The thesis has no OpenSees comparison, so there "
         "is no thesis column.",
         "",
+    ]
+
+
+def _agreement_lines(main: pd.DataFrame) -> list[str]:
+    """The agreement table: peak displacement, peak temperature (rise) and force-history NRMSE per case."""
+    return [
         "## Results",
         "",
         "d_rel_err = (d_dcfpb - d_opensees) / d_opensees; T_rise_rel_err is the same on the peak temperature "
@@ -268,9 +274,12 @@ def markdown_report(main: pd.DataFrame, expl: pd.DataFrame, meta: dict) -> str:
             ],
         ),
         "",
-        "## Speed",
-        "",
     ]
+
+
+def _speed_lines(main: pd.DataFrame) -> list[str]:
+    """The speed table (with the share of OpenSees's time in its O(N^2) heat sum when timed) and its range."""
+    lines = ["## Speed", ""]
     speed_cols = ["record", "dims", "length_s", "n_steps", "t_dcfpb_s", "t_opensees_s", "speedup"]
     if "t_opensees_noheat_s" in main:
         speed_cols += ["t_opensees_noheat_s", "heat_share_opensees"]
@@ -286,49 +295,57 @@ def markdown_report(main: pd.DataFrame, expl: pd.DataFrame, meta: dict) -> str:
         "length because FPBearingPTV's temperature costs O(N^2).",
         "",
     ]
-    lines += ["## Differences above 2 % and what explains them", ""]
-    if not expl.empty:
-        lines += [
-            "Each FPBearingPTV modelling choice is switched on in dcfpb (through its hooks, see "
-            "`dcfpb.opensees.emulate`): `pi_22_7` (p = N/(22/7 r^2), heat gain with 22/7, heated "
-            "while |u| < r sqrt(22/28)), `kT_0789` (kT = 0.789(...) instead of 0.79(...)), `quadrature` (their "
-            "rectangle rule of eq 2-18, dt/sqrt(tau) at the old end of each step: reads low), "
-            "`heat_sticking` (flux mu p |v| also while sticking), `sphere_speed` (speed "
-            "including the vertical component on the sphere), `velocity_lag` (kv from the previous step's speed: "
-            "their factors are set once per step at the Newmark predictor). Switches are added one after the "
-            "other (cumulative); pp = percentage points of the gap to OpenSees.",
-            "",
-        ]
-        bullets = explanations(main, expl)
-        lines += bullets or ["No difference above 2 %."]
-        lines += [""]
-        lines += [
-            "### Gap of the peak displacement to OpenSees as switches are added",
-            "",
-            _pivot_table(expl, "cumulative", "d_gap_to_opensees"),
-            "",
-            "### Gap of the peak temperature rise (the temperature that enters mu)",
-            "",
-            _pivot_table(expl, "cumulative", "T_rise_gap_to_opensees"),
-            "",
-            "### Force-history NRMSE against OpenSees",
-            "",
-            _pivot_table(expl, "cumulative", "F_nrmse"),
-            "",
-            "### One switch at a time: change of dcfpb's peak displacement",
-            "",
-            _pivot_table(expl, "alone", "d_change_vs_dcfpb"),
-            "",
-            "All rows, with the number of fixed-point runs and the spread of the peak, are in `opensees_explain.csv`.",
-            "",
-        ]
-        lines += [
-            "`runs`: dcfpb runs of the fixed point that feeds the OpenSees-style temperature/speed back "
-            "through `T_override_c` / `v_override_mm_s`; `d_spread`: relative spread of the peak over the last "
-            "runs when stick-slip switching late in a record keeps a few steps flipping.",
-            "",
-        ]
+    return lines
+
+
+def _switch_lines(main: pd.DataFrame, expl: pd.DataFrame) -> list[str]:
+    """The FPBearingPTV switches added one by one in dcfpb: the gap each closes, per case and metric."""
+    lines = [
+        "Each FPBearingPTV modelling choice is switched on in dcfpb (through its hooks, see "
+        "`dcfpb.opensees.emulate`): `pi_22_7` (p = N/(22/7 r^2), heat gain with 22/7, heated "
+        "while |u| < r sqrt(22/28)), `kT_0789` (kT = 0.789(...) instead of 0.79(...)), `quadrature` (their "
+        "rectangle rule of eq 2-18, dt/sqrt(tau) at the old end of each step: reads low), "
+        "`heat_sticking` (flux mu p |v| also while sticking), `sphere_speed` (speed "
+        "including the vertical component on the sphere), `velocity_lag` (kv from the previous step's speed: "
+        "their factors are set once per step at the Newmark predictor). Switches are added one after the "
+        "other (cumulative); pp = percentage points of the gap to OpenSees.",
+        "",
+    ]
+    bullets = explanations(main, expl)
+    lines += bullets or ["No difference above 2 %."]
+    lines += [""]
     lines += [
+        "### Gap of the peak displacement to OpenSees as switches are added",
+        "",
+        _pivot_table(expl, "cumulative", "d_gap_to_opensees"),
+        "",
+        "### Gap of the peak temperature rise (the temperature that enters mu)",
+        "",
+        _pivot_table(expl, "cumulative", "T_rise_gap_to_opensees"),
+        "",
+        "### Force-history NRMSE against OpenSees",
+        "",
+        _pivot_table(expl, "cumulative", "F_nrmse"),
+        "",
+        "### One switch at a time: change of dcfpb's peak displacement",
+        "",
+        _pivot_table(expl, "alone", "d_change_vs_dcfpb"),
+        "",
+        "All rows, with the number of fixed-point runs and the spread of the peak, are in `opensees_explain.csv`.",
+        "",
+    ]
+    lines += [
+        "`runs`: dcfpb runs of the fixed point that feeds the OpenSees-style temperature/speed back "
+        "through `T_override_c` / `v_override_mm_s`; `d_spread`: relative spread of the peak over the last "
+        "runs when stick-slip switching late in a record keeps a few steps flipping.",
+        "",
+    ]
+    return lines
+
+
+def _residual_lines(main: pd.DataFrame) -> list[str]:
+    """What no switch covers (pendulum stiffness, step scheme), bounded rather than switched."""
+    lines = [
         "### What is left after every switch",
         "",
         "Two differences have no dcfpb hook and are bounded instead: FPBearingPTV's pendulum stiffness "
@@ -353,32 +370,40 @@ def markdown_report(main: pd.DataFrame, expl: pd.DataFrame, meta: dict) -> str:
         if c in main
     ]
     lines += [_table(main, res_cols), ""]
-    if "d_dcfpb_double_mm" in main:
-        lines += [
-            "### Kinematics",
-            "",
-            "FPBearingPTV is a single concave surface, so dcfpb runs with `kinematics='single'` (slider at d, "
-            "sliding at v). The same stiffness as a DCFP bearing (two plates of 2250 mm, dcfpb's default "
-            "kinematics) heats each plate at half the flux along half the path: the comparison would then "
-            "mix kinematics into every gap.",
-            "",
-            _table(
-                main,
-                [
-                    "record",
-                    "dims",
-                    "length_s",
-                    "d_dcfpb_mm",
-                    "d_dcfpb_double_mm",
-                    "d_opensees_mm",
-                    "T_dcfpb_C",
-                    "T_dcfpb_double_C",
-                    "T_opensees_C",
-                ],
-            ),
-            "",
-        ]
-    lines += ["## Notes", ""]
+    return lines
+
+
+def _kinematics_lines(main: pd.DataFrame) -> list[str]:
+    """Why the comparison runs dcfpb on a single surface: the DCFP kinematics beside it."""
+    return [
+        "### Kinematics",
+        "",
+        "FPBearingPTV is a single concave surface, so dcfpb runs with `kinematics='single'` (slider at d, "
+        "sliding at v). The same stiffness as a DCFP bearing (two plates of 2250 mm, dcfpb's default "
+        "kinematics) heats each plate at half the flux along half the path: the comparison would then "
+        "mix kinematics into every gap.",
+        "",
+        _table(
+            main,
+            [
+                "record",
+                "dims",
+                "length_s",
+                "d_dcfpb_mm",
+                "d_dcfpb_double_mm",
+                "d_opensees_mm",
+                "T_dcfpb_C",
+                "T_dcfpb_double_C",
+                "T_opensees_C",
+            ],
+        ),
+        "",
+    ]
+
+
+def _note_lines(main: pd.DataFrame, expl: pd.DataFrame, meta: dict) -> list[str]:
+    """Notes: cases without sliding, switch runs short of the history tolerance, FPBearingPTV's fixed facts."""
+    lines = ["## Notes", ""]
     still = main[main.d_opensees_mm < 1.0]
     if len(still):
         cases = ", ".join(f"RSN {int(r.record)} {int(r.dims)}D {r.length_s:g} s" for r in still.itertuples())
@@ -407,6 +432,19 @@ def markdown_report(main: pd.DataFrame, expl: pd.DataFrame, meta: dict) -> str:
         f"- Generated {meta['created']} by `{meta['command'].strip()}`.",
         "",
     ]
+    return lines
+
+
+def markdown_report(main: pd.DataFrame, expl: pd.DataFrame, meta: dict) -> str:
+    """The Markdown report (all numbers from the two tables and meta)."""
+    lines = _setup_lines(meta) + _agreement_lines(main) + _speed_lines(main)
+    lines += ["## Differences above 2 % and what explains them", ""]
+    if not expl.empty:
+        lines += _switch_lines(main, expl)
+    lines += _residual_lines(main)
+    if "d_dcfpb_double_mm" in main:
+        lines += _kinematics_lines(main)
+    lines += _note_lines(main, expl, meta)
     return "\n".join(lines)
 
 

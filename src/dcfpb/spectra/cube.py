@@ -177,24 +177,30 @@ def compute_spectra(
     return ds
 
 
-def assemble_cube(res, cr: ClassRecords, pairs, grid: SpectraGrid, table: xr.Dataset, runs: int) -> xr.Dataset:
-    """The cube from batch results ``res`` (record, mu_n, Tb, model, N_OUT); ``pairs``: [(rsn, class, record)]."""
-    rsns = [rsn for rsn, _, _ in pairs]
-    records = {r[0]: r for r in cr.records()}
-    meta = {rsn: r[2] for rsn, r in records.items()}
+def _both(res, c1: int, c2: int) -> np.ndarray:
+    """The 1D and 2D outputs of the batch results stacked along ``dims``."""
+    return np.stack([res[..., c1], res[..., c2]], axis=3)
+
+
+def _response_variables(res, grid: SpectraGrid, table: xr.Dataset) -> dict:
+    """Peak responses of every cell (1D, 2D and the eta_T run of section 3.5.3) and the mu0 they ran with."""
     dims5 = ("record", "mu_n", "Tb_s", "dims", "model")
     dims4 = ("record", "mu_n", "Tb_s", "model")
-
-    def both(c1, c2):
-        return np.stack([res[..., c1], res[..., c2]], axis=3)
-
     data = {
-        "d_mm": (dims5, both(B.OUT_D1, B.OUT_D2), {"units": "mm", "long_name": "max resultant bearing displacement d"}),
-        "a_g": (dims5, both(B.OUT_A1, B.OUT_A2), {"units": "g", "long_name": "max superstructure acceleration |F|/m"}),
-        "T_max_c": (dims5, both(B.OUT_T1, B.OUT_T2), {"units": "degC", "long_name": "max contact temperature"}),
+        "d_mm": (
+            dims5,
+            _both(res, B.OUT_D1, B.OUT_D2),
+            {"units": "mm", "long_name": "max resultant bearing displacement d"},
+        ),
+        "a_g": (
+            dims5,
+            _both(res, B.OUT_A1, B.OUT_A2),
+            {"units": "g", "long_name": "max superstructure acceleration |F|/m"},
+        ),
+        "T_max_c": (dims5, _both(res, B.OUT_T1, B.OUT_T2), {"units": "degC", "long_name": "max contact temperature"}),
         "off_grid_steps": (
             dims5,
-            both(B.OUT_OFF1, B.OUT_OFF2),
+            _both(res, B.OUT_OFF1, B.OUT_OFF2),
             {"units": "1", "long_name": "steps with the slider off the precise monitor grid"},
         ),
         "d_txy_mm": (
@@ -221,8 +227,14 @@ def assemble_cube(res, cr: ClassRecords, pairs, grid: SpectraGrid, table: xr.Dat
     for name in ("mu0_thesis", "mu0_thesis_basis", "mu0_thesis_extrapolated", "mu0_calibrated", "mu0_published"):
         if name in table:  # both sources side by side (Tables 4-7, 4-9, 4-10)
             data[name] = (table[name].dims, table[name].values, dict(table[name].attrs))
-    classes = list(cr.members) + list(cr.empty)
-    classes += [c for c in cr.thesis_members if c not in classes]
+    return data
+
+
+def _cube_coords(cr: ClassRecords, pairs, grid: SpectraGrid, classes: list) -> dict:
+    """The grid axes (record, mu_n, Tb, dims, model), Rs of eq 4-2, the classes and the records' metadata."""
+    rsns = [rsn for rsn, _, _ in pairs]
+    records = {r[0]: r for r in cr.records()}
+    meta = {rsn: r[2] for rsn, r in records.items()}
     coords = {
         "record": (
             "record",
@@ -260,34 +272,50 @@ def assemble_cube(res, cr: ClassRecords, pairs, grid: SpectraGrid, table: xr.Dat
             np.array([np.nan if meta[r][key] is None else float(meta[r][key]) for r in rsns]),
             {"units": u, "long_name": long_name},
         )
-    data["n_records"] = (
-        "class_name",
-        np.array([len(cr.members.get(c, [])) for c in classes]),
-        {"units": "1", "long_name": "records in the class"},
-    )
-    data["n_records_thesis_tables"] = (
-        "class_name",
-        np.array([len(cr.thesis_members.get(c, [])) for c in classes]),
-        {
-            "units": "1",
-            "long_name": "records of the class's thesis table present in the catalogues (record set thesis_tables)",
-        },
-    )
-    data["n_thesis_table"] = (
-        "class_name",
-        np.array([len(cr.thesis_rsns.get(c, [])) for c in classes]),
-        {"units": "1", "long_name": "records the class's thesis table lists (Tables 4-2..4-6)"},
-    )
-    data["thesis_records_missing"] = (
-        "class_name",
-        [" ".join(str(r) for r in cr.thesis_missing(c)) for c in classes],
-        {"long_name": "RSNs of the class's thesis table missing from the catalogues"},
-    )
-    data["class_note"] = (
-        "class_name",
-        [cr.empty.get(c, "") for c in classes],
-        {"long_name": "why the class is empty ('' if it has records)"},
-    )
+    return coords
+
+
+def _class_variables(cr: ClassRecords, classes: list) -> dict:
+    """Per class: records classified, records of its thesis table present / listed / missing, why it is empty."""
+    return {
+        "n_records": (
+            "class_name",
+            np.array([len(cr.members.get(c, [])) for c in classes]),
+            {"units": "1", "long_name": "records in the class"},
+        ),
+        "n_records_thesis_tables": (
+            "class_name",
+            np.array([len(cr.thesis_members.get(c, [])) for c in classes]),
+            {
+                "units": "1",
+                "long_name": "records of the class's thesis table present in the catalogues (record set thesis_tables)",
+            },
+        ),
+        "n_thesis_table": (
+            "class_name",
+            np.array([len(cr.thesis_rsns.get(c, [])) for c in classes]),
+            {"units": "1", "long_name": "records the class's thesis table lists (Tables 4-2..4-6)"},
+        ),
+        "thesis_records_missing": (
+            "class_name",
+            [" ".join(str(r) for r in cr.thesis_missing(c)) for c in classes],
+            {"long_name": "RSNs of the class's thesis table missing from the catalogues"},
+        ),
+        "class_note": (
+            "class_name",
+            [cr.empty.get(c, "") for c in classes],
+            {"long_name": "why the class is empty ('' if it has records)"},
+        ),
+    }
+
+
+def assemble_cube(res, cr: ClassRecords, pairs, grid: SpectraGrid, table: xr.Dataset, runs: int) -> xr.Dataset:
+    """The cube from batch results ``res`` (record, mu_n, Tb, model, N_OUT); ``pairs``: [(rsn, class, record)]."""
+    classes = list(cr.members) + list(cr.empty)
+    classes += [c for c in cr.thesis_members if c not in classes]
+    data = _response_variables(res, grid, table)
+    coords = _cube_coords(cr, pairs, grid, classes)
+    data.update(_class_variables(cr, classes))
     ds = xr.Dataset(data, coords=coords)
     ds.attrs["title"] = "dcfpb response spectra over mu_n x Tb (thesis chapter 4)"
     ds.attrs["runs"] = ",".join(n for b, n in ((B.RUN_1D, "1D"), (B.RUN_2D, "2D"), (B.RUN_TXY, "eta_T")) if runs & b)

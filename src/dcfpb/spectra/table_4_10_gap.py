@@ -302,81 +302,82 @@ def attribute_mu(mu_thesis: float, ref_mu: float, alternatives: dict) -> Attribu
 
 
 # --------------------------------------------------------------------------- the diagnosis
-def diagnose_row(row: RowInputs, chosen: str | None) -> dict:
-    """All measured gaps of one row: {'records': long rows, 'd': Attribution, 'a': Attribution, 'mu': Attribution}."""
-    k = row.cell
-    ref_d, ref_a = row.d_rec["ref"], row.a_rec["ref"]
-    dm, am = _mean(ref_d), _mean(ref_a)
-    base = {"class": row.cls, "Tb_s": row.Tb_s, "mu_n_thesis": row.mu_n_thesis}
-    th = {"d_1d_mm_thesis": row.d_thesis, "a_1d_g_thesis": row.a_thesis}
-    recs = []
+def _gap_record(row: RowInputs, factor, variant, at, mu_sel, d, a, n, note="") -> dict:
+    """One row of the long table: a factor's variant, its d_1D / a_1D and their gaps to Table 4-10."""
+    return {
+        "class": row.cls,
+        "Tb_s": row.Tb_s,
+        "mu_n_thesis": row.mu_n_thesis,
+        "factor": factor,
+        "variant": variant,
+        "at": at,
+        "n_records": n,
+        "mu_n_selected": mu_sel,
+        "d_1d_mm": d,
+        "a_1d_g": a,
+        "d_1d_mm_thesis": row.d_thesis,
+        "a_1d_g_thesis": row.a_thesis,
+        "d_1d_gap_pct": gap_pct(d, row.d_thesis),
+        "a_1d_gap_pct": gap_pct(a, row.a_thesis),
+        "note": note,
+    }
 
-    def add(factor, variant, at, mu_sel, d, a, n, note=""):
-        recs.append(
-            {
-                **base,
-                "factor": factor,
-                "variant": variant,
-                "at": at,
-                "n_records": n,
-                "mu_n_selected": mu_sel,
-                "d_1d_mm": d,
-                "a_1d_g": a,
-                **th,
-                "d_1d_gap_pct": gap_pct(d, row.d_thesis),
-                "a_1d_gap_pct": gap_pct(a, row.a_thesis),
-                "note": note,
-            }
-        )
 
-    def at_mu(mu_sel, d_arr, a_arr):
-        hit = np.flatnonzero(np.isclose(row.mu_n, mu_sel, rtol=0, atol=1e-9)) if np.isfinite(mu_sel) else []
-        return (float(d_arr[hit[0]]), float(a_arr[hit[0]])) if len(hit) else (math.nan, math.nan)
+def _at_mu(row: RowInputs, mu_sel, d_arr, a_arr) -> tuple[float, float]:
+    """(d, a) of the spectra at the selected mu_n; NaN where nothing is selected."""
+    hit = np.flatnonzero(np.isclose(row.mu_n, mu_sel, rtol=0, atol=1e-9)) if np.isfinite(mu_sel) else []
+    return (float(d_arr[hit[0]]), float(a_arr[hit[0]])) if len(hit) else (math.nan, math.nan)
 
-    n = ref_d.shape[0]
-    ref_mu = select_mu(row, dm, am)
-    d_cell = float(dm[k]) if k is not None else math.nan
-    a_cell = float(am[k]) if k is not None else math.nan
-    add("reference", "thesis_tables, thesis mu0, C1, mean", "thesis cell", ref_mu, d_cell, a_cell, n)
-    alt_d, alt_a, alt_mu, bounds_d, bounds_a = {}, {}, {}, {}, {}
-    # 1 record set, 7 mu0 source: the same cell with other records / other mu0
+
+def _other_input_rows(row: RowInputs, k) -> tuple[list, dict, dict, dict]:
+    """Factors 1 and 7 (record set classified, mu0 calibrated): (rows, d gaps, a gaps, mu_n selected)."""
+    recs, alt_d, alt_a, alt_mu = [], {}, {}, {}
     for key, variant in (("classified", "record set classified"), ("calibrated", "mu0 source calibrated")):
         if key not in row.d_rec:
             continue
         dd, aa = _mean(row.d_rec[key]), _mean(row.a_rec[key])
         mu_k = select_mu(row, dd, aa)
         dk, ak = (float(dd[k]), float(aa[k])) if k is not None else (math.nan, math.nan)
-        add(
-            "record_set" if key == "classified" else "mu0_source",
-            variant,
-            "thesis cell",
-            mu_k,
-            dk,
-            ak,
-            len(row.d_rec[key]),
-        )
+        factor = "record_set" if key == "classified" else "mu0_source"
+        recs.append(_gap_record(row, factor, variant, "thesis cell", mu_k, dk, ak, len(row.d_rec[key])))
         alt_d[key], alt_a[key], alt_mu[key] = gap_pct(dk, row.d_thesis), gap_pct(ak, row.a_thesis), mu_k
-    # 2 records: leave one out, missing records
-    if k is not None:
-        for arr, target, bnd in (
-            (ref_d[:, k], row.d_thesis, bounds_d),
-            (ref_a[:, k], row.a_thesis, bounds_a),
-        ):
-            loo = leave_one_out_means(arr)
-            if np.isfinite(loo).any():
-                i_lo, i_hi = int(np.nanargmin(loo)), int(np.nanargmax(loo))
-                bnd["one_record"] = (gap_pct(loo[i_lo], target), gap_pct(loo[i_hi], target))
-                best = int(np.nanargmin(np.abs(loo - target)))
-                bnd["one_record_rsn"] = int(row.rsns[best])
-                bnd["one_record_best"] = gap_pct(loo[best], target)
-            lo, hi = missing_record_range(arr, row.n_listed - n)
-            if row.n_listed > n:
-                bnd["missing"] = (gap_pct(lo, target), gap_pct(hi, target))
-        for variant, pick in (("lowest", np.nanargmin), ("highest", np.nanargmax)):
-            ld, la = leave_one_out_means(ref_d[:, k]), leave_one_out_means(ref_a[:, k])
-            if np.isfinite(ld).any():
-                i, j = int(pick(ld)), int(pick(la))
-                add(
+    return recs, alt_d, alt_a, alt_mu
+
+
+def _record_bounds(row: RowInputs, k, ref_d, ref_a, n) -> tuple[dict, dict]:
+    """Factor 2 as bounds of the d / a gaps: the leave-one-out range and the range with the missing records."""
+    bounds_d, bounds_a = {}, {}
+    if k is None:
+        return bounds_d, bounds_a
+    for arr, target, bnd in (
+        (ref_d[:, k], row.d_thesis, bounds_d),
+        (ref_a[:, k], row.a_thesis, bounds_a),
+    ):
+        loo = leave_one_out_means(arr)
+        if np.isfinite(loo).any():
+            i_lo, i_hi = int(np.nanargmin(loo)), int(np.nanargmax(loo))
+            bnd["one_record"] = (gap_pct(loo[i_lo], target), gap_pct(loo[i_hi], target))
+            best = int(np.nanargmin(np.abs(loo - target)))
+            bnd["one_record_rsn"] = int(row.rsns[best])
+            bnd["one_record_best"] = gap_pct(loo[best], target)
+        lo, hi = missing_record_range(arr, row.n_listed - n)
+        if row.n_listed > n:
+            bnd["missing"] = (gap_pct(lo, target), gap_pct(hi, target))
+    return bounds_d, bounds_a
+
+
+def _record_rows(row: RowInputs, k, ref_d, ref_a, n) -> list[dict]:
+    """Factor 2 as rows: the lowest / highest leave-one-out class means and the means with the missing records."""
+    recs = []
+    if k is None:
+        return recs
+    for variant, pick in (("lowest", np.nanargmin), ("highest", np.nanargmax)):
+        ld, la = leave_one_out_means(ref_d[:, k]), leave_one_out_means(ref_a[:, k])
+        if np.isfinite(ld).any():
+            i, j = int(pick(ld)), int(pick(la))
+            recs.append(
+                _gap_record(
+                    row,
                     "records",
                     f"one record left out, {variant} mean",
                     "thesis cell",
@@ -386,46 +387,102 @@ def diagnose_row(row: RowInputs, chosen: str | None) -> dict:
                     n - 1,
                     f"d: RSN {row.rsns[i]} left out; a: RSN {row.rsns[j]} left out",
                 )
-        if row.n_listed > n:
-            (dlo, dhi), (alo, ahi) = (
-                missing_record_range(ref_d[:, k], row.n_listed - n),
-                missing_record_range(ref_a[:, k], row.n_listed - n),
             )
-            note = (
-                f"{row.n_listed - n} of {row.n_listed} listed records missing, each within the present records' range"
+    if row.n_listed > n:
+        (dlo, dhi), (alo, ahi) = (
+            missing_record_range(ref_d[:, k], row.n_listed - n),
+            missing_record_range(ref_a[:, k], row.n_listed - n),
+        )
+        note = f"{row.n_listed - n} of {row.n_listed} listed records missing, each within the present records' range"
+        recs.append(
+            _gap_record(
+                row, "records", "missing records, lowest mean", "thesis cell", math.nan, dlo, alo, row.n_listed, note
             )
-            add("records", "missing records, lowest mean", "thesis cell", math.nan, dlo, alo, row.n_listed, note)
-            add("records", "missing records, highest mean", "thesis cell", math.nan, dhi, ahi, row.n_listed, note)
-    # 3 mu_n resolution
+        )
+        recs.append(
+            _gap_record(
+                row, "records", "missing records, highest mean", "thesis cell", math.nan, dhi, ahi, row.n_listed, note
+            )
+        )
+    return recs
+
+
+def _resolution_rows(row: RowInputs, dm, am, ref_mu, n) -> tuple[list, float]:
+    """Factor 3: the utopia optimum on the Table 4-7 grid and on the fine grid; (rows, mu_n on the table grid)."""
     grid_mu = select_mu(row, dm, am, cells=row.on_table_grid)
-    gd, ga = at_mu(grid_mu, dm, am)
-    add("mu_n_resolution", "Table 4-7 grid (utopia)", "selected cell", grid_mu, gd, ga, n)
-    fd, fa = at_mu(ref_mu, dm, am)
-    add("mu_n_resolution", "fine grid (utopia)", "selected cell", ref_mu, fd, fa, n)
-    alt_mu["table_grid"] = grid_mu
-    # 4 selection rules
+    gd, ga = _at_mu(row, grid_mu, dm, am)
+    fd, fa = _at_mu(row, ref_mu, dm, am)
+    recs = [
+        _gap_record(row, "mu_n_resolution", "Table 4-7 grid (utopia)", "selected cell", grid_mu, gd, ga, n),
+        _gap_record(row, "mu_n_resolution", "fine grid (utopia)", "selected cell", ref_mu, fd, fa, n),
+    ]
+    return recs, grid_mu
+
+
+def _rule_rows(row: RowInputs, dm, am, chosen, n) -> tuple[list, dict]:
+    """Factor 4: the pick of every selection rule on the class means; (rows, {'rule <name>': mu_n} but utopia)."""
     role = "choice" if row.cls in CHOICE_CLASSES else "held out"
+    recs, picks = [], {}
     for r in RULES:
         m = select_mu(row, dm, am, r.name)
-        rd, ra = at_mu(m, dm, am)
-        add("selection_rule", r.name + (" (chosen)" if r.name == chosen else ""), "selected cell", m, rd, ra, n, role)
+        rd, ra = _at_mu(row, m, dm, am)
+        variant = r.name + (" (chosen)" if r.name == chosen else "")
+        recs.append(_gap_record(row, "selection_rule", variant, "selected cell", m, rd, ra, n, role))
         if r.name != "utopia":
-            alt_mu[f"rule {r.name}"] = m
-    # 5 component
-    if k is not None and row.c2_d is not None:
-        stats = component_statistics(ref_d[:, k], ref_a[:, k], row.c2_d, row.c2_a, row.pgv_c1, row.pgv_c2)
-        n_swap = int(np.sum(row.pgv_c2 > row.pgv_c1))
-        for key in ("C2", "worse", "larger_pgv"):
-            d_c, a_c = stats[key]
-            note = f"C2 has the larger PGV in {n_swap} of {n} records" if key == "larger_pgv" else ""
-            add("component", ALTERNATIVES[key], "thesis cell", math.nan, d_c, a_c, n, note)
-            alt_d[key], alt_a[key] = gap_pct(d_c, row.d_thesis), gap_pct(a_c, row.a_thesis)
-    # 6 statistic
+            picks[f"rule {r.name}"] = m
+    return recs, picks
+
+
+def _component_rows(row: RowInputs, k, ref_d, ref_a, n) -> tuple[list, dict, dict]:
+    """Factor 5: C2 alone, the worse of C1/C2 and the larger-PGV component at the thesis cell; (rows, d, a gaps)."""
+    recs, alt_d, alt_a = [], {}, {}
+    if k is None or row.c2_d is None:
+        return recs, alt_d, alt_a
+    stats = component_statistics(ref_d[:, k], ref_a[:, k], row.c2_d, row.c2_a, row.pgv_c1, row.pgv_c2)
+    n_swap = int(np.sum(row.pgv_c2 > row.pgv_c1))
+    for key in ("C2", "worse", "larger_pgv"):
+        d_c, a_c = stats[key]
+        note = f"C2 has the larger PGV in {n_swap} of {n} records" if key == "larger_pgv" else ""
+        recs.append(_gap_record(row, "component", ALTERNATIVES[key], "thesis cell", math.nan, d_c, a_c, n, note))
+        alt_d[key], alt_a[key] = gap_pct(d_c, row.d_thesis), gap_pct(a_c, row.a_thesis)
+    return recs, alt_d, alt_a
+
+
+def _median_row(row: RowInputs, k, ref_d, ref_a, n) -> tuple[dict, float, float, float]:
+    """Factor 6: the class median instead of the mean; (row, d gap, a gap, mu_n selected)."""
     dmed, amed = _median(ref_d), _median(ref_a)
     med_mu = select_mu(row, dmed, amed)
     dk, ak = (float(dmed[k]), float(amed[k])) if k is not None else (math.nan, math.nan)
-    add("statistic", "class median", "thesis cell", med_mu, dk, ak, n)
-    alt_d["median"], alt_a["median"], alt_mu["median"] = gap_pct(dk, row.d_thesis), gap_pct(ak, row.a_thesis), med_mu
+    rec = _gap_record(row, "statistic", "class median", "thesis cell", med_mu, dk, ak, n)
+    return rec, gap_pct(dk, row.d_thesis), gap_pct(ak, row.a_thesis), med_mu
+
+
+def diagnose_row(row: RowInputs, chosen: str | None) -> dict:
+    """All measured gaps of one row: {'records': long rows, 'd': Attribution, 'a': Attribution, 'mu': Attribution}."""
+    k = row.cell
+    ref_d, ref_a = row.d_rec["ref"], row.a_rec["ref"]
+    dm, am = _mean(ref_d), _mean(ref_a)
+    n = ref_d.shape[0]
+    ref_mu = select_mu(row, dm, am)
+    d_cell = float(dm[k]) if k is not None else math.nan
+    a_cell = float(am[k]) if k is not None else math.nan
+    recs = [
+        _gap_record(row, "reference", "thesis_tables, thesis mu0, C1, mean", "thesis cell", ref_mu, d_cell, a_cell, n)
+    ]
+    other, alt_d, alt_a, alt_mu = _other_input_rows(row, k)
+    bounds_d, bounds_a = _record_bounds(row, k, ref_d, ref_a, n)
+    resolution, grid_mu = _resolution_rows(row, dm, am, ref_mu, n)
+    rules, rule_mu = _rule_rows(row, dm, am, chosen, n)
+    components, comp_d, comp_a = _component_rows(row, k, ref_d, ref_a, n)
+    median, alt_d_med, alt_a_med, med_mu = _median_row(row, k, ref_d, ref_a, n)
+    # long rows in factor order 1/7, 2, 3, 4, 5, 6; the alternatives in the order the attribution breaks ties by
+    recs += other + _record_rows(row, k, ref_d, ref_a, n) + resolution + rules + components + [median]
+    alt_d.update(comp_d)
+    alt_a.update(comp_a)
+    alt_d["median"], alt_a["median"] = alt_d_med, alt_a_med
+    alt_mu["table_grid"] = grid_mu
+    alt_mu.update(rule_mu)
+    alt_mu["median"] = med_mu
     if chosen is not None and chosen != "utopia":
         alt_mu = {f"rule {chosen}": alt_mu.pop(f"rule {chosen}"), **alt_mu}
     return {

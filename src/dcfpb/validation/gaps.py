@@ -172,25 +172,9 @@ def implied_mu0(
     return out
 
 
-def gap_table(
-    values: dict,
-    lab: xr.Dataset,
-    ref20: xr.Dataset,
-    orbits: xr.Dataset | None,
-    response: xr.Dataset | None,
-    protocol_23: pd.DataFrame | None = None,
-    implied_mu0: dict | None = None,
-) -> pd.DataFrame:
-    """Every comparison row (see the module docstring); ``implied_mu0`` from ``implied_mu0()``.
-
-    The phi200 rows T02 a / T05 d follow the thesis's argument of eqs 2-13..2-17: the ratio
-    mu(50 mm/s, a) / mu(400 mm/s, d), the temperatures behind beta(44 degC) and beta(103 degC), and
-    the beta-eliminated velocity factor.
-    """
+def _mu0_trend_rows(values: dict, lab: xr.Dataset, specs_run: list[str]) -> list[dict]:
+    """mu0 recovered by the trend-line method of Fig 2-30 (phi300-T05 in the thesis), per specimen run."""
     rows = []
-    specs_run = sorted(set(str(s) for s in lab["specimen"].values))
-
-    # --- mu0 by the trend-line method of Fig 2-30 (phi300-T05 in the thesis)
     for spec in specs_run:
         vals = {}
         for kind in MODEL_KINDS:
@@ -213,8 +197,12 @@ def gap_table(
                     "returns mu_n by definition",
                 )
             )
+    return rows
 
-    # --- mu_n of Spec. M: mu(e, f) of T05 from mu0 = 0.075
+
+def _mu_n_spec_m_rows(values: dict, lab: xr.Dataset, ref20: xr.Dataset, specs_run: list[str]) -> list[dict]:
+    """mu_n of Spec. M (section 2.4.4): mu(e, f) of T05 from mu0 = 0.075, at the Table 2-2 T0 and at 20 degC."""
+    rows = []
     for spec in specs_run:
         vals = _mu_ef(lab, table="2-2", test="T05", specimen=spec)
         if any(math.isfinite(v) for v in vals.values()):
@@ -242,170 +230,223 @@ def gap_table(
                 note="T0 = 20 degC (the reference temperature of mu0; lead's check)",
             )
         )
-    for spec, mu0s in (implied_mu0 or {}).items():
-        rows.append(
-            _row(
-                values,
-                "mu0_spec_m",
-                mu0s,
-                specimen=spec,
-                test="dependency T05 (T0 = 20 degC)",
-                quantity="mu0 the model needs for mu(e, f) = mu_n = 0.043 (dcfpb calibrate --mu-n 0.043)",
-                note="not applied anywhere: shows how far the thesis pair mu0 = 0.075 / mu_n = 0.043 is "
-                "from the model's own T05 relation; constant model: mu0 = mu_n by definition",
-            )
+    return rows
+
+
+def _implied_mu0_rows(values: dict, implied: dict | None) -> list[dict]:
+    """mu0 each model needs to reproduce mu_n = 0.043 at T05 (``implied_mu0``; shown, never applied)."""
+    return [
+        _row(
+            values,
+            "mu0_spec_m",
+            mu0s,
+            specimen=spec,
+            test="dependency T05 (T0 = 20 degC)",
+            quantity="mu0 the model needs for mu(e, f) = mu_n = 0.043 (dcfpb calibrate --mu-n 0.043)",
+            note="not applied anywhere: shows how far the thesis pair mu0 = 0.075 / mu_n = 0.043 is "
+            "from the model's own T05 relation; constant model: mu0 = mu_n by definition",
         )
+        for spec, mu0s in (implied or {}).items()
+    ]
+
+
+def _mu_n_spec_l_row(values: dict, ref20: xr.Dataset) -> dict:
+    """mu_n of Spec. L: mu(e, f) of T05 from mu0 = 0.013 (phi400 assumed, T0 = 20 degC)."""
     vals = _mu_ef(ref20, table="2-2", test="T05", specimen="phi400", friction_spec="L")
+    return _row(
+        values,
+        "mu_n_spec_l",
+        vals,
+        specimen="Spec. L (phi400 assumed)",
+        test="dependency T05 (T0 = 20 degC)",
+        quantity="mu_n of Spec. L: mean model mu at T05 points e, f started from mu0 = 0.013",
+        note="the thesis sets mu0 = mu_n = 0.013 although eqs 2-4..2-6 still apply to the model",
+    )
+
+
+def _velocity_factor_rows(values: dict, label: str, ds: xr.Dataset, match: dict) -> list[dict]:
+    """phi200 T02 a / T05 d rows of eqs 2-13..2-17: T, beta(T), the mu ratio and the beta-eliminated alpha ratio."""
+    try:
+        ta = _per_model(ds, "a", "point_T_C", table="2-2", test="T02", specimen="phi200", **match)
+        td = _per_model(ds, "d", "point_T_C", table="2-2", test="T05", specimen="phi200", **match)
+        ma = _per_model(ds, "a", "point_mu", table="2-2", test="T02", specimen="phi200", **match)
+        md = _per_model(ds, "d", "point_mu", table="2-2", test="T05", specimen="phi200", **match)
+        va = _per_model(ds, "a", "point_speed_mm_s", table="2-2", test="T02", specimen="phi200", **match)
+    except ValueError:
+        return []
+    t0_note = "T0 = 21.42 / 23.82 degC (Table 2-2)" if label.startswith("T0 Table") else "T0 = 20 degC"
+    rows = [
+        _row(values, "T_T02_a", ta, test=f"dependency T02 point a ({label})", note=t0_note),
+        _row(values, "T_T05_d", td, test=f"dependency T05 point d ({label})", note=t0_note),
+        _row(
+            values,
+            "beta_44",
+            {k: float(beta(v)) for k, v in ta.items()},
+            quantity="beta at the model temperature of T02 point a (eq 2-6)",
+            test=f"T02 a ({label})",
+        ),
+        _row(
+            values,
+            "beta_103",
+            {k: float(beta(v)) for k, v in td.items()},
+            quantity="beta at the model temperature of T05 point d (eq 2-6)",
+            test=f"T05 d ({label})",
+        ),
+    ]
+    ratio = {k: ma[k] / md[k] for k in MODEL_KINDS}
+    rows.append(_row(values, "ratio_mu50a_mu400d", ratio, test=f"T02 a / T05 d ({label})", note=t0_note))
+    elim = {
+        k: (ma[k] / float(beta(ta[k]))) / (md[k] / float(beta(td[k]))) if k != "constant" else math.nan
+        for k in MODEL_KINDS
+    }
     rows.append(
         _row(
             values,
-            "mu_n_spec_l",
-            vals,
-            specimen="Spec. L (phi400 assumed)",
-            test="dependency T05 (T0 = 20 degC)",
-            quantity="mu_n of Spec. L: mean model mu at T05 points e, f started from mu0 = 0.013",
-            note="the thesis sets mu0 = mu_n = 0.013 although eqs 2-4..2-6 still apply to the model",
+            "alpha_50_eliminated",
+            elim,
+            test=f"T02 a / T05 d ({label})",
+            note="model: mu/beta(T_model) ratio = alpha(v_a)/alpha(v_d) by construction of eq 2-7 "
+            f"(alpha(v_a) = {float(alpha(va['simplified'])):.3f}); constant model not applicable",
         )
     )
+    return rows
 
-    # --- temperatures 44 / 103 degC and the velocity-factor ratio (eqs 2-14..2-17, phi200)
-    for label, ds, match in (("T0 Table 2-2", lab, {}), ("T0 = 20 degC", ref20, {"friction_spec": "M"})):
-        try:
-            ta = _per_model(ds, "a", "point_T_C", table="2-2", test="T02", specimen="phi200", **match)
-            td = _per_model(ds, "d", "point_T_C", table="2-2", test="T05", specimen="phi200", **match)
-            ma = _per_model(ds, "a", "point_mu", table="2-2", test="T02", specimen="phi200", **match)
-            md = _per_model(ds, "d", "point_mu", table="2-2", test="T05", specimen="phi200", **match)
-            va = _per_model(ds, "a", "point_speed_mm_s", table="2-2", test="T02", specimen="phi200", **match)
-        except ValueError:
-            continue
-        t0_note = "T0 = 21.42 / 23.82 degC (Table 2-2)" if label.startswith("T0 Table") else "T0 = 20 degC"
-        rows.append(_row(values, "T_T02_a", ta, test=f"dependency T02 point a ({label})", note=t0_note))
-        rows.append(_row(values, "T_T05_d", td, test=f"dependency T05 point d ({label})", note=t0_note))
-        rows.append(
-            _row(
-                values,
-                "beta_44",
-                {k: float(beta(v)) for k, v in ta.items()},
-                quantity="beta at the model temperature of T02 point a (eq 2-6)",
-                test=f"T02 a ({label})",
-            )
-        )
-        rows.append(
-            _row(
-                values,
-                "beta_103",
-                {k: float(beta(v)) for k, v in td.items()},
-                quantity="beta at the model temperature of T05 point d (eq 2-6)",
-                test=f"T05 d ({label})",
-            )
-        )
-        ratio = {k: ma[k] / md[k] for k in MODEL_KINDS}
-        rows.append(_row(values, "ratio_mu50a_mu400d", ratio, test=f"T02 a / T05 d ({label})", note=t0_note))
-        elim = {
-            k: (ma[k] / float(beta(ta[k]))) / (md[k] / float(beta(td[k]))) if k != "constant" else math.nan
+
+def _protocol_travel_row(protocol_23: pd.DataFrame) -> dict:
+    """Accumulated displacement after the last ASCE test (Table 2-3), the same in every model column."""
+    last = protocol_23.iloc[-1]
+    v = float(last["accumulated_protocol_m"])
+    return {
+        "quantity": "accumulated displacement after the last ASCE test (protocol travel, sum |du|)",
+        "specimen": "all",
+        "test_or_input": f"ASCE T01-{last['test']}",
+        "thesis_value": f"{float(last['accumulated_listed_m']):.2f}",
+        "unit": "m",
+        **{f"model_{k}": v for k in MODEL_KINDS},
+        **{
+            f"gap_{k}": (v - float(last["accumulated_listed_m"])) / float(last["accumulated_listed_m"])
             for k in MODEL_KINDS
-        }
+        },
+        "source": "experiment",
+        "reference": "section 2.2.4; Table 2-3",
+        "note": "pure sine protocols (4 A per cycle, no start-up path); the table adds ~2.3 A per test "
+        "(column extra_travel_listed_per_amplitude of table_2-3); independent of the friction model",
+    }
+
+
+def _orbit_pgv_row(orbits: xr.Dataset, i: int, comp: str, num: str) -> dict:
+    """Peak velocity of component ``comp`` of an artificial orbit (Tables 3-1/3-2) vs the generated one."""
+    t = float(orbits[f"input_pgv_{comp}_mm_s"].values[i])
+    m = float(orbits[f"input_pgv_{comp}_model_mm_s"].values[i])
+    return {
+        "quantity": f"peak velocity {comp.upper()} of the imposed orbit",
+        "specimen": f"Spec. {orbits['input_spec'].values[i]}",
+        "test_or_input": num,
+        "thesis_value": f"{t:g}",
+        "unit": "mm/s",
+        **{f"model_{k}": m for k in MODEL_KINDS},
+        **{f"gap_{k}": (m - t) / t for k in MODEL_KINDS},
+        "source": "experiment",
+        "reference": "section 3.2.2; Tables 3-1/3-2",
+        "note": "orbit generator with linear start-up/ramp-down; independent of the friction model",
+    }
+
+
+def _orbit_input_rows(values: dict, orbits: xr.Dataset) -> list[dict]:
+    """Per orbit of Tables 3-1/3-2: its C factor and, for artificial orbits, the peak velocities of C1, C2."""
+    rows = []
+    for i in range(orbits.sizes["orbit"]):
+        num = str(orbits["input_num"].values[i])
+        key = f"C_{num}"
+        if key not in values:
+            continue
+        avail = int(orbits["input_available"].values[i]) == 1
+        c = float(orbits["input_C_model"].values[i]) if avail else math.nan
+        note = (
+            ("independent of the friction model; " + str(orbits["input_startup"].values[i]))
+            if avail
+            else f"unavailable: {orbits['input_reason'].values[i]}"
+        )
+        rows.append(_row(values, key, {k: c for k in MODEL_KINDS}, note=note))
+        if avail and str(orbits["input_kind"].values[i]) == "artificial":
+            rows += [_orbit_pgv_row(orbits, i, comp, num) for comp in ("c1", "c2")]
+    return rows
+
+
+def _orbit_claim_rows(values: dict, orbits: xr.Dataset) -> list[dict]:
+    """The Figs 3-19 / 3-20 claims (simplified or constant over precise: force, energy, temperature) per spec."""
+    rows = []
+    for spec in ("M", "L"):
+        for claim, field, num in (
+            ("claim_fig_3_19_force", "F_max_N", "simplified"),
+            ("claim_fig_3_19_energy", "E_diss_J", "simplified"),
+            ("claim_fig_3_19_force_constant", "F_max_N", "constant"),
+            ("claim_fig_3_19_energy_constant", "E_diss_J", "constant"),
+            ("claim_fig_3_20_temperature", "T_max_C", "simplified"),
+        ):
+            r, txt = _ratio_means(orbits, field, num, "precise", spec=spec)
+            if math.isfinite(r):
+                rows.append(
+                    _row(
+                        values,
+                        claim,
+                        {num: r},
+                        specimen=f"Spec. {spec}",
+                        test="available orbits of Table 3-" + ("1" if spec == "M" else "2"),
+                        note=txt,
+                    )
+                )
+    return rows
+
+
+def _response_claim_rows(values: dict, response: xr.Dataset) -> list[dict]:
+    """The Fig 3-23 claims (simplified or constant over precise: d_max, T_max) on the section 3.5.2 records."""
+    rows = []
+    for claim, field, num in (
+        ("claim_fig_3_23_dmax", "d_max_mm", "simplified"),
+        ("claim_fig_3_23_dmax_constant", "d_max_mm", "constant"),
+        ("claim_fig_3_23_temperature", "T_max_C", "simplified"),
+    ):
+        r, txt = _ratio_means(response, field, num, "precise")
         rows.append(
             _row(
                 values,
-                "alpha_50_eliminated",
-                elim,
-                test=f"T02 a / T05 d ({label})",
-                note="model: mu/beta(T_model) ratio = alpha(v_a)/alpha(v_d) by construction of eq 2-7 "
-                f"(alpha(v_a) = {float(alpha(va['simplified'])):.3f}); constant model not applicable",
+                claim,
+                {num: r},
+                note=f"{txt}; records x PGV-C1 of section 3.5.2 (unavailable: {response.attrs.get('unavailable', '')})",
             )
         )
+    return rows
 
-    # --- Table 2-3 travel
+
+def gap_table(
+    values: dict,
+    lab: xr.Dataset,
+    ref20: xr.Dataset,
+    orbits: xr.Dataset | None,
+    response: xr.Dataset | None,
+    protocol_23: pd.DataFrame | None = None,
+    implied_mu0: dict | None = None,
+) -> pd.DataFrame:
+    """Every comparison row (see the module docstring); ``implied_mu0`` from ``implied_mu0()``.
+
+    The phi200 rows T02 a / T05 d follow the thesis's argument of eqs 2-13..2-17: the ratio
+    mu(50 mm/s, a) / mu(400 mm/s, d), the temperatures behind beta(44 degC) and beta(103 degC), and
+    the beta-eliminated velocity factor.
+    """
+    specs_run = sorted(set(str(s) for s in lab["specimen"].values))
+    rows = _mu0_trend_rows(values, lab, specs_run)
+    rows += _mu_n_spec_m_rows(values, lab, ref20, specs_run)
+    rows += _implied_mu0_rows(values, implied_mu0)
+    rows.append(_mu_n_spec_l_row(values, ref20))
+    # the lead's check: the same argument at the Table 2-2 T0 and at the reference 20 degC of mu0
+    for label, ds, match in (("T0 Table 2-2", lab, {}), ("T0 = 20 degC", ref20, {"friction_spec": "M"})):
+        rows += _velocity_factor_rows(values, label, ds, match)
     if protocol_23 is not None and len(protocol_23):
-        last = protocol_23.iloc[-1]
-        v = float(last["accumulated_protocol_m"])
-        rows.append(
-            {
-                "quantity": "accumulated displacement after the last ASCE test (protocol travel, sum |du|)",
-                "specimen": "all",
-                "test_or_input": f"ASCE T01-{last['test']}",
-                "thesis_value": f"{float(last['accumulated_listed_m']):.2f}",
-                "unit": "m",
-                **{f"model_{k}": v for k in MODEL_KINDS},
-                **{
-                    f"gap_{k}": (v - float(last["accumulated_listed_m"])) / float(last["accumulated_listed_m"])
-                    for k in MODEL_KINDS
-                },
-                "source": "experiment",
-                "reference": "section 2.2.4; Table 2-3",
-                "note": "pure sine protocols (4 A per cycle, no start-up path); the table adds ~2.3 A per test "
-                "(column extra_travel_listed_per_amplitude of table_2-3); independent of the friction model",
-            }
-        )
-
-    # --- orbits: C factors, PGVs, Figs 3-19 / 3-20 claims
+        rows.append(_protocol_travel_row(protocol_23))
     if orbits is not None and "input_num" in orbits:
-        for i in range(orbits.sizes["orbit"]):
-            num = str(orbits["input_num"].values[i])
-            key = f"C_{num}"
-            if key not in values:
-                continue
-            avail = int(orbits["input_available"].values[i]) == 1
-            c = float(orbits["input_C_model"].values[i]) if avail else math.nan
-            note = (
-                ("independent of the friction model; " + str(orbits["input_startup"].values[i]))
-                if avail
-                else f"unavailable: {orbits['input_reason'].values[i]}"
-            )
-            rows.append(_row(values, key, {k: c for k in MODEL_KINDS}, note=note))
-            if avail and str(orbits["input_kind"].values[i]) == "artificial":
-                for comp in ("c1", "c2"):
-                    t = float(orbits[f"input_pgv_{comp}_mm_s"].values[i])
-                    m = float(orbits[f"input_pgv_{comp}_model_mm_s"].values[i])
-                    rows.append(
-                        {
-                            "quantity": f"peak velocity {comp.upper()} of the imposed orbit",
-                            "specimen": f"Spec. {orbits['input_spec'].values[i]}",
-                            "test_or_input": num,
-                            "thesis_value": f"{t:g}",
-                            "unit": "mm/s",
-                            **{f"model_{k}": m for k in MODEL_KINDS},
-                            **{f"gap_{k}": (m - t) / t for k in MODEL_KINDS},
-                            "source": "experiment",
-                            "reference": "section 3.2.2; Tables 3-1/3-2",
-                            "note": "orbit generator with linear start-up/ramp-down; independent of the friction model",
-                        }
-                    )
-        for spec in ("M", "L"):
-            for claim, field, num in (
-                ("claim_fig_3_19_force", "F_max_N", "simplified"),
-                ("claim_fig_3_19_energy", "E_diss_J", "simplified"),
-                ("claim_fig_3_19_force_constant", "F_max_N", "constant"),
-                ("claim_fig_3_19_energy_constant", "E_diss_J", "constant"),
-                ("claim_fig_3_20_temperature", "T_max_C", "simplified"),
-            ):
-                r, txt = _ratio_means(orbits, field, num, "precise", spec=spec)
-                if math.isfinite(r):
-                    rows.append(
-                        _row(
-                            values,
-                            claim,
-                            {num: r},
-                            specimen=f"Spec. {spec}",
-                            test="available orbits of Table 3-" + ("1" if spec == "M" else "2"),
-                            note=txt,
-                        )
-                    )
+        rows += _orbit_input_rows(values, orbits)
+        rows += _orbit_claim_rows(values, orbits)
     if response is not None and response.sizes.get("run", 0):
-        for claim, field, num in (
-            ("claim_fig_3_23_dmax", "d_max_mm", "simplified"),
-            ("claim_fig_3_23_dmax_constant", "d_max_mm", "constant"),
-            ("claim_fig_3_23_temperature", "T_max_C", "simplified"),
-        ):
-            r, txt = _ratio_means(response, field, num, "precise")
-            rows.append(
-                _row(
-                    values,
-                    claim,
-                    {num: r},
-                    note=f"{txt}; records x PGV-C1 of section 3.5.2 "
-                    f"(unavailable: {response.attrs.get('unavailable', '')})",
-                )
-            )
+        rows += _response_claim_rows(values, response)
     return pd.DataFrame(rows, columns=COLUMNS)
