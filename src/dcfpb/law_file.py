@@ -89,19 +89,27 @@ def check_law(law: FrictionLaw, where: str = "law") -> None:
                 )
 
 
+def _finite(c: int | float) -> bool:
+    """True for a float that is finite or an int a float can hold (math.isfinite(10**400) raises)."""
+    try:
+        return math.isfinite(float(c))
+    except OverflowError:
+        return False
+
+
 def _factor(src, key, spec) -> Factor:
     if not isinstance(spec, dict) or set(spec) - {"form", "coeffs", "source"} or "form" not in spec:
         raise LawFileError(f"{src}: {key}: expected {{form: NAME, coeffs: [c0, ...]}}")
     form = spec["form"]
-    if form not in FORMS:
+    if not isinstance(form, str) or form not in FORMS:  # a list or set is no form (and no dict key)
         raise LawFileError(f"{src}: {key}.form={form!r}: expected one of {sorted(FORMS)}")
     coeffs = spec.get("coeffs") or []
     if not isinstance(coeffs, list) or len(coeffs) > 4:
         raise LawFileError(f"{src}: {key}.coeffs: expected a list of at most 4 numbers")
     out = []
     for i, c in enumerate(coeffs):
-        if isinstance(c, bool) or not isinstance(c, (int, float)) or not math.isfinite(c):
-            raise LawFileError(f"{src}: {key}.coeffs[{i}]={c!r}: expected a finite number")
+        if isinstance(c, bool) or not isinstance(c, (int, float)) or not _finite(c):
+            raise LawFileError(f"{src}: {key}.coeffs[{i}]={c!r:.40}: expected a finite number")
         out.append(float(c))
     return Factor(form, tuple(out), str(spec.get("source", f"{key} factor of {src}")))
 

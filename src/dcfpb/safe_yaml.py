@@ -5,7 +5,9 @@
 * an anchor or alias (``&a`` / ``*a``): nested aliases expand a few hundred bytes into gigabytes
   when the value is walked (validated, hashed, printed); no study file needs them;
 * a key given twice in one mapping (``yaml.safe_load`` keeps the last one silently);
-* a number that is not finite (``.nan``, ``.inf``): no quantity of the study is.
+* a number that is not finite (``.nan``, ``.inf``): no quantity of the study is;
+* a value its tag cannot hold (``2001-13-45``, ``!!float abc``, an integer of thousands of digits);
+* nesting deeper than ``MAX_DEPTH`` (the parser would run out of stack; no study file nests so deep).
 """
 
 from __future__ import annotations
@@ -24,12 +26,21 @@ class YAMLInputError(ValueError):
     """A YAML file the study refuses (message: file, line and what was expected)."""
 
 
+MAX_DEPTH = 100
+"""Deepest nesting of mappings and sequences read (the study's files nest a few levels)."""
+
+
 def _where(mark) -> str:
     return f"line {mark.line + 1}" if mark is not None else "?"
 
 
+def _shown(text: str) -> str:
+    """A scalar's text for a message: quoted, and cut when long (a 5000-digit number)."""
+    return repr(text) if len(text) <= 40 else f"{text[:20]!r}... ({len(text)} characters)"
+
+
 class StrictLoader(yaml.SafeLoader):
-    """SafeLoader without anchors/aliases, duplicate keys or non-finite numbers."""
+    """SafeLoader without anchors/aliases, duplicate keys, non-finite numbers, invalid values or deep nesting."""
 
     def compose_node(self, parent, index):
         event = self.peek_event()
@@ -44,9 +55,31 @@ class StrictLoader(yaml.SafeLoader):
                 f"{_where(event.start_mark)}: anchor &{anchor} refused; write the value out (anchors and "
                 "aliases are not accepted)"
             )
-        return super().compose_node(parent, index)
+        depth = getattr(self, "_depth", 0)
+        if depth >= MAX_DEPTH:
+            raise YAMLInputError(f"{_where(event.start_mark)}: nested over {MAX_DEPTH} levels deep; expected fewer")
+        self._depth = depth + 1
+        try:
+            return super().compose_node(parent, index)
+        finally:
+            self._depth = depth
+
+    def construct_object(self, node, deep=False):
+        try:
+            return super().construct_object(node, deep=deep)
+        except (YAMLInputError, yaml.YAMLError):
+            raise
+        except (ValueError, OverflowError, TypeError, AttributeError, IndexError, KeyError) as exc:
+            # PyYAML's constructors fail so on a value their tag cannot hold: a date 2001-13-45, a
+            # 5000-digit int, '!!float abc', '!!float' (empty), '!!bool maybe', '!!timestamp x'
+            kind = str(node.tag).rsplit(":", 1)[-1]
+            what = _shown(node.value) if isinstance(node.value, str) else f"a {node.id}"
+            reason = f" ({' '.join(str(exc).split(':')[0].split())})" if isinstance(exc, ValueError) else ""
+            raise YAMLInputError(f"{_where(node.start_mark)}: {what} is not a valid {kind}{reason}") from None
 
     def construct_mapping(self, node, deep=False):
+        if not isinstance(node, yaml.MappingNode):  # '!!map [1]': PyYAML's own refusal
+            return super().construct_mapping(node, deep=deep)
         seen: dict[Any, Any] = {}
         for key_node, _ in node.value:
             key = self.construct_object(key_node, deep=True)
@@ -68,8 +101,17 @@ class StrictLoader(yaml.SafeLoader):
             raise YAMLInputError(f"{_where(node.start_mark)}: {node.value!r} is not a finite number; expected one")
         return value
 
+    def construct_yaml_int(self, node):
+        value = super().construct_yaml_int(node)
+        if value.bit_length() > 1024:  # beyond any float; from 4300 digits on, Python cannot even print it
+            raise YAMLInputError(
+                f"{_where(node.start_mark)}: {_shown(node.value)} is too large an integer; expected a number"
+            )
+        return value
+
 
 StrictLoader.add_constructor("tag:yaml.org,2002:float", StrictLoader.construct_yaml_float)
+StrictLoader.add_constructor("tag:yaml.org,2002:int", StrictLoader.construct_yaml_int)
 StrictLoader.add_constructor("tag:yaml.org,2002:map", StrictLoader.construct_yaml_map)
 
 

@@ -29,6 +29,8 @@ DT_UNITS = {"SEC": 1.0, "SECS": 1.0, "S": 1.0, "SECOND": 1.0, "SECONDS": 1.0, "M
 """Unit words of the header's DT and their factor to seconds (none given: seconds)."""
 _NGA1 = re.compile(rf"^\s*(\d+)\s+({_NUM})\s+NPTS\s*,\s*DT", re.IGNORECASE)
 N_HEADER = 4
+MAX_NPTS_DIGITS = 12
+"""Longest NPTS read (a record has thousands to a few hundred thousand samples)."""
 
 
 class AT2FormatError(GroundMotionInputError):
@@ -92,6 +94,11 @@ def _parse_npts_dt(line: str, name: str) -> tuple[int, float]:
         raise AT2FormatError(
             f"{name}:4: bad header: expected 'NPTS= <integer>, DT= <seconds> SEC', got {line.strip()!r}"
         )
+    if len(m.group(1)) > MAX_NPTS_DIGITS:
+        raise AT2FormatError(
+            f"{name}:4: bad header: NPTS has {len(m.group(1))} digits: expected a sample count "
+            f"(at most {MAX_NPTS_DIGITS} digits)"
+        )
     npts, dt = int(m.group(1)), float(m.group(2).replace("D", "E").replace("d", "e"))
     unit = m.group(3) if m.re is _NGA2 else None
     if unit is not None:
@@ -124,9 +131,13 @@ def _parse_values(lines: list[str], name: str) -> np.ndarray:
 
 
 def format_at2(acc_g: np.ndarray, dt_s: float, title: str, event_line: str) -> str:
-    """Write acc_g (g) as NGA-West2 AT2 text, 5 values per line (used for fixtures and exports)."""
+    """Write acc_g (g) as NGA-West2 AT2 text, 5 values per line (used for fixtures and exports).
+
+    Each value takes PEER's 15 columns with a space before it; a negative value with a 3-digit
+    exponent takes a 16th, so that it never runs into the value before it.
+    """
     acc = np.asarray(acc_g, dtype=np.float64)
     rows = [title, event_line, "ACCELERATION TIME SERIES IN UNITS OF G", f"NPTS= {acc.size:6d}, DT= {dt_s:.4f} SEC"]
     for i in range(0, acc.size, 5):
-        rows.append("".join(f"{v:15.7E}" for v in acc[i : i + 5]))
+        rows.append("".join(f" {v:14.7E}" for v in acc[i : i + 5]))
     return "\n".join(rows) + "\n"

@@ -17,10 +17,10 @@ mechanism   fault mechanism: strike slip, normal, normal oblique, reverse,
             reverse oblique or thrust (case, '-' and '_' ignored)
 Rjb_km      Joyner-Boore distance, km (>= 0)
 Vs30_m_s    Vs30, m/s (> 0)
-Tp_s        velocity-pulse period, s; empty or '-' for a non-pulse record
+Tp_s        velocity-pulse period, s (> 0); empty or '-' for a non-pulse record
 event       earthquake name, e.g. Kobe_ Japan
 station     station name
-year        (optional) year of the event
+year        (optional) year of the event (1900-2100; empty or '-' if not known)
 Rrup_km     (optional) rupture distance, km (>= 0)
 =========== ======================================================================
 
@@ -49,6 +49,10 @@ from dcfpb.ground_motions.pairs import RawPair
 from dcfpb.ground_motions.peer_download import LABELS, Download, download_rows, find_downloads
 from dcfpb.intensity import resample
 
+MAX_RSN_DIGITS = 18
+"""Longest RSN read (the catalogue stores RSNs as 64-bit integers; PEER's have at most 5 digits)."""
+YEARS = (1900, 2100)
+"""Years an accelerogram can be from (the first strong-motion records are from the 1930s)."""
 REQUIRED_COLUMNS = ("RSN", "file_c1", "file_c2", "M", "mechanism", "Rjb_km", "Vs30_m_s", "Tp_s", "event", "station")
 OPTIONAL_COLUMNS = ("year", "Rrup_km")
 
@@ -131,7 +135,13 @@ def read_metadata_csv(csv_path: Path, mechanisms: set[str]) -> list[tuple[int, d
         )
     with io.StringIO(decode_text(csv_path.read_bytes(), str(csv_path)), newline="") as fh:
         reader = csv.DictReader(fh)
-        header = [h.strip() for h in (reader.fieldnames or [])]
+        try:
+            fieldnames = reader.fieldnames
+        except csv.Error as exc:
+            raise GroundMotionInputError(
+                f"{csv_path}:1: not a CSV header ({exc}): expected {','.join(REQUIRED_COLUMNS)}"
+            ) from None
+        header = [h.strip() for h in (fieldnames or [])]
         missing = [c for c in REQUIRED_COLUMNS if c not in header]
         if missing:
             raise GroundMotionInputError(
@@ -139,7 +149,7 @@ def read_metadata_csv(csv_path: Path, mechanisms: set[str]) -> list[tuple[int, d
                 f"{','.join(REQUIRED_COLUMNS)}[,{','.join(OPTIONAL_COLUMNS)}]"
             )
         rows, seen = [], {}
-        for row in reader:
+        for row in _csv_rows(reader, csv_path):
             line = reader.line_num
             if None in row:  # DictReader puts cells beyond the header under None
                 raise GroundMotionInputError(
@@ -158,6 +168,20 @@ def read_metadata_csv(csv_path: Path, mechanisms: set[str]) -> list[tuple[int, d
     if not rows:
         raise GroundMotionInputError(f"{csv_path}: no records: expected at least one data row after the header")
     return rows
+
+
+def _csv_rows(reader, label):
+    """The rows of a ``csv`` reader; GroundMotionInputError naming ``label`` and the line on a malformed one."""
+    while True:
+        try:
+            row = next(reader)
+        except StopIteration:
+            return
+        except csv.Error as exc:  # e.g. a cell above csv.field_size_limit() (128 KiB): no name is that long
+            raise GroundMotionInputError(
+                f"{label}:{reader.line_num}: not a CSV row ({exc}): expected one record per line"
+            ) from None
+        yield row
 
 
 def _row_values(
@@ -188,7 +212,8 @@ def _row_values(
         return val
 
     rsn_text = row["RSN"]
-    if not rsn_text.isdigit() or int(rsn_text) <= 0:
+    # ASCII digits only ('²' is a digit to str.isdigit, not to int), few enough for the catalogue's int64
+    if not (rsn_text.isascii() and rsn_text.isdigit()) or len(rsn_text) > MAX_RSN_DIGITS or int(rsn_text) <= 0:
         raise GroundMotionInputError(
             f"{csv_path}:{line}: column '{name('RSN')}': expected a positive integer, got {rsn_text!r}"
         )
@@ -207,6 +232,11 @@ def _row_values(
             f"{name('file_c1')} ({row['file_c1']!r}): expected the other horizontal component"
         )
     year = num("year", "a year (integer)", blank_ok=True) if "year" in row else float("nan")
+    if year == year and not (year == int(year) and YEARS[0] <= year <= YEARS[1]):
+        raise GroundMotionInputError(
+            f"{csv_path}:{line}: column '{name('year')}': expected a year (integer) from {YEARS[0]} to "
+            f"{YEARS[1]}, or empty / '-' if not known, got {row['year']!r}"
+        )
     return {
         "RSN": int(rsn_text),
         "file_c1": row["file_c1"],
@@ -215,7 +245,13 @@ def _row_values(
         "mechanism": row["mechanism"],
         "Rjb_km": num("Rjb_km", "a Joyner-Boore distance in km (number >= 0)", minimum=0.0),
         "Vs30_m_s": num("Vs30_m_s", "Vs30 in m/s (number > 0)", minimum=0.0, strict=True),
-        "Tp_s": num("Tp_s", "a pulse period in s (number, or empty / '-' for no pulse)", blank_ok=True),
+        "Tp_s": num(
+            "Tp_s",
+            "a pulse period in s (number > 0, or empty / '-' for no pulse)",
+            blank_ok=True,
+            minimum=0.0,
+            strict=True,
+        ),
         "event": row["event"],
         "station": row["station"],
         "year": -1 if year != year else int(year),

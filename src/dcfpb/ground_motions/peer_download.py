@@ -22,6 +22,7 @@ from __future__ import annotations
 import csv
 import logging
 import zipfile
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
 
@@ -109,13 +110,31 @@ class Download:
         """
         if self.folder is not None:
             return _read_inside(self.folder, name, self.label)
-        with zipfile.ZipFile(self.archive) as zf:
-            if not self._names:
-                self._names = {PurePosixPath(n).as_posix(): n for n in zf.namelist()}
-            key = (PurePosixPath(self.prefix) / name).as_posix() if self.prefix else name
-            if key not in self._names:
-                raise FileNotFoundError(name)
-            return zf.read(self._names[key]).decode("utf-8", errors="replace")
+        try:
+            with zipfile.ZipFile(self.archive) as zf:
+                if not self._names:
+                    self._names = {PurePosixPath(n).as_posix(): n for n in zf.namelist()}
+                key = (PurePosixPath(self.prefix) / name).as_posix() if self.prefix else name
+                if key not in self._names:
+                    data = None
+                elif zf.getinfo(self._names[key]).file_size > MAX_AT2_BYTES:
+                    raise GroundMotionInputError(
+                        f"{self.label}: AT2 file {name!r} in {self.archive} unpacks to "
+                        f"{zf.getinfo(self._names[key]).file_size / 2**20:.0f} MB, above "
+                        f"{MAX_AT2_BYTES // 2**20} MB: not a record"
+                    )
+                else:
+                    data = zf.read(self._names[key])
+        except GroundMotionInputError:
+            raise
+        except ZIP_ERRORS as exc:
+            raise GroundMotionInputError(
+                f"{self.archive}: AT2 file {name!r} cannot be unpacked ({_reason(exc)}): expected a PEER download "
+                "as delivered (download it again)"
+            ) from None
+        if data is None:
+            raise FileNotFoundError(name)
+        return data.decode("utf-8", errors="replace")
 
     @property
     def where(self) -> str:
@@ -148,6 +167,15 @@ def find_downloads(path: str | Path) -> list[Download]:
     return found
 
 
+ZIP_ERRORS = (zipfile.BadZipFile, zlib.error, EOFError, OSError, NotImplementedError, RuntimeError, ValueError)
+"""What a damaged or unusual zip raises (bad headers or CRC, a cut archive, an unknown compression method,
+encryption) besides BadZipFile."""
+
+
+def _reason(exc: Exception) -> str:
+    return " ".join(str(exc).split()) or type(exc).__name__
+
+
 def _zip_downloads(archive: Path) -> list[Download]:
     try:
         with zipfile.ZipFile(archive) as zf:
@@ -161,8 +189,10 @@ def _zip_downloads(archive: Path) -> list[Download]:
                 )
                 for n in names
             ]
-    except zipfile.BadZipFile:
-        raise GroundMotionInputError(f"{archive}: not a readable zip file: expected a PEER download") from None
+    except ZIP_ERRORS as exc:
+        raise GroundMotionInputError(
+            f"{archive}: not a readable zip file ({_reason(exc)}): expected a PEER download"
+        ) from None
     if not out:
         raise GroundMotionInputError(f"{archive}: no {SEARCH_RESULTS} inside: expected a PEER NGA-West2 download")
     return out
@@ -183,7 +213,11 @@ def parse_search_results(download: Download) -> list[tuple[int, dict[str, str]]]
         )
     if start + 1 >= len(lines):
         raise GroundMotionInputError(f"{download.label}:{start + 1}: the metadata section has no header line")
-    header = [_clean(h) for h in next(csv.reader([lines[start + 1]]))]
+    try:
+        header = [_clean(h) for h in next(csv.reader([lines[start + 1]]))]
+        table = list(_table(lines, start + 2))
+    except csv.Error as exc:  # e.g. a cell above csv.field_size_limit() (128 KiB): no name is that long
+        raise GroundMotionInputError(f"{download.label}: the metadata section is not CSV ({exc})") from None
     missing = [c for c in REQUIRED if c not in header]
     if missing:
         raise GroundMotionInputError(
@@ -192,9 +226,7 @@ def parse_search_results(download: Download) -> list[tuple[int, dict[str, str]]]
         )
     index = {name: header.index(name) for name in COLUMNS if name in header}
     rows = []
-    for n, cells in enumerate(csv.reader(lines[start + 2 :]), start=start + 3):
-        if not any(c.strip() for c in cells):
-            break  # the table ends at the first empty row; notes and spectra follow
+    for n, cells in table:
         row = {
             ours: _clean(cells[index[theirs]]) if index.get(theirs, len(cells)) < len(cells) else ""
             for theirs, ours in COLUMNS.items()
@@ -204,6 +236,14 @@ def parse_search_results(download: Download) -> list[tuple[int, dict[str, str]]]
     if not rows:
         raise GroundMotionInputError(f"{download.label}:{start + 3}: the metadata section lists no record")
     return rows
+
+
+def _table(lines: list[str], first: int):
+    """``(line, cells)`` of the metadata table from ``lines[first]`` on, up to its first empty row."""
+    for n, cells in enumerate(csv.reader(lines[first:]), start=first + 1):
+        if not any(c.strip() for c in cells):
+            return  # the table ends at the first empty row; notes and spectra follow
+        yield n, cells
 
 
 def download_rows(downloads: list[Download]) -> list[tuple[Download, int, dict[str, str]]]:

@@ -115,7 +115,7 @@ def _series(path, name: str, values, units, n: int | None, lines=None) -> np.nda
     raw = np.asarray(values).ravel()
     try:
         arr = raw.astype(np.float64)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):  # overflow: an integer beyond float
         i = next((k for k, v in enumerate(raw) if not _is_number(v)), 0)
         raise _fail(
             path,
@@ -134,7 +134,7 @@ def _series(path, name: str, values, units, n: int | None, lines=None) -> np.nda
 def _is_number(value) -> bool:
     try:
         float(value)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         return False
     return True
 
@@ -142,6 +142,8 @@ def _is_number(value) -> bool:
 def _check_time(path, t: np.ndarray, lines=None) -> None:
     if t.size < MIN_SAMPLES:
         raise _fail(path, f"'time' has {t.size} samples; expected at least {MIN_SAMPLES}")
+    if not math.isfinite(float(t[-1]) - float(t[0])):  # each time finite, their difference beyond float
+        raise _fail(path, f"'time' runs from {t[0]:g} to {t[-1]:g}: no test lasts that long; expected times in s")
     d = np.diff(t)
     if np.any(d <= 0):
         i = int(np.flatnonzero(d <= 0)[0])
@@ -168,11 +170,25 @@ def _attr(path, attrs: dict, name: str, kind, required: bool = False):
         raise _fail(path, f"attribute {name!r}={val!r}: expected a number, not true/false")
     try:
         out = kind(val)
+    except OverflowError:
+        raise _fail(path, f"attribute {name!r}={val!r:.40}: expected a finite number") from None
     except (TypeError, ValueError):
         raise _fail(path, f"attribute {name!r}={val!r}: expected {kind.__name__}") from None
     if kind is float and not math.isfinite(out):
         raise _fail(path, f"attribute {name!r}={val!r}: expected a finite number")
     return out
+
+
+def _flag(path, attrs: dict, name: str) -> int | None:
+    """An attribute that is 1 or 0 (true/false), or None if not given (absent, None, NaN)."""
+    val = attrs.get(name)
+    if isinstance(val, np.ndarray) and val.size == 1:
+        val = val.item()
+    if val is None or (isinstance(val, float) and math.isnan(val)):
+        return None
+    if isinstance(val, (bool, int, float, np.bool_, np.integer, np.floating)) and val in (0, 1):
+        return int(val)
+    raise _fail(path, f"attribute {name!r}={val!r}: expected 1 (true) or 0 (false)")
 
 
 def _build(path, arrays: dict, units: dict, attrs: dict, lines=None) -> MeasuredTest:
@@ -205,11 +221,15 @@ def _build(path, arrays: dict, units: dict, attrs: dict, lines=None) -> Measured
     if order is not None and not (isinstance(order, float) and math.isnan(order)):
         try:
             order = int(order)
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):
             raise _fail(path, f"attribute 'order'={order!r}: expected an integer position in the sequence") from None
     else:
         order = None
     extra = {k: (v.item() if isinstance(v, np.generic) else v) for k, v in attrs.items() if k not in ATTRS}
+    emulated = _flag(path, extra, "emulated")
+    extra.pop("emulated", None)
+    if emulated is not None:
+        extra["emulated"] = emulated
     _check_plausible(
         path,
         data,
@@ -326,6 +346,24 @@ def _from_dataset(path: Path, ds, where: str, multi: bool) -> MeasuredTest:
     return _build(where, arrays, units, attrs)
 
 
+class _NonFinite(ValueError):
+    """A number of a JSON sidecar that is not finite (Infinity, 1e400)."""
+
+
+def _json_float(text: str) -> float:
+    value = float(text)
+    if not math.isfinite(value):
+        raise _NonFinite(text)
+    return value
+
+
+def _json_constant(name: str):
+    """NaN (Python's json writes it, JSON has none) means a value not given, as in netCDF; Infinity is refused."""
+    if name == "NaN":
+        return None
+    raise _NonFinite(name)
+
+
 def _read_csv(path: Path) -> list[MeasuredTest]:
     import pandas as pd
 
@@ -334,11 +372,17 @@ def _read_csv(path: Path) -> list[MeasuredTest]:
     if meta_path is None:
         raise _fail(path, f"CSV needs a JSON sidecar with the attributes ({side[0].name} or {side[1].name})")
     try:
-        meta = json.loads(meta_path.read_text(encoding="utf-8"))
+        meta = json.loads(meta_path.read_text(encoding="utf-8"), parse_float=_json_float, parse_constant=_json_constant)
     except UnicodeDecodeError as exc:
         raise _fail(meta_path, f"not UTF-8 text (byte {exc.start}); expected a JSON object in UTF-8") from None
+    except _NonFinite as exc:
+        raise _fail(meta_path, f"{exc.args[0][:40]!r} is not a finite number; expected a JSON number") from None
     except json.JSONDecodeError as exc:
         raise _fail(meta_path, f"not valid JSON ({exc})") from None
+    except ValueError:  # int() refuses a number of more digits than sys.get_int_max_str_digits()
+        raise _fail(meta_path, "not valid JSON (an integer of thousands of digits); expected attributes") from None
+    except RecursionError:
+        raise _fail(meta_path, "not valid JSON (arrays or objects nested too deep); expected attributes") from None
     if not isinstance(meta, dict):
         raise _fail(meta_path, "expected a JSON object of attributes")
     raw_units = meta.get("units", {})
@@ -351,7 +395,8 @@ def _read_csv(path: Path) -> list[MeasuredTest]:
     try:
         df = pd.read_csv(path)
     except Exception as exc:
-        raise _fail(path, f"cannot be read as CSV ({type(exc).__name__}: {exc})") from None
+        reason = " ".join(str(exc).split())  # pandas ends some messages with a line break
+        raise _fail(path, f"cannot be read as CSV ({type(exc).__name__}: {reason})") from None
     units = dict(raw_units)
     arrays = {c: df[c].to_numpy() for c in df.columns if c in _EXPECTED_UNIT}
     # 1-based file line of each data row (pandas skips blank lines; the header is the first non-blank one)
