@@ -207,24 +207,8 @@ def peak_response(ds: xr.Dataset) -> dict[str, float]:
     }
 
 
-def run_dependency_study(
-    records: Sequence[ThesisRecord],
-    pgv_mm_s: Sequence[float],
-    base: BearingModel,
-    models: Sequence[str] = ("precise", "simplified"),
-    dt_s: float = DT_S,
-    hysteresis_record: str | None = None,
-    hysteresis_model: str = "precise",
-    progress: Callable[[str], None] | None = None,
-) -> xr.Dataset:
-    """Peaks of every record x PGV x model x variant (section 2.5.2), C1 scaled to each PGV.
-
-    ``base`` fixes the bearing (phi 400, Rs 4500 mm, mu0 0.075, 60 MPa in the thesis); its
-    ``model`` is replaced by each of ``models``.  With ``hysteresis_record`` (a present
-    label) the force-displacement histories of that record under ``hysteresis_model`` are
-    kept for Figs 2-38/2-39.  Returns a Dataset with dims (record, pgv, model, variant).
-    """
-    present = [r for r in records if r.present]
+def _target_pgvs(records, present, pgv_mm_s, models, hysteresis_record, hysteresis_model) -> np.ndarray:
+    """The target PGVs (mm/s) once the study's inputs are checked: records present, PGVs positive."""
     if hysteresis_record is not None and hysteresis_model not in models:
         raise ValueError(f"hysteresis_model {hysteresis_model!r}: expected one of the models run {list(models)}")
     if not present:
@@ -235,6 +219,11 @@ def run_dependency_study(
     pgv = np.asarray(pgv_mm_s, dtype=float)
     if pgv.size == 0 or np.any(pgv <= 0):
         raise ValueError(f"pgv_mm_s: expected positive target PGVs in mm/s, got {list(pgv_mm_s)}")
+    return pgv
+
+
+def _run_peaks(present, pgv, base, models, dt_s, hysteresis_record, hysteresis_model, progress):
+    """(peaks, C1 scale factors, hysteresis histories) of every record x PGV x model x variant (section 2.5.2)."""
     shape = (len(present), pgv.size, len(models), len(VARIANTS))
     peaks = {k: np.full(shape, np.nan) for k in ("d_max_mm", "F_max_N", "T_max_C", "steps_off_grid")}
     factor = np.full(shape[:2], np.nan)
@@ -252,8 +241,13 @@ def run_dependency_study(
                         hyst[(j, variant)] = (ds["ux"].values, ds["Fx"].values)
             if progress:
                 progress(f"{rec.label} PGV {target:.0f} mm/s done (factor {f:.3f})")
+    return peaks, factor, hyst
+
+
+def _peaks_dataset(present, pgv, models, peaks: dict, factor) -> xr.Dataset:
+    """The peaks and scale factors as a Dataset with dims (record, pgv, model, variant)."""
     dims = ("record", "pgv", "model", "variant")
-    out = xr.Dataset(
+    return xr.Dataset(
         {
             "d_max_mm": (dims, peaks["d_max_mm"], {"units": "mm", "long_name": "max |bearing displacement|"}),
             "F_max_N": (dims, peaks["F_max_N"], {"units": "N", "long_name": "max |restoring force N d/(2Rs) + Ff|"}),
@@ -273,18 +267,46 @@ def run_dependency_study(
             "variant": ("variant", list(VARIANTS), {"long_name": "friction model: eq 2-7 / 2-23 / 2-24"}),
         },
     )
+
+
+def _with_hysteresis(out: xr.Dataset, hyst: dict, pgv, dt_s: float) -> xr.Dataset:
+    """The force-displacement histories of Figs 2-38/2-39 added over (pgv, variant, hyst_time), NaN-padded."""
+    n = max(len(u) for u, _ in hyst.values())
+    ux = np.full((pgv.size, len(VARIANTS), n), np.nan)
+    fx = np.full_like(ux, np.nan)
+    for (j, variant), (u, f_) in hyst.items():
+        v = VARIANTS.index(variant)
+        ux[j, v, : u.size], fx[j, v, : f_.size] = u, f_
+    out["hyst_ux_mm"] = (("pgv", "variant", "hyst_time"), ux, {"units": "mm", "long_name": "bearing displacement"})
+    out["hyst_Fx_N"] = (("pgv", "variant", "hyst_time"), fx, {"units": "N", "long_name": "restoring force"})
+    return out.assign_coords(
+        hyst_time=("hyst_time", np.arange(n) * dt_s, {"units": "s", "long_name": "time of the hysteresis history"})
+    )
+
+
+def run_dependency_study(
+    records: Sequence[ThesisRecord],
+    pgv_mm_s: Sequence[float],
+    base: BearingModel,
+    models: Sequence[str] = ("precise", "simplified"),
+    dt_s: float = DT_S,
+    hysteresis_record: str | None = None,
+    hysteresis_model: str = "precise",
+    progress: Callable[[str], None] | None = None,
+) -> xr.Dataset:
+    """Peaks of every record x PGV x model x variant (section 2.5.2), C1 scaled to each PGV.
+
+    ``base`` fixes the bearing (phi 400, Rs 4500 mm, mu0 0.075, 60 MPa in the thesis); its
+    ``model`` is replaced by each of ``models``.  With ``hysteresis_record`` (a present
+    label) the force-displacement histories of that record under ``hysteresis_model`` are
+    kept for Figs 2-38/2-39.  Returns a Dataset with dims (record, pgv, model, variant).
+    """
+    present = [r for r in records if r.present]
+    pgv = _target_pgvs(records, present, pgv_mm_s, models, hysteresis_record, hysteresis_model)
+    peaks, factor, hyst = _run_peaks(present, pgv, base, models, dt_s, hysteresis_record, hysteresis_model, progress)
+    out = _peaks_dataset(present, pgv, models, peaks, factor)
     if hyst:
-        n = max(len(u) for u, _ in hyst.values())
-        ux = np.full((pgv.size, len(VARIANTS), n), np.nan)
-        fx = np.full_like(ux, np.nan)
-        for (j, variant), (u, f_) in hyst.items():
-            v = VARIANTS.index(variant)
-            ux[j, v, : u.size], fx[j, v, : f_.size] = u, f_
-        out["hyst_ux_mm"] = (("pgv", "variant", "hyst_time"), ux, {"units": "mm", "long_name": "bearing displacement"})
-        out["hyst_Fx_N"] = (("pgv", "variant", "hyst_time"), fx, {"units": "N", "long_name": "restoring force"})
-        out = out.assign_coords(
-            hyst_time=("hyst_time", np.arange(n) * dt_s, {"units": "s", "long_name": "time of the hysteresis history"})
-        )
+        out = _with_hysteresis(out, hyst, pgv, dt_s)
         out.attrs.update(hysteresis_record=hysteresis_record, hysteresis_model=hysteresis_model)
     out.attrs.update(
         {f"bearing_{k}": (int(v) if isinstance(v, bool) else v) for k, v in base.describe().items() if k != "model"}

@@ -95,16 +95,8 @@ def bench_cases(
     return cases
 
 
-def run_case(
-    case: dict, protocols=None, log=LOG, pairs: bool = False, sensor: bool = True, noise_scale: float = 1.0
-) -> dict:
-    """Plant, emulate, diagnose one case; returns its row (top effect, shrinks, fitted parameters).
-
-    sensor=False drops the thermocouple record (as in the thesis, whose T3 readings were unusable);
-    noise_scale multiplies every sensor noise of the rig.
-    """
-    kind = kind_of(case["effect"])
-    plant = {case["effect"]: case["strength"]} if kind == "catalogue" else {}
+def _case_rig(case: dict, kind: str, plant: dict, noise_scale: float) -> RigConfig:
+    """The virtual rig of a case: its specimen and mu0, the sensor noise scaled, the mechanism planted."""
     ref = RigConfig()
     rig = plant_config(
         RigConfig(
@@ -121,18 +113,11 @@ def run_case(
         rig = unmodelled_config(rig, case["effect"], case["strength"])
     elif kind == "variant":
         rig = variant_config(rig, case["effect"], case["strength"])
-    t0 = time.perf_counter()
-    tests = run_protocols(protocols or bench_protocols(), rig, f"phi{case['phi_mm']:g}", seed=case["seed"])
-    if not sensor:
-        for t in tests:
-            t.T_sensor_C = None
-    t_rig = time.perf_counter() - t0
-    base = baseline_from_dict(
-        {"model": "simplified", "mu0": case["mu0"], "effects": baseline_lacking(plant)}, f"bench case {case['case']}"
-    )
-    t0 = time.perf_counter()
-    res = diagnose(tests, base, pairs=pairs, log=logging.getLogger("dcfpb.diagnosis.bench.case"))
-    t_diag = time.perf_counter() - t0
+    return rig
+
+
+def _case_row(case: dict, kind: str, res: dict, t_rig: float, t_diag: float) -> dict:
+    """The benchmark row of a diagnosed case: the verdict against what was planted, shrinks, axes, run times."""
     rank = {r["effect"]: k for k, r in enumerate(res["ranking"])}
     planted = planted_effect(case["effect"])
     row = dict(case)
@@ -181,6 +166,33 @@ def run_case(
         runtime_rig_s=t_rig,
         runtime_diagnosis_s=t_diag,
     )
+    return row
+
+
+def run_case(
+    case: dict, protocols=None, log=LOG, pairs: bool = False, sensor: bool = True, noise_scale: float = 1.0
+) -> dict:
+    """Plant, emulate, diagnose one case; returns its row (top effect, shrinks, fitted parameters).
+
+    sensor=False drops the thermocouple record (as in the thesis, whose T3 readings were unusable);
+    noise_scale multiplies every sensor noise of the rig.
+    """
+    kind = kind_of(case["effect"])
+    plant = {case["effect"]: case["strength"]} if kind == "catalogue" else {}
+    rig = _case_rig(case, kind, plant, noise_scale)
+    t0 = time.perf_counter()
+    tests = run_protocols(protocols or bench_protocols(), rig, f"phi{case['phi_mm']:g}", seed=case["seed"])
+    if not sensor:
+        for t in tests:
+            t.T_sensor_C = None
+    t_rig = time.perf_counter() - t0
+    base = baseline_from_dict(
+        {"model": "simplified", "mu0": case["mu0"], "effects": baseline_lacking(plant)}, f"bench case {case['case']}"
+    )
+    t0 = time.perf_counter()
+    res = diagnose(tests, base, pairs=pairs, log=logging.getLogger("dcfpb.diagnosis.bench.case"))
+    t_diag = time.perf_counter() - t0
+    row = _case_row(case, kind, res, t_rig, t_diag)
     log.info(
         "case %d %s/%s phi%g: %s %s (shrink %.2f), planted rank %s, first axis %s, unexplained %s",
         case["case"],

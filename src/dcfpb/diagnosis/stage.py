@@ -175,14 +175,9 @@ def _mark_held_out(conf: pd.DataFrame) -> pd.DataFrame:
     return conf.rename(index={**{e: f"{e} (held-out)" for e in HELD_OUT}, **{e: f"{e} (imitating)" for e in IMITATING}})
 
 
-def bench_markdown(rows: pd.DataFrame, summary: dict, conf: pd.DataFrame) -> str:
-    """reports/diagnosis/bench.md: rates against the goals, confusion matrix, cases."""
-    from ..provenance import markdown_table
-    from .bench import format_summary, verdict_counts
-
-    lines = [
-        "# Benchmark of `dcfpb diagnose` - EMULATED data",
-        "",
+def _bench_method_lines() -> list[str]:
+    """The method paragraphs of bench.md: how the cases are made and what makes a verdict right."""
+    return [
         "Every case: the virtual test rig (`dcfpb lab`, finite-volume plate conduction, breakaway, wear, "
         "platen inertia + machine friction, thermocouple, noise) runs the benchmark protocols with one "
         "catalogue effect planted (or nothing: null cases); `dcfpb diagnose` runs with a baseline lacking it "
@@ -228,21 +223,13 @@ def bench_markdown(rows: pd.DataFrame, summary: dict, conf: pd.DataFrame) -> str
         "structure reported); *none* = no effect passes. Columns `lead_*`: the leading candidate past the claim "
         "check, its gain given the axes and the 5 % bound of that gain.",
         "",
-        "```",
-        format_summary(summary),
-        "```",
-        "",
-        "## Verdicts per group",
-        "",
-        markdown_table(verdict_counts(rows).reset_index(), table="bench"),
-        "",
-        "## Confusion matrix (planted x named effect: top effect as cause or partial, 'unexplained' or 'none')",
-        "",
-        markdown_table(_mark_held_out(conf).reset_index(), table="bench"),
-        "",
-        "## Cases",
-        "",
     ]
+
+
+def _bench_cases_table(rows: pd.DataFrame) -> str:
+    """The per-case table of bench.md, the planted parameters published as numbers."""
+    from ..provenance import markdown_table
+
     cols = [
         "case",
         "kind",
@@ -277,7 +264,34 @@ def bench_markdown(rows: pd.DataFrame, summary: dict, conf: pd.DataFrame) -> str
     view = rows[[c for c in cols if c in rows]].copy()
     if "planted_params" in view:  # stored as text in the netCDF; published as numbers at their precision
         view["planted_params"] = view["planted_params"].map(lambda s: ast.literal_eval(s) if s else "")
-    lines.append(markdown_table(view, table="bench"))
+    return markdown_table(view, table="bench")
+
+
+def bench_markdown(rows: pd.DataFrame, summary: dict, conf: pd.DataFrame) -> str:
+    """reports/diagnosis/bench.md: rates against the goals, confusion matrix, cases."""
+    from ..provenance import markdown_table
+    from .bench import format_summary, verdict_counts
+
+    lines = [
+        "# Benchmark of `dcfpb diagnose` - EMULATED data",
+        "",
+        *_bench_method_lines(),
+        "```",
+        format_summary(summary),
+        "```",
+        "",
+        "## Verdicts per group",
+        "",
+        markdown_table(verdict_counts(rows).reset_index(), table="bench"),
+        "",
+        "## Confusion matrix (planted x named effect: top effect as cause or partial, 'unexplained' or 'none')",
+        "",
+        markdown_table(_mark_held_out(conf).reset_index(), table="bench"),
+        "",
+        "## Cases",
+        "",
+    ]
+    lines.append(_bench_cases_table(rows))
     return "\n".join(lines) + "\n"
 
 

@@ -321,6 +321,68 @@ def _correlations(corr, free: list[str]) -> dict:
     return out
 
 
+def _held_out_fits(lf: LawFit, free: list[str], x, mu0: float, log=None):
+    """(leave-one-out parameters, held-out NRMSE per test, held-out NRMSE of the base law with mu0 alone)."""
+    everything = list(range(len(lf.cases)))
+    loo_x, held, held_base = [], {}, []
+    for k in everything:
+        cal = [i for i in everything if i != k]
+        xk, _, _ = lf.fit(free, cal, x0=x)
+        loo_x.append(xk)
+        lk, m0k, hpk = lf.unpack(free, xk)
+        held[lf.labels[k]] = lf.nrmse(k, lf.predict(k, lk, m0k, hpk)[0])
+        # the base law with mu0 alone fitted on the same tests: what the coefficients add
+        xb, _, _ = lf.fit(["mu0"], cal, x0=[mu0])
+        held_base.append(lf.nrmse(k, lf.predict(k, lf.base, float(xb[0]), 1.0)[0]))
+        if log:
+            log.info("held out %s: NRMSE %.4f (base law %.4f)", lf.labels[k], held[lf.labels[k]], held_base[-1])
+    return loo_x, held, held_base
+
+
+def _parameter_uncertainty(free: list[str], x, se, se_local, lo, hi, warns: list[str]) -> dict:
+    """Each parameter's value and standard errors; a warning appended for one on its bound or barely determined."""
+    uncertainty = {}
+    for j, p in enumerate(free):
+        uncertainty[p] = {
+            "value": float(x[j]),
+            "se": float(se[j]),
+            "method": "jackknife over tests (leave one out)",
+            # optimistic for well-determined parameters (serially correlated residuals), but the one that
+            # shows a direction no test determines (the jackknife fits never leave their start there)
+            "se_local": float(se_local[j]),
+        }
+        if min(x[j] - lo[j], hi[j] - x[j]) <= 1e-6 * (hi[j] - lo[j]):
+            warns.append(
+                f"{p} = {x[j]:.6g} sits on its bound [{lo[j]:g}, {hi[j]:g}]: the tests push it outside "
+                "the range this law form allows"
+            )
+        if abs(x[j]) > 0 and se[j] > 0.5 * abs(x[j]):
+            warns.append(f"{p} = {x[j]:.4g} +- {se[j]:.2g}: the tests barely determine it (SE > 50 %)")
+    return uncertainty
+
+
+def _identifiability_warnings(free: list[str], x, se, se_local, corr: dict) -> list[str]:
+    """A warning per pair correlated above ``CORRELATION_WARN``: not separable, or to be quoted together."""
+    warns = []
+    # relative uncertainty of each parameter: the larger of the jackknife and the local SE (the jackknife
+    # cannot see a direction no test determines: every leave-one-out fit stays where it started)
+    rel = {p: (max(se[j], se_local[j]) / abs(x[j]) if x[j] else math.inf) for j, p in enumerate(free)}
+    for pair, r in corr.items():
+        if abs(r) >= CORRELATION_WARN:
+            a, b = pair.split("~")
+            if max(rel[a], rel[b]) > SEPARABLE_REL_SE:
+                warns.append(
+                    f"{a} and {b} cannot be separated by these tests (correlation {r:+.3f}): only a "
+                    "combination of them is determined; add tests that vary them apart, or fix one"
+                )
+            else:
+                warns.append(
+                    f"{a} and {b} are strongly correlated (correlation {r:+.3f}): their errors trade off, "
+                    f"quote them together (each is still determined to +-{100 * max(rel[a], rel[b]):.1f} %)"
+                )
+    return warns
+
+
 def fit_law(
     tests: list[MeasuredTest],
     base: str | FrictionLaw = "thesis",
@@ -349,56 +411,14 @@ def fit_law(
         log.info("fit on all %d tests: %s", n, dict(zip(free, np.round(x, 6), strict=False)))
     law, mu0, hp = lf.unpack(free, x)
     fit_err = float(np.mean([lf.nrmse(i, lf.predict(i, law, mu0, hp)[0]) for i in everything]))
-    loo_x, held, held_base = [], {}, []
-    for k in everything:
-        cal = [i for i in everything if i != k]
-        xk, _, _ = lf.fit(free, cal, x0=x)
-        loo_x.append(xk)
-        lk, m0k, hpk = lf.unpack(free, xk)
-        held[lf.labels[k]] = lf.nrmse(k, lf.predict(k, lk, m0k, hpk)[0])
-        # the base law with mu0 alone fitted on the same tests: what the coefficients add
-        xb, _, _ = lf.fit(["mu0"], cal, x0=[mu0])
-        held_base.append(lf.nrmse(k, lf.predict(k, lf.base, float(xb[0]), 1.0)[0]))
-        if log:
-            log.info("held out %s: NRMSE %.4f (base law %.4f)", lf.labels[k], held[lf.labels[k]], held_base[-1])
+    loo_x, held, held_base = _held_out_fits(lf, free, x, mu0, log)
     loo = np.array(loo_x)
     se = np.sqrt((n - 1) / n * np.sum((loo - loo.mean(axis=0)) ** 2, axis=0))
     se_local, corr_matrix = _local_covariance(jac, cost)
     corr = _correlations(corr_matrix, free) if len(free) > 1 else {}
     lo, hi = lf.bounds(free)
-    uncertainty = {}
-    for j, p in enumerate(free):
-        uncertainty[p] = {
-            "value": float(x[j]),
-            "se": float(se[j]),
-            "method": "jackknife over tests (leave one out)",
-            # optimistic for well-determined parameters (serially correlated residuals), but the one that
-            # shows a direction no test determines (the jackknife fits never leave their start there)
-            "se_local": float(se_local[j]),
-        }
-        if min(x[j] - lo[j], hi[j] - x[j]) <= 1e-6 * (hi[j] - lo[j]):
-            warns.append(
-                f"{p} = {x[j]:.6g} sits on its bound [{lo[j]:g}, {hi[j]:g}]: the tests push it outside "
-                "the range this law form allows"
-            )
-        if abs(x[j]) > 0 and se[j] > 0.5 * abs(x[j]):
-            warns.append(f"{p} = {x[j]:.4g} +- {se[j]:.2g}: the tests barely determine it (SE > 50 %)")
-    # relative uncertainty of each parameter: the larger of the jackknife and the local SE (the jackknife
-    # cannot see a direction no test determines: every leave-one-out fit stays where it started)
-    rel = {p: (max(se[j], se_local[j]) / abs(x[j]) if x[j] else math.inf) for j, p in enumerate(free)}
-    for pair, r in corr.items():
-        if abs(r) >= CORRELATION_WARN:
-            a, b = pair.split("~")
-            if max(rel[a], rel[b]) > SEPARABLE_REL_SE:
-                warns.append(
-                    f"{a} and {b} cannot be separated by these tests (correlation {r:+.3f}): only a "
-                    "combination of them is determined; add tests that vary them apart, or fix one"
-                )
-            else:
-                warns.append(
-                    f"{a} and {b} are strongly correlated (correlation {r:+.3f}): their errors trade off, "
-                    f"quote them together (each is still determined to +-{100 * max(rel[a], rel[b]):.1f} %)"
-                )
+    uncertainty = _parameter_uncertainty(free, x, se, se_local, lo, hi, warns)
+    warns += _identifiability_warnings(free, x, se, se_local, corr)
     final = replace(law, name=name)
     return FitResult(
         law=final,

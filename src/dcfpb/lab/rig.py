@@ -318,6 +318,69 @@ def strength_value(what: str, strength, levels: dict) -> float:
     return float(strength)
 
 
+def _imposed_motion(time_s, ux_mm, uy_mm):
+    """(t, ux, uy, two_d) of the imposed displacement; a y history of zeros is a 1D test."""
+    t = np.asarray(time_s, dtype=float)
+    ux = np.asarray(ux_mm, dtype=float)
+    two_d = uy_mm is not None and bool(np.any(np.asarray(uy_mm) != 0))
+    uy = np.asarray(uy_mm, dtype=float) if two_d else np.zeros_like(ux)
+    if uy.size != ux.size or t.size != ux.size:
+        raise ValueError(f"run_rig: time_s, ux_mm, uy_mm need equal lengths, got {t.size}, {ux.size}, {uy.size}")
+    return t, ux, uy, two_d
+
+
+def _recording_stride(t: np.ndarray, record_dt_s: float | None) -> tuple[float, int]:
+    """(rig step dt, k): the recording keeps every k-th rig step."""
+    dt = float(np.median(np.diff(t)))
+    k = 1 if record_dt_s is None else max(1, int(round(record_dt_s / dt)))
+    if record_dt_s is not None and abs(k * dt - record_dt_s) > 1e-6 * record_dt_s:
+        raise ValueError(f"record_dt_s={record_dt_s} s must be a multiple of the rig step {dt:g} s")
+    return dt, k
+
+
+def _residual_machine_force(cfg: RigConfig, ux, uy, dt: float, idx) -> np.ndarray:
+    """Platen inertia + machine friction left in the recorded force (kN), eq 2-3 not fully applied."""
+    vx, vy = np.gradient(ux, dt), np.gradient(uy, dt)
+    ax, ay = np.gradient(vx, dt)[idx], np.gradient(vy, dt)[idx]
+    vx, vy = vx[idx], vy[idx]
+    soft = cfg.machine_friction_kN / np.sqrt(vx**2 + vy**2 + cfg.machine_friction_v_mm_s**2)
+    return np.stack([cfg.platen_mass_t * ax * 1e-3 + soft * vx, cfg.platen_mass_t * ay * 1e-3 + soft * vy], axis=1)
+
+
+def _sensor_readings(cfg: RigConfig, fb, f_extra, n_load, ux, uy, h, idx, seed, two_d: bool):
+    """(force, vertical load, displacement, temperature) as the sensors record them, noise included."""
+    # one generator drawn in this order: a test's noise depends on its seed only
+    rng = np.random.default_rng(seed)
+    f_rec = fb + f_extra + rng.normal(0.0, 1.0, fb.shape) * cfg.force_noise_kN
+    n_rec = n_load[idx] / 1e3 * (1.0 + rng.normal(0.0, 1.0, idx.size) * cfg.load_noise_frac)
+    u_rec = np.stack([ux[idx], uy[idx]], axis=1) + rng.normal(0.0, 1.0, (idx.size, 2)) * cfg.displacement_noise_mm
+    t_rec = h[:, RK.C_TS] + rng.normal(0.0, 1.0, idx.size) * cfg.temperature_noise_c
+    if not two_d:
+        f_rec[:, 1] = 0.0
+        u_rec[:, 1] = 0.0
+    return f_rec, n_rec, u_rec, t_rec
+
+
+def _rig_truth(h, fb, f_extra, ux, uy, s0_mm: float) -> dict:
+    """The noise-free rig histories on the recording grid and the travel at the end of the test (wear)."""
+    travel = s0_mm + float(np.sum(np.hypot(np.diff(ux), np.diff(uy))))
+    return {
+        "Fb_kN": fb,
+        "F_extra_kN": f_extra,
+        "mu": h[:, RK.C_MU],
+        "T_friction_C": h[:, RK.C_TF],
+        "T_centre_C": h[:, RK.C_TC],
+        "T_patch_C": h[:, RK.C_TPATCH],
+        "T_sensor_C": h[:, RK.C_TS],
+        "q_w_mm2": h[:, RK.C_Q],
+        "sliding": h[:, RK.C_SLIDE],
+        "wear": h[:, RK.C_WEAR],
+        "breakaway": h[:, RK.C_BREAK],
+        "unmodelled": h[:, RK.C_EXTRA],
+        "travel_end_mm": travel,
+    }
+
+
 def run_rig(
     time_s,
     ux_mm,
@@ -343,16 +406,8 @@ def run_rig(
     of the noise-free rig histories on the recording grid.
     """
     cfg = cfg or RigConfig()
-    t = np.asarray(time_s, dtype=float)
-    ux = np.asarray(ux_mm, dtype=float)
-    two_d = uy_mm is not None and bool(np.any(np.asarray(uy_mm) != 0))
-    uy = np.asarray(uy_mm, dtype=float) if two_d else np.zeros_like(ux)
-    if uy.size != ux.size or t.size != ux.size:
-        raise ValueError(f"run_rig: time_s, ux_mm, uy_mm need equal lengths, got {t.size}, {ux.size}, {uy.size}")
-    dt = float(np.median(np.diff(t)))
-    k = 1 if record_dt_s is None else max(1, int(round(record_dt_s / dt)))
-    if record_dt_s is not None and abs(k * dt - record_dt_s) > 1e-6 * record_dt_s:
-        raise ValueError(f"record_dt_s={record_dt_s} s must be a multiple of the rig step {dt:g} s")
+    t, ux, uy, two_d = _imposed_motion(time_s, ux_mm, uy_mm)
+    dt, k = _recording_stride(t, record_dt_s)
     area = math.pi * cfg.phi_mm**2 / 4.0
     n_load = np.full(ux.size, pressure_mpa * area)
     T0_true = T0_recorded_c + cfg.T0_offset_c
@@ -361,20 +416,8 @@ def run_rig(
     idx = np.arange(0, ux.size, k)
     h = hist[idx]
     fb = np.stack([h[:, RK.C_FX], h[:, RK.C_FY]], axis=1) / 1e3  # kN
-    # residual platen inertia + machine friction in the recorded force (eq 2-3 not fully applied)
-    vx, vy = np.gradient(ux, dt), np.gradient(uy, dt)
-    ax, ay = np.gradient(vx, dt)[idx], np.gradient(vy, dt)[idx]
-    vx, vy = vx[idx], vy[idx]
-    soft = cfg.machine_friction_kN / np.sqrt(vx**2 + vy**2 + cfg.machine_friction_v_mm_s**2)
-    f_extra = np.stack([cfg.platen_mass_t * ax * 1e-3 + soft * vx, cfg.platen_mass_t * ay * 1e-3 + soft * vy], axis=1)
-    rng = np.random.default_rng(seed)
-    f_rec = fb + f_extra + rng.normal(0.0, 1.0, fb.shape) * cfg.force_noise_kN
-    n_rec = n_load[idx] / 1e3 * (1.0 + rng.normal(0.0, 1.0, idx.size) * cfg.load_noise_frac)
-    u_rec = np.stack([ux[idx], uy[idx]], axis=1) + rng.normal(0.0, 1.0, (idx.size, 2)) * cfg.displacement_noise_mm
-    t_rec = h[:, RK.C_TS] + rng.normal(0.0, 1.0, idx.size) * cfg.temperature_noise_c
-    if not two_d:
-        f_rec[:, 1] = 0.0
-        u_rec[:, 1] = 0.0
+    f_extra = _residual_machine_force(cfg, ux, uy, dt, idx)
+    f_rec, n_rec, u_rec, t_rec = _sensor_readings(cfg, fb, f_extra, n_load, ux, uy, h, idx, seed, two_d)
     attrs = {
         "emulated": 1,
         "source": EMULATED_NOTE,
@@ -403,20 +446,4 @@ def run_rig(
     )
     if not return_truth:
         return test
-    travel = s0_mm + float(np.sum(np.hypot(np.diff(ux), np.diff(uy))))
-    truth = {
-        "Fb_kN": fb,
-        "F_extra_kN": f_extra,
-        "mu": h[:, RK.C_MU],
-        "T_friction_C": h[:, RK.C_TF],
-        "T_centre_C": h[:, RK.C_TC],
-        "T_patch_C": h[:, RK.C_TPATCH],
-        "T_sensor_C": h[:, RK.C_TS],
-        "q_w_mm2": h[:, RK.C_Q],
-        "sliding": h[:, RK.C_SLIDE],
-        "wear": h[:, RK.C_WEAR],
-        "breakaway": h[:, RK.C_BREAK],
-        "unmodelled": h[:, RK.C_EXTRA],
-        "travel_end_mm": travel,
-    }
-    return test, truth
+    return test, _rig_truth(h, fb, f_extra, ux, uy, s0_mm)

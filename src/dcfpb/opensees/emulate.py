@@ -163,6 +163,63 @@ def _pressure_factor(model: BearingModel, p_mpa: float) -> float:
     return float(factor_value(get_law(model.law).pressure.row(), p_mpa))
 
 
+def _emulated_bearing(model: BearingModel, switches: tuple, n: int):
+    """(model, mu factor per step or None, pi) with FPBearingPTV's kT scale and pi = 22/7 where switched on."""
+    m = model
+    mu_factor = None
+    if "kT_0789" in switches:
+        m = m.replace(law=with_kT_scale(m.law, KT_SCALE_OPENSEES))
+    pi_value = PI_OPENSEES if "pi_22_7" in switches else math.pi
+    if "pi_22_7" in switches and m.pressure_dep:
+        p_os = m.pressure_mpa * math.pi / PI_OPENSEES
+        mu_factor = np.full(n, _pressure_factor(m, p_os) / _pressure_factor(m, m.pressure_mpa))
+    return m, mu_factor, pi_value
+
+
+def _opensees_overrides(ds: xr.Dataset, m: BearingModel, switches: tuple, heat_on: bool, speed_on: bool, pi_value):
+    """(temperature, speed) overrides of the next run: FPBearingPTV's histories rebuilt from run ``ds``."""
+    t_ov = v_ov = None
+    if heat_on:
+        t_ov = opensees_temperature(
+            ds,
+            m,
+            quadrature="quadrature" in switches,
+            while_sticking="heat_sticking" in switches,
+            on_sphere="sphere_speed" in switches,
+            pi_value=pi_value,
+        )
+    if speed_on:
+        if "velocity_lag" in switches:
+            v_ov = lagged_speed(ds, m, on_sphere="sphere_speed" in switches)
+        else:
+            v_ov = sphere_speed(ds.ux.values, ds.uy.values, ds.vx.values, ds.vy.values, m.Rs_mm)
+    return t_ov, v_ov
+
+
+def _iterate_overrides(run, overrides, ds: xr.Dataset, max_runs: int, rtol: float, t_tol_c: float):
+    """The causal fixed point: rerun with the overrides of the previous run until they and the peak settle.
+
+    Returns (last run, temperature that entered mu, peak of every run, converged, runs).
+    """
+    t_used = ds["T"].values
+    peaks = [ds.attrs["d_max_mm"]]
+    converged = False
+    runs = 1
+    t_ov, v_ov = overrides(ds)
+    while runs < max_runs:
+        ds = run(t_ov, v_ov)
+        runs += 1
+        peaks.append(ds.attrs["d_max_mm"])
+        t_used = t_ov if t_ov is not None else ds["T"].values
+        t_new, v_new = overrides(ds)
+        change = max(_max_change(t_new, t_ov), _max_change(v_new, v_ov))
+        t_ov, v_ov = t_new, v_new
+        if change <= t_tol_c and abs(peaks[-1] - peaks[-2]) <= rtol * max(abs(peaks[-1]), 1.0):
+            converged = True
+            break
+    return ds, t_used, peaks, converged, runs
+
+
 def run_emulating(
     ag_x_g,
     ag_y_g,
@@ -188,15 +245,8 @@ def run_emulating(
     bad = [s for s in switches if s not in SWITCHES]
     if bad:
         raise ValueError(f"unknown switch(es) {bad}; expected any of {SWITCHES}")
-    m = model
-    mu_factor = None
-    if "kT_0789" in switches:
-        m = m.replace(law=with_kT_scale(m.law, KT_SCALE_OPENSEES))
-    pi_value = PI_OPENSEES if "pi_22_7" in switches else math.pi
     n = np.asarray(ag_x_g).size if ag_y_g is None else min(np.asarray(ag_x_g).size, np.asarray(ag_y_g).size)
-    if "pi_22_7" in switches and m.pressure_dep:
-        p_os = m.pressure_mpa * math.pi / PI_OPENSEES
-        mu_factor = np.full(n, _pressure_factor(m, p_os) / _pressure_factor(m, m.pressure_mpa))
+    m, mu_factor, pi_value = _emulated_bearing(model, switches, n)
     heat_on = any(s in switches for s in HEAT_SWITCHES) and m.temperature_dep
     speed_on = "velocity_lag" in switches or ("sphere_speed" in switches and m.velocity_dep)
 
@@ -206,42 +256,13 @@ def run_emulating(
         )
 
     def overrides(ds):
-        t_ov = v_ov = None
-        if heat_on:
-            t_ov = opensees_temperature(
-                ds,
-                m,
-                quadrature="quadrature" in switches,
-                while_sticking="heat_sticking" in switches,
-                on_sphere="sphere_speed" in switches,
-                pi_value=pi_value,
-            )
-        if speed_on:
-            if "velocity_lag" in switches:
-                v_ov = lagged_speed(ds, m, on_sphere="sphere_speed" in switches)
-            else:
-                v_ov = sphere_speed(ds.ux.values, ds.uy.values, ds.vx.values, ds.vy.values, m.Rs_mm)
-        return t_ov, v_ov
+        return _opensees_overrides(ds, m, switches, heat_on, speed_on, pi_value)
 
     ds = run()
-    t_used = ds["T"].values
-    peaks = [ds.attrs["d_max_mm"]]
-    converged = True
-    runs = 1
     if heat_on or speed_on:
-        converged = False
-        t_ov, v_ov = overrides(ds)
-        while runs < max_runs:
-            ds = run(t_ov, v_ov)
-            runs += 1
-            peaks.append(ds.attrs["d_max_mm"])
-            t_used = t_ov if t_ov is not None else ds["T"].values
-            t_new, v_new = overrides(ds)
-            change = max(_max_change(t_new, t_ov), _max_change(v_new, v_ov))
-            t_ov, v_ov = t_new, v_new
-            if change <= t_tol_c and abs(peaks[-1] - peaks[-2]) <= rtol * max(abs(peaks[-1]), 1.0):
-                converged = True
-                break
+        ds, t_used, peaks, converged, runs = _iterate_overrides(run, overrides, ds, max_runs, rtol, t_tol_c)
+    else:
+        t_used, peaks, converged, runs = ds["T"].values, [ds.attrs["d_max_mm"]], True, 1
     tail = peaks[-spread_runs:] if not converged else peaks[-1:]
     spread = (max(tail) - min(tail)) / max(abs(peaks[-1]), 1e-12)
     ds.attrs.update(

@@ -80,65 +80,108 @@ def selection_cube(
         ok = np.isfinite(table["mu0"].sel(model=model).values)
         if not ok.any():
             log.warning("mu0 source %s refuses every fine mu_n: no runs", source)
-        old = reusable((reuse or {}).get(source), cr, grid, table, model)
-        new_mu = tuple(m for m in grid.mu_n if m not in old)
-        ds = None
-        if new_mu:
-            sub = dataclasses.replace(grid, mu_n=new_mu)
-            ds = compute_spectra(
-                cr, sub, (), threads, calibration, B.RUN_1D, batch_size, mu0=table.sel(mu_n=list(new_mu))
-            )
-        if old:
-            kept = reuse[source].sel(record=cr.rsns(), mu_n=old, Tb_s=list(grid.Tb_s), model=[model])
-            kept = kept.drop_vars([v for v in kept.data_vars if "mu_n" not in kept[v].dims])
-            log.info("mu0 source %s: mu_n %s copied from the spectra cube (same bearings, same records)", source, old)
-            ds = kept if ds is None else _join(ds, kept)
-        ds.attrs.setdefault("n_runs", 0)
-        ds.attrs.setdefault("runtime_s", 0.0)
-        if not new_mu:
-            ds.attrs.update(n_runs=0, runtime_s=0.0)
-        picked: dict[str, set] = {}
-        for record_set in RECORD_SETS:
-            cs = class_spectra(ds, model, record_set=record_set)
-            for cls in cs["class_name"].values:
-                if int(cs["n_records"].sel(class_name=cls)) == 0:
-                    continue
-                for tb in grid.Tb_s:
-                    k = fine_optimum(cs, str(cls), tb, selection_mu_n)
-                    if k is not None:
-                        picked.setdefault(str(cls), set()).add(float(cs["mu_n"].values[k]))
+        cube = (reuse or {}).get(source)
+        old = reusable(cube, cr, grid, table, model)
+        ds = _fine_1d_runs(cr, grid, table, cube, old, model, calibration, threads, batch_size, log, source)
+        picked = _fine_optima(ds, grid, model, selection_mu_n)
         log.info("mu0 source %s: %d 1D runs; fine optima at mu_n %s", source, ds.attrs["n_runs"], picked)
-        for cls, mus in picked.items():  # 2D and eta_T runs: a class's records at its fine optima only
-            mus = {m for m in mus if m not in old}  # copied cells hold every run already
-            if not mus:
-                continue
-            sub_cr = ClassRecords(
-                members={cls: cr.members.get(cls, [])} if cr.members.get(cls) else {},
-                thesis_members={cls: cr.thesis_members.get(cls, [])} if cr.thesis_members.get(cls) else {},
-            )
-            sub = dataclasses.replace(grid, mu_n=tuple(sorted(mus)))
-            # the 1D runs of these cells are in ds already (step 1): only the 2D and eta_T runs are new
-            ds2 = compute_spectra(
-                sub_cr,
-                sub,
-                (),
-                threads,
-                calibration,
-                B.RUN_2D | B.RUN_TXY,
-                batch_size,
-                mu0=table.sel(mu_n=list(sub.mu_n)),
-            )
-            where = {"record": ds2["record"].values, "mu_n": list(sub.mu_n)}
-            for name in ("d_mm", "a_g", "T_max_c", "off_grid_steps"):
-                ds[name].loc[{**where, "dims": 2}] = ds2[name].sel(dims=2).values
-            for name in ("d_txy_mm", "a_txy_g"):
-                ds[name].loc[where] = ds2[name].values
-            ds.attrs["n_runs"] = int(ds.attrs["n_runs"]) + int(ds2.attrs["n_runs"])
-            ds.attrs["runtime_s"] = float(ds.attrs["runtime_s"]) + float(ds2.attrs["runtime_s"])
+        _run_at_fine_optima(ds, cr, grid, table, picked, old, calibration, threads, batch_size)
         ds.attrs["full_runs_mu_n"] = ", ".join(
             f"{c} {' '.join(f'{m:g}' for m in sorted(v))}" for c, v in sorted(picked.items())
         )
         slices.append(ds.expand_dims(mu0_source=[source]))
+    return _join_sources(slices, selection_mu_n, classes, tb_rows)
+
+
+def _fine_1d_runs(
+    cr: ClassRecords,
+    grid: SpectraGrid,
+    table: xr.Dataset,
+    cube: xr.Dataset | None,
+    old: list,
+    model: str,
+    calibration: str,
+    threads: int,
+    batch_size: int,
+    log: logging.Logger,
+    source: str,
+) -> xr.Dataset:
+    """Step 1: the 1D runs over the whole fine grid of one mu0 source; the mu_n ``old`` copied from ``cube``."""
+    new_mu = tuple(m for m in grid.mu_n if m not in old)
+    ds = None
+    if new_mu:
+        sub = dataclasses.replace(grid, mu_n=new_mu)
+        ds = compute_spectra(cr, sub, (), threads, calibration, B.RUN_1D, batch_size, mu0=table.sel(mu_n=list(new_mu)))
+    if old:
+        kept = cube.sel(record=cr.rsns(), mu_n=old, Tb_s=list(grid.Tb_s), model=[model])
+        kept = kept.drop_vars([v for v in kept.data_vars if "mu_n" not in kept[v].dims])
+        log.info("mu0 source %s: mu_n %s copied from the spectra cube (same bearings, same records)", source, old)
+        ds = kept if ds is None else _join(ds, kept)
+    ds.attrs.setdefault("n_runs", 0)
+    ds.attrs.setdefault("runtime_s", 0.0)
+    if not new_mu:
+        ds.attrs.update(n_runs=0, runtime_s=0.0)
+    return ds
+
+
+def _fine_optima(ds: xr.Dataset, grid: SpectraGrid, model: str, selection_mu_n) -> dict[str, set]:
+    """{class: mu_n} picked by the Table 4-10 selection rule on the 1D runs, either record set, any Tb row."""
+    picked: dict[str, set] = {}
+    for record_set in RECORD_SETS:
+        cs = class_spectra(ds, model, record_set=record_set)
+        for cls in cs["class_name"].values:
+            if int(cs["n_records"].sel(class_name=cls)) == 0:
+                continue
+            for tb in grid.Tb_s:
+                k = fine_optimum(cs, str(cls), tb, selection_mu_n)
+                if k is not None:
+                    picked.setdefault(str(cls), set()).add(float(cs["mu_n"].values[k]))
+    return picked
+
+
+def _run_at_fine_optima(
+    ds: xr.Dataset,
+    cr: ClassRecords,
+    grid: SpectraGrid,
+    table: xr.Dataset,
+    picked: dict[str, set],
+    old: list,
+    calibration: str,
+    threads: int,
+    batch_size: int,
+) -> None:
+    """Step 2: the 2D and eta_T runs (Table 4-10 ratios) of a class's records at its fine optima, into ``ds``."""
+    for cls, mus in picked.items():
+        mus = {m for m in mus if m not in old}  # copied cells hold every run already
+        if not mus:
+            continue
+        sub_cr = ClassRecords(
+            members={cls: cr.members.get(cls, [])} if cr.members.get(cls) else {},
+            thesis_members={cls: cr.thesis_members.get(cls, [])} if cr.thesis_members.get(cls) else {},
+        )
+        sub = dataclasses.replace(grid, mu_n=tuple(sorted(mus)))
+        # the 1D runs of these cells are in ds already (step 1): only the 2D and eta_T runs are new
+        ds2 = compute_spectra(
+            sub_cr,
+            sub,
+            (),
+            threads,
+            calibration,
+            B.RUN_2D | B.RUN_TXY,
+            batch_size,
+            mu0=table.sel(mu_n=list(sub.mu_n)),
+        )
+        where = {"record": ds2["record"].values, "mu_n": list(sub.mu_n)}
+        for name in ("d_mm", "a_g", "T_max_c", "off_grid_steps"):
+            ds[name].loc[{**where, "dims": 2}] = ds2[name].sel(dims=2).values
+        for name in ("d_txy_mm", "a_txy_g"):
+            ds[name].loc[where] = ds2[name].values
+        ds.attrs["n_runs"] = int(ds.attrs["n_runs"]) + int(ds2.attrs["n_runs"])
+        ds.attrs["runtime_s"] = float(ds.attrs["runtime_s"]) + float(ds2.attrs["runtime_s"])
+
+
+def _join_sources(slices: list, selection_mu_n, classes, tb_rows) -> xr.Dataset:
+    """The mu0 sources' slices as one dataset over ``mu0_source``, with the grid and run counts in its attributes."""
     keep = {k: slices[0].attrs[k] for k in slices[0].attrs if k not in ("mu0_source", "full_runs_mu_n")}
     out = xr.concat(slices, dim="mu0_source", data_vars="minimal", coords="minimal", compat="override")
     out.attrs = {

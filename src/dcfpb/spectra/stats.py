@@ -65,21 +65,8 @@ def set_classes(cube: xr.Dataset, record_set: str = "classified") -> np.ndarray:
     return np.asarray(cube[coord].values).astype(str)
 
 
-def class_spectra(
-    cube: xr.Dataset, model: str = "simplified", classes=None, record_set: str = "classified"
-) -> xr.Dataset:
-    """Class means, dims (class_name, mu_n, Tb_s), plus the section 4.3 limits and n_records.
-
-    record_set: ``classified`` (the records our classifier puts in each class) or ``thesis_tables``
-    (the present records of each class's thesis table, Tables 4-2..4-6).  ``n_records`` counts the
-    records averaged, ``n_thesis_records`` how many of them the thesis table lists (of
-    ``n_thesis_table``), ``thesis_records_missing`` names the absent ones.  A class with no records
-    (or not run with ``model``) is all NaN.
-    """
-    members = set_classes(cube, record_set)
-    per = record_values(cube, model)
-    per = per.assign_coords(cls=("record", members))
-    classes = list(classes if classes is not None else cube["class_name"].values)
+def _class_means(per: xr.Dataset, classes: list) -> xr.Dataset:
+    """The mean over each class's records of every value and per-record ratio (all NaN for an empty class)."""
     means = []
     for cls in classes:
         mine = per.where(per["cls"] == cls, drop=True)
@@ -91,6 +78,11 @@ def class_spectra(
     out = xr.concat(means, dim=xr.DataArray(classes, dims="class_name", name="class_name"))
     for name, (units, long) in VARIABLES.items():
         out[name].attrs = {"units": units, "long_name": long}
+    return out
+
+
+def _add_thesis_table_counts(out: xr.Dataset, cube: xr.Dataset, members: np.ndarray, classes: list) -> None:
+    """Per class: records averaged, how many of them its thesis table (Tables 4-2..4-6) lists, those not averaged."""
     n = [int((members == c).sum()) for c in classes]
     out["n_records"] = ("class_name", np.array(n), {"units": "1", "long_name": "records averaged"})
     th = set_classes(cube, "thesis_tables") if "thesis_cls" in cube.coords else np.array([""] * len(members))
@@ -126,6 +118,37 @@ def class_spectra(
             "record set classified, put in another class)"
         },
     )
+
+
+def _add_mu0(out: xr.Dataset, cube: xr.Dataset, model: str) -> None:
+    """The cube's mu0 of each mu_n (and whether it is extrapolated), where the cube has them."""
+    if "mu0" in cube:
+        out["mu0"] = ("mu_n", cube["mu0"].sel(model=model).values, dict(cube["mu0"].attrs))
+    if "mu0_extrapolated" in cube:
+        out["mu0_extrapolated"] = (
+            "mu_n",
+            cube["mu0_extrapolated"].values.astype(bool),
+            dict(cube["mu0_extrapolated"].attrs),
+        )
+
+
+def class_spectra(
+    cube: xr.Dataset, model: str = "simplified", classes=None, record_set: str = "classified"
+) -> xr.Dataset:
+    """Class means, dims (class_name, mu_n, Tb_s), plus the section 4.3 limits and n_records.
+
+    record_set: ``classified`` (the records our classifier puts in each class) or ``thesis_tables``
+    (the present records of each class's thesis table, Tables 4-2..4-6).  ``n_records`` counts the
+    records averaged, ``n_thesis_records`` how many of them the thesis table lists (of
+    ``n_thesis_table``), ``thesis_records_missing`` names the absent ones.  A class with no records
+    (or not run with ``model``) is all NaN.
+    """
+    members = set_classes(cube, record_set)
+    per = record_values(cube, model)
+    per = per.assign_coords(cls=("record", members))
+    classes = list(classes if classes is not None else cube["class_name"].values)
+    out = _class_means(per, classes)
+    _add_thesis_table_counts(out, cube, members, classes)
     ran = [bool(np.isfinite(out["d_1d_mm"].sel(class_name=c)).any()) for c in classes]
     out["has_model_runs"] = (
         "class_name",
@@ -138,14 +161,7 @@ def class_spectra(
     out["limit_lower_mm"] = (("mu_n", "Tb_s"), np.asarray(lo), {"units": "mm", "long_name": "mu_n 2 Rs (residual)"})
     out["limit_upper_mm"] = ("Tb_s", np.asarray(hi)[0], {"units": "mm", "long_name": f"{ratio:g} 2 Rs (vertical)"})
     out = out.assign_coords(Rs_mm=rs)
-    if "mu0" in cube:
-        out["mu0"] = ("mu_n", cube["mu0"].sel(model=model).values, dict(cube["mu0"].attrs))
-    if "mu0_extrapolated" in cube:
-        out["mu0_extrapolated"] = (
-            "mu_n",
-            cube["mu0_extrapolated"].values.astype(bool),
-            dict(cube["mu0_extrapolated"].attrs),
-        )
+    _add_mu0(out, cube, model)
     out.attrs.update(
         model=model,
         record_set=record_set,

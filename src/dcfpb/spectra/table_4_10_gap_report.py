@@ -176,9 +176,8 @@ def _describe_mu(att: Attribution, mu_thesis: float, on_grid: bool) -> str:
     return f"{head}{grid}: no tested choice selects it{near}"
 
 
-def verdict(res: dict) -> list[str]:
-    """Verdict lines: one per row, then the summary per factor and what stays unexplained."""
-    rows = res["rows"]
+def _row_verdicts(rows: dict) -> list[str]:
+    """One line per filled row of Table 4-10: what explains its d_1D, a_1D and mu_n gaps."""
     lines = []
     for key, r in rows.items():
         lines.append(
@@ -192,21 +191,17 @@ def verdict(res: dict) -> list[str]:
             )
             + "."
         )
-    n = len(rows)
-    lines.append("")
+    return lines
 
-    def count(q, status):
-        return [k for k, r in rows.items() if r[q].status == status]
 
-    agree_d, agree_a, agree_mu = count("d", "agrees"), count("a", "agrees"), count("mu", "agrees")
-    lines.append(
-        f"Reference configuration: d_1D within ±{TOLERANCE_PCT:g} % in {len(agree_d)}/{n} rows, a_1D in "
-        f"{len(agree_a)}/{n}, our mu_n equal to the thesis's in {len(agree_mu)}/{n}."
-    )
-    lines.append(
-        f"Each choice, in the rows where the reference's gap is outside ±{TOLERANCE_PCT:g} % or its mu_n is not the "
-        "thesis's:"
-    )
+def _with_status(rows: dict, q: str, status: str) -> list:
+    """The rows whose attribution of ``q`` (d, a or mu) has ``status``."""
+    return [k for k, r in rows.items() if r[q].status == status]
+
+
+def _factor_lines(rows: dict) -> list[str]:
+    """Per measured choice, the rows where it closes a gap (or selects the thesis's mu_n)."""
+    lines = []
     factors = list(ALTERNATIVES) + list(BOUNDS) + ["table_grid"] + [f"rule {r.name}" for r in RULES[1:]]
     for f in factors:
         parts = []
@@ -218,34 +213,35 @@ def verdict(res: dict) -> list[str]:
                 parts.append(f"{verb}{kind} in {', '.join(_row_name(k) for k in got)}")
         if parts:
             lines.append(f"- {LABELS[f]}: " + "; ".join(parts) + ".")
-    on_grid = [k for k, r in rows.items() if r["mu_on_table_grid"]]
-    grid_hits = [k for k, r in rows.items() if np.isclose(r["mu_n_grid"], r["mu_thesis"], rtol=0, atol=1e-9)]
-    lines.append(
-        f"- mu_n resolution: the utopia rule picks the thesis's mu_n in {len(grid_hits)}/{n} rows on the Table 4-7 "
-        f"grid (the thesis's mu_n lies on that grid in {len(on_grid)}/{n}) and in {len(agree_mu)}/{n} on the fine grid."
+    return lines
+
+
+def _rule_choice_line(sc: pd.DataFrame, chosen: str, n: int) -> str:
+    """The selection rule chosen on the choice classes' rows against utopia, on those and the held-out rows."""
+    c = sc[sc["rule"] == chosen].iloc[0]
+    u = sc[sc["rule"] == "utopia"].iloc[0]
+    held = (
+        f"on the held-out rows it matches {int(c['n_held_out_matched'])}/{int(c['n_held_out_rows'])} "
+        f"(utopia {int(u['n_held_out_matched'])}/{int(u['n_held_out_rows'])})"
+        if int(c["n_held_out_rows"])
+        else "this configuration has no held-out rows"
     )
-    sc, chosen = res["scores"], res["chosen"]
-    if chosen is not None:
-        c = sc[sc["rule"] == chosen].iloc[0]
-        u = sc[sc["rule"] == "utopia"].iloc[0]
-        held = (
-            f"on the held-out rows it matches {int(c['n_held_out_matched'])}/{int(c['n_held_out_rows'])} "
-            f"(utopia {int(u['n_held_out_matched'])}/{int(u['n_held_out_rows'])})"
-            if int(c["n_held_out_rows"])
-            else "this configuration has no held-out rows"
-        )
-        lines.append(
-            f"- Selection rule chosen on the {', '.join(CHOICE_CLASSES)} rows: {chosen} "
-            f"({int(c['n_choice_matched'])}/{int(c['n_choice_rows'])} thesis mu_n matched, mean |ln mu| "
-            f"{format_number(c['mu_n_log_distance_choice'], 'mu_n_log_distance', TABLE)}; utopia "
-            f"{int(u['n_choice_matched'])}/{int(u['n_choice_rows'])}); {held}. Its picks differ from the "
-            f"thesis's by a factor of {format_number(math.exp(c['mu_n_log_distance_choice']), 'ratio', TABLE)} "
-            "on average (exp of the mean |ln mu|, choice rows): no coded rule reproduces most of the thesis's "
-            "picks, which the thesis read off its figures."
-            if (sc["n_choice_matched"] + sc["n_held_out_matched"]).max() < n / 2
-            else f"{int(u['n_choice_matched'])}/{int(u['n_choice_rows'])}); {held}."
-        )
-    un = {q: count(q, "unexplained") for q in ("d", "a", "mu")}
+    return (
+        f"- Selection rule chosen on the {', '.join(CHOICE_CLASSES)} rows: {chosen} "
+        f"({int(c['n_choice_matched'])}/{int(c['n_choice_rows'])} thesis mu_n matched, mean |ln mu| "
+        f"{format_number(c['mu_n_log_distance_choice'], 'mu_n_log_distance', TABLE)}; utopia "
+        f"{int(u['n_choice_matched'])}/{int(u['n_choice_rows'])}); {held}. Its picks differ from the "
+        f"thesis's by a factor of {format_number(math.exp(c['mu_n_log_distance_choice']), 'ratio', TABLE)} "
+        "on average (exp of the mean |ln mu|, choice rows): no coded rule reproduces most of the thesis's "
+        "picks, which the thesis read off its figures."
+        if (sc["n_choice_matched"] + sc["n_held_out_matched"]).max() < n / 2
+        else f"{int(u['n_choice_matched'])}/{int(u['n_choice_rows'])}); {held}."
+    )
+
+
+def _open_gap_lines(rows: dict, un: dict) -> list[str]:
+    """The gaps no measured factor closes, and those only the choice of records could (bounded)."""
+    lines = []
     if any(un.values()):
         parts = [
             f"{what} in {', '.join(_row_name(k) for k in un[q])}"
@@ -255,7 +251,7 @@ def verdict(res: dict) -> list[str]:
         lines.append("- Unexplained by every factor measured here: " + "; ".join(parts) + ".")
     else:
         lines.append("- Every gap outside the tolerance is closed or bounded by one of the factors measured here.")
-    bounded = {q: count(q, "bounded") for q in ("d", "a")}
+    bounded = {q: _with_status(rows, q, "bounded") for q in ("d", "a")}
     if any(bounded.values()):
         lines.append(
             "- Bounded only (no measured choice closes it, but the records could): "
@@ -267,6 +263,37 @@ def verdict(res: dict) -> list[str]:
             + ". These gaps are the size of one record's share of the class mean (or of the missing records'): "
             "the data cannot say more without the thesis's own per-record values."
         )
+    return lines
+
+
+def verdict(res: dict) -> list[str]:
+    """Verdict lines: one per row, then the summary per factor and what stays unexplained."""
+    rows = res["rows"]
+    lines = _row_verdicts(rows)
+    n = len(rows)
+    lines.append("")
+    agree_d, agree_a = _with_status(rows, "d", "agrees"), _with_status(rows, "a", "agrees")
+    agree_mu = _with_status(rows, "mu", "agrees")
+    lines.append(
+        f"Reference configuration: d_1D within ±{TOLERANCE_PCT:g} % in {len(agree_d)}/{n} rows, a_1D in "
+        f"{len(agree_a)}/{n}, our mu_n equal to the thesis's in {len(agree_mu)}/{n}."
+    )
+    lines.append(
+        f"Each choice, in the rows where the reference's gap is outside ±{TOLERANCE_PCT:g} % or its mu_n is not the "
+        "thesis's:"
+    )
+    lines += _factor_lines(rows)
+    on_grid = [k for k, r in rows.items() if r["mu_on_table_grid"]]
+    grid_hits = [k for k, r in rows.items() if np.isclose(r["mu_n_grid"], r["mu_thesis"], rtol=0, atol=1e-9)]
+    lines.append(
+        f"- mu_n resolution: the utopia rule picks the thesis's mu_n in {len(grid_hits)}/{n} rows on the Table 4-7 "
+        f"grid (the thesis's mu_n lies on that grid in {len(on_grid)}/{n}) and in {len(agree_mu)}/{n} on the fine grid."
+    )
+    sc, chosen = res["scores"], res["chosen"]
+    if chosen is not None:
+        lines.append(_rule_choice_line(sc, chosen, n))
+    un = {q: _with_status(rows, q, "unexplained") for q in ("d", "a", "mu")}
+    lines += _open_gap_lines(rows, un)
     lines += ["", *overall(res, un)]
     return lines
 

@@ -95,6 +95,97 @@ def table_4_8(tb_s) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def _per_mu(mus, values) -> dict:
+    """One Table 4-9 column per mu_n: {"0.015": value, ...}."""
+    return {f"{m:g}": float(v) for m, v in zip(mus, values, strict=False)}
+
+
+_BLANK_RECORD = {"RSN": "", "Tp_s": math.nan, "role": "", "record_sets": ""}  # the record columns of a mu0 row
+
+
+def _mu0_rows(cube: xr.Dataset, cubes: dict, order: list, mus, model: str) -> list[dict]:
+    """Table 4-9's mu0 rows: the thesis's printed row, then the mu0 of each source (extrapolated mu_n named)."""
+    rows = []
+    if "mu0_published" in cube:
+        rows.append(
+            {
+                "row": "mu0 (thesis, Table 4-9)",
+                "mu0_source": "printed",
+                **_BLANK_RECORD,
+                **_per_mu(mus, cube["mu0_published"].sel(mu_n=mus).values),
+            }
+        )
+    for source in order:
+        c = cubes[source]
+        mu0 = c["mu0"].sel(model=model).reindex(mu_n=mus)
+        label = "mu0 (thesis points)" if source == "thesis" else f"mu0 (T05 calibration, {model} model)"
+        if source == "thesis" and "mu0_extrapolated" in c:
+            flags = c["mu0_extrapolated"].reindex(mu_n=mus, fill_value=False).values
+            ext = [f"{m:g}" for m, e in zip(mus, flags, strict=False) if e]
+            label += f"; extrapolated beyond Table 4-9 at mu_n {', '.join(ext)}" if ext else ""
+        rows.append({"row": label, "mu0_source": source, **_BLANK_RECORD, **_per_mu(mus, mu0.values)})
+    return rows
+
+
+def _class_members(cube: xr.Dataset, cls: str):
+    """(records of the class in either record set, {RSN: the record sets that hold it})."""
+    in_classified = cube["cls"].values.astype(str) == cls
+    in_thesis = (
+        cube["thesis_cls"].values.astype(str) == cls if "thesis_cls" in cube.coords else np.zeros_like(in_classified)
+    )
+    members = cube["record"].values[in_classified | in_thesis]
+    sets = {
+        int(r): ", ".join(n for n, f in (("thesis_tables", t), ("classified", c)) if f)
+        for r, t, c in zip(cube["record"].values, in_thesis, in_classified, strict=True)
+    }
+    return members, sets
+
+
+def _record_rows(cube, cubes: dict, order: list, thesis_rsns, members, sets: dict, tb: float, mus, model: str):
+    """Table 4-9's d_1D rows: per record (thesis records first), one row per mu0 source; NaN where not run."""
+    rows = []
+    ordered = [r for r in thesis_rsns if r in members] + [r for r in members if r not in thesis_rsns]
+    for rsn in ordered:
+        role = "thesis record" if rsn in thesis_rsns else "substitute (member of the class by our classifier)"
+        for source in order:
+            c = cubes[source]
+            if rsn not in c["record"].values or tb not in c["Tb_s"].values:
+                d = np.full(len(mus), np.nan)
+            else:
+                d = c["d_mm"].sel(record=rsn, Tb_s=tb, dims=1, model=model).reindex(mu_n=mus).values
+            rows.append(
+                {
+                    "row": f"d_1D (RSN {rsn})",
+                    "mu0_source": source,
+                    "RSN": int(rsn),
+                    "Tp_s": float(cube["Tp_s"].sel(record=rsn)),
+                    "role": role,
+                    "record_sets": sets[int(rsn)],
+                    **_per_mu(mus, d),
+                }
+            )
+    return rows
+
+
+def _missing_record_rows(thesis_rsns, members, mus) -> list[dict]:
+    """A NaN row for each thesis record of Table 4-9 missing from the catalogues."""
+    rows = []
+    for rsn in thesis_rsns:
+        if rsn not in members:
+            rows.append(
+                {
+                    "row": f"d_1D (RSN {rsn})",
+                    "mu0_source": "",
+                    "RSN": int(rsn),
+                    "Tp_s": math.nan,
+                    "role": "thesis record missing from the catalogues",
+                    "record_sets": "",
+                    **{f"{m:g}": math.nan for m in mus},
+                }
+            )
+    return rows
+
+
 def table_4_9(
     cube: xr.Dataset,
     thesis_rsns,
@@ -119,72 +210,10 @@ def table_4_9(
     if other is not None:
         cubes.setdefault(mu0_source_of(other), other)
     order = [s for s in ("thesis", "calibrated") if s in cubes]
-
-    def per_mu(values):
-        return {f"{m:g}": float(v) for m, v in zip(mus, values, strict=False)}
-
-    blank = {"RSN": "", "Tp_s": math.nan, "role": "", "record_sets": ""}
-    rows = []
-    if "mu0_published" in cube:
-        rows.append(
-            {
-                "row": "mu0 (thesis, Table 4-9)",
-                "mu0_source": "printed",
-                **blank,
-                **per_mu(cube["mu0_published"].sel(mu_n=mus).values),
-            }
-        )
-    for source in order:
-        c = cubes[source]
-        mu0 = c["mu0"].sel(model=model).reindex(mu_n=mus)
-        label = "mu0 (thesis points)" if source == "thesis" else f"mu0 (T05 calibration, {model} model)"
-        if source == "thesis" and "mu0_extrapolated" in c:
-            flags = c["mu0_extrapolated"].reindex(mu_n=mus, fill_value=False).values
-            ext = [f"{m:g}" for m, e in zip(mus, flags, strict=False) if e]
-            label += f"; extrapolated beyond Table 4-9 at mu_n {', '.join(ext)}" if ext else ""
-        rows.append({"row": label, "mu0_source": source, **blank, **per_mu(mu0.values)})
-    in_classified = cube["cls"].values.astype(str) == cls
-    in_thesis = (
-        cube["thesis_cls"].values.astype(str) == cls if "thesis_cls" in cube.coords else np.zeros_like(in_classified)
-    )
-    members = cube["record"].values[in_classified | in_thesis]
-    sets = {
-        int(r): ", ".join(n for n, f in (("thesis_tables", t), ("classified", c)) if f)
-        for r, t, c in zip(cube["record"].values, in_thesis, in_classified, strict=True)
-    }
-    ordered = [r for r in thesis_rsns if r in members] + [r for r in members if r not in thesis_rsns]
-    for rsn in ordered:
-        role = "thesis record" if rsn in thesis_rsns else "substitute (member of the class by our classifier)"
-        for source in order:
-            c = cubes[source]
-            if rsn not in c["record"].values or tb not in c["Tb_s"].values:
-                d = np.full(len(mus), np.nan)
-            else:
-                d = c["d_mm"].sel(record=rsn, Tb_s=tb, dims=1, model=model).reindex(mu_n=mus).values
-            rows.append(
-                {
-                    "row": f"d_1D (RSN {rsn})",
-                    "mu0_source": source,
-                    "RSN": int(rsn),
-                    "Tp_s": float(cube["Tp_s"].sel(record=rsn)),
-                    "role": role,
-                    "record_sets": sets[int(rsn)],
-                    **per_mu(d),
-                }
-            )
-    for rsn in thesis_rsns:
-        if rsn not in members:
-            rows.append(
-                {
-                    "row": f"d_1D (RSN {rsn})",
-                    "mu0_source": "",
-                    "RSN": int(rsn),
-                    "Tp_s": math.nan,
-                    "role": "thesis record missing from the catalogues",
-                    "record_sets": "",
-                    **{f"{m:g}": math.nan for m in mus},
-                }
-            )
+    rows = _mu0_rows(cube, cubes, order, mus, model)
+    members, sets = _class_members(cube, cls)
+    rows += _record_rows(cube, cubes, order, thesis_rsns, members, sets, tb, mus, model)
+    rows += _missing_record_rows(thesis_rsns, members, mus)
     df = pd.DataFrame(rows)
     df.insert(1, "Tb_s", tb)
     return df
@@ -262,6 +291,73 @@ def gap_pct(ours: float, thesis: float) -> float:
     return 100.0 * (ours / thesis - 1.0)
 
 
+def _grid_optimum_row(cs: xr.Dataset, cls: str, tb, record_set: str, source: str, configured) -> tuple[dict, object]:
+    """(the Table 4-10 row of one class, Tb, record set and mu0 source with its grid optimum, the class's slice)."""
+    opt = optimum_rows(cs, [tb], [cls]).iloc[0].to_dict()
+    c = cs.sel(class_name=cls) if cls in cs["class_name"].values else None
+    row = {
+        "class": cls,
+        "Tb_s": float(tb),
+        "record_set": record_set,
+        "mu0_source": source,
+        "configured": configured == (record_set, source),
+        "n_records": int(opt["n_records"]),
+        "n_thesis_records": int(c["n_thesis_records"]) if c is not None and "n_thesis_records" in c else 0,
+        "n_thesis_table": int(c["n_thesis_table"]) if c is not None and "n_thesis_table" in c else 0,
+        "thesis_records_missing": str(c["thesis_records_missing"].values)
+        if c is not None and "thesis_records_missing" in c
+        else "",
+        **{col: opt.get(col, math.nan) for col in TABLE_4_10_COLUMNS},
+        "mu0": opt.get("mu0", math.nan),
+        "mu0_extrapolated": bool(opt.get("mu0_extrapolated", False)),
+        "status": opt["status"],
+    }
+    return row, c
+
+
+def _fine_and_thesis_cell(fcs, cs: xr.Dataset, c, cls: str, tb, th, selection_mu_n) -> tuple[dict, dict, str]:
+    """(fine optimum's values, the class means at the thesis's own cell, fine status) of one Table 4-10 row.
+
+    The thesis cell is read from the fine grid, else from the Table 4-7 grid when its mu_n is on it.
+    """
+    fine_vals, at_cell, fine_status = {}, {}, "no fine grid"
+    if fcs is not None and cls in fcs["class_name"].values and float(tb) in set(map(float, fcs["Tb_s"])):
+        fc = fcs.sel(class_name=cls, Tb_s=float(tb))
+        k = fine_optimum(fcs, cls, tb, selection_mu_n) if int(fc["n_records"]) else None
+        if k is not None:
+            fine_vals = _cell_values(fc, k)
+            n_ok = int(np.isin(np.round(fc["mu_n"].values, 6), np.round(selection_mu_n, 6)).sum())
+            fine_status = f"optimum of {n_ok} fine mu_n"
+        else:
+            fine_status = "class empty" if not int(fc["n_records"]) else "no fine mu_n within the limits"
+        if th is not None and np.isclose(fc["mu_n"].values, th[0]).any():
+            at_cell = _cell_values(fc, int(np.flatnonzero(np.isclose(fc["mu_n"].values, th[0]))[0]))
+    if not at_cell and th is not None and c is not None and float(tb) in set(map(float, cs["Tb_s"])):
+        cc = c.sel(Tb_s=float(tb))
+        hit = np.flatnonzero(np.isclose(cc["mu_n"].values, th[0]))
+        if hit.size:
+            at_cell = _cell_values(cc, int(hit[0]))
+    return fine_vals, at_cell, fine_status
+
+
+def _add_thesis_comparison(row: dict, fine_vals: dict, at_cell: dict, fine_status: str, th) -> None:
+    """The fine-optimum and thesis-cell columns, the thesis's printed Table 4-10 values and the gaps (%)."""
+    for col in TABLE_4_10_COLUMNS:
+        row[f"{col}_fine"] = fine_vals.get(col, math.nan)
+    row["mu0_fine"] = fine_vals.get("mu0", math.nan)
+    row["status_fine"] = fine_status
+    row["d_1d_mm_at_thesis_cell"] = at_cell.get("d_1d_mm", math.nan)
+    row["a_1d_g_at_thesis_cell"] = at_cell.get("a_1d_g", math.nan)
+    row["mu0_at_thesis_cell"] = at_cell.get("mu0", math.nan)
+    for i, col in enumerate(TABLE_4_10_COLUMNS):
+        row[f"{col}_thesis"] = th[i] if th else math.nan
+    for q, col in (("d_1d", "d_1d_mm"), ("a_1d", "a_1d_g")):
+        t = row[f"{col}_thesis"]
+        row[f"{q}_gap_pct"] = gap_pct(row[col], t)
+        row[f"{q}_fine_gap_pct"] = gap_pct(row[f"{col}_fine"], t)
+        row[f"{q}_at_thesis_cell_gap_pct"] = gap_pct(row[f"{col}_at_thesis_cell"], t)
+
+
 def table_4_10(
     spectra,
     tb_rows=(3, 6, 9),
@@ -297,57 +393,10 @@ def table_4_10(
             th = THESIS_TABLE_4_10.get(cls, {}).get(int(tb)) if float(tb).is_integer() else None
             for record_set, source in keys:
                 cs = spectra[(record_set, source)]
-                opt = optimum_rows(cs, [tb], [cls]).iloc[0].to_dict()
-                c = cs.sel(class_name=cls) if cls in cs["class_name"].values else None
-                row = {
-                    "class": cls,
-                    "Tb_s": float(tb),
-                    "record_set": record_set,
-                    "mu0_source": source,
-                    "configured": configured == (record_set, source),
-                    "n_records": int(opt["n_records"]),
-                    "n_thesis_records": int(c["n_thesis_records"]) if c is not None and "n_thesis_records" in c else 0,
-                    "n_thesis_table": int(c["n_thesis_table"]) if c is not None and "n_thesis_table" in c else 0,
-                    "thesis_records_missing": str(c["thesis_records_missing"].values)
-                    if c is not None and "thesis_records_missing" in c
-                    else "",
-                    **{col: opt.get(col, math.nan) for col in TABLE_4_10_COLUMNS},
-                    "mu0": opt.get("mu0", math.nan),
-                    "mu0_extrapolated": bool(opt.get("mu0_extrapolated", False)),
-                    "status": opt["status"],
-                }
+                row, c = _grid_optimum_row(cs, cls, tb, record_set, source, configured)
                 fcs = (fine or {}).get((record_set, source))
-                fine_vals, at_cell, fine_status = {}, {}, "no fine grid"
-                if fcs is not None and cls in fcs["class_name"].values and float(tb) in set(map(float, fcs["Tb_s"])):
-                    fc = fcs.sel(class_name=cls, Tb_s=float(tb))
-                    k = fine_optimum(fcs, cls, tb, selection_mu_n) if int(fc["n_records"]) else None
-                    if k is not None:
-                        fine_vals = _cell_values(fc, k)
-                        n_ok = int(np.isin(np.round(fc["mu_n"].values, 6), np.round(selection_mu_n, 6)).sum())
-                        fine_status = f"optimum of {n_ok} fine mu_n"
-                    else:
-                        fine_status = "class empty" if not int(fc["n_records"]) else "no fine mu_n within the limits"
-                    if th is not None and np.isclose(fc["mu_n"].values, th[0]).any():
-                        at_cell = _cell_values(fc, int(np.flatnonzero(np.isclose(fc["mu_n"].values, th[0]))[0]))
-                if not at_cell and th is not None and c is not None and float(tb) in set(map(float, cs["Tb_s"])):
-                    cc = c.sel(Tb_s=float(tb))
-                    hit = np.flatnonzero(np.isclose(cc["mu_n"].values, th[0]))
-                    if hit.size:
-                        at_cell = _cell_values(cc, int(hit[0]))
-                for col in TABLE_4_10_COLUMNS:
-                    row[f"{col}_fine"] = fine_vals.get(col, math.nan)
-                row["mu0_fine"] = fine_vals.get("mu0", math.nan)
-                row["status_fine"] = fine_status
-                row["d_1d_mm_at_thesis_cell"] = at_cell.get("d_1d_mm", math.nan)
-                row["a_1d_g_at_thesis_cell"] = at_cell.get("a_1d_g", math.nan)
-                row["mu0_at_thesis_cell"] = at_cell.get("mu0", math.nan)
-                for i, col in enumerate(TABLE_4_10_COLUMNS):
-                    row[f"{col}_thesis"] = th[i] if th else math.nan
-                for q, col in (("d_1d", "d_1d_mm"), ("a_1d", "a_1d_g")):
-                    t = row[f"{col}_thesis"]
-                    row[f"{q}_gap_pct"] = gap_pct(row[col], t)
-                    row[f"{q}_fine_gap_pct"] = gap_pct(row[f"{col}_fine"], t)
-                    row[f"{q}_at_thesis_cell_gap_pct"] = gap_pct(row[f"{col}_at_thesis_cell"], t)
+                fine_vals, at_cell, fine_status = _fine_and_thesis_cell(fcs, cs, c, cls, tb, th, selection_mu_n)
+                _add_thesis_comparison(row, fine_vals, at_cell, fine_status, th)
                 out.append(row)
     df = pd.DataFrame(out)
     df.attrs["rule"] = RULE

@@ -280,12 +280,9 @@ def orbit_inputs(cfg, data_dir=None, catalogues=(), log=LOG):
     return out
 
 
-def orbit_runs(cfg, data_dir=None, catalogues=(), log=LOG) -> tuple[xr.Dataset, xr.Dataset]:
-    """(runs of every available orbit x model, plate temperature field snapshots of orbit M2 [Figs 3-7/3-8])."""
+def _orbit_model_runs(cfg, inputs: list[dict], dt: float, stride: int, log=LOG):
+    """(summary rows, stored histories, field snapshots) of every available orbit x friction model."""
     v = _v(cfg)
-    dt = dt_of(cfg)
-    stride = stride_for(dt, float(v["dt_store_s"]))
-    inputs = orbit_inputs(cfg, data_dir, catalogues, log)
     runs, hists, fields = [], [], []
     snap_num = v["field_orbit"]
     snaps = v["field_snapshots_s"]
@@ -305,6 +302,7 @@ def orbit_runs(cfg, data_dir=None, catalogues=(), log=LOG) -> tuple[xr.Dataset, 
                 float(cfg["model"]["Rs_mm"]),
                 v["grid_spacing_2d_mm"],
             )
+            # the plate field of Figs 3-7/3-8 exists for the models that resolve the plate temperature
             want = snaps if (row["num"] == snap_num and kind in ("precise", "simplified") and snaps) else None
             ds, summ = run_orbit(row["x"], row["y"], dt, model, snapshot_times_s=want)
             if want is not None and "T_field" in ds:
@@ -322,7 +320,11 @@ def orbit_runs(cfg, data_dir=None, catalogues=(), log=LOG) -> tuple[xr.Dataset, 
                 summ["E_diss_J"] / 1e3,
                 summ["T_max_C"],
             )
-    ds = ragged_dataset(runs, hists, dt * stride, LAB_UNITS, long_names=LAB_LONG_NAMES)
+    return runs, hists, fields
+
+
+def _add_orbit_inputs(ds: xr.Dataset, inputs: list[dict]) -> None:
+    """Every orbit's Table 3-1/3-2 inputs (and why one is unavailable) as ``input_*`` variables over ``orbit``."""
     table = pd.DataFrame([{k: val for k, val in r.items() if k not in ("x", "y")} for r in inputs])
     for col in table.columns:
         vals = table[col].to_numpy()
@@ -332,11 +334,10 @@ def orbit_runs(cfg, data_dir=None, catalogues=(), log=LOG) -> tuple[xr.Dataset, 
             {"units": LAB_UNITS[col], "long_name": f"orbit input: {LAB_LONG_NAMES[col]}"} if col in LAB_UNITS else {}
         )
         ds[f"input_{col}"] = ("orbit", vals, attrs)
-    ds.attrs.update(
-        title="Tables 3-1/3-2 orbits re-run with the three friction models",
-        dt_analysis_s=dt,
-        note=f"histories every {stride:d}-th analysis step",
-    )
+
+
+def _field_snapshots(fields: list, snap_num) -> xr.Dataset:
+    """The plate temperature field snapshots of the field orbit per model (Figs 3-7/3-8)."""
     field = xr.Dataset()
     for kind, f in fields:
         tf = f["T_field"]
@@ -364,7 +365,24 @@ def orbit_runs(cfg, data_dir=None, catalogues=(), log=LOG) -> tuple[xr.Dataset, 
             note="monitor-point temperatures in plate coordinates (precise: the 2D "
             "grid; simplified: the plate-centre point only)",
         )
-    return ds, field
+    return field
+
+
+def orbit_runs(cfg, data_dir=None, catalogues=(), log=LOG) -> tuple[xr.Dataset, xr.Dataset]:
+    """(runs of every available orbit x model, plate temperature field snapshots of orbit M2 [Figs 3-7/3-8])."""
+    v = _v(cfg)
+    dt = dt_of(cfg)
+    stride = stride_for(dt, float(v["dt_store_s"]))
+    inputs = orbit_inputs(cfg, data_dir, catalogues, log)
+    runs, hists, fields = _orbit_model_runs(cfg, inputs, dt, stride, log)
+    ds = ragged_dataset(runs, hists, dt * stride, LAB_UNITS, long_names=LAB_LONG_NAMES)
+    _add_orbit_inputs(ds, inputs)
+    ds.attrs.update(
+        title="Tables 3-1/3-2 orbits re-run with the three friction models",
+        dt_analysis_s=dt,
+        note=f"histories every {stride:d}-th analysis step",
+    )
+    return ds, _field_snapshots(fields, v["field_orbit"])
 
 
 # --------------------------------------------------------------------------- section 3.5.2

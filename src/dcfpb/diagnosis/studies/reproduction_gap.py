@@ -372,8 +372,8 @@ def reproduction_gap_table(res: dict) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def reproduction_gap_markdown(res: dict) -> str:
-    """Report: every candidate's fitted parameter, errors before/after, constraint moves, verdict."""
+def _calibration_lines(res: dict) -> list[str]:
+    """The T05 calibration set-up of section 2.4.4 and the baseline against each thesis value."""
     bc, bh = res["base_cal"], res["base_held"]
     out = [
         "# T05 calibration (section 2.4.4): our model against the thesis's own analysis",
@@ -400,7 +400,13 @@ def reproduction_gap_markdown(res: dict) -> str:
     ]
     for name, (m, t, cal) in res["base_rows"].items():
         out.append(f"| {name}{' (calibration)' if cal else ''} | {t:g} | {m:.4g} ({m / t - 1:+.1%}) |")
-    out += [
+    return out
+
+
+def _candidate_lines(res: dict) -> list[str]:
+    """Each candidate: its fitted parameter, errors before/after, earthquake move, and what it is."""
+    bc, bh = res["base_cal"], res["base_held"]
+    out = [
         "",
         "## Candidates",
         "",
@@ -429,7 +435,12 @@ def reproduction_gap_markdown(res: dict) -> str:
             )
     out += ["", "Not testable without a kernel change:", ""]
     out += [f"- **{n}**: {w}." for n, w in NOT_TESTABLE]
-    out += [
+    return out
+
+
+def _per_value_lines(res: dict) -> list[str]:
+    """Each thesis value and each earthquake constraint (Table A-1, Table 4-9) with every fitted candidate."""
+    out = [
         "",
         "## Each thesis value with each fitted candidate",
         "",
@@ -451,6 +462,14 @@ def reproduction_gap_markdown(res: dict) -> str:
     ]
     for name, b in res["base_eq"].items():
         out.append(f"| {name} | {b:.4g} | " + " | ".join(f"{r['moves'][name]:+.1%}" for r in res["results"]) + " |")
+    return out
+
+
+def reproduction_gap_markdown(res: dict) -> str:
+    """Report: every candidate's fitted parameter, errors before/after, constraint moves, verdict."""
+    out = _calibration_lines(res)
+    out += _candidate_lines(res)
+    out += _per_value_lines(res)
     out += ["", "## Verdict", "", verdict(res), ""]
     return "\n".join(out)
 

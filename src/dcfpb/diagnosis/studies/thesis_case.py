@@ -490,6 +490,96 @@ def _verdict_text(best, others, checks, meas, obs_label) -> str:
     return text
 
 
+def _baseline_gap_lines(model: str, m: dict, meas: dict, obs_label: dict) -> list[str]:
+    """A model's heading and where its baseline misses the thesis values (Table 2-2 protocols, eq 2-16)."""
+    lines = [
+        f"## Model: {model} (mu0 Spec. M {m['mu0_m']}, Spec. L {m['mu0_l']}, T0 policy {m['T0_policy']})",
+        "",
+        "### Where the gap lies (baseline)",
+        "",
+        "| value | measured | model | gap |",
+        "|---|---|---|---|",
+    ]
+    b = m["rows"][0]
+    for o in OBSERVATIONS:
+        lines.append(f"| {obs_label[o]} | {meas[o]:.4g} | {b[o]:.4g} | {b[o] / meas[o] - 1:+.1%} |")
+    lines.append(
+        f"| T at T05 point d, phi200 (thesis analysis, context only) | {meas['T_T05_d_analysis']:.4g} degC "
+        f"| {b['T_T05_d_phi200']:.4g} degC | {b['T_T05_d_phi200'] / meas['T_T05_d_analysis'] - 1:+.1%} |"
+    )
+    lines += ["", _where_text(b, meas, obs_label)]
+    return lines
+
+
+def _single_effect_lines(m: dict, res: dict, meas: dict, obs_label: dict) -> list[str]:
+    """The candidate effects ranked by check error, the best one's verdict and its adequacy check."""
+    rows = m["rows"]
+    lines = [
+        "",
+        "### Which effect closes it (calibrated on one value, checked on the others)",
+        "",
+        "| effect | parameter | fitted | "
+        + " | ".join(obs_label[o] for o in OBSERVATIONS)
+        + " | check error mean | max | shrink of check error |",
+        "|---|---|---|" + "---|" * len(OBSERVATIONS) + "---|---|---|",
+    ]
+    # the baseline stays first; a candidate that cannot reach the calibration value ranks last
+    ranked = [rows[0]] + sorted(
+        rows[1:], key=lambda r: r["check_error_mean"] if math.isfinite(r["check_error_mean"]) else math.inf
+    )
+    best = ranked[1] if len(ranked) > 1 and math.isfinite(ranked[1]["check_error_mean"]) else None
+    for r in ranked:
+        if r["effect"] != "(baseline)" and not math.isfinite(r["value"]):
+            lines.append(
+                f"| {r['effect']} | {r['param']} | no value in range reproduces the calibration value |"
+                + " - |" * (len(OBSERVATIONS) + 3)
+            )
+            continue
+        vals = " | ".join(f"{r[o]:.4g}" for o in OBSERVATIONS)
+        fitted = "-" if not math.isfinite(r["value"]) else f"{r['value']:.4g}"
+        lines.append(
+            f"| {r['effect']} | {r['param'] or '-'} | {fitted} | {vals} | {r['check_error_mean']:.1%} | "
+            f"{r['check_error_max']:.1%} | {r['shrink_checks']:+.0%} |"
+        )
+    if best is not None:
+        lines += ["", _verdict_text(best, ranked[2:], res["checks"], meas, obs_label)]
+        if m.get("adequacy"):
+            lines += _adequacy_text(m["adequacy"], obs_label)
+    return lines
+
+
+def _pair_lines(m: dict, obs_label: dict) -> list[str]:
+    """The pairs of effects calibrated on two values, those that reach both ranked by check error."""
+    ok = sorted(
+        [p for p in m["pairs"] if p.get("check_error_mean") is not None and p["params"]],
+        key=lambda p: p["check_error_mean"],
+    )
+    if not m["pair_targets"]:
+        return [""]
+    lines = [
+        "",
+        "### Two effects (calibrated on "
+        + " and ".join(obs_label[t] for t in m["pair_targets"])
+        + ", checked on "
+        + ", ".join(obs_label[c] for c in m["pair_checks"])
+        + ")",
+        "",
+        f"Baseline check error on these checks: {m['baseline_pair_check_error']:.1%}. "
+        f"{len(m['pairs']) - len(ok)} of {len(m['pairs'])} pairs cannot reproduce both calibration values "
+        "within their parameter ranges.",
+        "",
+        "| effects | fitted | " + " | ".join(obs_label[o] for o in OBSERVATIONS) + " | check error mean | max |",
+        "|---|---|" + "---|" * len(OBSERVATIONS) + "---|---|",
+    ]
+    for p in ok:
+        vals = " | ".join(f"{p[o]:.4g}" for o in OBSERVATIONS)
+        lines.append(
+            f"| {p['effects']} | {p['params']} | {vals} | {p['check_error_mean']:.1%} | {p['check_error_max']:.1%} |"
+        )
+    lines.append("")
+    return lines
+
+
 def thesis_case_markdown(res: dict) -> str:
     """reports/diagnosis/thesis_case.md."""
     meas = res["measured"]
@@ -514,82 +604,9 @@ def thesis_case_markdown(res: dict) -> str:
         "",
     ]
     for model, m in res["models"].items():
-        rows = m["rows"]
-        lines += [
-            f"## Model: {model} (mu0 Spec. M {m['mu0_m']}, Spec. L {m['mu0_l']}, T0 policy {m['T0_policy']})",
-            "",
-            "### Where the gap lies (baseline)",
-            "",
-            "| value | measured | model | gap |",
-            "|---|---|---|---|",
-        ]
-        b = rows[0]
-        for o in OBSERVATIONS:
-            lines.append(f"| {obs_label[o]} | {meas[o]:.4g} | {b[o]:.4g} | {b[o] / meas[o] - 1:+.1%} |")
-        lines.append(
-            f"| T at T05 point d, phi200 (thesis analysis, context only) | {meas['T_T05_d_analysis']:.4g} degC "
-            f"| {b['T_T05_d_phi200']:.4g} degC | {b['T_T05_d_phi200'] / meas['T_T05_d_analysis'] - 1:+.1%} |"
-        )
-        lines += ["", _where_text(b, meas, obs_label)]
-        lines += [
-            "",
-            "### Which effect closes it (calibrated on one value, checked on the others)",
-            "",
-            "| effect | parameter | fitted | "
-            + " | ".join(obs_label[o] for o in OBSERVATIONS)
-            + " | check error mean | max | shrink of check error |",
-            "|---|---|---|" + "---|" * len(OBSERVATIONS) + "---|---|---|",
-        ]
-        ranked = [rows[0]] + sorted(
-            rows[1:], key=lambda r: r["check_error_mean"] if math.isfinite(r["check_error_mean"]) else math.inf
-        )
-        best = ranked[1] if len(ranked) > 1 and math.isfinite(ranked[1]["check_error_mean"]) else None
-        for r in ranked:
-            if r["effect"] != "(baseline)" and not math.isfinite(r["value"]):
-                lines.append(
-                    f"| {r['effect']} | {r['param']} | no value in range reproduces the calibration value |"
-                    + " - |" * (len(OBSERVATIONS) + 3)
-                )
-                continue
-            vals = " | ".join(f"{r[o]:.4g}" for o in OBSERVATIONS)
-            fitted = "-" if not math.isfinite(r["value"]) else f"{r['value']:.4g}"
-            lines.append(
-                f"| {r['effect']} | {r['param'] or '-'} | {fitted} | {vals} | {r['check_error_mean']:.1%} | "
-                f"{r['check_error_max']:.1%} | {r['shrink_checks']:+.0%} |"
-            )
-        if best is not None:
-            lines += ["", _verdict_text(best, ranked[2:], res["checks"], meas, obs_label)]
-            if m.get("adequacy"):
-                lines += _adequacy_text(m["adequacy"], obs_label)
-        ok = sorted(
-            [p for p in m["pairs"] if p.get("check_error_mean") is not None and p["params"]],
-            key=lambda p: p["check_error_mean"],
-        )
-        if not m["pair_targets"]:
-            lines.append("")
-            continue
-        lines += [
-            "",
-            "### Two effects (calibrated on "
-            + " and ".join(obs_label[t] for t in m["pair_targets"])
-            + ", checked on "
-            + ", ".join(obs_label[c] for c in m["pair_checks"])
-            + ")",
-            "",
-            f"Baseline check error on these checks: {m['baseline_pair_check_error']:.1%}. "
-            f"{len(m['pairs']) - len(ok)} of {len(m['pairs'])} pairs cannot reproduce both calibration values "
-            "within their parameter ranges.",
-            "",
-            "| effects | fitted | " + " | ".join(obs_label[o] for o in OBSERVATIONS) + " | check error mean | max |",
-            "|---|---|" + "---|" * len(OBSERVATIONS) + "---|---|",
-        ]
-        for p in ok:
-            vals = " | ".join(f"{p[o]:.4g}" for o in OBSERVATIONS)
-            lines.append(
-                f"| {p['effects']} | {p['params']} | {vals} | {p['check_error_mean']:.1%} | "
-                f"{p['check_error_max']:.1%} |"
-            )
-        lines.append("")
+        lines += _baseline_gap_lines(model, m, meas, obs_label)
+        lines += _single_effect_lines(m, res, meas, obs_label)
+        lines += _pair_lines(m, obs_label)
     lines += ["Measured values: " + ", ".join(f"{obs_label[o]} = {meas[o]:g}" for o in OBSERVATIONS) + ".", ""]
     return "\n".join(lines)
 
