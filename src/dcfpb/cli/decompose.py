@@ -82,7 +82,8 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
-def run(args) -> int:
+def _check_options(args) -> None:
+    """Every option positive, plausible and a bearing that can be built, before any work."""
     for name, value in (
         ("--pgv", args.pgv),
         ("--phi", args.phi),
@@ -110,17 +111,14 @@ def run(args) -> int:
         check_geometry(args.phi, args.Rs, ("--phi", "--Rs"))
     except BoundError as exc:
         raise UserError(str(exc)) from None
-    from ..decomposition.runs import decompose
-    from ..ground_motions import load_record, scale_to_pgv
+
+
+def _bearing(args):
+    """(BearingModel, how its mu0 was found): --mu0, the law file's mu0, or mu0 from --mu-n (eq 4-1)."""
+    from ..law_file import heat_partition_override
     from ..model import BearingModel
 
-    try:
-        rec = load_record(args.record, args.catalogue)
-    except (ValueError, KeyError, FileNotFoundError, OSError) as exc:
-        raise UserError(f"--record {args.record}: {exc}") from None
     law, law_file = read_law_arg("--law", args.law, args.model)
-    from ..law_file import heat_partition_override
-
     extra = heat_partition_override(law_file)
     from_file = args.mu0 is None and law_file is not None and law_file.mu0 is not None
     mu0 = args.mu0 if args.mu0 is not None else (law_file.mu0 if from_file else SPECIMEN.mu0)
@@ -138,6 +136,29 @@ def run(args) -> int:
             raise UserError(f"--mu-n {args.mu_n:g} (--mu0-source {source}): {exc}") from None
         model = model.replace(mu0=r.mu0)
         mu0_info = {"mu0_source": source, "mu_n": args.mu_n, "mu0_extrapolated": r.extrapolated, "mu0_basis": r.basis}
+    return model, mu0_info
+
+
+def _print_result(rec, args, factor: float, model, out: dict) -> None:
+    print(
+        f"RSN {rec.rsn} {rec.metadata.get('event', '')} / {rec.metadata.get('station', '')}, "
+        f"C1 PGV {args.pgv:g} mm/s (x{factor:.4g}), {model.model}, mu0 {model.mu0:g}, Rs {model.Rs_mm:g} mm, "
+        f"phi {model.phi_mm:g} mm"
+    )
+    for k in MAIN_KEYS + EXTRA_KEYS:
+        print(f"  {k:<12} {out[k]:10.4f}")
+
+
+def run(args) -> int:
+    _check_options(args)
+    from ..decomposition.runs import decompose
+    from ..ground_motions import load_record, scale_to_pgv
+
+    try:
+        rec = load_record(args.record, args.catalogue)
+    except (ValueError, KeyError, FileNotFoundError, OSError) as exc:
+        raise UserError(f"--record {args.record}: {exc}") from None
+    model, mu0_info = _bearing(args)
     factor, c1, c2 = scale_to_pgv(rec, args.pgv)
     require_analysis_steps("--dt", args.dt, len(c1), rec.dt_s, f"--record {rec.rsn}")
     require_plausible_pga(
@@ -167,11 +188,5 @@ def run(args) -> int:
     if args.json:
         emit_json(out)
         return 0
-    print(
-        f"RSN {rec.rsn} {rec.metadata.get('event', '')} / {rec.metadata.get('station', '')}, "
-        f"C1 PGV {args.pgv:g} mm/s (x{factor:.4g}), {model.model}, mu0 {model.mu0:g}, Rs {model.Rs_mm:g} mm, "
-        f"phi {model.phi_mm:g} mm"
-    )
-    for k in MAIN_KEYS + EXTRA_KEYS:
-        print(f"  {k:<12} {out[k]:10.4f}")
+    _print_result(rec, args, factor, model, out)
     return 0
