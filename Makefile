@@ -18,7 +18,7 @@ UV_VERSION ?= 0.13.15
 # Another machine, simulated on this one: Numba compiles for a generic x86-64 CPU and numpy's
 # dispatch uses no SIMD extension beyond its baseline (those this CPU has are switched off).
 PORTABLE_ENV = NUMBA_CPU_NAME=generic NUMBA_CACHE_DIR=$(abspath .numba-generic) \
-	NPY_DISABLE_CPU_FEATURES="$$($(BIN)/python -m dcfpb.machine --disable-features)"
+	NPY_DISABLE_CPU_FEATURES="$$($(BIN)/python -m dcfpb.audit.machine --disable-features)"
 
 .PHONY: run test test-integration test-all profile check check-reports check-portable lint lock install clean-results
 
@@ -64,13 +64,13 @@ profile: install
 # Markdown table under reports/ must equal the regenerated one (provenance footers aside).
 check-reports: install
 	START=$$(date +%s) && PATH=$(abspath $(BIN)):$$PATH $(BIN)/snakemake --cores 2 --forceall \
-	  && $(BIN)/python -m dcfpb.report_check --since $$START
+	  && $(BIN)/python -m dcfpb.audit.report_check --since $$START
 
 CATALOGUES := results/ingest/catalogue.nc results/ingest/catalogue_nga_west2.nc
 check-portable: install
 	START=$$(date +%s) && export $(PORTABLE_ENV) && PATH=$(abspath $(BIN)):$$PATH \
-	  && $(BIN)/snakemake --cores 2 --forceall && $(BIN)/python -m dcfpb.machine --perturb $(CATALOGUES) \
-	  && $(BIN)/snakemake --cores 2 && $(BIN)/python -m dcfpb.report_check --since $$START --moved
+	  && $(BIN)/snakemake --cores 2 --forceall && $(BIN)/python -m dcfpb.audit.machine --perturb $(CATALOGUES) \
+	  && $(BIN)/snakemake --cores 2 && $(BIN)/python -m dcfpb.audit.report_check --since $$START --moved
 
 # The exact version of every dependency (all extras, Python >= 3.11), resolved anew from PyPI.
 lock: install

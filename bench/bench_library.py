@@ -59,8 +59,8 @@ def _record(rsn: int, length_s: float):
 
 
 def bench_heat(quick: bool):
-    from dcfpb import heat
-    from dcfpb.constants import DT_S
+    from dcfpb.bearing import heat
+    from dcfpb.bearing.constants import DT_S
 
     dt = DT_S
     t_end = 60.0 if quick else 300.0
@@ -81,8 +81,8 @@ def bench_heat(quick: bool):
 
 
 def bench_sdof(quick: bool):
-    from dcfpb.model import BearingModel
-    from dcfpb.simulate import simulate_sdof, warm_up
+    from dcfpb.bearing.model import BearingModel
+    from dcfpb.bearing.simulate import simulate_sdof, warm_up
 
     warm_up()
     ax, ay, dt = _record(1503, 180.0)
@@ -130,9 +130,9 @@ def bench_kernel_vs_frozen(ax_g, ay_g, dt_input_s, model, repeat=15, target=", t
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     import frozen_kernels
 
-    from dcfpb import kernels
-    from dcfpb.constants import DT_S, G_MM_S2
-    from dcfpb.simulate import _soe, resample
+    from dcfpb.bearing import kernels
+    from dcfpb.bearing.constants import DT_S, G_MM_S2
+    from dcfpb.bearing.simulate import _soe, resample
 
     agx = np.ascontiguousarray(resample(ax_g, dt_input_s, DT_S) * G_MM_S2)
     agy = np.ascontiguousarray(resample(ay_g, dt_input_s, DT_S) * G_MM_S2)
@@ -161,7 +161,7 @@ def bench_kernel_vs_frozen(ax_g, ay_g, dt_input_s, model, repeat=15, target=", t
 
 def bench_compile():
     code = (
-        "import time; t=time.perf_counter(); from dcfpb.simulate import warm_up; warm_up(); "
+        "import time; t=time.perf_counter(); from dcfpb.bearing.simulate import warm_up; warm_up(); "
         "print(time.perf_counter()-t)"
     )
     with tempfile.TemporaryDirectory() as cache:

@@ -66,7 +66,7 @@ def main() -> None:
         grid = SpectraGrid(models=("simplified",))
         pairs = load_pairs(cr)[:4]
         records = [(r.acc_c1_g, r.acc_c2_g, r.dt_s) for _, _, r in pairs]
-        from dcfpb.model import BearingModel, radius_from_period
+        from dcfpb.bearing.model import BearingModel, radius_from_period
 
         models = [BearingModel(phi_mm=100, Rs_mm=radius_from_period(tb), mu0=0.1) for tb in (3, 4, 5, 6, 7)]
         job_rec = [j % len(records) for j in range(20)]

@@ -5,7 +5,7 @@
 For every netCDF present in both folders (same relative path), prints the largest relative
 difference over its floating-point variables, |a - b| / max(|a|, |b|) where either is non-zero,
 and the variable it occurs in; then the largest over all files. The published tables round these
-numbers to the precision of their quantity (``dcfpb.precision``); this shows how much room that
+numbers to the precision of their quantity (``dcfpb.audit.precision``); this shows how much room that
 leaves.
 """
 

@@ -1,4 +1,4 @@
-"""Frozen copy of ``dcfpb.kernels`` as it was before the step loop was tuned (for bench_library.py).
+"""Frozen copy of ``dcfpb.bearing.kernels`` as it was before the step loop was tuned (for bench_library.py).
 
 Self-contained (friction factors and SOE tables copied in) so later edits of the package do not
 move this baseline; plain ``numba.njit`` without the on-disk cache.  Not used by the study.

@@ -4,7 +4,7 @@
 
 Reads ``DIR/benchmarks/<stage>/<rule>.tsv`` (Snakemake's benchmark of every job: wall ``s`` and
 ``cpu_time``) and, where the run was profiled, ``DIR/logs/job_profile/<rule>.json``
-(``dcfpb.job_profile``: start-up, first kernel calls, time in kernels).  ``--execute test`` first
+(``dcfpb.audit.job_profile``: start-up, first kernel calls, time in kernels).  ``--execute test`` first
 runs the ``config/test.yaml`` DAG with ``--forceall`` in a temporary copy of the workflow (the
 checkout's results/ stay untouched) and profiles that; ``--execute default`` runs the full default
 DAG in place, as ``make check`` does (~9 min of both cores).  Then it measures the start-up of a
@@ -108,7 +108,7 @@ def startup_probes() -> list[tuple[str, float]]:
         mod = f"dcfpb.{stage.parent.name}.stage"
         probes.append((f"import {mod}", _fresh(f"import {mod}")))
     warm = (
-        "import time; from dcfpb.simulate import warm_up; t = time.perf_counter(); warm_up(); "
+        "import time; from dcfpb.bearing.simulate import warm_up; t = time.perf_counter(); warm_up(); "
         "print(time.perf_counter() - t)"
     )
     _fresh(warm, 1)  # fill the cache if this code version has none yet

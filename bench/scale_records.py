@@ -112,7 +112,7 @@ def _copy_workflow(dest: Path) -> Path:
 
 
 def _env(wd: Path) -> dict:
-    from dcfpb.numba_cache import cache_root
+    from dcfpb.audit.numba_cache import cache_root
 
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join([str(wd / "src"), *filter(None, [env.get("PYTHONPATH")])])

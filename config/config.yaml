@@ -2,13 +2,13 @@
 #
 # Every key with a default is defined, with its unit and thesis source, in the schema
 # src/dcfpb/data/config.schema.yaml, whose defaults are the thesis study; config/README.md lists
-# them (generated: python -m dcfpb.config_docs > config/README.md).  This file sets only what
+# them (generated: python -m dcfpb.audit.config_docs > config/README.md).  This file sets only what
 # the schema cannot default: the thesis's specimens, records and PGV levels of chapters 2-3.
 # config/test.yaml is merged on top (`snakemake --configfile config/test.yaml`): it only lists
 # what it changes.  A rule's `params:` carries the sections it reads, so changing a key reruns
 # exactly the rules that depend on it.
 
-# Shared bearing (Spec. M, chapters 2-3; dcfpb.model.BearingModel).
+# Shared bearing (Spec. M, chapters 2-3; dcfpb.bearing.model.BearingModel).
 model:
   phi_mm: 400.0          # slider diameter, assumed as Spec. M (section 2.4.2)
   Rs_mm: 4500.0          # spherical radius of each plate (Tb = 2 pi sqrt(2 Rs / g), eq 4-2)

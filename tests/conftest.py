@@ -37,12 +37,12 @@ def default_run() -> Path:
 
 @pytest.fixture()
 def hash_each_netcdf_once(monkeypatch):
-    """``dcfpb.provenance.verify`` hashes an upstream file again for every output made from it; over a
+    """``dcfpb.audit.provenance.verify`` hashes an upstream file again for every output made from it; over a
     whole run the same unchanged file is hashed dozens of times.  Remember each hash by path,
     modification time and size for one test (a changed file is hashed again)."""
     import importlib
 
-    verify_module = importlib.import_module("dcfpb.provenance.verify")
+    verify_module = importlib.import_module("dcfpb.audit.provenance.verify")
     for name in ("netcdf_content_sha256", "sha256_file"):
         original = getattr(verify_module, name)
 

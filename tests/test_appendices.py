@@ -5,7 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from dcfpb.calibration import mu_n_from_mu0
+from dcfpb.bearing.calibration import mu_n_from_mu0
+from dcfpb.bearing.intensity import velocity_mm_s
+from dcfpb.bearing.model import BearingModel, radius_from_period
+from dcfpb.bearing.simulate import simulate_sdof
 from dcfpb.dependency.appendix_a import (
     WITHHELD,
     delivered_energy,
@@ -24,9 +27,6 @@ from dcfpb.dependency.appendix_b import (
 )
 from dcfpb.dependency.study import ThesisRecord
 from dcfpb.ground_motions import Record
-from dcfpb.intensity import velocity_mm_s
-from dcfpb.model import BearingModel, radius_from_period
-from dcfpb.simulate import simulate_sdof
 
 T = np.arange(0.0, 40.0, 0.01)
 

@@ -29,11 +29,12 @@ import numpy as np
 import pytest
 import yaml
 
-from dcfpb import bounds, provenance
+from dcfpb.audit import provenance
+from dcfpb.audit.config_errors import config_error_line, non_finite_key
+from dcfpb.audit.safe_yaml import YAMLInputError
+from dcfpb.audit.safe_yaml import load as strict_load
+from dcfpb.bearing import bounds
 from dcfpb.cli import main
-from dcfpb.config_errors import config_error_line, non_finite_key
-from dcfpb.safe_yaml import YAMLInputError
-from dcfpb.safe_yaml import load as strict_load
 
 REPO = Path(__file__).resolve().parents[1]
 SCHEMA = REPO / "src" / "dcfpb" / "data" / "config.schema.yaml"
@@ -273,7 +274,7 @@ def test_a_killed_writers_temp_file_is_removed_by_the_next_writer(tmp_path):
 WRITER = textwrap.dedent(
     """
     import sys, time
-    from dcfpb.provenance import atomic_target
+    from dcfpb.audit.provenance import atomic_target
     with atomic_target(sys.argv[1], "w") as fh:
         fh.write("half")
         fh.flush()
@@ -473,7 +474,7 @@ def test_every_bound_names_a_mistake_and_contains_the_thesis_values():
 
 
 # --------------------------------------------------------------------------- every bounded option
-# (command line without the option, option, quantity of dcfpb.bounds): each option is tried at its
+# (command line without the option, option, quantity of dcfpb.bearing.bounds): each option is tried at its
 # hard limit, below and above its plausible range, as NaN and as infinity.
 BOUNDED_OPTIONS = [
     *[
@@ -518,7 +519,7 @@ BOUNDED_OPTIONS = [
 
 def _bound_values(quantity: str) -> list[tuple[str, str, str]]:
     """(case name, value, text the refusal must contain) for one quantity."""
-    from dcfpb.bounds import BOUNDS
+    from dcfpb.bearing.bounds import BOUNDS
 
     b = BOUNDS[quantity]
     lo, hi = b.hard

@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from dcfpb.constants import G_MM_S2
-from dcfpb.model import BearingModel, period_from_radius, radius_from_period
-from dcfpb.simulate import simulate_orbit, simulate_sdof
+from dcfpb.bearing.constants import G_MM_S2
+from dcfpb.bearing.model import BearingModel, period_from_radius, radius_from_period
+from dcfpb.bearing.simulate import simulate_orbit, simulate_sdof
 
 
 def test_period_radius_roundtrip_and_table_4_8():

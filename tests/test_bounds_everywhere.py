@@ -1,4 +1,4 @@
-"""One bounds table (dcfpb.bounds) at every entry point, with its own mu0 and mu_n ranges.
+"""One bounds table (dcfpb.bearing.bounds) at every entry point, with its own mu0 and mu_n ranges.
 
 Every input value the thesis publishes lies in its plausible range; a value in another unit is refused
 by the option, the YAML key, the law file and the measured-test attribute alike, naming where it came
@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 import yaml
 
-from dcfpb import bounds
+from dcfpb.bearing import bounds
 from dcfpb.cli import main
 
 
@@ -100,8 +100,8 @@ def test_a_baseline_in_another_unit_is_refused_naming_the_key(key, value, words)
 
 
 def test_a_law_file_with_an_implausible_mu0_is_refused(tmp_path):
-    from dcfpb.friction import LAWS
-    from dcfpb.law_file import LawFileError, read_law_file, write_law_file
+    from dcfpb.bearing.friction import LAWS
+    from dcfpb.bearing.law_file import LawFileError, read_law_file, write_law_file
 
     good = write_law_file(tmp_path / "law.yaml", LAWS["thesis"], mu0=0.319)
     assert read_law_file(good).mu0 == 0.319
@@ -115,8 +115,8 @@ def test_a_law_file_with_an_implausible_mu0_is_refused(tmp_path):
 
 def test_no_law_file_is_written_with_a_value_that_is_not_finite(tmp_path):
     """A fit whose statistics overflowed (forces x 1e300) writes no law file with `.nan` in it."""
-    from dcfpb.friction import LAWS
-    from dcfpb.law_file import LawFileError, write_law_file
+    from dcfpb.bearing.friction import LAWS
+    from dcfpb.bearing.law_file import LawFileError, write_law_file
 
     path = tmp_path / "law.yaml"
     with pytest.raises(LawFileError, match=r"law\.yaml: fit\.nrmse\.T05 is not a finite number"):
@@ -161,7 +161,7 @@ def test_measured_test_attributes_in_another_unit_are_refused(tmp_path, attr, va
 
 
 def test_a_config_with_the_initial_temperature_in_kelvin_is_refused():
-    from dcfpb.config_schema import fill_defaults
+    from dcfpb.audit.config_schema import fill_defaults
 
     model = {"phi_mm": 400, "Rs_mm": 4500, "mu0": 0.075, "pressure_mpa": 60, "T0_c": 20, "dt_s": 0.005}
     fill_defaults("model", {**model, "model": "simplified"})

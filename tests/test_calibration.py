@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from dcfpb.calibration import (
+from dcfpb.bearing.calibration import (
     THESIS_MU0_CSV,
     model_for_mu_n,
     mu0_for_mu_n,
@@ -14,8 +14,8 @@ from dcfpb.calibration import (
     thesis_mu0,
     thesis_mu0_points,
 )
-from dcfpb.model import BearingModel
-from dcfpb.protocols import period_for_velocity, sine_protocol, zero_points
+from dcfpb.bearing.model import BearingModel
+from dcfpb.bearing.protocols import period_for_velocity, sine_protocol, zero_points
 
 
 def test_t05_protocol_points():

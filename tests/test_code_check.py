@@ -155,8 +155,8 @@ def test_rotd100_is_the_peak_over_every_direction():
 
 # --------------------------------------------------------------------------- prototype tests and the ELF
 def test_mu_per_cycle_of_a_rigid_plastic_pendulum_is_its_mu():
+    from dcfpb.bearing.protocols import sine_protocol
     from dcfpb.code_check.prototype import mu_per_cycle
-    from dcfpb.protocols import sine_protocol
 
     t, u = sine_protocol(200.0, 4.0, 3, 4.0 / 800)
     v = np.gradient(u)
@@ -166,8 +166,8 @@ def test_mu_per_cycle_of_a_rigid_plastic_pendulum_is_its_mu():
 
 
 def test_design_displacement_is_the_fixed_point_of_eq_17_5_1():
+    from dcfpb.bearing.constants import G_MM_S2
     from dcfpb.code_check.elf import design_displacement, effective_damping, effective_period_s
-    from dcfpb.constants import G_MM_S2
 
     target = asce7_target(1.5, 0.9, 8.0)
     e = design_displacement(target, 0.06, 4000.0)
@@ -219,9 +219,9 @@ def test_a_suite_that_cannot_reach_the_target_within_its_factors_is_refused():
 
 # --------------------------------------------------------------------------- bounds in the response
 def test_lower_friction_gives_the_larger_displacement_and_the_explicit_law_lies_between():
+    from dcfpb.bearing.model import BearingModel, radius_from_period
     from dcfpb.code_check.response import governing, run_cases
     from dcfpb.code_check.suite import scaling_periods, select
-    from dcfpb.model import BearingModel, radius_from_period
 
     cands = _small_catalogue_candidates()
     suite = select(cands, asce7_target(1.5, 0.9, 8.0), scaling_periods(2.0, 4.0, 6), 7, 0.25, 4.0, 2)
@@ -233,9 +233,9 @@ def test_lower_friction_gives_the_larger_displacement_and_the_explicit_law_lies_
 
 @pytest.mark.integration
 def test_lambda_test_from_the_model_is_what_emulated_measured_tests_give():
+    from dcfpb.bearing.model import BearingModel, radius_from_period
     from dcfpb.code_check.lab_check import compare
     from dcfpb.code_check.prototype import nominal_and_lambdas, run_sequence, test_sequence
-    from dcfpb.model import BearingModel, radius_from_period
 
     b = BearingModel(phi_mm=100.0, Rs_mm=radius_from_period(4.0), mu0=0.113, T0_c=20.0)
     tests = test_sequence(420.0, 510.0, 3.1, 10)

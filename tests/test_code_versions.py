@@ -14,11 +14,11 @@ from pathlib import Path
 
 import pytest
 
-from dcfpb.code_hash import module_closure
+from dcfpb.audit.code_hash import module_closure
 
 REPO = Path(__file__).resolve().parents[1]
 RULES = sorted((REPO / "workflow/rules").glob("*.smk"))
-ALWAYS = ("dcfpb.provenance", "dcfpb.pipeline")  # added by common.smk's code_version
+ALWAYS = ("dcfpb.audit.provenance", "dcfpb.audit.pipeline")  # added by common.smk's code_version
 
 
 def _declared(expr: str, constants: dict[str, str]) -> list[str] | None:
@@ -78,7 +78,7 @@ def test_rule_code_covers_its_script(rule, script, code, constants):
 
 
 def _fresh_memo(monkeypatch, tmp_path):
-    from dcfpb import code_hash
+    from dcfpb.audit import code_hash
 
     memo = code_hash._Memo()
     memo.path = tmp_path / "memo.json"
@@ -91,7 +91,7 @@ def _fresh_memo(monkeypatch, tmp_path):
 def test_the_memo_gives_what_parsing_gives_and_follows_an_edit(monkeypatch, tmp_path):
     code_hash, memo = _fresh_memo(monkeypatch, tmp_path)
     src = tmp_path / "mod.py"
-    src.write_text("from dcfpb import friction\n\ndef f(x):\n    return 2.0 * x\n")
+    src.write_text("from dcfpb.bearing import friction\n\ndef f(x):\n    return 2.0 * x\n")
     first = code_hash.source_digest(src)
     memo.save()
     assert memo.path.is_file()
@@ -105,9 +105,9 @@ def test_the_memo_gives_what_parsing_gives_and_follows_an_edit(monkeypatch, tmp_
     # an edit that changes the code is a new key: parsed again, another digest
     monkeypatch.undo()
     code_hash, _ = _fresh_memo(monkeypatch, tmp_path)
-    src.write_text("from dcfpb import friction\n\ndef f(x):\n    return 3.0 * x\n")
+    src.write_text("from dcfpb.bearing import friction\n\ndef f(x):\n    return 3.0 * x\n")
     assert code_hash.source_digest(src) != first
-    assert code_hash._imports_of(src, "dcfpb.mod") == {"dcfpb", "dcfpb.friction"}
+    assert code_hash._imports_of(src, "dcfpb.mod") == {"dcfpb.bearing", "dcfpb.bearing.friction"}
 
 
 def test_a_corrupt_or_unwritable_memo_only_means_parsing_again(monkeypatch, tmp_path):

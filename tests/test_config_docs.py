@@ -1,8 +1,8 @@
-"""config/README.md is what the config schema says (regenerate: python -m dcfpb.config_docs > config/README.md)."""
+"""config/README.md is what the config schema says (python -m dcfpb.audit.config_docs > config/README.md)."""
 
 from pathlib import Path
 
-from dcfpb.config_docs import markdown
+from dcfpb.audit.config_docs import markdown
 
 DOC = Path(__file__).resolve().parents[1] / "config" / "README.md"
 
@@ -30,5 +30,5 @@ def test_every_schema_key_is_a_row_with_its_default_and_unit():
 
 def test_committed_config_readme_matches_the_schema():
     assert DOC.read_text(encoding="utf-8") == markdown(), (
-        "config/README.md is stale: python -m dcfpb.config_docs > config/README.md"
+        "config/README.md is stale: python -m dcfpb.audit.config_docs > config/README.md"
     )

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from dcfpb.config_errors import config_error_line
+from dcfpb.audit.config_errors import config_error_line
 
 REPO = Path(__file__).resolve().parents[1]
 SCHEMA = REPO / "src" / "dcfpb" / "data" / "config.schema.yaml"
@@ -78,7 +78,7 @@ def test_bad_config_is_one_line_naming_the_key(config, section, key, value, line
 
 
 def test_plausible_initial_temperatures_pass(config):
-    # the plausible range of dcfpb.bounds (-50..100 degC): a temperature in K or degF is refused by the schema
+    # the plausible range of dcfpb.bearing.bounds (-50..100 degC): a temperature in K or degF is refused by the schema
     assert config_error_line(_with(config, "model", "T0_c", -40.0), SCHEMA) is None
     assert config_error_line(_with(config, "model", "T0_c", 60.0), SCHEMA) is None
     assert config_error_line(_with(config, "validation", "T0_policy", -40.0), SCHEMA) is None

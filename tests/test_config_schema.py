@@ -6,9 +6,9 @@ from pathlib import Path
 
 import yaml
 
-from dcfpb.config_docs import resolve_ref
-from dcfpb.config_schema import fill_defaults, load_schema
-from dcfpb.provenance import load_config
+from dcfpb.audit.config_docs import resolve_ref
+from dcfpb.audit.config_schema import fill_defaults, load_schema
+from dcfpb.audit.provenance import load_config
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -48,7 +48,7 @@ def test_the_library_fills_a_section_as_the_workflow_does():
 
 
 def test_a_baseline_takes_its_absent_keys_from_the_schema(monkeypatch):
-    from dcfpb.config_schema import defaults_of
+    from dcfpb.audit.config_schema import defaults_of
     from dcfpb.testing_format import baseline
 
     defaults = defaults_of("diagnosis.baseline")
@@ -60,7 +60,7 @@ def test_a_baseline_takes_its_absent_keys_from_the_schema(monkeypatch):
 
 
 def test_the_library_model_and_the_pipeline_assume_the_same_heat_partition():
-    from dcfpb.config_schema import defaults_of
-    from dcfpb.model import BearingModel
+    from dcfpb.audit.config_schema import defaults_of
+    from dcfpb.bearing.model import BearingModel
 
     assert defaults_of("model")["heat_partition"] == BearingModel().heat_partition

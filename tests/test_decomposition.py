@@ -3,12 +3,12 @@
 import numpy as np
 import pytest
 
+from dcfpb.bearing.model import BearingModel
+from dcfpb.bearing.simulate import simulate_sdof
 from dcfpb.decomposition import decompose, eta_factors, four_runs
 from dcfpb.decomposition.runs import QUANTITIES, common_length
 from dcfpb.decomposition.study import SetRecord, bis_label, bis_variants, run_database, run_record_set
 from dcfpb.ground_motions import Record
-from dcfpb.model import BearingModel
-from dcfpb.simulate import simulate_sdof
 
 
 def test_eta_factors_are_the_printed_ratios():

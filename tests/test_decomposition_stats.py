@@ -6,6 +6,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from dcfpb.bearing.friction import beta
+from dcfpb.bearing.heat import heat_gain, temperature_rise_exact
 from dcfpb.decomposition.coefficients import b_coefficient, b_coefficients
 from dcfpb.decomposition.peaks import max_after, max_before, peaks_around_dmax
 from dcfpb.decomposition.regression import (
@@ -23,8 +25,6 @@ from dcfpb.decomposition.regression import (
 from dcfpb.decomposition.statistics import band_labels, ecdf, group_labels, percentiles
 from dcfpb.decomposition.summary import distribution_table
 from dcfpb.decomposition.thesis import relative_gap
-from dcfpb.friction import beta
-from dcfpb.heat import heat_gain, temperature_rise_exact
 
 
 def test_lsm_slope_through_origin():

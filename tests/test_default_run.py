@@ -15,7 +15,7 @@ import sys
 
 import pytest
 
-from dcfpb.provenance import read_provenance, verify
+from dcfpb.audit.provenance import read_provenance, verify
 
 pytestmark = pytest.mark.integration
 

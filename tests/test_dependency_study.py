@@ -4,7 +4,10 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from dcfpb import friction
+from dcfpb.bearing import friction
+from dcfpb.bearing.intensity import velocity_mm_s
+from dcfpb.bearing.model import BearingModel
+from dcfpb.bearing.simulate import simulate_sdof
 from dcfpb.dependency.study import (
     THESIS_NO_T_DISPLACEMENT_RATIO,
     VARIANTS,
@@ -16,9 +19,6 @@ from dcfpb.dependency.study import (
     run_dependency_study,
 )
 from dcfpb.ground_motions import Record
-from dcfpb.intensity import velocity_mm_s
-from dcfpb.model import BearingModel
-from dcfpb.simulate import simulate_sdof
 
 SMALL = dict(grid_extent_mm=600.0)  # precise grid trimmed to the pulse's reach: same physics, faster
 

@@ -5,11 +5,11 @@ import math
 import numpy as np
 import pytest
 
+from dcfpb.bearing.model import BearingModel
+from dcfpb.bearing.protocols import sine_protocol
+from dcfpb.bearing.simulate import simulate_orbit
 from dcfpb.diagnosis.axes import AXES, describe_shape
 from dcfpb.diagnosis.run import diagnose
-from dcfpb.model import BearingModel
-from dcfpb.protocols import sine_protocol
-from dcfpb.simulate import simulate_orbit
 from dcfpb.testing_format.baseline import baseline_from_dict
 from dcfpb.testing_format.measured import MeasuredTest
 

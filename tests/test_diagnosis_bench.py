@@ -155,8 +155,8 @@ def test_the_benchmark_gathered_from_its_jobs_files_is_the_benchmark_run_at_once
 
 def test_a_benchmark_job_without_cases_writes_an_empty_stamped_dataset(tmp_path):
     """More jobs than cases: a job with none writes a dataset the gather skips (it must still carry metadata)."""
+    from dcfpb.audit.provenance import stamp_dataset
     from dcfpb.diagnosis.stage import bench_chunk
-    from dcfpb.provenance import stamp_dataset
 
     cfg = {
         "diagnosis": {

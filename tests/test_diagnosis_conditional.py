@@ -35,7 +35,7 @@ def test_tests_the_effect_does_not_act_on_carry_no_evidence():
 
 @pytest.mark.parametrize("law", ["thesis", "kumar2015"])
 def test_log_slope_of_every_factor_is_the_derivative_of_its_log(law):
-    from dcfpb.friction import factor_value, get_law, log_slope
+    from dcfpb.bearing.friction import factor_value, get_law, log_slope
 
     rows = get_law(law).as_array()
     for row, x in zip(rows, (np.linspace(20, 90, 8), np.linspace(5, 800, 8), np.linspace(-10, 250, 8)), strict=True):

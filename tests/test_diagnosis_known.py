@@ -5,13 +5,13 @@ import math
 import numpy as np
 import pytest
 
+from dcfpb.bearing.friction import alpha, beta, gamma
+from dcfpb.bearing.heat import heat_gain, temperature_rise_exact
+from dcfpb.bearing.model import BearingModel
+from dcfpb.bearing.protocols import sine_protocol
+from dcfpb.bearing.simulate import simulate_orbit
 from dcfpb.diagnosis.metrics import cycle_bounds, gap_metrics, loop_energy
 from dcfpb.diagnosis.run import diagnose
-from dcfpb.friction import alpha, beta, gamma
-from dcfpb.heat import heat_gain, temperature_rise_exact
-from dcfpb.model import BearingModel
-from dcfpb.protocols import sine_protocol
-from dcfpb.simulate import simulate_orbit
 from dcfpb.testing_format.baseline import baseline_from_dict
 from dcfpb.testing_format.effects import CATALOGUE, Settings
 from dcfpb.testing_format.laws import scaled_law
@@ -55,7 +55,7 @@ def synthetic_tests(phi=300.0, extra=lambda t, u: 0.0, sensor=True, **model_kw):
 
 def test_scaled_laws_reduce_to_the_thesis_factors():
     law = scaled_law("thesis", 0.5, 0.5, 0.5).as_array()
-    from dcfpb.friction import factor_value
+    from dcfpb.bearing.friction import factor_value
 
     for s_mpa, v, T in ((40.0, 50.0, 80.0), (80.0, 400.0, 20.0)):
         assert factor_value(law[0], s_mpa) == pytest.approx(1 + 0.5 * (gamma(s_mpa) - 1))

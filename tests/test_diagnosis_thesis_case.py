@@ -4,11 +4,11 @@ import math
 
 import pytest
 
-from dcfpb.calibration import mu_at_points
-from dcfpb.config_schema import schema_path
+from dcfpb.audit.config_schema import schema_path
+from dcfpb.audit.provenance import load_config
+from dcfpb.bearing.calibration import mu_at_points
+from dcfpb.bearing.model import BearingModel
 from dcfpb.diagnosis.studies.thesis_case import ThesisCase, _fit, case_config, measured_values
-from dcfpb.model import BearingModel
-from dcfpb.provenance import load_config
 from dcfpb.testing_format.effects import Settings
 from dcfpb.thesis.lab_tests import load_thesis_values
 

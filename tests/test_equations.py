@@ -1,12 +1,12 @@
 """docs/equations.md is what the docstrings cite and data/raw/thesis_equations.csv says
-(regenerate: python -m dcfpb.equations > docs/equations.md); the table covers every numbered
+(regenerate: python -m dcfpb.audit.equations > docs/equations.md); the table covers every numbered
 equation of the thesis and every `implemented` row is cited by a docstring."""
 
 from pathlib import Path
 
 import pytest
 
-from dcfpb.equations import (
+from dcfpb.audit.equations import (
     EQUATIONS_CSV,
     cited_equations,
     equation_map,
@@ -66,5 +66,5 @@ def test_every_numbered_equation_of_the_thesis_has_a_row():
 
 def test_committed_equation_map_matches_the_docstrings():
     assert DOC.read_text(encoding="utf-8") == markdown(), (
-        "docs/equations.md is stale: python -m dcfpb.equations > docs/equations.md"
+        "docs/equations.md is stale: python -m dcfpb.audit.equations > docs/equations.md"
     )

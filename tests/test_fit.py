@@ -15,13 +15,13 @@ import math
 import numpy as np
 import pytest
 
+from dcfpb.bearing.friction import THESIS, mu
+from dcfpb.bearing.law_file import LawFileError, law_mapping, read_law_file, resolve_law, write_law_file
 from dcfpb.cli import main
-from dcfpb.friction import THESIS, mu
 from dcfpb.identify.law_fit import fit_law
 from dcfpb.lab.generate import plant_config, run_protocols
 from dcfpb.lab.protocols import bench_protocols
 from dcfpb.lab.rig import RigConfig
-from dcfpb.law_file import LawFileError, law_mapping, read_law_file, resolve_law, write_law_file
 from dcfpb.testing_format.laws import scaled_law
 
 MU0 = 0.075

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from dcfpb import friction as fr
+from dcfpb.bearing import friction as fr
 
 
 def test_thesis_check_values_eqs_2_14_2_15():

@@ -339,7 +339,7 @@ def test_availability_cli_bad_catalogue_leaves_nothing(tmp_path, capsys):
 def test_ingest_defaults_come_from_the_pipeline_schema():
     import jsonschema
 
-    from dcfpb.config_schema import section_schema
+    from dcfpb.audit.config_schema import section_schema
 
     schema = section_schema("ingest")
     jsonschema.validate({"ingest": DEFAULT_CONFIG}, schema)

@@ -7,12 +7,12 @@ import math
 import numpy as np
 import pytest
 
-from dcfpb.constants import G_MM_S2
+from dcfpb.bearing.constants import G_MM_S2
+from dcfpb.bearing.intensity import displacement_mm, peak_values, velocity_mm_s
 from dcfpb.ground_motions import classify, load_record, orbit_shape_factor, resample, scale_to_pgv
 from dcfpb.ground_motions.catalogue import catalogue_rows
 from dcfpb.ground_motions.config import DEFAULT_CONFIG, merge_config
 from dcfpb.ground_motions.record import embedded_catalogue
-from dcfpb.intensity import displacement_mm, peak_values, velocity_mm_s
 
 CFG = merge_config(None)
 
@@ -216,7 +216,7 @@ def test_ground_orbit_factor_stored(rows):
 
 
 def test_calipers_diameter_matches_brute_force():
-    from dcfpb.orbit_shape import max_pairwise_distance
+    from dcfpb.bearing.orbit_shape import max_pairwise_distance
 
     rng = np.random.default_rng(1)
     for trial in range(100):
@@ -229,7 +229,7 @@ def test_calipers_diameter_matches_brute_force():
 
 
 def test_distinct_orbit_points_are_numpys_unique_rows():
-    from dcfpb.orbit_shape import _unique_points
+    from dcfpb.bearing.orbit_shape import _unique_points
 
     rng = np.random.default_rng(2)
     for n in (1, 2, 7, 500, 4000):

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from dcfpb import heat
+from dcfpb.bearing import heat
 
 C = heat.heat_gain()
 D, K = 4.07, 0.016
@@ -69,7 +69,7 @@ def test_contact_square_has_the_slider_area():
 
 
 def test_soe_step_returns_the_decayed_history_and_zeroes_states_below_the_floor():
-    from dcfpb import kernels
+    from dcfpb.bearing import kernels
 
     decay = np.array([0.5, 1e-60, 0.5, 0.25])
     gain = np.array([0.1, 0.2, 0.3, 0.4])
@@ -84,7 +84,7 @@ def test_soe_step_returns_the_decayed_history_and_zeroes_states_below_the_floor(
 
 
 def test_four_points_at_once_are_four_single_points_bit_for_bit():
-    from dcfpb import kernels
+    from dcfpb.bearing import kernels
 
     rng = np.random.default_rng(3)
     K = 37
@@ -101,7 +101,7 @@ def test_four_points_at_once_are_four_single_points_bit_for_bit():
 
 def _heat_step_one_at_a_time(i, dx, dy, q, V, last, qh, s, decay, gain, par):
     """The precise model's mean temperature with every covered point taken alone (eq 2-19 note 4)."""
-    from dcfpb import kernels as k
+    from dcfpb.bearing import kernels as k
 
     half = par[k.P_HALF]
     sx, sy = par[k.P_SLIDER_FRAC] * dx, par[k.P_SLIDER_FRAC] * dy
@@ -123,9 +123,9 @@ def _heat_step_one_at_a_time(i, dx, dy, q, V, last, qh, s, decay, gain, par):
 @pytest.mark.parametrize("two_d", [True, False])
 def test_precise_heat_step_equals_the_points_taken_one_at_a_time(two_d):
     """Same temperatures and plate state bit for bit along a wandering slider path (points leave and re-enter)."""
-    from dcfpb import kernels
-    from dcfpb.model import BearingModel
-    from dcfpb.simulate import _soe
+    from dcfpb.bearing import kernels
+    from dcfpb.bearing.model import BearingModel
+    from dcfpb.bearing.simulate import _soe
 
     m = BearingModel(model="precise", phi_mm=100.0, grid_spacing_mm=10.0, grid_extent_mm=300.0)
     par = m.kernel_params(0.0025, two_d)

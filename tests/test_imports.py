@@ -68,7 +68,7 @@ def find_cycle(graph: dict[str, set[str]]) -> list[str] | None:
 
 def test_the_graph_sees_deferred_imports():
     graph = import_graph()
-    assert "dcfpb.simulate" in graph and "dcfpb.model" in graph["dcfpb.simulate"]
+    assert "dcfpb.bearing.simulate" in graph and "dcfpb.bearing.model" in graph["dcfpb.bearing.simulate"]
 
 
 def test_find_cycle_finds_one():
@@ -93,7 +93,7 @@ def test_no_two_way_dependency_between_subpackages():
 
 
 def _package_of(module: str) -> str:
-    """dcfpb.spectra.cube -> "spectra"; a top-level module (dcfpb.simulate) -> ""."""
+    """dcfpb.spectra.cube -> "spectra", dcfpb.bearing.simulate -> "bearing"; dcfpb itself -> ""."""
     if module == "dcfpb.__main__":
         return "cli"  # python -m dcfpb runs the command
     parts = module.split(".")
@@ -104,8 +104,8 @@ def _package_of(module: str) -> str:
 
 
 def forbidden_imports(graph: dict[str, set[str]]) -> list[str]:
-    """Every import between dcfpb packages that dcfpb.stages does not allow, as "a -> b"."""
-    from dcfpb.stages import allowed_import
+    """Every import between dcfpb packages that dcfpb.audit.stages does not allow, as "a -> b"."""
+    from dcfpb.audit.stages import allowed_import
 
     out = []
     for mod, edges in sorted(graph.items()):
@@ -117,21 +117,21 @@ def forbidden_imports(graph: dict[str, set[str]]) -> list[str]:
 
 
 def test_stages_use_the_library_and_no_other_stage():
-    """Stages import the model library (top-level modules, dcfpb.thesis, the measured-test format,
-    the rig, the records), and another stage only where dcfpb.stages declares it."""
+    """Stages import the library (dcfpb.bearing, dcfpb.audit, dcfpb.thesis, the measured-test format,
+    the rig, the records), and another stage only where dcfpb.audit.stages declares it."""
     assert forbidden_imports(import_graph()) == []
 
 
 def test_a_stage_importing_another_stage_is_caught():
     graph = {
-        "dcfpb.validation.stage": {"dcfpb.simulate", "dcfpb.thesis.lab_tests", "dcfpb.ground_motions.record"},
+        "dcfpb.validation.stage": {"dcfpb.bearing.simulate", "dcfpb.thesis.lab_tests", "dcfpb.ground_motions.record"},
         "dcfpb.design.stage": {"dcfpb.spectra.selection"},  # declared: design uses spectra
         "dcfpb.lab.protocols": {"dcfpb.validation.runs"},  # the rig must not need a stage
         "dcfpb.spectra.cube": {"dcfpb.decomposition.runs"},
-        "dcfpb.simulate": {"dcfpb.spectra.cube"},  # the library must not need a stage
+        "dcfpb.bearing.simulate": {"dcfpb.spectra.cube"},  # the library must not need a stage
     }
     assert forbidden_imports(graph) == [
+        "dcfpb.bearing.simulate -> dcfpb.spectra.cube",
         "dcfpb.lab.protocols -> dcfpb.validation.runs",
-        "dcfpb.simulate -> dcfpb.spectra.cube",
         "dcfpb.spectra.cube -> dcfpb.decomposition.runs",
     ]

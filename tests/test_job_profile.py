@@ -9,8 +9,8 @@ import types
 import numba
 import numpy as np
 
-from dcfpb import job_profile, pipeline
-from dcfpb.numba_cache import njit
+from dcfpb.audit import job_profile, pipeline
+from dcfpb.audit.numba_cache import njit
 
 REPO = pipeline.Path(__file__).resolve().parents[1]
 

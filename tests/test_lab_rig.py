@@ -5,11 +5,11 @@ import math
 import numpy as np
 import pytest
 
+from dcfpb.bearing.model import BearingModel
+from dcfpb.bearing.protocols import sine_protocol
+from dcfpb.bearing.simulate import simulate_orbit
 from dcfpb.lab import RigConfig, run_rig
 from dcfpb.lab import kernels as RK
-from dcfpb.model import BearingModel
-from dcfpb.protocols import sine_protocol
-from dcfpb.simulate import simulate_orbit
 
 QUIET = dict(force_noise_kN=0.0, temperature_noise_c=0.0, displacement_noise_mm=0.0, load_noise_frac=0.0)
 

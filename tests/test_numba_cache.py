@@ -19,8 +19,8 @@ from pathlib import Path
 import pytest
 
 import dcfpb
-from dcfpb import numba_cache
-from dcfpb.code_hash import code_version
+from dcfpb.audit import numba_cache
+from dcfpb.audit.code_hash import code_version
 
 PKG = Path(dcfpb.__file__).resolve().parent
 
@@ -33,14 +33,14 @@ PROBE = textwrap.dedent(
     out = {}
     want = sys.argv[1].split(",")
     if "sdof" in want:
-        from dcfpb.model import BearingModel
-        from dcfpb.simulate import simulate_sdof
+        from dcfpb.bearing.model import BearingModel
+        from dcfpb.bearing.simulate import simulate_sdof
         ds = simulate_sdof(ag, None, 0.01, BearingModel(phi_mm=100.0, mu0=0.05))
         out["sdof"] = [float(ds.attrs["d_max_mm"]), float(ds.attrs["T_max_C"])]
-        from dcfpb import kernels
+        from dcfpb.bearing import kernels
         out["sdof_cache_hits"] = int(sum(kernels.sdof_kernel.stats.cache_hits.values()))
     if "batch" in want:
-        from dcfpb.model import BearingModel
+        from dcfpb.bearing.model import BearingModel
         from dcfpb.spectra import batch as B
         packed = B.pack_records([(ag, 0.6 * ag, 0.01)], 0.0025)
         res = B.run_batch(packed, [0], [BearingModel(phi_mm=100.0, mu0=0.05)], 0.0025, B.RUN_1D)
@@ -164,37 +164,37 @@ def test_kernel_modules_list_every_module_that_compiles_kernels():
 def test_cache_key_and_code_version_follow_code_not_comments(tmp_path, monkeypatch):
     pkg = tmp_path / "dcfpb"
     shutil.copytree(PKG, pkg, ignore=shutil.ignore_patterns("__pycache__"))
-    monkeypatch.setattr("dcfpb.code_hash._package_dir", lambda: pkg)
+    monkeypatch.setattr("dcfpb.audit.code_hash._package_dir", lambda: pkg)
     numba_cache._module_manifest.cache_clear()
     try:
-        before = numba_cache.module_key("dcfpb.kernels")
+        before = numba_cache.module_key("dcfpb.bearing.kernels")
         lab_before = numba_cache.module_key("dcfpb.lab.kernels")
-        version = code_version("dcfpb.kernels")
-        f = pkg / "constants.py"
+        version = code_version("dcfpb.bearing.kernels")
+        f = pkg / "bearing" / "constants.py"
         f.write_text(f.read_text(encoding="utf-8") + "\n# a comment only\n", encoding="utf-8")
         numba_cache._module_manifest.cache_clear()
-        assert numba_cache.module_key("dcfpb.kernels") == before
-        assert code_version("dcfpb.kernels") == version  # a pipeline rule does not rerun either
+        assert numba_cache.module_key("dcfpb.bearing.kernels") == before
+        assert code_version("dcfpb.bearing.kernels") == version  # a pipeline rule does not rerun either
         f.write_text(f.read_text(encoding="utf-8") + "EXTRA_CONSTANT = 1.0\n", encoding="utf-8")
         numba_cache._module_manifest.cache_clear()
-        assert numba_cache.module_key("dcfpb.kernels") != before
+        assert numba_cache.module_key("dcfpb.bearing.kernels") != before
         assert numba_cache.module_key("dcfpb.lab.kernels") != lab_before
-        assert code_version("dcfpb.kernels") != version
+        assert code_version("dcfpb.bearing.kernels") != version
     finally:
         numba_cache._module_manifest.cache_clear()
 
 
 def test_old_cache_versions_are_pruned(tmp_path):
     for i in range(7):
-        d = tmp_path / f"dcfpb.kernels-{i:016x}"
+        d = tmp_path / f"dcfpb.bearing.kernels-{i:016x}"
         d.mkdir()
         os.utime(d, (1_000_000 + i, 1_000_000 + i))
-    other = tmp_path / "dcfpb.heat-0000000000000001"
+    other = tmp_path / "dcfpb.bearing.heat-0000000000000001"
     other.mkdir()
-    removed = numba_cache._prune(tmp_path, "dcfpb.kernels", keep=3)
+    removed = numba_cache._prune(tmp_path, "dcfpb.bearing.kernels", keep=3)
     assert len(removed) == 4
     left = sorted(p.name for p in tmp_path.iterdir())
-    assert left == [other.name] + [f"dcfpb.kernels-{i:016x}" for i in (4, 5, 6)]
+    assert left == [other.name] + [f"dcfpb.bearing.kernels-{i:016x}" for i in (4, 5, 6)]
 
 
 def test_kernel_hash_is_stable_within_a_process():

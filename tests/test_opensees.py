@@ -12,11 +12,11 @@ import math
 import numpy as np
 import pytest
 
-from dcfpb import heat
-from dcfpb.friction import kumar2015
-from dcfpb.friction import mu as mu_np
+from dcfpb.bearing import heat
+from dcfpb.bearing.friction import kumar2015
+from dcfpb.bearing.friction import mu as mu_np
+from dcfpb.bearing.simulate import resample, simulate_sdof
 from dcfpb.opensees import compare, emulate
-from dcfpb.simulate import resample, simulate_sdof
 
 DT = 0.0025
 

@@ -3,11 +3,11 @@
 import numpy as np
 import pytest
 
-from dcfpb import kernels as K
+from dcfpb.bearing import kernels as K
+from dcfpb.bearing.model import BearingModel
+from dcfpb.bearing.protocols import sine_protocol
+from dcfpb.bearing.simulate import orbit_history
 from dcfpb.diagnosis.studies.orbit_prefix import orbit_prefix
-from dcfpb.model import BearingModel
-from dcfpb.protocols import sine_protocol
-from dcfpb.simulate import orbit_history
 
 
 @pytest.mark.parametrize("kind", ["simplified", "precise"])

@@ -1,7 +1,7 @@
 """reports/index.md rows: regenerated, not reproducible, reproducible but not made, an optional stage skipped."""
 
+from dcfpb.audit.thesis_index import build_index
 from dcfpb.opensees.stage import SKIP_REASON
-from dcfpb.thesis_index import build_index
 
 ITEMS = [
     {
@@ -61,7 +61,7 @@ def test_no_item_is_called_not_reproducible_for_want_of_a_rule():
     import re
     from pathlib import Path
 
-    from dcfpb.thesis_index import load_thesis_items
+    from dcfpb.audit.thesis_index import load_thesis_items
 
     items = load_thesis_items(Path(__file__).resolve().parents[1] / "data" / "raw" / "thesis_items.csv")
     drawable = re.compile(r"not drawn yet|no rule (draws|makes|writes)|is now shipped|could be (drawn|made)", re.I)
@@ -70,7 +70,7 @@ def test_no_item_is_called_not_reproducible_for_want_of_a_rule():
 
 
 def test_the_index_counts_a_reproducible_item_without_a_file_as_not_yet_implemented():
-    from dcfpb.thesis_index import index_rows
+    from dcfpb.audit.thesis_index import index_rows
 
     items = [
         {"id": "fig_4-6", "kind": "figure", "number": "4-6", "chapter": "4", "caption": "c", "status": "reproducible",

@@ -1,11 +1,11 @@
 """Another machine gives the published tables: generic x86-64 kernels, numpy without SIMD, records
 moved by one unit in the last place.
 
-A copy of the workflow ingests the records with ``dcfpb.machine.portable_env`` (no FMA, no AVX in
+A copy of the workflow ingests the records with ``dcfpb.audit.machine.portable_env`` (no FMA, no AVX in
 the kernels; numpy's loops without the SIMD extensions this CPU adds to its baseline), moves every
 acceleration by one ulp (``perturb_records``: what another libm or SIMD path does to a result),
 and regenerates Tables A-1, B-1 (both heat models, 1D and 2D) and 3-3 from them; each table must
-agree with the committed one within the tolerances of ``dcfpb.precision``. ``make check-portable``
+agree with the committed one within the tolerances of ``dcfpb.audit.precision``. ``make check-portable``
 does the same for the whole study.
 """
 
@@ -20,8 +20,8 @@ from pathlib import Path
 
 import pytest
 
-from dcfpb.machine import disabled_simd, perturb_records, portable_env
-from dcfpb.report_check import compare_text
+from dcfpb.audit.machine import disabled_simd, perturb_records, portable_env
+from dcfpb.audit.report_check import compare_text
 
 REPO = Path(__file__).resolve().parents[1]
 COPY = ("Snakefile", "workflow", "profiles", "config", "data", "src")

@@ -1,4 +1,4 @@
-"""Published numbers carry the precision of their quantity, declared once (dcfpb.precision)."""
+"""Published numbers carry the precision of their quantity, declared once (dcfpb.audit.precision)."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from dcfpb.precision import (
+from dcfpb.audit.precision import (
     COUNT,
     DEFAULT,
     GRID_CELL,
@@ -27,7 +27,7 @@ from dcfpb.precision import (
     published_json,
     significant_digits,
 )
-from dcfpb.report_check import NOT_PIPELINE, NUMBER, cells, comparable
+from dcfpb.audit.report_check import NOT_PIPELINE, NUMBER, cells, comparable
 
 REPO = Path(__file__).resolve().parents[1]
 

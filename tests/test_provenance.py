@@ -14,9 +14,9 @@ import pandas as pd
 import pytest
 import xarray as xr
 
-from dcfpb import provenance as prov
+from dcfpb.audit import provenance as prov
+from dcfpb.audit.code_hash import code_version, module_closure
 from dcfpb.cli import main as cli_main
-from dcfpb.code_hash import code_version, module_closure
 
 
 @pytest.fixture()
@@ -443,11 +443,11 @@ TINY_SCHEMA = (
 
 
 def _tiny_schema(project, monkeypatch):
-    import dcfpb.config_schema
+    import dcfpb.audit.config_schema
 
     path = project / "schema.yaml"
     path.write_text(TINY_SCHEMA)
-    monkeypatch.setattr(dcfpb.config_schema, "schema_path", lambda: path)
+    monkeypatch.setattr(dcfpb.audit.config_schema, "schema_path", lambda: path)
 
 
 def _edit_config(old, new, name="config/config.yaml"):
@@ -491,7 +491,7 @@ def test_config_files_merge_in_order_with_schema_defaults(project, monkeypatch):
     (project / "config").mkdir()
     (project / "config" / "config.yaml").write_text(CONFIG_YAML)
     (project / "config" / "test.yaml").write_text("spectra: {mu_n: [0.05]}\n")
-    _tiny_schema(project, monkeypatch)  # the package's schema (dcfpb.config_schema.schema_path), here a tiny one
+    _tiny_schema(project, monkeypatch)  # the package's schema (dcfpb.audit.config_schema.schema_path), here a tiny one
     monkeypatch.setenv(prov.CONFIG_SOURCE_ENV, "")
     prov.export_config_source(["config/config.yaml", "config/test.yaml"])
     subset = {"spectra": {"mu_n": [0.05], "Tb_s": [3, 6]}, "design": {"tb_s": 4.0}}
@@ -513,7 +513,7 @@ def test_subset_that_is_no_config_slice_is_not_compared(configured):
 
 # --------------------------------------------------------------------------- kernel hash
 def test_kernel_hash_in_every_new_record(project, capsys):
-    from dcfpb.numba_cache import kernel_hash
+    from dcfpb.audit.numba_cache import kernel_hash
 
     rec = prov.provenance_record("r", {}, [])
     assert rec["kernel_hash"] == kernel_hash() and len(rec["kernel_hash"]) == 16
@@ -599,7 +599,7 @@ def test_code_version_follows_imports(tmp_path, monkeypatch):
             "unrelated.py": "x = 1\n",
         },
     )
-    import dcfpb.code_hash as pl
+    import dcfpb.audit.code_hash as pl
 
     monkeypatch.setattr(pl, "_package_dir", lambda: pkg)
     files, missing = module_closure("dcfpb.spectra")
@@ -626,7 +626,7 @@ def test_code_version_follows_imports(tmp_path, monkeypatch):
 
 def test_code_version_missing_module(tmp_path, monkeypatch):
     pkg = _fake_package(tmp_path, {"__init__.py": ""})
-    import dcfpb.code_hash as pl
+    import dcfpb.audit.code_hash as pl
 
     monkeypatch.setattr(pl, "_package_dir", lambda: pkg)
     before = code_version("dcfpb.later")
@@ -636,8 +636,8 @@ def test_code_version_missing_module(tmp_path, monkeypatch):
 
 
 def test_code_version_real_package():
-    v = code_version("dcfpb.provenance")
-    assert len(v) == 16 and v == code_version("provenance")
+    v = code_version("dcfpb.audit.provenance")
+    assert len(v) == 16 and v == code_version("audit.provenance")
 
 
 def test_a_section_recorded_with_some_of_its_keys_is_verified_on_those_keys(configured):

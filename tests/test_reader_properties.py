@@ -29,8 +29,11 @@ from hypothesis import HealthCheck, given, reject, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from dcfpb.bounds import BOUNDS
-from dcfpb.friction import LAWS, Factor, FrictionLaw
+from dcfpb.audit.safe_yaml import YAMLInputError
+from dcfpb.audit.safe_yaml import load as strict_load
+from dcfpb.bearing.bounds import BOUNDS
+from dcfpb.bearing.friction import LAWS, Factor, FrictionLaw
+from dcfpb.bearing.law_file import LawFileError, read_law_file, write_law_file
 from dcfpb.ground_motions.at2 import AT2FormatError, format_at2, read_at2
 from dcfpb.ground_motions.config import DEFAULT_CONFIG
 from dcfpb.ground_motions.errors import GroundMotionInputError
@@ -41,9 +44,6 @@ from dcfpb.ground_motions.peer import (
     normalise_mechanism,
     read_metadata_csv,
 )
-from dcfpb.law_file import LawFileError, read_law_file, write_law_file
-from dcfpb.safe_yaml import YAMLInputError
-from dcfpb.safe_yaml import load as strict_load
 from dcfpb.testing_format.measured import (
     FORCE_RATIO_RANGE,
     MIN_PEAK_DISPLACEMENT_MM,

@@ -8,7 +8,7 @@ import time
 
 import pytest
 
-from dcfpb.report_check import check, compare_text, main
+from dcfpb.audit.report_check import check, compare_text, main
 
 FOOTER = (
     "\n<!-- dcfpb 0.1.0 commit {c} rule write_table config sha256 abc; full provenance: dcfpb provenance FILE -->\n"

@@ -57,8 +57,8 @@ def test_calibration_error_uses_only_calibration_points(monkeypatch):
 
 
 def test_t05_points_are_those_of_the_whole_t05_run():
-    from dcfpb import kernels as K
-    from dcfpb.t05 import t05_protocol, t05_run
+    from dcfpb.bearing import kernels as K
+    from dcfpb.bearing.t05 import t05_protocol, t05_run
 
     v = R.Variant(heat_partition=0.6)
     got = R.t05_points(v, 200.0, 0.075, 23.82)

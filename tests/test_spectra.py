@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dcfpb.model import BearingModel, period_from_radius, radius_from_period
+from dcfpb.bearing.model import BearingModel, period_from_radius, radius_from_period
 from dcfpb.spectra import batch as B
 from dcfpb.spectra.grid import SpectraGrid, displacement_limits_mm, radius_from_period_thesis, within_limits
 from dcfpb.spectra.selection import pareto_mask, select_optimum, utopia_scores

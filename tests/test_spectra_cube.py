@@ -276,7 +276,7 @@ def test_a_mu0_source_slice_of_a_fine_grid_says_which_source_it_is(small_cube):
     """The fine selection grid holds both sources along a dimension; a slice read as a cube carries its own."""
     import xarray as xr
 
-    from dcfpb.provenance.attributes import MissingAttributeError
+    from dcfpb.audit.provenance.attributes import MissingAttributeError
     from dcfpb.spectra.fine_selection import source_slice
 
     ds, _, _ = small_cube

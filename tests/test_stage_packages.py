@@ -17,7 +17,7 @@ def test_design_names_stay_importable_from_the_package():
 
 
 def test_one_bearing_from_config_honours_model():
-    from dcfpb.bearing_config import bearing_from_config
+    from dcfpb.bearing.bearing_config import bearing_from_config
     from dcfpb.decomposition.stage import bearing_from_config as decomposition_bearing
 
     cfg = {"phi_mm": 400.0, "Rs_mm": 4500.0, "mu0": 0.075, "pressure_mpa": 60.0, "T0_c": 20.0, "model": "precise"}
@@ -26,14 +26,14 @@ def test_one_bearing_from_config_honours_model():
 
 
 def test_every_stage_of_the_table_has_its_rules_package_and_config_section():
-    """dcfpb.stages is the one list: each stage has workflow/rules/<name>.smk, a config section of that
+    """dcfpb.audit.stages is the one list: each stage has workflow/rules/<name>.smk, a config section of that
     name in the schema, and (unless workflow-only) a package with a stage.py; no rules file is missing
     from the table."""
     from pathlib import Path
 
     import yaml
 
-    from dcfpb.stages import STAGES
+    from dcfpb.audit.stages import STAGES
 
     root = Path(__file__).resolve().parents[1]
     schema = yaml.safe_load((root / "src/dcfpb/data/config.schema.yaml").read_text(encoding="utf-8"))
@@ -49,7 +49,7 @@ def test_every_stage_of_the_table_has_its_rules_package_and_config_section():
 def test_stage_lookup_names_the_known_stages():
     import pytest
 
-    from dcfpb.stages import stage
+    from dcfpb.audit.stages import stage
 
     assert stage("chapter2").package == "dependency"
     with pytest.raises(KeyError, match="ingest, validation"):

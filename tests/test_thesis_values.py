@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 from dcfpb import thesis
-from dcfpb.model import BearingModel
+from dcfpb.bearing.model import BearingModel
 from dcfpb.thesis.tables import table_4_8, table_4_10
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "dcfpb"
@@ -24,7 +24,7 @@ SPECIMEN_LITERALS = (4500.0, 0.075, 0.043, 0.013)
 
 ALLOWED_DIRS = ("thesis",)
 """Where a thesis number may be written in code: the thesis package (it holds none today; the
-model defaults of dcfpb.model and dcfpb.constants are bound to SPECIMEN)."""
+model defaults of dcfpb.bearing.model and dcfpb.bearing.constants are bound to SPECIMEN)."""
 
 COINCIDENCES = {
     ("decomposition/figures.py", 1.08): "axis head-room factor of a 1:1 plot",
@@ -235,8 +235,8 @@ def test_specimen_file_is_checked(tmp_path):
 
 
 def test_one_t05_protocol_read_from_table_2_2():
-    from dcfpb import calibration
-    from dcfpb.t05 import mu_at_points, t05_protocol
+    from dcfpb.bearing import calibration
+    from dcfpb.bearing.t05 import mu_at_points, t05_protocol
 
     p = t05_protocol()
     row = thesis.rows("2-2", key="test")["T05"]
@@ -250,7 +250,7 @@ def test_one_t05_protocol_read_from_table_2_2():
 
 
 def test_mu_at_points_is_mu0_for_constant_friction_and_ignores_the_bearing_pressure():
-    from dcfpb.t05 import mu_at_points
+    from dcfpb.bearing.t05 import mu_at_points
 
     const = mu_at_points(BearingModel(model="constant", mu0=0.05), ("e", "f"))
     assert const == pytest.approx({"e": 0.05, "f": 0.05}, rel=1e-12)
@@ -260,11 +260,11 @@ def test_mu_at_points_is_mu0_for_constant_friction_and_ignores_the_bearing_press
 
 def test_rules_that_read_thesis_values_rerun_when_a_value_changes(tmp_path, monkeypatch):
     """The code version of a rule covers the thesis's package data when its code reads dcfpb.thesis."""
-    from dcfpb import code_hash
+    from dcfpb.audit import code_hash
 
     files, _ = code_hash.module_closure("dcfpb.thesis")
     assert thesis.path("specimen.csv") in code_hash.data_files(files)
-    assert code_hash.data_files(code_hash.module_closure("dcfpb.friction")[0]) == []  # reads no thesis value
+    assert code_hash.data_files(code_hash.module_closure("dcfpb.bearing.friction")[0]) == []  # reads no thesis value
     value_file = tmp_path / "table_4-10.csv"
     monkeypatch.setattr(code_hash, "data_files", lambda files: [value_file])
     value_file.write_text("class,Tb_s,mu_n\nNF65,3,0.09\n", encoding="utf-8")

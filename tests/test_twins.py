@@ -1,11 +1,11 @@
-"""Every kernel against its independently written pure-Python twin (dcfpb.reference)."""
+"""Every kernel against its independently written pure-Python twin (dcfpb.bearing.reference)."""
 
 import numpy as np
 import pytest
 
-from dcfpb import heat, reference
-from dcfpb.model import BearingModel
-from dcfpb.simulate import resample, simulate_orbit, simulate_sdof
+from dcfpb.bearing import heat, reference
+from dcfpb.bearing.model import BearingModel
+from dcfpb.bearing.simulate import resample, simulate_orbit, simulate_sdof
 
 CASES = [
     dict(model="simplified", coupling=True),

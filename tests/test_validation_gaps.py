@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from dcfpb.calibration import trend_line_intercept
+from dcfpb.bearing.calibration import trend_line_intercept
 from dcfpb.thesis.lab_tests import load_dependency_tests, load_thesis_values
 from dcfpb.validation.gaps import _claim_verdict, gap_table
 from dcfpb.validation.runs import Friction, ragged_dataset, run_history, run_lab_test

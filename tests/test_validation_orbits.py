@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from dcfpb.model import BearingModel
-from dcfpb.orbit_shape import orbit_shape_factor
-from dcfpb.orbits import artificial_orbit, orbit_C, orbit_peak_velocities, ramp_layout, response_orbit
+from dcfpb.bearing.model import BearingModel
+from dcfpb.bearing.orbit_shape import orbit_shape_factor
+from dcfpb.bearing.orbits import artificial_orbit, orbit_C, orbit_peak_velocities, ramp_layout, response_orbit
 from dcfpb.thesis.lab_tests import ValidationInputError, load_orbit_inputs
 
 DT = 0.0025

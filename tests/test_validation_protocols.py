@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from dcfpb import thesis
-from dcfpb.protocols import (
+from dcfpb.bearing.protocols import (
     accumulated_displacement_mm,
     lab_protocol,
     protocol_period_s,

@@ -19,7 +19,7 @@ REPO = Path(__file__).resolve().parents[1]
 IMPORT_ALL = """
 import importlib, pkgutil, sys
 import dcfpb
-from dcfpb.config_schema import schema_path
+from dcfpb.audit.config_schema import schema_path
 names = [m.name for m in pkgutil.walk_packages(dcfpb.__path__, "dcfpb.") if not m.name.endswith("__main__")]
 for n in names:
     importlib.import_module(n)

@@ -35,8 +35,8 @@ from pathlib import Path
 
 import pytest
 
-from dcfpb.numba_cache import cache_root
-from dcfpb.stages import STAGE_NAMES
+from dcfpb.audit.numba_cache import cache_root
+from dcfpb.audit.stages import STAGE_NAMES
 
 pytestmark = pytest.mark.integration
 
@@ -247,7 +247,7 @@ def test_after_complete_run_nothing_is_planned(complete):
 
 
 def test_index_lists_every_thesis_item_in_order(complete):
-    from dcfpb.thesis_index import planned_reason
+    from dcfpb.audit.thesis_index import planned_reason
 
     items = list(csv.DictReader(open(REPO / "data/raw/thesis_items.csv", encoding="utf-8")))
     index = list(csv.DictReader(open(complete / "reports/index.csv", encoding="utf-8")))
@@ -272,7 +272,7 @@ def test_index_lists_every_thesis_item_in_order(complete):
 
 def test_the_table_4_10_gap_report_runs_on_the_test_config(complete):
     """One diagnosis row per filled Table 4-10 row the run made, every factor measured, listed."""
-    from dcfpb.provenance import read_provenance
+    from dcfpb.audit.provenance import read_provenance
 
     md = (complete / "reports/diagnosis/table_4-10_gap.md").read_text(encoding="utf-8")
     assert "## Verdict" in md and "Selection rule chosen on the NF65, NF70, NF75 rows" in md
@@ -298,7 +298,7 @@ def test_the_table_4_10_gap_report_runs_on_the_test_config(complete):
 
 
 def test_every_output_carries_provenance_that_verifies(complete, hash_each_netcdf_once):
-    from dcfpb.provenance import read_provenance, verify
+    from dcfpb.audit.provenance import read_provenance, verify
 
     if complete == REPO:  # the same checks, once per run
         pytest.skip("tests/test_default_run.py checks it on the default run")
@@ -325,7 +325,7 @@ def netcdf_variables_without_metadata(wd: Path) -> dict[str, list[str]]:
     """results/**/*.nc of a run -> its numeric variables (data and coordinates) lacking units or long_name."""
     import xarray as xr
 
-    from dcfpb.provenance import missing_variable_metadata
+    from dcfpb.audit.provenance import missing_variable_metadata
 
     out = {}
     for p in sorted(wd.glob("results/**/*.nc")):
@@ -439,7 +439,7 @@ rule simulate_probe_spectra:
         "results/spectra/probe.json",
     params:
         cfg=config_subset("spectra", "model"),
-        code=code_version("dcfpb.provenance"),
+        code=code_version("dcfpb.audit.provenance"),
     log:
         "logs/spectra/simulate_probe_spectra.log",
     benchmark:
@@ -481,7 +481,7 @@ rule plot_probe_figure:
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
-        from dcfpb.provenance import save_figure
+        from dcfpb.audit.provenance import save_figure
         fig, ax = plt.subplots()
         ax.plot(params.cfg["spectra"]["Tb_s"], params.cfg["spectra"]["Tb_s"])
         save_figure(fig, output.fig, "plot_probe_figure", params.cfg, list(input))
@@ -547,7 +547,7 @@ def test_probe_stage_spectra_change_plans_spectra_design_report_only(probed):
 
 def _tables(wd: Path) -> dict[str, list[str]]:
     """Every CSV/Markdown table under reports/, provenance footers aside."""
-    from dcfpb.report_check import comparable
+    from dcfpb.audit.report_check import comparable
 
     return {
         str(p.relative_to(wd)): comparable(p.read_text(encoding="utf-8"))
@@ -563,7 +563,7 @@ def _clone_run(run: Path, tmp_path_factory, name: str) -> Path:
 def test_library_edit_reruns_with_the_new_code_and_moves_the_table(spectra_run, tmp_path_factory):
     wd = _clone_run(spectra_run, tmp_path_factory, "edit")
     before = (wd / TABLE_4_10).read_text(encoding="utf-8")
-    kernels = wd / "src/dcfpb/kernels.py"
+    kernels = wd / "src/dcfpb/bearing/kernels.py"
     text = kernels.read_text(encoding="utf-8")
     # a comment changes no number: nothing to rerun
     kernels.write_text(text + "\n# a remark on the driver\n", encoding="utf-8")
@@ -640,7 +640,7 @@ def test_a_fitted_law_file_is_carried_into_the_spectra_and_table_4_10(spectra_ru
     """Emulated tests of a bearing with half the thesis velocity dependency -> dcfpb fit -> model.law."""
     import xarray as xr
 
-    from dcfpb.law_file import file_sha256
+    from dcfpb.bearing.law_file import file_sha256
 
     wd = _clone_run(spectra_run, tmp_path_factory, "law")
     env = snapshot_env(wd)

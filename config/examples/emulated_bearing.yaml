@@ -1,5 +1,5 @@
 # dcfpb law file: emulated_phi300, fitted by `dcfpb fit` to 11 tests (EMULATED); held-out NRMSE 0.0031 (base law with mu0 alone: 0.0909).
-# mu = mu0 gamma(sigma MPa) alpha(v mm/s) beta(T degC), eq 2-7; forms in dcfpb.friction.
+# mu = mu0 gamma(sigma MPa) alpha(v mm/s) beta(T degC), eq 2-7; forms in dcfpb.bearing.friction.
 dcfpb_law_file: 1
 name: emulated_phi300
 mu0: 0.0749164724828725

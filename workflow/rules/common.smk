@@ -4,9 +4,9 @@
 # Conventions for a stage file workflow/rules/<stage>.smk (see also the comment block at the top
 # of each placeholder stage file):
 #   * names of rules: snake_case verb_noun, e.g. simulate_spectra, plot_fig_4_11, write_gap_table;
-#   * outputs: results/<stage>/*.nc (netCDF, written with dcfpb.provenance.stamp_dataset +
+#   * outputs: results/<stage>/*.nc (netCDF, written with dcfpb.audit.provenance.stamp_dataset +
 #     write_netcdf), figures reports/figures/fig_X-Y.png, tables reports/tables/table_X-Y.csv
-#     (+ .md twin, via dcfpb.provenance.write_table);
+#     (+ .md twin, via dcfpb.audit.provenance.write_table);
 #   * every rule has
 #       log:       "logs/<stage>/<rule>.log"
 #       benchmark: "benchmarks/<stage>/<rule>.tsv"
@@ -14,7 +14,7 @@
 #                  code=code_version("dcfpb.<module>", ...)     # every dcfpb module it calls
 #       conda:     ENV
 #     and its script (workflow/scripts/<stage>_<what>.py) wraps its body in
-#     `with dcfpb.pipeline.script_logging(snakemake) as log:` and logs progress;
+#     `with dcfpb.audit.pipeline.script_logging(snakemake) as log:` and logs progress;
 #   * a thesis figure/table is declared where it is produced, e.g.
 #       output: fig=thesis_figure("fig_4-11", rule="plot_spectra_1d")
 #     (or register_output(...) for a path you build yourself); rule `all` and
@@ -31,20 +31,20 @@ from jsonschema import ValidationError
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import min_version, validate
 
-from dcfpb.bounds import BoundError, check_geometry
-from dcfpb.config_errors import config_error_line, non_finite_key
-from dcfpb.config_schema import SCHEMA_DISPLAY, schema_path
+from dcfpb.bearing.bounds import BoundError, check_geometry
+from dcfpb.audit.config_errors import config_error_line, non_finite_key
+from dcfpb.audit.config_schema import SCHEMA_DISPLAY, schema_path
 from dcfpb.ground_motions.config import band_problem
 from dcfpb.lab.generate import plant_config
 from dcfpb.lab.rig import RigConfig
-from dcfpb.law_file import LawFileError, is_law_file, open_law
-from dcfpb.model import radius_from_period
+from dcfpb.bearing.law_file import LawFileError, is_law_file, open_law
+from dcfpb.bearing.model import radius_from_period
 from dcfpb.spectra.config import spectra_options
-from dcfpb.code_hash import code_version as _dcfpb_code_version
-from dcfpb.thesis_index import load_thesis_items
-from dcfpb.provenance import export_config_source
-from dcfpb.safe_yaml import YAMLInputError
-from dcfpb.safe_yaml import load as load_strict_yaml
+from dcfpb.audit.code_hash import code_version as _dcfpb_code_version
+from dcfpb.audit.thesis_index import load_thesis_items
+from dcfpb.audit.provenance import export_config_source
+from dcfpb.audit.safe_yaml import YAMLInputError
+from dcfpb.audit.safe_yaml import load as load_strict_yaml
 
 min_version("8.0")
 
@@ -201,7 +201,7 @@ def figure_path(item_id):
 
 
 def table_path(item_id):
-    """reports/tables/<item_id>.csv (dcfpb.provenance.write_table adds the .md twin)"""
+    """reports/tables/<item_id>.csv (dcfpb.audit.provenance.write_table adds the .md twin)"""
     return f"reports/tables/{item_id}.csv"
 
 
@@ -278,13 +278,13 @@ def period_label(tb_s):
 def code_version(*modules, extra=()):
     """Short hash of the source of the given dcfpb modules and everything they import in dcfpb.
 
-    Pass as `params: code=code_version("dcfpb.simulate")`: editing the model library then
+    Pass as `params: code=code_version("dcfpb.bearing.simulate")`: editing the model library then
     reruns exactly the rules whose modules import the edited file.  A package stands for all its
-    modules; the writers (dcfpb.provenance, dcfpb.pipeline) are always included, since they format
+    modules; the writers (dcfpb.audit.provenance, dcfpb.audit.pipeline) are always included, since they format
     every table.  Modules that do not exist yet hash as "missing", so a rule reruns when its module
     lands.  tests/test_code_versions.py checks that every rule's code covers what its script imports.
     """
-    return _dcfpb_code_version(*modules, "dcfpb.provenance", "dcfpb.pipeline", extra=extra)
+    return _dcfpb_code_version(*modules, "dcfpb.audit.provenance", "dcfpb.audit.pipeline", extra=extra)
 
 
 # --------------------------------------------------------------------------- ingest outputs

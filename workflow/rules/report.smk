@@ -46,6 +46,6 @@ rule write_report_index:
     params:
         cfg=config_subset("report"),
         registry=json.dumps({"thesis": THESIS_OUTPUTS, "extra": EXTRA_OUTPUTS}, sort_keys=True),
-        code=code_version("dcfpb.thesis_index", "dcfpb.pipeline", "dcfpb.provenance"),
+        code=code_version("dcfpb.audit.thesis_index", "dcfpb.audit.pipeline", "dcfpb.audit.provenance"),
     script:
         "../scripts/report_index.py"

@@ -3,9 +3,9 @@
 import matplotlib.pyplot as plt
 import xarray as xr
 
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import save_figure, write_table
 from dcfpb.dependency.stage import appendix_a_outputs
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import save_figure, write_table
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg

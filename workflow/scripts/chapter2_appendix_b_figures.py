@@ -3,9 +3,9 @@
 import matplotlib.pyplot as plt
 import xarray as xr
 
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import save_figure
 from dcfpb.dependency.stage import appendix_b_case_figure
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import save_figure
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg

@@ -2,9 +2,9 @@
 
 import xarray as xr
 
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import write_table
 from dcfpb.dependency.stage import records_table
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import write_table
 
 with script_logging(snakemake) as log:
     datasets = {}

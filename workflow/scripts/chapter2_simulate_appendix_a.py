@@ -1,8 +1,8 @@
 """Rule simulate_appendix_a: Table A-1 records, C1 scaled to PGV 750 mm/s, temperature and input energy."""
 
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import stamp_dataset, write_netcdf
 from dcfpb.dependency.stage import simulate_appendix_a
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import stamp_dataset, write_netcdf
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg

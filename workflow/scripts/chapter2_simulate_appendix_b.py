@@ -2,9 +2,9 @@
 
 mu0 per slider from friction.mu0_source; the Table B-1 model is also run with the other source."""
 
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import stamp_dataset, write_netcdf
 from dcfpb.dependency.stage import simulate_appendix_b
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import stamp_dataset, write_netcdf
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg

@@ -1,8 +1,8 @@
 """Rule simulate_dependency_study: section 2.5 runs (all / no velocity / no temperature) on the Table 2-4 records."""
 
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import stamp_dataset, write_netcdf
 from dcfpb.dependency.stage import simulate_dependency_study
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import stamp_dataset, write_netcdf
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg

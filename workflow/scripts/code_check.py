@@ -2,8 +2,8 @@
 
 import xarray as xr
 
+from dcfpb.audit.pipeline import script_logging
 from dcfpb.code_check.stage import check_design_example, write_outputs
-from dcfpb.pipeline import script_logging
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg

@@ -2,11 +2,11 @@
 
 import xarray as xr
 
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import stamp_dataset, write_netcdf
 from dcfpb.decomposition.prediction import set_fits, summary_of
 from dcfpb.decomposition.stage import bearing_from_config
 from dcfpb.decomposition.study import load_first
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import stamp_dataset, write_netcdf
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg

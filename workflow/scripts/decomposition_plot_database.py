@@ -2,10 +2,10 @@
 
 import xarray as xr
 
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import save_figure
 from dcfpb.decomposition import figures as F
 from dcfpb.decomposition.stage import bearing_from_config, variant_groups, variants_from_config
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import save_figure
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg

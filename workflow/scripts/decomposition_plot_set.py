@@ -1,9 +1,9 @@
 """Rule plot_decomposition_set: Figs 3-26..3-33 from the Table 3-4 set."""
 
+from dcfpb.audit.pipeline import load_datasets, script_logging
+from dcfpb.audit.provenance import save_figure
 from dcfpb.decomposition import figures as F
 from dcfpb.decomposition.prediction import summary_of
-from dcfpb.pipeline import load_datasets, script_logging
-from dcfpb.provenance import save_figure
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg

@@ -1,9 +1,9 @@
 """Rule simulate_decomposition_database: every catalogue record as recorded x Table 3-5 bearings."""
 
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import stamp_dataset, write_netcdf
 from dcfpb.decomposition.stage import variants_from_config
 from dcfpb.decomposition.study import database_records, run_database
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import stamp_dataset, write_netcdf
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg

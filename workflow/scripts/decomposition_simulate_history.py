@@ -1,9 +1,9 @@
 """Rule simulate_decomposition_history: histories of the four runs of one case (Fig 3-29)."""
 
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import stamp_dataset, write_netcdf
 from dcfpb.decomposition.stage import bearing_from_config
 from dcfpb.decomposition.study import case_histories, resolve_set_records
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import stamp_dataset, write_netcdf
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg

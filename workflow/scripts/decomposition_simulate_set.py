@@ -1,9 +1,9 @@
 """Rule simulate_decomposition_set: Table 3-4 records x PGV, the four runs of Fig 3-25 each."""
 
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import stamp_dataset, write_netcdf
 from dcfpb.decomposition.stage import bearing_from_config
 from dcfpb.decomposition.study import resolve_set_records, run_record_set
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import stamp_dataset, write_netcdf
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg

@@ -1,11 +1,11 @@
 """Rule write_decomposition_tables: box values, the per-case table and the thesis comparison."""
 
+from dcfpb.audit.pipeline import load_datasets, script_logging
+from dcfpb.audit.provenance import stamp_dataset, write_netcdf, write_table
 from dcfpb.decomposition.prediction import summary_of
 from dcfpb.decomposition.study import values_table
 from dcfpb.decomposition.summary import distribution_dataset, distribution_table
 from dcfpb.decomposition.thesis import comparison_table, record_set_note
-from dcfpb.pipeline import load_datasets, script_logging
-from dcfpb.provenance import stamp_dataset, write_netcdf, write_table
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg

@@ -2,9 +2,9 @@
 
 import xarray as xr
 
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import write_text
 from dcfpb.design.stage import design_example
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import write_text
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg

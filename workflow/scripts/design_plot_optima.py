@@ -2,9 +2,9 @@
 
 import pandas as pd
 
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import save_figure
 from dcfpb.design.stage import optimum_design_figures
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import save_figure
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg

@@ -4,9 +4,9 @@ from pathlib import Path
 
 import xarray as xr
 
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import write_table, write_text
 from dcfpb.design.stage import select_optimum_designs
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import write_table, write_text
 from dcfpb.spectra.tables import table_4_10_markdown
 
 with script_logging(snakemake) as log:

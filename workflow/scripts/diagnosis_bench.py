@@ -2,9 +2,9 @@
 
 import xarray as xr
 
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import stamp_dataset, write_netcdf, write_table, write_text
 from dcfpb.diagnosis.stage import bench_gather, bench_markdown
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import stamp_dataset, write_netcdf, write_table, write_text
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg

@@ -1,8 +1,8 @@
 """Rule benchmark_diagnosis_cases: one job's share of the benchmark cases (EMULATED) -> netCDF rows."""
 
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import stamp_dataset, write_netcdf
 from dcfpb.diagnosis.stage import bench_chunk
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import stamp_dataset, write_netcdf
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg

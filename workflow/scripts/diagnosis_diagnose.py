@@ -1,7 +1,7 @@
 """Rule diagnose_lab_tests: dcfpb diagnose on the EMULATED thesis-protocol tests."""
 
+from dcfpb.audit.pipeline import script_logging
 from dcfpb.diagnosis.stage import diagnose_lab
-from dcfpb.pipeline import script_logging
 
 with script_logging(snakemake) as log:
     out = diagnose_lab(

@@ -4,9 +4,9 @@ from pathlib import Path
 
 import xarray as xr
 
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import atomic_directory, stamp_dataset, stamp_file, write_netcdf
 from dcfpb.diagnosis.stage import emulate_lab
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import atomic_directory, stamp_dataset, stamp_file, write_netcdf
 
 with script_logging(snakemake) as log, atomic_directory(snakemake.output.tests) as tmp:
     # the folder is filled in a hidden temporary folder that replaces the output when complete

@@ -1,8 +1,8 @@
 """Rule write_reproduction_gap: our T05 calibration (section 2.4.4) against the thesis's own analysis values."""
 
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import write_table, write_text
 from dcfpb.diagnosis.studies.reproduction_gap import reproduction_gap_stage
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import write_table, write_text
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg

@@ -1,8 +1,8 @@
 """Rule write_thesis_case: diagnosis of the validation model against the thesis's experiment-derived values."""
 
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import write_table, write_text
 from dcfpb.diagnosis.studies.thesis_case import thesis_case_stage
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import write_table, write_text
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg

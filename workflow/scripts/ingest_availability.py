@@ -1,8 +1,8 @@
 """Rule write_availability: which thesis records are in the catalogues, which records fill each class."""
 
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import stamp_file
 from dcfpb.ground_motions.stage import run_availability
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import stamp_file
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg

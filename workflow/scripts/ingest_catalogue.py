@@ -1,9 +1,9 @@
 """Rules build_catalogue / build_peer_catalogue: one ground-motion catalogue netCDF per source."""
 
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import stamp_dataset, write_netcdf
 from dcfpb.ground_motions.catalogue import catalogue_rows, write_catalogue
 from dcfpb.ground_motions.stage import build_source, class_counts
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import stamp_dataset, write_netcdf
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg

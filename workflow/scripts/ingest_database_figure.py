@@ -1,8 +1,8 @@
 """Rule plot_database: Fig 4-1 from the ingest catalogues."""
 
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import save_figure
 from dcfpb.ground_motions.database_figure import plot_database
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import save_figure
 
 with script_logging(snakemake) as log:
     catalogues = list(snakemake.input.catalogues)

@@ -2,9 +2,9 @@
 
 import matplotlib.pyplot as plt
 
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import save_figure
 from dcfpb.ground_motions.history_figure import record_history_figures
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import save_figure
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg

@@ -2,8 +2,8 @@
 
 from pathlib import Path
 
+from dcfpb.audit.pipeline import script_logging
 from dcfpb.opensees.stage import compare_opensees
-from dcfpb.pipeline import script_logging
 
 with script_logging(snakemake) as log:
     out_dir = Path(snakemake.output.csv).parent

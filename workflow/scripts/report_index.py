@@ -4,9 +4,9 @@ import json
 
 import pandas as pd
 
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import write_table, write_text
-from dcfpb.thesis_index import build_index, load_thesis_items
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import write_table, write_text
+from dcfpb.audit.thesis_index import build_index, load_thesis_items
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg

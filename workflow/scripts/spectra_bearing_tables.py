@@ -3,8 +3,8 @@ and Fig 4-2 (mu_n definition)."""
 
 import xarray as xr
 
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import save_figure, write_table
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import save_figure, write_table
 from dcfpb.spectra.config import grid_from_config, spectra_options
 from dcfpb.spectra.histories import plot_t05, t05_history
 from dcfpb.spectra.tables import table_4_7, table_4_8

@@ -1,8 +1,8 @@
 """Rule calibrate_spectra_friction: mu0 for every mu_n of the grid (Table 4-7): thesis points and T05 calibration."""
 
-from dcfpb.calibration import mu0_source_from_config
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import stamp_dataset, write_netcdf
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import stamp_dataset, write_netcdf
+from dcfpb.bearing.calibration import mu0_source_from_config
 from dcfpb.spectra.config import grid_from_config, spectra_options
 from dcfpb.spectra.friction_table import mu0_table
 

@@ -3,8 +3,8 @@
 import matplotlib.pyplot as plt
 import xarray as xr
 
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import save_figure
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import save_figure
 from dcfpb.spectra.config import design_options, spectra_options
 from dcfpb.spectra.plots import plot_ratio_spectra, plot_spectra_1d
 from dcfpb.spectra.stats import class_spectra

@@ -2,8 +2,8 @@
 
 import xarray as xr
 
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import save_figure
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import save_figure
 from dcfpb.spectra.config import spectra_options
 from dcfpb.spectra.plots import plot_model_comparison
 from dcfpb.spectra.stats import class_spectra

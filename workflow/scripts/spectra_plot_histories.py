@@ -2,8 +2,8 @@
 
 import xarray as xr
 
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import save_figure
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import save_figure
 from dcfpb.spectra.histories import plot_displacement_histories, plot_ground_displacement
 
 with script_logging(snakemake) as log:

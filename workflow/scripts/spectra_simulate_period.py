@@ -6,9 +6,9 @@ Tables 4-9 and 4-10 show, with the other source's mu0, so both tables set the tw
 
 import xarray as xr
 
-from dcfpb.calibration import mu0_source_of
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import stamp_dataset, write_netcdf
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import stamp_dataset, write_netcdf
+from dcfpb.bearing.calibration import mu0_source_of
 from dcfpb.spectra.friction_table import with_mu0_source
 from dcfpb.spectra.periods import simulate_period
 

@@ -2,8 +2,8 @@
 
 import xarray as xr
 
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import write_table, write_text
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import write_table, write_text
 from dcfpb.spectra.stage import write_table_4_10_gap
 
 with script_logging(snakemake) as log:

@@ -5,8 +5,8 @@ The thesis prints Table 4-9's mu0 row (shown) and withholds its d_1D values."""
 import pandas as pd
 import xarray as xr
 
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import write_table
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import write_table
 from dcfpb.spectra.config import spectra_options
 from dcfpb.spectra.tables import table_4_9
 

@@ -2,8 +2,8 @@
 
 import xarray as xr
 
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import write_table
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import write_table
 from dcfpb.thesis.lab_tests import load_thesis_values
 from dcfpb.validation.gaps import gap_table, implied_mu0, t0_reference_runs
 from dcfpb.validation.stage import protocol_table

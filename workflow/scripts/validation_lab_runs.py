@@ -1,7 +1,7 @@
 """Rule simulate_lab_tests: Tables 2-2 / 2-3 sine tests x specimens x friction models (dcfpb.validation.stage)."""
 
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import stamp_dataset, write_netcdf
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import stamp_dataset, write_netcdf
 from dcfpb.validation.runs import netcdf_encoding
 from dcfpb.validation.stage import lab_runs
 

@@ -1,7 +1,7 @@
 """Rule simulate_orbits: Table 3-1/3-2 orbits (circle, ellipse, response orbits) x friction models."""
 
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import stamp_dataset, write_netcdf
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import stamp_dataset, write_netcdf
 from dcfpb.validation.runs import netcdf_encoding
 from dcfpb.validation.stage import orbit_runs
 

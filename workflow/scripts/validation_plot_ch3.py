@@ -3,8 +3,8 @@
 import matplotlib.pyplot as plt
 import xarray as xr
 
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import save_figure
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import save_figure
 from dcfpb.validation.figure_list import output_key
 from dcfpb.validation.figures import chapter3_figures
 

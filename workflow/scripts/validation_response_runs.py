@@ -1,7 +1,7 @@
 """Rule simulate_response_models: section 3.5.2 2D response analyses with the three models (Figs 3-23/3-24)."""
 
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import stamp_dataset, write_netcdf
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import stamp_dataset, write_netcdf
 from dcfpb.validation.stage import response_runs
 
 with script_logging(snakemake) as log:

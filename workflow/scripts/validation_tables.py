@@ -2,8 +2,8 @@
 
 import xarray as xr
 
-from dcfpb.pipeline import script_logging
-from dcfpb.provenance import write_table
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import write_table
 from dcfpb.validation.stage import orbit_table, protocol_table, shape_factor_table
 
 with script_logging(snakemake) as log:

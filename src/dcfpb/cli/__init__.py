@@ -17,9 +17,9 @@ import pkgutil
 import sys
 from pathlib import Path
 
-from ..bounds import BOUNDS, BoundError
-from ..bounds import check as _check_bound
-from ..constants import ABSOLUTE_ZERO_C
+from ..bearing.bounds import BOUNDS, BoundError
+from ..bearing.bounds import check as _check_bound
+from ..bearing.constants import ABSOLUTE_ZERO_C
 
 MIN_ANALYSIS_STEPS = 10
 """Fewest analysis steps a response analysis may have."""
@@ -59,7 +59,7 @@ def require_temperature(flag: str, value) -> None:
 
 
 def require_bound(flag: str, quantity: str, value, allow_implausible: bool = False) -> None:
-    """UserError unless ``value`` lies within the bounds of ``quantity`` (``dcfpb.bounds.BOUNDS``).
+    """UserError unless ``value`` lies within the bounds of ``quantity`` (``dcfpb.bearing.bounds.BOUNDS``).
 
     Outside the hard limits: refused; outside the plausible range: refused naming the likely unit
     mistake unless ``allow_implausible`` (``--allow-implausible``).
@@ -78,7 +78,7 @@ def require_output(flag: str, path, kind: str = "file") -> Path:
     as /dev/null, a pipe), a file where a directory is expected, a parent that is a file and a
     parent folder without write permission.
     """
-    from ..provenance import OutputPathError, check_output_path
+    from ..audit.provenance import OutputPathError, check_output_path
 
     try:
         p = check_output_path(path, flag, kind)
@@ -100,7 +100,7 @@ def require_distinct(outputs, inputs=()) -> None:
     ``outputs`` / ``inputs``: (option, path) pairs; an input directory stands for the files below it.
     Run before any work, so that a mistyped option never destroys a file.
     """
-    from ..provenance import OutputPathError, check_distinct
+    from ..audit.provenance import OutputPathError, check_distinct
 
     try:
         check_distinct(outputs, inputs)
@@ -120,7 +120,7 @@ def measured_test_inputs(flag: str, specs) -> list[tuple[str, str]]:
 
 def require_unique(flag: str, values) -> None:
     """UserError if one file is given twice to a repeatable option (its records would count twice)."""
-    from ..provenance import same_file
+    from ..audit.provenance import same_file
 
     seen = []
     for v in values or []:
@@ -192,7 +192,7 @@ def require_plausible_pgv(flag: str, pgv_mm_s, allow: bool) -> None:
 
 def add_analysis_step(parser) -> None:
     """The ``--dt`` option of the response commands: the analysis step, s (default ``constants.DT_S``)."""
-    from ..constants import DT_S
+    from ..bearing.constants import DT_S
 
     parser.add_argument(
         "--dt",
@@ -215,7 +215,7 @@ def read_law_arg(flag: str, spec: str, model: str | None = None):
 
     With ``model`` (the ``--model`` heat model), a law file fitted with another heat model is refused.
     """
-    from ..law_file import LawFileError, open_law
+    from ..bearing.law_file import LawFileError, open_law
 
     try:
         return open_law(spec, () if model is None else (model,), "--model")
@@ -268,9 +268,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from ..bounds import BoundError
-    from ..provenance import OutputPathError, OutputSpaceError, exit_on_signal
-    from ..provenance.attributes import MissingAttributeError
+    from ..audit.provenance import OutputPathError, OutputSpaceError, exit_on_signal
+    from ..audit.provenance.attributes import MissingAttributeError
+    from ..bearing.bounds import BoundError
 
     parser = build_parser()
     args = parser.parse_args(argv)

@@ -40,7 +40,7 @@ def register(sub) -> None:
     p.add_argument(
         "--allow-implausible",
         action="store_true",
-        help="run even if --mu-n, --mu0, --phi, --Rs or --T0 lie outside their plausible range (dcfpb.bounds; "
+        help="run even if --mu-n, --mu0, --phi, --Rs or --T0 lie outside their plausible range (dcfpb.bearing.bounds; "
         "refused by default as a likely unit error)",
     )
     p.add_argument("--json", action="store_true", help='print {"mu0": ..., "mu_n": ...} only')
@@ -60,8 +60,8 @@ def run(args) -> int:
     ):
         require_bound(flag, quantity, value, args.allow_implausible)
     law, law_file = read_law_arg("--law", args.law, args.model)
-    from ..config_schema import defaults_of
-    from ..law_file import heat_partition_override
+    from ..audit.config_schema import defaults_of
+    from ..bearing.law_file import heat_partition_override
 
     # the pipeline's model.heat_partition unless the law file fixes its own
     hp = {**defaults_of("model"), **heat_partition_override(law_file)}["heat_partition"]

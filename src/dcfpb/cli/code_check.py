@@ -93,7 +93,7 @@ def _finite(flag: str, v) -> None:
 
 def _config(args) -> dict:
     """The code_check config section (schema defaults filled) from the options."""
-    from ..config_schema import fill_defaults
+    from ..audit.config_schema import fill_defaults
 
     site = {"T_L": args.T_L, "target_csv": args.target}
     site.update({k: v for k, v in (("S_MS", args.S_MS), ("S_M1", args.S_M1)) if v is not None})
@@ -140,7 +140,7 @@ def _constants(items) -> dict:
 
 def run(args) -> int:
 
-    # the options with a quantity of dcfpb.bounds are refused there when not finite; these have none
+    # the options with a quantity of dcfpb.bearing.bounds are refused there when not finite; these have none
     for flag in ("capacity", "pressure_allowable", "S_MS", "S_M1"):
         _finite(f"--{flag.replace('_', '-')}", getattr(args, flag))
     allow = args.allow_implausible
@@ -175,10 +175,10 @@ def run(args) -> int:
 
 
 def _run_checked(args, cfg, law, mu0, out) -> int:
+    from ..bearing.model import BearingModel, radius_from_period
     from ..code_check.lambdas import CodeInputError
     from ..code_check.stage import check_bearing, options, target_of
     from ..code_check.suite import candidates
-    from ..model import BearingModel, radius_from_period
 
     try:
         target = target_of(cfg["site"])  # a site that is not a site is refused before the records are read
@@ -205,7 +205,7 @@ def _run_checked(args, cfg, law, mu0, out) -> int:
 
 
 def _spectra() -> dict:
-    from ..config_schema import fill_defaults
+    from ..audit.config_schema import fill_defaults
 
     return fill_defaults("spectra", {})
 
@@ -230,8 +230,8 @@ def _catalogues(paths):
 def _write(res, out: Path, cfg) -> None:
     import matplotlib.pyplot as plt
 
+    from ..audit.provenance import save_figure, write_text
     from ..code_check.report import figures, markdown
-    from ..provenance import save_figure, write_text
 
     names = {}
     for key, fig in figures(res).items():

@@ -105,7 +105,7 @@ def _check_options(args) -> None:
         ("--mu-n", "mu_n", args.mu_n),
     ):
         require_bound(flag, quantity, value, args.allow_implausible)
-    from ..bounds import BoundError, check_geometry
+    from ..bearing.bounds import BoundError, check_geometry
 
     try:
         check_geometry(args.phi, args.Rs, ("--phi", "--Rs"))
@@ -115,8 +115,8 @@ def _check_options(args) -> None:
 
 def _bearing(args):
     """(BearingModel, how its mu0 was found): --mu0, the law file's mu0, or mu0 from --mu-n (eq 4-1)."""
-    from ..law_file import heat_partition_override
-    from ..model import BearingModel
+    from ..bearing.law_file import heat_partition_override
+    from ..bearing.model import BearingModel
 
     law, law_file = read_law_arg("--law", args.law, args.model)
     extra = heat_partition_override(law_file)
@@ -127,7 +127,7 @@ def _bearing(args):
     if law_file is not None:
         mu0_info.update(law=law.name, law_file=law_file.path, law_sha256=law_file.sha256)
     if args.mu_n is not None:
-        from ..calibration import mu0_for_mu_n
+        from ..bearing.calibration import mu0_for_mu_n
 
         source = args.mu0_source or "thesis"
         try:

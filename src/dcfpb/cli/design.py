@@ -11,8 +11,8 @@ import math
 import sys
 from pathlib import Path
 
-from ..calibration import mu0_source_of
-from ..provenance.attributes import required_attr
+from ..audit.provenance.attributes import required_attr
+from ..bearing.calibration import mu0_source_of
 from . import UserError
 
 DEFAULT_SPECTRA = "results/spectra/spectra.nc"

@@ -49,7 +49,7 @@ def register(sub) -> None:
     p.add_argument(
         "--allow-implausible",
         action="store_true",
-        help="run even if --phi or --Rs lie outside their plausible range (dcfpb.bounds; refused by "
+        help="run even if --phi or --Rs lie outside their plausible range (dcfpb.bearing.bounds; refused by "
         "default as a likely unit error)",
     )
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")
@@ -59,9 +59,9 @@ def register(sub) -> None:
 def run(args) -> int:
     from pathlib import Path
 
-    from ..code_hash import code_version
+    from ..audit.code_hash import code_version
+    from ..bearing.law_file import LawFileError, file_sha256, write_law_file
     from ..identify.law_fit import FitInputError, fit_law
-    from ..law_file import LawFileError, file_sha256, write_law_file
     from ..testing_format.measured import MeasuredTestError, load_tests
 
     logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="dcfpb fit: %(message)s")
@@ -106,7 +106,7 @@ def run(args) -> int:
         f"dcfpb law file: {name}, fitted by `dcfpb fit` to {len(tests)} tests "
         f"({'EMULATED' if fit_block['emulated'] else 'measured'}); held-out NRMSE {res.heldout_nrmse:.4f} "
         f"(base law with mu0 alone: {res.heldout_nrmse_base:.4f}).\n"
-        "mu = mu0 gamma(sigma MPa) alpha(v mm/s) beta(T degC), eq 2-7; forms in dcfpb.friction."
+        "mu = mu0 gamma(sigma MPa) alpha(v mm/s) beta(T degC), eq 2-7; forms in dcfpb.bearing.friction."
     )
     try:
         write_law_file(

@@ -87,15 +87,15 @@ def register(subparsers) -> None:
 def _config(path: str | None) -> dict:
     """``{"ingest": ...}`` of the ``--config`` file (a pipeline config or its ingest part), checked like the pipeline's.
 
-    Strict YAML (``dcfpb.safe_yaml``), the ingest schema of ``dcfpb.ground_motions`` (the one the
+    Strict YAML (``dcfpb.audit.safe_yaml``), the ingest schema of ``dcfpb.ground_motions`` (the one the
     workflow validates too) and ordered bands; UserError naming the file and key otherwise.
     """
     if path is None:
         return {}
-    from dcfpb.config_errors import config_error_line
+    from dcfpb.audit.config_errors import config_error_line
+    from dcfpb.audit.safe_yaml import YAMLInputError, load
+    from dcfpb.audit.stages import STAGE_NAMES
     from dcfpb.ground_motions.config import band_problem
-    from dcfpb.safe_yaml import YAMLInputError, load
-    from dcfpb.stages import STAGE_NAMES
 
     if path == "" or not os.path.isfile(path):
         what = "is a directory" if path and os.path.isdir(path) else "not found"
@@ -123,7 +123,7 @@ def _config(path: str | None) -> dict:
 
 def _ingest_schema():
     """The schema of a config holding only ``ingest:``: that section of the pipeline schema."""
-    from dcfpb.config_schema import section_schema
+    from dcfpb.audit.config_schema import section_schema
 
     return section_schema("ingest")
 

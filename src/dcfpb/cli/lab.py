@@ -86,7 +86,7 @@ def _plants(items) -> dict:
     return out
 
 
-RIG_BOUNDS = {"mu0": "mu0", "phi_mm": "phi_mm", "Rs_mm": "Rs_mm", "dt_s": "dt_s"}  # rig field -> dcfpb.bounds
+RIG_BOUNDS = {"mu0": "mu0", "phi_mm": "phi_mm", "Rs_mm": "Rs_mm", "dt_s": "dt_s"}  # rig field -> dcfpb.bearing.bounds
 
 
 def _rig_overrides(items, fields, allow_implausible: bool = False) -> dict:

@@ -44,7 +44,7 @@ def register(subparsers) -> None:
 
 
 def _load(path: str) -> dict:
-    from dcfpb.provenance import read_provenance
+    from dcfpb.audit.provenance import read_provenance
 
     try:
         return read_provenance(path)
@@ -87,7 +87,7 @@ def _human(rec: dict) -> str:
 def run(args) -> int:
     from pathlib import Path
 
-    from dcfpb.provenance import verify_report
+    from dcfpb.audit.provenance import verify_report
 
     rec = _load(args.file)
     if not args.verify:

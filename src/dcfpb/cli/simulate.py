@@ -198,9 +198,9 @@ def _ground_motion(args):
 
 def build_model(args):
     """(BearingModel, JSON fields saying where mu0 came from: --mu0, the default 0.075, or --mu-n via
-    ``dcfpb.calibration.mu0_for_mu_n`` with --mu0-source, and whether the thesis value was extrapolated)."""
-    from ..bounds import BoundError, check_geometry, check_monitor_points
-    from ..model import BearingModel, radius_from_period
+    ``dcfpb.bearing.calibration.mu0_for_mu_n`` with --mu0-source, and whether the thesis value was extrapolated)."""
+    from ..bearing.bounds import BoundError, check_geometry, check_monitor_points
+    from ..bearing.model import BearingModel, radius_from_period
 
     require_positive("--phi", args.phi)
     require_positive("--Rs", args.Rs)
@@ -233,7 +233,7 @@ def build_model(args):
     except BoundError as exc:
         raise UserError(str(exc)) from None
     law, law_file = read_law_arg("--law", args.law, args.model)
-    from ..law_file import heat_partition_override
+    from ..bearing.law_file import heat_partition_override
 
     extra = heat_partition_override(law_file)
     kw = dict(
@@ -261,7 +261,7 @@ def build_model(args):
             }
         given = {"mu0_source": "given" if args.mu0 is not None else "default"}
         return BearingModel(mu0=SPECIMEN.mu0 if args.mu0 is None else args.mu0, **kw), given
-    from ..calibration import mu0_for_mu_n
+    from ..bearing.calibration import mu0_for_mu_n
 
     source = args.mu0_source or "thesis"
     try:
@@ -278,7 +278,7 @@ def build_model(args):
 
 
 def run(args) -> int:
-    from ..law_file import is_law_file
+    from ..bearing.law_file import is_law_file
 
     require_positive("--dt", args.dt)
     out_path = require_output("--out", args.out) if args.out is not None else None
@@ -292,8 +292,8 @@ def run(args) -> int:
     scaled = f" scaled to --pgv {args.pgv:g} mm/s" if args.pgv is not None else ""
     require_plausible_pga(source + scaled, pga, args.allow_implausible)
     model, mu0_info = build_model(args)
-    from ..law_file import law_name
-    from ..simulate import simulate_sdof, warm_up
+    from ..bearing.law_file import law_name
+    from ..bearing.simulate import simulate_sdof, warm_up
 
     t0 = time.perf_counter()
     warm_up()
@@ -315,7 +315,7 @@ def run(args) -> int:
         "law": law_name(model.law),
     }
     if out_path is not None:
-        from ..provenance import atomic_target
+        from ..audit.provenance import atomic_target
 
         with atomic_target(out_path) as tmp:  # unique temp name; removed on error, SIGINT, SIGTERM
             ds.to_netcdf(tmp)

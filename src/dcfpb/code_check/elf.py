@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 
-from ..constants import G_MM_S2
+from ..bearing.constants import G_MM_S2
 from .lambdas import CodeInputError, damping_coefficient
 
 

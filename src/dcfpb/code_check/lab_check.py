@@ -15,9 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ..bearing.model import BearingModel
+from ..bearing.protocols import sine_protocol
 from ..lab.rig import RigConfig, run_rig
-from ..model import BearingModel
-from ..protocols import sine_protocol
 from ..testing_format.measured import load_tests, write_test
 from .prototype import mu_per_cycle, nominal_and_lambdas
 

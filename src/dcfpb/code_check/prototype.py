@@ -21,9 +21,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model import BearingModel
-from ..protocols import sine_protocol
-from ..simulate import simulate_orbit
+from ..bearing.model import BearingModel
+from ..bearing.protocols import sine_protocol
+from ..bearing.simulate import simulate_orbit
 from . import constants as C
 from .lambdas import CodeInputError, lambda_test
 

@@ -1,5 +1,5 @@
 """Response histories of the isolated mass on the scaled suite at the upper bound, the lower bound and with the
-explicit P-V-T law (2D, the project's rigid-mass model, ``dcfpb.simulate.simulate_sdof``).
+explicit P-V-T law (2D, the project's rigid-mass model, ``dcfpb.bearing.simulate.simulate_sdof``).
 
 The bounds are the code's bilinear idealisation: a constant friction coefficient mu_nominal lambda_max or
 mu_nominal lambda_min (``model='constant'``); the explicit run keeps the law's pressure, velocity and
@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model import BearingModel
-from ..simulate import simulate_sdof
+from ..bearing.model import BearingModel
+from ..bearing.simulate import simulate_sdof
 
 CASES = ("upper", "lower", "explicit")
 

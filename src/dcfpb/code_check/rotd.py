@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-from ..numba_cache import njit
+from ..audit.numba_cache import njit
 
 
 @njit(cache=True)

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import logging
 
-from ..model import BearingModel
+from ..bearing.model import BearingModel
 from .lambdas import CodeInputError
 from .spectrum import asce7_target, table_target
 
@@ -130,7 +130,7 @@ def write_outputs(res: dict, output, rule: str, cfg: dict, inputs) -> None:
     import matplotlib.pyplot as plt
     import pandas as pd
 
-    from ..provenance import save_figure, write_table, write_text
+    from ..audit.provenance import save_figure, write_table, write_text
     from .report import figures, markdown
 
     figs = figures(res)

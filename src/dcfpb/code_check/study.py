@@ -15,7 +15,7 @@ from __future__ import annotations
 import logging
 import math
 
-from ..model import BearingModel
+from ..bearing.model import BearingModel
 from . import checks as CK
 from . import constants as C
 from .elf import design_displacement

@@ -15,10 +15,10 @@ from collections.abc import Sequence
 import numpy as np
 import xarray as xr
 
-from ..constants import DT_S
+from ..bearing.constants import DT_S
+from ..bearing.model import BearingModel
+from ..bearing.simulate import simulate_sdof
 from ..ground_motions import Record, scale_to_pgv
-from ..model import BearingModel
-from ..simulate import simulate_sdof
 from .regression import (
     TemperatureIncreaseFit,
     TemperatureRiseFit,

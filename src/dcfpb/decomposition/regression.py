@@ -1,7 +1,7 @@
 """Least-squares regressions of section 3.6 (eqs 3-24, 3-28..3-30) and the LSM slopes of 3.5.3.
 
 Temperatures in degC, PGV in mm/s, pressure in MPa, time in s.  The heat gain
-sqrt(D)/(k sqrt(pi)) is ``dcfpb.heat.heat_gain()`` (degC mm^2 / (W s^0.5)); mu P PGV
+sqrt(D)/(k sqrt(pi)) is ``dcfpb.bearing.heat.heat_gain()`` (degC mm^2 / (W s^0.5)); mu P PGV
 in MPa mm/s is converted to W/mm^2 by 1e-3.
 """
 
@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..friction import get_law
-from ..heat import heat_gain
+from ..bearing.friction import get_law
+from ..bearing.heat import heat_gain
 
 MPA_MM_S_TO_W_MM2 = 1e-3
 """1 MPa * 1 mm/s = 1 N/(mm s) = 1e-3 W/mm^2."""

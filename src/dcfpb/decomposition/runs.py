@@ -5,7 +5,7 @@
 * d_Vxy: C1 alone, with the 2D run's speed history V_xy in mu and its own temperature T_x;
 * d_Txy: C1 alone, with the 2D run's temperature history T_xy in mu and its own speed V_x.
 
-All four are ``dcfpb.kernels.sdof_kernel`` runs with its override hooks (speed / temperature
+All four are ``dcfpb.bearing.kernels.sdof_kernel`` runs with its override hooks (speed / temperature
 in mu); in the override runs heat is still generated from the run's own sliding speed.  The
 components are cut to a common length first so every history lives on the same analysis grid.
 ``four_runs`` returns them as ``simulate_sdof`` Datasets (Figs 3-25, 3-29); ``decompose`` reads
@@ -20,12 +20,12 @@ from dataclasses import dataclass, field
 import numpy as np
 import xarray as xr
 
-from .. import kernels as K
-from ..constants import DT_S, G_MM_S2
-from ..heat import soe_kernel
-from ..model import BearingModel
-from ..orbit_shape import orbit_shape_factor
-from ..simulate import resample, simulate_sdof
+from ..bearing import kernels as K
+from ..bearing.constants import DT_S, G_MM_S2
+from ..bearing.heat import soe_kernel
+from ..bearing.model import BearingModel
+from ..bearing.orbit_shape import orbit_shape_factor
+from ..bearing.simulate import resample, simulate_sdof
 from .coefficients import b_coefficients, eta_factors
 from .peaks import peaks_around_dmax
 

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from ..bearing_config import MODEL_KEYS, bearing_from_config
-from ..model import BearingModel
+from ..bearing.bearing_config import MODEL_KEYS, bearing_from_config
+from ..bearing.model import BearingModel
 from .study import bis_variants
 
 __all__ = ["MODEL_KEYS", "bearing_from_config", "variant_groups", "variants_from_config"]

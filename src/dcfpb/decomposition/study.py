@@ -21,10 +21,10 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from ..constants import DT_S
+from ..bearing.constants import DT_S
+from ..bearing.model import BearingModel
 from ..ground_motions import Record, get_catalogue, load_record, scale_to_pgv
 from ..ground_motions.catalogue import catalogue_rows
-from ..model import BearingModel
 from ..thesis import read_thesis_table
 from .runs import QUANTITIES, QUANTITY_NAMES, decompose, run_views
 

@@ -16,11 +16,11 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from ..constants import DT_S
+from ..audit.provenance.attributes import required_attr
+from ..bearing.constants import DT_S
+from ..bearing.model import BearingModel
+from ..bearing.simulate import simulate_sdof
 from ..ground_motions import scale_to_pgv
-from ..model import BearingModel
-from ..provenance.attributes import required_attr
-from ..simulate import simulate_sdof
 from ..thesis import tables as thesis_tables
 from .study import ThesisRecord
 

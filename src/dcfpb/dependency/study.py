@@ -33,11 +33,11 @@ import pandas as pd
 import xarray as xr
 
 from .. import thesis
-from ..constants import DT_S
+from ..audit.provenance.attributes import required_attr
+from ..bearing.constants import DT_S
+from ..bearing.model import BearingModel
+from ..bearing.simulate import simulate_sdof
 from ..ground_motions import Record, load_record, scale_to_pgv
-from ..model import BearingModel
-from ..provenance.attributes import required_attr
-from ..simulate import simulate_sdof
 
 log = logging.getLogger(__name__)
 

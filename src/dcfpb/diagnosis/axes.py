@@ -41,7 +41,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..friction import ROW_TEMPERATURE, log_slope
+from ..bearing.friction import ROW_TEMPERATURE, log_slope
 from ..testing_format.laws import scaled_law
 from ..testing_format.sensor import sensor_rise_rows
 

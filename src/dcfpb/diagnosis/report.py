@@ -43,7 +43,7 @@ def figure_residual(result, path, rule, cfg, inputs):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from ..provenance import save_figure
+    from ..audit.provenance import save_figure
 
     internal = result["_internal"]
     pred, base_preds = internal["predictor"], internal["base_preds"]
@@ -90,7 +90,7 @@ def figure_axes(result, path, rule, cfg, inputs):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from ..provenance import save_figure
+    from ..audit.provenance import save_figure
 
     rows = result["axes"][:6]
     ncol = 3
@@ -267,7 +267,7 @@ def figure_ranking(result, path, rule, cfg, inputs):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from ..provenance import save_figure
+    from ..audit.provenance import save_figure
 
     rk = result["ranking"]
     fig, ax = plt.subplots(figsize=(6.4, 0.45 * max(len(rk), 2) + 1.2))
@@ -443,7 +443,7 @@ def markdown(result, figure_names: dict) -> str:
 
 def write_report(result, path, rule: str = "dcfpb diagnose", inputs=(), figures: bool = True) -> Path:
     """Write the Markdown report and figures ``<stem>_residual.png``, ``_ranking.png``, ``_axes.png`` atomically."""
-    from ..provenance import write_text
+    from ..audit.provenance import write_text
 
     path = Path(path)
     cfg = result["baseline"]

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..config_schema import fill_defaults
+from ..audit.config_schema import fill_defaults
 from .report import finite_json
 
 # each rule's job imports only what its entry point needs (scipy's signal/interpolate/optimize and xarray
@@ -47,7 +47,7 @@ def emulate_lab(cfg, out_dir, log=LOG) -> dict:
 
 def diagnose_lab(cfg, test_dir, report_md, json_path, rule: str, log=LOG) -> dict:
     """Diagnose the emulated tests against the configured baseline; write the report and the JSON result."""
-    from ..provenance import write_text
+    from ..audit.provenance import write_text
     from ..testing_format.baseline import baseline_from_dict
     from ..testing_format.measured import load_tests
     from .report import json_result, write_report
@@ -228,7 +228,7 @@ def _bench_method_lines() -> list[str]:
 
 def _bench_cases_table(rows: pd.DataFrame) -> str:
     """The per-case table of bench.md, the planted parameters published as numbers."""
-    from ..provenance import markdown_table
+    from ..audit.provenance import markdown_table
 
     cols = [
         "case",
@@ -269,7 +269,7 @@ def _bench_cases_table(rows: pd.DataFrame) -> str:
 
 def bench_markdown(rows: pd.DataFrame, summary: dict, conf: pd.DataFrame) -> str:
     """reports/diagnosis/bench.md: rates against the goals, confusion matrix, cases."""
-    from ..provenance import markdown_table
+    from ..audit.provenance import markdown_table
     from .bench import format_summary, verdict_counts
 
     lines = [

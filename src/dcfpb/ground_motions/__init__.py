@@ -9,14 +9,14 @@ Public API::
 Units: acceleration g, velocity mm/s, displacement mm, time s.
 """
 
+from dcfpb.bearing.intensity import peak_values, resample
+from dcfpb.bearing.orbit_shape import orbit_shape_factor
 from dcfpb.ground_motions.at2 import AT2FormatError, read_at2
 from dcfpb.ground_motions.classify import classify
 from dcfpb.ground_motions.config import merge_config
 from dcfpb.ground_motions.errors import GroundMotionInputError
 from dcfpb.ground_motions.record import Record, get_catalogue, load_record, resample_record, scale_to_pgv
 from dcfpb.ground_motions.scaling import scale_pair
-from dcfpb.intensity import peak_values, resample
-from dcfpb.orbit_shape import orbit_shape_factor
 
 
 def __getattr__(name: str):

@@ -23,17 +23,17 @@ import numpy as np
 import xarray as xr
 
 from dcfpb import __version__
-from dcfpb.ground_motions.classify import classify
-from dcfpb.ground_motions.errors import GroundMotionInputError
-from dcfpb.ground_motions.pairs import RawPair
-from dcfpb.intensity import (
+from dcfpb.bearing.intensity import (
     displacement_mm,
     order_components,
     peak_values,
     record_duration_s,
     significant_duration_s,
 )
-from dcfpb.orbit_shape import orbit_shape_factor
+from dcfpb.bearing.orbit_shape import orbit_shape_factor
+from dcfpb.ground_motions.classify import classify
+from dcfpb.ground_motions.errors import GroundMotionInputError
+from dcfpb.ground_motions.pairs import RawPair
 
 COMPONENTS = ["C1", "C2"]
 
@@ -197,8 +197,8 @@ def _column(values: list, width: int | None = None) -> np.ndarray:
 
 
 def write_catalogue(ds: xr.Dataset, path: str | Path) -> None:
-    """Write ds to netCDF atomically (``dcfpb.provenance.atomic_target``: temp file in the same folder)."""
-    from dcfpb.provenance import atomic_target
+    """Write ds to netCDF atomically (``dcfpb.audit.provenance.atomic_target``: temp file in the same folder)."""
+    from dcfpb.audit.provenance import atomic_target
 
     encoding = {"acc": {"zlib": True, "complevel": 4}}
     for name, var in ds.variables.items():

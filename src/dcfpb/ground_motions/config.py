@@ -17,7 +17,7 @@ from __future__ import annotations
 import functools
 from typing import Any
 
-from dcfpb.config_schema import fill_defaults
+from dcfpb.audit.config_schema import fill_defaults
 
 
 @functools.cache

@@ -1,7 +1,7 @@
 """Figs 4-6 and 4-7: the ground velocity and displacement histories of one record (thesis: RSN 180).
 
 Velocity and displacement by trapezoidal integration of the recorded accelerations from rest, without
-a baseline correction (``dcfpb.intensity``, as for the catalogue's PGV and PGD); both horizontal
+a baseline correction (``dcfpb.bearing.intensity``, as for the catalogue's PGV and PGD); both horizontal
 components, C1 (the larger PGV, the 1D input of chapter 4) drawn bold; the velocity-pulse period T_p
 of the record's metadata in the title.
 """
@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from dcfpb.intensity import displacement_mm, velocity_mm_s
+from dcfpb.bearing.intensity import displacement_mm, velocity_mm_s
 
 from .record import load_record
 

@@ -22,10 +22,10 @@ from pathlib import Path
 
 import numpy as np
 
+from dcfpb.bearing.intensity import resample
 from dcfpb.ground_motions.at2 import parse_at2
 from dcfpb.ground_motions.errors import GroundMotionInputError
 from dcfpb.ground_motions.pairs import RawPair
-from dcfpb.intensity import resample
 from dcfpb.thesis import read_thesis_table
 
 SOURCES_CSV = "SOURCES.csv"

@@ -42,12 +42,12 @@ from pathlib import Path
 
 import numpy as np
 
-from dcfpb.bounds import BoundError
+from dcfpb.bearing.bounds import BoundError
+from dcfpb.bearing.intensity import resample
 from dcfpb.ground_motions.at2 import parse_at2
 from dcfpb.ground_motions.errors import GroundMotionInputError
 from dcfpb.ground_motions.pairs import RawPair
 from dcfpb.ground_motions.peer_download import LABELS, Download, download_rows, find_downloads
-from dcfpb.intensity import resample
 
 MAX_RSN_DIGITS = 18
 """Longest RSN read (the catalogue stores RSNs as 64-bit integers; PEER's have at most 5 digits)."""

@@ -9,11 +9,11 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from dcfpb.bearing.intensity import resample
 from dcfpb.ground_motions.catalogue import build_catalogue, catalogue_rows, open_catalogue
 from dcfpb.ground_motions.config import merge_config
 from dcfpb.ground_motions.fema import fema_version, load_fema_pairs
 from dcfpb.ground_motions.scaling import scale_pair
-from dcfpb.intensity import resample
 
 
 @dataclass

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from dcfpb.intensity import velocity_mm_s
+from dcfpb.bearing.intensity import velocity_mm_s
 
 
 def pgv_scale_factor(acc_c1_g: np.ndarray, dt_s: float, target_pgv_mm_s: float) -> float:

@@ -93,8 +93,8 @@ def class_counts(records: list[dict]) -> dict[str, int]:
 
 
 def write_text_atomic(path: str | Path, text: str) -> None:
-    """Write text to path atomically (``dcfpb.provenance.atomic_target``: temp file + rename)."""
-    from dcfpb.provenance import atomic_target
+    """Write text to path atomically (``dcfpb.audit.provenance.atomic_target``: temp file + rename)."""
+    from dcfpb.audit.provenance import atomic_target
 
     with atomic_target(path) as tmp:
         Path(tmp).write_text(text, encoding="utf-8", newline="")

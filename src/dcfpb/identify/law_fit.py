@@ -1,10 +1,10 @@
 """A bearing's friction law from its own tests: mu0 and the factor coefficients of eq 2-7.
 
-The model of a test is the library's simplified model (``dcfpb.simulate.orbit_history``,
+The model of a test is the library's simplified model (``dcfpb.bearing.simulate.orbit_history``,
 eqs 2-1..2-7 with the plate-centre heating of section 2.4.3) run on the measured
 displacement and vertical load.  The fitted numbers are ``mu0`` and named
 coefficients of the chosen base law, ``pressure.c1``, ``velocity.c0``, ...
-(``dcfpb.friction``: c0..c3 of each factor's form), optionally
+(``dcfpb.bearing.friction``: c0..c3 of each factor's form), optionally
 ``heat_partition``.  The objective is the sum over tests of the squared
 normalised force residual (each test weighs equally): NRMSE = RMS|F_pred -
 F_meas| / RMS|F_meas|; when ``heat_partition`` is free the sensor temperature
@@ -25,11 +25,11 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from scipy.optimize import least_squares
 
-from .. import kernels as K
-from ..friction import Factor, FrictionLaw, get_law
-from ..law_file import law_mapping
-from ..model import BearingModel
-from ..simulate import orbit_history
+from ..bearing import kernels as K
+from ..bearing.friction import Factor, FrictionLaw, get_law
+from ..bearing.law_file import law_mapping
+from ..bearing.model import BearingModel
+from ..bearing.simulate import orbit_history
 from ..testing_format.baseline import baseline_from_dict
 from ..testing_format.measured import MeasuredTest
 from ..testing_format.predict import TestCase

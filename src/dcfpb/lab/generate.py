@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..provenance import atomic_target
+from ..audit.provenance import atomic_target
 from ..testing_format.effect_names import DEFAULT_ON, EFFECT_NAMES
 from ..testing_format.measured import MeasuredTest, write_test
 from .protocols import LabProtocol

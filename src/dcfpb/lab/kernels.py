@@ -1,6 +1,6 @@
 """Numba kernels of the virtual test rig (emulated laboratory).
 
-The rig deliberately avoids the design model's shortcuts (``dcfpb.kernels``):
+The rig deliberately avoids the design model's shortcuts (``dcfpb.bearing.kernels``):
 
 * heat conduction is solved by finite volumes in a finite-thickness steel plate
   (x-y-z grid; ny = 1 gives the x-z strip of a 1D test) with lateral
@@ -36,8 +36,8 @@ import math
 
 import numpy as np
 
-from ..friction import friction_coefficient
-from ..numba_cache import njit
+from ..audit.numba_cache import njit
+from ..bearing.friction import friction_coefficient
 
 # --- parameter vector ----------------------------------------------------------------------------
 R_MU0 = 0  # reference friction coefficient (60 MPa, 400 mm/s, 20 degC)

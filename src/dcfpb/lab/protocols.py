@@ -21,8 +21,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..model import BearingModel
-from ..protocols import sine_protocol
+from ..bearing.model import BearingModel
+from ..bearing.protocols import sine_protocol
 from ..thesis import SPECIMEN, value
 
 
@@ -64,7 +64,7 @@ def table_protocols(
     table: str, specimen: str = "phi400", dt_1d_s: float = 0.002, dt_2d_s: float = 0.004, data_dir=None, tests=None
 ) -> tuple[list[LabProtocol], list[dict]]:
     """(protocols, unavailable) of a thesis table for one specimen (phi200/phi300/phi400, or M/L for 3-1/3-2)."""
-    from ..protocols import lab_protocol
+    from ..bearing.protocols import lab_protocol
     from ..thesis.lab_tests import initial_temperature, load_asce_tests, load_dependency_tests
 
     out, missing = [], []
@@ -104,8 +104,8 @@ def table_protocols(
 
 
 def _orbit_protocols(spec: str, dt_s: float, data_dir, tests):
+    from ..bearing.orbits import artificial_orbit, response_orbit
     from ..ground_motions import load_record
-    from ..orbits import artificial_orbit, response_orbit
     from ..thesis.lab_tests import load_orbit_inputs
 
     # section 3.2.2: orbits from a constant-mu response analysis with the specimen's mu_n
@@ -126,7 +126,7 @@ def _orbit_protocols(spec: str, dt_s: float, data_dir, tests):
                     60.0,
                     20.0,
                     group,
-                    f"{inp.geometry} orbit, start-up ramps of dcfpb.orbits",
+                    f"{inp.geometry} orbit, start-up ramps of dcfpb.bearing.orbits",
                     {"geometry": inp.geometry},
                 )
             )

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 
-from ..reference import _factor as _law_factor
+from ..bearing.reference import _factor as _law_factor
 from . import kernels as RK
 
 

@@ -20,8 +20,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..constants import ELASTIC_STIFFNESS_N_MM, PRESSURE_MPA, STEEL_CONDUCTIVITY_W_MM_C, STEEL_DIFFUSIVITY_MM2_S, T0_C
-from ..heat import contact_side_mm
+from ..bearing.constants import (
+    ELASTIC_STIFFNESS_N_MM,
+    PRESSURE_MPA,
+    STEEL_CONDUCTIVITY_W_MM_C,
+    STEEL_DIFFUSIVITY_MM2_S,
+    T0_C,
+)
+from ..bearing.heat import contact_side_mm
 from ..testing_format.laws import scaled_law
 from ..testing_format.measured import MeasuredTest
 from ..thesis import SPECIMEN

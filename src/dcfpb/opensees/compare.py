@@ -16,10 +16,10 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
-from ..constants import DT_S
-from ..friction import kumar2015
-from ..model import BearingModel
-from ..simulate import resample, simulate_sdof
+from ..bearing.constants import DT_S
+from ..bearing.friction import kumar2015
+from ..bearing.model import BearingModel
+from ..bearing.simulate import resample, simulate_sdof
 from ..thesis import SPECIMEN
 from . import emulate
 
@@ -164,7 +164,7 @@ def compare_case(
     """One row of the comparison table plus the two last runs (dcfpb, OpenSees).
 
     Times are medians in this process: dcfpb = ``runtime_s`` (kernel solve, compilation
-    excluded: call ``dcfpb.simulate.warm_up`` first) over repeats x dcfpb_runs_per_repeat
+    excluded: call ``dcfpb.bearing.simulate.warm_up`` first) over repeats x dcfpb_runs_per_repeat
     runs, OpenSees = wall time of the analysis loop over ``repeats`` runs.  The programs
     take turns within each repeat so that both see the same machine load.
     ``time_noheat`` also times FPBearingPTV with its heat sum skipped.

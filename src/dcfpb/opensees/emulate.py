@@ -29,10 +29,10 @@ import numpy as np
 import xarray as xr
 from scipy.signal import fftconvolve
 
-from ..friction import Factor, FrictionLaw, factor_value, get_law
-from ..heat import heat_gain
-from ..model import BearingModel
-from ..simulate import simulate_sdof
+from ..bearing.friction import Factor, FrictionLaw, factor_value, get_law
+from ..bearing.heat import heat_gain
+from ..bearing.model import BearingModel
+from ..bearing.simulate import simulate_sdof
 
 PI_OPENSEES = 22.0 / 7.0
 """The value of pi in FPBearingPTV."""
@@ -60,7 +60,7 @@ def rectangle_rise(q_w_mm2, dt_s: float, c_gain: float) -> np.ndarray:
 def exact_rise(q_w_mm2, dt_s: float, c_gain: float) -> np.ndarray:
     """Exact eq 2-18 for q_k held over step k (dcfpb's convention, q[0] unused), by FFT, degC.
 
-    Same numbers as ``dcfpb.heat.temperature_rise_exact`` in O(N log N).
+    Same numbers as ``dcfpb.bearing.heat.temperature_rise_exact`` in O(N log N).
     """
     q = np.asarray(q_w_mm2, dtype=np.float64).copy()
     q[0] = 0.0

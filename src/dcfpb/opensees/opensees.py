@@ -38,10 +38,10 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
-from ..constants import DT_S, G_MM_S2, STEEL_CONDUCTIVITY_W_MM_C, STEEL_DIFFUSIVITY_MM2_S
-from ..friction import get_law
-from ..model import BearingModel
-from ..simulate import _check_series, resample
+from ..bearing.constants import DT_S, G_MM_S2, STEEL_CONDUCTIVITY_W_MM_C, STEEL_DIFFUSIVITY_MM2_S
+from ..bearing.friction import get_law
+from ..bearing.model import BearingModel
+from ..bearing.simulate import _check_series, resample
 from .loader import import_opensees
 
 UNIT_N_MM_S = 3
@@ -93,7 +93,7 @@ def _law_coefficients(model: BearingModel) -> tuple[float, float, float]:
     if not ok:
         raise ValueError(
             f"BearingModel.law={law.name!r}: FPBearingPTV hard-codes the Kumar et al. (2015) forms; "
-            "expected dcfpb.friction.kumar2015(p_ref_mpa=..., rate_s_per_m=...)"
+            "expected dcfpb.bearing.friction.kumar2015(p_ref_mpa=..., rate_s_per_m=...)"
         )
     return float(p[3]), float(v[2]), float(t[1])
 
@@ -277,7 +277,7 @@ def run_fpbearingptv(
 ) -> xr.Dataset:
     """Rigid mass on one FPBearingPTV under ground acceleration (g), same interface as ``simulate_sdof``.
 
-    The record is resampled (linear, ``dcfpb.simulate.resample``) to dt_s, so both
+    The record is resampled (linear, ``dcfpb.bearing.simulate.resample``) to dt_s, so both
     programs see the same excitation.  ``skip_heat`` passes IsTemperatureDependent=20.
     Returns a Dataset with ``ux, uy, vx, vy`` (mm, mm/s), ``Fx, Fy`` (N, horizontal
     bearing force), ``T`` (degC, plate centre), ``kp, kT, kv`` (friction factors), ``mu``

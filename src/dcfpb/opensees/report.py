@@ -74,7 +74,7 @@ def run_study(
     catalogue_nc=None,
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """All cases: (main table, explanation table).  Needs openseespy."""
-    from ..simulate import warm_up
+    from ..bearing.simulate import warm_up
 
     warm_up()  # numba compilation / cache load stays out of dcfpb's timings
     main, expl = [], []
@@ -195,7 +195,7 @@ def _fmt_pct(x, signed: bool = True) -> str:
 
 def _table(df: pd.DataFrame, cols, fmt="{:.4g}") -> str:
     """Markdown table of df[cols]; fractions shown as percentages, ints as ints."""
-    from ..provenance import markdown_table
+    from ..audit.provenance import markdown_table
 
     view = df[list(cols)].copy()
     for c in view.columns:
@@ -217,7 +217,7 @@ def _pivot(expl: pd.DataFrame, mode: str, value: str) -> pd.DataFrame:
 
 
 def _pivot_table(expl: pd.DataFrame, mode: str, value: str) -> str:
-    from ..provenance import markdown_table
+    from ..audit.provenance import markdown_table
 
     wide = _pivot(expl, mode, value)
     for c in wide.columns[1:]:
@@ -485,7 +485,7 @@ def write_reports(
     config: dict | None = None,
 ) -> list[Path]:
     """reports/opensees/: opensees.csv, opensees_explain.csv, opensees_meta.json, opensees.md (atomic, sidecars)."""
-    from ..provenance import write_table, write_text
+    from ..audit.provenance import write_table, write_text
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -546,7 +546,7 @@ def unavailable_report(
     reason: str, out_dir: str | os.PathLike, rule: str = "bench_opensees", config: dict | None = None
 ) -> Path:
     """reports/opensees/opensees.md saying why the comparison was not run (openseespy absent)."""
-    from ..provenance import write_text
+    from ..audit.provenance import write_text
 
     path = Path(out_dir) / "opensees.md"
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -1,14 +1,14 @@
 """Many SDOF response analyses in one call: the spectra grid of chapter 4 (section 4.6).
 
-One *job* is one bearing (parameter vector of ``dcfpb.kernels``) under one
-record.  For every job the batch kernel runs, with ``dcfpb.kernels.sdof_kernel``:
+One *job* is one bearing (parameter vector of ``dcfpb.bearing.kernels``) under one
+record.  For every job the batch kernel runs, with ``dcfpb.bearing.kernels.sdof_kernel``:
 
 * the 1D run under C1 -> d_1D (max |d|, mm), a_1D (max |F|/m, g), T (degC);
 * the 2D run under the pair (C1, C2) -> d_2D, a_2D;
 * the eta_T run (section 3.5.3, eq 3-18): C1 alone, mu from the 1D run's own
   speed and the 2D run's temperature history -> d_Txy, a_Txy.
 
-The peaks are computed exactly as ``dcfpb.simulate.simulate_sdof`` computes
+The peaks are computed exactly as ``dcfpb.bearing.simulate.simulate_sdof`` computes
 ``d_max_mm`` / ``a_max_g``, so a batch row equals three ``simulate_sdof`` calls
 bit for bit (``batch_reference`` is that serial twin, used by the tests).
 Jobs run in parallel over ``numba.prange``; the thread count is set by the
@@ -20,11 +20,11 @@ from __future__ import annotations
 import numpy as np
 from numba import prange
 
-from .. import kernels as K
-from ..constants import DT_S, G_MM_S2
-from ..heat import soe_kernel
-from ..numba_cache import njit
-from ..simulate import resample, simulate_sdof
+from ..audit.numba_cache import njit
+from ..bearing import kernels as K
+from ..bearing.constants import DT_S, G_MM_S2
+from ..bearing.heat import soe_kernel
+from ..bearing.simulate import resample, simulate_sdof
 
 # columns of the batch result
 OUT_D1, OUT_A1, OUT_T1, OUT_D2, OUT_A2, OUT_T2, OUT_DT, OUT_AT, OUT_TT, OUT_OFF1, OUT_OFF2, OUT_OFFT = range(12)

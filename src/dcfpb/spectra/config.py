@@ -6,7 +6,7 @@ the slider is ``spectra.phi_mm`` (100 mm, section 4.3).
 
 from __future__ import annotations
 
-from ..law_file import heat_partition_override, open_law
+from ..bearing.law_file import heat_partition_override, open_law
 from .grid import SpectraGrid
 
 
@@ -25,7 +25,7 @@ def design_options(cfg: dict) -> dict:
 
 def bearing_law(model_cfg: dict):
     """(law, heat partition) of the ``model`` section: ``model.law`` a law name or a law file
-    (``dcfpb.law_file``; its heat_partition, if any, replaces ``model.heat_partition``, default 1)."""
+    (``dcfpb.bearing.law_file``; its heat_partition, if any, replaces ``model.heat_partition``, default 1)."""
     law, lf = open_law(model_cfg["law"])
     return law, float(heat_partition_override(lf).get("heat_partition", model_cfg["heat_partition"]))
 

@@ -15,9 +15,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..config_schema import fill_defaults
-from ..constants import DT_S, PRESSURE_MPA, T0_C
-from ..model import radius_from_period
+from ..audit.config_schema import fill_defaults
+from ..bearing.constants import DT_S, PRESSURE_MPA, T0_C
+from ..bearing.model import radius_from_period
 
 MODELS = ("simplified", "precise")
 
@@ -90,7 +90,7 @@ class SpectraGrid:
     grid_extent_mm: float | None = None
     vertical_ratio: float | None = None
     models: tuple = ("simplified",)
-    law: object = "thesis"  # law name or FrictionLaw (a law file read by dcfpb.law_file)
+    law: object = "thesis"  # law name or FrictionLaw (a law file read by dcfpb.bearing.law_file)
     heat_partition: float = 1.0
 
     def __post_init__(self):

@@ -10,11 +10,11 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from ..calibration import mu0_source_of
-from ..intensity import displacement_mm
-from ..provenance.attributes import required_attr
-from ..simulate import simulate_orbit, simulate_sdof
-from ..t05 import mu_n_of_points, t05_bearing, t05_protocol
+from ..audit.provenance.attributes import required_attr
+from ..bearing.calibration import mu0_source_of
+from ..bearing.intensity import displacement_mm
+from ..bearing.simulate import simulate_orbit, simulate_sdof
+from ..bearing.t05 import mu_n_of_points, t05_bearing, t05_protocol
 from .cube import bearing
 from .friction_table import calibration_base
 from .grid import SpectraGrid

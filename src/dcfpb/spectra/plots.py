@@ -1,7 +1,7 @@
 """Figures of chapter 4 from the class-mean spectra (Figs 4-4/4-5, 4-11..4-25, 4-27..4-29).
 
 Every function returns a matplotlib Figure; the caller saves it
-(``dcfpb.provenance.save_figure``).  Lines are class means; dashed lines are
+(``dcfpb.audit.provenance.save_figure``).  Lines are class means; dashed lines are
 the displacement limits of section 4.3; circles are our optima (``selection``).
 """
 

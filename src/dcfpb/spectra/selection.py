@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..provenance.attributes import required_attr
+from ..audit.provenance.attributes import required_attr
 from .grid import within_limits
 
 if TYPE_CHECKING:

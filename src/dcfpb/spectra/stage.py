@@ -13,10 +13,10 @@ import numba
 import numpy as np
 import xarray as xr
 
-from ..calibration import mu0_source_from_config, mu0_source_of
+from ..audit.provenance.attributes import required_attr
+from ..bearing.calibration import mu0_source_from_config, mu0_source_of
 from ..ground_motions import load_record
 from ..ground_motions.catalogue import catalogue_rows, open_catalogue
-from ..provenance.attributes import required_attr
 from .components import one_component_runs
 from .config import design_options, grid_from_config, spectra_options
 from .fine_selection import selection_cube, selection_grid, source_slice, thesis_cells
@@ -82,7 +82,7 @@ def simulate_selection_grid(
     """Fine mu_n grid (``spectra.selection_mu_n`` + the thesis's optimum mu_n) of Table 4-10, both mu0 sources.
 
     Only the Table 4-10 classes (``spectra.classes`` that Table 4-10 has) and Tb rows (``design.table_Tb_s``)
-    are run, with the ``design.model``; mu0 per fine mu_n from ``dcfpb.calibration.mu0_for_mu_n`` (thesis
+    are run, with the ``design.model``; mu0 per fine mu_n from ``dcfpb.bearing.calibration.mu0_for_mu_n`` (thesis
     points and T05 calibration), as for the cube.  ``cubes`` (the Table 4-7 cube and the other-mu0 cube)
     lend the cells they already hold (same bearing, same records).  See ``dcfpb.spectra.fine_selection``.
     """

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from ..calibration import mu0_source_of
+from ..bearing.calibration import mu0_source_of
 from .grid import displacement_limits_mm
 
 VARIABLES = {

@@ -31,7 +31,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from ..provenance.attributes import required_attr
+from ..audit.provenance.attributes import required_attr
 from .components import component_statistics
 from .fine_selection import source_slice
 from .grid import within_limits

@@ -10,8 +10,8 @@ import math
 import numpy as np
 import pandas as pd
 
-from ..precision import format_number
-from ..provenance import markdown_table
+from ..audit.precision import format_number
+from ..audit.provenance import markdown_table
 from .selection_rules import RULES, SLACK
 from .table_4_10_gap import ALTERNATIVES, BOUNDS, CHOICE_CLASSES, TABLE, TOLERANCE_PCT, Attribution
 

@@ -8,9 +8,9 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from ..calibration import mu0_source_of
-from ..model import radius_from_period
-from ..provenance.attributes import required_attr
+from ..audit.provenance.attributes import required_attr
+from ..bearing.calibration import mu0_source_of
+from ..bearing.model import radius_from_period
 from ..thesis import tables as thesis_tables
 from .grid import radius_from_period_thesis, vertical_limit_ratio, within_limits
 from .selection import RULE, fine_optimum, select_optimum
@@ -23,7 +23,7 @@ THESIS_TABLE_4_10 = thesis_tables.table_4_10(TABLE_4_10_COLUMNS)
 
 
 MU0_SOURCE_SUFFIX = {"thesis": "thesis_mu0", "calibrated": "calibrated_mu0"}
-"""Column suffix of our values with mu0 from each source (``dcfpb.calibration.MU0_SOURCES``);
+"""Column suffix of our values with mu0 from each source (``dcfpb.bearing.calibration.MU0_SOURCES``);
 ``_thesis`` alone marks a value printed by the thesis."""
 
 
@@ -465,7 +465,7 @@ def thesis_cell_leave_one_out(fine: xr.Dataset, record_set: str, model: str, cla
 def table_4_10_markdown(table: pd.DataFrame, title: str, rule: str = RULE, loo: pd.DataFrame | None = None) -> str:
     """Readable Markdown of a long-form Table 4-10: the thesis's layout per record set (configured mu0
     source's fine optima when run, else grid optima) and a short comparison at the thesis's cells."""
-    from ..provenance import markdown_table
+    from ..audit.provenance import markdown_table
 
     conf = table[table["configured"]] if table["configured"].any() else table
     src = str(conf["mu0_source"].iloc[0])

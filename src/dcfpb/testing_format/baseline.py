@@ -7,7 +7,7 @@ Keys::
     mu_n: 0.043         # nominal mu_n, converted to mu0 by the T05 calibration (eq 4-1) per slider size
     phi: 400            # slider diameter, mm -- only if the test files lack slider_diameter_mm
     Rs: 4500            # plate radius, mm     -- only if the test files lack Rs_mm
-    law: thesis         # friction law set (dcfpb.friction.LAWS) or a law file of dcfpb fit (relative to this file)
+    law: thesis         # friction law set (bearing.friction.LAWS) or a law file of dcfpb fit (relative to this file)
     effects: {heat_partition: false, ...}       # any catalogue name; others take the library defaults
     dt_max_s: 0.005     # analysis step: measured step, subdivided until <= dt_max_s
     temperature_weight: 1.0                     # weight of the sensor-temperature channel in the gap
@@ -26,11 +26,11 @@ import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..bounds import BoundError, check
-from ..config_schema import defaults_of
-from ..friction import LAWS, FrictionLaw
-from ..law_file import LawFileError, is_law_file, law_record, open_law
-from ..testing_format.effect_names import DEFAULT_ON, EFFECT_NAMES
+from ..audit.config_schema import defaults_of
+from ..bearing.bounds import BoundError, check
+from ..bearing.friction import LAWS, FrictionLaw
+from ..bearing.law_file import LawFileError, is_law_file, law_record, open_law
+from .effect_names import DEFAULT_ON, EFFECT_NAMES
 from .effects import CATALOGUE, Settings
 
 KEYS = ("model", "mu0", "mu_n", "phi", "Rs", "law", "effects", "dt_max_s", "temperature_weight")
@@ -83,7 +83,7 @@ class Baseline:
         }
 
 
-# baseline keys that are quantities of dcfpb.bounds: a baseline file has no --allow-implausible, so a value
+# baseline keys that are quantities of dcfpb.bearing.bounds: a baseline file has no --allow-implausible, so a value
 # outside the plausible range (almost surely another unit) is refused
 BOUNDED = {"mu0": "mu0", "mu_n": "mu_n", "phi": "phi_mm", "Rs": "Rs_mm", "dt_max_s": "dt_s"}
 
@@ -169,7 +169,7 @@ def load_baseline(path_or_cfg) -> Baseline:
     """Baseline from a YAML file path or a mapping."""
     if isinstance(path_or_cfg, dict):
         return baseline_from_dict(path_or_cfg)
-    from ..safe_yaml import YAMLInputError, load
+    from ..audit.safe_yaml import YAMLInputError, load
 
     path = Path(os.fspath(path_or_cfg))
     if not path.is_file():

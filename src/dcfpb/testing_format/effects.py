@@ -7,7 +7,7 @@ candidate.  Fixed effect names: temperature, velocity, pressure,
 coupling, heat_resolution, heat_partition, static_friction, wear,
 rig_inertia_friction, sensor_lag, initial_temperature.
 
-How each is realised with the library hooks (``dcfpb.simulate.simulate_orbit``):
+How each is realised with the library hooks (``dcfpb.bearing.simulate.simulate_orbit``):
 
 * temperature / velocity / pressure: factor strength s of eqs 2-4..2-6
   (``dcfpb.testing_format.laws``; s = 0 switches the dependency off);
@@ -35,7 +35,7 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
-from ..testing_format.effect_names import EFFECT_NAMES
+from .effect_names import EFFECT_NAMES
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,7 @@ Used by the diagnosis (fitted strengths) and by the virtual rig (planted strengt
 
 from __future__ import annotations
 
-from ..friction import Factor, FrictionLaw, get_law
+from ..bearing.friction import Factor, FrictionLaw, get_law
 
 
 def _scale(factor: Factor, s: float, what: str) -> Factor:

@@ -265,15 +265,15 @@ MIN_PEAK_DISPLACEMENT_MM = 1.0
 FORCE_RATIO_RANGE = (0.002, 2.0)
 
 
-ATTR_BOUNDS = {"slider_diameter_mm": "phi_mm", "Rs_mm": "Rs_mm", "mu0": "mu0"}  # attribute -> dcfpb.bounds
+ATTR_BOUNDS = {"slider_diameter_mm": "phi_mm", "Rs_mm": "Rs_mm", "mu0": "mu0"}  # attribute -> dcfpb.bearing.bounds
 
 
 def _check_plausible(path, data: dict, T0_C: float | None, bounded: dict | None = None) -> None:
     """Refuse a test whose numbers cannot be a sliding test in the stated units (mm, kN, degC).
 
-    ``bounded``: {attribute: value} of the attributes that are quantities of ``dcfpb.bounds`` (``ATTR_BOUNDS``).
+    ``bounded``: {attribute: value} of the attributes that are quantities of ``dcfpb.bearing.bounds`` (``ATTR_BOUNDS``).
     """
-    from ..bounds import BoundError, check
+    from ..bearing.bounds import BoundError, check
 
     if T0_C is not None:
         try:
@@ -479,6 +479,6 @@ def to_dataset(test: MeasuredTest):
 
 def write_test(test: MeasuredTest, path: str | os.PathLike) -> Path:
     """Write one test as netCDF, atomically (temporary file + os.replace)."""
-    from dcfpb.provenance import write_netcdf
+    from dcfpb.audit.provenance import write_netcdf
 
     return write_netcdf(to_dataset(test), path)

@@ -2,7 +2,7 @@
 
 ``Predictor`` prepares every test once (analysis step, path on that step,
 travel, reversals, smoothed platen velocity/acceleration, plate-centre
-cover) and caches library runs (the kernel of ``dcfpb.simulate.simulate_orbit``) by their
+cover) and caches library runs (the kernel of ``dcfpb.bearing.simulate.simulate_orbit``) by their
 model-side settings, so fitting measurement-side effects costs no new runs.
 
 Prediction of the measured force: the library bearing force (eq 2-2)
@@ -24,17 +24,17 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 from scipy.signal import savgol_filter
 
-from .. import kernels as K
-from ..bounds import check_steps
-from ..calibration import model_for_mu_n
-from ..heat import contact_side_mm
-from ..model import BearingModel
-from ..simulate import orbit_history
-from ..testing_format.laws import scaled_law
-from ..testing_format.measured import MeasuredTest
+from ..bearing import kernels as K
+from ..bearing.bounds import check_steps
+from ..bearing.calibration import model_for_mu_n
+from ..bearing.heat import contact_side_mm
+from ..bearing.model import BearingModel
+from ..bearing.simulate import orbit_history
 from ..thesis import SPECIMEN
 from .baseline import Baseline
 from .effects import Settings
+from .laws import scaled_law
+from .measured import MeasuredTest
 from .sensor import sensor_temperature_rise
 
 V_SIGN_MM_S = 2.0  # velocity below which machine friction v/|v| is smoothed (mm/s)
@@ -46,7 +46,7 @@ _EMPTY = np.zeros(0)
 
 
 def orbit_arrays(ux, uy, dt_s: float, model: BearingModel, N_n=None, mu_factor=None) -> np.ndarray:
-    """History array of ``dcfpb.simulate.simulate_orbit`` (kernel columns ``dcfpb.kernels.H_*``) without the Dataset.
+    """History array of ``bearing.simulate.simulate_orbit`` (kernel columns ``kernels.H_*``) without the Dataset.
 
     Skipping the xarray wrapper makes the many short runs of a fit several times faster.
     """

@@ -21,7 +21,7 @@ import numpy as np
 from scipy import fft as sp_fft
 from scipy.special import erfc
 
-from ..constants import STEEL_CONDUCTIVITY_W_MM_C, STEEL_DIFFUSIVITY_MM2_S
+from ..bearing.constants import STEEL_CONDUCTIVITY_W_MM_C, STEEL_DIFFUSIVITY_MM2_S
 
 
 def ierfc(x):

@@ -47,4 +47,4 @@ def load_specimen(file=None) -> Specimen:
 
 
 SPECIMEN = load_specimen()
-"""The study bearing; ``dcfpb.model.BearingModel``'s defaults."""
+"""The study bearing; ``dcfpb.bearing.model.BearingModel``'s defaults."""

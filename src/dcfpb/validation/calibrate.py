@@ -5,17 +5,17 @@ T05: 60 MPa, +-200 mm, peak velocity 400 mm/s, 4 cycles, T = 2 pi 200 / 400
 zero-displacement points e and f, the two zero crossings of the third cycle:
 e at t = 5T/2 = 7.854 s (moving in the negative direction) and f at t = 3T
 = 9.425 s (moving in the positive direction); points a, b, c, d are
-T/2, T, 3T/2, 2T (``dcfpb.protocols.zero_points``).  The work is done by
-``dcfpb.calibration`` (``mu_n_from_mu0``, ``mu0_from_mu_n``).
+T/2, T, 3T/2, 2T (``dcfpb.bearing.protocols.zero_points``).  The work is done by
+``dcfpb.bearing.calibration`` (``mu_n_from_mu0``, ``mu0_from_mu_n``).
 """
 
 from __future__ import annotations
 
 import math
 
-from ..calibration import mu0_from_mu_n, mu_at_points, mu_n_from_mu0
-from ..constants import ABSOLUTE_ZERO_C, T0_C
-from ..model import BearingModel
+from ..bearing.calibration import mu0_from_mu_n, mu_at_points, mu_n_from_mu0
+from ..bearing.constants import ABSOLUTE_ZERO_C, T0_C
+from ..bearing.model import BearingModel
 from ..thesis import SPECIMEN
 
 CALIBRATION_MODELS = ("simplified", "precise")

@@ -17,12 +17,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from ..calibration import trend_line_intercept  # noqa: E402
-from ..constants import PRESSURE_MPA, T0_C  # noqa: E402
-from ..friction import alpha, beta, gamma  # noqa: E402
-from ..heat import contact_side_mm  # noqa: E402
-from ..model import BearingModel  # noqa: E402
-from ..protocols import lab_protocol  # noqa: E402
+from ..bearing.calibration import trend_line_intercept  # noqa: E402
+from ..bearing.constants import PRESSURE_MPA, T0_C  # noqa: E402
+from ..bearing.friction import alpha, beta, gamma  # noqa: E402
+from ..bearing.heat import contact_side_mm  # noqa: E402
+from ..bearing.model import BearingModel  # noqa: E402
+from ..bearing.protocols import lab_protocol  # noqa: E402
 from ..thesis import SPECIMEN  # noqa: E402
 from ..thesis.lab_tests import load_asce_tests, load_dependency_tests, load_thesis_values  # noqa: E402
 from .runs import MODEL_KINDS, run_history, select_run  # noqa: E402

@@ -18,9 +18,9 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from ..calibration import trend_line_intercept
-from ..constants import T0_C
-from ..friction import alpha, beta
+from ..bearing.calibration import trend_line_intercept
+from ..bearing.constants import T0_C
+from ..bearing.friction import alpha, beta
 from ..thesis.lab_tests import load_dependency_tests, load_specimens
 from .runs import MODEL_KINDS, run_lab_test, select_run
 

@@ -25,10 +25,10 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
-from ..constants import DT_S
-from ..model import BearingModel
-from ..protocols import accumulated_displacement_mm, lab_protocol, protocol_period_s
-from ..simulate import simulate_orbit
+from ..bearing.constants import DT_S
+from ..bearing.model import BearingModel
+from ..bearing.protocols import accumulated_displacement_mm, lab_protocol, protocol_period_s
+from ..bearing.simulate import simulate_orbit
 from ..thesis import SPECIMEN
 from ..thesis.lab_tests import LabTest, initial_temperature
 

@@ -15,12 +15,12 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from ..constants import DT_S
+from ..bearing.constants import DT_S
+from ..bearing.model import BearingModel
+from ..bearing.orbits import artificial_orbit, orbit_C, orbit_peak_velocities, ramp_layout, response_orbit
+from ..bearing.protocols import lab_protocol, protocol_properties
+from ..bearing.simulate import simulate_sdof
 from ..ground_motions import load_record, scale_to_pgv
-from ..model import BearingModel
-from ..orbits import artificial_orbit, orbit_C, orbit_peak_velocities, ramp_layout, response_orbit
-from ..protocols import lab_protocol, protocol_properties
-from ..simulate import simulate_sdof
 from ..thesis import read_thesis_table
 from ..thesis.lab_tests import (
     DATA_DIR,

@@ -1,10 +1,10 @@
 """The first steps of a displacement-controlled run, the same bit for bit as in the whole run.
 
 A study that reads a protocol's zero points up to some step need not run the rest: the orbit
-kernel (eq 2-22 orbit run, ``dcfpb.kernels.orbit_kernel``) is causal, and its only dependence on
-the run's length is the heat kernel's sum-of-exponentials table (``dcfpb.heat.soe_kernel``, fitted
+kernel (eq 2-22 orbit run, ``dcfpb.bearing.kernels.orbit_kernel``) is causal, and its only dependence on
+the run's length is the heat kernel's sum-of-exponentials table (``dcfpb.bearing.heat.soe_kernel``, fitted
 over the whole duration).  Given the table of the whole protocol, the first n steps are those of
-``dcfpb.simulate.orbit_history`` on the whole protocol.
+``dcfpb.bearing.simulate.orbit_history`` on the whole protocol.
 """
 
 from __future__ import annotations
@@ -13,9 +13,9 @@ from functools import lru_cache
 
 import numpy as np
 
-from ... import kernels as K
-from ...heat import soe_kernel
-from ...model import BearingModel
+from ...bearing import kernels as K
+from ...bearing.heat import soe_kernel
+from ...bearing.model import BearingModel
 
 _EMPTY = np.zeros(0)
 _NO_SNAP = np.zeros(0, dtype=np.int64)
@@ -28,7 +28,7 @@ def whole_run_soe(dt_s: float, n_whole: int):
 
 
 def orbit_prefix(u_mm, n_steps: int, dt_s: float, model: BearingModel, mu_factor=None) -> np.ndarray:
-    """hist (``dcfpb.kernels.H_*`` columns) of the first ``n_steps`` steps of the 1D run on all of ``u_mm``.
+    """hist (``dcfpb.bearing.kernels.H_*`` columns) of the first ``n_steps`` steps of the 1D run on all of ``u_mm``.
 
     ``mu_factor``: None or one multiplier on mu per step of ``u_mm``.
     """

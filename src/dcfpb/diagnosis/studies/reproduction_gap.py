@@ -19,15 +19,15 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import brentq, minimize_scalar
 
-from ... import kernels as K
 from ... import thesis
-from ...calibration import thesis_mu0_points
-from ...constants import DT_S
-from ...friction import mu as friction_mu
+from ...bearing import kernels as K
+from ...bearing.calibration import thesis_mu0_points
+from ...bearing.constants import DT_S
+from ...bearing.friction import mu as friction_mu
+from ...bearing.model import BearingModel, radius_from_period
+from ...bearing.simulate import simulate_sdof
+from ...bearing.t05 import t05_bearing, t05_protocol
 from ...ground_motions.record import load_record, scale_to_pgv
-from ...model import BearingModel, radius_from_period
-from ...simulate import simulate_sdof
-from ...t05 import t05_bearing, t05_protocol
 from ...thesis.tables import table_a_1
 from .orbit_prefix import orbit_prefix
 
@@ -518,7 +518,7 @@ def verdict(res: dict) -> str:
             "read-out, time step, start temperature, protocol amplitude or heat-averaging model: those close "
             "at most the fraction listed. The phi400 value (experiment-based mu_n 0.043) stays far off with "
             "every candidate. The option exists already: BearingModel(heat_partition=...) in "
-            "dcfpb.calibration.mu0_from_mu_n; the default stays 1."
+            "dcfpb.bearing.calibration.mu0_from_mu_n; the default stays 1."
         )
     else:
         text += f"The best candidate is {name}; none reproduces the thesis's calibration within its values."

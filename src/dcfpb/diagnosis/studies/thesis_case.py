@@ -29,9 +29,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from ... import kernels as K
-from ...model import BearingModel
-from ...protocols import zero_points
+from ...bearing import kernels as K
+from ...bearing.model import BearingModel
+from ...bearing.protocols import zero_points
 from ...testing_format.effects import Settings
 from ...testing_format.laws import scaled_law
 from ..axes import PAIR_GAIN
@@ -112,7 +112,7 @@ class ThesisCase:
     """
 
     def __init__(self, cc: CaseConfig, data_dir=None):
-        from ...protocols import lab_protocol, protocol_period_s
+        from ...bearing.protocols import lab_protocol, protocol_period_s
         from ...thesis.lab_tests import initial_temperature, load_dependency_tests, load_specimens
 
         self.cc = cc
@@ -209,7 +209,7 @@ class ThesisCase:
 
         ``names``: only these observations (a fit needs its targets only); default all.
         """
-        from ...calibration import trend_line_intercept
+        from ...bearing.calibration import trend_line_intercept
 
         cc = self.cc
         want = set(OBSERVATIONS + ("T_T05_d_phi200",) if names is None else names)
@@ -618,7 +618,7 @@ def thesis_case_stage(cfg: dict, log=None):
     """
     import pandas as pd
 
-    from ...config_schema import fill_defaults
+    from ...audit.config_schema import fill_defaults
 
     t = fill_defaults("diagnosis", cfg["diagnosis"])["thesis_case"]
     res = run_thesis_case(

@@ -4,7 +4,7 @@ The study bearing's published values (phi, Rs, mu0, reference pressure and tempe
 ``dcfpb.thesis.SPECIMEN``; the defaults here that are thesis values are bound to it.
 """
 
-from .thesis import SPECIMEN
+from ..thesis import SPECIMEN
 
 G_MM_S2 = 9806.65
 """Standard gravity, mm/s^2."""

@@ -2,7 +2,7 @@
 
 A table column names its quantity and unit last (``d_1d_mm``, ``T_max_C_precise``, ``a_1d_g``,
 ``Tb_s``, ``E_input_1D_kJ``); the first rule of ``RULES`` whose table and column patterns match
-decides how the table writer prints the column and how ``dcfpb.report_check`` compares a fresh
+decides how the table writer prints the column and how ``dcfpb.audit.report_check`` compares a fresh
 run with the published one. netCDF intermediates keep full float64: only what a person reads is
 rounded, and it is rounded to what the quantity carries, not to what float64 happens to hold
 (``322.7 mm``, not ``322.68087738689667``), so the published text does not depend on the CPU or

@@ -4,12 +4,12 @@
 ``kernels.py`` that calls ``friction.friction_coefficient`` holds a compiled copy of it, and
 numba would keep loading that copy after ``friction.py`` changed.  Here every kernel module's
 cache lives in a directory named after a hash of the code of the module *and* of everything it
-imports inside ``dcfpb`` (``dcfpb.code_hash.module_closure``; comments and docstrings do not
+imports inside ``dcfpb`` (``dcfpb.audit.code_hash.module_closure``; comments and docstrings do not
 count): an edit anywhere in that closure lands in a new, empty directory and the kernels are
 compiled again; going back to the old code finds the old directory.  Different code versions
 never share a file, so checkouts on nodes that share a file system cannot mix machine code.
 
-Use ``from dcfpb.numba_cache import njit`` in place of ``from numba import njit`` in every module
+Use ``from dcfpb.audit.numba_cache import njit`` in place of ``from numba import njit`` in every module
 that defines a kernel (``KERNEL_MODULES``; a test checks the list against the package).
 
 Where the cache goes (first that applies): ``$DCFPB_NUMBA_CACHE_DIR``; ``$NUMBA_CACHE_DIR/dcfpb``;
@@ -36,9 +36,9 @@ import numpy as np
 from . import code_hash, job_profile
 
 KERNEL_MODULES = (
-    "dcfpb.friction",
-    "dcfpb.heat",
-    "dcfpb.kernels",
+    "dcfpb.bearing.friction",
+    "dcfpb.bearing.heat",
+    "dcfpb.bearing.kernels",
     "dcfpb.spectra.batch",
     "dcfpb.lab.kernels",
     "dcfpb.code_check.rotd",
@@ -207,7 +207,7 @@ def _attach_cache(dispatcher) -> None:
     if dispatcher.py_func.__module__ not in KERNEL_MODULES:
         raise RuntimeError(
             f"{dispatcher.py_func.__module__}.{dispatcher.py_func.__name__}: a cached kernel's "
-            "module must be listed in dcfpb.numba_cache.KERNEL_MODULES"
+            "module must be listed in dcfpb.audit.numba_cache.KERNEL_MODULES"
         )
     dispatcher._cache = KernelFunctionCache(dispatcher.py_func)
 
@@ -226,5 +226,5 @@ def njit(*args, cache: bool = False, **options):
     if args and callable(args[0]) and len(args) == 1 and not options:
         return wrap(args[0])
     if args:
-        raise TypeError("dcfpb.numba_cache.njit takes keyword options only (cache=True, parallel=True, ...)")
+        raise TypeError("dcfpb.audit.numba_cache.njit takes keyword options only (cache=True, parallel=True, ...)")
     return wrap

@@ -28,8 +28,8 @@ import math
 
 import numpy as np
 
+from ..audit.numba_cache import njit
 from .constants import STEEL_CONDUCTIVITY_W_MM_C, STEEL_DIFFUSIVITY_MM2_S
-from .numba_cache import njit
 
 
 def heat_gain(k_w_mm_c: float = STEEL_CONDUCTIVITY_W_MM_C, d_mm2_s: float = STEEL_DIFFUSIVITY_MM2_S) -> float:

@@ -354,7 +354,7 @@ def _has_named_index(df) -> bool:
 def markdown_table(df, table: str | None = None, float_format: str | None = None) -> str:
     """GitHub-flavoured Markdown table of a DataFrame (no extra dependency such as tabulate).
 
-    Numbers are printed at their column's published precision (``dcfpb.precision``; ``table`` is
+    Numbers are printed at their column's published precision (``dcfpb.audit.precision``; ``table`` is
     the name of the table the rules are looked up for); ``float_format`` overrides it for a view
     that is not a published table.
     """

@@ -4,7 +4,7 @@
   ``log:`` file and stderr; use as a context manager so a traceback also lands in the log.
 * ``summarize_benchmarks``: per-rule and per-stage run times of a run's ``benchmarks/``.
 
-A rule's code version lives in ``dcfpb.code_hash``, the thesis index in ``dcfpb.thesis_index``.
+A rule's code version lives in ``dcfpb.audit.code_hash``, the thesis index in ``dcfpb.audit.thesis_index``.
 """
 
 from __future__ import annotations
@@ -75,7 +75,7 @@ def summarize_benchmarks(folder: str | os.PathLike = "benchmarks"):
     Returns ``(per_rule, per_stage)`` DataFrames: seconds, max RSS (MB) per rule; number of jobs,
     summed job seconds and the longest job per stage.  Example::
 
-        python -c "from dcfpb.pipeline import summarize_benchmarks as s; print(s()[1].to_markdown())"
+        python -c "from dcfpb.audit.pipeline import summarize_benchmarks as s; print(s()[1].to_markdown())"
     """
     import pandas as pd
 

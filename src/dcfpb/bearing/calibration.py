@@ -2,7 +2,7 @@
 
 mu_n is the mean friction coefficient at the zero-displacement points e and f
 (third cycle: t = 5T/2 and t = 3T) of the T05 dependency test of Table 2-2
-(``dcfpb.t05``: protocol, pressure and the model's mu at the points, the one
+(``dcfpb.bearing.t05``: protocol, pressure and the model's mu at the points, the one
 implementation).  At those points the velocity is the peak velocity and the
 restoring force of the curvature is zero, so mu = Ff / N there; the model value
 is mu of eq 2-7 at that step.
@@ -22,11 +22,11 @@ from pathlib import Path
 
 import numpy as np
 
-from . import thesis
+from .. import thesis
+from ..audit.provenance.attributes import MissingAttributeError, required_attr, source_of
 from .constants import DT_S
 from .friction import THESIS
 from .model import BearingModel
-from .provenance.attributes import MissingAttributeError, required_attr, source_of
 from .t05 import mu_at_points, mu_n_of_points
 
 
@@ -232,7 +232,7 @@ def model_for_mu_n(mu_n: float, mu0_source: str = "thesis", **kw) -> BearingMode
 
 def mu0_source_from_config(cfg: dict | None) -> str:
     """``friction.mu0_source`` of a pipeline config (or of a ``config_subset``), the schema's default when absent."""
-    from .config_schema import fill_defaults
+    from ..audit.config_schema import fill_defaults
 
     source = fill_defaults("friction", dict((cfg or {}).get("friction") or {}))["mu0_source"]
     if source not in MU0_SOURCES:

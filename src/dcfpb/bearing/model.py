@@ -1,7 +1,7 @@
 """Bearing model configuration: geometry, friction model, heating layout (chapters 2-3).
 
 ``BearingModel`` is the one description every stage passes around; it packs
-itself into the parameter vector of ``dcfpb.kernels``.
+itself into the parameter vector of ``dcfpb.bearing.kernels``.
 """
 
 from __future__ import annotations
@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..thesis import SPECIMEN
 from . import kernels as K
 from .constants import (
     DT_S,
@@ -23,7 +24,6 @@ from .constants import (
 )
 from .friction import FrictionLaw, get_law
 from .heat import contact_side_mm, heat_gain
-from .thesis import SPECIMEN
 
 MODELS = ("simplified", "precise", "constant")
 

@@ -19,7 +19,7 @@ simplified and precise heat models compute differently (section 2.4), so a law
 fitted with one model is refused with the other (on emulated tests the fitted
 temperature decay differed by 40 % between them).
 
-Forms are those of ``dcfpb.friction.FORMS``.  A law with a factor outside
+Forms are those of ``dcfpb.bearing.friction.FORMS``.  A law with a factor outside
 ``FACTOR_RANGE`` anywhere over 5-150 MPa, 0-2000 mm/s and -20-400 degC is
 refused: friction would vanish or grow beyond any sliding material's (the
 thesis and Kumar laws stay within 0.06-1.7 there).
@@ -67,7 +67,7 @@ class LawFile:
 
 
 def is_law_file(spec) -> bool:
-    """True when ``spec`` names a file rather than one of ``dcfpb.friction.LAWS``."""
+    """True when ``spec`` names a file rather than one of ``dcfpb.bearing.friction.LAWS``."""
     return isinstance(spec, (str, os.PathLike)) and str(spec) not in LAWS
 
 
@@ -156,7 +156,7 @@ def law_from_mapping(doc: dict, src: str = "<law>") -> tuple[FrictionLaw, float 
 
 def read_law_file(path) -> LawFile:
     """Read and validate a law file; the law carries the file's SHA-256 as ``digest``."""
-    from .safe_yaml import YAMLInputError, load
+    from ..audit.safe_yaml import YAMLInputError, load
 
     p = Path(os.fspath(path))
     if not p.is_file():
@@ -202,7 +202,7 @@ def heat_partition_override(lf: LawFile | None) -> dict:
 
 
 def resolve_law(spec) -> FrictionLaw:
-    """A law by name (``dcfpb.friction.LAWS``), a ``FrictionLaw``, or a law file path."""
+    """A law by name (``dcfpb.bearing.friction.LAWS``), a ``FrictionLaw``, or a law file path."""
     law, _ = open_law(spec)
     return law if isinstance(law, FrictionLaw) else LAWS[str(law)]
 
@@ -267,7 +267,7 @@ def write_law_file(
     """Write a law file atomically (validated first: nothing half-written, nothing impossible)."""
     import yaml
 
-    from .provenance import atomic_target
+    from ..audit.provenance import atomic_target
 
     doc = law_mapping(law, mu0, heat_partition, fit, model)
     law_from_mapping(doc, str(path))
@@ -275,7 +275,7 @@ def write_law_file(
     if bad:
         raise LawFileError(f"{path}: {bad} is not a finite number: no law file is written with it")
 
-    class _NoAliases(yaml.SafeDumper):  # law files are read without anchors/aliases (dcfpb.safe_yaml)
+    class _NoAliases(yaml.SafeDumper):  # law files are read without anchors/aliases (dcfpb.audit.safe_yaml)
         def ignore_aliases(self, data):
             return True
 

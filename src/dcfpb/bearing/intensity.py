@@ -14,8 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from dcfpb.bounds import check_steps
-from dcfpb.constants import G_MM_S2
+from dcfpb.bearing.bounds import check_steps
+from dcfpb.bearing.constants import G_MM_S2
 
 BASELINES = ("none", "linear_velocity")
 

@@ -1,6 +1,6 @@
 """Numba kernels of the DCFP bearing: state determination, heating and the two drivers.
 
-Kernels take and return plain arrays; ``dcfpb.simulate`` wraps them.  Scalar
+Kernels take and return plain arrays; ``dcfpb.bearing.simulate`` wraps them.  Scalar
 parameters travel in one float64 array ``par`` indexed by the ``P_*``
 constants below, so every driver shares one bearing step.
 
@@ -21,9 +21,9 @@ import math
 
 import numpy as np
 
+from ..audit.numba_cache import njit
 from .friction import ROW_PRESSURE, factor_value, friction_coefficient
 from .heat import soe_tables
-from .numba_cache import njit
 
 # --- indices into the parameter vector ---------------------------------------------------------
 P_MU0 = 0  # reference friction coefficient (or mu_n for the constant model)

@@ -2,7 +2,7 @@
 
 The last digits of a float64 result depend on the machine code that computed it: the CPU Numba
 compiles the kernels for (fused multiply-add, vector width) and the SIMD loops numpy dispatches
-to at run time. A published number must not depend on them (``dcfpb.precision``), and
+to at run time. A published number must not depend on them (``dcfpb.audit.precision``), and
 ``make check-portable`` proves it: it reruns the study with
 
 * ``NUMBA_CPU_NAME=generic``: Numba compiles for a generic x86-64 CPU, with no CPU features
@@ -19,7 +19,7 @@ check also perturbs what the study computes from: ``perturb_records`` moves ever
 the ingested catalogues by one unit in the last place, the size of the difference another libm or
 SIMD path makes, and the study is rerun from them (``make check-portable``, ``tests/test_portable.py``).
 
-``python -m dcfpb.machine --disable-features`` prints the list for ``NPY_DISABLE_CPU_FEATURES``;
+``python -m dcfpb.audit.machine --disable-features`` prints the list for ``NPY_DISABLE_CPU_FEATURES``;
 ``--env`` prints the whole setting as ``NAME=value`` lines; ``--perturb FILE...`` perturbs catalogues.
 """
 
@@ -72,7 +72,7 @@ def perturb_records(path: str | os.PathLike, ulps: int = 1) -> float:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m dcfpb.machine", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog="python -m dcfpb.audit.machine", description=__doc__.splitlines()[0])
     g = ap.add_mutually_exclusive_group(required=True)
     g.add_argument("--disable-features", action="store_true", help="the value for NPY_DISABLE_CPU_FEATURES")
     g.add_argument("--env", metavar="CACHE_DIR", help="the whole setting, NAME=value per line")

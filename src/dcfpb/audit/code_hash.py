@@ -3,7 +3,7 @@
 ``code_version(*modules)`` is a short hash of the code of the given ``dcfpb`` modules and of
 everything they import inside ``dcfpb`` (static ``import`` scan, no import executed).  Rules pass
 it as a ``params:`` entry so that editing the model library reruns exactly the rules whose scripts
-depend on the edited module; ``dcfpb.numba_cache`` keys each kernel module's machine code by the
+depend on the edited module; ``dcfpb.audit.numba_cache`` keys each kernel module's machine code by the
 same closure.  The code is hashed as its syntax tree without comments, docstrings or layout
 (``source_digest``), so an edit that cannot change a number reruns nothing.
 """
@@ -185,7 +185,7 @@ def module_closure(*modules: str) -> tuple[list[Path], list[str]]:
         if f is None:
             if name in requested:
                 missing.append(name)
-            continue  # an attribute such as dcfpb.constants.G_MM_S2, not a module
+            continue  # an attribute such as dcfpb.bearing.constants.G_MM_S2, not a module
         seen[name] = f
         todo.extend(p for p in _parent_packages(name) if p not in seen)
         todo.extend(_imports_of(f, name) - seen.keys())
@@ -243,7 +243,7 @@ def code_version(*modules: str, extra: Iterable[str | os.PathLike] = ()) -> str:
     Module code is hashed by ``source_digest`` (comments and docstrings do not count); the package
     data that code reads (``data_files``) and ``extra`` files by their bytes.  A module that does
     not exist (yet) enters the hash as ``missing:<name>``, so the rule reruns when it appears.
-    Example: ``code_version("dcfpb.simulate", "dcfpb.ground_motions.stage")``.
+    Example: ``code_version("dcfpb.bearing.simulate", "dcfpb.ground_motions.stage")``.
     """
     files, missing = module_closure(*modules)
     root = _package_dir()

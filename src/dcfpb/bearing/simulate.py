@@ -14,7 +14,7 @@ import time
 import numpy as np
 import xarray as xr
 
-from . import __version__
+from .. import __version__
 from . import kernels as K
 from .constants import DT_S, G_MM_S2
 from .heat import soe_kernel
@@ -57,7 +57,7 @@ def _check_series(name: str, a) -> np.ndarray:
 def resample(values, dt_in_s: float, dt_out_s: float) -> np.ndarray:
     """Linear interpolation onto the analysis step (same start and end time).
 
-    One implementation for the whole package (``dcfpb.intensity.resample``);
+    One implementation for the whole package (``dcfpb.bearing.intensity.resample``);
     coarsening is accepted here because the analysis step is the caller's choice.
     """
     from .intensity import resample as _resample
@@ -158,7 +158,7 @@ def _soe(dt_s: float, n: int):
 def orbit_history(ux, uy, dt_s: float, model: BearingModel, N_n=None, mu_factor=None, snap_steps=None):
     """Kernel call behind ``simulate_orbit`` without checks or the Dataset: (hist, off_grid, field).
 
-    ``hist`` columns are ``dcfpb.kernels.H_*``; ``uy=None`` means 1D.  For callers
+    ``hist`` columns are ``dcfpb.bearing.kernels.H_*``; ``uy=None`` means 1D.  For callers
     that run many short orbits (fits) and have validated their inputs.
     """
     ux = np.ascontiguousarray(ux, dtype=np.float64)

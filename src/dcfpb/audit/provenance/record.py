@@ -1,4 +1,4 @@
-"""The provenance record of an output: hashes, environment, config, netCDF stamping (see dcfpb.provenance)."""
+"""The provenance record of an output: hashes, environment, config, netCDF stamping (see dcfpb.audit.provenance)."""
 
 from __future__ import annotations
 
@@ -226,7 +226,7 @@ def _utc_now() -> str:
 
 def _kernel_hash() -> str:
     try:
-        from dcfpb.numba_cache import kernel_hash  # imports numba: only when a record is made
+        from dcfpb.audit.numba_cache import kernel_hash  # imports numba: only when a record is made
     except ImportError:
         return "unknown"
     return kernel_hash()

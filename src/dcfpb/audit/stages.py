@@ -42,11 +42,12 @@ STAGES: tuple[Stage, ...] = (
 STAGE_NAMES: tuple[str, ...] = tuple(s.name for s in STAGES)
 
 # Which dcfpb package may import which (tests/test_imports.py checks every import against it).
-# The model library is every top-level module plus these packages; stages build on it, never on
-# each other's internals, except where a stage's `uses` says so.
+# The library is these packages; stages build on it, never on each other's internals, except
+# where a stage's `uses` says so.
 LIBRARY_PACKAGES: dict[str, str] = {
+    "bearing": "the bearing model: friction laws, heating, kernels and twins, simulation, T05 calibration",
+    "audit": "reproducibility: provenance and verification, config schema, code versions, report checks",
     "thesis": "every value the thesis publishes, and its laboratory tables",
-    "provenance": "the provenance record, atomic writers and verification of every output",
     "testing_format": "measured tests: the file format, friction laws, the effect catalogue, baseline and prediction",
     "lab": "the virtual test rig (EMULATED measured tests)",
     "identify": "a bearing's friction law fitted from its tests (dcfpb fit)",

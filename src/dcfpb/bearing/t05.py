@@ -17,8 +17,8 @@ from functools import lru_cache
 
 import numpy as np
 
+from .. import thesis
 from . import kernels as K
-from . import thesis
 from .constants import DT_S
 from .model import BearingModel
 from .protocols import period_for_velocity, sine_protocol, zero_points
@@ -79,7 +79,7 @@ def t05_bearing(model: BearingModel) -> BearingModel:
 
 
 def t05_run(model: BearingModel, dt_s: float = DT_S, amplitude_scale: float = 1.0):
-    """(u_mm, hist) of T05 on ``model`` at the T05 pressure; hist columns ``dcfpb.kernels.H_*`` (eq 2-22 orbit run)."""
+    """(u_mm, hist) of T05 on ``model`` at the T05 pressure; hist columns ``kernels.H_*`` (eq 2-22 orbit run)."""
     u = t05_protocol().displacement_mm(dt_s, amplitude_scale)
     hist, _, _ = orbit_history(u, None, dt_s, t05_bearing(model))
     return u, hist

@@ -1,8 +1,8 @@
 """Where a pipeline job's time goes: start-up, first kernel calls, kernels and the rest (seconds).
 
 Off unless ``DCFPB_JOB_PROFILE`` names a folder (``bench/profile_run.py`` sets it); then every
-``dcfpb.numba_cache.njit`` kernel counts the calls made into it from Python (calls between kernels
-are compiled code and stay uncounted), and ``dcfpb.pipeline.script_logging`` writes
+``dcfpb.audit.numba_cache.njit`` kernel counts the calls made into it from Python (calls between kernels
+are compiled code and stay uncounted), and ``dcfpb.audit.pipeline.script_logging`` writes
 ``<folder>/<rule>.json`` when the job's work ends:
 
 - ``startup_s``: process start to the rule's work (interpreter, Snakemake's script preamble, the

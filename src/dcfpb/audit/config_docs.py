@@ -1,6 +1,6 @@
 """config/README.md from the pipeline config schema: every key with its type, default, unit and meaning.
 
-    python -m dcfpb.config_docs > config/README.md
+    python -m dcfpb.audit.config_docs > config/README.md
 
 tests/test_config_docs.py regenerates the page and compares it with the committed file, so a key,
 default or description changed in src/dcfpb/data/config.schema.yaml shows up as a change of the page.
@@ -28,7 +28,7 @@ value stops the workflow with one line naming the key. The schema is the only ho
 it cannot default. A rule reads only the sections it declares (`params: cfg=config_subset(...)`), so
 editing one section reruns exactly the rules that read it.
 
-This page is generated from the schema (`python -m dcfpb.config_docs > config/README.md`;
+This page is generated from the schema (`python -m dcfpb.audit.config_docs > config/README.md`;
 `tests/test_config_docs.py` fails when the two disagree). Default "required": the schema asks for it
 and `config/config.yaml` gives it; "—": no default, absent means the stage's own behaviour. Unit "1":
 dimensionless or a count.

@@ -10,7 +10,7 @@ Markdown table row; a JSON line ``"key": value`` names its key; any other line i
 text) and each cell into its text and its numbers:
 
 * text (names, verdicts, statuses, units, identifiers such as ``phi100``) must be the same;
-* a number agrees within the tolerance of its column (``dcfpb.precision``: one unit of the last digit
+* a number agrees within the tolerance of its column (``dcfpb.audit.precision``: one unit of the last digit
   the column's precision keeps, an optimiser's stated tolerance, or none for counts and grid cells
   such as an optimum's mu_n and Tb); in free text, an integer must be the same and a decimal agrees
   within one unit of its last printed digit.
@@ -26,7 +26,7 @@ not installed) and holds wall-clock timings, which no rerun reproduces: it is li
 the lines that name it (the index row, which says whether this installation runs the stage) are
 left out of the comparison.  Usage (``make check-reports``)::
 
-    START=$(date +%s); snakemake --cores 2 --forceall && python -m dcfpb.report_check --since $START
+    START=$(date +%s); snakemake --cores 2 --forceall && python -m dcfpb.audit.report_check --since $START
 """
 
 from __future__ import annotations
@@ -294,7 +294,7 @@ def check(
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m dcfpb.report_check", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog="python -m dcfpb.audit.report_check", description=__doc__.splitlines()[0])
     ap.add_argument("--repo", default=".", help="checkout whose reports/ a run just rewrote (default: .)")
     ap.add_argument("--ref", default="HEAD", help="git revision holding the published tables (default: HEAD)")
     ap.add_argument(

@@ -13,7 +13,7 @@ r = 2.43 s.)  The thesis gives no start-up description; the ramps lower C
 Response orbits (M3-M7, L3-L7): the thesis obtained them from a response
 analysis with constant mu (0.043 Spec. M, 0.013 Spec. L) under the record
 pair scaled by the table's factor (section 3.2.2).  ``response_orbit`` does
-the same with ``dcfpb.simulate.simulate_sdof`` and the constant model.
+the same with ``dcfpb.bearing.simulate.simulate_sdof`` and the constant model.
 """
 
 from __future__ import annotations

@@ -29,8 +29,8 @@ import string
 
 import numpy as np
 
+from ..thesis.lab_tests import LabTest
 from .constants import DT_S
-from .thesis.lab_tests import LabTest
 
 
 def sine_protocol(amplitude_mm: float, period_s: float, cycles: float, dt_s: float = DT_S):

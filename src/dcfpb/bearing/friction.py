@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .numba_cache import njit
+from ..audit.numba_cache import njit
 
 FORMS = {
     "unity": 0,
@@ -103,7 +103,7 @@ def get_law(name: str | FrictionLaw) -> FrictionLaw:
     except KeyError:
         raise ValueError(
             f"unknown friction law {name!r}; expected one of {sorted(LAWS)} "
-            "(a law file is read by dcfpb.law_file.resolve_law)"
+            "(a law file is read by dcfpb.bearing.law_file.resolve_law)"
         ) from None
 
 
