@@ -109,7 +109,7 @@ def _changed_then_restored(copy, baseline, rel, old, new, what):
 @pytest.mark.integration
 def test_friction_law_edit_recompiles_the_design_and_lab_kernels(copy, baseline):
     _, restored = _changed_then_restored(
-        copy, baseline, "friction.py", "    return mu\n", "    return 0.5 * mu\n", "sdof,lab"
+        copy, baseline, "bearing/friction.py", "    return mu\n", "    return 0.5 * mu\n", "sdof,lab"
     )
     assert restored["sdof_cache_hits"] > 0  # back on the old code, the old machine code is reused
 
@@ -119,7 +119,7 @@ def test_heat_kernel_edit_recompiles_the_driver(copy, baseline):
     edited, _ = _changed_then_restored(
         copy,
         baseline,
-        "heat.py",
+        "bearing/heat.py",
         "    gain = w * (1.0 - decay) / s\n",
         "    gain = 2.0 * w * (1.0 - decay) / s\n",
         "sdof",
@@ -132,7 +132,7 @@ def test_driver_edit_recompiles_the_spectra_batch_kernel(copy, baseline):
     _changed_then_restored(
         copy,
         baseline,
-        "kernels.py",
+        "bearing/kernels.py",
         "        speed_mu = v_override[i] if use_vo else speed\n",
         "        speed_mu = v_override[i] if use_vo else 0.0\n",
         "batch",
