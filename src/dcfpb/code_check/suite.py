@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..audit.provenance.attributes import required_attr
 from . import constants as C
 from .lambdas import CodeInputError
 from .rotd import rotd100
@@ -22,7 +23,7 @@ def candidates(catalogues) -> list[dict]:
     """Every two-component record of the catalogues (``dcfpb.ground_motions`` datasets), once per RSN."""
     out, seen = [], set()
     for ds in catalogues:
-        src = str(ds.attrs.get("source", "catalogue"))
+        src = str(required_attr(ds, "source", "the catalogue's record source, e.g. fema_p695"))
         for i, rsn in enumerate(ds["record"].values):
             if int(rsn) in seen:
                 continue

@@ -123,7 +123,7 @@ def t0_reference_runs(cfg, data_dir=None, T0_c: float = T0_C, specimens=("phi200
     tests = {t.test: t for t in load_dependency_tests(data_dir)}
     runs, hists = [], []
     dt = dt_of(cfg)
-    grid = cfg["validation"].get("grid_spacing_1d_mm")
+    grid = cfg["validation"]["grid_spacing_1d_mm"]
     sizes = load_specimens(data_dir)  # Table 2-1
     for spec_key, fr in (("M", friction_of(cfg, "M")), ("L", friction_of(cfg, "L"))):
         for name in specimens:
