@@ -68,6 +68,7 @@ from .record import (
     LIBRARIES,
     PREFIX,
     SIDECAR_SUFFIX,
+    NotRegularFileError,
     VariableMetadataError,
     check_variable_metadata,
     config_json,
@@ -101,6 +102,7 @@ from .writers import (
 __all__ = [
     "CONFIG_SOURCE_ENV",
     "LIBRARIES",
+    "NotRegularFileError",
     "OutputPathError",
     "OutputSpaceError",
     "PREFIX",

@@ -8,6 +8,7 @@ import functools
 import hashlib
 import json
 import os
+import stat
 import subprocess
 from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
@@ -36,8 +37,64 @@ NETCDF_UNHASHED_ATTRS = ("history",)  # and every dcfpb_* global attribute
 
 
 # --------------------------------------------------------------------------- hashing
+class NotRegularFileError(ValueError):
+    """A file to read or hash that is no regular file (a FIFO, a device, a socket): it is never opened
+    (reading a FIFO waits for a writer for ever, a device never ends)."""
+
+
+def _file_kind(mode: int) -> str:
+    for test, kind in (
+        (stat.S_ISFIFO, "a FIFO (named pipe)"),
+        (stat.S_ISCHR, "a character device"),
+        (stat.S_ISBLK, "a block device"),
+        (stat.S_ISSOCK, "a socket"),
+        (stat.S_ISDIR, "a directory"),
+    ):
+        if test(mode):
+            return kind
+    return "no regular file"
+
+
+def _not_regular(path: str | os.PathLike, mode: int, expected: str) -> NotRegularFileError:
+    return NotRegularFileError(f"{os.fspath(path)}: is {_file_kind(mode)}, not a regular file; expected {expected}")
+
+
+def check_regular(path: str | os.PathLike, expected: str = "a regular file", allow_dir: bool = False) -> None:
+    """NotRegularFileError naming ``path`` unless it is a regular file (or, with ``allow_dir``, a directory).
+
+    ``os.stat`` only (a symlink counts as what it points to): nothing is opened.  A missing file raises
+    ``FileNotFoundError``.
+    """
+    st = os.stat(path)
+    if stat.S_ISREG(st.st_mode) or (allow_dir and stat.S_ISDIR(st.st_mode)):
+        return
+    raise _not_regular(path, st.st_mode, expected)
+
+
+def open_regular(path: str | os.PathLike, expected: str = "a regular file"):
+    """``open(path, "rb")`` of a regular file; NotRegularFileError for anything else, never blocking.
+
+    Checked with ``os.stat`` first and again on the open descriptor (opened non-blocking, so a FIFO put
+    in its place meanwhile does not wait for a writer).
+    """
+    check_regular(path, expected)
+    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
+    try:
+        mode = os.fstat(fd).st_mode
+        if not stat.S_ISREG(mode):
+            raise _not_regular(path, mode, expected)
+        return os.fdopen(fd, "rb")
+    except BaseException:
+        os.close(fd)
+        raise
+
+
 def sha256_file(path: str | os.PathLike) -> str:
-    """sha256 hex digest of a file, or of a directory's files (sorted relative paths + contents)."""
+    """sha256 hex digest of a file, or of a directory's files (sorted relative paths + contents).
+
+    Only regular files are read (NotRegularFileError for a FIFO, device or socket; inside a directory
+    they are skipped).
+    """
     p = Path(path)
     h = hashlib.sha256()
     if p.is_dir():
@@ -45,7 +102,7 @@ def sha256_file(path: str | os.PathLike) -> str:
             h.update(f.relative_to(p).as_posix().encode() + b"\0")
             h.update(sha256_file(f).encode() + b"\n")
         return h.hexdigest()
-    with open(p, "rb") as fh:
+    with open_regular(p, "a file to hash") as fh:
         for block in iter(lambda: fh.read(_CHUNK), b""):
             h.update(block)
     return h.hexdigest()
@@ -115,6 +172,7 @@ def netcdf_content_sha256(path: str | os.PathLike) -> str:
     import netCDF4
     import numpy as np
 
+    check_regular(path, "a netCDF file")  # the netCDF library would wait on a FIFO for ever
     h = hashlib.sha256(b"dcfpb netcdf content 1\n")
 
     def unhashed(name: str) -> bool:

@@ -17,8 +17,10 @@ from .record import (
     _attrs_to_record,
     _current_config,
     _kernel_hash,
+    check_regular,
     config_json,
     netcdf_content_sha256,
+    open_regular,
     sha256_file,
 )
 from .writers import sidecar_path
@@ -31,7 +33,7 @@ def read_provenance(path: str | os.PathLike) -> dict:
     netCDF: the ``dcfpb_*`` attributes (+ ``history``); any other file: its sidecar
     ``<path>.provenance.json`` (a table's ``.md`` twin falls back to the ``.csv`` sidecar).
     Raises ``FileNotFoundError`` if the file does not exist and ``ValueError`` if it carries
-    no provenance.
+    no provenance, or if the netCDF file or the sidecar is no regular file (a FIFO is never opened).
     """
     p = Path(path)
     if not p.exists():
@@ -44,9 +46,9 @@ def read_provenance(path: str | os.PathLike) -> dict:
         return rec
     for side in (sidecar_path(p), sidecar_path(p.with_suffix(".csv")) if p.suffix.lower() == ".md" else None):
         if side is not None and side.exists():
-            with open(side, encoding="utf-8") as fh:
+            with open_regular(side, "a provenance record (a JSON file)") as fh:
                 try:
-                    rec = json.load(fh)
+                    rec = json.loads(fh.read().decode("utf-8"))
                 except json.JSONDecodeError as exc:
                     raise ValueError(f"{side}: not valid JSON ({exc})") from None
             if not isinstance(rec, dict):
@@ -72,6 +74,7 @@ def _carries_provenance(path: Path) -> bool:
 
 
 def _netcdf_global_attrs(path: Path) -> dict:
+    check_regular(path, "a netCDF file")  # the netCDF library would wait on a FIFO for ever
     try:
         import netCDF4
 
@@ -198,7 +201,12 @@ class _Verifier:
             if not f.exists():
                 problems.append(_Problem("missing", inp))
                 continue
-            if self.sha(f) != digest:
+            try:
+                changed = self.sha(f) != digest
+            except (OSError, ValueError) as exc:  # a FIFO, a device, a file it may not read: not opened/hashed
+                problems.append(_Problem("unreadable", f"{inp} ({str(exc).splitlines()[0]})"))
+                continue
+            if changed:
                 problems.append(_Problem("changed", inp))
             for q, qname in self.upstream(f, inp):
                 problems += [p.seen_through(qname) for p in self.file(q, qname)]

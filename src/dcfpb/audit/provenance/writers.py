@@ -26,34 +26,132 @@ class OutputSpaceError(OSError):
     """The disk filled up while an output was written (nothing of it is left behind)."""
 
 
+NAME_MAX = 255
+"""Longest file name (bytes) most file systems take (``os.pathconf(folder, "PC_NAME_MAX")`` where it answers)."""
+
+_TEMP_TAIL = 24  # what mkstemp and _temp_head add after the head: pid (<= 7 digits), ".", 8 random, ".tmp"
+_FS_IOC_GETFLAGS = 0x80086601  # Linux ioctl: the inode flags chattr sets
+_FS_IMMUTABLE_FL, _FS_APPEND_FL = 0x10, 0x20
+
+
+def _shown(path: str | os.PathLike) -> str:
+    """``path`` as printable text: bytes that are no UTF-8 (surrogate escapes) shown as ``\\xNN``."""
+    raw = os.fspath(path)
+    if isinstance(raw, bytes):
+        raw = os.fsdecode(raw)
+    return raw.encode("utf-8", "surrogateescape").decode("utf-8", "backslashreplace")
+
+
+def _name_max(folder: str | os.PathLike) -> int:
+    """NAME_MAX of the file system ``folder`` (or its nearest existing ancestor) lies on."""
+    f = Path(folder)
+    while True:
+        try:
+            return int(os.pathconf(f, "PC_NAME_MAX")) or NAME_MAX
+        except (OSError, ValueError, AttributeError):
+            if f == f.parent:
+                return NAME_MAX
+            f = f.parent
+
+
+def _chattr_flags(path: Path) -> int:
+    """The immutable/append-only flags (``chattr +i`` / ``+a``) of an existing regular file; 0 if unknown."""
+    import sys
+
+    if not sys.platform.startswith("linux"):
+        return 0
+    try:
+        import fcntl
+        import struct
+
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_NOFOLLOW", 0))
+    except (OSError, ImportError):
+        return 0
+    try:
+        buf = fcntl.ioctl(fd, _FS_IOC_GETFLAGS, struct.pack("l", 0))
+        return struct.unpack("l", buf)[0] & (_FS_IMMUTABLE_FL | _FS_APPEND_FL)
+    except OSError:  # a file system without inode flags
+        return 0
+    finally:
+        os.close(fd)
+
+
 def check_output_path(path: str | os.PathLike, label: str = "output", kind: str = "file") -> Path:
     """``path`` as a Path; OutputPathError (naming ``label`` and the file) unless it may be written.
 
-    Refused: an empty name; for ``kind="file"`` an existing directory or any existing file that
-    is not a regular file (``/dev/null``, a FIFO, a socket: the temp-and-rename writers would
-    replace it by a regular file); for ``kind="dir"`` an existing path that is not a directory.
-    Checked with ``os.stat`` (a symlink counts as what it points to).
+    Refused, before any work: an empty name; a name that is no UTF-8 (the netCDF and YAML writers
+    could not store it); for ``kind="file"`` a name ending in a separator, ``.`` or ``..`` (a folder),
+    a file name longer than the file system's NAME_MAX (255 bytes); an existing path that is a
+    symbolic link (the temp-and-rename writers would replace the link by a regular file; give
+    the link's target instead); for ``kind="file"`` an existing directory or any existing file that
+    is not a regular file (``/dev/null``, a FIFO, a socket) or that is immutable or append-only
+    (``chattr +i`` / ``+a``: it cannot be replaced); for ``kind="dir"`` an existing path that is not
+    a directory; a parent that is a file; a folder this process may not write in (``os.access``).
+    Missing parent folders are fine (the writers create them).
     """
-    if os.fspath(path) == "":
+    raw = os.fspath(path)
+    if isinstance(raw, bytes):
+        raw = os.fsdecode(raw)
+    if raw == "":
         raise OutputPathError(f"{label}: empty file name; expected the path of the {kind} to write")
-    p = Path(path)
+    shown = _shown(raw)
     try:
-        st = os.stat(p)
-    except (FileNotFoundError, NotADirectoryError):  # a parent that is a file: the caller's check says so
-        return p
-    except OSError as exc:
-        raise OutputPathError(f"{label} {path}: cannot check it ({exc.strerror or exc})") from None
-    if kind == "dir":
-        if not stat.S_ISDIR(st.st_mode):
-            raise OutputPathError(f"{label} {path}: exists and is not a directory; expected an output directory")
-        return p
-    if stat.S_ISDIR(st.st_mode):
-        raise OutputPathError(f"{label} {path}: is a directory; expected the name of a file to write")
-    if not stat.S_ISREG(st.st_mode):
+        raw.encode("utf-8")
+    except UnicodeEncodeError:
         raise OutputPathError(
-            f"{label} {path}: exists and is not a regular file (a device, pipe or socket); expected a file "
-            "the output may replace"
+            f"{label} {shown}: the name is not valid UTF-8; expected a file name in UTF-8 (the outputs record "
+            "their own name)"
+        ) from None
+    if "\0" in raw:
+        raise OutputPathError(f"{label} {shown}: the name contains a NUL byte; expected a file name")
+    last = raw.replace(os.altsep or os.sep, os.sep).rsplit(os.sep, 1)[-1]
+    if kind == "file" and last in ("", ".", ".."):
+        end = "a separator" if last == "" else repr(last)
+        raise OutputPathError(f"{label} {shown}: ends in {end}; expected a file name, got a folder")
+    p = Path(raw)
+    folder = p.parent
+    while not os.path.lexists(folder) and folder != folder.parent:
+        folder = folder.parent
+    longest = _name_max(folder)
+    for part in p.parts:
+        size = len(os.fsencode(part))
+        if size > longest:
+            what = "the file name" if part == p.name and kind == "file" else f"the folder name {_shown(part)[:40]}..."
+            raise OutputPathError(
+                f"{label} {shown[:80]}...: {what} is {size} bytes long; expected at most {longest} bytes (the "
+                "file system's limit on one name)"
+            )
+    try:
+        lst = os.lstat(p)
+    except (FileNotFoundError, NotADirectoryError):
+        lst = None
+    except OSError as exc:
+        raise OutputPathError(f"{label} {shown}: cannot check it ({exc.strerror or exc})") from None
+    if lst is not None and stat.S_ISLNK(lst.st_mode):
+        raise OutputPathError(
+            f"{label} {shown}: is a symbolic link (to {_shown(os.readlink(p))}); expected a file name that is no "
+            "link (writing would replace the link by a file): give the link's target"
         )
+    if lst is not None:
+        if kind == "dir":
+            if not stat.S_ISDIR(lst.st_mode):
+                raise OutputPathError(f"{label} {shown}: exists and is not a directory; expected an output directory")
+        elif stat.S_ISDIR(lst.st_mode):
+            raise OutputPathError(f"{label} {shown}: is a directory; expected the name of a file to write")
+        elif not stat.S_ISREG(lst.st_mode):
+            raise OutputPathError(
+                f"{label} {shown}: exists and is not a regular file (a device, pipe or socket); expected a file "
+                "the output may replace"
+            )
+        elif _chattr_flags(p):
+            raise OutputPathError(
+                f"{label} {shown}: is immutable or append-only (chattr +i/+a); expected a file the output may "
+                "replace (chattr -i/-a it, or write another file)"
+            )
+    if not os.path.isdir(folder):
+        raise OutputPathError(f"{label} {shown}: {_shown(folder)} is a file, not a directory")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise OutputPathError(f"{label} {shown}: no permission to write in {_shown(folder)}")
     return p
 
 
@@ -65,21 +163,37 @@ def same_file(a: str | os.PathLike, b: str | os.PathLike) -> bool:
         return os.path.realpath(a) == os.path.realpath(b)
 
 
+def _inside(a: str | os.PathLike, b: str | os.PathLike) -> bool:
+    """Whether path ``a`` lies below path ``b`` (resolved; neither needs to exist)."""
+    ra, rb = Path(os.path.realpath(a)), Path(os.path.realpath(b))
+    return ra != rb and ra.is_relative_to(rb)
+
+
 def check_distinct(
     outputs: Iterable[tuple[str, str | os.PathLike]], inputs: Iterable[tuple[str, str | os.PathLike]] = ()
 ) -> None:
-    """OutputPathError unless every output is a different file and none is an input.
+    """OutputPathError unless every output may be written, is a different file, lies inside no other
+    output and none is an input.
 
     ``outputs`` / ``inputs``: (label, path) pairs, the label being what the user typed (an
-    option name).  An input directory stands for every file below it.
+    option name).  Every output passes ``check_output_path`` (so do the files a command derives
+    from an option, e.g. its provenance sidecars).  An input directory stands for every file below it.
     """
     outs = [(label, p) for label, p in outputs if p is not None and os.fspath(p) != ""]
+    for label, p in outs:
+        check_output_path(p, label)
     for i, (label, p) in enumerate(outs):
         for other_label, q in outs[:i]:
             if same_file(p, q):
                 raise OutputPathError(
                     f"{label} {p}: is also {other_label} {q}; expected two different files (one would be lost)"
                 )
+            for (a_label, a), (b_label, b) in (((label, p), (other_label, q)), ((other_label, q), (label, p))):
+                if _inside(a, b):
+                    raise OutputPathError(
+                        f"{a_label} {_shown(a)}: lies inside {b_label} {_shown(b)}, another output of this step; "
+                        "expected outputs of which none is the folder of another (one would be a file and a folder)"
+                    )
     files: list[tuple[str, str | os.PathLike]] = []
     for label, q in inputs:
         if q is None or os.fspath(q) == "":
@@ -100,6 +214,8 @@ def check_distinct(
 
 
 _LIVE: dict[str, bool] = {}  # temporary paths being written by this process -> is a directory
+_SIGNALS = ("SIGINT", "SIGTERM")  # always handled
+_SIGNALS_UNLESS_IGNORED = ("SIGHUP", "SIGQUIT", "SIGUSR1", "SIGUSR2")  # handled unless ignored (nohup)
 _SAVED_HANDLERS: dict[int, Any] = {}
 _DEPTH = [0]  # nesting of exit_on_signal blocks in the main thread
 
@@ -117,7 +233,10 @@ def _on_signal(signum, frame) -> None:  # noqa: ARG001 - signal handler signatur
     for tmp, is_dir in list(_LIVE.items()):
         with contextlib.suppress(OSError):
             shutil.rmtree(tmp, ignore_errors=True) if is_dir else os.unlink(tmp)
-    name = {signal.SIGINT: "SIGINT", signal.SIGTERM: "SIGTERM"}.get(signum, str(signum))
+    try:
+        name = signal.Signals(signum).name
+    except ValueError:
+        name = str(signum)
     note = "; the unfinished output was removed" if removed else ""
     with contextlib.suppress(OSError):
         os.write(2, f"dcfpb: interrupted ({name}){note}\n".encode())
@@ -126,7 +245,11 @@ def _on_signal(signum, frame) -> None:  # noqa: ARG001 - signal handler signatur
 
 @contextlib.contextmanager
 def exit_on_signal():
-    """While the block runs, SIGINT/SIGTERM remove this process's unfinished outputs and exit 130/143.
+    """While the block runs, a terminating signal removes this process's unfinished outputs and exits 128 + signum.
+
+    SIGINT and SIGTERM (130/143) always; SIGHUP, SIGQUIT, SIGUSR1 and SIGUSR2 (129/131/138/140) unless
+    they are ignored when the block starts (``nohup`` ignores SIGHUP: the run then survives a hang-up
+    as it would without dcfpb).
 
     Installed by the ``dcfpb`` command for its whole run and by every atomic writer while it writes
     (main thread only: signals are delivered there); the previous handlers come back afterwards.
@@ -137,8 +260,13 @@ def exit_on_signal():
         yield
         return
     if _DEPTH[0] == 0:
-        for sig in (signal.SIGINT, signal.SIGTERM):
+        for sig_name in (*_SIGNALS, *_SIGNALS_UNLESS_IGNORED):
+            sig = getattr(signal, sig_name, None)
+            if sig is None:  # not on this platform
+                continue
             with contextlib.suppress(ValueError, OSError):
+                if sig_name in _SIGNALS_UNLESS_IGNORED and signal.getsignal(sig) == signal.SIG_IGN:
+                    continue
                 _SAVED_HANDLERS[sig] = signal.signal(sig, _on_signal)
     _DEPTH[0] += 1
     try:
@@ -154,7 +282,7 @@ def exit_on_signal():
 
 @contextlib.contextmanager
 def _removed_on_signal(tmp: str | os.PathLike, is_dir: bool = False):
-    """While the block runs, SIGINT/SIGTERM remove ``tmp`` (and any other unfinished output) and exit."""
+    """While the block runs, a terminating signal removes ``tmp`` (and any other unfinished output) and exits."""
     key = os.fspath(tmp)
     with exit_on_signal():
         _LIVE[key] = is_dir
@@ -164,19 +292,38 @@ def _removed_on_signal(tmp: str | os.PathLike, is_dir: bool = False):
             _LIVE.pop(key, None)
 
 
+def _temp_head(path: Path) -> str:
+    """``.<name>.<host>-``, the start of every temporary name of ``path`` on this host.
+
+    Kept within NAME_MAX with what follows (pid, mkstemp's random part, ``.tmp``): a name or host too
+    long for that is cut and its sha256 (first 12 hex digits) appended, the same in every process.
+    """
+    import hashlib
+
+    host = socket.gethostname().replace(".", "_") or "host"
+    room = _name_max(path.parent) - _TEMP_TAIL
+    head = f".{path.name}.{host}-"
+    if len(os.fsencode(head)) <= room:
+        return head
+    host = host[:32]
+    name = os.fsencode(path.name)
+    digest = hashlib.sha256(name).hexdigest()[:12]
+    keep = max(room - len(os.fsencode(f"..{host}-~{digest}")), 0)
+    short = name[:keep].decode("utf-8", "ignore")  # whole characters only
+    return f".{short}~{digest}.{host}-"
+
+
 def _temp_prefix(path: Path) -> str:
     """``.<name>.<host>-<pid>.``: unique per writer with ``mkstemp``; host and pid let a later writer
     remove what a killed one (SIGKILL) left behind."""
-    host = socket.gethostname().replace(".", "_") or "host"
-    return f".{path.name}.{host}-{os.getpid()}."
+    return f"{_temp_head(path)}{os.getpid()}."
 
 
 def _remove_stale_temps(path: Path) -> None:
     """Remove temporary files of ``path`` left by writers on this host that no longer run."""
     import shutil
 
-    host = socket.gethostname().replace(".", "_") or "host"
-    head = f".{path.name}.{host}-"
+    head = _temp_head(path)
     with contextlib.suppress(OSError):
         for entry in os.scandir(path.parent):
             name = entry.name
@@ -215,6 +362,34 @@ def _space_error(exc: BaseException, path: Path) -> OutputSpaceError | None:
     return OutputSpaceError(errno.ENOSPC, f"no space left on {path.parent} writing {path}") if full else None
 
 
+def _make_parent(path: Path) -> None:
+    """Create the folders above ``path``; OutputPathError (one line) if one of them is a file or may not be made."""
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except (FileExistsError, NotADirectoryError):
+        blocker = path.parent
+        while blocker != blocker.parent and not (os.path.lexists(blocker) and not os.path.isdir(blocker)):
+            blocker = blocker.parent
+        raise OutputPathError(
+            f"output {_shown(path)}: {_shown(blocker)} is a file, not a directory; expected a folder to write in "
+            "(is another output of this step a file of that name?)"
+        ) from None
+    except PermissionError as exc:
+        raise OutputPathError(
+            f"output {_shown(path)}: cannot create the folder {_shown(path.parent)} ({exc.strerror})"
+        ) from None
+
+
+def _not_permitted(exc: BaseException, path: Path) -> OutputPathError | None:
+    """An OutputPathError if ``exc`` is a PermissionError (a folder or target this process may not change)."""
+    if isinstance(exc, PermissionError):
+        return OutputPathError(
+            f"output {_shown(path)}: cannot write it ({exc.strerror}); expected a file this user may replace in a "
+            "writable folder (check its permissions, or chattr -i/-a); nothing was written"
+        )
+    return None
+
+
 @contextlib.contextmanager
 def atomic_target(path: str | os.PathLike, mode: str | None = None, ready=None):
     """Yield a temporary path next to ``path``; on success ``os.replace`` it onto ``path``.
@@ -225,16 +400,17 @@ def atomic_target(path: str | os.PathLike, mode: str | None = None, ready=None):
     The temporary name is unique, so two jobs writing the same output never share it.
     ``path`` must be absent or a regular file (OutputPathError: a device such as ``/dev/null``
     would be replaced by a regular file).  SIGINT/SIGTERM while writing remove the temporary
-    file and exit 130/143; a full disk raises OutputSpaceError ("no space left on DIR writing
-    FILE").
+    file and exit 130/143 (SIGHUP, SIGQUIT ... as ``exit_on_signal``); a full disk raises
+    OutputSpaceError ("no space left on DIR writing FILE"); a folder or target this process may not
+    change OutputPathError (the temporary file removed).
     """
     path = check_output_path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    _make_parent(path)
     _remove_stale_temps(path)
     try:
         fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=_temp_prefix(path), suffix=".tmp")
     except OSError as exc:
-        raise (_space_error(exc, path) or exc) from None
+        raise (_space_error(exc, path) or _not_permitted(exc, path) or exc) from None
     os.close(fd)
     try:
         with _removed_on_signal(tmp):
@@ -248,7 +424,10 @@ def atomic_target(path: str | os.PathLike, mode: str | None = None, ready=None):
             if ready is not None:
                 ready(tmp)
             os.chmod(tmp, 0o644)
-            os.replace(tmp, path)
+            try:
+                os.replace(tmp, path)
+            except PermissionError as exc:  # a target made immutable meanwhile, a sticky folder ...
+                raise _not_permitted(exc, path) from None
     except BaseException as exc:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
@@ -273,23 +452,28 @@ def atomic_directory(path: str | os.PathLike):
     import shutil
 
     path = check_output_path(path, kind="dir")
-    path.parent.mkdir(parents=True, exist_ok=True)
+    _make_parent(path)
     _remove_stale_temps(path)
     try:
         tmp = Path(tempfile.mkdtemp(dir=path.parent, prefix=_temp_prefix(path), suffix=".tmp"))
     except OSError as exc:
-        raise (_space_error(exc, path) or exc) from None
+        raise (_space_error(exc, path) or _not_permitted(exc, path) or exc) from None
     try:
         with _removed_on_signal(tmp, is_dir=True):
             yield tmp
             os.chmod(tmp, 0o755)
             try:
-                os.replace(tmp, path)  # path absent or an empty directory
-            except OSError:
-                trash = Path(tempfile.mkdtemp(dir=path.parent, prefix=_temp_prefix(path), suffix=".old"))
-                os.replace(path, trash / path.name)
-                os.replace(tmp, path)
-                shutil.rmtree(trash, ignore_errors=True)
+                try:
+                    os.replace(tmp, path)  # path absent or an empty directory
+                except PermissionError:
+                    raise
+                except OSError:
+                    trash = Path(tempfile.mkdtemp(dir=path.parent, prefix=_temp_prefix(path), suffix=".old"))
+                    os.replace(path, trash / path.name)
+                    os.replace(tmp, path)
+                    shutil.rmtree(trash, ignore_errors=True)
+            except PermissionError as exc:
+                raise _not_permitted(exc, path) from None
     except BaseException as exc:
         shutil.rmtree(tmp, ignore_errors=True)
         full = _space_error(exc, path)
