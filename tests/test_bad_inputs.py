@@ -468,6 +468,10 @@ def test_schema_limits_are_the_bounds_table(name, quantity):
 def test_every_bound_names_a_mistake_and_contains_the_thesis_values():
     thesis = {"phi_mm": 100, "Rs_mm": 4500, "Tb_s": 6, "mu0": 0.319, "mu_n": 0.045, "pressure_mpa": 60, "T0_c": 20,
               "pgv_mm_s": 750, "pga_g": 1.0, "dt_s": 0.0025, "grid_spacing_mm": 25}  # fmt: skip
+    # a measured test (Table 2-2 T05 on phi200: 60 MPa, 200 mm at 400 mm/s, 4 cycles of 3.14 s) and a record's metadata
+    thesis.update(test_velocity_mm_s=400, test_step_s=0.01, test_duration_s=12.6, test_travel_mm=200,
+                  test_load_kN=1885, test_pressure_mpa=60, magnitude=6.9, vs30_m_s=760, distance_km=10,
+                  scale_factor=1.0)  # fmt: skip
     for q, b in bounds.BOUNDS.items():
         assert b.hard[0] <= b.plausible[0] < b.plausible[1] <= b.hard[1] and b.high, q
         bounds.check(q, q, thesis[q])

@@ -765,13 +765,18 @@ def _floats(n: int, lo: float, hi: float):
 def measured_tests(draw):
     """(CSV columns as written, sidecar, the series in mm/kN/degC/s, the attributes)."""
     n = draw(st.integers(MIN_SAMPLES, 120))
-    dt = draw(st.floats(1e-3, 1.0))
+    dt = draw(st.floats(2e-3, BOUNDS["test_step_s"].plausible[1]))  # a test lasts at least 0.01 s
     t = draw(st.floats(-1e3, 1e3)) + dt * np.arange(n)
-    ux = draw(_floats(n, -500, 500))
-    if np.max(np.abs(ux)) < MIN_PEAK_DISPLACEMENT_MM:
-        ux[draw(st.integers(0, n - 1))] = draw(st.sampled_from([-1.0, 1.0])) * draw(st.floats(1, 500))
+    # a slider moves at most ~2000 mm/s (steps of at most 20 mm: +-2700 mm at most, within test_travel_mm);
+    # the first ~20 ms at 2 mm/s, so that it moves at least test_velocity_mm_s's 1 mm/s
+    step = min(2000.0 * dt, 20.0)
+    k = int(min(n - 1, max(1, round(0.02 / dt))))
+    dux = draw(_floats(n - 1, -1, 1)) * step
+    dux[:k] = 2.0 * dt
+    u0 = draw(st.sampled_from([-1.0, 1.0])) * draw(st.floats(MIN_PEAK_DISPLACEMENT_MM, 300))
+    ux = u0 + np.concatenate([[0.0], np.cumsum(dux)])
     two_d = draw(st.booleans())
-    uy = draw(_floats(n, -500, 500)) if two_d else np.zeros(n)
+    uy = np.concatenate([[0.0], np.cumsum(draw(_floats(n - 1, -1, 1)) * step)]) if two_d else np.zeros(n)
     N = draw(_floats(n, 50, 20000))
     ratio = draw(_floats(n, -1.5, 1.5))
     if np.max(np.abs(ratio)) < 2 * FORCE_RATIO_RANGE[0]:
@@ -786,10 +791,15 @@ def measured_tests(draw):
     if draw(st.booleans()):
         columns["note"] = np.full(n, "free text")
     attrs = {"test_id": draw(st.text(min_size=1, max_size=12))}
+    # the slider's area takes the median load at a contact pressure within test_pressure_mpa; the travel
+    # stays within the plate radius
+    p_lo, p_hi = BOUNDS["test_pressure_mpa"].plausible
+    phi = [math.sqrt(4e3 * float(np.median(N)) / (math.pi * p)) for p in (p_hi, p_lo)]
+    peak = float(max(np.max(np.abs(ux)), np.max(np.abs(uy))))
     optional = {
         "T0_C": st.floats(-50, 100),
-        "slider_diameter_mm": st.floats(20, 2000),
-        "Rs_mm": st.floats(300, 60000),
+        "slider_diameter_mm": st.floats(max(20, phi[0] * 1.001), min(2000, phi[1] * 0.999)),
+        "Rs_mm": st.floats(max(300, peak), 60000),
         "mu0": st.floats(0.005, 0.6),
         "order": st.integers(-1000, 1000),
         "specimen": st.text(max_size=12),
@@ -909,6 +919,10 @@ def assert_plausible_test(test) -> None:
     assert FORCE_RATIO_RANGE[0] <= ratio <= FORCE_RATIO_RANGE[1]
     assert within(test.T0_C, "T0_c") and within(test.mu0, "mu0")
     assert within(test.slider_diameter_mm, "phi_mm") and within(test.Rs_mm, "Rs_mm")
+    peak = max(np.abs(test.ux_mm).max(), np.abs(test.uy_mm).max())
+    assert within(peak, "test_travel_mm") and (test.Rs_mm is None or peak <= test.Rs_mm)
+    assert within(test.dt_s, "test_step_s") and within(float(test.time_s[-1]), "test_duration_s")
+    assert within(float(np.median(test.N_kN)), "test_load_kN")
     assert test.sensor_depth_mm is None or (math.isfinite(test.sensor_depth_mm) and test.sensor_depth_mm >= 0)
     assert test.order is None or isinstance(test.order, int)
     assert isinstance(test.test_id, str) and isinstance(test.label(), str)

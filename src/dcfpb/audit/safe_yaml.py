@@ -7,13 +7,17 @@
 * a key given twice in one mapping (``yaml.safe_load`` keeps the last one silently);
 * a number that is not finite (``.nan``, ``.inf``): no quantity of the study is;
 * a value its tag cannot hold (``2001-13-45``, ``!!float abc``, an integer of thousands of digits);
-* nesting deeper than ``MAX_DEPTH`` (the parser would run out of stack; no study file nests so deep).
+* nesting deeper than ``MAX_DEPTH`` (the parser would run out of stack; no study file nests so deep);
+* a file above ``MAX_BYTES`` (PyYAML parses ~1 MB a second: a 100 MB file would be parsed for minutes
+  before any of the above is found), or what is no regular file (a FIFO would block the read forever):
+  refused before a byte is parsed.
 """
 
 from __future__ import annotations
 
 import math
 import os
+import stat
 from pathlib import Path
 from typing import Any
 
@@ -28,6 +32,16 @@ class YAMLInputError(ValueError):
 
 MAX_DEPTH = 100
 """Deepest nesting of mappings and sequences read (the study's files nest a few levels)."""
+
+MAX_BYTES = 2**20
+"""Largest YAML file (or text) read: 1 MiB (a pipeline config is ~5 kB, a law file or a baseline ~1 kB)."""
+
+
+def _too_large(where: str, size: int, unit: str = "bytes") -> YAMLInputError:
+    return YAMLInputError(
+        f"{where}: {size / 2**20:.1f} MiB ({size} {unit}), above the {MAX_BYTES / 2**20:g} MiB a config, law "
+        "file or baseline may have: not parsed; expected a YAML file of the study"
+    )
 
 
 def _where(mark) -> str:
@@ -117,6 +131,8 @@ StrictLoader.add_constructor("tag:yaml.org,2002:map", StrictLoader.construct_yam
 
 def loads(text: str, where: str = "<yaml>") -> Any:
     """The value of YAML ``text``; YAMLInputError naming ``where`` and the line on anything refused."""
+    if len(text) > MAX_BYTES:  # characters: at least as many bytes
+        raise _too_large(where, len(text), "characters")
     try:
         return yaml.load(text, Loader=StrictLoader)  # noqa: S506 - StrictLoader is a SafeLoader
     except YAMLInputError as exc:
@@ -130,6 +146,14 @@ def loads(text: str, where: str = "<yaml>") -> Any:
 def load(path: str | os.PathLike) -> Any:
     """The value of the YAML file ``path`` (see ``loads``); YAMLInputError if it cannot be read."""
     p = Path(os.fspath(path))
+    try:
+        st = p.stat()
+    except OSError as exc:
+        raise YAMLInputError(f"{p}: cannot read ({exc.strerror or exc})") from None
+    if not stat.S_ISREG(st.st_mode):
+        raise YAMLInputError(f"{p}: not a regular file; expected a YAML file")
+    if st.st_size > MAX_BYTES:
+        raise _too_large(str(p), st.st_size)
     try:
         text = p.read_text(encoding="utf-8")
     except UnicodeDecodeError:

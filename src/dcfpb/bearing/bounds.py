@@ -30,6 +30,8 @@ class Bound:
     plausible: tuple[float, float]
     low: str
     high: str
+    low_included: bool = False
+    """True when the lower hard limit is itself possible (a distance of 0 km: a site on the rupture)."""
 
 
 INF = math.inf
@@ -50,6 +52,61 @@ BOUNDS: dict[str, Bound] = {
         Bound("pga_g", "g", (-INF, INF), (0, 5), "", "accelerations in m/s2 or cm/s2"),
         Bound("dt_s", "s", (0, INF), (1e-5, 0.05), "a step in minutes", "a step in ms"),
         Bound("grid_spacing_mm", "mm", (0, INF), (1, 500), "a spacing in cm or m", "a spacing in micrometres"),
+        # a measured bearing test (dcfpb.testing_format.measured): the thesis's tests run 60 MPa (30-90), 14.6-800
+        # mm/s, +-10..440 mm, 85-250 s sampled at 100 Hz-1 kHz; real rigs reach ~2000 mm/s and +-1.5 m.  Time in
+        # ms makes every step and the duration 1000 times longer and every velocity 1000 times slower.
+        Bound(
+            "test_velocity_mm_s",
+            "mm/s",
+            (0, INF),
+            (1, 5000),
+            "the time in ms labelled s (a test in ms moves 1000 times slower)",
+            "the time in minutes or the displacement in micrometres",
+        ),
+        Bound("test_step_s", "s", (0, INF), (1e-6, 0.5), "the time in minutes or hours", "the time in ms labelled s"),
+        Bound(
+            "test_duration_s", "s", (0, INF), (0.01, 86400), "the time in minutes or hours", "the time in ms labelled s"
+        ),
+        Bound(
+            "test_travel_mm",
+            "mm",
+            (0, INF),
+            (1, 3000),
+            "the displacement in m",
+            "the displacement in micrometres, or in mm labelled m",
+        ),
+        Bound("test_load_kN", "kN", (0, INF), (0.1, 2e5), "a load in MN", "a load in N labelled kN"),
+        # vertical load over the slider's area: wider than pressure_mpa (a design value) for low-load and
+        # proof tests; above ~300 MPa every sliding material of a DCFP has long yielded
+        Bound(
+            "test_pressure_mpa",
+            "MPa",
+            (0, INF),
+            (1, 300),
+            "the load in MN, or the slider diameter in m",
+            "the load in N labelled kN, or the slider diameter in cm",
+        ),
+        # a record's metadata (metadata.csv, PEER's _SearchResults.csv): NGA-West2 spans M 3-7.9, Vs30 ~90-2100 m/s,
+        # distances 0 to ~1500 km, and PEER's scale factors are ~0.1-10
+        Bound(
+            "magnitude",
+            "",
+            (-INF, INF),
+            (0, 10),
+            "a placeholder such as -999 for a magnitude not known",
+            "a seismic moment in N m or dyne cm rather than the moment magnitude",
+        ),
+        Bound("vs30_m_s", "m/s", (0, INF), (50, 5000), "a Vs30 in km/s", "a Vs30 in cm/s or mm/s"),
+        # no two points of the earth are more than half its circumference (20 040 km) apart
+        Bound("distance_km", "km", (0, 20040), (0, 2000), "", "a distance in m", low_included=True),
+        Bound(
+            "scale_factor",
+            "",
+            (0, INF),
+            (0.01, 100),
+            "the reciprocal of the factor",
+            "a percentage or a target intensity rather than a factor",
+        ),
     )
 }
 """Quantity -> Bound; ``mu0`` (reference coefficient at 60 MPa, 400 mm/s, 20 degC) and ``mu_n`` (nominal
@@ -105,8 +162,11 @@ def check(
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         raise BoundError(f"{name} {value!r}: expected a finite number{' in ' + b.unit if b.unit else ''}", False)
     lo, hi = b.hard
-    if not lo < value < hi:
-        side = f"above {_num(lo)}{unit}" if hi == INF else f"between {_num(lo)} and {_num(hi)}{unit} (exclusive)"
+    if not ((lo <= value) if b.low_included else (lo < value)) or not value < hi:
+        if b.low_included:
+            side = f"of at least {_num(lo)}{unit}" + ("" if hi == INF else f" and below {_num(hi)}{unit}")
+        else:
+            side = f"above {_num(lo)}{unit}" if hi == INF else f"between {_num(lo)} and {_num(hi)}{unit} (exclusive)"
         guess = b.high if value >= hi else ""  # at or below a lower hard limit no unit slip explains it
         raise BoundError(
             f"{name} {_num(value)}{unit}: impossible; expected a value {side}"

@@ -159,6 +159,8 @@ def read_law_file(path) -> LawFile:
     from ..audit.safe_yaml import YAMLInputError, load
 
     p = Path(os.fspath(path))
+    if p.exists() and not p.is_file():  # a folder, a FIFO (reading one would block forever), a device
+        raise LawFileError(f"{p}: not a regular file; expected a law file (YAML written by dcfpb fit)")
     if not p.is_file():
         raise LawFileError(
             f"{p}: law file not found (expected a YAML file written by dcfpb fit, or one of {sorted(LAWS)})"

@@ -10,7 +10,7 @@ Layout (4 header lines, then the samples, any count per line, whitespace-separat
 
 The older NGA-West1 line 4, ``4096    0.01000    NPTS, DT``, is also read.
 Every error is an :class:`AT2FormatError` whose message starts ``<file>:<line>:``
-and says what was expected.
+and says what was expected (lines are counted as ended by LF or CR LF only).
 """
 
 from __future__ import annotations
@@ -54,17 +54,40 @@ class At2Record:
 
 def read_at2(path: str | Path) -> At2Record:
     """Read one AT2 file; raise AT2FormatError (file, line, expectation) on any defect."""
+    import stat
+
+    from dcfpb.ground_motions.peer_download import MAX_AT2_BYTES
+
     path = Path(path)
     try:
+        st = path.stat()
+        if not stat.S_ISREG(st.st_mode):  # a FIFO would block the read forever
+            raise AT2FormatError(f"{path}: not a regular file: expected an AT2 file")
+        if st.st_size > MAX_AT2_BYTES:
+            raise AT2FormatError(
+                f"{path}: {st.st_size / 2**20:.0f} MB, above {MAX_AT2_BYTES // 2**20} MB: not an AT2 record"
+            )
         text = path.read_text(encoding="utf-8", errors="replace")
     except OSError as exc:
         raise AT2FormatError(f"{path}: cannot read AT2 file ({exc.strerror or exc})") from exc
     return parse_at2(text, str(path))
 
 
+def split_lines(text: str) -> list[str]:
+    """The lines of ``text`` as a file counts them: ended by LF or CR LF only.
+
+    ``str.splitlines`` also ends a line at a form feed, a vertical tab, a lone CR, \\x1c-\\x1e, \\x85, \\u2028 or
+    \\u2029, which would shift every line number after one; here they stay in their line (whitespace between values).
+    """
+    lines = text.split("\n")
+    if lines[-1] == "":
+        lines.pop()  # the text ends with its last line's LF
+    return [line[:-1] if line.endswith("\r") else line for line in lines]
+
+
 def parse_at2(text: str, name: str = "<string>") -> At2Record:
-    """Parse AT2 text (see module doc); ``name`` is used in error messages."""
-    lines = text.splitlines()
+    """Parse AT2 text (see module doc); ``name`` is used in error messages (``name:line``, lines ended by LF)."""
+    lines = split_lines(text)
     if len(lines) < N_HEADER:
         raise AT2FormatError(
             f"{name}:{len(lines)}: truncated file: expected {N_HEADER} header lines "

@@ -15,6 +15,7 @@ PGV-C1 >= pgv_c1_min_mm_s (Table 4-6 keeps RSN 832 at PGV-C1 0.20 m/s).
 from __future__ import annotations
 
 import functools
+import math
 from typing import Any
 
 from dcfpb.audit.config_schema import fill_defaults
@@ -35,22 +36,50 @@ def __getattr__(name: str):
 BAND_GROUPS = ("distance_classes", "nf_magnitude_bands", "magnitude_bands", "nehrp_vs30_m_s")
 
 
-def band_problem(cfg: dict) -> str | None:
-    """The first band of an ingest config whose bounds are not ``lo < hi`` (None: every band is ordered).
+def _bound(value, missing: float) -> float | None:
+    """A band limit as a number (``None``, open-ended: ``missing``); None for what is no number."""
+    if value is None:
+        return missing
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return None
+    return float(value)
 
-    A band [10, 0] contains no value: every record would silently stay without a class.
+
+def band_problem(cfg: dict) -> str | None:
+    """The first problem of an ingest config's bands (None: every band is ordered and no two overlap).
+
+    A band [10, 0] contains no value: every record would silently stay without a class.  Two bands of
+    one group that overlap (NF65 [6.5, 7.2] beside NF70 [7.0, 7.5]) would send a record of the overlap
+    (M 7.0) silently to the first of them; bands that only touch ([6.5, 7.0] and [7.0, 7.5]) are fine:
+    the group's ``closed`` rule puts the shared limit in one of them.
     """
     for group in BAND_GROUPS:
         bands = ((cfg or {}).get(group) or {}).get("bands") or {}
         if not isinstance(bands, dict):
             continue
+        seen: list[tuple[str, float, float, list]] = []
         for name, pair in bands.items():
             if not isinstance(pair, (list, tuple)) or len(pair) != 2:
                 continue
             lo, hi = pair
             if isinstance(lo, (int, float)) and isinstance(hi, (int, float)) and not lo < hi:
                 return f"ingest.{group}.bands.{name}: [{lo}, {hi}] is empty; expected [lo, hi] with lo < hi"
+            a, b = _bound(lo, -math.inf), _bound(hi, math.inf)
+            if a is None or b is None or not a < b:
+                continue
+            for other, c, d, other_pair in seen:
+                if max(a, c) < min(b, d):
+                    return (
+                        f"ingest.{group}.bands: {other} {_pair_text(other_pair)} and {name} {_pair_text(pair)} "
+                        "overlap; expected bands that at most touch (a record in both would go to the first, "
+                        "silently)"
+                    )
+            seen.append((name, a, b, list(pair)))
     return None
+
+
+def _pair_text(pair) -> str:
+    return "[" + ", ".join("null" if v is None else f"{v}" for v in pair) + "]"
 
 
 def merge_config(cfg: dict | None) -> dict:

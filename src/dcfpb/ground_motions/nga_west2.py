@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from dcfpb.bearing.bounds import BoundError
 from dcfpb.bearing.intensity import resample
 from dcfpb.ground_motions.at2 import parse_at2
 from dcfpb.ground_motions.errors import GroundMotionInputError
@@ -76,12 +77,32 @@ def read_sources(folder: str | Path) -> dict[int, list[dict]]:
     return out
 
 
+def thesis_table_path(tables_dir: str | Path, table: str) -> Path:
+    """The file ``thesis_table_<table>.csv`` in ``tables_dir`` that ``thesis_metadata`` reads."""
+    return Path(tables_dir) / f"thesis_table_{table}.csv"
+
+
+def input_files(folder: str | Path, tables_dir: str | Path) -> list[Path]:
+    """Every file ``load_nga_west2_pairs(folder, tables_dir)`` reads, found before any record is read.
+
+    ``SOURCES.csv``, each AT2 file it lists (it may name a file outside the folder) and the thesis
+    tables of the metadata; GroundMotionInputError for a SOURCES.csv that cannot be read.
+    """
+    folder = project_dir(folder)
+    tables_dir = project_dir(tables_dir)
+    files = [folder / SOURCES_CSV]
+    if files[0].is_file():
+        files += [folder / c["component_file"] for comps in read_sources(folder).values() for c in comps]
+    files += [thesis_table_path(tables_dir, t) for t in (*CLASS_TABLES, *NAME_TABLES)]
+    return files
+
+
 def thesis_metadata(tables_dir: str | Path) -> dict[int, dict]:
     """Record metadata printed by the thesis, per RSN (Tables 4-2..4-6 first, then 3-4 and 2-4)."""
     tables_dir = Path(tables_dir)
     meta: dict[int, dict] = {}
     for table in CLASS_TABLES:
-        for row in read_thesis_table(tables_dir / f"thesis_table_{table}.csv", error=GroundMotionInputError):
+        for row in read_thesis_table(thesis_table_path(tables_dir, table), error=GroundMotionInputError):
             if not row.get("rsn", "").isdigit():
                 continue
             meta.setdefault(
@@ -101,7 +122,7 @@ def thesis_metadata(tables_dir: str | Path) -> dict[int, dict]:
                 },
             )
     for table in NAME_TABLES:
-        for row in read_thesis_table(tables_dir / f"thesis_table_{table}.csv", error=GroundMotionInputError):
+        for row in read_thesis_table(thesis_table_path(tables_dir, table), error=GroundMotionInputError):
             rsn = row.get("rsn") or row.get("rsn_guess") or ""
             if not rsn.isdigit() or int(rsn) in meta:
                 continue
@@ -150,11 +171,17 @@ def load_nga_west2_pairs(folder: str | Path, tables_dir: str | Path) -> list[Raw
             "pulse": -1,
             **meta[rsn],
         }
+        try:
+            acc_a, acc_b = resample(a.acc_g, a.dt_s, dt), resample(b.acc_g, b.dt_s, dt)
+        except BoundError as exc:  # e.g. DT 0.02 s beside 1e-9 s: the pair would not fit in memory
+            raise GroundMotionInputError(
+                f"{folder / SOURCES_CSV}:{sources[rsn][0]['line']}: RSN {rsn} ({a.path}, {b.path}): {exc}"
+            ) from None
         pairs.append(
             RawPair(
                 rsn=rsn,
-                acc_a_g=resample(a.acc_g, a.dt_s, dt),
-                acc_b_g=resample(b.acc_g, b.dt_s, dt),
+                acc_a_g=acc_a,
+                acc_b_g=acc_b,
                 dt_s=dt,
                 name_a=sources[rsn][0]["component_file"],
                 name_b=sources[rsn][1]["component_file"],
@@ -166,6 +193,10 @@ def load_nga_west2_pairs(folder: str | Path, tables_dir: str | Path) -> list[Raw
 
 def _read_component(folder: Path, src: dict):
     path = folder / src["component_file"]
+    if path.exists() and not path.is_file():  # a FIFO would block the read forever
+        raise GroundMotionInputError(
+            f"{path}: AT2 file listed in {SOURCES_CSV} (line {src['line']}) is not a regular file"
+        )
     if not path.is_file():
         raise GroundMotionInputError(f"{path}: AT2 file listed in {SOURCES_CSV} (line {src['line']}) not found")
     rec = parse_at2(path.read_text(encoding="utf-8", errors="replace"), str(path))

@@ -12,19 +12,21 @@ column      meaning
 RSN         PEER record sequence number (positive integer, unique)
 file_c1     AT2 file name of one horizontal component (relative to the folder)
 file_c2     AT2 file name of the other horizontal component (not file_c1)
-M           moment magnitude
+M           moment magnitude (0-10)
 mechanism   fault mechanism: strike slip, normal, normal oblique, reverse,
             reverse oblique or thrust (case, '-' and '_' ignored)
-Rjb_km      Joyner-Boore distance, km (>= 0)
-Vs30_m_s    Vs30, m/s (> 0)
+Rjb_km      Joyner-Boore distance, km (0-2000)
+Vs30_m_s    Vs30, m/s (50-5000)
 Tp_s        velocity-pulse period, s (> 0); empty or '-' for a non-pulse record
 event       earthquake name, e.g. Kobe_ Japan
 station     station name
 year        (optional) year of the event (1900-2100; empty or '-' if not known)
-Rrup_km     (optional) rupture distance, km (>= 0)
+Rrup_km     (optional) rupture distance, km (0-2000)
 =========== ======================================================================
 
-Records are used as recorded.  A download's ``Scale Factor`` is reported in the record's
+A value outside its plausible range (``VALUE_BOUNDS``, from ``dcfpb.bearing.bounds``) is refused: it is a
+unit or column mistake, never a record.  Records are used as recorded.  A download's ``Scale Factor`` (0.01-100)
+is reported in the record's
 metadata (``peer_scale_factor``) and applied only with ``apply_scale_factor`` (config
 ``ingest.peer_apply_scale_factor``).  The ingest re-orders the components so that C1 has the larger
 PGV, whatever file_c1/file_c2 say.  If the two files differ in DT, the coarser one is
@@ -42,7 +44,7 @@ from pathlib import Path
 
 import numpy as np
 
-from dcfpb.bearing.bounds import BoundError
+from dcfpb.bearing.bounds import BoundError, check
 from dcfpb.bearing.intensity import resample
 from dcfpb.ground_motions.at2 import parse_at2
 from dcfpb.ground_motions.errors import GroundMotionInputError
@@ -55,11 +57,33 @@ YEARS = (1900, 2100)
 """Years an accelerogram can be from (the first strong-motion records are from the 1930s)."""
 REQUIRED_COLUMNS = ("RSN", "file_c1", "file_c2", "M", "mechanism", "Rjb_km", "Vs30_m_s", "Tp_s", "event", "station")
 OPTIONAL_COLUMNS = ("year", "Rrup_km")
+VALUE_BOUNDS = {
+    "M": "magnitude",
+    "Rjb_km": "distance_km",
+    "Rrup_km": "distance_km",
+    "Vs30_m_s": "vs30_m_s",
+    "scale_factor": "scale_factor",
+}
+"""Column -> quantity of ``dcfpb.bearing.bounds`` whose plausible range each value must lie in (M 0-10,
+Vs30 50-5000 m/s, distances 0-2000 km, PEER's scale factor 0.01-100): a value outside it is refused."""
 
 
 def normalise_mechanism(text: str) -> str:
     """'Reverse-Oblique' / 'reverse_oblique' -> 'reverse oblique'."""
     return " ".join(str(text).lower().replace("-", " ").replace("_", " ").split())
+
+
+def metadata_path(peer_dir: str | Path, metadata_csv: str | Path) -> Path:
+    """The metadata CSV ``load_peer_pairs`` looks for: ``metadata_csv``, relative to ``peer_dir`` unless absolute."""
+    csv_path = Path(metadata_csv)
+    return csv_path if csv_path.is_absolute() else Path(peer_dir) / csv_path
+
+
+def input_files(peer_dir: str | Path, metadata_csv: str | Path) -> list[Path]:
+    """What ``load_peer_pairs(peer_dir, metadata_csv, ...)`` reads, found before any record is read: the
+    metadata CSV and ``peer_dir`` (a folder stands for every file below it: the AT2 files are read inside it
+    only; or the one PEER .zip)."""
+    return [metadata_path(peer_dir, metadata_csv), Path(peer_dir)]
 
 
 def load_peer_pairs(
@@ -68,9 +92,7 @@ def load_peer_pairs(
     """Every record at ``peer_dir``: from ``metadata_csv`` (relative to peer_dir unless absolute) if it
     exists, else from the PEER downloads (``_SearchResults.csv`` + AT2, folders or zips) found there."""
     peer_dir = Path(peer_dir)
-    csv_path = Path(metadata_csv)
-    if not csv_path.is_absolute():
-        csv_path = peer_dir / csv_path
+    csv_path = metadata_path(peer_dir, metadata_csv)
     known = {normalise_mechanism(k) for k in mechanisms}
     if csv_path.is_file() or not peer_dir.exists():
         rows = read_metadata_csv(csv_path, known)
@@ -237,7 +259,7 @@ def _row_values(
             f"{csv_path}:{line}: column '{name('year')}': expected a year (integer) from {YEARS[0]} to "
             f"{YEARS[1]}, or empty / '-' if not known, got {row['year']!r}"
         )
-    return {
+    values = {
         "RSN": int(rsn_text),
         "file_c1": row["file_c1"],
         "file_c2": row["file_c2"],
@@ -266,6 +288,15 @@ def _row_values(
             else float("nan")
         ),
     }
+    for col, quantity in VALUE_BOUNDS.items():
+        value = values[col]
+        if value != value:  # NaN: not given (an optional column, '-' or empty)
+            continue
+        try:  # a metadata file has no --allow-implausible: M 1e308 or Vs30 in cm/s is a mistake, not a record
+            check(f"{csv_path}:{line}: column '{name(col)}'", quantity, value, override=None)
+        except BoundError as exc:
+            raise GroundMotionInputError(str(exc)) from None
+    return values
 
 
 def _load_pair(

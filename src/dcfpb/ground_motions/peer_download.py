@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import csv
 import logging
+import re
 import zipfile
 import zlib
 from dataclasses import dataclass, field
@@ -65,12 +66,36 @@ LABELS = {ours: theirs for theirs, ours in COLUMNS.items()}
 
 MAX_AT2_BYTES = 64 * 2**20
 """Largest AT2 file read (an NGA-West2 record is well below 5 MB)."""
+MAX_SEARCH_RESULTS_BYTES = 16 * 2**20
+"""Largest ``_SearchResults.csv`` read, on disk or unpacked from a zip (PEER's report of a download of 100
+records, spectra included, is well below 1 MB): checked before it is read or inflated."""
+
+
+def _too_large(label: str, size: int, is_: str = ":") -> GroundMotionInputError:
+    return GroundMotionInputError(
+        f"{label}{is_} {size / 2**20:.0f} MB, above {MAX_SEARCH_RESULTS_BYTES // 2**20} MB: not PEER's "
+        f"{SEARCH_RESULTS} of a download"
+    )
+
+
+def _read_search_results(path: Path) -> str:
+    """Text of a ``_SearchResults.csv`` on disk: a regular file of at most MAX_SEARCH_RESULTS_BYTES."""
+    import stat
+
+    st = path.stat()
+    if not stat.S_ISREG(st.st_mode):
+        raise GroundMotionInputError(f"{path}: not a regular file: expected PEER's {SEARCH_RESULTS}")
+    if st.st_size > MAX_SEARCH_RESULTS_BYTES:
+        raise _too_large(str(path), st.st_size)
+    return path.read_text(encoding="utf-8-sig", errors="replace")
 
 
 def _read_inside(folder: Path, name: str, label: str) -> str:
     """Text of the regular file ``name`` inside ``folder`` (see ``Download.read``)."""
     import stat
 
+    if "\x00" in name:  # no file system takes it (os.stat raises ValueError)
+        raise GroundMotionInputError(f"{label}: AT2 file name {name!r} holds a NUL byte: expected a file name")
     root = folder.resolve()
     path = folder / name
     if Path(name).is_absolute() or root not in (path.resolve(), *path.resolve().parents):
@@ -159,9 +184,7 @@ def find_downloads(path: str | Path) -> list[Download]:
     found: list[Download] = []
     for f in sorted(path.rglob("*")):
         if f.is_file() and f.name == SEARCH_RESULTS:
-            found.append(
-                Download(label=str(f), text=f.read_text(encoding="utf-8-sig", errors="replace"), folder=f.parent)
-            )
+            found.append(Download(label=str(f), text=_read_search_results(f), folder=f.parent))
         elif f.is_file() and f.suffix.lower() == ".zip":
             found.extend(_zip_downloads(f))
     return found
@@ -180,6 +203,9 @@ def _zip_downloads(archive: Path) -> list[Download]:
     try:
         with zipfile.ZipFile(archive) as zf:
             names = sorted(n for n in zf.namelist() if PurePosixPath(n).name == SEARCH_RESULTS)
+            for n in names:  # the sizes the archive declares: reading stops at them (a CRC error beyond)
+                if zf.getinfo(n).file_size > MAX_SEARCH_RESULTS_BYTES:
+                    raise _too_large(f"{archive}:{n}", zf.getinfo(n).file_size, " unpacks to")
             out = [
                 Download(
                     label=f"{archive}:{n}",
@@ -189,6 +215,8 @@ def _zip_downloads(archive: Path) -> list[Download]:
                 )
                 for n in names
             ]
+    except GroundMotionInputError:
+        raise
     except ZIP_ERRORS as exc:
         raise GroundMotionInputError(
             f"{archive}: not a readable zip file ({_reason(exc)}): expected a PEER download"
@@ -205,7 +233,11 @@ def _clean(text: str | None) -> str:
 
 def parse_search_results(download: Download) -> list[tuple[int, dict[str, str]]]:
     """``(line, row)`` per record of the metadata section; ``row`` keyed like ``metadata.csv``."""
-    lines = download.text.splitlines()
+    # lines as a CSV reader counts them (LF, CR LF or CR): str.splitlines would also break at a form feed,
+    # a vertical tab or \u2028 and shift the line numbers of the messages
+    lines = re.split(r"\r\n|\r|\n", download.text)
+    if lines[-1] == "":
+        lines.pop()
     start = next((i for i, line in enumerate(lines) if line.strip().strip(",").strip() == SECTION), None)
     if start is None:
         raise GroundMotionInputError(

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import xarray as xr
 
+from dcfpb.ground_motions import fema, nga_west2, peer
 from dcfpb.ground_motions.availability import availability_rows, to_csv, to_markdown
 from dcfpb.ground_motions.catalogue import (
     build_catalogue,
@@ -20,7 +21,7 @@ from dcfpb.ground_motions.catalogue import (
     open_catalogue,
     write_catalogue,
 )
-from dcfpb.ground_motions.config import merge_config
+from dcfpb.ground_motions.config import band_problem, merge_config
 from dcfpb.ground_motions.errors import GroundMotionInputError
 from dcfpb.ground_motions.fema import fema_version, load_fema_pairs
 from dcfpb.ground_motions.nga_west2 import load_nga_west2_pairs
@@ -31,8 +32,13 @@ SOURCES = ("fema_p695", "nga_west2", "peer")
 
 def build_source(cfg: dict, source: str = "fema_p695") -> xr.Dataset:
     """Catalogue dataset of one source: ``fema_p695`` (embedded), ``nga_west2`` (the shipped thesis records,
-    ingest.nga_west2_dir, metadata from the thesis tables) or ``peer`` (the user's downloads, ingest.peer_dir)."""
+    ingest.nga_west2_dir, metadata from the thesis tables) or ``peer`` (the user's downloads, ingest.peer_dir).
+
+    GroundMotionInputError before any record is read for bands that are empty or overlap (``band_problem``)."""
     cfg = merge_config(cfg)
+    problem = band_problem(cfg)
+    if problem is not None:
+        raise GroundMotionInputError(f"config {problem}")
     if source == "fema_p695":
         pairs = load_fema_pairs(cfg["fema_sets"])
         attrs = {
@@ -64,8 +70,40 @@ def build_source(cfg: dict, source: str = "fema_p695") -> xr.Dataset:
     return build_catalogue(pairs, cfg, attrs)
 
 
+def source_inputs(cfg: dict, source: str = "fema_p695") -> list[tuple[str, Path]]:
+    """(label, path) of every file ``build_source(cfg, source)`` reads, as its reader finds them, before
+    any record is read (a folder stands for every file below it); label ``source <name>``.
+
+    What an output must not be: ``run_ingest`` (and ``dcfpb gm ingest``) refuse an output that is,
+    or links to, one of them.  GroundMotionInputError for an unknown source or a file list that
+    cannot be read.
+    """
+    cfg = merge_config(cfg)
+    if source == "fema_p695":
+        files = fema.input_files(cfg["fema_sets"])
+    elif source == "nga_west2":
+        files = nga_west2.input_files(cfg["nga_west2_dir"], cfg["thesis_tables_dir"])
+    elif source == "peer":
+        files = peer.input_files(cfg["peer_dir"], cfg["peer_metadata"])
+    else:
+        raise GroundMotionInputError(f"ground-motion source {source!r}: expected one of {list(SOURCES)}")
+    return [(f"source {source}", Path(f)) for f in files]
+
+
+def check_not_an_input(out: str | os.PathLike, cfg: dict, source: str, label: str = "output") -> None:
+    """OutputPathError (``dcfpb.audit.provenance``) if ``out`` is, or links to, a file ``source`` reads."""
+    from dcfpb.audit.provenance import check_distinct
+
+    check_distinct([(label, out)], source_inputs(cfg, source))
+
+
 def run_ingest(cfg: dict, out_nc: str, source: str = "fema_p695") -> dict[str, int]:
-    """Build the catalogue of ``source`` and write it to ``out_nc`` (netCDF); returns counts per class."""
+    """Build the catalogue of ``source`` and write it to ``out_nc`` (netCDF); returns counts per class.
+
+    An ``out_nc`` that is one of the source's own files (``source_inputs``) is refused before any
+    record is read.
+    """
+    check_not_an_input(out_nc, cfg, source)
     ds = build_source(cfg, source)
     write_catalogue(ds, out_nc)
     return class_counts(catalogue_rows(ds))

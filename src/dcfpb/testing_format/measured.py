@@ -13,6 +13,11 @@ saying so.
 
 Units given in a ``units`` attribute are honoured for the obvious
 alternatives (N for kN, m for mm) and rejected otherwise.
+
+A test whose numbers cannot be a sliding test in these units is refused naming the likely unit mistake,
+through ``dcfpb.bearing.bounds``: the sampling step, duration and peak slider velocity (time in ms), the
+peak displacement (in mm labelled m; beyond the plate radius ``Rs_mm``), the force ratio, the vertical load
+and the contact pressure over the slider's area.  Only regular files are opened (a FIFO is refused by name).
 """
 
 from __future__ import annotations
@@ -20,6 +25,8 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
+import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -104,6 +111,32 @@ def _convert(path, name: str, values: np.ndarray, units: str | None) -> np.ndarr
     if units not in table:
         raise _fail(path, f"variable {name!r} has units {units!r}; expected {expected!r} (or one of {sorted(table)})")
     return values * table[units]
+
+
+def _kind(mode: int) -> str:
+    """What a file that is no regular file is, for a message."""
+    for test, name in (
+        (stat.S_ISDIR, "a directory"),
+        (stat.S_ISFIFO, "a FIFO"),
+        (stat.S_ISSOCK, "a socket"),
+        (stat.S_ISCHR, "a character device"),
+        (stat.S_ISBLK, "a block device"),
+    ):
+        if test(mode):
+            return name
+    return "not a plain file"
+
+
+def _regular(path, what: str = "a test file (.nc, or .csv with its .json sidecar)") -> None:
+    """MeasuredTestError unless ``path`` (links followed) is a regular file: a FIFO would block the read forever."""
+    try:
+        mode = os.stat(path).st_mode
+    except FileNotFoundError:
+        raise MeasuredTestError(f"{path}: no such file or directory") from None
+    except OSError as exc:
+        raise MeasuredTestError(f"{path}: cannot read ({exc.strerror or exc}); expected {what}") from None
+    if not stat.S_ISREG(mode):
+        raise MeasuredTestError(f"{path}: not a regular file ({_kind(mode)}); expected {what}")
 
 
 def _where(i: int, lines) -> str:
@@ -235,6 +268,8 @@ def _build(path, arrays: dict, units: dict, attrs: dict, lines=None) -> Measured
         data,
         _attr(path, attrs, "T0_C", float),
         {"slider_diameter_mm": phi, "Rs_mm": rs, "mu0": _attr(path, attrs, "mu0", float)},
+        t,
+        lines,
     )
     return MeasuredTest(
         test_id=test_id,
@@ -258,33 +293,43 @@ def _build(path, arrays: dict, units: dict, attrs: dict, lines=None) -> Measured
 
 
 # A displacement-controlled sliding test moves the slider by millimetres to hundreds of millimetres;
-# below this peak the record is more likely in metres than a test at all.
+# below this peak the record is more likely in metres than a test at all (dcfpb.bearing.bounds "test_travel_mm").
 MIN_PEAK_DISPLACEMENT_MM = 1.0
 # Horizontal force of a friction pendulum over its vertical load: mu + u/R, below about 0.5 in any
 # real test and below 2 for any mu < 1 and u < R; a factor 1000 (N labelled kN) is far outside.
 FORCE_RATIO_RANGE = (0.002, 2.0)
+VELOCITY_WINDOW_S = 0.02
+"""The slider velocity is taken over ~20 ms (never less than one step): sensor noise of a sample rate of
+10 kHz would otherwise read as metres per second, while a sine test's peak loses < 0.1 %."""
 
 
 ATTR_BOUNDS = {"slider_diameter_mm": "phi_mm", "Rs_mm": "Rs_mm", "mu0": "mu0"}  # attribute -> dcfpb.bearing.bounds
 
 
-def _check_plausible(path, data: dict, T0_C: float | None, bounded: dict | None = None) -> None:
-    """Refuse a test whose numbers cannot be a sliding test in the stated units (mm, kN, degC).
+def _check_plausible(
+    path, data: dict, T0_C: float | None, bounded: dict | None = None, t: np.ndarray | None = None, lines=None
+) -> None:
+    """Refuse a test whose numbers cannot be a sliding test in the stated units (mm, kN, degC, s).
 
     ``bounded``: {attribute: value} of the attributes that are quantities of ``dcfpb.bearing.bounds`` (``ATTR_BOUNDS``).
+    ``t``: the sample times (s; validated by ``_check_time``): the sampling step, the duration and the slider's
+    peak velocity are checked against ``dcfpb.bearing.bounds`` too (time in ms slows a test 1000 times).
+    Then the peak displacement (beyond the plate radius ``Rs_mm``, a DCFP cannot travel), the vertical load and
+    the contact pressure (load over the slider's area, when ``slider_diameter_mm`` is given).
     """
     from ..bearing.bounds import BoundError, check
 
+    def bound(name: str, quantity: str, value: float) -> None:
+        try:  # a measured test has no --allow-implausible: its own numbers say another unit
+            check(name, quantity, value, override=None)
+        except BoundError as exc:
+            raise _fail(path, str(exc)) from None
+
+    bounded = bounded or {}
     if T0_C is not None:
-        try:
-            check(f"attribute 'T0_C'={T0_C:g}", "T0_c", T0_C, override=None)
-        except BoundError as exc:
-            raise _fail(path, str(exc)) from None
-    for name, value in (bounded or {}).items():
-        try:  # geometry in m or mu0 in per cent: the file's own numbers say another unit
-            check(f"attribute {name!r}", ATTR_BOUNDS[name], value, override=None)
-        except BoundError as exc:
-            raise _fail(path, str(exc)) from None
+        bound(f"attribute 'T0_C'={T0_C:g}", "T0_c", T0_C)
+    for name, value in bounded.items():
+        bound(f"attribute {name!r}", ATTR_BOUNDS[name], value)  # geometry in m or mu0 in per cent
     peak_u = float(max(np.max(np.abs(data["ux"])), np.max(np.abs(data["uy"]))))
     if peak_u == 0.0:
         raise _fail(path, "no imposed motion: 'ux' and 'uy' are zero throughout; expected the slider's displacement")
@@ -294,6 +339,14 @@ def _check_plausible(path, data: dict, T0_C: float | None, bounded: dict | None 
             f"peak displacement {peak_u:.3g} mm is below {MIN_PEAK_DISPLACEMENT_MM:g} mm: is the displacement "
             "in m? expected 'ux', 'uy' in mm",
         )
+    rs = bounded.get("Rs_mm")
+    if rs is not None and peak_u > rs:
+        raise _fail(
+            path,
+            f"peak displacement {peak_u:.4g} mm is beyond the plate radius Rs_mm {rs:g} mm, which no friction "
+            "pendulum can travel: is the displacement in micrometres, or in mm labelled m? expected 'ux', 'uy' in mm",
+        )
+    bound("peak displacement of 'ux', 'uy'", "test_travel_mm", peak_u)
     ratio = float(max(np.max(np.abs(data["Fx"])), np.max(np.abs(data["Fy"]))) / np.median(data["N"]))
     lo, hi = FORCE_RATIO_RANGE
     if ratio > hi:
@@ -308,11 +361,44 @@ def _check_plausible(path, data: dict, T0_C: float | None, bounded: dict | None 
             f"peak horizontal force is {ratio:.2g} of the vertical load (below {lo:g}): is 'N' in N labelled kN? "
             "expected 'Fx', 'Fy' and 'N' all in kN",
         )
+    if t is not None:
+        _check_rates(path, data, t, lines, bound)
+    load = float(np.median(data["N"]))
+    phi = bounded.get("slider_diameter_mm")
+    if phi is not None:
+        pressure = 1e3 * load / (math.pi * phi**2 / 4.0)  # kN over mm2 -> N/mm2 = MPa
+        bound(
+            f"contact pressure (median 'N' {load:.4g} kN over the area of slider_diameter_mm {phi:g} mm)",
+            "test_pressure_mpa",
+            pressure,
+        )
+    bound("median vertical load 'N'", "test_load_kN", load)
+
+
+def _check_rates(path, data: dict, t: np.ndarray, lines, bound) -> None:
+    """Sampling step, duration and peak slider velocity of a test within ``dcfpb.bearing.bounds`` (time in s)."""
+    from ..bearing.bounds import BOUNDS
+
+    dt = float(np.median(np.diff(t)))
+    bound("'time' sampling step", "test_step_s", dt)
+    bound("'time' duration (last minus first sample)", "test_duration_s", float(t[-1]) - float(t[0]))
+    k = int(min(t.size - 1, max(1, round(VELOCITY_WINDOW_S / dt))))
+    du = np.hypot(data["ux"][k:] - data["ux"][:-k], data["uy"][k:] - data["uy"][:-k])
+    speed = du / (t[k:] - t[:-k])
+    i = int(np.argmax(speed))
+    peak = float(speed[i])
+    if peak == 0.0:
+        raise _fail(path, "no imposed motion: 'ux' and 'uy' never change; expected the slider's displacement")
+    name = "peak slider velocity"
+    if peak > BOUNDS["test_velocity_mm_s"].plausible[1]:
+        name += f" (from {_where(i, lines)} to {_where(i + k, lines)})"
+    bound(name, "test_velocity_mm_s", peak)
 
 
 def _read_netcdf(path: Path) -> list[MeasuredTest]:
     import xarray as xr
 
+    _regular(path)  # the netCDF library would block on a FIFO, deaf to SIGTERM
     try:
         ds = xr.open_dataset(path, decode_times=False, engine="netcdf4")
     except Exception as exc:  # netCDF4/HDF5 raise many types
@@ -367,8 +453,11 @@ def _json_constant(name: str):
 def _read_csv(path: Path) -> list[MeasuredTest]:
     import pandas as pd
 
+    _regular(path)
     side = [path.with_suffix(".json"), path.with_name(path.name + ".json")]
-    meta_path = next((p for p in side if p.is_file()), None)
+    meta_path = next((p for p in side if p.exists()), None)
+    if meta_path is not None:
+        _regular(meta_path, "the test's JSON sidecar (a regular file)")
     if meta_path is None:
         raise _fail(path, f"CSV needs a JSON sidecar with the attributes ({side[0].name} or {side[1].name})")
     try:
@@ -400,7 +489,8 @@ def _read_csv(path: Path) -> list[MeasuredTest]:
     units = dict(raw_units)
     arrays = {c: df[c].to_numpy() for c in df.columns if c in _EXPECTED_UNIT}
     # 1-based file line of each data row (pandas skips blank lines; the header is the first non-blank one)
-    text = path.read_text(encoding="utf-8", errors="replace").splitlines()
+    # lines as pandas counts them (LF, CR LF or CR; str.splitlines would also break at a form feed or \u2028)
+    text = re.split(r"\r\n|\r|\n", path.read_text(encoding="utf-8", errors="replace"))
     lines = [f"line {k}" for k, line in enumerate(text, 1) if line.strip()][1:]
     if len(lines) != len(df):
         lines = [f"data row {k} (after the header)" for k in range(1, len(df) + 1)]
@@ -408,6 +498,11 @@ def _read_csv(path: Path) -> list[MeasuredTest]:
 
 
 def _files(paths) -> list[Path]:
+    """The test files named or held by ``paths``: regular files only, each checked before anything opens it.
+
+    A FIFO, socket or device (named, or named ``*.nc`` / ``*.csv`` in a folder) is refused by name: opening it
+    would block forever (the netCDF library even ignores SIGTERM there).
+    """
     out = []
     for p in paths:
         p = Path(p)
@@ -415,11 +510,12 @@ def _files(paths) -> list[Path]:
             found = sorted(q for q in p.iterdir() if q.suffix.lower() in (".nc", ".csv"))
             if not found:
                 raise MeasuredTestError(f"{p}: directory holds no .nc or .csv test files")
+            for q in found:
+                _regular(q)
             out.extend(found)
-        elif p.is_file():
-            out.append(p)
         else:
-            raise MeasuredTestError(f"{p}: no such file or directory")
+            _regular(p)
+            out.append(p)
     return out
 
 
