@@ -9,17 +9,17 @@ single line on stderr with exit code 2.
 
 from __future__ import annotations
 
-import argparse
-import importlib
 import math
 import os
-import pkgutil
 import sys
-from pathlib import Path
+from typing import TYPE_CHECKING
 
-from ..bearing.bounds import BOUNDS, BoundError
-from ..bearing.bounds import check as _check_bound
-from ..bearing.constants import ABSOLUTE_ZERO_C
+if TYPE_CHECKING:
+    import argparse
+    from pathlib import Path
+
+# This module imports nothing heavy at the top (dcfpb.bearing.bounds is read on first use): the console
+# script imports it before ``main`` runs, and a Ctrl-C is handled from the first line of ``main`` on.
 
 MIN_ANALYSIS_STEPS = 10
 """Fewest analysis steps a response analysis may have."""
@@ -27,14 +27,24 @@ MIN_ANALYSIS_STEPS = 10
 MAX_ANALYSIS_STEPS = 4_000_000
 """Most analysis steps one command runs (10 000 s at 0.0025 s; about 0.6 GB of histories)."""
 
-MAX_PGA_G = BOUNDS["pga_g"].plausible[1]
-"""Largest plausible peak ground acceleration, g (recorded ground motions stay below about 4 g)."""
+PLAUSIBLE_MAXIMA = {"MAX_PGA_G": "pga_g", "MAX_PGV_MM_S": "pgv_mm_s", "MAX_RECORD_STEP_S": "dt_s"}
+"""Module constants that are the upper end of a plausible range of ``dcfpb.bearing.bounds.BOUNDS``:
+``MAX_PGA_G``, the largest plausible peak ground acceleration, g (recorded ground motions stay below about
+4 g); ``MAX_PGV_MM_S``, the largest plausible peak ground velocity, mm/s (recorded ground motions stay below
+about 3000 mm/s); ``MAX_RECORD_STEP_S``, the coarsest plausible sampling step of an accelerogram, s (PEER
+and K-NET records: 0.005-0.02 s)."""
 
-MAX_PGV_MM_S = BOUNDS["pgv_mm_s"].plausible[1]
-"""Largest plausible peak ground velocity, mm/s (recorded ground motions stay below about 3000 mm/s)."""
 
-MAX_RECORD_STEP_S = BOUNDS["dt_s"].plausible[1]
-"""Coarsest plausible sampling step of an accelerogram, s (PEER and K-NET records: 0.005-0.02 s)."""
+def _plausible_max(quantity: str) -> float:
+    from ..bearing.bounds import BOUNDS
+
+    return BOUNDS[quantity].plausible[1]
+
+
+def __getattr__(name: str):
+    if name in PLAUSIBLE_MAXIMA:
+        return _plausible_max(PLAUSIBLE_MAXIMA[name])
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 class UserError(Exception):
@@ -52,6 +62,8 @@ def require_positive(flag: str, value, allow_zero: bool = False) -> None:
 
 def require_temperature(flag: str, value) -> None:
     """UserError unless ``value`` is a finite temperature above absolute zero (degC)."""
+    from ..bearing.constants import ABSOLUTE_ZERO_C
+
     if not math.isfinite(value):
         raise UserError(f"{flag} must be a finite temperature in degC, got {value}")
     if value <= ABSOLUTE_ZERO_C:
@@ -64,6 +76,9 @@ def require_bound(flag: str, quantity: str, value, allow_implausible: bool = Fal
     Outside the hard limits: refused; outside the plausible range: refused naming the likely unit
     mistake unless ``allow_implausible`` (``--allow-implausible``).
     """
+    from ..bearing.bounds import BoundError
+    from ..bearing.bounds import check as _check_bound
+
     try:
         _check_bound(flag, quantity, value, allow_implausible)
     except BoundError as exc:
@@ -108,14 +123,38 @@ def require_distinct(outputs, inputs=()) -> None:
         raise UserError(str(exc)) from None
 
 
+def csv_sidecars(spec) -> list[Path]:
+    """Every JSON sidecar name the measured-test reader accepts for the CSV test ``spec``, in the order it
+    looks for them (``dcfpb.testing_format.measured``: ``T01.json``, then ``T01.csv.json``)."""
+    from pathlib import Path
+
+    p = Path(spec)
+    return [p.with_suffix(".json"), p.with_name(p.name + ".json")]
+
+
 def measured_test_inputs(flag: str, specs) -> list[tuple[str, str]]:
-    """(flag, path) of every file a list of measured-test arguments reads (a CSV's JSON sidecar too)."""
+    """(flag, path) of every file a list of measured-test arguments reads (each JSON sidecar name a CSV's
+    reader accepts too; a directory stands for every file below it)."""
     out = []
     for spec in specs or []:
         out.append((flag, spec))
         if str(spec).lower().endswith(".csv"):
-            out.append((flag, str(Path(spec).with_suffix(".json"))))
+            out += [(flag, str(side)) for side in csv_sidecars(spec)]
     return out
+
+
+def measured_test_files(tests) -> list[str]:
+    """The files a list of read measured tests came from: each test's file and, for a CSV, the sidecar read."""
+    files = []
+    for t in tests:
+        if not t.source_path:
+            continue
+        files.append(str(t.source_path))
+        if str(t.source_path).lower().endswith(".csv"):
+            side = next((p for p in csv_sidecars(t.source_path) if p.exists()), None)
+            if side is not None:
+                files.append(str(side))
+    return sorted(set(files))
 
 
 def require_unique(flag: str, values) -> None:
@@ -140,7 +179,14 @@ def require_analysis_steps(dt_flag: str, dt_s: float, n_values: int, dt_input_s:
     ``source`` names the record in the message.
     """
     duration = (n_values - 1) * dt_input_s
-    n_steps = int(math.floor(duration / dt_s + 1e-9)) + 1
+    ratio = duration / dt_s
+    if not math.isfinite(ratio):  # a step of a few 1e-324 s: too many steps to count (no integer)
+        raise UserError(
+            f"{dt_flag} {dt_s:g} s gives more analysis steps over the {duration:g} s of {source} than a number "
+            f"can hold; expected at most {MAX_ANALYSIS_STEPS} steps (a step of at least "
+            f"{duration / (MAX_ANALYSIS_STEPS - 1):.4g} s)"
+        )
+    n_steps = int(math.floor(ratio + 1e-9)) + 1
     if n_steps < MIN_ANALYSIS_STEPS:
         raise UserError(
             f"{dt_flag} {dt_s:g} s gives {n_steps} analysis step(s) over the {duration:g} s of "
@@ -155,7 +201,8 @@ def require_analysis_steps(dt_flag: str, dt_s: float, n_values: int, dt_input_s:
         )
     if n_steps > MAX_ANALYSIS_STEPS:
         raise UserError(
-            f"{source}: {n_values} values at {dt_input_s:g} s last {duration:g} s, {n_steps} analysis "
+            f"{source}: {n_values} values at {dt_input_s:g} s last {duration:g} s, "
+            f"{n_steps if n_steps < 10**12 else f'{float(n_steps):.4g}'} analysis "
             f"steps at {dt_flag} {dt_s:g} s; expected at most {MAX_ANALYSIS_STEPS} steps "
             f"({MAX_ANALYSIS_STEPS * dt_s:g} s at this step): check the record step (s)"
         )
@@ -164,28 +211,44 @@ def require_analysis_steps(dt_flag: str, dt_s: float, n_values: int, dt_input_s:
 
 def require_plausible_pga(source: str, pga_g: float, allow: bool) -> None:
     """UserError if the peak ground acceleration ``pga_g`` (g) exceeds MAX_PGA_G, unless ``allow``."""
-    if pga_g > MAX_PGA_G and not allow:
+    max_pga_g = _plausible_max("pga_g")
+    if pga_g > max_pga_g and not allow:
         raise UserError(
-            f"{source}: PGA {pga_g:.4g} g is above {MAX_PGA_G:g} g (recorded ground motions stay "
+            f"{source}: PGA {pga_g:.4g} g is above {max_pga_g:g} g (recorded ground motions stay "
             "below about 4 g); expected accelerations in g (check the units), or pass "
             "--allow-implausible"
         )
 
 
+def require_representable_pga(source: str, pga_g: float) -> None:
+    """UserError if a record of peak acceleration ``pga_g`` (g) has accelerations no float holds in mm/s2
+    (the kernels' unit): checked before any run, also with --allow-implausible. ``source`` names the record
+    (and the --pgv it was scaled to)."""
+    from ..bearing.constants import G_MM_S2
+
+    if not math.isfinite(pga_g * G_MM_S2):
+        raise UserError(
+            f"{source}: PGA {pga_g:.4g} g is not a finite number in mm/s2 (beyond the floating-point range); "
+            "expected accelerations in g (a PGV in mm/s)"
+        )
+
+
 def require_plausible_step(flag: str, dt_s: float, allow: bool) -> None:
     """UserError if a record's sampling step ``dt_s`` (s) exceeds MAX_RECORD_STEP_S, unless ``allow``."""
-    if dt_s > MAX_RECORD_STEP_S and not allow:
+    max_step_s = _plausible_max("dt_s")
+    if dt_s > max_step_s and not allow:
         raise UserError(
-            f"{flag} {dt_s:g} s is coarser than {MAX_RECORD_STEP_S:g} s (accelerograms are sampled at "
+            f"{flag} {dt_s:g} s is coarser than {max_step_s:g} s (accelerograms are sampled at "
             "0.005-0.02 s); expected the record's sampling step in s, or pass --allow-implausible"
         )
 
 
 def require_plausible_pgv(flag: str, pgv_mm_s, allow: bool) -> None:
     """UserError if the target PGV ``pgv_mm_s`` (mm/s) exceeds MAX_PGV_MM_S, unless ``allow`` or None."""
-    if pgv_mm_s is not None and pgv_mm_s > MAX_PGV_MM_S and not allow:
+    max_pgv = _plausible_max("pgv_mm_s")
+    if pgv_mm_s is not None and pgv_mm_s > max_pgv and not allow:
         raise UserError(
-            f"{flag} {pgv_mm_s:g} mm/s is above {MAX_PGV_MM_S:g} mm/s (recorded ground motions "
+            f"{flag} {pgv_mm_s:g} mm/s is above {max_pgv:g} mm/s (recorded ground motions "
             "stay below about 3000 mm/s); expected a PGV in mm/s, or pass --allow-implausible"
         )
 
@@ -240,22 +303,103 @@ def _non_finite(obj, where: str = ""):
     return None
 
 
-def emit_json(obj, indent: int | None = None) -> None:
+def implausible_inputs(values) -> list[str]:
+    """``"FLAG VALUE"`` of each (flag, quantity, value) outside the plausible range of ``quantity``
+    (``dcfpb.bearing.bounds``): the values ``--allow-implausible`` let through, the likely cause of a
+    result that is not a finite number."""
+    from ..bearing.bounds import BOUNDS, BoundError
+    from ..bearing.bounds import check as _check_bound
+
+    out = []
+    for flag, quantity, value in values:
+        if value is None:
+            continue
+        try:
+            _check_bound(flag, quantity, value, False)
+        except BoundError:
+            unit = BOUNDS[quantity].unit
+            out.append(f"{flag} {value:g}" + (f" {unit}" if unit else ""))
+    return out
+
+
+def overflow_error(exc: ArithmeticError, culprits=()) -> UserError:
+    """The UserError of a computation that overflowed (OverflowError, ZeroDivisionError, ...): no result,
+    naming ``culprits`` (the inputs that led there, e.g. ``implausible_inputs``) or the inputs."""
+    reason = exc.args[-1] if exc.args and isinstance(exc.args[-1], str) else type(exc).__name__
+    return UserError(
+        f"the computation overflowed ({reason}): {_who(culprits)} outside the model's range; nothing printed"
+    )
+
+
+def require_finite_result(obj, culprits=(), what: str = "the result") -> None:
+    """UserError when a number in the result ``obj`` is NaN or infinite (no result: the inputs led outside
+    the model's range); ``culprits`` names the inputs that led there (e.g. ``implausible_inputs``)."""
+    hit = _non_finite(obj)
+    if hit is None:
+        return
+    key, value = hit
+    raise UserError(
+        f"{what} {key} is {value}: not a finite number ({_who(culprits)} outside the model's range; nothing printed)"
+    )
+
+
+def require_finite_bearing(model, culprits=()) -> None:
+    """UserError, before any run, if a derived quantity of the bearing ``model`` (contact area, vertical
+    load, mass, pendulum stiffness, period) overflows or is not a finite number (e.g. --phi 1e300 with
+    --allow-implausible); ``culprits`` as ``require_finite_result``."""
+    try:
+        derived = {
+            "contact area (mm2)": model.area_mm2,
+            "vertical load (N)": model.vertical_load_n,
+            "mass": model.mass,
+            "pendulum stiffness (N/mm)": model.pendulum_stiffness_n_mm,
+            "period Tb (s)": model.Tb_s,
+        }
+    except ArithmeticError as exc:
+        raise overflow_error(exc, culprits) from None
+    require_finite_result(derived, culprits, what="the bearing's")
+
+
+def require_finite_histories(ds, culprits=()) -> None:
+    """UserError when a float history of the dataset ``ds`` holds a NaN or infinite value after its first
+    sample (a run that left the floating-point range: the first sample may be undefined, e.g. mu at rest);
+    ``culprits`` as ``require_finite_result``."""
+    import numpy as np
+
+    for name, var in ds.data_vars.items():
+        values = np.asarray(var.values)
+        if values.dtype.kind != "f" or values.size < 2:
+            continue
+        bad = np.flatnonzero(~np.isfinite(values[1:]))
+        if bad.size:
+            raise UserError(
+                f"the history {name} is {values[bad[0] + 1]} at sample {bad[0] + 1}: not a finite number "
+                f"({_who(culprits)} outside the model's range; nothing printed or written)"
+            )
+
+
+def _who(culprits) -> str:
+    """Subject of a sentence naming the inputs that led outside the model's range."""
+    if not culprits:
+        return "the inputs lead"
+    verb = "leads" if len(culprits) == 1 else "lead"
+    return f"{', '.join(culprits)} (let through by --allow-implausible) {verb}"
+
+
+def emit_json(obj, indent: int | None = None, culprits=()) -> None:
     """Print a result as JSON; UserError instead when a number in it is not finite (NaN or infinite is no
-    valid JSON, and no result: the inputs led outside the model's range)."""
+    valid JSON, and no result: the inputs led outside the model's range; ``culprits`` as ``require_finite_result``)."""
     import json
 
-    hit = _non_finite(obj)
-    if hit is not None:
-        key, value = hit
-        raise UserError(
-            f"the result {key} is {value}: not a finite number (the inputs lead outside the model's range; "
-            "nothing printed)"
-        )
+    require_finite_result(obj, culprits)
     print(json.dumps(obj, indent=indent, allow_nan=False))
 
 
 def build_parser() -> argparse.ArgumentParser:
+    import argparse
+    import importlib
+    import pkgutil
+
     parser = argparse.ArgumentParser(prog="dcfpb", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
     for info in sorted(pkgutil.iter_modules(__path__), key=lambda m: m.name):
@@ -267,16 +411,43 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+INTERRUPTED = "dcfpb: interrupted (SIGINT)"
+"""The one line of a Ctrl-C (exit 130), the same as the signal handler's once it is installed."""
+
+
 def main(argv: list[str] | None = None) -> int:
-    from ..audit.provenance import OutputPathError, OutputSpaceError, exit_on_signal
+    """Run one command; exit code 0, 2 (bad input, one line), 1 (a full disk, one line), 130/143 (Ctrl-C/SIGTERM).
+
+    The signal handler (``exit_on_signal``: unfinished outputs removed, exit at once) covers the whole run,
+    the imports of every command module and the argument parsing included; a Ctrl-C before it is
+    installed (the first imports) ends the same way: one line, exit 130, no traceback.
+    """
+    try:
+        from ..audit.provenance import exit_on_signal
+
+        with exit_on_signal():
+            return _run(argv)
+    except KeyboardInterrupt:
+        try:
+            print(INTERRUPTED, file=sys.stderr, flush=True)
+        except OSError:  # stderr closed
+            pass
+        # CPython marks a KeyboardInterrupt raised inside string-exec'd code (the dataclasses and namedtuples
+        # built while modules import) as unhandled even when caught here, and ``python -m dcfpb`` would then
+        # die by SIGINT instead of exiting 130; every string exec resets that mark when it starts.
+        exec("")  # noqa: S102 - a constant empty string
+        return 130
+
+
+def _run(argv: list[str] | None) -> int:
+    from ..audit.provenance import OutputPathError, OutputSpaceError
     from ..audit.provenance.attributes import MissingAttributeError
     from ..bearing.bounds import BoundError
 
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        with exit_on_signal():  # Ctrl-C/SIGTERM: unfinished outputs removed, exit 130/143 at once
-            return int(args.func(args) or 0)
+        return int(args.func(args) or 0)
     except (UserError, OutputPathError, MissingAttributeError, BoundError) as exc:
         print(f"dcfpb {args.command}: error: {exc}", file=sys.stderr)
         return 2

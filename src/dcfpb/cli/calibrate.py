@@ -7,8 +7,21 @@ With --json stdout is exactly {"mu0": ..., "mu_n": ...}; errors exit 2.
 
 from __future__ import annotations
 
+import numpy as np
+
 from ..thesis import SPECIMEN
-from . import LAW_HELP, UserError, emit_json, read_law_arg, require_bound, require_positive, require_temperature
+from . import (
+    LAW_HELP,
+    UserError,
+    emit_json,
+    implausible_inputs,
+    overflow_error,
+    read_law_arg,
+    require_bound,
+    require_finite_result,
+    require_positive,
+    require_temperature,
+)
 
 
 def register(sub) -> None:
@@ -67,19 +80,33 @@ def run(args) -> int:
     hp = {**defaults_of("model"), **heat_partition_override(law_file)}["heat_partition"]
     from ..validation.calibrate import calibrate
 
-    try:
-        res = calibrate(
-            args.phi,
-            mu_n=args.mu_n,
-            mu0=args.mu0,
-            model=args.model,
-            T0_c=args.T0,
-            Rs_mm=args.Rs,
-            law=law,
-            heat_partition=hp,
+    culprits = implausible_inputs(
+        (
+            ("--mu-n", "mu_n", args.mu_n),
+            ("--mu0", "mu0", args.mu0),
+            ("--phi", "phi_mm", args.phi),
+            ("--Rs", "Rs_mm", args.Rs),
+            ("--T0", "T0_c", args.T0),
         )
+    )
+    try:
+        with np.errstate(over="ignore", invalid="ignore"):  # a result that is not finite is refused below
+            res = calibrate(
+                args.phi,
+                mu_n=args.mu_n,
+                mu0=args.mu0,
+                model=args.model,
+                T0_c=args.T0,
+                Rs_mm=args.Rs,
+                law=law,
+                heat_partition=hp,
+            )
+    except ArithmeticError as exc:  # OverflowError (e.g. the contact area of --phi 1e300), ZeroDivisionError
+        raise overflow_error(exc, culprits) from None
     except ValueError as exc:
         raise UserError(str(exc)) from None
+    # no NaN or infinity printed, as text or as JSON
+    require_finite_result({k: res[k] for k in ("mu0", "mu_n", "mu_e", "mu_f")}, culprits)
     if args.json:
         emit_json({"mu0": res["mu0"], "mu_n": res["mu_n"]})
     else:

@@ -16,12 +16,17 @@ from . import (
     UserError,
     add_analysis_step,
     emit_json,
+    implausible_inputs,
+    overflow_error,
     read_law_arg,
     require_analysis_steps,
     require_bound,
+    require_finite_bearing,
+    require_finite_result,
     require_plausible_pga,
     require_plausible_pgv,
     require_positive,
+    require_representable_pga,
 )
 
 MAIN_KEYS = ("d1D_mm", "dVxy_mm", "dTxy_mm", "d2D_mm", "etaV", "etaT", "eta0C", "bT", "bv", "bmu")
@@ -158,19 +163,26 @@ def run(args) -> int:
         rec = load_record(args.record, args.catalogue)
     except (ValueError, KeyError, FileNotFoundError, OSError) as exc:
         raise UserError(f"--record {args.record}: {exc}") from None
-    model, mu0_info = _bearing(args)
+    try:
+        model, mu0_info = _bearing(args)
+    except ArithmeticError as exc:  # OverflowError: e.g. the contact area of --phi 1e300
+        raise overflow_error(exc, _implausible(args)) from None
+    require_finite_bearing(model, _implausible(args))
     factor, c1, c2 = scale_to_pgv(rec, args.pgv)
     require_analysis_steps("--dt", args.dt, len(c1), rec.dt_s, f"--record {rec.rsn}")
-    require_plausible_pga(
-        f"--record {rec.rsn} scaled to --pgv {args.pgv:g} mm/s",
-        max(float(np.max(np.abs(c))) for c in (c1, c2)),
-        args.allow_implausible,
-    )
+    pga_g = max(float(np.max(np.abs(c))) for c in (c1, c2))
+    scaled = f"--record {rec.rsn} scaled to --pgv {args.pgv:g} mm/s"
+    require_plausible_pga(scaled, pga_g, args.allow_implausible)
+    require_representable_pga(f"{scaled} (x{factor:.4g})", pga_g)
     print(
         f"dcfpb decompose: RSN {rec.rsn} scaled x{factor:.4g} (C1 PGV {args.pgv:g} mm/s), four runs ...",
         file=sys.stderr,
     )
-    res = decompose(c1, c2, rec.dt_s, model, args.dt, args.peak_window)
+    try:
+        with np.errstate(over="ignore", invalid="ignore"):  # a result that is not finite is refused below
+            res = decompose(c1, c2, rec.dt_s, model, args.dt, args.peak_window)
+    except ArithmeticError as exc:
+        raise overflow_error(exc, _implausible(args)) from None
     out = {
         "record": rec.rsn,
         "pgv_mm_s": args.pgv,
@@ -185,8 +197,23 @@ def run(args) -> int:
         "phi_mm": model.phi_mm,
         "dt_s": args.dt,
     }
+    # no NaN or infinity printed, as a table or as JSON: refused naming the inputs that led there
+    require_finite_result(out, _implausible(args))
     if args.json:
         emit_json(out)
         return 0
     _print_result(rec, args, factor, model, out)
     return 0
+
+
+def _implausible(args) -> list[str]:
+    """The options outside their plausible range (let through by --allow-implausible)."""
+    return implausible_inputs(
+        (
+            ("--pgv", "pgv_mm_s", args.pgv),
+            ("--phi", "phi_mm", args.phi),
+            ("--Rs", "Rs_mm", args.Rs),
+            ("--mu0", "mu0", args.mu0),
+            ("--mu-n", "mu_n", args.mu_n),
+        )
+    )

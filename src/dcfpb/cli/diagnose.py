@@ -12,7 +12,7 @@ import json
 import logging
 import sys
 
-from . import UserError, measured_test_inputs, require_distinct, require_output
+from . import UserError, measured_test_files, measured_test_inputs, require_distinct, require_output
 
 
 def register(sub) -> None:
@@ -63,6 +63,8 @@ def run(args) -> int:
     log = logging.getLogger("dcfpb.diagnose")
     from pathlib import Path
 
+    from ..audit.provenance import sidecar_path
+
     report = require_output("--report", args.report)
     figures = (
         []
@@ -70,14 +72,23 @@ def run(args) -> int:
         else [("--report", report.with_name(f"{report.stem}_{k}.png")) for k in ("residual", "ranking", "axes")]
     )
     outputs = [("--report", args.report), *figures]
-    sidecars = [(flag, f"{p}.provenance.json") for flag, p in outputs]
-    require_distinct([*outputs, *sidecars], [*measured_test_inputs("TESTS", args.tests), ("--baseline", args.baseline)])
+    sidecars = [(flag, sidecar_path(p)) for flag, p in outputs]
+    for flag, p in [*figures, *sidecars]:  # every file the report writes, not only the report: before any work
+        require_output(flag, p)
+    test_inputs = measured_test_inputs("TESTS", args.tests)
+    require_distinct([*outputs, *sidecars], [*test_inputs, ("--baseline", args.baseline)])
     if Path(args.baseline).is_dir():
         raise UserError(f"--baseline {args.baseline}: is a directory; expected a YAML baseline file")
     try:
         baseline = load_baseline(args.baseline)  # a small file: checked before the tests are read
+    except BaselineError as exc:
+        raise UserError(str(exc)) from None
+    # the baseline's law file (relative to the baseline) is an input too
+    law_input = [(f"--baseline {args.baseline} law:", baseline.law_file)] if baseline.law_file else []
+    require_distinct([*outputs, *sidecars], law_input)
+    try:
         tests = load_tests(args.tests)
-    except (MeasuredTestError, BaselineError) as exc:
+    except MeasuredTestError as exc:
         raise UserError(str(exc)) from None
     cands = [c.strip() for c in args.candidates.split(",")] if args.candidates else None
     log.info(
@@ -91,8 +102,9 @@ def run(args) -> int:
         if "candidate" in str(exc):
             raise UserError(str(exc)) from None
         raise
-    paths = [t.source_path for t in tests]
-    report = write_report(result, args.report, inputs=sorted(set(paths)), figures=not args.no_figures)
+    # what the report depends on: the tests with their sidecars, the baseline and its law file
+    inputs = [*measured_test_files(tests), args.baseline, *(p for _, p in law_input)]
+    report = write_report(result, args.report, inputs=list(dict.fromkeys(inputs)), figures=not args.no_figures)
     log.info("report %s", report)
     out = finite_json(json_result(result, report))
     if args.json:

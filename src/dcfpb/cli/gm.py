@@ -218,9 +218,13 @@ def cmd_show(args) -> int:
     return 0
 
 
+SOURCE_LABELS = {"peer": "--peer-dir", "nga_west2": "--source nga_west2", "fema_p695": "--source fema_p695"}
+"""The option that chose the files a source reads (named when an output is one of them)."""
+
+
 def cmd_ingest(args) -> int:
     from dcfpb.ground_motions.config import merge_config
-    from dcfpb.ground_motions.stage import run_ingest
+    from dcfpb.ground_motions.stage import source_inputs
 
     require_output("--out", args.out)
     cfg = _config(args.config)
@@ -240,7 +244,11 @@ def cmd_ingest(args) -> int:
             ("--metadata", metadata),
             ("--metadata", os.path.join(peer_dir, metadata)),
         ]
+    # every file the chosen source's readers will open (records, metadata, thesis tables, package data)
+    inputs += [(SOURCE_LABELS[args.source], p) for _, p in _guard(source_inputs, ingest, args.source)]
     require_distinct([("--out", args.out)], inputs)
+    from dcfpb.ground_motions.stage import run_ingest
+
     counts = _guard(run_ingest, ingest, args.out, args.source)
     print(f"wrote {args.out}: " + ", ".join(f"{k} {v}" for k, v in counts.items()))
     return 0

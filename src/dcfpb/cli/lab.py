@@ -66,7 +66,15 @@ def register(sub) -> None:
         help="run even if --record-dt is coarser than 0.05 s, --mu0 outside 0.005-0.3 or --phi outside 20-2000 mm "
         "(refused by default as a likely unit error)",
     )
-    p.add_argument("--out", required=True, metavar="DIR", help="output directory (created if missing)")
+    p.add_argument(
+        "--out",
+        required=True,
+        metavar="DIR",
+        help="output directory (created if missing), written whole: filled in a hidden temporary folder that "
+        "takes its place when complete, so a failed run leaves the previous folder as it was. The folder of an "
+        "earlier dcfpb lab run (truth.json and the files it lists, nothing else) is replaced as a whole; any "
+        "other non-empty folder is refused",
+    )
     p.set_defaults(func=run)
 
 
@@ -87,27 +95,81 @@ def _plants(items) -> dict:
 
 
 RIG_BOUNDS = {"mu0": "mu0", "phi_mm": "phi_mm", "Rs_mm": "Rs_mm", "dt_s": "dt_s"}  # rig field -> dcfpb.bearing.bounds
+TRUE, FALSE = ("true", "1", "yes", "on"), ("false", "0", "no", "off")
+
+
+def _rig_value(name: str, text: str, default, allow_implausible: bool):
+    """The value of ``--rig NAME=TEXT`` for the RigConfig field ``name`` (its default gives the kind)."""
+    from ..bearing.friction import LAWS
+
+    item = f"--rig {name}={text}"
+    if name == "law":  # the rig's friction law set, by name (scaled by the temperature/velocity/pressure fields)
+        if text not in LAWS:
+            raise UserError(f"{item}: unknown friction law; expected one of {sorted(LAWS)}")
+        return text
+    if isinstance(default, bool):
+        if text.lower() not in (*TRUE, *FALSE):
+            raise UserError(f"{item}: expected true or false")
+        return text.lower() in TRUE
+    try:
+        value = float(text)
+    except ValueError:
+        raise UserError(f"{item}: value must be a number") from None
+    if not math.isfinite(value):
+        raise UserError(f"{item}: value must be a finite number")
+    if name in RIG_BOUNDS:
+        require_bound(f"--rig {name}", RIG_BOUNDS[name], value, allow_implausible)
+    if default is None and not value > 0:  # hx_mm, dt_s: a cell size or step, absent = the rig's own
+        raise UserError(f"{item}: expected a positive value")
+    limits = _plant_limits().get(name)
+    if limits is not None and not limits[0] <= value <= limits[1]:
+        lo, hi, what = limits
+        raise UserError(f"{item}: expected {what} within {lo:g} to {hi:g}")
+    return value
+
+
+def _plant_limits() -> dict:
+    """Rig field -> (lo, hi, what) of the fields a catalogue effect plants (``dcfpb.lab.generate.PLANT_LIMITS``):
+    outside them the rig computes nonsense (a negative mu, NaN forces)."""
+    from ..lab.generate import PLANT_LIMITS, PLANTS
+
+    return {PLANTS[e][0]: lim for e, lim in PLANT_LIMITS.items()}
 
 
 def _rig_overrides(items, fields, allow_implausible: bool = False) -> dict:
-    out = {}
+    """{field: value} of the ``--rig FIELD=VALUE`` items; ``fields``: {name: default} of RigConfig.
+
+    Each value is checked here, naming ``--rig FIELD``; a field given twice is refused (the last value
+    would win in silence)."""
+    out, given = {}, {}
     for item in items:
         name, sep, val = item.partition("=")
+        name = name.strip()
         if not sep or name not in fields:
             raise UserError(f"--rig {item!r}: expected FIELD=VALUE with FIELD one of {sorted(fields)}")
-        try:
-            out[name] = float(val) if name != "law" else val
-        except ValueError:
-            raise UserError(f"--rig {item!r}: value must be a number") from None
-        if name != "law" and not math.isfinite(out[name]):
-            raise UserError(f"--rig {item!r}: value must be a finite number")
-        if name in RIG_BOUNDS:
-            require_bound(f"--rig {name}", RIG_BOUNDS[name], out[name], allow_implausible)
+        if name in out:
+            raise UserError(f"--rig {name} given twice ({given[name]!r} and {item!r}); expected each field once")
+        out[name] = _rig_value(name, val.strip(), fields[name], allow_implausible)
+        given[name] = item
     return out
 
 
+def _rig(base, overrides: dict):
+    """``base`` with the --rig overrides; UserError naming ``--rig FIELD`` for a value the rig refuses."""
+    try:
+        return base.replace(**overrides)
+    except ValueError as exc:  # RigConfig's checks: "RigConfig.FIELD=VALUE: expected ..."
+        msg = str(exc)
+        m = re.match(r"RigConfig\.(\w+)=[^:]*: (.*)", msg)
+        if m and m.group(1) in overrides:
+            value = overrides[m.group(1)]
+            shown = f"{value:g}" if isinstance(value, float) else value
+            raise UserError(f"--rig {m.group(1)}={shown}: {m.group(2)}") from None
+        raise UserError(f"--rig: {msg}") from None
+
+
 def run(args) -> int:
-    from ..lab.generate import PLANTS, plant_config, run_protocols, write_lab
+    from ..lab.generate import PLANTS, check_bench_folder, check_record_dt, plant_config, run_protocols, write_lab
     from ..lab.protocols import table_protocols
     from ..lab.rig import RigConfig
     from ..thesis.lab_tests import ValidationInputError
@@ -115,6 +177,7 @@ def run(args) -> int:
     logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="dcfpb lab: %(message)s")
     log = logging.getLogger("dcfpb.lab")
     require_output("--out", args.out, kind="dir")
+    check_bench_folder(args.out, "--out")  # a folder of other files is refused before the rig runs
     if args.seed < 0:
         raise UserError(f"--seed {args.seed}: expected a non-negative integer")
     require_bound("--record-dt", "dt_s", args.record_dt, args.allow_implausible)
@@ -142,14 +205,19 @@ def run(args) -> int:
     bad = sorted(set(plant) - set(PLANTS))
     if bad:
         raise UserError(f"--plant: unknown effect(s) {bad}; expected names from {list(PLANTS)}")
-    fields = {f.name for f in dataclasses.fields(RigConfig)}
+    fields = {f.name: f.default for f in dataclasses.fields(RigConfig)}
+    overrides = _rig_overrides(args.rig, fields, args.allow_implausible)
+    for effect in plant:  # one value per rig field: a --rig value would replace the planted one in silence
+        if PLANTS[effect][0] in overrides:
+            raise UserError(
+                f"--rig {PLANTS[effect][0]}: also set by --plant {effect}; expected the field set once (drop one)"
+            )
     try:
-        rig = plant_config(RigConfig(phi_mm=phi, mu0=mu0), plant).replace(
-            **_rig_overrides(args.rig, fields, args.allow_implausible)
-        )
+        base = plant_config(RigConfig(phi_mm=phi, mu0=mu0), plant)
     except ValueError as exc:
         msg = str(exc)
-        raise UserError(f"--{msg}" if msg.startswith("plant ") else msg) from None
+        raise UserError(f"--{msg}" if msg.startswith("plant ") else f"--plant: {msg}") from None
+    rig = _rig(base, overrides)
     if args.tests is not None and not [t for t in args.tests.split(",") if t.strip()]:
         raise UserError("--tests '': expected test names separated by commas (leave --tests out for the whole table)")
     wanted = [t.strip() for t in args.tests.split(",") if t.strip()] if args.tests else None
@@ -159,20 +227,21 @@ def run(args) -> int:
         raise UserError(str(exc)) from None
     if not protocols:
         raise UserError(f"no protocol selected from table {args.table} (--tests {args.tests!r})")
-    for m in missing:
-        log.info("unavailable: %s (%s): %s", m["test"], m["abv"], m["reason"])
     try:
-        tests = run_protocols(
-            protocols,
-            rig,
-            specimen,
-            seed=args.seed,
-            record_dt_s=args.record_dt,
-            record_sensor_depth=args.record_sensor_depth,
-            log=log,
-        )
+        check_record_dt(protocols, args.record_dt)  # before the rig runs, not after the first tests
     except ValueError as exc:
         raise UserError(f"--record-dt {args.record_dt:g}: {exc}") from None
+    for m in missing:
+        log.info("unavailable: %s (%s): %s", m["test"], m["abv"], m["reason"])
+    tests = run_protocols(
+        protocols,
+        rig,
+        specimen,
+        seed=args.seed,
+        record_dt_s=args.record_dt,
+        record_sensor_depth=args.record_sensor_depth,
+        log=log,
+    )
     manifest = write_lab(
         tests,
         args.out,

@@ -17,15 +17,21 @@ from . import (
     UserError,
     add_analysis_step,
     emit_json,
+    implausible_inputs,
+    overflow_error,
     read_law_arg,
     require_analysis_steps,
     require_bound,
     require_distinct,
+    require_finite_bearing,
+    require_finite_histories,
+    require_finite_result,
     require_output,
     require_plausible_pga,
     require_plausible_pgv,
     require_plausible_step,
     require_positive,
+    require_representable_pga,
     require_temperature,
 )
 
@@ -196,6 +202,20 @@ def _ground_motion(args):
     return ax, ay, args.dt_input, f"--accel-x {args.accel_x}"
 
 
+def _bounded(args) -> tuple:
+    """(option, quantity of ``dcfpb.bearing.bounds``, value) of the bounded options of the bearing."""
+    return (
+        ("--phi", "phi_mm", args.phi),
+        ("--Rs", "Rs_mm", args.Rs),
+        ("--Tb", "Tb_s", args.Tb),
+        ("--pressure", "pressure_mpa", args.pressure),
+        ("--T0", "T0_c", args.T0),
+        ("--grid-spacing", "grid_spacing_mm", args.grid_spacing),
+        ("--mu0", "mu0", args.mu0),
+        ("--mu-n", "mu_n", args.mu_n),
+    )
+
+
 def build_model(args):
     """(BearingModel, JSON fields saying where mu0 came from: --mu0, the default 0.075, or --mu-n via
     ``dcfpb.bearing.calibration.mu0_for_mu_n`` with --mu0-source, and whether the thesis value was extrapolated)."""
@@ -211,16 +231,7 @@ def build_model(args):
     require_positive("--mu-n", args.mu_n)
     require_temperature("--T0", args.T0)
     allow = args.allow_implausible
-    for flag, quantity, value in (
-        ("--phi", "phi_mm", args.phi),
-        ("--Rs", "Rs_mm", args.Rs),
-        ("--Tb", "Tb_s", args.Tb),
-        ("--pressure", "pressure_mpa", args.pressure),
-        ("--T0", "T0_c", args.T0),
-        ("--grid-spacing", "grid_spacing_mm", args.grid_spacing),
-        ("--mu0", "mu0", args.mu0),
-        ("--mu-n", "mu_n", args.mu_n),
-    ):
+    for flag, quantity, value in _bounded(args):
         require_bound(flag, quantity, value, allow)
     rs = radius_from_period(args.Tb) if args.Tb else (args.Rs or SPECIMEN.Rs_mm)
     try:
@@ -291,14 +302,25 @@ def run(args) -> int:
     pga = max(float(np.max(np.abs(a))) for a in (ax, ay) if a is not None)
     scaled = f" scaled to --pgv {args.pgv:g} mm/s" if args.pgv is not None else ""
     require_plausible_pga(source + scaled, pga, args.allow_implausible)
-    model, mu0_info = build_model(args)
+    require_representable_pga(source + scaled, pga)
+    # what --allow-implausible let through: named if the run overflows
+    culprits = implausible_inputs((("--pgv", "pgv_mm_s", args.pgv), *_bounded(args)))
+    try:
+        model, mu0_info = build_model(args)
+    except ArithmeticError as exc:  # OverflowError: e.g. the radius of --Tb 1e300
+        raise overflow_error(exc, culprits) from None
+    require_finite_bearing(model, culprits)  # e.g. the contact area of --phi 1e300: before the kernels load
     from ..bearing.law_file import law_name
     from ..bearing.simulate import simulate_sdof, warm_up
 
     t0 = time.perf_counter()
     warm_up()
     print(f"dcfpb simulate: kernels ready in {time.perf_counter() - t0:.2f} s", file=sys.stderr)
-    ds = simulate_sdof(ax, ay, dt_in, model, dt_s=args.dt)
+    try:
+        with np.errstate(over="ignore", invalid="ignore"):  # a result that is not finite is refused below
+            ds = simulate_sdof(ax, ay, dt_in, model, dt_s=args.dt)
+    except ArithmeticError as exc:
+        raise overflow_error(exc, culprits) from None
     out = {
         "d_max_mm": ds.attrs["d_max_mm"],
         "a_max_g": ds.attrs["a_max_g"],
@@ -314,6 +336,9 @@ def run(args) -> int:
         "phi_mm": model.phi_mm,
         "law": law_name(model.law),
     }
+    # nothing non-finite printed or written (--out): the summary and every history
+    require_finite_result(out, culprits)
+    require_finite_histories(ds, culprits)
     if out_path is not None:
         from ..audit.provenance import atomic_target
 

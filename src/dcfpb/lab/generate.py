@@ -11,15 +11,21 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from pathlib import Path
 
 import numpy as np
 
-from ..audit.provenance import atomic_target
+from ..audit.provenance import OutputPathError, atomic_directory, atomic_target
 from ..testing_format.effect_names import DEFAULT_ON, EFFECT_NAMES
 from ..testing_format.measured import MeasuredTest, write_test
 from .protocols import LabProtocol
-from .rig import EMULATED_NOTE, RigConfig, run_rig, strength_value
+from .rig import EMULATED_NOTE, RigConfig, _recording_stride, run_rig, strength_value
+
+TRUTH = "truth.json"
+"""The file of a bench folder that records what was planted (the diagnosis never reads it)."""
+MAX_TRUTH_BYTES = 2**20
+"""Largest truth.json read to recognise an earlier bench (one is a few kB)."""
 
 # effect -> (rig field, {strength label: value}); for default-on effects the strength is how much of the
 # dependency the rig has while the baseline lacks it entirely.
@@ -125,15 +131,74 @@ def run_protocols(
     return out
 
 
-def write_lab(tests: list[MeasuredTest], out_dir, cfg: RigConfig, plant: dict, extra: dict | None = None) -> dict:
-    """Write one netCDF per test and truth.json into out_dir; returns the manifest."""
+def check_record_dt(protocols: list[LabProtocol], record_dt_s: float | None) -> None:
+    """ValueError (``record_dt_s=...: must be a multiple of the rig step``) unless every protocol can be
+    recorded every ``record_dt_s``; run before the rig (``run_protocols`` would fail on the first such test)."""
+    for p in protocols:
+        _recording_stride(np.asarray(p.t_s, dtype=float), record_dt_s)
+
+
+def bench_files(tests: list[MeasuredTest]) -> list[str]:
+    """File names of a bench: one netCDF per test (``<specimen>_<test id>.nc``)."""
+    return [
+        f"{t.specimen + '_' if t.specimen else ''}{t.test_id}.nc".replace("/", "-").replace(" ", "_") for t in tests
+    ]
+
+
+def _previous_bench(folder: Path) -> set[str] | None:
+    """The entries of a bench folder ``write_lab`` wrote (truth.json, the files it lists, their provenance
+    sidecars), or None if ``folder`` holds no readable truth.json of an EMULATED bench."""
+    path = folder / TRUTH
+    try:  # a regular file of a sensible size only: a FIFO would block the read, a huge file is no bench's
+        if not path.is_file() or path.stat().st_size > MAX_TRUTH_BYTES:
+            return None
+        truth = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError, RecursionError):
+        return None
+    if not (isinstance(truth, dict) and truth.get("emulated") is True and isinstance(truth.get("files"), list)):
+        return None
+    names = {TRUTH, *(f for f in truth["files"] if isinstance(f, str) and "/" not in f)}
+    return names | {f"{n}.provenance.json" for n in names}
+
+
+def check_bench_folder(out_dir, label: str = "output") -> None:
+    """OutputPathError unless ``out_dir`` may take a bench: absent, an empty folder, or a bench folder an
+    earlier ``write_lab`` wrote (truth.json and the files it lists, nothing else: replaced as a whole).
+
+    Any other non-empty folder is refused: its files would be lost (or, mixed with the new tests, read as
+    one bench with a truth.json that lists only some of them).
+    """
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    files = []
-    for t in tests:
-        name = f"{t.specimen + '_' if t.specimen else ''}{t.test_id}.nc".replace("/", "-").replace(" ", "_")
-        write_test(t, out / name)
-        files.append(name)
+    if not out.is_dir():
+        return  # absent (a file there is refused by the directory writer)
+    try:
+        entries = sorted(os.listdir(out))
+    except OSError as exc:
+        raise OutputPathError(f"{label} {out_dir}: cannot list it ({exc.strerror or exc})") from None
+    if not entries:
+        return
+    known = _previous_bench(out)
+    other = [e for e in entries if known is None or e not in known or not (out / e).is_file()]
+    if other:
+        shown = ", ".join(other[:3]) + (f" and {len(other) - 3} more" if len(other) > 3 else "")
+        what = "holds files no dcfpb lab bench holds" if known is not None else f"is not empty and has no bench {TRUTH}"
+        raise OutputPathError(
+            f"{label} {out_dir}: {what} ({shown}); expected a new or empty folder, or the folder of an earlier "
+            "dcfpb lab run (replaced as a whole)"
+        )
+
+
+def write_lab(tests: list[MeasuredTest], out_dir, cfg: RigConfig, plant: dict, extra: dict | None = None) -> dict:
+    """Write one netCDF per test and truth.json into out_dir as a whole; returns the manifest.
+
+    The folder is filled in a hidden temporary folder beside it that takes its place when complete
+    (``atomic_directory``): a full disk or a kill leaves the previous folder (or none), never part of a
+    bench.  ``out_dir`` must pass ``check_bench_folder`` (OutputPathError otherwise, before anything is
+    written): an earlier bench there is replaced as a whole, never mixed with the new tests.
+    """
+    out = Path(out_dir)
+    check_bench_folder(out)
+    files = bench_files(tests)
     manifest = {
         "emulated": True,
         "note": EMULATED_NOTE,
@@ -142,6 +207,9 @@ def write_lab(tests: list[MeasuredTest], out_dir, cfg: RigConfig, plant: dict, e
         "rig": {k: (v if not isinstance(v, float) or math.isfinite(v) else None) for k, v in cfg.__dict__.items()},
     }
     manifest.update(extra or {})
-    with atomic_target(out / "truth.json", "w") as fh:
-        fh.write(json.dumps(manifest, indent=2, sort_keys=True) + "\n")
+    with atomic_directory(out) as tmp:
+        for t, name in zip(tests, files, strict=True):
+            write_test(t, tmp / name)
+        with atomic_target(tmp / TRUTH, "w") as fh:
+            fh.write(json.dumps(manifest, indent=2, sort_keys=True, allow_nan=False) + "\n")
     return manifest

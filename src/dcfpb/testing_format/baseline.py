@@ -55,6 +55,8 @@ class Baseline:
     dt_max_s: float
     temperature_weight: float
     source: str = "<dict>"
+    law_file: str | None = None
+    """The law file ``law`` was read from (resolved relative to the baseline file), or None for a law name."""
 
     def settings(self) -> Settings:
         """Settings of the baseline: each effect at its 'on' value (strength/weight 1) or switched off."""
@@ -121,10 +123,12 @@ def baseline_from_dict(cfg: dict, src: str = "<baseline>") -> Baseline:
     mu0 = _number(src, "mu0", cfg["mu0"]) if cfg.get("mu0") is not None else None
     mu_n = _number(src, "mu_n", cfg["mu_n"]) if cfg.get("mu_n") is not None else None
     law = cfg["law"]
+    law_file = None
     if not isinstance(law, str) or not law:
         raise BaselineError(f"{src}: law={law!r}: expected one of {sorted(LAWS)} or a law file path")
     if is_law_file(law):
         path = Path(law) if Path(law).is_absolute() or src.startswith("<") else Path(src).parent / law
+        law_file = str(path)
         heat_model = "precise" if model == "precise" or (cfg.get("effects") or {}).get("heat_resolution") else model
         try:
             law, lf = open_law(path, (heat_model,), "the baseline model")
@@ -162,6 +166,7 @@ def baseline_from_dict(cfg: dict, src: str = "<baseline>") -> Baseline:
         dt_max_s=_number(src, "dt_max_s", cfg["dt_max_s"]),
         temperature_weight=_number(src, "temperature_weight", cfg["temperature_weight"], positive=False),
         source=src,
+        law_file=law_file,
     )
 
 
