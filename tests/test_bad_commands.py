@@ -185,6 +185,14 @@ def test_the_diagnosis_report_records_every_file_it_was_made_from(diagnosed):
     assert inputs == {"T01.csv", "T01.csv.json", "T02.csv", "T02.json", "base.yaml", "law.yaml"}
 
 
+def test_a_fitted_law_file_records_each_test_and_the_sidecar_read(tests_folder, capsys):
+    import yaml
+
+    assert main(["fit", "T01.csv", "T02.csv", "--free", "mu0", "--out", "fitted.yaml"]) == 0
+    recorded = yaml.safe_load((tests_folder / "fitted.yaml").read_text())["fit"]["tests"]
+    assert {Path(t["file"]).name for t in recorded} == {"T01.csv", "T01.csv.json", "T02.csv", "T02.json"}
+
+
 @pytest.mark.parametrize("edited", ["T01.csv.json", "T02.json", "base.yaml", "law.yaml"])
 def test_verify_sees_an_edited_sidecar_baseline_or_law_file(diagnosed, capsys, edited):
     assert main(["provenance", "--verify", "r.md"]) == 0

@@ -13,7 +13,15 @@ import math
 import sys
 
 from ..thesis import SPECIMEN
-from . import UserError, measured_test_inputs, require_bound, require_distinct, require_output, require_positive
+from . import (
+    UserError,
+    measured_test_files,
+    measured_test_inputs,
+    require_bound,
+    require_distinct,
+    require_output,
+    require_positive,
+)
 
 
 def register(sub) -> None:
@@ -87,7 +95,7 @@ def run(args) -> int:
         )
     except FitInputError as exc:
         raise UserError(str(exc)) from None
-    sources = sorted({t.source_path for t in tests})
+    sources = measured_test_files(tests)  # each test and the sidecar its reader took
     fit_block = {
         "base_law": args.law,
         "free": res.free,
