@@ -23,12 +23,10 @@ must show that nothing ran, the function doing the work is replaced by one that 
 from __future__ import annotations
 
 import errno
-import hashlib
 import json
 import os
 import shutil
 import signal
-import stat
 import subprocess
 import sys
 import time
@@ -37,37 +35,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from folder_state import refused, snapshot
 
 from dcfpb.cli import main
 
 REPO = Path(__file__).resolve().parents[1]
-
-
-def snapshot(root: Path) -> dict[str, str]:
-    """Relative path -> sha256 (or the file type for what is no regular file) of everything below ``root``."""
-    out = {}
-    for p in sorted(root.rglob("*")):
-        st = os.lstat(p)
-        rel = p.relative_to(root).as_posix()
-        if stat.S_ISREG(st.st_mode):
-            out[rel] = hashlib.sha256(p.read_bytes()).hexdigest()
-        else:
-            out[rel] = "dir" if stat.S_ISDIR(st.st_mode) else f"mode {stat.S_IFMT(st.st_mode):o}"
-    return out
-
-
-def refused(capsys, argv, expected: str, root: Path) -> str:
-    """Run ``argv``; assert exit 2, one stderr line containing ``expected``, nothing on stdout, ``root``
-    unchanged.  Returns the line."""
-    before = snapshot(root)
-    rc = main(argv)
-    out, err = capsys.readouterr()
-    lines = err.strip().splitlines()
-    assert rc == 2, err
-    assert len(lines) == 1 and expected in lines[0], err
-    assert "Traceback" not in err and out == ""
-    assert snapshot(root) == before
-    return lines[0]
 
 
 def no_work(monkeypatch, module: str, name: str) -> None:

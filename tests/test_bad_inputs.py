@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import copy
 import errno
-import hashlib
 import math
 import os
 import random
@@ -28,6 +27,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from folder_state import snapshot
 
 from dcfpb.audit import provenance
 from dcfpb.audit.config_errors import config_error_line, non_finite_key
@@ -71,19 +71,6 @@ def project(tmp_path, monkeypatch):
     for name, text in cfgs.items():
         (tmp_path / name).write_text(text)
     return tmp_path
-
-
-def snapshot(root: Path) -> dict[str, str]:
-    """Relative path -> sha256 (or the file type for what is no regular file) of everything below ``root``."""
-    out = {}
-    for p in sorted(root.rglob("*")):
-        st = os.lstat(p)
-        rel = p.relative_to(root).as_posix()
-        if stat.S_ISREG(st.st_mode):
-            out[rel] = hashlib.sha256(p.read_bytes()).hexdigest()
-        else:
-            out[rel] = "dir" if stat.S_ISDIR(st.st_mode) else f"mode {stat.S_IFMT(st.st_mode):o}"
-    return out
 
 
 # (id, argv, text the one stderr line must contain)

@@ -16,12 +16,10 @@ from __future__ import annotations
 
 import contextlib
 import errno
-import hashlib
 import os
 import shutil
 import signal
 import socket
-import stat
 import subprocess
 import sys
 import textwrap
@@ -30,6 +28,7 @@ import time
 from pathlib import Path
 
 import pytest
+from folder_state import refused, snapshot
 
 from dcfpb.audit import provenance
 from dcfpb.cli import main
@@ -55,33 +54,6 @@ def project(tmp_path, monkeypatch):
     (tmp_path / "dangling.nc").symlink_to("nowhere.nc")
     (tmp_path / "linkdir").symlink_to("adir")
     return tmp_path
-
-
-def snapshot(root: Path) -> dict[str, str]:
-    """Relative path -> sha256 (or the file type, a link's target) of everything below ``root``."""
-    out = {}
-    for p in sorted(root.rglob("*")):
-        st = os.lstat(p)
-        rel = p.relative_to(root).as_posix()
-        if stat.S_ISREG(st.st_mode):
-            out[rel] = hashlib.sha256(p.read_bytes()).hexdigest()
-        elif stat.S_ISLNK(st.st_mode):
-            out[rel] = f"link to {os.readlink(p)}"
-        else:
-            out[rel] = "dir" if stat.S_ISDIR(st.st_mode) else f"mode {stat.S_IFMT(st.st_mode):o}"
-    return out
-
-
-def refused(project, capsys, argv, expected) -> None:
-    """``argv`` exits 2 with one stderr line containing ``expected``; nothing in ``project`` changed."""
-    before = snapshot(project)
-    rc = main(argv)
-    out, err = capsys.readouterr()
-    lines = err.strip().splitlines()
-    assert rc == 2, err
-    assert len(lines) == 1 and expected in lines[0], err
-    assert "Traceback" not in err and out == ""
-    assert snapshot(project) == before
 
 
 # (id, argv, text the one stderr line must contain)
@@ -151,7 +123,7 @@ CASES = [
 
 @pytest.mark.parametrize("argv, expected", [c[1:] for c in CASES], ids=[c[0] for c in CASES])
 def test_a_bad_output_path_is_refused_before_anything_is_written(project, capsys, argv, expected):
-    refused(project, capsys, argv, expected)
+    refused(capsys, argv, expected, project)
 
 
 # --------------------------------------------------------------------------- 4. long names
@@ -210,7 +182,7 @@ def test_an_immutable_output_is_refused_before_the_run(project, capsys):
     if not _chattr("+i", run):
         pytest.skip("chattr +i is not permitted here")
     try:
-        refused(project, capsys, ["simulate", "--record", "1063", "--out", "run.nc"], "--out run.nc: is immutable")
+        refused(capsys, ["simulate", "--record", "1063", "--out", "run.nc"], "--out run.nc: is immutable", project)
     finally:
         _chattr("-i", run)
 
@@ -225,7 +197,7 @@ def test_a_permission_error_at_the_final_replace_is_one_line_and_leaves_no_temp_
         return real_replace(src, dst, *args, **kwargs)
 
     monkeypatch.setattr(os, "replace", replace)
-    refused(project, capsys, ["gm", "ingest", "--out", "out.nc"], "output out.nc: cannot write it (Operation not")
+    refused(capsys, ["gm", "ingest", "--out", "out.nc"], "output out.nc: cannot write it (Operation not", project)
 
 
 # --------------------------------------------------------------------------- 7. more signals
