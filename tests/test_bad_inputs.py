@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from folder_state import snapshot
+from folder_state import refused, snapshot
 
 from dcfpb.audit import provenance
 from dcfpb.audit.config_errors import config_error_line, non_finite_key
@@ -178,14 +178,7 @@ CASES = [
 
 @pytest.mark.parametrize("argv, expected", [c[1:] for c in CASES], ids=[c[0] for c in CASES])
 def test_bad_input_is_refused_before_anything_is_written(project, capsys, argv, expected):
-    before = snapshot(project)
-    rc = main(argv)
-    out, err = capsys.readouterr()
-    lines = err.strip().splitlines()
-    assert rc == 2, err
-    assert len(lines) == 1 and expected in lines[0], err
-    assert "Traceback" not in err and out == ""
-    assert snapshot(project) == before
+    refused(capsys, argv, expected, project)
 
 
 def test_allow_implausible_lets_a_plausibility_refusal_through(project, capsys):
