@@ -27,24 +27,12 @@ MIN_ANALYSIS_STEPS = 10
 MAX_ANALYSIS_STEPS = 4_000_000
 """Most analysis steps one command runs (10 000 s at 0.0025 s; about 0.6 GB of histories)."""
 
-PLAUSIBLE_MAXIMA = {"MAX_PGA_G": "pga_g", "MAX_PGV_MM_S": "pgv_mm_s", "MAX_RECORD_STEP_S": "dt_s"}
-"""Module constants that are the upper end of a plausible range of ``dcfpb.bearing.bounds.BOUNDS``:
-``MAX_PGA_G``, the largest plausible peak ground acceleration, g (recorded ground motions stay below about
-4 g); ``MAX_PGV_MM_S``, the largest plausible peak ground velocity, mm/s (recorded ground motions stay below
-about 3000 mm/s); ``MAX_RECORD_STEP_S``, the coarsest plausible sampling step of an accelerogram, s (PEER
-and K-NET records: 0.005-0.02 s)."""
-
 
 def _plausible_max(quantity: str) -> float:
+    """Upper end of the plausible range of ``quantity`` (``dcfpb.bearing.bounds.BOUNDS``), read on first use."""
     from ..bearing.bounds import BOUNDS
 
     return BOUNDS[quantity].plausible[1]
-
-
-def __getattr__(name: str):
-    if name in PLAUSIBLE_MAXIMA:
-        return _plausible_max(PLAUSIBLE_MAXIMA[name])
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 class UserError(Exception):
@@ -210,7 +198,8 @@ def require_analysis_steps(dt_flag: str, dt_s: float, n_values: int, dt_input_s:
 
 
 def require_plausible_pga(source: str, pga_g: float, allow: bool) -> None:
-    """UserError if the peak ground acceleration ``pga_g`` (g) exceeds MAX_PGA_G, unless ``allow``."""
+    """UserError if the peak ground acceleration ``pga_g`` (g) exceeds the plausible ``pga_g`` of the bounds (recorded
+    ground motions stay below about 4 g), unless ``allow``."""
     max_pga_g = _plausible_max("pga_g")
     if pga_g > max_pga_g and not allow:
         raise UserError(
@@ -234,7 +223,8 @@ def require_representable_pga(source: str, pga_g: float) -> None:
 
 
 def require_plausible_step(flag: str, dt_s: float, allow: bool) -> None:
-    """UserError if a record's sampling step ``dt_s`` (s) exceeds MAX_RECORD_STEP_S, unless ``allow``."""
+    """UserError if a record's sampling step ``dt_s`` (s) exceeds the plausible ``dt_s`` of the bounds (PEER and
+    K-NET records: 0.005-0.02 s), unless ``allow``."""
     max_step_s = _plausible_max("dt_s")
     if dt_s > max_step_s and not allow:
         raise UserError(
@@ -244,7 +234,8 @@ def require_plausible_step(flag: str, dt_s: float, allow: bool) -> None:
 
 
 def require_plausible_pgv(flag: str, pgv_mm_s, allow: bool) -> None:
-    """UserError if the target PGV ``pgv_mm_s`` (mm/s) exceeds MAX_PGV_MM_S, unless ``allow`` or None."""
+    """UserError if the target PGV ``pgv_mm_s`` (mm/s) exceeds the plausible ``pgv_mm_s`` of the bounds (recorded
+    ground motions stay below about 3000 mm/s), unless ``allow`` or None."""
     max_pgv = _plausible_max("pgv_mm_s")
     if pgv_mm_s is not None and pgv_mm_s > max_pgv and not allow:
         raise UserError(
