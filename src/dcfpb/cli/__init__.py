@@ -111,35 +111,30 @@ def require_distinct(outputs, inputs=()) -> None:
         raise UserError(str(exc)) from None
 
 
-def csv_sidecars(spec) -> list[Path]:
-    """Every JSON sidecar name the measured-test reader accepts for the CSV test ``spec``, in the order it
-    looks for them (``dcfpb.testing_format.measured``: ``T01.json``, then ``T01.csv.json``)."""
-    from pathlib import Path
-
-    p = Path(spec)
-    return [p.with_suffix(".json"), p.with_name(p.name + ".json")]
-
-
 def measured_test_inputs(flag: str, specs) -> list[tuple[str, str]]:
     """(flag, path) of every file a list of measured-test arguments reads (each JSON sidecar name a CSV's
     reader accepts too; a directory stands for every file below it)."""
+    from ..testing_format.measured import sidecar_paths
+
     out = []
     for spec in specs or []:
         out.append((flag, spec))
         if str(spec).lower().endswith(".csv"):
-            out += [(flag, str(side)) for side in csv_sidecars(spec)]
+            out += [(flag, str(side)) for side in sidecar_paths(spec)]
     return out
 
 
 def measured_test_files(tests) -> list[str]:
     """The files a list of read measured tests came from: each test's file and, for a CSV, the sidecar read."""
+    from ..testing_format.measured import sidecar_paths
+
     files = []
     for t in tests:
         if not t.source_path:
             continue
         files.append(str(t.source_path))
         if str(t.source_path).lower().endswith(".csv"):
-            side = next((p for p in csv_sidecars(t.source_path) if p.exists()), None)
+            side = next((p for p in sidecar_paths(t.source_path) if p.exists()), None)
             if side is not None:
                 files.append(str(side))
     return sorted(set(files))

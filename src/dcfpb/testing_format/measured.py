@@ -450,11 +450,18 @@ def _json_constant(name: str):
     raise _NonFinite(name)
 
 
+def sidecar_paths(path: str | os.PathLike) -> list[Path]:
+    """The JSON sidecar names of the CSV test ``path``, in the order the reader looks for them:
+    ``T01.json``, then ``T01.csv.json``."""
+    p = Path(path)
+    return [p.with_suffix(".json"), p.with_name(p.name + ".json")]
+
+
 def _read_csv(path: Path) -> list[MeasuredTest]:
     import pandas as pd
 
     _regular(path)
-    side = [path.with_suffix(".json"), path.with_name(path.name + ".json")]
+    side = sidecar_paths(path)
     meta_path = next((p for p in side if p.exists()), None)
     if meta_path is not None:
         _regular(meta_path, "the test's JSON sidecar (a regular file)")
