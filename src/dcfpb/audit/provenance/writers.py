@@ -440,6 +440,21 @@ def atomic_target(path: str | os.PathLike, mode: str | None = None, ready=None):
 _atomic_target = atomic_target
 
 
+def _replace_directory(tmp: Path, path: Path) -> None:
+    """Put the finished directory ``tmp`` in the place of ``path`` (absent, empty, or a whole earlier output)."""
+    import shutil
+
+    try:
+        os.replace(tmp, path)  # path absent or an empty directory
+    except PermissionError:
+        raise
+    except OSError:  # a non-empty directory: moved aside, replaced, then removed
+        trash = Path(tempfile.mkdtemp(dir=path.parent, prefix=_temp_prefix(path), suffix=".old"))
+        os.replace(path, trash / path.name)
+        os.replace(tmp, path)
+        shutil.rmtree(trash, ignore_errors=True)
+
+
 @contextlib.contextmanager
 def atomic_directory(path: str | os.PathLike):
     """Yield a new empty directory next to ``path``; on success it takes the place of ``path``.
@@ -463,15 +478,7 @@ def atomic_directory(path: str | os.PathLike):
             yield tmp
             os.chmod(tmp, 0o755)
             try:
-                try:
-                    os.replace(tmp, path)  # path absent or an empty directory
-                except PermissionError:
-                    raise
-                except OSError:
-                    trash = Path(tempfile.mkdtemp(dir=path.parent, prefix=_temp_prefix(path), suffix=".old"))
-                    os.replace(path, trash / path.name)
-                    os.replace(tmp, path)
-                    shutil.rmtree(trash, ignore_errors=True)
+                _replace_directory(tmp, path)
             except PermissionError as exc:
                 raise _not_permitted(exc, path) from None
     except BaseException as exc:
