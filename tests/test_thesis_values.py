@@ -40,11 +40,12 @@ def _significant_digits(text: str) -> int:
     return len(Decimal(text).normalize().as_tuple().digits)
 
 
-def published_numbers(data_dir: Path = thesis.DATA_DIR) -> dict[float, str]:
-    """Distinctive published numbers (3 or more significant digits) -> where they are printed.
+def published_numbers(data_dir: Path = thesis.DATA_DIR, min_digits: int = 3) -> dict[float, str]:
+    """Published numbers of ``min_digits`` or more significant digits -> where they are printed.
 
-    The record tables (``thesis_table_*``: event metadata) are left out; shorter numbers (0.05,
-    1.1, 20) are too common in code to be told apart from a thesis value.
+    The record tables (``thesis_table_*``: event metadata) are left out.  By default only distinctive
+    numbers: shorter ones (0.05, 1.1, 20) are too common in code to be told apart from a thesis value,
+    unless bound to a thesis quantity's name (``values_bound_to_quantities``).
     """
     out: dict[float, str] = {}
     for f in sorted(data_dir.glob("*.csv")):
@@ -55,58 +56,15 @@ def published_numbers(data_dir: Path = thesis.DATA_DIR) -> dict[float, str]:
                 text = (text or "").strip()
                 if col in TEXT_COLUMNS or not re.fullmatch(r"-?\d+(\.\d+)?", text):
                     continue
-                if _significant_digits(text) >= 3:
+                if _significant_digits(text) >= min_digits:
                     out.setdefault(float(text), f"{f.name} ({col})")
     return out
 
 
-def typed_in_values(root: Path, numbers: dict[float, str]) -> list[str]:
-    """'file:line: literal (where the thesis prints it)' for every numeric literal of a thesis value.
-
-    Only NUMBER tokens count: a value quoted in a docstring, comment or message is documentation.
-    """
-    wanted = {**{v: "dcfpb.thesis.SPECIMEN / validation values" for v in SPECIMEN_LITERALS}, **numbers}
-    hits = []
-    for path in sorted(root.rglob("*.py")):
-        rel = path.relative_to(root).as_posix()
-        if rel.split("/")[0] in ALLOWED_DIRS:
-            continue
-        for tok in tokenize.generate_tokens(io.StringIO(path.read_text(encoding="utf-8")).readline):
-            if tok.type != tokenize.NUMBER:
-                continue
-            try:
-                x = float(tok.string.replace("_", ""))
-            except ValueError:  # complex or hex literal
-                continue
-            if x in wanted and (rel, x) not in COINCIDENCES:
-                hits.append(f"{rel}:{tok.start[0]}: {tok.string} ({wanted[x]})")
-    return hits
-
-
-QUANTITY_NAMES = ("mu0", "mu_n", "Rs_mm", "phi_mm", "Tb_s", "T0_c", "pressure_mpa", "pgv_mm_s")
-"""Names of thesis quantities: a literal bound to one of them is read as that quantity, however short."""
-
-_BOUND_TO = re.compile(r"\b(" + "|".join(QUANTITY_NAMES) + r")\s*(?::[^=,()]*)?=\s*\(?$")
-
-
-def all_published_numbers(data_dir: Path = thesis.DATA_DIR) -> set[float]:
-    """Every number of the thesis data (any number of digits; record tables left out as above)."""
-    out = set()
-    for f in sorted(data_dir.glob("*.csv")):
-        if f.name.startswith("thesis_table_"):
-            continue
-        for row in csv.DictReader(open(f, encoding="utf-8")):
-            for col, text in row.items():
-                text = (text or "").strip()
-                if col not in TEXT_COLUMNS and re.fullmatch(r"-?\d+(\.\d+)?", text):
-                    out.add(float(text))
-    return out
-
-
-def values_bound_to_quantities(root: Path, numbers: set[float]) -> list[str]:
-    """'file:line: name = literal' where a literal equal to a thesis number is bound to a thesis quantity's
-    name (an assignment, a default or a keyword argument): 2-digit values too (mu_n 0.045, Tb 6)."""
-    hits = []
+def number_literals(root: Path):
+    """(file relative to ``root``, token, value, the token's line) of every numeric literal of the library's
+    code outside ALLOWED_DIRS.  Only NUMBER tokens: a value quoted in a docstring, comment or message is
+    documentation."""
     for path in sorted(root.rglob("*.py")):
         rel = path.relative_to(root).as_posix()
         if rel.split("/")[0] in ALLOWED_DIRS:
@@ -118,16 +76,45 @@ def values_bound_to_quantities(root: Path, numbers: set[float]) -> list[str]:
                 continue
             try:
                 x = float(tok.string.replace("_", ""))
-            except ValueError:
+            except ValueError:  # complex or hex literal
                 continue
-            m = _BOUND_TO.search(lines[tok.start[0] - 1][: tok.start[1]])
-            if m and x in numbers:
-                hits.append(f"{rel}:{tok.start[0]}: {m.group(1)} = {tok.string}")
+            yield rel, tok, x, lines[tok.start[0] - 1]
+
+
+def with_specimen_literals(numbers: dict[float, str]) -> dict[float, str]:
+    """``numbers`` and the short Spec. M/L values (SPECIMEN_LITERALS), each -> where it is published."""
+    return {**{v: "dcfpb.thesis.SPECIMEN / validation values" for v in SPECIMEN_LITERALS}, **numbers}
+
+
+def typed_in_values(root: Path, numbers: dict[float, str]) -> list[str]:
+    """'file:line: literal (where the thesis prints it)' for every numeric literal of a thesis value."""
+    wanted = with_specimen_literals(numbers)
+    return [
+        f"{rel}:{tok.start[0]}: {tok.string} ({wanted[x]})"
+        for rel, tok, x, _ in number_literals(root)
+        if x in wanted and (rel, x) not in COINCIDENCES
+    ]
+
+
+QUANTITY_NAMES = ("mu0", "mu_n", "Rs_mm", "phi_mm", "Tb_s", "T0_c", "pressure_mpa", "pgv_mm_s")
+"""Names of thesis quantities: a literal bound to one of them is read as that quantity, however short."""
+
+_BOUND_TO = re.compile(r"\b(" + "|".join(QUANTITY_NAMES) + r")\s*(?::[^=,()]*)?=\s*\(?$")
+
+
+def values_bound_to_quantities(root: Path, numbers) -> list[str]:
+    """'file:line: name = literal' where a literal equal to a thesis number is bound to a thesis quantity's
+    name (an assignment, a default or a keyword argument): 2-digit values too (mu_n 0.045, Tb 6)."""
+    hits = []
+    for rel, tok, x, line in number_literals(root):
+        m = _BOUND_TO.search(line[: tok.start[1]])
+        if m and x in numbers:
+            hits.append(f"{rel}:{tok.start[0]}: {m.group(1)} = {tok.string}")
     return hits
 
 
 def test_no_thesis_quantity_takes_a_typed_in_thesis_value():
-    hits = values_bound_to_quantities(SRC, all_published_numbers())
+    hits = values_bound_to_quantities(SRC, published_numbers(min_digits=1))
     assert not hits, "thesis values bound to thesis quantities in code (read them from the data):\n" + "\n".join(hits)
 
 
@@ -138,7 +125,7 @@ def test_the_quantity_scan_finds_short_values_by_their_name(tmp_path):
         "SCALE = 0.045  # not a thesis quantity by name\n",
         encoding="utf-8",
     )
-    hits = values_bound_to_quantities(tmp_path, all_published_numbers())
+    hits = values_bound_to_quantities(tmp_path, published_numbers(min_digits=1))
     assert [h.split(": ", 1)[1] for h in hits] == ["mu_n = 0.045", "Tb_s = 6.0", "phi_mm = 100.0"]
 
 
@@ -319,7 +306,7 @@ def config_thesis_values(path: Path, numbers: dict[float, str]) -> dict[str, str
     published value (3+ significant digits, or a Spec. M/L value)."""
     import yaml
 
-    wanted = {**{v: "dcfpb.thesis.SPECIMEN / validation values" for v in SPECIMEN_LITERALS}, **numbers}
+    wanted = with_specimen_literals(numbers)
     out: dict[str, str] = {}
 
     def walk(node, key):
