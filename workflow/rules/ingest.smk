@@ -5,6 +5,9 @@
 #   CATALOGUE  = results/ingest/catalogue.nc        the embedded FEMA P695 records (always built)
 #   CATALOGUES = catalogue_paths() = [CATALOGUE, results/ingest/catalogue_<source>.nc of every other
 #                ingest.sources entry: nga_west2 (the shipped thesis records), peer (the user's downloads)]
+#   nga_west2_record(rsn) = results/ingest/records/nga_west2/RSN<n>.nc  one shipped record (one job each);
+#                catalogue_nga_west2.nc gathers them.  A rule that reads named records takes
+#                record_holders(rsns) / named_record_holders(labels) instead of CATALOGUES.
 # Stage rules take `input: catalogue=CATALOGUE` (or `catalogues=CATALOGUES`) and read records with
 # dcfpb.ground_motions.load_record(rsn, catalogue_nc).  Classes with no record (LD in FEMA P695)
 # stay empty: report them, never fake them.
@@ -34,10 +37,34 @@ rule build_catalogue:
         "../scripts/ingest_catalogue.py"
 
 
+rule ingest_nga_west2_record:
+    input:
+        nga_west2_record_files,
+    output:
+        "results/ingest/records/nga_west2/RSN{rsn}.nc",
+    log:
+        "logs/ingest/ingest_nga_west2_record/RSN{rsn}.log",
+    benchmark:
+        "benchmarks/ingest/ingest_nga_west2_record/RSN{rsn}.tsv"
+    wildcard_constraints:
+        rsn=r"\d+",
+    priority: 20
+    conda:
+        ENV
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    params:
+        cfg=config_subset("ingest", drop=("ingest.sources", "ingest.fema_sets", "ingest.peer_dir")),
+        source="nga_west2",
+        code=INGEST_CODE,
+    script:
+        "../scripts/ingest_catalogue.py"
+
+
 rule build_nga_west2_catalogue:
     input:
-        nga_west2_input_files(),
-        thesis_record_tables(),
+        records=[nga_west2_record(r) for r in NGA_WEST2_RSNS],
     output:
         "results/ingest/catalogue_nga_west2.nc",
     log:
@@ -48,14 +75,13 @@ rule build_nga_west2_catalogue:
     conda:
         ENV
     resources:
-        runtime=10,
+        runtime=5,
         mem_mb=2000,
     params:
-        cfg=config_subset("ingest"),
-        source="nga_west2",
+        cfg=config_subset(),
         code=INGEST_CODE,
     script:
-        "../scripts/ingest_catalogue.py"
+        "../scripts/ingest_gather_records.py"
 
 
 rule build_peer_catalogue:
@@ -148,11 +174,11 @@ rule plot_database:
 
 # Figs 4-6/4-7 show RSN 180 (El Centro Array #5, Imperial Valley), one of the NGA-West2 records
 # shipped in data/raw/nga_west2: drawn whenever that source is ingested.
-if "nga_west2" in config["ingest"]["sources"]:
+if 180 in NGA_WEST2_RSNS:
 
     rule plot_record_histories:
         input:
-            catalogue=catalogue_path("nga_west2"),
+            catalogue=nga_west2_record(180),
         output:
             fig_4_6=thesis_figure(
                 "fig_4-6",

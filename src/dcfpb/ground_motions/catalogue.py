@@ -182,6 +182,50 @@ def build_catalogue(pairs: list[RawPair], cfg: dict, attrs: dict | None = None) 
     return ds
 
 
+def merge_catalogues(parts: list[xr.Dataset]) -> xr.Dataset:
+    """One catalogue of the records of ``parts`` (catalogues of one source, e.g. one per record), in RSN order.
+
+    Equal to ``build_catalogue`` over all their pairs: ``acc`` is padded with NaN past each record's
+    ``npts``, the attributes are the first part's (without its provenance).  GroundMotionInputError for
+    an RSN in two parts or parts built with different classification settings.
+    """
+    if not parts:
+        raise GroundMotionInputError("no catalogue to merge: expected one or more records")
+    seen: dict[int, int] = {}
+    for i, part in enumerate(parts):
+        for rsn in part["record"].values.tolist():
+            if rsn in seen:
+                raise GroundMotionInputError(f"RSN {rsn} is in parts {seen[rsn]} and {i}: expected each RSN once")
+            seen[rsn] = i
+    settings = ("classification_config", "pgd_baseline", "orbit_inner_fraction", "source")
+    first = {k: parts[0].attrs.get(k) for k in settings}
+    for part in parts[1:]:
+        if {k: part.attrs.get(k) for k in settings} != first:
+            raise GroundMotionInputError(
+                f"catalogues to merge differ in {[k for k in settings if part.attrs.get(k) != first[k]]}: "
+                "expected records of one source built with one ingest config"
+            )
+    n_time = max(p.sizes["time"] for p in parts)
+    # read back, strings are fixed-width with the width in their encoding: as objects without it, the
+    # catalogue's writer gives them the variable length of a built one (else the first part's width wins)
+    padded = [
+        _variable_length_strings(p.drop_encoding().drop_attrs(deep=False)).pad(
+            time=(0, n_time - p.sizes["time"]), constant_values=np.nan
+        )
+        for p in parts
+    ]
+    ds = xr.concat(padded, dim="record", data_vars="minimal", coords="different", compat="equals").sortby("record")
+    ds.attrs = {k: v for k, v in parts[0].attrs.items() if not k.startswith("dcfpb_") and k != "history"}
+    ds.attrs["dcfpb_version"] = __version__
+    return ds
+
+
+def _variable_length_strings(ds: xr.Dataset) -> xr.Dataset:
+    """``ds`` with every fixed-width string variable (numpy ``<U``) as Python strings (object), as built."""
+    fixed = [name for name, var in ds.variables.items() if var.dtype.kind == "U"]
+    return ds.assign({name: ds[name].astype(object) for name in fixed if name not in ds.dims})
+
+
 def _column(values: list, width: int | None = None) -> np.ndarray:
     flat = [v for row in values for v in row] if width else values
     sample = next((v for v in flat if v is not None), "")

@@ -82,17 +82,19 @@ def thesis_table_path(tables_dir: str | Path, table: str) -> Path:
     return Path(tables_dir) / f"thesis_table_{table}.csv"
 
 
-def input_files(folder: str | Path, tables_dir: str | Path) -> list[Path]:
-    """Every file ``load_nga_west2_pairs(folder, tables_dir)`` reads, found before any record is read.
+def input_files(folder: str | Path, tables_dir: str | Path, rsns=None) -> list[Path]:
+    """Every file ``load_nga_west2_pairs(folder, tables_dir, rsns)`` reads, found before any record is read.
 
-    ``SOURCES.csv``, each AT2 file it lists (it may name a file outside the folder) and the thesis
-    tables of the metadata; GroundMotionInputError for a SOURCES.csv that cannot be read.
+    ``SOURCES.csv``, each AT2 file it lists (it may name a file outside the folder; only those of
+    ``rsns`` when given) and the thesis tables of the metadata; GroundMotionInputError for a
+    SOURCES.csv that cannot be read or an RSN it does not list.
     """
     folder = project_dir(folder)
     tables_dir = project_dir(tables_dir)
     files = [folder / SOURCES_CSV]
     if files[0].is_file():
-        files += [folder / c["component_file"] for comps in read_sources(folder).values() for c in comps]
+        sources = read_sources(folder)
+        files += [folder / c["component_file"] for rsn in _selected(sources, folder, rsns) for c in sources[rsn]]
     files += [thesis_table_path(tables_dir, t) for t in (*CLASS_TABLES, *NAME_TABLES)]
     return files
 
@@ -142,8 +144,21 @@ def _num(text) -> float:
         return float("nan")
 
 
-def load_nga_west2_pairs(folder: str | Path, tables_dir: str | Path) -> list[RawPair]:
-    """Every record of ``SOURCES.csv`` in ``folder`` with the thesis's metadata, in RSN order.
+def _selected(sources: dict[int, list[dict]], folder: Path, rsns=None) -> list[int]:
+    """The RSNs of ``sources`` to read, ascending: all of them, or ``rsns`` (each must be listed)."""
+    if rsns is None:
+        return sorted(sources)
+    unknown = sorted(set(map(int, rsns)) - set(sources))
+    if unknown:
+        raise GroundMotionInputError(
+            f"{folder / SOURCES_CSV}: RSN {', '.join(map(str, unknown))} not listed: expected one of {sorted(sources)}"
+        )
+    return sorted(set(map(int, rsns)))
+
+
+def load_nga_west2_pairs(folder: str | Path, tables_dir: str | Path, rsns=None) -> list[RawPair]:
+    """Every record of ``SOURCES.csv`` in ``folder`` (or those of ``rsns``) with the thesis's metadata, in RSN
+    order.
 
     Raises GroundMotionInputError (one line naming the file) for a file that is missing, malformed,
     truncated (fewer values than its NPTS header) or disagrees with SOURCES.csv on NPTS / DT, and for
@@ -153,7 +168,7 @@ def load_nga_west2_pairs(folder: str | Path, tables_dir: str | Path) -> list[Raw
     sources = read_sources(folder)
     meta = thesis_metadata(project_dir(tables_dir))
     pairs = []
-    for rsn in sorted(sources):
+    for rsn in _selected(sources, folder, rsns):
         if rsn not in meta:
             raise GroundMotionInputError(
                 f"{folder / SOURCES_CSV}:{sources[rsn][0]['line']}: RSN {rsn} is in no thesis table "

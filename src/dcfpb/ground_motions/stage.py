@@ -30,15 +30,18 @@ from dcfpb.ground_motions.peer import load_peer_pairs
 SOURCES = ("fema_p695", "nga_west2", "peer")
 
 
-def build_source(cfg: dict, source: str = "fema_p695") -> xr.Dataset:
+def build_source(cfg: dict, source: str = "fema_p695", rsns=None) -> xr.Dataset:
     """Catalogue dataset of one source: ``fema_p695`` (embedded), ``nga_west2`` (the shipped thesis records,
     ingest.nga_west2_dir, metadata from the thesis tables) or ``peer`` (the user's downloads, ingest.peer_dir).
+    rsns: only these records (``nga_west2``: one catalogue per record, so an edited record reruns its own jobs).
 
     GroundMotionInputError before any record is read for bands that are empty or overlap (``band_problem``)."""
     cfg = merge_config(cfg)
     problem = band_problem(cfg)
     if problem is not None:
         raise GroundMotionInputError(f"config {problem}")
+    if rsns is not None and source != "nga_west2":
+        raise GroundMotionInputError(f"ground-motion source {source!r}: records are read per source, not per RSN")
     if source == "fema_p695":
         pairs = load_fema_pairs(cfg["fema_sets"])
         attrs = {
@@ -48,7 +51,7 @@ def build_source(cfg: dict, source: str = "fema_p695") -> xr.Dataset:
             "source_variable": "RecordedAcceleration (unscaled)",
         }
     elif source == "nga_west2":
-        pairs = load_nga_west2_pairs(cfg["nga_west2_dir"], cfg["thesis_tables_dir"])
+        pairs = load_nga_west2_pairs(cfg["nga_west2_dir"], cfg["thesis_tables_dir"], rsns)
         attrs = {
             "source": source,
             "source_dir": str(cfg["nga_west2_dir"]),
@@ -70,7 +73,7 @@ def build_source(cfg: dict, source: str = "fema_p695") -> xr.Dataset:
     return build_catalogue(pairs, cfg, attrs)
 
 
-def source_inputs(cfg: dict, source: str = "fema_p695") -> list[tuple[str, Path]]:
+def source_inputs(cfg: dict, source: str = "fema_p695", rsns=None) -> list[tuple[str, Path]]:
     """(label, path) of every file ``build_source(cfg, source)`` reads, as its reader finds them, before
     any record is read (a folder stands for every file below it); label ``source <name>``.
 
@@ -82,7 +85,7 @@ def source_inputs(cfg: dict, source: str = "fema_p695") -> list[tuple[str, Path]
     if source == "fema_p695":
         files = fema.input_files(cfg["fema_sets"])
     elif source == "nga_west2":
-        files = nga_west2.input_files(cfg["nga_west2_dir"], cfg["thesis_tables_dir"])
+        files = nga_west2.input_files(cfg["nga_west2_dir"], cfg["thesis_tables_dir"], rsns)
     elif source == "peer":
         files = peer.input_files(cfg["peer_dir"], cfg["peer_metadata"])
     else:

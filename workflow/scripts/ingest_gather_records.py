@@ -1,0 +1,21 @@
+"""Rule build_nga_west2_catalogue: the shipped NGA-West2 records' one-record catalogues gathered into one."""
+
+from dcfpb.audit.pipeline import script_logging
+from dcfpb.audit.provenance import stamp_dataset, write_netcdf
+from dcfpb.ground_motions.catalogue import catalogue_rows, merge_catalogues, open_catalogue, write_catalogue
+from dcfpb.ground_motions.stage import class_counts
+
+with script_logging(snakemake) as log:
+    parts = [open_catalogue(p) for p in snakemake.input.records]
+    ds = merge_catalogues(parts)
+    log.info("%d records; per class: %s", ds.sizes["record"], class_counts(catalogue_rows(ds)))
+    ds = stamp_dataset(
+        ds,
+        snakemake.rule,
+        snakemake.params.cfg,
+        list(snakemake.input),
+        action=f"gathered {len(parts)} one-record catalogues",
+        output=snakemake.output[0],
+    )
+    write_netcdf(ds, snakemake.output[0], writer=write_catalogue)
+    log.info("wrote %s", snakemake.output[0])
