@@ -25,7 +25,9 @@ _CH2_JKB_NOTE = (
 
 rule simulate_dependency_study:
     input:
-        catalogues=CATALOGUES,
+        catalogues=named_record_holders(
+            *config["chapter2"]["dependency"]["records"], *config["chapter2"]["dependency"]["hysteresis_records"]
+        ),
         table=CHAPTER2_TABLE,
     output:
         "results/chapter2/dependency_study.nc",
@@ -80,7 +82,7 @@ rule write_dependency_outputs:
 
 rule simulate_appendix_a:
     input:
-        catalogues=CATALOGUES,
+        catalogues=named_record_holders(*config["chapter2"]["appendix_a"]["records"]),
         table=CHAPTER2_TABLE,
     output:
         "results/chapter2/appendix_a.nc",
@@ -135,7 +137,7 @@ rule write_appendix_a_outputs:
 
 rule simulate_appendix_b:
     input:
-        catalogues=CATALOGUES,
+        catalogues=named_record_holders(*config["chapter2"]["appendix_b"]["records"]),
         table=CHAPTER2_TABLE,
         mu0_points=THESIS_MU0_POINTS,
     output:

@@ -244,6 +244,9 @@ def thesis_table(item_id, rule, note=None, caption=None):
 # Keys that only say how a figure is drawn: the rules that compute leave them out of their params
 # (config_subset(..., drop=PRESENTATION)), so editing a plot line reruns only the rules that draw.
 PRESENTATION = ("spectra.plot_Tb_s", "spectra.plot_mu_n", "spectra.fig_4_2_mu_n")
+# Keys that only say how the work is split into jobs: a whole section given to config_subset leaves them out,
+# so that only the rules that name them ("section.key") rerun when they change.
+SCHEDULING = ("spectra.record_chunks",)
 
 
 def config_subset(*sections, drop=()):
@@ -252,7 +255,7 @@ def config_subset(*sections, drop=()):
     A rule reads only the sections it declares here, so editing another section never reruns it;
     "section.key" takes just that key of the section (several keys of one section merge);
     ``drop``: "section.key" entries the rule does not read (e.g. PRESENTATION), left out of its
-    params so that editing them does not rerun it either.
+    params so that editing them does not rerun it either; a whole section leaves out its SCHEDULING keys.
     """
     out = {}
     for entry in sections:
@@ -263,6 +266,7 @@ def config_subset(*sections, drop=()):
             out.setdefault(sec, {})[key] = config[sec][key]
         else:
             out[sec] = config[sec]
+            drop = (*drop, *(k for k in SCHEDULING if k.partition(".")[0] == sec))
     for entry in drop:
         sec, _, key = entry.partition(".")
         if sec in out and key in out[sec]:
@@ -332,6 +336,94 @@ def nga_west2_input_files():
     """The shipped NGA-West2 folder's files (AT2 + SOURCES.csv), so editing one reruns its ingest."""
     folder = config["ingest"]["nga_west2_dir"]
     return sorted(f for f in glob.glob(f"{folder}/*") if Path(f).is_file())
+
+
+# --------------------------------------------------------------------------- records as DAG items
+# The shipped NGA-West2 records are ingested one per job (results/ingest/records/nga_west2/RSN<n>.nc), so an
+# edited record reruns its own job and the jobs that read it; a rule that reads named records takes the
+# files that can hold them (record_holders), not the whole catalogues.
+def nga_west2_record(rsn):
+    """The one-record catalogue of a shipped NGA-West2 record."""
+    return f"results/ingest/records/nga_west2/RSN{int(rsn)}.nc"
+
+
+def nga_west2_rsns():
+    """RSNs the shipped NGA-West2 folder lists (SOURCES.csv), ascending; none when the source is not ingested."""
+    if "nga_west2" not in config["ingest"]["sources"]:
+        return []
+    from dcfpb.ground_motions.errors import GroundMotionInputError
+    from dcfpb.ground_motions.nga_west2 import project_dir, read_sources
+
+    try:
+        return sorted(read_sources(project_dir(config["ingest"]["nga_west2_dir"])))
+    except GroundMotionInputError as exc:
+        raise WorkflowError(f"ValidationError: ingest.nga_west2_dir: {exc}") from None
+
+
+NGA_WEST2_RSNS = nga_west2_rsns()
+
+
+def nga_west2_record_files(wildcards):
+    """SOURCES.csv, the two AT2 files of record ``wildcards.rsn`` and the thesis tables of its metadata."""
+    from dcfpb.ground_motions.nga_west2 import input_files
+
+    cfg = config["ingest"]
+    return [str(f) for f in input_files(cfg["nga_west2_dir"], cfg["thesis_tables_dir"], [int(wildcards.rsn)])]
+
+
+def record_holders(rsns):
+    """The catalogues a job looks up records ``rsns`` in, first holder first (as CATALOGUES): the embedded
+    FEMA P695 set, the one-record files of those that are shipped NGA-West2 records, the PEER catalogue."""
+    wanted = {int(r) for r in rsns}
+    out = [CATALOGUE] + [nga_west2_record(r) for r in NGA_WEST2_RSNS if r in wanted]
+    if "peer" in config["ingest"]["sources"]:
+        out.append(catalogue_path("peer"))
+    return out
+
+
+def _thesis_abbreviations():
+    """{thesis abbreviation: RSN} of the record tables that name records (Tables 2-4 and 3-4)."""
+    from dcfpb.ground_motions.wanted import thesis_tables_dir
+
+    folder = thesis_tables_dir(config["ingest"]["thesis_tables_dir"])
+    out = {}
+    for table in ("3-4", "2-4"):
+        for row in _table_rows(folder / f"thesis_table_{table}.csv"):
+            text = (row.get("rsn") or row.get("rsn_guess") or "").strip()
+            if text.isdigit():
+                out.setdefault(row["abv"], int(text))
+    return out
+
+
+def _table_rows(path):
+    import csv
+
+    with open(path, newline="", encoding="utf-8") as fh:
+        return list(csv.DictReader(fh))
+
+
+def table_record_holders(*tables):
+    """record_holders of the records thesis tables ``tables`` (CSV) name in their rsn / rsn_guess columns."""
+    rsns = []
+    for path in tables:
+        for row in _table_rows(path):
+            rsns += [int(row[k]) for k in ("rsn", "rsn_guess") if (row.get(k) or "").strip().isdigit()]
+    return record_holders(rsns)
+
+
+def named_record_holders(*labels):
+    """record_holders of records named as the config names them: thesis abbreviations ("NCC"), "RSN<n>" or n."""
+    abbreviations = _thesis_abbreviations()
+    rsns = []
+    for label in labels:
+        text = str(label).strip()
+        if text.upper().startswith("RSN") and text[3:].strip().isdigit():
+            rsns.append(int(text[3:]))
+        elif text.isdigit():
+            rsns.append(int(text))
+        elif text in abbreviations:
+            rsns.append(abbreviations[text])
+    return record_holders(rsns)
 
 
 def thesis_record_tables():

@@ -27,7 +27,7 @@ _DECOMP_DB_NOTE = (
 
 rule simulate_decomposition_set:
     input:
-        catalogues=CATALOGUES,
+        catalogues=named_record_holders(*config["decomposition"]["records"]),
         table=DECOMP_TABLE,
     output:
         "results/decomposition/set.nc",
@@ -50,7 +50,7 @@ rule simulate_decomposition_set:
 
 rule simulate_decomposition_history:
     input:
-        catalogues=CATALOGUES,
+        catalogues=named_record_holders(config["decomposition"]["history_case"]["record"]),
         table=DECOMP_TABLE,
     output:
         "results/decomposition/history.nc",
@@ -72,7 +72,7 @@ rule simulate_decomposition_history:
 
 rule fit_decomposition_set:
     input:
-        catalogues=CATALOGUES,
+        catalogues=named_record_holders(*config["decomposition"]["records"]),
         set="results/decomposition/set.nc",
     output:
         "results/decomposition/set_fits.nc",

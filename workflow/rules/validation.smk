@@ -73,7 +73,7 @@ rule simulate_lab_tests:
 rule simulate_orbits:
     input:
         tables=VALIDATION_TABLES[3:5],
-        catalogues=CATALOGUES,
+        catalogues=table_record_holders(*VALIDATION_TABLES[3:5]),
     output:
         runs="results/validation/orbits.nc",
         field="results/validation/plate_field.nc",
@@ -97,7 +97,7 @@ rule simulate_orbits:
 rule simulate_response_models:
     input:
         table=VALIDATION_TABLES[5],
-        catalogues=CATALOGUES,
+        catalogues=named_record_holders(*config["validation"]["response"]["records"]),
     output:
         "results/validation/response_models.nc",
     log:
