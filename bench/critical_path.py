@@ -3,7 +3,9 @@
     python bench/critical_path.py [--run DIR] [--configfile FILE ...] [--out FILE.md]
 
 The job graph is the forced dry run's (``snakemake --forceall --dry-run`` in DIR with its config files:
-every job, its inputs, outputs and benchmark file); each job's seconds are the wall ``s`` of its
+every job, its inputs, outputs and benchmark file).  A forced checkpoint hides the jobs that follow it, so
+those come from a second dry run that forces every rule but the checkpoints (their outputs from the last
+run are there); each job's seconds are the wall ``s`` of its
 ``benchmarks/`` file from the last run.  Job-seconds = the sum over jobs; the critical path = the longest
 chain of dependent jobs; ideal speedup = job-seconds / critical path (what unlimited cores, with no
 start-up or scheduling cost, could reach).  A job without a benchmark file counts 0 s and is listed.
@@ -21,19 +23,22 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 
 
-def dry_run_jobs(run: Path, configfiles=(), targets=()) -> list[dict]:
-    """Every job of a forced dry run of ``targets`` (default: all) in ``run``: rule, inputs, outputs, benchmark."""
-    cmd = [sys.executable, "-m", "snakemake", *targets, "--forceall", "--dry-run", "--nolock", "--cores", "2"]
+def _dry_run(run: Path, configfiles, targets, force: list[str]) -> str:
+    cmd = [sys.executable, "-m", "snakemake", *targets, *force, "--dry-run", "--nolock", "--cores", "2"]
     if configfiles:  # last: --configfile takes every value after it
         cmd += ["--configfile", *map(str, configfiles)]
     proc = subprocess.run(cmd, cwd=run, capture_output=True, text=True)
     if proc.returncode != 0:
         sys.exit(f"{' '.join(cmd)} failed in {run}:\n{proc.stderr[-3000:]}")
+    return proc.stdout
+
+
+def _parse_jobs(text: str) -> list[dict]:
     jobs, job = [], None
-    for line in proc.stdout.splitlines():
-        m = re.match(r"^(?:local)?rule (\w+):\s*$", line)
+    for line in text.splitlines():
+        m = re.match(r"^(?:local)?(rule|checkpoint) (\w+):\s*$", line)
         if m:
-            job = {"rule": m.group(1), "input": [], "output": [], "benchmark": "", "wildcards": ""}
+            job = {"rule": m.group(2), "kind": m.group(1), "input": [], "output": [], "benchmark": "", "wildcards": ""}
             jobs.append(job)
             continue
         m = re.match(r"^\s+(input|output|benchmark|wildcards): (.*)$", line)
@@ -43,6 +48,19 @@ def dry_run_jobs(run: Path, configfiles=(), targets=()) -> list[dict]:
                 job[key] = [v.strip() for v in value.split(",") if v.strip()]
             else:
                 job[key] = value.strip()
+    return jobs
+
+
+def dry_run_jobs(run: Path, configfiles=(), targets=()) -> list[dict]:
+    """Every job of a forced dry run of ``targets`` (default: all) in ``run``: rule, inputs, outputs, benchmark;
+    with the jobs a forced checkpoint hides, from a dry run that forces every other rule."""
+    jobs = _parse_jobs(_dry_run(run, configfiles, targets, ["--forceall"]))
+    checkpoints = {j["rule"] for j in jobs if j["kind"] == "checkpoint"}
+    if checkpoints:
+        rules = set(_dry_run(run, configfiles, (), ["--list-rules"]).split()) - checkpoints
+        seen = {(j["rule"], j["wildcards"]) for j in jobs}
+        more = _parse_jobs(_dry_run(run, configfiles, targets, ["--forcerun", *sorted(rules)]))
+        jobs += [j for j in more if (j["rule"], j["wildcards"]) not in seen]
     return jobs
 
 

@@ -45,8 +45,8 @@ def _rules():
         constants = {
             m.group(1): m.group(2) for m in re.finditer(r"^([A-Z0-9_]+)\s*=\s*(code_version\([^\n]*\))", text, re.M)
         }
-        for block in re.split(r"\n(?=\s*rule \w+:)", text):
-            name = re.search(r"rule (\w+):", block)
+        for block in re.split(r"\n(?=\s*(?:rule|checkpoint) \w+:)", text):
+            name = re.search(r"(?:rule|checkpoint) (\w+):", block)
             script = re.search(r'script:\s*\n\s*"([^"]+)"', block)
             if name and script:
                 code = re.search(r"code=([^\n]+)", block)
@@ -57,7 +57,7 @@ RULE_LIST = list(_rules())
 
 
 def test_the_rule_files_are_read():
-    assert len(RULE_LIST) > 30 and any(n == "simulate_spectra_period" for n, *_ in RULE_LIST)
+    assert len(RULE_LIST) > 30 and any(n == "simulate_spectra_chunk" for n, *_ in RULE_LIST)
 
 
 @pytest.mark.parametrize("rule, script, code, constants", RULE_LIST, ids=[r[0] for r in RULE_LIST])

@@ -272,6 +272,32 @@ def test_the_cube_gathered_from_its_periods_is_the_cube_run_at_once(small_cube):
         gather_periods(parts + [other])
 
 
+def test_the_cube_gathered_from_record_chunks_is_the_cube_run_at_once(small_cube):
+    """Each record chunk run alone (its members from the record index), then gathered: the same cells in the
+    cube's record order, the class counts of the whole set, the runs summed; a missing chunk is refused."""
+    from dcfpb.spectra.periods import gather_chunks
+    from dcfpb.spectra.records import chunk_members, record_index
+
+    ds, _, grid = small_cube
+    _, cr, pairs, _ = _small_case()
+    index = record_index(cr, ["NF65", "SD", "LD"], 2)
+    chunks = sorted(set(index["record_chunk"].values.tolist()))
+    parts = []
+    for chunk in reversed(chunks):
+        mine = {rsn for rsn, _, _ in chunk_members(index, chunk)}
+        sub = ClassRecords(members={c: [m for m in ms if m[0] in mine] for c, ms in cr.members.items()})
+        sub.members = {c: ms for c, ms in sub.members.items() if ms}
+        parts.append(_cube(sub, [p for p in pairs if p[0] in mine], grid, 1))
+    got = gather_chunks(parts, index, ["NF65"])
+    assert list(got["record"].values) == list(ds["record"].values)
+    for name in ("d_mm", "a_g", "T_max_c", "d_txy_mm", "a_txy_g", "mu0", "n_records", "class_note", "cls"):
+        np.testing.assert_array_equal(got[name].values, ds[name].values, err_msg=name)
+    assert got.attrs["n_runs"] == ds.attrs["n_runs"] and got.attrs["precise_classes"] == ds.attrs["precise_classes"]
+    if len(parts) > 1:
+        with pytest.raises(ValueError, match="record index does not"):
+            gather_chunks(parts[1:], index, ["NF65"])
+
+
 def test_a_mu0_source_slice_of_a_fine_grid_says_which_source_it_is(small_cube):
     """The fine selection grid holds both sources along a dimension; a slice read as a cube carries its own."""
     import xarray as xr

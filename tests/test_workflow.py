@@ -105,7 +105,7 @@ def planned_jobs(wd: Path, *configfiles: str, targets: tuple[str, ...] = ()) -> 
     jobs: dict[str, str | None] = {}
     current = None
     for line in text.splitlines():
-        m = re.match(r"^(?:local)?rule (\w+):\s*$", line)
+        m = re.match(r"^(?:local)?(?:rule|checkpoint) (\w+):\s*$", line)
         if m:
             current = m.group(1)
             jobs.setdefault(current, None)
@@ -382,7 +382,7 @@ def planned_wildcards(wd: Path, *configfiles: str) -> list[tuple[str, str]]:
     out = smk(wd, "--dry-run", configfiles=(*run_configs(wd), *configfiles))
     jobs, current = [], None
     for line in (out.stdout + out.stderr).splitlines():
-        m = re.match(r"^(?:local)?rule (\w+):\s*$", line)
+        m = re.match(r"^(?:local)?(?:rule|checkpoint) (\w+):\s*$", line)
         if m:
             current = m.group(1)
             jobs.append((current, ""))
@@ -394,14 +394,17 @@ def planned_wildcards(wd: Path, *configfiles: str) -> list[tuple[str, str]]:
 
 
 def test_a_new_isolation_period_runs_its_own_cells_only(complete):
-    """One more value in spectra.Tb_s: one period job and the rules that read every period, nothing else."""
+    """One more value in spectra.Tb_s: that period's chunk jobs and the rules that read every period, nothing else."""
     periods = [float(p.stem[len("Tb_") : -1]) for p in (complete / "results/spectra/periods").glob("Tb_*s.nc")]
     assert periods and 4.5 not in periods
     over = write_override(complete, "o_tb.yaml", {"spectra": {"Tb_s": sorted(periods + [4.5])}})
     jobs = planned_wildcards(complete, over)
-    computing = [(r, w) for r, w in jobs if r.startswith(("simulate_", "calibrate_", "benchmark_"))]
-    assert computing == [("simulate_spectra_period", "tb=4.5")], computing
-    assert ("gather_spectra", "") in jobs
+    computing = [(r, w) for r, w in jobs if r.startswith(("simulate_", "calibrate_", "benchmark_", "index_"))]
+    chunks = sorted(p.stem for p in (complete / "results/spectra/periods" / f"Tb_{periods[0]:g}s").glob("chunk_*.nc"))
+    expected = [f"tb=4.5, chunk={c[len('chunk_') :]}" for c in chunks]
+    assert chunks and sorted(w for _, w in computing) == expected, computing
+    assert {r for r, _ in computing} == {"simulate_spectra_chunk"}, computing
+    assert ("gather_spectra_period", "tb=4.5") in jobs and ("gather_spectra", "") in jobs
     # the other-mu0 cells and the fine selection grid read only the table periods, which did not change
     assert not {r for r, _ in jobs} & {"gather_spectra_other_mu0", "simulate_selection_grid"}, jobs
 
@@ -414,8 +417,8 @@ def test_mu0_source_change_reruns_exactly_the_mu_n_to_mu0_rules_and_their_depend
     assert converting <= set(jobs)
     assert set(jobs) == downstream(rule_graph(complete), converting) - {"all"}, jobs
     assert {
-        "simulate_spectra_period",
-        "simulate_spectra_period_other_mu0",
+        "simulate_spectra_chunk",
+        "simulate_spectra_chunk_other_mu0",
         "write_table_4_9",
         "select_optimum_designs",
         "write_design_example",
@@ -574,7 +577,7 @@ def test_library_edit_reruns_with_the_new_code_and_moves_the_table(spectra_run, 
     assert text.count(old) == 1
     kernels.write_text(text.replace(old, "        speed_mu = v_override[i] if use_vo else 0.0\n"), encoding="utf-8")
     jobs = planned_jobs(wd, targets=TARGETS)
-    assert "simulate_spectra_period" in jobs and "build_catalogue" not in jobs, jobs
+    assert "simulate_spectra_chunk" in jobs and "build_catalogue" not in jobs, jobs
     smk(wd, TABLE_4_10)
     after = (wd / TABLE_4_10).read_text(encoding="utf-8")
     assert after != before, "table unchanged after a driver edit: the job ran stale machine code"
@@ -583,22 +586,22 @@ def test_library_edit_reruns_with_the_new_code_and_moves_the_table(spectra_run, 
 def test_a_killed_spectra_job_resumes_to_identical_tables(spectra_run, tmp_path_factory):
     wd = _clone_run(spectra_run, tmp_path_factory, "kill")
     expected = _tables(spectra_run)
-    cmd = [*SNAKEMAKE, "--cores", "2", "--configfile", TEST_CONFIG, "--forcerun", "simulate_spectra_period", *TARGETS]
+    cmd = [*SNAKEMAKE, "--cores", "2", "--configfile", TEST_CONFIG, "--forcerun", "simulate_spectra_chunk", *TARGETS]
     proc = subprocess.Popen(
         cmd, cwd=wd, env=snapshot_env(wd), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True
     )
-    logs = wd / "logs/spectra/simulate_spectra_period"
+    logs = wd / "logs/spectra/simulate_spectra_chunk"
     deadline = time.time() + 300
     while time.time() < deadline and proc.poll() is None:
-        if any("mu0 (" in p.read_text(encoding="utf-8", errors="replace") for p in logs.glob("*.log")):
-            break  # mu0 read: a period's cells are being computed
+        if any("mu0 (" in p.read_text(encoding="utf-8", errors="replace") for p in logs.glob("*/*.log")):
+            break  # mu0 read: a chunk's cells are being computed
         time.sleep(0.2)
     assert proc.poll() is None, "the run ended before it could be killed"
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait(timeout=60)
     import xarray as xr
 
-    for cube in [wd / "results/spectra/spectra.nc", *(wd / "results/spectra/periods").glob("*.nc")]:
+    for cube in [wd / "results/spectra/spectra.nc", *(wd / "results/spectra/periods").glob("**/*.nc")]:
         if cube.exists():  # a file at the output path is complete, never half-written
             with xr.open_dataset(cube) as ds:
                 assert "d_mm" in ds
@@ -680,7 +683,7 @@ def test_a_fitted_law_file_is_carried_into_the_spectra_and_table_4_10(spectra_ru
     # an edit of the law file reruns the spectra
     path = wd / "config/my_bearing.yaml"
     path.write_text(path.read_text(encoding="utf-8").replace("name: my_bearing", "name: my_bearing_v2"))
-    assert "simulate_spectra_period" in planned_jobs(wd, over, targets=TARGETS)
+    assert "simulate_spectra_chunk" in planned_jobs(wd, over, targets=TARGETS)
 
 
 # --------------------------------------------------------------------------- guards
@@ -722,7 +725,8 @@ def test_schema_rejects_bad_config(tmp_path):
 def test_the_project_example_config_plans_the_study_with_its_law_file(tmp_path):
     wd = copy_workflow(tmp_path / "dcfpb")
     jobs = planned_jobs(wd, "config/examples/project.yaml")
-    assert {"simulate_spectra_period", "select_optimum_designs", "write_design_example"} <= set(jobs), jobs
+    # the cells' jobs are known once the record index (a checkpoint) has run; their gathers are planned
+    assert {"index_spectra_records", "gather_spectra_period", "select_optimum_designs"} <= set(jobs), jobs
     # a law file that cannot describe a bearing is refused before any job runs
     (wd / "config/bad_law.yaml").write_text(
         "dcfpb_law_file: 1\npressure: {form: unity}\nvelocity: {form: unity}\n"

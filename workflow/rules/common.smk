@@ -22,6 +22,7 @@
 #     Pass the producing rule's name positionally or keep `rule=` on the line of the call:
 #     a line that starts with `rule` is parsed as a Snakemake rule definition.
 
+import functools
 import glob
 import json
 import os
@@ -432,3 +433,41 @@ def thesis_record_tables():
 
     folder = config["ingest"]["thesis_tables_dir"]
     return [f"{folder}/thesis_table_{t}.csv" for t in THESIS_TABLES]
+
+
+# --------------------------------------------------------------------------- spectra record chunks
+# Input functions of the spectra chunk jobs (workflow/rules/spectra.smk): they read the record index that the
+# checkpoint index_spectra_records wrote, so a chunk job's records are known once it has run.
+@functools.lru_cache(maxsize=4)
+def _load_spectra_index(path, mtime_ns):
+    import xarray as xr
+
+    return xr.load_dataset(path)
+
+
+def spectra_index():
+    """The record index the checkpoint wrote (the cube's records, classes and chunks)."""
+    path = checkpoints.index_spectra_records.get().output[0]
+    return _load_spectra_index(path, os.stat(path).st_mtime_ns)
+
+
+def spectra_chunk_members(wildcards):
+    """[RSN, class, thesis-table class] of the records of chunk ``wildcards.chunk``."""
+    from dcfpb.spectra.records import chunk_members
+
+    return [list(m) for m in chunk_members(spectra_index(), int(wildcards.chunk))]
+
+
+def spectra_chunk_records(wildcards):
+    """The catalogues that hold chunk ``wildcards.chunk``'s records (record_holders)."""
+    return record_holders([m[0] for m in spectra_chunk_members(wildcards)])
+
+
+def spectra_chunk_files(pattern):
+    """Input function: ``pattern`` of every chunk the record index uses, for the period ``{tb}``."""
+
+    def files(wildcards):
+        chunks = sorted({int(c) for c in spectra_index()["record_chunk"].values}) or [0]
+        return expand(pattern, tb=wildcards.tb, chunk=chunks)
+
+    return files

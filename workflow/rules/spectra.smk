@@ -4,11 +4,14 @@
 #   calibrate_spectra_friction -> results/spectra/mu0.nc        mu_n -> mu0, once per config: the configured
 #                                                               friction.mu0_source, both sources beside
 #   write_spectra_bearing_tables                                Table 4-7 (printed / thesis points / T05), 4-8, Fig 4-2
-#   simulate_spectra_period    -> results/spectra/periods/Tb_{tb}s.nc
-#                                                               one isolation period of the cube: record x mu_n x dims x model
+#   index_spectra_records      -> results/spectra/records.nc    checkpoint: the cube's records (both record sets),
+#                                                               their classes and record chunks (hash of the RSN)
+#   simulate_spectra_chunk     -> results/spectra/periods/Tb_{tb}s/chunk_{chunk}.nc
+#                                                               one isolation period x one record chunk: mu_n x dims x model
+#   gather_spectra_period      -> results/spectra/periods/Tb_{tb}s.nc   the period's chunks in cube order
 #   gather_spectra             -> results/spectra/spectra.nc    the cube: record x mu_n x Tb x dims x model
-#   simulate_spectra_period_other_mu0 -> results/spectra/periods_other_mu0/Tb_{tb}s.nc
-#   gather_spectra_other_mu0   -> results/spectra/spectra_other_mu0.nc
+#   simulate_spectra_chunk_other_mu0 -> gather_spectra_period_other_mu0 -> gather_spectra_other_mu0
+#                                  results/spectra/spectra_other_mu0.nc
 #                                                               Tb rows of Tables 4-9/4-10 with the other mu0 source
 #   simulate_selection_grid    -> results/spectra/selection_grid.nc
 #                                                               fine mu_n grid (spectra.selection_mu_n + the thesis's
@@ -155,21 +158,52 @@ OTHER_PERIODS = [p for p in map(period_label, _OTHER_TB) if p in SPECTRA_PERIODS
 ]
 PERIOD = "results/spectra/periods/Tb_{tb}s.nc"
 PERIOD_OTHER_MU0 = "results/spectra/periods_other_mu0/Tb_{tb}s.nc"
+# One job per isolation period and record chunk (spectra.record_chunks; a record's chunk is a hash of its RSN):
+# an edited record reruns its chunk's jobs, an added period its own jobs, and a cluster spreads them.
+CHUNK = "results/spectra/periods/Tb_{tb}s/chunk_{chunk}.nc"
+CHUNK_OTHER_MU0 = "results/spectra/periods_other_mu0/Tb_{tb}s/chunk_{chunk}.nc"
+SPECTRA_RECORDS = "results/spectra/records.nc"
+# a chunk's cells read neither the class list nor the record cap: the record index hands them their records
+CHUNK_CELL_KEYS = [k for k in SPECTRA_CELL_KEYS if k not in ("spectra.classes", "spectra.records_per_class")]
 
 
-rule simulate_spectra_period:
+checkpoint index_spectra_records:
+    input:
+        catalogues=CATALOGUES,
+        thesis_tables=thesis_record_tables(),
+    output:
+        SPECTRA_RECORDS,
+    log:
+        "logs/spectra/index_spectra_records.log",
+    benchmark:
+        "benchmarks/spectra/index_spectra_records.tsv"
+    priority: 20
+    conda:
+        ENV
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    params:
+        cfg=config_subset("spectra.classes", "spectra.records_per_class", "spectra.record_chunks", "ingest"),
+        code=code_version("dcfpb.spectra.records"),
+    script:
+        "../scripts/spectra_index_records.py"
+
+
+rule simulate_spectra_chunk:
     input:
         law=LAW_INPUT,
-        catalogues=CATALOGUES,
+        catalogues=spectra_chunk_records,
         mu0=SPECTRA_MU0,
     output:
-        PERIOD,
+        CHUNK,
     log:
-        "logs/spectra/simulate_spectra_period/Tb_{tb}s.log",
+        "logs/spectra/simulate_spectra_chunk/Tb_{tb}s/chunk_{chunk}.log",
     benchmark:
-        "benchmarks/spectra/simulate_spectra_period/Tb_{tb}s.tsv"
+        "benchmarks/spectra/simulate_spectra_chunk/Tb_{tb}s/chunk_{chunk}.tsv"
     wildcard_constraints:
         tb=r"\d+(\.\d+)?",
+        chunk=r"\d+",
     priority: 20
     conda:
         ENV
@@ -178,7 +212,8 @@ rule simulate_spectra_period:
         runtime=10,
         mem_mb=1500,
     params:
-        cfg=config_subset(*SPECTRA_CELL_KEYS, "model", "ingest"),
+        cfg=config_subset(*CHUNK_CELL_KEYS, "model"),
+        members=spectra_chunk_members,
         mu0_source="configured",
         models=None,
         code=PERIOD_CODE,
@@ -186,19 +221,20 @@ rule simulate_spectra_period:
         "../scripts/spectra_simulate_period.py"
 
 
-rule simulate_spectra_period_other_mu0:
+rule simulate_spectra_chunk_other_mu0:
     input:
         law=LAW_INPUT,
-        catalogues=CATALOGUES,
+        catalogues=spectra_chunk_records,
         mu0=SPECTRA_MU0,
     output:
-        PERIOD_OTHER_MU0,
+        CHUNK_OTHER_MU0,
     log:
-        "logs/spectra/simulate_spectra_period_other_mu0/Tb_{tb}s.log",
+        "logs/spectra/simulate_spectra_chunk_other_mu0/Tb_{tb}s/chunk_{chunk}.log",
     benchmark:
-        "benchmarks/spectra/simulate_spectra_period_other_mu0/Tb_{tb}s.tsv"
+        "benchmarks/spectra/simulate_spectra_chunk_other_mu0/Tb_{tb}s/chunk_{chunk}.tsv"
     wildcard_constraints:
         tb=r"\d+(\.\d+)?",
+        chunk=r"\d+",
     priority: 20
     conda:
         ENV
@@ -207,12 +243,63 @@ rule simulate_spectra_period_other_mu0:
         runtime=10,
         mem_mb=1500,
     params:
-        cfg=config_subset(*SPECTRA_CELL_KEYS, "model", "ingest"),
+        cfg=config_subset(*CHUNK_CELL_KEYS, "model"),
+        members=spectra_chunk_members,
         mu0_source="other",
         models=_OTHER_MODELS,
         code=PERIOD_CODE,
     script:
         "../scripts/spectra_simulate_period.py"
+
+
+rule gather_spectra_period:
+    input:
+        index=SPECTRA_RECORDS,
+        chunks=spectra_chunk_files(CHUNK),
+    output:
+        PERIOD,
+    log:
+        "logs/spectra/gather_spectra_period/Tb_{tb}s.log",
+    benchmark:
+        "benchmarks/spectra/gather_spectra_period/Tb_{tb}s.tsv"
+    wildcard_constraints:
+        tb=r"\d+(\.\d+)?",
+    priority: 20
+    conda:
+        ENV
+    resources:
+        runtime=5,
+        mem_mb=1500,
+    params:
+        cfg=config_subset("spectra.precise_classes"),
+        code=GATHER_CODE,
+    script:
+        "../scripts/spectra_gather_period.py"
+
+
+rule gather_spectra_period_other_mu0:
+    input:
+        index=SPECTRA_RECORDS,
+        chunks=spectra_chunk_files(CHUNK_OTHER_MU0),
+    output:
+        PERIOD_OTHER_MU0,
+    log:
+        "logs/spectra/gather_spectra_period_other_mu0/Tb_{tb}s.log",
+    benchmark:
+        "benchmarks/spectra/gather_spectra_period_other_mu0/Tb_{tb}s.tsv"
+    wildcard_constraints:
+        tb=r"\d+(\.\d+)?",
+    priority: 20
+    conda:
+        ENV
+    resources:
+        runtime=5,
+        mem_mb=1500,
+    params:
+        cfg=config_subset("spectra.precise_classes"),
+        code=GATHER_CODE,
+    script:
+        "../scripts/spectra_gather_period.py"
 
 
 rule gather_spectra:

@@ -1,4 +1,5 @@
-"""Rules simulate_spectra_period / simulate_spectra_period_other_mu0: the spectra cube of one isolation period.
+"""Rules simulate_spectra_chunk / simulate_spectra_chunk_other_mu0: the spectra cells of one isolation period
+for the records of one record chunk (``params.members``, from the record index).
 
 The first runs every mu_n x dims x model of the configured ``friction.mu0_source``; the second the models that
 Tables 4-9 and 4-10 show, with the other source's mu0, so both tables set the two sources side by side.
@@ -20,15 +21,17 @@ with script_logging(snakemake) as log:
     if snakemake.params.mu0_source == "other":
         source = "calibrated" if source == "thesis" else "thesis"
         mu0 = with_mu0_source(mu0, source)
+    members = [tuple(m) for m in snakemake.params.members]
     ds = simulate_period(
-        cfg, list(snakemake.input.catalogues), mu0, tb_s, snakemake.threads, log, snakemake.params.models
+        cfg, list(snakemake.input.catalogues), mu0, tb_s, snakemake.threads, log, snakemake.params.models, members
     )
     ds = stamp_dataset(
         ds,
         snakemake.rule,
         cfg,
         list(snakemake.input),
-        action=f"spectra cells of Tb {tb_s:g} s, mu0 source {source}: {ds.attrs['n_runs']} SDOF runs (eqs 2-22, "
+        action=f"spectra cells of Tb {tb_s:g} s, record chunk {snakemake.wildcards.chunk} ({len(members)} records), "
+        f"mu0 source {source}: {ds.attrs['n_runs']} SDOF runs (eqs 2-22, "
         f"3-11..3-16, 3-18) in {ds.attrs['runtime_s']} s on {ds.attrs['threads']} thread(s)",
         output=snakemake.output[0],
     )

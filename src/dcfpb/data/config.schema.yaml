@@ -376,6 +376,8 @@ properties:
       records_per_class: {type: [integer, "null"], minimum: 1, default: null,
                           description: "null: every record of a class"}
       batch_size: {type: integer, minimum: 1, default: 400, description: "jobs per kernel call; progress is logged per batch (1)"}
+      record_chunks: {type: integer, minimum: 1, maximum: 4096, default: 4,
+                      description: "jobs per isolation period: a record's chunk is a hash of its RSN, so an edited or added record reruns the jobs of its chunk only; raise it for large record sets or a cluster (1)"}
       plot_Tb_s: {type: array, items: {$ref: "#/$defs/period_s"}, default: [3, 6, 9], description: "lines of the 'on mu_n' panels (s)"}
       plot_mu_n: {type: array, items: {$ref: "#/$defs/mu"}, default: [0.015, 0.045, 0.075], description: "lines of the 'on Tb' panels"}
       table_4_9:

@@ -36,7 +36,7 @@ from ..ground_motions.catalogue import RECORD_FIELDS
 from . import batch as B
 from .friction_table import mu0_table
 from .grid import SpectraGrid
-from .records import ClassRecords, load_pairs
+from .records import ClassRecords, class_names, class_variables, load_pairs
 
 log = logging.getLogger(__name__)
 
@@ -122,29 +122,10 @@ def compute_spectra(
     packed = B.pack_records([(rec.acc_c1_g, rec.acc_c2_g, rec.dt_s) for _, _, rec in pairs], grid.dt_s)
     mu0 = {m: table["mu0"].sel(model=m).values for m in grid.models}
     jobs = plan_jobs(cr, grid, precise_classes, mu0)
-    n_rec, n_mu, n_tb, n_mod = len(pairs), len(grid.mu_n), len(grid.Tb_s), len(grid.models)
-    res = np.full((n_rec, n_mu, n_tb, n_mod, B.N_OUT), np.nan)
     threads = max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS))
     numba.set_num_threads(threads)
-    steps = 0
     t_runs = time.perf_counter()
-    with numba.parallel_chunksize(1):  # jobs differ 6x in length: hand them out one by one
-        for start in range(0, len(jobs), batch_size):
-            chunk = jobs[start : start + batch_size]
-            models = [bearing(grid, m, mu0[m][i_mu], i_tb) for _, _, m, i_mu, i_tb in chunk]
-            models_2d = [
-                b.replace(grid_spacing_mm=grid.grid_spacing_2d_mm) if b.model == "precise" else b for b in models
-            ]
-            out = B.run_batch(packed, [j[0] for j in chunk], models, grid.dt_s, runs, models_2d)
-            for (r, _, m, i_mu, i_tb), row in zip(chunk, out, strict=False):
-                res[r, i_mu, i_tb, grid.models.index(m)] = row
-            steps += int(sum(packed["rec_len"][j[0]] for j in chunk))
-            log.info(
-                "spectra: %d/%d jobs done (%.1f s)",
-                min(start + batch_size, len(jobs)),
-                len(jobs),
-                time.perf_counter() - t_runs,
-            )
+    res, steps = _run_jobs(jobs, packed, len(pairs), grid, mu0, runs, batch_size, t_runs)
     runtime = time.perf_counter() - t_runs
     n_runs = len(jobs) * bin(runs).count("1")
     ds = assemble_cube(res, cr, pairs, grid, table, runs)
@@ -175,6 +156,30 @@ def compute_spectra(
         "spectra: %d runs in %.1f s on %d thread(s): %.1f runs/s", n_runs, runtime, threads, ds.attrs["runs_per_s"]
     )
     return ds
+
+
+def _run_jobs(jobs, packed, n_rec: int, grid: SpectraGrid, mu0: dict, runs: int, batch_size: int, t_runs: float):
+    """(results (record, mu_n, Tb, model, N_OUT), steps run) of ``jobs`` through the batch kernel, in batches."""
+    res = np.full((n_rec, len(grid.mu_n), len(grid.Tb_s), len(grid.models), B.N_OUT), np.nan)
+    steps = 0
+    with numba.parallel_chunksize(1):  # jobs differ 6x in length: hand them out one by one
+        for start in range(0, len(jobs), batch_size):
+            chunk = jobs[start : start + batch_size]
+            models = [bearing(grid, m, mu0[m][i_mu], i_tb) for _, _, m, i_mu, i_tb in chunk]
+            models_2d = [
+                b.replace(grid_spacing_mm=grid.grid_spacing_2d_mm) if b.model == "precise" else b for b in models
+            ]
+            out = B.run_batch(packed, [j[0] for j in chunk], models, grid.dt_s, runs, models_2d)
+            for (r, _, m, i_mu, i_tb), row in zip(chunk, out, strict=False):
+                res[r, i_mu, i_tb, grid.models.index(m)] = row
+            steps += int(sum(packed["rec_len"][j[0]] for j in chunk))
+            log.info(
+                "spectra: %d/%d jobs done (%.1f s)",
+                min(start + batch_size, len(jobs)),
+                len(jobs),
+                time.perf_counter() - t_runs,
+            )
+    return res, steps
 
 
 def _both(res, c1: int, c2: int) -> np.ndarray:
@@ -275,47 +280,12 @@ def _cube_coords(cr: ClassRecords, pairs, grid: SpectraGrid, classes: list) -> d
     return coords
 
 
-def _class_variables(cr: ClassRecords, classes: list) -> dict:
-    """Per class: records classified, records of its thesis table present / listed / missing, why it is empty."""
-    return {
-        "n_records": (
-            "class_name",
-            np.array([len(cr.members.get(c, [])) for c in classes]),
-            {"units": "1", "long_name": "records in the class"},
-        ),
-        "n_records_thesis_tables": (
-            "class_name",
-            np.array([len(cr.thesis_members.get(c, [])) for c in classes]),
-            {
-                "units": "1",
-                "long_name": "records of the class's thesis table present in the catalogues (record set thesis_tables)",
-            },
-        ),
-        "n_thesis_table": (
-            "class_name",
-            np.array([len(cr.thesis_rsns.get(c, [])) for c in classes]),
-            {"units": "1", "long_name": "records the class's thesis table lists (Tables 4-2..4-6)"},
-        ),
-        "thesis_records_missing": (
-            "class_name",
-            [" ".join(str(r) for r in cr.thesis_missing(c)) for c in classes],
-            {"long_name": "RSNs of the class's thesis table missing from the catalogues"},
-        ),
-        "class_note": (
-            "class_name",
-            [cr.empty.get(c, "") for c in classes],
-            {"long_name": "why the class is empty ('' if it has records)"},
-        ),
-    }
-
-
 def assemble_cube(res, cr: ClassRecords, pairs, grid: SpectraGrid, table: xr.Dataset, runs: int) -> xr.Dataset:
     """The cube from batch results ``res`` (record, mu_n, Tb, model, N_OUT); ``pairs``: [(rsn, class, record)]."""
-    classes = list(cr.members) + list(cr.empty)
-    classes += [c for c in cr.thesis_members if c not in classes]
+    classes = class_names(cr)
     data = _response_variables(res, grid, table)
     coords = _cube_coords(cr, pairs, grid, classes)
-    data.update(_class_variables(cr, classes))
+    data.update(class_variables(cr, classes))
     ds = xr.Dataset(data, coords=coords)
     ds.attrs["title"] = "dcfpb response spectra over mu_n x Tb (thesis chapter 4)"
     ds.attrs["runs"] = ",".join(n for b, n in ((B.RUN_1D, "1D"), (B.RUN_2D, "2D"), (B.RUN_TXY, "eta_T")) if runs & b)

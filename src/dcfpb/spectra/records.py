@@ -16,8 +16,13 @@ record of the cube (simulated once).
 from __future__ import annotations
 
 import logging
+import zlib
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+
+import numpy as np
+import xarray as xr
 
 from ..ground_motions.availability import empty_reason
 from ..ground_motions.catalogue import catalogue_rows, open_catalogue
@@ -138,3 +143,122 @@ def class_records(
 def load_pairs(cr: ClassRecords):
     """[(rsn, classified class or '', Record)] of ``cr.records()`` (each record once), unscaled."""
     return [(rsn, cls, load_record(rsn, path)) for rsn, path, _, cls, _ in cr.records()]
+
+
+def class_names(cr: ClassRecords) -> list[str]:
+    """The cube's classes: those with classified records, the empty ones, then those with thesis-table records only."""
+    classes = list(cr.members) + list(cr.empty)
+    return classes + [c for c in cr.thesis_members if c not in classes]
+
+
+def class_variables(cr: ClassRecords, classes: list) -> dict:
+    """Per class: records classified, records of its thesis table present / listed / missing, why it is empty."""
+    return {
+        "n_records": (
+            "class_name",
+            np.array([len(cr.members.get(c, [])) for c in classes]),
+            {"units": "1", "long_name": "records in the class"},
+        ),
+        "n_records_thesis_tables": (
+            "class_name",
+            np.array([len(cr.thesis_members.get(c, [])) for c in classes]),
+            {
+                "units": "1",
+                "long_name": "records of the class's thesis table present in the catalogues (record set thesis_tables)",
+            },
+        ),
+        "n_thesis_table": (
+            "class_name",
+            np.array([len(cr.thesis_rsns.get(c, [])) for c in classes]),
+            {"units": "1", "long_name": "records the class's thesis table lists (Tables 4-2..4-6)"},
+        ),
+        "thesis_records_missing": (
+            "class_name",
+            [" ".join(str(r) for r in cr.thesis_missing(c)) for c in classes],
+            {"long_name": "RSNs of the class's thesis table missing from the catalogues"},
+        ),
+        "class_note": (
+            "class_name",
+            [cr.empty.get(c, "") for c in classes],
+            {"long_name": "why the class is empty ('' if it has records)"},
+        ),
+    }
+
+
+# --------------------------------------------------------------------------- records as units of work
+def record_chunk(rsn: int, n_chunks: int) -> int:
+    """The chunk (0 .. n_chunks-1) whose jobs simulate record ``rsn``: a hash of the RSN alone, so a record
+    added to a class joins one chunk and no other record moves (``spectra.record_chunks``)."""
+    if int(n_chunks) < 1:
+        raise ValueError(f"spectra.record_chunks {n_chunks}: expected 1 or more")
+    return zlib.crc32(f"RSN{int(rsn)}".encode()) % int(n_chunks)
+
+
+def record_index(cr: ClassRecords, classes: Sequence[str], n_chunks: int) -> xr.Dataset:
+    """The cube's records in cube order with their classes and chunk, and the per-class counts (``class_name``).
+
+    Written by the spectra stage's record index; the chunk jobs read their members from it, the gather
+    rebuilds the cube's record order and class variables from it.
+    """
+    records = cr.records()
+    rsns = np.array([r[0] for r in records], dtype=np.int64)
+    names = class_names(cr)
+    ds = xr.Dataset(
+        class_variables(cr, names),
+        coords={
+            "record": ("record", rsns, {"units": "1", "long_name": "PEER record sequence number (RSN)"}),
+            "cls": ("record", [r[3] for r in records], {"long_name": "class by our classifier ('' = none run)"}),
+            "thesis_cls": ("record", [r[4] for r in records], {"long_name": "class whose thesis table lists it"}),
+            "holder": ("record", [str(r[1] or "") for r in records], {"long_name": "catalogue that holds it"}),
+            "record_chunk": (
+                "record",
+                np.array([record_chunk(r, n_chunks) for r in rsns], dtype=np.int64),
+                {"units": "1", "long_name": "chunk of the jobs that simulate it (hash of the RSN)"},
+            ),
+            "class_name": ("class_name", names, {"long_name": "ground-motion classes requested"}),
+        },
+    )
+    ds.attrs.update(
+        title="dcfpb spectra records: the cube's records, their classes and chunks",
+        record_chunks=int(n_chunks),
+        classes=",".join(classes),
+        empty_classes=",".join(cr.empty),
+    )
+    return ds
+
+
+def chunk_members(index: xr.Dataset, chunk: int) -> list[tuple[int, str, str]]:
+    """(RSN, class, thesis-table class) of the index's records in ``chunk``, in cube order."""
+    pick = index["record_chunk"].values == int(chunk)
+    return [
+        (int(r), str(c), str(t))
+        for r, c, t in zip(
+            index["record"].values[pick], index["cls"].values[pick], index["thesis_cls"].values[pick], strict=True
+        )
+    ]
+
+
+def members_records(catalogues, members: Sequence[tuple[int, str, str]]) -> ClassRecords:
+    """ClassRecords whose ``records()`` are exactly ``members`` ((RSN, class, thesis-table class), from the record
+    index), looked up in ``catalogues`` (first holder wins, as ``class_records``); class counts are not set.
+
+    ValueError naming the RSNs no catalogue holds."""
+    where: dict[int, tuple] = {}
+    for path in catalogues:
+        ds = get_catalogue(None) if path is None else open_catalogue(path)
+        for row in catalogue_rows(ds):
+            where.setdefault(row["rsn"], (None if path is None else str(path), row))
+    absent = [rsn for rsn, _, _ in members if rsn not in where]
+    if absent:
+        raise ValueError(f"RSN {absent} of the record index: in none of {list(catalogues)}")
+    out = ClassRecords()
+    for rsn, cls, thesis_cls in members:
+        path, row = where[rsn]
+        entry = (rsn, path, {k: row.get(k) for k in META_KEYS})
+        if cls:
+            out.members.setdefault(cls, []).append(entry)
+        if thesis_cls:
+            out.thesis_members.setdefault(thesis_cls, []).append(entry)
+        if not cls and not thesis_cls:
+            raise ValueError(f"RSN {rsn}: in no class and no thesis table: not a record of the cube")
+    return out
