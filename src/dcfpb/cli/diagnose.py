@@ -51,6 +51,37 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
+def _print_summary(out: dict) -> None:
+    """The diagnosis in a few lines: gap, regimes, axes, ranking, verdict, unexplained part, best pair."""
+    gb = out["gap_before"]
+    print(("EMULATED data - " if out.get("emulated") else "") + f"gap before (held-out mean): {gb['gap']:.4g}")
+    print(
+        "regimes flagged: "
+        + (", ".join(f"{r['name']} ({r['share']:.0%})" for r in out["regimes"] if r["flagged"]) or "none")
+    )
+    sig = [a for a in out.get("axes", []) if a["significant"]]
+    print(
+        "axes (significant, by share of gap): "
+        + (", ".join(f"{a['axis']} ({a['share_of_gap']:.2f})" for a in sig) or "none")
+    )
+    for k, r in enumerate(out["ranking"], 1):
+        params = ", ".join(f"{n}={v:.4g}" for n, v in r["params"].items())
+        print(
+            f"{k:2d}. {r['effect']:22s} held-out shrink {r['shrink_heldout']:7.1%}  gap after {r['gap_after']:.4g}"
+            f"  ({params})"
+        )
+    print(f"verdict: {out['verdict']} - {out['verdict_sentence']}")
+    if out["top_effect"]:
+        print(f"top effect: {out['top_effect']} ({out['verdict']}; shape {out['shape']})")
+    else:
+        print("top effect: none")
+    for u in out.get("unexplained", []):
+        print(f"unexplained ({u['axis']}, share of gap {u['share_of_gap']:.2f}): {u['words']}")
+    if out.get("combination"):
+        c = out["combination"]
+        print(f"best pair: {' + '.join(c['effects'])}, held-out shrink {c['shrink_heldout']:.1%}")
+
+
 def run(args) -> int:
     from ..diagnosis.fitting import HoldoutError
     from ..diagnosis.report import finite_json, json_result, write_report
@@ -110,32 +141,6 @@ def run(args) -> int:
     if args.json:
         print(json.dumps(out, indent=1))
         return 0
-    gb = out["gap_before"]
-    print(("EMULATED data - " if out.get("emulated") else "") + f"gap before (held-out mean): {gb['gap']:.4g}")
-    print(
-        "regimes flagged: "
-        + (", ".join(f"{r['name']} ({r['share']:.0%})" for r in out["regimes"] if r["flagged"]) or "none")
-    )
-    sig = [a for a in out.get("axes", []) if a["significant"]]
-    print(
-        "axes (significant, by share of gap): "
-        + (", ".join(f"{a['axis']} ({a['share_of_gap']:.2f})" for a in sig) or "none")
-    )
-    for k, r in enumerate(out["ranking"], 1):
-        params = ", ".join(f"{n}={v:.4g}" for n, v in r["params"].items())
-        print(
-            f"{k:2d}. {r['effect']:22s} held-out shrink {r['shrink_heldout']:7.1%}  gap after {r['gap_after']:.4g}"
-            f"  ({params})"
-        )
-    print(f"verdict: {out['verdict']} - {out['verdict_sentence']}")
-    if out["top_effect"]:
-        print(f"top effect: {out['top_effect']} ({out['verdict']}; shape {out['shape']})")
-    else:
-        print("top effect: none")
-    for u in out.get("unexplained", []):
-        print(f"unexplained ({u['axis']}, share of gap {u['share_of_gap']:.2f}): {u['words']}")
-    if out.get("combination"):
-        c = out["combination"]
-        print(f"best pair: {' + '.join(c['effects'])}, held-out shrink {c['shrink_heldout']:.1%}")
+    _print_summary(out)
     print(f"report: {report}")
     return 0

@@ -168,21 +168,9 @@ def _rig(base, overrides: dict):
         raise UserError(f"--rig: {msg}") from None
 
 
-def run(args) -> int:
-    from ..lab.generate import PLANTS, check_bench_folder, check_record_dt, plant_config, run_protocols, write_lab
-    from ..lab.protocols import table_protocols
-    from ..lab.rig import RigConfig
-    from ..thesis.lab_tests import ValidationInputError
-
-    logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="dcfpb lab: %(message)s")
-    log = logging.getLogger("dcfpb.lab")
-    require_output("--out", args.out, kind="dir")
-    check_bench_folder(args.out, "--out")  # a folder of other files is refused before the rig runs
-    if args.seed < 0:
-        raise UserError(f"--seed {args.seed}: expected a non-negative integer")
-    require_bound("--record-dt", "dt_s", args.record_dt, args.allow_implausible)
-    require_bound("--mu0", "mu0", args.mu0, args.allow_implausible)
-    require_bound("--phi", "phi_mm", args.phi, args.allow_implausible)
+def _specimen(args) -> tuple[str, float, float]:
+    """(specimen, slider diameter mm, mu0) of the table's tests: Spec. M / L for Tables 3-1 / 3-2, else
+    ``--specimen`` (phi200..phi400); ``--phi`` and ``--mu0`` replace the specimen's own."""
     if args.table in ("3-1", "3-2"):
         specimen = "SpecM" if args.table == "3-1" else "SpecL"
         phi = args.phi or 400.0
@@ -201,6 +189,25 @@ def run(args) -> int:
         specimen = args.specimen
         phi = args.phi or float(m.group(1))
         mu0 = args.mu0 if args.mu0 is not None else SPECIMEN.mu0
+    return specimen, phi, mu0
+
+
+def run(args) -> int:
+    from ..lab.generate import PLANTS, check_bench_folder, check_record_dt, plant_config, run_protocols, write_lab
+    from ..lab.protocols import table_protocols
+    from ..lab.rig import RigConfig
+    from ..thesis.lab_tests import ValidationInputError
+
+    logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="dcfpb lab: %(message)s")
+    log = logging.getLogger("dcfpb.lab")
+    require_output("--out", args.out, kind="dir")
+    check_bench_folder(args.out, "--out")  # a folder of other files is refused before the rig runs
+    if args.seed < 0:
+        raise UserError(f"--seed {args.seed}: expected a non-negative integer")
+    require_bound("--record-dt", "dt_s", args.record_dt, args.allow_implausible)
+    require_bound("--mu0", "mu0", args.mu0, args.allow_implausible)
+    require_bound("--phi", "phi_mm", args.phi, args.allow_implausible)
+    specimen, phi, mu0 = _specimen(args)
     plant = _plants(args.plant)
     bad = sorted(set(plant) - set(PLANTS))
     if bad:

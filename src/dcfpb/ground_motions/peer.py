@@ -206,6 +206,31 @@ def _csv_rows(reader, label):
         yield row
 
 
+def _check_text_fields(csv_path: Path | str, line: int, row: dict, mechanisms: set[str], name) -> str:
+    """The row's RSN text once RSN, mechanism, both AT2 file names, event and station are checked."""
+    rsn_text = row["RSN"]
+    # ASCII digits only ('²' is a digit to str.isdigit, not to int), few enough for the catalogue's int64
+    if not (rsn_text.isascii() and rsn_text.isdigit()) or len(rsn_text) > MAX_RSN_DIGITS or int(rsn_text) <= 0:
+        raise GroundMotionInputError(
+            f"{csv_path}:{line}: column '{name('RSN')}': expected a positive integer, got {rsn_text!r}"
+        )
+    mech = normalise_mechanism(row["mechanism"])
+    if mech not in mechanisms:
+        raise GroundMotionInputError(
+            f"{csv_path}:{line}: column '{name('mechanism')}': unknown fault mechanism "
+            f"{row['mechanism']!r}: expected one of {sorted(mechanisms)}"
+        )
+    for col in ("file_c1", "file_c2", "event", "station"):
+        if not row[col]:
+            raise GroundMotionInputError(f"{csv_path}:{line}: column '{name(col)}': expected a non-empty value")
+    if row["file_c1"] == row["file_c2"]:
+        raise GroundMotionInputError(
+            f"{csv_path}:{line}: column '{name('file_c2')}': same AT2 file as "
+            f"{name('file_c1')} ({row['file_c1']!r}): expected the other horizontal component"
+        )
+    return rsn_text
+
+
 def _row_values(
     csv_path: Path | str, line: int, row: dict, mechanisms: set[str], labels: dict[str, str] | None = None
 ) -> dict:
@@ -233,26 +258,7 @@ def _row_values(
             raise GroundMotionInputError(f"{csv_path}:{line}: column '{name(col)}': expected {what}, got {text!r}")
         return val
 
-    rsn_text = row["RSN"]
-    # ASCII digits only ('²' is a digit to str.isdigit, not to int), few enough for the catalogue's int64
-    if not (rsn_text.isascii() and rsn_text.isdigit()) or len(rsn_text) > MAX_RSN_DIGITS or int(rsn_text) <= 0:
-        raise GroundMotionInputError(
-            f"{csv_path}:{line}: column '{name('RSN')}': expected a positive integer, got {rsn_text!r}"
-        )
-    mech = normalise_mechanism(row["mechanism"])
-    if mech not in mechanisms:
-        raise GroundMotionInputError(
-            f"{csv_path}:{line}: column '{name('mechanism')}': unknown fault mechanism "
-            f"{row['mechanism']!r}: expected one of {sorted(mechanisms)}"
-        )
-    for col in ("file_c1", "file_c2", "event", "station"):
-        if not row[col]:
-            raise GroundMotionInputError(f"{csv_path}:{line}: column '{name(col)}': expected a non-empty value")
-    if row["file_c1"] == row["file_c2"]:
-        raise GroundMotionInputError(
-            f"{csv_path}:{line}: column '{name('file_c2')}': same AT2 file as "
-            f"{name('file_c1')} ({row['file_c1']!r}): expected the other horizontal component"
-        )
+    rsn_text = _check_text_fields(csv_path, line, row, mechanisms, name)
     year = num("year", "a year (integer)", blank_ok=True) if "year" in row else float("nan")
     if year == year and not (year == int(year) and YEARS[0] <= year <= YEARS[1]):
         raise GroundMotionInputError(
