@@ -255,7 +255,7 @@ def test_table_4_10_applies_the_rule_per_tb_and_shows_the_thesis_row(small_cube)
 
 def test_the_cube_gathered_from_its_periods_is_the_cube_run_at_once(small_cube):
     """Each period run alone, then gathered (in any order): the same cells, the same coordinates, runs summed."""
-    from dcfpb.spectra.periods import gather_periods
+    from dcfpb.spectra.gather import gather_periods
 
     ds, _, grid = small_cube
     _, cr, pairs, _ = _small_case()
@@ -275,7 +275,7 @@ def test_the_cube_gathered_from_its_periods_is_the_cube_run_at_once(small_cube):
 def test_the_cube_gathered_from_record_chunks_is_the_cube_run_at_once(small_cube):
     """Each record chunk run alone (its members from the record index), then gathered: the same cells in the
     cube's record order, the class counts of the whole set, the runs summed; a missing chunk is refused."""
-    from dcfpb.spectra.periods import gather_chunks
+    from dcfpb.spectra.gather import gather_chunks
     from dcfpb.spectra.records import chunk_members, record_index
 
     ds, _, grid = small_cube

@@ -395,7 +395,8 @@ def planned_wildcards(wd: Path, *configfiles: str) -> list[tuple[str, str]]:
 
 def test_a_new_isolation_period_runs_its_own_cells_only(complete):
     """One more value in spectra.Tb_s: that period's chunk jobs and the rules that read every period, nothing else."""
-    periods = [float(p.stem[len("Tb_") : -1]) for p in (complete / "results/spectra/periods").glob("Tb_*s.nc")]
+    folders = (complete / "results/spectra/periods").glob("Tb_*s")
+    periods = [float(p.name[len("Tb_") : -1]) for p in folders if p.is_dir()]
     assert periods and 4.5 not in periods
     over = write_override(complete, "o_tb.yaml", {"spectra": {"Tb_s": sorted(periods + [4.5])}})
     jobs = planned_wildcards(complete, over)
@@ -404,7 +405,7 @@ def test_a_new_isolation_period_runs_its_own_cells_only(complete):
     expected = [f"tb=4.5, chunk={c[len('chunk_') :]}" for c in chunks]
     assert chunks and sorted(w for _, w in computing) == expected, computing
     assert {r for r, _ in computing} == {"simulate_spectra_chunk"}, computing
-    assert ("gather_spectra_period", "tb=4.5") in jobs and ("gather_spectra", "") in jobs
+    assert ("gather_spectra", "") in jobs
     # the other-mu0 cells and the fine selection grid read only the table periods, which did not change
     assert not {r for r, _ in jobs} & {"gather_spectra_other_mu0", "simulate_selection_grid"}, jobs
 
@@ -674,8 +675,8 @@ def test_a_fitted_law_file_is_carried_into_the_spectra_and_table_4_10(spectra_ru
     sha = file_sha256(wd / "config/my_bearing.yaml")
     with xr.open_dataset(wd / "results/spectra/spectra.nc") as cube:
         assert cube.attrs["law"] == "my_bearing" and cube.attrs["law_sha256"] == sha
-        periods = sorted((wd / "results/spectra/periods").glob("Tb_*s.nc"))
-        assert periods and all(f"results/spectra/periods/{p.name}" in cube.attrs["dcfpb_inputs"] for p in periods)
+        periods = sorted((wd / "results/spectra/periods").glob("Tb_*s/chunk_*.nc"))
+        assert periods and all(str(p.relative_to(wd)) in cube.attrs["dcfpb_inputs"] for p in periods)
     for p in periods:  # the law file is read by the cells' jobs, and recorded there (verify follows the chain)
         with xr.open_dataset(p) as cells:
             assert "config/my_bearing.yaml" in cells.attrs["dcfpb_inputs"] and cells.attrs["law_sha256"] == sha
@@ -726,7 +727,7 @@ def test_the_project_example_config_plans_the_study_with_its_law_file(tmp_path):
     wd = copy_workflow(tmp_path / "dcfpb")
     jobs = planned_jobs(wd, "config/examples/project.yaml")
     # the cells' jobs are known once the record index (a checkpoint) has run; their gathers are planned
-    assert {"index_spectra_records", "gather_spectra_period", "select_optimum_designs"} <= set(jobs), jobs
+    assert {"index_spectra_records", "gather_spectra", "select_optimum_designs"} <= set(jobs), jobs
     # a law file that cannot describe a bearing is refused before any job runs
     (wd / "config/bad_law.yaml").write_text(
         "dcfpb_law_file: 1\npressure: {form: unity}\nvelocity: {form: unity}\n"

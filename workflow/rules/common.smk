@@ -463,11 +463,11 @@ def spectra_chunk_records(wildcards):
     return record_holders([m[0] for m in spectra_chunk_members(wildcards)])
 
 
-def spectra_chunk_files(pattern):
-    """Input function: ``pattern`` of every chunk the record index uses, for the period ``{tb}``."""
+def spectra_chunk_files(pattern, periods):
+    """Input function: ``pattern`` of every (period in ``periods``, chunk the record index uses)."""
 
     def files(wildcards):
         chunks = sorted({int(c) for c in spectra_index()["record_chunk"].values}) or [0]
-        return expand(pattern, tb=wildcards.tb, chunk=chunks)
+        return expand(pattern, tb=periods, chunk=chunks)
 
     return files

@@ -8,9 +8,9 @@
 #                                                               their classes and record chunks (hash of the RSN)
 #   simulate_spectra_chunk     -> results/spectra/periods/Tb_{tb}s/chunk_{chunk}.nc
 #                                                               one isolation period x one record chunk: mu_n x dims x model
-#   gather_spectra_period      -> results/spectra/periods/Tb_{tb}s.nc   the period's chunks in cube order
-#   gather_spectra             -> results/spectra/spectra.nc    the cube: record x mu_n x Tb x dims x model
-#   simulate_spectra_chunk_other_mu0 -> gather_spectra_period_other_mu0 -> gather_spectra_other_mu0
+#   gather_spectra             -> results/spectra/spectra.nc    the cube: record x mu_n x Tb x dims x model, the
+#                                                               chunks of each period in cube order, then the periods
+#   simulate_spectra_chunk_other_mu0 -> gather_spectra_other_mu0
 #                                  results/spectra/spectra_other_mu0.nc
 #                                                               Tb rows of Tables 4-9/4-10 with the other mu0 source
 #   simulate_selection_grid    -> results/spectra/selection_grid.nc
@@ -41,7 +41,7 @@ SPECTRA_CODE = code_version("dcfpb.spectra")
 # the cells' code: the kernels and the cube, not the tables and figures that read it
 MU0_CODE = code_version("dcfpb.spectra.friction_table", "dcfpb.bearing.calibration", "dcfpb.spectra.config")
 PERIOD_CODE = code_version("dcfpb.spectra.periods", "dcfpb.spectra.friction_table")
-GATHER_CODE = code_version("dcfpb.spectra.periods")
+GATHER_CODE = code_version("dcfpb.spectra.gather")
 SPECTRA_CUBE = "results/spectra/spectra.nc"
 SPECTRA_MU0 = "results/spectra/mu0.nc"
 SPECTRA_OTHER_MU0 = "results/spectra/spectra_other_mu0.nc"
@@ -156,8 +156,6 @@ SPECTRA_PERIODS = [period_label(t) for t in SPECTRA_OPT["Tb_s"]]
 OTHER_PERIODS = [p for p in map(period_label, _OTHER_TB) if p in SPECTRA_PERIODS] or [
     period_label(min(map(float, SPECTRA_OPT["Tb_s"])))
 ]
-PERIOD = "results/spectra/periods/Tb_{tb}s.nc"
-PERIOD_OTHER_MU0 = "results/spectra/periods_other_mu0/Tb_{tb}s.nc"
 # One job per isolation period and record chunk (spectra.record_chunks; a record's chunk is a hash of its RSN):
 # an edited record reruns its chunk's jobs, an added period its own jobs, and a cluster spreads them.
 CHUNK = "results/spectra/periods/Tb_{tb}s/chunk_{chunk}.nc"
@@ -252,59 +250,10 @@ rule simulate_spectra_chunk_other_mu0:
         "../scripts/spectra_simulate_period.py"
 
 
-rule gather_spectra_period:
-    input:
-        index=SPECTRA_RECORDS,
-        chunks=spectra_chunk_files(CHUNK),
-    output:
-        PERIOD,
-    log:
-        "logs/spectra/gather_spectra_period/Tb_{tb}s.log",
-    benchmark:
-        "benchmarks/spectra/gather_spectra_period/Tb_{tb}s.tsv"
-    wildcard_constraints:
-        tb=r"\d+(\.\d+)?",
-    priority: 20
-    conda:
-        ENV
-    resources:
-        runtime=5,
-        mem_mb=1500,
-    params:
-        cfg=config_subset("spectra.precise_classes"),
-        code=GATHER_CODE,
-    script:
-        "../scripts/spectra_gather_period.py"
-
-
-rule gather_spectra_period_other_mu0:
-    input:
-        index=SPECTRA_RECORDS,
-        chunks=spectra_chunk_files(CHUNK_OTHER_MU0),
-    output:
-        PERIOD_OTHER_MU0,
-    log:
-        "logs/spectra/gather_spectra_period_other_mu0/Tb_{tb}s.log",
-    benchmark:
-        "benchmarks/spectra/gather_spectra_period_other_mu0/Tb_{tb}s.tsv"
-    wildcard_constraints:
-        tb=r"\d+(\.\d+)?",
-    priority: 20
-    conda:
-        ENV
-    resources:
-        runtime=5,
-        mem_mb=1500,
-    params:
-        cfg=config_subset("spectra.precise_classes"),
-        code=GATHER_CODE,
-    script:
-        "../scripts/spectra_gather_period.py"
-
-
 rule gather_spectra:
     input:
-        periods=expand(PERIOD, tb=SPECTRA_PERIODS),
+        index=SPECTRA_RECORDS,
+        chunks=spectra_chunk_files(CHUNK, SPECTRA_PERIODS),
     output:
         SPECTRA_CUBE,
     log:
@@ -318,7 +267,7 @@ rule gather_spectra:
         runtime=5,
         mem_mb=2000,
     params:
-        cfg=config_subset(),
+        cfg=config_subset("spectra.precise_classes"),
         code=GATHER_CODE,
     script:
         "../scripts/spectra_gather.py"
@@ -326,7 +275,8 @@ rule gather_spectra:
 
 rule gather_spectra_other_mu0:
     input:
-        periods=expand(PERIOD_OTHER_MU0, tb=OTHER_PERIODS),
+        index=SPECTRA_RECORDS,
+        chunks=spectra_chunk_files(CHUNK_OTHER_MU0, OTHER_PERIODS),
     output:
         SPECTRA_OTHER_MU0,
     log:
@@ -340,7 +290,7 @@ rule gather_spectra_other_mu0:
         runtime=5,
         mem_mb=1000,
     params:
-        cfg=config_subset(),
+        cfg=config_subset("spectra.precise_classes"),
         code=GATHER_CODE,
     script:
         "../scripts/spectra_gather.py"
@@ -352,8 +302,9 @@ rule simulate_selection_grid:
         catalogues=CATALOGUES,
         mu0_points=THESIS_MU0_POINTS,
         # the cells it can copy: the Table 4-10 periods of both cubes (another period added runs no selection)
-        cube=expand(PERIOD, tb=[t for t in TABLE_PERIODS if t in SPECTRA_PERIODS]),
-        other=expand(PERIOD_OTHER_MU0, tb=[t for t in TABLE_PERIODS if t in OTHER_PERIODS]),
+        index=SPECTRA_RECORDS,
+        cube=spectra_chunk_files(CHUNK, [t for t in TABLE_PERIODS if t in SPECTRA_PERIODS]),
+        other=spectra_chunk_files(CHUNK_OTHER_MU0, [t for t in TABLE_PERIODS if t in OTHER_PERIODS]),
     output:
         SPECTRA_SELECTION,
     log:

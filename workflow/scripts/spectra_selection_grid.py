@@ -4,14 +4,15 @@ import xarray as xr
 
 from dcfpb.audit.pipeline import script_logging
 from dcfpb.audit.provenance import stamp_dataset, write_netcdf
-from dcfpb.spectra.periods import gather_periods
+from dcfpb.spectra.gather import gather_cube
 from dcfpb.spectra.stage import simulate_selection_grid
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg
     # the Table 4-10 periods of both cubes: the cells the fine grid copies instead of running them again
+    index = xr.load_dataset(snakemake.input.index)
     cubes = [
-        gather_periods([xr.load_dataset(p) for p in files])
+        gather_cube([xr.load_dataset(p) for p in files], index, cfg["spectra"]["precise_classes"])
         for files in (snakemake.input.cube, snakemake.input.other)
         if files
     ]
