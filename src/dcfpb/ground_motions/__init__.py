@@ -9,22 +9,33 @@ Public API::
 Units: acceleration g, velocity mm/s, displacement mm, time s.
 """
 
-from dcfpb.bearing.intensity import peak_values, resample
-from dcfpb.bearing.orbit_shape import orbit_shape_factor
-from dcfpb.ground_motions.at2 import AT2FormatError, read_at2
+# the function shares its module's name: bound here, else importing the module would shadow it
 from dcfpb.ground_motions.classify import classify
-from dcfpb.ground_motions.config import merge_config
-from dcfpb.ground_motions.errors import GroundMotionInputError
-from dcfpb.ground_motions.record import Record, get_catalogue, load_record, resample_record, scale_to_pgv
-from dcfpb.ground_motions.scaling import scale_pair
+
+# what each public name is, imported on first use: a job that reads one catalogue does not import every reader
+_PUBLIC = {
+    "peak_values": "dcfpb.bearing.intensity",
+    "resample": "dcfpb.bearing.intensity",
+    "orbit_shape_factor": "dcfpb.bearing.orbit_shape",
+    "AT2FormatError": "dcfpb.ground_motions.at2",
+    "read_at2": "dcfpb.ground_motions.at2",
+    "merge_config": "dcfpb.ground_motions.config",
+    "GroundMotionInputError": "dcfpb.ground_motions.errors",
+    "Record": "dcfpb.ground_motions.record",
+    "get_catalogue": "dcfpb.ground_motions.record",
+    "load_record": "dcfpb.ground_motions.record",
+    "resample_record": "dcfpb.ground_motions.record",
+    "scale_to_pgv": "dcfpb.ground_motions.record",
+    "scale_pair": "dcfpb.ground_motions.scaling",
+    "DEFAULT_CONFIG": "dcfpb.ground_motions.config",  # the schema's ingest defaults, read on first use
+}
 
 
 def __getattr__(name: str):
-    # the schema's ingest defaults are read on first use, not when the package is imported
-    if name == "DEFAULT_CONFIG":
-        from dcfpb.ground_motions import config
+    if name in _PUBLIC:
+        import importlib
 
-        return config.DEFAULT_CONFIG
+        return getattr(importlib.import_module(_PUBLIC[name]), name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 

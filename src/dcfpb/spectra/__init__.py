@@ -11,11 +11,34 @@ xarray cube), ``stats`` (class means and ratios), ``selection`` (the Table 4-10
 optimum rule), ``tables`` / ``plots`` / ``histories`` (report items).
 """
 
-from .batch import RUN_1D, RUN_2D, RUN_ALL, RUN_TXY, batch_reference, pack_records, run_batch
-from .cube import compute_spectra
-from .friction_table import mu0_table
-from .grid import SpectraGrid, displacement_limits_mm, radius_from_period_thesis, within_limits
-from .records import ClassRecords, class_records
+# what each public name is, imported on first use: a job that only gathers or draws (xarray) does not pay for
+# the batch kernel's numba start-up by importing the package
+_PUBLIC = {
+    "RUN_1D": "batch",
+    "RUN_2D": "batch",
+    "RUN_ALL": "batch",
+    "RUN_TXY": "batch",
+    "batch_reference": "batch",
+    "pack_records": "batch",
+    "run_batch": "batch",
+    "compute_spectra": "cube",
+    "mu0_table": "friction_table",
+    "SpectraGrid": "grid",
+    "displacement_limits_mm": "grid",
+    "radius_from_period_thesis": "grid",
+    "within_limits": "grid",
+    "ClassRecords": "records",
+    "class_records": "records",
+}
+
+
+def __getattr__(name: str):
+    if name in _PUBLIC:
+        import importlib
+
+        return getattr(importlib.import_module(f"{__name__}.{_PUBLIC[name]}"), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 __all__ = [
     "RUN_1D",
