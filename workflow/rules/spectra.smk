@@ -126,7 +126,8 @@ rule write_spectra_bearing_tables:
         runtime=5,
         mem_mb=1000,
     params:
-        cfg=config_subset("spectra", "model"),
+        # Fig 4-2 is drawn at spectra.fig_4_2_mu_n; the lines of the class figures are not read
+        cfg=config_subset("spectra", "model", drop=("spectra.plot_Tb_s", "spectra.plot_mu_n")),
         code=SPECTRA_CODE,
     script:
         "../scripts/spectra_bearing_tables.py"
@@ -511,7 +512,7 @@ rule write_table_4_10_gap:
         runtime=5,
         mem_mb=1000,
     params:
-        cfg=config_subset("spectra", "model", "ingest", "design", drop=PRESENTATION),
+        cfg=config_subset("spectra", "model", "ingest", "design", drop=PRESENTATION + ("spectra.Tb_s",)),
         code=SPECTRA_CODE,
     script:
         "../scripts/spectra_table_4_10_gap.py"

@@ -146,7 +146,7 @@ def write_table_4_10_gap(
     classes = [c for c in opt["classes"] if c in THESIS_TABLE_4_10 and c in [str(x) for x in fine["class_name"].values]]
     cells = thesis_cells(classes, des["table_Tb_s"])
     ref = source_slice(fine, REFERENCE[1])
-    grid = grid_from_config(cfg)
+    grid = grid_from_config(cfg, Tb_s=des["table_Tb_s"])  # the runs are at the thesis's cells, not spectra.Tb_s
     if not np.isclose(float(required_attr(fine, "dt_s", "the time step of its runs (s)")), grid.dt_s):
         raise ValueError(f"selection grid dt {fine.attrs['dt_s']} s differs from model.dt_s {grid.dt_s} s: rerun it")
     cr = class_records(list(catalogues), classes, cfg.get("ingest"), opt["records_per_class"])
