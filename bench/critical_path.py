@@ -4,8 +4,8 @@
 
 The job graph is the forced dry run's (``snakemake --forceall --dry-run`` in DIR with its config files:
 every job, its inputs, outputs and benchmark file).  A forced checkpoint hides the jobs that follow it, so
-those come from a second dry run that forces every rule but the checkpoints (their outputs from the last
-run are there); each job's seconds are the wall ``s`` of its
+those come from a second dry run that forces only their rules (the checkpoint's output from the last run is
+there; its gathers then list their real inputs); each job's seconds are the wall ``s`` of its
 ``benchmarks/`` file from the last run.  Job-seconds = the sum over jobs; the critical path = the longest
 chain of dependent jobs; ideal speedup = job-seconds / critical path (what unlimited cores, with no
 start-up or scheduling cost, could reach).  A job without a benchmark file counts 0 s and is listed.
@@ -55,12 +55,15 @@ def dry_run_jobs(run: Path, configfiles=(), targets=()) -> list[dict]:
     """Every job of a forced dry run of ``targets`` (default: all) in ``run``: rule, inputs, outputs, benchmark;
     with the jobs a forced checkpoint hides, from a dry run that forces every other rule."""
     jobs = _parse_jobs(_dry_run(run, configfiles, targets, ["--forceall"]))
-    checkpoints = {j["rule"] for j in jobs if j["kind"] == "checkpoint"}
-    if checkpoints:
-        rules = set(_dry_run(run, configfiles, (), ["--list-rules"]).split()) - checkpoints
-        seen = {(j["rule"], j["wildcards"]) for j in jobs}
-        more = _parse_jobs(_dry_run(run, configfiles, targets, ["--forcerun", *sorted(rules)]))
-        jobs += [j for j in more if (j["rule"], j["wildcards"]) not in seen]
+    if any(j["kind"] == "checkpoint" for j in jobs):
+        # rules no job of the forced run belongs to follow a checkpoint: force only them (and their gathers)
+        hidden = set(_dry_run(run, configfiles, (), ["--list-rules"]).split()) - {j["rule"] for j in jobs}
+        if hidden:
+            more = {
+                (j["rule"], j["wildcards"]): j
+                for j in _parse_jobs(_dry_run(run, configfiles, targets, ["--forcerun", *sorted(hidden)]))
+            }
+            jobs = [more.pop((j["rule"], j["wildcards"]), j) for j in jobs] + list(more.values())
     return jobs
 
 

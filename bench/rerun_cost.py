@@ -1,0 +1,134 @@
+"""What a small change costs after a complete run: the job-seconds it reruns, as a share of a full run's.
+
+    python bench/rerun_cost.py [--run DIR] [--out bench/rerun_cost.md]
+
+DIR (default: the checkout) must hold a complete, up-to-date default run with its ``benchmarks/`` files.
+Each change is made in a copy of DIR (results, benchmarks and Snakemake's metadata included), then
+``snakemake --cores 2`` runs there; the cost is the CPU seconds (``cpu_time``) of the benchmark files the
+run rewrote, against the CPU seconds of every benchmark file of the full run. The changes:
+
+- ``record``: one sample of one shipped NGA-West2 record (RSN 1044, the first value, times 1.01);
+- ``period``: one more isolation period in ``spectra.Tb_s`` (4.5 s);
+- ``plot key``: ``spectra.plot_Tb_s`` (the lines of the class figures).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+RECORD = "data/raw/nga_west2/RSN1044_NORTHR_NWH090.AT2"
+
+
+def cpu_seconds(path: Path) -> float:
+    """CPU seconds of the last row of a Snakemake benchmark file."""
+    rows = list(csv.DictReader(open(path, encoding="utf-8"), delimiter="\t"))
+    return float(rows[-1]["cpu_time"]) if rows and rows[-1]["cpu_time"] not in ("", "-", "NA") else 0.0
+
+
+def benchmark_files(run: Path) -> list[Path]:
+    return sorted((run / "benchmarks").rglob("*.tsv"))
+
+
+def edit_record(wd: Path) -> list[str]:
+    path = wd / RECORD
+    lines = path.read_text(encoding="utf-8").split("\n")
+    values = lines[4].split()
+    values[0] = f"{float(values[0]) * 1.01:.7E}"
+    lines[4] = "  " + "  ".join(values)
+    path.write_text("\n".join(lines), encoding="utf-8")
+    return []
+
+
+def add_period(wd: Path) -> list[str]:
+    periods = [float(p.name[len("Tb_") : -1]) for p in (wd / "results/spectra/periods").glob("Tb_*s") if p.is_dir()]
+    (wd / "config/o_period.yaml").write_text(f"spectra: {{Tb_s: {sorted([*periods, 4.5])}}}\n", encoding="utf-8")
+    return ["--configfile", "config/config.yaml", "config/o_period.yaml"]
+
+
+def plot_key(wd: Path) -> list[str]:
+    (wd / "config/o_plot.yaml").write_text("spectra: {plot_Tb_s: [3, 9]}\n", encoding="utf-8")
+    return ["--configfile", "config/config.yaml", "config/o_plot.yaml"]
+
+
+CHANGES = {"record": edit_record, "period": add_period, "plot key": plot_key}
+
+
+def _env(wd: Path) -> dict:
+    """The copy's own package first (an editable install would point the jobs at the checkout's files), and
+    the checkout's numba cache."""
+    from dcfpb.audit.numba_cache import cache_root
+
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(wd / "src"), *filter(None, [env.get("PYTHONPATH")])])
+    env["DCFPB_NUMBA_CACHE_DIR"] = str(cache_root())
+    return env
+
+
+def measure(run: Path, name: str) -> dict:
+    wd = Path(tempfile.mkdtemp(prefix="dcfpb-rerun-")) / "run"
+    shutil.copytree(run, wd, symlinks=True, ignore=shutil.ignore_patterns(".git", ".venv", "__pycache__"))
+    os.symlink(run / ".venv", wd / ".venv")
+    extra = CHANGES[name](wd)
+    since = time.time()
+    time.sleep(0.05)
+    cmd = [sys.executable, "-m", "snakemake", "--cores", "2", *extra]
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, cwd=wd, env=_env(wd), capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    if proc.returncode != 0:
+        sys.exit(f"{name}: the run failed in {wd}:\n{proc.stderr[-3000:]}")
+    rerun = [p for p in benchmark_files(wd) if p.stat().st_mtime > since]
+    by_rule: dict[str, float] = {}
+    for p in rerun:
+        rule = p.relative_to(wd / "benchmarks").parts[1].removesuffix(".tsv")
+        by_rule[rule] = by_rule.get(rule, 0.0) + cpu_seconds(p)
+    rules = [f"{r} {s:.0f}" for r, s in sorted(by_rule.items(), key=lambda kv: -kv[1])]
+    out = {"change": name, "jobs": len(rerun), "cpu_s": sum(map(cpu_seconds, rerun)), "wall_s": wall, "rules": rules}
+    shutil.rmtree(wd.parent, ignore_errors=True)
+    return out
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--run", type=Path, default=REPO)
+    ap.add_argument("--out", type=Path, default=REPO / "bench/rerun_cost.md")
+    ap.add_argument("--change", choices=list(CHANGES), action="append", help="only these changes (default: all)")
+    args = ap.parse_args(argv)
+    run = args.run.resolve()
+    full = benchmark_files(run)
+    total = sum(map(cpu_seconds, full))
+    rows = []
+    for name in args.change or CHANGES:
+        rows.append(measure(run, name))
+        print(rows[-1], file=sys.stderr)
+    lines = [
+        "# What a small change reruns after a complete default run",
+        "",
+        f"Measured {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} by `python bench/rerun_cost.py` on "
+        f"{os.cpu_count()} cores. Full run: {len(full)} jobs, {total:.0f} CPU-seconds (its benchmark files).",
+        "",
+        "| change | jobs rerun | CPU-seconds | share of a full run | wall s | rules rerun (CPU-seconds) |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['change']} | {r['jobs']} | {r['cpu_s']:.0f} | {r['cpu_s'] / total:.1%} | {r['wall_s']:.0f} | "
+            f"{', '.join(r['rules'])} |"
+        )
+    text = "\n".join(lines) + "\n"
+    args.out.write_text(text, encoding="utf-8")
+    print(text, end="")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
