@@ -21,18 +21,7 @@ def gather_chunks(parts: Sequence[xr.Dataset], index: xr.Dataset, precise_classe
     if not parts:
         raise ValueError("spectra: no record chunk to gather (the record index has no record)")
     stripped = [p.drop_vars([v for v in p.variables if "class_name" in p[v].dims]) for p in parts]
-    try:
-        ds = xr.concat(
-            stripped,
-            dim="record",
-            data_vars="minimal",
-            coords="minimal",
-            compat="equals",
-            join="exact",
-            combine_attrs="override",
-        )
-    except ValueError as exc:
-        raise ValueError(f"spectra chunks do not fit together (same mu_n, Tb, mu0 expected): {exc}") from None
+    ds = _concat(stripped, "record", "spectra chunks do not fit together (same mu_n, Tb, mu0 expected)")
     have, want = ds["record"].values.tolist(), index["record"].values.tolist()
     if sorted(have) != sorted(want):
         raise ValueError(
@@ -72,10 +61,20 @@ def gather_periods(parts: Sequence[xr.Dataset]) -> xr.Dataset:
     """
     if not parts:
         raise ValueError("spectra: no period to gather (spectra.Tb_s is empty)")
+    ds = _concat(list(parts), "Tb_s", "spectra periods do not fit together (same records, mu_n and mu0 expected)")
+    ds = ds.sortby("Tb_s")
+    if len(set(ds["Tb_s"].values.tolist())) != ds.sizes["Tb_s"]:
+        raise ValueError(f"spectra periods {ds['Tb_s'].values.tolist()}: a period is given twice")
+    ds.attrs = _summed(parts, {k: v for k, v in parts[0].attrs.items() if k != "history"})
+    return ds
+
+
+def _concat(parts: list[xr.Dataset], dim: str, what: str) -> xr.Dataset:
+    """``parts`` joined along ``dim``; everything without ``dim`` must be equal in all (ValueError ``what``)."""
     try:
-        ds = xr.concat(
-            list(parts),
-            dim="Tb_s",
+        return xr.concat(
+            parts,
+            dim=dim,
             data_vars="minimal",
             coords="minimal",
             compat="equals",
@@ -83,12 +82,7 @@ def gather_periods(parts: Sequence[xr.Dataset]) -> xr.Dataset:
             combine_attrs="override",
         )
     except ValueError as exc:
-        raise ValueError(f"spectra periods do not fit together (same records, mu_n and mu0 expected): {exc}") from None
-    ds = ds.sortby("Tb_s")
-    if len(set(ds["Tb_s"].values.tolist())) != ds.sizes["Tb_s"]:
-        raise ValueError(f"spectra periods {ds['Tb_s'].values.tolist()}: a period is given twice")
-    ds.attrs = _summed(parts, {k: v for k, v in parts[0].attrs.items() if k != "history"})
-    return ds
+        raise ValueError(f"{what}: {exc}") from None
 
 
 def _summed(parts: Sequence[xr.Dataset], attrs: dict) -> dict:
