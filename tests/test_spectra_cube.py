@@ -298,6 +298,28 @@ def test_the_cube_gathered_from_record_chunks_is_the_cube_run_at_once(small_cube
             gather_chunks(parts[1:], index, ["NF65"])
 
 
+def test_chunks_read_back_from_files_keep_every_class_name(small_cube, tmp_path):
+    """A chunk whose class names are short (SD) read first: the gathered cube, written and read back, still
+    says NF65 for the other records (a netCDF string keeps the width of the file it came from)."""
+    import xarray as xr
+
+    from dcfpb.spectra.gather import gather_chunks
+    from dcfpb.spectra.records import record_index
+
+    ds, _, grid = small_cube
+    _, cr, pairs, _ = _small_case()
+    index = record_index(cr, ["NF65", "SD", "LD"], 1)
+    parts = []
+    for k, cls in enumerate(("SD", "NF65")):
+        sub = ClassRecords(members={cls: cr.members[cls]})
+        _cube(sub, [p for p in pairs if p[1] == cls], grid, 1).to_netcdf(tmp_path / f"chunk_{k}.nc")
+        parts.append(xr.load_dataset(tmp_path / f"chunk_{k}.nc"))
+    gather_chunks(parts, index, ["NF65"]).to_netcdf(tmp_path / "cube.nc")
+    got = xr.load_dataset(tmp_path / "cube.nc")
+    assert got["cls"].values.tolist() == ds["cls"].values.tolist() == ["NF65", "NF65", "SD"]
+    assert got["class_name"].values.tolist() == ds["class_name"].values.tolist()
+
+
 def test_a_mu0_source_slice_of_a_fine_grid_says_which_source_it_is(small_cube):
     """The fine selection grid holds both sources along a dimension; a slice read as a cube carries its own."""
     import xarray as xr

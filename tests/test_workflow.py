@@ -361,7 +361,9 @@ def test_ingest_change_reruns_ingest_and_downstream_only(complete):
 
 def test_spectra_grid_change_never_reruns_ingest_or_validation(complete):
     jobs, own = _assert_only_dependents(complete, "spectra", {"spectra": {"mu_n": [0.03, 0.12]}}, "o_spectra.yaml")
-    assert own <= set(jobs), "every spectra rule reads the grid"
+    # the record index reads which records and chunks, no grid key: it is the one spectra rule that stays
+    assert own - {"index_spectra_records"} <= set(jobs), "every spectra rule but the record index reads the grid"
+    assert "index_spectra_records" not in jobs
     assert not {r for r, s in jobs.items() if s in ("ingest", "validation")}, jobs
     # the code check reads the design example, so it follows the spectra
     assert {s for s in jobs.values()} <= {"spectra", "design", "code_check", "report"}, jobs

@@ -20,7 +20,9 @@ def gather_chunks(parts: Sequence[xr.Dataset], index: xr.Dataset, precise_classe
     """
     if not parts:
         raise ValueError("spectra: no record chunk to gather (the record index has no record)")
-    stripped = [p.drop_vars([v for v in p.variables if "class_name" in p[v].dims]) for p in parts]
+    # parts read back from netCDF carry their own string widths in their encoding: the first part's width
+    # would cut the others' class names when the cube is written, so the joined cube gets its own
+    stripped = [p.drop_encoding().drop_vars([v for v in p.variables if "class_name" in p[v].dims]) for p in parts]
     ds = _concat(stripped, "record", "spectra chunks do not fit together (same mu_n, Tb, mu0 expected)")
     have, want = ds["record"].values.tolist(), index["record"].values.tolist()
     if sorted(have) != sorted(want):
@@ -32,6 +34,7 @@ def gather_chunks(parts: Sequence[xr.Dataset], index: xr.Dataset, precise_classe
     for coord in ("cls", "thesis_cls"):
         if ds[coord].values.tolist() != index[coord].values.tolist():
             raise ValueError(f"spectra chunks: '{coord}' of the records differs from the record index: rerun them")
+    index = index.drop_encoding()
     class_vars = [v for v in index.data_vars if "class_name" in index[v].dims]
     ds = ds.assign_coords(class_name=index["class_name"]).assign({v: index[v] for v in class_vars})
     attrs = {k: v for k, v in parts[0].attrs.items() if k != "history"}
@@ -61,7 +64,11 @@ def gather_periods(parts: Sequence[xr.Dataset]) -> xr.Dataset:
     """
     if not parts:
         raise ValueError("spectra: no period to gather (spectra.Tb_s is empty)")
-    ds = _concat(list(parts), "Tb_s", "spectra periods do not fit together (same records, mu_n and mu0 expected)")
+    ds = _concat(
+        [p.drop_encoding() for p in parts],
+        "Tb_s",
+        "spectra periods do not fit together (same records, mu_n and mu0 expected)",
+    )
     ds = ds.sortby("Tb_s")
     if len(set(ds["Tb_s"].values.tolist())) != ds.sizes["Tb_s"]:
         raise ValueError(f"spectra periods {ds['Tb_s'].values.tolist()}: a period is given twice")
