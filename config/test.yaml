@@ -17,6 +17,7 @@ spectra:
   Tb_s: [3, 6]
   classes: [NF65, NF75]
   records_per_class: 2
+  record_chunks: 2   # six records: two chunks still gather, with half the jobs' start-up
   selection_mu_n: [0.045, 0.06, 0.09]
   histories:
     fig_4_9: {mu_n: [0.045, 0.09], Tb_s: 6}
