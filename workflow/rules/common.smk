@@ -23,7 +23,6 @@
 #     a line that starts with `rule` is parsed as a Snakemake rule definition.
 
 import functools
-import glob
 import json
 import os
 from pathlib import Path
@@ -331,12 +330,6 @@ def peer_input_files():
         dirs.sort()
         out += [os.path.join(root, f) for f in sorted(files) if Path(root, f).is_file()]
     return out
-
-
-def nga_west2_input_files():
-    """The shipped NGA-West2 folder's files (AT2 + SOURCES.csv), so editing one reruns its ingest."""
-    folder = config["ingest"]["nga_west2_dir"]
-    return sorted(f for f in glob.glob(f"{folder}/*") if Path(f).is_file())
 
 
 # --------------------------------------------------------------------------- records as DAG items
