@@ -99,6 +99,22 @@ def thesis_class_rsns(ingest_cfg: dict | None = None, tables_dir: str | Path | N
     return out
 
 
+def first_holders(catalogues, warn: bool = False) -> tuple[list[dict], dict[int, str | None]]:
+    """(metadata rows of every record once, {RSN: catalogue path}) from the catalogue netCDFs in order, the first
+    catalogue winning on a repeated RSN (``warn``: log each repeat); a path of None is the embedded set."""
+    rows, where = [], {}
+    for path in catalogues:
+        ds = get_catalogue(None) if path is None else open_catalogue(path)
+        for row in catalogue_rows(ds):
+            if row["rsn"] in where:
+                if warn:
+                    log.warning("RSN %s is in more than one catalogue; using %s", row["rsn"], where[row["rsn"]])
+                continue
+            where[row["rsn"]] = None if path is None else str(path)
+            rows.append(row)
+    return rows, where
+
+
 def class_records(
     catalogues, classes, ingest_cfg: dict | None = None, records_per_class: int | None = None
 ) -> ClassRecords:
@@ -108,16 +124,7 @@ def class_records(
     first N records (by RSN) of each class, for quick test runs.
     """
     cfg = merge_config(ingest_cfg)
-    rows, where, seen = [], {}, set()
-    for path in catalogues:
-        ds = get_catalogue(None) if path is None else open_catalogue(path)
-        for row in catalogue_rows(ds):
-            if row["rsn"] in seen:
-                log.warning("RSN %s is in more than one catalogue; using %s", row["rsn"], where[row["rsn"]])
-                continue
-            seen.add(row["rsn"])
-            where[row["rsn"]] = None if path is None else str(path)
-            rows.append(row)
+    rows, where = first_holders(catalogues, warn=True)
     out = ClassRecords()
     by_rsn = {r["rsn"]: r for r in rows}
     for cls, table_rsns in thesis_class_rsns(ingest_cfg).items():
@@ -243,18 +250,14 @@ def members_records(catalogues, members: Sequence[tuple[int, str, str]]) -> Clas
     index), looked up in ``catalogues`` (first holder wins, as ``class_records``); class counts are not set.
 
     ValueError naming the RSNs no catalogue holds."""
-    where: dict[int, tuple] = {}
-    for path in catalogues:
-        ds = get_catalogue(None) if path is None else open_catalogue(path)
-        for row in catalogue_rows(ds):
-            where.setdefault(row["rsn"], (None if path is None else str(path), row))
+    rows, where = first_holders(catalogues)
+    by_rsn = {r["rsn"]: r for r in rows}
     absent = [rsn for rsn, _, _ in members if rsn not in where]
     if absent:
         raise ValueError(f"RSN {absent} of the record index: in none of {list(catalogues)}")
     out = ClassRecords()
     for rsn, cls, thesis_cls in members:
-        path, row = where[rsn]
-        entry = (rsn, path, {k: row.get(k) for k in META_KEYS})
+        entry = (rsn, where[rsn], {k: by_rsn[rsn].get(k) for k in META_KEYS})
         if cls:
             out.members.setdefault(cls, []).append(entry)
         if thesis_cls:
