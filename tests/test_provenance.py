@@ -503,6 +503,31 @@ def test_config_files_merge_in_order_with_schema_defaults(project, monkeypatch):
     assert prov.verify("x.md") == ["config changed: spectra.mu_n (config/config.yaml, config/test.yaml)"]
 
 
+def test_records_compare_with_the_config_the_pipeline_resolved(project, monkeypatch):
+    """Inside the pipeline a job compares its sections with the config Snakemake resolved (exported once),
+    and finds what loading the files again finds."""
+    import dcfpb.audit.config_schema
+
+    (project / "config").mkdir()
+    (project / "config" / "config.yaml").write_text(CONFIG_YAML)
+    (project / "config" / "test.yaml").write_text("spectra: {mu_n: [0.05]}\n")
+    _tiny_schema(project, monkeypatch)
+    files = ["config/config.yaml", "config/test.yaml"]
+    subset = {"spectra": {"mu_n": [0.05], "Tb_s": [3, 6]}, "design": {"tb_s": 4.0}}
+    monkeypatch.setenv(prov.CONFIG_SOURCE_ENV, "")
+    prov.export_config_source(files)
+    loaded = prov.provenance_record("r", subset, [])["config_sections"]
+    resolved = prov.load_config(files, {}, dcfpb.audit.config_schema.schema_path())
+    prov.export_config_source(files, {}, resolved)
+    assert prov.provenance_record("r", subset, [])["config_sections"] == loaded == ["design", "spectra"]
+    # the exported config is the one compared with: a section it holds otherwise is not claimed
+    prov.export_config_source(files, {}, {**resolved, "design": {"tb_s": 5.0}})
+    assert prov.provenance_record("r", subset, [])["config_sections"] == ["spectra"]
+    monkeypatch.setenv(prov.CONFIG_SOURCE_ENV, '{"files": [], "resolved": [1]}')
+    with pytest.raises(ValueError, match="not a mapping of sections"):
+        prov.provenance_record("r", subset, [])
+
+
 def test_subset_that_is_no_config_slice_is_not_compared(configured):
     baseline = {"model": "simplified", "mu0": 0.075}  # e.g. a diagnosis baseline
     prov.write_text("x\n", "r.md", "w", baseline, [])

@@ -127,7 +127,7 @@ _directive_configfiles = (
     if workflow.config_settings.replace_workflow_config
     else [str(f) for f in workflow.configfiles if str(f) not in _cli_configfiles]
 )
-export_config_source(_directive_configfiles + _cli_configfiles, dict(workflow.config_settings.config))
+export_config_source(_directive_configfiles + _cli_configfiles, dict(workflow.config_settings.config), config)
 
 # One small conda env for every rule (lint requirement; `--use-conda` is optional, the default
 # run uses the installed package).

@@ -10,7 +10,7 @@ The record (``provenance_record``) holds:
 * ``git_commit`` / ``git_dirty`` of the checkout the ``dcfpb`` package is
   imported from (``"unknown"`` / ``None`` outside a git checkout),
 * ``dcfpb_version``, ``rule`` (the Snakemake rule, or a free label),
-* ``kernel_hash``: ``dcfpb.audit.numba_cache.kernel_hash()``, the hash of every source
+* ``kernel_hash``: ``dcfpb.audit.kernel_key.kernel_hash()``, the hash of every source
   file the Numba kernels are compiled from,
 * ``config`` (the config subset the step used, canonical JSON) and its
   ``config_sha256``; inside the pipeline also ``config_files`` (the config files

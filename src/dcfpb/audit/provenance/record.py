@@ -283,20 +283,24 @@ def _utc_now() -> str:
 
 
 def _kernel_hash() -> str:
-    try:
-        from dcfpb.audit.numba_cache import kernel_hash  # imports numba: only when a record is made
-    except ImportError:
-        return "unknown"
+    from dcfpb.audit.kernel_key import kernel_hash  # the kernel sources' hash, without importing numba
+
     return kernel_hash()
 
 
 # --------------------------------------------------------------------------- config
-def export_config_source(files: Iterable[str | os.PathLike], overrides: Mapping[str, Any] | None = None) -> dict:
+def export_config_source(
+    files: Iterable[str | os.PathLike],
+    overrides: Mapping[str, Any] | None = None,
+    resolved: Mapping[str, Any] | None = None,
+) -> dict:
     """Tell every record made in this process (and its child processes) where the config came from.
 
-    ``files`` in merge order (later files win), ``overrides`` the ``snakemake --config`` values.
-    Paths inside the working directory are stored relative to it.  Sets ``$DCFPB_CONFIG_SOURCE``
-    (JSON) and returns what it holds; ``workflow/rules/common.smk`` calls it once.
+    ``files`` in merge order (later files win), ``overrides`` the ``snakemake --config`` values,
+    ``resolved`` the config they give after the schema's defaults (the pipeline's ``config``): a job
+    compares its sections with it instead of loading and validating the files again (a third of a
+    second per job).  Paths inside the working directory are stored relative to it.  Sets
+    ``$DCFPB_CONFIG_SOURCE`` (JSON) and returns what it holds; ``workflow/rules/common.smk`` calls it once.
     """
     cwd = Path.cwd()
     names = []
@@ -307,6 +311,8 @@ def export_config_source(files: Iterable[str | os.PathLike], overrides: Mapping[
                 p = p.relative_to(cwd)
         names.append(p.as_posix())
     source = {"files": names, "overrides": _jsonable(overrides or {})}
+    if resolved is not None:
+        source["resolved"] = json.loads(config_json(resolved))
     os.environ[CONFIG_SOURCE_ENV] = json.dumps(source, sort_keys=True)
     return source
 
@@ -319,11 +325,14 @@ def _config_source() -> dict | None:
         source = json.loads(raw)
         files = [str(f) for f in source["files"]]
         overrides = dict(source.get("overrides") or {})
+        resolved = source.get("resolved")
+        if resolved is not None and not isinstance(resolved, dict):
+            raise TypeError(f"'resolved' is a {type(resolved).__name__}, not a mapping of sections")
     except (ValueError, KeyError, TypeError) as exc:
         raise ValueError(
-            f"${CONFIG_SOURCE_ENV}: expected JSON {{'files': [...], 'overrides': {{...}}}} ({exc})"
+            f"${CONFIG_SOURCE_ENV}: expected JSON {{'files': [...], 'overrides': {{...}}, 'resolved': {{...}}}} ({exc})"
         ) from None
-    return {"files": files, "overrides": overrides}
+    return {"files": files, "overrides": overrides, "resolved": resolved}
 
 
 def _deep_update(base: dict, new: Mapping[str, Any]) -> dict:
@@ -457,12 +466,12 @@ def provenance_record(
         rec["config_files"] = source["files"]
         if source["overrides"]:
             rec["config_overrides"] = source["overrides"]
-        from ..config_schema import schema_path
+        current = source.get("resolved")
+        if current is None:
+            from ..config_schema import schema_path
 
-        schema = str(schema_path())
-        rec["config_sections"] = _matching_sections(
-            json.loads(cfg), _current_config(source["files"], source["overrides"], schema)
-        )
+            current = _current_config(source["files"], source["overrides"], str(schema_path()))
+        rec["config_sections"] = _matching_sections(json.loads(cfg), current)
     if output is not None:
         rec["output"] = os.fspath(output)
     return rec
