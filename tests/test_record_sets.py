@@ -16,10 +16,28 @@ from dcfpb.ground_motions.record import embedded_catalogue
 from dcfpb.ground_motions.stage import build_source
 from dcfpb.spectra import batch as B
 from dcfpb.spectra import cube as C
-from dcfpb.spectra.fine_selection import selection_cube, selection_grid, source_slice
+from dcfpb.spectra.fine_selection import (
+    fine_1d,
+    fine_2d,
+    fine_optima,
+    fine_runs,
+    optima_dataset,
+    optima_picks,
+    selection_cube,
+    selection_grid,
+    source_slice,
+)
 from dcfpb.spectra.friction_table import mu0_table
+from dcfpb.spectra.gather import gather_selection
 from dcfpb.spectra.grid import SpectraGrid, within_limits
-from dcfpb.spectra.records import ClassRecords, class_records, thesis_class_rsns
+from dcfpb.spectra.records import (
+    ClassRecords,
+    class_records,
+    present_classes,
+    record_index,
+    selection_index,
+    thesis_class_rsns,
+)
 from dcfpb.spectra.selection import select_optimum
 from dcfpb.spectra.stats import class_spectra
 from dcfpb.spectra.tables import THESIS_TABLE_4_10, table_4_10
@@ -226,3 +244,56 @@ def test_fine_grid_2d_runs_are_the_runs_of_their_bearings(synthetic):
             got = [float(cell["d_mm"].sel(dims=1)), float(cell["d_mm"].sel(dims=2)), float(cell["a_g"].sel(dims=2))]
             assert got == [ref[B.OUT_D1], ref[B.OUT_D2], ref[B.OUT_A2]]
             assert float(cell["d_txy_mm"]) == ref[B.OUT_DT] and float(cell["a_txy_g"]) == ref[B.OUT_AT]
+
+
+def _chunk_records(members):
+    """ClassRecords of (RSN, class, thesis-table class) members, as a chunk job builds them from the index."""
+    cr = ClassRecords()
+    for rsn, cls, thesis_cls in members:
+        entry = (rsn, "x", _meta(6.0))
+        if cls:
+            cr.members.setdefault(cls, []).append(entry)
+        if thesis_cls:
+            cr.thesis_members.setdefault(thesis_cls, []).append(entry)
+    return cr
+
+
+def test_fine_grid_run_by_record_chunk_is_the_grid_run_at_once(synthetic):
+    """1D per chunk -> optima over all chunks -> 2D per chunk -> gather gives the grid of ``selection_cube``, bit
+    for bit: the optima are class means over every record, whichever chunk ran it."""
+    cr = _cr()
+    selection = (0.03, 0.045, 0.06)
+    grid = selection_grid(GRID, selection, ["NF65", "SD"], [3.0], "simplified")
+    table = mu0_table(grid, "per_model", "thesis")
+    whole = selection_cube(cr, GRID, table, selection, [3.0])
+    index = selection_index(record_index(cr, ["NF65", "SD"], 1), ["NF65", "SD"])
+    runs = fine_runs(GRID, table, selection, present_classes(index), [3.0])
+    members = [(r[0], r[3], r[4]) for r in cr.records()]
+    chunks = [_chunk_records([m for m in members if m[0] in rsns]) for rsns in ((101, 103), (102, 201))]
+    one_d = [fine_1d(c, runs) for c in chunks]
+    picked = fine_optima(gather_selection(one_d, index), runs)
+    assert picked, "no fine optimum: the 2D step would not be tested"
+    got = gather_selection([fine_2d(p, c, picked, runs) for p, c in zip(one_d, chunks, strict=True)], index)
+    assert list(got["record"].values) == list(whole["record"].values)
+    for name in whole.data_vars:
+        assert got[name].equals(whole[name]), name
+    for key in ("n_runs", "full_runs_mu_n", "thesis_cells", "selection_mu_n"):
+        assert got.attrs[key] == whole.attrs[key], key
+    # the optima travel between the jobs as a dataset and come back the same
+    assert optima_picks(optima_dataset(picked, runs)) == picked
+    # a chunk missing from the gather is refused, not taken for a smaller study
+    with pytest.raises(ValueError, match="RSN"):
+        gather_selection(one_d[:1], index)
+
+
+def test_selection_index_keeps_the_table_4_10_classes_of_either_record_set():
+    cr = ClassRecords(
+        members={"NF65": [(1, "x", {})], "XX": [(2, "x", {}), (3, "x", {})]},
+        thesis_members={"NF65": [(2, "x", {})]},
+    )
+    index = record_index(cr, ["NF65", "XX"], 1)
+    sel = selection_index(index, ["NF65"])
+    # record 2 stays for its thesis table (its classified class blanked), record 3 leaves with class XX
+    assert list(sel["record"].values) == [1, 2]
+    assert list(sel["cls"].values) == ["NF65", ""] and list(sel["thesis_cls"].values) == ["", "NF65"]
+    assert list(sel["class_name"].values) == ["NF65"] and present_classes(sel) == ["NF65"]

@@ -409,7 +409,8 @@ def test_a_new_isolation_period_runs_its_own_cells_only(complete):
     assert {r for r, _ in computing} == {"simulate_spectra_chunk"}, computing
     assert ("gather_spectra", "") in jobs
     # the other-mu0 cells and the fine selection grid read only the table periods, which did not change
-    assert not {r for r, _ in jobs} & {"gather_spectra_other_mu0", "simulate_selection_grid"}, jobs
+    selection = {"simulate_selection_chunk", "pick_selection_optima", "complete_selection_chunk", "gather_selection_grid"}
+    assert not {r for r, _ in jobs} & {"gather_spectra_other_mu0", *selection}, jobs
 
 
 def test_mu0_source_change_reruns_exactly_the_mu_n_to_mu0_rules_and_their_dependents(complete):

@@ -464,3 +464,38 @@ def spectra_chunk_files(pattern, periods):
         return expand(pattern, tb=periods, chunk=chunks)
 
     return files
+
+
+def _selection_index():
+    """The fine selection grid's record index: the spectra index's records of the Table 4-10 classes."""
+    from dcfpb.spectra.records import selection_index, table_4_10_classes
+
+    return selection_index(spectra_index(), table_4_10_classes(spectra_options(config)["classes"]))
+
+
+def selection_chunk_members(wildcards):
+    """[RSN, class, thesis-table class] of the fine selection grid's records in chunk ``wildcards.chunk``."""
+    from dcfpb.spectra.records import chunk_members
+
+    return [list(m) for m in chunk_members(_selection_index(), int(wildcards.chunk))]
+
+
+def selection_chunk_records(wildcards):
+    """The catalogues that hold the fine selection grid's records of chunk ``wildcards.chunk``."""
+    return record_holders([m[0] for m in selection_chunk_members(wildcards)])
+
+
+def selection_classes(wildcards):
+    """The Table 4-10 classes with a record in either set: the fine grid holds their thesis cells."""
+    from dcfpb.spectra.records import present_classes
+
+    return present_classes(_selection_index())
+
+
+def selection_chunk_files(pattern):
+    """Input function: ``pattern`` of every chunk that holds a record of the fine selection grid."""
+
+    def files(wildcards):
+        return expand(pattern, chunk=sorted({int(c) for c in _selection_index()["record_chunk"].values}))
+
+    return files

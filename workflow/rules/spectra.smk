@@ -13,7 +13,8 @@
 #   simulate_spectra_chunk_other_mu0 -> gather_spectra_other_mu0
 #                                  results/spectra/spectra_other_mu0.nc
 #                                                               Tb rows of Tables 4-9/4-10 with the other mu0 source
-#   simulate_selection_grid    -> results/spectra/selection_grid.nc
+#   simulate_selection_chunk -> pick_selection_optima -> complete_selection_chunk -> gather_selection_grid
+#                              -> results/spectra/selection_grid.nc (fine grid of Table 4-10, by record chunk)
 #                                                               fine mu_n grid (spectra.selection_mu_n + the thesis's
 #                                                               optimum mu_n) of the Table 4-10 cells, both mu0 sources;
 #                                                               cells the two cubes above hold are copied, not rerun
@@ -297,33 +298,131 @@ rule gather_spectra_other_mu0:
         "../scripts/spectra_gather.py"
 
 
-rule simulate_selection_grid:
+# The fine selection grid of Table 4-10 by record chunk: 1D runs per chunk, the optima (class means over all
+# chunks), the 2D runs per chunk at the optima, one gather.  A chunk's 1D job copies the cells its spectra chunks
+# hold at the Table 4-10 periods (another period added runs no selection).
+SELECTION_1D = "results/spectra/selection/chunk_{chunk}_1d.nc"
+SELECTION_OPTIMA = "results/spectra/selection/optima.nc"
+SELECTION_CHUNK = "results/spectra/selection/chunk_{chunk}.nc"
+# what a chunk of the fine grid reads: the cells' keys, the Table 4-10 rows and model, the mu0 source
+SELECTION_KEYS = (
+    *CHUNK_CELL_KEYS,
+    "spectra.selection_mu_n",
+    "model",
+    "friction",
+    "design.table_Tb_s",
+    "design.model",
+)
+SELECTION_CODE = code_version("dcfpb.spectra.fine_chunks")
+
+
+rule simulate_selection_chunk:
     input:
         law=LAW_INPUT,
-        catalogues=CATALOGUES,
+        catalogues=selection_chunk_records,
         mu0_points=THESIS_MU0_POINTS,
-        # the cells it can copy: the Table 4-10 periods of both cubes (another period added runs no selection)
-        index=SPECTRA_RECORDS,
-        cube=spectra_chunk_files(CHUNK, [t for t in TABLE_PERIODS if t in SPECTRA_PERIODS]),
-        other=spectra_chunk_files(CHUNK_OTHER_MU0, [t for t in TABLE_PERIODS if t in OTHER_PERIODS]),
+        cube=lambda wc: expand(CHUNK, tb=[t for t in TABLE_PERIODS if t in SPECTRA_PERIODS], chunk=wc.chunk),
+        other=lambda wc: expand(CHUNK_OTHER_MU0, tb=[t for t in TABLE_PERIODS if t in OTHER_PERIODS], chunk=wc.chunk),
     output:
-        SPECTRA_SELECTION,
+        SELECTION_1D,
     log:
-        "logs/spectra/simulate_selection_grid.log",
+        "logs/spectra/simulate_selection_chunk/chunk_{chunk}.log",
     benchmark:
-        "benchmarks/spectra/simulate_selection_grid.tsv"
+        "benchmarks/spectra/simulate_selection_chunk/chunk_{chunk}.tsv"
+    wildcard_constraints:
+        chunk=r"\d+",
     priority: 20
     conda:
         ENV
-    threads: 2  # its batch kernel runs in parallel; the job is on the run's critical path
+    threads: 1
     resources:
-        runtime=15,
+        runtime=10,
+        mem_mb=1500,
+    params:
+        cfg=config_subset(*SELECTION_KEYS),
+        members=selection_chunk_members,
+        classes=selection_classes,
+        code=SELECTION_CODE,
+    script:
+        "../scripts/spectra_selection_chunk.py"
+
+
+rule pick_selection_optima:
+    input:
+        law=LAW_INPUT,
+        mu0_points=THESIS_MU0_POINTS,
+        index=SPECTRA_RECORDS,
+        chunks=selection_chunk_files(SELECTION_1D),
+    output:
+        SELECTION_OPTIMA,
+    log:
+        "logs/spectra/pick_selection_optima.log",
+    benchmark:
+        "benchmarks/spectra/pick_selection_optima.tsv"
+    priority: 20
+    conda:
+        ENV
+    resources:
+        runtime=5,
+        mem_mb=1500,
+    params:
+        cfg=config_subset(*SELECTION_KEYS, "spectra.classes"),
+        code=SELECTION_CODE,
+    script:
+        "../scripts/spectra_selection_optima.py"
+
+
+rule complete_selection_chunk:
+    input:
+        law=LAW_INPUT,
+        catalogues=selection_chunk_records,
+        mu0_points=THESIS_MU0_POINTS,
+        part=SELECTION_1D,
+        optima=SELECTION_OPTIMA,
+    output:
+        SELECTION_CHUNK,
+    log:
+        "logs/spectra/complete_selection_chunk/chunk_{chunk}.log",
+    benchmark:
+        "benchmarks/spectra/complete_selection_chunk/chunk_{chunk}.tsv"
+    wildcard_constraints:
+        chunk=r"\d+",
+    priority: 20
+    conda:
+        ENV
+    threads: 1
+    resources:
+        runtime=10,
+        mem_mb=1500,
+    params:
+        cfg=config_subset(*SELECTION_KEYS),
+        members=selection_chunk_members,
+        code=SELECTION_CODE,
+    script:
+        "../scripts/spectra_selection_complete.py"
+
+
+rule gather_selection_grid:
+    input:
+        index=SPECTRA_RECORDS,
+        chunks=selection_chunk_files(SELECTION_CHUNK),
+    output:
+        SPECTRA_SELECTION,
+    log:
+        "logs/spectra/gather_selection_grid.log",
+    benchmark:
+        "benchmarks/spectra/gather_selection_grid.tsv"
+    priority: 20
+    conda:
+        ENV
+    resources:
+        runtime=5,
         mem_mb=2000,
     params:
-        cfg=config_subset("spectra", "model", "ingest", "friction", "design", drop=PRESENTATION + SPECTRA_NOT_CELLS),
-        code=SPECTRA_CODE,
+        cfg=config_subset("spectra.classes"),
+        code=GATHER_CODE,
     script:
-        "../scripts/spectra_selection_grid.py"
+        "../scripts/spectra_selection_gather.py"
 
 
 _COMPARE = [c for c in SPECTRA_OPT["precise_classes"] if c in SPECTRA_OPT["classes"]]

@@ -5,9 +5,12 @@ Its own module, so that a change to how parts are put together reruns the gather
 
 from __future__ import annotations
 
+import json
 from collections.abc import Sequence
 
 import xarray as xr
+
+from .selection_tally import TALLY, summed_tallies, with_totals
 
 _SUMMED = ("n_jobs", "n_runs", "runtime_s", "total_time_s")
 
@@ -24,16 +27,7 @@ def gather_chunks(parts: Sequence[xr.Dataset], index: xr.Dataset, precise_classe
     # would cut the others' class names when the cube is written, so the joined cube gets its own
     stripped = [p.drop_encoding().drop_vars([v for v in p.variables if "class_name" in p[v].dims]) for p in parts]
     ds = _concat(stripped, "record", "spectra chunks do not fit together (same mu_n, Tb, mu0 expected)")
-    have, want = ds["record"].values.tolist(), index["record"].values.tolist()
-    if sorted(have) != sorted(want):
-        raise ValueError(
-            f"spectra chunks hold RSN {sorted(set(have) ^ set(want))} that the record index does not (or the other "
-            "way round), or a record twice: rerun the chunks"
-        )
-    ds = ds.sel(record=want)
-    for coord in ("cls", "thesis_cls"):
-        if ds[coord].values.tolist() != index[coord].values.tolist():
-            raise ValueError(f"spectra chunks: '{coord}' of the records differs from the record index: rerun them")
+    ds = _in_index_order(ds, index, "spectra chunks")
     index = index.drop_encoding()
     class_vars = [v for v in index.data_vars if "class_name" in index[v].dims]
     ds = ds.assign_coords(class_name=index["class_name"]).assign({v: index[v] for v in class_vars})
@@ -56,6 +50,27 @@ def gather_cube(parts: Sequence[xr.Dataset], index: xr.Dataset, precise_classes:
     return gather_periods([gather_chunks(p, index, precise_classes) for p in by_period.values()])
 
 
+def gather_selection(parts: Sequence[xr.Dataset], index: xr.Dataset) -> xr.Dataset:
+    """The fine selection grid from its record chunks (``fine_selection.fine_2d`` of each) and its record index
+    (``records.selection_index``): the records in the index's order, its class variables, the chunks' tallies
+    summed.  ValueError unless the chunks hold each record of the index once and agree on everything else."""
+    if not parts:
+        raise ValueError("fine selection grid: no record chunk to gather (no record of a Table 4-10 class)")
+    stripped = [p.drop_encoding().drop_vars([v for v in p.variables if "class_name" in p[v].dims]) for p in parts]
+    ds = _concat(stripped, "record", "fine selection chunks do not fit together (same mu_n, Tb, mu0 expected)")
+    ds = _in_index_order(ds, index, "fine selection chunks")
+    index = index.drop_encoding()
+    class_vars = [v for v in index.data_vars if "class_name" in index[v].dims]
+    # each mu0 source's slice reads as a cube of its own, class variables included (as the grid run at once)
+    sources = ds["mu0_source"].values
+    ds = ds.assign_coords(class_name=index["class_name"]).assign(
+        {v: index[v].expand_dims(mu0_source=sources) for v in class_vars}
+    )
+    ds.attrs = {k: v for k, v in parts[0].attrs.items() if k != "history"}
+    ds.attrs[TALLY] = json.dumps(summed_tallies(parts), sort_keys=True)
+    return with_totals(ds)
+
+
 def gather_periods(parts: Sequence[xr.Dataset]) -> xr.Dataset:
     """The spectra cube over every period from the one-period cubes of ``simulate_period`` (Tb ascending).
 
@@ -73,6 +88,22 @@ def gather_periods(parts: Sequence[xr.Dataset]) -> xr.Dataset:
     if len(set(ds["Tb_s"].values.tolist())) != ds.sizes["Tb_s"]:
         raise ValueError(f"spectra periods {ds['Tb_s'].values.tolist()}: a period is given twice")
     ds.attrs = _summed(parts, {k: v for k, v in parts[0].attrs.items() if k != "history"})
+    return ds
+
+
+def _in_index_order(ds: xr.Dataset, index: xr.Dataset, what: str) -> xr.Dataset:
+    """``ds`` (chunks joined along record) in the record order of ``index``; ValueError unless it holds each record
+    of the index once, with the index's classes."""
+    have, want = ds["record"].values.tolist(), index["record"].values.tolist()
+    if sorted(have) != sorted(want):
+        raise ValueError(
+            f"{what} hold RSN {sorted(set(have) ^ set(want))} that the record index does not (or the other "
+            "way round), or a record twice: rerun the chunks"
+        )
+    ds = ds.sel(record=want)
+    for coord in ("cls", "thesis_cls"):
+        if ds[coord].values.tolist() != index[coord].values.tolist():
+            raise ValueError(f"{what}: '{coord}' of the records differs from the record index: rerun them")
     return ds
 
 

@@ -265,3 +265,37 @@ def members_records(catalogues, members: Sequence[tuple[int, str, str]]) -> Clas
         if not cls and not thesis_cls:
             raise ValueError(f"RSN {rsn}: in no class and no thesis table: not a record of the cube")
     return out
+
+
+def table_4_10_classes(classes: Sequence[str]) -> list[str]:
+    """``classes`` (``spectra.classes``) that Table 4-10 has, in their order: the fine selection grid's classes."""
+    from ..thesis.values import rows
+
+    have = {r["class"] for r in rows("4-10")}
+    return [c for c in classes if c in have]
+
+
+def selection_index(index: xr.Dataset, classes: Sequence[str]) -> xr.Dataset:
+    """The record index of the fine selection grid: the records of ``index`` in a class of ``classes`` (the
+    Table 4-10 classes) by either record set, their class in the other set blanked if it is not one of them;
+    the class variables of those classes only.  The grid's chunk jobs read their members from it."""
+    keep = set(classes)
+    cls = np.array([c if c in keep else "" for c in index["cls"].values.tolist()], dtype=object)
+    thesis = np.array([c if c in keep else "" for c in index["thesis_cls"].values.tolist()], dtype=object)
+    pick = (cls != "") | (thesis != "")
+    out = index.isel(record=np.flatnonzero(pick))
+    out = out.assign_coords(
+        cls=("record", cls[pick].tolist(), index["cls"].attrs),
+        thesis_cls=("record", thesis[pick].tolist(), index["thesis_cls"].attrs),
+    )
+    out = out.sel(class_name=[c for c in index["class_name"].values.tolist() if c in keep])
+    out.attrs.update(
+        {k: ",".join(c for c in str(index.attrs[k]).split(",") if c in keep) for k in ("classes", "empty_classes")}
+    )
+    return out
+
+
+def present_classes(index: xr.Dataset) -> list[str]:
+    """Classes of a record index with a record in either set: those whose thesis cells the fine grid holds."""
+    counts = index["n_records"].values + index["n_records_thesis_tables"].values
+    return [str(c) for c, n in zip(index["class_name"].values, counts, strict=True) if n > 0]

@@ -14,13 +14,11 @@ import numpy as np
 import xarray as xr
 
 from ..audit.provenance.attributes import required_attr
-from ..bearing.calibration import mu0_source_from_config, mu0_source_of
 from ..ground_motions import load_record
 from ..ground_motions.catalogue import catalogue_rows, open_catalogue
 from .components import one_component_runs
 from .config import design_options, grid_from_config, spectra_options
-from .fine_selection import selection_cube, selection_grid, source_slice, thesis_cells
-from .friction_table import mu0_table
+from .fine_selection import source_slice, thesis_cells
 from .histories import displacement_histories, first_present
 from .records import class_records
 from .stats import set_classes
@@ -70,50 +68,6 @@ def simulate_histories(
         ds = displacement_histories(load_record(rsn, where[rsn][0]), grid, mu0, cells, h["model"])
         ds.attrs["wanted_rsn"] = ",".join(str(w) for w in wanted)
         yield key, rsn, ds
-
-
-def simulate_selection_grid(
-    cfg: Mapping,
-    catalogues: Sequence[str],
-    threads: int = 1,
-    log: logging.Logger = LOG,
-    cubes: Sequence[xr.Dataset] = (),
-) -> xr.Dataset:
-    """Fine mu_n grid (``spectra.selection_mu_n`` + the thesis's optimum mu_n) of Table 4-10, both mu0 sources.
-
-    Only the Table 4-10 classes (``spectra.classes`` that Table 4-10 has) and Tb rows (``design.table_Tb_s``)
-    are run, with the ``design.model``; mu0 per fine mu_n from ``dcfpb.bearing.calibration.mu0_for_mu_n`` (thesis
-    points and T05 calibration), as for the cube.  ``cubes`` (the Table 4-7 cube and the other-mu0 cube)
-    lend the cells they already hold (same bearing, same records).  See ``dcfpb.spectra.fine_selection``.
-    """
-    opt, des = spectra_options(cfg), design_options(cfg)
-    full = grid_from_config(cfg, Tb_s=des["table_Tb_s"])
-    classes = [c for c in opt["classes"] if c in THESIS_TABLE_4_10]
-    cr = class_records(list(catalogues), classes, cfg.get("ingest"), opt["records_per_class"])
-    for cls in classes:
-        log.info(
-            "%s: classified %s; thesis table %s",
-            cls,
-            [r for r, _, _ in cr.members.get(cls, [])],
-            [r for r, _, _ in cr.thesis_members.get(cls, [])],
-        )
-    present = sorted(set(cr.members) | set(cr.thesis_members))
-    grid = selection_grid(full, opt["selection_mu_n"], present, des["table_Tb_s"], des["model"])
-    log.info("fine grid: mu_n %s x Tb %s (%s model)", list(grid.mu_n), list(grid.Tb_s), des["model"])
-    table = mu0_table(grid, opt["mu0_calibration"], mu0_source_from_config(cfg))
-    return selection_cube(
-        cr,
-        full,
-        table,
-        opt["selection_mu_n"],
-        des["table_Tb_s"],
-        des["model"],
-        opt["mu0_calibration"],
-        threads,
-        int(opt["batch_size"]),
-        log,
-        reuse={mu0_source_of(c): c for c in cubes},
-    )
 
 
 def check_selection_grid(fine: xr.Dataset, path: str = "selection grid") -> None:
