@@ -9,6 +9,8 @@ times a factor in [0.75, 1.25], RSN 900000 + k,
 station "<station> (scaled copy k of RSN r x f)", so no copy can pass for a new record. Each N runs in a
 fresh copy of the workflow (the checkout's numba cache, so kernels load rather than compile):
 
+- chunks: ``spectra.record_chunks`` and ``decomposition.database.record_chunks`` grow with N (16 records a chunk, at least the default 4), so each job's work
+  stays that of the default study and the jobs, not their size, grow with N;
 - DAG build: wall seconds of ``snakemake --dry-run`` (median of 2);
 - the run: ``--dag records`` (default) runs the jobs whose work grows with the records (catalogues,
   spectra cubes, fine selection grid, decomposition database); ``--dag all`` the whole study;
@@ -44,6 +46,9 @@ RECORD_TARGETS = (
     "results/decomposition/database.nc",
 )
 COPY_RSN0 = 900_000
+RECORDS_PER_CHUNK = 16
+"""Records per chunk of the spectra, selection and decomposition-database jobs (``spectra.record_chunks`` and
+``decomposition.database.record_chunks`` = N / 16, at least 4)."""
 
 
 def _at2(header: list[str], acc_g: np.ndarray) -> str:
@@ -125,8 +130,13 @@ def run_study(n: int, n0: int, cores: int, dag: str, keep: bool) -> dict:
     extra = []
     if n > n0:
         write_scaled_copies(wd / "data/raw/peer_scaled", n - n0)
+        # chunks of about the default study's size (16 records), so a job's work does not grow with N
+        chunks = max(4, -(-n // RECORDS_PER_CHUNK))
         (wd / "config/scale.yaml").write_text(
-            "ingest:\n  sources: [fema_p695, nga_west2, peer]\n  peer_dir: data/raw/peer_scaled\n", encoding="utf-8"
+            "ingest:\n  sources: [fema_p695, nga_west2, peer]\n  peer_dir: data/raw/peer_scaled\n"
+            f"spectra:\n  record_chunks: {chunks}\n"
+            f"decomposition:\n  database:\n    record_chunks: {chunks}\n",
+            encoding="utf-8",
         )
         extra = ["--configfile", "config/config.yaml", "config/scale.yaml"]
     targets = list(RECORD_TARGETS) if dag == "records" else []

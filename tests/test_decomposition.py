@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+import xarray as xr
 
 from dcfpb.bearing.model import BearingModel
 from dcfpb.bearing.simulate import simulate_sdof
@@ -124,6 +125,35 @@ def test_database_parallel_equals_serial(pulse):
     assert serial["value"].dims == ("bis", "record", "quantity")
     np.testing.assert_array_equal(serial["value"].values, parallel["value"].values)
     assert list(serial["fault_class"].values) == ["SS", "R"]
+
+
+def test_database_gathered_from_record_chunks_is_the_database_run_at_once(pulse, tmp_path):
+    """Each chunk's records run apart, written and read back; the gather puts them in the catalogue order and
+    equals the database run at once, names of any length included."""
+    from dcfpb.decomposition.gather import empty_chunk, gather_database
+
+    c1, c2, dt = pulse
+    recs = [
+        _record(1, c1, c2, dt, fault_class="SS"),
+        _record(2, 0.8 * c2, 0.5 * c1, dt, fault_class="R", event="a much longer event name than the others"),
+        _record(3, 0.6 * c1, 0.9 * c2, dt, fault_class="N"),
+    ]
+    models = bis_variants(BearingModel(), mu0=[0.03])
+    whole = run_database(recs, models)
+    parts = []
+    for k, chunk in enumerate(([recs[1]], [recs[2], recs[0]])):
+        run_database(chunk, models).to_netcdf(tmp_path / f"chunk_{k}.nc")
+        parts.append(xr.load_dataset(tmp_path / f"chunk_{k}.nc"))
+    empty_chunk(2, 3).to_netcdf(tmp_path / "chunk_2.nc")
+    parts.append(xr.load_dataset(tmp_path / "chunk_2.nc"))
+    got = gather_database(parts, [1, 2, 3])
+    np.testing.assert_array_equal(got["value"].values, whole["value"].values)
+    for name in whole.coords:
+        a, b = got[name].values, whole[name].values
+        assert (np.array_equal(a, b, equal_nan=True) if b.dtype.kind == "f" else a.tolist() == b.tolist()), name
+    assert got.attrs["n_records"] == 3
+    with pytest.raises(ValueError, match="RSN"):
+        gather_database(parts[:1], [1, 2, 3])
 
 
 def test_variant_groups_of_the_stage():

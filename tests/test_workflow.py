@@ -409,7 +409,12 @@ def test_a_new_isolation_period_runs_its_own_cells_only(complete):
     assert {r for r, _ in computing} == {"simulate_spectra_chunk"}, computing
     assert ("gather_spectra", "") in jobs
     # the other-mu0 cells and the fine selection grid read only the table periods, which did not change
-    selection = {"simulate_selection_chunk", "pick_selection_optima", "complete_selection_chunk", "gather_selection_grid"}
+    selection = {
+        "simulate_selection_chunk",
+        "pick_selection_optima",
+        "complete_selection_chunk",
+        "gather_selection_grid",
+    }
     assert not {r for r, _ in jobs} & {"gather_spectra_other_mu0", *selection}, jobs
 
 

@@ -246,32 +246,43 @@ def thesis_table(item_id, rule, note=None, caption=None):
 PRESENTATION = ("spectra.plot_Tb_s", "spectra.plot_mu_n", "spectra.fig_4_2_mu_n")
 # Keys that only say how the work is split into jobs: a whole section given to config_subset leaves them out,
 # so that only the rules that name them ("section.key") rerun when they change.
-SCHEDULING = ("spectra.record_chunks",)
+SCHEDULING = ("spectra.record_chunks", "decomposition.database.record_chunks")
 
 
 def config_subset(*sections, drop=()):
     """{section: config[section]} for the given top-level sections: pass as `params: cfg=...`.
 
     A rule reads only the sections it declares here, so editing another section never reruns it;
-    "section.key" takes just that key of the section (several keys of one section merge);
+    "section.key" (or "section.key.subkey") takes just that key (several keys of one section merge);
     ``drop``: "section.key" entries the rule does not read (e.g. PRESENTATION), left out of its
     params so that editing them does not rerun it either; a whole section leaves out its SCHEDULING keys.
     """
     out = {}
     for entry in sections:
-        sec, _, key = entry.partition(".")
-        if sec not in config or (key and key not in config[sec]):
-            raise WorkflowError(f"config_subset: no config section or key {entry!r}")
-        if key:
-            out.setdefault(sec, {})[key] = config[sec][key]
-        else:
-            out[sec] = config[sec]
-            drop = (*drop, *(k for k in SCHEDULING if k.partition(".")[0] == sec))
+        path = entry.split(".")
+        node = config
+        for part in path:
+            if not isinstance(node, dict) or part not in node:
+                raise WorkflowError(f"config_subset: no config section or key {entry!r}")
+            node = node[part]
+        target = out
+        for part in path[:-1]:
+            target = target.setdefault(part, {})
+        target[path[-1]] = node
+        if len(path) == 1:
+            drop = (*drop, *(k for k in SCHEDULING if k.partition(".")[0] == path[0]))
     for entry in drop:
-        sec, _, key = entry.partition(".")
-        if sec in out and key in out[sec]:
-            out[sec] = {k: v for k, v in out[sec].items() if k != key}
+        out = _without(out, entry.split("."))
     return out
+
+
+def _without(tree, path):
+    """``tree`` (nested dicts) without the key at ``path``, copying only the dicts on the way."""
+    if not isinstance(tree, dict) or path[0] not in tree:
+        return tree
+    if len(path) == 1:
+        return {k: v for k, v in tree.items() if k != path[0]}
+    return {**tree, path[0]: _without(tree[path[0]], path[1:])}
 
 
 def period_label(tb_s):
@@ -499,3 +510,35 @@ def selection_chunk_files(pattern):
         return expand(pattern, chunk=sorted({int(c) for c in _selection_index()["record_chunk"].values}))
 
     return files
+
+
+# --------------------------------------------------------------------------- decomposition database chunks
+def _database_selection():
+    """The RSNs decomposition.database.records names (None: every catalogue record)."""
+    sel = config["decomposition"]["database"]["records"]
+    return None if sel == "all" else [int(r) for r in sel]
+
+
+def database_chunks():
+    """The record chunks of the section 3.7 database: all of them, or those of the RSNs it names."""
+    from dcfpb.ground_motions.chunks import record_chunk
+
+    n = int(config["decomposition"]["database"]["record_chunks"])
+    sel = _database_selection()
+    return list(range(n)) if sel is None else sorted({record_chunk(r, n) for r in sel})
+
+
+def database_chunk_holders(wildcards):
+    """The catalogues that can hold the database records of chunk ``wildcards.chunk`` (record_holders)."""
+    from dcfpb.ground_motions.chunks import record_chunk
+
+    n = int(config["decomposition"]["database"]["record_chunks"])
+    sel = _database_selection()
+    rsns = NGA_WEST2_RSNS if sel is None else sel
+    return record_holders([r for r in rsns if record_chunk(r, n) == int(wildcards.chunk)])
+
+
+def database_holders():
+    """The catalogues the gathered database's record order comes from."""
+    sel = _database_selection()
+    return CATALOGUES if sel is None else record_holders(sel)

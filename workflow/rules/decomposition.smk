@@ -4,7 +4,8 @@
 #   simulate_decomposition_set      Table 3-4 records x PGV: d1D, dVxy, dTxy, d2D, etas, b's
 #   simulate_decomposition_history  the four runs of one case as histories (Fig 3-29)
 #   fit_decomposition_set           LSM factors, eqs 3-24/3-28/3-29 fits, Fig 3-33 predictions
-#   simulate_decomposition_database every catalogue record as recorded x Table 3-5 bearings
+#   simulate_decomposition_chunk    the records of one record chunk as recorded x Table 3-5 bearings
+#   gather_decomposition_database   -> database.nc, every catalogue record (section 3.7)
 #   write_decomposition_tables      box values (5/25/50/75/95 %) and the thesis comparison table
 #   plot_decomposition_set          Figs 3-26..3-33
 #   plot_decomposition_database     Figs 3-34, 3-35, 3-37..3-42
@@ -92,26 +93,62 @@ rule fit_decomposition_set:
         "../scripts/decomposition_fit_set.py"
 
 
-rule simulate_decomposition_database:
+# The database one job per record chunk (decomposition.database.record_chunks; a record's chunk is a hash of its
+# RSN): an edited record reruns its chunk and the gather.  A chunk job reads the keys below.
+DATABASE_CHUNK = "results/decomposition/database/chunk_{chunk}.nc"
+DATABASE_KEYS = (
+    "decomposition.database.records",
+    "decomposition.database.bis",
+    "decomposition.peak_window_Tb",
+    "model",
+)
+
+
+rule simulate_decomposition_chunk:
     input:
-        catalogues=CATALOGUES,
+        catalogues=database_chunk_holders,
     output:
-        "results/decomposition/database.nc",
+        DATABASE_CHUNK,
     log:
-        "logs/decomposition/simulate_decomposition_database.log",
+        "logs/decomposition/simulate_decomposition_chunk/chunk_{chunk}.log",
     benchmark:
-        "benchmarks/decomposition/simulate_decomposition_database.tsv"
+        "benchmarks/decomposition/simulate_decomposition_chunk/chunk_{chunk}.tsv"
+    wildcard_constraints:
+        chunk=r"\d+",
     conda:
         ENV
     threads: 1
     resources:
         runtime=20,
-        mem_mb=3000,
+        mem_mb=2000,
     params:
-        cfg=config_subset("decomposition", "model"),
+        cfg=config_subset(*DATABASE_KEYS),
+        chunks=config["decomposition"]["database"]["record_chunks"],
         code=DECOMP_CODE,
     script:
-        "../scripts/decomposition_simulate_database.py"
+        "../scripts/decomposition_simulate_database_chunk.py"
+
+
+rule gather_decomposition_database:
+    input:
+        catalogues=database_holders(),
+        chunks=expand(DATABASE_CHUNK, chunk=database_chunks()),
+    output:
+        "results/decomposition/database.nc",
+    log:
+        "logs/decomposition/gather_decomposition_database.log",
+    benchmark:
+        "benchmarks/decomposition/gather_decomposition_database.tsv"
+    conda:
+        ENV
+    resources:
+        runtime=5,
+        mem_mb=2000,
+    params:
+        cfg=config_subset("decomposition.database.records"),
+        code=code_version("dcfpb.decomposition.gather", "dcfpb.decomposition.study"),
+    script:
+        "../scripts/decomposition_gather_database.py"
 
 
 rule write_decomposition_tables:

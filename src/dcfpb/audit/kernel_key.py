@@ -28,6 +28,7 @@ KERNEL_MODULES = (
     "dcfpb.code_check.rotd",
 )
 
+
 def module_key(module: str) -> str:
     """16-hex hash of the code ``module`` is compiled from (its dcfpb closure) and numba/numpy versions."""
     return _module_manifest(module)[0]

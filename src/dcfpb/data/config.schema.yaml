@@ -289,6 +289,7 @@ properties:
       database:
         type: object
         additionalProperties: false
+        default: {}
         properties:
           records:
             oneOf:
@@ -296,6 +297,8 @@ properties:
               - {type: array, items: {type: integer, minimum: 1}, minItems: 1, uniqueItems: true}
             default: all
             description: 'section 3.7 database: every catalogue record as recorded ("all") or a list of RSNs'
+          record_chunks: {type: integer, minimum: 1, maximum: 4096, default: 4,
+                          description: "jobs of the database: a record's chunk is a hash of its RSN, so an edited or added record reruns the job of its chunk only; raise it for large record sets or a cluster"}
           pgv_bands_mm_s: {type: array, items: {$ref: "#/$defs/pgv_mm_s"}, minItems: 1, uniqueItems: true,
                            default: [200, 500, 1000], description: "PGV bands of Fig 3-39 (mm/s)"}
           bis:

@@ -25,6 +25,7 @@ from ..bearing.constants import DT_S
 from ..bearing.model import BearingModel
 from ..ground_motions import Record, get_catalogue, load_record, scale_to_pgv
 from ..ground_motions.catalogue import catalogue_rows
+from ..ground_motions.chunks import record_chunk
 from ..thesis import read_thesis_table
 from .runs import QUANTITIES, QUANTITY_NAMES, decompose, run_views
 
@@ -129,30 +130,42 @@ def thesis_table_records(csv_path: str | Path, catalogues=None) -> tuple[list[Se
     return resolve_set_records(labels, csv_path, catalogues)
 
 
-def database_records(catalogues=None, rsns: Sequence[int] | None = None, passing_only: bool = True) -> list[Record]:
+def database_records(
+    catalogues=None,
+    rsns: Sequence[int] | None = None,
+    passing_only: bool = True,
+    chunk: tuple[int, int] | None = None,
+) -> list[Record]:
     """Every catalogue record that passes the section 3.7.1 filters (M >= 6.5, PGV-C1 >= 200 mm/s).
 
     Several catalogues are merged, the first one winning for a repeated RSN.  ``rsns``
-    restricts the selection (RSNs in no catalogue raise ValueError).
+    restricts the selection (RSNs in no catalogue raise ValueError); ``chunk`` (k, n) keeps the records of
+    record chunk k of n (``record_chunk``), which need be the only ones the catalogues hold.
     """
+    return [load_record(rsn, cat) for rsn, cat in database_rows(catalogues, rsns, passing_only, chunk)]
+
+
+def database_rows(
+    catalogues=None,
+    rsns: Sequence[int] | None = None,
+    passing_only: bool = True,
+    chunk: tuple[int, int] | None = None,
+) -> list[tuple[int, object]]:
+    """(RSN, catalogue) of the records ``database_records`` loads, in its order, without loading them."""
     seen: dict[int, tuple[dict, object]] = {}
     for cat in _catalogue_list(catalogues):
         for r in catalogue_rows(get_catalogue(cat)):
             seen.setdefault(int(r["rsn"]), (r, cat))
+    mine = (lambda rsn: True) if chunk is None else (lambda rsn: record_chunk(rsn, chunk[1]) == chunk[0])
     if rsns is not None:
-        unknown = {int(x) for x in rsns} - set(seen)
+        wanted = [int(x) for x in dict.fromkeys(rsns) if mine(int(x))]
+        unknown = set(wanted) - set(seen)
         if unknown:
             raise ValueError(f"database records {sorted(unknown)} are not in {_where(catalogues)}")
-        keep = [int(x) for x in dict.fromkeys(rsns)]
+        keep = wanted
     else:
-        keep = list(seen)
-    out = []
-    for rsn in keep:
-        row, cat = seen[rsn]
-        if passing_only and not row["passes_filters"]:
-            continue
-        out.append(load_record(rsn, cat))
-    return out
+        keep = [rsn for rsn in seen if mine(rsn)]
+    return [(rsn, seen[rsn][1]) for rsn in keep if not passing_only or seen[rsn][0]["passes_filters"]]
 
 
 # --------------------------------------------------------------------------- bearing variants

@@ -16,7 +16,6 @@ record of the cube (simulated once).
 from __future__ import annotations
 
 import logging
-import zlib
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -26,6 +25,7 @@ import xarray as xr
 
 from ..ground_motions.availability import empty_reason
 from ..ground_motions.catalogue import catalogue_rows, open_catalogue
+from ..ground_motions.chunks import record_chunk
 from ..ground_motions.config import merge_config
 from ..ground_motions.record import get_catalogue, load_record
 from ..thesis import read_thesis_table
@@ -193,14 +193,6 @@ def class_variables(cr: ClassRecords, classes: list) -> dict:
 
 
 # --------------------------------------------------------------------------- records as units of work
-def record_chunk(rsn: int, n_chunks: int) -> int:
-    """The chunk (0 .. n_chunks-1) whose jobs simulate record ``rsn``: a hash of the RSN alone, so a record
-    added to a class joins one chunk and no other record moves (``spectra.record_chunks``)."""
-    if int(n_chunks) < 1:
-        raise ValueError(f"spectra.record_chunks {n_chunks}: expected 1 or more")
-    return zlib.crc32(f"RSN{int(rsn)}".encode()) % int(n_chunks)
-
-
 def record_index(cr: ClassRecords, classes: Sequence[str], n_chunks: int) -> xr.Dataset:
     """The cube's records in cube order with their classes and chunk, and the per-class counts (``class_name``).
 
