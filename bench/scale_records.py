@@ -9,8 +9,9 @@ times a factor in [0.75, 1.25], RSN 900000 + k,
 station "<station> (scaled copy k of RSN r x f)", so no copy can pass for a new record. Each N runs in a
 fresh copy of the workflow (the checkout's numba cache, so kernels load rather than compile):
 
-- chunks: ``spectra.record_chunks`` and ``decomposition.database.record_chunks`` grow with N (16 records a chunk, at least the default 4), so each job's work
-  stays that of the default study and the jobs, not their size, grow with N;
+- chunks: ``spectra.record_chunks`` and ``decomposition.database.record_chunks`` grow with N (16 records a
+  chunk, at least the default 4), so each job's work stays that of the default study and the jobs, not their
+  size, grow with N;
 - DAG build: wall seconds of ``snakemake --dry-run`` (median of 2);
 - the run: ``--dag records`` (default) runs the jobs whose work grows with the records (catalogues,
   spectra cubes, fine selection grid, decomposition database); ``--dag all`` the whole study;

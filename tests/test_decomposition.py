@@ -150,7 +150,7 @@ def test_database_gathered_from_record_chunks_is_the_database_run_at_once(pulse,
     np.testing.assert_array_equal(got["value"].values, whole["value"].values)
     for name in whole.coords:
         a, b = got[name].values, whole[name].values
-        assert (np.array_equal(a, b, equal_nan=True) if b.dtype.kind == "f" else a.tolist() == b.tolist()), name
+        assert np.array_equal(a, b, equal_nan=True) if b.dtype.kind == "f" else a.tolist() == b.tolist(), name
     assert got.attrs["n_records"] == 3
     with pytest.raises(ValueError, match="RSN"):
         gather_database(parts[:1], [1, 2, 3])

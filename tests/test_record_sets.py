@@ -22,7 +22,6 @@ from dcfpb.spectra.fine_selection import (
     fine_optima,
     fine_runs,
     optima_dataset,
-    optima_picks,
     selection_cube,
     selection_grid,
     source_slice,
@@ -39,6 +38,7 @@ from dcfpb.spectra.records import (
     thesis_class_rsns,
 )
 from dcfpb.spectra.selection import select_optimum
+from dcfpb.spectra.selection_tally import optima_picks
 from dcfpb.spectra.stats import class_spectra
 from dcfpb.spectra.tables import THESIS_TABLE_4_10, table_4_10
 

@@ -11,13 +11,10 @@ with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg
     members = [tuple(m) for m in snakemake.params.members]
     part = xr.load_dataset(snakemake.input.part)
+    picks = snakemake.params.picks
+    log.info("fine optima of the chunk's classes: %s", picks)
     ds = complete_selection_chunk(
-        cfg,
-        list(snakemake.input.catalogues),
-        members,
-        part,
-        xr.load_dataset(snakemake.input.optima),
-        snakemake.threads,
+        cfg, list(snakemake.input.catalogues), members, part, picks, snakemake.params.classes, snakemake.threads
     )
     runs = int(ds.attrs["n_runs"]) - int(part.attrs["n_runs"])
     log.info("record chunk %s: %d 2D / eta_T runs at the fine optima", snakemake.wildcards.chunk, runs)

@@ -24,7 +24,6 @@ from .fine_selection import (
     fine_optima,
     fine_runs,
     optima_dataset,
-    optima_picks,
     selection_grid,
 )
 from .friction_table import mu0_table
@@ -91,15 +90,17 @@ def complete_selection_chunk(
     catalogues: Sequence[str],
     members: Sequence[tuple[int, str, str]],
     part: xr.Dataset,
-    optima: xr.Dataset,
+    picks: Mapping[str, Mapping[str, Sequence[float]]],
+    classes: Sequence[str],
     threads: int = 1,
 ) -> xr.Dataset:
-    """Step 3 for one record chunk: its 1D ``part`` with the 2D and eta_T runs of its records at the ``optima``."""
-    classes = [c for c in str(optima.attrs["classes"]).split(",") if c]
+    """Step 3 for one record chunk: its 1D ``part`` (``simulate_selection_chunk`` with the same ``classes``) with
+    the 2D and eta_T runs of its records at the fine optima ``picks`` ({mu0 source: {class: mu_n}})."""
     runs = selection_runs(cfg, classes, threads)
-    if not np.allclose(runs.grid.mu_n, optima["mu_n"].values, rtol=0, atol=1e-9):
+    if not np.allclose(runs.grid.mu_n, part["mu_n"].values, rtol=0, atol=1e-9):
         raise ValueError(
-            f"fine optima over mu_n {optima['mu_n'].values.tolist()}: the fine grid is {list(runs.grid.mu_n)}; "
-            "rerun the optima"
+            f"fine grid chunk over mu_n {part['mu_n'].values.tolist()}: the fine grid is {list(runs.grid.mu_n)}; "
+            "rerun the chunk's 1D runs"
         )
-    return fine_2d(part, members_records(list(catalogues), members), optima_picks(optima), runs)
+    picked = {str(s): {str(c): {float(m) for m in v} for c, v in p.items()} for s, p in picks.items()}
+    return fine_2d(part, members_records(list(catalogues), members), picked, runs)

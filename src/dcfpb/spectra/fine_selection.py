@@ -341,15 +341,3 @@ def optima_dataset(picked: dict[str, dict[str, set]], runs: FineRuns) -> xr.Data
         selection_mu_n=",".join(f"{m:g}" for m in runs.selection_mu_n),
     )
     return ds
-
-
-def optima_picks(optima: xr.Dataset) -> dict[str, dict[str, set]]:
-    """{mu0 source: {class: mu_n}} of an ``optima_dataset``."""
-    out: dict[str, dict[str, set]] = {}
-    flag = optima["picked"]
-    for source in flag["mu0_source"].values:
-        for cls in flag["class_name"].values:
-            row = flag.sel(mu0_source=source, class_name=cls).values.astype(bool)
-            if row.any():
-                out.setdefault(str(source), {})[str(cls)] = {float(m) for m in flag["mu_n"].values[row]}
-    return out
