@@ -424,7 +424,7 @@ rule gather_selection_grid:
         mem_mb=2000,
     params:
         cfg=config_subset("spectra.classes"),
-        code=GATHER_CODE,
+        code=code_version("dcfpb.spectra.gather", "dcfpb.spectra.records"),
     script:
         "../scripts/spectra_selection_gather.py"
 
