@@ -12,7 +12,8 @@ fresh copy of the workflow (the checkout's numba cache, so kernels load rather t
 - chunks: ``spectra.record_chunks`` and ``decomposition.database.record_chunks`` grow with N (16 records a
   chunk, at least the default 4), so each job's work stays that of the default study and the jobs, not their
   size, grow with N;
-- DAG build: wall seconds of ``snakemake --dry-run`` (median of 2);
+- DAG build: wall seconds of ``snakemake --dry-run`` (median of 2) before the run (the checkpoints' jobs not yet
+  known) and after it (the whole DAG);
 - the run: ``--dag records`` (default) runs the jobs whose work grows with the records (catalogues,
   spectra cubes, fine selection grid, decomposition database); ``--dag all`` the whole study;
 - job-seconds (sum of the ``benchmarks/`` wall seconds), the largest job's peak RSS (``max_rss``), the
@@ -24,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import json
 import os
 import shutil
 import statistics
@@ -154,6 +156,12 @@ def run_study(n: int, n0: int, cores: int, dag: str, keep: bool) -> dict:
     wall = time.perf_counter() - t0
     if proc.returncode != 0:
         sys.exit(f"N={n}: the run failed in {wd}:\n{proc.stderr[-4000:]}")
+    # the whole DAG, every checkpoint's jobs included, is known once the run is complete
+    full_dag_s = []
+    for _ in range(2):
+        t0 = time.perf_counter()
+        subprocess.run([*smk, "--dry-run", *extra], cwd=wd, env=env, capture_output=True, check=True)
+        full_dag_s.append(time.perf_counter() - t0)
     cfgs = ["config/config.yaml", "config/scale.yaml"] if n > n0 else []
     jobs = dry_run_jobs(wd, cfgs, targets)
     secs = [wall_s(wd, j["benchmark"]) or 0.0 for j in jobs]
@@ -172,6 +180,7 @@ def run_study(n: int, n0: int, cores: int, dag: str, keep: bool) -> dict:
         "job_s": sum(secs),
         "wall_s": wall,
         "dag_s": statistics.median(dag_s),
+        "full_dag_s": statistics.median(full_dag_s),
         "critical_s": length,
         "critical": " > ".join(jobs[k]["rule"] for k in chain),
         "rss_mb": max(rss)[0] if rss else float("nan"),
@@ -189,6 +198,10 @@ def base_records() -> int:
     )
 
 
+def _seconds(value) -> str:
+    return "not measured" if value is None else f"{value:.1f}"
+
+
 def markdown(rows: list[dict], cores: int, dag: str, n0: int) -> str:
     ns = np.array([r["n"] for r in rows], float)
     js = np.array([r["job_s"] for r in rows], float)
@@ -202,13 +215,14 @@ def markdown(rows: list[dict], cores: int, dag: str, n0: int) -> str:
         f"N0 = {n0} shipped records; the others are labelled scaled copies of the NGA-West2 records (source record "
         "and factor in each copy's station name), never new records.",
         "",
-        "| N records | jobs | job-seconds | wall s | DAG build s | critical path s | ideal speedup "
-        "| largest peak RSS (MB) | critical path |",
+        "| N records | jobs | job-seconds | wall s | DAG build s (before / after the run) | critical path s "
+        "| ideal speedup | largest peak RSS (MB) | critical path |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
-            f"| {r['n']} | {r['jobs']} | {r['job_s']:.0f} | {r['wall_s']:.0f} | {r['dag_s']:.1f} | "
+            f"| {r['n']} | {r['jobs']} | {r['job_s']:.0f} | {r['wall_s']:.0f} | {r['dag_s']:.1f} / "
+            f"{_seconds(r.get('full_dag_s'))} | "
             f"{r['critical_s']:.0f} | {r['job_s'] / r['critical_s']:.1f} | {r['rss_mb']:.0f} ({r['rss_rule']}) | "
             f"{r['critical']} |"
         )
@@ -223,15 +237,18 @@ def main(argv=None) -> int:
     ap.add_argument("--dag", choices=("records", "all"), default="records")
     ap.add_argument("--keep", action="store_true", help="keep each run's folder")
     ap.add_argument("--out", type=Path, default=REPO / "bench/scale_records.md")
+    ap.add_argument("--rows", type=Path, nargs="*", default=[], help="JSON rows of earlier sizes to report with these")
     args = ap.parse_args(argv)
     n0 = base_records()
     sizes = args.n or [n0, 2 * n0, 4 * n0]
     if min(sizes) < n0:
         sys.exit(f"--n: at least the {n0} shipped records")
-    rows = []
+    rows = [json.loads(p.read_text(encoding="utf-8")) for p in args.rows]
     for n in sizes:
         rows.append(run_study(n, n0, args.cores, args.dag, args.keep))
         print(f"N={n}: {rows[-1]['job_s']:.0f} job-s, {rows[-1]['wall_s']:.0f} s wall", file=sys.stderr)
+        print(json.dumps(rows[-1]), file=sys.stderr, flush=True)  # each size's row as soon as it is measured
+    rows.sort(key=lambda r: r["n"])
     text = markdown(rows, args.cores, args.dag, n0)
     args.out.write_text(text, encoding="utf-8")
     print(text, end="")

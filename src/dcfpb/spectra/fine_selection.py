@@ -5,9 +5,14 @@ the spectra cube.  ``selection_cube`` *simulates* (no interpolation) every mu_n 
 ``spectra.selection_mu_n`` plus the thesis's own optimum mu_n, for the Table 4-10 classes and Tb rows
 only (``design.table_Tb_s``), with the records of both record sets and both mu0 sources:
 
-1. 1D runs over the whole fine grid (what the selection rule of ``selection`` reads: d_1D, a_1D);
-2. the 2D and eta_T runs (ratios of Table 4-10) only for a class's records at the mu_n one of its fine
-   optima picked (either record set, any Tb row); their 1D runs are those of step 1.
+1. 1D runs over the whole fine grid (``fine_1d``: what the selection rule of ``selection`` reads: d_1D, a_1D);
+2. the fine optima (``fine_optima``): the mu_n the rule picks from the class means of step 1, either record
+   set, any Tb row;
+3. the 2D and eta_T runs (ratios of Table 4-10) only for a class's records at those mu_n (``fine_2d``); their
+   1D runs are those of step 1.
+
+Steps 1 and 3 run record by record, so the pipeline runs them per record chunk (``fine_chunks``); step 2
+reads every record of a class.
 
 The result is one dataset with a ``mu0_source`` dimension, each slice shaped like a spectra cube, so
 ``stats.class_spectra`` reads it.  The selection itself (``fine_optimum``) uses only the
