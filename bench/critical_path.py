@@ -57,7 +57,10 @@ def dry_run_jobs(run: Path, configfiles=(), targets=()) -> list[dict]:
     jobs = _parse_jobs(_dry_run(run, configfiles, targets, ["--forceall"]))
     if any(j["kind"] == "checkpoint" for j in jobs):
         # rules no job of the forced run belongs to follow a checkpoint: force only them (and their gathers)
-        hidden = set(_dry_run(run, configfiles, (), ["--list-rules"]).split()) - {j["rule"] for j in jobs}
+        # one rule name a line; other lines (Snakemake's notes on the config files) are no rule
+        listed = _dry_run(run, configfiles, (), ["--list-rules"]).splitlines()
+        names = {line.strip() for line in listed if re.fullmatch(r"[A-Za-z_]\w*", line.strip())}
+        hidden = names - {j["rule"] for j in jobs}
         if hidden:
             more = {
                 (j["rule"], j["wildcards"]): j

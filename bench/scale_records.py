@@ -221,7 +221,7 @@ def markdown(rows: list[dict], cores: int, dag: str, n0: int) -> str:
     ]
     for r in rows:
         lines.append(
-            f"| {r['n']} | {r['jobs']} | {r['job_s']:.0f} | {r['wall_s']:.0f} | {r['dag_s']:.1f} / "
+            f"| {r['n']} | {r['jobs']} | {r['job_s']:.0f} | {r['wall_s']:.0f} | {_seconds(r['dag_s'])} / "
             f"{_seconds(r.get('full_dag_s'))} | "
             f"{r['critical_s']:.0f} | {r['job_s'] / r['critical_s']:.1f} | {r['rss_mb']:.0f} ({r['rss_rule']}) | "
             f"{r['critical']} |"

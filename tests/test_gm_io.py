@@ -259,6 +259,21 @@ def test_load_record_from_file_equals_embedded(fema_nc):
         load_record(5, str(fema_nc))
 
 
+def test_a_record_read_from_a_catalogue_file_reads_its_own_history_only(fema_nc):
+    """The catalogue a job caches holds the metadata, not every record's history: a job reading a few records
+    of a large catalogue reads those; each equals the record in the catalogue, every sample of both components."""
+    from dcfpb.ground_motions.record import get_catalogue
+
+    cached = get_catalogue(str(fema_nc))
+    assert "acc" not in cached.variables and cached.sizes["record"] > 1
+    full = embedded_catalogue()
+    for rsn in (int(full["record"].values[0]), int(full["record"].values[-1])):
+        a, b = load_record(rsn, str(fema_nc)), load_record(rsn)
+        assert a.acc_c1_g.shape == b.acc_c1_g.shape and a.acc_c2_g.shape == b.acc_c2_g.shape
+        np.testing.assert_array_equal(a.acc_c1_g, b.acc_c1_g)
+        np.testing.assert_array_equal(a.acc_c2_g, b.acc_c2_g)
+
+
 # --- CLI list/show ------------------------------------------------------------------------------
 
 

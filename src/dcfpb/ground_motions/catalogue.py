@@ -245,6 +245,9 @@ def write_catalogue(ds: xr.Dataset, path: str | Path) -> None:
     from dcfpb.audit.provenance import atomic_target
 
     encoding = {"acc": {"zlib": True, "complevel": 4}}
+    if "acc" in ds.variables and ds["acc"].ndim == 3 and all(ds["acc"].shape):
+        # one record a chunk: reading a record decompresses its own history, not its neighbours' (read_series)
+        encoding["acc"]["chunksizes"] = (1, *ds["acc"].shape[1:])
     for name, var in ds.variables.items():
         if var.dtype == object:
             encoding[name] = {"dtype": str}
@@ -259,8 +262,12 @@ def chmod_default(path: str | Path) -> None:
     os.chmod(path, 0o666 & ~umask)
 
 
-def open_catalogue(path: str | Path) -> xr.Dataset:
-    """Load a catalogue written by :func:`write_catalogue` into memory (file closed afterwards)."""
+def open_catalogue(path: str | Path, series: bool = True) -> xr.Dataset:
+    """Load a catalogue written by :func:`write_catalogue` into memory (file closed afterwards).
+
+    series=False leaves the acceleration histories (``acc``) in the file: a job that reads a few records of a
+    large catalogue reads them with ``read_series``, not every record's history.
+    """
     path = Path(path)
     if not path.is_file():
         raise GroundMotionInputError(
@@ -269,13 +276,25 @@ def open_catalogue(path: str | Path) -> xr.Dataset:
         )
     try:
         with xr.open_dataset(path, engine="netcdf4") as ds:
-            ds = ds.load()
+            missing = [v for v in ("acc", "dt_s", "npts", "class", "pgv_mm_s") if v not in ds.variables]
+            ds = (ds if series else ds.drop_vars("acc", errors="ignore")).load()
     except (OSError, ValueError) as exc:
         raise GroundMotionInputError(f"{path}: not a readable netCDF catalogue ({exc})") from exc
-    missing = [v for v in ("acc", "dt_s", "npts", "class", "pgv_mm_s") if v not in ds.variables]
     if missing:
         raise GroundMotionInputError(f"{path}: not a dcfpb ground-motion catalogue: missing {missing}")
     return ds
+
+
+def read_series(path: str | Path, index: int, npts: int) -> np.ndarray:
+    """The two acceleration components (g) of the record at position ``index`` of catalogue ``path``, its first
+    ``npts`` samples: (2, npts), read from the file alone."""
+    import netCDF4
+
+    try:
+        with netCDF4.Dataset(path) as nc:
+            return np.asarray(np.ma.getdata(nc["acc"][int(index), :, : int(npts)]), dtype=np.float64)
+    except (OSError, ValueError, KeyError, IndexError) as exc:
+        raise GroundMotionInputError(f"{path}: record {index}: acceleration history unreadable ({exc})") from exc
 
 
 def catalogue_rows(ds: xr.Dataset) -> list[dict]:

@@ -10,7 +10,7 @@ import numpy as np
 import xarray as xr
 
 from dcfpb.bearing.intensity import resample
-from dcfpb.ground_motions.catalogue import build_catalogue, catalogue_rows, open_catalogue
+from dcfpb.ground_motions.catalogue import build_catalogue, catalogue_rows, open_catalogue, read_series
 from dcfpb.ground_motions.config import merge_config
 from dcfpb.ground_motions.fema import fema_version, load_fema_pairs
 from dcfpb.ground_motions.scaling import scale_pair
@@ -47,7 +47,9 @@ def embedded_catalogue() -> xr.Dataset:
 
 @lru_cache(maxsize=8)
 def _cached_catalogue(path: str, mtime_ns: int) -> xr.Dataset:
-    return open_catalogue(path)
+    # metadata only: a record's history is read from the file when it is loaded (load_record), so a job reading
+    # a few records of a large catalogue does not read every record's
+    return open_catalogue(path, series=False)
 
 
 def get_catalogue(catalogue_nc: str | Path | None = None) -> xr.Dataset:
@@ -75,7 +77,7 @@ def load_record(rsn: int, catalogue_nc: str | None = None) -> Record:
             f"unknown RSN {rsn!r}: not in {where} ({len(rsns)} records); run '{hint}' to see the available RSNs"
         ) from None
     npts = int(ds["npts"].values[i])
-    acc = ds["acc"].values[i, :, :npts]
+    acc = ds["acc"].values[i, :, :npts] if "acc" in ds.variables else read_series(catalogue_nc, i, npts)
     meta = catalogue_rows(ds.isel(record=[i]))[0]
     return Record(
         rsn=int(rsn),

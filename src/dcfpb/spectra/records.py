@@ -24,7 +24,7 @@ import numpy as np
 import xarray as xr
 
 from ..ground_motions.availability import empty_reason
-from ..ground_motions.catalogue import catalogue_rows, open_catalogue
+from ..ground_motions.catalogue import catalogue_rows
 from ..ground_motions.chunks import record_chunk
 from ..ground_motions.config import merge_config
 from ..ground_motions.record import get_catalogue, load_record
@@ -104,7 +104,7 @@ def first_holders(catalogues, warn: bool = False) -> tuple[list[dict], dict[int,
     catalogue winning on a repeated RSN (``warn``: log each repeat); a path of None is the embedded set."""
     rows, where = [], {}
     for path in catalogues:
-        ds = get_catalogue(None) if path is None else open_catalogue(path)
+        ds = get_catalogue(path)  # metadata (cached per file), not the histories
         for row in catalogue_rows(ds):
             if row["rsn"] in where:
                 if warn:
