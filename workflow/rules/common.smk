@@ -503,33 +503,13 @@ def selection_classes(wildcards):
     return present_classes(_selection_index())
 
 
-def selection_chunk_files(pattern, after_optima=False):
-    """Input function: ``pattern`` of every chunk that holds a record of the fine selection grid (``after_optima``:
-    once the checkpoint pick_selection_optima has run, so the chunks' params can read the optima)."""
+def selection_chunk_files(pattern):
+    """Input function: ``pattern`` of every chunk that holds a record of the fine selection grid."""
 
     def files(wildcards):
-        if after_optima:
-            checkpoints.pick_selection_optima.get()
         return expand(pattern, chunk=sorted({int(c) for c in _selection_index()["record_chunk"].values}))
 
     return files
-
-
-@functools.lru_cache(maxsize=4)
-def _load_optima(path, mtime_ns):
-    import xarray as xr
-
-    return xr.load_dataset(path)
-
-
-def selection_chunk_picks(wildcards):
-    """{mu0 source: {class: [mu_n]}} of the fine optima, for the classes with a record in chunk ``wildcards.chunk``."""
-    from dcfpb.spectra.selection_tally import optima_picks
-
-    path = checkpoints.pick_selection_optima.get().output[0]
-    mine = {c for m in selection_chunk_members(wildcards) for c in m[1:] if c}
-    picks = optima_picks(_load_optima(path, os.stat(path).st_mtime_ns))
-    return {s: {c: sorted(v) for c, v in sorted(p.items()) if c in mine} for s, p in sorted(picks.items())}
 
 
 # --------------------------------------------------------------------------- decomposition database chunks

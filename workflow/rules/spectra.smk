@@ -299,8 +299,9 @@ rule gather_spectra_other_mu0:
 
 
 # The fine selection grid of Table 4-10 by record chunk: 1D runs per chunk, the optima (class means over all
-# chunks; a checkpoint), the 2D runs per chunk at the optima, one gather.  A 2D job takes its classes' optima as
-# params, not the optima file: an edited record whose class optima stay put reruns the 2D job of its chunk only.  A chunk's 1D job copies the cells its spectra chunks
+# chunks), the 2D runs per chunk at the optima, one gather.  The 2D jobs read the optima file, so a change of any
+# record reruns them all: their params cannot come from the optima, a checkpoint whose inputs another checkpoint
+# gives (Snakemake would hand them the optima of the last run before the new ones are picked).  A chunk's 1D job copies the cells its spectra chunks
 # hold at the Table 4-10 periods (another period added runs no selection).
 SELECTION_1D = "results/spectra/selection/chunk_{chunk}_1d.nc"
 SELECTION_OPTIMA = "results/spectra/selection/optima.nc"
@@ -348,7 +349,7 @@ rule simulate_selection_chunk:
         "../scripts/spectra_selection_chunk.py"
 
 
-checkpoint pick_selection_optima:
+rule pick_selection_optima:
     input:
         law=LAW_INPUT,
         mu0_points=THESIS_MU0_POINTS,
@@ -379,6 +380,7 @@ rule complete_selection_chunk:
         catalogues=selection_chunk_records,
         mu0_points=THESIS_MU0_POINTS,
         part=SELECTION_1D,
+        optima=SELECTION_OPTIMA,
     output:
         SELECTION_CHUNK,
     log:
@@ -398,8 +400,6 @@ rule complete_selection_chunk:
         cfg=config_subset(*SELECTION_KEYS),
         members=selection_chunk_members,
         classes=selection_classes,
-        # the optima of this chunk's classes, read from the checkpoint: unchanged optima rerun no chunk
-        picks=selection_chunk_picks,
         code=SELECTION_CODE,
     script:
         "../scripts/spectra_selection_complete.py"
@@ -409,7 +409,7 @@ rule gather_selection_grid:
     input:
         index=SPECTRA_RECORDS,
         optima=SELECTION_OPTIMA,
-        chunks=selection_chunk_files(SELECTION_CHUNK, after_optima=True),
+        chunks=selection_chunk_files(SELECTION_CHUNK),
     output:
         SPECTRA_SELECTION,
     log:

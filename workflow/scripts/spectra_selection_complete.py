@@ -6,13 +6,14 @@ import xarray as xr
 from dcfpb.audit.pipeline import script_logging
 from dcfpb.audit.provenance import stamp_dataset, write_netcdf
 from dcfpb.spectra.fine_chunks import complete_selection_chunk
+from dcfpb.spectra.selection_tally import optima_picks
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg
     members = [tuple(m) for m in snakemake.params.members]
     part = xr.load_dataset(snakemake.input.part)
-    picks = snakemake.params.picks
-    log.info("fine optima of the chunk's classes: %s", picks)
+    picks = optima_picks(xr.load_dataset(snakemake.input.optima))
+    log.info("fine optima: %s", {s: {c: sorted(m) for c, m in p.items()} for s, p in picks.items()})
     ds = complete_selection_chunk(
         cfg, list(snakemake.input.catalogues), members, part, picks, snakemake.params.classes, snakemake.threads
     )

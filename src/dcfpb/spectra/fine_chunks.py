@@ -95,7 +95,8 @@ def complete_selection_chunk(
     threads: int = 1,
 ) -> xr.Dataset:
     """Step 3 for one record chunk: its 1D ``part`` (``simulate_selection_chunk`` with the same ``classes``) with
-    the 2D and eta_T runs of its records at the fine optima ``picks`` ({mu0 source: {class: mu_n}})."""
+    the 2D and eta_T runs of its records at the fine optima ``picks`` ({mu0 source: {class: mu_n}}, those of
+    ``pick_selection_optima``; a class with no record in the chunk runs nothing)."""
     runs = selection_runs(cfg, classes, threads)
     if not np.allclose(runs.grid.mu_n, part["mu_n"].values, rtol=0, atol=1e-9):
         raise ValueError(
