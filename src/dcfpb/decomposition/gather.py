@@ -9,6 +9,8 @@ from collections.abc import Sequence
 
 import xarray as xr
 
+from ..ground_motions.chunks import join_chunks
+
 
 def empty_chunk(chunk: int, n_chunks: int) -> xr.Dataset:
     """What a record chunk with no database record writes: no variable, its chunk in the attributes."""
@@ -22,18 +24,7 @@ def gather_database(parts: Sequence[xr.Dataset], order: Sequence[int]) -> xr.Dat
     runs = [p.drop_encoding() for p in parts if "record" in p.dims and p.sizes["record"]]
     if not runs:
         raise ValueError("decomposition database: no record passes the section 3.7.1 filters in any chunk")
-    try:
-        ds = xr.concat(
-            runs,
-            dim="record",
-            data_vars="minimal",
-            coords="minimal",
-            compat="equals",
-            join="exact",
-            combine_attrs="override",
-        )
-    except ValueError as exc:
-        raise ValueError(f"decomposition database chunks do not fit together (same bearings expected): {exc}") from None
+    ds = join_chunks(runs, "record", "decomposition database chunks do not fit together (same bearings expected)")
     have, want = ds["record"].values.tolist(), [int(r) for r in order]
     if sorted(have) != sorted(want):
         raise ValueError(

@@ -1,8 +1,11 @@
-"""Records as units of work: the chunk of jobs that simulates a record."""
+"""Records as units of work: the chunk of jobs that simulates a record, and the join of the chunks' results."""
 
 from __future__ import annotations
 
 import zlib
+from collections.abc import Sequence
+
+import xarray as xr
 
 
 def record_chunk(rsn: int, n_chunks: int) -> int:
@@ -12,3 +15,19 @@ def record_chunk(rsn: int, n_chunks: int) -> int:
     if int(n_chunks) < 1:
         raise ValueError(f"spectra.record_chunks {n_chunks}: expected 1 or more")
     return zlib.crc32(f"RSN{int(rsn)}".encode()) % int(n_chunks)
+
+
+def join_chunks(parts: Sequence[xr.Dataset], dim: str, what: str) -> xr.Dataset:
+    """``parts`` joined along ``dim``; everything without ``dim`` must be equal in all (ValueError ``what``)."""
+    try:
+        return xr.concat(
+            list(parts),
+            dim=dim,
+            data_vars="minimal",
+            coords="minimal",
+            compat="equals",
+            join="exact",
+            combine_attrs="override",
+        )
+    except ValueError as exc:
+        raise ValueError(f"{what}: {exc}") from None

@@ -10,6 +10,7 @@ from collections.abc import Sequence
 
 import xarray as xr
 
+from ..ground_motions.chunks import join_chunks
 from .selection_tally import TALLY, summed_tallies, with_totals
 
 _SUMMED = ("n_jobs", "n_runs", "runtime_s", "total_time_s")
@@ -23,14 +24,7 @@ def gather_chunks(parts: Sequence[xr.Dataset], index: xr.Dataset, precise_classe
     """
     if not parts:
         raise ValueError("spectra: no record chunk to gather (the record index has no record)")
-    # parts read back from netCDF carry their own string widths in their encoding: the first part's width
-    # would cut the others' class names when the cube is written, so the joined cube gets its own
-    stripped = [p.drop_encoding().drop_vars([v for v in p.variables if "class_name" in p[v].dims]) for p in parts]
-    ds = _concat(stripped, "record", "spectra chunks do not fit together (same mu_n, Tb, mu0 expected)")
-    ds = _in_index_order(ds, index, "spectra chunks")
-    index = index.drop_encoding()
-    class_vars = [v for v in index.data_vars if "class_name" in index[v].dims]
-    ds = ds.assign_coords(class_name=index["class_name"]).assign({v: index[v] for v in class_vars})
+    ds = _index_records(parts, index, "spectra chunks")
     attrs = {k: v for k, v in parts[0].attrs.items() if k != "history"}
     present = set(index["cls"].values.tolist()) | set(index["thesis_cls"].values.tolist())
     attrs["precise_classes"] = ",".join(c for c in precise_classes if c in present)
@@ -56,16 +50,8 @@ def gather_selection(parts: Sequence[xr.Dataset], index: xr.Dataset) -> xr.Datas
     summed.  ValueError unless the chunks hold each record of the index once and agree on everything else."""
     if not parts:
         raise ValueError("fine selection grid: no record chunk to gather (no record of a Table 4-10 class)")
-    stripped = [p.drop_encoding().drop_vars([v for v in p.variables if "class_name" in p[v].dims]) for p in parts]
-    ds = _concat(stripped, "record", "fine selection chunks do not fit together (same mu_n, Tb, mu0 expected)")
-    ds = _in_index_order(ds, index, "fine selection chunks")
-    index = index.drop_encoding()
-    class_vars = [v for v in index.data_vars if "class_name" in index[v].dims]
     # each mu0 source's slice reads as a cube of its own, class variables included (as the grid run at once)
-    sources = ds["mu0_source"].values
-    ds = ds.assign_coords(class_name=index["class_name"]).assign(
-        {v: index[v].expand_dims(mu0_source=sources) for v in class_vars}
-    )
+    ds = _index_records(parts, index, "fine selection chunks", along="mu0_source")
     ds.attrs = {k: v for k, v in parts[0].attrs.items() if k != "history"}
     ds.attrs[TALLY] = json.dumps(summed_tallies(parts), sort_keys=True)
     return with_totals(ds)
@@ -79,7 +65,7 @@ def gather_periods(parts: Sequence[xr.Dataset]) -> xr.Dataset:
     """
     if not parts:
         raise ValueError("spectra: no period to gather (spectra.Tb_s is empty)")
-    ds = _concat(
+    ds = join_chunks(
         [p.drop_encoding() for p in parts],
         "Tb_s",
         "spectra periods do not fit together (same records, mu_n and mu0 expected)",
@@ -89,6 +75,21 @@ def gather_periods(parts: Sequence[xr.Dataset]) -> xr.Dataset:
         raise ValueError(f"spectra periods {ds['Tb_s'].values.tolist()}: a period is given twice")
     ds.attrs = _summed(parts, {k: v for k, v in parts[0].attrs.items() if k != "history"})
     return ds
+
+
+def _index_records(parts: Sequence[xr.Dataset], index: xr.Dataset, what: str, along: str | None = None) -> xr.Dataset:
+    """``parts`` joined along record in the order of ``index``, with the index's class variables (broadcast along
+    the dimension ``along`` of the parts, if given) in place of the chunks' own counts."""
+    # parts read back from netCDF carry their own string widths in their encoding: the first part's width
+    # would cut the others' class names when the cube is written, so the joined cube gets its own
+    stripped = [p.drop_encoding().drop_vars([v for v in p.variables if "class_name" in p[v].dims]) for p in parts]
+    ds = join_chunks(stripped, "record", f"{what} do not fit together (same mu_n, Tb, mu0 expected)")
+    ds = _in_index_order(ds, index, what)
+    index = index.drop_encoding()
+    class_vars = {v: index[v] for v in index.data_vars if "class_name" in index[v].dims}
+    if along is not None:
+        class_vars = {v: da.expand_dims({along: ds[along].values}) for v, da in class_vars.items()}
+    return ds.assign_coords(class_name=index["class_name"]).assign(class_vars)
 
 
 def _in_index_order(ds: xr.Dataset, index: xr.Dataset, what: str) -> xr.Dataset:
@@ -105,22 +106,6 @@ def _in_index_order(ds: xr.Dataset, index: xr.Dataset, what: str) -> xr.Dataset:
         if ds[coord].values.tolist() != index[coord].values.tolist():
             raise ValueError(f"{what}: '{coord}' of the records differs from the record index: rerun them")
     return ds
-
-
-def _concat(parts: list[xr.Dataset], dim: str, what: str) -> xr.Dataset:
-    """``parts`` joined along ``dim``; everything without ``dim`` must be equal in all (ValueError ``what``)."""
-    try:
-        return xr.concat(
-            parts,
-            dim=dim,
-            data_vars="minimal",
-            coords="minimal",
-            compat="equals",
-            join="exact",
-            combine_attrs="override",
-        )
-    except ValueError as exc:
-        raise ValueError(f"{what}: {exc}") from None
 
 
 def _summed(parts: Sequence[xr.Dataset], attrs: dict) -> dict:
