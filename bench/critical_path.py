@@ -64,7 +64,11 @@ def dry_run_jobs(run: Path, configfiles=(), targets=()) -> list[dict]:
         if hidden:
             more = {
                 (j["rule"], j["wildcards"]): j
-                for j in _parse_jobs(_dry_run(run, configfiles, targets, ["--forcerun", *sorted(hidden)]))
+                # mtime only: a completed run's checkpoints count as done even if a param or the code of the
+                # checkpoint changed since, so their jobs show
+                for j in _parse_jobs(
+                    _dry_run(run, configfiles, targets, ["--rerun-triggers", "mtime", "--forcerun", *sorted(hidden)])
+                )
             }
             jobs = [more.pop((j["rule"], j["wildcards"]), j) for j in jobs] + list(more.values())
     return jobs

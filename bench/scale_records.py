@@ -163,8 +163,9 @@ def run_study(n: int, n0: int, cores: int, dag: str, keep: bool) -> dict:
         subprocess.run([*smk, "--dry-run", *extra], cwd=wd, env=env, capture_output=True, check=True)
         full_dag_s.append(time.perf_counter() - t0)
     cfgs = ["config/config.yaml", "config/scale.yaml"] if n > n0 else []
-    jobs = dry_run_jobs(wd, cfgs, targets)
-    secs = [wall_s(wd, j["benchmark"]) or 0.0 for j in jobs]
+    # the jobs of the targets' DAG that ran (a forced dry run also lists rules the targets do not need)
+    jobs = [j for j in dry_run_jobs(wd, cfgs, targets) if wall_s(wd, j["benchmark"]) is not None]
+    secs = [wall_s(wd, j["benchmark"]) for j in jobs]
     length, chain = critical_path(jobs, secs)
     rss = []
     for j in jobs:
