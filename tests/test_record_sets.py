@@ -22,6 +22,7 @@ from dcfpb.spectra.fine_selection import (
     fine_optima,
     fine_runs,
     optima_dataset,
+    optima_picks,
     selection_cube,
     selection_grid,
     source_slice,
@@ -38,7 +39,6 @@ from dcfpb.spectra.records import (
     thesis_class_rsns,
 )
 from dcfpb.spectra.selection import select_optimum
-from dcfpb.spectra.selection_tally import optima_picks
 from dcfpb.spectra.stats import class_spectra
 from dcfpb.spectra.tables import THESIS_TABLE_4_10, table_4_10
 
@@ -267,7 +267,7 @@ def test_fine_grid_run_by_record_chunk_is_the_grid_run_at_once(synthetic):
     table = mu0_table(grid, "per_model", "thesis")
     whole = selection_cube(cr, GRID, table, selection, [3.0])
     index = selection_index(record_index(cr, ["NF65", "SD"], 1), ["NF65", "SD"])
-    runs = fine_runs(GRID, table, selection, present_classes(index), [3.0])
+    runs = fine_runs(grid, table, selection, present_classes(index))
     members = [(r[0], r[3], r[4]) for r in cr.records()]
     chunks = [_chunk_records([m for m in members if m[0] in rsns]) for rsns in ((101, 103), (102, 201))]
     one_d = [fine_1d(c, runs) for c in chunks]

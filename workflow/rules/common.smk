@@ -477,11 +477,19 @@ def spectra_chunk_files(pattern, periods):
     return files
 
 
-def _selection_index():
-    """The fine selection grid's record index: the spectra index's records of the Table 4-10 classes."""
+@functools.lru_cache(maxsize=4)
+def _load_selection_index(path, mtime_ns):
     from dcfpb.spectra.records import selection_index, table_4_10_classes
 
-    return selection_index(spectra_index(), table_4_10_classes(spectra_options(config)["classes"]))
+    classes = table_4_10_classes(spectra_options(config)["classes"])
+    return selection_index(_load_spectra_index(path, mtime_ns), classes)
+
+
+def _selection_index():
+    """The fine selection grid's record index: the spectra index's records of the Table 4-10 classes (made once
+    per index file: every selection chunk job's input functions and params read it)."""
+    path = checkpoints.index_spectra_records.get().output[0]
+    return _load_selection_index(path, os.stat(path).st_mtime_ns)
 
 
 def selection_chunk_members(wildcards):

@@ -399,7 +399,6 @@ rule complete_selection_chunk:
     params:
         cfg=config_subset(*SELECTION_KEYS),
         members=selection_chunk_members,
-        classes=selection_classes,
         code=SELECTION_CODE,
     script:
         "../scripts/spectra_selection_complete.py"

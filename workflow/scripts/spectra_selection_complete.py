@@ -6,17 +6,15 @@ import xarray as xr
 from dcfpb.audit.pipeline import script_logging
 from dcfpb.audit.provenance import stamp_dataset, write_netcdf
 from dcfpb.spectra.fine_chunks import complete_selection_chunk
-from dcfpb.spectra.selection_tally import optima_picks
+from dcfpb.spectra.fine_selection import optima_picks
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg
     members = [tuple(m) for m in snakemake.params.members]
     part = xr.load_dataset(snakemake.input.part)
-    picks = optima_picks(xr.load_dataset(snakemake.input.optima))
-    log.info("fine optima: %s", {s: {c: sorted(m) for c, m in p.items()} for s, p in picks.items()})
-    ds = complete_selection_chunk(
-        cfg, list(snakemake.input.catalogues), members, part, picks, snakemake.params.classes, snakemake.threads
-    )
+    optima = xr.load_dataset(snakemake.input.optima)
+    log.info("fine optima: %s", {s: {c: sorted(m) for c, m in p.items()} for s, p in optima_picks(optima).items()})
+    ds = complete_selection_chunk(cfg, list(snakemake.input.catalogues), members, part, optima, snakemake.threads)
     runs = int(ds.attrs["n_runs"]) - int(part.attrs["n_runs"])
     log.info("record chunk %s: %d 2D / eta_T runs at the fine optima", snakemake.wildcards.chunk, runs)
     ds = stamp_dataset(

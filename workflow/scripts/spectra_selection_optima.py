@@ -5,7 +5,7 @@ import xarray as xr
 from dcfpb.audit.pipeline import script_logging
 from dcfpb.audit.provenance import stamp_dataset, write_netcdf
 from dcfpb.spectra.fine_chunks import pick_selection_optima
-from dcfpb.spectra.selection_tally import optima_picks
+from dcfpb.spectra.fine_selection import optima_picks
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg

@@ -24,6 +24,7 @@ from .fine_selection import (
     fine_optima,
     fine_runs,
     optima_dataset,
+    optima_picks,
     selection_grid,
 )
 from .friction_table import mu0_table
@@ -47,15 +48,7 @@ def selection_runs(cfg: Mapping, classes: Sequence[str], threads: int = 1) -> Fi
     grid = selection_grid(full, opt["selection_mu_n"], classes, des["table_Tb_s"], des["model"])
     table = mu0_table(grid, opt["mu0_calibration"], mu0_source_from_config(cfg))
     return fine_runs(
-        full,
-        table,
-        opt["selection_mu_n"],
-        classes,
-        des["table_Tb_s"],
-        des["model"],
-        opt["mu0_calibration"],
-        threads,
-        int(opt["batch_size"]),
+        grid, table, opt["selection_mu_n"], classes, opt["mu0_calibration"], threads, int(opt["batch_size"])
     )
 
 
@@ -90,18 +83,16 @@ def complete_selection_chunk(
     catalogues: Sequence[str],
     members: Sequence[tuple[int, str, str]],
     part: xr.Dataset,
-    picks: Mapping[str, Mapping[str, Sequence[float]]],
-    classes: Sequence[str],
+    optima: xr.Dataset,
     threads: int = 1,
 ) -> xr.Dataset:
-    """Step 3 for one record chunk: its 1D ``part`` (``simulate_selection_chunk`` with the same ``classes``) with
-    the 2D and eta_T runs of its records at the fine optima ``picks`` ({mu0 source: {class: mu_n}}, those of
-    ``pick_selection_optima``; a class with no record in the chunk runs nothing)."""
-    runs = selection_runs(cfg, classes, threads)
+    """Step 3 for one record chunk: its 1D ``part`` (``simulate_selection_chunk``) with the 2D and eta_T runs of its
+    records at the fine ``optima`` (``pick_selection_optima``, whose attribute ``classes`` made the grid); a class
+    with no record in the chunk runs nothing."""
+    runs = selection_runs(cfg, [c for c in str(optima.attrs["classes"]).split(",") if c], threads)
     if not np.allclose(runs.grid.mu_n, part["mu_n"].values, rtol=0, atol=1e-9):
         raise ValueError(
             f"fine grid chunk over mu_n {part['mu_n'].values.tolist()}: the fine grid is {list(runs.grid.mu_n)}; "
             "rerun the chunk's 1D runs"
         )
-    picked = {str(s): {str(c): {float(m) for m in v} for c, v in p.items()} for s, p in picks.items()}
-    return fine_2d(part, members_records(list(catalogues), members), picked, runs)
+    return fine_2d(part, members_records(list(catalogues), members), optima_picks(optima), runs)

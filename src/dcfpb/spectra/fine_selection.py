@@ -86,21 +86,17 @@ class FineRuns:
 
 
 def fine_runs(
-    full: SpectraGrid,
+    grid: SpectraGrid,
     mu0_table: xr.Dataset,
     selection_mu_n,
     classes,
-    tb_rows,
-    model: str = "simplified",
     calibration: str = "per_model",
     threads: int = 1,
     batch_size: int = 400,
 ) -> FineRuns:
-    """``FineRuns`` of the fine grid (``selection_grid``) of ``classes`` over ``full``."""
-    classes = tuple(sorted(classes))
-    grid = selection_grid(full, selection_mu_n, classes, tb_rows, model)
+    """``FineRuns`` of the fine grid ``grid`` (``selection_grid`` of ``classes``)."""
     mus = tuple(round(float(m), 6) for m in selection_mu_n)
-    return FineRuns(grid, mu0_table, mus, classes, calibration, int(threads), int(batch_size))
+    return FineRuns(grid, mu0_table, mus, tuple(sorted(classes)), calibration, int(threads), int(batch_size))
 
 
 def selection_cube(
@@ -125,7 +121,8 @@ def selection_cube(
     class means, so step 2 waits for every chunk's step 1.
     """
     classes = set(cr.members) | set(cr.thesis_members)
-    runs = fine_runs(full, mu0_table, selection_mu_n, classes, tb_rows, model, calibration, threads, batch_size)
+    grid = selection_grid(full, selection_mu_n, classes, tb_rows, model)
+    runs = fine_runs(grid, mu0_table, selection_mu_n, classes, calibration, threads, batch_size)
     one_d = fine_1d(cr, runs, log, reuse)
     picked = fine_optima(one_d, runs)
     for source, mus in picked.items():
@@ -346,3 +343,15 @@ def optima_dataset(picked: dict[str, dict[str, set]], runs: FineRuns) -> xr.Data
         selection_mu_n=",".join(f"{m:g}" for m in runs.selection_mu_n),
     )
     return ds
+
+
+def optima_picks(optima: xr.Dataset) -> dict[str, dict[str, set]]:
+    """{mu0 source: {class: mu_n}} of an ``optima_dataset``."""
+    out: dict[str, dict[str, set]] = {}
+    flag = optima["picked"]
+    for source in flag["mu0_source"].values:
+        for cls in flag["class_name"].values:
+            row = flag.sel(mu0_source=source, class_name=cls).values.astype(bool)
+            if row.any():
+                out.setdefault(str(source), {})[str(cls)] = {float(m) for m in flag["mu_n"].values[row]}
+    return out

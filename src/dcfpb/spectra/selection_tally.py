@@ -1,5 +1,5 @@
 """What a fine selection grid ran, per mu0 source: its runs, their time, the mu_n copied from the spectra
-cubes and the mu_n of its 2D runs; and the optima it picked (``optima_picks``).
+cubes and the mu_n of its 2D runs.
 
 Kept as one JSON attribute (``TALLY``) beside the data, so a grid gathered from its record chunks sums its
 chunks' tallies and writes the attributes the grid run at once writes (``with_totals``).  Its own module
@@ -70,15 +70,3 @@ def summed_tallies(parts: Sequence[xr.Dataset]) -> dict[str, dict]:
         }
         for s, o in out.items()
     }
-
-
-def optima_picks(optima: xr.Dataset) -> dict[str, dict[str, set]]:
-    """{mu0 source: {class: mu_n}} of a ``fine_selection.optima_dataset`` (light: the workflow reads it at DAG time)."""
-    out: dict[str, dict[str, set]] = {}
-    flag = optima["picked"]
-    for source in flag["mu0_source"].values:
-        for cls in flag["class_name"].values:
-            row = flag.sel(mu0_source=source, class_name=cls).values.astype(bool)
-            if row.any():
-                out.setdefault(str(source), {})[str(cls)] = {float(m) for m in flag["mu_n"].values[row]}
-    return out
