@@ -66,7 +66,7 @@ check-reports: install
 	START=$$(date +%s) && PATH=$(abspath $(BIN)):$$PATH $(BIN)/snakemake --cores 2 --forceall \
 	  && $(BIN)/python -m dcfpb.audit.report_check --since $$START
 
-CATALOGUES := results/ingest/catalogue.nc results/ingest/catalogue_nga_west2.nc
+CATALOGUES := results/ground_motions/catalogue.nc results/ground_motions/catalogue_nga_west2.nc
 check-portable: install
 	START=$$(date +%s) && export $(PORTABLE_ENV) && PATH=$(abspath $(BIN)):$$PATH \
 	  && $(BIN)/snakemake --cores 2 --forceall && $(BIN)/python -m dcfpb.audit.machine --perturb $(CATALOGUES) \

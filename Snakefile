@@ -10,14 +10,14 @@
 
 
 include: "workflow/rules/common.smk"
-include: "workflow/rules/ingest.smk"
+include: "workflow/rules/ground_motions.smk"
 include: "workflow/rules/validation.smk"
 include: "workflow/rules/decomposition.smk"
 include: "workflow/rules/spectra.smk"
 include: "workflow/rules/design.smk"
 include: "workflow/rules/code_check.smk"
 include: "workflow/rules/diagnosis.smk"
-include: "workflow/rules/chapter2.smk"
+include: "workflow/rules/dependency.smk"
 include: "workflow/rules/opensees.smk"
 include: "workflow/rules/report.smk"
 

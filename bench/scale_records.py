@@ -4,7 +4,7 @@
 
 A study of N records is the shipped one (the embedded FEMA P695 pairs and the NGA-West2 thesis records)
 plus N - N0 *labelled, scaled copies* of the NGA-West2 records, read through the user's PEER source
-(``ingest.peer_dir``): copy k is record ``rows[k % len(rows)]`` (the NGA-West2 records with a fault mechanism)
+(``ground_motions.peer_dir``): copy k is record ``rows[k % len(rows)]`` (the NGA-West2 records with a fault mechanism)
 times a factor in [0.75, 1.25], RSN 900000 + k,
 station "<station> (scaled copy k of RSN r x f)", so no copy can pass for a new record. Each N runs in a
 fresh copy of the workflow (the checkout's numba cache, so kernels load rather than compile):
@@ -65,7 +65,7 @@ def write_scaled_copies(folder: Path, n_copies: int) -> list[dict]:
     from dcfpb.ground_motions.at2 import parse_at2
     from dcfpb.ground_motions.catalogue import catalogue_rows, open_catalogue
 
-    catalogue = REPO / "results/ingest/catalogue_nga_west2.nc"
+    catalogue = REPO / "results/ground_motions/catalogue_nga_west2.nc"
     if not catalogue.is_file():
         sys.exit(f"{catalogue}: not found; run `snakemake --cores 2` once first (the copies take its metadata)")
     # copies only of records whose metadata the PEER reader needs is complete (the thesis tables give no
@@ -136,7 +136,7 @@ def run_study(n: int, n0: int, cores: int, dag: str, keep: bool) -> dict:
         # chunks of about the default study's size (16 records), so a job's work does not grow with N
         chunks = max(4, -(-n // RECORDS_PER_CHUNK))
         (wd / "config/scale.yaml").write_text(
-            "ingest:\n  sources: [fema_p695, nga_west2, peer]\n  peer_dir: data/raw/peer_scaled\n"
+            "ground_motions:\n  sources: [fema_p695, nga_west2, peer]\n  peer_dir: data/raw/peer_scaled\n"
             f"spectra:\n  record_chunks: {chunks}\n"
             f"decomposition:\n  database:\n    record_chunks: {chunks}\n",
             encoding="utf-8",
@@ -195,7 +195,7 @@ def base_records() -> int:
 
     return sum(
         len(catalogue_rows(open_catalogue(REPO / p)))
-        for p in ("results/ingest/catalogue.nc", "results/ingest/catalogue_nga_west2.nc")
+        for p in ("results/ground_motions/catalogue.nc", "results/ground_motions/catalogue_nga_west2.nc")
     )
 
 

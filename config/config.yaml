@@ -50,8 +50,8 @@ diagnosis:
   baseline: {mu0: 0.075}                       # diagnose_lab_tests (model, effects: defaults)
 
 # Chapter 2.5 and appendices A-B (dcfpb.dependency).
-chapter2:
-  dependency:                                   # section 2.5: Figs 2-36..2-39
+dependency:
+  study:                                   # section 2.5: Figs 2-36..2-39
     records: [JKB, KNA, TC1, NCC, LPG, IVD, TSD, TIM]   # Table 2-4
     pgv_mm_s: [250, 500, 750, 1000]             # C1 scaled to these PGVs
     models: [precise, simplified]               # the thesis used the precise model (5 mm line)

@@ -3,7 +3,7 @@
 # It is merged on top of config/config.yaml (nested sections are updated key by key, lists are
 # replaced), so it only lists what it changes: a few short records, a 2x2 spectra grid.
 
-ingest:
+ground_motions:
   fema_sets: [nearfield_pulse]
 
 validation:
@@ -24,8 +24,8 @@ spectra:
     fig_4_10: {mu_n: 0.045, Tb_s: [3, 6]}
   fig_4_2_mu_n: 0.045
 
-chapter2:   # NCC is not in the test catalogue (nearfield_pulse only): it exercises the "unavailable" path
-  dependency: {records: [NCC, RSN1063], pgv_mm_s: [250, 1000], hysteresis_records: [RSN1063]}
+dependency:   # NCC is not in the test catalogue (nearfield_pulse only): it exercises the "unavailable" path
+  study: {records: [NCC, RSN1063], pgv_mm_s: [250, 1000], hysteresis_records: [RSN1063]}
   appendix_a: {records: [NCC, RSN1063]}
   appendix_b: {records: [NCC, RSN1063], phi_mm: [100]}
 
@@ -33,7 +33,8 @@ decomposition:   # NCC is not in the test catalogue: it exercises the "unavailab
   records: [NCC, RSN723, RSN1063]
   pgv_mm_s: [500, 1000]
   history_case: {record: RSN723, pgv_mm_s: 750}
-  database: {records: [723, 1063, 828, 182], bis: {mu0: [0.135], Rs_mm: [8000], phi_mm: [200]}}
+  database: {records: [723, 1063, 828, 182], record_chunks: 2,   # four records: two chunks still gather
+             bis: {mu0: [0.135], Rs_mm: [8000], phi_mm: [200]}}
 
 diagnosis:   # two short tests, two planted cases + one null + one out-of-catalogue case + one shape variant, one model for the thesis case
   lab: {tests: [T05, T09]}

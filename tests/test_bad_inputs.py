@@ -62,11 +62,11 @@ def project(tmp_path, monkeypatch):
     (tmp_path / "adir").mkdir()
     os.mkfifo(tmp_path / "fifo")
     cfgs = {
-        "m_abc.yaml": "ingest:\n  filters: {M_min: abc}\n",
-        "m_nan.yaml": "ingest:\n  filters: {M_min: .nan}\n",
-        "band.yaml": "ingest:\n  nf_magnitude_bands: {closed: left, bands: {NF65: [10, 0]}}\n",
-        "dup.yaml": "ingest:\n  filters: {M_min: 6.5}\ningest:\n  filters: {M_min: 7.0}\n",
-        "typo.yaml": "ingest:\n  filtres: {M_min: 6.5}\n",
+        "m_abc.yaml": "ground_motions:\n  filters: {M_min: abc}\n",
+        "m_nan.yaml": "ground_motions:\n  filters: {M_min: .nan}\n",
+        "band.yaml": "ground_motions:\n  nf_magnitude_bands: {closed: left, bands: {NF65: [10, 0]}}\n",
+        "dup.yaml": "ground_motions:\n  filters: {M_min: 6.5}\nground_motions:\n  filters: {M_min: 7.0}\n",
+        "typo.yaml": "ground_motions:\n  filtres: {M_min: 6.5}\n",
     }
     for name, text in cfgs.items():
         (tmp_path / name).write_text(text)
@@ -128,10 +128,10 @@ CASES = [
         "alias_baseline.yaml: line 1: anchor &m",
     ),
     # gm --config, checked like the pipeline's config
-    ("gm-config-not-a-number", ["gm", "list", "--config", "m_abc.yaml"], "ingest.filters.M_min: 'abc' is not of type"),
+    ("gm-config-not-a-number", ["gm", "list", "--config", "m_abc.yaml"], "filters.M_min: 'abc' is not of type"),
     ("gm-config-nan", ["gm", "list", "--config", "m_nan.yaml"], "m_nan.yaml: line 2: '.nan' is not a finite number"),
-    ("gm-config-empty-band", ["gm", "list", "--config", "band.yaml"], "ingest.nf_magnitude_bands.bands.NF65: [10, 0]"),
-    ("gm-config-duplicate", ["gm", "list", "--config", "dup.yaml"], "dup.yaml: line 3: key 'ingest' given twice"),
+    ("gm-config-empty-band", ["gm", "list", "--config", "band.yaml"], "nf_magnitude_bands.bands.NF65: [10, 0]"),
+    ("gm-config-duplicate", ["gm", "list", "--config", "dup.yaml"], "line 3: key 'ground_motions' given twice"),
     ("gm-config-typo", ["gm", "list", "--config", "typo.yaml"], "unknown key 'filtres' (did you mean 'filters'?)"),
     ("gm-config-missing", ["gm", "list", "--config", "nope.yaml"], "--config nope.yaml: not found"),
     (
@@ -415,7 +415,7 @@ def test_a_peer_folder_that_links_to_itself_does_not_hang_the_dag(tmp_path):
     (peer / "l2").symlink_to(peer)
     for sources in ("[fema_p695]", "[fema_p695, peer]"):
         over = tmp_path / "o.yaml"
-        over.write_text(f"ingest: {{peer_dir: {peer}, sources: {sources}}}\n")
+        over.write_text(f"ground_motions: {{peer_dir: {peer}, sources: {sources}}}\n")
         out, _, seconds = _dry_run(over)
         assert seconds < 60 and "Traceback" not in out, sources
 

@@ -331,7 +331,8 @@ def test_overlapping_open_bands_are_refused_by_the_ingest_before_any_record(tmp_
 
 def test_overlapping_bands_in_a_config_are_one_line_at_the_cli(tmp_path, capsys):
     cfg = tmp_path / "c.yaml"
-    cfg.write_text("ingest:\n  nf_magnitude_bands: {closed: left, bands: {NF65: [6.5, 7.2], NF70: [7.0, 7.5]}}\n")
+    bands = "{closed: left, bands: {NF65: [6.5, 7.2], NF70: [7.0, 7.5]}}"
+    cfg.write_text(f"ground_motions:\n  nf_magnitude_bands: {bands}\n")
     rc = main(["gm", "ingest", "--config", str(cfg), "--out", str(tmp_path / "c.nc")])
     err = capsys.readouterr().err.strip().splitlines()
     assert rc == 2 and len(err) == 1 and "NF65" in err[0] and "NF70" in err[0] and "overlap" in err[0], err
@@ -369,7 +370,7 @@ def _padded(text: str) -> str:
     [
         ("law.yaml", LAW, read_law_file, LawFileError),
         ("baseline.yaml", "model: simplified\nmu0: 0.075\n", load_baseline, BaselineError),
-        ("config.yaml", "ingest:\n  filters: {M_min: 6.5}\n", strict_load, YAMLInputError),
+        ("config.yaml", "ground_motions:\n  filters: {M_min: 6.5}\n", strict_load, YAMLInputError),
     ],
     ids=["law-file", "baseline", "config"],
 )

@@ -56,6 +56,19 @@ def test_shipped_configs_pass(config):
             {},
             f"unknown top-level config key 'spectrum' (did you mean 'spectra'?); allowed top-level keys: {TOP_LEVEL}",
         ),
+        (
+            "chapter2",
+            None,
+            {},
+            f"unknown top-level config key 'chapter2' (renamed 'dependency'); allowed top-level keys: {TOP_LEVEL}",
+        ),
+        (
+            "dependency",
+            "dependency",
+            {},
+            "config key dependency: unknown key 'dependency' (renamed 'dependency.study'); allowed keys: "
+            "record_table, study, appendix_a, appendix_b",
+        ),
         ("model", "T0_c", -300, "config key model.T0_c: -300 is less than the minimum of -50"),
         ("model", "T0_c", 293.15, "config key model.T0_c: 293.15 is greater than the maximum of 100"),
         (

@@ -43,7 +43,7 @@ def test_the_library_fills_a_section_as_the_workflow_does():
     whole = load_config(
         [REPO / "config" / "config.yaml"], schema=REPO / "src" / "dcfpb" / "data" / "config.schema.yaml"
     )
-    for section in ("ingest", "spectra", "design", "opensees", "report"):
+    for section in ("ground_motions", "spectra", "design", "opensees", "report"):
         assert fill_defaults(section, {}) == whole[section], section
 
 

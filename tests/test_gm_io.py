@@ -290,7 +290,7 @@ def test_gm_list_json(capsys):
 
 def test_gm_list_with_config_reclassifies(tmp_path, capsys):
     cfg = tmp_path / "config.yaml"
-    cfg.write_text(yaml.safe_dump({"ingest": {"filters": {"M_min": 7.0}}}))
+    cfg.write_text(yaml.safe_dump({"ground_motions": {"filters": {"M_min": 7.0}}}))
     assert main(["gm", "list", "--config", str(cfg), "--class", "NF65", "--json"]) == 0
     assert json.loads(capsys.readouterr().out) == []
 
@@ -356,14 +356,14 @@ def test_ingest_defaults_come_from_the_pipeline_schema():
 
     from dcfpb.audit.config_schema import section_schema
 
-    schema = section_schema("ingest")
-    jsonschema.validate({"ingest": DEFAULT_CONFIG}, schema)
+    schema = section_schema("ground_motions")
+    jsonschema.validate({"ground_motions": DEFAULT_CONFIG}, schema)
     with pytest.raises(jsonschema.ValidationError):
-        jsonschema.validate({"ingest": {**DEFAULT_CONFIG, "pgd_baseline": "cubic"}}, schema)
+        jsonschema.validate({"ground_motions": {**DEFAULT_CONFIG, "pgd_baseline": "cubic"}}, schema)
     assert DEFAULT_CONFIG["filters"] == {"M_min": 6.5, "pgv_c1_min_mm_s": 200.0}  # section 3.7.1
     # a given nested section keeps the defaults of the keys it leaves out
     assert merge_config({"filters": {"M_min": 7.0}})["filters"] == {"M_min": 7.0, "pgv_c1_min_mm_s": 200.0}
-    with pytest.raises(ValueError, match="ingest.pgd_baseline"):
+    with pytest.raises(ValueError, match="ground_motions.pgd_baseline"):
         merge_config({"pgd_baseline": "cubic"})
 
 

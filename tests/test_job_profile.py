@@ -69,7 +69,7 @@ def test_the_profile_tool_reads_benchmarks_and_profiles_and_sums_stages(tmp_path
     header = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
     for stage, rule, wall, cpu in (
         ("spectra", "simulate_spectra", 100.0, 190.0),
-        ("ingest", "build_catalogue", 4.0, 3.0),
+        ("ground_motions", "build_catalogue", 4.0, 3.0),
     ):
         (tmp_path / "benchmarks" / stage).mkdir(parents=True, exist_ok=True)
         (tmp_path / "benchmarks" / stage / f"{rule}.tsv").write_text(

@@ -110,7 +110,7 @@ def test_truncated_file_is_refused_with_one_line_and_no_catalogue(nga_copy, tmp_
     with pytest.raises(AT2FormatError, match=r"RSN143_TABAS_TAB-L1\.AT2:\d+: truncated file.*NPTS=1650.*980 values"):
         load_nga_west2_pairs(nga_copy, TABLES)
     cfg = tmp_path / "c.yaml"
-    cfg.write_text(yaml.safe_dump({"ingest": {"nga_west2_dir": str(nga_copy)}}))
+    cfg.write_text(yaml.safe_dump({"ground_motions": {"nga_west2_dir": str(nga_copy)}}))
     out = tmp_path / "cat.nc"
     assert main(["gm", "ingest", "--source", "nga_west2", "--config", str(cfg), "--out", str(out)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
@@ -127,7 +127,7 @@ def test_file_disagreeing_with_sources_csv_is_refused(nga_copy):
 
 def test_ingest_of_a_small_folder(nga_copy, tmp_path, capsys):
     cfg = tmp_path / "c.yaml"
-    cfg.write_text(yaml.safe_dump({"ingest": {"nga_west2_dir": str(nga_copy)}}))
+    cfg.write_text(yaml.safe_dump({"ground_motions": {"nga_west2_dir": str(nga_copy)}}))
     out = tmp_path / "cat.nc"
     assert main(["gm", "ingest", "--source", "nga_west2", "--config", str(cfg), "--out", str(out)]) == 0
     assert "NF65 1" in capsys.readouterr().out  # RSN 1044 (Table 4-2); RSN 143 is NF70
@@ -138,7 +138,7 @@ def test_wanted_lists_only_the_records_still_missing(capsys, tmp_path):
     res = json.loads(capsys.readouterr().out)
     assert sorted(int(r) for r in res["rsn_list"].split(",")) == [573, 832, 838, 5482, 5664]
     assert sorted(o["id"] for o in res["not_in_peer"]) == ["TIM", "TSD"]
-    cfg = {"ingest": {"sources": ["fema_p695"]}}  # without the shipped records: 22 missing, as before
+    cfg = {"ground_motions": {"sources": ["fema_p695"]}}  # without the shipped records: 22 missing, as before
     (tmp_path / "fema.yaml").write_text(yaml.safe_dump(cfg))
     assert main(["gm", "wanted", "--json", "--config", str(tmp_path / "fema.yaml")]) == 0
     assert len(json.loads(capsys.readouterr().out)["rsn_list"].split(",")) == 22

@@ -74,7 +74,7 @@ def test_the_index_counts_a_reproducible_item_without_a_file_as_not_yet_implemen
 
     items = [
         {"id": "fig_4-6", "kind": "figure", "number": "4-6", "chapter": "4", "caption": "c", "status": "reproducible",
-         "stage": "ingest", "reason": "", "note": ""},
+         "stage": "ground_motions", "reason": "", "note": ""},
     ]  # fmt: skip
     (row,) = index_rows(items, {})
-    assert row["state"] == "not yet implemented" and "ingest" in row["detail"]
+    assert row["state"] == "not yet implemented" and "ground_motions" in row["detail"]

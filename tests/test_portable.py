@@ -25,7 +25,7 @@ from dcfpb.audit.report_check import compare_text
 
 REPO = Path(__file__).resolve().parents[1]
 COPY = ("Snakefile", "workflow", "profiles", "config", "data", "src")
-CATALOGUES = ("results/ingest/catalogue.nc", "results/ingest/catalogue_nga_west2.nc")
+CATALOGUES = ("results/ground_motions/catalogue.nc", "results/ground_motions/catalogue_nga_west2.nc")
 TABLES = (
     "reports/tables/table_A-1.csv",
     "reports/tables/table_B-1.csv",

@@ -51,6 +51,13 @@ def test_stage_lookup_names_the_known_stages():
 
     from dcfpb.audit.stages import stage
 
-    assert stage("chapter2").package == "dependency"
-    with pytest.raises(KeyError, match="ingest, validation"):
+    assert stage("dependency").package == "dependency"
+    with pytest.raises(KeyError, match="ground_motions, validation"):
         stage("chapter_2")
+
+
+def test_a_stage_is_named_after_its_package():
+    """One name per stage: rules file, config section, results folder and package agree."""
+    from dcfpb.audit.stages import STAGES
+
+    assert [s.name for s in STAGES if s.package and s.package != s.name] == []

@@ -354,7 +354,8 @@ def _assert_only_dependents(complete: Path, section: str, override: dict, name: 
 
 
 def test_ingest_change_reruns_ingest_and_downstream_only(complete):
-    jobs, own = _assert_only_dependents(complete, "ingest", {"ingest": {"filters": {"M_min": 6.6}}}, "o_ingest.yaml")
+    change = {"ground_motions": {"filters": {"M_min": 6.6}}}
+    jobs, own = _assert_only_dependents(complete, "ground_motions", change, "o_ingest.yaml")
     assert {"build_catalogue", "write_availability"} <= set(jobs)
     assert "write_report_index" in jobs  # downstream of the availability report
 
@@ -364,7 +365,7 @@ def test_spectra_grid_change_never_reruns_ingest_or_validation(complete):
     # the record index reads which records and chunks, no grid key: it is the one spectra rule that stays
     assert own - {"index_spectra_records"} <= set(jobs), "every spectra rule but the record index reads the grid"
     assert "index_spectra_records" not in jobs
-    assert not {r for r, s in jobs.items() if s in ("ingest", "validation")}, jobs
+    assert not {r for r, s in jobs.items() if s in ("ground_motions", "validation")}, jobs
     # the code check reads the design example, so it follows the spectra
     assert {s for s in jobs.values()} <= {"spectra", "design", "code_check", "report"}, jobs
 
@@ -433,7 +434,7 @@ def test_mu0_source_change_reruns_exactly_the_mu_n_to_mu0_rules_and_their_depend
         "write_design_example",
         "write_appendix_b_outputs",
     } <= set(jobs)
-    assert not {r for r, s in jobs.items() if s in ("ingest", "validation", "decomposition", "diagnosis")}, jobs
+    assert not {r for r, s in jobs.items() if s in ("ground_motions", "validation", "decomposition", "diagnosis")}, jobs
     assert not {"simulate_dependency_study", "simulate_appendix_a"} & set(jobs)
 
 
@@ -543,7 +544,8 @@ def test_probe_stage_spectra_change_plans_spectra_design_report_only(probed):
     assert set(jobs.values()) <= {"spectra", "design", "code_check", "report"}, jobs
     assert "build_catalogue" not in jobs
     # and an ingest change reaches the probe through the catalogue
-    jobs = planned_jobs(probed, write_override(probed, "o_ingest.yaml", {"ingest": {"filters": {"M_min": 6.6}}}))
+    change = {"ground_motions": {"filters": {"M_min": 6.6}}}
+    jobs = planned_jobs(probed, write_override(probed, "o_ingest.yaml", change))
     assert {"build_catalogue", "simulate_probe_spectra", "select_probe_design"} <= set(jobs)
     # a model change reaches the probe (it declares "model") but no ingest rule
     jobs = planned_jobs(probed, write_override(probed, "o_model.yaml", {"model": {"mu0": 0.06}}))
@@ -635,7 +637,7 @@ def test_a_peer_download_in_data_raw_fills_the_ld_class(spectra_run, tmp_path_fa
     over = write_override(
         wd,
         "o_peer.yaml",
-        {"ingest": {"sources": ["fema_p695", "peer"]}, "spectra": {"classes": ["NF65", "NF75", "LD"]}},
+        {"ground_motions": {"sources": ["fema_p695", "peer"]}, "spectra": {"classes": ["NF65", "NF75", "LD"]}},
     )
     smk(wd, *TARGETS, configfiles=(TEST_CONFIG, over))
     with open(wd / TABLE_4_10, encoding="utf-8") as fh:

@@ -16,7 +16,7 @@ model:
 friction:
   mu0_source: calibrated     # the thesis's published mu0 points belong to the thesis law only
 
-ingest:
+ground_motions:
   # Add "peer" once your PEER NGA-West2 download (AT2 files + _SearchResults.csv, as a folder or
   # the .zip) is in data/raw/peer/: `dcfpb gm wanted --class LD` lists the RSNs the thesis used.
   sources: [fema_p695]

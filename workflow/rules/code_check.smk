@@ -4,7 +4,7 @@
 #   check_design_code -> reports/design/code_check.md    lambda_test from the prototype tests run through the
 #                                                         P-V-T model (and from EMULATED measured tests of the
 #                                                         same bearing), the bounds of ASCE 7-16 Eqs 17.2-1/-2,
-#                                                         a suite from the ingest catalogues scaled to the target
+#                                                         a suite from the ground-motion catalogues scaled to the target
 #                                                         by RotD100, response histories at both bounds and with
 #                                                         the explicit law, the checks clause by clause
 #

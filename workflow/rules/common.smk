@@ -81,7 +81,7 @@ except WorkflowError as _exc:
     if _line is None:
         raise
     raise WorkflowError(f"ValidationError: {_line} ({SCHEMA_DISPLAY})") from None
-_band = band_problem(config["ingest"])
+_band = band_problem(config["ground_motions"])
 if _band is not None:
     raise WorkflowError(f"ValidationError: config {_band}")
 # Checked before the DAG is built, not first by a running job -- a planted value the virtual rig cannot
@@ -302,19 +302,19 @@ def code_version(*modules, extra=()):
     return _dcfpb_code_version(*modules, "dcfpb.audit.provenance", "dcfpb.audit.pipeline", extra=extra)
 
 
-# --------------------------------------------------------------------------- ingest outputs
-# The ground-motion catalogues every stage reads (built by workflow/rules/ingest.smk).
-CATALOGUE = "results/ingest/catalogue.nc"  # the embedded FEMA P695 records, always built
+# --------------------------------------------------------------------------- ground-motion catalogues
+# The ground-motion catalogues every stage reads (built by workflow/rules/ground_motions.smk).
+CATALOGUE = "results/ground_motions/catalogue.nc"  # the embedded FEMA P695 records, always built
 
 
 def catalogue_path(source):
-    """results/ingest/catalogue.nc for the embedded set, results/ingest/catalogue_<source>.nc otherwise."""
-    return CATALOGUE if source == "fema_p695" else f"results/ingest/catalogue_{source}.nc"
+    """results/ground_motions/catalogue.nc for the embedded set, results/ground_motions/catalogue_<source>.nc otherwise."""
+    return CATALOGUE if source == "fema_p695" else f"results/ground_motions/catalogue_{source}.nc"
 
 
 def catalogue_paths():
     """One catalogue per configured ingest source; the embedded set first and always included."""
-    paths = [catalogue_path(s) for s in config["ingest"]["sources"]]
+    paths = [catalogue_path(s) for s in config["ground_motions"]["sources"]]
     return [CATALOGUE] + [p for p in paths if p != CATALOGUE]
 
 
@@ -329,40 +329,40 @@ def workflow_relative(path):
 
 
 def peer_input_files():
-    """The user-supplied PEER folder's files (AT2 + metadata), so adding a record reruns ingest.
+    """The user-supplied PEER folder's files (AT2 + metadata), so adding a record reruns its ingest.
 
     Only when peer is an ingest source; the folder is walked without following links to folders (a link
     to itself would make the walk endless), and only regular files count.
     """
-    if "peer" not in config["ingest"]["sources"]:
+    if "peer" not in config["ground_motions"]["sources"]:
         return []
     out = []
-    for root, dirs, files in os.walk(config["ingest"]["peer_dir"], followlinks=False):
+    for root, dirs, files in os.walk(config["ground_motions"]["peer_dir"], followlinks=False):
         dirs.sort()
         out += [os.path.join(root, f) for f in sorted(files) if Path(root, f).is_file()]
     return out
 
 
 # --------------------------------------------------------------------------- records as DAG items
-# The shipped NGA-West2 records are ingested one per job (results/ingest/records/nga_west2/RSN<n>.nc), so an
+# The shipped NGA-West2 records are ingested one per job (results/ground_motions/records/nga_west2/RSN<n>.nc), so an
 # edited record reruns its own job and the jobs that read it; a rule that reads named records takes the
 # files that can hold them (record_holders), not the whole catalogues.
 def nga_west2_record(rsn):
     """The one-record catalogue of a shipped NGA-West2 record."""
-    return f"results/ingest/records/nga_west2/RSN{int(rsn)}.nc"
+    return f"results/ground_motions/records/nga_west2/RSN{int(rsn)}.nc"
 
 
 def nga_west2_rsns():
     """RSNs the shipped NGA-West2 folder lists (SOURCES.csv), ascending; none when the source is not ingested."""
-    if "nga_west2" not in config["ingest"]["sources"]:
+    if "nga_west2" not in config["ground_motions"]["sources"]:
         return []
     from dcfpb.ground_motions.errors import GroundMotionInputError
     from dcfpb.ground_motions.nga_west2 import project_dir, read_sources
 
     try:
-        return sorted(read_sources(project_dir(config["ingest"]["nga_west2_dir"])))
+        return sorted(read_sources(project_dir(config["ground_motions"]["nga_west2_dir"])))
     except GroundMotionInputError as exc:
-        raise WorkflowError(f"ValidationError: ingest.nga_west2_dir: {exc}") from None
+        raise WorkflowError(f"ValidationError: ground_motions.nga_west2_dir: {exc}") from None
 
 
 NGA_WEST2_RSNS = nga_west2_rsns()
@@ -372,7 +372,7 @@ def nga_west2_record_files(wildcards):
     """SOURCES.csv, the two AT2 files of record ``wildcards.rsn`` and the thesis tables of its metadata."""
     from dcfpb.ground_motions.nga_west2 import input_files
 
-    cfg = config["ingest"]
+    cfg = config["ground_motions"]
     return [str(f) for f in input_files(cfg["nga_west2_dir"], cfg["thesis_tables_dir"], [int(wildcards.rsn)])]
 
 
@@ -381,7 +381,7 @@ def record_holders(rsns):
     FEMA P695 set, the one-record files of those that are shipped NGA-West2 records, the PEER catalogue."""
     wanted = {int(r) for r in rsns}
     out = [CATALOGUE] + [nga_west2_record(r) for r in NGA_WEST2_RSNS if r in wanted]
-    if "peer" in config["ingest"]["sources"]:
+    if "peer" in config["ground_motions"]["sources"]:
         out.append(catalogue_path("peer"))
     return out
 
@@ -390,7 +390,7 @@ def _thesis_abbreviations():
     """{thesis abbreviation: RSN} of the record tables that name records (Tables 2-4 and 3-4)."""
     from dcfpb.ground_motions.wanted import thesis_tables_dir
 
-    folder = thesis_tables_dir(config["ingest"]["thesis_tables_dir"])
+    folder = thesis_tables_dir(config["ground_motions"]["thesis_tables_dir"])
     out = {}
     for table in ("3-4", "2-4"):
         for row in _table_rows(folder / f"thesis_table_{table}.csv"):
@@ -435,7 +435,7 @@ def thesis_record_tables():
     """src/dcfpb/data/thesis/thesis_table_<n>.csv of the record tables the availability report reads."""
     from dcfpb.ground_motions.availability import THESIS_TABLES
 
-    folder = config["ingest"]["thesis_tables_dir"]
+    folder = config["ground_motions"]["thesis_tables_dir"]
     return [f"{folder}/thesis_table_{t}.csv" for t in THESIS_TABLES]
 
 

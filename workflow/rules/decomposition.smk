@@ -11,7 +11,7 @@
 #   plot_decomposition_database     Figs 3-34, 3-35, 3-37..3-42
 #
 # Records: thesis abbreviations of src/dcfpb/data/thesis/thesis_table_3-4.csv (or "RSN<n>") looked up in the
-# ingest catalogues (CATALOGUES, embedded FEMA P695 first); missing ones are reported, never replaced.
+# ground-motion catalogues (CATALOGUES, embedded FEMA P695 first); missing ones are reported, never replaced.
 # The bearing (phi, Rs, mu0, pressure, T0, dt, model) comes from the shared `model` section.
 
 DECOMP_TABLE = config["decomposition"]["record_table"]

@@ -27,7 +27,7 @@
 #
 # Records: two record sets per class (spectra.record_set picks the one the figures show; the cubes hold
 # both, each record simulated once): the present records of the class's thesis table (Tables 4-2..4-6)
-# or the class members of the ingest catalogues (CATALOGUES), unscaled; an empty class stays empty.  Bearing: spectra.phi_mm
+# or the class members of the ground-motion catalogues (CATALOGUES), unscaled; an empty class stays empty.  Bearing: spectra.phi_mm
 # (100 mm) with pressure / T0 / dt of the shared `model` section; mu0 per mu_n from `friction.mu0_source`
 # (dcfpb.bearing.calibration.mu0_for_mu_n: the thesis's published points, or our T05 calibration).
 #
@@ -184,7 +184,7 @@ checkpoint index_spectra_records:
         runtime=5,
         mem_mb=1000,
     params:
-        cfg=config_subset("spectra.classes", "spectra.records_per_class", "spectra.record_chunks", "ingest"),
+        cfg=config_subset("spectra.classes", "spectra.records_per_class", "spectra.record_chunks", "ground_motions"),
         code=code_version("dcfpb.spectra.records"),
     script:
         "../scripts/spectra_index_records.py"
@@ -614,7 +614,7 @@ rule write_table_4_10_gap:
         runtime=5,
         mem_mb=1000,
     params:
-        cfg=config_subset("spectra", "model", "ingest", "design", drop=PRESENTATION + ("spectra.Tb_s",)),
+        cfg=config_subset("spectra", "model", "ground_motions", "design", drop=PRESENTATION + ("spectra.Tb_s",)),
         code=SPECTRA_CODE,
     script:
         "../scripts/spectra_table_4_10_gap.py"

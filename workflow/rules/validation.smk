@@ -8,7 +8,7 @@
 #   write_validation_gaps     reports/tables/validation_gaps.csv: thesis vs model, relative gaps
 #   plot_validation_ch2 / plot_validation_ch3   the figures (model curves only)
 #
-# Records: looked up in the ingest catalogues, then in the embedded FEMA P695 set (the thesis
+# Records: looked up in the ground-motion catalogues, then in the embedded FEMA P695 set (the thesis
 # records are fixed); TSD/TIM (JMA) and records in no source are reported as unavailable.
 
 from dcfpb.validation.figure_list import CH2_FIGURES, CH3_FIGURES

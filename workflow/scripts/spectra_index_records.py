@@ -7,7 +7,8 @@ from dcfpb.spectra.records import class_records, record_index
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg
     opt = cfg["spectra"]
-    cr = class_records(list(snakemake.input.catalogues), opt["classes"], cfg["ingest"], opt["records_per_class"])
+    catalogues = list(snakemake.input.catalogues)
+    cr = class_records(catalogues, opt["classes"], cfg["ground_motions"], opt["records_per_class"])
     for cls, why in cr.empty.items():
         log.warning("%s: EMPTY, %s", cls, why)
     ds = record_index(cr, opt["classes"], opt["record_chunks"])

@@ -2,7 +2,7 @@
 
 jsonschema's own message ends with the whole schema and instance (hundreds of lines); the
 workflow reports this line instead, e.g. ``unknown top-level config key 'spectrum'; allowed
-top-level keys: model, ingest, ...`` or ``config key model.T0_c: -300 is less than or equal
+top-level keys: model, ground_motions, ...`` or ``config key model.T0_c: -300 is less than or equal
 to the minimum of -273.15``.
 """
 
@@ -21,9 +21,21 @@ def _keys(path) -> str:
     return ".".join(str(p) for p in path)
 
 
-def _nearest(key, allowed) -> str:
+RENAMED: dict[str, str] = {
+    "ingest": "ground_motions",
+    "chapter2": "dependency",
+    "dependency.dependency": "dependency.study",
+}
+"""Config keys of earlier versions (dotted) -> their name now, so an old config is told what to write."""
+
+
+def _nearest(key, allowed, where: str = "") -> str:
     """`` (did you mean 'x'?)`` for the allowed key closest to a mistyped one, else ``""``."""
     import difflib
+
+    old = f"{where}.{key}" if where else str(key)
+    if old in RENAMED:
+        return f" (renamed {RENAMED[old]!r})"
 
     close = difflib.get_close_matches(str(key), [str(a) for a in allowed], n=1, cutoff=0.6)
     return f" (did you mean {close[0]!r}?)" if close else ""
@@ -53,7 +65,7 @@ def error_line(error) -> str:
         allowed = list(error.schema.get("properties", {}))
         unknown = [k for k in error.instance if k not in allowed]
         if unknown and error.schema.get("additionalProperties") is False:
-            names = ", ".join(repr(k) + _nearest(k, allowed) for k in unknown)
+            names = ", ".join(repr(k) + _nearest(k, allowed, where) for k in unknown)
             plural = "s" if len(unknown) > 1 else ""
             if not where:
                 return f"unknown top-level config key{plural} {names}; allowed top-level keys: {', '.join(allowed)}"

@@ -2,9 +2,8 @@
 
 A stage's name is the one of its Snakemake rules file (`workflow/rules/<name>.smk`), its config
 section, its `results/<name>/`, `logs/<name>/` and `benchmarks/<name>/` folders and the `stage`
-column of `data/raw/thesis_items.csv`. Where the package's name differs (the ingest stage reads
-and classifies ground motions; chapter 2.5 and appendices A-B are the friction-dependency study),
-this table is the one place that says so; the workflow and the tests read it.
+column of `data/raw/thesis_items.csv`, and of the `dcfpb.<name>` package that holds its rules' work
+(`stage.py`); the workflow and the tests read this table.
 """
 
 from __future__ import annotations
@@ -22,7 +21,7 @@ class Stage:
 
 
 STAGES: tuple[Stage, ...] = (
-    Stage("ingest", "ground_motions", "records of Tables 2-4, 3-1/3-2, 3-4, 4-2..4-6"),
+    Stage("ground_motions", "ground_motions", "records of Tables 2-4, 3-1/3-2, 3-4, 4-2..4-6"),
     Stage("validation", "validation", "chapters 2-3: laboratory tests, Tables 2-2/2-3, 3-1/3-2"),
     Stage("decomposition", "decomposition", "chapter 3.5-3.7: eta_V, eta_T, eta_0*eta_C"),
     Stage("spectra", "spectra", "chapter 4: response spectra, Tables 4-7..4-10"),
@@ -34,7 +33,7 @@ STAGES: tuple[Stage, ...] = (
         uses=("design", "spectra"),
     ),
     Stage("diagnosis", "diagnosis", "sim-to-real gap diagnosis (beyond the thesis)"),
-    Stage("chapter2", "dependency", "chapter 2.5 and appendices A-B: friction dependencies"),
+    Stage("dependency", "dependency", "chapter 2.5 and appendices A-B: friction dependencies"),
     Stage("opensees", "opensees", "OpenSees FPBearingPTV side by side (beyond the thesis)", optional=True),
     Stage("report", None, "reports/index.md: every thesis item, its file or why not"),
 )
@@ -51,7 +50,7 @@ LIBRARY_PACKAGES: dict[str, str] = {
     "testing_format": "measured tests: the file format, friction laws, the effect catalogue, baseline and prediction",
     "lab": "the virtual test rig (EMULATED measured tests)",
     "identify": "a bearing's friction law fitted from its tests (dcfpb fit)",
-    "ground_motions": "the records: AT2/PEER/FEMA readers, catalogues, classes (also the ingest stage's package)",
+    "ground_motions": "the records: AT2/PEER/FEMA readers, catalogues, classes (also a stage)",
 }
 LIBRARY_USES: dict[str, tuple[str, str]] = {}  # library package -> (stage package it still imports, why)
 FRONT_ENDS = ("cli",)  # the dcfpb command: may import everything

@@ -15,7 +15,7 @@ from pathlib import Path
 
 from . import LAW_HELP, UserError, emit_json, read_law_arg, require_bound, require_output
 
-DEFAULT_NGA = "results/ingest/catalogue_nga_west2.nc"
+DEFAULT_NGA = "results/ground_motions/catalogue_nga_west2.nc"
 FLAGS = {  # config key of the code_check section -> the option that sets it (for the refusals)
     "site.S_MS": "--S-MS",
     "site.S_M1": "--S-M1",

@@ -19,7 +19,9 @@ def register(subparsers) -> None:
     q.add_argument(
         "--catalogue", action="append", metavar="NC", help="catalogue netCDF (repeatable; default: embedded FEMA P695)"
     )
-    q.add_argument("--config", metavar="YAML", help="pipeline config; its 'ingest:' part sets the class boundaries")
+    q.add_argument(
+        "--config", metavar="YAML", help="pipeline config; its 'ground_motions:' part sets the class boundaries"
+    )
     q.set_defaults(func=cmd_list)
 
     q = sub.add_parser("show", help="metadata and peak values of one record")
@@ -48,7 +50,7 @@ def register(subparsers) -> None:
         action="store_true",
         help="multiply each PEER record by its download's Scale Factor (default: as recorded)",
     )
-    q.add_argument("--config", metavar="YAML", help="pipeline config; its 'ingest:' part is used")
+    q.add_argument("--config", metavar="YAML", help="pipeline config; its 'ground_motions:' part is used")
     q.add_argument("--out", required=True, metavar="NC", help="catalogue netCDF to write (missing folders are created)")
     q.set_defaults(func=cmd_ingest)
 
@@ -77,17 +79,17 @@ def register(subparsers) -> None:
         action="append",
         metavar="NC",
         help="a catalogue you already have besides the embedded FEMA P695 set, e.g. "
-        "results/ingest/catalogue_peer.nc (repeatable)",
+        "results/ground_motions/catalogue_peer.nc (repeatable)",
     )
-    q.add_argument("--config", metavar="YAML", help="pipeline config; its 'ingest:' part is used")
+    q.add_argument("--config", metavar="YAML", help="pipeline config; its 'ground_motions:' part is used")
     q.add_argument("--json", action="store_true", help="JSON object instead of text")
     q.set_defaults(func=cmd_wanted)
 
 
 def _config(path: str | None) -> dict:
-    """``{"ingest": ...}`` of the ``--config`` file (a pipeline config or its ingest part), checked like the pipeline's.
+    """``{"ground_motions": ...}`` of the ``--config`` file (a pipeline config or that part), checked as the pipeline's.
 
-    Strict YAML (``dcfpb.audit.safe_yaml``), the ingest schema of ``dcfpb.ground_motions`` (the one the
+    Strict YAML (``dcfpb.audit.safe_yaml``), the ground_motions schema of ``dcfpb.ground_motions`` (the one the
     workflow validates too) and ordered bands; UserError naming the file and key otherwise.
     """
     if path is None:
@@ -109,23 +111,23 @@ def _config(path: str | None) -> dict:
         raise UserError(f"--config {path}: expected a YAML mapping at the top level")
     # a pipeline config (any of its sections present) gives its ingest part; else the mapping is that part
     whole = bool(set(data) & {*STAGE_NAMES, "model", "friction", "report"})
-    ingest = (data.get("ingest") or {}) if whole else data
+    ingest = (data.get("ground_motions") or {}) if whole else data
     if not isinstance(ingest, dict):
         raise UserError(f"--config {path}: ingest: expected a mapping of ingest keys")
-    line = config_error_line({"ingest": ingest}, _ingest_schema())
+    line = config_error_line({"ground_motions": ingest}, _ingest_schema())
     if line:
         raise UserError(f"--config {path}: {line}")
     problem = band_problem(ingest)
     if problem:
         raise UserError(f"--config {path}: {problem}")
-    return {"ingest": ingest}
+    return {"ground_motions": ingest}
 
 
 def _ingest_schema():
-    """The schema of a config holding only ``ingest:``: that section of the pipeline schema."""
+    """The schema of a config holding only ``ground_motions:``: that section of the pipeline schema."""
     from dcfpb.audit.config_schema import section_schema
 
-    return section_schema("ingest")
+    return section_schema("ground_motions")
 
 
 def _guard(fn, *args, **kw):
@@ -228,7 +230,7 @@ def cmd_ingest(args) -> int:
 
     require_output("--out", args.out)
     cfg = _config(args.config)
-    ingest = dict(cfg.get("ingest", cfg))
+    ingest = dict(cfg.get("ground_motions", cfg))
     if args.peer_dir:
         ingest["peer_dir"] = args.peer_dir
     if args.metadata:
@@ -266,7 +268,7 @@ def cmd_wanted(args) -> int:
     )
 
     require_unique("--catalogue", args.catalogue)
-    cfg = merge_config(_config(args.config).get("ingest", {}))
+    cfg = merge_config(_config(args.config).get("ground_motions", {}))
     if args.cls and args.cls not in main_classes(cfg):
         raise UserError(f"--class {args.cls!r}: expected one of {', '.join(main_classes(cfg))}")
     rows = _rows([None, *(args.catalogue or [])], cfg)
@@ -289,7 +291,7 @@ def cmd_wanted(args) -> int:
         return 0
     print(f"{len(wanted)} thesis records of {scope} are missing from the catalogues.")
     print("Paste into the 'RSN' field of the PEER NGA-West2 search form, download (unscaled), and put the")
-    print("download (folder or .zip) into data/raw/peer/ with 'peer' in ingest.sources:")
+    print("download (folder or .zip) into data/raw/peer/ with 'peer' in ground_motions.sources:")
     print()
     print(form)
     print()
@@ -310,7 +312,7 @@ def cmd_availability(args) -> int:
     require_output("--csv", args.csv)
     require_unique("--catalogue", args.catalogue)
     cfg = _config(args.config)
-    ingest = dict(cfg.get("ingest", cfg))
+    ingest = dict(cfg.get("ground_motions", cfg))
     if args.thesis_dir:
         ingest["thesis_tables_dir"] = args.thesis_dir
     tables = str(merge_config(ingest)["thesis_tables_dir"])

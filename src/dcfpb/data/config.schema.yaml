@@ -5,7 +5,7 @@ description: >-
   `properties` (types, ranges, defaults) and, once your section is complete, set its
   `additionalProperties: false`.  Keys given a `default` here are filled in before the rules run.
 type: object
-required: [model, validation, decomposition, chapter2]
+required: [model, validation, decomposition, dependency]
 additionalProperties: false
 
 $defs:
@@ -23,12 +23,12 @@ $defs:
   step_s: {type: number, minimum: 0.00001, maximum: 0.05, description: time step (s)}
   grid_spacing_mm: {type: number, minimum: 1, maximum: 500, description: precise-model monitor spacing (mm)}
   class_name: {type: string, enum: [NF65, NF70, NF75, SD, LD]}
-  record_labels:  # chapter2: thesis abbreviations (src/dcfpb/data/thesis/thesis_table_2-4.csv) or RSN<n>
+  record_labels:  # dependency stage: thesis abbreviations (src/dcfpb/data/thesis/thesis_table_2-4.csv) or RSN<n>
     type: array
     items: {type: string, pattern: "^([A-Z][A-Z0-9]{1,5}|RSN[0-9]+)$"}
     minItems: 1
     uniqueItems: true
-  heat_models:  # chapter2: friction/heat models compared
+  heat_models:  # dependency stage: friction/heat models compared
     type: array
     items: {type: string, enum: [simplified, precise]}
     minItems: 1
@@ -107,7 +107,7 @@ properties:
           section 2.4.4 for phi200-600), piecewise linear between them, flagged beyond; calibrated: our
           T05 calibration (section 2.4.4, eq 4-1)
 
-  ingest:
+  ground_motions:
     description: >-
       Ground-motion ingestion and classification (dcfpb.ground_motions; section 3.7.1, Tables 4-1..4-6).
       Band tables: a value is in band [lo, hi] by the group's `closed` rule (null = open end); a given band
@@ -477,7 +477,7 @@ properties:
         type: object
         additionalProperties: false
         default: {}
-        description: record suite from the ingest catalogues, scaled to the target by RotD100
+        description: record suite from the ground-motion catalogues, scaled to the target by RotD100
         properties:
           pairs: {type: integer, minimum: 7, default: 11, description: "record pairs"}
           scale_factor_min: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.25, description: "smallest scale factor (1)"}
@@ -635,15 +635,15 @@ properties:
             minItems: 1
             uniqueItems: true
             default: [simplified, precise]
-  chapter2:
-    description: Chapter 2.5 and appendices A-B (dcfpb.dependency).
+  dependency:
+    description: Chapter 2.5 and appendices A-B, the friction-dependency study (dcfpb.dependency).
     type: object
     additionalProperties: false
-    required: [dependency, appendix_a, appendix_b]
+    required: [study, appendix_a, appendix_b]
     properties:
       record_table: {type: string, default: src/dcfpb/data/thesis/thesis_table_2-4.csv,
                      description: "thesis record table (abv -> RSN); labels RSN<n> bypass it"}
-      dependency:
+      study:
         type: object
         additionalProperties: false
         required: [records, pgv_mm_s, models, hysteresis_records, hysteresis_model]

@@ -1,4 +1,4 @@
-"""Chapter 2.5 and Appendices A-B of the thesis: the pipeline stage ``chapter2`` (workflow/rules/chapter2.smk).
+"""Chapter 2.5 and Appendices A-B of the thesis: the pipeline stage ``dependency`` (workflow/rules/dependency.smk).
 
 * ``study``       section 2.5: what ignoring a friction dependency does to the 1D response (Figs 2-36..2-39),
                   the thesis record list (Table 2-4) resolved against the catalogues;

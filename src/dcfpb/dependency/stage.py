@@ -1,7 +1,7 @@
-"""Work of the chapter2 stage's rules: config in, Datasets / tables / figures out.
+"""Work of the dependency stage's rules: config in, Datasets / tables / figures out.
 
-``cfg`` is the rule's ``config_subset`` ({"chapter2": ..., "model": ..., "friction": ...}; keys in
-src/dcfpb/data/config.schema.yaml).  The scripts in workflow/scripts/chapter2_*.py only read the
+``cfg`` is the rule's ``config_subset`` ({"dependency": ..., "model": ..., "friction": ...}; keys in
+src/dcfpb/data/config.schema.yaml).  The scripts in workflow/scripts/dependency_*.py only read the
 inputs, call one function here and write (with provenance) what it returns.
 """
 
@@ -45,7 +45,7 @@ def simulate_dependency_study(
     cfg: Mapping, table: str, catalogues: Sequence[str], log: logging.Logger = LOG
 ) -> xr.Dataset:
     """Section 2.5 runs (all / no velocity / no temperature) on the Table 2-4 records."""
-    study = cfg["chapter2"]["dependency"]
+    study = cfg["dependency"]["study"]
     records = _records(study["records"], table, catalogues, log)
     hyst = pick_hysteresis_record(records, study["hysteresis_records"])
     log.info("hysteresis record (Figs 2-38/2-39): %s", hyst)
@@ -82,7 +82,7 @@ def dependency_outputs(ds: xr.Dataset) -> tuple[dict, pd.DataFrame, str]:
 # --------------------------------------------------------------------------- Appendix A
 def simulate_appendix_a(cfg: Mapping, table: str, catalogues: Sequence[str], log: logging.Logger = LOG) -> xr.Dataset:
     """Table A-1 records, C1 scaled to PGV 750 mm/s, temperature and input energy."""
-    study = cfg["chapter2"]["appendix_a"]
+    study = cfg["dependency"]["appendix_a"]
     records = _records(study["records"], table, catalogues, log)
     ds = run_appendix_a(
         records,
@@ -114,7 +114,7 @@ def appendix_a_outputs(ds: xr.Dataset, log: logging.Logger = LOG):
 def simulate_appendix_b(cfg: Mapping, table: str, catalogues: Sequence[str], log: logging.Logger = LOG) -> xr.Dataset:
     """Unscaled records, 1D (C1) vs 2D (C1 + C2); mu0 per slider from friction.mu0_source, the Table B-1
     model also run with the other source."""
-    study = cfg["chapter2"]["appendix_b"]
+    study = cfg["dependency"]["appendix_b"]
     records = _records(study["records"], table, catalogues, log)
     ds = run_appendix_b(
         records,
@@ -144,11 +144,11 @@ def simulate_appendix_b(cfg: Mapping, table: str, catalogues: Sequence[str], log
 
 
 def appendix_b_outputs(cfg: Mapping, ds: xr.Dataset, log: logging.Logger = LOG):
-    """(Table B-1 in long form, its title, the 1D/2D figure) for ``chapter2.appendix_b.table_model``."""
-    model = cfg["chapter2"]["appendix_b"]["table_model"]
+    """(Table B-1 in long form, its title, the 1D/2D figure) for ``dependency.appendix_b.table_model``."""
+    model = cfg["dependency"]["appendix_b"]["table_model"]
     if model not in ds["model"].values:
         raise ValueError(
-            f"chapter2.appendix_b.table_model {model!r}: expected one of appendix_b.models {list(ds['model'].values)}"
+            f"dependency.appendix_b.table_model {model!r}: expected one of appendix_b.models {list(ds['model'].values)}"
         )
     table = table_b_1(ds, records_from_dataset(ds), model)
     cooler = table[table["cooler_2d"].eq(True)] if "cooler_2d" in table else table.iloc[:0]
@@ -164,8 +164,8 @@ def appendix_b_outputs(cfg: Mapping, ds: xr.Dataset, log: logging.Logger = LOG):
 
 
 def appendix_b_case_figure(cfg: Mapping, ds: xr.Dataset, record: str, phi_mm: float):
-    """Fig B-3 / B-4: the Appendix B layout of one record and slider (``chapter2.appendix_b.table_model``)."""
-    model = cfg["chapter2"]["appendix_b"]["table_model"]
+    """Fig B-3 / B-4: the Appendix B layout of one record and slider (``dependency.appendix_b.table_model``)."""
+    model = cfg["dependency"]["appendix_b"]["table_model"]
     if record not in ds["record"].values or float(phi_mm) not in ds["phi"].values:
         raise ValueError(
             f"Appendix B: {record} with phi {phi_mm:g} mm was not simulated (records {list(ds['record'].values)}, "

@@ -99,7 +99,7 @@ def resolve_records(
 
     Abbreviations are looked up in ``table_csv`` (Table 2-4: columns abv, peer_record,
     rsn_guess, note); a label that is neither an abbreviation there nor "RSN<n>" is an error.
-    ``catalogues``: catalogue netCDFs searched in order (the pipeline's ingest outputs); empty
+    ``catalogues``: catalogue netCDFs searched in order (the pipeline's ground-motion catalogues); empty
     means the embedded FEMA P695 set with the default ingest config.
     """
     table = thesis.read_thesis_table(table_csv, key="abv")
@@ -544,7 +544,7 @@ def plot_hysteresis(ds: xr.Dataset, variant: str):
         ax.text(
             0.5,
             0.5,
-            "no hysteresis record available\n(none of chapter2.dependency.hysteresis_records is in the catalogues)",
+            "no hysteresis record available\n(none of dependency.study.hysteresis_records is in the catalogues)",
             ha="center",
             va="center",
         )

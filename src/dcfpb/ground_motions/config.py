@@ -1,4 +1,4 @@
-"""The ingest stage's config (key ``ingest:``; defaults in the pipeline schema) and band look-up.
+"""The ground_motions stage's config (key ``ground_motions:``; defaults in the pipeline schema) and band look-up.
 
 Interval rules (one rule per band group, set by ``closed``):
 
@@ -23,7 +23,7 @@ from dcfpb.audit.config_schema import fill_defaults
 
 @functools.cache
 def _default_config() -> dict[str, Any]:
-    return fill_defaults("ingest", {})
+    return fill_defaults("ground_motions", {})
 
 
 def __getattr__(name: str):
@@ -63,14 +63,14 @@ def band_problem(cfg: dict) -> str | None:
                 continue
             lo, hi = pair
             if isinstance(lo, (int, float)) and isinstance(hi, (int, float)) and not lo < hi:
-                return f"ingest.{group}.bands.{name}: [{lo}, {hi}] is empty; expected [lo, hi] with lo < hi"
+                return f"ground_motions.{group}.bands.{name}: [{lo}, {hi}] is empty; expected [lo, hi] with lo < hi"
             a, b = _bound(lo, -math.inf), _bound(hi, math.inf)
             if a is None or b is None or not a < b:
                 continue
             for other, c, d, other_pair in seen:
                 if max(a, c) < min(b, d):
                     return (
-                        f"ingest.{group}.bands: {other} {_pair_text(other_pair)} and {name} {_pair_text(pair)} "
+                        f"ground_motions.{group}.bands: {other} {_pair_text(other_pair)} and {name} {_pair_text(pair)} "
                         "overlap; expected bands that at most touch (a record in both would go to the first, "
                         "silently)"
                     )
@@ -90,9 +90,9 @@ def merge_config(cfg: dict | None) -> dict:
     match the schema.
     """
     cfg = dict(cfg or {})
-    if "ingest" in cfg:  # a whole pipeline config: only its ingest part applies
-        cfg = dict(cfg["ingest"] or {})
-    return fill_defaults("ingest", cfg)
+    if "ground_motions" in cfg:  # a whole pipeline config: only its ingest part applies
+        cfg = dict(cfg["ground_motions"] or {})
+    return fill_defaults("ground_motions", cfg)
 
 
 def in_band(x: float, lo: float | None, hi: float | None, closed: str) -> bool:

@@ -49,7 +49,7 @@ def load_fema_pairs(sets: list[str] | tuple[str, ...] = FEMA_SETS) -> list[RawPa
     for name in sets:
         if name not in FEMA_SETS:
             raise GroundMotionInputError(
-                f"ingest.fema_sets: unknown FEMA P695 set {name!r}: expected one of {list(FEMA_SETS)}"
+                f"ground_motions.fema_sets: unknown FEMA P695 set {name!r}: expected one of {list(FEMA_SETS)}"
             )
         data = g.load_ground_motions(name)
         for rec_id, row in data.records.iterrows():

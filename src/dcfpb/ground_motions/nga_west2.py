@@ -1,11 +1,11 @@
 """Shipped PEER NGA-West2 records of the thesis (``data/raw/nga_west2/``, ingest source ``nga_west2``).
 
-The folder (config ``ingest.nga_west2_dir``) holds both horizontal AT2 components of the thesis
+The folder (config ``ground_motions.nga_west2_dir``) holds both horizontal AT2 components of the thesis
 records the FEMA P695 set lacks (Tables 2-4, 3-4, 4-2..4-6) and ``SOURCES.csv``, one row per
 file: ``rsn, component_file, repo, path, commit, npts, dt, header_event_station_line`` (where
 each file came from and its NPTS / DT).  No PEER ``_SearchResults.csv`` comes with them, so the
 record metadata are those the thesis prints in ``src/dcfpb/data/thesis/thesis_table_*.csv``
-(``ingest.thesis_tables_dir``): M, mechanism, Rjb, Vs30 and Tp from Tables 4-2..4-6 (empty
+(``ground_motions.thesis_tables_dir``): M, mechanism, Rjb, Vs30 and Tp from Tables 4-2..4-6 (empty
 ``tp_s`` = no pulse, as printed '-'), else event, station and Rjb of Tables 2-4 / 3-4.  A value
 the thesis does not print stays empty (NaN / ''): such a record gets no class (RSN 1549, TC1,
 has no magnitude in the thesis) but serves the chapter 2-3 stages, which pick records by RSN.

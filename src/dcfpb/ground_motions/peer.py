@@ -1,10 +1,10 @@
 """User-supplied PEER NGA-West2 records: PEER downloads as delivered, or AT2 files plus a metadata CSV.
 
-Folder ``data/raw/peer/`` (config ``ingest.peer_dir``; a single PEER ``.zip`` works too) holds
+Folder ``data/raw/peer/`` (config ``ground_motions.peer_dir``; a single PEER ``.zip`` works too) holds
 either PEER NGA-West2 downloads as the on-line tool delivers them (``_SearchResults.csv`` plus the
 AT2 files, unpacked or as the ``.zip``; several downloads may sit side by side, see
 ``dcfpb.ground_motions.peer_download``), or the AT2 files and a hand-written
-``metadata.csv`` (``ingest.peer_metadata``; used when present), one row per two-component record:
+``metadata.csv`` (``ground_motions.peer_metadata``; used when present), one row per two-component record:
 
 =========== ======================================================================
 column      meaning
@@ -28,7 +28,7 @@ A value outside its plausible range (``VALUE_BOUNDS``, from ``dcfpb.bearing.boun
 unit or column mistake, never a record.  Records are used as recorded.  A download's ``Scale Factor`` (0.01-100)
 is reported in the record's
 metadata (``peer_scale_factor``) and applied only with ``apply_scale_factor`` (config
-``ingest.peer_apply_scale_factor``).  The ingest re-orders the components so that C1 has the larger
+``ground_motions.peer_apply_scale_factor``).  The ingest re-orders the components so that C1 has the larger
 PGV, whatever file_c1/file_c2 say.  If the two files differ in DT, the coarser one is
 linearly interpolated onto the finer step (noted in the record's ``note``).
 Every defect raises GroundMotionInputError naming the CSV line and column or

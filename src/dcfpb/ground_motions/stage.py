@@ -1,7 +1,7 @@
 """Pipeline entry points of the ground-motion stage (one per workflow step).
 
-``cfg`` is the whole pipeline config (its ``ingest:`` part is used) or the ``ingest``
-dict itself; missing keys take the ingest defaults of the pipeline schema (``merge_config``).
+``cfg`` is the whole pipeline config (its ``ground_motions:`` part is used) or the ``ingest``
+dict itself; missing keys take the ground_motions defaults of the pipeline schema (``merge_config``).
 Every output is written to a temp file and renamed, so a failed step leaves no file.
 All input errors raise :class:`GroundMotionInputError` before anything is written.
 """
@@ -32,7 +32,8 @@ SOURCES = ("fema_p695", "nga_west2", "peer")
 
 def build_source(cfg: dict, source: str = "fema_p695", rsns=None) -> xr.Dataset:
     """Catalogue dataset of one source: ``fema_p695`` (embedded), ``nga_west2`` (the shipped thesis records,
-    ingest.nga_west2_dir, metadata from the thesis tables) or ``peer`` (the user's downloads, ingest.peer_dir).
+    ground_motions.nga_west2_dir, metadata from the thesis tables) or ``peer`` (the user's downloads,
+    ground_motions.peer_dir).
     rsns: only these records (``nga_west2``: one catalogue per record, so an edited record reruns its own jobs).
 
     GroundMotionInputError before any record is read for bands that are empty or overlap (``band_problem``)."""

@@ -68,7 +68,7 @@ def not_in_peer_records(records: list[dict], cfg: dict, tables: str = "all") -> 
 
 
 def shipped_rows(cfg: dict) -> list[dict]:
-    """Catalogue rows of the NGA-West2 thesis records shipped in ``ingest.nga_west2_dir``."""
+    """Catalogue rows of the NGA-West2 thesis records shipped in ``ground_motions.nga_west2_dir``."""
     from dcfpb.ground_motions.catalogue import build_catalogue, catalogue_rows
     from dcfpb.ground_motions.nga_west2 import load_nga_west2_pairs
 

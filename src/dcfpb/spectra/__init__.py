@@ -1,7 +1,7 @@
 """Response spectra of DCFP bearings over mu_n x Tb per ground-motion class (thesis chapter 4).
 
     from dcfpb.spectra import SpectraGrid, class_records, compute_spectra
-    cr = class_records(["results/ingest/catalogue.nc"], ["NF65", "SD"])
+    cr = class_records(["results/ground_motions/catalogue.nc"], ["NF65", "SD"])
     ds = compute_spectra(cr, SpectraGrid(models=("simplified", "precise")), precise_classes=["NF65"], threads=2)
 
 Modules: ``grid`` (grid, eq 4-2 radii, section 4.3 limits), ``friction_table``

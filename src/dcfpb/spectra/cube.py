@@ -254,7 +254,7 @@ def _cube_coords(cr: ClassRecords, pairs, grid: SpectraGrid, classes: list) -> d
         "cls": (
             "record",
             [c for _, c, _ in pairs],
-            {"long_name": "ground-motion class by our classifier (ingest stage; '' = in none of the classes run)"},
+            {"long_name": "ground-motion class by our classifier (stage ground_motions; '' = in no class run)"},
         ),
         "thesis_cls": (
             "record",
@@ -263,7 +263,7 @@ def _cube_coords(cr: ClassRecords, pairs, grid: SpectraGrid, classes: list) -> d
         ),
         "class_name": ("class_name", classes, {"long_name": "ground-motion classes requested"}),
     }
-    record_fields = {  # name -> (units, long_name), as in the ingest catalogue
+    record_fields = {  # name -> (units, long_name), as in the ground-motion catalogue
         **{k: RECORD_FIELDS[k] for k in ("M", "Rjb_km", "Tp_s", "pulse", "duration_s")},
         "pgv_c1_mm_s": ("mm/s", "PGV of component 1 as recorded"),
         "pgv_c2_mm_s": ("mm/s", "PGV of component 2 as recorded"),

@@ -43,7 +43,7 @@ def simulate_period(
     if models is not None:
         grid = dataclasses.replace(grid, models=tuple(m for m in grid.models if m in models) or grid.models[:1])
     if members is None:
-        cr = class_records(list(catalogues), opt["classes"], cfg.get("ingest"), opt["records_per_class"])
+        cr = class_records(list(catalogues), opt["classes"], cfg.get("ground_motions"), opt["records_per_class"])
         for cls, why in cr.empty.items():
             log.warning("%s: EMPTY, %s", cls, why)
     else:

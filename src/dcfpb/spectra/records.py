@@ -3,13 +3,13 @@
 Two record sets per class (config ``spectra.record_set``), kept side by side:
 
 * ``thesis_tables``: the records of the class's thesis table (Tables 4-2 NF65, 4-3 NF70, 4-4 NF75,
-  4-5 SD, 4-6 LD; ``ingest.thesis_class_tables``) that a catalogue holds, whatever class our
+  4-5 SD, 4-6 LD; ``ground_motions.thesis_class_tables``) that a catalogue holds, whatever class our
   classifier gives them; the table's other records are listed as missing;
 * ``classified``: every catalogue record our classifier puts in the class.
 
 Classes come from the catalogue (``dcfpb.ground_motions``): nothing is
 reclassified or invented here; a class without records is reported with the
-ingest stage's reason.  Records are used unscaled.  A record in both sets is one
+ground_motions stage's reason.  Records are used unscaled.  A record in both sets is one
 record of the cube (simulated once).
 """
 
@@ -87,7 +87,7 @@ class ClassRecords:
 
 
 def thesis_class_rsns(ingest_cfg: dict | None = None, tables_dir: str | Path | None = None) -> dict[str, list[int]]:
-    """RSNs of each class's thesis table (Tables 4-2..4-6 by ``ingest.thesis_class_tables``), in table order."""
+    """RSNs of each class's thesis table (Tables 4-2..4-6 by ``ground_motions.thesis_class_tables``), in table order."""
     from ..ground_motions.wanted import thesis_tables_dir
 
     cfg = merge_config(ingest_cfg)

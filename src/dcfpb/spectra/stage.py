@@ -103,7 +103,7 @@ def write_table_4_10_gap(
     grid = grid_from_config(cfg, Tb_s=des["table_Tb_s"])  # the runs are at the thesis's cells, not spectra.Tb_s
     if not np.isclose(float(required_attr(fine, "dt_s", "the time step of its runs (s)")), grid.dt_s):
         raise ValueError(f"selection grid dt {fine.attrs['dt_s']} s differs from model.dt_s {grid.dt_s} s: rerun it")
-    cr = class_records(list(catalogues), classes, cfg.get("ingest"), opt["records_per_class"])
+    cr = class_records(list(catalogues), classes, cfg.get("ground_motions"), opt["records_per_class"])
     where = {rsn: path for members in cr.thesis_members.values() for rsn, path, _ in members}
     members = set_classes(ref, REFERENCE[0])
     mu0 = ref["mu0"].sel(model=model)

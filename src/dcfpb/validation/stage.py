@@ -198,7 +198,7 @@ def protocol_table(table: str, data_dir=None, dt_s: float = DT_S) -> pd.DataFram
 
 # --------------------------------------------------------------------------- 2D orbits
 def find_record(rsn: int, catalogues=()):
-    """(Record, where) from the first ingest catalogue holding ``rsn``, else the embedded FEMA P695 set.
+    """(Record, where) from the first ground-motion catalogue holding ``rsn``, else the embedded FEMA P695 set.
 
     The thesis records of Tables 3-1/3-4 are fixed, so a catalogue built with a
     smaller ingest selection (e.g. the test configuration) falls back to the
@@ -405,7 +405,7 @@ def response_runs(cfg, data_dir=None, catalogues=(), log=LOG) -> xr.Dataset:
         if rsn and table[abv]["peer_record"] == "yes":
             rec, where = find_record(int(rsn), catalogues)
             if rec is None:
-                unavailable.append(f"{abv} (RSN {rsn}): not in the ingest catalogues nor the embedded set")
+                unavailable.append(f"{abv} (RSN {rsn}): not in the ground-motion catalogues nor the embedded set")
         else:
             unavailable.append(f"{abv}: not a PEER record (K-NET/JMA data)")
         if rec is None:

@@ -46,7 +46,7 @@ that carries provenance itself (each file once; a cycle is not followed):
   ``verify``) still equal the recorded subset (``config changed: KEY (FILES)``).
 
 A problem found in an input's own record is reported with the chain that leads
-to it, changed file first: ``upstream changed: results/ingest/catalogue.nc <-
+to it, changed file first: ``upstream changed: results/ground_motions/catalogue.nc <-
 results/spectra/spectra.nc``.  ``verify_report`` adds informational notes that
 are no failures (kernel code that differs from the current tree, a config that
 could not be compared).  ``dcfpb provenance --verify FILE`` exits 1 if any

@@ -1,4 +1,4 @@
-"""Rule plot_database: Fig 4-1 from the ingest catalogues."""
+"""Rule plot_database: Fig 4-1 from the ground-motion catalogues."""
 
 from dcfpb.audit.pipeline import script_logging
 from dcfpb.audit.provenance import save_figure

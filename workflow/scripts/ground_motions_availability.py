@@ -7,7 +7,7 @@ from dcfpb.ground_motions.stage import run_availability
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg
     catalogues = list(snakemake.input.catalogues)
-    rows = run_availability(cfg["ingest"], catalogues, snakemake.output.md, snakemake.output.csv)
+    rows = run_availability(cfg["ground_motions"], catalogues, snakemake.output.md, snakemake.output.csv)
     inputs = [*catalogues, *snakemake.input.thesis_tables]
     for out in (snakemake.output.md, snakemake.output.csv):
         stamp_file(out, snakemake.rule, cfg, inputs)

@@ -1,4 +1,4 @@
-"""Rule write_chapter2_records: which thesis records each chapter 2.5 / appendix study found or missed."""
+"""Rule write_dependency_records: which thesis records each chapter 2.5 / appendix study found or missed."""
 
 import xarray as xr
 

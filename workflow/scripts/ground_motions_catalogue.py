@@ -12,7 +12,7 @@ with script_logging(snakemake) as log:
     rsns = [int(snakemake.wildcards.rsn)] if "rsn" in snakemake.wildcards.keys() else None
     what = f"{source} record RSN {rsns[0]}" if rsns else f"{source} ground-motion catalogue"
     log.info("building the %s", what)
-    ds = build_source(cfg["ingest"], source, rsns)
+    ds = build_source(cfg["ground_motions"], source, rsns)
     counts = class_counts(catalogue_rows(ds))
     log.info("%d records; per class: %s", ds.sizes.get("record", 0), counts)
     ds = stamp_dataset(

@@ -1,11 +1,11 @@
-# Stage "ingest": ground-motion ingestion and classification (package
+# Stage "ground_motions": ground-motion ingestion and classification (package
 # dcfpb.ground_motions, entry points in dcfpb.ground_motions.stage).
 #
 # Outputs every later stage reads (names defined in common.smk):
-#   CATALOGUE  = results/ingest/catalogue.nc        the embedded FEMA P695 records (always built)
-#   CATALOGUES = catalogue_paths() = [CATALOGUE, results/ingest/catalogue_<source>.nc of every other
-#                ingest.sources entry: nga_west2 (the shipped thesis records), peer (the user's downloads)]
-#   nga_west2_record(rsn) = results/ingest/records/nga_west2/RSN<n>.nc  one shipped record (one job each);
+#   CATALOGUE  = results/ground_motions/catalogue.nc        the embedded FEMA P695 records (always built)
+#   CATALOGUES = catalogue_paths() = [CATALOGUE, results/ground_motions/catalogue_<source>.nc of every other
+#                ground_motions.sources entry: nga_west2 (the shipped thesis records), peer (the user's downloads)]
+#   nga_west2_record(rsn) = results/ground_motions/records/nga_west2/RSN<n>.nc  one shipped record (one job each);
 #                catalogue_nga_west2.nc gathers them.  A rule that reads named records takes
 #                record_holders(rsns) / named_record_holders(labels) instead of CATALOGUES.
 # Stage rules take `input: catalogue=CATALOGUE` (or `catalogues=CATALOGUES`) and read records with
@@ -20,9 +20,9 @@ rule build_catalogue:
     output:
         CATALOGUE,
     log:
-        "logs/ingest/build_catalogue.log",
+        "logs/ground_motions/build_catalogue.log",
     benchmark:
-        "benchmarks/ingest/build_catalogue.tsv"
+        "benchmarks/ground_motions/build_catalogue.tsv"
     priority: 20
     conda:
         ENV
@@ -30,22 +30,22 @@ rule build_catalogue:
         runtime=10,
         mem_mb=2000,
     params:
-        cfg=config_subset("ingest"),
+        cfg=config_subset("ground_motions"),
         source="fema_p695",
         code=INGEST_CODE,
     script:
-        "../scripts/ingest_catalogue.py"
+        "../scripts/ground_motions_catalogue.py"
 
 
 rule ingest_nga_west2_record:
     input:
         nga_west2_record_files,
     output:
-        "results/ingest/records/nga_west2/RSN{rsn}.nc",
+        "results/ground_motions/records/nga_west2/RSN{rsn}.nc",
     log:
-        "logs/ingest/ingest_nga_west2_record/RSN{rsn}.log",
+        "logs/ground_motions/ingest_nga_west2_record/RSN{rsn}.log",
     benchmark:
-        "benchmarks/ingest/ingest_nga_west2_record/RSN{rsn}.tsv"
+        "benchmarks/ground_motions/ingest_nga_west2_record/RSN{rsn}.tsv"
     wildcard_constraints:
         rsn=r"\d+",
     priority: 20
@@ -55,22 +55,24 @@ rule ingest_nga_west2_record:
         runtime=5,
         mem_mb=1000,
     params:
-        cfg=config_subset("ingest", drop=("ingest.sources", "ingest.fema_sets", "ingest.peer_dir")),
+        cfg=config_subset(
+            "ground_motions", drop=("ground_motions.sources", "ground_motions.fema_sets", "ground_motions.peer_dir")
+        ),
         source="nga_west2",
         code=INGEST_CODE,
     script:
-        "../scripts/ingest_catalogue.py"
+        "../scripts/ground_motions_catalogue.py"
 
 
 rule build_nga_west2_catalogue:
     input:
         records=[nga_west2_record(r) for r in NGA_WEST2_RSNS],
     output:
-        "results/ingest/catalogue_nga_west2.nc",
+        "results/ground_motions/catalogue_nga_west2.nc",
     log:
-        "logs/ingest/build_nga_west2_catalogue.log",
+        "logs/ground_motions/build_nga_west2_catalogue.log",
     benchmark:
-        "benchmarks/ingest/build_nga_west2_catalogue.tsv"
+        "benchmarks/ground_motions/build_nga_west2_catalogue.tsv"
     priority: 20
     conda:
         ENV
@@ -81,29 +83,29 @@ rule build_nga_west2_catalogue:
         cfg=config_subset(),
         code=INGEST_CODE,
     script:
-        "../scripts/ingest_gather_records.py"
+        "../scripts/ground_motions_gather_records.py"
 
 
 rule build_peer_catalogue:
     input:
         peer_input_files(),
     output:
-        "results/ingest/catalogue_peer.nc",
+        "results/ground_motions/catalogue_peer.nc",
     log:
-        "logs/ingest/build_peer_catalogue.log",
+        "logs/ground_motions/build_peer_catalogue.log",
     benchmark:
-        "benchmarks/ingest/build_peer_catalogue.tsv"
+        "benchmarks/ground_motions/build_peer_catalogue.tsv"
     conda:
         ENV
     resources:
         runtime=20,
         mem_mb=4000,
     params:
-        cfg=config_subset("ingest"),
+        cfg=config_subset("ground_motions"),
         source="peer",
         code=INGEST_CODE,
     script:
-        "../scripts/ingest_catalogue.py"
+        "../scripts/ground_motions_catalogue.py"
 
 
 _AVAILABILITY_NOTE = (
@@ -134,19 +136,19 @@ rule write_availability:
         ),
         csv="reports/ground_motions/availability.csv",
     log:
-        "logs/ingest/write_availability.log",
+        "logs/ground_motions/write_availability.log",
     benchmark:
-        "benchmarks/ingest/write_availability.tsv"
+        "benchmarks/ground_motions/write_availability.tsv"
     conda:
         ENV
     resources:
         runtime=5,
         mem_mb=2000,
     params:
-        cfg=config_subset("ingest"),
+        cfg=config_subset("ground_motions"),
         code=INGEST_CODE,
     script:
-        "../scripts/ingest_availability.py"
+        "../scripts/ground_motions_availability.py"
 
 
 rule plot_database:
@@ -157,19 +159,19 @@ rule plot_database:
             "fig_4-1", "plot_database", note="embedded FEMA P695 set instead of the thesis's 386 PEER pairs"
         ),
     log:
-        "logs/ingest/plot_database.log",
+        "logs/ground_motions/plot_database.log",
     benchmark:
-        "benchmarks/ingest/plot_database.tsv"
+        "benchmarks/ground_motions/plot_database.tsv"
     conda:
         ENV
     resources:
         runtime=5,
         mem_mb=1000,
     params:
-        cfg=config_subset("ingest"),
+        cfg=config_subset("ground_motions"),
         code=code_version("dcfpb.ground_motions.database_figure"),
     script:
-        "../scripts/ingest_database_figure.py"
+        "../scripts/ground_motions_database_figure.py"
 
 
 # Figs 4-6/4-7 show RSN 180 (El Centro Array #5, Imperial Valley), one of the NGA-West2 records
@@ -191,17 +193,17 @@ if 180 in NGA_WEST2_RSNS:
                 note="both components (C1 bold), integrated from rest without baseline correction",
             ),
         log:
-            "logs/ingest/plot_record_histories.log",
+            "logs/ground_motions/plot_record_histories.log",
         benchmark:
-            "benchmarks/ingest/plot_record_histories.tsv"
+            "benchmarks/ground_motions/plot_record_histories.tsv"
         conda:
             ENV
         resources:
             runtime=5,
             mem_mb=1000,
         params:
-            cfg=config_subset("ingest"),
+            cfg=config_subset("ground_motions"),
             rsn=180,
             code=code_version("dcfpb.ground_motions.history_figure"),
         script:
-            "../scripts/ingest_record_histories.py"
+            "../scripts/ground_motions_record_histories.py"
