@@ -57,12 +57,16 @@ directory and ``os.replace`` it, so a killed job never leaves a half-written
 output (Snakemake would otherwise treat a truncated file as up to date);
 ``atomic_directory`` does the same for a directory output.
 
-Modules: ``record`` (hashes, environment, config, the record, netCDF stamping), ``writers``
-(the atomic writers of every kind of output) and ``verify`` (reading and checking records).
+Modules: ``record`` (hashes, environment, config, the record, netCDF stamping), ``paths`` (whether an
+output may be written), ``signals`` (unfinished outputs removed on a terminating signal), ``atomic``
+(temporary file or directory renamed onto the output), ``writers`` (the stamped writers of every kind
+of output) and ``verify`` (reading and checking records).
 """
 
 from __future__ import annotations
 
+from .atomic import OutputSpaceError, atomic_directory, atomic_target
+from .paths import OutputPathError, check_distinct, check_output_path, same_file
 from .record import (
     CONFIG_SOURCE_ENV,
     LIBRARIES,
@@ -80,24 +84,9 @@ from .record import (
     sha256_file,
     stamp_dataset,
 )
+from .signals import exit_on_signal
 from .verify import VerifyResult, read_provenance, verify, verify_report
-from .writers import (
-    OutputPathError,
-    OutputSpaceError,
-    atomic_directory,
-    atomic_target,
-    check_distinct,
-    check_output_path,
-    exit_on_signal,
-    markdown_table,
-    same_file,
-    save_figure,
-    sidecar_path,
-    stamp_file,
-    write_netcdf,
-    write_table,
-    write_text,
-)
+from .writers import markdown_table, save_figure, sidecar_path, stamp_file, write_netcdf, write_table, write_text
 
 __all__ = [
     "CONFIG_SOURCE_ENV",
