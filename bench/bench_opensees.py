@@ -15,16 +15,8 @@ import argparse
 import sys
 
 from dcfpb.opensees import opensees_status
-from dcfpb.opensees.report import (
-    add_kinematics_contrast,
-    add_pendulum_nrmse,
-    load_average,
-    load_study,
-    run_study,
-    study_meta,
-    unavailable_report,
-    write_reports,
-)
+from dcfpb.opensees.outputs import load_study, unavailable_report, write_reports
+from dcfpb.opensees.study import add_kinematics_contrast, add_pendulum_nrmse, load_average, run_study, study_meta
 
 
 def main(argv=None) -> int:

@@ -31,7 +31,7 @@ rule compare_opensees:
         mem_mb=2000,
     params:
         cfg=config_subset("opensees"),
-        code=code_version("dcfpb.opensees.stage", "dcfpb.opensees.report"),
+        code=code_version("dcfpb.opensees.stage", "dcfpb.opensees.study", "dcfpb.opensees.outputs"),
     script:
         "../scripts/opensees_compare.py"
 

@@ -29,7 +29,8 @@ def compare_opensees(
     command: str = "snakemake --cores 2 reports/opensees/opensees.csv",
 ) -> list[Path]:
     """Run the comparison configured by ``cfg["opensees"]``; the written paths (needs openseespy)."""
-    from .report import load_average, run_study, study_meta, write_reports
+    from .outputs import write_reports
+    from .study import load_average, run_study, study_meta
 
     ok, reason = opensees_status()
     if not ok:
