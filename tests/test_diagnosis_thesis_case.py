@@ -8,7 +8,8 @@ from dcfpb.audit.config_schema import schema_path
 from dcfpb.audit.provenance import load_config
 from dcfpb.bearing.calibration import mu_at_points
 from dcfpb.bearing.model import BearingModel
-from dcfpb.diagnosis.studies.thesis_case import ThesisCase, _fit, case_config, measured_values
+from dcfpb.diagnosis.studies.thesis_case import ThesisCase, case_config, measured_values
+from dcfpb.diagnosis.studies.thesis_case_fit import _fit
 from dcfpb.testing_format.effects import Settings
 from dcfpb.thesis.lab_tests import load_thesis_values
 
@@ -45,7 +46,7 @@ def test_heat_partition_calibration_reaches_its_target_and_machine_friction_scal
 
 
 def test_scalar_adequacy_flags_a_value_whose_gap_survives_the_best_effect():
-    from dcfpb.diagnosis.studies.thesis_case import adequacy_scalar
+    from dcfpb.diagnosis.studies.thesis_case_fit import adequacy_scalar
 
     meas = {"a": 1.0, "b": 1.0, "c": 1.0}
     base = {"effect": "(baseline)", "a": 0.7, "b": 0.8, "c": 0.95}
@@ -84,7 +85,7 @@ def test_heat_resolution_mixes_the_two_heat_models_without_new_runs(case):
 
 
 def test_pair_search_from_another_start_lands_on_the_same_solution(case):
-    from dcfpb.diagnosis.studies.thesis_case import _fit_pair
+    from dcfpb.diagnosis.studies.thesis_case_fit import _fit_pair
 
     meas = measured_values()
     pair, targets = ("temperature", "initial_temperature"), ("mu_n_phi400", "ratio_eq_2_16")
@@ -99,7 +100,7 @@ def test_pair_search_from_another_start_lands_on_the_same_solution(case):
 
 def test_rule_entry_point_gives_the_stage_s_table():
     from dcfpb.diagnosis.stage import thesis_case
-    from dcfpb.diagnosis.studies.thesis_case import thesis_case_stage
+    from dcfpb.diagnosis.studies.thesis_case_report import thesis_case_stage
 
     cfg = load_config(["config/config.yaml"], schema=schema_path())
     cfg["diagnosis"]["thesis_case"] = {"models": ["simplified"], "pairs": False}

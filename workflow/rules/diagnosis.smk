@@ -149,7 +149,7 @@ rule write_thesis_case:
         mem_mb=1000,
     params:
         cfg=config_subset("diagnosis.thesis_case", "validation", "model"),
-        code=code_version("dcfpb.diagnosis.studies.thesis_case"),
+        code=code_version("dcfpb.diagnosis.studies.thesis_case_report"),
     script:
         "../scripts/diagnosis_thesis_case.py"
 

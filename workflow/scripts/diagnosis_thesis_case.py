@@ -2,7 +2,7 @@
 
 from dcfpb.audit.pipeline import script_logging
 from dcfpb.audit.provenance import write_table, write_text
-from dcfpb.diagnosis.studies.thesis_case import thesis_case_stage
+from dcfpb.diagnosis.studies.thesis_case_report import thesis_case_stage
 
 with script_logging(snakemake) as log:
     cfg = snakemake.params.cfg

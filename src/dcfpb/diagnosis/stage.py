@@ -297,7 +297,8 @@ def bench_markdown(rows: pd.DataFrame, summary: dict, conf: pd.DataFrame) -> str
 
 def thesis_case(cfg, log=LOG, workers: int = 1):
     """(result dict, Markdown, table DataFrame) of the real case (its models on ``workers`` processes)."""
-    from .studies.thesis_case import run_thesis_case, thesis_case_markdown
+    from .studies.thesis_case_fit import run_thesis_case
+    from .studies.thesis_case_report import thesis_case_markdown
 
     t = _d(cfg)["thesis_case"]
     res = run_thesis_case(
