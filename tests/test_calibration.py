@@ -3,19 +3,11 @@
 import numpy as np
 import pytest
 
-from dcfpb.bearing.calibration import (
-    THESIS_MU0_CSV,
-    model_for_mu_n,
-    mu0_for_mu_n,
-    mu0_from_mu_n,
-    mu0_source_from_config,
-    mu_at_points,
-    mu_n_from_mu0,
-    thesis_mu0,
-    thesis_mu0_points,
-)
+from dcfpb.bearing.calibration import mu0_from_mu_n, mu_at_points, mu_n_from_mu0
 from dcfpb.bearing.model import BearingModel
+from dcfpb.bearing.mu0_source import model_for_mu_n, mu0_for_mu_n, mu0_source_from_config
 from dcfpb.bearing.protocols import period_for_velocity, sine_protocol, zero_points
+from dcfpb.bearing.published_mu0 import THESIS_MU0_CSV, thesis_mu0, thesis_mu0_points
 
 
 def test_t05_protocol_points():

@@ -29,18 +29,18 @@
 # both, each record simulated once): the present records of the class's thesis table (Tables 4-2..4-6)
 # or the class members of the ingest catalogues (CATALOGUES), unscaled; an empty class stays empty.  Bearing: spectra.phi_mm
 # (100 mm) with pressure / T0 / dt of the shared `model` section; mu0 per mu_n from `friction.mu0_source`
-# (dcfpb.bearing.calibration.mu0_for_mu_n: the thesis's published points, or our T05 calibration).
+# (dcfpb.bearing.mu0_source.mu0_for_mu_n: the thesis's published points, or our T05 calibration).
 #
 # priority: the chain catalogues -> mu0 -> period cubes -> selection grid -> Table 4-10 -> designs is the run's
 # critical path: its jobs start first, the diagnosis benchmark's jobs next, the short jobs fill the other core.
 
-from dcfpb.bearing.calibration import THESIS_MU0_CSV
+from dcfpb.bearing.published_mu0 import THESIS_MU0_CSV
 from dcfpb.spectra.config import design_options, spectra_options
 
 SPECTRA_OPT = spectra_options(config)
 SPECTRA_CODE = code_version("dcfpb.spectra")
 # the cells' code: the kernels and the cube, not the tables and figures that read it
-MU0_CODE = code_version("dcfpb.spectra.friction_table", "dcfpb.bearing.calibration", "dcfpb.spectra.config")
+MU0_CODE = code_version("dcfpb.spectra.friction_table", "dcfpb.bearing.mu0_source", "dcfpb.spectra.config")
 PERIOD_CODE = code_version("dcfpb.spectra.periods", "dcfpb.spectra.friction_table")
 GATHER_CODE = code_version("dcfpb.spectra.gather")
 SPECTRA_CUBE = "results/spectra/spectra.nc"

@@ -2,7 +2,7 @@
 
 from dcfpb.audit.pipeline import script_logging
 from dcfpb.audit.provenance import stamp_dataset, write_netcdf
-from dcfpb.bearing.calibration import mu0_source_from_config
+from dcfpb.bearing.mu0_source import mu0_source_from_config
 from dcfpb.spectra.config import grid_from_config, spectra_options
 from dcfpb.spectra.friction_table import mu0_table
 

@@ -9,7 +9,7 @@ import xarray as xr
 
 from dcfpb.audit.pipeline import script_logging
 from dcfpb.audit.provenance import stamp_dataset, write_netcdf
-from dcfpb.bearing.calibration import mu0_source_of
+from dcfpb.bearing.mu0_source import mu0_source_of
 from dcfpb.spectra.friction_table import with_mu0_source
 from dcfpb.spectra.periods import simulate_period
 

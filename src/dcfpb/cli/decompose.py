@@ -132,7 +132,7 @@ def _bearing(args):
     if law_file is not None:
         mu0_info.update(law=law.name, law_file=law_file.path, law_sha256=law_file.sha256)
     if args.mu_n is not None:
-        from ..bearing.calibration import mu0_for_mu_n
+        from ..bearing.mu0_source import mu0_for_mu_n
 
         source = args.mu0_source or "thesis"
         try:

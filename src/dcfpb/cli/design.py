@@ -12,7 +12,7 @@ import sys
 from pathlib import Path
 
 from ..audit.provenance.attributes import required_attr
-from ..bearing.calibration import mu0_source_of
+from ..bearing.mu0_source import mu0_source_of
 from . import UserError
 
 DEFAULT_SPECTRA = "results/spectra/spectra.nc"

@@ -218,7 +218,7 @@ def _bounded(args) -> tuple:
 
 def build_model(args):
     """(BearingModel, JSON fields saying where mu0 came from: --mu0, the default 0.075, or --mu-n via
-    ``dcfpb.bearing.calibration.mu0_for_mu_n`` with --mu0-source, and whether the thesis value was extrapolated)."""
+    ``dcfpb.bearing.mu0_source.mu0_for_mu_n`` with --mu0-source, and whether the thesis value was extrapolated)."""
     from ..bearing.bounds import BoundError, check_geometry, check_monitor_points
     from ..bearing.model import BearingModel, radius_from_period
 
@@ -272,7 +272,7 @@ def build_model(args):
             }
         given = {"mu0_source": "given" if args.mu0 is not None else "default"}
         return BearingModel(mu0=SPECIMEN.mu0 if args.mu0 is None else args.mu0, **kw), given
-    from ..bearing.calibration import mu0_for_mu_n
+    from ..bearing.mu0_source import mu0_for_mu_n
 
     source = args.mu0_source or "thesis"
     try:

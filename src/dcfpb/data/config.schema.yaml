@@ -91,7 +91,7 @@ properties:
 
   friction:
     description: >-
-      mu_n -> mu0 of every bearing labelled by mu_n (dcfpb.calibration.mu0_for_mu_n); read only by the
+      mu_n -> mu0 of every bearing labelled by mu_n (dcfpb.bearing.mu0_source.mu0_for_mu_n); read only by the
       rules that make this conversion (spectra mu0 table, Appendix B), so a change reruns exactly them
       and what depends on them.
     type: object

@@ -3,7 +3,7 @@
 mu_n 0.045, Tb 6 s, 60 MPa, phi 100 and 400 mm, unscaled records: max contact temperature under
 C1 alone (1D) and under C1 + C2 (2D), input energy, orbit, and the cumulated contact area
 (``cumulated_contact_area_mm2``) that can make 2D cooler than 1D.  mu0 per slider from
-``dcfpb.bearing.calibration.mu0_for_mu_n``: the thesis's published points (phi100: Table 4-9, mu_n 0.045
+``dcfpb.bearing.mu0_source.mu0_for_mu_n``: the thesis's published points (phi100: Table 4-9, mu_n 0.045
 -> mu0 0.072; phi400: section 2.4.4's ratio 0.075/0.043, extrapolated) or our T05 calibration;
 Table B-1 shows the temperatures with both.
 
@@ -20,9 +20,9 @@ import pandas as pd
 import xarray as xr
 
 from ..audit.provenance.attributes import required_attr
-from ..bearing.calibration import MU0_SOURCES, model_for_mu_n, mu0_for_mu_n, mu0_source_of
 from ..bearing.constants import DT_S
 from ..bearing.model import BearingModel, radius_from_period
+from ..bearing.mu0_source import MU0_SOURCES, model_for_mu_n, mu0_for_mu_n, mu0_source_of
 from ..bearing.simulate import simulate_sdof
 from ..thesis import tables as thesis_tables
 from .appendix_a import WITHHELD, _stack, _subsample, delivered_energy
@@ -106,7 +106,7 @@ def appendix_b_bearing(
     phi_mm: float, mu_n: float, Tb_s: float, model: str, base: BearingModel, mu0_source: str = "thesis", **grid
 ) -> BearingModel:
     """Bearing of Appendix B: slider phi_mm, Rs from Tb (eq 4-2), mu0 for mu_n from ``mu0_source``
-    (``dcfpb.bearing.calibration.mu0_for_mu_n``: thesis points of Table 4-9 / section 2.4.4, or T05 calibration)."""
+    (``dcfpb.bearing.mu0_source.mu0_for_mu_n``: thesis points of Table 4-9 / section 2.4.4, or T05 calibration)."""
     kw = {k: v for k, v in grid.items() if v is not None}
     return model_for_mu_n(
         mu_n,

@@ -15,7 +15,7 @@ import xarray as xr
 
 from ..audit.provenance.attributes import required_attr
 from ..bearing.bearing_config import bearing_from_config
-from ..bearing.calibration import mu0_source_from_config, mu0_source_of
+from ..bearing.mu0_source import mu0_source_from_config, mu0_source_of
 from .appendix_a import duration_temperature_correlation, plot_fig_a_1, run_appendix_a, table_a_1
 from .appendix_b import plot_appendix_b, run_appendix_b, table_b_1
 from .study import (

@@ -15,7 +15,7 @@ d. the 2D amplification d_2D/d_1D, a_2D/a_1D at the optimum (Figs 4-16..4-20).
 
 The bearing to specify is (Tb, mu_n) plus the mu0 the spectra were run with for that mu_n:
 each cell reports it, with the cube's ``mu0_source`` (thesis points or T05 calibration,
-``dcfpb.bearing.calibration.mu0_for_mu_n``) and whether the thesis value was extrapolated.
+``dcfpb.bearing.mu0_source.mu0_for_mu_n``) and whether the thesis value was extrapolated.
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ import numpy as np
 import xarray as xr
 
 from ..audit.provenance.attributes import required_attr
-from ..bearing.calibration import mu0_source_of
+from ..bearing.mu0_source import mu0_source_of
 from ..spectra.grid import within_limits
 from ..spectra.selection import RULE, select_optimum
 

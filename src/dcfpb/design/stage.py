@@ -13,7 +13,7 @@ import pandas as pd
 import xarray as xr
 
 from ..audit.precision import published_json
-from ..bearing.calibration import mu0_source_of
+from ..bearing.mu0_source import mu0_source_of
 from ..spectra.config import design_options, spectra_options
 from ..spectra.fine_selection import source_slice
 from ..spectra.plots import plot_magnitude_effect, plot_optima

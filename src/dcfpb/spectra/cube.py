@@ -8,7 +8,7 @@
 * ``T_max_c(...)``: max contact temperature of the run;
 * ``d_txy_mm``, ``a_txy_g`` ``(record, mu_n, Tb_s, model)``: the eta_T run (C1 with
   the 2D temperature history, section 3.5.3);
-* ``mu0(mu_n, model)`` of the table's ``mu0_source`` (attribute; ``dcfpb.bearing.calibration.mu0_for_mu_n``)
+* ``mu0(mu_n, model)`` of the table's ``mu0_source`` (attribute; ``dcfpb.bearing.mu0_source.mu0_for_mu_n``)
   with ``mu0_extrapolated(mu_n)``, ``Rs_mm(Tb_s)``, record metadata (``cls`` = class by our
   classifier, ``thesis_cls`` = class whose thesis table lists the record, M, Rjb, Tp, ...) as coordinates,
   and per class ``n_records`` (classified), ``n_records_thesis_tables``, ``n_thesis_table`` (listed),
@@ -29,9 +29,9 @@ import numpy as np
 import xarray as xr
 
 from ..audit.provenance.attributes import required_attr
-from ..bearing.calibration import mu0_source_of
 from ..bearing.law_file import law_record, resolve_law
 from ..bearing.model import BearingModel
+from ..bearing.mu0_source import mu0_source_of
 from ..ground_motions.catalogue import RECORD_FIELDS
 from . import batch as B
 from .friction_table import mu0_table

@@ -15,7 +15,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import xarray as xr
 
-from ..bearing.calibration import mu0_source_from_config, mu0_source_of
+from ..bearing.mu0_source import mu0_source_from_config, mu0_source_of
 from .config import design_options, grid_from_config, spectra_options
 from .fine_selection import (
     FineRuns,

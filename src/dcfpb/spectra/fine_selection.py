@@ -28,8 +28,8 @@ import logging
 import numpy as np
 import xarray as xr
 
-from ..bearing.calibration import MU0_SOURCES
 from ..bearing.law_file import law_record, resolve_law
+from ..bearing.mu0_source import MU0_SOURCES
 from . import batch as B
 from .cube import compute_spectra
 from .friction_table import with_mu0_source

@@ -1,6 +1,6 @@
 """mu_n -> mu0 of the spectra bearings (Table 4-7 analogue, section 4.3, eq 4-1).
 
-mu0 is found once per config by ``dcfpb.bearing.calibration.mu0_for_mu_n`` and reused
+mu0 is found once per config by ``dcfpb.bearing.mu0_source.mu0_for_mu_n`` and reused
 for every Tb and record.  Both sources are always tabulated, so the tables can
 show them side by side: "thesis" (the published points of Table 4-9's mu0 row,
 interpolated between them, the end segment extended and flagged beyond them)
@@ -14,8 +14,9 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from ..bearing.calibration import MU0_SOURCES, mu0_for_mu_n, mu_n_from_mu0
+from ..bearing.calibration import mu_n_from_mu0
 from ..bearing.model import BearingModel
+from ..bearing.mu0_source import MU0_SOURCES, mu0_for_mu_n
 from .grid import SpectraGrid
 
 CALIBRATIONS = ("per_model", "simplified")

@@ -11,8 +11,8 @@ import numpy as np
 import xarray as xr
 
 from ..audit.provenance.attributes import required_attr
-from ..bearing.calibration import mu0_source_of
 from ..bearing.intensity import displacement_mm
+from ..bearing.mu0_source import mu0_source_of
 from ..bearing.simulate import simulate_orbit, simulate_sdof
 from ..bearing.t05 import mu_n_of_points, t05_bearing, t05_protocol
 from .cube import bearing

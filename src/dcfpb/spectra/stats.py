@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from ..bearing.calibration import mu0_source_of
+from ..bearing.mu0_source import mu0_source_of
 from .grid import displacement_limits_mm
 
 VARIABLES = {

@@ -9,8 +9,8 @@ import pandas as pd
 import xarray as xr
 
 from ..audit.provenance.attributes import required_attr
-from ..bearing.calibration import mu0_source_of
 from ..bearing.model import radius_from_period
+from ..bearing.mu0_source import mu0_source_of
 from ..thesis import tables as thesis_tables
 from .grid import radius_from_period_thesis, vertical_limit_ratio, within_limits
 from .selection import RULE, fine_optimum, select_optimum
@@ -23,7 +23,7 @@ THESIS_TABLE_4_10 = thesis_tables.table_4_10(TABLE_4_10_COLUMNS)
 
 
 MU0_SOURCE_SUFFIX = {"thesis": "thesis_mu0", "calibrated": "calibrated_mu0"}
-"""Column suffix of our values with mu0 from each source (``dcfpb.bearing.calibration.MU0_SOURCES``);
+"""Column suffix of our values with mu0 from each source (``dcfpb.bearing.mu0_source.MU0_SOURCES``);
 ``_thesis`` alone marks a value printed by the thesis."""
 
 

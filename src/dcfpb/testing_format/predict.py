@@ -26,9 +26,9 @@ from scipy.signal import savgol_filter
 
 from ..bearing import kernels as K
 from ..bearing.bounds import check_steps
-from ..bearing.calibration import model_for_mu_n
 from ..bearing.heat import contact_side_mm
 from ..bearing.model import BearingModel
+from ..bearing.mu0_source import model_for_mu_n
 from ..bearing.simulate import orbit_history
 from ..thesis import SPECIMEN
 from .baseline import Baseline

@@ -21,10 +21,10 @@ from scipy.optimize import brentq, minimize_scalar
 
 from ... import thesis
 from ...bearing import kernels as K
-from ...bearing.calibration import thesis_mu0_points
 from ...bearing.constants import DT_S
 from ...bearing.friction import mu as friction_mu
 from ...bearing.model import BearingModel, radius_from_period
+from ...bearing.published_mu0 import thesis_mu0_points
 from ...bearing.simulate import simulate_sdof
 from ...bearing.t05 import t05_bearing, t05_protocol
 from ...ground_motions.record import load_record, scale_to_pgv
