@@ -4,6 +4,10 @@
 # This file must be included LAST in the Snakefile: it closes the output registry that the stage
 # files fill with register_output()/thesis_figure()/thesis_table()/register_extra_output().
 
+import json
+
+from snakemake.exceptions import WorkflowError
+
 for _item, _reg in {**THESIS_OUTPUTS, **EXTRA_OUTPUTS}.items():
     if _reg.get("skipped"):
         continue

@@ -11,6 +11,8 @@
 # Records: looked up in the ground-motion catalogues, then in the embedded FEMA P695 set (the thesis
 # records are fixed); TSD/TIM (JMA) and records in no source are reported as unavailable.
 
+from pathlib import Path
+
 from dcfpb.validation.figure_list import CH2_FIGURES, CH3_FIGURES
 from dcfpb.validation.figure_list import output_key as _fig_key
 

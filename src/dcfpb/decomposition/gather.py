@@ -9,7 +9,7 @@ from collections.abc import Sequence
 
 import xarray as xr
 
-from ..ground_motions.chunks import join_chunks
+from ..ground_motions.chunks import in_record_order, join_chunks
 
 
 def empty_chunk(chunk: int, n_chunks: int) -> xr.Dataset:
@@ -25,13 +25,7 @@ def gather_database(parts: Sequence[xr.Dataset], order: Sequence[int]) -> xr.Dat
     if not runs:
         raise ValueError("decomposition database: no record passes the section 3.7.1 filters in any chunk")
     ds = join_chunks(runs, "record", "decomposition database chunks do not fit together (same bearings expected)")
-    have, want = ds["record"].values.tolist(), [int(r) for r in order]
-    if sorted(have) != sorted(want):
-        raise ValueError(
-            f"decomposition database chunks hold RSN {sorted(set(have) ^ set(want))} that the catalogues' selection "
-            "does not (or the other way round), or a record twice: rerun the chunks"
-        )
-    ds = ds.sel(record=want)
+    ds = in_record_order(ds, order, "decomposition database chunks", "the catalogues' selection")
     ds.attrs = {k: v for k, v in runs[0].attrs.items() if k not in ("history", "record_chunk")}
-    ds.attrs["n_records"] = len(want)
+    ds.attrs["n_records"] = ds.sizes["record"]
     return ds

@@ -10,7 +10,7 @@ from collections.abc import Sequence
 
 import xarray as xr
 
-from ..ground_motions.chunks import join_chunks
+from ..ground_motions.chunks import in_record_order, join_chunks
 from .selection_tally import TALLY, summed_tallies, with_totals
 
 _SUMMED = ("n_jobs", "n_runs", "runtime_s", "total_time_s")
@@ -95,13 +95,7 @@ def _index_records(parts: Sequence[xr.Dataset], index: xr.Dataset, what: str, al
 def _in_index_order(ds: xr.Dataset, index: xr.Dataset, what: str) -> xr.Dataset:
     """``ds`` (chunks joined along record) in the record order of ``index``; ValueError unless it holds each record
     of the index once, with the index's classes."""
-    have, want = ds["record"].values.tolist(), index["record"].values.tolist()
-    if sorted(have) != sorted(want):
-        raise ValueError(
-            f"{what} hold RSN {sorted(set(have) ^ set(want))} that the record index does not (or the other "
-            "way round), or a record twice: rerun the chunks"
-        )
-    ds = ds.sel(record=want)
+    ds = in_record_order(ds, index["record"].values, what, "the record index")
     for coord in ("cls", "thesis_cls"):
         if ds[coord].values.tolist() != index[coord].values.tolist():
             raise ValueError(f"{what}: '{coord}' of the records differs from the record index: rerun them")

@@ -82,11 +82,12 @@ from .record import (
     netcdf_content_sha256,
     provenance_record,
     sha256_file,
+    sidecar_path,
     stamp_dataset,
 )
 from .signals import exit_on_signal
 from .verify import VerifyResult, read_provenance, verify, verify_report
-from .writers import markdown_table, save_figure, sidecar_path, stamp_file, write_netcdf, write_table, write_text
+from .writers import markdown_table, save_figure, stamp_file, write_netcdf, write_table, write_text
 
 __all__ = [
     "CONFIG_SOURCE_ENV",

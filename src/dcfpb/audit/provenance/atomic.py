@@ -166,9 +166,6 @@ def atomic_target(path: str | os.PathLike, mode: str | None = None, ready=None):
         raise
 
 
-_atomic_target = atomic_target
-
-
 def _replace_directory(tmp: Path, path: Path) -> None:
     """Put the finished directory ``tmp`` in the place of ``path`` (absent, empty, or a whole earlier output)."""
     import shutil

@@ -18,6 +18,14 @@ import dcfpb
 
 PREFIX = "dcfpb_"
 SIDECAR_SUFFIX = ".provenance.json"
+
+
+def sidecar_path(path: str | os.PathLike) -> Path:
+    """``<path>.provenance.json``: the provenance record of a file that cannot carry its own."""
+    p = Path(path)
+    return p.with_name(p.name + SIDECAR_SUFFIX)
+
+
 LIBRARIES = (
     "numpy",
     "numba",

@@ -22,8 +22,8 @@ from .record import (
     netcdf_content_sha256,
     open_regular,
     sha256_file,
+    sidecar_path,
 )
-from .writers import sidecar_path
 
 
 # --------------------------------------------------------------------------- reading / verifying

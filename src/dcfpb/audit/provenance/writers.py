@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from .atomic import atomic_target
-from .record import PREFIX, SIDECAR_SUFFIX, netcdf_content_sha256, provenance_record, sha256_file
+from .record import PREFIX, netcdf_content_sha256, provenance_record, sha256_file, sidecar_path
 
 
 def _hash_into(rec: dict, key: str):
@@ -25,12 +25,6 @@ def _write_sidecar(path: Path, rec: Mapping[str, Any]) -> None:
     with atomic_target(sidecar_path(path), "w") as fh:
         json.dump(rec, fh, indent=2, sort_keys=True)
         fh.write("\n")
-
-
-def sidecar_path(path: str | os.PathLike) -> Path:
-    """``<path>.provenance.json``."""
-    p = Path(path)
-    return p.with_name(p.name + SIDECAR_SUFFIX)
 
 
 def write_netcdf(ds, path: str | os.PathLike, writer=None, **to_netcdf_kwargs) -> Path:
