@@ -137,7 +137,7 @@ def run_study(n: int, n0: int, cores: int, dag: str, keep: bool) -> dict:
         chunks = max(4, -(-n // RECORDS_PER_CHUNK))
         (wd / "config/scale.yaml").write_text(
             "ground_motions:\n  sources: [fema_p695, nga_west2, peer]\n  peer_dir: data/raw/peer_scaled\n"
-            f"spectra:\n  record_chunks: {chunks}\n"
+            f"  peer_chunks: {chunks}\nspectra:\n  record_chunks: {chunks}\n"
             f"decomposition:\n  database:\n    record_chunks: {chunks}\n",
             encoding="utf-8",
         )

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -78,3 +80,43 @@ def test_one_record_catalogues_gather_into_the_catalogue_built_at_once(tmp_path)
     other = build_catalogue([_pair(9, 300, 4)], {**cfg, "pgd_baseline": "linear_velocity"}, {"source": "test"})
     with pytest.raises(GroundMotionInputError, match="pgd_baseline"):
         merge_catalogues([*parts, other])
+
+
+def _peer_folder(tmp_path, rsns):
+    """A PEER folder of ``rsns``, each the synthetic fixture pair (tests/data) under its own RSN."""
+    import shutil
+
+    data = Path(__file__).parent / "data"
+    folder = tmp_path / "peer"
+    folder.mkdir()
+    for f in ("SYNTH990001_A.AT2", "SYNTH990001_B.AT2"):
+        shutil.copy(data / f, folder / f)
+    head, row = (data / "synthetic_metadata.csv").read_text(encoding="utf-8").splitlines()[:2]
+    rows = [row.replace("990001,", f"{rsn},", 1) for rsn in rsns]
+    (folder / "metadata.csv").write_text("\n".join([head, *rows]) + "\n", encoding="utf-8")
+    return folder
+
+
+def test_peer_records_read_by_chunk_gather_to_the_catalogue_read_at_once(tmp_path):
+    """Each PEER record is read by exactly one chunk job; the chunks' catalogues merge to the one-job catalogue."""
+    from dcfpb.ground_motions.peer import record_numbers
+    from dcfpb.ground_motions.stage import build_source
+
+    rsns = [990001, 990002, 990003, 990004, 990005]
+    cfg = {"peer_dir": str(_peer_folder(tmp_path, rsns))}
+    whole = build_source(cfg, "peer")
+    assert record_numbers(cfg["peer_dir"], "metadata.csv", {"strike slip": "SS"}) == rsns
+    n = 3
+    parts = [build_source(cfg, "peer", chunk=(c, n)) for c in range(n)]
+    held = [set(p["record"].values.tolist()) for p in parts]
+    assert sorted(r for h in held for r in h) == rsns and sum(map(bool, held)) > 1  # each in one chunk only
+    assert all(h == {r for r in rsns if record_chunk(r, n) == c} for c, h in enumerate(held))
+    gathered = merge_catalogues([p for p in parts if p.sizes["record"]])
+    xr.testing.assert_identical(gathered.drop_attrs(), whole.drop_attrs())
+
+
+def test_a_chunk_is_read_for_the_peer_source_only():
+    from dcfpb.ground_motions.stage import build_source
+
+    with pytest.raises(GroundMotionInputError, match="not per chunk"):
+        build_source({}, "fema_p695", chunk=(0, 2))

@@ -8,6 +8,8 @@
 #   nga_west2_record(rsn) = results/ground_motions/records/nga_west2/RSN<n>.nc  one shipped record (one job each);
 #                catalogue_nga_west2.nc gathers them.  A rule that reads named records takes
 #                record_holders(rsns) / named_record_holders(labels) instead of CATALOGUES.
+#   peer_chunk(c) = results/ground_motions/records/peer/chunk_<c>.nc  the PEER records of record chunk c of
+#                ground_motions.peer_chunks (a hash of the RSN; one job each); catalogue_peer.nc gathers them.
 # Stage rules take `input: catalogue=CATALOGUE` (or `catalogues=CATALOGUES`) and read records with
 # dcfpb.ground_motions.load_record(rsn, catalogue_nc).  Classes with no record (LD in FEMA P695)
 # stay empty: report them, never fake them.
@@ -86,26 +88,52 @@ rule build_nga_west2_catalogue:
         "../scripts/ground_motions_gather_records.py"
 
 
-rule build_peer_catalogue:
+rule ingest_peer_chunk:
     input:
         peer_input_files(),
+    output:
+        "results/ground_motions/records/peer/chunk_{chunk}.nc",
+    log:
+        "logs/ground_motions/ingest_peer_chunk/chunk_{chunk}.log",
+    benchmark:
+        "benchmarks/ground_motions/ingest_peer_chunk/chunk_{chunk}.tsv"
+    wildcard_constraints:
+        chunk=r"\d+",
+    priority: 20
+    conda:
+        ENV
+    resources:
+        runtime=10,
+        mem_mb=2000,
+    params:
+        cfg=config_subset("ground_motions", drop=("ground_motions.sources", "ground_motions.fema_sets")),
+        n_chunks=config["ground_motions"]["peer_chunks"],
+        source="peer",
+        code=INGEST_CODE,
+    script:
+        "../scripts/ground_motions_catalogue.py"
+
+
+rule build_peer_catalogue:
+    input:
+        records=[peer_chunk(c) for c in PEER_CHUNKS],
     output:
         "results/ground_motions/catalogue_peer.nc",
     log:
         "logs/ground_motions/build_peer_catalogue.log",
     benchmark:
         "benchmarks/ground_motions/build_peer_catalogue.tsv"
+    priority: 20
     conda:
         ENV
     resources:
         runtime=20,
         mem_mb=4000,
     params:
-        cfg=config_subset("ground_motions"),
-        source="peer",
+        cfg=config_subset(),
         code=INGEST_CODE,
     script:
-        "../scripts/ground_motions_catalogue.py"
+        "../scripts/ground_motions_gather_records.py"
 
 
 _AVAILABILITY_NOTE = (

@@ -1,4 +1,5 @@
-"""Rule build_nga_west2_catalogue: the shipped NGA-West2 records' one-record catalogues gathered into one."""
+"""Rules build_nga_west2_catalogue / build_peer_catalogue: the one-record catalogues of the shipped NGA-West2
+records, or the chunk catalogues of the PEER records, gathered into one catalogue of the source."""
 
 from dcfpb.audit.pipeline import script_logging
 from dcfpb.audit.provenance import stamp_dataset, write_netcdf
@@ -14,7 +15,7 @@ with script_logging(snakemake) as log:
         snakemake.rule,
         snakemake.params.cfg,
         list(snakemake.input),
-        action=f"gathered {len(parts)} one-record catalogues",
+        action=f"gathered {len(parts)} catalogues of one source",
         output=snakemake.output[0],
     )
     write_netcdf(ds, snakemake.output[0], writer=write_catalogue)

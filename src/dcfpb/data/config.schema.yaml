@@ -140,6 +140,8 @@ properties:
                       description: "metadata CSV, relative to peer_dir unless absolute; used when present"}
       peer_apply_scale_factor: {type: boolean, default: false,
                                 description: "multiply each PEER record by its download's Scale Factor (false: records as recorded)"}
+      peer_chunks: {type: integer, minimum: 1, maximum: 4096, default: 4,
+                    description: "jobs the PEER records are read in (a record's chunk is a hash of its RSN, so a new record moves no other one)"}
       thesis_tables_dir: {type: string, default: src/dcfpb/data/thesis, description: "folder of thesis_table_*.csv (package data of dcfpb.thesis)"}
       filters:
         type: object

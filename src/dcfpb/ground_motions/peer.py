@@ -86,18 +86,8 @@ def input_files(peer_dir: str | Path, metadata_csv: str | Path) -> list[Path]:
     return [metadata_path(peer_dir, metadata_csv), Path(peer_dir)]
 
 
-def load_peer_pairs(
-    peer_dir: str | Path, metadata_csv: str | Path, mechanisms: dict[str, str], apply_scale_factor: bool = False
-) -> list[RawPair]:
-    """Every record at ``peer_dir``: from ``metadata_csv`` (relative to peer_dir unless absolute) if it
-    exists, else from the PEER downloads (``_SearchResults.csv`` + AT2, folders or zips) found there."""
-    peer_dir = Path(peer_dir)
-    csv_path = metadata_path(peer_dir, metadata_csv)
-    known = {normalise_mechanism(k) for k in mechanisms}
-    if csv_path.is_file() or not peer_dir.exists():
-        rows = read_metadata_csv(csv_path, known)
-        folder = Download(label=str(csv_path), text="", folder=peer_dir)
-        return [_load_pair(folder.read, folder.where, str(csv_path), line, row, csv_path.name) for line, row in rows]
+def _downloads(peer_dir: Path, csv_path: Path) -> list[Download]:
+    """The PEER downloads at ``peer_dir``; GroundMotionInputError when there are none (and no metadata CSV)."""
     downloads = find_downloads(peer_dir)
     if not downloads:
         raise GroundMotionInputError(
@@ -105,9 +95,47 @@ def load_peer_pairs(
             f"the .zip) and metadata CSV not found ({csv_path.name}): expected one of "
             f"them (see data/raw/peer/README.md)"
         )
+    return downloads
+
+
+def record_numbers(peer_dir: str | Path, metadata_csv: str | Path, mechanisms: dict[str, str]) -> list[int]:
+    """The RSNs ``load_peer_pairs`` would read, from the validated metadata rows alone (no AT2 file is read)."""
+    peer_dir = Path(peer_dir)
+    csv_path = metadata_path(peer_dir, metadata_csv)
+    known = {normalise_mechanism(k) for k in mechanisms}
+    if csv_path.is_file() or not peer_dir.exists():
+        return [values["RSN"] for _, values in read_metadata_csv(csv_path, known)]
+    rows = download_rows(_downloads(peer_dir, csv_path))
+    return [_row_values(d.label, line, row, known, labels=LABELS)["RSN"] for d, line, row in rows]
+
+
+def load_peer_pairs(
+    peer_dir: str | Path,
+    metadata_csv: str | Path,
+    mechanisms: dict[str, str],
+    apply_scale_factor: bool = False,
+    keep=None,
+) -> list[RawPair]:
+    """Every record at ``peer_dir``: from ``metadata_csv`` (relative to peer_dir unless absolute) if it
+    exists, else from the PEER downloads (``_SearchResults.csv`` + AT2, folders or zips) found there.
+    ``keep(rsn)``: read only the records it accepts (a record chunk); every row is validated all the same."""
+    peer_dir = Path(peer_dir)
+    csv_path = metadata_path(peer_dir, metadata_csv)
+    known = {normalise_mechanism(k) for k in mechanisms}
+    wanted = (lambda rsn: True) if keep is None else keep
+    if csv_path.is_file() or not peer_dir.exists():
+        rows = read_metadata_csv(csv_path, known)
+        folder = Download(label=str(csv_path), text="", folder=peer_dir)
+        return [
+            _load_pair(folder.read, folder.where, str(csv_path), line, row, csv_path.name)
+            for line, row in rows
+            if wanted(row["RSN"])
+        ]
     pairs = []
-    for d, line, row in download_rows(downloads):
+    for d, line, row in download_rows(_downloads(peer_dir, csv_path)):
         values = _row_values(d.label, line, row, known, labels=LABELS)
+        if not wanted(values["RSN"]):
+            continue
         pair = _load_pair(d.read, d.where, d.label, line, values, d.name, labels=LABELS)
         pair.meta["peer_scale_factor"] = values["scale_factor"]
         if apply_scale_factor and values["scale_factor"] == values["scale_factor"]:

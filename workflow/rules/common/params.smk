@@ -11,7 +11,7 @@ from dcfpb.audit.code_hash import code_version as _dcfpb_code_version
 PRESENTATION = ("spectra.plot_Tb_s", "spectra.plot_mu_n", "spectra.fig_4_2_mu_n")
 # Keys that only say how the work is split into jobs: a whole section given to config_subset leaves them out,
 # so that only the rules that name them ("section.key") rerun when they change.
-SCHEDULING = ("spectra.record_chunks", "decomposition.database.record_chunks")
+SCHEDULING = ("spectra.record_chunks", "decomposition.database.record_chunks", "ground_motions.peer_chunks")
 
 
 def config_subset(*sections, drop=()):

@@ -80,6 +80,31 @@ def nga_west2_record_files(wildcards):
     return [str(f) for f in input_files(cfg["nga_west2_dir"], cfg["thesis_tables_dir"], [int(wildcards.rsn)])]
 
 
+def peer_chunk(chunk):
+    """The catalogue of the PEER records of record chunk ``chunk`` (``ground_motions.peer_chunks``)."""
+    return f"results/ground_motions/records/peer/chunk_{int(chunk)}.nc"
+
+
+def peer_chunks():
+    """The PEER record chunks that hold a record, from the validated metadata rows (no AT2 file is read):
+    a PEER folder that cannot be read stops the workflow here, before any job runs."""
+    if "peer" not in config["ground_motions"]["sources"]:
+        return []
+    from dcfpb.ground_motions.chunks import record_chunk
+    from dcfpb.ground_motions.errors import GroundMotionInputError
+    from dcfpb.ground_motions.peer import record_numbers
+
+    cfg = config["ground_motions"]
+    try:
+        rsns = record_numbers(cfg["peer_dir"], cfg["peer_metadata"], cfg["mechanism_classes"])
+    except GroundMotionInputError as exc:
+        raise WorkflowError(f"ValidationError: ground_motions.peer_dir: {exc}") from None
+    return sorted({record_chunk(r, cfg["peer_chunks"]) for r in rsns})
+
+
+PEER_CHUNKS = peer_chunks()
+
+
 def record_holders(rsns):
     """The catalogues a job looks up records ``rsns`` in, first holder first (as CATALOGUES): the embedded
     FEMA P695 set, the one-record files of those that are shipped NGA-West2 records, the PEER catalogue."""
