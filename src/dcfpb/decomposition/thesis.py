@@ -11,6 +11,7 @@ import numpy as np
 import pandas as pd
 
 from .. import thesis as thesis_data
+from ..audit.provenance.attributes import required_attr
 
 
 def _where(row: dict) -> str:
@@ -38,8 +39,8 @@ key -> (thesis value, where, (quantity, grouping, group))."""
 def record_set_note(set_ds) -> str:
     """'present: IVD, NCC; unavailable: JKB (RSN 1106), TSD' from a ``run_record_set`` dataset."""
     present = ", ".join(str(v) for v in set_ds["label"].values)
-    labels = [x for x in str(set_ds.attrs.get("unavailable_labels", "")).split(",") if x]
-    rsns = str(set_ds.attrs.get("unavailable_rsns", "")).split(",")
+    labels = [x for x in str(required_attr(set_ds, "unavailable_labels", "labels not found")).split(",") if x]
+    rsns = str(required_attr(set_ds, "unavailable_rsns", "their RSNs")).split(",")
     padded = rsns + [""] * len(labels)
     missing = [f"{lab} (RSN {rsn})" if rsn else lab for lab, rsn in zip(labels, padded, strict=False)]
     return f"present: {present}; unavailable: {', '.join(missing) or 'none'}"

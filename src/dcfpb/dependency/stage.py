@@ -74,7 +74,7 @@ def dependency_outputs(ds: xr.Dataset) -> tuple[dict, pd.DataFrame, str]:
     title = (
         "Section 2.5: without a dependency / full model (ratio < 1: underestimates); "
         f"records {', '.join(map(str, ds['record'].values))}; unavailable: "
-        f"{ds.attrs.get('unavailable_records') or 'none'}"
+        f"{required_attr(ds, 'unavailable_records', 'the records not found') or 'none'}"
     )
     return figs, ratio_table(ds), title
 

@@ -17,6 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from ..audit.provenance.attributes import required_attr  # noqa: E402
 from ..bearing.calibration import trend_line_intercept  # noqa: E402
 from ..bearing.constants import PRESSURE_MPA, T0_C  # noqa: E402
 from ..bearing.friction import alpha, beta, gamma  # noqa: E402
@@ -609,7 +610,8 @@ def fig_3_23(resp):
     ax[0, 0].set(xlabel="precise model: D_max (mm)", ylabel="model: D_max (mm)", title="(a) maximum displacement")
     _scatter_vs_precise(ax[0, 1], resp, "T_max_C", 1.0, ("simplified",), "abv")
     ax[0, 1].set(xlabel="precise model: max T (degC)", ylabel="simplified: max T (degC)", title="(b) temperature")
-    _footnote(fig, f"Model only. Records unavailable: {resp.attrs.get('unavailable', '')}"[:180])
+    missing = required_attr(resp, "unavailable", "the records not found")
+    _footnote(fig, f"Model only. Records unavailable: {missing}"[:180])
     return fig
 
 

@@ -18,6 +18,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
+from ..audit.provenance.attributes import required_attr
 from ..bearing.calibration import trend_line_intercept
 from ..bearing.constants import T0_C
 from ..bearing.friction import alpha, beta
@@ -402,6 +403,7 @@ def _orbit_claim_rows(values: dict, orbits: xr.Dataset) -> list[dict]:
 def _response_claim_rows(values: dict, response: xr.Dataset) -> list[dict]:
     """The Fig 3-23 claims (simplified or constant over precise: d_max, T_max) on the section 3.5.2 records."""
     rows = []
+    missing = required_attr(response, "unavailable", "the records not found")
     for claim, field, num in (
         ("claim_fig_3_23_dmax", "d_max_mm", "simplified"),
         ("claim_fig_3_23_dmax_constant", "d_max_mm", "constant"),
@@ -413,7 +415,7 @@ def _response_claim_rows(values: dict, response: xr.Dataset) -> list[dict]:
                 values,
                 claim,
                 {num: r},
-                note=f"{txt}; records x PGV-C1 of section 3.5.2 (unavailable: {response.attrs.get('unavailable', '')})",
+                note=f"{txt}; records x PGV-C1 of section 3.5.2 (unavailable: {missing})",
             )
         )
     return rows
