@@ -88,15 +88,9 @@ def _unmodelled(par, sx, u, d, step, speed, s_test, t_f, n_rev):
     return f
 
 
-def rig_reference(ux, uy, n_load, par, law, hz):
-    """Histories (list of rows, columns as ``kernels.C_*``) of the rig for the same inputs as the kernel."""
-    n, dt, k, D = len(ux), par[RK.R_DT], par[RK.R_K], par[RK.R_D]
-    nx, ny, nz = int(par[RK.R_NX]), int(par[RK.R_NY]), len(hz)
-    x0, hx, y0, hy = par[RK.R_X0], par[RK.R_HX], par[RK.R_Y0], par[RK.R_HY]
-    half, frac, kf = par[RK.R_HALF], par[RK.R_SLIDER_FRAC], par[RK.R_KF]
-    T = [[[par[RK.R_T0]] * nx for _ in range(ny)] for _ in range(nz)]
-    qc = [[0.0] * nx for _ in range(ny)]
-    rho_c = k / D
+def _through_thickness(hz, k, rho_c, dt):
+    """The implicit through-thickness conduction matrix of one column of cells (layers ``hz`` mm)."""
+    nz = len(hz)
     g = [0.0] + [k / (0.5 * (hz[j - 1] + hz[j])) for j in range(1, nz)] + [0.0]
     mat = [[0.0] * nz for _ in range(nz)]
     for j in range(nz):
@@ -105,18 +99,109 @@ def rig_reference(ux, uy, n_load, par, law, hz):
             mat[j][j - 1] = -g[j]
         if j < nz - 1:
             mat[j][j + 1] = -g[j + 1]
+    return mat
 
-    def surf(iy, ix):
-        return T[0][iy][ix] + qc[iy][ix] * hz[0] / (2 * k)
 
-    def at_depth(iy, ix, z):
-        zc = [sum(hz[:j]) + hz[j] / 2 for j in range(nz)]
-        pts = [(0.0, surf(iy, ix))] + [(zc[j], T[j][iy][ix]) for j in range(nz)]
-        for (za, ta), (zb, tb) in zip(pts, pts[1:], strict=False):
-            if z <= zb:
-                return ta + (z - za) / (zb - za) * (tb - ta)
-        return T[nz - 1][iy][ix]
+def _surface(T, qc, hz, k, iy, ix):
+    """Surface temperature (degC) of cell (iy, ix): its top layer plus half a layer of the flux in it."""
+    return T[0][iy][ix] + qc[iy][ix] * hz[0] / (2 * k)
 
+
+def _at_depth(T, qc, hz, k, iy, ix, z):
+    """Temperature (degC) at depth ``z`` mm below cell (iy, ix), linear between layer centres."""
+    nz = len(hz)
+    zc = [sum(hz[:j]) + hz[j] / 2 for j in range(nz)]
+    pts = [(0.0, _surface(T, qc, hz, k, iy, ix))] + [(zc[j], T[j][iy][ix]) for j in range(nz)]
+    for (za, ta), (zb, tb) in zip(pts, pts[1:], strict=False):
+        if z <= zb:
+            return ta + (z - za) / (zb - za) * (tb - ta)
+    return T[nz - 1][iy][ix]
+
+
+def _coverage(par, sx, sy, frac_x, frac_y):
+    """Share of each cell under the slider (a disc on a 2D grid, a strip on a 1D one)."""
+    nx, ny = int(par[RK.R_NX]), int(par[RK.R_NY])
+    x0, hx, y0, hy = par[RK.R_X0], par[RK.R_HX], par[RK.R_Y0], par[RK.R_HY]
+    if ny > 1:
+        return _disc(frac_x * sx, frac_y * sy, par[RK.R_RADIUS], x0, hx, nx, y0, hy, ny)
+    return [_overlap(frac_x * sx, par[RK.R_HALF], x0, hx, nx)]
+
+
+def _patch_temperature(T, qc, hz, k, cov, t_centre):
+    """Mean surface temperature (degC) under the slider, weighted by coverage (``t_centre`` where none)."""
+    ny, nx = len(cov), len(cov[0])
+    ws = sum(cov[b][a] for b in range(ny) for a in range(nx))
+    if ws <= 0:
+        return t_centre
+    return sum(cov[b][a] * _surface(T, qc, hz, k, b, a) for b in range(ny) for a in range(nx)) / ws
+
+
+def _friction_factors(par, law, sigma, speed, t_f, travel, slip):
+    """(mu of the law's enabled dependencies, wear factor, breakaway factor) of one step."""
+    s_wear = par[RK.R_S0] if par[RK.R_WEAR_STEP] > 0.5 else travel
+    wear = 1 + par[RK.R_WEAR] * par[RK.R_WEAR_M] * (1 - math.exp(-s_wear * 1e-3 / par[RK.R_WEAR_M]))
+    brk = 1 + par[RK.R_BREAK] * math.exp(-slip / par[RK.R_BREAK_MM])
+    brk += par[RK.R_BREAK_TAIL] * math.exp(-slip / par[RK.R_BREAK_TAIL_MM]) if par[RK.R_BREAK_TAIL] else 0.0
+    mu = par[RK.R_MU0]
+    for use, row, x in ((RK.R_USE_P, law[0], sigma), (RK.R_USE_V, law[1], speed), (RK.R_USE_T, law[2], t_f)):
+        if par[use] > 0.5:
+            mu *= _factor(row, x)
+    return mu, wear, brk
+
+
+def _slide(d, oc, ou, r, par, kf):
+    """One step of the two friction surfaces (circular and per-axis yield, weighted by the coupling):
+    (new circular origin, new per-axis origin, friction force N, sliding, slip increment mm)."""
+    e = math.hypot(d[0] - oc[0], d[1] - oc[1])
+    slid_c = e > r
+    new_c = [d[a] - r * (d[a] - oc[a]) / e for a in range(2)] if slid_c else oc[:]
+    new_u, slid_u = ou[:], False
+    for a in range(2):
+        if abs(d[a] - ou[a]) > r:
+            new_u[a] = d[a] - math.copysign(r, d[a] - ou[a])
+            slid_u = True
+    w = par[RK.R_COUPLING]
+    ff = [w * kf * (d[a] - new_c[a]) + (1 - w) * kf * (d[a] - new_u[a]) for a in range(2)]
+    if w >= 0.5:
+        sliding, ds = slid_c, math.hypot(new_c[0] - oc[0], new_c[1] - oc[1])
+    else:
+        sliding, ds = slid_u, math.hypot(new_u[0] - ou[0], new_u[1] - ou[1])
+    return new_c, new_u, ff, sliding, ds
+
+
+def _conduct(T, qc, mat, rho_c, hz, dt, rx, ry):
+    """The plate temperatures (degC) one step on: explicit in-plane diffusion, implicit through the thickness."""
+    nz, ny, nx = len(T), len(T[0]), len(T[0][0])
+    new = [[[0.0] * nx for _ in range(ny)] for _ in range(nz)]
+    for b in range(ny):
+        for a in range(nx):
+            col = []
+            for j in range(nz):
+                c = T[j][b][a]
+                lap = 0.0
+                if nx > 1:
+                    lap += rx * ((T[j][b][a - 1] if a > 0 else c) - 2 * c + (T[j][b][a + 1] if a < nx - 1 else c))
+                if ny > 1:
+                    lap += ry * ((T[j][b - 1][a] if b > 0 else c) - 2 * c + (T[j][b + 1][a] if b < ny - 1 else c))
+                col.append(c + lap)
+            rhs = [rho_c * hz[j] / dt * col[j] + (qc[b][a] if j == 0 else 0.0) for j in range(nz)]
+            sol = _solve(mat, rhs)
+            for j in range(nz):
+                new[j][b][a] = sol[j]
+    return new
+
+
+def rig_reference(ux, uy, n_load, par, law, hz):
+    """Histories (list of rows, columns as ``kernels.C_*``) of the rig for the same inputs as the kernel."""
+    n, dt, k, D = len(ux), par[RK.R_DT], par[RK.R_K], par[RK.R_D]
+    nx, ny, nz = int(par[RK.R_NX]), int(par[RK.R_NY]), len(hz)
+    frac, kf = par[RK.R_SLIDER_FRAC], par[RK.R_KF]
+    T = [[[par[RK.R_T0]] * nx for _ in range(ny)] for _ in range(nz)]
+    qc = [[0.0] * nx for _ in range(ny)]
+    rho_c = k / D
+    mat = _through_thickness(hz, k, rho_c, dt)
+    rx = D * dt / par[RK.R_HX] ** 2 if nx > 1 else 0.0
+    ry = D * dt / par[RK.R_HY] ** 2 if ny > 1 else 0.0
     icx, icy = nx // 2, ny // 2
     oc = [ux[0], uy[0]]
     ou = [ux[0], uy[0]]
@@ -127,91 +212,34 @@ def rig_reference(ux, uy, n_load, par, law, hz):
     rows[0][RK.C_FX] = n_load[0] / (2 * par[RK.R_RS]) * ux[0]
     rows[0][RK.C_FY] = n_load[0] / (2 * par[RK.R_RS]) * uy[0]
     for i in range(1, n):
-        step = math.hypot(ux[i] - ux[i - 1], uy[i] - uy[i - 1])
+        d, step_xy = (ux[i], uy[i]), (ux[i] - ux[i - 1], uy[i] - uy[i - 1])
+        step = math.hypot(*step_xy)
         speed = step / dt
         travel += step
         if step > 0:
-            cur = (ux[i] - ux[i - 1], uy[i] - uy[i - 1])
-            n_rev += last is not None and cur[0] * last[0] + cur[1] * last[1] < 0
-            last = cur
-        if ny > 1:
-            cov = _disc(frac * ux[i], frac * uy[i], par[RK.R_RADIUS], x0, hx, nx, y0, hy, ny)
-        else:
-            cov = [_overlap(frac * ux[i], half, x0, hx, nx)]
-        t_c = surf(icy, icx)
-        ws = sum(cov[b][a] for b in range(ny) for a in range(nx))
-        t_p = sum(cov[b][a] * surf(b, a) for b in range(ny) for a in range(nx)) / ws if ws > 0 else t_c
+            n_rev += last is not None and step_xy[0] * last[0] + step_xy[1] * last[1] < 0
+            last = step_xy
+        cov = _coverage(par, ux[i], uy[i], frac, frac)
+        t_c = _surface(T, qc, hz, k, icy, icx)
+        t_p = _patch_temperature(T, qc, hz, k, cov, t_c)
         t_f = (1 - par[RK.R_HEAT_RES]) * t_c + par[RK.R_HEAT_RES] * t_p
         sigma = par[RK.R_SIGMA_REF] * n_load[i] / par[RK.R_N_REF]
-        s_wear = par[RK.R_S0] if par[RK.R_WEAR_STEP] > 0.5 else travel
-        wear = 1 + par[RK.R_WEAR] * par[RK.R_WEAR_M] * (1 - math.exp(-s_wear * 1e-3 / par[RK.R_WEAR_M]))
-        brk = 1 + par[RK.R_BREAK] * math.exp(-slip / par[RK.R_BREAK_MM])
-        brk += par[RK.R_BREAK_TAIL] * math.exp(-slip / par[RK.R_BREAK_TAIL_MM]) if par[RK.R_BREAK_TAIL] else 0.0
-        mu = par[RK.R_MU0]
-        for use, row, x in ((RK.R_USE_P, law[0], sigma), (RK.R_USE_V, law[1], speed), (RK.R_USE_T, law[2], t_f)):
-            if par[use] > 0.5:
-                mu *= _factor(row, x)
-        extra = _unmodelled(
-            par,
-            frac * ux[i],
-            (ux[i], uy[i]),
-            (ux[i] - ux[i - 1], uy[i] - uy[i - 1]),
-            step,
-            speed,
-            travel - par[RK.R_S0],
-            t_f,
-            n_rev,
-        )
+        mu, wear, brk = _friction_factors(par, law, sigma, speed, t_f, travel, slip)
+        extra = _unmodelled(par, frac * ux[i], d, step_xy, step, speed, travel - par[RK.R_S0], t_f, n_rev)
         mu *= wear * brk * extra
-        r = mu * n_load[i] / kf
-        d = (ux[i], uy[i])
-        e = math.hypot(d[0] - oc[0], d[1] - oc[1])
-        old_c = oc[:]
-        slid_c = e > r
-        if slid_c:
-            oc = [d[a] - r * (d[a] - oc[a]) / e for a in range(2)]
-        old_u = ou[:]
-        slid_u = False
-        for a in range(2):
-            if abs(d[a] - ou[a]) > r:
-                ou[a] = d[a] - math.copysign(r, d[a] - ou[a])
-                slid_u = True
-        w = par[RK.R_COUPLING]
-        ff = [w * kf * (d[a] - oc[a]) + (1 - w) * kf * (d[a] - ou[a]) for a in range(2)]
-        if w >= 0.5:
-            sliding, ds = slid_c, math.hypot(oc[0] - old_c[0], oc[1] - old_c[1])
-        else:
-            sliding, ds = slid_u, math.hypot(ou[0] - old_u[0], ou[1] - old_u[1])
+        oc, ou, ff, sliding, ds = _slide(d, oc, ou, mu * n_load[i] / kf, par, kf)
         slip = slip + ds if sliding else 0.0
         part = par[RK.R_HEAT_PART]
         if par[RK.R_HEAT_PART_T]:
             part /= max(1 + par[RK.R_HEAT_PART_T] * (t_f - par[RK.R_T0]) / 100, 0.05)
         q = part * mu * sigma * speed * frac * 1e-3 if sliding else 0.0
         qc = [[q * cov[b][a] for a in range(nx)] for b in range(ny)]
-        rx = D * dt / hx**2 if nx > 1 else 0.0
-        ry = D * dt / hy**2 if ny > 1 else 0.0
-        new = [[[0.0] * nx for _ in range(ny)] for _ in range(nz)]
-        for b in range(ny):
-            for a in range(nx):
-                col = []
-                for j in range(nz):
-                    c = T[j][b][a]
-                    lap = 0.0
-                    if nx > 1:
-                        lap += rx * ((T[j][b][a - 1] if a > 0 else c) - 2 * c + (T[j][b][a + 1] if a < nx - 1 else c))
-                    if ny > 1:
-                        lap += ry * ((T[j][b - 1][a] if b > 0 else c) - 2 * c + (T[j][b + 1][a] if b < ny - 1 else c))
-                    col.append(c + lap)
-                rhs = [rho_c * hz[j] / dt * col[j] + (qc[b][a] if j == 0 else 0.0) for j in range(nz)]
-                sol = _solve(mat, rhs)
-                for j in range(nz):
-                    new[j][b][a] = sol[j]
-        T = new
+        T = _conduct(T, qc, mat, rho_c, hz, dt, rx, ry)
         kp = n_load[i] / (2 * par[RK.R_RS])
-        t_tc += a_tc * (at_depth(icy, icx, par[RK.R_SENSOR_Z]) - t_tc)
+        t_tc += a_tc * (_at_depth(T, qc, hz, k, icy, icx, par[RK.R_SENSOR_Z]) - t_tc)
         row = rows[i]
         row[RK.C_FX], row[RK.C_FY] = kp * ux[i] + ff[0], kp * uy[i] + ff[1]
-        row[RK.C_MU], row[RK.C_TF], row[RK.C_TC], row[RK.C_TS] = mu, t_f, surf(icy, icx), t_tc
+        row[RK.C_MU], row[RK.C_TF], row[RK.C_TC], row[RK.C_TS] = mu, t_f, _surface(T, qc, hz, k, icy, icx), t_tc
         row[RK.C_Q], row[RK.C_SLIDE], row[RK.C_SLIP] = q, float(sliding), slip
         row[RK.C_WEAR], row[RK.C_BREAK], row[RK.C_TPATCH], row[RK.C_EXTRA] = wear, brk, t_p, extra
     return rows
