@@ -8,7 +8,13 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from dcfpb.ground_motions.catalogue import build_catalogue, merge_catalogues, open_catalogue, write_catalogue
+from dcfpb.ground_motions.catalogue import (
+    build_catalogue,
+    gather_catalogues,
+    merge_catalogues,
+    open_catalogue,
+    write_catalogue,
+)
 from dcfpb.ground_motions.config import merge_config
 from dcfpb.ground_motions.errors import GroundMotionInputError
 from dcfpb.ground_motions.pairs import RawPair
@@ -75,6 +81,11 @@ def test_one_record_catalogues_gather_into_the_catalogue_built_at_once(tmp_path)
     merged, built = open_catalogue(tmp_path / "merged.nc"), open_catalogue(tmp_path / "whole.nc")
     xr.testing.assert_identical(merged.drop_attrs(deep=False), built.drop_attrs(deep=False))
     assert "a station with a much longer name" in merged["station"].values
+    files = [tmp_path / f"RSN{p.rsn}.nc" for p in pairs]
+    write_catalogue(gather_catalogues(files), tmp_path / "gathered.nc")  # histories read file by file
+    xr.testing.assert_identical(
+        open_catalogue(tmp_path / "gathered.nc").drop_attrs(deep=False), merged.drop_attrs(deep=False)
+    )
     with pytest.raises(GroundMotionInputError, match="RSN 7 is in parts 0 and 3"):
         merge_catalogues([*parts, parts[0]])
     other = build_catalogue([_pair(9, 300, 4)], {**cfg, "pgd_baseline": "linear_velocity"}, {"source": "test"})

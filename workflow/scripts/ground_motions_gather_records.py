@@ -3,12 +3,12 @@ records, or the chunk catalogues of the PEER records, gathered into one catalogu
 
 from dcfpb.audit.pipeline import script_logging
 from dcfpb.audit.provenance import stamp_dataset, write_netcdf
-from dcfpb.ground_motions.catalogue import catalogue_rows, merge_catalogues, open_catalogue, write_catalogue
+from dcfpb.ground_motions.catalogue import catalogue_rows, gather_catalogues, write_catalogue
 from dcfpb.ground_motions.stage import class_counts
 
 with script_logging(snakemake) as log:
-    parts = [open_catalogue(p) for p in snakemake.input.records]
-    ds = merge_catalogues(parts)
+    parts = list(snakemake.input.records)
+    ds = gather_catalogues(parts)  # one part's histories in memory at a time
     log.info("%d records; per class: %s", ds.sizes["record"], class_counts(catalogue_rows(ds)))
     ds = stamp_dataset(
         ds,

@@ -182,13 +182,8 @@ def build_catalogue(pairs: list[RawPair], cfg: dict, attrs: dict | None = None) 
     return ds
 
 
-def merge_catalogues(parts: list[xr.Dataset]) -> xr.Dataset:
-    """One catalogue of the records of ``parts`` (catalogues of one source, e.g. one per record), in RSN order.
-
-    Equal to ``build_catalogue`` over all their pairs: ``acc`` is padded with NaN past each record's
-    ``npts``, the attributes are the first part's (without its provenance).  GroundMotionInputError for
-    an RSN in two parts or parts built with different classification settings.
-    """
+def _check_mergeable(parts: list[xr.Dataset]) -> None:
+    """GroundMotionInputError unless ``parts`` hold each RSN once and were built with one classification."""
     if not parts:
         raise GroundMotionInputError("no catalogue to merge: expected one or more records")
     seen: dict[int, int] = {}
@@ -205,19 +200,61 @@ def merge_catalogues(parts: list[xr.Dataset]) -> xr.Dataset:
                 f"catalogues to merge differ in {[k for k in settings if part.attrs.get(k) != first[k]]}: "
                 "expected records of one source built with one ingest config"
             )
-    n_time = max(p.sizes["time"] for p in parts)
+
+
+def _merged_metadata(parts: list[xr.Dataset]) -> xr.Dataset:
+    """The record metadata of ``parts`` (no ``acc``) in one dataset, in RSN order, with the first part's attributes."""
     # read back, strings are fixed-width with the width in their encoding: as objects without it, the
     # catalogue's writer gives them the variable length of a built one (else the first part's width wins)
-    padded = [
-        _variable_length_strings(p.drop_encoding().drop_attrs(deep=False)).pad(
-            time=(0, n_time - p.sizes["time"]), constant_values=np.nan
-        )
+    meta = [
+        _variable_length_strings(p.drop_vars("acc", errors="ignore").drop_encoding().drop_attrs(deep=False))
         for p in parts
     ]
-    ds = xr.concat(padded, dim="record", data_vars="minimal", coords="different", compat="equals").sortby("record")
+    ds = xr.concat(meta, dim="record", data_vars="minimal", coords="different", compat="equals").sortby("record")
     ds.attrs = {k: v for k, v in parts[0].attrs.items() if not k.startswith("dcfpb_") and k != "history"}
     ds.attrs["dcfpb_version"] = __version__
     return ds
+
+
+def _with_histories(meta: xr.Dataset, series, acc_attrs: dict) -> xr.Dataset:
+    """``meta`` with ``acc`` filled from ``series``: (RSNs, their (n, 2, time) histories) one part at a time, into
+    one array padded with NaN past each record's ``npts`` (the memory of the result, not of every part besides)."""
+    rows = {rsn: i for i, rsn in enumerate(meta["record"].values.tolist())}
+    acc = np.full((meta.sizes["record"], len(COMPONENTS), int(meta["npts"].max())), np.nan)
+    for rsns, histories in series:
+        for rsn, npts, history in zip(rsns, meta["npts"].sel(record=rsns).values.tolist(), histories, strict=True):
+            acc[rows[rsn], :, :npts] = history[:, :npts]
+    return meta.assign(acc=(("record", "component", "time"), acc, acc_attrs))
+
+
+def merge_catalogues(parts: list[xr.Dataset]) -> xr.Dataset:
+    """One catalogue of the records of ``parts`` (catalogues of one source, e.g. one per record), in RSN order.
+
+    Equal to ``build_catalogue`` over all their pairs: ``acc`` is padded with NaN past each record's
+    ``npts``, the attributes are the first part's (without its provenance).  GroundMotionInputError for
+    an RSN in two parts or parts built with different classification settings.
+    """
+    _check_mergeable(parts)
+    series = ((p["record"].values.tolist(), p["acc"].values) for p in parts)
+    return _with_histories(_merged_metadata(parts), series, dict(parts[0]["acc"].attrs))
+
+
+def gather_catalogues(paths: list[str | Path]) -> xr.Dataset:
+    """``merge_catalogues`` of the catalogue files at ``paths``, reading one file's histories at a time: a
+    thousand records gather in the memory of the result."""
+    import netCDF4
+
+    parts = [open_catalogue(p, series=False) for p in paths]
+    _check_mergeable(parts)
+    with xr.open_dataset(paths[0], engine="netcdf4") as first:  # the attributes as xarray decodes them
+        acc_attrs = dict(first["acc"].attrs)
+
+    def series():
+        for path, part in zip(paths, parts, strict=True):
+            with netCDF4.Dataset(path) as nc:
+                yield part["record"].values.tolist(), np.asarray(np.ma.getdata(nc["acc"][:]), dtype=np.float64)
+
+    return _with_histories(_merged_metadata(parts), series(), acc_attrs)
 
 
 def _variable_length_strings(ds: xr.Dataset) -> xr.Dataset:
