@@ -318,6 +318,150 @@ def depth_temperature(T, qcell, iy, ix, hz, k, z):
 
 
 @njit(cache=True)
+def contact_cover(sx, sy, par, x0, hx, nx, y0, hy, ny, fx_cov, cov):
+    """Fraction of each plate cell under the slider centred at (sx, sy) mm, into ``cov[y, x]``.
+
+    2D: the circular slider; the 1D strip: the equal-area square's side sqrt(pi) phi / 2 (eq 2-19).
+    """
+    if ny > 1:
+        disc_cover(sx, sy, par[R_RADIUS], x0, hx, nx, y0, hy, ny, cov)
+    else:
+        cover_fractions(sx, x0, hx, nx, par[R_HALF], fx_cov)
+        for ix in range(nx):
+            cov[0, ix] = fx_cov[ix]
+
+
+@njit(cache=True)
+def patch_temperature(T, qcell, cov, hz0, k, t_centre):
+    """Cover-weighted mean surface temperature under the slider (degC); ``t_centre`` where nothing is covered."""
+    ny, nx = cov.shape
+    wsum = 0.0
+    tsum = 0.0
+    for iy in range(ny):
+        for ix in range(nx):
+            w = cov[iy, ix]
+            if w > 0.0:
+                wsum += w
+                tsum += w * surface_temperature(T, qcell, iy, ix, hz0, k)
+    return tsum / wsum if wsum > 0.0 else t_centre
+
+
+@njit(cache=True)
+def friction_factors(par, travel_mm, slip_mm):
+    """(wear, breakaway) factors on mu.
+
+    Wear saturates with the accumulated travel (mm; the travel before the test only, when wear steps
+    between tests); the breakaway excess decays with the slip since the last stick (mm), in one or two stages.
+    """
+    s_wear = par[R_S0] if par[R_WEAR_STEP] > 0.5 else travel_mm
+    wear = 1.0 + par[R_WEAR] * par[R_WEAR_M] * (1.0 - math.exp(-s_wear * 1e-3 / par[R_WEAR_M]))
+    brk = 1.0 + par[R_BREAK] * math.exp(-slip_mm / par[R_BREAK_MM])
+    if par[R_BREAK_TAIL] != 0.0:
+        brk += par[R_BREAK_TAIL] * math.exp(-slip_mm / par[R_BREAK_TAIL_MM])
+    return wear, brk
+
+
+@njit(cache=True)
+def return_map(ux, uy, ocx, ocy, oux, ouy, r_f, kf, wc):
+    """Friction force of the blended yield surface at the displacement (ux, uy) mm.
+
+    Coupled: radial return on the circle of radius ``r_f`` = mu N / kf (Fig 3-10a); uncoupled: one
+    interval per axis (Fig 3-10b); the force (N) is ``wc`` times the first plus ``1 - wc`` times the
+    second.  Returns the new plastic displacements (ocx, ocy, oux, ouy), the force (ffx, ffy), the
+    sliding flag and the slip of this step (mm) of the dominant surface.
+    """
+    ex = ux - ocx
+    ey = uy - ocy
+    e = math.sqrt(ex * ex + ey * ey)
+    slid_c = e > r_f
+    ocx_old, ocy_old = ocx, ocy
+    if slid_c:
+        ocx = ux - r_f * ex / e
+        ocy = uy - r_f * ey / e
+    oux_old, ouy_old = oux, ouy
+    ex = ux - oux
+    slid_u = False
+    if abs(ex) > r_f:
+        oux = ux - (r_f if ex > 0 else -r_f)
+        slid_u = True
+    ey = uy - ouy
+    if abs(ey) > r_f:
+        ouy = uy - (r_f if ey > 0 else -r_f)
+        slid_u = True
+    ffx = wc * (kf * (ux - ocx)) + (1.0 - wc) * (kf * (ux - oux))
+    ffy = wc * (kf * (uy - ocy)) + (1.0 - wc) * (kf * (uy - ouy))
+    if wc >= 0.5:
+        sliding = slid_c
+        dslip = math.sqrt((ocx - ocx_old) ** 2 + (ocy - ocy_old) ** 2)
+    else:
+        sliding = slid_u
+        dslip = math.sqrt((oux - oux_old) ** 2 + (ouy - ouy_old) ** 2)
+    return ocx, ocy, oux, ouy, ffx, ffy, sliding, dslip
+
+
+@njit(cache=True)
+def heat_flux(par, mu, sigma_mpa, speed_mm_s, frac, t_fric, sliding):
+    """Frictional flux into the plate while sliding, W/mm^2: partition x mu sigma v x slider fraction.
+
+    The partition may fall with the friction temperature (``R_HEAT_PART_T``, per 100 degC above T0).
+    """
+    if not sliding:
+        return 0.0
+    part = par[R_HEAT_PART]
+    if par[R_HEAT_PART_T] != 0.0:
+        part = part / max(1.0 + par[R_HEAT_PART_T] * (t_fric - par[R_T0]) / 100.0, 0.05)
+    return part * mu * sigma_mpa * speed_mm_s * frac * 1e-3
+
+
+@njit(cache=True)
+def plate_state(par, hz):
+    """The plate at T0 (degC, [z, y, x]) and the work arrays of one rig run: (T, buffer, two column
+    buffers [z, x], cell flux [y, x], 1D cover [x], cover [y, x])."""
+    nx = int(par[R_NX])
+    ny = int(par[R_NY])
+    nz = hz.shape[0]
+    T = np.full((nz, ny, nx), par[R_T0])
+    return (
+        T,
+        np.empty_like(T),
+        np.empty((nz, nx)),
+        np.empty((nz, nx)),
+        np.zeros((ny, nx)),
+        np.zeros(nx),
+        np.zeros((ny, nx)),
+    )
+
+
+@njit(cache=True)
+def imposed_step(ux, uy, i, pdx, pdy, n_rev):
+    """Step i of the imposed displacement (mm): (dx, dy, length, reversals so far, last moving step dx, dy).
+
+    A reversal is a step turning more than 90 degrees from the last step that moved.
+    """
+    dx = ux[i] - ux[i - 1]
+    dy = uy[i] - uy[i - 1]
+    step = math.sqrt(dx * dx + dy * dy)
+    if step > 0.0:
+        if dx * pdx + dy * pdy < 0.0:
+            n_rev += 1
+        pdx, pdy = dx, dy
+    return dx, dy, step, n_rev, pdx, pdy
+
+
+@njit(cache=True)
+def first_row(hist, ux0, uy0, n0, par):
+    """Row 0 of the rig output: the restoring force at rest, no friction yet, every temperature T0."""
+    hist[0, C_FX] = n0 / (2.0 * par[R_RS]) * ux0
+    hist[0, C_FY] = n0 / (2.0 * par[R_RS]) * uy0
+    hist[0, C_MU] = np.nan
+    for c in (C_TF, C_TC, C_TS, C_TPATCH):
+        hist[0, c] = par[R_T0]
+    hist[0, C_WEAR] = 1.0
+    hist[0, C_BREAK] = 1.0 + par[R_BREAK]
+    hist[0, C_EXTRA] = 1.0
+
+
+@njit(cache=True)
 def rig_kernel(ux, uy, n_load, par, law, hz):
     """Virtual rig under an imposed bearing displacement (ux, uy) in mm, one row of output per step.
 
@@ -333,19 +477,10 @@ def rig_kernel(ux, uy, n_load, par, law, hz):
     kf = par[R_KF]
     nx = int(par[R_NX])
     ny = int(par[R_NY])
-    nz = hz.shape[0]
     x0, hx, y0, hy = par[R_X0], par[R_HX], par[R_Y0], par[R_HY]
-    half = par[R_HALF]
     frac = par[R_SLIDER_FRAC]
-    wc = par[R_COUPLING]
     wh = par[R_HEAT_RES]
-    T = np.full((nz, ny, nx), par[R_T0])
-    buf = np.empty_like(T)
-    work = np.empty((nz, nx))
-    col = np.empty((nz, nx))
-    qcell = np.zeros((ny, nx))
-    fx_cov = np.zeros(nx)
-    cov = np.zeros((ny, nx))
+    T, buf, work, col, qcell, fx_cov, cov = plate_state(par, hz)
     cap, lower, cprime, inv = tridiag_factors(hz, k, par[R_D], dt)
     rx = par[R_D] * dt / (hx * hx) if nx > 1 else 0.0
     ry = par[R_D] * dt / (hy * hy) if ny > 1 else 0.0
@@ -361,107 +496,37 @@ def rig_kernel(ux, uy, n_load, par, law, hz):
     pdx, pdy = 0.0, 0.0
     t_tc = par[R_T0]
     a_tc = 1.0 - math.exp(-dt / par[R_SENSOR_TAU]) if par[R_SENSOR_TAU] > 0.0 else 1.0
-    sigma_ref = par[R_SIGMA_REF]
-    n_ref = par[R_N_REF]
-    hist[0, C_FX] = n_load[0] / (2.0 * par[R_RS]) * ux[0]
-    hist[0, C_FY] = n_load[0] / (2.0 * par[R_RS]) * uy[0]
-    hist[0, C_MU] = np.nan
-    for c in (C_TF, C_TC, C_TS, C_TPATCH):
-        hist[0, c] = par[R_T0]
-    hist[0, C_WEAR] = 1.0
-    hist[0, C_BREAK] = 1.0 + par[R_BREAK]
-    hist[0, C_EXTRA] = 1.0
+    first_row(hist, ux[0], uy[0], n_load[0], par)
     for i in range(1, n):
-        dx = ux[i] - ux[i - 1]
-        dy = uy[i] - uy[i - 1]
-        step = math.sqrt(dx * dx + dy * dy)
+        dx, dy, step, n_rev, pdx, pdy = imposed_step(ux, uy, i, pdx, pdy, n_rev)
         speed = step / dt
         travel += step
-        if step > 0.0:
-            if dx * pdx + dy * pdy < 0.0:
-                n_rev += 1
-            pdx, pdy = dx, dy
         sx = frac * ux[i]
         sy = frac * uy[i]
         # friction temperature from the plate state at the start of the step
         t_centre = surface_temperature(T, qcell, icy, icx, hz[0], k)
-        if ny > 1:
-            disc_cover(sx, sy, par[R_RADIUS], x0, hx, nx, y0, hy, ny, cov)
-        else:
-            cover_fractions(sx, x0, hx, nx, half, fx_cov)
-            for ix in range(nx):
-                cov[0, ix] = fx_cov[ix]
-        wsum = 0.0
-        tsum = 0.0
-        for iy in range(ny):
-            for ix in range(nx):
-                w = cov[iy, ix]
-                if w > 0.0:
-                    wsum += w
-                    tsum += w * surface_temperature(T, qcell, iy, ix, hz[0], k)
-        t_patch = tsum / wsum if wsum > 0.0 else t_centre
+        contact_cover(sx, sy, par, x0, hx, nx, y0, hy, ny, fx_cov, cov)
+        t_patch = patch_temperature(T, qcell, cov, hz[0], k, t_centre)
         t_fric = (1.0 - wh) * t_centre + wh * t_patch
-        sigma = sigma_ref * n_load[i] / n_ref
-        s_wear = par[R_S0] if par[R_WEAR_STEP] > 0.5 else travel
-        wear = 1.0 + par[R_WEAR] * par[R_WEAR_M] * (1.0 - math.exp(-s_wear * 1e-3 / par[R_WEAR_M]))
-        brk = 1.0 + par[R_BREAK] * math.exp(-slip / par[R_BREAK_MM])
-        if par[R_BREAK_TAIL] != 0.0:
-            brk += par[R_BREAK_TAIL] * math.exp(-slip / par[R_BREAK_TAIL_MM])
+        sigma = par[R_SIGMA_REF] * n_load[i] / par[R_N_REF]
+        wear, brk = friction_factors(par, travel, slip)
         extra = unmodelled_factor(par, sx, ux[i], uy[i], dx, dy, step, speed, travel - par[R_S0], t_fric, n_rev)
-        mu = (
-            friction_coefficient(
-                par[R_MU0], law, sigma, speed, t_fric, par[R_USE_P] > 0.5, par[R_USE_V] > 0.5, par[R_USE_T] > 0.5
-            )
-            * wear
-            * brk
-            * extra
+        mu_law = friction_coefficient(
+            par[R_MU0], law, sigma, speed, t_fric, par[R_USE_P] > 0.5, par[R_USE_V] > 0.5, par[R_USE_T] > 0.5
         )
-        r_f = mu * n_load[i] / kf
-        # coupled: radial return on the circle
-        ex = ux[i] - ocx
-        ey = uy[i] - ocy
-        e = math.sqrt(ex * ex + ey * ey)
-        slid_c = e > r_f
-        ocx_old, ocy_old = ocx, ocy
-        if slid_c:
-            ocx = ux[i] - r_f * ex / e
-            ocy = uy[i] - r_f * ey / e
-        fcx = kf * (ux[i] - ocx)
-        fcy = kf * (uy[i] - ocy)
-        # uncoupled: one interval per axis
-        oux_old, ouy_old = oux, ouy
-        ex = ux[i] - oux
-        slid_u = False
-        if abs(ex) > r_f:
-            oux = ux[i] - (r_f if ex > 0 else -r_f)
-            slid_u = True
-        ey = uy[i] - ouy
-        if abs(ey) > r_f:
-            ouy = uy[i] - (r_f if ey > 0 else -r_f)
-            slid_u = True
-        fux = kf * (ux[i] - oux)
-        fuy = kf * (uy[i] - ouy)
-        ffx = wc * fcx + (1.0 - wc) * fux
-        ffy = wc * fcy + (1.0 - wc) * fuy
-        if wc >= 0.5:
-            sliding = slid_c
-            dslip = math.sqrt((ocx - ocx_old) ** 2 + (ocy - ocy_old) ** 2)
-        else:
-            sliding = slid_u
-            dslip = math.sqrt((oux - oux_old) ** 2 + (ouy - ouy_old) ** 2)
+        mu = mu_law * wear * brk * extra
+        ocx, ocy, oux, ouy, ffx, ffy, sliding, dslip = return_map(
+            ux[i], uy[i], ocx, ocy, oux, ouy, mu * n_load[i] / kf, kf, par[R_COUPLING]
+        )
         slip = slip + dslip if sliding else 0.0
-        part = par[R_HEAT_PART]
-        if par[R_HEAT_PART_T] != 0.0:
-            part = part / max(1.0 + par[R_HEAT_PART_T] * (t_fric - par[R_T0]) / 100.0, 0.05)
-        q = part * mu * sigma * speed * frac * 1e-3 if sliding else 0.0
+        q = heat_flux(par, mu, sigma, speed, frac, t_fric, sliding)
         for iy in range(ny):
             for ix in range(nx):
                 qcell[iy, ix] = q * cov[iy, ix]
         plate_step_rows(T, buf, qcell, cap, lower, cprime, inv, rx, ry, work, col)
         T, buf = buf, T
         kp = n_load[i] / (2.0 * par[R_RS])
-        t_sens = depth_temperature(T, qcell, icy, icx, hz, k, par[R_SENSOR_Z])
-        t_tc += a_tc * (t_sens - t_tc)
+        t_tc += a_tc * (depth_temperature(T, qcell, icy, icx, hz, k, par[R_SENSOR_Z]) - t_tc)
         hist[i, C_FX] = kp * ux[i] + ffx
         hist[i, C_FY] = kp * uy[i] + ffy
         hist[i, C_MU] = mu
