@@ -20,14 +20,17 @@ from dcfpb.audit.precision import (
     LENGTH,
     OPTIMISED,
     TEMPERATURE,
+    RESIDUAL,
     THESIS,
+    cell_columns,
     format_cell,
     precision_for,
     published_frame,
     published_json,
     significant_digits,
 )
-from dcfpb.audit.report_check import NOT_PIPELINE, NUMBER, cells, comparable
+from dcfpb.audit.provenance.writers import markdown_table
+from dcfpb.audit.report_check import NOT_PIPELINE, NUMBER, cells, comparable, compare_text
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -95,6 +98,38 @@ def test_published_frame_keeps_strings_and_formats_the_index():
     assert out.to_dict("list") == {"Tb_s": ["3.0", "6.0"], "d_1d_mm": ["1.2", ""], "status": ["ok", "missing"]}
 
 
+def _long_table(residual_mm: float, peak_mm: float) -> pd.DataFrame:
+    return pd.DataFrame(
+        {
+            "quantity": ["mu_upper", "D_M_lower_mm", "residual_lower_mm"],
+            "value": [0.111312, peak_mm, residual_mm],
+            "unit": ["1", "mm", "mm"],
+        }
+    )
+
+
+def test_a_long_table_publishes_each_value_at_the_precision_of_its_quantity():
+    df = _long_table(29.884, 525.9137)
+    assert published_frame(df, "t")["value"].tolist() == ["0.1113", "525.9", "30"]
+    assert "| residual_lower_mm | 30 | mm |" in markdown_table(df, "t")
+    assert cell_columns(["quantity", "value", "unit"], ["residual_lower_mm", "30", "mm"])[1] == "residual_lower_mm"
+    assert precision_for("residual (mm), mean / max") is RESIDUAL
+    assert precision_for("share of residual") is DEFAULT  # a diagnosis' force residual is not a displacement
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".md"])
+def test_a_residual_moves_within_its_precision_where_a_peak_displacement_may_not(suffix):
+    """A residual displacement ends a stick-slip history (20 % or 1 mm); a peak displacement carries 0.1 mm."""
+
+    def text(df):
+        return published_frame(df, "t").to_csv(index=False) if suffix == ".csv" else markdown_table(df, "t")
+
+    committed = text(_long_table(29.45, 525.9))
+    assert compare_text(committed, text(_long_table(25.0, 525.9)), suffix, "t").ok
+    assert not compare_text(committed, text(_long_table(22.0, 525.9)), suffix, "t").ok
+    assert not compare_text(committed, text(_long_table(29.45, 526.2)), suffix, "t").ok
+
+
 def test_published_json_rounds_by_key():
     obj = {"d_1d_mm": 180.13439867419962, "n_records": 20, "Rs_mm": [1117.8240587618982], "rule": "x"}
     assert published_json(obj) == {"d_1d_mm": 180.1, "n_records": 20, "Rs_mm": [1117.8], "rule": "x"}
@@ -130,7 +165,8 @@ def test_no_published_number_carries_more_digits_than_its_quantity(path):
         rows = list(csv.reader(io.StringIO(text)))
         header = rows[0] if rows else []
         for i, row in enumerate(rows[1:], start=2):
-            for col, cell in zip(header, row, strict=False):
+            names = cell_columns(header, row) if len(row) == len(header) else header
+            for col, cell in zip(names, row, strict=False):
                 if _is_number(cell) and "." in cell:
                     _assert_within_precision(cell, col, table, f"{path}:{i}")
         return

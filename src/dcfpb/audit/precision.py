@@ -25,6 +25,7 @@ from typing import Any
 __all__ = [
     "Precision",
     "RULES",
+    "cell_columns",
     "format_cell",
     "format_number",
     "precision_for",
@@ -105,6 +106,14 @@ GRID_CELL = Precision("grid value of the study (a changed cell fails)", sig=4, e
 OPTIMISED = Precision(
     "value found by an optimiser (3 significant digits; 2 % or 0.01)", sig=3, rel_tol=0.02, abs_tol=0.01
 )
+# The residual displacement of a sliding bearing is where a stick-slip history ends: moving every
+# acceleration of the records by one unit in the last place (``dcfpb.audit.machine --perturb``) moved
+# one record's residual of the code-check suite from 57.0 to 46.8 mm (18 %), the suite mean 4.3 %, and
+# another CPU (Zen 3 against Zen 5) the mean 1.5 %; the peak displacements moved 0.03 %.  So a residual
+# is printed with 2 digits and agrees within 20 % or 1 mm.
+RESIDUAL = Precision(
+    "residual displacement, mm (path-sensitive: 2 significant digits; 20 % or 1 mm)", sig=2, rel_tol=0.2, abs_tol=1.0
+)
 DEFAULT = RATIO
 
 _THESIS_VALUE = r"(^|_)(thesis|listed)(?!_mu0)(_|$)"  # a thesis value, not "computed with the thesis's mu0"
@@ -120,6 +129,7 @@ RULES: tuple[tuple[str | None, str, Precision], ...] = (
     (None, _THESIS_VALUE, THESIS),
     (None, r"^mu_n_T05", FRICTION),
     (None, r"^(Tb_s|phi_mm|mu_n|mu_n_(thesis_mu0|calibrated_mu0|grid|fine|selected)(_.*)?)$", GRID_CELL),
+    (None, r"(^|_)residual(_|\b)", RESIDUAL),
     (None, r"_mm_s(_|$)", VELOCITY),
     (None, r"_mm(_|$)", LENGTH),
     (None, r"_(C|c|degC)(_|$)|^T_T05", TEMPERATURE),
@@ -209,13 +219,27 @@ def _inner(v: Any, key: str | None, column: str | None, table: str | None) -> st
     return format_cell(v, column, table)
 
 
+def cell_columns(header, row) -> list[str]:
+    """The column each cell of ``row`` is published under: its header's, except in a long table (columns
+    ``quantity`` and ``value``), where the value takes the precision of its row's quantity
+    (``residual_lower_mm``, ``mu_upper``)."""
+    names = [str(h) for h in header]
+    if "quantity" in names and "value" in names:
+        names[names.index("value")] = str(row[names.index("quantity")])
+    return names
+
+
 def published_frame(df, table: str | None = None):
     """``df`` as text at the published precision: every cell a string ('' for a missing value)."""
+    import pandas as pd
+
     frame = df.reset_index() if any(n is not None for n in df.index.names) else df
-    out = frame.copy()
-    for col in frame.columns:
-        out[col] = [format_cell(v, str(col), table) for v in frame[col].tolist()]
-    return out.astype(object)
+    header = [str(c) for c in frame.columns]
+    rows = [
+        [format_cell(v, c, table) for v, c in zip(row, cell_columns(header, row), strict=True)]
+        for row in frame.itertuples(index=False, name=None)
+    ]
+    return pd.DataFrame(rows, columns=frame.columns, index=frame.index, dtype=object)
 
 
 def significant_digits(token: str) -> int:

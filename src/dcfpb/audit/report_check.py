@@ -41,7 +41,7 @@ import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .precision import Precision, free_text_precision, precision_for
+from .precision import Precision, cell_columns, free_text_precision, precision_for
 
 SUFFIXES = (".csv", ".md")
 NOT_PIPELINE = ("reports/opensees/",)  # optional stage (openseespy), timings differ from run to run
@@ -138,7 +138,8 @@ def cells(lines: list[str], suffix: str) -> list[list[tuple[str | None, str]]]:
             if i == 0:
                 out.append([(HEADER, c) for c in row])
             else:
-                out.append([(header[j] if j < len(header) else None, c) for j, c in enumerate(row)])
+                names = cell_columns(header, row) if len(row) == len(header) else header
+                out.append([(names[j] if j < len(names) else None, c) for j, c in enumerate(row)])
         return out
     header: list[str] | None = None
     for i, line in enumerate(lines):
@@ -152,6 +153,7 @@ def cells(lines: list[str], suffix: str) -> list[list[tuple[str | None, str]]]:
                 out.append([(None, line)])
             else:
                 cols = header or []
+                cols = cell_columns(cols, row) if len(row) == len(cols) else cols
                 out.append([(cols[j] if j < len(cols) else None, c) for j, c in enumerate(row)])
             continue
         header = None

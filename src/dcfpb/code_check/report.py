@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 
+from ..audit.precision import format_number
 from . import constants as C
 
 CASE_WORDS = {"upper": "upper bound", "lower": "lower bound", "explicit": "explicit P-V-T law"}
@@ -134,7 +135,8 @@ def response_lines(res: dict) -> list[str]:
     for case, c in r["cases"].items():
         lines.append(
             f"| {CASE_WORDS[case]} | {_g(c['mu'], '{:.4f}')} | {c['D_M_mm']:.0f} | {c['D_TM_mm']:.0f} | "
-            f"{c['force_max_W']:.3f} | {c['residual_mm']:.1f} / {c['residual_max_mm']:.1f} |"
+            f"{c['force_max_W']:.3f} | {format_number(c['residual_mm'], 'residual_mm')} / "
+            f"{format_number(c['residual_max_mm'], 'residual_mm')} |"
         )
     g = r["governs"]
     cs = r["cases"]

@@ -68,7 +68,7 @@ def markdown_table(df, table: str | None = None, float_format: str | None = None
     """
     import math
 
-    from ..precision import format_cell
+    from ..precision import cell_columns, format_cell
 
     def fmt(v: Any, col: str) -> str:
         if float_format is not None and isinstance(v, float):
@@ -79,7 +79,7 @@ def markdown_table(df, table: str | None = None, float_format: str | None = None
     cols = [str(c) for c in frame.columns]
     lines = ["| " + " | ".join(cols) + " |", "|" + "|".join("---" for _ in cols) + "|"]
     for row in frame.itertuples(index=False, name=None):
-        lines.append("| " + " | ".join(fmt(v, c) for v, c in zip(row, cols, strict=True)) + " |")
+        lines.append("| " + " | ".join(fmt(v, c) for v, c in zip(row, cell_columns(cols, row), strict=True)) + " |")
     return "\n".join(lines) + "\n"
 
 
