@@ -73,7 +73,8 @@ def main() -> None:
     args = ap.parse_args()
     with tempfile.TemporaryDirectory(prefix="dcfpb-rig-") as tmp:
         tmp = Path(tmp)
-        subprocess.run(["git", "-C", str(REPO), "worktree", "add", "--detach", str(tmp / "rev"), args.against], check=True)
+        rev_dir = str(tmp / "rev")
+        subprocess.run(["git", "-C", str(REPO), "worktree", "add", "--detach", rev_dir, args.against], check=True)
         try:
             versions = {"this": REPO / "src", args.against: tmp / "rev" / "src"}
             times = {v: {} for v in versions}
