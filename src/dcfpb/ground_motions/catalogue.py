@@ -242,8 +242,6 @@ def merge_catalogues(parts: list[xr.Dataset]) -> xr.Dataset:
 def gather_catalogues(paths: list[str | Path]) -> xr.Dataset:
     """``merge_catalogues`` of the catalogue files at ``paths``, reading one file's histories at a time: a
     thousand records gather in the memory of the result."""
-    import netCDF4
-
     parts = [open_catalogue(p, series=False) for p in paths]
     _check_mergeable(parts)
     with xr.open_dataset(paths[0], engine="netcdf4") as first:  # the attributes as xarray decodes them
@@ -251,8 +249,7 @@ def gather_catalogues(paths: list[str | Path]) -> xr.Dataset:
 
     def series():
         for path, part in zip(paths, parts, strict=True):
-            with netCDF4.Dataset(path) as nc:
-                yield part["record"].values.tolist(), np.asarray(np.ma.getdata(nc["acc"][:]), dtype=np.float64)
+            yield part["record"].values.tolist(), _read_acc(path, slice(None), slice(None), "acceleration histories")
 
     return _with_histories(_merged_metadata(parts), series(), acc_attrs)
 
@@ -325,13 +322,18 @@ def open_catalogue(path: str | Path, series: bool = True) -> xr.Dataset:
 def read_series(path: str | Path, index: int, npts: int) -> np.ndarray:
     """The two acceleration components (g) of the record at position ``index`` of catalogue ``path``, its first
     ``npts`` samples: (2, npts), read from the file alone."""
+    return _read_acc(path, int(index), slice(0, int(npts)), f"record {index}: acceleration history")
+
+
+def _read_acc(path: str | Path, index, time, what: str) -> np.ndarray:
+    """``acc[index, :, time]`` (g) of catalogue ``path`` as float64; GroundMotionInputError naming ``what``."""
     import netCDF4
 
     try:
         with netCDF4.Dataset(path) as nc:
-            return np.asarray(np.ma.getdata(nc["acc"][int(index), :, : int(npts)]), dtype=np.float64)
+            return np.asarray(np.ma.getdata(nc["acc"][index, :, time]), dtype=np.float64)
     except (OSError, ValueError, KeyError, IndexError) as exc:
-        raise GroundMotionInputError(f"{path}: record {index}: acceleration history unreadable ({exc})") from exc
+        raise GroundMotionInputError(f"{path}: {what} unreadable ({exc})") from exc
 
 
 def catalogue_rows(ds: xr.Dataset) -> list[dict]:
