@@ -165,7 +165,7 @@ def test_no_published_number_carries_more_digits_than_its_quantity(path):
         rows = list(csv.reader(io.StringIO(text)))
         header = rows[0] if rows else []
         for i, row in enumerate(rows[1:], start=2):
-            names = cell_columns(header, row) if len(row) == len(header) else header
+            names = cell_columns(header, row)
             for col, cell in zip(names, row, strict=False):
                 if _is_number(cell) and "." in cell:
                     _assert_within_precision(cell, col, table, f"{path}:{i}")

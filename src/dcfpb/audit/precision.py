@@ -222,9 +222,9 @@ def _inner(v: Any, key: str | None, column: str | None, table: str | None) -> st
 def cell_columns(header, row) -> list[str]:
     """The column each cell of ``row`` is published under: its header's, except in a long table (columns
     ``quantity`` and ``value``), where the value takes the precision of its row's quantity
-    (``residual_lower_mm``, ``mu_upper``)."""
+    (``residual_lower_mm``, ``mu_upper``).  A row whose length differs from the header's keeps the header."""
     names = [str(h) for h in header]
-    if "quantity" in names and "value" in names:
+    if "quantity" in names and "value" in names and len(row) == len(names):
         names[names.index("value")] = str(row[names.index("quantity")])
     return names
 

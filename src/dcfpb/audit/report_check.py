@@ -138,7 +138,7 @@ def cells(lines: list[str], suffix: str) -> list[list[tuple[str | None, str]]]:
             if i == 0:
                 out.append([(HEADER, c) for c in row])
             else:
-                names = cell_columns(header, row) if len(row) == len(header) else header
+                names = cell_columns(header, row)
                 out.append([(names[j] if j < len(names) else None, c) for j, c in enumerate(row)])
         return out
     header: list[str] | None = None
@@ -153,7 +153,7 @@ def cells(lines: list[str], suffix: str) -> list[list[tuple[str | None, str]]]:
                 out.append([(None, line)])
             else:
                 cols = header or []
-                cols = cell_columns(cols, row) if len(row) == len(cols) else cols
+                cols = cell_columns(cols, row)
                 out.append([(cols[j] if j < len(cols) else None, c) for j, c in enumerate(row)])
             continue
         header = None
