@@ -337,27 +337,32 @@ def _read_acc(path: str | Path, index, time, what: str) -> np.ndarray:
 
 
 def catalogue_rows(ds: xr.Dataset) -> list[dict]:
-    """Per-record metadata as plain dicts (no time series); '' classes become None."""
-    rows = []
-    for i, rsn in enumerate(ds["record"].values):
-        row = {"rsn": int(rsn)}
-        for name in RECORD_FIELDS:
-            if name in ds.variables:
-                row[name] = _scalar(ds[name].values[i])
-        for name in COMPONENT_FIELDS:
-            if name in ds.variables:
-                for j, comp in enumerate(COMPONENTS):
-                    row[ROW_KEYS[name].format(c=comp.lower())] = _scalar(ds[name].values[i, j])
+    """Per-record metadata as plain dicts (no time series); '' classes become None.
+
+    Each variable is read once as a column (a job over a few records of a catalogue of thousands reads every
+    row, so the per-row cost is the job's cost)."""
+    columns = {"rsn": _scalars(ds["record"].values)}
+    for name in RECORD_FIELDS:
+        if name in ds.variables:
+            columns[name] = _scalars(ds[name].values)
+    for name in COMPONENT_FIELDS:
+        if name in ds.variables:
+            values = ds[name].values
+            for j, comp in enumerate(COMPONENTS):
+                columns[ROW_KEYS[name].format(c=comp.lower())] = _scalars(values[:, j])
+    keys = list(columns)
+    rows = [dict(zip(keys, values, strict=True)) for values in zip(*columns.values(), strict=True)]
+    for row in rows:
         for key in ("class", "distance_class", "nf_magnitude_band", "magnitude_band", "fault_class", "nehrp_class"):
             row[key] = row.get(key) or None
         row["passes_filters"] = bool(row.get("passes_filters"))
-        rows.append(row)
     return rows
 
 
-def _scalar(v):
-    if isinstance(v, (np.floating, float)):
-        return float(v)
-    if isinstance(v, (np.integer, int)):
-        return int(v)
-    return str(v)
+def _scalars(values: np.ndarray) -> list:
+    """A column as Python scalars: floats, ints, else text."""
+    if values.dtype.kind == "f":
+        return values.astype(float).tolist()
+    if values.dtype.kind in "iub":
+        return values.astype(int).tolist()
+    return [str(v) for v in values.tolist()]
