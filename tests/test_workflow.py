@@ -767,7 +767,7 @@ def _comparable_outputs(wd: Path) -> dict[str, object]:
     netCDF: provenance timestamp, workdir and history, the input and output hashes (the netCDF
     files embed wall-clock rates and their inputs' timestamps; their data is compared file by
     file here anyway), and wall-clock measurements (attributes/variables named like runtime_s,
-    runs_per_s, total_time_s).
+    runs_per_s, total_time_s, also as keys inside a JSON attribute such as the fine grid's tally).
     """
     import xarray as xr
 
@@ -796,10 +796,29 @@ def _comparable_outputs(wd: Path) -> dict[str, object]:
                     "dcfpb_output_sha256",
                 )
             }
+            ds.attrs = {k: _without_timing(v, timing) for k, v in ds.attrs.items()}
             out[rel] = ds
         else:
             out[rel] = p.read_bytes()
     return out
+
+
+def _without_timing(value, timing):
+    """A JSON attribute without its wall-clock keys (any other attribute as it is)."""
+    import json
+
+    if not isinstance(value, str) or not value.startswith("{"):
+        return value
+
+    def strip(obj):
+        if isinstance(obj, dict):
+            return {k: strip(v) for k, v in obj.items() if not timing.search(k)}
+        return [strip(v) for v in obj] if isinstance(obj, list) else obj
+
+    try:
+        return json.dumps(strip(json.loads(value)), sort_keys=True)
+    except ValueError:
+        return value
 
 
 @pytest.mark.slurm
