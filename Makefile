@@ -62,13 +62,14 @@ profile: install
 
 # Published = computed: every job reruns with this checkout's code, then every committed CSV and
 # Markdown table under reports/ must equal the regenerated one (provenance footers aside).
+# The checks compute every spectra cell (the cell store off): published = computed by this run's kernels.
 check-reports: install
-	START=$$(date +%s) && PATH=$(abspath $(BIN)):$$PATH $(BIN)/snakemake --cores 2 --forceall \
+	START=$$(date +%s) && PATH=$(abspath $(BIN)):$$PATH DCFPB_CELL_STORE=off $(BIN)/snakemake --cores 2 --forceall \
 	  && $(BIN)/python -m dcfpb.audit.report_check --since $$START
 
 CATALOGUES := results/ground_motions/catalogue.nc results/ground_motions/catalogue_nga_west2.nc
 check-portable: install
-	START=$$(date +%s) && export $(PORTABLE_ENV) && PATH=$(abspath $(BIN)):$$PATH \
+	START=$$(date +%s) && export $(PORTABLE_ENV) DCFPB_CELL_STORE=off && PATH=$(abspath $(BIN)):$$PATH \
 	  && $(BIN)/snakemake --cores 2 --forceall && $(BIN)/python -m dcfpb.audit.machine --perturb $(CATALOGUES) \
 	  && $(BIN)/snakemake --cores 2 && $(BIN)/python -m dcfpb.audit.report_check --since $$START --moved
 

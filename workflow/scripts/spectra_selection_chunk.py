@@ -4,10 +4,12 @@ import xarray as xr
 
 from dcfpb.audit.pipeline import script_logging
 from dcfpb.audit.provenance import stamp_dataset, write_netcdf
+from dcfpb.spectra.cell_store import open_store, store_note
 from dcfpb.spectra.fine_chunks import simulate_selection_chunk
 from dcfpb.spectra.gather import gather_periods
 
 with script_logging(snakemake) as log:
+    store = open_store()
     cfg = snakemake.params.cfg
     members = [tuple(m) for m in snakemake.params.members]
     # the chunk's cells of both spectra cubes at the Table 4-10 periods: the fine grid copies what they hold
@@ -17,7 +19,7 @@ with script_logging(snakemake) as log:
         if files
     ]
     ds = simulate_selection_chunk(
-        cfg, list(snakemake.input.catalogues), members, snakemake.params.classes, snakemake.threads, log, cubes
+        cfg, list(snakemake.input.catalogues), members, snakemake.params.classes, snakemake.threads, log, cubes, store
     )
     ds = stamp_dataset(
         ds,
@@ -26,7 +28,7 @@ with script_logging(snakemake) as log:
         list(snakemake.input),
         action=f"fine mu_n selection grid of Table 4-10, record chunk {snakemake.wildcards.chunk} ({len(members)} "
         f"records), 1D: {ds.attrs['n_runs']} SDOF runs in {ds.attrs['runtime_s']:.1f} s on {snakemake.threads} "
-        "thread(s)",
+        f"thread(s){store_note(store)}",
         output=snakemake.output[0],
     )
     write_netcdf(ds, snakemake.output[0])

@@ -34,6 +34,7 @@ from ..bearing.model import BearingModel
 from ..bearing.mu0_source import mu0_source_of
 from ..ground_motions.catalogue import RECORD_FIELDS
 from . import batch as B
+from .cell_store import CellStore, record_keys, run_batch_stored
 from .friction_table import mu0_table
 from .grid import SpectraGrid
 from .records import ClassRecords, class_names, class_variables, load_pairs
@@ -102,11 +103,13 @@ def compute_spectra(
     batch_size: int = 400,
     mu0: xr.Dataset | None = None,
     mu0_source: str = "thesis",
+    store: CellStore | None = None,
 ) -> xr.Dataset:
     """Run the whole grid (simplified for every class, precise for ``precise_classes``) and build the cube.
 
     mu0: a ``mu0_table`` computed before for this grid (its ``mu0_source`` is used); else one is
     computed here for ``mu0_source`` ("thesis" points or "calibrated" T05, ``mu0_for_mu_n``).
+    store: cells computed before are read from it, new ones added (``dcfpb.spectra.cell_store``); None runs all.
     """
     t_start = time.perf_counter()
     table = mu0_table(grid, calibration, mu0_source) if mu0 is None else check_mu0_table(mu0, grid)
@@ -125,9 +128,11 @@ def compute_spectra(
     threads = max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS))
     numba.set_num_threads(threads)
     t_runs = time.perf_counter()
-    res, steps = _run_jobs(jobs, packed, len(pairs), grid, mu0, runs, batch_size, t_runs)
+    reused = store.reused if store is not None else 0
+    res, steps = _run_jobs(jobs, packed, len(pairs), grid, mu0, runs, batch_size, t_runs, store)
     runtime = time.perf_counter() - t_runs
     n_runs = len(jobs) * bin(runs).count("1")
+    n_stored = ((store.reused if store is not None else 0) - reused) * bin(runs).count("1")
     ds = assemble_cube(res, cr, pairs, grid, table, runs)
     ds.attrs.update(
         n_jobs=len(jobs),
@@ -153,14 +158,20 @@ def compute_spectra(
         **law_record(resolve_law(grid.law)),
     )
     log.info(
-        "spectra: %d runs in %.1f s on %d thread(s): %.1f runs/s", n_runs, runtime, threads, ds.attrs["runs_per_s"]
+        "spectra: %d runs (%d of them read from the cell store) in %.1f s on %d thread(s)",
+        n_runs,
+        n_stored,
+        runtime,
+        threads,
     )
     return ds
 
 
-def _run_jobs(jobs, packed, n_rec: int, grid: SpectraGrid, mu0: dict, runs: int, batch_size: int, t_runs: float):
-    """(results (record, mu_n, Tb, model, N_OUT), steps run) of ``jobs`` through the batch kernel, in batches."""
+def _run_jobs(jobs, packed, n_rec, grid: SpectraGrid, mu0: dict, runs: int, batch_size: int, t_runs: float, store):
+    """(results (record, mu_n, Tb, model, N_OUT), steps run) of ``jobs`` through the batch kernel, in batches;
+    the cells ``store`` holds are read from it."""
     res = np.full((n_rec, len(grid.mu_n), len(grid.Tb_s), len(grid.models), B.N_OUT), np.nan)
+    record_key = record_keys(packed) if store is not None else None
     steps = 0
     with numba.parallel_chunksize(1):  # jobs differ 6x in length: hand them out one by one
         for start in range(0, len(jobs), batch_size):
@@ -169,7 +180,7 @@ def _run_jobs(jobs, packed, n_rec: int, grid: SpectraGrid, mu0: dict, runs: int,
             models_2d = [
                 b.replace(grid_spacing_mm=grid.grid_spacing_2d_mm) if b.model == "precise" else b for b in models
             ]
-            out = B.run_batch(packed, [j[0] for j in chunk], models, grid.dt_s, runs, models_2d)
+            out = run_batch_stored(store, record_key, packed, [j[0] for j in chunk], models, grid.dt_s, runs, models_2d)
             for (r, _, m, i_mu, i_tb), row in zip(chunk, out, strict=False):
                 res[r, i_mu, i_tb, grid.models.index(m)] = row
             steps += int(sum(packed["rec_len"][j[0]] for j in chunk))

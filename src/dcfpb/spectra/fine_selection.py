@@ -31,6 +31,7 @@ import xarray as xr
 from ..bearing.law_file import law_record, resolve_law
 from ..bearing.mu0_source import MU0_SOURCES
 from . import batch as B
+from .cell_store import CellStore
 from .cube import compute_spectra
 from .friction_table import with_mu0_source
 from .grid import SpectraGrid
@@ -75,6 +76,7 @@ class FineRuns:
     calibration: str = "per_model"
     threads: int = 1
     batch_size: int = 400
+    store: CellStore | None = dataclasses.field(default=None, compare=False)
 
     @property
     def model(self) -> str:
@@ -93,10 +95,11 @@ def fine_runs(
     calibration: str = "per_model",
     threads: int = 1,
     batch_size: int = 400,
+    store: CellStore | None = None,
 ) -> FineRuns:
-    """``FineRuns`` of the fine grid ``grid`` (``selection_grid`` of ``classes``)."""
+    """``FineRuns`` of the fine grid ``grid`` (``selection_grid`` of ``classes``); store: see ``compute_spectra``."""
     mus = tuple(round(float(m), 6) for m in selection_mu_n)
-    return FineRuns(grid, mu0_table, mus, tuple(sorted(classes)), calibration, int(threads), int(batch_size))
+    return FineRuns(grid, mu0_table, mus, tuple(sorted(classes)), calibration, int(threads), int(batch_size), store)
 
 
 def selection_cube(
@@ -184,7 +187,15 @@ def _fine_1d_runs(
     if new_mu:
         sub = dataclasses.replace(grid, mu_n=new_mu)
         ds = compute_spectra(
-            cr, sub, (), runs.threads, runs.calibration, B.RUN_1D, runs.batch_size, mu0=table.sel(mu_n=list(new_mu))
+            cr,
+            sub,
+            (),
+            runs.threads,
+            runs.calibration,
+            B.RUN_1D,
+            runs.batch_size,
+            mu0=table.sel(mu_n=list(new_mu)),
+            store=runs.store,
         )
     if old:
         kept = cube.sel(record=cr.rsns(), mu_n=old, Tb_s=list(grid.Tb_s), model=[model])
@@ -241,6 +252,7 @@ def _run_at_fine_optima(
             B.RUN_2D | B.RUN_TXY,
             runs.batch_size,
             mu0=table.sel(mu_n=list(sub.mu_n)),
+            store=runs.store,
         )
         where = {"record": ds2["record"].values, "mu_n": list(sub.mu_n)}
         for name in ("d_mm", "a_g", "T_max_c", "off_grid_steps"):

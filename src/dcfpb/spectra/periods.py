@@ -13,6 +13,7 @@ from collections.abc import Mapping, Sequence
 
 import xarray as xr
 
+from .cell_store import CellStore
 from .config import grid_from_config, spectra_options
 from .cube import compute_spectra
 from .records import class_records, members_records
@@ -29,6 +30,7 @@ def simulate_period(
     log: logging.Logger = LOG,
     models: Sequence[str] | None = None,
     members: Sequence[tuple[int, str, str]] | None = None,
+    store: CellStore | None = None,
 ) -> xr.Dataset:
     """The spectra cube of one isolation period ``tb_s`` (s): every record x mu_n x dims x model of the grid.
 
@@ -37,6 +39,7 @@ def simulate_period(
     grid's mu_n, from either source; models: a subset of ``spectra.models`` (None: all of them).
     members: run only these records ((RSN, class, thesis-table class) of one chunk of the record index,
     ``chunk_members``); its class variables are then the chunk's, and ``gather_chunks`` replaces them.
+    store: the cells it holds are read, not run (``dcfpb.spectra.cell_store``).
     """
     opt = spectra_options(cfg)
     grid = grid_from_config(cfg, Tb_s=(float(tb_s),))
@@ -58,4 +61,5 @@ def simulate_period(
         calibration=opt["mu0_calibration"],
         batch_size=int(opt["batch_size"]),
         mu0=mu0.sel(model=list(grid.models)),
+        store=store,
     )

@@ -267,7 +267,7 @@ def _library_versions() -> dict[str, str | None]:
 
 
 @functools.cache
-def _machine() -> dict[str, str | None]:
+def machine() -> dict[str, str | None]:
     """What decides the machine code: Python, the CPU LLVM compiles Numba kernels for, numpy's SIMD switches."""
     import platform
 
@@ -463,7 +463,7 @@ def provenance_record(
         "config_sha256": hashlib.sha256(cfg.encode()).hexdigest(),
         "inputs": hashed,
         "libraries": _library_versions(),
-        "machine": _machine(),
+        "machine": machine(),
         "created": _utc_now(),
         "workdir": os.getcwd(),
     }
