@@ -9,7 +9,12 @@ run rewrote, against the CPU seconds of every benchmark file of the full run. Th
 
 - ``record``: one sample of one shipped NGA-West2 record (RSN 1044, the first value, times 1.01);
 - ``period``: one more isolation period in ``spectra.Tb_s`` (4.5 s);
+- ``mu_n``: one more friction coefficient in ``spectra.mu_n`` (0.0375, between two of the grid's);
 - ``plot key``: ``spectra.plot_Tb_s`` (the lines of the class figures).
+
+Each change runs twice, with the spectra cell store (``dcfpb.spectra.cell_store``, the default: the copy
+holds the full run's store) and with it off (``DCFPB_CELL_STORE=off``: every cell of a rerun job runs), so
+the table shows what the store saves, measured in one run of this script.
 """
 
 from __future__ import annotations
@@ -54,26 +59,37 @@ def add_period(wd: Path) -> list[str]:
     return ["--configfile", "config/config.yaml", "config/o_period.yaml"]
 
 
+def add_mu_n(wd: Path) -> list[str]:
+    from dcfpb.audit.config_schema import defaults_of
+
+    mu_n = sorted({*map(float, defaults_of("spectra")["mu_n"]), 0.0375})
+    (wd / "config/o_mu_n.yaml").write_text(f"spectra: {{mu_n: {mu_n}}}\n", encoding="utf-8")
+    return ["--configfile", "config/config.yaml", "config/o_mu_n.yaml"]
+
+
 def plot_key(wd: Path) -> list[str]:
     (wd / "config/o_plot.yaml").write_text("spectra: {plot_Tb_s: [3, 9]}\n", encoding="utf-8")
     return ["--configfile", "config/config.yaml", "config/o_plot.yaml"]
 
 
-CHANGES = {"record": edit_record, "period": add_period, "plot key": plot_key}
+CHANGES = {"record": edit_record, "period": add_period, "mu_n": add_mu_n, "plot key": plot_key}
 
 
-def _env(wd: Path) -> dict:
-    """The copy's own package first (an editable install would point the jobs at the checkout's files), and
-    the checkout's numba cache."""
+def _env(wd: Path, store: bool) -> dict:
+    """The copy's own package first (an editable install would point the jobs at the checkout's files), the
+    checkout's numba cache, and the copy's cell store (or none)."""
     from dcfpb.audit.numba_cache import cache_root
 
     env = dict(os.environ)
+    env.pop("DCFPB_CELL_STORE", None)
+    if not store:
+        env["DCFPB_CELL_STORE"] = "off"
     env["PYTHONPATH"] = os.pathsep.join([str(wd / "src"), *filter(None, [env.get("PYTHONPATH")])])
     env["DCFPB_NUMBA_CACHE_DIR"] = str(cache_root())
     return env
 
 
-def measure(run: Path, name: str) -> dict:
+def measure(run: Path, name: str, store: bool = True) -> dict:
     wd = Path(tempfile.mkdtemp(prefix="dcfpb-rerun-")) / "run"
     shutil.copytree(run, wd, symlinks=True, ignore=shutil.ignore_patterns(".git", ".venv", "__pycache__"))
     os.symlink(run / ".venv", wd / ".venv")
@@ -82,7 +98,7 @@ def measure(run: Path, name: str) -> dict:
     time.sleep(0.05)
     cmd = [sys.executable, "-m", "snakemake", "--cores", "2", *extra]
     t0 = time.perf_counter()
-    proc = subprocess.run(cmd, cwd=wd, env=_env(wd), capture_output=True, text=True)
+    proc = subprocess.run(cmd, cwd=wd, env=_env(wd, store), capture_output=True, text=True)
     wall = time.perf_counter() - t0
     if proc.returncode != 0:
         sys.exit(f"{name}: the run failed in {wd}:\n{proc.stderr[-3000:]}")
@@ -92,7 +108,9 @@ def measure(run: Path, name: str) -> dict:
         rule = p.relative_to(wd / "benchmarks").parts[1].removesuffix(".tsv")
         by_rule[rule] = by_rule.get(rule, 0.0) + cpu_seconds(p)
     rules = [f"{r} {s:.0f}" for r, s in sorted(by_rule.items(), key=lambda kv: -kv[1])]
-    out = {"change": name, "jobs": len(rerun), "cpu_s": sum(map(cpu_seconds, rerun)), "wall_s": wall, "rules": rules}
+    cpu = sum(map(cpu_seconds, rerun))
+    out = {"change": name, "store": "on" if store else "off", "jobs": len(rerun), "cpu_s": cpu, "wall_s": wall}
+    out["rules"] = rules
     shutil.rmtree(wd.parent, ignore_errors=True)
     return out
 
@@ -108,20 +126,22 @@ def main(argv=None) -> int:
     total = sum(map(cpu_seconds, full))
     rows = []
     for name in args.change or CHANGES:
-        rows.append(measure(run, name))
-        print(rows[-1], file=sys.stderr)
+        for store in (True, False):
+            rows.append(measure(run, name, store))
+            print(rows[-1], file=sys.stderr)
     lines = [
         "# What a small change reruns after a complete default run",
         "",
         f"Measured {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} by `python bench/rerun_cost.py` on "
         f"{os.cpu_count()} cores. Full run: {len(full)} jobs, {total:.0f} CPU-seconds (its benchmark files).",
         "",
-        "| change | jobs rerun | CPU-seconds | share of a full run | wall s | rules rerun (CPU-seconds) |",
-        "|---|---|---|---|---|---|",
+        "| change | cell store | jobs rerun | CPU-seconds | share of a full run | wall s | rules rerun (CPU-seconds) |",
+        "|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
-            f"| {r['change']} | {r['jobs']} | {r['cpu_s']:.0f} | {r['cpu_s'] / total:.1%} | {r['wall_s']:.0f} | "
+            f"| {r['change']} | {r['store']} | {r['jobs']} | {r['cpu_s']:.0f} | {r['cpu_s'] / total:.1%} | "
+            f"{r['wall_s']:.0f} | "
             f"{', '.join(r['rules'])} |"
         )
     text = "\n".join(lines) + "\n"
