@@ -98,13 +98,13 @@ def test_pair_search_from_another_start_lands_on_the_same_solution(case):
     assert obs["ratio_eq_2_16"] == pytest.approx(meas["ratio_eq_2_16"], rel=1e-5)
 
 
-def test_rule_entry_point_gives_the_stage_s_table():
-    from dcfpb.diagnosis.stage import thesis_case
+def test_rule_entry_point_fills_the_schema_defaults_and_tabulates_every_model_row():
     from dcfpb.diagnosis.studies.thesis_case_report import thesis_case_stage
 
     cfg = load_config(["config/config.yaml"], schema=schema_path())
-    cfg["diagnosis"]["thesis_case"] = {"models": ["simplified"], "pairs": False}
-    _, md_a, table_a = thesis_case(cfg, None)
-    _, md_b, table_b = thesis_case_stage(cfg, None)
-    assert md_a == md_b
-    assert table_a.equals(table_b)
+    cfg["diagnosis"]["thesis_case"] = {"models": ["simplified"], "pairs": False}  # the other keys: schema defaults
+    res, md, table = thesis_case_stage(cfg, None)
+    assert list(res["models"]) == ["simplified"]
+    assert len(table) == len(res["models"]["simplified"]["rows"]) > 0
+    assert set(table["model"]) == {"simplified"}
+    assert md.strip()

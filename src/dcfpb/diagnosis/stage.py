@@ -293,24 +293,3 @@ def bench_markdown(rows: pd.DataFrame, summary: dict, conf: pd.DataFrame) -> str
     ]
     lines.append(_bench_cases_table(rows))
     return "\n".join(lines) + "\n"
-
-
-def thesis_case(cfg, log=LOG, workers: int = 1):
-    """(result dict, Markdown, table DataFrame) of the real case (its models on ``workers`` processes)."""
-    from .studies.thesis_case_fit import run_thesis_case
-    from .studies.thesis_case_report import thesis_case_markdown
-
-    t = _d(cfg)["thesis_case"]
-    res = run_thesis_case(
-        cfg,
-        calibrate_on=t["calibrate_on"],
-        models=tuple(t["models"]),
-        log=log,
-        pair_targets=tuple(t["pair_targets"]) if t["pairs"] else None,
-        workers=workers,
-    )
-    rows = []
-    for model, m in res["models"].items():
-        for r in m["rows"]:
-            rows.append({"model": model, **r})
-    return res, thesis_case_markdown(res), pd.DataFrame(rows)

@@ -214,11 +214,9 @@ def thesis_case_markdown(res: dict) -> str:
     return "\n".join(lines)
 
 
-def thesis_case_stage(cfg: dict, log=None):
-    """Entry point of rule write_thesis_case: (result, Markdown, table) of the real case.
-
-    The same as ``dcfpb.diagnosis.stage.thesis_case`` without importing the rest of the stage.
-    """
+def thesis_case_stage(cfg: dict, log=None, workers: int = 1):
+    """Entry point of rule write_thesis_case: (result, Markdown, table) of the real case, its models on
+    ``workers`` processes (``diagnosis.thesis_case`` with the schema's defaults filled in)."""
     import pandas as pd
 
     from ...audit.config_schema import fill_defaults
@@ -230,6 +228,7 @@ def thesis_case_stage(cfg: dict, log=None):
         models=tuple(t["models"]),
         log=log,
         pair_targets=tuple(t["pair_targets"]) if t["pairs"] else None,
+        workers=workers,
     )
     rows = [{"model": model, **r} for model, m in res["models"].items() for r in m["rows"]]
     return res, thesis_case_markdown(res), pd.DataFrame(rows)
