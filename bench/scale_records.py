@@ -173,6 +173,7 @@ def run_study(n: int, n0: int, cores: int, dag: str, keep: bool) -> dict:
         if path and path.is_file():
             row = list(csv.DictReader(open(path, encoding="utf-8"), delimiter="\t"))[-1]
             rss.append((float(row["max_rss"]) if row["max_rss"] not in ("", "-") else 0.0, j["rule"]))
+    split = kernel_split(wd)
     if not keep:
         shutil.rmtree(wd, ignore_errors=True)
     return {
@@ -186,7 +187,42 @@ def run_study(n: int, n0: int, cores: int, dag: str, keep: bool) -> dict:
         "critical": " > ".join(jobs[k]["rule"] for k in chain),
         "rss_mb": max(rss)[0] if rss else float("nan"),
         "rss_rule": max(rss)[1] if rss else "",
+        **split,
     }
+
+
+# the cell jobs, and where each one's output records the seconds its kernels ran (``runtime_s``)
+CELL_OUTPUTS = {
+    "simulate_spectra_chunk": "results/spectra/periods/{tb}/{chunk}.nc",
+    "simulate_spectra_chunk_other_mu0": "results/spectra/periods_other_mu0/{tb}/{chunk}.nc",
+    "simulate_selection_chunk": "results/spectra/selection/{chunk}_1d.nc",
+    "complete_selection_chunk": "results/spectra/selection/{chunk}.nc",
+}
+
+
+def kernel_split(wd: Path) -> dict:
+    """Job-seconds of the spectra cell jobs (``CELL_OUTPUTS``) in the kernels and outside them.
+
+    The kernel seconds follow the records' work (their length, the models their classes run); the seconds
+    outside are the pipeline's own cost, which must grow as the number of jobs does. A fine-grid chunk's
+    output holds its 1D runs' seconds too, so those are taken off."""
+    import xarray as xr
+
+    def runtime(path: Path) -> float:
+        with xr.open_dataset(path) as ds:
+            return float(ds.attrs["runtime_s"])
+
+    jobs, job_s, kernel_s = 0, 0.0, 0.0
+    for rule, pattern in CELL_OUTPUTS.items():
+        for bench in sorted((wd / "benchmarks/spectra" / rule).rglob("*.tsv")):
+            tb = bench.parent.name if bench.parent.name.startswith("Tb_") else ""
+            k = runtime(wd / pattern.format(tb=tb, chunk=bench.stem))
+            if rule == "complete_selection_chunk":
+                k -= runtime(wd / CELL_OUTPUTS["simulate_selection_chunk"].format(chunk=bench.stem))
+            jobs += 1
+            job_s += wall_s(wd, str(bench.relative_to(wd)))
+            kernel_s += k
+    return {"cell_jobs": jobs, "cell_job_s": job_s, "kernel_s": kernel_s}
 
 
 def base_records() -> int:
@@ -228,12 +264,30 @@ def markdown(rows: list[dict], cores: int, dag: str, n0: int) -> str:
             f"{r['critical']} |"
         )
     lines += ["", f"Slope: {slope:.2f} job-seconds per record (least squares over the N above)."]
+    split = [r for r in rows if "kernel_s" in r]
+    if split:
+        lines += [
+            "",
+            "The spectra cell jobs (spectra, other-μ0 and fine-grid chunks) split into their kernels' seconds, which",
+            "follow the records' work, and the seconds outside them, the pipeline's own cost:",
+            "",
+            "| N records | cell jobs | job-seconds | in kernels | kernel-s per record | outside kernels "
+            "| outside per job |",
+            "|---|---|---|---|---|---|---|",
+        ]
+        for r in split:
+            outside = r["cell_job_s"] - r["kernel_s"]
+            lines.append(
+                f"| {r['n']} | {r['cell_jobs']} | {r['cell_job_s']:.0f} | {r['kernel_s']:.0f} | "
+                f"{r['kernel_s'] / r['n']:.2f} | {outside:.0f} | {outside / r['cell_jobs']:.2f} |"
+            )
     return "\n".join(lines) + "\n"
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--n", type=int, nargs="+", help="study sizes (default: N0, 2 N0, 4 N0)")
+    ap.add_argument("--n", type=int, nargs="*", help="study sizes (default: N0, 2 N0, 4 N0; none with --rows)")
+    ap.add_argument("--split", type=Path, nargs="*", default=[], help="kept run folders: add their kernel split")
     ap.add_argument("--cores", type=int, default=2)
     ap.add_argument("--dag", choices=("records", "all"), default="records")
     ap.add_argument("--keep", action="store_true", help="keep each run's folder")
@@ -241,10 +295,12 @@ def main(argv=None) -> int:
     ap.add_argument("--rows", type=Path, nargs="*", default=[], help="JSON rows of earlier sizes to report with these")
     args = ap.parse_args(argv)
     n0 = base_records()
-    sizes = args.n or [n0, 2 * n0, 4 * n0]
-    if min(sizes) < n0:
+    sizes = args.n if args.n is not None else ([] if args.rows else [n0, 2 * n0, 4 * n0])
+    if sizes and min(sizes) < n0:
         sys.exit(f"--n: at least the {n0} shipped records")
     rows = [json.loads(p.read_text(encoding="utf-8")) for p in args.rows]
+    for row, folder in zip(rows, args.split, strict=False):  # rows measured with --keep, in the same order
+        row.update(kernel_split(folder))
     for n in sizes:
         rows.append(run_study(n, n0, args.cores, args.dag, args.keep))
         print(f"N={n}: {rows[-1]['job_s']:.0f} job-s, {rows[-1]['wall_s']:.0f} s wall", file=sys.stderr)
