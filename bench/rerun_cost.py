@@ -115,32 +115,48 @@ def measure(run: Path, name: str, store: bool = True) -> dict:
     return out
 
 
+def _median_row(runs: list[dict]) -> dict:
+    """The run of median CPU-seconds, with every run's CPU-seconds listed beside it."""
+    runs = sorted(runs, key=lambda r: r["cpu_s"])
+    row = dict(runs[(len(runs) - 1) // 2])
+    row["all_cpu_s"] = [r["cpu_s"] for r in runs]
+    return row
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--run", type=Path, default=REPO)
     ap.add_argument("--out", type=Path, default=REPO / "bench/rerun_cost.md")
     ap.add_argument("--change", choices=list(CHANGES), action="append", help="only these changes (default: all)")
+    ap.add_argument("--repeat", type=int, default=1, help="runs of each change with the store on and off, alternating")
     args = ap.parse_args(argv)
     run = args.run.resolve()
     full = benchmark_files(run)
     total = sum(map(cpu_seconds, full))
     rows = []
     for name in args.change or CHANGES:
+        runs: dict[bool, list[dict]] = {True: [], False: []}
+        for k in range(args.repeat):
+            for store in (True, False) if k % 2 == 0 else (False, True):  # neither setting always goes first
+                runs[store].append(measure(run, name, store))
+                print(runs[store][-1], file=sys.stderr)
         for store in (True, False):
-            rows.append(measure(run, name, store))
-            print(rows[-1], file=sys.stderr)
+            rows.append(_median_row(runs[store]))
     lines = [
         "# What a small change reruns after a complete default run",
         "",
         f"Measured {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} by `python bench/rerun_cost.py` on "
-        f"{os.cpu_count()} cores. Full run: {len(full)} jobs, {total:.0f} CPU-seconds (its benchmark files).",
+        f"{os.cpu_count()} cores. Full run: {len(full)} jobs, {total:.0f} CPU-seconds (its benchmark files). "
+        f"Each change ran {args.repeat} time(s) with the cell store on and off, alternating; the row is the median "
+        "run, every run's CPU-seconds in brackets.",
         "",
         "| change | cell store | jobs rerun | CPU-seconds | share of a full run | wall s | rules rerun (CPU-seconds) |",
         "|---|---|---|---|---|---|---|",
     ]
     for r in rows:
+        each = ", ".join(f"{c:.0f}" for c in r["all_cpu_s"])
         lines.append(
-            f"| {r['change']} | {r['store']} | {r['jobs']} | {r['cpu_s']:.0f} | {r['cpu_s'] / total:.1%} | "
+            f"| {r['change']} | {r['store']} | {r['jobs']} | {r['cpu_s']:.0f} ({each}) | {r['cpu_s'] / total:.1%} | "
             f"{r['wall_s']:.0f} | "
             f"{', '.join(r['rules'])} |"
         )
