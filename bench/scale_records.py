@@ -3,9 +3,9 @@
     python bench/scale_records.py [--n 67 130 250] [--cores 2] [--dag records|all] [--out bench/scale_records.md]
 
 A study of N records is the shipped one (the embedded FEMA P695 pairs and the NGA-West2 thesis records)
-plus N - N0 *labelled, scaled copies* of the NGA-West2 records, read through the user's PEER source
-(``ground_motions.peer_dir``): copy k is record ``rows[k % len(rows)]`` (the NGA-West2 records with a fault mechanism)
-times a factor in [0.75, 1.25], RSN 900000 + k,
+plus N - N0 *labelled, scaled copies* of the shipped records, read through the user's PEER source
+(``ground_motions.peer_dir``): copy k is record ``rows[k % len(rows)]`` (the shipped records with a fault mechanism,
+FEMA P695 first; so N = m N0 is m replicas of the shipped mix) times a factor in [0.75, 1.25], RSN 900000 + k,
 station "<station> (scaled copy k of RSN r x f)", so no copy can pass for a new record. Each N runs in a
 fresh copy of the workflow (the checkout's numba cache, so kernels load rather than compile):
 
@@ -60,33 +60,52 @@ def _at2(header: list[str], acc_g: np.ndarray) -> str:
     return "\n".join([*header, *body]) + "\n"
 
 
-def write_scaled_copies(folder: Path, n_copies: int) -> list[dict]:
-    """``n_copies`` scaled copies of the shipped NGA-West2 records as AT2 files + metadata.csv in ``folder``."""
-    from dcfpb.ground_motions.at2 import parse_at2
+SHIPPED = ("results/ground_motions/catalogue.nc", "results/ground_motions/catalogue_nga_west2.nc")
+
+
+def shipped_rows() -> list[tuple[Path, int, dict]]:
+    """(catalogue, position, metadata row) of every shipped record the PEER reader can take a copy of (a fault
+    mechanism is known), the embedded FEMA P695 pairs and the NGA-West2 records, in catalogue and RSN order."""
     from dcfpb.ground_motions.catalogue import catalogue_rows, open_catalogue
 
-    catalogue = REPO / "results/ground_motions/catalogue_nga_west2.nc"
-    if not catalogue.is_file():
-        sys.exit(f"{catalogue}: not found; run `snakemake --cores 2` once first (the copies take its metadata)")
-    # copies only of records whose metadata the PEER reader needs is complete (the thesis tables give no
-    # fault mechanism for some)
-    rows = sorted(
-        (r for r in catalogue_rows(open_catalogue(catalogue)) if str(r["mechanism"]).strip()), key=lambda r: r["rsn"]
-    )
+    out = []
+    for rel in SHIPPED:
+        path = REPO / rel
+        if not path.is_file():
+            sys.exit(f"{path}: not found; run `snakemake --cores 2` once first (the copies take its records)")
+        rows = catalogue_rows(open_catalogue(path, series=False))
+        usable = [(path, i, r) for i, r in enumerate(rows) if str(r["mechanism"]).strip()]
+        out += sorted(usable, key=lambda t: t[2]["rsn"])
+    return out
+
+
+def write_scaled_copies(folder: Path, n_copies: int) -> list[dict]:
+    """``n_copies`` scaled copies of the shipped records as AT2 files + metadata.csv in ``folder``.
+
+    Copy k is shipped record k mod len(``shipped_rows()``), so N = m x N0 records are m scaled replicas of the
+    shipped study (every class, length and model in the shipped proportions): the work per record stays that of
+    the shipped mix, and job-seconds measure the pipeline's growth, not the copies'."""
+    from dcfpb.ground_motions.catalogue import read_series
+
+    rows = shipped_rows()
     folder.mkdir(parents=True, exist_ok=True)
     meta = []
     for k in range(n_copies):
-        src = rows[k % len(rows)]
+        path, index, src = rows[k % len(rows)]
         factor = round(0.75 + 0.5 * ((k * 0.6180339887) % 1.0), 3)
         rsn = COPY_RSN0 + k
+        acc = read_series(path, index, int(src["npts"]))
         names = []
-        for comp in ("c1", "c2"):
-            text = (REPO / "data/raw/nga_west2" / src[f"component_name_{comp}"]).read_text(encoding="latin-1")
-            rec = parse_at2(text, src[f"component_name_{comp}"])
-            lines = text.splitlines()
-            header = [lines[0], f"{lines[1]} [scaled copy {k} x{factor}]", lines[2], lines[3]]
+        for j, comp in enumerate(("c1", "c2")):
+            header = [
+                "PEER NGA STRONG MOTION DATABASE RECORD",
+                f"{src['event']}, {src['year']}, {src['station']}, {src[f'component_name_{comp}']} "
+                f"[scaled copy {k} x{factor}]",
+                "ACCELERATION TIME SERIES IN UNITS OF G",
+                f"NPTS= {acc.shape[1]:6d}, DT= {src['dt_s']:.4f} SEC",
+            ]
             name = f"RSN{rsn}_COPY_{comp.upper()}.AT2"
-            (folder / name).write_text(_at2(header, factor * np.asarray(rec.acc_g)), encoding="utf-8")
+            (folder / name).write_text(_at2(header, factor * acc[j]), encoding="utf-8")
             names.append(name)
         meta.append(
             {
@@ -229,10 +248,7 @@ def base_records() -> int:
     """Records of the shipped study (embedded FEMA P695 + NGA-West2 thesis records), from the built catalogues."""
     from dcfpb.ground_motions.catalogue import catalogue_rows, open_catalogue
 
-    return sum(
-        len(catalogue_rows(open_catalogue(REPO / p)))
-        for p in ("results/ground_motions/catalogue.nc", "results/ground_motions/catalogue_nga_west2.nc")
-    )
+    return sum(len(catalogue_rows(open_catalogue(REPO / p, series=False))) for p in SHIPPED)
 
 
 def _seconds(value) -> str:
