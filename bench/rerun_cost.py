@@ -116,7 +116,7 @@ def measure(run: Path, name: str, store: bool = True) -> dict:
 
 
 def _median_row(runs: list[dict]) -> dict:
-    """The run of median CPU-seconds, with every run's CPU-seconds listed beside it."""
+    """The run of median CPU-seconds (of an even count, the lower middle one), with every run's CPU-seconds."""
     runs = sorted(runs, key=lambda r: r["cpu_s"])
     row = dict(runs[(len(runs) - 1) // 2])
     row["all_cpu_s"] = [r["cpu_s"] for r in runs]
@@ -148,7 +148,7 @@ def main(argv=None) -> int:
         f"Measured {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} by `python bench/rerun_cost.py` on "
         f"{os.cpu_count()} cores. Full run: {len(full)} jobs, {total:.0f} CPU-seconds (its benchmark files). "
         f"Each change ran {args.repeat} time(s) with the cell store on and off, alternating; the row is the median "
-        "run, every run's CPU-seconds in brackets.",
+        "run (of an even count the lower middle one), every run's CPU-seconds in brackets.",
         "",
         "| change | cell store | jobs rerun | CPU-seconds | share of a full run | wall s | rules rerun (CPU-seconds) |",
         "|---|---|---|---|---|---|---|",
