@@ -265,8 +265,8 @@ def markdown(rows: list[dict], cores: int, dag: str, n0: int) -> str:
         "",
         f"Measured {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())} by `python bench/scale_records.py` on "
         f"{cores} cores, DAG `{dag}` ({what}). "
-        f"N0 = {n0} shipped records; the others are labelled scaled copies of the NGA-West2 records (source record "
-        "and factor in each copy's station name), never new records.",
+        f"N0 = {n0} shipped records; the others are labelled scaled copies of the shipped records, FEMA P695 and "
+        "NGA-West2 in turn (source record and factor in each copy's station name), never new records.",
         "",
         "| N records | jobs | job-seconds | wall s | DAG build s (before / after the run) | critical path s "
         "| ideal speedup | largest peak RSS (MB) | critical path |",
