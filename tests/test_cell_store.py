@@ -37,7 +37,7 @@ def _bearings(mu0s=(0.02, 0.05), law=THESIS):
 def _batch(store, recs, models_by_job, job_rec):
     packed = B.pack_records(recs, DT)
     keys = S.record_keys(packed)
-    return S.run_batch_stored(store, keys, packed, job_rec, models_by_job, DT, B.RUN_ALL)
+    return S.run_batch_stored(store, keys, packed, job_rec, models_by_job, DT, B.RUN_ALL)[0]
 
 
 def test_stored_cells_equal_the_kernel_bit_for_bit_and_are_read_not_run(tmp_path):
@@ -82,8 +82,10 @@ def test_a_law_or_runs_every_cell_reads_makes_every_key_new(tmp_path):
     packed = B.pack_records(recs, DT)
     keys = S.record_keys(packed)
     store = S.CellStore(tmp_path)
-    S.run_batch_stored(store, keys, packed, jobs, _bearings((0.03, 0.03)), DT, B.RUN_1D)
-    assert (store.computed, store.reused) == (2, 0)
+    _, ran = S.run_batch_stored(store, keys, packed, jobs, _bearings((0.03, 0.03)), DT, B.RUN_1D)
+    assert (store.computed, store.reused) == (2, 0) and ran.tolist() == [True, True]
+    _, ran = S.run_batch_stored(S.CellStore(tmp_path), keys, packed, jobs, _bearings((0.03, 0.03)), DT, B.RUN_1D)
+    assert ran.tolist() == [False, False]  # what the kernel ran: the steps a job reports count these only
 
 
 def test_jobs_writing_at_once_keep_each_others_cells_and_a_damaged_file_is_run_again(tmp_path):

@@ -168,12 +168,19 @@ def run_batch(packed: dict, job_rec, models, dt_s: float = DT_S, runs: int = RUN
     precise model on its 25 mm square grid while the 1D runs use 10 mm.
     All models must share one friction law (one law array per batch).
     """
+    inputs = kernel_inputs(packed, job_rec, models, dt_s, runs, models_2d)
+    return np.zeros((0, N_OUT)) if inputs is None else run_kernel(packed, *inputs, runs)
+
+
+def kernel_inputs(packed: dict, job_rec, models, dt_s: float = DT_S, runs: int = RUN_ALL, models_2d=None):
+    """(job_rec, 1D parameter vectors, 2D parameter vectors, law array) of ``run_batch``'s jobs, checked; None
+    for no jobs."""
     models_2d = models if models_2d is None else models_2d
     job_rec = np.asarray(job_rec, dtype=np.int64)
     if len(models) != job_rec.size or len(models_2d) != job_rec.size:
         raise ValueError(f"run_batch: {len(models)} models ({len(models_2d)} for 2D) for {job_rec.size} jobs")
     if job_rec.size == 0:
-        return np.zeros((0, N_OUT))
+        return None
     if job_rec.min() < 0 or job_rec.max() >= packed["rec_len"].size:
         raise ValueError(f"run_batch: record index out of range 0..{packed['rec_len'].size - 1}")
     laws = {m.law_array().tobytes() for m in list(models) + list(models_2d)}
@@ -183,6 +190,11 @@ def run_batch(packed: dict, job_rec, models, dt_s: float = DT_S, runs: int = RUN
         raise ValueError("run_batch: the eta_T run (RUN_TXY) needs the 2D run (RUN_2D)")
     par1 = np.stack([m.kernel_params(dt_s, False) for m in models])
     par2 = np.stack([m.kernel_params(dt_s, True) for m in models_2d])
+    return job_rec, par1, par2, models[0].law_array()
+
+
+def run_kernel(packed: dict, job_rec, par_1d, par_2d, law, runs: int = RUN_ALL) -> np.ndarray:
+    """``spectra_batch_kernel`` over ``packed`` for checked ``kernel_inputs``."""
     return spectra_batch_kernel(
         packed["ag_x"],
         packed["ag_y"],
@@ -192,9 +204,9 @@ def run_batch(packed: dict, job_rec, models, dt_s: float = DT_S, runs: int = RUN
         packed["w_all"],
         packed["k_len"],
         job_rec,
-        par1,
-        par2,
-        models[0].law_array(),
+        par_1d,
+        par_2d,
+        law,
         int(runs),
     )
 

@@ -149,39 +149,34 @@ def run_batch_stored(
     dt_s: float,
     runs: int,
     models_2d=None,
-) -> np.ndarray:
-    """``batch.run_batch`` with the cells ``store`` holds read from it and the others run and added to it.
+) -> tuple[np.ndarray, np.ndarray]:
+    """``batch.run_batch`` with the cells ``store`` holds read from it and the others run and added to it:
+    (results, which jobs the kernel ran).
 
     record_key: ``record_keys(packed)``; store None: every cell is run (``run_batch`` itself)."""
+    inputs = B.kernel_inputs(packed, job_rec, models, dt_s, runs, models_2d)
+    if inputs is None:
+        return np.zeros((0, B.N_OUT)), np.zeros(0, dtype=bool)
+    job_rec, par1, par2, law = inputs
     if store is None:
-        return B.run_batch(packed, job_rec, models, dt_s, runs, models_2d)
-    models_2d = models if models_2d is None else models_2d
-    job_rec = np.asarray(job_rec, dtype=np.int64)
-    if job_rec.size == 0:
-        return np.zeros((0, B.N_OUT))
-    par1 = np.stack([m.kernel_params(dt_s, False) for m in models])
-    par2 = np.stack([m.kernel_params(dt_s, True) for m in models_2d])
-    laws = {m.law_array().tobytes() for m in list(models) + list(models_2d)}
-    if len(laws) != 1:
-        raise ValueError("run_batch: all models of a batch must use the same friction law")
+        return B.run_kernel(packed, job_rec, par1, par2, law, runs), np.ones(job_rec.size, dtype=bool)
     recs = [record_key[r] for r in job_rec]
-    keys = cell_keys(recs, par1, par2, models[0].law_array(), runs)
+    keys = cell_keys(recs, par1, par2, law, runs)
     out = np.full((job_rec.size, B.N_OUT), np.nan)
-    todo = []
+    ran = np.zeros(job_rec.size, dtype=bool)
     for j, (rec, key) in enumerate(zip(recs, keys, strict=True)):
         row = store.get(rec, key)
         if row is None:
-            todo.append(j)
+            ran[j] = True
         else:
             out[j] = row
-    if todo:
-        fresh = B.run_batch(packed, job_rec[todo], [models[j] for j in todo], dt_s, runs, [models_2d[j] for j in todo])
-        out[todo] = fresh
+    if ran.any():
+        out[ran] = B.run_kernel(packed, job_rec[ran], par1[ran], par2[ran], law, runs)
         by_record: dict[str, dict[str, np.ndarray]] = {}
-        for j, row in zip(todo, fresh, strict=True):
-            by_record.setdefault(recs[j], {})[keys[j]] = row
+        for j in np.flatnonzero(ran):
+            by_record.setdefault(recs[j], {})[keys[j]] = out[j]
         for rec, cells in by_record.items():
             store.put(rec, cells)
-    store.reused += job_rec.size - len(todo)
-    store.computed += len(todo)
-    return out
+    store.computed += int(ran.sum())
+    store.reused += int(job_rec.size - ran.sum())
+    return out, ran

@@ -180,10 +180,11 @@ def _run_jobs(jobs, packed, n_rec, grid: SpectraGrid, mu0: dict, runs: int, batc
             models_2d = [
                 b.replace(grid_spacing_mm=grid.grid_spacing_2d_mm) if b.model == "precise" else b for b in models
             ]
-            out = run_batch_stored(store, record_key, packed, [j[0] for j in chunk], models, grid.dt_s, runs, models_2d)
+            job_rec = [j[0] for j in chunk]
+            out, ran = run_batch_stored(store, record_key, packed, job_rec, models, grid.dt_s, runs, models_2d)
             for (r, _, m, i_mu, i_tb), row in zip(chunk, out, strict=False):
                 res[r, i_mu, i_tb, grid.models.index(m)] = row
-            steps += int(sum(packed["rec_len"][j[0]] for j in chunk))
+            steps += int(packed["rec_len"][np.asarray(job_rec)[ran]].sum())  # the steps the kernel ran
             log.info(
                 "spectra: %d/%d jobs done (%.1f s)",
                 min(start + batch_size, len(jobs)),
